@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+# C is needed too: Debian's VTK 9.1 config references its MPI C target.
+project(ReLokiStation VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Ground station for ReLoki UWB relative-localisation boards")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(RELOKI_STRICT "Warnings as errors (-Wall -Wextra -Wshadow -Wsuggest-override -Werror)" OFF)
+option(RELOKI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(RELOKI_BUILD_TESTS "Build the test suite" ON)
+option(RELOKI_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+include(GNUInstallDirs)
+include(cmake/RelokiTarget.cmake)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts SerialPort Sql Test)
+
+if(RELOKI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+endif()
+
+add_subdirectory(model)
+add_subdirectory(device)
+add_subdirectory(scene3d)
+add_subdirectory(widgets)
+add_subdirectory(app)
+add_subdirectory(resources)
+
+if(RELOKI_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(RELOKI_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

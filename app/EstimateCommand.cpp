@@ -1,0 +1,183 @@
+#include "EstimateCommand.h"
+
+#include "ArrayFile.h"
+#include "BearingEstimator.h"
+#include "CliCommon.h"
+#include "EstimateCsv.h"
+
+#include <QCommandLineParser>
+
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <optional>
+
+namespace reloki::cli {
+
+namespace {
+
+const QString kCommand = QStringLiteral("estimate");
+
+std::optional<double> parseFiniteDouble(const QString &text)
+{
+    bool ok = false;
+    const double value = text.trimmed().toDouble(&ok);
+    if (!ok || !std::isfinite(value))
+        return std::nullopt;
+    return value;
+}
+
+// Everything the options decide, or the first problem found.
+struct EstimateSetup {
+    std::optional<BearingEstimator> estimator;
+    QString input;
+    QString output;
+};
+
+Result<ArrayGeometry> buildGeometry(const QString &array, const Carrier &carrier, double spacing)
+{
+    if (array == QLatin1String("rta"))
+        return ArrayGeometry::rta(carrier, spacing);
+    if (array == QLatin1String("orthogonal"))
+        return ArrayGeometry::orthogonal(carrier, spacing);
+    const Result<std::string> text = readTextFile(array.toStdString());
+    if (!text)
+        return Error{text.error()};
+    const Result<ArrayGeometry::Positions> positions = parsePositionsJson(*text);
+    if (!positions)
+        return Error{array.toStdString() + ": " + positions.error()};
+    Result<ArrayGeometry> geometry = ArrayGeometry::fromPositions(*positions, carrier);
+    if (!geometry)
+        return Error{array.toStdString() + ": " + geometry.error()};
+    return geometry;
+}
+
+Result<EstimateSetup> parseOptions(const QStringList &arguments)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral("Bearing and position from per-antenna phases and a range."));
+    const QCommandLineOption arrayOption(QStringLiteral("array"),
+                                         QStringLiteral("rta, orthogonal or an array file FILE.json (default rta)."),
+                                         QStringLiteral("rta|orthogonal|FILE.json"), QStringLiteral("rta"));
+    const QCommandLineOption channelOption(QStringLiteral("channel"), QStringLiteral("Radio channel, 5 or 9 (default 5)."),
+                                           QStringLiteral("5|9"), QStringLiteral("5"));
+    const QCommandLineOption spacingOption(QStringLiteral("spacing"),
+                                           QStringLiteral("Edge as a fraction of lambda/2 for rta and orthogonal (default 0.95)."),
+                                           QStringLiteral("S"), QStringLiteral("0.95"));
+    const QCommandLineOption methodOption(QStringLiteral("method"), QStringLiteral("Incidence model, exact or paper (default exact)."),
+                                          QStringLiteral("exact|paper"), QStringLiteral("exact"));
+    const QCommandLineOption thresholdOption(QStringLiteral("threshold-deg"),
+                                             QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."),
+                                             QStringLiteral("T"), QStringLiteral("165"));
+    const QCommandLineOption biasOption(QStringLiteral("bias-deg"),
+                                        QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
+                                        QStringLiteral("b1,b2,b3,b4,b5,b6"), QStringLiteral("0,0,0,0,0,0"));
+    const QCommandLineOption inputOption(QStringLiteral("input"), QStringLiteral("Input CSV (default stdin)."),
+                                         QStringLiteral("FILE"));
+    const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Output CSV (default stdout)."),
+                                          QStringLiteral("FILE"));
+    parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, thresholdOption, biasOption,
+                       inputOption, outputOption});
+    const QCommandLineOption helpOption = parser.addHelpOption();
+
+    if (!parser.parse(arguments))
+        return Error{parser.errorText().toStdString()};
+    if (parser.isSet(helpOption)) {
+        std::cout << parser.helpText().toStdString();
+        return Error{}; // empty message: help was printed
+    }
+    if (!parser.positionalArguments().isEmpty())
+        return Error{"unexpected argument '" + parser.positionalArguments().first().toStdString() + "'"};
+
+    const QString channelText = parser.value(channelOption).trimmed();
+    bool channelOk = false;
+    const int channel = channelText.toInt(&channelOk);
+    const std::optional<Carrier> carrier = channelOk ? Carrier::forChannel(channel) : std::nullopt;
+    if (!carrier)
+        return Error{"--channel must be 5 or 9, got '" + channelText.toStdString() + "'"};
+
+    const std::optional<double> spacing = parseFiniteDouble(parser.value(spacingOption));
+    if (!spacing || *spacing <= 0.0)
+        return Error{"--spacing must be a positive number, got '" + parser.value(spacingOption).toStdString() + "'"};
+
+    EstimatorConfig config;
+    const QString method = parser.value(methodOption).trimmed();
+    if (method == QLatin1String("exact"))
+        config.incidence = IncidenceModel::Exact;
+    else if (method == QLatin1String("paper"))
+        config.incidence = IncidenceModel::Paper;
+    else
+        return Error{"--method must be exact or paper, got '" + method.toStdString() + "'"};
+
+    const std::optional<double> threshold = parseFiniteDouble(parser.value(thresholdOption));
+    if (!threshold || *threshold < 0.0 || *threshold > 180.0)
+        return Error{"--threshold-deg must be a number within 0..180, got '" +
+                     parser.value(thresholdOption).toStdString() + "'"};
+    config.thresholdRad = degToRad(*threshold);
+
+    const QStringList biases = parser.value(biasOption).split(QLatin1Char(','));
+    if (biases.size() != static_cast<qsizetype>(kPairCount))
+        return Error{"--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); got " +
+                     std::to_string(biases.size())};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const std::optional<double> bias = parseFiniteDouble(biases[static_cast<qsizetype>(pair)]);
+        if (!bias)
+            return Error{"--bias-deg value " + std::to_string(pair + 1) + " (pair " + pairLabel(pair) +
+                         ") is not a number: '" + biases[static_cast<qsizetype>(pair)].toStdString() + "'"};
+        config.biasRad[pair] = degToRad(*bias);
+    }
+
+    const Result<ArrayGeometry> geometry = buildGeometry(parser.value(arrayOption), *carrier, *spacing);
+    if (!geometry)
+        return Error{"--array: " + geometry.error()};
+
+    EstimateSetup setup;
+    setup.estimator.emplace(*geometry, config);
+    setup.input = parser.value(inputOption);
+    setup.output = parser.value(outputOption);
+    return setup;
+}
+
+} // namespace
+
+int runEstimateCommand(const QStringList &arguments)
+{
+    const Result<EstimateSetup> setup = parseOptions(arguments);
+    if (!setup) {
+        if (setup.error().empty())
+            return ExitOk; // --help
+        printError(kCommand, QString::fromStdString(setup.error()));
+        return ExitUsageError;
+    }
+
+    std::ifstream inputFile;
+    if (!setup->input.isEmpty()) {
+        inputFile.open(setup->input.toStdString(), std::ios::binary);
+        if (!inputFile) {
+            printError(kCommand, QStringLiteral("--input: cannot open ") + setup->input);
+            return ExitUsageError;
+        }
+    }
+    std::ofstream outputFile;
+    if (!setup->output.isEmpty()) {
+        outputFile.open(setup->output.toStdString(), std::ios::binary | std::ios::trunc);
+        if (!outputFile) {
+            printError(kCommand, QStringLiteral("--output: cannot create ") + setup->output);
+            return ExitUsageError;
+        }
+    }
+    std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
+    std::ostream &output = setup->output.isEmpty() ? std::cout : outputFile;
+
+    const EstimateRunSummary summary = runEstimateCsv(input, output, std::cerr, *setup->estimator);
+    output.flush();
+    if (!output) {
+        printError(kCommand, QStringLiteral("writing the output failed"));
+        return ExitDataError;
+    }
+    if (summary.badRows > 0)
+        printError(kCommand, QStringLiteral("%1 of %2 rows were bad_input").arg(summary.badRows).arg(summary.rows));
+    return summary.exitCode();
+}
+
+} // namespace reloki::cli

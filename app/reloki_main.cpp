@@ -1,0 +1,50 @@
+// reloki: the command-line tool. Dispatches to one subcommand.
+#include "CliCommon.h"
+#include "EstimateCommand.h"
+
+#include <QCoreApplication>
+#include <QStringList>
+
+#include <cstdio>
+#include <iostream>
+
+namespace {
+
+const char kUsage[] =
+    "usage: reloki <command> [options]\n"
+    "\n"
+    "commands:\n"
+    "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
+    "\n"
+    "Run 'reloki <command> --help' for the options of one command.\n";
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    std::ios::sync_with_stdio(false);
+    QCoreApplication app(argc, argv);
+    QCoreApplication::setApplicationName(QStringLiteral("reloki"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(RELOKI_VERSION));
+
+    QStringList arguments = QCoreApplication::arguments();
+    arguments.removeFirst(); // program name
+    if (arguments.isEmpty()) {
+        std::fputs(kUsage, stderr);
+        return reloki::cli::ExitUsageError;
+    }
+    const QString command = arguments.first();
+    if (command == QLatin1String("--help") || command == QLatin1String("-h") || command == QLatin1String("help")) {
+        std::fputs(kUsage, stdout);
+        return reloki::cli::ExitOk;
+    }
+    if (command == QLatin1String("--version")) {
+        std::printf("reloki %s\n", RELOKI_VERSION);
+        return reloki::cli::ExitOk;
+    }
+    if (command == QLatin1String("estimate"))
+        return reloki::cli::runEstimateCommand(arguments);
+
+    std::fprintf(stderr, "reloki: unknown command '%s'\n\n%s", command.toLocal8Bit().constData(), kUsage);
+    return reloki::cli::ExitUsageError;
+}

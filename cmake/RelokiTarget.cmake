@@ -1,0 +1,25 @@
+# Project-wide settings applied per target (no global compile options).
+
+# reloki_target_defaults(<target>): warnings and sanitizers for any target.
+function(reloki_target_defaults target)
+  if(RELOKI_STRICT)
+    target_compile_options(${target} PRIVATE
+      -Wall -Wextra -Wshadow -Wsuggest-override -Wnon-virtual-dtor -Werror)
+  else()
+    target_compile_options(${target} PRIVATE -Wall -Wextra)
+  endif()
+  if(RELOKI_SANITIZE)
+    target_compile_options(${target} PRIVATE
+      -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+    target_link_options(${target} PRIVATE -fsanitize=address,undefined)
+  endif()
+endfunction()
+
+# reloki_qt_defaults(<target>): the Qt hygiene every Qt target follows.
+function(reloki_qt_defaults target)
+  reloki_target_defaults(${target})
+  target_compile_definitions(${target} PRIVATE
+    QT_NO_CAST_FROM_ASCII QT_NO_CAST_TO_ASCII QT_NO_FOREACH
+    QT_DISABLE_DEPRECATED_BEFORE=0x060400)
+  set_target_properties(${target} PROPERTIES AUTOMOC ON)
+endfunction()

@@ -1,0 +1,10 @@
+# device: every byte that crosses a wire or a file, and the threads that move
+# them. Qt Core, SerialPort and Sql; never a dialog.
+add_library(reloki_device STATIC
+  SerialPortCatalog.h SerialPortCatalog.cpp
+)
+add_library(reloki::device ALIAS reloki_device)
+target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reloki_device
+  PUBLIC reloki::model Qt6::Core Qt6::SerialPort Qt6::Sql)
+reloki_qt_defaults(reloki_device)

@@ -1,0 +1,26 @@
+#pragma once
+
+#include <QList>
+#include <QString>
+
+namespace reloki {
+
+/// One serial port as the connection picker shows it.
+struct SerialPortDescription {
+    QString portName;     ///< e.g. ttyACM0
+    QString systemPath;   ///< e.g. /dev/ttyACM0
+    QString description;  ///< the USB product string, when the system knows it
+    QString manufacturer;
+    QString serialNumber; ///< the USB serial number: how a board is recognised after a replug
+    quint16 vendorId = 0;
+    quint16 productId = 0;
+    bool hasUsbIds = false;
+
+    /// "1234:abcd", or empty when the port is not a USB device.
+    QString vidPid() const;
+};
+
+/// The serial ports present now, sorted by port name.
+QList<SerialPortDescription> availableSerialPorts();
+
+} // namespace reloki

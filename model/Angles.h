@@ -1,0 +1,23 @@
+#pragma once
+
+#include <cmath>
+#include <numbers>
+
+namespace reloki {
+
+inline constexpr double kPi = std::numbers::pi;
+
+constexpr double degToRad(double deg) { return deg * (kPi / 180.0); }
+constexpr double radToDeg(double rad) { return rad * (180.0 / kPi); }
+
+/// Wraps an angle to (-pi, pi], the interval pdoa-math.md fixes for phase
+/// differences.
+inline double wrapAngle(double rad)
+{
+    double wrapped = std::remainder(rad, 2.0 * kPi); // [-pi, pi]
+    if (wrapped <= -kPi)
+        wrapped += 2.0 * kPi;
+    return wrapped;
+}
+
+} // namespace reloki

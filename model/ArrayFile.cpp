@@ -1,0 +1,59 @@
+#include "ArrayFile.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+namespace reloki {
+
+Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text)
+{
+    nlohmann::json document;
+    try {
+        document = nlohmann::json::parse(text.begin(), text.end());
+    } catch (const nlohmann::json::parse_error &error) {
+        return Error{"not valid JSON: " + std::string{error.what()}};
+    }
+    if (!document.is_object())
+        return Error{"expected a JSON object with the key \"positions_m\""};
+    const auto found = document.find("positions_m");
+    if (found == document.end())
+        return Error{"missing the key \"positions_m\""};
+    const nlohmann::json &list = *found;
+    if (!list.is_array() || list.size() != kAntennaCount)
+        return Error{"\"positions_m\" must be a list of 4 positions [x, y, z] in metres"};
+
+    ArrayGeometry::Positions positions;
+    for (std::size_t antenna = 0; antenna < kAntennaCount; ++antenna) {
+        const nlohmann::json &point = list[antenna];
+        const std::string where = "\"positions_m\"[" + std::to_string(antenna) + "] (antenna " +
+                                  std::to_string(antenna + 1) + ")";
+        if (!point.is_array() || point.size() != 3)
+            return Error{where + " must be [x, y, z]"};
+        for (std::size_t axis = 0; axis < 3; ++axis) {
+            if (!point[axis].is_number())
+                return Error{where + " holds a value that is not a number"};
+            positions[antenna](static_cast<Eigen::Index>(axis)) = point[axis].get<double>();
+        }
+    }
+    return positions;
+}
+
+Result<std::string> readTextFile(const std::string &path, std::size_t maxBytes)
+{
+    std::ifstream file(path, std::ios::binary);
+    if (!file)
+        return Error{"cannot open " + path};
+    std::string text;
+    char buffer[4096];
+    while (file.read(buffer, sizeof buffer) || file.gcount() > 0) {
+        text.append(buffer, static_cast<std::size_t>(file.gcount()));
+        if (text.size() > maxBytes)
+            return Error{path + " is larger than " + std::to_string(maxBytes) + " bytes"};
+    }
+    if (file.bad())
+        return Error{"cannot read " + path};
+    return text;
+}
+
+} // namespace reloki

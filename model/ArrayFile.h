@@ -1,0 +1,23 @@
+#pragma once
+
+#include "ArrayGeometry.h"
+#include "Result.h"
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+namespace reloki {
+
+/// Largest array or config file read (they are a few hundred bytes).
+inline constexpr std::size_t kMaxConfigFileBytes = 1 << 20;
+
+/// Reads `{"positions_m": [[x,y,z],[x,y,z],[x,y,z],[x,y,z]]}` (board
+/// frame, metres). Other keys are allowed and ignored; config files carry
+/// the same key. The error names what was wrong and where.
+Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text);
+
+/// The whole of a small text file, refusing files over `maxBytes`.
+Result<std::string> readTextFile(const std::string &path, std::size_t maxBytes = kMaxConfigFileBytes);
+
+} // namespace reloki

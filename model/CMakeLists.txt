@@ -1,0 +1,19 @@
+# model: the headless core. Plain C++20 with Eigen, no Qt anywhere.
+add_library(reloki_model STATIC
+  Angles.h
+  AntennaPairs.h AntennaPairs.cpp
+  ArrayFile.h ArrayFile.cpp
+  ArrayGeometry.h ArrayGeometry.cpp
+  BearingEstimator.h BearingEstimator.cpp
+  BiasCalibration.h BiasCalibration.cpp
+  Carrier.h Carrier.cpp
+  Direction.h Direction.cpp
+  EstimateCsv.h EstimateCsv.cpp
+  Result.h
+)
+add_library(reloki::model ALIAS reloki_model)
+target_include_directories(reloki_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reloki_model
+  PUBLIC Eigen3::Eigen
+  PRIVATE nlohmann_json::nlohmann_json)
+reloki_target_defaults(reloki_model)

@@ -1,0 +1,1 @@
+# resources: desktop integration (installed), icons.

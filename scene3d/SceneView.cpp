@@ -1,0 +1,7 @@
+#include "SceneView.h"
+
+namespace reloki {
+
+SceneView::SceneView(QWidget *parent) : QWidget(parent) {}
+
+} // namespace reloki

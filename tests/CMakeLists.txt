@@ -1,0 +1,5 @@
+# Tests: GoogleTest for model/ and the command line, Qt Test for widgets/,
+# scene3d/ and the station window. Labels: unit, gui, gl.
+include(GoogleTest)
+add_subdirectory(model)
+add_subdirectory(cli)

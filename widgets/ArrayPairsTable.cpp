@@ -1,0 +1,7 @@
+#include "ArrayPairsTable.h"
+
+namespace reloki {
+
+ArrayPairsTable::ArrayPairsTable(QWidget *parent) : QWidget(parent) {}
+
+} // namespace reloki

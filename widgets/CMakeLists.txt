@@ -1,0 +1,8 @@
+# widgets: Qt Widgets and Qt Charts views and editors; no VTK headers.
+add_library(reloki_widgets STATIC
+  ArrayPairsTable.h ArrayPairsTable.cpp
+)
+add_library(reloki::widgets ALIAS reloki_widgets)
+target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reloki_widgets PUBLIC reloki::model reloki::device Qt6::Widgets Qt6::Charts)
+reloki_qt_defaults(reloki_widgets)
