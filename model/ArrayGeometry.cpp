@@ -1,7 +1,5 @@
 #include "ArrayGeometry.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <cmath>
 #include <string>
 
@@ -123,15 +121,7 @@ Result<ArrayGeometry> ArrayGeometry::fromPositions(const Positions &positions, c
 
 int numericalRank(const ArrayGeometry::PairMatrix &rows)
 {
-    const Eigen::Matrix3d normal = rows.transpose() * rows;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-    solver.computeDirect(normal, Eigen::EigenvaluesOnly);
-    const Eigen::Vector3d eig = solver.eigenvalues().cwiseMax(0.0); // ascending
-    if (eig(2) <= 0.0)
-        return 0;
-    // Eigenvalues of A^T A are squared singular values of A.
-    const double bound = kRankTolerance * kRankTolerance * eig(2);
-    return 1 + (eig(1) > bound ? 1 : 0) + (eig(0) > bound ? 1 : 0);
+    return analyseNormalMatrix(rows.transpose() * rows).rank;
 }
 
 } // namespace reloki

@@ -2,6 +2,7 @@
 
 #include "AntennaPairs.h"
 #include "Carrier.h"
+#include "NormalEquations.h"
 #include "Result.h"
 
 #include <Eigen/Core>
@@ -17,10 +18,6 @@ std::string_view arrayKindName(ArrayKind kind);
 
 /// The paper's spacing factor: edge d = s * lambda / 2 with s = 0.95.
 inline constexpr double kDefaultSpacingFactor = 0.95;
-
-/// Relative singular-value bound below which a set of rows counts as not
-/// spanning 3D (shared by geometry validation and the bearing solve).
-inline constexpr double kRankTolerance = 1e-6;
 
 /// A validated four-antenna array on a given carrier, with everything
 /// pdoa-math.md derives from the positions: baselines, rows, lengths and

@@ -1,7 +1,5 @@
 #include "BearingEstimator.h"
 
-#include <Eigen/Eigenvalues>
-
 #include <algorithm>
 #include <cmath>
 
@@ -20,9 +18,11 @@ std::string_view bearingStatusName(BearingStatus status)
     case BearingStatus::TooFewRows:
         return "too_few_rows";
     case BearingStatus::RankDeficient:
+        return "rank_deficient";
+    case BearingStatus::BadInput:
         break;
     }
-    return "rank_deficient";
+    return "bad_input";
 }
 
 std::string BearingEstimate::maskString() const
@@ -51,6 +51,13 @@ BearingEstimate BearingEstimator::estimate(const std::array<double, kAntennaCoun
     const ArrayGeometry::PairVector &lengths = m_geometry.baselineLengths();
 
     BearingEstimate result;
+    for (const double phase : phi) {
+        if (!std::isfinite(phase)) {
+            result.status = BearingStatus::BadInput;
+            return result;
+        }
+    }
+
     ArrayGeometry::PairMatrix used = ArrayGeometry::PairMatrix::Zero();
     ArrayGeometry::PairVector rhs = ArrayGeometry::PairVector::Zero();
     int usedCount = 0;
@@ -88,17 +95,12 @@ BearingEstimate BearingEstimator::estimate(const std::array<double, kAntennaCoun
         return result;
     }
 
-    const Eigen::Matrix3d normal = used.transpose() * used;
-    Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver;
-    solver.computeDirect(normal);
-    const Eigen::Vector3d eig = solver.eigenvalues(); // ascending
-    if (!(eig(2) > 0.0) || eig(0) <= kRankTolerance * kRankTolerance * eig(2)) {
+    const NormalEquations normal = analyseNormalMatrix(used.transpose() * used);
+    if (normal.rank < 3) {
         result.status = BearingStatus::RankDeficient;
         return result;
     }
-
-    const Eigen::Matrix3d &basis = solver.eigenvectors();
-    const Eigen::Vector3d v = basis * (basis.transpose() * (used.transpose() * rhs)).cwiseQuotient(eig);
+    const Eigen::Vector3d v = normal.solve(used.transpose() * rhs);
     const double norm = v.norm();
     if (!(norm > 0.0) || !std::isfinite(norm)) {
         result.status = BearingStatus::RankDeficient;

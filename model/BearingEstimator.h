@@ -32,6 +32,7 @@ enum class BearingStatus : std::uint8_t {
     Ok,
     TooFewRows,    ///< fewer than three rows survived the mask
     RankDeficient, ///< the used rows do not span 3D (or solve to a zero vector)
+    BadInput,      ///< a phase was NaN or infinite
 };
 
 std::string_view bearingStatusName(BearingStatus status);

@@ -9,6 +9,8 @@ add_library(reloki_model STATIC
   Carrier.h Carrier.cpp
   Direction.h Direction.cpp
   EstimateCsv.h EstimateCsv.cpp
+  MeasurementModel.h MeasurementModel.cpp
+  NormalEquations.h NormalEquations.cpp
   Result.h
 )
 add_library(reloki::model ALIAS reloki_model)

@@ -132,6 +132,8 @@ std::string formatNumber(double value)
 
 std::string formatEstimateRow(double rangeM, const BearingEstimate &estimate)
 {
+    if (estimate.status == BearingStatus::BadInput)
+        return formatBadInputRow();
     std::string line;
     line.reserve(192);
     if (estimate.hasBearing()) {

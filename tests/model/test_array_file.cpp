@@ -1,0 +1,54 @@
+#include "ArrayFile.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+
+using namespace reloki;
+
+TEST(ArrayFile, ReadsFourPositions)
+{
+    const auto positions = parsePositionsJson(
+        R"({"positions_m": [[0.01,0,0],[0,0.01,0],[0,0,0.01],[0,0,0]], "name": "bench array"})");
+    ASSERT_TRUE(positions) << positions.error();
+    EXPECT_EQ((*positions)[0], Eigen::Vector3d(0.01, 0, 0));
+    EXPECT_EQ((*positions)[3], Eigen::Vector3d::Zero());
+}
+
+TEST(ArrayFile, ProblemsAreNamed)
+{
+    struct Case {
+        const char *text;
+        const char *reason;
+    };
+    for (const Case &c : {
+             Case{"", "not valid JSON"},
+             Case{R"({"positions_m": [[0,0,0],)", "not valid JSON"},
+             Case{"[1,2,3]", "expected a JSON object"},
+             Case{R"({"positions": []})", "missing the key \"positions_m\""},
+             Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1,0]]})", "list of 4 positions"},
+             Case{R"({"positions_m": "four"})", "list of 4 positions"},
+             Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1],[0,0,1]]})", "[2] (antenna 3) must be [x, y, z]"},
+             Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1,0],[0,"z",1]]})", "antenna 4) holds a value that is not a number"},
+         }) {
+        const auto positions = parsePositionsJson(c.text);
+        ASSERT_FALSE(positions) << c.text;
+        EXPECT_NE(positions.error().find(c.reason), std::string::npos) << c.text << " -> " << positions.error();
+    }
+}
+
+TEST(ArrayFile, ReadTextFileRefusesMissingAndOversizedFiles)
+{
+    EXPECT_FALSE(readTextFile("/nonexistent/array.json"));
+    const std::string path = testing::TempDir() + "reloki_big_array.json";
+    {
+        std::ofstream file(path);
+        file << std::string(2048, ' ');
+    }
+    const auto small = readTextFile(path, 1024);
+    ASSERT_FALSE(small);
+    EXPECT_NE(small.error().find("larger than 1024 bytes"), std::string::npos);
+    EXPECT_TRUE(readTextFile(path, 4096));
+    std::remove(path.c_str());
+}

@@ -1,0 +1,174 @@
+#include "Angles.h"
+#include "ArrayGeometry.h"
+#include "Carrier.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+using namespace reloki;
+
+namespace {
+
+Carrier channel5() { return *Carrier::forChannel(5); }
+
+ArrayGeometry::Positions rtaPositionsCh5() { return ArrayGeometry::rtaPositions(0.95 * channel5().wavelength() / 2.0); }
+
+} // namespace
+
+TEST(Carrier, Channel5And9WavelengthsMatchTheReference)
+{
+    EXPECT_NEAR(Carrier::forChannel(5)->wavelength() * 1e3, 46.196, 5e-4);
+    EXPECT_NEAR(Carrier::forChannel(9)->wavelength() * 1e3, 37.534, 5e-4);
+    EXPECT_NEAR(channel5().wavenumber(), 2.0 * kPi / channel5().wavelength(), 1e-12);
+}
+
+TEST(Carrier, OtherChannelsAreRefused)
+{
+    for (int channel : {0, 1, 2, 3, 4, 6, 7, 8, 10, -5})
+        EXPECT_FALSE(Carrier::forChannel(channel).has_value()) << channel;
+}
+
+TEST(ArrayGeometry, RtaIsARegularTetrahedronCentredOnTheOrigin)
+{
+    const Result<ArrayGeometry> rta = ArrayGeometry::rta(channel5());
+    ASSERT_TRUE(rta) << rta.error();
+    const double edge = 0.95 * channel5().wavelength() / 2.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        EXPECT_NEAR(rta->baselineLengths()(static_cast<Eigen::Index>(pair)), edge, 1e-15) << pair;
+        EXPECT_FALSE(rta->isAmbiguous(pair)) << pair;
+    }
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (const Eigen::Vector3d &p : rta->positions())
+        centroid += p / 4.0;
+    EXPECT_LT(centroid.norm(), 1e-15);
+    // A4 protrudes on top, the other three share one plane below it.
+    EXPECT_NEAR(rta->positions()[3].z(), 0.75 * edge * std::sqrt(2.0 / 3.0), 1e-15);
+    EXPECT_DOUBLE_EQ(rta->positions()[0].z(), rta->positions()[1].z());
+    EXPECT_DOUBLE_EQ(rta->positions()[1].z(), rta->positions()[2].z());
+    EXPECT_EQ(rta->kind(), ArrayKind::Rta);
+}
+
+TEST(ArrayGeometry, RowsAreDerivedFromPositionsInPairOrder)
+{
+    const Result<ArrayGeometry> rta = ArrayGeometry::rta(channel5());
+    ASSERT_TRUE(rta);
+    const ArrayGeometry::Positions &p = rta->positions();
+    // (2,1), (3,2), (1,3), (4,1), (4,2), (4,3)
+    const std::array<std::pair<int, int>, 6> pairs{{{2, 1}, {3, 2}, {1, 3}, {4, 1}, {4, 2}, {4, 3}}};
+    for (std::size_t i = 0; i < pairs.size(); ++i) {
+        const Eigen::Vector3d b = p[pairs[i].first - 1] - p[pairs[i].second - 1];
+        EXPECT_LT((rta->baselines().row(static_cast<Eigen::Index>(i)).transpose() - b).norm(), 1e-18);
+        EXPECT_LT((rta->rows().row(static_cast<Eigen::Index>(i)).transpose() - b.normalized()).norm(), 1e-15);
+    }
+    EXPECT_EQ(pairLabel(0), "(2,1)");
+    EXPECT_EQ(pairLabel(5), "(4,3)");
+}
+
+TEST(ArrayGeometry, OrthogonalBasePairsAreAmbiguous)
+{
+    const Result<ArrayGeometry> orthogonal = ArrayGeometry::orthogonal(channel5());
+    ASSERT_TRUE(orthogonal) << orthogonal.error();
+    // The pairs between two arms are d * sqrt(2) > lambda / 2 long.
+    for (std::size_t pair = 0; pair < 3; ++pair)
+        EXPECT_TRUE(orthogonal->isAmbiguous(pair)) << pair;
+    for (std::size_t pair = 3; pair < 6; ++pair)
+        EXPECT_FALSE(orthogonal->isAmbiguous(pair)) << pair;
+    EXPECT_EQ(orthogonal->positions()[3], Eigen::Vector3d::Zero());
+}
+
+TEST(ArrayGeometry, AmbiguityFollowsTheCarrier)
+{
+    // Channel 5 positions are too far apart for channel 9's shorter wavelength.
+    const Result<ArrayGeometry> onChannel9 =
+        ArrayGeometry::fromPositions(rtaPositionsCh5(), *Carrier::forChannel(9));
+    ASSERT_TRUE(onChannel9);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        EXPECT_TRUE(onChannel9->isAmbiguous(pair));
+    // Scaled to channel 9 they are fine again.
+    const Result<ArrayGeometry> scaled = ArrayGeometry::rta(*Carrier::forChannel(9));
+    ASSERT_TRUE(scaled);
+    EXPECT_FALSE(scaled->isAmbiguous(0));
+}
+
+TEST(ArrayGeometry, HalfWavelengthEdgeIsNotAmbiguousButLongerIs)
+{
+    EXPECT_FALSE(ArrayGeometry::rta(channel5(), 1.0)->isAmbiguous(0));
+    EXPECT_TRUE(ArrayGeometry::rta(channel5(), 1.001)->isAmbiguous(0));
+}
+
+TEST(ArrayGeometry, RefusesNonFinitePositionsNamingTheAntenna)
+{
+    for (std::size_t antenna = 0; antenna < 4; ++antenna) {
+        for (double bad : {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+                           -std::numeric_limits<double>::infinity()}) {
+            ArrayGeometry::Positions positions = rtaPositionsCh5();
+            positions[antenna].y() = bad;
+            const Result<ArrayGeometry> geometry = ArrayGeometry::fromPositions(positions, channel5());
+            ASSERT_FALSE(geometry);
+            EXPECT_NE(geometry.error().find("antenna " + std::to_string(antenna + 1)), std::string::npos)
+                << geometry.error();
+            EXPECT_NE(geometry.error().find("not finite"), std::string::npos) << geometry.error();
+        }
+    }
+}
+
+TEST(ArrayGeometry, RefusesCoincidingAntennasNamingThePair)
+{
+    ArrayGeometry::Positions positions = rtaPositionsCh5();
+    positions[3] = positions[1];
+    const Result<ArrayGeometry> geometry = ArrayGeometry::fromPositions(positions, channel5());
+    ASSERT_FALSE(geometry);
+    EXPECT_NE(geometry.error().find("antennas 2 and 4 coincide"), std::string::npos) << geometry.error();
+}
+
+TEST(ArrayGeometry, RefusesPlanarAndCollinearArrays)
+{
+    ArrayGeometry::Positions planar = rtaPositionsCh5();
+    planar[3].z() = planar[0].z();
+    planar[3].x() = 0.004;
+    const Result<ArrayGeometry> flat = ArrayGeometry::fromPositions(planar, channel5());
+    ASSERT_FALSE(flat);
+    EXPECT_NE(flat.error().find("do not span 3D"), std::string::npos) << flat.error();
+    EXPECT_NE(flat.error().find("plane"), std::string::npos) << flat.error();
+
+    const ArrayGeometry::Positions line{{{0, 0, 0}, {0.01, 0, 0}, {0.02, 0, 0}, {0.03, 0, 0}}};
+    const Result<ArrayGeometry> collinear = ArrayGeometry::fromPositions(line, channel5());
+    ASSERT_FALSE(collinear);
+    EXPECT_NE(collinear.error().find("line"), std::string::npos) << collinear.error();
+}
+
+TEST(ArrayGeometry, RefusesABadSpacingFactor)
+{
+    for (double spacing : {0.0, -0.95, std::numeric_limits<double>::quiet_NaN(),
+                           std::numeric_limits<double>::infinity()}) {
+        const Result<ArrayGeometry> rta = ArrayGeometry::rta(channel5(), spacing);
+        ASSERT_FALSE(rta);
+        EXPECT_NE(rta.error().find("spacing"), std::string::npos);
+    }
+}
+
+TEST(ArrayGeometry, NumericalRankCountsIndependentRows)
+{
+    ArrayGeometry::PairMatrix rows = ArrayGeometry::PairMatrix::Zero();
+    EXPECT_EQ(numericalRank(rows), 0);
+    rows.row(0) << 1, 0, 0;
+    rows.row(1) << -1, 0, 0;
+    EXPECT_EQ(numericalRank(rows), 1);
+    rows.row(2) << 0, 1, 0;
+    EXPECT_EQ(numericalRank(rows), 2);
+    rows.row(5) << 0, 0, 1;
+    EXPECT_EQ(numericalRank(rows), 3);
+}
+
+TEST(Angles, WrapIsHalfOpenAtMinusPi)
+{
+    EXPECT_DOUBLE_EQ(wrapAngle(kPi), kPi);
+    EXPECT_DOUBLE_EQ(wrapAngle(-kPi), kPi);
+    EXPECT_NEAR(wrapAngle(3.0 * kPi), kPi, 1e-12);
+    EXPECT_NEAR(wrapAngle(2.0 * kPi + 0.25), 0.25, 1e-12);
+    EXPECT_NEAR(wrapAngle(-2.0 * kPi - 0.25), -0.25, 1e-12);
+    EXPECT_DOUBLE_EQ(wrapAngle(0.0), 0.0);
+    EXPECT_NEAR(radToDeg(degToRad(165.0)), 165.0, 1e-12);
+}
