@@ -8,6 +8,11 @@ function(reloki_target_defaults target)
   else()
     target_compile_options(${target} PRIVATE -Wall -Wextra)
   endif()
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+    # GCC 12 at -O3 reports -Wrestrict inside std::string concatenation
+    # (GCC bug 105329), a false positive in libstdc++ itself.
+    target_compile_options(${target} PRIVATE -Wno-restrict)
+  endif()
   if(RELOKI_SANITIZE)
     target_compile_options(${target} PRIVATE
       -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
