@@ -2,6 +2,7 @@
 function(reloki_model_test name)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE reloki::model GTest::gtest_main)
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   reloki_target_defaults(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST

@@ -3,8 +3,8 @@
 #include "BearingEstimator.h"
 #include "Direction.h"
 #include "MeasurementModel.h"
+#include "ReferencePdoa.h"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -231,59 +231,35 @@ TEST(BearingEstimator, PaperIncidenceModel)
     EXPECT_NEAR(exact.rows[0].sinIncidence, 0.5 / 0.95, 1e-12);
 }
 
-TEST(BearingEstimator, MatchesAnIndependentPseudoInverseOnNoisyInput)
+TEST(BearingEstimator, MatchesTheIndependentReferenceOnArbitraryPhases)
 {
     std::mt19937_64 rng(3);
-    std::uniform_real_distribution<double> phase(-4.0 * kPi, 4.0 * kPi);
+    std::uniform_real_distribution<double> phaseDeg(-720.0, 720.0);
     for (IncidenceModel model : {IncidenceModel::Exact, IncidenceModel::Paper}) {
         const ArrayGeometry geometry = *ArrayGeometry::rta(channel(5));
         EstimatorConfig config;
         config.incidence = model;
         config.thresholdRad = degToRad(160.0);
-        config.biasRad = {0.1, -0.2, 0.05, 0.3, -0.1, 0.0};
+        reference::Config expectedConfig;
+        expectedConfig.positions = reference::rta(0.95 * reference::wavelength(5) / 2.0);
+        expectedConfig.paper = model == IncidenceModel::Paper;
+        expectedConfig.thresholdDeg = 160.0;
+        expectedConfig.biasDeg = {5.0, -12.0, 3.0, 17.0, -6.0, 0.0};
+        for (std::size_t pair = 0; pair < kPairCount; ++pair)
+            config.biasRad[pair] = degToRad(expectedConfig.biasDeg[pair]);
         const BearingEstimator estimator(geometry, config);
-        const double k = geometry.carrier().wavenumber();
         int compared = 0;
         for (int trial = 0; trial < 4000; ++trial) {
-            const std::array<double, 4> phi{phase(rng), phase(rng), phase(rng), phase(rng)};
-            std::vector<Eigen::RowVector3d> rows;
-            std::vector<double> rhs;
-            for (std::size_t pair = 0; pair < 6; ++pair) {
-                const AntennaPair ids = kAntennaPairs[pair];
-                double d = std::fmod(phi[ids.n] - phi[ids.o] + config.biasRad[pair], 2.0 * kPi);
-                if (d > kPi)
-                    d -= 2.0 * kPi;
-                if (d <= -kPi)
-                    d += 2.0 * kPi;
-                if (std::abs(d) > config.thresholdRad)
-                    continue;
-                const Eigen::RowVector3d b = geometry.baselines().row(static_cast<Eigen::Index>(pair));
-                const double s = model == IncidenceModel::Exact
-                                     ? std::max(-1.0, std::min(1.0, d / (k * b.norm())))
-                                     : std::sin(std::asin(d / kPi) / 0.95);
-                rows.push_back(b.normalized());
-                rhs.push_back(s);
+            const std::array<double, 4> phiDeg{phaseDeg(rng), phaseDeg(rng), phaseDeg(rng), phaseDeg(rng)};
+            const reference::Estimate expected = reference::estimate(expectedConfig, phiDeg);
+            const BearingEstimate estimate = estimator.estimate(
+                {degToRad(phiDeg[0]), degToRad(phiDeg[1]), degToRad(phiDeg[2]), degToRad(phiDeg[3])});
+            ASSERT_EQ(estimate.maskString(), expected.mask);
+            ASSERT_EQ(bearingStatusName(estimate.status), expected.status);
+            if (estimate.hasBearing()) {
+                EXPECT_LT((estimate.direction - expected.u).norm(), 1e-9);
+                ++compared;
             }
-            const BearingEstimate estimate = estimator.estimate(phi);
-            if (rows.size() < 3) {
-                EXPECT_EQ(estimate.status, BearingStatus::TooFewRows);
-                continue;
-            }
-            Eigen::MatrixXd a(static_cast<Eigen::Index>(rows.size()), 3);
-            Eigen::VectorXd s(static_cast<Eigen::Index>(rows.size()));
-            for (std::size_t i = 0; i < rows.size(); ++i) {
-                a.row(static_cast<Eigen::Index>(i)) = rows[i];
-                s(static_cast<Eigen::Index>(i)) = rhs[i];
-            }
-            Eigen::JacobiSVD<Eigen::MatrixXd> svd(a);
-            if (svd.singularValues()(2) < 1e-6 * svd.singularValues()(0)) {
-                EXPECT_EQ(estimate.status, BearingStatus::RankDeficient);
-                continue;
-            }
-            const Eigen::Vector3d v = a.completeOrthogonalDecomposition().pseudoInverse() * s;
-            ASSERT_TRUE(estimate.hasBearing());
-            EXPECT_LT((estimate.direction - v.normalized()).norm(), 1e-9);
-            ++compared;
         }
         EXPECT_GT(compared, 1000);
     }
