@@ -1,6 +1,12 @@
 # device: every byte that crosses a wire or a file, and the threads that move
 # them. Qt Core, SerialPort and Sql; never a dialog.
 add_library(reloki_device STATIC
+  ByteIo.h
+  Crc32.h Crc32.cpp
+  Frame.h Frame.cpp
+  FrameDecoder.h FrameDecoder.cpp
+  Link.h
+  Messages.h Messages.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
 )
 add_library(reloki::device ALIAS reloki_device)
