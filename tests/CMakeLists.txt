@@ -3,3 +3,5 @@
 include(GoogleTest)
 add_subdirectory(model)
 add_subdirectory(cli)
+add_subdirectory(device)
+add_subdirectory(gui)

@@ -1,0 +1,12 @@
+# device/ tests (GoogleTest; fake ports and QSignalSpy where Qt is involved).
+function(reloki_device_test name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE reloki::device GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE RELOKI_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+  reloki_qt_defaults(${name})
+  gtest_discover_tests(${name}
+    DISCOVERY_MODE PRE_TEST
+    PROPERTIES LABELS unit TIMEOUT 120)
+endfunction()
+
+reloki_device_test(test_protocol test_protocol.cpp)

@@ -1,0 +1,316 @@
+#include "Crc32.h"
+#include "Frame.h"
+#include "FrameDecoder.h"
+#include "Messages.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <random>
+#include <regex>
+#include <set>
+#include <sstream>
+
+using namespace reloki::proto;
+
+namespace {
+
+// One of every message, with every field away from its default.
+std::vector<Message> sampleMessages()
+{
+    BoardInfo info;
+    info.boardId = 3;
+    info.usbSerial = "RLK-000123";
+    info.firmwareVersion = {1, 4, 2};
+    info.arrayKind = ArrayKindCode::Rta;
+    info.antennaPositionsMm = {{{12.67f, 0.0f, -4.48f}, {-6.33f, 10.97f, -4.48f}, {-6.33f, -10.97f, -4.48f}, {0.0f, 0.0f, 13.43f}}};
+    info.channel = 5;
+
+    RppReport rpp;
+    rpp.sourceId = 1;
+    rpp.rppSeq = 4711;
+    rpp.twrOk = true;
+    rpp.rangeM = 2.345f;
+    for (int n = 0; n < 4; ++n)
+        rpp.antennas[static_cast<std::size_t>(n)] = {static_cast<std::int16_t>(1200 + n), static_cast<std::int16_t>(-800 - n), 0.25f * static_cast<float>(n),
+                                                     static_cast<std::uint16_t>(47000 + n), -81.5f, -79.25f};
+    rpp.boardStatus = BoardBearingStatus::Ok;
+    rpp.boardMask = 0x3F;
+    rpp.boardAzimuthRad = 0.5f;
+    rpp.boardElevationRad = -0.25f;
+
+    AppMessage app{2, 17, 2, std::vector<std::uint8_t>(150, 0x42)};
+    Health health{3600, 72000, 12, 30, 44, 5, 800, 3};
+    LogLine log{Severity::Warning, "TWR timeout from 2"};
+    ParamValue value{7, 42, "pdoa.threshold_deg", 165.0};
+    Ack ack{static_cast<std::uint8_t>(MessageType::ParamSet), 99, AckCode::OutOfRange, "pdoa.threshold_deg: 200 outside 90..180"};
+    CirReply cir;
+    cir.sourceId = 2;
+    cir.rppSeq = 8;
+    cir.firstTapIndex = 740;
+    for (auto &antenna : cir.taps)
+        antenna = {{10, -20}, {300, 400}, {-5, 6}};
+    return {info,
+            rpp,
+            app,
+            health,
+            log,
+            BoardInfoRequest{},
+            ParamListRequest{},
+            ParamGet{"pdoa.bias_21_deg"},
+            ParamSet{"radio.channel", std::int32_t{9}},
+            value,
+            ParamValue{0, 42, "report.raw_iq", true},
+            ParamSave{},
+            ParamReset{},
+            Reboot{},
+            ack,
+            CirRequest{4, 12},
+            cir,
+            CellMarker{123, 3.5f, 0.2618f, -0.5236f, 50}};
+}
+
+std::vector<std::uint8_t> streamOf(const std::vector<Message> &messages, std::uint16_t firstSeq = 0)
+{
+    std::vector<std::uint8_t> bytes;
+    std::uint16_t seq = firstSeq;
+    std::uint64_t time = 1000;
+    for (const Message &m : messages)
+        encodeFrame(m, seq++, time += 46000, bytes);
+    return bytes;
+}
+
+std::vector<DecodedFrame> decodeAll(FrameDecoder &decoder, std::span<const std::uint8_t> bytes, std::size_t chunk)
+{
+    std::vector<DecodedFrame> frames;
+    for (std::size_t pos = 0; pos < bytes.size(); pos += chunk)
+        decoder.feed(bytes.subspan(pos, std::min(chunk, bytes.size() - pos)),
+                     [&](DecodedFrame &&f) { frames.push_back(std::move(f)); });
+    return frames;
+}
+
+} // namespace
+
+TEST(Crc32, MatchesTheStandardCheckValue)
+{
+    const std::string check = "123456789";
+    EXPECT_EQ(crc32(std::span(reinterpret_cast<const std::uint8_t *>(check.data()), check.size())), 0xCBF43926u);
+    EXPECT_EQ(crc32({}), 0u);
+    // Every length through the 4-byte fast path and the tail.
+    std::vector<std::uint8_t> data(37);
+    for (std::size_t i = 0; i < data.size(); ++i)
+        data[i] = static_cast<std::uint8_t>(i * 7 + 1);
+    for (std::size_t n = 0; n <= data.size(); ++n) {
+        std::uint32_t slow = 0xFFFFFFFFu;
+        for (std::size_t i = 0; i < n; ++i) {
+            slow ^= data[i];
+            for (int k = 0; k < 8; ++k)
+                slow = (slow & 1u) ? 0xEDB88320u ^ (slow >> 1) : slow >> 1;
+        }
+        EXPECT_EQ(crc32(std::span(data).first(n)), ~slow) << n;
+    }
+}
+
+TEST(Protocol, EveryMessageRoundTrips)
+{
+    const auto messages = sampleMessages();
+    ASSERT_EQ(messages.size(), std::variant_size_v<Message> + 1); // ParamValue twice
+    for (const Message &message : messages) {
+        const std::vector<std::uint8_t> frame = encodeFrame(message, 513, 0x0102030405060708ull);
+        ASSERT_LE(frame.size(), kMaxFrameBytes);
+        FrameDecoder decoder;
+        const auto frames = decodeAll(decoder, frame, frame.size());
+        ASSERT_EQ(frames.size(), 1u) << messageTypeName(static_cast<std::uint8_t>(messageType(message)));
+        EXPECT_EQ(frames[0].message, message);
+        EXPECT_EQ(frames[0].seq, 513);
+        EXPECT_EQ(frames[0].deviceTimeUs, 0x0102030405060708ull);
+        EXPECT_EQ(frames[0].type, static_cast<std::uint8_t>(messageType(message)));
+        EXPECT_EQ(decoder.counters().frames, 1u);
+        EXPECT_EQ(decoder.bufferedBytes(), 0u);
+    }
+}
+
+TEST(Protocol, HeaderIsLittleEndianAsDocumented)
+{
+    const auto frame = encodeFrame(ParamGet{"ab"}, 0x1234, 0x1122334455667788ull);
+    ASSERT_EQ(frame.size(), kHeaderBytes + 3 + kCrcBytes);
+    const std::vector<std::uint8_t> header(frame.begin(), frame.begin() + kHeaderBytes);
+    EXPECT_EQ(header, (std::vector<std::uint8_t>{0xA5, 0x5A, 0x03, 0x00, 0x11, 0x00, 0x34, 0x12, 0x88, 0x77, 0x66,
+                                                 0x55, 0x44, 0x33, 0x22, 0x11}));
+    EXPECT_EQ(frame[16], 2);
+    EXPECT_EQ(frame[17], 'a');
+}
+
+TEST(FrameDecoder, SameFramesWhateverTheChunking)
+{
+    const auto bytes = streamOf(sampleMessages());
+    FrameDecoder whole;
+    const auto expected = decodeAll(whole, bytes, bytes.size());
+    ASSERT_EQ(expected.size(), sampleMessages().size());
+    for (std::size_t chunk : {1u, 2u, 3u, 7u, 16u, 17u, 100u, 1043u}) {
+        FrameDecoder decoder;
+        const auto frames = decodeAll(decoder, bytes, chunk);
+        ASSERT_EQ(frames.size(), expected.size()) << chunk;
+        for (std::size_t i = 0; i < frames.size(); ++i) {
+            EXPECT_EQ(frames[i].message, expected[i].message);
+            EXPECT_EQ(frames[i].seq, expected[i].seq);
+        }
+        EXPECT_EQ(decoder.counters().bytes, bytes.size());
+        EXPECT_EQ(decoder.counters().resyncs, 0u);
+        EXPECT_LT(decoder.bufferedBytes(), kMaxFrameBytes);
+    }
+}
+
+TEST(FrameDecoder, ResynchronisesAfterGarbageAndDeliversEveryValidFrame)
+{
+    const auto messages = sampleMessages();
+    std::mt19937 rng(5);
+    std::vector<std::uint8_t> bytes;
+    std::uint16_t seq = 0;
+    int garbageRuns = 0;
+    for (int round = 0; round < 20; ++round) {
+        for (const Message &m : messages) {
+            if (rng() % 3 == 0) {
+                // Garbage, sometimes with fake sync bytes and plausible lengths.
+                const std::size_t n = 1 + rng() % 300;
+                for (std::size_t i = 0; i < n; ++i)
+                    bytes.push_back(static_cast<std::uint8_t>(rng()));
+                if (rng() % 2)
+                    bytes.insert(bytes.end(), {kSync0, kSync1, 0x10, 0x00});
+                ++garbageRuns;
+            }
+            encodeFrame(m, seq, 1000u + seq, bytes);
+            ++seq;
+        }
+    }
+    for (std::size_t chunk : {std::size_t{1}, std::size_t{64}, bytes.size()}) {
+        FrameDecoder decoder;
+        const auto frames = decodeAll(decoder, bytes, chunk);
+        ASSERT_EQ(frames.size(), 20 * messages.size()) << chunk;
+        for (std::size_t i = 0; i < frames.size(); ++i)
+            EXPECT_EQ(frames[i].message, messages[i % messages.size()]);
+        EXPECT_GE(decoder.counters().resyncs, 1u);
+        EXPECT_LE(decoder.counters().resyncs, static_cast<std::uint64_t>(garbageRuns));
+        EXPECT_EQ(decoder.counters().seqGaps, 0u);
+        EXPECT_GT(decoder.counters().droppedBytes, 0u);
+    }
+}
+
+TEST(FrameDecoder, BitFlipsCostOnlyTheFramesTheyHit)
+{
+    std::vector<Message> messages;
+    for (int i = 0; i < 2000; ++i)
+        messages.push_back(sampleMessages()[1]); // RPP reports
+    auto bytes = streamOf(messages);
+    // Flip one bit in every 10th frame's payload.
+    const std::size_t frameSize = bytes.size() / messages.size();
+    std::size_t flipped = 0;
+    for (std::size_t f = 5; f < messages.size(); f += 10) {
+        bytes[f * frameSize + kHeaderBytes + 5] ^= 0x10;
+        ++flipped;
+    }
+    FrameDecoder decoder;
+    const auto frames = decodeAll(decoder, bytes, 4096);
+    EXPECT_EQ(frames.size(), messages.size() - flipped);
+    EXPECT_EQ(decoder.counters().crcErrors, flipped);
+    EXPECT_EQ(decoder.counters().seqGaps, flipped); // each lost frame is one missing sequence number
+    EXPECT_EQ(decoder.counters().reboots, 0u);
+}
+
+TEST(FrameDecoder, OversizeHeadersAndUnknownTypesAreCountedAndSkipped)
+{
+    std::vector<std::uint8_t> bytes = {kSync0, kSync1, 0xFF, 0x7F}; // length 32767 > max
+    bytes.resize(40, 0);
+    const std::vector<std::uint8_t> payload{1, 2, 3};
+    encodeRawFrame(0xEE, payload, 0, 10, bytes);        // unknown type
+    encodeRawFrame(0x02, payload, 1, 20, bytes);        // RPP report too short: malformed
+    encodeFrame(LogLine{Severity::Info, "hello"}, 2, 30, bytes);
+    FrameDecoder decoder;
+    const auto frames = decodeAll(decoder, bytes, bytes.size());
+    ASSERT_EQ(frames.size(), 1u);
+    EXPECT_EQ(std::get<LogLine>(frames[0].message).text, "hello");
+    EXPECT_EQ(decoder.counters().oversizeFrames, 1u);
+    EXPECT_EQ(decoder.counters().unknownTypes, 1u);
+    EXPECT_EQ(decoder.counters().malformed, 1u);
+    EXPECT_EQ(decoder.counters().seqGaps, 0u);
+    EXPECT_EQ(decoder.counters().framesByType[static_cast<std::size_t>(MessageType::LogLine)], 1u);
+}
+
+TEST(FrameDecoder, CountsSequenceGapsAndReboots)
+{
+    std::vector<std::uint8_t> bytes;
+    const LogLine line{Severity::Info, "x"};
+    encodeFrame(line, 10, 100, bytes);
+    encodeFrame(line, 11, 200, bytes);
+    encodeFrame(line, 15, 300, bytes);   // 3 missing
+    encodeFrame(line, 0, 50, bytes);     // reboot: time and sequence back
+    encodeFrame(line, 1, 60, bytes);
+    encodeFrame(line, 2, 40, bytes);     // reboot: time back
+    encodeFrame(line, 65535, 70, bytes); // sequence back (diff > 32768): reboot
+    encodeFrame(line, 0, 80, bytes);     // wrap-around is not a gap
+    FrameDecoder decoder;
+    const auto frames = decodeAll(decoder, bytes, 3);
+    ASSERT_EQ(frames.size(), 8u);
+    EXPECT_EQ(frames[2].missedBefore, 3u);
+    EXPECT_TRUE(frames[3].newSegment);
+    EXPECT_TRUE(frames[5].newSegment);
+    EXPECT_TRUE(frames[6].newSegment);
+    EXPECT_FALSE(frames[7].newSegment);
+    EXPECT_EQ(frames[7].missedBefore, 0u);
+    EXPECT_EQ(decoder.counters().seqGaps, 3u);
+    EXPECT_EQ(decoder.counters().reboots, 3u);
+}
+
+TEST(FrameDecoder, MalformedPayloadBoundsAreRefused)
+{
+    // A CIR reply announcing more taps than it carries, an app message
+    // longer than its payload, bad enum values.
+    const std::vector<std::vector<std::uint8_t>> payloads{
+        {2, 0, 8, 0, 0xE4, 0x02, 60},             // cir_reply: 60 taps announced, none present
+        {2, 0, 17, 0, 1, 0xFF, 0x0F},             // app_message: 4095 bytes announced
+    };
+    std::vector<std::uint8_t> bytes;
+    encodeRawFrame(static_cast<std::uint8_t>(MessageType::CirReply), payloads[0], 0, 1, bytes);
+    encodeRawFrame(static_cast<std::uint8_t>(MessageType::AppMessage), payloads[1], 1, 2, bytes);
+    encodeRawFrame(static_cast<std::uint8_t>(MessageType::LogLine), std::vector<std::uint8_t>{9, 0}, 2, 3, bytes);
+    FrameDecoder decoder;
+    EXPECT_TRUE(decodeAll(decoder, bytes, 5).empty());
+    EXPECT_EQ(decoder.counters().malformed, 3u);
+}
+
+TEST(Protocol, VersionText)
+{
+    EXPECT_EQ(protocolVersionText(kProtocolVersion), "1.0");
+    EXPECT_EQ(protocolVersionText(0x0203), "2.3");
+    EXPECT_EQ(protocolMajor(0x0203), 2);
+}
+
+// docs/protocol.md carries a worked hex example of every message; each must
+// decode to a valid frame of the type it is labelled with.
+TEST(Protocol, DocumentedHexExamplesDecode)
+{
+    std::ifstream file(RELOKI_DOCS_DIR "/protocol.md");
+    ASSERT_TRUE(file) << "docs/protocol.md";
+    std::stringstream text;
+    text << file.rdbuf();
+    const std::string doc = text.str();
+    const std::regex block("```hex ([a-z_]+)\\n([0-9a-fA-F \\n]+)```");
+    std::set<std::string> seen;
+    for (auto it = std::sregex_iterator(doc.begin(), doc.end(), block); it != std::sregex_iterator(); ++it) {
+        const std::string name = (*it)[1];
+        std::vector<std::uint8_t> bytes;
+        std::istringstream hex((*it)[2]);
+        for (std::string byte; hex >> byte;)
+            bytes.push_back(static_cast<std::uint8_t>(std::stoul(byte, nullptr, 16)));
+        FrameDecoder decoder;
+        const auto frames = decodeAll(decoder, bytes, bytes.size());
+        ASSERT_EQ(frames.size(), 1u) << name;
+        EXPECT_EQ(messageTypeName(frames[0].type), name);
+        seen.insert(name);
+    }
+    for (std::uint8_t type = 0; type < 255; ++type) {
+        if (isKnownMessageType(type)) {
+            EXPECT_TRUE(seen.count(std::string{messageTypeName(type)})) << "no example of " << messageTypeName(type);
+        }
+    }
+}
