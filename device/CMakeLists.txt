@@ -1,13 +1,17 @@
 # device: every byte that crosses a wire or a file, and the threads that move
 # them. Qt Core, SerialPort and Sql; never a dialog.
 add_library(reloki_device STATIC
+  BoardSession.h BoardSession.cpp
   ByteIo.h
   Crc32.h Crc32.cpp
   Frame.h Frame.cpp
   FrameDecoder.h FrameDecoder.cpp
+  HostClock.h
   Link.h
   Messages.h Messages.cpp
+  SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
+  SerialWorker.h SerialWorker.cpp
 )
 add_library(reloki::device ALIAS reloki_device)
 target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

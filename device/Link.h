@@ -25,6 +25,9 @@ public:
     virtual bool write(const QByteArray &bytes) = 0;
     /// What the user sees, e.g. "/dev/ttyACM0" or "simulated board 3".
     virtual QString description() const = 0;
+    /// The board's USB serial number once known, so a reopen can find the
+    /// board under another port name. Links without ports ignore it.
+    virtual void rememberUsbSerial(const QString &usbSerial) { Q_UNUSED(usbSerial); }
 
 signals:
     void opened();
@@ -34,6 +37,9 @@ signals:
     /// The port went away (unplug, far end closed) or could not be opened;
     /// reported once per connect cycle.
     void errorOccurred(const QString &message);
+    /// Something the user should know that does not end the connection
+    /// (e.g. the write backlog is full); reported once per connect cycle.
+    void warning(const QString &message);
     void closed();
 };
 
