@@ -9,6 +9,7 @@ add_library(reloki_device STATIC
   HostClock.h
   Link.h
   Messages.h Messages.cpp
+  ParameterClient.h ParameterClient.cpp
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialWorker.h SerialWorker.cpp
