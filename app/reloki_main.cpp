@@ -1,6 +1,7 @@
 // reloki: the command-line tool. Dispatches to one subcommand.
 #include "CliCommon.h"
 #include "EstimateCommand.h"
+#include "MonitorCommand.h"
 
 #include <QCoreApplication>
 #include <QStringList>
@@ -15,6 +16,7 @@ const char kUsage[] =
     "\n"
     "commands:\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
+    "  monitor    connect to a board and print its link statistics\n"
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
 
@@ -44,6 +46,8 @@ int main(int argc, char **argv)
     }
     if (command == QLatin1String("estimate"))
         return reloki::cli::runEstimateCommand(arguments);
+    if (command == QLatin1String("monitor"))
+        return reloki::cli::runMonitorCommand(arguments);
 
     std::fprintf(stderr, "reloki: unknown command '%s'\n\n%s", command.toLocal8Bit().constData(), kUsage);
     return reloki::cli::ExitUsageError;

@@ -6,7 +6,7 @@
 
 #include <algorithm>
 
-Q_LOGGING_CATEGORY(lcBoard, "reloki.device.board")
+Q_LOGGING_CATEGORY(lcBoard, "reloki.device.board", QtWarningMsg)
 
 namespace reloki {
 
@@ -187,7 +187,6 @@ void BoardSession::reportOnce(const QString &message)
     if (m_errorReported)
         return;
     m_errorReported = true;
-    qCWarning(lcBoard) << message;
     emit errorOccurred(message);
 }
 

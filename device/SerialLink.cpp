@@ -5,7 +5,7 @@
 #include <QLoggingCategory>
 #include <QThread>
 
-Q_LOGGING_CATEGORY(lcSerial, "reloki.device.serial")
+Q_LOGGING_CATEGORY(lcSerial, "reloki.device.serial", QtWarningMsg)
 
 namespace reloki {
 

@@ -41,6 +41,7 @@ void SerialWorker::openPort(const SerialLinkSettings &settings)
     closePort();
     m_failedThisCycle = false;
     m_port = new QSerialPort(this);
+    m_portPath = settings.portName;
     m_port->setPortName(resolvePort(settings));
     m_port->setBaudRate(settings.baudRate);
     m_port->setDataBits(QSerialPort::Data8);
@@ -51,7 +52,9 @@ void SerialWorker::openPort(const SerialLinkSettings &settings)
     connect(m_port, &QSerialPort::errorOccurred, this, &SerialWorker::onError);
     connect(m_port, &QSerialPort::bytesWritten, this, &SerialWorker::bytesWritten);
     if (!m_port->open(QIODevice::ReadWrite)) {
-        lose(QStringLiteral("cannot open %1: %2").arg(settings.portName, m_port->errorString()));
+        // open() may already have reported through onError(), which drops the port.
+        if (m_port)
+            lose(QStringLiteral("cannot open %1: %2").arg(settings.portName, m_port->errorString()));
         return;
     }
     emit opened();
@@ -76,7 +79,7 @@ void SerialWorker::writeBytes(const QByteArray &bytes)
         return;
     }
     if (m_port->write(bytes) < 0)
-        lose(QStringLiteral("write to %1 failed: %2").arg(m_port->portName(), m_port->errorString()));
+        lose(QStringLiteral("write to %1 failed: %2").arg(m_portPath, m_port->errorString()));
 }
 
 void SerialWorker::onReadyRead()
@@ -105,7 +108,8 @@ void SerialWorker::onError(QSerialPort::SerialPortError error)
     case QSerialPort::UnknownError:
         break;
     }
-    lose(QStringLiteral("%1: %2").arg(m_port ? m_port->portName() : QString(), m_port ? m_port->errorString() : QString()));
+    if (m_port)
+        lose(QStringLiteral("%1: %2").arg(m_portPath, m_port->errorString()));
 }
 
 void SerialWorker::lose(const QString &message)

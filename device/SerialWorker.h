@@ -33,6 +33,7 @@ private:
     void lose(const QString &message);
 
     QSerialPort *m_port = nullptr;
+    QString m_portPath; ///< as the user named it, for messages
     bool m_failedThisCycle = false;
 };
 
