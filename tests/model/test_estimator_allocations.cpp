@@ -1,0 +1,51 @@
+// The per-estimate path must not touch the heap: this executable counts
+// every operator new and checks that estimate() adds none.
+#include "ArrayGeometry.h"
+#include "BearingEstimator.h"
+#include "Direction.h"
+#include "MeasurementModel.h"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+
+namespace {
+std::atomic<long> g_allocations{0};
+} // namespace
+
+void *operator new(std::size_t size)
+{
+    ++g_allocations;
+    if (void *p = std::malloc(size ? size : 1))
+        return p;
+    throw std::bad_alloc();
+}
+void operator delete(void *p) noexcept { std::free(p); }
+void operator delete(void *p, std::size_t) noexcept { std::free(p); }
+
+using namespace reloki;
+
+TEST(EstimatorAllocations, EstimateAllocatesNothing)
+{
+    for (const Result<ArrayGeometry> &geometry :
+         {ArrayGeometry::rta(*Carrier::forChannel(5)), ArrayGeometry::orthogonal(*Carrier::forChannel(9))}) {
+        for (IncidenceModel model : {IncidenceModel::Exact, IncidenceModel::Paper}) {
+            EstimatorConfig config;
+            config.incidence = model;
+            const BearingEstimator estimator(*geometry, config);
+            std::array<std::array<double, 4>, 64> inputs;
+            for (std::size_t i = 0; i < inputs.size(); ++i)
+                inputs[i] = idealPhasesOfArrival(*geometry, directionFromAzEl(0.1 * static_cast<double>(i), 0.05 * static_cast<double>(i) - 1.5), 0.3);
+            int withBearing = 0;
+            const long before = g_allocations.load();
+            for (const auto &phases : inputs) {
+                const BearingEstimate estimate = estimator.estimate(phases);
+                withBearing += estimate.hasBearing() ? 1 : 0;
+            }
+            EXPECT_EQ(g_allocations.load() - before, 0);
+            EXPECT_GT(withBearing, 0);
+        }
+    }
+}
