@@ -91,8 +91,6 @@ void SerialLink::onBytesWritten(qint64 bytes)
     m_backlog -= bytes;
     if (m_backlog.load() < 0)
         m_backlog = 0;
-    if (m_backlog.load() < m_settings.maxWriteBacklog / 2)
-        m_backlogReported = false;
 }
 
 void SerialLink::onWorkerFailed(const QString &message)

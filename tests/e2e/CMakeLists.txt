@@ -1,0 +1,10 @@
+# End to end through a pseudo-terminal: `reloki sim --pty` serves a
+# simulated board, the real SerialLink and BoardSession talk to it.
+add_executable(test_pty_e2e test_pty_e2e.cpp)
+target_link_libraries(test_pty_e2e PRIVATE reloki::device Qt6::Core Qt6::Test GTest::gtest_main)
+target_compile_definitions(test_pty_e2e PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_pty_e2e)
+add_dependencies(test_pty_e2e reloki)
+gtest_discover_tests(test_pty_e2e
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 120)

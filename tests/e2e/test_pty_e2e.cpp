@@ -1,0 +1,181 @@
+#include "BoardSession.h"
+#include "SerialLink.h"
+
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QFileInfo>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QProcess>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <unistd.h>
+
+using namespace reloki;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_pty_e2e";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+/// A `reloki sim --pty` process; stopped when the object goes.
+class Simulator {
+public:
+    explicit Simulator(const QStringList &arguments)
+    {
+        m_process.start(QStringLiteral(RELOKI_CLI), QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + arguments);
+        EXPECT_TRUE(m_process.waitForStarted(5000));
+        QElapsedTimer clock;
+        clock.start();
+        while (!m_process.canReadLine() && clock.elapsed() < 10000)
+            m_process.waitForReadyRead(100);
+        const QString line = QString::fromUtf8(m_process.readLine()).trimmed();
+        EXPECT_TRUE(line.startsWith(QStringLiteral("PTY "))) << line.toStdString() << m_process.readAllStandardError().toStdString();
+        m_path = line.mid(4);
+    }
+    ~Simulator()
+    {
+        m_process.terminate();
+        if (!m_process.waitForFinished(3000))
+            m_process.kill();
+        m_process.waitForFinished(1000);
+    }
+    const QString &path() const { return m_path; }
+    QProcess &process() { return m_process; }
+
+private:
+    QProcess m_process;
+    QString m_path;
+};
+
+struct MonitorRun {
+    int exitCode = -1;
+    QJsonObject summary;
+    QStringList lines;
+    QString err;
+    qint64 wallMs = 0;
+};
+
+MonitorRun runMonitor(const QString &port, double seconds)
+{
+    QProcess monitor;
+    QElapsedTimer clock;
+    clock.start();
+    monitor.start(QStringLiteral(RELOKI_CLI), {QStringLiteral("monitor"), QStringLiteral("--port"), port, QStringLiteral("--duration"),
+                                               QString::number(seconds), QStringLiteral("--json")});
+    EXPECT_TRUE(monitor.waitForFinished(static_cast<int>(seconds * 1000) + 15000));
+    MonitorRun run;
+    run.wallMs = clock.elapsed();
+    run.exitCode = monitor.exitCode();
+    run.lines = QString::fromUtf8(monitor.readAllStandardOutput()).split(QLatin1Char('\n'), Qt::SkipEmptyParts);
+    run.err = QString::fromUtf8(monitor.readAllStandardError());
+    if (!run.lines.isEmpty())
+        run.summary = QJsonDocument::fromJson(run.lines.last().toUtf8()).object();
+    return run;
+}
+
+} // namespace
+
+TEST(PtyEndToEnd, PaperScenarioRatesThroughTheRealSerialPath)
+{
+    Simulator sim({QStringLiteral("--seed"), QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("30")});
+    const MonitorRun run = runMonitor(sim.path(), 10.0);
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    const QJsonObject s = run.summary;
+    EXPECT_EQ(s.value(QStringLiteral("board_id")).toInt(), 3);
+    EXPECT_EQ(s.value(QStringLiteral("crc_errors")).toInt(), 0);
+    EXPECT_EQ(s.value(QStringLiteral("seq_gaps")).toInt(), 0);
+    EXPECT_EQ(s.value(QStringLiteral("reboots")).toInt(), 0);
+    const QJsonObject neighbours = s.value(QStringLiteral("neighbours")).toObject();
+    ASSERT_EQ(neighbours.size(), 2) << QJsonDocument(s).toJson().toStdString();
+    double total = 0.0;
+    for (const QString &id : {QStringLiteral("1"), QStringLiteral("2")}) {
+        const double rate = neighbours.value(id).toObject().value(QStringLiteral("rate_hz")).toDouble();
+        EXPECT_GE(rate, 8.0) << id.toStdString();
+        EXPECT_LE(rate, 12.0) << id.toStdString();
+        EXPECT_GT(neighbours.value(id).toObject().value(QStringLiteral("bearing_ok")).toInt(), 0);
+        total += rate;
+    }
+    EXPECT_LE(total, 20.5);
+}
+
+TEST(PtyEndToEnd, GarbageAndBitFlipsAreCountedAndFramesKeepFlowing)
+{
+    Simulator sim({QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--garbage-rate"), QStringLiteral("0.05"),
+                   QStringLiteral("--bitflip-rate"), QStringLiteral("1e-4"), QStringLiteral("--duration"), QStringLiteral("30")});
+    const MonitorRun run = runMonitor(sim.path(), 6.0);
+    ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
+    EXPECT_GT(run.summary.value(QStringLiteral("crc_errors")).toInt() + run.summary.value(QStringLiteral("resyncs")).toInt(), 0);
+    EXPECT_GT(run.summary.value(QStringLiteral("resyncs")).toInt(), 0);
+    EXPECT_GT(run.summary.value(QStringLiteral("frames")).toInt(), 60);
+}
+
+TEST(PtyEndToEnd, UnplugAndReplugUnderANewTtyReconnectsWithinTwoSeconds)
+{
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString link = dir.filePath(QStringLiteral("board3"));
+    Simulator sim({QStringLiteral("--seed"), QStringLiteral("3"), QStringLiteral("--link"), link, QStringLiteral("--unplug-every"),
+                   QStringLiteral("4"), QStringLiteral("--unplug-for"), QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("40")});
+    EXPECT_EQ(sim.path(), link);
+    const QString firstTarget = QFileInfo(link).symLinkTarget();
+
+    auto owned = std::make_unique<SerialLink>(SerialLinkSettings{link, {}, 921600, 64 * 1024});
+    BoardSession session(std::move(owned));
+    QSignalSpy states(&session, &BoardSession::stateChanged);
+    session.start();
+    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Connected, 5000);
+
+    // Wait for the unplug, then time how long until the board is back.
+    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Reconnecting, 8000);
+    QElapsedTimer sinceUnplug;
+    sinceUnplug.start();
+    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Connected, 5000);
+    // The port was away for 1 s; reconnecting took the rest.
+    EXPECT_LT(sinceUnplug.elapsed(), 1000 + 2000);
+    EXPECT_EQ(session.reconnects(), 1);
+    EXPECT_NE(QFileInfo(link).symLinkTarget(), firstTarget); // a new tty name
+    ASSERT_TRUE(session.boardInfo());
+    EXPECT_EQ(session.boardInfo()->boardId, 3);
+    session.close();
+}
+
+TEST(PtyEndToEnd, AWedgedPortDoesNotBlockShutdown)
+{
+    // A pty nobody reads: writes back up in the kernel and in the link.
+    int master = posix_openpt(O_RDWR | O_NOCTTY);
+    ASSERT_GE(master, 0);
+    ASSERT_EQ(grantpt(master), 0);
+    ASSERT_EQ(unlockpt(master), 0);
+    const QString slave = QString::fromLocal8Bit(ptsname(master));
+    QElapsedTimer shutdown;
+    {
+        auto owned = std::make_unique<SerialLink>(SerialLinkSettings{slave, {}, 921600, 16 * 1024});
+        SerialLink *linkPtr = owned.get();
+        BoardSession session(std::move(owned));
+        QSignalSpy warnings(&session, &BoardSession::warning);
+        session.start();
+        QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Handshaking, 3000);
+        int refused = 0;
+        for (int i = 0; i < 4000; ++i) {
+            if (!session.send(proto::LogLine{proto::Severity::Info, std::string(200, 'x')}))
+                ++refused;
+            if (i % 100 == 0)
+                QCoreApplication::processEvents();
+        }
+        EXPECT_GT(refused, 0);
+        EXPECT_LE(linkPtr->writeBacklog(), 16 * 1024);
+        QTRY_VERIFY_WITH_TIMEOUT(warnings.count() >= 1, 2000);
+        EXPECT_EQ(warnings.count(), 1); // reported once
+        shutdown.start();
+    }
+    EXPECT_LT(shutdown.elapsed(), 3000);
+    ::close(master);
+}
