@@ -5,8 +5,9 @@ add_executable(reloki
   reloki_main.cpp
   CliCommon.h CliCommon.cpp
   EstimateCommand.h EstimateCommand.cpp
+  SimCommand.h SimCommand.cpp
 )
-target_link_libraries(reloki PRIVATE reloki::model reloki::device Qt6::Core)
+target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim Qt6::Core)
 reloki_qt_defaults(reloki)
 target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 

@@ -2,6 +2,7 @@
 #include "CliCommon.h"
 #include "EstimateCommand.h"
 #include "MonitorCommand.h"
+#include "SimCommand.h"
 
 #include <QCoreApplication>
 #include <QStringList>
@@ -17,6 +18,7 @@ const char kUsage[] =
     "commands:\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
     "  monitor    connect to a board and print its link statistics\n"
+    "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
 
@@ -48,6 +50,8 @@ int main(int argc, char **argv)
         return reloki::cli::runEstimateCommand(arguments);
     if (command == QLatin1String("monitor"))
         return reloki::cli::runMonitorCommand(arguments);
+    if (command == QLatin1String("sim"))
+        return reloki::cli::runSimCommand(arguments);
 
     std::fprintf(stderr, "reloki: unknown command '%s'\n\n%s", command.toLocal8Bit().constData(), kUsage);
     return reloki::cli::ExitUsageError;

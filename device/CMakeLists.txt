@@ -19,3 +19,4 @@ target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_device
   PUBLIC reloki::model Qt6::Core Qt6::SerialPort Qt6::Sql)
 reloki_qt_defaults(reloki_device)
+add_subdirectory(sim)

@@ -1,0 +1,19 @@
+# device/sim: the simulated ReLoki board. The physics, the board and the
+# fault injector are plain C++; SimLink is the one QObject (a Link).
+add_library(reloki_sim STATIC
+  BoardParameters.h BoardParameters.cpp
+  DistortionField.h DistortionField.cpp
+  FaultInjector.h FaultInjector.cpp
+  PtySim.h PtySim.cpp
+  RadioPhysics.h RadioPhysics.cpp
+  Rng.h Rng.cpp
+  RppTiming.h RppTiming.cpp
+  ScenarioConfig.h ScenarioConfig.cpp
+  SimLink.h SimLink.cpp
+  SimWorld.h SimWorld.cpp
+  SimulatedBoard.h SimulatedBoard.cpp
+)
+add_library(reloki::sim ALIAS reloki_sim)
+target_include_directories(reloki_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reloki_sim PUBLIC reloki::device reloki::model Qt6::Core)
+reloki_qt_defaults(reloki_sim)

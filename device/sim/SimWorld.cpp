@@ -1,0 +1,248 @@
+#include "SimWorld.h"
+
+#include "Angles.h"
+#include "Direction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace reloki::sim {
+
+namespace {
+
+constexpr double kUsPerS = 1e6;
+constexpr std::uint64_t kAppIntervalUs = 2'000'000;
+constexpr std::size_t kStatusEveryNthBlob = 5; // every 5th app message is a larger blob
+constexpr std::size_t kBlobBytes = 300;
+
+double seconds(std::uint64_t us) { return static_cast<double>(us) / kUsPerS; }
+
+// Position and yaw along a path given as a function of time: yaw follows
+// the velocity, taken by a central difference.
+template <typename Path>
+Pose poseAlong(const Path &path, double t)
+{
+    constexpr double dt = 1e-3;
+    const Eigen::Vector3d p = path(t);
+    const Eigen::Vector3d v = path(t + dt) - path(t - dt);
+    Pose pose;
+    pose.position = p;
+    pose.yawRad = (v.x() == 0.0 && v.y() == 0.0) ? 0.0 : std::atan2(v.y(), v.x());
+    return pose;
+}
+
+// Agent 1: a circle in front of the receiver, 1.5 m radius, 20 s a lap,
+// half a metre above it.
+Eigen::Vector3d circlePath(double t)
+{
+    const double angle = 2.0 * kPi * t / 20.0;
+    return {2.5 + 1.5 * std::cos(angle), 0.8 + 1.5 * std::sin(angle), 0.5};
+}
+
+// Agent 2: a curved forward path, driven there and back every 30 s.
+Eigen::Vector3d curvedForwardPath(double t)
+{
+    const double phase = std::fmod(t / 30.0, 1.0);
+    const double s = phase < 0.5 ? 2.0 * phase : 2.0 - 2.0 * phase;
+    return {1.0 + 5.0 * s, -2.5 + 2.0 * std::sin(kPi * s), 0.2 + 0.1 * std::sin(2.0 * kPi * s)};
+}
+
+// Further agents: small circles spread around the receiver at the golden
+// angle, each with its own radius, lap time and height.
+Eigen::Vector3d extraAgentPath(int k, double t)
+{
+    const double around = degToRad(137.5) * k;
+    const double radius = 0.6 + 0.3 * (k % 3);
+    const double lap = 12.0 + 3.0 * k;
+    const double angle = 2.0 * kPi * t / lap + k;
+    const Eigen::Vector3d centre(3.0 * std::cos(around), 3.0 * std::sin(around), 0.3 + 0.5 * std::sin(k));
+    return centre + Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 0.0);
+}
+
+} // namespace
+
+SimWorld::SimWorld(const ScenarioConfig &config)
+    : m_config(config), m_rng(Rng::mix({config.seed, 0x574F524C44ull /* "WORLD" */}))
+{
+    const std::size_t slots = static_cast<std::size_t>(config.boardCount()) + 1; // index = board id
+    m_rppSeq.assign(slots, 0);
+    m_silent.assign(slots, false);
+    m_backoffs.assign(slots, 0);
+    m_appCount.assign(slots, 0);
+    m_nextAppUs.resize(slots);
+    for (std::size_t b = 0; b < slots; ++b)
+        m_nextAppUs[b] = 1'000'000 + 370'000 * b; // staggered so agents do not all send at once
+    if (config.kind == ScenarioKind::Sweep)
+        m_cellCount = config.sweep.cellCount();
+}
+
+void SimWorld::setSwarmSettings(const SwarmSettings &settings)
+{
+    m_settings = settings;
+}
+
+void SimWorld::setSilent(std::uint16_t boardId, bool silent)
+{
+    if (boardId < m_silent.size())
+        m_silent[boardId] = silent;
+}
+
+std::uint64_t SimWorld::csmaBackoffs(std::uint16_t boardId) const
+{
+    return boardId < m_backoffs.size() ? m_backoffs[boardId] : 0;
+}
+
+void SimWorld::noteSweepReading()
+{
+    ++m_readingsInCell;
+}
+
+bool SimWorld::sweepFinished() const
+{
+    return m_config.kind == ScenarioKind::Sweep && m_cell >= m_cellCount;
+}
+
+const RppEvent *SimWorld::peek(std::uint64_t untilUs)
+{
+    scheduleNext(untilUs);
+    if (m_next && m_next->endUs <= untilUs)
+        return &*m_next;
+    return nullptr;
+}
+
+void SimWorld::pop()
+{
+    m_next.reset();
+}
+
+std::optional<AppPayload> SimWorld::takeAppPayload(std::uint16_t sender, std::uint64_t startUs)
+{
+    if (m_config.kind != ScenarioKind::PaperAgents || startUs < m_nextAppUs[sender])
+        return std::nullopt;
+    m_nextAppUs[sender] = startUs + kAppIntervalUs;
+    AppPayload app;
+    app.messageId = m_appCount[sender]++;
+    if (app.messageId % kStatusEveryNthBlob == kStatusEveryNthBlob - 1) {
+        // A larger message (a map tile, say): needs several radio packets.
+        Rng bytes(Rng::mix({m_config.seed, sender, app.messageId, 0x424C4F42ull}));
+        app.data.resize(kBlobBytes);
+        for (std::uint8_t &b : app.data)
+            b = static_cast<std::uint8_t>(bytes.next());
+    } else {
+        const Pose pose = poseAt(sender, startUs);
+        char text[128];
+        const int n = std::snprintf(text, sizeof text, "agent %u t=%.2f s pos=(%.2f, %.2f, %.2f) m yaw=%.0f deg",
+                                    sender, seconds(startUs), pose.position.x(), pose.position.y(),
+                                    pose.position.z(), radToDeg(pose.yawRad));
+        app.data.assign(text, text + std::clamp(n, 0, static_cast<int>(sizeof text) - 1));
+    }
+    return app;
+}
+
+void SimWorld::scheduleNext(std::uint64_t untilUs)
+{
+    if (m_next)
+        return;
+    const bool sweep = m_config.kind == ScenarioKind::Sweep;
+    if (sweep) {
+        const int readings = m_config.sweep.readingsPerCell;
+        if (m_cell < m_cellCount && (m_readingsInCell >= readings || m_attemptsInCell >= 4 * readings)) {
+            // The rig moves to the next cell while the source waits.
+            ++m_cell;
+            m_attemptsInCell = 0;
+            m_readingsInCell = 0;
+            m_airFreeUs += static_cast<std::uint64_t>(std::llround(m_config.sweep.settleS * kUsPerS));
+        }
+        if (m_cell >= m_cellCount)
+            return;
+    }
+
+    std::vector<std::uint16_t> senders;
+    for (int b = 1; b <= m_config.boardCount(); ++b) {
+        const auto id = static_cast<std::uint16_t>(b);
+        if (m_config.transmits(id) && !m_silent[id])
+            senders.push_back(id);
+    }
+    if (senders.empty()) {
+        // Nobody wants the air: it stays idle up to now.
+        m_airFreeUs = std::max(m_airFreeUs, untilUs);
+        return;
+    }
+
+    // CSMA: every waiting sender draws a backoff; the shortest goes first
+    // and the others sense the air busy and defer.
+    const int lo = std::min(m_settings.backoffMinMs, m_settings.backoffMaxMs) * 1000;
+    const int hi = std::max(m_settings.backoffMinMs, m_settings.backoffMaxMs) * 1000;
+    std::uint16_t winner = senders.front();
+    std::int64_t best = -1;
+    for (std::uint16_t id : senders) {
+        const std::int64_t backoff = m_rng.integer(lo, hi);
+        if (best < 0 || backoff < best) {
+            best = backoff;
+            winner = id;
+        }
+    }
+    for (std::uint16_t id : senders) {
+        if (id != winner)
+            ++m_backoffs[id];
+    }
+
+    RppEvent event;
+    event.senderId = winner;
+    event.rppSeq = m_rppSeq[winner]++;
+    event.startUs = m_airFreeUs + static_cast<std::uint64_t>(best);
+    event.app = takeAppPayload(winner, event.startUs);
+    if (event.app) {
+        const int size = std::max(1, m_settings.packetSizeBytes);
+        event.dataPackets = static_cast<int>((event.app->data.size() + static_cast<std::size_t>(size) - 1) /
+                                             static_cast<std::size_t>(size));
+    }
+    event.durations = rppDurations(m_settings, event.dataPackets);
+    event.endUs = event.startUs + event.durations.totalUs();
+    m_airFreeUs = event.endUs;
+
+    if (sweep) {
+        event.cell = m_config.sweep.cell(m_cell);
+        event.firstOfCell = m_attemptsInCell == 0;
+        ++m_attemptsInCell;
+    }
+    m_next = std::move(event);
+}
+
+Pose SimWorld::poseAt(std::uint16_t boardId, std::uint64_t timeUs) const
+{
+    const double t = seconds(timeUs);
+    if (m_config.kind == ScenarioKind::Sweep || boardId == m_config.listenerBoard())
+        return Pose{}; // the rig and the static receiver sit at the origin
+    if (boardId == 1)
+        return poseAlong(circlePath, t);
+    if (boardId == 2)
+        return poseAlong(curvedForwardPath, t);
+    return poseAlong([boardId](double s) { return extraAgentPath(boardId, s); }, t);
+}
+
+RelativeGeometry SimWorld::relative(std::uint16_t receiverId, const RppEvent &event) const
+{
+    RelativeGeometry geometry;
+    if (event.cell) {
+        // The rig turns the receiver so that the source sits at (pan, tilt).
+        geometry.direction = directionFromAzEl(event.cell->panRad, event.cell->tiltRad);
+        geometry.rangeM = event.cell->rangeM;
+        return geometry;
+    }
+    // The bearing is measured in the last phase; take the poses then.
+    const std::uint64_t at = event.endUs - event.durations.phaseUs[3] / 2;
+    const Pose receiver = poseAt(receiverId, at);
+    const Pose sender = poseAt(event.senderId, at);
+    const Eigen::Vector3d world = sender.position - receiver.position;
+    const double c = std::cos(receiver.yawRad);
+    const double s = std::sin(receiver.yawRad);
+    const Eigen::Vector3d local(c * world.x() + s * world.y(), -s * world.x() + c * world.y(), world.z());
+    geometry.rangeM = local.norm();
+    if (geometry.rangeM > 1e-3)
+        geometry.direction = local / geometry.rangeM;
+    return geometry;
+}
+
+} // namespace reloki::sim

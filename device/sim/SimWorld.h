@@ -1,0 +1,103 @@
+#pragma once
+
+#include "Rng.h"
+#include "RppTiming.h"
+#include "ScenarioConfig.h"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+namespace reloki::sim {
+
+/// Where a board is and which way it faces (yaw about z; the board frame
+/// is x forward, y left, z up, and the world frame the same at yaw 0).
+struct Pose {
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    double yawRad = 0.0;
+};
+
+/// Application data an agent sends inside an RPP's data packets.
+struct AppPayload {
+    std::uint16_t messageId = 0;
+    std::vector<std::uint8_t> data;
+};
+
+/// One relative position ping on the air: who sent it, when, how long
+/// each phase took, what data it carried and, in a sweep, which cell the
+/// rig was in.
+struct RppEvent {
+    std::uint64_t startUs = 0; ///< simulation time the message init went out
+    std::uint64_t endUs = 0;   ///< simulation time the bearing phase ended
+    std::uint16_t senderId = 0;
+    std::uint16_t rppSeq = 0; ///< the sender's RPP counter
+    int dataPackets = 1;
+    RppDurations durations;
+    std::optional<AppPayload> app;
+    std::optional<SweepCell> cell;
+    bool firstOfCell = false;
+};
+
+/// The sender as a receiver sees it: unit direction in the receiver's
+/// board frame and the distance between the two board origins.
+struct RelativeGeometry {
+    Eigen::Vector3d direction = Eigen::Vector3d::UnitX();
+    double rangeM = 1.0;
+};
+
+/// The simulated world of one scenario: the boards' trajectories and the
+/// shared air, where CSMA with random backoff lets one RPP at a time
+/// through. Deterministic: the same config and seed (and the same calls)
+/// give the same events. Events are generated lazily, one ahead.
+class SimWorld {
+public:
+    explicit SimWorld(const ScenarioConfig &config);
+
+    const ScenarioConfig &config() const { return m_config; }
+
+    /// Applies to RPPs not yet on the air.
+    void setSwarmSettings(const SwarmSettings &settings);
+    const SwarmSettings &swarmSettings() const { return m_settings; }
+    /// A silent board initiates no RPPs (it is off or booting).
+    void setSilent(std::uint16_t boardId, bool silent);
+
+    /// The next RPP that ends at or before `untilUs`, or nullptr.
+    const RppEvent *peek(std::uint64_t untilUs);
+    /// Consumes the event peek() returned.
+    void pop();
+
+    Pose poseAt(std::uint16_t boardId, std::uint64_t timeUs) const;
+    RelativeGeometry relative(std::uint16_t receiverId, const RppEvent &event) const;
+
+    /// Times `boardId` found the air busy and deferred its RPP.
+    std::uint64_t csmaBackoffs(std::uint16_t boardId) const;
+    /// The rig's receiver reported a reading of the current cell: the rig
+    /// moves on once the cell has its readings (or after four times as
+    /// many attempts, so that an out-of-range cell cannot hold it forever).
+    void noteSweepReading();
+    /// True once a sweep's last cell is done.
+    bool sweepFinished() const;
+
+private:
+    void scheduleNext(std::uint64_t untilUs);
+    std::optional<AppPayload> takeAppPayload(std::uint16_t sender, std::uint64_t startUs);
+
+    ScenarioConfig m_config;
+    SwarmSettings m_settings;
+    Rng m_rng;
+    std::optional<RppEvent> m_next;
+    std::uint64_t m_airFreeUs = 0;
+    std::vector<std::uint16_t> m_rppSeq;
+    std::vector<bool> m_silent;
+    std::vector<std::uint64_t> m_backoffs;
+    std::vector<std::uint64_t> m_nextAppUs;
+    std::vector<std::uint16_t> m_appCount;
+    std::size_t m_cellCount = 0;
+    std::size_t m_cell = 0;
+    int m_attemptsInCell = 0;
+    int m_readingsInCell = 0;
+};
+
+} // namespace reloki::sim

@@ -1,0 +1,569 @@
+#include "SimulatedBoard.h"
+
+#include "Angles.h"
+#include "Direction.h"
+#include "Frame.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <type_traits>
+
+namespace reloki::sim {
+
+namespace {
+
+static_assert(std::is_same_v<ParameterValue, proto::ParamWireValue>,
+              "the schema's values must be the wire's values");
+
+constexpr std::size_t kMaxCirTaps = 64; // the protocol's bound per antenna
+constexpr double kPulseWidthTaps = 0.7; // the DW1000 pulse, about 2 ns wide at 1 ns taps
+
+std::int16_t toInt16(double v)
+{
+    return static_cast<std::int16_t>(std::clamp(std::lround(v), -32768l, 32767l));
+}
+
+const char *resetCauseText(ResetCause cause)
+{
+    switch (cause) {
+    case ResetCause::PowerOn:
+        return "power-on";
+    case ResetCause::HostRequest:
+        return "host request";
+    case ResetCause::Watchdog:
+        break;
+    }
+    return "watchdog";
+}
+
+proto::AckCode ackCodeFor(ParameterErrorKind kind)
+{
+    switch (kind) {
+    case ParameterErrorKind::UnknownParameter:
+        return proto::AckCode::UnknownParameter;
+    case ParameterErrorKind::WrongType:
+        return proto::AckCode::WrongType;
+    case ParameterErrorKind::ReadOnly:
+        return proto::AckCode::ReadOnly;
+    case ParameterErrorKind::OutOfRange:
+        break;
+    }
+    return proto::AckCode::OutOfRange;
+}
+
+proto::BoardBearingStatus boardStatus(BearingStatus status)
+{
+    switch (status) {
+    case BearingStatus::Ok:
+        return proto::BoardBearingStatus::Ok;
+    case BearingStatus::TooFewRows:
+        return proto::BoardBearingStatus::TooFewRows;
+    case BearingStatus::RankDeficient:
+        return proto::BoardBearingStatus::RankDeficient;
+    case BearingStatus::BadInput:
+        break;
+    }
+    return proto::BoardBearingStatus::NoMeasurement;
+}
+
+std::string formatMetres(double m)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.2f m", m);
+    return text;
+}
+
+const char *phaseName(std::size_t phase)
+{
+    static constexpr const char *kNames[kRppPhaseCount] = {"init", "data", "ranging", "bearing"};
+    return kNames[phase];
+}
+
+} // namespace
+
+SimulatedBoard::SimulatedBoard(const ScenarioConfig &scenario, std::uint16_t boardId)
+    : m_scenario(scenario), m_id(boardId), m_world(scenario), m_physics(scenario.seed, boardId, scenario.array),
+      m_params(BoardParameters::factoryDefaultsFor(boardId, scenario.array))
+{
+    m_config = m_params.config();
+    startBoot(0, ResetCause::PowerOn);
+}
+
+proto::BoardInfo SimulatedBoard::boardInfo() const
+{
+    proto::BoardInfo info;
+    info.boardId = m_config.nodeId;
+    char serial[32];
+    std::snprintf(serial, sizeof serial, "RLKSIM-%04X-%08llX", m_id,
+                  static_cast<unsigned long long>(m_scenario.seed & 0xFFFFFFFFull));
+    info.usbSerial = serial;
+    info.firmwareVersion = kFirmwareVersion;
+    info.protocolVersion = proto::kProtocolVersion;
+    info.arrayKind = m_config.arrayKind == ArrayKind::Rta          ? proto::ArrayKindCode::Rta
+                     : m_config.arrayKind == ArrayKind::Orthogonal ? proto::ArrayKindCode::Orthogonal
+                                                                   : proto::ArrayKindCode::Custom;
+    for (std::size_t n = 0; n < kAntennaCount; ++n)
+        for (std::size_t axis = 0; axis < 3; ++axis)
+            info.antennaPositionsMm[n][axis] =
+                static_cast<float>(m_config.positionsM[n](static_cast<Eigen::Index>(axis)) * 1000.0);
+    info.channel = static_cast<std::uint8_t>(m_config.swarm.channel);
+    return info;
+}
+
+void SimulatedBoard::send(const proto::Message &message, std::uint64_t atUs)
+{
+    // Device time never goes back within one boot: the station reads a step
+    // back as a reboot.
+    const std::uint64_t at = std::max({atUs, m_lastSentUs, m_bootStartUs});
+    m_lastSentUs = at;
+    proto::encodeFrame(message, m_seq++, at - m_bootStartUs, m_pending);
+    ++m_framesSent[static_cast<std::uint8_t>(proto::messageType(message))];
+}
+
+void SimulatedBoard::log(proto::Severity severity, std::string text)
+{
+    send(proto::LogLine{severity, std::move(text)});
+}
+
+void SimulatedBoard::ack(const proto::DecodedFrame &frame, proto::AckCode code, std::string detail)
+{
+    send(proto::Ack{frame.type, frame.seq, code, std::move(detail)});
+}
+
+void SimulatedBoard::applyConfig()
+{
+    m_config = m_params.config();
+    m_world.setSwarmSettings(m_config.swarm);
+    if (m_config.geometry)
+        m_estimator.emplace(*m_config.geometry, m_config.estimator);
+    else
+        m_estimator.reset();
+}
+
+void SimulatedBoard::startBoot(std::uint64_t simTimeUs, ResetCause cause)
+{
+    m_state = State::Booting;
+    m_resetCause = cause;
+    m_bootStartUs = simTimeUs;
+    m_lastSentUs = simTimeUs;
+    m_nowUs = std::max(m_nowUs, simTimeUs);
+    m_seq = 0;
+    ++m_bootCount;
+    m_world.setSilent(m_id, true);
+    m_decoder.resetStream();
+}
+
+void SimulatedBoard::finishBoot()
+{
+    m_state = State::Running;
+    m_params.boot();
+    applyConfig();
+    m_health = proto::Health{};
+    m_backoffsAtBoot = m_world.csmaBackoffs(m_id);
+    m_neighbours.clear();
+    m_cirRequest.reset();
+    m_sweepDoneLogged = false;
+    m_timeoutWarned = false;
+    m_world.setSilent(m_id, false);
+
+    send(boardInfo());
+    char text[160];
+    std::snprintf(text, sizeof text, "booted (reset cause: %s): simulated ReLoki board %u, firmware %u.%u.%u, channel %d",
+                  resetCauseText(m_resetCause), m_config.nodeId, kFirmwareVersion[0], kFirmwareVersion[1],
+                  kFirmwareVersion[2], m_config.swarm.channel);
+    log(proto::Severity::Info, text);
+    if (!m_config.geometry)
+        log(proto::Severity::Warning, "array geometry invalid, no bearing: " + m_config.geometryProblem);
+    m_nextHealthUs = m_nowUs + static_cast<std::uint64_t>(m_config.healthIntervalMs) * 1000u;
+}
+
+void SimulatedBoard::reboot(std::uint64_t simTimeUs, ResetCause cause)
+{
+    run(simTimeUs);
+    if (m_state == State::Off)
+        return;
+    startBoot(m_nowUs, cause);
+}
+
+void SimulatedBoard::powerOff(std::uint64_t simTimeUs)
+{
+    run(simTimeUs);
+    m_state = State::Off;
+    m_pending.clear(); // what had not left the board is gone with the power
+    m_world.setSilent(m_id, true);
+    m_decoder.resetStream();
+}
+
+void SimulatedBoard::powerOn(std::uint64_t simTimeUs)
+{
+    run(simTimeUs);
+    if (m_state == State::Off)
+        startBoot(m_nowUs, ResetCause::PowerOn);
+}
+
+void SimulatedBoard::advanceTo(std::uint64_t simTimeUs, std::vector<std::uint8_t> &out)
+{
+    run(simTimeUs);
+    out.insert(out.end(), m_pending.begin(), m_pending.end());
+    m_pending.clear();
+}
+
+void SimulatedBoard::run(std::uint64_t untilUs)
+{
+    untilUs = std::max(untilUs, m_nowUs);
+    for (;;) {
+        // The earliest of: boot completing, the next RPP ending, the next
+        // health report. Ties go in that order.
+        std::optional<std::uint64_t> bootAt;
+        if (m_state == State::Booting && m_bootStartUs + kBootUs <= untilUs)
+            bootAt = m_bootStartUs + kBootUs;
+        const RppEvent *event = m_world.peek(untilUs);
+        if (m_world.sweepFinished() && !m_sweepDoneLogged && m_state == State::Running) {
+            m_sweepDoneLogged = true;
+            log(proto::Severity::Info, "sweep finished: " + std::to_string(m_scenario.sweep.cellCount()) + " cells");
+        }
+        std::optional<std::uint64_t> healthAt;
+        if (m_state == State::Running && m_nextHealthUs <= untilUs)
+            healthAt = m_nextHealthUs;
+
+        if (bootAt && (!event || *bootAt <= event->endUs) && (!healthAt || *bootAt <= *healthAt)) {
+            m_nowUs = *bootAt;
+            finishBoot();
+        } else if (event && (!healthAt || event->endUs <= *healthAt)) {
+            m_nowUs = std::max(m_nowUs, event->endUs);
+            const RppEvent current = *event;
+            m_world.pop();
+            handleEvent(current);
+        } else if (healthAt) {
+            m_nowUs = *healthAt;
+            sendHealth();
+            m_nextHealthUs += static_cast<std::uint64_t>(m_config.healthIntervalMs) * 1000u;
+        } else {
+            break;
+        }
+    }
+    m_nowUs = untilUs;
+}
+
+void SimulatedBoard::sendHealth()
+{
+    m_health.uptimeS = static_cast<std::uint32_t>((m_nowUs - m_bootStartUs) / 1'000'000u);
+    m_health.csmaBackoffs = static_cast<std::uint32_t>(m_world.csmaBackoffs(m_id) - m_backoffsAtBoot);
+    // An agent with data waiting has one RPP queued; the listener never has.
+    m_health.queueDepth = m_scenario.transmits(m_id) ? 1 : 0;
+    send(m_health);
+
+    for (auto &[id, neighbour] : m_neighbours) {
+        if (!neighbour.lost && m_nowUs - neighbour.lastHeardUs >= kNeighbourLostUs) {
+            neighbour.lost = true;
+            neighbour.haveFiltered = false;
+            log(proto::Severity::Warning, "neighbour " + std::to_string(id) + " lost (no RPP for 3 s)");
+        }
+    }
+}
+
+proto::RppReport SimulatedBoard::buildReport(const RppEvent &event, const RppMeasurement &m, bool withBearing)
+{
+    proto::RppReport report;
+    report.sourceId = event.senderId;
+    report.rppSeq = event.rppSeq;
+    report.twrOk = m.outcome != RppOutcome::FailedRanging;
+    report.rangeM = report.twrOk ? static_cast<float>(m.rangeM) : 0.0f;
+    report.boardStatus = proto::BoardBearingStatus::NoMeasurement;
+    if (!report.twrOk)
+        return report; // the transaction ended at the ranging phase
+
+    std::array<double, kAntennaCount> phase{};
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        const AntennaMeasurement &a = m.antennas[n];
+        proto::AntennaSample &s = report.antennas[n];
+        s.rxPowerDbm = static_cast<float>(a.rxPowerDbm);
+        if (a.missed) {
+            s.firstPathPowerDbm = -120.0f;
+            continue;
+        }
+        const double cirPhase = a.phaseRad + a.sfdRad;
+        s.i = toInt16(a.amplitude * std::cos(cirPhase));
+        s.q = toInt16(a.amplitude * std::sin(cirPhase));
+        s.sfdAngleRad = static_cast<float>(wrapAngle(a.sfdRad));
+        s.firstPathIndex = static_cast<std::uint16_t>(std::lround(a.firstPathTap * 64.0)); // 10.6 fixed point
+        s.firstPathPowerDbm = static_cast<float>(a.firstPathPowerDbm);
+        // The board computes from the same quantised samples it reports.
+        phase[n] = std::atan2(static_cast<double>(s.q), static_cast<double>(s.i)) -
+                   (m_config.sfdCorrection ? static_cast<double>(s.sfdAngleRad) : 0.0);
+    }
+
+    if (withBearing) {
+        if (!m_estimator) {
+            report.boardStatus = proto::BoardBearingStatus::RankDeficient;
+        } else {
+            const BearingEstimate estimate = m_estimator->estimate(phase);
+            report.boardStatus = boardStatus(estimate.status);
+            report.boardMask = estimate.mask;
+            if (estimate.hasBearing()) {
+                Neighbour &neighbour = m_neighbours[event.senderId];
+                const double alpha = m_config.lowpassAlpha;
+                if (!neighbour.haveFiltered || alpha >= 1.0) {
+                    neighbour.filtered = estimate.direction;
+                } else {
+                    const Eigen::Vector3d mixed = (1.0 - alpha) * neighbour.filtered + alpha * estimate.direction;
+                    if (mixed.norm() > 1e-9)
+                        neighbour.filtered = mixed.normalized();
+                }
+                neighbour.haveFiltered = true;
+                const AzEl azEl = azElFromDirection(neighbour.filtered);
+                report.boardAzimuthRad = static_cast<float>(azEl.azimuth);
+                report.boardElevationRad = static_cast<float>(azEl.elevation);
+            }
+        }
+    }
+
+    if (!m_config.rawIq) {
+        for (proto::AntennaSample &s : report.antennas) {
+            s.i = 0;
+            s.q = 0;
+            s.sfdAngleRad = 0.0f;
+        }
+    }
+    return report;
+}
+
+void SimulatedBoard::handleEvent(const RppEvent &event)
+{
+    if (m_state != State::Running)
+        return;
+    ++m_health.rppAttempts;
+    if (event.senderId == m_id)
+        return; // our own RPP: the others measure us
+
+    if (event.cell && event.firstOfCell && m_id == m_scenario.listenerBoard()) {
+        proto::CellMarker marker;
+        marker.cellIndex = event.cell->index;
+        marker.trueRangeM = static_cast<float>(event.cell->rangeM);
+        marker.panRad = static_cast<float>(event.cell->panRad);
+        marker.tiltRad = static_cast<float>(event.cell->tiltRad);
+        marker.readings = static_cast<std::uint16_t>(m_scenario.sweep.readingsPerCell);
+        send(marker, event.startUs);
+    }
+
+    // A phase slower than the board's timeout ends every transaction there.
+    std::optional<std::size_t> timedOut;
+    for (std::size_t phase = 0; phase < kRppPhaseCount; ++phase) {
+        if (event.durations.longestWaitUs[phase] > static_cast<std::uint32_t>(m_config.timeoutMs) * 1000u) {
+            timedOut = phase;
+            break;
+        }
+    }
+
+    Rng rng(Rng::mix({m_scenario.seed, m_id, event.senderId, event.rppSeq, event.startUs}));
+    const RelativeGeometry geometry = m_world.relative(m_id, event);
+    RppMeasurement m = m_physics.measure(geometry, m_config.receiver, rng);
+    if (timedOut) {
+        static constexpr RppOutcome kOutcome[kRppPhaseCount] = {RppOutcome::FailedInit, RppOutcome::FailedData,
+                                                                RppOutcome::FailedRanging, RppOutcome::FailedBearing};
+        m.outcome = kOutcome[*timedOut];
+        if (m.outcome == RppOutcome::FailedBearing)
+            m.antennas[0].missed = true;
+        if (!m_timeoutWarned) {
+            m_timeoutWarned = true;
+            log(proto::Severity::Warning,
+                std::string("RPP ") + phaseName(*timedOut) + " phase waits " +
+                    std::to_string(event.durations.longestWaitUs[*timedOut] / 1000u) +
+                    " ms, longer than rpp.timeout_ms = " + std::to_string(m_config.timeoutMs) + " ms");
+        }
+    }
+
+    switch (m.outcome) {
+    case RppOutcome::FailedInit:
+        ++m_health.failuresInit;
+        return;
+    case RppOutcome::FailedData:
+        ++m_health.failuresData;
+        return;
+    case RppOutcome::FailedRanging:
+        ++m_health.failuresRanging;
+        break;
+    case RppOutcome::FailedBearing:
+        ++m_health.failuresBearing;
+        break;
+    case RppOutcome::Ok:
+        break;
+    }
+
+    const bool known = m_neighbours.contains(event.senderId);
+    Neighbour &neighbour = m_neighbours[event.senderId];
+    if (!known || neighbour.lost) {
+        log(proto::Severity::Info, "neighbour " + std::to_string(event.senderId) + (known ? " heard again" : " heard") +
+                                       " at " + formatMetres(m.rangeM));
+        neighbour.lost = false;
+    }
+    neighbour.lastHeardUs = m_nowUs;
+
+    send(buildReport(event, m, m.outcome == RppOutcome::Ok));
+    if (event.cell)
+        m_world.noteSweepReading();
+
+    if (m.outcome != RppOutcome::FailedRanging && m_cirRequest) {
+        // The bearing frame was sampled: this RPP answers the CIR request.
+        sendCirReply(event, m, *m_cirRequest);
+        m_cirRequest.reset();
+    }
+
+    if (m.outcome == RppOutcome::Ok && event.app) {
+        proto::AppMessage app;
+        app.sourceId = event.senderId;
+        app.messageId = event.app->messageId;
+        app.packetCount = static_cast<std::uint8_t>(event.dataPackets);
+        app.data = event.app->data;
+        send(app);
+    }
+}
+
+void SimulatedBoard::receiveHostBytes(std::span<const std::uint8_t> bytes)
+{
+    m_decoder.feed(bytes, [this](proto::DecodedFrame &&frame) {
+        // Requests after a Reboot in the same chunk reach a board that is
+        // already resetting: they are lost, as on the real board.
+        if (m_state == State::Running && !m_rebootRequested)
+            handleHostFrame(frame);
+    });
+    // The reset also resets the decoder, which must not happen inside feed().
+    if (m_rebootRequested) {
+        m_rebootRequested = false;
+        startBoot(m_nowUs, ResetCause::HostRequest);
+    }
+}
+
+void SimulatedBoard::handleHostFrame(const proto::DecodedFrame &frame)
+{
+    using namespace proto;
+    const Message &message = frame.message;
+    // The answers follow docs/protocol.md: data requests are answered by
+    // their data (an ack only for an error), commands by an ack.
+    if (std::holds_alternative<BoardInfoRequest>(message)) {
+        send(boardInfo());
+    } else if (std::holds_alternative<ParamListRequest>(message)) {
+        const auto count = static_cast<std::uint16_t>(m_params.size());
+        for (std::uint16_t i = 0; i < count; ++i)
+            send(ParamValue{i, count, m_params.schema().at(i).name, m_params.live(i)});
+    } else if (const auto *get = std::get_if<ParamGet>(&message)) {
+        const std::optional<std::size_t> index = m_params.schema().indexOf(get->name);
+        if (!index) {
+            ack(frame, AckCode::UnknownParameter, "unknown parameter '" + get->name + "'");
+            return;
+        }
+        send(ParamValue{static_cast<std::uint16_t>(*index), static_cast<std::uint16_t>(m_params.size()), get->name,
+                        m_params.live(*index)});
+    } else if (const auto *set = std::get_if<ParamSet>(&message)) {
+        answerParamSet(frame, *set);
+    } else if (std::holds_alternative<ParamSave>(message)) {
+        m_params.save();
+        ack(frame, AckCode::Ok);
+        log(Severity::Info, "parameters saved to flash");
+    } else if (std::holds_alternative<ParamReset>(message)) {
+        m_params.resetToDefaults();
+        applyConfig();
+        ack(frame, AckCode::Ok,
+            m_params.rebootPending() ? "defaults restored; reboot-required parameters take effect after save and reboot"
+                                     : "defaults restored (not saved)");
+        log(Severity::Info, "parameters reset to defaults");
+    } else if (std::holds_alternative<Reboot>(message)) {
+        ack(frame, AckCode::Ok);
+        log(Severity::Info, "rebooting on host request");
+        m_rebootRequested = true;
+    } else if (const auto *cir = std::get_if<CirRequest>(&message)) {
+        answerCir(frame, *cir);
+    } else {
+        ack(frame, AckCode::BadRequest,
+            "the board does not accept " + std::string(messageTypeName(frame.type)) + " from the host");
+    }
+}
+
+void SimulatedBoard::answerParamSet(const proto::DecodedFrame &frame, const proto::ParamSet &request)
+{
+    using namespace proto;
+    if (const std::optional<ParameterError> error = m_params.set(request.name, request.value)) {
+        ack(frame, ackCodeFor(error->kind), error->message);
+        return;
+    }
+    const std::size_t index = *m_params.schema().indexOf(request.name);
+    const ParameterSpec &spec = m_params.schema().at(index);
+    if (!spec.rebootRequired)
+        applyConfig();
+    ack(frame, AckCode::Ok, spec.rebootRequired ? "takes effect after save and reboot" : "");
+    // The echo carries what the board now stores, for the host to verify.
+    send(ParamValue{static_cast<std::uint16_t>(index), static_cast<std::uint16_t>(m_params.size()), request.name,
+                    m_params.live(index)});
+    log(Severity::Info, spec.name + " = " + ParameterSchema::formatValue(spec, request.value));
+    if (!spec.rebootRequired && spec.group == "array" && !m_config.geometry)
+        log(Severity::Warning, "array geometry invalid, no bearing: " + m_config.geometryProblem);
+}
+
+void SimulatedBoard::answerCir(const proto::DecodedFrame &frame, const proto::CirRequest &request)
+{
+    using namespace proto;
+    if (!m_config.cirSnapshots) {
+        ack(frame, AckCode::BadRequest, "CIR snapshots are off (report.cir_snapshots)");
+        return;
+    }
+    const std::size_t count = std::size_t{request.tapsBefore} + 1u + request.tapsAfter;
+    if (count > kMaxCirTaps) {
+        ack(frame, AckCode::BadRequest,
+            "at most " + std::to_string(kMaxCirTaps) + " taps per antenna, asked for " + std::to_string(count));
+        return;
+    }
+    // The accumulator is read out with the next RPP's bearing frame.
+    m_cirRequest = request;
+    ack(frame, AckCode::Ok);
+}
+
+void SimulatedBoard::sendCirReply(const RppEvent &event, const RppMeasurement &m, const proto::CirRequest &request)
+{
+    using namespace proto;
+    const std::size_t count = std::size_t{request.tapsBefore} + 1u + request.tapsAfter;
+    double firstPath = m.antennas[0].firstPathTap;
+    for (const AntennaMeasurement &a : m.antennas)
+        firstPath = std::min(firstPath, a.firstPathTap);
+    const int firstTap = std::max(0, static_cast<int>(std::floor(firstPath)) - request.tapsBefore);
+
+    CirReply reply;
+    reply.sourceId = event.senderId;
+    reply.rppSeq = event.rppSeq;
+    reply.firstTapIndex = static_cast<std::uint16_t>(firstTap);
+    Rng rng(Rng::mix({m_scenario.seed, m_id, event.senderId, event.rppSeq, event.startUs, 0x434952ull /* "CIR" */}));
+    // Later paths: a few echoes, stronger when the first path is weak
+    // against the total power (multipath).
+    const double multipathDb = m.antennas[0].rxPowerDbm - m.antennas[0].firstPathPowerDbm;
+    const double echoScale = std::clamp(std::pow(10.0, (multipathDb - 2.0) / 20.0), 1.0, 2.5);
+    auto pulse = [](double d) { return std::exp(-0.5 * (d / kPulseWidthTaps) * (d / kPulseWidthTaps)); };
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        const AntennaMeasurement &a = m.antennas[n];
+        struct Echo {
+            double delay, amplitude, phase;
+        };
+        std::array<Echo, 3> echoes{};
+        for (Echo &e : echoes)
+            e = {rng.uniform(1.5, 10.0), std::min(0.9, rng.uniform(0.15, 0.5) * echoScale), rng.uniform(-kPi, kPi)};
+        // A module that missed the first path saw only noise.
+        const double amplitude = a.missed ? 0.0 : a.amplitude;
+        const double cirPhase = a.phaseRad + a.sfdRad;
+        const double noise = 25.0 + 0.01 * amplitude;
+        reply.taps[n].resize(count);
+        for (std::size_t t = 0; t < count; ++t) {
+            const double x = firstTap + static_cast<double>(t) - a.firstPathTap;
+            double re = amplitude * pulse(x) * std::cos(cirPhase);
+            double im = amplitude * pulse(x) * std::sin(cirPhase);
+            for (const Echo &e : echoes) {
+                const double g = amplitude * e.amplitude * pulse(x - e.delay);
+                re += g * std::cos(cirPhase + e.phase);
+                im += g * std::sin(cirPhase + e.phase);
+            }
+            reply.taps[n][t] = CirTap{toInt16(re + rng.normal(0.0, noise)), toInt16(im + rng.normal(0.0, noise))};
+        }
+    }
+    send(reply);
+}
+
+} // namespace reloki::sim
