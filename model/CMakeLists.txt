@@ -10,6 +10,7 @@ add_library(reloki_model STATIC
   Direction.h Direction.cpp
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
+  EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp
   Result.h
