@@ -1,6 +1,7 @@
 # device: every byte that crosses a wire or a file, and the threads that move
 # them. Qt Core, SerialPort and Sql; never a dialog.
 add_library(reloki_device STATIC
+  BoardEstimator.h BoardEstimator.cpp
   BoardSession.h BoardSession.cpp
   ByteIo.h
   Crc32.h Crc32.cpp
@@ -9,10 +10,13 @@ add_library(reloki_device STATIC
   HostClock.h
   Link.h
   Messages.h Messages.cpp
+  NeighbourSample.h NeighbourSample.cpp
   ParameterClient.h ParameterClient.cpp
+  Pipeline.h Pipeline.cpp
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialWorker.h SerialWorker.cpp
+  StationState.h StationState.cpp
 )
 add_library(reloki::device ALIAS reloki_device)
 target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,113 @@
+#include "BoardEstimator.h"
+
+#include <cmath>
+#include <limits>
+
+namespace reloki {
+
+namespace {
+
+EstimationSettings defaultSettings()
+{
+    return *estimationSettingsFromParameters({});
+}
+
+ArrayKind kindOf(proto::ArrayKindCode code)
+{
+    switch (code) {
+    case proto::ArrayKindCode::Rta: return ArrayKind::Rta;
+    case proto::ArrayKindCode::Orthogonal: return ArrayKind::Orthogonal;
+    case proto::ArrayKindCode::Custom: break;
+    }
+    return ArrayKind::Custom;
+}
+
+} // namespace
+
+BoardEstimator::BoardEstimator() : m_settings(defaultSettings()), m_estimator(m_settings.geometry, m_settings.estimator) {}
+
+void BoardEstimator::setBoardInfo(const proto::BoardInfo &info)
+{
+    m_info = info;
+    rebuild();
+}
+
+bool BoardEstimator::setParameter(const std::string &name, const ParameterValue &value)
+{
+    const ParameterValues before = m_parameters;
+    m_parameters[name] = value;
+    rebuild();
+    if (!m_lastError.empty()) {
+        m_parameters = before;
+        return false;
+    }
+    return true;
+}
+
+void BoardEstimator::overrideSettings(const EstimationSettings &settings)
+{
+    m_settings = settings;
+    m_estimator = BearingEstimator(m_settings.geometry, m_settings.estimator);
+}
+
+void BoardEstimator::rebuild()
+{
+    ParameterValues values = m_parameters;
+    if (m_info) // board_info is what the board is running now
+        values["radio.channel"] = std::int32_t{m_info->channel == 9 ? 1 : 0};
+    Result<EstimationSettings> settings = estimationSettingsFromParameters(values);
+    if (!settings) {
+        m_lastError = settings.error();
+        return;
+    }
+    if (m_info) {
+        // The array the board reports is the one it uses, whatever the
+        // parameters would derive.
+        ArrayGeometry::Positions positions;
+        for (std::size_t n = 0; n < kAntennaCount; ++n)
+            for (std::size_t axis = 0; axis < 3; ++axis)
+                positions[n](static_cast<Eigen::Index>(axis)) = m_info->antennaPositionsMm[n][axis] / 1000.0;
+        Result<ArrayGeometry> geometry =
+            ArrayGeometry::fromPositions(positions, settings->geometry.carrier(), kindOf(m_info->arrayKind));
+        if (!geometry) {
+            m_lastError = "board_info array: " + geometry.error();
+            return;
+        }
+        settings.value().geometry = std::move(*geometry);
+    }
+    m_lastError.clear();
+    m_settings = std::move(settings).value();
+    m_estimator = BearingEstimator(m_settings.geometry, m_settings.estimator);
+}
+
+NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 hostTimeUs,
+                                         std::uint64_t deviceTimeUs) const
+{
+    NeighbourSample sample;
+    sample.hostTimeUs = hostTimeUs;
+    sample.deviceTimeUs = deviceTimeUs;
+    sample.boardId = m_info ? m_info->boardId : 0;
+    sample.neighbourId = report.sourceId;
+    sample.rppSeq = report.rppSeq;
+    sample.twrOk = report.twrOk && std::isfinite(report.rangeM);
+    sample.rangeM = sample.twrOk ? report.rangeM : 0.0;
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        const proto::AntennaSample &a = report.antennas[n];
+        // A board reporting no raw I/Q (report.raw_iq off) sends zeros: no
+        // phase, so the station's estimate is bad_input rather than a guess.
+        sample.phaseRad[n] = (a.i == 0 && a.q == 0) ? std::numeric_limits<double>::quiet_NaN()
+                                                    : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
+        sample.rxPowerDbm[n] = a.rxPowerDbm;
+        sample.firstPathPowerDbm[n] = a.firstPathPowerDbm;
+    }
+    sample.station = m_estimator.estimate(sample.phaseRad);
+    if (sample.twrOk)
+        sample.position = relativePosition(sample.rangeM, sample.station);
+    sample.boardStatus = report.boardStatus;
+    sample.boardMask = report.boardMask;
+    sample.boardAzimuthRad = report.boardAzimuthRad;
+    sample.boardElevationRad = report.boardElevationRad;
+    return sample;
+}
+
+} // namespace reloki

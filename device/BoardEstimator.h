@@ -1,0 +1,44 @@
+#pragma once
+
+#include "EstimationSettings.h"
+#include "Messages.h"
+#include "NeighbourSample.h"
+
+#include <optional>
+#include <string>
+
+namespace reloki {
+
+/// The station's recomputation for one board: follows the board's
+/// board_info (array and channel) and parameter echoes (threshold, biases,
+/// incidence model) and estimates each RPP from its raw I/Q and SFD angles.
+/// Plain C++; used by the pipeline thread and by re-estimation.
+class BoardEstimator {
+public:
+    BoardEstimator();
+
+    void setBoardInfo(const proto::BoardInfo &info);
+    /// A parameter value the board reported; returns false (and keeps the
+    /// previous settings) when the result is not a usable geometry.
+    bool setParameter(const std::string &name, const ParameterValue &value);
+    /// Replaces the board-derived settings (what-if and re-estimation).
+    void overrideSettings(const EstimationSettings &settings);
+
+    NeighbourSample estimate(const proto::RppReport &report, qint64 hostTimeUs, std::uint64_t deviceTimeUs) const;
+
+    const EstimationSettings &settings() const { return m_settings; }
+    const BearingEstimator &estimator() const { return m_estimator; }
+    /// Why the last board_info or parameter could not be applied.
+    const std::string &lastError() const { return m_lastError; }
+
+private:
+    void rebuild();
+
+    ParameterValues m_parameters;
+    std::optional<proto::BoardInfo> m_info;
+    EstimationSettings m_settings;
+    BearingEstimator m_estimator;
+    std::string m_lastError;
+};
+
+} // namespace reloki

@@ -1,0 +1,102 @@
+#include "Pipeline.h"
+
+#include "HostClock.h"
+
+namespace reloki {
+
+namespace {
+constexpr qint64 kPublishIntervalUs = 20'000;
+} // namespace
+
+Pipeline::Pipeline(StationState &state, QObject *parent) : QObject(parent), m_state(state)
+{
+    qRegisterMetaType<NeighbourSample>();
+}
+
+Pipeline::~Pipeline()
+{
+    closeAll();
+}
+
+int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
+{
+    const int slot = static_cast<int>(m_boards.size());
+    auto board = std::make_unique<Board>();
+    board->session = std::make_unique<BoardSession>(std::move(link), options);
+    board->view.slot = slot;
+    board->view.link = board->session->linkDescription();
+    BoardSession *session = board->session.get();
+    connect(session, &BoardSession::frameReceived, this, [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
+    connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState) { publishBoard(slot); });
+    connect(session, &BoardSession::boardRebooted, this, [this, slot] {
+        m_state.startNewSegment(slot);
+        log(slot, proto::Severity::Warning, QStringLiteral("board rebooted: a new segment starts"));
+    });
+    connect(session, &BoardSession::errorOccurred, this, [this, slot](const QString &message) {
+        m_boards[static_cast<std::size_t>(slot)]->view.lastError = message;
+        log(slot, proto::Severity::Error, message);
+        publishBoard(slot);
+    });
+    connect(session, &BoardSession::warning, this,
+            [this, slot](const QString &message) { log(slot, proto::Severity::Warning, message); });
+    m_boards.push_back(std::move(board));
+    publishBoard(slot);
+    session->start();
+    return slot;
+}
+
+void Pipeline::closeAll()
+{
+    for (auto &board : m_boards)
+        board->session->close();
+}
+
+void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
+{
+    Board &board = *m_boards[static_cast<std::size_t>(slot)];
+    const proto::DecodedFrame &frame = boardFrame.frame;
+    if (const auto *rpp = std::get_if<proto::RppReport>(&frame.message)) {
+        NeighbourSample sample = board.estimator.estimate(*rpp, boardFrame.hostTimeUs, frame.deviceTimeUs);
+        sample.slot = slot;
+        sample.newSegment = frame.newSegment;
+        m_state.addSample(sample);
+        emit sampleAdded(sample);
+    } else if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message)) {
+        board.estimator.setBoardInfo(*info);
+        if (!board.estimator.lastError().empty())
+            log(slot, proto::Severity::Error, QString::fromStdString(board.estimator.lastError()));
+    } else if (const auto *value = std::get_if<proto::ParamValue>(&frame.message)) {
+        if (!board.estimator.setParameter(value->name, value->value))
+            log(slot, proto::Severity::Warning,
+                QStringLiteral("the station cannot use %1 for its recomputation: %2")
+                    .arg(QString::fromStdString(value->name), QString::fromStdString(board.estimator.lastError())));
+    } else if (const auto *health = std::get_if<proto::Health>(&frame.message)) {
+        board.view.health = *health;
+    } else if (const auto *line = std::get_if<proto::LogLine>(&frame.message)) {
+        log(slot, line->severity, QString::fromStdString(line->text));
+    }
+    // Counters change with every frame; views refresh at most 60 times a
+    // second, so publishing them more often only costs copies.
+    if (!std::holds_alternative<proto::RppReport>(frame.message) ||
+        boardFrame.hostTimeUs - board.lastPublishedUs >= kPublishIntervalUs) {
+        board.lastPublishedUs = boardFrame.hostTimeUs;
+        publishBoard(slot);
+    }
+}
+
+void Pipeline::publishBoard(int slot)
+{
+    Board &board = *m_boards[static_cast<std::size_t>(slot)];
+    board.view.state = board.session->state();
+    board.view.info = board.session->boardInfo();
+    board.view.counters = board.session->counters();
+    board.view.reconnects = board.session->reconnects();
+    m_state.updateBoard(board.view);
+}
+
+void Pipeline::log(int slot, proto::Severity severity, const QString &text)
+{
+    m_state.addLog(StationLogEntry{hostTimeUs(), slot, severity, text});
+}
+
+} // namespace reloki

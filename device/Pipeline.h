@@ -1,0 +1,55 @@
+#pragma once
+
+#include "BoardEstimator.h"
+#include "BoardSession.h"
+#include "Link.h"
+#include "StationState.h"
+
+#include <QObject>
+
+#include <memory>
+#include <vector>
+
+namespace reloki {
+
+/// From board frames to station data: one BoardSession and one
+/// BoardEstimator per connected board; every RPP is recomputed from its raw
+/// phases and stored, with the board's own estimate beside it, in the
+/// StationState the views read. Lives in the pipeline thread.
+class Pipeline : public QObject {
+    Q_OBJECT
+public:
+    explicit Pipeline(StationState &state, QObject *parent = nullptr);
+    ~Pipeline() override;
+
+    /// Takes a link, opens it and returns the board's slot.
+    int addBoard(std::unique_ptr<Link> link, BoardSessionOptions options = {});
+    void closeAll();
+
+    int boardCount() const { return static_cast<int>(m_boards.size()); }
+    BoardSession &session(int slot) { return *m_boards.at(static_cast<std::size_t>(slot))->session; }
+    const BoardEstimator &estimator(int slot) const { return m_boards.at(static_cast<std::size_t>(slot))->estimator; }
+
+signals:
+    /// Emitted for every new sample (the recorder and tests listen; views
+    /// poll the state instead).
+    void sampleAdded(const reloki::NeighbourSample &sample);
+
+private:
+    struct Board {
+        std::unique_ptr<BoardSession> session;
+        BoardEstimator estimator;
+        BoardView view;
+        qint64 lastPublishedUs = 0;
+    };
+    void onFrame(int slot, const BoardFrame &frame);
+    void publishBoard(int slot);
+    void log(int slot, proto::Severity severity, const QString &text);
+
+    StationState &m_state;
+    std::vector<std::unique_ptr<Board>> m_boards;
+};
+
+} // namespace reloki
+
+Q_DECLARE_METATYPE(reloki::NeighbourSample)

@@ -1,0 +1,105 @@
+#include "StationState.h"
+
+#include <algorithm>
+
+namespace reloki {
+
+StationState::StationState() : StationState(Limits{}) {}
+
+StationState::StationState(Limits limits) : m_limits(limits) {}
+
+void StationState::updateBoard(const BoardView &board)
+{
+    const std::lock_guard lock(m_mutex);
+    m_boards[board.slot] = board;
+    ++m_version;
+}
+
+void StationState::addSample(const NeighbourSample &sample)
+{
+    const std::lock_guard lock(m_mutex);
+    Track &track = m_tracks[{sample.slot, sample.neighbourId}];
+    track.samples.push_back(sample);
+    ++track.total;
+    trim(track, sample.hostTimeUs);
+    ++m_version;
+}
+
+void StationState::addLog(const StationLogEntry &entry)
+{
+    const std::lock_guard lock(m_mutex);
+    m_logs.push_back(entry);
+    while (m_logs.size() > m_limits.maxLogs)
+        m_logs.pop_front();
+    ++m_version;
+}
+
+void StationState::startNewSegment(int slot)
+{
+    const std::lock_guard lock(m_mutex);
+    for (auto &[key, track] : m_tracks) {
+        if (key.first == slot)
+            track.samples.clear();
+    }
+    ++m_version;
+}
+
+void StationState::trim(Track &track, qint64 nowUs)
+{
+    while (!track.samples.empty() && (track.samples.size() > m_limits.maxSamplesPerNeighbour ||
+                                      track.samples.front().hostTimeUs < nowUs - m_limits.retentionUs))
+        track.samples.pop_front();
+}
+
+StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
+{
+    const std::lock_guard lock(m_mutex);
+    StationSnapshot snapshot;
+    snapshot.takenHostUs = nowUs;
+    snapshot.version = m_version;
+    snapshot.boards.reserve(m_boards.size());
+    for (const auto &[slot, board] : m_boards)
+        snapshot.boards.push_back(board);
+    for (const auto &[key, track] : m_tracks) {
+        if (track.samples.empty())
+            continue;
+        NeighbourView view;
+        view.slot = key.first;
+        view.neighbourId = key.second;
+        view.latest = track.samples.back();
+        view.lastSeenHostUs = view.latest.hostTimeUs;
+        view.totalSamples = track.total;
+        const qint64 rateFrom = nowUs - m_limits.rateWindowUs;
+        const qint64 trailFrom = nowUs - trailUs;
+        std::size_t inWindow = 0;
+        for (auto it = track.samples.rbegin(); it != track.samples.rend() && it->hostTimeUs >= std::min(rateFrom, trailFrom); ++it) {
+            if (it->hostTimeUs >= rateFrom)
+                ++inWindow;
+            if (it->hostTimeUs >= trailFrom && it->hasBearing())
+                view.trail.push_back({it->hostTimeUs, it->position});
+        }
+        std::reverse(view.trail.begin(), view.trail.end());
+        // A neighbour seen for less than the window is rated over its own span.
+        const qint64 span = std::min(m_limits.rateWindowUs, nowUs - track.samples.front().hostTimeUs);
+        view.rateHz = span > 0 && inWindow > 1 ? static_cast<double>(inWindow - 1) / (static_cast<double>(span) / 1e6) : 0.0;
+        snapshot.neighbours.push_back(std::move(view));
+    }
+    snapshot.logs.assign(m_logs.begin(), m_logs.end());
+    return snapshot;
+}
+
+std::vector<NeighbourSample> StationState::samples(int slot, std::uint16_t neighbourId, qint64 sinceHostUs) const
+{
+    const std::lock_guard lock(m_mutex);
+    std::vector<NeighbourSample> result;
+    const auto found = m_tracks.find({slot, neighbourId});
+    if (found == m_tracks.end())
+        return result;
+    const auto &samples = found->second.samples;
+    auto first = std::upper_bound(samples.begin(), samples.end(), sinceHostUs,
+                                  [](qint64 t, const NeighbourSample &s) { return t < s.hostTimeUs; });
+    result.assign(first, samples.end());
+    return result;
+}
+
+} // namespace reloki

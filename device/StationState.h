@@ -1,0 +1,103 @@
+#pragma once
+
+#include "BoardSession.h"
+#include "FrameDecoder.h"
+#include "Messages.h"
+#include "NeighbourSample.h"
+
+#include <QString>
+
+#include <deque>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <vector>
+
+namespace reloki {
+
+/// A log line from a board or from the station itself.
+struct StationLogEntry {
+    qint64 hostTimeUs = 0;
+    int slot = -1; ///< -1: the station
+    proto::Severity severity = proto::Severity::Info;
+    QString text;
+};
+
+/// What the views show about one connected board.
+struct BoardView {
+    int slot = 0;
+    QString link;
+    BoardState state = BoardState::Connecting;
+    std::optional<proto::BoardInfo> info;
+    std::optional<proto::Health> health;
+    proto::LinkCounters counters;
+    int reconnects = 0;
+    QString lastError;
+};
+
+/// A neighbour as seen by one board: the latest sample, its rate and its
+/// trail.
+struct NeighbourView {
+    int slot = 0;
+    std::uint16_t neighbourId = 0;
+    NeighbourSample latest;
+    double rateHz = 0.0;           ///< over the last few seconds
+    qint64 lastSeenHostUs = 0;
+    std::uint64_t totalSamples = 0;
+    struct TrailPoint {
+        qint64 hostTimeUs;
+        Eigen::Vector3d position;
+    };
+    std::vector<TrailPoint> trail; ///< samples with a bearing, oldest first
+};
+
+struct StationSnapshot {
+    qint64 takenHostUs = 0;
+    std::uint64_t version = 0; ///< grows with every change
+    std::vector<BoardView> boards;
+    std::vector<NeighbourView> neighbours;
+    std::vector<StationLogEntry> logs; ///< the most recent, oldest first
+};
+
+/// The one owner of live station data: the pipeline writes, the views read
+/// snapshots. Thread-safe; every buffer is bounded (by age and by count).
+class StationState {
+public:
+    struct Limits {
+        qint64 retentionUs = 120'000'000; ///< samples kept per neighbour, by age
+        std::size_t maxSamplesPerNeighbour = 20'000;
+        std::size_t maxLogs = 2000;
+        qint64 rateWindowUs = 5'000'000;
+    };
+
+    StationState();
+    explicit StationState(Limits limits);
+
+    void updateBoard(const BoardView &board);
+    void addSample(const NeighbourSample &sample);
+    void addLog(const StationLogEntry &entry);
+    /// A board rebooted: its neighbours' history ends (no stale state across
+    /// the reboot).
+    void startNewSegment(int slot);
+
+    /// Trails hold samples newer than `trailUs` before `nowUs`.
+    StationSnapshot snapshot(qint64 nowUs, qint64 trailUs) const;
+    /// Samples of one neighbour newer than `sinceHostUs` (charts, tables).
+    std::vector<NeighbourSample> samples(int slot, std::uint16_t neighbourId, qint64 sinceHostUs) const;
+
+private:
+    struct Track {
+        std::deque<NeighbourSample> samples;
+        std::uint64_t total = 0;
+    };
+    void trim(Track &track, qint64 nowUs);
+
+    Limits m_limits;
+    mutable std::mutex m_mutex;
+    std::map<int, BoardView> m_boards;
+    std::map<std::pair<int, std::uint16_t>, Track> m_tracks;
+    std::deque<StationLogEntry> m_logs;
+    std::uint64_t m_version = 0;
+};
+
+} // namespace reloki

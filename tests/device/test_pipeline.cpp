@@ -1,0 +1,162 @@
+#include "Angles.h"
+#include "Direction.h"
+#include "FakeLink.h"
+#include "MeasurementModel.h"
+#include "Pipeline.h"
+#include "StationState.h"
+
+#include <QCoreApplication>
+#include <QSignalSpy>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace reloki;
+using reloki::test::FakeLink;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_pipeline";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+proto::BoardInfo rtaBoard()
+{
+    proto::BoardInfo info;
+    info.boardId = 3;
+    info.usbSerial = "RLK-3";
+    const auto positions = ArrayGeometry::rtaPositions(0.95 * Carrier::forChannel(5)->wavelength() / 2.0);
+    for (std::size_t n = 0; n < 4; ++n)
+        for (std::size_t axis = 0; axis < 3; ++axis)
+            info.antennaPositionsMm[n][axis] = static_cast<float>(positions[n](static_cast<Eigen::Index>(axis)) * 1000.0);
+    return info;
+}
+
+// An RPP report with I/Q of the ideal phases rotated by an SFD angle.
+proto::RppReport rppFrom(const ArrayGeometry &geometry, std::uint16_t source, const Eigen::Vector3d &u, double range)
+{
+    proto::RppReport report;
+    report.sourceId = source;
+    report.twrOk = true;
+    report.rangeM = static_cast<float>(range);
+    const auto phases = idealPhasesOfArrival(geometry, u, 0.4);
+    for (std::size_t n = 0; n < 4; ++n) {
+        const float sfd = 0.3f * static_cast<float>(n) - 0.5f;
+        const double measured = phases[n] + sfd;
+        report.antennas[n].i = static_cast<std::int16_t>(std::lround(8000.0 * std::cos(measured)));
+        report.antennas[n].q = static_cast<std::int16_t>(std::lround(8000.0 * std::sin(measured)));
+        report.antennas[n].sfdAngleRad = sfd;
+    }
+    report.boardStatus = proto::BoardBearingStatus::Ok;
+    report.boardMask = 0x3F;
+    return report;
+}
+
+struct Fixture {
+    Fixture()
+    {
+        auto owned = std::make_unique<FakeLink>();
+        link = owned.get();
+        slot = pipeline.addBoard(std::move(owned));
+        link->deliver(rtaBoard(), seq++, time += 1000);
+    }
+    void send(const proto::Message &m) { link->deliver(m, seq++, time += 50000); }
+    StationState state;
+    Pipeline pipeline{state};
+    FakeLink *link = nullptr;
+    int slot = -1;
+    std::uint16_t seq = 0;
+    std::uint64_t time = 0;
+};
+
+} // namespace
+
+TEST(Pipeline, RecomputesEachRppFromItsRawPhases)
+{
+    Fixture f;
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    const ArrayGeometry &geometry = f.pipeline.estimator(f.slot).settings().geometry;
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(40.0), degToRad(15.0));
+    f.send(rppFrom(geometry, 1, u, 2.5));
+    ASSERT_EQ(samples.count(), 1);
+    const auto snapshot = f.state.snapshot(1'000'000'000'000'000, 60'000'000);
+    ASSERT_EQ(snapshot.neighbours.size(), 1u);
+    const NeighbourSample &latest = snapshot.neighbours[0].latest;
+    EXPECT_EQ(latest.boardId, 3);
+    EXPECT_EQ(latest.neighbourId, 1);
+    ASSERT_TRUE(latest.hasBearing());
+    // I/Q are 16-bit integers: a fraction of a degree is all they lose.
+    EXPECT_LT(radToDeg(greatCircleAngle(latest.station.direction, u)), 0.1);
+    EXPECT_NEAR((latest.position - 2.5 * u).norm(), 0.0, 0.01);
+    EXPECT_FALSE(latest.boardDisagrees());
+    ASSERT_EQ(snapshot.boards.size(), 1u);
+    EXPECT_EQ(snapshot.boards[0].state, BoardState::Connected);
+    EXPECT_EQ(snapshot.boards[0].info->boardId, 3);
+}
+
+TEST(Pipeline, FollowsTheBoardsThresholdAndFlagsDisagreement)
+{
+    Fixture f;
+    const ArrayGeometry &geometry = f.pipeline.estimator(f.slot).settings().geometry;
+    // 25 deg off the axis of pair (1,3) its |dPhi| is about 155 deg.
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(30.0), degToRad(25.0));
+    f.send(rppFrom(geometry, 2, u, 3.0));
+    auto latest = f.state.snapshot(0, 0).neighbours.at(0).latest;
+    EXPECT_EQ(latest.station.maskString(), "111111");
+    f.send(proto::ParamValue{0, 1, "pdoa.threshold_deg", 120.0});
+    f.send(rppFrom(geometry, 2, u, 3.0));
+    latest = f.state.snapshot(0, 0).neighbours.at(0).latest;
+    EXPECT_EQ(latest.station.maskString()[2], '0');
+    EXPECT_TRUE(latest.boardDisagrees()); // the fake board still says 0x3F
+}
+
+TEST(Pipeline, NoRawIqMeansNoStationBearing)
+{
+    Fixture f;
+    proto::RppReport report = rppFrom(f.pipeline.estimator(f.slot).settings().geometry, 1, Eigen::Vector3d::UnitX(), 1.0);
+    for (auto &a : report.antennas)
+        a.i = a.q = 0;
+    f.send(report);
+    const auto latest = f.state.snapshot(0, 0).neighbours.at(0).latest;
+    EXPECT_EQ(latest.station.status, BearingStatus::BadInput);
+    EXPECT_FALSE(latest.hasBearing());
+    EXPECT_TRUE(latest.station.direction.allFinite());
+}
+
+TEST(Pipeline, ARebootEndsTheNeighboursHistory)
+{
+    Fixture f;
+    const ArrayGeometry &geometry = f.pipeline.estimator(f.slot).settings().geometry;
+    for (int i = 0; i < 5; ++i)
+        f.send(rppFrom(geometry, 1, Eigen::Vector3d::UnitX(), 1.0));
+    EXPECT_EQ(f.state.samples(f.slot, 1, 0).size(), 5u);
+    f.link->deliver(rtaBoard(), 0, 10); // sequence and time back
+    EXPECT_EQ(f.state.samples(f.slot, 1, 0).size(), 0u);
+    const auto logs = f.state.snapshot(0, 0).logs;
+    ASSERT_FALSE(logs.empty());
+    EXPECT_TRUE(logs.back().text.contains(QStringLiteral("rebooted")));
+}
+
+TEST(StationState, BuffersAreBoundedByAgeAndCount)
+{
+    StationState::Limits limits;
+    limits.retentionUs = 1'000'000;
+    limits.maxSamplesPerNeighbour = 50;
+    limits.maxLogs = 3;
+    StationState state(limits);
+    for (int i = 0; i < 200; ++i) {
+        NeighbourSample s;
+        s.neighbourId = 1;
+        s.hostTimeUs = i * 10'000; // 100 Hz
+        state.addSample(s);
+        state.addLog({s.hostTimeUs, 0, proto::Severity::Info, QStringLiteral("x")});
+    }
+    EXPECT_EQ(state.samples(0, 1, -1).size(), 50u);
+    EXPECT_EQ(state.snapshot(0, 0).logs.size(), 3u);
+    const auto view = state.snapshot(1'990'000, 100'000).neighbours.at(0);
+    EXPECT_NEAR(view.rateHz, 100.0, 2.0);
+    EXPECT_EQ(view.totalSamples, 200u);
+    EXPECT_EQ(state.samples(0, 1, 1'950'000).size(), 4u);
+}
