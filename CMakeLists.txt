@@ -19,6 +19,12 @@ include(cmake/RelokiTarget.cmake)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts SerialPort Sql Test)
+# No Qt module of VTK: Debian builds VTK's GUISupportQt for Qt 5 only, so
+# scene3d/ hosts VTK in a Qt 6 QOpenGLWidget itself.
+find_package(VTK 9.1 REQUIRED COMPONENTS
+  CommonCore CommonDataModel CommonMath FiltersCore FiltersSources
+  InteractionStyle RenderingAnnotation RenderingCore RenderingFreeType
+  RenderingOpenGL2 RenderingUI)
 
 if(RELOKI_BUILD_TESTS)
   enable_testing()

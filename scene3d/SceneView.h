@@ -1,15 +1,89 @@
 #pragma once
 
-#include <QWidget>
+#include "CameraState.h"
+
+#include <QMetaObject>
+#include <QOpenGLWidget>
+#include <QString>
+
+#include <memory>
 
 namespace reloki {
 
-/// The 3D view of the receiving board's frame (placeholder until the VTK
-/// view lands).
-class SceneView : public QWidget {
+class ArrayGeometry;
+
+/// The camera presets of the View menu.
+enum class ViewPreset {
+    Top,   ///< looking down the z axis, x (forward) pointing up the screen
+    Front, ///< from in front of the board (+x) looking back at it, z up
+    Side,  ///< from the board's right (-y), x (forward) pointing right, z up
+};
+
+/// The 3D view of the receiving board's frame (x forward, y left, z up):
+/// labelled axes, a ground grid in the z = 0 plane, range rings every metre
+/// and the board's antenna array. VTK renders into this QOpenGLWidget
+/// through a vtkGenericOpenGLRenderWindow; this header stays VTK-free.
+///
+/// The array is millimetres across, so it is drawn enlarged about the
+/// board origin by arrayDisplayScale() (a caption in the view says so);
+/// everything else is drawn at true scale.
+///
+/// Mouse: left drag orbits, middle drag (or shift + left) pans, right drag
+/// or the wheel zooms.
+class SceneView : public QOpenGLWidget {
     Q_OBJECT
 public:
+    /// Call before constructing QApplication: VTK needs a 3.2 core-profile
+    /// default surface format, and shared contexts keep a re-parented view
+    /// (e.g. an undocked one) working.
+    static void prepareApplication();
+
+    /// Whether this platform can host the view: not Qt's offscreen platform
+    /// (its QOpenGLWidget support crashes in Qt 6.4) and an OpenGL 3.2
+    /// core context can be created. When not, `reason` says why.
+    static bool isSupported(QString *reason = nullptr);
+
     explicit SceneView(QWidget *parent = nullptr);
+    ~SceneView() override;
+
+    /// Draws this array (antennas, the six pair baselines, ambiguous
+    /// pairs dashed) in place of the previous one.
+    void setArray(const ArrayGeometry &array);
+    /// The enlargement the current array is drawn with (1 before setArray).
+    double arrayDisplayScale() const;
+
+    /// Back to the default perspective view of the whole ring set.
+    void resetView();
+    void setViewPreset(ViewPreset preset);
+
+    CameraState cameraState() const;
+    /// Ignored (returns false) for an invalid state.
+    bool setCameraState(const CameraState &state);
+
+    /// The colours of the background gradient, bottom and top.
+    static QColor backgroundBottomColor();
+    static QColor backgroundTopColor();
+
+protected:
+    void initializeGL() override;
+    void resizeGL(int w, int h) override;
+    void paintGL() override;
+
+    void mousePressEvent(QMouseEvent *event) override;
+    void mouseReleaseEvent(QMouseEvent *event) override;
+    void mouseMoveEvent(QMouseEvent *event) override;
+    void wheelEvent(QWheelEvent *event) override;
+    void enterEvent(QEnterEvent *event) override;
+    void leaveEvent(QEvent *event) override;
+
+private:
+    struct Private;
+
+    void releaseGraphics();
+    void syncSize();
+
+    std::unique_ptr<Private> m_d;
+    QMetaObject::Connection m_contextConnection;
 };
 
 } // namespace reloki

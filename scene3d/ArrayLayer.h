@@ -1,0 +1,56 @@
+#pragma once
+
+// Internal to scene3d (includes VTK): never include from outside scene3d/.
+
+#include <vtkNew.h>
+#include <vtkSmartPointer.h>
+
+#include <vector>
+
+class vtkProp;
+class vtkRenderer;
+class vtkTextActor;
+
+namespace reloki {
+
+class ArrayGeometry;
+
+/// The receiving board's antenna array, enlarged about the board origin so
+/// that a few centimetres of array read at the metre scale of the rings:
+/// a sphere per antenna (labelled A1..A4), a tube per pair baseline, the
+/// ambiguous pairs (longer than lambda / 2) dashed in orange, and a caption
+/// stating the enlargement.
+class ArrayLayer {
+public:
+    /// The enlarged array reaches about this far from the origin.
+    static constexpr double kTargetExtentM = 0.7;
+
+    /// The enlargement for `array`: kTargetExtentM over the largest antenna
+    /// distance from the origin, rounded down to 1, 2 or 5 times a power of
+    /// ten so the caption reads as a round number; never below 1, so a large
+    /// custom array is drawn at true scale.
+    static double displayScaleFor(const ArrayGeometry &array);
+
+    ArrayLayer();
+    ~ArrayLayer();
+    ArrayLayer(const ArrayLayer &) = delete;
+    ArrayLayer &operator=(const ArrayLayer &) = delete;
+
+    void addTo(vtkRenderer *renderer);
+    void setArray(const ArrayGeometry &array);
+    double displayScale() const { return m_scale; }
+    /// Text sizes are given for 96 dpi; scale them by the device pixel ratio.
+    void setFontScale(double scale);
+
+private:
+    void clear();
+
+    vtkRenderer *m_renderer = nullptr;
+    std::vector<vtkSmartPointer<vtkProp>> m_props;
+    std::vector<vtkSmartPointer<vtkTextActor>> m_labels;
+    vtkNew<vtkTextActor> m_caption;
+    double m_scale = 1.0;
+    double m_fontScale = 1.0;
+};
+
+} // namespace reloki
