@@ -1,5 +1,6 @@
 # widgets: Qt Widgets and Qt Charts views and editors; no VTK headers.
 add_library(reloki_widgets STATIC
+  ArrayPairsModel.h ArrayPairsModel.cpp
   ArrayPairsTable.h ArrayPairsTable.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
