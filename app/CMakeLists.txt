@@ -12,12 +12,34 @@ reloki_qt_defaults(reloki)
 target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 
 # ---- reloki-station: the GUI --------------------------------------------
+# The window and option parsing live in a library so tests/gui can build
+# the same MainWindow the program shows.
+add_library(reloki_station_ui STATIC
+  MainWindow.h MainWindow.cpp
+  StationOptions.h StationOptions.cpp
+  ImageStats.h ImageStats.cpp
+)
+add_library(reloki::station_ui ALIAS reloki_station_ui)
+target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reloki_station_ui PUBLIC
+  reloki::model reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+reloki_qt_defaults(reloki_station_ui)
+
 add_executable(reloki-station
   station_main.cpp
 )
 target_link_libraries(reloki-station PRIVATE
-  reloki::model reloki::device reloki::scene3d reloki::widgets
+  reloki::station_ui reloki::model reloki::device reloki::scene3d reloki::widgets
   Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki-station)
+target_compile_definitions(reloki-station PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
+set(station_icons)
+foreach(size 32 48 64 128 256)
+  list(APPEND station_icons ${PROJECT_SOURCE_DIR}/resources/icons/reloki-station-${size}.png)
+endforeach()
+qt_add_resources(reloki-station station_icons
+  PREFIX /reloki
+  BASE ${PROJECT_SOURCE_DIR}/resources
+  FILES ${station_icons})
 
 install(TARGETS reloki reloki-station RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

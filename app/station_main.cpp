@@ -1,10 +1,138 @@
+// reloki-station: the composition root of the GUI.
+
+#include "ArrayGeometry.h"
+#include "Carrier.h"
+#include "ImageStats.h"
+#include "MainWindow.h"
+#include "SceneView.h"
+#include "StationOptions.h"
+
 #include <QApplication>
-#include <QMainWindow>
+#include <QIcon>
+#include <QImage>
+#include <QSettings>
+#include <QTimer>
+
+#include <cstdio>
+
+namespace {
+
+using namespace reloki;
+
+void printError(const QString &message)
+{
+    std::fprintf(stderr, "reloki-station: %s\n", qPrintable(message));
+}
+
+// Exit status of a --screenshot run: 0 saved, 1 not written, 3 saved but the
+// 3D view showed nothing (kept on disk so the failure can be looked at).
+int saveScreenshot(MainWindow &window, const QString &file)
+{
+    int status = 0;
+    if (window.sceneView()) {
+        const ImageStats stats = ImageStats::of(window.grabSceneImage());
+        if (!stats.looksRendered()) {
+            printError(QStringLiteral("the 3D view rendered nothing (%1% of it one colour, %2% foreground, mean "
+                                      "level %3)")
+                           .arg(stats.dominantShare * 100.0, 0, 'f', 1)
+                           .arg(stats.foregroundShare * 100.0, 0, 'f', 2)
+                           .arg(stats.meanLevel, 0, 'f', 0));
+            status = 3;
+        }
+    }
+    const QImage image = window.grabWindowImage();
+    if (image.isNull() || !image.save(file, "PNG")) {
+        printError(QStringLiteral("cannot write screenshot to %1").arg(file));
+        return 1;
+    }
+    return status;
+}
+
+QIcon stationIcon()
+{
+    QIcon icon;
+    for (int size : {32, 48, 64, 128, 256})
+        icon.addFile(QStringLiteral(":/reloki/icons/reloki-station-%1.png").arg(size), QSize(size, size));
+    return icon;
+}
+
+} // namespace
 
 int main(int argc, char **argv)
 {
+    SceneView::prepareApplication();
     QApplication app(argc, argv);
-    QMainWindow window;
+    QCoreApplication::setOrganizationName(QStringLiteral("ReLoki"));
+    QCoreApplication::setApplicationName(QStringLiteral("ReLoki Station"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(RELOKI_VERSION));
+    QGuiApplication::setDesktopFileName(QStringLiteral("reloki-station"));
+    QApplication::setWindowIcon(stationIcon());
+
+    const StationOptions::Parsed parsed = StationOptions::parse(QCoreApplication::arguments());
+    switch (parsed.action) {
+    case StationOptions::Action::ShowHelp:
+    case StationOptions::Action::ShowVersion:
+        std::fputs(qPrintable(parsed.text + QLatin1Char('\n')), stdout);
+        return 0;
+    case StationOptions::Action::Fail:
+        printError(parsed.text);
+        std::fputs("Try 'reloki-station --help'.\n", stderr);
+        return 2;
+    case StationOptions::Action::Run:
+        break;
+    }
+    const StationOptions &options = parsed.options;
+
+    QString placeholderReason;
+    const SceneBackend backend =
+        SceneView::isSupported(&placeholderReason) ? SceneBackend::OpenGl : SceneBackend::Placeholder;
+    if (backend == SceneBackend::Placeholder)
+        printError(QStringLiteral("3D view disabled: %1").arg(placeholderReason));
+
+    MainWindow window(options, backend, placeholderReason);
+
+    // Until a board reports its own array the station shows the paper's RTA
+    // on channel 5, which is also the array of the simulated boards.
+    const auto array = ArrayGeometry::rta(*Carrier::forChannel(5));
+    if (!array) {
+        printError(QStringLiteral("the default array is invalid: %1").arg(QString::fromStdString(array.error())));
+        return 1;
+    }
+    window.setBoardArray(*array, options.simulated()
+                                     ? MainWindow::tr("the simulated boards' array")
+                                     : MainWindow::tr("default array, shown until a board reports its own"));
+
+    // A screenshot run is a scripted one: it starts from the defaults (or
+    // --layout) so its picture does not depend on the last session, and it
+    // leaves the remembered session alone.
+    const bool scripted = !options.screenshotFile.isEmpty();
+    if (!options.layoutFile.isEmpty()) {
+        QString error;
+        if (!window.loadLayoutFile(options.layoutFile, &error)) {
+            printError(error);
+            return 2;
+        }
+    } else if (!scripted) {
+        const QSettings session;
+        QString error;
+        if (session.contains(QStringLiteral("layout/format")) && !window.restoreLayout(session, &error))
+            printError(QStringLiteral("ignoring the remembered layout: %1").arg(error));
+    }
+
     window.show();
-    return app.exec();
+
+    if (options.quitAfterSeconds) {
+        const int delayMs = static_cast<int>(*options.quitAfterSeconds * 1000.0);
+        QTimer::singleShot(delayMs, &window, [&window, &options, scripted] {
+            const int status = scripted ? saveScreenshot(window, options.screenshotFile) : 0;
+            QCoreApplication::exit(status);
+        });
+    }
+
+    const int status = QApplication::exec();
+    if (!scripted) {
+        QSettings session;
+        window.saveLayout(session);
+    }
+    return status;
 }
