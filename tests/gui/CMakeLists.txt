@@ -1,0 +1,66 @@
+# Qt Test executables for widgets/, scene3d/ and the station window.
+#   unit, gui: Qt's offscreen platform; windows take the placeholder scene.
+#   gl:        a real X server with QT_QPA_PLATFORM=xcb; run ctest under
+#              xvfb-run -a -s "-screen 0 1600x1000x24" (VTK needs real GL).
+
+# Settings and runtime files stay in the build tree, never the user's home.
+set(gui_test_home ${CMAKE_CURRENT_BINARY_DIR}/home)
+file(MAKE_DIRECTORY ${gui_test_home}/config ${gui_test_home}/runtime)
+file(CHMOD ${gui_test_home}/runtime DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE)
+
+set(gui_test_env
+  QT_FONT_DPI=96
+  QT_SCALE_FACTOR=1
+  XDG_CONFIG_HOME=${gui_test_home}/config
+  XDG_RUNTIME_DIR=${gui_test_home}/runtime
+  LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:print_suppressions=0)
+
+# Under ASan, Mesa's software driver is preloaded for the gl tests: Mesa
+# dlclose()s it when Qt closes the X display, and LeakSanitizer then reports
+# the driver's still-referenced allocations as leaks from an unknown module
+# that no suppression can name. Kept mapped, they stay reachable.
+set(gl_test_env)
+if(RELOKI_SANITIZE)
+  find_file(RELOKI_MESA_SWRAST swrast_dri.so
+    PATHS /usr/lib/${CMAKE_LIBRARY_ARCHITECTURE}/dri /usr/lib64/dri /usr/lib/dri
+    NO_DEFAULT_PATH)
+  if(RELOKI_MESA_SWRAST)
+    list(APPEND gl_test_env LD_PRELOAD=${RELOKI_MESA_SWRAST} ASAN_OPTIONS=verify_asan_link_order=0)
+  endif()
+endif()
+
+# reloki_gui_test(<name> LABEL <unit|gui|gl> TIMEOUT <s> LIBS <libs...>)
+function(reloki_gui_test name)
+  cmake_parse_arguments(arg "" "LABEL;TIMEOUT" "LIBS" ${ARGN})
+  add_executable(${name} ${name}.cpp)
+  target_link_libraries(${name} PRIVATE Qt6::Test ${arg_LIBS})
+  reloki_qt_defaults(${name})
+  target_compile_definitions(${name} PRIVATE
+    RELOKI_STATION_EXE="$<TARGET_FILE:reloki-station>"
+    RELOKI_VERSION="${PROJECT_VERSION}")
+  add_test(NAME ${name} COMMAND ${name})
+  if(arg_LABEL STREQUAL "gl")
+    set(env QT_QPA_PLATFORM=xcb ${gui_test_env} ${gl_test_env})
+  else()
+    set(env QT_QPA_PLATFORM=offscreen ${gui_test_env})
+  endif()
+  set_tests_properties(${name} PROPERTIES
+    LABELS ${arg_LABEL}
+    TIMEOUT ${arg_TIMEOUT}
+    ENVIRONMENT "${env}")
+endfunction()
+
+reloki_gui_test(test_station_options LABEL unit TIMEOUT 30
+  LIBS reloki::station_ui Qt6::Core)
+reloki_gui_test(test_array_pairs_model LABEL gui TIMEOUT 60
+  LIBS reloki::widgets reloki::model Qt6::Widgets)
+reloki_gui_test(test_main_window LABEL gui TIMEOUT 60
+  LIBS reloki::station_ui Qt6::Widgets)
+reloki_gui_test(test_station_cli LABEL gui TIMEOUT 180
+  LIBS Qt6::Core Qt6::Gui)
+add_dependencies(test_station_cli reloki-station)
+reloki_gui_test(test_scene_view LABEL gl TIMEOUT 180
+  LIBS reloki::station_ui reloki::scene3d Qt6::Widgets Qt6::OpenGLWidgets)
+reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
+  LIBS reloki::station_ui Qt6::Gui)
+add_dependencies(test_station_screenshot reloki-station)

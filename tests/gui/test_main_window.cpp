@@ -1,0 +1,242 @@
+// MainWindow with the placeholder scene (offscreen platform): menus, status,
+// the pairs dock and layout files.
+
+#include "ArrayGeometry.h"
+#include "ArrayPairsModel.h"
+#include "ArrayPairsTable.h"
+#include "CameraState.h"
+#include "Carrier.h"
+#include "MainWindow.h"
+
+#include <QAction>
+#include <QDockWidget>
+#include <QLabel>
+#include <QSettings>
+#include <QTemporaryDir>
+#include <QTest>
+
+using namespace reloki;
+
+Q_DECLARE_METATYPE(Qt::DockWidgetArea)
+
+namespace {
+
+ArrayGeometry rta()
+{
+    auto array = ArrayGeometry::rta(*Carrier::forChannel(5));
+    if (!array)
+        qFatal("rta: %s", array.error().c_str());
+    return *array;
+}
+
+StationOptions withPorts(const QStringList &ports)
+{
+    StationOptions options;
+    options.ports = ports;
+    return options;
+}
+
+} // namespace
+
+class TestMainWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void init();
+    void constructsWithPlaceholder();
+    void saysNoBoardIsConnected();
+    void namesRequestedPortsHonestly();
+    void showsTheArrayInItsDock();
+    void layoutRoundTripsTheDock_data();
+    void layoutRoundTripsTheDock();
+    void layoutKeepsTheCameraWithoutAView();
+    void rejectsBadLayoutFiles_data();
+    void rejectsBadLayoutFiles();
+    void grabsTheWindow();
+
+private:
+    QTemporaryDir m_dir;
+};
+
+void TestMainWindow::init()
+{
+    QVERIFY(m_dir.isValid());
+}
+
+void TestMainWindow::constructsWithPlaceholder()
+{
+    MainWindow window(StationOptions{}, SceneBackend::Placeholder, QStringLiteral("test platform"));
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+
+    QVERIFY(window.sceneView() == nullptr);
+    QCOMPARE(window.centralWidget()->objectName(), QStringLiteral("scenePlaceholder"));
+    auto *placeholder = qobject_cast<QLabel *>(window.centralWidget());
+    QVERIFY(placeholder);
+    QVERIFY(placeholder->text().contains(QStringLiteral("test platform")));
+
+    QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — simulated boards"));
+    for (const char *name : {"resetViewAction", "topViewAction", "frontViewAction", "sideViewAction"}) {
+        auto *action = window.findChild<QAction *>(QLatin1String(name));
+        QVERIFY2(action, name);
+        QVERIFY2(!action->isEnabled(), name);
+    }
+    for (const char *name : {"saveLayoutAction", "loadLayoutAction", "quitAction"}) {
+        auto *action = window.findChild<QAction *>(QLatin1String(name));
+        QVERIFY2(action && action->isEnabled(), name);
+    }
+    QCOMPARE(window.pairsDock()->objectName(), QStringLiteral("arrayPairsDock"));
+    QCOMPARE(window.dockWidgetArea(window.pairsDock()), Qt::RightDockWidgetArea);
+}
+
+void TestMainWindow::saysNoBoardIsConnected()
+{
+    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    QCOMPARE(window.connectionStatusText(),
+             QStringLiteral("No board connected — simulated boards arrive with the simulator"));
+    auto *status = window.findChild<QLabel *>(QStringLiteral("connectionStatus"));
+    QVERIFY(status);
+    QCOMPARE(status->text(), window.connectionStatusText());
+}
+
+void TestMainWindow::namesRequestedPortsHonestly()
+{
+    MainWindow window(withPorts({QStringLiteral("/dev/ttyACM0")}), SceneBackend::Placeholder);
+    QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — /dev/ttyACM0"));
+    const QString status = window.connectionStatusText();
+    QVERIFY2(status.contains(QStringLiteral("/dev/ttyACM0")), qPrintable(status));
+    QVERIFY2(status.contains(QStringLiteral("no board connected")), qPrintable(status));
+    QVERIFY2(status.contains(QStringLiteral("later release")), qPrintable(status));
+
+    StationOptions simulated = withPorts({QStringLiteral("/dev/ttyACM0")});
+    simulated.simulate = true;
+    MainWindow both(simulated, SceneBackend::Placeholder);
+    QCOMPARE(both.windowTitle(), QStringLiteral("ReLoki Station — simulated boards"));
+}
+
+void TestMainWindow::showsTheArrayInItsDock()
+{
+    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    window.setBoardArray(rta(), QStringLiteral("the simulated boards' array"));
+    QCOMPARE(window.pairsTable()->model()->rowCount(), 6);
+    QCOMPARE(window.pairsDock()->widget(), window.pairsTable());
+}
+
+void TestMainWindow::layoutRoundTripsTheDock_data()
+{
+    QTest::addColumn<Qt::DockWidgetArea>("area");
+    QTest::addColumn<bool>("hidden");
+    QTest::addColumn<bool>("floating");
+    QTest::newRow("left") << Qt::LeftDockWidgetArea << false << false;
+    QTest::newRow("bottom") << Qt::BottomDockWidgetArea << false << false;
+    QTest::newRow("hidden on the right") << Qt::RightDockWidgetArea << true << false;
+    QTest::newRow("floating") << Qt::LeftDockWidgetArea << false << true;
+}
+
+void TestMainWindow::layoutRoundTripsTheDock()
+{
+    QFETCH(Qt::DockWidgetArea, area);
+    QFETCH(bool, hidden);
+    QFETCH(bool, floating);
+    const QString path = m_dir.filePath(QStringLiteral("layout-%1.ini").arg(QString::fromLatin1(QTest::currentDataTag())));
+
+    {
+        MainWindow source(StationOptions{}, SceneBackend::Placeholder);
+        source.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&source));
+        source.addDockWidget(area, source.pairsDock());
+        source.pairsDock()->setFloating(floating);
+        source.pairsDock()->setVisible(!hidden);
+        QString error;
+        QVERIFY2(source.saveLayoutFile(path, &error), qPrintable(error));
+    }
+
+    MainWindow target(StationOptions{}, SceneBackend::Placeholder);
+    target.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&target));
+    QCOMPARE(target.dockWidgetArea(target.pairsDock()), Qt::RightDockWidgetArea);
+    QVERIFY(!target.pairsDock()->isHidden());
+
+    QString error;
+    QVERIFY2(target.loadLayoutFile(path, &error), qPrintable(error));
+    QCOMPARE(target.pairsDock()->isHidden(), hidden);
+    QCOMPARE(target.pairsDock()->isFloating(), floating);
+    if (!floating)
+        QCOMPARE(target.dockWidgetArea(target.pairsDock()), area);
+}
+
+void TestMainWindow::layoutKeepsTheCameraWithoutAView()
+{
+    CameraState camera;
+    camera.position = {-3.0, -4.0, 5.0};
+    camera.focalPoint = {1.0, 0.5, 0.0};
+    camera.viewUp = {0.0, 0.0, 1.0};
+    camera.viewAngleDeg = 35.0;
+    const QString in = m_dir.filePath(QStringLiteral("with-camera.ini"));
+    {
+        MainWindow source(StationOptions{}, SceneBackend::Placeholder);
+        QSettings settings(in, QSettings::IniFormat);
+        source.saveLayout(settings);
+        settings.setValue(QStringLiteral("scene/camera"), camera.toByteArray());
+    }
+
+    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    QString error;
+    QVERIFY2(window.loadLayoutFile(in, &error), qPrintable(error));
+    const QString out = m_dir.filePath(QStringLiteral("saved-again.ini"));
+    QVERIFY2(window.saveLayoutFile(out, &error), qPrintable(error));
+
+    const QSettings saved(out, QSettings::IniFormat);
+    const auto kept = CameraState::fromByteArray(saved.value(QStringLiteral("scene/camera")).toByteArray());
+    QVERIFY(kept);
+    QCOMPARE(*kept, camera);
+}
+
+void TestMainWindow::rejectsBadLayoutFiles_data()
+{
+    QTest::addColumn<QString>("content");
+    QTest::addColumn<QString>("messagePart");
+    QTest::newRow("not a layout") << QStringLiteral("[other]\nkey=1\n") << QStringLiteral("no station layout");
+    QTest::newRow("future format") << QStringLiteral("[layout]\nformat=99\n") << QStringLiteral("format 99");
+    QTest::newRow("bad panel state") << QStringLiteral("[layout]\nformat=1\n[window]\nstate=@ByteArray(garbage)\n")
+                                     << QStringLiteral("panel layout");
+    QTest::newRow("bad camera") << QStringLiteral("[layout]\nformat=1\n[scene]\ncamera=@ByteArray(xyz)\n")
+                                << QStringLiteral("camera");
+}
+
+void TestMainWindow::rejectsBadLayoutFiles()
+{
+    QFETCH(QString, content);
+    QFETCH(QString, messagePart);
+    const QString path = m_dir.filePath(QStringLiteral("bad.ini"));
+    QFile file(path);
+    QVERIFY(file.open(QIODevice::WriteOnly | QIODevice::Truncate));
+    file.write(content.toUtf8());
+    file.close();
+
+    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    window.addDockWidget(Qt::LeftDockWidgetArea, window.pairsDock());
+    QString error;
+    QVERIFY(!window.loadLayoutFile(path, &error));
+    QVERIFY2(error.contains(messagePart), qPrintable(error));
+    QVERIFY2(error.contains(path), qPrintable(error));
+    // Nothing was applied.
+    QCOMPARE(window.dockWidgetArea(window.pairsDock()), Qt::LeftDockWidgetArea);
+
+    QVERIFY(!window.loadLayoutFile(m_dir.filePath(QStringLiteral("missing.ini")), &error));
+    QVERIFY2(error.contains(QStringLiteral("does not exist")), qPrintable(error));
+}
+
+void TestMainWindow::grabsTheWindow()
+{
+    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    window.setBoardArray(rta(), QString());
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    const QImage image = window.grabWindowImage();
+    QVERIFY(!image.isNull());
+    QCOMPARE(image.size(), window.size() * window.devicePixelRatio());
+    QVERIFY(window.grabSceneImage().isNull());
+}
+
+QTEST_MAIN(TestMainWindow)
+#include "test_main_window.moc"

@@ -1,0 +1,294 @@
+// SceneView on a real X server (label gl): it renders, presets and arrays
+// change the picture, the camera round-trips, the mouse moves the camera,
+// and a view that changes its GL context (undocking) keeps rendering.
+
+#include "ArrayGeometry.h"
+#include "CameraState.h"
+#include "Carrier.h"
+#include "ImageStats.h"
+#include "MainWindow.h"
+#include "SceneView.h"
+
+#include <QApplication>
+#include <QDir>
+#include <QDockWidget>
+#include <QMainWindow>
+#include <QTest>
+#include <QWheelEvent>
+
+#include <cmath>
+#include <cstdlib>
+#include <memory>
+
+using namespace reloki;
+
+namespace {
+
+ArrayGeometry rta()
+{
+    auto array = ArrayGeometry::rta(*Carrier::forChannel(5));
+    if (!array)
+        qFatal("rta: %s", array.error().c_str());
+    return *array;
+}
+
+ArrayGeometry orthogonal()
+{
+    auto array = ArrayGeometry::orthogonal(*Carrier::forChannel(5));
+    if (!array)
+        qFatal("orthogonal: %s", array.error().c_str());
+    return *array;
+}
+
+// Share of pixels that differ clearly between two same-sized images.
+double differenceShare(const QImage &a, const QImage &b)
+{
+    if (a.size() != b.size() || a.isNull())
+        return 1.0;
+    const QImage x = a.convertToFormat(QImage::Format_RGB32);
+    const QImage y = b.convertToFormat(QImage::Format_RGB32);
+    long differing = 0;
+    for (int row = 0; row < x.height(); ++row) {
+        const auto *p = reinterpret_cast<const QRgb *>(x.constScanLine(row));
+        const auto *q = reinterpret_cast<const QRgb *>(y.constScanLine(row));
+        for (int col = 0; col < x.width(); ++col) {
+            const int d = std::abs(qRed(p[col]) - qRed(q[col])) + std::abs(qGreen(p[col]) - qGreen(q[col])) +
+                          std::abs(qBlue(p[col]) - qBlue(q[col]));
+            if (d > 30)
+                ++differing;
+        }
+    }
+    return double(differing) / (double(x.width()) * x.height());
+}
+
+double distance(const CameraState &state)
+{
+    double sum = 0.0;
+    for (int i = 0; i < 3; ++i)
+        sum += (state.position[i] - state.focalPoint[i]) * (state.position[i] - state.focalPoint[i]);
+    return std::sqrt(sum);
+}
+
+QString describe(const ImageStats &stats)
+{
+    return QStringLiteral("dominant %1%, foreground %2%, mean level %3")
+        .arg(stats.dominantShare * 100.0, 0, 'f', 1)
+        .arg(stats.foregroundShare * 100.0, 0, 'f', 2)
+        .arg(stats.meanLevel, 0, 'f', 1);
+}
+
+// Saves the frame next to the test when RELOKI_TEST_IMAGES names a folder,
+// so a failure can be looked at.
+void keep(const QImage &image, const QString &name)
+{
+    const QString dir = qEnvironmentVariable("RELOKI_TEST_IMAGES");
+    if (!dir.isEmpty())
+        image.save(QDir(dir).filePath(name + QStringLiteral(".png")));
+}
+
+} // namespace
+
+class TestSceneView : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void cleanupTestCase();
+    void rendersMoreThanTheBackground();
+    void backgroundIsTheDarkGreyGradient();
+    void presetsChangeTheImage();
+    void cameraStateRoundTrips();
+    void rejectsAnInvalidCamera();
+    void drawsTheArrayItIsGiven();
+    void mouseDragOrbitsAndWheelZooms();
+    void keepsRenderingAfterUndocking();
+
+private:
+    SceneView *view() const { return m_window->sceneView(); }
+
+    std::unique_ptr<MainWindow> m_window;
+};
+
+void TestSceneView::initTestCase()
+{
+    QString reason;
+    QVERIFY2(SceneView::isSupported(&reason), qPrintable(reason));
+    m_window = std::make_unique<MainWindow>(StationOptions{}, SceneBackend::OpenGl);
+    m_window->setBoardArray(rta(), QStringLiteral("test"));
+    m_window->resize(1200, 800);
+    m_window->show();
+    QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
+    QVERIFY(view());
+}
+
+void TestSceneView::cleanupTestCase()
+{
+    m_window.reset();
+}
+
+void TestSceneView::rendersMoreThanTheBackground()
+{
+    view()->resetView();
+    const QImage image = view()->grabFramebuffer();
+    keep(image, QStringLiteral("default"));
+    QVERIFY(!image.isNull());
+    QCOMPARE(image.size(), view()->size() * view()->devicePixelRatio());
+    const ImageStats stats = ImageStats::of(image);
+    // Grid, rings, axes, labels and the array: well above 2% of the view.
+    QVERIFY2(stats.looksRendered(0.02), qPrintable(describe(stats)));
+}
+
+void TestSceneView::backgroundIsTheDarkGreyGradient()
+{
+    view()->setViewPreset(ViewPreset::Front);
+    const QImage image = view()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    // Seen edge-on the ground is a line across the middle: the top and
+    // bottom rows are background, lighter at the top, and not black.
+    const QColor top = image.pixelColor(image.width() - 3, 2);
+    const QColor bottom = image.pixelColor(image.width() - 3, image.height() - 3);
+    QVERIFY2(bottom.lightness() > 15, qPrintable(bottom.name()));
+    QVERIFY2(top.lightness() > bottom.lightness() + 20, qPrintable(top.name() + QLatin1Char(' ') + bottom.name()));
+    const QColor expectedTop = SceneView::backgroundTopColor();
+    QVERIFY2(std::abs(top.red() - expectedTop.red()) < 12 && std::abs(top.blue() - expectedTop.blue()) < 12,
+             qPrintable(top.name() + QLatin1String(" vs ") + expectedTop.name()));
+}
+
+void TestSceneView::presetsChangeTheImage()
+{
+    view()->resetView();
+    const QImage perspective = view()->grabFramebuffer();
+    view()->setViewPreset(ViewPreset::Top);
+    const QImage top = view()->grabFramebuffer();
+    view()->setViewPreset(ViewPreset::Front);
+    const QImage front = view()->grabFramebuffer();
+    view()->setViewPreset(ViewPreset::Side);
+    const QImage side = view()->grabFramebuffer();
+    keep(top, QStringLiteral("top"));
+    keep(front, QStringLiteral("front"));
+    keep(side, QStringLiteral("side"));
+
+    for (const QImage *image : {&top, &front, &side}) {
+        const ImageStats stats = ImageStats::of(*image);
+        QVERIFY2(stats.looksRendered(0.005), qPrintable(describe(stats)));
+    }
+    QVERIFY(differenceShare(perspective, top) > 0.02);
+    QVERIFY(differenceShare(top, front) > 0.02);
+    QVERIFY(differenceShare(front, side) > 0.005);
+
+    // A preset is a fixed camera: asking again gives the same picture.
+    view()->setViewPreset(ViewPreset::Top);
+    QVERIFY(differenceShare(top, view()->grabFramebuffer()) < 0.001);
+}
+
+void TestSceneView::cameraStateRoundTrips()
+{
+    view()->setViewPreset(ViewPreset::Side);
+    const CameraState side = view()->cameraState();
+    QVERIFY(side.isValid());
+    const QImage expected = view()->grabFramebuffer();
+
+    view()->resetView();
+    QVERIFY(!(view()->cameraState() == side));
+    const auto restored = CameraState::fromByteArray(side.toByteArray());
+    QVERIFY(restored);
+    QVERIFY(view()->setCameraState(*restored));
+    QVERIFY(differenceShare(expected, view()->grabFramebuffer()) < 0.001);
+}
+
+void TestSceneView::rejectsAnInvalidCamera()
+{
+    view()->resetView();
+    const CameraState before = view()->cameraState();
+    CameraState bad = before;
+    bad.position = bad.focalPoint;
+    QVERIFY(!view()->setCameraState(bad));
+    bad = before;
+    bad.viewAngleDeg = std::nan("");
+    QVERIFY(!view()->setCameraState(bad));
+    QCOMPARE(view()->cameraState(), before);
+}
+
+void TestSceneView::drawsTheArrayItIsGiven()
+{
+    view()->resetView();
+    QCOMPARE(view()->arrayDisplayScale(), 50.0);
+    const QImage withRta = view()->grabFramebuffer();
+    view()->setArray(orthogonal());
+    QCOMPARE(view()->arrayDisplayScale(), 20.0);
+    const QImage withOrthogonal = view()->grabFramebuffer();
+    keep(withOrthogonal, QStringLiteral("orthogonal"));
+    QVERIFY(differenceShare(withRta, withOrthogonal) > 0.002);
+
+    // The orthogonal array's three ambiguous baselines are drawn orange.
+    const QImage rgb = withOrthogonal.convertToFormat(QImage::Format_RGB32);
+    int orange = 0;
+    for (int y = 0; y < rgb.height(); ++y) {
+        for (int x = 0; x < rgb.width(); ++x) {
+            const QColor c = rgb.pixelColor(x, y);
+            if (c.red() > 170 && c.green() > 60 && c.green() < 150 && c.blue() < 70)
+                ++orange;
+        }
+    }
+    QVERIFY2(orange > 100, qPrintable(QString::number(orange)));
+
+    view()->setArray(rta());
+    QVERIFY(differenceShare(withRta, view()->grabFramebuffer()) < 0.001);
+}
+
+void TestSceneView::mouseDragOrbitsAndWheelZooms()
+{
+    view()->resetView();
+    const CameraState before = view()->cameraState();
+    const QPoint centre = view()->rect().center();
+    QTest::mousePress(view(), Qt::LeftButton, Qt::NoModifier, centre);
+    for (int step = 1; step <= 10; ++step)
+        QTest::mouseMove(view(), centre + QPoint(12 * step, 4 * step));
+    QTest::mouseRelease(view(), Qt::LeftButton, Qt::NoModifier, centre + QPoint(120, 40));
+    const CameraState orbited = view()->cameraState();
+    QVERIFY(!(orbited == before));
+    // Orbiting keeps the distance to the focal point.
+    QVERIFY(std::abs(distance(orbited) - distance(before)) < 1e-6 * distance(before));
+
+    QWheelEvent wheel(QPointF(centre), view()->mapToGlobal(QPointF(centre)), QPoint(), QPoint(0, 120), Qt::NoButton,
+                      Qt::NoModifier, Qt::NoScrollPhase, false);
+    QApplication::sendEvent(view(), &wheel);
+    QVERIFY(distance(view()->cameraState()) < distance(orbited));
+}
+
+void TestSceneView::keepsRenderingAfterUndocking()
+{
+    // A dock that floats moves its GL widget to a new top-level window and
+    // so to a new context: the view must release and rebuild its resources.
+    QMainWindow host;
+    auto *dock = new QDockWidget(QStringLiteral("3D"), &host);
+    auto *docked = new SceneView(dock);
+    docked->setArray(rta());
+    dock->setWidget(docked);
+    host.setCentralWidget(new QWidget(&host));
+    host.addDockWidget(Qt::LeftDockWidgetArea, dock);
+    host.resize(900, 600);
+    host.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&host));
+    QVERIFY(ImageStats::of(docked->grabFramebuffer()).looksRendered(0.01));
+
+    dock->setFloating(true);
+    dock->resize(500, 400);
+    QVERIFY(QTest::qWaitForWindowExposed(dock));
+    const QImage floating = docked->grabFramebuffer();
+    keep(floating, QStringLiteral("floating"));
+    const ImageStats stats = ImageStats::of(floating);
+    QVERIFY2(stats.looksRendered(0.01), qPrintable(describe(stats)));
+
+    dock->setFloating(false);
+    QTest::qWait(50);
+    QVERIFY(ImageStats::of(docked->grabFramebuffer()).looksRendered(0.01));
+}
+
+int main(int argc, char **argv)
+{
+    SceneView::prepareApplication();
+    QApplication app(argc, argv);
+    TestSceneView test;
+    return QTest::qExec(&test, argc, argv);
+}
+
+#include "test_scene_view.moc"
