@@ -28,25 +28,40 @@ struct DirectionalEffect {
 /// The repeatable direction-dependent distortion of one board: the
 /// paper's error regions (electronics below, antenna null above, the A4
 /// ground plane near azimuth -30 and +60 at elevation -15..-45) plus a
-/// weak ripple everywhere. Each region has a smooth weight on the sphere
-/// and, per antenna, a low-order polynomial in the direction with
-/// coefficients drawn once from the seed.
+/// weak ripple everywhere. Each region has a smooth weight on the sphere.
+/// Inside it the wave front is bent: the phases are those of a direction
+/// turned by up to the region's warp angle (about a smoothly varying axis),
+/// which is what a strong reflection off the board does and what sets the
+/// size of the bearing error; on top of that each antenna gets its own
+/// residual, a low-order polynomial in the direction. All coefficients are
+/// drawn once from the seed.
 class DistortionField {
 public:
     /// The field of one board: the regions are those of the board design,
     /// the coefficients differ from board to board.
     DistortionField(std::uint64_t seed, std::uint16_t boardId);
 
-    DirectionalEffect at(const Eigen::Vector3d &unit) const;
+    /// The effect on an array with antennas at `positionsM` (board frame)
+    /// and wave number `k` for a wave from direction `unit`.
+    DirectionalEffect at(const Eigen::Vector3d &unit, const std::array<Eigen::Vector3d, kAntennaCount> &positionsM,
+                         double k) const;
 
     /// One region, exposed for the documentation and the tests.
     struct Region {
         std::string name;
-        enum class Shape { CapBelow, CapAbove, Lobe } shape = Shape::Lobe;
-        double edge0 = 0.0; ///< caps: sin(elevation) where the weight starts
-        double edge1 = 0.0; ///< caps: sin(elevation) where it reaches 1
-        Eigen::Vector3d centre = Eigen::Vector3d::UnitX(); ///< lobes
+        enum class Shape { Everywhere, CapBelow, CapAbove, Patch, Lobe } shape = Shape::Lobe;
+        /// Caps: sin(elevation) where the weight starts and where it
+        /// reaches 1. Patches: the cosine of the angle from the centre.
+        double edge0 = 0.0;
+        double edge1 = 0.0;
+        Eigen::Vector3d centre = Eigen::Vector3d::UnitX(); ///< patches and lobes
         double kappa = 1.0; ///< lobes: weight exp(kappa (c.u - 1))
+        /// Largest turn of the apparent direction (radians), at full weight.
+        double warpRad = 0.0;
+        /// The turn is about normalize(warpAxis x u), by an angle that
+        /// varies as 0.75 + 0.25 warpModulation.u over the region.
+        Eigen::Vector3d warpAxis = Eigen::Vector3d::UnitX();
+        Eigen::Vector3d warpModulation = Eigen::Vector3d::Zero();
         /// Per antenna: c0 + c1 ux + c2 uy + c3 uz + c4 (ux^2 - uy^2) + c5 2 ux uy.
         std::array<std::array<double, 6>, kAntennaCount> coefficients{};
         double noiseRad = 0.0;

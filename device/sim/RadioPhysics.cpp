@@ -123,8 +123,8 @@ RppMeasurement RadioPhysics::measure(const RelativeGeometry &geometry, const Rec
                                        : RppOutcome::FailedBearing;
     }
 
-    const DirectionalEffect effect = m_distortion.at(u);
     const double k = settings.carrier.wavenumber();
+    const DirectionalEffect effect = m_distortion.at(u, m_positions, k);
     const std::array<double, kAntennaCount> offsets = antennaPhaseOffsetsRad(settings.carrier);
     const double theta = rng.uniform(-kPi, kPi); // the shared clock's phase this frame
     const double rxCommon = meanRxPowerDbm(geometry.rangeM) + antennaGainDb(u) - effect.lossDb +

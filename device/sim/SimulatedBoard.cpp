@@ -165,6 +165,7 @@ void SimulatedBoard::finishBoot()
     m_neighbours.clear();
     m_cirRequest.reset();
     m_sweepDoneLogged = false;
+    m_announcedCell.reset();
     m_timeoutWarned = false;
     m_world.setSilent(m_id, false);
 
@@ -338,7 +339,9 @@ void SimulatedBoard::handleEvent(const RppEvent &event)
     if (event.senderId == m_id)
         return; // our own RPP: the others measure us
 
-    if (event.cell && event.firstOfCell && m_id == m_scenario.listenerBoard()) {
+    // Announce each cell before its first reading, again after a reset.
+    if (event.cell && m_id == m_scenario.listenerBoard() && m_announcedCell != event.cell->index) {
+        m_announcedCell = event.cell->index;
         proto::CellMarker marker;
         marker.cellIndex = event.cell->index;
         marker.trueRangeM = static_cast<float>(event.cell->rangeM);

@@ -127,6 +127,7 @@ private:
     std::uint64_t m_backoffsAtBoot = 0;
     std::map<std::uint16_t, Neighbour> m_neighbours;
     std::optional<proto::CirRequest> m_cirRequest;
+    std::optional<std::uint32_t> m_announcedCell;
     bool m_timeoutWarned = false;
     bool m_rebootRequested = false;
     bool m_sweepDoneLogged = false;
