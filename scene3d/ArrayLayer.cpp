@@ -192,16 +192,16 @@ void ArrayLayer::setArray(const ArrayGeometry &array)
     m_caption->SetInput(caption.c_str());
     m_caption->SetVisibility(true);
 
-    setFontScale(m_fontScale);
+    setPixelScale(m_pixelScale);
     if (m_renderer) {
         for (const auto &prop : m_props)
             m_renderer->AddViewProp(prop);
     }
 }
 
-void ArrayLayer::setFontScale(double scale)
+void ArrayLayer::setPixelScale(double scale)
 {
-    m_fontScale = scale;
+    m_pixelScale = scale;
     for (const auto &label : m_labels)
         label->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kLabelFontPx * scale)));
     m_caption->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kCaptionFontPx * scale)));

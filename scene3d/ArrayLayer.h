@@ -40,7 +40,7 @@ public:
     void setArray(const ArrayGeometry &array);
     double displayScale() const { return m_scale; }
     /// Text sizes are given for 96 dpi; scale them by the device pixel ratio.
-    void setFontScale(double scale);
+    void setPixelScale(double scale);
 
 private:
     void clear();
@@ -50,7 +50,7 @@ private:
     std::vector<vtkSmartPointer<vtkTextActor>> m_labels;
     vtkNew<vtkTextActor> m_caption;
     double m_scale = 1.0;
-    double m_fontScale = 1.0;
+    double m_pixelScale = 1.0;
 };
 
 } // namespace reloki

@@ -32,6 +32,8 @@ constexpr double kRingLabelAzimuthRad = -35.0 * std::numbers::pi / 180.0;
 constexpr int kRingLabelFontPx = 13;
 constexpr int kAxisLabelFontPx = 17;
 constexpr int kCaptionFontPx = 13;
+constexpr double kGridLineWidthPx = 1.0;
+constexpr double kRingLineWidthPx = 2.0;
 
 vtkSmartPointer<vtkPolyData> gridLines()
 {
@@ -117,7 +119,6 @@ BoardFrameLayer::BoardFrameLayer()
     ringMapper->SetInputData(ringLines());
     m_rings->SetMapper(ringMapper);
     m_rings->GetProperty()->SetColor(0.45, 0.68, 0.80);
-    m_rings->GetProperty()->SetLineWidth(2.0f);
     m_rings->GetProperty()->SetLighting(false);
     m_rings->PickableOff();
 
@@ -156,7 +157,7 @@ BoardFrameLayer::BoardFrameLayer()
     caption->SetColor(0.85, 0.87, 0.90);
     caption->SetVerticalJustificationToTop();
 
-    setFontScale(1.0);
+    setPixelScale(1.0);
 }
 
 BoardFrameLayer::~BoardFrameLayer() = default;
@@ -171,7 +172,7 @@ void BoardFrameLayer::addTo(vtkRenderer *renderer)
     renderer->AddActor2D(m_caption);
 }
 
-void BoardFrameLayer::setFontScale(double scale)
+void BoardFrameLayer::setPixelScale(double scale)
 {
     const auto px = [scale](int size) { return static_cast<int>(std::lround(size * scale)); };
     for (const auto &label : m_ringLabels)
@@ -180,6 +181,8 @@ void BoardFrameLayer::setFontScale(double scale)
          {m_axes->GetXAxisCaptionActor2D(), m_axes->GetYAxisCaptionActor2D(), m_axes->GetZAxisCaptionActor2D()})
         caption->GetCaptionTextProperty()->SetFontSize(px(kAxisLabelFontPx));
     m_caption->GetTextProperty()->SetFontSize(px(kCaptionFontPx));
+    m_grid->GetProperty()->SetLineWidth(float(kGridLineWidthPx * scale));
+    m_rings->GetProperty()->SetLineWidth(float(kRingLineWidthPx * scale));
 }
 
 } // namespace reloki

@@ -33,8 +33,9 @@ public:
     BoardFrameLayer &operator=(const BoardFrameLayer &) = delete;
 
     void addTo(vtkRenderer *renderer);
-    /// Text sizes are given for 96 dpi; scale them by the device pixel ratio.
-    void setFontScale(double scale);
+    /// Text sizes and line widths are given for 96 dpi; scale them by the
+    /// device pixel ratio.
+    void setPixelScale(double scale);
 
 private:
     vtkNew<vtkActor> m_grid;

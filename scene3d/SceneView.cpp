@@ -77,7 +77,7 @@ struct SceneView::Private {
     BoardFrameLayer frame;
     ArrayLayer array;
     bool glReady = false;
-    double fontScale = 0.0;
+    double pixelScale = 0.0;
 };
 
 SceneView::Private::Private(SceneView *owner) : view(owner)
@@ -354,10 +354,10 @@ void SceneView::syncSize()
         m_d->window->SetSize(w, h);
         m_d->interactor->UpdateSize(w, h);
     }
-    if (dpr != m_d->fontScale) {
-        m_d->fontScale = dpr;
-        m_d->frame.setFontScale(dpr);
-        m_d->array.setFontScale(dpr);
+    if (dpr != m_d->pixelScale) {
+        m_d->pixelScale = dpr;
+        m_d->frame.setPixelScale(dpr);
+        m_d->array.setPixelScale(dpr);
     }
 }
 
