@@ -78,10 +78,12 @@ MainWindow::MainWindow(const StationOptions &options, SceneBackend backend, cons
     if (m_options.ports.isEmpty()) {
         m_connectionStatus->setText(tr("No board connected — simulated boards arrive with the simulator"));
     } else {
+        const QString ports = m_options.ports.join(QStringLiteral(", "));
         m_connectionStatus->setText(
-            tr("%n port(s) requested (%1) — no board connected: the serial link arrives in a later release", nullptr,
-               int(m_options.ports.size()))
-                .arg(m_options.ports.join(QStringLiteral(", "))));
+            (m_options.ports.size() == 1
+                 ? tr("Port %1 requested — no board connected: the serial link arrives in a later release")
+                 : tr("Ports %1 requested — no board connected: the serial link arrives in a later release"))
+                .arg(ports));
     }
     // A permanent widget, so menu status tips never hide it.
     statusBar()->addWidget(m_connectionStatus, 1);

@@ -104,6 +104,7 @@ void TestMainWindow::namesRequestedPortsHonestly()
     QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — /dev/ttyACM0"));
     const QString status = window.connectionStatusText();
     QVERIFY2(status.contains(QStringLiteral("/dev/ttyACM0")), qPrintable(status));
+    QVERIFY2(status.startsWith(QStringLiteral("Port /dev/ttyACM0 requested")), qPrintable(status));
     QVERIFY2(status.contains(QStringLiteral("no board connected")), qPrintable(status));
     QVERIFY2(status.contains(QStringLiteral("later release")), qPrintable(status));
 
