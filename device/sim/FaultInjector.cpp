@@ -59,11 +59,11 @@ FaultInjector::FaultInjector(const FaultConfig &config, std::uint64_t seed)
 {
     if (m_config.bitflipRate > 0.0)
         m_bitsUntilFlip = drawFlipGap();
+    m_nextBurstBytes = static_cast<std::size_t>(m_rng.integer(1, 2 * kMeanBurstBytes - 1));
 }
 
-void FaultInjector::appendGarbageBurst(std::vector<std::uint8_t> &out)
+void FaultInjector::appendGarbageBurst(std::vector<std::uint8_t> &out, std::size_t length)
 {
-    const auto length = static_cast<std::size_t>(m_rng.integer(1, 2 * kMeanBurstBytes - 1));
     const std::size_t start = out.size();
     for (std::size_t i = 0; i < length; ++i)
         out.push_back(static_cast<std::uint8_t>(m_rng.next()));
@@ -121,14 +121,17 @@ void FaultInjector::process(std::span<const std::uint8_t> frames, std::vector<st
         pos += length;
         ++m_counters.framesIn;
 
-        // Bursts before this frame: on average garbagePerByte garbage bytes
-        // for each frame byte, so garbage makes garbageRate of the output.
-        const double bursts = garbagePerByte * static_cast<double>(frame.size()) / kMeanBurstBytes;
-        int count = static_cast<int>(std::floor(bursts));
-        if (m_rng.chance(bursts - count))
-            ++count;
-        for (int i = 0; i < count; ++i)
-            appendGarbageBurst(out);
+        // Garbage accrues with the frame bytes (garbagePerByte each, so that
+        // garbage makes garbageRate of the output); a burst of random length
+        // goes in between frames once enough has accrued.
+        if (garbagePerByte > 0.0) {
+            m_garbageCredit += garbagePerByte * static_cast<double>(frame.size());
+            while (m_garbageCredit >= static_cast<double>(m_nextBurstBytes)) {
+                m_garbageCredit -= static_cast<double>(m_nextBurstBytes);
+                appendGarbageBurst(out, m_nextBurstBytes);
+                m_nextBurstBytes = static_cast<std::size_t>(m_rng.integer(1, 2 * kMeanBurstBytes - 1));
+            }
+        }
 
         if (m_config.dropRate > 0.0 && m_rng.chance(m_config.dropRate)) {
             ++m_counters.framesDropped;

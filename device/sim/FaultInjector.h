@@ -65,7 +65,7 @@ public:
     static constexpr int kMeanBurstBytes = 24;
 
 private:
-    void appendGarbageBurst(std::vector<std::uint8_t> &out);
+    void appendGarbageBurst(std::vector<std::uint8_t> &out, std::size_t length);
     void flipBits(std::vector<std::uint8_t> &out, std::size_t from);
     std::uint64_t drawFlipGap();
 
@@ -74,6 +74,8 @@ private:
     FaultCounters m_counters;
     std::uint64_t m_rebootCheckedUs = 0;
     std::uint64_t m_bitsUntilFlip = 0;
+    double m_garbageCredit = 0.0;
+    std::size_t m_nextBurstBytes = 1;
 };
 
 } // namespace reloki::sim
