@@ -391,3 +391,99 @@ std::optional<Message> decodePayload(std::uint8_t type, std::span<const std::uin
 }
 
 } // namespace reloki::proto
+
+namespace reloki::proto {
+
+namespace {
+
+std::string number(double v)
+{
+    char text[32];
+    std::snprintf(text, sizeof text, "%.4g", v);
+    return text;
+}
+
+std::string valueText(const ParamWireValue &value)
+{
+    if (const auto *i = std::get_if<std::int32_t>(&value))
+        return std::to_string(*i);
+    if (const auto *d = std::get_if<double>(&value))
+        return number(*d);
+    return std::get<bool>(value) ? "true" : "false";
+}
+
+struct Describer {
+    std::string operator()(const BoardInfo &m) const
+    {
+        return "board_info id=" + std::to_string(m.boardId) + " serial=" + m.usbSerial + " firmware=" +
+               std::to_string(m.firmwareVersion[0]) + "." + std::to_string(m.firmwareVersion[1]) + "." +
+               std::to_string(m.firmwareVersion[2]) + " protocol=" + protocolVersionText(m.protocolVersion) +
+               " array=" + std::to_string(static_cast<int>(m.arrayKind)) + " channel=" + std::to_string(m.channel);
+    }
+    std::string operator()(const RppReport &m) const
+    {
+        std::string text = "rpp_report source=" + std::to_string(m.sourceId) + " seq=" + std::to_string(m.rppSeq) +
+                           " range=" + number(m.rangeM) + " m twr=" + (m.twrOk ? "ok" : "failed") + " iq=";
+        for (const AntennaSample &a : m.antennas)
+            text += "(" + std::to_string(a.i) + "," + std::to_string(a.q) + ")";
+        text += " board_status=" + std::to_string(static_cast<int>(m.boardStatus)) + " board_mask=" +
+                std::to_string(m.boardMask) + " az=" + number(m.boardAzimuthRad) + " el=" + number(m.boardElevationRad);
+        return text;
+    }
+    std::string operator()(const AppMessage &m) const
+    {
+        return "app_message source=" + std::to_string(m.sourceId) + " id=" + std::to_string(m.messageId) +
+               " packets=" + std::to_string(m.packetCount) + " bytes=" + std::to_string(m.data.size());
+    }
+    std::string operator()(const Health &m) const
+    {
+        return "health uptime=" + std::to_string(m.uptimeS) + " s attempts=" + std::to_string(m.rppAttempts) +
+               " fail init/data/ranging/bearing=" + std::to_string(m.failuresInit) + "/" + std::to_string(m.failuresData) +
+               "/" + std::to_string(m.failuresRanging) + "/" + std::to_string(m.failuresBearing) +
+               " backoffs=" + std::to_string(m.csmaBackoffs) + " queue=" + std::to_string(m.queueDepth);
+    }
+    std::string operator()(const LogLine &m) const
+    {
+        return "log_line severity=" + std::to_string(static_cast<int>(m.severity)) + " " + m.text;
+    }
+    std::string operator()(const BoardInfoRequest &) const { return "board_info_request"; }
+    std::string operator()(const ParamListRequest &) const { return "param_list_request"; }
+    std::string operator()(const ParamGet &m) const { return "param_get " + m.name; }
+    std::string operator()(const ParamSet &m) const { return "param_set " + m.name + "=" + valueText(m.value); }
+    std::string operator()(const ParamValue &m) const
+    {
+        return "param_value " + std::to_string(m.index + 1) + "/" + std::to_string(m.count) + " " + m.name + "=" +
+               valueText(m.value);
+    }
+    std::string operator()(const ParamSave &) const { return "param_save"; }
+    std::string operator()(const ParamReset &) const { return "param_reset"; }
+    std::string operator()(const Reboot &) const { return "reboot"; }
+    std::string operator()(const Ack &m) const
+    {
+        return "ack request=" + std::string(messageTypeName(m.requestType)) + " seq=" + std::to_string(m.requestSeq) +
+               " " + std::string(ackCodeName(m.code)) + (m.detail.empty() ? "" : ": " + m.detail);
+    }
+    std::string operator()(const CirRequest &m) const
+    {
+        return "cir_request before=" + std::to_string(m.tapsBefore) + " after=" + std::to_string(m.tapsAfter);
+    }
+    std::string operator()(const CirReply &m) const
+    {
+        return "cir_reply source=" + std::to_string(m.sourceId) + " seq=" + std::to_string(m.rppSeq) +
+               " first_tap=" + std::to_string(m.firstTapIndex) + " taps=" + std::to_string(m.taps[0].size());
+    }
+    std::string operator()(const CellMarker &m) const
+    {
+        return "cell_marker cell=" + std::to_string(m.cellIndex) + " range=" + number(m.trueRangeM) + " m pan=" +
+               number(m.panRad) + " tilt=" + number(m.tiltRad) + " readings=" + std::to_string(m.readings);
+    }
+};
+
+} // namespace
+
+std::string describeMessage(const Message &message)
+{
+    return std::visit(Describer{}, message);
+}
+
+} // namespace reloki::proto

@@ -213,6 +213,10 @@ using Message = std::variant<BoardInfo, RppReport, AppMessage, Health, LogLine, 
 
 MessageType messageType(const Message &message);
 
+/// One line for people: the message's type and fields
+/// ("rpp_report source=1 seq=42 range=2.5 m twr=ok ...").
+std::string describeMessage(const Message &message);
+
 /// Appends the payload of `message` (no frame header).
 void encodePayload(const Message &message, std::vector<std::uint8_t> &out);
 

@@ -55,6 +55,7 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
 {
     Board &board = *m_boards[static_cast<std::size_t>(slot)];
     const proto::DecodedFrame &frame = boardFrame.frame;
+    m_state.countMessage(slot, boardFrame.hostTimeUs, frame);
     if (const auto *rpp = std::get_if<proto::RppReport>(&frame.message)) {
         NeighbourSample sample = board.estimator.estimate(*rpp, boardFrame.hostTimeUs, frame.deviceTimeUs);
         sample.slot = slot;

@@ -1,5 +1,9 @@
 #include "StationState.h"
 
+#include "Frame.h"
+
+#include <QByteArray>
+
 #include <algorithm>
 
 namespace reloki {
@@ -31,6 +35,28 @@ void StationState::addLog(const StationLogEntry &entry)
     m_logs.push_back(entry);
     while (m_logs.size() > m_limits.maxLogs)
         m_logs.pop_front();
+    ++m_version;
+}
+
+void StationState::countMessage(int slot, qint64 hostTimeUs, const proto::DecodedFrame &frame)
+{
+    constexpr qint64 kDescribeIntervalUs = 200'000;
+    const std::lock_guard lock(m_mutex);
+    MessageTypeStats &stats = m_messages[{slot, frame.type}];
+    if (stats.count == 0) {
+        stats.slot = slot;
+        stats.type = frame.type;
+        stats.firstHostUs = hostTimeUs;
+    }
+    ++stats.count;
+    stats.lastSeq = frame.seq;
+    if (stats.lastValue.isEmpty() || hostTimeUs - stats.lastHostUs >= kDescribeIntervalUs) {
+        stats.lastValue = QString::fromStdString(proto::describeMessage(frame.message));
+        const std::vector<std::uint8_t> bytes = proto::encodeFrame(frame.message, frame.seq, frame.deviceTimeUs);
+        stats.lastHex = QString::fromLatin1(
+            QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size())).toHex(' '));
+    }
+    stats.lastHostUs = hostTimeUs;
     ++m_version;
 }
 
@@ -85,6 +111,9 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
         snapshot.neighbours.push_back(std::move(view));
     }
     snapshot.logs.assign(m_logs.begin(), m_logs.end());
+    snapshot.messages.reserve(m_messages.size());
+    for (const auto &[key, stats] : m_messages)
+        snapshot.messages.push_back(stats);
     return snapshot;
 }
 

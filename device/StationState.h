@@ -51,12 +51,25 @@ struct NeighbourView {
     std::vector<TrailPoint> trail; ///< samples with a bearing, oldest first
 };
 
+/// One message type on one board, for the message inspector.
+struct MessageTypeStats {
+    int slot = 0;
+    std::uint8_t type = 0;
+    std::uint64_t count = 0;
+    qint64 firstHostUs = 0;
+    qint64 lastHostUs = 0;
+    std::uint16_t lastSeq = 0;
+    QString lastValue; ///< the last decoded message, as text
+    QString lastHex;   ///< the last frame's bytes, as sent (re-encoded from the decoded message)
+};
+
 struct StationSnapshot {
     qint64 takenHostUs = 0;
     std::uint64_t version = 0; ///< grows with every change
     std::vector<BoardView> boards;
     std::vector<NeighbourView> neighbours;
     std::vector<StationLogEntry> logs; ///< the most recent, oldest first
+    std::vector<MessageTypeStats> messages;
 };
 
 /// The one owner of live station data: the pipeline writes, the views read
@@ -76,6 +89,9 @@ public:
     void updateBoard(const BoardView &board);
     void addSample(const NeighbourSample &sample);
     void addLog(const StationLogEntry &entry);
+    /// Counts a frame for the message inspector; its text and hex are
+    /// refreshed at most five times a second per type.
+    void countMessage(int slot, qint64 hostTimeUs, const proto::DecodedFrame &frame);
     /// A board rebooted: its neighbours' history ends (no stale state across
     /// the reboot).
     void startNewSegment(int slot);
@@ -97,6 +113,7 @@ private:
     std::map<int, BoardView> m_boards;
     std::map<std::pair<int, std::uint16_t>, Track> m_tracks;
     std::deque<StationLogEntry> m_logs;
+    std::map<std::pair<int, std::uint8_t>, MessageTypeStats> m_messages;
     std::uint64_t m_version = 0;
 };
 

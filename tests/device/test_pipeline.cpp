@@ -94,6 +94,14 @@ TEST(Pipeline, RecomputesEachRppFromItsRawPhases)
     ASSERT_EQ(snapshot.boards.size(), 1u);
     EXPECT_EQ(snapshot.boards[0].state, BoardState::Connected);
     EXPECT_EQ(snapshot.boards[0].info->boardId, 3);
+
+    // The message inspector's view: counts, the decoded text and the bytes.
+    ASSERT_EQ(snapshot.messages.size(), 2u); // board_info and rpp_report
+    const MessageTypeStats &rppStats = snapshot.messages[1];
+    EXPECT_EQ(rppStats.type, static_cast<std::uint8_t>(proto::MessageType::RppReport));
+    EXPECT_EQ(rppStats.count, 1u);
+    EXPECT_TRUE(rppStats.lastValue.startsWith(QStringLiteral("rpp_report source=1"))) << rppStats.lastValue.toStdString();
+    EXPECT_TRUE(rppStats.lastHex.startsWith(QStringLiteral("a5 5a"))) << rppStats.lastHex.toStdString();
 }
 
 TEST(Pipeline, FollowsTheBoardsThresholdAndFlagsDisagreement)
