@@ -5,6 +5,7 @@ add_executable(reloki
   reloki_main.cpp
   CliCommon.h CliCommon.cpp
   EstimateCommand.h EstimateCommand.cpp
+  MonitorCommand.h MonitorCommand.cpp
   SimCommand.h SimCommand.cpp
 )
 target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim Qt6::Core)
