@@ -6,8 +6,13 @@ add_executable(bench_estimator bench_estimator.cpp)
 target_link_libraries(bench_estimator PRIVATE reloki::model benchmark::benchmark)
 reloki_target_defaults(bench_estimator)
 
+add_executable(bench_decoder bench_decoder.cpp)
+target_link_libraries(bench_decoder PRIVATE reloki::device benchmark::benchmark)
+reloki_qt_defaults(bench_decoder)
+
 if(RELOKI_BUILD_TESTS)
   # A short run proves the suite builds and runs; figures come from full runs.
   add_test(NAME bench_estimator_smoke COMMAND bench_estimator --benchmark_min_time=0.01)
-  set_tests_properties(bench_estimator_smoke PROPERTIES LABELS bench TIMEOUT 120)
+  add_test(NAME bench_decoder_smoke COMMAND bench_decoder --benchmark_min_time=0.01)
+  set_tests_properties(bench_estimator_smoke bench_decoder_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()
