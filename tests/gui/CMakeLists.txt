@@ -64,3 +64,7 @@ reloki_gui_test(test_scene_view LABEL gl TIMEOUT 180
 reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
   LIBS reloki::station_ui Qt6::Gui)
 add_dependencies(test_station_screenshot reloki-station)
+
+# Data views of the station window (widgets/), offscreen.
+reloki_gui_test(test_neighbour_table LABEL gui TIMEOUT 60
+  LIBS reloki::widgets Qt6::Widgets)

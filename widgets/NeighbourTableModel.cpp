@@ -1,0 +1,231 @@
+#include "NeighbourTableModel.h"
+
+#include "Angles.h"
+
+#include <QBrush>
+#include <QColor>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace reloki {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+const QColor kStaleColour(130, 130, 130);
+const QColor kNoBearingColour(200, 110, 0);
+
+bool keyLess(const NeighbourKey &a, const NeighbourKey &b)
+{
+    return a.slot != b.slot ? a.slot < b.slot : a.neighbourId < b.neighbourId;
+}
+
+QString number(double value, int decimals)
+{
+    // A dash, not "nan": the value is missing, and users should see that.
+    if (!std::isfinite(value))
+        return QStringLiteral("\u2014");
+    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals))
+        value = 0.0;
+    return QString::number(value, 'f', decimals);
+}
+
+} // namespace
+
+NeighbourTableModel::NeighbourTableModel(QObject *parent) : QAbstractTableModel(parent) {}
+
+QString NeighbourTableModel::statusText(const NeighbourSample &latest, qint64 lastSeenHostUs, qint64 nowUs)
+{
+    if (nowUs - lastSeenHostUs > kStaleAfterUs)
+        return tr("stale");
+    if (!latest.twrOk)
+        return tr("no bearing: TWR failed");
+    switch (latest.station.status) {
+    case BearingStatus::Ok:
+        return tr("ok");
+    case BearingStatus::TooFewRows:
+        return tr("no bearing: too few rows");
+    case BearingStatus::RankDeficient:
+        return tr("no bearing: rank deficient");
+    case BearingStatus::BadInput:
+        break;
+    }
+    return tr("no bearing: no raw I/Q (bad_input)");
+}
+
+void NeighbourTableModel::refresh(const StationSnapshot &snapshot)
+{
+    m_nowUs = snapshot.takenHostUs;
+    const int existing = static_cast<int>(m_rows.size());
+    for (const NeighbourView &view : snapshot.neighbours) {
+        const NeighbourKey key{view.slot, view.neighbourId};
+        const auto at = std::lower_bound(m_rows.begin(), m_rows.end(), key,
+                                         [](const Row &row, const NeighbourKey &k) { return keyLess(row.key, k); });
+        const Row fresh{key, view.latest, view.rateHz, view.lastSeenHostUs};
+        if (at != m_rows.end() && at->key == key) {
+            *at = fresh;
+            continue;
+        }
+        const int row = static_cast<int>(at - m_rows.begin());
+        beginInsertRows({}, row, row);
+        m_rows.insert(at, fresh);
+        endInsertRows();
+    }
+    // Neighbours missing from the snapshot (their board rebooted) keep their
+    // row: "last seen" grows and they turn stale, as in the 3D view.
+    // Every value ("last seen" at least) moves with time: one signal for all.
+    if (existing > 0 && !m_rows.empty())
+        emit dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
+}
+
+std::optional<NeighbourKey> NeighbourTableModel::keyAt(int row) const
+{
+    if (row < 0 || row >= rowCount())
+        return std::nullopt;
+    return m_rows[static_cast<std::size_t>(row)].key;
+}
+
+int NeighbourTableModel::rowOf(const NeighbourKey &key) const
+{
+    for (std::size_t i = 0; i < m_rows.size(); ++i) {
+        if (m_rows[i].key == key)
+            return static_cast<int>(i);
+    }
+    return -1;
+}
+
+int NeighbourTableModel::rowCount(const QModelIndex &parent) const
+{
+    return parent.isValid() ? 0 : static_cast<int>(m_rows.size());
+}
+
+int NeighbourTableModel::columnCount(const QModelIndex &parent) const
+{
+    return parent.isValid() ? 0 : ColumnCount;
+}
+
+QVariant NeighbourTableModel::rawValue(const Row &row, int column) const
+{
+    const NeighbourSample &s = row.latest;
+    const bool bearing = s.hasBearing();
+    switch (column) {
+    case IdColumn:
+        return QString::number(row.key.neighbourId);
+    case BoardColumn:
+        return s.boardId != 0 ? QString::number(s.boardId) : tr("slot %1").arg(row.key.slot);
+    case RangeColumn:
+        return s.twrOk ? s.rangeM : kNaN;
+    case AzimuthColumn:
+        return bearing ? radToDeg(s.station.azEl.azimuth) : kNaN;
+    case ElevationColumn:
+        return bearing ? radToDeg(s.station.azEl.elevation) : kNaN;
+    case XColumn:
+    case YColumn:
+    case ZColumn:
+        return bearing ? s.position(column - XColumn) : kNaN;
+    case RateColumn:
+        return row.rateHz;
+    case LastSeenColumn:
+        return static_cast<double>(m_nowUs - row.lastSeenHostUs) / 1e6;
+    case StatusColumn:
+        return statusText(s, row.lastSeenHostUs, m_nowUs);
+    default:
+        break;
+    }
+    return {};
+}
+
+QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
+{
+    if (!checkIndex(index, CheckIndexOption::IndexIsValid | CheckIndexOption::ParentIsInvalid))
+        return {};
+    const Row &row = m_rows[static_cast<std::size_t>(index.row())];
+    const int column = index.column();
+    const bool stale = m_nowUs - row.lastSeenHostUs > kStaleAfterUs;
+
+    switch (role) {
+    case Qt::DisplayRole: {
+        const QVariant raw = rawValue(row, column);
+        switch (column) {
+        case RangeColumn:
+        case XColumn:
+        case YColumn:
+        case ZColumn:
+            return number(raw.toDouble(), 2);
+        case AzimuthColumn:
+        case ElevationColumn:
+        case RateColumn:
+        case LastSeenColumn:
+            return number(raw.toDouble(), 1);
+        default:
+            return raw;
+        }
+    }
+    case RawValueRole:
+        return rawValue(row, column);
+    case Qt::TextAlignmentRole:
+        return column == StatusColumn ? QVariant(Qt::AlignLeft | Qt::AlignVCenter)
+                                      : QVariant(Qt::AlignRight | Qt::AlignVCenter);
+    case Qt::ForegroundRole:
+        if (stale)
+            return QBrush(kStaleColour);
+        if (column == StatusColumn && !row.latest.hasBearing())
+            return QBrush(kNoBearingColour);
+        break;
+    case Qt::ToolTipRole:
+        if (column == StatusColumn && row.latest.boardDisagrees())
+            return tr("The board's own mask or bearing differs from the station's recomputation "
+                      "(see the masked rows view).");
+        break;
+    default:
+        break;
+    }
+    return {};
+}
+
+QVariant NeighbourTableModel::headerData(int section, Qt::Orientation orientation, int role) const
+{
+    if (orientation != Qt::Horizontal)
+        return {};
+    if (role == Qt::DisplayRole) {
+        switch (section) {
+        case IdColumn: return tr("Id");
+        case BoardColumn: return tr("Board");
+        case RangeColumn: return tr("Range (m)");
+        case AzimuthColumn: return tr("Az (deg)");
+        case ElevationColumn: return tr("El (deg)");
+        case XColumn: return tr("x (m)");
+        case YColumn: return tr("y (m)");
+        case ZColumn: return tr("z (m)");
+        case RateColumn: return tr("Rate (Hz)");
+        case LastSeenColumn: return tr("Last seen (s)");
+        case StatusColumn: return tr("Status");
+        default: break;
+        }
+    } else if (role == Qt::ToolTipRole) {
+        switch (section) {
+        case BoardColumn: return tr("The receiving board's id");
+        case AzimuthColumn:
+        case ElevationColumn: return tr("The station's recomputed bearing, board frame");
+        case XColumn:
+        case YColumn:
+        case ZColumn: return tr("Range times the bearing's unit vector, board frame (x forward, y left, z up)");
+        case RateColumn: return tr("RPPs per second over the last few seconds");
+        case LastSeenColumn: return tr("Seconds since the last RPP");
+        case StatusColumn: return tr("Why there is no bearing, or \"stale\" after 2 s without an RPP");
+        default: break;
+        }
+    }
+    return {};
+}
+
+Qt::ItemFlags NeighbourTableModel::flags(const QModelIndex &index) const
+{
+    if (!index.isValid())
+        return Qt::NoItemFlags;
+    return Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemNeverHasChildren;
+}
+
+} // namespace reloki
