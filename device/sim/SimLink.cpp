@@ -34,13 +34,14 @@ SimLink::SimLink(const SimLinkSettings &settings, QObject *parent)
     m_timer.setTimerType(Qt::PreciseTimer);
     m_timer.setInterval(std::max(1, m_settings.tickMs));
     connect(&m_timer, &QTimer::timeout, this, &SimLink::tick);
-    m_clock.start();
 }
 
 SimLink::~SimLink() = default;
 
 std::uint64_t SimLink::simTimeUs() const
 {
+    if (!m_clock.isValid())
+        return 0;
     return static_cast<std::uint64_t>(std::llround(static_cast<double>(m_clock.nsecsElapsed()) / 1000.0 *
                                                    m_settings.speed));
 }
@@ -57,6 +58,9 @@ void SimLink::open()
 {
     if (m_open || m_opening)
         return;
+    // The board is plugged in when the link is first opened.
+    if (!m_clock.isValid())
+        m_clock.start();
     // Asynchronous like a real port: opened() or errorOccurred() follows.
     m_opening = true;
     QTimer::singleShot(0, this, &SimLink::finishOpen);

@@ -33,10 +33,11 @@ struct SimLinkSettings {
 /// The simulated board in-process, behind the Link interface: a QTimer
 /// advances the board by the elapsed wall time times the speed, and its
 /// bytes (after fault injection) come out of bytesReceived() stamped with
-/// the host time. Unplug faults close the link with errorOccurred(); open()
-/// fails until the port is back, then the board boots again. The board
-/// keeps running while the link is closed, as a powered board does; what
-/// it sends then is lost.
+/// the host time. Simulation time starts at the first open() (the board is
+/// plugged in then). Unplug faults close the link with errorOccurred();
+/// open() fails until the port is back, then the board boots again. The
+/// board keeps running while the link is closed, as a powered board does;
+/// what it sends then is lost.
 class SimLink : public Link {
     Q_OBJECT
 public:
@@ -51,7 +52,7 @@ public:
     bool isOpen() const { return m_open; }
     const SimulatedBoard &board() const { return *m_board; }
     const FaultInjector &faults() const { return m_faults; }
-    /// Simulation time now (microseconds since the link was made).
+    /// Simulation time now (microseconds since the first open(); 0 before).
     std::uint64_t simTimeUs() const;
 
 private:
