@@ -1,5 +1,6 @@
 #pragma once
 
+#include <QCommandLineParser>
 #include <QString>
 #include <QStringList>
 
@@ -14,5 +15,9 @@ enum ExitCode : int {
 
 /// Prints "reloki <command>: <message>" on stderr.
 void printError(const QString &command, const QString &message);
+
+/// The parser's help with the usage line users type ("reloki <command>
+/// [options]") in place of the binary's path.
+QString commandHelp(const QCommandLineParser &parser, const QString &command);
 
 } // namespace reloki::cli

@@ -216,7 +216,7 @@ int runMonitorCommand(const QStringList &arguments)
         return ExitUsageError;
     }
     if (parser.isSet(helpOption)) {
-        std::printf("%s", parser.helpText().toLocal8Bit().constData());
+        std::printf("%s", commandHelp(parser, kCommand).toLocal8Bit().constData());
         return ExitOk;
     }
     if (!parser.positionalArguments().isEmpty()) {
