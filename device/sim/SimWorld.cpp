@@ -204,7 +204,6 @@ void SimWorld::scheduleNext(std::uint64_t untilUs)
 
     if (sweep) {
         event.cell = m_config.sweep.cell(m_cell);
-        event.firstOfCell = m_attemptsInCell == 0;
         ++m_attemptsInCell;
     }
     m_next = std::move(event);

@@ -37,7 +37,6 @@ struct RppEvent {
     RppDurations durations;
     std::optional<AppPayload> app;
     std::optional<SweepCell> cell;
-    bool firstOfCell = false;
 };
 
 /// The sender as a receiver sees it: unit direction in the receiver's
