@@ -1,4 +1,5 @@
 #include "BoardSession.h"
+#include "ParameterClient.h"
 #include "SerialLink.h"
 
 #include <QCoreApplication>
@@ -178,4 +179,51 @@ TEST(PtyEndToEnd, AWedgedPortDoesNotBlockShutdown)
     }
     EXPECT_LT(shutdown.elapsed(), 3000);
     ::close(master);
+}
+
+TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
+{
+    Simulator sim({QStringLiteral("--seed"), QStringLiteral("4"), QStringLiteral("--duration"), QStringLiteral("60")});
+    BoardSession session(std::make_unique<SerialLink>(SerialLinkSettings{sim.path(), {}, 921600, 64 * 1024}));
+    ParameterClient client(session);
+    session.start();
+    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Connected, 5000);
+
+    QSignalSpy read(&client, &ParameterClient::readAllFinished);
+    client.readAll();
+    ASSERT_TRUE(read.wait(10000));
+    ASSERT_TRUE(read.at(0).at(0).toBool()) << read.at(0).at(1).toString().toStdString();
+    ASSERT_TRUE(client.values().count("pdoa.threshold_deg"));
+    EXPECT_EQ(std::get<double>(client.values().at("pdoa.threshold_deg")), 165.0);
+
+    // Count the pairs the board masks before and after lowering its threshold.
+    int masked = 0;
+    int reports = 0;
+    QMetaObject::Connection counting = QObject::connect(&session, &BoardSession::frameReceived, [&](const BoardFrame &frame) {
+        if (const auto *rpp = std::get_if<proto::RppReport>(&frame.frame.message)) {
+            ++reports;
+            for (int pair = 0; pair < 6; ++pair)
+                masked += (rpp->boardMask >> pair) & 1 ? 0 : 1;
+        }
+    });
+    QTRY_VERIFY_WITH_TIMEOUT(reports >= 40, 8000);
+    const double maskedBefore = static_cast<double>(masked) / reports;
+
+    QSignalSpy set(&client, &ParameterClient::setFinished);
+    client.set("pdoa.threshold_deg", 95.0);
+    ASSERT_TRUE(set.wait(5000));
+    EXPECT_TRUE(set.at(0).at(1).toBool()) << set.at(0).at(2).toString().toStdString();
+    masked = 0;
+    reports = 0;
+    QTRY_VERIFY_WITH_TIMEOUT(reports >= 40, 8000);
+    const double maskedAfter = static_cast<double>(masked) / reports;
+    EXPECT_GT(maskedAfter, maskedBefore + 0.5) << maskedBefore << " -> " << maskedAfter;
+
+    // Out of range is refused with the limits, and nothing changes.
+    client.set("pdoa.threshold_deg", 200.0);
+    ASSERT_TRUE(set.wait(5000));
+    EXPECT_FALSE(set.at(1).at(1).toBool());
+    EXPECT_TRUE(set.at(1).at(2).toString().contains(QStringLiteral("out of range"))) << set.at(1).at(2).toString().toStdString();
+    QObject::disconnect(counting);
+    session.close();
 }
