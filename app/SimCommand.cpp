@@ -130,7 +130,7 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
     if (!parser.parse(arguments))
         return Error{parser.errorText().toStdString()};
     if (parser.isSet(helpOption)) {
-        std::cout << parser.helpText().toStdString();
+        std::cout << commandHelp(parser, kCommand).toStdString();
         return Error{}; // empty message: help was printed
     }
     if (!parser.positionalArguments().isEmpty())

@@ -104,7 +104,7 @@ TEST(PtyEndToEnd, PaperScenarioRatesThroughTheRealSerialPath)
         EXPECT_GT(neighbours.value(id).toObject().value(QStringLiteral("bearing_ok")).toInt(), 0);
         total += rate;
     }
-    EXPECT_LE(total, 20.5);
+    EXPECT_LE(total, 20.0);
 }
 
 TEST(PtyEndToEnd, GarbageAndBitFlipsAreCountedAndFramesKeepFlowing)
