@@ -3,8 +3,12 @@ add_library(reloki_widgets STATIC
   ArrayPairsModel.h ArrayPairsModel.cpp
   ArrayPairsTable.h ArrayPairsTable.cpp
   NeighbourSelection.h NeighbourSelection.cpp
+  MinMaxDecimator.h MinMaxDecimator.cpp
   NeighbourTableModel.h NeighbourTableModel.cpp
   NeighbourTable.h NeighbourTable.cpp
+  TimeChartView.h TimeChartView.cpp
+  TraceSeries.h TraceSeries.cpp
+  PairPhaseChart.h PairPhaseChart.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

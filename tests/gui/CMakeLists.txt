@@ -68,3 +68,7 @@ add_dependencies(test_station_screenshot reloki-station)
 # Data views of the station window (widgets/), offscreen.
 reloki_gui_test(test_neighbour_table LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
+reloki_gui_test(test_min_max_decimator LABEL unit TIMEOUT 30
+  LIBS reloki::widgets Qt6::Core)
+reloki_gui_test(test_pair_phase_chart LABEL gui TIMEOUT 120
+  LIBS reloki::widgets Qt6::Widgets Qt6::Charts)

@@ -1,0 +1,304 @@
+// PairPhaseChart: six decimated traces of the selected neighbour; freeze,
+// window, clear, zoom and live, gaps, threshold lines, cursor, settings.
+
+#include "PairPhaseChart.h"
+#include "StationSamples.h"
+#include "TimeChartView.h"
+
+#include <QChart>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QLineSeries>
+#include <QTest>
+#include <QToolButton>
+#include <QWheelEvent>
+
+using namespace reloki;
+using namespace reloki::test;
+
+namespace {
+
+constexpr qint64 kStartUs = 1'700'000'000'000'000;
+constexpr qint64 kStepUs = 20'000; // 50 RPP/s
+
+struct Fixture {
+    Fixture()
+    {
+        chart.resize(900, 500);
+        chart.show();
+        if (!QTest::qWaitForWindowExposed(&chart))
+            qFatal("not exposed");
+    }
+    /// `count` samples of neighbour 1 sweeping in azimuth, then a refresh.
+    void stream(int count)
+    {
+        for (int i = 0; i < count; ++i) {
+            now += kStepUs;
+            const double az = std::fmod(static_cast<double>(now / kStepUs) * 0.5, 180.0) - 90.0;
+            state.addSample(sampleAt(0, 1, now, az, 10.0, 2.0));
+        }
+        chart.refresh(state.snapshot(now, 0));
+    }
+    StationState state;
+    NeighbourSelection selection;
+    PairPhaseChart chart{state, selection};
+    qint64 now = kStartUs;
+};
+
+double lastX(const QList<QPointF> &points)
+{
+    return points.isEmpty() ? -1e9 : points.last().x();
+}
+
+} // namespace
+
+class TestPairPhaseChart : public QObject {
+    Q_OBJECT
+private slots:
+    void showsNothingWithoutSelection();
+    void drawsSixTracesDecimatedPerColumn();
+    void showsTheHistoryOnSelection();
+    void freezeStopsUpdatesWhileSamplesBuffer();
+    void windowChangeSetsTheRange();
+    void clearDropsTheBuffer();
+    void wheelZoomLeavesLiveUntilJumpToLive();
+    void aRebootIsAGap();
+    void noRawIqIsAGap();
+    void drawsTheThresholdAtPlusAndMinus();
+    void cursorShowsTheSixValues();
+    void legendTogglesSeriesAndShowsValues();
+    void settingsRoundTrip();
+};
+
+void TestPairPhaseChart::showsNothingWithoutSelection()
+{
+    Fixture f;
+    f.stream(50);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        QVERIFY(f.chart.drawnPoints(pair).isEmpty());
+    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("pairPhaseTitle"))->text().contains(QStringLiteral("No neighbour")));
+}
+
+void TestPairPhaseChart::drawsSixTracesDecimatedPerColumn()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.chart.setWindowSeconds(120);
+    f.stream(5000); // 100 s at 50 Hz
+    const QChart *qchart = f.chart.chartView()->chart();
+    const int columns = static_cast<int>(qchart->plotArea().width());
+    QVERIFY(columns > 100);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const QList<QPointF> points = f.chart.drawnPoints(pair);
+        QVERIFY(points.size() > 100);
+        QVERIFY2(points.size() <= 2 * columns, qPrintable(QString::number(points.size())));
+        for (const QPointF &p : points)
+            QVERIFY(p.y() >= -180.0 && p.y() <= 180.0);
+    }
+    QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(5000));
+}
+
+void TestPairPhaseChart::showsTheHistoryOnSelection()
+{
+    Fixture f;
+    f.stream(200);
+    f.selection.select(NeighbourKey{0, 1});
+    QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(200));
+    QVERIFY(!f.chart.drawnPoints(0).isEmpty());
+    f.selection.select(NeighbourKey{0, 9}); // nothing known of it
+    QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(0));
+    QVERIFY(f.chart.drawnPoints(0).isEmpty());
+}
+
+void TestPairPhaseChart::freezeStopsUpdatesWhileSamplesBuffer()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(100);
+    auto *freeze = f.chart.findChild<QToolButton *>(QStringLiteral("pairPhaseFreeze"));
+    QVERIFY(freeze);
+    freeze->click();
+    QVERIFY(f.chart.isFrozen());
+    const QList<QPointF> frozen = f.chart.drawnPoints(0);
+    const auto frozenRange = f.chart.timeRange();
+    for (int i = 0; i < 10; ++i)
+        f.stream(25);
+    QCOMPARE(f.chart.drawnPoints(0), frozen);
+    QCOMPARE(f.chart.timeRange(), frozenRange);
+    QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(350));
+    freeze->click();
+    QVERIFY(!f.chart.isFrozen());
+    // Caught up: the newest sample (7 s after the first) is drawn at once.
+    QVERIFY(lastX(f.chart.drawnPoints(0)) > lastX(frozen) + 4.9);
+    QCOMPARE(lastX(f.chart.drawnPoints(0)), f.chart.timeRange().second);
+}
+
+void TestPairPhaseChart::windowChangeSetsTheRange()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(1500); // 30 s
+    auto span = [&] { return f.chart.timeRange().second - f.chart.timeRange().first; };
+    QCOMPARE(span(), 10.0);
+    const double firstX10 = f.chart.drawnPoints(0).first().x();
+    auto *spin = f.chart.findChild<QDoubleSpinBox *>(QStringLiteral("pairPhaseWindow"));
+    spin->setValue(25.0);
+    QCOMPARE(f.chart.windowSeconds(), 25.0);
+    QCOMPARE(span(), 25.0);
+    QVERIFY(f.chart.drawnPoints(0).first().x() < firstX10 - 14.0);
+    f.chart.setWindowSeconds(1e9); // clamped
+    QCOMPARE(spin->value(), 120.0);
+    f.chart.setWindowSeconds(std::numeric_limits<double>::quiet_NaN());
+    QCOMPARE(f.chart.windowSeconds(), 120.0);
+}
+
+void TestPairPhaseChart::clearDropsTheBuffer()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(300);
+    const double before = lastX(f.chart.drawnPoints(0));
+    f.chart.findChild<QToolButton *>(QStringLiteral("pairPhaseClear"))->click();
+    QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(0));
+    QVERIFY(f.chart.drawnPoints(0).isEmpty());
+    f.stream(10);
+    QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(10)); // only the new ones
+    QVERIFY(f.chart.drawnPoints(0).first().x() > before);
+}
+
+void TestPairPhaseChart::wheelZoomLeavesLiveUntilJumpToLive()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(1000);
+    TimeChartView *view = f.chart.chartView();
+    const QPointF centre = view->mapFromScene(view->chart()->mapToScene(view->chart()->plotArea().center()));
+    QWheelEvent wheel(centre, view->mapToGlobal(centre), QPoint(), QPoint(0, 240), Qt::NoButton, Qt::NoModifier,
+                      Qt::NoScrollPhase, false);
+    QApplication::sendEvent(view->viewport(), &wheel);
+    QVERIFY(!f.chart.isLive());
+    const auto zoomed = f.chart.timeRange();
+    QVERIFY(zoomed.second - zoomed.first < 9.0);
+    auto *live = f.chart.findChild<QToolButton *>(QStringLiteral("pairPhaseLive"));
+    QVERIFY(live->isEnabled());
+    // Streaming goes on under the zoom: the range stays, new points draw in it.
+    f.stream(100);
+    QCOMPARE(f.chart.timeRange(), zoomed);
+    QVERIFY(!f.chart.drawnPoints(0).isEmpty());
+    live->click();
+    QVERIFY(f.chart.isLive());
+    QVERIFY(!live->isEnabled());
+    QCOMPARE(f.chart.timeRange().second - f.chart.timeRange().first, 10.0);
+    QCOMPARE(lastX(f.chart.drawnPoints(0)), f.chart.timeRange().second);
+}
+
+void TestPairPhaseChart::aRebootIsAGap()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(100);
+    QCOMPARE(f.chart.drawnRunCount(0), 1);
+    f.state.startNewSegment(0);
+    NeighbourSample first = sampleAt(0, 1, f.now += kStepUs, 20.0, 0.0, 2.0);
+    first.newSegment = true;
+    f.state.addSample(first);
+    f.stream(100);
+    QCOMPARE(f.chart.drawnRunCount(0), 2);
+    // A silence longer than the stale timeout is a gap too.
+    f.now += 3'000'000;
+    f.stream(50);
+    QCOMPARE(f.chart.drawnRunCount(0), 3);
+}
+
+void TestPairPhaseChart::noRawIqIsAGap()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(100);
+    for (int i = 0; i < 5; ++i)
+        f.state.addSample(sampleWithoutIq(0, 1, f.now += kStepUs, 2.0));
+    f.stream(100);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        QCOMPARE(f.chart.drawnRunCount(pair), 2);
+        for (const QPointF &p : f.chart.drawnPoints(pair))
+            QVERIFY(std::isfinite(p.y()));
+    }
+    QVERIFY(f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend0"))->text().contains(QStringLiteral("\u00b0")));
+}
+
+void TestPairPhaseChart::drawsTheThresholdAtPlusAndMinus()
+{
+    Fixture f;
+    QChart *qchart = f.chart.chartView()->chart();
+    auto *upper = qchart->findChild<QLineSeries *>(QStringLiteral("pairPhaseThresholdUpper"));
+    auto *lower = qchart->findChild<QLineSeries *>(QStringLiteral("pairPhaseThresholdLower"));
+    QVERIFY(upper && lower);
+    QCOMPARE(upper->at(0).y(), 165.0);
+    f.chart.setThresholdDeg(120.0);
+    QCOMPARE(upper->at(0).y(), 120.0);
+    QCOMPARE(lower->at(1).y(), -120.0);
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(600);
+    // The lines span the time axis as it scrolls.
+    QCOMPARE(upper->at(0).x(), f.chart.timeRange().first);
+    QCOMPARE(upper->at(1).x(), f.chart.timeRange().second);
+    f.chart.setThresholdDeg(std::numeric_limits<double>::quiet_NaN());
+    QCOMPARE(f.chart.thresholdDeg(), 120.0);
+}
+
+void TestPairPhaseChart::cursorShowsTheSixValues()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(500);
+    TimeChartView *view = f.chart.chartView();
+    const double t = f.chart.timeRange().second - 2.0;
+    view->setCursorTime(t);
+    f.stream(1);
+    const QString text = view->cursorText();
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        QVERIFY2(text.contains(QString::fromStdString(pairLabel(pair))), qPrintable(text));
+    QVERIFY(text.contains(QStringLiteral("t = ")));
+    view->setCursorTime(std::nullopt);
+    QVERIFY(view->cursorText().isEmpty());
+}
+
+void TestPairPhaseChart::legendTogglesSeriesAndShowsValues()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(100);
+    auto *box = f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend3"));
+    QVERIFY(box->text().startsWith(QStringLiteral("(4,1)")));
+    const double latest = radToDeg(f.state.samples(0, 1, f.now - 1).back().station.rows[3].phaseDifferenceRad);
+    QVERIFY2(box->text().contains(QString::asprintf("%+.1f", latest)), qPrintable(box->text()));
+    box->click();
+    QVERIFY(!f.chart.isPairVisible(3));
+    QVERIFY(f.chart.drawnPoints(3).isEmpty());
+    QVERIFY(!f.chart.drawnPoints(2).isEmpty());
+    box->click();
+    QVERIFY(!f.chart.drawnPoints(3).isEmpty());
+}
+
+void TestPairPhaseChart::settingsRoundTrip()
+{
+    QVariantMap saved;
+    {
+        Fixture f;
+        f.chart.setWindowSeconds(42);
+        f.chart.setPairVisible(1, false);
+        saved = f.chart.saveSettings();
+    }
+    Fixture g;
+    g.chart.restoreSettings(saved);
+    QCOMPARE(g.chart.windowSeconds(), 42.0);
+    QVERIFY(!g.chart.isPairVisible(1));
+    QVERIFY(g.chart.isPairVisible(0));
+    QVERIFY(!g.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend1"))->isChecked());
+    g.chart.restoreSettings({{QStringLiteral("windowSeconds"), QStringLiteral("garbage")}});
+    QCOMPARE(g.chart.windowSeconds(), 42.0);
+}
+
+QTEST_MAIN(TestPairPhaseChart)
+#include "test_pair_phase_chart.moc"

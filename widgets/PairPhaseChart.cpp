@@ -1,0 +1,438 @@
+#include "PairPhaseChart.h"
+
+#include "Angles.h"
+#include "MinMaxDecimator.h"
+#include "TimeChartView.h"
+
+#include <QChart>
+#include <QCheckBox>
+#include <QGraphicsLayout>
+#include <QDoubleSpinBox>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineSeries>
+#include <QPen>
+#include <QToolButton>
+#include <QVBoxLayout>
+#include <QValueAxis>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace reloki {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// A silence this long (the stale timeout) is a gap, not a line.
+constexpr qint64 kGapUs = 2'000'000;
+/// The buffer outlives the state's retention while frozen, but not forever.
+constexpr std::size_t kMaxBuffered = 120'000;
+constexpr double kMinWindowS = 1.0;
+constexpr double kMaxWindowS = 120.0; // the station keeps 120 s per neighbour
+
+QString signedDegrees(double value)
+{
+    return std::isfinite(value) ? QString::asprintf("%+7.1f\u00b0", value) : QStringLiteral("    \u2014  ");
+}
+
+} // namespace
+
+QColor PairPhaseChart::pairColour(std::size_t pair)
+{
+    // Distinct under common colour-vision deficiencies (Tableau 10).
+    static const std::array<QColor, kPairCount> colours{{
+        QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
+        QColor(214, 39, 40), QColor(148, 103, 189), QColor(140, 86, 75),
+    }};
+    return colours[pair % kPairCount];
+}
+
+PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
+    : QWidget(parent), m_state(state), m_selection(selection), m_thresholdDeg(radToDeg(kDefaultThresholdRad)),
+      m_useOpenGl(TimeChartView::openGlAvailable()), m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)),
+      m_phaseAxis(new QValueAxis(m_chart)), m_thresholdUpper(new QLineSeries(m_chart)),
+      m_thresholdLower(new QLineSeries(m_chart))
+{
+    setObjectName(QStringLiteral("pairPhaseChart"));
+    m_pairVisible.fill(true);
+
+    m_chart->legend()->hide(); // the checkboxes below are the legend, with values
+    m_chart->setMargins(QMargins(2, 2, 2, 2));
+    m_chart->layout()->setContentsMargins(0, 0, 0, 0);
+    m_chart->setBackgroundRoundness(0);
+    m_timeAxis->setObjectName(QStringLiteral("pairPhaseTimeAxis"));
+    m_timeAxis->setTitleText(tr("time (s)"));
+    m_timeAxis->setLabelFormat(QStringLiteral("%.1f"));
+    m_timeAxis->setTickCount(6);
+    m_phaseAxis->setObjectName(QStringLiteral("pairPhaseAxis"));
+    m_phaseAxis->setTitleText(tr("phase difference (deg)"));
+    m_phaseAxis->setRange(-180.0, 180.0);
+    m_phaseAxis->setTickCount(9);
+    m_phaseAxis->setLabelFormat(QStringLiteral("%.0f"));
+    m_chart->addAxis(m_timeAxis, Qt::AlignBottom);
+    m_chart->addAxis(m_phaseAxis, Qt::AlignLeft);
+    for (QLineSeries *line : {m_thresholdUpper, m_thresholdLower}) {
+        QPen pen(QColor(120, 120, 120));
+        pen.setStyle(Qt::DashLine);
+        pen.setWidthF(1.0);
+        line->setPen(pen);
+        m_chart->addSeries(line);
+        line->attachAxis(m_timeAxis);
+        line->attachAxis(m_phaseAxis);
+    }
+    m_thresholdUpper->setObjectName(QStringLiteral("pairPhaseThresholdUpper"));
+    m_thresholdLower->setObjectName(QStringLiteral("pairPhaseThresholdLower"));
+    buildSeries();
+
+    m_view = new TimeChartView(m_chart, m_timeAxis, this);
+    m_view->setObjectName(QStringLiteral("pairPhaseView"));
+    m_view->setMinimumSize(320, 200);
+
+    m_title = new QLabel(this);
+    m_title->setObjectName(QStringLiteral("pairPhaseTitle"));
+    m_windowSpin = new QDoubleSpinBox(this);
+    m_windowSpin->setObjectName(QStringLiteral("pairPhaseWindow"));
+    m_windowSpin->setRange(kMinWindowS, kMaxWindowS);
+    m_windowSpin->setDecimals(0);
+    m_windowSpin->setSuffix(tr(" s"));
+    m_windowSpin->setValue(m_windowSeconds);
+    m_windowSpin->setToolTip(tr("Rolling window: the seconds of history shown while live"));
+    m_freezeButton = new QToolButton(this);
+    m_freezeButton->setObjectName(QStringLiteral("pairPhaseFreeze"));
+    m_freezeButton->setText(tr("Freeze"));
+    m_freezeButton->setCheckable(true);
+    m_freezeButton->setToolTip(tr("Stop redrawing; samples keep buffering and appear on unfreeze"));
+    m_liveButton = new QToolButton(this);
+    m_liveButton->setObjectName(QStringLiteral("pairPhaseLive"));
+    m_liveButton->setText(tr("Live"));
+    m_liveButton->setToolTip(tr("Jump to live: follow the newest samples again (after a zoom)"));
+    m_clearButton = new QToolButton(this);
+    m_clearButton->setObjectName(QStringLiteral("pairPhaseClear"));
+    m_clearButton->setText(tr("Clear"));
+    m_clearButton->setToolTip(tr("Drop the buffered samples"));
+
+    auto *controls = new QHBoxLayout;
+    controls->addWidget(m_title, 1);
+    auto *windowLabel = new QLabel(tr("Window"), this);
+    windowLabel->setBuddy(m_windowSpin);
+    controls->addWidget(windowLabel);
+    controls->addWidget(m_windowSpin);
+    controls->addWidget(m_freezeButton);
+    controls->addWidget(m_liveButton);
+    controls->addWidget(m_clearButton);
+
+    auto *legend = new QHBoxLayout;
+    QFont mono = font();
+    mono.setFamily(QStringLiteral("monospace"));
+    mono.setStyleHint(QFont::TypeWriter);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        auto *box = new QCheckBox(this);
+        box->setObjectName(QStringLiteral("pairPhaseLegend%1").arg(pair));
+        box->setChecked(true);
+        box->setFont(mono);
+        box->setToolTip(tr("Show or hide pair %1").arg(QString::fromStdString(pairLabel(pair))));
+        QPalette palette = box->palette();
+        palette.setColor(QPalette::WindowText, pairColour(pair));
+        box->setPalette(palette);
+        connect(box, &QCheckBox::toggled, this, [this, pair](bool on) { setPairVisible(pair, on); });
+        legend->addWidget(box);
+        m_legend[pair] = box;
+    }
+    legend->addStretch(1);
+
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->setSpacing(2);
+    layout->addLayout(controls);
+    layout->addWidget(m_view, 1);
+    layout->addLayout(legend);
+
+    connect(m_windowSpin, &QDoubleSpinBox::valueChanged, this, &PairPhaseChart::setWindowSeconds);
+    connect(m_freezeButton, &QToolButton::toggled, this, &PairPhaseChart::setFrozen);
+    connect(m_liveButton, &QToolButton::clicked, this, &PairPhaseChart::jumpToLive);
+    connect(m_clearButton, &QToolButton::clicked, this, &PairPhaseChart::clear);
+    connect(m_view, &TimeChartView::userZoomed, this, [this] {
+        m_live = false;
+        updateControls();
+        redraw(); // the new range, from the buffer (up to the freeze when frozen)
+    });
+    connect(m_view, &TimeChartView::cursorMoved, this, &PairPhaseChart::updateCursorText);
+    connect(m_timeAxis, &QValueAxis::rangeChanged, this, &PairPhaseChart::updateThresholdLines);
+    connect(&m_selection, &NeighbourSelection::selectionChanged, this, &PairPhaseChart::onSelectionChanged);
+
+    applyTimeRange(-m_windowSeconds, 0.0);
+    onSelectionChanged();
+}
+
+PairPhaseChart::~PairPhaseChart() = default;
+
+void PairPhaseChart::buildSeries()
+{
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        m_traces[pair].reset(); // removes the old series first
+        m_traces[pair] = std::make_unique<TraceSeries>(m_chart, m_timeAxis, m_phaseAxis, pairColour(pair),
+                                                       QStringLiteral("pairPhase%1").arg(pair), m_useOpenGl);
+        m_traces[pair]->setVisible(m_pairVisible[pair]);
+    }
+}
+
+void PairPhaseChart::setUseOpenGl(bool useOpenGl)
+{
+    if (useOpenGl == m_useOpenGl)
+        return;
+    m_useOpenGl = useOpenGl;
+    buildSeries();
+    redraw();
+}
+
+double PairPhaseChart::toSeconds(qint64 hostTimeUs) const
+{
+    return static_cast<double>(hostTimeUs - m_originUs) / 1e6;
+}
+
+void PairPhaseChart::onSelectionChanged()
+{
+    const auto &selected = m_selection.selected();
+    if (selected == m_key && !m_title->text().isEmpty())
+        return;
+    m_key = selected;
+    m_buffer.clear();
+    m_lastHostUs = 0;
+    m_originUs = 0;
+    m_live = true;
+    if (m_key) {
+        m_title->setText(tr("Neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
+    } else {
+        m_title->setText(tr("No neighbour selected: pick one in the table or the 3D view"));
+    }
+    // The history the station still holds shows at once.
+    pull();
+    redraw();
+}
+
+void PairPhaseChart::pull()
+{
+    if (!m_key)
+        return;
+    const std::vector<NeighbourSample> fresh = m_state.samples(m_key->slot, m_key->neighbourId, m_lastHostUs);
+    for (const NeighbourSample &sample : fresh) {
+        Entry entry{sample.hostTimeUs, {}, false};
+        const bool haveRows = sample.station.status != BearingStatus::BadInput;
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            const double value = sample.station.rows[pair].phaseDifferenceRad;
+            entry.phaseDeg[pair] = haveRows && std::isfinite(value) ? radToDeg(value) : kNaN;
+        }
+        entry.breakBefore = sample.newSegment || (!m_buffer.empty() && sample.hostTimeUs - m_buffer.back().hostTimeUs > kGapUs);
+        if (m_buffer.empty() && m_originUs == 0)
+            m_originUs = sample.hostTimeUs;
+        m_buffer.push_back(entry);
+        m_lastHostUs = sample.hostTimeUs;
+    }
+    while (m_buffer.size() > kMaxBuffered)
+        m_buffer.pop_front();
+}
+
+void PairPhaseChart::refresh(const StationSnapshot &snapshot)
+{
+    m_nowUs = snapshot.takenHostUs;
+    pull();
+    if (m_frozen)
+        return;
+    if (m_key && m_originUs == 0)
+        m_originUs = m_nowUs;
+    redraw();
+}
+
+void PairPhaseChart::redraw()
+{
+    const qint64 untilUs = m_frozen ? m_frozenAtUs : std::max(m_nowUs, m_lastHostUs);
+    if (m_live) {
+        const double end = m_originUs != 0 ? toSeconds(untilUs) : 0.0;
+        applyTimeRange(end - m_windowSeconds, end);
+    }
+    const int columns = std::max(1, static_cast<int>(m_chart->plotArea().width()));
+    std::vector<MinMaxDecimator::Point> points;
+    points.reserve(m_buffer.size());
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        points.clear();
+        if (m_pairVisible[pair]) {
+            for (const Entry &entry : m_buffer) {
+                if (entry.hostTimeUs > untilUs)
+                    break;
+                points.push_back({toSeconds(entry.hostTimeUs), entry.phaseDeg[pair], entry.breakBefore});
+            }
+        }
+        m_traces[pair]->setRuns(MinMaxDecimator::decimate(points, m_timeAxis->min(), m_timeAxis->max(), columns));
+    }
+    updateLegend();
+    updateCursorText();
+    updateControls();
+}
+
+void PairPhaseChart::applyTimeRange(double min, double max)
+{
+    m_timeAxis->setRange(min, max);
+    updateThresholdLines();
+}
+
+void PairPhaseChart::updateThresholdLines()
+{
+    const double min = m_timeAxis->min();
+    const double max = m_timeAxis->max();
+    m_thresholdUpper->replace({{min, m_thresholdDeg}, {max, m_thresholdDeg}});
+    m_thresholdLower->replace({{min, -m_thresholdDeg}, {max, -m_thresholdDeg}});
+}
+
+void PairPhaseChart::updateLegend()
+{
+    // The values of the newest sample drawn (the freeze's when frozen).
+    const qint64 untilUs = m_frozen ? m_frozenAtUs : std::numeric_limits<qint64>::max();
+    const Entry *shown = nullptr;
+    for (auto it = m_buffer.rbegin(); it != m_buffer.rend(); ++it) {
+        if (it->hostTimeUs <= untilUs) {
+            shown = &*it;
+            break;
+        }
+    }
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        m_legend[pair]->setText(QStringLiteral("%1 %2").arg(QString::fromStdString(pairLabel(pair)),
+                                                            signedDegrees(shown ? shown->phaseDeg[pair] : kNaN)));
+    }
+}
+
+void PairPhaseChart::updateCursorText()
+{
+    const auto time = m_view->cursorTime();
+    if (!time || m_buffer.empty()) {
+        m_view->setCursorText({});
+        return;
+    }
+    // The sample nearest the cursor's time.
+    const qint64 targetUs = m_originUs + static_cast<qint64>(std::llround(*time * 1e6));
+    auto it = std::lower_bound(m_buffer.begin(), m_buffer.end(), targetUs,
+                               [](const Entry &e, qint64 t) { return e.hostTimeUs < t; });
+    if (it == m_buffer.end() || (it != m_buffer.begin() && targetUs - std::prev(it)->hostTimeUs < it->hostTimeUs - targetUs))
+        it = it == m_buffer.begin() ? it : std::prev(it);
+    QString html = QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 cellpadding=1>"
+                                  "<tr><td colspan=2><b>t = %1 s</b></td></tr>")
+                       .arg(toSeconds(it->hostTimeUs), 0, 'f', 2);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        if (!m_pairVisible[pair])
+            continue;
+        html += QStringLiteral("<tr><td style='color:%1'>%2</td><td align=right>%3</td></tr>")
+                    .arg(pairColour(pair).name(), QString::fromStdString(pairLabel(pair)),
+                         signedDegrees(it->phaseDeg[pair]).trimmed());
+    }
+    html += QStringLiteral("</table>");
+    m_view->setCursorText(html);
+}
+
+void PairPhaseChart::updateControls()
+{
+    m_liveButton->setEnabled(!m_live);
+}
+
+void PairPhaseChart::setThresholdDeg(double degrees)
+{
+    if (!std::isfinite(degrees))
+        return;
+    m_thresholdDeg = std::clamp(std::abs(degrees), 0.0, 180.0);
+    updateThresholdLines();
+}
+
+void PairPhaseChart::setWindowSeconds(double seconds)
+{
+    if (!std::isfinite(seconds))
+        return;
+    seconds = std::clamp(seconds, kMinWindowS, kMaxWindowS);
+    if (seconds == m_windowSeconds)
+        return;
+    m_windowSeconds = seconds;
+    if (m_windowSpin->value() != seconds)
+        m_windowSpin->setValue(seconds);
+    m_live = true; // a new window means "show me the last N seconds"
+    redraw();
+}
+
+void PairPhaseChart::setFrozen(bool frozen)
+{
+    if (frozen == m_frozen)
+        return;
+    m_frozen = frozen;
+    m_frozenAtUs = std::max(m_nowUs, m_lastHostUs);
+    if (m_freezeButton->isChecked() != frozen)
+        m_freezeButton->setChecked(frozen);
+    if (!frozen)
+        redraw(); // catch up with what buffered meanwhile
+}
+
+void PairPhaseChart::jumpToLive()
+{
+    m_live = true;
+    if (m_frozen)
+        setFrozen(false);
+    else
+        redraw();
+}
+
+void PairPhaseChart::clear()
+{
+    m_buffer.clear();
+    if (m_frozen)
+        m_frozenAtUs = m_lastHostUs; // what arrives next waits for the unfreeze
+    redraw();
+}
+
+void PairPhaseChart::setPairVisible(std::size_t pair, bool visible)
+{
+    if (pair >= kPairCount)
+        return;
+    m_pairVisible[pair] = visible;
+    m_traces[pair]->setVisible(visible);
+    if (m_legend[pair]->isChecked() != visible)
+        m_legend[pair]->setChecked(visible);
+    redraw();
+}
+
+bool PairPhaseChart::isPairVisible(std::size_t pair) const
+{
+    return pair < kPairCount && m_pairVisible[pair];
+}
+
+QVariantMap PairPhaseChart::saveSettings() const
+{
+    QVariantList visible;
+    for (const bool on : m_pairVisible)
+        visible.append(on);
+    return {{QStringLiteral("windowSeconds"), m_windowSeconds}, {QStringLiteral("pairsVisible"), visible}};
+}
+
+void PairPhaseChart::restoreSettings(const QVariantMap &settings)
+{
+    bool ok = false;
+    const double window = settings.value(QStringLiteral("windowSeconds")).toDouble(&ok);
+    if (ok)
+        setWindowSeconds(window);
+    const QVariantList visible = settings.value(QStringLiteral("pairsVisible")).toList();
+    for (std::size_t pair = 0; pair < kPairCount && pair < static_cast<std::size_t>(visible.size()); ++pair)
+        setPairVisible(pair, visible[static_cast<qsizetype>(pair)].toBool());
+}
+
+QList<QPointF> PairPhaseChart::drawnPoints(std::size_t pair) const
+{
+    return pair < kPairCount ? m_traces[pair]->drawnPoints() : QList<QPointF>();
+}
+
+int PairPhaseChart::drawnRunCount(std::size_t pair) const
+{
+    return pair < kPairCount ? m_traces[pair]->drawnRunCount() : 0;
+}
+
+std::pair<double, double> PairPhaseChart::timeRange() const
+{
+    return {m_timeAxis->min(), m_timeAxis->max()};
+}
+
+} // namespace reloki

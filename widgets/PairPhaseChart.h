@@ -1,0 +1,125 @@
+#pragma once
+
+#include "AntennaPairs.h"
+#include "NeighbourSelection.h"
+#include "StationState.h"
+#include "TraceSeries.h"
+
+#include <QVariantMap>
+#include <QWidget>
+
+#include <array>
+#include <deque>
+#include <memory>
+#include <optional>
+
+class QChart;
+class QCheckBox;
+class QDoubleSpinBox;
+class QLabel;
+class QLineSeries;
+class QToolButton;
+class QValueAxis;
+
+namespace reloki {
+
+class TimeChartView;
+
+/// The six pair phase differences (deg) of the selected neighbour over
+/// time (Qt Charts): fixed -180..180 axis, the threshold at +T and -T, a
+/// rolling window, freeze (the buffer keeps filling), horizontal zoom and a
+/// value cursor while streaming, jump to live, clear, a colour per pair and
+/// a legend of checkboxes with live values. Each refresh pulls only new
+/// samples and hands every series at most two points per pixel column.
+class PairPhaseChart : public QWidget {
+    Q_OBJECT
+public:
+    /// objectNames: "pairPhaseChart"; controls "pairPhaseWindow" (spin box,
+    /// s), "pairPhaseFreeze" (checkable), "pairPhaseLive", "pairPhaseClear",
+    /// "pairPhaseTitle", "pairPhaseView" and "pairPhaseLegend0".."5".
+    PairPhaseChart(const StationState &state, NeighbourSelection &selection, QWidget *parent = nullptr);
+    ~PairPhaseChart() override;
+
+    void refresh(const StationSnapshot &snapshot);
+
+    /// The mask threshold of the board the neighbour is seen by (its
+    /// pdoa.threshold_deg).
+    void setThresholdDeg(double degrees);
+    double thresholdDeg() const { return m_thresholdDeg; }
+
+    void setWindowSeconds(double seconds);
+    double windowSeconds() const { return m_windowSeconds; }
+    void setFrozen(bool frozen);
+    bool isFrozen() const { return m_frozen; }
+    /// Follows the newest data again after a zoom.
+    void jumpToLive();
+    bool isLive() const { return m_live; }
+    /// Drops the buffered samples; only newer ones are drawn.
+    void clear();
+    void setPairVisible(std::size_t pair, bool visible);
+    bool isPairVisible(std::size_t pair) const;
+    /// Draws with OpenGL series (default: when TimeChartView::openGlAvailable()).
+    void setUseOpenGl(bool useOpenGl);
+
+    QVariantMap saveSettings() const;
+    void restoreSettings(const QVariantMap &settings);
+
+    std::size_t bufferedSampleCount() const { return m_buffer.size(); }
+    /// What the chart currently draws for `pair` (x: s since the first sample).
+    QList<QPointF> drawnPoints(std::size_t pair) const;
+    /// Unbroken stretches drawn for `pair`: gaps split them.
+    int drawnRunCount(std::size_t pair) const;
+    /// The time axis range [min, max] in seconds.
+    std::pair<double, double> timeRange() const;
+    TimeChartView *chartView() const { return m_view; }
+
+    static QColor pairColour(std::size_t pair);
+
+private:
+    struct Entry {
+        qint64 hostTimeUs;
+        std::array<double, kPairCount> phaseDeg; ///< NaN: no phase difference
+        bool breakBefore;
+    };
+    void onSelectionChanged();
+    void pull();
+    void redraw();
+    void applyTimeRange(double min, double max);
+    void updateThresholdLines();
+    void updateLegend();
+    void updateCursorText();
+    void updateControls();
+    void buildSeries();
+    double toSeconds(qint64 hostTimeUs) const;
+
+    const StationState &m_state;
+    NeighbourSelection &m_selection;
+    std::optional<NeighbourKey> m_key;
+    std::deque<Entry> m_buffer;
+    qint64 m_lastHostUs = 0;
+    qint64 m_originUs = 0;
+    qint64 m_nowUs = 0;
+    qint64 m_frozenAtUs = 0;
+    double m_thresholdDeg;
+    double m_windowSeconds = 10.0;
+    bool m_frozen = false;
+    bool m_live = true;
+    bool m_useOpenGl;
+    std::array<bool, kPairCount> m_pairVisible{};
+
+    QChart *m_chart;
+    QValueAxis *m_timeAxis;
+    QValueAxis *m_phaseAxis;
+    QLineSeries *m_thresholdUpper;
+    QLineSeries *m_thresholdLower;
+    std::array<std::unique_ptr<TraceSeries>, kPairCount> m_traces;
+    TimeChartView *m_view;
+    QLabel *m_title;
+    QDoubleSpinBox *m_windowSpin;
+    QToolButton *m_freezeButton;
+    QToolButton *m_liveButton;
+    QToolButton *m_clearButton;
+    std::array<QCheckBox *, kPairCount> m_legend{};
+};
+
+} // namespace reloki
