@@ -9,6 +9,7 @@ add_library(reloki_widgets STATIC
   TimeChartView.h TimeChartView.cpp
   TraceSeries.h TraceSeries.cpp
   PairPhaseChart.h PairPhaseChart.cpp
+  MaskedRowsView.h MaskedRowsView.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,0 +1,287 @@
+#include "MaskedRowsView.h"
+
+#include "Angles.h"
+
+#include <QFormLayout>
+#include <QGroupBox>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QTableWidget>
+#include <QVBoxLayout>
+
+#include <cmath>
+
+namespace reloki {
+
+namespace {
+
+const QColor kUsedColour(30, 130, 50);
+const QColor kMaskedColour(200, 110, 0);
+const QColor kDisagreeBackground(255, 205, 205);
+const QColor kDisagreeText(170, 0, 0);
+
+QString number(double value, int decimals)
+{
+    if (!std::isfinite(value))
+        return QStringLiteral("\u2014");
+    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals))
+        value = 0.0;
+    return QString::number(value, 'f', decimals);
+}
+
+QString maskText(std::uint8_t mask)
+{
+    QString text;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        text += (mask >> pair) & 1u ? QLatin1Char('1') : QLatin1Char('0');
+    return text;
+}
+
+QString boardStatusText(proto::BoardBearingStatus status)
+{
+    switch (status) {
+    case proto::BoardBearingStatus::Ok: return MaskedRowsView::tr("ok");
+    case proto::BoardBearingStatus::TooFewRows: return MaskedRowsView::tr("too few rows");
+    case proto::BoardBearingStatus::RankDeficient: return MaskedRowsView::tr("rank deficient");
+    case proto::BoardBearingStatus::NoMeasurement: break;
+    }
+    return MaskedRowsView::tr("no measurement");
+}
+
+QString stationStatusText(BearingStatus status)
+{
+    switch (status) {
+    case BearingStatus::Ok: return MaskedRowsView::tr("ok");
+    case BearingStatus::TooFewRows: return MaskedRowsView::tr("too few rows");
+    case BearingStatus::RankDeficient: return MaskedRowsView::tr("rank deficient");
+    case BearingStatus::BadInput: break;
+    }
+    return MaskedRowsView::tr("no raw I/Q (bad_input)");
+}
+
+QString bearingText(bool ok, double azRad, double elRad, const QString &status)
+{
+    if (!ok)
+        return MaskedRowsView::tr("none (%1)").arg(status);
+    return MaskedRowsView::tr("az %1\u00b0  el %2\u00b0").arg(number(radToDeg(azRad), 1), number(radToDeg(elRad), 1));
+}
+
+void setMarked(QLabel *label, bool marked)
+{
+    label->setStyleSheet(marked ? QStringLiteral("QLabel { background: %1; color: %2; font-weight: bold; }")
+                                      .arg(kDisagreeBackground.name(), kDisagreeText.name())
+                                : QString());
+}
+
+} // namespace
+
+MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
+    : QWidget(parent), m_selection(selection), m_table(new QTableWidget(int(kPairCount), ColumnCount, this)),
+      m_title(new QLabel(this)), m_badge(new QLabel(this)), m_boardMask(new QLabel(this)),
+      m_stationMask(new QLabel(this)), m_boardBearing(new QLabel(this)), m_stationBearing(new QLabel(this))
+{
+    setObjectName(QStringLiteral("maskedRowsView"));
+    m_table->setObjectName(QStringLiteral("maskedRowsTable"));
+    m_title->setObjectName(QStringLiteral("maskedRowsTitle"));
+    m_badge->setObjectName(QStringLiteral("maskedRowsBadge"));
+    m_boardMask->setObjectName(QStringLiteral("maskedRowsBoardMask"));
+    m_stationMask->setObjectName(QStringLiteral("maskedRowsStationMask"));
+    m_boardBearing->setObjectName(QStringLiteral("maskedRowsBoardBearing"));
+    m_stationBearing->setObjectName(QStringLiteral("maskedRowsStationBearing"));
+
+    m_table->setHorizontalHeaderLabels({tr("Pair"), tr("Baseline (mm)"), tr("\u0394\u03c6 (deg)"), tr("Incidence (deg)"),
+                                        tr("Row"), tr("Residual")});
+    m_table->horizontalHeaderItem(PhaseColumn)->setToolTip(tr("Phase difference wrap(\u03a6n - \u03a6o + bias)"));
+    m_table->horizontalHeaderItem(IncidenceColumn)->setToolTip(tr("asin of the row's sin(incidence)"));
+    m_table->horizontalHeaderItem(ResidualColumn)->setToolTip(tr("sin(incidence) - a\u00b7v after the solve"));
+    m_table->verticalHeader()->hide();
+    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+    m_table->setSelectionMode(QAbstractItemView::NoSelection);
+    m_table->setFocusPolicy(Qt::NoFocus);
+    m_table->horizontalHeader()->setStretchLastSection(true);
+    m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
+    for (int row = 0; row < int(kPairCount); ++row) {
+        for (int column = 0; column < ColumnCount; ++column) {
+            auto *item = new QTableWidgetItem;
+            item->setTextAlignment(column == StateColumn ? Qt::AlignLeft | Qt::AlignVCenter
+                                                         : Qt::AlignRight | Qt::AlignVCenter);
+            m_table->setItem(row, column, item);
+        }
+        m_table->item(row, PairColumn)->setText(QString::fromStdString(pairLabel(std::size_t(row))));
+    }
+    m_table->resizeColumnsToContents();
+    m_table->setColumnWidth(StateColumn, m_table->fontMetrics().horizontalAdvance(QStringLiteral("masked (ambiguous pair) \u2260 board")));
+
+    m_badge->setAlignment(Qt::AlignCenter);
+    m_badge->setMargin(4);
+    QFont mono = font();
+    mono.setFamily(QStringLiteral("monospace"));
+    mono.setStyleHint(QFont::TypeWriter);
+    m_boardMask->setFont(mono);
+    m_stationMask->setFont(mono);
+
+    auto *compare = new QGroupBox(tr("Board vs station"), this);
+    compare->setObjectName(QStringLiteral("maskedRowsCompare"));
+    auto *form = new QFormLayout(compare);
+    form->addRow(m_badge);
+    form->addRow(tr("Board mask"), m_boardMask);
+    form->addRow(tr("Station mask"), m_stationMask);
+    form->addRow(tr("Board bearing"), m_boardBearing);
+    form->addRow(tr("Station bearing"), m_stationBearing);
+    m_boardMask->setToolTip(tr("The pairs the board used, in pair order (2,1) (3,2) (1,3) (4,1) (4,2) (4,3)"));
+    m_stationMask->setToolTip(tr("The pairs the station's recomputation used, in pair order"));
+
+    auto *body = new QHBoxLayout;
+    body->addWidget(m_table, 3);
+    body->addWidget(compare, 2);
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->addWidget(m_title);
+    layout->addLayout(body, 1);
+
+    connect(&m_selection, &NeighbourSelection::selectionChanged, this, [this] {
+        m_shown.reset();
+        showNothing(m_selection.selected() ? tr("Waiting for an RPP from the selected neighbour")
+                                           : tr("No neighbour selected: pick one in the table or the 3D view"));
+    });
+    showNothing(tr("No neighbour selected: pick one in the table or the 3D view"));
+}
+
+void MaskedRowsView::refresh(const StationSnapshot &snapshot)
+{
+    const auto &key = m_selection.selected();
+    if (!key)
+        return;
+    for (const NeighbourView &view : snapshot.neighbours) {
+        if (view.slot != key->slot || view.neighbourId != key->neighbourId)
+            continue;
+        // Only a new RPP changes anything: no relayout 30 times a second.
+        if (m_shown && m_shown->first == view.latest.hostTimeUs && m_shown->second == *key)
+            return;
+        const BoardView *board = nullptr;
+        for (const BoardView &b : snapshot.boards) {
+            if (b.slot == key->slot)
+                board = &b;
+        }
+        showSample(view.latest, board);
+        m_shown = std::pair(view.latest.hostTimeUs, *key);
+        return;
+    }
+}
+
+void MaskedRowsView::showNothing(const QString &why)
+{
+    m_title->setText(why);
+    for (int row = 0; row < int(kPairCount); ++row) {
+        for (int column = BaselineColumn; column < ColumnCount; ++column) {
+            QTableWidgetItem *item = m_table->item(row, column);
+            item->setText(QString());
+            item->setBackground(QBrush());
+            item->setForeground(QBrush());
+        }
+    }
+    for (QLabel *label : {m_badge, m_boardMask, m_stationMask, m_boardBearing, m_stationBearing}) {
+        label->setText(QStringLiteral("\u2014"));
+        setMarked(label, false);
+    }
+    m_badge->setStyleSheet(QString());
+    m_disagrees = false;
+}
+
+void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *board)
+{
+    const BearingEstimate &station = sample.station;
+    const bool haveRows = station.status != BearingStatus::BadInput;
+    m_title->setText(tr("Neighbour %1 \u00b7 board %2 \u00b7 RPP %3%4")
+                         .arg(sample.neighbourId)
+                         .arg(sample.boardId)
+                         .arg(sample.rppSeq)
+                         .arg(sample.twrOk ? tr(" \u00b7 %1 m").arg(number(sample.rangeM, 2)) : tr(" \u00b7 TWR failed")));
+
+    // Baselines from the board's own antenna positions, as it reported them.
+    const std::optional<proto::BoardInfo> info = board ? board->info : std::nullopt;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const int row = static_cast<int>(pair);
+        const PairRow &r = station.rows[pair];
+        double baselineMm = std::numeric_limits<double>::quiet_NaN();
+        if (info) {
+            const auto &pn = info->antennaPositionsMm[kAntennaPairs[pair].n];
+            const auto &po = info->antennaPositionsMm[kAntennaPairs[pair].o];
+            baselineMm = std::hypot(double(pn[0]) - po[0], double(pn[1]) - po[1], double(pn[2]) - po[2]);
+        }
+        m_table->item(row, BaselineColumn)->setText(number(baselineMm, 1));
+        const double nan = std::numeric_limits<double>::quiet_NaN();
+        m_table->item(row, PhaseColumn)->setText(number(haveRows ? radToDeg(r.phaseDifferenceRad) : nan, 1));
+        m_table->item(row, IncidenceColumn)
+            ->setText(number(haveRows ? radToDeg(std::asin(std::clamp(r.sinIncidence, -1.0, 1.0))) : nan, 1));
+        m_table->item(row, ResidualColumn)->setText(number(haveRows && station.hasBearing() ? r.residual : nan, 4));
+
+        QString state;
+        QColor colour = kMaskedColour;
+        if (!haveRows) {
+            state = tr("no data");
+        } else if (r.state == RowState::Used) {
+            state = tr("used");
+            colour = kUsedColour;
+        } else if (r.state == RowState::MaskedThreshold) {
+            state = tr("masked (threshold)");
+        } else {
+            state = tr("masked (ambiguous pair)");
+        }
+        const bool stationUses = (station.mask >> pair) & 1u;
+        const bool boardUses = (sample.boardMask >> pair) & 1u;
+        const bool differs = stationUses != boardUses;
+        if (differs)
+            state += boardUses ? tr("  \u2260 board: used") : tr("  \u2260 board: masked");
+        QTableWidgetItem *stateItem = m_table->item(row, StateColumn);
+        stateItem->setText(state);
+        stateItem->setForeground(differs ? kDisagreeText : colour);
+        for (int column = PairColumn; column < ColumnCount; ++column)
+            m_table->item(row, column)->setBackground(differs ? QBrush(kDisagreeBackground) : QBrush());
+        stateItem->setToolTip(differs ? tr("The board and the station disagree on this row") : QString());
+    }
+
+    const bool boardOk = sample.boardStatus == proto::BoardBearingStatus::Ok;
+    const bool maskDiffers = sample.boardMask != station.mask;
+    const bool statusDiffers = boardOk != station.hasBearing();
+    m_disagrees = sample.boardDisagrees();
+    m_boardMask->setText(maskText(sample.boardMask));
+    m_stationMask->setText(maskText(station.mask));
+    m_boardBearing->setText(
+        bearingText(boardOk, sample.boardAzimuthRad, sample.boardElevationRad, boardStatusText(sample.boardStatus)));
+    m_stationBearing->setText(
+        bearingText(station.hasBearing(), station.azEl.azimuth, station.azEl.elevation, stationStatusText(station.status)));
+    setMarked(m_boardMask, maskDiffers);
+    setMarked(m_stationMask, maskDiffers);
+    setMarked(m_boardBearing, statusDiffers);
+    setMarked(m_stationBearing, statusDiffers);
+
+    if (m_disagrees) {
+        QStringList what;
+        if (maskDiffers)
+            what << tr("mask");
+        if (statusDiffers)
+            what << tr("bearing status");
+        m_badge->setText(tr("\u26a0 DISAGREE: %1").arg(what.join(tr(" and "))));
+        m_badge->setStyleSheet(QStringLiteral("QLabel { background: %1; color: %2; font-weight: bold; }")
+                                   .arg(kDisagreeBackground.name(), kDisagreeText.name()));
+    } else {
+        m_badge->setText(tr("\u2713 board and station agree"));
+        m_badge->setStyleSheet(QStringLiteral("QLabel { background: #d8f0d8; color: #1e6e32; }"));
+    }
+}
+
+QVariantMap MaskedRowsView::saveSettings() const
+{
+    return {{QStringLiteral("header"), m_table->horizontalHeader()->saveState()}};
+}
+
+void MaskedRowsView::restoreSettings(const QVariantMap &settings)
+{
+    const QByteArray header = settings.value(QStringLiteral("header")).toByteArray();
+    if (!header.isEmpty())
+        m_table->horizontalHeader()->restoreState(header);
+}
+
+} // namespace reloki
