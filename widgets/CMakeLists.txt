@@ -10,6 +10,7 @@ add_library(reloki_widgets STATIC
   TraceSeries.h TraceSeries.cpp
   PairPhaseChart.h PairPhaseChart.cpp
   MaskedRowsView.h MaskedRowsView.cpp
+  BoardHealthView.h BoardHealthView.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
