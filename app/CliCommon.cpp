@@ -1,8 +1,42 @@
 #include "CliCommon.h"
 
+#include <cmath>
+#include <csignal>
 #include <cstdio>
 
 namespace reloki::cli {
+
+namespace {
+
+std::atomic<bool> g_stopRequested{false};
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+
+extern "C" void requestStop(int)
+{
+    g_stopRequested.store(true);
+}
+
+} // namespace
+
+std::optional<double> parseFiniteNumber(const QString &text)
+{
+    bool ok = false;
+    const double value = text.trimmed().toDouble(&ok);
+    if (!ok || !std::isfinite(value))
+        return std::nullopt;
+    return value;
+}
+
+const std::atomic<bool> &installStopSignalHandlers()
+{
+    struct sigaction action{};
+    action.sa_handler = requestStop;
+    sigemptyset(&action.sa_mask);
+    sigaction(SIGINT, &action, nullptr);
+    sigaction(SIGTERM, &action, nullptr);
+    std::signal(SIGPIPE, SIG_IGN);
+    return g_stopRequested;
+}
 
 void printError(const QString &command, const QString &message)
 {

@@ -4,6 +4,9 @@
 #include <QString>
 #include <QStringList>
 
+#include <atomic>
+#include <optional>
+
 namespace reloki::cli {
 
 /// Exit statuses shared by every subcommand.
@@ -15,6 +18,14 @@ enum ExitCode : int {
 
 /// Prints "reloki <command>: <message>" on stderr.
 void printError(const QString &command, const QString &message);
+
+/// A finite number, or nullopt for text that is not one (or NaN, inf).
+std::optional<double> parseFiniteNumber(const QString &text);
+
+/// Installs SIGINT and SIGTERM handlers that set the returned flag (and
+/// ignores SIGPIPE, so a reader of stdout that goes away stops nobody).
+/// Long-running commands poll it and finish cleanly.
+const std::atomic<bool> &installStopSignalHandlers();
 
 /// The parser's help with the usage line users type ("reloki <command>
 /// [options]") in place of the binary's path.

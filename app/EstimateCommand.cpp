@@ -18,15 +18,6 @@ namespace {
 
 const QString kCommand = QStringLiteral("estimate");
 
-std::optional<double> parseFiniteDouble(const QString &text)
-{
-    bool ok = false;
-    const double value = text.trimmed().toDouble(&ok);
-    if (!ok || !std::isfinite(value))
-        return std::nullopt;
-    return value;
-}
-
 // Everything the options decide, or the first problem found.
 struct EstimateSetup {
     std::optional<BearingEstimator> estimator;
@@ -96,7 +87,7 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     if (!carrier)
         return Error{"--channel must be 5 or 9, got '" + channelText.toStdString() + "'"};
 
-    const std::optional<double> spacing = parseFiniteDouble(parser.value(spacingOption));
+    const std::optional<double> spacing = parseFiniteNumber(parser.value(spacingOption));
     if (!spacing || *spacing <= 0.0)
         return Error{"--spacing must be a positive number, got '" + parser.value(spacingOption).toStdString() + "'"};
 
@@ -109,7 +100,7 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     else
         return Error{"--method must be exact or paper, got '" + method.toStdString() + "'"};
 
-    const std::optional<double> threshold = parseFiniteDouble(parser.value(thresholdOption));
+    const std::optional<double> threshold = parseFiniteNumber(parser.value(thresholdOption));
     if (!threshold || *threshold < 0.0 || *threshold > 180.0)
         return Error{"--threshold-deg must be a number within 0..180, got '" +
                      parser.value(thresholdOption).toStdString() + "'"};
@@ -120,7 +111,7 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
         return Error{"--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); got " +
                      std::to_string(biases.size())};
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        const std::optional<double> bias = parseFiniteDouble(biases[static_cast<qsizetype>(pair)]);
+        const std::optional<double> bias = parseFiniteNumber(biases[static_cast<qsizetype>(pair)]);
         if (!bias)
             return Error{"--bias-deg value " + std::to_string(pair + 1) + " (pair " + pairLabel(pair) +
                          ") is not a number: '" + biases[static_cast<qsizetype>(pair)].toStdString() + "'"};

@@ -12,7 +12,6 @@
 #include <QTimer>
 
 #include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <map>
 
@@ -21,13 +20,6 @@ namespace reloki::cli {
 namespace {
 
 const QString kCommand = QStringLiteral("monitor");
-
-std::atomic<bool> g_interrupted{false};
-
-void onSignal(int)
-{
-    g_interrupted = true;
-}
 
 struct NeighbourStats {
     std::uint64_t rpp = 0;
@@ -46,9 +38,9 @@ struct NeighbourStats {
 
 class Monitor : public QObject {
 public:
-    Monitor(const SerialLinkSettings &settings, double durationS, bool json)
-        : m_session(std::make_unique<SerialLink>(settings)),
-          m_durationS(durationS), m_json(json)
+    Monitor(const SerialLinkSettings &settings, double durationS, bool json, const std::atomic<bool> &stopRequested)
+        : m_session(std::make_unique<SerialLink>(settings)), m_durationS(durationS), m_json(json),
+          m_stopRequested(stopRequested)
     {
         connect(&m_session, &BoardSession::frameReceived, this, [this](const BoardFrame &frame) { onFrame(frame); });
         connect(&m_session, &BoardSession::errorOccurred, this, [this](const QString &message) {
@@ -66,7 +58,7 @@ public:
         connect(&m_secondTimer, &QTimer::timeout, this, [this] { printSecond(); });
         m_pollTimer.setInterval(50);
         connect(&m_pollTimer, &QTimer::timeout, this, [this] {
-            if (g_interrupted || (m_durationS > 0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_durationS))
+            if (m_stopRequested.load() || (m_durationS > 0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_durationS))
                 finish();
         });
     }
@@ -188,6 +180,7 @@ private:
     BoardSession m_session;
     double m_durationS;
     bool m_json;
+    const std::atomic<bool> &m_stopRequested;
     QElapsedTimer m_clock;
     QTimer m_secondTimer;
     QTimer m_pollTimer;
@@ -229,20 +222,18 @@ int runMonitorCommand(const QStringList &arguments)
     }
     double duration = 0.0;
     if (parser.isSet(durationOption)) {
-        bool ok = false;
-        duration = parser.value(durationOption).toDouble(&ok);
-        if (!ok || !(duration > 0.0) || duration > 1e9) {
+        const std::optional<double> value = parseFiniteNumber(parser.value(durationOption));
+        duration = value.value_or(0.0);
+        if (!(duration > 0.0) || duration > 1e9) {
             printError(kCommand, QStringLiteral("--duration must be a positive number of seconds, got '%1'")
                                      .arg(parser.value(durationOption)));
             return ExitUsageError;
         }
     }
 
-    std::signal(SIGINT, onSignal);
-    std::signal(SIGTERM, onSignal);
     SerialLinkSettings settings;
     settings.portName = parser.value(portOption);
-    Monitor monitor(settings, duration, parser.isSet(jsonOption));
+    Monitor monitor(settings, duration, parser.isSet(jsonOption), installStopSignalHandlers());
     QTimer::singleShot(0, &monitor, [&monitor] { monitor.start(); });
     return QCoreApplication::exec();
 }

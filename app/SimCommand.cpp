@@ -6,8 +6,6 @@
 #include <QCommandLineParser>
 
 #include <atomic>
-#include <cmath>
-#include <csignal>
 #include <cstdio>
 #include <iostream>
 #include <optional>
@@ -18,34 +16,6 @@ namespace {
 
 const QString kCommand = QStringLiteral("sim");
 
-std::atomic<bool> g_stopRequested{false};
-static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
-
-extern "C" void requestStop(int)
-{
-    g_stopRequested.store(true);
-}
-
-void installSignalHandlers()
-{
-    struct sigaction action{};
-    action.sa_handler = requestStop;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, nullptr);
-    sigaction(SIGTERM, &action, nullptr);
-    // A reader of our stdout that goes away must not kill the simulator.
-    std::signal(SIGPIPE, SIG_IGN);
-}
-
-std::optional<double> parseDouble(const QString &text)
-{
-    bool ok = false;
-    const double value = text.trimmed().toDouble(&ok);
-    if (!ok || !std::isfinite(value))
-        return std::nullopt;
-    return value;
-}
-
 struct Range3 {
     double lo, hi, step;
 };
@@ -55,9 +25,9 @@ std::optional<Range3> parseRange(const QString &text)
     const QStringList parts = text.split(QLatin1Char(':'));
     if (parts.size() != 3)
         return std::nullopt;
-    const std::optional<double> lo = parseDouble(parts[0]);
-    const std::optional<double> hi = parseDouble(parts[1]);
-    const std::optional<double> step = parseDouble(parts[2]);
+    const std::optional<double> lo = parseFiniteNumber(parts[0]);
+    const std::optional<double> hi = parseFiniteNumber(parts[1]);
+    const std::optional<double> step = parseFiniteNumber(parts[2]);
     if (!lo || !hi || !step)
         return std::nullopt;
     return Range3{*lo, *hi, *step};
@@ -239,7 +209,7 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
         if (!parser.isSet(*n.option) && n.option != &speedOption)
             continue;
         const std::string name = "--" + n.option->names().first().toStdString();
-        const std::optional<double> value = parseDouble(parser.value(*n.option));
+        const std::optional<double> value = parseFiniteNumber(parser.value(*n.option));
         if (!value || (n.positive ? !(*value > 0.0) : *value < 0.0))
             return Error{name + " must be a " + (n.positive ? "positive" : "non-negative") + " number, got '" +
                          parser.value(*n.option).toStdString() + "'"};
@@ -272,7 +242,7 @@ int runSimCommand(const QStringList &arguments)
     sim::PtySimSettings settings = std::move(parsed).value();
     settings.log = [](const std::string &line) { printError(kCommand, QString::fromStdString(line)); };
 
-    installSignalHandlers();
+    const std::atomic<bool> &stopRequested = installStopSignalHandlers();
     sim::PtySim pty(std::move(settings));
     const Result<std::string> path = pty.open();
     if (!path) {
@@ -285,7 +255,7 @@ int runSimCommand(const QStringList &arguments)
     };
     announce(*path);
 
-    pty.run(g_stopRequested, announce);
+    pty.run(stopRequested, announce);
 
     const sim::SimulatedBoard &board = pty.board();
     std::uint64_t frames = 0;

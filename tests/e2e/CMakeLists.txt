@@ -2,6 +2,7 @@
 # simulated board, the real SerialLink and BoardSession talk to it.
 add_executable(test_pty_e2e test_pty_e2e.cpp)
 target_link_libraries(test_pty_e2e PRIVATE reloki::device Qt6::Core Qt6::Test GTest::gtest_main)
+target_include_directories(test_pty_e2e PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_pty_e2e PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 reloki_qt_defaults(test_pty_e2e)
 add_dependencies(test_pty_e2e reloki)

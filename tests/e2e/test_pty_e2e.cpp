@@ -1,6 +1,7 @@
 #include "BoardSession.h"
 #include "ParameterClient.h"
 #include "SerialLink.h"
+#include "SimProcess.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -18,6 +19,7 @@
 #include <unistd.h>
 
 using namespace reloki;
+using reloki::test::SimProcess;
 
 namespace {
 
@@ -25,36 +27,6 @@ int argc = 1;
 char arg0[] = "test_pty_e2e";
 char *argv[] = {arg0, nullptr};
 QCoreApplication app(argc, argv);
-
-/// A `reloki sim --pty` process; stopped when the object goes.
-class Simulator {
-public:
-    explicit Simulator(const QStringList &arguments)
-    {
-        m_process.start(QStringLiteral(RELOKI_CLI), QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + arguments);
-        EXPECT_TRUE(m_process.waitForStarted(5000));
-        QElapsedTimer clock;
-        clock.start();
-        while (!m_process.canReadLine() && clock.elapsed() < 10000)
-            m_process.waitForReadyRead(100);
-        const QString line = QString::fromUtf8(m_process.readLine()).trimmed();
-        EXPECT_TRUE(line.startsWith(QStringLiteral("PTY "))) << line.toStdString() << m_process.readAllStandardError().toStdString();
-        m_path = line.mid(4);
-    }
-    ~Simulator()
-    {
-        m_process.terminate();
-        if (!m_process.waitForFinished(3000))
-            m_process.kill();
-        m_process.waitForFinished(1000);
-    }
-    const QString &path() const { return m_path; }
-    QProcess &process() { return m_process; }
-
-private:
-    QProcess m_process;
-    QString m_path;
-};
 
 struct MonitorRun {
     int exitCode = -1;
@@ -86,7 +58,7 @@ MonitorRun runMonitor(const QString &port, double seconds)
 
 TEST(PtyEndToEnd, PaperScenarioRatesThroughTheRealSerialPath)
 {
-    Simulator sim({QStringLiteral("--seed"), QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("30")});
+    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("30")});
     const MonitorRun run = runMonitor(sim.path(), 10.0);
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
     const QJsonObject s = run.summary;
@@ -109,7 +81,7 @@ TEST(PtyEndToEnd, PaperScenarioRatesThroughTheRealSerialPath)
 
 TEST(PtyEndToEnd, GarbageAndBitFlipsAreCountedAndFramesKeepFlowing)
 {
-    Simulator sim({QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--garbage-rate"), QStringLiteral("0.05"),
+    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--garbage-rate"), QStringLiteral("0.05"),
                    QStringLiteral("--bitflip-rate"), QStringLiteral("1e-4"), QStringLiteral("--duration"), QStringLiteral("30")});
     const MonitorRun run = runMonitor(sim.path(), 6.0);
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
@@ -123,9 +95,9 @@ TEST(PtyEndToEnd, UnplugAndReplugUnderANewTtyReconnectsWithinTwoSeconds)
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     const QString link = dir.filePath(QStringLiteral("board3"));
-    Simulator sim({QStringLiteral("--seed"), QStringLiteral("3"), QStringLiteral("--link"), link, QStringLiteral("--unplug-every"),
+    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("3"), QStringLiteral("--link"), link, QStringLiteral("--unplug-every"),
                    QStringLiteral("4"), QStringLiteral("--unplug-for"), QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("40")});
-    EXPECT_EQ(sim.path(), link);
+    ASSERT_EQ(sim.path(), link) << sim.firstLine().toStdString();
     const QString firstTarget = QFileInfo(link).symLinkTarget();
 
     auto owned = std::make_unique<SerialLink>(SerialLinkSettings{link, {}, 921600, 64 * 1024});
@@ -183,7 +155,7 @@ TEST(PtyEndToEnd, AWedgedPortDoesNotBlockShutdown)
 
 TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
 {
-    Simulator sim({QStringLiteral("--seed"), QStringLiteral("4"), QStringLiteral("--duration"), QStringLiteral("60")});
+    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("4"), QStringLiteral("--duration"), QStringLiteral("60")});
     BoardSession session(std::make_unique<SerialLink>(SerialLinkSettings{sim.path(), {}, 921600, 64 * 1024}));
     ParameterClient client(session);
     session.start();

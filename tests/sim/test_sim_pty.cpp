@@ -12,12 +12,15 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
+#include "SimProcess.h"
+
 #include <poll.h>
 #include <termios.h>
 #include <unistd.h>
 
 using namespace reloki;
 using namespace reloki::sim::testing;
+using reloki::test::SimProcess;
 
 namespace {
 
@@ -25,40 +28,6 @@ int argc = 1;
 char arg0[] = "test_sim_pty";
 char *argv[] = {arg0, nullptr};
 QCoreApplication app(argc, argv);
-
-/// Starts `reloki sim --pty ARGS` and reads its first line.
-class SimProcess {
-public:
-    explicit SimProcess(const QStringList &arguments)
-    {
-        m_process.start(QStringLiteral(RELOKI_CLI), QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + arguments);
-        if (!m_process.waitForStarted(5000))
-            return;
-        m_firstLine = readLine(10000);
-    }
-    ~SimProcess()
-    {
-        if (m_process.state() != QProcess::NotRunning) {
-            m_process.kill();
-            m_process.waitForFinished(3000);
-        }
-    }
-    QString readLine(int timeoutMs)
-    {
-        QElapsedTimer clock;
-        clock.start();
-        while (!m_process.canReadLine() && clock.elapsed() < timeoutMs && m_process.state() == QProcess::Running)
-            m_process.waitForReadyRead(50);
-        return QString::fromUtf8(m_process.readLine()).trimmed();
-    }
-    const QString &firstLine() const { return m_firstLine; }
-    QString path() const { return m_firstLine.startsWith(QStringLiteral("PTY ")) ? m_firstLine.mid(4) : QString(); }
-    QProcess &process() { return m_process; }
-
-private:
-    QProcess m_process;
-    QString m_firstLine;
-};
 
 /// Opens a pty slave like a minimal serial client: raw, non-blocking.
 int openRaw(const QString &path)
