@@ -11,6 +11,8 @@ add_library(reloki_widgets STATIC
   PairPhaseChart.h PairPhaseChart.cpp
   MaskedRowsView.h MaskedRowsView.cpp
   BoardHealthView.h BoardHealthView.cpp
+  LogPanel.h LogPanel.cpp
+  MessageInspector.h MessageInspector.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -76,3 +76,5 @@ reloki_gui_test(test_masked_rows_view LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_board_health_view LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
+reloki_gui_test(test_log_panel LABEL gui TIMEOUT 60
+  LIBS reloki::widgets Qt6::Widgets)

@@ -1,0 +1,53 @@
+#pragma once
+
+#include "StationState.h"
+
+#include <QVariantMap>
+#include <QWidget>
+
+#include <deque>
+
+class QComboBox;
+class QLineEdit;
+class QPlainTextEdit;
+
+namespace reloki {
+
+/// The station's log (StationSnapshot::logs): a line per entry coloured by
+/// severity, a minimum-severity filter and a text search; it follows the
+/// tail unless the user has scrolled up.
+class LogPanel : public QWidget {
+    Q_OBJECT
+public:
+    static constexpr std::size_t kMaxEntries = 2000;
+
+    /// objectNames: "logPanel"; "logText", "logSeverity" (combo box,
+    /// item data = proto::Severity), "logSearch".
+    explicit LogPanel(QWidget *parent = nullptr);
+
+    void refresh(const StationSnapshot &snapshot);
+
+    void setMinimumSeverity(proto::Severity severity);
+    proto::Severity minimumSeverity() const { return m_minimum; }
+    void setSearchText(const QString &text);
+
+    QVariantMap saveSettings() const;
+    void restoreSettings(const QVariantMap &settings);
+
+    /// The lines shown, as plain text.
+    QStringList shownLines() const;
+
+private:
+    bool passes(const StationLogEntry &entry) const;
+    QString lineHtml(const StationLogEntry &entry) const;
+    void rebuild();
+
+    std::deque<StationLogEntry> m_entries;
+    proto::Severity m_minimum = proto::Severity::Info;
+    QString m_search;
+    QPlainTextEdit *m_text;
+    QComboBox *m_severity;
+    QLineEdit *m_searchEdit;
+};
+
+} // namespace reloki
