@@ -111,7 +111,7 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
         m_table->item(row, PairColumn)->setText(QString::fromStdString(pairLabel(std::size_t(row))));
     }
     m_table->resizeColumnsToContents();
-    m_table->setColumnWidth(StateColumn, m_table->fontMetrics().horizontalAdvance(QStringLiteral("masked (ambiguous pair) \u2260 board")));
+    m_table->setColumnWidth(StateColumn, m_table->fontMetrics().horizontalAdvance(QStringLiteral("masked (ambiguous pair)00")));
 
     m_badge->setAlignment(Qt::AlignCenter);
     m_badge->setMargin(4);
@@ -134,7 +134,7 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
 
     auto *body = new QHBoxLayout;
     body->addWidget(m_table, 3);
-    body->addWidget(compare, 2);
+    body->addWidget(compare, 1);
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
     layout->addWidget(m_title);

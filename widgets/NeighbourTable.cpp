@@ -25,8 +25,11 @@ NeighbourTable::NeighbourTable(NeighbourSelection &selection, QWidget *parent)
     m_view->horizontalHeader()->setStretchLastSection(true);
     m_view->horizontalHeader()->setSectionsMovable(true);
     m_view->horizontalHeader()->setHighlightSections(false);
-    for (int column = 0; column < NeighbourTableModel::StatusColumn; ++column)
-        m_view->setColumnWidth(column, m_view->fontMetrics().horizontalAdvance(QStringLiteral("Last seen (s)__")));
+    // Wide enough for the header and the values, so the status stays in view.
+    for (int column = 0; column < NeighbourTableModel::StatusColumn; ++column) {
+        const QString header = m_model->headerData(column, Qt::Horizontal).toString();
+        m_view->setColumnWidth(column, m_view->fontMetrics().horizontalAdvance(header + QStringLiteral("00")));
+    }
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
