@@ -219,8 +219,11 @@ TEST(FrameDecoder, BitFlipsCostOnlyTheFramesTheyHit)
 
 TEST(FrameDecoder, OversizeHeadersAndUnknownTypesAreCountedAndSkipped)
 {
-    std::vector<std::uint8_t> bytes = {kSync0, kSync1, 0xFF, 0x7F}; // length 32767 > max
-    bytes.resize(40, 0);
+    std::vector<std::uint8_t> bytes(40, 0);
+    bytes[0] = kSync0;
+    bytes[1] = kSync1;
+    bytes[2] = 0xFF; // length 32767 > max
+    bytes[3] = 0x7F;
     const std::vector<std::uint8_t> payload{1, 2, 3};
     encodeRawFrame(0xEE, payload, 0, 10, bytes);        // unknown type
     encodeRawFrame(0x02, payload, 1, 20, bytes);        // RPP report too short: malformed
