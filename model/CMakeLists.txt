@@ -7,6 +7,7 @@ add_library(reloki_model STATIC
   BearingEstimator.h BearingEstimator.cpp
   BiasCalibration.h BiasCalibration.cpp
   Carrier.h Carrier.cpp
+  ConfigFile.h ConfigFile.cpp
   Direction.h Direction.cpp
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
