@@ -9,6 +9,7 @@ add_library(reloki_widgets STATIC
   TimeChartView.h TimeChartView.cpp
   TraceSeries.h TraceSeries.cpp
   PairPhaseChart.h PairPhaseChart.cpp
+  RangeRateChart.h RangeRateChart.cpp
   MaskedRowsView.h MaskedRowsView.cpp
   BoardHealthView.h BoardHealthView.cpp
   LogPanel.h LogPanel.cpp

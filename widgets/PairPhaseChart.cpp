@@ -25,12 +25,11 @@ namespace reloki {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// A silence this long (the stale timeout) is a gap, not a line.
-constexpr qint64 kGapUs = 2'000'000;
+constexpr qint64 kGapUs = TimeChartView::kSilenceGapUs;
 /// The buffer outlives the state's retention while frozen, but not forever.
 constexpr std::size_t kMaxBuffered = 120'000;
 constexpr double kMinWindowS = 1.0;
-constexpr double kMaxWindowS = 120.0; // the station keeps 120 s per neighbour
+constexpr double kMaxWindowS = TimeChartView::kMaxWindowSeconds;
 
 QString signedDegrees(double value)
 {

@@ -34,6 +34,12 @@ public:
     /// when a context can be created.
     static bool openGlAvailable();
 
+    /// A silence this long (the stale timeout) is a gap in a live trace, not
+    /// a line.
+    static constexpr qint64 kSilenceGapUs = 2'000'000;
+    /// The longest rolling window: the station keeps 120 s per neighbour.
+    static constexpr double kMaxWindowSeconds = 120.0;
+
 signals:
     /// The user zoomed or panned the time axis (the chart leaves live mode).
     void userZoomed();

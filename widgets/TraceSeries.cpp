@@ -21,15 +21,27 @@ TraceSeries::~TraceSeries()
     }
 }
 
+QPen TraceSeries::pen() const
+{
+    QPen pen(m_colour);
+    pen.setWidthF(1.5);
+    return pen;
+}
+
+void TraceSeries::setColour(const QColor &colour)
+{
+    m_colour = colour;
+    for (QLineSeries *series : m_series)
+        series->setPen(pen());
+}
+
 QLineSeries *TraceSeries::seriesAt(int index)
 {
     while (static_cast<int>(m_series.size()) <= index) {
         auto *series = new QLineSeries(m_chart);
         series->setObjectName(QStringLiteral("%1Run%2").arg(m_name).arg(m_series.size()));
         series->setName(m_name);
-        QPen pen(m_colour);
-        pen.setWidthF(1.5);
-        series->setPen(pen);
+        series->setPen(pen());
         series->setUseOpenGL(m_useOpenGl);
         series->setVisible(m_visible);
         m_chart->addSeries(series);

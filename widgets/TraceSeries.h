@@ -11,6 +11,7 @@
 
 class QChart;
 class QLineSeries;
+class QPen;
 class QValueAxis;
 
 namespace reloki {
@@ -33,6 +34,8 @@ public:
     void setVisible(bool visible);
     bool isVisible() const { return m_visible; }
     const QColor &colour() const { return m_colour; }
+    /// Recolours the trace (a chart whose trace follows a selection).
+    void setColour(const QColor &colour);
 
     /// What is drawn, run after run (tests).
     QList<QPointF> drawnPoints() const;
@@ -44,6 +47,7 @@ private:
     static constexpr int kMaxSeries = 48;
 
     QLineSeries *seriesAt(int index);
+    QPen pen() const;
 
     QChart *m_chart;
     QValueAxis *m_xAxis;
