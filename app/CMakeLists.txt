@@ -4,6 +4,7 @@
 add_executable(reloki
   reloki_main.cpp
   CliCommon.h CliCommon.cpp
+  ConfigCommand.h ConfigCommand.cpp
   EstimateCommand.h EstimateCommand.cpp
   MonitorCommand.h MonitorCommand.cpp
   SimCommand.h SimCommand.cpp
@@ -19,11 +20,15 @@ add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
   StationOptions.h StationOptions.cpp
   ImageStats.h ImageStats.cpp
+  PipelineHost.h PipelineHost.cpp
+  ConnectionsPanel.h ConnectionsPanel.cpp
+  SceneNeighbours.h SceneNeighbours.cpp
+  StationColours.h StationColours.cpp
 )
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
-  reloki::model reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+  reloki::model reloki::device reloki::sim reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
 
 add_executable(reloki-station

@@ -1,12 +1,21 @@
 #include "MainWindow.h"
 
+#include "ArrayGeometry.h"
 #include "ArrayPairsTable.h"
 #include "CameraState.h"
+#include "Carrier.h"
+#include "ConnectionsPanel.h"
+#include "HostClock.h"
+#include "NeighbourTable.h"
+#include "PipelineHost.h"
+#include "SceneNeighbours.h"
 #include "SceneView.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QCoreApplication>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QKeySequence>
@@ -17,6 +26,9 @@
 #include <QPixmap>
 #include <QSettings>
 #include <QStatusBar>
+#include <QToolBar>
+
+#include <cmath>
 
 namespace reloki {
 
@@ -26,29 +38,70 @@ const QString kFormatKey = QStringLiteral("layout/format");
 const QString kGeometryKey = QStringLiteral("window/geometry");
 const QString kStateKey = QStringLiteral("window/state");
 const QString kCameraKey = QStringLiteral("scene/camera");
+const QString kTrailKey = QStringLiteral("scene/trailSeconds");
+const QString kViewsGroup = QStringLiteral("views/");
+
+// Port enumeration is cheap but not free; boards are not plugged in faster.
+constexpr int kPortsRefreshMs = 2000;
+constexpr int kStatusErrorMs = 10000;
 
 QString layoutFileFilter()
 {
     return MainWindow::tr("Station layouts (*.ini);;All files (*)");
 }
 
+QString boardTitle(const BoardView &board)
+{
+    if (board.info)
+        return MainWindow::tr("Board %1").arg(board.info->boardId);
+    return MainWindow::tr("Slot %1").arg(board.slot);
+}
+
+std::optional<ArrayGeometry> arrayFromInfo(const proto::BoardInfo &info, QString *error)
+{
+    const auto carrier = Carrier::forChannel(info.channel);
+    if (!carrier) {
+        *error = MainWindow::tr("channel %1 is not a UWB channel the station knows").arg(info.channel);
+        return std::nullopt;
+    }
+    ArrayGeometry::Positions positions;
+    for (std::size_t i = 0; i < positions.size(); ++i)
+        positions[i] = Eigen::Vector3d(info.antennaPositionsMm[i][0], info.antennaPositionsMm[i][1],
+                                       info.antennaPositionsMm[i][2]) /
+                       1000.0;
+    const ArrayKind kind = info.arrayKind == proto::ArrayKindCode::Rta          ? ArrayKind::Rta
+                           : info.arrayKind == proto::ArrayKindCode::Orthogonal ? ArrayKind::Orthogonal
+                                                                               : ArrayKind::Custom;
+    auto array = ArrayGeometry::fromPositions(positions, *carrier, kind);
+    if (!array) {
+        *error = QString::fromStdString(array.error());
+        return std::nullopt;
+    }
+    return *array;
+}
+
 } // namespace
 
-MainWindow::MainWindow(const StationOptions &options, SceneBackend backend, const QString &placeholderReason,
-                       QWidget *parent)
-    : QMainWindow(parent), m_options(options)
+MainWindow::MainWindow(const StationOptions &options, const StationState &state, PipelineHost &pipeline,
+                       SceneBackend backend, const QString &placeholderReason, QWidget *parent)
+    : QMainWindow(parent), m_options(options), m_state(state), m_pipeline(pipeline), m_selection(this)
 {
     setObjectName(QStringLiteral("stationMainWindow"));
-    setWindowTitle(m_options.simulated() ? tr("ReLoki Station — simulated boards")
-                                         : tr("ReLoki Station — %1").arg(m_options.ports.join(QStringLiteral(", "))));
-    // Docks may share corners with one another; nested docks keep several
-    // panels side by side once more of them arrive.
+    setWindowTitle(m_options.simulated()
+                       ? tr("ReLoki Station — simulated boards (paper scenario)")
+                       : tr("ReLoki Station — %1").arg(m_options.ports.join(QStringLiteral(", "))));
     setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks | QMainWindow::AllowTabbedDocks);
+    // The bottom charts take the full width; the side panels stop above them.
+    setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
+    setCorner(Qt::BottomRightCorner, Qt::BottomDockWidgetArea);
 
     if (backend == SceneBackend::OpenGl) {
         m_sceneView = new SceneView(this);
         m_sceneView->setObjectName(QStringLiteral("sceneView"));
         setCentralWidget(m_sceneView);
+        connect(m_sceneView, &SceneView::neighbourClicked, this, [this](int slot, int neighbourId) {
+            m_selection.select(NeighbourKey{slot, static_cast<std::uint16_t>(neighbourId)});
+        });
     } else {
         auto *placeholder = new QLabel(this);
         placeholder->setObjectName(QStringLiteral("scenePlaceholder"));
@@ -65,42 +118,115 @@ MainWindow::MainWindow(const StationOptions &options, SceneBackend backend, cons
         setCentralWidget(placeholder);
     }
 
-    m_pairsTable = new ArrayPairsTable(this);
-    m_pairsTable->setObjectName(QStringLiteral("arrayPairsTable"));
-    m_pairsDock = new QDockWidget(tr("Array pairs"), this);
-    m_pairsDock->setObjectName(QStringLiteral("arrayPairsDock"));
-    m_pairsDock->setWidget(m_pairsTable);
-    addDockWidget(Qt::RightDockWidgetArea, m_pairsDock);
+    createSceneToolBar();
+    createDocks();
 
     m_connectionStatus = new QLabel(this);
     m_connectionStatus->setObjectName(QStringLiteral("connectionStatus"));
-    // Honest about what exists: no board link and no simulator yet.
-    if (m_options.ports.isEmpty()) {
-        m_connectionStatus->setText(tr("No board connected — simulated boards arrive with the simulator"));
-    } else {
-        const QString ports = m_options.ports.join(QStringLiteral(", "));
-        m_connectionStatus->setText(
-            (m_options.ports.size() == 1
-                 ? tr("Port %1 requested — no board connected: the serial link arrives in a later release")
-                 : tr("Ports %1 requested — no board connected: the serial link arrives in a later release"))
-                .arg(ports));
-    }
-    // A permanent widget, so menu status tips never hide it.
     statusBar()->addWidget(m_connectionStatus, 1);
+    m_counters = new QLabel(this);
+    m_counters->setObjectName(QStringLiteral("linkCounters"));
+    statusBar()->addPermanentWidget(m_counters);
 
     createMenus();
-    resize(1400, 860);
-    resizeDocks({m_pairsDock}, {440}, Qt::Horizontal);
+    arrangeDefaultLayout();
+
+    connect(&m_selection, &NeighbourSelection::selectionChanged, this, &MainWindow::refreshViews);
+    connect(&m_selection, &NeighbourSelection::frameSlotChanged, this, [this] {
+        updateFrameBoards();
+        refreshViews();
+    });
+    connect(&m_pipeline, &PipelineHost::portsListed, m_connections, &ConnectionsPanel::setPorts);
+    connect(m_connections, &ConnectionsPanel::refreshPortsRequested, &m_pipeline, &PipelineHost::listPorts);
+    connect(m_connections, &ConnectionsPanel::connectRequested, this, &MainWindow::connectPort);
+    connect(m_connections, &ConnectionsPanel::disconnectRequested, &m_pipeline, &PipelineHost::closeBoard);
+
+    m_refreshTimer.setInterval(kRefreshIntervalMs);
+    connect(&m_refreshTimer, &QTimer::timeout, this, &MainWindow::refreshViews);
+    m_refreshTimer.start();
+    m_portsTimer.setInterval(kPortsRefreshMs);
+    connect(&m_portsTimer, &QTimer::timeout, &m_pipeline, &PipelineHost::listPorts);
+    m_portsTimer.start();
+    m_pipeline.listPorts();
+    m_rateClock.start();
+    updateStatus();
 }
 
 MainWindow::~MainWindow() = default;
 
-void MainWindow::setBoardArray(const ArrayGeometry &array, const QString &source)
+QDockWidget *MainWindow::addDock(QWidget *widget, const QString &title, const QString &objectName,
+                                 Qt::DockWidgetArea area)
 {
-    m_pairsTable->setArray(array);
-    m_pairsTable->setSource(source);
-    if (m_sceneView)
-        m_sceneView->setArray(array);
+    auto *dock = new QDockWidget(title, this);
+    dock->setObjectName(objectName);
+    dock->setWidget(widget);
+    addDockWidget(area, dock);
+    m_docks.push_back(dock);
+    return dock;
+}
+
+template<typename T>
+void MainWindow::addView(T *view, const QString &key)
+{
+    m_views.push_back(View{key, [view](const StationSnapshot &snapshot) { view->refresh(snapshot); },
+                           [view] { return view->saveSettings(); },
+                           [view](const QVariantMap &settings) { view->restoreSettings(settings); }});
+}
+
+void MainWindow::createDocks()
+{
+    m_connections = new ConnectionsPanel(this);
+    m_connectionsDock = addDock(m_connections, tr("Connections"), QStringLiteral("connectionsDock"),
+                                Qt::LeftDockWidgetArea);
+    addView(m_connections, QStringLiteral("connections"));
+
+    auto *table = new NeighbourTable(m_selection, this);
+    QDockWidget *tableDock =
+        addDock(table, tr("Neighbours"), QStringLiteral("neighbourTableDock"), Qt::RightDockWidgetArea);
+    addView(table, QStringLiteral("neighbourTable"));
+
+    m_pairsTable = new ArrayPairsTable(this);
+    m_pairsTable->setObjectName(QStringLiteral("arrayPairsTable"));
+    m_pairsDock = addDock(m_pairsTable, tr("Array pairs"), QStringLiteral("arrayPairsDock"), Qt::RightDockWidgetArea);
+    splitDockWidget(tableDock, m_pairsDock, Qt::Vertical);
+}
+
+void MainWindow::arrangeDefaultLayout()
+{
+    // Sized for a 1600x1000 screen: panels either side of a 3D view that
+    // keeps most of the width, charts along the bottom.
+    resize(1600, 1000);
+    resizeDocks({m_connectionsDock}, {360}, Qt::Horizontal);
+    resizeDocks({m_pairsDock}, {470}, Qt::Horizontal);
+}
+
+void MainWindow::createSceneToolBar()
+{
+    m_sceneToolBar = addToolBar(tr("3D view"));
+    m_sceneToolBar->setObjectName(QStringLiteral("sceneToolBar"));
+    m_sceneToolBar->addWidget(new QLabel(tr(" Frame of "), m_sceneToolBar));
+    m_frameBoard = new QComboBox(m_sceneToolBar);
+    m_frameBoard->setObjectName(QStringLiteral("frameBoardCombo"));
+    m_frameBoard->setToolTip(tr("Which board's frame the 3D view shows"));
+    m_frameBoard->setSizeAdjustPolicy(QComboBox::AdjustToContents);
+    m_frameBoard->setMinimumContentsLength(18);
+    m_sceneToolBar->addWidget(m_frameBoard);
+    connect(m_frameBoard, &QComboBox::activated, this, [this](int index) {
+        if (index >= 0)
+            m_selection.setFrameSlot(m_frameBoard->itemData(index).toInt());
+    });
+    m_sceneToolBar->addSeparator();
+    m_sceneToolBar->addWidget(new QLabel(tr(" Trail "), m_sceneToolBar));
+    m_trailSeconds = new QDoubleSpinBox(m_sceneToolBar);
+    m_trailSeconds->setObjectName(QStringLiteral("trailSecondsSpin"));
+    m_trailSeconds->setRange(0.0, 120.0);
+    m_trailSeconds->setDecimals(0);
+    m_trailSeconds->setSingleStep(5.0);
+    m_trailSeconds->setSuffix(tr(" s"));
+    m_trailSeconds->setValue(kDefaultTrailS);
+    m_trailSeconds->setToolTip(tr("Length of the neighbours' trails in the 3D view (0: none)"));
+    m_sceneToolBar->addWidget(m_trailSeconds);
+    m_sceneToolBar->addSeparator();
 }
 
 void MainWindow::createMenus()
@@ -110,11 +236,11 @@ void MainWindow::createMenus()
     QAction *saveLayout = fileMenu->addAction(tr("&Save layout…"), this, &MainWindow::promptSaveLayout);
     saveLayout->setObjectName(QStringLiteral("saveLayoutAction"));
     saveLayout->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_S));
-    saveLayout->setStatusTip(tr("Save window geometry, panels and camera to a file"));
+    saveLayout->setStatusTip(tr("Save window geometry, panels, camera and view settings to a file"));
     QAction *loadLayout = fileMenu->addAction(tr("&Load layout…"), this, &MainWindow::promptLoadLayout);
     loadLayout->setObjectName(QStringLiteral("loadLayoutAction"));
     loadLayout->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
-    loadLayout->setStatusTip(tr("Restore window geometry, panels and camera from a file"));
+    loadLayout->setStatusTip(tr("Restore window geometry, panels, camera and view settings from a file"));
     fileMenu->addSeparator();
     QAction *quit = fileMenu->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setObjectName(QStringLiteral("quitAction"));
@@ -135,6 +261,10 @@ void MainWindow::createMenus()
     QAction *side = viewMenu->addAction(tr("&Side"));
     side->setObjectName(QStringLiteral("sideViewAction"));
     side->setShortcut(QKeySequence(Qt::CTRL | Qt::Key_3));
+    QAction *deselect = viewMenu->addAction(tr("&Clear selection"));
+    deselect->setObjectName(QStringLiteral("clearSelectionAction"));
+    deselect->setShortcut(QKeySequence(Qt::Key_Escape));
+    connect(deselect, &QAction::triggered, this, [this] { m_selection.select(std::nullopt); });
     if (m_sceneView) {
         connect(reset, &QAction::triggered, m_sceneView, &SceneView::resetView);
         connect(top, &QAction::triggered, this, [this] { m_sceneView->setViewPreset(ViewPreset::Top); });
@@ -144,16 +274,178 @@ void MainWindow::createMenus()
         for (QAction *action : {reset, top, front, side})
             action->setEnabled(false);
     }
+    for (QAction *action : {reset, top, front, side})
+        m_sceneToolBar->addAction(action);
     viewMenu->addSeparator();
-    QMenu *panels = viewMenu->addMenu(tr("&Panels"));
-    panels->setObjectName(QStringLiteral("panelsMenu"));
-    panels->addAction(m_pairsDock->toggleViewAction());
+    m_panelsMenu = viewMenu->addMenu(tr("&Panels"));
+    m_panelsMenu->setObjectName(QStringLiteral("panelsMenu"));
+    for (QDockWidget *dock : m_docks)
+        m_panelsMenu->addAction(dock->toggleViewAction());
+    m_panelsMenu->addSeparator();
+    m_panelsMenu->addAction(m_sceneToolBar->toggleViewAction());
 
     QMenu *helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->setObjectName(QStringLiteral("helpMenu"));
     QAction *about = helpMenu->addAction(tr("&About ReLoki Station"), this, &MainWindow::showAbout);
     about->setObjectName(QStringLiteral("aboutAction"));
     about->setMenuRole(QAction::AboutRole);
+}
+
+void MainWindow::setBoardArray(const ArrayGeometry &array, const QString &source)
+{
+    m_pairsTable->setArray(array);
+    m_pairsTable->setSource(source);
+    if (m_sceneView)
+        m_sceneView->setArray(array);
+}
+
+double MainWindow::trailSeconds() const
+{
+    return m_trailSeconds->value();
+}
+
+void MainWindow::setTrailSeconds(double seconds)
+{
+    m_trailSeconds->setValue(seconds);
+}
+
+void MainWindow::refreshViews()
+{
+    // One snapshot per tick, shared by every view, so they all agree.
+    const auto trailUs = static_cast<qint64>(std::llround(trailSeconds() * 1e6));
+    m_snapshot = m_state.snapshot(hostTimeUs(), trailUs);
+    for (const View &view : m_views)
+        view.refresh(m_snapshot);
+    updateFrameBoards();
+    updateFrameArray();
+    if (m_sceneView)
+        m_sceneView->setNeighbours(
+            SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(), trailSeconds()));
+    reportErrors();
+    updateStatus();
+}
+
+void MainWindow::updateFrameBoards()
+{
+    // The combo is rebuilt only when the boards or their names change, so
+    // an open popup is not reset 30 times a second.
+    QString key;
+    for (const BoardView &board : m_snapshot.boards)
+        key += QString::number(board.slot) + QLatin1Char(':') + boardTitle(board) + board.link + QLatin1Char(';');
+    if (key != m_frameBoardsKey) {
+        m_frameBoardsKey = key;
+        m_frameBoard->clear();
+        for (const BoardView &board : m_snapshot.boards)
+            m_frameBoard->addItem(tr("%1 — %2").arg(boardTitle(board), board.link), board.slot);
+    }
+    const int index = m_frameBoard->findData(m_selection.frameSlot());
+    if (index != m_frameBoard->currentIndex())
+        m_frameBoard->setCurrentIndex(index);
+
+    if (m_sceneView) {
+        const int slot = m_selection.frameSlot();
+        const auto board = std::find_if(m_snapshot.boards.begin(), m_snapshot.boards.end(),
+                                        [slot](const BoardView &b) { return b.slot == slot; });
+        if (board == m_snapshot.boards.end()) {
+            m_sceneView->setCaption(tr("No board yet"));
+        } else {
+            int shown = 0;
+            for (const NeighbourView &n : m_snapshot.neighbours)
+                shown += n.slot == slot && double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 <
+                                               SceneNeighbours::kVanishAfterS;
+            m_sceneView->setCaption(tr("Frame of %1 (%2) — %n neighbour(s)", nullptr, shown)
+                                        .arg(boardTitle(*board).toLower(), boardStateName(board->state)));
+        }
+    }
+}
+
+void MainWindow::updateFrameArray()
+{
+    const int slot = m_selection.frameSlot();
+    for (const BoardView &board : m_snapshot.boards) {
+        if (board.slot != slot || !board.info)
+            continue;
+        if (m_shownInfoSlot == slot && m_shownInfo == board.info)
+            return;
+        m_shownInfoSlot = slot;
+        m_shownInfo = board.info;
+        QString error;
+        if (const auto array = arrayFromInfo(*board.info, &error)) {
+            setBoardArray(*array, tr("reported by %1").arg(boardTitle(board).toLower()));
+        } else {
+            statusBar()->showMessage(
+                tr("%1 reports an array the station cannot draw: %2").arg(boardTitle(board), error), kStatusErrorMs);
+        }
+        return;
+    }
+}
+
+void MainWindow::reportErrors()
+{
+    // Once per distinct error: the session reports once per connect cycle,
+    // and the log panel keeps the history.
+    for (const BoardView &board : m_snapshot.boards) {
+        QString &reported = m_reportedErrors[board.slot];
+        if (board.lastError == reported)
+            continue;
+        reported = board.lastError;
+        if (!board.lastError.isEmpty())
+            statusBar()->showMessage(tr("%1 (%2): %3").arg(boardTitle(board), board.link, board.lastError),
+                                     kStatusErrorMs);
+    }
+}
+
+void MainWindow::updateStatus()
+{
+    int connected = 0;
+    std::uint64_t frames = 0;
+    std::uint64_t bytes = 0;
+    std::uint64_t errors = 0;
+    std::uint64_t gaps = 0;
+    for (const BoardView &board : m_snapshot.boards) {
+        connected += board.state == BoardState::Connected;
+        frames += board.counters.frames;
+        bytes += board.counters.bytes;
+        errors += board.counters.crcErrors + board.counters.malformed;
+        gaps += board.counters.seqGaps;
+    }
+    int live = 0;
+    for (const NeighbourView &n : m_snapshot.neighbours)
+        live += double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kStaleAfterS;
+
+    const QString source = m_options.simulated() ? tr("Simulated boards (paper scenario)")
+                                                 : tr("Ports %1").arg(m_options.ports.join(QStringLiteral(", ")));
+    const QString text = tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr,
+                            int(m_snapshot.boards.size()))
+                             .arg(source)
+                             .arg(connected)
+                             .arg(live);
+    if (m_connectionStatus->text() != text)
+        m_connectionStatus->setText(text);
+
+    const qint64 elapsedMs = m_rateClock.elapsed();
+    if (elapsedMs >= 1000) {
+        m_framesPerS = double(frames - std::min(frames, m_rateFrames)) * 1000.0 / double(elapsedMs);
+        m_bytesPerS = double(bytes - std::min(bytes, m_rateBytes)) * 1000.0 / double(elapsedMs);
+        m_rateFrames = frames;
+        m_rateBytes = bytes;
+        m_rateClock.restart();
+    }
+    m_counters->setText(tr("%1 frames/s  %2 kB/s  %3 frames  %4 bad  %5 gaps")
+                            .arg(m_framesPerS, 0, 'f', 0)
+                            .arg(m_bytesPerS / 1000.0, 0, 'f', 1)
+                            .arg(frames)
+                            .arg(errors)
+                            .arg(gaps));
+}
+
+void MainWindow::connectPort(const SerialPortDescription &port)
+{
+    SerialLinkSettings settings;
+    settings.portName = port.systemPath.isEmpty() ? port.portName : port.systemPath;
+    settings.usbSerial = port.serialNumber;
+    m_pipeline.addSerialBoard(settings);
+    statusBar()->showMessage(tr("Connecting to %1…").arg(settings.portName), 3000);
 }
 
 QString MainWindow::connectionStatusText() const
@@ -172,6 +464,9 @@ void MainWindow::saveLayout(QSettings &settings) const
         settings.setValue(kCameraKey, m_keptCamera);
     else
         settings.remove(kCameraKey);
+    settings.setValue(kTrailKey, trailSeconds());
+    for (const View &view : m_views)
+        settings.setValue(kViewsGroup + view.key, view.save());
 }
 
 bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
@@ -201,6 +496,13 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
         if (!camera)
             return fail(tr("its camera entry is not valid"));
     }
+    std::optional<double> trail;
+    if (settings.contains(kTrailKey)) {
+        const double value = settings.value(kTrailKey).toDouble(&ok);
+        if (!ok || !std::isfinite(value) || value < 0.0)
+            return fail(tr("its trail length is not valid"));
+        trail = value;
+    }
 
     // Both Qt calls check their blob before changing anything; only a good
     // panel state followed by bad geometry needs rolling back.
@@ -216,6 +518,15 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
             m_sceneView->setCameraState(*camera);
         else
             m_keptCamera = cameraBytes;
+    }
+    if (trail)
+        setTrailSeconds(*trail);
+    // Views check their own settings and keep their defaults for what they
+    // do not understand.
+    for (const View &view : m_views) {
+        const QVariant value = settings.value(kViewsGroup + view.key);
+        if (value.isValid())
+            view.restore(value.toMap());
     }
     return true;
 }

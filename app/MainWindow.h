@@ -1,19 +1,35 @@
 #pragma once
 
+#include "NeighbourSelection.h"
+#include "SerialPortCatalog.h"
 #include "StationOptions.h"
+#include "StationState.h"
 
 #include <QByteArray>
+#include <QElapsedTimer>
 #include <QMainWindow>
+#include <QTimer>
+#include <QVariantMap>
+
+#include <functional>
+#include <map>
+#include <optional>
+#include <vector>
 
 class QAction;
+class QComboBox;
 class QDockWidget;
+class QDoubleSpinBox;
 class QLabel;
 class QSettings;
+class QToolBar;
 
 namespace reloki {
 
 class ArrayGeometry;
 class ArrayPairsTable;
+class ConnectionsPanel;
+class PipelineHost;
 class SceneView;
 
 /// What the central 3D area is built from.
@@ -24,28 +40,34 @@ enum class SceneBackend {
 };
 
 /// The station window: the 3D view in the middle, panels in docks, and the
-/// File and View menus. Layouts (geometry, dock state, camera) go to and
+/// File and View menus. It reads the StationState through one snapshot per
+/// refresh tick (30 Hz) and hands it to every view; it asks the pipeline
+/// for connections through the PipelineHost and never touches a link.
+/// Layouts (geometry, dock state, camera, every view's settings) go to and
 /// come from QSettings, either the remembered session or a layout file.
 class MainWindow : public QMainWindow {
     Q_OBJECT
 public:
     /// Version of the saveState() blob; bump when docks change incompatibly.
-    static constexpr int kStateVersion = 1;
+    static constexpr int kStateVersion = 2;
     /// Version of the layout format as a whole.
     static constexpr int kLayoutFormat = 1;
+    static constexpr int kRefreshIntervalMs = 33;
+    static constexpr double kDefaultTrailS = 10.0;
 
     /// `placeholderReason` is shown in the 3D area with the Placeholder
     /// backend and ignored otherwise.
-    MainWindow(const StationOptions &options, SceneBackend backend, const QString &placeholderReason = {},
-               QWidget *parent = nullptr);
+    MainWindow(const StationOptions &options, const StationState &state, PipelineHost &pipeline,
+               SceneBackend backend, const QString &placeholderReason = {}, QWidget *parent = nullptr);
     ~MainWindow() override;
 
     /// Shows `array` in the 3D view and the pairs panel; `source` says where
-    /// it comes from (e.g. "simulated boards").
+    /// it comes from (e.g. "simulated boards"). Replaced by the frame
+    /// board's own array once it reports one.
     void setBoardArray(const ArrayGeometry &array, const QString &source);
 
-    /// Writes window geometry, dock state and camera under "layout/",
-    /// "window/" and "scene/" keys.
+    /// Writes window geometry, dock state, camera and view settings under
+    /// "layout/", "window/", "scene/" and "views/" keys.
     void saveLayout(QSettings &settings) const;
     /// Applies a layout written by saveLayout(). On failure leaves the
     /// window as it was and says why in `error`.
@@ -57,7 +79,17 @@ public:
     SceneView *sceneView() const { return m_sceneView; }
     ArrayPairsTable *pairsTable() const { return m_pairsTable; }
     QDockWidget *pairsDock() const { return m_pairsDock; }
+    ConnectionsPanel *connectionsPanel() const { return m_connections; }
+    NeighbourSelection &selection() { return m_selection; }
     QString connectionStatusText() const;
+    /// Trail length in the 3D view (a saved setting).
+    double trailSeconds() const;
+    void setTrailSeconds(double seconds);
+    /// The snapshot the views were last refreshed from.
+    const StationSnapshot &lastSnapshot() const { return m_snapshot; }
+    /// Refreshes every view from a new snapshot now (the timer does this
+    /// 30 times a second).
+    void refreshViews();
 
     /// The whole window as shown, GL content included (QWidget::grab alone
     /// may miss what OpenGL drew).
@@ -66,16 +98,64 @@ public:
     QImage grabSceneImage();
 
 private:
+    /// A view in a dock, refreshed from every snapshot, its settings saved
+    /// under "views/<key>".
+    struct View {
+        QString key;
+        std::function<void(const StationSnapshot &)> refresh;
+        std::function<QVariantMap()> save;
+        std::function<void(const QVariantMap &)> restore;
+    };
+
+    QDockWidget *addDock(QWidget *widget, const QString &title, const QString &objectName, Qt::DockWidgetArea area);
+    template<typename T>
+    void addView(T *view, const QString &key);
+    void createDocks();
+    void createSceneToolBar();
     void createMenus();
+    void arrangeDefaultLayout();
+    void updateFrameBoards();
+    void updateFrameArray();
+    void updateStatus();
+    void reportErrors();
+    void connectPort(const SerialPortDescription &port);
     void promptSaveLayout();
     void promptLoadLayout();
     void showAbout();
 
     StationOptions m_options;
+    const StationState &m_state;
+    PipelineHost &m_pipeline;
+    NeighbourSelection m_selection;
+    StationSnapshot m_snapshot;
+    std::vector<View> m_views;
+    QTimer m_refreshTimer;
+    QTimer m_portsTimer;
+
     SceneView *m_sceneView = nullptr;
     ArrayPairsTable *m_pairsTable = nullptr;
     QDockWidget *m_pairsDock = nullptr;
+    ConnectionsPanel *m_connections = nullptr;
+    QDockWidget *m_connectionsDock = nullptr;
+    std::vector<QDockWidget *> m_docks;
+    QToolBar *m_sceneToolBar = nullptr;
+    QComboBox *m_frameBoard = nullptr;
+    QDoubleSpinBox *m_trailSeconds = nullptr;
     QLabel *m_connectionStatus = nullptr;
+    QLabel *m_counters = nullptr;
+    QMenu *m_panelsMenu = nullptr;
+
+    // What the frame board's array was last built from.
+    std::optional<proto::BoardInfo> m_shownInfo;
+    int m_shownInfoSlot = -1;
+    QString m_frameBoardsKey;
+    std::map<int, QString> m_reportedErrors;
+    // Totals at the last rate update, for frames/s in the status bar.
+    QElapsedTimer m_rateClock;
+    std::uint64_t m_rateFrames = 0;
+    std::uint64_t m_rateBytes = 0;
+    double m_framesPerS = 0.0;
+    double m_bytesPerS = 0.0;
     // A camera read from a layout while there is no 3D view, kept so that
     // saving the layout again does not lose it.
     QByteArray m_keptCamera;

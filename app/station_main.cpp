@@ -4,13 +4,16 @@
 #include "Carrier.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
+#include "PipelineHost.h"
 #include "SceneView.h"
 #include "StationOptions.h"
+#include "StationState.h"
 
 #include <QApplication>
 #include <QIcon>
 #include <QImage>
 #include <QSettings>
+#include <QElapsedTimer>
 #include <QTimer>
 
 #include <cstdio>
@@ -89,7 +92,33 @@ int main(int argc, char **argv)
     if (backend == SceneBackend::Placeholder)
         printError(QStringLiteral("3D view disabled: %1").arg(placeholderReason));
 
-    MainWindow window(options, backend, placeholderReason);
+    // The composition: one state, written by the pipeline in its thread and
+    // read by the window through snapshots.
+    StationState state;
+    PipelineHost pipeline(state);
+    if (options.simulated()) {
+        // Every board of the paper scenario, each reporting what it hears.
+        // The static receiver goes first: slot 0 is the frame the 3D view
+        // opens on.
+        sim::SimLinkSettings settings;
+        const std::uint16_t receiver = settings.scenario.defaultBoard();
+        settings.boardId = receiver;
+        pipeline.addSimulatedBoard(settings);
+        for (int id = 1; id <= settings.scenario.boardCount(); ++id) {
+            if (id == receiver)
+                continue;
+            settings.boardId = static_cast<std::uint16_t>(id);
+            pipeline.addSimulatedBoard(settings);
+        }
+    } else {
+        for (const QString &port : options.ports) {
+            SerialLinkSettings settings;
+            settings.portName = port;
+            pipeline.addSerialBoard(settings);
+        }
+    }
+
+    MainWindow window(options, state, pipeline, backend, placeholderReason);
 
     // Until a board reports its own array the station shows the paper's RTA
     // on channel 5, which is also the array of the simulated boards.
@@ -134,5 +163,11 @@ int main(int argc, char **argv)
         QSettings session;
         window.saveLayout(session);
     }
+    QElapsedTimer shutdownClock;
+    shutdownClock.start();
+    if (!pipeline.shutdown())
+        printError(QStringLiteral("the pipeline did not stop within %1 ms").arg(PipelineHost::kShutdownTimeoutMs));
+    if (qEnvironmentVariableIsSet("RELOKI_REPORT_SHUTDOWN"))
+        std::fprintf(stderr, "reloki-station: shutdown took %lld ms\n", static_cast<long long>(shutdownClock.elapsed()));
     return status;
 }

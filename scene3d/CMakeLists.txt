@@ -1,8 +1,10 @@
 # scene3d: the only place VTK appears. SceneView.h and CameraState.h are the
-# public, VTK-free headers; the *Layer files are internal and include VTK.
+# public, VTK-free headers (with NeighbourMarker.h); the *Layer files are internal and include VTK.
 add_library(reloki_scene3d STATIC
   CameraState.h CameraState.cpp
   SceneView.h SceneView.cpp
+  NeighbourMarker.h
+  NeighbourLayer.h NeighbourLayer.cpp
   BoardFrameLayer.h BoardFrameLayer.cpp
   ArrayLayer.h ArrayLayer.cpp
   SceneText.h SceneText.cpp

@@ -3,6 +3,7 @@
 #include "ArrayGeometry.h"
 #include "ArrayLayer.h"
 #include "BoardFrameLayer.h"
+#include "NeighbourLayer.h"
 
 #include <QColor>
 #include <QCoreApplication>
@@ -12,6 +13,7 @@
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QSurfaceFormat>
+#include <QTimer>
 #include <QWheelEvent>
 
 #include <vtkCallbackCommand.h>
@@ -23,6 +25,8 @@
 #include <vtkNew.h>
 #include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
 
 #include <algorithm>
 #include <cmath>
@@ -45,6 +49,27 @@ constexpr double kViewAngleDeg = 30.0;
 // and the array and anything above the ground stay legible.
 constexpr double kFramedRadiusM = BoardFrameLayer::kRingCount * BoardFrameLayer::kRingStepM + 0.6;
 constexpr double kEdgeOnHalfWidthM = 5.0;
+
+// Picking is a ray cast per marker; a few times a second is plenty for a
+// hover and keeps a fast mouse from costing a pick per event.
+constexpr int kHoverPickIntervalMs = 60;
+// A press and release closer than this is a click, not an orbit.
+constexpr int kClickSlopPx = 4;
+constexpr int kCaptionFontPx = 15;
+constexpr int kHoverFontPx = 13;
+
+std::string hoverTextFor(const NeighbourMarker &marker)
+{
+    char buffer[256];
+    if (marker.hasBearing)
+        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0\n%.1f Hz, last sample %.1f s ago",
+                      unsigned(marker.neighbourId), marker.rangeM, marker.azimuthDeg, marker.elevationDeg,
+                      marker.rateHz, marker.ageS);
+    else
+        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  no bearing (last position shown)\n%.1f Hz, last sample %.1f s ago",
+                      unsigned(marker.neighbourId), marker.rangeM, marker.rateHz, marker.ageS);
+    return buffer;
+}
 
 QColor toColor(const double (&rgb)[3])
 {
@@ -76,6 +101,13 @@ struct SceneView::Private {
     vtkNew<vtkInteractorStyleTrackballCamera> style;
     BoardFrameLayer frame;
     ArrayLayer array;
+    NeighbourLayer neighbours;
+    vtkNew<vtkTextActor> caption;
+    vtkNew<vtkTextActor> hover;
+    std::optional<NeighbourLayer::Key> hovered;
+    QPointF hoverPosition;
+    QPointF pressPosition;
+    QTimer hoverTimer;
     bool glReady = false;
     double pixelScale = 0.0;
 };
@@ -89,6 +121,35 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     renderer->SetBackgroundAlpha(1.0);
     frame.addTo(renderer);
     array.addTo(renderer);
+    neighbours.addTo(renderer);
+
+    caption->SetTextScaleModeToNone();
+    caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
+    // Top right: the frame convention's caption has the top left.
+    caption->SetPosition(0.988, 0.975);
+    caption->GetTextProperty()->SetColor(0.93, 0.94, 0.96);
+    caption->GetTextProperty()->SetJustificationToRight();
+    caption->GetTextProperty()->SetVerticalJustificationToTop();
+    caption->GetTextProperty()->BoldOn();
+    caption->GetTextProperty()->SetFontSize(kCaptionFontPx);
+    caption->SetVisibility(false);
+    caption->PickableOff();
+    renderer->AddActor2D(caption);
+
+    hover->SetTextScaleModeToNone();
+    hover->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
+    vtkTextProperty *hoverText = hover->GetTextProperty();
+    hoverText->SetColor(0.97, 0.97, 0.98);
+    hoverText->SetFontSize(kHoverFontPx);
+    hoverText->SetBackgroundColor(0.05, 0.06, 0.08);
+    hoverText->SetBackgroundOpacity(0.82);
+    hoverText->SetVerticalJustificationToBottom();
+    hover->SetVisibility(false);
+    hover->PickableOff();
+    renderer->AddActor2D(hover);
+
+    hoverTimer.setSingleShot(true);
+    hoverTimer.setInterval(kHoverPickIntervalMs);
 
     // Qt owns the context and the widget's framebuffer object; VTK renders
     // into its own buffers and blits into whatever framebuffer is bound
@@ -199,6 +260,7 @@ SceneView::SceneView(QWidget *parent) : QOpenGLWidget(parent), m_d(std::make_uni
     setMinimumSize(240, 180);
     setMouseTracking(true);
     setFocusPolicy(Qt::StrongFocus);
+    connect(&m_d->hoverTimer, &QTimer::timeout, this, &SceneView::updateHover);
     resetView();
 }
 
@@ -219,6 +281,82 @@ void SceneView::setArray(const ArrayGeometry &array)
 {
     m_d->array.setArray(array);
     m_d->renderer->ResetCameraClippingRange();
+    update();
+}
+
+void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
+{
+    m_d->neighbours.setMarkers(markers);
+    if (m_d->hovered && !m_d->neighbours.marker(*m_d->hovered))
+        m_d->hovered.reset();
+    // The numbers under the cursor follow the data, not only the mouse.
+    if (m_d->hovered) {
+        m_d->hover->SetInput(hoverTextFor(*m_d->neighbours.marker(*m_d->hovered)).c_str());
+        m_d->hover->SetVisibility(true);
+    } else {
+        m_d->hover->SetVisibility(false);
+    }
+    update();
+}
+
+void SceneView::setCaption(const QString &text)
+{
+    m_d->caption->SetInput(text.toStdString().c_str());
+    m_d->caption->SetVisibility(!text.isEmpty());
+    update();
+}
+
+std::optional<QPointF> SceneView::neighbourPosition(int slot, int neighbourId) const
+{
+    const NeighbourMarker *marker =
+        m_d->neighbours.marker({slot, static_cast<std::uint16_t>(neighbourId)});
+    if (!marker)
+        return std::nullopt;
+    vtkRenderer *renderer = m_d->renderer;
+    renderer->SetWorldPoint(marker->position.x(), marker->position.y(), marker->position.z(), 1.0);
+    renderer->WorldToDisplay();
+    double display[3];
+    renderer->GetDisplayPoint(display);
+    if (display[2] < 0.0 || display[2] > 1.0)
+        return std::nullopt;
+    const double dpr = devicePixelRatioF();
+    return QPointF(display[0] / dpr, height() - display[1] / dpr);
+}
+
+QString SceneView::hoverText() const
+{
+    if (!m_d->hovered || !m_d->neighbours.marker(*m_d->hovered))
+        return {};
+    return QString::fromStdString(hoverTextFor(*m_d->neighbours.marker(*m_d->hovered)));
+}
+
+QPoint SceneView::toDevicePixels(const QPointF &position) const
+{
+    const double dpr = devicePixelRatioF();
+    // VTK counts rows from the bottom.
+    return QPoint(static_cast<int>(std::lround(position.x() * dpr)),
+                  static_cast<int>(std::lround((height() - position.y()) * dpr)) - 1);
+}
+
+void SceneView::updateHover()
+{
+    syncSize();
+    const QPoint at = toDevicePixels(m_d->hoverPosition);
+    const std::optional<NeighbourLayer::Key> hit =
+        rect().contains(m_d->hoverPosition.toPoint()) ? m_d->neighbours.pick(at.x(), at.y()) : std::nullopt;
+    if (hit == m_d->hovered && !hit)
+        return;
+    m_d->hovered = hit;
+    if (hit) {
+        m_d->hover->SetInput(hoverTextFor(*m_d->neighbours.marker(*hit)).c_str());
+        const double dpr = devicePixelRatioF();
+        // Beside the cursor, kept inside the view on the right.
+        const double x = std::min(at.x() + 16.0 * dpr, std::max(0.0, width() * dpr - 330.0 * dpr));
+        m_d->hover->SetDisplayPosition(static_cast<int>(x), at.y() + static_cast<int>(12 * dpr));
+        m_d->hover->SetVisibility(true);
+    } else {
+        m_d->hover->SetVisibility(false);
+    }
     update();
 }
 
@@ -358,6 +496,9 @@ void SceneView::syncSize()
         m_d->pixelScale = dpr;
         m_d->frame.setPixelScale(dpr);
         m_d->array.setPixelScale(dpr);
+        m_d->neighbours.setPixelScale(dpr);
+        m_d->caption->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kCaptionFontPx * dpr)));
+        m_d->hover->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kHoverFontPx * dpr)));
     }
 }
 
@@ -391,6 +532,8 @@ void SceneView::mousePressEvent(QMouseEvent *event)
     vtkGenericRenderWindowInteractor *interactor = m_d->interactor;
     setEventInformation(interactor, event->position(), event->modifiers(), devicePixelRatioF(),
                         event->type() == QEvent::MouseButtonDblClick ? 1 : 0);
+    if (event->button() == Qt::LeftButton)
+        m_d->pressPosition = event->position();
     switch (event->button()) {
     case Qt::LeftButton:
         interactor->LeftButtonPressEvent();
@@ -413,9 +556,17 @@ void SceneView::mouseReleaseEvent(QMouseEvent *event)
     vtkGenericRenderWindowInteractor *interactor = m_d->interactor;
     setEventInformation(interactor, event->position(), event->modifiers(), devicePixelRatioF());
     switch (event->button()) {
-    case Qt::LeftButton:
+    case Qt::LeftButton: {
         interactor->LeftButtonReleaseEvent();
+        const QPointF moved = event->position() - m_d->pressPosition;
+        if (std::abs(moved.x()) <= kClickSlopPx && std::abs(moved.y()) <= kClickSlopPx) {
+            syncSize();
+            const QPoint at = toDevicePixels(event->position());
+            if (const auto hit = m_d->neighbours.pick(at.x(), at.y()))
+                emit neighbourClicked(hit->first, hit->second);
+        }
         break;
+    }
     case Qt::MiddleButton:
         interactor->MiddleButtonReleaseEvent();
         break;
@@ -433,6 +584,10 @@ void SceneView::mouseMoveEvent(QMouseEvent *event)
 {
     setEventInformation(m_d->interactor, event->position(), event->modifiers(), devicePixelRatioF());
     m_d->interactor->MouseMoveEvent();
+    m_d->hoverPosition = event->position();
+    // Started, not restarted: a moving mouse still gets a pick every interval.
+    if (!m_d->hoverTimer.isActive())
+        m_d->hoverTimer.start();
     event->accept();
 }
 
@@ -456,6 +611,12 @@ void SceneView::enterEvent(QEnterEvent *event)
 void SceneView::leaveEvent(QEvent *event)
 {
     m_d->interactor->LeaveEvent();
+    m_d->hoverTimer.stop();
+    if (m_d->hovered) {
+        m_d->hovered.reset();
+        m_d->hover->SetVisibility(false);
+        update();
+    }
     QOpenGLWidget::leaveEvent(event);
 }
 

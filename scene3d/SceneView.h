@@ -1,12 +1,15 @@
 #pragma once
 
 #include "CameraState.h"
+#include "NeighbourMarker.h"
 
 #include <QMetaObject>
 #include <QOpenGLWidget>
 #include <QString>
 
 #include <memory>
+#include <optional>
+#include <vector>
 
 namespace reloki {
 
@@ -28,8 +31,12 @@ enum class ViewPreset {
 /// board origin by arrayDisplayScale() (a caption in the view says so);
 /// everything else is drawn at true scale.
 ///
+/// Neighbours (setNeighbours) are drawn at true scale as labelled markers
+/// with fading trails; hovering one shows its numbers beside the cursor and
+/// clicking one emits neighbourClicked().
+///
 /// Mouse: left drag orbits, middle drag (or shift + left) pans, right drag
-/// or the wheel zooms.
+/// or the wheel zooms; a left click without a drag selects.
 class SceneView : public QOpenGLWidget {
     Q_OBJECT
 public:
@@ -52,6 +59,16 @@ public:
     /// The enlargement the current array is drawn with (1 before setArray).
     double arrayDisplayScale() const;
 
+    /// Replaces the drawn neighbours (the frame board's, in its frame).
+    void setNeighbours(const std::vector<NeighbourMarker> &markers);
+    /// A title in the top left corner, e.g. which board's frame this is.
+    void setCaption(const QString &text);
+    /// Where neighbour (slot, id) is drawn, in widget coordinates; nullopt
+    /// when it is not drawn or behind the camera.
+    std::optional<QPointF> neighbourPosition(int slot, int neighbourId) const;
+    /// The hover text shown now, empty when no neighbour is under the cursor.
+    QString hoverText() const;
+
     /// Back to the default perspective view of the whole ring set.
     void resetView();
     void setViewPreset(ViewPreset preset);
@@ -63,6 +80,10 @@ public:
     /// The colours of the background gradient, bottom and top.
     static QColor backgroundBottomColor();
     static QColor backgroundTopColor();
+
+signals:
+    /// The user clicked (pressed and released without dragging) a neighbour.
+    void neighbourClicked(int slot, int neighbourId);
 
 protected:
     void initializeGL() override;
@@ -81,6 +102,8 @@ private:
 
     void releaseGraphics();
     void syncSize();
+    void updateHover();
+    QPoint toDevicePixels(const QPointF &position) const;
 
     std::unique_ptr<Private> m_d;
     QMetaObject::Connection m_contextConnection;

@@ -7,6 +7,8 @@
 #include "CameraState.h"
 #include "Carrier.h"
 #include "MainWindow.h"
+#include "PipelineHost.h"
+#include "StationState.h"
 
 #include <QAction>
 #include <QDockWidget>
@@ -55,6 +57,9 @@ private slots:
 
 private:
     QTemporaryDir m_dir;
+    // A pipeline with no boards: the window's wiring without any data.
+    StationState m_state;
+    std::unique_ptr<PipelineHost> m_pipeline = std::make_unique<PipelineHost>(m_state);
 };
 
 void TestMainWindow::init()
@@ -64,7 +69,7 @@ void TestMainWindow::init()
 
 void TestMainWindow::constructsWithPlaceholder()
 {
-    MainWindow window(StationOptions{}, SceneBackend::Placeholder, QStringLiteral("test platform"));
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder, QStringLiteral("test platform"));
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
 
@@ -74,7 +79,7 @@ void TestMainWindow::constructsWithPlaceholder()
     QVERIFY(placeholder);
     QVERIFY(placeholder->text().contains(QStringLiteral("test platform")));
 
-    QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — simulated boards"));
+    QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — simulated boards (paper scenario)"));
     for (const char *name : {"resetViewAction", "topViewAction", "frontViewAction", "sideViewAction"}) {
         auto *action = window.findChild<QAction *>(QLatin1String(name));
         QVERIFY2(action, name);
@@ -90,9 +95,9 @@ void TestMainWindow::constructsWithPlaceholder()
 
 void TestMainWindow::saysNoBoardIsConnected()
 {
-    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
-    QCOMPARE(window.connectionStatusText(),
-             QStringLiteral("No board connected — simulated boards arrive with the simulator"));
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+    QVERIFY2(window.connectionStatusText().startsWith(QStringLiteral("Simulated boards (paper scenario) — 0 of 0")),
+             qPrintable(window.connectionStatusText()));
     auto *status = window.findChild<QLabel *>(QStringLiteral("connectionStatus"));
     QVERIFY(status);
     QCOMPARE(status->text(), window.connectionStatusText());
@@ -100,23 +105,22 @@ void TestMainWindow::saysNoBoardIsConnected()
 
 void TestMainWindow::namesRequestedPortsHonestly()
 {
-    MainWindow window(withPorts({QStringLiteral("/dev/ttyACM0")}), SceneBackend::Placeholder);
+    MainWindow window(withPorts({QStringLiteral("/dev/ttyACM0")}), m_state, *m_pipeline, SceneBackend::Placeholder);
     QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — /dev/ttyACM0"));
     const QString status = window.connectionStatusText();
     QVERIFY2(status.contains(QStringLiteral("/dev/ttyACM0")), qPrintable(status));
-    QVERIFY2(status.startsWith(QStringLiteral("Port /dev/ttyACM0 requested")), qPrintable(status));
-    QVERIFY2(status.contains(QStringLiteral("no board connected")), qPrintable(status));
-    QVERIFY2(status.contains(QStringLiteral("later release")), qPrintable(status));
+    QVERIFY2(status.startsWith(QStringLiteral("Ports /dev/ttyACM0")), qPrintable(status));
+    QVERIFY2(!status.contains(QStringLiteral("simulated"), Qt::CaseInsensitive), qPrintable(status));
 
     StationOptions simulated = withPorts({QStringLiteral("/dev/ttyACM0")});
     simulated.simulate = true;
-    MainWindow both(simulated, SceneBackend::Placeholder);
-    QCOMPARE(both.windowTitle(), QStringLiteral("ReLoki Station — simulated boards"));
+    MainWindow both(simulated, m_state, *m_pipeline, SceneBackend::Placeholder);
+    QCOMPARE(both.windowTitle(), QStringLiteral("ReLoki Station — simulated boards (paper scenario)"));
 }
 
 void TestMainWindow::showsTheArrayInItsDock()
 {
-    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
     window.setBoardArray(rta(), QStringLiteral("the simulated boards' array"));
     QCOMPARE(window.pairsTable()->model()->rowCount(), 6);
     QCOMPARE(window.pairsDock()->widget(), window.pairsTable());
@@ -141,7 +145,7 @@ void TestMainWindow::layoutRoundTripsTheDock()
     const QString path = m_dir.filePath(QStringLiteral("layout-%1.ini").arg(QString::fromLatin1(QTest::currentDataTag())));
 
     {
-        MainWindow source(StationOptions{}, SceneBackend::Placeholder);
+        MainWindow source(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
         source.show();
         QVERIFY(QTest::qWaitForWindowExposed(&source));
         source.addDockWidget(area, source.pairsDock());
@@ -151,7 +155,7 @@ void TestMainWindow::layoutRoundTripsTheDock()
         QVERIFY2(source.saveLayoutFile(path, &error), qPrintable(error));
     }
 
-    MainWindow target(StationOptions{}, SceneBackend::Placeholder);
+    MainWindow target(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
     target.show();
     QVERIFY(QTest::qWaitForWindowExposed(&target));
     QCOMPARE(target.dockWidgetArea(target.pairsDock()), Qt::RightDockWidgetArea);
@@ -174,13 +178,13 @@ void TestMainWindow::layoutKeepsTheCameraWithoutAView()
     camera.viewAngleDeg = 35.0;
     const QString in = m_dir.filePath(QStringLiteral("with-camera.ini"));
     {
-        MainWindow source(StationOptions{}, SceneBackend::Placeholder);
+        MainWindow source(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
         QSettings settings(in, QSettings::IniFormat);
         source.saveLayout(settings);
         settings.setValue(QStringLiteral("scene/camera"), camera.toByteArray());
     }
 
-    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
     QString error;
     QVERIFY2(window.loadLayoutFile(in, &error), qPrintable(error));
     const QString out = m_dir.filePath(QStringLiteral("saved-again.ini"));
@@ -214,7 +218,7 @@ void TestMainWindow::rejectsBadLayoutFiles()
     file.write(content.toUtf8());
     file.close();
 
-    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
     window.addDockWidget(Qt::LeftDockWidgetArea, window.pairsDock());
     QString error;
     QVERIFY(!window.loadLayoutFile(path, &error));
@@ -229,7 +233,7 @@ void TestMainWindow::rejectsBadLayoutFiles()
 
 void TestMainWindow::grabsTheWindow()
 {
-    MainWindow window(StationOptions{}, SceneBackend::Placeholder);
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
     window.setBoardArray(rta(), QString());
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));

@@ -7,6 +7,8 @@
 #include "Carrier.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
+#include "PipelineHost.h"
+#include "StationState.h"
 #include "SceneView.h"
 
 #include <QApplication>
@@ -105,6 +107,8 @@ private slots:
 private:
     SceneView *view() const { return m_window->sceneView(); }
 
+    StationState m_state;
+    std::unique_ptr<PipelineHost> m_pipeline = std::make_unique<PipelineHost>(m_state);
     std::unique_ptr<MainWindow> m_window;
 };
 
@@ -112,7 +116,7 @@ void TestSceneView::initTestCase()
 {
     QString reason;
     QVERIFY2(SceneView::isSupported(&reason), qPrintable(reason));
-    m_window = std::make_unique<MainWindow>(StationOptions{}, SceneBackend::OpenGl);
+    m_window = std::make_unique<MainWindow>(StationOptions{}, m_state, *m_pipeline, SceneBackend::OpenGl);
     m_window->setBoardArray(rta(), QStringLiteral("test"));
     m_window->resize(1200, 800);
     m_window->show();

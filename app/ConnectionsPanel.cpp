@@ -1,0 +1,246 @@
+#include "ConnectionsPanel.h"
+
+#include "StationColours.h"
+
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QPainter>
+#include <QPixmap>
+#include <QPushButton>
+#include <QTreeWidget>
+#include <QVBoxLayout>
+
+namespace reloki {
+
+namespace {
+
+enum PortColumn { PortName, PortDescription, PortVidPid, PortSerial, PortManufacturer, PortColumnCount };
+enum BoardColumn {
+    BoardSlot,
+    BoardStateColumn,
+    BoardId,
+    BoardLink,
+    BoardFirmware,
+    BoardSerial,
+    BoardArray,
+    BoardFrames,
+    BoardErrors,
+    BoardReconnects,
+    BoardLastError,
+    BoardColumnCount
+};
+
+QIcon swatch(const QColor &colour)
+{
+    QPixmap pixmap(12, 12);
+    pixmap.fill(Qt::transparent);
+    QPainter painter(&pixmap);
+    painter.setRenderHint(QPainter::Antialiasing);
+    painter.setPen(colour.darker(140));
+    painter.setBrush(colour);
+    painter.drawEllipse(QRectF(0.5, 0.5, 11.0, 11.0));
+    return QIcon(pixmap);
+}
+
+QString arrayText(const proto::BoardInfo &info)
+{
+    QString kind;
+    switch (info.arrayKind) {
+    case proto::ArrayKindCode::Rta:
+        kind = QStringLiteral("RTA");
+        break;
+    case proto::ArrayKindCode::Orthogonal:
+        kind = QStringLiteral("orthogonal");
+        break;
+    case proto::ArrayKindCode::Custom:
+        kind = QStringLiteral("custom");
+        break;
+    }
+    return ConnectionsPanel::tr("%1, ch %2").arg(kind).arg(info.channel);
+}
+
+} // namespace
+
+ConnectionsPanel::ConnectionsPanel(QWidget *parent)
+    : QWidget(parent), m_ports(new QTreeWidget(this)), m_boards(new QTreeWidget(this)),
+      m_connect(new QPushButton(tr("&Connect"), this)), m_refreshPorts(new QPushButton(tr("Refresh"), this)),
+      m_disconnect(new QPushButton(tr("&Disconnect"), this)), m_portsNote(new QLabel(this))
+{
+    setObjectName(QStringLiteral("connectionsPanel"));
+    m_ports->setObjectName(QStringLiteral("portList"));
+    m_boards->setObjectName(QStringLiteral("boardList"));
+    m_connect->setObjectName(QStringLiteral("connectButton"));
+    m_refreshPorts->setObjectName(QStringLiteral("refreshPortsButton"));
+    m_disconnect->setObjectName(QStringLiteral("disconnectButton"));
+    m_portsNote->setObjectName(QStringLiteral("portsNote"));
+
+    m_ports->setRootIsDecorated(false);
+    m_ports->setUniformRowHeights(true);
+    m_ports->setHeaderLabels({tr("Port"), tr("Description"), tr("VID:PID"), tr("Serial"), tr("Manufacturer")});
+    m_ports->setToolTip(tr("Serial ports present now; boards are recognised by their USB serial number"));
+    m_boards->setRootIsDecorated(false);
+    m_boards->setUniformRowHeights(true);
+    m_boards->setHeaderLabels({tr("Slot"), tr("State"), tr("Board"), tr("Link"), tr("Firmware"), tr("USB serial"),
+                               tr("Array"), tr("Frames"), tr("Errors"), tr("Reconnects"), tr("Last error")});
+    m_boards->header()->setStretchLastSection(true);
+    m_portsNote->setWordWrap(true);
+    m_portsNote->setForegroundRole(QPalette::PlaceholderText);
+
+    auto *portButtons = new QHBoxLayout;
+    portButtons->addWidget(m_connect);
+    portButtons->addWidget(m_refreshPorts);
+    portButtons->addStretch(1);
+    auto *boardButtons = new QHBoxLayout;
+    boardButtons->addWidget(m_disconnect);
+    boardButtons->addStretch(1);
+
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(4, 4, 4, 4);
+    auto *portsTitle = new QLabel(tr("<b>Serial ports</b>"), this);
+    layout->addWidget(portsTitle);
+    layout->addWidget(m_ports, 2);
+    layout->addWidget(m_portsNote);
+    layout->addLayout(portButtons);
+    auto *boardsTitle = new QLabel(tr("<b>Boards</b>"), this);
+    layout->addWidget(boardsTitle);
+    layout->addWidget(m_boards, 3);
+    layout->addLayout(boardButtons);
+
+    connect(m_connect, &QPushButton::clicked, this, &ConnectionsPanel::onConnectClicked);
+    connect(m_refreshPorts, &QPushButton::clicked, this, &ConnectionsPanel::refreshPortsRequested);
+    connect(m_disconnect, &QPushButton::clicked, this, &ConnectionsPanel::onDisconnectClicked);
+    connect(m_ports, &QTreeWidget::itemSelectionChanged, this, &ConnectionsPanel::updateButtons);
+    connect(m_boards, &QTreeWidget::itemSelectionChanged, this, &ConnectionsPanel::updateButtons);
+    connect(m_ports, &QTreeWidget::itemDoubleClicked, this, &ConnectionsPanel::onConnectClicked);
+    setPorts({});
+}
+
+void ConnectionsPanel::setPorts(const QList<SerialPortDescription> &ports)
+{
+    const QString selected = m_ports->currentItem() ? m_ports->currentItem()->text(PortName) : QString();
+    m_portList = ports;
+    m_ports->clear();
+    for (const SerialPortDescription &port : ports) {
+        auto *item = new QTreeWidgetItem(m_ports);
+        item->setText(PortName, port.systemPath.isEmpty() ? port.portName : port.systemPath);
+        item->setText(PortDescription, port.description);
+        item->setText(PortVidPid, port.vidPid());
+        item->setText(PortSerial, port.serialNumber);
+        item->setText(PortManufacturer, port.manufacturer);
+        if (item->text(PortName) == selected)
+            m_ports->setCurrentItem(item);
+    }
+    m_portsNote->setText(ports.isEmpty() ? tr("No serial ports found. Plug a board in; the list refreshes itself.")
+                                         : QString());
+    m_portsNote->setVisible(ports.isEmpty());
+    updateButtons();
+}
+
+void ConnectionsPanel::refresh(const StationSnapshot &snapshot)
+{
+    const int selectedSlot = m_boards->currentItem() ? m_boards->currentItem()->data(BoardSlot, Qt::UserRole).toInt() : -1;
+    // Rows are kept and rewritten, so a selection and scroll survive.
+    while (m_boards->topLevelItemCount() > int(snapshot.boards.size()))
+        delete m_boards->takeTopLevelItem(m_boards->topLevelItemCount() - 1);
+    for (std::size_t i = 0; i < snapshot.boards.size(); ++i) {
+        const BoardView &board = snapshot.boards[i];
+        QTreeWidgetItem *item = m_boards->topLevelItem(int(i));
+        if (!item)
+            item = new QTreeWidgetItem(m_boards);
+        const auto set = [item](int column, const QString &text) {
+            if (item->text(column) != text)
+                item->setText(column, text);
+        };
+        if (item->data(BoardSlot, Qt::UserRole).toInt() != board.slot || item->icon(BoardSlot).isNull()) {
+            item->setData(BoardSlot, Qt::UserRole, board.slot);
+            item->setIcon(BoardSlot, swatch(StationColours::board(board.slot)));
+        }
+        set(BoardSlot, QString::number(board.slot));
+        set(BoardStateColumn, boardStateName(board.state));
+        item->setForeground(BoardStateColumn, StationColours::boardState(board.state));
+        set(BoardLink, board.link);
+        item->setToolTip(BoardLink, board.link);
+        if (board.info) {
+            const proto::BoardInfo &info = *board.info;
+            set(BoardId, QString::number(info.boardId));
+            set(BoardFirmware, tr("%1.%2.%3 (protocol %4)")
+                                   .arg(info.firmwareVersion[0])
+                                   .arg(info.firmwareVersion[1])
+                                   .arg(info.firmwareVersion[2])
+                                   .arg(info.protocolVersion));
+            set(BoardSerial, QString::fromStdString(info.usbSerial));
+            set(BoardArray, arrayText(info));
+        } else {
+            for (int column : {int(BoardId), int(BoardFirmware), int(BoardSerial), int(BoardArray)})
+                set(column, tr("—"));
+        }
+        const proto::LinkCounters &c = board.counters;
+        set(BoardFrames, QString::number(c.frames));
+        const std::uint64_t errors = c.crcErrors + c.malformed + c.oversizeFrames;
+        set(BoardErrors, QString::number(errors));
+        item->setToolTip(BoardErrors, tr("CRC %1, malformed %2, oversize %3, resyncs %4, sequence gaps %5, unknown "
+                                         "types %6, reboots %7")
+                                          .arg(c.crcErrors)
+                                          .arg(c.malformed)
+                                          .arg(c.oversizeFrames)
+                                          .arg(c.resyncs)
+                                          .arg(c.seqGaps)
+                                          .arg(c.unknownTypes)
+                                          .arg(c.reboots));
+        set(BoardReconnects, QString::number(board.reconnects));
+        set(BoardLastError, board.lastError);
+        item->setToolTip(BoardLastError, board.lastError);
+        if (board.slot == selectedSlot && m_boards->currentItem() != item)
+            m_boards->setCurrentItem(item);
+    }
+    updateButtons();
+}
+
+QString ConnectionsPanel::boardStateText(int slot) const
+{
+    for (int i = 0; i < m_boards->topLevelItemCount(); ++i) {
+        const QTreeWidgetItem *item = m_boards->topLevelItem(i);
+        if (item->data(BoardSlot, Qt::UserRole).toInt() == slot)
+            return item->text(BoardStateColumn);
+    }
+    return {};
+}
+
+QVariantMap ConnectionsPanel::saveSettings() const
+{
+    return {{QStringLiteral("portsHeader"), m_ports->header()->saveState()},
+            {QStringLiteral("boardsHeader"), m_boards->header()->saveState()}};
+}
+
+void ConnectionsPanel::restoreSettings(const QVariantMap &settings)
+{
+    m_ports->header()->restoreState(settings.value(QStringLiteral("portsHeader")).toByteArray());
+    m_boards->header()->restoreState(settings.value(QStringLiteral("boardsHeader")).toByteArray());
+}
+
+void ConnectionsPanel::onConnectClicked()
+{
+    QTreeWidgetItem *item = m_ports->currentItem();
+    if (!item)
+        return;
+    const int row = m_ports->indexOfTopLevelItem(item);
+    if (row >= 0 && row < m_portList.size())
+        emit connectRequested(m_portList.at(row));
+}
+
+void ConnectionsPanel::onDisconnectClicked()
+{
+    const QTreeWidgetItem *item = m_boards->currentItem();
+    if (item && item->text(BoardStateColumn) != boardStateName(BoardState::Closed))
+        emit disconnectRequested(item->data(BoardSlot, Qt::UserRole).toInt());
+}
+
+void ConnectionsPanel::updateButtons()
+{
+    m_connect->setEnabled(m_ports->currentItem() != nullptr);
+    const QTreeWidgetItem *board = m_boards->currentItem();
+    m_disconnect->setEnabled(board && board->text(BoardStateColumn) != boardStateName(BoardState::Closed));
+}
+
+} // namespace reloki

@@ -1,0 +1,71 @@
+#include "SceneNeighbours.h"
+
+#include "StationColours.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+namespace reloki {
+
+namespace {
+
+double toDeg(double rad)
+{
+    return rad * 180.0 / std::numbers::pi;
+}
+
+bool finite(const Eigen::Vector3d &v)
+{
+    return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
+}
+
+} // namespace
+
+std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &snapshot, int frameSlot,
+                                                      const std::optional<NeighbourKey> &selected, double trailS)
+{
+    std::vector<NeighbourMarker> markers;
+    const qint64 now = snapshot.takenHostUs;
+    for (const NeighbourView &view : snapshot.neighbours) {
+        if (view.slot != frameSlot)
+            continue;
+        const double ageS = std::max(0.0, double(now - view.lastSeenHostUs) / 1e6);
+        if (ageS >= kVanishAfterS)
+            continue;
+        NeighbourMarker marker;
+        marker.slot = view.slot;
+        marker.neighbourId = view.neighbourId;
+        marker.colour = StationColours::neighbour(view.neighbourId);
+        marker.trailSpanS = trailS;
+        marker.staleFactor = std::clamp((ageS - kStaleAfterS) / (kVanishAfterS - kStaleAfterS), 0.0, 1.0);
+        marker.selected = selected && selected->slot == view.slot && selected->neighbourId == view.neighbourId;
+        marker.ageS = ageS;
+        marker.rateHz = view.rateHz;
+        marker.rangeM = view.latest.rangeM;
+
+        // Bad samples (NaN, no bearing) never reach the scene as positions.
+        if (view.latest.hasBearing() && finite(view.latest.position)) {
+            marker.position = view.latest.position;
+            marker.azimuthDeg = toDeg(view.latest.station.azEl.azimuth);
+            marker.elevationDeg = toDeg(view.latest.station.azEl.elevation);
+        } else {
+            const auto last = std::find_if(view.trail.rbegin(), view.trail.rend(),
+                                           [](const NeighbourView::TrailPoint &p) { return finite(p.position); });
+            if (last == view.trail.rend())
+                continue;
+            marker.position = last->position;
+            marker.hasBearing = false;
+        }
+        marker.trail.reserve(view.trail.size());
+        for (const NeighbourView::TrailPoint &point : view.trail) {
+            if (!finite(point.position))
+                continue;
+            marker.trail.push_back({point.position, std::max(0.0, double(now - point.hostTimeUs) / 1e6)});
+        }
+        markers.push_back(std::move(marker));
+    }
+    return markers;
+}
+
+} // namespace reloki

@@ -1,0 +1,27 @@
+#pragma once
+
+#include "NeighbourMarker.h"
+#include "NeighbourSelection.h"
+#include "StationState.h"
+
+#include <optional>
+#include <vector>
+
+namespace reloki {
+
+/// From a snapshot to what the 3D view draws for one board's frame.
+struct SceneNeighbours {
+    /// A neighbour silent this long starts to fade...
+    static constexpr double kStaleAfterS = 2.0;
+    /// ...and is not drawn any more once silent this long.
+    static constexpr double kVanishAfterS = 10.0;
+
+    /// Markers for the neighbours of `frameSlot`: at the latest position
+    /// with a bearing (or the last trail point, marked, when the latest
+    /// sample has none; not drawn when there is neither), trails with ages
+    /// relative to the snapshot, stale factor, selection.
+    static std::vector<NeighbourMarker> markers(const StationSnapshot &snapshot, int frameSlot,
+                                                const std::optional<NeighbourKey> &selected, double trailS);
+};
+
+} // namespace reloki

@@ -1,0 +1,243 @@
+#include "NeighbourLayer.h"
+
+#include "SceneText.h"
+
+#include <vtkActor.h>
+#include <vtkCellArray.h>
+#include <vtkCellPicker.h>
+#include <vtkCoordinate.h>
+#include <vtkPointData.h>
+#include <vtkPoints.h>
+#include <vtkPolyData.h>
+#include <vtkPolyDataMapper.h>
+#include <vtkProperty.h>
+#include <vtkRenderer.h>
+#include <vtkSphereSource.h>
+#include <vtkTextActor.h>
+#include <vtkTextProperty.h>
+#include <vtkUnsignedCharArray.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace reloki {
+
+namespace {
+
+constexpr int kLabelFontPx = 15;
+constexpr double kTrailWidthPx = 2.5;
+constexpr double kHaloRadiusM = 0.24;
+// Roughly the middle of the background gradient: old trail points ramp
+// towards it. A colour ramp, not per-vertex alpha: VTK 9.1 with Mesa drew
+// RGBA line scalars with their components shifted (pink and blue trails).
+constexpr double kFadeTarget[3]{0.20, 0.21, 0.235};
+// A stale marker keeps this much of its opacity just before it vanishes.
+constexpr double kStaleMinOpacity = 0.18;
+
+unsigned char toByte(double v)
+{
+    return static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
+}
+
+} // namespace
+
+struct NeighbourLayer::Entry {
+    vtkNew<vtkActor> sphere;
+    vtkNew<vtkActor> halo;
+    vtkNew<vtkActor> trail;
+    vtkNew<vtkPolyData> trailData;
+    vtkSmartPointer<vtkTextActor> label;
+};
+
+NeighbourLayer::NeighbourLayer()
+{
+    m_sphere->SetRadius(kMarkerRadiusM);
+    m_sphere->SetThetaResolution(24);
+    m_sphere->SetPhiResolution(16);
+    m_haloSphere->SetRadius(kHaloRadiusM);
+    m_haloSphere->SetThetaResolution(18);
+    m_haloSphere->SetPhiResolution(12);
+    m_picker->PickFromListOn();
+    m_picker->SetTolerance(0.004);
+}
+
+NeighbourLayer::~NeighbourLayer()
+{
+    if (m_renderer) {
+        for (auto &[key, entry] : m_entries) {
+            m_renderer->RemoveViewProp(entry->sphere);
+            m_renderer->RemoveViewProp(entry->halo);
+            m_renderer->RemoveViewProp(entry->trail);
+            m_renderer->RemoveViewProp(entry->label);
+        }
+    }
+}
+
+void NeighbourLayer::addTo(vtkRenderer *renderer)
+{
+    m_renderer = renderer;
+}
+
+void NeighbourLayer::setPixelScale(double scale)
+{
+    m_pixelScale = scale;
+    for (auto &[key, entry] : m_entries) {
+        entry->label->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kLabelFontPx * scale)));
+        entry->trail->GetProperty()->SetLineWidth(float(kTrailWidthPx * scale));
+    }
+}
+
+void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
+{
+    m_markers = markers;
+    std::map<Key, std::unique_ptr<Entry>> kept;
+    for (const NeighbourMarker &marker : m_markers) {
+        const Key key{marker.slot, marker.neighbourId};
+        auto found = m_entries.find(key);
+        std::unique_ptr<Entry> entry;
+        if (found != m_entries.end()) {
+            entry = std::move(found->second);
+            m_entries.erase(found);
+        } else {
+            entry = std::make_unique<Entry>();
+            auto sphereMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            sphereMapper->SetInputConnection(m_sphere->GetOutputPort());
+            entry->sphere->SetMapper(sphereMapper);
+            entry->sphere->GetProperty()->SetSpecular(0.35);
+            entry->sphere->GetProperty()->SetSpecularPower(25.0);
+
+            auto haloMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            haloMapper->SetInputConnection(m_haloSphere->GetOutputPort());
+            entry->halo->SetMapper(haloMapper);
+            entry->halo->GetProperty()->SetRepresentationToWireframe();
+            entry->halo->GetProperty()->SetColor(1.0, 1.0, 1.0);
+            entry->halo->GetProperty()->SetLighting(false);
+            entry->halo->PickableOff();
+
+            auto trailMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            trailMapper->SetInputData(entry->trailData);
+            trailMapper->SetScalarModeToUsePointData();
+            trailMapper->SetColorModeToDirectScalars();
+            trailMapper->ScalarVisibilityOn();
+            entry->trail->SetMapper(trailMapper);
+            entry->trail->GetProperty()->SetLighting(false);
+            entry->trail->GetProperty()->SetLineWidth(float(kTrailWidthPx * m_pixelScale));
+            entry->trail->PickableOff();
+
+            entry->label = makeWorldLabel("#" + std::to_string(marker.neighbourId), {0.0, 0.0, 0.0}, {1.0, 1.0, 1.0});
+            entry->label->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kLabelFontPx * m_pixelScale)));
+            entry->label->GetTextProperty()->SetJustificationToLeft();
+            if (m_renderer) {
+                m_renderer->AddActor(entry->trail);
+                m_renderer->AddActor(entry->sphere);
+                m_renderer->AddActor(entry->halo);
+                m_renderer->AddActor2D(entry->label);
+            }
+        }
+        updateEntry(*entry, marker);
+        kept.emplace(key, std::move(entry));
+    }
+    // What is left vanished from the snapshot.
+    if (m_renderer) {
+        for (auto &[key, entry] : m_entries) {
+            m_renderer->RemoveViewProp(entry->sphere);
+            m_renderer->RemoveViewProp(entry->halo);
+            m_renderer->RemoveViewProp(entry->trail);
+            m_renderer->RemoveViewProp(entry->label);
+        }
+    }
+    m_entries = std::move(kept);
+
+    m_picker->InitializePickList();
+    for (auto &[key, entry] : m_entries)
+        m_picker->AddPickList(entry->sphere);
+}
+
+void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
+{
+    const double rgb[3]{marker.colour.redF(), marker.colour.greenF(), marker.colour.blueF()};
+    const double stale = std::clamp(marker.staleFactor, 0.0, 1.0);
+    const double opacity = 1.0 - (1.0 - kStaleMinOpacity) * stale;
+
+    entry.sphere->SetPosition(marker.position.x(), marker.position.y(), marker.position.z());
+    entry.sphere->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+    entry.sphere->GetProperty()->SetOpacity(opacity);
+    // Without a current bearing the marker stays where it was last seen,
+    // drawn as a hollow shell so it does not read as a fix.
+    if (marker.hasBearing)
+        entry.sphere->GetProperty()->SetRepresentationToSurface();
+    else
+        entry.sphere->GetProperty()->SetRepresentationToWireframe();
+
+    entry.halo->SetPosition(marker.position.x(), marker.position.y(), marker.position.z());
+    entry.halo->SetVisibility(marker.selected);
+    entry.halo->GetProperty()->SetOpacity(opacity);
+
+    const Eigen::Vector3d labelAt = marker.position + Eigen::Vector3d(0.0, 0.0, 1.6 * kMarkerRadiusM);
+    entry.label->GetPositionCoordinate()->SetValue(labelAt.x(), labelAt.y(), labelAt.z());
+    vtkTextProperty *text = entry.label->GetTextProperty();
+    // Lightened, so the id reads against the dark ground whatever the colour.
+    text->SetColor(0.55 + 0.45 * rgb[0], 0.55 + 0.45 * rgb[1], 0.55 + 0.45 * rgb[2]);
+    text->SetOpacity(opacity);
+    text->SetFontSize(static_cast<int>(std::lround((marker.selected ? 1.25 : 1.0) * kLabelFontPx * m_pixelScale)));
+
+    // The trail ends at the marker, so a trail and its marker never part.
+    auto points = vtkSmartPointer<vtkPoints>::New();
+    auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
+    colours->SetNumberOfComponents(3);
+    const std::size_t count = marker.trail.size();
+    points->Allocate(static_cast<vtkIdType>(count + 1));
+    colours->Allocate(static_cast<vtkIdType>(3 * (count + 1)));
+    const double span = marker.trailSpanS > 0.0 ? marker.trailSpanS : 1.0;
+    const auto addPoint = [&](const Eigen::Vector3d &p, double ageS) {
+        const double fresh = std::clamp(1.0 - ageS / span, 0.0, 1.0);
+        const double mix = fresh * opacity;
+        points->InsertNextPoint(p.data());
+        const unsigned char rgb8[3]{toByte(kFadeTarget[0] + (rgb[0] - kFadeTarget[0]) * mix),
+                                    toByte(kFadeTarget[1] + (rgb[1] - kFadeTarget[1]) * mix),
+                                    toByte(kFadeTarget[2] + (rgb[2] - kFadeTarget[2]) * mix)};
+        colours->InsertNextTypedTuple(rgb8);
+    };
+    for (const NeighbourMarker::TrailPoint &point : marker.trail)
+        addPoint(point.position, point.ageS);
+    if (count > 0)
+        addPoint(marker.position, marker.ageS);
+    auto lines = vtkSmartPointer<vtkCellArray>::New();
+    const vtkIdType n = points->GetNumberOfPoints();
+    if (n >= 2) {
+        lines->InsertNextCell(n);
+        for (vtkIdType i = 0; i < n; ++i)
+            lines->InsertCellPoint(i);
+    }
+    entry.trailData->SetPoints(points);
+    entry.trailData->SetLines(lines);
+    entry.trailData->GetPointData()->SetScalars(colours);
+    entry.trailData->Modified();
+    entry.trail->SetVisibility(n >= 2);
+}
+
+std::optional<NeighbourLayer::Key> NeighbourLayer::pick(int x, int y)
+{
+    if (!m_renderer || m_entries.empty())
+        return std::nullopt;
+    if (m_picker->Pick(x, y, 0.0, m_renderer) == 0)
+        return std::nullopt;
+    vtkActor *hit = m_picker->GetActor();
+    for (auto &[key, entry] : m_entries) {
+        if (entry->sphere.GetPointer() == hit)
+            return key;
+    }
+    return std::nullopt;
+}
+
+const NeighbourMarker *NeighbourLayer::marker(const Key &key) const
+{
+    for (const NeighbourMarker &marker : m_markers) {
+        if (marker.slot == key.first && marker.neighbourId == key.second)
+            return &marker;
+    }
+    return nullptr;
+}
+
+} // namespace reloki

@@ -1,0 +1,37 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <QColor>
+
+#include <cstdint>
+#include <vector>
+
+namespace reloki {
+
+/// One neighbour as the 3D view draws it, in the frame board's coordinates
+/// (metres). A plain value: the window builds these from a snapshot.
+struct NeighbourMarker {
+    struct TrailPoint {
+        Eigen::Vector3d position = Eigen::Vector3d::Zero();
+        double ageS = 0.0; ///< seconds before the snapshot
+    };
+
+    int slot = 0;                  ///< the receiving board
+    std::uint16_t neighbourId = 0;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    QColor colour;
+    std::vector<TrailPoint> trail; ///< oldest first
+    double trailSpanS = 10.0;      ///< a trail point this old is fully faded
+    double staleFactor = 0.0;      ///< 0 fresh .. 1 about to vanish
+    bool selected = false;
+
+    // What hovering shows.
+    bool hasBearing = true;  ///< false: drawn at its last known position
+    double rangeM = 0.0;
+    double azimuthDeg = 0.0;
+    double elevationDeg = 0.0;
+    double rateHz = 0.0;
+    double ageS = 0.0;       ///< since the last sample
+};
+
+} // namespace reloki
