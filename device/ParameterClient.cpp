@@ -80,7 +80,9 @@ void ParameterClient::enqueue(Operation operation)
 
 void ParameterClient::startNext()
 {
-    if (m_queue.empty())
+    // A slot of a finished signal may already have started the next
+    // request (enqueue); starting another would orphan it.
+    if (m_current || m_queue.empty())
         return;
     m_current = std::move(m_queue.front());
     m_queue.pop_front();

@@ -144,6 +144,26 @@ TEST(ParameterClient, SetIsVerifiedByReadBack)
     EXPECT_EQ(std::get<double>(f.board->values["pdoa.threshold_deg"]), 150.0);
 }
 
+TEST(ParameterClient, RequestsQueuedFromAFinishedSlotAllComplete)
+{
+    Fixture f;
+    QSignalSpy done(f.client.get(), &ParameterClient::setFinished);
+    // A command that writes once the read is done: the sets are queued
+    // while the read is still being finished.
+    QObject::connect(f.client.get(), &ParameterClient::readAllFinished, f.client.get(), [&f] {
+        f.client->set("pdoa.threshold_deg", 150.0);
+        f.client->set("radio.channel", std::int32_t{1});
+    });
+    f.client->readAll();
+    while (done.count() < 2 && done.wait(3000)) {
+    }
+    ASSERT_EQ(done.count(), 2);
+    EXPECT_EQ(done.at(0).at(0).toString(), QStringLiteral("pdoa.threshold_deg"));
+    EXPECT_TRUE(done.at(0).at(1).toBool()) << done.at(0).at(2).toString().toStdString();
+    EXPECT_EQ(done.at(1).at(0).toString(), QStringLiteral("radio.channel"));
+    EXPECT_TRUE(done.at(1).at(1).toBool()) << done.at(1).at(2).toString().toStdString();
+}
+
 TEST(ParameterClient, NacksAreFailuresWithTheBoardsReason)
 {
     Fixture f;
