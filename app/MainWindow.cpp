@@ -2,12 +2,18 @@
 
 #include "ArrayGeometry.h"
 #include "ArrayPairsTable.h"
+#include "BoardHealthView.h"
 #include "CameraState.h"
 #include "Carrier.h"
 #include "ConnectionsPanel.h"
 #include "HostClock.h"
+#include "LogPanel.h"
+#include "MaskedRowsView.h"
+#include "MessageInspector.h"
 #include "NeighbourTable.h"
+#include "PairPhaseChart.h"
 #include "PipelineHost.h"
+#include "RangeRateChart.h"
 #include "SceneNeighbours.h"
 #include "SceneView.h"
 
@@ -131,7 +137,10 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
     createMenus();
     arrangeDefaultLayout();
 
-    connect(&m_selection, &NeighbourSelection::selectionChanged, this, &MainWindow::refreshViews);
+    connect(&m_selection, &NeighbourSelection::selectionChanged, this, [this] {
+        m_autoSelected = true;
+        refreshViews();
+    });
     connect(&m_selection, &NeighbourSelection::frameSlotChanged, this, [this] {
         updateFrameBoards();
         refreshViews();
@@ -175,29 +184,65 @@ void MainWindow::addView(T *view, const QString &key)
 
 void MainWindow::createDocks()
 {
+    // Left: where the data comes from and how healthy it is.
     m_connections = new ConnectionsPanel(this);
     m_connectionsDock = addDock(m_connections, tr("Connections"), QStringLiteral("connectionsDock"),
                                 Qt::LeftDockWidgetArea);
     addView(m_connections, QStringLiteral("connections"));
+    auto *health = new BoardHealthView(this);
+    m_healthDock = addDock(health, tr("Board health"), QStringLiteral("boardHealthDock"), Qt::LeftDockWidgetArea);
+    addView(health, QStringLiteral("boardHealth"));
+    splitDockWidget(m_connectionsDock, m_healthDock, Qt::Vertical);
 
+    // Right: the numbers of the neighbours and of the selected one's solve.
     auto *table = new NeighbourTable(m_selection, this);
     QDockWidget *tableDock =
         addDock(table, tr("Neighbours"), QStringLiteral("neighbourTableDock"), Qt::RightDockWidgetArea);
     addView(table, QStringLiteral("neighbourTable"));
-
+    auto *masked = new MaskedRowsView(m_selection, this);
+    m_maskedDock = addDock(masked, tr("Masked rows"), QStringLiteral("maskedRowsDock"), Qt::RightDockWidgetArea);
+    addView(masked, QStringLiteral("maskedRows"));
+    splitDockWidget(tableDock, m_maskedDock, Qt::Vertical);
     m_pairsTable = new ArrayPairsTable(this);
     m_pairsTable->setObjectName(QStringLiteral("arrayPairsTable"));
     m_pairsDock = addDock(m_pairsTable, tr("Array pairs"), QStringLiteral("arrayPairsDock"), Qt::RightDockWidgetArea);
-    splitDockWidget(tableDock, m_pairsDock, Qt::Vertical);
+    tabifyDockWidget(m_maskedDock, m_pairsDock);
+    m_maskedDock->raise();
+
+    // Bottom, full width: the time series.
+    m_phases = new PairPhaseChart(m_state, m_selection, this);
+    m_phasesDock = addDock(m_phases, tr("Pair phases"), QStringLiteral("pairPhaseDock"), Qt::BottomDockWidgetArea);
+    addView(m_phases, QStringLiteral("pairPhases"));
+    auto *rangeRate = new RangeRateChart(m_state, m_selection, this);
+    m_rangeRateDock =
+        addDock(rangeRate, tr("Range & rate"), QStringLiteral("rangeRateDock"), Qt::BottomDockWidgetArea);
+    addView(rangeRate, QStringLiteral("rangeRate"));
+    splitDockWidget(m_phasesDock, m_rangeRateDock, Qt::Horizontal);
+
+    // The raw stream shares the health panel's place: the two charts need
+    // the bottom's whole width at 1600 px.
+    auto *log = new LogPanel(this);
+    m_logDock = addDock(log, tr("Log"), QStringLiteral("logDock"), Qt::LeftDockWidgetArea);
+    addView(log, QStringLiteral("log"));
+    tabifyDockWidget(m_healthDock, m_logDock);
+    auto *inspector = new MessageInspector(this);
+    QDockWidget *inspectorDock =
+        addDock(inspector, tr("Messages"), QStringLiteral("messageInspectorDock"), Qt::LeftDockWidgetArea);
+    addView(inspector, QStringLiteral("messageInspector"));
+    tabifyDockWidget(m_logDock, inspectorDock);
+    m_healthDock->raise();
 }
 
 void MainWindow::arrangeDefaultLayout()
 {
     // Sized for a 1600x1000 screen: panels either side of a 3D view that
-    // keeps most of the width, charts along the bottom.
+    // keeps the middle, the charts along the bottom at full width.
     resize(1600, 1000);
-    resizeDocks({m_connectionsDock}, {360}, Qt::Horizontal);
-    resizeDocks({m_pairsDock}, {470}, Qt::Horizontal);
+    resizeDocks({m_connectionsDock}, {340}, Qt::Horizontal);
+    resizeDocks({m_maskedDock}, {460}, Qt::Horizontal);
+    resizeDocks({m_connectionsDock, m_healthDock}, {270, 330}, Qt::Vertical);
+    resizeDocks({m_phasesDock}, {340}, Qt::Vertical);
+    resizeDocks({m_phasesDock, m_rangeRateDock}, {860, 740}, Qt::Horizontal);
 }
 
 void MainWindow::createSceneToolBar()
@@ -312,8 +357,12 @@ void MainWindow::setTrailSeconds(double seconds)
 void MainWindow::refreshViews()
 {
     // One snapshot per tick, shared by every view, so they all agree.
+    if (m_refreshing)
+        return;
+    m_refreshing = true;
     const auto trailUs = static_cast<qint64>(std::llround(trailSeconds() * 1e6));
     m_snapshot = m_state.snapshot(hostTimeUs(), trailUs);
+    selectFirstNeighbour();
     for (const View &view : m_views)
         view.refresh(m_snapshot);
     updateFrameBoards();
@@ -323,6 +372,24 @@ void MainWindow::refreshViews()
             SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(), trailSeconds()));
     reportErrors();
     updateStatus();
+    m_refreshing = false;
+}
+
+void MainWindow::selectFirstNeighbour()
+{
+    // A first run shows a neighbour's phases and rows at once; after that
+    // the choice is the user's, including choosing none.
+    if (m_autoSelected || m_selection.selected())
+        return;
+    std::optional<NeighbourKey> first;
+    for (const NeighbourView &view : m_snapshot.neighbours) {
+        if (view.slot == m_selection.frameSlot() && (!first || view.neighbourId < first->neighbourId))
+            first = NeighbourKey{view.slot, view.neighbourId};
+    }
+    if (!first)
+        return;
+    m_autoSelected = true;
+    m_selection.select(first);
 }
 
 void MainWindow::updateFrameBoards()

@@ -29,6 +29,7 @@ namespace reloki {
 class ArrayGeometry;
 class ArrayPairsTable;
 class ConnectionsPanel;
+class PairPhaseChart;
 class PipelineHost;
 class SceneView;
 
@@ -114,6 +115,7 @@ private:
     void createSceneToolBar();
     void createMenus();
     void arrangeDefaultLayout();
+    void selectFirstNeighbour();
     void updateFrameBoards();
     void updateFrameArray();
     void updateStatus();
@@ -137,6 +139,12 @@ private:
     QDockWidget *m_pairsDock = nullptr;
     ConnectionsPanel *m_connections = nullptr;
     QDockWidget *m_connectionsDock = nullptr;
+    QDockWidget *m_healthDock = nullptr;
+    QDockWidget *m_maskedDock = nullptr;
+    PairPhaseChart *m_phases = nullptr;
+    QDockWidget *m_phasesDock = nullptr;
+    QDockWidget *m_rangeRateDock = nullptr;
+    QDockWidget *m_logDock = nullptr;
     std::vector<QDockWidget *> m_docks;
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;
@@ -150,6 +158,8 @@ private:
     int m_shownInfoSlot = -1;
     QString m_frameBoardsKey;
     std::map<int, QString> m_reportedErrors;
+    bool m_refreshing = false;
+    bool m_autoSelected = false;
     // Totals at the last rate update, for frames/s in the status bar.
     QElapsedTimer m_rateClock;
     std::uint64_t m_rateFrames = 0;

@@ -174,7 +174,7 @@ void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
     entry.halo->SetVisibility(marker.selected);
     entry.halo->GetProperty()->SetOpacity(opacity);
 
-    const Eigen::Vector3d labelAt = marker.position + Eigen::Vector3d(0.0, 0.0, 1.6 * kMarkerRadiusM);
+    const Eigen::Vector3d labelAt = marker.position + Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
     entry.label->GetPositionCoordinate()->SetValue(labelAt.x(), labelAt.y(), labelAt.z());
     vtkTextProperty *text = entry.label->GetTextProperty();
     // Lightened, so the id reads against the dark ground whatever the colour.

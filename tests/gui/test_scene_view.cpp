@@ -118,6 +118,9 @@ void TestSceneView::initTestCase()
     QVERIFY2(SceneView::isSupported(&reason), qPrintable(reason));
     m_window = std::make_unique<MainWindow>(StationOptions{}, m_state, *m_pipeline, SceneBackend::OpenGl);
     m_window->setBoardArray(rta(), QStringLiteral("test"));
+    // The view alone, at the size these pixel counts were made for.
+    for (QDockWidget *dock : m_window->findChildren<QDockWidget *>())
+        dock->hide();
     m_window->resize(1200, 800);
     m_window->show();
     QVERIFY(QTest::qWaitForWindowExposed(m_window.get()));
