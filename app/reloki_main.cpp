@@ -1,5 +1,6 @@
 // reloki: the command-line tool. Dispatches to one subcommand.
 #include "CliCommon.h"
+#include "ConfigCommand.h"
 #include "EstimateCommand.h"
 #include "MonitorCommand.h"
 #include "SimCommand.h"
@@ -16,6 +17,7 @@ const char kUsage[] =
     "usage: reloki <command> [options]\n"
     "\n"
     "commands:\n"
+    "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
     "  monitor    connect to a board and print its link statistics\n"
     "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
@@ -46,6 +48,8 @@ int main(int argc, char **argv)
         std::printf("reloki %s\n", RELOKI_VERSION);
         return reloki::cli::ExitOk;
     }
+    if (command == QLatin1String("config"))
+        return reloki::cli::runConfigCommand(arguments);
     if (command == QLatin1String("estimate"))
         return reloki::cli::runEstimateCommand(arguments);
     if (command == QLatin1String("monitor"))

@@ -9,3 +9,14 @@ add_dependencies(test_pty_e2e reloki)
 gtest_discover_tests(test_pty_e2e
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 120)
+
+# `reloki config get|set|apply|diff` as a user runs them, against the sim.
+add_executable(test_config_cli test_config_cli.cpp)
+target_link_libraries(test_config_cli PRIVATE reloki::model Qt6::Core GTest::gtest_main)
+target_include_directories(test_config_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_config_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_config_cli)
+add_dependencies(test_config_cli reloki)
+gtest_discover_tests(test_config_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 120)

@@ -1,0 +1,571 @@
+#include "ConfigCommand.h"
+
+#include "BoardSession.h"
+#include "CliCommon.h"
+#include "ConfigFile.h"
+#include "ParameterClient.h"
+#include "ParameterSchema.h"
+#include "SerialLink.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QTimer>
+
+#include <cstdio>
+#include <functional>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+namespace reloki::cli {
+
+namespace {
+
+const char kConfigUsage[] =
+    "usage: reloki config <subcommand> [options]\n"
+    "\n"
+    "subcommands:\n"
+    "  get    --port PORT [--output FILE.json]       read every parameter into a config file\n"
+    "  set    --port PORT NAME VALUE [NAME VALUE]...  write values (display units), verified by read-back\n"
+    "  apply  --port PORT FILE.json [--dry-run]       write a file's changed parameters\n"
+    "  diff   FILE_A.json FILE_B.json                 compare two config files\n"
+    "\n"
+    "Run 'reloki config <subcommand> --help' for its options.\n";
+
+/// Long enough for a board to answer the handshake after the port opens.
+constexpr int kConnectTimeoutMs = 5000;
+
+QString text(const std::string &s)
+{
+    return QString::fromStdString(s);
+}
+
+void printLine(const QString &line)
+{
+    std::printf("%s\n", line.toLocal8Bit().constData());
+}
+
+void printWarning(const QString &command, const QString &message)
+{
+    printError(command, QStringLiteral("warning: ") + message);
+}
+
+QString firmwareText(const proto::BoardInfo &info)
+{
+    return QStringLiteral("%1.%2.%3").arg(info.firmwareVersion[0]).arg(info.firmwareVersion[1]).arg(info.firmwareVersion[2]);
+}
+
+ParameterValues boardValues(const ParameterClient &client)
+{
+    ParameterValues values;
+    for (const auto &[name, value] : client.values())
+        values[name] = value;
+    return values;
+}
+
+/// "(limits 90 deg to 180 deg)" in the display unit; empty for booleans and
+/// enums, whose messages already list what is allowed.
+QString displayLimits(const ParameterSpec &spec)
+{
+    if (spec.type == ParameterType::Bool || spec.type == ParameterType::Enum)
+        return {};
+    return QStringLiteral(" (limits %1 to %2)")
+        .arg(text(ParameterSchema::formatValue(spec, ParameterValue{spec.minimum})),
+             text(ParameterSchema::formatValue(spec, ParameterValue{spec.maximum})));
+}
+
+/// One value to write, already parsed and validated.
+struct Write {
+    const ParameterSpec *spec = nullptr;
+    ParameterValue value;
+};
+
+/// Connects to a board on a serial port, runs one task on its
+/// ParameterClient once the handshake is done, and exits the event loop
+/// with the task's exit code.
+class BoardTask : public QObject {
+public:
+    BoardTask(const QString &port, QString command)
+        : m_session(std::make_unique<SerialLink>(SerialLinkSettings{port, {}, 921600, 64 * 1024})), m_client(m_session),
+          m_command(std::move(command)), m_port(port)
+    {
+        connect(&m_session, &BoardSession::stateChanged, this, &BoardTask::onState);
+        connect(&m_session, &BoardSession::errorOccurred, this,
+                [this](const QString &message) { printError(m_command, message); });
+        connect(&m_session, &BoardSession::warning, this,
+                [this](const QString &message) { printWarning(m_command, message); });
+        connect(&m_client, &ParameterClient::setFinished, this, &BoardTask::onSetFinished);
+        m_connectTimer.setSingleShot(true);
+        connect(&m_connectTimer, &QTimer::timeout, this, [this] {
+            printError(m_command, QStringLiteral("no board answered on %1 within %2 s").arg(m_port).arg(kConnectTimeoutMs / 1000));
+            finish(ExitDataError);
+        });
+    }
+
+    /// Runs the event loop until finish(); `onConnected` starts the task.
+    int exec(std::function<void()> onConnected)
+    {
+        m_onConnected = std::move(onConnected);
+        QTimer::singleShot(0, this, [this] {
+            m_connectTimer.start(kConnectTimeoutMs);
+            m_session.start();
+        });
+        return QCoreApplication::exec();
+    }
+
+    void finish(int exitCode)
+    {
+        if (m_finished)
+            return;
+        m_finished = true;
+        m_connectTimer.stop();
+        m_session.close();
+        QCoreApplication::exit(exitCode);
+    }
+
+    /// Writes each value in order (each verified by read-back), prints each
+    /// outcome, then calls `done` with the names that failed.
+    void writeAll(std::vector<Write> writes, std::function<void(const std::vector<std::string> &failed)> done)
+    {
+        m_writes = std::move(writes);
+        m_written = 0;
+        m_failed.clear();
+        m_writesDone = std::move(done);
+        if (m_writes.empty()) {
+            m_writesDone(m_failed);
+            return;
+        }
+        for (const Write &write : m_writes)
+            m_client.set(write.spec->name, write.value);
+    }
+
+    BoardSession &session() { return m_session; }
+    ParameterClient &client() { return m_client; }
+    const QString &command() const { return m_command; }
+
+private:
+    void onState(BoardState state)
+    {
+        if (state == BoardState::Connected && !m_started) {
+            m_started = true;
+            m_connectTimer.stop();
+            m_onConnected();
+        } else if (state == BoardState::Incompatible) {
+            finish(ExitDataError);
+        }
+    }
+
+    void onSetFinished(const QString &name, bool ok, const QString &reason)
+    {
+        if (m_written >= m_writes.size())
+            return;
+        const Write &write = m_writes[m_written++];
+        QString line = QStringLiteral("%1 = %2: ").arg(name, text(ParameterSchema::formatValue(*write.spec, write.value)));
+        if (ok) {
+            line += QStringLiteral("verified");
+            if (write.spec->rebootRequired)
+                line += QStringLiteral(" (takes effect after a reboot)");
+        } else {
+            line += QStringLiteral("FAILED: ") + reason;
+            m_failed.push_back(write.spec->name);
+        }
+        printLine(line);
+        std::fflush(stdout);
+        if (m_written == m_writes.size())
+            m_writesDone(m_failed);
+    }
+
+    BoardSession m_session;
+    ParameterClient m_client;
+    QString m_command;
+    QString m_port;
+    QTimer m_connectTimer;
+    std::function<void()> m_onConnected;
+    bool m_started = false;
+    bool m_finished = false;
+    std::vector<Write> m_writes;
+    std::size_t m_written = 0;
+    std::vector<std::string> m_failed;
+    std::function<void(const std::vector<std::string> &)> m_writesDone;
+};
+
+/// Parses a subcommand's options; nullopt to go on, else the exit code.
+std::optional<int> parseOptions(QCommandLineParser &parser, const QStringList &arguments, const QString &command)
+{
+    const QCommandLineOption helpOption = parser.addHelpOption();
+    if (!parser.parse(arguments)) {
+        printError(command, parser.errorText());
+        return ExitUsageError;
+    }
+    if (parser.isSet(helpOption)) {
+        std::printf("%s", commandHelp(parser, command).toLocal8Bit().constData());
+        return ExitOk;
+    }
+    return std::nullopt;
+}
+
+std::optional<QString> requiredPort(const QCommandLineParser &parser, const QCommandLineOption &portOption,
+                                    const QString &command)
+{
+    if (!parser.isSet(portOption) || parser.value(portOption).isEmpty()) {
+        printError(command, QStringLiteral("--port PORT is required"));
+        return std::nullopt;
+    }
+    return parser.value(portOption);
+}
+
+QCommandLineOption portOption()
+{
+    return QCommandLineOption(QStringLiteral("port"), QStringLiteral("Serial port or path of the board."),
+                              QStringLiteral("PORT"));
+}
+
+/// Loads a config file, printing its warnings; nullopt (reported) when bad.
+std::optional<ConfigFile> loadFile(const QString &path, const QString &command)
+{
+    Result<ConfigFile> file = loadConfigFile(path.toStdString());
+    if (!file) {
+        for (const QString &line : text(file.error()).split(QLatin1Char('\n')))
+            printError(command, line);
+        return std::nullopt;
+    }
+    for (const std::string &warning : file->warnings)
+        printWarning(command, path + QStringLiteral(": ") + text(warning));
+    return std::move(file).value();
+}
+
+QString orAbsent(const std::string &value)
+{
+    return value.empty() ? QStringLiteral("(absent)") : text(value);
+}
+
+/// Prints the entries that differ and the counts. Against a board, a
+/// parameter the file leaves out is only counted; between files it is
+/// printed as "only in A".
+void printDiff(const ConfigDiff &diff, bool againstBoard)
+{
+    for (const ConfigDiffEntry &e : diff.entries) {
+        const QString name = text(e.name);
+        switch (e.state) {
+        case ConfigDiffState::Unchanged:
+            break;
+        case ConfigDiffState::Changed:
+            printLine(QStringLiteral("changed    %1: %2 -> %3").arg(name, orAbsent(e.currentText), orAbsent(e.targetText)));
+            break;
+        case ConfigDiffState::ReadOnly:
+            printLine(QStringLiteral("read-only  %1: %2 -> %3 (read-only: not written)")
+                          .arg(name, orAbsent(e.currentText), orAbsent(e.targetText)));
+            break;
+        case ConfigDiffState::Unknown:
+            if (againstBoard)
+                printLine(QStringLiteral("unknown    %1: %2 (the board does not know it: not written)")
+                              .arg(name, orAbsent(e.targetText)));
+            else if (e.differs)
+                printLine(QStringLiteral("unknown    %1: %2 -> %3 (not in the schema)")
+                              .arg(name, orAbsent(e.currentText), orAbsent(e.targetText)));
+            break;
+        case ConfigDiffState::Missing:
+            if (!againstBoard)
+                printLine(QStringLiteral("only in A  %1: %2").arg(name, orAbsent(e.currentText)));
+            break;
+        }
+    }
+    printLine(QStringLiteral("%1 changed, %2 unchanged, %3 unknown, %4 read-only, %5 %6")
+                  .arg(diff.changed)
+                  .arg(diff.unchanged)
+                  .arg(diff.unknown)
+                  .arg(diff.readOnly)
+                  .arg(diff.missing)
+                  .arg(againstBoard ? QStringLiteral("not in the file") : QStringLiteral("only in A")));
+}
+
+// ---- get -----------------------------------------------------------------
+
+int runGet(const QStringList &arguments)
+{
+    const QString command = QStringLiteral("config get");
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Read every parameter of the board into a config file (stdout without --output)."));
+    const QCommandLineOption port = portOption();
+    const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Write the file here."),
+                                          QStringLiteral("FILE.json"));
+    parser.addOptions({port, outputOption});
+    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+        return *code;
+    if (!parser.positionalArguments().isEmpty()) {
+        printError(command, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
+        return ExitUsageError;
+    }
+    const std::optional<QString> portName = requiredPort(parser, port, command);
+    if (!portName)
+        return ExitUsageError;
+    const QString output = parser.value(outputOption);
+    if (parser.isSet(outputOption) && output.isEmpty()) {
+        printError(command, QStringLiteral("--output needs a file name"));
+        return ExitUsageError;
+    }
+
+    BoardTask task(*portName, command);
+    QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
+        if (!ok) {
+            printError(command, error);
+            task.finish(ExitDataError);
+            return;
+        }
+        const ParameterValues values = boardValues(task.client());
+        const ParameterSchema &schema = ParameterSchema::board();
+        for (const auto &[name, value] : values) {
+            if (const ParameterSpec *spec = schema.find(name)) {
+                if (const auto refused = ParameterSchema::validateValue(*spec, value))
+                    printWarning(command, QStringLiteral("the board's value does not fit the schema: ") + text(refused->message));
+            }
+        }
+        const auto &info = task.session().boardInfo();
+        const ConfigFile file = makeConfigFile(values, info ? std::optional<std::int32_t>(info->boardId) : std::nullopt,
+                                               info ? firmwareText(*info).toStdString() : std::string());
+        if (output.isEmpty()) {
+            const std::string json = formatConfigJson(file);
+            std::fwrite(json.data(), 1, json.size(), stdout);
+            std::fflush(stdout);
+            task.finish(ExitOk);
+            return;
+        }
+        if (const std::optional<Error> failed = saveConfigFile(file, output.toStdString())) {
+            printError(command, text(failed->message));
+            task.finish(ExitUsageError);
+            return;
+        }
+        printLine(QStringLiteral("wrote %1 parameters of board %2 to %3")
+                      .arg(values.size())
+                      .arg(info ? QString::number(info->boardId) : QStringLiteral("(unknown)"), output));
+        task.finish(ExitOk);
+    });
+    return task.exec([&task] { task.client().readAll(); });
+}
+
+// ---- set -----------------------------------------------------------------
+
+int runSet(const QStringList &arguments)
+{
+    const QString command = QStringLiteral("config set");
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Write parameters, given in display units (deg, mm, ns, cm), each verified by read-back. "
+                       "Every value is checked against the schema first: nothing is written unless all are valid."));
+    const QCommandLineOption port = portOption();
+    parser.addOption(port);
+    parser.addPositionalArgument(QStringLiteral("NAME VALUE"), QStringLiteral("Parameter and value; repeat for more."),
+                                 QStringLiteral("NAME VALUE [NAME VALUE]..."));
+    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+        return *code;
+    const std::optional<QString> portName = requiredPort(parser, port, command);
+    if (!portName)
+        return ExitUsageError;
+    const QStringList pairs = parser.positionalArguments();
+    if (pairs.isEmpty() || pairs.size() % 2 != 0) {
+        printError(command, QStringLiteral("expected NAME VALUE pairs, got %1 argument(s)").arg(pairs.size()));
+        return ExitUsageError;
+    }
+
+    // Everything is checked before anything is written: a half-applied
+    // request is worse than a refused one.
+    const ParameterSchema &schema = ParameterSchema::board();
+    std::vector<Write> writes;
+    std::set<std::string> seen;
+    QStringList problems;
+    for (qsizetype i = 0; i < pairs.size(); i += 2) {
+        const std::string name = pairs[i].toStdString();
+        const QString typed = pairs[i + 1];
+        const ParameterSpec *spec = schema.find(name);
+        if (!spec) {
+            problems.append(QStringLiteral("unknown parameter '%1'").arg(pairs[i]));
+            continue;
+        }
+        if (!seen.insert(name).second) {
+            problems.append(QStringLiteral("%1 is given more than once").arg(pairs[i]));
+            continue;
+        }
+        if (spec->readOnly) {
+            problems.append(QStringLiteral("%1 is read-only").arg(pairs[i]));
+            continue;
+        }
+        Result<ParameterValue> value = ParameterSchema::parseValue(*spec, typed.toStdString());
+        if (!value) {
+            problems.append(text(value.error()) + displayLimits(*spec));
+            continue;
+        }
+        if (const std::optional<ParameterError> refused = schema.validate(name, *value)) {
+            QString message = text(refused->message);
+            // The schema names the limits in the stored unit; say them in
+            // the unit the user typed too when the two differ.
+            if (spec->displayScale != 1.0)
+                message += QStringLiteral(" (limits %1 to %2, got %3)")
+                               .arg(text(ParameterSchema::formatValue(*spec, ParameterValue{spec->minimum})),
+                                    text(ParameterSchema::formatValue(*spec, ParameterValue{spec->maximum})),
+                                    text(ParameterSchema::formatValue(*spec, *value)));
+            problems.append(message);
+            continue;
+        }
+        writes.push_back(Write{spec, *value});
+    }
+    if (!problems.isEmpty()) {
+        for (const QString &problem : problems)
+            printError(command, problem);
+        printError(command, QStringLiteral("nothing was written"));
+        return ExitUsageError;
+    }
+
+    BoardTask task(*portName, command);
+    return task.exec([&task, &writes] {
+        const std::size_t total = writes.size();
+        task.writeAll(writes, [&task, total](const std::vector<std::string> &failed) {
+            printLine(QStringLiteral("verified %1 of %2").arg(total - failed.size()).arg(total));
+            task.finish(failed.empty() ? ExitOk : ExitDataError);
+        });
+    });
+}
+
+// ---- apply ---------------------------------------------------------------
+
+int runApply(const QStringList &arguments)
+{
+    const QString command = QStringLiteral("config apply");
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Compare a config file with the board, print the differences and write the changed writable "
+                       "parameters, each verified by read-back."));
+    const QCommandLineOption port = portOption();
+    const QCommandLineOption dryRunOption(QStringLiteral("dry-run"), QStringLiteral("Print the differences; write nothing."));
+    parser.addOptions({port, dryRunOption});
+    parser.addPositionalArgument(QStringLiteral("FILE.json"), QStringLiteral("The config file to apply."));
+    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+        return *code;
+    const std::optional<QString> portName = requiredPort(parser, port, command);
+    if (!portName)
+        return ExitUsageError;
+    if (parser.positionalArguments().size() != 1) {
+        printError(command, QStringLiteral("expected one FILE.json, got %1 argument(s)").arg(parser.positionalArguments().size()));
+        return ExitUsageError;
+    }
+    const QString path = parser.positionalArguments().first();
+    const std::optional<ConfigFile> file = loadFile(path, command);
+    if (!file)
+        return ExitUsageError;
+    const bool dryRun = parser.isSet(dryRunOption);
+
+    BoardTask task(*portName, command);
+    QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
+        if (!ok) {
+            printError(command, error);
+            task.finish(ExitDataError);
+            return;
+        }
+        const ParameterValues values = boardValues(task.client());
+        if (const auto &info = task.session().boardInfo()) {
+            if (file->boardId && *file->boardId != info->boardId)
+                printWarning(command, QStringLiteral("%1 is for board %2; this is board %3").arg(path).arg(*file->boardId).arg(info->boardId));
+            if (!file->firmware.empty() && text(file->firmware) != firmwareText(*info))
+                printWarning(command, QStringLiteral("%1 is from firmware %2; the board runs %3")
+                                          .arg(path, text(file->firmware), firmwareText(*info)));
+        }
+        if (const auto version = values.find("board.schema_version"); version != values.end() &&
+                                                                        version->second != ParameterValue{file->schemaVersion})
+            printWarning(command, QStringLiteral("the board reports another parameter schema version than the file's %1")
+                                      .arg(file->schemaVersion));
+
+        const ConfigDiff diff = diffConfig(values, *file);
+        printDiff(diff, true);
+        std::vector<Write> writes;
+        for (const ConfigDiffEntry &entry : diff.entries) {
+            if (entry.state == ConfigDiffState::Changed && entry.target)
+                writes.push_back(Write{ParameterSchema::board().find(entry.name), *entry.target});
+        }
+        if (dryRun) {
+            printLine(QStringLiteral("dry run: nothing written (%1 would be)").arg(writes.size()));
+            task.finish(ExitOk);
+            return;
+        }
+        if (writes.empty()) {
+            printLine(QStringLiteral("nothing to write"));
+            task.finish(ExitOk);
+            return;
+        }
+        const std::size_t total = writes.size();
+        task.writeAll(std::move(writes), [&task, total](const std::vector<std::string> &failed) {
+            QString summary = QStringLiteral("applied %1 of %2").arg(total - failed.size()).arg(total);
+            if (!failed.empty()) {
+                QStringList names;
+                for (const std::string &name : failed)
+                    names.append(text(name));
+                summary += QStringLiteral("; not applied: ") + names.join(QStringLiteral(", "));
+            }
+            printLine(summary);
+            task.finish(failed.empty() ? ExitOk : ExitDataError);
+        });
+    });
+    return task.exec([&task] { task.client().readAll(); });
+}
+
+// ---- diff ----------------------------------------------------------------
+
+int runDiff(const QStringList &arguments)
+{
+    const QString command = QStringLiteral("config diff");
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Print the parameters that differ between two config files. Exit 0 if none, 1 if any."));
+    parser.addPositionalArgument(QStringLiteral("FILE_A.json"), QStringLiteral("The first file."));
+    parser.addPositionalArgument(QStringLiteral("FILE_B.json"), QStringLiteral("The second file."));
+    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+        return *code;
+    if (parser.positionalArguments().size() != 2) {
+        printError(command, QStringLiteral("expected FILE_A.json FILE_B.json, got %1 argument(s)").arg(parser.positionalArguments().size()));
+        return ExitUsageError;
+    }
+    const std::optional<ConfigFile> a = loadFile(parser.positionalArguments().at(0), command);
+    const std::optional<ConfigFile> b = loadFile(parser.positionalArguments().at(1), command);
+    if (!a || !b)
+        return ExitUsageError;
+    if (a->boardId != b->boardId)
+        printWarning(command, QStringLiteral("the files are for different boards (%1 and %2)")
+                                  .arg(a->boardId ? QString::number(*a->boardId) : QStringLiteral("none"),
+                                       b->boardId ? QString::number(*b->boardId) : QStringLiteral("none")));
+    if (a->firmware != b->firmware)
+        printWarning(command, QStringLiteral("the files are from different firmware (%1 and %2)")
+                                  .arg(orAbsent(a->firmware), orAbsent(b->firmware)));
+    const ConfigDiff diff = diffConfigFiles(*a, *b);
+    printDiff(diff, false);
+    return diff.anyDifference() ? ExitDataError : ExitOk;
+}
+
+} // namespace
+
+int runConfigCommand(const QStringList &arguments)
+{
+    // arguments: "config" <subcommand> [options]; each subcommand's parser
+    // sees its name where a program name would be.
+    const QString sub = arguments.size() > 1 ? arguments.at(1) : QString();
+    const QStringList rest = arguments.mid(1);
+    if (sub == QLatin1String("get"))
+        return runGet(rest);
+    if (sub == QLatin1String("set"))
+        return runSet(rest);
+    if (sub == QLatin1String("apply"))
+        return runApply(rest);
+    if (sub == QLatin1String("diff"))
+        return runDiff(rest);
+    if (sub == QLatin1String("--help") || sub == QLatin1String("-h") || sub == QLatin1String("help")) {
+        std::fputs(kConfigUsage, stdout);
+        return ExitOk;
+    }
+    if (sub.isEmpty())
+        printError(QStringLiteral("config"), QStringLiteral("a subcommand is required"));
+    else
+        printError(QStringLiteral("config"), QStringLiteral("unknown subcommand '%1'").arg(sub));
+    std::fputs(kConfigUsage, stderr);
+    return ExitUsageError;
+}
+
+} // namespace reloki::cli

@@ -1,0 +1,231 @@
+// `reloki config get|set|apply|diff` against `reloki sim --pty`, through
+// the real serial path, as a user runs them.
+#include "ConfigFile.h"
+#include "SimProcess.h"
+
+#include <QCoreApplication>
+#include <QFile>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+using namespace reloki;
+using reloki::test::SimProcess;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_config_cli";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+struct CliRun {
+    int exitCode = -1;
+    QString out;
+    QString err;
+};
+
+CliRun runReloki(const QStringList &arguments)
+{
+    QProcess process;
+    process.start(QStringLiteral(RELOKI_CLI), arguments);
+    EXPECT_TRUE(process.waitForFinished(30000)) << arguments.join(QLatin1Char(' ')).toStdString();
+    CliRun run;
+    run.exitCode = process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1;
+    run.out = QString::fromUtf8(process.readAllStandardOutput());
+    run.err = QString::fromUtf8(process.readAllStandardError());
+    return run;
+}
+
+std::string describe(const CliRun &run)
+{
+    return "exit " + std::to_string(run.exitCode) + "\nstdout:\n" + run.out.toStdString() + "stderr:\n" + run.err.toStdString();
+}
+
+SimProcess startSim(int seed)
+{
+    return SimProcess({QStringLiteral("--seed"), QString::number(seed), QStringLiteral("--duration"), QStringLiteral("120")});
+}
+
+/// `config get` to stdout, parsed; fails the test when it does not load.
+ConfigFile getConfig(const QString &port)
+{
+    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("get"), QStringLiteral("--port"), port});
+    EXPECT_EQ(run.exitCode, 0) << describe(run);
+    Result<ConfigFile> file = parseConfigJson(run.out.toStdString());
+    EXPECT_TRUE(file) << (file ? std::string() : file.error()) << "\n" << run.out.toStdString();
+    return file ? std::move(file).value() : ConfigFile{};
+}
+
+double realValue(const ConfigFile &file, const std::string &name)
+{
+    const auto found = file.parameters.find(name);
+    if (found == file.parameters.end() || !std::holds_alternative<double>(found->second))
+        return -999.0;
+    return std::get<double>(found->second);
+}
+
+} // namespace
+
+TEST(ConfigCli, GetWritesAValidFile)
+{
+    SimProcess sim = startSim(11);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("board.json"));
+    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("get"), QStringLiteral("--port"), sim.path(),
+                            QStringLiteral("--output"), path});
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("of board 3"))) << describe(run);
+
+    const Result<ConfigFile> file = loadConfigFile(path.toStdString());
+    ASSERT_TRUE(file) << file.error();
+    EXPECT_EQ(file->boardId, 3);
+    EXPECT_FALSE(file->firmware.empty());
+    EXPECT_EQ(file->arrayKind, "rta");
+    EXPECT_TRUE(file->array);
+    EXPECT_TRUE(file->unknownParameters.empty());
+    EXPECT_EQ(file->parameters.size(), ParameterSchema::board().size());
+    EXPECT_EQ(realValue(*file, "pdoa.threshold_deg"), 165.0);
+    // Against the board it came from, the file changes nothing.
+    EXPECT_FALSE(diffConfig(file->parameters, *file).anyDifference());
+}
+
+TEST(ConfigCli, SetVerifiesEachValueAndAFollowingGetShowsIt)
+{
+    SimProcess sim = startSim(12);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    // Display units: 150 deg, 5 cm.
+    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
+                            QStringLiteral("pdoa.threshold_deg"), QStringLiteral("150"), QStringLiteral("twr.range_offset_m"),
+                            QStringLiteral("5")});
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("pdoa.threshold_deg = 150 deg: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("twr.range_offset_m = 5 cm: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("verified 2 of 2"))) << describe(run);
+
+    const ConfigFile after = getConfig(sim.path());
+    EXPECT_EQ(realValue(after, "pdoa.threshold_deg"), 150.0);
+    EXPECT_DOUBLE_EQ(realValue(after, "twr.range_offset_m"), 0.05);
+}
+
+TEST(ConfigCli, AnInvalidSetExitsTwoNamesTheProblemAndWritesNothing)
+{
+    SimProcess sim = startSim(13);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    struct Case {
+        QStringList pairs;
+        QStringList mentions;
+    };
+    const QString threshold = QStringLiteral("pdoa.threshold_deg");
+    for (const Case &c : {
+             Case{{threshold, QStringLiteral("200")}, {threshold, QStringLiteral("90..180 deg"), QStringLiteral("200")}},
+             Case{{QStringLiteral("pdoa.no_such"), QStringLiteral("1")}, {QStringLiteral("unknown parameter 'pdoa.no_such'")}},
+             Case{{threshold, QStringLiteral("steep")}, {threshold, QStringLiteral("steep"), QStringLiteral("90 deg to 180 deg")}},
+             Case{{QStringLiteral("pdoa.sfd_correction"), QStringLiteral("7")}, {QStringLiteral("pdoa.sfd_correction"), QStringLiteral("'7'")}},
+             Case{{QStringLiteral("twr.range_offset_m"), QStringLiteral("500")},
+                  {QStringLiteral("twr.range_offset_m"), QStringLiteral("-200 cm to 200 cm"), QStringLiteral("500 cm")}},
+             Case{{QStringLiteral("board.schema_version"), QStringLiteral("1")}, {QStringLiteral("read-only")}},
+             // A valid value beside an invalid one is not written either.
+             Case{{threshold, QStringLiteral("120"), QStringLiteral("rpp.packet_size_bytes"), QStringLiteral("121")},
+                  {QStringLiteral("rpp.packet_size_bytes"), QStringLiteral("16..120 bytes"), QStringLiteral("121")}},
+         }) {
+        const CliRun run = runReloki(QStringList{QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path()} +
+                               c.pairs);
+        EXPECT_EQ(run.exitCode, 2) << describe(run);
+        for (const QString &mention : c.mentions)
+            EXPECT_TRUE(run.err.contains(mention)) << mention.toStdString() << "\n" << describe(run);
+        EXPECT_TRUE(run.err.contains(QStringLiteral("nothing was written"))) << describe(run);
+        EXPECT_FALSE(run.out.contains(QStringLiteral("verified"))) << describe(run);
+    }
+    const ConfigFile after = getConfig(sim.path());
+    ParameterValues defaults;
+    for (const ParameterSpec &spec : ParameterSchema::board().parameters())
+        defaults[spec.name] = spec.defaultValue;
+    defaults["board.node_id"] = std::int32_t{3}; // the simulator's board
+    const ConfigDiff diff = diffConfig(defaults, after);
+    EXPECT_EQ(diff.changed, 0u);
+    EXPECT_EQ(diff.unchanged, ParameterSchema::board().size());
+}
+
+TEST(ConfigCli, DiffExitCodes)
+{
+    QTemporaryDir dir;
+    ConfigFile a = makeConfigFile({{"pdoa.threshold_deg", 165.0}, {"rpp.timeout_ms", std::int32_t{50}}}, 3, "0.4.0");
+    ConfigFile b = a;
+    b.parameters["pdoa.threshold_deg"] = 150.0;
+    const QString pathA = dir.filePath(QStringLiteral("a.json"));
+    const QString pathB = dir.filePath(QStringLiteral("b.json"));
+    const QString bad = dir.filePath(QStringLiteral("bad.json"));
+    ASSERT_FALSE(saveConfigFile(a, pathA.toStdString()));
+    ASSERT_FALSE(saveConfigFile(b, pathB.toStdString()));
+    {
+        const std::string text = formatConfigJson(a);
+        QFile file(bad);
+        ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+        file.write(text.data(), static_cast<qint64>(text.size() / 2)); // truncated
+    }
+    const QString config = QStringLiteral("config");
+    const QString diff = QStringLiteral("diff");
+
+    const CliRun same = runReloki({config, diff, pathA, pathA});
+    EXPECT_EQ(same.exitCode, 0) << describe(same);
+    EXPECT_TRUE(same.out.contains(QStringLiteral("0 changed"))) << describe(same);
+
+    const CliRun differ = runReloki({config, diff, pathA, pathB});
+    EXPECT_EQ(differ.exitCode, 1) << describe(differ);
+    EXPECT_TRUE(differ.out.contains(QStringLiteral("changed    pdoa.threshold_deg: 165 deg -> 150 deg"))) << describe(differ);
+    EXPECT_FALSE(differ.out.contains(QStringLiteral("rpp.timeout_ms"))) << describe(differ);
+    EXPECT_TRUE(differ.out.contains(QStringLiteral("1 changed, 1 unchanged"))) << describe(differ);
+
+    const CliRun truncated = runReloki({config, diff, pathA, bad});
+    EXPECT_EQ(truncated.exitCode, 2) << describe(truncated);
+    EXPECT_TRUE(truncated.err.contains(QStringLiteral("truncated JSON"))) << describe(truncated);
+
+    const CliRun missing = runReloki({config, diff, pathA, dir.filePath(QStringLiteral("none.json"))});
+    EXPECT_EQ(missing.exitCode, 2) << describe(missing);
+    EXPECT_EQ(runReloki({config, diff, pathA}).exitCode, 2);
+}
+
+TEST(ConfigCli, ApplyDryRunWritesNothingAndApplyWritesAndReports)
+{
+    SimProcess sim = startSim(14);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    QTemporaryDir dir;
+    ConfigFile wanted = getConfig(sim.path());
+    wanted.parameters["pdoa.threshold_deg"] = 140.0;
+    wanted.parameters["csma.backoff_max_ms"] = std::int32_t{20};
+    wanted.unknownParameters["vendor.extra"] = "1";
+    wanted.boardId = 7; // another board: a warning, not a refusal
+    const QString path = dir.filePath(QStringLiteral("wanted.json"));
+    ASSERT_FALSE(saveConfigFile(wanted, path.toStdString()));
+    const QStringList apply{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(), path};
+
+    const CliRun dry = runReloki(apply + QStringList{QStringLiteral("--dry-run")});
+    ASSERT_EQ(dry.exitCode, 0) << describe(dry);
+    EXPECT_TRUE(dry.out.contains(QStringLiteral("changed    pdoa.threshold_deg: 165 deg -> 140 deg"))) << describe(dry);
+    EXPECT_TRUE(dry.out.contains(QStringLiteral("changed    csma.backoff_max_ms: 12 ms -> 20 ms"))) << describe(dry);
+    EXPECT_TRUE(dry.out.contains(QStringLiteral("unknown    vendor.extra"))) << describe(dry);
+    EXPECT_TRUE(dry.out.contains(QStringLiteral("2 changed"))) << describe(dry);
+    EXPECT_TRUE(dry.out.contains(QStringLiteral("1 unknown"))) << describe(dry);
+    EXPECT_TRUE(dry.out.contains(QStringLiteral("dry run: nothing written"))) << describe(dry);
+    EXPECT_TRUE(dry.err.contains(QStringLiteral("is for board 7; this is board 3"))) << describe(dry);
+    EXPECT_EQ(realValue(getConfig(sim.path()), "pdoa.threshold_deg"), 165.0);
+
+    const CliRun run = runReloki(apply);
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("pdoa.threshold_deg = 140 deg: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("csma.backoff_max_ms = 20 ms: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("applied 2 of 2"))) << describe(run);
+    EXPECT_FALSE(run.out.contains(QStringLiteral("vendor.extra ="))) << describe(run);
+
+    const ConfigFile after = getConfig(sim.path());
+    EXPECT_EQ(realValue(after, "pdoa.threshold_deg"), 140.0);
+    EXPECT_EQ(std::get<std::int32_t>(after.parameters.at("csma.backoff_max_ms")), 20);
+
+    // Applied once, the file changes nothing more.
+    const CliRun again = runReloki(apply);
+    EXPECT_EQ(again.exitCode, 0) << describe(again);
+    EXPECT_TRUE(again.out.contains(QStringLiteral("nothing to write"))) << describe(again);
+}
