@@ -323,6 +323,12 @@ std::optional<QPointF> SceneView::neighbourPosition(int slot, int neighbourId) c
     return QPointF(display[0] / dpr, height() - display[1] / dpr);
 }
 
+bool SceneView::isNeighbourHighlighted(int slot, int neighbourId) const
+{
+    const NeighbourMarker *marker = m_d->neighbours.marker({slot, static_cast<std::uint16_t>(neighbourId)});
+    return marker && marker->selected;
+}
+
 QString SceneView::hoverText() const
 {
     if (!m_d->hovered || !m_d->neighbours.marker(*m_d->hovered))

@@ -66,6 +66,8 @@ public:
     /// Where neighbour (slot, id) is drawn, in widget coordinates; nullopt
     /// when it is not drawn or behind the camera.
     std::optional<QPointF> neighbourPosition(int slot, int neighbourId) const;
+    /// Whether neighbour (slot, id) is drawn highlighted as the selection.
+    bool isNeighbourHighlighted(int slot, int neighbourId) const;
     /// The hover text shown now, empty when no neighbour is under the cursor.
     QString hoverText() const;
 

@@ -1,0 +1,259 @@
+// The station window on a real X server (label gl) with the in-process
+// simulated boards: neighbours reach the state, the 3D view and the table;
+// a selection made in the table or the 3D view reaches every view; a layout
+// round-trips; an unplugged board shows reconnecting and recovers; and
+// shutdown is bounded.
+
+#include "ConnectionsPanel.h"
+#include "MainWindow.h"
+#include "NeighbourTable.h"
+#include "NeighbourTableModel.h"
+#include "PairPhaseChart.h"
+#include "PipelineHost.h"
+#include "SceneView.h"
+#include "SimLink.h"
+#include "StationState.h"
+
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QElapsedTimer>
+#include <QItemSelectionModel>
+#include <QLabel>
+#include <QSettings>
+#include <QTableView>
+#include <QTemporaryDir>
+#include <QTest>
+
+#include <memory>
+
+using namespace reloki;
+
+namespace {
+
+// The paper scenario as the program runs it: receiver 3 first (slot 0).
+void addPaperBoards(PipelineHost &pipeline, const sim::FaultConfig &faults = {})
+{
+    sim::SimLinkSettings settings;
+    settings.faults = faults;
+    for (std::uint16_t id : {3, 1, 2}) {
+        settings.boardId = id;
+        pipeline.addSimulatedBoard(settings);
+    }
+}
+
+int neighboursOf(const StationSnapshot &snapshot, int slot)
+{
+    int count = 0;
+    for (const NeighbourView &view : snapshot.neighbours)
+        count += view.slot == slot;
+    return count;
+}
+
+/// A window with its own state and pipeline, as station_main composes them.
+struct Station {
+    StationState state;
+    PipelineHost pipeline{state};
+    std::unique_ptr<MainWindow> window;
+
+    explicit Station(bool withBoards = true)
+    {
+        if (withBoards)
+            addPaperBoards(pipeline);
+        window = std::make_unique<MainWindow>(StationOptions{}, state, pipeline, SceneBackend::OpenGl);
+    }
+    ~Station()
+    {
+        window.reset();
+        pipeline.shutdown();
+    }
+};
+
+} // namespace
+
+class TestStationWindow : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void neighboursAppearInStateSceneAndTable();
+    void tableSelectionReachesSceneAndCharts();
+    void clickingAMarkerSelectsItAndHoverShowsItsNumbers();
+    void layoutRoundTripsDocksViewSettingAndCamera();
+    void unplugShowsReconnectingAndRecovers();
+    void shutdownIsBounded();
+
+private:
+    QTemporaryDir m_dir;
+};
+
+void TestStationWindow::initTestCase()
+{
+    QString reason;
+    QVERIFY2(SceneView::isSupported(&reason), qPrintable(reason));
+    QVERIFY(m_dir.isValid());
+}
+
+void TestStationWindow::neighboursAppearInStateSceneAndTable()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+
+    // Board 3 hears agents 1 and 2.
+    QTRY_VERIFY_WITH_TIMEOUT(neighboursOf(window.lastSnapshot(), 0) == 2, 15000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->neighbourPosition(0, 1).has_value() &&
+                                 window.sceneView()->neighbourPosition(0, 2).has_value(),
+                             10000);
+    auto *table = window.findChild<NeighbourTable *>(QStringLiteral("neighbourTable"));
+    QVERIFY(table);
+    QVERIFY(table->model()->rowOf(NeighbourKey{0, 1}) >= 0);
+    QVERIFY(table->model()->rowOf(NeighbourKey{0, 2}) >= 0);
+    QVERIFY2(window.connectionStatusText().contains(QStringLiteral("Simulated boards (paper scenario)")),
+             qPrintable(window.connectionStatusText()));
+    QVERIFY(window.windowTitle().contains(QStringLiteral("simulated boards (paper scenario)")));
+}
+
+void TestStationWindow::tableSelectionReachesSceneAndCharts()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto *table = window.findChild<NeighbourTable *>(QStringLiteral("neighbourTable"));
+    QVERIFY(table);
+    QTRY_VERIFY_WITH_TIMEOUT(table->model()->rowOf(NeighbourKey{0, 2}) >= 0, 15000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->neighbourPosition(0, 2).has_value(), 10000);
+
+    const int row = table->model()->rowOf(NeighbourKey{0, 2});
+    table->view()->selectRow(row);
+    QVERIFY(window.selection().selected());
+    QCOMPARE(*window.selection().selected(), (NeighbourKey{0, 2}));
+
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->isNeighbourHighlighted(0, 2), 2000);
+    QVERIFY(!window.sceneView()->isNeighbourHighlighted(0, 1));
+    auto *title = window.findChild<QLabel *>(QStringLiteral("pairPhaseTitle"));
+    QVERIFY(title);
+    QTRY_VERIFY_WITH_TIMEOUT(title->text().startsWith(QStringLiteral("Neighbour 2")), 2000);
+    auto *chart = window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"));
+    QVERIFY(chart);
+    QTRY_VERIFY_WITH_TIMEOUT(!chart->drawnPoints(0).isEmpty(), 5000);
+}
+
+void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    SceneView *scene = window.sceneView();
+    QTRY_VERIFY_WITH_TIMEOUT(scene->neighbourPosition(0, 1).has_value(), 15000);
+    // The markers move; stop the data so the marker stays where we click.
+    QVERIFY(station.pipeline.shutdown());
+    window.refreshViews();
+    QTest::qWait(100);
+    const auto at = scene->neighbourPosition(0, 1);
+    QVERIFY(at);
+    const QPoint point = at->toPoint();
+
+    QTest::mouseMove(scene, point);
+    QTRY_VERIFY_WITH_TIMEOUT(scene->hoverText().startsWith(QStringLiteral("#1")), 2000);
+    QVERIFY2(scene->hoverText().contains(QStringLiteral("range")), qPrintable(scene->hoverText()));
+    QVERIFY2(scene->hoverText().contains(QStringLiteral("Hz")), qPrintable(scene->hoverText()));
+
+    window.selection().select(NeighbourKey{0, 2});
+    QTest::mouseClick(scene, Qt::LeftButton, Qt::NoModifier, point);
+    QVERIFY(window.selection().selected());
+    QCOMPARE(*window.selection().selected(), (NeighbourKey{0, 1}));
+    QTRY_VERIFY_WITH_TIMEOUT(scene->isNeighbourHighlighted(0, 1), 2000);
+}
+
+void TestStationWindow::layoutRoundTripsDocksViewSettingAndCamera()
+{
+    const QString path = m_dir.filePath(QStringLiteral("layout.ini"));
+    CameraState camera;
+    {
+        Station station(false);
+        MainWindow &window = *station.window;
+        window.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&window));
+        auto *logDock = window.findChild<QDockWidget *>(QStringLiteral("logDock"));
+        auto *tableDock = window.findChild<QDockWidget *>(QStringLiteral("neighbourTableDock"));
+        QVERIFY(logDock && tableDock);
+        window.addDockWidget(Qt::RightDockWidgetArea, logDock);
+        tableDock->hide();
+        window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"))->setWindowSeconds(25.0);
+        window.setTrailSeconds(40.0);
+        window.sceneView()->setViewPreset(ViewPreset::Top);
+        camera = window.sceneView()->cameraState();
+        QString error;
+        QVERIFY2(window.saveLayoutFile(path, &error), qPrintable(error));
+    }
+
+    Station station(false);
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto *logDock = window.findChild<QDockWidget *>(QStringLiteral("logDock"));
+    auto *tableDock = window.findChild<QDockWidget *>(QStringLiteral("neighbourTableDock"));
+    QCOMPARE(window.dockWidgetArea(logDock), Qt::LeftDockWidgetArea);
+    QVERIFY(!tableDock->isHidden());
+    QVERIFY(!(window.sceneView()->cameraState() == camera));
+
+    QString error;
+    QVERIFY2(window.loadLayoutFile(path, &error), qPrintable(error));
+    QCOMPARE(window.dockWidgetArea(logDock), Qt::RightDockWidgetArea);
+    QVERIFY(tableDock->isHidden());
+    QCOMPARE(window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"))->windowSeconds(), 25.0);
+    QCOMPARE(window.trailSeconds(), 40.0);
+    QCOMPARE(window.findChild<QDoubleSpinBox *>(QStringLiteral("trailSecondsSpin"))->value(), 40.0);
+    QCOMPARE(window.sceneView()->cameraState(), camera);
+}
+
+void TestStationWindow::unplugShowsReconnectingAndRecovers()
+{
+    Station station(false);
+    sim::SimLinkSettings settings;
+    settings.boardId = 3;
+    settings.faults.unplugEveryS = 3.0;
+    settings.faults.unplugForS = 1.5;
+    station.pipeline.addSimulatedBoard(settings);
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    ConnectionsPanel *panel = window.connectionsPanel();
+
+    QTRY_COMPARE_WITH_TIMEOUT(panel->boardStateText(0), QStringLiteral("connected"), 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(panel->boardStateText(0), QStringLiteral("reconnecting"), 10000);
+    QTRY_COMPARE_WITH_TIMEOUT(panel->boardStateText(0), QStringLiteral("connected"), 10000);
+    QVERIFY(window.lastSnapshot().boards.at(0).reconnects >= 1);
+    // Neighbours come back with the board.
+    const qint64 after = window.lastSnapshot().takenHostUs;
+    QTRY_VERIFY_WITH_TIMEOUT(
+        [&] {
+            for (const NeighbourView &view : window.lastSnapshot().neighbours)
+                if (view.slot == 0 && view.lastSeenHostUs > after)
+                    return true;
+            return false;
+        }(),
+        10000);
+}
+
+void TestStationWindow::shutdownIsBounded()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY_WITH_TIMEOUT(neighboursOf(window.lastSnapshot(), 0) == 2, 15000);
+    QElapsedTimer clock;
+    clock.start();
+    QVERIFY(station.pipeline.shutdown());
+    QVERIFY2(clock.elapsed() < 3000, qPrintable(QString::number(clock.elapsed())));
+    QVERIFY(!station.pipeline.isRunning());
+    // The window keeps working on what the state holds.
+    window.refreshViews();
+    QCOMPARE(neighboursOf(window.lastSnapshot(), 0), 2);
+}
+
+QTEST_MAIN(TestStationWindow)
+#include "test_station_window.moc"
