@@ -125,8 +125,8 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
 
     caption->SetTextScaleModeToNone();
     caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    // Top right: the frame convention's caption has the top left.
-    caption->SetPosition(0.988, 0.975);
+    // Right, below the frame convention caption, which long views share.
+    caption->SetPosition(0.988, 0.93);
     caption->GetTextProperty()->SetColor(0.93, 0.94, 0.96);
     caption->GetTextProperty()->SetJustificationToRight();
     caption->GetTextProperty()->SetVerticalJustificationToTop();
