@@ -3,6 +3,7 @@ function(reloki_device_test name)
   add_executable(${name} ${ARGN})
   target_link_libraries(${name} PRIVATE reloki::device GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE RELOKI_DOCS_DIR="${CMAKE_SOURCE_DIR}/docs")
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
   reloki_qt_defaults(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST

@@ -1,6 +1,7 @@
 #include "BoardSession.h"
 #include "FakeLink.h"
 #include "FrameDecoder.h"
+#include "WaitFor.h"
 
 #include <QCoreApplication>
 #include <QSignalSpy>
@@ -133,7 +134,7 @@ TEST(BoardSession, ReconnectsWithBackoffAndReportsOncePerCycle)
     f.link->failOpens = 4;
     f.link->unplug();
     EXPECT_EQ(f.session->state(), BoardState::Reconnecting);
-    QTRY_COMPARE_WITH_TIMEOUT(f.session->state(), BoardState::Handshaking, 2000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return f.session->state() == BoardState::Handshaking; }, 2000));
     EXPECT_EQ(f.link->opens, 6); // first open, 4 failures, the success
     EXPECT_EQ(errors.count(), 1); // the unplug; the failed reopens are the same cycle
     EXPECT_EQ(f.session->reconnects(), 1);

@@ -2,6 +2,7 @@
 #include "FakeLink.h"
 #include "FrameDecoder.h"
 #include "ParameterClient.h"
+#include "WaitFor.h"
 
 #include <QCoreApplication>
 #include <QSignalSpy>
@@ -172,7 +173,7 @@ TEST(ParameterClient, NacksAreFailuresWithTheBoardsReason)
     f.client->set("node.id", std::int32_t{9});
     f.client->set("no.such", std::int32_t{1});
     f.client->set("radio.channel", true);
-    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 4, 3000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return done.count() == 4; }, 3000));
     const QStringList reasons{QStringLiteral("out of range: 90..180 deg"), QStringLiteral("read-only: node.id is read-only"),
                               QStringLiteral("unknown parameter: no.such"), QStringLiteral("wrong type")};
     for (int i = 0; i < 4; ++i) {
@@ -215,7 +216,7 @@ TEST(ParameterClient, UnderLossEveryWriteEndsVerifiedOrFailedAndNoneSilentlyWron
         written.push_back(100.0 + i);
         f.client->set("pdoa.threshold_deg", written.back());
     }
-    QTRY_COMPARE_WITH_TIMEOUT(done.count(), 40, 30000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return done.count() == 40; }, 30000));
     int verified = 0;
     for (int i = 0; i < done.count(); ++i)
         verified += done.at(i).at(1).toBool() ? 1 : 0;

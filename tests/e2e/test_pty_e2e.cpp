@@ -2,6 +2,7 @@
 #include "ParameterClient.h"
 #include "SerialLink.h"
 #include "SimProcess.h"
+#include "WaitFor.h"
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
@@ -104,13 +105,13 @@ TEST(PtyEndToEnd, UnplugAndReplugUnderANewTtyReconnectsWithinTwoSeconds)
     BoardSession session(std::move(owned));
     QSignalSpy states(&session, &BoardSession::stateChanged);
     session.start();
-    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Connected, 5000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return session.state() == BoardState::Connected; }, 5000));
 
     // Wait for the unplug, then time how long until the board is back.
-    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Reconnecting, 8000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return session.state() == BoardState::Reconnecting; }, 8000));
     QElapsedTimer sinceUnplug;
     sinceUnplug.start();
-    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Connected, 5000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return session.state() == BoardState::Connected; }, 5000));
     // The port was away for 1 s; reconnecting took the rest.
     EXPECT_LT(sinceUnplug.elapsed(), 1000 + 2000);
     EXPECT_EQ(session.reconnects(), 1);
@@ -135,7 +136,7 @@ TEST(PtyEndToEnd, AWedgedPortDoesNotBlockShutdown)
         BoardSession session(std::move(owned));
         QSignalSpy warnings(&session, &BoardSession::warning);
         session.start();
-        QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Handshaking, 3000);
+        ASSERT_TRUE(reloki::test::waitFor([&] { return session.state() == BoardState::Handshaking; }, 3000));
         int refused = 0;
         for (int i = 0; i < 4000; ++i) {
             if (!session.send(proto::LogLine{proto::Severity::Info, std::string(200, 'x')}))
@@ -145,7 +146,7 @@ TEST(PtyEndToEnd, AWedgedPortDoesNotBlockShutdown)
         }
         EXPECT_GT(refused, 0);
         EXPECT_LE(linkPtr->writeBacklog(), 16 * 1024);
-        QTRY_VERIFY_WITH_TIMEOUT(warnings.count() >= 1, 2000);
+        ASSERT_TRUE(reloki::test::waitFor([&] { return warnings.count() >= 1; }, 2000));
         EXPECT_EQ(warnings.count(), 1); // reported once
         shutdown.start();
     }
@@ -159,7 +160,7 @@ TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
     BoardSession session(std::make_unique<SerialLink>(SerialLinkSettings{sim.path(), {}, 921600, 64 * 1024}));
     ParameterClient client(session);
     session.start();
-    QTRY_COMPARE_WITH_TIMEOUT(session.state(), BoardState::Connected, 5000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return session.state() == BoardState::Connected; }, 5000));
 
     QSignalSpy read(&client, &ParameterClient::readAllFinished);
     client.readAll();
@@ -178,7 +179,7 @@ TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
                 masked += (rpp->boardMask >> pair) & 1 ? 0 : 1;
         }
     });
-    QTRY_VERIFY_WITH_TIMEOUT(reports >= 40, 8000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return reports >= 40; }, 8000));
     const double maskedBefore = static_cast<double>(masked) / reports;
 
     QSignalSpy set(&client, &ParameterClient::setFinished);
@@ -187,7 +188,7 @@ TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
     EXPECT_TRUE(set.at(0).at(1).toBool()) << set.at(0).at(2).toString().toStdString();
     masked = 0;
     reports = 0;
-    QTRY_VERIFY_WITH_TIMEOUT(reports >= 40, 8000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return reports >= 40; }, 8000));
     const double maskedAfter = static_cast<double>(masked) / reports;
     EXPECT_GT(maskedAfter, maskedBefore + 0.5) << maskedBefore << " -> " << maskedAfter;
 

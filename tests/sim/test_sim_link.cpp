@@ -3,6 +3,7 @@
 #include "SimTestSupport.h"
 
 #include "SimLink.h"
+#include "WaitFor.h"
 
 #include <QCoreApplication>
 #include <QDateTime>
@@ -73,10 +74,10 @@ TEST(SimLink, OpensAsynchronouslyAndStreamsTheBoardWithHostTimestamps)
     QSignalSpy opened(&link, &Link::opened);
     link.open();
     EXPECT_EQ(opened.count(), 0); // not before the event loop runs
-    QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 1, 2000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 1; }, 2000));
     EXPECT_TRUE(link.isOpen());
 
-    QTRY_VERIFY_WITH_TIMEOUT(countOf<proto::RppReport>(receiver) > 20, 5000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return countOf<proto::RppReport>(receiver) > 20; }, 5000));
     EXPECT_GE(countOf<proto::BoardInfo>(receiver), 1);
     EXPECT_EQ(receiver.counters().crcErrors, 0u);
     const qint64 nowUs = QDateTime::currentMSecsSinceEpoch() * 1000;
@@ -90,10 +91,10 @@ TEST(SimLink, HostWritesReachTheBoard)
     QSignalSpy opened(&link, &Link::opened);
     EXPECT_FALSE(link.write(frameBytes(proto::BoardInfoRequest{}, 1))); // not open yet
     link.open();
-    QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 1, 2000);
-    QTRY_VERIFY_WITH_TIMEOUT(countOf<proto::BoardInfo>(receiver) >= 1, 3000); // booted
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 1; }, 2000));
+    ASSERT_TRUE(reloki::test::waitFor([&] { return countOf<proto::BoardInfo>(receiver) >= 1; }, 3000)); // booted
     EXPECT_TRUE(link.write(frameBytes(proto::ParamSet{"pdoa.threshold_deg", 150.0}, 7)));
-    QTRY_VERIFY_WITH_TIMEOUT(countOf<proto::Ack>(receiver) >= 1, 2000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return countOf<proto::Ack>(receiver) >= 1; }, 2000));
     const proto::Ack ack = messagesOf<proto::Ack>(receiver.frames()).front();
     EXPECT_EQ(ack.code, proto::AckCode::Ok);
     EXPECT_EQ(ack.requestSeq, 7);
@@ -108,8 +109,8 @@ TEST(SimLink, CloseStopsTheStream)
     QSignalSpy closed(&link, &Link::closed);
     QSignalSpy bytes(&link, &Link::bytesReceived);
     link.open();
-    QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 1, 2000);
-    QTRY_VERIFY_WITH_TIMEOUT(bytes.count() > 0, 2000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 1; }, 2000));
+    ASSERT_TRUE(reloki::test::waitFor([&] { return bytes.count() > 0; }, 2000));
     link.close();
     EXPECT_EQ(closed.count(), 1);
     const int before = bytes.count();
@@ -128,22 +129,22 @@ TEST(SimLink, AnUnplugReportsAnErrorAndTheBoardComesBackAfterThePause)
     QSignalSpy opened(&link, &Link::opened);
     QSignalSpy errors(&link, &Link::errorOccurred);
     link.open();
-    QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 1, 2000);
-    QTRY_COMPARE_WITH_TIMEOUT(errors.count(), 1, 3000); // at 3 s simulated
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 1; }, 2000));
+    ASSERT_TRUE(reloki::test::waitFor([&] { return errors.count() == 1; }, 3000)); // at 3 s simulated
     EXPECT_TRUE(errors.first().first().toString().contains(QStringLiteral("unplugged")));
     EXPECT_FALSE(link.isOpen());
 
     // Reconnecting during the pause fails, once per attempt.
     link.open();
-    QTRY_COMPARE_WITH_TIMEOUT(errors.count(), 2, 1000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return errors.count() == 2; }, 1000));
     EXPECT_TRUE(errors.last().first().toString().contains(QStringLiteral("cannot open")));
 
     // After it the board is back, freshly booted.
     QTest::qWait(200);
     link.open();
-    QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 2, 1000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 2; }, 1000));
     const std::size_t before = receiver.frames().size();
-    QTRY_VERIFY_WITH_TIMEOUT(receiver.frames().size() > before, 2000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return receiver.frames().size() > before; }, 2000));
     EXPECT_TRUE(std::holds_alternative<proto::BoardInfo>(receiver.frames()[before].message));
     EXPECT_EQ(receiver.frames()[before].seq, 0);
     EXPECT_EQ(receiver.counters().reboots, 1u);
@@ -160,8 +161,8 @@ TEST(SimLink, AStalledBoardHoldsHostWritesAndRefusesWhenTheBacklogIsFull)
     Receiver receiver(link);
     QSignalSpy opened(&link, &Link::opened);
     link.open();
-    QTRY_COMPARE_WITH_TIMEOUT(opened.count(), 1, 2000);
-    QTRY_VERIFY_WITH_TIMEOUT(link.simTimeUs() > 600'000, 2000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 1; }, 2000));
+    ASSERT_TRUE(reloki::test::waitFor([&] { return link.simTimeUs() > 600'000; }, 2000));
 
     int accepted = 0;
     for (std::uint16_t seq = 1; seq <= 20; ++seq)
@@ -173,5 +174,5 @@ TEST(SimLink, AStalledBoardHoldsHostWritesAndRefusesWhenTheBacklogIsFull)
     EXPECT_GT(countOf<proto::RppReport>(receiver), 0);   // but the board keeps sending
 
     // When the stall ends the held requests are answered.
-    QTRY_COMPARE_WITH_TIMEOUT(countOf<proto::ParamValue>(receiver), accepted, 3000);
+    ASSERT_TRUE(reloki::test::waitFor([&] { return countOf<proto::ParamValue>(receiver) == accepted; }, 3000));
 }
