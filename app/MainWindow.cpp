@@ -363,6 +363,12 @@ void MainWindow::refreshViews()
     const auto trailUs = static_cast<qint64>(std::llround(trailSeconds() * 1e6));
     m_snapshot = m_state.snapshot(hostTimeUs(), trailUs);
     selectFirstNeighbour();
+    if (m_phases && m_selection.selected()) {
+        for (const BoardView &board : m_snapshot.boards) {
+            if (board.slot == m_selection.selected()->slot)
+                m_phases->setThresholdDeg(board.thresholdDeg);
+        }
+    }
     for (const View &view : m_views)
         view.refresh(m_snapshot);
     updateFrameBoards();

@@ -1,5 +1,6 @@
 #include "Pipeline.h"
 
+#include "Angles.h"
 #include "HostClock.h"
 
 namespace reloki {
@@ -92,6 +93,7 @@ void Pipeline::publishBoard(int slot)
     board.view.info = board.session->boardInfo();
     board.view.counters = board.session->counters();
     board.view.reconnects = board.session->reconnects();
+    board.view.thresholdDeg = radToDeg(board.estimator.settings().estimator.thresholdRad);
     m_state.updateBoard(board.view);
 }
 

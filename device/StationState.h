@@ -33,6 +33,9 @@ struct BoardView {
     proto::LinkCounters counters;
     int reconnects = 0;
     QString lastError;
+    /// The PDoA threshold the station's recomputation uses for this board
+    /// (the board's pdoa.threshold_deg once it has reported it).
+    double thresholdDeg = 165.0;
 };
 
 /// A neighbour as seen by one board: the latest sample, its rate and its

@@ -117,6 +117,7 @@ TEST(Pipeline, FollowsTheBoardsThresholdAndFlagsDisagreement)
     f.send(rppFrom(geometry, 2, u, 3.0));
     latest = f.state.snapshot(0, 0).neighbours.at(0).latest;
     EXPECT_EQ(latest.station.maskString()[2], '0');
+    EXPECT_NEAR(f.state.snapshot(0, 0).boards.at(0).thresholdDeg, 120.0, 1e-9); // what the phase chart draws
     EXPECT_TRUE(latest.boardDisagrees()); // the fake board still says 0x3F
 }
 

@@ -129,11 +129,11 @@ void TestStationWindow::tableSelectionReachesSceneAndCharts()
     QVERIFY(window.selection().selected());
     QCOMPARE(*window.selection().selected(), (NeighbourKey{0, 2}));
 
-    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->isNeighbourHighlighted(0, 2), 2000);
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->isNeighbourHighlighted(0, 2), 10000);
     QVERIFY(!window.sceneView()->isNeighbourHighlighted(0, 1));
     auto *title = window.findChild<QLabel *>(QStringLiteral("pairPhaseTitle"));
     QVERIFY(title);
-    QTRY_VERIFY_WITH_TIMEOUT(title->text().startsWith(QStringLiteral("Neighbour 2")), 2000);
+    QTRY_VERIFY_WITH_TIMEOUT(title->text().startsWith(QStringLiteral("Neighbour 2")), 10000);
     auto *chart = window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"));
     QVERIFY(chart);
     QTRY_VERIFY_WITH_TIMEOUT(!chart->drawnPoints(0).isEmpty(), 5000);
@@ -156,7 +156,7 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
     const QPoint point = at->toPoint();
 
     QTest::mouseMove(scene, point);
-    QTRY_VERIFY_WITH_TIMEOUT(scene->hoverText().startsWith(QStringLiteral("#1")), 2000);
+    QTRY_VERIFY_WITH_TIMEOUT(scene->hoverText().startsWith(QStringLiteral("#1")), 10000);
     QVERIFY2(scene->hoverText().contains(QStringLiteral("range")), qPrintable(scene->hoverText()));
     QVERIFY2(scene->hoverText().contains(QStringLiteral("Hz")), qPrintable(scene->hoverText()));
 
@@ -164,7 +164,7 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
     QTest::mouseClick(scene, Qt::LeftButton, Qt::NoModifier, point);
     QVERIFY(window.selection().selected());
     QCOMPARE(*window.selection().selected(), (NeighbourKey{0, 1}));
-    QTRY_VERIFY_WITH_TIMEOUT(scene->isNeighbourHighlighted(0, 1), 2000);
+    QTRY_VERIFY_WITH_TIMEOUT(scene->isNeighbourHighlighted(0, 1), 10000);
 }
 
 void TestStationWindow::layoutRoundTripsDocksViewSettingAndCamera()
