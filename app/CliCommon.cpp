@@ -18,6 +18,20 @@ extern "C" void requestStop(int)
 
 } // namespace
 
+std::optional<int> parseCommandOptions(QCommandLineParser &parser, const QStringList &arguments, const QString &command)
+{
+    const QCommandLineOption helpOption = parser.addHelpOption();
+    if (!parser.parse(arguments)) {
+        printError(command, parser.errorText());
+        return ExitUsageError;
+    }
+    if (parser.isSet(helpOption)) {
+        std::printf("%s", commandHelp(parser, command).toLocal8Bit().constData());
+        return ExitOk;
+    }
+    return std::nullopt;
+}
+
 std::optional<double> parseFiniteNumber(const QString &text)
 {
     bool ok = false;

@@ -19,6 +19,10 @@ enum ExitCode : int {
 /// Prints "reloki <command>: <message>" on stderr.
 void printError(const QString &command, const QString &message);
 
+/// Adds --help and parses a subcommand's options: nullopt to go on, else
+/// the exit code (help printed: 0; a parse error reported: 2).
+std::optional<int> parseCommandOptions(QCommandLineParser &parser, const QStringList &arguments, const QString &command);
+
 /// A finite number, or nullopt for text that is not one (or NaN, inf).
 std::optional<double> parseFiniteNumber(const QString &text);
 

@@ -190,21 +190,6 @@ private:
     std::function<void(const std::vector<std::string> &)> m_writesDone;
 };
 
-/// Parses a subcommand's options; nullopt to go on, else the exit code.
-std::optional<int> parseOptions(QCommandLineParser &parser, const QStringList &arguments, const QString &command)
-{
-    const QCommandLineOption helpOption = parser.addHelpOption();
-    if (!parser.parse(arguments)) {
-        printError(command, parser.errorText());
-        return ExitUsageError;
-    }
-    if (parser.isSet(helpOption)) {
-        std::printf("%s", commandHelp(parser, command).toLocal8Bit().constData());
-        return ExitOk;
-    }
-    return std::nullopt;
-}
-
 std::optional<QString> requiredPort(const QCommandLineParser &parser, const QCommandLineOption &portOption,
                                     const QString &command)
 {
@@ -292,7 +277,7 @@ int runGet(const QStringList &arguments)
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Write the file here."),
                                           QStringLiteral("FILE.json"));
     parser.addOptions({port, outputOption});
-    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
     if (!parser.positionalArguments().isEmpty()) {
         printError(command, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
@@ -358,7 +343,7 @@ int runSet(const QStringList &arguments)
     parser.addOption(port);
     parser.addPositionalArgument(QStringLiteral("NAME VALUE"), QStringLiteral("Parameter and value; repeat for more."),
                                  QStringLiteral("NAME VALUE [NAME VALUE]..."));
-    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
     const std::optional<QString> portName = requiredPort(parser, port, command);
     if (!portName)
@@ -440,7 +425,7 @@ int runApply(const QStringList &arguments)
     const QCommandLineOption dryRunOption(QStringLiteral("dry-run"), QStringLiteral("Print the differences; write nothing."));
     parser.addOptions({port, dryRunOption});
     parser.addPositionalArgument(QStringLiteral("FILE.json"), QStringLiteral("The config file to apply."));
-    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
     const std::optional<QString> portName = requiredPort(parser, port, command);
     if (!portName)
@@ -518,7 +503,7 @@ int runDiff(const QStringList &arguments)
         QStringLiteral("Print the parameters that differ between two config files. Exit 0 if none, 1 if any."));
     parser.addPositionalArgument(QStringLiteral("FILE_A.json"), QStringLiteral("The first file."));
     parser.addPositionalArgument(QStringLiteral("FILE_B.json"), QStringLiteral("The second file."));
-    if (const std::optional<int> code = parseOptions(parser, arguments, command))
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
     if (parser.positionalArguments().size() != 2) {
         printError(command, QStringLiteral("expected FILE_A.json FILE_B.json, got %1 argument(s)").arg(parser.positionalArguments().size()));

@@ -203,15 +203,8 @@ int runMonitorCommand(const QStringList &arguments)
                                             QStringLiteral("S"));
     const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("Print the summary as one JSON object."));
     parser.addOptions({portOption, durationOption, jsonOption});
-    const QCommandLineOption helpOption = parser.addHelpOption();
-    if (!parser.parse(arguments)) {
-        printError(kCommand, parser.errorText());
-        return ExitUsageError;
-    }
-    if (parser.isSet(helpOption)) {
-        std::printf("%s", commandHelp(parser, kCommand).toLocal8Bit().constData());
-        return ExitOk;
-    }
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+        return *code;
     if (!parser.positionalArguments().isEmpty()) {
         printError(kCommand, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
         return ExitUsageError;
