@@ -7,6 +7,7 @@
 #include "Carrier.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
+#include "NeighbourMarker.h"
 #include "PipelineHost.h"
 #include "StationState.h"
 #include "SceneView.h"
@@ -103,6 +104,7 @@ private slots:
     void drawsTheArrayItIsGiven();
     void mouseDragOrbitsAndWheelZooms();
     void keepsRenderingAfterUndocking();
+    void hoverFindsSolidAndHollowMarkers();
 
 private:
     SceneView *view() const { return m_window->sceneView(); }
@@ -288,6 +290,38 @@ void TestSceneView::keepsRenderingAfterUndocking()
     dock->setFloating(false);
     QTest::qWait(50);
     QVERIFY(ImageStats::of(docked->grabFramebuffer()).looksRendered(0.01));
+}
+
+void TestSceneView::hoverFindsSolidAndHollowMarkers()
+{
+    // A marker without a current bearing is drawn as a hollow shell; it
+    // must answer a hover just like a solid one.
+    NeighbourMarker solid;
+    solid.neighbourId = 1;
+    solid.position = Eigen::Vector3d(1.5, 0.4, 0.2);
+    solid.colour = Qt::red;
+    solid.rangeM = 1.6;
+    NeighbourMarker hollow = solid;
+    hollow.neighbourId = 2;
+    hollow.position = Eigen::Vector3d(-0.5, -1.6, -0.3);
+    hollow.hasBearing = false;
+    // A view of its own: the window's would redraw its (empty) snapshot.
+    SceneView scene;
+    scene.setArray(rta());
+    scene.resize(800, 600);
+    scene.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&scene));
+    scene.setNeighbours({solid, hollow});
+    QTest::qWait(50);
+
+    for (const NeighbourMarker &marker : {solid, hollow}) {
+        const auto at = scene.neighbourPosition(0, marker.neighbourId);
+        QVERIFY(at);
+        QTest::mouseMove(&scene, at->toPoint());
+        const QString expected = QStringLiteral("#%1").arg(marker.neighbourId);
+        QTRY_VERIFY2_WITH_TIMEOUT(scene.hoverText().startsWith(expected), qPrintable(scene.hoverText()), 5000);
+    }
+    QVERIFY2(scene.hoverText().contains(QStringLiteral("no bearing")), qPrintable(scene.hoverText()));
 }
 
 int main(int argc, char **argv)

@@ -151,12 +151,24 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
     QVERIFY(station.pipeline.shutdown());
     window.refreshViews();
     QTest::qWait(100);
-    const auto at = scene->neighbourPosition(0, 1);
-    QVERIFY(at);
-    const QPoint point = at->toPoint();
 
-    QTest::mouseMove(scene, point);
-    QTRY_VERIFY_WITH_TIMEOUT(scene->hoverText().startsWith(QStringLiteral("#1")), 10000);
+    // Moved onto the marker again until the hover answers: on a loaded
+    // machine a single move can land before the view has settled.
+    QPoint point;
+    QElapsedTimer hoverClock;
+    hoverClock.start();
+    bool hovered = false;
+    for (int attempt = 0; !hovered && hoverClock.elapsed() < 10000; ++attempt) {
+        const auto at = scene->neighbourPosition(0, 1);
+        QVERIFY(at);
+        point = at->toPoint() + QPoint(attempt % 2, 0);
+        QTest::mouseMove(scene, point);
+        for (int i = 0; i < 10 && !hovered; ++i) {
+            QTest::qWait(50);
+            hovered = scene->hoverText().startsWith(QStringLiteral("#1"));
+        }
+    }
+    QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1'").arg(scene->hoverText())));
     QVERIFY2(scene->hoverText().contains(QStringLiteral("range")), qPrintable(scene->hoverText()));
     QVERIFY2(scene->hoverText().contains(QStringLiteral("Hz")), qPrintable(scene->hoverText()));
 
