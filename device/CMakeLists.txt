@@ -16,6 +16,7 @@ add_library(reloki_device STATIC
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialWorker.h SerialWorker.cpp
+  SessionSchema.h
   StationState.h StationState.cpp
 )
 add_library(reloki::device ALIAS reloki_device)

@@ -1,0 +1,63 @@
+#pragma once
+
+// The session recording file (docs/file-formats.md, "Session recording"):
+// one SQLite file per session, written through Qt Sql in WAL mode. The
+// writer (Recorder) and every reader (SessionReader, replay, export, info)
+// take the layout from here so there is one definition of it.
+
+#include <array>
+
+namespace reloki::session {
+
+/// Bumped on any change a version-1 reader could misread; readers refuse
+/// versions they do not know, naming both.
+inline constexpr int kSchemaVersion = 1;
+
+/// meta.key values.
+inline constexpr const char *kMetaSchemaVersion = "schema_version";
+inline constexpr const char *kMetaApplication = "application";   ///< "reloki-station 0.1.0"
+inline constexpr const char *kMetaCreatedUtc = "created_utc";    ///< ISO 8601
+/// Set only by a clean close: a file without it was not finished (killed,
+/// disk full) and holds everything up to its last committed batch.
+inline constexpr const char *kMetaClosedUtc = "closed_utc";
+inline constexpr const char *kMetaStopReason = "stop_reason";    ///< "user", "duration", "error: ..."
+
+/// Tables, in creation order. Times: host_us is microseconds since the Unix
+/// epoch on the station; device_us is the board's own clock.
+inline constexpr std::array<const char *, 9> kCreateStatements{
+    "CREATE TABLE meta (key TEXT PRIMARY KEY NOT NULL, value TEXT NOT NULL)",
+    // A board as it was connected during the session (slot = station index).
+    "CREATE TABLE boards (slot INTEGER PRIMARY KEY NOT NULL, board_id INTEGER, usb_serial TEXT,"
+    " link TEXT NOT NULL, first_host_us INTEGER NOT NULL)",
+    // Every frame the boards sent, exactly as received (sync to CRC), so a
+    // replay feeds the same bytes through the same decoder.
+    "CREATE TABLE frames (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL,"
+    " device_us INTEGER NOT NULL, slot INTEGER NOT NULL, type INTEGER NOT NULL, seq INTEGER NOT NULL,"
+    " bytes BLOB NOT NULL)",
+    // The decoded per-antenna measurements of each RPP report.
+    "CREATE TABLE measurements (frame_id INTEGER NOT NULL REFERENCES frames(id), antenna INTEGER NOT NULL,"
+    " i INTEGER NOT NULL, q INTEGER NOT NULL, sfd_angle_rad REAL NOT NULL, phase_rad REAL NOT NULL,"
+    " first_path_index INTEGER NOT NULL, first_path_power_dbm REAL NOT NULL, rx_power_dbm REAL NOT NULL,"
+    " PRIMARY KEY (frame_id, antenna))",
+    // Estimates of each RPP report: the board's own and the station's.
+    // source is 'board' or 'station'; status is the estimator's word
+    // ("ok", "too_few_rows", ...); x/y/z/az/el are NULL without a bearing.
+    "CREATE TABLE estimates (frame_id INTEGER NOT NULL REFERENCES frames(id), source TEXT NOT NULL,"
+    " host_us INTEGER NOT NULL, device_us INTEGER NOT NULL, slot INTEGER NOT NULL, board_id INTEGER NOT NULL,"
+    " neighbour_id INTEGER NOT NULL, range_m REAL, x_m REAL, y_m REAL, z_m REAL, az_deg REAL, el_deg REAL,"
+    " mask INTEGER NOT NULL, status TEXT NOT NULL, PRIMARY KEY (frame_id, source))",
+    // Board info (JSON) at connect and after every change.
+    "CREATE TABLE board_info (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL, slot INTEGER NOT NULL,"
+    " json TEXT NOT NULL)",
+    // Parameter snapshots (a board config file's JSON) at start and after
+    // every change.
+    "CREATE TABLE parameters (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL, slot INTEGER NOT NULL,"
+    " json TEXT NOT NULL)",
+    // Markers: kind 'user' (note set) or 'sweep_cell' (the pan/tilt cell
+    // fields set, from a board's cell marker message).
+    "CREATE TABLE markers (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL, slot INTEGER,"
+    " kind TEXT NOT NULL, note TEXT, cell_index INTEGER, true_range_m REAL, pan_deg REAL, tilt_deg REAL)",
+    "CREATE INDEX frames_by_time ON frames (host_us)",
+};
+
+} // namespace reloki::session
