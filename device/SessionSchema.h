@@ -34,10 +34,12 @@ inline constexpr std::array<const char *, 9> kCreateStatements{
     "CREATE TABLE frames (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL,"
     " device_us INTEGER NOT NULL, slot INTEGER NOT NULL, type INTEGER NOT NULL, seq INTEGER NOT NULL,"
     " bytes BLOB NOT NULL)",
-    // The decoded per-antenna measurements of each RPP report.
+    // The decoded per-antenna measurements of each RPP report. The reals
+    // are NULL where the board sent a non-finite value (SQLite stores NaN
+    // as NULL) and phase_rad is NULL when I and Q are both zero.
     "CREATE TABLE measurements (frame_id INTEGER NOT NULL REFERENCES frames(id), antenna INTEGER NOT NULL,"
-    " i INTEGER NOT NULL, q INTEGER NOT NULL, sfd_angle_rad REAL NOT NULL, phase_rad REAL NOT NULL,"
-    " first_path_index INTEGER NOT NULL, first_path_power_dbm REAL NOT NULL, rx_power_dbm REAL NOT NULL,"
+    " i INTEGER NOT NULL, q INTEGER NOT NULL, sfd_angle_rad REAL, phase_rad REAL,"
+    " first_path_index INTEGER NOT NULL, first_path_power_dbm REAL, rx_power_dbm REAL,"
     " PRIMARY KEY (frame_id, antenna))",
     // Estimates of each RPP report: the board's own and the station's.
     // source is 'board' or 'station'; status is the estimator's word
