@@ -29,7 +29,15 @@ std::vector<double> steps(double lo, double hi, double step)
 
 std::string_view scenarioName(ScenarioKind kind)
 {
-    return kind == ScenarioKind::Sweep ? "sweep" : "paper-3agents";
+    switch (kind) {
+    case ScenarioKind::Sweep:
+        return "sweep";
+    case ScenarioKind::BenchLoad:
+        return "bench-load";
+    case ScenarioKind::PaperAgents:
+        break;
+    }
+    return "paper-3agents";
 }
 
 std::optional<ScenarioKind> scenarioFromName(std::string_view name)
@@ -87,9 +95,29 @@ std::optional<std::string> SweepGrid::problem() const
     return std::nullopt;
 }
 
+std::optional<std::string> BenchLoad::problem() const
+{
+    if (agents < 1 || agents > kMaxAgents)
+        return "bench agents must be within 1.." + std::to_string(kMaxAgents) + ", got " + std::to_string(agents);
+    if (!std::isfinite(rateHz) || rateHz <= 0.0 || rateHz > kMaxRateHz)
+        return "bench RPP rate must be above 0 and at most " + std::to_string(static_cast<int>(kMaxRateHz)) + " Hz";
+    if (listeners < 1 || listeners > kMaxListeners)
+        return "bench listeners must be within 1.." + std::to_string(kMaxListeners) + ", got " +
+               std::to_string(listeners);
+    return std::nullopt;
+}
+
 int ScenarioConfig::boardCount() const
 {
-    return kind == ScenarioKind::Sweep ? 2 : agents;
+    switch (kind) {
+    case ScenarioKind::Sweep:
+        return 2;
+    case ScenarioKind::BenchLoad:
+        return bench.agents + bench.listeners;
+    case ScenarioKind::PaperAgents:
+        break;
+    }
+    return agents;
 }
 
 std::uint16_t ScenarioConfig::defaultBoard() const
@@ -99,11 +127,31 @@ std::uint16_t ScenarioConfig::defaultBoard() const
 
 std::uint16_t ScenarioConfig::listenerBoard() const
 {
-    return kind == ScenarioKind::Sweep ? 1 : static_cast<std::uint16_t>(agents);
+    switch (kind) {
+    case ScenarioKind::Sweep:
+        return 1;
+    case ScenarioKind::BenchLoad:
+        return static_cast<std::uint16_t>(bench.agents + 1);
+    case ScenarioKind::PaperAgents:
+        break;
+    }
+    return static_cast<std::uint16_t>(agents);
+}
+
+std::vector<std::uint16_t> ScenarioConfig::listenerBoards() const
+{
+    std::vector<std::uint16_t> ids;
+    for (int id = 1; id <= boardCount(); ++id) {
+        if (!transmits(static_cast<std::uint16_t>(id)))
+            ids.push_back(static_cast<std::uint16_t>(id));
+    }
+    return ids;
 }
 
 bool ScenarioConfig::transmits(std::uint16_t boardId) const
 {
+    if (kind == ScenarioKind::BenchLoad)
+        return boardId >= 1 && boardId <= bench.agents;
     return boardId >= 1 && boardId <= boardCount() && boardId != listenerBoard();
 }
 
@@ -115,6 +163,8 @@ std::optional<std::string> ScenarioConfig::problem() const
         return std::string("the simulated boards carry an rta or orthogonal array");
     if (kind == ScenarioKind::Sweep)
         return sweep.problem();
+    if (kind == ScenarioKind::BenchLoad)
+        return bench.problem();
     return std::nullopt;
 }
 

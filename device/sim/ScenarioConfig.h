@@ -14,9 +14,11 @@ namespace reloki::sim {
 enum class ScenarioKind : std::uint8_t {
     PaperAgents, ///< "paper-3agents": one static receiver, agents moving around it
     Sweep,       ///< "sweep": the receiver on a virtual pan/tilt rig, one static source
+    BenchLoad,   ///< "bench-load": many agents at a fixed RPP rate each, no channel limit
 };
 
 std::string_view scenarioName(ScenarioKind kind);
+/// The scenarios `reloki sim` serves by name (bench-load is set up in code).
 std::optional<ScenarioKind> scenarioFromName(std::string_view name);
 
 /// One cell of a pan/tilt sweep: where the rig points the source.
@@ -54,6 +56,24 @@ struct SweepGrid {
     std::optional<std::string> problem() const;
 };
 
+/// The bench-load scenario: agents 1..agents on the paper scenario's kind
+/// of paths, each starting an RPP every 1/rateHz (+-10 % jitter) on its own
+/// clock, with no CSMA and no air-time limit, heard by `listeners` static
+/// boards (agents + 1 .. agents + listeners). Far beyond what one radio
+/// channel carries (about 20 RPP/s in all): it loads the station, not the
+/// radio, and is what `reloki-station --bench` runs on.
+struct BenchLoad {
+    int agents = 16;
+    double rateHz = 50.0;
+    int listeners = 1;
+
+    std::optional<std::string> problem() const;
+
+    static constexpr int kMaxAgents = 64;
+    static constexpr int kMaxListeners = 16;
+    static constexpr double kMaxRateHz = 500.0;
+};
+
 /// Everything that fixes a simulated world; with the seed, the whole run.
 struct ScenarioConfig {
     ScenarioKind kind = ScenarioKind::PaperAgents;
@@ -64,13 +84,18 @@ struct ScenarioConfig {
     ArrayKind array = ArrayKind::Rta;
     std::uint64_t seed = 1;
     SweepGrid sweep;
+    BenchLoad bench;
 
     int boardCount() const;
     /// The board `reloki sim --pty` serves unless told otherwise: the
-    /// static receiver (paper: board N, sweep: board 1 on the rig).
+    /// static receiver (paper: board N, sweep: board 1 on the rig,
+    /// bench-load: the first listener).
     std::uint16_t defaultBoard() const;
-    /// The board that only listens (never initiates RPPs).
+    /// The board that only listens (never initiates RPPs); the first of
+    /// them in bench-load.
     std::uint16_t listenerBoard() const;
+    /// Every board that only listens, lowest id first.
+    std::vector<std::uint16_t> listenerBoards() const;
     bool transmits(std::uint16_t boardId) const;
     std::optional<std::string> problem() const;
 

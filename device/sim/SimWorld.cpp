@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 namespace reloki::sim {
 
@@ -15,6 +16,8 @@ constexpr double kUsPerS = 1e6;
 constexpr std::uint64_t kAppIntervalUs = 2'000'000;
 constexpr std::size_t kStatusEveryNthBlob = 5; // every 5th app message is a larger blob
 constexpr std::size_t kBlobBytes = 300;
+constexpr std::uint64_t kBenchFirstStartUs = 300'000;
+constexpr double kBenchJitter = 0.1;
 
 double seconds(std::uint64_t us) { return static_cast<double>(us) / kUsPerS; }
 
@@ -75,6 +78,17 @@ SimWorld::SimWorld(const ScenarioConfig &config)
         m_nextAppUs[b] = 1'000'000 + 370'000 * b; // staggered so agents do not all send at once
     if (config.kind == ScenarioKind::Sweep)
         m_cellCount = config.sweep.cellCount();
+    if (config.kind == ScenarioKind::BenchLoad && config.bench.rateHz > 0.0) {
+        // Once the listeners have booted, the agents start spread over one
+        // period, so their RPPs do not all end together.
+        const double periodUs = kUsPerS / config.bench.rateHz;
+        m_benchPending.resize(slots);
+        m_benchNextStartUs.assign(slots, 0);
+        for (int agent = 1; agent <= config.bench.agents; ++agent)
+            m_benchNextStartUs[static_cast<std::size_t>(agent)] =
+                kBenchFirstStartUs +
+                static_cast<std::uint64_t>(std::llround(periodUs * (agent - 1) / config.bench.agents));
+    }
 }
 
 void SimWorld::setSwarmSettings(const SwarmSettings &settings)
@@ -118,7 +132,7 @@ void SimWorld::pop()
 
 std::optional<AppPayload> SimWorld::takeAppPayload(std::uint16_t sender, std::uint64_t startUs)
 {
-    if (m_config.kind != ScenarioKind::PaperAgents || startUs < m_nextAppUs[sender])
+    if (m_config.kind == ScenarioKind::Sweep || startUs < m_nextAppUs[sender])
         return std::nullopt;
     m_nextAppUs[sender] = startUs + kAppIntervalUs;
     AppPayload app;
@@ -140,10 +154,54 @@ std::optional<AppPayload> SimWorld::takeAppPayload(std::uint16_t sender, std::ui
     return app;
 }
 
+RppEvent SimWorld::startRpp(std::uint16_t sender, std::uint64_t startUs)
+{
+    RppEvent event;
+    event.senderId = sender;
+    event.rppSeq = m_rppSeq[sender]++;
+    event.startUs = startUs;
+    event.app = takeAppPayload(sender, startUs);
+    if (event.app) {
+        const int size = std::max(1, m_settings.packetSizeBytes);
+        event.dataPackets = static_cast<int>((event.app->data.size() + static_cast<std::size_t>(size) - 1) /
+                                             static_cast<std::size_t>(size));
+    }
+    event.durations = rppDurations(m_settings, event.dataPackets);
+    event.endUs = event.startUs + event.durations.totalUs();
+    return event;
+}
+
+void SimWorld::scheduleBenchLoad()
+{
+    // No air to share: every agent keeps an RPP under way on its own clock,
+    // and the next event is whichever of them ends first.
+    const double periodUs = kUsPerS / m_config.bench.rateHz;
+    const auto lo = static_cast<std::int64_t>(std::llround(periodUs * (1.0 - kBenchJitter)));
+    const auto hi = static_cast<std::int64_t>(std::llround(periodUs * (1.0 + kBenchJitter)));
+    std::optional<std::size_t> first;
+    for (std::size_t id = 1; id <= static_cast<std::size_t>(m_config.bench.agents); ++id) {
+        if (m_silent[id])
+            continue;
+        std::optional<RppEvent> &pending = m_benchPending[id];
+        if (!pending) {
+            pending = startRpp(static_cast<std::uint16_t>(id), m_benchNextStartUs[id]);
+            m_benchNextStartUs[id] += static_cast<std::uint64_t>(std::max<std::int64_t>(1, m_rng.integer(lo, hi)));
+        }
+        if (!first || pending->endUs < m_benchPending[*first]->endUs)
+            first = id;
+    }
+    if (first)
+        m_next = *std::exchange(m_benchPending[*first], std::nullopt);
+}
+
 void SimWorld::scheduleNext(std::uint64_t untilUs)
 {
     if (m_next)
         return;
+    if (m_config.kind == ScenarioKind::BenchLoad) {
+        scheduleBenchLoad();
+        return;
+    }
     const bool sweep = m_config.kind == ScenarioKind::Sweep;
     if (sweep) {
         const int readings = m_config.sweep.readingsPerCell;
@@ -188,18 +246,7 @@ void SimWorld::scheduleNext(std::uint64_t untilUs)
             ++m_backoffs[id];
     }
 
-    RppEvent event;
-    event.senderId = winner;
-    event.rppSeq = m_rppSeq[winner]++;
-    event.startUs = m_airFreeUs + static_cast<std::uint64_t>(best);
-    event.app = takeAppPayload(winner, event.startUs);
-    if (event.app) {
-        const int size = std::max(1, m_settings.packetSizeBytes);
-        event.dataPackets = static_cast<int>((event.app->data.size() + static_cast<std::size_t>(size) - 1) /
-                                             static_cast<std::size_t>(size));
-    }
-    event.durations = rppDurations(m_settings, event.dataPackets);
-    event.endUs = event.startUs + event.durations.totalUs();
+    RppEvent event = startRpp(winner, m_airFreeUs + static_cast<std::uint64_t>(best));
     m_airFreeUs = event.endUs;
 
     if (sweep) {
@@ -214,6 +261,14 @@ Pose SimWorld::poseAt(std::uint16_t boardId, std::uint64_t timeUs) const
     const double t = seconds(timeUs);
     if (m_config.kind == ScenarioKind::Sweep || boardId == m_config.listenerBoard())
         return Pose{}; // the rig and the static receiver sit at the origin
+    if (!m_config.transmits(boardId)) {
+        // Further bench-load listeners: static, on a 1 m circle around the first.
+        const int k = boardId - m_config.listenerBoard();
+        const double around = 2.0 * kPi * k / m_config.bench.listeners;
+        Pose pose;
+        pose.position = Eigen::Vector3d(std::cos(around), std::sin(around), 0.0);
+        return pose;
+    }
     if (boardId == 1)
         return poseAlong(circlePath, t);
     if (boardId == 2)

@@ -48,8 +48,9 @@ struct RelativeGeometry {
 
 /// The simulated world of one scenario: the boards' trajectories and the
 /// shared air, where CSMA with random backoff lets one RPP at a time
-/// through. Deterministic: the same config and seed (and the same calls)
-/// give the same events. Events are generated lazily, one ahead.
+/// through (in bench-load every agent sends on its own clock instead, and
+/// RPPs overlap). Deterministic: the same config and seed (and the same
+/// calls) give the same events. Events are generated lazily, one ahead.
 class SimWorld {
 public:
     explicit SimWorld(const ScenarioConfig &config);
@@ -81,6 +82,9 @@ public:
 
 private:
     void scheduleNext(std::uint64_t untilUs);
+    void scheduleBenchLoad();
+    /// The RPP `sender` starts at `startUs`: its sequence, data and phases.
+    RppEvent startRpp(std::uint16_t sender, std::uint64_t startUs);
     std::optional<AppPayload> takeAppPayload(std::uint16_t sender, std::uint64_t startUs);
 
     ScenarioConfig m_config;
@@ -93,6 +97,9 @@ private:
     std::vector<std::uint64_t> m_backoffs;
     std::vector<std::uint64_t> m_nextAppUs;
     std::vector<std::uint16_t> m_appCount;
+    // bench-load: each agent's next start and the RPP it has under way.
+    std::vector<std::uint64_t> m_benchNextStartUs;
+    std::vector<std::optional<RppEvent>> m_benchPending;
     std::size_t m_cellCount = 0;
     std::size_t m_cell = 0;
     int m_attemptsInCell = 0;

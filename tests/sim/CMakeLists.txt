@@ -12,6 +12,7 @@ endfunction()
 reloki_sim_test(test_parameter_schema)
 reloki_sim_test(test_sim_physics)
 reloki_sim_test(test_simulated_board)
+reloki_sim_test(test_bench_load)
 reloki_sim_test(test_fault_injector)
 reloki_sim_test(test_sim_link Qt6::Test)
 
