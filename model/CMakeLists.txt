@@ -6,7 +6,9 @@ add_library(reloki_model STATIC
   ArrayGeometry.h ArrayGeometry.cpp
   BearingEstimator.h BearingEstimator.cpp
   BiasCalibration.h BiasCalibration.cpp
+  CalibrationCollector.h CalibrationCollector.cpp
   Carrier.h Carrier.cpp
+  ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
   Direction.h Direction.cpp
   EstimateCsv.h EstimateCsv.cpp
