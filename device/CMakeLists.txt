@@ -13,9 +13,15 @@ add_library(reloki_device STATIC
   NeighbourSample.h NeighbourSample.cpp
   ParameterClient.h ParameterClient.cpp
   Pipeline.h Pipeline.cpp
+  Recorder.h Recorder.cpp
+  RecorderWorker.h RecorderWorker.cpp
+  ReplayLink.h ReplayLink.cpp
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialWorker.h SerialWorker.cpp
+  SessionFileName.h SessionFileName.cpp
+  SessionReader.h SessionReader.cpp
+  SessionReaderCsv.h SessionReaderCsv.cpp
   SessionSchema.h
   StationState.h StationState.cpp
 )

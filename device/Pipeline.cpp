@@ -2,6 +2,7 @@
 
 #include "Angles.h"
 #include "HostClock.h"
+#include "Recorder.h"
 
 namespace reloki {
 
@@ -43,7 +44,25 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     m_boards.push_back(std::move(board));
     publishBoard(slot);
     session->start();
+    recordBoard(slot);
     return slot;
+}
+
+void Pipeline::setRecorder(Recorder *recorder)
+{
+    m_recorder = recorder;
+    for (int slot = 0; slot < boardCount(); ++slot)
+        recordBoard(slot);
+}
+
+void Pipeline::recordBoard(int slot)
+{
+    if (!m_recorder)
+        return;
+    BoardSession &board = session(slot);
+    m_recorder->recordBoard(slot, board.linkDescription(), board.boardInfo());
+    if (board.state() == BoardState::Connected || board.state() == BoardState::Stale)
+        board.send(proto::ParamListRequest{});
 }
 
 void Pipeline::closeAll()
@@ -63,8 +82,16 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         sample.newSegment = frame.newSegment;
         m_state.addSample(sample);
         emit sampleAdded(sample);
-    } else if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message)) {
+        if (m_recorder)
+            m_recorder->recordFrame(slot, boardFrame, &sample);
+    } else if (m_recorder) {
+        m_recorder->recordFrame(slot, boardFrame);
+    }
+    if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message)) {
         board.estimator.setBoardInfo(*info);
+        // A board (re)connected or rebooted: its parameters may be new.
+        if (m_recorder)
+            board.session->send(proto::ParamListRequest{});
         if (!board.estimator.lastError().empty())
             log(slot, proto::Severity::Error, QString::fromStdString(board.estimator.lastError()));
     } else if (const auto *value = std::get_if<proto::ParamValue>(&frame.message)) {

@@ -6,11 +6,14 @@
 #include "StationState.h"
 
 #include <QObject>
+#include <QPointer>
 
 #include <memory>
 #include <vector>
 
 namespace reloki {
+
+class Recorder;
 
 /// From board frames to station data: one BoardSession and one
 /// BoardEstimator per connected board; every RPP is recomputed from its raw
@@ -26,9 +29,22 @@ public:
     int addBoard(std::unique_ptr<Link> link, BoardSessionOptions options = {});
     void closeAll();
 
+    /// The recording tap: while set, every board (now and added later) and
+    /// every frame with its sample go to `recorder` by copy, and each board
+    /// is asked for its parameter list so the file holds a snapshot. The
+    /// recorder must live in this thread; nullptr ends the tap.
+    void setRecorder(Recorder *recorder);
+
     int boardCount() const { return static_cast<int>(m_boards.size()); }
     BoardSession &session(int slot) { return *m_boards.at(static_cast<std::size_t>(slot))->session; }
     const BoardEstimator &estimator(int slot) const { return m_boards.at(static_cast<std::size_t>(slot))->estimator; }
+    /// Re-estimation: values that win over the board's own parameters in the
+    /// station's recomputation for `slot` (BoardEstimator::setParameterOverrides;
+    /// on false, estimator(slot).lastError() says why).
+    bool setParameterOverrides(int slot, const ParameterValues &overrides)
+    {
+        return m_boards.at(static_cast<std::size_t>(slot))->estimator.setParameterOverrides(overrides);
+    }
 
 signals:
     /// Emitted for every new sample (the recorder and tests listen; views
@@ -45,9 +61,11 @@ private:
     void onFrame(int slot, const BoardFrame &frame);
     void publishBoard(int slot);
     void log(int slot, proto::Severity severity, const QString &text);
+    void recordBoard(int slot);
 
     StationState &m_state;
     std::vector<std::unique_ptr<Board>> m_boards;
+    QPointer<Recorder> m_recorder;
 };
 
 } // namespace reloki

@@ -1,0 +1,188 @@
+#include "Recorder.h"
+
+#include "HostClock.h"
+#include "RecorderWorker.h"
+
+#include <QDeadlineTimer>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QLoggingCategory>
+#include <QThread>
+
+#include <chrono>
+#include <future>
+
+Q_LOGGING_CATEGORY(lcRecorder, "reloki.device.recorder", QtWarningMsg)
+
+namespace reloki {
+
+namespace {
+
+// SQLite's companions of a database file: an orphaned write-ahead log next
+// to a new file would be replayed into it.
+const std::array<QString, 3> kCompanionSuffixes{QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")};
+
+std::optional<QString> removeFile(const QString &path)
+{
+    QFile file(path);
+    if (!QFileInfo(path).exists() && !QFileInfo(path).isSymLink())
+        return std::nullopt;
+    if (file.remove())
+        return std::nullopt;
+    return QStringLiteral("%1 cannot be removed (%2)").arg(path, file.errorString());
+}
+
+} // namespace
+
+Recorder::Recorder(QObject *parent) : QObject(parent), m_inbox(std::make_shared<RecorderInbox>())
+{
+    qRegisterMetaType<RecorderStats>();
+}
+
+Recorder::~Recorder()
+{
+    shutdownThread(QStringLiteral("user"));
+}
+
+std::optional<QString> Recorder::start(const QString &path, const RecorderOptions &options)
+{
+    if (isRecording())
+        return QStringLiteral("already recording to %1").arg(m_path);
+    shutdownThread({}); // what is left of a recording that failed
+    auto cannot = [&path](const QString &cause) { return QStringLiteral("cannot record to %1: %2").arg(path, cause); };
+    if (path.isEmpty())
+        return QStringLiteral("cannot record: no file name given");
+
+    const QFileInfo file(path);
+    const QString folder = file.absolutePath();
+    if (!QFileInfo(folder).isDir())
+        return cannot(QStringLiteral("the folder %1 does not exist").arg(QDir::toNativeSeparators(folder)));
+    if (file.isDir())
+        return cannot(QStringLiteral("it is a folder"));
+    if (file.exists() || file.isSymLink()) {
+        if (!options.overwrite)
+            return cannot(QStringLiteral("the file exists already"));
+        if (const std::optional<QString> problem = removeFile(path))
+            return cannot(*problem);
+    }
+    for (const QString &suffix : kCompanionSuffixes) {
+        if (const std::optional<QString> problem = removeFile(path + suffix))
+            return cannot(*problem);
+    }
+    {
+        // Creating it here first names the cause in the user's words
+        // ("Permission denied") and claims the name atomically.
+        QFile created(path);
+        if (!created.open(QIODevice::WriteOnly | QIODevice::NewOnly))
+            return cannot(created.errorString());
+    }
+
+    {
+        const std::lock_guard lock(m_inbox->itemsMutex);
+        m_inbox->items.clear();
+        m_inbox->overflowed = false;
+    }
+    m_path = path;
+    m_thread = new QThread;
+    m_thread->setObjectName(QStringLiteral("recorder"));
+    m_worker = new RecorderWorker(m_inbox);
+    m_worker->moveToThread(m_thread);
+    connect(m_worker, &RecorderWorker::failed, this, &Recorder::onWorkerFailed);
+    connect(m_worker, &RecorderWorker::batchWritten, this, &Recorder::statsChanged);
+    m_thread->start();
+
+    // The connection must be made in the thread that uses it.
+    auto result = std::make_shared<std::promise<std::optional<QString>>>();
+    std::future<std::optional<QString>> opened = result->get_future();
+    RecorderWorker *worker = m_worker;
+    QMetaObject::invokeMethod(worker, [worker, path, options, result] { result->set_value(worker->open(path, options)); });
+    std::optional<QString> problem;
+    if (opened.wait_for(std::chrono::milliseconds(kOpenTimeoutMs)) != std::future_status::ready)
+        problem = cannot(QStringLiteral("creating the file took longer than %1 s").arg(kOpenTimeoutMs / 1000));
+    else
+        problem = opened.get();
+    if (problem) {
+        shutdownThread({});
+        // Nothing was recorded: the half-made file goes too.
+        removeFile(path);
+        for (const QString &suffix : kCompanionSuffixes)
+            removeFile(path + suffix);
+    }
+    return problem;
+}
+
+bool Recorder::stop(const QString &reason)
+{
+    if (!m_thread)
+        return false;
+    return shutdownThread(reason);
+}
+
+bool Recorder::shutdownThread(const std::optional<QString> &closeReason)
+{
+    if (!m_thread)
+        return true;
+    m_inbox->accepting.store(false);
+    RecorderWorker *worker = m_worker;
+    QThread *thread = m_thread;
+    m_worker = nullptr;
+    m_thread = nullptr;
+    auto closed = std::make_shared<std::atomic<bool>>(false);
+    // quit() comes from inside, after the last batch: an event loop told to
+    // quit from outside may stop before running what was posted to it.
+    QMetaObject::invokeMethod(worker, [worker, thread, closeReason, closed] {
+        if (closeReason)
+            closed->store(worker->close(*closeReason));
+        delete worker;
+        thread->quit();
+    });
+    if (thread->wait(QDeadlineTimer(kShutdownTimeoutMs))) {
+        delete thread;
+        return closed->load();
+    }
+    // Destroying a running QThread aborts, and terminate() could leave
+    // SQLite's locks held; the thread is left to the process exit instead.
+    qCWarning(lcRecorder) << "the recorder thread did not stop within" << kShutdownTimeoutMs << "ms; leaving it";
+    return false;
+}
+
+void Recorder::onWorkerFailed(const QString &message)
+{
+    shutdownThread({});
+    emit failed(message);
+}
+
+bool Recorder::isRecording() const
+{
+    return m_inbox->snapshot().recording;
+}
+
+RecorderStats Recorder::stats() const
+{
+    return m_inbox->snapshot();
+}
+
+void Recorder::recordBoard(int slot, const QString &link, const std::optional<proto::BoardInfo> &info)
+{
+    if (m_inbox->accepting.load(std::memory_order_relaxed))
+        m_inbox->push(RecorderBoardItem{slot, hostTimeUs(), link, info});
+}
+
+void Recorder::recordFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample)
+{
+    if (!m_inbox->accepting.load(std::memory_order_relaxed))
+        return;
+    RecorderFrameItem item{slot, frame, std::nullopt};
+    if (sample)
+        item.sample = *sample;
+    m_inbox->push(std::move(item));
+}
+
+void Recorder::addMarker(const QString &note, std::optional<int> slot)
+{
+    if (m_inbox->accepting.load(std::memory_order_relaxed))
+        m_inbox->push(RecorderMarkerItem{hostTimeUs(), slot, note});
+}
+
+} // namespace reloki

@@ -1,0 +1,113 @@
+#pragma once
+
+#include "BoardSession.h"
+#include "Messages.h"
+#include "NeighbourSample.h"
+
+#include <QMetaType>
+#include <QObject>
+#include <QString>
+
+#include <memory>
+#include <optional>
+
+class QThread;
+
+namespace reloki {
+
+class RecorderWorker;
+struct RecorderInbox;
+
+struct RecorderOptions {
+    /// meta.application; empty: the running program's name and version.
+    QString application;
+    /// Replace an existing file at the path instead of refusing.
+    bool overwrite = false;
+    /// Queued rows are written in one transaction at most this often.
+    int batchIntervalMs = 250;
+    /// Caps the file at this many database pages (SQLite max_page_count),
+    /// so a test can fill it like a full disk; 0: no cap.
+    int maxPageCount = 0;
+};
+
+/// What a recording has written so far, for an indicator.
+struct RecorderStats {
+    bool recording = false;
+    quint64 framesWritten = 0;
+    quint64 estimatesWritten = 0; ///< rows of both sources
+    quint64 markersWritten = 0;
+    qint64 bytesOnDisk = 0;       ///< the file and its write-ahead log
+    double durationS = 0.0;       ///< since start, up to now or the stop
+};
+
+/// Records one session to one SQLite file (device/SessionSchema.h, docs/
+/// file-formats.md "Session recording"). The file is written by a worker on
+/// a thread of its own, in one transaction per batch at most every
+/// batchIntervalMs, so a killed process leaves a file that opens and holds
+/// every finished batch. The record* and addMarker calls are thread-safe
+/// and cheap: they copy into a bounded in-memory queue. Any write error
+/// stops the recording, leaves what was committed intact and is reported
+/// once through failed(); the callers (the live pipeline) go on.
+class Recorder : public QObject {
+    Q_OBJECT
+public:
+    /// start() waits at most this long for the file to be created; stop()
+    /// waits at most this long for the last batch and the thread.
+    static constexpr int kOpenTimeoutMs = 10'000;
+    static constexpr int kShutdownTimeoutMs = 3'000;
+    /// Rows queued beyond this mean the disk cannot keep up: the recording
+    /// stops with an error rather than growing without bound.
+    static constexpr std::size_t kMaxQueuedItems = 256 * 1024;
+
+    explicit Recorder(QObject *parent = nullptr);
+    /// Stops (reason "user") when still recording.
+    ~Recorder() override;
+
+    /// Creates `path` (schema, meta) and starts recording; nullopt on
+    /// success, else why not (naming the file): its folder is missing or
+    /// not writable, it exists already, SQLite refused it.
+    std::optional<QString> start(const QString &path, const RecorderOptions &options = {});
+    /// Writes what is queued, marks the file complete (closed_utc,
+    /// stop_reason) and closes it. False when the last batch failed (then
+    /// failed() was emitted) or the thread did not finish in time.
+    bool stop(const QString &reason = QStringLiteral("user"));
+
+    bool isRecording() const;
+    QString path() const { return m_path; }
+    /// Thread-safe.
+    RecorderStats stats() const;
+
+    // Thread-safe inputs, in the order the session saw them.
+    /// A board the session has (slot = station index), with its info when
+    /// known: a boards row, and a board_info row when the info is new.
+    void recordBoard(int slot, const QString &link, const std::optional<proto::BoardInfo> &info);
+    /// One frame of a board; for an RPP report, its sample (the station's
+    /// recomputation beside the board's estimate) fills measurements and
+    /// estimates. Board info, parameter echoes and cell markers also fill
+    /// their tables.
+    void recordFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample = nullptr);
+    /// A user marker at the current host time.
+    void addMarker(const QString &note, std::optional<int> slot = std::nullopt);
+
+signals:
+    /// The recording stopped on an error; names the file and the cause.
+    /// Emitted once, in the thread the Recorder lives in.
+    void failed(const QString &message);
+    /// After each batch written (in the Recorder's thread).
+    void statsChanged(const reloki::RecorderStats &stats);
+
+private:
+    void onWorkerFailed(const QString &message);
+    /// Ends the worker thread, after closing the file cleanly when
+    /// `closeReason` is set; true when that close succeeded.
+    bool shutdownThread(const std::optional<QString> &closeReason);
+
+    QThread *m_thread = nullptr;
+    RecorderWorker *m_worker = nullptr;
+    std::shared_ptr<RecorderInbox> m_inbox;
+    QString m_path;
+};
+
+} // namespace reloki
+
+Q_DECLARE_METATYPE(reloki::RecorderStats)

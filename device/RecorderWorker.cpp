@@ -1,0 +1,594 @@
+#include "RecorderWorker.h"
+
+#include "Angles.h"
+#include "ConfigFile.h"
+#include "Direction.h"
+#include "Frame.h"
+#include "HostClock.h"
+#include "SessionSchema.h"
+
+#include <QCoreApplication>
+#include <QDateTime>
+#include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSqlError>
+#include <QVariant>
+
+namespace reloki {
+
+namespace {
+
+// SQLite's primary result codes (the low byte of an extended code).
+constexpr int kSqliteReadOnly = 8;
+constexpr int kSqliteIoError = 10;
+constexpr int kSqliteCorrupt = 11;
+constexpr int kSqliteFull = 13;
+constexpr int kSqliteCantOpen = 14;
+constexpr int kSqliteNotADatabase = 26;
+
+QString describeSqlError(const QString &nativeCode, const QString &text)
+{
+    bool ok = false;
+    const int code = nativeCode.toInt(&ok) & 0xff;
+    if (!ok)
+        return text;
+    switch (code) {
+    case kSqliteFull: return QStringLiteral("the disk is full (%1)").arg(text);
+    case kSqliteIoError: return QStringLiteral("a disk write failed (%1)").arg(text);
+    case kSqliteReadOnly: return QStringLiteral("the file became read-only (%1)").arg(text);
+    case kSqliteCantOpen: return QStringLiteral("the file can no longer be opened (%1)").arg(text);
+    case kSqliteCorrupt:
+    case kSqliteNotADatabase: return QStringLiteral("the file was damaged by someone else (%1)").arg(text);
+    default: break;
+    }
+    return text;
+}
+
+QString describeSqlError(const QSqlError &error)
+{
+    const QString text = error.databaseText().isEmpty() ? error.text() : error.databaseText();
+    return describeSqlError(error.nativeErrorCode(), text);
+}
+
+// The board's own status, in the station estimator's words where they meet.
+const char *boardStatusWord(proto::BoardBearingStatus status)
+{
+    switch (status) {
+    case proto::BoardBearingStatus::Ok: return "ok";
+    case proto::BoardBearingStatus::TooFewRows: return "too_few_rows";
+    case proto::BoardBearingStatus::RankDeficient: return "rank_deficient";
+    case proto::BoardBearingStatus::NoMeasurement: break;
+    }
+    return "no_measurement";
+}
+
+const char *arrayKindWord(proto::ArrayKindCode kind)
+{
+    switch (kind) {
+    case proto::ArrayKindCode::Rta: return "rta";
+    case proto::ArrayKindCode::Orthogonal: return "orthogonal";
+    case proto::ArrayKindCode::Custom: break;
+    }
+    return "custom";
+}
+
+QString firmwareText(const proto::BoardInfo &info)
+{
+    return QStringLiteral("%1.%2.%3").arg(info.firmwareVersion[0]).arg(info.firmwareVersion[1]).arg(info.firmwareVersion[2]);
+}
+
+QString boardInfoJson(const proto::BoardInfo &info)
+{
+    QJsonArray positions;
+    for (const auto &antenna : info.antennaPositionsMm)
+        positions.append(QJsonArray{antenna[0], antenna[1], antenna[2]});
+    const QJsonObject object{
+        {QStringLiteral("board_id"), info.boardId},
+        {QStringLiteral("usb_serial"), QString::fromStdString(info.usbSerial)},
+        {QStringLiteral("firmware"), firmwareText(info)},
+        {QStringLiteral("protocol_version"), QString::fromStdString(proto::protocolVersionText(info.protocolVersion))},
+        {QStringLiteral("array_kind"), QString::fromLatin1(arrayKindWord(info.arrayKind))},
+        {QStringLiteral("antenna_positions_mm"), positions},
+        {QStringLiteral("channel"), info.channel},
+    };
+    return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
+}
+
+// A NULL of the column's type when there is no value.
+QVariant nullableReal(bool present, double value)
+{
+    return present ? QVariant(value) : QVariant(QMetaType::fromType<double>());
+}
+
+} // namespace
+
+void RecorderInbox::push(RecorderItem item)
+{
+    if (!accepting.load(std::memory_order_relaxed))
+        return;
+    const std::lock_guard lock(itemsMutex);
+    if (!accepting.load(std::memory_order_relaxed))
+        return;
+    if (items.size() >= Recorder::kMaxQueuedItems) {
+        overflowed = true;
+        accepting.store(false);
+        return;
+    }
+    items.push_back(std::move(item));
+}
+
+RecorderStats RecorderInbox::snapshot() const
+{
+    const std::lock_guard lock(statsMutex);
+    RecorderStats copy = stats;
+    if (startedUs != 0) {
+        const qint64 end = copy.recording || stoppedUs == 0 ? hostTimeUs() : stoppedUs;
+        copy.durationS = static_cast<double>(end - startedUs) / 1e6;
+    }
+    return copy;
+}
+
+RecorderWorker::RecorderWorker(std::shared_ptr<RecorderInbox> inbox, QObject *parent)
+    : QObject(parent), m_inbox(std::move(inbox)), m_batchTimer(this)
+{
+    m_connectionName = QStringLiteral("reloki-recorder-%1").arg(reinterpret_cast<quintptr>(this), 0, 16);
+    connect(&m_batchTimer, &QTimer::timeout, this, &RecorderWorker::flush);
+}
+
+RecorderWorker::~RecorderWorker()
+{
+    closeDatabase();
+}
+
+bool RecorderWorker::run(QSqlQuery &query)
+{
+    if (query.exec())
+        return true;
+    m_lastSqlError = describeSqlError(query.lastError());
+    return false;
+}
+
+bool RecorderWorker::prepare(QSqlQuery &query, const QString &sql)
+{
+    query = QSqlQuery(m_db);
+    if (query.prepare(sql))
+        return true;
+    m_lastSqlError = describeSqlError(query.lastError());
+    return false;
+}
+
+std::optional<QString> RecorderWorker::open(const QString &path, const RecorderOptions &options)
+{
+    m_path = path;
+    m_options = options;
+    auto problem = [&](const QString &cause) -> std::optional<QString> {
+        closeDatabase();
+        return QStringLiteral("cannot record to %1: %2").arg(path, cause);
+    };
+
+    m_db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_connectionName);
+    if (!m_db.isValid())
+        return problem(QStringLiteral("the Qt SQLite driver (QSQLITE) is not available"));
+    m_db.setDatabaseName(path);
+    if (!m_db.open())
+        return problem(describeSqlError(m_db.lastError()));
+
+    QSqlQuery pragma(m_db);
+    // WAL: a commit appends to the log and never rewrites committed pages,
+    // so a crash mid-batch loses only that batch. NORMAL syncs at
+    // checkpoints, not at every commit: a killed process loses nothing
+    // committed, a power cut at most the batches since the last checkpoint.
+    if (!pragma.exec(QStringLiteral("PRAGMA journal_mode=WAL")) || !pragma.next())
+        return problem(describeSqlError(pragma.lastError()));
+    const QString journalMode = pragma.value(0).toString();
+    if (journalMode.compare(QLatin1String("wal"), Qt::CaseInsensitive) != 0)
+        return problem(QStringLiteral("the file system does not allow a write-ahead log (journal mode %1)").arg(journalMode));
+    pragma.finish();
+    if (!pragma.exec(QStringLiteral("PRAGMA synchronous=NORMAL")))
+        return problem(describeSqlError(pragma.lastError()));
+    if (options.maxPageCount > 0 &&
+        !pragma.exec(QStringLiteral("PRAGMA max_page_count=%1").arg(options.maxPageCount)))
+        return problem(describeSqlError(pragma.lastError()));
+    pragma.finish();
+
+    if (!m_db.transaction())
+        return problem(describeSqlError(m_db.lastError()));
+    for (const char *statement : session::kCreateStatements) {
+        QSqlQuery create(m_db);
+        if (!create.exec(QString::fromLatin1(statement))) {
+            const QString cause = describeSqlError(create.lastError());
+            m_db.rollback();
+            return problem(cause);
+        }
+    }
+    const QString application =
+        !options.application.isEmpty() ? options.application
+        : QCoreApplication::instance()
+            ? (QCoreApplication::applicationName() + QLatin1Char(' ') + QCoreApplication::applicationVersion()).trimmed()
+            : QString();
+    const bool prepared =
+        prepare(m_insertMeta, QStringLiteral("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)")) &&
+        prepare(m_insertFrame, QStringLiteral("INSERT INTO frames (id, host_us, device_us, slot, type, seq, bytes) "
+                                              "VALUES (?, ?, ?, ?, ?, ?, ?)")) &&
+        prepare(m_insertMeasurement,
+                QStringLiteral("INSERT INTO measurements (frame_id, antenna, i, q, sfd_angle_rad, phase_rad, "
+                               "first_path_index, first_path_power_dbm, rx_power_dbm) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)")) &&
+        prepare(m_insertEstimate,
+                QStringLiteral("INSERT INTO estimates (frame_id, source, host_us, device_us, slot, board_id, neighbour_id, "
+                               "range_m, x_m, y_m, z_m, az_deg, el_deg, mask, status) "
+                               "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")) &&
+        prepare(m_insertBoard, QStringLiteral("INSERT OR IGNORE INTO boards (slot, board_id, usb_serial, link, first_host_us) "
+                                              "VALUES (?, ?, ?, ?, ?)")) &&
+        prepare(m_updateBoard, QStringLiteral("UPDATE boards SET board_id = ?, usb_serial = ? WHERE slot = ?")) &&
+        prepare(m_insertBoardInfo, QStringLiteral("INSERT INTO board_info (host_us, slot, json) VALUES (?, ?, ?)")) &&
+        prepare(m_insertParameters, QStringLiteral("INSERT INTO parameters (host_us, slot, json) VALUES (?, ?, ?)")) &&
+        prepare(m_insertMarker, QStringLiteral("INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, "
+                                               "pan_deg, tilt_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"));
+    if (!prepared || !writeMeta(session::kMetaSchemaVersion, QString::number(session::kSchemaVersion)) ||
+        !writeMeta(session::kMetaApplication, application.isEmpty() ? QStringLiteral("reloki") : application) ||
+        !writeMeta(session::kMetaCreatedUtc, QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs))) {
+        m_db.rollback();
+        return problem(m_lastSqlError);
+    }
+    if (!m_db.commit()) {
+        const QString cause = describeSqlError(m_db.lastError());
+        m_db.rollback();
+        return problem(cause);
+    }
+    m_open = true;
+    {
+        const std::lock_guard lock(m_inbox->statsMutex);
+        m_inbox->stats = RecorderStats{};
+        m_inbox->stats.recording = true;
+        m_inbox->stats.bytesOnDisk = bytesOnDisk();
+        m_inbox->startedUs = hostTimeUs();
+        m_inbox->stoppedUs = 0;
+    }
+    m_inbox->accepting.store(true);
+    m_batchTimer.start(std::max(1, options.batchIntervalMs));
+    return std::nullopt;
+}
+
+void RecorderWorker::flush()
+{
+    if (m_open)
+        writeBatch(nullptr);
+}
+
+bool RecorderWorker::close(const QString &reason)
+{
+    if (!m_open)
+        return false;
+    m_inbox->accepting.store(false);
+    const bool written = writeBatch(&reason);
+    if (written) {
+        closeDatabase();
+        const std::lock_guard lock(m_inbox->statsMutex);
+        m_inbox->stats.recording = false;
+        m_inbox->stats.bytesOnDisk = bytesOnDisk();
+        m_inbox->stoppedUs = hostTimeUs();
+    }
+    return written;
+}
+
+bool RecorderWorker::writeBatch(const QString *closeReason)
+{
+    // SQLite keeps writing to a file that was deleted or whose folder went
+    // away (the inode lives on), so a vanished file is looked for here.
+    if (!QFileInfo::exists(m_path)) {
+        fail(QStringLiteral("the file was removed or its folder vanished"));
+        return false;
+    }
+    bool overflowed = false;
+    {
+        const std::lock_guard lock(m_inbox->itemsMutex);
+        m_batch.swap(m_inbox->items);
+        overflowed = m_inbox->overflowed;
+    }
+    if (overflowed) {
+        fail(QStringLiteral("the disk cannot keep up: more than %1 items were waiting to be written")
+                 .arg(Recorder::kMaxQueuedItems));
+        return false;
+    }
+    if (m_batch.empty() && !closeReason) {
+        // Nothing new: only the size changes (a checkpoint).
+        const std::lock_guard lock(m_inbox->statsMutex);
+        m_inbox->stats.bytesOnDisk = bytesOnDisk();
+        return true;
+    }
+
+    if (!m_db.transaction()) {
+        fail(describeSqlError(m_db.lastError()));
+        return false;
+    }
+    BatchCounts counts;
+    bool ok = true;
+    for (const RecorderItem &item : m_batch) {
+        ok = std::visit([&](const auto &value) { return writeItem(value, counts); }, item);
+        if (!ok)
+            break;
+    }
+    m_batch.clear();
+    ok = ok && writeParameterSnapshots();
+    if (ok && closeReason)
+        ok = writeMeta(session::kMetaClosedUtc, QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)) &&
+             writeMeta(session::kMetaStopReason, *closeReason);
+    if (ok && !m_db.commit()) {
+        m_lastSqlError = describeSqlError(m_db.lastError());
+        ok = false;
+    }
+    if (!ok) {
+        fail(m_lastSqlError);
+        return false;
+    }
+
+    {
+        const std::lock_guard lock(m_inbox->statsMutex);
+        m_inbox->stats.framesWritten += counts.frames;
+        m_inbox->stats.estimatesWritten += counts.estimates;
+        m_inbox->stats.markersWritten += counts.markers;
+        m_inbox->stats.bytesOnDisk = bytesOnDisk();
+    }
+    emit batchWritten(m_inbox->snapshot());
+    return true;
+}
+
+bool RecorderWorker::ensureBoardRow(int slot, qint64 hostUs)
+{
+    if (m_slots.contains(slot))
+        return true;
+    m_slots.emplace(slot, SlotState{});
+    m_insertBoard.bindValue(0, slot);
+    m_insertBoard.bindValue(1, QVariant(QMetaType::fromType<int>()));
+    m_insertBoard.bindValue(2, QVariant(QMetaType::fromType<QString>()));
+    m_insertBoard.bindValue(3, QStringLiteral("unknown"));
+    m_insertBoard.bindValue(4, hostUs);
+    return run(m_insertBoard);
+}
+
+bool RecorderWorker::writeItem(const RecorderBoardItem &item, BatchCounts &)
+{
+    if (!m_slots.contains(item.slot)) {
+        m_slots.emplace(item.slot, SlotState{});
+        m_insertBoard.bindValue(0, item.slot);
+        m_insertBoard.bindValue(1, item.info ? QVariant(item.info->boardId) : QVariant(QMetaType::fromType<int>()));
+        m_insertBoard.bindValue(2, item.info ? QVariant(QString::fromStdString(item.info->usbSerial))
+                                             : QVariant(QMetaType::fromType<QString>()));
+        m_insertBoard.bindValue(3, item.link);
+        m_insertBoard.bindValue(4, item.hostUs);
+        if (!run(m_insertBoard))
+            return false;
+    }
+    return !item.info || writeBoardInfo(item.slot, item.hostUs, *item.info);
+}
+
+bool RecorderWorker::writeBoardInfo(int slot, qint64 hostUs, const proto::BoardInfo &info)
+{
+    SlotState &state = m_slots[slot];
+    if (state.info == info)
+        return true;
+    state.info = info;
+    m_updateBoard.bindValue(0, info.boardId);
+    m_updateBoard.bindValue(1, QString::fromStdString(info.usbSerial));
+    m_updateBoard.bindValue(2, slot);
+    m_insertBoardInfo.bindValue(0, hostUs);
+    m_insertBoardInfo.bindValue(1, slot);
+    m_insertBoardInfo.bindValue(2, boardInfoJson(info));
+    return run(m_updateBoard) && run(m_insertBoardInfo);
+}
+
+bool RecorderWorker::writeItem(const RecorderFrameItem &item, BatchCounts &counts)
+{
+    const proto::DecodedFrame &frame = item.frame.frame;
+    const qint64 hostUs = item.frame.hostTimeUs;
+    if (!ensureBoardRow(item.slot, hostUs))
+        return false;
+
+    // The decoder keeps the message, not its bytes; encoding it again gives
+    // the bytes the board sent (flags are reserved as zero, and the payload
+    // layout is fixed for this protocol version).
+    m_frameBytes.clear();
+    proto::encodeFrame(frame.message, frame.seq, frame.deviceTimeUs, m_frameBytes);
+    const std::int64_t frameId = m_nextFrameId++;
+    m_insertFrame.bindValue(0, static_cast<qint64>(frameId));
+    m_insertFrame.bindValue(1, hostUs);
+    m_insertFrame.bindValue(2, static_cast<qint64>(frame.deviceTimeUs));
+    m_insertFrame.bindValue(3, item.slot);
+    m_insertFrame.bindValue(4, static_cast<int>(frame.type));
+    m_insertFrame.bindValue(5, static_cast<int>(frame.seq));
+    m_insertFrame.bindValue(6, QByteArray(reinterpret_cast<const char *>(m_frameBytes.data()),
+                                          static_cast<qsizetype>(m_frameBytes.size())));
+    if (!run(m_insertFrame))
+        return false;
+    ++counts.frames;
+
+    const NeighbourSample *sample = item.sample ? &*item.sample : nullptr;
+    if (const auto *rpp = std::get_if<proto::RppReport>(&frame.message))
+        return writeMeasurements(frameId, *rpp, sample) &&
+               writeEstimates(frameId, item.slot, item.frame, *rpp, sample, counts);
+    if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message))
+        return writeBoardInfo(item.slot, hostUs, *info);
+    if (const auto *value = std::get_if<proto::ParamValue>(&frame.message)) {
+        SlotState &state = m_slots[item.slot];
+        auto [it, inserted] = state.parameters.try_emplace(value->name, value->value);
+        if (inserted || it->second != value->value) {
+            it->second = value->value;
+            state.parametersChanged = true;
+        }
+        state.parameterCount = value->count;
+        state.parametersHostUs = hostUs;
+        return true;
+    }
+    if (const auto *cell = std::get_if<proto::CellMarker>(&frame.message)) {
+        m_insertMarker.bindValue(0, hostUs);
+        m_insertMarker.bindValue(1, item.slot);
+        m_insertMarker.bindValue(2, QStringLiteral("sweep_cell"));
+        m_insertMarker.bindValue(3, QVariant(QMetaType::fromType<QString>()));
+        m_insertMarker.bindValue(4, static_cast<qint64>(cell->cellIndex));
+        m_insertMarker.bindValue(5, static_cast<double>(cell->trueRangeM));
+        m_insertMarker.bindValue(6, radToDeg(static_cast<double>(cell->panRad)));
+        m_insertMarker.bindValue(7, radToDeg(static_cast<double>(cell->tiltRad)));
+        if (!run(m_insertMarker))
+            return false;
+        ++counts.markers;
+    }
+    return true;
+}
+
+bool RecorderWorker::writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp, const NeighbourSample *sample)
+{
+    for (std::size_t n = 0; n < rpp.antennas.size(); ++n) {
+        const proto::AntennaSample &a = rpp.antennas[n];
+        const bool hasPhase = a.i != 0 || a.q != 0;
+        const double phase = sample ? sample->phaseRad[n] : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
+        m_insertMeasurement.bindValue(0, static_cast<qint64>(frameId));
+        m_insertMeasurement.bindValue(1, static_cast<int>(n));
+        m_insertMeasurement.bindValue(2, static_cast<int>(a.i));
+        m_insertMeasurement.bindValue(3, static_cast<int>(a.q));
+        m_insertMeasurement.bindValue(4, static_cast<double>(a.sfdAngleRad));
+        m_insertMeasurement.bindValue(5, nullableReal(hasPhase, phase));
+        m_insertMeasurement.bindValue(6, static_cast<int>(a.firstPathIndex));
+        m_insertMeasurement.bindValue(7, static_cast<double>(a.firstPathPowerDbm));
+        m_insertMeasurement.bindValue(8, static_cast<double>(a.rxPowerDbm));
+        if (!run(m_insertMeasurement))
+            return false;
+    }
+    return true;
+}
+
+bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
+                                    const NeighbourSample *sample, BatchCounts &counts)
+{
+    const SlotState &state = m_slots[slot];
+    const std::uint16_t boardId = sample && sample->boardId != 0 ? sample->boardId : state.info ? state.info->boardId : 0;
+    const double range = static_cast<double>(rpp.rangeM);
+    auto insert = [&](const char *source, bool hasBearing, double azimuthRad, double elevationRad,
+                      const Eigen::Vector3d &position, std::uint8_t mask, const QString &status) {
+        const bool hasPosition = hasBearing && rpp.twrOk;
+        m_insertEstimate.bindValue(0, static_cast<qint64>(frameId));
+        m_insertEstimate.bindValue(1, QString::fromLatin1(source));
+        m_insertEstimate.bindValue(2, frame.hostTimeUs);
+        m_insertEstimate.bindValue(3, static_cast<qint64>(frame.frame.deviceTimeUs));
+        m_insertEstimate.bindValue(4, slot);
+        m_insertEstimate.bindValue(5, static_cast<int>(boardId));
+        m_insertEstimate.bindValue(6, static_cast<int>(rpp.sourceId));
+        m_insertEstimate.bindValue(7, nullableReal(rpp.twrOk, range));
+        m_insertEstimate.bindValue(8, nullableReal(hasPosition, position.x()));
+        m_insertEstimate.bindValue(9, nullableReal(hasPosition, position.y()));
+        m_insertEstimate.bindValue(10, nullableReal(hasPosition, position.z()));
+        m_insertEstimate.bindValue(11, nullableReal(hasBearing, radToDeg(azimuthRad)));
+        m_insertEstimate.bindValue(12, nullableReal(hasBearing, radToDeg(elevationRad)));
+        m_insertEstimate.bindValue(13, static_cast<int>(mask));
+        m_insertEstimate.bindValue(14, status);
+        if (!run(m_insertEstimate))
+            return false;
+        ++counts.estimates;
+        return true;
+    };
+
+    const bool boardHasBearing = rpp.boardStatus == proto::BoardBearingStatus::Ok;
+    const double boardAz = static_cast<double>(rpp.boardAzimuthRad);
+    const double boardEl = static_cast<double>(rpp.boardElevationRad);
+    const Eigen::Vector3d boardPosition = range * directionFromAzEl(boardAz, boardEl);
+    if (!insert("board", boardHasBearing, boardAz, boardEl, boardPosition, rpp.boardMask,
+                QString::fromLatin1(boardStatusWord(rpp.boardStatus))))
+        return false;
+    if (!sample)
+        return true;
+    const BearingEstimate &station = sample->station;
+    return insert("station", station.hasBearing(), station.azEl.azimuth, station.azEl.elevation, sample->position,
+                  station.mask, QString::fromLatin1(bearingStatusName(station.status).data()));
+}
+
+bool RecorderWorker::writeParameterSnapshots()
+{
+    // One snapshot per board and batch, once the board has reported its
+    // whole list, and again whenever a value changes after that.
+    for (auto &[slot, state] : m_slots) {
+        if (!state.parametersChanged || state.parameterCount == 0 || state.parameters.size() < state.parameterCount)
+            continue;
+        ParameterValues values;
+        for (const auto &[name, value] : state.parameters)
+            values[name] = value;
+        const ConfigFile file =
+            makeConfigFile(values, state.info ? std::optional<std::int32_t>(state.info->boardId) : std::nullopt,
+                           state.info ? firmwareText(*state.info).toStdString() : std::string());
+        m_insertParameters.bindValue(0, state.parametersHostUs);
+        m_insertParameters.bindValue(1, slot);
+        m_insertParameters.bindValue(2, QString::fromStdString(formatConfigJson(file)));
+        if (!run(m_insertParameters))
+            return false;
+        state.parametersChanged = false;
+    }
+    return true;
+}
+
+bool RecorderWorker::writeItem(const RecorderMarkerItem &item, BatchCounts &counts)
+{
+    m_insertMarker.bindValue(0, item.hostUs);
+    m_insertMarker.bindValue(1, item.slot ? QVariant(*item.slot) : QVariant(QMetaType::fromType<int>()));
+    m_insertMarker.bindValue(2, QStringLiteral("user"));
+    m_insertMarker.bindValue(3, item.note);
+    for (int column = 4; column < 8; ++column)
+        m_insertMarker.bindValue(column, QVariant(QMetaType::fromType<double>()));
+    if (!run(m_insertMarker))
+        return false;
+    ++counts.markers;
+    return true;
+}
+
+bool RecorderWorker::writeMeta(const char *key, const QString &value)
+{
+    m_insertMeta.bindValue(0, QString::fromLatin1(key));
+    m_insertMeta.bindValue(1, value);
+    return run(m_insertMeta);
+}
+
+void RecorderWorker::fail(const QString &cause)
+{
+    m_inbox->accepting.store(false);
+    if (m_db.isOpen()) {
+        // Whatever this batch wrote goes; every earlier batch stays as it was.
+        m_db.rollback();
+        // Best effort: the reason helps whoever opens the file later. It
+        // does not make the file complete (no closed_utc), and when the
+        // disk is full it fails like the batch did.
+        if (m_db.transaction() && !(writeMeta(session::kMetaStopReason, QStringLiteral("error: ") + cause) && m_db.commit()))
+            m_db.rollback();
+    }
+    closeDatabase();
+    {
+        const std::lock_guard lock(m_inbox->itemsMutex);
+        m_inbox->items.clear();
+    }
+    {
+        const std::lock_guard lock(m_inbox->statsMutex);
+        m_inbox->stats.recording = false;
+        m_inbox->stats.bytesOnDisk = bytesOnDisk();
+        m_inbox->stoppedUs = hostTimeUs();
+    }
+    emit failed(QStringLiteral("recording to %1 stopped: %2; what was written before is kept").arg(m_path, cause));
+}
+
+void RecorderWorker::closeDatabase()
+{
+    m_batchTimer.stop();
+    m_open = false;
+    for (QSqlQuery *query : {&m_insertFrame, &m_insertMeasurement, &m_insertEstimate, &m_insertBoard, &m_updateBoard,
+                             &m_insertBoardInfo, &m_insertParameters, &m_insertMarker, &m_insertMeta})
+        *query = QSqlQuery();
+    if (m_db.isValid()) {
+        m_db.close();
+        m_db = QSqlDatabase();
+        QSqlDatabase::removeDatabase(m_connectionName);
+    }
+}
+
+qint64 RecorderWorker::bytesOnDisk() const
+{
+    return QFileInfo(m_path).size() + QFileInfo(m_path + QStringLiteral("-wal")).size();
+}
+
+} // namespace reloki

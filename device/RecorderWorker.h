@@ -1,0 +1,143 @@
+#pragma once
+
+// The Recorder's writing side, on the recorder thread. Only Recorder.cpp
+// and the worker itself include this header.
+
+#include "Recorder.h"
+
+#include <QSqlDatabase>
+#include <QSqlQuery>
+#include <QString>
+#include <QTimer>
+
+#include <atomic>
+#include <cstdint>
+#include <map>
+#include <mutex>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace reloki {
+
+struct RecorderBoardItem {
+    int slot = 0;
+    qint64 hostUs = 0;
+    QString link;
+    std::optional<proto::BoardInfo> info;
+};
+
+struct RecorderFrameItem {
+    int slot = 0;
+    BoardFrame frame;
+    std::optional<NeighbourSample> sample;
+};
+
+struct RecorderMarkerItem {
+    qint64 hostUs = 0;
+    std::optional<int> slot;
+    QString note;
+};
+
+using RecorderItem = std::variant<RecorderBoardItem, RecorderFrameItem, RecorderMarkerItem>;
+
+/// What the producers (any thread) and the worker share.
+struct RecorderInbox {
+    /// False until the file is open, and again once stopped or failed: then
+    /// the producers' calls return at once.
+    std::atomic<bool> accepting{false};
+
+    std::mutex itemsMutex;
+    std::vector<RecorderItem> items; ///< in arrival order
+    bool overflowed = false;
+
+    mutable std::mutex statsMutex;
+    RecorderStats stats;
+    qint64 startedUs = 0;
+    qint64 stoppedUs = 0;
+
+    /// Queues one item unless stopped; past the bound, stops accepting and
+    /// flags the overflow for the worker to report.
+    void push(RecorderItem item);
+    RecorderStats snapshot() const;
+};
+
+class RecorderWorker : public QObject {
+    Q_OBJECT
+public:
+    explicit RecorderWorker(std::shared_ptr<RecorderInbox> inbox, QObject *parent = nullptr);
+    ~RecorderWorker() override;
+
+    /// Opens the (new, empty) file, creates the schema and meta, starts
+    /// the batch timer. Nullopt on success, else why not.
+    std::optional<QString> open(const QString &path, const RecorderOptions &options);
+    /// The last batch and the closing meta in one transaction, then closes.
+    /// False when that failed (failed() was emitted).
+    bool close(const QString &reason);
+
+signals:
+    void failed(const QString &message);
+    void batchWritten(const reloki::RecorderStats &stats);
+
+private:
+    struct SlotState {
+        std::optional<proto::BoardInfo> info;
+        std::map<std::string, proto::ParamWireValue> parameters;
+        std::uint16_t parameterCount = 0;
+        bool parametersChanged = false;
+        qint64 parametersHostUs = 0;
+    };
+    struct BatchCounts {
+        quint64 frames = 0;
+        quint64 estimates = 0;
+        quint64 markers = 0;
+    };
+
+    void flush();
+    /// One transaction: the queued items, then the closing meta when
+    /// `closeReason` is set. False (and the transaction rolled back) on error.
+    bool writeBatch(const QString *closeReason);
+    bool writeItem(const RecorderBoardItem &item, BatchCounts &counts);
+    bool writeItem(const RecorderFrameItem &item, BatchCounts &counts);
+    bool writeItem(const RecorderMarkerItem &item, BatchCounts &counts);
+    bool writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp, const NeighbourSample *sample);
+    bool writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
+                        const NeighbourSample *sample, BatchCounts &counts);
+    bool writeBoardInfo(int slot, qint64 hostUs, const proto::BoardInfo &info);
+    bool writeParameterSnapshots();
+    bool ensureBoardRow(int slot, qint64 hostUs);
+    bool writeMeta(const char *key, const QString &value);
+    bool run(QSqlQuery &query);
+    bool prepare(QSqlQuery &query, const QString &sql);
+    /// Stops for good on a write error: rolls back, closes, reports once.
+    void fail(const QString &cause);
+    void closeDatabase();
+    qint64 bytesOnDisk() const;
+
+    std::shared_ptr<RecorderInbox> m_inbox;
+    RecorderOptions m_options;
+    QString m_path;
+    QString m_connectionName;
+    QSqlDatabase m_db;
+    QTimer m_batchTimer;
+    QString m_lastSqlError;
+    bool m_open = false;
+
+    QSqlQuery m_insertFrame;
+    QSqlQuery m_insertMeasurement;
+    QSqlQuery m_insertEstimate;
+    QSqlQuery m_insertBoard;
+    QSqlQuery m_updateBoard;
+    QSqlQuery m_insertBoardInfo;
+    QSqlQuery m_insertParameters;
+    QSqlQuery m_insertMarker;
+    QSqlQuery m_insertMeta;
+
+    std::map<int, SlotState> m_slots;
+    std::vector<RecorderItem> m_batch;
+    std::vector<std::uint8_t> m_frameBytes;
+    std::int64_t m_nextFrameId = 1;
+};
+
+} // namespace reloki

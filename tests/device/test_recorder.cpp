@@ -1,0 +1,475 @@
+// Recorder: a session to one SQLite file on its own thread, fed by the
+// pipeline's recording tap. Files are real, in a temporary folder, and are
+// checked with a plain QSQLITE connection as any reader would open them.
+#include "Angles.h"
+#include "ConfigFile.h"
+#include "FakeLink.h"
+#include "FrameDecoder.h"
+#include "Pipeline.h"
+#include "Recorder.h"
+#include "SessionFileName.h"
+#include "SessionSchema.h"
+#include "SimLink.h"
+#include "SimulatedBoard.h"
+#include "StationState.h"
+#include "WaitFor.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
+#include <QSignalSpy>
+#include <QSqlDatabase>
+#include <QSqlError>
+#include <QSqlQuery>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+
+using namespace reloki;
+using reloki::test::FakeLink;
+using reloki::test::waitFor;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_recorder";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+/// A recording opened the way a reader opens it: plain QSQLITE.
+class RecordedFile {
+public:
+    explicit RecordedFile(const QString &path)
+        : m_name(QStringLiteral("check-%1").arg(++s_connections))
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_name);
+        db.setDatabaseName(path);
+        m_opened = db.open();
+    }
+    ~RecordedFile() { QSqlDatabase::removeDatabase(m_name); }
+
+    bool opened() const { return m_opened; }
+    QVariant value(const QString &sql) const
+    {
+        QSqlQuery query(QSqlDatabase::database(m_name));
+        if (!query.exec(sql) || !query.next())
+            return {};
+        return query.value(0);
+    }
+    qint64 count(const QString &sql) const { return value(QStringLiteral("SELECT COUNT(*) FROM ") + sql).toLongLong(); }
+    QString meta(const char *key) const
+    {
+        return value(QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(key))).toString();
+    }
+    bool hasMeta(const char *key) const { return count(QStringLiteral("meta WHERE key = '%1'").arg(QLatin1String(key))) == 1; }
+    QString integrity() const { return value(QStringLiteral("PRAGMA integrity_check")).toString(); }
+    QSqlQuery query(const QString &sql) const
+    {
+        QSqlQuery query(QSqlDatabase::database(m_name));
+        query.setForwardOnly(true);
+        query.exec(sql);
+        return query;
+    }
+
+private:
+    static inline int s_connections = 0;
+    QString m_name;
+    bool m_opened = false;
+};
+
+QByteArray bytesOf(const std::vector<std::uint8_t> &bytes)
+{
+    return QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size()));
+}
+
+std::vector<proto::DecodedFrame> decodeAll(const QByteArray &bytes)
+{
+    proto::FrameDecoder decoder;
+    std::vector<proto::DecodedFrame> frames;
+    decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+                 [&](proto::DecodedFrame &&frame) { frames.push_back(std::move(frame)); });
+    return frames;
+}
+
+/// A simulated board run in simulated time behind a FakeLink: its bytes go
+/// to the pipeline exactly as it sent them, the host's requests come back
+/// to it, and the test keeps the whole byte stream to compare with the file.
+class VirtualBoard {
+public:
+    VirtualBoard(Pipeline &pipeline, const sim::ScenarioConfig &scenario, std::uint16_t boardId)
+        : m_board(scenario, boardId)
+    {
+        auto owned = std::make_unique<FakeLink>();
+        m_link = owned.get();
+        m_slot = pipeline.addBoard(std::move(owned));
+    }
+    void runFor(double seconds)
+    {
+        const std::uint64_t until = m_board.simTimeUs() + static_cast<std::uint64_t>(seconds * 1e6);
+        std::vector<std::uint8_t> bytes;
+        while (m_board.simTimeUs() < until) {
+            for (const QByteArray &request : m_link->written)
+                m_board.receiveHostBytes(std::span(reinterpret_cast<const std::uint8_t *>(request.constData()),
+                                                   static_cast<std::size_t>(request.size())));
+            m_link->written.clear();
+            bytes.clear();
+            m_board.advanceTo(std::min(until, m_board.simTimeUs() + 20'000), bytes);
+            if (bytes.empty())
+                continue;
+            m_stream.append(bytesOf(bytes));
+            emit m_link->bytesReceived(bytesOf(bytes), kHostStartUs + static_cast<qint64>(m_board.simTimeUs()));
+        }
+    }
+    int slot() const { return m_slot; }
+    const QByteArray &stream() const { return m_stream; }
+
+    static constexpr qint64 kHostStartUs = 1'700'000'000'000'000;
+
+private:
+    sim::SimulatedBoard m_board;
+    FakeLink *m_link = nullptr;
+    int m_slot = -1;
+    QByteArray m_stream;
+};
+
+struct RecordingFixture {
+    RecordingFixture() { EXPECT_TRUE(folder.isValid()); }
+    QString file(const QString &name = QStringLiteral("session.db")) const { return folder.filePath(name); }
+
+    QTemporaryDir folder;
+    StationState state;
+    Pipeline pipeline{state};
+    Recorder recorder;
+};
+
+} // namespace
+
+TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
+{
+    RecordingFixture f;
+    ASSERT_EQ(f.recorder.start(f.file()), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    sim::ScenarioConfig scenario; // the paper's: board 3 is the static receiver
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    board.runFor(20.0);
+    f.recorder.addMarker(QStringLiteral("start of the second lap"));
+    ASSERT_TRUE(f.recorder.stop(QStringLiteral("duration")));
+    ASSERT_GT(samples.count(), 50);
+
+    RecordedFile file(f.file());
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_EQ(file.meta(session::kMetaSchemaVersion), QString::number(session::kSchemaVersion));
+    EXPECT_FALSE(file.meta(session::kMetaApplication).isEmpty());
+    EXPECT_FALSE(file.meta(session::kMetaCreatedUtc).isEmpty());
+    EXPECT_FALSE(file.meta(session::kMetaClosedUtc).isEmpty());
+    EXPECT_EQ(file.meta(session::kMetaStopReason), QStringLiteral("duration"));
+
+    // The frames, in order, are the board's stream byte for byte, and each
+    // decodes to its row's type, sequence number and device time.
+    QByteArray recorded;
+    qint64 rppFrames = 0;
+    for (QSqlQuery q = file.query(QStringLiteral("SELECT bytes, type, seq, device_us, slot, host_us FROM frames ORDER BY id"));
+         q.next();) {
+        const QByteArray bytes = q.value(0).toByteArray();
+        const std::vector<proto::DecodedFrame> decoded = decodeAll(bytes);
+        ASSERT_EQ(decoded.size(), 1u);
+        EXPECT_EQ(decoded[0].type, q.value(1).toInt());
+        EXPECT_EQ(decoded[0].seq, q.value(2).toInt());
+        EXPECT_EQ(static_cast<qint64>(decoded[0].deviceTimeUs), q.value(3).toLongLong());
+        EXPECT_EQ(q.value(4).toInt(), board.slot());
+        EXPECT_GE(q.value(5).toLongLong(), VirtualBoard::kHostStartUs);
+        rppFrames += decoded[0].type == static_cast<int>(proto::MessageType::RppReport);
+        recorded.append(bytes);
+    }
+    EXPECT_EQ(recorded, board.stream());
+    EXPECT_EQ(rppFrames, samples.count());
+
+    // Four measurement rows and two estimates (board, station) per RPP.
+    EXPECT_EQ(file.count(QStringLiteral("measurements")), 4 * rppFrames);
+    EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'board'")), rppFrames);
+    EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'station'")), rppFrames);
+    EXPECT_EQ(file.count(QStringLiteral("estimates e LEFT JOIN frames f ON f.id = e.frame_id WHERE f.type != 2 OR f.id IS NULL")), 0);
+
+    // The station's rows are the pipeline's samples.
+    std::vector<NeighbourSample> live;
+    for (const QList<QVariant> &args : samples)
+        live.push_back(args.at(0).value<NeighbourSample>());
+    std::size_t index = 0;
+    int withBearing = 0;
+    for (QSqlQuery q = file.query(QStringLiteral("SELECT board_id, neighbour_id, range_m, az_deg, el_deg, x_m, mask, status, "
+                                                 "host_us FROM estimates WHERE source = 'station' ORDER BY frame_id"));
+         q.next(); ++index) {
+        ASSERT_LT(index, live.size());
+        const NeighbourSample &s = live[index];
+        EXPECT_EQ(q.value(0).toInt(), scenario.defaultBoard());
+        EXPECT_EQ(q.value(1).toInt(), s.neighbourId);
+        EXPECT_EQ(q.value(6).toInt(), s.station.mask);
+        EXPECT_EQ(q.value(7).toString().toStdString(), bearingStatusName(s.station.status));
+        EXPECT_EQ(q.value(8).toLongLong(), s.hostTimeUs);
+        if (s.twrOk) {
+            EXPECT_NEAR(q.value(2).toDouble(), s.rangeM, 1e-6);
+        }
+        EXPECT_EQ(q.value(3).isNull(), !s.station.hasBearing());
+        EXPECT_EQ(q.value(5).isNull(), !s.hasBearing());
+        if (s.hasBearing()) {
+            ++withBearing;
+            EXPECT_NEAR(q.value(3).toDouble(), radToDeg(s.station.azEl.azimuth), 1e-9);
+            EXPECT_NEAR(q.value(4).toDouble(), radToDeg(s.station.azEl.elevation), 1e-9);
+            EXPECT_NEAR(q.value(5).toDouble(), s.position.x(), 1e-9);
+        }
+    }
+    EXPECT_EQ(index, live.size());
+    EXPECT_GT(withBearing, 0);
+    EXPECT_GT(file.count(QStringLiteral("estimates WHERE source = 'board' AND az_deg IS NOT NULL")), 0);
+    EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'board' AND status = 'ok' AND az_deg IS NULL")), 0);
+
+    // Measurements carry the raw I/Q and the phase the station used.
+    for (QSqlQuery q = file.query(QStringLiteral("SELECT i, q, sfd_angle_rad, phase_rad FROM measurements LIMIT 40")); q.next();) {
+        if (q.value(0).toInt() == 0 && q.value(1).toInt() == 0)
+            continue;
+        const double expected = phaseOfArrival(q.value(0).toDouble(), q.value(1).toDouble(), q.value(2).toDouble());
+        EXPECT_NEAR(q.value(3).toDouble(), expected, 1e-6);
+    }
+
+    // The board as connected, its info once (the handshake repeats it
+    // unchanged), and a parameter snapshot the config file reader accepts.
+    EXPECT_EQ(file.count(QStringLiteral("boards")), 1);
+    EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards")).toInt(), scenario.defaultBoard());
+    EXPECT_EQ(file.value(QStringLiteral("SELECT link FROM boards")).toString(), QStringLiteral("fake"));
+    ASSERT_EQ(file.count(QStringLiteral("board_info")), 1);
+    const QJsonObject info = QJsonDocument::fromJson(file.value(QStringLiteral("SELECT json FROM board_info")).toByteArray()).object();
+    EXPECT_EQ(info.value(QStringLiteral("board_id")).toInt(), scenario.defaultBoard());
+    EXPECT_EQ(info.value(QStringLiteral("array_kind")).toString(), QStringLiteral("rta"));
+    ASSERT_EQ(file.count(QStringLiteral("parameters")), 1);
+    const Result<ConfigFile> parameters =
+        parseConfigJson(file.value(QStringLiteral("SELECT json FROM parameters")).toString().toStdString());
+    ASSERT_TRUE(parameters) << parameters.error();
+    EXPECT_EQ(parameters->boardId, std::optional<std::int32_t>(scenario.defaultBoard()));
+    EXPECT_GT(parameters->parameters.size(), 5u);
+
+    EXPECT_EQ(file.count(QStringLiteral("markers WHERE kind = 'user' AND note = 'start of the second lap'")), 1);
+}
+
+TEST(Recorder, SweepCellsBecomeMarkers)
+{
+    RecordingFixture f;
+    ASSERT_EQ(f.recorder.start(f.file()), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    sim::ScenarioConfig scenario;
+    scenario.kind = sim::ScenarioKind::Sweep;
+    scenario.sweep.readingsPerCell = 2;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    board.runFor(10.0);
+    ASSERT_TRUE(f.recorder.stop());
+
+    RecordedFile file(f.file());
+    const qint64 cells = file.count(QStringLiteral("frames WHERE type = %1").arg(static_cast<int>(proto::MessageType::CellMarker)));
+    ASSERT_GT(cells, 2);
+    EXPECT_EQ(file.count(QStringLiteral("markers WHERE kind = 'sweep_cell'")), cells);
+    QSqlQuery q = file.query(QStringLiteral("SELECT cell_index, true_range_m, pan_deg, tilt_deg, note FROM markers ORDER BY id"));
+    ASSERT_TRUE(q.next());
+    const sim::SweepCell first = scenario.sweep.cell(0);
+    EXPECT_EQ(q.value(0).toInt(), 0);
+    EXPECT_NEAR(q.value(1).toDouble(), first.rangeM, 1e-5);
+    EXPECT_NEAR(q.value(2).toDouble(), radToDeg(first.panRad), 1e-4);
+    EXPECT_NEAR(q.value(3).toDouble(), radToDeg(first.tiltRad), 1e-4);
+    EXPECT_TRUE(q.value(4).isNull());
+}
+
+TEST(Recorder, RecordsEveryBoardOfTheInProcessSimulator)
+{
+    RecordingFixture f;
+    // Boards first, then the recording: as when the user presses record.
+    sim::SimLinkSettings settings;
+    for (int id = 1; id <= settings.scenario.boardCount(); ++id) {
+        settings.boardId = static_cast<std::uint16_t>(id);
+        f.pipeline.addBoard(std::make_unique<sim::SimLink>(settings));
+    }
+    std::map<int, std::vector<proto::DecodedFrame>> delivered;
+    for (int slot = 0; slot < f.pipeline.boardCount(); ++slot)
+        QObject::connect(&f.pipeline.session(slot), &BoardSession::frameReceived, &f.recorder,
+                         [&delivered, slot](const BoardFrame &frame) { delivered[slot].push_back(frame.frame); });
+    ASSERT_TRUE(waitFor([&] { return f.pipeline.session(0).state() == BoardState::Connected; }, 10'000));
+
+    ASSERT_EQ(f.recorder.start(f.file()), std::nullopt);
+    for (auto &[slot, frames] : delivered)
+        frames.clear();
+    f.pipeline.setRecorder(&f.recorder);
+    QSignalSpy statsChanged(&f.recorder, &Recorder::statsChanged);
+    ASSERT_TRUE(waitFor([&] { return f.recorder.stats().framesWritten > 60; }, 20'000));
+    ASSERT_TRUE(waitFor([&] { return statsChanged.count() >= 2; }, 5'000));
+    const RecorderStats running = f.recorder.stats();
+    EXPECT_TRUE(running.recording);
+    EXPECT_GT(running.bytesOnDisk, 4096);
+    EXPECT_GT(running.durationS, 0.0);
+    EXPECT_GT(running.estimatesWritten, 0u);
+    f.pipeline.setRecorder(nullptr);
+    ASSERT_TRUE(f.recorder.stop());
+    EXPECT_FALSE(f.recorder.isRecording());
+    f.pipeline.closeAll();
+
+    RecordedFile file(f.file());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_EQ(file.count(QStringLiteral("boards")), settings.scenario.boardCount());
+    EXPECT_EQ(file.count(QStringLiteral("board_info")), settings.scenario.boardCount());
+    EXPECT_EQ(file.count(QStringLiteral("parameters")), settings.scenario.boardCount());
+    for (int slot = 0; slot < f.pipeline.boardCount(); ++slot) {
+        EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards WHERE slot = %1").arg(slot)).toInt(), slot + 1);
+        const std::vector<proto::DecodedFrame> &sent = delivered[slot];
+        std::size_t index = 0;
+        for (QSqlQuery q = file.query(QStringLiteral("SELECT bytes FROM frames WHERE slot = %1 ORDER BY id").arg(slot)); q.next();
+             ++index) {
+            ASSERT_LT(index, sent.size());
+            const std::vector<proto::DecodedFrame> decoded = decodeAll(q.value(0).toByteArray());
+            ASSERT_EQ(decoded.size(), 1u);
+            EXPECT_EQ(decoded[0].message, sent[index].message) << "slot " << slot << " frame " << index;
+            EXPECT_EQ(decoded[0].seq, sent[index].seq);
+        }
+        // Frames delivered after the tap ended are not in the file.
+        EXPECT_LE(index, sent.size());
+        EXPECT_GT(index, 0u);
+    }
+    const qint64 rpp = file.count(QStringLiteral("frames WHERE type = 2"));
+    EXPECT_EQ(file.count(QStringLiteral("estimates")), 2 * rpp);
+    EXPECT_EQ(file.count(QStringLiteral("measurements")), 4 * rpp);
+}
+
+TEST(Recorder, AFullDiskStopsTheRecordingAndKeepsWhatWasCommitted)
+{
+    RecordingFixture f;
+    RecorderOptions options;
+    options.maxPageCount = 48; // 192 KiB: the size of a small full disk
+    options.batchIntervalMs = 20;
+    ASSERT_EQ(f.recorder.start(f.file(), options), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+
+    // Small steps, so batches commit before the file is full.
+    for (int step = 0; step < 400 && failed.isEmpty(); ++step) {
+        board.runFor(1.0);
+        waitFor([&] { return !failed.isEmpty(); }, 25);
+    }
+    ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
+    const QString message = failed.at(0).at(0).toString();
+    EXPECT_TRUE(message.contains(f.file())) << message.toStdString();
+    EXPECT_TRUE(message.contains(QStringLiteral("disk is full"))) << message.toStdString();
+    EXPECT_FALSE(f.recorder.isRecording());
+    EXPECT_FALSE(f.recorder.stats().recording);
+    const quint64 written = f.recorder.stats().framesWritten;
+    EXPECT_GT(written, 0u);
+
+    // The live pipeline goes on; the recorder takes nothing more, reports once.
+    const qsizetype before = samples.count();
+    board.runFor(5.0);
+    EXPECT_GT(samples.count(), before);
+    EXPECT_FALSE(f.recorder.stop());
+    waitFor([] { return false; }, 100);
+    EXPECT_EQ(failed.count(), 1);
+    EXPECT_EQ(f.recorder.stats().framesWritten, written);
+
+    RecordedFile file(f.file());
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_EQ(file.count(QStringLiteral("frames")), static_cast<qint64>(written));
+    EXPECT_FALSE(file.hasMeta(session::kMetaClosedUtc));
+    EXPECT_EQ(file.meta(session::kMetaSchemaVersion), QString::number(session::kSchemaVersion));
+}
+
+TEST(Recorder, ARemovedFileStopsTheRecording)
+{
+    RecordingFixture f;
+    RecorderOptions options;
+    options.batchIntervalMs = 20;
+    ASSERT_EQ(f.recorder.start(f.file(), options), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    board.runFor(2.0);
+    ASSERT_TRUE(waitFor([&] { return f.recorder.stats().framesWritten > 0; }, 5'000));
+
+    ASSERT_TRUE(QFile::remove(f.file()));
+    board.runFor(2.0);
+    ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("removed"))) << failed.at(0).at(0).toString().toStdString();
+    EXPECT_FALSE(f.recorder.isRecording());
+}
+
+TEST(Recorder, RefusesAnExistingFileUnlessToldToOverwrite)
+{
+    RecordingFixture f;
+    {
+        QFile existing(f.file());
+        ASSERT_TRUE(existing.open(QIODevice::WriteOnly));
+        existing.write("precious");
+    }
+    const std::optional<QString> refused = f.recorder.start(f.file());
+    ASSERT_TRUE(refused);
+    EXPECT_TRUE(refused->contains(QStringLiteral("exists already"))) << refused->toStdString();
+    EXPECT_FALSE(f.recorder.isRecording());
+    QFile kept(f.file());
+    ASSERT_TRUE(kept.open(QIODevice::ReadOnly));
+    EXPECT_EQ(kept.readAll(), QByteArray("precious"));
+    kept.close();
+
+    RecorderOptions options;
+    options.overwrite = true;
+    ASSERT_EQ(f.recorder.start(f.file(), options), std::nullopt);
+    const std::optional<QString> twice = f.recorder.start(f.file(QStringLiteral("other.db")));
+    ASSERT_TRUE(twice);
+    EXPECT_TRUE(twice->contains(QStringLiteral("already recording"))) << twice->toStdString();
+    ASSERT_TRUE(f.recorder.stop());
+    RecordedFile file(f.file());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_EQ(file.count(QStringLiteral("frames")), 0);
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+}
+
+TEST(Recorder, AMissingFolderIsAClearErrorAndCreatesNothing)
+{
+    RecordingFixture f;
+    const QString path = f.folder.filePath(QStringLiteral("no-such-folder/session.db"));
+    const std::optional<QString> refused = f.recorder.start(path);
+    ASSERT_TRUE(refused);
+    EXPECT_TRUE(refused->contains(QStringLiteral("does not exist"))) << refused->toStdString();
+    EXPECT_TRUE(refused->contains(path)) << refused->toStdString();
+    EXPECT_FALSE(QFileInfo::exists(path));
+    EXPECT_FALSE(f.recorder.stop());
+}
+
+TEST(Recorder, AFolderInTheFilesPlaceIsRefusedAndLeftAlone)
+{
+    RecordingFixture f;
+    // A folder where the file should be.
+    ASSERT_TRUE(QDir(f.folder.path()).mkdir(QStringLiteral("session.db")));
+    const std::optional<QString> refused = f.recorder.start(f.file());
+    ASSERT_TRUE(refused);
+    EXPECT_TRUE(refused->contains(QStringLiteral("is a folder"))) << refused->toStdString();
+    EXPECT_TRUE(QFileInfo(f.file()).isDir());
+}
+
+TEST(SessionFileName, NamesTheBoardsAndTheLocalTimeAndNeverAnExistingFile)
+{
+    QTemporaryDir folder;
+    const QDateTime when(QDate(2026, 3, 7), QTime(14, 5, 9));
+    const QString name = sessionFileName(folder.path(), {3, 1, 2, 3}, when);
+    EXPECT_EQ(QFileInfo(name).fileName(), QStringLiteral("reloki-1-2-3-20260307-140509.db"));
+    EXPECT_EQ(QFileInfo(name).absolutePath(), QFileInfo(folder.path()).absoluteFilePath());
+    EXPECT_EQ(QFileInfo(sessionFileName(folder.path(), {}, when)).fileName(), QStringLiteral("reloki-20260307-140509.db"));
+
+    QFile taken(name);
+    ASSERT_TRUE(taken.open(QIODevice::WriteOnly));
+    taken.close();
+    EXPECT_EQ(QFileInfo(sessionFileName(folder.path(), {1, 2, 3}, when)).fileName(),
+              QStringLiteral("reloki-1-2-3-20260307-140509-2.db"));
+}
