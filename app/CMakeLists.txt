@@ -3,6 +3,7 @@
 # ---- reloki: the command-line tool --------------------------------------
 add_executable(reloki
   reloki_main.cpp
+  BoardTask.h BoardTask.cpp
   CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
   EstimateCommand.h EstimateCommand.cpp

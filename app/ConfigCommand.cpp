@@ -1,19 +1,16 @@
 #include "ConfigCommand.h"
 
-#include "BoardSession.h"
+#include "BoardTask.h"
 #include "CliCommon.h"
+#include "ConfigChecks.h"
 #include "ConfigFile.h"
 #include "ParameterClient.h"
 #include "ParameterSchema.h"
-#include "SerialLink.h"
 
 #include <QCommandLineParser>
-#include <QCoreApplication>
-#include <QTimer>
 
+#include <algorithm>
 #include <cstdio>
-#include <functional>
-#include <memory>
 #include <set>
 #include <string>
 #include <vector>
@@ -26,42 +23,16 @@ const char kConfigUsage[] =
     "usage: reloki config <subcommand> [options]\n"
     "\n"
     "subcommands:\n"
-    "  get    --port PORT [--output FILE.json]       read every parameter into a config file\n"
-    "  set    --port PORT NAME VALUE [NAME VALUE]...  write values (display units), verified by read-back\n"
-    "  apply  --port PORT FILE.json [--dry-run]       write a file's changed parameters\n"
-    "  diff   FILE_A.json FILE_B.json                 compare two config files\n"
+    "  get    --port PORT [--output FILE.json]                 read every parameter into a config file\n"
+    "  set    --port PORT [--save] NAME VALUE [NAME VALUE]...  write values (display units), verified by read-back\n"
+    "  apply  --port PORT FILE.json [--dry-run|--save]         write a file's changed parameters\n"
+    "  diff   FILE_A.json FILE_B.json                           compare two config files\n"
     "\n"
     "Run 'reloki config <subcommand> --help' for its options.\n";
-
-/// Long enough for a board to answer the handshake after the port opens.
-constexpr int kConnectTimeoutMs = 5000;
 
 QString text(const std::string &s)
 {
     return QString::fromStdString(s);
-}
-
-void printLine(const QString &line)
-{
-    std::printf("%s\n", line.toLocal8Bit().constData());
-}
-
-void printWarning(const QString &command, const QString &message)
-{
-    printError(command, QStringLiteral("warning: ") + message);
-}
-
-QString firmwareText(const proto::BoardInfo &info)
-{
-    return QStringLiteral("%1.%2.%3").arg(info.firmwareVersion[0]).arg(info.firmwareVersion[1]).arg(info.firmwareVersion[2]);
-}
-
-ParameterValues boardValues(const ParameterClient &client)
-{
-    ParameterValues values;
-    for (const auto &[name, value] : client.values())
-        values[name] = value;
-    return values;
 }
 
 /// "(limits 90 deg to 180 deg)" in the display unit; empty for booleans and
@@ -75,135 +46,45 @@ QString displayLimits(const ParameterSpec &spec)
              text(ParameterSchema::formatValue(spec, ParameterValue{spec.maximum})));
 }
 
-/// One value to write, already parsed and validated.
-struct Write {
-    const ParameterSpec *spec = nullptr;
-    ParameterValue value;
-};
-
-/// Connects to a board on a serial port, runs one task on its
-/// ParameterClient once the handshake is done, and exits the event loop
-/// with the task's exit code.
-class BoardTask : public QObject {
-public:
-    BoardTask(const QString &port, QString command)
-        : m_session(std::make_unique<SerialLink>(SerialLinkSettings{port, {}, 921600, 64 * 1024})), m_client(m_session),
-          m_command(std::move(command)), m_port(port)
-    {
-        connect(&m_session, &BoardSession::stateChanged, this, &BoardTask::onState);
-        connect(&m_session, &BoardSession::errorOccurred, this,
-                [this](const QString &message) { printError(m_command, message); });
-        connect(&m_session, &BoardSession::warning, this,
-                [this](const QString &message) { printWarning(m_command, message); });
-        connect(&m_client, &ParameterClient::setFinished, this, &BoardTask::onSetFinished);
-        m_connectTimer.setSingleShot(true);
-        connect(&m_connectTimer, &QTimer::timeout, this, [this] {
-            printError(m_command, QStringLiteral("no board answered on %1 within %2 s").arg(m_port).arg(kConnectTimeoutMs / 1000));
-            finish(ExitDataError);
-        });
-    }
-
-    /// Runs the event loop until finish(); `onConnected` starts the task.
-    int exec(std::function<void()> onConnected)
-    {
-        m_onConnected = std::move(onConnected);
-        QTimer::singleShot(0, this, [this] {
-            m_connectTimer.start(kConnectTimeoutMs);
-            m_session.start();
-        });
-        return QCoreApplication::exec();
-    }
-
-    void finish(int exitCode)
-    {
-        if (m_finished)
-            return;
-        m_finished = true;
-        m_connectTimer.stop();
-        m_session.close();
-        QCoreApplication::exit(exitCode);
-    }
-
-    /// Writes each value in order (each verified by read-back), prints each
-    /// outcome, then calls `done` with the names that failed.
-    void writeAll(std::vector<Write> writes, std::function<void(const std::vector<std::string> &failed)> done)
-    {
-        m_writes = std::move(writes);
-        m_written = 0;
-        m_failed.clear();
-        m_writesDone = std::move(done);
-        if (m_writes.empty()) {
-            m_writesDone(m_failed);
-            return;
-        }
-        for (const Write &write : m_writes)
-            m_client.set(write.spec->name, write.value);
-    }
-
-    BoardSession &session() { return m_session; }
-    ParameterClient &client() { return m_client; }
-    const QString &command() const { return m_command; }
-
-private:
-    void onState(BoardState state)
-    {
-        if (state == BoardState::Connected && !m_started) {
-            m_started = true;
-            m_connectTimer.stop();
-            m_onConnected();
-        } else if (state == BoardState::Incompatible) {
-            finish(ExitDataError);
-        }
-    }
-
-    void onSetFinished(const QString &name, bool ok, const QString &reason)
-    {
-        if (m_written >= m_writes.size())
-            return;
-        const Write &write = m_writes[m_written++];
-        QString line = QStringLiteral("%1 = %2: ").arg(name, text(ParameterSchema::formatValue(*write.spec, write.value)));
-        if (ok) {
-            line += QStringLiteral("verified");
-            if (write.spec->rebootRequired)
-                line += QStringLiteral(" (takes effect after a reboot)");
-        } else {
-            line += QStringLiteral("FAILED: ") + reason;
-            m_failed.push_back(write.spec->name);
-        }
-        printLine(line);
-        std::fflush(stdout);
-        if (m_written == m_writes.size())
-            m_writesDone(m_failed);
-    }
-
-    BoardSession m_session;
-    ParameterClient m_client;
-    QString m_command;
-    QString m_port;
-    QTimer m_connectTimer;
-    std::function<void()> m_onConnected;
-    bool m_started = false;
-    bool m_finished = false;
-    std::vector<Write> m_writes;
-    std::size_t m_written = 0;
-    std::vector<std::string> m_failed;
-    std::function<void(const std::vector<std::string> &)> m_writesDone;
-};
-
-std::optional<QString> requiredPort(const QCommandLineParser &parser, const QCommandLineOption &portOption,
-                                    const QString &command)
+QCommandLineOption saveOption()
 {
-    if (!parser.isSet(portOption) || parser.value(portOption).isEmpty()) {
-        printError(command, QStringLiteral("--port PORT is required"));
-        return std::nullopt;
-    }
-    return parser.value(portOption);
+    return QCommandLineOption(QStringLiteral("save"),
+                              QStringLiteral("After every value is verified, save the parameters to the board's flash."));
 }
 
-QCommandLineOption portOption()
+/// The cross-field checks (model/ConfigChecks) on the board's values with
+/// the request merged in, before anything is written. An error that
+/// involves a requested parameter refuses the whole request (printed,
+/// false); a warning that involves one is printed and the request goes on.
+/// A problem the board already has and the request does not touch is only
+/// a warning: refusing would keep the user from fixing anything else.
+bool checkRequest(const ParameterValues &board, const std::vector<ParameterWrite> &writes, const QString &command)
 {
-    return QCommandLineOption(QStringLiteral("port"), QStringLiteral("Serial port or path of the board."),
-                              QStringLiteral("PORT"));
+    ParameterValues merged = board;
+    for (const ParameterWrite &write : writes)
+        merged[write.spec->name] = write.value;
+    const ConfigCheckResult result = checkConfig(merged);
+    const auto touched = [&writes](const ConfigIssue &issue) {
+        return std::any_of(writes.begin(), writes.end(),
+                           [&issue](const ParameterWrite &write) { return issue.involves(write.spec->name); });
+    };
+    bool refused = false;
+    for (const ConfigIssue &issue : result.errors) {
+        if (touched(issue)) {
+            printError(command, text(issue.message));
+            refused = true;
+        } else {
+            printWarning(command, QStringLiteral("the board's configuration already has a problem this request does "
+                                                 "not touch: ") + text(issue.message));
+        }
+    }
+    for (const ConfigIssue &issue : result.warnings) {
+        if (touched(issue))
+            printWarning(command, text(issue.message));
+    }
+    if (refused)
+        printError(command, QStringLiteral("nothing was written"));
+    return !refused;
 }
 
 /// Loads a config file, printing its warnings; nullopt (reported) when bad.
@@ -338,9 +219,11 @@ int runSet(const QStringList &arguments)
     QCommandLineParser parser;
     parser.setApplicationDescription(
         QStringLiteral("Write parameters, given in display units (deg, mm, ns, cm), each verified by read-back. "
-                       "Every value is checked against the schema first: nothing is written unless all are valid."));
+                       "Every value is checked against the schema, then the board's configuration with the values "
+                       "merged in is checked as a whole: nothing is written unless all pass."));
     const QCommandLineOption port = portOption();
-    parser.addOption(port);
+    const QCommandLineOption save = saveOption();
+    parser.addOptions({port, save});
     parser.addPositionalArgument(QStringLiteral("NAME VALUE"), QStringLiteral("Parameter and value; repeat for more."),
                                  QStringLiteral("NAME VALUE [NAME VALUE]..."));
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
@@ -357,7 +240,7 @@ int runSet(const QStringList &arguments)
     // Everything is checked before anything is written: a half-applied
     // request is worse than a refused one.
     const ParameterSchema &schema = ParameterSchema::board();
-    std::vector<Write> writes;
+    std::vector<ParameterWrite> writes;
     std::set<std::string> seen;
     QStringList problems;
     for (qsizetype i = 0; i < pairs.size(); i += 2) {
@@ -393,7 +276,7 @@ int runSet(const QStringList &arguments)
             problems.append(message);
             continue;
         }
-        writes.push_back(Write{spec, *value});
+        writes.push_back(ParameterWrite{spec, *value});
     }
     if (!problems.isEmpty()) {
         for (const QString &problem : problems)
@@ -402,14 +285,26 @@ int runSet(const QStringList &arguments)
         return ExitUsageError;
     }
 
+    const bool saveAfter = parser.isSet(save);
+
     BoardTask task(*portName, command);
-    return task.exec([&task, &writes] {
+    QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
+        if (!ok) {
+            printError(command, error);
+            task.finish(ExitDataError);
+            return;
+        }
+        if (!checkRequest(boardValues(task.client()), writes, command)) {
+            task.finish(ExitUsageError);
+            return;
+        }
         const std::size_t total = writes.size();
-        task.writeAll(writes, [&task, total](const std::vector<std::string> &failed) {
+        task.writeAll(writes, [&task, total, saveAfter](const std::vector<std::string> &failed) {
             printLine(QStringLiteral("verified %1 of %2").arg(total - failed.size()).arg(total));
-            task.finish(failed.empty() ? ExitOk : ExitDataError);
+            task.finishAfterWrites(failed, saveAfter);
         });
     });
+    return task.exec([&task] { task.client().readAll(); });
 }
 
 // ---- apply ---------------------------------------------------------------
@@ -423,7 +318,8 @@ int runApply(const QStringList &arguments)
                        "parameters, each verified by read-back."));
     const QCommandLineOption port = portOption();
     const QCommandLineOption dryRunOption(QStringLiteral("dry-run"), QStringLiteral("Print the differences; write nothing."));
-    parser.addOptions({port, dryRunOption});
+    const QCommandLineOption save = saveOption();
+    parser.addOptions({port, dryRunOption, save});
     parser.addPositionalArgument(QStringLiteral("FILE.json"), QStringLiteral("The config file to apply."));
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
@@ -439,6 +335,11 @@ int runApply(const QStringList &arguments)
     if (!file)
         return ExitUsageError;
     const bool dryRun = parser.isSet(dryRunOption);
+    const bool saveAfter = parser.isSet(save);
+    if (dryRun && saveAfter) {
+        printError(command, QStringLiteral("--dry-run writes nothing, so it cannot --save"));
+        return ExitUsageError;
+    }
 
     BoardTask task(*portName, command);
     QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
@@ -462,10 +363,14 @@ int runApply(const QStringList &arguments)
 
         const ConfigDiff diff = diffConfig(values, *file);
         printDiff(diff, true);
-        std::vector<Write> writes;
+        std::vector<ParameterWrite> writes;
         for (const ConfigDiffEntry &entry : diff.entries) {
             if (entry.state == ConfigDiffState::Changed && entry.target)
-                writes.push_back(Write{ParameterSchema::board().find(entry.name), *entry.target});
+                writes.push_back(ParameterWrite{ParameterSchema::board().find(entry.name), *entry.target});
+        }
+        if (!checkRequest(values, writes, command)) {
+            task.finish(ExitUsageError);
+            return;
         }
         if (dryRun) {
             printLine(QStringLiteral("dry run: nothing written (%1 would be)").arg(writes.size()));
@@ -473,12 +378,14 @@ int runApply(const QStringList &arguments)
             return;
         }
         if (writes.empty()) {
+            // Saving still makes sense: the live values may match the file
+            // while the flash does not.
             printLine(QStringLiteral("nothing to write"));
-            task.finish(ExitOk);
+            task.finishAfterWrites({}, saveAfter);
             return;
         }
         const std::size_t total = writes.size();
-        task.writeAll(std::move(writes), [&task, total](const std::vector<std::string> &failed) {
+        task.writeAll(std::move(writes), [&task, total, saveAfter](const std::vector<std::string> &failed) {
             QString summary = QStringLiteral("applied %1 of %2").arg(total - failed.size()).arg(total);
             if (!failed.empty()) {
                 QStringList names;
@@ -487,7 +394,7 @@ int runApply(const QStringList &arguments)
                 summary += QStringLiteral("; not applied: ") + names.join(QStringLiteral(", "));
             }
             printLine(summary);
-            task.finish(failed.empty() ? ExitOk : ExitDataError);
+            task.finishAfterWrites(failed, saveAfter);
         });
     });
     return task.exec([&task] { task.client().readAll(); });

@@ -1,16 +1,21 @@
 // `reloki config get|set|apply|diff` against `reloki sim --pty`, through
 // the real serial path, as a user runs them.
 #include "ConfigFile.h"
+#include "RelokiRun.h"
 #include "SimProcess.h"
 
 #include <QCoreApplication>
 #include <QFile>
-#include <QProcess>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
 
 using namespace reloki;
+using reloki::test::CliRun;
+using reloki::test::describe;
+using reloki::test::getConfig;
+using reloki::test::realValue;
+using reloki::test::runReloki;
 using reloki::test::SimProcess;
 
 namespace {
@@ -20,50 +25,9 @@ char arg0[] = "test_config_cli";
 char *argv[] = {arg0, nullptr};
 QCoreApplication app(argc, argv);
 
-struct CliRun {
-    int exitCode = -1;
-    QString out;
-    QString err;
-};
-
-CliRun runReloki(const QStringList &arguments)
-{
-    QProcess process;
-    process.start(QStringLiteral(RELOKI_CLI), arguments);
-    EXPECT_TRUE(process.waitForFinished(30000)) << arguments.join(QLatin1Char(' ')).toStdString();
-    CliRun run;
-    run.exitCode = process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1;
-    run.out = QString::fromUtf8(process.readAllStandardOutput());
-    run.err = QString::fromUtf8(process.readAllStandardError());
-    return run;
-}
-
-std::string describe(const CliRun &run)
-{
-    return "exit " + std::to_string(run.exitCode) + "\nstdout:\n" + run.out.toStdString() + "stderr:\n" + run.err.toStdString();
-}
-
 SimProcess startSim(int seed)
 {
     return SimProcess({QStringLiteral("--seed"), QString::number(seed), QStringLiteral("--duration"), QStringLiteral("120")});
-}
-
-/// `config get` to stdout, parsed; fails the test when it does not load.
-ConfigFile getConfig(const QString &port)
-{
-    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("get"), QStringLiteral("--port"), port});
-    EXPECT_EQ(run.exitCode, 0) << describe(run);
-    Result<ConfigFile> file = parseConfigJson(run.out.toStdString());
-    EXPECT_TRUE(file) << (file ? std::string() : file.error()) << "\n" << run.out.toStdString();
-    return file ? std::move(file).value() : ConfigFile{};
-}
-
-double realValue(const ConfigFile &file, const std::string &name)
-{
-    const auto found = file.parameters.find(name);
-    if (found == file.parameters.end() || !std::holds_alternative<double>(found->second))
-        return -999.0;
-    return std::get<double>(found->second);
 }
 
 } // namespace
@@ -127,6 +91,17 @@ TEST(ConfigCli, AnInvalidSetExitsTwoNamesTheProblemAndWritesNothing)
              Case{{QStringLiteral("twr.range_offset_m"), QStringLiteral("500")},
                   {QStringLiteral("twr.range_offset_m"), QStringLiteral("-200 cm to 200 cm"), QStringLiteral("500 cm")}},
              Case{{QStringLiteral("board.schema_version"), QStringLiteral("1")}, {QStringLiteral("read-only")}},
+             Case{{threshold, QStringLiteral("60")}, {threshold, QStringLiteral("90..180 deg"), QStringLiteral("60")}},
+             // Cross-field: valid values one by one, a custom array in one plane together.
+             Case{{QStringLiteral("array.kind"), QStringLiteral("custom"), QStringLiteral("array.a1_z_mm"), QStringLiteral("0"),
+                   QStringLiteral("array.a2_z_mm"), QStringLiteral("0"), QStringLiteral("array.a3_z_mm"), QStringLiteral("0"),
+                   QStringLiteral("array.a4_z_mm"), QStringLiteral("0")},
+                  {QStringLiteral("array.a1_x_mm .. array.a4_z_mm"), QStringLiteral("do not span 3D"), QStringLiteral("one plane")}},
+             Case{{QStringLiteral("array.kind"), QStringLiteral("custom"), QStringLiteral("array.a1_x_mm"), QStringLiteral("10"),
+                   QStringLiteral("array.a1_y_mm"), QStringLiteral("0"), QStringLiteral("array.a1_z_mm"), QStringLiteral("0"),
+                   QStringLiteral("array.a2_x_mm"), QStringLiteral("10"), QStringLiteral("array.a2_y_mm"), QStringLiteral("0"),
+                   QStringLiteral("array.a2_z_mm"), QStringLiteral("0")},
+                  {QStringLiteral("antennas A1 and A2 coincide at (10.00, 0.00, 0.00) mm")}},
              // A valid value beside an invalid one is not written either.
              Case{{threshold, QStringLiteral("120"), QStringLiteral("rpp.packet_size_bytes"), QStringLiteral("121")},
                   {QStringLiteral("rpp.packet_size_bytes"), QStringLiteral("16..120 bytes"), QStringLiteral("121")}},
@@ -228,4 +203,78 @@ TEST(ConfigCli, ApplyDryRunWritesNothingAndApplyWritesAndReports)
     const CliRun again = runReloki(apply);
     EXPECT_EQ(again.exitCode, 0) << describe(again);
     EXPECT_TRUE(again.out.contains(QStringLiteral("nothing to write"))) << describe(again);
+}
+
+TEST(ConfigCli, AnAmbiguousArrayIsWrittenWithAWarningNamingThePairs)
+{
+    SimProcess sim = startSim(15);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
+                                  QStringLiteral("array.kind"), QStringLiteral("orthogonal")});
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.err.contains(QStringLiteral("warning: pairs (2,1) (31.03 mm), (3,2) (31.03 mm) and (1,3) (31.03 mm) "
+                                                "are longer than lambda/2 = 23.10 mm on channel 5")))
+        << describe(run);
+    EXPECT_FALSE(run.err.contains(QStringLiteral("(4,1)"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("array.kind = orthogonal: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("verified 1 of 1"))) << describe(run);
+    EXPECT_FALSE(run.out.contains(QStringLiteral("saved to flash"))) << describe(run);
+}
+
+TEST(ConfigCli, SaveStoresTheVerifiedValuesInFlash)
+{
+    SimProcess sim = startSim(16);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    const CliRun set = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
+                                  QStringLiteral("--save"), QStringLiteral("pdoa.threshold_deg"), QStringLiteral("150")});
+    ASSERT_EQ(set.exitCode, 0) << describe(set);
+    EXPECT_TRUE(set.out.contains(QStringLiteral("pdoa.threshold_deg = 150 deg: verified\nverified 1 of 1\nsaved to flash")))
+        << describe(set);
+
+    // apply saves after its writes too.
+    QTemporaryDir dir;
+    ConfigFile wanted = getConfig(sim.path());
+    wanted.parameters["rpp.timeout_ms"] = std::int32_t{80};
+    const QString path = dir.filePath(QStringLiteral("wanted.json"));
+    ASSERT_FALSE(saveConfigFile(wanted, path.toStdString()));
+    const QStringList apply{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(), path};
+    const CliRun applied = runReloki(apply + QStringList{QStringLiteral("--save")});
+    ASSERT_EQ(applied.exitCode, 0) << describe(applied);
+    EXPECT_TRUE(applied.out.contains(QStringLiteral("applied 1 of 1\nsaved to flash"))) << describe(applied);
+    // Nothing left to write: the save still happens, as asked.
+    const CliRun again = runReloki(apply + QStringList{QStringLiteral("--save")});
+    ASSERT_EQ(again.exitCode, 0) << describe(again);
+    EXPECT_TRUE(again.out.contains(QStringLiteral("nothing to write\nsaved to flash"))) << describe(again);
+
+    const CliRun both = runReloki(apply + QStringList{QStringLiteral("--save"), QStringLiteral("--dry-run")});
+    EXPECT_EQ(both.exitCode, 2) << describe(both);
+    EXPECT_TRUE(both.err.contains(QStringLiteral("--dry-run"))) << describe(both);
+}
+
+TEST(ConfigCli, ApplyRefusesAFileWhoseGeometryDoesNotSpan3DAndWritesNothing)
+{
+    SimProcess sim = startSim(17);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    QTemporaryDir dir;
+    ConfigFile flat = getConfig(sim.path());
+    flat.parameters["array.kind"] = std::int32_t{2}; // custom
+    for (std::size_t antenna = 0; antenna < 4; ++antenna)
+        flat.parameters[antennaPositionParameterName(antenna, 2)] = 0.0;
+    flat.parameters["pdoa.threshold_deg"] = 140.0;
+    const QString path = dir.filePath(QStringLiteral("flat.json"));
+    ASSERT_FALSE(saveConfigFile(flat, path.toStdString()));
+    for (const QStringList &extra : {QStringList{}, QStringList{QStringLiteral("--dry-run")}}) {
+        const CliRun run = runReloki(QStringList{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"),
+                                                 sim.path(), path} +
+                                     extra);
+        EXPECT_EQ(run.exitCode, 2) << describe(run);
+        EXPECT_TRUE(run.out.contains(QStringLiteral("changed    array.kind: rta -> custom"))) << describe(run);
+        EXPECT_TRUE(run.err.contains(QStringLiteral("do not span 3D"))) << describe(run);
+        EXPECT_TRUE(run.err.contains(QStringLiteral("nothing was written"))) << describe(run);
+        EXPECT_FALSE(run.out.contains(QStringLiteral("verified"))) << describe(run);
+    }
+    const ConfigFile after = getConfig(sim.path());
+    EXPECT_EQ(std::get<std::int32_t>(after.parameters.at("array.kind")), 0);
+    EXPECT_EQ(realValue(after, "pdoa.threshold_deg"), 165.0);
+    EXPECT_NE(realValue(after, "array.a4_z_mm"), 0.0);
 }

@@ -1,0 +1,88 @@
+#pragma once
+
+#include "BoardSession.h"
+#include "EstimationSettings.h"
+#include "ParameterClient.h"
+#include "ParameterSchema.h"
+
+#include <QCommandLineOption>
+#include <QCommandLineParser>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace reloki::cli {
+
+/// One value to write, already parsed and validated.
+struct ParameterWrite {
+    const ParameterSpec *spec = nullptr;
+    ParameterValue value;
+};
+
+/// Connects to a board on a serial port, runs one task on its
+/// ParameterClient once the handshake is done, and exits the event loop
+/// with the task's exit code. What the board-facing commands (config,
+/// calibrate) share.
+class BoardTask : public QObject {
+public:
+    BoardTask(const QString &port, QString command);
+
+    /// Runs the event loop until finish(); `onConnected` starts the task.
+    int exec(std::function<void()> onConnected);
+    void finish(int exitCode);
+
+    /// Writes each value in order (each verified by read-back), prints each
+    /// outcome ("NAME = VALUE: verified"), then calls `done` with the names
+    /// that failed.
+    void writeAll(std::vector<ParameterWrite> writes, std::function<void(const std::vector<std::string> &failed)> done);
+    /// Sends param_save and waits for its ack; prints "saved to flash" or
+    /// why not, then calls `done` with whether it was saved.
+    void saveToFlash(std::function<void(bool saved)> done);
+    /// The end of a write: with every value verified and `save` asked,
+    /// saves to flash; finishes with 0 when all went well, else 1. A save
+    /// is skipped (and said so) when a value failed.
+    void finishAfterWrites(const std::vector<std::string> &failed, bool save);
+
+    BoardSession &session() { return m_session; }
+    ParameterClient &client() { return m_client; }
+    const QString &command() const { return m_command; }
+
+private:
+    void onState(BoardState state);
+    void onSetFinished(const QString &name, bool ok, const QString &reason);
+
+    BoardSession m_session;
+    ParameterClient m_client;
+    QString m_command;
+    QString m_port;
+    QTimer m_connectTimer;
+    std::function<void()> m_onConnected;
+    bool m_started = false;
+    bool m_finished = false;
+    std::vector<ParameterWrite> m_writes;
+    std::size_t m_written = 0;
+    std::vector<std::string> m_failed;
+    std::function<void(const std::vector<std::string> &)> m_writesDone;
+};
+
+/// Prints one line on stdout.
+void printLine(const QString &line);
+/// "reloki <command>: warning: <message>" on stderr.
+void printWarning(const QString &command, const QString &message);
+/// "1.2.0".
+QString firmwareText(const proto::BoardInfo &info);
+/// What the client last read from the board, by name.
+ParameterValues boardValues(const ParameterClient &client);
+
+/// --port PORT.
+QCommandLineOption portOption();
+/// The --port value; nullopt (reported) when it is missing.
+std::optional<QString> requiredPort(const QCommandLineParser &parser, const QCommandLineOption &portOption,
+                                    const QString &command);
+
+} // namespace reloki::cli
