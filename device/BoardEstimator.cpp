@@ -44,6 +44,18 @@ bool BoardEstimator::setParameter(const std::string &name, const ParameterValue 
     return true;
 }
 
+bool BoardEstimator::setParameterOverrides(const ParameterValues &overrides)
+{
+    const ParameterValues before = m_overrides;
+    m_overrides = overrides;
+    rebuild();
+    if (!m_lastError.empty()) {
+        m_overrides = before; // rebuild() kept the previous settings
+        return false;
+    }
+    return true;
+}
+
 void BoardEstimator::overrideSettings(const EstimationSettings &settings)
 {
     m_settings = settings;
@@ -55,12 +67,24 @@ void BoardEstimator::rebuild()
     ParameterValues values = m_parameters;
     if (m_info) // board_info is what the board is running now
         values["radio.channel"] = std::int32_t{m_info->channel == 9 ? 1 : 0};
+    // With overrides, the board's array still rules unless they change the
+    // array its parameters describe.
+    bool arrayOverridden = false;
+    if (!m_overrides.empty()) {
+        const Result<EstimationSettings> board = estimationSettingsFromParameters(values);
+        for (const auto &[name, value] : m_overrides)
+            values[name] = value;
+        const Result<EstimationSettings> overridden = estimationSettingsFromParameters(values);
+        arrayOverridden = !board || !overridden ||
+                          board->geometry.positions() != overridden->geometry.positions() ||
+                          board->geometry.carrier().frequencyHz != overridden->geometry.carrier().frequencyHz;
+    }
     Result<EstimationSettings> settings = estimationSettingsFromParameters(values);
     if (!settings) {
         m_lastError = settings.error();
         return;
     }
-    if (m_info) {
+    if (m_info && !arrayOverridden) {
         // The array the board reports is the one it uses, whatever the
         // parameters would derive.
         ArrayGeometry::Positions positions;

@@ -23,6 +23,12 @@ public:
     bool setParameter(const std::string &name, const ParameterValue &value);
     /// Replaces the board-derived settings (what-if and re-estimation).
     void overrideSettings(const EstimationSettings &settings);
+    /// Re-estimation with another config: values that win over the board's
+    /// own parameters, now and after every board_info and parameter echo.
+    /// The array the board reports stays in use unless the overrides make
+    /// the parameters describe another array. Returns false (and keeps the
+    /// previous overrides) when the result is not a usable geometry.
+    bool setParameterOverrides(const ParameterValues &overrides);
 
     NeighbourSample estimate(const proto::RppReport &report, qint64 hostTimeUs, std::uint64_t deviceTimeUs) const;
 
@@ -35,6 +41,7 @@ private:
     void rebuild();
 
     ParameterValues m_parameters;
+    ParameterValues m_overrides;
     std::optional<proto::BoardInfo> m_info;
     EstimationSettings m_settings;
     BearingEstimator m_estimator;

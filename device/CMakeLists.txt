@@ -15,10 +15,13 @@ add_library(reloki_device STATIC
   Pipeline.h Pipeline.cpp
   Recorder.h Recorder.cpp
   RecorderWorker.h RecorderWorker.cpp
+  ReplayLink.h ReplayLink.cpp
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialWorker.h SerialWorker.cpp
   SessionFileName.h SessionFileName.cpp
+  SessionReader.h SessionReader.cpp
+  SessionReaderCsv.h SessionReaderCsv.cpp
   SessionSchema.h
   StationState.h StationState.cpp
 )

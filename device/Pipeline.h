@@ -38,6 +38,13 @@ public:
     int boardCount() const { return static_cast<int>(m_boards.size()); }
     BoardSession &session(int slot) { return *m_boards.at(static_cast<std::size_t>(slot))->session; }
     const BoardEstimator &estimator(int slot) const { return m_boards.at(static_cast<std::size_t>(slot))->estimator; }
+    /// Re-estimation: values that win over the board's own parameters in the
+    /// station's recomputation for `slot` (BoardEstimator::setParameterOverrides;
+    /// on false, estimator(slot).lastError() says why).
+    bool setParameterOverrides(int slot, const ParameterValues &overrides)
+    {
+        return m_boards.at(static_cast<std::size_t>(slot))->estimator.setParameterOverrides(overrides);
+    }
 
 signals:
     /// Emitted for every new sample (the recorder and tests listen; views

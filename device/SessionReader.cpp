@@ -1,0 +1,581 @@
+#include "SessionReader.h"
+
+#include "Angles.h"
+#include "Direction.h"
+#include "Messages.h"
+#include "SessionSchema.h"
+
+#include <QFile>
+#include <QFileInfo>
+#include <QSqlError>
+#include <QStringList>
+#include <QVariant>
+
+#include <atomic>
+#include <tuple>
+#include <set>
+
+namespace reloki {
+
+namespace {
+
+constexpr qint64 kSqliteHeaderBytes = 100;
+constexpr char kSqliteMagic[] = "SQLite format 3"; // then a NUL: 16 bytes
+
+std::optional<double> optionalReal(const QVariant &value)
+{
+    if (value.isNull())
+        return std::nullopt;
+    return value.toDouble();
+}
+
+std::optional<int> optionalInt(const QVariant &value)
+{
+    if (value.isNull())
+        return std::nullopt;
+    return value.toInt();
+}
+
+std::string text(const QVariant &value)
+{
+    return value.toString().toStdString();
+}
+
+std::uint32_t bigEndian32(const QByteArray &bytes, qsizetype at)
+{
+    return static_cast<std::uint32_t>(static_cast<std::uint8_t>(bytes[at])) << 24 |
+           static_cast<std::uint32_t>(static_cast<std::uint8_t>(bytes[at + 1])) << 16 |
+           static_cast<std::uint32_t>(static_cast<std::uint8_t>(bytes[at + 2])) << 8 |
+           static_cast<std::uint32_t>(static_cast<std::uint8_t>(bytes[at + 3]));
+}
+
+struct ExpectedTable {
+    QString name;
+    QStringList columns;
+};
+
+// The tables and columns of schema 1, read from an in-memory database built
+// from the very statements the recorder runs, so there is one definition.
+const std::vector<ExpectedTable> &expectedTables()
+{
+    static const std::vector<ExpectedTable> tables = [] {
+        std::vector<ExpectedTable> result;
+        const QString connection = QStringLiteral("reloki.session-schema");
+        {
+            QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+            db.setDatabaseName(QStringLiteral(":memory:"));
+            if (db.open()) {
+                QSqlQuery query(db);
+                for (const char *statement : session::kCreateStatements)
+                    query.exec(QString::fromLatin1(statement));
+                query.exec(QStringLiteral("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY rowid"));
+                while (query.next())
+                    result.push_back({query.value(0).toString(), {}});
+                for (ExpectedTable &table : result) {
+                    query.exec(QStringLiteral("PRAGMA table_info(%1)").arg(table.name));
+                    while (query.next())
+                        table.columns.append(query.value(1).toString());
+                }
+            }
+            db.close();
+        }
+        QSqlDatabase::removeDatabase(connection);
+        return result;
+    }();
+    return tables;
+}
+
+std::string typeName(int type)
+{
+    const auto code = static_cast<std::uint8_t>(type);
+    if (type >= 0 && type <= 0xff && proto::isKnownMessageType(code))
+        return std::string(proto::messageTypeName(code));
+    return QStringLiteral("0x%1").arg(type, 2, 16, QLatin1Char('0')).toStdString();
+}
+
+// The board's own status in the station estimator's words where they meet.
+std::string boardStatusName(proto::BoardBearingStatus status)
+{
+    static constexpr std::array<const char *, 4> kNames{"ok", "too_few_rows", "rank_deficient", "no_measurement"};
+    const auto index = static_cast<std::size_t>(status);
+    return index < kNames.size() ? kNames[index] : kNames.back();
+}
+
+const QString kFrameColumns = QStringLiteral("id, host_us, device_us, slot, type, seq, bytes");
+
+SessionFrame frameOf(const QSqlQuery &query)
+{
+    return {query.value(0).toLongLong(),
+            query.value(1).toLongLong(),
+            query.value(2).toLongLong(),
+            query.value(3).toInt(),
+            static_cast<std::uint8_t>(query.value(4).toInt()),
+            static_cast<std::uint16_t>(query.value(5).toInt()),
+            query.value(6).toByteArray()};
+}
+
+SessionEstimate estimateOf(const NeighbourSample &sample, int fallbackBoardId, const char *source)
+{
+    SessionEstimate row;
+    row.source = source;
+    row.hostUs = sample.hostTimeUs;
+    row.deviceUs = static_cast<qint64>(sample.deviceTimeUs);
+    row.slot = sample.slot;
+    row.boardId = sample.boardId != 0 ? sample.boardId : fallbackBoardId;
+    row.neighbourId = sample.neighbourId;
+    if (sample.twrOk)
+        row.rangeM = sample.rangeM;
+    return row;
+}
+
+void setBearing(SessionEstimate &row, bool twrOk, double azimuthRad, double elevationRad,
+                const Eigen::Vector3d &position)
+{
+    row.azDeg = radToDeg(azimuthRad);
+    row.elDeg = radToDeg(elevationRad);
+    if (twrOk) {
+        row.xM = position.x();
+        row.yM = position.y();
+        row.zM = position.z();
+    }
+}
+
+} // namespace
+
+SessionEstimate stationEstimateOf(const NeighbourSample &sample, int boardId)
+{
+    SessionEstimate row = estimateOf(sample, boardId, "station");
+    const BearingEstimate &station = sample.station;
+    if (station.hasBearing())
+        setBearing(row, sample.twrOk, station.azEl.azimuth, station.azEl.elevation, sample.position);
+    row.mask = station.mask;
+    row.status = std::string(bearingStatusName(station.status));
+    return row;
+}
+
+SessionEstimate boardEstimateOf(const NeighbourSample &sample, int boardId)
+{
+    SessionEstimate row = estimateOf(sample, boardId, "board");
+    if (sample.boardStatus == proto::BoardBearingStatus::Ok)
+        setBearing(row, sample.twrOk, sample.boardAzimuthRad, sample.boardElevationRad,
+                   sample.rangeM * directionFromAzEl(sample.boardAzimuthRad, sample.boardElevationRad));
+    row.mask = sample.boardMask;
+    row.status = boardStatusName(sample.boardStatus);
+    return row;
+}
+
+SessionReader::SessionReader(QString path, QString connectionName, QSqlDatabase db)
+    : m_path(std::move(path)), m_connectionName(std::move(connectionName)), m_db(std::move(db))
+{
+}
+
+SessionReader::~SessionReader()
+{
+    m_frameQuery.reset();
+    m_slotFrameQuery.reset();
+    m_db.close();
+    m_db = QSqlDatabase();
+    QSqlDatabase::removeDatabase(m_connectionName);
+}
+
+Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
+{
+    const std::string name = path.toStdString();
+    const QFileInfo info(path);
+    if (!info.exists())
+        return Error{name + ": no such file"};
+    if (info.isDir())
+        return Error{name + ": is a folder, not a session recording"};
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return Error{name + ": cannot be read: " + file.errorString().toStdString()};
+    const qint64 size = file.size();
+    if (size == 0)
+        return Error{name + ": the file is empty (0 bytes), not a session recording"};
+    const QByteArray header = file.read(kSqliteHeaderBytes);
+    file.close();
+    if (header.size() < 16 || !header.startsWith(QByteArray(kSqliteMagic, sizeof kSqliteMagic)))
+        return Error{name + ": not a session recording: the file is not an SQLite database"};
+    if (header.size() < kSqliteHeaderBytes)
+        return Error{name + ": truncated: " + std::to_string(size) + " bytes, less than an SQLite header"};
+    // The header's page count is valid when its "version valid for" matches
+    // the change counter. A write-ahead log beside the file may hold pages
+    // a checkpoint had not yet copied, so only judge a file without one.
+    const std::uint32_t pageSizeField = static_cast<std::uint32_t>(static_cast<std::uint8_t>(header[16])) << 8 |
+                                        static_cast<std::uint8_t>(header[17]);
+    const qint64 pageSize = pageSizeField == 1 ? 65536 : pageSizeField;
+    const qint64 pageCount = bigEndian32(header, 28);
+    const bool pageCountValid = bigEndian32(header, 24) == bigEndian32(header, 92);
+    const QFileInfo wal(path + QStringLiteral("-wal"));
+    if (pageCountValid && pageSize >= 512 && (!wal.exists() || wal.size() == 0) && pageCount * pageSize > size)
+        return Error{name + ": truncated: the database has " + std::to_string(pageCount) + " pages of " +
+                     std::to_string(pageSize) + " bytes (" + std::to_string(pageCount * pageSize) +
+                     " bytes) but the file holds " + std::to_string(size)};
+
+    static std::atomic<int> connections{0};
+    const QString connectionName = QStringLiteral("reloki.session-reader.%1").arg(connections.fetch_add(1));
+    QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connectionName);
+    db.setDatabaseName(path);
+    db.setConnectOptions(QStringLiteral("QSQLITE_OPEN_READONLY;QSQLITE_BUSY_TIMEOUT=2000"));
+    std::unique_ptr<SessionReader> reader(new SessionReader(path, connectionName, db));
+    db = QSqlDatabase();
+    if (!reader->m_db.open())
+        return Error{name + ": cannot open: " + reader->m_db.lastError().text().toStdString()};
+    if (std::optional<Error> problem = reader->validate())
+        return *problem;
+    return reader;
+}
+
+Error SessionReader::fileError(const std::string &problem) const
+{
+    return Error{m_path.toStdString() + ": " + problem};
+}
+
+Error SessionReader::queryError(const QString &what, const QSqlQuery &query) const
+{
+    const QSqlError error = query.lastError();
+    const QString cause = error.databaseText().isEmpty() ? error.text() : error.databaseText();
+    return fileError("cannot read " + what.toStdString() + ": " + cause.toStdString() +
+                     " (the file is damaged or truncated)");
+}
+
+std::optional<Error> SessionReader::validate()
+{
+    QSqlQuery query(m_db);
+    if (!query.exec(QStringLiteral("SELECT name FROM sqlite_master WHERE type = 'table'"))) {
+        const QSqlError error = query.lastError();
+        return fileError("not a readable SQLite database: " +
+                         (error.databaseText().isEmpty() ? error.text() : error.databaseText()).toStdString());
+    }
+    std::set<QString> present;
+    while (query.next())
+        present.insert(query.value(0).toString());
+    if (query.lastError().isValid())
+        return queryError(QStringLiteral("its table list"), query);
+
+    // The version first: a newer schema may have other tables.
+    if (present.count(QStringLiteral("meta"))) {
+        QSqlQuery version(m_db);
+        version.prepare(QStringLiteral("SELECT value FROM meta WHERE key = ?"));
+        version.addBindValue(QString::fromLatin1(session::kMetaSchemaVersion));
+        // A meta table without key/value columns is a foreign one: the
+        // column check below names what it lacks.
+        if (version.exec() && version.next()) {
+            bool ok = false;
+            const QString value = version.value(0).toString();
+            m_schemaVersion = value.toInt(&ok);
+            if (!ok)
+                return fileError("its schema_version '" + value.toStdString() + "' is not a number");
+            if (m_schemaVersion != session::kSchemaVersion)
+                return fileError("session schema version " + std::to_string(m_schemaVersion) +
+                                 "; this station reads version " + std::to_string(session::kSchemaVersion));
+        }
+    }
+
+    QStringList missingTables;
+    QStringList missingColumns;
+    for (const ExpectedTable &table : expectedTables()) {
+        if (!present.count(table.name)) {
+            missingTables.append(table.name);
+            continue;
+        }
+        if (!query.exec(QStringLiteral("PRAGMA table_info(%1)").arg(table.name)))
+            return queryError(QStringLiteral("the columns of ") + table.name, query);
+        QStringList columns;
+        while (query.next())
+            columns.append(query.value(1).toString());
+        for (const QString &column : table.columns)
+            if (!columns.contains(column))
+                missingColumns.append(table.name + QLatin1Char('.') + column);
+    }
+    if (!missingTables.isEmpty()) {
+        QStringList found(present.begin(), present.end());
+        return fileError("not a ReLoki session recording: it lacks the table" +
+                         std::string(missingTables.size() > 1 ? "s " : " ") +
+                         missingTables.join(QStringLiteral(", ")).toStdString() +
+                         (found.isEmpty() ? std::string(" (it has no tables)")
+                                          : " (it has " + found.join(QStringLiteral(", ")).toStdString() + ")"));
+    }
+    if (!missingColumns.isEmpty())
+        return fileError("not a schema-1 session recording: it lacks the column" +
+                         std::string(missingColumns.size() > 1 ? "s " : " ") +
+                         missingColumns.join(QStringLiteral(", ")).toStdString());
+    if (m_schemaVersion == 0)
+        return fileError("its meta table has no schema_version: not a finished session recording header");
+    return std::nullopt;
+}
+
+std::optional<Error> SessionReader::streamRows(const QString &sql, const QVariantList &values, const QString &what,
+                                               const std::function<bool(const QSqlQuery &)> &row)
+{
+    QSqlQuery query(m_db);
+    query.setForwardOnly(true);
+    if (!query.prepare(sql))
+        return queryError(what, query);
+    for (const QVariant &value : values)
+        query.addBindValue(value);
+    if (!query.exec())
+        return queryError(what, query);
+    while (query.next())
+        if (!row(query))
+            return std::nullopt;
+    if (query.lastError().isValid())
+        return queryError(what, query);
+    return std::nullopt;
+}
+
+Result<std::vector<SessionBoard>> SessionReader::boards()
+{
+    std::vector<SessionBoard> boards;
+    if (std::optional<Error> error = streamRows(
+            QStringLiteral("SELECT slot, board_id, usb_serial, link, first_host_us FROM boards ORDER BY slot"), {},
+            QStringLiteral("boards"), [&](const QSqlQuery &query) {
+                boards.push_back({query.value(0).toInt(), optionalInt(query.value(1)), query.value(2).toString(),
+                                  query.value(3).toString(), query.value(4).toLongLong()});
+                return true;
+            }))
+        return *error;
+    return boards;
+}
+
+Result<std::optional<std::pair<qint64, qint64>>> SessionReader::frameTimeRange()
+{
+    QSqlQuery query(m_db);
+    if (!query.exec(QStringLiteral("SELECT MIN(host_us), MAX(host_us) FROM frames")) || !query.next())
+        return queryError(QStringLiteral("frames"), query);
+    if (query.value(0).isNull())
+        return std::optional<std::pair<qint64, qint64>>{};
+    return std::optional(std::pair(query.value(0).toLongLong(), query.value(1).toLongLong()));
+}
+
+Result<SessionSummary> SessionReader::summary()
+{
+    SessionSummary summary;
+    summary.schemaVersion = m_schemaVersion;
+    if (std::optional<Error> error = streamRows(QStringLiteral("SELECT key, value FROM meta"), {}, QStringLiteral("meta"),
+                                                [&](const QSqlQuery &query) {
+                                                    const QString key = query.value(0).toString();
+                                                    const QString value = query.value(1).toString();
+                                                    if (key == QLatin1String(session::kMetaApplication))
+                                                        summary.application = value;
+                                                    else if (key == QLatin1String(session::kMetaCreatedUtc))
+                                                        summary.createdUtc = value;
+                                                    else if (key == QLatin1String(session::kMetaClosedUtc))
+                                                        summary.closedUtc = value;
+                                                    else if (key == QLatin1String(session::kMetaStopReason))
+                                                        summary.stopReason = value;
+                                                    return true;
+                                                }))
+        return *error;
+
+    Result<std::vector<SessionBoard>> boards = this->boards();
+    if (!boards)
+        return Error{boards.error()};
+    summary.boards = std::move(boards).value();
+
+    // Row counts grouped by a key, or in total (a query of one row).
+    auto count = [&](const QString &table, const QString &key, std::map<std::string, qint64> *byKey,
+                     qint64 &total) -> std::optional<Error> {
+        const QString sql = key.isEmpty() ? QStringLiteral("SELECT '', COUNT(*) FROM %1").arg(table)
+                                          : QStringLiteral("SELECT %2, COUNT(*) FROM %1 GROUP BY %2").arg(table, key);
+        return streamRows(sql, {}, table, [&](const QSqlQuery &query) {
+            const qint64 rows = query.value(1).toLongLong();
+            total += rows;
+            if (byKey)
+                (*byKey)[key == QLatin1String("type") ? typeName(query.value(0).toInt()) : text(query.value(0))] += rows;
+            return true;
+        });
+    };
+    const QString none;
+    for (auto [table, key, byKey, total] :
+         {std::tuple{QStringLiteral("frames"), QStringLiteral("type"), &summary.framesByType, &summary.frames},
+          std::tuple{QStringLiteral("estimates"), QStringLiteral("source"), &summary.estimatesBySource, &summary.estimates},
+          std::tuple{QStringLiteral("markers"), QStringLiteral("kind"), &summary.markersByKind, &summary.markers},
+          std::tuple{QStringLiteral("measurements"), none, static_cast<std::map<std::string, qint64> *>(nullptr), &summary.measurements},
+          std::tuple{QStringLiteral("board_info"), none, static_cast<std::map<std::string, qint64> *>(nullptr), &summary.boardInfoSnapshots},
+          std::tuple{QStringLiteral("parameters"), none, static_cast<std::map<std::string, qint64> *>(nullptr), &summary.parameterSnapshots}})
+        if (std::optional<Error> error = count(table, key, byKey, *total))
+            return *error;
+
+    Result<std::optional<std::pair<qint64, qint64>>> range = frameTimeRange();
+    if (!range)
+        return Error{range.error()};
+    if (*range) {
+        summary.firstHostUs = (*range)->first;
+        summary.lastHostUs = (*range)->second;
+        summary.durationS = static_cast<double>(summary.lastHostUs - summary.firstHostUs) / 1e6;
+    }
+    return summary;
+}
+
+Result<std::vector<SessionFrame>> SessionReader::readFrames(FramePosition after, int maxFrames, std::optional<int> slot)
+{
+    // Prepared once: a replay reads a chunk every few milliseconds.
+    std::optional<QSqlQuery> &query = slot ? m_slotFrameQuery : m_frameQuery;
+    if (!query) {
+        query.emplace(m_db);
+        query->setForwardOnly(true);
+        const QString select = QStringLiteral("SELECT %1 FROM frames WHERE (host_us, id) > (?, ?)%2 ORDER BY host_us, id LIMIT ?")
+                                   .arg(kFrameColumns, slot ? QStringLiteral(" AND slot = ?") : QString());
+        if (!query->prepare(select)) {
+            const Error error = queryError(QStringLiteral("frames"), *query);
+            query.reset();
+            return error;
+        }
+    }
+    int column = 0;
+    query->bindValue(column++, after.hostUs);
+    query->bindValue(column++, after.id);
+    if (slot)
+        query->bindValue(column++, *slot);
+    query->bindValue(column, maxFrames);
+    if (!query->exec())
+        return queryError(QStringLiteral("frames"), *query);
+    std::vector<SessionFrame> frames;
+    frames.reserve(static_cast<std::size_t>(std::max(0, maxFrames)));
+    while (query->next())
+        frames.push_back(frameOf(*query));
+    const bool failed = query->lastError().isValid();
+    const Error error = failed ? queryError(QStringLiteral("frames"), *query) : Error{};
+    query->finish();
+    if (failed)
+        return error;
+    return frames;
+}
+
+Result<std::vector<SessionFrame>> SessionReader::framesOfTypes(const std::vector<std::uint8_t> &types)
+{
+    QStringList codes;
+    for (const std::uint8_t type : types)
+        codes.append(QString::number(type));
+    std::vector<SessionFrame> frames;
+    if (std::optional<Error> error = streamRows(
+            QStringLiteral("SELECT %1 FROM frames WHERE type IN (%2) ORDER BY host_us, id")
+                .arg(kFrameColumns, codes.join(QLatin1Char(','))),
+            {}, QStringLiteral("frames"), [&](const QSqlQuery &query) {
+                frames.push_back(frameOf(query));
+                return true;
+            }))
+        return *error;
+    return frames;
+}
+
+std::optional<Error> SessionReader::forEachEstimate(const std::function<bool(const SessionEstimate &)> &visit,
+                                                    std::optional<std::string> source)
+{
+    // Driven by the frames' time index: rows come in the order a replay
+    // delivers their frames, with no sort of the whole table.
+    const QString sql = QStringLiteral("SELECT e.frame_id, e.source, e.host_us, e.device_us, e.slot, e.board_id,"
+                                       " e.neighbour_id, e.range_m, e.x_m, e.y_m, e.z_m, e.az_deg, e.el_deg, e.mask, e.status"
+                                       " FROM frames f JOIN estimates e ON e.frame_id = f.id%1"
+                                       " ORDER BY f.host_us, f.id, e.source")
+                            .arg(source ? QStringLiteral(" AND e.source = ?") : QString());
+    QVariantList values;
+    if (source)
+        values.append(QString::fromStdString(*source));
+    SessionEstimate row;
+    return streamRows(sql, values, QStringLiteral("estimates"), [&](const QSqlQuery &query) {
+        row.frameId = query.value(0).toLongLong();
+        row.source = text(query.value(1));
+        row.hostUs = query.value(2).toLongLong();
+        row.deviceUs = query.value(3).toLongLong();
+        row.slot = query.value(4).toInt();
+        row.boardId = query.value(5).toInt();
+        row.neighbourId = query.value(6).toInt();
+        row.rangeM = optionalReal(query.value(7));
+        row.xM = optionalReal(query.value(8));
+        row.yM = optionalReal(query.value(9));
+        row.zM = optionalReal(query.value(10));
+        row.azDeg = optionalReal(query.value(11));
+        row.elDeg = optionalReal(query.value(12));
+        row.mask = query.value(13).toInt();
+        row.status = text(query.value(14));
+        return visit(row);
+    });
+}
+
+std::optional<Error> SessionReader::forEachMeasurement(const std::function<bool(const SessionMeasurement &)> &visit)
+{
+    // Rows come antenna by antenna; one RPP is complete when the frame changes.
+    std::optional<SessionMeasurement> current;
+    bool stopped = false;
+    const std::optional<Error> error = streamRows(
+        QStringLiteral("SELECT m.frame_id, f.host_us, f.device_us, f.slot, e.board_id, e.neighbour_id, e.range_m,"
+                       " m.i, m.q, m.sfd_angle_rad, m.phase_rad, m.first_path_index, m.first_path_power_dbm, m.rx_power_dbm"
+                       " FROM frames f JOIN measurements m ON m.frame_id = f.id"
+                       " LEFT JOIN estimates e ON e.frame_id = f.id AND e.source = 'board'"
+                       " ORDER BY f.host_us, f.id, m.antenna"),
+        {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
+            const qint64 frameId = query.value(0).toLongLong();
+            if (current && current->frameId != frameId) {
+                stopped = !visit(*current);
+                current.reset();
+                if (stopped)
+                    return false;
+            }
+            if (!current) {
+                current.emplace();
+                current->frameId = frameId;
+                current->hostUs = query.value(1).toLongLong();
+                current->deviceUs = query.value(2).toLongLong();
+                current->slot = query.value(3).toInt();
+                current->boardId = optionalInt(query.value(4));
+                current->neighbourId = optionalInt(query.value(5));
+                current->rangeM = optionalReal(query.value(6));
+            }
+            current->antennas.push_back({query.value(7).toInt(), query.value(8).toInt(), optionalReal(query.value(9)),
+                                         optionalReal(query.value(10)), query.value(11).toInt(),
+                                         optionalReal(query.value(12)), optionalReal(query.value(13))});
+            return true;
+        });
+    if (error)
+        return error;
+    if (current && !stopped)
+        visit(*current);
+    return std::nullopt;
+}
+
+std::optional<Error> SessionReader::forEachMarker(const std::function<bool(const SessionMarker &)> &visit,
+                                                  std::optional<std::string> kind)
+{
+    QVariantList values;
+    if (kind)
+        values.append(QString::fromStdString(*kind));
+    return streamRows(QStringLiteral("SELECT m.id, m.host_us, m.slot, b.board_id, m.kind, m.note, m.cell_index,"
+                                     " m.true_range_m, m.pan_deg, m.tilt_deg"
+                                     " FROM markers m LEFT JOIN boards b ON b.slot = m.slot%1 ORDER BY m.host_us, m.id")
+                          .arg(kind ? QStringLiteral(" WHERE m.kind = ?") : QString()),
+                      values, QStringLiteral("markers"), [&](const QSqlQuery &query) {
+                          SessionMarker marker;
+                          marker.id = query.value(0).toLongLong();
+                          marker.hostUs = query.value(1).toLongLong();
+                          marker.slot = optionalInt(query.value(2));
+                          marker.boardId = optionalInt(query.value(3));
+                          marker.kind = text(query.value(4));
+                          marker.note = text(query.value(5));
+                          if (!query.value(6).isNull())
+                              marker.cellIndex = query.value(6).toLongLong();
+                          marker.trueRangeM = optionalReal(query.value(7));
+                          marker.panDeg = optionalReal(query.value(8));
+                          marker.tiltDeg = optionalReal(query.value(9));
+                          return visit(marker);
+                      });
+}
+
+std::optional<Error> SessionReader::checkIntegrity()
+{
+    QStringList problems;
+    if (std::optional<Error> error = streamRows(QStringLiteral("PRAGMA quick_check"), {}, QStringLiteral("the whole file"),
+                                                [&](const QSqlQuery &query) {
+                                                    const QString line = query.value(0).toString();
+                                                    if (line != QLatin1String("ok"))
+                                                        problems.append(line);
+                                                    return problems.size() < 3;
+                                                }))
+        return error;
+    if (!problems.isEmpty())
+        return fileError("damaged: " + problems.join(QStringLiteral("; ")).toStdString());
+    return std::nullopt;
+}
+
+} // namespace reloki

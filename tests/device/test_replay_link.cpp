@@ -1,0 +1,450 @@
+// ReplayClock and ReplayLink: recordings (tests/support/SessionFixture.h)
+// played back through the real Pipeline (BoardSession, BoardEstimator) as
+// live boards, and compared with the estimates the file holds.
+#include "ParameterClient.h"
+#include "Pipeline.h"
+#include "ReplayLink.h"
+#include "SessionFixture.h"
+#include "SessionReaderCsv.h"
+#include "StationState.h"
+#include "WaitFor.h"
+
+#include <QCoreApplication>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+using namespace reloki;
+using namespace reloki::test;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_replay_link";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+constexpr int kTimeoutMs = 120'000;
+
+struct Recording {
+    QTemporaryDir dir;
+    QString path;
+    SessionFixtureCounts counts;
+};
+
+std::unique_ptr<Recording> record(SessionFixtureOptions options)
+{
+    auto recording = std::make_unique<Recording>();
+    recording->path = recording->dir.filePath(QStringLiteral("session.db"));
+    EXPECT_EQ(writeSessionFixture(recording->path, options, &recording->counts), "");
+    return recording;
+}
+
+std::unique_ptr<Recording> record(double durationS)
+{
+    SessionFixtureOptions options;
+    options.durationS = durationS;
+    return record(options);
+}
+
+// The recorded station estimates as CSV lines, optionally from a host time on.
+std::vector<std::string> recordedStationRows(const QString &path, qint64 fromUs = 0)
+{
+    std::vector<std::string> rows;
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
+    EXPECT_TRUE(reader) << reader.error();
+    if (!reader)
+        return rows;
+    EXPECT_FALSE((*reader)->forEachEstimate(
+        [&](const SessionEstimate &row) {
+            if (row.hostUs >= fromUs)
+                rows.push_back(formatEstimateCsv(row));
+            return true;
+        },
+        "station"));
+    return rows;
+}
+
+// A replay through the live pipeline: one link per recorded board.
+struct Replay {
+    explicit Replay(const QString &path)
+    {
+        Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
+        EXPECT_TRUE(opened) << opened.error();
+        if (!opened)
+            return;
+        clock = std::move(opened).value();
+        for (const SessionBoard &board : clock->boards()) {
+            std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
+            links.push_back(link.get());
+            pipeline.addBoard(std::move(link));
+        }
+        QObject::connect(&pipeline, &Pipeline::sampleAdded, [this](const NeighbourSample &sample) {
+            samples.push_back(sample);
+            const auto &info = pipeline.session(sample.slot).boardInfo();
+            rows.push_back(formatEstimateCsv(stationEstimateOf(sample, info ? info->boardId : 0)));
+        });
+    }
+    ~Replay() { pipeline.closeAll(); }
+
+    bool linksOpen() const
+    {
+        return std::all_of(links.begin(), links.end(), [](const ReplayLink *link) { return link->isOpen(); });
+    }
+    bool runToEnd()
+    {
+        QSignalSpy finished(clock.get(), &ReplayClock::finished);
+        clock->setAsFastAsPossible(true);
+        clock->play();
+        return waitFor([&] { return finished.count() > 0; }, kTimeoutMs);
+    }
+
+    std::unique_ptr<ReplayClock> clock;
+    std::vector<ReplayLink *> links;
+    StationState state;
+    Pipeline pipeline{state};
+    std::vector<NeighbourSample> samples;
+    std::vector<std::string> rows;
+};
+
+std::string csvField(const std::string &line, int index)
+{
+    std::size_t start = 0;
+    for (int i = 0; i < index; ++i)
+        start = line.find(',', start) + 1;
+    return line.substr(start, line.find(',', start) - start);
+}
+
+// Equal line lists, reporting the first line that differs.
+void expectSameRows(const std::vector<std::string> &replayed, const std::vector<std::string> &recorded)
+{
+    ASSERT_EQ(replayed.size(), recorded.size());
+    for (std::size_t i = 0; i < recorded.size(); ++i) {
+        ASSERT_EQ(replayed[i], recorded[i]) << "row " << i;
+    }
+}
+
+} // namespace
+
+TEST(ReplayLink, TheReplayedStationEstimatesEqualTheRecordedOnesToTheLastDigit)
+{
+    SessionFixtureOptions options;
+    options.durationS = 20.0;
+    options.thresholdChangeS = 8.0; // the station follows the board's new threshold
+    options.thresholdDeg = 110.0;
+    const auto recording = record(options);
+    const std::vector<std::string> recorded = recordedStationRows(recording->path);
+    ASSERT_GT(recorded.size(), 500u);
+
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    ASSERT_EQ(replay.links.size(), 3u);
+    ASSERT_TRUE(replay.runToEnd());
+    expectSameRows(replay.rows, recorded);
+    EXPECT_EQ(static_cast<qint64>(replay.clock->framesDelivered()), recording->counts.frames);
+    EXPECT_EQ(replay.clock->positionUs(), replay.clock->endUs());
+    EXPECT_TRUE(replay.clock->atEnd());
+    EXPECT_FALSE(replay.clock->isPlaying());
+
+    // The threshold change shows: masks differ before and after it.
+    const auto masked = [](const std::vector<std::string> &rows, std::size_t from, std::size_t to) {
+        std::size_t count = 0;
+        for (std::size_t i = from; i < to; ++i)
+            count += csvField(rows[i], 10) != "111111";
+        return count;
+    };
+    EXPECT_GT(masked(recorded, recorded.size() / 2, recorded.size()), masked(recorded, 0, recorded.size() / 3));
+
+    // Each board went through its handshake on the recorded board_info, and
+    // its session decoded exactly the recorded frames: nothing added, no
+    // gap or reboot seen.
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(recording->path);
+    ASSERT_TRUE(reader);
+    for (int slot = 0; slot < 3; ++slot) {
+        BoardSession &session = replay.pipeline.session(slot);
+        EXPECT_EQ(session.state(), BoardState::Connected) << slot;
+        ASSERT_TRUE(session.boardInfo()) << slot;
+        EXPECT_EQ(session.boardInfo()->boardId, slot + 1);
+        std::size_t frames = 0;
+        FramePosition after = FramePosition::before(0);
+        while (true) {
+            auto chunk = (*reader)->readFrames(after, 1000, slot);
+            ASSERT_TRUE(chunk);
+            if (chunk->empty())
+                break;
+            frames += chunk->size();
+            after = chunk->back().position();
+        }
+        EXPECT_EQ(session.counters().frames, frames) << slot;
+        EXPECT_EQ(session.counters().seqGaps, 0u) << slot;
+        EXPECT_EQ(session.counters().reboots, 0u) << slot;
+    }
+}
+
+TEST(ReplayLink, SeveralBoardsReplayTogetherInHostTimeOrder)
+{
+    const auto recording = record(10.0);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    std::vector<std::pair<qint64, int>> deliveries;
+    for (ReplayLink *link : replay.links)
+        QObject::connect(link, &Link::bytesReceived, [&deliveries, link](const QByteArray &, qint64 hostUs) {
+            deliveries.emplace_back(hostUs, link->slot());
+        });
+    ASSERT_TRUE(replay.runToEnd());
+
+    ASSERT_GT(deliveries.size(), 300u);
+    std::set<int> seenSlots;
+    int switches = 0;
+    for (std::size_t i = 0; i < deliveries.size(); ++i) {
+        seenSlots.insert(deliveries[i].second);
+        if (i > 0) {
+            ASSERT_LE(deliveries[i - 1].first, deliveries[i].first) << "delivery " << i;
+            switches += deliveries[i - 1].second != deliveries[i].second;
+        }
+    }
+    EXPECT_EQ(seenSlots, (std::set<int>{0, 1, 2}));
+    EXPECT_GT(switches, 200) << "the boards alternate as their frames came";
+    // The samples follow the same order.
+    for (std::size_t i = 1; i < replay.samples.size(); ++i) {
+        ASSERT_LE(replay.samples[i - 1].hostTimeUs, replay.samples[i].hostTimeUs);
+    }
+}
+
+TEST(ReplayLink, ASeekLandsOnTheFirstFrameAtTheTimeAndRestoresTheBoardsSettingsThere)
+{
+    SessionFixtureOptions options;
+    options.durationS = 16.0;
+    options.thresholdChangeS = 6.0;
+    options.thresholdDeg = 100.0;
+    const auto recording = record(options);
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(recording->path);
+    ASSERT_TRUE(reader);
+
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    const qint64 start = replay.clock->startUs();
+    ASSERT_TRUE(waitFor([&] { return replay.linksOpen(); }, kTimeoutMs));
+
+    // Into the middle of a fresh replay, past the threshold change: the
+    // estimators get the board info and the changed threshold first.
+    QSignalSpy positions(replay.clock.get(), &ReplayClock::positionChanged);
+    const qint64 forward = start + 9'123'457;
+    replay.clock->seek(forward);
+    ASSERT_GE(positions.count(), 1);
+    EXPECT_EQ(positions.last().at(0).toLongLong(), forward);
+    EXPECT_EQ(replay.clock->positionUs(), forward);
+    ASSERT_TRUE(replay.runToEnd());
+    const std::vector<std::string> fromForward = recordedStationRows(recording->path, forward);
+    expectSameRows(replay.rows, fromForward);
+
+    // The first RPP replayed is the first one recorded at or after the time.
+    FramePosition after = FramePosition::before(forward);
+    qint64 firstRppUs = -1;
+    while (firstRppUs < 0) {
+        auto chunk = (*reader)->readFrames(after, 100);
+        ASSERT_TRUE(chunk && !chunk->empty());
+        for (const SessionFrame &frame : *chunk)
+            if (firstRppUs < 0 && frame.type == static_cast<std::uint8_t>(proto::MessageType::RppReport))
+                firstRppUs = frame.hostUs;
+        after = chunk->back().position();
+    }
+    ASSERT_FALSE(replay.samples.empty());
+    EXPECT_EQ(replay.samples.front().hostTimeUs, firstRppUs);
+
+    // Back to before the change: the old threshold is restored, and the
+    // jump back is a new stream, not a reboot.
+    replay.samples.clear();
+    replay.rows.clear();
+    const qint64 backward = start + 2'000'000;
+    replay.clock->seek(backward);
+    ASSERT_TRUE(replay.runToEnd());
+    expectSameRows(replay.rows, recordedStationRows(recording->path, backward));
+    for (int slot = 0; slot < 3; ++slot) {
+        EXPECT_EQ(replay.pipeline.session(slot).counters().reboots, 0u);
+        EXPECT_EQ(replay.pipeline.session(slot).counters().seqGaps, 0u);
+        EXPECT_EQ(replay.pipeline.session(slot).state(), BoardState::Connected);
+    }
+
+    // Seeks are clamped to the recording.
+    replay.clock->seek(start - 5'000'000);
+    EXPECT_EQ(replay.clock->positionUs(), start);
+    replay.clock->seek(replay.clock->endUs() + 5'000'000);
+    EXPECT_EQ(replay.clock->positionUs(), replay.clock->endUs());
+}
+
+TEST(ReplayLink, AStepDeliversOneRppReportAtATime)
+{
+    const auto recording = record(4.0);
+    const std::vector<std::string> recorded = recordedStationRows(recording->path);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    QSignalSpy positions(replay.clock.get(), &ReplayClock::positionChanged);
+
+    replay.clock->stepRpp(); // waits for the links to open
+    ASSERT_TRUE(waitFor([&] { return !replay.samples.empty(); }, kTimeoutMs));
+    EXPECT_EQ(replay.samples.size(), 1u);
+    EXPECT_EQ(replay.clock->positionUs(), replay.samples.back().hostTimeUs);
+    for (int step = 2; step <= 5; ++step) {
+        replay.clock->stepRpp();
+        ASSERT_EQ(replay.samples.size(), static_cast<std::size_t>(step));
+        EXPECT_EQ(replay.clock->positionUs(), replay.samples.back().hostTimeUs);
+        EXPECT_EQ(positions.last().at(0).toLongLong(), replay.samples.back().hostTimeUs);
+    }
+    EXPECT_FALSE(replay.clock->isPlaying());
+    // Playing on from the steps loses nothing and repeats nothing.
+    ASSERT_TRUE(replay.runToEnd());
+    expectSameRows(replay.rows, recorded);
+}
+
+TEST(ReplayLink, PlaysInRealTimeTimesTheSpeedAndPausesWhereItStands)
+{
+    const auto recording = record(3.0);
+    const std::vector<std::string> recorded = recordedStationRows(recording->path);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+
+    replay.clock->setSpeed(100.0);
+    EXPECT_EQ(replay.clock->speed(), ReplayClock::kMaxSpeed);
+    replay.clock->setSpeed(0.001);
+    EXPECT_EQ(replay.clock->speed(), ReplayClock::kMinSpeed);
+    replay.clock->setSpeed(10.0);
+    EXPECT_FALSE(replay.clock->asFastAsPossible());
+
+    QSignalSpy positions(replay.clock.get(), &ReplayClock::positionChanged);
+    QSignalSpy playing(replay.clock.get(), &ReplayClock::playingChanged);
+    QSignalSpy finished(replay.clock.get(), &ReplayClock::finished);
+    replay.clock->play();
+    EXPECT_TRUE(replay.clock->isPlaying());
+    ASSERT_TRUE(waitFor([&] { return replay.samples.size() >= 20; }, kTimeoutMs));
+    replay.clock->pause();
+    const std::size_t atPause = replay.samples.size();
+    const qint64 pausedAt = replay.clock->positionUs();
+    EXPECT_LT(pausedAt, replay.clock->endUs());
+    ASSERT_FALSE(replay.samples.empty());
+    EXPECT_GE(pausedAt, replay.samples.back().hostTimeUs);
+    QCoreApplication::processEvents();
+    EXPECT_EQ(replay.samples.size(), atPause);
+    EXPECT_EQ(replay.clock->positionUs(), pausedAt);
+
+    replay.clock->play();
+    ASSERT_TRUE(waitFor([&] { return finished.count() > 0; }, kTimeoutMs));
+    expectSameRows(replay.rows, recorded);
+    for (qsizetype i = 1; i < positions.count(); ++i) {
+        EXPECT_LE(positions.at(i - 1).at(0).toLongLong(), positions.at(i).at(0).toLongLong());
+    }
+    EXPECT_EQ(positions.last().at(0).toLongLong(), replay.clock->endUs());
+    ASSERT_GE(playing.count(), 4);
+    EXPECT_FALSE(playing.last().at(0).toBool());
+}
+
+TEST(ReplayLink, LoopsBackToTheStartUntilToldToStop)
+{
+    const auto recording = record(2.0);
+    const std::vector<std::string> recorded = recordedStationRows(recording->path);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    QSignalSpy finished(replay.clock.get(), &ReplayClock::finished);
+    replay.clock->setLoop(true);
+    replay.clock->setAsFastAsPossible(true);
+    replay.clock->play();
+    ASSERT_TRUE(waitFor([&] { return replay.rows.size() > 2 * recorded.size(); }, kTimeoutMs));
+    EXPECT_EQ(finished.count(), 0);
+    replay.clock->setLoop(false);
+    ASSERT_TRUE(waitFor([&] { return finished.count() > 0; }, kTimeoutMs));
+    // The second pass gives the same estimates as the first.
+    ASSERT_GE(replay.rows.size(), 2 * recorded.size());
+    const std::vector<std::string> second(replay.rows.begin() + static_cast<std::ptrdiff_t>(recorded.size()),
+                                          replay.rows.begin() + static_cast<std::ptrdiff_t>(2 * recorded.size()));
+    expectSameRows(second, recorded);
+    // Play at the end starts again from the beginning.
+    replay.rows.clear();
+    ASSERT_TRUE(replay.runToEnd());
+    expectSameRows(replay.rows, recorded);
+}
+
+TEST(ReplayLink, AsFastAsPossibleGoesInChunksAndLetsOtherEventsThrough)
+{
+    const auto recording = record(60.0);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    int otherEvents = 0;
+    QTimer other;
+    other.setInterval(0);
+    QObject::connect(&other, &QTimer::timeout, [&] { ++otherEvents; });
+    other.start();
+    ASSERT_TRUE(replay.runToEnd());
+    other.stop();
+    const int turns = static_cast<int>(recording->counts.frames / ReplayClock::kFramesPerTurn);
+    EXPECT_GE(turns, 8);
+    EXPECT_GE(otherEvents, turns / 2) << "the event loop ran between chunks";
+}
+
+TEST(ReplayLink, AnswersParameterReadsFromTheRecordingAndRefusesWrites)
+{
+    SessionFixtureOptions options;
+    options.durationS = 4.0;
+    options.thresholdChangeS = 2.0;
+    options.thresholdDeg = 140.0;
+    const auto recording = record(options);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    ASSERT_TRUE(replay.runToEnd());
+
+    ParameterClient client(replay.pipeline.session(2));
+    QSignalSpy set(&client, &ParameterClient::setFinished);
+    client.set("pdoa.threshold_deg", 150.0);
+    ASSERT_TRUE(waitFor([&] { return set.count() > 0; }, kTimeoutMs));
+    EXPECT_FALSE(set.last().at(1).toBool());
+    EXPECT_TRUE(set.last().at(2).toString().contains(QStringLiteral("cannot be changed"))) << set.last().at(2).toString().toStdString();
+
+    QSignalSpy read(&client, &ParameterClient::readAllFinished);
+    client.readAll();
+    ASSERT_TRUE(waitFor([&] { return read.count() > 0; }, kTimeoutMs));
+    EXPECT_TRUE(read.last().at(0).toBool()) << read.last().at(1).toString().toStdString();
+    EXPECT_EQ(client.values().size(), ParameterSchema::board().size());
+    ASSERT_TRUE(client.values().count("pdoa.threshold_deg"));
+    EXPECT_EQ(std::get<double>(client.values().at("pdoa.threshold_deg")), 140.0) << "the value as of the end";
+
+    QSignalSpy command(&client, &ParameterClient::commandFinished);
+    client.reboot();
+    ASSERT_TRUE(waitFor([&] { return command.count() > 0; }, kTimeoutMs));
+    EXPECT_FALSE(command.last().at(1).toBool());
+    EXPECT_EQ(replay.pipeline.session(2).counters().reboots, 0u);
+}
+
+TEST(ReplayLink, ADamagedFileEndsTheReplayWithAnErrorAndNeverACrash)
+{
+    QTemporaryDir dir;
+    const QString good = dir.filePath(QStringLiteral("good.db"));
+    SessionFixtureOptions options;
+    options.durationS = 10.0;
+    ASSERT_EQ(writeSessionFixture(good, options), "");
+    const QByteArray bytes = fileBytes(good);
+    int errors = 0;
+    for (int variant = 0; variant < 6; ++variant) {
+        const qsizetype at = bytes.size() / 2 + 4096 * variant * 7 - (bytes.size() / 2) % 4096;
+        const QString path = dir.filePath(QStringLiteral("damaged-%1.db").arg(variant));
+        ASSERT_TRUE(writeBytes(path, withNoise(bytes, at, 8192, 7u + static_cast<std::uint32_t>(variant))));
+        Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
+        if (!opened) {
+            EXPECT_EQ(opened.error().rfind(path.toStdString(), 0), 0u) << opened.error();
+            ++errors;
+            continue;
+        }
+        Replay replay(path);
+        ASSERT_TRUE(replay.clock);
+        QSignalSpy failed(replay.clock.get(), &ReplayClock::errorOccurred);
+        QSignalSpy finished(replay.clock.get(), &ReplayClock::finished);
+        replay.clock->setAsFastAsPossible(true);
+        replay.clock->play();
+        ASSERT_TRUE(waitFor([&] { return failed.count() + finished.count() > 0; }, kTimeoutMs));
+        if (failed.count() > 0) {
+            ++errors;
+            EXPECT_TRUE(failed.last().at(0).toString().startsWith(path)) << failed.last().at(0).toString().toStdString();
+            EXPECT_FALSE(replay.clock->isPlaying());
+        }
+    }
+    EXPECT_GE(errors, 3);
+}
