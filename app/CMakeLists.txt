@@ -8,7 +8,9 @@ add_executable(reloki
   ConfigCommand.h ConfigCommand.cpp
   EstimateCommand.h EstimateCommand.cpp
   MonitorCommand.h MonitorCommand.cpp
+  RecordCommand.h RecordCommand.cpp
   SimCommand.h SimCommand.cpp
+  SimOptions.h SimOptions.cpp
 )
 target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim Qt6::Core)
 reloki_qt_defaults(reloki)

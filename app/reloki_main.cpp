@@ -3,6 +3,7 @@
 #include "ConfigCommand.h"
 #include "EstimateCommand.h"
 #include "MonitorCommand.h"
+#include "RecordCommand.h"
 #include "SimCommand.h"
 
 #include <QCoreApplication>
@@ -20,6 +21,7 @@ const char kUsage[] =
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
     "  monitor    connect to a board and print its link statistics\n"
+    "  record     record boards (or the simulated ones) to a session file\n"
     "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
@@ -54,6 +56,8 @@ int main(int argc, char **argv)
         return reloki::cli::runEstimateCommand(arguments);
     if (command == QLatin1String("monitor"))
         return reloki::cli::runMonitorCommand(arguments);
+    if (command == QLatin1String("record"))
+        return reloki::cli::runRecordCommand(arguments);
     if (command == QLatin1String("sim"))
         return reloki::cli::runSimCommand(arguments);
 

@@ -28,15 +28,34 @@ constexpr int kSqliteFull = 13;
 constexpr int kSqliteCantOpen = 14;
 constexpr int kSqliteNotADatabase = 26;
 
+// SQLite's own words for its result codes (sqlite3_errstr), for errors Qt
+// reports without the code (a failed commit).
+int sqliteCodeFromText(const QString &text)
+{
+    struct Known {
+        const char *words;
+        int code;
+    };
+    for (const Known &known : {Known{"database or disk is full", kSqliteFull}, Known{"disk I/O error", kSqliteIoError},
+                               Known{"attempt to write a readonly database", kSqliteReadOnly},
+                               Known{"unable to open database file", kSqliteCantOpen},
+                               Known{"database disk image is malformed", kSqliteCorrupt},
+                               Known{"file is not a database", kSqliteNotADatabase}}) {
+        if (text.contains(QLatin1String(known.words)))
+            return known.code;
+    }
+    return 0;
+}
+
 QString describeSqlError(const QString &nativeCode, const QString &text)
 {
     bool ok = false;
-    const int code = nativeCode.toInt(&ok) & 0xff;
+    int code = nativeCode.toInt(&ok) & 0xff;
     if (!ok)
-        return text;
+        code = sqliteCodeFromText(text);
     switch (code) {
     case kSqliteFull: return QStringLiteral("the disk is full (%1)").arg(text);
-    case kSqliteIoError: return QStringLiteral("a disk write failed (%1)").arg(text);
+    case kSqliteIoError: return QStringLiteral("a disk write failed; the disk may be full or gone (%1)").arg(text);
     case kSqliteReadOnly: return QStringLiteral("the file became read-only (%1)").arg(text);
     case kSqliteCantOpen: return QStringLiteral("the file can no longer be opened (%1)").arg(text);
     case kSqliteCorrupt:

@@ -6,6 +6,7 @@
 #include "FakeLink.h"
 #include "FrameDecoder.h"
 #include "Pipeline.h"
+#include "RecordedFile.h"
 #include "Recorder.h"
 #include "SessionFileName.h"
 #include "SessionSchema.h"
@@ -32,6 +33,7 @@
 
 using namespace reloki;
 using reloki::test::FakeLink;
+using reloki::test::RecordedFile;
 using reloki::test::waitFor;
 
 namespace {
@@ -40,47 +42,6 @@ int argc = 1;
 char arg0[] = "test_recorder";
 char *argv[] = {arg0, nullptr};
 QCoreApplication app(argc, argv);
-
-/// A recording opened the way a reader opens it: plain QSQLITE.
-class RecordedFile {
-public:
-    explicit RecordedFile(const QString &path)
-        : m_name(QStringLiteral("check-%1").arg(++s_connections))
-    {
-        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_name);
-        db.setDatabaseName(path);
-        m_opened = db.open();
-    }
-    ~RecordedFile() { QSqlDatabase::removeDatabase(m_name); }
-
-    bool opened() const { return m_opened; }
-    QVariant value(const QString &sql) const
-    {
-        QSqlQuery query(QSqlDatabase::database(m_name));
-        if (!query.exec(sql) || !query.next())
-            return {};
-        return query.value(0);
-    }
-    qint64 count(const QString &sql) const { return value(QStringLiteral("SELECT COUNT(*) FROM ") + sql).toLongLong(); }
-    QString meta(const char *key) const
-    {
-        return value(QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(key))).toString();
-    }
-    bool hasMeta(const char *key) const { return count(QStringLiteral("meta WHERE key = '%1'").arg(QLatin1String(key))) == 1; }
-    QString integrity() const { return value(QStringLiteral("PRAGMA integrity_check")).toString(); }
-    QSqlQuery query(const QString &sql) const
-    {
-        QSqlQuery query(QSqlDatabase::database(m_name));
-        query.setForwardOnly(true);
-        query.exec(sql);
-        return query;
-    }
-
-private:
-    static inline int s_connections = 0;
-    QString m_name;
-    bool m_opened = false;
-};
 
 QByteArray bytesOf(const std::vector<std::uint8_t> &bytes)
 {

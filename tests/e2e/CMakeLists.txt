@@ -20,3 +20,15 @@ add_dependencies(test_config_cli reloki)
 gtest_discover_tests(test_config_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 120)
+
+# `reloki record` through the real binary: duration, SIGTERM, kill -9, a
+# file size limit as a full disk, folders it cannot write to.
+add_executable(test_record_cli test_record_cli.cpp)
+target_link_libraries(test_record_cli PRIVATE reloki::device Qt6::Core Qt6::Sql GTest::gtest_main)
+target_include_directories(test_record_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_record_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_record_cli)
+add_dependencies(test_record_cli reloki)
+gtest_discover_tests(test_record_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 180)

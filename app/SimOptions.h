@@ -1,0 +1,61 @@
+#pragma once
+
+#include "FaultInjector.h"
+#include "Result.h"
+#include "ScenarioConfig.h"
+
+#include <QCommandLineOption>
+#include <QCommandLineParser>
+
+#include <array>
+#include <optional>
+#include <string>
+
+namespace reloki::cli {
+
+/// Reads a finite number option into `target` (positive, or with
+/// `positive` false non-negative); else the error naming the option.
+std::optional<std::string> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option,
+                                            bool positive, double &target);
+
+/// The options that describe a simulated world and its faults, shared by
+/// every command that runs the simulator (`reloki sim --pty`, `reloki record
+/// --simulate`): --scenario, --agents, --array, --seed, the sweep grid
+/// (--readings, --pan, --tilt, --range) and the fault options
+/// (--garbage-rate, --bitflip-rate, --drop-rate, --reboot-every,
+/// --unplug-every, --unplug-for, --stall-after, --stall-for).
+class SimOptions {
+public:
+    SimOptions();
+
+    void addTo(QCommandLineParser &parser) const;
+    /// The name of the first of these options given ("--seed"), if any.
+    std::optional<std::string> firstGiven(const QCommandLineParser &parser) const;
+    /// The scenario the options describe; the error names the option.
+    Result<sim::ScenarioConfig> scenario(const QCommandLineParser &parser) const;
+    /// The faults the options ask for; the error names the option.
+    Result<sim::FaultConfig> faults(const QCommandLineParser &parser) const;
+
+private:
+    /// Every option, in the order help lists them.
+    std::array<const QCommandLineOption *, 16> all() const;
+
+    QCommandLineOption m_scenario;
+    QCommandLineOption m_agents;
+    QCommandLineOption m_array;
+    QCommandLineOption m_seed;
+    QCommandLineOption m_readings;
+    QCommandLineOption m_pan;
+    QCommandLineOption m_tilt;
+    QCommandLineOption m_range;
+    QCommandLineOption m_garbageRate;
+    QCommandLineOption m_bitflipRate;
+    QCommandLineOption m_dropRate;
+    QCommandLineOption m_rebootEvery;
+    QCommandLineOption m_unplugEvery;
+    QCommandLineOption m_unplugFor;
+    QCommandLineOption m_stallAfter;
+    QCommandLineOption m_stallFor;
+};
+
+} // namespace reloki::cli

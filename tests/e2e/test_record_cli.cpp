@@ -1,0 +1,275 @@
+// `reloki record` as a user runs it: the real binary recording the
+// in-process simulated boards to a real file, stopped by duration, by
+// SIGTERM, by kill -9 and by a file size limit; the file is then opened
+// with plain QSQLITE, as any reader would.
+#include "RecordedFile.h"
+#include "SessionSchema.h"
+#include "WaitFor.h"
+
+#include <QCoreApplication>
+#include <QDir>
+#include <QFile>
+#include <QFileInfo>
+#include <QProcess>
+#include <QTemporaryDir>
+
+#include <gtest/gtest.h>
+
+#include <csignal>
+#include <sys/resource.h>
+#include <unistd.h>
+
+using reloki::test::RecordedFile;
+using reloki::test::waitFor;
+namespace session = reloki::session;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_record_cli";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+struct CliResult {
+    int exitCode = -1;
+    QString out;
+    QString err;
+    std::string describe() const
+    {
+        return "exit " + std::to_string(exitCode) + "\nstdout:\n" + out.toStdString() + "stderr:\n" + err.toStdString();
+    }
+};
+
+CliResult finish(QProcess &process, int timeoutMs)
+{
+    EXPECT_TRUE(process.waitForFinished(timeoutMs)) << "reloki record did not finish";
+    CliResult run;
+    run.exitCode = process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1;
+    run.out = QString::fromUtf8(process.readAllStandardOutput());
+    run.err = QString::fromUtf8(process.readAllStandardError());
+    return run;
+}
+
+/// `reloki record ARGS`, left running.
+void start(QProcess &process, const QStringList &arguments)
+{
+    process.start(QStringLiteral(RELOKI_CLI), QStringList{QStringLiteral("record")} + arguments);
+}
+
+/// `reloki record --simulate --output PATH`, until stopped.
+void startSimulated(QProcess &process, const QString &path)
+{
+    start(process, {QStringLiteral("--simulate"), QStringLiteral("--output"), path});
+}
+
+CliResult record(const QStringList &arguments, int timeoutMs = 60'000)
+{
+    QProcess process;
+    start(process, arguments);
+    return finish(process, timeoutMs);
+}
+
+/// `reloki record --simulate --duration S [MORE] --output PATH` to the end.
+CliResult recordSimulated(const QString &path, int seconds, const QStringList &more = {})
+{
+    return record(QStringList{QStringLiteral("--simulate"), QStringLiteral("--duration"), QString::number(seconds)} + more +
+                  QStringList{QStringLiteral("--output"), path});
+}
+
+/// Frames committed so far in a file another process is writing (WAL lets
+/// a reader in beside the writer); 0 before the file has its tables.
+qint64 committedFrames(const QString &path)
+{
+    RecordedFile file(path);
+    return file.opened() ? file.count(QStringLiteral("frames")) : 0;
+}
+
+} // namespace
+
+TEST(RecordCli, RecordsTheSimulatedBoardsForADurationAndClosesTheFile)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    const CliResult run = recordSimulated(path, 3);
+    ASSERT_EQ(run.exitCode, 0) << run.describe();
+    EXPECT_TRUE(run.out.startsWith(QStringLiteral("recorded "))) << run.describe();
+    EXPECT_TRUE(run.out.contains(QStringLiteral("from 3 boards"))) << run.describe();
+    EXPECT_TRUE(run.out.contains(path)) << run.describe();
+    EXPECT_EQ(run.out.count(QLatin1Char('\n')), 1) << run.describe();
+
+    RecordedFile file(path);
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_EQ(file.meta(session::kMetaSchemaVersion), QString::number(session::kSchemaVersion));
+    EXPECT_TRUE(file.meta(session::kMetaApplication).startsWith(QStringLiteral("reloki")));
+    EXPECT_TRUE(file.hasMeta(session::kMetaCreatedUtc));
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+    EXPECT_EQ(file.meta(session::kMetaStopReason), QStringLiteral("duration"));
+    EXPECT_EQ(file.count(QStringLiteral("boards")), 3);
+    EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards WHERE slot = 0")).toInt(), 3); // the receiver first
+    EXPECT_EQ(file.count(QStringLiteral("board_info")), 3);
+    EXPECT_GT(file.count(QStringLiteral("frames WHERE type = 2")), 10);
+    EXPECT_EQ(file.undecodableFrames(), 0);
+    const qint64 rpp = file.count(QStringLiteral("frames WHERE type = 2"));
+    EXPECT_EQ(file.count(QStringLiteral("estimates")), 2 * rpp);
+    EXPECT_EQ(file.count(QStringLiteral("measurements")), 4 * rpp);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("%1 estimates").arg(2 * rpp))) << run.describe();
+}
+
+TEST(RecordCli, SigtermStopsAndClosesTheFileCleanly)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    QProcess process;
+    startSimulated(process, path);
+    ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+    process.terminate();
+    const CliResult run = finish(process, 10'000);
+    ASSERT_EQ(run.exitCode, 0) << run.describe();
+    RecordedFile file(path);
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+    EXPECT_EQ(file.meta(session::kMetaStopReason), QStringLiteral("user"));
+}
+
+TEST(RecordCli, KillNineLeavesAFileThatOpensWithEveryCommittedBatch)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    QProcess process;
+    startSimulated(process, path);
+    ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+    // More than a second of recording, then what was committed just before
+    // the kill is looked at: the file must hold at least that.
+    waitFor([] { return false; }, 1200);
+    qint64 seenBeforeKill = 0;
+    ASSERT_TRUE(waitFor([&] { return (seenBeforeKill = committedFrames(path)) > 0; }, 5'000));
+    process.kill(); // SIGKILL: no handler, no last batch, no closing meta
+    ASSERT_TRUE(process.waitForFinished(10'000));
+    ASSERT_EQ(process.exitStatus(), QProcess::CrashExit);
+
+    RecordedFile file(path);
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_EQ(file.meta(session::kMetaSchemaVersion), QString::number(session::kSchemaVersion));
+    EXPECT_TRUE(file.hasMeta(session::kMetaCreatedUtc));
+    EXPECT_FALSE(file.hasMeta(session::kMetaClosedUtc)); // not complete
+    EXPECT_GE(file.count(QStringLiteral("frames")), seenBeforeKill);
+    EXPECT_EQ(file.undecodableFrames(), 0);
+    // Batches are whole: every RPP frame has its measurements and estimates.
+    const qint64 rpp = file.count(QStringLiteral("frames WHERE type = 2"));
+    EXPECT_GT(rpp, 0);
+    EXPECT_EQ(file.count(QStringLiteral("measurements")), 4 * rpp);
+    EXPECT_EQ(file.count(QStringLiteral("estimates")), 2 * rpp);
+}
+
+TEST(RecordCli, AFullDiskStopsWithOneClearErrorAndAFileThatOpens)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    QProcess process;
+    // A real write failure: the kernel refuses to grow any file of the
+    // process past 160 KiB (EFBIG), as a full disk refuses more blocks.
+    process.setChildProcessModifier([] {
+        std::signal(SIGXFSZ, SIG_IGN);
+        const rlimit limit{160 * 1024, 160 * 1024};
+        setrlimit(RLIMIT_FSIZE, &limit);
+    });
+    start(process, {QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("120"), QStringLiteral("--output"), path});
+    const CliResult run = finish(process, 100'000);
+    ASSERT_EQ(run.exitCode, 1) << run.describe();
+    EXPECT_TRUE(run.err.contains(QStringLiteral("recording to %1 stopped").arg(path))) << run.describe();
+    EXPECT_TRUE(run.err.contains(QStringLiteral("disk is full")) || run.err.contains(QStringLiteral("disk write failed")))
+        << run.describe();
+    EXPECT_EQ(run.err.count(QStringLiteral("stopped")), 1) << run.describe();
+    EXPECT_TRUE(run.out.contains(QStringLiteral("not closed cleanly"))) << run.describe();
+
+    RecordedFile file(path);
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_FALSE(file.hasMeta(session::kMetaClosedUtc));
+    EXPECT_GT(file.count(QStringLiteral("frames")), 0);
+    EXPECT_EQ(file.undecodableFrames(), 0);
+}
+
+TEST(RecordCli, AMissingOrUnwritableFolderIsAClearErrorWithExitOne)
+{
+    QTemporaryDir dir;
+    const QString missing = dir.filePath(QStringLiteral("no-such-folder/session.db"));
+    const CliResult noFolder = recordSimulated(missing, 1);
+    EXPECT_EQ(noFolder.exitCode, 1) << noFolder.describe();
+    EXPECT_TRUE(noFolder.err.contains(QStringLiteral("does not exist"))) << noFolder.describe();
+    EXPECT_TRUE(noFolder.err.contains(missing)) << noFolder.describe();
+    EXPECT_TRUE(noFolder.out.isEmpty()) << noFolder.describe();
+
+    // A folder this user may not write to (root may write anywhere a mode
+    // allows, but not into sysfs).
+    QString unwritable = QStringLiteral("/sys/reloki-record-test.db");
+    if (geteuid() != 0) {
+        ASSERT_TRUE(QDir(dir.path()).mkdir(QStringLiteral("locked")));
+        ASSERT_TRUE(QFile::setPermissions(dir.filePath(QStringLiteral("locked")), QFile::ReadOwner | QFile::ExeOwner));
+        unwritable = dir.filePath(QStringLiteral("locked/session.db"));
+    }
+    const CliResult locked = recordSimulated(unwritable, 1);
+    EXPECT_EQ(locked.exitCode, 1) << locked.describe();
+    EXPECT_TRUE(locked.err.contains(QStringLiteral("cannot record to %1").arg(unwritable))) << locked.describe();
+    EXPECT_TRUE(locked.err.contains(QStringLiteral("Permission denied"))) << locked.describe();
+    EXPECT_FALSE(QFileInfo::exists(unwritable));
+}
+
+TEST(RecordCli, RefusesToReplaceAFileUnlessForced)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    {
+        QFile existing(path);
+        ASSERT_TRUE(existing.open(QIODevice::WriteOnly));
+        existing.write("an earlier field day");
+    }
+    const CliResult refused = recordSimulated(path, 1);
+    EXPECT_EQ(refused.exitCode, 1) << refused.describe();
+    EXPECT_TRUE(refused.err.contains(QStringLiteral("exists already"))) << refused.describe();
+    EXPECT_TRUE(refused.err.contains(QStringLiteral("--force"))) << refused.describe();
+    QFile kept(path);
+    ASSERT_TRUE(kept.open(QIODevice::ReadOnly));
+    EXPECT_EQ(kept.readAll(), QByteArray("an earlier field day"));
+    kept.close();
+
+    const CliResult forced = recordSimulated(path, 1, {QStringLiteral("--force")});
+    ASSERT_EQ(forced.exitCode, 0) << forced.describe();
+    RecordedFile file(path);
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+}
+
+TEST(RecordCli, UsageErrorsExitTwoAndCreateNothing)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    struct Case {
+        QStringList arguments;
+        QString message;
+    };
+    const std::vector<Case> cases{
+        {{QStringLiteral("--simulate")}, QStringLiteral("--output FILE.db is required")},
+        {{QStringLiteral("--output"), path}, QStringLiteral("either --port")},
+        {{QStringLiteral("--simulate"), QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0"), QStringLiteral("--output"), path},
+         QStringLiteral("either --port")},
+        {{QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0"), QStringLiteral("--seed"), QStringLiteral("2"),
+          QStringLiteral("--output"), path},
+         QStringLiteral("--seed applies to --simulate only")},
+        {{QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("0"), QStringLiteral("--output"), path},
+         QStringLiteral("--duration must be a positive number")},
+        {{QStringLiteral("--simulate"), QStringLiteral("--agents"), QStringLiteral("40"), QStringLiteral("--output"), path},
+         QStringLiteral("--agents must be")},
+        {{QStringLiteral("--simulate"), QStringLiteral("--output"), path, QStringLiteral("extra")},
+         QStringLiteral("unexpected argument 'extra'")},
+        {{QStringLiteral("--simulate"), QStringLiteral("--bogus"), QStringLiteral("--output"), path},
+         QStringLiteral("bogus")},
+    };
+    for (const Case &c : cases) {
+        const CliResult run = record(c.arguments);
+        EXPECT_EQ(run.exitCode, 2) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << run.describe();
+        EXPECT_TRUE(run.err.contains(c.message)) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << run.describe();
+        EXPECT_FALSE(QFileInfo::exists(path));
+    }
+}
