@@ -9,6 +9,7 @@ add_library(reloki_device STATIC
   FrameDecoder.h FrameDecoder.cpp
   HostClock.h
   Link.h
+  McapWriter.h McapWriter.cpp
   Messages.h Messages.cpp
   NeighbourSample.h NeighbourSample.cpp
   ParameterClient.h ParameterClient.cpp
