@@ -4,6 +4,7 @@
 add_executable(reloki
   reloki_main.cpp
   BoardTask.h BoardTask.cpp
+  CalibrateCommand.h CalibrateCommand.cpp
   CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
   EstimateCommand.h EstimateCommand.cpp

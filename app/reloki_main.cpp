@@ -1,4 +1,5 @@
 // reloki: the command-line tool. Dispatches to one subcommand.
+#include "CalibrateCommand.h"
 #include "CliCommon.h"
 #include "ConfigCommand.h"
 #include "EstimateCommand.h"
@@ -18,6 +19,7 @@ const char kUsage[] =
     "usage: reloki <command> [options]\n"
     "\n"
     "commands:\n"
+    "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
     "  monitor    connect to a board and print its link statistics\n"
@@ -50,6 +52,8 @@ int main(int argc, char **argv)
         std::printf("reloki %s\n", RELOKI_VERSION);
         return reloki::cli::ExitOk;
     }
+    if (command == QLatin1String("calibrate"))
+        return reloki::cli::runCalibrateCommand(arguments);
     if (command == QLatin1String("config"))
         return reloki::cli::runConfigCommand(arguments);
     if (command == QLatin1String("estimate"))

@@ -32,3 +32,14 @@ add_dependencies(test_record_cli reloki)
 gtest_discover_tests(test_record_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 180)
+
+# `reloki calibrate` against the sim's sweep, checked against its truth.
+add_executable(test_calibrate_cli test_calibrate_cli.cpp)
+target_link_libraries(test_calibrate_cli PRIVATE reloki::sim reloki::model Qt6::Core GTest::gtest_main)
+target_include_directories(test_calibrate_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_calibrate_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_calibrate_cli)
+add_dependencies(test_calibrate_cli reloki)
+gtest_discover_tests(test_calibrate_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,0 +1,405 @@
+#include "CalibrateCommand.h"
+
+#include "Angles.h"
+#include "BiasCalibration.h"
+#include "BoardEstimator.h"
+#include "BoardTask.h"
+#include "CalibrationCollector.h"
+#include "CliCommon.h"
+#include "Direction.h"
+
+#include <QCommandLineParser>
+#include <QTimer>
+
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+namespace reloki::cli {
+
+namespace {
+
+const QString kCommand = QStringLiteral("calibrate");
+
+constexpr int kDefaultReadings = 200;
+constexpr int kDefaultWarmUp = 10;
+constexpr double kDefaultTimeoutS = 120.0;
+
+struct CalibrateOptions {
+    QString port;
+    CalibrationCollectorOptions collector;
+    bool write = false;
+    bool save = false;
+    double timeoutS = kDefaultTimeoutS;
+};
+
+QString degrees(double radians)
+{
+    return QString::number(radToDeg(radians), 'f', 2);
+}
+
+QString centimetres(double metres)
+{
+    return QString::number(metres * 100.0, 'f', 2);
+}
+
+QString signedCentimetres(double metres)
+{
+    return (metres >= 0.0 ? QStringLiteral("+") : QString()) + centimetres(metres);
+}
+
+// The values written: finer than any calibration can tell apart, short
+// enough to read (0.01 deg, 0.1 mm). Dividing by the power of ten gives
+// the double nearest the decimal, which prints as written.
+double roundToDecimals(double value, int decimals)
+{
+    const double scale = std::pow(10.0, decimals);
+    return std::round(value * scale) / scale;
+}
+
+/// A whole number in [minimum, maximum] from an option, or why not.
+std::optional<int> boundedInt(const QCommandLineParser &parser, const QCommandLineOption &option, int fallback,
+                              int minimum, int maximum)
+{
+    if (!parser.isSet(option))
+        return fallback;
+    bool ok = false;
+    const int value = parser.value(option).trimmed().toInt(&ok);
+    if (!ok || value < minimum || value > maximum) {
+        printError(kCommand, QStringLiteral("--%1 must be a whole number within %2..%3, got '%4'")
+                                 .arg(option.names().first())
+                                 .arg(minimum)
+                                 .arg(maximum)
+                                 .arg(parser.value(option)));
+        return std::nullopt;
+    }
+    return value;
+}
+
+std::optional<Eigen::Vector3d> parseDirection(const QString &text)
+{
+    const QStringList parts = text.split(QLatin1Char(','));
+    if (parts.size() != 2) {
+        printError(kCommand, QStringLiteral("--direction takes AZ_DEG,EL_DEG, got '%1'").arg(text));
+        return std::nullopt;
+    }
+    const std::optional<double> azimuth = parseFiniteNumber(parts[0]);
+    const std::optional<double> elevation = parseFiniteNumber(parts[1]);
+    if (!azimuth || !elevation || *elevation < -90.0 || *elevation > 90.0) {
+        printError(kCommand, QStringLiteral("--direction takes AZ_DEG,EL_DEG with the elevation within -90..90, got '%1'")
+                                 .arg(text));
+        return std::nullopt;
+    }
+    return directionFromAzEl(degToRad(*azimuth), degToRad(*elevation));
+}
+
+/// The options, or the exit code when they are bad or --help was asked.
+std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "Calibrate the board's six per-pair phase biases (and its TWR range offset) from readings at known poses: "
+        "the board's sweep cell markers, or a fixed pose given with --direction and/or --distance. Prints the biases "
+        "and the bearing error before and after on the same readings; --write writes them, verified by read-back."));
+    const QCommandLineOption port = portOption();
+    const QCommandLineOption readings(QStringLiteral("readings"),
+                                      QStringLiteral("Readings to use after the warm-up (default %1).").arg(kDefaultReadings),
+                                      QStringLiteral("N"));
+    const QCommandLineOption warmUp(QStringLiteral("warm-up"),
+                                    QStringLiteral("First usable readings to discard (default %1).").arg(kDefaultWarmUp),
+                                    QStringLiteral("N"));
+    const QCommandLineOption direction(QStringLiteral("direction"),
+                                       QStringLiteral("Fixed pose: the neighbour's azimuth and elevation in the board "
+                                                      "frame, degrees (for a board that sends no cell markers)."),
+                                       QStringLiteral("AZ_DEG,EL_DEG"));
+    const QCommandLineOption distance(QStringLiteral("distance"),
+                                      QStringLiteral("Fixed pose: the true distance to the neighbour in metres; "
+                                                     "calibrates the range offset."),
+                                      QStringLiteral("M"));
+    const QCommandLineOption neighbour(QStringLiteral("neighbour"),
+                                       QStringLiteral("Use only this neighbour's RPPs (needed when several are heard)."),
+                                       QStringLiteral("ID"));
+    const QCommandLineOption write(QStringLiteral("write"),
+                                   QStringLiteral("Write the calibrated values to the board, each verified by read-back."));
+    const QCommandLineOption save(QStringLiteral("save"),
+                                  QStringLiteral("With --write: save the parameters to flash once all are verified."));
+    const QCommandLineOption timeout(
+        QStringLiteral("timeout"),
+        QStringLiteral("Give up when the readings are not in after S seconds (default %1).").arg(kDefaultTimeoutS),
+        QStringLiteral("S"));
+    parser.addOptions({port, readings, warmUp, direction, distance, neighbour, write, save, timeout});
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+        return *code;
+    if (!parser.positionalArguments().isEmpty()) {
+        printError(kCommand, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
+        return ExitUsageError;
+    }
+    const std::optional<QString> portName = requiredPort(parser, port, kCommand);
+    if (!portName)
+        return ExitUsageError;
+
+    CalibrateOptions options;
+    options.port = *portName;
+    const std::optional<int> readingCount = boundedInt(parser, readings, kDefaultReadings, 1, 1000000);
+    const std::optional<int> warmUpCount = boundedInt(parser, warmUp, kDefaultWarmUp, 0, 100000);
+    const std::optional<int> neighbourId = boundedInt(parser, neighbour, 0, 1, 65534);
+    if (!readingCount || !warmUpCount || !neighbourId)
+        return ExitUsageError;
+    options.collector.readings = static_cast<std::size_t>(*readingCount);
+    options.collector.warmUp = static_cast<std::size_t>(*warmUpCount);
+    if (parser.isSet(neighbour))
+        options.collector.neighbour = static_cast<std::uint16_t>(*neighbourId);
+
+    if (parser.isSet(direction) || parser.isSet(distance)) {
+        CalibrationPose pose;
+        if (parser.isSet(direction)) {
+            pose.direction = parseDirection(parser.value(direction));
+            if (!pose.direction)
+                return ExitUsageError;
+        }
+        if (parser.isSet(distance)) {
+            pose.distanceM = parseFiniteNumber(parser.value(distance));
+            if (!pose.distanceM || *pose.distanceM <= 0.0 || *pose.distanceM > 1000.0) {
+                printError(kCommand, QStringLiteral("--distance must be a distance in metres within 0..1000, got '%1'")
+                                         .arg(parser.value(distance)));
+                return ExitUsageError;
+            }
+        }
+        options.collector.fixedPose = pose;
+    }
+
+    options.write = parser.isSet(write);
+    options.save = parser.isSet(save);
+    if (options.save && !options.write) {
+        printError(kCommand, QStringLiteral("--save saves what --write writes: give both"));
+        return ExitUsageError;
+    }
+    if (parser.isSet(timeout)) {
+        const std::optional<double> seconds = parseFiniteNumber(parser.value(timeout));
+        if (!seconds || *seconds <= 0.0 || *seconds > 86400.0) {
+            printError(kCommand, QStringLiteral("--timeout must be seconds within 0..86400, got '%1'").arg(parser.value(timeout)));
+            return ExitUsageError;
+        }
+        options.timeoutS = *seconds;
+    }
+    return options;
+}
+
+/// One calibration run on a connected board: read its parameters, collect
+/// the readings, compute, print, and write when asked.
+class Calibration : public QObject {
+public:
+    Calibration(BoardTask &task, CalibrateOptions options)
+        : m_task(task), m_options(std::move(options)), m_collector(m_options.collector)
+    {
+        connect(&m_task.client(), &ParameterClient::readAllFinished, this, &Calibration::onParameters);
+        connect(&m_task.session(), &BoardSession::frameReceived, this, &Calibration::onFrame);
+        m_timeout.setSingleShot(true);
+        connect(&m_timeout, &QTimer::timeout, this, &Calibration::onTimeout);
+    }
+
+private:
+    void fail(const QString &message)
+    {
+        printError(kCommand, message);
+        m_collecting = false;
+        m_task.finish(ExitDataError);
+    }
+
+    void onParameters(bool ok, const QString &error)
+    {
+        if (!ok) {
+            fail(error);
+            return;
+        }
+        m_values = boardValues(m_task.client());
+        const std::optional<proto::BoardInfo> &info = m_task.session().boardInfo();
+        if (info)
+            m_estimator.setBoardInfo(*info);
+        for (const auto &[name, value] : m_values)
+            m_estimator.setParameter(name, value);
+        if (!m_estimator.lastError().empty()) {
+            fail(QStringLiteral("the board's array cannot give bearings: ") + QString::fromStdString(m_estimator.lastError()));
+            return;
+        }
+        if (m_collector.calibratesBiases() && parameterOrDefault(m_values, "report.raw_iq") == ParameterValue{false}) {
+            fail(QStringLiteral("report.raw_iq is off, so the board sends no phases to calibrate from; turn it on with "
+                                "'reloki config set --port %1 report.raw_iq true'")
+                     .arg(m_options.port));
+            return;
+        }
+        const EstimationSettings &settings = m_estimator.settings();
+        QString poses;
+        if (!m_options.collector.fixedPose) {
+            poses = QStringLiteral("poses from the board's sweep cell markers");
+        } else {
+            const CalibrationPose &pose = *m_options.collector.fixedPose;
+            QStringList parts;
+            if (pose.direction) {
+                const AzEl azEl = azElFromDirection(*pose.direction);
+                parts.append(QStringLiteral("az %1 deg, el %2 deg").arg(degrees(azEl.azimuth), degrees(azEl.elevation)));
+            }
+            if (pose.distanceM)
+                parts.append(QStringLiteral("%1 m").arg(*pose.distanceM));
+            poses = QStringLiteral("fixed pose ") + parts.join(QStringLiteral(", "));
+        }
+        printLine(QStringLiteral("board %1, channel %2, %3 array; %4")
+                      .arg(info ? QString::number(info->boardId) : QStringLiteral("(unknown)"))
+                      .arg(settings.geometry.carrier().channel)
+                      .arg(QString::fromUtf8(arrayKindName(settings.geometry.kind()).data()), poses));
+        printLine(QStringLiteral("collecting %1 readings after a warm-up of %2 (at most %3 s)")
+                      .arg(m_options.collector.readings)
+                      .arg(m_options.collector.warmUp)
+                      .arg(m_options.timeoutS));
+        std::fflush(stdout);
+        m_collecting = true;
+        m_timeout.start(static_cast<int>(m_options.timeoutS * 1000.0));
+    }
+
+    void onFrame(const BoardFrame &frame)
+    {
+        if (!m_collecting)
+            return;
+        if (const auto *marker = std::get_if<proto::CellMarker>(&frame.frame.message)) {
+            if (!m_collector.cellMarker(marker->panRad, marker->tiltRad, marker->trueRangeM))
+                fail(QStringLiteral("the board is sweeping (it sends cell markers), which contradicts the fixed pose of "
+                                    "--direction/--distance: leave them out to calibrate from the sweep"));
+            return;
+        }
+        const auto *report = std::get_if<proto::RppReport>(&frame.frame.message);
+        if (!report)
+            return;
+        const NeighbourSample sample = m_estimator.estimate(*report, frame.hostTimeUs, frame.frame.deviceTimeUs);
+        const auto outcome = m_collector.reading(sample.neighbourId, sample.phaseRad,
+                                                 sample.twrOk ? std::optional<double>(sample.rangeM) : std::nullopt);
+        if (outcome == CalibrationCollector::Outcome::SecondNeighbour) {
+            fail(QStringLiteral("RPPs come from neighbours %1 and %2: say which one is at the known pose with "
+                                "--neighbour ID")
+                     .arg(*m_collector.neighbour())
+                     .arg(sample.neighbourId));
+            return;
+        }
+        if (m_collector.complete()) {
+            m_collecting = false;
+            m_timeout.stop();
+            printResults();
+        }
+    }
+
+    void onTimeout()
+    {
+        if (!m_collecting)
+            return;
+        QString message = QStringLiteral("only %1 of %2 readings after %3 s")
+                              .arg(m_collector.kept())
+                              .arg(m_options.collector.readings)
+                              .arg(m_options.timeoutS);
+        using Outcome = CalibrationCollector::Outcome;
+        message += QStringLiteral(" (%1 warm-up, %2 without a measurement, %3 from other neighbours")
+                       .arg(m_collector.count(Outcome::WarmUp))
+                       .arg(m_collector.count(Outcome::NoMeasurement))
+                       .arg(m_collector.count(Outcome::OtherNeighbour));
+        if (!m_options.collector.fixedPose)
+            message += QStringLiteral(", %1 before the first cell marker").arg(m_collector.count(Outcome::NoPose));
+        message += QStringLiteral(")");
+        if (!m_options.collector.fixedPose && m_collector.cellsSeen() == 0)
+            message += QStringLiteral("; the board sent no sweep cell markers: for a neighbour at a fixed pose give "
+                                      "--direction AZ_DEG,EL_DEG (and --distance M)");
+        fail(message);
+    }
+
+    void printResults()
+    {
+        using Outcome = CalibrationCollector::Outcome;
+        QString from = QStringLiteral("%1 readings from neighbour %2").arg(m_collector.kept()).arg(*m_collector.neighbour());
+        if (!m_options.collector.fixedPose)
+            from += QStringLiteral(" over %1 sweep cells").arg(m_collector.cellsUsed());
+        printLine(from + QStringLiteral(" (%1 warm-up discarded, %2 without a measurement skipped)")
+                             .arg(m_collector.count(Outcome::WarmUp))
+                             .arg(m_collector.count(Outcome::NoMeasurement)));
+
+        const EstimationSettings &settings = m_estimator.settings();
+        const ParameterSchema &schema = ParameterSchema::board();
+        std::vector<ParameterWrite> writes;
+        if (m_collector.calibratesBiases()) {
+            const auto &readings = m_collector.directionReadings();
+            EstimatorConfig calibrated = settings.estimator;
+            calibrated.biasRad = calibrateBiases(settings.geometry, readings);
+            printLine(QStringLiteral("pair   bias now   calibrated   change (deg)"));
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                const double now = settings.estimator.biasRad[pair];
+                const double found = calibrated.biasRad[pair];
+                printLine(QStringLiteral("%1  %2  %3  %4")
+                              .arg(QString::fromStdString(pairLabel(pair)), -5)
+                              .arg(degrees(now), 9)
+                              .arg(degrees(found), 11)
+                              .arg(degrees(wrapAngle(found - now)), 8));
+                writes.push_back(ParameterWrite{schema.find(biasParameterName(pair)), roundToDecimals(radToDeg(found), 2)});
+            }
+            const BearingErrorSummary before = bearingErrors(settings.geometry, settings.estimator, readings);
+            const BearingErrorSummary after = bearingErrors(settings.geometry, calibrated, readings);
+            const auto summary = [](const BearingErrorSummary &s) {
+                return QStringLiteral("median %1 deg, p90 %2 deg, %3 without a bearing")
+                    .arg(QString::number(s.medianDeg, 'f', 2), QString::number(s.p90Deg, 'f', 2))
+                    .arg(s.withoutBearing);
+            };
+            printLine(QStringLiteral("bearing error before (biases now): ") + summary(before));
+            printLine(QStringLiteral("bearing error after (calibrated):  ") + summary(after));
+        }
+        if (m_collector.calibratesRange()) {
+            const std::optional<ParameterValue> current = parameterOrDefault(m_values, "twr.range_offset_m");
+            const double now = current && std::holds_alternative<double>(*current) ? std::get<double>(*current) : 0.0;
+            const RangeOffsetCalibration range = calibrateRangeOffset(m_collector.rangeReadings(), now);
+            printLine(QStringLiteral("range offset: now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, "
+                                     "p90 |error| %5 cm -> %6 cm")
+                          .arg(centimetres(now), centimetres(range.offsetM), signedCentimetres(range.medianErrorBeforeM),
+                               signedCentimetres(range.medianErrorAfterM), centimetres(range.p90AbsErrorBeforeM),
+                               centimetres(range.p90AbsErrorAfterM)));
+            writes.push_back(ParameterWrite{schema.find("twr.range_offset_m"), roundToDecimals(range.offsetM, 4)});
+        }
+        std::fflush(stdout);
+
+        if (!m_options.write) {
+            printLine(QStringLiteral("not written (--write writes them)"));
+            m_task.finish(ExitOk);
+            return;
+        }
+        // All or nothing: a range offset beyond the schema's limits means
+        // the setup, not the board, is off.
+        for (const ParameterWrite &write : writes) {
+            if (const std::optional<ParameterError> refused = schema.validate(write.spec->name, write.value)) {
+                fail(QString::fromStdString(refused->message) + QStringLiteral("; nothing was written"));
+                return;
+            }
+        }
+        const std::size_t total = writes.size();
+        const bool save = m_options.save;
+        m_task.writeAll(std::move(writes), [this, total, save](const std::vector<std::string> &failed) {
+            printLine(QStringLiteral("verified %1 of %2").arg(total - failed.size()).arg(total));
+            m_task.finishAfterWrites(failed, save);
+        });
+    }
+
+    BoardTask &m_task;
+    CalibrateOptions m_options;
+    CalibrationCollector m_collector;
+    BoardEstimator m_estimator;
+    ParameterValues m_values;
+    QTimer m_timeout;
+    bool m_collecting = false;
+};
+
+} // namespace
+
+int runCalibrateCommand(const QStringList &arguments)
+{
+    std::variant<CalibrateOptions, int> parsed = parseOptions(arguments);
+    if (const int *code = std::get_if<int>(&parsed))
+        return *code;
+    CalibrateOptions options = std::get<CalibrateOptions>(std::move(parsed));
+    BoardTask task(options.port, kCommand);
+    Calibration calibration(task, std::move(options));
+    return task.exec([&task] { task.client().readAll(); });
+}
+
+} // namespace reloki::cli
