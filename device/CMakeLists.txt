@@ -21,6 +21,7 @@ add_library(reloki_device STATIC
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialWorker.h SerialWorker.cpp
   SessionFileName.h SessionFileName.cpp
+  SessionMcapExport.h SessionMcapExport.cpp
   SessionReader.h SessionReader.cpp
   SessionReaderCsv.h SessionReaderCsv.cpp
   SessionSchema.h
@@ -29,6 +30,7 @@ add_library(reloki_device STATIC
 add_library(reloki::device ALIAS reloki_device)
 target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_device
-  PUBLIC reloki::model Qt6::Core Qt6::SerialPort Qt6::Sql)
+  PUBLIC reloki::model Qt6::Core Qt6::SerialPort Qt6::Sql
+  PRIVATE nlohmann_json::nlohmann_json)
 reloki_qt_defaults(reloki_device)
 add_subdirectory(sim)

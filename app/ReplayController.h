@@ -1,0 +1,87 @@
+#pragma once
+
+#include <QObject>
+#include <QString>
+
+class QAction;
+class QComboBox;
+class QLabel;
+class QMainWindow;
+class QSlider;
+class QToolBar;
+
+namespace reloki {
+
+class PipelineHost;
+
+/// The replay bar of a window running on a recording: play/pause (Space),
+/// a time slider to seek, step one RPP (Right), back a second (Left),
+/// seek ±10 s (Shift+Left/Right), loop, and a speed of 0.1x..10x or max
+/// (plus/minus). It opens the recording in the pipeline thread through the
+/// PipelineHost and starts playing it once open; the clock and its links
+/// stay there, every control is a queued call.
+class ReplayController : public QObject {
+    Q_OBJECT
+public:
+    /// The speeds the bar offers; 0 stands for as fast as possible.
+    static constexpr double kSpeeds[] = {0.1, 0.25, 0.5, 1.0, 2.0, 5.0, 10.0, 0.0};
+    static constexpr qint64 kBackStepUs = 1'000'000;
+    static constexpr qint64 kJumpUs = 10'000'000;
+
+    /// Adds the bar to `window`'s toolbar area and opens `path`.
+    ReplayController(PipelineHost &pipeline, QMainWindow &window, const QString &path);
+
+    QToolBar *bar() const { return m_bar; }
+    QAction *playAction() const { return m_playAction; }
+    QAction *stepAction() const { return m_stepAction; }
+    QAction *loopAction() const { return m_loopAction; }
+    QSlider *slider() const { return m_slider; }
+    QComboBox *speedCombo() const { return m_speed; }
+
+    QString path() const { return m_path; }
+    bool isOpen() const { return m_open; }
+    bool isPlaying() const { return m_playing; }
+    /// The host time of the recording replayed up to (the views' "now").
+    qint64 positionUs() const { return m_positionUs; }
+    qint64 startUs() const { return m_startUs; }
+    qint64 endUs() const { return m_endUs; }
+    QString lastError() const { return m_lastError; }
+
+    void togglePlaying();
+    void seek(qint64 hostUs);
+    void step();
+    /// Moves the speed choice by `delta` entries (plus: faster).
+    void changeSpeed(int delta);
+
+signals:
+    void opened();
+    void failed(const QString &message);
+    void positionChanged(qint64 positionUs);
+
+private:
+    void onOpened(const QString &path, qint64 startUs, qint64 endUs);
+    void onPosition(qint64 positionUs);
+    void applySpeed(int index);
+    void updatePlayAction();
+    QAction *addShortcut(const QString &objectName, const QKeySequence &keys);
+
+    PipelineHost &m_pipeline;
+    QMainWindow &m_window;
+    QString m_path;
+    QToolBar *m_bar = nullptr;
+    QAction *m_playAction = nullptr;
+    QAction *m_stepAction = nullptr;
+    QAction *m_loopAction = nullptr;
+    QSlider *m_slider = nullptr;
+    QComboBox *m_speed = nullptr;
+    QLabel *m_position = nullptr;
+    QString m_lastError;
+    qint64 m_startUs = 0;
+    qint64 m_endUs = 0;
+    qint64 m_positionUs = 0;
+    bool m_open = false;
+    bool m_playing = false;
+    bool m_movingSlider = false;
+};
+
+} // namespace reloki

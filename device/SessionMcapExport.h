@@ -1,0 +1,32 @@
+#pragma once
+
+// A session recording as an MCAP file (docs/file-formats.md, "MCAP
+// export"): JSON-encoded channels with JSON schemas, per board
+//   /board/<id>/estimates     one message per estimate (source board|station)
+//   /board/<id>/measurements  one message per RPP report, per antenna values
+//   /board/<id>/health        the board's health frames, decoded
+//   /board/<id>/info          the board's board_info frames, decoded
+// log_time and publish_time are the host time in nanoseconds; the device
+// time is in every payload. `reloki export --mcap` writes it.
+
+#include "Result.h"
+#include "SessionReader.h"
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+namespace reloki {
+
+struct McapExportCounts {
+    std::map<std::string, std::uint64_t> messagesByTopic;
+    std::uint64_t messages = 0;
+    std::uint64_t bytes = 0; ///< the file's size
+};
+
+/// Writes the whole recording to `outputPath`, which appears only once it
+/// is complete (written beside it under another name, then renamed). The
+/// error names the recording or the output and what failed.
+Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::string &outputPath);
+
+} // namespace reloki
