@@ -146,8 +146,13 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
     SceneView *scene = window.sceneView();
-    QTRY_VERIFY_WITH_TIMEOUT(scene->neighbourPosition(0, 1).has_value(), 15000);
-    // The markers move; stop the data so the marker stays where we click.
+    // Agent 1 circles and can leave the view; wait until it is well inside
+    // it (a marker outside the view cannot be hovered), then stop the data
+    // so the marker stays where we click.
+    const QRect inside = scene->rect().adjusted(40, 40, -40, -40);
+    QTRY_VERIFY_WITH_TIMEOUT(scene->neighbourPosition(0, 1).has_value() &&
+                                 inside.contains(scene->neighbourPosition(0, 1)->toPoint()),
+                             30000);
     QVERIFY(station.pipeline.shutdown());
     window.refreshViews();
     QTest::qWait(100);
@@ -168,7 +173,12 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
             hovered = scene->hoverText().startsWith(QStringLiteral("#1"));
         }
     }
-    QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1'").arg(scene->hoverText())));
+    QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1' at (%2, %3) in a %4x%5 view")
+                                     .arg(scene->hoverText())
+                                     .arg(point.x())
+                                     .arg(point.y())
+                                     .arg(scene->width())
+                                     .arg(scene->height())));
     QVERIFY2(scene->hoverText().contains(QStringLiteral("range")), qPrintable(scene->hoverText()));
     QVERIFY2(scene->hoverText().contains(QStringLiteral("Hz")), qPrintable(scene->hoverText()));
 
