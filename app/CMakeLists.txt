@@ -8,8 +8,11 @@ add_executable(reloki
   CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
   EstimateCommand.h EstimateCommand.cpp
+  ExportCommand.h ExportCommand.cpp
+  InfoCommand.h InfoCommand.cpp
   MonitorCommand.h MonitorCommand.cpp
   RecordCommand.h RecordCommand.cpp
+  ReplayCommand.h ReplayCommand.cpp
   SimCommand.h SimCommand.cpp
   SimOptions.h SimOptions.cpp
 )

@@ -3,8 +3,11 @@
 #include "CliCommon.h"
 #include "ConfigCommand.h"
 #include "EstimateCommand.h"
+#include "ExportCommand.h"
+#include "InfoCommand.h"
 #include "MonitorCommand.h"
 #include "RecordCommand.h"
+#include "ReplayCommand.h"
 #include "SimCommand.h"
 
 #include <QCoreApplication>
@@ -22,8 +25,11 @@ const char kUsage[] =
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
+    "  export     a session recording's estimates, measurements or sweep cells as CSV\n"
+    "  info       what a session recording holds (boards, duration, frames, estimates, markers)\n"
     "  monitor    connect to a board and print its link statistics\n"
     "  record     record boards (or the simulated ones) to a session file\n"
+    "  replay     run a session recording through the station's pipeline; its re-estimates as CSV\n"
     "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
@@ -58,10 +64,16 @@ int main(int argc, char **argv)
         return reloki::cli::runConfigCommand(arguments);
     if (command == QLatin1String("estimate"))
         return reloki::cli::runEstimateCommand(arguments);
+    if (command == QLatin1String("export"))
+        return reloki::cli::runExportCommand(arguments);
+    if (command == QLatin1String("info"))
+        return reloki::cli::runInfoCommand(arguments);
     if (command == QLatin1String("monitor"))
         return reloki::cli::runMonitorCommand(arguments);
     if (command == QLatin1String("record"))
         return reloki::cli::runRecordCommand(arguments);
+    if (command == QLatin1String("replay"))
+        return reloki::cli::runReplayCommand(arguments);
     if (command == QLatin1String("sim"))
         return reloki::cli::runSimCommand(arguments);
 

@@ -178,7 +178,7 @@ SessionReader::~SessionReader()
     QSqlDatabase::removeDatabase(m_connectionName);
 }
 
-Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
+std::optional<Error> SessionReader::checkPath(const QString &path)
 {
     const std::string name = path.toStdString();
     const QFileInfo info(path);
@@ -186,6 +186,16 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
         return Error{name + ": no such file"};
     if (info.isDir())
         return Error{name + ": is a folder, not a session recording"};
+    if (!info.isReadable())
+        return Error{name + ": cannot be read (permission denied)"};
+    return std::nullopt;
+}
+
+Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
+{
+    if (std::optional<Error> problem = checkPath(path))
+        return *problem;
+    const std::string name = path.toStdString();
     QFile file(path);
     if (!file.open(QIODevice::ReadOnly))
         return Error{name + ": cannot be read: " + file.errorString().toStdString()};

@@ -159,6 +159,9 @@ struct SessionMarker {
 class SessionReader {
 public:
     static Result<std::unique_ptr<SessionReader>> open(const QString &path);
+    /// The first check open() makes: nullopt when `path` names a readable
+    /// file (a program may treat a wrong path unlike a wrong file).
+    static std::optional<Error> checkPath(const QString &path);
     ~SessionReader();
     SessionReader(const SessionReader &) = delete;
     SessionReader &operator=(const SessionReader &) = delete;

@@ -43,3 +43,14 @@ add_dependencies(test_calibrate_cli reloki)
 gtest_discover_tests(test_calibrate_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# `reloki info|export|replay` on recordings, as a user runs them.
+add_executable(test_session_cli test_session_cli.cpp)
+target_link_libraries(test_session_cli PRIVATE reloki::device reloki::sim Qt6::Core Qt6::Sql GTest::gtest_main)
+target_include_directories(test_session_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_session_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_session_cli)
+add_dependencies(test_session_cli reloki)
+gtest_discover_tests(test_session_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 300)

@@ -1,0 +1,207 @@
+#include "ExportCommand.h"
+
+#include "CliCommon.h"
+#include "SessionMcapExport.h"
+#include "SessionReader.h"
+#include "SessionReaderCsv.h"
+
+#include <QCommandLineParser>
+
+#include <cstdio>
+#include <functional>
+
+namespace reloki::cli {
+
+namespace {
+
+const QString kCommand = QStringLiteral("export");
+
+enum class ExportKind { Estimates, Measurements, Sweep };
+
+// `export FILE.db --mcap OUT.mcap`: every topic of the recording in one file.
+int exportMcap(const QCommandLineParser &parser, const QString &outputPath, bool csvToo)
+{
+    if (csvToo) {
+        printError(kCommand, QStringLiteral("--csv and --mcap: one export at a time"));
+        return ExitUsageError;
+    }
+    if (outputPath.isEmpty() || outputPath == QLatin1String("-")) {
+        printError(kCommand, QStringLiteral("--mcap needs an output file name (MCAP is not written to stdout)"));
+        return ExitUsageError;
+    }
+    const std::optional<QString> path = recordingPath(parser, kCommand);
+    if (!path)
+        return ExitUsageError;
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(*path);
+    if (!reader) {
+        printError(kCommand, QString::fromStdString(reader.error()));
+        return ExitDataError;
+    }
+    Result<McapExportCounts> counts = exportSessionToMcap(**reader, outputPath.toStdString());
+    if (!counts) {
+        printError(kCommand, QString::fromStdString(counts.error()) + QStringLiteral("; nothing was written"));
+        return ExitDataError;
+    }
+    std::printf("exported %llu messages on %zu topics to %s\n", static_cast<unsigned long long>(counts->messages),
+                counts->messagesByTopic.size(), outputPath.toLocal8Bit().constData());
+    return ExitOk;
+}
+
+} // namespace
+
+std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command)
+{
+    const QStringList files = parser.positionalArguments();
+    if (files.size() != 1) {
+        printError(command, files.isEmpty() ? QStringLiteral("a recording FILE.db is required")
+                                            : QStringLiteral("one recording at a time; unexpected argument '%1'").arg(files.at(1)));
+        return std::nullopt;
+    }
+    if (const std::optional<Error> problem = SessionReader::checkPath(files.first())) {
+        printError(command, QString::fromStdString(problem->message));
+        return std::nullopt;
+    }
+    return files.first();
+}
+
+Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command)
+{
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
+    // A read may touch only some pages; the whole file is checked first so
+    // damage anywhere is one clear error, never a partial result.
+    std::optional<Error> problem = reader ? (*reader)->checkIntegrity() : Error{reader.error()};
+    if (!problem)
+        return reader;
+    printError(command, QString::fromStdString(problem->message));
+    return *problem;
+}
+
+std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QCommandLineParser &parser,
+                                                                        const QString &command)
+{
+    const std::optional<QString> path = recordingPath(parser, command);
+    if (!path)
+        return ExitUsageError;
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, command);
+    if (!reader)
+        return ExitDataError;
+    return std::move(reader).value();
+}
+
+std::optional<QString> CsvOutput::open(const QString &path)
+{
+    m_path = path;
+    m_toStdout = path == QLatin1String("-");
+    if (m_toStdout)
+        return std::nullopt;
+    m_file.emplace(path);
+    if (!m_file->open(QIODevice::WriteOnly))
+        return QStringLiteral("cannot create %1: %2").arg(path, m_file->errorString());
+    return std::nullopt;
+}
+
+void CsvOutput::writeLine(std::string_view line)
+{
+    if (m_toStdout) {
+        std::fwrite(line.data(), 1, line.size(), stdout);
+        std::fputc('\n', stdout);
+        return;
+    }
+    m_file->write(line.data(), static_cast<qint64>(line.size()));
+    m_file->write("\n", 1);
+}
+
+std::optional<QString> CsvOutput::commit()
+{
+    if (m_toStdout)
+        return std::fflush(stdout) == 0 ? std::nullopt : std::optional(QStringLiteral("writing to stdout failed"));
+    if (!m_file->commit())
+        return QStringLiteral("writing %1 failed: %2").arg(m_path, m_file->errorString());
+    return std::nullopt;
+}
+
+int runExportCommand(const QStringList &arguments)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral("Export a session recording's rows as CSV."));
+    parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
+    const QCommandLineOption csvOption(QStringLiteral("csv"), QStringLiteral("Write CSV to OUT.csv ('-' for stdout)."),
+                                       QStringLiteral("OUT.csv"));
+    const QCommandLineOption whatOption(QStringLiteral("what"),
+                                        QStringLiteral("estimates (one row per estimate, board and station), measurements "
+                                                       "(one row per RPP report) or sweep (one row per sweep cell); "
+                                                       "default estimates."),
+                                        QStringLiteral("estimates|measurements|sweep"), QStringLiteral("estimates"));
+    const QCommandLineOption mcapOption(QStringLiteral("mcap"),
+                                        QStringLiteral("Write the whole recording as MCAP to OUT.mcap (estimates, "
+                                                       "measurements, health and board info per board)."),
+                                        QStringLiteral("OUT.mcap"));
+    parser.addOptions({csvOption, whatOption, mcapOption});
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+        return *code;
+    if (parser.isSet(mcapOption))
+        return exportMcap(parser, parser.value(mcapOption), parser.isSet(csvOption));
+    if (!parser.isSet(csvOption) || parser.value(csvOption).isEmpty()) {
+        printError(kCommand, QStringLiteral("--csv OUT.csv is required"));
+        return ExitUsageError;
+    }
+    const QString what = parser.value(whatOption).trimmed();
+    ExportKind kind = ExportKind::Estimates;
+    if (what == QLatin1String("measurements"))
+        kind = ExportKind::Measurements;
+    else if (what == QLatin1String("sweep"))
+        kind = ExportKind::Sweep;
+    else if (what != QLatin1String("estimates")) {
+        printError(kCommand, QStringLiteral("--what must be estimates, measurements or sweep, got '%1'").arg(what));
+        return ExitUsageError;
+    }
+    std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kCommand);
+    if (const int *code = std::get_if<int>(&opened))
+        return *code;
+    SessionReader &reader = *std::get<std::unique_ptr<SessionReader>>(opened);
+    CsvOutput output;
+    if (const std::optional<QString> problem = output.open(parser.value(csvOption))) {
+        printError(kCommand, QStringLiteral("--csv: ") + *problem);
+        return ExitUsageError;
+    }
+
+    qint64 rows = 0;
+    const auto write = [&](const std::string &line) {
+        output.writeLine(line);
+        ++rows;
+        return true;
+    };
+    std::optional<Error> error;
+    const char *rowName = "estimates";
+    switch (kind) {
+    case ExportKind::Estimates:
+        output.writeLine(kEstimateExportHeader);
+        error = reader.forEachEstimate([&](const SessionEstimate &row) { return write(formatEstimateCsv(row)); });
+        break;
+    case ExportKind::Measurements:
+        rowName = "RPP measurements";
+        output.writeLine(measurementExportHeader());
+        error = reader.forEachMeasurement([&](const SessionMeasurement &row) { return write(formatMeasurementCsv(row)); });
+        break;
+    case ExportKind::Sweep:
+        rowName = "sweep cells";
+        output.writeLine(kSweepExportHeader);
+        error = reader.forEachMarker([&](const SessionMarker &marker) { return write(formatSweepCsv(marker)); },
+                                         "sweep_cell");
+        break;
+    }
+    if (error) {
+        printError(kCommand, QString::fromStdString(error->message) +
+                                 (output.toStdout() ? QString() : QStringLiteral("; nothing was written")));
+        return ExitDataError;
+    }
+    if (const std::optional<QString> problem = output.commit()) {
+        printError(kCommand, *problem);
+        return ExitDataError;
+    }
+    if (!output.toStdout())
+        std::printf("exported %lld %s to %s\n", static_cast<long long>(rows), rowName, output.path().toLocal8Bit().constData());
+    return ExitOk;
+}
+
+} // namespace reloki::cli

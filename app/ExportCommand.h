@@ -1,0 +1,57 @@
+#pragma once
+
+#include "SessionReader.h"
+
+#include <QSaveFile>
+#include <QString>
+#include <QStringList>
+
+#include <memory>
+#include <optional>
+#include <string_view>
+#include <variant>
+
+class QCommandLineParser;
+
+namespace reloki::cli {
+
+/// `reloki export FILE.db --csv OUT.csv [--what estimates|measurements|sweep]`:
+/// a recording's rows as CSV (docs/cli.md, docs/file-formats.md).
+/// `arguments` starts with the command name.
+int runExportCommand(const QStringList &arguments);
+
+// What the session commands (info, export, replay) share.
+
+/// The command's one FILE.db argument, checked to name a readable file;
+/// nullopt once the problem is reported (a usage error, exit 2).
+std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command);
+
+/// Opens the recording and checks the whole file; on a problem reports it
+/// (naming the file) and returns it.
+Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command);
+
+/// recordingPath, then openIntactRecording: the reader, or the exit status
+/// once the problem is reported (2 for a wrong path, 1 for a file that is
+/// not a readable recording).
+std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QCommandLineParser &parser,
+                                                                        const QString &command);
+
+/// A CSV output written whole or not at all (a file appears only when
+/// commit() succeeds), or stdout for "-".
+class CsvOutput {
+public:
+    /// Nullopt when ready, else why the file cannot be created.
+    std::optional<QString> open(const QString &path);
+    void writeLine(std::string_view line);
+    /// Puts the file in place; nullopt on success, else what failed.
+    std::optional<QString> commit();
+    bool toStdout() const { return m_toStdout; }
+    const QString &path() const { return m_path; }
+
+private:
+    QString m_path;
+    std::optional<QSaveFile> m_file;
+    bool m_toStdout = false;
+};
+
+} // namespace reloki::cli

@@ -1,0 +1,242 @@
+#include "ReplayCommand.h"
+
+#include "CliCommon.h"
+#include "ConfigFile.h"
+#include "ExportCommand.h"
+#include "Pipeline.h"
+#include "ReplayLink.h"
+#include "SessionReaderCsv.h"
+#include "StationState.h"
+
+#include <QCommandLineParser>
+#include <QCoreApplication>
+#include <QElapsedTimer>
+#include <QTimer>
+
+#include <atomic>
+#include <cstdio>
+
+namespace reloki::cli {
+
+namespace {
+
+const QString kCommand = QStringLiteral("replay");
+
+struct ReplaySetup {
+    QString recording;
+    QString output;
+    std::optional<double> speed; ///< nullopt: as fast as possible
+    /// Parameters that win over the recorded boards' own (--config, --method).
+    ParameterValues overrides;
+};
+
+// Everything the options decide, or the exit code once the problem is reported.
+std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(
+        QStringLiteral("Run a session recording through the station's pipeline and write its re-estimates as CSV."));
+    parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
+    const QCommandLineOption speedOption(QStringLiteral("speed"),
+                                         QStringLiteral("Replay at X times real time, 0.1 to 10 (default 1)."),
+                                         QStringLiteral("X"));
+    const QCommandLineOption maxOption(QStringLiteral("max"), QStringLiteral("Replay as fast as possible."));
+    const QCommandLineOption configOption(QStringLiteral("config"),
+                                          QStringLiteral("Re-estimate with this board config file's parameters "
+                                                         "(threshold, biases, array, method) instead of the recorded ones."),
+                                          QStringLiteral("FILE.json"));
+    const QCommandLineOption methodOption(QStringLiteral("method"),
+                                          QStringLiteral("Re-estimate with this incidence model (pdoa.incidence_model)."),
+                                          QStringLiteral("exact|paper"));
+    const QCommandLineOption csvOption(QStringLiteral("csv"),
+                                       QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."),
+                                       QStringLiteral("OUT.csv"));
+    parser.addOptions({speedOption, maxOption, configOption, methodOption, csvOption});
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+        return *code;
+
+    ReplaySetup setup;
+    if (parser.isSet(speedOption) && parser.isSet(maxOption)) {
+        printError(kCommand, QStringLiteral("--speed and --max exclude each other"));
+        return ExitUsageError;
+    }
+    if (parser.isSet(speedOption)) {
+        const std::optional<double> speed = parseFiniteNumber(parser.value(speedOption));
+        if (!speed || *speed < ReplayClock::kMinSpeed || *speed > ReplayClock::kMaxSpeed) {
+            printError(kCommand, QStringLiteral("--speed must be a number from 0.1 to 10, got '%1'").arg(parser.value(speedOption)));
+            return ExitUsageError;
+        }
+        setup.speed = *speed;
+    } else if (!parser.isSet(maxOption)) {
+        setup.speed = 1.0;
+    }
+    if (!parser.isSet(csvOption) || parser.value(csvOption).isEmpty()) {
+        printError(kCommand, QStringLiteral("--csv OUT.csv is required"));
+        return ExitUsageError;
+    }
+    setup.output = parser.value(csvOption);
+
+    if (parser.isSet(configOption)) {
+        const QString configPath = parser.value(configOption);
+        Result<ConfigFile> config = loadConfigFile(configPath.toStdString());
+        if (!config) {
+            printError(kCommand, QStringLiteral("--config: ") + QString::fromStdString(config.error()));
+            return ExitUsageError;
+        }
+        for (const std::string &warning : config->warnings)
+            printError(kCommand, QStringLiteral("--config %1: warning: %2").arg(configPath, QString::fromStdString(warning)));
+        setup.overrides = config->parameters;
+    }
+    if (parser.isSet(methodOption)) {
+        const QString method = parser.value(methodOption).trimmed();
+        if (method != QLatin1String("exact") && method != QLatin1String("paper")) {
+            printError(kCommand, QStringLiteral("--method must be exact or paper, got '%1'").arg(method));
+            return ExitUsageError;
+        }
+        setup.overrides["pdoa.incidence_model"] = std::int32_t{method == QLatin1String("paper") ? 1 : 0};
+    }
+    if (!setup.overrides.empty()) {
+        const Result<EstimationSettings> settings = estimationSettingsFromParameters(setup.overrides);
+        if (!settings) {
+            printError(kCommand, QStringLiteral("--config: these parameters make no usable estimator: ") +
+                                     QString::fromStdString(settings.error()));
+            return ExitUsageError;
+        }
+    }
+
+    const std::optional<QString> path = recordingPath(parser, kCommand);
+    if (!path)
+        return ExitUsageError;
+    setup.recording = *path;
+    return setup;
+}
+
+// The recording's boards through one pipeline, each estimate to the CSV.
+class HeadlessReplay : public QObject {
+public:
+    HeadlessReplay(std::unique_ptr<ReplayClock> clock, const ReplaySetup &setup, CsvOutput &output,
+                   const std::atomic<bool> &stopRequested)
+        : m_clock(std::move(clock)), m_setup(setup), m_output(output), m_stopRequested(stopRequested)
+    {
+        connect(&m_pipeline, &Pipeline::sampleAdded, this, [this](const NeighbourSample &sample) { onSample(sample); });
+        connect(m_clock.get(), &ReplayClock::finished, this, [this] { finish(ExitOk, {}); });
+        connect(m_clock.get(), &ReplayClock::errorOccurred, this,
+                [this](const QString &message) { finish(ExitDataError, message); });
+        m_stopPoll.setInterval(100);
+        connect(&m_stopPoll, &QTimer::timeout, this, [this] {
+            if (m_stopRequested.load())
+                finish(ExitOk, {});
+        });
+    }
+
+    /// Nullopt once playing, else why not.
+    std::optional<QString> start()
+    {
+        for (const SessionBoard &board : m_clock->boards()) {
+            const int slot = m_pipeline.addBoard(m_clock->createLink(board.slot));
+            connect(&m_pipeline.session(slot), &BoardSession::errorOccurred, this,
+                    [](const QString &message) { printError(kCommand, message); });
+            if (!m_setup.overrides.empty() && !m_pipeline.setParameterOverrides(slot, m_setup.overrides))
+                return QStringLiteral("--config: the station cannot re-estimate board slot %1 with it: %2")
+                    .arg(slot)
+                    .arg(QString::fromStdString(m_pipeline.estimator(slot).lastError()));
+        }
+        m_output.writeLine(kEstimateExportHeader);
+        if (m_setup.speed)
+            m_clock->setSpeed(*m_setup.speed);
+        else
+            m_clock->setAsFastAsPossible(true);
+        m_wall.start();
+        m_stopPoll.start();
+        m_clock->play();
+        return std::nullopt;
+    }
+
+private:
+    void onSample(const NeighbourSample &sample)
+    {
+        const std::optional<proto::BoardInfo> &info = m_pipeline.session(sample.slot).boardInfo();
+        m_output.writeLine(formatEstimateCsv(stationEstimateOf(sample, info ? info->boardId : 0)));
+        ++m_estimates;
+    }
+
+    void finish(int code, const QString &error)
+    {
+        if (m_finished)
+            return;
+        m_finished = true;
+        m_stopPoll.stop();
+        m_clock->pause();
+        m_pipeline.closeAll();
+        if (code == ExitOk) {
+            if (const std::optional<QString> problem = m_output.commit()) {
+                printError(kCommand, *problem);
+                code = ExitDataError;
+            }
+        } else {
+            printError(kCommand, error + (m_output.toStdout() ? QString() : QStringLiteral("; nothing was written")));
+        }
+        if (code == ExitOk) {
+            const double recordedS = static_cast<double>(m_clock->positionUs() - m_clock->startUs()) / 1e6;
+            const double wallS = static_cast<double>(m_wall.nsecsElapsed()) / 1e9;
+            const QString stopped = m_stopRequested.load()
+                                        ? QStringLiteral("stopped at %1 of %2 s; ").arg(recordedS, 0, 'f', 1).arg(static_cast<double>(m_clock->durationUs()) / 1e6, 0, 'f', 1)
+                                        : QString();
+            const QString line = QStringLiteral("%1replayed %2 frames of %3 boards (%4 s of recording in %5 s, %6x real time): %7 station estimates")
+                                     .arg(stopped)
+                                     .arg(m_clock->framesDelivered())
+                                     .arg(m_clock->boards().size())
+                                     .arg(recordedS, 0, 'f', 1)
+                                     .arg(wallS, 0, 'f', 2)
+                                     .arg(wallS > 0 ? recordedS / wallS : 0.0, 0, 'f', 0)
+                                     .arg(m_estimates);
+            // Stdout carries the CSV when it goes there; the summary then goes to stderr.
+            std::fprintf(m_output.toStdout() ? stderr : stdout, "%s%s\n", line.toLocal8Bit().constData(),
+                         m_output.toStdout() ? "" : (QStringLiteral(" to ") + m_output.path()).toLocal8Bit().constData());
+        }
+        QCoreApplication::exit(code);
+    }
+
+    std::unique_ptr<ReplayClock> m_clock;
+    StationState m_state;
+    Pipeline m_pipeline{m_state};
+    const ReplaySetup &m_setup;
+    CsvOutput &m_output;
+    const std::atomic<bool> &m_stopRequested;
+    QTimer m_stopPoll;
+    QElapsedTimer m_wall;
+    qint64 m_estimates = 0;
+    bool m_finished = false;
+};
+
+} // namespace
+
+int runReplayCommand(const QStringList &arguments)
+{
+    std::variant<ReplaySetup, int> parsed = parseOptions(arguments);
+    if (const int *code = std::get_if<int>(&parsed))
+        return *code;
+    const ReplaySetup &setup = std::get<ReplaySetup>(parsed);
+
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(setup.recording, kCommand);
+    if (!reader)
+        return ExitDataError;
+    Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::create(std::move(reader).value());
+    if (!clock) {
+        printError(kCommand, QString::fromStdString(clock.error()));
+        return ExitDataError;
+    }
+    CsvOutput output;
+    if (const std::optional<QString> problem = output.open(setup.output)) {
+        printError(kCommand, QStringLiteral("--csv: ") + *problem);
+        return ExitUsageError;
+    }
+    HeadlessReplay replay(std::move(clock).value(), setup, output, installStopSignalHandlers());
+    if (const std::optional<QString> problem = replay.start()) {
+        printError(kCommand, *problem);
+        return ExitUsageError;
+    }
+    return QCoreApplication::exec();
+}
+
+} // namespace reloki::cli
