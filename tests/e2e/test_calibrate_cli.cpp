@@ -32,12 +32,14 @@ constexpr int kCalibrateTimeoutMs = 150000;
 /// A sweep short enough to run twice within a test, close enough (1.5 to
 /// 3 m) for little phase noise, above the error regions (tilt 0..30 deg),
 /// with a full turn of pan per tilt so that the azimuth ripple averages
-/// out. 288 cells of 5 readings: about 45 s at speed 3.
+/// out. 384 cells of 5 readings: about 60 s at speed 3, twice what two
+/// calibrations of 300 readings take, so a loaded machine does not run
+/// out of sweep.
 SimProcess startSweep(int seed)
 {
     return SimProcess({QStringLiteral("--scenario"), QStringLiteral("sweep"), QStringLiteral("--seed"), QString::number(seed),
                        QStringLiteral("--pan"), QStringLiteral("-180:165:15"), QStringLiteral("--tilt"),
-                       QStringLiteral("0:30:15"), QStringLiteral("--range"), QStringLiteral("1.5:3:0.5"),
+                       QStringLiteral("0:30:10"), QStringLiteral("--range"), QStringLiteral("1.5:3:0.5"),
                        QStringLiteral("--readings"), QStringLiteral("5"), QStringLiteral("--speed"), QStringLiteral("3"),
                        QStringLiteral("--duration"), QStringLiteral("3000")});
 }
