@@ -26,6 +26,8 @@ target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
   StationOptions.h StationOptions.cpp
+  StationBench.h StationBench.cpp
+  CliCommon.h CliCommon.cpp
   ImageStats.h ImageStats.cpp
   PipelineHost.h PipelineHost.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp

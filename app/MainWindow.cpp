@@ -379,6 +379,10 @@ void MainWindow::refreshViews()
     reportErrors();
     updateStatus();
     m_refreshing = false;
+    qint64 newestSampleHostUs = 0;
+    for (const NeighbourView &n : m_snapshot.neighbours)
+        newestSampleHostUs = std::max(newestSampleHostUs, n.lastSeenHostUs);
+    emit refreshed(m_snapshot.takenHostUs, newestSampleHostUs);
 }
 
 void MainWindow::selectFirstNeighbour()

@@ -98,6 +98,12 @@ public:
     /// Only the 3D view's framebuffer; a null image with the placeholder.
     QImage grabSceneImage();
 
+signals:
+    /// After every refresh of the views: when its snapshot was taken and
+    /// the host time of the newest sample in it (0: none yet). The probe
+    /// `reloki-station --bench` times the window by.
+    void refreshed(qint64 takenHostUs, qint64 newestSampleHostUs);
+
 private:
     /// A view in a dock, refreshed from every snapshot, its settings saved
     /// under "views/<key>".

@@ -1,11 +1,12 @@
 #include "StationOptions.h"
 
+#include "CliCommon.h"
+#include "ScenarioConfig.h"
+
 #include <QCommandLineOption>
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QFileInfo>
-
-#include <cmath>
 
 namespace reloki {
 
@@ -18,6 +19,25 @@ constexpr double kMaxQuitAfterS = 24.0 * 3600.0;
 QString tr(const char *text)
 {
     return QCoreApplication::translate("reloki::StationOptions", text);
+}
+
+// A whole number within lo..hi, or nullopt.
+std::optional<int> wholeNumberWithin(const QString &text, int lo, int hi)
+{
+    bool ok = false;
+    const int value = text.trimmed().toInt(&ok);
+    if (!ok || value < lo || value > hi)
+        return std::nullopt;
+    return value;
+}
+
+// A number above 0 and at most hi, or nullopt.
+std::optional<double> positiveAtMost(const QString &text, double hi)
+{
+    const std::optional<double> value = cli::parseFiniteNumber(text);
+    if (!value || *value <= 0.0 || *value > hi)
+        return std::nullopt;
+    return value;
 }
 
 } // namespace
@@ -47,7 +67,39 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         QStringLiteral("FILE"));
     const QCommandLineOption quitAfterOption(QStringLiteral("quit-after"), tr("Quit after S seconds."),
                                              QStringLiteral("S"));
-    parser.addOptions({simulateOption, portOption, layoutOption, screenshotOption, quitAfterOption});
+    const StationOptions::Bench benchDefaults;
+    const QCommandLineOption benchOption(
+        QStringLiteral("bench"),
+        tr("Measure the window under load: simulated boards each hearing --neighbours agents at --rate RPP/s, "
+           "60 s trails; reports frame time, input-to-screen latency, coalesced frames, backlog growth, CPU and "
+           "peak memory after --duration seconds, then exits."));
+    const QCommandLineOption neighboursOption(
+        QStringLiteral("neighbours"),
+        tr("With --bench: agents every board hears (1..%1, default %2).")
+            .arg(sim::BenchLoad::kMaxAgents)
+            .arg(benchDefaults.neighbours),
+        QStringLiteral("N"));
+    const QCommandLineOption rateOption(QStringLiteral("rate"),
+                                        tr("With --bench: RPPs per second from each agent (up to %1, default %2).")
+                                            .arg(sim::BenchLoad::kMaxRateHz)
+                                            .arg(benchDefaults.rateHz),
+                                        QStringLiteral("HZ"));
+    const QCommandLineOption boardsOption(QStringLiteral("boards"),
+                                          tr("With --bench: boards connected, each hearing every agent (1..%1, "
+                                             "default %2).")
+                                              .arg(sim::BenchLoad::kMaxListeners)
+                                              .arg(benchDefaults.boards),
+                                          QStringLiteral("B"));
+    const QCommandLineOption durationOption(
+        QStringLiteral("duration"),
+        tr("With --bench: seconds measured once every neighbour is on screen (default %1).")
+            .arg(benchDefaults.durationS),
+        QStringLiteral("S"));
+    const QCommandLineOption jsonOption(QStringLiteral("json"),
+                                        tr("With --bench: also print the figures as one JSON object on the last "
+                                           "line."));
+    parser.addOptions({simulateOption, portOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
+                       neighboursOption, rateOption, boardsOption, durationOption, jsonOption});
 
     Parsed result;
     const auto fail = [&result](const QString &message) {
@@ -92,12 +144,11 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     }
 
     if (parser.isSet(quitAfterOption)) {
-        bool ok = false;
         const QString text = parser.value(quitAfterOption);
-        const double seconds = text.toDouble(&ok);
-        if (!ok || !std::isfinite(seconds) || seconds <= 0.0 || seconds > kMaxQuitAfterS)
+        const std::optional<double> seconds = positiveAtMost(text, kMaxQuitAfterS);
+        if (!seconds)
             return fail(tr("--quit-after expects seconds between 0 and %1, got \"%2\"").arg(kMaxQuitAfterS).arg(text));
-        options.quitAfterSeconds = seconds;
+        options.quitAfterSeconds = *seconds;
     }
 
     if (parser.isSet(screenshotOption)) {
@@ -107,6 +158,59 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         if (!options.quitAfterSeconds)
             options.quitAfterSeconds = kDefaultScreenshotDelayS;
     }
+
+    if (!parser.isSet(benchOption)) {
+        for (const QCommandLineOption *option : {&neighboursOption, &rateOption, &boardsOption, &durationOption,
+                                                 &jsonOption}) {
+            if (parser.isSet(*option))
+                return fail(tr("--%1 is a --bench option").arg(option->names().constFirst()));
+        }
+        return result;
+    }
+    // A bench run is the simulated load, timed by its own clock.
+    if (!options.ports.isEmpty())
+        return fail(tr("--bench runs on simulated boards; it takes no --port"));
+    if (parser.isSet(screenshotOption) || parser.isSet(quitAfterOption))
+        return fail(tr("--bench ends by itself after --duration; it takes no --screenshot or --quit-after"));
+    Bench bench;
+    if (parser.isSet(neighboursOption)) {
+        const QString text = parser.value(neighboursOption);
+        const std::optional<int> value = wholeNumberWithin(text, 1, sim::BenchLoad::kMaxAgents);
+        if (!value)
+            return fail(tr("--neighbours expects a whole number within 1..%1, got \"%2\"")
+                            .arg(sim::BenchLoad::kMaxAgents)
+                            .arg(text));
+        bench.neighbours = *value;
+    }
+    if (parser.isSet(rateOption)) {
+        const QString text = parser.value(rateOption);
+        const std::optional<double> value = positiveAtMost(text, sim::BenchLoad::kMaxRateHz);
+        if (!value)
+            return fail(tr("--rate expects RPPs per second above 0 and at most %1, got \"%2\"")
+                            .arg(sim::BenchLoad::kMaxRateHz)
+                            .arg(text));
+        bench.rateHz = *value;
+    }
+    if (parser.isSet(boardsOption)) {
+        const QString text = parser.value(boardsOption);
+        const std::optional<int> value = wholeNumberWithin(text, 1, sim::BenchLoad::kMaxListeners);
+        if (!value)
+            return fail(tr("--boards expects a whole number within 1..%1, got \"%2\"")
+                            .arg(sim::BenchLoad::kMaxListeners)
+                            .arg(text));
+        bench.boards = *value;
+    }
+    if (parser.isSet(durationOption)) {
+        const QString text = parser.value(durationOption);
+        const std::optional<double> value = positiveAtMost(text, kMaxQuitAfterS);
+        if (!value)
+            return fail(tr("--duration expects seconds above 0 and at most %1, got \"%2\"")
+                            .arg(kMaxQuitAfterS)
+                            .arg(text));
+        bench.durationS = *value;
+    }
+    bench.json = parser.isSet(jsonOption);
+    options.bench = bench;
     return result;
 }
 

@@ -9,16 +9,29 @@ namespace reloki {
 
 /// The command line of reloki-station, parsed and checked:
 /// `reloki-station [--simulate] [--port PORT]... [--layout FILE]
-///  [--screenshot FILE] [--quit-after S]`.
+///  [--screenshot FILE] [--quit-after S]`, or
+/// `reloki-station --bench [--neighbours N] [--rate HZ] [--boards B]
+///  [--duration S] [--json]`.
 struct StationOptions {
     /// Seconds a --screenshot run waits when --quit-after is not given.
     static constexpr double kDefaultScreenshotDelayS = 2.0;
+
+    /// `--bench`: the window on simulated boards under a load far beyond
+    /// one radio channel, measured for `durationS` and reported.
+    struct Bench {
+        int neighbours = 16;     ///< agents every board hears
+        double rateHz = 50.0;    ///< RPPs per second from each of them
+        int boards = 1;          ///< boards the station is connected to
+        double durationS = 20.0; ///< measured seconds, after the warm-up
+        bool json = false;       ///< one JSON object on the last line
+    };
 
     bool simulate = false;
     QStringList ports;
     QString layoutFile;
     QString screenshotFile;
     std::optional<double> quitAfterSeconds;
+    std::optional<Bench> bench;
 
     /// The station runs on the simulated board set: asked for, or no port.
     bool simulated() const { return simulate || ports.isEmpty(); }

@@ -6,6 +6,7 @@
 #include "MainWindow.h"
 #include "PipelineHost.h"
 #include "SceneView.h"
+#include "StationBench.h"
 #include "StationOptions.h"
 #include "StationState.h"
 
@@ -17,6 +18,7 @@
 #include <QTimer>
 
 #include <cstdio>
+#include <memory>
 
 namespace {
 
@@ -96,7 +98,9 @@ int main(int argc, char **argv)
     // read by the window through snapshots.
     StationState state;
     PipelineHost pipeline(state);
-    if (options.simulated()) {
+    if (options.bench) {
+        StationBench::addBoards(pipeline, *options.bench);
+    } else if (options.simulated()) {
         // Every board of the paper scenario, each reporting what it hears.
         // The static receiver goes first: slot 0 is the frame the 3D view
         // opens on.
@@ -131,10 +135,10 @@ int main(int argc, char **argv)
                                      ? MainWindow::tr("the simulated boards' array")
                                      : MainWindow::tr("default array, shown until a board reports its own"));
 
-    // A screenshot run is a scripted one: it starts from the defaults (or
-    // --layout) so its picture does not depend on the last session, and it
-    // leaves the remembered session alone.
-    const bool scripted = !options.screenshotFile.isEmpty();
+    // A screenshot or bench run is a scripted one: it starts from the
+    // defaults (or --layout) so that what it shows does not depend on the
+    // last session, and it leaves the remembered session alone.
+    const bool scripted = !options.screenshotFile.isEmpty() || options.bench;
     if (!options.layoutFile.isEmpty()) {
         QString error;
         if (!window.loadLayoutFile(options.layoutFile, &error)) {
@@ -152,10 +156,26 @@ int main(int argc, char **argv)
 
     if (options.quitAfterSeconds) {
         const int delayMs = static_cast<int>(*options.quitAfterSeconds * 1000.0);
-        QTimer::singleShot(delayMs, &window, [&window, &options, scripted] {
-            const int status = scripted ? saveScreenshot(window, options.screenshotFile) : 0;
+        QTimer::singleShot(delayMs, &window, [&window, &options] {
+            const int status = !options.screenshotFile.isEmpty() ? saveScreenshot(window, options.screenshotFile) : 0;
             QCoreApplication::exit(status);
         });
+    }
+
+    std::unique_ptr<StationBench> bench;
+    if (options.bench) {
+        bench = std::make_unique<StationBench>(window, state, *options.bench);
+        QObject::connect(bench.get(), &StationBench::finished, &window, [&bench, &options] {
+            const StationBenchReport &report = bench->report();
+            std::fputs(qPrintable(report.table()), stdout);
+            if (options.bench->json)
+                std::fputs(qPrintable(report.json() + QLatin1Char('\n')), stdout);
+            std::fflush(stdout);
+            if (!report.measuredAnything())
+                printError(QStringLiteral("the bench saw no sample reach the screen: nothing was measured"));
+            QCoreApplication::exit(report.measuredAnything() ? 0 : 1);
+        });
+        bench->start();
     }
 
     const int status = QApplication::exec();

@@ -64,6 +64,12 @@ reloki_gui_test(test_scene_view LABEL gl TIMEOUT 180
 reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
   LIBS reloki::station_ui Qt6::Gui)
 add_dependencies(test_station_screenshot reloki-station)
+# The window under the bench load (docs/performance.md): a smoke run of
+# `reloki-station --bench`, no timing asserted.
+reloki_gui_test(test_station_bench LABEL gl TIMEOUT 300
+  LIBS Qt6::Core)
+add_dependencies(test_station_bench reloki-station)
+set_tests_properties(test_station_bench PROPERTIES LABELS "gl;bench")
 
 # Data views of the station window (widgets/), offscreen.
 reloki_gui_test(test_neighbour_table LABEL gui TIMEOUT 60

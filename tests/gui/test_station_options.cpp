@@ -1,5 +1,6 @@
 // StationOptions::parse: the reloki-station command line.
 
+#include "ScenarioConfig.h"
 #include "StationOptions.h"
 
 #include <QCoreApplication>
@@ -14,6 +15,48 @@ StationOptions::Parsed parse(QStringList arguments)
 {
     arguments.prepend(QStringLiteral("reloki-station"));
     return StationOptions::parse(arguments);
+}
+
+void addBadBenchArgumentRows()
+{
+    const QString bench = QStringLiteral("--bench");
+    QTest::newRow("neighbours without bench") << QStringList{QStringLiteral("--neighbours"), QStringLiteral("4")}
+                                              << QStringLiteral("--neighbours is a --bench option");
+    QTest::newRow("json without bench") << QStringList{QStringLiteral("--json")}
+                                        << QStringLiteral("--json is a --bench option");
+    QTest::newRow("duration without bench") << QStringList{QStringLiteral("--duration"), QStringLiteral("3")}
+                                            << QStringLiteral("--duration is a --bench option");
+    QTest::newRow("zero neighbours") << QStringList{bench, QStringLiteral("--neighbours"), QStringLiteral("0")}
+                                     << QStringLiteral("--neighbours");
+    QTest::newRow("too many neighbours")
+        << QStringList{bench, QStringLiteral("--neighbours"), QString::number(sim::BenchLoad::kMaxAgents + 1)}
+        << QStringLiteral("--neighbours");
+    QTest::newRow("fractional neighbours") << QStringList{bench, QStringLiteral("--neighbours"), QStringLiteral("2.5")}
+                                           << QStringLiteral("2.5");
+    QTest::newRow("rate text") << QStringList{bench, QStringLiteral("--rate"), QStringLiteral("fast")}
+                               << QStringLiteral("fast");
+    QTest::newRow("rate zero") << QStringList{bench, QStringLiteral("--rate"), QStringLiteral("0")}
+                               << QStringLiteral("--rate");
+    QTest::newRow("rate inf") << QStringList{bench, QStringLiteral("--rate"), QStringLiteral("inf")}
+                              << QStringLiteral("--rate");
+    QTest::newRow("rate too high") << QStringList{bench, QStringLiteral("--rate"), QStringLiteral("10000")}
+                                   << QStringLiteral("--rate");
+    QTest::newRow("zero boards") << QStringList{bench, QStringLiteral("--boards"), QStringLiteral("0")}
+                                 << QStringLiteral("--boards");
+    QTest::newRow("too many boards")
+        << QStringList{bench, QStringLiteral("--boards"), QString::number(sim::BenchLoad::kMaxListeners + 1)}
+        << QStringLiteral("--boards");
+    QTest::newRow("negative duration") << QStringList{bench, QStringLiteral("--duration"), QStringLiteral("-3")}
+                                       << QStringLiteral("--duration");
+    QTest::newRow("nan duration") << QStringList{bench, QStringLiteral("--duration"), QStringLiteral("nan")}
+                                  << QStringLiteral("--duration");
+    QTest::newRow("bench with a port") << QStringList{bench, QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0")}
+                                       << QStringLiteral("--port");
+    QTest::newRow("bench with quit-after") << QStringList{bench, QStringLiteral("--quit-after"), QStringLiteral("3")}
+                                           << QStringLiteral("--quit-after");
+    QTest::newRow("bench with a screenshot")
+        << QStringList{bench, QStringLiteral("--screenshot"), QStringLiteral("/tmp/x.png")}
+        << QStringLiteral("--screenshot");
 }
 
 } // namespace
@@ -31,6 +74,9 @@ private slots:
     void rejectsBadArguments();
     void acceptsAnExistingLayout();
     void answersHelpAndVersion();
+    void benchDefaultsToTheBudgetCase();
+    void benchTakesItsLoad();
+    void benchAcceptsItsLimits();
 };
 
 void TestStationOptions::initTestCase()
@@ -48,6 +94,7 @@ void TestStationOptions::defaultsToSimulatedBoards()
     QVERIFY(parsed.options.ports.isEmpty());
     QVERIFY(!parsed.options.quitAfterSeconds);
     QVERIFY(parsed.options.screenshotFile.isEmpty());
+    QVERIFY(!parsed.options.bench);
 }
 
 void TestStationOptions::collectsPorts()
@@ -110,6 +157,7 @@ void TestStationOptions::rejectsBadArguments_data()
                                     << QStringLiteral("does not exist");
     QTest::newRow("empty screenshot") << QStringList{QStringLiteral("--screenshot"), QString()}
                                       << QStringLiteral("--screenshot");
+    addBadBenchArgumentRows();
 }
 
 void TestStationOptions::rejectsBadArguments()
@@ -134,12 +182,54 @@ void TestStationOptions::answersHelpAndVersion()
 {
     const auto help = parse({QStringLiteral("--help")});
     QCOMPARE(help.action, StationOptions::Action::ShowHelp);
-    for (const char *option : {"--simulate", "--port", "--layout", "--screenshot", "--quit-after"})
+    for (const char *option : {"--simulate", "--port", "--layout", "--screenshot", "--quit-after", "--bench",
+                               "--neighbours", "--rate", "--boards", "--duration", "--json"})
         QVERIFY2(help.text.contains(QLatin1String(option)), option);
 
     const auto version = parse({QStringLiteral("--version")});
     QCOMPARE(version.action, StationOptions::Action::ShowVersion);
     QCOMPARE(version.text, QStringLiteral("ReLoki Station 9.8.7"));
+}
+
+void TestStationOptions::benchDefaultsToTheBudgetCase()
+{
+    const auto parsed = parse({QStringLiteral("--bench")});
+    QCOMPARE(parsed.action, StationOptions::Action::Run);
+    QVERIFY(parsed.options.bench);
+    QVERIFY(parsed.options.simulated());
+    QCOMPARE(parsed.options.bench->neighbours, 16);
+    QCOMPARE(parsed.options.bench->rateHz, 50.0);
+    QCOMPARE(parsed.options.bench->boards, 1);
+    QCOMPARE(parsed.options.bench->durationS, 20.0);
+    QVERIFY(!parsed.options.bench->json);
+    QVERIFY(!parsed.options.quitAfterSeconds);
+}
+
+void TestStationOptions::benchTakesItsLoad()
+{
+    const auto parsed = parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"), QStringLiteral("4"),
+                               QStringLiteral("--rate"), QStringLiteral("12.5"), QStringLiteral("--boards"),
+                               QStringLiteral("3"), QStringLiteral("--duration"), QStringLiteral("2.5"),
+                               QStringLiteral("--json")});
+    QCOMPARE(parsed.action, StationOptions::Action::Run);
+    QVERIFY(parsed.options.bench);
+    QCOMPARE(parsed.options.bench->neighbours, 4);
+    QCOMPARE(parsed.options.bench->rateHz, 12.5);
+    QCOMPARE(parsed.options.bench->boards, 3);
+    QCOMPARE(parsed.options.bench->durationS, 2.5);
+    QVERIFY(parsed.options.bench->json);
+}
+
+void TestStationOptions::benchAcceptsItsLimits()
+{
+    const auto parsed = parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"),
+                               QString::number(sim::BenchLoad::kMaxAgents), QStringLiteral("--rate"),
+                               QString::number(sim::BenchLoad::kMaxRateHz), QStringLiteral("--boards"),
+                               QString::number(sim::BenchLoad::kMaxListeners)});
+    QCOMPARE(parsed.action, StationOptions::Action::Run);
+    QCOMPARE(parsed.options.bench->neighbours, sim::BenchLoad::kMaxAgents);
+    QCOMPARE(parsed.options.bench->rateHz, sim::BenchLoad::kMaxRateHz);
+    QCOMPARE(parsed.options.bench->boards, sim::BenchLoad::kMaxListeners);
 }
 
 QTEST_GUILESS_MAIN(TestStationOptions)
