@@ -10,6 +10,10 @@ add_executable(bench_decoder bench_decoder.cpp)
 target_link_libraries(bench_decoder PRIVATE reloki::device benchmark::benchmark)
 reloki_qt_defaults(bench_decoder)
 
+add_executable(bench_recorder bench_recorder.cpp)
+target_link_libraries(bench_recorder PRIVATE reloki::device benchmark::benchmark)
+reloki_qt_defaults(bench_recorder)
+
 # A recorded session for the replay comes from the tests' session writer.
 add_executable(bench_replay bench_replay.cpp)
 target_link_libraries(bench_replay PRIVATE reloki::device reloki::sim Qt6::Sql benchmark::benchmark)
@@ -20,6 +24,8 @@ if(RELOKI_BUILD_TESTS)
   # A short run proves the suite builds and runs; figures come from full runs.
   add_test(NAME bench_estimator_smoke COMMAND bench_estimator --benchmark_min_time=0.01)
   add_test(NAME bench_decoder_smoke COMMAND bench_decoder --benchmark_min_time=0.01)
+  add_test(NAME bench_recorder_smoke COMMAND bench_recorder --benchmark_min_time=0.01 --benchmark_filter=/2000/)
+  set_tests_properties(bench_recorder_smoke PROPERTIES LABELS bench TIMEOUT 120)
   add_test(NAME bench_replay_smoke COMMAND bench_replay --benchmark_min_time=0.01 --session-minutes=0.5)
   set_tests_properties(bench_replay_smoke PROPERTIES LABELS bench TIMEOUT 300)
   set_tests_properties(bench_estimator_smoke bench_decoder_smoke PROPERTIES LABELS bench TIMEOUT 120)

@@ -112,14 +112,14 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
     return problem;
 }
 
-bool Recorder::stop(const QString &reason)
+bool Recorder::stop(const QString &reason, int timeoutMs)
 {
     if (!m_thread)
         return false;
-    return shutdownThread(reason);
+    return shutdownThread(reason, timeoutMs);
 }
 
-bool Recorder::shutdownThread(const std::optional<QString> &closeReason)
+bool Recorder::shutdownThread(const std::optional<QString> &closeReason, int timeoutMs)
 {
     if (!m_thread)
         return true;
@@ -137,13 +137,13 @@ bool Recorder::shutdownThread(const std::optional<QString> &closeReason)
         delete worker;
         thread->quit();
     });
-    if (thread->wait(QDeadlineTimer(kShutdownTimeoutMs))) {
+    if (thread->wait(QDeadlineTimer(timeoutMs))) {
         delete thread;
         return closed->load();
     }
     // Destroying a running QThread aborts, and terminate() could leave
     // SQLite's locks held; the thread is left to the process exit instead.
-    qCWarning(lcRecorder) << "the recorder thread did not stop within" << kShutdownTimeoutMs << "ms; leaving it";
+    qCWarning(lcRecorder) << "the recorder thread did not stop within" << timeoutMs << "ms; leaving it";
     return false;
 }
 
@@ -175,7 +175,7 @@ void Recorder::recordFrame(int slot, const BoardFrame &frame, const NeighbourSam
         return;
     RecorderFrameItem item{slot, frame, std::nullopt};
     if (sample)
-        item.sample = *sample;
+        item.station.emplace(*sample);
     m_inbox->push(std::move(item));
 }
 

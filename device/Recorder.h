@@ -52,9 +52,11 @@ class Recorder : public QObject {
     Q_OBJECT
 public:
     /// start() waits at most this long for the file to be created; stop()
-    /// waits at most this long for the last batch and the thread.
+    /// waits at most this long (by default) for the last batch and the
+    /// thread: long enough for a full queue on a slow disk, bounded for a
+    /// wedged one.
     static constexpr int kOpenTimeoutMs = 10'000;
-    static constexpr int kShutdownTimeoutMs = 3'000;
+    static constexpr int kShutdownTimeoutMs = 10'000;
     /// Rows queued beyond this mean the disk cannot keep up: the recording
     /// stops with an error rather than growing without bound.
     static constexpr std::size_t kMaxQueuedItems = 256 * 1024;
@@ -69,8 +71,9 @@ public:
     std::optional<QString> start(const QString &path, const RecorderOptions &options = {});
     /// Writes what is queued, marks the file complete (closed_utc,
     /// stop_reason) and closes it. False when the last batch failed (then
-    /// failed() was emitted) or the thread did not finish in time.
-    bool stop(const QString &reason = QStringLiteral("user"));
+    /// failed() was emitted) or the thread did not finish within
+    /// `timeoutMs` (then the file keeps every earlier batch, not complete).
+    bool stop(const QString &reason = QStringLiteral("user"), int timeoutMs = kShutdownTimeoutMs);
 
     bool isRecording() const;
     QString path() const { return m_path; }
@@ -100,7 +103,7 @@ private:
     void onWorkerFailed(const QString &message);
     /// Ends the worker thread, after closing the file cleanly when
     /// `closeReason` is set; true when that close succeeded.
-    bool shutdownThread(const std::optional<QString> &closeReason);
+    bool shutdownThread(const std::optional<QString> &closeReason, int timeoutMs = kShutdownTimeoutMs);
 
     QThread *m_thread = nullptr;
     RecorderWorker *m_worker = nullptr;

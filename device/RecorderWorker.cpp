@@ -121,7 +121,122 @@ QVariant nullableReal(bool present, double value)
     return present ? QVariant(value) : QVariant(QMetaType::fromType<double>());
 }
 
+// Made once: a QVariant of a literal QString copies without allocating.
+const QVariant &sourceBoard()
+{
+    static const QVariant value(QStringLiteral("board"));
+    return value;
+}
+
+const QVariant &sourceStation()
+{
+    static const QVariant value(QStringLiteral("station"));
+    return value;
+}
+
+const QVariant &boardStatusValue(proto::BoardBearingStatus status)
+{
+    static const std::array<QVariant, 4> values{
+        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::Ok))),
+        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::TooFewRows))),
+        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::RankDeficient))),
+        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::NoMeasurement)))};
+    return values.at(std::min<std::size_t>(static_cast<std::size_t>(status), values.size() - 1));
+}
+
+const QVariant &stationStatusValue(BearingStatus status)
+{
+    static const std::array<QVariant, 4> values{
+        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::Ok).data())),
+        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::TooFewRows).data())),
+        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::RankDeficient).data())),
+        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::BadInput).data()))};
+    return values.at(std::min<std::size_t>(static_cast<std::size_t>(status), values.size() - 1));
+}
+
+// Rows per multi-row INSERT: far below SQLite's limit on bound values.
+constexpr int kRowsPerStatement = 32;
+
 } // namespace
+
+RecordedStationEstimate::RecordedStationEstimate(const NeighbourSample &sample)
+    : boardId(sample.boardId), phaseRad(sample.phaseRad), status(sample.station.status), mask(sample.station.mask),
+      azEl(sample.station.azEl), position(sample.position), hasPosition(sample.hasBearing())
+{
+}
+
+bool RowBatch::prepare(const QSqlDatabase &db, const char *table, std::initializer_list<const char *> columns,
+                       int rowsPerStatement, QString &error)
+{
+    m_columns = columns.size();
+    m_rowsPerStatement = static_cast<std::size_t>(std::max(1, rowsPerStatement));
+    m_values.clear();
+    m_values.reserve(m_columns * m_rowsPerStatement);
+    // Named placeholders, their names made once: Qt binds a value by name
+    // at half the cost of binding it by position (which formats a name for
+    // every value).
+    m_placeholders.clear();
+    for (std::size_t i = 0; i < m_columns * m_rowsPerStatement; ++i)
+        m_placeholders.append(QStringLiteral(":v%1").arg(i));
+    QStringList names;
+    for (const char *column : columns)
+        names.append(QLatin1String(column));
+    const QString head = QStringLiteral("INSERT INTO %1 (%2) VALUES ").arg(QLatin1String(table), names.join(QStringLiteral(", ")));
+    QStringList rows;
+    for (std::size_t row = 0; row < m_rowsPerStatement; ++row)
+        rows.append(QLatin1Char('(') + m_placeholders.mid(static_cast<qsizetype>(row * m_columns),
+                                                           static_cast<qsizetype>(m_columns)).join(QStringLiteral(", ")) +
+                    QLatin1Char(')'));
+    for (auto [query, sql] : {std::pair{&m_full, head + rows.join(QStringLiteral(", "))}, std::pair{&m_single, head + rows.first()}}) {
+        *query = QSqlQuery(db);
+        if (!query->prepare(sql)) {
+            error = describeSqlError(query->lastError());
+            return false;
+        }
+    }
+    return true;
+}
+
+bool RowBatch::add(std::initializer_list<QVariant> row, QString &error)
+{
+    m_values.insert(m_values.end(), row.begin(), row.end());
+    if (m_values.size() < m_columns * m_rowsPerStatement)
+        return true;
+    const bool written = write(m_full, m_rowsPerStatement, error);
+    m_values.clear();
+    return written;
+}
+
+bool RowBatch::flush(QString &error)
+{
+    bool written = true;
+    for (std::size_t row = 0; written && row * m_columns < m_values.size(); ++row) {
+        for (std::size_t column = 0; column < m_columns; ++column)
+            m_single.bindValue(m_placeholders.at(static_cast<qsizetype>(column)), m_values[row * m_columns + column]);
+        written = m_single.exec();
+        if (!written)
+            error = describeSqlError(m_single.lastError());
+    }
+    m_values.clear();
+    return written;
+}
+
+bool RowBatch::write(QSqlQuery &query, std::size_t rows, QString &error)
+{
+    for (std::size_t i = 0; i < rows * m_columns; ++i)
+        query.bindValue(m_placeholders.at(static_cast<qsizetype>(i)), m_values[i]);
+    if (query.exec())
+        return true;
+    error = describeSqlError(query.lastError());
+    return false;
+}
+
+void RowBatch::reset()
+{
+    m_values.clear();
+    m_full = QSqlQuery();
+    m_single = QSqlQuery();
+}
 
 void RecorderInbox::push(RecorderItem item)
 {
@@ -229,15 +344,16 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
             : QString();
     const bool prepared =
         prepare(m_insertMeta, QStringLiteral("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)")) &&
-        prepare(m_insertFrame, QStringLiteral("INSERT INTO frames (id, host_us, device_us, slot, type, seq, bytes) "
-                                              "VALUES (?, ?, ?, ?, ?, ?, ?)")) &&
-        prepare(m_insertMeasurement,
-                QStringLiteral("INSERT INTO measurements (frame_id, antenna, i, q, sfd_angle_rad, phase_rad, "
-                               "first_path_index, first_path_power_dbm, rx_power_dbm) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)")) &&
-        prepare(m_insertEstimate,
-                QStringLiteral("INSERT INTO estimates (frame_id, source, host_us, device_us, slot, board_id, neighbour_id, "
-                               "range_m, x_m, y_m, z_m, az_deg, el_deg, mask, status) "
-                               "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)")) &&
+        m_frames.prepare(m_db, "frames", {"id", "host_us", "device_us", "slot", "type", "seq", "bytes"}, kRowsPerStatement,
+                         m_lastSqlError) &&
+        m_measurements.prepare(m_db, "measurements",
+                               {"frame_id", "antenna", "i", "q", "sfd_angle_rad", "phase_rad", "first_path_index",
+                                "first_path_power_dbm", "rx_power_dbm"},
+                               kRowsPerStatement, m_lastSqlError) &&
+        m_estimates.prepare(m_db, "estimates",
+                            {"frame_id", "source", "host_us", "device_us", "slot", "board_id", "neighbour_id", "range_m",
+                             "x_m", "y_m", "z_m", "az_deg", "el_deg", "mask", "status"},
+                            kRowsPerStatement, m_lastSqlError) &&
         prepare(m_insertBoard, QStringLiteral("INSERT OR IGNORE INTO boards (slot, board_id, usb_serial, link, first_host_us) "
                                               "VALUES (?, ?, ?, ?, ?)")) &&
         prepare(m_updateBoard, QStringLiteral("UPDATE boards SET board_id = ?, usb_serial = ? WHERE slot = ?")) &&
@@ -330,7 +446,8 @@ bool RecorderWorker::writeBatch(const QString *closeReason)
             break;
     }
     m_batch.clear();
-    ok = ok && writeParameterSnapshots();
+    ok = ok && m_frames.flush(m_lastSqlError) && m_measurements.flush(m_lastSqlError) &&
+         m_estimates.flush(m_lastSqlError) && writeParameterSnapshots();
     if (ok && closeReason)
         ok = writeMeta(session::kMetaClosedUtc, QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs)) &&
              writeMeta(session::kMetaStopReason, *closeReason);
@@ -411,22 +528,18 @@ bool RecorderWorker::writeItem(const RecorderFrameItem &item, BatchCounts &count
     m_frameBytes.clear();
     proto::encodeFrame(frame.message, frame.seq, frame.deviceTimeUs, m_frameBytes);
     const std::int64_t frameId = m_nextFrameId++;
-    m_insertFrame.bindValue(0, static_cast<qint64>(frameId));
-    m_insertFrame.bindValue(1, hostUs);
-    m_insertFrame.bindValue(2, static_cast<qint64>(frame.deviceTimeUs));
-    m_insertFrame.bindValue(3, item.slot);
-    m_insertFrame.bindValue(4, static_cast<int>(frame.type));
-    m_insertFrame.bindValue(5, static_cast<int>(frame.seq));
-    m_insertFrame.bindValue(6, QByteArray(reinterpret_cast<const char *>(m_frameBytes.data()),
-                                          static_cast<qsizetype>(m_frameBytes.size())));
-    if (!run(m_insertFrame))
+    if (!m_frames.add({QVariant(static_cast<qint64>(frameId)), QVariant(hostUs), QVariant(static_cast<qint64>(frame.deviceTimeUs)),
+                       QVariant(item.slot), QVariant(static_cast<int>(frame.type)), QVariant(static_cast<int>(frame.seq)),
+                       QVariant(QByteArray(reinterpret_cast<const char *>(m_frameBytes.data()),
+                                           static_cast<qsizetype>(m_frameBytes.size())))},
+                      m_lastSqlError))
         return false;
     ++counts.frames;
 
-    const NeighbourSample *sample = item.sample ? &*item.sample : nullptr;
+    const RecordedStationEstimate *station = item.station ? &*item.station : nullptr;
     if (const auto *rpp = std::get_if<proto::RppReport>(&frame.message))
-        return writeMeasurements(frameId, *rpp, sample) &&
-               writeEstimates(frameId, item.slot, item.frame, *rpp, sample, counts);
+        return writeMeasurements(frameId, *rpp, station) &&
+               writeEstimates(frameId, item.slot, item.frame, *rpp, station, counts);
     if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message))
         return writeBoardInfo(item.slot, hostUs, *info);
     if (const auto *value = std::get_if<proto::ParamValue>(&frame.message)) {
@@ -456,52 +569,40 @@ bool RecorderWorker::writeItem(const RecorderFrameItem &item, BatchCounts &count
     return true;
 }
 
-bool RecorderWorker::writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp, const NeighbourSample *sample)
+bool RecorderWorker::writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp,
+                                       const RecordedStationEstimate *station)
 {
     for (std::size_t n = 0; n < rpp.antennas.size(); ++n) {
         const proto::AntennaSample &a = rpp.antennas[n];
         const bool hasPhase = a.i != 0 || a.q != 0;
-        const double phase = sample ? sample->phaseRad[n] : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
-        m_insertMeasurement.bindValue(0, static_cast<qint64>(frameId));
-        m_insertMeasurement.bindValue(1, static_cast<int>(n));
-        m_insertMeasurement.bindValue(2, static_cast<int>(a.i));
-        m_insertMeasurement.bindValue(3, static_cast<int>(a.q));
-        m_insertMeasurement.bindValue(4, static_cast<double>(a.sfdAngleRad));
-        m_insertMeasurement.bindValue(5, nullableReal(hasPhase, phase));
-        m_insertMeasurement.bindValue(6, static_cast<int>(a.firstPathIndex));
-        m_insertMeasurement.bindValue(7, static_cast<double>(a.firstPathPowerDbm));
-        m_insertMeasurement.bindValue(8, static_cast<double>(a.rxPowerDbm));
-        if (!run(m_insertMeasurement))
+        const double phase = station ? station->phaseRad[n] : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
+        if (!m_measurements.add({QVariant(static_cast<qint64>(frameId)), QVariant(static_cast<int>(n)),
+                                 QVariant(static_cast<int>(a.i)), QVariant(static_cast<int>(a.q)),
+                                 QVariant(static_cast<double>(a.sfdAngleRad)), nullableReal(hasPhase, phase),
+                                 QVariant(static_cast<int>(a.firstPathIndex)), QVariant(static_cast<double>(a.firstPathPowerDbm)),
+                                 QVariant(static_cast<double>(a.rxPowerDbm))},
+                                m_lastSqlError))
             return false;
     }
     return true;
 }
 
 bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
-                                    const NeighbourSample *sample, BatchCounts &counts)
+                                    const RecordedStationEstimate *station, BatchCounts &counts)
 {
     const SlotState &state = m_slots[slot];
-    const std::uint16_t boardId = sample && sample->boardId != 0 ? sample->boardId : state.info ? state.info->boardId : 0;
+    const std::uint16_t boardId = station && station->boardId != 0 ? station->boardId : state.info ? state.info->boardId : 0;
     const double range = static_cast<double>(rpp.rangeM);
-    auto insert = [&](const char *source, bool hasBearing, double azimuthRad, double elevationRad,
-                      const Eigen::Vector3d &position, std::uint8_t mask, const QString &status) {
-        const bool hasPosition = hasBearing && rpp.twrOk;
-        m_insertEstimate.bindValue(0, static_cast<qint64>(frameId));
-        m_insertEstimate.bindValue(1, QString::fromLatin1(source));
-        m_insertEstimate.bindValue(2, frame.hostTimeUs);
-        m_insertEstimate.bindValue(3, static_cast<qint64>(frame.frame.deviceTimeUs));
-        m_insertEstimate.bindValue(4, slot);
-        m_insertEstimate.bindValue(5, static_cast<int>(boardId));
-        m_insertEstimate.bindValue(6, static_cast<int>(rpp.sourceId));
-        m_insertEstimate.bindValue(7, nullableReal(rpp.twrOk, range));
-        m_insertEstimate.bindValue(8, nullableReal(hasPosition, position.x()));
-        m_insertEstimate.bindValue(9, nullableReal(hasPosition, position.y()));
-        m_insertEstimate.bindValue(10, nullableReal(hasPosition, position.z()));
-        m_insertEstimate.bindValue(11, nullableReal(hasBearing, radToDeg(azimuthRad)));
-        m_insertEstimate.bindValue(12, nullableReal(hasBearing, radToDeg(elevationRad)));
-        m_insertEstimate.bindValue(13, static_cast<int>(mask));
-        m_insertEstimate.bindValue(14, status);
-        if (!run(m_insertEstimate))
+    auto add = [&](const QVariant &source, bool hasBearing, bool hasPosition, double azimuthRad, double elevationRad,
+                   const Eigen::Vector3d &position, std::uint8_t mask, const QVariant &status) {
+        if (!m_estimates.add({QVariant(static_cast<qint64>(frameId)), source, QVariant(frame.hostTimeUs),
+                              QVariant(static_cast<qint64>(frame.frame.deviceTimeUs)), QVariant(slot),
+                              QVariant(static_cast<int>(boardId)), QVariant(static_cast<int>(rpp.sourceId)),
+                              nullableReal(rpp.twrOk, range), nullableReal(hasPosition, position.x()),
+                              nullableReal(hasPosition, position.y()), nullableReal(hasPosition, position.z()),
+                              nullableReal(hasBearing, radToDeg(azimuthRad)), nullableReal(hasBearing, radToDeg(elevationRad)),
+                              QVariant(static_cast<int>(mask)), status},
+                             m_lastSqlError))
             return false;
         ++counts.estimates;
         return true;
@@ -511,14 +612,13 @@ bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardF
     const double boardAz = static_cast<double>(rpp.boardAzimuthRad);
     const double boardEl = static_cast<double>(rpp.boardElevationRad);
     const Eigen::Vector3d boardPosition = range * directionFromAzEl(boardAz, boardEl);
-    if (!insert("board", boardHasBearing, boardAz, boardEl, boardPosition, rpp.boardMask,
-                QString::fromLatin1(boardStatusWord(rpp.boardStatus))))
+    if (!add(sourceBoard(), boardHasBearing, boardHasBearing && rpp.twrOk, boardAz, boardEl, boardPosition, rpp.boardMask,
+             boardStatusValue(rpp.boardStatus)))
         return false;
-    if (!sample)
+    if (!station)
         return true;
-    const BearingEstimate &station = sample->station;
-    return insert("station", station.hasBearing(), station.azEl.azimuth, station.azEl.elevation, sample->position,
-                  station.mask, QString::fromLatin1(bearingStatusName(station.status).data()));
+    return add(sourceStation(), station->status == BearingStatus::Ok, station->hasPosition, station->azEl.azimuth,
+               station->azEl.elevation, station->position, station->mask, stationStatusValue(station->status));
 }
 
 bool RecorderWorker::writeParameterSnapshots()
@@ -568,6 +668,8 @@ bool RecorderWorker::writeMeta(const char *key, const QString &value)
 void RecorderWorker::fail(const QString &cause)
 {
     m_inbox->accepting.store(false);
+    for (RowBatch *rows : {&m_frames, &m_measurements, &m_estimates})
+        rows->discard();
     if (m_db.isOpen()) {
         // Whatever this batch wrote goes; every earlier batch stays as it was.
         m_db.rollback();
@@ -595,8 +697,10 @@ void RecorderWorker::closeDatabase()
 {
     m_batchTimer.stop();
     m_open = false;
-    for (QSqlQuery *query : {&m_insertFrame, &m_insertMeasurement, &m_insertEstimate, &m_insertBoard, &m_updateBoard,
-                             &m_insertBoardInfo, &m_insertParameters, &m_insertMarker, &m_insertMeta})
+    for (RowBatch *rows : {&m_frames, &m_measurements, &m_estimates})
+        rows->reset();
+    for (QSqlQuery *query : {&m_insertBoard, &m_updateBoard, &m_insertBoardInfo, &m_insertParameters, &m_insertMarker,
+                             &m_insertMeta})
         *query = QSqlQuery();
     if (m_db.isValid()) {
         m_db.close();

@@ -8,14 +8,18 @@
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QString>
+#include <QStringList>
 #include <QTimer>
+#include <QVariant>
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <map>
 #include <mutex>
 #include <optional>
 #include <string>
+#include <initializer_list>
 #include <variant>
 #include <vector>
 
@@ -28,10 +32,24 @@ struct RecorderBoardItem {
     std::optional<proto::BoardInfo> info;
 };
 
+/// What a recording keeps of the station's sample of one RPP (a fraction
+/// of a NeighbourSample, so the queue stays small).
+struct RecordedStationEstimate {
+    std::uint16_t boardId = 0;
+    std::array<double, 4> phaseRad{};
+    BearingStatus status = BearingStatus::TooFewRows;
+    std::uint8_t mask = 0;
+    AzEl azEl;
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    bool hasPosition = false; ///< a bearing and a range
+
+    explicit RecordedStationEstimate(const NeighbourSample &sample);
+};
+
 struct RecorderFrameItem {
     int slot = 0;
     BoardFrame frame;
-    std::optional<NeighbourSample> sample;
+    std::optional<RecordedStationEstimate> station;
 };
 
 struct RecorderMarkerItem {
@@ -61,6 +79,33 @@ struct RecorderInbox {
     /// flags the overflow for the worker to report.
     void push(RecorderItem item);
     RecorderStats snapshot() const;
+};
+
+/// Rows of one table inserted `rowsPerStatement` at a time: Qt's cost per
+/// exec() is paid once per statement rather than once per row.
+class RowBatch {
+public:
+    /// Prepares the statements; false with the reason in `error`.
+    bool prepare(const QSqlDatabase &db, const char *table, std::initializer_list<const char *> columns,
+                 int rowsPerStatement, QString &error);
+    /// Queues one row (one value per column); writes when a statement is full.
+    bool add(std::initializer_list<QVariant> row, QString &error);
+    /// Writes the rows still queued.
+    bool flush(QString &error);
+    /// Forgets the queued rows (a failed batch).
+    void discard() { m_values.clear(); }
+    /// Forgets the queued rows and the statements.
+    void reset();
+
+private:
+    bool write(QSqlQuery &query, std::size_t rows, QString &error);
+
+    QSqlQuery m_full;   ///< rowsPerStatement rows
+    QSqlQuery m_single; ///< one row, for what is left at the end of a batch
+    std::size_t m_columns = 0;
+    std::size_t m_rowsPerStatement = 1;
+    std::vector<QVariant> m_values;
+    QStringList m_placeholders; ///< ":v0", ":v1", ... in statement order
 };
 
 class RecorderWorker : public QObject {
@@ -101,9 +146,9 @@ private:
     bool writeItem(const RecorderBoardItem &item, BatchCounts &counts);
     bool writeItem(const RecorderFrameItem &item, BatchCounts &counts);
     bool writeItem(const RecorderMarkerItem &item, BatchCounts &counts);
-    bool writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp, const NeighbourSample *sample);
+    bool writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp, const RecordedStationEstimate *station);
     bool writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
-                        const NeighbourSample *sample, BatchCounts &counts);
+                        const RecordedStationEstimate *station, BatchCounts &counts);
     bool writeBoardInfo(int slot, qint64 hostUs, const proto::BoardInfo &info);
     bool writeParameterSnapshots();
     bool ensureBoardRow(int slot, qint64 hostUs);
@@ -124,9 +169,9 @@ private:
     QString m_lastSqlError;
     bool m_open = false;
 
-    QSqlQuery m_insertFrame;
-    QSqlQuery m_insertMeasurement;
-    QSqlQuery m_insertEstimate;
+    RowBatch m_frames;
+    RowBatch m_measurements;
+    RowBatch m_estimates;
     QSqlQuery m_insertBoard;
     QSqlQuery m_updateBoard;
     QSqlQuery m_insertBoardInfo;
