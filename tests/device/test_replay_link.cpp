@@ -448,3 +448,50 @@ TEST(ReplayLink, ADamagedFileEndsTheReplayWithAnErrorAndNeverACrash)
     }
     EXPECT_GE(errors, 3);
 }
+
+TEST(ReplayLink, ParameterOverridesReestimateAndTheBoardsOwnValuesChangeNothing)
+{
+    SessionFixtureOptions options;
+    options.durationS = 6.0;
+    const auto recording = record(options);
+    const std::vector<std::string> recorded = recordedStationRows(recording->path);
+
+    // The values the boards run with (the schema's defaults in the simulator)
+    // change nothing, to the last digit: the boards' reported arrays stay.
+    const auto replayWith = [&](const ParameterValues &overrides) {
+        Replay replay(recording->path);
+        EXPECT_TRUE(replay.clock);
+        for (int slot = 0; slot < replay.pipeline.boardCount(); ++slot)
+            EXPECT_TRUE(replay.pipeline.setParameterOverrides(slot, overrides)) << replay.pipeline.estimator(slot).lastError();
+        EXPECT_TRUE(replay.runToEnd());
+        return replay.rows;
+    };
+    ParameterValues same{{"pdoa.threshold_deg", 165.0}, {"array.kind", std::int32_t{0}}, {"array.spacing_factor", 0.95}};
+    expectSameRows(replayWith(same), recorded);
+
+    // Another threshold changes masks only; another spacing moves bearings.
+    const std::vector<std::string> lower = replayWith({{"pdoa.threshold_deg", 100.0}});
+    const std::vector<std::string> wider = replayWith({{"array.spacing_factor", 0.6}});
+    ASSERT_EQ(lower.size(), recorded.size());
+    ASSERT_EQ(wider.size(), recorded.size());
+    std::size_t masksChanged = 0;
+    std::size_t bearingsMoved = 0;
+    for (std::size_t i = 0; i < recorded.size(); ++i) {
+        EXPECT_EQ(csvField(lower[i], 4), csvField(recorded[i], 4)) << "the same range";
+        masksChanged += csvField(lower[i], 10) != csvField(recorded[i], 10);
+        bearingsMoved += csvField(wider[i], 8) != csvField(recorded[i], 8);
+    }
+    EXPECT_GT(masksChanged, recorded.size() / 10);
+    EXPECT_GT(bearingsMoved, recorded.size() / 2);
+
+    // A geometry the estimator cannot use is refused and changes nothing.
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    ParameterValues flat{{"array.kind", std::int32_t{2}}};
+    for (const char *name : {"array.a1_z_mm", "array.a2_z_mm", "array.a3_z_mm", "array.a4_z_mm"})
+        flat[name] = 0.0;
+    EXPECT_FALSE(replay.pipeline.setParameterOverrides(0, flat));
+    EXPECT_FALSE(replay.pipeline.estimator(0).lastError().empty());
+    ASSERT_TRUE(replay.runToEnd());
+    expectSameRows(replay.rows, recorded);
+}
