@@ -6,9 +6,11 @@
 #include "NeighbourLayer.h"
 
 #include <QColor>
+#include <QContextMenuEvent>
 #include <QCoreApplication>
 #include <QGuiApplication>
 #include <QLoggingCategory>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
@@ -107,6 +109,7 @@ struct SceneView::Private {
     std::optional<NeighbourLayer::Key> hovered;
     QPointF hoverPosition;
     QPointF pressPosition;
+    QPointF rightPressPosition;
     QTimer hoverTimer;
     bool glReady = false;
     double pixelScale = 0.0;
@@ -540,6 +543,8 @@ void SceneView::mousePressEvent(QMouseEvent *event)
                         event->type() == QEvent::MouseButtonDblClick ? 1 : 0);
     if (event->button() == Qt::LeftButton)
         m_d->pressPosition = event->position();
+    if (event->button() == Qt::RightButton)
+        m_d->rightPressPosition = event->position();
     switch (event->button()) {
     case Qt::LeftButton:
         interactor->LeftButtonPressEvent();
@@ -576,9 +581,14 @@ void SceneView::mouseReleaseEvent(QMouseEvent *event)
     case Qt::MiddleButton:
         interactor->MiddleButtonReleaseEvent();
         break;
-    case Qt::RightButton:
+    case Qt::RightButton: {
         interactor->RightButtonReleaseEvent();
+        // Right drag zooms; a right click without one is the context menu.
+        const QPointF moved = event->position() - m_d->rightPressPosition;
+        if (std::abs(moved.x()) <= kClickSlopPx && std::abs(moved.y()) <= kClickSlopPx)
+            showContextMenu(event->globalPosition().toPoint());
         break;
+    }
     default:
         QOpenGLWidget::mouseReleaseEvent(event);
         return;
@@ -612,6 +622,25 @@ void SceneView::enterEvent(QEnterEvent *event)
 {
     m_d->interactor->EnterEvent();
     QOpenGLWidget::enterEvent(event);
+}
+
+void SceneView::contextMenuEvent(QContextMenuEvent *event)
+{
+    // The mouse's menu waits for the release (a press may start a zoom);
+    // the menu key opens it at once.
+    if (event->reason() == QContextMenuEvent::Keyboard)
+        showContextMenu(mapToGlobal(rect().center()));
+    event->accept();
+}
+
+void SceneView::showContextMenu(const QPoint &globalPosition)
+{
+    if (m_contextActions.isEmpty())
+        return;
+    auto *menu = new QMenu(this);
+    menu->setAttribute(Qt::WA_DeleteOnClose);
+    menu->addActions(m_contextActions);
+    menu->popup(globalPosition);
 }
 
 void SceneView::leaveEvent(QEvent *event)

@@ -3,6 +3,7 @@
 #include "CameraState.h"
 #include "NeighbourMarker.h"
 
+#include <QList>
 #include <QMetaObject>
 #include <QOpenGLWidget>
 #include <QString>
@@ -10,6 +11,8 @@
 #include <memory>
 #include <optional>
 #include <vector>
+
+class QAction;
 
 namespace reloki {
 
@@ -36,7 +39,8 @@ enum class ViewPreset {
 /// clicking one emits neighbourClicked().
 ///
 /// Mouse: left drag orbits, middle drag (or shift + left) pans, right drag
-/// or the wheel zooms; a left click without a drag selects.
+/// or the wheel zooms; a left click without a drag selects, and a right
+/// click without a drag (or the menu key) opens the context menu.
 class SceneView : public QOpenGLWidget {
     Q_OBJECT
 public:
@@ -79,6 +83,11 @@ public:
     /// Ignored (returns false) for an invalid state.
     bool setCameraState(const CameraState &state);
 
+    /// What the context menu offers (the window's: save as PNG, the camera
+    /// presets); the view does not own them.
+    void setContextActions(const QList<QAction *> &actions) { m_contextActions = actions; }
+    const QList<QAction *> &contextActions() const { return m_contextActions; }
+
     /// The colours of the background gradient, bottom and top.
     static QColor backgroundBottomColor();
     static QColor backgroundTopColor();
@@ -98,6 +107,7 @@ protected:
     void wheelEvent(QWheelEvent *event) override;
     void enterEvent(QEnterEvent *event) override;
     void leaveEvent(QEvent *event) override;
+    void contextMenuEvent(QContextMenuEvent *event) override;
 
 private:
     struct Private;
@@ -106,8 +116,10 @@ private:
     void syncSize();
     void updateHover();
     QPoint toDevicePixels(const QPointF &position) const;
+    void showContextMenu(const QPoint &globalPosition);
 
     std::unique_ptr<Private> m_d;
+    QList<QAction *> m_contextActions;
     QMetaObject::Connection m_contextConnection;
 };
 

@@ -8,6 +8,11 @@ add_library(reloki_widgets STATIC
   NeighbourTable.h NeighbourTable.cpp
   TimeChartView.h TimeChartView.cpp
   TraceSeries.h TraceSeries.cpp
+  TableStyle.h
+  RollingWindow.h RollingWindow.cpp
+  ElidedLabel.h ElidedLabel.cpp
+  Background.h
+  ViewExport.h ViewExport.cpp
   PairPhaseChart.h PairPhaseChart.cpp
   RangeRateChart.h RangeRateChart.cpp
   MaskedRowsView.h MaskedRowsView.cpp

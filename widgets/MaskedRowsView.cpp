@@ -1,6 +1,7 @@
 #include "MaskedRowsView.h"
 
 #include "Angles.h"
+#include "TableStyle.h"
 
 #include <QFormLayout>
 #include <QGroupBox>
@@ -16,8 +17,6 @@ namespace reloki {
 
 namespace {
 
-const QColor kUsedColour(30, 130, 50);
-const QColor kMaskedColour(200, 110, 0);
 const QColor kDisagreeBackground(255, 205, 205);
 const QColor kDisagreeText(170, 0, 0);
 
@@ -95,12 +94,7 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
     m_table->horizontalHeaderItem(PhaseColumn)->setToolTip(tr("Phase difference wrap(\u03a6n - \u03a6o + bias)"));
     m_table->horizontalHeaderItem(IncidenceColumn)->setToolTip(tr("asin of the row's sin(incidence)"));
     m_table->horizontalHeaderItem(ResidualColumn)->setToolTip(tr("sin(incidence) - a\u00b7v after the solve"));
-    m_table->verticalHeader()->hide();
-    m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    m_table->setSelectionMode(QAbstractItemView::NoSelection);
-    m_table->setFocusPolicy(Qt::NoFocus);
-    m_table->horizontalHeader()->setStretchLastSection(true);
-    m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 6);
+    setUpPairRowsTable(m_table);
     for (int row = 0; row < int(kPairCount); ++row) {
         for (int column = 0; column < ColumnCount; ++column) {
             auto *item = new QTableWidgetItem;
@@ -217,18 +211,8 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
             ->setText(number(haveRows ? radToDeg(std::asin(std::clamp(r.sinIncidence, -1.0, 1.0))) : nan, 1));
         m_table->item(row, ResidualColumn)->setText(number(haveRows && station.hasBearing() ? r.residual : nan, 4));
 
-        QString state;
-        QColor colour = kMaskedColour;
-        if (!haveRows) {
-            state = tr("no data");
-        } else if (r.state == RowState::Used) {
-            state = tr("used");
-            colour = kUsedColour;
-        } else if (r.state == RowState::MaskedThreshold) {
-            state = tr("masked (threshold)");
-        } else {
-            state = tr("masked (ambiguous pair)");
-        }
+        QString state = haveRows ? rowStateText(r.state) : tr("no data");
+        const QColor colour = haveRows ? rowStateColour(r.state) : kRowMaskedColour;
         const bool stationUses = (station.mask >> pair) & 1u;
         const bool boardUses = (sample.boardMask >> pair) & 1u;
         const bool differs = stationUses != boardUses;
@@ -274,14 +258,12 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
 
 QVariantMap MaskedRowsView::saveSettings() const
 {
-    return {{QStringLiteral("header"), m_table->horizontalHeader()->saveState()}};
+    return headerSettings(m_table->horizontalHeader());
 }
 
 void MaskedRowsView::restoreSettings(const QVariantMap &settings)
 {
-    const QByteArray header = settings.value(QStringLiteral("header")).toByteArray();
-    if (!header.isEmpty())
-        m_table->horizontalHeader()->restoreState(header);
+    restoreHeaderSettings(m_table->horizontalHeader(), settings);
 }
 
 } // namespace reloki

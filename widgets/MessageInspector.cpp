@@ -1,5 +1,7 @@
 #include "MessageInspector.h"
 
+#include "TableStyle.h"
+
 #include <QHeaderView>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -94,14 +96,12 @@ QString MessageInspector::value(int slot, std::uint8_t type, Column column) cons
 
 QVariantMap MessageInspector::saveSettings() const
 {
-    return {{QStringLiteral("header"), m_table->horizontalHeader()->saveState()}};
+    return headerSettings(m_table->horizontalHeader());
 }
 
 void MessageInspector::restoreSettings(const QVariantMap &settings)
 {
-    const QByteArray header = settings.value(QStringLiteral("header")).toByteArray();
-    if (!header.isEmpty())
-        m_table->horizontalHeader()->restoreState(header);
+    restoreHeaderSettings(m_table->horizontalHeader(), settings);
 }
 
 } // namespace reloki

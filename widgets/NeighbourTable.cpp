@@ -1,6 +1,7 @@
 #include "NeighbourTable.h"
 
 #include "NeighbourTableModel.h"
+#include "TableStyle.h"
 
 #include <QHeaderView>
 #include <QItemSelectionModel>
@@ -80,14 +81,12 @@ void NeighbourTable::followSelection()
 
 QVariantMap NeighbourTable::saveSettings() const
 {
-    return {{QStringLiteral("header"), m_view->horizontalHeader()->saveState()}};
+    return headerSettings(m_view->horizontalHeader());
 }
 
 void NeighbourTable::restoreSettings(const QVariantMap &settings)
 {
-    const QByteArray header = settings.value(QStringLiteral("header")).toByteArray();
-    if (!header.isEmpty())
-        m_view->horizontalHeader()->restoreState(header);
+    restoreHeaderSettings(m_view->horizontalHeader(), settings);
 }
 
 } // namespace reloki

@@ -1,18 +1,17 @@
 #include "PairPhaseChart.h"
 
 #include "Angles.h"
+#include "ElidedLabel.h"
 #include "MinMaxDecimator.h"
+#include "RollingWindow.h"
 #include "TimeChartView.h"
 
 #include <QChart>
 #include <QCheckBox>
 #include <QGraphicsLayout>
-#include <QDoubleSpinBox>
 #include <QHBoxLayout>
-#include <QLabel>
 #include <QLineSeries>
 #include <QPen>
-#include <QToolButton>
 #include <QVBoxLayout>
 #include <QValueAxis>
 
@@ -28,8 +27,8 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr qint64 kGapUs = TimeChartView::kSilenceGapUs;
 /// The buffer outlives the state's retention while frozen, but not forever.
 constexpr std::size_t kMaxBuffered = 120'000;
-constexpr double kMinWindowS = 1.0;
-constexpr double kMaxWindowS = TimeChartView::kMaxWindowSeconds;
+constexpr double kDefaultWindowS = 10.0;
+constexpr double kFullTurnDeg = 360.0;
 
 QString signedDegrees(double value)
 {
@@ -49,8 +48,9 @@ QColor PairPhaseChart::pairColour(std::size_t pair)
 }
 
 PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
-    : QWidget(parent), m_state(state), m_selection(selection), m_thresholdDeg(radToDeg(kDefaultThresholdRad)),
-      m_useOpenGl(TimeChartView::openGlAvailable()), m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)),
+    : QWidget(parent), m_state(state), m_selection(selection),
+      m_window(new RollingWindow(QStringLiteral("pairPhase"), kDefaultWindowS, tr("Drop the buffered samples"), this)),
+      m_thresholdDeg(radToDeg(kDefaultThresholdRad)), m_useOpenGl(TimeChartView::openGlAvailable()), m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)),
       m_phaseAxis(new QValueAxis(m_chart)), m_thresholdUpper(new QLineSeries(m_chart)),
       m_thresholdLower(new QLineSeries(m_chart))
 {
@@ -88,41 +88,17 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
     m_view = new TimeChartView(m_chart, m_timeAxis, this);
     m_view->setObjectName(QStringLiteral("pairPhaseView"));
     m_view->setMinimumSize(320, 200);
+    m_view->setExportName(QStringLiteral("pair-phases"));
+    m_view->setExportPicture([this] { return exportPicture(); });
 
-    m_title = new QLabel(this);
+    m_title = new ElidedLabel(this);
     m_title->setObjectName(QStringLiteral("pairPhaseTitle"));
-    m_windowSpin = new QDoubleSpinBox(this);
-    m_windowSpin->setObjectName(QStringLiteral("pairPhaseWindow"));
-    m_windowSpin->setRange(kMinWindowS, kMaxWindowS);
-    m_windowSpin->setDecimals(0);
-    m_windowSpin->setSuffix(tr(" s"));
-    m_windowSpin->setValue(m_windowSeconds);
-    m_windowSpin->setToolTip(tr("Rolling window: the seconds of history shown while live"));
-    m_freezeButton = new QToolButton(this);
-    m_freezeButton->setObjectName(QStringLiteral("pairPhaseFreeze"));
-    m_freezeButton->setText(tr("Freeze"));
-    m_freezeButton->setCheckable(true);
-    m_freezeButton->setToolTip(tr("Stop redrawing; samples keep buffering and appear on unfreeze"));
-    m_liveButton = new QToolButton(this);
-    m_liveButton->setObjectName(QStringLiteral("pairPhaseLive"));
-    m_liveButton->setText(tr("Live"));
-    m_liveButton->setToolTip(tr("Jump to live: follow the newest samples again (after a zoom)"));
-    m_clearButton = new QToolButton(this);
-    m_clearButton->setObjectName(QStringLiteral("pairPhaseClear"));
-    m_clearButton->setText(tr("Clear"));
-    m_clearButton->setToolTip(tr("Drop the buffered samples"));
-
     auto *controls = new QHBoxLayout;
     controls->addWidget(m_title, 1);
-    auto *windowLabel = new QLabel(tr("Window"), this);
-    windowLabel->setBuddy(m_windowSpin);
-    controls->addWidget(windowLabel);
-    controls->addWidget(m_windowSpin);
-    controls->addWidget(m_freezeButton);
-    controls->addWidget(m_liveButton);
-    controls->addWidget(m_clearButton);
+    m_window->addControls(controls);
 
     auto *legend = new QHBoxLayout;
+    m_legendRow = legend;
     QFont mono = font();
     mono.setFamily(QStringLiteral("monospace"));
     mono.setStyleHint(QFont::TypeWriter);
@@ -148,20 +124,17 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
     layout->addWidget(m_view, 1);
     layout->addLayout(legend);
 
-    connect(m_windowSpin, &QDoubleSpinBox::valueChanged, this, &PairPhaseChart::setWindowSeconds);
-    connect(m_freezeButton, &QToolButton::toggled, this, &PairPhaseChart::setFrozen);
-    connect(m_liveButton, &QToolButton::clicked, this, &PairPhaseChart::jumpToLive);
-    connect(m_clearButton, &QToolButton::clicked, this, &PairPhaseChart::clear);
+    connect(m_window, &RollingWindow::redrawNeeded, this, &PairPhaseChart::redraw);
+    connect(m_window, &RollingWindow::clearRequested, this, &PairPhaseChart::clear);
     connect(m_view, &TimeChartView::userZoomed, this, [this] {
-        m_live = false;
-        updateControls();
+        m_window->leaveLive();
         redraw(); // the new range, from the buffer (up to the freeze when frozen)
     });
     connect(m_view, &TimeChartView::cursorMoved, this, &PairPhaseChart::updateCursorText);
     connect(m_timeAxis, &QValueAxis::rangeChanged, this, &PairPhaseChart::updateThresholdLines);
     connect(&m_selection, &NeighbourSelection::selectionChanged, this, &PairPhaseChart::onSelectionChanged);
 
-    applyTimeRange(-m_windowSeconds, 0.0);
+    applyTimeRange(-m_window->seconds(), 0.0);
     onSelectionChanged();
 }
 
@@ -186,11 +159,6 @@ void PairPhaseChart::setUseOpenGl(bool useOpenGl)
     redraw();
 }
 
-double PairPhaseChart::toSeconds(qint64 hostTimeUs) const
-{
-    return static_cast<double>(hostTimeUs - m_originUs) / 1e6;
-}
-
 void PairPhaseChart::onSelectionChanged()
 {
     const auto &selected = m_selection.selected();
@@ -198,9 +166,7 @@ void PairPhaseChart::onSelectionChanged()
         return;
     m_key = selected;
     m_buffer.clear();
-    m_lastHostUs = 0;
-    m_originUs = 0;
-    m_live = true;
+    m_window->restart(false);
     if (m_key) {
         m_title->setText(tr("Neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
     } else {
@@ -215,7 +181,8 @@ void PairPhaseChart::pull()
 {
     if (!m_key)
         return;
-    const std::vector<NeighbourSample> fresh = m_state.samples(m_key->slot, m_key->neighbourId, m_lastHostUs);
+    const std::vector<NeighbourSample> fresh =
+        m_state.samples(m_key->slot, m_key->neighbourId, m_window->lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
         Entry entry{sample.hostTimeUs, {}, false};
         const bool haveRows = sample.station.status != BearingStatus::BadInput;
@@ -224,10 +191,10 @@ void PairPhaseChart::pull()
             entry.phaseDeg[pair] = haveRows && std::isfinite(value) ? radToDeg(value) : kNaN;
         }
         entry.breakBefore = sample.newSegment || (!m_buffer.empty() && sample.hostTimeUs - m_buffer.back().hostTimeUs > kGapUs);
-        if (m_buffer.empty() && m_originUs == 0)
-            m_originUs = sample.hostTimeUs;
+        if (m_buffer.empty() && !m_window->hasOrigin())
+            m_window->noteOrigin(sample.hostTimeUs);
         m_buffer.push_back(entry);
-        m_lastHostUs = sample.hostTimeUs;
+        m_window->noteSample(sample.hostTimeUs);
     }
     while (m_buffer.size() > kMaxBuffered)
         m_buffer.pop_front();
@@ -235,21 +202,21 @@ void PairPhaseChart::pull()
 
 void PairPhaseChart::refresh(const StationSnapshot &snapshot)
 {
-    m_nowUs = snapshot.takenHostUs;
+    m_window->setNow(snapshot.takenHostUs);
     pull();
-    if (m_frozen)
+    if (m_window->isFrozen())
         return;
-    if (m_key && m_originUs == 0)
-        m_originUs = m_nowUs;
+    if (m_key && !m_window->hasOrigin())
+        m_window->noteOrigin(snapshot.takenHostUs);
     redraw();
 }
 
 void PairPhaseChart::redraw()
 {
-    const qint64 untilUs = m_frozen ? m_frozenAtUs : std::max(m_nowUs, m_lastHostUs);
-    if (m_live) {
-        const double end = m_originUs != 0 ? toSeconds(untilUs) : 0.0;
-        applyTimeRange(end - m_windowSeconds, end);
+    const qint64 untilUs = m_window->drawnUntilUs();
+    if (m_window->isLive()) {
+        const auto [min, max] = m_window->liveRange();
+        applyTimeRange(min, max);
     }
     const int columns = std::max(1, static_cast<int>(m_chart->plotArea().width()));
     std::vector<MinMaxDecimator::Point> points;
@@ -260,14 +227,14 @@ void PairPhaseChart::redraw()
             for (const Entry &entry : m_buffer) {
                 if (entry.hostTimeUs > untilUs)
                     break;
-                points.push_back({toSeconds(entry.hostTimeUs), entry.phaseDeg[pair], entry.breakBefore});
+                points.push_back({m_window->toSeconds(entry.hostTimeUs), entry.phaseDeg[pair], entry.breakBefore});
             }
         }
-        m_traces[pair]->setRuns(MinMaxDecimator::decimate(points, m_timeAxis->min(), m_timeAxis->max(), columns));
+        m_traces[pair]->setRuns(
+            MinMaxDecimator::decimateWrapped(points, m_timeAxis->min(), m_timeAxis->max(), columns, kFullTurnDeg));
     }
     updateLegend();
     updateCursorText();
-    updateControls();
 }
 
 void PairPhaseChart::applyTimeRange(double min, double max)
@@ -287,7 +254,7 @@ void PairPhaseChart::updateThresholdLines()
 void PairPhaseChart::updateLegend()
 {
     // The values of the newest sample drawn (the freeze's when frozen).
-    const qint64 untilUs = m_frozen ? m_frozenAtUs : std::numeric_limits<qint64>::max();
+    const qint64 untilUs = m_window->shownUntilUs();
     const Entry *shown = nullptr;
     for (auto it = m_buffer.rbegin(); it != m_buffer.rend(); ++it) {
         if (it->hostTimeUs <= untilUs) {
@@ -309,14 +276,14 @@ void PairPhaseChart::updateCursorText()
         return;
     }
     // The sample nearest the cursor's time.
-    const qint64 targetUs = m_originUs + static_cast<qint64>(std::llround(*time * 1e6));
+    const qint64 targetUs = m_window->toHostUs(*time);
     auto it = std::lower_bound(m_buffer.begin(), m_buffer.end(), targetUs,
                                [](const Entry &e, qint64 t) { return e.hostTimeUs < t; });
     if (it == m_buffer.end() || (it != m_buffer.begin() && targetUs - std::prev(it)->hostTimeUs < it->hostTimeUs - targetUs))
         it = it == m_buffer.begin() ? it : std::prev(it);
     QString html = QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 cellpadding=1>"
                                   "<tr><td colspan=2><b>t = %1 s</b></td></tr>")
-                       .arg(toSeconds(it->hostTimeUs), 0, 'f', 2);
+                       .arg(m_window->toSeconds(it->hostTimeUs), 0, 'f', 2);
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         if (!m_pairVisible[pair])
             continue;
@@ -326,11 +293,6 @@ void PairPhaseChart::updateCursorText()
     }
     html += QStringLiteral("</table>");
     m_view->setCursorText(html);
-}
-
-void PairPhaseChart::updateControls()
-{
-    m_liveButton->setEnabled(!m_live);
 }
 
 void PairPhaseChart::setThresholdDeg(double degrees)
@@ -343,44 +305,38 @@ void PairPhaseChart::setThresholdDeg(double degrees)
 
 void PairPhaseChart::setWindowSeconds(double seconds)
 {
-    if (!std::isfinite(seconds))
-        return;
-    seconds = std::clamp(seconds, kMinWindowS, kMaxWindowS);
-    if (seconds == m_windowSeconds)
-        return;
-    m_windowSeconds = seconds;
-    if (m_windowSpin->value() != seconds)
-        m_windowSpin->setValue(seconds);
-    m_live = true; // a new window means "show me the last N seconds"
-    redraw();
+    m_window->setSeconds(seconds);
+}
+
+double PairPhaseChart::windowSeconds() const
+{
+    return m_window->seconds();
 }
 
 void PairPhaseChart::setFrozen(bool frozen)
 {
-    if (frozen == m_frozen)
-        return;
-    m_frozen = frozen;
-    m_frozenAtUs = std::max(m_nowUs, m_lastHostUs);
-    if (m_freezeButton->isChecked() != frozen)
-        m_freezeButton->setChecked(frozen);
-    if (!frozen)
-        redraw(); // catch up with what buffered meanwhile
+    m_window->setFrozen(frozen);
+}
+
+bool PairPhaseChart::isFrozen() const
+{
+    return m_window->isFrozen();
 }
 
 void PairPhaseChart::jumpToLive()
 {
-    m_live = true;
-    if (m_frozen)
-        setFrozen(false);
-    else
-        redraw();
+    m_window->jumpToLive();
+}
+
+bool PairPhaseChart::isLive() const
+{
+    return m_window->isLive();
 }
 
 void PairPhaseChart::clear()
 {
     m_buffer.clear();
-    if (m_frozen)
-        m_frozenAtUs = m_lastHostUs; // what arrives next waits for the unfreeze
+    m_window->cleared();
     redraw();
 }
 
@@ -405,7 +361,7 @@ QVariantMap PairPhaseChart::saveSettings() const
     QVariantList visible;
     for (const bool on : m_pairVisible)
         visible.append(on);
-    return {{QStringLiteral("windowSeconds"), m_windowSeconds}, {QStringLiteral("pairsVisible"), visible}};
+    return {{QStringLiteral("windowSeconds"), m_window->seconds()}, {QStringLiteral("pairsVisible"), visible}};
 }
 
 void PairPhaseChart::restoreSettings(const QVariantMap &settings)
@@ -432,6 +388,12 @@ int PairPhaseChart::drawnRunCount(std::size_t pair) const
 std::pair<double, double> PairPhaseChart::timeRange() const
 {
     return {m_timeAxis->min(), m_timeAxis->max()};
+}
+
+QImage PairPhaseChart::exportPicture()
+{
+    // The pair colours mean nothing without the legend.
+    return grab(m_view->geometry().united(m_legendRow->geometry())).toImage();
 }
 
 } // namespace reloki

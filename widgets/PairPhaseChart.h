@@ -15,14 +15,14 @@
 
 class QChart;
 class QCheckBox;
-class QDoubleSpinBox;
-class QLabel;
+class QHBoxLayout;
 class QLineSeries;
-class QToolButton;
 class QValueAxis;
 
 namespace reloki {
 
+class ElidedLabel;
+class RollingWindow;
 class TimeChartView;
 
 /// The six pair phase differences (deg) of the selected neighbour over
@@ -30,7 +30,10 @@ class TimeChartView;
 /// rolling window, freeze (the buffer keeps filling), horizontal zoom and a
 /// value cursor while streaming, jump to live, clear, a colour per pair and
 /// a legend of checkboxes with live values. Each refresh pulls only new
-/// samples and hands every series at most two points per pixel column.
+/// samples and hands every series at most two points per pixel column. A
+/// trace that wraps between +180 and -180 leaves at one edge and comes back
+/// at the other (MinMaxDecimator::decimateWrapped), never a line across.
+/// The plot's "Save as PNG…" saves it with the legend.
 class PairPhaseChart : public QWidget {
     Q_OBJECT
 public:
@@ -48,12 +51,12 @@ public:
     double thresholdDeg() const { return m_thresholdDeg; }
 
     void setWindowSeconds(double seconds);
-    double windowSeconds() const { return m_windowSeconds; }
+    double windowSeconds() const;
     void setFrozen(bool frozen);
-    bool isFrozen() const { return m_frozen; }
+    bool isFrozen() const;
     /// Follows the newest data again after a zoom.
     void jumpToLive();
-    bool isLive() const { return m_live; }
+    bool isLive() const;
     /// Drops the buffered samples; only newer ones are drawn.
     void clear();
     void setPairVisible(std::size_t pair, bool visible);
@@ -65,13 +68,17 @@ public:
     void restoreSettings(const QVariantMap &settings);
 
     std::size_t bufferedSampleCount() const { return m_buffer.size(); }
-    /// What the chart currently draws for `pair` (x: s since the first sample).
+    /// What the chart currently draws for `pair` (x: s since the first
+    /// sample); beyond +-180 deg, the parts of a wrapped trace the plot clips.
     QList<QPointF> drawnPoints(std::size_t pair) const;
-    /// Unbroken stretches drawn for `pair`: gaps split them.
+    /// Unbroken stretches drawn for `pair`: gaps split them, and a stretch
+    /// that wraps is drawn once per turn it reaches.
     int drawnRunCount(std::size_t pair) const;
     /// The time axis range [min, max] in seconds.
     std::pair<double, double> timeRange() const;
     TimeChartView *chartView() const { return m_view; }
+    /// The plot with its legend below it, as "Save as PNG…" saves it.
+    QImage exportPicture();
 
     static QColor pairColour(std::size_t pair);
 
@@ -88,22 +95,14 @@ private:
     void updateThresholdLines();
     void updateLegend();
     void updateCursorText();
-    void updateControls();
     void buildSeries();
-    double toSeconds(qint64 hostTimeUs) const;
 
     const StationState &m_state;
     NeighbourSelection &m_selection;
     std::optional<NeighbourKey> m_key;
     std::deque<Entry> m_buffer;
-    qint64 m_lastHostUs = 0;
-    qint64 m_originUs = 0;
-    qint64 m_nowUs = 0;
-    qint64 m_frozenAtUs = 0;
+    RollingWindow *m_window;
     double m_thresholdDeg;
-    double m_windowSeconds = 10.0;
-    bool m_frozen = false;
-    bool m_live = true;
     bool m_useOpenGl;
     std::array<bool, kPairCount> m_pairVisible{};
 
@@ -114,11 +113,8 @@ private:
     QLineSeries *m_thresholdLower;
     std::array<std::unique_ptr<TraceSeries>, kPairCount> m_traces;
     TimeChartView *m_view;
-    QLabel *m_title;
-    QDoubleSpinBox *m_windowSpin;
-    QToolButton *m_freezeButton;
-    QToolButton *m_liveButton;
-    QToolButton *m_clearButton;
+    ElidedLabel *m_title;
+    QHBoxLayout *m_legendRow;
     std::array<QCheckBox *, kPairCount> m_legend{};
 };
 

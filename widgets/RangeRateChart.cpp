@@ -1,6 +1,8 @@
 #include "RangeRateChart.h"
 
+#include "ElidedLabel.h"
 #include "MinMaxDecimator.h"
+#include "RollingWindow.h"
 #include "TimeChartView.h"
 
 #include <QChart>
@@ -26,8 +28,7 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 constexpr qint64 kGapUs = TimeChartView::kSilenceGapUs;
-constexpr double kMinWindowS = 1.0;
-constexpr double kMaxWindowS = TimeChartView::kMaxWindowSeconds;
+constexpr double kDefaultWindowS = 30.0;
 /// The range buffer outlives the state's retention while frozen, not forever.
 constexpr std::size_t kMaxRanges = 120'000;
 /// The rate is a 5 s average: four points a second show all it has.
@@ -35,8 +36,10 @@ constexpr qint64 kRateIntervalUs = 250'000;
 /// Ten minutes of rate per neighbour (a long freeze), then the oldest go.
 constexpr std::size_t kMaxRatePoints = 2400;
 /// A neighbour gone this long (the window's maximum) leaves the rate plot.
-constexpr qint64 kRateForgetUs = static_cast<qint64>(kMaxWindowS * 1e6);
+constexpr qint64 kRateForgetUs = static_cast<qint64>(TimeChartView::kMaxWindowSeconds * 1e6);
 constexpr double kMinRangeSpanM = 0.5;
+constexpr double kTickSpacingPx = 26.0;
+constexpr int kMaxRangeTicks = 6;
 constexpr double kRangeLimitM = 10'000.0;
 
 QString metres(double value)
@@ -89,6 +92,8 @@ QColor RangeRateChart::neighbourColour(std::uint16_t neighbourId)
 
 RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
     : QWidget(parent), m_state(state), m_selection(selection), m_colours(&RangeRateChart::neighbourColour),
+      m_window(new RollingWindow(QStringLiteral("rangeRate"), kDefaultWindowS,
+                                 tr("Drop the buffered ranges and rates"), this)),
       m_useOpenGl(TimeChartView::openGlAvailable()), m_rangeChart(new QChart),
       m_rangeTimeAxis(new QValueAxis(m_rangeChart)), m_rangeAxis(new QValueAxis(m_rangeChart)),
       m_rateChart(new QChart), m_rateTimeAxis(new QValueAxis(m_rateChart)), m_rateAxis(new QValueAxis(m_rateChart))
@@ -105,9 +110,11 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     m_rangeAxis->setLabelFormat(QStringLiteral("%.2f"));
     m_rangeAxis->setTickCount(6);
     m_rateAxis->setObjectName(QStringLiteral("rateAxis"));
-    m_rateAxis->setTitleText(tr("RPP rate (Hz)"));
+    // A short title and three ticks: the plot is short, and Qt Charts
+    // elides what does not fit to "...".
+    m_rateAxis->setTitleText(tr("rate (Hz)"));
     m_rateAxis->setLabelFormat(QStringLiteral("%.0f"));
-    m_rateAxis->setTickCount(5);
+    m_rateAxis->setTickCount(3);
     m_rangeChart->addAxis(m_rangeTimeAxis, Qt::AlignBottom);
     m_rangeChart->addAxis(m_rangeAxis, Qt::AlignLeft);
     m_rateChart->addAxis(m_rateTimeAxis, Qt::AlignBottom);
@@ -117,15 +124,24 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
 
     m_rangeView = new TimeChartView(m_rangeChart, m_rangeTimeAxis, this);
     m_rangeView->setObjectName(QStringLiteral("rangeView"));
-    m_rangeView->setMinimumSize(320, 140);
+    m_rangeView->setMinimumSize(320, 120);
+    m_rangeView->setExportName(QStringLiteral("range"));
+    // As many range ticks as the plot's height leaves room for: Qt Charts
+    // elides labels that would touch to "...".
+    connect(m_rangeChart, &QChart::plotAreaChanged, this, [this](const QRectF &plot) {
+        m_rangeAxis->setTickCount(std::clamp(static_cast<int>(plot.height() / kTickSpacingPx) + 1, 2, kMaxRangeTicks));
+    });
     m_rateView = new TimeChartView(m_rateChart, m_rateTimeAxis, this);
     m_rateView->setObjectName(QStringLiteral("rateView"));
     m_rateView->setMinimumSize(320, 120);
+    m_rateView->setExportName(QStringLiteral("rpp-rate"));
+    m_rateView->setExportPicture([this] { return ratePicture(); });
     rebuildSeries();
 
-    m_title = new QLabel(this);
+    // Elided in a narrow dock, the whole title in its tooltip: the controls
+    // beside it keep their room.
+    m_title = new ElidedLabel(this);
     m_title->setObjectName(QStringLiteral("rangeRateTitle"));
-    m_title->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred); // a narrow dock clips it, not the controls
     m_rangeValue = new QLabel(this);
     m_rangeValue->setObjectName(QStringLiteral("rangeValue"));
     m_rangeValue->setToolTip(tr("The latest range of the selected neighbour"));
@@ -135,31 +151,13 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     m_rangeValue->setFont(mono);
     // Room for the widest value, so live values never shift the controls.
     const QFontMetrics metrics(mono);
-    m_rangeValue->setMinimumWidth(std::max(metrics.horizontalAdvance(tr("range %1").arg(tr("TWR failed"))),
-                                           metrics.horizontalAdvance(tr("range %1").arg(metres(9999.99)))) + 4);
+    m_rangeValue->setMinimumWidth(
+        std::max(metrics.horizontalAdvance(tr("TWR failed")), metrics.horizontalAdvance(metres(9999.99))) + 4);
 
-    m_windowSpin = new QDoubleSpinBox(this);
-    m_windowSpin->setObjectName(QStringLiteral("rangeRateWindow"));
-    m_windowSpin->setRange(kMinWindowS, kMaxWindowS);
-    m_windowSpin->setDecimals(0);
-    m_windowSpin->setSuffix(tr(" s"));
-    m_windowSpin->setValue(m_windowSeconds);
-    m_windowSpin->setToolTip(tr("Rolling window: the seconds of history shown while live"));
-    auto makeButton = [this](const QString &name, const QString &text, const QString &tip) {
-        auto *button = new QToolButton(this);
-        button->setObjectName(name);
-        button->setText(text);
-        button->setToolTip(tip);
-        return button;
-    };
-    m_freezeButton = makeButton(QStringLiteral("rangeRateFreeze"), tr("Freeze"),
-                                tr("Stop redrawing; samples keep buffering and appear on unfreeze"));
-    m_freezeButton->setCheckable(true);
-    m_liveButton = makeButton(QStringLiteral("rangeRateLive"), tr("Live"),
-                              tr("Jump to live: follow the newest samples again (after a zoom)"));
-    m_clearButton = makeButton(QStringLiteral("rangeRateClear"), tr("Clear"), tr("Drop the buffered ranges and rates"));
-    m_fixedButton = makeButton(QStringLiteral("rangeFixedLimits"), tr("Fixed"),
-                               tr("Fixed range limits instead of autoscaling to the samples in view"));
+    m_fixedButton = new QToolButton(this);
+    m_fixedButton->setObjectName(QStringLiteral("rangeFixedLimits"));
+    m_fixedButton->setText(tr("Fixed"));
+    m_fixedButton->setToolTip(tr("Fixed range limits instead of autoscaling to the samples in view"));
     m_fixedButton->setCheckable(true);
     auto makeLimit = [this](const QString &name, double value, const QString &tip) {
         auto *spin = new QDoubleSpinBox(this);
@@ -183,21 +181,15 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     controls->addWidget(m_minSpin);
     controls->addWidget(m_maxSpin);
     controls->addSpacing(8);
-    auto *windowLabel = new QLabel(tr("Window"), this);
-    windowLabel->setBuddy(m_windowSpin);
-    controls->addWidget(windowLabel);
-    controls->addWidget(m_windowSpin);
-    controls->addWidget(m_freezeButton);
-    controls->addWidget(m_liveButton);
-    controls->addWidget(m_clearButton);
+    m_window->addControls(controls);
 
     auto *splitter = new QSplitter(Qt::Vertical, this);
     splitter->setObjectName(QStringLiteral("rangeRateSplitter"));
     splitter->setChildrenCollapsible(false);
     splitter->addWidget(m_rangeView);
     splitter->addWidget(m_rateView);
-    splitter->setStretchFactor(0, 3);
-    splitter->setStretchFactor(1, 2);
+    splitter->setStretchFactor(0, 1);
+    splitter->setStretchFactor(1, 1);
 
     m_rateLegend = new QHBoxLayout;
     auto *rateLabel = new QLabel(tr("Rates:"), this);
@@ -211,10 +203,8 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     layout->addWidget(splitter, 1);
     layout->addLayout(m_rateLegend);
 
-    connect(m_windowSpin, &QDoubleSpinBox::valueChanged, this, &RangeRateChart::setWindowSeconds);
-    connect(m_freezeButton, &QToolButton::toggled, this, &RangeRateChart::setFrozen);
-    connect(m_liveButton, &QToolButton::clicked, this, &RangeRateChart::jumpToLive);
-    connect(m_clearButton, &QToolButton::clicked, this, &RangeRateChart::clear);
+    connect(m_window, &RollingWindow::redrawNeeded, this, &RangeRateChart::redraw);
+    connect(m_window, &RollingWindow::clearRequested, this, &RangeRateChart::clear);
     connect(m_fixedButton, &QToolButton::toggled, this, &RangeRateChart::setRangeFixed);
     connect(m_minSpin, &QDoubleSpinBox::valueChanged, this, [this](double min) { setRangeLimits(min, m_rangeMaxM); });
     connect(m_maxSpin, &QDoubleSpinBox::valueChanged, this, [this](double max) { setRangeLimits(m_rangeMinM, max); });
@@ -235,8 +225,8 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     }
     connect(&m_selection, &NeighbourSelection::selectionChanged, this, &RangeRateChart::onSelectionChanged);
 
-    applyTimeRange(-m_windowSeconds, 0.0);
-    updateControls();
+    applyTimeRange(-m_window->seconds(), 0.0);
+    updateLimitControls();
     onSelectionChanged();
 }
 
@@ -288,28 +278,11 @@ QColor RangeRateChart::rangeColour() const
     return m_key ? m_colours(m_key->neighbourId) : QColor(31, 119, 180);
 }
 
-double RangeRateChart::toSeconds(qint64 hostTimeUs) const
-{
-    return static_cast<double>(hostTimeUs - m_originUs) / 1e6;
-}
-
-void RangeRateChart::noteOrigin(qint64 hostTimeUs)
-{
-    // Both plots count from the oldest data either holds.
-    if (hostTimeUs > 0 && (m_originUs == 0 || hostTimeUs < m_originUs))
-        m_originUs = hostTimeUs;
-}
-
 QString RangeRateChart::rateLabel(const KeyOrder &at) const
 {
     // The board only matters when several boards see neighbours.
     const bool oneSlot = m_rates.empty() || m_rates.begin()->first.first == std::prev(m_rates.end())->first.first;
     return oneSlot ? QStringLiteral("N%1").arg(at.second) : QStringLiteral("N%1@%2").arg(at.second).arg(at.first);
-}
-
-qint64 RangeRateChart::drawnUntilUs() const
-{
-    return m_frozen ? m_frozenAtUs : std::max(m_nowUs, m_lastHostUs);
 }
 
 void RangeRateChart::onSelectionChanged()
@@ -319,12 +292,11 @@ void RangeRateChart::onSelectionChanged()
         return;
     m_key = selected;
     m_ranges.clear();
-    m_lastHostUs = 0;
-    m_live = true;
+    m_window->restart(true); // both plots count from the oldest data either holds
     if (m_rangeTrace)
         m_rangeTrace->setColour(rangeColour());
     if (m_key) {
-        m_title->setText(tr("Range of neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
+        m_title->setText(tr("Neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
     } else {
         m_title->setText(tr("No neighbour selected: pick one in the table or the 3D view"));
     }
@@ -337,14 +309,15 @@ void RangeRateChart::pullRanges()
 {
     if (!m_key)
         return;
-    const std::vector<NeighbourSample> fresh = m_state.samples(m_key->slot, m_key->neighbourId, m_lastHostUs);
+    const std::vector<NeighbourSample> fresh =
+        m_state.samples(m_key->slot, m_key->neighbourId, m_window->lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
         const double range = sample.twrOk && std::isfinite(sample.rangeM) ? sample.rangeM : kNaN;
         const bool breakBefore =
             sample.newSegment || (!m_ranges.empty() && sample.hostTimeUs - m_ranges.back().hostTimeUs > kGapUs);
-        noteOrigin(sample.hostTimeUs);
+        m_window->noteOrigin(sample.hostTimeUs);
         m_ranges.push_back({sample.hostTimeUs, range, breakBefore});
-        m_lastHostUs = sample.hostTimeUs;
+        m_window->noteSample(sample.hostTimeUs);
     }
     while (m_ranges.size() > kMaxRanges)
         m_ranges.pop_front();
@@ -391,12 +364,12 @@ void RangeRateChart::sampleRates(const StationSnapshot &snapshot)
         if (!trace.points.empty() && now - trace.points.back().hostTimeUs < kRateIntervalUs)
             continue;
         const bool breakBefore = !trace.points.empty() && now - trace.points.back().hostTimeUs > kGapUs;
-        noteOrigin(now);
+        m_window->noteOrigin(now);
         trace.points.push_back({now, std::isfinite(view.rateHz) ? view.rateHz : kNaN, breakBefore});
         while (trace.points.size() > kMaxRatePoints)
             trace.points.pop_front();
     }
-    if (m_frozen)
+    if (m_window->isFrozen())
         return; // what is drawn must stay drawable
     for (auto it = m_rates.begin(); it != m_rates.end();) {
         const bool gone = it->second.points.empty() || now - it->second.points.back().hostTimeUs > kRateForgetUs;
@@ -414,22 +387,22 @@ void RangeRateChart::sampleRates(const StationSnapshot &snapshot)
 
 void RangeRateChart::refresh(const StationSnapshot &snapshot)
 {
-    m_nowUs = snapshot.takenHostUs;
+    m_window->setNow(snapshot.takenHostUs);
     pullRanges();
     sampleRates(snapshot);
-    if (m_frozen)
+    if (m_window->isFrozen())
         return;
     if (m_key)
-        noteOrigin(m_nowUs);
+        m_window->noteOrigin(snapshot.takenHostUs);
     redraw();
 }
 
 void RangeRateChart::redraw()
 {
-    const qint64 untilUs = drawnUntilUs();
-    if (m_live) {
-        const double end = m_originUs != 0 ? toSeconds(untilUs) : 0.0;
-        applyTimeRange(end - m_windowSeconds, end);
+    const qint64 untilUs = m_window->drawnUntilUs();
+    if (m_window->isLive()) {
+        const auto [min, max] = m_window->liveRange();
+        applyTimeRange(min, max);
     }
     const double xMin = m_rangeTimeAxis->min();
     const double xMax = m_rangeTimeAxis->max();
@@ -439,7 +412,7 @@ void RangeRateChart::redraw()
         for (const Point &p : source) {
             if (p.hostTimeUs > untilUs)
                 break;
-            points.push_back({toSeconds(p.hostTimeUs), p.value, p.breakBefore});
+            points.push_back({m_window->toSeconds(p.hostTimeUs), p.value, p.breakBefore});
         }
         const int columns = std::max(1, static_cast<int>(chart->plotArea().width()));
         return MinMaxDecimator::decimate(points, xMin, xMax, columns);
@@ -456,13 +429,12 @@ void RangeRateChart::redraw()
     updateLegends();
     updateRangeCursor();
     updateRateCursor();
-    updateControls();
 }
 
 void RangeRateChart::followUserZoom(TimeChartView *from)
 {
     const QValueAxis *source = from == m_rangeView ? m_rangeTimeAxis : m_rateTimeAxis;
-    m_live = false;
+    m_window->leaveLive();
     applyTimeRange(source->min(), source->max());
     redraw(); // the new range, from the buffers (up to the freeze when frozen)
 }
@@ -502,15 +474,17 @@ void RangeRateChart::updateRateAxis()
         for (const QPointF &p : trace.series->drawnPoints())
             high = std::max(high, p.y());
     }
-    // From zero, to a round number above the fastest neighbour.
-    const double step = high > 40.0 ? 20.0 : 5.0;
+    // From zero to a round number above the fastest neighbour, with a round
+    // middle tick too.
+    const double step = 2.0 * (high > 40.0 ? 20.0 : 5.0);
     m_rateAxis->setRange(0.0, std::max(10.0, std::ceil(high * 1.1 / step) * step));
 }
 
 void RangeRateChart::updateLegends()
 {
     // The values of the newest sample drawn (the freeze's when frozen).
-    const qint64 untilUs = m_frozen ? m_frozenAtUs : std::numeric_limits<qint64>::max();
+    const bool frozen = m_window->isFrozen();
+    const qint64 untilUs = m_window->shownUntilUs();
     double range = kNaN;
     for (auto it = m_ranges.rbegin(); it != m_ranges.rend(); ++it) {
         if (it->hostTimeUs <= untilUs) {
@@ -521,10 +495,10 @@ void RangeRateChart::updateLegends()
     QString shownRange = QStringLiteral("\u2014");
     if (!m_ranges.empty())
         shownRange = std::isfinite(range) ? metres(range) : tr("TWR failed");
-    m_rangeValue->setText(m_key ? tr("range %1").arg(shownRange) : QString());
+    m_rangeValue->setText(m_key ? shownRange : QString());
     for (auto &[order, trace] : m_rates) {
-        double rate = m_frozen ? kNaN : trace.latestHz;
-        if (m_frozen) {
+        double rate = frozen ? kNaN : trace.latestHz;
+        if (frozen) {
             for (auto it = trace.points.rbegin(); it != trace.points.rend(); ++it) {
                 if (it->hostTimeUs <= untilUs) {
                     rate = it->value;
@@ -543,12 +517,12 @@ void RangeRateChart::updateRangeCursor()
         m_rangeView->setCursorText({});
         return;
     }
-    const qint64 targetUs = m_originUs + static_cast<qint64>(std::llround(*time * 1e6));
+    const qint64 targetUs = m_window->toHostUs(*time);
     const auto it = nearest(m_ranges, targetUs);
     const QString value = std::isfinite(it->value) ? metres(it->value) : tr("TWR failed");
     m_rangeView->setCursorText(QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 "
                                               "cellpadding=1><tr><td><b>t = %1 s</b></td></tr><tr><td>%2</td></tr></table>")
-                                   .arg(toSeconds(it->hostTimeUs), 0, 'f', 2)
+                                   .arg(m_window->toSeconds(it->hostTimeUs), 0, 'f', 2)
                                    .arg(value.toHtmlEscaped()));
 }
 
@@ -559,7 +533,7 @@ void RangeRateChart::updateRateCursor()
         m_rateView->setCursorText({});
         return;
     }
-    const qint64 targetUs = m_originUs + static_cast<qint64>(std::llround(*time * 1e6));
+    const qint64 targetUs = m_window->toHostUs(*time);
     QString html = QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 cellpadding=1>"
                                   "<tr><td colspan=2><b>t = %1 s</b></td></tr>")
                        .arg(*time, 0, 'f', 2);
@@ -576,46 +550,40 @@ void RangeRateChart::updateRateCursor()
     m_rateView->setCursorText(html);
 }
 
-void RangeRateChart::updateControls()
+void RangeRateChart::updateLimitControls()
 {
-    m_liveButton->setEnabled(!m_live);
     m_minSpin->setEnabled(m_rangeFixed);
     m_maxSpin->setEnabled(m_rangeFixed);
 }
 
 void RangeRateChart::setWindowSeconds(double seconds)
 {
-    if (!std::isfinite(seconds))
-        return;
-    seconds = std::clamp(seconds, kMinWindowS, kMaxWindowS);
-    if (seconds == m_windowSeconds)
-        return;
-    m_windowSeconds = seconds;
-    if (m_windowSpin->value() != seconds)
-        m_windowSpin->setValue(seconds);
-    m_live = true; // a new window means "show me the last N seconds"
-    redraw();
+    m_window->setSeconds(seconds);
+}
+
+double RangeRateChart::windowSeconds() const
+{
+    return m_window->seconds();
 }
 
 void RangeRateChart::setFrozen(bool frozen)
 {
-    if (frozen == m_frozen)
-        return;
-    m_frozen = frozen;
-    m_frozenAtUs = std::max(m_nowUs, m_lastHostUs);
-    if (m_freezeButton->isChecked() != frozen)
-        m_freezeButton->setChecked(frozen);
-    if (!frozen)
-        redraw(); // catch up with what buffered meanwhile
+    m_window->setFrozen(frozen);
+}
+
+bool RangeRateChart::isFrozen() const
+{
+    return m_window->isFrozen();
 }
 
 void RangeRateChart::jumpToLive()
 {
-    m_live = true;
-    if (m_frozen)
-        setFrozen(false);
-    else
-        redraw();
+    m_window->jumpToLive();
+}
+
+bool RangeRateChart::isLive() const
+{
+    return m_window->isLive();
 }
 
 void RangeRateChart::clear()
@@ -623,8 +591,7 @@ void RangeRateChart::clear()
     m_ranges.clear();
     for (auto &[order, trace] : m_rates)
         trace.points.clear();
-    if (m_frozen)
-        m_frozenAtUs = std::max(m_nowUs, m_lastHostUs); // what arrives next waits for the unfreeze
+    m_window->cleared();
     redraw();
 }
 
@@ -634,7 +601,7 @@ void RangeRateChart::setRangeFixed(bool fixed)
     if (m_fixedButton->isChecked() != fixed)
         m_fixedButton->setChecked(fixed);
     updateRangeAxis();
-    updateControls();
+    updateLimitControls();
 }
 
 void RangeRateChart::setRangeLimits(double minM, double maxM)
@@ -686,7 +653,7 @@ QVariantMap RangeRateChart::saveSettings() const
         if (isHidden)
             hidden.append(QStringLiteral("%1:%2").arg(at.first).arg(at.second));
     }
-    return {{QStringLiteral("windowSeconds"), m_windowSeconds},
+    return {{QStringLiteral("windowSeconds"), m_window->seconds()},
             {QStringLiteral("rangeFixed"), m_rangeFixed},
             {QStringLiteral("rangeMinM"), m_rangeMinM},
             {QStringLiteral("rangeMaxM"), m_rangeMaxM},
@@ -767,6 +734,13 @@ int RangeRateChart::drawnRateRunCount(const NeighbourKey &key) const
 std::pair<double, double> RangeRateChart::timeRange() const
 {
     return {m_rangeTimeAxis->min(), m_rangeTimeAxis->max()};
+}
+
+QImage RangeRateChart::ratePicture()
+{
+    // The neighbour colours mean nothing without the legend.
+    const QRect plot(m_rateView->mapTo(this, QPoint(0, 0)), m_rateView->size()); // it sits in a splitter
+    return grab(plot.united(m_rateLegend->geometry())).toImage();
 }
 
 } // namespace reloki

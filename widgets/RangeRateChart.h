@@ -23,6 +23,8 @@ class QValueAxis;
 
 namespace reloki {
 
+class ElidedLabel;
+class RollingWindow;
 class TimeChartView;
 
 /// Two live plots on one time axis (Qt Charts). Top: the range (m) of the
@@ -32,7 +34,8 @@ class TimeChartView;
 /// bounded buffer, a colour per neighbour and a legend of checkboxes with
 /// live values. Rolling window, freeze (buffers keep filling), horizontal
 /// zoom (either plot, both follow) and a value cursor, jump to live, clear;
-/// every trace is min/max decimated per pixel column.
+/// every trace is min/max decimated per pixel column. Each plot's "Save as
+/// PNG…" saves it (the rate plot with its legend).
 class RangeRateChart : public QWidget {
     Q_OBJECT
 public:
@@ -51,12 +54,12 @@ public:
     void refresh(const StationSnapshot &snapshot);
 
     void setWindowSeconds(double seconds);
-    double windowSeconds() const { return m_windowSeconds; }
+    double windowSeconds() const;
     void setFrozen(bool frozen);
-    bool isFrozen() const { return m_frozen; }
+    bool isFrozen() const;
     /// Follows the newest data again after a zoom.
     void jumpToLive();
-    bool isLive() const { return m_live; }
+    bool isLive() const;
     /// Drops the buffered ranges and rates; only newer ones are drawn.
     void clear();
 
@@ -95,6 +98,8 @@ public:
     std::pair<double, double> timeRange() const;
     TimeChartView *rangeView() const { return m_rangeView; }
     TimeChartView *rateView() const { return m_rateView; }
+    /// The rate plot with its legend below it, as "Save as PNG…" saves it.
+    QImage ratePicture();
 
 private:
     struct Point {
@@ -124,13 +129,10 @@ private:
     void updateLegends();
     void updateRangeCursor();
     void updateRateCursor();
-    void updateControls();
+    void updateLimitControls();
     void rebuildSeries();
     QString rateLabel(const KeyOrder &at) const;
     QColor rangeColour() const;
-    qint64 drawnUntilUs() const;
-    double toSeconds(qint64 hostTimeUs) const;
-    void noteOrigin(qint64 hostTimeUs);
     std::unique_ptr<TraceSeries> makeTrace(QChart *chart, QValueAxis *yAxis, const QColor &colour,
                                            const QString &name) const;
 
@@ -141,16 +143,10 @@ private:
     std::map<KeyOrder, RateTrace> m_rates;
     std::map<KeyOrder, bool> m_hidden; ///< restored before the neighbour appears
     NeighbourColours m_colours;
-    qint64 m_lastHostUs = 0;
-    qint64 m_originUs = 0;
-    qint64 m_nowUs = 0;
-    qint64 m_frozenAtUs = 0;
-    double m_windowSeconds = 30.0;
+    RollingWindow *m_window;
     double m_rangeMinM = 0.0;
     double m_rangeMaxM = 10.0;
     bool m_rangeFixed = false;
-    bool m_frozen = false;
-    bool m_live = true;
     bool m_useOpenGl;
 
     QChart *m_rangeChart;
@@ -162,12 +158,8 @@ private:
     QValueAxis *m_rateAxis;
     TimeChartView *m_rangeView;
     TimeChartView *m_rateView;
-    QLabel *m_title;
+    ElidedLabel *m_title;
     QLabel *m_rangeValue;
-    QDoubleSpinBox *m_windowSpin;
-    QToolButton *m_freezeButton;
-    QToolButton *m_liveButton;
-    QToolButton *m_clearButton;
     QToolButton *m_fixedButton;
     QDoubleSpinBox *m_minSpin;
     QDoubleSpinBox *m_maxSpin;

@@ -1,8 +1,12 @@
 #include "TimeChartView.h"
 
+#include "ViewExport.h"
+
+#include <QContextMenuEvent>
 #include <QGraphicsLineItem>
 #include <QGraphicsTextItem>
 #include <QGuiApplication>
+#include <QMenu>
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
@@ -60,6 +64,41 @@ bool TimeChartView::openGlAvailable()
         return false;
     QOpenGLContext context;
     return context.create();
+}
+
+void TimeChartView::zoomOut()
+{
+    const double middle = (m_timeAxis->min() + m_timeAxis->max()) / 2.0;
+    const double span = m_timeAxis->max() - m_timeAxis->min();
+    m_timeAxis->setRange(middle - span, middle + span);
+    emit userZoomed();
+}
+
+QImage TimeChartView::exportPicture()
+{
+    return m_exportPicture ? m_exportPicture() : grab().toImage();
+}
+
+QMenu *TimeChartView::createContextMenu(QWidget *parent)
+{
+    auto *menu = new QMenu(parent);
+    QAction *save = menu->addAction(tr("Save as PNG…"), this, [this] {
+        // The picture of the moment the user asked, not of after the dialog.
+        ViewExport::promptSavePng(this, m_exportName, exportPicture());
+    });
+    save->setObjectName(QStringLiteral("savePngAction"));
+    // A right click used to zoom out; the menu keeps that one click away.
+    QAction *zoom = menu->addAction(tr("Zoom out"), this, &TimeChartView::zoomOut);
+    zoom->setObjectName(QStringLiteral("zoomOutAction"));
+    return menu;
+}
+
+void TimeChartView::contextMenuEvent(QContextMenuEvent *event)
+{
+    QMenu *menu = createContextMenu(this);
+    menu->setAttribute(Qt::WA_DeleteOnClose);
+    menu->popup(event->globalPos());
+    event->accept();
 }
 
 void TimeChartView::wheelEvent(QWheelEvent *event)

@@ -1,11 +1,14 @@
 #pragma once
 
 #include <QChartView>
+#include <QImage>
 
+#include <functional>
 #include <optional>
 
 class QGraphicsLineItem;
 class QGraphicsTextItem;
+class QMenu;
 class QValueAxis;
 
 namespace reloki {
@@ -13,7 +16,8 @@ namespace reloki {
 /// A QChartView for live time plots: horizontal rubber-band and wheel zoom
 /// (the y limits stay as the chart fixed them) and a value cursor, a
 /// vertical line that follows the mouse with a text beside it that the
-/// owning chart fills in.
+/// owning chart fills in. Its context menu saves the plot as a PNG
+/// (ViewExport) and zooms out.
 class TimeChartView : public QChartView {
     Q_OBJECT
 public:
@@ -28,6 +32,20 @@ public:
     void setCursorText(const QString &html);
     /// The cursor's text as plain text (empty when hidden).
     QString cursorText() const;
+
+    /// Doubles the time span about its middle (the chart leaves live mode).
+    void zoomOut();
+
+    /// The start of the file name "Save as PNG…" suggests, e.g. "range".
+    void setExportName(const QString &name) { m_exportName = name; }
+    QString exportName() const { return m_exportName; }
+    /// What "Save as PNG…" saves: by default the view as shown; a chart can
+    /// hand in more (the plot with its legend).
+    void setExportPicture(std::function<QImage()> picture) { m_exportPicture = std::move(picture); }
+    QImage exportPicture();
+    /// The context menu: "Save as PNG…" (objectName "savePngAction") and
+    /// "Zoom out" ("zoomOutAction").
+    QMenu *createContextMenu(QWidget *parent);
 
     /// Whether Qt Charts can draw series with OpenGL here: not on the
     /// offscreen or minimal platforms (QOpenGLWidget crashes there) and only
@@ -52,6 +70,7 @@ protected:
     void mouseReleaseEvent(QMouseEvent *event) override;
     void leaveEvent(QEvent *event) override;
     void resizeEvent(QResizeEvent *event) override;
+    void contextMenuEvent(QContextMenuEvent *event) override;
 
 private:
     void placeCursor();
@@ -60,6 +79,8 @@ private:
     QGraphicsLineItem *m_cursorLine;
     QGraphicsTextItem *m_cursorText;
     std::optional<double> m_cursorTime;
+    QString m_exportName = QStringLiteral("chart");
+    std::function<QImage()> m_exportPicture;
 };
 
 } // namespace reloki

@@ -80,6 +80,8 @@ reloki_gui_test(test_pair_phase_chart LABEL gui TIMEOUT 120
   LIBS reloki::widgets Qt6::Widgets Qt6::Charts)
 reloki_gui_test(test_range_rate_chart LABEL gui TIMEOUT 120
   LIBS reloki::widgets Qt6::Widgets Qt6::Charts)
+reloki_gui_test(test_view_export LABEL gui TIMEOUT 60
+  LIBS reloki::widgets Qt6::Widgets Qt6::Charts)
 reloki_gui_test(test_masked_rows_view LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_board_health_view LABEL gui TIMEOUT 60

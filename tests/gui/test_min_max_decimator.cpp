@@ -1,5 +1,5 @@
 // MinMaxDecimator: spikes survive, at most two points per column per run,
-// gaps stay gaps.
+// gaps stay gaps; a wrapping angle is drawn to the edges, never across.
 
 #include "MinMaxDecimator.h"
 
@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
 
 using namespace reloki;
 using Point = MinMaxDecimator::Point;
@@ -31,6 +32,32 @@ int totalPoints(const std::vector<MinMaxDecimator::Run> &runs)
     return total;
 }
 
+/// An angle in degrees brought into [-180, 180).
+double wrapDeg(double degrees)
+{
+    return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0);
+}
+
+/// The largest |dy| between neighbouring points of one run.
+double largestStep(const std::vector<MinMaxDecimator::Run> &runs)
+{
+    double largest = 0.0;
+    for (const auto &run : runs)
+        for (int i = 1; i < run.size(); ++i)
+            largest = std::max(largest, std::abs(run[i].y() - run[i - 1].y()));
+    return largest;
+}
+
+/// Whether some drawn segment crosses the horizontal line y = edge.
+bool crosses(const std::vector<MinMaxDecimator::Run> &runs, double edge)
+{
+    for (const auto &run : runs)
+        for (int i = 1; i < run.size(); ++i)
+            if ((run[i - 1].y() - edge) * (run[i].y() - edge) <= 0.0)
+                return true;
+    return false;
+}
+
 } // namespace
 
 class TestMinMaxDecimator : public QObject {
@@ -44,6 +71,11 @@ private slots:
     void aBreakIsAGap();
     void leavesOutPointsOutsideTheRange();
     void refusesDegenerateInput();
+    void aWrapIsDrawnToBothEdgesNotAcross();
+    void anAngleHuggingTheEdgeCostsTwoRuns();
+    void anAngleInsideTheBandIsDecimatedAsIs();
+    void wrappedGapsStayGaps();
+    void anAngleTurningOneWayStaysNearTheView();
 };
 
 void TestMinMaxDecimator::keepsAtMostTwoPointsPerColumn()
@@ -148,6 +180,95 @@ void TestMinMaxDecimator::refusesDegenerateInput()
     QVERIFY(MinMaxDecimator::decimate(points, 5.0, 5.0, 100).empty());
     QVERIFY(MinMaxDecimator::decimate(points, std::numeric_limits<double>::quiet_NaN(), 5.0, 100).empty());
     QVERIFY(MinMaxDecimator::decimate({}, 0.0, 10.0, 100).empty());
+}
+
+void TestMinMaxDecimator::aWrapIsDrawnToBothEdgesNotAcross()
+{
+    // 150 deg up to 210 (= -150) and back, dense: many samples per column.
+    std::vector<Point> points;
+    for (int i = 0; i < 4000; ++i) {
+        const double x = i * 0.0025;
+        points.push_back({x, wrapDeg(150.0 + 60.0 * std::sin(x * 0.3)), false});
+    }
+    QVERIFY(largestStep(MinMaxDecimator::decimate(points, 0.0, 10.0, 300)) > 180.0); // the plain way draws across
+    const auto runs = MinMaxDecimator::decimateWrapped(points, 0.0, 10.0, 300, 360.0);
+    QCOMPARE(runs.size(), std::size_t(2)); // the turn it starts in and the next
+    QVERIFY2(largestStep(runs) < 180.0, qPrintable(QString::number(largestStep(runs))));
+    // The line leaves at the top and comes in at the bottom.
+    QVERIFY(crosses(runs, 180.0));
+    QVERIFY(crosses(runs, -180.0));
+    QVERIFY(totalPoints(runs) <= 2 * 2 * 300);
+}
+
+void TestMinMaxDecimator::anAngleHuggingTheEdgeCostsTwoRuns()
+{
+    // Noise of +-8 deg about 180: it wraps at almost every other sample.
+    std::vector<Point> points;
+    int wraps = 0;
+    for (int i = 0; i < 6000; ++i) {
+        const double y = wrapDeg(180.0 + 8.0 * std::sin(i * 2.7));
+        if (!points.empty() && std::abs(y - points.back().y) > 180.0)
+            ++wraps;
+        points.push_back({i * 0.02, y, false});
+    }
+    QVERIFY(wraps > 1000);
+    const auto runs = MinMaxDecimator::decimateWrapped(points, 0.0, 120.0, 700, 360.0);
+    QCOMPARE(runs.size(), std::size_t(2));
+    QVERIFY(largestStep(runs) <= 16.0 + 1e-9);
+}
+
+void TestMinMaxDecimator::anAngleInsideTheBandIsDecimatedAsIs()
+{
+    const auto points = sine(20'000, 0.0, 10.0);
+    const auto plain = MinMaxDecimator::decimate(points, 0.0, 10.0, 500);
+    const auto wrapped = MinMaxDecimator::decimateWrapped(points, 0.0, 10.0, 500, 360.0);
+    QCOMPARE(wrapped.size(), plain.size());
+    for (std::size_t i = 0; i < plain.size(); ++i)
+        QCOMPARE(wrapped[i], plain[i]);
+}
+
+void TestMinMaxDecimator::wrappedGapsStayGaps()
+{
+    // A wrap on either side of a NaN and of a break: each stretch is its own
+    // run, drawn in both turns it reaches.
+    std::vector<Point> points;
+    for (int i = 0; i < 3000; ++i) {
+        const double x = i * 0.01;
+        Point p{x, wrapDeg(170.0 + 20.0 * std::sin(x * 2.0)), i == 2000};
+        if (i >= 1000 && i < 1010)
+            p.y = std::numeric_limits<double>::quiet_NaN();
+        points.push_back(p);
+    }
+    const auto runs = MinMaxDecimator::decimateWrapped(points, 0.0, 30.0, 200, 360.0);
+    QCOMPARE(runs.size(), std::size_t(6));
+    for (const auto &run : runs) {
+        const bool before = run.last().x() < points[1000].x;
+        const bool between = run.first().x() > points[1009].x && run.last().x() < points[2000].x;
+        const bool after = run.first().x() >= points[2000].x;
+        QVERIFY(before || between || after);
+    }
+    QVERIFY(largestStep(runs) < 180.0);
+}
+
+void TestMinMaxDecimator::anAngleTurningOneWayStaysNearTheView()
+{
+    // Ten whole turns upwards, wrapped: unwrapped it would climb to 3600 deg.
+    std::vector<Point> points;
+    for (int i = 0; i < 3600; ++i)
+        points.push_back({i * 0.01, wrapDeg(i * 1.0), false});
+    const auto runs = MinMaxDecimator::decimateWrapped(points, 0.0, 36.0, 400, 360.0);
+    QVERIFY(largestStep(runs) < 180.0);
+    QVERIFY(runs.size() < 40);
+    for (const auto &run : runs)
+        for (const QPointF &p : run)
+            QVERIFY2(std::abs(p.y()) <= 900.0, qPrintable(QString::number(p.y())));
+    // Every column of the view still shows the line inside the band.
+    std::set<long> columns;
+    for (const auto &run : runs)
+        for (const QPointF &p : run)
+            if (p.y() >= -180.0 && p.y() < 180.0)
+                columns.insert(static_cast<long>(p.x() / (36.0 / 400)));
+    QVERIFY2(columns.size() >= 395, qPrintable(QString::number(columns.size())));
 }
 
 QTEST_APPLESS_MAIN(TestMinMaxDecimator)

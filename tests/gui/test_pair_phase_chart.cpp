@@ -1,5 +1,6 @@
 // PairPhaseChart: six decimated traces of the selected neighbour; freeze,
-// window, clear, zoom and live, gaps, threshold lines, cursor, settings.
+// window, clear, zoom and live, gaps, wraps, threshold lines, cursor,
+// settings, the picture it exports.
 
 #include "PairPhaseChart.h"
 #include "StationSamples.h"
@@ -10,9 +11,12 @@
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QLineSeries>
+#include <QMenu>
 #include <QTest>
 #include <QToolButton>
 #include <QWheelEvent>
+
+#include <memory>
 
 using namespace reloki;
 using namespace reloki::test;
@@ -51,6 +55,24 @@ double lastX(const QList<QPointF> &points)
     return points.isEmpty() ? -1e9 : points.last().x();
 }
 
+double wrapDeg(double degrees)
+{
+    return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0);
+}
+
+/// The lines the chart holds for `pair`, one per drawn run.
+std::vector<QList<QPointF>> drawnLines(PairPhaseChart &chart, std::size_t pair)
+{
+    std::vector<QList<QPointF>> lines;
+    const QString prefix = QStringLiteral("pairPhase%1Run").arg(pair);
+    for (QAbstractSeries *series : chart.chartView()->chart()->series()) {
+        auto *line = qobject_cast<QLineSeries *>(series);
+        if (line && line->objectName().startsWith(prefix) && line->count() > 0)
+            lines.push_back(line->points());
+    }
+    return lines;
+}
+
 } // namespace
 
 class TestPairPhaseChart : public QObject {
@@ -65,10 +87,12 @@ private slots:
     void wheelZoomLeavesLiveUntilJumpToLive();
     void aRebootIsAGap();
     void noRawIqIsAGap();
+    void aWrapBreaksTheLineInsteadOfCrossingThePlot();
     void drawsTheThresholdAtPlusAndMinus();
     void cursorShowsTheSixValues();
     void legendTogglesSeriesAndShowsValues();
     void settingsRoundTrip();
+    void exportsThePlotWithItsLegend();
 };
 
 void TestPairPhaseChart::showsNothingWithoutSelection()
@@ -90,11 +114,13 @@ void TestPairPhaseChart::drawsSixTracesDecimatedPerColumn()
     const int columns = static_cast<int>(qchart->plotArea().width());
     QVERIFY(columns > 100);
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        const QList<QPointF> points = f.chart.drawnPoints(pair);
-        QVERIFY(points.size() > 100);
-        QVERIFY2(points.size() <= 2 * columns, qPrintable(QString::number(points.size())));
-        for (const QPointF &p : points)
-            QVERIFY(p.y() >= -180.0 && p.y() <= 180.0);
+        QVERIFY(f.chart.drawnPoints(pair).size() > 100);
+        // Per line: a pair that wraps is drawn once per turn it reaches.
+        for (const QList<QPointF> &line : drawnLines(f.chart, pair)) {
+            QVERIFY2(line.size() <= 2 * columns, qPrintable(QString::number(line.size())));
+            for (const QPointF &p : line)
+                QVERIFY(p.y() >= -900.0 && p.y() <= 900.0); // within two turns of the view
+        }
     }
     QCOMPARE(f.chart.bufferedSampleCount(), std::size_t(5000));
 }
@@ -131,6 +157,18 @@ void TestPairPhaseChart::freezeStopsUpdatesWhileSamplesBuffer()
     QVERIFY(!f.chart.isFrozen());
     // Caught up: the newest sample (7 s after the first) is drawn at once.
     QVERIFY(lastX(f.chart.drawnPoints(0)) > lastX(frozen) + 4.9);
+    QCOMPARE(lastX(f.chart.drawnPoints(0)), f.chart.timeRange().second);
+
+    // Frozen is not live: Live ends the freeze too.
+    auto *live = f.chart.findChild<QToolButton *>(QStringLiteral("pairPhaseLive"));
+    QVERIFY(!live->isEnabled());
+    freeze->click();
+    QVERIFY(live->isEnabled());
+    f.stream(25);
+    live->click();
+    QVERIFY(!f.chart.isFrozen());
+    QVERIFY(!freeze->isChecked());
+    QVERIFY(!live->isEnabled());
     QCOMPARE(lastX(f.chart.drawnPoints(0)), f.chart.timeRange().second);
 }
 
@@ -227,6 +265,49 @@ void TestPairPhaseChart::noRawIqIsAGap()
     QVERIFY(f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend0"))->text().contains(QStringLiteral("\u00b0")));
 }
 
+void TestPairPhaseChart::aWrapBreaksTheLineInsteadOfCrossingThePlot()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    // Pair (1,3) swings 25 deg either side of 180: it wraps between +180 and
+    // -180 twice a period, as a real pair near its ambiguity does.
+    constexpr std::size_t kPair = 2;
+    QCOMPARE(QString::fromStdString(pairLabel(kPair)), QStringLiteral("(1,3)"));
+    int wraps = 0;
+    double previous = 0.0;
+    for (int i = 0; i < 400; ++i) {
+        NeighbourSample sample = sampleAt(0, 1, f.now += kStepUs, 20.0, 10.0, 2.0);
+        const double deg = wrapDeg(180.0 + 25.0 * std::sin(2.0 * M_PI * i / 200.0));
+        sample.station.rows[kPair].phaseDifferenceRad = degToRad(deg);
+        wraps += i > 0 && std::abs(deg - previous) > 180.0;
+        previous = deg;
+        f.state.addSample(sample);
+    }
+    f.chart.refresh(f.state.snapshot(f.now, 0));
+    QVERIFY(wraps >= 3);
+
+    const auto lines = drawnLines(f.chart, kPair);
+    QCOMPARE(static_cast<int>(lines.size()), f.chart.drawnRunCount(kPair));
+    QCOMPARE(lines.size(), std::size_t(2)); // one per turn, not one per wrap
+    bool leavesAtTheTop = false;
+    bool entersAtTheBottom = false;
+    for (const QList<QPointF> &line : lines) {
+        for (int i = 1; i < line.size(); ++i) {
+            const double step = std::abs(line[i].y() - line[i - 1].y());
+            QVERIFY2(step <= 180.0, qPrintable(QStringLiteral("a segment spans %1 deg at t = %2 s")
+                                                   .arg(step)
+                                                   .arg(line[i].x())));
+            leavesAtTheTop = leavesAtTheTop || (line[i - 1].y() < 180.0) != (line[i].y() < 180.0);
+            entersAtTheBottom = entersAtTheBottom || (line[i - 1].y() < -180.0) != (line[i].y() < -180.0);
+        }
+    }
+    QVERIFY(leavesAtTheTop);
+    QVERIFY(entersAtTheBottom);
+    // The legend shows the phase difference as measured, within +-180.
+    const QString legend = f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend2"))->text();
+    QVERIFY2(legend.contains(QString::asprintf("%+.1f", previous)), qPrintable(legend));
+}
+
 void TestPairPhaseChart::drawsTheThresholdAtPlusAndMinus()
 {
     Fixture f;
@@ -298,6 +379,27 @@ void TestPairPhaseChart::settingsRoundTrip()
     QVERIFY(!g.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend1"))->isChecked());
     g.chart.restoreSettings({{QStringLiteral("windowSeconds"), QStringLiteral("garbage")}});
     QCOMPARE(g.chart.windowSeconds(), 42.0);
+}
+
+void TestPairPhaseChart::exportsThePlotWithItsLegend()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(200);
+    TimeChartView *view = f.chart.chartView();
+    QCOMPARE(view->exportName(), QStringLiteral("pair-phases"));
+    const QImage picture = view->exportPicture();
+    const QWidget *legend = f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend0"));
+    QVERIFY(picture.width() >= view->width());
+    QVERIFY(picture.height() >= view->height() + legend->height());
+    std::unique_ptr<QMenu> menu(view->createContextMenu(nullptr));
+    QVERIFY(menu->findChild<QAction *>(QStringLiteral("savePngAction")));
+    // Zoom out, the right click's old job, is in the menu.
+    QAction *zoomOut = menu->findChild<QAction *>(QStringLiteral("zoomOutAction"));
+    QVERIFY(zoomOut);
+    zoomOut->trigger();
+    QVERIFY(!f.chart.isLive());
+    QCOMPARE(f.chart.timeRange().second - f.chart.timeRange().first, 20.0);
 }
 
 QTEST_MAIN(TestPairPhaseChart)

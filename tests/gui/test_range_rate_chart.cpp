@@ -1,7 +1,9 @@
 // RangeRateChart: the range of the selected neighbour (gaps for TWR
 // failures and reboots, autoscale or fixed limits) and the rate of every
-// neighbour; freeze, shared zoom, cursor, legend, settings.
+// neighbour; freeze, shared zoom, cursor, legend, settings; a narrow dock
+// elides the title, not the controls, and the rate axis stays readable.
 
+#include "ElidedLabel.h"
 #include "RangeRateChart.h"
 #include "StationSamples.h"
 #include "TimeChartView.h"
@@ -88,6 +90,8 @@ private slots:
     void clearDropsTheBuffers();
     void settingsRoundTrip();
     void grabsARealisticPicture();
+    void aNarrowDockElidesTheTitleNotTheControls();
+    void theRateAxisHasThreeRoundTicks();
 };
 
 void TestRangeRateChart::showsNoRangeWithoutSelection()
@@ -124,7 +128,7 @@ void TestRangeRateChart::rangeFollowsTheSelectedNeighbour()
     QVERIFY(!points.isEmpty());
     for (const QPointF &p : points)
         QVERIFY(p.y() >= 4.8 - 1e-9 && p.y() <= 5.2 + 1e-9);
-    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("rangeRateTitle"))->text().contains(QStringLiteral("neighbour 2")));
+    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("rangeRateTitle"))->text().startsWith(QStringLiteral("Neighbour 2")));
 }
 
 void TestRangeRateChart::twrFailuresAndRebootsAreGaps()
@@ -382,6 +386,39 @@ void TestRangeRateChart::grabsARealisticPicture()
     const QByteArray dir = qgetenv("RELOKI_GRAB_DIR");
     if (!dir.isEmpty())
         QVERIFY(image.save(QString::fromLocal8Bit(dir) + QStringLiteral("/range_rate_chart.png")));
+}
+
+void TestRangeRateChart::aNarrowDockElidesTheTitleNotTheControls()
+{
+    Fixture f;
+    f.selection.select(kFirst);
+    f.stream(1.0);
+    auto *title = f.chart.findChild<ElidedLabel *>(QStringLiteral("rangeRateTitle"));
+    QVERIFY(title);
+    QVERIFY(!title->isElided());
+    f.chart.resize(600, 340); // narrower than the window's default dock
+    QCoreApplication::processEvents();
+    QVERIFY(title->isElided());
+    QVERIFY2(title->shownText().endsWith(QChar(0x2026)), qPrintable(title->shownText()));
+    QVERIFY(title->text().startsWith(QStringLiteral("Neighbour 1"))); // the whole title stays, for the tooltip
+    for (const QString &name : {QStringLiteral("rangeRateClear"), QStringLiteral("rangeRateFreeze"),
+                                QStringLiteral("rangeFixedLimits")}) {
+        const auto *button = f.chart.findChild<QToolButton *>(name);
+        QVERIFY2(button->width() >= button->sizeHint().width(), qPrintable(name));
+    }
+    const auto *value = f.chart.findChild<QLabel *>(QStringLiteral("rangeValue"));
+    QVERIFY(value->width() >= value->fontMetrics().horizontalAdvance(value->text()));
+}
+
+void TestRangeRateChart::theRateAxisHasThreeRoundTicks()
+{
+    Fixture f;
+    f.stream(6.0); // neighbour 1 at 50 Hz, neighbour 2 at 10 Hz
+    const auto axis = f.chart.rateAxisRange();
+    QCOMPARE(axis.first, 0.0);
+    QVERIFY(axis.second >= 50.0);
+    // Three ticks: zero, a round middle and the top.
+    QCOMPARE(std::fmod(axis.second / 2.0, 20.0), 0.0);
 }
 
 QTEST_MAIN(TestRangeRateChart)
