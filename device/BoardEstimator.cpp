@@ -104,6 +104,23 @@ void BoardEstimator::rebuild()
     m_estimator = BearingEstimator(m_settings.geometry, m_settings.estimator);
 }
 
+void BoardEstimator::setWhatIf(const std::optional<EstimationSettings> &settings, std::uint64_t generation)
+{
+    m_whatIfGeneration = generation;
+    if (settings)
+        m_whatIf.emplace(settings->geometry, settings->estimator);
+    else
+        m_whatIf.reset();
+}
+
+void BoardEstimator::applyWhatIf(NeighbourSample &sample) const
+{
+    if (!m_whatIf)
+        return;
+    sample.whatIf = m_whatIf->estimate(sample.phaseRad);
+    sample.whatIfGeneration = m_whatIfGeneration;
+}
+
 NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 hostTimeUs,
                                          std::uint64_t deviceTimeUs) const
 {
@@ -125,6 +142,7 @@ NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 
         sample.firstPathPowerDbm[n] = a.firstPathPowerDbm;
     }
     sample.station = m_estimator.estimate(sample.phaseRad);
+    applyWhatIf(sample);
     if (sample.twrOk)
         sample.position = relativePosition(sample.rangeM, sample.station);
     sample.boardStatus = report.boardStatus;

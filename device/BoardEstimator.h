@@ -30,6 +30,14 @@ public:
     /// previous overrides) when the result is not a usable geometry.
     bool setParameterOverrides(const ParameterValues &overrides);
 
+    /// The what-if preview: from now on every sample also carries its
+    /// phases estimated with `settings`, tagged with `generation` (so the
+    /// editor knows which version of its edits a sample shows); nullopt
+    /// ends the preview.
+    void setWhatIf(const std::optional<EstimationSettings> &settings, std::uint64_t generation);
+    /// Fills `sample.whatIf` from its phases while a preview is set.
+    void applyWhatIf(NeighbourSample &sample) const;
+
     NeighbourSample estimate(const proto::RppReport &report, qint64 hostTimeUs, std::uint64_t deviceTimeUs) const;
 
     const EstimationSettings &settings() const { return m_settings; }
@@ -45,6 +53,8 @@ private:
     std::optional<proto::BoardInfo> m_info;
     EstimationSettings m_settings;
     BearingEstimator m_estimator;
+    std::optional<BearingEstimator> m_whatIf;
+    std::uint64_t m_whatIfGeneration = 0;
     std::string m_lastError;
 };
 

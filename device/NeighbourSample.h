@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 
 namespace reloki {
 
@@ -33,6 +34,11 @@ struct NeighbourSample {
     double boardAzimuthRad = 0.0;
     double boardElevationRad = 0.0;
     bool newSegment = false; ///< the first sample after the board rebooted
+    /// The what-if preview: the same phases estimated with the
+    /// configuration editor's unwritten edits (BoardEstimator::setWhatIf),
+    /// and which version of the edits that was; empty when none is asked.
+    std::optional<BearingEstimate> whatIf;
+    std::uint64_t whatIfGeneration = 0;
 
     bool hasBearing() const { return twrOk && station.hasBearing(); }
     /// The board's mask or bearing status differs from the station's.

@@ -9,6 +9,7 @@
 #include <QPointer>
 
 #include <memory>
+#include <optional>
 #include <vector>
 
 namespace reloki {
@@ -44,6 +45,14 @@ public:
     bool setParameterOverrides(int slot, const ParameterValues &overrides)
     {
         return m_boards.at(static_cast<std::size_t>(slot))->estimator.setParameterOverrides(overrides);
+    }
+
+    /// The configuration editor's what-if preview for `slot`'s samples
+    /// (BoardEstimator::setWhatIf); every other board's preview ends.
+    void setWhatIf(int slot, const std::optional<EstimationSettings> &settings, std::uint64_t generation)
+    {
+        for (std::size_t n = 0; n < m_boards.size(); ++n)
+            m_boards[n]->estimator.setWhatIf(int(n) == slot ? settings : std::nullopt, generation);
     }
 
 signals:
