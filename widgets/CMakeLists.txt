@@ -19,6 +19,15 @@ add_library(reloki_widgets STATIC
   BoardHealthView.h BoardHealthView.cpp
   LogPanel.h LogPanel.cpp
   MessageInspector.h MessageInspector.cpp
+  ConfigDocument.h ConfigDocument.cpp
+  ConfigEditCommand.h ConfigEditCommand.cpp
+  ConfigTreeModel.h ConfigTreeModel.cpp
+  ConfigFilterModel.h ConfigFilterModel.cpp
+  ConfigValueDelegate.h ConfigValueDelegate.cpp
+  ConfigDiffDialog.h ConfigDiffDialog.cpp
+  ConfigEditor.h ConfigEditor.cpp
+  GeometryEditor.h GeometryEditor.cpp
+  WhatIfView.h WhatIfView.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

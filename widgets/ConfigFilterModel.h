@@ -1,0 +1,30 @@
+#pragma once
+
+#include <QSortFilterProxyModel>
+
+namespace reloki {
+
+/// Filters a ConfigTreeModel: a search (case-insensitive, over names,
+/// descriptions and units) and "modified from default only". A group is
+/// shown while any of its parameters is.
+class ConfigFilterModel : public QSortFilterProxyModel {
+    Q_OBJECT
+public:
+    explicit ConfigFilterModel(QObject *parent = nullptr);
+
+    void setSearchText(const QString &text);
+    const QString &searchText() const { return m_search; }
+    void setModifiedOnly(bool modifiedOnly);
+    bool modifiedOnly() const { return m_modifiedOnly; }
+    /// The number of parameter rows shown.
+    int shownParameterCount() const;
+
+protected:
+    bool filterAcceptsRow(int sourceRow, const QModelIndex &sourceParent) const override;
+
+private:
+    QString m_search;
+    bool m_modifiedOnly = false;
+};
+
+} // namespace reloki
