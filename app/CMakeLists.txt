@@ -30,6 +30,8 @@ add_library(reloki_station_ui STATIC
   CliCommon.h CliCommon.cpp
   ImageStats.h ImageStats.cpp
   PipelineHost.h PipelineHost.cpp
+  RecordingController.h RecordingController.cpp
+  ReplayController.h ReplayController.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp
   SceneNeighbours.h SceneNeighbours.cpp
   StationColours.h StationColours.cpp

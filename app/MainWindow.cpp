@@ -5,7 +5,9 @@
 #include "BoardHealthView.h"
 #include "CameraState.h"
 #include "Carrier.h"
+#include "ConfigEditor.h"
 #include "ConnectionsPanel.h"
+#include "GeometryEditor.h"
 #include "HostClock.h"
 #include "LogPanel.h"
 #include "MaskedRowsView.h"
@@ -14,10 +16,16 @@
 #include "PairPhaseChart.h"
 #include "PipelineHost.h"
 #include "RangeRateChart.h"
+#include "RecordingController.h"
+#include "ReplayController.h"
 #include "SceneNeighbours.h"
 #include "SceneView.h"
+#include "TimeChartView.h"
+#include "ViewExport.h"
+#include "WhatIfView.h"
 
 #include <QAction>
+#include <QCloseEvent>
 #include <QComboBox>
 #include <QCoreApplication>
 #include <QDockWidget>
@@ -30,6 +38,7 @@
 #include <QMessageBox>
 #include <QPainter>
 #include <QPixmap>
+#include <QProcess>
 #include <QSettings>
 #include <QStatusBar>
 #include <QToolBar>
@@ -93,9 +102,9 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
     : QMainWindow(parent), m_options(options), m_state(state), m_pipeline(pipeline), m_selection(this)
 {
     setObjectName(QStringLiteral("stationMainWindow"));
-    setWindowTitle(m_options.simulated()
-                       ? tr("ReLoki Station — simulated boards (paper scenario)")
-                       : tr("ReLoki Station — %1").arg(m_options.ports.join(QStringLiteral(", "))));
+    setWindowTitle(m_options.replaying()   ? tr("ReLoki Station — replay of %1").arg(QFileInfo(m_options.replayFile).fileName())
+                   : m_options.simulated() ? tr("ReLoki Station — simulated boards (paper scenario)")
+                                           : tr("ReLoki Station — %1").arg(m_options.ports.join(QStringLiteral(", "))));
     setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks | QMainWindow::AllowTabbedDocks);
     // The bottom charts take the full width; the side panels stop above them.
     setCorner(Qt::BottomLeftCorner, Qt::BottomDockWidgetArea);
@@ -126,6 +135,7 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
 
     createSceneToolBar();
     createDocks();
+    createConfigEditor();
 
     m_connectionStatus = new QLabel(this);
     m_connectionStatus->setObjectName(QStringLiteral("connectionStatus"));
@@ -135,6 +145,7 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
     statusBar()->addPermanentWidget(m_counters);
 
     createMenus();
+    createRecordingAndReplay();
     arrangeDefaultLayout();
 
     connect(&m_selection, &NeighbourSelection::selectionChanged, this, [this] {
@@ -148,7 +159,10 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
     connect(&m_pipeline, &PipelineHost::portsListed, m_connections, &ConnectionsPanel::setPorts);
     connect(m_connections, &ConnectionsPanel::refreshPortsRequested, &m_pipeline, &PipelineHost::listPorts);
     connect(m_connections, &ConnectionsPanel::connectRequested, this, &MainWindow::connectPort);
-    connect(m_connections, &ConnectionsPanel::disconnectRequested, &m_pipeline, &PipelineHost::closeBoard);
+    connect(m_connections, &ConnectionsPanel::disconnectRequested, this, [this](int slot) {
+        if (m_configEditor->confirmBoardDisconnect(slot))
+            m_pipeline.closeBoard(slot);
+    });
 
     m_refreshTimer.setInterval(kRefreshIntervalMs);
     connect(&m_refreshTimer, &QTimer::timeout, this, &MainWindow::refreshViews);
@@ -233,6 +247,58 @@ void MainWindow::createDocks()
     m_healthDock->raise();
 }
 
+void MainWindow::createConfigEditor()
+{
+    // Bottom, behind Range & rate: the board configuration editor. Right,
+    // behind Masked rows: what its unwritten edits would do to those rows.
+    m_configEditor = new ConfigEditor(m_selection, this);
+    m_configDock = addDock(m_configEditor, tr("Board configuration"), QStringLiteral("boardConfigDock"),
+                           Qt::BottomDockWidgetArea);
+    addView(m_configEditor, QStringLiteral("configEditor"));
+    tabifyDockWidget(m_rangeRateDock, m_configDock);
+    m_rangeRateDock->raise();
+    auto *whatIf = new WhatIfView(m_configEditor->document(), m_selection, this);
+    m_whatIfDock = addDock(whatIf, tr("What-if"), QStringLiteral("whatIfDock"), Qt::RightDockWidgetArea);
+    addView(whatIf, QStringLiteral("whatIf"));
+    tabifyDockWidget(m_pairsDock, m_whatIfDock);
+    m_maskedDock->raise();
+    connect(whatIf, &WhatIfView::previewRequested, &m_pipeline, &PipelineHost::setWhatIf);
+
+    // The editor never talks to a board: its requests go to the pipeline
+    // thread through the host, and the outcomes come back queued.
+    ConfigDocument &document = m_configEditor->document();
+    connect(&document, &ConfigDocument::readAllRequested, &m_pipeline, &PipelineHost::readParameters);
+    connect(&document, &ConfigDocument::writeRequested, &m_pipeline, &PipelineHost::writeParameter);
+    connect(&document, &ConfigDocument::saveRequested, &m_pipeline, &PipelineHost::saveParameters);
+    connect(&document, &ConfigDocument::rebootRequested, &m_pipeline, &PipelineHost::rebootBoard);
+    connect(&m_pipeline, &PipelineHost::parameterReadProgress, &document, &ConfigDocument::boardReadProgress);
+    connect(&m_pipeline, &PipelineHost::parametersRead, &document, &ConfigDocument::boardReadFinished);
+    connect(&m_pipeline, &PipelineHost::parameterWritten, &document, &ConfigDocument::boardWriteFinished);
+    connect(&m_pipeline, &PipelineHost::parameterCommandFinished, &document, &ConfigDocument::boardCommandFinished);
+
+    if (m_sceneView) {
+        // A small 3D view of the array being edited, looking at it from
+        // above and in front so that all four antennas and six pairs show.
+        auto *preview = new SceneView;
+        preview->setObjectName(QStringLiteral("geometryPreview"));
+        CameraState camera;
+        camera.position = {1.7, -1.2, 1.3};
+        camera.viewUp = {0.0, 0.0, 1.0};
+        preview->setCameraState(camera);
+        GeometryEditor *geometry = m_configEditor->geometryEditor();
+        connect(geometry, &GeometryEditor::previewArrayChanged, preview, &SceneView::setArray);
+        geometry->setPreviewWidget(preview);
+    }
+}
+
+void MainWindow::closeEvent(QCloseEvent *event)
+{
+    if (m_configEditor->confirmDiscardPending(tr("Quit")))
+        event->accept();
+    else
+        event->ignore();
+}
+
 void MainWindow::arrangeDefaultLayout()
 {
     // Sized for a 1600x1000 screen: panels either side of a 3D view that
@@ -286,6 +352,27 @@ void MainWindow::createMenus()
     loadLayout->setObjectName(QStringLiteral("loadLayoutAction"));
     loadLayout->setShortcut(QKeySequence(Qt::CTRL | Qt::SHIFT | Qt::Key_O));
     loadLayout->setStatusTip(tr("Restore window geometry, panels, camera and view settings from a file"));
+    QMenu *exportMenu = fileMenu->addMenu(tr("&Export view as PNG"));
+    exportMenu->setObjectName(QStringLiteral("exportViewMenu"));
+    for (const ExportableView &view : exportableViews()) {
+        QAction *action = exportMenu->addAction(tr("%1…").arg(view.title), this, [this, view] {
+            // The picture of the moment the user asked, not of after the dialog.
+            ViewExport::promptSavePng(this, view.fileName, view.picture());
+        });
+        action->setObjectName(QStringLiteral("exportView_%1").arg(view.fileName));
+    }
+    fileMenu->addSeparator();
+    QAction *openConfig = fileMenu->addAction(tr("&Open board config…"), this, [this] {
+        m_configDock->show();
+        m_configDock->raise();
+        m_configEditor->promptOpenFile();
+    });
+    openConfig->setObjectName(QStringLiteral("openBoardConfigAction"));
+    openConfig->setStatusTip(tr("Open a board config file in the configuration editor (with a board: as a diff)"));
+    QAction *saveConfig =
+        fileMenu->addAction(tr("Save board &config…"), m_configEditor, &ConfigEditor::promptSaveFile);
+    saveConfig->setObjectName(QStringLiteral("saveBoardConfigAction"));
+    saveConfig->setStatusTip(tr("Save the configuration editor's values to a board config file"));
     fileMenu->addSeparator();
     QAction *quit = fileMenu->addAction(tr("&Quit"), this, &QWidget::close);
     quit->setObjectName(QStringLiteral("quitAction"));
@@ -321,6 +408,15 @@ void MainWindow::createMenus()
     }
     for (QAction *action : {reset, top, front, side})
         m_sceneToolBar->addAction(action);
+    if (m_sceneView) {
+        auto *saveScene = new QAction(tr("Save as PNG…"), m_sceneView);
+        saveScene->setObjectName(QStringLiteral("saveScenePngAction"));
+        connect(saveScene, &QAction::triggered, this,
+                [this] { ViewExport::promptSavePng(this, QStringLiteral("3d-view"), grabSceneImage()); });
+        auto *separator = new QAction(m_sceneView);
+        separator->setSeparator(true);
+        m_sceneView->setContextActions({saveScene, separator, reset, top, front, side});
+    }
     viewMenu->addSeparator();
     m_panelsMenu = viewMenu->addMenu(tr("&Panels"));
     m_panelsMenu->setObjectName(QStringLiteral("panelsMenu"));
@@ -334,6 +430,37 @@ void MainWindow::createMenus()
     QAction *about = helpMenu->addAction(tr("&About ReLoki Station"), this, &MainWindow::showAbout);
     about->setObjectName(QStringLiteral("aboutAction"));
     about->setMenuRole(QAction::AboutRole);
+}
+
+void MainWindow::createRecordingAndReplay()
+{
+    auto *recordingMenu = new QMenu(tr("&Recording"), this);
+    recordingMenu->setObjectName(QStringLiteral("recordingMenu"));
+    QMenu *helpMenu = findChild<QMenu *>(QStringLiteral("helpMenu"));
+    menuBar()->insertMenu(helpMenu ? helpMenu->menuAction() : nullptr, recordingMenu);
+    m_recording = new RecordingController(m_pipeline, *this, *recordingMenu);
+
+    // A recording opens in a window of its own, beside the live one.
+    auto *openRecording = new QAction(tr("Open &recording…"), this);
+    openRecording->setObjectName(QStringLiteral("openRecordingAction"));
+    openRecording->setStatusTip(tr("Replay a session recording in a new station window"));
+    connect(openRecording, &QAction::triggered, this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open recording"), m_recording->folder(),
+                                                          tr("Session recordings (*.db);;All files (*)"));
+        if (path.isEmpty())
+            return;
+        if (!QProcess::startDetached(QCoreApplication::applicationFilePath(), {QStringLiteral("--replay"), path}))
+            statusBar()->showMessage(tr("Cannot start a replay window for %1").arg(path), kStatusErrorMs);
+    });
+    QMenu *fileMenu = findChild<QMenu *>(QStringLiteral("fileMenu"));
+    QAction *first = fileMenu->actions().value(0);
+    fileMenu->insertAction(first, openRecording);
+    fileMenu->insertSeparator(first);
+
+    if (m_options.replaying()) {
+        m_replay = new ReplayController(m_pipeline, *this, m_options.replayFile);
+        m_recording->setUnavailable(tr("A replay is not recorded again"));
+    }
 }
 
 void MainWindow::setBoardArray(const ArrayGeometry &array, const QString &source)
@@ -361,7 +488,8 @@ void MainWindow::refreshViews()
         return;
     m_refreshing = true;
     const auto trailUs = static_cast<qint64>(std::llround(trailSeconds() * 1e6));
-    m_snapshot = m_state.snapshot(hostTimeUs(), trailUs);
+    // A replay's "now" is the recording's time replayed up to.
+    m_snapshot = m_state.snapshot(m_replay ? m_replay->positionUs() : hostTimeUs(), trailUs);
     selectFirstNeighbour();
     if (m_phases && m_selection.selected()) {
         for (const BoardView &board : m_snapshot.boards) {
@@ -490,8 +618,9 @@ void MainWindow::updateStatus()
     for (const NeighbourView &n : m_snapshot.neighbours)
         live += double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kStaleAfterS;
 
-    const QString source = m_options.simulated() ? tr("Simulated boards (paper scenario)")
-                                                 : tr("Ports %1").arg(m_options.ports.join(QStringLiteral(", ")));
+    const QString source = m_options.replaying()   ? tr("Replay of %1").arg(m_options.replayFile)
+                           : m_options.simulated() ? tr("Simulated boards (paper scenario)")
+                                                   : tr("Ports %1").arg(m_options.ports.join(QStringLiteral(", ")));
     const QString text = tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr,
                             int(m_snapshot.boards.size()))
                              .arg(source)
@@ -654,6 +783,22 @@ QImage MainWindow::grabWindowImage()
 QImage MainWindow::grabSceneImage()
 {
     return m_sceneView ? m_sceneView->grabFramebuffer() : QImage();
+}
+
+std::vector<MainWindow::ExportableView> MainWindow::exportableViews()
+{
+    std::vector<ExportableView> views;
+    if (m_sceneView)
+        views.push_back({tr("3D view"), QStringLiteral("3d-view"), [this] { return grabSceneImage(); }});
+    const auto addChart = [&views](const QString &title, TimeChartView *view) {
+        views.push_back({title, view->exportName(), [view] { return view->exportPicture(); }});
+    };
+    addChart(tr("Pair phases"), m_phases->chartView());
+    if (auto *rangeRate = findChild<RangeRateChart *>(QStringLiteral("rangeRateChart"))) {
+        addChart(tr("Range"), rangeRate->rangeView());
+        addChart(tr("RPP rate"), rangeRate->rateView());
+    }
+    return views;
 }
 
 void MainWindow::promptSaveLayout()

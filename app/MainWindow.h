@@ -28,9 +28,12 @@ namespace reloki {
 
 class ArrayGeometry;
 class ArrayPairsTable;
+class ConfigEditor;
 class ConnectionsPanel;
 class PairPhaseChart;
 class PipelineHost;
+class RecordingController;
+class ReplayController;
 class SceneView;
 
 /// What the central 3D area is built from.
@@ -81,7 +84,12 @@ public:
     ArrayPairsTable *pairsTable() const { return m_pairsTable; }
     QDockWidget *pairsDock() const { return m_pairsDock; }
     ConnectionsPanel *connectionsPanel() const { return m_connections; }
+    /// The "Board configuration" dock's editor.
+    ConfigEditor *configEditor() const { return m_configEditor; }
     NeighbourSelection &selection() { return m_selection; }
+    RecordingController *recordingController() const { return m_recording; }
+    /// The replay bar's controller; nullptr unless the window runs on a recording.
+    ReplayController *replayController() const { return m_replay; }
     QString connectionStatusText() const;
     /// Trail length in the 3D view (a saved setting).
     double trailSeconds() const;
@@ -97,6 +105,21 @@ public:
     QImage grabWindowImage();
     /// Only the 3D view's framebuffer; a null image with the placeholder.
     QImage grabSceneImage();
+
+    /// A view File > Export view as PNG offers: its menu title, the start
+    /// of its file name and its picture as shown now.
+    struct ExportableView {
+        QString title;
+        QString fileName;
+        std::function<QImage()> picture;
+    };
+    /// The 3D view (unless it is the placeholder), the pair phases and the
+    /// range and rate plots.
+    std::vector<ExportableView> exportableViews();
+
+protected:
+    /// Asks before unwritten board parameter changes are lost.
+    void closeEvent(QCloseEvent *event) override;
 
 signals:
     /// After every refresh of the views: when its snapshot was taken and
@@ -118,8 +141,10 @@ private:
     template<typename T>
     void addView(T *view, const QString &key);
     void createDocks();
+    void createConfigEditor();
     void createSceneToolBar();
     void createMenus();
+    void createRecordingAndReplay();
     void arrangeDefaultLayout();
     void selectFirstNeighbour();
     void updateFrameBoards();
@@ -151,6 +176,9 @@ private:
     QDockWidget *m_phasesDock = nullptr;
     QDockWidget *m_rangeRateDock = nullptr;
     QDockWidget *m_logDock = nullptr;
+    ConfigEditor *m_configEditor = nullptr;
+    QDockWidget *m_configDock = nullptr;
+    QDockWidget *m_whatIfDock = nullptr;
     std::vector<QDockWidget *> m_docks;
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;
@@ -158,6 +186,8 @@ private:
     QLabel *m_connectionStatus = nullptr;
     QLabel *m_counters = nullptr;
     QMenu *m_panelsMenu = nullptr;
+    RecordingController *m_recording = nullptr;
+    ReplayController *m_replay = nullptr;
 
     // What the frame board's array was last built from.
     std::optional<proto::BoardInfo> m_shownInfo;

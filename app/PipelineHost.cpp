@@ -1,9 +1,14 @@
 #include "PipelineHost.h"
 
+#include "HostClock.h"
+#include "ParameterClient.h"
 #include "Pipeline.h"
+#include "ReplayLink.h"
+#include "SessionFileName.h"
 #include "StationState.h"
 
 #include <QDeadlineTimer>
+#include <QDir>
 #include <QLoggingCategory>
 #include <QThread>
 
@@ -14,7 +19,7 @@ Q_LOGGING_CATEGORY(lcStation, "reloki.station")
 namespace reloki {
 
 PipelineHost::PipelineHost(StationState &state, QObject *parent)
-    : QObject(parent), m_thread(new QThread), m_pipeline(new Pipeline(state))
+    : QObject(parent), m_state(state), m_thread(new QThread), m_pipeline(new Pipeline(state))
 {
     m_thread->setObjectName(QStringLiteral("pipeline"));
     m_pipeline->moveToThread(m_thread);
@@ -61,6 +66,15 @@ void PipelineHost::closeBoard(int slot)
     });
 }
 
+void PipelineHost::setWhatIf(int slot, const std::optional<EstimationSettings> &settings, quint64 generation)
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline,
+                              [pipeline, slot, settings, generation] { pipeline->setWhatIf(slot, settings, generation); });
+}
+
 void PipelineHost::listPorts()
 {
     if (m_shutDown)
@@ -70,6 +84,274 @@ void PipelineHost::listPorts()
         const QList<SerialPortDescription> ports = availableSerialPorts();
         QMetaObject::invokeMethod(this, [this, ports] { emit portsListed(ports); });
     });
+}
+
+ParameterClient *PipelineHost::parameterClient(Pipeline *pipeline, int slot)
+{
+    if (slot < 0 || slot >= pipeline->boardCount())
+        return nullptr;
+    ParameterClient *&client = m_parameterClients[slot];
+    if (client)
+        return client;
+    client = new ParameterClient(pipeline->session(slot), {}, pipeline);
+    // The client's values are read here, in its thread; only copies go to
+    // the GUI thread.
+    connect(client, &ParameterClient::readProgress, client, [this, slot](int received, int total) {
+        QMetaObject::invokeMethod(this, [this, slot, received, total] { emit parameterReadProgress(slot, received, total); });
+    });
+    connect(client, &ParameterClient::readAllFinished, client, [this, slot, client](bool ok, const QString &error) {
+        ParameterValues values;
+        for (const auto &[name, value] : client->values())
+            values[name] = value;
+        QMetaObject::invokeMethod(this, [this, slot, ok, error, values] { emit parametersRead(slot, ok, error, values); });
+    });
+    connect(client, &ParameterClient::setFinished, client,
+            [this, slot, client](const QString &name, bool ok, const QString &reason) {
+                std::optional<ParameterValue> boardValue;
+                if (const auto found = client->values().find(name.toStdString()); found != client->values().end())
+                    boardValue = found->second;
+                QMetaObject::invokeMethod(this, [this, slot, name, ok, reason, boardValue] {
+                    emit parameterWritten(slot, name, ok, reason, boardValue);
+                });
+            });
+    connect(client, &ParameterClient::commandFinished, client,
+            [this, slot](const QString &request, bool ok, const QString &reason) {
+                QMetaObject::invokeMethod(this, [this, slot, request, ok, reason] {
+                    emit parameterCommandFinished(slot, request, ok, reason);
+                });
+            });
+    return client;
+}
+
+void PipelineHost::withParameterClient(int slot, std::function<void(ParameterClient &)> operation,
+                                       std::function<void()> noBoard)
+{
+    if (m_shutDown) {
+        noBoard();
+        return;
+    }
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, slot, operation = std::move(operation),
+                                         noBoard = std::move(noBoard)] {
+        if (ParameterClient *client = parameterClient(pipeline, slot))
+            operation(*client);
+        else
+            QMetaObject::invokeMethod(this, noBoard);
+    });
+}
+
+namespace {
+QString noBoardIn(int slot)
+{
+    return PipelineHost::tr("no board in slot %1").arg(slot);
+}
+} // namespace
+
+void PipelineHost::readParameters(int slot)
+{
+    withParameterClient(
+        slot, [](ParameterClient &client) { client.readAll(); },
+        [this, slot] { emit parametersRead(slot, false, noBoardIn(slot), {}); });
+}
+
+void PipelineHost::writeParameter(int slot, const std::string &name, const ParameterValue &value)
+{
+    withParameterClient(
+        slot, [name, value](ParameterClient &client) { client.set(name, value); },
+        [this, slot, name] { emit parameterWritten(slot, QString::fromStdString(name), false, noBoardIn(slot), std::nullopt); });
+}
+
+void PipelineHost::saveParameters(int slot)
+{
+    withParameterClient(
+        slot, [](ParameterClient &client) { client.save(); },
+        [this, slot] { emit parameterCommandFinished(slot, QStringLiteral("param_save"), false, noBoardIn(slot)); });
+}
+
+void PipelineHost::rebootBoard(int slot)
+{
+    withParameterClient(
+        slot, [](ParameterClient &client) { client.reboot(); },
+        [this, slot] { emit parameterCommandFinished(slot, QStringLiteral("reboot"), false, noBoardIn(slot)); });
+}
+
+void PipelineHost::emitInGuiThread(std::function<void()> signal)
+{
+    // Dropped if this host is gone by then.
+    QMetaObject::invokeMethod(this, std::move(signal));
+}
+
+void PipelineHost::startRecording(const QString &folder, const RecorderOptions &options)
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, folder, options] {
+        if (m_recorder)
+            return;
+        const auto refuse = [this](const QString &path, const QString &error) {
+            m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, error});
+            emitInGuiThread([this, path, error] { emit recordingStopped(path, RecorderStats{}, error); });
+        };
+        if (!QDir().mkpath(folder))
+            return refuse(QString(), tr("cannot create the recording folder %1").arg(folder));
+        std::vector<std::uint16_t> boardIds;
+        for (int slot = 0; slot < pipeline->boardCount(); ++slot) {
+            if (const auto &info = pipeline->session(slot).boardInfo())
+                boardIds.push_back(info->boardId);
+        }
+        const QString path = sessionFileName(folder, boardIds);
+        auto *recorder = new Recorder(pipeline);
+        if (const std::optional<QString> problem = recorder->start(path, options)) {
+            delete recorder;
+            return refuse(path, *problem);
+        }
+        // A write error has stopped the recorder already; only the tap and
+        // the object are left to end.
+        connect(recorder, &Recorder::failed, pipeline,
+                [this, pipeline](const QString &message) { finishRecording(pipeline, QString(), message); });
+        connect(recorder, &Recorder::statsChanged, pipeline, [this](const RecorderStats &stats) {
+            emitInGuiThread([this, stats] { emit recordingStats(stats); });
+        });
+        m_recorder = recorder;
+        pipeline->setRecorder(recorder);
+        m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Info, tr("recording to %1").arg(path)});
+        emitInGuiThread([this, path] { emit recordingStarted(path); });
+    });
+}
+
+void PipelineHost::finishRecording(Pipeline *pipeline, const QString &reason, const QString &error)
+{
+    Recorder *recorder = m_recorder;
+    if (!recorder)
+        return;
+    m_recorder = nullptr;
+    pipeline->setRecorder(nullptr);
+    QString failure = error;
+    if (!reason.isEmpty()) {
+        // stop() reports a failed last batch through failed(), synchronously.
+        disconnect(recorder, &Recorder::failed, pipeline, nullptr);
+        connect(recorder, &Recorder::failed, pipeline, [&failure](const QString &message) { failure = message; });
+        if (!recorder->stop(reason) && failure.isEmpty())
+            failure = tr("the recording %1 was not closed cleanly").arg(recorder->path());
+        // Nothing may reach `failure` once this returns.
+        disconnect(recorder, &Recorder::failed, pipeline, nullptr);
+    }
+    const RecorderStats stats = recorder->stats();
+    const QString path = recorder->path();
+    recorder->deleteLater();
+    m_state.addLog(StationLogEntry{hostTimeUs(), -1, failure.isEmpty() ? proto::Severity::Info : proto::Severity::Error,
+                                   failure.isEmpty() ? tr("recording %1 closed").arg(path)
+                                                     : tr("recording stopped: %1").arg(failure)});
+    emitInGuiThread([this, path, stats, failure] { emit recordingStopped(path, stats, failure); });
+}
+
+void PipelineHost::stopRecording()
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline,
+                              [this, pipeline] { finishRecording(pipeline, QStringLiteral("user"), QString()); });
+}
+
+void PipelineHost::addRecordingMarker(const QString &note)
+{
+    if (m_shutDown)
+        return;
+    QMetaObject::invokeMethod(m_pipeline, [this, note] {
+        if (m_recorder)
+            m_recorder->addMarker(note);
+    });
+}
+
+void PipelineHost::openReplay(const QString &path)
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, path] {
+        if (m_replay)
+            return;
+        Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
+        if (!opened) {
+            const QString message = QString::fromStdString(opened.error());
+            m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, message});
+            emitInGuiThread([this, message] { emit replayFailed(message); });
+            return;
+        }
+        // The clock dies with the pipeline, after the links it drives.
+        ReplayClock *clock = std::move(opened).value().release();
+        clock->setParent(pipeline);
+        m_replay = clock;
+        connect(clock, &ReplayClock::positionChanged, pipeline, [this](qint64 positionUs) {
+            emitInGuiThread([this, positionUs] { emit replayPositionChanged(positionUs); });
+        });
+        connect(clock, &ReplayClock::playingChanged, pipeline, [this](bool playing) {
+            emitInGuiThread([this, playing] { emit replayPlayingChanged(playing); });
+        });
+        connect(clock, &ReplayClock::finished, pipeline, [this] { emitInGuiThread([this] { emit replayFinished(); }); });
+        connect(clock, &ReplayClock::errorOccurred, pipeline, [this](const QString &message) {
+            m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, message});
+            emitInGuiThread([this, message] { emit replayFailed(message); });
+        });
+        const qint64 startUs = clock->startUs();
+        const qint64 endUs = clock->endUs();
+        const QString file = clock->path();
+        emitInGuiThread([this, file, startUs, endUs] { emit replayOpened(file, startUs, endUs); });
+        for (const SessionBoard &board : clock->boards()) {
+            std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
+            const QString description = link->description();
+            const int slot = pipeline->addBoard(std::move(link));
+            emitInGuiThread([this, slot, description] { emit boardAdded(slot, description); });
+        }
+        emitInGuiThread([this, startUs] { emit replayPositionChanged(startUs); });
+    });
+}
+
+void PipelineHost::withReplay(std::function<void(ReplayClock &)> control)
+{
+    if (m_shutDown)
+        return;
+    QMetaObject::invokeMethod(m_pipeline, [this, control = std::move(control)] {
+        if (m_replay)
+            control(*m_replay);
+    });
+}
+
+void PipelineHost::playReplay()
+{
+    withReplay([](ReplayClock &clock) { clock.play(); });
+}
+
+void PipelineHost::pauseReplay()
+{
+    withReplay([](ReplayClock &clock) { clock.pause(); });
+}
+
+void PipelineHost::seekReplay(qint64 hostUs)
+{
+    withReplay([hostUs](ReplayClock &clock) { clock.seek(hostUs); });
+}
+
+void PipelineHost::stepReplay()
+{
+    withReplay([](ReplayClock &clock) { clock.stepRpp(); });
+}
+
+void PipelineHost::setReplaySpeed(double factor)
+{
+    withReplay([factor](ReplayClock &clock) { clock.setSpeed(factor); });
+}
+
+void PipelineHost::setReplayAsFastAsPossible(bool enabled)
+{
+    withReplay([enabled](ReplayClock &clock) { clock.setAsFastAsPossible(enabled); });
+}
+
+void PipelineHost::setReplayLoop(bool enabled)
+{
+    withReplay([enabled](ReplayClock &clock) { clock.setLoop(enabled); });
 }
 
 bool PipelineHost::shutdown(int timeoutMs)
@@ -84,7 +366,12 @@ bool PipelineHost::shutdown(int timeoutMs)
     // quit() comes from inside: an event loop told to quit from outside
     // may stop before running what was posted to it.
     QThread *thread = m_thread;
-    QMetaObject::invokeMethod(pipeline, [pipeline, thread] {
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, thread] {
+        // A recording still running is closed cleanly before its boards go.
+        if (m_recorder) {
+            pipeline->setRecorder(nullptr);
+            m_recorder->stop(QStringLiteral("user"));
+        }
         pipeline->closeAll();
         delete pipeline;
         thread->quit();

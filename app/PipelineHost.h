@@ -1,5 +1,7 @@
 #pragma once
 
+#include "EstimationSettings.h"
+#include "Recorder.h"
 #include "SerialLink.h"
 #include "SerialPortCatalog.h"
 #include "SimLink.h"
@@ -9,13 +11,18 @@
 #include <QString>
 
 #include <functional>
+#include <map>
 #include <memory>
+#include <optional>
+#include <string>
 
 class QThread;
 
 namespace reloki {
 
+class ParameterClient;
 class Pipeline;
+class ReplayClock;
 class StationState;
 
 /// Runs the Pipeline in a thread of its own and is the GUI's only way to
@@ -36,10 +43,49 @@ public:
     void addSimulatedBoard(const sim::SimLinkSettings &settings);
     /// A board on a serial port; boardAdded() follows.
     void addSerialBoard(const SerialLinkSettings &settings);
+    /// A board on any link, made by `makeLink` in the pipeline thread (a
+    /// test's fake board); boardAdded() follows.
+    void addLink(std::function<std::unique_ptr<Link>()> makeLink);
     /// Closes the board in `slot` for good (its slot stays, state Closed).
     void closeBoard(int slot);
     /// Lists the serial ports in the pipeline thread; portsListed() follows.
     void listPorts();
+
+    /// Parameter operations on the board in `slot`, run by its
+    /// ParameterClient in the pipeline thread (one request at a time, with
+    /// its timeout and retries). Each is answered by the matching signal
+    /// below; a slot with no board answers with a failure.
+    void readParameters(int slot);
+    /// Writes and verifies by read-back; parameterWritten() follows.
+    void writeParameter(int slot, const std::string &name, const reloki::ParameterValue &value);
+    void saveParameters(int slot);
+    void rebootBoard(int slot);
+    /// The configuration editor's what-if preview: `slot`'s later samples
+    /// also carry their phases estimated with `settings`, tagged
+    /// `generation`, computed in the pipeline thread (nullopt ends it).
+    void setWhatIf(int slot, const std::optional<reloki::EstimationSettings> &settings, quint64 generation);
+
+    /// Recording (in the pipeline thread, where the recorder lives and
+    /// writes): a new auto-named file in `folder` (made when missing) for
+    /// the boards connected now; recordingStarted() or recordingStopped()
+    /// with the reason it could not start follows.
+    void startRecording(const QString &folder, const reloki::RecorderOptions &options = {});
+    /// Closes the file cleanly; recordingStopped() follows.
+    void stopRecording();
+    /// A user marker with `note` in the running recording (none: ignored).
+    void addRecordingMarker(const QString &note);
+
+    /// Replay: the recording's boards, one ReplayLink each, instead of live
+    /// boards (call before adding any other board). replayOpened() and a
+    /// boardAdded() per board, or replayFailed(), follow; it starts paused.
+    void openReplay(const QString &path);
+    void playReplay();
+    void pauseReplay();
+    void seekReplay(qint64 hostUs);
+    void stepReplay();
+    void setReplaySpeed(double factor);
+    void setReplayAsFastAsPossible(bool enabled);
+    void setReplayLoop(bool enabled);
 
     /// Closes every board, quits the thread and waits at most `timeoutMs`.
     /// Never terminates the thread: when it does not finish in time it is
@@ -50,14 +96,57 @@ public:
 signals:
     void boardAdded(int slot, const QString &description);
     void portsListed(const QList<reloki::SerialPortDescription> &ports);
+    void parameterReadProgress(int slot, int received, int total);
+    /// `values`: the last value the board reported for each parameter.
+    void parametersRead(int slot, bool ok, const QString &error, const reloki::ParameterValues &values);
+    /// ok: acknowledged and verified by read-back. `boardValue`: what the
+    /// board last reported for the parameter (nullopt: nothing yet).
+    void parameterWritten(int slot, const QString &name, bool ok, const QString &reason,
+                          const std::optional<reloki::ParameterValue> &boardValue);
+    /// save, reset or reboot: `request` is its message type name.
+    void parameterCommandFinished(int slot, const QString &request, bool ok, const QString &reason);
+
+    void recordingStarted(const QString &path);
+    /// After each batch the recorder writes.
+    void recordingStats(const reloki::RecorderStats &stats);
+    /// The recording ended or did not start; `error` empty: stopped cleanly
+    /// by the user. A write error stops it (the file keeps every batch
+    /// written before) and the live boards go on.
+    void recordingStopped(const QString &path, const reloki::RecorderStats &stats, const QString &error);
+
+    /// Host times of the recording's first and last frame.
+    void replayOpened(const QString &path, qint64 startUs, qint64 endUs);
+    /// The file could not be replayed (missing, foreign, damaged midway).
+    void replayFailed(const QString &message);
+    void replayPositionChanged(qint64 positionUs);
+    void replayPlayingChanged(bool playing);
+    void replayFinished();
 
 private:
-    void addLink(std::function<std::unique_ptr<Link>()> makeLink);
+    /// Runs `operation` on the slot's ParameterClient in the pipeline
+    /// thread, or `noBoard` (in the GUI thread) when there is no such board.
+    void withParameterClient(int slot, std::function<void(ParameterClient &)> operation,
+                             std::function<void()> noBoard);
+    /// Pipeline thread only: the slot's client, made and wired on first use.
+    ParameterClient *parameterClient(Pipeline *pipeline, int slot);
+    /// Pipeline thread only: ends the recording tap and closes the file.
+    void finishRecording(Pipeline *pipeline, const QString &reason, const QString &error);
+    /// Runs `control` on the replay clock in the pipeline thread (none open: nothing).
+    void withReplay(std::function<void(ReplayClock &)> control);
+    /// Queues `signal` to be emitted in this host's (the GUI) thread.
+    void emitInGuiThread(std::function<void()> signal);
 
+    StationState &m_state;
     QThread *m_thread = nullptr;
     Pipeline *m_pipeline = nullptr;
     bool m_shutDown = false;
     bool m_stoppedCleanly = false;
+    // Touched only in the pipeline thread; the clients are the pipeline's
+    // children and die with it.
+    std::map<int, ParameterClient *> m_parameterClients;
+    // Pipeline thread only, children of the pipeline.
+    Recorder *m_recorder = nullptr;
+    ReplayClock *m_replay = nullptr;
 };
 
 } // namespace reloki

@@ -115,6 +115,8 @@ QString StationBenchReport::table() const
     line(QStringLiteral("link frames lost"), QString::number(linkFramesLost));
     line(QStringLiteral("CPU share (process / GUI thread)"),
          QStringLiteral("%1 / %2").arg(figure(cpuShare, 2), figure(guiCpuShare, 2)));
+    line(QStringLiteral("CPU per frame (ms, process / GUI)"),
+         QStringLiteral("%1 / %2").arg(figure(cpuMsPerFrame, 1), figure(guiCpuMsPerFrame, 1)));
     line(QStringLiteral("peak memory (MB, VmHWM)"), figure(peakRssMb, 1));
     return text;
 }
@@ -141,6 +143,8 @@ QString StationBenchReport::json() const
     object.insert(QStringLiteral("refresh_median_ms"), jsonNumber(refreshMedianMs));
     object.insert(QStringLiteral("repaint_median_ms"), jsonNumber(repaintMedianMs));
     object.insert(QStringLiteral("gui_cpu_share"), jsonNumber(guiCpuShare));
+    object.insert(QStringLiteral("cpu_ms_per_frame"), jsonNumber(cpuMsPerFrame));
+    object.insert(QStringLiteral("gui_cpu_ms_per_frame"), jsonNumber(guiCpuMsPerFrame));
     object.insert(QStringLiteral("scene_3d"), scene3d);
     return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
 }
@@ -343,6 +347,9 @@ void StationBench::computeFrames()
     m_report.frameTimeMedianMs = percentile(frameMs, 0.5);
     m_report.frameTimeP99Ms = percentile(frameMs, 0.99);
     m_report.frameTimeMaxMs = frameMs.empty() ? nan() : *std::max_element(frameMs.begin(), frameMs.end());
+    const double frames = static_cast<double>(measuredRefreshes);
+    m_report.cpuMsPerFrame = frames > 0 ? m_report.cpuShare * m_report.measuredS * 1000.0 / frames : nan();
+    m_report.guiCpuMsPerFrame = frames > 0 ? m_report.guiCpuShare * m_report.measuredS * 1000.0 / frames : nan();
     m_report.refreshMedianMs = percentile(refreshMs, 0.5);
     m_report.repaintMedianMs = percentile(repaintMs, 0.5);
 }

@@ -58,6 +58,10 @@ struct StationBenchReport {
     double cpuShare = 0.0;    ///< process CPU time over wall time (2.0: both cores busy)
     double guiCpuShare = 0.0; ///< the GUI thread's CPU time over wall time
     double peakRssMb = 0.0;   ///< VmHWM
+    /// CPU time per frame (process and GUI thread): what a frame costs,
+    /// whatever else the machine runs.
+    double cpuMsPerFrame = 0.0;
+    double guiCpuMsPerFrame = 0.0;
 
     /// Something was shown and timed (else the figures mean nothing).
     bool measuredAnything() const { return refreshes > 0 && samplesShown > 0; }

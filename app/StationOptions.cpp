@@ -8,6 +8,7 @@
 #include <QCoreApplication>
 #include <QFileInfo>
 
+
 namespace reloki {
 
 namespace {
@@ -55,6 +56,11 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption portOption(QStringLiteral("port"),
                                         tr("Serial port of a board; repeat for several boards."),
                                         QStringLiteral("PORT"));
+    const QCommandLineOption replayOption(
+        QStringLiteral("replay"),
+        tr("Replay the session recording FILE.db (reloki record, or Record in the window) through the pipeline "
+           "instead of live boards; a replay bar plays, pauses, seeks and steps it."),
+        QStringLiteral("FILE.db"));
     const QCommandLineOption layoutOption(QStringLiteral("layout"),
                                           tr("Start with the window layout saved in FILE (File > Save layout) "
                                              "instead of the remembered one."),
@@ -98,7 +104,7 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         tr("With --bench: also print the figures as one JSON object on the last "
                                            "line."));
-    parser.addOptions({simulateOption, portOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
+    parser.addOptions({simulateOption, portOption, replayOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
                        neighboursOption, rateOption, boardsOption, durationOption, jsonOption});
 
     Parsed result;
@@ -132,6 +138,19 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         if (options.ports.contains(port))
             return fail(tr("Port %1 is given twice").arg(port));
         options.ports.append(port);
+    }
+
+    if (parser.isSet(replayOption)) {
+        options.replayFile = parser.value(replayOption);
+        if (options.replayFile.trimmed().isEmpty())
+            return fail(tr("--replay needs a session file"));
+        if (options.simulate || !options.ports.isEmpty() || parser.isSet(benchOption))
+            return fail(tr("--replay plays a recording; it takes no --simulate, --port or --bench"));
+        const QFileInfo info(options.replayFile);
+        if (!info.exists())
+            return fail(tr("Recording %1 does not exist").arg(options.replayFile));
+        if (!info.isFile() || !info.isReadable())
+            return fail(tr("Recording %1 is not a readable file").arg(options.replayFile));
     }
 
     if (parser.isSet(layoutOption)) {

@@ -8,8 +8,8 @@
 namespace reloki {
 
 /// The command line of reloki-station, parsed and checked:
-/// `reloki-station [--simulate] [--port PORT]... [--layout FILE]
-///  [--screenshot FILE] [--quit-after S]`, or
+/// `reloki-station [--simulate | --port PORT... | --replay FILE.db]
+///  [--layout FILE] [--screenshot FILE] [--quit-after S]`, or
 /// `reloki-station --bench [--neighbours N] [--rate HZ] [--boards B]
 ///  [--duration S] [--json]`.
 struct StationOptions {
@@ -28,13 +28,18 @@ struct StationOptions {
 
     bool simulate = false;
     QStringList ports;
+    /// `--replay`: a session recording played through the pipeline instead
+    /// of live boards (checked to exist here; opened by the program).
+    QString replayFile;
     QString layoutFile;
     QString screenshotFile;
     std::optional<double> quitAfterSeconds;
     std::optional<Bench> bench;
 
-    /// The station runs on the simulated board set: asked for, or no port.
-    bool simulated() const { return simulate || ports.isEmpty(); }
+    /// The station runs on the simulated board set: asked for, or neither
+    /// a port nor a recording.
+    bool simulated() const { return simulate || (ports.isEmpty() && replayFile.isEmpty()); }
+    bool replaying() const { return !replayFile.isEmpty(); }
 
     enum class Action { Run, ShowHelp, ShowVersion, Fail };
     struct Parsed;

@@ -6,6 +6,7 @@
 #include "MainWindow.h"
 #include "PipelineHost.h"
 #include "SceneView.h"
+#include "SessionReader.h"
 #include "StationBench.h"
 #include "StationOptions.h"
 #include "StationState.h"
@@ -88,6 +89,15 @@ int main(int argc, char **argv)
     }
     const StationOptions &options = parsed.options;
 
+    // A recording that cannot be replayed is refused before any window
+    // shows (the file is opened again, by the pipeline thread, to play it).
+    if (options.replaying()) {
+        if (const auto reader = SessionReader::open(options.replayFile); !reader) {
+            printError(QString::fromStdString(reader.error()));
+            return 1;
+        }
+    }
+
     QString placeholderReason;
     const SceneBackend backend =
         SceneView::isSupported(&placeholderReason) ? SceneBackend::OpenGl : SceneBackend::Placeholder;
@@ -100,6 +110,8 @@ int main(int argc, char **argv)
     PipelineHost pipeline(state);
     if (options.bench) {
         StationBench::addBoards(pipeline, *options.bench);
+    } else if (options.replaying()) {
+        // The window's replay bar opens the recording's boards.
     } else if (options.simulated()) {
         // Every board of the paper scenario, each reporting what it hears.
         // The static receiver goes first: slot 0 is the frame the 3D view

@@ -90,8 +90,14 @@ reloki_gui_test(test_log_panel LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 
 # The board configuration editor: on its own (offscreen), and in the window
 # with a simulated and a fake board through the pipeline (gl).
 reloki_gui_test(test_config_editor LABEL gui TIMEOUT 120
   LIBS reloki::widgets Qt6::Widgets)
+reloki_gui_test(test_config_editor_window LABEL gl TIMEOUT 300
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+target_sources(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device/FakeLink.h)
+target_include_directories(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device)

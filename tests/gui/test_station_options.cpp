@@ -77,6 +77,9 @@ private slots:
     void benchDefaultsToTheBudgetCase();
     void benchTakesItsLoad();
     void benchAcceptsItsLimits();
+    void replayTakesAnExistingRecording();
+    void replayRejectsWhatItCannotPlay_data();
+    void replayRejectsWhatItCannotPlay();
 };
 
 void TestStationOptions::initTestCase()
@@ -230,6 +233,52 @@ void TestStationOptions::benchAcceptsItsLimits()
     QCOMPARE(parsed.options.bench->neighbours, sim::BenchLoad::kMaxAgents);
     QCOMPARE(parsed.options.bench->rateHz, sim::BenchLoad::kMaxRateHz);
     QCOMPARE(parsed.options.bench->boards, sim::BenchLoad::kMaxListeners);
+}
+
+void TestStationOptions::replayTakesAnExistingRecording()
+{
+    QTemporaryFile file;
+    QVERIFY(file.open());
+    const auto parsed = parse({QStringLiteral("--replay"), file.fileName()});
+    QCOMPARE(parsed.action, StationOptions::Action::Run);
+    QCOMPARE(parsed.options.replayFile, file.fileName());
+    QVERIFY(parsed.options.replaying());
+    QVERIFY(!parsed.options.simulated());
+
+    const auto help = parse({QStringLiteral("--help")});
+    QVERIFY(help.text.contains(QLatin1String("--replay")));
+}
+
+void TestStationOptions::replayRejectsWhatItCannotPlay_data()
+{
+    QTest::addColumn<QStringList>("extra");
+    QTest::addColumn<QString>("messagePart");
+    QTest::newRow("missing file") << QStringList{QStringLiteral("--replay"), QStringLiteral("/nonexistent/s.db")}
+                                  << QStringLiteral("does not exist");
+    QTest::newRow("empty name") << QStringList{QStringLiteral("--replay"), QString()} << QStringLiteral("--replay");
+    QTest::newRow("a folder") << QStringList{QStringLiteral("--replay"), QStringLiteral("/tmp")}
+                              << QStringLiteral("not a readable file");
+    QTest::newRow("with a port") << QStringList{QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0"),
+                                                QStringLiteral("--replay"), QStringLiteral("@file")}
+                                 << QStringLiteral("--port");
+    QTest::newRow("with simulate") << QStringList{QStringLiteral("--simulate"), QStringLiteral("--replay"),
+                                                  QStringLiteral("@file")}
+                                   << QStringLiteral("--simulate");
+    QTest::newRow("with bench") << QStringList{QStringLiteral("--bench"), QStringLiteral("--replay"),
+                                               QStringLiteral("@file")}
+                                << QStringLiteral("--bench");
+}
+
+void TestStationOptions::replayRejectsWhatItCannotPlay()
+{
+    QFETCH(QStringList, extra);
+    QFETCH(QString, messagePart);
+    QTemporaryFile file;
+    QVERIFY(file.open());
+    extra.replaceInStrings(QStringLiteral("@file"), file.fileName());
+    const auto parsed = parse(extra);
+    QCOMPARE(parsed.action, StationOptions::Action::Fail);
+    QVERIFY2(parsed.text.contains(messagePart), qPrintable(parsed.text));
 }
 
 QTEST_GUILESS_MAIN(TestStationOptions)

@@ -19,9 +19,11 @@
 #include "StationState.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QDir>
 #include <QFile>
 #include <QLabel>
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QSlider>
 #include <QStatusBar>
@@ -154,7 +156,9 @@ void TestStationRecording::recordsThroughTheWindowWithAMarker()
     QTest::qWait(1000);
     // The indicator shows the file, its duration and its size on disk.
     QTRY_VERIFY_WITH_TIMEOUT(recording.lastStats().framesWritten > 0, 10000);
-    QTRY_VERIFY_WITH_TIMEOUT(recording.indicator()->text().contains(QStringLiteral(" kB")), 5000);
+    const QRegularExpression size(QStringLiteral("\\d+(\\.\\d)? [kM]B"));
+    QTRY_VERIFY2_WITH_TIMEOUT(recording.indicator()->text().contains(size), qPrintable(recording.indicator()->text()),
+                              10000);
     QVERIFY2(recording.indicator()->text().contains(QFileInfo(recording.path()).fileName()),
              qPrintable(recording.indicator()->text()));
 

@@ -1,10 +1,12 @@
 // The station window on a real X server (label gl) with the in-process
 // simulated boards: neighbours reach the state, the 3D view and the table;
 // a selection made in the table or the 3D view reaches every view; a layout
-// round-trips; an unplugged board shows reconnecting and recovers; and
-// shutdown is bounded.
+// round-trips; an unplugged board shows reconnecting and recovers; the
+// phase chart freezes while samples keep arriving; every view exports a
+// PNG; and shutdown is bounded.
 
 #include "ConnectionsPanel.h"
+#include "ImageStats.h"
 #include "MainWindow.h"
 #include "NeighbourTable.h"
 #include "NeighbourTableModel.h"
@@ -13,16 +15,19 @@
 #include "SceneView.h"
 #include "SimLink.h"
 #include "StationState.h"
+#include "ViewExport.h"
 
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QItemSelectionModel>
 #include <QLabel>
+#include <QMenu>
 #include <QSettings>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QToolButton>
 
 #include <memory>
 
@@ -79,6 +84,8 @@ private slots:
     void clickingAMarkerSelectsItAndHoverShowsItsNumbers();
     void layoutRoundTripsDocksViewSettingAndCamera();
     void unplugShowsReconnectingAndRecovers();
+    void freezingThePhaseChartHoldsItWhileSamplesArrive();
+    void everyViewExportsAPng();
     void shutdownIsBounded();
 
 private:
@@ -258,6 +265,94 @@ void TestStationWindow::unplugShowsReconnectingAndRecovers()
             return false;
         }(),
         10000);
+}
+
+void TestStationWindow::freezingThePhaseChartHoldsItWhileSamplesArrive()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto *chart = window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"));
+    QVERIFY(chart);
+    // A first run selects the frame board's first neighbour by itself.
+    QTRY_VERIFY_WITH_TIMEOUT(window.selection().selected().has_value(), 15000);
+    QTRY_VERIFY_WITH_TIMEOUT(chart->drawnPoints(0).size() > 10, 10000);
+    const NeighbourKey key = *window.selection().selected();
+    const auto samplesInState = [&] { return station.state.samples(key.slot, key.neighbourId, 0).size(); };
+
+    // As a user would: the Freeze button.
+    auto *freeze = chart->findChild<QToolButton *>(QStringLiteral("pairPhaseFreeze"));
+    auto *live = chart->findChild<QToolButton *>(QStringLiteral("pairPhaseLive"));
+    QVERIFY(freeze && live);
+    QTest::mouseClick(freeze, Qt::LeftButton);
+    QVERIFY(chart->isFrozen());
+    const QList<QPointF> frozen = chart->drawnPoints(0);
+    const auto frozenRange = chart->timeRange();
+    const std::size_t stateAtFreeze = samplesInState();
+    const std::size_t bufferedAtFreeze = chart->bufferedSampleCount();
+    const qint64 refreshAtFreeze = window.lastSnapshot().takenHostUs;
+
+    // For over a second of refreshes the drawing holds, while the state and
+    // the chart's own buffer keep taking samples.
+    bool changed = false;
+    QElapsedTimer held;
+    held.start();
+    const auto heldWhileSamplesArrived = [&] {
+        changed = changed || chart->drawnPoints(0) != frozen || chart->timeRange() != frozenRange;
+        return held.elapsed() >= 1500 && samplesInState() > stateAtFreeze + 5 &&
+               chart->bufferedSampleCount() > bufferedAtFreeze + 5;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(heldWhileSamplesArrived(), 10000);
+    QVERIFY(!changed);
+    QVERIFY(window.lastSnapshot().takenHostUs - refreshAtFreeze >= 1'000'000);
+    QCOMPARE(chart->drawnPoints(0), frozen);
+
+    // Live ends the freeze: what buffered meanwhile is drawn, and it moves on.
+    QVERIFY(live->isEnabled());
+    QTest::mouseClick(live, Qt::LeftButton);
+    QVERIFY(!chart->isFrozen());
+    QVERIFY(!freeze->isChecked());
+    QTRY_VERIFY_WITH_TIMEOUT(chart->drawnPoints(0).last().x() > frozen.last().x() + 1.0, 10000);
+    const QList<QPointF> caughtUp = chart->drawnPoints(0);
+    QTRY_VERIFY_WITH_TIMEOUT(chart->drawnPoints(0) != caughtUp, 10000);
+}
+
+void TestStationWindow::everyViewExportsAPng()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->neighbourPosition(0, 1).has_value(), 15000);
+    auto *chart = window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"));
+    QTRY_VERIFY_WITH_TIMEOUT(chart->drawnPoints(0).size() > 10, 10000);
+
+    // File > Export view as PNG lists them all.
+    auto *menu = window.findChild<QMenu *>(QStringLiteral("exportViewMenu"));
+    QVERIFY(menu);
+    const auto views = window.exportableViews();
+    QCOMPARE(menu->actions().size(), static_cast<qsizetype>(views.size()));
+    QStringList names;
+    for (const MainWindow::ExportableView &view : views) {
+        names.append(view.fileName);
+        QVERIFY(menu->findChild<QAction *>(QStringLiteral("exportView_%1").arg(view.fileName)));
+        // The same picture the menu saves, written without the dialog.
+        const QString path = m_dir.filePath(view.fileName + QStringLiteral(".png"));
+        QCOMPARE(ViewExport::savePng(view.picture(), path), QString());
+        const QImage saved(path);
+        QVERIFY2(!saved.isNull(), qPrintable(path));
+        QVERIFY2(ImageStats::of(saved).looksRendered(0.01), qPrintable(view.fileName));
+    }
+    QCOMPARE(names, (QStringList{QStringLiteral("3d-view"), QStringLiteral("pair-phases"), QStringLiteral("range"),
+                                 QStringLiteral("rpp-rate")}));
+    // The 3D view's context menu: save as PNG and the camera presets.
+    QStringList contextNames;
+    for (const QAction *action : window.sceneView()->contextActions())
+        contextNames.append(action->objectName());
+    QVERIFY(contextNames.contains(QStringLiteral("saveScenePngAction")));
+    QVERIFY(contextNames.contains(QStringLiteral("resetViewAction")));
+    QVERIFY(contextNames.contains(QStringLiteral("topViewAction")));
 }
 
 void TestStationWindow::shutdownIsBounded()
