@@ -54,3 +54,16 @@ add_dependencies(test_session_cli reloki)
 gtest_discover_tests(test_session_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# `reloki export --mcap` read back by the reference MCAP reader (@mcap/core
+# under Node.js, installed into tests/mcap by scripts/bootstrap).
+add_executable(test_export_mcap test_export_mcap.cpp)
+target_link_libraries(test_export_mcap PRIVATE reloki::device Qt6::Core GTest::gtest_main)
+target_include_directories(test_export_mcap PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_export_mcap PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>"
+  RELOKI_MCAP_DIR="${CMAKE_SOURCE_DIR}/tests/mcap")
+reloki_qt_defaults(test_export_mcap)
+add_dependencies(test_export_mcap reloki)
+gtest_discover_tests(test_export_mcap
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 300)

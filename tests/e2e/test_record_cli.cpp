@@ -3,6 +3,7 @@
 // SIGTERM, by kill -9 and by a file size limit; the file is then opened
 // with plain QSQLITE, as any reader would.
 #include "RecordedFile.h"
+#include "RelokiRun.h"
 #include "SessionSchema.h"
 #include "WaitFor.h"
 
@@ -19,7 +20,10 @@
 #include <sys/resource.h>
 #include <unistd.h>
 
+using reloki::test::CliRun;
+using reloki::test::describe;
 using reloki::test::RecordedFile;
+using reloki::test::runReloki;
 using reloki::test::waitFor;
 namespace session = reloki::session;
 
@@ -30,20 +34,11 @@ char arg0[] = "test_record_cli";
 char *argv[] = {arg0, nullptr};
 QCoreApplication app(argc, argv);
 
-struct CliResult {
-    int exitCode = -1;
-    QString out;
-    QString err;
-    std::string describe() const
-    {
-        return "exit " + std::to_string(exitCode) + "\nstdout:\n" + out.toStdString() + "stderr:\n" + err.toStdString();
-    }
-};
-
-CliResult finish(QProcess &process, int timeoutMs)
+/// What a `reloki record` started with start() did, once it ends.
+CliRun finish(QProcess &process, int timeoutMs)
 {
     EXPECT_TRUE(process.waitForFinished(timeoutMs)) << "reloki record did not finish";
-    CliResult run;
+    CliRun run;
     run.exitCode = process.exitStatus() == QProcess::NormalExit ? process.exitCode() : -1;
     run.out = QString::fromUtf8(process.readAllStandardOutput());
     run.err = QString::fromUtf8(process.readAllStandardError());
@@ -62,15 +57,13 @@ void startSimulated(QProcess &process, const QString &path)
     start(process, {QStringLiteral("--simulate"), QStringLiteral("--output"), path});
 }
 
-CliResult record(const QStringList &arguments, int timeoutMs = 60'000)
+CliRun record(const QStringList &arguments)
 {
-    QProcess process;
-    start(process, arguments);
-    return finish(process, timeoutMs);
+    return runReloki(QStringList{QStringLiteral("record")} + arguments, 60'000);
 }
 
 /// `reloki record --simulate --duration S [MORE] --output PATH` to the end.
-CliResult recordSimulated(const QString &path, int seconds, const QStringList &more = {})
+CliRun recordSimulated(const QString &path, int seconds, const QStringList &more = {})
 {
     return record(QStringList{QStringLiteral("--simulate"), QStringLiteral("--duration"), QString::number(seconds)} + more +
                   QStringList{QStringLiteral("--output"), path});
@@ -90,12 +83,12 @@ TEST(RecordCli, RecordsTheSimulatedBoardsForADurationAndClosesTheFile)
 {
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("session.db"));
-    const CliResult run = recordSimulated(path, 3);
-    ASSERT_EQ(run.exitCode, 0) << run.describe();
-    EXPECT_TRUE(run.out.startsWith(QStringLiteral("recorded "))) << run.describe();
-    EXPECT_TRUE(run.out.contains(QStringLiteral("from 3 boards"))) << run.describe();
-    EXPECT_TRUE(run.out.contains(path)) << run.describe();
-    EXPECT_EQ(run.out.count(QLatin1Char('\n')), 1) << run.describe();
+    const CliRun run = recordSimulated(path, 3);
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.out.startsWith(QStringLiteral("recorded "))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("from 3 boards"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(path)) << describe(run);
+    EXPECT_EQ(run.out.count(QLatin1Char('\n')), 1) << describe(run);
 
     RecordedFile file(path);
     ASSERT_TRUE(file.opened());
@@ -113,7 +106,7 @@ TEST(RecordCli, RecordsTheSimulatedBoardsForADurationAndClosesTheFile)
     const qint64 rpp = file.count(QStringLiteral("frames WHERE type = 2"));
     EXPECT_EQ(file.count(QStringLiteral("estimates")), 2 * rpp);
     EXPECT_EQ(file.count(QStringLiteral("measurements")), 4 * rpp);
-    EXPECT_TRUE(run.out.contains(QStringLiteral("%1 estimates").arg(2 * rpp))) << run.describe();
+    EXPECT_TRUE(run.out.contains(QStringLiteral("%1 estimates").arg(2 * rpp))) << describe(run);
 }
 
 TEST(RecordCli, SigtermStopsAndClosesTheFileCleanly)
@@ -124,8 +117,8 @@ TEST(RecordCli, SigtermStopsAndClosesTheFileCleanly)
     startSimulated(process, path);
     ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
     process.terminate();
-    const CliResult run = finish(process, 10'000);
-    ASSERT_EQ(run.exitCode, 0) << run.describe();
+    const CliRun run = finish(process, 10'000);
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
     RecordedFile file(path);
     EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
     EXPECT_EQ(file.meta(session::kMetaStopReason), QStringLiteral("user"));
@@ -175,13 +168,13 @@ TEST(RecordCli, AFullDiskStopsWithOneClearErrorAndAFileThatOpens)
         setrlimit(RLIMIT_FSIZE, &limit);
     });
     start(process, {QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("120"), QStringLiteral("--output"), path});
-    const CliResult run = finish(process, 100'000);
-    ASSERT_EQ(run.exitCode, 1) << run.describe();
-    EXPECT_TRUE(run.err.contains(QStringLiteral("recording to %1 stopped").arg(path))) << run.describe();
+    const CliRun run = finish(process, 100'000);
+    ASSERT_EQ(run.exitCode, 1) << describe(run);
+    EXPECT_TRUE(run.err.contains(QStringLiteral("recording to %1 stopped").arg(path))) << describe(run);
     EXPECT_TRUE(run.err.contains(QStringLiteral("disk is full")) || run.err.contains(QStringLiteral("disk write failed")))
-        << run.describe();
-    EXPECT_EQ(run.err.count(QStringLiteral("stopped")), 1) << run.describe();
-    EXPECT_TRUE(run.out.contains(QStringLiteral("not closed cleanly"))) << run.describe();
+        << describe(run);
+    EXPECT_EQ(run.err.count(QStringLiteral("stopped")), 1) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("not closed cleanly"))) << describe(run);
 
     RecordedFile file(path);
     ASSERT_TRUE(file.opened());
@@ -195,11 +188,11 @@ TEST(RecordCli, AMissingOrUnwritableFolderIsAClearErrorWithExitOne)
 {
     QTemporaryDir dir;
     const QString missing = dir.filePath(QStringLiteral("no-such-folder/session.db"));
-    const CliResult noFolder = recordSimulated(missing, 1);
-    EXPECT_EQ(noFolder.exitCode, 1) << noFolder.describe();
-    EXPECT_TRUE(noFolder.err.contains(QStringLiteral("does not exist"))) << noFolder.describe();
-    EXPECT_TRUE(noFolder.err.contains(missing)) << noFolder.describe();
-    EXPECT_TRUE(noFolder.out.isEmpty()) << noFolder.describe();
+    const CliRun noFolder = recordSimulated(missing, 1);
+    EXPECT_EQ(noFolder.exitCode, 1) << describe(noFolder);
+    EXPECT_TRUE(noFolder.err.contains(QStringLiteral("does not exist"))) << describe(noFolder);
+    EXPECT_TRUE(noFolder.err.contains(missing)) << describe(noFolder);
+    EXPECT_TRUE(noFolder.out.isEmpty()) << describe(noFolder);
 
     // A folder this user may not write to (root may write anywhere a mode
     // allows, but not into sysfs).
@@ -209,10 +202,10 @@ TEST(RecordCli, AMissingOrUnwritableFolderIsAClearErrorWithExitOne)
         ASSERT_TRUE(QFile::setPermissions(dir.filePath(QStringLiteral("locked")), QFile::ReadOwner | QFile::ExeOwner));
         unwritable = dir.filePath(QStringLiteral("locked/session.db"));
     }
-    const CliResult locked = recordSimulated(unwritable, 1);
-    EXPECT_EQ(locked.exitCode, 1) << locked.describe();
-    EXPECT_TRUE(locked.err.contains(QStringLiteral("cannot record to %1").arg(unwritable))) << locked.describe();
-    EXPECT_TRUE(locked.err.contains(QStringLiteral("Permission denied"))) << locked.describe();
+    const CliRun locked = recordSimulated(unwritable, 1);
+    EXPECT_EQ(locked.exitCode, 1) << describe(locked);
+    EXPECT_TRUE(locked.err.contains(QStringLiteral("cannot record to %1").arg(unwritable))) << describe(locked);
+    EXPECT_TRUE(locked.err.contains(QStringLiteral("Permission denied"))) << describe(locked);
     EXPECT_FALSE(QFileInfo::exists(unwritable));
 }
 
@@ -225,17 +218,17 @@ TEST(RecordCli, RefusesToReplaceAFileUnlessForced)
         ASSERT_TRUE(existing.open(QIODevice::WriteOnly));
         existing.write("an earlier field day");
     }
-    const CliResult refused = recordSimulated(path, 1);
-    EXPECT_EQ(refused.exitCode, 1) << refused.describe();
-    EXPECT_TRUE(refused.err.contains(QStringLiteral("exists already"))) << refused.describe();
-    EXPECT_TRUE(refused.err.contains(QStringLiteral("--force"))) << refused.describe();
+    const CliRun refused = recordSimulated(path, 1);
+    EXPECT_EQ(refused.exitCode, 1) << describe(refused);
+    EXPECT_TRUE(refused.err.contains(QStringLiteral("exists already"))) << describe(refused);
+    EXPECT_TRUE(refused.err.contains(QStringLiteral("--force"))) << describe(refused);
     QFile kept(path);
     ASSERT_TRUE(kept.open(QIODevice::ReadOnly));
     EXPECT_EQ(kept.readAll(), QByteArray("an earlier field day"));
     kept.close();
 
-    const CliResult forced = recordSimulated(path, 1, {QStringLiteral("--force")});
-    ASSERT_EQ(forced.exitCode, 0) << forced.describe();
+    const CliRun forced = recordSimulated(path, 1, {QStringLiteral("--force")});
+    ASSERT_EQ(forced.exitCode, 0) << describe(forced);
     RecordedFile file(path);
     EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
     EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
@@ -267,9 +260,9 @@ TEST(RecordCli, UsageErrorsExitTwoAndCreateNothing)
          QStringLiteral("bogus")},
     };
     for (const Case &c : cases) {
-        const CliResult run = record(c.arguments);
-        EXPECT_EQ(run.exitCode, 2) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << run.describe();
-        EXPECT_TRUE(run.err.contains(c.message)) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << run.describe();
+        const CliRun run = record(c.arguments);
+        EXPECT_EQ(run.exitCode, 2) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
+        EXPECT_TRUE(run.err.contains(c.message)) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
         EXPECT_FALSE(QFileInfo::exists(path));
     }
 }

@@ -216,11 +216,12 @@ TEST(SessionCli, AReplayGivesTheRecordedStationEstimatesToTheLastDigit)
 
 TEST(SessionCli, AFileTheRecorderWroteReplaysToItsOwnStationEstimates)
 {
-    // Record the simulated boards with the real recorder, then replay that file.
+    // Record the simulated boards for a minute with the real recorder, then
+    // replay that file: the station's re-estimates equal the live ones.
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("live.db"));
     const CliRun record = runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
-                                     QStringLiteral("6"), QStringLiteral("--output"), path},
+                                     QStringLiteral("60"), QStringLiteral("--output"), path},
                                     kTimeoutMs);
     ASSERT_EQ(record.exitCode, 0) << describe(record);
     const QJsonObject info = infoJson(path);
@@ -229,7 +230,7 @@ TEST(SessionCli, AFileTheRecorderWroteReplaysToItsOwnStationEstimates)
     const QStringList exported = exportLines(path, dir.filePath(QStringLiteral("estimates.csv")));
     EXPECT_EQ(exported.size() - 1, info.value(QStringLiteral("estimates")).toInteger());
     const QStringList recorded = withSource(exported, QStringLiteral("station"));
-    ASSERT_GT(recorded.size(), 100);
+    ASSERT_GT(recorded.size(), 1000);
     expectSameLines(replayLines(path, dir.filePath(QStringLiteral("replay.csv"))), recorded);
 }
 
