@@ -229,7 +229,7 @@ void MainWindow::createDocks()
     addView(m_phases, QStringLiteral("pairPhases"));
     auto *rangeRate = new RangeRateChart(m_state, m_selection, this);
     m_rangeRateDock =
-        addDock(rangeRate, tr("Range & rate"), QStringLiteral("rangeRateDock"), Qt::BottomDockWidgetArea);
+        addDock(rangeRate, tr("Range and rate"), QStringLiteral("rangeRateDock"), Qt::BottomDockWidgetArea);
     addView(rangeRate, QStringLiteral("rangeRate"));
     splitDockWidget(m_phasesDock, m_rangeRateDock, Qt::Horizontal);
 
@@ -249,7 +249,7 @@ void MainWindow::createDocks()
 
 void MainWindow::createConfigEditor()
 {
-    // Bottom, behind Range & rate: the board configuration editor. Right,
+    // Bottom, behind Range and rate: the board configuration editor. Right,
     // behind Masked rows: what its unwritten edits would do to those rows.
     m_configEditor = new ConfigEditor(m_selection, this);
     m_configDock = addDock(m_configEditor, tr("Board configuration"), QStringLiteral("boardConfigDock"),

@@ -42,6 +42,15 @@ QString parameterDisplayText(const ParameterSpec &spec, const ParameterValue &va
     return text(ParameterSchema::formatValue(spec, value));
 }
 
+QString parameterCellText(const ParameterSpec &spec, const ParameterValue &value)
+{
+    const auto *real = std::get_if<double>(&value);
+    if (!real || spec.type != ParameterType::Real || spec.displayScale != 1.0)
+        return parameterDisplayText(spec, value);
+    const QString number = QString::number(*real, 'g', 6);
+    return spec.displayUnit.empty() ? number : number + QLatin1Char(' ') + text(spec.displayUnit);
+}
+
 QString parameterEditText(const ParameterSpec &spec, const ParameterValue &value)
 {
     QString shown = parameterDisplayText(spec, value);

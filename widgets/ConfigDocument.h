@@ -216,5 +216,9 @@ private:
 QString parameterEditText(const ParameterSpec &spec, const ParameterValue &value);
 /// "165 deg", "paper", "true".
 QString parameterDisplayText(const ParameterSpec &spec, const ParameterValue &value);
+/// parameterDisplayText for a table cell: a real to six significant
+/// digits (a derived antenna position has a long exact form); the edit
+/// text keeps every digit.
+QString parameterCellText(const ParameterSpec &spec, const ParameterValue &value);
 
 } // namespace reloki

@@ -165,9 +165,9 @@ QVariant ConfigTreeModel::parameterData(const ParameterSpec &spec, int column, i
         case NameColumn:
             return QString::fromStdString(spec.name.substr(spec.group.size() + 1));
         case ValueColumn:
-            return parameterDisplayText(spec, m_document.value(spec.name));
+            return parameterCellText(spec, m_document.value(spec.name));
         case DefaultColumn:
-            return parameterDisplayText(spec, spec.defaultValue);
+            return parameterCellText(spec, spec.defaultValue);
         case StateColumn: {
             // The refusal of what was just typed is the most urgent news.
             if (!validation.isEmpty())
