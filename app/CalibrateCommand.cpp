@@ -5,6 +5,7 @@
 #include "BoardEstimator.h"
 #include "BoardTask.h"
 #include "CalibrationCollector.h"
+#include "CalibrationResult.h"
 #include "CliCommon.h"
 #include "Direction.h"
 
@@ -46,15 +47,6 @@ QString centimetres(double metres)
 QString signedCentimetres(double metres)
 {
     return (metres >= 0.0 ? QStringLiteral("+") : QString()) + centimetres(metres);
-}
-
-// The values written: finer than any calibration can tell apart, short
-// enough to read (0.01 deg, 0.1 mm). Dividing by the power of ten gives
-// the double nearest the decimal, which prints as written.
-double roundToDecimals(double value, int decimals)
-{
-    const double scale = std::pow(10.0, decimals);
-    return std::round(value * scale) / scale;
 }
 
 /// A whole number in [minimum, maximum] from an option, or why not.
@@ -310,53 +302,44 @@ private:
 
     void printResults()
     {
-        using Outcome = CalibrationCollector::Outcome;
-        QString from = QStringLiteral("%1 readings from neighbour %2").arg(m_collector.kept()).arg(*m_collector.neighbour());
-        if (!m_options.collector.fixedPose)
-            from += QStringLiteral(" over %1 sweep cells").arg(m_collector.cellsUsed());
+        const CalibrationResult result = computeCalibration(m_collector, m_estimator.settings(), m_values);
+        QString from = QStringLiteral("%1 readings from neighbour %2").arg(result.readings).arg(result.neighbour);
+        if (result.fromSweep)
+            from += QStringLiteral(" over %1 sweep cells").arg(result.cellsUsed);
         printLine(from + QStringLiteral(" (%1 warm-up discarded, %2 without a measurement skipped)")
-                             .arg(m_collector.count(Outcome::WarmUp))
-                             .arg(m_collector.count(Outcome::NoMeasurement)));
+                             .arg(result.warmUpDiscarded)
+                             .arg(result.withoutMeasurement));
 
-        const EstimationSettings &settings = m_estimator.settings();
-        const ParameterSchema &schema = ParameterSchema::board();
-        std::vector<ParameterWrite> writes;
-        if (m_collector.calibratesBiases()) {
-            const auto &readings = m_collector.directionReadings();
-            EstimatorConfig calibrated = settings.estimator;
-            calibrated.biasRad = calibrateBiases(settings.geometry, readings);
+        if (const std::optional<BiasCalibrationResult> &biases = result.biases) {
             printLine(QStringLiteral("pair   bias now   calibrated   change (deg)"));
             for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-                const double now = settings.estimator.biasRad[pair];
-                const double found = calibrated.biasRad[pair];
+                const double now = biases->nowRad[pair];
+                const double found = biases->calibratedRad[pair];
                 printLine(QStringLiteral("%1  %2  %3  %4")
                               .arg(QString::fromStdString(pairLabel(pair)), -5)
                               .arg(degrees(now), 9)
                               .arg(degrees(found), 11)
                               .arg(degrees(wrapAngle(found - now)), 8));
-                writes.push_back(ParameterWrite{schema.find(biasParameterName(pair)), roundToDecimals(radToDeg(found), 2)});
             }
-            const BearingErrorSummary before = bearingErrors(settings.geometry, settings.estimator, readings);
-            const BearingErrorSummary after = bearingErrors(settings.geometry, calibrated, readings);
             const auto summary = [](const BearingErrorSummary &s) {
                 return QStringLiteral("median %1 deg, p90 %2 deg, %3 without a bearing")
                     .arg(QString::number(s.medianDeg, 'f', 2), QString::number(s.p90Deg, 'f', 2))
                     .arg(s.withoutBearing);
             };
-            printLine(QStringLiteral("bearing error before (biases now): ") + summary(before));
-            printLine(QStringLiteral("bearing error after (calibrated):  ") + summary(after));
+            printLine(QStringLiteral("bearing error before (biases now): ") + summary(biases->before));
+            printLine(QStringLiteral("bearing error after (calibrated):  ") + summary(biases->after));
         }
-        if (m_collector.calibratesRange()) {
-            const std::optional<ParameterValue> current = parameterOrDefault(m_values, "twr.range_offset_m");
-            const double now = current && std::holds_alternative<double>(*current) ? std::get<double>(*current) : 0.0;
-            const RangeOffsetCalibration range = calibrateRangeOffset(m_collector.rangeReadings(), now);
+        if (const std::optional<RangeOffsetCalibration> &range = result.range) {
             printLine(QStringLiteral("range offset: now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, "
                                      "p90 |error| %5 cm -> %6 cm")
-                          .arg(centimetres(now), centimetres(range.offsetM), signedCentimetres(range.medianErrorBeforeM),
-                               signedCentimetres(range.medianErrorAfterM), centimetres(range.p90AbsErrorBeforeM),
-                               centimetres(range.p90AbsErrorAfterM)));
-            writes.push_back(ParameterWrite{schema.find("twr.range_offset_m"), roundToDecimals(range.offsetM, 4)});
+                          .arg(centimetres(result.rangeOffsetNowM), centimetres(range->offsetM),
+                               signedCentimetres(range->medianErrorBeforeM), signedCentimetres(range->medianErrorAfterM),
+                               centimetres(range->p90AbsErrorBeforeM), centimetres(range->p90AbsErrorAfterM)));
         }
+        const ParameterSchema &schema = ParameterSchema::board();
+        std::vector<ParameterWrite> writes;
+        for (auto &[name, value] : calibrationWrites(result))
+            writes.push_back(ParameterWrite{schema.find(name), value});
         std::fflush(stdout);
 
         if (!m_options.write) {
