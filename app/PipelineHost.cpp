@@ -13,6 +13,7 @@
 #include <QThread>
 
 #include <functional>
+#include <utility>
 
 Q_LOGGING_CATEGORY(lcStation, "reloki.station")
 
@@ -173,6 +174,72 @@ void PipelineHost::rebootBoard(int slot)
     withParameterClient(
         slot, [](ParameterClient &client) { client.reboot(); },
         [this, slot] { emit parameterCommandFinished(slot, QStringLiteral("reboot"), false, noBoardIn(slot)); });
+}
+
+void PipelineHost::startCalibration(int slot, const CalibrationCollectorOptions &options)
+{
+    if (m_shutDown) {
+        emit calibrationFailed(slot, noBoardIn(slot));
+        return;
+    }
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, slot, options] {
+        endCalibration();
+        ParameterClient *client = parameterClient(pipeline, slot);
+        if (!client) {
+            emitInGuiThread([this, slot] { emit calibrationFailed(slot, noBoardIn(slot)); });
+            return;
+        }
+        auto *run = new CalibrationRun(slot, pipeline->session(slot), pipeline->estimator(slot), options, pipeline);
+        m_calibration = run;
+        connect(pipeline, &Pipeline::sampleAdded, run, &CalibrationRun::addSample);
+        connect(run, &CalibrationRun::progressed, pipeline, [this](const CalibrationProgress &progress) {
+            emitInGuiThread([this, progress] { emit calibrationProgress(progress); });
+        });
+        connect(run, &CalibrationRun::finished, pipeline, [this, slot, run](const CalibrationResult &result) {
+            if (m_calibration == run)
+                endCalibration();
+            emitInGuiThread([this, slot, result] { emit calibrationFinished(slot, result); });
+        });
+        connect(run, &CalibrationRun::failed, pipeline, [this, slot, run](const QString &reason) {
+            if (m_calibration == run)
+                endCalibration();
+            emitInGuiThread([this, slot, reason] { emit calibrationFailed(slot, reason); });
+        });
+        // The parameters first, as `reloki calibrate` does: the biases and
+        // range offset in force are the "before" of the result.
+        connect(
+            client, &ParameterClient::readAllFinished, run,
+            [run, client](bool ok, const QString &error) {
+                if (!ok) {
+                    run->fail(tr("could not read the board's parameters: %1").arg(error));
+                    return;
+                }
+                ParameterValues values;
+                for (const auto &[name, value] : client->values())
+                    values[name] = value;
+                run->start(values);
+            },
+            Qt::SingleShotConnection);
+        client->readAll();
+    });
+}
+
+void PipelineHost::cancelCalibration()
+{
+    if (m_shutDown)
+        return;
+    QMetaObject::invokeMethod(m_pipeline, [this] { endCalibration(); });
+}
+
+void PipelineHost::endCalibration()
+{
+    CalibrationRun *run = std::exchange(m_calibration, nullptr);
+    if (!run)
+        return;
+    // It may be inside one of its own signals.
+    disconnect(run, nullptr, nullptr, nullptr);
+    run->deleteLater();
 }
 
 void PipelineHost::emitInGuiThread(std::function<void()> signal)

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "CalibrationRun.h"
 #include "EstimationSettings.h"
 #include "Recorder.h"
 #include "SerialLink.h"
@@ -20,6 +21,7 @@ class QThread;
 
 namespace reloki {
 
+class CalibrationRun;
 class ParameterClient;
 class Pipeline;
 class ReplayClock;
@@ -65,6 +67,17 @@ public:
     /// `generation`, computed in the pipeline thread (nullopt ends it).
     void setWhatIf(int slot, const std::optional<reloki::EstimationSettings> &settings, quint64 generation);
 
+    /// Calibration (in the pipeline thread, one at a time: a new one ends
+    /// the last): reads the board's parameters, then feeds every RPP
+    /// sample and sweep cell marker of `slot` to a CalibrationCollector.
+    /// calibrationProgress() follows a few times a second, then one
+    /// calibrationFinished() with the computed result or one
+    /// calibrationFailed() with the reason (no board, the board went away,
+    /// a second neighbour, ...).
+    void startCalibration(int slot, const reloki::CalibrationCollectorOptions &options);
+    /// Ends the running calibration; nothing about it follows.
+    void cancelCalibration();
+
     /// Recording (in the pipeline thread, where the recorder lives and
     /// writes): a new auto-named file in `folder` (made when missing) for
     /// the boards connected now; recordingStarted() or recordingStopped()
@@ -106,6 +119,10 @@ signals:
     /// save, reset or reboot: `request` is its message type name.
     void parameterCommandFinished(int slot, const QString &request, bool ok, const QString &reason);
 
+    void calibrationProgress(const reloki::CalibrationProgress &progress);
+    void calibrationFinished(int slot, const reloki::CalibrationResult &result);
+    void calibrationFailed(int slot, const QString &reason);
+
     void recordingStarted(const QString &path);
     /// After each batch the recorder writes.
     void recordingStats(const reloki::RecorderStats &stats);
@@ -131,6 +148,8 @@ private:
     ParameterClient *parameterClient(Pipeline *pipeline, int slot);
     /// Pipeline thread only: ends the recording tap and closes the file.
     void finishRecording(Pipeline *pipeline, const QString &reason, const QString &error);
+    /// Pipeline thread only: ends the running calibration without a word.
+    void endCalibration();
     /// Runs `control` on the replay clock in the pipeline thread (none open: nothing).
     void withReplay(std::function<void(ReplayClock &)> control);
     /// Queues `signal` to be emitted in this host's (the GUI) thread.
@@ -147,6 +166,7 @@ private:
     // Pipeline thread only, children of the pipeline.
     Recorder *m_recorder = nullptr;
     ReplayClock *m_replay = nullptr;
+    CalibrationRun *m_calibration = nullptr;
 };
 
 } // namespace reloki
