@@ -637,16 +637,23 @@ void TestConfigEditor::whatIfShowsALoweredThresholdMaskingRows()
     WhatIfView whatIf(document, online.selection);
 
     // A direction whose largest used phase difference is well above 90 deg.
-    NeighbourSample sample;
-    double largest = 0.0;
-    for (double az = 0.0; az < 360.0 && !(largest > 110.0 && largest < 160.0); az += 7.0) {
-        sample = test::sampleAt(0, 1, 1'000'000, az, 10.0, 3.0);
-        largest = 0.0;
-        for (const PairRow &row : sample.station.rows) {
+    const auto largestUsed = [](const NeighbourSample &candidate) {
+        double largestDeg = 0.0;
+        for (const PairRow &row : candidate.station.rows) {
             if (row.state == RowState::Used)
-                largest = std::max(largest, std::abs(radToDeg(row.phaseDifferenceRad)));
+                largestDeg = std::max(largestDeg, std::abs(radToDeg(row.phaseDifferenceRad)));
         }
+        return largestDeg;
+    };
+    double az = 0.0;
+    while (az < 360.0) {
+        const double candidate = largestUsed(test::sampleAt(0, 1, 1'000'000, az, 10.0, 3.0));
+        if (candidate > 110.0 && candidate < 160.0)
+            break;
+        az += 7.0;
     }
+    const NeighbourSample sample = test::sampleAt(0, 1, 1'000'000, az, 10.0, 3.0);
+    const double largest = largestUsed(sample);
     QVERIFY2(largest > 110.0 && largest < 160.0, qPrintable(QString::number(largest)));
     StationSnapshot snapshot;
     snapshot.boards.push_back(test::connectedBoard(0));
