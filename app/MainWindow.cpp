@@ -3,6 +3,7 @@
 #include "ArrayGeometry.h"
 #include "ArrayPairsTable.h"
 #include "BoardHealthView.h"
+#include "CalibrationWizard.h"
 #include "CameraState.h"
 #include "Carrier.h"
 #include "ConfigEditor.h"
@@ -146,6 +147,7 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
 
     createMenus();
     createRecordingAndReplay();
+    createCalibration();
     arrangeDefaultLayout();
 
     connect(&m_selection, &NeighbourSelection::selectionChanged, this, [this] {
@@ -289,6 +291,52 @@ void MainWindow::createConfigEditor()
         connect(geometry, &GeometryEditor::previewArrayChanged, preview, &SceneView::setArray);
         geometry->setPreviewWidget(preview);
     }
+}
+
+void MainWindow::createCalibration()
+{
+    m_calibration = new CalibrationWizard(this);
+    m_calibration->setModal(false);
+    // Like the editor, the wizard never talks to a board: the pipeline
+    // thread captures and computes, the host brings the outcomes back.
+    connect(m_calibration, &CalibrationWizard::startRequested, &m_pipeline, &PipelineHost::startCalibration);
+    connect(m_calibration, &CalibrationWizard::cancelRequested, &m_pipeline, &PipelineHost::cancelCalibration);
+    connect(m_calibration, &CalibrationWizard::writeRequested, &m_pipeline, &PipelineHost::writeParameter);
+    connect(m_calibration, &CalibrationWizard::saveRequested, &m_pipeline, &PipelineHost::saveParameters);
+    connect(&m_pipeline, &PipelineHost::calibrationProgress, m_calibration, &CalibrationWizard::onProgress);
+    connect(&m_pipeline, &PipelineHost::calibrationFinished, m_calibration, &CalibrationWizard::onFinished);
+    connect(&m_pipeline, &PipelineHost::calibrationFailed, m_calibration, &CalibrationWizard::onFailed);
+    connect(&m_pipeline, &PipelineHost::parameterWritten, m_calibration, &CalibrationWizard::onParameterWritten);
+    connect(&m_pipeline, &PipelineHost::parameterCommandFinished, m_calibration, &CalibrationWizard::onCommandFinished);
+    // The editor shows the board's values: after the wizard's writes it
+    // reads them again.
+    connect(m_calibration, &CalibrationWizard::boardValuesChanged, this, [this](int slot) {
+        ConfigDocument &document = m_configEditor->document();
+        if (document.boardSlot() == slot && document.isConnected())
+            document.readAll();
+    });
+
+    QMenu *toolsMenu = new QMenu(tr("&Tools"), this);
+    toolsMenu->setObjectName(QStringLiteral("toolsMenu"));
+    QMenu *helpMenu = findChild<QMenu *>(QStringLiteral("helpMenu"));
+    menuBar()->insertMenu(helpMenu ? helpMenu->menuAction() : nullptr, toolsMenu);
+    QAction *calibrate = toolsMenu->addAction(tr("&Calibrate…"), this, &MainWindow::showCalibrationWizard);
+    calibrate->setObjectName(QStringLiteral("calibrateAction"));
+    calibrate->setStatusTip(tr("Calibrate a board's per-pair biases and range offset from readings at known directions"));
+}
+
+void MainWindow::showCalibrationWizard()
+{
+    if (m_calibration->isVisible()) {
+        m_calibration->raise();
+        m_calibration->activateWindow();
+        return;
+    }
+    m_calibration->restart();
+    m_calibration->refresh(m_snapshot);
+    if (const std::optional<NeighbourKey> selected = m_selection.selected())
+        m_calibration->selectBoard(selected->slot);
+    m_calibration->show();
 }
 
 void MainWindow::closeEvent(QCloseEvent *event)
@@ -499,6 +547,8 @@ void MainWindow::refreshViews()
     }
     for (const View &view : m_views)
         view.refresh(m_snapshot);
+    if (m_calibration->isVisible())
+        m_calibration->refresh(m_snapshot);
     updateFrameBoards();
     updateFrameArray();
     if (m_sceneView)

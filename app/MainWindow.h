@@ -28,6 +28,7 @@ namespace reloki {
 
 class ArrayGeometry;
 class ArrayPairsTable;
+class CalibrationWizard;
 class ConfigEditor;
 class ConnectionsPanel;
 class PairPhaseChart;
@@ -86,6 +87,11 @@ public:
     ConnectionsPanel *connectionsPanel() const { return m_connections; }
     /// The "Board configuration" dock's editor.
     ConfigEditor *configEditor() const { return m_configEditor; }
+    /// Tools > Calibrate…: the calibration wizard (modeless, hidden until asked).
+    CalibrationWizard *calibrationWizard() const { return m_calibration; }
+    /// Opens the calibration wizard at its first step on the selected
+    /// neighbour's board (the Tools > Calibrate… action).
+    void showCalibrationWizard();
     NeighbourSelection &selection() { return m_selection; }
     RecordingController *recordingController() const { return m_recording; }
     /// The replay bar's controller; nullptr unless the window runs on a recording.
@@ -145,6 +151,7 @@ private:
     void createSceneToolBar();
     void createMenus();
     void createRecordingAndReplay();
+    void createCalibration();
     void arrangeDefaultLayout();
     void selectFirstNeighbour();
     void updateFrameBoards();
@@ -179,6 +186,7 @@ private:
     ConfigEditor *m_configEditor = nullptr;
     QDockWidget *m_configDock = nullptr;
     QDockWidget *m_whatIfDock = nullptr;
+    CalibrationWizard *m_calibration = nullptr;
     std::vector<QDockWidget *> m_docks;
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;

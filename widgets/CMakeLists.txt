@@ -28,6 +28,7 @@ add_library(reloki_widgets STATIC
   ConfigEditor.h ConfigEditor.cpp
   GeometryEditor.h GeometryEditor.cpp
   WhatIfView.h WhatIfView.cpp
+  CalibrationWizard.h CalibrationWizard.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

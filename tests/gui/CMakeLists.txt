@@ -100,4 +100,11 @@ reloki_gui_test(test_config_editor LABEL gui TIMEOUT 120
 reloki_gui_test(test_config_editor_window LABEL gl TIMEOUT 300
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 target_sources(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device/FakeLink.h)
-target_include_directories(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device)
+target_include_directories(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device ${PROJECT_SOURCE_DIR}/tests/support)
+# A board behind a real pseudo-terminal: `reloki sim --pty`.
+target_compile_definitions(test_config_editor_window PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+add_dependencies(test_config_editor_window reloki)
+
+# The calibration wizard in the window against the simulated sweep rig (gl).
+reloki_gui_test(test_calibration_wizard LABEL gl TIMEOUT 600
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
