@@ -1,5 +1,7 @@
 #include "CliCommon.h"
 
+#include "ConfigFile.h"
+
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -64,6 +66,30 @@ QString commandHelp(const QCommandLineParser &parser, const QString &command)
     const qsizetype end = text.indexOf(QLatin1Char('\n'));
     const QString usage = QStringLiteral("Usage: reloki ") + command + QStringLiteral(" [options]");
     return end < 0 ? usage : usage + text.mid(end);
+}
+
+Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method)
+{
+    ReestimationOverrides overrides;
+    if (!configPath.isEmpty()) {
+        Result<ConfigFile> config = loadConfigFile(configPath.toStdString());
+        if (!config)
+            return Error{"--config: " + config.error()};
+        for (const std::string &warning : config->warnings)
+            overrides.warnings.append(QStringLiteral("--config %1: warning: %2").arg(configPath, QString::fromStdString(warning)));
+        overrides.values = config->parameters;
+    }
+    if (!method.isEmpty()) {
+        const QString name = method.trimmed();
+        if (name != QLatin1String("exact") && name != QLatin1String("paper"))
+            return Error{"--method must be exact or paper, got '" + method.toStdString() + "'"};
+        overrides.values["pdoa.incidence_model"] = std::int32_t{name == QLatin1String("paper") ? 1 : 0};
+    }
+    if (!overrides.values.empty()) {
+        if (const Result<EstimationSettings> settings = estimationSettingsFromParameters(overrides.values); !settings)
+            return Error{"--config: these parameters make no usable estimator: " + settings.error()};
+    }
+    return overrides;
 }
 
 } // namespace reloki::cli

@@ -1,5 +1,8 @@
 #pragma once
 
+#include "EstimationSettings.h"
+#include "Result.h"
+
 #include <QCommandLineParser>
 #include <QString>
 #include <QStringList>
@@ -34,5 +37,15 @@ const std::atomic<bool> &installStopSignalHandlers();
 /// The parser's help with the usage line users type ("reloki <command>
 /// [options]") in place of the binary's path.
 QString commandHelp(const QCommandLineParser &parser, const QString &command);
+
+/// What a re-estimation of a recording puts over the recorded boards' own
+/// parameters: a board config file's (`--config FILE.json`), then an
+/// incidence model (`--method exact|paper`). Both are optional (empty
+/// strings: not given); the error names the option and the problem.
+struct ReestimationOverrides {
+    reloki::ParameterValues values;
+    QStringList warnings; ///< the config file's load warnings
+};
+Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method);
 
 } // namespace reloki::cli

@@ -337,7 +337,7 @@ void PipelineHost::openReplay(const QString &path)
     if (m_shutDown)
         return;
     Pipeline *pipeline = m_pipeline;
-    QMetaObject::invokeMethod(pipeline, [this, pipeline, path] {
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, path, overrides = m_replayOverrides] {
         if (m_replay)
             return;
         Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
@@ -370,6 +370,13 @@ void PipelineHost::openReplay(const QString &path)
             std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
             const QString description = link->description();
             const int slot = pipeline->addBoard(std::move(link));
+            if (!overrides.empty() && !pipeline->setParameterOverrides(slot, overrides)) {
+                const QString message = QStringLiteral("replay: the station cannot re-estimate board slot %1 with the "
+                                                       "given parameters: %2")
+                                            .arg(slot)
+                                            .arg(QString::fromStdString(pipeline->estimator(slot).lastError()));
+                m_state.addLog(StationLogEntry{hostTimeUs(), slot, proto::Severity::Error, message});
+            }
             emitInGuiThread([this, slot, description] { emit boardAdded(slot, description); });
         }
         emitInGuiThread([this, startUs] { emit replayPositionChanged(startUs); });

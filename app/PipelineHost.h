@@ -92,6 +92,10 @@ public:
     /// boards (call before adding any other board). replayOpened() and a
     /// boardAdded() per board, or replayFailed(), follow; it starts paused.
     void openReplay(const QString &path);
+    /// Re-estimation of a replay: the station's recomputation for every
+    /// recorded board uses these parameters over the recorded ones (set
+    /// before openReplay; reloki-station --replay --config/--method).
+    void setReplayOverrides(const reloki::ParameterValues &overrides) { m_replayOverrides = overrides; }
     void playReplay();
     void pauseReplay();
     void seekReplay(qint64 hostUs);
@@ -166,6 +170,7 @@ private:
     // Pipeline thread only, children of the pipeline.
     Recorder *m_recorder = nullptr;
     ReplayClock *m_replay = nullptr;
+    ParameterValues m_replayOverrides; ///< GUI thread; copied into the pipeline thread by openReplay
     CalibrationRun *m_calibration = nullptr;
 };
 

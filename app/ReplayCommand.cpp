@@ -1,7 +1,6 @@
 #include "ReplayCommand.h"
 
 #include "CliCommon.h"
-#include "ConfigFile.h"
 #include "ExportCommand.h"
 #include "Pipeline.h"
 #include "ReplayLink.h"
@@ -76,33 +75,16 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     }
     setup.output = parser.value(csvOption);
 
-    if (parser.isSet(configOption)) {
-        const QString configPath = parser.value(configOption);
-        Result<ConfigFile> config = loadConfigFile(configPath.toStdString());
-        if (!config) {
-            printError(kCommand, QStringLiteral("--config: ") + QString::fromStdString(config.error()));
-            return ExitUsageError;
-        }
-        for (const std::string &warning : config->warnings)
-            printError(kCommand, QStringLiteral("--config %1: warning: %2").arg(configPath, QString::fromStdString(warning)));
-        setup.overrides = config->parameters;
+    const Result<ReestimationOverrides> overrides =
+        reestimationOverrides(parser.isSet(configOption) ? parser.value(configOption) : QString(),
+                              parser.isSet(methodOption) ? parser.value(methodOption) : QString());
+    if (!overrides) {
+        printError(kCommand, QString::fromStdString(overrides.error()));
+        return ExitUsageError;
     }
-    if (parser.isSet(methodOption)) {
-        const QString method = parser.value(methodOption).trimmed();
-        if (method != QLatin1String("exact") && method != QLatin1String("paper")) {
-            printError(kCommand, QStringLiteral("--method must be exact or paper, got '%1'").arg(method));
-            return ExitUsageError;
-        }
-        setup.overrides["pdoa.incidence_model"] = std::int32_t{method == QLatin1String("paper") ? 1 : 0};
-    }
-    if (!setup.overrides.empty()) {
-        const Result<EstimationSettings> settings = estimationSettingsFromParameters(setup.overrides);
-        if (!settings) {
-            printError(kCommand, QStringLiteral("--config: these parameters make no usable estimator: ") +
-                                     QString::fromStdString(settings.error()));
-            return ExitUsageError;
-        }
-    }
+    for (const QString &warning : overrides->warnings)
+        printError(kCommand, warning);
+    setup.overrides = overrides->values;
 
     const std::optional<QString> path = recordingPath(parser, kCommand);
     if (!path)

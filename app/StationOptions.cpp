@@ -61,6 +61,15 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         tr("Replay the session recording FILE.db (reloki record, or Record in the window) through the pipeline "
            "instead of live boards; a replay bar plays, pauses, seeks and steps it."),
         QStringLiteral("FILE.db"));
+    const QCommandLineOption configOption(
+        QStringLiteral("config"),
+        tr("With --replay: the station re-estimates with this board config file's parameters (threshold, biases, "
+           "array, method), shown beside the recorded board estimates."),
+        QStringLiteral("FILE.json"));
+    const QCommandLineOption methodOption(QStringLiteral("method"),
+                                          tr("With --replay: the station re-estimates with this incidence model "
+                                             "(exact or paper), over --config."),
+                                          QStringLiteral("exact|paper"));
     const QCommandLineOption layoutOption(QStringLiteral("layout"),
                                           tr("Start with the window layout saved in FILE (File > Save layout) "
                                              "instead of the remembered one."),
@@ -104,7 +113,7 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         tr("With --bench: also print the figures as one JSON object on the last "
                                            "line."));
-    parser.addOptions({simulateOption, portOption, replayOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
+    parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
                        neighboursOption, rateOption, boardsOption, durationOption, jsonOption});
 
     Parsed result;
@@ -151,6 +160,18 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
             return fail(tr("Recording %1 does not exist").arg(options.replayFile));
         if (!info.isFile() || !info.isReadable())
             return fail(tr("Recording %1 is not a readable file").arg(options.replayFile));
+    }
+    if ((parser.isSet(configOption) || parser.isSet(methodOption)) && !options.replaying())
+        return fail(tr("--config and --method re-estimate a recording: they need --replay"));
+    if (parser.isSet(configOption)) {
+        options.reestimateConfig = parser.value(configOption);
+        if (options.reestimateConfig.trimmed().isEmpty())
+            return fail(tr("--config needs a board config file"));
+    }
+    if (parser.isSet(methodOption)) {
+        options.reestimateMethod = parser.value(methodOption).trimmed();
+        if (options.reestimateMethod != QLatin1String("exact") && options.reestimateMethod != QLatin1String("paper"))
+            return fail(tr("--method must be exact or paper, got '%1'").arg(parser.value(methodOption)));
     }
 
     if (parser.isSet(layoutOption)) {

@@ -8,8 +8,9 @@
 namespace reloki {
 
 /// The command line of reloki-station, parsed and checked:
-/// `reloki-station [--simulate | --port PORT... | --replay FILE.db]
-///  [--layout FILE] [--screenshot FILE] [--quit-after S]`, or
+/// `reloki-station [--simulate | --port PORT... | --replay FILE.db
+///  [--config FILE.json] [--method exact|paper]] [--layout FILE]
+///  [--screenshot FILE] [--quit-after S]`, or
 /// `reloki-station --bench [--neighbours N] [--rate HZ] [--boards B]
 ///  [--duration S] [--json]`.
 struct StationOptions {
@@ -31,6 +32,11 @@ struct StationOptions {
     /// `--replay`: a session recording played through the pipeline instead
     /// of live boards (checked to exist here; opened by the program).
     QString replayFile;
+    /// With --replay: the station re-estimates with a board config file's
+    /// parameters (`--config`) and an incidence model (`--method`), shown
+    /// beside the recorded board estimates (empty: the recorded ones).
+    QString reestimateConfig;
+    QString reestimateMethod;
     QString layoutFile;
     QString screenshotFile;
     std::optional<double> quitAfterSeconds;

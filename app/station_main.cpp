@@ -2,6 +2,7 @@
 
 #include "ArrayGeometry.h"
 #include "Carrier.h"
+#include "CliCommon.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
 #include "PipelineHost.h"
@@ -111,7 +112,17 @@ int main(int argc, char **argv)
     if (options.bench) {
         StationBench::addBoards(pipeline, *options.bench);
     } else if (options.replaying()) {
-        // The window's replay bar opens the recording's boards.
+        // The window's replay bar opens the recording's boards; a
+        // re-estimation config is read here, before any window shows.
+        const Result<cli::ReestimationOverrides> overrides =
+            cli::reestimationOverrides(options.reestimateConfig, options.reestimateMethod);
+        if (!overrides) {
+            printError(QString::fromStdString(overrides.error()));
+            return 2;
+        }
+        for (const QString &warning : overrides->warnings)
+            printError(warning);
+        pipeline.setReplayOverrides(overrides->values);
     } else if (options.simulated()) {
         // Every board of the paper scenario, each reporting what it hears.
         // The static receiver goes first: slot 0 is the frame the 3D view

@@ -366,6 +366,34 @@ TEST(Recorder, ARemovedFileStopsTheRecording)
     EXPECT_FALSE(f.recorder.isRecording());
 }
 
+TEST(Recorder, AFolderThatVanishesStopsTheRecordingAndTheLiveStateGoesOn)
+{
+    RecordingFixture f;
+    const QString folder = f.file(QStringLiteral("field-day"));
+    ASSERT_TRUE(QDir().mkpath(folder));
+    const QString path = QDir(folder).filePath(QStringLiteral("session.db"));
+    RecorderOptions options;
+    options.batchIntervalMs = 20;
+    ASSERT_EQ(f.recorder.start(path, options), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    board.runFor(2.0);
+    ASSERT_TRUE(waitFor([&] { return f.recorder.stats().framesWritten > 0; }, 5'000));
+
+    // The folder goes (a USB stick pulled, a colleague's clean-up).
+    ASSERT_TRUE(QDir(folder).removeRecursively());
+    board.runFor(2.0);
+    ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("vanished"))) << failed.at(0).at(0).toString().toStdString();
+    EXPECT_FALSE(f.recorder.isRecording());
+    // The pipeline keeps estimating for the live views.
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    board.runFor(2.0);
+    EXPECT_TRUE(waitFor([&] { return !samples.isEmpty(); }, 5'000));
+}
+
 TEST(Recorder, RefusesAnExistingFileUnlessToldToOverwrite)
 {
     RecordingFixture f;

@@ -19,6 +19,7 @@
 #include "PipelineHost.h"
 #include "SceneView.h"
 #include "SimLink.h"
+#include "SimProcess.h"
 #include "StationSamples.h"
 #include "StationState.h"
 #include "WhatIfView.h"
@@ -193,6 +194,7 @@ class TestConfigEditorWindow : public QObject {
 private slots:
     void initTestCase();
     void readsWritesAndSavesThroughThePipeline();
+    void setSaveRebootAndResetABoardOnAPseudoTerminal();
     void whatIfPreviewsALoweredThresholdOnTheLiveRows();
     void nackAndSilenceShowAsFailedWithTheReason();
     void fileDiffWritesOnlyTheCheckedRowsToTheBoard();
@@ -240,6 +242,57 @@ void TestConfigEditorWindow::readsWritesAndSavesThroughThePipeline()
     QCOMPARE(commands.at(0).at(0).toString(), QStringLiteral("param_save"));
     QVERIFY2(commands.at(0).at(1).toBool(), qPrintable(commands.at(0).at(2).toString()));
     QCOMPARE(station.editor->pendingText(), QStringLiteral("\u2713 Synced"));
+}
+
+void TestConfigEditorWindow::setSaveRebootAndResetABoardOnAPseudoTerminal()
+{
+    // The simulated board behind a real pseudo-terminal (`reloki sim
+    // --pty`), reached through the station's serial link as a board on USB.
+    test::SimProcess sim({QStringLiteral("--seed"), QStringLiteral("21"), QStringLiteral("--duration"), QStringLiteral("240")});
+    QVERIFY2(!sim.path().isEmpty(), qPrintable(sim.firstLine()));
+    Station station([&sim](PipelineHost &pipeline) {
+        SerialLinkSettings settings;
+        settings.portName = sim.path();
+        pipeline.addSerialBoard(settings);
+    });
+    ConfigDocument &document = station.document();
+    QTRY_VERIFY_WITH_TIMEOUT(document.hasBoardValues(), kBoardTimeoutMs);
+    QCOMPARE(std::get<double>(*document.baselineValue(kThreshold)), 165.0);
+    const auto trigger = [&station](const char *action) {
+        station.editor->findChild<QAction *>(QLatin1String(action))->trigger();
+    };
+
+    // Set: written, then verified by read-back.
+    QVERIFY(document.setValueText(kThreshold, QStringLiteral("140")));
+    trigger("configWriteAction");
+    QTRY_COMPARE_WITH_TIMEOUT(document.state(kThreshold), ParameterSyncState::Synced, kBoardTimeoutMs);
+    QCOMPARE(std::get<double>(*document.baselineValue(kThreshold)), 140.0);
+
+    // Save to flash, then reboot: the board comes back on its flash with
+    // the saved value, and the editor reads it again.
+    QSignalSpy commands(&document, &ConfigDocument::commandFinished);
+    trigger("configSaveFlashAction");
+    QTRY_COMPARE_WITH_TIMEOUT(commands.count(), 1, kBoardTimeoutMs);
+    QCOMPARE(commands.at(0).at(0).toString(), QStringLiteral("param_save"));
+    QVERIFY2(commands.at(0).at(1).toBool(), qPrintable(commands.at(0).at(2).toString()));
+    QSignalSpy reads(&document, &ConfigDocument::readFinished);
+    test::answerMessageBox(QStringLiteral("configRebootConfirm"), QMessageBox::Yes);
+    trigger("configRebootAction");
+    QTRY_COMPARE_WITH_TIMEOUT(commands.count(), 2, kBoardTimeoutMs);
+    QCOMPARE(commands.at(1).at(0).toString(), QStringLiteral("reboot"));
+    QVERIFY2(commands.at(1).at(1).toBool(), qPrintable(commands.at(1).at(2).toString()));
+    QTRY_VERIFY_WITH_TIMEOUT(!reads.isEmpty(), kBoardTimeoutMs);
+    QVERIFY2(reads.last().at(0).toBool(), qPrintable(reads.last().at(1).toString()));
+    QCOMPARE(std::get<double>(*document.baselineValue(kThreshold)), 140.0);
+
+    // Reset: the default again, once confirmed, written and verified.
+    station.editor->selectParameter(QString::fromLatin1(kThreshold));
+    test::answerMessageBox(QStringLiteral("configResetConfirm"), QMessageBox::Yes);
+    trigger("configResetAction");
+    QTRY_COMPARE_WITH_TIMEOUT(document.state(kThreshold), ParameterSyncState::Pending, 10000);
+    trigger("configWriteAction");
+    QTRY_COMPARE_WITH_TIMEOUT(document.state(kThreshold), ParameterSyncState::Synced, kBoardTimeoutMs);
+    QCOMPARE(std::get<double>(*document.baselineValue(kThreshold)), 165.0);
 }
 
 void TestConfigEditorWindow::whatIfPreviewsALoweredThresholdOnTheLiveRows()

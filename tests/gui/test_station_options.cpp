@@ -80,6 +80,7 @@ private slots:
     void replayTakesAnExistingRecording();
     void replayRejectsWhatItCannotPlay_data();
     void replayRejectsWhatItCannotPlay();
+    void replayTakesAReestimationConfigAndMethod();
 };
 
 void TestStationOptions::initTestCase()
@@ -279,6 +280,26 @@ void TestStationOptions::replayRejectsWhatItCannotPlay()
     const auto parsed = parse(extra);
     QCOMPARE(parsed.action, StationOptions::Action::Fail);
     QVERIFY2(parsed.text.contains(messagePart), qPrintable(parsed.text));
+}
+
+void TestStationOptions::replayTakesAReestimationConfigAndMethod()
+{
+    QTemporaryFile file;
+    QVERIFY(file.open());
+    const auto parsed = parse({QStringLiteral("--replay"), file.fileName(), QStringLiteral("--config"),
+                               QStringLiteral("other.json"), QStringLiteral("--method"), QStringLiteral("paper")});
+    QCOMPARE(parsed.action, StationOptions::Action::Run);
+    QCOMPARE(parsed.options.reestimateConfig, QStringLiteral("other.json"));
+    QCOMPARE(parsed.options.reestimateMethod, QStringLiteral("paper"));
+
+    // Both re-estimate a recording: without --replay they are refused, and
+    // a method must be one of the two.
+    const auto live = parse({QStringLiteral("--config"), QStringLiteral("other.json")});
+    QCOMPARE(live.action, StationOptions::Action::Fail);
+    QVERIFY2(live.text.contains(QStringLiteral("need --replay")), qPrintable(live.text));
+    const auto method = parse({QStringLiteral("--replay"), file.fileName(), QStringLiteral("--method"), QStringLiteral("fast")});
+    QCOMPARE(method.action, StationOptions::Action::Fail);
+    QVERIFY2(method.text.contains(QStringLiteral("exact or paper, got 'fast'")), qPrintable(method.text));
 }
 
 QTEST_GUILESS_MAIN(TestStationOptions)

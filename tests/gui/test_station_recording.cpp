@@ -6,6 +6,7 @@
 // the same neighbours into the table and the 3D view, and its replay bar
 // pauses, seeks and steps one RPP at a time.
 
+#include "Angles.h"
 #include "MainWindow.h"
 #include "Messages.h"
 #include "NeighbourTable.h"
@@ -30,6 +31,7 @@
 #include <QTemporaryDir>
 #include <QTest>
 
+#include <cmath>
 #include <memory>
 #include <set>
 
@@ -62,8 +64,9 @@ struct Station {
     PipelineHost pipeline{state};
     std::unique_ptr<MainWindow> window;
 
-    explicit Station(const StationOptions &options = {})
+    explicit Station(const StationOptions &options = {}, const ParameterValues &replayOverrides = {})
     {
+        pipeline.setReplayOverrides(replayOverrides);
         if (!options.replaying()) {
             sim::SimLinkSettings settings;
             for (std::uint16_t id : {3, 1, 2}) {
@@ -114,6 +117,7 @@ private slots:
     void aFolderThatCannotBeMadeIsShownAndNothingRecords();
     void replayShowsTheRecordedNeighbours();
     void replayPausesSeeksAndStepsOneRpp();
+    void replayReestimatesBesideTheRecordedBoardEstimates();
 
 private:
     QTemporaryDir m_dir;
@@ -346,6 +350,35 @@ void TestStationRecording::replayPausesSeeksAndStepsOneRpp()
     QCOMPARE(replay.speedCombo()->currentText(), QStringLiteral("max"));
     replay.changeSpeed(-100);
     QCOMPARE(replay.speedCombo()->currentText(), QStringLiteral("0.1x"));
+}
+
+void TestStationRecording::replayReestimatesBesideTheRecordedBoardEstimates()
+{
+    QVERIFY2(!m_recorded.isEmpty(), "the recording case did not run");
+    // The recorded boards masked with their own threshold (165 deg); the
+    // station re-estimates with 100 deg, so rows between the two are used
+    // by the board and masked by the station: the views show both.
+    StationOptions options;
+    options.replayFile = m_recorded;
+    Station station(options, ParameterValues{{"pdoa.threshold_deg", 100.0}});
+    MainWindow &window = *station.window;
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY_WITH_TIMEOUT(window.replayController()->isOpen(), kStartTimeoutMs);
+    bool sawDisagreement = false;
+    bool sawMaskedBetween = false;
+    const auto countSamples = [&] {
+        for (const NeighbourView &view : window.lastSnapshot().neighbours) {
+            const NeighbourSample &sample = view.latest;
+            sawDisagreement |= sample.boardDisagrees();
+            for (const PairRow &row : sample.station.rows) {
+                const double magnitude = std::abs(row.phaseDifferenceRad);
+                sawMaskedBetween |= row.state == RowState::MaskedThreshold && magnitude > degToRad(100.0) &&
+                                    magnitude <= degToRad(165.0);
+            }
+        }
+        return sawDisagreement && sawMaskedBetween;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(countSamples(), kStartTimeoutMs);
 }
 
 QTEST_MAIN(TestStationRecording)
