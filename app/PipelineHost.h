@@ -164,13 +164,13 @@ private:
     Pipeline *m_pipeline = nullptr;
     bool m_shutDown = false;
     bool m_stoppedCleanly = false;
+    ParameterValues m_replayOverrides; ///< GUI thread; copied into the pipeline thread by openReplay
     // Touched only in the pipeline thread; the clients are the pipeline's
     // children and die with it.
     std::map<int, ParameterClient *> m_parameterClients;
     // Pipeline thread only, children of the pipeline.
     Recorder *m_recorder = nullptr;
     ReplayClock *m_replay = nullptr;
-    ParameterValues m_replayOverrides; ///< GUI thread; copied into the pipeline thread by openReplay
     CalibrationRun *m_calibration = nullptr;
 };
 
