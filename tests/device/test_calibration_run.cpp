@@ -1,0 +1,179 @@
+// CalibrationRun on a pipeline board behind a FakeLink: sweep cell markers
+// and RPPs with known per-antenna offsets in, the circular-mean biases and
+// progress out; a fixed pose contradicted by a sweeping board, a second
+// neighbour and a lost port each end the run with one failure.
+#include "Angles.h"
+#include "CalibrationRun.h"
+#include "Direction.h"
+#include "FakeLink.h"
+#include "MeasurementModel.h"
+#include "Pipeline.h"
+#include "StationSamples.h"
+#include "StationState.h"
+
+#include <QCoreApplication>
+#include <QSignalSpy>
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+using namespace reloki;
+using reloki::test::FakeLink;
+
+namespace {
+
+int argc = 1;
+char arg0[] = "test_calibration_run";
+char *argv[] = {arg0, nullptr};
+QCoreApplication app(argc, argv);
+
+// Cable offsets per antenna (rad): what calibration must undo.
+constexpr std::array<double, kAntennaCount> kOffsetsRad{0.20, -0.15, 0.05, -0.30};
+
+proto::RppReport rppFrom(const ArrayGeometry &geometry, std::uint16_t source, const Eigen::Vector3d &u, double range)
+{
+    proto::RppReport report;
+    report.sourceId = source;
+    report.twrOk = true;
+    report.rangeM = static_cast<float>(range);
+    const auto phases = idealPhasesOfArrival(geometry, u, 0.4);
+    for (std::size_t n = 0; n < 4; ++n) {
+        const double measured = phases[n] + kOffsetsRad[n];
+        report.antennas[n].i = static_cast<std::int16_t>(std::lround(8000.0 * std::cos(measured)));
+        report.antennas[n].q = static_cast<std::int16_t>(std::lround(8000.0 * std::sin(measured)));
+    }
+    report.boardStatus = proto::BoardBearingStatus::Ok;
+    return report;
+}
+
+struct Fixture {
+    explicit Fixture(CalibrationCollectorOptions options)
+    {
+        auto owned = std::make_unique<FakeLink>();
+        link = owned.get();
+        slot = pipeline.addBoard(std::move(owned));
+        link->deliver(test::rtaBoardInfo(1), seq++, time += 1000);
+        run = std::make_unique<CalibrationRun>(slot, pipeline.session(slot), pipeline.estimator(slot), options);
+        QObject::connect(&pipeline, &Pipeline::sampleAdded, run.get(), &CalibrationRun::addSample);
+    }
+    void send(const proto::Message &m) { link->deliver(m, seq++, time += 50000); }
+    const ArrayGeometry &geometry() const { return pipeline.estimator(slot).settings().geometry; }
+    /// A sweep cell at (pan, tilt) and `readings` RPPs from `source` there.
+    void cell(double panDeg, double tiltDeg, int readings, std::uint16_t source = 2)
+    {
+        send(proto::CellMarker{cellIndex++, 2.0f, float(degToRad(panDeg)), float(degToRad(tiltDeg)), std::uint16_t(readings)});
+        for (int n = 0; n < readings; ++n)
+            send(rppFrom(geometry(), source, directionFromAzEl(degToRad(panDeg), degToRad(tiltDeg)), 2.1));
+    }
+    StationState state;
+    Pipeline pipeline{state};
+    FakeLink *link = nullptr;
+    int slot = -1;
+    std::uint16_t seq = 0;
+    std::uint64_t time = 0;
+    std::uint32_t cellIndex = 0;
+    std::unique_ptr<CalibrationRun> run;
+};
+
+CalibrationCollectorOptions sweepOptions(std::size_t readings, std::size_t warmUp)
+{
+    CalibrationCollectorOptions options;
+    options.readings = readings;
+    options.warmUp = warmUp;
+    return options;
+}
+
+} // namespace
+
+TEST(CalibrationRun, ASweepGivesTheBiasesThatUndoTheOffsetsAndReportsProgress)
+{
+    Fixture f(sweepOptions(40, 4));
+    QSignalSpy progressed(f.run.get(), &CalibrationRun::progressed);
+    QSignalSpy finished(f.run.get(), &CalibrationRun::finished);
+    QSignalSpy failed(f.run.get(), &CalibrationRun::failed);
+    // Readings before start() are not the calibration's.
+    f.cell(0.0, 0.0, 5);
+    f.run->start({});
+    EXPECT_EQ(progressed.count(), 1);
+    EXPECT_EQ(f.run->progress().kept, 0u);
+    for (double pan = -180.0; pan < 180.0 && finished.isEmpty(); pan += 30.0)
+        f.cell(pan, 20.0, 5);
+    ASSERT_EQ(finished.count(), 1);
+    EXPECT_TRUE(failed.isEmpty());
+    EXPECT_FALSE(f.run->isRunning());
+
+    const CalibrationProgress last = f.run->progress();
+    EXPECT_EQ(last.kept, 40u);
+    EXPECT_EQ(last.count(CalibrationCollector::Outcome::WarmUp), 4u);
+    EXPECT_EQ(last.neighbour, std::optional<std::uint16_t>(2));
+
+    const auto result = finished.at(0).at(0).value<CalibrationResult>();
+    EXPECT_TRUE(result.fromSweep);
+    EXPECT_EQ(result.readings, 40u);
+    EXPECT_EQ(result.warmUpDiscarded, 4u);
+    ASSERT_TRUE(result.biases);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const AntennaPair p = kAntennaPairs[pair];
+        const double expected = wrapAngle(-(kOffsetsRad[p.n] - kOffsetsRad[p.o]));
+        // int16 I/Q lose a few hundredths of a degree.
+        EXPECT_NEAR(radToDeg(wrapAngle(result.biases->calibratedRad[pair] - expected)), 0.0, 0.05) << pairLabel(pair);
+        EXPECT_EQ(result.biases->nowRad[pair], 0.0);
+    }
+    EXPECT_LT(result.biases->after.medianDeg, 0.1);
+    EXPECT_GT(result.biases->before.medianDeg, 1.0);
+    ASSERT_TRUE(result.range);
+    EXPECT_NEAR(result.range->offsetM, -0.1, 1e-4);
+
+    // Done is done: later readings change nothing.
+    f.cell(0.0, 0.0, 5);
+    EXPECT_EQ(finished.count(), 1);
+}
+
+TEST(CalibrationRun, ASweepingBoardContradictsAFixedPose)
+{
+    CalibrationCollectorOptions options = sweepOptions(10, 0);
+    options.fixedPose = CalibrationPose{directionFromAzEl(0.0, 0.0), std::nullopt};
+    Fixture f(options);
+    QSignalSpy failed(f.run.get(), &CalibrationRun::failed);
+    f.run->start({});
+    f.cell(0.0, 0.0, 3);
+    ASSERT_EQ(failed.count(), 1);
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("contradicts the fixed pose")));
+}
+
+TEST(CalibrationRun, ASecondNeighbourNobodyChoseFailsIt)
+{
+    Fixture f(sweepOptions(20, 0));
+    QSignalSpy failed(f.run.get(), &CalibrationRun::failed);
+    f.run->start({});
+    f.cell(0.0, 10.0, 3, 2);
+    f.cell(30.0, 10.0, 3, 5);
+    ASSERT_EQ(failed.count(), 1);
+    EXPECT_EQ(failed.at(0).at(0).toString(),
+              QStringLiteral("RPPs come from neighbours 2 and 5: choose the one at the known pose"));
+}
+
+TEST(CalibrationRun, RawIqOffOrALostPortEndIt)
+{
+    {
+        Fixture f(sweepOptions(20, 0));
+        QSignalSpy failed(f.run.get(), &CalibrationRun::failed);
+        f.run->start({{"report.raw_iq", false}});
+        ASSERT_EQ(failed.count(), 1);
+        EXPECT_TRUE(failed.at(0).at(0).toString().startsWith(QStringLiteral("report.raw_iq is off")));
+    }
+    Fixture f(sweepOptions(20, 0));
+    QSignalSpy failed(f.run.get(), &CalibrationRun::failed);
+    f.run->start({});
+    f.cell(0.0, 10.0, 3);
+    f.link->unplug();
+    ASSERT_EQ(failed.count(), 1);
+    const QString reason = failed.at(0).at(0).toString();
+    EXPECT_TRUE(reason.startsWith(QStringLiteral("the board went away mid-capture"))) << reason.toStdString();
+    EXPECT_TRUE(reason.contains(QStringLiteral("fake: port went away"))) << reason.toStdString();
+    EXPECT_TRUE(reason.endsWith(QStringLiteral("nothing was written"))) << reason.toStdString();
+    f.link->unplug();
+    EXPECT_EQ(failed.count(), 1);
+}
