@@ -23,6 +23,8 @@
 #include "StationState.h"
 
 #include <QAction>
+#include <QCheckBox>
+#include <QDoubleSpinBox>
 #include <QLabel>
 #include <QProgressBar>
 #include <QPushButton>
@@ -184,6 +186,7 @@ private slots:
     void aSweepRecoversTheInjectedOffsetsWritesThemAndASecondFindsNothingLeft();
     void cancellingMidCaptureWritesNothing();
     void aBoardThatGoesAwayMidCaptureStopsItWithAClearMessage();
+    void aFixedPoseMustBeConfirmedAndASweepingBoardRefusesIt();
 };
 
 void TestCalibrationWizard::initTestCase()
@@ -327,6 +330,30 @@ void TestCalibrationWizard::aBoardThatGoesAwayMidCaptureStopsItWithAClearMessage
     // The window goes on.
     station.window->refreshViews();
     QVERIFY(station.window->isVisible());
+}
+
+void TestCalibrationWizard::aFixedPoseMustBeConfirmedAndASweepingBoardRefusesIt()
+{
+    Station station(8);
+    CalibrationWizard &wizard = *station.wizard;
+    QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
+    station.window->findChild<QAction *>(QStringLiteral("calibrateAction"))->trigger();
+    wizard.selectBoard(0);
+    wizard.findChild<QRadioButton *>(QStringLiteral("calibrationFixedPose"))->setChecked(true);
+    QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());
+    auto *confirmed = wizard.findChild<QCheckBox *>(QStringLiteral("calibrationPoseConfirmed"));
+    confirmed->setChecked(true);
+    QVERIFY(wizard.button(QWizard::NextButton)->isEnabled());
+    // Changing the pose takes the confirmation back.
+    wizard.findChild<QDoubleSpinBox *>(QStringLiteral("calibrationAzimuth"))->setValue(30.0);
+    QVERIFY(!confirmed->isChecked());
+    QVERIFY(!wizard.button(QWizard::NextButton)->isEnabled());
+    confirmed->setChecked(true);
+    wizard.next();
+    QCOMPARE(wizard.currentId(), int(CalibrationWizard::CapturePage));
+    QTRY_COMPARE_WITH_TIMEOUT(wizard.captureState(), CalibrationWizard::Capture::Failed, kCaptureTimeoutMs);
+    QVERIFY2(wizard.captureStatusText().contains(QStringLiteral("contradicts the fixed pose")),
+             qPrintable(wizard.captureStatusText()));
 }
 
 QTEST_MAIN(TestCalibrationWizard)
