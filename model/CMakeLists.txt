@@ -7,6 +7,7 @@ add_library(reloki_model STATIC
   BearingEstimator.h BearingEstimator.cpp
   BiasCalibration.h BiasCalibration.cpp
   CalibrationCollector.h CalibrationCollector.cpp
+  CovarianceMap.h CovarianceMap.cpp
   Carrier.h Carrier.cpp
   ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
