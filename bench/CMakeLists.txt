@@ -14,6 +14,10 @@ add_executable(bench_recorder bench_recorder.cpp)
 target_link_libraries(bench_recorder PRIVATE reloki::device benchmark::benchmark)
 reloki_qt_defaults(bench_recorder)
 
+add_executable(bench_covmap bench_covmap.cpp)
+target_link_libraries(bench_covmap PRIVATE reloki::model benchmark::benchmark)
+reloki_target_defaults(bench_covmap)
+
 # A recorded session for the replay comes from the tests' session writer.
 add_executable(bench_replay bench_replay.cpp)
 target_link_libraries(bench_replay PRIVATE reloki::device reloki::sim Qt6::Sql benchmark::benchmark)
@@ -29,4 +33,6 @@ if(RELOKI_BUILD_TESTS)
   add_test(NAME bench_replay_smoke COMMAND bench_replay --benchmark_min_time=0.01 --session-minutes=0.5)
   set_tests_properties(bench_replay_smoke PROPERTIES LABELS bench TIMEOUT 300)
   set_tests_properties(bench_estimator_smoke bench_decoder_smoke PROPERTIES LABELS bench TIMEOUT 120)
+  add_test(NAME bench_covmap_smoke COMMAND bench_covmap --benchmark_min_time=0.01)
+  set_tests_properties(bench_covmap_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()
