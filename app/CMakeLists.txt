@@ -7,6 +7,7 @@ add_executable(reloki
   CalibrateCommand.h CalibrateCommand.cpp
   CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
+  CovmapCommand.h CovmapCommand.cpp
   EstimateCommand.h EstimateCommand.cpp
   ExportCommand.h ExportCommand.cpp
   InfoCommand.h InfoCommand.cpp
@@ -15,6 +16,7 @@ add_executable(reloki
   ReplayCommand.h ReplayCommand.cpp
   SimCommand.h SimCommand.cpp
   SimOptions.h SimOptions.cpp
+  SweepCommand.h SweepCommand.cpp
 )
 target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim Qt6::Core)
 reloki_qt_defaults(reloki)

@@ -4,6 +4,7 @@
 #include "SessionMcapExport.h"
 #include "SessionReader.h"
 #include "SessionReaderCsv.h"
+#include "SessionSweep.h"
 
 #include <QCommandLineParser>
 
@@ -129,7 +130,7 @@ int runExportCommand(const QStringList &arguments)
                                        QStringLiteral("OUT.csv"));
     const QCommandLineOption whatOption(QStringLiteral("what"),
                                         QStringLiteral("estimates (one row per estimate, board and station), measurements "
-                                                       "(one row per RPP report) or sweep (one row per sweep cell); "
+                                                       "(one row per RPP report) or sweep (every estimate of every sweep reading with its cell's truth); "
                                                        "default estimates."),
                                         QStringLiteral("estimates|measurements|sweep"), QStringLiteral("estimates"));
     const QCommandLineOption mcapOption(QStringLiteral("mcap"),
@@ -183,12 +184,16 @@ int runExportCommand(const QStringList &arguments)
         output.writeLine(measurementExportHeader());
         error = reader.forEachMeasurement([&](const SessionMeasurement &row) { return write(formatMeasurementCsv(row)); });
         break;
-    case ExportKind::Sweep:
-        rowName = "sweep cells";
-        output.writeLine(kSweepExportHeader);
-        error = reader.forEachMarker([&](const SessionMarker &marker) { return write(formatSweepCsv(marker)); },
-                                         "sweep_cell");
+    case ExportKind::Sweep: {
+        rowName = "sweep reading estimates";
+        output.writeLine(kSweepReadingExportHeader);
+        Result<qint64> readings = exportSweepReadings(reader, [&](const std::string &line) { output.writeLine(line); });
+        if (readings)
+            rows = *readings;
+        else
+            error = Error{readings.error()};
         break;
+    }
     }
     if (error) {
         printError(kCommand, QString::fromStdString(error->message) +

@@ -2,6 +2,7 @@
 #include "CalibrateCommand.h"
 #include "CliCommon.h"
 #include "ConfigCommand.h"
+#include "CovmapCommand.h"
 #include "EstimateCommand.h"
 #include "ExportCommand.h"
 #include "InfoCommand.h"
@@ -9,6 +10,7 @@
 #include "RecordCommand.h"
 #include "ReplayCommand.h"
 #include "SimCommand.h"
+#include "SweepCommand.h"
 
 #include <QCoreApplication>
 #include <QStringList>
@@ -24,6 +26,8 @@ const char kUsage[] =
     "commands:\n"
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
+    "  covmap     the covariance map of a recorded sweep, one CSV row per cell\n"
+    "  covmap-compare  two sweeps' maps compared cell by cell (green, yellow, red)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
     "  export     a session recording's estimates, measurements or sweep cells as CSV\n"
     "  info       what a session recording holds (boards, duration, frames, estimates, markers)\n"
@@ -31,6 +35,7 @@ const char kUsage[] =
     "  record     record boards (or the simulated ones) to a session file\n"
     "  replay     run a session recording through the station's pipeline; its re-estimates as CSV\n"
     "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
+    "  sweep      run the simulator's pan/tilt sweep as fast as possible into a session file\n"
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
 
@@ -62,6 +67,10 @@ int main(int argc, char **argv)
         return reloki::cli::runCalibrateCommand(arguments);
     if (command == QLatin1String("config"))
         return reloki::cli::runConfigCommand(arguments);
+    if (command == QLatin1String("covmap"))
+        return reloki::cli::runCovmapCommand(arguments);
+    if (command == QLatin1String("covmap-compare"))
+        return reloki::cli::runCovmapCompareCommand(arguments);
     if (command == QLatin1String("estimate"))
         return reloki::cli::runEstimateCommand(arguments);
     if (command == QLatin1String("export"))
@@ -76,6 +85,8 @@ int main(int argc, char **argv)
         return reloki::cli::runReplayCommand(arguments);
     if (command == QLatin1String("sim"))
         return reloki::cli::runSimCommand(arguments);
+    if (command == QLatin1String("sweep"))
+        return reloki::cli::runSweepCommand(arguments);
 
     std::fprintf(stderr, "reloki: unknown command '%s'\n\n%s", command.toLocal8Bit().constData(), kUsage);
     return reloki::cli::ExitUsageError;

@@ -24,6 +24,7 @@ add_library(reloki_device STATIC
   SessionMcapExport.h SessionMcapExport.cpp
   SessionReader.h SessionReader.cpp
   SessionReaderCsv.h SessionReaderCsv.cpp
+  SessionSweep.h SessionSweep.cpp
   SessionSchema.h
   StationState.h StationState.cpp
 )

@@ -54,3 +54,16 @@ add_dependencies(test_session_cli reloki)
 gtest_discover_tests(test_session_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# `reloki sweep|covmap|covmap-compare` through the real binary: coarse
+# sweeps of both arrays, the maps, the comparison, the map recomputed from
+# the export, bad files, and the paper's findings on the paper's grid.
+add_executable(test_covmap_cli test_covmap_cli.cpp)
+target_link_libraries(test_covmap_cli PRIVATE reloki::sim reloki::device Qt6::Core Qt6::Sql GTest::gtest_main)
+target_include_directories(test_covmap_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_covmap_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_covmap_cli)
+add_dependencies(test_covmap_cli reloki)
+gtest_discover_tests(test_covmap_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 600)

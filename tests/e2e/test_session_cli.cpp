@@ -5,6 +5,7 @@
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 #include "SessionReaderCsv.h"
+#include "SessionSweep.h"
 
 #include <QCoreApplication>
 #include <QDir>
@@ -12,6 +13,7 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QSet>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
@@ -179,20 +181,27 @@ TEST(SessionCli, ExportedCsvReadsBackWithItsExactColumnsAndTheCountsInfoGives)
     EXPECT_EQ(toStdout.out, QString::fromUtf8(fileBytes(session->file("estimates.csv"))));
 }
 
-TEST(SessionCli, ExportsTheSweepCells)
+TEST(SessionCli, ExportsTheSweepReadingsWithTheirCells)
 {
     SessionFixtureOptions options;
     options.scenario.kind = sim::ScenarioKind::Sweep;
     options.scenario.sweep.readingsPerCell = 3;
     options.durationS = 5.0;
     const auto session = recordFixture(options);
-    const QStringList cells = exportLines(session->path, session->file("sweep.csv"), QStringLiteral("sweep"));
-    ASSERT_GE(cells.size(), 3);
-    EXPECT_EQ(cells.first(), QStringLiteral("host_time_s,board_id,cell_index,true_range_m,pan_deg,tilt_deg"));
-    EXPECT_EQ(cells.size() - 1, session->counts.markers);
+    const QStringList rows = exportLines(session->path, session->file("sweep.csv"), QStringLiteral("sweep"));
+    ASSERT_GE(rows.size(), 3);
+    EXPECT_EQ(rows.first().toStdString(), kSweepReadingExportHeader);
+    // Every estimate of every reading (board and station), with its cell.
+    QSet<QString> cells;
+    for (qsizetype i = 1; i < rows.size(); ++i) {
+        const QStringList fields = rows[i].split(QLatin1Char(','));
+        ASSERT_EQ(fields.size(), 19) << rows[i].toStdString();
+        cells.insert(fields[2]);
+    }
+    EXPECT_EQ(cells.size(), session->counts.markers);
     EXPECT_EQ(infoJson(session->path).value(QStringLiteral("markers_by_kind")).toObject().value(QStringLiteral("sweep_cell")).toInteger(),
               session->counts.markers);
-    EXPECT_TRUE(cells[1].contains(QStringLiteral(",1,0,1.5,"))) << cells[1].toStdString();
+    EXPECT_TRUE(rows[1].contains(QStringLiteral(",1,0,1.5,-180,-90,2,"))) << rows[1].toStdString(); // board 1, cell 0, source 2
 }
 
 TEST(SessionCli, AReplayGivesTheRecordedStationEstimatesToTheLastDigit)

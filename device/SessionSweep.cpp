@@ -1,0 +1,234 @@
+#include "SessionSweep.h"
+
+#include "Angles.h"
+#include "BoardEstimator.h"
+#include "EstimateCsv.h"
+#include "Frame.h"
+#include "SessionReaderCsv.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+namespace reloki {
+
+namespace {
+
+constexpr auto kCellMarkerType = static_cast<std::uint8_t>(proto::MessageType::CellMarker);
+
+double roundTo(double value, double step)
+{
+    return std::round(value / step) * step;
+}
+
+// The message of a recorded frame (its bytes run sync to CRC), or nullopt
+// when they hold none this station reads.
+std::optional<proto::Message> recordedMessage(const SessionFrame &frame)
+{
+    if (static_cast<std::size_t>(frame.bytes.size()) < proto::kHeaderBytes + proto::kCrcBytes)
+        return std::nullopt;
+    const auto *data = reinterpret_cast<const std::uint8_t *>(frame.bytes.constData());
+    return proto::decodePayload(
+        frame.type, std::span(data + proto::kHeaderBytes,
+                              static_cast<std::size_t>(frame.bytes.size()) - proto::kHeaderBytes - proto::kCrcBytes));
+}
+
+void appendField(std::string &line, const std::optional<double> &value)
+{
+    line += ',';
+    if (value)
+        line += formatNumber(*value);
+}
+
+// The cell's columns of a sweep row, after host_time_s and board_id.
+std::string cellColumns(const RecordedSweepCell &cell)
+{
+    return ',' + std::to_string(cell.cellIndex) + ',' + formatNumber(cell.truth.rangeM) + ',' +
+           formatNumber(cell.truth.panDeg) + ',' + formatNumber(cell.truth.tiltDeg);
+}
+
+std::string truthColumns(const RecordedSweepCell &cell)
+{
+    const Eigen::Vector3d truth = cell.truth.position();
+    return ',' + formatNumber(truth.x()) + ',' + formatNumber(truth.y()) + ',' + formatNumber(truth.z());
+}
+
+std::string readingRow(const RecordedSweepCell &cell, const SessionEstimate &row)
+{
+    std::string line = formatHostTimeS(row.hostUs) + ',' + std::to_string(row.boardId) + cellColumns(cell) + ',' +
+                       std::to_string(row.neighbourId);
+    for (const std::optional<double> *value : {&row.rangeM, &row.xM, &row.yM, &row.zM, &row.azDeg, &row.elDeg})
+        appendField(line, *value);
+    BearingEstimate mask;
+    mask.mask = static_cast<std::uint8_t>(row.mask);
+    line += ',' + mask.maskString() + ',' + row.status + ',' + row.source + truthColumns(cell);
+    return line;
+}
+
+std::string emptyCellRow(const RecordedSweepCell &cell, const std::optional<int> &boardId)
+{
+    return formatHostTimeS(cell.position.hostUs) + ',' + (boardId ? std::to_string(*boardId) : std::string()) +
+           cellColumns(cell) + std::string(10, ',') + truthColumns(cell);
+}
+
+} // namespace
+
+SweepCellTruth sweepCellTruth(double trueRangeM, double panDeg, double tiltDeg)
+{
+    // + 0.0 turns a rounded -0 into 0.
+    return {roundTo(trueRangeM, 1e-4) + 0.0, roundTo(panDeg, 1e-4) + 0.0, roundTo(tiltDeg, 1e-4) + 0.0};
+}
+
+SweepCellTruth sweepCellTruth(const proto::CellMarker &marker)
+{
+    return sweepCellTruth(static_cast<double>(marker.trueRangeM), radToDeg(static_cast<double>(marker.panRad)),
+                          radToDeg(static_cast<double>(marker.tiltRad)));
+}
+
+Result<SweepCellIndex> SweepCellIndex::read(SessionReader &reader)
+{
+    Result<std::vector<SessionFrame>> frames = reader.framesOfTypes({kCellMarkerType});
+    if (!frames)
+        return Error{frames.error()};
+    SweepCellIndex index;
+    for (const SessionFrame &frame : *frames) {
+        const std::optional<proto::Message> message = recordedMessage(frame);
+        const auto *marker = message ? std::get_if<proto::CellMarker>(&*message) : nullptr;
+        if (!marker)
+            return Error{reader.path().toStdString() + ": frame " + std::to_string(frame.id) +
+                         " is a cell marker that does not decode; the file is damaged"};
+        index.m_bySlot[frame.slot].push_back(index.m_cells.size());
+        index.m_cells.push_back({frame.position(), frame.slot, marker->cellIndex, sweepCellTruth(*marker)});
+    }
+    return index;
+}
+
+std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame) const
+{
+    const auto it = m_bySlot.find(slot);
+    if (it == m_bySlot.end())
+        return std::nullopt;
+    const std::vector<std::size_t> &markers = it->second;
+    const auto after = std::upper_bound(markers.begin(), markers.end(), frame, [this](FramePosition f, std::size_t cell) {
+        return f < m_cells[cell].position;
+    });
+    if (after == markers.begin())
+        return std::nullopt;
+    return *std::prev(after);
+}
+
+std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIndex &cells,
+                                        const ParameterValues &overrides,
+                                        const std::function<bool(const SweepSample &)> &visit)
+{
+    std::map<int, BoardEstimator> estimators;
+    auto estimatorOf = [&](int slot) -> Result<BoardEstimator *> {
+        auto [it, added] = estimators.try_emplace(slot);
+        if (added && !overrides.empty() && !it->second.setParameterOverrides(overrides))
+            return Error{"the station cannot re-estimate board slot " + std::to_string(slot) +
+                         " with these parameters: " + it->second.lastError()};
+        return &it->second;
+    };
+    FramePosition after = FramePosition::before(std::numeric_limits<qint64>::min());
+    for (;;) {
+        Result<std::vector<SessionFrame>> chunk = reader.readFrames(after, 2048);
+        if (!chunk)
+            return Error{chunk.error()};
+        if (chunk->empty())
+            return std::nullopt;
+        after = chunk->back().position();
+        for (const SessionFrame &frame : *chunk) {
+            const std::optional<proto::Message> message = recordedMessage(frame);
+            if (!message)
+                continue; // a type this station does not know: the pipeline skipped it too
+            Result<BoardEstimator *> estimator = estimatorOf(frame.slot);
+            if (!estimator)
+                return Error{estimator.error()};
+            if (const auto *info = std::get_if<proto::BoardInfo>(&*message)) {
+                (*estimator)->setBoardInfo(*info);
+            } else if (const auto *value = std::get_if<proto::ParamValue>(&*message)) {
+                (*estimator)->setParameter(value->name, value->value);
+            } else if (const auto *rpp = std::get_if<proto::RppReport>(&*message)) {
+                const std::optional<std::size_t> cell = cells.cellOf(frame.slot, frame.position());
+                if (!cell)
+                    continue;
+                SweepSample reading;
+                reading.cellPosition = *cell;
+                reading.cell = &cells.cells()[*cell];
+                reading.sample = (*estimator)->estimate(*rpp, frame.hostUs, static_cast<std::uint64_t>(frame.deviceUs));
+                reading.sample.slot = frame.slot;
+                if (!visit(reading))
+                    return std::nullopt;
+            }
+        }
+    }
+}
+
+Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSource source)
+{
+    Result<SweepCellIndex> cells = SweepCellIndex::read(reader);
+    if (!cells)
+        return Error{cells.error()};
+    if (cells->cells().empty())
+        return Error{reader.path().toStdString() +
+                     " holds no sweep: it has no cell markers (record one with reloki sweep --simulate)"};
+    CovarianceMap map;
+    for (const RecordedSweepCell &cell : cells->cells())
+        map.addCell(cell.truth);
+    ParameterValues overrides;
+    if (source != SweepEstimateSource::Board)
+        overrides["pdoa.incidence_model"] = std::int32_t{source == SweepEstimateSource::Paper ? 1 : 0};
+    const std::optional<Error> error = forEachSweepSample(reader, *cells, overrides, [&](const SweepSample &reading) {
+        const SessionEstimate row =
+            source == SweepEstimateSource::Board ? boardEstimateOf(reading.sample) : stationEstimateOf(reading.sample);
+        std::optional<Eigen::Vector3d> position;
+        if (row.xM && row.yM && row.zM)
+            position = Eigen::Vector3d(*row.xM, *row.yM, *row.zM);
+        map.addReading(reading.cell->truth, position);
+        return true;
+    });
+    if (error)
+        return *error;
+    return map;
+}
+
+Result<qint64> exportSweepReadings(SessionReader &reader, const std::function<void(const std::string &)> &writeLine)
+{
+    Result<SweepCellIndex> index = SweepCellIndex::read(reader);
+    if (!index)
+        return Error{index.error()};
+    Result<std::vector<SessionBoard>> boards = reader.boards();
+    if (!boards)
+        return Error{boards.error()};
+    std::map<int, std::optional<int>> boardOfSlot;
+    for (const SessionBoard &board : *boards)
+        boardOfSlot[board.slot] = board.boardId;
+    const std::vector<RecordedSweepCell> &cells = index->cells();
+    // Cells before `next` have had their rows; one that ends up without a
+    // reading gets its empty row where its readings would have been.
+    std::size_t next = 0;
+    auto emptyCellsBefore = [&](std::size_t end) {
+        for (; next < end; ++next)
+            writeLine(emptyCellRow(cells[next], boardOfSlot[cells[next].slot]));
+    };
+    qint64 rows = 0;
+    const std::optional<Error> error = reader.forEachEstimate([&](const SessionEstimate &row) {
+        const std::optional<std::size_t> cell = index->cellOf(row.slot, FramePosition{row.hostUs, row.frameId});
+        if (!cell)
+            return true;
+        if (*cell >= next) {
+            emptyCellsBefore(*cell);
+            next = *cell + 1;
+        }
+        writeLine(readingRow(cells[*cell], row));
+        ++rows;
+        return true;
+    });
+    if (error)
+        return *error;
+    emptyCellsBefore(cells.size());
+    return rows;
+}
+
+} // namespace reloki

@@ -1,0 +1,100 @@
+#pragma once
+
+// A recorded pan/tilt sweep read back (docs/file-formats.md, "Session
+// recording"): which cell each RPP report was taken in, and its readings
+// re-estimated by the station's estimator, for `reloki covmap` and
+// `reloki export --what sweep`.
+
+#include "CovarianceMap.h"
+#include "EstimationSettings.h"
+#include "Messages.h"
+#include "NeighbourSample.h"
+#include "SessionReader.h"
+
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace reloki {
+
+/// One cell marker of the recording: a board announcing the cell its next
+/// readings belong to.
+struct RecordedSweepCell {
+    FramePosition position; ///< of the marker's frame
+    int slot = 0;
+    std::uint32_t cellIndex = 0;
+    SweepCellTruth truth;
+};
+
+/// The cell as the rig set it. The wire carries range, pan and tilt as
+/// 32-bit floats (pan 15 deg arrives as 15.0000004 deg), so they are rounded
+/// to 1e-4 deg and 0.1 mm: far below any rig's resolution, and the same
+/// cell gets the same key in every recording.
+SweepCellTruth sweepCellTruth(double trueRangeM, double panDeg, double tiltDeg);
+SweepCellTruth sweepCellTruth(const proto::CellMarker &marker);
+
+/// The cell markers of a recording in recording order, and which cell a
+/// frame belongs to: the last marker of its board's slot before it.
+class SweepCellIndex {
+public:
+    /// From the recording's cell_marker frames (none: not a sweep). An
+    /// error names the file when it cannot be read.
+    static Result<SweepCellIndex> read(SessionReader &reader);
+
+    const std::vector<RecordedSweepCell> &cells() const { return m_cells; }
+    /// Index into cells() of the cell the frame at `frame` of `slot` was
+    /// taken in; nullopt before the slot's first marker (or for a slot
+    /// without any).
+    std::optional<std::size_t> cellOf(int slot, FramePosition frame) const;
+
+private:
+    std::vector<RecordedSweepCell> m_cells;
+    /// Per slot, the positions into m_cells of its markers, in order.
+    std::map<int, std::vector<std::size_t>> m_bySlot;
+};
+
+/// A reading: an RPP report of a board in a sweep cell, estimated.
+struct SweepSample {
+    const RecordedSweepCell *cell = nullptr;
+    std::size_t cellPosition = 0; ///< index into SweepCellIndex::cells()
+    NeighbourSample sample;
+};
+
+/// Every RPP report taken in a sweep cell, in recording order, with the
+/// station's estimate from a BoardEstimator per board that follows the
+/// recorded board_info and parameter values (as the live pipeline did),
+/// `overrides` winning over them (re-estimation: another method or
+/// config). The sample also carries the board's own estimate. `visit`
+/// returns false to stop. Errors name the file.
+std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIndex &cells,
+                                        const ParameterValues &overrides,
+                                        const std::function<bool(const SweepSample &)> &visit);
+
+/// Which estimate of each reading a covariance map takes.
+enum class SweepEstimateSource {
+    Exact, ///< the station's, re-estimated with the exact incidence model
+    Paper, ///< the station's, re-estimated with the paper's incidence model
+    Board, ///< the board's own, as recorded
+};
+
+/// The covariance map of a recorded sweep: every cell that has a marker
+/// (empty cells included), every reading of the boards that sent them.
+/// Errors name the file (unreadable, not a sweep).
+Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSource source);
+
+/// `reloki export --what sweep` (docs/file-formats.md, "Session CSV
+/// exports"): one row per recorded estimate (board and station) of every
+/// reading, with its cell's truth; a cell without any reading gets one row
+/// with the reading's columns empty.
+inline constexpr std::string_view kSweepReadingExportHeader =
+    "host_time_s,board_id,cell_index,true_range_m,pan_deg,tilt_deg,neighbour_id,range_m,x_m,y_m,z_m,az_deg,el_deg,"
+    "mask,status,source,true_x_m,true_y_m,true_z_m";
+/// Hands each data line (no newline) to `writeLine` in recording order;
+/// the number of readings' rows written, or the error naming the file.
+Result<qint64> exportSweepReadings(SessionReader &reader, const std::function<void(const std::string &)> &writeLine);
+
+} // namespace reloki
