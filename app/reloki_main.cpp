@@ -29,7 +29,7 @@ const char kUsage[] =
     "  covmap     the covariance map of a recorded sweep, one CSV row per cell\n"
     "  covmap-compare  two sweeps' maps compared cell by cell (green, yellow, red)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
-    "  export     a session recording's estimates, measurements or sweep cells as CSV\n"
+    "  export     a session recording's estimates, measurements or sweep readings as CSV\n"
     "  info       what a session recording holds (boards, duration, frames, estimates, markers)\n"
     "  monitor    connect to a board and print its link statistics\n"
     "  record     record boards (or the simulated ones) to a session file\n"
