@@ -64,6 +64,8 @@ target_include_directories(test_covmap_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/sup
 target_compile_definitions(test_covmap_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 reloki_qt_defaults(test_covmap_cli)
 add_dependencies(test_covmap_cli reloki)
+# The paper-grid case sweeps 2 x 2,275 cells with 4 readings each: minutes
+# on a loaded machine, hence the long timeout.
 gtest_discover_tests(test_covmap_cli
   DISCOVERY_MODE PRE_TEST
-  PROPERTIES LABELS unit TIMEOUT 600)
+  PROPERTIES LABELS unit TIMEOUT 1800)
