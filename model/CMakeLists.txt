@@ -8,6 +8,7 @@ add_library(reloki_model STATIC
   BiasCalibration.h BiasCalibration.cpp
   CalibrationCollector.h CalibrationCollector.cpp
   CalibrationResult.h CalibrationResult.cpp
+  CovarianceMap.h CovarianceMap.cpp
   Carrier.h Carrier.cpp
   ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
