@@ -329,8 +329,9 @@ TEST(CovmapCli, FilesThatAreNotSweepsAreRefusedClearly)
 
 // The paper's findings (pdoa-math.md, "Numbers from the paper"), on the
 // paper's grid with a few readings per cell so that it runs in minutes:
-// errors within 15 deg on average for elevations inside -60..60, and the
-// RTA better than the orthogonal array at high elevations.
+// errors within 15 deg on average for elevations inside -60..60, large
+// ones below -60 and near +90, and (for this seed) the RTA better than the
+// orthogonal array at high elevations.
 TEST(CovmapCli, PaperGridShowsThePapersFindings)
 {
     QTemporaryDir dir;
@@ -384,6 +385,17 @@ TEST(CovmapCli, PaperGridShowsThePapersFindings)
         EXPECT_LE(rta.at(tilt).az, 15.0) << "rta, tilt " << tilt;
         EXPECT_LE(rta.at(tilt).el, 15.0) << "rta, tilt " << tilt;
     }
+    // Large errors below -60 (electronics in the path) and near +90 (the
+    // antenna's null), for both arrays.
+    for (const auto *rows : {&rta, &orthogonal}) {
+        for (const double tilt : {-90.0, -75.0, 75.0, 90.0})
+            EXPECT_GT(rows->at(tilt).gc, 2.0 * rows->at(0.0).gc) << "tilt " << tilt;
+    }
+    // The RTA better than the orthogonal array at high elevations holds for
+    // this seed (3) but not for every one: with seed 1 and 50 readings the
+    // two arrays are within a few degrees at +75 and the orthogonal array
+    // is ahead at +90 (docs/cli.md, "The paper's maps"). Checked here as
+    // what this seed shows, so a change in the physics is noticed.
     for (const double tilt : {60.0, 75.0, 90.0}) {
         ASSERT_TRUE(rta.contains(tilt) && orthogonal.contains(tilt));
         EXPECT_LT(rta.at(tilt).gc, orthogonal.at(tilt).gc) << "tilt " << tilt;
