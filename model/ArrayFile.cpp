@@ -1,5 +1,7 @@
 #include "ArrayFile.h"
 
+#include "JsonDepth.h"
+
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -10,8 +12,13 @@ Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text)
 {
     nlohmann::json document;
     try {
-        document = nlohmann::json::parse(text.begin(), text.end());
+        document = parseJsonBounded(text);
     } catch (const nlohmann::json::parse_error &error) {
+        return Error{"not valid JSON: " + std::string{error.what()}};
+    } catch (const JsonTooDeep &tooDeep) {
+        return Error{"not an array file: " + tooDeep.message()};
+    } catch (const nlohmann::json::exception &error) {
+        // Not a parse_error: a number beyond a double (1e400) is out_of_range.
         return Error{"not valid JSON: " + std::string{error.what()}};
     }
     if (!document.is_object())

@@ -11,6 +11,7 @@ add_library(reloki_model STATIC
   ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
   Direction.h Direction.cpp
+  JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
   EstimationSettings.h EstimationSettings.cpp

@@ -2,6 +2,7 @@
 
 #include "ArrayFile.h"
 #include "EstimateCsv.h"
+#include "JsonDepth.h"
 
 #include <nlohmann/json.hpp>
 
@@ -116,12 +117,18 @@ Result<ParameterValue> fileValue(const ParameterSpec &spec, const nlohmann::json
     return ParameterValue{json.get<double>()};
 }
 
-std::string parseErrorText(const nlohmann::json::parse_error &error, std::size_t size)
+// The library's message without its "[json.exception.parse_error.101] " tag.
+std::string libraryMessage(const nlohmann::json::exception &error)
 {
     std::string what = error.what();
-    // Drop the library's "[json.exception.parse_error.101] " tag.
     if (const std::size_t end = what.find("] "); what.rfind("[json.exception", 0) == 0 && end != std::string::npos)
         what = what.substr(end + 2);
+    return what;
+}
+
+std::string parseErrorText(const nlohmann::json::parse_error &error, std::size_t size)
+{
+    const std::string what = libraryMessage(error);
     if (error.byte >= size)
         return "truncated JSON: the text ends at byte " + std::to_string(size) + " (" + what + ")";
     return "malformed JSON at byte " + std::to_string(error.byte) + ": " + what;
@@ -296,9 +303,14 @@ Result<ConfigFile> parseConfigJson(std::string_view text)
 {
     nlohmann::json document;
     try {
-        document = nlohmann::json::parse(text.begin(), text.end());
+        document = parseJsonBounded(text);
     } catch (const nlohmann::json::parse_error &error) {
         return Error{parseErrorText(error, text.size())};
+    } catch (const JsonTooDeep &tooDeep) {
+        return Error{"malformed config file: " + tooDeep.message()};
+    } catch (const nlohmann::json::exception &error) {
+        // Not a parse_error: a number beyond a double (1e400) is out_of_range.
+        return Error{"malformed JSON: " + libraryMessage(error)};
     }
     if (!document.is_object())
         return Error{"expected a JSON object with \"schema_version\" and \"parameters\", got " + jsonKind(document)};

@@ -38,6 +38,23 @@ TEST(ArrayFile, ProblemsAreNamed)
     }
 }
 
+// The regression input of the config file fuzzer, as an array file.
+TEST(ArrayFile, DeeplyNestedJsonIsRefused)
+{
+    const std::size_t depth = 200'000;
+    const std::string text = R"({"positions_m": )" + std::string(depth, '[') + std::string(depth, ']') + "}";
+    const auto positions = parsePositionsJson(text);
+    ASSERT_FALSE(positions);
+    EXPECT_NE(positions.error().find("nested deeper than"), std::string::npos) << positions.error();
+}
+
+TEST(ArrayFile, ANumberBeyondADoubleIsAnErrorNotACrash)
+{
+    const auto positions = parsePositionsJson(R"({"positions_m": [[1e400,0,0],[0,0.01,0],[0,0,0.01],[0,0,0]]})");
+    ASSERT_FALSE(positions);
+    EXPECT_NE(positions.error().find("not valid JSON"), std::string::npos) << positions.error();
+}
+
 TEST(ArrayFile, ReadTextFileRefusesMissingAndOversizedFiles)
 {
     EXPECT_FALSE(readTextFile("/nonexistent/array.json"));

@@ -107,6 +107,36 @@ TEST(ConfigFile, OversizeFilesAreRefused)
     std::remove(path.c_str());
 }
 
+// Found by fuzzing (tests/fuzz): a file within the size limit nested
+// 200,000 lists deep overflowed the stack when its value was printed.
+TEST(ConfigFile, DeeplyNestedJsonIsRefusedNotRecursedInto)
+{
+    const std::size_t depth = 200'000;
+    const std::string deep = std::string(depth, '[') + std::string(depth, ']');
+    for (const std::string &text : {minimal(R"("radio.future_option": )" + deep),
+                                    R"({"schema_version": 1, "parameters": {}, "array": )" + deep + "}"}) {
+        ASSERT_LE(text.size(), kMaxConfigFileBytes);
+        const std::string error = errorOf(text);
+        EXPECT_NE(error.find("nested deeper than"), std::string::npos) << error.substr(0, 200);
+    }
+    // Nesting a file may reasonably hold still loads (an unknown parameter's list).
+    const Result<ConfigFile> shallow = parseConfigJson(minimal(R"("radio.future_option": [[[[1]]]])"));
+    ASSERT_TRUE(shallow) << shallow.error();
+    EXPECT_EQ(shallow->unknownParameters.at("radio.future_option"), "[[[[1]]]]");
+}
+
+// Found by fuzzing (tests/fuzz): a number beyond a double is not a
+// parse_error but an out_of_range exception, which escaped the loader.
+TEST(ConfigFile, ANumberBeyondADoubleIsAnErrorNotACrash)
+{
+    const char crash[] = "777777E777000000000000,\0\0\0001\0\0\0\0\"nb";
+    for (const std::string &text : {std::string(crash, sizeof crash - 1), minimal(R"("pdoa.threshold_deg": 1e400)"),
+                                    std::string(R"({"schema_version": -1e999, "parameters": {}})")}) {
+        const std::string error = errorOf(text);
+        EXPECT_NE(error.find("malformed JSON"), std::string::npos) << error;
+    }
+}
+
 TEST(ConfigFile, APartialFileIsValid)
 {
     const Result<ConfigFile> file = parseConfigJson(minimal(R"("pdoa.threshold_deg": 160)"));
