@@ -12,12 +12,24 @@ option(RELOKI_STRICT "Warnings as errors (-Wall -Wextra -Wshadow -Wsuggest-overr
 option(RELOKI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(RELOKI_BUILD_TESTS "Build the test suite" ON)
 option(RELOKI_BUILD_BENCH "Build the Google Benchmark suite" ON)
+# The fuzz build (preset `fuzz`, clang): the libFuzzer targets of tests/fuzz
+# and the libraries they link; no GUI, VTK, tests or benchmarks.
+option(RELOKI_FUZZ "Build only the libFuzzer targets (tests/fuzz) and what they link" OFF)
 
 include(GNUInstallDirs)
 include(cmake/RelokiTarget.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
+if(RELOKI_FUZZ)
+  find_package(Qt6 6.4 REQUIRED COMPONENTS Core SerialPort Sql)
+  add_subdirectory(model)
+  add_subdirectory(device)
+  enable_testing()
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts SerialPort Sql Test)
 # No Qt module of VTK: Debian builds VTK's GUISupportQt for Qt 5 only, so
 # scene3d/ hosts VTK in a Qt 6 QOpenGLWidget itself.

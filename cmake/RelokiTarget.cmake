@@ -18,6 +18,11 @@ function(reloki_target_defaults target)
       -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(RELOKI_FUZZ)
+    # Coverage for libFuzzer in every library; only the fuzz targets
+    # themselves link the fuzzer's main (-fsanitize=fuzzer).
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endif()
 endfunction()
 
 # reloki_qt_defaults(<target>): the Qt hygiene every Qt target follows.
