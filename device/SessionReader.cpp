@@ -413,7 +413,9 @@ Result<SessionSummary> SessionReader::summary()
     if (*range) {
         summary.firstHostUs = (*range)->first;
         summary.lastHostUs = (*range)->second;
-        summary.durationS = static_cast<double>(summary.lastHostUs - summary.firstHostUs) / 1e6;
+        // In doubles: a damaged file's times may be any 64-bit values, and
+        // their difference would overflow.
+        summary.durationS = (static_cast<double>(summary.lastHostUs) - static_cast<double>(summary.firstHostUs)) / 1e6;
     }
     return summary;
 }

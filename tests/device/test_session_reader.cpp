@@ -11,11 +11,14 @@
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
+#include <QSqlDatabase>
+#include <QSqlQuery>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 using namespace reloki;
@@ -115,6 +118,30 @@ TEST(SessionReader, AFileNotClosedCleanlyIsReadableAndIncomplete)
     ASSERT_TRUE(summary) << summary.error();
     EXPECT_FALSE(summary->complete());
     EXPECT_EQ(summary->frames, recording->counts.frames);
+}
+
+// Found by fuzzing (tests/fuzz): a damaged file's host times may be any
+// 64-bit values; the duration from the first to the last overflowed.
+TEST(SessionReader, HostTimesAtTheEndsOfTheirRangeGiveADurationNotAnOverflow)
+{
+    SessionFixtureOptions options;
+    options.durationS = 1.0;
+    const auto recording = record(options);
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("damage"));
+        db.setDatabaseName(recording->path);
+        ASSERT_TRUE(db.open());
+        QSqlQuery query(db);
+        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = -9221574811752483624 WHERE id = (SELECT MIN(id) FROM frames)")));
+        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = 9223372036854775807 WHERE id = (SELECT MAX(id) FROM frames)")));
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("damage"));
+    auto reader = openOrFail(recording->path);
+    ASSERT_TRUE(reader);
+    const Result<SessionSummary> summary = reader->summary();
+    ASSERT_TRUE(summary) << summary.error();
+    EXPECT_GT(summary->durationS, 1.8e13);
+    EXPECT_TRUE(std::isfinite(summary->durationS));
 }
 
 TEST(SessionReader, FramesComeInHostTimeOrderAcrossBoardsInChunks)
