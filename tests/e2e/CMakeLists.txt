@@ -54,3 +54,15 @@ add_dependencies(test_session_cli reloki)
 gtest_discover_tests(test_session_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# kill -9 of `reloki record` and `reloki config get` at random moments:
+# nothing committed is lost, no config file is left truncated.
+add_executable(test_no_data_lost test_no_data_lost.cpp)
+target_link_libraries(test_no_data_lost PRIVATE reloki::device reloki::model Qt6::Core Qt6::Sql GTest::gtest_main)
+target_include_directories(test_no_data_lost PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_no_data_lost PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_no_data_lost)
+add_dependencies(test_no_data_lost reloki)
+gtest_discover_tests(test_no_data_lost
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 300)
