@@ -13,6 +13,7 @@ add_library(reloki_model STATIC
   ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
   Direction.h Direction.cpp
+  JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
   EstimationSettings.h EstimationSettings.cpp
