@@ -125,6 +125,10 @@ Result<EstimateInputRow> parseEstimateRow(std::string_view line, const EstimateC
 
 std::string formatNumber(double value)
 {
+    // -0 reads back as the integer 0 in JSON: written as 0, a file's text
+    // survives a load and a save unchanged.
+    if (value == 0.0)
+        value = 0.0;
     char buffer[32];
     const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
     return std::string(buffer, result.ptr);

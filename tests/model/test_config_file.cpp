@@ -310,3 +310,20 @@ TEST(ConfigFile, DiffOfTwoFilesGoesBothWays)
     EXPECT_FALSE(diffConfigFiles(*a, *a).anyDifference());
     EXPECT_EQ(diffConfigFiles(*a, *a).unchanged, 2u);
 }
+
+TEST(ConfigFile, NegativeZeroWritesAsZeroSoASavedFileLoadsToTheSameText)
+{
+    // Found by fuzz_config_file: "-0" in the array section was written as
+    // -0 and read back as 0, so a second save differed from the first.
+    const std::string text = R"({"array": {"positions_m": [[0.0126, 0, -0.0044], [-0.0063, 0.0109, -0.0044],
+        [-0.0063, -0.0109, -0.0e44], [0, 0, 0.0134]]}, "board_id": 3,
+        "parameters": {"pdoa.bias_21_deg": -0.0}, "schema_version": 1})";
+    const Result<ConfigFile> file = parseConfigJson(text);
+    ASSERT_TRUE(file.ok()) << file.error();
+    const std::string written = formatConfigJson(*file);
+    EXPECT_EQ(written.find("-0,"), std::string::npos) << written;
+    EXPECT_EQ(written.find("-0]"), std::string::npos) << written;
+    const Result<ConfigFile> again = parseConfigJson(written);
+    ASSERT_TRUE(again.ok()) << again.error();
+    EXPECT_EQ(formatConfigJson(*again), written);
+}
