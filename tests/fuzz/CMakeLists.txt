@@ -2,6 +2,9 @@
 # reads the committed seeds of corpus/<target>/; the CTest label `fuzz` runs
 # each for RELOKI_FUZZ_SECONDS on them. A long run: docs/reliability.md.
 set(RELOKI_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the test suite")
+# One seed, so a run of the suite mutates the same way every time and a
+# failure repeats; the long runs of docs/reliability.md draw their own.
+set(RELOKI_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the suite's fuzz runs")
 
 # reloki_fuzz_target(<name> [QT] LIBS <libs...>): fuzz_<name> from
 # fuzz_<name>.cpp, with a smoke test on corpus/<name>.
@@ -23,7 +26,7 @@ function(reloki_fuzz_target name)
   set(artifacts ${CMAKE_CURRENT_BINARY_DIR}/artifacts/${name})
   file(MAKE_DIRECTORY ${work} ${artifacts})
   add_test(NAME fuzz.${name}
-    COMMAND ${target} -max_total_time=${RELOKI_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
+    COMMAND ${target} -seed=${RELOKI_FUZZ_SEED} -max_total_time=${RELOKI_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
             -malloc_limit_mb=512 -print_final_stats=1 -artifact_prefix=${artifacts}/
             ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 180
