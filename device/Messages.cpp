@@ -199,6 +199,16 @@ bool isKnownMessageType(std::uint8_t type)
     return messageTypeName(type) != "unknown";
 }
 
+std::string_view arrayKindName(ArrayKindCode kind)
+{
+    switch (kind) {
+    case ArrayKindCode::Rta: return "rta";
+    case ArrayKindCode::Orthogonal: return "orthogonal";
+    case ArrayKindCode::Custom: break;
+    }
+    return "custom";
+}
+
 std::string_view ackCodeName(AckCode code)
 {
     switch (code) {

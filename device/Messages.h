@@ -45,6 +45,8 @@ std::string_view messageTypeName(std::uint8_t type);
 bool isKnownMessageType(std::uint8_t type);
 
 enum class ArrayKindCode : std::uint8_t { Rta = 0, Orthogonal = 1, Custom = 2 };
+/// "rta", "orthogonal", "custom": the word files and exports use.
+std::string_view arrayKindName(ArrayKindCode kind);
 
 /// Sent by the board at boot and on BoardInfoRequest.
 struct BoardInfo {

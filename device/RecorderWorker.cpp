@@ -83,16 +83,6 @@ const char *boardStatusWord(proto::BoardBearingStatus status)
     return "no_measurement";
 }
 
-const char *arrayKindWord(proto::ArrayKindCode kind)
-{
-    switch (kind) {
-    case proto::ArrayKindCode::Rta: return "rta";
-    case proto::ArrayKindCode::Orthogonal: return "orthogonal";
-    case proto::ArrayKindCode::Custom: break;
-    }
-    return "custom";
-}
-
 QString firmwareText(const proto::BoardInfo &info)
 {
     return QStringLiteral("%1.%2.%3").arg(info.firmwareVersion[0]).arg(info.firmwareVersion[1]).arg(info.firmwareVersion[2]);
@@ -108,7 +98,7 @@ QString boardInfoJson(const proto::BoardInfo &info)
         {QStringLiteral("usb_serial"), QString::fromStdString(info.usbSerial)},
         {QStringLiteral("firmware"), firmwareText(info)},
         {QStringLiteral("protocol_version"), QString::fromStdString(proto::protocolVersionText(info.protocolVersion))},
-        {QStringLiteral("array_kind"), QString::fromLatin1(arrayKindWord(info.arrayKind))},
+        {QStringLiteral("array_kind"), QString::fromLatin1(proto::arrayKindName(info.arrayKind))},
         {QStringLiteral("antenna_positions_mm"), positions},
         {QStringLiteral("channel"), info.channel},
     };

@@ -161,16 +161,6 @@ Json floatValue(float value)
     return widened;
 }
 
-const char *arrayKindName(proto::ArrayKindCode kind)
-{
-    switch (kind) {
-    case proto::ArrayKindCode::Rta: return "rta";
-    case proto::ArrayKindCode::Orthogonal: return "orthogonal";
-    case proto::ArrayKindCode::Custom: break;
-    }
-    return "custom";
-}
-
 Json estimateJson(const SessionEstimate &row)
 {
     return Json{{"host_time_us", row.hostUs},      {"device_time_us", row.deviceUs},
@@ -236,7 +226,7 @@ Json boardInfoJson(const SessionFrame &frame, const proto::BoardInfo &info)
                 {"firmware", std::to_string(info.firmwareVersion[0]) + "." + std::to_string(info.firmwareVersion[1]) + "." +
                                  std::to_string(info.firmwareVersion[2])},
                 {"protocol_version", proto::protocolVersionText(info.protocolVersion)},
-                {"array_kind", arrayKindName(info.arrayKind)},
+                {"array_kind", std::string(proto::arrayKindName(info.arrayKind))},
                 {"antenna_positions_mm", std::move(positions)},
                 {"channel", info.channel}};
 }
