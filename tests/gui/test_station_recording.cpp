@@ -324,10 +324,19 @@ void TestStationRecording::replayPausesSeeksAndStepsOneRpp()
     QTest::qWait(700);
     QCOMPARE(replay.positionUs(), paused);
 
-    // Seek with the slider: the position goes there.
-    const qint64 target = replay.startUs() + (replay.endUs() - replay.startUs()) / 2;
-    replay.slider()->setValue(static_cast<int>((target - replay.startUs()) / 1000));
-    QTRY_VERIFY_WITH_TIMEOUT(std::abs(replay.positionUs() - target) < 100'000, 10000);
+    // Seek with the slider: the position goes exactly there. The target is
+    // far from where the pause left it (a slow machine may have played past
+    // the middle), and the wait is for the seek's own report.
+    const qint64 spanUs = replay.endUs() - replay.startUs();
+    const bool pausedEarly = paused - replay.startUs() < spanUs / 2;
+    const int targetMs = static_cast<int>((pausedEarly ? spanUs * 3 / 4 : spanUs / 4) / 1000);
+    const qint64 target = replay.startUs() + qint64(targetMs) * 1000;
+    QSignalSpy seeked(&replay, &ReplayController::positionChanged);
+    replay.slider()->setValue(targetMs);
+    QTRY_VERIFY_WITH_TIMEOUT(std::any_of(seeked.begin(), seeked.end(),
+                                         [target](const QList<QVariant> &args) { return args.at(0).toLongLong() == target; }),
+                             10000);
+    QCOMPARE(replay.positionUs(), target);
     QVERIFY(!replay.isPlaying());
 
     // Step: up to the next RPP report, each time one more, and paused.
