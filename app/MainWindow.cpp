@@ -8,6 +8,7 @@
 #include "Carrier.h"
 #include "ConfigEditor.h"
 #include "ConnectionsPanel.h"
+#include "CovarianceMapView.h"
 #include "GeometryEditor.h"
 #include "HostClock.h"
 #include "LogPanel.h"
@@ -323,6 +324,26 @@ void MainWindow::createCalibration()
     QAction *calibrate = toolsMenu->addAction(tr("&Calibrate…"), this, &MainWindow::showCalibrationWizard);
     calibrate->setObjectName(QStringLiteral("calibrateAction"));
     calibrate->setStatusTip(tr("Calibrate a board's per-pair biases and range offset from readings at known directions"));
+
+    m_covarianceMaps = new CovarianceMapView(this);
+    m_covarianceMaps->setWindowFlag(Qt::Window);
+    m_covarianceMaps->setWindowTitle(tr("Covariance maps - ReLoki Station"));
+    m_covarianceMaps->resize(1180, 640);
+    m_covarianceMaps->hide();
+    // Its settings live in the layout like every view's; it shows no live data.
+    m_views.push_back(View{QStringLiteral("covarianceMaps"), [](const StationSnapshot &) {},
+                           [maps = m_covarianceMaps] { return maps->saveSettings(); },
+                           [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
+    QAction *maps = toolsMenu->addAction(tr("Covariance &maps…"), this, &MainWindow::showCovarianceMaps);
+    maps->setObjectName(QStringLiteral("covarianceMapsAction"));
+    maps->setStatusTip(tr("Heatmaps of recorded pan/tilt sweeps, and two sweeps compared cell by cell"));
+}
+
+void MainWindow::showCovarianceMaps()
+{
+    m_covarianceMaps->show();
+    m_covarianceMaps->raise();
+    m_covarianceMaps->activateWindow();
 }
 
 void MainWindow::showCalibrationWizard()

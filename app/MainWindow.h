@@ -29,6 +29,7 @@ namespace reloki {
 class ArrayGeometry;
 class ArrayPairsTable;
 class CalibrationWizard;
+class CovarianceMapView;
 class ConfigEditor;
 class ConnectionsPanel;
 class PairPhaseChart;
@@ -92,6 +93,10 @@ public:
     /// Opens the calibration wizard at its first step on the selected
     /// neighbour's board (the Tools > Calibrate… action).
     void showCalibrationWizard();
+    /// Tools > Covariance maps…: the heatmap window of recorded sweeps
+    /// (a window of its own, hidden until asked).
+    CovarianceMapView *covarianceMapView() const { return m_covarianceMaps; }
+    void showCovarianceMaps();
     NeighbourSelection &selection() { return m_selection; }
     RecordingController *recordingController() const { return m_recording; }
     /// The replay bar's controller; nullptr unless the window runs on a recording.
@@ -187,6 +192,7 @@ private:
     QDockWidget *m_configDock = nullptr;
     QDockWidget *m_whatIfDock = nullptr;
     CalibrationWizard *m_calibration = nullptr;
+    CovarianceMapView *m_covarianceMaps = nullptr;
     std::vector<QDockWidget *> m_docks;
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;

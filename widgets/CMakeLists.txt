@@ -29,6 +29,8 @@ add_library(reloki_widgets STATIC
   GeometryEditor.h GeometryEditor.cpp
   WhatIfView.h WhatIfView.cpp
   CalibrationWizard.h CalibrationWizard.cpp
+  CovarianceHeatmap.h CovarianceHeatmap.cpp
+  CovarianceMapView.h CovarianceMapView.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

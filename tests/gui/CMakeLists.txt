@@ -108,3 +108,10 @@ add_dependencies(test_config_editor_window reloki)
 # The calibration wizard in the window against the simulated sweep rig (gl).
 reloki_gui_test(test_calibration_wizard LABEL gl TIMEOUT 600
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+
+# The covariance map heatmap and comparison (widgets/), offscreen, on
+# sweeps `reloki sweep --simulate` records.
+reloki_gui_test(test_covariance_map_view LABEL gui TIMEOUT 240
+  LIBS reloki::widgets reloki::device Qt6::Widgets)
+target_compile_definitions(test_covariance_map_view PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+add_dependencies(test_covariance_map_view reloki)

@@ -6,11 +6,13 @@
 #include "ArrayPairsTable.h"
 #include "CameraState.h"
 #include "Carrier.h"
+#include "CovarianceMapView.h"
 #include "MainWindow.h"
 #include "PipelineHost.h"
 #include "StationState.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
 #include <QSettings>
@@ -54,6 +56,7 @@ private slots:
     void rejectsBadLayoutFiles_data();
     void rejectsBadLayoutFiles();
     void grabsTheWindow();
+    void toolsOpensTheCovarianceMapsAndTheLayoutKeepsTheirSettings();
 
 private:
     QTemporaryDir m_dir;
@@ -241,6 +244,32 @@ void TestMainWindow::grabsTheWindow()
     QVERIFY(!image.isNull());
     QCOMPARE(image.size(), window.size() * window.devicePixelRatio());
     QVERIFY(window.grabSceneImage().isNull());
+}
+
+void TestMainWindow::toolsOpensTheCovarianceMapsAndTheLayoutKeepsTheirSettings()
+{
+    const QString path = m_dir.filePath(QStringLiteral("layout-covariance-maps.ini"));
+    {
+        MainWindow source(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+        source.show();
+        QVERIFY(QTest::qWaitForWindowExposed(&source));
+        CovarianceMapView *maps = source.covarianceMapView();
+        QVERIFY(maps && !maps->isVisible());
+        auto *action = source.findChild<QAction *>(QStringLiteral("covarianceMapsAction"));
+        QVERIFY(action && action->isEnabled());
+        action->trigger();
+        QVERIFY(maps->isVisible() && maps->isWindow());
+        maps->findChild<QComboBox *>(QStringLiteral("covarianceMapMetric"))->setCurrentIndex(5);
+        maps->findChild<QComboBox *>(QStringLiteral("covarianceMapScale"))->setCurrentIndex(2);
+        QCOMPARE(maps->heatmap()->metric(), CovarianceHeatmap::Metric::Log10DetCov);
+        QString error;
+        QVERIFY2(source.saveLayoutFile(path, &error), qPrintable(error));
+    }
+    MainWindow target(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+    QString error;
+    QVERIFY2(target.loadLayoutFile(path, &error), qPrintable(error));
+    QCOMPARE(target.covarianceMapView()->heatmap()->metric(), CovarianceHeatmap::Metric::Log10DetCov);
+    QCOMPARE(target.covarianceMapView()->heatmap()->scale(), CovarianceHeatmap::Scale::Log);
 }
 
 QTEST_MAIN(TestMainWindow)
