@@ -36,6 +36,7 @@ add_library(reloki_station_ui STATIC
   ReplayController.h ReplayController.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp
   SceneNeighbours.h SceneNeighbours.cpp
+  SceneCoverage.h SceneCoverage.cpp
   StationColours.h StationColours.cpp
 )
 add_library(reloki::station_ui ALIAS reloki_station_ui)

@@ -20,6 +20,7 @@
 #include "RangeRateChart.h"
 #include "RecordingController.h"
 #include "ReplayController.h"
+#include "SceneCoverage.h"
 #include "SceneNeighbours.h"
 #include "SceneView.h"
 #include "TimeChartView.h"
@@ -334,6 +335,17 @@ void MainWindow::createCalibration()
     m_views.push_back(View{QStringLiteral("covarianceMaps"), [](const StationSnapshot &) {},
                            [maps = m_covarianceMaps] { return maps->saveSettings(); },
                            [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
+    // The map on a sphere around the board, while the map window asks for it.
+    connect(m_covarianceMaps, &CovarianceMapView::sphereChanged, this, [this] {
+        if (!m_sceneView)
+            return;
+        if (!m_covarianceMaps->isSphereShown()) {
+            m_sceneView->setCoverage({}, 1.0, {});
+            return;
+        }
+        const SceneCoverage coverage = sceneCoverageOf(*m_covarianceMaps->heatmap());
+        m_sceneView->setCoverage(coverage.cells, coverage.radiusM, coverage.caption);
+    });
     QAction *maps = toolsMenu->addAction(tr("Covariance &maps…"), this, &MainWindow::showCovarianceMaps);
     maps->setObjectName(QStringLiteral("covarianceMapsAction"));
     maps->setStatusTip(tr("Heatmaps of recorded pan/tilt sweeps, and two sweeps compared cell by cell"));

@@ -1,5 +1,5 @@
 # scene3d: the only place VTK appears. SceneView.h and CameraState.h are the
-# public, VTK-free headers (with NeighbourMarker.h); the *Layer files are internal and include VTK.
+# public, VTK-free headers (with NeighbourMarker.h and CoverageCell.h); the *Layer files are internal and include VTK.
 add_library(reloki_scene3d STATIC
   CameraState.h CameraState.cpp
   SceneView.h SceneView.cpp
@@ -7,6 +7,8 @@ add_library(reloki_scene3d STATIC
   NeighbourLayer.h NeighbourLayer.cpp
   BoardFrameLayer.h BoardFrameLayer.cpp
   ArrayLayer.h ArrayLayer.cpp
+  CoverageCell.h
+  CoverageLayer.h CoverageLayer.cpp
   SceneText.h SceneText.cpp
 )
 add_library(reloki::scene3d ALIAS reloki_scene3d)

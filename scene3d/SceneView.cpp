@@ -2,6 +2,7 @@
 
 #include "ArrayGeometry.h"
 #include "ArrayLayer.h"
+#include "CoverageLayer.h"
 #include "BoardFrameLayer.h"
 #include "NeighbourLayer.h"
 
@@ -103,6 +104,7 @@ struct SceneView::Private {
     vtkNew<vtkInteractorStyleTrackballCamera> style;
     BoardFrameLayer frame;
     ArrayLayer array;
+    CoverageLayer coverage;
     NeighbourLayer neighbours;
     vtkNew<vtkTextActor> caption;
     vtkNew<vtkTextActor> hover;
@@ -124,6 +126,7 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     renderer->SetBackgroundAlpha(1.0);
     frame.addTo(renderer);
     array.addTo(renderer);
+    coverage.addTo(renderer);
     neighbours.addTo(renderer);
 
     caption->SetTextScaleModeToNone();
@@ -285,6 +288,18 @@ void SceneView::setArray(const ArrayGeometry &array)
     m_d->array.setArray(array);
     m_d->renderer->ResetCameraClippingRange();
     update();
+}
+
+void SceneView::setCoverage(const std::vector<CoverageCell> &cells, double radiusM, const QString &caption)
+{
+    m_d->coverage.setCells(cells, radiusM, caption.toStdString());
+    m_d->renderer->ResetCameraClippingRange();
+    update();
+}
+
+std::size_t SceneView::coverageCellCount() const
+{
+    return m_d->coverage.cellCount();
 }
 
 void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
@@ -505,6 +520,7 @@ void SceneView::syncSize()
         m_d->pixelScale = dpr;
         m_d->frame.setPixelScale(dpr);
         m_d->array.setPixelScale(dpr);
+        m_d->coverage.setPixelScale(dpr);
         m_d->neighbours.setPixelScale(dpr);
         m_d->caption->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kCaptionFontPx * dpr)));
         m_d->hover->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kHoverFontPx * dpr)));

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "CameraState.h"
+#include "CoverageCell.h"
 #include "NeighbourMarker.h"
 
 #include <QList>
@@ -65,6 +66,11 @@ public:
 
     /// Replaces the drawn neighbours (the frame board's, in its frame).
     void setNeighbours(const std::vector<NeighbourMarker> &markers);
+    /// A covariance map on a translucent sphere of `radiusM` around the
+    /// board, with a caption saying what it shows; no cells hide it.
+    void setCoverage(const std::vector<CoverageCell> &cells, double radiusM, const QString &caption);
+    /// The cells the sphere draws now (0: hidden).
+    std::size_t coverageCellCount() const;
     /// A title in the top left corner, e.g. which board's frame this is.
     void setCaption(const QString &text);
     /// Where neighbour (slot, id) is drawn, in widget coordinates; nullopt

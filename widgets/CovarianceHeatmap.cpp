@@ -138,6 +138,12 @@ void CovarianceHeatmap::rebuildAxes()
     m_ranges.clear();
     m_pans.clear();
     m_tilts.clear();
+    m_index.clear();
+    for (std::size_t i = 0; i < m_figures.size(); ++i)
+        m_index.emplace(m_figures[i].cell, i);
+    if (m_comparison)
+        for (std::size_t i = 0; i < m_comparison->cells.size(); ++i)
+            m_index.emplace(m_comparison->cells[i].cell, i);
     const auto add = [this](const SweepCellTruth &cell) {
         insertDistinct(m_ranges, cell.rangeM);
         insertDistinct(m_pans, cell.panDeg);
@@ -154,6 +160,14 @@ void CovarianceHeatmap::rebuildAxes()
     }
     layoutPanels();
     update();
+    emit changed();
+}
+
+std::optional<double> CovarianceHeatmap::shownRange() const
+{
+    if (m_ranges.empty())
+        return std::nullopt;
+    return m_ranges[std::size_t(std::clamp(m_rangeIndex, 0, int(m_ranges.size()) - 1))];
 }
 
 void CovarianceHeatmap::setRangeIndex(int index)
@@ -165,18 +179,21 @@ void CovarianceHeatmap::setRangeIndex(int index)
     m_rangeIndex = index;
     layoutPanels();
     update();
+    emit changed();
 }
 
 void CovarianceHeatmap::setMetric(Metric metric)
 {
     m_metric = metric;
     update();
+    emit changed();
 }
 
 void CovarianceHeatmap::setScale(Scale scale)
 {
     m_scale = scale;
     update();
+    emit changed();
 }
 
 void CovarianceHeatmap::setFixedLimits(double low, double high)
@@ -186,6 +203,7 @@ void CovarianceHeatmap::setFixedLimits(double low, double high)
     m_fixedLow = std::min(low, high);
     m_fixedHigh = std::max(low, high);
     update();
+    emit changed();
 }
 
 QString CovarianceHeatmap::metricName(Metric metric)
@@ -353,23 +371,27 @@ QRect CovarianceHeatmap::rectIn(const Panel &panel, double panDeg, double tiltDe
     return QRect(QPoint(left, top), QPoint(right - 1, bottom - 1));
 }
 
+CovarianceHeatmap::Hit CovarianceHeatmap::entryOf(const SweepCellTruth &cell) const
+{
+    Hit hit;
+    const auto it = m_index.find(cell);
+    if (it == m_index.end())
+        return hit;
+    if (m_comparison)
+        hit.comparison = &m_comparison->cells[it->second];
+    else
+        hit.figures = &m_figures[it->second];
+    return hit;
+}
+
 std::optional<CovarianceHeatmap::Hit> CovarianceHeatmap::hitOf(const SweepCellTruth &cell) const
 {
     for (const Panel &panel : m_panels) {
         if (std::abs(panel.rangeM - cell.rangeM) > kSameValue)
             continue;
-        Hit hit;
+        Hit hit = entryOf(cell);
         hit.rect = rectIn(panel, cell.panDeg, cell.tiltDeg);
-        if (hit.rect.isNull())
-            return std::nullopt;
-        for (const CellFigures &figures : m_figures)
-            if (figures.cell == cell)
-                hit.figures = &figures;
-        if (m_comparison)
-            for (const CellComparison &comparison : m_comparison->cells)
-                if (comparison.cell == cell)
-                    hit.comparison = &comparison;
-        if (!hit.figures && !hit.comparison)
+        if (hit.rect.isNull() || (!hit.figures && !hit.comparison))
             return std::nullopt;
         return hit;
     }
@@ -398,25 +420,26 @@ std::optional<QRect> CovarianceHeatmap::cellRect(const SweepCellTruth &cell) con
     return std::nullopt;
 }
 
-std::optional<QColor> CovarianceHeatmap::colourOfHit(const Hit &hit) const
+std::optional<QColor> CovarianceHeatmap::colourOfHit(const Hit &hit,
+                                                     const std::optional<std::pair<double, double>> &limits) const
 {
     if (hit.comparison) {
         if (hit.comparison->cellClass == CellClass::None)
             return std::nullopt;
         return classColour(hit.comparison->cellClass);
     }
-    const std::optional<std::pair<double, double>> limits = colourLimits();
+    if (!hit.figures || !limits)
+        return std::nullopt;
     const std::optional<double> value = scaled(metricValue(*hit.figures));
-    if (!limits || !value)
+    if (!value)
         return std::nullopt;
     return colourOf(*value, limits->first, limits->second);
 }
 
 std::optional<QColor> CovarianceHeatmap::cellColour(const SweepCellTruth &cell) const
 {
-    if (const std::optional<Hit> hit = hitOf(cell))
-        return colourOfHit(*hit);
-    return std::nullopt;
+    // From the data alone: the 3D sphere asks while the heatmap is hidden.
+    return colourOfHit(entryOf(cell), colourLimits());
 }
 
 QString CovarianceHeatmap::describeAt(const QPoint &point) const
@@ -488,12 +511,13 @@ void CovarianceHeatmap::drawPanel(QPainter &painter, const Panel &panel) const
     const bool small = m_panels.size() > 1;
     painter.fillRect(panel.plot, palette().base());
     const QColor grid = palette().color(QPalette::Mid);
+    const std::optional<std::pair<double, double>> limits = colourLimits();
     for (std::size_t c = 0; c < m_pans.size(); ++c) {
         for (std::size_t r = 0; r < m_tilts.size(); ++r) {
             const std::optional<Hit> hit = hitOf(SweepCellTruth{panel.rangeM, m_pans[c], m_tilts[r]});
             if (!hit)
                 continue;
-            if (const std::optional<QColor> colour = colourOfHit(*hit))
+            if (const std::optional<QColor> colour = colourOfHit(*hit, limits))
                 painter.fillRect(hit->rect, *colour);
         }
     }

@@ -6,6 +6,7 @@
 #include <QString>
 #include <QWidget>
 
+#include <map>
 #include <optional>
 #include <vector>
 
@@ -50,8 +51,12 @@ public:
     const std::vector<CellFigures> &figures() const { return m_figures; }
     const std::optional<MapComparison> &comparison() const { return m_comparison; }
 
-    /// The distinct ranges of the map, ascending.
+    /// The distinct ranges, pans and tilts of the map, ascending.
     const std::vector<double> &ranges() const { return m_ranges; }
+    const std::vector<double> &pans() const { return m_pans; }
+    const std::vector<double> &tilts() const { return m_tilts; }
+    /// The range of a single-range view (the first with every range shown).
+    std::optional<double> shownRange() const;
     /// An index into ranges(), or kAllRanges.
     void setRangeIndex(int index);
     int rangeIndex() const { return m_rangeIndex; }
@@ -82,6 +87,10 @@ public:
     QSize sizeHint() const override { return {720, 420}; }
     QSize minimumSizeHint() const override { return {320, 200}; }
 
+signals:
+    /// What is drawn changed: the map, the range, the metric or the scale.
+    void changed();
+
 protected:
     void paintEvent(QPaintEvent *event) override;
     void mouseMoveEvent(QMouseEvent *event) override;
@@ -101,11 +110,13 @@ private:
     void rebuildAxes();
     void layoutPanels();
     std::optional<Hit> hitAt(const QPoint &point) const;
+    /// The cell's data, wherever it is drawn (no rect).
+    Hit entryOf(const SweepCellTruth &cell) const;
     std::optional<Hit> hitOf(const SweepCellTruth &cell) const;
     QRect rectIn(const Panel &panel, double panDeg, double tiltDeg) const;
     std::optional<double> scaled(std::optional<double> value) const;
     QColor colourOf(double scaledValue, double low, double high) const;
-    std::optional<QColor> colourOfHit(const Hit &hit) const;
+    std::optional<QColor> colourOfHit(const Hit &hit, const std::optional<std::pair<double, double>> &limits) const;
     void drawPanel(QPainter &painter, const Panel &panel) const;
     void drawColourBar(QPainter &painter) const;
     void drawComparisonLegend(QPainter &painter) const;
@@ -115,6 +126,8 @@ private:
     std::vector<double> m_ranges;
     std::vector<double> m_pans;  ///< distinct pan values, ascending
     std::vector<double> m_tilts; ///< distinct tilt values, ascending
+    /// Cell -> index into m_figures, or into the comparison's cells.
+    std::map<SweepCellTruth, std::size_t, SweepCellOrder> m_index;
     int m_rangeIndex = 0;
     Metric m_metric = Metric::GreatCircleError;
     Scale m_scale = Scale::Auto;

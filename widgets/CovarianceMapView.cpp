@@ -51,7 +51,7 @@ CovarianceMapView::CovarianceMapView(QWidget *parent)
       m_range(new QComboBox(this)), m_metric(new QComboBox(this)), m_scale(new QComboBox(this)),
       m_fixedLow(new QDoubleSpinBox(this)), m_fixedHigh(new QDoubleSpinBox(this)),
       m_exportPng(new QPushButton(tr("Export PNG…"), this)), m_exportCsv(new QPushButton(tr("Export CSV…"), this)),
-      m_status(new QLabel(this))
+      m_sphere(new QPushButton(tr("Show on the 3D sphere"), this)), m_status(new QLabel(this))
 {
     setObjectName(QStringLiteral("covarianceMapView"));
     auto *open = new QPushButton(tr("Open sweep…"), this);
@@ -124,6 +124,15 @@ CovarianceMapView::CovarianceMapView(QWidget *parent)
     });
     m_exportPng->setEnabled(false);
     m_exportCsv->setEnabled(false);
+    m_sphere->setObjectName(QStringLiteral("covarianceMapSphere"));
+    m_sphere->setCheckable(true);
+    m_sphere->setToolTip(tr("Draw the range shown on a sphere around the board in the 3D view, to see where the "
+                            "array is blind"));
+    connect(m_sphere, &QPushButton::toggled, this, &CovarianceMapView::sphereChanged);
+    connect(m_heatmap, &CovarianceHeatmap::changed, this, [this] {
+        if (m_sphere->isChecked())
+            emit sphereChanged();
+    });
 
     auto *controls = new QHBoxLayout;
     controls->addWidget(open);
@@ -140,6 +149,7 @@ CovarianceMapView::CovarianceMapView(QWidget *parent)
     controls->addWidget(m_fixedLow);
     controls->addWidget(m_fixedHigh);
     controls->addStretch(1);
+    controls->addWidget(m_sphere);
     controls->addWidget(m_exportPng);
     controls->addWidget(m_exportCsv);
 
@@ -301,6 +311,16 @@ void CovarianceMapView::syncRanges()
 void CovarianceMapView::updateFixedLimits()
 {
     m_heatmap->setFixedLimits(m_fixedLow->value(), m_fixedHigh->value());
+}
+
+bool CovarianceMapView::isSphereShown() const
+{
+    return m_sphere->isChecked();
+}
+
+void CovarianceMapView::setSphereShown(bool shown)
+{
+    m_sphere->setChecked(shown);
 }
 
 void CovarianceMapView::setStatus(const QString &text)

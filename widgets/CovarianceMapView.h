@@ -43,6 +43,9 @@ public:
     /// What the view says about the files shown, or why it shows nothing.
     QString statusText() const;
     bool isLoading() const { return m_loading > 0; }
+    /// "Show on the 3D sphere" is on (the window draws the map around the board).
+    bool isSphereShown() const;
+    void setSphereShown(bool shown);
 
     /// The map or the comparison as `reloki covmap` / `covmap-compare`
     /// write it (every cell, every range), written through a QSaveFile on a
@@ -61,6 +64,8 @@ signals:
     void loaded();
     void exported(const QString &path);
     void failed(const QString &message);
+    /// The sphere was switched on or off, or what it should show changed.
+    void sphereChanged();
 
 private:
     void reload();
@@ -77,6 +82,7 @@ private:
     QDoubleSpinBox *m_fixedHigh;
     QPushButton *m_exportPng;
     QPushButton *m_exportCsv;
+    QPushButton *m_sphere;
     QLabel *m_status;
     QString m_pathA;
     QString m_pathB; ///< set: a comparison

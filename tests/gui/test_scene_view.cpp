@@ -6,6 +6,7 @@
 #include "CameraState.h"
 #include "Carrier.h"
 #include "ImageStats.h"
+#include "CovarianceMapView.h"
 #include "MainWindow.h"
 #include "NeighbourMarker.h"
 #include "PipelineHost.h"
@@ -105,6 +106,7 @@ private slots:
     void mouseDragOrbitsAndWheelZooms();
     void keepsRenderingAfterUndocking();
     void hoverFindsSolidAndHollowMarkers();
+    void coverageSphereShowsTheMapAroundTheBoard();
 
 private:
     SceneView *view() const { return m_window->sceneView(); }
@@ -322,6 +324,59 @@ void TestSceneView::hoverFindsSolidAndHollowMarkers()
         QTRY_VERIFY2_WITH_TIMEOUT(scene.hoverText().startsWith(expected), qPrintable(scene.hoverText()), 5000);
     }
     QVERIFY2(scene.hoverText().contains(QStringLiteral("no bearing")), qPrintable(scene.hoverText()));
+}
+
+void TestSceneView::coverageSphereShowsTheMapAroundTheBoard()
+{
+    view()->resetView();
+    const QImage before = view()->grabFramebuffer();
+    QCOMPARE(view()->coverageCellCount(), std::size_t(0));
+
+    // A coarse map at 1.5 m: the error grows with the elevation.
+    std::vector<CellFigures> figures;
+    for (double pan = -180.0; pan <= 180.0; pan += 45.0) {
+        for (double tilt = -90.0; tilt <= 90.0; tilt += 45.0) {
+            CellFigures cell;
+            cell.cell = SweepCellTruth{1.5, pan, tilt};
+            cell.readings = 10;
+            cell.gcErrDeg = tilt + 91.0;
+            figures.push_back(cell);
+        }
+    }
+    CovarianceMapView *maps = m_window->covarianceMapView();
+    maps->heatmap()->setMap(figures);
+    QCOMPARE(view()->coverageCellCount(), std::size_t(0)); // not asked for yet
+    maps->setSphereShown(true);
+    // Pan +180 is the same directions as -180: 8 pans x 5 tilts.
+    QCOMPARE(view()->coverageCellCount(), std::size_t(40));
+    const QImage withSphere = view()->grabFramebuffer();
+    keep(withSphere, QStringLiteral("coverage-sphere"));
+    QVERIFY2(differenceShare(before, withSphere) > 0.05, qPrintable(QString::number(differenceShare(before, withSphere))));
+    // Seen from above, the far inside shows the cells in the heatmap's own
+    // colours (unlit): the bottom (lowest error) and the 45 deg band.
+    const QImage rgb = withSphere.convertToFormat(QImage::Format_RGB32);
+    for (const double tilt : {-90.0, 45.0}) {
+        const QRgb expected = maps->heatmap()->cellColour(SweepCellTruth{1.5, 0.0, tilt})->rgb();
+        int matching = 0;
+        for (int y = 0; y < rgb.height(); ++y)
+            for (int x = 0; x < rgb.width(); ++x) {
+                const QColor c = rgb.pixelColor(x, y);
+                const QColor e = QColor::fromRgb(expected);
+                if (std::abs(c.red() - e.red()) + std::abs(c.green() - e.green()) + std::abs(c.blue() - e.blue()) <= 6)
+                    ++matching;
+            }
+        QVERIFY2(matching > 2000, qPrintable(QStringLiteral("tilt %1: %2 pixels").arg(tilt).arg(matching)));
+    }
+
+    // A cell without a value is a hole; the sphere follows the map.
+    figures.front().gcErrDeg.reset();
+    maps->heatmap()->setMap(figures);
+    QCOMPARE(view()->coverageCellCount(), std::size_t(39));
+
+    maps->setSphereShown(false);
+    QCOMPARE(view()->coverageCellCount(), std::size_t(0));
+    QVERIFY(differenceShare(before, view()->grabFramebuffer()) < 0.001);
+    maps->heatmap()->clear();
 }
 
 int main(int argc, char **argv)
