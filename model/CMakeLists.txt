@@ -5,6 +5,7 @@ add_library(reloki_model STATIC
   ArrayFile.h ArrayFile.cpp
   ArrayGeometry.h ArrayGeometry.cpp
   BearingEstimator.h BearingEstimator.cpp
+  BearingLowpass.h BearingLowpass.cpp
   BiasCalibration.h BiasCalibration.cpp
   CalibrationCollector.h CalibrationCollector.cpp
   CalibrationResult.h CalibrationResult.cpp
@@ -16,6 +17,7 @@ add_library(reloki_model STATIC
   JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
+  NeighbourTracker.h NeighbourTracker.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp

@@ -259,7 +259,7 @@ void SimulatedBoard::sendHealth()
     for (auto &[id, neighbour] : m_neighbours) {
         if (!neighbour.lost && m_nowUs - neighbour.lastHeardUs >= kNeighbourLostUs) {
             neighbour.lost = true;
-            neighbour.haveFiltered = false;
+            neighbour.lowpass.reset();
             log(proto::Severity::Warning, "neighbour " + std::to_string(id) + " lost (no RPP for 3 s)");
         }
     }
@@ -305,16 +305,8 @@ proto::RppReport SimulatedBoard::buildReport(const RppEvent &event, const RppMea
             report.boardMask = estimate.mask;
             if (estimate.hasBearing()) {
                 Neighbour &neighbour = m_neighbours[event.senderId];
-                const double alpha = m_config.lowpassAlpha;
-                if (!neighbour.haveFiltered || alpha >= 1.0) {
-                    neighbour.filtered = estimate.direction;
-                } else {
-                    const Eigen::Vector3d mixed = (1.0 - alpha) * neighbour.filtered + alpha * estimate.direction;
-                    if (mixed.norm() > 1e-9)
-                        neighbour.filtered = mixed.normalized();
-                }
-                neighbour.haveFiltered = true;
-                const AzEl azEl = azElFromDirection(neighbour.filtered);
+                const AzEl azEl =
+                    azElFromDirection(neighbour.lowpass.update(estimate.direction, m_config.lowpassAlpha));
                 report.boardAzimuthRad = static_cast<float>(azEl.azimuth);
                 report.boardElevationRad = static_cast<float>(azEl.elevation);
             }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "BearingLowpass.h"
 #include "BoardParameters.h"
 #include "FrameDecoder.h"
 #include "Messages.h"
@@ -84,8 +85,7 @@ private:
     struct Neighbour {
         std::uint64_t lastHeardUs = 0;
         bool lost = false;
-        bool haveFiltered = false;
-        Eigen::Vector3d filtered = Eigen::Vector3d::UnitX();
+        BearingLowpass lowpass;
     };
 
     void run(std::uint64_t simTimeUs);

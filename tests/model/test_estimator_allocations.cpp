@@ -5,25 +5,9 @@
 #include "Direction.h"
 #include "MeasurementModel.h"
 
+#include "AllocationCounter.h"
+
 #include <gtest/gtest.h>
-
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
-namespace {
-std::atomic<long> g_allocations{0};
-} // namespace
-
-void *operator new(std::size_t size)
-{
-    ++g_allocations;
-    if (void *p = std::malloc(size ? size : 1))
-        return p;
-    throw std::bad_alloc();
-}
-void operator delete(void *p) noexcept { std::free(p); }
-void operator delete(void *p, std::size_t) noexcept { std::free(p); }
 
 using namespace reloki;
 
@@ -39,12 +23,12 @@ TEST(EstimatorAllocations, EstimateAllocatesNothing)
             for (std::size_t i = 0; i < inputs.size(); ++i)
                 inputs[i] = idealPhasesOfArrival(*geometry, directionFromAzEl(0.1 * static_cast<double>(i), 0.05 * static_cast<double>(i) - 1.5), 0.3);
             int withBearing = 0;
-            const long before = g_allocations.load();
+            const long before = reloki::test::allocationCount();
             for (const auto &phases : inputs) {
                 const BearingEstimate estimate = estimator.estimate(phases);
                 withBearing += estimate.hasBearing() ? 1 : 0;
             }
-            EXPECT_EQ(g_allocations.load() - before, 0);
+            EXPECT_EQ(reloki::test::allocationCount() - before, 0);
             EXPECT_GT(withBearing, 0);
         }
     }
