@@ -17,6 +17,7 @@ add_executable(reloki
   SimCommand.h SimCommand.cpp
   SimOptions.h SimOptions.cpp
   SweepCommand.h SweepCommand.cpp
+  TrackCommand.h TrackCommand.cpp
 )
 target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim Qt6::Core)
 reloki_qt_defaults(reloki)

@@ -11,6 +11,7 @@
 #include "ReplayCommand.h"
 #include "SimCommand.h"
 #include "SweepCommand.h"
+#include "TrackCommand.h"
 
 #include <QCoreApplication>
 #include <QStringList>
@@ -36,6 +37,7 @@ const char kUsage[] =
     "  replay     run a session recording through the station's pipeline; its re-estimates as CSV\n"
     "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
     "  sweep      run the simulator's pan/tilt sweep as fast as possible into a session file\n"
+    "  track      track the simulated paper scenario's neighbours and measure the filter against the truth\n"
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
 
@@ -87,6 +89,8 @@ int main(int argc, char **argv)
         return reloki::cli::runSimCommand(arguments);
     if (command == QLatin1String("sweep"))
         return reloki::cli::runSweepCommand(arguments);
+    if (command == QLatin1String("track"))
+        return reloki::cli::runTrackCommand(arguments);
 
     std::fprintf(stderr, "reloki: unknown command '%s'\n\n%s", command.toLocal8Bit().constData(), kUsage);
     return reloki::cli::ExitUsageError;

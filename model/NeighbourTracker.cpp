@@ -83,6 +83,8 @@ std::optional<std::string> TrackerConfig::problem() const
         return "gateProbability must be within (0, 1)";
     if (reinitialiseAfterRejections < 1)
         return "reinitialiseAfterRejections must be at least 1";
+    if (confirmAfterUpdates < 0)
+        return "confirmAfterUpdates must not be negative";
     if (!(std::isfinite(maxGapS) && maxGapS > 0.0))
         return "maxGapS must be a positive number of seconds";
     if (!(std::isfinite(initialSpeedSigmaMps) && initialSpeedSigmaMps > 0.0))
@@ -129,6 +131,7 @@ void NeighbourTracker::start(std::int64_t timeUs, const Eigen::Vector3d &positio
     m_hasTrack = true;
     m_timeUs = timeUs;
     m_gatedInRow = 0;
+    m_updatesSinceStart = 0;
     m_x.head<3>() = positionM;
     m_x.tail<3>().setZero();
     m_p.setZero();
@@ -216,8 +219,9 @@ TrackUpdate NeighbourTracker::update(std::int64_t timeUs, const Eigen::Vector3d 
 
     if (!(result.mahalanobisSquared <= m_gate)) {
         ++m_counters.gated;
-        if (++m_gatedInRow >= m_config.reinitialiseAfterRejections) {
-            // The track has lost the neighbour (or locked onto a wrong
+        if (!confirmed() || ++m_gatedInRow >= m_config.reinitialiseAfterRejections) {
+            // A tentative track may have started from an outlier; a
+            // confirmed one has lost the neighbour (or locked onto a wrong
             // solution): believe the measurements again.
             ++m_counters.restarts;
             start(timeUs, positionM, covarianceM2);
@@ -237,6 +241,7 @@ TrackUpdate NeighbourTracker::update(std::int64_t timeUs, const Eigen::Vector3d 
     iMinusKh.leftCols<3>() -= gain;
     m_p = iMinusKh * m_p * iMinusKh.transpose() + gain * covarianceM2 * gain.transpose();
     m_gatedInRow = 0;
+    ++m_updatesSinceStart;
     ++m_counters.updates;
     result.outcome = TrackOutcome::Updated;
     result.state = stateOf(m_timeUs, m_x, m_p);

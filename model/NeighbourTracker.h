@@ -46,6 +46,10 @@ struct TrackerConfig {
     /// This many gated measurements in a row start the track afresh at the
     /// last of them, so a wrong lock does not last.
     int reinitialiseAfterRejections = 5;
+    /// A track is tentative until this many measurements have updated it
+    /// since it started: a gated measurement then starts it afresh at
+    /// once, since the one it started from may have been the outlier.
+    int confirmAfterUpdates = 3;
     /// A gap longer than this (seconds) starts the track afresh; shorter
     /// gaps only grow the covariance with the process noise. 3 s is when
     /// a board reports a neighbour lost.
@@ -63,7 +67,7 @@ enum class TrackOutcome : std::uint8_t {
     Started,     ///< the first measurement, or the first after a long gap
     Updated,     ///< predicted and corrected
     Gated,       ///< predicted; the measurement was an outlier and not used
-    Restarted,   ///< a run of gated measurements: the track starts afresh at this one
+    Restarted,   ///< gated by a tentative track, or a run of gated ones: the track starts afresh at this one
     Rejected,    ///< bad input: nothing changed (see TrackUpdate::reason)
 };
 std::string_view trackOutcomeName(TrackOutcome outcome);
@@ -100,7 +104,7 @@ struct TrackUpdate {
 struct TrackCounters {
     std::uint64_t updates = 0;  ///< measurements used (Updated)
     std::uint64_t gated = 0;    ///< measurements gated out
-    std::uint64_t restarts = 0; ///< runs of gated measurements that restarted the track
+    std::uint64_t restarts = 0; ///< restarts of a tentative track or after a run of gated measurements
     std::uint64_t gapStarts = 0; ///< starts after a gap longer than maxGapS
     std::uint64_t rejected = 0; ///< bad input
 };
@@ -121,6 +125,8 @@ public:
     /// state when `timeUs` is not later); nullopt before the first measurement.
     std::optional<TrackState> predict(std::int64_t timeUs) const;
     bool hasTrack() const { return m_hasTrack; }
+    /// Updated by confirmAfterUpdates measurements since it started.
+    bool confirmed() const { return m_hasTrack && m_updatesSinceStart >= m_config.confirmAfterUpdates; }
     /// Forgets the track (a board reboot: its time starts again).
     void reset();
 
@@ -143,6 +149,7 @@ private:
     StateVector m_x = StateVector::Zero();
     StateCovariance m_p = StateCovariance::Zero();
     int m_gatedInRow = 0;
+    int m_updatesSinceStart = 0;
     TrackCounters m_counters;
 };
 

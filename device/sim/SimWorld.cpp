@@ -286,9 +286,14 @@ RelativeGeometry SimWorld::relative(std::uint16_t receiverId, const RppEvent &ev
         return geometry;
     }
     // The bearing is measured in the last phase; take the poses then.
-    const std::uint64_t at = event.endUs - event.durations.phaseUs[3] / 2;
-    const Pose receiver = poseAt(receiverId, at);
-    const Pose sender = poseAt(event.senderId, at);
+    return relativeAt(receiverId, event.senderId, event.endUs - event.durations.phaseUs[3] / 2);
+}
+
+RelativeGeometry SimWorld::relativeAt(std::uint16_t receiverId, std::uint16_t senderId, std::uint64_t timeUs) const
+{
+    RelativeGeometry geometry;
+    const Pose receiver = poseAt(receiverId, timeUs);
+    const Pose sender = poseAt(senderId, timeUs);
     const Eigen::Vector3d world = sender.position - receiver.position;
     const double c = std::cos(receiver.yawRad);
     const double s = std::sin(receiver.yawRad);

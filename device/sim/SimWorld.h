@@ -70,6 +70,10 @@ public:
 
     Pose poseAt(std::uint16_t boardId, std::uint64_t timeUs) const;
     RelativeGeometry relative(std::uint16_t receiverId, const RppEvent &event) const;
+    /// Where `senderId` is from `receiverId` at `timeUs` (receiver's board
+    /// frame), off the sweep rig: the truth a receiver's estimates are
+    /// compared with.
+    RelativeGeometry relativeAt(std::uint16_t receiverId, std::uint16_t senderId, std::uint64_t timeUs) const;
 
     /// Times `boardId` found the air busy and deferred its RPP.
     std::uint64_t csmaBackoffs(std::uint16_t boardId) const;
