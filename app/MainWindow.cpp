@@ -57,6 +57,8 @@ const QString kGeometryKey = QStringLiteral("window/geometry");
 const QString kStateKey = QStringLiteral("window/state");
 const QString kCameraKey = QStringLiteral("scene/camera");
 const QString kTrailKey = QStringLiteral("scene/trailSeconds");
+const QString kFilteredTracksKey = QStringLiteral("scene/filteredTracks");
+const QString kEllipsoidsKey = QStringLiteral("scene/ellipsoids");
 const QString kViewsGroup = QStringLiteral("views/");
 
 // Port enumeration is cheap but not free; boards are not plugged in faster.
@@ -489,6 +491,22 @@ void MainWindow::createMenus()
     }
     for (QAction *action : {reset, top, front, side})
         m_sceneToolBar->addAction(action);
+    viewMenu->addSeparator();
+    m_filteredTracks = viewMenu->addAction(tr("F&iltered tracks"));
+    m_filteredTracks->setObjectName(QStringLiteral("filteredTracksAction"));
+    m_filteredTracks->setCheckable(true);
+    m_filteredTracks->setStatusTip(
+        tr("Draw each neighbour at its Kalman-filtered position, with the trail along the track (off: the raw estimates)"));
+    m_ellipsoids = viewMenu->addAction(tr("Uncertainty &ellipsoids"));
+    m_ellipsoids->setObjectName(QStringLiteral("ellipsoidsAction"));
+    m_ellipsoids->setCheckable(true);
+    m_ellipsoids->setEnabled(false);
+    m_ellipsoids->setStatusTip(tr("Draw the 95 % ellipsoid of each filtered position"));
+    connect(m_filteredTracks, &QAction::toggled, m_ellipsoids, &QAction::setEnabled);
+    for (QAction *action : {m_filteredTracks, m_ellipsoids}) {
+        connect(action, &QAction::toggled, this, [this] { refreshViews(); });
+        m_sceneToolBar->addAction(action);
+    }
     if (m_sceneView) {
         auto *saveScene = new QAction(tr("Save as PNG…"), m_sceneView);
         saveScene->setObjectName(QStringLiteral("saveScenePngAction"));
@@ -552,6 +570,12 @@ void MainWindow::setBoardArray(const ArrayGeometry &array, const QString &source
         m_sceneView->setArray(array);
 }
 
+TrackDisplay MainWindow::trackDisplay() const
+{
+    const bool filtered = m_filteredTracks->isChecked();
+    return {filtered, filtered && m_ellipsoids->isChecked()};
+}
+
 double MainWindow::trailSeconds() const
 {
     return m_trailSeconds->value();
@@ -586,7 +610,8 @@ void MainWindow::refreshViews()
     updateFrameArray();
     if (m_sceneView)
         m_sceneView->setNeighbours(
-            SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(), trailSeconds()));
+            SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(), trailSeconds(),
+                                     trackDisplay()));
     reportErrors();
     updateStatus();
     m_refreshing = false;
@@ -754,6 +779,8 @@ void MainWindow::saveLayout(QSettings &settings) const
     else
         settings.remove(kCameraKey);
     settings.setValue(kTrailKey, trailSeconds());
+    settings.setValue(kFilteredTracksKey, m_filteredTracks->isChecked());
+    settings.setValue(kEllipsoidsKey, m_ellipsoids->isChecked());
     for (const View &view : m_views)
         settings.setValue(kViewsGroup + view.key, view.save());
 }
@@ -810,6 +837,10 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
     }
     if (trail)
         setTrailSeconds(*trail);
+    if (settings.contains(kFilteredTracksKey))
+        m_filteredTracks->setChecked(settings.value(kFilteredTracksKey).toBool());
+    if (settings.contains(kEllipsoidsKey))
+        m_ellipsoids->setChecked(settings.value(kEllipsoidsKey).toBool());
     // Views check their own settings and keep their defaults for what they
     // do not understand.
     for (const View &view : m_views) {

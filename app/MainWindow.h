@@ -1,6 +1,7 @@
 #pragma once
 
 #include "NeighbourSelection.h"
+#include "SceneNeighbours.h"
 #include "SerialPortCatalog.h"
 #include "StationOptions.h"
 #include "StationState.h"
@@ -102,6 +103,8 @@ public:
     /// The replay bar's controller; nullptr unless the window runs on a recording.
     ReplayController *replayController() const { return m_replay; }
     QString connectionStatusText() const;
+    /// Raw or filtered tracks, ellipsoids (View menu; saved settings).
+    TrackDisplay trackDisplay() const;
     /// Trail length in the 3D view (a saved setting).
     double trailSeconds() const;
     void setTrailSeconds(double seconds);
@@ -193,6 +196,8 @@ private:
     QDockWidget *m_whatIfDock = nullptr;
     CalibrationWizard *m_calibration = nullptr;
     CovarianceMapView *m_covarianceMaps = nullptr;
+    QAction *m_filteredTracks = nullptr;
+    QAction *m_ellipsoids = nullptr;
     std::vector<QDockWidget *> m_docks;
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;

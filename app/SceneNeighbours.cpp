@@ -1,5 +1,6 @@
 #include "SceneNeighbours.h"
 
+#include "Direction.h"
 #include "StationColours.h"
 
 #include <algorithm>
@@ -23,7 +24,8 @@ bool finite(const Eigen::Vector3d &v)
 } // namespace
 
 std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &snapshot, int frameSlot,
-                                                      const std::optional<NeighbourKey> &selected, double trailS)
+                                                      const std::optional<NeighbourKey> &selected, double trailS,
+                                                      TrackDisplay display)
 {
     std::vector<NeighbourMarker> markers;
     const qint64 now = snapshot.takenHostUs;
@@ -45,7 +47,24 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
         marker.rangeM = view.latest.rangeM;
 
         // Bad samples (NaN, no bearing) never reach the scene as positions.
-        if (view.latest.hasBearing() && finite(view.latest.position)) {
+        const std::optional<TrackState> &track = view.latest.track;
+        const bool onTrack = display.filtered && track && finite(track->position);
+        const auto trailPosition = [onTrack](const NeighbourView::TrailPoint &p) {
+            return onTrack ? p.filtered : p.position;
+        };
+        if (onTrack) {
+            // The track goes on through a sample without a bearing (predicted).
+            marker.position = track->position;
+            marker.hasBearing = view.latest.hasBearing();
+            if (track->position.norm() > 0.0) {
+                const AzEl azEl = azElFromDirection(track->position.normalized());
+                marker.azimuthDeg = toDeg(azEl.azimuth);
+                marker.elevationDeg = toDeg(azEl.elevation);
+            }
+            marker.rangeM = track->position.norm();
+            if (display.ellipsoids && track->positionCovariance.allFinite())
+                marker.covariance = track->positionCovariance;
+        } else if (view.latest.hasBearing() && finite(view.latest.position)) {
             marker.position = view.latest.position;
             marker.azimuthDeg = toDeg(view.latest.station.azEl.azimuth);
             marker.elevationDeg = toDeg(view.latest.station.azEl.elevation);
@@ -59,9 +78,10 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
         }
         marker.trail.reserve(view.trail.size());
         for (const NeighbourView::TrailPoint &point : view.trail) {
-            if (!finite(point.position))
+            const Eigen::Vector3d &position = trailPosition(point);
+            if (!finite(position))
                 continue;
-            marker.trail.push_back({point.position, std::max(0.0, double(now - point.hostTimeUs) / 1e6)});
+            marker.trail.push_back({position, std::max(0.0, double(now - point.hostTimeUs) / 1e6)});
         }
         markers.push_back(std::move(marker));
     }

@@ -34,9 +34,6 @@ const QString kCommand = QStringLiteral("track");
 /// the board in chunks, as from a port).
 constexpr std::uint64_t kStepUs = 20'000;
 constexpr double kMaxDurationS = 86'400.0;
-/// The range noise the tracker assumes by default: the simulator's TWR
-/// noise at the paper scenario's ranges (about 0.1 m at 1 to 5 m).
-constexpr double kDefaultRangeSigmaM = 0.1;
 /// The board's low-pass weight the comparison uses by default.
 constexpr double kDefaultLowpassAlpha = 0.3;
 /// The lag is searched over 0..1 s on a 1 ms grid, then refined to 1 us.

@@ -13,6 +13,7 @@ add_library(reloki_device STATIC
   McapWriter.h McapWriter.cpp
   Messages.h Messages.cpp
   NeighbourSample.h NeighbourSample.cpp
+  NeighbourTracks.h NeighbourTracks.cpp
   ParameterClient.h ParameterClient.cpp
   Pipeline.h Pipeline.cpp
   Recorder.h Recorder.cpp

@@ -2,6 +2,7 @@
 
 #include "BearingEstimator.h"
 #include "Messages.h"
+#include "NeighbourTracker.h"
 
 #include <Eigen/Core>
 #include <QtGlobal>
@@ -34,6 +35,10 @@ struct NeighbourSample {
     double boardAzimuthRad = 0.0;
     double boardElevationRad = 0.0;
     bool newSegment = false; ///< the first sample after the board rebooted
+    /// The neighbour's filtered track after this sample (NeighbourTracks,
+    /// in the pipeline thread): empty before its first position.
+    std::optional<TrackState> track;
+    TrackOutcome trackOutcome = TrackOutcome::Rejected;
     /// The what-if preview: the same phases estimated with the
     /// configuration editor's unwritten edits (BoardEstimator::setWhatIf),
     /// and which version of the edits that was; empty when none is asked.

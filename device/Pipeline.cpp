@@ -80,6 +80,7 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         NeighbourSample sample = board.estimator.estimate(*rpp, boardFrame.hostTimeUs, frame.deviceTimeUs);
         sample.slot = slot;
         sample.newSegment = frame.newSegment;
+        board.tracks.apply(sample);
         m_state.addSample(sample);
         emit sampleAdded(sample);
         if (m_recorder)

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "BoardEstimator.h"
+#include "NeighbourTracks.h"
 #include "BoardSession.h"
 #include "Link.h"
 #include "StationState.h"
@@ -64,6 +65,7 @@ private:
     struct Board {
         std::unique_ptr<BoardSession> session;
         BoardEstimator estimator;
+        NeighbourTracks tracks;
         BoardView view;
         qint64 lastPublishedUs = 0;
     };

@@ -5,6 +5,7 @@
 #include <QByteArray>
 
 #include <algorithm>
+#include <limits>
 
 namespace reloki {
 
@@ -102,7 +103,8 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
             if (it->hostTimeUs >= rateFrom)
                 ++inWindow;
             if (it->hostTimeUs >= trailFrom && it->hasBearing())
-                view.trail.push_back({it->hostTimeUs, it->position});
+                view.trail.push_back({it->hostTimeUs, it->position,
+                                      it->track ? it->track->position : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())});
         }
         std::reverse(view.trail.begin(), view.trail.end());
         // A neighbour seen for less than the window is rated over its own span.

@@ -50,6 +50,8 @@ struct NeighbourView {
     struct TrailPoint {
         qint64 hostTimeUs;
         Eigen::Vector3d position;
+        /// The filtered track's position then (NaN before the track starts).
+        Eigen::Vector3d filtered;
     };
     std::vector<TrailPoint> trail; ///< samples with a bearing, oldest first
 };

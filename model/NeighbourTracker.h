@@ -17,6 +17,9 @@ namespace reloki {
 /// (docs/tracking.md); the paper's own figure, 15 deg on average, also
 /// holds the distortion's repeatable part, which is no noise.
 inline constexpr double kDefaultBearingSigmaRad = degToRad(6.0);
+/// Range noise the tracker assumes by default (m): the simulator's TWR
+/// noise at the paper scenario's ranges (about 0.1 m at 1 to 5 m).
+inline constexpr double kDefaultRangeSigmaM = 0.1;
 
 /// Covariance (m^2) of a position measured as q = r u(az, el): the range
 /// noise along u, and the bearing covariance (az, el in rad^2) mapped

@@ -1,11 +1,13 @@
 #include "NeighbourLayer.h"
 
+#include "NeighbourTracker.h"
 #include "SceneText.h"
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkCellPicker.h>
 #include <vtkCoordinate.h>
+#include <vtkMatrix4x4.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -16,6 +18,8 @@
 #include <vtkTextActor.h>
 #include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
+
+#include <Eigen/Eigenvalues>
 
 #include <algorithm>
 #include <cmath>
@@ -28,6 +32,7 @@ namespace {
 constexpr int kLabelFontPx = 15;
 constexpr double kTrailWidthPx = 2.5;
 constexpr double kHaloRadiusM = 0.24;
+constexpr double kEllipsoidProbability = 0.95;
 // Roughly the middle of the background gradient: old trail points ramp
 // towards it. A colour ramp, not per-vertex alpha: VTK 9.1 with Mesa drew
 // RGBA line scalars with their components shifted (pink and blue trails).
@@ -47,6 +52,8 @@ struct NeighbourLayer::Entry {
     vtkNew<vtkActor> halo;
     vtkNew<vtkActor> trail;
     vtkNew<vtkPolyData> trailData;
+    vtkNew<vtkActor> ellipsoid;
+    vtkNew<vtkMatrix4x4> ellipsoidMatrix;
     vtkSmartPointer<vtkTextActor> label;
 };
 
@@ -58,6 +65,9 @@ NeighbourLayer::NeighbourLayer()
     m_haloSphere->SetRadius(kHaloRadiusM);
     m_haloSphere->SetThetaResolution(18);
     m_haloSphere->SetPhiResolution(12);
+    m_unitSphere->SetRadius(1.0);
+    m_unitSphere->SetThetaResolution(20);
+    m_unitSphere->SetPhiResolution(12);
     m_picker->PickFromListOn();
     m_picker->SetTolerance(0.004);
 }
@@ -69,6 +79,7 @@ NeighbourLayer::~NeighbourLayer()
             m_renderer->RemoveViewProp(entry->sphere);
             m_renderer->RemoveViewProp(entry->halo);
             m_renderer->RemoveViewProp(entry->trail);
+            m_renderer->RemoveViewProp(entry->ellipsoid);
             m_renderer->RemoveViewProp(entry->label);
         }
     }
@@ -125,6 +136,16 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
             entry->trail->GetProperty()->SetLineWidth(float(kTrailWidthPx * m_pixelScale));
             entry->trail->PickableOff();
 
+            auto ellipsoidMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
+            ellipsoidMapper->SetInputConnection(m_unitSphere->GetOutputPort());
+            entry->ellipsoid->SetMapper(ellipsoidMapper);
+            entry->ellipsoid->SetUserMatrix(entry->ellipsoidMatrix);
+            // Lines, not a translucent shell: the marker inside stays clear.
+            entry->ellipsoid->GetProperty()->SetRepresentationToWireframe();
+            entry->ellipsoid->GetProperty()->SetLighting(false);
+            entry->ellipsoid->PickableOff();
+            entry->ellipsoid->SetVisibility(false);
+
             entry->label = makeWorldLabel("#" + std::to_string(marker.neighbourId), {0.0, 0.0, 0.0}, {1.0, 1.0, 1.0});
             entry->label->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kLabelFontPx * m_pixelScale)));
             entry->label->GetTextProperty()->SetJustificationToLeft();
@@ -132,6 +153,7 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
                 m_renderer->AddActor(entry->trail);
                 m_renderer->AddActor(entry->sphere);
                 m_renderer->AddActor(entry->halo);
+                m_renderer->AddActor(entry->ellipsoid);
                 m_renderer->AddActor2D(entry->label);
             }
         }
@@ -144,6 +166,7 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
             m_renderer->RemoveViewProp(entry->sphere);
             m_renderer->RemoveViewProp(entry->halo);
             m_renderer->RemoveViewProp(entry->trail);
+            m_renderer->RemoveViewProp(entry->ellipsoid);
             m_renderer->RemoveViewProp(entry->label);
         }
     }
@@ -152,6 +175,29 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
     m_picker->InitializePickList();
     for (auto &[key, entry] : m_entries)
         m_picker->AddPickList(entry->sphere);
+}
+
+void NeighbourLayer::updateEllipsoid(Entry &entry, const NeighbourMarker &marker, const double (&rgb)[3])
+{
+    bool shown = false;
+    if (marker.covariance && marker.covariance->allFinite()) {
+        const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> solver(*marker.covariance);
+        if (solver.info() == Eigen::Success && solver.eigenvalues().minCoeff() >= 0.0) {
+            // Semi-axes along the eigenvectors: the 95 % region of a 3D Gaussian.
+            static const double scale = std::sqrt(chiSquare3Quantile(kEllipsoidProbability));
+            const Eigen::Matrix3d axes =
+                solver.eigenvectors() * (scale * solver.eigenvalues().cwiseSqrt()).asDiagonal();
+            for (int r = 0; r < 3; ++r) {
+                for (int c = 0; c < 3; ++c)
+                    entry.ellipsoidMatrix->SetElement(r, c, axes(r, c));
+                entry.ellipsoidMatrix->SetElement(r, 3, marker.position[r]);
+            }
+            entry.ellipsoidMatrix->Modified();
+            entry.ellipsoid->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
+            shown = true;
+        }
+    }
+    entry.ellipsoid->SetVisibility(shown);
 }
 
 void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
@@ -173,6 +219,8 @@ void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
     entry.halo->SetPosition(marker.position.x(), marker.position.y(), marker.position.z());
     entry.halo->SetVisibility(marker.selected);
     entry.halo->GetProperty()->SetOpacity(opacity);
+
+    updateEllipsoid(entry, marker, rgb);
 
     const Eigen::Vector3d labelAt = marker.position + Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
     entry.label->GetPositionCoordinate()->SetValue(labelAt.x(), labelAt.y(), labelAt.z());

@@ -24,7 +24,8 @@ namespace reloki {
 /// The frame board's neighbours: a sphere in the neighbour's colour with
 /// its id beside it, a trail fading with age (a per-vertex colour ramp
 /// towards the background), stale neighbours translucent, the selected one
-/// inside a white halo. Actors are kept per neighbour and updated in place,
+/// inside a white halo, and, when the marker carries a covariance, its
+/// 95 % ellipsoid as a wireframe in the neighbour's colour. Actors are kept per neighbour and updated in place,
 /// so a 30 Hz refresh allocates only the trail points.
 class NeighbourLayer {
 public:
@@ -50,10 +51,12 @@ public:
 private:
     struct Entry;
     void updateEntry(Entry &entry, const NeighbourMarker &marker);
+    void updateEllipsoid(Entry &entry, const NeighbourMarker &marker, const double (&rgb)[3]);
 
     vtkRenderer *m_renderer = nullptr;
     vtkNew<vtkSphereSource> m_sphere;
     vtkNew<vtkSphereSource> m_haloSphere;
+    vtkNew<vtkSphereSource> m_unitSphere; ///< scaled into each ellipsoid
     vtkNew<vtkCellPicker> m_picker;
     std::map<Key, std::unique_ptr<Entry>> m_entries;
     std::vector<NeighbourMarker> m_markers;

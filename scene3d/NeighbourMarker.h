@@ -4,6 +4,7 @@
 #include <QColor>
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace reloki {
@@ -24,6 +25,8 @@ struct NeighbourMarker {
     double trailSpanS = 10.0;      ///< a trail point this old is fully faded
     double staleFactor = 0.0;      ///< 0 fresh .. 1 about to vanish
     bool selected = false;
+    /// The position's covariance (m^2): draws its 95 % ellipsoid around the marker.
+    std::optional<Eigen::Matrix3d> covariance;
 
     // What hovering shows.
     bool hasBearing = true;  ///< false: drawn at its last known position

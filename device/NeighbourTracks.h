@@ -1,0 +1,36 @@
+#pragma once
+
+#include "NeighbourSample.h"
+#include "NeighbourTracker.h"
+
+#include <cstdint>
+#include <map>
+
+namespace reloki {
+
+/// The filtered tracks of one board's neighbours, in the pipeline thread:
+/// a NeighbourTracker per neighbour fed with each sample's position and
+/// its covariance (the range noise, and the estimator's bearing covariance
+/// or the default bearing noise when it gives none), timed by the board's
+/// clock. A board that rebooted starts every track afresh.
+class NeighbourTracks {
+public:
+    explicit NeighbourTracks(const TrackerConfig &config = {}, double rangeSigmaM = kDefaultRangeSigmaM,
+                             double bearingSigmaRad = kDefaultBearingSigmaRad);
+
+    /// Fills `sample.track` and `sample.trackOutcome`. A sample without a
+    /// position leaves the track as it was (predicted to the sample's time
+    /// when there is one); a sample whose time went back is rejected.
+    void apply(NeighbourSample &sample);
+    void reset();
+
+    std::size_t trackCount() const { return m_trackers.size(); }
+
+private:
+    TrackerConfig m_config;
+    double m_rangeSigmaM;
+    double m_bearingSigmaRad;
+    std::map<std::uint16_t, NeighbourTracker> m_trackers;
+};
+
+} // namespace reloki
