@@ -340,9 +340,9 @@ QJsonObject figuresJson(const ErrorFigures &f)
 
 void printRow(const char *name, std::size_t points, const ErrorFigures &f)
 {
-    std::printf("%-10s %7zu %10.1f %10.3f %14.3f %13.3f %6.2f %8.1f %11.2f\n", name, points, f.periodUs / 1000.0, f.rawRmsM,
-                f.filteredRmsM, f.lowpassRmsM, f.rawRmsM > 0.0 ? f.filteredRmsM / f.rawRmsM : 0.0, f.lagUs / 1000.0,
-                f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0);
+    std::printf("%-10s %7zu %10.1f %10.3f %14.3f %13.3f %6.2f %8.1f %11.2f %11.1f\n", name, points, f.periodUs / 1000.0,
+                f.rawRmsM, f.filteredRmsM, f.lowpassRmsM, f.rawRmsM > 0.0 ? f.filteredRmsM / f.rawRmsM : 0.0,
+                f.lagUs / 1000.0, f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0, f.rawLagUs / 1000.0);
 }
 
 } // namespace
@@ -361,8 +361,8 @@ int runTrackCommand(const QStringList &arguments)
                 static_cast<unsigned long long>(settings.scenario.seed), settings.durationS, run.receiverId(),
                 run.neighbours().size(), settings.rangeSigmaM, radToDeg(settings.bearingSigmaRad),
                 settings.tracker.accelerationPsd, settings.lowpassAlpha);
-    std::printf("%-10s %7s %10s %10s %14s %13s %6s %8s %11s\n", "neighbour", "points", "period_ms", "raw_rms_m",
-                "filtered_rms_m", "lowpass_rms_m", "ratio", "lag_ms", "lag_periods");
+    std::printf("%-10s %7s %10s %10s %14s %13s %6s %8s %11s %11s\n", "neighbour", "points", "period_ms", "raw_rms_m",
+                "filtered_rms_m", "lowpass_rms_m", "ratio", "lag_ms", "lag_periods", "raw_lag_ms");
 
     QJsonArray neighboursJson;
     double rawSum = 0.0;

@@ -12,11 +12,12 @@
 namespace reloki {
 
 /// Bearing noise assumed when the estimator gives no bearing covariance:
-/// 6 deg, the spread of the station's exact estimator on the paper
-/// scenario's circling agent once the per-pair biases are calibrated
-/// (docs/tracking.md); the paper's own figure, 15 deg on average, also
-/// holds the distortion's repeatable part, which is no noise.
-inline constexpr double kDefaultBearingSigmaRad = degToRad(6.0);
+/// 4 deg, about the median great-circle error of the station's exact
+/// estimator on the paper scenario's circling agent (docs/tracking.md).
+/// The paper's own figure, 15 deg on average, also holds the distortion's
+/// repeatable part and the wrong solutions, which are no noise: the gate
+/// deals with the latter.
+inline constexpr double kDefaultBearingSigmaRad = degToRad(4.0);
 
 /// Covariance (m^2) of a position measured as q = r u(az, el): the range
 /// noise along u, and the bearing covariance (az, el in rad^2) mapped
@@ -36,10 +37,11 @@ double chiSquare3Quantile(double probability);
 /// measures on the paper scenario.
 struct TrackerConfig {
     /// Spectral density of the white acceleration, per axis (m^2/s^3).
-    /// The circling agent's centripetal acceleration is 0.15 m/s^2; over
-    /// one RPP period (about 0.1 s) this lets the velocity change by about
-    /// sqrt(q T) = 0.07 m/s, enough to turn with it.
-    double accelerationPsd = 0.05;
+    /// The circling agent's centripetal acceleration is 0.15 m/s^2, the
+    /// curved path turns back at its ends; 0.1 lets the velocity change by
+    /// sqrt(q T) = 0.1 m/s over one RPP period (about 0.1 s), enough to turn
+    /// with them and still average about ten measurements.
+    double accelerationPsd = 0.1;
     /// A measurement whose squared Mahalanobis distance from the
     /// prediction exceeds the chi-square (3 dof) quantile of this is gated out.
     double gateProbability = 0.999;

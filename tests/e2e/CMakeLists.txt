@@ -94,3 +94,14 @@ add_dependencies(test_no_data_lost reloki)
 gtest_discover_tests(test_no_data_lost
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# `reloki track --simulate`: the tracker against the simulator's truth.
+add_executable(test_track_cli test_track_cli.cpp)
+target_link_libraries(test_track_cli PRIVATE reloki::model Qt6::Core GTest::gtest_main)
+target_include_directories(test_track_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_track_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_track_cli)
+add_dependencies(test_track_cli reloki)
+gtest_discover_tests(test_track_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 200)

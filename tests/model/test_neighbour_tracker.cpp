@@ -158,7 +158,7 @@ TEST(NeighbourTracker, StaticPointConvergesAndCovarianceShrinks)
         }
         previousTrace = trace;
     }
-    EXPECT_LT(last.state.positionCovariance.trace(), traceAfterFirst / 4.0);
+    EXPECT_LT(last.state.positionCovariance.trace(), traceAfterFirst / 3.0);
     const double sigma = std::sqrt(last.state.positionCovariance.trace());
     EXPECT_LT((last.state.position - truth).norm(), 4.0 * sigma);
     EXPECT_LT(last.state.velocity.norm(), 0.15);
