@@ -285,8 +285,7 @@ private:
 
     void onRpp(const NeighbourSample &sample)
     {
-        auto [it, added] = m_neighbours.try_emplace(sample.neighbourId, m_settings.tracker);
-        NeighbourRun &n = it->second;
+        NeighbourRun &n = m_neighbours.try_emplace(sample.neighbourId, m_settings.tracker).first->second;
         const auto timeUs = static_cast<std::int64_t>(sample.deviceTimeUs);
         if (n.rpps++ == 0)
             n.firstRppUs = timeUs;
