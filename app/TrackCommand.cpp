@@ -355,7 +355,7 @@ int runTrackCommand(const QStringList &arguments)
     TrackRun run(settings);
     run.run();
 
-    std::printf("track: paper scenario, seed %llu, %.0f s simulated; board %u tracks %zu neighbours "
+    std::printf("track: paper scenario, seed %llu, %g s simulated; board %u tracks %zu neighbours "
                 "(range sigma %.3g m, bearing sigma %.3g deg, process noise %.3g m^2/s^3, low-pass alpha %.3g)\n",
                 static_cast<unsigned long long>(settings.scenario.seed), settings.durationS, run.receiverId(),
                 run.neighbours().size(), settings.rangeSigmaM, radToDeg(settings.bearingSigmaRad),
