@@ -282,8 +282,7 @@ private:
 
     void onRpp(const NeighbourSample &sample)
     {
-        auto [it, added] = m_neighbours.try_emplace(sample.neighbourId, m_settings.tracker);
-        NeighbourRun &n = it->second;
+        NeighbourRun &n = m_neighbours.try_emplace(sample.neighbourId, m_settings.tracker).first->second;
         const auto timeUs = static_cast<std::int64_t>(sample.deviceTimeUs);
         if (n.rpps++ == 0)
             n.firstRppUs = timeUs;
@@ -337,9 +336,9 @@ QJsonObject figuresJson(const ErrorFigures &f)
 
 void printRow(const char *name, std::size_t points, const ErrorFigures &f)
 {
-    std::printf("%-10s %7zu %10.1f %10.3f %14.3f %13.3f %6.2f %8.1f %11.2f\n", name, points, f.periodUs / 1000.0, f.rawRmsM,
-                f.filteredRmsM, f.lowpassRmsM, f.rawRmsM > 0.0 ? f.filteredRmsM / f.rawRmsM : 0.0, f.lagUs / 1000.0,
-                f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0);
+    std::printf("%-10s %7zu %10.1f %10.3f %14.3f %13.3f %6.2f %8.1f %11.2f %11.1f\n", name, points, f.periodUs / 1000.0,
+                f.rawRmsM, f.filteredRmsM, f.lowpassRmsM, f.rawRmsM > 0.0 ? f.filteredRmsM / f.rawRmsM : 0.0,
+                f.lagUs / 1000.0, f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0, f.rawLagUs / 1000.0);
 }
 
 } // namespace
@@ -353,13 +352,13 @@ int runTrackCommand(const QStringList &arguments)
     TrackRun run(settings);
     run.run();
 
-    std::printf("track: paper scenario, seed %llu, %.0f s simulated; board %u tracks %zu neighbours "
+    std::printf("track: paper scenario, seed %llu, %g s simulated; board %u tracks %zu neighbours "
                 "(range sigma %.3g m, bearing sigma %.3g deg, process noise %.3g m^2/s^3, low-pass alpha %.3g)\n",
                 static_cast<unsigned long long>(settings.scenario.seed), settings.durationS, run.receiverId(),
                 run.neighbours().size(), settings.rangeSigmaM, radToDeg(settings.bearingSigmaRad),
                 settings.tracker.accelerationPsd, settings.lowpassAlpha);
-    std::printf("%-10s %7s %10s %10s %14s %13s %6s %8s %11s\n", "neighbour", "points", "period_ms", "raw_rms_m",
-                "filtered_rms_m", "lowpass_rms_m", "ratio", "lag_ms", "lag_periods");
+    std::printf("%-10s %7s %10s %10s %14s %13s %6s %8s %11s %11s\n", "neighbour", "points", "period_ms", "raw_rms_m",
+                "filtered_rms_m", "lowpass_rms_m", "ratio", "lag_ms", "lag_periods", "raw_lag_ms");
 
     QJsonArray neighboursJson;
     double rawSum = 0.0;
