@@ -136,11 +136,12 @@ const QVariant &boardStatusValue(proto::BoardBearingStatus status)
 
 const QVariant &stationStatusValue(BearingStatus status)
 {
-    static const std::array<QVariant, 4> values{
+    static const std::array<QVariant, 5> values{
         QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::Ok).data())),
         QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::TooFewRows).data())),
         QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::RankDeficient).data())),
-        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::BadInput).data()))};
+        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::BadInput).data())),
+        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::Ambiguous).data()))};
     return values.at(std::min<std::size_t>(static_cast<std::size_t>(status), values.size() - 1));
 }
 

@@ -19,6 +19,8 @@ std::string_view bearingStatusName(BearingStatus status)
         return "too_few_rows";
     case BearingStatus::RankDeficient:
         return "rank_deficient";
+    case BearingStatus::Ambiguous:
+        return "ambiguous";
     case BearingStatus::BadInput:
         break;
     }

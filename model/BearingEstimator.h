@@ -33,6 +33,7 @@ enum class BearingStatus : std::uint8_t {
     TooFewRows,    ///< fewer than three rows survived the mask
     RankDeficient, ///< the used rows do not span 3D (or solve to a zero vector)
     BadInput,      ///< a phase was NaN or infinite
+    Ambiguous,     ///< (ML) two distinct directions explain the phases about equally well
 };
 
 std::string_view bearingStatusName(BearingStatus status);
@@ -63,6 +64,17 @@ struct BearingEstimate {
     std::uint8_t mask = 0;
     Eigen::Vector3d direction = Eigen::Vector3d::Zero();
     AzEl azEl{};
+    /// Covariance of (azimuth, elevation), rad^2. Zero when the method does
+    /// not know it (the linear methods); the ML fills it from the curvature
+    /// of the likelihood, also for Ambiguous (then of the most likely peak,
+    /// which direction and azEl hold too, though hasBearing() is false).
+    Eigen::Matrix2d covariance = Eigen::Matrix2d::Zero();
+    /// Probability (0..1) that the reported peak, rather than another
+    /// distinct peak of the likelihood, holds the true direction, under the
+    /// ML's assumed phase noise; 1 when the likelihood has a single peak.
+    /// 0 when the method does not measure it (the linear methods, and no
+    /// bearing).
+    double confidence = 0.0;
 
     bool hasBearing() const { return status == BearingStatus::Ok; }
     /// Six characters, '1' used and '0' masked, in pair order.

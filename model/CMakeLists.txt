@@ -16,6 +16,9 @@ add_library(reloki_model STATIC
   JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
+  MlBearingEstimator.h MlBearingEstimator.cpp
+  BearingBound.h BearingBound.cpp
+  AccuracyReport.h AccuracyReport.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp

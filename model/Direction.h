@@ -17,6 +17,12 @@ Eigen::Vector3d directionFromAzEl(double azimuthRad, double elevationRad);
 /// rounding just outside [-1, 1]).
 AzEl azElFromDirection(const Eigen::Vector3d &unit);
 
+/// An orthonormal basis of the tangent plane at a unit vector: columns the
+/// directions of growing azimuth and growing elevation (at a pole, those of
+/// azimuth 0). A small step (t_az, t_el) in it moves azimuth by
+/// t_az / cos(el) and elevation by t_el.
+Eigen::Matrix<double, 3, 2> azElTangentBasis(const Eigen::Vector3d &unit);
+
 /// Great-circle angle between two unit vectors, radians, accurate also for
 /// tiny angles (atan2 of cross and dot rather than acos).
 double greatCircleAngle(const Eigen::Vector3d &a, const Eigen::Vector3d &b);

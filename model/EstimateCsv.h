@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -54,9 +55,14 @@ struct EstimateRunSummary {
     int exitCode() const { return headerError ? 2 : (badRows > 0 ? 1 : 0); }
 };
 
+/// Any of the estimators: per-antenna phases (radians) to an estimate.
+using PhaseEstimator = std::function<BearingEstimate(const std::array<double, kAntennaCount> &phaseOfArrivalRad)>;
+
 /// Reads the input CSV, estimates every row in order and writes the output
 /// CSV; each unreadable row becomes bad_input in the output and a line
 /// "line N: reason" on `diagnostics`. Blank lines are skipped.
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const PhaseEstimator &estimate);
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const BearingEstimator &estimator);
 

@@ -54,6 +54,7 @@ QString stationStatusText(BearingStatus status)
     case BearingStatus::Ok: return MaskedRowsView::tr("ok");
     case BearingStatus::TooFewRows: return MaskedRowsView::tr("too few rows");
     case BearingStatus::RankDeficient: return MaskedRowsView::tr("rank deficient");
+    case BearingStatus::Ambiguous: return MaskedRowsView::tr("ambiguous");
     case BearingStatus::BadInput: break;
     }
     return MaskedRowsView::tr("no raw I/Q (bad_input)");

@@ -49,6 +49,8 @@ QString NeighbourTableModel::statusText(const NeighbourSample &latest, qint64 la
         return tr("no bearing: too few rows");
     case BearingStatus::RankDeficient:
         return tr("no bearing: rank deficient");
+    case BearingStatus::Ambiguous:
+        return tr("no bearing: ambiguous");
     case BearingStatus::BadInput:
         break;
     }

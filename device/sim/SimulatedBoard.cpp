@@ -61,6 +61,7 @@ proto::BoardBearingStatus boardStatus(BearingStatus status)
     case BearingStatus::TooFewRows:
         return proto::BoardBearingStatus::TooFewRows;
     case BearingStatus::RankDeficient:
+    case BearingStatus::Ambiguous: // the protocol has no word for it (boards do not run the ML)
         return proto::BoardBearingStatus::RankDeficient;
     case BearingStatus::BadInput:
         break;

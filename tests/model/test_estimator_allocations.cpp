@@ -4,6 +4,7 @@
 #include "BearingEstimator.h"
 #include "Direction.h"
 #include "MeasurementModel.h"
+#include "MlBearingEstimator.h"
 
 #include <gtest/gtest.h>
 
@@ -27,6 +28,27 @@ void operator delete(void *p, std::size_t) noexcept { std::free(p); }
 
 using namespace reloki;
 
+namespace {
+
+// Runs 64 estimates of noise-free phases and checks that none allocated.
+template <typename Estimator>
+void expectEstimatesAllocateNothing(const Estimator &estimator, const ArrayGeometry &geometry)
+{
+    std::array<std::array<double, 4>, 64> inputs;
+    for (std::size_t i = 0; i < inputs.size(); ++i)
+        inputs[i] = idealPhasesOfArrival(geometry, directionFromAzEl(0.1 * static_cast<double>(i), 0.05 * static_cast<double>(i) - 1.5), 0.3);
+    int withBearing = 0;
+    const long before = g_allocations.load();
+    for (const auto &phases : inputs) {
+        const BearingEstimate estimate = estimator.estimate(phases);
+        withBearing += estimate.hasBearing() ? 1 : 0;
+    }
+    EXPECT_EQ(g_allocations.load() - before, 0);
+    EXPECT_GT(withBearing, 0);
+}
+
+} // namespace
+
 TEST(EstimatorAllocations, EstimateAllocatesNothing)
 {
     for (const Result<ArrayGeometry> &geometry :
@@ -34,18 +56,15 @@ TEST(EstimatorAllocations, EstimateAllocatesNothing)
         for (IncidenceModel model : {IncidenceModel::Exact, IncidenceModel::Paper}) {
             EstimatorConfig config;
             config.incidence = model;
-            const BearingEstimator estimator(*geometry, config);
-            std::array<std::array<double, 4>, 64> inputs;
-            for (std::size_t i = 0; i < inputs.size(); ++i)
-                inputs[i] = idealPhasesOfArrival(*geometry, directionFromAzEl(0.1 * static_cast<double>(i), 0.05 * static_cast<double>(i) - 1.5), 0.3);
-            int withBearing = 0;
-            const long before = g_allocations.load();
-            for (const auto &phases : inputs) {
-                const BearingEstimate estimate = estimator.estimate(phases);
-                withBearing += estimate.hasBearing() ? 1 : 0;
-            }
-            EXPECT_EQ(g_allocations.load() - before, 0);
-            EXPECT_GT(withBearing, 0);
+            expectEstimatesAllocateNothing(BearingEstimator(*geometry, config), *geometry);
         }
     }
+}
+
+TEST(EstimatorAllocations, MlEstimateAllocatesNothing)
+{
+    for (const Result<ArrayGeometry> &geometry :
+         {ArrayGeometry::rta(*Carrier::forChannel(5)), ArrayGeometry::orthogonal(*Carrier::forChannel(9)),
+          ArrayGeometry::orthogonal(*Carrier::forChannel(5), 2.0)})
+        expectEstimatesAllocateNothing(MlBearingEstimator(*geometry, EstimatorConfig{}), *geometry);
 }
