@@ -3,6 +3,7 @@
 # ---- reloki: the command-line tool --------------------------------------
 add_executable(reloki
   reloki_main.cpp
+  AccuracyCommand.h AccuracyCommand.cpp
   BoardTask.h BoardTask.cpp
   CalibrateCommand.h CalibrateCommand.cpp
   CliCommon.h CliCommon.cpp

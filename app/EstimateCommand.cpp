@@ -4,6 +4,7 @@
 #include "BearingEstimator.h"
 #include "CliCommon.h"
 #include "EstimateCsv.h"
+#include "MlBearingEstimator.h"
 
 #include <QCommandLineParser>
 
@@ -20,7 +21,8 @@ const QString kCommand = QStringLiteral("estimate");
 
 // Everything the options decide, or the first problem found.
 struct EstimateSetup {
-    std::optional<BearingEstimator> estimator;
+    std::optional<BearingEstimator> linear; ///< --method exact or paper
+    std::optional<MlBearingEstimator> ml;   ///< --method ml
     QString input;
     QString output;
 };
@@ -55,8 +57,13 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     const QCommandLineOption spacingOption(QStringLiteral("spacing"),
                                            QStringLiteral("Edge as a fraction of lambda/2 for rta and orthogonal (default 0.95)."),
                                            QStringLiteral("S"), QStringLiteral("0.95"));
-    const QCommandLineOption methodOption(QStringLiteral("method"), QStringLiteral("Incidence model, exact or paper (default exact)."),
-                                          QStringLiteral("exact|paper"), QStringLiteral("exact"));
+    const QCommandLineOption methodOption(
+        QStringLiteral("method"),
+        QStringLiteral("exact or paper (incidence model of the linear solve) or ml (maximum likelihood over the sphere; default exact)."),
+        QStringLiteral("exact|paper|ml"), QStringLiteral("exact"));
+    const QCommandLineOption noiseOption(QStringLiteral("noise-deg"),
+                                         QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."),
+                                         QStringLiteral("S"), QStringLiteral("4"));
     const QCommandLineOption thresholdOption(QStringLiteral("threshold-deg"),
                                              QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."),
                                              QStringLiteral("T"), QStringLiteral("165"));
@@ -67,7 +74,7 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
                                          QStringLiteral("FILE"));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Output CSV (default stdout)."),
                                           QStringLiteral("FILE"));
-    parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, thresholdOption, biasOption,
+    parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, noiseOption, thresholdOption, biasOption,
                        inputOption, outputOption});
     const QCommandLineOption helpOption = parser.addHelpOption();
 
@@ -93,12 +100,20 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
 
     EstimatorConfig config;
     const QString method = parser.value(methodOption).trimmed();
+    const bool maximumLikelihood = method == QLatin1String("ml");
     if (method == QLatin1String("exact"))
         config.incidence = IncidenceModel::Exact;
     else if (method == QLatin1String("paper"))
         config.incidence = IncidenceModel::Paper;
-    else
-        return Error{"--method must be exact or paper, got '" + method.toStdString() + "'"};
+    else if (!maximumLikelihood)
+        return Error{"--method must be exact, paper or ml, got '" + method.toStdString() + "'"};
+
+    const std::optional<double> noiseDeg = parseFiniteNumber(parser.value(noiseOption));
+    if (!noiseDeg || *noiseDeg <= 0.0 || *noiseDeg > 180.0)
+        return Error{"--noise-deg must be a number within 0..180 and above 0, got '" +
+                     parser.value(noiseOption).toStdString() + "'"};
+    MlOptions mlOptions;
+    mlOptions.phaseNoiseRad = degToRad(*noiseDeg);
 
     const std::optional<double> threshold = parseFiniteNumber(parser.value(thresholdOption));
     if (!threshold || *threshold < 0.0 || *threshold > 180.0)
@@ -123,7 +138,10 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
         return Error{"--array: " + geometry.error()};
 
     EstimateSetup setup;
-    setup.estimator.emplace(*geometry, config);
+    if (maximumLikelihood)
+        setup.ml.emplace(*geometry, config, mlOptions);
+    else
+        setup.linear.emplace(*geometry, config);
     setup.input = parser.value(inputOption);
     setup.output = parser.value(outputOption);
     return setup;
@@ -160,7 +178,10 @@ int runEstimateCommand(const QStringList &arguments)
     std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
     std::ostream &output = setup->output.isEmpty() ? std::cout : outputFile;
 
-    const EstimateRunSummary summary = runEstimateCsv(input, output, std::cerr, *setup->estimator);
+    const EstimateRunSummary summary =
+        setup->ml ? runEstimateCsv(input, output, std::cerr,
+                                   [&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) { return ml.estimate(phases); })
+                  : runEstimateCsv(input, output, std::cerr, *setup->linear);
     output.flush();
     if (!output) {
         printError(kCommand, QStringLiteral("writing the output failed"));

@@ -1,4 +1,5 @@
 // reloki: the command-line tool. Dispatches to one subcommand.
+#include "AccuracyCommand.h"
 #include "CalibrateCommand.h"
 #include "CliCommon.h"
 #include "ConfigCommand.h"
@@ -24,6 +25,7 @@ const char kUsage[] =
     "usage: reloki <command> [options]\n"
     "\n"
     "commands:\n"
+    "  accuracy   the bearing estimators on simulated readings beside the Cramer-Rao bound\n"
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  covmap     the covariance map of a recorded sweep, one CSV row per cell\n"
@@ -63,6 +65,8 @@ int main(int argc, char **argv)
         std::printf("reloki %s\n", RELOKI_VERSION);
         return reloki::cli::ExitOk;
     }
+    if (command == QLatin1String("accuracy"))
+        return reloki::cli::runAccuracyCommand(arguments);
     if (command == QLatin1String("calibrate"))
         return reloki::cli::runCalibrateCommand(arguments);
     if (command == QLatin1String("config"))
