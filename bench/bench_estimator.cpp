@@ -4,6 +4,7 @@
 #include "BearingEstimator.h"
 #include "Direction.h"
 #include "MeasurementModel.h"
+#include "MlBearingEstimator.h"
 
 #include <benchmark/benchmark.h>
 
@@ -47,6 +48,19 @@ void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel mo
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+// The maximum-likelihood estimator (budget: under 50 us on one core).
+void estimateMl(benchmark::State &state, ArrayGeometry geometry)
+{
+    const MlBearingEstimator estimator(geometry, EstimatorConfig{});
+    const auto phases = makePhases(geometry, 4096);
+    std::size_t i = 0;
+    for (auto _ : state) {
+        BearingEstimate result = estimator.estimate(phases[i++ & 4095]);
+        benchmark::DoNotOptimize(result);
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
 const Carrier kChannel5 = *Carrier::forChannel(5);
 
 void BM_EstimateExactRta(benchmark::State &state) { estimate(state, *ArrayGeometry::rta(kChannel5), IncidenceModel::Exact); }
@@ -56,10 +70,15 @@ void BM_EstimateExactOrthogonal(benchmark::State &state)
     estimate(state, *ArrayGeometry::orthogonal(kChannel5), IncidenceModel::Exact);
 }
 
+void BM_EstimateMlRta(benchmark::State &state) { estimateMl(state, *ArrayGeometry::rta(kChannel5)); }
+void BM_EstimateMlOrthogonal(benchmark::State &state) { estimateMl(state, *ArrayGeometry::orthogonal(kChannel5)); }
+
 } // namespace
 
 BENCHMARK(BM_EstimateExactRta);
 BENCHMARK(BM_EstimatePaperRta);
 BENCHMARK(BM_EstimateExactOrthogonal);
+BENCHMARK(BM_EstimateMlRta);
+BENCHMARK(BM_EstimateMlOrthogonal);
 
 BENCHMARK_MAIN();
