@@ -34,11 +34,10 @@ std::vector<std::array<double, 4>> makePhases(const ArrayGeometry &geometry, std
     return phases;
 }
 
-void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel model)
+// Estimates 4096 readings in turn, as long as the benchmark asks.
+template <typename Estimator>
+void runEstimates(benchmark::State &state, const Estimator &estimator, const ArrayGeometry &geometry)
 {
-    EstimatorConfig config;
-    config.incidence = model;
-    const BearingEstimator estimator(geometry, config);
     const auto phases = makePhases(geometry, 4096);
     std::size_t i = 0;
     for (auto _ : state) {
@@ -48,17 +47,17 @@ void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel mo
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
 }
 
+void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel model)
+{
+    EstimatorConfig config;
+    config.incidence = model;
+    runEstimates(state, BearingEstimator(geometry, config), geometry);
+}
+
 // The maximum-likelihood estimator (budget: under 50 us on one core).
 void estimateMl(benchmark::State &state, ArrayGeometry geometry)
 {
-    const MlBearingEstimator estimator(geometry, EstimatorConfig{});
-    const auto phases = makePhases(geometry, 4096);
-    std::size_t i = 0;
-    for (auto _ : state) {
-        BearingEstimate result = estimator.estimate(phases[i++ & 4095]);
-        benchmark::DoNotOptimize(result);
-    }
-    state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+    runEstimates(state, MlBearingEstimator(geometry, EstimatorConfig{}), geometry);
 }
 
 const Carrier kChannel5 = *Carrier::forChannel(5);
