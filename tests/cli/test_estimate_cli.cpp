@@ -1,5 +1,7 @@
 #include "ReferencePdoa.h"
 
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QStringList>
 #include <QTemporaryDir>
@@ -215,7 +217,9 @@ TEST(EstimateCli, InvalidOptionsExitTwoNamingTheProblem)
         {{QStringLiteral("--channel"), QStringLiteral("7")}, "--channel must be 5 or 9"},
         {{QStringLiteral("--spacing"), QStringLiteral("0")}, "--spacing must be a positive number"},
         {{QStringLiteral("--spacing"), QStringLiteral("abc")}, "--spacing"},
-        {{QStringLiteral("--method"), QStringLiteral("ml2")}, "--method must be exact or paper"},
+        {{QStringLiteral("--method"), QStringLiteral("ml2")}, "--method must be exact, paper or ml"},
+        {{QStringLiteral("--method"), QStringLiteral("ml"), QStringLiteral("--noise-deg"), QStringLiteral("0")}, "--noise-deg"},
+        {{QStringLiteral("--noise-deg"), QStringLiteral("x")}, "--noise-deg"},
         {{QStringLiteral("--threshold-deg"), QStringLiteral("200")}, "--threshold-deg"},
         {{QStringLiteral("--threshold-deg"), QStringLiteral("nan")}, "--threshold-deg"},
         {{QStringLiteral("--bias-deg"), QStringLiteral("1,2,3")}, "--bias-deg takes 6"},
@@ -267,4 +271,120 @@ TEST(EstimateCli, UnknownCommandAndHelp)
     const CliRun help = runReloki({QStringLiteral("estimate"), QStringLiteral("--help")});
     EXPECT_EQ(help.exitCode, 0);
     EXPECT_NE(help.out.find("--threshold-deg"), std::string::npos);
+}
+
+TEST(EstimateCli, MlMethodFindsNoiseFreeDirectionsWithEveryPairUsed)
+{
+    // Directions where the paper method masks rows or loses the bearing:
+    // the orthogonal array near its axes.
+    reference::Config config;
+    config.positions = reference::orthogonal(0.95 * reference::wavelength(5) / 2);
+    const double k = 2 * reference::kPi / reference::wavelength(5);
+    const std::vector<Eigen::Vector3d> directions{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0.1, 0.99).normalized(),
+                                                  Eigen::Vector3d(-0.3, 0.9, 0.2).normalized(), Eigen::Vector3d(0, 0, -1)};
+    std::ostringstream input;
+    input.precision(17);
+    input << kInputHeader;
+    for (const Eigen::Vector3d &u : directions) {
+        input << "2";
+        for (const Eigen::Vector3d &p : config.positions)
+            input << ',' << (k * p.dot(u) + 0.4) * 180 / reference::kPi;
+        input << '\n';
+    }
+    const CliRun run = runReloki({QStringLiteral("estimate"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
+                                  QStringLiteral("--method"), QStringLiteral("ml")},
+                                 input.str());
+    ASSERT_EQ(run.exitCode, 0) << run.err;
+    const std::vector<std::string> lines = splitLines(run.out);
+    ASSERT_EQ(lines.size(), directions.size() + 1);
+    EXPECT_EQ(lines[0], kOutputHeader);
+    for (std::size_t i = 0; i < directions.size(); ++i) {
+        const std::vector<std::string> fields = splitFields(lines[i + 1]);
+        ASSERT_EQ(fields.size(), 10u) << lines[i + 1];
+        EXPECT_EQ(fields[8], "111111");
+        EXPECT_EQ(fields[9], "ok");
+        const Eigen::Vector3d u(std::stod(fields[3]), std::stod(fields[4]), std::stod(fields[5]));
+        EXPECT_LT(std::acos(std::min(1.0, u.dot(directions[i]))) * 180 / reference::kPi, 0.01) << lines[i + 1];
+        EXPECT_NEAR(std::stod(fields[2]), 2 * directions[i].z(), 1e-6);
+    }
+}
+
+TEST(EstimateCli, MlMethodSaysAmbiguousWhereTwoDirectionsGiveTheSamePhases)
+{
+    // A wavelength per edge: u = (0.5, 0.866, 0) and its mirror in x give
+    // phases 2 pi apart on antenna 1.
+    // Antennas 1..3 a wavelength along x, y, z: Phi = 360 deg times u_x,
+    // u_y, u_z, and 0 at antenna 4.
+    std::ostringstream input;
+    input.precision(17);
+    input << kInputHeader << "1,180," << 360.0 * std::sqrt(0.75) << ",0,0\n";
+    const CliRun run = runReloki({QStringLiteral("estimate"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
+                                  QStringLiteral("--spacing"), QStringLiteral("2"), QStringLiteral("--method"),
+                                  QStringLiteral("ml")},
+                                 input.str());
+    ASSERT_EQ(run.exitCode, 0) << run.err;
+    const std::vector<std::string> lines = splitLines(run.out);
+    ASSERT_EQ(lines.size(), 2u);
+    EXPECT_EQ(lines[1], ",,,,,,,,111111,ambiguous");
+}
+
+TEST(AccuracyCli, JsonOnTheLastLineHoldsEveryMethodsFigures)
+{
+    const CliRun run = runReloki({QStringLiteral("accuracy"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
+                                  QStringLiteral("--n"), QStringLiteral("300"), QStringLiteral("--seed"), QStringLiteral("4"),
+                                  QStringLiteral("--json")});
+    ASSERT_EQ(run.exitCode, 0) << run.err;
+    const std::vector<std::string> lines = splitLines(run.out);
+    ASSERT_GE(lines.size(), 2u);
+    const QJsonDocument json = QJsonDocument::fromJson(QByteArray::fromStdString(lines.back()));
+    ASSERT_TRUE(json.isObject()) << lines.back();
+    for (const char *method : {"paper", "exact", "ml"}) {
+        const QJsonObject figures = json.object().value(QLatin1String(method)).toObject();
+        for (const char *key : {"median_deg", "p90_deg", "p99_deg", "no_bearing_rate", "crlb_median_deg"})
+            EXPECT_TRUE(figures.value(QLatin1String(key)).isDouble()) << method << " " << key << "\n" << lines.back();
+    }
+    EXPECT_EQ(json.object().value(QStringLiteral("ml")).toObject().value(QStringLiteral("no_bearing_rate")).toDouble(), 0.0);
+    // The table names every method and the bound.
+    for (const char *row : {"paper ", "exact ", "ml ", "crlb "})
+        EXPECT_NE(run.out.find(row), std::string::npos) << run.out;
+    // Same seed, same figures.
+    const CliRun again = runReloki({QStringLiteral("accuracy"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
+                                    QStringLiteral("--n"), QStringLiteral("300"), QStringLiteral("--seed"), QStringLiteral("4"),
+                                    QStringLiteral("--json")});
+    EXPECT_EQ(again.out, run.out);
+}
+
+TEST(AccuracyCli, OneMethodAlone)
+{
+    const CliRun run = runReloki({QStringLiteral("accuracy"), QStringLiteral("--method"), QStringLiteral("ml"),
+                                  QStringLiteral("--n"), QStringLiteral("100"), QStringLiteral("--json")});
+    ASSERT_EQ(run.exitCode, 0) << run.err;
+    const QJsonObject json = QJsonDocument::fromJson(QByteArray::fromStdString(splitLines(run.out).back())).object();
+    EXPECT_EQ(json.keys(), QStringList{QStringLiteral("ml")});
+}
+
+TEST(AccuracyCli, BadOptionsExitTwoNamingTheProblem)
+{
+    struct Bad {
+        QStringList arguments;
+        const char *message;
+    };
+    const std::vector<Bad> cases{
+        {{QStringLiteral("--array"), QStringLiteral("tetra")}, "--array must be rta or orthogonal"},
+        {{QStringLiteral("--method"), QStringLiteral("best")}, "--method must be paper, exact, ml or all"},
+        {{QStringLiteral("--noise-deg"), QStringLiteral("-1")}, "--noise-deg"},
+        {{QStringLiteral("--noise-deg"), QStringLiteral("nan")}, "--noise-deg"},
+        {{QStringLiteral("--n"), QStringLiteral("0")}, "--n must be a whole number"},
+        {{QStringLiteral("--n"), QStringLiteral("1.5")}, "--n must be a whole number"},
+        {{QStringLiteral("--seed"), QStringLiteral("-3")}, "--seed must be a whole number"},
+        {{QStringLiteral("--frobnicate")}, "Unknown option 'frobnicate'"},
+        {{QStringLiteral("extra")}, "unexpected argument 'extra'"},
+    };
+    for (const Bad &bad : cases) {
+        const CliRun run = runReloki(QStringList{QStringLiteral("accuracy")} + bad.arguments);
+        EXPECT_EQ(run.exitCode, 2) << bad.arguments.join(QLatin1Char(' ')).toStdString();
+        EXPECT_NE(run.err.find(bad.message), std::string::npos)
+            << bad.arguments.join(QLatin1Char(' ')).toStdString() << " -> " << run.err;
+        EXPECT_TRUE(run.out.empty()) << run.out;
+    }
 }
