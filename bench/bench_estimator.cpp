@@ -4,6 +4,7 @@
 #include "BearingEstimator.h"
 #include "Direction.h"
 #include "MeasurementModel.h"
+#include "MlBearingEstimator.h"
 
 #include <benchmark/benchmark.h>
 
@@ -33,11 +34,10 @@ std::vector<std::array<double, 4>> makePhases(const ArrayGeometry &geometry, std
     return phases;
 }
 
-void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel model)
+// Estimates 4096 readings in turn, as long as the benchmark asks.
+template <typename Estimator>
+void runEstimates(benchmark::State &state, const Estimator &estimator, const ArrayGeometry &geometry)
 {
-    EstimatorConfig config;
-    config.incidence = model;
-    const BearingEstimator estimator(geometry, config);
     const auto phases = makePhases(geometry, 4096);
     std::size_t i = 0;
     for (auto _ : state) {
@@ -45,6 +45,19 @@ void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel mo
         benchmark::DoNotOptimize(result);
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));
+}
+
+void estimate(benchmark::State &state, ArrayGeometry geometry, IncidenceModel model)
+{
+    EstimatorConfig config;
+    config.incidence = model;
+    runEstimates(state, BearingEstimator(geometry, config), geometry);
+}
+
+// The maximum-likelihood estimator (budget: under 50 us on one core).
+void estimateMl(benchmark::State &state, ArrayGeometry geometry)
+{
+    runEstimates(state, MlBearingEstimator(geometry, EstimatorConfig{}), geometry);
 }
 
 const Carrier kChannel5 = *Carrier::forChannel(5);
@@ -56,10 +69,15 @@ void BM_EstimateExactOrthogonal(benchmark::State &state)
     estimate(state, *ArrayGeometry::orthogonal(kChannel5), IncidenceModel::Exact);
 }
 
+void BM_EstimateMlRta(benchmark::State &state) { estimateMl(state, *ArrayGeometry::rta(kChannel5)); }
+void BM_EstimateMlOrthogonal(benchmark::State &state) { estimateMl(state, *ArrayGeometry::orthogonal(kChannel5)); }
+
 } // namespace
 
 BENCHMARK(BM_EstimateExactRta);
 BENCHMARK(BM_EstimatePaperRta);
 BENCHMARK(BM_EstimateExactOrthogonal);
+BENCHMARK(BM_EstimateMlRta);
+BENCHMARK(BM_EstimateMlOrthogonal);
 
 BENCHMARK_MAIN();

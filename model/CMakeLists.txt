@@ -18,6 +18,9 @@ add_library(reloki_model STATIC
   EstimateCsv.h EstimateCsv.cpp
   MeasurementModel.h MeasurementModel.cpp
   NeighbourTracker.h NeighbourTracker.cpp
+  MlBearingEstimator.h MlBearingEstimator.cpp
+  BearingBound.h BearingBound.cpp
+  AccuracyReport.h AccuracyReport.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp
