@@ -48,6 +48,10 @@ SimOptions::SimOptions()
               QStringLiteral("rta|orthogonal"), QStringLiteral("rta")),
       m_seed(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."), QStringLiteral("N"),
              QStringLiteral("1")),
+      m_boardSeed(QStringLiteral("board-seed"),
+                  QStringLiteral("Seed of the boards themselves: their distortion field and cable delays (default: the "
+                                 "--seed). Runs with another --seed and the same --board-seed are the same boards."),
+                  QStringLiteral("N")),
       m_readings(QStringLiteral("readings"), QStringLiteral("Sweep: readings per cell (default 50)."), QStringLiteral("N")),
       m_pan(QStringLiteral("pan"), QStringLiteral("Sweep: pan grid in deg (default -180:180:15)."),
             QStringLiteral("MIN:MAX:STEP")),
@@ -73,9 +77,9 @@ SimOptions::SimOptions()
 {
 }
 
-std::array<const QCommandLineOption *, 16> SimOptions::all() const
+std::array<const QCommandLineOption *, 17> SimOptions::all() const
 {
-    return {&m_scenario, &m_agents,    &m_array,       &m_seed,     &m_garbageRate, &m_bitflipRate,
+    return {&m_scenario, &m_agents,    &m_array,       &m_seed,     &m_boardSeed,   &m_garbageRate, &m_bitflipRate,
             &m_dropRate, &m_rebootEvery, &m_unplugEvery, &m_unplugFor, &m_stallAfter,  &m_stallFor,
             &m_readings, &m_pan,       &m_tilt,        &m_range};
 }
@@ -127,6 +131,12 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
     scenario.seed = parser.value(m_seed).trimmed().toULongLong(&seedOk);
     if (!seedOk)
         return Error{"--seed must be a whole number >= 0, got '" + parser.value(m_seed).toStdString() + "'"};
+    if (parser.isSet(m_boardSeed)) {
+        bool boardSeedOk = false;
+        scenario.boardSeed = parser.value(m_boardSeed).trimmed().toULongLong(&boardSeedOk);
+        if (!boardSeedOk)
+            return Error{"--board-seed must be a whole number >= 0, got '" + parser.value(m_boardSeed).toStdString() + "'"};
+    }
 
     const bool sweep = scenario.kind == sim::ScenarioKind::Sweep;
     for (const QCommandLineOption *option : {&m_readings, &m_pan, &m_tilt, &m_range}) {

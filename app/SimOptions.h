@@ -20,7 +20,7 @@ std::optional<std::string> readNumberOption(const QCommandLineParser &parser, co
 
 /// The options that describe a simulated world and its faults, shared by
 /// every command that runs the simulator (`reloki sim --pty`, `reloki record
-/// --simulate`): --scenario, --agents, --array, --seed, the sweep grid
+/// --simulate`): --scenario, --agents, --array, --seed, --board-seed, the sweep grid
 /// (--readings, --pan, --tilt, --range) and the fault options
 /// (--garbage-rate, --bitflip-rate, --drop-rate, --reboot-every,
 /// --unplug-every, --unplug-for, --stall-after, --stall-for).
@@ -38,12 +38,13 @@ public:
 
 private:
     /// Every option, in the order help lists them.
-    std::array<const QCommandLineOption *, 16> all() const;
+    std::array<const QCommandLineOption *, 17> all() const;
 
     QCommandLineOption m_scenario;
     QCommandLineOption m_agents;
     QCommandLineOption m_array;
     QCommandLineOption m_seed;
+    QCommandLineOption m_boardSeed;
     QCommandLineOption m_readings;
     QCommandLineOption m_pan;
     QCommandLineOption m_tilt;

@@ -83,11 +83,17 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
         QStringLiteral("paper|coarse"), QStringLiteral("paper"));
     const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."),
                                         QStringLiteral("N"), QStringLiteral("1"));
+    const QCommandLineOption boardSeedOption(
+        QStringLiteral("board-seed"),
+        QStringLiteral("Seed of the boards themselves, their distortion and cable delays (default: the --seed): "
+                       "sweeps with another --seed and the same --board-seed sweep the same boards."),
+        QStringLiteral("N"));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("The session file to create (required)."),
                                           QStringLiteral("FILE.db"));
     const QCommandLineOption forceOption(QStringLiteral("force"),
                                          QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
-    parser.addOptions({simulateOption, arrayOption, readingsOption, gridOption, seedOption, outputOption, forceOption});
+    parser.addOptions(
+        {simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption, outputOption, forceOption});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
 
@@ -114,18 +120,20 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
         return usage(QStringLiteral("--grid must be paper or coarse, got '%1'").arg(settings.gridName));
 
     // The simulator's own option parser reads the scenario, so --array,
-    // --seed and --readings mean (and are checked) exactly as for `reloki sim`.
+    // --seed, --board-seed and --readings mean (and are checked) exactly as for `reloki sim`.
     QCommandLineParser simParser;
     const SimOptions simOptions;
     simOptions.addTo(simParser);
-    const QStringList simArguments{QStringLiteral("reloki"),
-                                   QStringLiteral("--scenario=sweep"),
-                                   QStringLiteral("--array=") + parser.value(arrayOption),
-                                   QStringLiteral("--seed=") + parser.value(seedOption),
-                                   QStringLiteral("--readings=") + parser.value(readingsOption),
-                                   QStringLiteral("--pan=") + QLatin1String(grid->pan),
-                                   QStringLiteral("--tilt=") + QLatin1String(grid->tilt),
-                                   QStringLiteral("--range=") + QLatin1String(grid->range)};
+    QStringList simArguments{QStringLiteral("reloki"),
+                             QStringLiteral("--scenario=sweep"),
+                             QStringLiteral("--array=") + parser.value(arrayOption),
+                             QStringLiteral("--seed=") + parser.value(seedOption),
+                             QStringLiteral("--readings=") + parser.value(readingsOption),
+                             QStringLiteral("--pan=") + QLatin1String(grid->pan),
+                             QStringLiteral("--tilt=") + QLatin1String(grid->tilt),
+                             QStringLiteral("--range=") + QLatin1String(grid->range)};
+    if (parser.isSet(boardSeedOption))
+        simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeedOption));
     if (!simParser.parse(simArguments))
         return usage(simParser.errorText());
     Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);

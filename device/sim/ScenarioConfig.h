@@ -83,9 +83,14 @@ struct ScenarioConfig {
     /// The physical antenna array every simulated board carries.
     ArrayKind array = ArrayKind::Rta;
     std::uint64_t seed = 1;
+    /// Seeds only what belongs to the boards themselves (the distortion
+    /// field, cable and antenna delays), so that two runs with different
+    /// seeds can be the same boards; nullopt: the seed.
+    std::optional<std::uint64_t> boardSeed;
     SweepGrid sweep;
     BenchLoad bench;
 
+    std::uint64_t hardwareSeed() const { return boardSeed.value_or(seed); }
     int boardCount() const;
     /// The board `reloki sim --pty` serves unless told otherwise: the
     /// static receiver (paper: board N, sweep: board 1 on the rig,
