@@ -12,6 +12,7 @@ add_library(reloki_model STATIC
   Carrier.h Carrier.cpp
   ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
+  CorrectionTable.h CorrectionTable.cpp
   Direction.h Direction.cpp
   JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp

@@ -117,23 +117,6 @@ Result<ParameterValue> fileValue(const ParameterSpec &spec, const nlohmann::json
     return ParameterValue{json.get<double>()};
 }
 
-// The library's message without its "[json.exception.parse_error.101] " tag.
-std::string libraryMessage(const nlohmann::json::exception &error)
-{
-    std::string what = error.what();
-    if (const std::size_t end = what.find("] "); what.rfind("[json.exception", 0) == 0 && end != std::string::npos)
-        what = what.substr(end + 2);
-    return what;
-}
-
-std::string parseErrorText(const nlohmann::json::parse_error &error, std::size_t size)
-{
-    const std::string what = libraryMessage(error);
-    if (error.byte >= size)
-        return "truncated JSON: the text ends at byte " + std::to_string(size) + " (" + what + ")";
-    return "malformed JSON at byte " + std::to_string(error.byte) + ": " + what;
-}
-
 std::string joinLines(const std::vector<std::string> &lines)
 {
     std::string text;
@@ -301,17 +284,10 @@ std::string formatConfigJson(const ConfigFile &file)
 
 Result<ConfigFile> parseConfigJson(std::string_view text)
 {
-    nlohmann::json document;
-    try {
-        document = parseJsonBounded(text);
-    } catch (const nlohmann::json::parse_error &error) {
-        return Error{parseErrorText(error, text.size())};
-    } catch (const JsonTooDeep &tooDeep) {
-        return Error{"malformed config file: " + tooDeep.message()};
-    } catch (const nlohmann::json::exception &error) {
-        // Not a parse_error: a number beyond a double (1e400) is out_of_range.
-        return Error{"malformed JSON: " + libraryMessage(error)};
-    }
+    Result<nlohmann::json> parsed = parseJsonDocument(text, "config file");
+    if (!parsed)
+        return Error{parsed.error()};
+    const nlohmann::json document = std::move(parsed).value();
     if (!document.is_object())
         return Error{"expected a JSON object with \"schema_version\" and \"parameters\", got " + jsonKind(document)};
 
@@ -429,23 +405,7 @@ Result<ConfigFile> loadConfigFile(const std::string &path)
 
 std::optional<Error> saveConfigFile(const ConfigFile &file, const std::string &path)
 {
-    const std::string temporary = path + ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out)
-            return Error{"cannot write " + temporary};
-        out << formatConfigJson(file);
-        out.flush();
-        if (!out)
-            return Error{"cannot write " + temporary};
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::filesystem::remove(temporary, error);
-        return Error{"cannot write " + path};
-    }
-    return std::nullopt;
+    return writeTextFileReplacing(path, formatConfigJson(file));
 }
 
 std::string_view configDiffStateName(ConfigDiffState state)

@@ -165,6 +165,13 @@ std::string formatBadInputRow()
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const BearingEstimator &estimator)
 {
+    return runEstimateCsv(input, output, diagnostics,
+                          [&estimator](const std::array<double, kAntennaCount> &phi) { return estimator.estimate(phi); });
+}
+
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const std::function<BearingEstimate(const std::array<double, kAntennaCount> &)> &estimate)
+{
     EstimateRunSummary summary;
     std::vector<char> buffer(kMaxEstimateLineBytes + 1);
     std::size_t lineNumber = 0;
@@ -215,7 +222,7 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
         std::array<double, kAntennaCount> phiRad{};
         for (std::size_t antenna = 0; antenna < kAntennaCount; ++antenna)
             phiRad[antenna] = degToRad(row->phiDeg[antenna]);
-        output << formatEstimateRow(row->rangeM, estimator.estimate(phiRad)) << '\n';
+        output << formatEstimateRow(row->rangeM, estimate(phiRad)) << '\n';
     }
 
     if (!haveHeader) {

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <functional>
 #include <iosfwd>
 #include <string>
 #include <string_view>
@@ -59,5 +60,8 @@ struct EstimateRunSummary {
 /// "line N: reason" on `diagnostics`. Blank lines are skipped.
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const BearingEstimator &estimator);
+/// The same with any estimator of per-antenna phases (a corrected one).
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const std::function<BearingEstimate(const std::array<double, kAntennaCount> &)> &estimate);
 
 } // namespace reloki

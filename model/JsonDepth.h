@@ -5,6 +5,8 @@
 // level, so a file of 500,000 '[' would overflow the stack later. Private
 // to model/ (nlohmann_json is not part of its interface).
 
+#include "Result.h"
+
 #include <nlohmann/json.hpp>
 
 #include <string>
@@ -31,6 +33,35 @@ inline nlohmann::json parseJsonBounded(std::string_view text)
                                          throw JsonTooDeep{};
                                      return true;
                                  });
+}
+
+/// The library's message without its "[json.exception.parse_error.101] " tag.
+inline std::string jsonLibraryMessage(const nlohmann::json::exception &error)
+{
+    std::string what = error.what();
+    if (const std::size_t end = what.find("] "); what.rfind("[json.exception", 0) == 0 && end != std::string::npos)
+        what = what.substr(end + 2);
+    return what;
+}
+
+/// parseJsonBounded with every failure as one sentence: truncated or
+/// malformed JSON (with its byte), nesting too deep for a `kindOfFile`
+/// ("config file"), a number beyond a double.
+inline Result<nlohmann::json> parseJsonDocument(std::string_view text, std::string_view kindOfFile)
+{
+    try {
+        return parseJsonBounded(text);
+    } catch (const nlohmann::json::parse_error &error) {
+        const std::string what = jsonLibraryMessage(error);
+        if (error.byte >= text.size())
+            return Error{"truncated JSON: the text ends at byte " + std::to_string(text.size()) + " (" + what + ")"};
+        return Error{"malformed JSON at byte " + std::to_string(error.byte) + ": " + what};
+    } catch (const JsonTooDeep &tooDeep) {
+        return Error{"malformed " + std::string(kindOfFile) + ": " + tooDeep.message()};
+    } catch (const nlohmann::json::exception &error) {
+        // Not a parse_error: a number beyond a double (1e400) is out_of_range.
+        return Error{"malformed JSON: " + jsonLibraryMessage(error)};
+    }
 }
 
 } // namespace reloki

@@ -1,0 +1,540 @@
+#include "CorrectionTable.h"
+
+#include "Angles.h"
+#include "ArrayFile.h"
+#include "Carrier.h"
+#include "Direction.h"
+#include "EstimateCsv.h"
+#include "JsonDepth.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <complex>
+
+namespace reloki {
+
+namespace {
+
+constexpr double kPositionToleranceM = 1e-4;
+constexpr std::string_view kFormatName = "reloki-correction-table";
+
+std::string describe(ArrayKind kind, int channel)
+{
+    return "the " + std::string(arrayKindName(kind)) + " array on channel " + std::to_string(channel);
+}
+
+std::optional<ArrayKind> arrayKindFromName(std::string_view name)
+{
+    for (const ArrayKind kind : {ArrayKind::Rta, ArrayKind::Orthogonal, ArrayKind::Custom}) {
+        if (arrayKindName(kind) == name)
+            return kind;
+    }
+    return std::nullopt;
+}
+
+bool stepDividesHalfTurn(double stepDeg)
+{
+    if (!std::isfinite(stepDeg) || stepDeg < 1.0 || stepDeg > 90.0)
+        return false;
+    const double parts = 180.0 / stepDeg;
+    return std::abs(parts - std::round(parts)) < 1e-9;
+}
+
+} // namespace
+
+CorrectionTarget CorrectionTarget::of(const ArrayGeometry &geometry)
+{
+    return {geometry.kind(), geometry.positions(), geometry.carrier().channel, geometry.carrier().frequencyHz};
+}
+
+std::optional<std::string> CorrectionTarget::mismatch(const ArrayGeometry &geometry) const
+{
+    bool same = geometry.kind() == kind && std::abs(geometry.carrier().frequencyHz - frequencyHz) < 1.0;
+    for (std::size_t n = 0; same && n < kAntennaCount; ++n)
+        same = (geometry.positions()[n] - positionsM[n]).norm() <= kPositionToleranceM;
+    if (same)
+        return std::nullopt;
+    std::string text = "the table was learned for " + describe(kind, channel) + ", the board has " +
+                       describe(geometry.kind(), geometry.carrier().channel);
+    if (geometry.kind() == kind && geometry.carrier().channel == channel)
+        text += " with other antenna positions";
+    return text;
+}
+
+Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, double stepDeg, int minReadings)
+{
+    if (!stepDividesHalfTurn(stepDeg))
+        return Error{"the grid step must divide 180 deg (1 to 90 deg), got " + formatNumber(stepDeg)};
+    if (minReadings < 1)
+        return Error{"the minimum of readings per cell must be at least 1, got " + std::to_string(minReadings)};
+    CorrectionTable table;
+    table.m_target = target;
+    table.m_stepDeg = stepDeg;
+    table.m_minReadings = minReadings;
+    table.m_rows = static_cast<int>(std::lround(180.0 / stepDeg)) + 1;
+    table.m_columns = static_cast<int>(std::lround(360.0 / stepDeg));
+    table.m_cells.assign(static_cast<std::size_t>(table.m_rows * table.m_columns), CorrectionCell{});
+    table.m_predicted.assign(table.m_cells.size(), {});
+    table.m_wavenumber = 2.0 * kPi * target.frequencyHz / Carrier::kSpeedOfLight;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        table.m_baselines[pair] = target.positionsM[kAntennaPairs[pair].n] - target.positionsM[kAntennaPairs[pair].o];
+    for (int row = 0; row < table.m_rows; ++row) {
+        for (int column = 0; column < table.m_columns; ++column)
+            table.setCell(row, column, CorrectionCell{});
+    }
+    return table;
+}
+
+Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry, std::span<const CalibrationReading> readings,
+                                               double stepDeg, int minReadings)
+{
+    Result<CorrectionTable> made = empty(CorrectionTarget::of(geometry), stepDeg, minReadings);
+    if (!made)
+        return made;
+    CorrectionTable &table = made.value();
+    const double k = geometry.carrier().wavenumber();
+    const ArrayGeometry::PairMatrix &baselines = geometry.baselines();
+    std::vector<std::array<std::complex<double>, kPairCount>> sums(table.m_cells.size());
+    std::vector<int> counts(table.m_cells.size(), 0);
+    for (const CalibrationReading &reading : readings) {
+        bool finite = reading.trueDirection.allFinite() && reading.trueDirection.norm() > 0.0;
+        for (const double phase : reading.phaseOfArrivalRad)
+            finite = finite && std::isfinite(phase);
+        if (!finite)
+            continue;
+        const Eigen::Vector3d u = reading.trueDirection.normalized();
+        const AzEl azEl = azElFromDirection(u);
+        const int row = std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / stepDeg)), 0,
+                                   table.m_rows - 1);
+        const int column = static_cast<int>(std::lround((radToDeg(azEl.azimuth) + 180.0) / stepDeg)) % table.m_columns;
+        const auto at = static_cast<std::size_t>(table.index(row, column));
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            const AntennaPair &ids = kAntennaPairs[pair];
+            const double raw = reading.phaseOfArrivalRad[ids.n] - reading.phaseOfArrivalRad[ids.o];
+            const double ideal = k * baselines.row(static_cast<Eigen::Index>(pair)).dot(u);
+            sums[at][pair] += std::polar(1.0, raw - ideal);
+        }
+        ++counts[at];
+    }
+    for (int row = 0; row < table.m_rows; ++row) {
+        for (int column = 0; column < (table.isPole(row) ? 1 : table.m_columns); ++column) {
+            const auto at = static_cast<std::size_t>(table.index(row, column));
+            CorrectionCell cell;
+            cell.readings = counts[at];
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                cell.errorRad[pair] = counts[at] > 0 ? wrapAngle(std::arg(sums[at][pair])) : 0.0;
+            table.setCell(row, column, cell);
+        }
+    }
+    return made;
+}
+
+double CorrectionTable::elevationDeg(int row) const { return -90.0 + row * m_stepDeg; }
+
+double CorrectionTable::azimuthDeg(int column) const { return -180.0 + column * m_stepDeg; }
+
+int CorrectionTable::index(int row, int column) const
+{
+    // A pole is one direction: every azimuth of its row is column 0.
+    return row * m_columns + (isPole(row) ? 0 : column);
+}
+
+const CorrectionCell &CorrectionTable::cell(int row, int column) const
+{
+    return m_cells[static_cast<std::size_t>(index(row, column))];
+}
+
+void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
+{
+    const auto at = static_cast<std::size_t>(index(row, column));
+    m_cells[at] = cell;
+    const Eigen::Vector3d u = nodeDirection(row, column);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        m_predicted[at][pair] = std::polar(1.0, m_wavenumber * m_baselines[pair].dot(u) + cell.errorRad[pair]);
+}
+
+Eigen::Vector3d CorrectionTable::nodeDirection(int row, int column) const
+{
+    return directionFromAzEl(degToRad(isPole(row) ? 0.0 : azimuthDeg(column)), degToRad(elevationDeg(row)));
+}
+
+std::array<double, kPairCount> CorrectionTable::rawDifferences(const std::array<double, kAntennaCount> &phases) const
+{
+    std::array<double, kPairCount> raw{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        raw[pair] = phases[kAntennaPairs[pair].n] - phases[kAntennaPairs[pair].o];
+    return raw;
+}
+
+double CorrectionTable::mismatch(const std::array<double, kAntennaCount> &phases, const Eigen::Vector3d &unit) const
+{
+    const std::array<double, kPairCount> raw = rawDifferences(phases);
+    const std::array<double, kPairCount> error = pairErrorAt(unit);
+    double sum = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        sum += 1.0 - std::cos(raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - error[pair]);
+    return sum;
+}
+
+std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases) const
+{
+    const std::array<double, kPairCount> raw = rawDifferences(phases);
+    std::array<std::complex<double>, kPairCount> measured{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        measured[pair] = std::polar(1.0, raw[pair]);
+    std::optional<Eigen::Vector3d> best;
+    double bestMatch = -1e300;
+    for (int row = 0; row < m_rows; ++row) {
+        for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column) {
+            const auto at = static_cast<std::size_t>(index(row, column));
+            if (m_cells[at].readings < m_minReadings)
+                continue;
+            // sum cos(measured - predicted): the larger, the closer.
+            double match = 0.0;
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                match += (measured[pair] * std::conj(m_predicted[at][pair])).real();
+            if (match > bestMatch) {
+                bestMatch = match;
+                best = nodeDirection(row, column);
+            }
+        }
+    }
+    return best;
+}
+
+long long CorrectionTable::readingCount() const
+{
+    long long total = 0;
+    for (int row = 0; row < m_rows; ++row) {
+        for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column)
+            total += cell(row, column).readings;
+    }
+    return total;
+}
+
+std::array<double, kPairCount> CorrectionTable::pairErrorAt(const Eigen::Vector3d &unit) const
+{
+    std::array<double, kPairCount> error{};
+    if (m_cells.empty() || !unit.allFinite() || !(unit.norm() > 0.0))
+        return error;
+    const AzEl azEl = azElFromDirection(unit.normalized());
+    const double rowPosition = std::clamp((radToDeg(azEl.elevation) + 90.0) / m_stepDeg, 0.0, m_rows - 1.0);
+    const int row0 = std::min(static_cast<int>(std::floor(rowPosition)), m_rows - 2);
+    const double rowFraction = rowPosition - row0;
+    const double columnPosition = (radToDeg(azEl.azimuth) + 180.0) / m_stepDeg;
+    const double columnFloor = std::floor(columnPosition);
+    const double columnFraction = columnPosition - columnFloor;
+    const int column0 = ((static_cast<int>(columnFloor) % m_columns) + m_columns) % m_columns;
+    const int column1 = (column0 + 1) % m_columns;
+
+    std::array<std::complex<double>, kPairCount> sum{};
+    double weights = 0.0;
+    auto add = [&](int row, int column, double weight) {
+        const CorrectionCell &node = cell(row, column);
+        if (weight <= 0.0 || node.readings < m_minReadings)
+            return;
+        weights += weight;
+        for (std::size_t pair = 0; pair < kPairCount; ++pair)
+            sum[pair] += std::polar(weight, node.errorRad[pair]);
+    };
+    add(row0, column0, (1.0 - rowFraction) * (1.0 - columnFraction));
+    add(row0, column1, (1.0 - rowFraction) * columnFraction);
+    add(row0 + 1, column0, rowFraction * (1.0 - columnFraction));
+    add(row0 + 1, column1, rowFraction * columnFraction);
+    if (!(weights > 0.0))
+        return error;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        error[pair] = std::abs(sum[pair]) > 0.0 ? std::arg(sum[pair]) : 0.0;
+    return error;
+}
+
+std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double, kPairCount> &pairRad)
+{
+    // A spanning tree first (antenna 1 as the reference: pairs (2,1),
+    // (1,3), (4,1)), so the wrapped residuals of the other pairs are small;
+    // then one least-squares step on all six. On the complete graph of four
+    // antennas the least-squares update with sum zero is D^T r / 4.
+    std::array<double, kAntennaCount> terms{0.0, pairRad[0], -pairRad[2], pairRad[3]};
+    std::array<double, kAntennaCount> update{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const AntennaPair &ids = kAntennaPairs[pair];
+        const double residual = wrapAngle(pairRad[pair] - (terms[ids.n] - terms[ids.o]));
+        update[ids.n] += residual / 4.0;
+        update[ids.o] -= residual / 4.0;
+    }
+    double mean = 0.0;
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        terms[n] += update[n];
+        mean += terms[n] / kAntennaCount;
+    }
+    for (double &term : terms)
+        term -= mean;
+    return terms;
+}
+
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseBearingEstimator &estimate,
+                                       const std::array<double, kPairCount> &estimatorBiasRad,
+                                       const std::array<double, kAntennaCount> &phases)
+{
+    const BearingEstimate uncorrected = estimate(phases);
+    if (uncorrected.status == BearingStatus::BadInput)
+        return uncorrected;
+    // Rounds of look-up and estimate from `start`; nullopt when the first
+    // corrected estimate has no bearing.
+    auto refine = [&](Eigen::Vector3d direction) -> std::optional<BearingEstimate> {
+        std::optional<BearingEstimate> last;
+        for (int round = 0; round < kCorrectionIterations; ++round) {
+            std::array<double, kPairCount> removed = table.pairErrorAt(direction);
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                removed[pair] = wrapAngle(removed[pair] + estimatorBiasRad[pair]);
+            const std::array<double, kAntennaCount> terms = antennaTermsFromPairs(removed);
+            std::array<double, kAntennaCount> corrected = phases;
+            for (std::size_t n = 0; n < kAntennaCount; ++n)
+                corrected[n] -= terms[n];
+            BearingEstimate next = estimate(corrected);
+            if (!next.hasBearing())
+                break;
+            direction = next.direction;
+            last = std::move(next);
+        }
+        return last;
+    };
+    std::optional<BearingEstimate> best;
+    double bestMismatch = 0.0;
+    auto consider = [&](const std::optional<Eigen::Vector3d> &start) {
+        if (!start)
+            return;
+        std::optional<BearingEstimate> result = refine(*start);
+        if (!result)
+            return;
+        const double mismatch = table.mismatch(phases, result->direction);
+        if (!best || mismatch < bestMismatch) {
+            best = std::move(result);
+            bestMismatch = mismatch;
+        }
+    };
+    consider(uncorrected.hasBearing() ? std::optional<Eigen::Vector3d>(uncorrected.direction) : std::nullopt);
+    consider(table.bestMatchingNode(phases));
+    return best ? *best : uncorrected;
+}
+
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const BearingEstimator &estimator,
+                                       const std::array<double, kAntennaCount> &phases)
+{
+    return estimateWithCorrection(
+        table, [&estimator](const std::array<double, kAntennaCount> &p) { return estimator.estimate(p); },
+        estimator.config().biasRad, phases);
+}
+
+std::string formatCorrectionJson(const CorrectionTable &table)
+{
+    const CorrectionTarget &target = table.target();
+    std::string out = "{\n";
+    out += "  \"format\": \"" + std::string(kFormatName) + "\",\n";
+    out += "  \"format_version\": " + std::to_string(kCorrectionFormatVersion) + ",\n";
+    out += "  \"array\": {\n    \"kind\": \"" + std::string(arrayKindName(target.kind)) + "\",\n    \"positions_m\": [";
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        const Eigen::Vector3d &p = target.positionsM[n];
+        out += std::string(n ? ", " : "") + "[" + formatNumber(p.x()) + ", " + formatNumber(p.y()) + ", " +
+               formatNumber(p.z()) + "]";
+    }
+    out += "]\n  },\n";
+    out += "  \"channel\": " + std::to_string(target.channel) + ",\n";
+    out += "  \"carrier_hz\": " + formatNumber(target.frequencyHz) + ",\n";
+    out += "  \"grid\": {\"step_deg\": " + formatNumber(table.stepDeg()) +
+           ", \"min_readings\": " + std::to_string(table.minReadings()) + "},\n";
+    out += "  \"pairs\": [";
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        out += std::string(pair ? ", " : "") + "\"" + pairLabel(pair) + "\"";
+    out += "],\n  \"cells\": [";
+    bool first = true;
+    for (int row = 0; row < table.rows(); ++row) {
+        for (int column = 0; column < (table.isPole(row) ? 1 : table.columns()); ++column) {
+            const CorrectionCell &cell = table.cell(row, column);
+            if (cell.readings == 0)
+                continue;
+            out += std::string(first ? "" : ",") + "\n    {\"el_deg\": " + formatNumber(table.elevationDeg(row)) +
+                   ", \"az_deg\": " + formatNumber(table.isPole(row) ? 0.0 : table.azimuthDeg(column)) +
+                   ", \"n\": " + std::to_string(cell.readings) + ", \"error_deg\": [";
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                // 1e-4 deg: far below any phase noise, and the file stays readable.
+                const double deg = std::round(radToDeg(cell.errorRad[pair]) * 1e4) / 1e4;
+                out += std::string(pair ? ", " : "") + formatNumber(deg);
+            }
+            out += "]}";
+            first = false;
+        }
+    }
+    out += "\n  ]\n}\n";
+    return out;
+}
+
+namespace {
+
+Result<double> numberAt(const nlohmann::json &object, const char *key, const std::string &where)
+{
+    const auto it = object.find(key);
+    if (it == object.end())
+        return Error{where + "missing \"" + key + "\""};
+    if (!it->is_number() || !std::isfinite(it->get<double>()))
+        return Error{where + "\"" + key + "\" must be a number, got " + it->dump()};
+    return it->get<double>();
+}
+
+Result<int> integerAt(const nlohmann::json &object, const char *key, const std::string &where, int lo, int hi)
+{
+    const auto it = object.find(key);
+    if (it == object.end())
+        return Error{where + "missing \"" + key + "\""};
+    const bool inRange = !it->is_number_integer() ? false
+                         : it->is_number_unsigned()
+                             ? it->get<std::uint64_t>() <= static_cast<std::uint64_t>(hi) &&
+                                   static_cast<std::int64_t>(it->get<std::uint64_t>()) >= lo
+                             : it->get<std::int64_t>() >= lo && it->get<std::int64_t>() <= hi;
+    if (!inRange)
+        return Error{where + "\"" + key + "\" must be an integer " + std::to_string(lo) + ".." + std::to_string(hi) +
+                     ", got " + it->dump()};
+    return static_cast<int>(it->get<std::int64_t>());
+}
+
+Result<CorrectionTarget> targetOf(const nlohmann::json &document)
+{
+    CorrectionTarget target;
+    const auto array = document.find("array");
+    if (array == document.end() || !array->is_object())
+        return Error{"missing the \"array\" object (its kind and positions_m)"};
+    const auto kind = array->find("kind");
+    if (kind == array->end() || !kind->is_string() || !arrayKindFromName(kind->get<std::string>()))
+        return Error{"array.kind must be \"rta\", \"orthogonal\" or \"custom\", got " +
+                     (kind == array->end() ? std::string("nothing") : kind->dump())};
+    target.kind = *arrayKindFromName(kind->get<std::string>());
+    const auto positions = array->find("positions_m");
+    if (positions == array->end() || !positions->is_array() || positions->size() != kAntennaCount)
+        return Error{"array.positions_m must hold four [x, y, z] positions in metres"};
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        const nlohmann::json &point = (*positions)[n];
+        if (!point.is_array() || point.size() != 3)
+            return Error{"array.positions_m[" + std::to_string(n) + "] must be [x, y, z]"};
+        for (std::size_t axis = 0; axis < 3; ++axis) {
+            if (!point[axis].is_number() || !std::isfinite(point[axis].get<double>()))
+                return Error{"array.positions_m[" + std::to_string(n) + "] holds a value that is not a number"};
+            target.positionsM[n](static_cast<Eigen::Index>(axis)) = point[axis].get<double>();
+        }
+    }
+    Result<int> channel = integerAt(document, "channel", "", 0, 255);
+    if (!channel)
+        return Error{channel.error()};
+    const std::optional<Carrier> carrier = Carrier::forChannel(*channel);
+    if (!carrier)
+        return Error{"\"channel\" must be 5 or 9, got " + std::to_string(*channel)};
+    target.channel = *channel;
+    target.frequencyHz = carrier->frequencyHz;
+    if (Result<double> hz = numberAt(document, "carrier_hz", ""); !hz)
+        return Error{hz.error()};
+    else if (std::abs(*hz - carrier->frequencyHz) >= 1.0)
+        return Error{"\"carrier_hz\" " + formatNumber(*hz) + " is not channel " + std::to_string(*channel) + "'s " +
+                     formatNumber(carrier->frequencyHz)};
+    return target;
+}
+
+} // namespace
+
+Result<CorrectionTable> parseCorrectionJson(std::string_view text)
+{
+    Result<nlohmann::json> parsed = parseJsonDocument(text, "correction table");
+    if (!parsed)
+        return Error{parsed.error()};
+    const nlohmann::json &document = *parsed;
+    if (!document.is_object())
+        return Error{"expected a JSON object (a correction table), got " + std::string(document.type_name())};
+    const auto format = document.find("format");
+    if (format == document.end() || *format != kFormatName)
+        return Error{"not a correction table: \"format\" must be \"" + std::string(kFormatName) + "\", got " +
+                     (format == document.end() ? std::string("nothing") : format->dump())};
+    Result<int> version = integerAt(document, "format_version", "", 0, 1'000'000);
+    if (!version)
+        return Error{version.error()};
+    if (*version != kCorrectionFormatVersion)
+        return Error{"the table has format version " + std::to_string(*version) + "; this station reads version " +
+                     std::to_string(kCorrectionFormatVersion)};
+    Result<CorrectionTarget> target = targetOf(document);
+    if (!target)
+        return Error{target.error()};
+    const auto grid = document.find("grid");
+    if (grid == document.end() || !grid->is_object())
+        return Error{"missing the \"grid\" object (step_deg, min_readings)"};
+    Result<double> step = numberAt(*grid, "step_deg", "grid: ");
+    if (!step)
+        return Error{step.error()};
+    Result<int> minReadings = integerAt(*grid, "min_readings", "grid: ", 1, 1'000'000'000);
+    if (!minReadings)
+        return Error{minReadings.error()};
+    Result<CorrectionTable> made = CorrectionTable::empty(*target, *step, *minReadings);
+    if (!made)
+        return Error{"grid: " + made.error()};
+    CorrectionTable &table = made.value();
+
+    const auto cells = document.find("cells");
+    if (cells == document.end() || !cells->is_array())
+        return Error{"missing the \"cells\" list"};
+    std::vector<bool> seen(static_cast<std::size_t>(table.rows() * table.columns()), false);
+    for (std::size_t i = 0; i < cells->size(); ++i) {
+        const nlohmann::json &entry = (*cells)[i];
+        const std::string where = "cells[" + std::to_string(i) + "]: ";
+        if (!entry.is_object())
+            return Error{where + "must be an object with el_deg, az_deg, n and error_deg"};
+        Result<double> el = numberAt(entry, "el_deg", where);
+        Result<double> az = numberAt(entry, "az_deg", where);
+        if (!el || !az)
+            return Error{!el ? el.error() : az.error()};
+        const double rowPosition = (*el + 90.0) / table.stepDeg();
+        const double columnPosition = (*az + 180.0) / table.stepDeg();
+        if (std::abs(rowPosition - std::round(rowPosition)) > 1e-6 || rowPosition < -1e-6 ||
+            rowPosition > table.rows() - 1 + 1e-6 || std::abs(columnPosition - std::round(columnPosition)) > 1e-6 ||
+            columnPosition < -1e-6 || columnPosition > table.columns() + 1e-6)
+            return Error{where + "(el " + formatNumber(*el) + ", az " + formatNumber(*az) +
+                         ") deg is not a node of the " + formatNumber(table.stepDeg()) + " deg grid"};
+        const int row = static_cast<int>(std::lround(rowPosition));
+        const int column = static_cast<int>(std::lround(columnPosition)) % table.columns();
+        const auto node = static_cast<std::size_t>(row * table.columns() + (table.isPole(row) ? 0 : column));
+        if (seen[node])
+            return Error{where + "(el " + formatNumber(*el) + ", az " + formatNumber(*az) + ") deg appears twice"};
+        seen[node] = true;
+        Result<int> n = integerAt(entry, "n", where, 0, 1'000'000'000);
+        if (!n)
+            return Error{n.error()};
+        const auto errors = entry.find("error_deg");
+        if (errors == entry.end() || !errors->is_array() || errors->size() != kPairCount)
+            return Error{where + "\"error_deg\" must hold six numbers, one per pair"};
+        CorrectionCell cell;
+        cell.readings = *n;
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            const nlohmann::json &value = (*errors)[pair];
+            if (!value.is_number() || !std::isfinite(value.get<double>()) || std::abs(value.get<double>()) > 180.0)
+                return Error{where + "error_deg[" + std::to_string(pair) + "] (pair " + pairLabel(pair) +
+                             ") must be a number within -180..180, got " + value.dump()};
+            cell.errorRad[pair] = degToRad(value.get<double>());
+        }
+        table.setCell(row, column, cell);
+    }
+    return made;
+}
+
+Result<CorrectionTable> loadCorrectionFile(const std::string &path)
+{
+    Result<std::string> text = readTextFile(path);
+    if (!text)
+        return Error{text.error()};
+    Result<CorrectionTable> table = parseCorrectionJson(*text);
+    if (!table)
+        return Error{path + ": " + table.error()};
+    return table;
+}
+
+std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path)
+{
+    return writeTextFileReplacing(path, formatCorrectionJson(table));
+}
+
+} // namespace reloki

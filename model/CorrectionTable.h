@@ -1,0 +1,172 @@
+#pragma once
+
+// The direction-dependent correction (docs/correction.md): a per-pair
+// phase-error table over the sphere, learned from readings with known
+// truth, kept in a file, and applied around any estimator that takes
+// per-antenna phases.
+
+#include "AntennaPairs.h"
+#include "ArrayGeometry.h"
+#include "BearingEstimator.h"
+#include "BiasCalibration.h"
+#include "Result.h"
+
+#include <Eigen/Core>
+
+#include <array>
+#include <complex>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace reloki {
+
+/// What a table was learned for: the array (kind and positions) and the
+/// carrier. A table corrects only the array and channel it was learned on.
+struct CorrectionTarget {
+    ArrayKind kind = ArrayKind::Rta;
+    ArrayGeometry::Positions positionsM{};
+    int channel = 5;
+    double frequencyHz = 6489.6e6;
+
+    static CorrectionTarget of(const ArrayGeometry &geometry);
+    /// Nullopt when `geometry` is this array on this carrier (positions
+    /// within 0.1 mm), else a sentence naming both.
+    std::optional<std::string> mismatch(const ArrayGeometry &geometry) const;
+};
+
+/// Per pair, the circular mean over a cell's readings of the error of the
+/// raw phase difference, wrap(Phi_n - Phi_o) - k b_no . u_true (radians,
+/// pair order), and how many readings it has.
+struct CorrectionCell {
+    std::array<double, kPairCount> errorRad{};
+    int readings = 0;
+};
+
+/// The table: an azimuth/elevation grid of `stepDeg` (it divides 180):
+/// rows at elevation -90, -90 + step, ..., +90, columns at azimuth -180,
+/// -180 + step, ..., 180 - step (azimuth +180 is column -180). Each pole
+/// is one cell, whatever the azimuth. The errors hold the board's whole
+/// per-pair error, its fixed offsets (what the bias calibration finds)
+/// included, so the table does not depend on the biases in force.
+class CorrectionTable {
+public:
+    static constexpr double kDefaultStepDeg = 15.0;
+    /// A cell with fewer readings is not used (its neighbours are).
+    static constexpr int kDefaultMinReadings = 5;
+
+    /// An empty table (no cell used: the correction is zero everywhere).
+    static Result<CorrectionTable> empty(const CorrectionTarget &target, double stepDeg = kDefaultStepDeg,
+                                         int minReadings = kDefaultMinReadings);
+    /// Learns from readings with known directions (ranges pooled: the
+    /// distortion is a function of the direction). Each reading goes to the
+    /// grid node nearest its true direction. Readings with a phase that is
+    /// not finite are skipped. Errors: a step that does not divide 180,
+    /// a minimum below 1.
+    static Result<CorrectionTable> learn(const ArrayGeometry &geometry, std::span<const CalibrationReading> readings,
+                                         double stepDeg = kDefaultStepDeg, int minReadings = kDefaultMinReadings);
+
+    const CorrectionTarget &target() const { return m_target; }
+    double stepDeg() const { return m_stepDeg; }
+    int minReadings() const { return m_minReadings; }
+    int rows() const { return m_rows; }       ///< elevation rows, poles included
+    int columns() const { return m_columns; } ///< azimuth columns
+    /// The node's elevation and azimuth in degrees (poles: azimuth 0).
+    double elevationDeg(int row) const;
+    double azimuthDeg(int column) const;
+    bool isPole(int row) const { return row == 0 || row == m_rows - 1; }
+    /// The cell at a node (at a pole every column is the same cell).
+    const CorrectionCell &cell(int row, int column) const;
+    void setCell(int row, int column, const CorrectionCell &cell);
+    /// Readings in all cells.
+    long long readingCount() const;
+
+    /// The per-pair error at a direction: bilinear on the grid between the
+    /// four surrounding nodes, as unit phasors (so it wraps), azimuth wrapping
+    /// across +-180, the poles one node each. Nodes with fewer than
+    /// minReadings readings drop out and the others are reweighted; with
+    /// none of the four, zero.
+    std::array<double, kPairCount> pairErrorAt(const Eigen::Vector3d &unit) const;
+
+    /// How far measured phases are from what the table predicts for a
+    /// source in direction `unit`: sum over the pairs of
+    /// 1 - cos(wrap(Phi_n - Phi_o) - k b_no . u - error_no(u)); 0 is a
+    /// perfect match, 12 the worst.
+    double mismatch(const std::array<double, kAntennaCount> &phaseOfArrivalRad, const Eigen::Vector3d &unit) const;
+    /// The direction of the used node whose prediction matches the
+    /// measured phases best (nullopt for a table without a used node): a
+    /// start that does not depend on the uncorrected estimate, which a
+    /// strong distortion can put far from the truth.
+    std::optional<Eigen::Vector3d> bestMatchingNode(const std::array<double, kAntennaCount> &phaseOfArrivalRad) const;
+
+private:
+    CorrectionTable() = default;
+    int index(int row, int column) const;
+    Eigen::Vector3d nodeDirection(int row, int column) const;
+    std::array<double, kPairCount> rawDifferences(const std::array<double, kAntennaCount> &phases) const;
+
+    CorrectionTarget m_target;
+    double m_stepDeg = kDefaultStepDeg;
+    int m_minReadings = kDefaultMinReadings;
+    int m_rows = 0;
+    int m_columns = 0;
+    std::vector<CorrectionCell> m_cells; ///< row-major; a pole's cell is its column 0
+    /// k b_no . u + error_no at each node, as unit phasors (what a reading
+    /// there is expected to measure).
+    std::vector<std::array<std::complex<double>, kPairCount>> m_predicted;
+    double m_wavenumber = 0.0;
+    std::array<Eigen::Vector3d, kPairCount> m_baselines{};
+};
+
+/// Per-antenna phase terms d_n (sum zero) whose differences d_n - d_o come
+/// closest to the given per-pair phases in the wrapped least-squares sense
+/// (exact when the pair phases are differences of antenna phases, as the
+/// errors of four measured phases are).
+std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double, kPairCount> &pairRad);
+
+/// Any bearing estimator that works on per-antenna phases (the exact and
+/// paper methods, and later ones).
+using PhaseBearingEstimator = std::function<BearingEstimate(const std::array<double, kAntennaCount> &)>;
+
+/// Look up the correction at a direction, estimate from the corrected
+/// phases, look up again at the new estimate: this many rounds from each
+/// start. The table is smooth on the scale of its cells, so two rounds
+/// settle it within a fraction of a degree where it is gentle; a fixed
+/// count keeps the cost bounded (docs/correction.md).
+inline constexpr int kCorrectionIterations = 3;
+
+/// The corrected estimate of `phases`. Two starts: the uncorrected
+/// estimate, and the table's node that best matches the phases
+/// (bestMatchingNode: where a strong distortion turned the apparent
+/// direction far from the truth, the uncorrected estimate looks up the
+/// wrong cell). From each, kCorrectionIterations rounds; the result whose
+/// direction the table matches best (mismatch) wins. `estimatorBiasRad` is
+/// the per-pair bias the estimator adds itself (zeros for one that adds
+/// none): the table holds the error of the raw difference, so that bias is
+/// taken back out with it. The correction goes in as per-antenna terms
+/// (antennaTermsFromPairs), so the estimator is called as it is. With no
+/// corrected bearing from either start, the uncorrected estimate.
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseBearingEstimator &estimate,
+                                       const std::array<double, kPairCount> &estimatorBiasRad,
+                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad);
+/// The same around a BearingEstimator (its own biases).
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const BearingEstimator &estimator,
+                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad);
+
+/// The file (docs/file-formats.md, "Correction table"): JSON, format
+/// version kCorrectionFormatVersion.
+inline constexpr int kCorrectionFormatVersion = 1;
+std::string formatCorrectionJson(const CorrectionTable &table);
+/// Parses and checks a table's text; the error names what is wrong (the
+/// key, the cell, the value), or the position of malformed JSON.
+Result<CorrectionTable> parseCorrectionJson(std::string_view text);
+/// Reads (size-bounded) and parses; errors name the path.
+Result<CorrectionTable> loadCorrectionFile(const std::string &path);
+/// Writes through a temporary file renamed into place; nullopt on success.
+std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path);
+
+} // namespace reloki

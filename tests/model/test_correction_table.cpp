@@ -1,0 +1,325 @@
+#include "Angles.h"
+#include "ArrayGeometry.h"
+#include "BearingEstimator.h"
+#include "Carrier.h"
+#include "CorrectionTable.h"
+#include "Direction.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+using namespace reloki;
+
+namespace {
+
+ArrayGeometry rta(int channel = 5) { return *ArrayGeometry::rta(*Carrier::forChannel(channel)); }
+
+// A smooth per-antenna distortion of the kind a board's own structure
+// makes: a few tenths of a radian, varying slowly with the direction.
+std::array<double, kAntennaCount> distortion(const Eigen::Vector3d &u)
+{
+    return {0.5 * u.x() + 0.2 * u.z(), -0.4 * u.y() + 0.3 * u.x() * u.y(), 0.35 * u.z() - 0.25 * u.x(),
+            0.45 * (u.x() * u.x() - u.y() * u.y()) + 0.1};
+}
+
+std::array<double, kAntennaCount> measuredPhases(const ArrayGeometry &geometry, const Eigen::Vector3d &u,
+                                                 std::mt19937 &rng, double noiseRad)
+{
+    std::normal_distribution<double> noise(0.0, noiseRad);
+    std::uniform_real_distribution<double> common(-kPi, kPi);
+    const double theta = common(rng);
+    const std::array<double, kAntennaCount> d = distortion(u);
+    std::array<double, kAntennaCount> phases{};
+    for (std::size_t n = 0; n < kAntennaCount; ++n)
+        phases[n] = wrapAngle(geometry.carrier().wavenumber() * geometry.positions()[n].dot(u) + d[n] + theta +
+                              noise(rng));
+    return phases;
+}
+
+// Readings at every node of a 15 deg grid, `perNode` each.
+std::vector<CalibrationReading> gridReadings(const ArrayGeometry &geometry, int perNode, std::mt19937 &rng,
+                                             double noiseRad)
+{
+    std::vector<CalibrationReading> readings;
+    for (int el = -90; el <= 90; el += 15) {
+        for (int az = -180; az <= 180; az += 15) {
+            const Eigen::Vector3d u = directionFromAzEl(degToRad(az), degToRad(el));
+            for (int i = 0; i < perNode; ++i)
+                readings.push_back({measuredPhases(geometry, u, rng, noiseRad), u});
+        }
+    }
+    return readings;
+}
+
+CorrectionTable tableWith(const std::vector<std::tuple<int, int, double>> &cells, int readings = 10)
+{
+    CorrectionTable table = *CorrectionTable::empty(CorrectionTarget::of(rta()));
+    for (const auto &[row, column, errorDeg] : cells) {
+        CorrectionCell cell;
+        cell.readings = readings;
+        cell.errorRad.fill(degToRad(errorDeg));
+        table.setCell(row, column, cell);
+    }
+    return table;
+}
+
+double errorDegAt(const CorrectionTable &table, double azDeg, double elDeg)
+{
+    return radToDeg(table.pairErrorAt(directionFromAzEl(degToRad(azDeg), degToRad(elDeg)))[0]);
+}
+
+} // namespace
+
+TEST(CorrectionTable, LearnsASmoothDistortionAndRemovesMostOfTheBearingError)
+{
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(7);
+    const std::vector<CalibrationReading> learning = gridReadings(geometry, 20, rng, 0.05);
+    const Result<CorrectionTable> table = CorrectionTable::learn(geometry, learning);
+    ASSERT_TRUE(table) << table.error();
+    EXPECT_EQ(table->readingCount(), static_cast<long long>(learning.size()));
+
+    const BearingEstimator estimator(geometry, EstimatorConfig{});
+    std::uniform_real_distribution<double> az(-kPi, kPi);
+    std::uniform_real_distribution<double> z(std::sin(degToRad(-60.0)), std::sin(degToRad(60.0)));
+    double uncorrected = 0.0;
+    double corrected = 0.0;
+    int count = 0;
+    for (int i = 0; i < 2000; ++i) {
+        // Off the grid's nodes, with fresh noise: what a table must do.
+        const Eigen::Vector3d u = directionFromAzEl(az(rng), std::asin(z(rng)));
+        const std::array<double, kAntennaCount> phases = measuredPhases(geometry, u, rng, 0.05);
+        const BearingEstimate before = estimator.estimate(phases);
+        const BearingEstimate after = estimateWithCorrection(*table, estimator, phases);
+        // Near the threshold a distorted difference can mask rows; those
+        // directions say nothing about the correction.
+        if (!before.hasBearing() || !after.hasBearing())
+            continue;
+        uncorrected += radToDeg(greatCircleAngle(before.direction, u));
+        corrected += radToDeg(greatCircleAngle(after.direction, u));
+        ++count;
+    }
+    EXPECT_GT(count, 1800);
+    uncorrected /= count;
+    corrected /= count;
+    EXPECT_GT(uncorrected, 5.0) << "the distortion must matter for the test to mean anything";
+    EXPECT_LT(corrected, 0.3 * uncorrected) << "uncorrected " << uncorrected << " deg, corrected " << corrected;
+}
+
+TEST(CorrectionTable, LearnedErrorsMatchTheInjectedPairErrors)
+{
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(3);
+    const Result<CorrectionTable> table = CorrectionTable::learn(geometry, gridReadings(geometry, 1, rng, 0.0), 15.0, 1);
+    ASSERT_TRUE(table) << table.error();
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(30.0), degToRad(-15.0));
+    const std::array<double, kAntennaCount> d = distortion(u);
+    const std::array<double, kPairCount> learned = table->pairErrorAt(u);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        EXPECT_NEAR(learned[pair], wrapAngle(d[kAntennaPairs[pair].n] - d[kAntennaPairs[pair].o]), 1e-9)
+            << pairLabel(pair);
+}
+
+TEST(CorrectionTable, InterpolatesAcrossPlusMinus180Azimuth)
+{
+    // Columns: az -180 is 0, az 165 is 23. Row 6 is the horizon.
+    const CorrectionTable table = tableWith({{6, 23, 10.0}, {6, 0, 20.0}, {7, 23, 10.0}, {7, 0, 20.0}});
+    EXPECT_NEAR(errorDegAt(table, 172.5, 0.0), 15.0, 0.1);
+    EXPECT_NEAR(errorDegAt(table, 180.0, 0.0), 20.0, 1e-9);
+    EXPECT_NEAR(errorDegAt(table, -180.0, 0.0), 20.0, 1e-9);
+    EXPECT_NEAR(errorDegAt(table, 179.999, 0.0), errorDegAt(table, -179.999, 0.0), 0.01);
+}
+
+TEST(CorrectionTable, InterpolatesWrappedErrorsTheShortWayRound)
+{
+    const CorrectionTable table = tableWith({{6, 12, 179.0}, {6, 13, -179.0}});
+    EXPECT_NEAR(std::abs(errorDegAt(table, 7.5, 0.0)), 180.0, 0.01);
+}
+
+TEST(CorrectionTable, ThePoleIsOneCellWhateverTheAzimuth)
+{
+    // The top row (12) is the north pole; row 11 is elevation 75.
+    CorrectionTable table = tableWith({{12, 0, 30.0}});
+    EXPECT_NEAR(errorDegAt(table, 0.0, 90.0), 30.0, 1e-9);
+    EXPECT_NEAR(errorDegAt(table, 123.0, 90.0), 30.0, 1e-9);
+    EXPECT_EQ(table.cell(12, 17).readings, 10);
+    for (int column = 0; column < table.columns(); ++column) {
+        CorrectionCell cell;
+        cell.readings = 10;
+        cell.errorRad.fill(degToRad(10.0 + column));
+        table.setCell(11, column, cell);
+    }
+    // Near the pole every azimuth tends to the pole's value.
+    for (const double az : {-170.0, -60.0, 0.0, 45.0, 130.0})
+        EXPECT_NEAR(errorDegAt(table, az, 89.99), 30.0, 0.1) << az;
+    EXPECT_NEAR(errorDegAt(table, 0.0, 82.5), (30.0 + 22.0) / 2.0, 0.1);
+}
+
+TEST(CorrectionTable, CellsWithTooFewReadingsFallBackToNeighboursThenZero)
+{
+    CorrectionTable table = tableWith({{6, 12, 10.0}});
+    CorrectionCell sparse;
+    sparse.readings = CorrectionTable::kDefaultMinReadings - 1;
+    sparse.errorRad.fill(degToRad(-50.0));
+    table.setCell(6, 13, sparse);
+    EXPECT_NEAR(errorDegAt(table, 7.5, 0.0), 10.0, 1e-9) << "the sparse cell is left out";
+    EXPECT_NEAR(errorDegAt(table, 15.0, 0.0), 0.0, 1e-9) << "no used cell around: zero";
+    EXPECT_NEAR(errorDegAt(table, 100.0, 40.0), 0.0, 1e-9);
+}
+
+TEST(CorrectionTable, AntennaTermsReproduceConsistentPairPhasesEvenWhenTheyWrap)
+{
+    const std::array<double, kAntennaCount> antennas{2.9, -3.0, 1.5, -0.4};
+    std::array<double, kPairCount> pairs{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        pairs[pair] = wrapAngle(antennas[kAntennaPairs[pair].n] - antennas[kAntennaPairs[pair].o]);
+    const std::array<double, kAntennaCount> terms = antennaTermsFromPairs(pairs);
+    double sum = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        EXPECT_NEAR(wrapAngle(terms[kAntennaPairs[pair].n] - terms[kAntennaPairs[pair].o] - pairs[pair]), 0.0, 1e-12);
+    for (const double t : terms)
+        sum += t;
+    EXPECT_NEAR(sum, 0.0, 1e-12);
+}
+
+TEST(CorrectionTable, TheCorrectionDoesNotDependOnTheEstimatorsBiases)
+{
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(11);
+    const CorrectionTable table = *CorrectionTable::learn(geometry, gridReadings(geometry, 5, rng, 0.02));
+    EstimatorConfig biased;
+    // Consistent biases (differences of antenna offsets), as a calibration finds them.
+    const std::array<double, kAntennaCount> offsets{0.3, -0.2, 0.1, 0.25};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        biased.biasRad[pair] = offsets[kAntennaPairs[pair].n] - offsets[kAntennaPairs[pair].o];
+    const BearingEstimator plain(geometry, EstimatorConfig{});
+    const BearingEstimator withBias(geometry, biased);
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(40.0), degToRad(20.0));
+    const std::array<double, kAntennaCount> phases = measuredPhases(geometry, u, rng, 0.0);
+    const BearingEstimate a = estimateWithCorrection(table, plain, phases);
+    const BearingEstimate b = estimateWithCorrection(table, withBias, phases);
+    ASSERT_TRUE(a.hasBearing() && b.hasBearing());
+    EXPECT_LT(radToDeg(greatCircleAngle(a.direction, b.direction)), 0.5);
+    EXPECT_LT(radToDeg(greatCircleAngle(a.direction, u)), 1.0);
+}
+
+TEST(CorrectionTable, AnEmptyTableChangesNothingAndNoBearingStaysNoBearing)
+{
+    const ArrayGeometry geometry = rta();
+    const CorrectionTable table = *CorrectionTable::empty(CorrectionTarget::of(geometry));
+    const BearingEstimator estimator(geometry, EstimatorConfig{});
+    const std::array<double, kAntennaCount> phases{0.1, 0.7, -0.4, 1.2};
+    const BearingEstimate plain = estimator.estimate(phases);
+    const BearingEstimate corrected = estimateWithCorrection(table, estimator, phases);
+    ASSERT_TRUE(plain.hasBearing());
+    EXPECT_LT(greatCircleAngle(plain.direction, corrected.direction), 1e-12);
+    const std::array<double, kAntennaCount> bad{NAN, 0.0, 0.0, 0.0};
+    EXPECT_EQ(estimateWithCorrection(table, estimator, bad).status, BearingStatus::BadInput);
+}
+
+TEST(CorrectionTable, WrapsAnyPhaseEstimator)
+{
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(5);
+    const CorrectionTable table = *CorrectionTable::learn(geometry, gridReadings(geometry, 3, rng, 0.0));
+    const BearingEstimator paper(geometry, EstimatorConfig{IncidenceModel::Paper, kDefaultThresholdRad, {}});
+    int calls = 0;
+    const PhaseBearingEstimator counted = [&](const std::array<double, kAntennaCount> &p) {
+        ++calls;
+        return paper.estimate(p);
+    };
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(-100.0), degToRad(10.0));
+    const BearingEstimate result = estimateWithCorrection(table, counted, {}, measuredPhases(geometry, u, rng, 0.0));
+    EXPECT_TRUE(result.hasBearing());
+    // The uncorrected estimate, then the rounds from each of the two starts.
+    EXPECT_EQ(calls, 1 + 2 * kCorrectionIterations);
+}
+
+TEST(CorrectionTableFile, RoundTripsThroughItsText)
+{
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(9);
+    const CorrectionTable table = *CorrectionTable::learn(geometry, gridReadings(geometry, 2, rng, 0.1), 15.0, 2);
+    const std::string text = formatCorrectionJson(table);
+    const Result<CorrectionTable> back = parseCorrectionJson(text);
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->stepDeg(), 15.0);
+    EXPECT_EQ(back->minReadings(), 2);
+    EXPECT_FALSE(back->target().mismatch(geometry));
+    EXPECT_EQ(back->readingCount(), table.readingCount());
+    for (int row = 0; row < table.rows(); ++row) {
+        for (int column = 0; column < table.columns(); ++column) {
+            EXPECT_EQ(back->cell(row, column).readings, table.cell(row, column).readings);
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                EXPECT_NEAR(wrapAngle(back->cell(row, column).errorRad[pair] - table.cell(row, column).errorRad[pair]),
+                            0.0, degToRad(1e-4));
+        }
+    }
+    EXPECT_EQ(formatCorrectionJson(*back), text) << "a saved table reads back to the same text";
+}
+
+TEST(CorrectionTableFile, RefusesATableForAnotherArrayOrChannel)
+{
+    const CorrectionTarget target = CorrectionTarget::of(rta());
+    EXPECT_FALSE(target.mismatch(rta()));
+    const std::optional<std::string> orthogonal = target.mismatch(*ArrayGeometry::orthogonal(*Carrier::forChannel(5)));
+    ASSERT_TRUE(orthogonal);
+    EXPECT_NE(orthogonal->find("learned for the rta array on channel 5"), std::string::npos) << *orthogonal;
+    EXPECT_NE(orthogonal->find("orthogonal array on channel 5"), std::string::npos) << *orthogonal;
+    const std::optional<std::string> channel9 = target.mismatch(rta(9));
+    ASSERT_TRUE(channel9);
+    EXPECT_NE(channel9->find("channel 9"), std::string::npos) << *channel9;
+}
+
+TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
+{
+    const std::string good = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
+    auto replaced = [&](const std::string &from, const std::string &to) {
+        std::string text = good;
+        const std::size_t at = text.find(from);
+        EXPECT_NE(at, std::string::npos) << from;
+        return text.replace(at, from.size(), to);
+    };
+    struct Case {
+        std::string text;
+        std::string expected;
+    };
+    const std::vector<Case> cases{
+        {"", "truncated JSON"},
+        {good.substr(0, good.size() / 2), "truncated JSON"},
+        {"[1, 2]", "expected a JSON object"},
+        {std::string(200, '[') + std::string(200, ']'), "nested deeper"},
+        {"{\"schema_version\": 1}", "not a correction table"},
+        {replaced("\"format_version\": 1", "\"format_version\": 2"), "format version 2"},
+        {replaced("\"kind\": \"rta\"", "\"kind\": \"star\""), "array.kind"},
+        {replaced("\"channel\": 5", "\"channel\": 7"), "\"channel\" must be 5 or 9"},
+        {replaced("\"step_deg\": 15", "\"step_deg\": 14"), "divide 180"},
+        {replaced("\"el_deg\": 0, \"az_deg\": 0", "\"el_deg\": 7, \"az_deg\": 0"), "not a node"},
+        {replaced("\"n\": 10", "\"n\": -1"), "\"n\" must be an integer"},
+        {replaced("\"n\": 10", "\"n\": \"ten\""), "\"n\" must be an integer"},
+        {replaced("[10, 10, 10, 10, 10, 10]", "[10, 10, 10, 10, 10]"), "six numbers"},
+        {replaced("[10, 10, 10, 10, 10, 10]", "[10, 10, 400, 10, 10, 10]"), "pair (1,3)"},
+        {replaced("\"min_readings\": 5", "\"min_readings\": 0"), "min_readings"},
+    };
+    for (const Case &c : cases) {
+        const Result<CorrectionTable> table = parseCorrectionJson(c.text);
+        ASSERT_FALSE(table) << c.text;
+        EXPECT_NE(table.error().find(c.expected), std::string::npos) << table.error();
+    }
+}
+
+TEST(CorrectionTableFile, SavesAndLoadsAFileAndNamesAMissingOne)
+{
+    const std::string path = ::testing::TempDir() + "correction-table-test.json";
+    const CorrectionTable table = tableWith({{3, 4, -20.0}});
+    ASSERT_FALSE(saveCorrectionFile(table, path));
+    const Result<CorrectionTable> loaded = loadCorrectionFile(path);
+    ASSERT_TRUE(loaded) << loaded.error();
+    EXPECT_EQ(loaded->cell(3, 4).readings, 10);
+    const Result<CorrectionTable> missing = loadCorrectionFile(path + ".nowhere");
+    ASSERT_FALSE(missing);
+    EXPECT_NE(missing.error().find("nowhere"), std::string::npos);
+}
