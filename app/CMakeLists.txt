@@ -7,6 +7,7 @@ add_executable(reloki
   CalibrateCommand.h CalibrateCommand.cpp
   CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
+  CorrectionCommand.h CorrectionCommand.cpp
   CovmapCommand.h CovmapCommand.cpp
   EstimateCommand.h EstimateCommand.cpp
   ExportCommand.h ExportCommand.cpp

@@ -68,9 +68,24 @@ QString commandHelp(const QCommandLineParser &parser, const QString &command)
     return end < 0 ? usage : usage + text.mid(end);
 }
 
-Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method)
+Result<std::shared_ptr<const reloki::CorrectionTable>> loadCorrectionOption(const QString &path)
+{
+    Result<CorrectionTable> table = loadCorrectionFile(path.toStdString());
+    if (!table)
+        return Error{"--correction: " + table.error()};
+    return std::make_shared<const CorrectionTable>(std::move(table).value());
+}
+
+Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method,
+                                                    const QString &correctionPath)
 {
     ReestimationOverrides overrides;
+    if (!correctionPath.isEmpty()) {
+        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(correctionPath);
+        if (!table)
+            return Error{table.error()};
+        overrides.correction = std::move(table).value();
+    }
     if (!configPath.isEmpty()) {
         Result<ConfigFile> config = loadConfigFile(configPath.toStdString());
         if (!config)

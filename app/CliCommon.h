@@ -1,5 +1,6 @@
 #pragma once
 
+#include "CorrectionTable.h"
 #include "EstimationSettings.h"
 #include "Result.h"
 
@@ -8,6 +9,7 @@
 #include <QStringList>
 
 #include <atomic>
+#include <memory>
 #include <optional>
 
 namespace reloki::cli {
@@ -40,12 +42,19 @@ QString commandHelp(const QCommandLineParser &parser, const QString &command);
 
 /// What a re-estimation of a recording puts over the recorded boards' own
 /// parameters: a board config file's (`--config FILE.json`), then an
-/// incidence model (`--method exact|paper`). Both are optional (empty
-/// strings: not given); the error names the option and the problem.
+/// incidence model (`--method exact|paper`), and a direction-dependent
+/// correction (`--correction TABLE.json`) around the estimates. All are
+/// optional (empty strings: not given); the error names the option and
+/// the problem.
 struct ReestimationOverrides {
     reloki::ParameterValues values;
+    std::shared_ptr<const reloki::CorrectionTable> correction; ///< nullptr: none
     QStringList warnings; ///< the config file's load warnings
 };
-Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method);
+Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method,
+                                                    const QString &correctionPath = QString());
+
+/// The table of `--correction TABLE.json`; the error starts "--correction: ".
+Result<std::shared_ptr<const reloki::CorrectionTable>> loadCorrectionOption(const QString &path);
 
 } // namespace reloki::cli

@@ -53,9 +53,10 @@ struct MapOptions {
 };
 
 // The map of one recording, or the exit code once the problem is reported.
-std::variant<CovarianceMap, int> mapOf(SessionReader &reader, SweepEstimateSource source, const QString &command)
+std::variant<CovarianceMap, int> mapOf(SessionReader &reader, SweepEstimateSource source, const QString &command,
+                                       const std::shared_ptr<const CorrectionTable> &correction = nullptr)
 {
-    Result<CovarianceMap> map = readCovarianceMap(reader, source);
+    Result<CovarianceMap> map = readCovarianceMap(reader, source, correction);
     if (!map) {
         printError(command, QString::fromStdString(map.error()));
         return ExitDataError;
@@ -93,16 +94,37 @@ int runCovmapCommand(const QStringList &arguments)
     parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("A session recording of a sweep."));
     const MapOptions options;
     options.addTo(parser);
+    const QCommandLineOption correctionOption(
+        QStringLiteral("correction"),
+        QStringLiteral("Correct the station's estimates with this direction-dependent correction table "
+                       "(reloki correction learn; exact or paper only)."),
+        QStringLiteral("TABLE.json"));
+    parser.addOption(correctionOption);
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCovmap))
         return *code;
     SweepEstimateSource source = SweepEstimateSource::Exact;
     QString csvPath;
     if (const std::optional<int> code = options.read(parser, kCovmap, source, csvPath))
         return *code;
+    std::shared_ptr<const CorrectionTable> correction;
+    if (parser.isSet(correctionOption)) {
+        if (source == SweepEstimateSource::Board) {
+            printError(kCovmap, QStringLiteral("--correction applies to the station's estimates (--method exact or "
+                                               "paper), not to the board's own"));
+            return ExitUsageError;
+        }
+        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(parser.value(correctionOption));
+        if (!table) {
+            printError(kCovmap, QString::fromStdString(table.error()));
+            return ExitUsageError;
+        }
+        correction = std::move(table).value();
+    }
     std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kCovmap);
     if (const int *code = std::get_if<int>(&opened))
         return *code;
-    std::variant<CovarianceMap, int> map = mapOf(*std::get<std::unique_ptr<SessionReader>>(opened), source, kCovmap);
+    std::variant<CovarianceMap, int> map =
+        mapOf(*std::get<std::unique_ptr<SessionReader>>(opened), source, kCovmap, correction);
     if (const int *code = std::get_if<int>(&map))
         return *code;
 
@@ -119,8 +141,9 @@ int runCovmapCommand(const QStringList &arguments)
     if (const int code = writeCsv(kCovmap, csvPath, kCovarianceMapHeader, lines); code != ExitOk)
         return code;
     std::fprintf(csvPath == QLatin1String("-") ? stderr : stdout,
-                 "covariance map of %zu cells: %d readings with a position, %d without (method %s)%s%s\n", figures.size(),
+                 "covariance map of %zu cells: %d readings with a position, %d without (method %s%s)%s%s\n", figures.size(),
                  withBearing, noBearing, parser.value(options.method).trimmed().toLocal8Bit().constData(),
+                 correction ? ", corrected" : "",
                  csvPath == QLatin1String("-") ? "" : " to ", csvPath == QLatin1String("-") ? "" : csvPath.toLocal8Bit().constData());
     return ExitOk;
 }

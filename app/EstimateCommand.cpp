@@ -21,6 +21,7 @@ const QString kCommand = QStringLiteral("estimate");
 // Everything the options decide, or the first problem found.
 struct EstimateSetup {
     std::optional<BearingEstimator> estimator;
+    std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
     QString input;
     QString output;
 };
@@ -63,12 +64,17 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     const QCommandLineOption biasOption(QStringLiteral("bias-deg"),
                                         QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
                                         QStringLiteral("b1,b2,b3,b4,b5,b6"), QStringLiteral("0,0,0,0,0,0"));
+    const QCommandLineOption correctionOption(
+        QStringLiteral("correction"),
+        QStringLiteral("Correct every estimate with this direction-dependent correction table (reloki correction "
+                       "learn); it must be for this --array and --channel."),
+        QStringLiteral("TABLE.json"));
     const QCommandLineOption inputOption(QStringLiteral("input"), QStringLiteral("Input CSV (default stdin)."),
                                          QStringLiteral("FILE"));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Output CSV (default stdout)."),
                                           QStringLiteral("FILE"));
     parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, thresholdOption, biasOption,
-                       inputOption, outputOption});
+                       correctionOption, inputOption, outputOption});
     const QCommandLineOption helpOption = parser.addHelpOption();
 
     if (!parser.parse(arguments))
@@ -123,6 +129,14 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
         return Error{"--array: " + geometry.error()};
 
     EstimateSetup setup;
+    if (parser.isSet(correctionOption)) {
+        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(parser.value(correctionOption));
+        if (!table)
+            return Error{table.error()};
+        if (const std::optional<std::string> problem = (*table)->target().mismatch(*geometry))
+            return Error{"--correction " + parser.value(correctionOption).toStdString() + ": " + *problem};
+        setup.correction = std::move(table).value();
+    }
     setup.estimator.emplace(*geometry, config);
     setup.input = parser.value(inputOption);
     setup.output = parser.value(outputOption);
@@ -160,7 +174,14 @@ int runEstimateCommand(const QStringList &arguments)
     std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
     std::ostream &output = setup->output.isEmpty() ? std::cout : outputFile;
 
-    const EstimateRunSummary summary = runEstimateCsv(input, output, std::cerr, *setup->estimator);
+    const BearingEstimator &estimator = *setup->estimator;
+    const EstimateRunSummary summary =
+        setup->correction
+            ? runEstimateCsv(input, output, std::cerr,
+                             [&](const std::array<double, kAntennaCount> &phi) {
+                                 return estimateWithCorrection(*setup->correction, estimator, phi);
+                             })
+            : runEstimateCsv(input, output, std::cerr, estimator);
     output.flush();
     if (!output) {
         printError(kCommand, QStringLiteral("writing the output failed"));

@@ -27,6 +27,7 @@ struct ReplaySetup {
     std::optional<double> speed; ///< nullopt: as fast as possible
     /// Parameters that win over the recorded boards' own (--config, --method).
     ParameterValues overrides;
+    std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
 };
 
 // Everything the options decide, or the exit code once the problem is reported.
@@ -47,10 +48,15 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     const QCommandLineOption methodOption(QStringLiteral("method"),
                                           QStringLiteral("Re-estimate with this incidence model (pdoa.incidence_model)."),
                                           QStringLiteral("exact|paper"));
+    const QCommandLineOption correctionOption(
+        QStringLiteral("correction"),
+        QStringLiteral("Correct every station estimate with this direction-dependent correction table "
+                       "(reloki correction learn)."),
+        QStringLiteral("TABLE.json"));
     const QCommandLineOption csvOption(QStringLiteral("csv"),
                                        QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."),
                                        QStringLiteral("OUT.csv"));
-    parser.addOptions({speedOption, maxOption, configOption, methodOption, csvOption});
+    parser.addOptions({speedOption, maxOption, configOption, methodOption, correctionOption, csvOption});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
 
@@ -77,7 +83,8 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
 
     const Result<ReestimationOverrides> overrides =
         reestimationOverrides(parser.isSet(configOption) ? parser.value(configOption) : QString(),
-                              parser.isSet(methodOption) ? parser.value(methodOption) : QString());
+                              parser.isSet(methodOption) ? parser.value(methodOption) : QString(),
+                              parser.isSet(correctionOption) ? parser.value(correctionOption) : QString());
     if (!overrides) {
         printError(kCommand, QString::fromStdString(overrides.error()));
         return ExitUsageError;
@@ -85,6 +92,7 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     for (const QString &warning : overrides->warnings)
         printError(kCommand, warning);
     setup.overrides = overrides->values;
+    setup.correction = overrides->correction;
 
     const std::optional<QString> path = recordingPath(parser, kCommand);
     if (!path)
@@ -122,6 +130,7 @@ public:
                 return QStringLiteral("--config: the station cannot re-estimate board slot %1 with it: %2")
                     .arg(slot)
                     .arg(QString::fromStdString(m_pipeline.estimator(slot).lastError()));
+            m_pipeline.setCorrection(slot, m_setup.correction);
         }
         m_output.writeLine(kEstimateExportHeader);
         if (m_setup.speed)
@@ -137,6 +146,14 @@ public:
 private:
     void onSample(const NeighbourSample &sample)
     {
+        if (m_finished)
+            return;
+        if (const std::optional<std::string> &problem = m_pipeline.estimator(sample.slot).correctionProblem()) {
+            finish(ExitDataError, QStringLiteral("--correction does not fit board slot %1: %2")
+                                      .arg(sample.slot)
+                                      .arg(QString::fromStdString(*problem)));
+            return;
+        }
         const std::optional<proto::BoardInfo> &info = m_pipeline.session(sample.slot).boardInfo();
         m_output.writeLine(formatEstimateCsv(stationEstimateOf(sample, info ? info->boardId : 0)));
         ++m_estimates;

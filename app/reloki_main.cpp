@@ -2,6 +2,7 @@
 #include "CalibrateCommand.h"
 #include "CliCommon.h"
 #include "ConfigCommand.h"
+#include "CorrectionCommand.h"
 #include "CovmapCommand.h"
 #include "EstimateCommand.h"
 #include "ExportCommand.h"
@@ -26,6 +27,7 @@ const char kUsage[] =
     "commands:\n"
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
+    "  correction learn a sweep's direction-dependent correction table (correction learn)\n"
     "  covmap     the covariance map of a recorded sweep, one CSV row per cell\n"
     "  covmap-compare  two sweeps' maps compared cell by cell (green, yellow, red)\n"
     "  estimate   bearing and position from per-antenna phases and a range (CSV in, CSV out)\n"
@@ -67,6 +69,8 @@ int main(int argc, char **argv)
         return reloki::cli::runCalibrateCommand(arguments);
     if (command == QLatin1String("config"))
         return reloki::cli::runConfigCommand(arguments);
+    if (command == QLatin1String("correction"))
+        return reloki::cli::runCorrectionCommand(arguments);
     if (command == QLatin1String("covmap"))
         return reloki::cli::runCovmapCommand(arguments);
     if (command == QLatin1String("covmap-compare"))

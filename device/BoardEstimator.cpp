@@ -60,6 +60,18 @@ void BoardEstimator::overrideSettings(const EstimationSettings &settings)
 {
     m_settings = settings;
     m_estimator = BearingEstimator(m_settings.geometry, m_settings.estimator);
+    checkCorrection();
+}
+
+void BoardEstimator::setCorrection(std::shared_ptr<const CorrectionTable> table)
+{
+    m_correction = std::move(table);
+    checkCorrection();
+}
+
+void BoardEstimator::checkCorrection()
+{
+    m_correctionProblem = m_correction ? m_correction->target().mismatch(m_settings.geometry) : std::nullopt;
 }
 
 void BoardEstimator::rebuild()
@@ -102,6 +114,7 @@ void BoardEstimator::rebuild()
     m_lastError.clear();
     m_settings = std::move(settings).value();
     m_estimator = BearingEstimator(m_settings.geometry, m_settings.estimator);
+    checkCorrection();
 }
 
 void BoardEstimator::setWhatIf(const std::optional<EstimationSettings> &settings, std::uint64_t generation)
@@ -141,7 +154,9 @@ NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 
         sample.rxPowerDbm[n] = a.rxPowerDbm;
         sample.firstPathPowerDbm[n] = a.firstPathPowerDbm;
     }
-    sample.station = m_estimator.estimate(sample.phaseRad);
+    sample.station = m_correction && !m_correctionProblem
+                         ? estimateWithCorrection(*m_correction, m_estimator, sample.phaseRad)
+                         : m_estimator.estimate(sample.phaseRad);
     applyWhatIf(sample);
     if (sample.twrOk)
         sample.position = relativePosition(sample.rangeM, sample.station);

@@ -1,9 +1,11 @@
 #pragma once
 
+#include "CorrectionTable.h"
 #include "EstimationSettings.h"
 #include "Messages.h"
 #include "NeighbourSample.h"
 
+#include <memory>
 #include <optional>
 #include <string>
 
@@ -29,6 +31,14 @@ public:
     /// the parameters describe another array. Returns false (and keeps the
     /// previous overrides) when the result is not a usable geometry.
     bool setParameterOverrides(const ParameterValues &overrides);
+    /// The direction-dependent correction (docs/correction.md) around every
+    /// station estimate from now on; nullptr ends it. It applies only while
+    /// the board's array and channel are those the table was learned for:
+    /// otherwise the estimates go uncorrected and correctionProblem() says why.
+    void setCorrection(std::shared_ptr<const CorrectionTable> table);
+    /// Why the table set is not applied to this board; nullopt when it is
+    /// (or when there is none).
+    const std::optional<std::string> &correctionProblem() const { return m_correctionProblem; }
 
     /// The what-if preview: from now on every sample also carries its
     /// phases estimated with `settings`, tagged with `generation` (so the
@@ -47,6 +57,7 @@ public:
 
 private:
     void rebuild();
+    void checkCorrection();
 
     ParameterValues m_parameters;
     ParameterValues m_overrides;
@@ -56,6 +67,8 @@ private:
     std::optional<BearingEstimator> m_whatIf;
     std::uint64_t m_whatIfGeneration = 0;
     std::string m_lastError;
+    std::shared_ptr<const CorrectionTable> m_correction;
+    std::optional<std::string> m_correctionProblem;
 };
 
 } // namespace reloki

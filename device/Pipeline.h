@@ -46,6 +46,12 @@ public:
     {
         return m_boards.at(static_cast<std::size_t>(slot))->estimator.setParameterOverrides(overrides);
     }
+    /// Re-estimation with a direction-dependent correction for `slot`
+    /// (BoardEstimator::setCorrection); nullptr ends it.
+    void setCorrection(int slot, std::shared_ptr<const CorrectionTable> table)
+    {
+        m_boards.at(static_cast<std::size_t>(slot))->estimator.setCorrection(std::move(table));
+    }
 
     /// The configuration editor's what-if preview for `slot`'s samples
     /// (BoardEstimator::setWhatIf); every other board's preview ends.

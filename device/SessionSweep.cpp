@@ -120,6 +120,7 @@ std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame)
 
 std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIndex &cells,
                                         const ParameterValues &overrides,
+                                        const std::shared_ptr<const CorrectionTable> &correction,
                                         const std::function<bool(const SweepSample &)> &visit)
 {
     std::map<int, BoardEstimator> estimators;
@@ -128,6 +129,8 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
         if (added && !overrides.empty() && !it->second.setParameterOverrides(overrides))
             return Error{"the station cannot re-estimate board slot " + std::to_string(slot) +
                          " with these parameters: " + it->second.lastError()};
+        if (added && correction)
+            it->second.setCorrection(correction);
         return &it->second;
     };
     FramePosition after = FramePosition::before(std::numeric_limits<qint64>::min());
@@ -153,7 +156,11 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
                 const std::optional<std::size_t> cell = cells.cellOf(frame.slot, frame.position());
                 if (!cell)
                     continue;
+                if (const std::optional<std::string> &problem = (*estimator)->correctionProblem())
+                    return Error{"--correction does not fit board slot " + std::to_string(frame.slot) + " of " +
+                                 reader.path().toStdString() + ": " + *problem};
                 SweepSample reading;
+                reading.settings = &(*estimator)->settings();
                 reading.cellPosition = *cell;
                 reading.cell = &cells.cells()[*cell];
                 reading.sample = (*estimator)->estimate(*rpp, frame.hostUs, static_cast<std::uint64_t>(frame.deviceUs));
@@ -165,7 +172,9 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
     }
 }
 
-Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSource source)
+namespace {
+
+Result<SweepCellIndex> sweepCellsOf(SessionReader &reader)
 {
     Result<SweepCellIndex> cells = SweepCellIndex::read(reader);
     if (!cells)
@@ -173,13 +182,75 @@ Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSour
     if (cells->cells().empty())
         return Error{reader.path().toStdString() +
                      " holds no sweep: it has no cell markers (record one with reloki sweep --simulate)"};
+    return cells;
+}
+
+} // namespace
+
+Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optional<double> stepDeg, int minReadings)
+{
+    Result<SweepCellIndex> cells = sweepCellsOf(reader);
+    if (!cells)
+        return Error{cells.error()};
+    if (!stepDeg) {
+        // The sweep's own step: the smallest gap between the tilts it visited.
+        std::vector<double> tilts;
+        for (const RecordedSweepCell &cell : cells->cells())
+            tilts.push_back(cell.truth.tiltDeg);
+        std::sort(tilts.begin(), tilts.end());
+        for (std::size_t i = 1; i < tilts.size(); ++i) {
+            const double gap = tilts[i] - tilts[i - 1];
+            if (gap > 1e-3 && (!stepDeg || gap < *stepDeg))
+                stepDeg = gap;
+        }
+        if (!stepDeg)
+            stepDeg = CorrectionTable::kDefaultStepDeg; // a single tilt row: any step holds it
+    }
+    std::vector<CalibrationReading> readings;
+    std::optional<ArrayGeometry> geometry;
+    std::optional<Error> mixed;
+    const std::optional<Error> error = forEachSweepSample(reader, *cells, {}, nullptr, [&](const SweepSample &reading) {
+        if (!geometry) {
+            geometry = reading.settings->geometry;
+        } else if (const std::optional<std::string> other =
+                       CorrectionTarget::of(*geometry).mismatch(reading.settings->geometry)) {
+            mixed = Error{reader.path().toStdString() +
+                          " holds readings of boards with different arrays or channels, one table cannot serve both (" +
+                          *other + ")"};
+            return false;
+        }
+        readings.push_back({reading.sample.phaseRad, reading.cell->truth.position().normalized()});
+        return true;
+    });
+    if (error)
+        return *error;
+    if (mixed)
+        return *mixed;
+    if (!geometry)
+        return Error{reader.path().toStdString() + " holds no reading in any sweep cell"};
+    Result<CorrectionTable> table = CorrectionTable::learn(*geometry, readings, *stepDeg, minReadings);
+    if (!table)
+        return Error{table.error()};
+    if (table->readingCount() == 0)
+        return Error{reader.path().toStdString() + " holds no reading with all four phases (raw I/Q off?)"};
+    return table;
+}
+
+Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSource source,
+                                        const std::shared_ptr<const CorrectionTable> &correction)
+{
+    if (correction && source == SweepEstimateSource::Board)
+        return Error{std::string("a correction applies to the station's estimates, not the board's own")};
+    Result<SweepCellIndex> cells = sweepCellsOf(reader);
+    if (!cells)
+        return Error{cells.error()};
     CovarianceMap map;
     for (const RecordedSweepCell &cell : cells->cells())
         map.addCell(cell.truth);
     ParameterValues overrides;
     if (source != SweepEstimateSource::Board)
         overrides["pdoa.incidence_model"] = std::int32_t{source == SweepEstimateSource::Paper ? 1 : 0};
-    const std::optional<Error> error = forEachSweepSample(reader, *cells, overrides, [&](const SweepSample &reading) {
+    const std::optional<Error> error = forEachSweepSample(reader, *cells, overrides, correction, [&](const SweepSample &reading) {
         const SessionEstimate row =
             source == SweepEstimateSource::Board ? boardEstimateOf(reading.sample) : stationEstimateOf(reading.sample);
         std::optional<Eigen::Vector3d> position;

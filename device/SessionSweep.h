@@ -5,6 +5,7 @@
 // re-estimated by the station's estimator, for `reloki covmap` and
 // `reloki export --what sweep`.
 
+#include "CorrectionTable.h"
 #include "CovarianceMap.h"
 #include "EstimationSettings.h"
 #include "Messages.h"
@@ -14,6 +15,7 @@
 #include <cstdint>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -62,16 +64,20 @@ struct SweepSample {
     const RecordedSweepCell *cell = nullptr;
     std::size_t cellPosition = 0; ///< index into SweepCellIndex::cells()
     NeighbourSample sample;
+    /// What the station estimated it with (valid during the visit).
+    const EstimationSettings *settings = nullptr;
 };
 
 /// Every RPP report taken in a sweep cell, in recording order, with the
 /// station's estimate from a BoardEstimator per board that follows the
 /// recorded board_info and parameter values (as the live pipeline did),
 /// `overrides` winning over them (re-estimation: another method or
-/// config). The sample also carries the board's own estimate. `visit`
-/// returns false to stop. Errors name the file.
+/// config) and `correction`, when given, around every estimate. The
+/// sample also carries the board's own estimate. `visit` returns false to
+/// stop. Errors name the file, or the board a correction does not fit.
 std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIndex &cells,
                                         const ParameterValues &overrides,
+                                        const std::shared_ptr<const CorrectionTable> &correction,
                                         const std::function<bool(const SweepSample &)> &visit);
 
 /// Which estimate of each reading a covariance map takes.
@@ -83,8 +89,19 @@ enum class SweepEstimateSource {
 
 /// The covariance map of a recorded sweep: every cell that has a marker
 /// (empty cells included), every reading of the boards that sent them.
-/// Errors name the file (unreadable, not a sweep).
-Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSource source);
+/// With a `correction`, the station's estimates are corrected (not the
+/// board's: Board with a correction is an error). Errors name the file
+/// (unreadable, not a sweep) or why the correction does not fit.
+Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSource source,
+                                        const std::shared_ptr<const CorrectionTable> &correction = nullptr);
+
+/// `reloki correction learn`: the correction table of a recorded sweep,
+/// from every reading's per-antenna phases and its cell's true direction,
+/// all ranges pooled. The grid step is `stepDeg`, or with nullopt the
+/// sweep's own tilt step. Errors name the file: not a sweep, no reading
+/// with phases, boards of different arrays or channels, a step that does
+/// not divide 180.
+Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optional<double> stepDeg, int minReadings);
 
 /// `reloki export --what sweep` (docs/file-formats.md, "Session CSV
 /// exports"): one row per recorded estimate (board and station) of every

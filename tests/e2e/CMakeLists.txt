@@ -94,3 +94,16 @@ add_dependencies(test_no_data_lost reloki)
 gtest_discover_tests(test_no_data_lost
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 300)
+
+# `reloki correction learn` and `--correction` on covmap, replay and
+# estimate through the real binary: two coarse sweeps of one board, the
+# table of one applied to the other, tables for another array, bad options.
+add_executable(test_correction_cli test_correction_cli.cpp)
+target_link_libraries(test_correction_cli PRIVATE reloki::sim reloki::device reloki::model Qt6::Core Qt6::Sql GTest::gtest_main)
+target_include_directories(test_correction_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_correction_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_correction_cli)
+add_dependencies(test_correction_cli reloki)
+gtest_discover_tests(test_correction_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 900)
