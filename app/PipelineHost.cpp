@@ -337,7 +337,8 @@ void PipelineHost::openReplay(const QString &path)
     if (m_shutDown)
         return;
     Pipeline *pipeline = m_pipeline;
-    QMetaObject::invokeMethod(pipeline, [this, pipeline, path, overrides = m_replayOverrides] {
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, path, overrides = m_replayOverrides,
+                                         correction = m_replayCorrection] {
         if (m_replay)
             return;
         Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
@@ -377,6 +378,7 @@ void PipelineHost::openReplay(const QString &path)
                                             .arg(QString::fromStdString(pipeline->estimator(slot).lastError()));
                 m_state.addLog(StationLogEntry{hostTimeUs(), slot, proto::Severity::Error, message});
             }
+            pipeline->setCorrection(slot, correction);
             emitInGuiThread([this, slot, description] { emit boardAdded(slot, description); });
         }
         emitInGuiThread([this, startUs] { emit replayPositionChanged(startUs); });

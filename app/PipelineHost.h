@@ -1,6 +1,7 @@
 #pragma once
 
 #include "CalibrationRun.h"
+#include "CorrectionTable.h"
 #include "EstimationSettings.h"
 #include "Recorder.h"
 #include "SerialLink.h"
@@ -96,6 +97,9 @@ public:
     /// recorded board uses these parameters over the recorded ones (set
     /// before openReplay; reloki-station --replay --config/--method).
     void setReplayOverrides(const reloki::ParameterValues &overrides) { m_replayOverrides = overrides; }
+    /// And a direction-dependent correction around those estimates
+    /// (reloki-station --replay --correction); set before openReplay.
+    void setReplayCorrection(std::shared_ptr<const reloki::CorrectionTable> table) { m_replayCorrection = std::move(table); }
     void playReplay();
     void pauseReplay();
     void seekReplay(qint64 hostUs);
@@ -165,6 +169,7 @@ private:
     bool m_shutDown = false;
     bool m_stoppedCleanly = false;
     ParameterValues m_replayOverrides; ///< GUI thread; copied into the pipeline thread by openReplay
+    std::shared_ptr<const CorrectionTable> m_replayCorrection; ///< likewise (immutable, shared)
     // Touched only in the pipeline thread; the clients are the pipeline's
     // children and die with it.
     std::map<int, ParameterClient *> m_parameterClients;

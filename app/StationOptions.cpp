@@ -70,6 +70,11 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
                                           tr("With --replay: the station re-estimates with this incidence model "
                                              "(exact or paper), over --config."),
                                           QStringLiteral("exact|paper"));
+    const QCommandLineOption correctionOption(
+        QStringLiteral("correction"),
+        tr("With --replay: the station corrects its estimates with this direction-dependent correction table "
+           "(reloki correction learn)."),
+        QStringLiteral("TABLE.json"));
     const QCommandLineOption layoutOption(QStringLiteral("layout"),
                                           tr("Start with the window layout saved in FILE (File > Save layout) "
                                              "instead of the remembered one."),
@@ -113,7 +118,7 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         tr("With --bench: also print the figures as one JSON object on the last "
                                            "line."));
-    parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
+    parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, correctionOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
                        neighboursOption, rateOption, boardsOption, durationOption, jsonOption});
 
     Parsed result;
@@ -161,8 +166,14 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         if (!info.isFile() || !info.isReadable())
             return fail(tr("Recording %1 is not a readable file").arg(options.replayFile));
     }
-    if ((parser.isSet(configOption) || parser.isSet(methodOption)) && !options.replaying())
-        return fail(tr("--config and --method re-estimate a recording: they need --replay"));
+    if ((parser.isSet(configOption) || parser.isSet(methodOption) || parser.isSet(correctionOption)) &&
+        !options.replaying())
+        return fail(tr("--config, --method and --correction re-estimate a recording: they need --replay"));
+    if (parser.isSet(correctionOption)) {
+        options.reestimateCorrection = parser.value(correctionOption);
+        if (options.reestimateCorrection.trimmed().isEmpty())
+            return fail(tr("--correction needs a correction table file"));
+    }
     if (parser.isSet(configOption)) {
         options.reestimateConfig = parser.value(configOption);
         if (options.reestimateConfig.trimmed().isEmpty())

@@ -37,6 +37,9 @@ struct StationOptions {
     /// beside the recorded board estimates (empty: the recorded ones).
     QString reestimateConfig;
     QString reestimateMethod;
+    /// With --replay: a direction-dependent correction table (`--correction`)
+    /// around the station's estimates (empty: none).
+    QString reestimateCorrection;
     QString layoutFile;
     QString screenshotFile;
     std::optional<double> quitAfterSeconds;

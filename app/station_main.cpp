@@ -115,7 +115,7 @@ int main(int argc, char **argv)
         // The window's replay bar opens the recording's boards; a
         // re-estimation config is read here, before any window shows.
         const Result<cli::ReestimationOverrides> overrides =
-            cli::reestimationOverrides(options.reestimateConfig, options.reestimateMethod);
+            cli::reestimationOverrides(options.reestimateConfig, options.reestimateMethod, options.reestimateCorrection);
         if (!overrides) {
             printError(QString::fromStdString(overrides.error()));
             return 2;
@@ -123,6 +123,7 @@ int main(int argc, char **argv)
         for (const QString &warning : overrides->warnings)
             printError(warning);
         pipeline.setReplayOverrides(overrides->values);
+        pipeline.setReplayCorrection(overrides->correction);
     } else if (options.simulated()) {
         // Every board of the paper scenario, each reporting what it hears.
         // The static receiver goes first: slot 0 is the frame the 3D view
