@@ -23,6 +23,7 @@ const QString kCommand = QStringLiteral("estimate");
 struct EstimateSetup {
     std::optional<BearingEstimator> linear; ///< --method exact or paper
     std::optional<MlBearingEstimator> ml;   ///< --method ml
+    std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
     QString input;
     QString output;
 };
@@ -70,12 +71,17 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     const QCommandLineOption biasOption(QStringLiteral("bias-deg"),
                                         QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
                                         QStringLiteral("b1,b2,b3,b4,b5,b6"), QStringLiteral("0,0,0,0,0,0"));
+    const QCommandLineOption correctionOption(
+        QStringLiteral("correction"),
+        QStringLiteral("Correct every estimate with this direction-dependent correction table (reloki correction "
+                       "learn); it must be for this --array and --channel."),
+        QStringLiteral("TABLE.json"));
     const QCommandLineOption inputOption(QStringLiteral("input"), QStringLiteral("Input CSV (default stdin)."),
                                          QStringLiteral("FILE"));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Output CSV (default stdout)."),
                                           QStringLiteral("FILE"));
     parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, noiseOption, thresholdOption, biasOption,
-                       inputOption, outputOption});
+                       correctionOption, inputOption, outputOption});
     const QCommandLineOption helpOption = parser.addHelpOption();
 
     if (!parser.parse(arguments))
@@ -138,6 +144,14 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
         return Error{"--array: " + geometry.error()};
 
     EstimateSetup setup;
+    if (parser.isSet(correctionOption)) {
+        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(parser.value(correctionOption));
+        if (!table)
+            return Error{table.error()};
+        if (const std::optional<std::string> problem = (*table)->target().mismatch(*geometry))
+            return Error{"--correction " + parser.value(correctionOption).toStdString() + ": " + *problem};
+        setup.correction = std::move(table).value();
+    }
     if (maximumLikelihood)
         setup.ml.emplace(*geometry, config, mlOptions);
     else
@@ -178,10 +192,20 @@ int runEstimateCommand(const QStringList &arguments)
     std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
     std::ostream &output = setup->output.isEmpty() ? std::cout : outputFile;
 
+    // The method's estimator, wrapped in the correction when one is given.
+    const PhaseEstimator base = setup->ml ? PhaseEstimator([&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) {
+                                                return ml.estimate(phases);
+                                            })
+                                          : PhaseEstimator([&linear = *setup->linear](const std::array<double, kAntennaCount> &phases) {
+                                                return linear.estimate(phases);
+                                            });
+    const std::array<double, kPairCount> &biases = setup->ml ? setup->ml->config().biasRad : setup->linear->config().biasRad;
     const EstimateRunSummary summary =
-        setup->ml ? runEstimateCsv(input, output, std::cerr,
-                                   [&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) { return ml.estimate(phases); })
-                  : runEstimateCsv(input, output, std::cerr, *setup->linear);
+        setup->correction ? runEstimateCsv(input, output, std::cerr,
+                                           [&](const std::array<double, kAntennaCount> &phases) {
+                                               return estimateWithCorrection(*setup->correction, base, biases, phases);
+                                           })
+                          : runEstimateCsv(input, output, std::cerr, base);
     output.flush();
     if (!output) {
         printError(kCommand, QStringLiteral("writing the output failed"));

@@ -8,6 +8,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <string_view>
 
@@ -99,6 +100,9 @@ private:
     ArrayGeometry m_geometry;
     EstimatorConfig m_config;
 };
+
+/// Any of the estimators: per-antenna phases (radians) to an estimate.
+using PhaseEstimator = std::function<BearingEstimate(const std::array<double, kAntennaCount> &phaseOfArrivalRad)>;
 
 /// Phase of arrival of one antenna: atan2(Q, I) - beta (the SFD angle).
 double phaseOfArrival(double i, double q, double sfdAngleRad);
