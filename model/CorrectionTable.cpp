@@ -273,7 +273,7 @@ std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double,
     return terms;
 }
 
-BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseBearingEstimator &estimate,
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseEstimator &estimate,
                                        const std::array<double, kPairCount> &estimatorBiasRad,
                                        const std::array<double, kAntennaCount> &phases)
 {

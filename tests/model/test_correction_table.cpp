@@ -227,7 +227,7 @@ TEST(CorrectionTable, WrapsAnyPhaseEstimator)
     const CorrectionTable table = *CorrectionTable::learn(geometry, gridReadings(geometry, 3, rng, 0.0));
     const BearingEstimator paper(geometry, EstimatorConfig{IncidenceModel::Paper, kDefaultThresholdRad, {}});
     int calls = 0;
-    const PhaseBearingEstimator counted = [&](const std::array<double, kAntennaCount> &p) {
+    const PhaseEstimator counted = [&](const std::array<double, kAntennaCount> &p) {
         ++calls;
         return paper.estimate(p);
     };
