@@ -5,6 +5,7 @@
 #include "BoardHealthView.h"
 #include "CalibrationWizard.h"
 #include "CameraState.h"
+#include "Background.h"
 #include "Carrier.h"
 #include "ConfigEditor.h"
 #include "ConnectionsPanel.h"
@@ -28,6 +29,7 @@
 #include "WhatIfView.h"
 
 #include <QAction>
+#include <QActionGroup>
 #include <QCloseEvent>
 #include <QComboBox>
 #include <QCoreApplication>
@@ -58,12 +60,14 @@ const QString kStateKey = QStringLiteral("window/state");
 const QString kCameraKey = QStringLiteral("scene/camera");
 const QString kTrailKey = QStringLiteral("scene/trailSeconds");
 const QString kFilteredTracksKey = QStringLiteral("scene/filteredTracks");
+const QString kEstimatorKey = QStringLiteral("estimate/method");
 const QString kEllipsoidsKey = QStringLiteral("scene/ellipsoids");
 const QString kViewsGroup = QStringLiteral("views/");
 
 // Port enumeration is cheap but not free; boards are not plugged in faster.
 constexpr int kPortsRefreshMs = 2000;
 constexpr int kStatusErrorMs = 10000;
+constexpr int kStatusMessageMs = 5000;
 
 QString layoutFileFilter()
 {
@@ -492,6 +496,7 @@ void MainWindow::createMenus()
     for (QAction *action : {reset, top, front, side})
         m_sceneToolBar->addAction(action);
     viewMenu->addSeparator();
+    createEstimatorMenu(viewMenu);
     m_filteredTracks = viewMenu->addAction(tr("F&iltered tracks"));
     m_filteredTracks->setObjectName(QStringLiteral("filteredTracksAction"));
     m_filteredTracks->setCheckable(true);
@@ -529,6 +534,82 @@ void MainWindow::createMenus()
     QAction *about = helpMenu->addAction(tr("&About ReLoki Station"), this, &MainWindow::showAbout);
     about->setObjectName(QStringLiteral("aboutAction"));
     about->setMenuRole(QAction::AboutRole);
+}
+
+void MainWindow::createEstimatorMenu(QMenu *viewMenu)
+{
+    QMenu *menu = viewMenu->addMenu(tr("E&stimator"));
+    menu->setObjectName(QStringLiteral("estimatorMenu"));
+    m_estimators = new QActionGroup(this);
+    m_estimators->setExclusive(true);
+    const std::pair<StationMethod, QString> choices[]{
+        {StationMethod::BoardSetting, tr("Station, the board's incidence model")},
+        {StationMethod::Exact, tr("Station, exact incidence")},
+        {StationMethod::Paper, tr("Station, the paper's incidence")},
+        {StationMethod::Ml, tr("Station, maximum likelihood")},
+        {StationMethod::Board, tr("The board's own estimate")},
+    };
+    for (const auto &[method, title] : choices) {
+        QAction *action = menu->addAction(title);
+        action->setObjectName(QStringLiteral("estimator_%1").arg(QLatin1String(stationMethodName(method))));
+        action->setCheckable(true);
+        action->setChecked(method == StationMethod::BoardSetting);
+        action->setData(static_cast<int>(method));
+        m_estimators->addAction(action);
+    }
+    connect(m_estimators, &QActionGroup::triggered, this, [this](QAction *action) {
+        setStationMethod(static_cast<StationMethod>(action->data().toInt()));
+    });
+    menu->addSeparator();
+    QAction *open = menu->addAction(tr("&Correction table…"), this, [this] {
+        const QString path = QFileDialog::getOpenFileName(this, tr("Open a correction table"), QString(),
+                                                          tr("Correction tables (*.json);;All files (*)"));
+        if (!path.isEmpty())
+            openCorrectionTable(path);
+    });
+    open->setObjectName(QStringLiteral("openCorrectionAction"));
+    open->setStatusTip(tr("Correct every station estimate with a direction-dependent table (reloki correction learn)"));
+    m_noCorrection = menu->addAction(tr("&No correction"), this, [this] {
+        m_pipeline.setCorrection(nullptr);
+        m_noCorrection->setEnabled(false);
+        statusBar()->showMessage(tr("Estimates without a correction table"), kStatusMessageMs);
+    });
+    m_noCorrection->setObjectName(QStringLiteral("noCorrectionAction"));
+    m_noCorrection->setEnabled(false);
+}
+
+void MainWindow::setStationMethod(StationMethod method)
+{
+    for (QAction *action : m_estimators->actions())
+        if (static_cast<StationMethod>(action->data().toInt()) == method)
+            action->setChecked(true);
+    m_pipeline.setStationMethod(method);
+}
+
+StationMethod MainWindow::stationMethod() const
+{
+    const QAction *checked = m_estimators->checkedAction();
+    return checked ? static_cast<StationMethod>(checked->data().toInt()) : StationMethod::BoardSetting;
+}
+
+void MainWindow::openCorrectionTable(const QString &path)
+{
+    // The file is read on a pool thread; the pipeline thread checks it
+    // against each board's array.
+    runInBackground(
+        this, [path] { return loadCorrectionFile(path.toStdString()); },
+        [this, path](Result<CorrectionTable> table) {
+            if (!table) {
+                const QString message = QString::fromStdString(table.error());
+                emit correctionTableFailed(message);
+                QMessageBox::warning(this, tr("Correction table"), message);
+                return;
+            }
+            m_pipeline.setCorrection(std::make_shared<const CorrectionTable>(std::move(table).value()));
+            m_noCorrection->setEnabled(true);
+            statusBar()->showMessage(tr("Correcting the estimates with %1").arg(path), kStatusMessageMs);
+            emit correctionTableApplied(path);
+        });
 }
 
 void MainWindow::createRecordingAndReplay()
@@ -779,6 +860,7 @@ void MainWindow::saveLayout(QSettings &settings) const
     else
         settings.remove(kCameraKey);
     settings.setValue(kTrailKey, trailSeconds());
+    settings.setValue(kEstimatorKey, QString::fromLatin1(stationMethodName(stationMethod()).data()));
     settings.setValue(kFilteredTracksKey, m_filteredTracks->isChecked());
     settings.setValue(kEllipsoidsKey, m_ellipsoids->isChecked());
     for (const View &view : m_views)
@@ -837,6 +919,9 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
     }
     if (trail)
         setTrailSeconds(*trail);
+    if (const std::optional<StationMethod> method =
+            stationMethodFromName(settings.value(kEstimatorKey).toString().toStdString()))
+        setStationMethod(*method);
     if (settings.contains(kFilteredTracksKey))
         m_filteredTracks->setChecked(settings.value(kFilteredTracksKey).toBool());
     if (settings.contains(kEllipsoidsKey))

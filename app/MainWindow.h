@@ -1,5 +1,6 @@
 #pragma once
 
+#include "BoardEstimator.h"
 #include "NeighbourSelection.h"
 #include "SceneNeighbours.h"
 #include "SerialPortCatalog.h"
@@ -18,10 +19,12 @@
 #include <vector>
 
 class QAction;
+class QActionGroup;
 class QComboBox;
 class QDockWidget;
 class QDoubleSpinBox;
 class QLabel;
+class QMenu;
 class QSettings;
 class QToolBar;
 
@@ -103,6 +106,12 @@ public:
     /// The replay bar's controller; nullptr unless the window runs on a recording.
     ReplayController *replayController() const { return m_replay; }
     QString connectionStatusText() const;
+    /// View > Estimator: how the station estimates every RPP (saved in the layout).
+    void setStationMethod(StationMethod method);
+    StationMethod stationMethod() const;
+    /// View > Estimator > Correction table…: read on a pool thread, then
+    /// applied to every board whose array it was learned for.
+    void openCorrectionTable(const QString &path);
     /// Raw or filtered tracks, ellipsoids (View menu; saved settings).
     TrackDisplay trackDisplay() const;
     /// Trail length in the 3D view (a saved setting).
@@ -140,6 +149,8 @@ signals:
     /// the host time of the newest sample in it (0: none yet). The probe
     /// `reloki-station --bench` times the window by.
     void refreshed(qint64 takenHostUs, qint64 newestSampleHostUs);
+    void correctionTableApplied(const QString &path);
+    void correctionTableFailed(const QString &message);
 
 private:
     /// A view in a dock, refreshed from every snapshot, its settings saved
@@ -158,6 +169,7 @@ private:
     void createConfigEditor();
     void createSceneToolBar();
     void createMenus();
+    void createEstimatorMenu(QMenu *viewMenu);
     void createRecordingAndReplay();
     void createCalibration();
     void arrangeDefaultLayout();
@@ -196,6 +208,8 @@ private:
     QDockWidget *m_whatIfDock = nullptr;
     CalibrationWizard *m_calibration = nullptr;
     CovarianceMapView *m_covarianceMaps = nullptr;
+    QActionGroup *m_estimators = nullptr;
+    QAction *m_noCorrection = nullptr;
     QAction *m_filteredTracks = nullptr;
     QAction *m_ellipsoids = nullptr;
     std::vector<QDockWidget *> m_docks;

@@ -76,6 +76,22 @@ void PipelineHost::setWhatIf(int slot, const std::optional<EstimationSettings> &
                               [pipeline, slot, settings, generation] { pipeline->setWhatIf(slot, settings, generation); });
 }
 
+void PipelineHost::setStationMethod(StationMethod method)
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [pipeline, method] { pipeline->setStationMethod(method); });
+}
+
+void PipelineHost::setCorrection(std::shared_ptr<const CorrectionTable> table)
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [pipeline, table = std::move(table)] { pipeline->setCorrectionForAll(table); });
+}
+
 void PipelineHost::listPorts()
 {
     if (m_shutDown)

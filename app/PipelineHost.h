@@ -1,5 +1,6 @@
 #pragma once
 
+#include "BoardEstimator.h"
 #include "CalibrationRun.h"
 #include "CorrectionTable.h"
 #include "EstimationSettings.h"
@@ -99,6 +100,10 @@ public:
     void setReplayOverrides(const reloki::ParameterValues &overrides) { m_replayOverrides = overrides; }
     /// And a direction-dependent correction around those estimates
     /// (reloki-station --replay --correction); set before openReplay.
+    /// The window's Estimator selector: every board, now and later.
+    void setStationMethod(reloki::StationMethod method);
+    /// A correction table around every board's estimates (nullptr: none).
+    void setCorrection(std::shared_ptr<const reloki::CorrectionTable> table);
     void setReplayCorrection(std::shared_ptr<const reloki::CorrectionTable> table) { m_replayCorrection = std::move(table); }
     void playReplay();
     void pauseReplay();

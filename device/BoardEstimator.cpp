@@ -1,5 +1,7 @@
 #include "BoardEstimator.h"
 
+#include "Direction.h"
+
 #include <cmath>
 #include <limits>
 
@@ -113,8 +115,93 @@ void BoardEstimator::rebuild()
     }
     m_lastError.clear();
     m_settings = std::move(settings).value();
+    if (m_method == StationMethod::Exact)
+        m_settings.estimator.incidence = IncidenceModel::Exact;
+    else if (m_method == StationMethod::Paper)
+        m_settings.estimator.incidence = IncidenceModel::Paper;
     m_estimator = BearingEstimator(m_settings.geometry, m_settings.estimator);
+    if (m_method == StationMethod::Ml)
+        m_ml.emplace(m_settings.geometry, m_settings.estimator);
+    else
+        m_ml.reset();
     checkCorrection();
+}
+
+void BoardEstimator::setMethod(StationMethod method)
+{
+    if (method == m_method)
+        return;
+    m_method = method;
+    rebuild();
+}
+
+std::string_view stationMethodName(StationMethod method)
+{
+    switch (method) {
+    case StationMethod::BoardSetting:
+        return "board-setting";
+    case StationMethod::Exact:
+        return "exact";
+    case StationMethod::Paper:
+        return "paper";
+    case StationMethod::Ml:
+        return "ml";
+    case StationMethod::Board:
+        return "board";
+    }
+    return "board-setting";
+}
+
+std::optional<StationMethod> stationMethodFromName(std::string_view name)
+{
+    for (StationMethod method : {StationMethod::BoardSetting, StationMethod::Exact, StationMethod::Paper,
+                                 StationMethod::Ml, StationMethod::Board})
+        if (stationMethodName(method) == name)
+            return method;
+    return std::nullopt;
+}
+
+BearingEstimate BoardEstimator::stationEstimate(const proto::RppReport &report,
+                                                const std::array<double, kAntennaCount> &phases) const
+{
+    const bool corrected = m_correction && !m_correctionProblem;
+    if (m_method == StationMethod::Board) {
+        // The board's bearing and mask over the pair phases as the station
+        // computes them, so the phase views stay the same.
+        BearingEstimate board = m_estimator.estimate(phases);
+        board.mask = report.boardMask;
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            const bool used = (report.boardMask >> pair) & 1u;
+            if (board.rows[pair].state == RowState::Used && !used)
+                board.rows[pair].state = RowState::MaskedThreshold;
+            else if (used)
+                board.rows[pair].state = RowState::Used;
+            board.rows[pair].residual = 0.0;
+        }
+        board.covariance.setZero();
+        board.confidence = 0.0;
+        if (report.boardStatus == proto::BoardBearingStatus::Ok && std::isfinite(report.boardAzimuthRad) &&
+            std::isfinite(report.boardElevationRad)) {
+            board.status = BearingStatus::Ok;
+            board.direction = directionFromAzEl(report.boardAzimuthRad, report.boardElevationRad);
+            board.azEl = {report.boardAzimuthRad, report.boardElevationRad};
+        } else {
+            board.status = report.boardStatus == proto::BoardBearingStatus::RankDeficient ? BearingStatus::RankDeficient
+                                                                                          : BearingStatus::TooFewRows;
+            board.direction.setZero();
+            board.azEl = {};
+        }
+        return board;
+    }
+    if (m_ml) {
+        if (!corrected)
+            return m_ml->estimate(phases);
+        const MlBearingEstimator &ml = *m_ml;
+        return estimateWithCorrection(
+            *m_correction, [&ml](const std::array<double, kAntennaCount> &p) { return ml.estimate(p); },
+            ml.config().biasRad, phases);
+    }
+    return corrected ? estimateWithCorrection(*m_correction, m_estimator, phases) : m_estimator.estimate(phases);
 }
 
 void BoardEstimator::setWhatIf(const std::optional<EstimationSettings> &settings, std::uint64_t generation)
@@ -154,9 +241,7 @@ NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 
         sample.rxPowerDbm[n] = a.rxPowerDbm;
         sample.firstPathPowerDbm[n] = a.firstPathPowerDbm;
     }
-    sample.station = m_correction && !m_correctionProblem
-                         ? estimateWithCorrection(*m_correction, m_estimator, sample.phaseRad)
-                         : m_estimator.estimate(sample.phaseRad);
+    sample.station = stationEstimate(report, sample.phaseRad);
     applyWhatIf(sample);
     if (sample.twrOk)
         sample.position = relativePosition(sample.rangeM, sample.station);

@@ -2,14 +2,29 @@
 
 #include "CorrectionTable.h"
 #include "EstimationSettings.h"
+#include "MlBearingEstimator.h"
 #include "Messages.h"
 #include "NeighbourSample.h"
 
 #include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 
 namespace reloki {
+
+/// Which estimate the station shows for every RPP (the window's Estimator
+/// selector); the raw phases are the same for all.
+enum class StationMethod : std::uint8_t {
+    BoardSetting, ///< the linear solve with the board's own incidence model (pdoa.incidence_model)
+    Exact,        ///< the linear solve, exact incidence
+    Paper,        ///< the linear solve, the paper's incidence
+    Ml,           ///< maximum likelihood over the sphere (docs/accuracy.md)
+    Board,        ///< the board's own estimate, as it reported it
+};
+/// "board-setting", "exact", "paper", "ml", "board".
+std::string_view stationMethodName(StationMethod method);
+std::optional<StationMethod> stationMethodFromName(std::string_view name);
 
 /// The station's recomputation for one board: follows the board's
 /// board_info (array and channel) and parameter echoes (threshold, biases,
@@ -36,6 +51,9 @@ public:
     /// the board's array and channel are those the table was learned for:
     /// otherwise the estimates go uncorrected and correctionProblem() says why.
     void setCorrection(std::shared_ptr<const CorrectionTable> table);
+    /// How every estimate from now on is made (BoardSetting unless set).
+    void setMethod(StationMethod method);
+    StationMethod method() const { return m_method; }
     /// Why the table set is not applied to this board; nullopt when it is
     /// (or when there is none).
     const std::optional<std::string> &correctionProblem() const { return m_correctionProblem; }
@@ -58,6 +76,7 @@ public:
 private:
     void rebuild();
     void checkCorrection();
+    BearingEstimate stationEstimate(const proto::RppReport &report, const std::array<double, kAntennaCount> &phases) const;
 
     ParameterValues m_parameters;
     ParameterValues m_overrides;
@@ -67,6 +86,8 @@ private:
     std::optional<BearingEstimator> m_whatIf;
     std::uint64_t m_whatIfGeneration = 0;
     std::string m_lastError;
+    StationMethod m_method = StationMethod::BoardSetting;
+    std::optional<MlBearingEstimator> m_ml; ///< with StationMethod::Ml
     std::shared_ptr<const CorrectionTable> m_correction;
     std::optional<std::string> m_correctionProblem;
 };

@@ -19,8 +19,9 @@ void NeighbourTracks::apply(NeighbourSample &sample)
         sample.trackOutcome = TrackOutcome::Rejected;
         return;
     }
+    // The ML estimate's own bearing covariance; zero (the default noise) from the others.
     const Eigen::Matrix3d covariance = positionCovariance(sample.rangeM, m_rangeSigmaM, sample.station.direction,
-                                                          Eigen::Matrix2d::Zero(), m_bearingSigmaRad);
+                                                          sample.station.covariance, m_bearingSigmaRad);
     const TrackUpdate update = tracker.update(timeUs, sample.position, covariance);
     sample.trackOutcome = update.outcome;
     if (update.outcome == TrackOutcome::Rejected)

@@ -11,7 +11,7 @@ namespace reloki {
 /// The filtered tracks of one board's neighbours, in the pipeline thread:
 /// a NeighbourTracker per neighbour fed with each sample's position and
 /// its covariance (the range noise, and the estimator's bearing covariance
-/// or the default bearing noise when it gives none), timed by the board's
+/// (ML) or the default bearing noise when it gives none), timed by the board's
 /// clock. A board that rebooted starts every track afresh.
 class NeighbourTracks {
 public:

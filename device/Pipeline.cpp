@@ -27,6 +27,9 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     board->session = std::make_unique<BoardSession>(std::move(link), options);
     board->view.slot = slot;
     board->view.link = board->session->linkDescription();
+    board->estimator.setMethod(m_method);
+    if (m_correction)
+        board->estimator.setCorrection(m_correction);
     BoardSession *session = board->session.get();
     connect(session, &BoardSession::frameReceived, this, [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
     connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState) { publishBoard(slot); });

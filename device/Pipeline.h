@@ -54,6 +54,22 @@ public:
         m_boards.at(static_cast<std::size_t>(slot))->estimator.setCorrection(std::move(table));
     }
 
+    /// How every board's RPPs are estimated from now on, boards added later
+    /// included (the window's Estimator selector), and the correction
+    /// around them for every board (nullptr: none).
+    void setStationMethod(StationMethod method)
+    {
+        m_method = method;
+        for (auto &board : m_boards)
+            board->estimator.setMethod(method);
+    }
+    void setCorrectionForAll(const std::shared_ptr<const CorrectionTable> &table)
+    {
+        m_correction = table;
+        for (auto &board : m_boards)
+            board->estimator.setCorrection(table);
+    }
+
     /// The configuration editor's what-if preview for `slot`'s samples
     /// (BoardEstimator::setWhatIf); every other board's preview ends.
     void setWhatIf(int slot, const std::optional<EstimationSettings> &settings, std::uint64_t generation)
@@ -83,6 +99,8 @@ private:
     StationState &m_state;
     std::vector<std::unique_ptr<Board>> m_boards;
     QPointer<Recorder> m_recorder;
+    StationMethod m_method = StationMethod::BoardSetting;
+    std::shared_ptr<const CorrectionTable> m_correction; ///< for every board (setCorrectionForAll)
 };
 
 } // namespace reloki

@@ -169,3 +169,75 @@ TEST(StationState, BuffersAreBoundedByAgeAndCount)
     EXPECT_EQ(view.totalSamples, 200u);
     EXPECT_EQ(state.samples(0, 1, 1'950'000).size(), 4u);
 }
+
+TEST(Pipeline, TheEstimatorSelectorDecidesHowEveryBoardEstimates)
+{
+    Fixture f;
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(40.0), degToRad(20.0));
+    const auto sendRpp = [&](float boardAzimuthDeg) {
+        proto::RppReport report = rppFrom(f.pipeline.estimator(f.slot).settings().geometry, 1, u, 2.0);
+        report.boardAzimuthRad = static_cast<float>(degToRad(boardAzimuthDeg));
+        report.boardElevationRad = static_cast<float>(degToRad(10.0));
+        report.boardMask = 0x1F;
+        f.send(report);
+        return samples.last().at(0).value<NeighbourSample>();
+    };
+
+    // The default: the linear solve, no bearing covariance.
+    NeighbourSample sample = sendRpp(30.0);
+    EXPECT_EQ(f.pipeline.estimator(f.slot).method(), StationMethod::BoardSetting);
+    ASSERT_TRUE(sample.station.hasBearing());
+    EXPECT_LT(radToDeg(greatCircleAngle(sample.station.direction, u)), 0.5);
+    EXPECT_TRUE(sample.station.covariance.isZero());
+
+    // Maximum likelihood: all six pairs, a bearing covariance the tracker uses.
+    f.pipeline.setStationMethod(StationMethod::Ml);
+    sample = sendRpp(30.0);
+    ASSERT_TRUE(sample.station.hasBearing());
+    EXPECT_LT(radToDeg(greatCircleAngle(sample.station.direction, u)), 0.5);
+    EXPECT_EQ(sample.station.maskString(), "111111");
+    EXPECT_GT(sample.station.covariance.trace(), 0.0);
+    ASSERT_TRUE(sample.track.has_value());
+
+    // The paper's incidence, whatever the board is set to.
+    f.pipeline.setStationMethod(StationMethod::Paper);
+    EXPECT_EQ(f.pipeline.estimator(f.slot).settings().estimator.incidence, IncidenceModel::Paper);
+    f.pipeline.setStationMethod(StationMethod::Exact);
+    EXPECT_EQ(f.pipeline.estimator(f.slot).settings().estimator.incidence, IncidenceModel::Exact);
+
+    // The board's own: its bearing and its mask.
+    f.pipeline.setStationMethod(StationMethod::Board);
+    sample = sendRpp(30.0);
+    ASSERT_TRUE(sample.station.hasBearing());
+    EXPECT_NEAR(radToDeg(sample.station.azEl.azimuth), 30.0, 1e-3);
+    EXPECT_NEAR(radToDeg(sample.station.azEl.elevation), 10.0, 1e-3);
+    EXPECT_EQ(sample.station.mask, 0x1F);
+    EXPECT_NEAR((sample.position - 2.0 * directionFromAzEl(degToRad(30.0), degToRad(10.0))).norm(), 0.0, 1e-4);
+
+    // A board added later takes the method in force.
+    auto second = std::make_unique<FakeLink>();
+    const int slot = f.pipeline.addBoard(std::move(second));
+    EXPECT_EQ(f.pipeline.estimator(slot).method(), StationMethod::Board);
+    EXPECT_EQ(stationMethodFromName("ml"), StationMethod::Ml);
+    EXPECT_FALSE(stationMethodFromName("best").has_value());
+}
+
+TEST(Pipeline, EverySampleCarriesItsNeighboursFilteredTrack)
+{
+    Fixture f;
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(-60.0), degToRad(5.0));
+    for (int n = 0; n < 10; ++n)
+        f.send(rppFrom(f.pipeline.estimator(f.slot).settings().geometry, 4, u, 3.0));
+    ASSERT_EQ(samples.count(), 10);
+    const NeighbourSample last = samples.last().at(0).value<NeighbourSample>();
+    ASSERT_TRUE(last.track.has_value());
+    EXPECT_EQ(last.trackOutcome, TrackOutcome::Updated);
+    EXPECT_LT((last.track->position - 3.0 * u).norm(), 0.05);
+    // The snapshot's trail holds the track beside the raw positions.
+    const StationSnapshot snapshot = f.state.snapshot(last.hostTimeUs + 1, 60'000'000);
+    ASSERT_EQ(snapshot.neighbours.size(), 1u);
+    ASSERT_FALSE(snapshot.neighbours[0].trail.empty());
+    EXPECT_TRUE(snapshot.neighbours[0].trail.back().filtered.allFinite());
+}

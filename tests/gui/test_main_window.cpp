@@ -12,6 +12,11 @@
 #include "StationState.h"
 
 #include <QAction>
+#include <QFile>
+#include <QApplication>
+#include <QTimer>
+#include <QMessageBox>
+#include <QSignalSpy>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
@@ -57,6 +62,7 @@ private slots:
     void rejectsBadLayoutFiles();
     void grabsTheWindow();
     void toolsOpensTheCovarianceMapsAndTheLayoutKeepsTheirSettings();
+    void theEstimatorAndTrackChoicesAreInTheViewMenuAndTheLayout();
 
 private:
     QTemporaryDir m_dir;
@@ -270,6 +276,56 @@ void TestMainWindow::toolsOpensTheCovarianceMapsAndTheLayoutKeepsTheirSettings()
     QVERIFY2(target.loadLayoutFile(path, &error), qPrintable(error));
     QCOMPARE(target.covarianceMapView()->heatmap()->metric(), CovarianceHeatmap::Metric::Log10DetCov);
     QCOMPARE(target.covarianceMapView()->heatmap()->scale(), CovarianceHeatmap::Scale::Log);
+}
+
+void TestMainWindow::theEstimatorAndTrackChoicesAreInTheViewMenuAndTheLayout()
+{
+    const QString path = m_dir.filePath(QStringLiteral("layout-estimator.ini"));
+    {
+        MainWindow source(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+        QCOMPARE(source.stationMethod(), StationMethod::BoardSetting);
+        for (const char *name : {"estimator_board-setting", "estimator_exact", "estimator_paper", "estimator_ml",
+                                 "estimator_board", "openCorrectionAction", "filteredTracksAction", "ellipsoidsAction"})
+            QVERIFY2(source.findChild<QAction *>(QLatin1String(name)), name);
+        auto *ellipsoids = source.findChild<QAction *>(QStringLiteral("ellipsoidsAction"));
+        QVERIFY(!ellipsoids->isEnabled()); // only with filtered tracks
+        source.findChild<QAction *>(QStringLiteral("estimator_ml"))->trigger();
+        QCOMPARE(source.stationMethod(), StationMethod::Ml);
+        QVERIFY(!source.findChild<QAction *>(QStringLiteral("estimator_exact"))->isChecked());
+        source.findChild<QAction *>(QStringLiteral("filteredTracksAction"))->trigger();
+        QVERIFY(ellipsoids->isEnabled());
+        ellipsoids->trigger();
+        QVERIFY(source.trackDisplay().filtered && source.trackDisplay().ellipsoids);
+        QString error;
+        QVERIFY2(source.saveLayoutFile(path, &error), qPrintable(error));
+    }
+    MainWindow target(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+    QString error;
+    QVERIFY2(target.loadLayoutFile(path, &error), qPrintable(error));
+    QCOMPARE(target.stationMethod(), StationMethod::Ml);
+    QVERIFY(target.trackDisplay().filtered && target.trackDisplay().ellipsoids);
+
+    // A correction table that is no table is a clear error; nothing is applied.
+    QSignalSpy failed(&target, &MainWindow::correctionTableFailed);
+    const QString bad = m_dir.filePath(QStringLiteral("not-a-table.json"));
+    {
+        QFile file(bad);
+        QVERIFY(file.open(QIODevice::WriteOnly));
+        file.write("{\"format_version\": 99}");
+    }
+    // The warning box that follows: closed as a user would.
+    QTimer closer;
+    connect(&closer, &QTimer::timeout, [] {
+        for (QWidget *widget : QApplication::topLevelWidgets())
+            if (auto *box = qobject_cast<QMessageBox *>(widget); box && box->isVisible())
+                box->accept();
+    });
+    closer.start(50);
+    target.openCorrectionTable(bad);
+    QTRY_COMPARE_WITH_TIMEOUT(failed.count(), 1, 10000);
+    QTRY_VERIFY_WITH_TIMEOUT(!QApplication::activeModalWidget(), 5000);
+    QVERIFY2(failed.at(0).at(0).toString().contains(QStringLiteral("not-a-table.json")),
+             qPrintable(failed.at(0).at(0).toString()));
 }
 
 QTEST_MAIN(TestMainWindow)

@@ -107,6 +107,7 @@ private slots:
     void keepsRenderingAfterUndocking();
     void hoverFindsSolidAndHollowMarkers();
     void coverageSphereShowsTheMapAroundTheBoard();
+    void aMarkerWithACovarianceShowsItsEllipsoid();
 
 private:
     SceneView *view() const { return m_window->sceneView(); }
@@ -377,6 +378,30 @@ void TestSceneView::coverageSphereShowsTheMapAroundTheBoard()
     QCOMPARE(view()->coverageCellCount(), std::size_t(0));
     QVERIFY(differenceShare(before, view()->grabFramebuffer()) < 0.001);
     maps->heatmap()->clear();
+}
+
+void TestSceneView::aMarkerWithACovarianceShowsItsEllipsoid()
+{
+    view()->resetView();
+    NeighbourMarker marker;
+    marker.neighbourId = 7;
+    marker.position = Eigen::Vector3d(2.0, 1.0, 0.3);
+    marker.colour = QColor(40, 220, 90);
+    marker.rangeM = marker.position.norm();
+    view()->setNeighbours({marker});
+    const QImage plain = view()->grabFramebuffer();
+    // Half a metre along x, a quarter across: a wireframe well beyond the marker.
+    marker.covariance = Eigen::Vector3d(0.18 * 0.18, 0.09 * 0.09, 0.05 * 0.05).asDiagonal();
+    view()->setNeighbours({marker});
+    const QImage withEllipsoid = view()->grabFramebuffer();
+    keep(withEllipsoid, QStringLiteral("ellipsoid"));
+    QVERIFY2(differenceShare(plain, withEllipsoid) > 0.001,
+             qPrintable(QString::number(differenceShare(plain, withEllipsoid))));
+    // A covariance that is not one draws nothing more.
+    marker.covariance = Eigen::Matrix3d::Constant(std::nan(""));
+    view()->setNeighbours({marker});
+    QVERIFY(differenceShare(plain, view()->grabFramebuffer()) < 0.001);
+    view()->setNeighbours({});
 }
 
 int main(int argc, char **argv)
