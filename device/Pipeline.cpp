@@ -92,7 +92,11 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         m_recorder->recordFrame(slot, boardFrame);
     }
     if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message)) {
+        const bool corrected = board.estimator.correctionProblem() == std::nullopt;
         board.estimator.setBoardInfo(*info);
+        // Another array may no longer be the table's (or now be it).
+        if (m_correction && corrected != (board.estimator.correctionProblem() == std::nullopt))
+            logCorrection(slot);
         // A board (re)connected or rebooted: its parameters may be new.
         if (m_recorder)
             board.session->send(proto::ParamListRequest{});
@@ -126,6 +130,26 @@ void Pipeline::publishBoard(int slot)
     board.view.reconnects = board.session->reconnects();
     board.view.thresholdDeg = radToDeg(board.estimator.settings().estimator.thresholdRad);
     m_state.updateBoard(board.view);
+}
+
+void Pipeline::setCorrectionForAll(const std::shared_ptr<const CorrectionTable> &table)
+{
+    m_correction = table;
+    for (std::size_t slot = 0; slot < m_boards.size(); ++slot) {
+        m_boards[slot]->estimator.setCorrection(table);
+        if (table)
+            logCorrection(static_cast<int>(slot));
+    }
+}
+
+void Pipeline::logCorrection(int slot)
+{
+    const std::optional<std::string> &problem = m_boards[static_cast<std::size_t>(slot)]->estimator.correctionProblem();
+    if (problem)
+        log(slot, proto::Severity::Warning,
+            QStringLiteral("the correction table is not applied to this board: %1").arg(QString::fromStdString(*problem)));
+    else
+        log(slot, proto::Severity::Info, QStringLiteral("the correction table corrects this board's estimates"));
 }
 
 void Pipeline::log(int slot, proto::Severity severity, const QString &text)

@@ -63,12 +63,8 @@ public:
         for (auto &board : m_boards)
             board->estimator.setMethod(method);
     }
-    void setCorrectionForAll(const std::shared_ptr<const CorrectionTable> &table)
-    {
-        m_correction = table;
-        for (auto &board : m_boards)
-            board->estimator.setCorrection(table);
-    }
+    /// Each board says in the log whether the table applies to it.
+    void setCorrectionForAll(const std::shared_ptr<const CorrectionTable> &table);
 
     /// The configuration editor's what-if preview for `slot`'s samples
     /// (BoardEstimator::setWhatIf); every other board's preview ends.
@@ -95,6 +91,7 @@ private:
     void publishBoard(int slot);
     void log(int slot, proto::Severity severity, const QString &text);
     void recordBoard(int slot);
+    void logCorrection(int slot);
 
     StationState &m_state;
     std::vector<std::unique_ptr<Board>> m_boards;

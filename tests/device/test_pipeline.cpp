@@ -1,6 +1,7 @@
 #include "Angles.h"
 #include "Direction.h"
 #include "FakeLink.h"
+#include "HostClock.h"
 #include "MeasurementModel.h"
 #include "Pipeline.h"
 #include "StationState.h"
@@ -240,4 +241,36 @@ TEST(Pipeline, EverySampleCarriesItsNeighboursFilteredTrack)
     ASSERT_EQ(snapshot.neighbours.size(), 1u);
     ASSERT_FALSE(snapshot.neighbours[0].trail.empty());
     EXPECT_TRUE(snapshot.neighbours[0].trail.back().filtered.allFinite());
+}
+
+TEST(Pipeline, ACorrectionTableForAnotherArrayIsNotAppliedAndTheLogSaysWhy)
+{
+    Fixture f; // an RTA board
+    const Result<ArrayGeometry> orthogonal = ArrayGeometry::orthogonal(*Carrier::forChannel(5));
+    ASSERT_TRUE(orthogonal);
+    std::vector<CalibrationReading> readings;
+    for (double az = -180.0; az < 180.0; az += 15.0)
+        for (double el = -90.0; el <= 90.0; el += 15.0) {
+            CalibrationReading reading;
+            reading.trueDirection = directionFromAzEl(degToRad(az), degToRad(el));
+            reading.phaseOfArrivalRad = idealPhasesOfArrival(*orthogonal, reading.trueDirection, 0.2);
+            readings.push_back(reading);
+        }
+    const Result<CorrectionTable> table = CorrectionTable::learn(*orthogonal, readings, 15.0, 1);
+    ASSERT_TRUE(table) << table.error();
+    f.pipeline.setCorrectionForAll(std::make_shared<const CorrectionTable>(*table));
+    EXPECT_TRUE(f.pipeline.estimator(f.slot).correctionProblem().has_value());
+    const StationSnapshot snapshot = f.state.snapshot(hostTimeUs(), 1'000'000);
+    ASSERT_FALSE(snapshot.logs.empty());
+    const StationLogEntry &entry = snapshot.logs.back();
+    EXPECT_EQ(entry.slot, f.slot);
+    EXPECT_EQ(entry.severity, proto::Severity::Warning);
+    EXPECT_TRUE(entry.text.startsWith(QStringLiteral("the correction table is not applied to this board: "))) << entry.text.toStdString();
+
+    // Estimates go on uncorrected.
+    QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(10.0), degToRad(10.0));
+    f.send(rppFrom(f.pipeline.estimator(f.slot).settings().geometry, 1, u, 2.0));
+    ASSERT_EQ(samples.count(), 1);
+    EXPECT_LT(radToDeg(greatCircleAngle(samples.last().at(0).value<NeighbourSample>().station.direction, u)), 0.5);
 }
