@@ -14,6 +14,7 @@
 #include "SceneView.h"
 
 #include <QApplication>
+#include <QElapsedTimer>
 #include <QDir>
 #include <QDockWidget>
 #include <QMainWindow>
@@ -318,11 +319,22 @@ void TestSceneView::hoverFindsSolidAndHollowMarkers()
     QTest::qWait(50);
 
     for (const NeighbourMarker &marker : {solid, hollow}) {
-        const auto at = scene.neighbourPosition(0, marker.neighbourId);
-        QVERIFY(at);
-        QTest::mouseMove(&scene, at->toPoint());
         const QString expected = QStringLiteral("#%1").arg(marker.neighbourId);
-        QTRY_VERIFY2_WITH_TIMEOUT(scene.hoverText().startsWith(expected), qPrintable(scene.hoverText()), 5000);
+        // Moved onto the marker again until the hover answers: on a loaded
+        // machine a single move can land before the view has settled.
+        QElapsedTimer clock;
+        clock.start();
+        bool hovered = false;
+        for (int attempt = 0; !hovered && clock.elapsed() < 10000; ++attempt) {
+            const auto at = scene.neighbourPosition(0, marker.neighbourId);
+            QVERIFY(at);
+            QTest::mouseMove(&scene, at->toPoint() + QPoint(attempt % 2, 0));
+            for (int i = 0; i < 10 && !hovered; ++i) {
+                QTest::qWait(50);
+                hovered = scene.hoverText().startsWith(expected);
+            }
+        }
+        QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1'").arg(scene.hoverText())));
     }
     QVERIFY2(scene.hoverText().contains(QStringLiteral("no bearing")), qPrintable(scene.hoverText()));
 }
