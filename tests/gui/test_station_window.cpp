@@ -163,6 +163,14 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
     QVERIFY(station.pipeline.shutdown());
     window.refreshViews();
     QTest::qWait(100);
+    // Samples that came between the wait and the shutdown may have carried
+    // it out again: then the view from above, which holds every ring.
+    if (!inside.contains(scene->neighbourPosition(0, 1)->toPoint())) {
+        scene->setViewPreset(ViewPreset::Top);
+        window.refreshViews();
+        QTest::qWait(100);
+    }
+    QVERIFY2(inside.contains(scene->neighbourPosition(0, 1)->toPoint()), "the marker is out of the view");
 
     // Moved onto the marker again until the hover answers: on a loaded
     // machine a single move can land before the view has settled.
