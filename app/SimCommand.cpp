@@ -126,7 +126,7 @@ int runSimCommand(const QStringList &arguments)
     const sim::PtySimStats &stats = pty.stats();
     printError(kCommand,
                QStringLiteral("served board %1 for %2 s: %3 frames (%4 RPP reports), %5 bytes written, %6 bytes dropped "
-                              "(host not reading), %7 bytes discarded unread, %8 host bytes read, %9 unplugs")
+                              "(host not reading), %7 bytes discarded unread, %8 host bytes read (%9 host frames dropped), %10 unplugs")
                    .arg(board.boardId())
                    .arg(static_cast<double>(board.simTimeUs()) / 1e6, 0, 'f', 1)
                    .arg(frames)
@@ -135,6 +135,7 @@ int runSimCommand(const QStringList &arguments)
                    .arg(stats.bytesDropped)
                    .arg(stats.bytesDiscardedUnread)
                    .arg(stats.hostBytesRead)
+                   .arg(pty.faults().counters().hostFramesDropped)
                    .arg(stats.unplugs));
     return ExitOk;
 }

@@ -65,6 +65,8 @@ SimOptions::SimOptions()
                     QStringLiteral("R"), QStringLiteral("0")),
       m_dropRate(QStringLiteral("drop-rate"), QStringLiteral("Share of frames never sent."), QStringLiteral("R"),
                  QStringLiteral("0")),
+      m_hostDropRate(QStringLiteral("host-drop-rate"), QStringLiteral("Share of the host's frames the board never receives."),
+                     QStringLiteral("R"), QStringLiteral("0")),
       m_rebootEvery(QStringLiteral("reboot-every"), QStringLiteral("Watchdog reset every S seconds."), QStringLiteral("S")),
       m_unplugEvery(QStringLiteral("unplug-every"), QStringLiteral("Unplug the port every S seconds (with --unplug-for)."),
                     QStringLiteral("S")),
@@ -77,11 +79,11 @@ SimOptions::SimOptions()
 {
 }
 
-std::array<const QCommandLineOption *, 17> SimOptions::all() const
+std::array<const QCommandLineOption *, 18> SimOptions::all() const
 {
-    return {&m_scenario, &m_agents,    &m_array,       &m_seed,     &m_boardSeed,   &m_garbageRate, &m_bitflipRate,
-            &m_dropRate, &m_rebootEvery, &m_unplugEvery, &m_unplugFor, &m_stallAfter,  &m_stallFor,
-            &m_readings, &m_pan,       &m_tilt,        &m_range};
+    return {&m_scenario,    &m_agents,      &m_array,       &m_seed,       &m_boardSeed, &m_garbageRate,
+            &m_bitflipRate, &m_dropRate,    &m_hostDropRate, &m_rebootEvery, &m_unplugEvery, &m_unplugFor,
+            &m_stallAfter,  &m_stallFor,    &m_readings,    &m_pan,        &m_tilt,      &m_range};
 }
 
 void SimOptions::addTo(QCommandLineParser &parser) const
@@ -189,6 +191,7 @@ Result<sim::FaultConfig> SimOptions::faults(const QCommandLineParser &parser) co
     for (const NumberOption &n : {NumberOption{&m_garbageRate, &faults.garbageRate, false},
                                   NumberOption{&m_bitflipRate, &faults.bitflipRate, false},
                                   NumberOption{&m_dropRate, &faults.dropRate, false},
+                                  NumberOption{&m_hostDropRate, &faults.hostDropRate, false},
                                   NumberOption{&m_rebootEvery, &faults.rebootEveryS, true},
                                   NumberOption{&m_unplugEvery, &faults.unplugEveryS, true},
                                   NumberOption{&m_unplugFor, &faults.unplugForS, true},

@@ -22,7 +22,7 @@ std::optional<std::string> readNumberOption(const QCommandLineParser &parser, co
 /// every command that runs the simulator (`reloki sim --pty`, `reloki record
 /// --simulate`): --scenario, --agents, --array, --seed, --board-seed, the sweep grid
 /// (--readings, --pan, --tilt, --range) and the fault options
-/// (--garbage-rate, --bitflip-rate, --drop-rate, --reboot-every,
+/// (--garbage-rate, --bitflip-rate, --drop-rate, --host-drop-rate, --reboot-every,
 /// --unplug-every, --unplug-for, --stall-after, --stall-for).
 class SimOptions {
 public:
@@ -38,7 +38,7 @@ public:
 
 private:
     /// Every option, in the order help lists them.
-    std::array<const QCommandLineOption *, 17> all() const;
+    std::array<const QCommandLineOption *, 18> all() const;
 
     QCommandLineOption m_scenario;
     QCommandLineOption m_agents;
@@ -52,6 +52,7 @@ private:
     QCommandLineOption m_garbageRate;
     QCommandLineOption m_bitflipRate;
     QCommandLineOption m_dropRate;
+    QCommandLineOption m_hostDropRate;
     QCommandLineOption m_rebootEvery;
     QCommandLineOption m_unplugEvery;
     QCommandLineOption m_unplugFor;

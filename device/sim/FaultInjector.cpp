@@ -17,7 +17,7 @@ std::uint64_t toUs(double s) { return static_cast<std::uint64_t>(std::llround(s 
 
 bool FaultConfig::any() const
 {
-    return garbageRate > 0 || bitflipRate > 0 || dropRate > 0 || rebootEveryS > 0 || stallAfterS > 0 ||
+    return garbageRate > 0 || bitflipRate > 0 || dropRate > 0 || hostDropRate > 0 || rebootEveryS > 0 || stallAfterS > 0 ||
            unplugEveryS > 0;
 }
 
@@ -33,6 +33,8 @@ std::optional<std::string> FaultConfig::problem() const
     if (auto p = share(bitflipRate, "--bitflip-rate"))
         return p;
     if (auto p = share(dropRate, "--drop-rate"))
+        return p;
+    if (auto p = share(hostDropRate, "--host-drop-rate"))
         return p;
     auto time = [](double v, const char *name) -> std::optional<std::string> {
         if (!std::isfinite(v) || v < 0.0 || v > 1e6)
@@ -55,7 +57,8 @@ std::optional<std::string> FaultConfig::problem() const
 }
 
 FaultInjector::FaultInjector(const FaultConfig &config, std::uint64_t seed)
-    : m_config(config), m_rng(Rng::mix({seed, 0x4641554C54ull /* "FAULT" */}))
+    : m_config(config), m_rng(Rng::mix({seed, 0x4641554C54ull /* "FAULT" */})),
+      m_hostRng(Rng::mix({seed, 0x484F5354ull /* "HOST" */}))
 {
     if (m_config.bitflipRate > 0.0)
         m_bitsUntilFlip = drawFlipGap();
@@ -142,6 +145,44 @@ void FaultInjector::process(std::span<const std::uint8_t> frames, std::vector<st
     }
     flipBits(out, start);
     m_counters.bytesOut += out.size() - start;
+}
+
+void FaultInjector::processHost(std::span<const std::uint8_t> bytes, std::vector<std::uint8_t> &out)
+{
+    if (m_config.hostDropRate <= 0.0) {
+        out.insert(out.end(), bytes.begin(), bytes.end());
+        return;
+    }
+    m_hostPending.insert(m_hostPending.end(), bytes.begin(), bytes.end());
+    const std::vector<std::uint8_t> &pending = m_hostPending;
+    std::size_t pos = 0;
+    while (pos < pending.size()) {
+        const std::size_t available = pending.size() - pos;
+        const bool syncSoFar =
+            pending[pos] == proto::kSync0 && (available < 2 || pending[pos + 1] == proto::kSync1);
+        if (!syncSoFar) {
+            out.push_back(pending[pos++]);
+            continue;
+        }
+        if (available < proto::kHeaderBytes)
+            break; // the rest of the header is still on its way
+        const std::size_t payload = pending[pos + 2] | static_cast<std::size_t>(pending[pos + 3]) << 8;
+        if (payload > proto::kMaxPayloadBytes) {
+            out.push_back(pending[pos++]); // not a frame: the board's decoder deals with it
+            continue;
+        }
+        const std::size_t length = proto::kHeaderBytes + payload + proto::kCrcBytes;
+        if (available < length)
+            break;
+        ++m_counters.hostFramesIn;
+        if (m_hostRng.chance(m_config.hostDropRate))
+            ++m_counters.hostFramesDropped;
+        else
+            out.insert(out.end(), pending.begin() + static_cast<std::ptrdiff_t>(pos),
+                       pending.begin() + static_cast<std::ptrdiff_t>(pos + length));
+        pos += length;
+    }
+    m_hostPending.erase(m_hostPending.begin(), m_hostPending.begin() + static_cast<std::ptrdiff_t>(pos));
 }
 
 int FaultInjector::rebootsDue(std::uint64_t simTimeUs)

@@ -16,6 +16,7 @@ struct FaultConfig {
     double garbageRate = 0.0; ///< share of the bytes sent that are random garbage, in bursts between frames
     double bitflipRate = 0.0; ///< probability that any one bit sent is flipped
     double dropRate = 0.0;    ///< share of frames never sent
+    double hostDropRate = 0.0; ///< share of the host's frames the board never receives
     double rebootEveryS = 0.0; ///< a watchdog reset every N s
     double stallAfterS = 0.0;  ///< from then on host writes are not read...
     double stallForS = 0.0;    ///< ...for this long (0: for good)
@@ -36,6 +37,8 @@ struct FaultCounters {
     std::uint64_t garbageBytes = 0;
     std::uint64_t bitsFlipped = 0;
     std::uint64_t bytesOut = 0; ///< frames and garbage, after drops
+    std::uint64_t hostFramesIn = 0;
+    std::uint64_t hostFramesDropped = 0;
 };
 
 /// Faults on the board's byte stream (garbage, bit flips, dropped frames)
@@ -48,6 +51,12 @@ public:
     /// Appends `frames` (whole frames, as SimulatedBoard emits them) to
     /// `out` with the byte faults applied.
     void process(std::span<const std::uint8_t> frames, std::vector<std::uint8_t> &out);
+
+    /// Appends the host's `bytes` (any chunking) to `out` for the board,
+    /// with whole frames dropped at the host drop rate. A frame cut by the
+    /// chunking waits here for its rest; bytes outside frames pass as they
+    /// are, for the board's decoder to resynchronise on.
+    void processHost(std::span<const std::uint8_t> bytes, std::vector<std::uint8_t> &out);
 
     /// Watchdog resets due in (last call, simTimeUs].
     int rebootsDue(std::uint64_t simTimeUs);
@@ -71,6 +80,8 @@ private:
 
     FaultConfig m_config;
     Rng m_rng;
+    Rng m_hostRng; ///< its own stream, so host drops leave the board's faults as they were
+    std::vector<std::uint8_t> m_hostPending;
     FaultCounters m_counters;
     std::uint64_t m_rebootCheckedUs = 0;
     std::uint64_t m_bitsUntilFlip = 0;

@@ -175,7 +175,9 @@ void PtySim::readHost()
         if (n <= 0)
             return; // EAGAIN: nothing more; EIO cannot happen while we hold the slave
         m_stats.hostBytesRead += static_cast<std::uint64_t>(n);
-        m_board->receiveHostBytes(std::span(buffer, static_cast<std::size_t>(n)));
+        std::vector<std::uint8_t> delivered;
+        m_faults.processHost(std::span(buffer, static_cast<std::size_t>(n)), delivered);
+        m_board->receiveHostBytes(delivered);
     }
 }
 

@@ -112,9 +112,17 @@ bool SimLink::write(const QByteArray &bytes)
         m_stallBacklog.append(bytes);
         return true;
     }
-    m_board->receiveHostBytes(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
-                                        static_cast<std::size_t>(bytes.size())));
+    deliverToBoard(bytes);
     return true;
+}
+
+void SimLink::deliverToBoard(const QByteArray &bytes)
+{
+    std::vector<std::uint8_t> delivered;
+    m_faults.processHost(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
+                                   static_cast<std::size_t>(bytes.size())),
+                         delivered);
+    m_board->receiveHostBytes(delivered);
 }
 
 QByteArray SimLink::advance()
@@ -136,9 +144,7 @@ QByteArray SimLink::advance()
     m_boardBytes.clear();
     m_board->advanceTo(now, m_boardBytes);
     if (m_open && !m_stallBacklog.isEmpty() && !m_faults.stalled(now)) {
-        const QByteArray held = std::exchange(m_stallBacklog, {});
-        m_board->receiveHostBytes(std::span(reinterpret_cast<const std::uint8_t *>(held.constData()),
-                                            static_cast<std::size_t>(held.size())));
+        deliverToBoard(std::exchange(m_stallBacklog, {}));
         m_board->advanceTo(now, m_boardBytes);
     }
     if (!m_open)

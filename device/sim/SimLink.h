@@ -61,6 +61,8 @@ private:
     /// Runs the board and the fault schedule up to now; returns the bytes
     /// the host would read (empty while closed).
     QByteArray advance();
+    /// Host bytes to the board, through the host-side faults.
+    void deliverToBoard(const QByteArray &bytes);
 
     SimLinkSettings m_settings;
     std::unique_ptr<SimulatedBoard> m_board;

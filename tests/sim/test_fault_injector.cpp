@@ -125,6 +125,53 @@ TEST(FaultInjector, DroppedFramesAreTheRequestedShareAndShowAsSequenceGaps)
     EXPECT_EQ(decoder.counters().crcErrors, 0u);
 }
 
+TEST(FaultInjector, HostFramesAreDroppedWholeAtTheRequestedShareInAnyChunking)
+{
+    // The host's requests, cut into chunks of 1..40 bytes as reads deliver
+    // them, with a little noise between frames the board must skip.
+    std::vector<std::uint8_t> host;
+    constexpr int kRequests = 4000;
+    for (int i = 0; i < kRequests; ++i) {
+        const std::vector<std::uint8_t> frame =
+            proto::encodeFrame(proto::ParamGet{"pdoa.threshold_deg"}, static_cast<std::uint16_t>(i), 0);
+        host.insert(host.end(), frame.begin(), frame.end());
+        if (i % 100 == 0)
+            host.push_back(0x00);
+    }
+    FaultConfig config;
+    config.hostDropRate = 0.1;
+    FaultInjector injector(config, 5);
+    Rng chunks(3);
+    std::vector<std::uint8_t> delivered;
+    for (std::size_t pos = 0; pos < host.size();) {
+        const std::size_t n = std::min(host.size() - pos, static_cast<std::size_t>(chunks.integer(1, 40)));
+        injector.processHost(std::span(host).subspan(pos, n), delivered);
+        pos += n;
+    }
+    const FaultCounters &counters = injector.counters();
+    EXPECT_EQ(counters.hostFramesIn, static_cast<std::uint64_t>(kRequests));
+    EXPECT_NEAR(static_cast<double>(counters.hostFramesDropped) / kRequests, 0.1, 0.015);
+    proto::FrameDecoder decoder;
+    const auto frames = decodeAll(delivered, &decoder);
+    // Every frame that went through went whole: no CRC errors, and the
+    // drops are exactly the sequence gaps.
+    EXPECT_EQ(frames.size() + counters.hostFramesDropped, static_cast<std::uint64_t>(kRequests));
+    EXPECT_EQ(decoder.counters().crcErrors, 0u);
+    // Drops at the very start or end of the stream are not gaps.
+    EXPECT_NEAR(static_cast<double>(decoder.counters().seqGaps), static_cast<double>(counters.hostFramesDropped), 2.0);
+    // The board-side faults draw from their own stream: host drops leave them as they were.
+    FaultConfig boardSide;
+    boardSide.dropRate = 0.05;
+    FaultConfig bothSides = boardSide;
+    bothSides.hostDropRate = 0.3;
+    EXPECT_EQ(inject(boardSide, 2).bytes, inject(bothSides, 2).bytes);
+    // Without host drops, host bytes pass at once, partial frames included.
+    FaultInjector none(FaultConfig{}, 5);
+    std::vector<std::uint8_t> passed;
+    none.processHost(std::span(host).first(7), passed);
+    EXPECT_EQ(passed, std::vector<std::uint8_t>(host.begin(), host.begin() + 7));
+}
+
 TEST(FaultInjector, TheSameSeedInjectsTheSameFaults)
 {
     FaultConfig config;
@@ -192,6 +239,9 @@ TEST(FaultInjector, InconsistentOptionsAreNamed)
     FaultConfig c;
     c.garbageRate = 1.0;
     EXPECT_EQ(c.problem().value_or(""), "--garbage-rate must be a share in [0, 1), got 1.000000");
+    c = FaultConfig{};
+    c.hostDropRate = -0.1;
+    EXPECT_EQ(c.problem().value_or(""), "--host-drop-rate must be a share in [0, 1), got -0.100000");
     c = FaultConfig{};
     c.unplugEveryS = 5.0;
     EXPECT_EQ(c.problem().value_or(""), "--unplug-every and --unplug-for go together");

@@ -168,6 +168,7 @@ TEST(SimPty, InvalidOptionsExitWithTwoAndNameTheOption)
         {{QStringLiteral("--garbage-rate"), QStringLiteral("1.5")}, QStringLiteral("--garbage-rate")},
         {{QStringLiteral("--bitflip-rate"), QStringLiteral("-1")}, QStringLiteral("--bitflip-rate")},
         {{QStringLiteral("--drop-rate"), QStringLiteral("x")}, QStringLiteral("--drop-rate")},
+        {{QStringLiteral("--host-drop-rate"), QStringLiteral("1")}, QStringLiteral("--host-drop-rate")},
         {{QStringLiteral("--reboot-every"), QStringLiteral("0")}, QStringLiteral("--reboot-every")},
         {{QStringLiteral("--unplug-every"), QStringLiteral("5")}, QStringLiteral("--unplug-for")},
         {{QStringLiteral("--readings"), QStringLiteral("5")}, QStringLiteral("--readings")},
