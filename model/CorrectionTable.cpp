@@ -17,6 +17,9 @@ namespace reloki {
 namespace {
 
 constexpr double kPositionToleranceM = 1e-4;
+/// A board's antennas are within 200 mm of its origin on each axis (the
+/// range of array.a1_x_mm .. a4_z_mm); beyond that, k b . u can overflow.
+constexpr double kMaxAntennaCoordinateM = 0.2;
 constexpr std::string_view kFormatName = "reloki-correction-table";
 
 std::string describe(ArrayKind kind, int channel)
@@ -419,6 +422,10 @@ Result<CorrectionTarget> targetOf(const nlohmann::json &document)
         for (std::size_t axis = 0; axis < 3; ++axis) {
             if (!point[axis].is_number() || !std::isfinite(point[axis].get<double>()))
                 return Error{"array.positions_m[" + std::to_string(n) + "] holds a value that is not a number"};
+            if (std::abs(point[axis].get<double>()) > kMaxAntennaCoordinateM)
+                return Error{"array.positions_m[" + std::to_string(n) + "] holds " +
+                             formatNumber(point[axis].get<double>()) + " m, beyond a board's +-" +
+                             formatNumber(kMaxAntennaCoordinateM) + " m"};
             target.positionsM[n](static_cast<Eigen::Index>(axis)) = point[axis].get<double>();
         }
     }

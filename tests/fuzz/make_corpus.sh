@@ -12,6 +12,9 @@
 #                   simulated board, and a few-parameter file;
 #   estimate_csv    the recorded RPPs as `reloki estimate` input (range and
 #                   the phase of each antenna), in two column orders.
+#   correction_table  the tables `reloki correction learn` writes from
+#                   quick simulated sweeps (`reloki sweep --simulate`, a few
+#                   readings per cell): both arrays, three grid steps.
 # Needs sqlite3 and perl (scripts/bootstrap installs sqlite3). The seeds
 # are committed: run this when a format changes.
 set -euo pipefail
@@ -85,6 +88,21 @@ read -r line <&"${sim[0]}"
 port=${line#PTY }
 "$reloki" config get --port "$port" --output "$corpus/config_file/board.json" >/dev/null
 kill "$sim_pid"
+
+# Correction tables learned from small sweeps (seconds each). Regression
+# seeds (regression_*) are inputs found by fuzzing and are kept.
+mkdir -p "$corpus/correction_table"
+find "$corpus/correction_table" -name 'sweep_*' -delete
+"$reloki" sweep --simulate --grid coarse --readings 3 --seed 7 --output "$work/sweep_rta.db" >/dev/null 2>&1
+"$reloki" sweep --simulate --grid coarse --array orthogonal --readings 3 --seed 7 \
+  --output "$work/sweep_orthogonal.db" >/dev/null 2>&1
+"$reloki" sweep --simulate --grid paper --readings 1 --seed 7 --output "$work/sweep_paper.db" >/dev/null 2>&1
+"$reloki" correction learn "$work/sweep_rta.db" --min-readings 1 \
+  --output "$corpus/correction_table/sweep_rta_45deg.json" >/dev/null
+"$reloki" correction learn "$work/sweep_orthogonal.db" --step 90 --min-readings 2 \
+  --output "$corpus/correction_table/sweep_orthogonal_90deg.json" >/dev/null
+"$reloki" correction learn "$work/sweep_paper.db" --step 30 \
+  --output "$corpus/correction_table/sweep_rta_30deg.json" >/dev/null
 printf '{"schema_version": 1, "board_id": null, "parameters": {"pdoa.threshold_deg": 160, "twr.range_offset_m": 0.05, "radio.channel": "5", "radio.future_option": [1, 2]}}\n' \
   >"$corpus/config_file/offline_few.json"
 

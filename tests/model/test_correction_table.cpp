@@ -311,6 +311,22 @@ TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
     }
 }
 
+TEST(CorrectionTableFile, AntennasFarBeyondABoardAreRefusedNotOverflowedInto)
+{
+    // Positions near the largest double made k b . u infinite: every
+    // lookup of the loaded table was NaN (fuzz_correction_table's property).
+    std::string text = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
+    const std::string first = "\"positions_m\": [[";
+    const std::size_t at = text.find(first);
+    ASSERT_NE(at, std::string::npos);
+    const std::size_t end = text.find(']', at);
+    text.replace(at + first.size(), end - at - first.size(), "1.7e308, 0, 0");
+    const Result<CorrectionTable> table = parseCorrectionJson(text);
+    ASSERT_FALSE(table);
+    EXPECT_NE(table.error().find("array.positions_m[0] holds 1.7e+308 m, beyond a board's +-0.2 m"), std::string::npos)
+        << table.error();
+}
+
 TEST(CorrectionTableFile, SavesAndLoadsAFileAndNamesAMissingOne)
 {
     const std::string path = ::testing::TempDir() + "correction-table-test.json";
