@@ -3,56 +3,37 @@
 // steps (25 x 13 x 7 = 2,275 cells), 50 readings per cell = 113,750
 // readings, a few without a bearing, grouped per cell and reduced to the
 // figures of pdoa-math.md, "Covariance map".
-#include "Angles.h"
 #include "CovarianceMap.h"
-#include "Direction.h"
+#include "SimulatedReadings.h"
 
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <vector>
 
 using namespace reloki;
 
 namespace {
 
-struct Reading {
-    SweepCellTruth cell;
-    std::optional<Eigen::Vector3d> position;
-};
-
-// The readings in the order a sweep records them: cell by cell, each one
-// the truth with 5 deg of direction noise and 5 cm of range noise; one in
-// twenty has no bearing.
-std::vector<Reading> paperSweepReadings(int readingsPerCell)
+// The readings in the order a sweep records them: each one the truth with
+// 5 deg of direction noise and 5 cm of range noise; one in twenty has no
+// bearing.
+std::vector<SweepReading> paperSweepReadings(int readingsPerCell)
 {
-    std::mt19937_64 rng(7);
-    std::normal_distribution<double> normal;
-    std::vector<Reading> readings;
-    readings.reserve(25u * 13u * 7u * static_cast<std::size_t>(readingsPerCell));
+    std::vector<SweepCellTruth> cells;
     for (int r = 0; r < 7; ++r)
         for (int t = 0; t < 13; ++t)
-            for (int p = 0; p < 25; ++p) {
-                const SweepCellTruth cell{1.5 + r, -180.0 + 15.0 * p, -90.0 + 15.0 * t};
-                for (int k = 0; k < readingsPerCell; ++k) {
-                    if (k % 20 == 19) {
-                        readings.push_back({cell, std::nullopt});
-                        continue;
-                    }
-                    const Eigen::Vector3d u = directionFromAzEl(degToRad(cell.panDeg + 5.0 * normal(rng)),
-                                                                degToRad(cell.tiltDeg + 5.0 * normal(rng)));
-                    readings.push_back({cell, (cell.rangeM + 0.05 * normal(rng)) * u});
-                }
-            }
-    return readings;
+            for (int p = 0; p < 25; ++p)
+                cells.push_back({1.5 + r, -180.0 + 15.0 * p, -90.0 + 15.0 * t});
+    PortableRandom random(7);
+    return simulateSweepReadings(cells, readingsPerCell, 5.0, 0.05, random);
 }
 
 void BM_PaperSweepCovarianceMap(benchmark::State &state)
 {
-    const std::vector<Reading> readings = paperSweepReadings(50);
+    const std::vector<SweepReading> readings = paperSweepReadings(50);
     for (auto _ : state) {
         CovarianceMap map;
-        for (const Reading &reading : readings)
+        for (const SweepReading &reading : readings)
             map.addReading(reading.cell, reading.position);
         const std::vector<CellFigures> figures = map.figures();
         benchmark::DoNotOptimize(figures.data());
@@ -65,9 +46,9 @@ BENCHMARK(BM_PaperSweepCovarianceMap)->Unit(benchmark::kMillisecond);
 // Two such maps compared cell by cell (the RTA against the orthogonal array).
 void BM_PaperSweepComparison(benchmark::State &state)
 {
-    const std::vector<Reading> readings = paperSweepReadings(50);
+    const std::vector<SweepReading> readings = paperSweepReadings(50);
     CovarianceMap map;
-    for (const Reading &reading : readings)
+    for (const SweepReading &reading : readings)
         map.addReading(reading.cell, reading.position);
     const std::vector<CellFigures> figures = map.figures();
     for (auto _ : state) {

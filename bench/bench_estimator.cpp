@@ -2,46 +2,28 @@
 #include "Angles.h"
 #include "ArrayGeometry.h"
 #include "BearingEstimator.h"
-#include "Direction.h"
-#include "MeasurementModel.h"
 #include "MlBearingEstimator.h"
+#include "SimulatedReadings.h"
 
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <vector>
 
 using namespace reloki;
 
 namespace {
 
-// Phases of realistic shape: random directions, a random common phase and
-// 4 deg of per-antenna noise, so masks and wrapping vary as on a board.
-std::vector<std::array<double, 4>> makePhases(const ArrayGeometry &geometry, std::size_t count)
-{
-    std::mt19937_64 rng(42);
-    std::normal_distribution<double> normal;
-    std::uniform_real_distribution<double> common(-kPi, kPi);
-    std::vector<std::array<double, 4>> phases;
-    phases.reserve(count);
-    for (std::size_t i = 0; i < count; ++i) {
-        const Eigen::Vector3d u = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
-        std::array<double, 4> phi = idealPhasesOfArrival(geometry, u, common(rng));
-        for (double &p : phi)
-            p += degToRad(4.0) * normal(rng);
-        phases.push_back(phi);
-    }
-    return phases;
-}
-
 // Estimates 4096 readings in turn, as long as the benchmark asks.
 template <typename Estimator>
 void runEstimates(benchmark::State &state, const Estimator &estimator, const ArrayGeometry &geometry)
 {
-    const auto phases = makePhases(geometry, 4096);
+    // Phases of realistic shape: random directions, a random common phase
+    // and 4 deg of per-antenna noise, so masks and wrapping vary as on a board.
+    PortableRandom random(42);
+    const std::vector<PhaseReading> readings = simulatePhaseReadings(geometry, 4096, degToRad(4.0), random);
     std::size_t i = 0;
     for (auto _ : state) {
-        BearingEstimate result = estimator.estimate(phases[i++ & 4095]);
+        BearingEstimate result = estimator.estimate(readings[i++ & 4095].phases);
         benchmark::DoNotOptimize(result);
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(state.iterations()));

@@ -6,52 +6,17 @@
 #include "Direction.h"
 #include "MeasurementModel.h"
 #include "MlBearingEstimator.h"
+#include "SimulatedReadings.h"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <random>
 
 namespace reloki {
 
 namespace {
-
-// Uniform and normal draws spelled out rather than taken from <random>'s
-// distributions, whose algorithms the standard leaves to each library.
-class PortableRandom {
-public:
-    explicit PortableRandom(std::uint64_t seed) : m_engine(seed) {}
-
-    /// [0, 1) with 53 random bits.
-    double uniform() { return static_cast<double>(m_engine() >> 11) * 0x1.0p-53; }
-    double uniform(double low, double high) { return low + (high - low) * uniform(); }
-
-    /// Standard normal by Box-Muller, both values of a pair used.
-    double normal()
-    {
-        if (m_haveSpare) {
-            m_haveSpare = false;
-            return m_spare;
-        }
-        const double radius = std::sqrt(-2.0 * std::log(1.0 - uniform())); // 1 - u: never log(0)
-        const double angle = 2.0 * kPi * uniform();
-        m_spare = radius * std::sin(angle);
-        m_haveSpare = true;
-        return radius * std::cos(angle);
-    }
-
-private:
-    std::mt19937_64 m_engine;
-    double m_spare = 0.0;
-    bool m_haveSpare = false;
-};
-
-struct Reading {
-    Eigen::Vector3d truth;
-    std::array<double, kAntennaCount> phases;
-};
 
 double percentile(const std::vector<double> &sorted, double fraction)
 {
@@ -93,12 +58,12 @@ struct BoundFigures {
 };
 
 template <typename Estimator>
-MethodAccuracy measure(AccuracyMethod method, const Estimator &estimator, const std::vector<Reading> &readings,
+MethodAccuracy measure(AccuracyMethod method, const Estimator &estimator, const std::vector<PhaseReading> &readings,
                        const BoundFigures &bound)
 {
     std::vector<double> errorsDeg;
     errorsDeg.reserve(readings.size());
-    for (const Reading &reading : readings) {
+    for (const PhaseReading &reading : readings) {
         const BearingEstimate estimate = estimator.estimate(reading.phases);
         if (estimate.hasBearing())
             errorsDeg.push_back(radToDeg(greatCircleAngle(estimate.direction, reading.truth)));
@@ -157,18 +122,11 @@ Result<std::vector<MethodAccuracy>> computeAccuracy(const ArrayGeometry &geometr
         return Error{"no method to measure"};
 
     PortableRandom random(request.seed);
-    std::vector<Reading> readings(request.directions);
+    const std::vector<PhaseReading> readings =
+        simulatePhaseReadings(geometry, request.directions, request.phaseNoiseRad, random);
     std::vector<double> boundMediansDeg(request.directions);
     std::vector<Eigen::Matrix2d> boundCovariances(request.directions);
     for (std::size_t i = 0; i < readings.size(); ++i) {
-        // Uniform on the sphere: z uniform in [-1, 1], azimuth uniform.
-        const double z = random.uniform(-1.0, 1.0);
-        const double azimuth = random.uniform(-kPi, kPi);
-        const double horizontal = std::sqrt(std::max(0.0, 1.0 - z * z));
-        readings[i].truth = Eigen::Vector3d(horizontal * std::cos(azimuth), horizontal * std::sin(azimuth), z);
-        readings[i].phases = idealPhasesOfArrival(geometry, readings[i].truth, random.uniform(-kPi, kPi));
-        for (double &phase : readings[i].phases)
-            phase += request.phaseNoiseRad * random.normal();
         const BearingBound bound = bearingBound(geometry, readings[i].truth, request.phaseNoiseRad);
         boundMediansDeg[i] = radToDeg(bound.medianErrorRad);
         boundCovariances[i] = bound.tangentCovariance;

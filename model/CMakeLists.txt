@@ -22,6 +22,7 @@ add_library(reloki_model STATIC
   MlBearingEstimator.h MlBearingEstimator.cpp
   BearingBound.h BearingBound.cpp
   AccuracyReport.h AccuracyReport.cpp
+  SimulatedReadings.h SimulatedReadings.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp
