@@ -288,8 +288,11 @@ BearingEstimate MlBearingEstimator::estimate(const std::array<double, kAntennaCo
     std::array<Peak, kMaxCandidates> peaks;
     for (std::size_t i = 0; i < candidateCount; ++i)
         peaks[i] = refinePeak(grid.directions[candidates[i]], phaseDifference, m_pairWavevectors);
-    std::sort(peaks.begin(), peaks.begin() + static_cast<std::ptrdiff_t>(candidateCount),
-              [](const Peak &a, const Peak &b) { return a.fit.score > b.fit.score; });
+    // An insertion sort of at most kMaxCandidates peaks (std::sort over part
+    // of a fixed array trips GCC's -Warray-bounds in a release build).
+    for (std::size_t i = 1; i < candidateCount; ++i)
+        for (std::size_t j = i; j > 0 && peaks[j - 1].fit.score < peaks[j].fit.score; --j)
+            std::swap(peaks[j - 1], peaks[j]);
     std::size_t distinctCount = 0;
     for (std::size_t i = 0; i < candidateCount; ++i) {
         bool distinct = true;
