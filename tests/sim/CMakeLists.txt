@@ -13,6 +13,7 @@ reloki_sim_test(test_parameter_schema)
 reloki_sim_test(test_sim_physics)
 reloki_sim_test(test_simulated_board)
 reloki_sim_test(test_bench_load)
+reloki_sim_test(test_simulated_session)
 reloki_sim_test(test_fault_injector)
 reloki_sim_test(test_sim_link Qt6::Test)
 
