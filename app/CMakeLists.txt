@@ -4,6 +4,8 @@
 add_executable(reloki
   reloki_main.cpp
   AccuracyCommand.h AccuracyCommand.cpp
+  BenchCommand.h BenchCommand.cpp
+  BenchFigures.h BenchFigures.cpp
   BoardTask.h BoardTask.cpp
   CalibrateCommand.h CalibrateCommand.cpp
   CliCommon.h CliCommon.cpp
@@ -21,7 +23,8 @@ add_executable(reloki
   SweepCommand.h SweepCommand.cpp
   TrackCommand.h TrackCommand.cpp
 )
-target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim Qt6::Core)
+# widgets: the chart decimation `reloki bench` measures (no window is made).
+target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim reloki::widgets Qt6::Core)
 reloki_qt_defaults(reloki)
 target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 
@@ -32,6 +35,7 @@ add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
+  BenchFigures.h BenchFigures.cpp
   CliCommon.h CliCommon.cpp
   ImageStats.h ImageStats.cpp
   PipelineHost.h PipelineHost.cpp

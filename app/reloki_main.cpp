@@ -1,5 +1,6 @@
 // reloki: the command-line tool. Dispatches to one subcommand.
 #include "AccuracyCommand.h"
+#include "BenchCommand.h"
 #include "CalibrateCommand.h"
 #include "CliCommon.h"
 #include "ConfigCommand.h"
@@ -28,6 +29,7 @@ const char kUsage[] =
     "\n"
     "commands:\n"
     "  accuracy   the bearing estimators on simulated readings beside the Cramer-Rao bound\n"
+    "  bench      the station's hot paths measured headless, beside their budgets\n"
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  correction learn a sweep's direction-dependent correction table (correction learn)\n"
@@ -71,6 +73,8 @@ int main(int argc, char **argv)
     }
     if (command == QLatin1String("accuracy"))
         return reloki::cli::runAccuracyCommand(arguments);
+    if (command == QLatin1String("bench"))
+        return reloki::cli::runBenchCommand(arguments);
     if (command == QLatin1String("calibrate"))
         return reloki::cli::runCalibrateCommand(arguments);
     if (command == QLatin1String("config"))

@@ -105,6 +105,16 @@ add_dependencies(test_track_cli reloki)
 gtest_discover_tests(test_track_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 200)
+# `reloki bench --quick`: every path measured, the JSON keys, bad options.
+add_executable(test_bench_cli test_bench_cli.cpp)
+target_link_libraries(test_bench_cli PRIVATE reloki::model Qt6::Core GTest::gtest_main)
+target_include_directories(test_bench_cli PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_bench_cli PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_bench_cli)
+add_dependencies(test_bench_cli reloki)
+gtest_discover_tests(test_bench_cli
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 1300)
 # `reloki correction learn` and `--correction` on covmap, replay and
 # estimate through the real binary: two coarse sweeps of one board, the
 # table of one applied to the other, tables for another array, bad options.

@@ -1,0 +1,58 @@
+#include "BenchFigures.h"
+
+#include <QFile>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace reloki::bench {
+
+double nan() { return std::numeric_limits<double>::quiet_NaN(); }
+
+double percentile(std::vector<double> values, double fraction)
+{
+    if (values.empty())
+        return nan();
+    std::sort(values.begin(), values.end());
+    const double rank = fraction * static_cast<double>(values.size() - 1);
+    const auto below = static_cast<std::size_t>(std::floor(rank));
+    const std::size_t above = std::min(below + 1, values.size() - 1);
+    return values[below] + (rank - static_cast<double>(below)) * (values[above] - values[below]);
+}
+
+double clockSeconds(clockid_t clock)
+{
+    timespec now{};
+    clock_gettime(clock, &now);
+    return static_cast<double>(now.tv_sec) + static_cast<double>(now.tv_nsec) / 1e9;
+}
+
+double peakResidentMb()
+{
+    QFile status(QStringLiteral("/proc/self/status"));
+    if (!status.open(QIODevice::ReadOnly | QIODevice::Text))
+        return nan();
+    for (const QByteArray &line : status.readAll().split('\n')) {
+        if (!line.startsWith("VmHWM:"))
+            continue;
+        bool ok = false;
+        const double kB = line.mid(6).trimmed().split(' ').value(0).toDouble(&ok);
+        return ok ? kB / 1024.0 : nan();
+    }
+    return nan();
+}
+
+QJsonValue jsonNumber(double value)
+{
+    if (!std::isfinite(value))
+        return QJsonValue(QJsonValue::Null);
+    return std::round(value * 1000.0) / 1000.0;
+}
+
+QString figure(double value, int decimals)
+{
+    return std::isfinite(value) ? QString::number(value, 'f', decimals) : QStringLiteral("-");
+}
+
+} // namespace reloki::bench

@@ -1,0 +1,60 @@
+// `reloki bench --quick`: every path measured on the real binary, the
+// figures the performance issue names in the JSON, bad options refused.
+// No figure is compared with its budget here: timings belong to the
+// machine (docs/performance.md), the test checks that each was measured.
+#include "RelokiRun.h"
+
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace reloki::test;
+
+namespace {
+
+constexpr int kQuickRunMs = 10 * 60 * 1000; // a sanitizer build on a loaded machine
+
+} // namespace
+
+TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
+{
+    const CliRun run = runReloki({QStringLiteral("bench"), QStringLiteral("--quick"), QStringLiteral("--json")}, kQuickRunMs);
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    const QStringList lines = run.out.trimmed().split(QLatin1Char('\n'));
+    ASSERT_GE(lines.size(), 3);
+    const QJsonDocument json = QJsonDocument::fromJson(lines.back().toUtf8());
+    ASSERT_TRUE(json.isObject()) << lines.back().toStdString();
+    const QJsonObject figures = json.object();
+    for (const char *key : {"decode_frames_per_s", "estimate_exact_ns", "estimate_ml_us", "pipeline_rpp_per_s",
+                            "record_frames_per_s", "replay_speedup", "seek_ms", "covmap_paper_s", "headroom_vs_line_rate"}) {
+        const QJsonValue value = figures.value(QLatin1String(key));
+        ASSERT_TRUE(value.isDouble()) << key << "\n" << lines.back().toStdString();
+        EXPECT_TRUE(std::isfinite(value.toDouble()) && value.toDouble() > 0.0) << key << " = " << value.toDouble();
+    }
+    EXPECT_TRUE(figures.value(QStringLiteral("quick")).toBool());
+    // The headroom is the pipeline's throughput over what the line carries.
+    const double lineFrames = figures.value(QStringLiteral("pipeline_rpp_per_s")).toDouble() /
+                              figures.value(QStringLiteral("headroom_vs_line_rate")).toDouble();
+    EXPECT_GT(lineFrames, 500.0);
+    EXPECT_LT(lineFrames, 1500.0); // 92,160 bytes/s over frames of some 60 to 180 bytes
+    // The table names every path beside its budget.
+    for (const char *row : {"frame decoding", "exact bearing estimate", "maximum-likelihood estimate", "pipeline, bytes",
+                            "recording", "replay as fast as possible", "seek anywhere", "covariance map",
+                            "chart decimation"})
+        EXPECT_TRUE(run.out.contains(QLatin1String(row))) << row << "\n" << run.out.toStdString();
+    EXPECT_TRUE(run.out.contains(QStringLiteral(">= 1e+06"))) << run.out.toStdString();
+}
+
+TEST(BenchCli, BadOptionsExitTwoNamingTheProblem)
+{
+    for (const QStringList &bad : {QStringList{QStringLiteral("--frobnicate")}, QStringList{QStringLiteral("extra")}}) {
+        const CliRun run = runReloki(QStringList{QStringLiteral("bench")} + bad);
+        EXPECT_EQ(run.exitCode, 2) << describe(run);
+        EXPECT_TRUE(run.err.contains(bad.first().mid(bad.first().startsWith(QLatin1Char('-')) ? 2 : 0)))
+            << run.err.toStdString();
+        EXPECT_TRUE(run.out.isEmpty()) << run.out.toStdString();
+    }
+}
