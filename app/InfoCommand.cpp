@@ -45,7 +45,43 @@ QString utcText(qint64 hostUs)
     return QDateTime::fromMSecsSinceEpoch(hostUs / 1000, Qt::UTC).toString(Qt::ISODateWithMs);
 }
 
-QJsonObject summaryJson(const QString &path, const SessionSummary &summary)
+QJsonValue timeOrNull(const std::optional<qint64> &hostUs)
+{
+    return hostUs ? QJsonValue(*hostUs) : QJsonValue();
+}
+
+QJsonArray linkGapsJson(const std::vector<SessionLinkGap> &gaps)
+{
+    QJsonArray list;
+    for (const SessionLinkGap &gap : gaps) {
+        const std::optional<double> duration = gap.durationS();
+        list.append(QJsonObject{{QStringLiteral("slot"), gap.slot},
+                                {QStringLiteral("board_id"), gap.boardId ? QJsonValue(*gap.boardId) : QJsonValue()},
+                                {QStringLiteral("lost_host_us"), timeOrNull(gap.lostUs)},
+                                {QStringLiteral("back_host_us"), timeOrNull(gap.backUs)},
+                                {QStringLiteral("duration_s"), duration ? QJsonValue(*duration) : QJsonValue()}});
+    }
+    return list;
+}
+
+// "2 (slot 0: 1.052 s at 2026-12-14T11:02:03.125Z; slot 0: lost at ..., not back when the recording stopped)"
+QString linkGapsText(const std::vector<SessionLinkGap> &gaps)
+{
+    QStringList parts;
+    for (const SessionLinkGap &gap : gaps) {
+        QString part = QStringLiteral("slot %1: ").arg(gap.slot);
+        if (const std::optional<double> duration = gap.durationS())
+            part += QStringLiteral("%1 s from %2").arg(*duration, 0, 'f', 3).arg(utcText(*gap.lostUs));
+        else if (gap.lostUs)
+            part += QStringLiteral("lost at %1, not back when the recording stopped").arg(utcText(*gap.lostUs));
+        else
+            part += QStringLiteral("back at %1, lost before the recording started").arg(utcText(*gap.backUs));
+        parts.append(part);
+    }
+    return parts.isEmpty() ? QStringLiteral("0") : QStringLiteral("%1 (%2)").arg(gaps.size()).arg(parts.join(QStringLiteral("; ")));
+}
+
+QJsonObject summaryJson(const QString &path, const SessionSummary &summary, const std::vector<SessionLinkGap> &gaps)
 {
     QJsonArray boardIds;
     QJsonArray slotList;
@@ -78,12 +114,13 @@ QJsonObject summaryJson(const QString &path, const SessionSummary &summary)
         {QStringLiteral("measurements"), summary.measurements},
         {QStringLiteral("markers"), summary.markers},
         {QStringLiteral("markers_by_kind"), countsObject(summary.markersByKind)},
+        {QStringLiteral("link_gaps"), linkGapsJson(gaps)},
         {QStringLiteral("board_info_snapshots"), summary.boardInfoSnapshots},
         {QStringLiteral("parameter_snapshots"), summary.parameterSnapshots},
     };
 }
 
-void printSummary(const QString &path, const SessionSummary &summary)
+void printSummary(const QString &path, const SessionSummary &summary, const std::vector<SessionLinkGap> &gaps)
 {
     QStringList lines;
     lines.append(QStringLiteral("%1: session recording, schema %2, %3")
@@ -127,6 +164,7 @@ void printSummary(const QString &path, const SessionSummary &summary)
     counted("estimates", summary.estimates, summary.estimatesBySource);
     row("measurements", QStringLiteral("%1 antenna rows").arg(summary.measurements));
     counted("markers", summary.markers, summary.markersByKind);
+    row("link gaps", linkGapsText(gaps));
     row("snapshots", QStringLiteral("%1 board info, %2 parameter").arg(summary.boardInfoSnapshots).arg(summary.parameterSnapshots));
     std::printf("%s\n", lines.join(QLatin1Char('\n')).toLocal8Bit().constData());
 }
@@ -151,10 +189,16 @@ int runInfoCommand(const QStringList &arguments)
         printError(kCommand, QString::fromStdString(summary.error()));
         return ExitDataError;
     }
+    const Result<std::vector<SessionLinkGap>> gaps = reader.linkGaps();
+    if (!gaps) {
+        printError(kCommand, QString::fromStdString(gaps.error()));
+        return ExitDataError;
+    }
     if (parser.isSet(jsonOption))
-        std::printf("%s\n", QJsonDocument(summaryJson(reader.path(), *summary)).toJson(QJsonDocument::Compact).constData());
+        std::printf("%s\n",
+                    QJsonDocument(summaryJson(reader.path(), *summary, *gaps)).toJson(QJsonDocument::Compact).constData());
     else
-        printSummary(reader.path(), *summary);
+        printSummary(reader.path(), *summary, *gaps);
     return ExitOk;
 }
 

@@ -4,6 +4,8 @@
 #include "HostClock.h"
 #include "Recorder.h"
 
+#include <algorithm>
+
 namespace reloki {
 
 namespace {
@@ -32,7 +34,10 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
         board->estimator.setCorrection(m_correction);
     BoardSession *session = board->session.get();
     connect(session, &BoardSession::frameReceived, this, [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
-    connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState) { publishBoard(slot); });
+    connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState state) {
+        followLink(slot, state);
+        publishBoard(slot);
+    });
     connect(session, &BoardSession::boardRebooted, this, [this, slot] {
         m_state.startNewSegment(slot);
         log(slot, proto::Severity::Warning, QStringLiteral("board rebooted: a new segment starts"));
@@ -78,6 +83,8 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
 {
     Board &board = *m_boards[static_cast<std::size_t>(slot)];
     const proto::DecodedFrame &frame = boardFrame.frame;
+    if (board.linkBackUs)
+        markLinkBack(slot, boardFrame.hostTimeUs);
     m_state.countMessage(slot, boardFrame.hostTimeUs, frame);
     if (const auto *rpp = std::get_if<proto::RppReport>(&frame.message)) {
         NeighbourSample sample = board.estimator.estimate(*rpp, boardFrame.hostTimeUs, frame.deviceTimeUs);
@@ -119,6 +126,49 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         board.lastPublishedUs = boardFrame.hostTimeUs;
         publishBoard(slot);
     }
+}
+
+void Pipeline::followLink(int slot, BoardState state)
+{
+    Board &board = *m_boards[static_cast<std::size_t>(slot)];
+    switch (state) {
+    case BoardState::Handshaking:
+    case BoardState::Connected:
+    case BoardState::Stale:
+        if (board.linkLost)
+            board.linkBackUs = hostTimeUs();
+        board.linkLost = false;
+        board.linkOpen = true;
+        break;
+    case BoardState::Reconnecting:
+        if (board.linkBackUs)
+            markLinkBack(slot, *board.linkBackUs);
+        // Now is after the last byte the lost port delivered (its bytes
+        // come before its error). A port that never opened leaves no gap.
+        if (board.linkOpen && m_recorder)
+            m_recorder->markLinkLost(slot, board.session->linkDescription(), hostTimeUs());
+        board.linkLost = board.linkLost || board.linkOpen;
+        board.linkOpen = false;
+        break;
+    case BoardState::Connecting:
+    case BoardState::Incompatible:
+    case BoardState::Closed:
+        if (board.linkBackUs)
+            markLinkBack(slot, *board.linkBackUs);
+        board.linkOpen = false;
+        break;
+    }
+}
+
+void Pipeline::markLinkBack(int slot, qint64 hostUs)
+{
+    // The serial link stamps bytes on its own thread, so the first bytes of
+    // the new connection may be stamped before the pipeline hears that the
+    // port opened: the mark goes no later than the first frame after it.
+    Board &board = *m_boards[static_cast<std::size_t>(slot)];
+    if (m_recorder && board.linkBackUs)
+        m_recorder->markLinkBack(slot, board.session->linkDescription(), std::min(*board.linkBackUs, hostUs));
+    board.linkBackUs.reset();
 }
 
 void Pipeline::publishBoard(int slot)

@@ -86,9 +86,20 @@ private:
         NeighbourTracks tracks;
         BoardView view;
         qint64 lastPublishedUs = 0;
+        /// The port is open (handshaking, connected or stale).
+        bool linkOpen = false;
+        /// An open port went away and has not opened again: a gap.
+        bool linkLost = false;
+        /// When the lost port opened again, until the recording is told
+        /// (markLinkBack at the first frame after it, see followLink).
+        std::optional<qint64> linkBackUs;
     };
     void onFrame(int slot, const BoardFrame &frame);
     void publishBoard(int slot);
+    /// Marks the recording where an open port goes away and where it opens again.
+    void followLink(int slot, BoardState state);
+    /// Tells the recording of a pending link_back, at `hostUs` at the latest.
+    void markLinkBack(int slot, qint64 hostUs);
     void log(int slot, proto::Severity severity, const QString &text);
     void recordBoard(int slot);
     void logCorrection(int slot);

@@ -181,8 +181,23 @@ void Recorder::recordFrame(int slot, const BoardFrame &frame, const NeighbourSam
 
 void Recorder::addMarker(const QString &note, std::optional<int> slot)
 {
+    queueMarker(session::kMarkerUser, hostTimeUs(), slot, note);
+}
+
+void Recorder::markLinkLost(int slot, const QString &link, qint64 hostUs)
+{
+    queueMarker(session::kMarkerLinkLost, hostUs, slot, link);
+}
+
+void Recorder::markLinkBack(int slot, const QString &link, qint64 hostUs)
+{
+    queueMarker(session::kMarkerLinkBack, hostUs, slot, link);
+}
+
+void Recorder::queueMarker(const char *kind, qint64 hostUs, std::optional<int> slot, const QString &note)
+{
     if (m_inbox->accepting.load(std::memory_order_relaxed))
-        m_inbox->push(RecorderMarkerItem{hostTimeUs(), slot, note});
+        m_inbox->push(RecorderMarkerItem{hostUs, slot, note, kind});
 }
 
 } // namespace reloki

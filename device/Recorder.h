@@ -91,6 +91,12 @@ public:
     void recordFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample = nullptr);
     /// A user marker at the current host time.
     void addMarker(const QString &note, std::optional<int> slot = std::nullopt);
+    /// A board's link went away (the port vanished) or came back (the port
+    /// opened again): a `link_lost` or `link_back` marker at `hostUs`,
+    /// `note` the link's name. Between the two the board's frames are
+    /// missing, not delayed.
+    void markLinkLost(int slot, const QString &link, qint64 hostUs);
+    void markLinkBack(int slot, const QString &link, qint64 hostUs);
 
 signals:
     /// The recording stopped on an error; names the file and the cause.
@@ -101,6 +107,8 @@ signals:
 
 private:
     void onWorkerFailed(const QString &message);
+    /// A markers row of `kind` (SessionSchema.h).
+    void queueMarker(const char *kind, qint64 hostUs, std::optional<int> slot, const QString &note);
     /// Ends the worker thread, after closing the file cleanly when
     /// `closeReason` is set; true when that close succeeded.
     bool shutdownThread(const std::optional<QString> &closeReason, int timeoutMs = kShutdownTimeoutMs);

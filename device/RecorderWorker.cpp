@@ -547,7 +547,7 @@ bool RecorderWorker::writeItem(const RecorderFrameItem &item, BatchCounts &count
     if (const auto *cell = std::get_if<proto::CellMarker>(&frame.message)) {
         m_insertMarker.bindValue(0, hostUs);
         m_insertMarker.bindValue(1, item.slot);
-        m_insertMarker.bindValue(2, QStringLiteral("sweep_cell"));
+        m_insertMarker.bindValue(2, QString::fromLatin1(session::kMarkerSweepCell));
         m_insertMarker.bindValue(3, QVariant(QMetaType::fromType<QString>()));
         m_insertMarker.bindValue(4, static_cast<qint64>(cell->cellIndex));
         m_insertMarker.bindValue(5, static_cast<double>(cell->trueRangeM));
@@ -639,7 +639,7 @@ bool RecorderWorker::writeItem(const RecorderMarkerItem &item, BatchCounts &coun
 {
     m_insertMarker.bindValue(0, item.hostUs);
     m_insertMarker.bindValue(1, item.slot ? QVariant(*item.slot) : QVariant(QMetaType::fromType<int>()));
-    m_insertMarker.bindValue(2, QStringLiteral("user"));
+    m_insertMarker.bindValue(2, QString::fromLatin1(item.kind));
     m_insertMarker.bindValue(3, item.note);
     for (int column = 4; column < 8; ++column)
         m_insertMarker.bindValue(column, QVariant(QMetaType::fromType<double>()));

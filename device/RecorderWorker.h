@@ -4,6 +4,7 @@
 // and the worker itself include this header.
 
 #include "Recorder.h"
+#include "SessionSchema.h"
 
 #include <QSqlDatabase>
 #include <QSqlQuery>
@@ -56,6 +57,7 @@ struct RecorderMarkerItem {
     qint64 hostUs = 0;
     std::optional<int> slot;
     QString note;
+    const char *kind = session::kMarkerUser;
 };
 
 using RecorderItem = std::variant<RecorderBoardItem, RecorderFrameItem, RecorderMarkerItem>;

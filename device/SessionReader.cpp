@@ -574,6 +574,32 @@ std::optional<Error> SessionReader::forEachMarker(const std::function<bool(const
                       });
 }
 
+Result<std::vector<SessionLinkGap>> SessionReader::linkGaps()
+{
+    std::vector<SessionLinkGap> gaps;
+    std::map<int, std::size_t> openGapOfSlot;
+    std::optional<Error> error = forEachMarker([&](const SessionMarker &marker) {
+        const bool lost = marker.kind == session::kMarkerLinkLost;
+        if ((!lost && marker.kind != session::kMarkerLinkBack) || !marker.slot)
+            return true;
+        const auto open = openGapOfSlot.find(*marker.slot);
+        if (lost) {
+            // A second loss without a return in between still starts a gap of its own.
+            openGapOfSlot[*marker.slot] = gaps.size();
+            gaps.push_back({*marker.slot, marker.boardId, marker.hostUs, std::nullopt});
+        } else if (open != openGapOfSlot.end()) {
+            gaps[open->second].backUs = marker.hostUs;
+            openGapOfSlot.erase(open);
+        } else {
+            gaps.push_back({*marker.slot, marker.boardId, std::nullopt, marker.hostUs});
+        }
+        return true;
+    });
+    if (error)
+        return *error;
+    return gaps;
+}
+
 std::optional<Error> SessionReader::checkIntegrity()
 {
     QStringList problems;

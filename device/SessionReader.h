@@ -141,10 +141,28 @@ struct SessionMarker {
     qint64 hostUs = 0;
     std::optional<int> slot;
     std::optional<int> boardId; ///< the slot's board
-    std::string kind;           ///< "user" or "sweep_cell"
+    std::string kind;           ///< "user", "sweep_cell", "link_lost", "link_back" (SessionSchema.h)
     std::string note;
     std::optional<qint64> cellIndex;
     std::optional<double> trueRangeM, panDeg, tiltDeg;
+};
+
+/// A gap in one board's frames: its port went away (a link_lost marker)
+/// and opened again (link_back). An end is missing when the recording
+/// started or stopped inside the gap.
+struct SessionLinkGap {
+    int slot = 0;
+    std::optional<int> boardId;
+    std::optional<qint64> lostUs;
+    std::optional<qint64> backUs;
+
+    /// From link_lost to link_back; nullopt without both ends.
+    std::optional<double> durationS() const
+    {
+        if (!lostUs || !backUs)
+            return std::nullopt;
+        return (static_cast<double>(*backUs) - static_cast<double>(*lostUs)) / 1e6;
+    }
 };
 
 /// A session recording opened read-only and validated: an SQLite file with
@@ -190,6 +208,10 @@ public:
     std::optional<Error> forEachMeasurement(const std::function<bool(const SessionMeasurement &)> &visit);
     std::optional<Error> forEachMarker(const std::function<bool(const SessionMarker &)> &visit,
                                        std::optional<std::string> kind = {});
+
+    /// The link_lost / link_back markers paired per slot, in host-time
+    /// order of their first end.
+    Result<std::vector<SessionLinkGap>> linkGaps();
 
     /// SQLite's quick_check over the whole file: nullopt when it passes.
     std::optional<Error> checkIntegrity();

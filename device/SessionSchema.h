@@ -22,6 +22,15 @@ inline constexpr const char *kMetaCreatedUtc = "created_utc";    ///< ISO 8601
 inline constexpr const char *kMetaClosedUtc = "closed_utc";
 inline constexpr const char *kMetaStopReason = "stop_reason";    ///< "user", "duration", "error: ..."
 
+/// markers.kind values. A kind is an addition an older reader can ignore
+/// (it lists markers by kind), so a new one keeps the schema version.
+inline constexpr const char *kMarkerUser = "user";            ///< a note the user added
+inline constexpr const char *kMarkerSweepCell = "sweep_cell"; ///< a board's cell_marker
+/// A board's link went away (its port vanished) / came back (opened
+/// again); the pair brackets a gap in that slot's frames.
+inline constexpr const char *kMarkerLinkLost = "link_lost";
+inline constexpr const char *kMarkerLinkBack = "link_back";
+
 /// Tables, in creation order. Times: host_us is microseconds since the Unix
 /// epoch on the station; device_us is the board's own clock.
 inline constexpr std::array<const char *, 9> kCreateStatements{
@@ -55,8 +64,9 @@ inline constexpr std::array<const char *, 9> kCreateStatements{
     // every change.
     "CREATE TABLE parameters (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL, slot INTEGER NOT NULL,"
     " json TEXT NOT NULL)",
-    // Markers: kind 'user' (note set) or 'sweep_cell' (the pan/tilt cell
-    // fields set, from a board's cell marker message).
+    // Markers: kind 'user' (note set), 'sweep_cell' (the pan/tilt cell
+    // fields set, from a board's cell marker message), 'link_lost' and
+    // 'link_back' (note: the link's name).
     "CREATE TABLE markers (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL, slot INTEGER,"
     " kind TEXT NOT NULL, note TEXT, cell_index INTEGER, true_range_m REAL, pan_deg REAL, tilt_deg REAL)",
     "CREATE INDEX frames_by_time ON frames (host_us)",

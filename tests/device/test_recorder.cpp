@@ -5,6 +5,7 @@
 #include "ConfigFile.h"
 #include "FakeLink.h"
 #include "FrameDecoder.h"
+#include "HostClock.h"
 #include "Pipeline.h"
 #include "RecordedFile.h"
 #include "Recorder.h"
@@ -62,8 +63,14 @@ std::vector<proto::DecodedFrame> decodeAll(const QByteArray &bytes)
 /// to it, and the test keeps the whole byte stream to compare with the file.
 class VirtualBoard {
 public:
-    VirtualBoard(Pipeline &pipeline, const sim::ScenarioConfig &scenario, std::uint16_t boardId)
-        : m_board(scenario, boardId)
+    /// Host times: the simulated time after kHostStartUs, or the host's
+    /// clock when bytes are delivered (to compare with markers the
+    /// pipeline takes at the current host time).
+    enum class HostTimes { Simulated, Clock };
+
+    VirtualBoard(Pipeline &pipeline, const sim::ScenarioConfig &scenario, std::uint16_t boardId,
+                 HostTimes hostTimes = HostTimes::Simulated)
+        : m_board(scenario, boardId), m_hostTimes(hostTimes)
     {
         auto owned = std::make_unique<FakeLink>();
         m_link = owned.get();
@@ -83,16 +90,20 @@ public:
             if (bytes.empty())
                 continue;
             m_stream.append(bytesOf(bytes));
-            emit m_link->bytesReceived(bytesOf(bytes), kHostStartUs + static_cast<qint64>(m_board.simTimeUs()));
+            emit m_link->bytesReceived(bytesOf(bytes), m_hostTimes == HostTimes::Clock
+                                                           ? hostTimeUs()
+                                                           : kHostStartUs + static_cast<qint64>(m_board.simTimeUs()));
         }
     }
     int slot() const { return m_slot; }
     const QByteArray &stream() const { return m_stream; }
+    FakeLink &link() { return *m_link; }
 
     static constexpr qint64 kHostStartUs = 1'700'000'000'000'000;
 
 private:
     sim::SimulatedBoard m_board;
+    HostTimes m_hostTimes;
     FakeLink *m_link = nullptr;
     int m_slot = -1;
     QByteArray m_stream;
@@ -242,6 +253,70 @@ TEST(Recorder, SweepCellsBecomeMarkers)
     EXPECT_NEAR(q.value(2).toDouble(), radToDeg(first.panRad), 1e-4);
     EXPECT_NEAR(q.value(3).toDouble(), radToDeg(first.tiltRad), 1e-4);
     EXPECT_TRUE(q.value(4).isNull());
+}
+
+TEST(Recorder, AnUnpluggedPortLeavesAGapBracketedByLinkLostAndLinkBack)
+{
+    RecordingFixture f;
+    ASSERT_EQ(f.recorder.start(f.file()), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard(), VirtualBoard::HostTimes::Clock);
+    BoardSession &session = f.pipeline.session(board.slot());
+    for (int unplug = 0; unplug < 2; ++unplug) {
+        board.runFor(2.0);
+        ASSERT_EQ(session.state(), BoardState::Connected);
+        board.link().unplug();
+        ASSERT_EQ(session.state(), BoardState::Reconnecting);
+        // The session reopens the port after its backoff.
+        ASSERT_TRUE(waitFor([&] { return session.state() == BoardState::Handshaking; }, 5'000));
+    }
+    board.runFor(2.0);
+    ASSERT_EQ(session.state(), BoardState::Connected);
+    ASSERT_TRUE(f.recorder.stop());
+
+    RecordedFile file(f.file());
+    EXPECT_EQ(file.count(QStringLiteral("boards")), 1);
+    std::vector<std::pair<qint64, qint64>> gaps;
+    QSqlQuery q = file.query(QStringLiteral("SELECT kind, host_us, slot, note FROM markers ORDER BY host_us, id"));
+    while (q.next()) {
+        EXPECT_EQ(q.value(2).toInt(), board.slot());
+        EXPECT_EQ(q.value(3).toString(), QStringLiteral("fake")); // the link's name
+        const QString kind = q.value(0).toString();
+        if (kind == QLatin1String(session::kMarkerLinkLost)) {
+            gaps.push_back({q.value(1).toLongLong(), 0});
+        } else {
+            EXPECT_EQ(kind, QLatin1String(session::kMarkerLinkBack));
+            ASSERT_FALSE(gaps.empty()) << "a link_back before any link_lost";
+            gaps.back().second = q.value(1).toLongLong();
+        }
+    }
+    ASSERT_EQ(gaps.size(), 2u);
+    qint64 previousBackUs = 0;
+    for (const auto &[lostUs, backUs] : gaps) {
+        ASSERT_LT(lostUs, backUs);
+        EXPECT_EQ(file.count(QStringLiteral("frames WHERE host_us > %1 AND host_us < %2").arg(lostUs).arg(backUs)), 0)
+            << "no frame inside a gap";
+        EXPECT_GT(file.count(QStringLiteral("frames WHERE host_us >= %1 AND host_us <= %2").arg(previousBackUs).arg(lostUs)), 10)
+            << "frames before the gap";
+        previousBackUs = backUs;
+    }
+    EXPECT_GT(file.count(QStringLiteral("frames WHERE host_us >= %1").arg(previousBackUs)), 10) << "frames after the last gap";
+}
+
+TEST(Recorder, APortThatFailsToOpenAtTheStartLeavesNoGap)
+{
+    RecordingFixture f;
+    ASSERT_EQ(f.recorder.start(f.file()), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    auto owned = std::make_unique<FakeLink>();
+    FakeLink *link = owned.get();
+    link->failOpens = 2;
+    const int slot = f.pipeline.addBoard(std::move(owned));
+    ASSERT_TRUE(waitFor([&] { return f.pipeline.session(slot).state() == BoardState::Handshaking; }, 5'000));
+    EXPECT_EQ(link->opens, 3);
+    ASSERT_TRUE(f.recorder.stop());
+    EXPECT_EQ(RecordedFile(f.file()).count(QStringLiteral("markers")), 0);
 }
 
 TEST(Recorder, RecordsEveryBoardOfTheInProcessSimulator)

@@ -12,6 +12,7 @@
 #include <QDir>
 #include <QFile>
 #include <QSqlDatabase>
+#include <QSqlError>
 #include <QSqlQuery>
 #include <QTemporaryDir>
 
@@ -20,6 +21,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <tuple>
 
 using namespace reloki;
 using namespace reloki::test;
@@ -142,6 +144,58 @@ TEST(SessionReader, HostTimesAtTheEndsOfTheirRangeGiveADurationNotAnOverflow)
     ASSERT_TRUE(summary) << summary.error();
     EXPECT_GT(summary->durationS, 1.8e13);
     EXPECT_TRUE(std::isfinite(summary->durationS));
+}
+
+TEST(SessionReader, LinkMarkersPairIntoGapsPerBoardWithEitherEndMissing)
+{
+    SessionFixtureOptions options;
+    options.durationS = 2.0;
+    const auto recording = record(options);
+    const qint64 t0 = options.startHostUs;
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("gaps"));
+        db.setDatabaseName(recording->path);
+        ASSERT_TRUE(db.open());
+        QSqlQuery query(db);
+        ASSERT_TRUE(query.prepare(QStringLiteral("INSERT INTO markers (host_us, slot, kind, note) VALUES (?, ?, ?, 'port')")));
+        // slot 0: back (lost before the recording), then lost and back;
+        // slot 1: lost twice, then back; slot 2: lost until the end; a
+        // link marker without a slot is not a board's gap.
+        const std::vector<std::tuple<qint64, QVariant, const char *>> rows{
+            {100, 0, session::kMarkerLinkBack}, {200, 0, session::kMarkerLinkLost}, {300, 1, session::kMarkerLinkLost},
+            {400, 0, session::kMarkerLinkBack}, {450, 1, session::kMarkerLinkLost}, {500, 1, session::kMarkerLinkBack},
+            {600, 2, session::kMarkerLinkLost}, {700, QVariant(QMetaType::fromType<int>()), session::kMarkerLinkLost},
+        };
+        for (const auto &[offsetUs, slot, kind] : rows) {
+            query.bindValue(0, t0 + offsetUs);
+            query.bindValue(1, slot);
+            query.bindValue(2, QString::fromLatin1(kind));
+            ASSERT_TRUE(query.exec()) << query.lastError().text().toStdString();
+        }
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("gaps"));
+    auto reader = openOrFail(recording->path);
+    ASSERT_TRUE(reader);
+    const Result<std::vector<SessionLinkGap>> gaps = reader->linkGaps();
+    ASSERT_TRUE(gaps) << gaps.error();
+    const std::vector<std::tuple<int, std::optional<qint64>, std::optional<qint64>>> expected{
+        {0, std::nullopt, t0 + 100}, {0, t0 + 200, t0 + 400}, {1, t0 + 300, std::nullopt},
+        {1, t0 + 450, t0 + 500},     {2, t0 + 600, std::nullopt},
+    };
+    ASSERT_EQ(gaps->size(), expected.size());
+    for (std::size_t n = 0; n < expected.size(); ++n) {
+        EXPECT_EQ((*gaps)[n].slot, std::get<0>(expected[n])) << n;
+        EXPECT_EQ((*gaps)[n].lostUs, std::get<1>(expected[n])) << n;
+        EXPECT_EQ((*gaps)[n].backUs, std::get<2>(expected[n])) << n;
+    }
+    EXPECT_EQ((*gaps)[0].boardId, reader->boards()->front().boardId);
+    EXPECT_DOUBLE_EQ(*(*gaps)[1].durationS(), 200e-6);
+    EXPECT_FALSE((*gaps)[2].durationS());
+    // The summary lists them by kind, as any marker.
+    const Result<SessionSummary> summary = reader->summary();
+    ASSERT_TRUE(summary) << summary.error();
+    EXPECT_EQ(summary->markersByKind.at(session::kMarkerLinkLost), 5);
+    EXPECT_EQ(summary->markersByKind.at(session::kMarkerLinkBack), 3);
 }
 
 TEST(SessionReader, FramesComeInHostTimeOrderAcrossBoardsInChunks)

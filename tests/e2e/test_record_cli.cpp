@@ -1,16 +1,21 @@
 // `reloki record` as a user runs it: the real binary recording the
 // in-process simulated boards to a real file, stopped by duration, by
 // SIGTERM, by kill -9 and by a file size limit; the file is then opened
-// with plain QSQLITE, as any reader would.
+// with plain QSQLITE, as any reader would. Across unplugs, `reloki record
+// --port` of a `reloki sim --pty` board.
 #include "RecordedFile.h"
 #include "RelokiRun.h"
 #include "SessionSchema.h"
+#include "SimProcess.h"
 #include "WaitFor.h"
 
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QTemporaryDir>
 
@@ -232,6 +237,82 @@ TEST(RecordCli, RefusesToReplaceAFileUnlessForced)
     RecordedFile file(path);
     EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
     EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+}
+
+TEST(RecordCli, ARecordingGoesOnAcrossUnplugsWithEachGapMarked)
+{
+    // The port vanishes at 5-6 s and 10-11 s of the simulator's time and
+    // comes back under another tty name; the recording spans both.
+    QTemporaryDir dir;
+    const QString link = dir.filePath(QStringLiteral("board3"));
+    const QString path = dir.filePath(QStringLiteral("across-unplugs.db"));
+    reloki::test::SimProcess sim({QStringLiteral("--seed"), QStringLiteral("3"), QStringLiteral("--link"), link,
+                                  QStringLiteral("--unplug-every"), QStringLiteral("5"), QStringLiteral("--unplug-for"),
+                                  QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("40")});
+    ASSERT_EQ(sim.path(), link) << sim.firstLine().toStdString();
+    const CliRun run = record({QStringLiteral("--port"), link, QStringLiteral("--duration"), QStringLiteral("13"),
+                               QStringLiteral("--output"), path});
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("from 1 board"))) << describe(run);
+
+    RecordedFile file(path);
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    // One board, the same one before and after every replug.
+    EXPECT_EQ(file.count(QStringLiteral("boards")), 1);
+    EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards")).toInt(), 3);
+    EXPECT_EQ(file.count(QStringLiteral("board_info")), 1) << "an unchanged board adds no board_info row";
+    EXPECT_EQ(file.undecodableFrames(), 0);
+
+    struct Gap {
+        qint64 lostUs = 0;
+        qint64 backUs = 0;
+    };
+    std::vector<Gap> gaps;
+    for (QSqlQuery q = file.query(QStringLiteral("SELECT kind, host_us, slot, note FROM markers ORDER BY host_us, id")); q.next();) {
+        EXPECT_EQ(q.value(2).toInt(), 0);
+        EXPECT_EQ(q.value(3).toString(), link);
+        if (q.value(0).toString() == QLatin1String(session::kMarkerLinkLost)) {
+            ASSERT_TRUE(gaps.empty() || gaps.back().backUs != 0) << "two losses without a return";
+            gaps.push_back({q.value(1).toLongLong(), 0});
+        } else {
+            ASSERT_EQ(q.value(0).toString(), QLatin1String(session::kMarkerLinkBack));
+            ASSERT_FALSE(gaps.empty()) << "a return without a loss";
+            gaps.back().backUs = q.value(1).toLongLong();
+        }
+    }
+    ASSERT_EQ(gaps.size(), 2u) << "one gap per unplug";
+    qint64 previousBackUs = 0;
+    for (const Gap &gap : gaps) {
+        ASSERT_GT(gap.backUs, gap.lostUs);
+        // The port was away for 1 s (how soon after it the station was back
+        // is PtyEndToEnd.UnplugAndReplugUnderANewTtyReconnectsWithinTwoSeconds).
+        EXPECT_GT(gap.backUs - gap.lostUs, 500'000);
+        EXPECT_EQ(file.count(QStringLiteral("frames WHERE host_us > %1 AND host_us < %2").arg(gap.lostUs).arg(gap.backUs)), 0)
+            << "no frame inside a gap";
+        EXPECT_GT(file.count(QStringLiteral("frames WHERE type = 2 AND host_us >= %1 AND host_us <= %2")
+                                 .arg(previousBackUs)
+                                 .arg(gap.lostUs)),
+                  10)
+            << "RPPs before the gap";
+        previousBackUs = gap.backUs;
+    }
+    EXPECT_GT(file.count(QStringLiteral("frames WHERE type = 2 AND host_us >= %1").arg(previousBackUs)), 10)
+        << "RPPs after the last gap";
+
+    // reloki info shows the same gaps.
+    const CliRun info = runReloki({QStringLiteral("info"), QStringLiteral("--json"), path});
+    ASSERT_EQ(info.exitCode, 0) << describe(info);
+    const QJsonArray listed = QJsonDocument::fromJson(info.out.toUtf8()).object().value(QStringLiteral("link_gaps")).toArray();
+    ASSERT_EQ(listed.size(), 2) << info.out.toStdString();
+    for (qsizetype n = 0; n < listed.size(); ++n) {
+        const QJsonObject gap = listed.at(n).toObject();
+        EXPECT_EQ(gap.value(QStringLiteral("board_id")).toInt(), 3);
+        EXPECT_EQ(gap.value(QStringLiteral("lost_host_us")).toInteger(), gaps[static_cast<std::size_t>(n)].lostUs);
+        EXPECT_EQ(gap.value(QStringLiteral("back_host_us")).toInteger(), gaps[static_cast<std::size_t>(n)].backUs);
+    }
+    const CliRun text = runReloki({QStringLiteral("info"), path});
+    EXPECT_TRUE(text.out.contains(QStringLiteral("link gaps     2 (slot 0: "))) << describe(text);
 }
 
 TEST(RecordCli, UsageErrorsExitTwoAndCreateNothing)
