@@ -95,6 +95,8 @@ void ParameterClient::startNext()
 
 void ParameterClient::sendCurrent()
 {
+    m_current->receivedBeforeRequest = m_readIndexes.size();
+    ++m_current->requests;
     m_current->seq = m_session.send(m_current->request);
     m_timer.start(m_options.timeoutMs);
 }
@@ -103,6 +105,13 @@ void ParameterClient::onTimeout()
 {
     if (!m_current)
         return;
+    if (m_current->kind == Kind::ReadAll && m_readIndexes.size() > m_current->receivedBeforeRequest) {
+        // The last request brought parameters the earlier ones lost: ask
+        // again, and count as retries only requests that bring nothing new,
+        // so a lossy link still completes the read.
+        sendCurrent();
+        return;
+    }
     if (m_current->attempt < m_options.retries) {
         ++m_current->attempt;
         sendCurrent();
@@ -115,7 +124,7 @@ void ParameterClient::onTimeout()
                                              : QStringLiteral("received %1 of %2 parameters after %3 requests")
                                                    .arg(m_readIndexes.size())
                                                    .arg(m_readTotal)
-                                                   .arg(attempts));
+                                                   .arg(m_current->requests));
         break;
     case Kind::Set:
         finishCurrent(false, QStringLiteral("no answer from the board after %1 attempts").arg(attempts));

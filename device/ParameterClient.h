@@ -57,6 +57,8 @@ private:
         proto::Message request;
         int attempt = 0;
         std::optional<std::uint16_t> seq;
+        std::size_t receivedBeforeRequest = 0; ///< read all: parameters held when the last request went out
+        int requests = 0;                      ///< sent so far, retries included
     };
 
     void enqueue(Operation operation);

@@ -134,6 +134,34 @@ TEST(ParameterClient, ReadsAllWithProgress)
     EXPECT_EQ(f.client->values().size(), 4u);
 }
 
+TEST(ParameterClient, AReadAllOverALossyLinkAsksAgainWhileRequestsBringLostParameters)
+{
+    // Half of the answers lost: three requests would leave about one in
+    // eight of 40 parameters missing; requests that bring new ones do not
+    // count as retries, so the read completes.
+    Fixture f(0.5, {100, 2});
+    for (int i = 0; i < 36; ++i)
+        f.board->values["extra." + std::to_string(i)] = std::int32_t{i};
+    QSignalSpy done(f.client.get(), &ParameterClient::readAllFinished);
+    f.client->readAll();
+    ASSERT_TRUE(reloki::test::waitFor([&] { return done.count() == 1; }, 30000));
+    EXPECT_TRUE(done.at(0).at(0).toBool()) << done.at(0).at(1).toString().toStdString();
+    EXPECT_EQ(f.client->values().size(), 40u);
+    EXPECT_GT(f.link->written.size(), 4); // the handshake and more than three read requests
+}
+
+TEST(ParameterClient, AReadAllOfABoardThatStopsAnsweringGivesUpAfterTheRetries)
+{
+    Fixture f;
+    f.board->mute = true;
+    QSignalSpy done(f.client.get(), &ParameterClient::readAllFinished);
+    f.client->readAll();
+    ASSERT_TRUE(done.wait(3000));
+    EXPECT_FALSE(done.at(0).at(0).toBool());
+    EXPECT_EQ(done.at(0).at(1).toString(), QStringLiteral("no parameters from the board after 3 requests"));
+    EXPECT_EQ(f.link->written.size(), 4); // 1 handshake request + 3 read requests
+}
+
 TEST(ParameterClient, SetIsVerifiedByReadBack)
 {
     Fixture f;

@@ -21,6 +21,18 @@ gtest_discover_tests(test_config_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 120)
 
+# `reloki config apply` over a link losing 10 % of the frames both ways:
+# every parameter verified or reported failed, none silently wrong.
+add_executable(test_config_under_loss test_config_under_loss.cpp)
+target_link_libraries(test_config_under_loss PRIVATE reloki::model Qt6::Core GTest::gtest_main)
+target_include_directories(test_config_under_loss PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_config_under_loss PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+reloki_qt_defaults(test_config_under_loss)
+add_dependencies(test_config_under_loss reloki)
+gtest_discover_tests(test_config_under_loss
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 300)
+
 # `reloki record` through the real binary: duration, SIGTERM, kill -9, a
 # file size limit as a full disk, folders it cannot write to.
 add_executable(test_record_cli test_record_cli.cpp)
