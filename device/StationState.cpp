@@ -51,7 +51,10 @@ void StationState::countMessage(int slot, qint64 hostTimeUs, const proto::Decode
     }
     ++stats.count;
     stats.lastSeq = frame.seq;
-    if (stats.lastValue.isEmpty() || hostTimeUs - stats.lastHostUs >= kDescribeIntervalUs) {
+    // Describing costs far more than counting: at most every interval per
+    // type, which is more often than anyone reads the inspector.
+    if (stats.lastValue.isEmpty() || hostTimeUs - stats.describedHostUs >= kDescribeIntervalUs) {
+        stats.describedHostUs = hostTimeUs;
         stats.lastValue = QString::fromStdString(proto::describeMessage(frame.message));
         const std::vector<std::uint8_t> bytes = proto::encodeFrame(frame.message, frame.seq, frame.deviceTimeUs);
         stats.lastHex = QString::fromLatin1(

@@ -64,6 +64,7 @@ struct MessageTypeStats {
     qint64 firstHostUs = 0;
     qint64 lastHostUs = 0;
     std::uint16_t lastSeq = 0;
+    qint64 describedHostUs = 0; ///< when lastValue and lastHex were made
     QString lastValue; ///< the last decoded message, as text
     QString lastHex;   ///< the last frame's bytes, as sent (re-encoded from the decoded message)
 };

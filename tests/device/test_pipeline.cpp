@@ -171,6 +171,30 @@ TEST(StationState, BuffersAreBoundedByAgeAndCount)
     EXPECT_EQ(state.samples(0, 1, 1'950'000).size(), 4u);
 }
 
+TEST(StationState, TheInspectorsLastMessageFollowsAFrequentStreamAtMostFiveTimesASecond)
+{
+    StationState state;
+    const auto health = [](std::uint32_t uptime) {
+        proto::DecodedFrame frame;
+        frame.type = static_cast<std::uint8_t>(proto::MessageType::Health);
+        frame.message = proto::Health{uptime, 1000, 1, 2, 3, 4, 50, 0};
+        return frame;
+    };
+    const auto lastValue = [&state] { return state.snapshot(0, 0).messages.at(0).lastValue; };
+    // 50 Hz: far more often than the description is refreshed.
+    state.countMessage(0, 0, health(1));
+    const QString first = lastValue();
+    EXPECT_TRUE(first.contains(QStringLiteral("uptime=1 "))) << first.toStdString();
+    state.countMessage(0, 20'000, health(2));
+    EXPECT_EQ(lastValue(), first); // within the interval: counted, not described
+    for (std::uint32_t i = 3; i <= 20; ++i)
+        state.countMessage(0, static_cast<qint64>(i) * 20'000, health(i * 1000));
+    // 400 ms later the text is a recent message's, not the first one's.
+    EXPECT_NE(lastValue(), first);
+    EXPECT_TRUE(lastValue().contains(QStringLiteral("uptime=20000 "))) << lastValue().toStdString();
+    EXPECT_EQ(state.snapshot(0, 0).messages.at(0).count, 20u);
+}
+
 TEST(Pipeline, TheEstimatorSelectorDecidesHowEveryBoardEstimates)
 {
     Fixture f;
