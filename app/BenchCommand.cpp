@@ -123,45 +123,6 @@ struct Figure {
     }
 };
 
-/// A link the bench feeds itself: the bytes of a simulated session, handed
-/// to the pipeline as a port read would, as fast as it takes them.
-class SessionLink : public Link {
-public:
-    explicit SessionLink(QString name) : m_name(std::move(name)) {}
-    void open() override { emit opened(); }
-    void close() override { emit closed(); }
-    bool write(const QByteArray &) override { return true; } // the session's answers are already in its bytes
-    QString description() const override { return m_name; }
-    void deliver(const sim::SimulatedRead &read) { emit bytesReceived(read.bytes, read.hostUs); }
-
-private:
-    QString m_name;
-};
-
-/// The live pipeline on a session's boards, every link a SessionLink.
-struct SessionPipeline {
-    explicit SessionPipeline(const sim::SimulatedSession &session)
-    {
-        for (const QString &name : session.boardNames) {
-            auto link = std::make_unique<SessionLink>(name);
-            links.push_back(link.get());
-            pipeline.addBoard(std::move(link));
-        }
-        QObject::connect(&pipeline, &Pipeline::sampleAdded, [this](const NeighbourSample &) { ++samples; });
-    }
-    ~SessionPipeline() { pipeline.closeAll(); }
-    void feed(const sim::SimulatedSession &session)
-    {
-        for (const sim::SimulatedRead &read : session.reads)
-            links[static_cast<std::size_t>(read.slot)]->deliver(read);
-    }
-
-    StationState state;
-    Pipeline pipeline{state};
-    std::vector<SessionLink *> links;
-    std::uint64_t samples = 0;
-};
-
 void progress(const char *what)
 {
     std::fprintf(stderr, "reloki bench: %s...\n", what);
@@ -191,7 +152,7 @@ Figure decodeFigure(const sim::SimulatedSession &session)
     } while (watch.wallS() < 0.2 || passes < 3);
     Figure figure{QStringLiteral("frame decoding, 4 KiB reads"), QStringLiteral("decode_frames_per_s")};
     figure.stopAt(watch);
-    figure.value = static_cast<double>(frames) / figure.wallS;
+    figure.value = static_cast<double>(frames) / figure.cpuS;
     figure.unit = QStringLiteral("frames/s");
     figure.budget = 1e6;
     figure.how = QStringLiteral("%1 passes over the session's %2 frames").arg(passes).arg(session.frames);
@@ -207,7 +168,7 @@ Figure estimateFigure(const Estimator &estimator, const std::vector<PhaseReading
         withBearing += estimator.estimate(readings[static_cast<std::size_t>(i) % readings.size()].phases).hasBearing();
     Figure figure;
     figure.stopAt(watch);
-    figure.value = figure.wallS / count * scale;
+    figure.value = figure.cpuS / count * scale;
     figure.higherIsBetter = false;
     figure.how = QStringLiteral("%1 estimates of 4096 RTA readings (4 deg noise), %2 % with a bearing")
                      .arg(count)
@@ -244,14 +205,14 @@ Figure pipelineFigure(const Workload &work, const sim::SimulatedSession &session
     Stopwatch watch;
     do {
         // A fresh station each pass: the boards' clocks start again.
-        SessionPipeline run(session);
+        sim::SimulatedSessionPipeline run(session);
         run.feed(session);
         samples += run.samples;
         ++passes;
     } while (watch.wallS() < work.minPipelineS || passes < 2);
     Figure figure{QStringLiteral("pipeline, bytes to tracked positions"), QStringLiteral("pipeline_rpp_per_s")};
     figure.stopAt(watch);
-    figure.value = static_cast<double>(samples) / figure.wallS;
+    figure.value = static_cast<double>(samples) / figure.cpuS;
     figure.unit = QStringLiteral("RPP/s");
     figure.budget = 500e3;
     figure.how = QStringLiteral("%1 passes: decode, board session, station estimate, track, station state").arg(passes);
@@ -268,7 +229,7 @@ Result<Figure> recordFigure(const sim::SimulatedSession &session, const QString 
     if (const std::optional<QString> problem = recorder.start(path))
         return Error{problem->toStdString()};
     {
-        SessionPipeline run(session);
+        sim::SimulatedSessionPipeline run(session);
         run.pipeline.setRecorder(&recorder);
         run.feed(session);
         run.pipeline.setRecorder(nullptr);
@@ -406,7 +367,7 @@ Figure covmapFigure(const Workload &work)
     }
     Figure figure{QStringLiteral("covariance map of the paper's sweep"), QStringLiteral("covmap_paper_s")};
     figure.stopAt(watch);
-    figure.value = figure.wallS / work.covmapRuns;
+    figure.value = figure.cpuS / work.covmapRuns;
     figure.unit = QStringLiteral("s");
     figure.budget = 0.5;
     figure.higherIsBetter = false;
@@ -437,7 +398,7 @@ Figure decimationFigure(const Workload &work)
             runs += MinMaxDecimator::decimateWrapped(points, 0.0, 60.0, kColumns, 360.0).size();
     Figure figure{QStringLiteral("chart decimation, one frame of the phase chart"), QStringLiteral("decimate_ms")};
     figure.stopAt(watch);
-    figure.value = figure.wallS * 1000.0 / work.decimationFrames;
+    figure.value = figure.cpuS * 1000.0 / work.decimationFrames;
     figure.unit = QStringLiteral("ms");
     figure.higherIsBetter = false;
     figure.how = QStringLiteral("6 series of %1 points into %2 columns, %3 frames").arg(kPoints).arg(kColumns).arg(
@@ -524,6 +485,8 @@ int runBenchCommand(const QStringList &arguments)
                 quick ? " --quick" : "", work.sessionS, session.boardNames.size(),
                 static_cast<unsigned long long>(session.frames), static_cast<unsigned long long>(session.rppReports),
                 simulationS, sanitized ? "; a sanitizer build: figures far below a release build's" : "");
+    std::printf("figures per CPU second (one core) for decoding, the estimates, the pipeline, the map and the decimation; "
+                "wall clock for recording, replay and seek\n");
     std::printf("%-46s %14s %-12s %10s %-7s %8s %8s  %s\n", "path", "figure", "unit", "budget", "verdict", "wall_s",
                 "cpu_s", "how");
     for (const Figure &figure : figures)

@@ -55,4 +55,25 @@ SimulatedSession simulateSession(const ScenarioConfig &scenario, double duration
     return session;
 }
 
+SimulatedSessionPipeline::SimulatedSessionPipeline(const SimulatedSession &session)
+{
+    for (const QString &name : session.boardNames) {
+        auto link = std::make_unique<SimulatedSessionLink>(name);
+        links.push_back(link.get());
+        pipeline.addBoard(std::move(link));
+    }
+    QObject::connect(&pipeline, &Pipeline::sampleAdded, [this](const NeighbourSample &) { ++samples; });
+}
+
+SimulatedSessionPipeline::~SimulatedSessionPipeline()
+{
+    pipeline.closeAll();
+}
+
+void SimulatedSessionPipeline::feed(const SimulatedSession &session)
+{
+    for (const SimulatedRead &read : session.reads)
+        links.at(static_cast<std::size_t>(read.slot))->deliver(read);
+}
+
 } // namespace reloki::sim

@@ -1,6 +1,9 @@
 #pragma once
 
+#include "Link.h"
+#include "Pipeline.h"
 #include "ScenarioConfig.h"
+#include "StationState.h"
 
 #include <QByteArray>
 #include <QString>
@@ -36,5 +39,37 @@ struct SimulatedSession {
 /// does. Reads that returned nothing are left out.
 SimulatedSession simulateSession(const ScenarioConfig &scenario, double durationS, qint64 startHostUs,
                                  std::uint64_t readIntervalUs = 5000);
+
+/// A link fed by whoever holds it: the reads of a simulated session handed
+/// to the station's pipeline as a port read would hand them, as fast as it
+/// takes them (for measuring the pipeline). What the station writes goes
+/// nowhere: the session's answers are already in its bytes.
+class SimulatedSessionLink : public Link {
+    Q_OBJECT
+public:
+    explicit SimulatedSessionLink(QString name) : m_name(std::move(name)) {}
+    void open() override { emit opened(); }
+    void close() override { emit closed(); }
+    bool write(const QByteArray &) override { return true; }
+    QString description() const override { return m_name; }
+    void deliver(const SimulatedRead &read) { emit bytesReceived(read.bytes, read.hostUs); }
+
+private:
+    QString m_name;
+};
+
+/// The station's live pipeline on a session's boards (every link a
+/// SimulatedSessionLink), counting the samples it made.
+struct SimulatedSessionPipeline {
+    explicit SimulatedSessionPipeline(const SimulatedSession &session);
+    ~SimulatedSessionPipeline();
+    /// Every read of the session, in order, to its board's link.
+    void feed(const SimulatedSession &session);
+
+    StationState state;
+    Pipeline pipeline{state};
+    std::vector<SimulatedSessionLink *> links;
+    std::uint64_t samples = 0;
+};
 
 } // namespace reloki::sim
