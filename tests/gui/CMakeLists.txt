@@ -105,6 +105,13 @@ target_include_directories(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DI
 target_compile_definitions(test_config_editor_window PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 add_dependencies(test_config_editor_window reloki)
 
+# The window on a board behind `reloki sim --pty` that stops reading (gl).
+reloki_gui_test(test_station_stalled_board LABEL gl TIMEOUT 180
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device Qt6::Widgets Qt6::OpenGLWidgets)
+target_include_directories(test_station_stalled_board PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
+target_compile_definitions(test_station_stalled_board PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+add_dependencies(test_station_stalled_board reloki)
+
 # The calibration wizard in the window against the simulated sweep rig (gl).
 reloki_gui_test(test_calibration_wizard LABEL gl TIMEOUT 600
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
