@@ -150,6 +150,23 @@ const SessionFrame *ReplayClock::peek()
         m_exhausted = true;
         return nullptr;
     }
+    // A damaged time index can hand back frames out of host-time order, or
+    // the same frames again after the last one read: the replay would go
+    // back in time, or round forever.
+    FramePosition previous = m_readPosition;
+    for (const SessionFrame &frame : m_buffer) {
+        if (!(previous < frame.position())) {
+            m_buffer.clear();
+            fail(QStringLiteral("%1: frame %2 comes out of host-time order (at %3 us, after %4 us): the file's time "
+                                "index is damaged")
+                     .arg(m_reader->path())
+                     .arg(frame.id)
+                     .arg(frame.hostUs)
+                     .arg(previous.hostUs));
+            return nullptr;
+        }
+        previous = frame.position();
+    }
     m_readPosition = m_buffer.back().position();
     return &m_buffer.front();
 }
@@ -224,6 +241,12 @@ bool ReplayClock::deliver(qint64 untilUs, qint64 maxFrames, bool stopAfterRpp)
     return false;
 }
 
+qint64 ReplayClock::durationUs() const
+{
+    qint64 duration = 0;
+    return __builtin_sub_overflow(m_endUs, m_startUs, &duration) ? std::numeric_limits<qint64>::max() : duration;
+}
+
 void ReplayClock::tick()
 {
     if (!m_playing) {
@@ -238,8 +261,11 @@ void ReplayClock::tick()
     if (m_asFastAsPossible) {
         deliver(std::numeric_limits<qint64>::max(), kFramesPerTurn, false);
     } else {
-        const qint64 target =
-            m_anchorUs + std::llround(static_cast<double>(m_wall.nsecsElapsed()) / 1000.0 * m_speed);
+        // Saturated: a damaged file's host times may sit at the end of the range.
+        const qint64 aheadUs = std::llround(static_cast<double>(m_wall.nsecsElapsed()) / 1000.0 * m_speed);
+        qint64 target = 0;
+        if (__builtin_add_overflow(m_anchorUs, aheadUs, &target))
+            target = std::numeric_limits<qint64>::max();
         deliver(target, std::numeric_limits<qint64>::max(), false);
         if (m_playing) // a file still being recorded may run past its first end
             m_positionUs = std::max(m_positionUs, std::min(target, m_endUs));
@@ -277,6 +303,8 @@ void ReplayClock::play()
         return;
     if (atEnd() && !m_failed)
         seek(m_startUs);
+    if (m_failed) // reading on failed (fail() said why): a seek tries again
+        return;
     m_playing = true;
     reanchor();
     m_timer.start(m_asFastAsPossible ? 0 : kPacedTickMs);

@@ -64,7 +64,9 @@ public:
     /// Host times of the first and the last frame (0 in a file without frames).
     qint64 startUs() const { return m_startUs; }
     qint64 endUs() const { return m_endUs; }
-    qint64 durationUs() const { return m_endUs - m_startUs; }
+    /// endUs - startUs, saturated: a damaged file's host times may span
+    /// more than a qint64 holds.
+    qint64 durationUs() const;
     /// The host time replayed up to: every frame before it has been
     /// delivered, none after it.
     qint64 positionUs() const { return m_positionUs; }

@@ -353,9 +353,16 @@ Result<std::optional<std::pair<qint64, qint64>>> SessionReader::frameTimeRange()
     QSqlQuery query(m_db);
     if (!query.exec(QStringLiteral("SELECT MIN(host_us), MAX(host_us) FROM frames")) || !query.next())
         return queryError(QStringLiteral("frames"), query);
-    if (query.value(0).isNull())
+    const QVariant first = query.value(0);
+    const QVariant last = query.value(1);
+    if (first.isNull() && last.isNull())
         return std::optional<std::pair<qint64, qint64>>{};
-    return std::optional(std::pair(query.value(0).toLongLong(), query.value(1).toLongLong()));
+    // A damaged time index can answer a last time before the first, or none.
+    const auto isTime = [](const QVariant &value) { return !value.isNull() && value.typeId() == QMetaType::LongLong; };
+    if (!isTime(first) || !isTime(last) || last.toLongLong() < first.toLongLong())
+        return fileError("the frames' host times are damaged (first " + first.toString().left(40).toStdString() +
+                         ", last " + last.toString().left(40).toStdString() + ")");
+    return std::optional(std::pair(first.toLongLong(), last.toLongLong()));
 }
 
 Result<SessionSummary> SessionReader::summary()
@@ -445,8 +452,18 @@ Result<std::vector<SessionFrame>> SessionReader::readFrames(FramePosition after,
         return queryError(QStringLiteral("frames"), *query);
     std::vector<SessionFrame> frames;
     frames.reserve(static_cast<std::size_t>(std::max(0, maxFrames)));
-    while (query->next())
+    while (query->next()) {
+        // SQLite orders values by type before value: a host time stored as
+        // text or a real sorts apart from the integers, and reading on from
+        // it would go back in time and read the same frames again.
+        if (const QVariant hostUs = query->value(1); hostUs.isNull() || hostUs.typeId() != QMetaType::LongLong) {
+            const qint64 id = query->value(0).toLongLong();
+            query->finish();
+            return fileError("frame " + std::to_string(id) + " has a host time that is not an integer (" +
+                             hostUs.toString().left(40).toStdString() + "): the file is damaged");
+        }
         frames.push_back(frameOf(*query));
+    }
     const bool failed = query->lastError().isValid();
     const Error error = failed ? queryError(QStringLiteral("frames"), *query) : Error{};
     query->finish();

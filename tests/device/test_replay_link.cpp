@@ -10,10 +10,15 @@
 #include "WaitFor.h"
 
 #include <QCoreApplication>
+#include <QFile>
+#include <QSqlDatabase>
+#include <QSqlQuery>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
+
+#include <limits>
 
 using namespace reloki;
 using namespace reloki::test;
@@ -447,6 +452,79 @@ TEST(ReplayLink, ADamagedFileEndsTheReplayWithAnErrorAndNeverACrash)
         }
     }
     EXPECT_GE(errors, 3);
+}
+
+TEST(ReplayLink, AFileWhoseTimeIndexIsDamagedEndsWithAnErrorNotAnEndlessReplay)
+{
+    // A file fuzz_session_reader found: its frames' host times no longer
+    // match their index, so reading on from the last frame read handed back
+    // earlier frames again, forever (found by fuzz_replay_pacing).
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("damaged-index.db"));
+    ASSERT_TRUE(QFile::copy(QStringLiteral(RELOKI_DOCS_DIR "/../tests/fuzz/corpus/session_reader/regression_host_time_overflow.db"),
+                            path));
+    Replay replay(path);
+    ASSERT_TRUE(replay.clock);
+    QSignalSpy failed(replay.clock.get(), &ReplayClock::errorOccurred);
+    QSignalSpy finished(replay.clock.get(), &ReplayClock::finished);
+    replay.clock->setAsFastAsPossible(true);
+    replay.clock->play();
+    ASSERT_TRUE(waitFor([&] { return failed.count() + finished.count() > 0 || replay.clock->framesDelivered() > 600; },
+                        kTimeoutMs));
+    ASSERT_EQ(failed.count(), 1) << "delivered " << replay.clock->framesDelivered() << " frames of 60";
+    const QString message = failed.at(0).at(0).toString();
+    EXPECT_TRUE(message.startsWith(path)) << message.toStdString();
+    EXPECT_TRUE(message.contains(QStringLiteral("out of host-time order"))) << message.toStdString();
+    EXPECT_LE(replay.clock->framesDelivered(), 60u);
+    EXPECT_FALSE(replay.clock->isPlaying());
+}
+
+TEST(ReplayLink, AFileWhoseLastFrameTimeComesBeforeItsFirstIsRefused)
+{
+    // Found by fuzz_replay_pacing: a damaged time index answered no last
+    // time (so 0), before the first; the clock's range was reversed and a
+    // seek clamped to it (std::clamp with lo > hi).
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("reversed.db"));
+    ASSERT_TRUE(QFile::copy(QStringLiteral(RELOKI_DOCS_DIR "/../tests/fuzz/corpus/session_reader/regression_time_range_reversed.db"),
+                            path));
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
+    ASSERT_TRUE(reader) << reader.error();
+    const auto range = (*reader)->frameTimeRange();
+    ASSERT_FALSE(range);
+    EXPECT_EQ(range.error().rfind(path.toStdString(), 0), 0u) << range.error();
+    EXPECT_NE(range.error().find("the frames' host times are damaged"), std::string::npos) << range.error();
+    const Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::open(path);
+    ASSERT_FALSE(clock);
+    EXPECT_EQ(clock.error(), range.error());
+}
+
+TEST(ReplayLink, HostTimesAtTheEndsOfTheirRangeNeitherOverflowTheDurationNorThePacing)
+{
+    SessionFixtureOptions options;
+    options.durationS = 1.0;
+    const auto recording = record(options);
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("ends"));
+        db.setDatabaseName(recording->path);
+        ASSERT_TRUE(db.open());
+        QSqlQuery query(db);
+        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = -9221574811752483624 WHERE id = (SELECT MIN(id) FROM frames)")));
+        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = 9223372036854775807 WHERE id = (SELECT MAX(id) FROM frames)")));
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("ends"));
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    EXPECT_EQ(replay.clock->durationUs(), std::numeric_limits<qint64>::max());
+    // Paced from just before the last frame: the clock's target passes the
+    // end of the range within the first tick.
+    QSignalSpy finished(replay.clock.get(), &ReplayClock::finished);
+    ASSERT_TRUE(waitFor([&] { return replay.linksOpen(); }, kTimeoutMs));
+    replay.clock->seek(replay.clock->endUs() - 1);
+    replay.clock->setSpeed(ReplayClock::kMaxSpeed);
+    replay.clock->play();
+    ASSERT_TRUE(waitFor([&] { return finished.count() > 0; }, kTimeoutMs));
+    EXPECT_EQ(replay.clock->positionUs(), replay.clock->endUs());
 }
 
 TEST(ReplayLink, ParameterOverridesReestimateAndTheBoardsOwnValuesChangeNothing)

@@ -20,6 +20,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <set>
 #include <tuple>
 
@@ -196,6 +197,31 @@ TEST(SessionReader, LinkMarkersPairIntoGapsPerBoardWithEitherEndMissing)
     ASSERT_TRUE(summary) << summary.error();
     EXPECT_EQ(summary->markersByKind.at(session::kMarkerLinkLost), 5);
     EXPECT_EQ(summary->markersByKind.at(session::kMarkerLinkBack), 3);
+}
+
+TEST(SessionReader, AHostTimeThatIsNotAnIntegerIsDamageNotAnotherOrder)
+{
+    // SQLite sorts text after every integer: such a frame came last, and
+    // reading on from its (converted) time went back to earlier frames.
+    SessionFixtureOptions options;
+    options.durationS = 1.0;
+    const auto recording = record(options);
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), QStringLiteral("text-time"));
+        db.setDatabaseName(recording->path);
+        ASSERT_TRUE(db.open());
+        QSqlQuery query(db);
+        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = '17x' WHERE id = 5")));
+    }
+    QSqlDatabase::removeDatabase(QStringLiteral("text-time"));
+    auto reader = openOrFail(recording->path);
+    ASSERT_TRUE(reader);
+    const Result<std::vector<SessionFrame>> frames =
+        reader->readFrames(FramePosition::before(std::numeric_limits<qint64>::min()), 100'000);
+    ASSERT_FALSE(frames);
+    EXPECT_EQ(frames.error().rfind(recording->path.toStdString(), 0), 0u) << frames.error();
+    EXPECT_NE(frames.error().find("frame 5 has a host time that is not an integer (17x)"), std::string::npos)
+        << frames.error();
 }
 
 TEST(SessionReader, FramesComeInHostTimeOrderAcrossBoardsInChunks)

@@ -6,10 +6,14 @@ set(RELOKI_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the te
 # failure repeats; the long runs of docs/reliability.md draw their own.
 set(RELOKI_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the suite's fuzz runs")
 
-# reloki_fuzz_target(<name> [QT] LIBS <libs...>): fuzz_<name> from
-# fuzz_<name>.cpp, with a smoke test on corpus/<name>.
+# reloki_fuzz_target(<name> [QT] [CORPUS <seeds>] LIBS <libs...>):
+# fuzz_<name> from fuzz_<name>.cpp, with a smoke test on corpus/<seeds>
+# (default corpus/<name>).
 function(reloki_fuzz_target name)
-  cmake_parse_arguments(arg "QT" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(arg "QT" "CORPUS" "LIBS" ${ARGN})
+  if(NOT arg_CORPUS)
+    set(arg_CORPUS ${name})
+  endif()
   set(target fuzz_${name})
   add_executable(${target} ${target}.cpp)
   target_link_libraries(${target} PRIVATE ${arg_LIBS})
@@ -28,7 +32,7 @@ function(reloki_fuzz_target name)
   add_test(NAME fuzz.${name}
     COMMAND ${target} -seed=${RELOKI_FUZZ_SEED} -max_total_time=${RELOKI_FUZZ_SECONDS} -timeout=10 -rss_limit_mb=2048
             -malloc_limit_mb=512 -print_final_stats=1 -artifact_prefix=${artifacts}/
-            ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
+            ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${arg_CORPUS})
   set_tests_properties(fuzz.${name} PROPERTIES LABELS fuzz TIMEOUT 180
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;ASAN_OPTIONS=detect_leaks=1")
 endfunction()
@@ -38,3 +42,5 @@ reloki_fuzz_target(config_file LIBS reloki::model)
 reloki_fuzz_target(session_reader QT LIBS reloki::device Qt6::Core Qt6::Sql)
 reloki_fuzz_target(estimate_csv LIBS reloki::model)
 reloki_fuzz_target(correction_table LIBS reloki::model)
+# Seeds: the session_reader ones (it replays the same files).
+reloki_fuzz_target(replay_pacing QT CORPUS session_reader LIBS reloki::device Qt6::Core Qt6::Sql)

@@ -5,13 +5,10 @@
 // table and the integrity check. Visitors stop early so that a large input
 // stays fast; an error must name the file.
 #include "FrameDecoder.h"
+#include "FuzzSessionFile.h"
 #include "SessionReader.h"
 
-#include <QCoreApplication>
-#include <QDir>
-#include <QFile>
 #include <QString>
-#include <QTemporaryDir>
 
 #include <cstddef>
 #include <cstdint>
@@ -82,25 +79,14 @@ void readAll(reloki::SessionReader &reader)
 
 extern "C" int LLVMFuzzerInitialize(int *argc, char ***argv)
 {
-    // The SQL driver is a plugin: Qt loads plugins only with an application.
-    static QCoreApplication app(*argc, *argv);
-    static QTemporaryDir dir;
-    require(dir.isValid());
-    g_path = dir.filePath(QStringLiteral("fuzz.db"));
+    reloki::fuzz::initializeSessionFile(argc, argv);
+    g_path = reloki::fuzz::sessionFilePath();
     return 0;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)
 {
-    // A fresh file each time, without the write-ahead log an earlier
-    // input's database may have left beside it.
-    for (const QString &suffix : {QString(), QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")})
-        QFile::remove(g_path + suffix);
-    {
-        QFile file(g_path);
-        require(file.open(QIODevice::WriteOnly));
-        require(file.write(reinterpret_cast<const char *>(data), static_cast<qint64>(size)) == static_cast<qint64>(size));
-    }
+    reloki::fuzz::writeSessionFile(data, size);
     reloki::Result<std::unique_ptr<reloki::SessionReader>> reader = reloki::SessionReader::open(g_path);
     if (!reader) {
         requireNamesFile(reader.error());
