@@ -6,7 +6,7 @@
 #include "CliCommon.h"
 #include "Frame.h"
 #include "FrameDecoder.h"
-#include "NeighbourTracker.h"
+#include "NeighbourTracks.h"
 #include "ParameterSchema.h"
 #include "SimOptions.h"
 #include "SimulatedBoard.h"
@@ -155,9 +155,6 @@ struct TrackPoint {
 };
 
 struct NeighbourRun {
-    explicit NeighbourRun(const TrackerConfig &config) : tracker(config) {}
-
-    NeighbourTracker tracker;
     BearingLowpass lowpass;
     std::int64_t lastBearingUs = 0;
     std::vector<TrackPoint> points;
@@ -181,7 +178,8 @@ struct ErrorFigures {
 class TrackRun {
 public:
     explicit TrackRun(const TrackSettings &settings)
-        : m_settings(settings), m_receiverId(settings.scenario.listenerBoard()), m_receiver(settings.scenario, m_receiverId)
+        : m_settings(settings), m_receiverId(settings.scenario.listenerBoard()), m_receiver(settings.scenario, m_receiverId),
+          m_tracks(settings.tracker, settings.rangeSigmaM, settings.bearingSigmaRad)
     {
     }
 
@@ -198,6 +196,7 @@ public:
     }
 
     const std::map<std::uint16_t, NeighbourRun> &neighbours() const { return m_neighbours; }
+    const NeighbourTracks &tracks() const { return m_tracks; }
     std::uint16_t receiverId() const { return m_receiverId; }
 
     /// The neighbour's true position from the receiver at `timeUs`.
@@ -280,9 +279,9 @@ private:
         }
     }
 
-    void onRpp(const NeighbourSample &sample)
+    void onRpp(NeighbourSample sample)
     {
-        NeighbourRun &n = m_neighbours.try_emplace(sample.neighbourId, m_settings.tracker).first->second;
+        NeighbourRun &n = m_neighbours[sample.neighbourId];
         const auto timeUs = static_cast<std::int64_t>(sample.deviceTimeUs);
         if (n.rpps++ == 0)
             n.firstRppUs = timeUs;
@@ -291,18 +290,17 @@ private:
             ++n.withoutBearing;
             return;
         }
-        const Eigen::Vector3d &u = sample.station.direction;
-        const Eigen::Matrix3d covariance =
-            positionCovariance(sample.rangeM, m_settings.rangeSigmaM, u, Eigen::Matrix2d::Zero(), m_settings.bearingSigmaRad);
-        const TrackUpdate update = n.tracker.update(timeUs, sample.position, covariance);
-        if (update.outcome == TrackOutcome::Rejected)
+        // The station's own tracks, as the pipeline keeps them.
+        m_tracks.apply(sample);
+        if (sample.trackOutcome == TrackOutcome::Rejected || !sample.track)
             return; // counted by the tracker
+        const Eigen::Vector3d &u = sample.station.direction;
         // The board forgets its filtered bearing of a neighbour lost for 3 s.
         if (n.lowpass.hasDirection() && timeUs - n.lastBearingUs >= static_cast<std::int64_t>(sim::SimulatedBoard::kNeighbourLostUs))
             n.lowpass.reset();
         n.lastBearingUs = timeUs;
         const Eigen::Vector3d &lowpassDirection = n.lowpass.update(u, m_settings.lowpassAlpha);
-        n.points.push_back(TrackPoint{timeUs, sample.position, update.state.position, sample.rangeM * lowpassDirection});
+        n.points.push_back(TrackPoint{timeUs, sample.position, sample.track->position, sample.rangeM * lowpassDirection});
     }
 
     void send(const proto::Message &message)
@@ -317,6 +315,7 @@ private:
     BoardEstimator m_estimator;
     std::uint16_t m_hostSeq = 0;
     std::map<std::uint16_t, NeighbourRun> m_neighbours;
+    NeighbourTracks m_tracks;
 };
 
 QJsonObject figuresJson(const ErrorFigures &f)
@@ -391,7 +390,7 @@ int runTrackCommand(const QStringList &arguments)
             overall.rawLagUs = f.rawLagUs;
             overall.periodUs = f.periodUs;
         }
-        const TrackCounters &c = n.tracker.counters();
+        const TrackCounters c = run.tracks().counters(id);
         gated += c.gated;
         restarts += c.restarts;
         printRow(QByteArray::number(id).constData(), n.points.size(), f);

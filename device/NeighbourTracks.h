@@ -25,6 +25,12 @@ public:
     void reset();
 
     std::size_t trackCount() const { return m_trackers.size(); }
+    /// The tracker's counters of one neighbour (zero for one never tracked).
+    TrackCounters counters(std::uint16_t neighbourId) const
+    {
+        const auto found = m_trackers.find(neighbourId);
+        return found == m_trackers.end() ? TrackCounters{} : found->second.counters();
+    }
 
 private:
     TrackerConfig m_config;
