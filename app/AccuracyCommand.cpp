@@ -91,12 +91,8 @@ int runAccuracyCommand(const QStringList &arguments)
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         QStringLiteral("Also print the figures as one JSON object on the last line."));
     parser.addOptions({arrayOption, methodOption, noiseOption, countOption, seedOption, jsonOption});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
-    if (!parser.positionalArguments().isEmpty()) {
-        printError(kCommand, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
-        return ExitUsageError;
-    }
 
     const Carrier carrier = *Carrier::forChannel(5);
     const QString arrayName = parser.value(arrayOption).trimmed();

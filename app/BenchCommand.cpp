@@ -422,12 +422,8 @@ int runBenchCommand(const QStringList &arguments)
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         QStringLiteral("Also print the figures as one JSON object on the last line."));
     parser.addOptions({quickOption, jsonOption});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
-    if (!parser.positionalArguments().isEmpty()) {
-        printError(kCommand, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
-        return ExitUsageError;
-    }
     const bool quick = parser.isSet(quickOption);
     const Workload work = workloadFor(quick);
     Stopwatch total;

@@ -120,12 +120,8 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
         QStringLiteral("Give up when the readings are not in after S seconds (default %1).").arg(kDefaultTimeoutS),
         QStringLiteral("S"));
     parser.addOptions({port, readings, warmUp, direction, distance, neighbour, write, save, timeout});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
-    if (!parser.positionalArguments().isEmpty()) {
-        printError(kCommand, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
-        return ExitUsageError;
-    }
     const std::optional<QString> portName = requiredPort(parser, port, kCommand);
     if (!portName)
         return ExitUsageError;

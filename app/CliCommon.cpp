@@ -60,6 +60,21 @@ void printError(const QString &command, const QString &message)
     std::fprintf(stderr, "%s\n", text.constData());
 }
 
+int usageError(const QString &command, const QString &message)
+{
+    printError(command, message);
+    return ExitUsageError;
+}
+
+std::optional<int> parseOptionsOnly(QCommandLineParser &parser, const QStringList &arguments, const QString &command)
+{
+    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
+        return code;
+    if (!parser.positionalArguments().isEmpty())
+        return usageError(command, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
+    return std::nullopt;
+}
+
 QString commandHelp(const QCommandLineParser &parser, const QString &command)
 {
     QString text = parser.helpText();

@@ -27,6 +27,12 @@ void printError(const QString &command, const QString &message);
 /// Adds --help and parses a subcommand's options: nullopt to go on, else
 /// the exit code (help printed: 0; a parse error reported: 2).
 std::optional<int> parseCommandOptions(QCommandLineParser &parser, const QStringList &arguments, const QString &command);
+/// parseCommandOptions for a command that takes options only: an argument
+/// is reported ("unexpected argument 'X'") and gives 2.
+std::optional<int> parseOptionsOnly(QCommandLineParser &parser, const QStringList &arguments, const QString &command);
+
+/// printError, then the usage error's exit code: `return usageError(...)`.
+int usageError(const QString &command, const QString &message);
 
 /// A finite number, or nullopt for text that is not one (or NaN, inf).
 std::optional<double> parseFiniteNumber(const QString &text);

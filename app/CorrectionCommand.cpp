@@ -52,30 +52,28 @@ int runLearn(const QStringList &arguments)
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kLearn))
         return *code;
 
-    auto usage = [](const QString &message) {
-        printError(kLearn, message);
-        return ExitUsageError;
-    };
     if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
-        return usage(QStringLiteral("--output TABLE.json is required"));
+        return usageError(kLearn, QStringLiteral("--output TABLE.json is required"));
     const QString output = parser.value(outputOption);
     if (QFileInfo::exists(output) && !parser.isSet(forceOption))
-        return usage(QStringLiteral("%1 exists (--force replaces it)").arg(output));
+        return usageError(kLearn, QStringLiteral("%1 exists (--force replaces it)").arg(output));
     std::optional<double> step;
     if (parser.isSet(stepOption)) {
         step = parseFiniteNumber(parser.value(stepOption));
         if (!step || !(*step > 0.0))
-            return usage(QStringLiteral("--step must be a positive number of degrees dividing 180, got '%1'")
+            return usageError(kLearn,
+                              QStringLiteral("--step must be a positive number of degrees dividing 180, got '%1'")
                              .arg(parser.value(stepOption)));
     }
     bool minOk = false;
     const int minReadings = parser.value(minReadingsOption).trimmed().toInt(&minOk);
     if (!minOk || minReadings < 1)
-        return usage(QStringLiteral("--min-readings must be a whole number >= 1, got '%1'").arg(parser.value(minReadingsOption)));
+        return usageError(kLearn,
+                          QStringLiteral("--min-readings must be a whole number >= 1, got '%1'").arg(parser.value(minReadingsOption)));
     if (step) {
         // The same check the table makes, before the whole sweep is read.
         if (const Result<CorrectionTable> probe = CorrectionTable::empty({}, *step, minReadings); !probe)
-            return usage(QStringLiteral("--step: ") + QString::fromStdString(probe.error()));
+            return usageError(kLearn, QStringLiteral("--step: ") + QString::fromStdString(probe.error()));
     }
 
     std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kLearn);

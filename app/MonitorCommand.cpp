@@ -203,12 +203,8 @@ int runMonitorCommand(const QStringList &arguments)
                                             QStringLiteral("S"));
     const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("Print the summary as one JSON object."));
     parser.addOptions({portOption, durationOption, jsonOption});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
-    if (!parser.positionalArguments().isEmpty()) {
-        printError(kCommand, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
-        return ExitUsageError;
-    }
     if (!parser.isSet(portOption) || parser.value(portOption).isEmpty()) {
         printError(kCommand, QStringLiteral("--port PORT is required"));
         return ExitUsageError;

@@ -57,43 +57,37 @@ std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &se
     parser.addOptions({portOption, simulateOption, durationOption, outputOption, forceOption});
     const SimOptions simOptions;
     simOptions.addTo(parser);
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
 
-    auto usage = [](const QString &message) {
-        printError(kCommand, message);
-        return ExitUsageError;
-    };
-    if (!parser.positionalArguments().isEmpty())
-        return usage(QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
     settings.ports = parser.values(portOption);
     const bool simulate = parser.isSet(simulateOption);
     if (simulate == !settings.ports.isEmpty())
-        return usage(QStringLiteral("give either --port PORT (one or more) or --simulate"));
+        return usageError(kCommand, QStringLiteral("give either --port PORT (one or more) or --simulate"));
     for (const QString &port : settings.ports) {
         if (port.trimmed().isEmpty())
-            return usage(QStringLiteral("--port needs a port name"));
+            return usageError(kCommand, QStringLiteral("--port needs a port name"));
     }
     if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
-        return usage(QStringLiteral("--output FILE.db is required"));
+        return usageError(kCommand, QStringLiteral("--output FILE.db is required"));
     settings.output = parser.value(outputOption);
     settings.force = parser.isSet(forceOption);
     if (parser.isSet(durationOption)) {
         if (const std::optional<std::string> problem = readNumberOption(parser, durationOption, true, settings.durationS))
-            return usage(QString::fromStdString(*problem));
+            return usageError(kCommand, QString::fromStdString(*problem));
     }
 
     if (!simulate) {
         if (const std::optional<std::string> given = simOptions.firstGiven(parser))
-            return usage(QString::fromStdString(*given) + QStringLiteral(" applies to --simulate only"));
+            return usageError(kCommand, QString::fromStdString(*given) + QStringLiteral(" applies to --simulate only"));
         return std::nullopt;
     }
     Result<sim::ScenarioConfig> scenario = simOptions.scenario(parser);
     if (!scenario)
-        return usage(QString::fromStdString(scenario.error()));
+        return usageError(kCommand, QString::fromStdString(scenario.error()));
     Result<sim::FaultConfig> faults = simOptions.faults(parser);
     if (!faults)
-        return usage(QString::fromStdString(faults.error()));
+        return usageError(kCommand, QString::fromStdString(faults.error()));
     settings.simulation = sim::SimLinkSettings{};
     settings.simulation->scenario = std::move(scenario).value();
     settings.simulation->faults = std::move(faults).value();

@@ -94,19 +94,14 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
                                          QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
     parser.addOptions(
         {simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption, outputOption, forceOption});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
 
-    auto usage = [](const QString &message) {
-        printError(kCommand, message);
-        return ExitUsageError;
-    };
-    if (!parser.positionalArguments().isEmpty())
-        return usage(QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
     if (!parser.isSet(simulateOption))
-        return usage(QStringLiteral("--simulate is required (a sweep on a real rig runs from the station window)"));
+        return usageError(kCommand,
+                          QStringLiteral("--simulate is required (a sweep on a real rig runs from the station window)"));
     if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
-        return usage(QStringLiteral("--output FILE.db is required"));
+        return usageError(kCommand, QStringLiteral("--output FILE.db is required"));
     settings.output = parser.value(outputOption);
     settings.force = parser.isSet(forceOption);
 
@@ -117,7 +112,7 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
             grid = &candidate;
     }
     if (!grid)
-        return usage(QStringLiteral("--grid must be paper or coarse, got '%1'").arg(settings.gridName));
+        return usageError(kCommand, QStringLiteral("--grid must be paper or coarse, got '%1'").arg(settings.gridName));
 
     // The simulator's own option parser reads the scenario, so --array,
     // --seed, --board-seed and --readings mean (and are checked) exactly as for `reloki sim`.
@@ -135,10 +130,10 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
     if (parser.isSet(boardSeedOption))
         simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeedOption));
     if (!simParser.parse(simArguments))
-        return usage(simParser.errorText());
+        return usageError(kCommand, simParser.errorText());
     Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);
     if (!scenario)
-        return usage(QString::fromStdString(scenario.error()));
+        return usageError(kCommand, QString::fromStdString(scenario.error()));
     settings.scenario = std::move(scenario).value();
     return std::nullopt;
 }

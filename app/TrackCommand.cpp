@@ -95,21 +95,16 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
                                         QStringLiteral("Also print the result as one JSON object on the last line."));
     parser.addOptions({simulateOption, seedOption, durationOption, rangeSigmaOption, bearingSigmaOption,
                        processNoiseOption, lowpassOption, calibrationOption, jsonOption});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
 
-    auto usage = [](const QString &message) {
-        printError(kCommand, message);
-        return ExitUsageError;
-    };
-    if (!parser.positionalArguments().isEmpty())
-        return usage(QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
     if (!parser.isSet(simulateOption))
-        return usage(QStringLiteral("--simulate is required (the measurement needs the simulator's truth)"));
+        return usageError(kCommand,
+                          QStringLiteral("--simulate is required (the measurement needs the simulator's truth)"));
     settings.json = parser.isSet(jsonOption);
     const QString calibration = parser.value(calibrationOption).trimmed();
     if (calibration != QLatin1String("exact") && calibration != QLatin1String("none"))
-        return usage(QStringLiteral("--calibration must be exact or none, got '%1'").arg(calibration));
+        return usageError(kCommand, QStringLiteral("--calibration must be exact or none, got '%1'").arg(calibration));
     settings.calibrated = calibration == QLatin1String("exact");
 
     for (const auto &[option, target] :
@@ -118,17 +113,20 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
           std::pair{&processNoiseOption, &settings.tracker.accelerationPsd},
           std::pair{&lowpassOption, &settings.lowpassAlpha}}) {
         if (const std::optional<std::string> problem = readNumberOption(parser, *option, true, *target))
-            return usage(QString::fromStdString(*problem));
+            return usageError(kCommand, QString::fromStdString(*problem));
     }
     if (settings.durationS > kMaxDurationS)
-        return usage(QStringLiteral("--duration must be at most %1 s, got '%2'").arg(kMaxDurationS).arg(parser.value(durationOption)));
+        return usageError(kCommand,
+                          QStringLiteral("--duration must be at most %1 s, got '%2'").arg(kMaxDurationS).arg(parser.value(durationOption)));
     if (settings.bearingSigmaRad >= 90.0)
-        return usage(QStringLiteral("--bearing-sigma-deg must be below 90, got '%1'").arg(parser.value(bearingSigmaOption)));
+        return usageError(kCommand,
+                          QStringLiteral("--bearing-sigma-deg must be below 90, got '%1'").arg(parser.value(bearingSigmaOption)));
     settings.bearingSigmaRad = degToRad(settings.bearingSigmaRad);
     if (settings.lowpassAlpha > 1.0)
-        return usage(QStringLiteral("--lowpass-alpha must be within (0, 1], got '%1'").arg(parser.value(lowpassOption)));
+        return usageError(kCommand,
+                          QStringLiteral("--lowpass-alpha must be within (0, 1], got '%1'").arg(parser.value(lowpassOption)));
     if (const std::optional<std::string> problem = settings.tracker.problem())
-        return usage(QString::fromStdString(*problem));
+        return usageError(kCommand, QString::fromStdString(*problem));
 
     // The simulator's own option parser reads the scenario, so --seed means
     // (and is checked) exactly as for `reloki sim`.
@@ -137,10 +135,10 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
     simOptions.addTo(simParser);
     if (!simParser.parse({QStringLiteral("reloki"), QStringLiteral("--scenario=paper-3agents"),
                           QStringLiteral("--seed=") + parser.value(seedOption)}))
-        return usage(simParser.errorText());
+        return usageError(kCommand, simParser.errorText());
     Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);
     if (!scenario)
-        return usage(QString::fromStdString(scenario.error()));
+        return usageError(kCommand, QString::fromStdString(scenario.error()));
     settings.scenario = std::move(scenario).value();
     return std::nullopt;
 }
