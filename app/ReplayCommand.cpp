@@ -176,7 +176,8 @@ private:
             printError(kCommand, error + (m_output.toStdout() ? QString() : QStringLiteral("; nothing was written")));
         }
         if (code == ExitOk) {
-            const double recordedS = static_cast<double>(m_clock->positionUs() - m_clock->startUs()) / 1e6;
+            // In doubles: a damaged file's times may lie at the ends of their range.
+            const double recordedS = (static_cast<double>(m_clock->positionUs()) - static_cast<double>(m_clock->startUs())) / 1e6;
             const double wallS = static_cast<double>(m_wall.nsecsElapsed()) / 1e9;
             const QString stopped = m_stopRequested.load()
                                         ? QStringLiteral("stopped at %1 of %2 s; ").arg(recordedS, 0, 'f', 1).arg(static_cast<double>(m_clock->durationUs()) / 1e6, 0, 'f', 1)

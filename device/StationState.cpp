@@ -53,7 +53,10 @@ void StationState::countMessage(int slot, qint64 hostTimeUs, const proto::Decode
     stats.lastSeq = frame.seq;
     // Describing costs far more than counting: at most every interval per
     // type, which is more often than anyone reads the inspector.
-    if (stats.lastValue.isEmpty() || hostTimeUs - stats.describedHostUs >= kDescribeIntervalUs) {
+    // In doubles: a damaged recording's host times may lie at the ends of
+    // their range; a time that went back (a seek) describes again.
+    const double sinceDescribedUs = static_cast<double>(hostTimeUs) - static_cast<double>(stats.describedHostUs);
+    if (stats.lastValue.isEmpty() || sinceDescribedUs < 0.0 || sinceDescribedUs >= kDescribeIntervalUs) {
         stats.describedHostUs = hostTimeUs;
         stats.lastValue = QString::fromStdString(proto::describeMessage(frame.message));
         const std::vector<std::uint8_t> bytes = proto::encodeFrame(frame.message, frame.seq, frame.deviceTimeUs);
