@@ -15,6 +15,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <ostream>
 #include <string>
 
 using namespace reloki;
@@ -111,6 +112,12 @@ struct LossCase {
     int seed;
     double loss;
 };
+
+/// How a run is named in the test's output.
+void PrintTo(const LossCase &run, std::ostream *out)
+{
+    *out << "seed " << run.seed << ", " << run.loss * 100.0 << " % loss each way";
+}
 
 class ConfigUnderLoss : public testing::TestWithParam<LossCase> {};
 
