@@ -24,7 +24,6 @@ namespace reloki {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-constexpr qint64 kGapUs = TimeChartView::kSilenceGapUs;
 /// The buffer outlives the state's retention while frozen, but not forever.
 constexpr std::size_t kMaxBuffered = 120'000;
 constexpr double kDefaultWindowS = 10.0;
@@ -184,13 +183,14 @@ void PairPhaseChart::pull()
     const std::vector<NeighbourSample> fresh =
         m_state.samples(m_key->slot, m_key->neighbourId, m_window->lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
-        Entry entry{sample.hostTimeUs, {}, false};
+        Entry entry{sample.hostTimeUs, {}, false, sample.rppSeq};
         const bool haveRows = sample.station.status != BearingStatus::BadInput;
         for (std::size_t pair = 0; pair < kPairCount; ++pair) {
             const double value = sample.station.rows[pair].phaseDifferenceRad;
             entry.phaseDeg[pair] = haveRows && std::isfinite(value) ? radToDeg(value) : kNaN;
         }
-        entry.breakBefore = sample.newSegment || (!m_buffer.empty() && sample.hostTimeUs - m_buffer.back().hostTimeUs > kGapUs);
+        entry.breakBefore = !m_buffer.empty() && TimeChartView::startsGap(sample.newSegment, sample.hostTimeUs, sample.rppSeq,
+                                                                        m_buffer.back().hostTimeUs, m_buffer.back().rppSeq);
         if (m_buffer.empty() && !m_window->hasOrigin())
             m_window->noteOrigin(sample.hostTimeUs);
         m_buffer.push_back(entry);

@@ -87,6 +87,7 @@ private:
         qint64 hostTimeUs;
         std::array<double, kPairCount> phaseDeg; ///< NaN: no phase difference
         bool breakBefore;
+        std::uint16_t rppSeq;
     };
     void onSelectionChanged();
     void pull();

@@ -313,10 +313,10 @@ void RangeRateChart::pullRanges()
         m_state.samples(m_key->slot, m_key->neighbourId, m_window->lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
         const double range = sample.twrOk && std::isfinite(sample.rangeM) ? sample.rangeM : kNaN;
-        const bool breakBefore =
-            sample.newSegment || (!m_ranges.empty() && sample.hostTimeUs - m_ranges.back().hostTimeUs > kGapUs);
+        const bool breakBefore = !m_ranges.empty() && TimeChartView::startsGap(sample.newSegment, sample.hostTimeUs, sample.rppSeq,
+                                                                             m_ranges.back().hostTimeUs, m_ranges.back().rppSeq);
         m_window->noteOrigin(sample.hostTimeUs);
-        m_ranges.push_back({sample.hostTimeUs, range, breakBefore});
+        m_ranges.push_back({sample.hostTimeUs, range, breakBefore, sample.rppSeq});
         m_window->noteSample(sample.hostTimeUs);
     }
     while (m_ranges.size() > kMaxRanges)

@@ -106,6 +106,7 @@ private:
         qint64 hostTimeUs;
         double value; ///< NaN: a gap (TWR failed)
         bool breakBefore;
+        std::uint16_t rppSeq = 0; ///< the RPP's, for range points
     };
     struct RateTrace {
         std::deque<Point> points;

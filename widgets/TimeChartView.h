@@ -3,6 +3,7 @@
 #include <QChartView>
 #include <QImage>
 
+#include <cstdint>
 #include <functional>
 #include <optional>
 
@@ -55,6 +56,18 @@ public:
     /// A silence this long (the stale timeout) is a gap in a live trace, not
     /// a line.
     static constexpr qint64 kSilenceGapUs = 2'000'000;
+    /// Whether a neighbour's sample starts a new line after the one it
+    /// follows (time and RPP sequence number): a reboot, a silence, or RPPs
+    /// of that neighbour missing in between (lost on the link or in the
+    /// air). Missing data is a gap, never a line drawn across it.
+    static bool startsGap(bool newSegment, qint64 hostTimeUs, std::uint16_t rppSeq, qint64 previousHostUs,
+                          std::uint16_t previousRppSeq)
+    {
+        // The sequence wraps at 65536; only a step forward of 2 or more is
+        // a loss (a repeat or a step back is a board's restart, or no sequence).
+        const auto step = static_cast<std::uint16_t>(rppSeq - previousRppSeq);
+        return newSegment || hostTimeUs - previousHostUs > kSilenceGapUs || (step > 1 && step < 0x8000);
+    }
     /// The longest rolling window: the station keeps 120 s per neighbour.
     static constexpr double kMaxWindowSeconds = 120.0;
 

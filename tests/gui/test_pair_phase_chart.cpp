@@ -86,6 +86,7 @@ private slots:
     void clearDropsTheBuffer();
     void wheelZoomLeavesLiveUntilJumpToLive();
     void aRebootIsAGap();
+    void missedRppsAreAGapNotALine();
     void noRawIqIsAGap();
     void aWrapBreaksTheLineInsteadOfCrossingThePlot();
     void drawsTheThresholdAtPlusAndMinus();
@@ -247,6 +248,32 @@ void TestPairPhaseChart::aRebootIsAGap()
     f.now += 3'000'000;
     f.stream(50);
     QCOMPARE(f.chart.drawnRunCount(0), 3);
+}
+
+void TestPairPhaseChart::missedRppsAreAGapNotALine()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    std::uint16_t seq = 65450; // the first 100 cross the sequence's wrap at 65536
+    const auto send = [&](int count) {
+        for (int i = 0; i < count; ++i) {
+            NeighbourSample sample = sampleAt(0, 1, f.now += kStepUs, 20.0, 10.0, 2.0);
+            sample.rppSeq = seq++;
+            f.state.addSample(sample);
+        }
+        f.chart.refresh(f.state.snapshot(f.now, 0));
+    };
+    send(100);
+    QCOMPARE(f.chart.drawnRunCount(0), 1);
+    // One RPP lost on the link (10 % loss loses some): the line breaks there.
+    ++seq;
+    f.now += kStepUs;
+    send(50);
+    QCOMPARE(f.chart.drawnRunCount(0), 2);
+    // A sequence that steps back (a count restarted) is no loss by itself.
+    seq = static_cast<std::uint16_t>(seq - 500);
+    send(50);
+    QCOMPARE(f.chart.drawnRunCount(0), 2);
 }
 
 void TestPairPhaseChart::noRawIqIsAGap()
