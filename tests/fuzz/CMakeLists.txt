@@ -6,6 +6,10 @@ set(RELOKI_FUZZ_SECONDS 20 CACHE STRING "Seconds each fuzz target runs in the te
 # failure repeats; the long runs of docs/reliability.md draw their own.
 set(RELOKI_FUZZ_SEED 1 CACHE STRING "libFuzzer -seed of the suite's fuzz runs")
 
+# Every fuzz target, so the fuzz build preset builds each one added here
+# (and nothing else of the tree).
+add_custom_target(fuzz_targets)
+
 # reloki_fuzz_target(<name> [QT] [CORPUS <seeds>] LIBS <libs...>):
 # fuzz_<name> from fuzz_<name>.cpp, with a smoke test on corpus/<seeds>
 # (default corpus/<name>).
@@ -23,6 +27,7 @@ function(reloki_fuzz_target name)
     reloki_target_defaults(${target})
   endif()
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
+  add_dependencies(fuzz_targets ${target})
 
   # New inputs go to a folder in the build tree, never into the committed
   # seeds (libFuzzer writes to the first corpus folder it is given).
