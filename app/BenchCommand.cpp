@@ -57,7 +57,7 @@ struct Workload {
 Workload workloadFor(bool quick)
 {
     if (quick)
-        return {120.0, 200'000, 2'000, 0.3, 20, 1, 50};
+        return {300.0, 200'000, 2'000, 0.3, 20, 1, 50};
     return {3600.0, 2'000'000, 20'000, 2.0, 200, 5, 500};
 }
 
@@ -200,22 +200,41 @@ std::vector<Figure> estimateFigures(const Workload &work)
 Figure pipelineFigure(const Workload &work, const sim::SimulatedSession &session)
 {
     progress("pipeline");
+    // A running station: the first reads, until every neighbour's history
+    // has filled its retention (120 s; the station then reuses what it
+    // frees), go in untimed.
+    constexpr qint64 kWarmUpUs = 150'000'000;
+    const qint64 warmEndUs = session.reads.empty() ? 0 : session.reads.front().hostUs + kWarmUpUs;
+    const auto warm = static_cast<std::size_t>(
+        std::find_if(session.reads.begin(), session.reads.end(),
+                     [warmEndUs](const sim::SimulatedRead &read) { return read.hostUs >= warmEndUs; }) -
+        session.reads.begin());
     std::uint64_t samples = 0;
+    double wallS = 0.0;
+    double cpuS = 0.0;
     int passes = 0;
-    Stopwatch watch;
     do {
         // A fresh station each pass: the boards' clocks start again.
         sim::SimulatedSessionPipeline run(session);
-        run.feed(session);
-        samples += run.samples;
+        run.feed(session, 0, warm);
+        const std::uint64_t before = run.samples;
+        Stopwatch watch;
+        run.feed(session, warm, session.reads.size());
+        wallS += watch.wallS();
+        cpuS += watch.cpuS();
+        samples += run.samples - before;
         ++passes;
-    } while (watch.wallS() < work.minPipelineS || passes < 2);
+    } while (wallS < work.minPipelineS || passes < 2);
     Figure figure{QStringLiteral("pipeline, bytes to tracked positions"), QStringLiteral("pipeline_rpp_per_s")};
-    figure.stopAt(watch);
+    figure.wallS = wallS;
+    figure.cpuS = cpuS;
     figure.value = static_cast<double>(samples) / figure.cpuS;
     figure.unit = QStringLiteral("RPP/s");
     figure.budget = 500e3;
-    figure.how = QStringLiteral("%1 passes: decode, board session, station estimate, track, station state").arg(passes);
+    figure.how = QStringLiteral("%1 passes after a %2 s warm-up: decode, board session, station estimate, track, "
+                                "station state")
+                     .arg(passes)
+                     .arg(kWarmUpUs / 1'000'000);
     return figure;
 }
 
@@ -416,7 +435,7 @@ int runBenchCommand(const QStringList &arguments)
     parser.setApplicationDescription(QStringLiteral(
         "Measures the station's hot paths headless, on generated data of realistic shape: frame decoding, the "
         "estimators, the pipeline from bytes to tracked positions, recording, replay of a three-board session "
-        "(one hour; --quick: two minutes) and seeking in it, the covariance map of the paper's sweep and chart "
+        "(one hour; --quick: five minutes) and seeking in it, the covariance map of the paper's sweep and chart "
         "decimation. Prints a table with the budgets beside the figures."));
     const QCommandLineOption quickOption(QStringLiteral("quick"), QStringLiteral("A short run (under 30 s) for CI."));
     const QCommandLineOption jsonOption(QStringLiteral("json"),
@@ -428,7 +447,7 @@ int runBenchCommand(const QStringList &arguments)
     const Workload work = workloadFor(quick);
     Stopwatch total;
 
-    progress(quick ? "simulating a two-minute three-board session" : "simulating a one-hour three-board session");
+    progress(quick ? "simulating a five-minute three-board session" : "simulating a one-hour three-board session");
     Stopwatch simulation;
     const sim::SimulatedSession session = sim::simulateSession(sim::ScenarioConfig{}, work.sessionS, kSessionStartUs);
     const double simulationS = simulation.wallS();

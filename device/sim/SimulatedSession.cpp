@@ -72,8 +72,15 @@ SimulatedSessionPipeline::~SimulatedSessionPipeline()
 
 void SimulatedSessionPipeline::feed(const SimulatedSession &session)
 {
-    for (const SimulatedRead &read : session.reads)
+    feed(session, 0, session.reads.size());
+}
+
+void SimulatedSessionPipeline::feed(const SimulatedSession &session, std::size_t first, std::size_t last)
+{
+    for (std::size_t i = first; i < std::min(last, session.reads.size()); ++i) {
+        const SimulatedRead &read = session.reads[i];
         links.at(static_cast<std::size_t>(read.slot))->deliver(read);
+    }
 }
 
 } // namespace reloki::sim

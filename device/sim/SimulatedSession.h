@@ -65,6 +65,8 @@ struct SimulatedSessionPipeline {
     ~SimulatedSessionPipeline();
     /// Every read of the session, in order, to its board's link.
     void feed(const SimulatedSession &session);
+    /// Reads [first, last) of the session, in order.
+    void feed(const SimulatedSession &session, std::size_t first, std::size_t last);
 
     StationState state;
     Pipeline pipeline{state};
