@@ -18,15 +18,12 @@ add_executable(bench_covmap bench_covmap.cpp)
 target_link_libraries(bench_covmap PRIVATE reloki::model benchmark::benchmark)
 reloki_target_defaults(bench_covmap)
 
-# A recorded session for the replay comes from the tests' session writer.
+# A recorded session for the replay comes from the tests' session writer;
+# the pipeline alone runs on the simulator's session in memory.
 add_executable(bench_replay bench_replay.cpp)
 target_link_libraries(bench_replay PRIVATE reloki::device reloki::sim Qt6::Sql benchmark::benchmark)
 target_include_directories(bench_replay PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 reloki_qt_defaults(bench_replay)
-
-add_executable(bench_pipeline bench_pipeline.cpp)
-target_link_libraries(bench_pipeline PRIVATE reloki::sim benchmark::benchmark)
-reloki_qt_defaults(bench_pipeline)
 
 if(RELOKI_BUILD_TESTS)
   # A short run proves the suite builds and runs; figures come from full runs.
@@ -37,8 +34,6 @@ if(RELOKI_BUILD_TESTS)
   add_test(NAME bench_replay_smoke COMMAND bench_replay --benchmark_min_time=0.01 --session-minutes=0.5)
   set_tests_properties(bench_replay_smoke PROPERTIES LABELS bench TIMEOUT 300)
   set_tests_properties(bench_estimator_smoke bench_decoder_smoke PROPERTIES LABELS bench TIMEOUT 120)
-  add_test(NAME bench_pipeline_smoke COMMAND bench_pipeline --benchmark_min_time=0.01 --session-minutes=0.5)
-  set_tests_properties(bench_pipeline_smoke PROPERTIES LABELS bench TIMEOUT 120)
   add_test(NAME bench_covmap_smoke COMMAND bench_covmap --benchmark_min_time=0.01)
   set_tests_properties(bench_covmap_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()

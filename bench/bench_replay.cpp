@@ -1,11 +1,14 @@
 // Replay of a recorded session (budgets: a one-hour paper-scenario session
 // as fast as possible at 500x real time or more; a seek anywhere under
-// 100 ms). The recording is the paper scenario's three boards simulated for
+// 100 ms), and the pipeline alone from bytes to tracked positions (budget:
+// at least 500k RPP/s): the same session's reads simulated in memory and
+// handed to a fresh Pipeline per iteration, as `reloki bench` measures it. The recording is the paper scenario's three boards simulated for
 // --session-minutes (default 60) and written in the recorder's layout by
 // tests/support/SessionFixture.h, once per run.
 #include "Pipeline.h"
 #include "ReplayLink.h"
 #include "SessionFixture.h"
+#include "SimulatedSession.h"
 #include "StationState.h"
 
 #include <QCoreApplication>
@@ -160,8 +163,29 @@ void BM_SeekReader(benchmark::State &state)
         benchmark::DoNotOptimize((*reader)->readFrames(FramePosition::before(when(rng)), 1));
 }
 
+const sim::SimulatedSession &simulatedSession()
+{
+    static const sim::SimulatedSession simulated =
+        sim::simulateSession(sim::ScenarioConfig{}, g_sessionMinutes * 60.0, 1'750'000'000'000'000);
+    return simulated;
+}
+
+void BM_PipelineSession(benchmark::State &state)
+{
+    const sim::SimulatedSession &input = simulatedSession();
+    std::uint64_t samples = 0;
+    for (auto _ : state) {
+        sim::SimulatedSessionPipeline run(input);
+        run.feed(input);
+        samples += run.samples;
+    }
+    state.SetItemsProcessed(static_cast<std::int64_t>(samples));
+    state.counters["rpp_per_iteration"] = static_cast<double>(input.rppReports);
+}
+
 } // namespace
 
+BENCHMARK(BM_PipelineSession)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReplaySessionAsFastAsPossible)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_ReadSessionFrames)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SeekAnywhereAndStep)->Unit(benchmark::kMillisecond);
