@@ -10,6 +10,7 @@
 #include "ConfigEditor.h"
 #include "ConnectionsPanel.h"
 #include "CovarianceMapView.h"
+#include "SweepWizard.h"
 #include "GeometryEditor.h"
 #include "HostClock.h"
 #include "LogPanel.h"
@@ -355,6 +356,39 @@ void MainWindow::createCalibration()
     QAction *maps = toolsMenu->addAction(tr("Covariance &maps…"), this, &MainWindow::showCovarianceMaps);
     maps->setObjectName(QStringLiteral("covarianceMapsAction"));
     maps->setStatusTip(tr("Heatmaps of recorded pan/tilt sweeps, and two sweeps compared cell by cell"));
+
+    m_sweep = new SweepWizard(this);
+    m_sweep->setModal(false);
+    // The sweep runs in the pipeline thread, in its own recording.
+    connect(m_sweep, &SweepWizard::startRequested, &m_pipeline, &PipelineHost::startSweep);
+    connect(m_sweep, &SweepWizard::captureRequested, &m_pipeline, &PipelineHost::captureSweepCell);
+    connect(m_sweep, &SweepWizard::pauseRequested, &m_pipeline, &PipelineHost::pauseSweep);
+    connect(m_sweep, &SweepWizard::stopRequested, &m_pipeline, &PipelineHost::stopSweep);
+    connect(m_sweep, &SweepWizard::rebootRequested, &m_pipeline, &PipelineHost::rebootBoard);
+    connect(&m_pipeline, &PipelineHost::sweepProgress, m_sweep, &SweepWizard::onProgress);
+    connect(&m_pipeline, &PipelineHost::sweepFailed, m_sweep, &SweepWizard::onFailed);
+    connect(&m_pipeline, &PipelineHost::sweepStopped, m_sweep, &SweepWizard::onStopped);
+    connect(m_sweep, &SweepWizard::openMapRequested, this, [this](const QString &path) {
+        showCovarianceMaps();
+        m_covarianceMaps->openSweep(path);
+    });
+    QAction *sweep = toolsMenu->addAction(tr("&Sweep…"), this, &MainWindow::showSweepWizard);
+    sweep->setObjectName(QStringLiteral("sweepAction"));
+    sweep->setStatusTip(tr("Record a pan/tilt sweep cell by cell for a covariance map, or resume one"));
+}
+
+void MainWindow::showSweepWizard()
+{
+    if (m_sweep->isVisible()) {
+        m_sweep->raise();
+        m_sweep->activateWindow();
+        return;
+    }
+    m_sweep->restart();
+    m_sweep->refresh(m_snapshot);
+    if (const std::optional<NeighbourKey> selected = m_selection.selected())
+        m_sweep->selectBoard(selected->slot);
+    m_sweep->show();
 }
 
 void MainWindow::showCovarianceMaps()
@@ -687,6 +721,8 @@ void MainWindow::refreshViews()
         view.refresh(m_snapshot);
     if (m_calibration->isVisible())
         m_calibration->refresh(m_snapshot);
+    if (m_sweep->isVisible())
+        m_sweep->refresh(m_snapshot);
     updateFrameBoards();
     updateFrameArray();
     if (m_sceneView)

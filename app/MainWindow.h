@@ -33,6 +33,7 @@ namespace reloki {
 class ArrayGeometry;
 class ArrayPairsTable;
 class CalibrationWizard;
+class SweepWizard;
 class CovarianceMapView;
 class ConfigEditor;
 class ConnectionsPanel;
@@ -97,6 +98,10 @@ public:
     /// Opens the calibration wizard at its first step on the selected
     /// neighbour's board (the Tools > Calibrate… action).
     void showCalibrationWizard();
+    /// Tools > Sweep…: the sweep wizard (modeless, hidden until asked).
+    SweepWizard *sweepWizard() const { return m_sweep; }
+    /// Opens it at its first step on the selected neighbour's board.
+    void showSweepWizard();
     /// Tools > Covariance maps…: the heatmap window of recorded sweeps
     /// (a window of its own, hidden until asked).
     CovarianceMapView *covarianceMapView() const { return m_covarianceMaps; }
@@ -207,6 +212,7 @@ private:
     QDockWidget *m_configDock = nullptr;
     QDockWidget *m_whatIfDock = nullptr;
     CalibrationWizard *m_calibration = nullptr;
+    SweepWizard *m_sweep = nullptr;
     CovarianceMapView *m_covarianceMaps = nullptr;
     QActionGroup *m_estimators = nullptr;
     QAction *m_noCorrection = nullptr;

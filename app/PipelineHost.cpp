@@ -5,6 +5,8 @@
 #include "Pipeline.h"
 #include "ReplayLink.h"
 #include "SessionFileName.h"
+#include "SessionReader.h"
+#include "SessionSweep.h"
 #include "StationState.h"
 
 #include <QDeadlineTimer>
@@ -272,35 +274,146 @@ void PipelineHost::startRecording(const QString &folder, const RecorderOptions &
     QMetaObject::invokeMethod(pipeline, [this, pipeline, folder, options] {
         if (m_recorder)
             return;
-        const auto refuse = [this](const QString &path, const QString &error) {
+        if (!QDir().mkpath(folder)) {
+            const QString error = tr("cannot create the recording folder %1").arg(folder);
             m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, error});
-            emitInGuiThread([this, path, error] { emit recordingStopped(path, RecorderStats{}, error); });
-        };
-        if (!QDir().mkpath(folder))
-            return refuse(QString(), tr("cannot create the recording folder %1").arg(folder));
+            emitInGuiThread([this, error] { emit recordingStopped(QString(), RecorderStats{}, error); });
+            return;
+        }
         std::vector<std::uint16_t> boardIds;
         for (int slot = 0; slot < pipeline->boardCount(); ++slot) {
             if (const auto &info = pipeline->session(slot).boardInfo())
                 boardIds.push_back(info->boardId);
         }
-        const QString path = sessionFileName(folder, boardIds);
-        auto *recorder = new Recorder(pipeline);
-        if (const std::optional<QString> problem = recorder->start(path, options)) {
-            delete recorder;
-            return refuse(path, *problem);
-        }
-        // A write error has stopped the recorder already; only the tap and
-        // the object are left to end.
-        connect(recorder, &Recorder::failed, pipeline,
-                [this, pipeline](const QString &message) { finishRecording(pipeline, QString(), message); });
-        connect(recorder, &Recorder::statsChanged, pipeline, [this](const RecorderStats &stats) {
-            emitInGuiThread([this, stats] { emit recordingStats(stats); });
-        });
-        m_recorder = recorder;
-        pipeline->setRecorder(recorder);
-        m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Info, tr("recording to %1").arg(path)});
-        emitInGuiThread([this, path] { emit recordingStarted(path); });
+        beginRecording(pipeline, sessionFileName(folder, boardIds), options);
     });
+}
+
+std::optional<QString> PipelineHost::beginRecording(Pipeline *pipeline, const QString &path, const RecorderOptions &options)
+{
+    auto *recorder = new Recorder(pipeline);
+    if (const std::optional<QString> problem = recorder->start(path, options)) {
+        delete recorder;
+        m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, *problem});
+        emitInGuiThread([this, path, error = *problem] { emit recordingStopped(path, RecorderStats{}, error); });
+        return problem;
+    }
+    // A write error has stopped the recorder already; only the tap and
+    // the object are left to end.
+    connect(recorder, &Recorder::failed, pipeline,
+            [this, pipeline](const QString &message) { finishRecording(pipeline, QString(), message); });
+    connect(recorder, &Recorder::statsChanged, pipeline, [this](const RecorderStats &stats) {
+        emitInGuiThread([this, stats] { emit recordingStats(stats); });
+    });
+    m_recorder = recorder;
+    pipeline->setRecorder(recorder);
+    m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Info,
+                                   (options.append ? tr("recording to %1 (continued)") : tr("recording to %1")).arg(path)});
+    emitInGuiThread([this, path] { emit recordingStarted(path); });
+    return std::nullopt;
+}
+
+void PipelineHost::startSweep(const SweepRunOptions &requested)
+{
+    if (m_shutDown) {
+        emit sweepFailed(noBoardIn(requested.slot));
+        return;
+    }
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [this, pipeline, requested] {
+        const auto refuse = [this](const QString &reason) {
+            emitInGuiThread([this, reason] { emit sweepFailed(reason); });
+        };
+        if (m_sweep)
+            return refuse(tr("a sweep is running already"));
+        if (m_recorder)
+            return refuse(tr("a recording is running (%1): stop it first, the sweep records its own session file")
+                              .arg(m_recorder->path()));
+        if (requested.slot < 0 || requested.slot >= pipeline->boardCount())
+            return refuse(noBoardIn(requested.slot));
+        BoardSession &session = pipeline->session(requested.slot);
+        SweepRunOptions options = requested;
+        std::map<std::uint32_t, std::size_t> recorded;
+        if (options.resume) {
+            // What the file holds decides: its plan, its board, its cells.
+            Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(options.path);
+            if (!reader)
+                return refuse(QString::fromStdString(reader.error()));
+            Result<RecordedSweepProgress> earlier = readSweepProgress(**reader);
+            if (!earlier)
+                return refuse(QString::fromStdString(earlier.error()));
+            const std::optional<proto::BoardInfo> &info = session.boardInfo();
+            if (earlier->boardId && (!info || info->boardId != *earlier->boardId))
+                return refuse(tr("%1 holds the sweep of board %2; the board chosen is %3")
+                                  .arg(options.path)
+                                  .arg(*earlier->boardId)
+                                  .arg(info ? QString::number(info->boardId) : tr("not yet known")));
+            options.grid = earlier->grid;
+            recorded = earlier->readingsByCell;
+        } else if (const std::optional<std::string> problem = options.grid.problem()) {
+            return refuse(tr("the sweep's grid: %1").arg(QString::fromStdString(*problem)));
+        }
+        RecorderOptions recorderOptions;
+        recorderOptions.append = options.resume;
+        if (const std::optional<QString> problem = beginRecording(pipeline, options.path, recorderOptions))
+            return refuse(*problem);
+        auto *run = new SweepRun(options, session, *m_recorder, std::move(recorded), pipeline);
+        m_sweep = run;
+        connect(pipeline, &Pipeline::sampleAdded, run, &SweepRun::addSample);
+        connect(run, &SweepRun::progressed, pipeline, [this](const SweepProgress &progress) {
+            emitInGuiThread([this, progress] { emit sweepProgress(progress); });
+        });
+        connect(run, &SweepRun::failed, pipeline, [this, run](const QString &reason) {
+            if (m_sweep == run)
+                endSweep();
+            emitInGuiThread([this, reason] { emit sweepFailed(reason); });
+        });
+        run->start();
+    });
+}
+
+void PipelineHost::captureSweepCell(std::uint32_t cell)
+{
+    if (!m_shutDown)
+        QMetaObject::invokeMethod(m_pipeline, [this, cell] {
+            if (m_sweep)
+                m_sweep->captureCell(cell);
+        });
+}
+
+void PipelineHost::pauseSweep()
+{
+    if (!m_shutDown)
+        QMetaObject::invokeMethod(m_pipeline, [this] {
+            if (m_sweep)
+                m_sweep->pause();
+        });
+}
+
+void PipelineHost::stopSweep()
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [this, pipeline] {
+        if (!m_sweep)
+            return;
+        const QString path = m_recorder ? m_recorder->path() : QString();
+        endSweep();
+        finishRecording(pipeline, QStringLiteral("user"), QString());
+        emitInGuiThread([this, path] { emit sweepStopped(path); });
+    });
+}
+
+void PipelineHost::endSweep()
+{
+    SweepRun *run = std::exchange(m_sweep, nullptr);
+    if (!run)
+        return;
+    run->finish();
+    // It may be inside one of its own signals.
+    disconnect(run, nullptr, nullptr, nullptr);
+    run->deleteLater();
 }
 
 void PipelineHost::finishRecording(Pipeline *pipeline, const QString &reason, const QString &error)
@@ -308,6 +421,15 @@ void PipelineHost::finishRecording(Pipeline *pipeline, const QString &reason, co
     Recorder *recorder = m_recorder;
     if (!recorder)
         return;
+    if (m_sweep) {
+        // The sweep lives in this file: it ends with it.
+        endSweep();
+        if (!reason.isEmpty() || !error.isEmpty())
+            emitInGuiThread([this, error] {
+                emit sweepFailed(error.isEmpty() ? tr("the sweep's recording was stopped")
+                                                 : tr("the sweep's recording stopped: %1").arg(error));
+            });
+    }
     m_recorder = nullptr;
     pipeline->setRecorder(nullptr);
     QString failure = error;
@@ -460,6 +582,7 @@ bool PipelineHost::shutdown(int timeoutMs)
     QThread *thread = m_thread;
     QMetaObject::invokeMethod(pipeline, [this, pipeline, thread] {
         // A recording still running is closed cleanly before its boards go.
+        endSweep();
         if (m_recorder) {
             pipeline->setRecorder(nullptr);
             m_recorder->stop(QStringLiteral("user"));

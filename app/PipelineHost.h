@@ -8,6 +8,7 @@
 #include "SerialLink.h"
 #include "SerialPortCatalog.h"
 #include "SimLink.h"
+#include "SweepRun.h"
 
 #include <QList>
 #include <QObject>
@@ -90,6 +91,20 @@ public:
     /// A user marker with `note` in the running recording (none: ignored).
     void addRecordingMarker(const QString &note);
 
+    /// A pan/tilt sweep (in the pipeline thread, one at a time): starts a
+    /// recording to options.path (new, or continued when resuming: then
+    /// the file's own plan and cells) and a SweepRun on options.slot in it.
+    /// sweepProgress() follows a few times a second; sweepFailed() when it
+    /// cannot start (a recording runs already, the file cannot be
+    /// continued, another board's sweep) or ends on its own (the recording
+    /// stopped, the board sweeps another grid).
+    void startSweep(const reloki::SweepRunOptions &options);
+    /// SweepRun::captureCell and pause of the running sweep.
+    void captureSweepCell(std::uint32_t cell);
+    void pauseSweep();
+    /// Ends the sweep and closes its recording; sweepStopped() follows.
+    void stopSweep();
+
     /// Replay: the recording's boards, one ReplayLink each, instead of live
     /// boards (call before adding any other board). replayOpened() and a
     /// boardAdded() per board, or replayFailed(), follow; it starts paused.
@@ -137,6 +152,10 @@ signals:
     void calibrationFailed(int slot, const QString &reason);
 
     void recordingStarted(const QString &path);
+    void sweepProgress(const reloki::SweepProgress &progress);
+    void sweepFailed(const QString &reason);
+    /// The sweep ended (stopSweep) and its file was closed.
+    void sweepStopped(const QString &path);
     /// After each batch the recorder writes.
     void recordingStats(const reloki::RecorderStats &stats);
     /// The recording ended or did not start; `error` empty: stopped cleanly
@@ -161,6 +180,11 @@ private:
     ParameterClient *parameterClient(Pipeline *pipeline, int slot);
     /// Pipeline thread only: ends the recording tap and closes the file.
     void finishRecording(Pipeline *pipeline, const QString &reason, const QString &error);
+    /// Starts the recorder on `path` (pipeline thread); nullopt on success,
+    /// else why not (already logged, recordingStopped() emitted).
+    std::optional<QString> beginRecording(Pipeline *pipeline, const QString &path, const RecorderOptions &options);
+    /// Ends the running sweep (its open visit closed in the file).
+    void endSweep();
     /// Pipeline thread only: ends the running calibration without a word.
     void endCalibration();
     /// Runs `control` on the replay clock in the pipeline thread (none open: nothing).
@@ -182,6 +206,7 @@ private:
     Recorder *m_recorder = nullptr;
     ReplayClock *m_replay = nullptr;
     CalibrationRun *m_calibration = nullptr;
+    SweepRun *m_sweep = nullptr;
 };
 
 } // namespace reloki

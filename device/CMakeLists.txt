@@ -27,6 +27,7 @@ add_library(reloki_device STATIC
   SessionReader.h SessionReader.cpp
   SessionReaderCsv.h SessionReaderCsv.cpp
   SessionSweep.h SessionSweep.cpp
+  SweepRun.h SweepRun.cpp
   SessionSchema.h
   StationState.h StationState.cpp
 )

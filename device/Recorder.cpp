@@ -60,22 +60,28 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
         return cannot(QStringLiteral("the folder %1 does not exist").arg(QDir::toNativeSeparators(folder)));
     if (file.isDir())
         return cannot(QStringLiteral("it is a folder"));
-    if (file.exists() || file.isSymLink()) {
+    if (options.append && !file.exists())
+        return cannot(QStringLiteral("there is no such file to continue"));
+    if (options.append) {
+        // Its write-ahead log may hold committed batches: it stays.
+    } else if (file.exists() || file.isSymLink()) {
         if (!options.overwrite)
             return cannot(QStringLiteral("the file exists already"));
         if (const std::optional<QString> problem = removeFile(path))
             return cannot(*problem);
     }
-    for (const QString &suffix : kCompanionSuffixes) {
-        if (const std::optional<QString> problem = removeFile(path + suffix))
-            return cannot(*problem);
-    }
-    {
+    if (!options.append) {
+        for (const QString &suffix : kCompanionSuffixes) {
+            if (const std::optional<QString> problem = removeFile(path + suffix))
+                return cannot(*problem);
+        }
         // Creating it here first names the cause in the user's words
         // ("Permission denied") and claims the name atomically.
         QFile created(path);
         if (!created.open(QIODevice::WriteOnly | QIODevice::NewOnly))
             return cannot(created.errorString());
+    } else if (!QFileInfo(path).isWritable()) {
+        return cannot(QStringLiteral("it is not writable"));
     }
 
     {
@@ -104,10 +110,15 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
         problem = opened.get();
     if (problem) {
         shutdownThread({});
-        // Nothing was recorded: the half-made file goes too.
-        removeFile(path);
-        for (const QString &suffix : kCompanionSuffixes)
-            removeFile(path + suffix);
+        // Nothing was recorded: the half-made file goes too (a file being
+        // continued is the user's and stays).
+        if (!options.append) {
+            removeFile(path);
+            for (const QString &suffix : kCompanionSuffixes)
+                removeFile(path + suffix);
+        }
+    } else {
+        m_slotOffset = options.append ? worker->slotOffset() : 0;
     }
     return problem;
 }
@@ -166,14 +177,14 @@ RecorderStats Recorder::stats() const
 void Recorder::recordBoard(int slot, const QString &link, const std::optional<proto::BoardInfo> &info)
 {
     if (m_inbox->accepting.load(std::memory_order_relaxed))
-        m_inbox->push(RecorderBoardItem{slot, hostTimeUs(), link, info});
+        m_inbox->push(RecorderBoardItem{fileSlot(slot), hostTimeUs(), link, info});
 }
 
 void Recorder::recordFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample)
 {
     if (!m_inbox->accepting.load(std::memory_order_relaxed))
         return;
-    RecorderFrameItem item{slot, frame, std::nullopt};
+    RecorderFrameItem item{fileSlot(slot), frame, std::nullopt};
     if (sample)
         item.station.emplace(*sample);
     m_inbox->push(std::move(item));
@@ -194,10 +205,37 @@ void Recorder::markLinkBack(int slot, const QString &link, qint64 hostUs)
     queueMarker(session::kMarkerLinkBack, hostUs, slot, link);
 }
 
+void Recorder::addSweepPlan(int slot, const QString &planJson, qint64 hostUs)
+{
+    queueMarker(session::kMarkerSweepPlan, hostUs, slot, planJson);
+}
+
+void Recorder::addRigCell(int slot, std::uint32_t cellIndex, double trueRangeM, double panDeg, double tiltDeg, qint64 hostUs)
+{
+    RecorderMarkerItem item{hostUs, fileSlot(slot), QString(), session::kMarkerRigCell};
+    item.cellIndex = cellIndex;
+    item.trueRangeM = trueRangeM;
+    item.panDeg = panDeg;
+    item.tiltDeg = tiltDeg;
+    queueMarker(std::move(item));
+}
+
+void Recorder::endSweepCell(int slot, std::uint32_t cellIndex, qint64 hostUs)
+{
+    RecorderMarkerItem item{hostUs, fileSlot(slot), QString(), session::kMarkerSweepCellEnd};
+    item.cellIndex = cellIndex;
+    queueMarker(std::move(item));
+}
+
 void Recorder::queueMarker(const char *kind, qint64 hostUs, std::optional<int> slot, const QString &note)
 {
+    queueMarker(RecorderMarkerItem{hostUs, slot ? std::optional<int>(fileSlot(*slot)) : std::nullopt, note, kind});
+}
+
+void Recorder::queueMarker(RecorderMarkerItem item)
+{
     if (m_inbox->accepting.load(std::memory_order_relaxed))
-        m_inbox->push(RecorderMarkerItem{hostUs, slot, note, kind});
+        m_inbox->push(std::move(item));
 }
 
 } // namespace reloki

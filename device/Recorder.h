@@ -17,12 +17,19 @@ namespace reloki {
 
 class RecorderWorker;
 struct RecorderInbox;
+struct RecorderMarkerItem;
 
 struct RecorderOptions {
     /// meta.application; empty: the running program's name and version.
     QString application;
     /// Replace an existing file at the path instead of refusing.
     bool overwrite = false;
+    /// Continue an existing session file of this schema instead of creating
+    /// one (the sweep wizard's resume): its rows stay, new frames follow
+    /// its last, and this run's boards get slots after its last slot so
+    /// nothing recorded before is confused with them. The file is
+    /// incomplete (no closed_utc) until this run closes it.
+    bool append = false;
     /// Queued rows are written in one transaction at most this often.
     int batchIntervalMs = 250;
     /// Caps the file at this many database pages (SQLite max_page_count),
@@ -91,6 +98,17 @@ public:
     void recordFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample = nullptr);
     /// A user marker at the current host time.
     void addMarker(const QString &note, std::optional<int> slot = std::nullopt);
+    /// The sweep wizard's markers (SessionSchema.h): the plan's JSON, a
+    /// cell the user set the rig to (from the readings after `hostUs`), and
+    /// the end of a cell's capture (the readings before `hostUs` are its
+    /// last). `slot` is the board on the rig, as the pipeline numbers it.
+    void addSweepPlan(int slot, const QString &planJson, qint64 hostUs);
+    void addRigCell(int slot, std::uint32_t cellIndex, double trueRangeM, double panDeg, double tiltDeg, qint64 hostUs);
+    void endSweepCell(int slot, std::uint32_t cellIndex, qint64 hostUs);
+    /// The pipeline's slot `slot` is this slot in the file (appending: after
+    /// the slots the file had).
+    int fileSlot(int slot) const { return slot + m_slotOffset; }
+
     /// A board's link went away (the port vanished) or came back (the port
     /// opened again): a `link_lost` or `link_back` marker at `hostUs`,
     /// `note` the link's name. Between the two the board's frames are
@@ -109,6 +127,7 @@ private:
     void onWorkerFailed(const QString &message);
     /// A markers row of `kind` (SessionSchema.h).
     void queueMarker(const char *kind, qint64 hostUs, std::optional<int> slot, const QString &note);
+    void queueMarker(RecorderMarkerItem item);
     /// Ends the worker thread, after closing the file cleanly when
     /// `closeReason` is set; true when that close succeeded.
     bool shutdownThread(const std::optional<QString> &closeReason, int timeoutMs = kShutdownTimeoutMs);
@@ -117,6 +136,7 @@ private:
     RecorderWorker *m_worker = nullptr;
     std::shared_ptr<RecorderInbox> m_inbox;
     QString m_path;
+    int m_slotOffset = 0; ///< appending: the first slot after the file's
 };
 
 } // namespace reloki

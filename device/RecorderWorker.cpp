@@ -284,6 +284,35 @@ bool RecorderWorker::prepare(QSqlQuery &query, const QString &sql)
     return false;
 }
 
+std::optional<QString> RecorderWorker::continueFile()
+{
+    QSqlQuery query(m_db);
+    if (!query.exec(QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(session::kMetaSchemaVersion))))
+        return QStringLiteral("it is not a session recording (%1)").arg(describeSqlError(query.lastError()));
+    if (!query.next())
+        return QStringLiteral("it is not a session recording (no schema_version)");
+    const QString version = query.value(0).toString();
+    if (version != QString::number(session::kSchemaVersion))
+        return QStringLiteral("it has schema version %1 and this station writes version %2")
+            .arg(version)
+            .arg(session::kSchemaVersion);
+    query.finish();
+    if (!query.exec(QStringLiteral("SELECT (SELECT COALESCE(MAX(id), 0) FROM frames), "
+                                   "MAX((SELECT COALESCE(MAX(slot), -1) FROM boards), "
+                                   "(SELECT COALESCE(MAX(slot), -1) FROM frames), "
+                                   "(SELECT COALESCE(MAX(slot), -1) FROM markers))")) ||
+        !query.next())
+        return describeSqlError(query.lastError());
+    m_nextFrameId = query.value(0).toLongLong() + 1;
+    m_slotOffset = query.value(1).toInt() + 1;
+    query.finish();
+    // Recording again: complete only once this run closes it.
+    if (!query.exec(QStringLiteral("DELETE FROM meta WHERE key IN ('%1', '%2')")
+                        .arg(QLatin1String(session::kMetaClosedUtc), QLatin1String(session::kMetaStopReason))))
+        return describeSqlError(query.lastError());
+    return std::nullopt;
+}
+
 std::optional<QString> RecorderWorker::open(const QString &path, const RecorderOptions &options)
 {
     m_path = path;
@@ -320,12 +349,19 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
 
     if (!m_db.transaction())
         return problem(describeSqlError(m_db.lastError()));
-    for (const char *statement : session::kCreateStatements) {
-        QSqlQuery create(m_db);
-        if (!create.exec(QString::fromLatin1(statement))) {
-            const QString cause = describeSqlError(create.lastError());
+    if (options.append) {
+        if (const std::optional<QString> cause = continueFile()) {
             m_db.rollback();
-            return problem(cause);
+            return problem(*cause);
+        }
+    } else {
+        for (const char *statement : session::kCreateStatements) {
+            QSqlQuery create(m_db);
+            if (!create.exec(QString::fromLatin1(statement))) {
+                const QString cause = describeSqlError(create.lastError());
+                m_db.rollback();
+                return problem(cause);
+            }
         }
     }
     const QString application =
@@ -352,9 +388,14 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
         prepare(m_insertParameters, QStringLiteral("INSERT INTO parameters (host_us, slot, json) VALUES (?, ?, ?)")) &&
         prepare(m_insertMarker, QStringLiteral("INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, "
                                                "pan_deg, tilt_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"));
-    if (!prepared || !writeMeta(session::kMetaSchemaVersion, QString::number(session::kSchemaVersion)) ||
-        !writeMeta(session::kMetaApplication, application.isEmpty() ? QStringLiteral("reloki") : application) ||
-        !writeMeta(session::kMetaCreatedUtc, QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs))) {
+    const QString now = QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs);
+    const bool metaWritten =
+        options.append ? writeMeta(session::kMetaResumedUtc, now)
+                       : writeMeta(session::kMetaSchemaVersion, QString::number(session::kSchemaVersion)) &&
+                             writeMeta(session::kMetaApplication,
+                                       application.isEmpty() ? QStringLiteral("reloki") : application) &&
+                             writeMeta(session::kMetaCreatedUtc, now);
+    if (!prepared || !metaWritten) {
         m_db.rollback();
         return problem(m_lastSqlError);
     }
@@ -640,9 +681,12 @@ bool RecorderWorker::writeItem(const RecorderMarkerItem &item, BatchCounts &coun
     m_insertMarker.bindValue(0, item.hostUs);
     m_insertMarker.bindValue(1, item.slot ? QVariant(*item.slot) : QVariant(QMetaType::fromType<int>()));
     m_insertMarker.bindValue(2, QString::fromLatin1(item.kind));
-    m_insertMarker.bindValue(3, item.note);
-    for (int column = 4; column < 8; ++column)
-        m_insertMarker.bindValue(column, QVariant(QMetaType::fromType<double>()));
+    m_insertMarker.bindValue(3, item.note.isNull() ? QVariant(QMetaType::fromType<QString>()) : QVariant(item.note));
+    m_insertMarker.bindValue(4, item.cellIndex ? QVariant(static_cast<qint64>(*item.cellIndex))
+                                               : QVariant(QMetaType::fromType<qint64>()));
+    int column = 5;
+    for (const std::optional<double> *value : {&item.trueRangeM, &item.panDeg, &item.tiltDeg})
+        m_insertMarker.bindValue(column++, *value ? QVariant(**value) : QVariant(QMetaType::fromType<double>()));
     if (!run(m_insertMarker))
         return false;
     ++counts.markers;

@@ -58,6 +58,11 @@ struct RecorderMarkerItem {
     std::optional<int> slot;
     QString note;
     const char *kind = session::kMarkerUser;
+    /// The cell fields (rig_cell, sweep_cell_end); NULL when unset.
+    std::optional<std::uint32_t> cellIndex = std::nullopt;
+    std::optional<double> trueRangeM = std::nullopt;
+    std::optional<double> panDeg = std::nullopt;
+    std::optional<double> tiltDeg = std::nullopt;
 };
 
 using RecorderItem = std::variant<RecorderBoardItem, RecorderFrameItem, RecorderMarkerItem>;
@@ -119,6 +124,8 @@ public:
     /// Opens the (new, empty) file, creates the schema and meta, starts
     /// the batch timer. Nullopt on success, else why not.
     std::optional<QString> open(const QString &path, const RecorderOptions &options);
+    /// After an appending open: the first slot after the file's own.
+    int slotOffset() const { return m_slotOffset; }
     /// The last batch and the closing meta in one transaction, then closes.
     /// False when that failed (failed() was emitted).
     bool close(const QString &reason);
@@ -155,6 +162,9 @@ private:
     bool writeParameterSnapshots();
     bool ensureBoardRow(int slot, qint64 hostUs);
     bool writeMeta(const char *key, const QString &value);
+    /// Appending: checks the file's schema and takes its next frame id and
+    /// slot; nullopt when it can be continued.
+    std::optional<QString> continueFile();
     bool run(QSqlQuery &query);
     bool prepare(QSqlQuery &query, const QString &sql);
     /// Stops for good on a write error: rolls back, closes, reports once.
@@ -185,6 +195,7 @@ private:
     std::vector<RecorderItem> m_batch;
     std::vector<std::uint8_t> m_frameBytes;
     std::int64_t m_nextFrameId = 1;
+    int m_slotOffset = 0;
 };
 
 } // namespace reloki

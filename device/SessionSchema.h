@@ -30,6 +30,15 @@ inline constexpr const char *kMarkerSweepCell = "sweep_cell"; ///< a board's cel
 /// again); the pair brackets a gap in that slot's frames.
 inline constexpr const char *kMarkerLinkLost = "link_lost";
 inline constexpr const char *kMarkerLinkBack = "link_back";
+/// The sweep wizard's: the grid of a sweep (note: its JSON, model/
+/// SweepPlan.h), a cell the user set the rig to (the cell fields set, as a
+/// board's cell marker would), and the end of a cell's capture (cell_index
+/// set): that slot's later readings belong to no cell until the next one.
+inline constexpr const char *kMarkerSweepPlan = "sweep_plan";
+inline constexpr const char *kMarkerRigCell = "rig_cell";
+inline constexpr const char *kMarkerSweepCellEnd = "sweep_cell_end";
+/// Set when a recording was continued (RecorderOptions::append): when.
+inline constexpr const char *kMetaResumedUtc = "resumed_utc";
 
 /// Tables, in creation order. Times: host_us is microseconds since the Unix
 /// epoch on the station; device_us is the board's own clock.

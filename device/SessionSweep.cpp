@@ -5,6 +5,7 @@
 #include "EstimateCsv.h"
 #include "Frame.h"
 #include "SessionReaderCsv.h"
+#include "SessionSchema.h"
 
 #include <algorithm>
 #include <cmath>
@@ -98,8 +99,81 @@ Result<SweepCellIndex> SweepCellIndex::read(SessionReader &reader)
         if (!marker)
             return Error{reader.path().toStdString() + ": frame " + std::to_string(frame.id) +
                          " is a cell marker that does not decode; the file is damaged"};
-        index.m_bySlot[frame.slot].push_back(index.m_cells.size());
+        index.m_bySlot[frame.slot].push_back({frame.position(), index.m_cells.size()});
         index.m_cells.push_back({frame.position(), frame.slot, marker->cellIndex, sweepCellTruth(*marker)});
+    }
+    // The wizard's markers: a rig_cell's visit takes the readings after its
+    // host time, a sweep_cell_end's ends before its host time.
+    std::optional<Error> damaged;
+    std::map<int, std::optional<int>> boardOfSlot;
+    const std::optional<Error> error = reader.forEachMarker([&](const SessionMarker &marker) {
+        const bool start = marker.kind == session::kMarkerRigCell;
+        if (!start && marker.kind != session::kMarkerSweepCellEnd)
+            return true;
+        if (!marker.slot || !marker.cellIndex || *marker.cellIndex < 0 || *marker.cellIndex > 0xFFFFFFFFLL ||
+            (start && (!marker.trueRangeM || !marker.panDeg || !marker.tiltDeg))) {
+            damaged = Error{reader.path().toStdString() + ": marker " + std::to_string(marker.id) + " (" + marker.kind +
+                            ") lacks its board or cell; the file is damaged"};
+            return false;
+        }
+        boardOfSlot[*marker.slot] = marker.boardId;
+        if (!start) {
+            index.m_bySlot[*marker.slot].push_back({FramePosition::before(marker.hostUs), std::nullopt});
+            return true;
+        }
+        const FramePosition after{marker.hostUs, std::numeric_limits<qint64>::max()};
+        index.m_bySlot[*marker.slot].push_back({after, index.m_cells.size()});
+        RecordedSweepCell cell{after, *marker.slot, static_cast<std::uint32_t>(*marker.cellIndex),
+                               sweepCellTruth(*marker.trueRangeM, *marker.panDeg, *marker.tiltDeg)};
+        cell.fromRig = true;
+        index.m_cells.push_back(cell);
+        return true;
+    });
+    if (error)
+        return *error;
+    if (damaged)
+        return *damaged;
+    if (!boardOfSlot.empty()) {
+        // Recording order, across the board's and the wizard's visits.
+        std::vector<std::size_t> order(index.m_cells.size());
+        for (std::size_t i = 0; i < order.size(); ++i)
+            order[i] = i;
+        std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+            return index.m_cells[a].position < index.m_cells[b].position;
+        });
+        std::vector<RecordedSweepCell> sorted;
+        std::vector<std::size_t> newIndex(order.size());
+        for (std::size_t i = 0; i < order.size(); ++i) {
+            newIndex[order[i]] = i;
+            sorted.push_back(index.m_cells[order[i]]);
+        }
+        index.m_cells = std::move(sorted);
+        for (auto &[slot, boundaries] : index.m_bySlot) {
+            for (Boundary &boundary : boundaries) {
+                if (boundary.cell)
+                    boundary.cell = newIndex[*boundary.cell];
+            }
+            std::stable_sort(boundaries.begin(), boundaries.end(),
+                             [](const Boundary &a, const Boundary &b) { return a.at < b.at; });
+        }
+    }
+    // A board's later visit of a cell replaces its earlier ones. A board is
+    // its id where known: a resumed recording gives it a new slot.
+    Result<std::vector<SessionBoard>> boards = reader.boards();
+    if (!boards)
+        return Error{boards.error()};
+    for (const SessionBoard &board : *boards)
+        boardOfSlot[board.slot] = board.boardId;
+    std::map<std::pair<std::int64_t, std::uint32_t>, std::size_t> lastVisit;
+    for (std::size_t i = 0; i < index.m_cells.size(); ++i) {
+        RecordedSweepCell &cell = index.m_cells[i];
+        const std::optional<int> &boardId = boardOfSlot[cell.slot];
+        const std::int64_t board = boardId ? *boardId : -1 - static_cast<std::int64_t>(cell.slot);
+        const auto [it, first] = lastVisit.try_emplace({board, cell.cellIndex}, i);
+        if (!first) {
+            index.m_cells[it->second].superseded = true;
+            it->second = i;
+        }
     }
     return index;
 }
@@ -109,13 +183,70 @@ std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame)
     const auto it = m_bySlot.find(slot);
     if (it == m_bySlot.end())
         return std::nullopt;
-    const std::vector<std::size_t> &markers = it->second;
-    const auto after = std::upper_bound(markers.begin(), markers.end(), frame, [this](FramePosition f, std::size_t cell) {
-        return f < m_cells[cell].position;
-    });
-    if (after == markers.begin())
+    const std::vector<Boundary> &boundaries = it->second;
+    const auto after = std::upper_bound(boundaries.begin(), boundaries.end(), frame,
+                                        [](FramePosition f, const Boundary &boundary) { return f < boundary.at; });
+    if (after == boundaries.begin())
         return std::nullopt;
-    return *std::prev(after);
+    const std::optional<std::size_t> &cell = std::prev(after)->cell;
+    if (!cell || m_cells[*cell].superseded)
+        return std::nullopt;
+    return cell;
+}
+
+std::size_t RecordedSweepProgress::completeCells() const
+{
+    std::size_t complete = 0;
+    for (const auto &[cell, readings] : readingsByCell)
+        complete += readings >= static_cast<std::size_t>(grid.readingsPerCell) ? 1 : 0;
+    return complete;
+}
+
+bool RecordedSweepProgress::isComplete(std::uint32_t cellIndex) const
+{
+    const auto it = readingsByCell.find(cellIndex);
+    return it != readingsByCell.end() && it->second >= static_cast<std::size_t>(grid.readingsPerCell);
+}
+
+Result<RecordedSweepProgress> readSweepProgress(SessionReader &reader)
+{
+    std::optional<SessionMarker> plan;
+    std::optional<Error> error = reader.forEachMarker(
+        [&](const SessionMarker &marker) {
+            plan = marker;
+            return true;
+        },
+        std::string(session::kMarkerSweepPlan));
+    if (error)
+        return *error;
+    if (!plan)
+        return Error{reader.path().toStdString() +
+                     " holds no sweep of the station's sweep wizard (no sweep_plan marker) to resume"};
+    Result<SweepGrid> grid = SweepGrid::fromJson(plan->note);
+    if (!grid)
+        return Error{reader.path().toStdString() + ": " + grid.error()};
+    if (!plan->slot)
+        return Error{reader.path().toStdString() + ": its sweep_plan marker names no board; the file is damaged"};
+    RecordedSweepProgress progress{*grid, *plan->slot, plan->boardId, {}};
+    Result<SweepCellIndex> index = SweepCellIndex::read(reader);
+    if (!index)
+        return Error{index.error()};
+    // A visit with no reading yet is still a visit (0 readings).
+    for (const RecordedSweepCell &cell : index->cells()) {
+        if (!cell.superseded)
+            progress.readingsByCell.try_emplace(cell.cellIndex, 0);
+    }
+    error = reader.forEachEstimate(
+        [&](const SessionEstimate &row) {
+            const std::optional<std::size_t> cell = index->cellOf(row.slot, FramePosition{row.hostUs, row.frameId});
+            if (cell)
+                ++progress.readingsByCell[index->cells()[*cell].cellIndex];
+            return true;
+        },
+        std::string("board"));
+    if (error)
+        return *error;
+    return progress;
 }
 
 std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIndex &cells,
@@ -280,8 +411,10 @@ Result<qint64> exportSweepReadings(SessionReader &reader, const std::function<vo
     // reading gets its empty row where its readings would have been.
     std::size_t next = 0;
     auto emptyCellsBefore = [&](std::size_t end) {
-        for (; next < end; ++next)
-            writeLine(emptyCellRow(cells[next], boardOfSlot[cells[next].slot]));
+        for (; next < end; ++next) {
+            if (!cells[next].superseded)
+                writeLine(emptyCellRow(cells[next], boardOfSlot[cells[next].slot]));
+        }
     };
     qint64 rows = 0;
     const std::optional<Error> error = reader.forEachEstimate([&](const SessionEstimate &row) {

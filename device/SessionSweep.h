@@ -11,6 +11,7 @@
 #include "Messages.h"
 #include "NeighbourSample.h"
 #include "SessionReader.h"
+#include "SweepGrid.h"
 
 #include <cstdint>
 #include <functional>
@@ -23,13 +24,19 @@
 
 namespace reloki {
 
-/// One cell marker of the recording: a board announcing the cell its next
-/// readings belong to.
+/// One visit of a sweep cell in the recording: a board announcing the cell
+/// its next readings belong to (its cell_marker), or the station's sweep
+/// wizard saying the user set the rig to it (a rig_cell marker).
 struct RecordedSweepCell {
-    FramePosition position; ///< of the marker's frame
+    FramePosition position; ///< where the visit starts
     int slot = 0;
     std::uint32_t cellIndex = 0;
     SweepCellTruth truth;
+    /// A rig_cell marker of the station (a manual rig), not a board's.
+    bool fromRig = false;
+    /// The same board visited the same cell again later (the wizard's Redo,
+    /// or a resumed sweep): the later visit's readings count, not these.
+    bool superseded = false;
 };
 
 /// The cell as the rig set it. The wire carries range, pan and tilt as
@@ -39,25 +46,52 @@ struct RecordedSweepCell {
 SweepCellTruth sweepCellTruth(double trueRangeM, double panDeg, double tiltDeg);
 SweepCellTruth sweepCellTruth(const proto::CellMarker &marker);
 
-/// The cell markers of a recording in recording order, and which cell a
-/// frame belongs to: the last marker of its board's slot before it.
+/// The cell visits of a recording in recording order, and which cell a
+/// frame belongs to: its board's slot's last visit that started before it
+/// and was not ended (a sweep_cell_end marker) before it. A visit starts at
+/// a board's cell_marker frame, or after the host time of a rig_cell
+/// marker; a sweep_cell_end at host time E ends it before E. When a board
+/// visits a cell again, the last visit is the one that counts.
 class SweepCellIndex {
 public:
-    /// From the recording's cell_marker frames (none: not a sweep). An
-    /// error names the file when it cannot be read.
+    /// From the recording's cell_marker frames and its rig_cell and
+    /// sweep_cell_end markers (none: not a sweep). An error names the file
+    /// when it cannot be read.
     static Result<SweepCellIndex> read(SessionReader &reader);
 
+    /// Every visit, superseded ones included (their cells are still cells).
     const std::vector<RecordedSweepCell> &cells() const { return m_cells; }
-    /// Index into cells() of the cell the frame at `frame` of `slot` was
-    /// taken in; nullopt before the slot's first marker (or for a slot
-    /// without any).
+    /// Index into cells() of the visit the frame at `frame` of `slot` was
+    /// taken in; nullopt outside any visit (before the slot's first, after
+    /// an end, in a superseded visit, or a slot without any).
     std::optional<std::size_t> cellOf(int slot, FramePosition frame) const;
 
 private:
+    /// Where a visit starts (`cell` set) or ends (nullopt).
+    struct Boundary {
+        FramePosition at;
+        std::optional<std::size_t> cell;
+    };
     std::vector<RecordedSweepCell> m_cells;
-    /// Per slot, the positions into m_cells of its markers, in order.
-    std::map<int, std::vector<std::size_t>> m_bySlot;
+    /// Per slot, its boundaries in position order.
+    std::map<int, std::vector<Boundary>> m_bySlot;
 };
+
+/// A sweep the station's wizard recorded, read back to resume it: its grid
+/// (the last sweep_plan marker), the board on the rig, and how many
+/// readings each cell's last visit holds.
+struct RecordedSweepProgress {
+    SweepGrid grid;
+    int slot = 0;                     ///< of the sweep_plan marker, in the file
+    std::optional<int> boardId;       ///< that slot's board
+    std::map<std::uint32_t, std::size_t> readingsByCell; ///< cells visited, by index
+    /// Cells whose last visit holds the grid's readings per cell.
+    std::size_t completeCells() const;
+    bool isComplete(std::uint32_t cellIndex) const;
+};
+/// Errors name the file: unreadable, no sweep_plan marker (not the
+/// wizard's sweep), a plan that does not parse.
+Result<RecordedSweepProgress> readSweepProgress(SessionReader &reader);
 
 /// A reading: an RPP report of a board in a sweep cell, estimated.
 struct SweepSample {

@@ -23,6 +23,7 @@ add_library(reloki_model STATIC
   BearingBound.h BearingBound.cpp
   AccuracyReport.h AccuracyReport.cpp
   SimulatedReadings.h SimulatedReadings.cpp
+  SweepGrid.h SweepGrid.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp

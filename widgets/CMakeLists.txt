@@ -28,7 +28,9 @@ add_library(reloki_widgets STATIC
   ConfigEditor.h ConfigEditor.cpp
   GeometryEditor.h GeometryEditor.cpp
   WhatIfView.h WhatIfView.cpp
+  WizardStepPage.h
   CalibrationWizard.h CalibrationWizard.cpp
+  SweepWizard.h SweepWizard.cpp
   CovarianceHeatmap.h CovarianceHeatmap.cpp
   CovarianceMapView.h CovarianceMapView.cpp
 )

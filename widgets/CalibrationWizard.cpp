@@ -1,5 +1,7 @@
 #include "CalibrationWizard.h"
 
+#include "WizardStepPage.h"
+
 #include "Angles.h"
 #include "ConfigDocument.h"
 #include "Direction.h"
@@ -28,37 +30,7 @@ namespace reloki {
 
 namespace {
 
-/// A wizard step whose Next waits on `complete`.
-class StepPage : public QWizardPage {
-public:
-    explicit StepPage(std::function<bool()> complete) : m_complete(std::move(complete)) {}
-    bool isComplete() const override { return m_complete(); }
-    void changed() { emit completeChanged(); }
-    std::function<void()> onEnter;
-    std::function<void()> onBack;
-
-protected:
-    void initializePage() override
-    {
-        if (onEnter)
-            onEnter();
-    }
-    void cleanupPage() override
-    {
-        if (onBack)
-            onBack();
-    }
-
-private:
-    std::function<bool()> m_complete;
-};
-
-QString boardText(const BoardView &board)
-{
-    if (board.info)
-        return CalibrationWizard::tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot);
-    return CalibrationWizard::tr("Slot %1").arg(board.slot);
-}
+using StepPage = WizardStepPage;
 
 QString degreesText(double radians)
 {
@@ -317,7 +289,7 @@ void CalibrationWizard::refresh(const StationSnapshot &snapshot)
         m_heard.emplace_back(neighbour.slot, neighbour.neighbourId);
     QStringList keyParts;
     for (const BoardView &board : snapshot.boards)
-        keyParts.append(boardText(board) + boardStateName(board.state));
+        keyParts.append(wizardBoardText(board) + boardStateName(board.state));
     const QString key = keyParts.join(QLatin1Char('|'));
     if (key != m_boardsKey) {
         m_boardsKey = key;
@@ -326,7 +298,7 @@ void CalibrationWizard::refresh(const StationSnapshot &snapshot)
         m_board->clear();
         for (const BoardView &board : snapshot.boards) {
             if (board.state == BoardState::Connected || board.state == BoardState::Stale)
-                m_board->addItem(boardText(board), board.slot);
+                m_board->addItem(wizardBoardText(board), board.slot);
         }
         const int index = m_board->findData(current);
         m_board->setCurrentIndex(index >= 0 ? index : 0);

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "ArrayGeometry.h"
+#include "SweepGrid.h"
 
 #include <cstddef>
 #include <cstdint>
@@ -21,40 +22,9 @@ std::string_view scenarioName(ScenarioKind kind);
 /// The scenarios `reloki sim` serves by name (bench-load is set up in code).
 std::optional<ScenarioKind> scenarioFromName(std::string_view name);
 
-/// One cell of a pan/tilt sweep: where the rig points the source.
-struct SweepCell {
-    std::uint32_t index = 0;
-    double rangeM = 0.0;
-    double panRad = 0.0;  ///< true azimuth of the source in the board frame
-    double tiltRad = 0.0; ///< true elevation of the source in the board frame
-};
-
-/// The pan/tilt grid (the paper's by default: pan -180..180 and tilt
-/// -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps, 50 readings).
-/// Cells run range-major, then tilt, then pan.
-struct SweepGrid {
-    double panMinDeg = -180.0;
-    double panMaxDeg = 180.0;
-    double panStepDeg = 15.0;
-    double tiltMinDeg = -90.0;
-    double tiltMaxDeg = 90.0;
-    double tiltStepDeg = 15.0;
-    double rangeMinM = 1.5;
-    double rangeMaxM = 7.5;
-    double rangeStepM = 1.0;
-    int readingsPerCell = 50;
-    /// Time the rig takes to move between cells (the source is silent).
-    double settleS = 0.2;
-
-    std::vector<double> pansDeg() const;
-    std::vector<double> tiltsDeg() const;
-    std::vector<double> rangesM() const;
-    std::size_t cellCount() const;
-    /// Cell `index` (< cellCount()).
-    SweepCell cell(std::size_t index) const;
-    /// Nullopt when usable, else what is wrong (names the field).
-    std::optional<std::string> problem() const;
-};
+// The sweep scenario's grid and cells are the model's (model/SweepGrid.h).
+using reloki::SweepCell;
+using reloki::SweepGrid;
 
 /// The bench-load scenario: agents 1..agents on the paper scenario's kind
 /// of paths, each starting an RPP every 1/rateHz (+-10 % jitter) on its own

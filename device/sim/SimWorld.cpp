@@ -112,6 +112,15 @@ void SimWorld::noteSweepReading()
     ++m_readingsInCell;
 }
 
+void SimWorld::restartSweep()
+{
+    if (m_config.kind != ScenarioKind::Sweep)
+        return;
+    m_cell = 0;
+    m_attemptsInCell = 0;
+    m_readingsInCell = 0;
+}
+
 bool SimWorld::sweepFinished() const
 {
     return m_config.kind == ScenarioKind::Sweep && m_cell >= m_cellCount;

@@ -83,6 +83,9 @@ public:
     void noteSweepReading();
     /// True once a sweep's last cell is done.
     bool sweepFinished() const;
+    /// The rig goes back to the sweep's first cell (its board rebooted: a
+    /// rig that homes at power-on, so a sweep can be run again).
+    void restartSweep();
 
 private:
     void scheduleNext(std::uint64_t untilUs);

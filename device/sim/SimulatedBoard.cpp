@@ -166,6 +166,8 @@ void SimulatedBoard::finishBoot()
     m_neighbours.clear();
     m_cirRequest.reset();
     m_sweepDoneLogged = false;
+    if (m_scenario.kind == ScenarioKind::Sweep && m_id == m_scenario.defaultBoard())
+        m_world.restartSweep(); // the rig homes when its board boots
     m_announcedCell.reset();
     m_timeoutWarned = false;
     m_world.setSilent(m_id, false);

@@ -122,3 +122,8 @@ reloki_gui_test(test_covariance_map_view LABEL gui TIMEOUT 240
   LIBS reloki::widgets reloki::device Qt6::Widgets)
 target_compile_definitions(test_covariance_map_view PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 add_dependencies(test_covariance_map_view reloki)
+
+# The sweep wizard in the window: the simulated rig's cell markers, and a
+# manual rig redone, closed and resumed from its session file (gl).
+reloki_gui_test(test_sweep_wizard LABEL gl TIMEOUT 600
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)

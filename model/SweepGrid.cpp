@@ -1,0 +1,129 @@
+#include "SweepGrid.h"
+
+#include "Angles.h"
+#include "JsonDepth.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace reloki {
+
+namespace {
+
+// Inclusive steps from lo to hi; the slack keeps the last step despite
+// rounding (1.5 + 6 * 1.0 must reach 7.5).
+std::vector<double> steps(double lo, double hi, double step)
+{
+    std::vector<double> values;
+    if (!(step > 0.0) || hi < lo || !std::isfinite(lo) || !std::isfinite(hi))
+        return values;
+    const double slack = step * 1e-9;
+    for (int i = 0;; ++i) {
+        const double v = lo + i * step;
+        if (v > hi + slack || values.size() > SweepGrid::kMaxCells)
+            break;
+        values.push_back(v);
+    }
+    return values;
+}
+
+} // namespace
+
+std::vector<double> SweepGrid::pansDeg() const { return steps(panMinDeg, panMaxDeg, panStepDeg); }
+std::vector<double> SweepGrid::tiltsDeg() const { return steps(tiltMinDeg, tiltMaxDeg, tiltStepDeg); }
+std::vector<double> SweepGrid::rangesM() const { return steps(rangeMinM, rangeMaxM, rangeStepM); }
+
+std::size_t SweepGrid::cellCount() const
+{
+    return pansDeg().size() * tiltsDeg().size() * rangesM().size();
+}
+
+SweepCell SweepGrid::cell(std::size_t index) const
+{
+    const std::vector<double> pans = pansDeg();
+    const std::vector<double> tilts = tiltsDeg();
+    const std::vector<double> ranges = rangesM();
+    SweepCell cell;
+    cell.index = static_cast<std::uint32_t>(index);
+    cell.panRad = degToRad(pans[index % pans.size()]);
+    cell.tiltRad = degToRad(tilts[(index / pans.size()) % tilts.size()]);
+    cell.rangeM = ranges[index / (pans.size() * tilts.size())];
+    return cell;
+}
+
+std::optional<std::string> SweepGrid::problem() const
+{
+    auto check = [](double lo, double hi, double step, const char *what) -> std::optional<std::string> {
+        if (!std::isfinite(lo) || !std::isfinite(hi) || !std::isfinite(step) || !(step > 0.0) || hi < lo)
+            return std::string(what) + " needs min <= max and a positive step";
+        return std::nullopt;
+    };
+    if (auto p = check(panMinDeg, panMaxDeg, panStepDeg, "pan"))
+        return p;
+    if (auto p = check(tiltMinDeg, tiltMaxDeg, tiltStepDeg, "tilt"))
+        return p;
+    if (tiltMinDeg < -90.0 || tiltMaxDeg > 90.0)
+        return std::string("tilt must stay within -90..90 deg");
+    if (auto p = check(rangeMinM, rangeMaxM, rangeStepM, "range"))
+        return p;
+    if (rangeMinM <= 0.0)
+        return std::string("range must be positive");
+    if (readingsPerCell < 1 || readingsPerCell > 65535)
+        return std::string("readings per cell must be within 1..65535");
+    if (!(settleS >= 0.0) || settleS > 60.0)
+        return std::string("settle time must be within 0..60 s");
+    const double cells = ((panMaxDeg - panMinDeg) / panStepDeg + 1.0) * ((tiltMaxDeg - tiltMinDeg) / tiltStepDeg + 1.0) *
+                         ((rangeMaxM - rangeMinM) / rangeStepM + 1.0);
+    if (cells > static_cast<double>(kMaxCells))
+        return "the grid has more than " + std::to_string(kMaxCells) + " cells";
+    return std::nullopt;
+}
+
+std::string SweepGrid::toJson() const
+{
+    const nlohmann::json json{{"pan_deg", {panMinDeg, panMaxDeg, panStepDeg}},
+                              {"tilt_deg", {tiltMinDeg, tiltMaxDeg, tiltStepDeg}},
+                              {"range_m", {rangeMinM, rangeMaxM, rangeStepM}},
+                              {"readings_per_cell", readingsPerCell}};
+    return json.dump();
+}
+
+Result<SweepGrid> SweepGrid::fromJson(std::string_view text)
+{
+    const std::string where = "the sweep plan";
+    Result<nlohmann::json> parsed = parseJsonDocument(text, "sweep plan");
+    if (!parsed)
+        return Error{where + ": " + parsed.error()};
+    const nlohmann::json &json = *parsed;
+    if (!json.is_object())
+        return Error{where + " is not a JSON object"};
+    SweepGrid grid;
+    auto axis = [&](const char *key, double &lo, double &hi, double &step) -> std::optional<Error> {
+        const auto it = json.find(key);
+        if (it == json.end() || !it->is_array() || it->size() != 3 || !(*it)[0].is_number() || !(*it)[1].is_number() ||
+            !(*it)[2].is_number())
+            return Error{where + ": \"" + key + "\" must be [min, max, step]"};
+        lo = (*it)[0].get<double>();
+        hi = (*it)[1].get<double>();
+        step = (*it)[2].get<double>();
+        return std::nullopt;
+    };
+    for (const std::optional<Error> &problem :
+         {axis("pan_deg", grid.panMinDeg, grid.panMaxDeg, grid.panStepDeg),
+          axis("tilt_deg", grid.tiltMinDeg, grid.tiltMaxDeg, grid.tiltStepDeg),
+          axis("range_m", grid.rangeMinM, grid.rangeMaxM, grid.rangeStepM)}) {
+        if (problem)
+            return *problem;
+    }
+    const auto readings = json.find("readings_per_cell");
+    if (readings == json.end() || !readings->is_number_integer())
+        return Error{where + ": \"readings_per_cell\" must be an integer"};
+    const auto count = readings->get<long long>();
+    grid.readingsPerCell = count < 0 || count > 1'000'000 ? -1 : static_cast<int>(count);
+    if (const std::optional<std::string> problem = grid.problem())
+        return Error{where + ": " + *problem};
+    return grid;
+}
+
+} // namespace reloki

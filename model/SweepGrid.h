@@ -1,0 +1,69 @@
+#pragma once
+
+// The grid of a pan/tilt sweep (the covariance map's experiment, the
+// paper's section on it): which cells a rig visits, in which order, and how
+// many readings each gets. The simulator's sweep scenario, `reloki sweep`
+// and the station's sweep wizard share it, so a cell index names the same
+// cell everywhere.
+
+#include "Result.h"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace reloki {
+
+/// One cell of a pan/tilt sweep: where the rig points the source.
+struct SweepCell {
+    std::uint32_t index = 0;
+    double rangeM = 0.0;
+    double panRad = 0.0;  ///< true azimuth of the source in the board frame
+    double tiltRad = 0.0; ///< true elevation of the source in the board frame
+};
+
+/// The pan/tilt grid (the paper's by default: pan -180..180 and tilt
+/// -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps, 50 readings).
+/// Cells run range-major, then tilt, then pan.
+struct SweepGrid {
+    double panMinDeg = -180.0;
+    double panMaxDeg = 180.0;
+    double panStepDeg = 15.0;
+    double tiltMinDeg = -90.0;
+    double tiltMaxDeg = 90.0;
+    double tiltStepDeg = 15.0;
+    double rangeMinM = 1.5;
+    double rangeMaxM = 7.5;
+    double rangeStepM = 1.0;
+    int readingsPerCell = 50;
+    /// Time a simulated rig takes to move between cells (the source is
+    /// silent); a person at a manual rig takes what they take.
+    double settleS = 0.2;
+
+    /// Cells beyond this are refused: a typo, not a sweep (the paper's has
+    /// 2,275).
+    static constexpr std::size_t kMaxCells = 1'000'000;
+
+    std::vector<double> pansDeg() const;
+    std::vector<double> tiltsDeg() const;
+    std::vector<double> rangesM() const;
+    std::size_t cellCount() const;
+    /// Cell `index` (< cellCount()).
+    SweepCell cell(std::size_t index) const;
+    /// Nullopt when usable, else what is wrong (names the field).
+    std::optional<std::string> problem() const;
+
+    /// The grid as the session file's sweep_plan marker holds it
+    /// (docs/file-formats.md): {"pan_deg": [min, max, step], "tilt_deg":
+    /// [...], "range_m": [...], "readings_per_cell": N}.
+    std::string toJson() const;
+    /// Errors name the key that is missing or wrong, or the grid's problem().
+    static Result<SweepGrid> fromJson(std::string_view text);
+
+    bool operator==(const SweepGrid &) const = default;
+};
+
+} // namespace reloki

@@ -1,0 +1,310 @@
+// The sweep wizard in the station window (label gl, a real X server),
+// through the PipelineHost to the in-process simulated boards and a real
+// session file: following the simulated rig's cell markers it records a
+// whole sweep whose covariance map has every cell; on a manual rig it
+// captures cell by cell, redoes a cell, is closed midway and resumed from
+// the file, and the file ends with every cell's last visit; a new sweep
+// into an existing file is refused with the reason.
+//
+// RELOKI_SWEEP_SCREENSHOT=FILE.png saves the capture page of the resumed
+// manual sweep (docs/images/sweep-wizard.png comes from it);
+// RELOKI_SWEEP_SETUP_SCREENSHOT=FILE.png the setup page of a new sweep.
+
+#include "MainWindow.h"
+#include "PipelineHost.h"
+#include "SceneView.h"
+#include "SessionReader.h"
+#include "SessionSweep.h"
+#include "SimLink.h"
+#include "StationState.h"
+#include "SweepWizard.h"
+
+#include <QAction>
+#include <QFile>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSignalSpy>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QWidget>
+
+#include <memory>
+
+using namespace reloki;
+
+namespace {
+
+constexpr int kBoardTimeoutMs = 20000;
+constexpr int kSweepTimeoutMs = 180000;
+constexpr int kReadings = 5;
+
+/// 3 pans x 3 tilts at 2 m, 5 readings a cell.
+SweepGrid smallGrid()
+{
+    SweepGrid grid;
+    grid.panMinDeg = -90.0;
+    grid.panMaxDeg = 90.0;
+    grid.panStepDeg = 90.0;
+    grid.tiltMinDeg = -45.0;
+    grid.tiltMaxDeg = 45.0;
+    grid.tiltStepDeg = 45.0;
+    grid.rangeMinM = 2.0;
+    grid.rangeMaxM = 2.0;
+    grid.readingsPerCell = kReadings;
+    return grid;
+}
+
+/// Three cells at 2 m for a manual rig: pan 0, 45, 90 deg.
+SweepGrid manualGrid()
+{
+    SweepGrid grid = smallGrid();
+    grid.panMinDeg = 0.0;
+    grid.panStepDeg = 45.0;
+    grid.tiltMinDeg = 0.0;
+    grid.tiltMaxDeg = 0.0;
+    return grid;
+}
+
+/// The window on one simulated board, as station_main composes it.
+struct Station {
+    StationState state;
+    PipelineHost pipeline{state};
+    std::unique_ptr<MainWindow> window;
+    SweepWizard *wizard = nullptr;
+
+    explicit Station(const sim::SimLinkSettings &settings)
+    {
+        pipeline.addSimulatedBoard(settings);
+        window = std::make_unique<MainWindow>(StationOptions{}, state, pipeline, SceneBackend::OpenGl);
+        wizard = window->sweepWizard();
+        window->show();
+    }
+    ~Station()
+    {
+        window.reset();
+        pipeline.shutdown();
+    }
+    bool boardConnected() const
+    {
+        for (const BoardView &board : window->lastSnapshot().boards) {
+            if (board.slot == 0 && board.state == BoardState::Connected && board.info)
+                return true;
+        }
+        return false;
+    }
+    /// Tools > Sweep…, the setup page filled in, then Next.
+    void start(const QString &path, bool followBoard, bool resume, const SweepGrid &grid)
+    {
+        window->findChild<QAction *>(QStringLiteral("sweepAction"))->trigger();
+        QVERIFY(wizard->isVisible());
+        QCOMPARE(wizard->currentId(), int(SweepWizard::SetupPage));
+        wizard->selectBoard(0);
+        wizard->findChild<QRadioButton *>(followBoard ? QStringLiteral("sweepBoardMarkers")
+                                                      : QStringLiteral("sweepManualRig"))
+            ->setChecked(true);
+        wizard->findChild<QRadioButton *>(resume ? QStringLiteral("sweepResume") : QStringLiteral("sweepNewFile"))
+            ->setChecked(true);
+        if (!resume)
+            wizard->setGrid(grid);
+        wizard->setFilePath(path);
+        QVERIFY2(wizard->button(QWizard::NextButton)->isEnabled(),
+                 qPrintable(wizard->findChild<QLabel *>(QStringLiteral("sweepSetupProblem"))->text()));
+        if (const QByteArray shot = qgetenv("RELOKI_SWEEP_SETUP_SCREENSHOT"); !shot.isEmpty() && !resume)
+            QVERIFY(wizard->grab().save(QString::fromLocal8Bit(shot)));
+        wizard->next();
+        QCOMPARE(wizard->currentId(), int(SweepWizard::CapturePage));
+    }
+    QPushButton *button(const char *name) const { return wizard->findChild<QPushButton *>(QString::fromLatin1(name)); }
+};
+
+sim::SimLinkSettings sweepRig()
+{
+    sim::SimLinkSettings settings;
+    settings.scenario.kind = sim::ScenarioKind::Sweep;
+    settings.scenario.seed = 3;
+    static_cast<SweepGrid &>(settings.scenario.sweep) = smallGrid();
+    settings.boardId = settings.scenario.defaultBoard();
+    settings.speed = 3.0;
+    return settings;
+}
+
+sim::SimLinkSettings staticReceiver()
+{
+    sim::SimLinkSettings settings;
+    settings.boardId = settings.scenario.defaultBoard();
+    return settings;
+}
+
+bool complete(const SweepWizard &wizard, std::uint32_t cell)
+{
+    return wizard.progress() && wizard.progress()->isComplete(cell) && !wizard.progress()->capturing;
+}
+
+std::unique_ptr<SessionReader> openReader(const QString &path)
+{
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
+    if (!reader) {
+        qWarning("%s", reader.error().c_str());
+        return nullptr;
+    }
+    return std::move(reader).value();
+}
+
+} // namespace
+
+class TestSweepWizard : public QObject {
+    Q_OBJECT
+private slots:
+    void initTestCase();
+    void followingTheSimulatedRigRecordsEveryCellOfTheSweep();
+    void aManualRigSweepIsRedoneClosedAndResumedFromItsFile();
+    void aNewSweepIntoAnExistingFileIsRefused();
+};
+
+void TestSweepWizard::initTestCase()
+{
+    QString reason;
+    QVERIFY2(SceneView::isSupported(&reason), qPrintable(reason));
+}
+
+void TestSweepWizard::followingTheSimulatedRigRecordsEveryCellOfTheSweep()
+{
+    QTemporaryDir folder;
+    const QString path = folder.filePath(QStringLiteral("rig.db"));
+    Station station(sweepRig());
+    SweepWizard &wizard = *station.wizard;
+    QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
+    station.start(path, true, false, smallGrid());
+    if (QTest::currentTestFailed())
+        return;
+    QTRY_COMPARE_WITH_TIMEOUT(wizard.run(), SweepWizard::Run::Running, kBoardTimeoutMs);
+    QVERIFY(!station.button("sweepCapture")->isEnabled());
+    QVERIFY(!station.button("sweepPause")->isEnabled());
+    // The rig swept from power-on: its reboot starts it again from cell 1.
+    QPushButton *reboot = station.button("sweepRebootBoard");
+    QVERIFY(reboot->isEnabled());
+    reboot->click();
+    QTRY_VERIFY2_WITH_TIMEOUT(wizard.button(QWizard::NextButton)->isEnabled(), qPrintable(wizard.statusText()),
+                              kSweepTimeoutMs);
+    QCOMPARE(wizard.progress()->completeCells(), smallGrid().cellCount());
+    QSignalSpy stopped(&station.pipeline, &PipelineHost::sweepStopped);
+    wizard.next();
+    QCOMPARE(wizard.currentId(), int(SweepWizard::DonePage));
+    QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, kBoardTimeoutMs);
+    QCOMPARE(stopped.at(0).at(0).toString(), path);
+
+    const std::unique_ptr<SessionReader> reader = openReader(path);
+    QVERIFY(reader);
+    Result<CovarianceMap> map = readCovarianceMap(*reader, SweepEstimateSource::Exact);
+    QVERIFY2(map, map ? "" : map.error().c_str());
+    QCOMPARE(map->cellCount(), smallGrid().cellCount());
+    for (const CellFigures &cell : map->figures())
+        QVERIFY2(cell.readings >= kReadings, qPrintable(QStringLiteral("a cell has %1 readings").arg(cell.readings)));
+    Result<RecordedSweepProgress> recorded = readSweepProgress(*reader);
+    QVERIFY(recorded);
+    QCOMPARE(recorded->completeCells(), smallGrid().cellCount());
+
+    // The done page opens the map of the file.
+    station.button("sweepOpenMap")->click();
+    QWidget *maps = station.window->findChild<QWidget *>(QStringLiteral("covarianceMapView"));
+    QVERIFY(maps);
+    QTRY_VERIFY_WITH_TIMEOUT(maps->isVisible(), kBoardTimeoutMs);
+}
+
+void TestSweepWizard::aManualRigSweepIsRedoneClosedAndResumedFromItsFile()
+{
+    QTemporaryDir folder;
+    const QString path = folder.filePath(QStringLiteral("manual.db"));
+    Station station(staticReceiver());
+    SweepWizard &wizard = *station.wizard;
+    QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
+    station.start(path, false, false, manualGrid());
+    if (QTest::currentTestFailed())
+        return;
+    QTRY_COMPARE_WITH_TIMEOUT(wizard.run(), SweepWizard::Run::Running, kBoardTimeoutMs);
+    QPushButton *capture = station.button("sweepCapture");
+    QCOMPARE(wizard.cellToCapture(), std::optional<std::uint32_t>(0));
+    QVERIFY(capture->isEnabled());
+    QVERIFY(!station.button("sweepRedoPrevious")->isEnabled());
+    QVERIFY(!station.button("sweepRebootBoard")->isVisible());
+    capture->click();
+    QTRY_VERIFY2_WITH_TIMEOUT(complete(wizard, 0), qPrintable(wizard.statusText()), kSweepTimeoutMs);
+    QTRY_COMPARE_WITH_TIMEOUT(wizard.cellToCapture(), std::optional<std::uint32_t>(1), kBoardTimeoutMs);
+    capture->click();
+    QTRY_VERIFY_WITH_TIMEOUT(complete(wizard, 1), kSweepTimeoutMs);
+    // Redo the cell just done, and pause it midway: it is no longer done.
+    QTRY_VERIFY_WITH_TIMEOUT(station.button("sweepRedoPrevious")->isEnabled(), kBoardTimeoutMs);
+    station.button("sweepRedoPrevious")->click();
+    QTRY_VERIFY_WITH_TIMEOUT(wizard.progress()->capturing == std::optional<std::uint32_t>(1), kBoardTimeoutMs);
+    QTRY_VERIFY_WITH_TIMEOUT(station.button("sweepPause")->isEnabled(), kBoardTimeoutMs);
+    station.button("sweepPause")->click();
+    QTRY_VERIFY_WITH_TIMEOUT(wizard.progress()->paused, kBoardTimeoutMs);
+    QVERIFY(!wizard.progress()->isComplete(1));
+    QCOMPARE(station.button("sweepPause")->text(), QStringLiteral("Resume"));
+    // Resume captures it again; then the wizard is closed midway.
+    station.button("sweepPause")->click();
+    QTRY_VERIFY_WITH_TIMEOUT(complete(wizard, 1), kSweepTimeoutMs);
+    QSignalSpy stopped(&station.pipeline, &PipelineHost::sweepStopped);
+    wizard.reject();
+    QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, kBoardTimeoutMs);
+    QTRY_VERIFY_WITH_TIMEOUT(wizard.statusText().contains(QStringLiteral("resume it")), kBoardTimeoutMs);
+
+    // Resumed from the file: its grid, its two cells done, cell 3 next.
+    station.start(path, false, true, SweepGrid{});
+    if (QTest::currentTestFailed())
+        return;
+    QTRY_COMPARE_WITH_TIMEOUT(wizard.run(), SweepWizard::Run::Running, kBoardTimeoutMs);
+    QCOMPARE(wizard.progress()->grid, manualGrid());
+    QCOMPARE(wizard.progress()->completeCells(), std::size_t{2});
+    QCOMPARE(wizard.cellToCapture(), std::optional<std::uint32_t>(2));
+    if (const QByteArray shot = qgetenv("RELOKI_SWEEP_SCREENSHOT"); !shot.isEmpty())
+        QVERIFY(wizard.grab().save(QString::fromLocal8Bit(shot)));
+    capture->click();
+    QTRY_VERIFY2_WITH_TIMEOUT(wizard.button(QWizard::NextButton)->isEnabled(), qPrintable(wizard.statusText()),
+                              kSweepTimeoutMs);
+    wizard.next();
+    QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 2, kBoardTimeoutMs);
+
+    const std::unique_ptr<SessionReader> reader = openReader(path);
+    QVERIFY(reader);
+    Result<RecordedSweepProgress> recorded = readSweepProgress(*reader);
+    QVERIFY2(recorded, recorded ? "" : recorded.error().c_str());
+    QCOMPARE(recorded->completeCells(), manualGrid().cellCount());
+    QCOMPARE(recorded->readingsByCell, wizard.progress()->readingsByCell);
+    Result<SweepCellIndex> index = SweepCellIndex::read(*reader);
+    QVERIFY(index);
+    // Cells 0 and 1, cell 1 twice more (the redo paused, then resumed), then 2.
+    QCOMPARE(index->cells().size(), std::size_t{5});
+    int superseded = 0;
+    for (const RecordedSweepCell &cell : index->cells())
+        superseded += cell.superseded ? 1 : 0;
+    QCOMPARE(superseded, 2);
+    QVERIFY(index->cells()[4].slot != index->cells()[0].slot); // the resumed run's slot
+}
+
+void TestSweepWizard::aNewSweepIntoAnExistingFileIsRefused()
+{
+    QTemporaryDir folder;
+    const QString path = folder.filePath(QStringLiteral("taken.db"));
+    {
+        QFile taken(path);
+        QVERIFY(taken.open(QIODevice::WriteOnly));
+        taken.write("mine\n");
+    }
+    Station station(staticReceiver());
+    SweepWizard &wizard = *station.wizard;
+    QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
+    station.start(path, false, false, manualGrid());
+    if (QTest::currentTestFailed())
+        return;
+    QTRY_COMPARE_WITH_TIMEOUT(wizard.run(), SweepWizard::Run::Failed, kBoardTimeoutMs);
+    QVERIFY2(wizard.statusText().contains(QStringLiteral("exists already")), qPrintable(wizard.statusText()));
+    QFile taken(path);
+    QVERIFY(taken.open(QIODevice::ReadOnly));
+    QCOMPARE(taken.readAll(), QByteArray("mine\n"));
+}
+
+QTEST_MAIN(TestSweepWizard)
+#include "test_sweep_wizard.moc"
