@@ -22,9 +22,10 @@ bool SweepProgress::isComplete(std::uint32_t cell) const
 
 std::size_t SweepProgress::completeCells() const
 {
+    const std::size_t cells = grid.cellCount();
     std::size_t complete = 0;
     for (const auto &[cell, readings] : readingsByCell)
-        complete += cell < grid.cellCount() && readings >= static_cast<std::size_t>(grid.readingsPerCell) ? 1 : 0;
+        complete += cell < cells && readings >= static_cast<std::size_t>(grid.readingsPerCell) ? 1 : 0;
     return complete;
 }
 
@@ -41,9 +42,10 @@ std::optional<std::uint32_t> SweepProgress::nextIncomplete() const
 std::size_t SweepProgress::readingsLeft() const
 {
     const auto perCell = static_cast<std::size_t>(grid.readingsPerCell);
-    std::size_t left = grid.cellCount() * perCell;
+    const std::size_t cells = grid.cellCount();
+    std::size_t left = cells * perCell;
     for (const auto &[cell, readings] : readingsByCell) {
-        if (cell < grid.cellCount())
+        if (cell < cells)
             left -= std::min(readings, perCell);
     }
     return left;
@@ -181,7 +183,8 @@ void SweepRun::onFrame(const BoardFrame &frame)
     m_visitAfterUs = frame.hostTimeUs - 1;
     m_lastReadingUs = m_visitAfterUs;
     startVisit(marker->cellIndex);
-    report();
+    // No report of its own: a fast rig announces cells by the hundred a
+    // second, and the timer's reports are what a person reads.
 }
 
 void SweepRun::addSample(const NeighbourSample &sample)

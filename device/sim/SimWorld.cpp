@@ -107,9 +107,10 @@ std::uint64_t SimWorld::csmaBackoffs(std::uint16_t boardId) const
     return boardId < m_backoffs.size() ? m_backoffs[boardId] : 0;
 }
 
-void SimWorld::noteSweepReading()
+void SimWorld::noteSweepReading(std::uint32_t cellIndex)
 {
-    ++m_readingsInCell;
+    if (cellIndex == m_cell)
+        ++m_readingsInCell;
 }
 
 void SimWorld::restartSweep()
@@ -119,6 +120,7 @@ void SimWorld::restartSweep()
     m_cell = 0;
     m_attemptsInCell = 0;
     m_readingsInCell = 0;
+    m_next.reset(); // an RPP of the cell the rig left is not one of the first cell
 }
 
 bool SimWorld::sweepFinished() const

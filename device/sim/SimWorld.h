@@ -80,7 +80,9 @@ public:
     /// The rig's receiver reported a reading of the current cell: the rig
     /// moves on once the cell has its readings (or after four times as
     /// many attempts, so that an out-of-range cell cannot hold it forever).
-    void noteSweepReading();
+    /// A reading of another cell than the rig's (one under way when the
+    /// rig restarted) does not count.
+    void noteSweepReading(std::uint32_t cellIndex);
     /// True once a sweep's last cell is done.
     bool sweepFinished() const;
     /// The rig goes back to the sweep's first cell (its board rebooted: a

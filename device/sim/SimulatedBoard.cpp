@@ -401,7 +401,7 @@ void SimulatedBoard::handleEvent(const RppEvent &event)
 
     send(buildReport(event, m, m.outcome == RppOutcome::Ok));
     if (event.cell)
-        m_world.noteSweepReading();
+        m_world.noteSweepReading(event.cell->index);
 
     if (m.outcome != RppOutcome::FailedRanging && m_cirRequest) {
         // The bearing frame was sampled: this RPP answers the CIR request.

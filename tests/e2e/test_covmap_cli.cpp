@@ -4,6 +4,7 @@
 // from `reloki export --what sweep`, the files they must refuse, and the
 // paper's findings on the paper's grid.
 #include "CovarianceMap.h"
+#include "PapersFindings.h"
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 
@@ -345,59 +346,19 @@ TEST(CovmapCli, PaperGridShowsThePapersFindings)
         ASSERT_EQ(maps[array].size(), 2275u);
     }
 
-    // Per tilt row, over every pan and range: the mean absolute errors.
-    struct RowMeans {
-        double az = 0, el = 0, gc = 0;
-        int cells = 0;
+    auto cellsOf = [](const std::vector<MapRow> &rows) {
+        std::vector<FindingCell> cells;
+        for (const MapRow &row : rows)
+            cells.push_back({row.panDeg, row.tiltDeg, row.azAbsErr, row.elAbsErr, row.gcErr});
+        return cells;
     };
-    // The paper leaves out the ground-plane spots of A4 (elevation -15..-45
-    // near azimuth -30 and +60) when it says "in other regions".
-    auto groundPlaneSpot = [](const MapRow &row) {
-        return row.tiltDeg >= -45.0 && row.tiltDeg <= -15.0 &&
-               (std::abs(row.panDeg + 30.0) <= 15.0 || std::abs(row.panDeg - 60.0) <= 15.0);
-    };
-    auto tiltRows = [&](const std::vector<MapRow> &rows) {
-        std::map<double, RowMeans> byTilt;
-        for (const MapRow &row : rows) {
-            if (!row.azAbsErr || groundPlaneSpot(row))
-                continue;
-            RowMeans &means = byTilt[row.tiltDeg];
-            means.az += *row.azAbsErr;
-            means.el += *row.elAbsErr;
-            means.gc += *row.gcErr;
-            ++means.cells;
-        }
-        for (auto &[tilt, means] : byTilt) {
-            means.az /= means.cells;
-            means.el /= means.cells;
-            means.gc /= means.cells;
-        }
-        return byTilt;
-    };
-    const std::map<double, RowMeans> rta = tiltRows(maps[QStringLiteral("rta")]);
-    const std::map<double, RowMeans> orthogonal = tiltRows(maps[QStringLiteral("orthogonal")]);
-    for (const auto &[tilt, means] : rta)
-        std::printf("tilt %+5.0f: rta |az| %6.1f |el| %6.1f gc %6.1f   orthogonal |az| %6.1f |el| %6.1f gc %6.1f\n", tilt,
-                    means.az, means.el, means.gc, orthogonal.at(tilt).az, orthogonal.at(tilt).el, orthogonal.at(tilt).gc);
-
-    for (const double tilt : {-45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0}) {
-        ASSERT_TRUE(rta.contains(tilt));
-        EXPECT_LE(rta.at(tilt).az, 15.0) << "rta, tilt " << tilt;
-        EXPECT_LE(rta.at(tilt).el, 15.0) << "rta, tilt " << tilt;
-    }
-    // Large errors below -60 (electronics in the path) and near +90 (the
-    // antenna's null), for both arrays.
-    for (const auto *rows : {&rta, &orthogonal}) {
-        for (const double tilt : {-90.0, -75.0, 75.0, 90.0})
-            EXPECT_GT(rows->at(tilt).gc, 2.0 * rows->at(0.0).gc) << "tilt " << tilt;
-    }
     // The RTA better than the orthogonal array at high elevations holds for
     // this seed (3) but not for every one: with seed 1 and 50 readings the
     // two arrays are within a few degrees at +75 and the orthogonal array
     // is ahead at +90 (docs/cli.md, "The paper's maps"). Checked here as
     // what this seed shows, so a change in the physics is noticed.
-    for (const double tilt : {60.0, 75.0, 90.0}) {
-        ASSERT_TRUE(rta.contains(tilt) && orthogonal.contains(tilt));
-        EXPECT_LT(rta.at(tilt).gc, orthogonal.at(tilt).gc) << "tilt " << tilt;
-    }
+    const std::vector<std::string> missed =
+        papersFindingsMissed(cellsOf(maps[QStringLiteral("rta")]), cellsOf(maps[QStringLiteral("orthogonal")]), true);
+    for (const std::string &finding : missed)
+        ADD_FAILURE() << finding;
 }

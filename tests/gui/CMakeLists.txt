@@ -125,5 +125,6 @@ add_dependencies(test_covariance_map_view reloki)
 
 # The sweep wizard in the window: the simulated rig's cell markers, and a
 # manual rig redone, closed and resumed from its session file (gl).
-reloki_gui_test(test_sweep_wizard LABEL gl TIMEOUT 600
+reloki_gui_test(test_sweep_wizard LABEL gl TIMEOUT 900
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+target_include_directories(test_sweep_wizard PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

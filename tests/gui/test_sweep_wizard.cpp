@@ -4,13 +4,16 @@
 // whole sweep whose covariance map has every cell; on a manual rig it
 // captures cell by cell, redoes a cell, is closed midway and resumed from
 // the file, and the file ends with every cell's last visit; a new sweep
-// into an existing file is refused with the reason.
+// into an existing file is refused with the reason; and the paper's whole
+// grid, swept from the wizard on each array (the simulated rig at 100x),
+// shows the paper's findings.
 //
 // RELOKI_SWEEP_SCREENSHOT=FILE.png saves the capture page of the resumed
 // manual sweep (docs/images/sweep-wizard.png comes from it);
 // RELOKI_SWEEP_SETUP_SCREENSHOT=FILE.png the setup page of a new sweep.
 
 #include "MainWindow.h"
+#include "PapersFindings.h"
 #include "PipelineHost.h"
 #include "SceneView.h"
 #include "SessionReader.h"
@@ -20,6 +23,7 @@
 #include "SweepWizard.h"
 
 #include <QAction>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
 #include <QLineEdit>
@@ -37,7 +41,7 @@ using namespace reloki;
 namespace {
 
 constexpr int kBoardTimeoutMs = 20000;
-constexpr int kSweepTimeoutMs = 180000;
+constexpr int kSweepTimeoutMs = 120000;
 constexpr int kReadings = 5;
 
 /// 3 pans x 3 tilts at 2 m, 5 readings a cell.
@@ -161,6 +165,7 @@ private slots:
     void followingTheSimulatedRigRecordsEveryCellOfTheSweep();
     void aManualRigSweepIsRedoneClosedAndResumedFromItsFile();
     void aNewSweepIntoAnExistingFileIsRefused();
+    void thePapersGridFromTheWizardShowsThePapersFindingsOnBothArrays();
 };
 
 void TestSweepWizard::initTestCase()
@@ -304,6 +309,66 @@ void TestSweepWizard::aNewSweepIntoAnExistingFileIsRefused()
     QFile taken(path);
     QVERIFY(taken.open(QIODevice::ReadOnly));
     QCOMPARE(taken.readAll(), QByteArray("mine\n"));
+}
+
+void TestSweepWizard::thePapersGridFromTheWizardShowsThePapersFindingsOnBothArrays()
+{
+    QTemporaryDir folder;
+    std::map<ArrayKind, std::vector<test::FindingCell>> maps;
+    for (const ArrayKind array : {ArrayKind::Rta, ArrayKind::Orthogonal}) {
+        // The paper's grid with 4 readings a cell, as test_covmap_cli sweeps
+        // it from the command line: 2,275 cells in about 10 simulated minutes.
+        SweepGrid paper;
+        paper.readingsPerCell = 4;
+        sim::SimLinkSettings settings = sweepRig();
+        static_cast<SweepGrid &>(settings.scenario.sweep) = paper;
+        settings.scenario.array = array;
+        settings.speed = 100.0;
+        const QString path = folder.filePath(array == ArrayKind::Rta ? QStringLiteral("rta.db")
+                                                                     : QStringLiteral("orthogonal.db"));
+        Station station(settings);
+        SweepWizard &wizard = *station.wizard;
+        QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
+        station.start(path, true, false, paper);
+        if (QTest::currentTestFailed())
+            return;
+        QTRY_COMPARE_WITH_TIMEOUT(wizard.run(), SweepWizard::Run::Running, kBoardTimeoutMs);
+        station.button("sweepRebootBoard")->click();
+        QElapsedTimer clock;
+        clock.start();
+        while (!wizard.button(QWizard::NextButton)->isEnabled() && clock.elapsed() < kSweepTimeoutMs) {
+            QTest::qWait(5000);
+            qInfo("%s: %zu of %zu cells after %lld s", array == ArrayKind::Rta ? "rta" : "orthogonal",
+                  wizard.progress() ? wizard.progress()->completeCells() : 0, paper.cellCount(), clock.elapsed() / 1000);
+        }
+        const std::optional<std::uint32_t> missing = wizard.progress() ? wizard.progress()->nextIncomplete() : std::nullopt;
+        QVERIFY2(wizard.button(QWizard::NextButton)->isEnabled(),
+                 qPrintable(wizard.statusText() + QStringLiteral("; cell %1 has %2 readings")
+                                                      .arg(missing ? int(*missing) : -1)
+                                                      .arg(missing ? int(wizard.progress()->readingsOf(*missing)) : -1)));
+        QSignalSpy stopped(&station.pipeline, &PipelineHost::sweepStopped);
+        wizard.next();
+        QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, kBoardTimeoutMs);
+
+        const std::unique_ptr<SessionReader> reader = openReader(path);
+        QVERIFY(reader);
+        Result<CovarianceMap> map = readCovarianceMap(*reader, SweepEstimateSource::Exact);
+        QVERIFY2(map, map ? "" : map.error().c_str());
+        QCOMPARE(map->cellCount(), paper.cellCount());
+        for (const CellFigures &cell : map->figures()) {
+            QVERIFY(cell.readings >= paper.readingsPerCell);
+            maps[array].push_back({cell.cell.panDeg, cell.cell.tiltDeg, cell.azAbsErrDeg, cell.elAbsErrDeg, cell.gcErrDeg});
+        }
+    }
+    // The RTA ahead of the orthogonal array at high elevations depends on
+    // the seed and the moment the rig restarted; the command line's test
+    // checks it on a fixed sweep.
+    const std::vector<std::string> missed =
+        test::papersFindingsMissed(maps[ArrayKind::Rta], maps[ArrayKind::Orthogonal], false);
+    std::string all;
+    for (const std::string &finding : missed)
+        all += finding + "; ";
+    QVERIFY2(missed.empty(), all.c_str());
 }
 
 QTEST_MAIN(TestSweepWizard)
