@@ -48,19 +48,6 @@ struct SweepSettings {
     bool force = false;
 };
 
-// The grids --grid names, as the simulator's --pan, --tilt and --range
-// options spell them.
-struct NamedGrid {
-    const char *name;
-    const char *pan;
-    const char *tilt;
-    const char *range;
-};
-constexpr NamedGrid kGrids[] = {
-    {"paper", "-180:180:15", "-90:90:15", "1.5:7.5:1"}, // the paper's: 25 x 13 x 7 cells
-    {"coarse", "-180:180:45", "-90:90:45", "1.5:2.5:1"}, // 9 x 5 x 2 cells, for a quick look and tests
-};
-
 /// Nullopt to go on; else the exit code, the problem already reported.
 std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &settings)
 {
@@ -106,11 +93,7 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
     settings.force = parser.isSet(forceOption);
 
     settings.gridName = parser.value(gridOption).trimmed();
-    const NamedGrid *grid = nullptr;
-    for (const NamedGrid &candidate : kGrids) {
-        if (settings.gridName == QLatin1String(candidate.name))
-            grid = &candidate;
-    }
+    const std::optional<SweepGrid> grid = SweepGrid::named(settings.gridName.toStdString());
     if (!grid)
         return usageError(kCommand, QStringLiteral("--grid must be paper or coarse, got '%1'").arg(settings.gridName));
 
@@ -123,10 +106,7 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
                              QStringLiteral("--scenario=sweep"),
                              QStringLiteral("--array=") + parser.value(arrayOption),
                              QStringLiteral("--seed=") + parser.value(seedOption),
-                             QStringLiteral("--readings=") + parser.value(readingsOption),
-                             QStringLiteral("--pan=") + QLatin1String(grid->pan),
-                             QStringLiteral("--tilt=") + QLatin1String(grid->tilt),
-                             QStringLiteral("--range=") + QLatin1String(grid->range)};
+                             QStringLiteral("--readings=") + parser.value(readingsOption)};
     if (parser.isSet(boardSeedOption))
         simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeedOption));
     if (!simParser.parse(simArguments))
@@ -135,6 +115,7 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
     if (!scenario)
         return usageError(kCommand, QString::fromStdString(scenario.error()));
     settings.scenario = std::move(scenario).value();
+    settings.scenario.sweep.takeCellsOf(*grid);
     return std::nullopt;
 }
 

@@ -80,6 +80,33 @@ std::optional<std::string> SweepGrid::problem() const
     return std::nullopt;
 }
 
+std::optional<SweepGrid> SweepGrid::named(std::string_view name)
+{
+    SweepGrid grid;
+    if (name == "paper")
+        return grid;
+    if (name == "coarse") {
+        grid.panStepDeg = 45.0;
+        grid.tiltStepDeg = 45.0;
+        grid.rangeMaxM = 2.5;
+        return grid;
+    }
+    return std::nullopt;
+}
+
+void SweepGrid::takeCellsOf(const SweepGrid &other)
+{
+    panMinDeg = other.panMinDeg;
+    panMaxDeg = other.panMaxDeg;
+    panStepDeg = other.panStepDeg;
+    tiltMinDeg = other.tiltMinDeg;
+    tiltMaxDeg = other.tiltMaxDeg;
+    tiltStepDeg = other.tiltStepDeg;
+    rangeMinM = other.rangeMinM;
+    rangeMaxM = other.rangeMaxM;
+    rangeStepM = other.rangeStepM;
+}
+
 std::string SweepGrid::toJson() const
 {
     const nlohmann::json json{{"pan_deg", {panMinDeg, panMaxDeg, panStepDeg}},

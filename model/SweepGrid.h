@@ -55,6 +55,13 @@ struct SweepGrid {
     SweepCell cell(std::size_t index) const;
     /// Nullopt when usable, else what is wrong (names the field).
     std::optional<std::string> problem() const;
+    /// The grids `reloki sweep --grid` and the sweep wizard name: "paper"
+    /// (the default grid) and "coarse" (45 deg steps, ranges 1.5 and
+    /// 2.5 m: 9 x 5 x 2 cells, for a quick look and tests), with the
+    /// default readings per cell; nullopt for another name.
+    static std::optional<SweepGrid> named(std::string_view name);
+    /// Keeps the cells of `other`, its readings per cell and settle time not.
+    void takeCellsOf(const SweepGrid &other);
 
     /// The grid as the session file's sweep_plan marker holds it
     /// (docs/file-formats.md): {"pan_deg": [min, max, step], "tilt_deg":

@@ -56,16 +56,6 @@ QString durationText(double seconds)
     return SweepWizard::tr("%1 s").arg(total);
 }
 
-// The grid picker's coarse preset, as `reloki sweep --grid coarse` has it.
-SweepGrid coarseGrid()
-{
-    SweepGrid grid;
-    grid.panStepDeg = 45.0;
-    grid.tiltStepDeg = 45.0;
-    grid.rangeMaxM = 2.5;
-    return grid;
-}
-
 } // namespace
 
 SweepWizard::SweepWizard(QWidget *parent) : QWizard(parent)
@@ -182,7 +172,7 @@ QWizardPage *SweepWizard::createSetupPage()
     setGrid(SweepGrid{});
     connect(m_preset, &QComboBox::currentIndexChanged, page, [this] {
         const QString name = m_preset->currentData().toString();
-        SweepGrid preset = name == QLatin1String("coarse") ? coarseGrid() : SweepGrid{};
+        SweepGrid preset = name == QLatin1String("coarse") ? *SweepGrid::named("coarse") : SweepGrid{};
         preset.readingsPerCell = m_readings->value(); // the presets say nothing of readings
         if (name != QLatin1String("custom"))
             setGrid(preset);
@@ -405,7 +395,7 @@ void SweepWizard::syncPreset()
     const QSignalBlocker blocker(m_preset);
     if (edited == SweepGrid{})
         m_preset->setCurrentIndex(0);
-    else if (edited == coarseGrid())
+    else if (edited == *SweepGrid::named("coarse"))
         m_preset->setCurrentIndex(1);
     else
         m_preset->setCurrentIndex(2);

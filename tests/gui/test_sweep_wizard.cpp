@@ -43,6 +43,8 @@ namespace {
 constexpr int kBoardTimeoutMs = 20000;
 constexpr int kSweepTimeoutMs = 120000;
 constexpr int kReadings = 5;
+/// A manual capture long enough (a few seconds) that the wizard sees it under way.
+constexpr int kManualReadings = 60;
 
 /// 3 pans x 3 tilts at 2 m, 5 readings a cell.
 SweepGrid smallGrid()
@@ -68,6 +70,7 @@ SweepGrid manualGrid()
     grid.panStepDeg = 45.0;
     grid.tiltMinDeg = 0.0;
     grid.tiltMaxDeg = 0.0;
+    grid.readingsPerCell = kManualReadings;
     return grid;
 }
 
