@@ -194,20 +194,6 @@ std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame)
     return cell;
 }
 
-std::size_t RecordedSweepProgress::completeCells() const
-{
-    std::size_t complete = 0;
-    for (const auto &[cell, readings] : readingsByCell)
-        complete += readings >= static_cast<std::size_t>(grid.readingsPerCell) ? 1 : 0;
-    return complete;
-}
-
-bool RecordedSweepProgress::isComplete(std::uint32_t cellIndex) const
-{
-    const auto it = readingsByCell.find(cellIndex);
-    return it != readingsByCell.end() && it->second >= static_cast<std::size_t>(grid.readingsPerCell);
-}
-
 Result<RecordedSweepProgress> readSweepProgress(SessionReader &reader)
 {
     std::optional<SessionMarker> plan;
@@ -227,7 +213,10 @@ Result<RecordedSweepProgress> readSweepProgress(SessionReader &reader)
         return Error{reader.path().toStdString() + ": " + grid.error()};
     if (!plan->slot)
         return Error{reader.path().toStdString() + ": its sweep_plan marker names no board; the file is damaged"};
-    RecordedSweepProgress progress{*grid, *plan->slot, plan->boardId, {}};
+    RecordedSweepProgress progress;
+    progress.grid = *grid;
+    progress.slot = *plan->slot;
+    progress.boardId = plan->boardId;
     Result<SweepCellIndex> index = SweepCellIndex::read(reader);
     if (!index)
         return Error{index.error()};

@@ -80,14 +80,9 @@ private:
 /// A sweep the station's wizard recorded, read back to resume it: its grid
 /// (the last sweep_plan marker), the board on the rig, and how many
 /// readings each cell's last visit holds.
-struct RecordedSweepProgress {
-    SweepGrid grid;
-    int slot = 0;                     ///< of the sweep_plan marker, in the file
-    std::optional<int> boardId;       ///< that slot's board
-    std::map<std::uint32_t, std::size_t> readingsByCell; ///< cells visited, by index
-    /// Cells whose last visit holds the grid's readings per cell.
-    std::size_t completeCells() const;
-    bool isComplete(std::uint32_t cellIndex) const;
+struct RecordedSweepProgress : SweepTally {
+    int slot = 0;               ///< of the sweep_plan marker, in the file
+    std::optional<int> boardId; ///< that slot's board
 };
 /// Errors name the file: unreadable, no sweep_plan marker (not the
 /// wizard's sweep), a plan that does not parse.

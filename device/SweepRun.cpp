@@ -9,48 +9,6 @@
 
 namespace reloki {
 
-std::size_t SweepProgress::readingsOf(std::uint32_t cell) const
-{
-    const auto it = readingsByCell.find(cell);
-    return it == readingsByCell.end() ? 0 : it->second;
-}
-
-bool SweepProgress::isComplete(std::uint32_t cell) const
-{
-    return readingsOf(cell) >= static_cast<std::size_t>(grid.readingsPerCell);
-}
-
-std::size_t SweepProgress::completeCells() const
-{
-    const std::size_t cells = grid.cellCount();
-    std::size_t complete = 0;
-    for (const auto &[cell, readings] : readingsByCell)
-        complete += cell < cells && readings >= static_cast<std::size_t>(grid.readingsPerCell) ? 1 : 0;
-    return complete;
-}
-
-std::optional<std::uint32_t> SweepProgress::nextIncomplete() const
-{
-    const std::size_t cells = grid.cellCount();
-    for (std::size_t cell = 0; cell < cells; ++cell) {
-        if (!isComplete(static_cast<std::uint32_t>(cell)))
-            return static_cast<std::uint32_t>(cell);
-    }
-    return std::nullopt;
-}
-
-std::size_t SweepProgress::readingsLeft() const
-{
-    const auto perCell = static_cast<std::size_t>(grid.readingsPerCell);
-    const std::size_t cells = grid.cellCount();
-    std::size_t left = cells * perCell;
-    for (const auto &[cell, readings] : readingsByCell) {
-        if (cell < cells)
-            left -= std::min(readings, perCell);
-    }
-    return left;
-}
-
 SweepRun::SweepRun(const SweepRunOptions &options, BoardSession &session, Recorder &recorder,
                    std::map<std::uint32_t, std::size_t> recorded, QObject *parent)
     : QObject(parent), m_options(options), m_session(session), m_recorder(&recorder), m_readings(std::move(recorded))

@@ -31,26 +31,15 @@ struct SweepRunOptions {
 };
 
 /// How far a sweep is: a value type for the GUI thread.
-struct SweepProgress {
+struct SweepProgress : SweepTally {
     int slot = 0;
-    SweepGrid grid;
     bool followBoard = false;
     QString path;
     /// The cell being captured now (nullopt: waiting for the rig, paused).
     std::optional<std::uint32_t> capturing;
     bool paused = false;
-    /// Readings of each cell's last visit (cells never visited are absent).
-    std::map<std::uint32_t, std::size_t> readingsByCell;
     /// Readings per second over the captures so far (0 until measured).
     double readingsPerSecond = 0.0;
-
-    std::size_t readingsOf(std::uint32_t cell) const;
-    bool isComplete(std::uint32_t cell) const;
-    std::size_t completeCells() const;
-    /// The first cell (in grid order) whose last visit is not complete.
-    std::optional<std::uint32_t> nextIncomplete() const;
-    /// Readings still to capture over every incomplete cell.
-    std::size_t readingsLeft() const;
 };
 
 /// One pan/tilt sweep on a board of the pipeline (pipeline thread), living

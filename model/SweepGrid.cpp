@@ -5,6 +5,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace reloki {
@@ -105,6 +107,48 @@ void SweepGrid::takeCellsOf(const SweepGrid &other)
     rangeMinM = other.rangeMinM;
     rangeMaxM = other.rangeMaxM;
     rangeStepM = other.rangeStepM;
+}
+
+std::size_t SweepTally::readingsOf(std::uint32_t cell) const
+{
+    const auto it = readingsByCell.find(cell);
+    return it == readingsByCell.end() ? 0 : it->second;
+}
+
+bool SweepTally::isComplete(std::uint32_t cell) const
+{
+    return readingsOf(cell) >= static_cast<std::size_t>(grid.readingsPerCell);
+}
+
+std::size_t SweepTally::completeCells() const
+{
+    const std::size_t cells = grid.cellCount();
+    std::size_t complete = 0;
+    for (const auto &[cell, readings] : readingsByCell)
+        complete += cell < cells && readings >= static_cast<std::size_t>(grid.readingsPerCell) ? 1 : 0;
+    return complete;
+}
+
+std::optional<std::uint32_t> SweepTally::nextIncomplete() const
+{
+    const std::size_t cells = grid.cellCount();
+    for (std::size_t cell = 0; cell < cells; ++cell) {
+        if (!isComplete(static_cast<std::uint32_t>(cell)))
+            return static_cast<std::uint32_t>(cell);
+    }
+    return std::nullopt;
+}
+
+std::size_t SweepTally::readingsLeft() const
+{
+    const auto perCell = static_cast<std::size_t>(grid.readingsPerCell);
+    const std::size_t cells = grid.cellCount();
+    std::size_t left = cells * perCell;
+    for (const auto &[cell, readings] : readingsByCell) {
+        if (cell < cells)
+            left -= std::min(readings, perCell);
+    }
+    return left;
 }
 
 std::string SweepGrid::toJson() const

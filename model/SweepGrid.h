@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -71,6 +72,23 @@ struct SweepGrid {
     static Result<SweepGrid> fromJson(std::string_view text);
 
     bool operator==(const SweepGrid &) const = default;
+};
+
+/// How far a sweep over `grid` is: the readings of each cell's last visit
+/// (cells never visited are absent). The live sweep and one read back
+/// from its file count alike.
+struct SweepTally {
+    SweepGrid grid;
+    std::map<std::uint32_t, std::size_t> readingsByCell;
+
+    std::size_t readingsOf(std::uint32_t cell) const;
+    bool isComplete(std::uint32_t cell) const;
+    /// Cells of the grid whose last visit holds its readings per cell.
+    std::size_t completeCells() const;
+    /// The first cell (in grid order) whose last visit is not complete.
+    std::optional<std::uint32_t> nextIncomplete() const;
+    /// Readings still to capture over every incomplete cell.
+    std::size_t readingsLeft() const;
 };
 
 } // namespace reloki
