@@ -28,7 +28,7 @@ add_library(reloki_widgets STATIC
   ConfigEditor.h ConfigEditor.cpp
   GeometryEditor.h GeometryEditor.cpp
   WhatIfView.h WhatIfView.cpp
-  WizardStepPage.h
+  WizardParts.h WizardParts.cpp
   CalibrationWizard.h CalibrationWizard.cpp
   SweepWizard.h SweepWizard.cpp
   CovarianceHeatmap.h CovarianceHeatmap.cpp

@@ -1,6 +1,6 @@
 #include "CalibrationWizard.h"
 
-#include "WizardStepPage.h"
+#include "WizardParts.h"
 
 #include "Angles.h"
 #include "ConfigDocument.h"
@@ -56,14 +56,6 @@ QString valueText(const std::string &name, const ParameterValue &value)
     if (const ParameterSpec *spec = ParameterSchema::board().find(name))
         return parameterDisplayText(*spec, value);
     return QString();
-}
-
-QLabel *namedLabel(const QString &objectName, QWidget *parent, bool wrap = false)
-{
-    auto *label = new QLabel(parent);
-    label->setObjectName(objectName);
-    label->setWordWrap(wrap);
-    return label;
 }
 
 QTableWidgetItem *readOnlyItem(const QString &text)
@@ -200,9 +192,9 @@ QWizardPage *CalibrationWizard::createCapturePage()
     m_progress = new QProgressBar(page);
     m_progress->setObjectName(QStringLiteral("calibrationProgress"));
     m_progress->setFormat(tr("%v of %m readings"));
-    m_counts = namedLabel(QStringLiteral("calibrationCounts"), page, true);
-    m_timeLeft = namedLabel(QStringLiteral("calibrationTimeLeft"), page);
-    m_captureStatus = namedLabel(QStringLiteral("calibrationCaptureStatus"), page, true);
+    m_counts = wizardLabel(QStringLiteral("calibrationCounts"), page, true);
+    m_timeLeft = wizardLabel(QStringLiteral("calibrationTimeLeft"), page);
+    m_captureStatus = wizardLabel(QStringLiteral("calibrationCaptureStatus"), page, true);
     m_cancelCapture = new QPushButton(tr("Cancel capture"), page);
     m_cancelCapture->setObjectName(QStringLiteral("calibrationCancelCapture"));
     connect(m_cancelCapture, &QPushButton::clicked, this, &CalibrationWizard::cancelCapture);
@@ -240,20 +232,20 @@ QWizardPage *CalibrationWizard::createResultsPage()
     // Six rows and the header, no empty space below them.
     m_biasTable->setFixedHeight(m_biasTable->verticalHeader()->defaultSectionSize() * int(kPairCount) +
                                 m_biasTable->horizontalHeader()->sizeHint().height() + 2 * m_biasTable->frameWidth());
-    m_errorBefore = namedLabel(QStringLiteral("calibrationErrorBefore"), page);
-    m_errorAfter = namedLabel(QStringLiteral("calibrationErrorAfter"), page);
-    m_range = namedLabel(QStringLiteral("calibrationRange"), page, true);
+    m_errorBefore = wizardLabel(QStringLiteral("calibrationErrorBefore"), page);
+    m_errorAfter = wizardLabel(QStringLiteral("calibrationErrorAfter"), page);
+    m_range = wizardLabel(QStringLiteral("calibrationRange"), page, true);
     m_write = new QPushButton(tr("Write biases"), page);
     m_write->setObjectName(QStringLiteral("calibrationWrite"));
     m_write->setToolTip(tr("Write each value to the board and verify it by read-back"));
     m_writeOutcomes = new QListWidget(page);
     m_writeOutcomes->setObjectName(QStringLiteral("calibrationWriteOutcomes"));
     m_writeOutcomes->setMaximumHeight(m_writeOutcomes->fontMetrics().height() * 8);
-    m_writeStatus = namedLabel(QStringLiteral("calibrationWriteStatus"), page, true);
+    m_writeStatus = wizardLabel(QStringLiteral("calibrationWriteStatus"), page, true);
     m_save = new QPushButton(tr("Save to flash"), page);
     m_save->setObjectName(QStringLiteral("calibrationSave"));
     m_save->setToolTip(tr("Keep the written values across a power cycle"));
-    m_saveStatus = namedLabel(QStringLiteral("calibrationSaveStatus"), page);
+    m_saveStatus = wizardLabel(QStringLiteral("calibrationSaveStatus"), page);
     connect(m_write, &QPushButton::clicked, this, &CalibrationWizard::writeBiases);
     connect(m_save, &QPushButton::clicked, this, [this] {
         if (m_captureSlot < 0 || !allWritesVerified())
@@ -287,22 +279,7 @@ void CalibrationWizard::refresh(const StationSnapshot &snapshot)
     m_heard.clear();
     for (const NeighbourView &neighbour : snapshot.neighbours)
         m_heard.emplace_back(neighbour.slot, neighbour.neighbourId);
-    QStringList keyParts;
-    for (const BoardView &board : snapshot.boards)
-        keyParts.append(wizardBoardText(board) + boardStateName(board.state));
-    const QString key = keyParts.join(QLatin1Char('|'));
-    if (key != m_boardsKey) {
-        m_boardsKey = key;
-        const QVariant current = m_board->currentData();
-        const QSignalBlocker blocker(m_board);
-        m_board->clear();
-        for (const BoardView &board : snapshot.boards) {
-            if (board.state == BoardState::Connected || board.state == BoardState::Stale)
-                m_board->addItem(wizardBoardText(board), board.slot);
-        }
-        const int index = m_board->findData(current);
-        m_board->setCurrentIndex(index >= 0 ? index : 0);
-    }
+    refreshWizardBoards(*m_board, snapshot, m_boardsKey);
     updateNeighbours();
     if (auto *page = dynamic_cast<StepPage *>(this->page(SetupPage)))
         page->changed();
@@ -334,9 +311,7 @@ void CalibrationWizard::updateNeighbours()
 
 void CalibrationWizard::selectBoard(int slot, std::optional<std::uint16_t> neighbour)
 {
-    const int index = m_board->findData(slot);
-    if (index >= 0)
-        m_board->setCurrentIndex(index);
+    selectWizardBoard(*m_board, slot);
     updateNeighbours();
     if (neighbour) {
         if (m_neighbour->findData(int(*neighbour)) < 0)
@@ -349,10 +324,7 @@ void CalibrationWizard::selectBoard(int slot, std::optional<std::uint16_t> neigh
 
 std::optional<int> CalibrationWizard::selectedSlot() const
 {
-    const QVariant slot = m_board->currentData();
-    if (!slot.isValid())
-        return std::nullopt;
-    return slot.toInt();
+    return wizardBoardSlot(*m_board);
 }
 
 bool CalibrationWizard::setupComplete() const

@@ -1,7 +1,7 @@
 #include "SweepWizard.h"
 
 #include "Angles.h"
-#include "WizardStepPage.h"
+#include "WizardParts.h"
 
 #include <QButtonGroup>
 #include <QComboBox>
@@ -25,14 +25,6 @@
 namespace reloki {
 
 namespace {
-
-QLabel *namedLabel(const QString &objectName, QWidget *parent, bool wrap = false)
-{
-    auto *label = new QLabel(parent);
-    label->setObjectName(objectName);
-    label->setWordWrap(wrap);
-    return label;
-}
 
 QDoubleSpinBox *gridBox(const QString &objectName, double lo, double hi, const QString &suffix, int decimals,
                         QWidget *parent)
@@ -110,7 +102,7 @@ QWizardPage *SweepWizard::createSetupPage()
     m_readings = new QSpinBox(page);
     m_readings->setObjectName(QStringLiteral("sweepReadings"));
     m_readings->setRange(1, 65535);
-    m_cells = namedLabel(QStringLiteral("sweepCells"), page);
+    m_cells = wizardLabel(QStringLiteral("sweepCells"), page);
 
     m_file = new QLineEdit(page);
     m_file->setObjectName(QStringLiteral("sweepFile"));
@@ -125,7 +117,7 @@ QWizardPage *SweepWizard::createSetupPage()
     fileGroup->addButton(m_newFile);
     fileGroup->addButton(m_resume);
     m_newFile->setChecked(true);
-    m_setupProblem = namedLabel(QStringLiteral("sweepSetupProblem"), page, true);
+    m_setupProblem = wizardLabel(QStringLiteral("sweepSetupProblem"), page, true);
     m_setupProblem->setStyleSheet(QStringLiteral("color: #b00020"));
 
     auto *axes = new QGridLayout;
@@ -214,19 +206,19 @@ QWizardPage *SweepWizard::createCapturePage()
     page->setSubTitle(tr("Every reading is recorded as it comes; a cell is done once it holds its readings. Pause, or "
                          "close this wizard, at any time: the file keeps what was captured and Resume goes on from "
                          "there."));
-    m_cellText = namedLabel(QStringLiteral("sweepCellText"), page, true);
+    m_cellText = wizardLabel(QStringLiteral("sweepCellText"), page, true);
     QFont big = m_cellText->font();
     big.setPointSizeF(big.pointSizeF() * 1.3);
     big.setBold(true);
     m_cellText->setFont(big);
-    m_instruction = namedLabel(QStringLiteral("sweepInstruction"), page, true);
+    m_instruction = wizardLabel(QStringLiteral("sweepInstruction"), page, true);
     m_cellProgress = new QProgressBar(page);
     m_cellProgress->setObjectName(QStringLiteral("sweepCellProgress"));
     m_cellProgress->setFormat(tr("%v of %m readings in this cell"));
     m_overallProgress = new QProgressBar(page);
     m_overallProgress->setObjectName(QStringLiteral("sweepOverallProgress"));
     m_overallProgress->setFormat(tr("%v of %m cells done"));
-    m_timeLeft = namedLabel(QStringLiteral("sweepTimeLeft"), page, true);
+    m_timeLeft = wizardLabel(QStringLiteral("sweepTimeLeft"), page, true);
     m_cellChoice = new QSpinBox(page);
     m_cellChoice->setObjectName(QStringLiteral("sweepCellChoice"));
     m_cellChoice->setToolTip(tr("The cell to capture next: by default the first one not done yet"));
@@ -242,7 +234,7 @@ QWizardPage *SweepWizard::createCapturePage()
     m_reboot->setObjectName(QStringLiteral("sweepRebootBoard"));
     m_reboot->setToolTip(tr("A rig that homes when its board boots (the simulated rig does) starts its sweep again "
                             "from the first cell"));
-    m_status = namedLabel(QStringLiteral("sweepStatus"), page, true);
+    m_status = wizardLabel(QStringLiteral("sweepStatus"), page, true);
     connect(m_capture, &QPushButton::clicked, this, &SweepWizard::capture);
     connect(m_redoPrevious, &QPushButton::clicked, this, &SweepWizard::redoPrevious);
     connect(m_pause, &QPushButton::clicked, this, &SweepWizard::togglePause);
@@ -285,7 +277,7 @@ QWizardPage *SweepWizard::createDonePage()
     page->setTitle(tr("Sweep complete"));
     page->setSubTitle(tr("The file holds every reading with its cell: open its covariance map here, or compute it "
                          "again with another estimator with reloki covmap."));
-    m_summary = namedLabel(QStringLiteral("sweepSummary"), page, true);
+    m_summary = wizardLabel(QStringLiteral("sweepSummary"), page, true);
     m_openMap = new QPushButton(tr("Show covariance map"), page);
     m_openMap->setObjectName(QStringLiteral("sweepOpenMap"));
     connect(m_openMap, &QPushButton::clicked, this, [this] { emit openMapRequested(m_path); });
@@ -309,40 +301,18 @@ QWizardPage *SweepWizard::createDonePage()
 
 void SweepWizard::refresh(const StationSnapshot &snapshot)
 {
-    QStringList keyParts;
-    for (const BoardView &board : snapshot.boards)
-        keyParts.append(wizardBoardText(board) + boardStateName(board.state));
-    const QString key = keyParts.join(QLatin1Char('|'));
-    if (key == m_boardsKey)
-        return;
-    m_boardsKey = key;
-    const QVariant current = m_board->currentData();
-    {
-        const QSignalBlocker blocker(m_board);
-        m_board->clear();
-        for (const BoardView &board : snapshot.boards) {
-            if (board.state == BoardState::Connected || board.state == BoardState::Stale)
-                m_board->addItem(wizardBoardText(board), board.slot);
-        }
-        const int index = m_board->findData(current);
-        m_board->setCurrentIndex(index >= 0 ? index : 0);
-    }
-    updateSetup();
+    if (refreshWizardBoards(*m_board, snapshot, m_boardsKey))
+        updateSetup();
 }
 
 void SweepWizard::selectBoard(int slot)
 {
-    const int index = m_board->findData(slot);
-    if (index >= 0)
-        m_board->setCurrentIndex(index);
+    selectWizardBoard(*m_board, slot);
 }
 
 std::optional<int> SweepWizard::selectedSlot() const
 {
-    const QVariant slot = m_board->currentData();
-    if (!slot.isValid())
-        return std::nullopt;
-    return slot.toInt();
+    return wizardBoardSlot(*m_board);
 }
 
 SweepGrid SweepWizard::editedGrid() const

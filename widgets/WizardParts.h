@@ -1,7 +1,7 @@
 #pragma once
 
 // What the station's wizards (calibration, sweep) share: a step whose Next
-// waits on a condition, and how a board is named in their pickers.
+// waits on a condition, their board picker, their named labels.
 
 #include "StationState.h"
 
@@ -9,7 +9,12 @@
 #include <QWizardPage>
 
 #include <functional>
+#include <optional>
 #include <utility>
+
+class QComboBox;
+class QLabel;
+class QWidget;
 
 namespace reloki {
 
@@ -39,12 +44,17 @@ private:
     std::function<bool()> m_complete;
 };
 
-/// "Board 7 (slot 0)", or "Slot 0" while its info is not known.
-inline QString wizardBoardText(const BoardView &board)
-{
-    if (board.info)
-        return QWizardPage::tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot);
-    return QWizardPage::tr("Slot %1").arg(board.slot);
-}
+/// The boards a wizard can work with (connected or stale), each as "Board
+/// 7 (slot 0)" ("Slot 0" while its info is not known) with its slot as the
+/// item's data. Keeps the board chosen; `listed` remembers what was listed
+/// so an unchanged list is left alone (true when the list changed).
+bool refreshWizardBoards(QComboBox &picker, const StationSnapshot &snapshot, QString &listed);
+/// The slot of the board chosen in such a picker (nullopt: none listed).
+std::optional<int> wizardBoardSlot(const QComboBox &picker);
+/// Chooses `slot` in such a picker, when it is listed.
+void selectWizardBoard(QComboBox &picker, int slot);
+
+/// A label tests and scripts find by `objectName`.
+QLabel *wizardLabel(const QString &objectName, QWidget *parent, bool wrap = false);
 
 } // namespace reloki
