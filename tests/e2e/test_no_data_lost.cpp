@@ -77,15 +77,19 @@ Committed committed(const QString &path)
 }
 
 /// Polls what is committed until `ms` after `clock` started, then kills.
+/// It reads at least once, so a kill due at once still knows what the
+/// file held just before it.
 Committed recordThenKill(QProcess &process, const QString &path, const QElapsedTimer &clock, qint64 killAtMs)
 {
     Committed seen;
-    while (clock.elapsed() < killAtMs) {
+    do {
         const Committed now = committed(path);
         if (now.tables)
             seen = now;
+        if (clock.elapsed() >= killAtMs)
+            break;
         QThread::msleep(15);
-    }
+    } while (clock.elapsed() < killAtMs);
     process.kill(); // SIGKILL: no handler runs, no last batch, no closing meta
     EXPECT_TRUE(process.waitForFinished(10'000));
     return seen;
