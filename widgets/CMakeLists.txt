@@ -11,6 +11,7 @@ add_library(reloki_widgets STATIC
   TableStyle.h
   RollingWindow.h RollingWindow.cpp
   ElidedLabel.h ElidedLabel.cpp
+  FlowLayout.h FlowLayout.cpp
   Background.h
   ViewExport.h ViewExport.cpp
   PairPhaseChart.h PairPhaseChart.cpp

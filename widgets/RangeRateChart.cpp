@@ -1,5 +1,7 @@
 #include "RangeRateChart.h"
 
+#include "FlowLayout.h"
+
 #include "ElidedLabel.h"
 #include "MinMaxDecimator.h"
 #include "RollingWindow.h"
@@ -191,10 +193,9 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     splitter->setStretchFactor(0, 1);
     splitter->setStretchFactor(1, 1);
 
-    m_rateLegend = new QHBoxLayout;
-    auto *rateLabel = new QLabel(tr("Rates:"), this);
-    m_rateLegend->addWidget(rateLabel);
-    m_rateLegend->addStretch(1);
+    m_rateLegend = new FlowLayout;
+    m_rateLegend->setContentsMargins(0, 0, 0, 0);
+    m_rateLegend->addWidget(new QLabel(tr("Rates:"), this));
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
@@ -347,7 +348,7 @@ RangeRateChart::RateTrace &RangeRateChart::rateTrace(const NeighbourKey &key)
     palette.setColor(QPalette::WindowText, colour);
     box->setPalette(palette);
     connect(box, &QCheckBox::toggled, this, [this, key](bool on) { setNeighbourVisible(key, on); });
-    // Legend order is key order: the position of `at` in the map (before the stretch).
+    // Legend order is key order: the position of `at` in the map (after the label).
     const int index = static_cast<int>(std::distance(m_rates.begin(), m_rates.find(at)));
     m_rateLegend->insertWidget(1 + index, box);
     box->setVisible(true); // the layout would only show it from the event loop

@@ -16,7 +16,6 @@
 class QChart;
 class QCheckBox;
 class QDoubleSpinBox;
-class QHBoxLayout;
 class QLabel;
 class QToolButton;
 class QValueAxis;
@@ -24,6 +23,7 @@ class QValueAxis;
 namespace reloki {
 
 class ElidedLabel;
+class FlowLayout;
 class RollingWindow;
 class TimeChartView;
 
@@ -164,7 +164,7 @@ private:
     QToolButton *m_fixedButton;
     QDoubleSpinBox *m_minSpin;
     QDoubleSpinBox *m_maxSpin;
-    QHBoxLayout *m_rateLegend;
+    FlowLayout *m_rateLegend; ///< wraps: one entry per neighbour
 };
 
 } // namespace reloki

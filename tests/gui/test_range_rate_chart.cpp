@@ -85,6 +85,7 @@ private slots:
     void freezeStopsRedrawsWhileDataBuffers();
     void ratesAppearPerNeighbour();
     void rateLegendTogglesAndShowsValues();
+    void manyNeighboursWrapTheLegendInsteadOfWideningTheChart();
     void zoomingOnePlotZoomsBothUntilLive();
     void cursorShowsRangeAndRates();
     void clearDropsTheBuffers();
@@ -249,6 +250,40 @@ void TestRangeRateChart::ratesAppearPerNeighbour()
     }
     QCOMPARE(f.chart.rateNeighbours().size(), std::size_t(3));
     QVERIFY(f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_7")));
+}
+
+void TestRangeRateChart::manyNeighboursWrapTheLegendInsteadOfWideningTheChart()
+{
+    Fixture f;
+    f.stream(1.0);
+    const int oneRowHeight = f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_1"))->height();
+    // Sixteen neighbours (the bench load): a legend entry each.
+    for (int i = 0; i < 25; ++i) {
+        f.now += kStepUs;
+        for (std::uint16_t id = 3; id <= 16; ++id)
+            f.state.addSample(sampleAt(0, id, f.now, 10.0 * id, 0.0, 1.0 + 0.3 * id));
+        f.refresh();
+    }
+    QCOMPARE(f.chart.rateNeighbours().size(), std::size_t(16));
+    QCoreApplication::processEvents(); // the layout runs from the event loop
+    // In one row the sixteen entries alone would need about 1,800 px; the
+    // chart keeps the minimum it had, and the legend takes rows.
+    QVERIFY2(f.chart.minimumSizeHint().width() < 700, qPrintable(QString::number(f.chart.minimumSizeHint().width())));
+    const auto *first = f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_1"));
+    const auto *last = f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_16"));
+    QVERIFY(first && last);
+    QVERIFY2(last->y() >= first->y() + oneRowHeight, qPrintable(QStringLiteral("%1 %2").arg(first->y()).arg(last->y())));
+    // Every entry stays inside the chart, in key order.
+    int previousX = -1;
+    int previousY = -1;
+    for (std::uint16_t id = 1; id <= 16; ++id) {
+        const auto *box = f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_%1").arg(id));
+        QVERIFY(box && box->isVisible());
+        QVERIFY(f.chart.rect().contains(box->geometry()));
+        QVERIFY(box->y() > previousY || (box->y() == previousY && box->x() > previousX));
+        previousX = box->x();
+        previousY = box->y();
+    }
 }
 
 void TestRangeRateChart::rateLegendTogglesAndShowsValues()
