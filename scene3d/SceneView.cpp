@@ -15,6 +15,7 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QWheelEvent>
@@ -60,6 +61,22 @@ constexpr int kHoverPickIntervalMs = 60;
 constexpr int kClickSlopPx = 4;
 constexpr int kCaptionFontPx = 15;
 constexpr int kHoverFontPx = 13;
+// Smooth lines and sphere edges on a GPU; none on a software rasteriser.
+constexpr int kMultiSamples = 4;
+
+/// Whether `context` draws on the CPU (Mesa's llvmpipe or softpipe, or
+/// another software rasteriser), by the renderer string it reports.
+bool isSoftwareRenderer(QOpenGLContext *context)
+{
+    if (!context || !context->functions())
+        return false;
+    const auto *renderer = reinterpret_cast<const char *>(context->functions()->glGetString(GL_RENDERER));
+    if (!renderer)
+        return false;
+    const QString name = QString::fromLatin1(renderer).toLower();
+    return name.contains(QLatin1String("llvmpipe")) || name.contains(QLatin1String("softpipe")) ||
+           name.contains(QLatin1String("software")) || name.contains(QLatin1String("swiftshader"));
+}
 
 std::string hoverTextFor(const NeighbourMarker &marker)
 {
@@ -163,7 +180,7 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     window->SetOwnContext(false);
     window->SetFrameBlitModeToBlitToCurrent();
     window->SetReadyForRendering(false);
-    window->SetMultiSamples(4);
+    window->SetMultiSamples(kMultiSamples);
     window->AddRenderer(renderer);
     window->AddObserver(vtkCommand::WindowMakeCurrentEvent, this, &Private::onMakeCurrent);
     window->AddObserver(vtkCommand::WindowIsCurrentEvent, this, &Private::onIsCurrent);
@@ -389,6 +406,11 @@ double SceneView::arrayDisplayScale() const
     return m_d->array.displayScale();
 }
 
+int SceneView::multiSamples() const
+{
+    return m_d->window->GetMultiSamples();
+}
+
 void SceneView::resetView()
 {
     // From behind and to the right of the board, looking forward and down,
@@ -477,6 +499,12 @@ void SceneView::initializeGL()
     window->SetSupportsOpenGL(true);
     window->SetIsCurrent(true);
     window->SetMapped(true);
+    // A software rasteriser (Mesa's llvmpipe under Xvfb or on a machine
+    // with no GPU driver) pays for every sample in CPU time: 4x samples
+    // cost about a third of a busy window's frame there, so it draws
+    // without them.
+    if (isSoftwareRenderer(context()))
+        window->SetMultiSamples(0);
     syncSize();
     window->OpenGLInitContext();
     window->SetReadyForRendering(true);

@@ -80,6 +80,9 @@ public:
     bool isNeighbourHighlighted(int slot, int neighbourId) const;
     /// The hover text shown now, empty when no neighbour is under the cursor.
     QString hoverText() const;
+    /// The samples per pixel the view draws with: 4, or none on a software
+    /// rasteriser, where each sample costs CPU time.
+    int multiSamples() const;
 
     /// Back to the default perspective view of the whole ring set.
     void resetView();

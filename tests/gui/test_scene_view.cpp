@@ -18,6 +18,8 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QMainWindow>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QTest>
 #include <QWheelEvent>
 
@@ -99,6 +101,7 @@ private slots:
     void initTestCase();
     void cleanupTestCase();
     void rendersMoreThanTheBackground();
+    void drawsWithoutMultisamplingOnASoftwareRasteriser();
     void backgroundIsTheDarkGreyGradient();
     void presetsChangeTheImage();
     void cameraStateRoundTrips();
@@ -148,6 +151,19 @@ void TestSceneView::rendersMoreThanTheBackground()
     const ImageStats stats = ImageStats::of(image);
     // Grid, rings, axes, labels and the array: well above 2% of the view.
     QVERIFY2(stats.looksRendered(0.02), qPrintable(describe(stats)));
+}
+
+void TestSceneView::drawsWithoutMultisamplingOnASoftwareRasteriser()
+{
+    view()->makeCurrent();
+    const auto *renderer = reinterpret_cast<const char *>(view()->context()->functions()->glGetString(GL_RENDERER));
+    QVERIFY(renderer);
+    const QString name = QString::fromLatin1(renderer);
+    view()->doneCurrent();
+    // This machine's OpenGL is Mesa's llvmpipe under Xvfb; a GPU keeps 4.
+    const bool software = name.contains(QLatin1String("llvmpipe"), Qt::CaseInsensitive) ||
+                          name.contains(QLatin1String("softpipe"), Qt::CaseInsensitive);
+    QCOMPARE(view()->multiSamples(), software ? 0 : 4);
 }
 
 void TestSceneView::backgroundIsTheDarkGreyGradient()
