@@ -115,6 +115,11 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
     mono.setStyleHint(QFont::TypeWriter);
     m_boardMask->setFont(mono);
     m_stationMask->setFont(mono);
+    // Room for the widest bearing: a width that changed with every RPP
+    // made the table beside it jump sideways and the window relay out.
+    for (QLabel *bearing : {m_boardBearing, m_stationBearing})
+        bearing->setMinimumWidth(
+            bearing->fontMetrics().horizontalAdvance(bearingText(true, -kPi, -kPi / 2.0, QString())) + 2);
 
     auto *compare = new QGroupBox(tr("Board vs station"), this);
     compare->setObjectName(QStringLiteral("maskedRowsCompare"));

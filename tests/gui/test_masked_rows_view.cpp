@@ -46,6 +46,7 @@ private slots:
     void highlightsABoardThatDisagrees();
     void showsNoDataWithoutRawIq();
     void followsTheSelection();
+    void keepsItsLayoutWhileTheBearingChanges();
 };
 
 void TestMaskedRowsView::showsNothingWithoutSelection()
@@ -153,6 +154,27 @@ void TestMaskedRowsView::followsTheSelection()
     f.view.refresh(f.state.snapshot(kStartUs, 0));
     QVERIFY(f.label("maskedRowsTitle").contains(QStringLiteral("Waiting")));
     f.view.restoreSettings(f.view.saveSettings());
+}
+
+void TestMaskedRowsView::keepsItsLayoutWhileTheBearingChanges()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.view.resize(760, 260);
+    f.view.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&f.view));
+    auto *table = f.view.findChild<QTableWidget *>(QStringLiteral("maskedRowsTable"));
+    f.show(sampleAt(0, 1, kStartUs, 1.0, 1.0, 2.0));
+    QCoreApplication::processEvents();
+    const QRect first = table->geometry();
+    // Bearings of every width: the table beside them stays where it is.
+    qint64 now = kStartUs;
+    for (const auto &[az, el] : {std::pair{-179.9, -89.9}, {45.5, 3.2}, {-120.4, 60.0}, {7.0, -7.0}, {-1.0, 1.0}}) {
+        f.show(sampleAt(0, 1, now += 20'000, az, el, 2.0));
+        QVERIFY(!f.view.showsDisagreement());
+        QCoreApplication::processEvents();
+        QCOMPARE(table->geometry(), first);
+    }
 }
 
 QTEST_MAIN(TestMaskedRowsView)
