@@ -28,19 +28,34 @@ double clockSeconds(clockid_t clock)
     return static_cast<double>(now.tv_sec) + static_cast<double>(now.tv_nsec) / 1e9;
 }
 
-double peakResidentMb()
+namespace {
+
+/// A "Name:  N kB" line of /proc/self/status, in MB; NaN when absent.
+double statusMb(const QByteArray &name)
 {
     QFile status(QStringLiteral("/proc/self/status"));
     if (!status.open(QIODevice::ReadOnly | QIODevice::Text))
         return nan();
     for (const QByteArray &line : status.readAll().split('\n')) {
-        if (!line.startsWith("VmHWM:"))
+        if (!line.startsWith(name))
             continue;
         bool ok = false;
-        const double kB = line.mid(6).trimmed().split(' ').value(0).toDouble(&ok);
+        const double kB = line.mid(name.size()).trimmed().split(' ').value(0).toDouble(&ok);
         return ok ? kB / 1024.0 : nan();
     }
     return nan();
+}
+
+} // namespace
+
+double peakResidentMb()
+{
+    return statusMb(QByteArrayLiteral("VmHWM:"));
+}
+
+double residentMb()
+{
+    return statusMb(QByteArrayLiteral("VmRSS:"));
 }
 
 QJsonValue jsonNumber(double value)

@@ -19,6 +19,8 @@ double percentile(std::vector<double> values, double fraction);
 double clockSeconds(clockid_t clock);
 /// The process's peak resident set (VmHWM) in MB; NaN when unknown.
 double peakResidentMb();
+/// The process's resident set now (VmRSS) in MB; NaN when unknown.
+double residentMb();
 /// A figure for JSON, to a thousandth; null when not finite.
 QJsonValue jsonNumber(double value);
 /// A figure for a table; "-" when not finite.

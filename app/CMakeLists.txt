@@ -35,6 +35,7 @@ add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
+  ReplayMemoryBench.h ReplayMemoryBench.cpp
   BenchFigures.h BenchFigures.cpp
   CliCommon.h CliCommon.cpp
   ImageStats.h ImageStats.cpp

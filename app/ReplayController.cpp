@@ -103,6 +103,7 @@ ReplayController::ReplayController(PipelineHost &pipeline, QMainWindow &window, 
     });
     connect(&pipeline, &PipelineHost::replayFinished, this, [this] {
         m_window.statusBar()->showMessage(tr("Replay finished: the end of %1").arg(m_path), kStatusMessageMs);
+        emit finished();
     });
     connect(&pipeline, &PipelineHost::replayFailed, this, [this](const QString &message) {
         m_lastError = message;

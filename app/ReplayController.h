@@ -57,6 +57,8 @@ signals:
     void opened();
     void failed(const QString &message);
     void positionChanged(qint64 positionUs);
+    /// The last frame of the recording was delivered (not while looping).
+    void finished();
 
 private:
     void onOpened(const QString &path, qint64 startUs, qint64 endUs);

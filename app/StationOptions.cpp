@@ -92,7 +92,8 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         QStringLiteral("bench"),
         tr("Measure the window under load: simulated boards each hearing --neighbours agents at --rate RPP/s, "
            "60 s trails; reports frame time, input-to-screen latency, coalesced frames, backlog growth, CPU and "
-           "peak memory after --duration seconds, then exits."));
+           "peak memory after --duration seconds, then exits. With --replay: replays the recording as fast as "
+           "possible into the live views and reports resident memory over it, then exits."));
     const QCommandLineOption neighboursOption(
         QStringLiteral("neighbours"),
         tr("With --bench: agents every board hears (1..%1, default %2).")
@@ -118,6 +119,12 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         tr("With --bench: also print the figures as one JSON object on the last "
                                            "line."));
+    const QCommandLineOption passesOption(
+        QStringLiteral("passes"),
+        tr("With --bench --replay: times the recording is replayed end to end (1..%1, default 1).")
+            .arg(StationOptions::ReplayBench::kMaxPasses),
+        QStringLiteral("N"));
+    parser.addOption(passesOption);
     parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, correctionOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
                        neighboursOption, rateOption, boardsOption, durationOption, jsonOption});
 
@@ -158,8 +165,8 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         options.replayFile = parser.value(replayOption);
         if (options.replayFile.trimmed().isEmpty())
             return fail(tr("--replay needs a session file"));
-        if (options.simulate || !options.ports.isEmpty() || parser.isSet(benchOption))
-            return fail(tr("--replay plays a recording; it takes no --simulate, --port or --bench"));
+        if (options.simulate || !options.ports.isEmpty())
+            return fail(tr("--replay plays a recording; it takes no --simulate or --port"));
         const QFileInfo info(options.replayFile);
         if (!info.exists())
             return fail(tr("Recording %1 does not exist").arg(options.replayFile));
@@ -212,13 +219,38 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
 
     if (!parser.isSet(benchOption)) {
         for (const QCommandLineOption *option : {&neighboursOption, &rateOption, &boardsOption, &durationOption,
-                                                 &jsonOption}) {
+                                                 &jsonOption, &passesOption}) {
             if (parser.isSet(*option))
                 return fail(tr("--%1 is a --bench option").arg(option->names().constFirst()));
         }
         return result;
     }
+    if (options.replaying()) {
+        // The recording is the load, replayed as fast as possible to its end.
+        for (const QCommandLineOption *option : {&neighboursOption, &rateOption, &boardsOption, &durationOption}) {
+            if (parser.isSet(*option))
+                return fail(tr("--%1 sets the simulated load; --bench --replay replays the recording instead")
+                                .arg(option->names().constFirst()));
+        }
+        if (parser.isSet(screenshotOption) || parser.isSet(quitAfterOption))
+            return fail(tr("--bench --replay ends at the recording's end; it takes no --screenshot or --quit-after"));
+        ReplayBench replayBench;
+        if (parser.isSet(passesOption)) {
+            const QString text = parser.value(passesOption);
+            const std::optional<int> value = wholeNumberWithin(text, 1, ReplayBench::kMaxPasses);
+            if (!value)
+                return fail(tr("--passes expects a whole number within 1..%1, got \"%2\"")
+                                .arg(ReplayBench::kMaxPasses)
+                                .arg(text));
+            replayBench.passes = *value;
+        }
+        replayBench.json = parser.isSet(jsonOption);
+        options.replayBench = replayBench;
+        return result;
+    }
     // A bench run is the simulated load, timed by its own clock.
+    if (parser.isSet(passesOption))
+        return fail(tr("--passes replays a recording again: it needs --replay"));
     if (!options.ports.isEmpty())
         return fail(tr("--bench runs on simulated boards; it takes no --port"));
     if (parser.isSet(screenshotOption) || parser.isSet(quitAfterOption))

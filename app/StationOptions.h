@@ -12,7 +12,8 @@ namespace reloki {
 ///  [--config FILE.json] [--method exact|paper]] [--layout FILE]
 ///  [--screenshot FILE] [--quit-after S]`, or
 /// `reloki-station --bench [--neighbours N] [--rate HZ] [--boards B]
-///  [--duration S] [--json]`.
+///  [--duration S] [--json]`, or `reloki-station --bench --replay FILE.db
+///  [--json]`.
 struct StationOptions {
     /// Seconds a --screenshot run waits when --quit-after is not given.
     static constexpr double kDefaultScreenshotDelayS = 2.0;
@@ -44,6 +45,14 @@ struct StationOptions {
     QString screenshotFile;
     std::optional<double> quitAfterSeconds;
     std::optional<Bench> bench;
+    /// `--bench --replay`: the window replays the recording as fast as
+    /// possible into its live views and reports its resident memory.
+    struct ReplayBench {
+        static constexpr int kMaxPasses = 100;
+        int passes = 1;    ///< times the recording is replayed, end to end
+        bool json = false; ///< one JSON object on the last line
+    };
+    std::optional<ReplayBench> replayBench;
 
     /// The station runs on the simulated board set: asked for, or neither
     /// a port nor a recording.

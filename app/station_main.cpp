@@ -6,6 +6,7 @@
 #include "ImageStats.h"
 #include "MainWindow.h"
 #include "PipelineHost.h"
+#include "ReplayMemoryBench.h"
 #include "SceneView.h"
 #include "SessionReader.h"
 #include "StationBench.h"
@@ -162,7 +163,7 @@ int main(int argc, char **argv)
     // A screenshot or bench run is a scripted one: it starts from the
     // defaults (or --layout) so that what it shows does not depend on the
     // last session, and it leaves the remembered session alone.
-    const bool scripted = !options.screenshotFile.isEmpty() || options.bench;
+    const bool scripted = !options.screenshotFile.isEmpty() || options.bench || options.replayBench;
     if (!options.layoutFile.isEmpty()) {
         QString error;
         if (!window.loadLayoutFile(options.layoutFile, &error)) {
@@ -200,6 +201,22 @@ int main(int argc, char **argv)
             QCoreApplication::exit(report.measuredAnything() ? 0 : 1);
         });
         bench->start();
+    }
+    std::unique_ptr<ReplayMemoryBench> replayBench;
+    if (options.replayBench && window.replayController()) {
+        replayBench = std::make_unique<ReplayMemoryBench>(window, *window.replayController(), state,
+                                                          options.replayBench->passes, backend == SceneBackend::OpenGl);
+        QObject::connect(replayBench.get(), &ReplayMemoryBench::finished, &window, [&replayBench, &options] {
+            const ReplayMemoryReport &report = replayBench->report();
+            std::fputs(qPrintable(report.table()), stdout);
+            if (options.replayBench->json)
+                std::fputs(qPrintable(report.json() + QLatin1Char('\n')), stdout);
+            std::fflush(stdout);
+            if (!report.finished)
+                printError(QStringLiteral("the replay did not reach the end of %1").arg(report.path));
+            QCoreApplication::exit(report.finished ? 0 : 1);
+        });
+        replayBench->start();
     }
 
     const int status = QApplication::exec();

@@ -101,6 +101,7 @@ public:
     /// A board rebooted: its neighbours' history ends (no stale state across
     /// the reboot).
     void startNewSegment(int slot);
+    const Limits &limits() const { return m_limits; }
 
     /// Trails hold samples newer than `trailUs` before `nowUs`.
     StationSnapshot snapshot(qint64 nowUs, qint64 trailUs) const;

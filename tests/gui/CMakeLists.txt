@@ -66,9 +66,10 @@ reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
 add_dependencies(test_station_screenshot reloki-station)
 # The window under the bench load (docs/performance.md): a smoke run of
 # `reloki-station --bench`, no timing asserted.
-reloki_gui_test(test_station_bench LABEL gl TIMEOUT 300
-  LIBS Qt6::Core)
+reloki_gui_test(test_station_bench LABEL gl TIMEOUT 600
+  LIBS reloki::device reloki::sim Qt6::Sql Qt6::Core)
 add_dependencies(test_station_bench reloki-station)
+target_include_directories(test_station_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 set_tests_properties(test_station_bench PROPERTIES LABELS "gl;bench")
 
 # Data views of the station window (widgets/), offscreen.

@@ -78,6 +78,7 @@ private slots:
     void benchTakesItsLoad();
     void benchAcceptsItsLimits();
     void replayTakesAnExistingRecording();
+    void benchWithReplayMeasuresTheReplay();
     void replayRejectsWhatItCannotPlay_data();
     void replayRejectsWhatItCannotPlay();
     void replayTakesAReestimationConfigAndMethod();
@@ -248,6 +249,36 @@ void TestStationOptions::replayTakesAnExistingRecording()
 
     const auto help = parse({QStringLiteral("--help")});
     QVERIFY(help.text.contains(QLatin1String("--replay")));
+    QVERIFY(!parsed.options.replayBench);
+}
+
+void TestStationOptions::benchWithReplayMeasuresTheReplay()
+{
+    QTemporaryFile file;
+    QVERIFY(file.open());
+    const auto once = parse({QStringLiteral("--bench"), QStringLiteral("--replay"), file.fileName()});
+    QCOMPARE(once.action, StationOptions::Action::Run);
+    QVERIFY(once.options.replaying());
+    QVERIFY(!once.options.bench); // no simulated load
+    QVERIFY(once.options.replayBench);
+    QCOMPARE(once.options.replayBench->passes, 1);
+    QVERIFY(!once.options.replayBench->json);
+
+    const auto thrice = parse({QStringLiteral("--bench"), QStringLiteral("--replay"), file.fileName(),
+                               QStringLiteral("--passes"), QStringLiteral("3"), QStringLiteral("--json")});
+    QCOMPARE(thrice.action, StationOptions::Action::Run);
+    QCOMPARE(thrice.options.replayBench->passes, 3);
+    QVERIFY(thrice.options.replayBench->json);
+
+    for (const QStringList &bad : {QStringList{QStringLiteral("--duration"), QStringLiteral("5")},
+                                   QStringList{QStringLiteral("--passes"), QStringLiteral("101")},
+                                   QStringList{QStringLiteral("--passes"), QStringLiteral("two")},
+                                   QStringList{QStringLiteral("--quit-after"), QStringLiteral("5")}}) {
+        const auto parsed = parse(QStringList{QStringLiteral("--bench"), QStringLiteral("--replay"), file.fileName()} + bad);
+        QCOMPARE(parsed.action, StationOptions::Action::Fail);
+        QVERIFY2(parsed.text.contains(bad.constFirst()) || parsed.text.contains(QLatin1String("--quit-after")),
+                 qPrintable(parsed.text));
+    }
 }
 
 void TestStationOptions::replayRejectsWhatItCannotPlay_data()
@@ -265,9 +296,6 @@ void TestStationOptions::replayRejectsWhatItCannotPlay_data()
     QTest::newRow("with simulate") << QStringList{QStringLiteral("--simulate"), QStringLiteral("--replay"),
                                                   QStringLiteral("@file")}
                                    << QStringLiteral("--simulate");
-    QTest::newRow("with bench") << QStringList{QStringLiteral("--bench"), QStringLiteral("--replay"),
-                                               QStringLiteral("@file")}
-                                << QStringLiteral("--bench");
 }
 
 void TestStationOptions::replayRejectsWhatItCannotPlay()
