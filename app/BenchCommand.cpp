@@ -21,6 +21,7 @@
 #include <QCommandLineParser>
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
@@ -440,10 +441,22 @@ int runBenchCommand(const QStringList &arguments)
     const QCommandLineOption quickOption(QStringLiteral("quick"), QStringLiteral("A short run (under 30 s) for CI."));
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         QStringLiteral("Also print the figures as one JSON object on the last line."));
-    parser.addOptions({quickOption, jsonOption});
+    const QCommandLineOption keepOption(
+        QStringLiteral("keep-session"),
+        QStringLiteral("Keep the recording of the simulated session at FILE.db (refused when it exists), "
+                       "e.g. for reloki-station --bench --replay FILE.db."),
+        QStringLiteral("FILE.db"));
+    parser.addOptions({quickOption, jsonOption, keepOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
     const bool quick = parser.isSet(quickOption);
+    const QString keptPath = parser.value(keepOption);
+    if (parser.isSet(keepOption) && (keptPath.trimmed().isEmpty() || QFileInfo::exists(keptPath))) {
+        printError(kCommand, keptPath.trimmed().isEmpty()
+                                 ? QStringLiteral("--keep-session needs a file name")
+                                 : QStringLiteral("%1 exists: --keep-session makes a new file").arg(keptPath));
+        return ExitUsageError;
+    }
     const Workload work = workloadFor(quick);
     Stopwatch total;
 
@@ -473,7 +486,7 @@ int runBenchCommand(const QStringList &arguments)
         printError(kCommand, QStringLiteral("cannot make a temporary folder for the recording: %1").arg(folder.errorString()));
         return ExitDataError;
     }
-    const QString path = folder.filePath(QStringLiteral("bench-session.db"));
+    const QString path = parser.isSet(keepOption) ? keptPath : folder.filePath(QStringLiteral("bench-session.db"));
     Result<Figure> record = recordFigure(session, path);
     if (!record) {
         printError(kCommand, QStringLiteral("recording: %1").arg(QString::fromStdString(record.error())));

@@ -1,11 +1,15 @@
 // `reloki bench --quick`: every path measured on the real binary, the
-// figures the performance issue names in the JSON, bad options refused.
+// figures the performance issue names in the JSON, the simulated session
+// kept for the window's replay bench, bad options refused.
 // No figure is compared with its budget here: timings belong to the
 // machine (docs/performance.md), the test checks that each was measured.
 #include "RelokiRun.h"
 
+#include <QFile>
+#include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QTemporaryDir>
 
 #include <gtest/gtest.h>
 
@@ -21,8 +25,19 @@ constexpr int kQuickRunMs = 10 * 60 * 1000; // a sanitizer build on a loaded mac
 
 TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
 {
-    const CliRun run = runReloki({QStringLiteral("bench"), QStringLiteral("--quick"), QStringLiteral("--json")}, kQuickRunMs);
+    QTemporaryDir folder;
+    ASSERT_TRUE(folder.isValid());
+    const QString kept = folder.filePath(QStringLiteral("quick-session.db"));
+    const CliRun run = runReloki({QStringLiteral("bench"), QStringLiteral("--quick"), QStringLiteral("--json"),
+                                  QStringLiteral("--keep-session"), kept},
+                                 kQuickRunMs);
     ASSERT_EQ(run.exitCode, 0) << describe(run);
+    // The five-minute session it simulated stays, a recording like any other.
+    ASSERT_TRUE(QFileInfo::exists(kept));
+    const CliRun info = runReloki({QStringLiteral("info"), kept});
+    EXPECT_EQ(info.exitCode, 0) << describe(info);
+    EXPECT_TRUE(info.out.contains(QStringLiteral("session recording, schema 1, complete"))) << info.out.toStdString();
+    EXPECT_TRUE(info.out.contains(QStringLiteral("rpp_report"))) << info.out.toStdString();
     const QStringList lines = run.out.trimmed().split(QLatin1Char('\n'));
     ASSERT_GE(lines.size(), 3);
     const QJsonDocument json = QJsonDocument::fromJson(lines.back().toUtf8());
@@ -57,4 +72,19 @@ TEST(BenchCli, BadOptionsExitTwoNamingTheProblem)
             << run.err.toStdString();
         EXPECT_TRUE(run.out.isEmpty()) << run.out.toStdString();
     }
+    // --keep-session makes a new file and leaves an existing one alone.
+    QTemporaryDir folder;
+    ASSERT_TRUE(folder.isValid());
+    const QString existing = folder.filePath(QStringLiteral("mine.db"));
+    {
+        QFile file(existing);
+        ASSERT_TRUE(file.open(QIODevice::WriteOnly));
+        file.write("not to be replaced");
+    }
+    const CliRun run = runReloki({QStringLiteral("bench"), QStringLiteral("--quick"), QStringLiteral("--keep-session"), existing});
+    EXPECT_EQ(run.exitCode, 2) << describe(run);
+    EXPECT_TRUE(run.err.contains(existing)) << run.err.toStdString();
+    QFile file(existing);
+    ASSERT_TRUE(file.open(QIODevice::ReadOnly));
+    EXPECT_EQ(file.readAll(), QByteArray("not to be replaced"));
 }
