@@ -77,7 +77,12 @@ TEST(PtyEndToEnd, PaperScenarioRatesThroughTheRealSerialPath)
         EXPECT_GT(neighbours.value(id).toObject().value(QStringLiteral("bearing_ok")).toInt(), 0);
         total += rate;
     }
-    EXPECT_LE(total, 20.0);
+    // One channel carries at most 20 RPP/s. The monitor's rate runs over
+    // host read times, so a loaded machine that reads the first or the last
+    // frames late shortens the span; allow up to a quarter second at each
+    // end of the ten.
+    constexpr double kReadJitterS = 0.25;
+    EXPECT_LE(total, 20.0 * 10.0 / (10.0 - 2.0 * kReadJitterS));
 }
 
 TEST(PtyEndToEnd, GarbageAndBitFlipsAreCountedAndFramesKeepFlowing)
