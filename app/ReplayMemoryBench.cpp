@@ -94,8 +94,8 @@ QString ReplayMemoryReport::json() const
 }
 
 ReplayMemoryBench::ReplayMemoryBench(MainWindow &window, ReplayController &replay, const StationState &state,
-                                     int passes, bool scene3d)
-    : QObject(&window), m_window(window), m_replay(replay), m_state(state)
+                                     int passes, bool scene3d, QObject *parent)
+    : QObject(parent), m_window(window), m_replay(replay), m_state(state)
 {
     m_report.passes = passes;
     m_report.path = replay.path();

@@ -56,7 +56,7 @@ class ReplayMemoryBench : public QObject {
     Q_OBJECT
 public:
     ReplayMemoryBench(MainWindow &window, ReplayController &replay, const StationState &state, int passes,
-                      bool scene3d);
+                      bool scene3d, QObject *parent = nullptr);
 
     void start();
     const ReplayMemoryReport &report() const { return m_report; }
