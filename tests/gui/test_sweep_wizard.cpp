@@ -344,11 +344,13 @@ void TestSweepWizard::thePapersGridFromTheWizardShowsThePapersFindingsOnBothArra
             qInfo("%s: %zu of %zu cells after %lld s", array == ArrayKind::Rta ? "rta" : "orthogonal",
                   wizard.progress() ? wizard.progress()->completeCells() : 0, paper.cellCount(), clock.elapsed() / 1000);
         }
+        // -1: no cell is missing (or there is no progress to ask).
         const std::optional<std::uint32_t> missing = wizard.progress() ? wizard.progress()->nextIncomplete() : std::nullopt;
+        const int missingCell = missing.has_value() ? static_cast<int>(missing.value()) : -1;
+        const int missingReadings = missingCell >= 0 ? int(wizard.progress()->readingsOf(std::uint32_t(missingCell))) : -1;
         QVERIFY2(wizard.button(QWizard::NextButton)->isEnabled(),
-                 qPrintable(wizard.statusText() + QStringLiteral("; cell %1 has %2 readings")
-                                                      .arg(missing ? int(*missing) : -1)
-                                                      .arg(missing ? int(wizard.progress()->readingsOf(*missing)) : -1)));
+                 qPrintable(wizard.statusText() +
+                            QStringLiteral("; cell %1 has %2 readings").arg(missingCell).arg(missingReadings)));
         QSignalSpy stopped(&station.pipeline, &PipelineHost::sweepStopped);
         wizard.next();
         QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, kBoardTimeoutMs);
