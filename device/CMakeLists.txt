@@ -1,5 +1,7 @@
 # device: every byte that crosses a wire or a file, and the threads that move
 # them. Qt Core, SerialPort and Sql; never a dialog.
+# SQLite's own API writes a recording's hot rows (RecorderWorker).
+find_package(SQLite3 REQUIRED)
 add_library(reloki_device STATIC
   BoardEstimator.h BoardEstimator.cpp
   BoardSession.h BoardSession.cpp
@@ -35,6 +37,6 @@ add_library(reloki::device ALIAS reloki_device)
 target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_device
   PUBLIC reloki::model Qt6::Core Qt6::SerialPort Qt6::Sql
-  PRIVATE nlohmann_json::nlohmann_json)
+  PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)
 reloki_qt_defaults(reloki_device)
 add_subdirectory(sim)

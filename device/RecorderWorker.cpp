@@ -13,8 +13,11 @@
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QSqlDriver>
 #include <QSqlError>
 #include <QVariant>
+
+#include <sqlite3.h>
 
 namespace reloki {
 
@@ -71,6 +74,22 @@ QString describeSqlError(const QSqlError &error)
     return describeSqlError(error.nativeErrorCode(), text);
 }
 
+// The last error of a connection written through SQLite's own API.
+QString describeSqliteError(sqlite3 *db)
+{
+    return describeSqlError(QString::number(sqlite3_extended_errcode(db)), QString::fromUtf8(sqlite3_errmsg(db)));
+}
+
+// The QSQLITE driver's connection, for the statements written through
+// SQLite's own API (Qt's documented way to reach it: QSqlDriver::handle).
+sqlite3 *sqliteHandle(const QSqlDatabase &db)
+{
+    const QVariant handle = db.driver() ? db.driver()->handle() : QVariant();
+    if (!handle.isValid() || qstrcmp(handle.typeName(), "sqlite3*") != 0)
+        return nullptr;
+    return *static_cast<sqlite3 *const *>(handle.constData());
+}
+
 // The board's own status, in the station estimator's words where they meet.
 const char *boardStatusWord(proto::BoardBearingStatus status)
 {
@@ -105,44 +124,17 @@ QString boardInfoJson(const proto::BoardInfo &info)
     return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
 }
 
-// A NULL of the column's type when there is no value.
-QVariant nullableReal(bool present, double value)
-{
-    return present ? QVariant(value) : QVariant(QMetaType::fromType<double>());
-}
+constexpr std::size_t kAntennaColumns = session::kAntennaColumns.size();
 
-// Made once: a QVariant of a literal QString copies without allocating.
-const QVariant &sourceBoard()
+// rpp_measurements' columns: frame_id, then a<n>_i ... a<n>_rx_power_dbm
+// for each antenna.
+std::vector<std::string> rppMeasurementColumns()
 {
-    static const QVariant value(QStringLiteral("board"));
-    return value;
-}
-
-const QVariant &sourceStation()
-{
-    static const QVariant value(QStringLiteral("station"));
-    return value;
-}
-
-const QVariant &boardStatusValue(proto::BoardBearingStatus status)
-{
-    static const std::array<QVariant, 4> values{
-        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::Ok))),
-        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::TooFewRows))),
-        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::RankDeficient))),
-        QVariant(QString::fromLatin1(boardStatusWord(proto::BoardBearingStatus::NoMeasurement)))};
-    return values.at(std::min<std::size_t>(static_cast<std::size_t>(status), values.size() - 1));
-}
-
-const QVariant &stationStatusValue(BearingStatus status)
-{
-    static const std::array<QVariant, 5> values{
-        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::Ok).data())),
-        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::TooFewRows).data())),
-        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::RankDeficient).data())),
-        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::BadInput).data())),
-        QVariant(QString::fromLatin1(bearingStatusName(BearingStatus::Ambiguous).data()))};
-    return values.at(std::min<std::size_t>(static_cast<std::size_t>(status), values.size() - 1));
+    std::vector<std::string> columns{"frame_id"};
+    for (int n = 0; n < 4; ++n)
+        for (const char *name : session::kAntennaColumns)
+            columns.push_back("a" + std::to_string(n) + "_" + name);
+    return columns;
 }
 
 // Rows per multi-row INSERT: far below SQLite's limit on bound values.
@@ -156,77 +148,118 @@ RecordedStationEstimate::RecordedStationEstimate(const NeighbourSample &sample)
 {
 }
 
-bool RowBatch::prepare(const QSqlDatabase &db, const char *table, std::initializer_list<const char *> columns,
+RowBatch::~RowBatch()
+{
+    reset();
+}
+
+bool RowBatch::prepare(sqlite3 *db, const char *table, const std::vector<std::string> &columns,
                        int rowsPerStatement, QString &error)
 {
+    reset();
+    m_db = db;
+    if (!m_db) {
+        error = QStringLiteral("the SQLite driver gave no connection handle");
+        return false;
+    }
     m_columns = columns.size();
     m_rowsPerStatement = static_cast<std::size_t>(std::max(1, rowsPerStatement));
-    m_values.clear();
     m_values.reserve(m_columns * m_rowsPerStatement);
-    // Named placeholders, their names made once: Qt binds a value by name
-    // at half the cost of binding it by position (which formats a name for
-    // every value).
-    m_placeholders.clear();
-    for (std::size_t i = 0; i < m_columns * m_rowsPerStatement; ++i)
-        m_placeholders.append(QStringLiteral(":v%1").arg(i));
-    QStringList names;
-    for (const char *column : columns)
-        names.append(QLatin1String(column));
-    const QString head = QStringLiteral("INSERT INTO %1 (%2) VALUES ").arg(QLatin1String(table), names.join(QStringLiteral(", ")));
-    QStringList rows;
-    for (std::size_t row = 0; row < m_rowsPerStatement; ++row)
-        rows.append(QLatin1Char('(') + m_placeholders.mid(static_cast<qsizetype>(row * m_columns),
-                                                           static_cast<qsizetype>(m_columns)).join(QStringLiteral(", ")) +
-                    QLatin1Char(')'));
-    for (auto [query, sql] : {std::pair{&m_full, head + rows.join(QStringLiteral(", "))}, std::pair{&m_single, head + rows.first()}}) {
-        *query = QSqlQuery(db);
-        if (!query->prepare(sql)) {
-            error = describeSqlError(query->lastError());
+    std::string head = std::string("INSERT INTO ") + table + " (";
+    std::string row = "(";
+    for (const std::string &column : columns) {
+        const bool first = row.size() == 1;
+        head += std::string(first ? "" : ", ") + column;
+        row += first ? "?" : ", ?";
+    }
+    head += ") VALUES ";
+    row += ')';
+    std::string rows = row;
+    for (std::size_t i = 1; i < m_rowsPerStatement; ++i)
+        rows += ", " + row;
+    for (auto [statement, sql] : {std::pair{&m_full, head + rows}, std::pair{&m_single, head + row}}) {
+        if (sqlite3_prepare_v3(m_db, sql.c_str(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT, statement,
+                               nullptr) != SQLITE_OK) {
+            error = describeSqliteError(m_db);
+            reset();
             return false;
         }
     }
     return true;
 }
 
-bool RowBatch::add(std::initializer_list<QVariant> row, QString &error)
+bool RowBatch::add(std::span<const SqlValue> row, QString &error)
 {
-    m_values.insert(m_values.end(), row.begin(), row.end());
+    for (SqlValue value : row) {
+        if (value.kind == SqlValue::Kind::Bytes) {
+            // The caller's buffer is reused for the next row; keep a copy.
+            value.i64 = static_cast<std::int64_t>(m_bytes.size());
+            m_bytes.insert(m_bytes.end(), value.data, value.data + value.size);
+            value.data = nullptr;
+        }
+        m_values.push_back(value);
+    }
     if (m_values.size() < m_columns * m_rowsPerStatement)
         return true;
-    const bool written = write(m_full, m_rowsPerStatement, error);
-    m_values.clear();
+    const bool written = write(m_full, 0, m_values.size(), error);
+    discard();
     return written;
 }
 
 bool RowBatch::flush(QString &error)
 {
     bool written = true;
-    for (std::size_t row = 0; written && row * m_columns < m_values.size(); ++row) {
-        for (std::size_t column = 0; column < m_columns; ++column)
-            m_single.bindValue(m_placeholders.at(static_cast<qsizetype>(column)), m_values[row * m_columns + column]);
-        written = m_single.exec();
-        if (!written)
-            error = describeSqlError(m_single.lastError());
-    }
-    m_values.clear();
+    for (std::size_t first = 0; written && first < m_values.size(); first += m_columns)
+        written = write(m_single, first, m_columns, error);
+    discard();
     return written;
 }
 
-bool RowBatch::write(QSqlQuery &query, std::size_t rows, QString &error)
+bool RowBatch::write(sqlite3_stmt *statement, std::size_t firstValue, std::size_t values, QString &error)
 {
-    for (std::size_t i = 0; i < rows * m_columns; ++i)
-        query.bindValue(m_placeholders.at(static_cast<qsizetype>(i)), m_values[i]);
-    if (query.exec())
-        return true;
-    error = describeSqlError(query.lastError());
-    return false;
+    int status = SQLITE_OK;
+    for (std::size_t i = 0; i < values && status == SQLITE_OK; ++i) {
+        const SqlValue &value = m_values[firstValue + i];
+        const int column = static_cast<int>(i) + 1;
+        switch (value.kind) {
+        case SqlValue::Kind::Null: status = sqlite3_bind_null(statement, column); break;
+        case SqlValue::Kind::Integer: status = sqlite3_bind_int64(statement, column, value.i64); break;
+        case SqlValue::Kind::Real: status = sqlite3_bind_double(statement, column, value.f64); break;
+        case SqlValue::Kind::StaticText:
+            status = sqlite3_bind_text(statement, column, value.data, static_cast<int>(value.size), SQLITE_STATIC);
+            break;
+        case SqlValue::Kind::Bytes:
+            // m_bytes does not change until the statement has run.
+            status = sqlite3_bind_blob(statement, column, m_bytes.data() + value.i64, static_cast<int>(value.size),
+                                       SQLITE_STATIC);
+            break;
+        }
+    }
+    if (status == SQLITE_OK)
+        status = sqlite3_step(statement);
+    // The message belongs to the failed call; reset would keep only the code.
+    if (status != SQLITE_DONE)
+        error = describeSqliteError(m_db);
+    sqlite3_reset(statement);
+    return status == SQLITE_DONE;
+}
+
+void RowBatch::discard()
+{
+    m_values.clear();
+    m_bytes.clear();
 }
 
 void RowBatch::reset()
 {
-    m_values.clear();
-    m_full = QSqlQuery();
-    m_single = QSqlQuery();
+    discard();
+    // Finalized before the connection closes, which refuses while any
+    // statement is live.
+    for (sqlite3_stmt **statement : {&m_full, &m_single}) {
+        sqlite3_finalize(*statement);
+        *statement = nullptr;
+    }
+    m_db = nullptr;
 }
 
 void RecorderInbox::push(RecorderItem item)
@@ -369,15 +402,13 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
         : QCoreApplication::instance()
             ? (QCoreApplication::applicationName() + QLatin1Char(' ') + QCoreApplication::applicationVersion()).trimmed()
             : QString();
+    sqlite3 *handle = sqliteHandle(m_db);
     const bool prepared =
         prepare(m_insertMeta, QStringLiteral("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)")) &&
-        m_frames.prepare(m_db, "frames", {"id", "host_us", "device_us", "slot", "type", "seq", "bytes"}, kRowsPerStatement,
+        m_frames.prepare(handle, "frames", {"id", "host_us", "device_us", "slot", "type", "seq", "bytes"}, kRowsPerStatement,
                          m_lastSqlError) &&
-        m_measurements.prepare(m_db, "measurements",
-                               {"frame_id", "antenna", "i", "q", "sfd_angle_rad", "phase_rad", "first_path_index",
-                                "first_path_power_dbm", "rx_power_dbm"},
-                               kRowsPerStatement, m_lastSqlError) &&
-        m_estimates.prepare(m_db, "estimates",
+        m_measurements.prepare(handle, "rpp_measurements", rppMeasurementColumns(), kRowsPerStatement, m_lastSqlError) &&
+        m_estimates.prepare(handle, "estimates",
                             {"frame_id", "source", "host_us", "device_us", "slot", "board_id", "neighbour_id", "range_m",
                              "x_m", "y_m", "z_m", "az_deg", "el_deg", "mask", "status"},
                             kRowsPerStatement, m_lastSqlError) &&
@@ -560,10 +591,10 @@ bool RecorderWorker::writeItem(const RecorderFrameItem &item, BatchCounts &count
     m_frameBytes.clear();
     proto::encodeFrame(frame.message, frame.seq, frame.deviceTimeUs, m_frameBytes);
     const std::int64_t frameId = m_nextFrameId++;
-    if (!m_frames.add({QVariant(static_cast<qint64>(frameId)), QVariant(hostUs), QVariant(static_cast<qint64>(frame.deviceTimeUs)),
-                       QVariant(item.slot), QVariant(static_cast<int>(frame.type)), QVariant(static_cast<int>(frame.seq)),
-                       QVariant(QByteArray(reinterpret_cast<const char *>(m_frameBytes.data()),
-                                           static_cast<qsizetype>(m_frameBytes.size())))},
+    if (!m_frames.add({SqlValue::integer(frameId), SqlValue::integer(hostUs),
+                       SqlValue::integer(static_cast<std::int64_t>(frame.deviceTimeUs)), SqlValue::integer(item.slot),
+                       SqlValue::integer(frame.type), SqlValue::integer(frame.seq),
+                       SqlValue::bytes(m_frameBytes.data(), m_frameBytes.size())},
                       m_lastSqlError))
         return false;
     ++counts.frames;
@@ -604,19 +635,19 @@ bool RecorderWorker::writeItem(const RecorderFrameItem &item, BatchCounts &count
 bool RecorderWorker::writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp,
                                        const RecordedStationEstimate *station)
 {
+    std::array<SqlValue, 1 + kAntennaColumns * 4> row;
+    row[0] = SqlValue::integer(frameId);
     for (std::size_t n = 0; n < rpp.antennas.size(); ++n) {
         const proto::AntennaSample &a = rpp.antennas[n];
         const bool hasPhase = a.i != 0 || a.q != 0;
         const double phase = station ? station->phaseRad[n] : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
-        if (!m_measurements.add({QVariant(static_cast<qint64>(frameId)), QVariant(static_cast<int>(n)),
-                                 QVariant(static_cast<int>(a.i)), QVariant(static_cast<int>(a.q)),
-                                 QVariant(static_cast<double>(a.sfdAngleRad)), nullableReal(hasPhase, phase),
-                                 QVariant(static_cast<int>(a.firstPathIndex)), QVariant(static_cast<double>(a.firstPathPowerDbm)),
-                                 QVariant(static_cast<double>(a.rxPowerDbm))},
-                                m_lastSqlError))
-            return false;
+        const std::array<SqlValue, kAntennaColumns> columns{
+            SqlValue::integer(a.i), SqlValue::integer(a.q), SqlValue::real(static_cast<double>(a.sfdAngleRad)),
+            SqlValue::nullableReal(hasPhase, phase), SqlValue::integer(a.firstPathIndex),
+            SqlValue::real(static_cast<double>(a.firstPathPowerDbm)), SqlValue::real(static_cast<double>(a.rxPowerDbm))};
+        std::copy(columns.begin(), columns.end(), row.begin() + 1 + static_cast<std::ptrdiff_t>(n * kAntennaColumns));
     }
-    return true;
+    return m_measurements.add(row, m_lastSqlError);
 }
 
 bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
@@ -625,15 +656,17 @@ bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardF
     const SlotState &state = m_slots[slot];
     const std::uint16_t boardId = station && station->boardId != 0 ? station->boardId : state.info ? state.info->boardId : 0;
     const double range = static_cast<double>(rpp.rangeM);
-    auto add = [&](const QVariant &source, bool hasBearing, bool hasPosition, double azimuthRad, double elevationRad,
-                   const Eigen::Vector3d &position, std::uint8_t mask, const QVariant &status) {
-        if (!m_estimates.add({QVariant(static_cast<qint64>(frameId)), source, QVariant(frame.hostTimeUs),
-                              QVariant(static_cast<qint64>(frame.frame.deviceTimeUs)), QVariant(slot),
-                              QVariant(static_cast<int>(boardId)), QVariant(static_cast<int>(rpp.sourceId)),
-                              nullableReal(rpp.twrOk, range), nullableReal(hasPosition, position.x()),
-                              nullableReal(hasPosition, position.y()), nullableReal(hasPosition, position.z()),
-                              nullableReal(hasBearing, radToDeg(azimuthRad)), nullableReal(hasBearing, radToDeg(elevationRad)),
-                              QVariant(static_cast<int>(mask)), status},
+    auto add = [&](std::string_view source, bool hasBearing, bool hasPosition, double azimuthRad, double elevationRad,
+                   const Eigen::Vector3d &position, std::uint8_t mask, std::string_view status) {
+        if (!m_estimates.add({SqlValue::integer(frameId), SqlValue::staticText(source), SqlValue::integer(frame.hostTimeUs),
+                              SqlValue::integer(static_cast<std::int64_t>(frame.frame.deviceTimeUs)), SqlValue::integer(slot),
+                              SqlValue::integer(boardId), SqlValue::integer(rpp.sourceId),
+                              SqlValue::nullableReal(rpp.twrOk, range), SqlValue::nullableReal(hasPosition, position.x()),
+                              SqlValue::nullableReal(hasPosition, position.y()),
+                              SqlValue::nullableReal(hasPosition, position.z()),
+                              SqlValue::nullableReal(hasBearing, radToDeg(azimuthRad)),
+                              SqlValue::nullableReal(hasBearing, radToDeg(elevationRad)), SqlValue::integer(mask),
+                              SqlValue::staticText(status)},
                              m_lastSqlError))
             return false;
         ++counts.estimates;
@@ -644,13 +677,13 @@ bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardF
     const double boardAz = static_cast<double>(rpp.boardAzimuthRad);
     const double boardEl = static_cast<double>(rpp.boardElevationRad);
     const Eigen::Vector3d boardPosition = range * directionFromAzEl(boardAz, boardEl);
-    if (!add(sourceBoard(), boardHasBearing, boardHasBearing && rpp.twrOk, boardAz, boardEl, boardPosition, rpp.boardMask,
-             boardStatusValue(rpp.boardStatus)))
+    if (!add("board", boardHasBearing, boardHasBearing && rpp.twrOk, boardAz, boardEl, boardPosition, rpp.boardMask,
+             boardStatusWord(rpp.boardStatus)))
         return false;
     if (!station)
         return true;
-    return add(sourceStation(), station->status == BearingStatus::Ok, station->hasPosition, station->azEl.azimuth,
-               station->azEl.elevation, station->position, station->mask, stationStatusValue(station->status));
+    return add("station", station->status == BearingStatus::Ok, station->hasPosition, station->azEl.azimuth,
+               station->azEl.elevation, station->position, station->mask, bearingStatusName(station->status));
 }
 
 bool RecorderWorker::writeParameterSnapshots()

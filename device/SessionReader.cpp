@@ -54,35 +54,42 @@ struct ExpectedTable {
     QStringList columns;
 };
 
-// The tables and columns of schema 1, read from an in-memory database built
-// from the very statements the recorder runs, so there is one definition.
-const std::vector<ExpectedTable> &expectedTables()
+// The tables and columns a file of this schema version holds, read from an
+// in-memory database built from the very statements its writer ran, so there
+// is one definition.
+template <std::size_t N>
+std::vector<ExpectedTable> tablesCreatedBy(const std::array<const char *, N> &statements, const QString &connection)
 {
-    static const std::vector<ExpectedTable> tables = [] {
-        std::vector<ExpectedTable> result;
-        const QString connection = QStringLiteral("reloki.session-schema");
-        {
-            QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
-            db.setDatabaseName(QStringLiteral(":memory:"));
-            if (db.open()) {
-                QSqlQuery query(db);
-                for (const char *statement : session::kCreateStatements)
-                    query.exec(QString::fromLatin1(statement));
-                query.exec(QStringLiteral("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY rowid"));
+    std::vector<ExpectedTable> result;
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+        db.setDatabaseName(QStringLiteral(":memory:"));
+        if (db.open()) {
+            QSqlQuery query(db);
+            for (const char *statement : statements)
+                query.exec(QString::fromLatin1(statement));
+            query.exec(QStringLiteral("SELECT name FROM sqlite_master WHERE type = 'table' ORDER BY rowid"));
+            while (query.next())
+                result.push_back({query.value(0).toString(), {}});
+            for (ExpectedTable &table : result) {
+                query.exec(QStringLiteral("PRAGMA table_info(%1)").arg(table.name));
                 while (query.next())
-                    result.push_back({query.value(0).toString(), {}});
-                for (ExpectedTable &table : result) {
-                    query.exec(QStringLiteral("PRAGMA table_info(%1)").arg(table.name));
-                    while (query.next())
-                        table.columns.append(query.value(1).toString());
-                }
+                    table.columns.append(query.value(1).toString());
             }
-            db.close();
         }
-        QSqlDatabase::removeDatabase(connection);
-        return result;
-    }();
-    return tables;
+        db.close();
+    }
+    QSqlDatabase::removeDatabase(connection);
+    return result;
+}
+
+const std::vector<ExpectedTable> &expectedTables(int schemaVersion)
+{
+    static const std::vector<ExpectedTable> version1 =
+        tablesCreatedBy(session::kCreateStatementsV1, QStringLiteral("reloki.session-schema-1"));
+    static const std::vector<ExpectedTable> current =
+        tablesCreatedBy(session::kCreateStatements, QStringLiteral("reloki.session-schema"));
+    return schemaVersion == 1 ? version1 : current;
 }
 
 std::string typeName(int type)
@@ -276,15 +283,17 @@ std::optional<Error> SessionReader::validate()
             m_schemaVersion = value.toInt(&ok);
             if (!ok)
                 return fileError("its schema_version '" + value.toStdString() + "' is not a number");
-            if (m_schemaVersion != session::kSchemaVersion)
+            if (m_schemaVersion < session::kOldestReadableSchemaVersion || m_schemaVersion > session::kSchemaVersion)
                 return fileError("session schema version " + std::to_string(m_schemaVersion) +
-                                 "; this station reads version " + std::to_string(session::kSchemaVersion));
+                                 "; this station reads versions " +
+                                 std::to_string(session::kOldestReadableSchemaVersion) + " to " +
+                                 std::to_string(session::kSchemaVersion));
         }
     }
 
     QStringList missingTables;
     QStringList missingColumns;
-    for (const ExpectedTable &table : expectedTables()) {
+    for (const ExpectedTable &table : expectedTables(m_schemaVersion)) {
         if (!present.count(table.name)) {
             missingTables.append(table.name);
             continue;
@@ -307,7 +316,8 @@ std::optional<Error> SessionReader::validate()
                                           : " (it has " + found.join(QStringLiteral(", ")).toStdString() + ")"));
     }
     if (!missingColumns.isEmpty())
-        return fileError("not a schema-1 session recording: it lacks the column" +
+        return fileError("not a schema-" + std::to_string(m_schemaVersion == 0 ? session::kSchemaVersion : m_schemaVersion) +
+                         " session recording: it lacks the column" +
                          std::string(missingColumns.size() > 1 ? "s " : " ") +
                          missingColumns.join(QStringLiteral(", ")).toStdString());
     if (m_schemaVersion == 0)
@@ -525,16 +535,28 @@ std::optional<Error> SessionReader::forEachEstimate(const std::function<bool(con
 
 std::optional<Error> SessionReader::forEachMeasurement(const std::function<bool(const SessionMeasurement &)> &visit)
 {
-    // Rows come antenna by antenna; one RPP is complete when the frame changes.
+    // Version 1 has a row per antenna, and one RPP is complete when the frame
+    // changes; version 2 has a row per RPP with antenna n in the a<n>_ columns.
+    constexpr int kFirstAntennaColumn = 7;
+    constexpr int kAntennaColumns = static_cast<int>(session::kAntennaColumns.size());
+    const bool rowPerAntenna = m_schemaVersion == 1;
+    QString antennaColumns;
+    for (int n = 0; n < (rowPerAntenna ? 1 : 4); ++n) {
+        const QString prefix = rowPerAntenna ? QStringLiteral("m.") : QStringLiteral("m.a%1_").arg(n);
+        for (const char *name : session::kAntennaColumns)
+            antennaColumns += QStringLiteral(", ") + prefix + QLatin1String(name);
+    }
+    const QString sql =
+        QStringLiteral("SELECT m.frame_id, f.host_us, f.device_us, f.slot, e.board_id, e.neighbour_id, e.range_m%1"
+                       " FROM frames f JOIN %2 m ON m.frame_id = f.id"
+                       " LEFT JOIN estimates e ON e.frame_id = f.id AND e.source = 'board'"
+                       " ORDER BY f.host_us, f.id%3")
+            .arg(antennaColumns, rowPerAntenna ? QStringLiteral("measurements") : QStringLiteral("rpp_measurements"),
+                 rowPerAntenna ? QStringLiteral(", m.antenna") : QString());
     std::optional<SessionMeasurement> current;
     bool stopped = false;
     const std::optional<Error> error = streamRows(
-        QStringLiteral("SELECT m.frame_id, f.host_us, f.device_us, f.slot, e.board_id, e.neighbour_id, e.range_m,"
-                       " m.i, m.q, m.sfd_angle_rad, m.phase_rad, m.first_path_index, m.first_path_power_dbm, m.rx_power_dbm"
-                       " FROM frames f JOIN measurements m ON m.frame_id = f.id"
-                       " LEFT JOIN estimates e ON e.frame_id = f.id AND e.source = 'board'"
-                       " ORDER BY f.host_us, f.id, m.antenna"),
-        {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
+        sql, {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
             const qint64 frameId = query.value(0).toLongLong();
             if (current && current->frameId != frameId) {
                 stopped = !visit(*current);
@@ -552,9 +574,13 @@ std::optional<Error> SessionReader::forEachMeasurement(const std::function<bool(
                 current->neighbourId = optionalInt(query.value(5));
                 current->rangeM = optionalReal(query.value(6));
             }
-            current->antennas.push_back({query.value(7).toInt(), query.value(8).toInt(), optionalReal(query.value(9)),
-                                         optionalReal(query.value(10)), query.value(11).toInt(),
-                                         optionalReal(query.value(12)), optionalReal(query.value(13))});
+            for (int n = 0; n < (rowPerAntenna ? 1 : 4); ++n) {
+                const int at = kFirstAntennaColumn + n * kAntennaColumns;
+                current->antennas.push_back({query.value(at).toInt(), query.value(at + 1).toInt(),
+                                             optionalReal(query.value(at + 2)), optionalReal(query.value(at + 3)),
+                                             query.value(at + 4).toInt(), optionalReal(query.value(at + 5)),
+                                             optionalReal(query.value(at + 6))});
+            }
             return true;
         });
     if (error)

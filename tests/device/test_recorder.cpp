@@ -112,6 +112,7 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
 
     // Four measurement rows and two estimates (board, station) per RPP.
     EXPECT_EQ(file.count(QStringLiteral("measurements")), 4 * rppFrames);
+    EXPECT_EQ(file.count(QStringLiteral("rpp_measurements")), rppFrames);
     EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'board'")), rppFrames);
     EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'station'")), rppFrames);
     EXPECT_EQ(file.count(QStringLiteral("estimates e LEFT JOIN frames f ON f.id = e.frame_id WHERE f.type != 2 OR f.id IS NULL")), 0);

@@ -427,11 +427,15 @@ TEST(ReplayLink, ADamagedFileEndsTheReplayWithAnErrorAndNeverACrash)
     options.durationS = 10.0;
     ASSERT_EQ(writeSessionFixture(good, options), "");
     const QByteArray bytes = fileBytes(good);
+    // Noise on the pages a replay reads (the frames and their time index),
+    // at six places spread over them.
+    const std::vector<qsizetype> pages = pageOffsetsOf(good, {QStringLiteral("frames"), QStringLiteral("frames_by_time")});
+    ASSERT_GE(pages.size(), 12u);
     int errors = 0;
     for (int variant = 0; variant < 6; ++variant) {
-        const qsizetype at = bytes.size() / 2 + 4096 * variant * 7 - (bytes.size() / 2) % 4096;
+        const qsizetype at = pages[pages.size() * static_cast<std::size_t>(variant + 1) / 7];
         const QString path = dir.filePath(QStringLiteral("damaged-%1.db").arg(variant));
-        ASSERT_TRUE(writeBytes(path, withNoise(bytes, at, 8192, 7u + static_cast<std::uint32_t>(variant))));
+        ASSERT_TRUE(writeBytes(path, withNoise(bytes, at, 4096, 7u + static_cast<std::uint32_t>(variant))));
         Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
         if (!opened) {
             EXPECT_EQ(opened.error().rfind(path.toStdString(), 0), 0u) << opened.error();

@@ -1,5 +1,5 @@
 // SessionReader: recordings written by tests/support/SessionFixture.h (the
-// simulator's real frames in the schema-1 layout), read back whole, in
+// simulator's real frames in the recorder's layout, and in version 1's), read back whole, in
 // chunks, from a seek point; and every kind of file that is not a readable
 // recording, refused with a message naming the file and the problem.
 #include "Frame.h"
@@ -84,7 +84,7 @@ TEST(SessionReader, SummarisesWhatTheFileHolds)
     Result<SessionSummary> summary = reader->summary();
     ASSERT_TRUE(summary) << summary.error();
 
-    EXPECT_EQ(summary->schemaVersion, 1);
+    EXPECT_EQ(summary->schemaVersion, session::kSchemaVersion);
     EXPECT_TRUE(summary->complete());
     EXPECT_EQ(summary->stopReason, QStringLiteral("user"));
     EXPECT_EQ(summary->application, QStringLiteral("reloki test fixture"));
@@ -394,6 +394,42 @@ TEST(SessionReader, SweepCellsAreMarkers)
     EXPECT_NE(line.find(",1,0,1.5,-180"), std::string::npos) << line; // board 1, cell 0, the paper's first cell
 }
 
+TEST(SessionReader, AVersionOneFileReadsLikeTheRecordersOwn)
+{
+    // Version 1 kept one measurements row per antenna; the same session in
+    // either layout reads back the same, row for row.
+    SessionFixtureOptions options;
+    options.durationS = 6.0;
+    const auto current = record(options);
+    options.schemaVersion = 1;
+    const auto version1 = record(options);
+    auto currentReader = openOrFail(current->path);
+    auto version1Reader = openOrFail(version1->path);
+    ASSERT_TRUE(currentReader && version1Reader);
+    EXPECT_EQ(currentReader->schemaVersion(), session::kSchemaVersion);
+    EXPECT_EQ(version1Reader->schemaVersion(), 1);
+
+    Result<SessionSummary> currentSummary = currentReader->summary();
+    Result<SessionSummary> version1Summary = version1Reader->summary();
+    ASSERT_TRUE(currentSummary && version1Summary);
+    EXPECT_EQ(version1Summary->frames, currentSummary->frames);
+    EXPECT_EQ(version1Summary->estimates, currentSummary->estimates);
+    EXPECT_EQ(version1Summary->measurements, currentSummary->measurements);
+    EXPECT_EQ(version1Summary->measurements, version1->counts.measurements);
+
+    const auto measurementLines = [](SessionReader &reader) {
+        std::vector<std::string> lines;
+        EXPECT_FALSE(reader.forEachMeasurement([&](const SessionMeasurement &row) {
+            lines.push_back(formatMeasurementCsv(row));
+            return true;
+        }));
+        return lines;
+    };
+    const std::vector<std::string> lines = measurementLines(*currentReader);
+    ASSERT_EQ(static_cast<qint64>(lines.size()) * 4, current->counts.measurements);
+    EXPECT_EQ(measurementLines(*version1Reader), lines);
+}
+
 TEST(SessionReaderCsv, FormatsTimesExactlyAndNumbersShortest)
 {
     EXPECT_EQ(formatHostTimeS(1'750'000'000'123'456), "1750000000.123456");
@@ -480,14 +516,17 @@ TEST(SessionReader, RefusesEveryFileThatIsNotAReadableRecordingNamingTheFileAndT
         {"no-tables",
          [](const QString &path, const QString &) { execOnFile(path, {QStringLiteral("PRAGMA user_version = 7")}); },
          "it has no tables"},
-        {"newer-schema", edited("UPDATE meta SET value = '2' WHERE key = 'schema_version'"),
-         "session schema version 2; this station reads version 1"},
+        {"newer-schema", edited("UPDATE meta SET value = '3' WHERE key = 'schema_version'"),
+         "session schema version 3; this station reads versions 1 to 2"},
+        // A version-1 reading of a version-2 file: its measurements is a view.
+        {"older-version-newer-tables", edited("UPDATE meta SET value = '1' WHERE key = 'schema_version'"),
+         "lacks the table measurements"},
         {"newer-schema-other-tables",
          [&](const QString &path, const QString &) {
              execOnFile(path, {QStringLiteral("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT)"),
                                QStringLiteral("INSERT INTO meta VALUES ('schema_version', '3')")});
          },
-         "session schema version 3; this station reads version 1"},
+         "session schema version 3; this station reads versions 1 to 2"},
         {"version-not-a-number", edited("UPDATE meta SET value = 'one' WHERE key = 'schema_version'"),
          "schema_version 'one' is not a number"},
         {"no-version", edited("DELETE FROM meta WHERE key = 'schema_version'"),

@@ -54,7 +54,7 @@ reloki_cli_test(test_no_data_lost 300 reloki::device reloki::model Qt6::Sql)
 reloki_cli_test(test_track_cli 200 reloki::model)
 
 # `reloki bench --quick`: every path measured, the JSON keys, bad options.
-reloki_cli_test(test_bench_cli 1300 reloki::model)
+reloki_cli_test(test_bench_cli 1300 reloki::device reloki::model)
 
 # `reloki correction learn` and `--correction` on covmap, replay and
 # estimate through the real binary: two coarse sweeps of one board, the

@@ -4,6 +4,7 @@
 // No figure is compared with its budget here: timings belong to the
 // machine (docs/performance.md), the test checks that each was measured.
 #include "RelokiRun.h"
+#include "SessionSchema.h"
 
 #include <QFile>
 #include <QFileInfo>
@@ -36,7 +37,7 @@ TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
     ASSERT_TRUE(QFileInfo::exists(kept));
     const CliRun info = runReloki({QStringLiteral("info"), kept});
     EXPECT_EQ(info.exitCode, 0) << describe(info);
-    EXPECT_TRUE(info.out.contains(QStringLiteral("session recording, schema 1, complete"))) << info.out.toStdString();
+    EXPECT_TRUE(info.out.contains(QStringLiteral("session recording, schema %1, complete").arg(reloki::session::kSchemaVersion))) << info.out.toStdString();
     EXPECT_TRUE(info.out.contains(QStringLiteral("rpp_report"))) << info.out.toStdString();
     const QStringList lines = run.out.trimmed().split(QLatin1Char('\n'));
     ASSERT_GE(lines.size(), 3);

@@ -112,13 +112,13 @@ TEST(SessionCli, InfoSummarisesARecordingForPeopleAndAsOneJsonObject)
 
     const CliRun text = runReloki({QStringLiteral("info"), session->path}, kTimeoutMs);
     ASSERT_EQ(text.exitCode, 0) << describe(text);
-    EXPECT_TRUE(text.out.contains(QStringLiteral("session recording, schema 1, complete"))) << describe(text);
+    EXPECT_TRUE(text.out.contains(QStringLiteral("session recording, schema %1, complete").arg(session::kSchemaVersion))) << describe(text);
     EXPECT_TRUE(text.out.contains(QStringLiteral("slot 2: board 3"))) << describe(text);
     EXPECT_TRUE(text.out.contains(QStringLiteral("rpp_report %1").arg(session->counts.framesByType.at("rpp_report"))))
         << describe(text);
 
     const QJsonObject info = infoJson(session->path);
-    EXPECT_EQ(info.value(QStringLiteral("schema_version")).toInt(), 1);
+    EXPECT_EQ(info.value(QStringLiteral("schema_version")).toInt(), session::kSchemaVersion);
     EXPECT_EQ(info.value(QStringLiteral("boards")).toArray(), (QJsonArray{1, 2, 3}));
     EXPECT_NEAR(info.value(QStringLiteral("duration_s")).toDouble(),
                 static_cast<double>(session->counts.lastHostUs - session->counts.firstHostUs) / 1e6, 1e-9);

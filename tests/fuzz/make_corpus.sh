@@ -36,7 +36,7 @@ export ASAN_OPTIONS=detect_leaks=0
 # pages and no write-ahead log.
 compact() {
   cp "$1" "$2"
-  sqlite3 "$2" 'PRAGMA journal_mode=DELETE; DELETE FROM measurements WHERE frame_id > 60;
+  sqlite3 "$2" 'PRAGMA journal_mode=DELETE; DELETE FROM rpp_measurements WHERE frame_id > 60;
                 DELETE FROM estimates WHERE frame_id > 60; DELETE FROM frames WHERE id > 60;
                 PRAGMA page_size=512; VACUUM;' >/dev/null
 }
@@ -63,13 +63,9 @@ for db in paper sweep; do
 done
 
 # The RPPs of the paper recording as estimate input.
-rows="SELECT e.range_m, a0, a1, a2, a3 FROM estimates e JOIN (
-        SELECT frame_id,
-               MAX(CASE antenna WHEN 0 THEN phase_rad * 180 / 3.141592653589793 END) AS a0,
-               MAX(CASE antenna WHEN 1 THEN phase_rad * 180 / 3.141592653589793 END) AS a1,
-               MAX(CASE antenna WHEN 2 THEN phase_rad * 180 / 3.141592653589793 END) AS a2,
-               MAX(CASE antenna WHEN 3 THEN phase_rad * 180 / 3.141592653589793 END) AS a3
-        FROM measurements GROUP BY frame_id) m ON m.frame_id = e.frame_id
+rows="SELECT e.range_m, m.a0_phase_rad * 180 / 3.141592653589793 AS a0, m.a1_phase_rad * 180 / 3.141592653589793 AS a1,
+             m.a2_phase_rad * 180 / 3.141592653589793 AS a2, m.a3_phase_rad * 180 / 3.141592653589793 AS a3
+      FROM estimates e JOIN rpp_measurements m ON m.frame_id = e.frame_id
       WHERE e.source = 'board' AND e.range_m IS NOT NULL ORDER BY e.frame_id LIMIT 12"
 {
   echo 'range_m,phi1_deg,phi2_deg,phi3_deg,phi4_deg'

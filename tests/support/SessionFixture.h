@@ -59,6 +59,9 @@ struct SessionFixtureOptions {
     double thresholdDeg = 120.0;
     /// User markers: (seconds into the session, note).
     std::vector<std::pair<double, std::string>> userMarkers;
+    /// The layout written: the recorder's, or 1 (a file an older station
+    /// wrote, one measurements row per antenna).
+    int schemaVersion = session::kSchemaVersion;
 };
 
 /// What a fixture holds, to check readers against.
@@ -135,7 +138,11 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
             return db.lastError().text().toStdString();
         QSqlQuery query(db);
         query.exec(QStringLiteral("PRAGMA journal_mode=WAL"));
-        for (const char *statement : session::kCreateStatements)
+        const bool version1 = options.schemaVersion == 1;
+        for (const char *statement : version1 ? std::vector<const char *>(session::kCreateStatementsV1.begin(),
+                                                                           session::kCreateStatementsV1.end())
+                                              : std::vector<const char *>(session::kCreateStatements.begin(),
+                                                                          session::kCreateStatements.end()))
             if (!query.exec(QString::fromLatin1(statement)))
                 return query.lastError().text().toStdString();
         db.transaction();
@@ -152,8 +159,10 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
         QSqlQuery insertFrame =
             prepared("INSERT INTO frames (id, host_us, device_us, slot, type, seq, bytes) VALUES (?, ?, ?, ?, ?, ?, ?)");
         QSqlQuery insertMeasurement = prepared(
-            "INSERT INTO measurements (frame_id, antenna, i, q, sfd_angle_rad, phase_rad, first_path_index,"
-            " first_path_power_dbm, rx_power_dbm) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+            version1 ? "INSERT INTO measurements (frame_id, antenna, i, q, sfd_angle_rad, phase_rad, first_path_index,"
+                       " first_path_power_dbm, rx_power_dbm) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"
+                     : "INSERT INTO rpp_measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?,"
+                       " ?, ?, ?, ?, ?, ?, ?, ?)");
         QSqlQuery insertEstimate = prepared(
             "INSERT INTO estimates (frame_id, source, host_us, device_us, slot, board_id, neighbour_id, range_m, x_m, y_m,"
             " z_m, az_deg, el_deg, mask, status) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -163,7 +172,7 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
             "INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, pan_deg, tilt_deg)"
             " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
 
-        bool ok = detail::exec(insertMeta, {QString::fromLatin1(session::kMetaSchemaVersion), QString::number(session::kSchemaVersion)}, error) &&
+        bool ok = detail::exec(insertMeta, {QString::fromLatin1(session::kMetaSchemaVersion), QString::number(options.schemaVersion)}, error) &&
                   detail::exec(insertMeta, {QString::fromLatin1(session::kMetaApplication), QStringLiteral("reloki test fixture")}, error) &&
                   detail::exec(insertMeta, {QString::fromLatin1(session::kMetaCreatedUtc), QStringLiteral("2025-06-15T14:13:20Z")}, error);
 
@@ -243,17 +252,25 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
                     } else if (const auto *rpp = std::get_if<proto::RppReport>(&decoded->message)) {
                         NeighbourSample sample = b->estimator.estimate(*rpp, hostUs, decoded->deviceTimeUs);
                         sample.slot = b->slot;
+                        std::vector<QVariant> antennaRows{frameId};
                         for (std::size_t n = 0; n < rpp->antennas.size() && ok; ++n) {
                             const proto::AntennaSample &a = rpp->antennas[n];
-                            ok = detail::exec(insertMeasurement,
-                                              {frameId, static_cast<int>(n), static_cast<int>(a.i), static_cast<int>(a.q),
-                                               static_cast<double>(a.sfdAngleRad),
-                                               detail::nullable(std::isfinite(sample.phaseRad[n]) ? std::optional(sample.phaseRad[n]) : std::nullopt),
-                                               static_cast<int>(a.firstPathIndex), static_cast<double>(a.firstPathPowerDbm),
-                                               static_cast<double>(a.rxPowerDbm)},
-                                              error);
+                            const std::vector<QVariant> values{
+                                static_cast<int>(a.i), static_cast<int>(a.q), static_cast<double>(a.sfdAngleRad),
+                                detail::nullable(std::isfinite(sample.phaseRad[n]) ? std::optional(sample.phaseRad[n]) : std::nullopt),
+                                static_cast<int>(a.firstPathIndex), static_cast<double>(a.firstPathPowerDbm),
+                                static_cast<double>(a.rxPowerDbm)};
+                            if (version1) {
+                                std::vector<QVariant> row{frameId, static_cast<int>(n)};
+                                row.insert(row.end(), values.begin(), values.end());
+                                ok = detail::exec(insertMeasurement, row, error);
+                            } else {
+                                antennaRows.insert(antennaRows.end(), values.begin(), values.end());
+                            }
                             ++tally.measurements;
                         }
+                        if (!version1)
+                            ok = ok && detail::exec(insertMeasurement, antennaRows, error);
                         const int boardId = b->info ? b->info->boardId : 0;
                         for (const SessionEstimate &row : {boardEstimateOf(sample, boardId), stationEstimateOf(sample, boardId)}) {
                             ok = ok && detail::exec(insertEstimate,
@@ -323,6 +340,33 @@ inline std::string execOnFile(const QString &path, const std::vector<QString> &s
     }
     QSqlDatabase::removeDatabase(connection);
     return error;
+}
+
+/// The file offsets of the pages holding `tables` (tables or indexes), in
+/// page order, from SQLite's dbstat table; empty when it cannot tell.
+inline std::vector<qsizetype> pageOffsetsOf(const QString &path, const std::vector<QString> &tables)
+{
+    std::vector<qsizetype> offsets;
+    const QString connection = detail::nextConnectionName();
+    {
+        QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), connection);
+        db.setDatabaseName(path);
+        if (db.open()) {
+            QSqlQuery query(db);
+            QStringList quoted;
+            for (const QString &table : tables)
+                quoted.append(QLatin1Char('\'') + table + QLatin1Char('\''));
+            if (query.exec(QStringLiteral("SELECT pageno, (SELECT page_size FROM pragma_page_size()) FROM dbstat"
+                                          " WHERE name IN (%1) ORDER BY pageno")
+                               .arg(quoted.join(QLatin1Char(',')))))
+                while (query.next())
+                    offsets.push_back((query.value(0).toLongLong() - 1) * query.value(1).toLongLong());
+            query = QSqlQuery();
+            db.close();
+        }
+    }
+    QSqlDatabase::removeDatabase(connection);
+    return offsets;
 }
 
 inline bool writeBytes(const QString &path, const QByteArray &bytes)
