@@ -119,6 +119,8 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
         }
     } else {
         m_slotOffset = options.append ? worker->slotOffset() : 0;
+        const std::lock_guard lock(m_inbox->itemsMutex);
+        m_inbox->wakeWorker = [worker] { QMetaObject::invokeMethod(worker, &RecorderWorker::flush, Qt::QueuedConnection); };
     }
     return problem;
 }
@@ -135,6 +137,11 @@ bool Recorder::shutdownThread(const std::optional<QString> &closeReason, int tim
     if (!m_thread)
         return true;
     m_inbox->accepting.store(false);
+    {
+        // Before the worker goes: a producer wakes it under this lock.
+        const std::lock_guard lock(m_inbox->itemsMutex);
+        m_inbox->wakeWorker = nullptr;
+    }
     RecorderWorker *worker = m_worker;
     QThread *thread = m_thread;
     m_worker = nullptr;

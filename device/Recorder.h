@@ -67,6 +67,9 @@ public:
     /// Rows queued beyond this mean the disk cannot keep up: the recording
     /// stops with an error rather than growing without bound.
     static constexpr std::size_t kMaxQueuedItems = 256 * 1024;
+    /// This many items waiting wake the writer before its batch interval:
+    /// a burst (a fast replay, a bench) is written while it arrives.
+    static constexpr std::size_t kWakeItems = 4096;
 
     explicit Recorder(QObject *parent = nullptr);
     /// Stops (reason "user") when still recording.

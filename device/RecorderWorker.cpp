@@ -275,6 +275,8 @@ void RecorderInbox::push(RecorderItem item)
         return;
     }
     items.push_back(std::move(item));
+    if (items.size() == Recorder::kWakeItems && wakeWorker)
+        wakeWorker();
 }
 
 RecorderStats RecorderInbox::snapshot() const

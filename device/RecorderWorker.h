@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <mutex>
 #include <optional>
@@ -81,6 +82,7 @@ struct RecorderInbox {
     bool overflowed = false;
     /// Asks the worker for a batch before its timer does (set and cleared
     /// under itemsMutex by the Recorder, so it never outlives the worker).
+    std::function<void()> wakeWorker; ///< at Recorder::kWakeItems waiting
 
     mutable std::mutex statsMutex;
     RecorderStats stats;
@@ -167,6 +169,9 @@ public:
     /// The last batch and the closing meta in one transaction, then closes.
     /// False when that failed (failed() was emitted).
     bool close(const QString &reason);
+    /// Writes what is queued now (the batch timer's tick, or a producer's
+    /// wake when many items wait).
+    void flush();
 
 signals:
     void failed(const QString &message);
@@ -186,7 +191,6 @@ private:
         quint64 markers = 0;
     };
 
-    void flush();
     /// One transaction: the queued items, then the closing meta when
     /// `closeReason` is set. False (and the transaction rolled back) on error.
     bool writeBatch(const QString *closeReason);

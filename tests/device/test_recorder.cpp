@@ -177,6 +177,26 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
     EXPECT_EQ(file.count(QStringLiteral("markers WHERE kind = 'user' AND note = 'start of the second lap'")), 1);
 }
 
+TEST(Recorder, ABurstOfFramesIsWrittenWhileItArrivesNotAfterTheBatchInterval)
+{
+    RecordingFixture f;
+    RecorderOptions options;
+    options.batchIntervalMs = 10 * 60 * 1000; // the timer alone would write nothing for ten minutes
+    ASSERT_EQ(f.recorder.start(f.file(), options), std::nullopt);
+    for (std::size_t i = 0; i < Recorder::kWakeItems; ++i) {
+        proto::DecodedFrame frame;
+        frame.message = proto::Health{static_cast<std::uint32_t>(i), 1000, 1, 2, 3, 4, 50, 0};
+        frame.type = static_cast<std::uint8_t>(proto::messageType(frame.message));
+        frame.seq = static_cast<std::uint16_t>(i);
+        frame.deviceTimeUs = 1000 * i;
+        f.recorder.recordFrame(0, BoardFrame{VirtualBoard::kHostStartUs + static_cast<qint64>(i), std::move(frame)});
+    }
+    EXPECT_TRUE(waitFor([&] { return f.recorder.stats().framesWritten == Recorder::kWakeItems; }, 20'000))
+        << f.recorder.stats().framesWritten << " of " << Recorder::kWakeItems << " written";
+    ASSERT_TRUE(f.recorder.stop(QStringLiteral("user")));
+    EXPECT_EQ(RecordedFile(f.file()).count(QStringLiteral("frames")), static_cast<qint64>(Recorder::kWakeItems));
+}
+
 TEST(Recorder, SweepCellsBecomeMarkers)
 {
     RecordingFixture f;
