@@ -701,6 +701,12 @@ void MainWindow::setTrailSeconds(double seconds)
     m_trailSeconds->setValue(seconds);
 }
 
+void MainWindow::setSourceDescription(const QString &description)
+{
+    m_sourceDescription = description;
+    setWindowTitle(tr("ReLoki Station — %1").arg(description));
+}
+
 void MainWindow::refreshViews()
 {
     // One snapshot per tick, shared by every view, so they all agree.
@@ -843,7 +849,9 @@ void MainWindow::updateStatus()
     for (const NeighbourView &n : m_snapshot.neighbours)
         live += double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kStaleAfterS;
 
-    const QString source = m_options.replaying()   ? tr("Replay of %1").arg(m_options.replayFile)
+    const QString source = !m_sourceDescription.isEmpty()
+                               ? m_sourceDescription.left(1).toUpper() + m_sourceDescription.mid(1)
+                           : m_options.replaying() ? tr("Replay of %1").arg(m_options.replayFile)
                            : m_options.simulated() ? tr("Simulated boards (paper scenario)")
                                                    : tr("Ports %1").arg(m_options.ports.join(QStringLiteral(", ")));
     const QString text = tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr,

@@ -122,6 +122,9 @@ public:
     /// Trail length in the 3D view (a saved setting).
     double trailSeconds() const;
     void setTrailSeconds(double seconds);
+    /// What the window shows data from, in place of what the options say
+    /// (the bench's load): the title bar says it, and the status bar.
+    void setSourceDescription(const QString &description);
     /// The snapshot the views were last refreshed from.
     const StationSnapshot &lastSnapshot() const { return m_snapshot; }
     /// Refreshes every view from a new snapshot now (the timer does this
@@ -232,6 +235,7 @@ private:
     std::optional<proto::BoardInfo> m_shownInfo;
     int m_shownInfoSlot = -1;
     QString m_frameBoardsKey;
+    QString m_sourceDescription; ///< set by setSourceDescription; empty: from the options
     std::map<int, QString> m_reportedErrors;
     bool m_refreshing = false;
     bool m_autoSelected = false;

@@ -154,10 +154,9 @@ void StationBench::start()
 {
     const StationOptions::Bench &load = m_report.load;
     m_window.setTrailSeconds(kTrailS);
-    m_window.setWindowTitle(MainWindow::tr("ReLoki Station — bench: %1 neighbours at %2 RPP/s on %n board(s)",
-                                           nullptr, load.boards)
-                                .arg(load.neighbours)
-                                .arg(load.rateHz));
+    m_window.setSourceDescription(MainWindow::tr("bench: %1 neighbours at %2 RPP/s on %n board(s)", nullptr, load.boards)
+                                      .arg(load.neighbours)
+                                      .arg(load.rateHz));
     connect(&m_window, &MainWindow::refreshed, this, &StationBench::onRefreshed);
     m_window.installEventFilter(this);
     m_startHostUs = hostTimeUs();

@@ -54,6 +54,7 @@ private slots:
     void constructsWithPlaceholder();
     void saysNoBoardIsConnected();
     void namesRequestedPortsHonestly();
+    void aSourceDescriptionNamesItInTheTitleAndTheStatusBar();
     void showsTheArrayInItsDock();
     void layoutRoundTripsTheDock_data();
     void layoutRoundTripsTheDock();
@@ -125,6 +126,19 @@ void TestMainWindow::namesRequestedPortsHonestly()
     simulated.simulate = true;
     MainWindow both(simulated, m_state, *m_pipeline, SceneBackend::Placeholder);
     QCOMPARE(both.windowTitle(), QStringLiteral("ReLoki Station — simulated boards (paper scenario)"));
+}
+
+void TestMainWindow::aSourceDescriptionNamesItInTheTitleAndTheStatusBar()
+{
+    // The bench runs another scenario than the paper's: neither bar may
+    // still say "paper scenario".
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+    window.setSourceDescription(QStringLiteral("bench: 16 neighbours at 50 RPP/s on 1 board"));
+    window.refreshViews();
+    QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — bench: 16 neighbours at 50 RPP/s on 1 board"));
+    const QString status = window.connectionStatusText();
+    QVERIFY2(status.startsWith(QStringLiteral("Bench: 16 neighbours at 50 RPP/s on 1 board — 0 of 0")), qPrintable(status));
+    QVERIFY2(!status.contains(QStringLiteral("paper scenario")), qPrintable(status));
 }
 
 void TestMainWindow::showsTheArrayInItsDock()
