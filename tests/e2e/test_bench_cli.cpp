@@ -3,6 +3,7 @@
 // kept for the window's replay bench, bad options refused.
 // No figure is compared with its budget here: timings belong to the
 // machine (docs/performance.md), the test checks that each was measured.
+#include "LastLineJson.h"
 #include "RelokiRun.h"
 #include "SessionSchema.h"
 
@@ -39,15 +40,13 @@ TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
     EXPECT_EQ(info.exitCode, 0) << describe(info);
     EXPECT_TRUE(info.out.contains(QStringLiteral("session recording, schema %1, complete").arg(reloki::session::kSchemaVersion))) << info.out.toStdString();
     EXPECT_TRUE(info.out.contains(QStringLiteral("rpp_report"))) << info.out.toStdString();
-    const QStringList lines = run.out.trimmed().split(QLatin1Char('\n'));
-    ASSERT_GE(lines.size(), 3);
-    const QJsonDocument json = QJsonDocument::fromJson(lines.back().toUtf8());
-    ASSERT_TRUE(json.isObject()) << lines.back().toStdString();
-    const QJsonObject figures = json.object();
+    ASSERT_GE(run.out.trimmed().count(QLatin1Char('\n')), 2) << describe(run);
+    const QJsonObject figures = lastLineJson(run.out);
+    ASSERT_FALSE(figures.isEmpty()) << describe(run);
     for (const char *key : {"decode_frames_per_s", "estimate_exact_ns", "estimate_ml_us", "pipeline_rpp_per_s",
                             "record_frames_per_s", "replay_speedup", "seek_ms", "covmap_paper_s", "headroom_vs_line_rate"}) {
         const QJsonValue value = figures.value(QLatin1String(key));
-        ASSERT_TRUE(value.isDouble()) << key << "\n" << lines.back().toStdString();
+        ASSERT_TRUE(value.isDouble()) << key << "\n" << describe(run);
         EXPECT_TRUE(std::isfinite(value.toDouble()) && value.toDouble() > 0.0) << key << " = " << value.toDouble();
     }
     EXPECT_TRUE(figures.value(QStringLiteral("quick")).toBool());

@@ -2,6 +2,7 @@
 // simulated paper scenario, the JSON it ends with, the target
 // (filtered RMS at most half the raw estimates', lag within one RPP
 // period), and the options it must refuse.
+#include "LastLineJson.h"
 #include "RelokiRun.h"
 
 #include <QCoreApplication>
@@ -22,12 +23,6 @@ QCoreApplication app(argc, argv);
 
 constexpr int kTimeoutMs = 170'000;
 
-/// The JSON object on the last line of `run`'s stdout.
-QJsonObject lastLineJson(const CliRun &run)
-{
-    const QStringList lines = run.out.trimmed().split(QLatin1Char('\n'));
-    return QJsonDocument::fromJson(lines.last().toUtf8()).object();
-}
 
 } // namespace
 
@@ -37,7 +32,7 @@ TEST(TrackCli, ShortRunMeetsTheTargetAndEndsWithJson)
                                   QStringLiteral("30"), QStringLiteral("--json")},
                                  kTimeoutMs);
     ASSERT_EQ(run.exitCode, 0) << describe(run);
-    const QJsonObject json = lastLineJson(run);
+    const QJsonObject json = lastLineJson(run.out);
     ASSERT_FALSE(json.isEmpty()) << describe(run);
     for (const char *key : {"raw_rms_m", "filtered_rms_m", "lowpass_rms_m", "ratio", "lag_ms", "rpp_period_ms",
                             "lag_periods", "points", "gated", "neighbours", "target_met"})

@@ -6,6 +6,7 @@
 // timing or memory figure is asserted: the figures belong in
 // docs/performance.md, not in a test.
 
+#include "LastLineJson.h"
 #include "SessionFixture.h"
 
 #include <QJsonArray>
@@ -28,19 +29,7 @@ private slots:
 
 namespace {
 
-/// The last line of `out` as a JSON object; an empty one (and a warning
-/// naming the line) when it is not one.
-QJsonObject lastLineJson(const QString &out)
-{
-    const QStringList lines = out.trimmed().split(QLatin1Char('\n'));
-    QJsonParseError error;
-    const QJsonDocument document = QJsonDocument::fromJson(lines.constLast().toUtf8(), &error);
-    if (error.error != QJsonParseError::NoError || !document.isObject()) {
-        qWarning("not a JSON object (%s): %s", qPrintable(error.errorString()), qPrintable(lines.constLast()));
-        return {};
-    }
-    return document.object();
-}
+using reloki::test::lastLineJson;
 
 /// A recording of the paper scenario `seconds` long in `folder`; empty
 /// (with a warning) when it could not be written.
