@@ -70,4 +70,12 @@ QString figure(double value, int decimals)
     return std::isfinite(value) ? QString::number(value, 'f', decimals) : QStringLiteral("-");
 }
 
+QString tableRow(const QString &name, const QString &value, const QString &budget, int nameWidth, int valueWidth)
+{
+    QString row = QStringLiteral("  %1 %2").arg(name, -nameWidth).arg(value, valueWidth);
+    if (!budget.isEmpty())
+        row += QStringLiteral("  ") + budget;
+    return row + QLatin1Char('\n');
+}
+
 } // namespace reloki::bench

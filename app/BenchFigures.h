@@ -25,5 +25,8 @@ double residentMb();
 QJsonValue jsonNumber(double value);
 /// A figure for a table; "-" when not finite.
 QString figure(double value, int decimals);
+/// One line of a bench table: the name left-aligned in `nameWidth`, the
+/// value right-aligned in `valueWidth`, the budget after it when there is one.
+QString tableRow(const QString &name, const QString &value, const QString &budget, int nameWidth, int valueWidth);
 
 } // namespace reloki::bench

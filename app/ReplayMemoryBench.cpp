@@ -11,7 +11,6 @@
 #include <QJsonObject>
 
 #include <algorithm>
-#include <cstdio>
 
 namespace reloki {
 
@@ -47,8 +46,7 @@ QString ReplayMemoryReport::table() const
     if (!finished)
         text += QStringLiteral("the replay did not reach the recording's end on every pass: the figures are partial\n");
     const auto row = [&text](const QString &name, const QString &value, const QString &budget) {
-        text += QStringLiteral("  %1 %2  %3").arg(name, -40).arg(value, 12).arg(budget).trimmed().prepend(QStringLiteral("  "));
-        text += QLatin1Char('\n');
+        text += bench::tableRow(name, value, budget, 40, 12);
     };
     row(QStringLiteral("figure"), QStringLiteral("value"), QStringLiteral("budget"));
     row(QStringLiteral("replay wall time (s)"), bench::figure(replayWallS, 1), QString());
@@ -98,7 +96,6 @@ ReplayMemoryBench::ReplayMemoryBench(MainWindow &window, ReplayController &repla
     : QObject(parent), m_window(window), m_replay(replay), m_state(state)
 {
     m_report.passes = passes;
-    m_report.path = replay.path();
     m_report.scene3d = scene3d;
     m_sampler.setInterval(kSampleIntervalMs);
     connect(&m_sampler, &QTimer::timeout, this, &ReplayMemoryBench::sample);

@@ -48,10 +48,7 @@ QString StationBenchReport::table() const
                 .arg(neighboursSeen)
                 .arg(load.neighbours * load.boards);
     const auto line = [&text](const QString &name, const QString &value, const QString &budget = {}) {
-        QString row = QStringLiteral("  %1 %2").arg(name, -34).arg(value, 14);
-        if (!budget.isEmpty())
-            row += QStringLiteral("  ") + budget;
-        text += row + QLatin1Char('\n');
+        text += bench::tableRow(name, value, budget, 34, 14);
     };
     line(QStringLiteral("figure"), QStringLiteral("value"), QStringLiteral("budget"));
     line(QStringLiteral("frame time median (ms)"), figure(frameTimeMedianMs, 2), QStringLiteral("<= 16"));
