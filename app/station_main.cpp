@@ -68,11 +68,22 @@ QIcon stationIcon()
 
 int main(int argc, char **argv)
 {
-    SceneView::prepareApplication();
-    QApplication app(argc, argv);
     QCoreApplication::setOrganizationName(QStringLiteral("ReLoki"));
     QCoreApplication::setApplicationName(QStringLiteral("ReLoki Station"));
     QCoreApplication::setApplicationVersion(QStringLiteral(RELOKI_VERSION));
+    // --help and --version are answered before any display is opened, so
+    // on a machine without one too. Every other run is parsed once
+    // QApplication has taken its own options (-platform, -style, ...).
+    {
+        const QCoreApplication parsing(argc, argv);
+        const StationOptions::Parsed early = StationOptions::parse(QCoreApplication::arguments());
+        if (early.action == StationOptions::Action::ShowHelp || early.action == StationOptions::Action::ShowVersion) {
+            std::fputs(qPrintable(early.text + QLatin1Char('\n')), stdout);
+            return 0;
+        }
+    }
+    SceneView::prepareApplication();
+    QApplication app(argc, argv);
     QGuiApplication::setDesktopFileName(QStringLiteral("reloki-station"));
     QApplication::setWindowIcon(stationIcon());
 

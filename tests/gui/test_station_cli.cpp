@@ -4,6 +4,7 @@
 #include <QDir>
 #include <QImage>
 #include <QProcess>
+#include <QProcessEnvironment>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -15,9 +16,10 @@ struct Run {
     QString err;
 };
 
-Run station(const QStringList &arguments)
+Run station(const QStringList &arguments, const QProcessEnvironment &environment = QProcessEnvironment::systemEnvironment())
 {
     QProcess process;
+    process.setProcessEnvironment(environment);
     process.start(QStringLiteral(RELOKI_STATION_EXE), arguments);
     Run run;
     if (!process.waitForFinished(60000)) {
@@ -40,6 +42,7 @@ private slots:
     void invalidOptionsExitWithTwo_data();
     void invalidOptionsExitWithTwo();
     void printsHelpAndVersion();
+    void answersHelpAndVersionWithoutADisplay();
     void quitsAfterTheGivenTime();
     void savesAPlaceholderScreenshot();
     void failsWhenTheScreenshotCannotBeWritten();
@@ -73,6 +76,22 @@ void TestStationCli::printsHelpAndVersion()
     QCOMPARE(help.exitCode, 0);
     QVERIFY2(help.out.contains(QStringLiteral("--screenshot")), qPrintable(help.out));
     const Run version = station({QStringLiteral("--version")});
+    QCOMPARE(version.exitCode, 0);
+    QCOMPARE(version.out.trimmed(), QStringLiteral("ReLoki Station " RELOKI_VERSION));
+}
+
+void TestStationCli::answersHelpAndVersionWithoutADisplay()
+{
+    // On a machine with no display (a server, an SSH session), asking for
+    // the options must not need one.
+    QProcessEnvironment noDisplay = QProcessEnvironment::systemEnvironment();
+    noDisplay.remove(QStringLiteral("DISPLAY"));
+    noDisplay.remove(QStringLiteral("WAYLAND_DISPLAY"));
+    noDisplay.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("xcb"));
+    const Run help = station({QStringLiteral("--help")}, noDisplay);
+    QCOMPARE(help.exitCode, 0);
+    QVERIFY2(help.out.contains(QStringLiteral("--screenshot")), qPrintable(help.out + help.err));
+    const Run version = station({QStringLiteral("--version")}, noDisplay);
     QCOMPARE(version.exitCode, 0);
     QCOMPARE(version.out.trimmed(), QStringLiteral("ReLoki Station " RELOKI_VERSION));
 }
