@@ -3,6 +3,7 @@
 #include "Angles.h"
 #include "TableStyle.h"
 
+#include <QFontMetrics>
 #include <QFormLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
@@ -11,6 +12,7 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 
 namespace reloki {
@@ -60,11 +62,36 @@ QString stationStatusText(BearingStatus status)
     return MaskedRowsView::tr("no raw I/Q (bad_input)");
 }
 
+QString agreeText()
+{
+    return MaskedRowsView::tr("\u2713 board and station agree");
+}
+
+QString disagreeText(const QStringList &what)
+{
+    return MaskedRowsView::tr("\u26a0 DISAGREE: %1").arg(what.join(MaskedRowsView::tr(" and ")));
+}
+
 QString bearingText(bool ok, double azRad, double elRad, const QString &status)
 {
     if (!ok)
         return MaskedRowsView::tr("none (%1)").arg(status);
     return MaskedRowsView::tr("az %1\u00b0  el %2\u00b0").arg(number(radToDeg(azRad), 1), number(radToDeg(elRad), 1));
+}
+
+// Keeps room in `label` for the widest of `texts`, drawn plain or in bold
+// (a disagreement's marking): a width that changed with the text made the
+// table beside it jump sideways and the window relay out.
+void reserveWidth(QLabel *label, const QStringList &texts)
+{
+    QFont bold = label->font();
+    bold.setBold(true);
+    const QFontMetrics plainMetrics(label->font());
+    const QFontMetrics boldMetrics(bold);
+    int widest = 0;
+    for (const QString &text : texts)
+        widest = std::max({widest, plainMetrics.horizontalAdvance(text), boldMetrics.horizontalAdvance(text)});
+    label->setMinimumWidth(widest + 2 * label->margin() + 4);
 }
 
 void setMarked(QLabel *label, bool marked)
@@ -115,11 +142,18 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
     mono.setStyleHint(QFont::TypeWriter);
     m_boardMask->setFont(mono);
     m_stationMask->setFont(mono);
-    // Room for the widest bearing: a width that changed with every RPP
-    // made the table beside it jump sideways and the window relay out.
-    for (QLabel *bearing : {m_boardBearing, m_stationBearing})
-        bearing->setMinimumWidth(
-            bearing->fontMetrics().horizontalAdvance(bearingText(true, -kPi, -kPi / 2.0, QString())) + 2);
+    // Room for the widest bearing and the agreeing badge, plain or bold;
+    // the rarer, longer texts (a bearing's "none (why)", the disagreeing
+    // badge) wrap inside it rather than widen the panel, which would take
+    // the room of the table's columns in a narrow dock.
+    for (QLabel *bearing : {m_boardBearing, m_stationBearing}) {
+        reserveWidth(bearing, {bearingText(true, -kPi, -kPi / 2.0, QString())});
+        bearing->setWordWrap(true);
+    }
+    for (QLabel *mask : {m_boardMask, m_stationMask})
+        reserveWidth(mask, {maskText(0)});
+    reserveWidth(m_badge, {agreeText()});
+    m_badge->setWordWrap(true);
 
     auto *compare = new QGroupBox(tr("Board vs station"), this);
     compare->setObjectName(QStringLiteral("maskedRowsCompare"));
@@ -253,11 +287,11 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
             what << tr("mask");
         if (statusDiffers)
             what << tr("bearing status");
-        m_badge->setText(tr("\u26a0 DISAGREE: %1").arg(what.join(tr(" and "))));
+        m_badge->setText(disagreeText(what));
         m_badge->setStyleSheet(QStringLiteral("QLabel { background: %1; color: %2; font-weight: bold; }")
                                    .arg(kDisagreeBackground.name(), kDisagreeText.name()));
     } else {
-        m_badge->setText(tr("\u2713 board and station agree"));
+        m_badge->setText(agreeText());
         m_badge->setStyleSheet(QStringLiteral("QLabel { background: #d8f0d8; color: #1e6e32; }"));
     }
 }

@@ -8,6 +8,10 @@
 #include <QTableWidget>
 #include <QTest>
 
+#include <optional>
+#include <utility>
+#include <vector>
+
 using namespace reloki;
 using namespace reloki::test;
 
@@ -47,6 +51,7 @@ private slots:
     void showsNoDataWithoutRawIq();
     void followsTheSelection();
     void keepsItsLayoutWhileTheBearingChanges();
+    void keepsItsLayoutWhenAgreementFlips();
 };
 
 void TestMaskedRowsView::showsNothingWithoutSelection()
@@ -156,7 +161,11 @@ void TestMaskedRowsView::followsTheSelection()
     f.view.restoreSettings(f.view.saveSettings());
 }
 
-void TestMaskedRowsView::keepsItsLayoutWhileTheBearingChanges()
+namespace {
+
+// Shows each sample in turn in a view of a fixed size; the table must stay
+// where the first put it, and each sample (dis)agrees as it says.
+void checkTheTableStaysPut(const std::vector<std::pair<NeighbourSample, bool>> &samples)
 {
     Fixture f;
     f.selection.select(NeighbourKey{0, 1});
@@ -164,17 +173,43 @@ void TestMaskedRowsView::keepsItsLayoutWhileTheBearingChanges()
     f.view.show();
     QVERIFY(QTest::qWaitForWindowExposed(&f.view));
     auto *table = f.view.findChild<QTableWidget *>(QStringLiteral("maskedRowsTable"));
-    f.show(sampleAt(0, 1, kStartUs, 1.0, 1.0, 2.0));
-    QCoreApplication::processEvents();
-    const QRect first = table->geometry();
-    // Bearings of every width: the table beside them stays where it is.
-    qint64 now = kStartUs;
-    for (const auto &[az, el] : {std::pair{-179.9, -89.9}, {45.5, 3.2}, {-120.4, 60.0}, {7.0, -7.0}, {-1.0, 1.0}}) {
-        f.show(sampleAt(0, 1, now += 20'000, az, el, 2.0));
-        QVERIFY(!f.view.showsDisagreement());
+    std::optional<QRect> first;
+    for (const auto &[sample, disagrees] : samples) {
+        f.show(sample);
+        QCOMPARE(f.view.showsDisagreement(), disagrees);
         QCoreApplication::processEvents();
-        QCOMPARE(table->geometry(), first);
+        if (!first)
+            first = table->geometry();
+        QCOMPARE(table->geometry(), *first);
     }
+}
+
+} // namespace
+
+void TestMaskedRowsView::keepsItsLayoutWhileTheBearingChanges()
+{
+    // Bearings of every width: the table beside them stays where it is.
+    std::vector<std::pair<NeighbourSample, bool>> samples;
+    qint64 now = kStartUs;
+    for (const auto &[az, el] : {std::pair{1.0, 1.0}, {-179.9, -89.9}, {45.5, 3.2}, {-120.4, 60.0}, {7.0, -7.0}, {-1.0, 1.0}})
+        samples.emplace_back(sampleAt(0, 1, now += 20'000, az, el, 2.0), false);
+    checkTheTableStaysPut(samples);
+}
+
+void TestMaskedRowsView::keepsItsLayoutWhenAgreementFlips()
+{
+    // A disagreement is drawn in bold: the badge, masks and bearings keep
+    // their room, so the table beside them does not move when it comes.
+    NeighbourSample mask = sampleAt(0, 1, kStartUs + 20'000, -179.9, -89.9, 3.0, 120.0);
+    mask.boardMask = 0x3F;
+    NeighbourSample both = sampleAt(0, 1, kStartUs + 40'000, -179.9, -89.9, 3.0, 120.0);
+    both.boardMask = 0x3F;
+    both.boardStatus = proto::BoardBearingStatus::NoMeasurement;
+    checkTheTableStaysPut({{sampleAt(0, 1, kStartUs, 30.0, 25.0, 2.0), false},
+                           {mask, true},
+                           {both, true},
+                           {sampleWithoutIq(0, 1, kStartUs + 60'000, 2.0), true},
+                           {sampleAt(0, 1, kStartUs + 80'000, 7.0, -7.0, 2.0), false}});
 }
 
 QTEST_MAIN(TestMaskedRowsView)
