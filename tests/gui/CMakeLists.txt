@@ -61,6 +61,7 @@ reloki_gui_test(test_station_cli LABEL gui TIMEOUT 180
 add_dependencies(test_station_cli reloki-station)
 reloki_gui_test(test_scene_view LABEL gl TIMEOUT 180
   LIBS reloki::station_ui reloki::scene3d Qt6::Widgets Qt6::OpenGLWidgets)
+target_include_directories(test_scene_view PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
   LIBS reloki::station_ui Qt6::Gui)
 add_dependencies(test_station_screenshot reloki-station)
@@ -91,6 +92,7 @@ reloki_gui_test(test_log_panel LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+target_include_directories(test_station_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 

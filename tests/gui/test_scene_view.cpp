@@ -7,6 +7,7 @@
 #include "Carrier.h"
 #include "ImageStats.h"
 #include "CovarianceMapView.h"
+#include "Hover.h"
 #include "MainWindow.h"
 #include "NeighbourMarker.h"
 #include "PipelineHost.h"
@@ -14,7 +15,6 @@
 #include "SceneView.h"
 
 #include <QApplication>
-#include <QElapsedTimer>
 #include <QDir>
 #include <QDockWidget>
 #include <QMainWindow>
@@ -336,20 +336,11 @@ void TestSceneView::hoverFindsSolidAndHollowMarkers()
 
     for (const NeighbourMarker &marker : {solid, hollow}) {
         const QString expected = QStringLiteral("#%1").arg(marker.neighbourId);
-        // Moved onto the marker again until the hover answers: on a loaded
-        // machine a single move can land before the view has settled.
-        QElapsedTimer clock;
-        clock.start();
-        bool hovered = false;
-        for (int attempt = 0; !hovered && clock.elapsed() < 10000; ++attempt) {
-            const auto at = scene.neighbourPosition(0, marker.neighbourId);
-            QVERIFY(at);
-            QTest::mouseMove(&scene, at->toPoint() + QPoint(attempt % 2, 0));
-            for (int i = 0; i < 10 && !hovered; ++i) {
-                QTest::qWait(50);
-                hovered = scene.hoverText().startsWith(expected);
-            }
-        }
+        const reloki::test::HoverOutcome hover = reloki::test::hoverUntil(
+            &scene, [&] { return scene.neighbourPosition(0, marker.neighbourId); },
+            [&] { return scene.hoverText().startsWith(expected); }, 10000);
+        QVERIFY(hover.targetFound);
+        const bool hovered = hover.answered;
         QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1'").arg(scene.hoverText())));
     }
     QVERIFY2(scene.hoverText().contains(QStringLiteral("no bearing")), qPrintable(scene.hoverText()));

@@ -6,6 +6,7 @@
 // PNG; and shutdown is bounded.
 
 #include "ConnectionsPanel.h"
+#include "Hover.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
 #include "NeighbourTable.h"
@@ -172,22 +173,12 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
     }
     QVERIFY2(inside.contains(scene->neighbourPosition(0, 1)->toPoint()), "the marker is out of the view");
 
-    // Moved onto the marker again until the hover answers: on a loaded
-    // machine a single move can land before the view has settled.
-    QPoint point;
-    QElapsedTimer hoverClock;
-    hoverClock.start();
-    bool hovered = false;
-    for (int attempt = 0; !hovered && hoverClock.elapsed() < 10000; ++attempt) {
-        const auto at = scene->neighbourPosition(0, 1);
-        QVERIFY(at);
-        point = at->toPoint() + QPoint(attempt % 2, 0);
-        QTest::mouseMove(scene, point);
-        for (int i = 0; i < 10 && !hovered; ++i) {
-            QTest::qWait(50);
-            hovered = scene->hoverText().startsWith(QStringLiteral("#1"));
-        }
-    }
+    const reloki::test::HoverOutcome hover = reloki::test::hoverUntil(
+        scene, [&] { return scene->neighbourPosition(0, 1); },
+        [&] { return scene->hoverText().startsWith(QStringLiteral("#1")); }, 10000);
+    QVERIFY(hover.targetFound);
+    const bool hovered = hover.answered;
+    const QPoint point = hover.point;
     QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1' at (%2, %3) in a %4x%5 view")
                                      .arg(scene->hoverText())
                                      .arg(point.x())
