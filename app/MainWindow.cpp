@@ -42,7 +42,6 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QMessageBox>
-#include <QPainter>
 #include <QPixmap>
 #include <QProcess>
 #include <QSettings>
@@ -1013,14 +1012,8 @@ bool MainWindow::loadLayoutFile(const QString &path, QString *error)
 
 QImage MainWindow::grabWindowImage()
 {
-    QPixmap pixmap = grab();
-    if (m_sceneView && m_sceneView->isVisible()) {
-        const QImage scene = m_sceneView->grabFramebuffer();
-        QPainter painter(&pixmap);
-        painter.drawImage(QRectF(QPointF(m_sceneView->mapTo(this, QPoint(0, 0))), QSizeF(m_sceneView->size())),
-                          scene);
-    }
-    return pixmap.toImage();
+    // The 3D view paints its frame like any widget, so it is in the grab.
+    return grab().toImage();
 }
 
 QImage MainWindow::grabSceneImage()

@@ -47,7 +47,7 @@ class SceneView;
 enum class SceneBackend {
     OpenGl,      ///< the VTK SceneView
     Placeholder, ///< a plain widget, for platforms without usable OpenGL
-                 ///< (Qt's offscreen platform crashes on QOpenGLWidget)
+                 ///< (Qt's offscreen and minimal platforms)
 };
 
 /// The station window: the 3D view in the middle, panels in docks, and the

@@ -28,6 +28,7 @@ add_library(reloki_model STATIC
   NormalEquations.h NormalEquations.cpp
   ParameterSchema.h ParameterSchema.cpp
   Result.h
+  SoftwareRenderer.h
 )
 add_library(reloki::model ALIAS reloki_model)
 target_include_directories(reloki_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

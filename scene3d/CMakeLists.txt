@@ -14,7 +14,7 @@ add_library(reloki_scene3d STATIC
 add_library(reloki::scene3d ALIAS reloki_scene3d)
 target_include_directories(reloki_scene3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_scene3d
-  PUBLIC reloki::model Qt6::Widgets Qt6::OpenGLWidgets
+  PUBLIC reloki::model Qt6::Widgets Qt6::OpenGL
   PRIVATE
     VTK::CommonCore VTK::CommonDataModel VTK::CommonMath VTK::FiltersCore
     VTK::FiltersSources VTK::InteractionStyle VTK::RenderingAnnotation

@@ -5,6 +5,7 @@
 #include "CoverageLayer.h"
 #include "BoardFrameLayer.h"
 #include "NeighbourLayer.h"
+#include "SoftwareRenderer.h"
 
 #include <QColor>
 #include <QContextMenuEvent>
@@ -15,7 +16,10 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions>
+#include <QPaintEvent>
+#include <QPainter>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <QWheelEvent>
@@ -64,18 +68,13 @@ constexpr int kHoverFontPx = 13;
 // Smooth lines and sphere edges on a GPU; none on a software rasteriser.
 constexpr int kMultiSamples = 4;
 
-/// Whether `context` draws on the CPU (Mesa's llvmpipe or softpipe, or
-/// another software rasteriser), by the renderer string it reports.
+/// Whether `context` draws on the CPU, by the renderer string it reports.
 bool isSoftwareRenderer(QOpenGLContext *context)
 {
     if (!context || !context->functions())
         return false;
     const auto *renderer = reinterpret_cast<const char *>(context->functions()->glGetString(GL_RENDERER));
-    if (!renderer)
-        return false;
-    const QString name = QString::fromLatin1(renderer).toLower();
-    return name.contains(QLatin1String("llvmpipe")) || name.contains(QLatin1String("softpipe")) ||
-           name.contains(QLatin1String("software")) || name.contains(QLatin1String("swiftshader"));
+    return renderer && isSoftwareRendererName(renderer);
 }
 
 std::string hoverTextFor(const NeighbourMarker &marker)
@@ -106,7 +105,7 @@ double degToRad(double deg)
 struct SceneView::Private {
     explicit Private(SceneView *owner);
 
-    // VTK asks through these events for the context Qt owns.
+    // VTK asks through these events for the view's context.
     void onMakeCurrent(vtkObject *, unsigned long, void *);
     void onIsCurrent(vtkObject *, unsigned long, void *callData);
     void onRenderRequested(vtkObject *, unsigned long, void *);
@@ -115,6 +114,13 @@ struct SceneView::Private {
     double aspect() const;
 
     SceneView *view;
+    // Declared first so they go last, after every VTK object that may
+    // still hold GL resources.
+    std::unique_ptr<QOpenGLContext> context;
+    std::unique_ptr<QOffscreenSurface> surface;
+    std::unique_ptr<QOpenGLFramebufferObject> framebuffer;
+    QImage frameImage;
+    QString rendererName;
     vtkNew<vtkGenericOpenGLRenderWindow> window;
     vtkNew<vtkRenderer> renderer;
     vtkNew<vtkGenericRenderWindowInteractor> interactor;
@@ -131,6 +137,9 @@ struct SceneView::Private {
     QPointF rightPressPosition;
     QTimer hoverTimer;
     bool glReady = false;
+    // Set when no context could be made: the view paints its background.
+    bool glFailed = false;
+    bool frameDirty = true;
     double pixelScale = 0.0;
 };
 
@@ -139,7 +148,7 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     renderer->GradientBackgroundOn();
     renderer->SetBackground(kBackgroundBottom[0], kBackgroundBottom[1], kBackgroundBottom[2]);
     renderer->SetBackground2(kBackgroundTop[0], kBackgroundTop[1], kBackgroundTop[2]);
-    // Opaque, or Qt composites (and grabFramebuffer returns) a see-through view.
+    // Opaque, or the frame read back (and grabFramebuffer) is see-through.
     renderer->SetBackgroundAlpha(1.0);
     frame.addTo(renderer);
     array.addTo(renderer);
@@ -174,9 +183,9 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     hoverTimer.setSingleShot(true);
     hoverTimer.setInterval(kHoverPickIntervalMs);
 
-    // Qt owns the context and the widget's framebuffer object; VTK renders
+    // The view owns the context and the framebuffer object; VTK renders
     // into its own buffers and blits into whatever framebuffer is bound
-    // when it finishes a frame, which inside paintGL is the widget's FBO.
+    // when it finishes a frame, which in renderFrame is the view's.
     window->SetOwnContext(false);
     window->SetFrameBlitModeToBlitToCurrent();
     window->SetReadyForRendering(false);
@@ -188,25 +197,24 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     interactor->SetRenderWindow(window);
     interactor->SetInteractorStyle(style);
     // Styles ask the interactor to render after every camera move; only
-    // paintGL may render, so such requests become a scheduled update.
+    // renderFrame renders, so such requests become a scheduled update.
     interactor->EnableRenderOff();
     interactor->AddObserver(vtkCommand::RenderEvent, this, &Private::onRenderRequested);
 }
 
 void SceneView::Private::onMakeCurrent(vtkObject *, unsigned long, void *)
 {
-    if (view->context() && QOpenGLContext::currentContext() != view->context())
-        view->makeCurrent();
+    view->makeCurrent();
 }
 
 void SceneView::Private::onIsCurrent(vtkObject *, unsigned long, void *callData)
 {
-    *static_cast<bool *>(callData) = view->context() && QOpenGLContext::currentContext() == view->context();
+    *static_cast<bool *>(callData) = context && QOpenGLContext::currentContext() == context.get();
 }
 
 void SceneView::Private::onRenderRequested(vtkObject *, unsigned long, void *)
 {
-    view->update();
+    view->redraw();
 }
 
 void SceneView::Private::applyCamera(const CameraState &state)
@@ -235,16 +243,17 @@ void SceneView::prepareApplication()
     format.setRenderableType(QSurfaceFormat::OpenGL);
     format.setVersion(3, 2);
     format.setProfile(QSurfaceFormat::CoreProfile);
-    format.setSwapBehavior(QSurfaceFormat::DoubleBuffer);
     format.setRedBufferSize(8);
     format.setGreenBufferSize(8);
     format.setBlueBufferSize(8);
     format.setAlphaBufferSize(8);
     format.setDepthBufferSize(24);
     format.setStencilBufferSize(0);
-    // VTK multisamples its own framebuffers; the widget's needs none.
+    // VTK multisamples its own framebuffers; the view's needs none.
     format.setSamples(0);
     QSurfaceFormat::setDefaultFormat(format);
+    // Qt Charts' OpenGL series on a GPU live in widgets that are re-parented
+    // with their docks; shared contexts keep them working.
     QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
 }
 
@@ -278,9 +287,11 @@ bool SceneView::isSupported(QString *reason)
     return true;
 }
 
-SceneView::SceneView(QWidget *parent) : QOpenGLWidget(parent), m_d(std::make_unique<Private>(this))
+SceneView::SceneView(QWidget *parent) : QWidget(parent), m_d(std::make_unique<Private>(this))
 {
     setMinimumSize(240, 180);
+    // Every pixel is the frame's: nothing to clear underneath.
+    setAttribute(Qt::WA_OpaquePaintEvent);
     setMouseTracking(true);
     setFocusPolicy(Qt::StrongFocus);
     connect(&m_d->hoverTimer, &QTimer::timeout, this, &SceneView::updateHover);
@@ -289,29 +300,26 @@ SceneView::SceneView(QWidget *parent) : QOpenGLWidget(parent), m_d(std::make_uni
 
 SceneView::~SceneView()
 {
-    disconnect(m_contextConnection);
-    // Our GL resources must go while the context still exists; the base
-    // class destroys it after this body has run.
+    // VTK's GL resources go while the context is current; the context and
+    // its surface go last (Private declares them first).
     releaseGraphics();
     m_d->window->RemoveAllObservers();
     m_d->interactor->RemoveAllObservers();
-    makeCurrent();
     m_d.reset();
-    doneCurrent();
 }
 
 void SceneView::setArray(const ArrayGeometry &array)
 {
     m_d->array.setArray(array);
     m_d->renderer->ResetCameraClippingRange();
-    update();
+    redraw();
 }
 
 void SceneView::setCoverage(const std::vector<CoverageCell> &cells, double radiusM, const QString &caption)
 {
     m_d->coverage.setCells(cells, radiusM, caption.toStdString());
     m_d->renderer->ResetCameraClippingRange();
-    update();
+    redraw();
 }
 
 std::size_t SceneView::coverageCellCount() const
@@ -331,14 +339,14 @@ void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
     } else {
         m_d->hover->SetVisibility(false);
     }
-    update();
+    redraw();
 }
 
 void SceneView::setCaption(const QString &text)
 {
     m_d->caption->SetInput(text.toStdString().c_str());
     m_d->caption->SetVisibility(!text.isEmpty());
-    update();
+    redraw();
 }
 
 std::optional<QPointF> SceneView::neighbourPosition(int slot, int neighbourId) const
@@ -398,7 +406,7 @@ void SceneView::updateHover()
     } else {
         m_d->hover->SetVisibility(false);
     }
-    update();
+    redraw();
 }
 
 double SceneView::arrayDisplayScale() const
@@ -409,6 +417,11 @@ double SceneView::arrayDisplayScale() const
 int SceneView::multiSamples() const
 {
     return m_d->window->GetMultiSamples();
+}
+
+QString SceneView::rendererName() const
+{
+    return m_d->rendererName;
 }
 
 void SceneView::resetView()
@@ -473,7 +486,7 @@ bool SceneView::setCameraState(const CameraState &state)
     if (!state.isValid())
         return false;
     m_d->applyCamera(state);
-    update();
+    redraw();
     return true;
 }
 
@@ -487,11 +500,26 @@ QColor SceneView::backgroundTopColor()
     return toColor(kBackgroundTop);
 }
 
-void SceneView::initializeGL()
+bool SceneView::ensureGraphics()
 {
-    disconnect(m_contextConnection);
-    m_contextConnection =
-        connect(context(), &QOpenGLContext::aboutToBeDestroyed, this, &SceneView::releaseGraphics);
+    if (m_d->glReady)
+        return makeCurrent();
+    if (m_d->glFailed)
+        return false;
+    m_d->context = std::make_unique<QOpenGLContext>();
+    m_d->context->setFormat(QSurfaceFormat::defaultFormat());
+    m_d->surface = std::make_unique<QOffscreenSurface>();
+    m_d->surface->setFormat(QSurfaceFormat::defaultFormat());
+    m_d->surface->create();
+    if (!m_d->context->create() || !m_d->surface->isValid() || !makeCurrent()) {
+        qCWarning(lcScene3d) << "the 3D view could not create its OpenGL context; it shows its background only";
+        m_d->glFailed = true;
+        m_d->surface.reset();
+        m_d->context.reset();
+        return false;
+    }
+    if (const auto *name = reinterpret_cast<const char *>(m_d->context->functions()->glGetString(GL_RENDERER)))
+        m_d->rendererName = QString::fromLatin1(name);
 
     vtkGenericOpenGLRenderWindow *window = m_d->window;
     window->SetOwnContext(false);
@@ -503,35 +531,80 @@ void SceneView::initializeGL()
     // with no GPU driver) pays for every sample in CPU time: 4x samples
     // cost about a third of a busy window's frame there, so it draws
     // without them.
-    if (isSoftwareRenderer(context()))
+    if (isSoftwareRenderer(m_d->context.get()))
         window->SetMultiSamples(0);
     syncSize();
     window->OpenGLInitContext();
     window->SetReadyForRendering(true);
     m_d->interactor->Initialize();
     m_d->glReady = true;
+    return true;
 }
 
-void SceneView::resizeGL(int, int)
+bool SceneView::makeCurrent()
 {
-    // Qt passes logical pixels; VTK works in device pixels.
+    if (!m_d->context || !m_d->surface)
+        return false;
+    if (QOpenGLContext::currentContext() == m_d->context.get())
+        return true;
+    return m_d->context->makeCurrent(m_d->surface.get());
+}
+
+void SceneView::redraw()
+{
+    m_d->frameDirty = true;
+    update();
+}
+
+void SceneView::resizeEvent(QResizeEvent *event)
+{
+    // Picking and neighbourPosition() work in the new size at once.
     syncSize();
+    m_d->frameDirty = true;
+    QWidget::resizeEvent(event);
 }
 
-void SceneView::paintGL()
+void SceneView::renderFrame()
 {
-    if (!m_d->glReady)
+    if (!ensureGraphics())
         return;
     syncSize();
+    const int *size = m_d->window->GetSize();
+    const QSize pixels(size[0], size[1]);
+    if (!m_d->framebuffer || m_d->framebuffer->size() != pixels)
+        m_d->framebuffer = std::make_unique<QOpenGLFramebufferObject>(pixels, QOpenGLFramebufferObject::Depth);
+    m_d->framebuffer->bind();
     m_d->renderer->ResetCameraClippingRange();
     // VTK caches GL state and Qt changes it behind VTK's back (not least
     // the bound framebuffer, which VTK blits into), so re-read it, and put
-    // back whatever Qt had once VTK is done.
+    // back whatever was there once VTK is done.
     vtkOpenGLState *state = m_d->window->GetState();
     state->Reset();
     state->Push();
     m_d->window->Render();
     state->Pop();
+    // Read back in Qt's row order (GL counts rows from the bottom).
+    m_d->frameImage = m_d->framebuffer->toImage(true);
+    m_d->frameImage.setDevicePixelRatio(devicePixelRatioF());
+    m_d->framebuffer->release();
+    m_d->frameDirty = false;
+}
+
+QImage SceneView::grabFramebuffer()
+{
+    renderFrame();
+    return m_d->glReady ? m_d->frameImage : QImage();
+}
+
+void SceneView::paintEvent(QPaintEvent *event)
+{
+    if (m_d->frameDirty || m_d->frameImage.isNull())
+        renderFrame();
+    QPainter painter(this);
+    if (m_d->frameImage.isNull())
+        painter.fillRect(event->rect(), backgroundBottomColor());
+    else
+        painter.drawImage(QRectF(rect()), m_d->frameImage);
 }
 
 void SceneView::syncSize()
@@ -562,8 +635,9 @@ void SceneView::releaseGraphics()
     makeCurrent();
     m_d->window->Finalize();
     m_d->window->SetReadyForRendering(false);
+    m_d->framebuffer.reset();
     m_d->glReady = false;
-    doneCurrent();
+    m_d->context->doneCurrent();
 }
 
 namespace {
@@ -600,7 +674,7 @@ void SceneView::mousePressEvent(QMouseEvent *event)
         interactor->RightButtonPressEvent();
         break;
     default:
-        QOpenGLWidget::mousePressEvent(event);
+        QWidget::mousePressEvent(event);
         return;
     }
     event->accept();
@@ -634,7 +708,7 @@ void SceneView::mouseReleaseEvent(QMouseEvent *event)
         break;
     }
     default:
-        QOpenGLWidget::mouseReleaseEvent(event);
+        QWidget::mouseReleaseEvent(event);
         return;
     }
     event->accept();
@@ -665,7 +739,7 @@ void SceneView::wheelEvent(QWheelEvent *event)
 void SceneView::enterEvent(QEnterEvent *event)
 {
     m_d->interactor->EnterEvent();
-    QOpenGLWidget::enterEvent(event);
+    QWidget::enterEvent(event);
 }
 
 void SceneView::contextMenuEvent(QContextMenuEvent *event)
@@ -694,9 +768,9 @@ void SceneView::leaveEvent(QEvent *event)
     if (m_d->hovered) {
         m_d->hovered.reset();
         m_d->hover->SetVisibility(false);
-        update();
+        redraw();
     }
-    QOpenGLWidget::leaveEvent(event);
+    QWidget::leaveEvent(event);
 }
 
 } // namespace reloki

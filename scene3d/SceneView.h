@@ -4,10 +4,10 @@
 #include "CoverageCell.h"
 #include "NeighbourMarker.h"
 
+#include <QImage>
 #include <QList>
-#include <QMetaObject>
-#include <QOpenGLWidget>
 #include <QString>
+#include <QWidget>
 
 #include <memory>
 #include <optional>
@@ -28,8 +28,17 @@ enum class ViewPreset {
 
 /// The 3D view of the receiving board's frame (x forward, y left, z up):
 /// labelled axes, a ground grid in the z = 0 plane, range rings every metre
-/// and the board's antenna array. VTK renders into this QOpenGLWidget
-/// through a vtkGenericOpenGLRenderWindow; this header stays VTK-free.
+/// and the board's antenna array. VTK renders through a
+/// vtkGenericOpenGLRenderWindow into a framebuffer object of the view's own
+/// offscreen context, and the view paints the frame read back from it as
+/// an image; this header stays VTK-free.
+///
+/// Why not a QOpenGLWidget: one of those in a window makes every repaint
+/// of any widget in it compose the whole window through OpenGL. On a
+/// software rasteriser (Mesa's llvmpipe, the only OpenGL of a machine with
+/// no GPU driver) that cost 25-35 ms a repaint at 1600x1000 and most of a
+/// busy window's frame (docs/performance.md). Read back, the rest of the
+/// window stays a plain raster window, and only this view pays for GL.
 ///
 /// The array is millimetres across, so it is drawn enlarged about the
 /// board origin by arrayDisplayScale() (a caption in the view says so);
@@ -42,17 +51,16 @@ enum class ViewPreset {
 /// Mouse: left drag orbits, middle drag (or shift + left) pans, right drag
 /// or the wheel zooms; a left click without a drag selects, and a right
 /// click without a drag (or the menu key) opens the context menu.
-class SceneView : public QOpenGLWidget {
+class SceneView : public QWidget {
     Q_OBJECT
 public:
     /// Call before constructing QApplication: VTK needs a 3.2 core-profile
-    /// default surface format, and shared contexts keep a re-parented view
-    /// (e.g. an undocked one) working.
+    /// default surface format.
     static void prepareApplication();
 
-    /// Whether this platform can host the view: not Qt's offscreen platform
-    /// (its QOpenGLWidget support crashes in Qt 6.4) and an OpenGL 3.2
-    /// core context can be created. When not, `reason` says why.
+    /// Whether this platform can host the view: not Qt's offscreen or
+    /// minimal platform, and an OpenGL 3.2 core context can be created.
+    /// When not, `reason` says why.
     static bool isSupported(QString *reason = nullptr);
 
     explicit SceneView(QWidget *parent = nullptr);
@@ -83,6 +91,14 @@ public:
     /// The samples per pixel the view draws with: 4, or none on a software
     /// rasteriser, where each sample costs CPU time.
     int multiSamples() const;
+    /// The OpenGL renderer the view draws with (GL_RENDERER, e.g.
+    /// "llvmpipe (LLVM 15.0.6, 256 bits)"); empty before the first frame or
+    /// when no context could be made.
+    QString rendererName() const;
+
+    /// Renders the view now and returns the frame, in device pixels; a
+    /// null image when OpenGL failed.
+    QImage grabFramebuffer();
 
     /// Back to the default perspective view of the whole ring set.
     void resetView();
@@ -106,9 +122,8 @@ signals:
     void neighbourClicked(int slot, int neighbourId);
 
 protected:
-    void initializeGL() override;
-    void resizeGL(int w, int h) override;
-    void paintGL() override;
+    void paintEvent(QPaintEvent *event) override;
+    void resizeEvent(QResizeEvent *event) override;
 
     void mousePressEvent(QMouseEvent *event) override;
     void mouseReleaseEvent(QMouseEvent *event) override;
@@ -121,7 +136,12 @@ protected:
 private:
     struct Private;
 
+    bool ensureGraphics();
+    bool makeCurrent();
     void releaseGraphics();
+    /// Asks for a new frame: the next paint renders before it paints.
+    void redraw();
+    void renderFrame();
     void syncSize();
     void updateHover();
     QPoint toDevicePixels(const QPointF &position) const;
@@ -129,7 +149,6 @@ private:
 
     std::unique_ptr<Private> m_d;
     QList<QAction *> m_contextActions;
-    QMetaObject::Connection m_contextConnection;
 };
 
 } // namespace reloki

@@ -49,7 +49,7 @@ QColor PairPhaseChart::pairColour(std::size_t pair)
 PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
     : QWidget(parent), m_state(state), m_selection(selection),
       m_window(new RollingWindow(QStringLiteral("pairPhase"), kDefaultWindowS, tr("Drop the buffered samples"), this)),
-      m_thresholdDeg(radToDeg(kDefaultThresholdRad)), m_useOpenGl(TimeChartView::openGlAvailable()), m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)),
+      m_thresholdDeg(radToDeg(kDefaultThresholdRad)), m_useOpenGl(TimeChartView::openGlSeriesPay()), m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)),
       m_phaseAxis(new QValueAxis(m_chart)), m_thresholdUpper(new QLineSeries(m_chart)),
       m_thresholdLower(new QLineSeries(m_chart))
 {

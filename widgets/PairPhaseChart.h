@@ -61,7 +61,7 @@ public:
     void clear();
     void setPairVisible(std::size_t pair, bool visible);
     bool isPairVisible(std::size_t pair) const;
-    /// Draws with OpenGL series (default: when TimeChartView::openGlAvailable()).
+    /// Draws with OpenGL series (default: when TimeChartView::openGlSeriesPay()).
     void setUseOpenGl(bool useOpenGl);
 
     QVariantMap saveSettings() const;

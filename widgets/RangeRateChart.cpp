@@ -96,7 +96,7 @@ RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &se
     : QWidget(parent), m_state(state), m_selection(selection), m_colours(&RangeRateChart::neighbourColour),
       m_window(new RollingWindow(QStringLiteral("rangeRate"), kDefaultWindowS,
                                  tr("Drop the buffered ranges and rates"), this)),
-      m_useOpenGl(TimeChartView::openGlAvailable()), m_rangeChart(new QChart),
+      m_useOpenGl(TimeChartView::openGlSeriesPay()), m_rangeChart(new QChart),
       m_rangeTimeAxis(new QValueAxis(m_rangeChart)), m_rangeAxis(new QValueAxis(m_rangeChart)),
       m_rateChart(new QChart), m_rateTimeAxis(new QValueAxis(m_rateChart)), m_rateAxis(new QValueAxis(m_rateChart))
 {

@@ -78,7 +78,7 @@ public:
     void setNeighbourColours(NeighbourColours colours);
     static QColor neighbourColour(std::uint16_t neighbourId);
 
-    /// Draws with OpenGL series (default: when TimeChartView::openGlAvailable()).
+    /// Draws with OpenGL series (default: when TimeChartView::openGlSeriesPay()).
     void setUseOpenGl(bool useOpenGl);
 
     /// windowSeconds, rangeFixed, rangeMinM, rangeMaxM, hiddenNeighbours.

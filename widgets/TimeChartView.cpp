@@ -1,5 +1,6 @@
 #include "TimeChartView.h"
 
+#include "SoftwareRenderer.h"
 #include "ViewExport.h"
 
 #include <QContextMenuEvent>
@@ -10,6 +11,7 @@
 #include <QMouseEvent>
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QPen>
 #include <QValueAxis>
 #include <QWheelEvent>
@@ -57,13 +59,23 @@ QString TimeChartView::cursorText() const
     return m_cursorText->isVisible() ? m_cursorText->toPlainText() : QString();
 }
 
-bool TimeChartView::openGlAvailable()
+bool TimeChartView::openGlSeriesPay()
 {
-    const QString platform = QGuiApplication::platformName();
-    if (platform == QLatin1String("offscreen") || platform == QLatin1String("minimal"))
-        return false;
-    QOpenGLContext context;
-    return context.create();
+    static const bool pay = [] {
+        const QString platform = QGuiApplication::platformName();
+        if (platform == QLatin1String("offscreen") || platform == QLatin1String("minimal"))
+            return false;
+        QOffscreenSurface surface;
+        surface.create();
+        QOpenGLContext context;
+        if (!context.create() || !surface.isValid() || !context.makeCurrent(&surface))
+            return false;
+        const auto *renderer = reinterpret_cast<const char *>(context.functions()->glGetString(GL_RENDERER));
+        const bool software = !renderer || isSoftwareRendererName(renderer);
+        context.doneCurrent();
+        return !software;
+    }();
+    return pay;
 }
 
 void TimeChartView::zoomOut()

@@ -48,10 +48,14 @@ public:
     /// "Zoom out" ("zoomOutAction").
     QMenu *createContextMenu(QWidget *parent);
 
-    /// Whether Qt Charts can draw series with OpenGL here: not on the
-    /// offscreen or minimal platforms (QOpenGLWidget crashes there) and only
-    /// when a context can be created.
-    static bool openGlAvailable();
+    /// Whether Qt Charts' OpenGL series pay here: only when a context can
+    /// be created on a GPU. Not on the offscreen or minimal platforms
+    /// (QOpenGLWidget crashes there), and not on a software rasteriser: the
+    /// QOpenGLWidget those series draw in makes every repaint compose the
+    /// whole window through OpenGL, which in software costs far more than
+    /// the decimated traces drawn without it (docs/performance.md). Probed
+    /// once.
+    static bool openGlSeriesPay();
 
     /// A silence this long (the stale timeout) is a gap in a live trace, not
     /// a line.

@@ -18,8 +18,6 @@
 #include <QDir>
 #include <QDockWidget>
 #include <QMainWindow>
-#include <QOpenGLContext>
-#include <QOpenGLFunctions>
 #include <QTest>
 #include <QWheelEvent>
 
@@ -155,11 +153,9 @@ void TestSceneView::rendersMoreThanTheBackground()
 
 void TestSceneView::drawsWithoutMultisamplingOnASoftwareRasteriser()
 {
-    view()->makeCurrent();
-    const auto *renderer = reinterpret_cast<const char *>(view()->context()->functions()->glGetString(GL_RENDERER));
-    QVERIFY(renderer);
-    const QString name = QString::fromLatin1(renderer);
-    view()->doneCurrent();
+    QVERIFY(!view()->grabFramebuffer().isNull());
+    const QString name = view()->rendererName();
+    QVERIFY(!name.isEmpty());
     // This machine's OpenGL is Mesa's llvmpipe under Xvfb; a GPU keeps 4.
     const bool software = name.contains(QLatin1String("llvmpipe"), Qt::CaseInsensitive) ||
                           name.contains(QLatin1String("softpipe"), Qt::CaseInsensitive);
@@ -285,8 +281,8 @@ void TestSceneView::mouseDragOrbitsAndWheelZooms()
 
 void TestSceneView::keepsRenderingAfterUndocking()
 {
-    // A dock that floats moves its GL widget to a new top-level window and
-    // so to a new context: the view must release and rebuild its resources.
+    // A dock that floats moves the view to a new top-level window; the view
+    // keeps its own context and must go on drawing there and back.
     QMainWindow host;
     auto *dock = new QDockWidget(QStringLiteral("3D"), &host);
     auto *docked = new SceneView(dock);

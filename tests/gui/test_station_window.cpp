@@ -15,6 +15,7 @@
 #include "PipelineHost.h"
 #include "SceneView.h"
 #include "SimLink.h"
+#include "SoftwareRenderer.h"
 #include "StationState.h"
 #include "ViewExport.h"
 
@@ -24,11 +25,13 @@
 #include <QItemSelectionModel>
 #include <QLabel>
 #include <QMenu>
+#include <QOpenGLWidget>
 #include <QSettings>
 #include <QTableView>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QToolButton>
+#include <QWindow>
 
 #include <memory>
 
@@ -81,6 +84,7 @@ class TestStationWindow : public QObject {
 private slots:
     void initTestCase();
     void neighboursAppearInStateSceneAndTable();
+    void aSoftwareRasteriserComposesTheWindowWithoutOpenGl();
     void tableSelectionReachesSceneAndCharts();
     void clickingAMarkerSelectsItAndHoverShowsItsNumbers();
     void layoutRoundTripsDocksViewSettingAndCamera();
@@ -119,6 +123,31 @@ void TestStationWindow::neighboursAppearInStateSceneAndTable()
     QVERIFY2(window.connectionStatusText().contains(QStringLiteral("Simulated boards (paper scenario)")),
              qPrintable(window.connectionStatusText()));
     QVERIFY(window.windowTitle().contains(QStringLiteral("simulated boards (paper scenario)")));
+}
+
+void TestStationWindow::aSoftwareRasteriserComposesTheWindowWithoutOpenGl()
+{
+    // One QOpenGLWidget anywhere in a window (a GL 3D view, a chart's
+    // OpenGL series) makes every repaint compose the whole window through
+    // OpenGL: in software, most of a busy window's frame. With neighbours
+    // drawn and traces in the charts, the window must still be a raster one.
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY_WITH_TIMEOUT(window.sceneView()->neighbourPosition(0, 1).has_value(), 15000);
+    window.selection().select(NeighbourKey{0, 1});
+    auto *chart = window.findChild<PairPhaseChart *>(QStringLiteral("pairPhaseChart"));
+    QVERIFY(chart);
+    QTRY_VERIFY_WITH_TIMEOUT(!chart->drawnPoints(0).isEmpty(), 10000);
+    QVERIFY(ImageStats::of(window.sceneView()->grabFramebuffer()).looksRendered(0.02));
+
+    const QString renderer = window.sceneView()->rendererName();
+    QVERIFY(!renderer.isEmpty());
+    if (!isSoftwareRendererName(renderer.toStdString()))
+        QSKIP(qPrintable(QStringLiteral("OpenGL here is not a software rasteriser: ") + renderer));
+    QCOMPARE(window.windowHandle()->surfaceType(), QSurface::RasterSurface);
+    QVERIFY(window.findChildren<QOpenGLWidget *>().isEmpty());
 }
 
 void TestStationWindow::tableSelectionReachesSceneAndCharts()
