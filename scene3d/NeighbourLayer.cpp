@@ -1,12 +1,10 @@
 #include "NeighbourLayer.h"
 
 #include "NeighbourTracker.h"
-#include "SceneText.h"
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkCellPicker.h>
-#include <vtkCoordinate.h>
 #include <vtkMatrix4x4.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
@@ -15,8 +13,6 @@
 #include <vtkProperty.h>
 #include <vtkRenderer.h>
 #include <vtkSphereSource.h>
-#include <vtkTextActor.h>
-#include <vtkTextProperty.h>
 #include <vtkUnsignedCharArray.h>
 
 #include <Eigen/Eigenvalues>
@@ -54,7 +50,6 @@ struct NeighbourLayer::Entry {
     vtkNew<vtkPolyData> trailData;
     vtkNew<vtkActor> ellipsoid;
     vtkNew<vtkMatrix4x4> ellipsoidMatrix;
-    vtkSmartPointer<vtkTextActor> label;
 };
 
 NeighbourLayer::NeighbourLayer()
@@ -80,7 +75,6 @@ NeighbourLayer::~NeighbourLayer()
             m_renderer->RemoveViewProp(entry->halo);
             m_renderer->RemoveViewProp(entry->trail);
             m_renderer->RemoveViewProp(entry->ellipsoid);
-            m_renderer->RemoveViewProp(entry->label);
         }
     }
 }
@@ -93,10 +87,8 @@ void NeighbourLayer::addTo(vtkRenderer *renderer)
 void NeighbourLayer::setPixelScale(double scale)
 {
     m_pixelScale = scale;
-    for (auto &[key, entry] : m_entries) {
-        entry->label->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kLabelFontPx * scale)));
+    for (auto &[key, entry] : m_entries)
         entry->trail->GetProperty()->SetLineWidth(float(kTrailWidthPx * scale));
-    }
 }
 
 void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
@@ -146,15 +138,11 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
             entry->ellipsoid->PickableOff();
             entry->ellipsoid->SetVisibility(false);
 
-            entry->label = makeWorldLabel("#" + std::to_string(marker.neighbourId), {0.0, 0.0, 0.0}, {1.0, 1.0, 1.0});
-            entry->label->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kLabelFontPx * m_pixelScale)));
-            entry->label->GetTextProperty()->SetJustificationToLeft();
             if (m_renderer) {
                 m_renderer->AddActor(entry->trail);
                 m_renderer->AddActor(entry->sphere);
                 m_renderer->AddActor(entry->halo);
                 m_renderer->AddActor(entry->ellipsoid);
-                m_renderer->AddActor2D(entry->label);
             }
         }
         updateEntry(*entry, marker);
@@ -167,7 +155,6 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
             m_renderer->RemoveViewProp(entry->halo);
             m_renderer->RemoveViewProp(entry->trail);
             m_renderer->RemoveViewProp(entry->ellipsoid);
-            m_renderer->RemoveViewProp(entry->label);
         }
     }
     m_entries = std::move(kept);
@@ -222,14 +209,6 @@ void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
 
     updateEllipsoid(entry, marker, rgb);
 
-    const Eigen::Vector3d labelAt = marker.position + Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
-    entry.label->GetPositionCoordinate()->SetValue(labelAt.x(), labelAt.y(), labelAt.z());
-    vtkTextProperty *text = entry.label->GetTextProperty();
-    // Lightened, so the id reads against the dark ground whatever the colour.
-    text->SetColor(0.55 + 0.45 * rgb[0], 0.55 + 0.45 * rgb[1], 0.55 + 0.45 * rgb[2]);
-    text->SetOpacity(opacity);
-    text->SetFontSize(static_cast<int>(std::lround((marker.selected ? 1.25 : 1.0) * kLabelFontPx * m_pixelScale)));
-
     // The trail ends at the marker, so a trail and its marker never part.
     auto points = vtkSmartPointer<vtkPoints>::New();
     auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
@@ -277,6 +256,27 @@ std::optional<NeighbourLayer::Key> NeighbourLayer::pick(int x, int y)
             return key;
     }
     return std::nullopt;
+}
+
+std::vector<NeighbourLayer::Label> NeighbourLayer::labels() const
+{
+    std::vector<Label> labels;
+    labels.reserve(m_markers.size());
+    for (const NeighbourMarker &marker : m_markers) {
+        const double stale = std::clamp(marker.staleFactor, 0.0, 1.0);
+        Label label;
+        label.at = marker.position +
+                   Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
+        label.text = "#" + std::to_string(marker.neighbourId);
+        // Lightened, so the id reads against the dark ground whatever the colour.
+        label.rgb[0] = 0.55 + 0.45 * marker.colour.redF();
+        label.rgb[1] = 0.55 + 0.45 * marker.colour.greenF();
+        label.rgb[2] = 0.55 + 0.45 * marker.colour.blueF();
+        label.opacity = 1.0 - (1.0 - kStaleMinOpacity) * stale;
+        label.fontPx = (marker.selected ? 1.25 : 1.0) * kLabelFontPx;
+        labels.push_back(std::move(label));
+    }
+    return labels;
 }
 
 const NeighbourMarker *NeighbourLayer::marker(const Key &key) const

@@ -4,11 +4,14 @@
 
 #include "NeighbourMarker.h"
 
+#include <Eigen/Core>
+
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
 #include <map>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -17,7 +20,6 @@ class vtkCellPicker;
 class vtkPolyData;
 class vtkRenderer;
 class vtkSphereSource;
-class vtkTextActor;
 
 namespace reloki {
 
@@ -27,9 +29,24 @@ namespace reloki {
 /// inside a white halo, and, when the marker carries a covariance, its
 /// 95 % ellipsoid as a wireframe in the neighbour's colour. Actors are kept per neighbour and updated in place,
 /// so a 30 Hz refresh allocates only the trail points.
+///
+/// The ids are not VTK text: a vtkTextActor that moves renders its text
+/// afresh every frame, and 16 moving labels cost about 10 ms a frame on a
+/// software rasteriser. labels() says what to write where, and the view
+/// paints it over the frame.
 class NeighbourLayer {
 public:
     using Key = std::pair<int, std::uint16_t>; ///< slot, neighbour id
+
+    /// A neighbour's id label: left-aligned at `at` (board frame, metres),
+    /// vertically centred on it, bold, with a shadow.
+    struct Label {
+        Eigen::Vector3d at;
+        std::string text;
+        double rgb[3];
+        double opacity;
+        double fontPx; ///< in logical pixels
+    };
 
     static constexpr double kMarkerRadiusM = 0.13;
 
@@ -47,6 +64,8 @@ public:
     std::optional<Key> pick(int x, int y);
     const NeighbourMarker *marker(const Key &key) const;
     const std::vector<NeighbourMarker> &markers() const { return m_markers; }
+    /// One label per drawn neighbour, in the order of the markers.
+    std::vector<Label> labels() const;
 
 private:
     struct Entry;

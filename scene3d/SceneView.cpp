@@ -19,6 +19,7 @@
 #include <QOpenGLFramebufferObject>
 #include <QOpenGLFunctions>
 #include <QPaintEvent>
+#include <QFontMetricsF>
 #include <QPainter>
 #include <QSurfaceFormat>
 #include <QTimer>
@@ -355,8 +356,13 @@ std::optional<QPointF> SceneView::neighbourPosition(int slot, int neighbourId) c
         m_d->neighbours.marker({slot, static_cast<std::uint16_t>(neighbourId)});
     if (!marker)
         return std::nullopt;
+    return toWidgetPosition(marker->position);
+}
+
+std::optional<QPointF> SceneView::toWidgetPosition(const Eigen::Vector3d &world) const
+{
     vtkRenderer *renderer = m_d->renderer;
-    renderer->SetWorldPoint(marker->position.x(), marker->position.y(), marker->position.z(), 1.0);
+    renderer->SetWorldPoint(world.x(), world.y(), world.z(), 1.0);
     renderer->WorldToDisplay();
     double display[3];
     renderer->GetDisplayPoint(display);
@@ -593,7 +599,12 @@ void SceneView::renderFrame()
 QImage SceneView::grabFramebuffer()
 {
     renderFrame();
-    return m_d->glReady ? m_d->frameImage : QImage();
+    if (!m_d->glReady)
+        return {};
+    QImage composed = m_d->frameImage.copy();
+    QPainter painter(&composed);
+    paintLabels(painter);
+    return composed;
 }
 
 void SceneView::paintEvent(QPaintEvent *event)
@@ -601,10 +612,35 @@ void SceneView::paintEvent(QPaintEvent *event)
     if (m_d->frameDirty || m_d->frameImage.isNull())
         renderFrame();
     QPainter painter(this);
-    if (m_d->frameImage.isNull())
+    if (m_d->frameImage.isNull()) {
         painter.fillRect(event->rect(), backgroundBottomColor());
-    else
-        painter.drawImage(QRectF(rect()), m_d->frameImage);
+        return;
+    }
+    painter.drawImage(QRectF(rect()), m_d->frameImage);
+    paintLabels(painter);
+}
+
+void SceneView::paintLabels(QPainter &painter) const
+{
+    painter.setRenderHint(QPainter::TextAntialiasing);
+    QFont font = this->font();
+    font.setBold(true);
+    for (const NeighbourLayer::Label &label : m_d->neighbours.labels()) {
+        const std::optional<QPointF> at = toWidgetPosition(label.at);
+        if (!at)
+            continue;
+        font.setPixelSize(std::max(1, static_cast<int>(std::lround(label.fontPx))));
+        painter.setFont(font);
+        const QFontMetricsF metrics(font);
+        const QPointF baseline(at->x(), at->y() + (metrics.ascent() - metrics.descent()) / 2.0);
+        const QString text = QString::fromStdString(label.text);
+        painter.setOpacity(label.opacity);
+        painter.setPen(Qt::black);
+        painter.drawText(baseline + QPointF(1.0, 1.0), text);
+        painter.setPen(QColor::fromRgbF(float(label.rgb[0]), float(label.rgb[1]), float(label.rgb[2])));
+        painter.drawText(baseline, text);
+    }
+    painter.setOpacity(1.0);
 }
 
 void SceneView::syncSize()

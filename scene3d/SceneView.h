@@ -14,6 +14,7 @@
 #include <vector>
 
 class QAction;
+class QPainter;
 
 namespace reloki {
 
@@ -145,6 +146,10 @@ private:
     void syncSize();
     void updateHover();
     QPoint toDevicePixels(const QPointF &position) const;
+    /// Where a point of the board frame is drawn, in widget coordinates;
+    /// nullopt behind the camera.
+    std::optional<QPointF> toWidgetPosition(const Eigen::Vector3d &world) const;
+    void paintLabels(QPainter &painter) const;
     void showContextMenu(const QPoint &globalPosition);
 
     std::unique_ptr<Private> m_d;

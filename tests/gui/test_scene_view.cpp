@@ -110,6 +110,7 @@ private slots:
     void hoverFindsSolidAndHollowMarkers();
     void coverageSphereShowsTheMapAroundTheBoard();
     void aMarkerWithACovarianceShowsItsEllipsoid();
+    void eachMarkerIsLabelledWithItsIdBesideIt();
 
 private:
     SceneView *view() const { return m_window->sceneView(); }
@@ -417,6 +418,49 @@ void TestSceneView::aMarkerWithACovarianceShowsItsEllipsoid()
     view()->setNeighbours({marker});
     QVERIFY(differenceShare(plain, view()->grabFramebuffer()) < 0.001);
     view()->setNeighbours({});
+}
+
+void TestSceneView::eachMarkerIsLabelledWithItsIdBesideIt()
+{
+    // The ids are painted over the frame, not drawn by VTK: the same marker
+    // under another id differs only there, just above and right of it.
+    view()->resetView();
+    NeighbourMarker marker;
+    marker.neighbourId = 1;
+    marker.position = Eigen::Vector3d(2.0, -0.5, 0.3);
+    marker.colour = QColor(230, 120, 40);
+    marker.rangeM = marker.position.norm();
+    view()->setNeighbours({marker});
+    const QImage one = view()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    const auto at = view()->neighbourPosition(0, 1);
+    QVERIFY(at);
+    marker.neighbourId = 48;
+    view()->setNeighbours({marker});
+    const QImage other = view()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    keep(other, QStringLiteral("label"));
+    view()->setNeighbours({});
+
+    const double dpr = view()->devicePixelRatioF();
+    const QPoint centre = (*at * dpr).toPoint();
+    QRect differing;
+    for (int y = 0; y < one.height(); ++y) {
+        for (int x = 0; x < one.width(); ++x) {
+            const QRgb p = one.pixel(x, y);
+            const QRgb q = other.pixel(x, y);
+            if (std::abs(qRed(p) - qRed(q)) + std::abs(qGreen(p) - qGreen(q)) + std::abs(qBlue(p) - qBlue(q)) > 60)
+                differing |= QRect(x, y, 1, 1);
+        }
+    }
+    QVERIFY2(!differing.isEmpty(), "the two ids draw alike");
+    const QRect beside(centre - QPoint(int(10 * dpr), int(60 * dpr)), QSize(int(90 * dpr), int(70 * dpr)));
+    QVERIFY2(beside.contains(differing),
+             qPrintable(QStringLiteral("the ids differ over (%1, %2) %3x%4, the marker is at (%5, %6)")
+                            .arg(differing.x())
+                            .arg(differing.y())
+                            .arg(differing.width())
+                            .arg(differing.height())
+                            .arg(centre.x())
+                            .arg(centre.y())));
 }
 
 int main(int argc, char **argv)
