@@ -6,6 +6,8 @@
 #include <vtkCellArray.h>
 #include <vtkCellPicker.h>
 #include <vtkMatrix4x4.h>
+#include <vtkOpenGLPolyDataMapper.h>
+#include <vtkOpenGLVertexBufferObject.h>
 #include <vtkPointData.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
@@ -36,6 +38,12 @@ constexpr double kFadeTarget[3]{0.20, 0.21, 0.235};
 // A stale marker keeps this much of its opacity just before it vanishes.
 constexpr double kStaleMinOpacity = 0.18;
 
+/// Stale markers fade towards kStaleMinOpacity, and their trails and ids with them.
+double opacityOf(const NeighbourMarker &marker)
+{
+    return 1.0 - (1.0 - kStaleMinOpacity) * std::clamp(marker.staleFactor, 0.0, 1.0);
+}
+
 unsigned char toByte(double v)
 {
     return static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
@@ -46,8 +54,6 @@ unsigned char toByte(double v)
 struct NeighbourLayer::Entry {
     vtkNew<vtkActor> sphere;
     vtkNew<vtkActor> halo;
-    vtkNew<vtkActor> trail;
-    vtkNew<vtkPolyData> trailData;
     vtkNew<vtkActor> ellipsoid;
     vtkNew<vtkMatrix4x4> ellipsoidMatrix;
 };
@@ -65,15 +71,31 @@ NeighbourLayer::NeighbourLayer()
     m_unitSphere->SetPhiResolution(12);
     m_picker->PickFromListOn();
     m_picker->SetTolerance(0.004);
+
+    // Every trail in one actor: one buffer upload and one draw a frame
+    // whatever the number of neighbours.
+    vtkNew<vtkOpenGLPolyDataMapper> trailMapper;
+    // Metres near the origin need no shift and scale in float, and deciding
+    // on one scans every trail point at every refresh.
+    trailMapper->SetVBOShiftScaleMethod(vtkOpenGLVertexBufferObject::DISABLE_SHIFT_SCALE);
+    trailMapper->SetInputData(m_trailData);
+    trailMapper->SetScalarModeToUsePointData();
+    trailMapper->SetColorModeToDirectScalars();
+    trailMapper->ScalarVisibilityOn();
+    m_trails->SetMapper(trailMapper);
+    m_trails->GetProperty()->SetLighting(false);
+    m_trails->GetProperty()->SetLineWidth(float(kTrailWidthPx * m_pixelScale));
+    m_trails->PickableOff();
+    m_trails->SetVisibility(false);
 }
 
 NeighbourLayer::~NeighbourLayer()
 {
     if (m_renderer) {
+        m_renderer->RemoveViewProp(m_trails);
         for (auto &[key, entry] : m_entries) {
             m_renderer->RemoveViewProp(entry->sphere);
             m_renderer->RemoveViewProp(entry->halo);
-            m_renderer->RemoveViewProp(entry->trail);
             m_renderer->RemoveViewProp(entry->ellipsoid);
         }
     }
@@ -82,13 +104,13 @@ NeighbourLayer::~NeighbourLayer()
 void NeighbourLayer::addTo(vtkRenderer *renderer)
 {
     m_renderer = renderer;
+    renderer->AddActor(m_trails);
 }
 
 void NeighbourLayer::setPixelScale(double scale)
 {
     m_pixelScale = scale;
-    for (auto &[key, entry] : m_entries)
-        entry->trail->GetProperty()->SetLineWidth(float(kTrailWidthPx * scale));
+    m_trails->GetProperty()->SetLineWidth(float(kTrailWidthPx * scale));
 }
 
 void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
@@ -118,16 +140,6 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
             entry->halo->GetProperty()->SetLighting(false);
             entry->halo->PickableOff();
 
-            auto trailMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
-            trailMapper->SetInputData(entry->trailData);
-            trailMapper->SetScalarModeToUsePointData();
-            trailMapper->SetColorModeToDirectScalars();
-            trailMapper->ScalarVisibilityOn();
-            entry->trail->SetMapper(trailMapper);
-            entry->trail->GetProperty()->SetLighting(false);
-            entry->trail->GetProperty()->SetLineWidth(float(kTrailWidthPx * m_pixelScale));
-            entry->trail->PickableOff();
-
             auto ellipsoidMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
             ellipsoidMapper->SetInputConnection(m_unitSphere->GetOutputPort());
             entry->ellipsoid->SetMapper(ellipsoidMapper);
@@ -139,7 +151,6 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
             entry->ellipsoid->SetVisibility(false);
 
             if (m_renderer) {
-                m_renderer->AddActor(entry->trail);
                 m_renderer->AddActor(entry->sphere);
                 m_renderer->AddActor(entry->halo);
                 m_renderer->AddActor(entry->ellipsoid);
@@ -153,7 +164,6 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
         for (auto &[key, entry] : m_entries) {
             m_renderer->RemoveViewProp(entry->sphere);
             m_renderer->RemoveViewProp(entry->halo);
-            m_renderer->RemoveViewProp(entry->trail);
             m_renderer->RemoveViewProp(entry->ellipsoid);
         }
     }
@@ -162,6 +172,7 @@ void NeighbourLayer::setMarkers(const std::vector<NeighbourMarker> &markers)
     m_picker->InitializePickList();
     for (auto &[key, entry] : m_entries)
         m_picker->AddPickList(entry->sphere);
+    updateTrails();
 }
 
 void NeighbourLayer::updateEllipsoid(Entry &entry, const NeighbourMarker &marker, const double (&rgb)[3])
@@ -190,8 +201,7 @@ void NeighbourLayer::updateEllipsoid(Entry &entry, const NeighbourMarker &marker
 void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
 {
     const double rgb[3]{marker.colour.redF(), marker.colour.greenF(), marker.colour.blueF()};
-    const double stale = std::clamp(marker.staleFactor, 0.0, 1.0);
-    const double opacity = 1.0 - (1.0 - kStaleMinOpacity) * stale;
+    const double opacity = opacityOf(marker);
 
     entry.sphere->SetPosition(marker.position.x(), marker.position.y(), marker.position.z());
     entry.sphere->GetProperty()->SetColor(rgb[0], rgb[1], rgb[2]);
@@ -208,40 +218,49 @@ void NeighbourLayer::updateEntry(Entry &entry, const NeighbourMarker &marker)
     entry.halo->GetProperty()->SetOpacity(opacity);
 
     updateEllipsoid(entry, marker, rgb);
+}
 
-    // The trail ends at the marker, so a trail and its marker never part.
+void NeighbourLayer::updateTrails()
+{
+    std::size_t total = 0;
+    for (const NeighbourMarker &marker : m_markers)
+        total += marker.trail.empty() ? 0 : marker.trail.size() + 1;
     auto points = vtkSmartPointer<vtkPoints>::New();
     auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
     colours->SetNumberOfComponents(3);
-    const std::size_t count = marker.trail.size();
-    points->Allocate(static_cast<vtkIdType>(count + 1));
-    colours->Allocate(static_cast<vtkIdType>(3 * (count + 1)));
-    const double span = marker.trailSpanS > 0.0 ? marker.trailSpanS : 1.0;
-    const auto addPoint = [&](const Eigen::Vector3d &p, double ageS) {
-        const double fresh = std::clamp(1.0 - ageS / span, 0.0, 1.0);
-        const double mix = fresh * opacity;
-        points->InsertNextPoint(p.data());
-        const unsigned char rgb8[3]{toByte(kFadeTarget[0] + (rgb[0] - kFadeTarget[0]) * mix),
-                                    toByte(kFadeTarget[1] + (rgb[1] - kFadeTarget[1]) * mix),
-                                    toByte(kFadeTarget[2] + (rgb[2] - kFadeTarget[2]) * mix)};
-        colours->InsertNextTypedTuple(rgb8);
-    };
-    for (const NeighbourMarker::TrailPoint &point : marker.trail)
-        addPoint(point.position, point.ageS);
-    if (count > 0)
-        addPoint(marker.position, marker.ageS);
+    points->Allocate(static_cast<vtkIdType>(total));
+    colours->Allocate(static_cast<vtkIdType>(3 * total));
     auto lines = vtkSmartPointer<vtkCellArray>::New();
-    const vtkIdType n = points->GetNumberOfPoints();
-    if (n >= 2) {
+    for (const NeighbourMarker &marker : m_markers) {
+        if (marker.trail.empty())
+            continue;
+        const double rgb[3]{marker.colour.redF(), marker.colour.greenF(), marker.colour.blueF()};
+        const double opacity = opacityOf(marker);
+        const double span = marker.trailSpanS > 0.0 ? marker.trailSpanS : 1.0;
+        const vtkIdType first = points->GetNumberOfPoints();
+        const auto addPoint = [&](const Eigen::Vector3d &p, double ageS) {
+            const double fresh = std::clamp(1.0 - ageS / span, 0.0, 1.0);
+            const double mix = fresh * opacity;
+            points->InsertNextPoint(p.data());
+            const unsigned char rgb8[3]{toByte(kFadeTarget[0] + (rgb[0] - kFadeTarget[0]) * mix),
+                                        toByte(kFadeTarget[1] + (rgb[1] - kFadeTarget[1]) * mix),
+                                        toByte(kFadeTarget[2] + (rgb[2] - kFadeTarget[2]) * mix)};
+            colours->InsertNextTypedTuple(rgb8);
+        };
+        for (const NeighbourMarker::TrailPoint &point : marker.trail)
+            addPoint(point.position, point.ageS);
+        // The trail ends at the marker, so a trail and its marker never part.
+        addPoint(marker.position, marker.ageS);
+        const vtkIdType n = points->GetNumberOfPoints() - first;
         lines->InsertNextCell(n);
         for (vtkIdType i = 0; i < n; ++i)
-            lines->InsertCellPoint(i);
+            lines->InsertCellPoint(first + i);
     }
-    entry.trailData->SetPoints(points);
-    entry.trailData->SetLines(lines);
-    entry.trailData->GetPointData()->SetScalars(colours);
-    entry.trailData->Modified();
-    entry.trail->SetVisibility(n >= 2);
+    m_trailData->SetPoints(points);
+    m_trailData->SetLines(lines);
+    m_trailData->GetPointData()->SetScalars(colours);
+    m_trailData->Modified();
+    m_trails->SetVisibility(lines->GetNumberOfCells() > 0);
 }
 
 std::optional<NeighbourLayer::Key> NeighbourLayer::pick(int x, int y)
@@ -263,7 +282,6 @@ std::vector<NeighbourLayer::Label> NeighbourLayer::labels() const
     std::vector<Label> labels;
     labels.reserve(m_markers.size());
     for (const NeighbourMarker &marker : m_markers) {
-        const double stale = std::clamp(marker.staleFactor, 0.0, 1.0);
         Label label;
         label.at = marker.position +
                    Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
@@ -272,7 +290,7 @@ std::vector<NeighbourLayer::Label> NeighbourLayer::labels() const
         label.rgb[0] = 0.55 + 0.45 * marker.colour.redF();
         label.rgb[1] = 0.55 + 0.45 * marker.colour.greenF();
         label.rgb[2] = 0.55 + 0.45 * marker.colour.blueF();
-        label.opacity = 1.0 - (1.0 - kStaleMinOpacity) * stale;
+        label.opacity = opacityOf(marker);
         label.fontPx = (marker.selected ? 1.25 : 1.0) * kLabelFontPx;
         labels.push_back(std::move(label));
     }

@@ -28,7 +28,7 @@ namespace reloki {
 /// towards the background), stale neighbours translucent, the selected one
 /// inside a white halo, and, when the marker carries a covariance, its
 /// 95 % ellipsoid as a wireframe in the neighbour's colour. Actors are kept per neighbour and updated in place,
-/// so a 30 Hz refresh allocates only the trail points.
+/// so a 30 Hz refresh allocates only the trail points; all trails are one actor.
 ///
 /// The ids are not VTK text: a vtkTextActor that moves renders its text
 /// afresh every frame, and 16 moving labels cost about 10 ms a frame on a
@@ -71,12 +71,15 @@ private:
     struct Entry;
     void updateEntry(Entry &entry, const NeighbourMarker &marker);
     void updateEllipsoid(Entry &entry, const NeighbourMarker &marker, const double (&rgb)[3]);
+    void updateTrails();
 
     vtkRenderer *m_renderer = nullptr;
     vtkNew<vtkSphereSource> m_sphere;
     vtkNew<vtkSphereSource> m_haloSphere;
     vtkNew<vtkSphereSource> m_unitSphere; ///< scaled into each ellipsoid
     vtkNew<vtkCellPicker> m_picker;
+    vtkNew<vtkActor> m_trails;
+    vtkNew<vtkPolyData> m_trailData;
     std::map<Key, std::unique_ptr<Entry>> m_entries;
     std::vector<NeighbourMarker> m_markers;
     double m_pixelScale = 1.0;

@@ -111,6 +111,7 @@ private slots:
     void coverageSphereShowsTheMapAroundTheBoard();
     void aMarkerWithACovarianceShowsItsEllipsoid();
     void eachMarkerIsLabelledWithItsIdBesideIt();
+    void eachNeighboursTrailIsDrawnAndTrailsStayApart();
 
 private:
     SceneView *view() const { return m_window->sceneView(); }
@@ -461,6 +462,67 @@ void TestSceneView::eachMarkerIsLabelledWithItsIdBesideIt()
                             .arg(differing.height())
                             .arg(centre.x())
                             .arg(centre.y())));
+}
+
+void TestSceneView::eachNeighboursTrailIsDrawnAndTrailsStayApart()
+{
+    // All trails go into one VTK actor: each must still be its own line,
+    // never joined to the next neighbour's.
+    view()->resetView();
+    const auto projected = [this](const Eigen::Vector3d &at) {
+        NeighbourMarker probe;
+        probe.neighbourId = 99;
+        probe.position = at;
+        view()->setNeighbours({probe});
+        const auto position = view()->neighbourPosition(0, 99);
+        return position ? (*position * view()->devicePixelRatioF()).toPoint() : QPoint(-1, -1);
+    };
+    const QPoint middleOfFirst = projected({2.0, -1.0, 0.5});
+    const QPoint middleOfSecond = projected({3.0, 1.0, 0.5});
+    const QPoint between = projected({2.5, 0.0, 0.5});
+
+    const auto trailAlong = [](const Eigen::Vector3d &from, const Eigen::Vector3d &to) {
+        std::vector<NeighbourMarker::TrailPoint> trail;
+        for (int i = 0; i < 20; ++i)
+            trail.push_back({from + (to - from) * (i / 20.0), 0.1 * (20 - i)});
+        return trail;
+    };
+    NeighbourMarker first;
+    first.neighbourId = 1;
+    first.colour = QColor(250, 60, 60);
+    first.position = Eigen::Vector3d(2.0, -0.5, 0.5);
+    first.trailSpanS = 60.0;
+    NeighbourMarker second = first;
+    second.neighbourId = 2;
+    second.colour = QColor(60, 230, 250);
+    second.position = Eigen::Vector3d(3.0, 1.5, 0.5);
+    view()->setNeighbours({first, second});
+    const QImage without = view()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    first.trail = trailAlong({2.0, -1.5, 0.5}, first.position);
+    second.trail = trailAlong({3.0, 0.5, 0.5}, second.position);
+    view()->setNeighbours({first, second});
+    const QImage with = view()->grabFramebuffer().convertToFormat(QImage::Format_RGB32);
+    keep(with, QStringLiteral("trails"));
+    view()->setNeighbours({});
+
+    // Whether any pixel within 2 of `at` changed clearly.
+    const auto drawnNear = [&](QPoint at) {
+        for (int dy = -2; dy <= 2; ++dy) {
+            for (int dx = -2; dx <= 2; ++dx) {
+                const QPoint p = at + QPoint(dx, dy);
+                if (!with.rect().contains(p))
+                    continue;
+                const QRgb a = without.pixel(p);
+                const QRgb b = with.pixel(p);
+                if (std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) + std::abs(qBlue(a) - qBlue(b)) > 60)
+                    return true;
+            }
+        }
+        return false;
+    };
+    QVERIFY2(drawnNear(middleOfFirst), "the first trail is not drawn");
+    QVERIFY2(drawnNear(middleOfSecond), "the second trail is not drawn");
+    QVERIFY2(!drawnNear(between), "the two trails are joined into one line");
 }
 
 int main(int argc, char **argv)
