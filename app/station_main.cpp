@@ -56,6 +56,24 @@ int saveScreenshot(MainWindow &window, const QString &file)
     return status;
 }
 
+// Whether QApplication can be expected to find a display. Qt aborts when
+// it cannot, so a run that is sure to fail is told apart first: no -platform
+// or -display option, a platform that needs one (xcb or wayland, Qt's
+// choices when none is named) and neither DISPLAY nor WAYLAND_DISPLAY set.
+bool displayExpected(const QStringList &arguments)
+{
+    for (const QString &argument : arguments) {
+        if (argument == QLatin1String("-platform") || argument.startsWith(QLatin1String("-platform=")) ||
+            argument == QLatin1String("-display"))
+            return true;
+    }
+    const QString platform = qEnvironmentVariable("QT_QPA_PLATFORM");
+    if (!platform.isEmpty() && !platform.startsWith(QLatin1String("xcb")) &&
+        !platform.startsWith(QLatin1String("wayland")))
+        return true;
+    return qEnvironmentVariableIsSet("DISPLAY") || qEnvironmentVariableIsSet("WAYLAND_DISPLAY");
+}
+
 QIcon stationIcon()
 {
     QIcon icon;
@@ -73,13 +91,25 @@ int main(int argc, char **argv)
     QCoreApplication::setApplicationVersion(QStringLiteral(RELOKI_VERSION));
     // --help and --version are answered before any display is opened, so
     // on a machine without one too. Every other run is parsed once
-    // QApplication has taken its own options (-platform, -style, ...).
+    // QApplication has taken its own options (-platform, -style, ...),
+    // unless there is no display to open: then a mistaken option, or the
+    // missing display, is an error here rather than Qt's abort.
     {
         const QCoreApplication parsing(argc, argv);
         const StationOptions::Parsed early = StationOptions::parse(QCoreApplication::arguments());
         if (early.action == StationOptions::Action::ShowHelp || early.action == StationOptions::Action::ShowVersion) {
             std::fputs(qPrintable(early.text + QLatin1Char('\n')), stdout);
             return 0;
+        }
+        if (!displayExpected(QCoreApplication::arguments())) {
+            if (early.action == StationOptions::Action::Fail) {
+                printError(early.text);
+                std::fputs("Try 'reloki-station --help'.\n", stderr);
+                return 2;
+            }
+            printError(QStringLiteral("no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY is "
+                                      "set); on a machine without one run it under xvfb-run, as scripts/run does"));
+            return 1;
         }
     }
     SceneView::prepareApplication();

@@ -34,6 +34,16 @@ Run station(const QStringList &arguments, const QProcessEnvironment &environment
     return run;
 }
 
+// A machine with no display (a server, an SSH session) on X11.
+QProcessEnvironment withoutADisplay()
+{
+    QProcessEnvironment environment = QProcessEnvironment::systemEnvironment();
+    environment.remove(QStringLiteral("DISPLAY"));
+    environment.remove(QStringLiteral("WAYLAND_DISPLAY"));
+    environment.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("xcb"));
+    return environment;
+}
+
 } // namespace
 
 class TestStationCli : public QObject {
@@ -43,6 +53,7 @@ private slots:
     void invalidOptionsExitWithTwo();
     void printsHelpAndVersion();
     void answersHelpAndVersionWithoutADisplay();
+    void withoutADisplayAMistakeOrTheMissingDisplayIsAnError();
     void quitsAfterTheGivenTime();
     void savesAPlaceholderScreenshot();
     void failsWhenTheScreenshotCannotBeWritten();
@@ -84,16 +95,28 @@ void TestStationCli::answersHelpAndVersionWithoutADisplay()
 {
     // On a machine with no display (a server, an SSH session), asking for
     // the options must not need one.
-    QProcessEnvironment noDisplay = QProcessEnvironment::systemEnvironment();
-    noDisplay.remove(QStringLiteral("DISPLAY"));
-    noDisplay.remove(QStringLiteral("WAYLAND_DISPLAY"));
-    noDisplay.insert(QStringLiteral("QT_QPA_PLATFORM"), QStringLiteral("xcb"));
+    const QProcessEnvironment noDisplay = withoutADisplay();
     const Run help = station({QStringLiteral("--help")}, noDisplay);
     QCOMPARE(help.exitCode, 0);
     QVERIFY2(help.out.contains(QStringLiteral("--screenshot")), qPrintable(help.out + help.err));
     const Run version = station({QStringLiteral("--version")}, noDisplay);
     QCOMPARE(version.exitCode, 0);
     QCOMPARE(version.out.trimmed(), QStringLiteral("ReLoki Station " RELOKI_VERSION));
+}
+
+void TestStationCli::withoutADisplayAMistakeOrTheMissingDisplayIsAnError()
+{
+    // Qt aborts (a core dump) when it cannot open a display; the station
+    // says what is wrong and exits instead.
+    const QProcessEnvironment noDisplay = withoutADisplay();
+    const Run mistaken = station({QStringLiteral("--bogus")}, noDisplay);
+    QCOMPARE(mistaken.exitCode, 2);
+    QVERIFY2(mistaken.err.contains(QStringLiteral("bogus")), qPrintable(mistaken.err));
+    QVERIFY2(mistaken.err.contains(QStringLiteral("--help")), qPrintable(mistaken.err));
+    const Run run = station({QStringLiteral("--quit-after"), QStringLiteral("1")}, noDisplay);
+    QCOMPARE(run.exitCode, 1);
+    QVERIFY2(run.err.contains(QStringLiteral("no display")) && run.err.contains(QStringLiteral("xvfb-run")),
+             qPrintable(run.err));
 }
 
 void TestStationCli::quitsAfterTheGivenTime()
