@@ -215,6 +215,11 @@ void PairPhaseChart::redraw()
 {
     const qint64 untilUs = m_window->drawnUntilUs();
     if (m_window->isLive()) {
+        // Emptied first: moving the axis redoes every point's geometry in
+        // each series (in raster, a stroke of the whole path), and the new
+        // points replace them at once anyway.
+        for (auto &trace : m_traces)
+            trace->setRuns({});
         const auto [min, max] = m_window->liveRange();
         applyTimeRange(min, max);
     }

@@ -402,6 +402,11 @@ void RangeRateChart::redraw()
 {
     const qint64 untilUs = m_window->drawnUntilUs();
     if (m_window->isLive()) {
+        // Emptied first, as the phase chart does: moving the axis would redo
+        // the geometry of points about to be replaced.
+        m_rangeTrace->setRuns({});
+        for (auto &[order, trace] : m_rates)
+            trace.series->setRuns({});
         const auto [min, max] = m_window->liveRange();
         applyTimeRange(min, max);
     }
