@@ -598,7 +598,8 @@ void SceneView::renderFrame()
 
 QImage SceneView::grabFramebuffer()
 {
-    renderFrame();
+    if (m_d->frameDirty)
+        renderFrame();
     if (!m_d->glReady)
         return {};
     QImage composed = m_d->frameImage.copy();
@@ -609,7 +610,7 @@ QImage SceneView::grabFramebuffer()
 
 void SceneView::paintEvent(QPaintEvent *event)
 {
-    if (m_d->frameDirty || m_d->frameImage.isNull())
+    if (m_d->frameDirty)
         renderFrame();
     QPainter painter(this);
     if (m_d->frameImage.isNull()) {

@@ -97,8 +97,8 @@ public:
     /// when no context could be made.
     QString rendererName() const;
 
-    /// Renders the view now and returns the frame, in device pixels; a
-    /// null image when OpenGL failed.
+    /// The frame as shown (rendered now if anything changed since the
+    /// last one), in device pixels; a null image when OpenGL failed.
     QImage grabFramebuffer();
 
     /// Back to the default perspective view of the whole ring set.
