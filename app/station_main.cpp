@@ -74,6 +74,14 @@ bool displayExpected(const QStringList &arguments)
     return qEnvironmentVariableIsSet("DISPLAY") || qEnvironmentVariableIsSet("WAYLAND_DISPLAY");
 }
 
+// A mistaken command line: its reason and where to look, exit status 2.
+int refuseOptions(const QString &reason)
+{
+    printError(reason);
+    std::fputs("Try 'reloki-station --help'.\n", stderr);
+    return 2;
+}
+
 QIcon stationIcon()
 {
     QIcon icon;
@@ -102,11 +110,8 @@ int main(int argc, char **argv)
             return 0;
         }
         if (!displayExpected(QCoreApplication::arguments())) {
-            if (early.action == StationOptions::Action::Fail) {
-                printError(early.text);
-                std::fputs("Try 'reloki-station --help'.\n", stderr);
-                return 2;
-            }
+            if (early.action == StationOptions::Action::Fail)
+                return refuseOptions(early.text);
             printError(QStringLiteral("no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY is "
                                       "set); on a machine without one run it under xvfb-run, as scripts/run does"));
             return 1;
@@ -124,9 +129,7 @@ int main(int argc, char **argv)
         std::fputs(qPrintable(parsed.text + QLatin1Char('\n')), stdout);
         return 0;
     case StationOptions::Action::Fail:
-        printError(parsed.text);
-        std::fputs("Try 'reloki-station --help'.\n", stderr);
-        return 2;
+        return refuseOptions(parsed.text);
     case StationOptions::Action::Run:
         break;
     }
