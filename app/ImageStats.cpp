@@ -13,11 +13,6 @@ namespace {
 // line or text the view draws.
 constexpr int kForegroundThreshold = 30;
 
-int colourDistance(QRgb a, QRgb b)
-{
-    return std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) + std::abs(qBlue(a) - qBlue(b));
-}
-
 QRgb mostCommon(const QHash<QRgb, int> &counts, int *count)
 {
     QRgb best = 0;
@@ -33,6 +28,11 @@ QRgb mostCommon(const QHash<QRgb, int> &counts, int *count)
 }
 
 } // namespace
+
+int ImageStats::colourDistance(QRgb a, QRgb b)
+{
+    return std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) + std::abs(qBlue(a) - qBlue(b));
+}
 
 ImageStats ImageStats::of(const QImage &image)
 {

@@ -22,6 +22,8 @@ struct ImageStats {
     int pixelCount = 0;
 
     static ImageStats of(const QImage &image);
+    /// How far apart two colours are: the sum of the r, g and b differences.
+    static int colourDistance(QRgb a, QRgb b);
 
     /// Not black, not one colour, and at least `minForeground` of the pixels
     /// stand out from the background.

@@ -57,9 +57,7 @@ double differenceShare(const QImage &a, const QImage &b)
         const auto *p = reinterpret_cast<const QRgb *>(x.constScanLine(row));
         const auto *q = reinterpret_cast<const QRgb *>(y.constScanLine(row));
         for (int col = 0; col < x.width(); ++col) {
-            const int d = std::abs(qRed(p[col]) - qRed(q[col])) + std::abs(qGreen(p[col]) - qGreen(q[col])) +
-                          std::abs(qBlue(p[col]) - qBlue(q[col]));
-            if (d > 30)
+            if (ImageStats::colourDistance(p[col], q[col]) > 30)
                 ++differing;
         }
     }
@@ -446,9 +444,7 @@ void TestSceneView::eachMarkerIsLabelledWithItsIdBesideIt()
     QRect differing;
     for (int y = 0; y < one.height(); ++y) {
         for (int x = 0; x < one.width(); ++x) {
-            const QRgb p = one.pixel(x, y);
-            const QRgb q = other.pixel(x, y);
-            if (std::abs(qRed(p) - qRed(q)) + std::abs(qGreen(p) - qGreen(q)) + std::abs(qBlue(p) - qBlue(q)) > 60)
+            if (ImageStats::colourDistance(one.pixel(x, y), other.pixel(x, y)) > 60)
                 differing |= QRect(x, y, 1, 1);
         }
     }
@@ -512,9 +508,7 @@ void TestSceneView::eachNeighboursTrailIsDrawnAndTrailsStayApart()
                 const QPoint p = at + QPoint(dx, dy);
                 if (!with.rect().contains(p))
                     continue;
-                const QRgb a = without.pixel(p);
-                const QRgb b = with.pixel(p);
-                if (std::abs(qRed(a) - qRed(b)) + std::abs(qGreen(a) - qGreen(b)) + std::abs(qBlue(a) - qBlue(b)) > 60)
+                if (ImageStats::colourDistance(without.pixel(p), with.pixel(p)) > 60)
                     return true;
             }
         }
