@@ -101,6 +101,20 @@ struct Station {
         }
         return false;
     }
+    /// The board logged "sweep finished" after booting on the host's request.
+    bool rigFinishedSinceReboot() const
+    {
+        bool rebooted = false;
+        for (const StationLogEntry &entry : window->lastSnapshot().logs) {
+            if (entry.slot != 0)
+                continue;
+            if (entry.text.contains(QLatin1String("booted (reset cause: host request)")))
+                rebooted = true;
+            else if (rebooted && entry.text.startsWith(QLatin1String("sweep finished")))
+                return true;
+        }
+        return false;
+    }
     /// Tools > Sweep…, the setup page filled in, then Next.
     void start(const QString &path, bool followBoard, bool resume, const SweepGrid &grid)
     {
@@ -194,6 +208,13 @@ void TestSweepWizard::followingTheSimulatedRigRecordsEveryCellOfTheSweep()
     QPushButton *reboot = station.button("sweepRebootBoard");
     QVERIFY(reboot->isEnabled());
     reboot->click();
+    // Cells the rig finished before the reboot still count until it visits
+    // them again, so the wizard may show every cell complete while the
+    // rebooted rig is still on its way (and a visit it starts then replaces
+    // a complete one in the file). The rig's own "sweep finished" after its
+    // reboot says it visited every cell again.
+    QTRY_VERIFY2_WITH_TIMEOUT(station.rigFinishedSinceReboot(), "the rebooted rig did not finish its sweep",
+                              kSweepTimeoutMs);
     QTRY_VERIFY2_WITH_TIMEOUT(wizard.button(QWizard::NextButton)->isEnabled(), qPrintable(wizard.statusText()),
                               kSweepTimeoutMs);
     QCOMPARE(wizard.progress()->completeCells(), smallGrid().cellCount());
