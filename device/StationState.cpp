@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <optional>
 
 namespace reloki {
 
@@ -105,12 +106,21 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
         const qint64 rateFrom = nowUs - m_limits.rateWindowUs;
         const qint64 trailFrom = nowUs - trailUs;
         std::size_t inWindow = 0;
+        // Spans of fixed host time, so a kept sample stays kept from one
+        // snapshot to the next and the trail does not shimmer.
+        std::optional<qint64> lastSpan;
+        const qint64 spacing = std::max<qint64>(1, m_limits.trailSpacingUs);
         for (auto it = track.samples.rbegin(); it != track.samples.rend() && it->hostTimeUs >= std::min(rateFrom, trailFrom); ++it) {
             if (it->hostTimeUs >= rateFrom)
                 ++inWindow;
-            if (it->hostTimeUs >= trailFrom && it->hasBearing())
-                view.trail.push_back({it->hostTimeUs, it->position,
-                                      it->track ? it->track->position : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())});
+            if (it->hostTimeUs < trailFrom || !it->hasBearing())
+                continue;
+            const qint64 span = it->hostTimeUs / spacing - (it->hostTimeUs % spacing < 0);
+            if (lastSpan == span)
+                continue;
+            lastSpan = span;
+            view.trail.push_back({it->hostTimeUs, it->position,
+                                  it->track ? it->track->position : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())});
         }
         std::reverse(view.trail.begin(), view.trail.end());
         // A neighbour seen for less than the window is rated over its own span.

@@ -87,6 +87,12 @@ public:
         std::size_t maxSamplesPerNeighbour = 20'000;
         std::size_t maxLogs = 2000;
         qint64 rateWindowUs = 5'000'000;
+        /// A trail keeps at most one sample per span of this length (the
+        /// newest of each). One radio channel carries at most 20 RPP/s in
+        /// all, so a real board's trail keeps every sample; a faster stream
+        /// (a replay, a stress load) is thinned to what the eye can follow,
+        /// which 60 s trails of 16 neighbours at 50 RPP/s need.
+        qint64 trailSpacingUs = 50'000;
     };
 
     StationState();

@@ -171,6 +171,48 @@ TEST(StationState, BuffersAreBoundedByAgeAndCount)
     EXPECT_EQ(state.samples(0, 1, 1'950'000).size(), 4u);
 }
 
+TEST(StationState, ATrailKeepsTheNewestSampleOfEachSpanAndEverySampleOfARealBoard)
+{
+    StationState::Limits limits;
+    limits.trailSpacingUs = 50'000;
+    StationState state(limits);
+    auto add = [&](std::uint16_t neighbour, qint64 hostTimeUs) {
+        NeighbourSample s;
+        s.neighbourId = neighbour;
+        s.hostTimeUs = hostTimeUs;
+        s.twrOk = true;
+        s.station.status = BearingStatus::Ok;
+        s.position = Eigen::Vector3d(double(hostTimeUs) / 1e6, 1.0, 0.0);
+        state.addSample(s);
+    };
+    // Neighbour 1 at 200 Hz (a stress load), neighbour 2 at 20 Hz (the
+    // most one channel carries), over 2 s.
+    for (qint64 t = 0; t < 2'000'000; t += 5'000)
+        add(1, t);
+    for (qint64 t = 1'000; t < 2'000'000; t += 50'000)
+        add(2, t);
+    const StationSnapshot snapshot = state.snapshot(2'000'000, 1'000'000);
+    ASSERT_EQ(snapshot.neighbours.size(), 2u);
+    const NeighbourView &fast = snapshot.neighbours[0];
+    const NeighbourView &real = snapshot.neighbours[1];
+    ASSERT_EQ(fast.neighbourId, 1);
+    // One point per 50 ms span of the last second: the newest of each, the
+    // latest sample included.
+    ASSERT_EQ(fast.trail.size(), 20u);
+    EXPECT_EQ(fast.trail.back().hostTimeUs, 1'995'000);
+    for (std::size_t i = 0; i < fast.trail.size(); ++i)
+        EXPECT_EQ(fast.trail[i].hostTimeUs, 1'000'000 + qint64(i) * 50'000 + 45'000);
+    EXPECT_NEAR(fast.rateHz, 200.0, 1.0); // thinning is for the trail only
+    // Every sample of the 20 Hz stream stays.
+    EXPECT_EQ(real.trail.size(), 20u);
+    // The kept samples do not change as newer ones arrive.
+    add(1, 2'001'000);
+    const StationSnapshot later = state.snapshot(2'001'000, 1'001'000);
+    ASSERT_EQ(later.neighbours[0].trail.size(), 21u);
+    for (std::size_t i = 0; i < fast.trail.size(); ++i)
+        EXPECT_EQ(later.neighbours[0].trail[i].hostTimeUs, fast.trail[i].hostTimeUs);
+}
+
 TEST(StationState, TheInspectorsLastMessageFollowsAFrequentStreamAtMostFiveTimesASecond)
 {
     StationState state;
