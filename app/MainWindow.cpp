@@ -450,7 +450,7 @@ void MainWindow::createSceneToolBar()
     m_sceneToolBar->addWidget(new QLabel(tr(" Trail "), m_sceneToolBar));
     m_trailSeconds = new QDoubleSpinBox(m_sceneToolBar);
     m_trailSeconds->setObjectName(QStringLiteral("trailSecondsSpin"));
-    m_trailSeconds->setRange(0.0, 120.0);
+    m_trailSeconds->setRange(0.0, StationOptions::kMaxTrailS);
     m_trailSeconds->setDecimals(0);
     m_trailSeconds->setSingleStep(5.0);
     m_trailSeconds->setSuffix(tr(" s"));

@@ -40,7 +40,7 @@ QString StationBenchReport::table() const
                        .arg(load.neighbours)
                        .arg(load.rateHz)
                        .arg(load.boards)
-                       .arg(StationBench::kTrailS)
+                       .arg(load.trailS)
                        .arg(scene3d ? QStringLiteral("on") : QStringLiteral("off (placeholder)"));
     text += QStringLiteral("measured %1 s after a %2 s warm-up; %3 of %4 neighbours on screen\n")
                 .arg(measuredS, 0, 'f', 1)
@@ -91,6 +91,8 @@ QString StationBenchReport::json() const
     object.insert(QStringLiteral("rate_hz"), load.rateHz);
     object.insert(QStringLiteral("boards"), load.boards);
     object.insert(QStringLiteral("duration_s"), jsonNumber(measuredS));
+    object.insert(QStringLiteral("trail_s"), load.trailS);
+    object.insert(QStringLiteral("warm_up_s"), jsonNumber(warmUpS));
     object.insert(QStringLiteral("neighbours_seen"), neighboursSeen);
     object.insert(QStringLiteral("samples_shown"), static_cast<qint64>(samplesShown));
     object.insert(QStringLiteral("refreshes"), refreshes);
@@ -132,7 +134,7 @@ StationBench::StationBench(MainWindow &window, const StationState &state, const 
     m_report.scene3d = window.sceneView() != nullptr;
     m_warmUpLimit.setSingleShot(true);
     m_warmUpLimit.setInterval(kMaxWarmUpMs);
-    connect(&m_warmUpLimit, &QTimer::timeout, this, &StationBench::beginMeasuring);
+    connect(&m_warmUpLimit, &QTimer::timeout, this, &StationBench::settle);
     m_duration.setSingleShot(true);
     m_duration.setTimerType(Qt::PreciseTimer);
     m_duration.setInterval(static_cast<int>(std::llround(load.durationS * 1000.0)));
@@ -150,7 +152,7 @@ StationBench::~StationBench()
 void StationBench::start()
 {
     const StationOptions::Bench &load = m_report.load;
-    m_window.setTrailSeconds(kTrailS);
+    m_window.setTrailSeconds(load.trailS);
     m_window.setSourceDescription(MainWindow::tr("bench: %1 neighbours at %2 RPP/s on %n board(s)", nullptr, load.boards)
                                       .arg(load.neighbours)
                                       .arg(load.rateHz));
@@ -187,10 +189,20 @@ void StationBench::onRefreshed(qint64 takenHostUs, qint64 newestSampleHostUs)
         return;
     }
     const StationOptions::Bench &load = m_report.load;
-    if (m_phase == Phase::WarmingUp && neighboursOnScreen() >= load.neighbours * load.boards) {
-        m_phase = Phase::Settling;
-        QTimer::singleShot(kSettleMs, this, &StationBench::beginMeasuring);
-    }
+    if (m_phase == Phase::WarmingUp && neighboursOnScreen() >= load.neighbours * load.boards)
+        settle();
+}
+
+void StationBench::settle()
+{
+    if (m_phase != Phase::WarmingUp)
+        return;
+    m_phase = Phase::Settling;
+    m_warmUpLimit.stop();
+    // The neighbours are on screen: their trails are full once the trail's
+    // time has passed.
+    const int settleMs = std::max(kSettleMs, static_cast<int>(std::llround(m_report.load.trailS * 1000.0)));
+    QTimer::singleShot(settleMs, this, &StationBench::beginMeasuring);
 }
 
 void StationBench::beginMeasuring()

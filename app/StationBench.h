@@ -25,7 +25,7 @@ class StationState;
 struct StationBenchReport {
     StationOptions::Bench load;
     bool scene3d = false;     ///< the OpenGL 3D view (not the placeholder)
-    double warmUpS = 0.0;     ///< start to the measurement: every neighbour on screen, then a settling second
+    double warmUpS = 0.0;     ///< start to the measurement: every neighbour on screen, then the trails' time to fill (at least a second)
     double measuredS = 0.0;
     int neighboursSeen = 0;   ///< of load.neighbours * load.boards
     std::uint64_t samplesShown = 0;
@@ -78,12 +78,13 @@ struct StationBenchReport {
 class StationBench : public QObject {
     Q_OBJECT
 public:
-    /// The budget case draws 60 s trails.
-    static constexpr double kTrailS = 60.0;
     /// Time after every neighbour first shows, so that first-frame costs
-    /// (GL buffers, chart series) stay out of the figures.
+    /// (GL buffers, chart series) stay out of the figures; longer when the
+    /// trails need longer to fill (the load's trail seconds), so that the
+    /// figures are those of full trails.
     static constexpr int kSettleMs = 1000;
-    /// Measuring starts after this even when some neighbour never showed.
+    /// Measuring starts after this even when some neighbour never showed
+    /// (the time the trails then take to fill comes on top).
     static constexpr int kMaxWarmUpMs = 30000;
     /// After the measured time the bench waits for one more refresh and
     /// repaint, so that the last samples are timed too, but not longer.
@@ -127,6 +128,9 @@ private:
     };
 
     enum class Phase { WarmingUp, Settling, Measuring, Draining, Done };
+    /// Every neighbour shows (or the warm-up's limit passed): wait for the
+    /// trails to fill, then measure.
+    void settle();
 
     void onRefreshed(qint64 takenHostUs, qint64 newestSampleHostUs);
     void beginMeasuring();

@@ -91,9 +91,10 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption benchOption(
         QStringLiteral("bench"),
         tr("Measure the window under load: simulated boards each hearing --neighbours agents at --rate RPP/s, "
-           "60 s trails; reports frame time, input-to-screen latency, coalesced frames, backlog growth, CPU and "
-           "peak memory after --duration seconds, then exits. With --replay: replays the recording as fast as "
-           "possible into the live views and reports resident memory over it, then exits."));
+           "--trail seconds of trails, measured once the trails are full; reports frame time, input-to-screen "
+           "latency, coalesced frames, backlog growth, CPU and peak memory after --duration seconds, then exits. "
+           "With --replay: replays the recording as fast as possible into the live views and reports resident "
+           "memory over it, then exits."));
     const QCommandLineOption neighboursOption(
         QStringLiteral("neighbours"),
         tr("With --bench: agents every board hears (1..%1, default %2).")
@@ -116,6 +117,13 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         tr("With --bench: seconds measured once every neighbour is on screen (default %1).")
             .arg(benchDefaults.durationS),
         QStringLiteral("S"));
+    const QCommandLineOption trailOption(
+        QStringLiteral("trail"),
+        tr("With --bench: seconds of trail in the 3D view (1..%1, default %2); measuring starts once the trails "
+           "are that long.")
+            .arg(kMaxTrailS)
+            .arg(benchDefaults.trailS),
+        QStringLiteral("S"));
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         tr("With --bench: also print the figures as one JSON object on the last "
                                            "line."));
@@ -126,7 +134,7 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         QStringLiteral("N"));
     parser.addOption(passesOption);
     parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, correctionOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
-                       neighboursOption, rateOption, boardsOption, durationOption, jsonOption});
+                       neighboursOption, rateOption, boardsOption, durationOption, trailOption, jsonOption});
 
     Parsed result;
     const auto fail = [&result](const QString &message) {
@@ -219,7 +227,7 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
 
     if (!parser.isSet(benchOption)) {
         for (const QCommandLineOption *option : {&neighboursOption, &rateOption, &boardsOption, &durationOption,
-                                                 &jsonOption, &passesOption}) {
+                                                 &trailOption, &jsonOption, &passesOption}) {
             if (parser.isSet(*option))
                 return fail(tr("--%1 is a --bench option").arg(option->names().constFirst()));
         }
@@ -227,7 +235,8 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     }
     if (options.replaying()) {
         // The recording is the load, replayed as fast as possible to its end.
-        for (const QCommandLineOption *option : {&neighboursOption, &rateOption, &boardsOption, &durationOption}) {
+        for (const QCommandLineOption *option :
+             {&neighboursOption, &rateOption, &boardsOption, &durationOption, &trailOption}) {
             if (parser.isSet(*option))
                 return fail(tr("--%1 sets the simulated load; --bench --replay replays the recording instead")
                                 .arg(option->names().constFirst()));
@@ -291,6 +300,13 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
                             .arg(kMaxQuitAfterS)
                             .arg(text));
         bench.durationS = *value;
+    }
+    if (parser.isSet(trailOption)) {
+        const QString text = parser.value(trailOption);
+        const std::optional<double> value = positiveAtMost(text, kMaxTrailS);
+        if (!value || *value < 1.0)
+            return fail(tr("--trail expects seconds within 1..%1, got \"%2\"").arg(kMaxTrailS).arg(text));
+        bench.trailS = *value;
     }
     bench.json = parser.isSet(jsonOption);
     options.bench = bench;

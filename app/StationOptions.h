@@ -18,6 +18,9 @@ struct StationOptions {
     /// Seconds a --screenshot run waits when --quit-after is not given.
     static constexpr double kDefaultScreenshotDelayS = 2.0;
 
+    /// The longest trail the 3D view draws (seconds).
+    static constexpr double kMaxTrailS = 120.0;
+
     /// `--bench`: the window on simulated boards under a load far beyond
     /// one radio channel, measured for `durationS` and reported.
     struct Bench {
@@ -25,6 +28,8 @@ struct StationOptions {
         double rateHz = 50.0;    ///< RPPs per second from each of them
         int boards = 1;          ///< boards the station is connected to
         double durationS = 20.0; ///< measured seconds, after the warm-up
+        /// The 3D view's trails; measuring starts once they are this long.
+        double trailS = 60.0;
         bool json = false;       ///< one JSON object on the last line
     };
 

@@ -1,4 +1,4 @@
-// `reloki-station --bench --duration 3 --json` on a real X server (labels
+// `reloki-station --bench --duration 3 --trail 4 --json` on a real X server (labels
 // gl and bench): the real window under the bench load exits 0 and its last
 // line is a JSON object with every figure, each a sane value; and
 // `reloki-station --bench --replay FILE --passes 2 --json` replays a
@@ -52,9 +52,10 @@ void TestStationBench::reportsEveryFigureAsJson()
 {
     QProcess process;
     process.start(QStringLiteral(RELOKI_STATION_EXE),
-                  {QStringLiteral("--bench"), QStringLiteral("--duration"), QStringLiteral("3"), QStringLiteral("--json")});
+                  {QStringLiteral("--bench"), QStringLiteral("--duration"), QStringLiteral("3"), QStringLiteral("--trail"),
+                   QStringLiteral("4"), QStringLiteral("--json")});
     QVERIFY(process.waitForStarted());
-    // Warm-up (at most 30 s), 3 s measured, the last repaint, shutdown; a
+    // Warm-up (at most 30 s) and 4 s for the trails to fill, 3 s measured, the last repaint, shutdown; a
     // loaded machine under the sanitizers takes a while for each.
     QVERIFY2(process.waitForFinished(240000), "reloki-station --bench did not finish");
     const QString err = QString::fromUtf8(process.readAllStandardError());
@@ -69,7 +70,7 @@ void TestStationBench::reportsEveryFigureAsJson()
 
     for (const char *key : {"frame_time_median_ms", "frame_time_p99_ms", "latency_p50_ms", "latency_p99_ms",
                             "frames_coalesced", "backlog_growth", "cpu_share", "peak_rss_mb", "neighbours", "rate_hz",
-                            "boards", "duration_s"}) {
+                            "boards", "duration_s", "trail_s", "warm_up_s"}) {
         QVERIFY2(figures.contains(QLatin1String(key)), key);
         QVERIFY2(figures.value(QLatin1String(key)).isDouble(), key); // a number, not null
         QVERIFY2(std::isfinite(figures.value(QLatin1String(key)).toDouble()), key);
@@ -79,6 +80,10 @@ void TestStationBench::reportsEveryFigureAsJson()
     QCOMPARE(number("rate_hz"), 50.0);
     QCOMPARE(number("boards"), 1.0);
     QVERIFY2(number("duration_s") >= 2.9, qPrintable(QString::number(number("duration_s"))));
+    // Measured with full trails: the warm-up waited for them.
+    QCOMPARE(number("trail_s"), 4.0);
+    QVERIFY2(number("warm_up_s") >= 4.0, qPrintable(QString::number(number("warm_up_s"))));
+    QVERIFY2(out.contains(QStringLiteral("4 s trails")), qPrintable(out));
     QVERIFY(number("frame_time_median_ms") > 0.0);
     QVERIFY(number("frame_time_p99_ms") >= number("frame_time_median_ms"));
     QVERIFY(number("latency_p50_ms") > 0.0);

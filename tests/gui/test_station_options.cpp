@@ -50,6 +50,14 @@ void addBadBenchArgumentRows()
                                        << QStringLiteral("--duration");
     QTest::newRow("nan duration") << QStringList{bench, QStringLiteral("--duration"), QStringLiteral("nan")}
                                   << QStringLiteral("--duration");
+    QTest::newRow("trail without bench") << QStringList{QStringLiteral("--trail"), QStringLiteral("5")}
+                                         << QStringLiteral("--trail is a --bench option");
+    QTest::newRow("trail too short") << QStringList{bench, QStringLiteral("--trail"), QStringLiteral("0.5")}
+                                     << QStringLiteral("--trail");
+    QTest::newRow("trail too long") << QStringList{bench, QStringLiteral("--trail"), QStringLiteral("121")}
+                                    << QStringLiteral("--trail");
+    QTest::newRow("trail text") << QStringList{bench, QStringLiteral("--trail"), QStringLiteral("long")}
+                                << QStringLiteral("long");
     QTest::newRow("bench with a port") << QStringList{bench, QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0")}
                                        << QStringLiteral("--port");
     QTest::newRow("bench with quit-after") << QStringList{bench, QStringLiteral("--quit-after"), QStringLiteral("3")}
@@ -206,6 +214,7 @@ void TestStationOptions::benchDefaultsToTheBudgetCase()
     QCOMPARE(parsed.options.bench->rateHz, 50.0);
     QCOMPARE(parsed.options.bench->boards, 1);
     QCOMPARE(parsed.options.bench->durationS, 20.0);
+    QCOMPARE(parsed.options.bench->trailS, 60.0);
     QVERIFY(!parsed.options.bench->json);
     QVERIFY(!parsed.options.quitAfterSeconds);
 }
@@ -215,13 +224,14 @@ void TestStationOptions::benchTakesItsLoad()
     const auto parsed = parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"), QStringLiteral("4"),
                                QStringLiteral("--rate"), QStringLiteral("12.5"), QStringLiteral("--boards"),
                                QStringLiteral("3"), QStringLiteral("--duration"), QStringLiteral("2.5"),
-                               QStringLiteral("--json")});
+                               QStringLiteral("--trail"), QStringLiteral("5"), QStringLiteral("--json")});
     QCOMPARE(parsed.action, StationOptions::Action::Run);
     QVERIFY(parsed.options.bench);
     QCOMPARE(parsed.options.bench->neighbours, 4);
     QCOMPARE(parsed.options.bench->rateHz, 12.5);
     QCOMPARE(parsed.options.bench->boards, 3);
     QCOMPARE(parsed.options.bench->durationS, 2.5);
+    QCOMPARE(parsed.options.bench->trailS, 5.0);
     QVERIFY(parsed.options.bench->json);
 }
 
