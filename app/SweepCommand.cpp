@@ -65,9 +65,10 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
                                             QStringLiteral("50"));
     const QCommandLineOption gridOption(
         QStringLiteral("grid"),
-        QStringLiteral("paper (pan -180..180 and tilt -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps; default) "
-                       "or coarse (45 deg steps, ranges 1.5 and 2.5 m)."),
-        QStringLiteral("paper|coarse"), QStringLiteral("paper"));
+        QStringLiteral("paper (pan -180..180 and tilt -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps; default), "
+                       "coarse (45 deg steps, ranges 1.5 and 2.5 m) or between (the paper grid moved half a step: "
+                       "pan -172.5..172.5, tilt -82.5..82.5)."),
+        QStringLiteral("paper|coarse|between"), QStringLiteral("paper"));
     const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."),
                                         QStringLiteral("N"), QStringLiteral("1"));
     const QCommandLineOption boardSeedOption(
@@ -95,7 +96,8 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
     settings.gridName = parser.value(gridOption).trimmed();
     const std::optional<SweepGrid> grid = SweepGrid::named(settings.gridName.toStdString());
     if (!grid)
-        return usageError(kCommand, QStringLiteral("--grid must be paper or coarse, got '%1'").arg(settings.gridName));
+        return usageError(kCommand,
+                          QStringLiteral("--grid must be paper, coarse or between, got '%1'").arg(settings.gridName));
 
     // The simulator's own option parser reads the scenario, so --array,
     // --seed, --board-seed and --readings mean (and are checked) exactly as for `reloki sim`.

@@ -5,7 +5,7 @@
 namespace reloki::cli {
 
 /// `reloki sweep --simulate [--array rta|orthogonal] [--readings N]
-/// [--grid paper|coarse] [--seed N] --output FILE.db [--force]`: the
+/// [--grid paper|coarse|between] [--seed N] --output FILE.db [--force]`: the
 /// simulator's pan/tilt sweep run as fast as the computer allows and
 /// recorded to a session file by the real pipeline and recorder
 /// (docs/cli.md). `arguments` starts with the command name.

@@ -193,15 +193,22 @@ BearingEstimate BoardEstimator::stationEstimate(const proto::RppReport &report,
         }
         return board;
     }
+    if (!corrected)
+        return m_ml ? m_ml->estimate(phases) : m_estimator.estimate(phases);
+    std::array<double, kAntennaCount> rx{};
+    std::array<double, kAntennaCount> firstPath{};
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        rx[n] = report.antennas[n].rxPowerDbm;
+        firstPath[n] = report.antennas[n].firstPathPowerDbm;
+    }
+    const std::optional<double> gap = firstPathGapDb(rx, firstPath);
     if (m_ml) {
-        if (!corrected)
-            return m_ml->estimate(phases);
         const MlBearingEstimator &ml = *m_ml;
         return estimateWithCorrection(
             *m_correction, [&ml](const std::array<double, kAntennaCount> &p) { return ml.estimate(p); },
-            ml.config().biasRad, phases);
+            ml.config().biasRad, phases, gap);
     }
-    return corrected ? estimateWithCorrection(*m_correction, m_estimator, phases) : m_estimator.estimate(phases);
+    return estimateWithCorrection(*m_correction, m_estimator, phases, gap);
 }
 
 void BoardEstimator::setWhatIf(const std::optional<EstimationSettings> &settings, std::uint64_t generation)

@@ -339,7 +339,14 @@ Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optiona
                           *other + ")"};
             return false;
         }
-        readings.push_back({reading.sample.phaseRad, reading.cell->truth.position().normalized()});
+        std::array<double, kAntennaCount> rx{};
+        std::array<double, kAntennaCount> firstPath{};
+        for (std::size_t n = 0; n < kAntennaCount; ++n) {
+            rx[n] = reading.sample.rxPowerDbm[n];
+            firstPath[n] = reading.sample.firstPathPowerDbm[n];
+        }
+        readings.push_back(
+            {reading.sample.phaseRad, reading.cell->truth.position().normalized(), firstPathGapDb(rx, firstPath)});
         return true;
     });
     if (error)

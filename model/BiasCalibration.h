@@ -7,6 +7,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -14,10 +15,12 @@ namespace reloki {
 
 /// One calibration reading: the phase of arrival per antenna (radians, SFD
 /// removed) and the known true direction of the source (unit vector, board
-/// frame).
+/// frame); where the powers were reported, the reading's first-path gap
+/// (firstPathGapDb in CorrectionTable.h), which the correction table learns.
 struct CalibrationReading {
     std::array<double, kAntennaCount> phaseOfArrivalRad{};
     Eigen::Vector3d trueDirection = Eigen::Vector3d::UnitX();
+    std::optional<double> firstPathGapDb;
 };
 
 /// Per-pair biases (radians, pair order) that minimise the wrapped squared

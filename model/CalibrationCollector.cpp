@@ -68,7 +68,7 @@ CalibrationCollector::Outcome CalibrationCollector::classify(std::uint16_t sourc
         return Outcome::WarmUp;
     }
     if (needsPhases)
-        m_directionReadings.push_back(CalibrationReading{phases, *m_pose->direction});
+        m_directionReadings.push_back(CalibrationReading{phases, *m_pose->direction, std::nullopt});
     if (needsRange)
         m_rangeReadings.push_back(RangeReading{*rangeM, *m_pose->distanceM});
     ++m_kept;

@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -34,6 +35,49 @@ std::optional<ArrayKind> arrayKindFromName(std::string_view name)
             return kind;
     }
     return std::nullopt;
+}
+
+/// Spreads below this are taken as this: a cell of a few identical
+/// readings would otherwise claim a precision no reading has.
+constexpr double kMinSpreadRad = degToRad(1.0);
+/// Below this a gap's standard deviation is taken as this: a DW1000's
+/// power estimates are not better than about half a dB.
+constexpr double kMinGapSdDb = 0.5;
+
+/// The von Mises concentration whose mean resultant length is that of a
+/// wrapped normal of this circular standard deviation (Best and Fisher's
+/// approximation of the inverse of I1/I0).
+double concentrationOfSpread(double spreadRad)
+{
+    const double r = std::exp(-0.5 * spreadRad * spreadRad);
+    if (r < 0.53)
+        return 2.0 * r + r * r * r + 5.0 * std::pow(r, 5) / 6.0;
+    if (r < 0.85)
+        return -0.4 + 1.39 * r + 0.43 / (1.0 - r);
+    return 1.0 / (r * r * r - 4.0 * r * r + 3.0 * r);
+}
+
+/// log(2 pi I0(kappa)) - kappa: what the von Mises density's normaliser
+/// adds to kappa (1 - cos r) in its negative log.
+double logVonMisesNormaliser(double kappa)
+{
+    if (kappa > 30.0) // I0's asymptotic form, well within 1e-4 here
+        return std::log(2.0 * kPi) - 0.5 * std::log(2.0 * kPi * kappa) + std::log1p(1.0 / (8.0 * kappa));
+    double term = 1.0;
+    double sum = 1.0;
+    const double quarter = 0.25 * kappa * kappa;
+    for (int k = 1; k < 80 && term > 1e-17 * sum; ++k) {
+        term *= quarter / (static_cast<double>(k) * k);
+        sum += term;
+    }
+    return std::log(2.0 * kPi * sum) - kappa;
+}
+
+double gapTerm(double gapDb, double meanDb, double sdDb)
+{
+    const double sd = std::max(sdDb, kMinGapSdDb);
+    const double z = (gapDb - meanDb) / sd;
+    return 0.5 * z * z + std::log(sd);
 }
 
 bool stepDividesHalfTurn(double stepDeg)
@@ -79,6 +123,8 @@ Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, d
     table.m_columns = static_cast<int>(std::lround(360.0 / stepDeg));
     table.m_cells.assign(static_cast<std::size_t>(table.m_rows * table.m_columns), CorrectionCell{});
     table.m_predicted.assign(table.m_cells.size(), {});
+    table.m_concentration.assign(table.m_cells.size(), {});
+    table.m_logNormaliser.assign(table.m_cells.size(), 0.0);
     table.m_wavenumber = 2.0 * kPi * target.frequencyHz / Carrier::kSpeedOfLight;
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         table.m_baselines[pair] = target.positionsM[kAntennaPairs[pair].n] - target.positionsM[kAntennaPairs[pair].o];
@@ -100,6 +146,9 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry, st
     const ArrayGeometry::PairMatrix &baselines = geometry.baselines();
     std::vector<std::array<std::complex<double>, kPairCount>> sums(table.m_cells.size());
     std::vector<int> counts(table.m_cells.size(), 0);
+    std::vector<double> gapSums(table.m_cells.size(), 0.0);
+    std::vector<double> gapSquares(table.m_cells.size(), 0.0);
+    std::vector<int> gapCounts(table.m_cells.size(), 0);
     for (const CalibrationReading &reading : readings) {
         bool finite = reading.trueDirection.allFinite() && reading.trueDirection.norm() > 0.0;
         for (const double phase : reading.phaseOfArrivalRad)
@@ -119,14 +168,33 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry, st
             sums[at][pair] += std::polar(1.0, raw - ideal);
         }
         ++counts[at];
+        if (reading.firstPathGapDb && std::isfinite(*reading.firstPathGapDb)) {
+            gapSums[at] += *reading.firstPathGapDb;
+            gapSquares[at] += *reading.firstPathGapDb * *reading.firstPathGapDb;
+            ++gapCounts[at];
+        }
     }
     for (int row = 0; row < table.m_rows; ++row) {
         for (int column = 0; column < (table.isPole(row) ? 1 : table.m_columns); ++column) {
             const auto at = static_cast<std::size_t>(table.index(row, column));
             CorrectionCell cell;
             cell.readings = counts[at];
-            for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                cell.errorRad[pair] = counts[at] > 0 ? wrapAngle(std::arg(sums[at][pair])) : 0.0;
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                if (counts[at] == 0)
+                    continue;
+                cell.errorRad[pair] = wrapAngle(std::arg(sums[at][pair]));
+                // The circular standard deviation sqrt(-2 ln R) of the errors.
+                const double resultant = std::clamp(std::abs(sums[at][pair]) / counts[at], 1e-3, 1.0);
+                cell.spreadRad[pair] = std::max(std::sqrt(-2.0 * std::log(resultant)), kMinSpreadRad);
+            }
+            cell.gapReadings = gapCounts[at];
+            if (gapCounts[at] > 0) {
+                const double n = gapCounts[at];
+                cell.gapMeanDb = gapSums[at] / n;
+                cell.gapSdDb = n > 1 ? std::sqrt(std::max(gapSquares[at] - n * cell.gapMeanDb * cell.gapMeanDb, 0.0) /
+                                                 (n - 1.0))
+                                     : 0.0;
+            }
             table.setCell(row, column, cell);
         }
     }
@@ -153,8 +221,12 @@ void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
     const auto at = static_cast<std::size_t>(index(row, column));
     m_cells[at] = cell;
     const Eigen::Vector3d u = nodeDirection(row, column);
-    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+    m_logNormaliser[at] = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         m_predicted[at][pair] = std::polar(1.0, m_wavenumber * m_baselines[pair].dot(u) + cell.errorRad[pair]);
+        m_concentration[at][pair] = concentrationOfSpread(std::max(cell.spreadRad[pair], kMinSpreadRad));
+        m_logNormaliser[at] += logVonMisesNormaliser(m_concentration[at][pair]);
+    }
 }
 
 Eigen::Vector3d CorrectionTable::nodeDirection(int row, int column) const
@@ -170,35 +242,52 @@ std::array<double, kPairCount> CorrectionTable::rawDifferences(const std::array<
     return raw;
 }
 
-double CorrectionTable::mismatch(const std::array<double, kAntennaCount> &phases, const Eigen::Vector3d &unit) const
+double CorrectionTable::nodeNegativeLogLikelihood(std::size_t at,
+                                                  const std::array<std::complex<double>, kPairCount> &measured,
+                                                  std::optional<double> gapDb) const
 {
-    const std::array<double, kPairCount> raw = rawDifferences(phases);
-    const std::array<double, kPairCount> error = pairErrorAt(unit);
-    double sum = 0.0;
+    double phase = m_logNormaliser[at];
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        sum += 1.0 - std::cos(raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - error[pair]);
-    return sum;
+        phase += m_concentration[at][pair] * (1.0 - (measured[pair] * std::conj(m_predicted[at][pair])).real());
+    const CorrectionCell &node = m_cells[at];
+    const bool gap = gapDb && node.gapReadings >= m_minReadings;
+    return 0.5 * phase + (gap ? gapTerm(*gapDb, node.gapMeanDb, node.gapSdDb) : 0.0);
 }
 
-std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases) const
+double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
+                                              std::optional<double> gapDb, const Eigen::Vector3d &unit) const
+{
+    const std::array<double, kPairCount> raw = rawDifferences(phases);
+    const Description here = describeAt(unit);
+    double phase = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const double kappa = concentrationOfSpread(here.spreadRad[pair]);
+        const double residual = raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - here.errorRad[pair];
+        phase += kappa * (1.0 - std::cos(residual)) + logVonMisesNormaliser(kappa);
+    }
+    const bool gap = gapDb && std::isfinite(*gapDb) && here.hasGap;
+    return 0.5 * phase + (gap ? gapTerm(*gapDb, here.gapMeanDb, here.gapSdDb) : 0.0);
+}
+
+std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases,
+                                                                 std::optional<double> gapDb) const
 {
     const std::array<double, kPairCount> raw = rawDifferences(phases);
     std::array<std::complex<double>, kPairCount> measured{};
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         measured[pair] = std::polar(1.0, raw[pair]);
+    if (gapDb && !std::isfinite(*gapDb))
+        gapDb.reset();
     std::optional<Eigen::Vector3d> best;
-    double bestMatch = -1e300;
+    double bestCost = 0.0;
     for (int row = 0; row < m_rows; ++row) {
         for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column) {
             const auto at = static_cast<std::size_t>(index(row, column));
             if (m_cells[at].readings < m_minReadings)
                 continue;
-            // sum cos(measured - predicted): the larger, the closer.
-            double match = 0.0;
-            for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                match += (measured[pair] * std::conj(m_predicted[at][pair])).real();
-            if (match > bestMatch) {
-                bestMatch = match;
+            const double cost = nodeNegativeLogLikelihood(at, measured, gapDb);
+            if (!best || cost < bestCost) {
+                bestCost = cost;
                 best = nodeDirection(row, column);
             }
         }
@@ -216,11 +305,11 @@ long long CorrectionTable::readingCount() const
     return total;
 }
 
-std::array<double, kPairCount> CorrectionTable::pairErrorAt(const Eigen::Vector3d &unit) const
+int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
+                               std::array<std::pair<std::size_t, double>, 4> &corners) const
 {
-    std::array<double, kPairCount> error{};
     if (m_cells.empty() || !unit.allFinite() || !(unit.norm() > 0.0))
-        return error;
+        return 0;
     const AzEl azEl = azElFromDirection(unit.normalized());
     const double rowPosition = std::clamp((radToDeg(azEl.elevation) + 90.0) / m_stepDeg, 0.0, m_rows - 1.0);
     const int row0 = std::min(static_cast<int>(std::floor(rowPosition)), m_rows - 2);
@@ -231,25 +320,95 @@ std::array<double, kPairCount> CorrectionTable::pairErrorAt(const Eigen::Vector3
     const int column0 = ((static_cast<int>(columnFloor) % m_columns) + m_columns) % m_columns;
     const int column1 = (column0 + 1) % m_columns;
 
-    std::array<std::complex<double>, kPairCount> sum{};
+    int count = 0;
     double weights = 0.0;
     auto add = [&](int row, int column, double weight) {
-        const CorrectionCell &node = cell(row, column);
-        if (weight <= 0.0 || node.readings < m_minReadings)
+        const auto at = static_cast<std::size_t>(index(row, column));
+        if (weight <= 0.0 || m_cells[at].readings < m_minReadings)
             return;
         weights += weight;
-        for (std::size_t pair = 0; pair < kPairCount; ++pair)
-            sum[pair] += std::polar(weight, node.errorRad[pair]);
+        corners[static_cast<std::size_t>(count++)] = {at, weight};
     };
     add(row0, column0, (1.0 - rowFraction) * (1.0 - columnFraction));
     add(row0, column1, (1.0 - rowFraction) * columnFraction);
     add(row0 + 1, column0, rowFraction * (1.0 - columnFraction));
     add(row0 + 1, column1, rowFraction * columnFraction);
-    if (!(weights > 0.0))
-        return error;
-    for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        error[pair] = std::abs(sum[pair]) > 0.0 ? std::arg(sum[pair]) : 0.0;
-    return error;
+    for (int i = 0; i < count; ++i)
+        corners[static_cast<std::size_t>(i)].second /= weights;
+    return count;
+}
+
+CorrectionTable::Description CorrectionTable::describeAt(const Eigen::Vector3d &unit) const
+{
+    Description here;
+    here.spreadRad.fill(CorrectionCell::kDefaultSpreadRad);
+    std::array<std::pair<std::size_t, double>, 4> corners{};
+    const int count = cornersAt(unit, corners);
+    if (count == 0)
+        return here;
+    std::array<std::complex<double>, kPairCount> sum{};
+    here.spreadRad.fill(0.0);
+    double gapWeights = 0.0;
+    double gapMean = 0.0;
+    double gapSd = 0.0;
+    for (int i = 0; i < count; ++i) {
+        const auto [at, weight] = corners[static_cast<std::size_t>(i)];
+        const CorrectionCell &node = m_cells[at];
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            sum[pair] += std::polar(weight, node.errorRad[pair]);
+            here.spreadRad[pair] += weight * node.spreadRad[pair];
+        }
+        if (node.gapReadings >= m_minReadings) {
+            gapWeights += weight;
+            gapMean += weight * node.gapMeanDb;
+            gapSd += weight * node.gapSdDb;
+        }
+    }
+    // Between nodes that disagree, the interpolated value is uncertain by
+    // as much as they disagree: that adds to the spread.
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        here.errorRad[pair] = std::abs(sum[pair]) > 0.0 ? std::arg(sum[pair]) : 0.0;
+        const double resultant = std::clamp(std::abs(sum[pair]), 1e-3, 1.0);
+        const double disagreement = -2.0 * std::log(resultant);
+        const double spread = here.spreadRad[pair];
+        here.spreadRad[pair] = std::max(std::sqrt(spread * spread + disagreement), kMinSpreadRad);
+    }
+    if (gapWeights > 0.0) {
+        here.hasGap = true;
+        here.gapMeanDb = gapMean / gapWeights;
+        double disagreement = 0.0;
+        for (int i = 0; i < count; ++i) {
+            const auto [at, weight] = corners[static_cast<std::size_t>(i)];
+            const CorrectionCell &node = m_cells[at];
+            const double off = node.gapMeanDb - here.gapMeanDb;
+            if (node.gapReadings >= m_minReadings)
+                disagreement += weight / gapWeights * off * off;
+        }
+        const double sd = gapSd / gapWeights;
+        here.gapSdDb = std::sqrt(sd * sd + disagreement);
+    }
+    return here;
+}
+
+std::array<double, kPairCount> CorrectionTable::pairErrorAt(const Eigen::Vector3d &unit) const
+{
+    return describeAt(unit).errorRad;
+}
+
+std::optional<double> firstPathGapDb(const std::array<double, kAntennaCount> &rxPowerDbm,
+                                     const std::array<double, kAntennaCount> &firstPathPowerDbm)
+{
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        if (!std::isfinite(rxPowerDbm[n]) || !std::isfinite(firstPathPowerDbm[n]))
+            continue;
+        sum += rxPowerDbm[n] - firstPathPowerDbm[n];
+        ++count;
+    }
+    if (count == 0)
+        return std::nullopt;
+    return sum / count;
 }
 
 std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double, kPairCount> &pairRad)
@@ -278,15 +437,16 @@ std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double,
 
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseEstimator &estimate,
                                        const std::array<double, kPairCount> &estimatorBiasRad,
-                                       const std::array<double, kAntennaCount> &phases)
+                                       const std::array<double, kAntennaCount> &phases, std::optional<double> gapDb)
 {
     const BearingEstimate uncorrected = estimate(phases);
     if (uncorrected.status == BearingStatus::BadInput)
         return uncorrected;
-    // Rounds of look-up and estimate from `start`; nullopt when the first
-    // corrected estimate has no bearing.
-    auto refine = [&](Eigen::Vector3d direction) -> std::optional<BearingEstimate> {
-        std::optional<BearingEstimate> last;
+    // Every round's estimate is a candidate: where the table is steep (a
+    // strong distortion), a later round can move away from a good one.
+    std::optional<BearingEstimate> best;
+    double bestCost = 0.0;
+    auto refine = [&](Eigen::Vector3d direction) {
         for (int round = 0; round < kCorrectionIterations; ++round) {
             std::array<double, kPairCount> removed = table.pairErrorAt(direction);
             for (std::size_t pair = 0; pair < kPairCount; ++pair)
@@ -297,37 +457,28 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
                 corrected[n] -= terms[n];
             BearingEstimate next = estimate(corrected);
             if (!next.hasBearing())
-                break;
+                return;
             direction = next.direction;
-            last = std::move(next);
-        }
-        return last;
-    };
-    std::optional<BearingEstimate> best;
-    double bestMismatch = 0.0;
-    auto consider = [&](const std::optional<Eigen::Vector3d> &start) {
-        if (!start)
-            return;
-        std::optional<BearingEstimate> result = refine(*start);
-        if (!result)
-            return;
-        const double mismatch = table.mismatch(phases, result->direction);
-        if (!best || mismatch < bestMismatch) {
-            best = std::move(result);
-            bestMismatch = mismatch;
+            const double cost = table.negativeLogLikelihood(phases, gapDb, next.direction);
+            if (!best || cost < bestCost) {
+                best = std::move(next);
+                bestCost = cost;
+            }
         }
     };
-    consider(uncorrected.hasBearing() ? std::optional<Eigen::Vector3d>(uncorrected.direction) : std::nullopt);
-    consider(table.bestMatchingNode(phases));
+    if (uncorrected.hasBearing())
+        refine(uncorrected.direction);
+    if (const std::optional<Eigen::Vector3d> node = table.bestMatchingNode(phases, gapDb))
+        refine(*node);
     return best ? *best : uncorrected;
 }
 
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const BearingEstimator &estimator,
-                                       const std::array<double, kAntennaCount> &phases)
+                                       const std::array<double, kAntennaCount> &phases, std::optional<double> gapDb)
 {
     return estimateWithCorrection(
         table, [&estimator](const std::array<double, kAntennaCount> &p) { return estimator.estimate(p); },
-        estimator.config().biasRad, phases);
+        estimator.config().biasRad, phases, gapDb);
 }
 
 std::string formatCorrectionJson(const CorrectionTable &table)
@@ -365,7 +516,17 @@ std::string formatCorrectionJson(const CorrectionTable &table)
                 const double deg = std::round(radToDeg(cell.errorRad[pair]) * 1e4) / 1e4;
                 out += std::string(pair ? ", " : "") + formatNumber(deg);
             }
-            out += "]}";
+            out += "], \"spread_deg\": [";
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                const double deg = std::round(radToDeg(cell.spreadRad[pair]) * 1e4) / 1e4;
+                out += std::string(pair ? ", " : "") + formatNumber(deg);
+            }
+            out += "]";
+            if (cell.gapReadings > 0)
+                out += ", \"first_path_gap_db\": {\"n\": " + std::to_string(cell.gapReadings) +
+                       ", \"mean\": " + formatNumber(std::round(cell.gapMeanDb * 1e4) / 1e4) +
+                       ", \"sd\": " + formatNumber(std::round(cell.gapSdDb * 1e4) / 1e4) + "}";
+            out += "}";
             first = false;
         }
     }
@@ -462,9 +623,9 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text)
     Result<int> version = integerAt(document, "format_version", "", 0, 1'000'000);
     if (!version)
         return Error{version.error()};
-    if (*version != kCorrectionFormatVersion)
-        return Error{"the table has format version " + std::to_string(*version) + "; this station reads version " +
-                     std::to_string(kCorrectionFormatVersion)};
+    if (*version < 1 || *version > kCorrectionFormatVersion)
+        return Error{"the table has format version " + std::to_string(*version) +
+                     "; this station reads versions 1 to " + std::to_string(kCorrectionFormatVersion)};
     Result<CorrectionTarget> target = targetOf(document);
     if (!target)
         return Error{target.error()};
@@ -523,6 +684,35 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text)
                              ") must be a number within -180..180, got " + value.dump()};
             cell.errorRad[pair] = degToRad(value.get<double>());
         }
+        if (*version >= 2) {
+            const auto spreads = entry.find("spread_deg");
+            if (spreads == entry.end() || !spreads->is_array() || spreads->size() != kPairCount)
+                return Error{where + "\"spread_deg\" must hold six numbers, one per pair"};
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                const nlohmann::json &value = (*spreads)[pair];
+                if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0.0 ||
+                    value.get<double>() > 360.0)
+                    return Error{where + "spread_deg[" + std::to_string(pair) + "] (pair " + pairLabel(pair) +
+                                 ") must be a number within 0..360, got " + value.dump()};
+                cell.spreadRad[pair] = degToRad(value.get<double>());
+            }
+            if (const auto gap = entry.find("first_path_gap_db"); gap != entry.end()) {
+                const std::string gapWhere = where + "first_path_gap_db: ";
+                if (!gap->is_object())
+                    return Error{gapWhere + "must be an object with n, mean and sd"};
+                Result<int> gapReadings = integerAt(*gap, "n", gapWhere, 0, 1'000'000'000);
+                Result<double> mean = numberAt(*gap, "mean", gapWhere);
+                Result<double> sd = numberAt(*gap, "sd", gapWhere);
+                if (!gapReadings || !mean || !sd)
+                    return Error{!gapReadings ? gapReadings.error() : !mean ? mean.error() : sd.error()};
+                if (std::abs(*mean) > 200.0 || *sd < 0.0 || *sd > 200.0)
+                    return Error{gapWhere + "mean must be within -200..200 dB and sd within 0..200 dB, got " +
+                                 formatNumber(*mean) + " and " + formatNumber(*sd)};
+                cell.gapReadings = *gapReadings;
+                cell.gapMeanDb = *mean;
+                cell.gapSdDb = *sd;
+            }
+        }
         table.setCell(row, column, cell);
     }
     return made;
@@ -530,7 +720,7 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text)
 
 Result<CorrectionTable> loadCorrectionFile(const std::string &path)
 {
-    Result<std::string> text = readTextFile(path);
+    Result<std::string> text = readTextFile(path, kMaxCorrectionFileBytes);
     if (!text)
         return Error{text.error()};
     Result<CorrectionTable> table = parseCorrectionJson(*text);

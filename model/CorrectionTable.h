@@ -5,6 +5,7 @@
 // truth, kept in a file, and applied around any estimator that takes
 // per-antenna phases.
 
+#include "Angles.h"
 #include "AntennaPairs.h"
 #include "ArrayGeometry.h"
 #include "BearingEstimator.h"
@@ -21,6 +22,7 @@
 #include <span>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace reloki {
@@ -41,11 +43,31 @@ struct CorrectionTarget {
 
 /// Per pair, the circular mean over a cell's readings of the error of the
 /// raw phase difference, wrap(Phi_n - Phi_o) - k b_no . u_true (radians,
-/// pair order), and how many readings it has.
+/// pair order), their circular standard deviation (how repeatable the
+/// error is), and how many readings it has. And the cell's first-path gap
+/// (firstPathGapDb): its mean and standard deviation over the readings that
+/// had one, and how many did.
 struct CorrectionCell {
+    /// A table file of format version 1 holds no spread: every cell gets this.
+    static constexpr double kDefaultSpreadRad = degToRad(10.0);
+
     std::array<double, kPairCount> errorRad{};
+    std::array<double, kPairCount> spreadRad{kDefaultSpreadRad, kDefaultSpreadRad, kDefaultSpreadRad,
+                                             kDefaultSpreadRad, kDefaultSpreadRad, kDefaultSpreadRad};
     int readings = 0;
+    double gapMeanDb = 0.0;
+    double gapSdDb = 0.0;
+    int gapReadings = 0;
 };
+
+/// The first-path gap of one reading: the mean over the antennas of the
+/// total received power less the first path's (dB). A clear line of sight
+/// keeps the first path within a few dB of the total; where the board's
+/// own structure is in the path, the first path is weaker (the DW1000's
+/// line-of-sight indicator). Two directions whose phases look alike can
+/// differ here. Nullopt when no antenna reports both powers as numbers.
+std::optional<double> firstPathGapDb(const std::array<double, kAntennaCount> &rxPowerDbm,
+                                     const std::array<double, kAntennaCount> &firstPathPowerDbm);
 
 /// The table: an azimuth/elevation grid of `stepDeg` (it divides 180):
 /// rows at elevation -90, -90 + step, ..., +90, columns at azimuth -180,
@@ -92,18 +114,40 @@ public:
     /// none of the four, zero.
     std::array<double, kPairCount> pairErrorAt(const Eigen::Vector3d &unit) const;
 
-    /// How far measured phases are from what the table predicts for a
-    /// source in direction `unit`: sum over the pairs of
-    /// 1 - cos(wrap(Phi_n - Phi_o) - k b_no . u - error_no(u)); 0 is a
-    /// perfect match, 12 the worst.
-    double mismatch(const std::array<double, kAntennaCount> &phaseOfArrivalRad, const Eigen::Vector3d &unit) const;
-    /// The direction of the used node whose prediction matches the
-    /// measured phases best (nullopt for a table without a used node): a
+    /// How unlikely measured phases (and their first-path gap, when both
+    /// the reading and the table have one) are for a source in direction
+    /// `unit`, as the table describes that direction: the negative log
+    /// likelihood, up to a constant, of von Mises pair errors about the
+    /// table's errors with the table's spreads (half weight: six pairs carry
+    /// three independent differences) and of a Gaussian gap about the
+    /// table's mean. Lower is likelier; a repeatable direction must match
+    /// closely, a noisy one may match loosely but pays for its spread.
+    double negativeLogLikelihood(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                 std::optional<double> firstPathGapDb, const Eigen::Vector3d &unit) const;
+    /// The direction of the used node that makes the reading likeliest
+    /// (negativeLogLikelihood; nullopt for a table without a used node): a
     /// start that does not depend on the uncorrected estimate, which a
     /// strong distortion can put far from the truth.
-    std::optional<Eigen::Vector3d> bestMatchingNode(const std::array<double, kAntennaCount> &phaseOfArrivalRad) const;
+    std::optional<Eigen::Vector3d> bestMatchingNode(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                                    std::optional<double> firstPathGapDb) const;
 
 private:
+    /// What the table says at a direction, interpolated between its nodes.
+    struct Description {
+        std::array<double, kPairCount> errorRad{};
+        std::array<double, kPairCount> spreadRad{};
+        bool hasGap = false;
+        double gapMeanDb = 0.0;
+        double gapSdDb = 0.0;
+    };
+    /// Node index and weight of the up to four nodes around a direction
+    /// (bilinear weights; nodes below minReadings dropped, the rest
+    /// renormalised). Returns how many were used.
+    int cornersAt(const Eigen::Vector3d &unit, std::array<std::pair<std::size_t, double>, 4> &corners) const;
+    Description describeAt(const Eigen::Vector3d &unit) const;
+    double nodeNegativeLogLikelihood(std::size_t at, const std::array<std::complex<double>, kPairCount> &measured,
+                                     std::optional<double> firstPathGapDb) const;
+
     CorrectionTable() = default;
     int index(int row, int column) const;
     Eigen::Vector3d nodeDirection(int row, int column) const;
@@ -118,6 +162,10 @@ private:
     /// k b_no . u + error_no at each node, as unit phasors (what a reading
     /// there is expected to measure).
     std::vector<std::array<std::complex<double>, kPairCount>> m_predicted;
+    /// Per node and pair the von Mises concentration of its spread, and per
+    /// node the sum of the pairs' normalising terms.
+    std::vector<std::array<double, kPairCount>> m_concentration;
+    std::vector<double> m_logNormaliser;
     double m_wavenumber = 0.0;
     std::array<Eigen::Vector3d, kPairCount> m_baselines{};
 };
@@ -136,31 +184,37 @@ std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double,
 inline constexpr int kCorrectionIterations = 3;
 
 /// The corrected estimate of `phases`. Two starts: the uncorrected
-/// estimate, and the table's node that best matches the phases
+/// estimate, and the table's node that makes the reading likeliest
 /// (bestMatchingNode: where a strong distortion turned the apparent
 /// direction far from the truth, the uncorrected estimate looks up the
-/// wrong cell). From each, kCorrectionIterations rounds; the result whose
-/// direction the table matches best (mismatch) wins. `estimatorBiasRad` is
-/// the per-pair bias the estimator adds itself (zeros for one that adds
-/// none): the table holds the error of the raw difference, so that bias is
-/// taken back out with it. The correction goes in as per-antenna terms
+/// wrong cell). From each, kCorrectionIterations rounds; of every round's
+/// estimate, the one whose direction makes the reading likeliest
+/// (negativeLogLikelihood) wins. `estimatorBiasRad` is the per-pair bias
+/// the estimator adds itself (zeros for one that adds none): the table
+/// holds the error of the raw difference, so that bias is taken back out
+/// with it. The correction goes in as per-antenna terms
 /// (antennaTermsFromPairs), so the estimator is called as it is. With no
 /// corrected bearing from either start, the uncorrected estimate.
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseEstimator &estimate,
                                        const std::array<double, kPairCount> &estimatorBiasRad,
-                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad);
+                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                       std::optional<double> firstPathGapDb = std::nullopt);
 /// The same around a BearingEstimator (its own biases).
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const BearingEstimator &estimator,
-                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad);
+                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                       std::optional<double> firstPathGapDb = std::nullopt);
 
 /// The file (docs/file-formats.md, "Correction table"): JSON, format
-/// version kCorrectionFormatVersion.
-inline constexpr int kCorrectionFormatVersion = 1;
+/// version kCorrectionFormatVersion. Version 1 (no spreads, no gaps) is
+/// still read: its cells get the default spread and no gap.
+inline constexpr int kCorrectionFormatVersion = 2;
 std::string formatCorrectionJson(const CorrectionTable &table);
 /// Parses and checks a table's text; the error names what is wrong (the
 /// key, the cell, the value), or the position of malformed JSON.
 Result<CorrectionTable> parseCorrectionJson(std::string_view text);
-/// Reads (size-bounded) and parses; errors name the path.
+/// A table of the finest grid (1 deg: 65,000 cells of about 340 bytes) fits.
+inline constexpr std::size_t kMaxCorrectionFileBytes = std::size_t{32} << 20;
+/// Reads (at most kMaxCorrectionFileBytes) and parses; errors name the path.
 Result<CorrectionTable> loadCorrectionFile(const std::string &path);
 /// Writes through a temporary file renamed into place; nullopt on success.
 std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path);

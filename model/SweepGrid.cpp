@@ -93,6 +93,16 @@ std::optional<SweepGrid> SweepGrid::named(std::string_view name)
         grid.rangeMaxM = 2.5;
         return grid;
     }
+    if (name == "between") {
+        // The paper's grid moved half a step in pan and tilt: every cell
+        // lies between four of its nodes, where a correction table learned
+        // on it must interpolate.
+        grid.panMinDeg = -172.5;
+        grid.panMaxDeg = 172.5;
+        grid.tiltMinDeg = -82.5;
+        grid.tiltMaxDeg = 82.5;
+        return grid;
+    }
     return std::nullopt;
 }
 

@@ -58,8 +58,11 @@ struct SweepGrid {
     std::optional<std::string> problem() const;
     /// The grids `reloki sweep --grid` and the sweep wizard name: "paper"
     /// (the default grid) and "coarse" (45 deg steps, ranges 1.5 and
-    /// 2.5 m: 9 x 5 x 2 cells, for a quick look and tests), with the
-    /// default readings per cell; nullopt for another name.
+    /// 2.5 m: 9 x 5 x 2 cells, for a quick look and tests), and, for
+    /// `reloki sweep` only, "between" (the paper's grid moved half a step
+    /// in pan and tilt: pan -172.5..172.5, tilt -82.5..82.5, to evaluate a
+    /// correction table between the nodes it learned), with the default
+    /// readings per cell; nullopt for another name.
     static std::optional<SweepGrid> named(std::string_view name);
     /// Keeps the cells of `other`, its readings per cell and settle time not.
     void takeCellsOf(const SweepGrid &other);

@@ -2,7 +2,7 @@
 // what `--correction TABLE.json` reads): the fuzzer's bytes as the text of
 // a table. A table that loads must write back to a text that loads to the
 // same text (what `reloki correction learn` writes, `--correction` reads),
-// and give a finite correction wherever it is looked up.
+// and give a finite correction and likelihood wherever it is looked up.
 #include "AntennaPairs.h"
 #include "CorrectionTable.h"
 
@@ -35,11 +35,13 @@ void requireFiniteLookups(const reloki::CorrectionTable &table)
     for (const Eigen::Vector3d &direction : directions) {
         for (const double error : table.pairErrorAt(direction))
             require(std::isfinite(error) && std::abs(error) <= 3.2);
-        const double mismatch = table.mismatch(phases, direction.normalized());
-        require(std::isfinite(mismatch) && mismatch >= 0.0 && mismatch <= 12.0 + 1e-9);
+        for (const std::optional<double> gapDb : {std::optional<double>(), std::optional<double>(4.5)})
+            require(std::isfinite(table.negativeLogLikelihood(phases, gapDb, direction.normalized())));
     }
-    if (const std::optional<Eigen::Vector3d> node = table.bestMatchingNode(phases))
-        require(node->allFinite() && std::abs(node->norm() - 1.0) < 1e-9);
+    for (const std::optional<double> gapDb : {std::optional<double>(), std::optional<double>(4.5)}) {
+        if (const std::optional<Eigen::Vector3d> node = table.bestMatchingNode(phases, gapDb))
+            require(node->allFinite() && std::abs(node->norm() - 1.0) < 1e-9);
+    }
 }
 
 } // namespace

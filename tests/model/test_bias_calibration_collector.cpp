@@ -46,7 +46,7 @@ TEST(CalibrationStatistics, BearingErrorsCountAReadingWithoutABearingAs180Deg)
     std::vector<CalibrationReading> readings;
     for (int i = 0; i < 9; ++i) {
         const Eigen::Vector3d u = directionFromAzEl(degToRad(10.0 * i), degToRad(5.0));
-        readings.push_back({idealPhasesOfArrival(geometry, u, 0.3), u});
+        readings.push_back({idealPhasesOfArrival(geometry, u, 0.3), u, std::nullopt});
     }
     BearingErrorSummary exact = bearingErrors(geometry, {}, readings);
     EXPECT_EQ(exact.readings, 9u);
@@ -54,7 +54,7 @@ TEST(CalibrationStatistics, BearingErrorsCountAReadingWithoutABearingAs180Deg)
     EXPECT_LT(exact.medianDeg, 1e-6);
     EXPECT_LT(exact.p90Deg, 1e-6);
 
-    readings.push_back({{kNaN, 0.0, 0.0, 0.0}, Eigen::Vector3d::UnitX()});
+    readings.push_back({{kNaN, 0.0, 0.0, 0.0}, Eigen::Vector3d::UnitX(), std::nullopt});
     const BearingErrorSummary withBad = bearingErrors(geometry, {}, readings);
     EXPECT_EQ(withBad.withoutBearing, 1u);
     EXPECT_NEAR(withBad.p90Deg, 0.1 * 180.0, 1e-9) << "p90 of nine zeros and one 180";
@@ -69,7 +69,7 @@ TEST(CalibrationStatistics, CalibratedBiasesLowerTheErrorOnTheSameReadings)
     std::vector<CalibrationReading> readings;
     for (int i = 0; i < 48; ++i) {
         const Eigen::Vector3d u = directionFromAzEl(degToRad(7.5 * i), degToRad(-20.0 + i));
-        CalibrationReading reading{idealPhasesOfArrival(geometry, u, 0.1 * i), u};
+        CalibrationReading reading{idealPhasesOfArrival(geometry, u, 0.1 * i), u, std::nullopt};
         for (std::size_t n = 0; n < 4; ++n)
             reading.phaseOfArrivalRad[n] += offsets[n];
         readings.push_back(reading);

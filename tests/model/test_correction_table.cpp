@@ -39,6 +39,18 @@ std::array<double, kAntennaCount> measuredPhases(const ArrayGeometry &geometry, 
     return phases;
 }
 
+// The ideal phases of direction u (no distortion, no noise) with a random common phase.
+std::array<double, kAntennaCount> measuredPhasesWithout(const ArrayGeometry &geometry, const Eigen::Vector3d &u,
+                                                        std::mt19937 &rng)
+{
+    std::uniform_real_distribution<double> common(-kPi, kPi);
+    const double theta = common(rng);
+    std::array<double, kAntennaCount> phases{};
+    for (std::size_t n = 0; n < kAntennaCount; ++n)
+        phases[n] = wrapAngle(geometry.carrier().wavenumber() * geometry.positions()[n].dot(u) + theta);
+    return phases;
+}
+
 // Readings at every node of a 15 deg grid, `perNode` each.
 std::vector<CalibrationReading> gridReadings(const ArrayGeometry &geometry, int perNode, std::mt19937 &rng,
                                              double noiseRad)
@@ -48,7 +60,7 @@ std::vector<CalibrationReading> gridReadings(const ArrayGeometry &geometry, int 
         for (int az = -180; az <= 180; az += 15) {
             const Eigen::Vector3d u = directionFromAzEl(degToRad(az), degToRad(el));
             for (int i = 0; i < perNode; ++i)
-                readings.push_back({measuredPhases(geometry, u, rng, noiseRad), u});
+                readings.push_back({measuredPhases(geometry, u, rng, noiseRad), u, 2.0 + 3.0 * std::max(-u.z(), 0.0)});
         }
     }
     return readings;
@@ -59,7 +71,9 @@ CorrectionTable tableWith(const std::vector<std::tuple<int, int, double>> &cells
     CorrectionTable table = *CorrectionTable::empty(CorrectionTarget::of(rta()));
     for (const auto &[row, column, errorDeg] : cells) {
         CorrectionCell cell;
-        cell.readings = readings;
+        cell.readings = cell.gapReadings = readings;
+        cell.gapMeanDb = 2.0;
+        cell.gapSdDb = 0.3;
         cell.errorRad.fill(degToRad(errorDeg));
         table.setCell(row, column, cell);
     }
@@ -185,6 +199,83 @@ TEST(CorrectionTable, AntennaTermsReproduceConsistentPairPhasesEvenWhenTheyWrap)
     EXPECT_NEAR(sum, 0.0, 1e-12);
 }
 
+TEST(CorrectionTable, LearnsEachCellsSpreadAndFirstPathGap)
+{
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(13);
+    std::normal_distribution<double> gap(6.0, 1.5);
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(45.0), degToRad(15.0));
+    std::vector<CalibrationReading> readings;
+    for (int i = 0; i < 4000; ++i)
+        readings.push_back({measuredPhases(geometry, u, rng, 0.1), u, gap(rng)});
+    // A reading without powers still teaches the phases.
+    readings.push_back({measuredPhases(geometry, u, rng, 0.1), u, std::nullopt});
+    const Result<CorrectionTable> table = CorrectionTable::learn(geometry, readings);
+    ASSERT_TRUE(table) << table.error();
+    const CorrectionCell &cell = table->cell(7, 15);
+    EXPECT_EQ(cell.readings, 4001);
+    EXPECT_EQ(cell.gapReadings, 4000);
+    EXPECT_NEAR(cell.gapMeanDb, 6.0, 0.1);
+    EXPECT_NEAR(cell.gapSdDb, 1.5, 0.1);
+    // Independent noise of 0.1 rad on two antennas: sqrt(2) x 0.1 on a pair.
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        EXPECT_NEAR(cell.spreadRad[pair], std::sqrt(2.0) * 0.1, 0.01) << pairLabel(pair);
+}
+
+TEST(CorrectionTable, TheFirstPathGapTellsApartDirectionsWhosePhasesLookAlike)
+{
+    // A strong distortion below the board (el -75) turns the phases of that
+    // direction into those of a clean direction above it (el +45): from the
+    // phases alone the two are the same reading. The first path is much
+    // weaker from below (the board's own structure is in the way).
+    const ArrayGeometry geometry = rta();
+    const Eigen::Vector3d below = directionFromAzEl(degToRad(30.0), degToRad(-75.0));
+    const Eigen::Vector3d above = directionFromAzEl(degToRad(30.0), degToRad(45.0));
+    CorrectionTable table = *CorrectionTable::empty(CorrectionTarget::of(geometry));
+    CorrectionCell distorted;
+    distorted.readings = distorted.gapReadings = 50;
+    distorted.spreadRad.fill(degToRad(30.0));
+    distorted.gapMeanDb = 8.0;
+    distorted.gapSdDb = 0.5;
+    const double k = geometry.carrier().wavenumber();
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        distorted.errorRad[pair] =
+            wrapAngle(k * geometry.baselines().row(static_cast<Eigen::Index>(pair)).dot(above - below));
+    table.setCell(1, 14, distorted);
+    CorrectionCell clean;
+    clean.readings = clean.gapReadings = 50;
+    clean.spreadRad.fill(degToRad(3.0));
+    clean.gapMeanDb = 2.0;
+    clean.gapSdDb = 0.3;
+    table.setCell(9, 14, clean);
+
+    std::mt19937 rng(17);
+    const std::array<double, kAntennaCount> phases = measuredPhasesWithout(geometry, above, rng);
+    const BearingEstimator estimator(geometry, EstimatorConfig{});
+    auto corrected = [&](std::optional<double> gapDb) {
+        const BearingEstimate result = estimateWithCorrection(table, estimator, phases, gapDb);
+        EXPECT_TRUE(result.hasBearing());
+        return result.direction;
+    };
+    EXPECT_LT(radToDeg(greatCircleAngle(corrected(8.0), below)), 1.0) << "a weak first path: from below";
+    EXPECT_LT(radToDeg(greatCircleAngle(corrected(2.0), above)), 1.0) << "a clear first path: from above";
+    // Without the gap, the repeatable direction explains the phases better
+    // than the one that matches only within its 30 deg spread.
+    EXPECT_LT(radToDeg(greatCircleAngle(corrected(std::nullopt), above)), 1.0);
+    EXPECT_LT(table.negativeLogLikelihood(phases, 8.0, below), table.negativeLogLikelihood(phases, 8.0, above));
+    EXPECT_GT(table.negativeLogLikelihood(phases, 2.0, below), table.negativeLogLikelihood(phases, 2.0, above));
+}
+
+TEST(CorrectionTable, TheFirstPathGapOfAReadingIsTheMeanOverItsAntennas)
+{
+    const std::optional<double> gap = firstPathGapDb({-80.0, -81.0, -82.0, -79.0}, {-82.0, -84.0, -83.0, -81.0});
+    ASSERT_TRUE(gap);
+    EXPECT_NEAR(*gap, 2.0, 1e-12);
+    EXPECT_NEAR(*firstPathGapDb({-80.0, NAN, -82.0, -79.0}, {-84.0, -84.0, -83.0, -81.0}), 7.0 / 3.0, 1e-12)
+        << "an antenna without both powers is left out";
+    EXPECT_FALSE(firstPathGapDb({NAN, NAN, NAN, NAN}, {-1.0, -1.0, -1.0, -1.0}));
+}
+
 TEST(CorrectionTable, TheCorrectionDoesNotDependOnTheEstimatorsBiases)
 {
     const ArrayGeometry geometry = rta();
@@ -253,12 +344,40 @@ TEST(CorrectionTableFile, RoundTripsThroughItsText)
     for (int row = 0; row < table.rows(); ++row) {
         for (int column = 0; column < table.columns(); ++column) {
             EXPECT_EQ(back->cell(row, column).readings, table.cell(row, column).readings);
-            for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                EXPECT_NEAR(wrapAngle(back->cell(row, column).errorRad[pair] - table.cell(row, column).errorRad[pair]),
-                            0.0, degToRad(1e-4));
+            const CorrectionCell &read = back->cell(row, column);
+            const CorrectionCell &written = table.cell(row, column);
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                EXPECT_NEAR(wrapAngle(read.errorRad[pair] - written.errorRad[pair]), 0.0, degToRad(1e-4));
+                EXPECT_NEAR(read.spreadRad[pair], written.spreadRad[pair], degToRad(1e-4));
+            }
+            EXPECT_EQ(read.gapReadings, written.gapReadings);
+            EXPECT_NEAR(read.gapMeanDb, written.gapMeanDb, 1e-4);
+            EXPECT_NEAR(read.gapSdDb, written.gapSdDb, 1e-4);
         }
     }
     EXPECT_EQ(formatCorrectionJson(*back), text) << "a saved table reads back to the same text";
+}
+
+TEST(CorrectionTableFile, ReadsAVersion1TableWithoutSpreadsOrGaps)
+{
+    // Version 1 held per cell only n and error_deg.
+    std::string text = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
+    for (const std::string &from : {std::string("\"format_version\": 2"),
+                                    std::string(", \"spread_deg\": [10, 10, 10, 10, 10, 10]"),
+                                    std::string(", \"first_path_gap_db\": {\"n\": 10, \"mean\": 2, \"sd\": 0.3}")}) {
+        const std::size_t at = text.find(from);
+        ASSERT_NE(at, std::string::npos) << from << " in " << text;
+        text.replace(at, from.size(), from.front() == '"' ? "\"format_version\": 1" : "");
+    }
+    const Result<CorrectionTable> table = parseCorrectionJson(text);
+    ASSERT_TRUE(table) << table.error();
+    const CorrectionCell &cell = table->cell(6, 12);
+    EXPECT_EQ(cell.readings, 10);
+    EXPECT_NEAR(cell.errorRad[0], degToRad(10.0), 1e-9);
+    EXPECT_EQ(cell.spreadRad[0], CorrectionCell::kDefaultSpreadRad);
+    EXPECT_EQ(cell.gapReadings, 0);
+    // Saved again, it is a version 2 table.
+    EXPECT_NE(formatCorrectionJson(*table).find("\"format_version\": 2"), std::string::npos);
 }
 
 TEST(CorrectionTableFile, RefusesATableForAnotherArrayOrChannel)
@@ -293,7 +412,13 @@ TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
         {"[1, 2]", "expected a JSON object"},
         {std::string(200, '[') + std::string(200, ']'), "nested deeper"},
         {"{\"schema_version\": 1}", "not a correction table"},
-        {replaced("\"format_version\": 1", "\"format_version\": 2"), "format version 2"},
+        {replaced("\"format_version\": 2", "\"format_version\": 3"), "format version 3"},
+        {replaced("\"format_version\": 2", "\"format_version\": 0"), "format version 0"},
+        {replaced(", \"spread_deg\": [10, 10, 10, 10, 10, 10]", ""), "\"spread_deg\" must hold six numbers"},
+        {replaced("\"spread_deg\": [10, 10, 10", "\"spread_deg\": [10, 10, -1"), "spread_deg[2] (pair (1,3))"},
+        {replaced("\"sd\": 0.3", "\"sd\": -2"), "first_path_gap_db: mean must be within"},
+        {replaced("\"mean\": 2", "\"mean\": \"high\""), "first_path_gap_db: \"mean\" must be a number"},
+        {replaced("{\"n\": 10, \"mean\"", "{\"mean\""), "first_path_gap_db: missing \"n\""},
         {replaced("\"kind\": \"rta\"", "\"kind\": \"star\""), "array.kind"},
         {replaced("\"channel\": 5", "\"channel\": 7"), "\"channel\" must be 5 or 9"},
         {replaced("\"step_deg\": 15", "\"step_deg\": 14"), "divide 180"},

@@ -34,6 +34,27 @@ TEST(SweepGrid, ThePapersGridHas2275CellsRangeMajorThenTiltThenPan)
     EXPECT_NEAR(last.rangeM, 7.5, 1e-12);
 }
 
+TEST(SweepGrid, TheNamedGridsAreThePapersTheCoarseAndTheOneBetweenThePapersNodes)
+{
+    EXPECT_EQ(SweepGrid::named("paper"), SweepGrid{});
+    const std::optional<SweepGrid> coarse = SweepGrid::named("coarse");
+    ASSERT_TRUE(coarse);
+    EXPECT_EQ(coarse->cellCount(), 90u);
+    const std::optional<SweepGrid> between = SweepGrid::named("between");
+    ASSERT_TRUE(between);
+    EXPECT_EQ(between->problem(), std::nullopt);
+    EXPECT_EQ(between->pansDeg().size(), 24u);
+    EXPECT_EQ(between->tiltsDeg().size(), 12u);
+    EXPECT_EQ(between->cellCount(), 2016u);
+    // Every cell is half a step from the paper grid's nodes in pan and tilt.
+    for (const double pan : between->pansDeg())
+        EXPECT_NEAR(std::fmod(pan + 180.0, 15.0), 7.5, 1e-9) << pan;
+    for (const double tilt : between->tiltsDeg())
+        EXPECT_NEAR(std::fmod(tilt + 90.0, 15.0), 7.5, 1e-9) << tilt;
+    EXPECT_EQ(between->readingsPerCell, SweepGrid{}.readingsPerCell);
+    EXPECT_FALSE(SweepGrid::named("fine"));
+}
+
 TEST(SweepGrid, ItsJsonReadsBackAsTheSameGrid)
 {
     SweepGrid grid;

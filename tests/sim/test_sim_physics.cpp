@@ -279,7 +279,8 @@ TEST(SimPhysics, BiasCalibrationRecoversTheInjectedPairOffsets)
         for (const SweepReading &r : sweepReadings(frames)) {
             if (!r.report.twrOk)
                 continue;
-            calibration.push_back({stationPhases(r.report), directionFromAzEl(r.cell.panRad, r.cell.tiltRad)});
+            calibration.push_back(
+                {stationPhases(r.report), directionFromAzEl(r.cell.panRad, r.cell.tiltRad), std::nullopt});
         }
         ASSERT_GT(calibration.size(), 1000u);
         const std::array<double, kPairCount> found = calibrateBiases(geometry, calibration);
