@@ -201,11 +201,13 @@ int runEstimateCommand(const QStringList &arguments)
                                             });
     const std::array<double, kPairCount> &biases = setup->ml ? setup->ml->config().biasRad : setup->linear->config().biasRad;
     const EstimateRunSummary summary =
-        setup->correction ? runEstimateCsv(input, output, std::cerr,
-                                           [&](const std::array<double, kAntennaCount> &phases) {
-                                               return estimateWithCorrection(*setup->correction, base, biases, phases);
-                                           })
-                          : runEstimateCsv(input, output, std::cerr, base);
+        setup->correction
+            ? runEstimateCsv(input, output, std::cerr,
+                             RowEstimator([&](const std::array<double, kAntennaCount> &phases,
+                                              std::optional<double> gap) {
+                                 return estimateWithCorrection(*setup->correction, base, biases, phases, gap);
+                             }))
+            : runEstimateCsv(input, output, std::cerr, base);
     output.flush();
     if (!output) {
         printError(kCommand, QStringLiteral("writing the output failed"));

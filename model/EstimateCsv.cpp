@@ -1,5 +1,7 @@
 #include "EstimateCsv.h"
 
+#include "CorrectionTable.h"
+
 #include <charconv>
 #include <cmath>
 #include <istream>
@@ -41,6 +43,10 @@ std::size_t splitFields(std::string_view line, std::string_view *fields, std::si
 constexpr std::size_t kMaxColumns = 64;
 
 const std::array<std::string_view, kAntennaCount> kPhiNames{"phi1_deg", "phi2_deg", "phi3_deg", "phi4_deg"};
+const std::array<std::string_view, kAntennaCount> kRxPowerNames{"a1_rx_power_dbm", "a2_rx_power_dbm", "a3_rx_power_dbm",
+                                                                 "a4_rx_power_dbm"};
+const std::array<std::string_view, kAntennaCount> kFirstPathPowerNames{
+    "a1_first_path_power_dbm", "a2_first_path_power_dbm", "a3_first_path_power_dbm", "a4_first_path_power_dbm"};
 
 Result<double> parseNumber(std::string_view field, std::string_view name)
 {
@@ -73,19 +79,25 @@ Result<EstimateColumns> parseEstimateHeader(std::string_view line)
 
     EstimateColumns columns;
     columns.fieldCount = count;
-    auto find = [&](std::string_view name) -> Result<std::size_t> {
-        std::size_t index = count;
+    auto findOptional = [&](std::string_view name) -> Result<std::optional<std::size_t>> {
+        std::optional<std::size_t> index;
         for (std::size_t i = 0; i < count; ++i) {
             if (fields[i] == name) {
-                if (index != count)
+                if (index)
                     return Error{"the header names column " + std::string{name} + " twice"};
                 index = i;
             }
         }
-        if (index == count)
+        return index;
+    };
+    auto find = [&](std::string_view name) -> Result<std::size_t> {
+        Result<std::optional<std::size_t>> index = findOptional(name);
+        if (!index)
+            return Error{index.error()};
+        if (!*index)
             return Error{"the header lacks column " + std::string{name} + " (expected " +
                          std::string{kEstimateInputHeader} + ")"};
-        return index;
+        return **index;
     };
     const Result<std::size_t> range = find("range_m");
     if (!range)
@@ -96,6 +108,12 @@ Result<EstimateColumns> parseEstimateHeader(std::string_view line)
         if (!phi)
             return Error{phi.error()};
         columns.phi[antenna] = *phi;
+        const Result<std::optional<std::size_t>> rx = findOptional(kRxPowerNames[antenna]);
+        const Result<std::optional<std::size_t>> firstPath = findOptional(kFirstPathPowerNames[antenna]);
+        if (!rx || !firstPath)
+            return Error{!rx ? rx.error() : firstPath.error()};
+        columns.rxPower[antenna] = *rx;
+        columns.firstPathPower[antenna] = *firstPath;
     }
     return columns;
 }
@@ -119,6 +137,19 @@ Result<EstimateInputRow> parseEstimateRow(std::string_view line, const EstimateC
         if (!phi)
             return Error{phi.error()};
         row.phiDeg[antenna] = *phi;
+        // A power column may be empty (the export leaves a value the board
+        // did not measure empty); then that antenna has no gap.
+        auto power = [&](const std::optional<std::size_t> &column, std::string_view name) -> Result<double> {
+            if (!column || fields[*column].empty())
+                return std::numeric_limits<double>::quiet_NaN();
+            return parseNumber(fields[*column], name);
+        };
+        const Result<double> rx = power(columns.rxPower[antenna], kRxPowerNames[antenna]);
+        const Result<double> firstPath = power(columns.firstPathPower[antenna], kFirstPathPowerNames[antenna]);
+        if (!rx || !firstPath)
+            return Error{!rx ? rx.error() : firstPath.error()};
+        row.rxPowerDbm[antenna] = *rx;
+        row.firstPathPowerDbm[antenna] = *firstPath;
     }
     return row;
 }
@@ -172,6 +203,14 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const PhaseEstimator &estimate)
 {
+    return runEstimateCsv(input, output, diagnostics,
+                          RowEstimator([&estimate](const std::array<double, kAntennaCount> &phases,
+                                                   std::optional<double>) { return estimate(phases); }));
+}
+
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const RowEstimator &estimate)
+{
     EstimateRunSummary summary;
     std::vector<char> buffer(kMaxEstimateLineBytes + 1);
     std::size_t lineNumber = 0;
@@ -222,7 +261,8 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
         std::array<double, kAntennaCount> phiRad{};
         for (std::size_t antenna = 0; antenna < kAntennaCount; ++antenna)
             phiRad[antenna] = degToRad(row->phiDeg[antenna]);
-        output << formatEstimateRow(row->rangeM, estimate(phiRad)) << '\n';
+        const std::optional<double> gap = firstPathGapDb(row->rxPowerDbm, row->firstPathPowerDbm);
+        output << formatEstimateRow(row->rangeM, estimate(phiRad, gap)) << '\n';
     }
 
     if (!haveHeader) {

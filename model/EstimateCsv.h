@@ -7,6 +7,7 @@
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -24,15 +25,22 @@ struct EstimateColumns {
     std::size_t fieldCount = 5;
     std::size_t range = 0;
     std::array<std::size_t, kAntennaCount> phi{1, 2, 3, 4};
+    /// a1_rx_power_dbm.. and a1_first_path_power_dbm.., where the header
+    /// has them (what `reloki export --what measurements` writes).
+    std::array<std::optional<std::size_t>, kAntennaCount> rxPower{};
+    std::array<std::optional<std::size_t>, kAntennaCount> firstPathPower{};
 };
 
 struct EstimateInputRow {
     double rangeM = 0.0;
     std::array<double, kAntennaCount> phiDeg{};
+    /// NaN where the row has no such column or leaves it empty.
+    std::array<double, kAntennaCount> rxPowerDbm{};
+    std::array<double, kAntennaCount> firstPathPowerDbm{};
 };
 
 /// The header must name range_m and phi1_deg..phi4_deg (any order, extra
-/// columns ignored).
+/// columns ignored); the power columns are optional.
 Result<EstimateColumns> parseEstimateHeader(std::string_view line);
 /// One data row; the error is the reason the row is bad_input.
 Result<EstimateInputRow> parseEstimateRow(std::string_view line, const EstimateColumns &columns);
@@ -55,9 +63,16 @@ struct EstimateRunSummary {
     int exitCode() const { return headerError ? 2 : (badRows > 0 ? 1 : 0); }
 };
 
+/// An estimate of one row: its phases, and its first-path gap
+/// (firstPathGapDb) when the row has the power columns.
+using RowEstimator = std::function<BearingEstimate(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                                   std::optional<double> firstPathGapDb)>;
+
 /// Reads the input CSV, estimates every row in order and writes the output
 /// CSV; each unreadable row becomes bad_input in the output and a line
 /// "line N: reason" on `diagnostics`. Blank lines are skipped.
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const RowEstimator &estimate);
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const PhaseEstimator &estimate);
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <charconv>
+#include <optional>
 #include <sstream>
 
 using namespace reloki;
@@ -62,6 +63,40 @@ TEST(EstimateCsv, HeaderColumnsAreFoundByName)
     EXPECT_EQ(columns->range, 2u);
     EXPECT_EQ(columns->phi[0], 3u);
     EXPECT_EQ(columns->phi[3], 0u);
+}
+
+TEST(EstimateCsv, PowerColumnsGiveEachRowItsFirstPathGap)
+{
+    const std::string header = "range_m,phi1_deg,phi2_deg,phi3_deg,phi4_deg,a1_first_path_power_dbm,a1_rx_power_dbm,"
+                               "a2_first_path_power_dbm,a2_rx_power_dbm,a3_first_path_power_dbm,a3_rx_power_dbm,"
+                               "a4_first_path_power_dbm,a4_rx_power_dbm\n";
+    std::vector<std::optional<double>> gaps;
+    const RowEstimator recordGap = [&](const std::array<double, kAntennaCount> &, std::optional<double> gap) {
+        gaps.push_back(gap);
+        return BearingEstimate{};
+    };
+    std::istringstream in(header + "3,10,20,30,40,-84,-80,-83,-81,-85,-82,-82,-80\n" // gaps 4, 2, 3, 2
+                                   "3,10,20,30,40,,-80,-83,-81,,,-82,-80\n"          // antennas 2 and 4 only
+                                   "3,10,20,30,40,,,,,,,,\n"                         // no powers
+                                   "3,10,20,30,40,-84,loud,-83,-81,-85,-82,-82,-80\n");
+    std::ostringstream out;
+    std::ostringstream err;
+    const EstimateRunSummary summary = runEstimateCsv(in, out, err, recordGap);
+    ASSERT_EQ(gaps.size(), 3u);
+    ASSERT_TRUE(gaps[0] && gaps[1]);
+    EXPECT_NEAR(*gaps[0], 2.75, 1e-12);
+    EXPECT_NEAR(*gaps[1], 2.0, 1e-12);
+    EXPECT_FALSE(gaps[2]);
+    EXPECT_EQ(summary.badRows, 1u);
+    EXPECT_NE(err.str().find("line 5: bad_input: a1_rx_power_dbm is not a number: 'loud'"), std::string::npos)
+        << err.str();
+
+    // Without the columns, no row has a gap.
+    gaps.clear();
+    std::istringstream plain("range_m,phi1_deg,phi2_deg,phi3_deg,phi4_deg\n3,10,20,30,40\n");
+    runEstimateCsv(plain, out, err, recordGap);
+    ASSERT_EQ(gaps.size(), 1u);
+    EXPECT_FALSE(gaps[0]);
 }
 
 TEST(EstimateCsv, HeaderProblemsAreNamed)
