@@ -107,6 +107,13 @@ TEST(CorrectionCli, LearnsATableFromASweep)
     // 9 x 5 x 2 cells of 10 readings: pan +-180 share a column, each pole is one cell.
     EXPECT_GT(table->readingCount(), 700);
     EXPECT_GE(table->cell(2, 4).readings, 20) << "the horizon at azimuth 0: both ranges pooled";
+    // Every reading carried its powers: the cell learned the first-path gap
+    // of a clear line of sight (about 2 dB), the pole below the board's
+    // electronics a much larger one.
+    EXPECT_EQ(table->cell(2, 4).gapReadings, table->cell(2, 4).readings);
+    EXPECT_GT(table->cell(2, 4).gapMeanDb, 1.0);
+    EXPECT_LT(table->cell(2, 4).gapMeanDb, 4.0);
+    EXPECT_GT(table->cell(0, 0).gapMeanDb, table->cell(2, 4).gapMeanDb + 3.0);
 }
 
 TEST(CorrectionCli, TheTableOfOneSweepCorrectsAnotherOfTheSameBoard)
