@@ -161,9 +161,9 @@ std::optional<StationMethod> stationMethodFromName(std::string_view name)
     return std::nullopt;
 }
 
-BearingEstimate BoardEstimator::stationEstimate(const proto::RppReport &report,
-                                                const std::array<double, kAntennaCount> &phases) const
+BearingEstimate BoardEstimator::stationEstimate(const proto::RppReport &report, const NeighbourSample &sample) const
 {
+    const std::array<double, kAntennaCount> &phases = sample.phaseRad;
     const bool corrected = m_correction && !m_correctionProblem;
     if (m_method == StationMethod::Board) {
         // The board's bearing and mask over the pair phases as the station
@@ -195,13 +195,7 @@ BearingEstimate BoardEstimator::stationEstimate(const proto::RppReport &report,
     }
     if (!corrected)
         return m_ml ? m_ml->estimate(phases) : m_estimator.estimate(phases);
-    std::array<double, kAntennaCount> rx{};
-    std::array<double, kAntennaCount> firstPath{};
-    for (std::size_t n = 0; n < kAntennaCount; ++n) {
-        rx[n] = report.antennas[n].rxPowerDbm;
-        firstPath[n] = report.antennas[n].firstPathPowerDbm;
-    }
-    const std::optional<double> gap = firstPathGapDb(rx, firstPath);
+    const std::optional<double> gap = sample.firstPathGapDb();
     if (m_ml) {
         const MlBearingEstimator &ml = *m_ml;
         return estimateWithCorrection(
@@ -248,7 +242,7 @@ NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 
         sample.rxPowerDbm[n] = a.rxPowerDbm;
         sample.firstPathPowerDbm[n] = a.firstPathPowerDbm;
     }
-    sample.station = stationEstimate(report, sample.phaseRad);
+    sample.station = stationEstimate(report, sample);
     applyWhatIf(sample);
     if (sample.twrOk)
         sample.position = relativePosition(sample.rangeM, sample.station);

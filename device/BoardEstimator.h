@@ -76,7 +76,9 @@ public:
 private:
     void rebuild();
     void checkCorrection();
-    BearingEstimate stationEstimate(const proto::RppReport &report, const std::array<double, kAntennaCount> &phases) const;
+    /// The station's estimate of `sample`'s phases (and, with a correction,
+    /// its first-path gap); the board's own from `report`.
+    BearingEstimate stationEstimate(const proto::RppReport &report, const NeighbourSample &sample) const;
 
     ParameterValues m_parameters;
     ParameterValues m_overrides;

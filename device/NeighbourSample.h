@@ -46,6 +46,9 @@ struct NeighbourSample {
     std::uint64_t whatIfGeneration = 0;
 
     bool hasBearing() const { return twrOk && station.hasBearing(); }
+    /// The reading's first-path gap (firstPathGapDb in CorrectionTable.h)
+    /// from its powers; nullopt when no antenna reported both.
+    std::optional<double> firstPathGapDb() const;
     /// The board's mask or bearing status differs from the station's.
     bool boardDisagrees() const;
 };

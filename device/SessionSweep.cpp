@@ -339,14 +339,8 @@ Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optiona
                           *other + ")"};
             return false;
         }
-        std::array<double, kAntennaCount> rx{};
-        std::array<double, kAntennaCount> firstPath{};
-        for (std::size_t n = 0; n < kAntennaCount; ++n) {
-            rx[n] = reading.sample.rxPowerDbm[n];
-            firstPath[n] = reading.sample.firstPathPowerDbm[n];
-        }
-        readings.push_back(
-            {reading.sample.phaseRad, reading.cell->truth.position().normalized(), firstPathGapDb(rx, firstPath)});
+        readings.push_back({reading.sample.phaseRad, reading.cell->truth.position().normalized(),
+                            reading.sample.firstPathGapDb()});
         return true;
     });
     if (error)

@@ -257,8 +257,14 @@ double CorrectionTable::nodeNegativeLogLikelihood(std::size_t at,
 double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
                                               std::optional<double> gapDb, const Eigen::Vector3d &unit) const
 {
+    return negativeLogLikelihood(phases, gapDb, unit, describeAt(unit));
+}
+
+double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
+                                              std::optional<double> gapDb, const Eigen::Vector3d &unit,
+                                              const Description &here) const
+{
     const std::array<double, kPairCount> raw = rawDifferences(phases);
-    const Description here = describeAt(unit);
     double phase = 0.0;
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const double kappa = concentrationOfSpread(here.spreadRad[pair]);
@@ -446,11 +452,14 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
     // strong distortion), a later round can move away from a good one.
     std::optional<BearingEstimate> best;
     double bestCost = 0.0;
-    auto refine = [&](Eigen::Vector3d direction) {
+    auto refine = [&](const Eigen::Vector3d &start) {
+        // One look-up per direction: what corrects the next round also
+        // scores this round's estimate.
+        CorrectionTable::Description here = table.describeAt(start);
         for (int round = 0; round < kCorrectionIterations; ++round) {
-            std::array<double, kPairCount> removed = table.pairErrorAt(direction);
+            std::array<double, kPairCount> removed{};
             for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                removed[pair] = wrapAngle(removed[pair] + estimatorBiasRad[pair]);
+                removed[pair] = wrapAngle(here.errorRad[pair] + estimatorBiasRad[pair]);
             const std::array<double, kAntennaCount> terms = antennaTermsFromPairs(removed);
             std::array<double, kAntennaCount> corrected = phases;
             for (std::size_t n = 0; n < kAntennaCount; ++n)
@@ -458,8 +467,8 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
             BearingEstimate next = estimate(corrected);
             if (!next.hasBearing())
                 return;
-            direction = next.direction;
-            const double cost = table.negativeLogLikelihood(phases, gapDb, next.direction);
+            here = table.describeAt(next.direction);
+            const double cost = table.negativeLogLikelihood(phases, gapDb, next.direction, here);
             if (!best || cost < bestCost) {
                 best = std::move(next);
                 bestCost = cost;

@@ -114,6 +114,19 @@ public:
     /// none of the four, zero.
     std::array<double, kPairCount> pairErrorAt(const Eigen::Vector3d &unit) const;
 
+    /// What the table says at a direction, interpolated as pairErrorAt
+    /// interpolates: the errors, their spreads (grown where the four nodes
+    /// disagree), and the gap's mean and standard deviation when the nodes
+    /// have one.
+    struct Description {
+        std::array<double, kPairCount> errorRad{};
+        std::array<double, kPairCount> spreadRad{};
+        bool hasGap = false;
+        double gapMeanDb = 0.0;
+        double gapSdDb = 0.0;
+    };
+    Description describeAt(const Eigen::Vector3d &unit) const;
+
     /// How unlikely measured phases (and their first-path gap, when both
     /// the reading and the table have one) are for a source in direction
     /// `unit`, as the table describes that direction: the negative log
@@ -124,6 +137,10 @@ public:
     /// closely, a noisy one may match loosely but pays for its spread.
     double negativeLogLikelihood(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
                                  std::optional<double> firstPathGapDb, const Eigen::Vector3d &unit) const;
+    /// The same with `here` = describeAt(unit) already at hand.
+    double negativeLogLikelihood(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                 std::optional<double> firstPathGapDb, const Eigen::Vector3d &unit,
+                                 const Description &here) const;
     /// The direction of the used node that makes the reading likeliest
     /// (negativeLogLikelihood; nullopt for a table without a used node): a
     /// start that does not depend on the uncorrected estimate, which a
@@ -132,19 +149,10 @@ public:
                                                     std::optional<double> firstPathGapDb) const;
 
 private:
-    /// What the table says at a direction, interpolated between its nodes.
-    struct Description {
-        std::array<double, kPairCount> errorRad{};
-        std::array<double, kPairCount> spreadRad{};
-        bool hasGap = false;
-        double gapMeanDb = 0.0;
-        double gapSdDb = 0.0;
-    };
     /// Node index and weight of the up to four nodes around a direction
     /// (bilinear weights; nodes below minReadings dropped, the rest
     /// renormalised). Returns how many were used.
     int cornersAt(const Eigen::Vector3d &unit, std::array<std::pair<std::size_t, double>, 4> &corners) const;
-    Description describeAt(const Eigen::Vector3d &unit) const;
     double nodeNegativeLogLikelihood(std::size_t at, const std::array<std::complex<double>, kPairCount> &measured,
                                      std::optional<double> firstPathGapDb) const;
 
