@@ -59,6 +59,11 @@ SimOptions::SimOptions()
              QStringLiteral("MIN:MAX:STEP")),
       m_range(QStringLiteral("range"), QStringLiteral("Sweep: range grid in m (default 1.5:7.5:1)."),
               QStringLiteral("MIN:MAX:STEP")),
+      m_rigBoard(QStringLiteral("rig-board"),
+                 QStringLiteral("Sweep: the rig carries board N's hardware (distortion field, cable and antenna delays) "
+                                "as the paper scenario with the same --board-seed has it; the rig still answers as "
+                                "board 1 (default: its own)."),
+                 QStringLiteral("N")),
       m_garbageRate(QStringLiteral("garbage-rate"), QStringLiteral("Share of the bytes sent that are random garbage bursts."),
                     QStringLiteral("R"), QStringLiteral("0")),
       m_bitflipRate(QStringLiteral("bitflip-rate"), QStringLiteral("Probability that any one bit sent is flipped."),
@@ -79,11 +84,12 @@ SimOptions::SimOptions()
 {
 }
 
-std::array<const QCommandLineOption *, 18> SimOptions::all() const
+std::array<const QCommandLineOption *, 19> SimOptions::all() const
 {
     return {&m_scenario,    &m_agents,      &m_array,       &m_seed,       &m_boardSeed, &m_garbageRate,
             &m_bitflipRate, &m_dropRate,    &m_hostDropRate, &m_rebootEvery, &m_unplugEvery, &m_unplugFor,
-            &m_stallAfter,  &m_stallFor,    &m_readings,    &m_pan,        &m_tilt,      &m_range};
+            &m_stallAfter,  &m_stallFor,    &m_readings,    &m_pan,        &m_tilt,      &m_range,
+            &m_rigBoard};
 }
 
 void SimOptions::addTo(QCommandLineParser &parser) const
@@ -141,7 +147,7 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
     }
 
     const bool sweep = scenario.kind == sim::ScenarioKind::Sweep;
-    for (const QCommandLineOption *option : {&m_readings, &m_pan, &m_tilt, &m_range}) {
+    for (const QCommandLineOption *option : {&m_readings, &m_pan, &m_tilt, &m_range, &m_rigBoard}) {
         if (parser.isSet(*option) && !sweep)
             return Error{"--" + option->names().first().toStdString() + " applies to the sweep scenario only"};
     }
@@ -151,6 +157,15 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
         if (!ok || scenario.sweep.readingsPerCell < 1 || scenario.sweep.readingsPerCell > 65535)
             return Error{"--readings must be a whole number within 1..65535, got '" +
                          parser.value(m_readings).toStdString() + "'"};
+    }
+    if (parser.isSet(m_rigBoard)) {
+        bool ok = false;
+        const int board = parser.value(m_rigBoard).trimmed().toInt(&ok);
+        if (!ok || board < 1 || board > sim::ScenarioConfig::kMaxAgents)
+            return Error{"--rig-board must be a whole number within 1.." +
+                         std::to_string(sim::ScenarioConfig::kMaxAgents) + ", got '" +
+                         parser.value(m_rigBoard).toStdString() + "'"};
+        scenario.rigHardwareOf = static_cast<std::uint16_t>(board);
     }
     auto grid = [&](const QCommandLineOption &option, double &lo, double &hi, double &step) -> std::optional<std::string> {
         if (!parser.isSet(option))

@@ -21,7 +21,7 @@ std::optional<std::string> readNumberOption(const QCommandLineParser &parser, co
 /// The options that describe a simulated world and its faults, shared by
 /// every command that runs the simulator (`reloki sim --pty`, `reloki record
 /// --simulate`): --scenario, --agents, --array, --seed, --board-seed, the sweep grid
-/// (--readings, --pan, --tilt, --range) and the fault options
+/// and rig (--readings, --pan, --tilt, --range, --rig-board) and the fault options
 /// (--garbage-rate, --bitflip-rate, --drop-rate, --host-drop-rate, --reboot-every,
 /// --unplug-every, --unplug-for, --stall-after, --stall-for).
 class SimOptions {
@@ -38,7 +38,7 @@ public:
 
 private:
     /// Every option, in the order help lists them.
-    std::array<const QCommandLineOption *, 18> all() const;
+    std::array<const QCommandLineOption *, 19> all() const;
 
     QCommandLineOption m_scenario;
     QCommandLineOption m_agents;
@@ -49,6 +49,7 @@ private:
     QCommandLineOption m_pan;
     QCommandLineOption m_tilt;
     QCommandLineOption m_range;
+    QCommandLineOption m_rigBoard;
     QCommandLineOption m_garbageRate;
     QCommandLineOption m_bitflipRate;
     QCommandLineOption m_dropRate;

@@ -76,12 +76,20 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
         QStringLiteral("Seed of the boards themselves, their distortion and cable delays (default: the --seed): "
                        "sweeps with another --seed and the same --board-seed sweep the same boards."),
         QStringLiteral("N"));
+    const QCommandLineOption rigBoardOption(
+        QStringLiteral("rig-board"),
+        QStringLiteral("Put board N's hardware on the rig (1 to 16): its distortion field and delays as the paper "
+                       "scenario with the same board seed gives board N (`reloki track --simulate --seed S` runs board "
+                       "seed S), so that the sweep learns that board's correction. The rig still answers as board 1 "
+                       "(default: the rig's own hardware)."),
+        QStringLiteral("N"));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("The session file to create (required)."),
                                           QStringLiteral("FILE.db"));
     const QCommandLineOption forceOption(QStringLiteral("force"),
                                          QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
     parser.addOptions(
-        {simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption, outputOption, forceOption});
+        {simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption, rigBoardOption, outputOption,
+         forceOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
 
@@ -100,7 +108,7 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
                           QStringLiteral("--grid must be paper, coarse or between, got '%1'").arg(settings.gridName));
 
     // The simulator's own option parser reads the scenario, so --array,
-    // --seed, --board-seed and --readings mean (and are checked) exactly as for `reloki sim`.
+    // --seed, --board-seed, --rig-board and --readings mean (and are checked) exactly as for `reloki sim`.
     QCommandLineParser simParser;
     const SimOptions simOptions;
     simOptions.addTo(simParser);
@@ -111,6 +119,8 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
                              QStringLiteral("--readings=") + parser.value(readingsOption)};
     if (parser.isSet(boardSeedOption))
         simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeedOption));
+    if (parser.isSet(rigBoardOption))
+        simArguments.append(QStringLiteral("--rig-board=") + parser.value(rigBoardOption));
     if (!simParser.parse(simArguments))
         return usageError(kCommand, simParser.errorText());
     Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);

@@ -71,6 +71,13 @@ std::uint16_t ScenarioConfig::listenerBoard() const
     return static_cast<std::uint16_t>(agents);
 }
 
+std::uint16_t ScenarioConfig::hardwareId(std::uint16_t boardId) const
+{
+    if (kind == ScenarioKind::Sweep && rigHardwareOf && boardId == listenerBoard())
+        return *rigHardwareOf;
+    return boardId;
+}
+
 std::vector<std::uint16_t> ScenarioConfig::listenerBoards() const
 {
     std::vector<std::uint16_t> ids;
@@ -94,6 +101,11 @@ std::optional<std::string> ScenarioConfig::problem() const
         return "agents must be within 2.." + std::to_string(kMaxAgents) + ", got " + std::to_string(agents);
     if (array == ArrayKind::Custom)
         return std::string("the simulated boards carry an rta or orthogonal array");
+    if (rigHardwareOf && kind != ScenarioKind::Sweep)
+        return std::string("the rig's hardware applies to the sweep scenario only");
+    if (rigHardwareOf && (*rigHardwareOf < 1 || *rigHardwareOf > kMaxAgents))
+        return "the rig's hardware must be that of a board within 1.." + std::to_string(kMaxAgents) + ", got " +
+               std::to_string(*rigHardwareOf);
     if (kind == ScenarioKind::Sweep)
         return sweep.problem();
     if (kind == ScenarioKind::BenchLoad)

@@ -57,10 +57,17 @@ struct ScenarioConfig {
     /// field, cable and antenna delays), so that two runs with different
     /// seeds can be the same boards; nullopt: the seed.
     std::optional<std::uint64_t> boardSeed;
+    /// Sweep only: the rig's board carries the hardware (distortion field,
+    /// cable and antenna delays) that board N has in the paper scenario with
+    /// the same board seed, so that a sweep can learn the correction of a
+    /// paper-scenario receiver; it still answers as board 1. Nullopt: its own.
+    std::optional<std::uint16_t> rigHardwareOf;
     SweepGrid sweep;
     BenchLoad bench;
 
     std::uint64_t hardwareSeed() const { return boardSeed.value_or(seed); }
+    /// Whose hardware board `boardId` carries (itself but for the rig's).
+    std::uint16_t hardwareId(std::uint16_t boardId) const;
     int boardCount() const;
     /// The board `reloki sim --pty` serves unless told otherwise: the
     /// static receiver (paper: board N, sweep: board 1 on the rig,

@@ -3,6 +3,7 @@
 #include "SimTestSupport.h"
 
 #include "Angles.h"
+#include "Carrier.h"
 #include "Direction.h"
 
 #include <gtest/gtest.h>
@@ -517,6 +518,44 @@ TEST(SimulatedBoard, ASweepAnnouncesEveryCellBeforeItsReadings)
     for (const proto::LogLine &line : messagesOf<proto::LogLine>(frames))
         finished |= line.text.find("sweep finished") != std::string::npos;
     EXPECT_TRUE(finished);
+}
+
+TEST(SimulatedBoard, TheRigCanCarryAnotherBoardsHardware)
+{
+    // The paper scenario's receiver (board 3) of board seed 7 ...
+    ScenarioConfig paper;
+    paper.seed = 7;
+    const SimulatedBoard receiver(paper, 3);
+    // ... put on the rig of a sweep with other noise: the same cable
+    // offsets and the same distortion, while the rig still answers as board 1.
+    ScenarioConfig sweep = cleanSweep(99);
+    sweep.boardSeed = 7;
+    sweep.rigHardwareOf = 3;
+    ASSERT_FALSE(sweep.problem()) << *sweep.problem();
+    const SimulatedBoard rig(sweep, 1);
+    EXPECT_EQ(rig.boardInfo().boardId, 1);
+    const Carrier carrier = *Carrier::forChannel(5);
+    EXPECT_EQ(rig.physics().pairOffsetsRad(carrier), receiver.physics().pairOffsetsRad(carrier));
+    const auto &positions = rig.physics().antennaPositionsM();
+    const double k = 2.0 * kPi / carrier.wavelength();
+    for (double elevationDeg : {-70.0, 0.0, 40.0}) {
+        const Eigen::Vector3d u = directionFromAzEl(degToRad(30.0), degToRad(elevationDeg));
+        EXPECT_EQ(rig.physics().distortion().at(u, positions, k).phaseRad,
+                  receiver.physics().distortion().at(u, positions, k).phaseRad)
+            << elevationDeg;
+    }
+    // The source keeps its own hardware, and without the option the rig too.
+    EXPECT_EQ(sweep.hardwareId(2), 2);
+    sweep.rigHardwareOf.reset();
+    EXPECT_NE(SimulatedBoard(sweep, 1).physics().pairOffsetsRad(carrier), receiver.physics().pairOffsetsRad(carrier));
+
+    // Only a sweep has a rig, and only boards 1..16 have hardware to lend.
+    paper.rigHardwareOf = 3;
+    EXPECT_TRUE(paper.problem());
+    for (std::uint16_t board : {0, 17}) {
+        sweep.rigHardwareOf = board;
+        EXPECT_TRUE(sweep.problem()) << board;
+    }
 }
 
 TEST(SimulatedBoard, PowerCycleBootsAgainAndDropsWhatWasNotSent)
