@@ -21,6 +21,7 @@
 #include <cstdio>
 #include <limits>
 #include <map>
+#include <memory>
 #include <optional>
 #include <vector>
 
@@ -47,6 +48,9 @@ struct TrackSettings {
     double bearingSigmaRad = kDefaultBearingSigmaRad;
     double lowpassAlpha = kDefaultLowpassAlpha;
     TrackerConfig tracker;
+    StationMethod method = StationMethod::BoardSetting;
+    std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
+    QString correctionPath;
     bool calibrated = true;
     bool json = false;
 };
@@ -73,7 +77,7 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
         QStringLiteral("M"), QString::number(kDefaultRangeSigmaM));
     const QCommandLineOption bearingSigmaOption(
         QStringLiteral("bearing-sigma-deg"),
-        QStringLiteral("Bearing noise the tracker assumes when the estimator gives no covariance, degrees (default %1).")
+        QStringLiteral("Bearing error the tracker assumes beyond the estimator's own covariance (all of it when the estimator gives none), degrees (default %1).")
             .arg(radToDeg(kDefaultBearingSigmaRad)),
         QStringLiteral("D"), QString::number(radToDeg(kDefaultBearingSigmaRad)));
     const QCommandLineOption processNoiseOption(
@@ -91,10 +95,22 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
         QStringLiteral("exact (default): the receiver's per-pair biases cancel its cable offsets, as a calibration "
                        "leaves them; none: the factory biases (zero)."),
         QStringLiteral("exact|none"), QStringLiteral("exact"));
+    const QCommandLineOption methodOption(
+        QStringLiteral("method"),
+        QStringLiteral("The estimates tracked: board-setting (default: the station's linear solve with the board's "
+                       "incidence model), exact, paper, ml (maximum likelihood over the sphere) or board (the "
+                       "board's own)."),
+        QStringLiteral("board-setting|exact|paper|ml|board"), QStringLiteral("board-setting"));
+    const QCommandLineOption correctionOption(
+        QStringLiteral("correction"),
+        QStringLiteral("Correct every station estimate with this direction-dependent correction table (reloki "
+                       "correction learn; learned for the receiver, board 3, with `reloki sweep --rig-board 3`)."),
+        QStringLiteral("TABLE.json"));
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         QStringLiteral("Also print the result as one JSON object on the last line."));
     parser.addOptions({simulateOption, seedOption, durationOption, rangeSigmaOption, bearingSigmaOption,
-                       processNoiseOption, lowpassOption, calibrationOption, jsonOption});
+                       processNoiseOption, lowpassOption, calibrationOption, methodOption, correctionOption,
+                       jsonOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
 
@@ -106,6 +122,22 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
     if (calibration != QLatin1String("exact") && calibration != QLatin1String("none"))
         return usageError(kCommand, QStringLiteral("--calibration must be exact or none, got '%1'").arg(calibration));
     settings.calibrated = calibration == QLatin1String("exact");
+    const QString method = parser.value(methodOption).trimmed();
+    const std::optional<StationMethod> stationMethod = stationMethodFromName(method.toStdString());
+    if (!stationMethod)
+        return usageError(kCommand,
+                          QStringLiteral("--method must be board-setting, exact, paper, ml or board, got '%1'").arg(method));
+    settings.method = *stationMethod;
+    if (parser.isSet(correctionOption)) {
+        if (settings.method == StationMethod::Board)
+            return usageError(kCommand, QStringLiteral("--correction applies to the station's estimates, not to "
+                                                       "--method board"));
+        settings.correctionPath = parser.value(correctionOption);
+        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(settings.correctionPath);
+        if (!table)
+            return usageError(kCommand, QString::fromStdString(table.error()));
+        settings.correction = std::move(table).value();
+    }
 
     for (const auto &[option, target] :
          {std::pair{&durationOption, &settings.durationS}, std::pair{&rangeSigmaOption, &settings.rangeSigmaM},
@@ -179,7 +211,13 @@ public:
         : m_settings(settings), m_receiverId(settings.scenario.listenerBoard()), m_receiver(settings.scenario, m_receiverId),
           m_tracks(settings.tracker, settings.rangeSigmaM, settings.bearingSigmaRad)
     {
+        m_estimator.setMethod(settings.method);
+        m_estimator.setCorrection(settings.correction);
     }
+
+    /// Why the correction table was not applied to the receiver (another
+    /// array or channel); nullopt when it was or there is none.
+    const std::optional<std::string> &correctionProblem() const { return m_estimator.correctionProblem(); }
 
     void run()
     {
@@ -348,12 +386,19 @@ int runTrackCommand(const QStringList &arguments)
 
     TrackRun run(settings);
     run.run();
+    if (settings.correction && run.correctionProblem()) {
+        printError(kCommand, QStringLiteral("--correction %1 does not fit the receiver: %2")
+                                 .arg(settings.correctionPath, QString::fromStdString(*run.correctionProblem())));
+        return ExitDataError;
+    }
 
+    const std::string method(stationMethodName(settings.method));
     std::printf("track: paper scenario, seed %llu, %g s simulated; board %u tracks %zu neighbours "
-                "(range sigma %.3g m, bearing sigma %.3g deg, process noise %.3g m^2/s^3, low-pass alpha %.3g)\n",
+                "(method %s%s, range sigma %.3g m, bearing sigma %.3g deg, process noise %.3g m^2/s^3, low-pass "
+                "alpha %.3g)\n",
                 static_cast<unsigned long long>(settings.scenario.seed), settings.durationS, run.receiverId(),
-                run.neighbours().size(), settings.rangeSigmaM, radToDeg(settings.bearingSigmaRad),
-                settings.tracker.accelerationPsd, settings.lowpassAlpha);
+                run.neighbours().size(), method.c_str(), settings.correction ? " corrected" : "", settings.rangeSigmaM,
+                radToDeg(settings.bearingSigmaRad), settings.tracker.accelerationPsd, settings.lowpassAlpha);
     std::printf("%-10s %7s %10s %10s %14s %13s %6s %8s %11s %11s\n", "neighbour", "points", "period_ms", "raw_rms_m",
                 "filtered_rms_m", "lowpass_rms_m", "ratio", "lag_ms", "lag_periods", "raw_lag_ms");
 
@@ -433,6 +478,8 @@ int runTrackCommand(const QStringList &arguments)
         json.insert(QStringLiteral("bearing_sigma_deg"), radToDeg(settings.bearingSigmaRad));
         json.insert(QStringLiteral("process_noise"), settings.tracker.accelerationPsd);
         json.insert(QStringLiteral("lowpass_alpha"), settings.lowpassAlpha);
+        json.insert(QStringLiteral("method"), QString::fromStdString(method));
+        json.insert(QStringLiteral("corrected"), settings.correction != nullptr);
         json.insert(QStringLiteral("neighbours"), neighboursJson);
         std::printf("%s\n", QJsonDocument(json).toJson(QJsonDocument::Compact).constData());
     }

@@ -56,7 +56,8 @@ reloki_cli_test(test_track_cli 200 reloki::model)
 # `reloki bench --quick`: every path measured, the JSON keys, bad options.
 reloki_cli_test(test_bench_cli 1300 reloki::device reloki::model)
 
-# `reloki correction learn` and `--correction` on covmap, replay and
-# estimate through the real binary: two coarse sweeps of one board, the
-# table of one applied to the other, tables for another array, bad options.
+# `reloki correction learn` and `--correction` on covmap, replay, estimate
+# and track through the real binary: two coarse sweeps of one board, the
+# table of one applied to the other, the paper scenario's receiver swept on
+# the rig and tracked with its table, tables for another array, bad options.
 reloki_cli_test(test_correction_cli 900 reloki::sim reloki::device reloki::model Qt6::Sql)

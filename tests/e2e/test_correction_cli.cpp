@@ -1,14 +1,17 @@
-// `reloki correction learn` and `--correction` on covmap, replay and
-// estimate, as a user runs them: the real binary sweeping the same
+// `reloki correction learn` and `--correction` on covmap, replay, estimate
+// and track, as a user runs them: the real binary sweeping the same
 // simulated board twice (same --board-seed, other --seed), a table learned
-// on the first sweep applied to the second, and the files and options
+// on the first sweep applied to the second, the paper scenario's receiver
+// swept on the rig and its table tracked with, and the files and options
 // they must refuse.
 #include "CorrectionTable.h"
+#include "LastLineJson.h"
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 
 #include <QCoreApplication>
 #include <QFile>
+#include <QJsonObject>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
@@ -176,6 +179,59 @@ TEST(CorrectionCli, ATableForAnotherArrayIsRefused)
     EXPECT_TRUE(estimate.err.contains(QStringLiteral("the board has the orthogonal array"))) << describe(estimate);
 }
 
+TEST(CorrectionCli, TrackAppliesATableLearnedForItsReceiver)
+{
+    // The paper scenario's receiver (board 3 of seed 1) on the rig, swept
+    // with other noise; its table corrects what `reloki track` estimates.
+    const Fixture &f = fixture();
+    ASSERT_EQ(f.learnRun.exitCode, 0) << describe(f.learnRun);
+    const QString rigSweep = f.file("rig.db");
+    const QString rigTable = f.file("rig-table.json");
+    const CliRun swept =
+        runReloki({QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
+                   QStringLiteral("coarse"), QStringLiteral("--readings"), QStringLiteral("10"),
+                   QStringLiteral("--board-seed"), QStringLiteral("1"), QStringLiteral("--rig-board"),
+                   QStringLiteral("3"), QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--output"), rigSweep},
+                  kTimeoutMs);
+    ASSERT_EQ(swept.exitCode, 0) << describe(swept);
+    const CliRun learned = runReloki(
+        {QStringLiteral("correction"), QStringLiteral("learn"), rigSweep, QStringLiteral("--output"), rigTable}, kTimeoutMs);
+    ASSERT_EQ(learned.exitCode, 0) << describe(learned);
+
+    auto track = [&](const QStringList &extra) {
+        return runReloki(QStringList{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--seed"),
+                                     QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("20"),
+                                     QStringLiteral("--json")} +
+                             extra,
+                         kTimeoutMs);
+    };
+    const CliRun plain = track({});
+    const CliRun corrected = track({QStringLiteral("--correction"), rigTable});
+    ASSERT_EQ(plain.exitCode, 0) << describe(plain);
+    ASSERT_EQ(corrected.exitCode, 0) << describe(corrected);
+    const QJsonObject plainJson = lastLineJson(plain.out);
+    const QJsonObject correctedJson = lastLineJson(corrected.out);
+    EXPECT_FALSE(plainJson.value(QStringLiteral("corrected")).toBool());
+    EXPECT_TRUE(correctedJson.value(QStringLiteral("corrected")).toBool()) << describe(corrected);
+    EXPECT_EQ(correctedJson.value(QStringLiteral("method")).toString(), QStringLiteral("board-setting"));
+    EXPECT_TRUE(corrected.out.contains(QStringLiteral("method board-setting corrected"))) << describe(corrected);
+    // The same RPPs, other estimates.
+    EXPECT_EQ(correctedJson.value(QStringLiteral("points")).toInt(), plainJson.value(QStringLiteral("points")).toInt());
+    EXPECT_NE(correctedJson.value(QStringLiteral("raw_rms_m")).toDouble(),
+              plainJson.value(QStringLiteral("raw_rms_m")).toDouble());
+
+    // ML, whose own bearing covariance the tracker takes, corrected too.
+    const CliRun ml = track({QStringLiteral("--method"), QStringLiteral("ml"), QStringLiteral("--correction"), rigTable});
+    ASSERT_EQ(ml.exitCode, 0) << describe(ml);
+    EXPECT_EQ(lastLineJson(ml.out).value(QStringLiteral("method")).toString(), QStringLiteral("ml"));
+
+    // A table for another array does not fit the receiver: said, exit 1.
+    const CliRun wrong = track({QStringLiteral("--correction"), wrongArrayTable(f)});
+    EXPECT_EQ(wrong.exitCode, 1) << describe(wrong);
+    EXPECT_TRUE(wrong.err.contains(QStringLiteral("does not fit the receiver"))) << describe(wrong);
+    EXPECT_TRUE(wrong.err.contains(QStringLiteral("orthogonal"))) << describe(wrong);
+}
+
 TEST(CorrectionCli, BadOptionsAndFilesAreRefusedWithTheirReason)
 {
     const Fixture &f = fixture();
@@ -221,6 +277,18 @@ TEST(CorrectionCli, BadOptionsAndFilesAreRefusedWithTheirReason)
         {{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--board-seed"), QStringLiteral("-3"),
           QStringLiteral("--output"), f.file("s.db")},
          2, QStringLiteral("--board-seed must be a whole number")},
+        {{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--rig-board"), QStringLiteral("0"),
+          QStringLiteral("--output"), f.file("s.db")},
+         2, QStringLiteral("--rig-board must be a whole number within 1..16, got '0'")},
+        {{QStringLiteral("sim"), QStringLiteral("--pty"), QStringLiteral("--rig-board"), QStringLiteral("3")},
+         2, QStringLiteral("--rig-board applies to the sweep scenario only")},
+        {{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--method"), QStringLiteral("best")},
+         2, QStringLiteral("--method must be board-setting, exact, paper, ml or board, got 'best'")},
+        {{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--correction"), broken},
+         2, QStringLiteral("--correction: ") + broken},
+        {{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--method"), QStringLiteral("board"),
+          QStringLiteral("--correction"), f.table},
+         2, QStringLiteral("--correction applies to the station's estimates")},
     };
     for (const Case &c : cases) {
         const CliRun run = runReloki(c.arguments, kTimeoutMs);
