@@ -19,7 +19,7 @@ void NeighbourTracks::apply(NeighbourSample &sample)
         sample.trackOutcome = TrackOutcome::Rejected;
         return;
     }
-    // The ML estimate's own bearing covariance; zero (the default noise) from the others.
+    // The default bearing error, plus the ML estimate's own covariance (zero from the others).
     const Eigen::Matrix3d covariance = positionCovariance(sample.rangeM, m_rangeSigmaM, sample.station.direction,
                                                           sample.station.covariance, m_bearingSigmaRad);
     const TrackUpdate update = tracker.update(timeUs, sample.position, covariance);

@@ -10,9 +10,9 @@ namespace reloki {
 
 /// The filtered tracks of one board's neighbours, in the pipeline thread:
 /// a NeighbourTracker per neighbour fed with each sample's position and
-/// its covariance (the range noise, and the estimator's bearing covariance
-/// (ML) or the default bearing noise when it gives none), timed by the board's
-/// clock. A board that rebooted starts every track afresh.
+/// its covariance (the range noise, the default bearing error, and the
+/// estimator's own bearing covariance on top when it gives one: ML), timed
+/// by the board's clock. A board that rebooted starts every track afresh.
 class NeighbourTracks {
 public:
     explicit NeighbourTracks(const TrackerConfig &config = {}, double rangeSigmaM = kDefaultRangeSigmaM,

@@ -38,15 +38,14 @@ double chiSquare3Cdf(double x)
 } // namespace
 
 Eigen::Matrix3d positionCovariance(double rangeM, double rangeSigmaM, const Eigen::Vector3d &unitDirection,
-                                   const Eigen::Matrix2d &bearingCovAzEl, double fallbackBearingSigmaRad)
+                                   const Eigen::Matrix2d &bearingCovAzEl, double bearingSigmaRad)
 {
     const Eigen::Vector3d &u = unitDirection;
     Eigen::Matrix3d covariance = rangeSigmaM * rangeSigmaM * (u * u.transpose());
-    if (bearingCovAzEl.isZero(0.0)) {
-        const double across = rangeM * fallbackBearingSigmaRad;
-        covariance += across * across * (Eigen::Matrix3d::Identity() - u * u.transpose());
+    const double across = rangeM * bearingSigmaRad;
+    covariance += across * across * (Eigen::Matrix3d::Identity() - u * u.transpose());
+    if (bearingCovAzEl.isZero(0.0))
         return covariance;
-    }
     const AzEl azEl = azElFromDirection(u);
     const double ca = std::cos(azEl.azimuth);
     const double sa = std::sin(azEl.azimuth);

@@ -11,8 +11,8 @@
 
 namespace reloki {
 
-/// Bearing noise assumed when the estimator gives no bearing covariance:
-/// 4 deg, about the median great-circle error of the station's exact
+/// Bearing error the tracker assumes beyond the estimator's own covariance
+/// (all of it when the estimator gives none): 4 deg, about the median great-circle error of the station's exact
 /// estimator on the paper scenario's circling agent (docs/tracking.md).
 /// The paper's own figure, 15 deg on average, also holds the distortion's
 /// repeatable part and the wrong solutions, which are no noise: the gate
@@ -23,14 +23,17 @@ inline constexpr double kDefaultBearingSigmaRad = degToRad(4.0);
 inline constexpr double kDefaultRangeSigmaM = 0.1;
 
 /// Covariance (m^2) of a position measured as q = r u(az, el): the range
-/// noise along u, and the bearing covariance (az, el in rad^2) mapped
-/// through the Jacobian of r u with respect to (az, el). A zero
-/// `bearingCovAzEl` means the estimator gave none: the bearing error is
-/// then taken as isotropic with `fallbackBearingSigmaRad`, which gives
-/// r^2 sigma^2 across u, and stays defined at the poles.
+/// noise along u; an isotropic bearing error of `bearingSigmaRad`, which
+/// gives r^2 sigma^2 across u and stays defined at the poles; and the
+/// estimator's own bearing covariance (az, el in rad^2), zero when it gives
+/// none, mapped through the Jacobian of r u with respect to (az, el). The
+/// isotropic part is always there: an estimator's covariance holds only the
+/// phase noise it assumes, not the board's repeatable distortion and
+/// multipath, and a filter that trusted it alone would follow those
+/// (docs/tracking.md).
 Eigen::Matrix3d positionCovariance(double rangeM, double rangeSigmaM, const Eigen::Vector3d &unitDirection,
                                    const Eigen::Matrix2d &bearingCovAzEl,
-                                   double fallbackBearingSigmaRad = kDefaultBearingSigmaRad);
+                                   double bearingSigmaRad = kDefaultBearingSigmaRad);
 
 /// The x with P(chi-square with 3 degrees of freedom <= x) = probability,
 /// for probability in (0, 1) (16.27 at 0.999).

@@ -92,7 +92,7 @@ TEST(PositionCovariance, BearingCovarianceGoesThroughTheJacobian)
     // At az = 0, el = 0 the azimuth turns toward +y and the elevation toward +z.
     Eigen::Matrix2d azEl;
     azEl << 0.01, 0.0, 0.0, 0.0004;
-    const Eigen::Matrix3d c = positionCovariance(2.0, 0.1, Eigen::Vector3d::UnitX(), azEl);
+    const Eigen::Matrix3d c = positionCovariance(2.0, 0.1, Eigen::Vector3d::UnitX(), azEl, 0.0);
     EXPECT_NEAR(c(0, 0), 0.01, 1e-15);
     EXPECT_NEAR(c(1, 1), 4.0 * 0.01, 1e-15);
     EXPECT_NEAR(c(2, 2), 4.0 * 0.0004, 1e-15);
@@ -109,7 +109,15 @@ TEST(PositionCovariance, BearingCovarianceGoesThroughTheJacobian)
     numeric.col(1) = range * (directionFromAzEl(az, el + h) - directionFromAzEl(az, el - h)) / (2.0 * h);
     const Eigen::Vector3d u = directionFromAzEl(az, el);
     const Eigen::Matrix3d expected = 0.04 * u * u.transpose() + numeric * cov * numeric.transpose();
-    EXPECT_LT((positionCovariance(range, 0.2, u, cov) - expected).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_LT((positionCovariance(range, 0.2, u, cov, 0.0) - expected).cwiseAbs().maxCoeff(), 1e-8);
+
+    // The isotropic bearing error comes on top, across u only: an
+    // estimator's covariance holds its assumed phase noise, not the board's
+    // distortion.
+    const double sigma = degToRad(4.0);
+    const Eigen::Matrix3d across = range * range * sigma * sigma * (Eigen::Matrix3d::Identity() - u * u.transpose());
+    EXPECT_LT((positionCovariance(range, 0.2, u, cov, sigma) - expected - across).cwiseAbs().maxCoeff(), 1e-8);
+    EXPECT_LT((positionCovariance(range, 0.2, u, cov) - expected - across).cwiseAbs().maxCoeff(), 1e-8);
 }
 
 TEST(ChiSquare3, QuantilesMatchTheTables)
