@@ -247,4 +247,13 @@ TEST(NoDataLost, KillNineDuringConfigGetNeverLeavesATruncatedFile)
     std::cout << "config get: " << kKills - finishedFirst << " killed, " << finishedFirst << " ended first; "
               << keptPrevious << " left the previous file, " << wroteFresh << " the whole new one" << std::endl;
     EXPECT_EQ(keptPrevious + wroteFresh, kKills);
+
+    // A killed get leaves its lock on the port behind (LCK..<tty> holding a
+    // dead process id). The next get must take the port over, as it does
+    // in the loop; this last one also clears what the last kill left, so a
+    // later process given the same id cannot make the lock look held to the
+    // next program given this pty's number.
+    const CliRun after = runReloki(get);
+    EXPECT_EQ(after.exitCode, 0) << "the port stayed locked after the kills\n" << describe(after);
+    EXPECT_EQ(contents(path), fresh);
 }
