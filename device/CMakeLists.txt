@@ -23,6 +23,7 @@ add_library(reloki_device STATIC
   ReplayLink.h ReplayLink.cpp
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
+  SerialPortLock.h SerialPortLock.cpp
   SerialWorker.h SerialWorker.cpp
   SessionFileName.h SessionFileName.cpp
   SessionMcapExport.h SessionMcapExport.cpp

@@ -2,6 +2,7 @@
 
 #include "HostClock.h"
 #include "SerialPortCatalog.h"
+#include "SerialPortLock.h"
 
 #include <QFileInfo>
 
@@ -42,7 +43,8 @@ void SerialWorker::openPort(const SerialLinkSettings &settings)
     m_failedThisCycle = false;
     m_port = new QSerialPort(this);
     m_portPath = settings.portName;
-    m_port->setPortName(resolvePort(settings));
+    m_systemPath = resolvePort(settings);
+    m_port->setPortName(m_systemPath);
     m_port->setBaudRate(settings.baudRate);
     m_port->setDataBits(QSerialPort::Data8);
     m_port->setParity(QSerialPort::NoParity);
@@ -54,7 +56,7 @@ void SerialWorker::openPort(const SerialLinkSettings &settings)
     if (!m_port->open(QIODevice::ReadWrite)) {
         // open() may already have reported through onError(), which drops the port.
         if (m_port)
-            lose(QStringLiteral("cannot open %1: %2").arg(settings.portName, m_port->errorString()));
+            lose(QStringLiteral("cannot open %1: %2").arg(settings.portName, errorText()));
         return;
     }
     emit opened();
@@ -109,7 +111,19 @@ void SerialWorker::onError(QSerialPort::SerialPortError error)
         break;
     }
     if (m_port)
-        lose(QStringLiteral("%1: %2").arg(m_portPath, m_port->errorString()));
+        lose(QStringLiteral("%1: %2").arg(m_portPath, errorText()));
+}
+
+QString SerialWorker::errorText() const
+{
+    QString text = m_port->errorString();
+    // A port that cannot be locked: say who the lock file names, so the
+    // user knows which program to close or which file to remove.
+    if (m_port->error() == QSerialPort::PermissionError) {
+        if (const std::optional<SerialPortLock> lock = serialPortLock(m_systemPath))
+            text += QStringLiteral(": ") + lock->describe();
+    }
+    return text;
 }
 
 void SerialWorker::lose(const QString &message)

@@ -31,9 +31,12 @@ private:
     void onReadyRead();
     void onError(QSerialPort::SerialPortError error);
     void lose(const QString &message);
+    /// The port's error, and for a lock that failed who holds it.
+    QString errorText() const;
 
     QSerialPort *m_port = nullptr;
     QString m_portPath; ///< as the user named it, for messages
+    QString m_systemPath; ///< the device it resolved to when opened
     bool m_failedThisCycle = false;
 };
 

@@ -6,11 +6,13 @@
 
 #include <QCoreApplication>
 #include <QElapsedTimer>
+#include <QFile>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
 #include <QSignalSpy>
+#include <QSysInfo>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -157,6 +159,55 @@ TEST(PtyEndToEnd, AWedgedPortDoesNotBlockShutdown)
     }
     EXPECT_LT(shutdown.elapsed(), 3000);
     ::close(master);
+}
+
+TEST(PtyEndToEnd, APortThatCannotBeLockedSaysWhoItsLockFileNames)
+{
+    // QSerialPort takes LCK..<tty> in the first writable lock folder and
+    // refuses the port while the file names a live process of its program
+    // name. Two such processes: the simulator, which keeps its pty's slave
+    // open, and another simulator, which has nothing to do with this pty
+    // (what a lock left by a killed program looks like once its process id
+    // is given to a new process).
+    if (!QFileInfo(QStringLiteral("/var/lock")).isWritable())
+        GTEST_SKIP() << "/var/lock is not writable here";
+    SimProcess sim({QStringLiteral("--duration"), QStringLiteral("60")});
+    SimProcess other({QStringLiteral("--duration"), QStringLiteral("60")});
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    ASSERT_FALSE(other.path().isEmpty()) << other.firstLine().toStdString();
+    QString name = sim.path().mid(QStringLiteral("/dev/").size());
+    name.replace(QLatin1Char('/'), QLatin1Char('_'));
+    const QString lockFile = QStringLiteral("/var/lock/LCK..") + name;
+    struct RemoveAtEnd {
+        QString path;
+        ~RemoveAtEnd() { QFile::remove(path); }
+    } removeAtEnd{lockFile};
+
+    auto lockNaming = [&](qint64 pid) {
+        QFile file(lockFile);
+        ASSERT_TRUE(file.open(QIODevice::WriteOnly | QIODevice::Truncate));
+        file.write(QByteArray::number(pid) + "\nreloki\n" + QSysInfo::machineHostName().toUtf8() + "\n");
+    };
+    lockNaming(other.process().processId());
+    const MonitorRun stale = runMonitor(sim.path(), 1.0);
+    EXPECT_NE(stale.exitCode, 0);
+    EXPECT_TRUE(stale.err.contains(QStringLiteral("the lock file ") + lockFile + QStringLiteral(" names process ") +
+                                   QString::number(other.process().processId()) +
+                                   QStringLiteral(" (reloki), which does not have the port open")))
+        << stale.err.toStdString();
+    EXPECT_TRUE(stale.err.contains(QStringLiteral("remove the file"))) << stale.err.toStdString();
+
+    lockNaming(sim.process().processId());
+    const MonitorRun held = runMonitor(sim.path(), 1.0);
+    EXPECT_NE(held.exitCode, 0);
+    EXPECT_TRUE(held.err.contains(QStringLiteral("process ") + QString::number(sim.process().processId()) +
+                                  QStringLiteral(" (reloki) has the port open (lock file ") + lockFile))
+        << held.err.toStdString();
+
+    // The file gone, the same port opens.
+    QFile::remove(lockFile);
+    const MonitorRun free = runMonitor(sim.path(), 2.0);
+    EXPECT_EQ(free.exitCode, 0) << free.err.toStdString();
 }
 
 TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
