@@ -21,6 +21,7 @@
 #include <QVBoxLayout>
 
 #include <cmath>
+#include <optional>
 
 namespace reloki {
 
@@ -87,6 +88,8 @@ QWizardPage *SweepWizard::createSetupPage()
     m_preset->setObjectName(QStringLiteral("sweepGridPreset"));
     m_preset->addItem(tr("The paper's: 15 deg steps, 1.5 to 7.5 m"), QStringLiteral("paper"));
     m_preset->addItem(tr("Coarse: 45 deg steps, 1.5 and 2.5 m"), QStringLiteral("coarse"));
+    m_preset->addItem(tr("Between the paper's: moved half a step, to evaluate a correction table"),
+                      QStringLiteral("between"));
     m_preset->addItem(tr("Custom"), QStringLiteral("custom"));
     const QString deg = tr(" deg");
     const QString metres = tr(" m");
@@ -163,11 +166,10 @@ QWizardPage *SweepWizard::createSetupPage()
 
     setGrid(SweepGrid{});
     connect(m_preset, &QComboBox::currentIndexChanged, page, [this] {
-        const QString name = m_preset->currentData().toString();
-        SweepGrid preset = name == QLatin1String("coarse") ? *SweepGrid::named("coarse") : SweepGrid{};
-        preset.readingsPerCell = m_readings->value(); // the presets say nothing of readings
-        if (name != QLatin1String("custom"))
-            setGrid(preset);
+        if (std::optional<SweepGrid> preset = SweepGrid::named(m_preset->currentData().toString().toStdString())) {
+            preset->readingsPerCell = m_readings->value(); // the presets say nothing of readings
+            setGrid(*preset);
+        }
         updateSetup();
     });
     for (QDoubleSpinBox *box :
@@ -363,12 +365,13 @@ void SweepWizard::syncPreset()
     SweepGrid edited = editedGrid();
     edited.readingsPerCell = SweepGrid{}.readingsPerCell; // the presets say nothing of readings
     const QSignalBlocker blocker(m_preset);
-    if (edited == SweepGrid{})
-        m_preset->setCurrentIndex(0);
-    else if (edited == *SweepGrid::named("coarse"))
-        m_preset->setCurrentIndex(1);
-    else
-        m_preset->setCurrentIndex(2);
+    for (int i = 0; i < m_preset->count(); ++i) {
+        const std::optional<SweepGrid> preset = SweepGrid::named(m_preset->itemData(i).toString().toStdString());
+        if (!preset || edited == *preset) { // the last item, custom, names no grid
+            m_preset->setCurrentIndex(i);
+            return;
+        }
+    }
 }
 
 void SweepWizard::setFilePath(const QString &path)

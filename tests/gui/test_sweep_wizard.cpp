@@ -23,6 +23,8 @@
 #include "SweepWizard.h"
 
 #include <QAction>
+#include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QLabel>
@@ -182,6 +184,7 @@ private slots:
     void followingTheSimulatedRigRecordsEveryCellOfTheSweep();
     void aManualRigSweepIsRedoneClosedAndResumedFromItsFile();
     void aNewSweepIntoAnExistingFileIsRefused();
+    void theGridPresetsFillTheGridAndAnEditedOneIsCustom();
     void thePapersGridFromTheWizardShowsThePapersFindingsOnBothArrays();
 };
 
@@ -333,6 +336,39 @@ void TestSweepWizard::aNewSweepIntoAnExistingFileIsRefused()
     QFile taken(path);
     QVERIFY(taken.open(QIODevice::ReadOnly));
     QCOMPARE(taken.readAll(), QByteArray("mine\n"));
+}
+
+void TestSweepWizard::theGridPresetsFillTheGridAndAnEditedOneIsCustom()
+{
+    Station station(staticReceiver());
+    SweepWizard &wizard = *station.wizard;
+    station.window->findChild<QAction *>(QStringLiteral("sweepAction"))->trigger();
+    QVERIFY(wizard.isVisible());
+    auto *preset = wizard.findChild<QComboBox *>(QStringLiteral("sweepGridPreset"));
+    QVERIFY(preset);
+    auto box = [&](const char *name) { return wizard.findChild<QDoubleSpinBox *>(QString::fromLatin1(name)); };
+    for (const char *name : {"coarse", "between", "paper"}) {
+        const int index = preset->findData(QString::fromLatin1(name));
+        QVERIFY2(index >= 0, name);
+        preset->setCurrentIndex(index);
+        const SweepGrid grid = *SweepGrid::named(name);
+        QCOMPARE(box("sweepPanMin")->value(), grid.panMinDeg);
+        QCOMPARE(box("sweepPanMax")->value(), grid.panMaxDeg);
+        QCOMPARE(box("sweepPanStep")->value(), grid.panStepDeg);
+        QCOMPARE(box("sweepTiltMin")->value(), grid.tiltMinDeg);
+        QCOMPARE(box("sweepTiltMax")->value(), grid.tiltMaxDeg);
+        QCOMPARE(box("sweepRangeMax")->value(), grid.rangeMaxM);
+    }
+    // An edit makes it the user's grid; edited back, the preset again.
+    box("sweepPanMin")->setValue(-172.5);
+    QCOMPARE(preset->currentData().toString(), QStringLiteral("custom"));
+    box("sweepPanMax")->setValue(172.5);
+    box("sweepTiltMin")->setValue(-82.5);
+    box("sweepTiltMax")->setValue(82.5);
+    QCOMPARE(preset->currentData().toString(), QStringLiteral("between"));
+    if (const QByteArray shot = qgetenv("RELOKI_SWEEP_PRESET_SCREENSHOT"); !shot.isEmpty())
+        QVERIFY(wizard.grab().save(QString::fromLocal8Bit(shot)));
+    wizard.reject();
 }
 
 void TestSweepWizard::thePapersGridFromTheWizardShowsThePapersFindingsOnBothArrays()
