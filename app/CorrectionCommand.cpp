@@ -99,10 +99,14 @@ int runLearn(const QStringList &arguments)
         }
     }
     const CorrectionTarget &target = table->target();
+    const std::string board = table->board() ? " of board " + std::to_string(table->board()->id) + " (USB serial " +
+                                                   table->board()->usbSerial + ")"
+                                             : std::string();
     std::printf("learned %lld readings into %d cells (%d with at least %d readings, used) on a %s deg grid, for the %s "
-                "array on channel %d, to %s\n",
+                "array on channel %d%s, to %s\n",
                 table->readingCount(), withReadings, used, table->minReadings(), formatNumber(table->stepDeg()).c_str(),
-                std::string(arrayKindName(target.kind)).c_str(), target.channel, output.toLocal8Bit().constData());
+                std::string(arrayKindName(target.kind)).c_str(), target.channel, board.c_str(),
+                output.toLocal8Bit().constData());
     return ExitOk;
 }
 

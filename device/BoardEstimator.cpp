@@ -74,6 +74,9 @@ void BoardEstimator::setCorrection(std::shared_ptr<const CorrectionTable> table)
 void BoardEstimator::checkCorrection()
 {
     m_correctionProblem = m_correction ? m_correction->target().mismatch(m_settings.geometry) : std::nullopt;
+    // Another board's table fits the array but not the distortion.
+    if (m_correction && !m_correctionProblem && m_correction->board() && m_info)
+        m_correctionProblem = m_correction->board()->mismatch(m_info->boardId, m_info->usbSerial);
 }
 
 void BoardEstimator::rebuild()

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <set>
 
 namespace reloki {
 
@@ -329,7 +330,9 @@ Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optiona
     std::vector<CalibrationReading> readings;
     std::optional<ArrayGeometry> geometry;
     std::optional<Error> mixed;
+    std::set<int> readingSlots;
     const std::optional<Error> error = forEachSweepSample(reader, *cells, {}, nullptr, [&](const SweepSample &reading) {
+        readingSlots.insert(reading.sample.slot);
         if (!geometry) {
             geometry = reading.settings->geometry;
         } else if (const std::optional<std::string> other =
@@ -349,11 +352,28 @@ Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optiona
         return *mixed;
     if (!geometry)
         return Error{reader.path().toStdString() + " holds no reading in any sweep cell"};
-    Result<CorrectionTable> table = CorrectionTable::learn(*geometry, readings, *stepDeg, minReadings);
-    if (!table)
-        return Error{table.error()};
-    if (table->readingCount() == 0)
+    // The board the readings are of, by its USB serial (a resumed
+    // recording gives the same board another slot).
+    Result<std::vector<SessionBoard>> boards = reader.boards();
+    if (!boards)
+        return Error{boards.error()};
+    std::optional<CorrectionBoard> board;
+    for (const SessionBoard &b : *boards) {
+        if (!readingSlots.contains(b.slot) || b.usbSerial.isEmpty())
+            continue;
+        const CorrectionBoard named{b.boardId.value_or(0), b.usbSerial.toStdString()};
+        if (board && board->usbSerial != named.usbSerial)
+            return Error{reader.path().toStdString() + " holds readings of two boards (USB serials " + board->usbSerial +
+                         " and " + named.usbSerial + "): a table corrects one board's distortion"};
+        board = named;
+    }
+    Result<CorrectionTable> learned = CorrectionTable::learn(*geometry, readings, *stepDeg, minReadings);
+    if (!learned)
+        return Error{learned.error()};
+    CorrectionTable table = std::move(learned).value();
+    if (table.readingCount() == 0)
         return Error{reader.path().toStdString() + " holds no reading with all four phases (raw I/Q off?)"};
+    table.setBoard(board);
     return table;
 }
 

@@ -22,6 +22,8 @@ constexpr double kPositionToleranceM = 1e-4;
 /// range of array.a1_x_mm .. a4_z_mm); beyond that, k b . u can overflow.
 constexpr double kMaxAntennaCoordinateM = 0.2;
 constexpr std::string_view kFormatName = "reloki-correction-table";
+/// A board_info's USB serial is a short string; anything longer is no serial.
+constexpr std::size_t kMaxUsbSerialChars = 128;
 
 std::string describe(ArrayKind kind, int channel)
 {
@@ -107,6 +109,14 @@ std::optional<std::string> CorrectionTarget::mismatch(const ArrayGeometry &geome
     if (geometry.kind() == kind && geometry.carrier().channel == channel)
         text += " with other antenna positions";
     return text;
+}
+
+std::optional<std::string> CorrectionBoard::mismatch(int boardId, std::string_view boardSerial) const
+{
+    if (usbSerial.empty() || boardSerial.empty() || usbSerial == boardSerial)
+        return std::nullopt;
+    return "the table was learned on board " + std::to_string(id) + " (USB serial " + usbSerial + "), this is board " +
+           std::to_string(boardId) + " (USB serial " + std::string(boardSerial) + ")";
 }
 
 Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, double stepDeg, int minReadings)
@@ -504,6 +514,9 @@ std::string formatCorrectionJson(const CorrectionTable &table)
     }
     out += "]\n  },\n";
     out += "  \"channel\": " + std::to_string(target.channel) + ",\n";
+    if (const std::optional<CorrectionBoard> &board = table.board())
+        out += "  \"board\": {\"id\": " + std::to_string(board->id) +
+               ", \"usb_serial\": " + nlohmann::json(board->usbSerial).dump() + "},\n";
     out += "  \"carrier_hz\": " + formatNumber(target.frequencyHz) + ",\n";
     out += "  \"grid\": {\"step_deg\": " + formatNumber(table.stepDeg()) +
            ", \"min_readings\": " + std::to_string(table.minReadings()) + "},\n";
@@ -651,6 +664,18 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text)
     if (!made)
         return Error{"grid: " + made.error()};
     CorrectionTable &table = made.value();
+    if (const auto board = document.find("board"); board != document.end()) {
+        if (!board->is_object())
+            return Error{"\"board\" must be an object with id and usb_serial"};
+        Result<int> id = integerAt(*board, "id", "board: ", 0, 65535);
+        if (!id)
+            return Error{id.error()};
+        const auto serial = board->find("usb_serial");
+        if (serial == board->end() || !serial->is_string() || serial->get<std::string>().size() > kMaxUsbSerialChars)
+            return Error{"board: \"usb_serial\" must be a string of at most " + std::to_string(kMaxUsbSerialChars) +
+                         " characters" + (serial == board->end() ? std::string() : ", got " + serial->dump())};
+        table.setBoard(CorrectionBoard{*id, serial->get<std::string>()});
+    }
 
     const auto cells = document.find("cells");
     if (cells == document.end() || !cells->is_array())

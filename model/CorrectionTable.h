@@ -60,6 +60,19 @@ struct CorrectionCell {
     int gapReadings = 0;
 };
 
+/// The board a table was learned on, as its board_info named it. The
+/// distortion is the board's own: a table corrects that board, not another
+/// with the same array.
+struct CorrectionBoard {
+    int id = 0;
+    std::string usbSerial; ///< empty when the board did not say
+    bool operator==(const CorrectionBoard &) const = default;
+
+    /// Nullopt when a board of this USB serial number may use the table
+    /// (the same serial, or either unknown), else a sentence naming both.
+    std::optional<std::string> mismatch(int boardId, std::string_view boardSerial) const;
+};
+
 /// The first-path gap of one reading: the mean over the antennas of the
 /// total received power less the first path's (dB). A clear line of sight
 /// keeps the first path within a few dB of the total; where the board's
@@ -93,6 +106,10 @@ public:
                                          double stepDeg = kDefaultStepDeg, int minReadings = kDefaultMinReadings);
 
     const CorrectionTarget &target() const { return m_target; }
+    /// The board the table was learned on; nullopt when the sweep did not
+    /// say (or a file of format version 1 or 2).
+    const std::optional<CorrectionBoard> &board() const { return m_board; }
+    void setBoard(std::optional<CorrectionBoard> board) { m_board = std::move(board); }
     double stepDeg() const { return m_stepDeg; }
     int minReadings() const { return m_minReadings; }
     int rows() const { return m_rows; }       ///< elevation rows, poles included
@@ -162,6 +179,7 @@ private:
     std::array<double, kPairCount> rawDifferences(const std::array<double, kAntennaCount> &phases) const;
 
     CorrectionTarget m_target;
+    std::optional<CorrectionBoard> m_board;
     double m_stepDeg = kDefaultStepDeg;
     int m_minReadings = kDefaultMinReadings;
     int m_rows = 0;
@@ -213,9 +231,10 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Beari
                                        std::optional<double> firstPathGapDb = std::nullopt);
 
 /// The file (docs/file-formats.md, "Correction table"): JSON, format
-/// version kCorrectionFormatVersion. Version 1 (no spreads, no gaps) is
-/// still read: its cells get the default spread and no gap.
-inline constexpr int kCorrectionFormatVersion = 2;
+/// version kCorrectionFormatVersion. Versions 1 (no spreads, no gaps) and
+/// 2 (no board) are still read: version 1 cells get the default spread and
+/// no gap, and neither names a board.
+inline constexpr int kCorrectionFormatVersion = 3;
 std::string formatCorrectionJson(const CorrectionTable &table);
 /// Parses and checks a table's text; the error names what is wrong (the
 /// key, the cell, the value), or the position of malformed JSON.

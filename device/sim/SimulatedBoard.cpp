@@ -97,8 +97,9 @@ proto::BoardInfo SimulatedBoard::boardInfo() const
     proto::BoardInfo info;
     info.boardId = m_config.nodeId;
     char serial[32];
-    std::snprintf(serial, sizeof serial, "RLKSIM-%04X-%08llX", m_id,
-                  static_cast<unsigned long long>(m_scenario.seed & 0xFFFFFFFFull));
+    // The serial names the hardware (a board on the rig keeps its own).
+    std::snprintf(serial, sizeof serial, "RLKSIM-%04X-%08llX", m_scenario.hardwareId(m_id),
+                  static_cast<unsigned long long>(m_scenario.hardwareSeed() & 0xFFFFFFFFull));
     info.usbSerial = serial;
     info.firmwareVersion = kFirmwareVersion;
     info.protocolVersion = proto::kProtocolVersion;

@@ -309,6 +309,30 @@ TEST(Pipeline, EverySampleCarriesItsNeighboursFilteredTrack)
     EXPECT_TRUE(snapshot.neighbours[0].trail.back().filtered.allFinite());
 }
 
+TEST(Pipeline, ACorrectionTableOfAnotherBoardIsNotAppliedAndItsOwnBoardsIs)
+{
+    Fixture f; // board 3, USB serial RLK-3
+    const ArrayGeometry &geometry = f.pipeline.estimator(f.slot).settings().geometry;
+    Result<CorrectionTable> learned = CorrectionTable::empty(CorrectionTarget::of(geometry));
+    ASSERT_TRUE(learned) << learned.error();
+    CorrectionTable other = *learned;
+    other.setBoard(CorrectionBoard{7, "RLK-7"});
+    f.pipeline.setCorrectionForAll(std::make_shared<const CorrectionTable>(other));
+    const std::optional<std::string> problem = f.pipeline.estimator(f.slot).correctionProblem();
+    ASSERT_TRUE(problem);
+    EXPECT_EQ(*problem, "the table was learned on board 7 (USB serial RLK-7), this is board 3 (USB serial RLK-3)");
+    const StationSnapshot snapshot = f.state.snapshot(hostTimeUs(), 1'000'000);
+    ASSERT_FALSE(snapshot.logs.empty());
+    EXPECT_EQ(snapshot.logs.back().severity, proto::Severity::Warning);
+    EXPECT_TRUE(snapshot.logs.back().text.endsWith(QString::fromStdString(*problem)))
+        << snapshot.logs.back().text.toStdString();
+
+    CorrectionTable own = *learned;
+    own.setBoard(CorrectionBoard{3, "RLK-3"});
+    f.pipeline.setCorrectionForAll(std::make_shared<const CorrectionTable>(own));
+    EXPECT_FALSE(f.pipeline.estimator(f.slot).correctionProblem());
+}
+
 TEST(Pipeline, ACorrectionTableForAnotherArrayIsNotAppliedAndTheLogSaysWhy)
 {
     Fixture f; // an RTA board

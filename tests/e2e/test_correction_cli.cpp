@@ -102,11 +102,16 @@ TEST(CorrectionCli, LearnsATableFromASweep)
     const Fixture &f = fixture();
     ASSERT_EQ(f.learningRun.exitCode, 0) << describe(f.learningRun);
     ASSERT_EQ(f.learnRun.exitCode, 0) << describe(f.learnRun);
-    EXPECT_TRUE(f.learnRun.out.contains(QStringLiteral("on a 45 deg grid, for the rta array on channel 5")))
+    EXPECT_TRUE(f.learnRun.out.contains(QStringLiteral("on a 45 deg grid, for the rta array on channel 5 of board 1 "
+                                                       "(USB serial RLKSIM-0001-00000005)")))
         << describe(f.learnRun);
     const Result<CorrectionTable> table = loadCorrectionFile(f.table.toStdString());
     ASSERT_TRUE(table) << table.error();
     EXPECT_EQ(table->stepDeg(), 45.0) << "the coarse sweep's own step";
+    // The board it was learned on: the rig, whose serial names its board
+    // seed (the same in both sweeps, whatever their --seed).
+    ASSERT_TRUE(table->board());
+    EXPECT_EQ(*table->board(), (CorrectionBoard{1, "RLKSIM-0001-00000005"}));
     // 9 x 5 x 2 cells of 10 readings: pan +-180 share a column, each pole is one cell.
     EXPECT_GT(table->readingCount(), 700);
     EXPECT_GE(table->cell(2, 4).readings, 20) << "the horizon at azimuth 0: both ranges pooled";
@@ -230,6 +235,23 @@ TEST(CorrectionCli, TrackAppliesATableLearnedForItsReceiver)
     EXPECT_EQ(wrong.exitCode, 1) << describe(wrong);
     EXPECT_TRUE(wrong.err.contains(QStringLiteral("does not fit the receiver"))) << describe(wrong);
     EXPECT_TRUE(wrong.err.contains(QStringLiteral("orthogonal"))) << describe(wrong);
+
+    // Nor does another board's table of the same array: its distortion is
+    // that board's. The tracker's receiver and the fixture's rig, both ways.
+    const CliRun otherBoard = track({QStringLiteral("--correction"), f.table});
+    EXPECT_EQ(otherBoard.exitCode, 1) << describe(otherBoard);
+    EXPECT_TRUE(otherBoard.err.contains(QStringLiteral("the table was learned on board 1 (USB serial "
+                                                       "RLKSIM-0001-00000005), this is board 3 (USB serial "
+                                                       "RLKSIM-0003-00000001)")))
+        << describe(otherBoard);
+    const CliRun covmap = runReloki({QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"),
+                                     f.file("other-board.csv"), QStringLiteral("--correction"), rigTable},
+                                    kTimeoutMs);
+    EXPECT_EQ(covmap.exitCode, 1) << describe(covmap);
+    // The rig answered as board 1, with the serial of the hardware it carried.
+    EXPECT_TRUE(covmap.err.contains(QStringLiteral("the table was learned on board 1 (USB serial RLKSIM-0003-00000001), "
+                                                   "this is board 1 (USB serial RLKSIM-0001-00000005)")))
+        << describe(covmap);
 }
 
 TEST(CorrectionCli, BadOptionsAndFilesAreRefusedWithTheirReason)

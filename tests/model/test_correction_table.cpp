@@ -333,10 +333,12 @@ TEST(CorrectionTableFile, RoundTripsThroughItsText)
 {
     const ArrayGeometry geometry = rta();
     std::mt19937 rng(9);
-    const CorrectionTable table = *CorrectionTable::learn(geometry, gridReadings(geometry, 2, rng, 0.1), 15.0, 2);
+    CorrectionTable table = *CorrectionTable::learn(geometry, gridReadings(geometry, 2, rng, 0.1), 15.0, 2);
+    table.setBoard(CorrectionBoard{7, "RLK-\"7\"-0042"});
     const std::string text = formatCorrectionJson(table);
     const Result<CorrectionTable> back = parseCorrectionJson(text);
     ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(back->board(), table.board());
     EXPECT_EQ(back->stepDeg(), 15.0);
     EXPECT_EQ(back->minReadings(), 2);
     EXPECT_FALSE(back->target().mismatch(geometry));
@@ -358,11 +360,38 @@ TEST(CorrectionTableFile, RoundTripsThroughItsText)
     EXPECT_EQ(formatCorrectionJson(*back), text) << "a saved table reads back to the same text";
 }
 
+TEST(CorrectionTableFile, ReadsAVersion2TableWithoutABoard)
+{
+    std::string text = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
+    const std::string from = "\"format_version\": 3";
+    ASSERT_NE(text.find(from), std::string::npos) << text;
+    text.replace(text.find(from), from.size(), "\"format_version\": 2");
+    ASSERT_EQ(text.find("\"board\""), std::string::npos) << "the table learned here names no board";
+    const Result<CorrectionTable> table = parseCorrectionJson(text);
+    ASSERT_TRUE(table) << table.error();
+    EXPECT_FALSE(table->board());
+    EXPECT_EQ(table->cell(6, 12).readings, 10);
+}
+
+TEST(CorrectionTableFile, ATableNamingABoardServesThatBoardOnly)
+{
+    const CorrectionBoard board{3, "RLKSIM-0003-00000001"};
+    EXPECT_FALSE(board.mismatch(3, "RLKSIM-0003-00000001"));
+    EXPECT_FALSE(board.mismatch(5, "RLKSIM-0003-00000001")) << "the serial names the board, not its configured id";
+    EXPECT_FALSE(board.mismatch(1, "")) << "a board that does not say cannot be told apart";
+    const CorrectionBoard unnamed{3, ""};
+    EXPECT_FALSE(unnamed.mismatch(1, "RLKSIM-0001-00000001"));
+    const std::optional<std::string> other = board.mismatch(1, "RLKSIM-0001-00000005");
+    ASSERT_TRUE(other);
+    EXPECT_EQ(*other, "the table was learned on board 3 (USB serial RLKSIM-0003-00000001), this is board 1 (USB "
+                      "serial RLKSIM-0001-00000005)");
+}
+
 TEST(CorrectionTableFile, ReadsAVersion1TableWithoutSpreadsOrGaps)
 {
     // Version 1 held per cell only n and error_deg.
     std::string text = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
-    for (const std::string &from : {std::string("\"format_version\": 2"),
+    for (const std::string &from : {std::string("\"format_version\": 3"),
                                     std::string(", \"spread_deg\": [10, 10, 10, 10, 10, 10]"),
                                     std::string(", \"first_path_gap_db\": {\"n\": 10, \"mean\": 2, \"sd\": 0.3}")}) {
         const std::size_t at = text.find(from);
@@ -376,8 +405,8 @@ TEST(CorrectionTableFile, ReadsAVersion1TableWithoutSpreadsOrGaps)
     EXPECT_NEAR(cell.errorRad[0], degToRad(10.0), 1e-9);
     EXPECT_EQ(cell.spreadRad[0], CorrectionCell::kDefaultSpreadRad);
     EXPECT_EQ(cell.gapReadings, 0);
-    // Saved again, it is a version 2 table.
-    EXPECT_NE(formatCorrectionJson(*table).find("\"format_version\": 2"), std::string::npos);
+    // Saved again, it is a table of the current version.
+    EXPECT_NE(formatCorrectionJson(*table).find("\"format_version\": 3"), std::string::npos);
 }
 
 TEST(CorrectionTableFile, RefusesATableForAnotherArrayOrChannel)
@@ -395,7 +424,9 @@ TEST(CorrectionTableFile, RefusesATableForAnotherArrayOrChannel)
 
 TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
 {
-    const std::string good = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
+    CorrectionTable named = tableWith({{6, 12, 10.0}});
+    named.setBoard(CorrectionBoard{3, "RLKSIM-0003-00000001"});
+    const std::string good = formatCorrectionJson(named);
     auto replaced = [&](const std::string &from, const std::string &to) {
         std::string text = good;
         const std::size_t at = text.find(from);
@@ -412,8 +443,14 @@ TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
         {"[1, 2]", "expected a JSON object"},
         {std::string(200, '[') + std::string(200, ']'), "nested deeper"},
         {"{\"schema_version\": 1}", "not a correction table"},
-        {replaced("\"format_version\": 2", "\"format_version\": 3"), "format version 3"},
-        {replaced("\"format_version\": 2", "\"format_version\": 0"), "format version 0"},
+        {replaced("\"format_version\": 3", "\"format_version\": 4"), "format version 4"},
+        {replaced("\"format_version\": 3", "\"format_version\": 0"), "format version 0"},
+        {replaced("\"board\": {\"id\": 3,", "\"board\": {\"id\": -3,"), "board: \"id\" must be an integer"},
+        {replaced("\"usb_serial\": \"RLKSIM-0003-00000001\"", "\"usb_serial\": 3"), "board: \"usb_serial\" must be a string"},
+        {replaced("\"usb_serial\": \"RLKSIM-0003-00000001\"", "\"usb_serial\": \"" + std::string(200, 'X') + "\""),
+         "at most 128 characters"},
+        {replaced("\"board\": {\"id\": 3, \"usb_serial\": \"RLKSIM-0003-00000001\"}", "\"board\": 3"),
+         "\"board\" must be an object"},
         {replaced(", \"spread_deg\": [10, 10, 10, 10, 10, 10]", ""), "\"spread_deg\" must hold six numbers"},
         {replaced("\"spread_deg\": [10, 10, 10", "\"spread_deg\": [10, 10, -1"), "spread_deg[2] (pair (1,3))"},
         {replaced("\"sd\": 0.3", "\"sd\": -2"), "first_path_gap_db: mean must be within"},
