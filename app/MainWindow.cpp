@@ -601,9 +601,10 @@ void MainWindow::createEstimatorMenu(QMenu *viewMenu)
             openCorrectionTable(path);
     });
     open->setObjectName(QStringLiteral("openCorrectionAction"));
-    open->setStatusTip(tr("Correct every station estimate with a direction-dependent table (reloki correction learn)"));
+    open->setStatusTip(tr("Correct the station's estimates of the board a direction-dependent table was learned on "
+                          "(reloki correction learn); one table per board"));
     m_noCorrection = menu->addAction(tr("&No correction"), this, [this] {
-        m_pipeline.setCorrection(nullptr);
+        m_pipeline.clearCorrections();
         m_noCorrection->setEnabled(false);
         statusBar()->showMessage(tr("Estimates without a correction table"), kStatusMessageMs);
     });
@@ -638,9 +639,15 @@ void MainWindow::openCorrectionTable(const QString &path)
                 QMessageBox::warning(this, tr("Correction table"), message);
                 return;
             }
-            m_pipeline.setCorrection(std::make_shared<const CorrectionTable>(std::move(table).value()));
+            const std::optional<CorrectionBoard> board = table->board();
+            m_pipeline.addCorrection(std::make_shared<const CorrectionTable>(std::move(table).value()));
             m_noCorrection->setEnabled(true);
-            statusBar()->showMessage(tr("Correcting the estimates with %1").arg(path), kStatusMessageMs);
+            statusBar()->showMessage(board ? tr("Correcting board %1's estimates with %2 (the log says which boards it fits)")
+                                                 .arg(board->id)
+                                                 .arg(path)
+                                           : tr("Correcting the estimates with %1 (the log says which boards it fits)")
+                                                 .arg(path),
+                                     kStatusMessageMs);
             emit correctionTableApplied(path);
         });
 }

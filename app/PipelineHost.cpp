@@ -86,12 +86,20 @@ void PipelineHost::setStationMethod(StationMethod method)
     QMetaObject::invokeMethod(pipeline, [pipeline, method] { pipeline->setStationMethod(method); });
 }
 
-void PipelineHost::setCorrection(std::shared_ptr<const CorrectionTable> table)
+void PipelineHost::addCorrection(std::shared_ptr<const CorrectionTable> table)
 {
     if (m_shutDown)
         return;
     Pipeline *pipeline = m_pipeline;
-    QMetaObject::invokeMethod(pipeline, [pipeline, table = std::move(table)] { pipeline->setCorrectionForAll(table); });
+    QMetaObject::invokeMethod(pipeline, [pipeline, table = std::move(table)] { pipeline->addCorrection(table); });
+}
+
+void PipelineHost::clearCorrections()
+{
+    if (m_shutDown)
+        return;
+    Pipeline *pipeline = m_pipeline;
+    QMetaObject::invokeMethod(pipeline, [pipeline] { pipeline->clearCorrections(); });
 }
 
 void PipelineHost::listPorts()

@@ -115,11 +115,13 @@ public:
     void setReplayOverrides(const reloki::ParameterValues &overrides) { m_replayOverrides = overrides; }
     /// And a direction-dependent correction around those estimates
     /// (reloki-station --replay --correction); set before openReplay.
+    void setReplayCorrection(std::shared_ptr<const reloki::CorrectionTable> table) { m_replayCorrection = std::move(table); }
     /// The window's Estimator selector: every board, now and later.
     void setStationMethod(reloki::StationMethod method);
-    /// A correction table around every board's estimates (nullptr: none).
-    void setCorrection(std::shared_ptr<const reloki::CorrectionTable> table);
-    void setReplayCorrection(std::shared_ptr<const reloki::CorrectionTable> table) { m_replayCorrection = std::move(table); }
+    /// A correction table opened: it corrects the boards it fits
+    /// (Pipeline::addCorrection); clearCorrections ends every correction.
+    void addCorrection(std::shared_ptr<const reloki::CorrectionTable> table);
+    void clearCorrections();
     void playReplay();
     void pauseReplay();
     void seekReplay(qint64 hostUs);

@@ -51,6 +51,7 @@ public:
     /// the board's array and channel are those the table was learned for:
     /// otherwise the estimates go uncorrected and correctionProblem() says why.
     void setCorrection(std::shared_ptr<const CorrectionTable> table);
+    const std::shared_ptr<const CorrectionTable> &correction() const { return m_correction; }
     /// How every estimate from now on is made (BoardSetting unless set).
     void setMethod(StationMethod method);
     StationMethod method() const { return m_method; }

@@ -30,8 +30,7 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     board->view.slot = slot;
     board->view.link = board->session->linkDescription();
     board->estimator.setMethod(m_method);
-    if (m_correction)
-        board->estimator.setCorrection(m_correction);
+    board->estimator.setCorrection(correctionFor({}));
     BoardSession *session = board->session.get();
     connect(session, &BoardSession::frameReceived, this, [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
     connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState state) {
@@ -99,10 +98,16 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         m_recorder->recordFrame(slot, boardFrame);
     }
     if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message)) {
+        const std::shared_ptr<const CorrectionTable> before = board.estimator.correction();
         const bool corrected = board.estimator.correctionProblem() == std::nullopt;
         board.estimator.setBoardInfo(*info);
-        // Another array may no longer be the table's (or now be it).
-        if (m_correction && corrected != (board.estimator.correctionProblem() == std::nullopt))
+        // Its serial may pick another of the tables opened (a table set
+        // for the slot alone, by a re-estimation, stays), another array may
+        // no longer be the table's (or now be it).
+        if (!m_corrections.empty())
+            board.estimator.setCorrection(correctionFor(info->usbSerial));
+        if (board.estimator.correction() != before ||
+            (before && corrected != (board.estimator.correctionProblem() == std::nullopt)))
             logCorrection(slot);
         // A board (re)connected or rebooted: its parameters may be new.
         if (m_recorder)
@@ -182,19 +187,55 @@ void Pipeline::publishBoard(int slot)
     m_state.updateBoard(board.view);
 }
 
-void Pipeline::setCorrectionForAll(const std::shared_ptr<const CorrectionTable> &table)
+void Pipeline::addCorrection(std::shared_ptr<const CorrectionTable> table)
 {
-    m_correction = table;
+    if (!table)
+        return;
+    auto serialOf = [](const CorrectionTable &t) { return t.board() ? t.board()->usbSerial : std::string(); };
+    const std::string serial = serialOf(*table);
+    std::erase_if(m_corrections, [&](const auto &opened) { return serialOf(*opened) == serial; });
+    m_corrections.push_back(std::move(table));
     for (std::size_t slot = 0; slot < m_boards.size(); ++slot) {
-        m_boards[slot]->estimator.setCorrection(table);
-        if (table)
-            logCorrection(static_cast<int>(slot));
+        Board &board = *m_boards[slot];
+        const std::optional<proto::BoardInfo> &info = board.view.info;
+        board.estimator.setCorrection(correctionFor(info ? info->usbSerial : std::string()));
+        logCorrection(static_cast<int>(slot));
     }
+}
+
+void Pipeline::clearCorrections()
+{
+    m_corrections.clear();
+    for (auto &board : m_boards)
+        board->estimator.setCorrection(nullptr);
+}
+
+std::shared_ptr<const CorrectionTable> Pipeline::correctionFor(const std::string &usbSerial) const
+{
+    auto names = [](const CorrectionTable &table) { return table.board() && !table.board()->usbSerial.empty(); };
+    for (auto it = m_corrections.rbegin(); it != m_corrections.rend(); ++it)
+        if (!usbSerial.empty() && names(**it) && (*it)->board()->usbSerial == usbSerial)
+            return *it;
+    for (auto it = m_corrections.rbegin(); it != m_corrections.rend(); ++it)
+        if (!names(**it))
+            return *it;
+    // Only other boards' tables: a board that has said its serial gets the
+    // newest, so that its estimator says why it does not apply; one that
+    // has not, none (a board's table must not touch another board).
+    return usbSerial.empty() || m_corrections.empty() ? nullptr : m_corrections.back();
 }
 
 void Pipeline::logCorrection(int slot)
 {
-    const std::optional<std::string> &problem = m_boards[static_cast<std::size_t>(slot)]->estimator.correctionProblem();
+    const BoardEstimator &estimator = m_boards[static_cast<std::size_t>(slot)]->estimator;
+    if (!estimator.correction()) {
+        if (!m_corrections.empty())
+            log(slot, proto::Severity::Warning,
+                QStringLiteral("no correction table is applied to this board until it says its USB serial (the "
+                               "tables opened name their boards)"));
+        return;
+    }
+    const std::optional<std::string> &problem = estimator.correctionProblem();
     if (problem)
         log(slot, proto::Severity::Warning,
             QStringLiteral("the correction table is not applied to this board: %1").arg(QString::fromStdString(*problem)));

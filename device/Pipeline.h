@@ -63,8 +63,15 @@ public:
         for (auto &board : m_boards)
             board->estimator.setMethod(method);
     }
-    /// Each board says in the log whether the table applies to it.
-    void setCorrectionForAll(const std::shared_ptr<const CorrectionTable> &table);
+    /// The correction tables opened (the window's Estimation menu). Each
+    /// board, boards added later included, is corrected with the newest
+    /// table that names it (by USB serial), else the newest that names no
+    /// board; a table replaces an earlier one naming the same board (or,
+    /// naming none, an earlier one naming none). Each board says in the log
+    /// whether a table applies to it, and if not, why.
+    void addCorrection(std::shared_ptr<const CorrectionTable> table);
+    /// Every board estimates uncorrected from now on.
+    void clearCorrections();
 
     /// The configuration editor's what-if preview for `slot`'s samples
     /// (BoardEstimator::setWhatIf); every other board's preview ends.
@@ -103,12 +110,16 @@ private:
     void log(int slot, proto::Severity severity, const QString &text);
     void recordBoard(int slot);
     void logCorrection(int slot);
+    /// The table for a board of this USB serial (empty: unknown yet); when
+    /// every table names another board, the newest, whose mismatch the
+    /// board's estimator then reports.
+    std::shared_ptr<const CorrectionTable> correctionFor(const std::string &usbSerial) const;
 
     StationState &m_state;
     std::vector<std::unique_ptr<Board>> m_boards;
     QPointer<Recorder> m_recorder;
     StationMethod m_method = StationMethod::BoardSetting;
-    std::shared_ptr<const CorrectionTable> m_correction; ///< for every board (setCorrectionForAll)
+    std::vector<std::shared_ptr<const CorrectionTable>> m_corrections; ///< opened, oldest first
 };
 
 } // namespace reloki

@@ -317,7 +317,7 @@ TEST(Pipeline, ACorrectionTableOfAnotherBoardIsNotAppliedAndItsOwnBoardsIs)
     ASSERT_TRUE(learned) << learned.error();
     CorrectionTable other = *learned;
     other.setBoard(CorrectionBoard{7, "RLK-7"});
-    f.pipeline.setCorrectionForAll(std::make_shared<const CorrectionTable>(other));
+    f.pipeline.addCorrection(std::make_shared<const CorrectionTable>(other));
     const std::optional<std::string> problem = f.pipeline.estimator(f.slot).correctionProblem();
     ASSERT_TRUE(problem);
     EXPECT_EQ(*problem, "the table was learned on board 7 (USB serial RLK-7), this is board 3 (USB serial RLK-3)");
@@ -327,10 +327,36 @@ TEST(Pipeline, ACorrectionTableOfAnotherBoardIsNotAppliedAndItsOwnBoardsIs)
     EXPECT_TRUE(snapshot.logs.back().text.endsWith(QString::fromStdString(*problem)))
         << snapshot.logs.back().text.toStdString();
 
+    // Its own table opened beside the other: each board takes its own.
     CorrectionTable own = *learned;
     own.setBoard(CorrectionBoard{3, "RLK-3"});
-    f.pipeline.setCorrectionForAll(std::make_shared<const CorrectionTable>(own));
+    const auto ownTable = std::make_shared<const CorrectionTable>(own);
+    f.pipeline.addCorrection(ownTable);
+    EXPECT_EQ(f.pipeline.estimator(f.slot).correction(), ownTable);
     EXPECT_FALSE(f.pipeline.estimator(f.slot).correctionProblem());
+    // A table naming no board opened later does not displace it...
+    f.pipeline.addCorrection(std::make_shared<const CorrectionTable>(*learned));
+    EXPECT_EQ(f.pipeline.estimator(f.slot).correction(), ownTable);
+
+    // ... and a board added later takes its own from the tables as soon as
+    // it says its serial; before, only the table naming no board.
+    auto owned = std::make_unique<FakeLink>();
+    FakeLink *link = owned.get();
+    const int slot = f.pipeline.addBoard(std::move(owned));
+    ASSERT_TRUE(f.pipeline.estimator(slot).correction());
+    EXPECT_FALSE(f.pipeline.estimator(slot).correction()->board());
+    proto::BoardInfo seven = rtaBoard();
+    seven.boardId = 7;
+    seven.usbSerial = "RLK-7";
+    link->deliver(seven, 0, 1000);
+    ASSERT_TRUE(f.pipeline.estimator(slot).correction());
+    ASSERT_TRUE(f.pipeline.estimator(slot).correction()->board());
+    EXPECT_EQ(f.pipeline.estimator(slot).correction()->board()->usbSerial, "RLK-7");
+    EXPECT_FALSE(f.pipeline.estimator(slot).correctionProblem());
+
+    f.pipeline.clearCorrections();
+    EXPECT_FALSE(f.pipeline.estimator(f.slot).correction());
+    EXPECT_FALSE(f.pipeline.estimator(slot).correction());
 }
 
 TEST(Pipeline, ACorrectionTableForAnotherArrayIsNotAppliedAndTheLogSaysWhy)
@@ -348,7 +374,7 @@ TEST(Pipeline, ACorrectionTableForAnotherArrayIsNotAppliedAndTheLogSaysWhy)
         }
     const Result<CorrectionTable> table = CorrectionTable::learn(*orthogonal, readings, 15.0, 1);
     ASSERT_TRUE(table) << table.error();
-    f.pipeline.setCorrectionForAll(std::make_shared<const CorrectionTable>(*table));
+    f.pipeline.addCorrection(std::make_shared<const CorrectionTable>(*table));
     EXPECT_TRUE(f.pipeline.estimator(f.slot).correctionProblem().has_value());
     const StationSnapshot snapshot = f.state.snapshot(hostTimeUs(), 1'000'000);
     ASSERT_FALSE(snapshot.logs.empty());
