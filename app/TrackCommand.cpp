@@ -77,7 +77,8 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
         QStringLiteral("M"), QString::number(kDefaultRangeSigmaM));
     const QCommandLineOption bearingSigmaOption(
         QStringLiteral("bearing-sigma-deg"),
-        QStringLiteral("Bearing error the tracker assumes beyond the estimator's own covariance (all of it when the estimator gives none), degrees (default %1).")
+        QStringLiteral("Bearing error the tracker assumes beyond the estimator's own covariance (all of it when the "
+                       "estimator gives none), degrees (default %1).")
             .arg(radToDeg(kDefaultBearingSigmaRad)),
         QStringLiteral("D"), QString::number(radToDeg(kDefaultBearingSigmaRad)));
     const QCommandLineOption processNoiseOption(

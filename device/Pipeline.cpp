@@ -98,16 +98,18 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         m_recorder->recordFrame(slot, boardFrame);
     }
     if (const auto *info = std::get_if<proto::BoardInfo>(&frame.message)) {
-        const std::shared_ptr<const CorrectionTable> before = board.estimator.correction();
-        const bool corrected = board.estimator.correctionProblem() == std::nullopt;
+        // Which table the board has, and whether it applies.
+        auto applied = [&board] {
+            return std::pair{board.estimator.correction(), board.estimator.correctionProblem().has_value()};
+        };
+        const auto before = applied();
         board.estimator.setBoardInfo(*info);
         // Its serial may pick another of the tables opened (a table set
         // for the slot alone, by a re-estimation, stays), another array may
         // no longer be the table's (or now be it).
         if (!m_corrections.empty())
             board.estimator.setCorrection(correctionFor(info->usbSerial));
-        if (board.estimator.correction() != before ||
-            (before && corrected != (board.estimator.correctionProblem() == std::nullopt)))
+        if (applied() != before)
             logCorrection(slot);
         // A board (re)connected or rebooted: its parameters may be new.
         if (m_recorder)
@@ -191,9 +193,7 @@ void Pipeline::addCorrection(std::shared_ptr<const CorrectionTable> table)
 {
     if (!table)
         return;
-    auto serialOf = [](const CorrectionTable &t) { return t.board() ? t.board()->usbSerial : std::string(); };
-    const std::string serial = serialOf(*table);
-    std::erase_if(m_corrections, [&](const auto &opened) { return serialOf(*opened) == serial; });
+    std::erase_if(m_corrections, [&](const auto &opened) { return opened->boardSerial() == table->boardSerial(); });
     m_corrections.push_back(std::move(table));
     for (std::size_t slot = 0; slot < m_boards.size(); ++slot) {
         Board &board = *m_boards[slot];
@@ -212,12 +212,11 @@ void Pipeline::clearCorrections()
 
 std::shared_ptr<const CorrectionTable> Pipeline::correctionFor(const std::string &usbSerial) const
 {
-    auto names = [](const CorrectionTable &table) { return table.board() && !table.board()->usbSerial.empty(); };
     for (auto it = m_corrections.rbegin(); it != m_corrections.rend(); ++it)
-        if (!usbSerial.empty() && names(**it) && (*it)->board()->usbSerial == usbSerial)
+        if (!usbSerial.empty() && (*it)->boardSerial() == usbSerial)
             return *it;
     for (auto it = m_corrections.rbegin(); it != m_corrections.rend(); ++it)
-        if (!names(**it))
+        if ((*it)->boardSerial().empty())
             return *it;
     // Only other boards' tables: a board that has said its serial gets the
     // newest, so that its estimator says why it does not apply; one that

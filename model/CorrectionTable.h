@@ -109,6 +109,8 @@ public:
     /// The board the table was learned on; nullopt when the sweep did not
     /// say (or a file of format version 1 or 2).
     const std::optional<CorrectionBoard> &board() const { return m_board; }
+    /// The USB serial of that board; empty when the table names none.
+    std::string_view boardSerial() const { return m_board ? std::string_view(m_board->usbSerial) : std::string_view(); }
     void setBoard(std::optional<CorrectionBoard> board) { m_board = std::move(board); }
     double stepDeg() const { return m_stepDeg; }
     int minReadings() const { return m_minReadings; }

@@ -12,8 +12,9 @@
 namespace reloki {
 
 /// Bearing error the tracker assumes beyond the estimator's own covariance
-/// (all of it when the estimator gives none): 4 deg, about the median great-circle error of the station's exact
-/// estimator on the paper scenario's circling agent (docs/tracking.md).
+/// (all of it when the estimator gives none): 4 deg, about the median
+/// great-circle error of the station's exact estimator on the paper
+/// scenario's circling agent (docs/tracking.md).
 /// The paper's own figure, 15 deg on average, also holds the distortion's
 /// repeatable part and the wrong solutions, which are no noise: the gate
 /// deals with the latter.

@@ -85,7 +85,8 @@ const char *phaseName(std::size_t phase)
 } // namespace
 
 SimulatedBoard::SimulatedBoard(const ScenarioConfig &scenario, std::uint16_t boardId)
-    : m_scenario(scenario), m_id(boardId), m_world(scenario), m_physics(scenario.hardwareSeed(), scenario.hardwareId(boardId), scenario.array),
+    : m_scenario(scenario), m_id(boardId), m_world(scenario),
+      m_physics(scenario.hardwareSeed(), scenario.hardwareId(boardId), scenario.array),
       m_params(BoardParameters::factoryDefaultsFor(boardId, scenario.array))
 {
     m_config = m_params.config();
