@@ -201,14 +201,26 @@ void StationBench::settle()
     m_warmUpLimit.stop();
     // The neighbours are on screen: their trails are full once the trail's
     // time has passed.
-    const int settleMs = std::max(kSettleMs, static_cast<int>(std::llround(m_report.load.trailS * 1000.0)));
-    QTimer::singleShot(settleMs, this, &StationBench::beginMeasuring);
+    m_settleStartHostUs = hostTimeUs();
+    QTimer::singleShot(settleMs(), Qt::PreciseTimer, this, &StationBench::beginMeasuring);
+}
+
+int StationBench::settleMs() const
+{
+    return std::max(kSettleMs, static_cast<int>(std::llround(m_report.load.trailS * 1000.0)));
 }
 
 void StationBench::beginMeasuring()
 {
     if (m_phase != Phase::WarmingUp && m_phase != Phase::Settling)
         return;
+    // A timer may fire a little before its time on the host clock: the
+    // trails are full only once the whole settling time has passed.
+    if (const qint64 leftUs = static_cast<qint64>(settleMs()) * 1000 - (hostTimeUs() - m_settleStartHostUs);
+        m_phase == Phase::Settling && leftUs > 0) {
+        QTimer::singleShot(static_cast<int>((leftUs + 999) / 1000), Qt::PreciseTimer, this, &StationBench::beginMeasuring);
+        return;
+    }
     m_warmUpLimit.stop();
     m_report.retainedSamplesStart = retainedSamples();
     // Enough room for every refresh and repaint, so that storing one never

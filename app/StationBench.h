@@ -131,6 +131,8 @@ private:
     /// Every neighbour shows (or the warm-up's limit passed): wait for the
     /// trails to fill, then measure.
     void settle();
+    /// How long the trails take to fill once every neighbour shows.
+    int settleMs() const;
 
     void onRefreshed(qint64 takenHostUs, qint64 newestSampleHostUs);
     void beginMeasuring();
@@ -152,6 +154,7 @@ private:
     Phase m_phase = Phase::WarmingUp;
     int m_repaintDepth = 0;
     qint64 m_startHostUs = 0;
+    qint64 m_settleStartHostUs = 0; ///< when the neighbours were all on screen
     qint64 m_measureStartHostUs = 0;
     qint64 m_measureEndHostUs = 0;
     qint64 m_newestSampleHostUs = 0;
