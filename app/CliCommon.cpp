@@ -122,4 +122,30 @@ Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, c
     return overrides;
 }
 
+OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bool dashIsStdout)
+{
+    OutputRules rules;
+    for (const QString &input : inputs) {
+        if (input.isEmpty())
+            continue; // an optional input not given
+        rules.inputs.push_back(input.toStdString());
+        // An output named like a recording's log would corrupt the recording.
+        for (const char *companion : {"-wal", "-shm", "-journal"})
+            rules.inputs.push_back(input.toStdString() + companion);
+    }
+    rules.replaceExisting = overwrite == OutputOverwrite::Replace;
+    rules.dashIsStdout = dashIsStdout;
+    return rules;
+}
+
+std::optional<int> refuseOutput(const QString &command, const QString &option, const QString &path,
+                                const OutputRules &rules)
+{
+    const std::optional<Error> refusal = checkOutputPath(path.toStdString(), rules);
+    if (!refusal)
+        return std::nullopt;
+    printError(command, option + QStringLiteral(": ") + QString::fromStdString(refusal->message));
+    return inputSameAs(path.toStdString(), rules.inputs) ? ExitDataError : ExitUsageError;
+}
+
 } // namespace reloki::cli

@@ -2,6 +2,7 @@
 
 #include "CorrectionTable.h"
 #include "EstimationSettings.h"
+#include "OutputFile.h"
 #include "Result.h"
 
 #include <QCommandLineParser>
@@ -62,5 +63,20 @@ Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, c
 
 /// The table of `--correction TABLE.json`; the error starts "--correction: ".
 Result<std::shared_ptr<const reloki::CorrectionTable>> loadCorrectionOption(const QString &path);
+
+/// Whether an existing regular output file is replaced (export, replay,
+/// covmap, estimate, config get) or only with --force (record, sweep,
+/// correction learn).
+enum class OutputOverwrite { Replace, OnlyWithForce };
+
+/// The rules of an output of a command that reads `inputs` (a recording's
+/// SQLite companions count as inputs too); "-" is stdout when `dashIsStdout`.
+reloki::OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bool dashIsStdout = false);
+
+/// Nullopt when `path` may be written under `rules`; else the refusal is
+/// reported ("<option>: <why>") and the exit status returned: 1 when the
+/// output is one of the inputs (data would be lost), else 2.
+std::optional<int> refuseOutput(const QString &command, const QString &option, const QString &path,
+                                const reloki::OutputRules &rules);
 
 } // namespace reloki::cli

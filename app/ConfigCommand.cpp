@@ -167,10 +167,16 @@ int runGet(const QStringList &arguments)
     const std::optional<QString> portName = requiredPort(parser, port, command);
     if (!portName)
         return ExitUsageError;
-    const QString output = parser.value(outputOption);
-    if (parser.isSet(outputOption) && output.isEmpty()) {
+    // "-" is stdout, as without --output.
+    const QString output = parser.value(outputOption) == QLatin1String("-") ? QString() : parser.value(outputOption);
+    if (parser.isSet(outputOption) && parser.value(outputOption).isEmpty()) {
         printError(command, QStringLiteral("--output needs a file name"));
         return ExitUsageError;
+    }
+    const OutputRules rules = outputRules({}, OutputOverwrite::Replace);
+    if (!output.isEmpty()) {
+        if (const std::optional<int> code = refuseOutput(command, QStringLiteral("--output"), output, rules))
+            return *code;
     }
 
     BoardTask task(*portName, command);
@@ -198,7 +204,7 @@ int runGet(const QStringList &arguments)
             task.finish(ExitOk);
             return;
         }
-        if (const std::optional<Error> failed = saveConfigFile(file, output.toStdString())) {
+        if (const std::optional<Error> failed = saveConfigFile(file, output.toStdString(), rules)) {
             printError(command, text(failed->message));
             task.finish(ExitUsageError);
             return;

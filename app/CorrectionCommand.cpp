@@ -55,8 +55,10 @@ int runLearn(const QStringList &arguments)
     if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
         return usageError(kLearn, QStringLiteral("--output TABLE.json is required"));
     const QString output = parser.value(outputOption);
-    if (QFileInfo::exists(output) && !parser.isSet(forceOption))
-        return usageError(kLearn, QStringLiteral("%1 exists (--force replaces it)").arg(output));
+    const OutputRules outputRulesOfTable = outputRules(
+        parser.positionalArguments(), parser.isSet(forceOption) ? OutputOverwrite::Replace : OutputOverwrite::OnlyWithForce);
+    if (const std::optional<int> code = refuseOutput(kLearn, QStringLiteral("--output"), output, outputRulesOfTable))
+        return *code;
     std::optional<double> step;
     if (parser.isSet(stepOption)) {
         step = parseFiniteNumber(parser.value(stepOption));
@@ -85,7 +87,7 @@ int runLearn(const QStringList &arguments)
         printError(kLearn, QString::fromStdString(table.error()));
         return ExitDataError;
     }
-    if (const std::optional<Error> problem = saveCorrectionFile(*table, output.toStdString())) {
+    if (const std::optional<Error> problem = saveCorrectionFile(*table, output.toStdString(), outputRulesOfTable)) {
         printError(kLearn, QString::fromStdString(problem->message));
         return ExitDataError;
     }

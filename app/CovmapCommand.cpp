@@ -64,15 +64,10 @@ std::variant<CovarianceMap, int> mapOf(SessionReader &reader, SweepEstimateSourc
     return std::move(map).value();
 }
 
-// Writes the lines to the CSV output as a whole; the exit code.
-int writeCsv(const QString &command, const QString &path, std::string_view header,
-             const std::vector<std::string> &lines)
+// Writes the lines to the CSV output (opened before the map is computed, so
+// a refused output costs no wait) as a whole; the exit code.
+int writeCsv(const QString &command, CsvOutput &output, std::string_view header, const std::vector<std::string> &lines)
 {
-    CsvOutput output;
-    if (const std::optional<QString> problem = output.open(path)) {
-        printError(command, QStringLiteral("--csv: ") + *problem);
-        return ExitUsageError;
-    }
     output.writeLine(header);
     for (const std::string &line : lines)
         output.writeLine(line);
@@ -123,6 +118,10 @@ int runCovmapCommand(const QStringList &arguments)
     std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kCovmap);
     if (const int *code = std::get_if<int>(&opened))
         return *code;
+    CsvOutput output;
+    const QStringList inputs{std::get<std::unique_ptr<SessionReader>>(opened)->path(), parser.value(correctionOption)};
+    if (const std::optional<int> code = output.open(kCovmap, QStringLiteral("--csv"), csvPath, inputs))
+        return *code;
     std::variant<CovarianceMap, int> map =
         mapOf(*std::get<std::unique_ptr<SessionReader>>(opened), source, kCovmap, correction);
     if (const int *code = std::get_if<int>(&map))
@@ -138,7 +137,7 @@ int runCovmapCommand(const QStringList &arguments)
         withBearing += cell.withPosition();
         noBearing += cell.noBearing;
     }
-    if (const int code = writeCsv(kCovmap, csvPath, kCovarianceMapHeader, lines); code != ExitOk)
+    if (const int code = writeCsv(kCovmap, output, kCovarianceMapHeader, lines); code != ExitOk)
         return code;
     std::fprintf(csvPath == QLatin1String("-") ? stderr : stdout,
                  "covariance map of %zu cells: %d readings with a position, %d without (method %s%s)%s%s\n", figures.size(),
@@ -176,6 +175,9 @@ int runCovmapCompareCommand(const QStringList &arguments)
             return ExitUsageError;
         }
     }
+    CsvOutput output;
+    if (const std::optional<int> code = output.open(kCompare, QStringLiteral("--csv"), csvPath, files))
+        return *code;
     std::vector<std::vector<CellFigures>> maps;
     for (const QString &file : files) {
         Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(file, kCompare);
@@ -192,7 +194,7 @@ int runCovmapCompareCommand(const QStringList &arguments)
     lines.reserve(comparison.cells.size());
     for (const CellComparison &cell : comparison.cells)
         lines.push_back(formatCellComparisonCsv(cell));
-    if (const int code = writeCsv(kCompare, csvPath, kMapComparisonHeader, lines); code != ExitOk)
+    if (const int code = writeCsv(kCompare, output, kMapComparisonHeader, lines); code != ExitOk)
         return code;
     std::fprintf(csvPath == QLatin1String("-") ? stderr : stdout,
                  "%zu cells: green %d (A better), yellow %d (comparable), red %d (B better), none %d\n",

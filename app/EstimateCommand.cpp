@@ -26,6 +26,7 @@ struct EstimateSetup {
     std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
     QString input;
     QString output;
+    QStringList inputs; ///< every file read (the output may be none of them)
 };
 
 Result<ArrayGeometry> buildGeometry(const QString &array, const Carrier &carrier, double spacing)
@@ -157,6 +158,7 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     else
         setup.linear.emplace(*geometry, config);
     setup.input = parser.value(inputOption);
+    setup.inputs = {setup.input, parser.value(arrayOption), parser.value(correctionOption)};
     setup.output = parser.value(outputOption);
     return setup;
 }
@@ -181,16 +183,21 @@ int runEstimateCommand(const QStringList &arguments)
             return ExitUsageError;
         }
     }
-    std::ofstream outputFile;
+    // Checked before a row is read: the input is left untouched.
+    std::optional<OutputFile> outputFile;
     if (!setup->output.isEmpty()) {
-        outputFile.open(setup->output.toStdString(), std::ios::binary | std::ios::trunc);
-        if (!outputFile) {
-            printError(kCommand, QStringLiteral("--output: cannot create ") + setup->output);
+        const OutputRules rules = outputRules(setup->inputs, OutputOverwrite::Replace, true);
+        if (const std::optional<int> code = refuseOutput(kCommand, QStringLiteral("--output"), setup->output, rules))
+            return *code;
+        Result<OutputFile> opened = OutputFile::open(setup->output.toStdString(), rules);
+        if (!opened) {
+            printError(kCommand, QStringLiteral("--output: ") + QString::fromStdString(opened.error()));
             return ExitUsageError;
         }
+        outputFile.emplace(std::move(opened).value());
     }
     std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
-    std::ostream &output = setup->output.isEmpty() ? std::cout : outputFile;
+    std::ostream &output = outputFile ? outputFile->stream() : std::cout;
 
     // The method's estimator, wrapped in the correction when one is given.
     const PhaseEstimator base = setup->ml ? PhaseEstimator([&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) {
@@ -212,6 +219,12 @@ int runEstimateCommand(const QStringList &arguments)
     if (!output) {
         printError(kCommand, QStringLiteral("writing the output failed"));
         return ExitDataError;
+    }
+    if (outputFile) {
+        if (const std::optional<Error> error = outputFile->commit()) {
+            printError(kCommand, QStringLiteral("--output: ") + QString::fromStdString(error->message));
+            return ExitDataError;
+        }
     }
     if (summary.badRows > 0)
         printError(kCommand, QStringLiteral("%1 of %2 rows were bad_input").arg(summary.badRows).arg(summary.rows));

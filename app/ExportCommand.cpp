@@ -33,12 +33,14 @@ int exportMcap(const QCommandLineParser &parser, const QString &outputPath, bool
     const std::optional<QString> path = recordingPath(parser, kCommand);
     if (!path)
         return ExitUsageError;
-    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(*path);
-    if (!reader) {
-        printError(kCommand, QString::fromStdString(reader.error()));
+    const OutputRules rules = outputRules({*path}, OutputOverwrite::Replace);
+    if (const std::optional<int> code = refuseOutput(kCommand, QStringLiteral("--mcap"), outputPath, rules))
+        return *code;
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, kCommand);
+    if (!reader)
         return ExitDataError;
-    }
-    Result<McapExportCounts> counts = exportSessionToMcap(**reader, outputPath.toStdString());
+    Result<McapExportCounts> counts =
+        exportSessionToMcap(**reader, outputPath.toStdString(), rules);
     if (!counts) {
         printError(kCommand, QString::fromStdString(counts.error()) + QStringLiteral("; nothing was written"));
         return ExitDataError;
@@ -89,35 +91,32 @@ std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QC
     return std::move(reader).value();
 }
 
-std::optional<QString> CsvOutput::open(const QString &path)
+std::optional<int> CsvOutput::open(const QString &command, const QString &option, const QString &path,
+                                   const QStringList &inputs)
 {
     m_path = path;
-    m_toStdout = path == QLatin1String("-");
-    if (m_toStdout)
-        return std::nullopt;
-    m_file.emplace(path);
-    if (!m_file->open(QIODevice::WriteOnly))
-        return QStringLiteral("cannot create %1: %2").arg(path, m_file->errorString());
+    const OutputRules rules = outputRules(inputs, OutputOverwrite::Replace, true);
+    if (const std::optional<int> code = refuseOutput(command, option, path, rules))
+        return code;
+    Result<OutputFile> file = OutputFile::open(path.toStdString(), rules);
+    if (!file) {
+        printError(command, option + QStringLiteral(": ") + QString::fromStdString(file.error()));
+        return ExitUsageError;
+    }
+    m_file.emplace(std::move(file).value());
     return std::nullopt;
 }
 
 void CsvOutput::writeLine(std::string_view line)
 {
-    if (m_toStdout) {
-        std::fwrite(line.data(), 1, line.size(), stdout);
-        std::fputc('\n', stdout);
-        return;
-    }
-    m_file->write(line.data(), static_cast<qint64>(line.size()));
-    m_file->write("\n", 1);
+    m_file->write(line);
+    m_file->write("\n");
 }
 
 std::optional<QString> CsvOutput::commit()
 {
-    if (m_toStdout)
-        return std::fflush(stdout) == 0 ? std::nullopt : std::optional(QStringLiteral("writing to stdout failed"));
-    if (!m_file->commit())
-        return QStringLiteral("writing %1 failed: %2").arg(m_path, m_file->errorString());
+    if (std::optional<Error> error = m_file->commit())
+        return QString::fromStdString(error->message);
     return std::nullopt;
 }
 
@@ -161,10 +160,8 @@ int runExportCommand(const QStringList &arguments)
         return *code;
     SessionReader &reader = *std::get<std::unique_ptr<SessionReader>>(opened);
     CsvOutput output;
-    if (const std::optional<QString> problem = output.open(parser.value(csvOption))) {
-        printError(kCommand, QStringLiteral("--csv: ") + *problem);
-        return ExitUsageError;
-    }
+    if (const std::optional<int> code = output.open(kCommand, QStringLiteral("--csv"), parser.value(csvOption), {reader.path()}))
+        return *code;
 
     qint64 rows = 0;
     const auto write = [&](const std::string &line) {

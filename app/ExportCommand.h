@@ -1,8 +1,8 @@
 #pragma once
 
+#include "OutputFile.h"
 #include "SessionReader.h"
 
-#include <QSaveFile>
 #include <QString>
 #include <QStringList>
 
@@ -36,22 +36,23 @@ Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, 
 std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QCommandLineParser &parser,
                                                                         const QString &command);
 
-/// A CSV output written whole or not at all (a file appears only when
-/// commit() succeeds), or stdout for "-".
+/// A CSV output, an OutputFile (written whole or not at all; "-" is
+/// stdout) that is none of `inputs`.
 class CsvOutput {
 public:
-    /// Nullopt when ready, else why the file cannot be created.
-    std::optional<QString> open(const QString &path);
+    /// Nullopt when ready; else the refusal is reported as refuseOutput()
+    /// does and the exit status returned.
+    std::optional<int> open(const QString &command, const QString &option, const QString &path,
+                            const QStringList &inputs);
     void writeLine(std::string_view line);
     /// Puts the file in place; nullopt on success, else what failed.
     std::optional<QString> commit();
-    bool toStdout() const { return m_toStdout; }
+    bool toStdout() const { return m_file && m_file->toStdout(); }
     const QString &path() const { return m_path; }
 
 private:
     QString m_path;
-    std::optional<QSaveFile> m_file;
-    bool m_toStdout = false;
+    std::optional<reloki::OutputFile> m_file;
 };
 
 } // namespace reloki::cli

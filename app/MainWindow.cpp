@@ -22,6 +22,7 @@
 #include "RangeRateChart.h"
 #include "RecordingController.h"
 #include "ReplayController.h"
+#include "SaveWholeFile.h"
 #include "SceneCoverage.h"
 #include "SceneNeighbours.h"
 #include "SceneView.h"
@@ -36,6 +37,7 @@
 #include <QCoreApplication>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
+#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QKeySequence>
@@ -46,6 +48,7 @@
 #include <QProcess>
 #include <QSettings>
 #include <QStatusBar>
+#include <QTemporaryDir>
 #include <QToolBar>
 
 #include <cmath>
@@ -988,15 +991,29 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
 
 bool MainWindow::saveLayoutFile(const QString &path, QString *error) const
 {
-    QSettings settings(path, QSettings::IniFormat);
-    settings.clear();
-    saveLayout(settings);
-    settings.sync();
-    if (settings.status() != QSettings::NoError) {
+    // QSettings writes its INI text to a scratch file; the layout file
+    // itself is written whole or not at all, never over a device.
+    const auto fail = [&](const QString &cause) {
         if (error)
-            *error = tr("Cannot write layout file %1").arg(path);
+            *error = tr("Cannot write layout file %1: %2").arg(path, cause);
         return false;
+    };
+    const QTemporaryDir scratch;
+    if (!scratch.isValid())
+        return fail(scratch.errorString());
+    const QString scratchPath = scratch.filePath(QStringLiteral("layout.ini"));
+    {
+        QSettings settings(scratchPath, QSettings::IniFormat);
+        saveLayout(settings);
+        settings.sync();
+        if (settings.status() != QSettings::NoError)
+            return fail(tr("the layout could not be formatted"));
     }
+    QFile formatted(scratchPath);
+    if (!formatted.open(QIODevice::ReadOnly))
+        return fail(formatted.errorString());
+    if (const QString cause = saveWholeFile(path, formatted.readAll()); !cause.isEmpty())
+        return fail(cause);
     return true;
 }
 

@@ -28,6 +28,7 @@ struct ReplaySetup {
     /// Parameters that win over the recorded boards' own (--config, --method).
     ParameterValues overrides;
     std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
+    QStringList inputs; ///< every file read (the output may be none of them)
 };
 
 // Everything the options decide, or the exit code once the problem is reported.
@@ -98,6 +99,7 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     if (!path)
         return ExitUsageError;
     setup.recording = *path;
+    setup.inputs = {*path, parser.value(configOption), parser.value(correctionOption)};
     return setup;
 }
 
@@ -227,10 +229,8 @@ int runReplayCommand(const QStringList &arguments)
         return ExitDataError;
     }
     CsvOutput output;
-    if (const std::optional<QString> problem = output.open(setup.output)) {
-        printError(kCommand, QStringLiteral("--csv: ") + *problem);
-        return ExitUsageError;
-    }
+    if (const std::optional<int> code = output.open(kCommand, QStringLiteral("--csv"), setup.output, setup.inputs))
+        return *code;
     HeadlessReplay replay(std::move(clock).value(), setup, output, installStopSignalHandlers());
     if (const std::optional<QString> problem = replay.start()) {
         printError(kCommand, *problem);

@@ -5,6 +5,7 @@
 #include "CliCommon.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
+#include "ViewExport.h"
 #include "PipelineHost.h"
 #include "ReplayMemoryBench.h"
 #include "SceneView.h"
@@ -49,8 +50,8 @@ int saveScreenshot(MainWindow &window, const QString &file)
         }
     }
     const QImage image = window.grabWindowImage();
-    if (image.isNull() || !image.save(file, "PNG")) {
-        printError(QStringLiteral("cannot write screenshot to %1").arg(file));
+    if (const QString error = ViewExport::savePng(image, file); !error.isEmpty()) {
+        printError(QStringLiteral("cannot write screenshot to %1: %2").arg(file, error));
         return 1;
     }
     return status;

@@ -19,8 +19,10 @@ add_library(reloki_device STATIC
   ParameterClient.h ParameterClient.cpp
   Pipeline.h Pipeline.cpp
   Recorder.h Recorder.cpp
+  RecorderFileLock.h RecorderFileLock.cpp
   RecorderWorker.h RecorderWorker.cpp
   ReplayLink.h ReplayLink.cpp
+  SaveWholeFile.h
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialPortLock.h SerialPortLock.cpp

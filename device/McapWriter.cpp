@@ -44,12 +44,13 @@ constexpr std::size_t kRecordPrefixBytes = 9; // opcode + u64 length
 
 } // namespace
 
-Result<std::unique_ptr<McapWriter>> McapWriter::create(const std::string &path, const Options &options)
+Result<std::unique_ptr<McapWriter>> McapWriter::create(const std::string &path, const Options &options,
+                                                       const OutputRules &rules)
 {
-    std::FILE *file = std::fopen(path.c_str(), "wb");
+    Result<OutputFile> file = OutputFile::open(path, rules);
     if (!file)
-        return Error{"cannot create " + path + ": " + std::strerror(errno)};
-    std::unique_ptr<McapWriter> writer(new McapWriter(file, path, options));
+        return Error{file.error()};
+    std::unique_ptr<McapWriter> writer(new McapWriter(std::move(file).value(), options));
     writer->writeToFile(kMagic);
     Bytes header;
     ByteWriter out(header);
@@ -59,24 +60,19 @@ Result<std::unique_ptr<McapWriter>> McapWriter::create(const std::string &path, 
     return writer;
 }
 
-McapWriter::McapWriter(std::FILE *file, std::string path, const Options &options)
-    : m_file(file), m_path(std::move(path)), m_options(options)
+McapWriter::McapWriter(OutputFile file, const Options &options) : m_file(std::move(file)), m_options(options)
 {
     m_options.chunkBytes = std::max<std::size_t>(m_options.chunkBytes, 1);
 }
 
-McapWriter::~McapWriter()
-{
-    if (m_file)
-        std::fclose(m_file);
-}
+McapWriter::~McapWriter() = default;
 
 void McapWriter::writeToFile(std::span<const std::uint8_t> bytes)
 {
     if (bytes.empty())
         return;
-    if (!m_writeFailed && std::fwrite(bytes.data(), 1, bytes.size(), m_file) != bytes.size())
-        m_writeFailed = true;
+    if (m_file)
+        m_file->write(std::string_view(reinterpret_cast<const char *>(bytes.data()), bytes.size()));
     // The data section's CRC covers everything from the leading magic up to DataEnd.
     if (!m_dataSectionDone)
         m_dataCrc = proto::crc32(bytes, m_dataCrc);
@@ -316,12 +312,9 @@ std::optional<Error> McapWriter::close()
     writeToFile(footer);
     writeToFile(kMagic);
 
-    const bool flushed = std::fflush(m_file) == 0 && !std::ferror(m_file);
-    const int closeResult = std::fclose(m_file);
-    m_file = nullptr;
-    if (m_writeFailed || !flushed || closeResult != 0)
-        return Error{"writing " + m_path + " failed: " + std::strerror(errno ? errno : EIO)};
-    return std::nullopt;
+    std::optional<Error> committed = m_file->commit();
+    m_file.reset();
+    return committed;
 }
 
 } // namespace reloki::mcap

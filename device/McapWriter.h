@@ -8,6 +8,7 @@
 // libraries) seek without a scan. Memory stays bounded by one chunk plus
 // one chunk index per chunk. Qt-free.
 
+#include "OutputFile.h"
 #include "Result.h"
 
 #include <cstdint>
@@ -50,10 +51,12 @@ public:
         std::size_t chunkBytes = 1u << 20;
     };
 
-    /// Creates (truncates) `path` and writes the magic and the Header.
-    static Result<std::unique_ptr<McapWriter>> create(const std::string &path, const Options &options);
-    /// Closes the file without a summary when close() was not called (a
-    /// reader then finds no footer and says the file is truncated).
+    /// Opens `path` as an OutputFile under `rules` and writes the magic and
+    /// the Header. The file appears under its name only once close()
+    /// succeeds (a device or FIFO named as the output is written into).
+    static Result<std::unique_ptr<McapWriter>> create(const std::string &path, const Options &options,
+                                                      const OutputRules &rules = {});
+    /// Without a successful close(), nothing is put in place.
     ~McapWriter();
     McapWriter(const McapWriter &) = delete;
     McapWriter &operator=(const McapWriter &) = delete;
@@ -90,14 +93,12 @@ private:
         std::uint64_t recordsSize = 0;
     };
 
-    McapWriter(std::FILE *file, std::string path, const Options &options);
+    McapWriter(OutputFile file, const Options &options);
     void writeToFile(std::span<const std::uint8_t> bytes);
     void flushChunk();
 
-    std::FILE *m_file = nullptr;
-    std::string m_path;
+    std::optional<OutputFile> m_file; ///< empty once closed
     Options m_options;
-    bool m_writeFailed = false;
     bool m_closed = false;
     bool m_dataSectionDone = false;
     std::uint64_t m_offset = 0;

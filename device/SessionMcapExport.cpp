@@ -9,7 +9,6 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
-#include <filesystem>
 #include <numbers>
 #include <optional>
 #include <system_error>
@@ -277,7 +276,8 @@ std::string boardTopic(int boardId)
 
 } // namespace
 
-Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::string &outputPath)
+Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::string &outputPath,
+                                             const OutputRules &rules)
 {
     Result<std::vector<SessionBoard>> boards = reader.boards();
     if (!boards)
@@ -297,19 +297,15 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
         return boardId ? boardTopic(*boardId) : "/slot/" + std::to_string(slot);
     };
 
-    // Written beside the output and renamed at the end, so a failed export
-    // leaves no half file under the name asked for.
-    const std::string partialPath = outputPath + ".partial";
+    // An OutputFile: a failed export leaves no half file under the name asked for.
     mcap::McapWriter::Options options;
     options.library = "reloki";
-    Result<std::unique_ptr<mcap::McapWriter>> created = mcap::McapWriter::create(partialPath, options);
+    Result<std::unique_ptr<mcap::McapWriter>> created = mcap::McapWriter::create(outputPath, options, rules);
     if (!created)
         return Error{created.error()};
     mcap::McapWriter &writer = *created.value();
     const auto fail = [&](std::string message) -> Result<McapExportCounts> {
         created.value().reset();
-        std::error_code ignored;
-        std::filesystem::remove(partialPath, ignored);
         return Error{std::move(message)};
     };
 
@@ -353,11 +349,6 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
         return fail(error->message);
     McapExportCounts counts = channels.counts();
     counts.bytes = writer.fileOffset();
-    created.value().reset();
-    std::error_code renameError;
-    std::filesystem::rename(partialPath, outputPath, renameError);
-    if (renameError)
-        return fail("cannot create " + outputPath + ": " + renameError.message());
     return counts;
 }
 

@@ -9,6 +9,7 @@
 // log_time and publish_time are the host time in nanoseconds; the device
 // time is in every payload. `reloki export --mcap` writes it.
 
+#include "OutputFile.h"
 #include "Result.h"
 #include "SessionReader.h"
 
@@ -24,9 +25,10 @@ struct McapExportCounts {
     std::uint64_t bytes = 0; ///< the file's size
 };
 
-/// Writes the whole recording to `outputPath`, which appears only once it
-/// is complete (written beside it under another name, then renamed). The
-/// error names the recording or the output and what failed.
-Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::string &outputPath);
+/// Writes the whole recording to `outputPath` as an OutputFile under
+/// `rules` (it appears only once complete). The error names the recording
+/// or the output and what failed.
+Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::string &outputPath,
+                                             const OutputRules &rules = {});
 
 } // namespace reloki

@@ -65,25 +65,4 @@ Result<std::string> readTextFile(const std::string &path, std::size_t maxBytes)
     return text;
 }
 
-std::optional<Error> writeTextFileReplacing(const std::string &path, std::string_view text)
-{
-    const std::string temporary = path + ".tmp";
-    {
-        std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-        if (!out)
-            return Error{"cannot write " + temporary};
-        out << text;
-        out.flush();
-        if (!out)
-            return Error{"cannot write " + temporary};
-    }
-    std::error_code error;
-    std::filesystem::rename(temporary, path, error);
-    if (error) {
-        std::filesystem::remove(temporary, error);
-        return Error{"cannot write " + path};
-    }
-    return std::nullopt;
-}
-
 } // namespace reloki

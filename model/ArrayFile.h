@@ -21,8 +21,4 @@ Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text);
 /// The whole of a small text file, refusing files over `maxBytes`.
 Result<std::string> readTextFile(const std::string &path, std::size_t maxBytes = kMaxConfigFileBytes);
 
-/// Writes `text` to `path` through a temporary file renamed into place, so
-/// a failed write leaves no half file. Nullopt on success.
-std::optional<Error> writeTextFileReplacing(const std::string &path, std::string_view text);
-
 } // namespace reloki

@@ -26,6 +26,7 @@ add_library(reloki_model STATIC
   SweepGrid.h SweepGrid.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
+  OutputFile.h OutputFile.cpp
   ParameterSchema.h ParameterSchema.cpp
   Result.h
   SoftwareRenderer.h

@@ -403,9 +403,9 @@ Result<ConfigFile> loadConfigFile(const std::string &path)
     return file;
 }
 
-std::optional<Error> saveConfigFile(const ConfigFile &file, const std::string &path)
+std::optional<Error> saveConfigFile(const ConfigFile &file, const std::string &path, const OutputRules &rules)
 {
-    return writeTextFileReplacing(path, formatConfigJson(file));
+    return writeWholeFile(path, formatConfigJson(file), rules);
 }
 
 std::string_view configDiffStateName(ConfigDiffState state)

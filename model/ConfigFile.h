@@ -2,6 +2,7 @@
 
 #include "ArrayGeometry.h"
 #include "EstimationSettings.h"
+#include "OutputFile.h"
 #include "ParameterSchema.h"
 #include "Result.h"
 
@@ -54,9 +55,9 @@ Result<ConfigFile> parseConfigJson(std::string_view text);
 
 /// readTextFile (size-bounded) then parseConfigJson; errors name the path.
 Result<ConfigFile> loadConfigFile(const std::string &path);
-/// Writes formatConfigJson to `path` through a temporary file renamed into
-/// place, so a failed write leaves no half file. Nullopt on success.
-std::optional<Error> saveConfigFile(const ConfigFile &file, const std::string &path);
+/// Writes formatConfigJson to `path` as an OutputFile under `rules` (a
+/// temporary file renamed into place). Nullopt on success.
+std::optional<Error> saveConfigFile(const ConfigFile &file, const std::string &path, const OutputRules &rules = {});
 
 enum class ConfigDiffState : std::uint8_t {
     Unchanged, ///< same value on both sides

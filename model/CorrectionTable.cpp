@@ -763,9 +763,9 @@ Result<CorrectionTable> loadCorrectionFile(const std::string &path)
     return table;
 }
 
-std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path)
+std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path, const OutputRules &rules)
 {
-    return writeTextFileReplacing(path, formatCorrectionJson(table));
+    return writeWholeFile(path, formatCorrectionJson(table), rules);
 }
 
 } // namespace reloki

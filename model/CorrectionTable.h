@@ -10,6 +10,7 @@
 #include "ArrayGeometry.h"
 #include "BearingEstimator.h"
 #include "BiasCalibration.h"
+#include "OutputFile.h"
 #include "Result.h"
 
 #include <Eigen/Core>
@@ -245,7 +246,8 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text);
 inline constexpr std::size_t kMaxCorrectionFileBytes = std::size_t{32} << 20;
 /// Reads (at most kMaxCorrectionFileBytes) and parses; errors name the path.
 Result<CorrectionTable> loadCorrectionFile(const std::string &path);
-/// Writes through a temporary file renamed into place; nullopt on success.
-std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path);
+/// Writes as an OutputFile under `rules` (a temporary file renamed into
+/// place); nullopt on success.
+std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path, const OutputRules &rules = {});
 
 } // namespace reloki

@@ -1,6 +1,7 @@
 #include "CovarianceMapView.h"
 
 #include "Background.h"
+#include "SaveWholeFile.h"
 #include "SessionReader.h"
 #include "ViewExport.h"
 
@@ -11,7 +12,6 @@
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
-#include <QSaveFile>
 #include <QSettings>
 #include <QVBoxLayout>
 
@@ -353,14 +353,7 @@ void CovarianceMapView::exportCsv(const QString &path)
     QByteArray text = QByteArray::fromStdString(csvOf(*m_heatmap));
     runInBackground(
         this,
-        [path, text = std::move(text)] {
-            QSaveFile file(path);
-            if (!file.open(QIODevice::WriteOnly))
-                return tr("cannot create %1: %2").arg(path, file.errorString());
-            if (file.write(text) != text.size() || !file.commit())
-                return tr("cannot write %1: %2").arg(path, file.errorString());
-            return QString();
-        },
+        [path, text = std::move(text)] { return saveWholeFile(path, text); },
         [this, path](const QString &error) {
             if (!error.isEmpty()) {
                 setStatus(tr("CSV not saved: %1").arg(error));

@@ -48,7 +48,7 @@ public:
     void setSphereShown(bool shown);
 
     /// The map or the comparison as `reloki covmap` / `covmap-compare`
-    /// write it (every cell, every range), written through a QSaveFile on a
+    /// write it (every cell, every range), written through saveWholeFile on a
     /// pool thread; exported() or failed() follows.
     void exportCsv(const QString &path);
 

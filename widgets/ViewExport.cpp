@@ -1,14 +1,15 @@
 #include "ViewExport.h"
 
 #include "Background.h"
+#include "SaveWholeFile.h"
 
+#include <QBuffer>
 #include <QDir>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QImageWriter>
 #include <QMainWindow>
 #include <QMessageBox>
-#include <QSaveFile>
 #include <QSettings>
 #include <QStandardPaths>
 #include <QStatusBar>
@@ -29,16 +30,13 @@ QString ViewExport::savePng(const QImage &image, const QString &path)
         return tr("Cannot save %1: there is no picture (the view has not been drawn)").arg(path);
     if (path.isEmpty())
         return tr("Cannot save the picture: no file name given");
-    QSaveFile file(path);
-    if (!file.open(QIODevice::WriteOnly))
-        return tr("Cannot save %1: %2").arg(path, file.errorString());
-    QImageWriter writer(&file, "png");
-    if (!writer.write(image)) {
-        file.cancelWriting();
+    QBuffer encoded;
+    encoded.open(QIODevice::WriteOnly);
+    QImageWriter writer(&encoded, "png");
+    if (!writer.write(image))
         return tr("Cannot save %1: %2").arg(path, writer.errorString());
-    }
-    if (!file.commit())
-        return tr("Cannot save %1: %2").arg(path, file.errorString());
+    if (const QString error = saveWholeFile(path, encoded.data()); !error.isEmpty())
+        return tr("Cannot save %1: %2").arg(path, error);
     return {};
 }
 

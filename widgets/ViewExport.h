@@ -19,7 +19,7 @@ namespace reloki {
 class ViewExport {
     Q_DECLARE_TR_FUNCTIONS(ViewExport)
 public:
-    /// Writes `image` to `path` as a PNG through a QSaveFile, so a failed
+    /// Writes `image` to `path` as a PNG through saveWholeFile, so a failed
     /// write leaves what was there. Empty on success, else what went wrong,
     /// naming the file. Touches no widget: callable from any thread.
     static QString savePng(const QImage &image, const QString &path);

@@ -15,6 +15,8 @@ reloki_model_test(test_bias_calibration)
 reloki_model_test(test_bias_calibration_collector)
 reloki_model_test(test_estimate_csv)
 reloki_model_test(test_array_file)
+# Outputs that never destroy data: inputs, devices, FIFOs, a full disk.
+reloki_model_test(test_output_file)
 reloki_model_test(test_estimator_allocations)
 reloki_model_test(test_estimation_settings)
 reloki_model_test(test_config_file)
