@@ -120,7 +120,7 @@ public:
         RecorderOptions options;
         options.overwrite = m_settings.force;
         if (const std::optional<QString> problem = m_recorder.start(m_settings.output, options)) {
-            const bool refusedToReplace = !m_settings.force && QFileInfo::exists(m_settings.output);
+            const bool refusedToReplace = !m_settings.force && Recorder::canReplace(m_settings.output);
             printError(kCommand, refusedToReplace ? *problem + QStringLiteral(" (--force replaces it)") : *problem);
             return false;
         }

@@ -1,6 +1,7 @@
 #include "Recorder.h"
 
 #include "HostClock.h"
+#include "RecorderFileLock.h"
 #include "RecorderWorker.h"
 
 #include <QDeadlineTimer>
@@ -13,6 +14,8 @@
 #include <chrono>
 #include <future>
 
+#include <sys/stat.h>
+
 Q_LOGGING_CATEGORY(lcRecorder, "reloki.device.recorder", QtWarningMsg)
 
 namespace reloki {
@@ -22,6 +25,24 @@ namespace {
 // SQLite's companions of a database file: an orphaned write-ahead log next
 // to a new file would be replayed into it.
 const std::array<QString, 3> kCompanionSuffixes{QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")};
+
+// What a path that is neither a regular file nor a folder names ("a
+// character device"); nullopt for those, or when nothing is there.
+std::optional<QString> specialFileKind(const QString &path)
+{
+    struct stat status {};
+    if (::stat(QFile::encodeName(path).constData(), &status) != 0 || S_ISREG(status.st_mode) || S_ISDIR(status.st_mode))
+        return std::nullopt;
+    if (S_ISCHR(status.st_mode))
+        return QStringLiteral("a character device");
+    if (S_ISBLK(status.st_mode))
+        return QStringLiteral("a block device");
+    if (S_ISFIFO(status.st_mode))
+        return QStringLiteral("a FIFO (named pipe)");
+    if (S_ISSOCK(status.st_mode))
+        return QStringLiteral("a socket");
+    return QStringLiteral("a special file");
+}
 
 std::optional<QString> removeFile(const QString &path)
 {
@@ -60,29 +81,42 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
         return cannot(QStringLiteral("the folder %1 does not exist").arg(QDir::toNativeSeparators(folder)));
     if (file.isDir())
         return cannot(QStringLiteral("it is a folder"));
+    if (const std::optional<QString> kind = specialFileKind(path))
+        return cannot(QStringLiteral("%1 is %2, not a file: a recording must be a regular file").arg(path, *kind));
     if (options.append && !file.exists())
         return cannot(QStringLiteral("there is no such file to continue"));
+
+    // Another recorder's file is refused, overwrite or not: replacing it
+    // would lose that whole recording while its recorder wrote on.
+    std::unique_ptr<RecorderFileLock> held;
+    if (file.exists()) {
+        auto locked = RecorderFileLock::lockExisting(path);
+        if (const QString *problem = std::get_if<QString>(&locked))
+            return cannot(*problem);
+        held = std::move(std::get<std::unique_ptr<RecorderFileLock>>(locked));
+    }
+    if (!options.append && (file.exists() || file.isSymLink()) && !options.overwrite)
+        return cannot(QStringLiteral("the file exists already"));
+    // A symlink stays and names the new file, made where its old target
+    // was; SQLite names the companions after the target too.
+    const QString target = file.exists() ? file.canonicalFilePath() : path;
     if (options.append) {
         // Its write-ahead log may hold committed batches: it stays.
-    } else if (file.exists() || file.isSymLink()) {
-        if (!options.overwrite)
-            return cannot(QStringLiteral("the file exists already"));
-        if (const std::optional<QString> problem = removeFile(path))
+        if (!file.isWritable())
+            return cannot(QStringLiteral("it is not writable"));
+    } else {
+        if (const std::optional<QString> problem = removeFile(target))
             return cannot(*problem);
-    }
-    if (!options.append) {
         for (const QString &suffix : kCompanionSuffixes) {
-            if (const std::optional<QString> problem = removeFile(path + suffix))
+            if (const std::optional<QString> problem = removeFile(target + suffix))
                 return cannot(*problem);
         }
-        // Creating it here first names the cause in the user's words
-        // ("Permission denied") and claims the name atomically.
-        QFile created(path);
-        if (!created.open(QIODevice::WriteOnly | QIODevice::NewOnly))
-            return cannot(created.errorString());
-    } else if (!QFileInfo(path).isWritable()) {
-        return cannot(QStringLiteral("it is not writable"));
+        auto created = RecorderFileLock::createNew(target);
+        if (const QString *problem = std::get_if<QString>(&created))
+            return cannot(*problem);
+        held = std::move(std::get<std::unique_ptr<RecorderFileLock>>(created));
     }
+    m_fileLock = std::move(held);
 
     {
         const std::lock_guard lock(m_inbox->itemsMutex);
@@ -102,7 +136,10 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
     auto result = std::make_shared<std::promise<std::optional<QString>>>();
     std::future<std::optional<QString>> opened = result->get_future();
     RecorderWorker *worker = m_worker;
-    QMetaObject::invokeMethod(worker, [worker, path, options, result] { result->set_value(worker->open(path, options)); });
+    const RecorderFileLock *fileLock = m_fileLock.get();
+    QMetaObject::invokeMethod(worker, [worker, path, options, fileLock, result] {
+        result->set_value(worker->open(path, options, fileLock));
+    });
     std::optional<QString> problem;
     if (opened.wait_for(std::chrono::milliseconds(kOpenTimeoutMs)) != std::future_status::ready)
         problem = cannot(QStringLiteral("creating the file took longer than %1 s").arg(kOpenTimeoutMs / 1000));
@@ -113,9 +150,9 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
         // Nothing was recorded: the half-made file goes too (a file being
         // continued is the user's and stays).
         if (!options.append) {
-            removeFile(path);
+            removeFile(target);
             for (const QString &suffix : kCompanionSuffixes)
-                removeFile(path + suffix);
+                removeFile(target + suffix);
         }
     } else {
         m_slotOffset = options.append ? worker->slotOffset() : 0;
@@ -123,6 +160,15 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
         m_inbox->wakeWorker = [worker] { QMetaObject::invokeMethod(worker, &RecorderWorker::flush, Qt::QueuedConnection); };
     }
     return problem;
+}
+
+bool Recorder::canReplace(const QString &path)
+{
+    const QFileInfo file(path);
+    if (!file.exists())
+        return file.isSymLink();
+    return !specialFileKind(path) && !file.isDir() &&
+           std::holds_alternative<std::unique_ptr<RecorderFileLock>>(RecorderFileLock::lockExisting(path));
 }
 
 bool Recorder::stop(const QString &reason, int timeoutMs)
@@ -157,11 +203,14 @@ bool Recorder::shutdownThread(const std::optional<QString> &closeReason, int tim
     });
     if (thread->wait(QDeadlineTimer(timeoutMs))) {
         delete thread;
+        m_fileLock.reset(); // the file is closed: another recorder may have it
         return closed->load();
     }
     // Destroying a running QThread aborts, and terminate() could leave
-    // SQLite's locks held; the thread is left to the process exit instead.
+    // SQLite's locks held; the thread is left to the process exit instead,
+    // and so is the file's lock (closing it would drop SQLite's locks).
     qCWarning(lcRecorder) << "the recorder thread did not stop within" << timeoutMs << "ms; leaving it";
+    static_cast<void>(m_fileLock.release());
     return false;
 }
 

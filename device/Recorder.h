@@ -15,9 +15,15 @@ class QThread;
 
 namespace reloki {
 
+class RecorderFileLock;
 class RecorderWorker;
 struct RecorderInbox;
 struct RecorderMarkerItem;
+
+/// While recording, committed batches are checkpointed from the write-ahead
+/// log into the file this often (and once the schema is made): a damaged or
+/// lost log loses at most this interval of the recording.
+inline constexpr int kRecorderCheckpointIntervalMs = 10'000;
 
 struct RecorderOptions {
     /// meta.application; empty: the running program's name and version.
@@ -32,6 +38,9 @@ struct RecorderOptions {
     bool append = false;
     /// Queued rows are written in one transaction at most this often.
     int batchIntervalMs = 250;
+    /// Committed batches are checkpointed into the file this often (a test
+    /// makes it short).
+    int checkpointIntervalMs = kRecorderCheckpointIntervalMs;
     /// Caps the file at this many database pages (SQLite max_page_count),
     /// so a test can fill it like a full disk; 0: no cap.
     int maxPageCount = 0;
@@ -77,8 +86,15 @@ public:
 
     /// Creates `path` (schema, meta) and starts recording; nullopt on
     /// success, else why not (naming the file): its folder is missing or
-    /// not writable, it exists already, SQLite refused it.
+    /// not writable, it exists already, it is not a regular file (a device,
+    /// a FIFO), another recorder has it, SQLite refused it. The file stays
+    /// locked (RecorderFileLock) until the recording ends: a second
+    /// recorder of it is refused, with overwrite or not. A symlink is
+    /// followed: overwrite replaces the regular file it names and keeps it.
     std::optional<QString> start(const QString &path, const RecorderOptions &options = {});
+    /// Whether start() with overwrite would replace what is at `path`: a
+    /// regular file (or a symlink to one, or to nothing) no recorder has.
+    static bool canReplace(const QString &path);
     /// Writes what is queued, marks the file complete (closed_utc,
     /// stop_reason) and closes it. False when the last batch failed (then
     /// failed() was emitted) or the thread did not finish within
@@ -137,6 +153,8 @@ private:
 
     QThread *m_thread = nullptr;
     RecorderWorker *m_worker = nullptr;
+    /// Held from start() until the worker has closed the file.
+    std::unique_ptr<RecorderFileLock> m_fileLock;
     std::shared_ptr<RecorderInbox> m_inbox;
     QString m_path;
     int m_slotOffset = 0; ///< appending: the first slot after the file's

@@ -5,6 +5,7 @@
 #include "Direction.h"
 #include "Frame.h"
 #include "HostClock.h"
+#include "RecorderFileLock.h"
 #include "SessionSchema.h"
 
 #include <QCoreApplication>
@@ -348,10 +349,12 @@ std::optional<QString> RecorderWorker::continueFile()
     return std::nullopt;
 }
 
-std::optional<QString> RecorderWorker::open(const QString &path, const RecorderOptions &options)
+std::optional<QString> RecorderWorker::open(const QString &path, const RecorderOptions &options,
+                                           const RecorderFileLock *fileLock)
 {
     m_path = path;
     m_options = options;
+    m_fileLock = fileLock;
     auto problem = [&](const QString &cause) -> std::optional<QString> {
         closeDatabase();
         return QStringLiteral("cannot record to %1: %2").arg(path, cause);
@@ -437,6 +440,10 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
         m_db.rollback();
         return problem(cause);
     }
+    // The schema goes into the file itself at once: with it only in the log,
+    // a damaged log would leave a file without even its tables.
+    if (!checkpoint())
+        return problem(m_lastSqlError);
     m_open = true;
     {
         const std::lock_guard lock(m_inbox->statsMutex);
@@ -464,6 +471,7 @@ bool RecorderWorker::close(const QString &reason)
     m_inbox->accepting.store(false);
     const bool written = writeBatch(&reason);
     if (written) {
+        leaveWalMode();
         closeDatabase();
         const std::lock_guard lock(m_inbox->statsMutex);
         m_inbox->stats.recording = false;
@@ -475,10 +483,8 @@ bool RecorderWorker::close(const QString &reason)
 
 bool RecorderWorker::writeBatch(const QString *closeReason)
 {
-    // SQLite keeps writing to a file that was deleted or whose folder went
-    // away (the inode lives on), so a vanished file is looked for here.
-    if (!QFileInfo::exists(m_path)) {
-        fail(QStringLiteral("the file was removed or its folder vanished"));
+    if (const std::optional<QString> lost = m_fileLock ? m_fileLock->lostFile(m_path) : std::nullopt) {
+        fail(*lost);
         return false;
     }
     bool overflowed = false;
@@ -494,6 +500,8 @@ bool RecorderWorker::writeBatch(const QString *closeReason)
     }
     if (m_batch.empty() && !closeReason) {
         // Nothing new: only the size changes (a checkpoint).
+        if (!checkpointWhenDue())
+            return false;
         const std::lock_guard lock(m_inbox->statsMutex);
         m_inbox->stats.bytesOnDisk = bytesOnDisk();
         return true;
@@ -524,6 +532,9 @@ bool RecorderWorker::writeBatch(const QString *closeReason)
         fail(m_lastSqlError);
         return false;
     }
+    m_committedSinceCheckpoint = true;
+    if (!closeReason && !checkpointWhenDue())
+        return false;
 
     {
         const std::lock_guard lock(m_inbox->statsMutex);
@@ -536,10 +547,60 @@ bool RecorderWorker::writeBatch(const QString *closeReason)
     return true;
 }
 
+bool RecorderWorker::checkpoint()
+{
+    QSqlQuery query(m_db);
+    // PASSIVE never waits for a reader beside the recording; pages a reader
+    // still holds go at a later checkpoint.
+    if (!query.exec(QStringLiteral("PRAGMA wal_checkpoint(PASSIVE)"))) {
+        m_lastSqlError = describeSqlError(query.lastError());
+        return false;
+    }
+    m_sinceCheckpoint.start();
+    m_committedSinceCheckpoint = false;
+    return true;
+}
+
+bool RecorderWorker::checkpointWhenDue()
+{
+    if (!m_committedSinceCheckpoint || !m_sinceCheckpoint.hasExpired(m_options.checkpointIntervalMs))
+        return true;
+    if (checkpoint())
+        return true;
+    fail(m_lastSqlError);
+    return false;
+}
+
+void RecorderWorker::leaveWalMode()
+{
+    // Best effort: a reader beside the recording keeps the file in WAL mode
+    // (it then needs a writable folder to open, as after a crash).
+    releaseStatements();
+    QSqlQuery query(m_db);
+    query.exec(QStringLiteral("PRAGMA busy_timeout=250"));
+    if (!query.exec(QStringLiteral("PRAGMA journal_mode=DELETE")) || !query.next())
+        qCWarning(lcRecorder) << "recording" << m_path << "stays in WAL mode:" << describeSqlError(query.lastError());
+    else if (query.value(0).toString().compare(QLatin1String("delete"), Qt::CaseInsensitive) != 0)
+        qCWarning(lcRecorder) << "recording" << m_path << "stays in journal mode" << query.value(0).toString();
+}
+
+bool RecorderWorker::withinBoardLimit(int slot)
+{
+    if (slot >= 0 && slot < session::kMaxBoards)
+        return true;
+    m_lastSqlError = QStringLiteral("a recording holds at most %1 boards (slots 0 to %2); board slot %3 is beyond them")
+                         .arg(session::kMaxBoards)
+                         .arg(session::kMaxBoards - 1)
+                         .arg(slot);
+    return false;
+}
+
 bool RecorderWorker::ensureBoardRow(int slot, qint64 hostUs)
 {
     if (m_slots.contains(slot))
         return true;
+    if (!withinBoardLimit(slot))
+        return false;
     m_slots.emplace(slot, SlotState{});
     m_insertBoard.bindValue(0, slot);
     m_insertBoard.bindValue(1, QVariant(QMetaType::fromType<int>()));
@@ -552,6 +613,8 @@ bool RecorderWorker::ensureBoardRow(int slot, qint64 hostUs)
 bool RecorderWorker::writeItem(const RecorderBoardItem &item, BatchCounts &)
 {
     if (!m_slots.contains(item.slot)) {
+        if (!withinBoardLimit(item.slot))
+            return false;
         m_slots.emplace(item.slot, SlotState{});
         m_insertBoard.bindValue(0, item.slot);
         m_insertBoard.bindValue(1, item.info ? QVariant(item.info->boardId) : QVariant(QMetaType::fromType<int>()));
@@ -763,15 +826,20 @@ void RecorderWorker::fail(const QString &cause)
     emit failed(QStringLiteral("recording to %1 stopped: %2; what was written before is kept").arg(m_path, cause));
 }
 
-void RecorderWorker::closeDatabase()
+void RecorderWorker::releaseStatements()
 {
-    m_batchTimer.stop();
-    m_open = false;
     for (RowBatch *rows : {&m_frames, &m_measurements, &m_estimates})
         rows->reset();
     for (QSqlQuery *query : {&m_insertBoard, &m_updateBoard, &m_insertBoardInfo, &m_insertParameters, &m_insertMarker,
                              &m_insertMeta})
         *query = QSqlQuery();
+}
+
+void RecorderWorker::closeDatabase()
+{
+    m_batchTimer.stop();
+    m_open = false;
+    releaseStatements();
     if (m_db.isValid()) {
         m_db.close();
         m_db = QSqlDatabase();

@@ -6,6 +6,8 @@
 #include "Recorder.h"
 #include "SessionSchema.h"
 
+#include <QElapsedTimer>
+#include <QLoggingCategory>
 #include <QSqlDatabase>
 #include <QSqlQuery>
 #include <QString>
@@ -27,6 +29,8 @@
 
 struct sqlite3;
 struct sqlite3_stmt;
+
+Q_DECLARE_LOGGING_CATEGORY(lcRecorder)
 
 namespace reloki {
 
@@ -162,8 +166,10 @@ public:
     ~RecorderWorker() override;
 
     /// Opens the (new, empty) file, creates the schema and meta, starts
-    /// the batch timer. Nullopt on success, else why not.
-    std::optional<QString> open(const QString &path, const RecorderOptions &options);
+    /// the batch timer. Nullopt on success, else why not. `fileLock` (the
+    /// Recorder's, outliving the worker) is what each batch checks the
+    /// path still names.
+    std::optional<QString> open(const QString &path, const RecorderOptions &options, const RecorderFileLock *fileLock);
     /// After an appending open: the first slot after the file's own.
     int slotOffset() const { return m_slotOffset; }
     /// The last batch and the closing meta in one transaction, then closes.
@@ -203,6 +209,16 @@ private:
     bool writeBoardInfo(int slot, qint64 hostUs, const proto::BoardInfo &info);
     bool writeParameterSnapshots();
     bool ensureBoardRow(int slot, qint64 hostUs);
+    /// False (the error set) for a slot beyond session::kMaxBoards.
+    bool withinBoardLimit(int slot);
+    /// Folds the write-ahead log into the file (PRAGMA wal_checkpoint).
+    bool checkpoint();
+    /// checkpoint() once the interval has passed since the last one and a
+    /// batch was committed since; false (reported) when it failed.
+    bool checkpointWhenDue();
+    /// At a clean close: the file leaves WAL mode, so no -wal or -shm stay
+    /// beside it and it opens on read-only media.
+    void leaveWalMode();
     bool writeMeta(const char *key, const QString &value);
     /// Appending: checks the file's schema and takes its next frame id and
     /// slot; nullopt when it can be continued.
@@ -211,6 +227,8 @@ private:
     bool prepare(QSqlQuery &query, const QString &sql);
     /// Stops for good on a write error: rolls back, closes, reports once.
     void fail(const QString &cause);
+    /// Finalises every prepared statement (a journal mode change needs none).
+    void releaseStatements();
     void closeDatabase();
     qint64 bytesOnDisk() const;
 
@@ -220,8 +238,11 @@ private:
     QString m_connectionName;
     QSqlDatabase m_db;
     QTimer m_batchTimer;
+    QElapsedTimer m_sinceCheckpoint;
+    bool m_committedSinceCheckpoint = false;
     QString m_lastSqlError;
     bool m_open = false;
+    const RecorderFileLock *m_fileLock = nullptr;
 
     RowBatch m_frames;
     RowBatch m_measurements;

@@ -3,6 +3,7 @@
 #include "Angles.h"
 #include "Direction.h"
 #include "Messages.h"
+#include "RecorderFileLock.h"
 #include "SessionSchema.h"
 
 #include <QFile>
@@ -248,9 +249,26 @@ Error SessionReader::fileError(const std::string &problem) const
     return Error{m_path.toStdString() + ": " + problem};
 }
 
+std::optional<std::string> SessionReader::lockedBy(const QSqlError &error) const
+{
+    // SQLITE_BUSY and SQLITE_LOCKED: another connection holds a lock the
+    // read waited for in vain (a writer in rollback-journal mode, or one
+    // that took the file exclusively).
+    constexpr int kSqliteBusy = 5;
+    constexpr int kSqliteLocked = 6;
+    const int code = error.nativeErrorCode().toInt() & 0xff;
+    if (code != kSqliteBusy && code != kSqliteLocked && !error.databaseText().contains(QLatin1String("database is locked")))
+        return std::nullopt;
+    return "the file is locked by " +
+           fileLockHolder(m_path, "POSIX").value_or(QStringLiteral("another program")).toStdString() + " (" +
+           error.databaseText().toStdString() + ")";
+}
+
 Error SessionReader::queryError(const QString &what, const QSqlQuery &query) const
 {
     const QSqlError error = query.lastError();
+    if (const std::optional<std::string> locked = lockedBy(error))
+        return fileError("cannot read " + what.toStdString() + ": " + *locked);
     const QString cause = error.databaseText().isEmpty() ? error.text() : error.databaseText();
     return fileError("cannot read " + what.toStdString() + ": " + cause.toStdString() +
                      " (the file is damaged or truncated)");
@@ -261,6 +279,8 @@ std::optional<Error> SessionReader::validate()
     QSqlQuery query(m_db);
     if (!query.exec(QStringLiteral("SELECT name FROM sqlite_master WHERE type = 'table'"))) {
         const QSqlError error = query.lastError();
+        if (const std::optional<std::string> locked = lockedBy(error))
+            return fileError("cannot be read now: " + *locked);
         return fileError("not a readable SQLite database: " +
                          (error.databaseText().isEmpty() ? error.text() : error.databaseText()).toStdString());
     }
@@ -322,6 +342,17 @@ std::optional<Error> SessionReader::validate()
                          missingColumns.join(QStringLiteral(", ")).toStdString());
     if (m_schemaVersion == 0)
         return fileError("its meta table has no schema_version: not a finished session recording header");
+
+    // Bounded before anything is read per board (a replay opens a board
+    // session for each).
+    if (!query.exec(QStringLiteral("SELECT COUNT(*), MAX(slot) FROM boards")) || !query.next())
+        return queryError(QStringLiteral("boards"), query);
+    const qint64 boards = query.value(0).toLongLong();
+    const qint64 lastSlot = query.value(1).toLongLong();
+    if (boards > session::kMaxBoards || lastSlot >= session::kMaxBoards)
+        return fileError("it has " + std::to_string(boards) + " boards (slots up to " + std::to_string(lastSlot) +
+                         "); a recording holds at most " + std::to_string(session::kMaxBoards) + " (slots 0 to " +
+                         std::to_string(session::kMaxBoards - 1) + ")");
     return std::nullopt;
 }
 

@@ -21,6 +21,8 @@
 #include <string>
 #include <vector>
 
+class QSqlError;
+
 namespace reloki {
 
 /// A board as it was connected during the session (a boards row).
@@ -223,6 +225,9 @@ private:
     std::optional<Error> streamRows(const QString &sql, const QVariantList &values, const QString &what,
                                     const std::function<bool(const QSqlQuery &)> &row);
     Error queryError(const QString &what, const QSqlQuery &query) const;
+    /// "the file is locked by process 1234 (sqlite3) (database is locked)"
+    /// when `error` is another connection's lock; else nullopt.
+    std::optional<std::string> lockedBy(const QSqlError &error) const;
     Error fileError(const std::string &problem) const;
 
     QString m_path;

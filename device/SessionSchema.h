@@ -16,6 +16,12 @@ namespace reloki::session {
 /// antenna); readers read both.
 inline constexpr int kSchemaVersion = 2;
 
+/// A recording holds at most this many boards, slots 0 to kMaxBoards - 1:
+/// the recorder refuses a board beyond them and readers refuse a file with
+/// more, so no file makes a replay build a board session per slot without
+/// bound.
+inline constexpr int kMaxBoards = 64;
+
 /// meta.key values.
 inline constexpr const char *kMetaSchemaVersion = "schema_version";
 inline constexpr const char *kMetaApplication = "application";   ///< "reloki-station 0.1.0"

@@ -11,6 +11,7 @@
 #include "RecordedFile.h"
 #include "Recorder.h"
 #include "SessionFileName.h"
+#include "SessionReader.h"
 #include "SessionSchema.h"
 #include "SimLink.h"
 #include "SimulatedBoard.h"
@@ -32,6 +33,8 @@
 
 #include <cmath>
 #include <map>
+
+#include <sys/stat.h>
 
 using namespace reloki;
 using reloki::test::FakeLink;
@@ -59,6 +62,19 @@ std::vector<proto::DecodedFrame> decodeAll(const QByteArray &bytes)
 struct RecordingFixture {
     RecordingFixture() { EXPECT_TRUE(folder.isValid()); }
     QString file(const QString &name = QStringLiteral("session.db")) const { return folder.filePath(name); }
+    /// Starts recording `path` in 20 ms batches, fed by `board` for 2 s,
+    /// and waits for the first batch; false when either failed.
+    bool recordUntilTheFirstBatch(VirtualBoard &board, const QString &path, RecorderOptions options = {})
+    {
+        options.batchIntervalMs = 20;
+        if (const std::optional<QString> problem = recorder.start(path, options)) {
+            ADD_FAILURE() << problem->toStdString();
+            return false;
+        }
+        pipeline.setRecorder(&recorder);
+        board.runFor(2.0);
+        return waitFor([&] { return recorder.stats().framesWritten > 0; }, 5'000);
+    }
 
     QTemporaryDir folder;
     StationState state;
@@ -392,15 +408,10 @@ TEST(Recorder, AFullDiskStopsTheRecordingAndKeepsWhatWasCommitted)
 TEST(Recorder, ARemovedFileStopsTheRecording)
 {
     RecordingFixture f;
-    RecorderOptions options;
-    options.batchIntervalMs = 20;
-    ASSERT_EQ(f.recorder.start(f.file(), options), std::nullopt);
-    f.pipeline.setRecorder(&f.recorder);
-    QSignalSpy failed(&f.recorder, &Recorder::failed);
     sim::ScenarioConfig scenario;
     VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
-    board.runFor(2.0);
-    ASSERT_TRUE(waitFor([&] { return f.recorder.stats().framesWritten > 0; }, 5'000));
+    ASSERT_TRUE(f.recordUntilTheFirstBatch(board, f.file()));
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
 
     ASSERT_TRUE(QFile::remove(f.file()));
     board.runFor(2.0);
@@ -415,15 +426,10 @@ TEST(Recorder, AFolderThatVanishesStopsTheRecordingAndTheLiveStateGoesOn)
     const QString folder = f.file(QStringLiteral("field-day"));
     ASSERT_TRUE(QDir().mkpath(folder));
     const QString path = QDir(folder).filePath(QStringLiteral("session.db"));
-    RecorderOptions options;
-    options.batchIntervalMs = 20;
-    ASSERT_EQ(f.recorder.start(path, options), std::nullopt);
-    f.pipeline.setRecorder(&f.recorder);
-    QSignalSpy failed(&f.recorder, &Recorder::failed);
     sim::ScenarioConfig scenario;
     VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
-    board.runFor(2.0);
-    ASSERT_TRUE(waitFor([&] { return f.recorder.stats().framesWritten > 0; }, 5'000));
+    ASSERT_TRUE(f.recordUntilTheFirstBatch(board, path));
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
 
     // The folder goes (a USB stick pulled, a colleague's clean-up).
     ASSERT_TRUE(QDir(folder).removeRecursively());
@@ -488,6 +494,234 @@ TEST(Recorder, AFolderInTheFilesPlaceIsRefusedAndLeftAlone)
     ASSERT_TRUE(refused);
     EXPECT_TRUE(refused->contains(QStringLiteral("is a folder"))) << refused->toStdString();
     EXPECT_TRUE(QFileInfo(f.file()).isDir());
+}
+
+TEST(Recorder, ASecondRecorderOfAFileBeingRecordedIsRefusedAndTheFirstGoesOn)
+{
+    RecordingFixture f;
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    ASSERT_TRUE(f.recordUntilTheFirstBatch(board, f.file()));
+
+    // Replacing it (or continuing it) would lose what the first one writes.
+    const QString holder = QStringLiteral("is being recorded by process %1").arg(QCoreApplication::applicationPid());
+    for (const auto &[overwrite, append] : {std::pair{false, false}, std::pair{true, false}, std::pair{false, true}}) {
+        Recorder second;
+        RecorderOptions secondOptions;
+        secondOptions.overwrite = overwrite;
+        secondOptions.append = append;
+        const std::optional<QString> refused = second.start(f.file(), secondOptions);
+        ASSERT_TRUE(refused) << "overwrite " << overwrite << ", append " << append;
+        EXPECT_TRUE(refused->contains(holder)) << refused->toStdString();
+        EXPECT_FALSE(second.isRecording());
+        EXPECT_FALSE(Recorder::canReplace(f.file()));
+    }
+    board.runFor(2.0);
+    ASSERT_TRUE(f.recorder.stop(QStringLiteral("user")));
+    RecordedFile file(f.file());
+    EXPECT_EQ(file.count(QStringLiteral("frames")), static_cast<qint64>(f.recorder.stats().framesWritten));
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+
+    // Once stopped the file is free again.
+    EXPECT_TRUE(Recorder::canReplace(f.file()));
+    Recorder next;
+    RecorderOptions appending;
+    appending.append = true;
+    EXPECT_EQ(next.start(f.file(), appending), std::nullopt);
+    EXPECT_TRUE(next.stop(QStringLiteral("user")));
+}
+
+TEST(Recorder, AFileReplacedUnderTheRecorderStopsTheRecordingAndTheNewFileIsLeftAlone)
+{
+    RecordingFixture f;
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    ASSERT_TRUE(f.recordUntilTheFirstBatch(board, f.file()));
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
+
+    // Someone moves the recording aside and puts another file in its place.
+    ASSERT_TRUE(QFile::rename(f.file(), f.file(QStringLiteral("moved.db"))));
+    {
+        QFile other(f.file());
+        ASSERT_TRUE(other.open(QIODevice::WriteOnly));
+        other.write("someone else's notes");
+    }
+    board.runFor(2.0);
+    ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("replaced"))) << failed.at(0).at(0).toString().toStdString();
+    EXPECT_FALSE(f.recorder.isRecording());
+    QFile other(f.file());
+    ASSERT_TRUE(other.open(QIODevice::ReadOnly));
+    EXPECT_EQ(other.readAll(), QByteArray("someone else's notes"));
+}
+
+TEST(Recorder, ADamagedLogCostsOnlyWhatCameSinceTheLastCheckpoint)
+{
+    RecordingFixture f;
+    RecorderOptions options;
+    options.checkpointIntervalMs = 100;
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    ASSERT_TRUE(f.recordUntilTheFirstBatch(board, f.file(), options));
+    board.runFor(8.0);
+    // Every frame written, then more than a checkpoint interval with nothing new.
+    quint64 written = 0;
+    ASSERT_TRUE(waitFor(
+        [&] {
+            const quint64 before = f.recorder.stats().framesWritten;
+            waitFor([] { return false; }, 200);
+            written = f.recorder.stats().framesWritten;
+            return written > 0 && written == before;
+        },
+        10'000));
+    waitFor([] { return false; }, 400);
+
+    // What a crash leaves (the database and its log; the first reader
+    // rebuilds the shared-memory index), with 20 bytes of the log flipped.
+    const QString crashed = f.file(QStringLiteral("crashed.db"));
+    ASSERT_TRUE(QFile::copy(f.file(), crashed));
+    ASSERT_TRUE(QFile::copy(f.file() + QStringLiteral("-wal"), crashed + QStringLiteral("-wal")));
+    {
+        QFile wal(crashed + QStringLiteral("-wal"));
+        ASSERT_TRUE(wal.open(QIODevice::ReadWrite));
+        QByteArray bytes = wal.readAll();
+        ASSERT_GT(bytes.size(), 40);
+        for (qsizetype at = 8; at < 28; ++at)
+            bytes[at] = static_cast<char>(~bytes[at]);
+        wal.seek(0);
+        wal.write(bytes);
+    }
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(crashed);
+    ASSERT_TRUE(reader) << reader.error();
+    Result<SessionSummary> summary = (*reader)->summary();
+    ASSERT_TRUE(summary) << summary.error();
+    EXPECT_EQ(summary->frames, static_cast<qint64>(written));
+    EXPECT_EQ(summary->boards.size(), 1u);
+    ASSERT_TRUE(f.recorder.stop(QStringLiteral("user")));
+}
+
+TEST(Recorder, ACleanCloseLeavesNoLogSoTheFileOpensInAFolderNoOneMayWriteAndCanBeContinued)
+{
+    RecordingFixture f;
+    const QString folder = f.file(QStringLiteral("card"));
+    ASSERT_TRUE(QDir().mkpath(folder));
+    const QString path = QDir(folder).filePath(QStringLiteral("session.db"));
+    ASSERT_EQ(f.recorder.start(path), std::nullopt);
+    f.pipeline.setRecorder(&f.recorder);
+    sim::ScenarioConfig scenario;
+    VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
+    board.runFor(3.0);
+    ASSERT_TRUE(f.recorder.stop(QStringLiteral("user")));
+    f.pipeline.setRecorder(nullptr);
+    const auto written = static_cast<qint64>(f.recorder.stats().framesWritten);
+    ASSERT_GT(written, 0);
+
+    EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-wal")));
+    EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-shm")));
+    // The header's read and write versions: 1 is a rollback journal, 2 WAL.
+    QFile header(path);
+    ASSERT_TRUE(header.open(QIODevice::ReadOnly));
+    const QByteArray bytes = header.read(20);
+    header.close();
+    ASSERT_EQ(bytes.size(), 20);
+    EXPECT_EQ(bytes[18], 1);
+    EXPECT_EQ(bytes[19], 1);
+
+    // A folder without write permission (root ignores it: RecordCli's
+    // read-only mount is the real check).
+    ASSERT_TRUE(QFile::setPermissions(folder, QFile::ReadOwner | QFile::ExeOwner | QFile::ReadGroup | QFile::ExeGroup |
+                                                  QFile::ReadOther | QFile::ExeOther));
+    {
+        Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
+        ASSERT_TRUE(reader) << reader.error();
+        Result<SessionSummary> summary = (*reader)->summary();
+        ASSERT_TRUE(summary) << summary.error();
+        EXPECT_EQ(summary->frames, written);
+        EXPECT_EQ((*reader)->checkIntegrity(), std::nullopt);
+    }
+    EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-shm")));
+    ASSERT_TRUE(QFile::setPermissions(folder, QFile::ReadOwner | QFile::WriteOwner | QFile::ExeOwner));
+
+    // Continuing it (a sweep's resume) writes in WAL mode again.
+    Recorder resumed;
+    RecorderOptions appending;
+    appending.append = true;
+    ASSERT_EQ(resumed.start(path, appending), std::nullopt);
+    f.pipeline.setRecorder(&resumed);
+    board.runFor(2.0);
+    ASSERT_TRUE(resumed.stop(QStringLiteral("user")));
+    f.pipeline.setRecorder(nullptr);
+    RecordedFile file(path);
+    EXPECT_EQ(file.count(QStringLiteral("frames")), written + static_cast<qint64>(resumed.stats().framesWritten));
+    EXPECT_GT(resumed.stats().framesWritten, 0u);
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+}
+
+TEST(Recorder, ATargetThatIsNotARegularFileIsRefusedAndLeftAlone)
+{
+    RecordingFixture f;
+    const QString fifo = f.file(QStringLiteral("pipe.db"));
+    ASSERT_EQ(mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+    for (const bool overwrite : {false, true}) {
+        RecorderOptions options;
+        options.overwrite = overwrite;
+        const std::optional<QString> device = f.recorder.start(QStringLiteral("/dev/null"), options);
+        ASSERT_TRUE(device);
+        EXPECT_TRUE(device->contains(QStringLiteral("/dev/null is a character device, not a file: a recording must be a regular file")))
+            << device->toStdString();
+        const std::optional<QString> pipe = f.recorder.start(fifo, options);
+        ASSERT_TRUE(pipe);
+        EXPECT_TRUE(pipe->contains(QStringLiteral("is a FIFO"))) << pipe->toStdString();
+    }
+    EXPECT_FALSE(Recorder::canReplace(QStringLiteral("/dev/null")));
+    EXPECT_FALSE(Recorder::canReplace(fifo));
+    struct stat status {};
+    ASSERT_EQ(::stat(QFile::encodeName(fifo).constData(), &status), 0);
+    EXPECT_TRUE(S_ISFIFO(status.st_mode));
+    ASSERT_EQ(::stat("/dev/null", &status), 0);
+    EXPECT_TRUE(S_ISCHR(status.st_mode));
+
+    // A symlink to a FIFO is refused as well; one to a regular file is
+    // followed: its target is replaced and the link kept.
+    const QString linkToFifo = f.file(QStringLiteral("to-pipe.db"));
+    ASSERT_TRUE(QFile::link(fifo, linkToFifo));
+    RecorderOptions overwrite;
+    overwrite.overwrite = true;
+    EXPECT_TRUE(f.recorder.start(linkToFifo, overwrite));
+    const QString target = f.file(QStringLiteral("earlier.db"));
+    {
+        QFile earlier(target);
+        ASSERT_TRUE(earlier.open(QIODevice::WriteOnly));
+        earlier.write("an earlier field day");
+    }
+    const QString link = f.file(QStringLiteral("latest.db"));
+    ASSERT_TRUE(QFile::link(target, link));
+    ASSERT_EQ(f.recorder.start(link, overwrite), std::nullopt);
+    ASSERT_TRUE(f.recorder.stop(QStringLiteral("user")));
+    EXPECT_TRUE(QFileInfo(link).isSymLink());
+    EXPECT_EQ(QFileInfo(link).symLinkTarget(), QFileInfo(target).absoluteFilePath());
+    RecordedFile file(target);
+    ASSERT_TRUE(file.opened());
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+}
+
+TEST(Recorder, ABoardBeyondTheLimitStopsTheRecordingWithAClearError)
+{
+    RecordingFixture f;
+    RecorderOptions options;
+    options.batchIntervalMs = 20;
+    ASSERT_EQ(f.recorder.start(f.file(), options), std::nullopt);
+    QSignalSpy failed(&f.recorder, &Recorder::failed);
+    for (int slot = 0; slot < session::kMaxBoards; ++slot)
+        f.recorder.recordBoard(slot, QStringLiteral("fake"), std::nullopt);
+    ASSERT_TRUE(waitFor([&] { return RecordedFile(f.file()).count(QStringLiteral("boards")) == session::kMaxBoards; }, 5'000));
+    EXPECT_TRUE(failed.isEmpty());
+    f.recorder.recordBoard(session::kMaxBoards, QStringLiteral("fake"), std::nullopt);
+    ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
+    const QString message = failed.at(0).at(0).toString();
+    EXPECT_TRUE(message.contains(QStringLiteral("at most %1 boards").arg(session::kMaxBoards))) << message.toStdString();
+    EXPECT_EQ(RecordedFile(f.file()).count(QStringLiteral("boards")), session::kMaxBoards);
 }
 
 TEST(SessionFileName, NamesTheBoardsAndTheLocalTimeAndNeverAnExistingFile)

@@ -4,13 +4,16 @@
 // recording, refused with a message naming the file and the problem.
 #include "Frame.h"
 #include "FrameDecoder.h"
+#include "RecorderFileLock.h"
 #include "SessionFixture.h"
 #include "SessionReader.h"
 #include "SessionReaderCsv.h"
+#include "WaitFor.h"
 
 #include <QCoreApplication>
 #include <QDir>
 #include <QFile>
+#include <QProcess>
 #include <QSqlDatabase>
 #include <QSqlError>
 #include <QSqlQuery>
@@ -621,4 +624,52 @@ TEST(SessionReader, ReadsARecordingWhileItIsStillBeingWritten)
         writer.close();
     }
     QSqlDatabase::removeDatabase(connection);
+}
+
+TEST(SessionReader, AFileWithMoreBoardsThanARecordingHoldsIsRefusedNamingBoth)
+{
+    SessionFixtureOptions options;
+    options.durationS = 2.0;
+    auto recording = record(options);
+    // 20,000 boards rows would make a replay build a board session each.
+    ASSERT_EQ(execOnFile(recording->path, {QStringLiteral("WITH RECURSIVE n(slot) AS (SELECT 3 UNION ALL SELECT slot + 1 FROM n"
+                                                           " WHERE slot < 19999) INSERT INTO boards (slot, link, first_host_us)"
+                                                           " SELECT slot, 'forged', 0 FROM n")}),
+              "");
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(recording->path);
+    ASSERT_FALSE(reader);
+    EXPECT_NE(reader.error().find(recording->path.toStdString() + ": it has 20000 boards"), std::string::npos) << reader.error();
+    EXPECT_NE(reader.error().find("at most " + std::to_string(session::kMaxBoards)), std::string::npos) << reader.error();
+
+    // As many as the limit is a recording like any other.
+    ASSERT_EQ(execOnFile(recording->path, {QStringLiteral("DELETE FROM boards WHERE slot >= %1").arg(session::kMaxBoards)}), "");
+    EXPECT_TRUE(openOrFail(recording->path));
+}
+
+TEST(SessionReader, AFileLockedByAnotherProcessIsSaidToBeLockedByItNotDamaged)
+{
+    SessionFixtureOptions options;
+    options.durationS = 2.0;
+    auto recording = record(options);
+    // As the recorder leaves a file it closed: a rollback journal, where a
+    // writer's exclusive lock keeps readers out.
+    ASSERT_EQ(execOnFile(recording->path, {QStringLiteral("PRAGMA journal_mode=DELETE")}), "");
+    auto reader = openOrFail(recording->path);
+    ASSERT_TRUE(reader);
+
+    QProcess sqlite;
+    sqlite.start(QStringLiteral("sqlite3"), {recording->path});
+    if (!sqlite.waitForStarted(5'000))
+        GTEST_SKIP() << "no sqlite3 program to hold the lock";
+    sqlite.write("BEGIN EXCLUSIVE;\n");
+    ASSERT_TRUE(waitFor([&] { return fileLockHolder(recording->path, "POSIX").has_value(); }, 5'000));
+
+    Result<SessionSummary> summary = reader->summary();
+    const std::string holder = QStringLiteral("locked by process %1 (sqlite3)").arg(sqlite.processId()).toStdString();
+    sqlite.closeWriteChannel();
+    sqlite.waitForFinished(5'000);
+    ASSERT_FALSE(summary);
+    EXPECT_NE(summary.error().find(recording->path.toStdString() + ": cannot read"), std::string::npos) << summary.error();
+    EXPECT_NE(summary.error().find(holder), std::string::npos) << summary.error();
+    EXPECT_EQ(summary.error().find("damaged"), std::string::npos) << summary.error();
 }

@@ -23,6 +23,8 @@
 
 #include <csignal>
 #include <sys/resource.h>
+#include <sys/stat.h>
+#include <sys/sysmacros.h>
 #include <unistd.h>
 
 using reloki::test::CliRun;
@@ -237,6 +239,137 @@ TEST(RecordCli, RefusesToReplaceAFileUnlessForced)
     RecordedFile file(path);
     EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
     EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+}
+
+TEST(RecordCli, ASecondRecordingOfAFileBeingRecordedIsRefusedEvenWithForceAndTheFirstGoesOn)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    QProcess first;
+    startSimulated(first, path);
+    ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+    const QString holder = QStringLiteral("%1 is being recorded by process %2 (reloki)").arg(path).arg(first.processId());
+
+    for (const QStringList &more : {QStringList{}, QStringList{QStringLiteral("--force")}}) {
+        const CliRun second = recordSimulated(path, 1, more);
+        EXPECT_EQ(second.exitCode, 1) << describe(second);
+        EXPECT_TRUE(second.err.contains(holder)) << describe(second);
+        EXPECT_FALSE(second.err.contains(QStringLiteral("--force replaces it"))) << describe(second);
+    }
+    const CliRun sweep = runReloki({QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
+                                    QStringLiteral("coarse"), QStringLiteral("--readings"), QStringLiteral("1"),
+                                    QStringLiteral("--output"), path, QStringLiteral("--force")},
+                                   60'000);
+    EXPECT_EQ(sweep.exitCode, 1) << describe(sweep);
+    EXPECT_TRUE(sweep.err.contains(holder)) << describe(sweep);
+
+    const qint64 seen = committedFrames(path);
+    first.terminate();
+    const CliRun run = finish(first, 10'000);
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    RecordedFile file(path);
+    ASSERT_TRUE(file.opened());
+    EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
+    EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
+    EXPECT_GE(file.count(QStringLiteral("frames")), seen);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("recorded %1 frames").arg(file.count(QStringLiteral("frames"))))) << describe(run);
+}
+
+TEST(RecordCli, ARecordingWhoseFileIsReplacedOrRemovedStopsWithExitOne)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("session.db"));
+    for (const bool replaced : {true, false}) {
+        QProcess process;
+        startSimulated(process, path);
+        ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+        ASSERT_TRUE(QFile::rename(path, dir.filePath(QStringLiteral("moved.db"))));
+        if (replaced) {
+            QFile other(path);
+            ASSERT_TRUE(other.open(QIODevice::WriteOnly));
+            other.write("someone else's notes");
+        }
+        const CliRun run = finish(process, 10'000);
+        EXPECT_EQ(run.exitCode, 1) << describe(run);
+        EXPECT_TRUE(run.err.contains(QStringLiteral("recording to %1 stopped").arg(path))) << describe(run);
+        EXPECT_TRUE(run.err.contains(replaced ? QStringLiteral("replaced") : QStringLiteral("removed"))) << describe(run);
+        if (replaced) {
+            QFile other(path);
+            ASSERT_TRUE(other.open(QIODevice::ReadOnly));
+            EXPECT_EQ(other.readAll(), QByteArray("someone else's notes"));
+            other.close();
+            ASSERT_TRUE(QFile::remove(path));
+        }
+        ASSERT_TRUE(QFile::remove(dir.filePath(QStringLiteral("moved.db"))));
+    }
+}
+
+TEST(RecordCli, ADeviceOrAFifoIsRefusedAsTheOutputAndLeftAlone)
+{
+    const CliRun device = recordSimulated(QStringLiteral("/dev/null"), 1);
+    EXPECT_EQ(device.exitCode, 1) << describe(device);
+    EXPECT_TRUE(device.err.contains(
+        QStringLiteral("/dev/null is a character device, not a file: a recording must be a regular file")))
+        << describe(device);
+    EXPECT_FALSE(device.err.contains(QStringLiteral("--force"))) << describe(device);
+
+    // --force on a FIFO and on a character device of the test's own (never
+    // the system's /dev/null: replacing it is what is being tried).
+    QTemporaryDir dir;
+    std::vector<QString> specials;
+    const QString fifo = dir.filePath(QStringLiteral("pipe.db"));
+    ASSERT_EQ(mkfifo(QFile::encodeName(fifo).constData(), 0600), 0);
+    specials.push_back(fifo);
+    const QString null = dir.filePath(QStringLiteral("null.db"));
+    if (mknod(QFile::encodeName(null).constData(), S_IFCHR | 0666, makedev(1, 3)) == 0)
+        specials.push_back(null);
+    for (const QString &special : specials) {
+        struct stat before {};
+        ASSERT_EQ(::stat(QFile::encodeName(special).constData(), &before), 0);
+        for (const QString &command : {QStringLiteral("record"), QStringLiteral("sweep")}) {
+            const CliRun run = runReloki({command, QStringLiteral("--simulate"), QStringLiteral("--output"), special,
+                                          QStringLiteral("--force")},
+                                         60'000);
+            EXPECT_EQ(run.exitCode, 1) << describe(run);
+            EXPECT_TRUE(run.err.contains(QStringLiteral("not a file: a recording must be a regular file"))) << describe(run);
+            struct stat after {};
+            ASSERT_EQ(::stat(QFile::encodeName(special).constData(), &after), 0) << special.toStdString() << " was removed";
+            EXPECT_EQ(after.st_ino, before.st_ino);
+            EXPECT_EQ(after.st_mode, before.st_mode);
+        }
+    }
+}
+
+TEST(RecordCli, ACompleteRecordingOpensOnReadOnlyMedia)
+{
+    QTemporaryDir dir;
+    const QString card = dir.filePath(QStringLiteral("card"));
+    ASSERT_TRUE(QDir().mkpath(card));
+    if (QProcess::execute(QStringLiteral("mount"), {QStringLiteral("-t"), QStringLiteral("tmpfs"), QStringLiteral("-o"),
+                                                    QStringLiteral("size=8m"), QStringLiteral("tmpfs"), card}) != 0)
+        GTEST_SKIP() << "mounting a tmpfs is not permitted here";
+    struct Unmount {
+        QString path;
+        ~Unmount() { QProcess::execute(QStringLiteral("umount"), {path}); }
+    } unmount{card};
+
+    const QString path = QDir(card).filePath(QStringLiteral("session.db"));
+    const CliRun recorded = recordSimulated(path, 2);
+    ASSERT_EQ(recorded.exitCode, 0) << describe(recorded);
+    EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-wal")));
+    EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-shm")));
+    ASSERT_EQ(QProcess::execute(QStringLiteral("mount"), {QStringLiteral("-o"), QStringLiteral("remount,ro"), card}), 0);
+
+    const CliRun info = runReloki({QStringLiteral("info"), path});
+    EXPECT_EQ(info.exitCode, 0) << describe(info);
+    EXPECT_TRUE(info.out.contains(QStringLiteral("complete"))) << describe(info);
+    EXPECT_FALSE(info.out.contains(QStringLiteral("incomplete"))) << describe(info);
+    const CliRun exported = runReloki({QStringLiteral("export"), path, QStringLiteral("--csv"), QStringLiteral("-")});
+    EXPECT_EQ(exported.exitCode, 0) << describe(exported);
+    EXPECT_GT(exported.out.count(QLatin1Char('\n')), 10) << describe(exported);
+    const CliRun replayed = runReloki({QStringLiteral("replay"), path, QStringLiteral("--max"), QStringLiteral("--csv"),
+                                       dir.filePath(QStringLiteral("replayed.csv"))});
+    EXPECT_EQ(replayed.exitCode, 0) << describe(replayed);
 }
 
 TEST(RecordCli, ARecordingGoesOnAcrossUnplugsWithEachGapMarked)

@@ -337,6 +337,7 @@ TEST(SessionCli, TruncatedDamagedEmptyRandomAndForeignFilesAreRefusedByEveryComm
              {QStringList{QStringLiteral("info"), path}, QStringList{QStringLiteral("info"), path, QStringLiteral("--json")},
               QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), out},
               QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), out, QStringLiteral("--what"), QStringLiteral("measurements")},
+              QStringList{QStringLiteral("export"), path, QStringLiteral("--mcap"), out},
               QStringList{QStringLiteral("replay"), path, QStringLiteral("--max"), QStringLiteral("--csv"), out}}) {
             const CliRun run = runReloki(command, kTimeoutMs);
             const std::string what = command.join(QLatin1Char(' ')).toStdString() + "\n" + describe(run);
