@@ -9,6 +9,59 @@
 
 namespace reloki::proto {
 
+/// The length of the well-formed UTF-8 sequence at the start of `text`
+/// (RFC 3629: no overlong forms, no surrogates, nothing past U+10FFFF), or
+/// 0 when it does not start with one.
+inline std::size_t utf8SequenceLength(std::string_view text)
+{
+    const auto byte = [&text](std::size_t i) { return static_cast<std::uint8_t>(text[i]); };
+    const std::uint8_t lead = byte(0);
+    if (lead < 0x80)
+        return 1;
+    std::size_t length = 0;
+    std::uint8_t low = 0x80; // the second byte's range, narrowed against overlong forms and surrogates
+    std::uint8_t high = 0xBF;
+    if (lead >= 0xC2 && lead <= 0xDF) {
+        length = 2;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+        length = 3;
+        low = lead == 0xE0 ? 0xA0 : 0x80;
+        high = lead == 0xED ? 0x9F : 0xBF;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+        length = 4;
+        low = lead == 0xF0 ? 0x90 : 0x80;
+        high = lead == 0xF4 ? 0x8F : 0xBF;
+    } else {
+        return 0;
+    }
+    if (text.size() < length || byte(1) < low || byte(1) > high)
+        return 0;
+    for (std::size_t i = 2; i < length; ++i)
+        if (byte(i) < 0x80 || byte(i) > 0xBF)
+            return 0;
+    return length;
+}
+
+/// `text` as a string may cross the wire (docs/protocol.md, "Strings"):
+/// valid UTF-8, each byte that is not part of a well-formed sequence
+/// replaced by U+FFFD, and cut after the last whole character within
+/// `maxBytes`.
+inline std::string wireUtf8(std::string_view text, std::size_t maxBytes = 255)
+{
+    static constexpr std::string_view kReplacement = "\xEF\xBF\xBD"; // U+FFFD
+    std::string out;
+    out.reserve(text.size() < maxBytes ? text.size() : maxBytes);
+    while (!text.empty()) {
+        const std::size_t length = utf8SequenceLength(text);
+        const std::string_view character = length ? text.substr(0, length) : kReplacement;
+        if (out.size() + character.size() > maxBytes)
+            break;
+        out.append(character);
+        text.remove_prefix(length ? length : 1);
+    }
+    return out;
+}
+
 /// Appends little-endian fixed-size fields to a byte vector.
 class ByteWriter {
 public:
@@ -32,12 +85,13 @@ public:
         std::memcpy(&bits, &v, 8);
         u64(bits);
     }
-    /// u8 length then the bytes; longer strings are cut at 255 bytes.
+    /// u8 length then the bytes of wireUtf8(text): valid UTF-8, cut at a
+    /// character boundary within 255 bytes.
     void shortString(std::string_view text)
     {
-        const std::size_t n = text.size() > 255 ? 255 : text.size();
-        u8(static_cast<std::uint8_t>(n));
-        m_out.insert(m_out.end(), text.begin(), text.begin() + static_cast<std::ptrdiff_t>(n));
+        const std::string wire = wireUtf8(text);
+        u8(static_cast<std::uint8_t>(wire.size()));
+        m_out.insert(m_out.end(), wire.begin(), wire.end());
     }
     void bytes(std::span<const std::uint8_t> data) { m_out.insert(m_out.end(), data.begin(), data.end()); }
 

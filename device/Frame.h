@@ -18,6 +18,7 @@ inline constexpr std::size_t kHeaderBytes = 16;
 inline constexpr std::size_t kCrcBytes = 4;
 inline constexpr std::size_t kMaxPayloadBytes = 1024;
 inline constexpr std::size_t kMaxFrameBytes = kHeaderBytes + kMaxPayloadBytes + kCrcBytes;
+static_assert(7 + 4 * 4 * kMaxCirTaps <= kMaxPayloadBytes, "the largest cir_reply fits a frame");
 
 /// Appends one whole frame carrying `message`.
 void encodeFrame(const Message &message, std::uint16_t seq, std::uint64_t deviceTimeUs,

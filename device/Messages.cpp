@@ -8,7 +8,6 @@ namespace reloki::proto {
 
 namespace {
 
-constexpr std::size_t kMaxCirTaps = 64;
 constexpr std::size_t kMaxAppData = 960; // 8 radio packets of 120 bytes
 
 enum class WireValueTag : std::uint8_t { Int32 = 0, Float64 = 1, Bool = 2 };

@@ -190,6 +190,11 @@ struct CirTap {
     bool operator==(const CirTap &) const = default;
 };
 
+/// The most taps per antenna a cir_reply carries: its 7 header bytes and
+/// 4 antennas x count x 4 bytes must fit a frame's 1,024-byte payload, so
+/// (1024 - 7) / 16 = 63. A board refuses a cir_request for more.
+inline constexpr std::size_t kMaxCirTaps = (1024 - 7) / 16; // Frame.h checks it against kMaxPayloadBytes
+
 /// Taps around the first path of each antenna for one RPP.
 struct CirReply {
     std::uint16_t sourceId = 0;

@@ -17,7 +17,6 @@ namespace {
 static_assert(std::is_same_v<ParameterValue, proto::ParamWireValue>,
               "the schema's values must be the wire's values");
 
-constexpr std::size_t kMaxCirTaps = 64; // the protocol's bound per antenna
 constexpr double kPulseWidthTaps = 0.7; // the DW1000 pulse, about 2 ns wide at 1 ns taps
 
 std::int16_t toInt16(double v)
@@ -511,7 +510,8 @@ void SimulatedBoard::answerCir(const proto::DecodedFrame &frame, const proto::Ci
     const std::size_t count = std::size_t{request.tapsBefore} + 1u + request.tapsAfter;
     if (count > kMaxCirTaps) {
         ack(frame, AckCode::BadRequest,
-            "at most " + std::to_string(kMaxCirTaps) + " taps per antenna, asked for " + std::to_string(count));
+            "at most " + std::to_string(kMaxCirTaps) + " taps per antenna fit a cir_reply frame, asked for " +
+                std::to_string(count));
         return;
     }
     // The accumulator is read out with the next RPP's bearing frame.

@@ -1,11 +1,15 @@
+#include "ByteIo.h"
 #include "Crc32.h"
 #include "Frame.h"
 #include "FrameDecoder.h"
 #include "Messages.h"
+#include "ParameterSchema.h"
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <map>
 #include <random>
 #include <regex>
 #include <set>
@@ -281,6 +285,27 @@ TEST(FrameDecoder, MalformedPayloadBoundsAreRefused)
     EXPECT_EQ(decoder.counters().malformed, 3u);
 }
 
+TEST(Protocol, StringsCrossTheWireAsUtf8CutOnACharacterBoundary)
+{
+    std::string euros;
+    for (int i = 0; i < 86; ++i)
+        euros += "\xE2\x82\xAC"; // 258 bytes
+    const std::string cut = wireUtf8(euros);
+    EXPECT_EQ(cut.size(), 255u) << "85 whole signs";
+    EXPECT_EQ(cut, euros.substr(0, 255));
+    EXPECT_EQ(wireUtf8("a" + euros).size(), 253u) << "a and 84 signs: the 85th would not fit";
+    EXPECT_EQ(wireUtf8("ok \xFF\xC0\xAF end"), "ok \xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD end");
+    EXPECT_EQ(wireUtf8("\xED\xA0\x80"), "\xEF\xBF\xBD\xEF\xBF\xBD\xEF\xBF\xBD") << "a surrogate is not UTF-8";
+    EXPECT_EQ(wireUtf8("\xF0\x9F\x93\xA1 antenna"), "\xF0\x9F\x93\xA1 antenna");
+
+    // What the encoder puts on the wire decodes to the cut, valid text.
+    std::vector<std::uint8_t> payload;
+    encodePayload(LogLine{Severity::Info, "\xFF" + euros}, payload);
+    const std::optional<Message> decoded = decodePayload(static_cast<std::uint8_t>(MessageType::LogLine), payload);
+    ASSERT_TRUE(decoded);
+    EXPECT_EQ(std::get<LogLine>(*decoded).text, wireUtf8("\xFF" + euros));
+}
+
 TEST(Protocol, VersionText)
 {
     EXPECT_EQ(protocolVersionText(kProtocolVersion), "1.0");
@@ -316,4 +341,142 @@ TEST(Protocol, DocumentedHexExamplesDecode)
             EXPECT_TRUE(seen.count(std::string{messageTypeName(type)})) << "no example of " << messageTypeName(type);
         }
     }
+}
+
+namespace {
+
+std::string protocolPage()
+{
+    std::ifstream file(RELOKI_DOCS_DIR "/protocol.md");
+    std::stringstream text;
+    text << file.rdbuf();
+    return text.str();
+}
+
+// The bytes a field table's type column stands for: "u16", "f32, f32",
+// "4 × 3 × f32", "4 × 18 bytes", "str" (the byte count of an empty
+// string) and "`length` bytes" (none, in an empty message).
+std::size_t sizeOfType(std::string type)
+{
+    type.erase(std::remove(type.begin(), type.end(), '`'), type.end());
+    if (const std::size_t comma = type.find(", "); comma != std::string::npos)
+        return sizeOfType(type.substr(0, comma)) + sizeOfType(type.substr(comma + 2));
+    if (const std::size_t times = type.find(" × "); times != std::string::npos)
+        return std::stoul(type.substr(0, times)) * sizeOfType(type.substr(times + 4));
+    static const std::map<std::string, std::size_t> sizes{{"u8", 1}, {"u16", 2}, {"u32", 4}, {"i16", 2}, {"i32", 4},
+                                                          {"f32", 4}, {"f64", 8}, {"str", 1}, {"length bytes", 0}};
+    if (const auto known = sizes.find(type); known != sizes.end())
+        return known->second;
+    if (type.ends_with(" bytes"))
+        return std::stoul(type);
+    ADD_FAILURE() << "a type the page does not define: '" << type << "'";
+    return 0;
+}
+
+// The sizes of the field tables under `heading`, one sum per table, up to
+// the next heading.
+std::vector<std::size_t> tableSizesUnder(const std::string &page, const std::string &heading)
+{
+    const std::size_t start = page.find(heading);
+    EXPECT_NE(start, std::string::npos) << heading;
+    const std::size_t end = page.find("\n#", start + heading.size());
+    std::istringstream section(page.substr(start, end - start));
+    std::vector<std::size_t> sums;
+    bool inTable = false;
+    for (std::string line; std::getline(section, line);) {
+        if (!line.starts_with("| ")) {
+            inTable = false;
+            continue;
+        }
+        if (line.starts_with("| field ") || line.starts_with("| ---")) {
+            if (!inTable)
+                sums.push_back(0);
+            inTable = true;
+            continue;
+        }
+        // | name | type | notes |
+        const std::size_t typeStart = line.find(" | ") + 3;
+        const std::size_t typeEnd = line.find(" | ", typeStart);
+        sums.back() += sizeOfType(line.substr(typeStart, typeEnd - typeStart));
+    }
+    return sums;
+}
+
+std::size_t payloadSize(const Message &message)
+{
+    std::vector<std::uint8_t> payload;
+    encodePayload(message, payload);
+    return payload.size();
+}
+
+template <typename T>
+T exampleOf(const std::string &page, const std::string &name)
+{
+    const std::regex block("```hex " + name + "\\n([0-9a-fA-F \\n]+)```");
+    std::smatch found;
+    EXPECT_TRUE(std::regex_search(page, found, block)) << name;
+    std::vector<std::uint8_t> bytes;
+    std::istringstream hex(found[1].str());
+    for (std::string byte; hex >> byte;)
+        bytes.push_back(static_cast<std::uint8_t>(std::stoul(byte, nullptr, 16)));
+    FrameDecoder decoder;
+    const auto frames = decodeAll(decoder, bytes, bytes.size());
+    EXPECT_EQ(frames.size(), 1u) << name;
+    return frames.empty() ? T{} : std::get<T>(frames.front().message);
+}
+
+} // namespace
+
+// A firmware engineer builds the payloads from these tables: their sizes
+// are the encoder's.
+TEST(ProtocolPage, FieldTablesAddUpToWhatTheEncoderWrites)
+{
+    const std::string page = protocolPage();
+    EXPECT_EQ(tableSizesUnder(page, "### `board_info` (0x01)"), std::vector<std::size_t>{payloadSize(BoardInfo{})});
+    const RppReport report;
+    const std::vector<std::size_t> rpp = tableSizesUnder(page, "### `rpp_report` (0x02)");
+    ASSERT_EQ(rpp.size(), 2u) << "the report and its antenna block";
+    EXPECT_EQ(rpp[0], payloadSize(report));
+    EXPECT_EQ(rpp[1], 18u) << "the antenna block";
+    EXPECT_EQ(payloadSize(report), 91u);
+    EXPECT_NE(page.find("91 bytes"), std::string::npos);
+    EXPECT_EQ(tableSizesUnder(page, "### `app_message` (0x03)"), std::vector<std::size_t>{payloadSize(AppMessage{})});
+}
+
+// The examples tell one story: the ack answers the param_set example, the
+// param_value shows what the board stores at the index the board uses, the
+// cir_reply answers the cir_request for the rpp_report shown.
+TEST(ProtocolPage, TheExamplesAgreeWithTheSchemaAndWithEachOther)
+{
+    const std::string page = protocolPage();
+    const reloki::ParameterSchema &schema = reloki::ParameterSchema::board();
+
+    const auto set = exampleOf<ParamSet>(page, "param_set");
+    const reloki::ParameterSpec *spec = schema.find(set.name);
+    ASSERT_TRUE(spec) << set.name;
+    const auto value = exampleOf<ParamValue>(page, "param_value");
+    const auto ack = exampleOf<Ack>(page, "ack");
+    EXPECT_EQ(ack.requestType, static_cast<std::uint8_t>(MessageType::ParamSet));
+    const bool inRange = !reloki::ParameterSchema::validateValue(*spec, set.value);
+    EXPECT_TRUE(inRange) << "the set example is in range";
+    EXPECT_EQ(ack.code, AckCode::Ok) << "an in-range set is answered ok";
+    EXPECT_TRUE(ack.detail.empty()) << "detail is empty on ok";
+    EXPECT_EQ(value.name, set.name);
+    EXPECT_EQ(value.value, set.value) << "the stored value";
+    const auto parameters = schema.parameters();
+    const auto at = std::find_if(parameters.begin(), parameters.end(), [&](const reloki::ParameterSpec &p) { return p.name == set.name; });
+    EXPECT_EQ(value.index, at - parameters.begin());
+    EXPECT_EQ(value.count, parameters.size());
+
+    const auto request = exampleOf<CirRequest>(page, "cir_request");
+    const auto reply = exampleOf<CirReply>(page, "cir_reply");
+    const auto rpp = exampleOf<RppReport>(page, "rpp_report");
+    EXPECT_EQ(reply.sourceId, rpp.sourceId);
+    EXPECT_EQ(reply.rppSeq, rpp.rppSeq);
+    for (const auto &taps : reply.taps)
+        EXPECT_EQ(taps.size(), std::size_t{request.tapsBefore} + 1u + request.tapsAfter);
+    std::uint16_t lowest = rpp.antennas[0].firstPathIndex;
+    for (const auto &antenna : rpp.antennas)
+        lowest = std::min(lowest, antenna.firstPathIndex);
+    EXPECT_EQ(reply.firstTapIndex, lowest / 64 - request.tapsBefore);
 }

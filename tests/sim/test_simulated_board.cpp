@@ -3,8 +3,10 @@
 #include "SimTestSupport.h"
 
 #include "Angles.h"
+#include "ByteIo.h"
 #include "Carrier.h"
 #include "Direction.h"
+#include "Frame.h"
 
 #include <gtest/gtest.h>
 
@@ -467,9 +469,54 @@ TEST(SimulatedBoard, ACirRequestIsAnsweredWithTheNextRpp)
 
     EXPECT_EQ(ackOf(bench.ask(proto::CirRequest{40, 40}))->code, proto::AckCode::BadRequest);
     setParam(bench, "report.cir_snapshots", false);
+    EXPECT_EQ(ackOf(bench.ask(proto::CirRequest{8, 8}))->code, proto::AckCode::BadRequest);
+    setParam(bench, "report.cir_snapshots", true);
+    EXPECT_EQ(ackOf(bench.ask(proto::CirRequest{8, 8}))->code, proto::AckCode::Ok);
+    bench.runFor(kSecond);
+    setParam(bench, "report.cir_snapshots", false);
     const auto refused = ackOf(bench.ask(proto::CirRequest{8, 8}));
     EXPECT_EQ(refused->code, proto::AckCode::BadRequest);
     EXPECT_EQ(refused->detail, "CIR snapshots are off (report.cir_snapshots)");
+}
+
+// 64 taps (31 before the first path, 32 after) would make a payload of
+// 1,031 bytes, past the frame's 1,024: refused, while the 63 that fit come
+// whole in a frame every receiver takes.
+TEST(SimulatedBoard, ACirRequestBeyondWhatAFrameHoldsIsRefusedAndTheLargestFits)
+{
+    Bench bench;
+    bench.runFor(kSecond);
+    const auto tooMany = ackOf(bench.ask(proto::CirRequest{31, 32}));
+    ASSERT_TRUE(tooMany);
+    EXPECT_EQ(tooMany->code, proto::AckCode::BadRequest);
+    EXPECT_NE(tooMany->detail.find("at most 63 taps"), std::string::npos) << tooMany->detail;
+
+    ASSERT_EQ(ackOf(bench.ask(proto::CirRequest{31, 31}))->code, proto::AckCode::Ok);
+    const auto replies = messagesOf<proto::CirReply>(bench.runFor(kSecond));
+    ASSERT_EQ(replies.size(), 1u);
+    for (const auto &antenna : replies.front().taps)
+        EXPECT_EQ(antenna.size(), proto::kMaxCirTaps);
+    const std::vector<std::uint8_t> frame = proto::encodeFrame(replies.front(), 1, 0);
+    EXPECT_LE(frame.size(), proto::kMaxFrameBytes);
+}
+
+// A name of 85 euro signs is 255 bytes; the ack that quotes it must cut it
+// on a character boundary, and a name with bytes that are not UTF-8 comes
+// back valid, never as the host's bytes.
+TEST(SimulatedBoard, AnAcksDetailIsValidUtf8CutOnACharacterBoundary)
+{
+    Bench bench;
+    bench.runFor(kSecond);
+    std::string euros;
+    for (int i = 0; i < 85; ++i)
+        euros += "\xE2\x82\xAC";
+    for (const std::string &name : {euros, std::string("pdoa.\xFF\xC0threshold")}) {
+        const auto answer = ackOf(bench.ask(proto::ParamSet{name, 150.0}));
+        ASSERT_TRUE(answer);
+        EXPECT_EQ(answer->code, proto::AckCode::UnknownParameter);
+        EXPECT_LE(answer->detail.size(), 255u);
+        EXPECT_EQ(proto::wireUtf8(answer->detail, 1000), answer->detail) << "valid UTF-8 throughout";
+    }
 }
 
 TEST(SimulatedBoard, HostBytesInAnyChunkingGetTheSameAnswers)
