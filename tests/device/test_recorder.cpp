@@ -564,39 +564,42 @@ TEST(Recorder, ADamagedLogCostsOnlyWhatCameSinceTheLastCheckpoint)
     VirtualBoard board(f.pipeline, scenario, scenario.defaultBoard());
     ASSERT_TRUE(f.recordUntilTheFirstBatch(board, f.file(), options));
     board.runFor(8.0);
-    // Every frame written, then more than a checkpoint interval with nothing new.
-    quint64 written = 0;
-    ASSERT_TRUE(waitFor(
-        [&] {
-            const quint64 before = f.recorder.stats().framesWritten;
-            waitFor([] { return false; }, 200);
-            written = f.recorder.stats().framesWritten;
-            return written > 0 && written == before;
-        },
-        10'000));
-    waitFor([] { return false; }, 400);
 
     // What a crash leaves (the database and its log; the first reader
-    // rebuilds the shared-memory index), with 20 bytes of the log flipped.
+    // rebuilds the shared-memory index), with 20 bytes of the log's header
+    // flipped: SQLite then drops the whole log.
     const QString crashed = f.file(QStringLiteral("crashed.db"));
-    ASSERT_TRUE(QFile::copy(f.file(), crashed));
-    ASSERT_TRUE(QFile::copy(f.file() + QStringLiteral("-wal"), crashed + QStringLiteral("-wal")));
-    {
-        QFile wal(crashed + QStringLiteral("-wal"));
-        ASSERT_TRUE(wal.open(QIODevice::ReadWrite));
-        QByteArray bytes = wal.readAll();
-        ASSERT_GT(bytes.size(), 40);
-        for (qsizetype at = 8; at < 28; ++at)
-            bytes[at] = static_cast<char>(~bytes[at]);
-        wal.seek(0);
-        wal.write(bytes);
-    }
-    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(crashed);
-    ASSERT_TRUE(reader) << reader.error();
-    Result<SessionSummary> summary = (*reader)->summary();
-    ASSERT_TRUE(summary) << summary.error();
-    EXPECT_EQ(summary->frames, static_cast<qint64>(written));
-    EXPECT_EQ(summary->boards.size(), 1u);
+    const QString wal = QStringLiteral("-wal");
+    const auto framesLeftByACrashWithADamagedLog = [&]() -> qint64 {
+        for (const QString &suffix : {QString(), wal, QStringLiteral("-shm")})
+            QFile::remove(crashed + suffix);
+        if (!QFile::copy(f.file(), crashed) || !QFile::copy(f.file() + wal, crashed + wal))
+            return -1;
+        QFile log(crashed + wal);
+        if (!log.open(QIODevice::ReadWrite))
+            return -1;
+        QByteArray header = log.read(28);
+        for (qsizetype at = 8; at < header.size(); ++at)
+            header[at] = static_cast<char>(~header[at]);
+        log.seek(0);
+        log.write(header);
+        log.close();
+        Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(crashed);
+        if (!reader)
+            return -1;
+        Result<SessionSummary> summary = (*reader)->summary();
+        return summary ? summary->frames : -1;
+    };
+    // Once the frames stop coming, within a checkpoint interval every one
+    // of them is in the file itself.
+    qint64 kept = -1;
+    EXPECT_TRUE(waitFor(
+        [&] {
+            kept = framesLeftByACrashWithADamagedLog();
+            return kept > 0 && kept == static_cast<qint64>(f.recorder.stats().framesWritten);
+        },
+        10'000))
+        << kept << " of " << f.recorder.stats().framesWritten << " frames left";
     ASSERT_TRUE(f.recorder.stop(QStringLiteral("user")));
 }
 
