@@ -17,6 +17,7 @@
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QProcess>
+#include <QStandardPaths>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
@@ -370,6 +371,41 @@ TEST(RecordCli, ACompleteRecordingOpensOnReadOnlyMedia)
     const CliRun replayed = runReloki({QStringLiteral("replay"), path, QStringLiteral("--max"), QStringLiteral("--csv"),
                                        dir.filePath(QStringLiteral("replayed.csv"))});
     EXPECT_EQ(replayed.exitCode, 0) << describe(replayed);
+}
+
+TEST(RecordCli, ACompleteRecordingOpensForAReaderWhoMayNotWriteItsFolder)
+{
+    QTemporaryDir dir;
+    const QString share = dir.filePath(QStringLiteral("share"));
+    ASSERT_TRUE(QDir().mkpath(share));
+    const QString path = QDir(share).filePath(QStringLiteral("session.db"));
+    const CliRun recorded = recordSimulated(path, 2);
+    ASSERT_EQ(recorded.exitCode, 0) << describe(recorded);
+    // Readable by all, writable by none (as a read-only share).
+    const auto readable = QFile::ReadOwner | QFile::ReadGroup | QFile::ReadOther;
+    const auto enterable = QFile::ExeOwner | QFile::ExeGroup | QFile::ExeOther;
+    ASSERT_TRUE(QFile::setPermissions(dir.path(), readable | enterable | QFile::WriteOwner));
+    ASSERT_TRUE(QFile::setPermissions(share, readable | enterable));
+    ASSERT_TRUE(QFile::setPermissions(path, readable));
+
+    // Root may write anywhere: the reader is then another user.
+    QStringList program{QStringLiteral(RELOKI_CLI)};
+    if (geteuid() == 0) {
+        const QString runuser = QStandardPaths::findExecutable(QStringLiteral("runuser"));
+        if (runuser.isEmpty())
+            GTEST_SKIP() << "no runuser to read as another user";
+        program = QStringList{runuser, QStringLiteral("-u"), QStringLiteral("nobody"), QStringLiteral("--")} + program;
+    }
+    for (const QStringList &command : {QStringList{QStringLiteral("info"), path},
+                                       QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), QStringLiteral("-")}}) {
+        QProcess reader;
+        reader.start(program.first(), program.mid(1) + command);
+        CliRun run = finish(reader, 60'000);
+        EXPECT_EQ(run.exitCode, 0) << command.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
+        EXPECT_FALSE(run.out.isEmpty()) << describe(run);
+    }
+    EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-shm")));
+    QFile::setPermissions(share, readable | enterable | QFile::WriteOwner);
 }
 
 TEST(RecordCli, ARecordingGoesOnAcrossUnplugsWithEachGapMarked)
