@@ -48,7 +48,7 @@ void FrameDecoder::trackSequence(DecodedFrame &frame)
     m_lastTimeUs = frame.deviceTimeUs;
 }
 
-void FrameDecoder::feed(std::span<const std::uint8_t> bytes, const FrameHandler &onFrame)
+void FrameDecoder::feed(std::span<const std::uint8_t> bytes, const FrameHandler &onFrame, const RejectHandler &onReject)
 {
     m_counters.bytes += bytes.size();
     // Parse straight from the caller's bytes when nothing is buffered, the
@@ -107,11 +107,15 @@ void FrameDecoder::feed(std::span<const std::uint8_t> bytes, const FrameHandler 
         trackSequence(frame);
         if (!isKnownMessageType(frame.type)) {
             ++m_counters.unknownTypes;
+            if (onReject)
+                onReject(frame, true);
             continue;
         }
         std::optional<Message> message = decodePayload(frame.type, payload);
         if (!message) {
             ++m_counters.malformed;
+            if (onReject)
+                onReject(frame, false);
             continue;
         }
         frame.message = std::move(*message);

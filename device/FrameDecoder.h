@@ -45,9 +45,15 @@ struct LinkCounters {
 class FrameDecoder {
 public:
     using FrameHandler = std::function<void(DecodedFrame &&)>;
+    /// A frame with a good CRC that carries no message: its type is not
+    /// one this station knows, or its payload does not decode. `frame` has
+    /// the header's type, seq and time and no message. A board answers
+    /// such a request (docs/protocol.md); the station only counts it.
+    using RejectHandler = std::function<void(const DecodedFrame &frame, bool unknownType)>;
 
-    /// Feeds bytes; `onFrame` is called for each complete valid frame.
-    void feed(std::span<const std::uint8_t> bytes, const FrameHandler &onFrame);
+    /// Feeds bytes; `onFrame` is called for each complete valid frame,
+    /// `onReject` (when given) for each counted as unknown or malformed.
+    void feed(std::span<const std::uint8_t> bytes, const FrameHandler &onFrame, const RejectHandler &onReject = {});
 
     const LinkCounters &counters() const { return m_counters; }
     /// Bytes held back waiting for the rest of a frame (< kMaxFrameBytes).

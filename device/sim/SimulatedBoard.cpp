@@ -422,12 +422,25 @@ void SimulatedBoard::handleEvent(const RppEvent &event)
 
 void SimulatedBoard::receiveHostBytes(std::span<const std::uint8_t> bytes)
 {
-    m_decoder.feed(bytes, [this](proto::DecodedFrame &&frame) {
-        // Requests after a Reboot in the same chunk reach a board that is
-        // already resetting: they are lost, as on the real board.
-        if (m_state == State::Running && !m_rebootRequested)
-            handleHostFrame(frame);
-    });
+    // Requests after a Reboot in the same chunk reach a board that is
+    // already resetting: they are lost, as on the real board.
+    const auto listening = [this] { return m_state == State::Running && !m_rebootRequested; };
+    m_decoder.feed(
+        bytes,
+        [&](proto::DecodedFrame &&frame) {
+            if (listening())
+                handleHostFrame(frame);
+        },
+        [&](const proto::DecodedFrame &frame, bool unknownType) {
+            // Every request gets an answer, one it cannot read too.
+            if (!listening())
+                return;
+            char type[8];
+            std::snprintf(type, sizeof type, "0x%02x", frame.type);
+            ack(frame, proto::AckCode::BadRequest,
+                unknownType ? std::string("unknown message type ") + type
+                            : "malformed " + std::string(proto::messageTypeName(frame.type)) + " payload (" + type + ")");
+        });
     // The reset also resets the decoder, which must not happen inside feed().
     if (m_rebootRequested) {
         m_rebootRequested = false;

@@ -1,5 +1,6 @@
 #include "ByteIo.h"
 #include "Crc32.h"
+#include "EstimateCsv.h"
 #include "Frame.h"
 #include "FrameDecoder.h"
 #include "Messages.h"
@@ -479,4 +480,72 @@ TEST(ProtocolPage, TheExamplesAgreeWithTheSchemaAndWithEachOther)
     for (const auto &antenna : rpp.antennas)
         lowest = std::min(lowest, antenna.firstPathIndex);
     EXPECT_EQ(reply.firstTapIndex, lowest / 64 - request.tapsBefore);
+}
+
+namespace {
+
+// One row of the page's parameter catalogue, as the schema has it.
+std::string catalogueRow(std::size_t index, const reloki::ParameterSpec &spec)
+{
+    using reloki::formatNumber;
+    using reloki::ParameterType;
+    const auto valueText = [&spec](const reloki::ParameterValue &value) -> std::string {
+        if (const auto *b = std::get_if<bool>(&value))
+            return *b ? "1 (true)" : "0 (false)";
+        if (const auto *i = std::get_if<std::int32_t>(&value)) {
+            if (spec.type == ParameterType::Enum && *i >= 0 && static_cast<std::size_t>(*i) < spec.enumValues.size())
+                return std::to_string(*i) + " (" + spec.enumValues[static_cast<std::size_t>(*i)] + ")";
+            return std::to_string(*i);
+        }
+        return formatNumber(std::get<double>(value));
+    };
+    std::string wire = spec.type == ParameterType::Real ? "f64" : spec.type == ParameterType::Bool ? "bool" : "i32";
+    std::string limits;
+    switch (spec.type) {
+    case ParameterType::Int:
+    case ParameterType::Real:
+        limits = formatNumber(spec.minimum) + " .. " + formatNumber(spec.maximum);
+        break;
+    case ParameterType::Bool:
+        limits = "0, 1";
+        break;
+    case ParameterType::Enum:
+        for (std::size_t i = 0; i < spec.enumValues.size(); ++i)
+            limits += (i ? ", " : "") + std::to_string(i) + " " + spec.enumValues[i];
+        break;
+    }
+    std::string flags;
+    if (spec.readOnly)
+        flags = "read-only";
+    else if (spec.rebootRequired)
+        flags = "after save and reboot";
+    // A "|" in a description would end its cell.
+    std::string notes = (flags.empty() ? "" : flags + "; ") + spec.description;
+    for (std::size_t at = notes.find('|'); at != std::string::npos; at = notes.find('|', at + 2))
+        notes.insert(at, "\\");
+    return "| " + std::to_string(index) + " | `" + spec.name + "` | " + wire + " | " + (spec.unit.empty() ? "-" : spec.unit) +
+           " | " + limits + " | " +
+           (spec.type == ParameterType::Int || spec.type == ParameterType::Real ? formatNumber(spec.step) : "-") + " | " +
+           valueText(spec.defaultValue) + " | " + notes + " |";
+}
+
+} // namespace
+
+// The catalogue a firmware engineer implements the parameter service from
+// is the schema's, row for row, in the board's index order.
+TEST(ProtocolPage, TheParameterCatalogueIsTheSchema)
+{
+    const std::string page = protocolPage();
+    const reloki::ParameterSchema &schema = reloki::ParameterSchema::board();
+    std::string expected;
+    for (std::size_t i = 0; i < schema.size(); ++i)
+        expected += catalogueRow(i, schema.at(i)) + "\n";
+    const std::string begin = "<!-- catalogue: rows checked against model/ParameterSchema -->\n";
+    const std::size_t start = page.find(begin);
+    ASSERT_NE(start, std::string::npos) << "the catalogue's marker; its rows are:\n" << expected;
+    const std::size_t header = page.find("| --- |", start);
+    ASSERT_NE(header, std::string::npos);
+    const std::size_t first = page.find('\n', header) + 1;
+    const std::size_t end = page.find("\n\n", first);
+    EXPECT_EQ(page.substr(first, end - first + 1), expected) << "docs/protocol.md's catalogue rows should be:\n" << expected;
 }

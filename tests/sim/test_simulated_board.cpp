@@ -519,6 +519,40 @@ TEST(SimulatedBoard, AnAcksDetailIsValidUtf8CutOnACharacterBoundary)
     }
 }
 
+// One answer to every request the board cannot act on: a type it does not
+// know, a payload that does not decode, a board-to-host type.
+TEST(SimulatedBoard, EveryRequestItCannotReadIsAnsweredBadRequest)
+{
+    Bench bench;
+    bench.runFor(kSecond);
+    struct Case {
+        std::uint8_t type;
+        std::vector<std::uint8_t> payload;
+        std::string detail;
+    };
+    const std::vector<Case> cases{
+        {0x7e, {}, "unknown message type 0x7e"},
+        {static_cast<std::uint8_t>(proto::MessageType::ParamGet), {5, 'a', 'b'}, "malformed param_get payload (0x11)"},
+        {static_cast<std::uint8_t>(proto::MessageType::ParamSet), {1, 'x', 9}, "malformed param_set payload (0x12)"},
+        {static_cast<std::uint8_t>(proto::MessageType::CirRequest), {2}, "malformed cir_request payload (0x20)"},
+    };
+    std::uint16_t seq = 500;
+    for (const Case &c : cases) {
+        std::vector<std::uint8_t> bytes;
+        proto::encodeRawFrame(c.type, c.payload, ++seq, 0, bytes);
+        bench.board().receiveHostBytes(bytes);
+        const auto answer = ackOf(bench.runFor(0));
+        ASSERT_TRUE(answer) << c.detail;
+        EXPECT_EQ(answer->code, proto::AckCode::BadRequest) << c.detail;
+        EXPECT_EQ(answer->requestType, c.type);
+        EXPECT_EQ(answer->requestSeq, seq);
+        EXPECT_EQ(answer->detail, c.detail);
+    }
+    const auto wrongWay = ackOf(bench.ask(proto::Health{}));
+    ASSERT_TRUE(wrongWay);
+    EXPECT_EQ(wrongWay->code, proto::AckCode::BadRequest);
+}
+
 TEST(SimulatedBoard, HostBytesInAnyChunkingGetTheSameAnswers)
 {
     std::vector<std::uint8_t> requests;
