@@ -82,6 +82,10 @@ typedef struct reloki_text {
 /* A NUL-terminated string as reloki_text. */
 reloki_text reloki_text_of(const char *nul_terminated);
 
+/* "board_info", "param_get", ...: the page's name of a message type, or
+ * "unknown". */
+const char *reloki_message_type_name(uint8_t type);
+
 /* CRC-32 (IEEE 802.3, reflected 0xEDB88320, initial and final xor
  * 0xFFFFFFFF) of `count` bytes continuing `crc` (0 to start). Define
  * RELOKI_EXTERNAL_CRC32 when building to supply your own, e.g. on the

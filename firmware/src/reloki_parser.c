@@ -75,7 +75,9 @@ static void take_value(payload_reader *r, reloki_value *value)
     }
 }
 
-static int is_request_type(uint8_t type)
+/* What a frame of `type` is to a board: a request, a type only a board
+ * sends, or none the protocol defines. */
+static uint8_t type_problem(uint8_t type)
 {
     switch (type) {
     case RELOKI_MSG_BOARD_INFO_REQUEST:
@@ -86,15 +88,35 @@ static int is_request_type(uint8_t type)
     case RELOKI_MSG_PARAM_RESET:
     case RELOKI_MSG_REBOOT:
     case RELOKI_MSG_CIR_REQUEST:
-        return 1;
+        return RELOKI_REQUEST_OK;
+    case RELOKI_MSG_BOARD_INFO:
+    case RELOKI_MSG_RPP_REPORT:
+    case RELOKI_MSG_APP_MESSAGE:
+    case RELOKI_MSG_HEALTH:
+    case RELOKI_MSG_LOG_LINE:
+    case RELOKI_MSG_PARAM_VALUE:
+    case RELOKI_MSG_ACK:
+    case RELOKI_MSG_CIR_REPLY:
+    case RELOKI_MSG_CELL_MARKER:
+        return RELOKI_REQUEST_BOARD_TYPE;
     default:
-        return 0;
+        return RELOKI_REQUEST_UNKNOWN_TYPE;
     }
 }
 
-/* Fills the request's fields from its payload; 0 when it is malformed.
- * Bytes past the known fields are ignored: a newer minor version may
- * append fields. */
+static void clear_fields(reloki_request *request)
+{
+    request->name_length = 0;
+    request->name[0] = '\0';
+    request->value.tag = RELOKI_VALUE_I32;
+    request->value.as.i32 = 0;
+    request->taps_before = 0;
+    request->taps_after = 0;
+}
+
+/* Fills the request's fields from its payload; 0 when it is malformed,
+ * with no field half filled. Bytes past the known fields are ignored: a
+ * newer minor version may append fields. */
 static int decode_request(uint8_t type, const uint8_t *payload, size_t size, reloki_request *request)
 {
     payload_reader r;
@@ -102,12 +124,7 @@ static int decode_request(uint8_t type, const uint8_t *payload, size_t size, rel
     r.size = size;
     r.pos = 0;
     r.failed = 0;
-    request->name_length = 0;
-    request->name[0] = '\0';
-    request->value.tag = RELOKI_VALUE_I32;
-    request->value.as.i32 = 0;
-    request->taps_before = 0;
-    request->taps_after = 0;
+    clear_fields(request);
     switch (type) {
     case RELOKI_MSG_PARAM_GET:
         take_name(&r, request);
@@ -123,6 +140,8 @@ static int decode_request(uint8_t type, const uint8_t *payload, size_t size, rel
     default:
         break; /* the other requests carry no fields */
     }
+    if (r.failed)
+        clear_fields(request);
     return !r.failed;
 }
 
@@ -135,7 +154,7 @@ void reloki_parser_init(reloki_parser *parser)
     parser->end = 0;
     parser->skipping = 0;
     c->bytes = c->requests = c->crc_errors = c->resyncs = 0;
-    c->dropped_bytes = c->oversize_headers = c->unknown_types = c->malformed = 0;
+    c->dropped_bytes = c->oversize_headers = c->unknown_types = c->board_types = c->malformed = 0;
 }
 
 /* Drops the bytes before `next`; a run of drops counts as one resync. */
@@ -208,15 +227,23 @@ int reloki_parser_poll(reloki_parser *parser, reloki_request *request)
         request->type = frame[4];
         request->seq = (uint16_t)read_le(frame + 6, 2);
         request->time_us = read_le(frame + 8, 8);
-        if (!is_request_type(request->type)) {
+        request->problem = type_problem(request->type);
+        if (!decode_request(request->type, frame + RELOKI_HEADER_BYTES, length, request))
+            request->problem = RELOKI_REQUEST_MALFORMED;
+        switch (request->problem) {
+        case RELOKI_REQUEST_OK:
+            ++parser->counters.requests;
+            break;
+        case RELOKI_REQUEST_UNKNOWN_TYPE:
             ++parser->counters.unknown_types;
-            continue;
-        }
-        if (!decode_request(request->type, frame + RELOKI_HEADER_BYTES, length, request)) {
+            break;
+        case RELOKI_REQUEST_BOARD_TYPE:
+            ++parser->counters.board_types;
+            break;
+        default:
             ++parser->counters.malformed;
-            continue;
+            break;
         }
-        ++parser->counters.requests;
         return 1;
     }
     if (parser->start == parser->end) {
@@ -237,4 +264,51 @@ void reloki_parser_feed(reloki_parser *parser, const uint8_t *bytes, size_t coun
         while (reloki_parser_poll(parser, &request))
             on_request(&request, context);
     }
+}
+
+/* Appends `text` to `out` at `*pos`, cut at `capacity`. */
+static void append_text(char *out, size_t capacity, size_t *pos, const char *text)
+{
+    while (*text != '\0' && *pos < capacity)
+        out[(*pos)++] = *text++;
+}
+
+size_t reloki_encode_bad_request(const reloki_frame_out *out, const reloki_request *request)
+{
+    static const char hex_digits[] = "0123456789abcdef";
+    char detail[64];
+    char type_hex[5];
+    size_t length = 0;
+    reloki_ack ack;
+    type_hex[0] = '0';
+    type_hex[1] = 'x';
+    type_hex[2] = hex_digits[request->type >> 4];
+    type_hex[3] = hex_digits[request->type & 0x0Fu];
+    type_hex[4] = '\0';
+    switch (request->problem) {
+    case RELOKI_REQUEST_UNKNOWN_TYPE:
+        append_text(detail, sizeof detail, &length, "unknown message type ");
+        append_text(detail, sizeof detail, &length, type_hex);
+        break;
+    case RELOKI_REQUEST_BOARD_TYPE:
+        append_text(detail, sizeof detail, &length, "the board does not accept ");
+        append_text(detail, sizeof detail, &length, reloki_message_type_name(request->type));
+        append_text(detail, sizeof detail, &length, " from the host");
+        break;
+    case RELOKI_REQUEST_MALFORMED:
+        append_text(detail, sizeof detail, &length, "malformed ");
+        append_text(detail, sizeof detail, &length, reloki_message_type_name(request->type));
+        append_text(detail, sizeof detail, &length, " payload (");
+        append_text(detail, sizeof detail, &length, type_hex);
+        append_text(detail, sizeof detail, &length, ")");
+        break;
+    default:
+        return 0;
+    }
+    ack.request_type = request->type;
+    ack.request_seq = request->seq;
+    ack.code = RELOKI_ACK_BAD_REQUEST;
+    ack.detail.bytes = detail;
+    ack.detail.length = length;
+    return reloki_encode_ack(out, &ack);
 }

@@ -24,6 +24,7 @@ using reloki::firmware_test::RandomValues;
 namespace {
 
 struct ExpectedRequest {
+    std::uint8_t problem = RELOKI_REQUEST_OK;
     std::uint8_t type = 0;
     std::uint16_t seq = 0;
     std::uint64_t timeUs = 0;
@@ -35,9 +36,21 @@ struct ExpectedRequest {
 
 struct Stream {
     std::vector<std::uint8_t> bytes;
-    std::vector<ExpectedRequest> requests;
+    std::vector<ExpectedRequest> requests; // every frame with a good CRC, in order
     std::uint32_t unknownTypes = 0;
+    std::uint32_t boardTypes = 0;
     std::uint32_t malformed = 0;
+    std::uint32_t valid = 0;
+
+    void expect(std::uint8_t problem, std::uint8_t type, std::uint16_t seq, std::uint64_t timeUs)
+    {
+        ExpectedRequest e;
+        e.problem = problem;
+        e.type = type;
+        e.seq = seq;
+        e.timeUs = timeUs;
+        requests.push_back(e);
+    }
 };
 
 ParamWireValue randomValue(RandomValues &rnd)
@@ -149,17 +162,22 @@ Stream randomStream(RandomValues &rnd, int items)
         case 2: { // a board's frame or an unknown type: valid, but no request
             Health health;
             health.uptimeS = 5;
-            if (rnd.chance(2))
+            if (rnd.chance(2)) {
                 append(s.bytes, encodeFrame(health, seq, timeUs));
-            else
+                s.expect(RELOKI_REQUEST_BOARD_TYPE, 0x04, seq, timeUs);
+                ++s.boardTypes;
+            } else {
                 encodeRawFrame(0x7E, std::vector<std::uint8_t>(static_cast<std::size_t>(rnd.below(40)), 1), seq,
                                timeUs, s.bytes);
-            ++s.unknownTypes;
+                s.expect(RELOKI_REQUEST_UNKNOWN_TYPE, 0x7E, seq, timeUs);
+                ++s.unknownTypes;
+            }
             break;
         }
         case 3: {
             const auto [type, payload] = malformedRequest(rnd);
             encodeRawFrame(type, payload, seq, timeUs, s.bytes);
+            s.expect(RELOKI_REQUEST_MALFORMED, type, seq, timeUs);
             ++s.malformed;
             break;
         }
@@ -179,6 +197,7 @@ Stream randomStream(RandomValues &rnd, int items)
             e.seq = seq;
             e.timeUs = timeUs;
             s.requests.push_back(e);
+            ++s.valid;
             break;
         }
         default: {
@@ -187,6 +206,7 @@ Stream randomStream(RandomValues &rnd, int items)
             expected.seq = seq;
             expected.timeUs = timeUs;
             s.requests.push_back(expected);
+            ++s.valid;
             break;
         }
         }
@@ -200,6 +220,7 @@ Stream randomStream(RandomValues &rnd, int items)
 void expectSameRequest(const reloki_request &got, const ExpectedRequest &want, std::size_t index)
 {
     SCOPED_TRACE("request " + std::to_string(index));
+    EXPECT_EQ(got.problem, want.problem);
     EXPECT_EQ(got.type, want.type);
     EXPECT_EQ(got.seq, want.seq);
     EXPECT_EQ(got.time_us, want.timeUs);
@@ -230,8 +251,10 @@ void expectStationCounters(const reloki_parser_counters &got, const Stream &stre
     EXPECT_EQ(got.dropped_bytes, want.droppedBytes);
     EXPECT_EQ(got.oversize_headers, want.oversizeFrames);
     EXPECT_EQ(got.malformed, want.malformed);
-    EXPECT_EQ(got.requests, stream.requests.size());
+    EXPECT_EQ(got.unknown_types, want.unknownTypes);
+    EXPECT_EQ(got.requests, stream.valid);
     EXPECT_EQ(got.unknown_types, stream.unknownTypes);
+    EXPECT_EQ(got.board_types, stream.boardTypes);
     EXPECT_EQ(got.malformed, stream.malformed);
 }
 
@@ -326,5 +349,62 @@ TEST(FirmwareParser, HoldsLessThanOneFrameAndNeverRefusesAByteAfterPoll)
         }
         ASSERT_LT(parser->end - parser->start, RELOKI_MAX_FRAME_BYTES);
     }
-    EXPECT_EQ(parser->counters.requests, stream.requests.size());
+    EXPECT_EQ(parser->counters.requests, stream.valid);
+}
+
+TEST(FirmwareParser, AnswersEveryFrameItCannotActOnAsTheSimulatedBoardDoes)
+{
+    struct Case {
+        std::uint8_t type;
+        std::vector<std::uint8_t> payload;
+        std::uint8_t problem;
+        std::string detail; // the simulated board's words (device/sim/SimulatedBoard.cpp)
+    };
+    std::vector<Case> cases{
+        {0x7E, {}, RELOKI_REQUEST_UNKNOWN_TYPE, "unknown message type 0x7e"},
+        {0xFF, {1, 2}, RELOKI_REQUEST_UNKNOWN_TYPE, "unknown message type 0xff"},
+        {0x11, {10, 'a'}, RELOKI_REQUEST_MALFORMED, "malformed param_get payload (0x11)"},
+        {0x12, {1, 'x', 3}, RELOKI_REQUEST_MALFORMED, "malformed param_set payload (0x12)"},
+        {0x20, {}, RELOKI_REQUEST_MALFORMED, "malformed cir_request payload (0x20)"},
+    };
+    for (const Message &board : {Message{Health{}}, Message{Ack{}}, Message{CellMarker{}}, Message{LogLine{}}}) {
+        std::vector<std::uint8_t> payload;
+        encodePayload(board, payload);
+        const std::uint8_t type = static_cast<std::uint8_t>(messageType(board));
+        cases.push_back({type, payload, RELOKI_REQUEST_BOARD_TYPE,
+                         "the board does not accept " + std::string(messageTypeName(type)) + " from the host"});
+    }
+    std::uint16_t seq = 40;
+    for (const Case &c : cases) {
+        SCOPED_TRACE(c.detail);
+        std::vector<std::uint8_t> frame;
+        encodeRawFrame(c.type, c.payload, ++seq, 7, frame);
+        reloki_parser parser;
+        reloki_parser_init(&parser);
+        reloki_request request;
+        reloki_parser_push(&parser, frame.data(), frame.size());
+        ASSERT_EQ(reloki_parser_poll(&parser, &request), 1);
+        EXPECT_EQ(request.problem, c.problem);
+
+        std::uint8_t answer[RELOKI_MAX_FRAME_BYTES];
+        const reloki_frame_out out{answer, sizeof answer, 9, 1000};
+        const std::size_t size = reloki_encode_bad_request(&out, &request);
+        ASSERT_GT(size, 0u);
+        FrameDecoder station;
+        std::vector<DecodedFrame> frames;
+        station.feed(std::span(answer, size), [&](DecodedFrame &&f) { frames.push_back(std::move(f)); });
+        ASSERT_EQ(frames.size(), 1u);
+        EXPECT_EQ(frames[0].message, Message(Ack{c.type, seq, AckCode::BadRequest, c.detail}));
+    }
+    reloki_request fine{};
+    std::uint8_t answer[64];
+    const reloki_frame_out out{answer, sizeof answer, 0, 0};
+    EXPECT_EQ(reloki_encode_bad_request(&out, &fine), 0u) << "a valid request is no bad request";
+}
+
+TEST(FirmwareParser, NamesEveryTypeAsTheStationDoes)
+{
+    for (int type = 0; type < 256; ++type)
+        EXPECT_EQ(std::string(reloki_message_type_name(static_cast<std::uint8_t>(type))),
+                  messageTypeName(static_cast<std::uint8_t>(type)));
 }
