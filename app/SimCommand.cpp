@@ -39,6 +39,7 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
     parser.addOptions({ptyOption, boardOption, durationOption, speedOption, linkOption});
     const SimOptions simOptions;
     simOptions.addTo(parser);
+    simOptions.addMisbehaviourOptionTo(parser);
     const QCommandLineOption helpOption = parser.addHelpOption();
 
     if (!parser.parse(arguments))
@@ -81,6 +82,10 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
     if (!faults)
         return Error{faults.error()};
     settings.faults = std::move(faults).value();
+    Result<std::vector<sim::Misbehaviour>> misbehaviours = simOptions.misbehaviours(parser);
+    if (!misbehaviours)
+        return Error{misbehaviours.error()};
+    settings.misbehaviours = std::move(misbehaviours).value();
 
     if (parser.isSet(linkOption)) {
         settings.linkPath = parser.value(linkOption).toStdString();

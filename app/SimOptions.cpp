@@ -26,6 +26,15 @@ std::optional<Range3> parseRange(const QString &text)
     return Range3{*lo, *hi, *step};
 }
 
+QString misbehaviourNames()
+{
+    QStringList names;
+    for (const sim::Misbehaviour misbehaviour : sim::allMisbehaviours())
+        names.append(QString::fromUtf8(sim::misbehaviourName(misbehaviour).data(),
+                                       static_cast<qsizetype>(sim::misbehaviourName(misbehaviour).size())));
+    return names.join(QStringLiteral(", "));
+}
+
 } // namespace
 
 std::optional<std::string> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option,
@@ -80,7 +89,11 @@ SimOptions::SimOptions()
       m_stallAfter(QStringLiteral("stall-after"), QStringLiteral("Stop reading host writes after S seconds."),
                    QStringLiteral("S")),
       m_stallFor(QStringLiteral("stall-for"), QStringLiteral("Resume reading after S seconds of stall (default: never)."),
-                 QStringLiteral("S"))
+                 QStringLiteral("S")),
+      m_misbehave(QStringLiteral("misbehave"),
+                  QStringLiteral("Break a rule of docs/protocol.md on purpose (repeatable): %1.")
+                      .arg(misbehaviourNames()),
+                  QStringLiteral("NAME"))
 {
 }
 
@@ -220,6 +233,24 @@ Result<sim::FaultConfig> SimOptions::faults(const QCommandLineParser &parser) co
     if (const std::optional<std::string> problem = faults.problem())
         return Error{*problem};
     return faults;
+}
+
+void SimOptions::addMisbehaviourOptionTo(QCommandLineParser &parser) const
+{
+    parser.addOption(m_misbehave);
+}
+
+Result<std::vector<sim::Misbehaviour>> SimOptions::misbehaviours(const QCommandLineParser &parser) const
+{
+    std::vector<sim::Misbehaviour> misbehaviours;
+    for (const QString &name : parser.values(m_misbehave)) {
+        const std::optional<sim::Misbehaviour> misbehaviour = sim::misbehaviourFromName(name.trimmed().toStdString());
+        if (!misbehaviour)
+            return Error{"--misbehave must be one of " + misbehaviourNames().toStdString() + ", got '" +
+                         name.toStdString() + "'"};
+        misbehaviours.push_back(*misbehaviour);
+    }
+    return misbehaviours;
 }
 
 } // namespace reloki::cli

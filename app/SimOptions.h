@@ -3,6 +3,7 @@
 #include "FaultInjector.h"
 #include "Result.h"
 #include "ScenarioConfig.h"
+#include "SimulatedBoard.h"
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
@@ -10,6 +11,7 @@
 #include <array>
 #include <optional>
 #include <string>
+#include <vector>
 
 namespace reloki::cli {
 
@@ -36,6 +38,12 @@ public:
     /// The faults the options ask for; the error names the option.
     Result<sim::FaultConfig> faults(const QCommandLineParser &parser) const;
 
+    /// --misbehave NAME (repeatable): a board breaking the protocol on
+    /// purpose. Only `reloki sim --pty` serves one, so it is added apart.
+    void addMisbehaviourOptionTo(QCommandLineParser &parser) const;
+    /// The misbehaviours asked for; an unknown name's error lists the names.
+    Result<std::vector<sim::Misbehaviour>> misbehaviours(const QCommandLineParser &parser) const;
+
 private:
     /// Every option, in the order help lists them.
     std::array<const QCommandLineOption *, 19> all() const;
@@ -59,6 +67,7 @@ private:
     QCommandLineOption m_unplugFor;
     QCommandLineOption m_stallAfter;
     QCommandLineOption m_stallFor;
+    QCommandLineOption m_misbehave;
 };
 
 } // namespace reloki::cli

@@ -54,6 +54,8 @@ public:
 
     /// Validates with the schema and stores the live value.
     std::optional<ParameterError> set(std::string_view name, const ParameterValue &value);
+    /// Stores the live value without validating it: what a faulty board does.
+    void setUnchecked(std::size_t index, const ParameterValue &value) { m_live[index] = value; }
     void save() { m_flash = m_live; }
     void resetToDefaults() { m_live = m_factory; }
     /// What a reset does: live values from flash, all in force.

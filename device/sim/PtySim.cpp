@@ -46,6 +46,8 @@ PtySim::PtySim(PtySimSettings settings)
 {
     if (!(m_settings.speed > 0.0))
         m_settings.speed = 1.0;
+    for (const Misbehaviour misbehaviour : m_settings.misbehaviours)
+        m_board->misbehave(misbehaviour);
 }
 
 PtySim::~PtySim()

@@ -20,6 +20,8 @@ struct PtySimSettings {
     ScenarioConfig scenario;
     std::uint16_t boardId = 0; ///< 0: the scenario's default (the static receiver)
     FaultConfig faults;
+    /// Protocol rules the board breaks on purpose (`--misbehave`).
+    std::vector<Misbehaviour> misbehaviours;
     double speed = 1.0;     ///< simulation seconds per wall-clock second
     double durationS = 0.0; ///< simulation seconds to serve; 0: until stopped
     /// When set, a symlink kept pointing at the current pseudo-terminal.

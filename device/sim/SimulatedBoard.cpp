@@ -1,6 +1,8 @@
 #include "SimulatedBoard.h"
 
 #include "Angles.h"
+#include "ByteIo.h"
+#include "Crc32.h"
 #include "Direction.h"
 #include "Frame.h"
 
@@ -18,6 +20,31 @@ static_assert(std::is_same_v<ParameterValue, proto::ParamWireValue>,
               "the schema's values must be the wire's values");
 
 constexpr double kPulseWidthTaps = 0.7; // the DW1000 pulse, about 2 ns wide at 1 ns taps
+
+constexpr std::uint64_t kTimeBackUs = 500'000; // Misbehaviour::TimeBack's step back
+
+struct MisbehaviourEntry {
+    Misbehaviour misbehaviour;
+    std::string_view name;
+};
+constexpr std::array<MisbehaviourEntry, 10> kMisbehaviours{{
+    {Misbehaviour::WrongCrcInit, "wrong-crc-init"},
+    {Misbehaviour::SeqNotReset, "seq-not-reset"},
+    {Misbehaviour::TimeBack, "time-back"},
+    {Misbehaviour::OversizeFrame, "oversize-frame"},
+    {Misbehaviour::EchoBeforeAck, "echo-before-ack"},
+    {Misbehaviour::AcceptOutOfRange, "accept-out-of-range"},
+    {Misbehaviour::NoEcho, "no-echo"},
+    {Misbehaviour::SilentOnMalformed, "silent-on-malformed"},
+    {Misbehaviour::InvalidUtf8, "invalid-utf8"},
+    {Misbehaviour::HealthInterval, "health-interval"},
+}};
+constexpr std::array<Misbehaviour, kMisbehaviours.size()> kMisbehaviourOrder = [] {
+    std::array<Misbehaviour, kMisbehaviours.size()> order{};
+    for (std::size_t i = 0; i < order.size(); ++i)
+        order[i] = kMisbehaviours[i].misbehaviour;
+    return order;
+}();
 
 std::int16_t toInt16(double v)
 {
@@ -83,6 +110,29 @@ const char *phaseName(std::size_t phase)
 
 } // namespace
 
+std::span<const Misbehaviour> allMisbehaviours()
+{
+    return kMisbehaviourOrder;
+}
+
+std::string_view misbehaviourName(Misbehaviour misbehaviour)
+{
+    for (const MisbehaviourEntry &entry : kMisbehaviours) {
+        if (entry.misbehaviour == misbehaviour)
+            return entry.name;
+    }
+    return "unknown";
+}
+
+std::optional<Misbehaviour> misbehaviourFromName(std::string_view name)
+{
+    for (const MisbehaviourEntry &entry : kMisbehaviours) {
+        if (entry.name == name)
+            return entry.misbehaviour;
+    }
+    return std::nullopt;
+}
+
 SimulatedBoard::SimulatedBoard(const ScenarioConfig &scenario, std::uint16_t boardId)
     : m_scenario(scenario), m_id(boardId), m_world(scenario),
       m_physics(scenario.hardwareSeed(), scenario.hardwareId(boardId), scenario.array),
@@ -116,12 +166,39 @@ proto::BoardInfo SimulatedBoard::boardInfo() const
 
 void SimulatedBoard::send(const proto::Message &message, std::uint64_t atUs)
 {
+    std::vector<std::uint8_t> payload;
+    proto::encodePayload(message, payload);
+    sendRaw(static_cast<std::uint8_t>(proto::messageType(message)), payload, atUs);
+}
+
+void SimulatedBoard::sendRaw(std::uint8_t type, std::span<const std::uint8_t> payload, std::uint64_t atUs)
+{
+    if (m_timeBackAtUs && std::max(atUs, m_lastSentUs) >= *m_timeBackAtUs) {
+        m_timeBackAtUs.reset();
+        m_timeWentBack = true;
+        m_bootStartUs = std::min(m_bootStartUs + kTimeBackUs, std::max(atUs, m_lastSentUs));
+    }
     // Device time never goes back within one boot: the station reads a step
     // back as a reboot.
     const std::uint64_t at = std::max({atUs, m_lastSentUs, m_bootStartUs});
     m_lastSentUs = at;
-    proto::encodeFrame(message, m_seq++, at - m_bootStartUs, m_pending);
-    ++m_framesSent[static_cast<std::uint8_t>(proto::messageType(message))];
+    const std::size_t start = m_pending.size();
+    proto::encodeRawFrame(type, payload, m_seq++, at - m_bootStartUs, m_pending);
+    if (misbehaves(Misbehaviour::WrongCrcInit)) {
+        // crc32() inverts its seed: 0xFFFFFFFF gives the initial value 0.
+        const std::size_t crcAt = m_pending.size() - proto::kCrcBytes;
+        const std::uint32_t crc = proto::crc32(std::span(m_pending).subspan(start + 2, crcAt - start - 2), 0xFFFFFFFFu);
+        std::vector<std::uint8_t> crcBytes;
+        proto::ByteWriter(crcBytes).u32(crc);
+        std::copy(crcBytes.begin(), crcBytes.end(), m_pending.begin() + static_cast<std::ptrdiff_t>(crcAt));
+    }
+    ++m_framesSent[type];
+}
+
+std::uint64_t SimulatedBoard::healthIntervalUs() const
+{
+    const std::uint64_t intervalUs = static_cast<std::uint64_t>(m_config.healthIntervalMs) * 1000u;
+    return misbehaves(Misbehaviour::HealthInterval) ? 2 * intervalUs : intervalUs;
 }
 
 void SimulatedBoard::log(proto::Severity severity, std::string text)
@@ -151,7 +228,8 @@ void SimulatedBoard::startBoot(std::uint64_t simTimeUs, ResetCause cause)
     m_bootStartUs = simTimeUs;
     m_lastSentUs = simTimeUs;
     m_nowUs = std::max(m_nowUs, simTimeUs);
-    m_seq = 0;
+    if (!misbehaves(Misbehaviour::SeqNotReset))
+        m_seq = 0;
     ++m_bootCount;
     m_world.setSilent(m_id, true);
     m_decoder.resetStream();
@@ -181,7 +259,7 @@ void SimulatedBoard::finishBoot()
     log(proto::Severity::Info, text);
     if (!m_config.geometry)
         log(proto::Severity::Warning, "array geometry invalid, no bearing: " + m_config.geometryProblem);
-    m_nextHealthUs = m_nowUs + static_cast<std::uint64_t>(m_config.healthIntervalMs) * 1000u;
+    m_nextHealthUs = m_nowUs + healthIntervalUs();
 }
 
 void SimulatedBoard::reboot(std::uint64_t simTimeUs, ResetCause cause)
@@ -244,7 +322,7 @@ void SimulatedBoard::run(std::uint64_t untilUs)
         } else if (healthAt) {
             m_nowUs = *healthAt;
             sendHealth();
-            m_nextHealthUs += static_cast<std::uint64_t>(m_config.healthIntervalMs) * 1000u;
+            m_nextHealthUs += healthIntervalUs();
         } else {
             break;
         }
@@ -259,6 +337,22 @@ void SimulatedBoard::sendHealth()
     // An agent with data waiting has one RPP queued; the listener never has.
     m_health.queueDepth = m_scenario.transmits(m_id) ? 1 : 0;
     send(m_health);
+    if (misbehaves(Misbehaviour::OversizeFrame)) {
+        // Zeros hold no sync bytes: a receiver resynchronises on the next frame.
+        const std::vector<std::uint8_t> payload(proto::kMaxPayloadBytes + 76, 0);
+        std::vector<std::uint8_t> frame;
+        proto::encodeRawFrame(static_cast<std::uint8_t>(proto::MessageType::AppMessage), payload, m_seq,
+                              m_lastSentUs - m_bootStartUs, frame);
+        m_pending.insert(m_pending.end(), frame.begin(), frame.end()); // its seq is used again: no gap besides it
+    }
+    if (misbehaves(Misbehaviour::InvalidUtf8)) {
+        // Latin-1 bytes sent as they are, past the encoder's UTF-8 repair.
+        const std::string text = "caf\xE9 \xFF\xFE temperature";
+        std::vector<std::uint8_t> payload{static_cast<std::uint8_t>(proto::Severity::Info),
+                                          static_cast<std::uint8_t>(text.size())};
+        payload.insert(payload.end(), text.begin(), text.end());
+        sendRaw(static_cast<std::uint8_t>(proto::MessageType::LogLine), payload, m_nowUs);
+    }
 
     for (auto &[id, neighbour] : m_neighbours) {
         if (!neighbour.lost && m_nowUs - neighbour.lastHeardUs >= kNeighbourLostUs) {
@@ -433,7 +527,7 @@ void SimulatedBoard::receiveHostBytes(std::span<const std::uint8_t> bytes)
         },
         [&](const proto::DecodedFrame &frame, bool unknownType) {
             // Every request gets an answer, one it cannot read too.
-            if (!listening())
+            if (!listening() || misbehaves(Misbehaviour::SilentOnMalformed))
                 return;
             char type[8];
             std::snprintf(type, sizeof type, "0x%02x", frame.type);
@@ -452,6 +546,8 @@ void SimulatedBoard::handleHostFrame(const proto::DecodedFrame &frame)
 {
     using namespace proto;
     const Message &message = frame.message;
+    if (misbehaves(Misbehaviour::TimeBack) && !m_timeBackAtUs && !m_timeWentBack)
+        m_timeBackAtUs = m_nowUs + 1'000'000;
     // The answers follow docs/protocol.md: data requests are answered by
     // their data (an ack only for an error), commands by an ack.
     if (std::holds_alternative<BoardInfoRequest>(message)) {
@@ -487,7 +583,7 @@ void SimulatedBoard::handleHostFrame(const proto::DecodedFrame &frame)
         m_rebootRequested = true;
     } else if (const auto *cir = std::get_if<CirRequest>(&message)) {
         answerCir(frame, *cir);
-    } else {
+    } else if (!misbehaves(Misbehaviour::SilentOnMalformed)) {
         ack(frame, AckCode::BadRequest,
             "the board does not accept " + std::string(messageTypeName(frame.type)) + " from the host");
     }
@@ -497,17 +593,24 @@ void SimulatedBoard::answerParamSet(const proto::DecodedFrame &frame, const prot
 {
     using namespace proto;
     if (const std::optional<ParameterError> error = m_params.set(request.name, request.value)) {
-        ack(frame, ackCodeFor(error->kind), error->message);
-        return;
+        if (error->kind != ParameterErrorKind::OutOfRange || !misbehaves(Misbehaviour::AcceptOutOfRange)) {
+            ack(frame, ackCodeFor(error->kind), error->message);
+            return;
+        }
+        m_params.setUnchecked(*m_params.schema().indexOf(request.name), request.value);
     }
     const std::size_t index = *m_params.schema().indexOf(request.name);
     const ParameterSpec &spec = m_params.schema().at(index);
     if (!spec.rebootRequired)
         applyConfig();
-    ack(frame, AckCode::Ok, spec.rebootRequired ? "takes effect after save and reboot" : "");
     // The echo carries what the board now stores, for the host to verify.
-    send(ParamValue{static_cast<std::uint16_t>(index), static_cast<std::uint16_t>(m_params.size()), request.name,
-                    m_params.live(index)});
+    const ParamValue echo{static_cast<std::uint16_t>(index), static_cast<std::uint16_t>(m_params.size()), request.name,
+                          m_params.live(index)};
+    if (misbehaves(Misbehaviour::EchoBeforeAck))
+        send(echo);
+    ack(frame, AckCode::Ok, spec.rebootRequired ? "takes effect after save and reboot" : "");
+    if (!misbehaves(Misbehaviour::EchoBeforeAck) && !misbehaves(Misbehaviour::NoEcho))
+        send(echo);
     log(Severity::Info, spec.name + " = " + ParameterSchema::formatValue(spec, request.value));
     if (!spec.rebootRequired && spec.group == "array" && !m_config.geometry)
         log(Severity::Warning, "array geometry invalid, no bearing: " + m_config.geometryProblem);

@@ -14,12 +14,35 @@
 #include <cstdint>
 #include <map>
 #include <optional>
+#include <set>
 #include <span>
+#include <string_view>
 #include <vector>
 
 namespace reloki::sim {
 
 enum class ResetCause : std::uint8_t { PowerOn, HostRequest, Watchdog };
+
+/// Ways a board breaks docs/protocol.md on purpose, so that a conformance
+/// check (`reloki conform`) can be seen to catch each one.
+enum class Misbehaviour : std::uint8_t {
+    WrongCrcInit,      ///< CRC-32 with initial value 0 instead of 0xFFFFFFFF
+    SeqNotReset,       ///< seq continues across a reboot
+    TimeBack,          ///< time_us goes back once, a second after the host's first request, without a reboot
+    OversizeFrame,     ///< a frame of more than 1024 payload bytes with every health report
+    EchoBeforeAck,     ///< a param_set's value echo goes before its ack
+    AcceptOutOfRange,  ///< an out-of-range param_set is acknowledged ok and stored
+    NoEcho,            ///< a param_set is answered without its value echo
+    SilentOnMalformed, ///< no answer to a request the board cannot read
+    InvalidUtf8,       ///< a log line with bytes that are not UTF-8 with every health report
+    HealthInterval,    ///< health at twice board.health_interval_ms
+};
+
+/// Every misbehaviour, in the order help lists them.
+std::span<const Misbehaviour> allMisbehaviours();
+/// "wrong-crc-init", "seq-not-reset", ...: the word `--misbehave` takes.
+std::string_view misbehaviourName(Misbehaviour misbehaviour);
+std::optional<Misbehaviour> misbehaviourFromName(std::string_view name);
 
 /// One simulated ReLoki board as its host sees it: a protocol endpoint
 /// driven by simulation time, with the physics of RadioPhysics behind it
@@ -56,6 +79,8 @@ public:
     void powerOff(std::uint64_t simTimeUs);
     /// Power comes back at `simTimeUs`: the board boots.
     void powerOn(std::uint64_t simTimeUs);
+    /// From now on the board breaks the protocol this way too.
+    void misbehave(Misbehaviour misbehaviour) { m_misbehaviours.insert(misbehaviour); }
 
     bool poweredOn() const { return m_state != State::Off; }
     /// Booted and serving (not off, not booting).
@@ -102,6 +127,9 @@ private:
     void log(proto::Severity severity, std::string text);
     void send(const proto::Message &message, std::uint64_t atUs);
     void send(const proto::Message &message) { send(message, m_nowUs); }
+    void sendRaw(std::uint8_t type, std::span<const std::uint8_t> payload, std::uint64_t atUs);
+    bool misbehaves(Misbehaviour misbehaviour) const { return m_misbehaviours.contains(misbehaviour); }
+    std::uint64_t healthIntervalUs() const;
     proto::RppReport buildReport(const RppEvent &event, const RppMeasurement &m, bool withBearing);
 
     ScenarioConfig m_scenario;
@@ -132,6 +160,9 @@ private:
     bool m_rebootRequested = false;
     bool m_sweepDoneLogged = false;
     std::array<std::uint64_t, 256> m_framesSent{};
+    std::set<Misbehaviour> m_misbehaviours;
+    std::optional<std::uint64_t> m_timeBackAtUs; ///< TimeBack: when device time steps back
+    bool m_timeWentBack = false;
 };
 
 } // namespace reloki::sim
