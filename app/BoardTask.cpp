@@ -55,7 +55,7 @@ void BoardTask::finish(int exitCode)
     m_finished = true;
     m_connectTimer.stop();
     m_session.close();
-    QCoreApplication::exit(exitCode);
+    exitEventLoop(exitCode);
 }
 
 void BoardTask::writeAll(std::vector<ParameterWrite> writes, std::function<void(const std::vector<std::string> &failed)> done)

@@ -2,6 +2,9 @@
 
 #include "ConfigFile.h"
 
+#include <QCoreApplication>
+#include <QMetaObject>
+
 #include <cmath>
 #include <csignal>
 #include <cstdio>
@@ -52,6 +55,12 @@ const std::atomic<bool> &installStopSignalHandlers()
     sigaction(SIGTERM, &action, nullptr);
     std::signal(SIGPIPE, SIG_IGN);
     return g_stopRequested;
+}
+
+void exitEventLoop(int code)
+{
+    QMetaObject::invokeMethod(
+        QCoreApplication::instance(), [code] { QCoreApplication::exit(code); }, Qt::QueuedConnection);
 }
 
 void printError(const QString &command, const QString &message)

@@ -43,6 +43,12 @@ std::optional<double> parseFiniteNumber(const QString &text);
 /// Long-running commands poll it and finish cleanly.
 const std::atomic<bool> &installStopSignalHandlers();
 
+/// Ends the command's event loop with `code`, whether exec() is running
+/// yet or not: QCoreApplication::exit before exec() is lost (a command
+/// that fails while starting would then run for ever), a queued call is
+/// delivered as soon as exec() turns.
+void exitEventLoop(int code);
+
 /// The parser's help with the usage line users type ("reloki <command>
 /// [options]") in place of the binary's path.
 QString commandHelp(const QCommandLineParser &parser, const QString &command);

@@ -1,5 +1,6 @@
 #include "MainWindow.h"
 
+#include "ArrayFile.h"
 #include "ArrayGeometry.h"
 #include "ArrayPairsTable.h"
 #include "BoardHealthView.h"
@@ -46,11 +47,13 @@
 #include <QMessageBox>
 #include <QPixmap>
 #include <QProcess>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QToolBar>
 
+#include <algorithm>
 #include <cmath>
 
 namespace reloki {
@@ -960,7 +963,7 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
     const QByteArray previousState = saveState(kStateVersion);
     if (!state.isEmpty() && !restoreState(state, kStateVersion))
         return fail(tr("its panel layout is not valid for this version"));
-    if (!geometry.isEmpty() && !restoreGeometry(geometry)) {
+    if (!geometry.isEmpty() && !restoreGeometryWithinScreen(geometry)) {
         restoreState(previousState, kStateVersion);
         return fail(tr("its window geometry is not valid"));
     }
@@ -986,6 +989,26 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
         if (value.isValid())
             view.restore(value.toMap());
     }
+    return true;
+}
+
+bool MainWindow::restoreGeometryWithinScreen(const QByteArray &geometry)
+{
+    // Qt restores a window of any size, and this one at 2^31 x 2^31 took
+    // every byte of memory before it showed; so the blob is tried on a bare
+    // hidden widget first and a geometry beyond the screen clamped to it.
+    QWidget probe;
+    if (!probe.restoreGeometry(geometry))
+        return false;
+    const QRect available = screen() ? screen()->availableGeometry() : QRect();
+    if (available.isEmpty() || (available.contains(probe.geometry()) && available.contains(probe.normalGeometry())))
+        return restoreGeometry(geometry);
+    const QRect asked = probe.normalGeometry().isValid() ? probe.normalGeometry() : probe.geometry();
+    const QSize size = asked.size().boundedTo(available.size());
+    const QPoint topLeft(std::clamp(asked.x(), available.left(), available.right() - size.width() + 1),
+                         std::clamp(asked.y(), available.top(), available.bottom() - size.height() + 1));
+    setWindowState(probe.windowState() & ~(Qt::WindowMinimized | Qt::WindowActive));
+    setGeometry(QRect(topLeft, size));
     return true;
 }
 
@@ -1019,9 +1042,20 @@ bool MainWindow::saveLayoutFile(const QString &path, QString *error) const
 
 bool MainWindow::loadLayoutFile(const QString &path, QString *error)
 {
-    if (!QFileInfo::exists(path)) {
+    const QFileInfo file(path);
+    if (!file.exists()) {
         if (error)
             *error = tr("Layout file %1 does not exist").arg(path);
+        return false;
+    }
+    // The bound the config files have, checked before QSettings reads it
+    // whole (a layout is a few kilobytes).
+    if (file.size() > static_cast<qint64>(kMaxConfigFileBytes)) {
+        if (error)
+            *error = tr("Layout file %1 is %2 bytes, larger than the %3 bytes a layout may have")
+                         .arg(path)
+                         .arg(file.size())
+                         .arg(kMaxConfigFileBytes);
         return false;
     }
     const QSettings settings(path, QSettings::IniFormat);

@@ -189,6 +189,9 @@ private:
     void connectPort(const SerialPortDescription &port);
     void promptSaveLayout();
     void promptLoadLayout();
+    /// restoreGeometry, with a window larger than the available screen
+    /// geometry (or beyond it) clamped to it; false for a blob Qt refuses.
+    bool restoreGeometryWithinScreen(const QByteArray &geometry);
     void showAbout();
 
     StationOptions m_options;

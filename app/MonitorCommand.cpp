@@ -174,7 +174,7 @@ private:
                             static_cast<unsigned long long>(n.bearingOk));
         }
         std::fflush(stdout);
-        QCoreApplication::exit(exitCode());
+        exitEventLoop(exitCode());
     }
 
     BoardSession m_session;

@@ -182,7 +182,7 @@ private:
         if (closed && stats.framesWritten == 0)
             printError(kCommand, QStringLiteral("no frames were recorded: no board answered"));
         m_exitCode = closed && stats.framesWritten > 0 ? ExitOk : ExitDataError;
-        QCoreApplication::exit(m_exitCode);
+        exitEventLoop(m_exitCode);
     }
 
     const RecordSettings &m_settings;

@@ -196,7 +196,7 @@ private:
             std::fprintf(m_output.toStdout() ? stderr : stdout, "%s%s\n", line.toLocal8Bit().constData(),
                          m_output.toStdout() ? "" : (QStringLiteral(" to ") + m_output.path()).toLocal8Bit().constData());
         }
-        QCoreApplication::exit(code);
+        exitEventLoop(code);
     }
 
     std::unique_ptr<ReplayClock> m_clock;

@@ -326,7 +326,7 @@ private:
                     closed ? "" : " (not closed cleanly)");
         std::fflush(stdout);
         m_exitCode = closed ? ExitOk : ExitDataError;
-        QCoreApplication::exit(m_exitCode);
+        exitEventLoop(m_exitCode);
     }
 
     const SweepSettings &m_settings;

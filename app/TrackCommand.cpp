@@ -17,6 +17,7 @@
 #include <QJsonObject>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -220,16 +221,22 @@ public:
     /// array or channel); nullopt when it was or there is none.
     const std::optional<std::string> &correctionProblem() const { return m_estimator.correctionProblem(); }
 
-    void run()
+    /// The whole --duration, or up to a stop request: then the simulated
+    /// time reached (the comparison after a long run takes longer than a
+    /// stopped command may, so a stopped run compares nothing).
+    std::optional<double> run(const std::atomic<bool> &stopRequested)
     {
         const auto endUs = static_cast<std::uint64_t>(std::llround(m_settings.durationS * 1e6));
         std::vector<std::uint8_t> bytes;
         for (std::uint64_t t = kStepUs; t <= endUs + kStepUs - 1; t += kStepUs) {
+            if (stopRequested.load())
+                return static_cast<double>(t - kStepUs) / 1e6;
             const std::uint64_t at = std::min(t, endUs);
             bytes.clear();
             m_receiver.advanceTo(at, bytes);
             m_decoder.feed(bytes, [this, at](proto::DecodedFrame &&frame) { onFrame(frame, at); });
         }
+        return std::nullopt;
     }
 
     const std::map<std::uint16_t, NeighbourRun> &neighbours() const { return m_neighbours; }
@@ -386,7 +393,12 @@ int runTrackCommand(const QStringList &arguments)
         return *code;
 
     TrackRun run(settings);
-    run.run();
+    if (const std::optional<double> stoppedAtS = run.run(installStopSignalHandlers())) {
+        printError(kCommand, QStringLiteral("stopped at %1 of %2 s simulated: nothing compared")
+                                 .arg(*stoppedAtS, 0, 'f', 1)
+                                 .arg(settings.durationS));
+        return ExitDataError;
+    }
     if (settings.correction && run.correctionProblem()) {
         printError(kCommand, QStringLiteral("--correction %1 does not fit the receiver: %2")
                                  .arg(settings.correctionPath, QString::fromStdString(*run.correctionProblem())));

@@ -21,6 +21,7 @@
 #include <QElapsedTimer>
 #include <QTimer>
 
+#include <atomic>
 #include <cstdio>
 #include <memory>
 
@@ -135,6 +136,26 @@ int main(int argc, char **argv)
         break;
     }
     const StationOptions &options = parsed.options;
+    // A screenshot or bench run is a scripted one: it starts from the
+    // defaults (or --layout) so that what it shows does not depend on the
+    // last session, and it leaves the remembered session alone.
+    const bool scripted = !options.screenshotFile.isEmpty() || options.bench || options.replayBench;
+
+    // SIGINT and SIGTERM end the window as Quit does, without asking (a
+    // recording is closed cleanly on the way out). Polled from the event
+    // loop, started before any work, so a signal that comes while the
+    // window is being built is honoured as soon as exec() turns. A
+    // scripted run it cuts short has saved or measured nothing: status 1.
+    const std::atomic<bool> &stopRequested = cli::installStopSignalHandlers();
+    QTimer stopPoll;
+    stopPoll.setInterval(100);
+    QObject::connect(&stopPoll, &QTimer::timeout, &app, [&stopRequested, &stopPoll, scripted] {
+        if (!stopRequested.load())
+            return;
+        stopPoll.stop();
+        QCoreApplication::exit(scripted ? 1 : 0);
+    });
+    stopPoll.start();
 
     // A recording that cannot be replayed is refused before any window
     // shows (the file is opened again, by the pipeline thread, to play it).
@@ -194,6 +215,16 @@ int main(int argc, char **argv)
 
     MainWindow window(options, state, pipeline, backend, placeholderReason);
 
+    // Timed from here, before a layout is applied, so that whatever the
+    // layout holds the run still ends on time.
+    if (options.quitAfterSeconds) {
+        const int delayMs = static_cast<int>(*options.quitAfterSeconds * 1000.0);
+        QTimer::singleShot(delayMs, &window, [&window, &options] {
+            const int status = !options.screenshotFile.isEmpty() ? saveScreenshot(window, options.screenshotFile) : 0;
+            QCoreApplication::exit(status);
+        });
+    }
+
     // Until a board reports its own array the station shows the paper's RTA
     // on channel 5, which is also the array of the simulated boards.
     const auto array = ArrayGeometry::rta(*Carrier::forChannel(5));
@@ -205,10 +236,8 @@ int main(int argc, char **argv)
                                      ? MainWindow::tr("the simulated boards' array")
                                      : MainWindow::tr("default array, shown until a board reports its own"));
 
-    // A screenshot or bench run is a scripted one: it starts from the
-    // defaults (or --layout) so that what it shows does not depend on the
-    // last session, and it leaves the remembered session alone.
-    const bool scripted = !options.screenshotFile.isEmpty() || options.bench || options.replayBench;
+    // A screenshot or bench run (scripted, above) starts from the defaults
+    // (or --layout) and leaves the remembered session alone.
     if (!options.layoutFile.isEmpty()) {
         QString error;
         if (!window.loadLayoutFile(options.layoutFile, &error)) {
@@ -223,14 +252,6 @@ int main(int argc, char **argv)
     }
 
     window.show();
-
-    if (options.quitAfterSeconds) {
-        const int delayMs = static_cast<int>(*options.quitAfterSeconds * 1000.0);
-        QTimer::singleShot(delayMs, &window, [&window, &options] {
-            const int status = !options.screenshotFile.isEmpty() ? saveScreenshot(window, options.screenshotFile) : 0;
-            QCoreApplication::exit(status);
-        });
-    }
 
     std::unique_ptr<StationBench> bench;
     if (options.bench) {

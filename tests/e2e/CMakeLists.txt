@@ -65,3 +65,8 @@ reloki_cli_test(test_bench_cli 1300 reloki::device reloki::model)
 # table of one applied to the other, the paper scenario's receiver swept on
 # the rig and tracked with its table, tables for another array, bad options.
 reloki_cli_test(test_correction_cli 900 reloki::sim reloki::device reloki::model Qt6::Sql)
+
+# SIGINT and SIGTERM to every long-running command (record, replay, sim,
+# monitor, sweep, track): each ends within 2 s, its files closed cleanly;
+# a replay whose file fails as it starts ends with its error.
+reloki_cli_test(test_stop_signals 300 reloki::device Qt6::Sql)

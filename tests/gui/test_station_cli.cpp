@@ -1,12 +1,26 @@
 // The reloki-station program from the outside (offscreen platform): exit
-// codes and messages for its options, and a placeholder screenshot run.
+// codes and messages for its options, a placeholder screenshot run, SIGINT
+// and SIGTERM, and layout files that are too large or ask for too large a
+// window.
 
+#include <QDataStream>
 #include <QDir>
+#include <QElapsedTimer>
+#include <QFile>
+#include <QFileInfo>
+#include <QGuiApplication>
 #include <QImage>
 #include <QProcess>
 #include <QProcessEnvironment>
+#include <QRect>
+#include <QScreen>
+#include <QSettings>
 #include <QTemporaryDir>
 #include <QTest>
+
+#include <csignal>
+#include <limits>
+#include <sys/resource.h>
 
 namespace {
 
@@ -44,6 +58,23 @@ QProcessEnvironment withoutADisplay()
     return environment;
 }
 
+// A layout file asking for a window with this frame (Qt 6's saveGeometry
+// blob, version 3.0, written by hand: Qt would not make such a window). It
+// names the screen width the station will find, else Qt refuses it.
+void writeLayoutWithGeometry(const QString &file, const QRect &frame)
+{
+    const qint32 screenWidth = QGuiApplication::primaryScreen()->geometry().width();
+    QByteArray geometry;
+    QDataStream stream(&geometry, QIODevice::WriteOnly);
+    stream.setVersion(QDataStream::Qt_4_0);
+    stream << quint32(0x1D9D0CB) << quint16(3) << quint16(0) << frame << frame << qint32(0) << quint8(0) << quint8(0)
+           << screenWidth << frame;
+    QSettings layout(file, QSettings::IniFormat);
+    layout.setValue(QStringLiteral("layout/format"), 1);
+    layout.setValue(QStringLiteral("window/geometry"), geometry);
+    layout.sync();
+}
+
 } // namespace
 
 class TestStationCli : public QObject {
@@ -58,6 +89,11 @@ private slots:
     void savesAPlaceholderScreenshot();
     void failsWhenTheScreenshotCannotBeWritten();
     void refusesAnInvalidLayoutFile();
+    void endsOnAStopSignal_data();
+    void endsOnAStopSignal();
+    void refusesALayoutFileOverOneMebibyteBeforeReadingIt();
+    void clampsAWindowGeometryBeyondTheScreen_data();
+    void clampsAWindowGeometryBeyondTheScreen();
 };
 
 void TestStationCli::invalidOptionsExitWithTwo_data()
@@ -161,5 +197,99 @@ void TestStationCli::refusesAnInvalidLayoutFile()
     QVERIFY2(run.err.contains(QStringLiteral("format 42")), qPrintable(run.err));
 }
 
-QTEST_GUILESS_MAIN(TestStationCli)
+void TestStationCli::endsOnAStopSignal_data()
+{
+    QTest::addColumn<int>("signal");
+    QTest::newRow("SIGINT") << SIGINT;
+    QTest::newRow("SIGTERM") << SIGTERM;
+}
+
+void TestStationCli::endsOnAStopSignal()
+{
+    QFETCH(int, signal);
+    QProcess process;
+    process.start(QStringLiteral(RELOKI_STATION_EXE), {QStringLiteral("--simulate")});
+    QVERIFY(process.waitForStarted(5000));
+    QTest::qWait(3000); // the window is up and the simulated boards are talking
+    QCOMPARE(process.state(), QProcess::Running);
+    QElapsedTimer clock;
+    clock.start();
+    ::kill(static_cast<pid_t>(process.processId()), signal);
+    const bool ended = process.waitForFinished(2000);
+    const qint64 tookMs = clock.elapsed();
+    if (!ended) {
+        process.kill();
+        process.waitForFinished(5000);
+    }
+    const QString err = QString::fromUtf8(process.readAllStandardError());
+    QVERIFY2(ended, qPrintable(QStringLiteral("still running 2 s after the signal\n") + err));
+    QCOMPARE(process.exitStatus(), QProcess::NormalExit);
+    QVERIFY2(process.exitCode() == 0, qPrintable(err));
+    qInfo("ended %lld ms after the signal", static_cast<long long>(tookMs));
+}
+
+void TestStationCli::refusesALayoutFileOverOneMebibyteBeforeReadingIt()
+{
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString file = dir.filePath(QStringLiteral("huge.ini"));
+    QFile huge(file);
+    QVERIFY(huge.open(QIODevice::WriteOnly));
+    huge.write("[layout]\nformat=1\n[padding]\n");
+    const QByteArray line = "k=" + QByteArray(1000, 'x') + "\n";
+    for (int i = 0; i < 2100; ++i)
+        huge.write(line);
+    huge.close();
+    const Run run = station({QStringLiteral("--layout"), file, QStringLiteral("--quit-after"), QStringLiteral("0.5")});
+    QCOMPARE(run.exitCode, 2);
+    QVERIFY2(run.err.contains(QString::number(QFileInfo(file).size())) && run.err.contains(QStringLiteral("1048576")),
+             qPrintable(run.err));
+}
+
+void TestStationCli::clampsAWindowGeometryBeyondTheScreen_data()
+{
+    constexpr int kMax = std::numeric_limits<int>::max();
+    QTest::addColumn<QRect>("frame");
+    QTest::newRow("2^31 x 2^31") << QRect(QPoint(0, 0), QPoint(kMax - 1, kMax - 1));
+    QTest::newRow("100000 x 80000 far off the screen") << QRect(-50000, 70000, 100000, 80000);
+}
+
+void TestStationCli::clampsAWindowGeometryBeyondTheScreen()
+{
+    QFETCH(QRect, frame);
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString layout = dir.filePath(QStringLiteral("layout.ini"));
+    writeLayoutWithGeometry(layout, frame);
+    // The window the station opens by default fits the screen (or is held
+    // at its minimum size, which may be beyond the offscreen 800 x 600).
+    const QString defaultShot = dir.filePath(QStringLiteral("default.png"));
+    const Run defaultRun = station({QStringLiteral("--screenshot"), defaultShot, QStringLiteral("--quit-after"), QStringLiteral("1")});
+    QVERIFY2(defaultRun.exitCode == 0, qPrintable(defaultRun.err));
+    const QSize defaultSize = QImage(defaultShot).size();
+    QVERIFY(!defaultSize.isEmpty());
+
+    const QString shot = dir.filePath(QStringLiteral("shot.png"));
+    QElapsedTimer clock;
+    clock.start();
+    const Run run = station({QStringLiteral("--layout"), layout, QStringLiteral("--screenshot"), shot,
+                             QStringLiteral("--quit-after"), QStringLiteral("1")});
+    QVERIFY2(run.exitCode == 0, qPrintable(run.err));
+    QVERIFY2(clock.elapsed() < 30000, qPrintable(QStringLiteral("took %1 ms").arg(clock.elapsed())));
+    // The screenshot is the whole window.
+    const QImage image(shot);
+    QVERIFY(!image.isNull());
+    QVERIFY2(image.width() <= defaultSize.width() && image.height() <= defaultSize.height(),
+             qPrintable(QStringLiteral("%1 x %2, by default %3 x %4")
+                            .arg(image.width())
+                            .arg(image.height())
+                            .arg(defaultSize.width())
+                            .arg(defaultSize.height())));
+    rusage usage{};
+    getrusage(RUSAGE_CHILDREN, &usage);
+    QVERIFY2(usage.ru_maxrss < 2L * 1024 * 1024, qPrintable(QStringLiteral("peak %1 kB").arg(usage.ru_maxrss)));
+}
+
+// A QGuiApplication on the platform the station runs on, for its screen.
+QTEST_MAIN(TestStationCli)
 #include "test_station_cli.moc"
