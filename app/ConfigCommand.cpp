@@ -46,6 +46,37 @@ QString displayLimits(const ParameterSpec &spec)
              text(ParameterSchema::formatValue(spec, ParameterValue{spec.maximum})));
 }
 
+/// The arguments of `config set` with its NAME VALUE pairs behind a "--",
+/// so that a negative value ("-55") is taken as a value, not as the options
+/// -5 -5: the program name, the options with their values, "--", then the
+/// positionals in their order.
+QStringList withPositionalsLast(const QStringList &arguments, const QList<QCommandLineOption> &options)
+{
+    const auto takesValue = [&options](const QString &argument) {
+        const QString name = argument.mid(argument.startsWith(QLatin1String("--")) ? 2 : 1);
+        return std::any_of(options.begin(), options.end(), [&name](const QCommandLineOption &option) {
+            return !option.valueName().isEmpty() && option.names().contains(name);
+        });
+    };
+    QStringList optionArguments = arguments.mid(0, 1);
+    QStringList positionals;
+    for (qsizetype i = 1; i < arguments.size(); ++i) {
+        const QString &argument = arguments[i];
+        if (argument == QLatin1String("--")) {
+            positionals += arguments.mid(i + 1);
+            break;
+        }
+        if (!argument.startsWith(QLatin1Char('-')) || argument.size() == 1 || parseFiniteNumber(argument)) {
+            positionals.append(argument);
+            continue;
+        }
+        optionArguments.append(argument);
+        if (!argument.contains(QLatin1Char('=')) && takesValue(argument) && i + 1 < arguments.size())
+            optionArguments.append(arguments[++i]);
+    }
+    return optionArguments + QStringList{QStringLiteral("--")} + positionals;
+}
+
 QCommandLineOption saveOption()
 {
     return QCommandLineOption(QStringLiteral("save"),
@@ -232,7 +263,7 @@ int runSet(const QStringList &arguments)
     parser.addOptions({port, save});
     parser.addPositionalArgument(QStringLiteral("NAME VALUE"), QStringLiteral("Parameter and value; repeat for more."),
                                  QStringLiteral("NAME VALUE [NAME VALUE]..."));
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
+    if (const std::optional<int> code = parseCommandOptions(parser, withPositionalsLast(arguments, {port, save}), command))
         return *code;
     const std::optional<QString> portName = requiredPort(parser, port, command);
     if (!portName)

@@ -17,17 +17,21 @@ Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text)
         document = parseJsonBounded(text);
     } catch (const nlohmann::json::parse_error &error) {
         return Error{"not valid JSON: " + std::string{error.what()}};
-    } catch (const JsonTooDeep &tooDeep) {
-        return Error{"not an array file: " + tooDeep.message()};
+    } catch (const JsonRefused &refused) {
+        return Error{"not an array file: " + refused.message()};
     } catch (const nlohmann::json::exception &error) {
         // Not a parse_error: a number beyond a double (1e400) is out_of_range.
         return Error{"not valid JSON: " + std::string{error.what()}};
     }
     if (!document.is_object())
         return Error{"expected a JSON object with the key \"positions_m\""};
-    const auto found = document.find("positions_m");
-    if (found == document.end())
-        return Error{"missing the key \"positions_m\""};
+    // A board config file holds the same key inside its "array" object.
+    const auto array = document.find("array");
+    const nlohmann::json &holder =
+        !document.contains("positions_m") && array != document.end() && array->is_object() ? *array : document;
+    const auto found = holder.find("positions_m");
+    if (found == holder.end())
+        return Error{"missing the key \"positions_m\" (at the top, or in \"array\" as a board config file has it)"};
     const nlohmann::json &list = *found;
     if (!list.is_array() || list.size() != kAntennaCount)
         return Error{"\"positions_m\" must be a list of 4 positions [x, y, z] in metres"};

@@ -14,8 +14,9 @@ namespace reloki {
 inline constexpr std::size_t kMaxConfigFileBytes = 1 << 20;
 
 /// Reads `{"positions_m": [[x,y,z],[x,y,z],[x,y,z],[x,y,z]]}` (board
-/// frame, metres). Other keys are allowed and ignored; config files carry
-/// the same key. The error names what was wrong and where.
+/// frame, metres), or the same key inside "array" as a board config file
+/// carries it. Other keys are allowed and ignored. The error names what
+/// was wrong and where.
 Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text);
 
 /// The whole of a small text file, refusing files over `maxBytes`.

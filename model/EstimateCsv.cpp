@@ -224,6 +224,9 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
             break; // end of input
         ++lineNumber;
         std::string_view line(buffer.data());
+        // Spreadsheets save UTF-8 CSV with a byte order mark before the header.
+        if (constexpr std::string_view kUtf8Bom = "\xEF\xBB\xBF"; lineNumber == 1 && line.starts_with(kUtf8Bom))
+            line.remove_prefix(kUtf8Bom.size());
         if (tooLong) {
             input.clear();
             input.ignore(std::numeric_limits<std::streamsize>::max(), '\n');

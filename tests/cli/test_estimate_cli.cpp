@@ -185,6 +185,32 @@ TEST(EstimateCli, AgreesWithTheReferenceAcrossOptions)
     }
 }
 
+// docs/cli.md: --array takes a board config file (`reloki config get`),
+// whose "array" holds the antenna positions.
+TEST(EstimateCli, TakesTheArrayOfABoardConfigFile)
+{
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString board = dir.filePath(QStringLiteral("board.json"));
+    {
+        std::ofstream file(board.toStdString());
+        file << R"({"array": {"positions_m": [[0.011, 0.0, -0.002], [-0.004, 0.009, 0.0], [-0.006, -0.008, 0.001], )"
+                R"([0.001, 0.0, 0.012]]}, "array_kind": "custom", "board_id": 3, "firmware": "0.4.0", )"
+                R"("parameters": {"array.kind": "custom"}, "schema_version": 1})";
+    }
+    expectAgreesWithReference(
+        {{QStringLiteral("--array"), board},
+         config({{{0.011, 0.0, -0.002}, {-0.004, 0.009, 0.0}, {-0.006, -0.008, 0.001}, {0.001, 0.0, 0.012}}})},
+        200);
+}
+
+TEST(EstimateCli, AByteOrderMarkBeforeTheHeaderIsAccepted)
+{
+    const CliRun run = runReloki({QStringLiteral("estimate")}, "\xEF\xBB\xBF" + std::string(kInputHeader) + "2,10,20,30,40\n");
+    EXPECT_EQ(run.exitCode, 0) << run.err;
+    EXPECT_EQ(splitLines(run.out).size(), 2u) << run.out;
+}
+
 TEST(EstimateCli, BadRowsAreReportedAndTheRestEstimated)
 {
     const std::string input = std::string(kInputHeader) +

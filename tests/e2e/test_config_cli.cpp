@@ -74,6 +74,25 @@ TEST(ConfigCli, SetVerifiesEachValueAndAFollowingGetShowsIt)
     EXPECT_DOUBLE_EQ(realValue(after, "twr.range_offset_m"), 0.05);
 }
 
+// A negative value is a value, not the options -5 -5, and options may
+// still follow the pairs.
+TEST(ConfigCli, SetTakesNegativeValues)
+{
+    SimProcess sim = startSim(17);
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
+                                  QStringLiteral("pdoa.bias_21_deg"), QStringLiteral("-55"), QStringLiteral("twr.range_offset_m"),
+                                  QStringLiteral("-2.5"), QStringLiteral("--save")});
+    ASSERT_EQ(run.exitCode, 0) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("pdoa.bias_21_deg = -55 deg: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("twr.range_offset_m = -2.5 cm: verified"))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("saved"))) << describe(run);
+
+    const ConfigFile after = getConfig(sim.path());
+    EXPECT_DOUBLE_EQ(realValue(after, "pdoa.bias_21_deg"), -55.0);
+    EXPECT_DOUBLE_EQ(realValue(after, "twr.range_offset_m"), -0.025);
+}
+
 TEST(ConfigCli, AnInvalidSetExitsTwoNamesTheProblemAndWritesNothing)
 {
     SimProcess sim = startSim(13);

@@ -48,6 +48,23 @@ TEST(ArrayFile, DeeplyNestedJsonIsRefused)
     EXPECT_NE(positions.error().find("nested deeper than"), std::string::npos) << positions.error();
 }
 
+TEST(ArrayFile, ADuplicateKeyIsRefusedNamingIt)
+{
+    const auto positions = parsePositionsJson(
+        R"({"positions_m": [[0,0,0],[0.01,0,0],[0,0.01,0],[0,0,0.01]], "positions_m": [[1,0,0],[0,1,0],[0,0,1],[0,0,0]]})");
+    ASSERT_FALSE(positions);
+    EXPECT_NE(positions.error().find("\"positions_m\" appears twice"), std::string::npos) << positions.error();
+}
+
+// A board config file (`reloki config get`) holds the positions in "array".
+TEST(ArrayFile, ReadsThePositionsOfABoardConfigFile)
+{
+    const auto positions = parsePositionsJson(
+        R"({"array": {"positions_m": [[0,0,0],[0.01,0,0],[0,0.01,0],[0,0,0.01]]}, "schema_version": 1, "parameters": {}})");
+    ASSERT_TRUE(positions) << positions.error();
+    EXPECT_DOUBLE_EQ((*positions)[3].z(), 0.01);
+}
+
 TEST(ArrayFile, ANumberBeyondADoubleIsAnErrorNotACrash)
 {
     const auto positions = parsePositionsJson(R"({"positions_m": [[1e400,0,0],[0,0.01,0],[0,0,0.01],[0,0,0]]})");

@@ -125,6 +125,21 @@ TEST(ConfigFile, DeeplyNestedJsonIsRefusedNotRecursedInto)
     EXPECT_EQ(shallow->unknownParameters.at("radio.future_option"), "[[[[1]]]]");
 }
 
+// The library keeps the last of two equal keys silently; a file saying
+// schema_version twice must not be read as whichever came last.
+TEST(ConfigFile, ADuplicateKeyIsRefusedNamingIt)
+{
+    for (const auto &[text, key] : std::vector<std::pair<std::string, std::string>>{
+             {R"({"schema_version": 99, "schema_version": 1, "parameters": {}})", "schema_version"},
+             {minimal(R"("pdoa.threshold_deg": 150, "pdoa.threshold_deg": 160)"), "pdoa.threshold_deg"},
+         }) {
+        const std::string error = errorOf(text);
+        EXPECT_NE(error.find("\"" + key + "\" appears twice"), std::string::npos) << error;
+    }
+    // The same key in two objects is no duplicate.
+    ASSERT_TRUE(parseConfigJson(R"({"schema_version": 1, "parameters": {"schema_version": 1}})"));
+}
+
 // Found by fuzzing (tests/fuzz): a number beyond a double is not a
 // parse_error but an out_of_range exception, which escaped the loader.
 TEST(ConfigFile, ANumberBeyondADoubleIsAnErrorNotACrash)

@@ -442,6 +442,8 @@ TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
         {good.substr(0, good.size() / 2), "truncated JSON"},
         {"[1, 2]", "expected a JSON object"},
         {std::string(200, '[') + std::string(200, ']'), "nested deeper"},
+        {replaced("\"format_version\": 3", "\"format_version\": 3, \"format_version\": 3"),
+         "\"format_version\" appears twice"},
         {"{\"schema_version\": 1}", "not a correction table"},
         {replaced("\"format_version\": 3", "\"format_version\": 4"), "format version 4"},
         {replaced("\"format_version\": 3", "\"format_version\": 0"), "format version 0"},

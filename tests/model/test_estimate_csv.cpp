@@ -188,6 +188,17 @@ TEST(EstimateCsv, CrLfInputAndAllGoodRowsExitZero)
     EXPECT_TRUE(result.err.empty()) << result.err;
 }
 
+// Spreadsheets save UTF-8 CSV with a byte order mark before the header.
+TEST(EstimateCsv, AByteOrderMarkBeforeTheHeaderIsSkipped)
+{
+    const RunOutput result = run("\xEF\xBB\xBF" + kHeader + "1,10,20,30,40\n");
+    EXPECT_EQ(result.summary.exitCode(), 0) << result.err;
+    EXPECT_EQ(lines(result.out).size(), 2u);
+    EXPECT_TRUE(result.err.empty()) << result.err;
+    // Only the input's first bytes: one further on is part of a field.
+    EXPECT_EQ(run(kHeader + "\xEF\xBB\xBF" "1,10,20,30,40\n").summary.exitCode(), 1);
+}
+
 TEST(EstimateCsv, MissingOrWrongHeaderExitsTwo)
 {
     EXPECT_EQ(run("").summary.exitCode(), 2);
