@@ -10,6 +10,13 @@ set_target_properties(reloki_firmware PROPERTIES C_STANDARD 99 C_STANDARD_REQUIR
 # The board's flags (scripts/firmware-build) on the host too; not
 # reloki_target_defaults, whose C++ warnings do not apply to C.
 target_compile_options(reloki_firmware PRIVATE -Wall -Wextra -Wshadow -Werror -pedantic)
+# The main loop of README.md, compiled (never linked: it calls the board's
+# drivers) so that it stays one that builds.
+add_library(reloki_firmware_example OBJECT example/board_loop.c)
+target_link_libraries(reloki_firmware_example PRIVATE reloki::firmware)
+set_target_properties(reloki_firmware_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+target_compile_options(reloki_firmware_example PRIVATE -Wall -Wextra -Wshadow -Werror -pedantic)
+
 if(RELOKI_SANITIZE)
   target_compile_options(reloki_firmware PRIVATE
     -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
