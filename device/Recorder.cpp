@@ -26,13 +26,15 @@ namespace {
 // to a new file would be replayed into it.
 const std::array<QString, 3> kCompanionSuffixes{QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")};
 
-// What a path that is neither a regular file nor a folder names ("a
-// character device"); nullopt for those, or when nothing is there.
+// What a path that is not a regular file names ("a character device");
+// nullopt for a regular file, or when nothing is there.
 std::optional<QString> specialFileKind(const QString &path)
 {
     struct stat status {};
-    if (::stat(QFile::encodeName(path).constData(), &status) != 0 || S_ISREG(status.st_mode) || S_ISDIR(status.st_mode))
+    if (::stat(QFile::encodeName(path).constData(), &status) != 0 || S_ISREG(status.st_mode))
         return std::nullopt;
+    if (S_ISDIR(status.st_mode))
+        return QStringLiteral("a folder");
     if (S_ISCHR(status.st_mode))
         return QStringLiteral("a character device");
     if (S_ISBLK(status.st_mode))
@@ -79,8 +81,6 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
     const QString folder = file.absolutePath();
     if (!QFileInfo(folder).isDir())
         return cannot(QStringLiteral("the folder %1 does not exist").arg(QDir::toNativeSeparators(folder)));
-    if (file.isDir())
-        return cannot(QStringLiteral("it is a folder"));
     if (const std::optional<QString> kind = specialFileKind(path))
         return cannot(QStringLiteral("%1 is %2, not a file: a recording must be a regular file").arg(path, *kind));
     if (options.append && !file.exists())
@@ -167,7 +167,7 @@ bool Recorder::canReplace(const QString &path)
     const QFileInfo file(path);
     if (!file.exists())
         return file.isSymLink();
-    return !specialFileKind(path) && !file.isDir() &&
+    return !specialFileKind(path) &&
            std::holds_alternative<std::unique_ptr<RecorderFileLock>>(RecorderFileLock::lockExisting(path));
 }
 

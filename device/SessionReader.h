@@ -170,8 +170,9 @@ struct SessionLinkGap {
 /// A session recording opened read-only and validated: an SQLite file with
 /// the schema-1 tables and a schema version this station knows. Every
 /// error names the file and what is wrong with it (missing, empty, not
-/// SQLite, truncated, damaged, foreign, another schema version), and no
-/// input crashes it. Reads stream: frames come in chunks, rows through a
+/// SQLite, truncated, damaged, foreign, another schema version, more than
+/// session::kMaxBoards boards, locked by another process), and no input
+/// crashes it. Reads stream: frames come in chunks, rows through a
 /// visitor, so a long session never sits in memory whole.
 ///
 /// A reader holds its own database connection: use it in the thread that
