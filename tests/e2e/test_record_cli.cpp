@@ -85,6 +85,13 @@ qint64 committedFrames(const QString &path)
     return file.opened() ? file.count(QStringLiteral("frames")) : 0;
 }
 
+/// startSimulated, until the file holds a committed batch.
+bool startSimulatedUntilTheFirstBatch(QProcess &process, const QString &path)
+{
+    startSimulated(process, path);
+    return waitFor([&] { return committedFrames(path) > 0; }, 30'000);
+}
+
 } // namespace
 
 TEST(RecordCli, RecordsTheSimulatedBoardsForADurationAndClosesTheFile)
@@ -122,8 +129,7 @@ TEST(RecordCli, SigtermStopsAndClosesTheFileCleanly)
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("session.db"));
     QProcess process;
-    startSimulated(process, path);
-    ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+    ASSERT_TRUE(startSimulatedUntilTheFirstBatch(process, path));
     process.terminate();
     const CliRun run = finish(process, 10'000);
     ASSERT_EQ(run.exitCode, 0) << describe(run);
@@ -137,8 +143,7 @@ TEST(RecordCli, KillNineLeavesAFileThatOpensWithEveryCommittedBatch)
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("session.db"));
     QProcess process;
-    startSimulated(process, path);
-    ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+    ASSERT_TRUE(startSimulatedUntilTheFirstBatch(process, path));
     // More than a second of recording, then what was committed just before
     // the kill is looked at: the file must hold at least that.
     waitFor([] { return false; }, 1200);
@@ -247,8 +252,7 @@ TEST(RecordCli, ASecondRecordingOfAFileBeingRecordedIsRefusedEvenWithForceAndThe
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("session.db"));
     QProcess first;
-    startSimulated(first, path);
-    ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+    ASSERT_TRUE(startSimulatedUntilTheFirstBatch(first, path));
     const QString holder = QStringLiteral("%1 is being recorded by process %2 (reloki)").arg(path).arg(first.processId());
 
     for (const QStringList &more : {QStringList{}, QStringList{QStringLiteral("--force")}}) {
@@ -282,8 +286,7 @@ TEST(RecordCli, ARecordingWhoseFileIsReplacedOrRemovedStopsWithExitOne)
     const QString path = dir.filePath(QStringLiteral("session.db"));
     for (const bool replaced : {true, false}) {
         QProcess process;
-        startSimulated(process, path);
-        ASSERT_TRUE(waitFor([&] { return committedFrames(path) > 0; }, 30'000));
+        ASSERT_TRUE(startSimulatedUntilTheFirstBatch(process, path));
         ASSERT_TRUE(QFile::rename(path, dir.filePath(QStringLiteral("moved.db"))));
         if (replaced) {
             QFile other(path);
