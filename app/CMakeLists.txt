@@ -10,6 +10,7 @@ add_executable(reloki
   CalibrateCommand.h CalibrateCommand.cpp
   CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
+  ConformCommand.h ConformCommand.cpp
   CorrectionCommand.h CorrectionCommand.cpp
   CovmapCommand.h CovmapCommand.cpp
   EstimateCommand.h EstimateCommand.cpp

@@ -4,6 +4,7 @@
 #include "CalibrateCommand.h"
 #include "CliCommon.h"
 #include "ConfigCommand.h"
+#include "ConformCommand.h"
 #include "CorrectionCommand.h"
 #include "CovmapCommand.h"
 #include "EstimateCommand.h"
@@ -32,6 +33,7 @@ const char kUsage[] =
     "  bench      the station's hot paths measured headless, beside their budgets\n"
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
+    "  conform    check a board against the numbered requirements of docs/protocol.md\n"
     "  correction learn a sweep's direction-dependent correction table (correction learn)\n"
     "  covmap     the covariance map of a recorded sweep, one CSV row per cell\n"
     "  covmap-compare  two sweeps' maps compared cell by cell (green, yellow, red)\n"
@@ -79,6 +81,8 @@ int main(int argc, char **argv)
         return reloki::cli::runCalibrateCommand(arguments);
     if (command == QLatin1String("config"))
         return reloki::cli::runConfigCommand(arguments);
+    if (command == QLatin1String("conform"))
+        return reloki::cli::runConformCommand(arguments);
     if (command == QLatin1String("correction"))
         return reloki::cli::runCorrectionCommand(arguments);
     if (command == QLatin1String("covmap"))

@@ -6,6 +6,7 @@ add_library(reloki_device STATIC
   BoardEstimator.h BoardEstimator.cpp
   BoardSession.h BoardSession.cpp
   CalibrationRun.h CalibrationRun.cpp
+  Conformance.h Conformance.cpp
   ByteIo.h
   Crc32.h Crc32.cpp
   Frame.h Frame.cpp

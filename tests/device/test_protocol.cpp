@@ -1,4 +1,5 @@
 #include "ByteIo.h"
+#include "Conformance.h"
 #include "Crc32.h"
 #include "EstimateCsv.h"
 #include "Frame.h"
@@ -548,4 +549,25 @@ TEST(ProtocolPage, TheParameterCatalogueIsTheSchema)
     const std::size_t first = page.find('\n', header) + 1;
     const std::size_t end = page.find("\n\n", first);
     EXPECT_EQ(page.substr(first, end - first + 1), expected) << "docs/protocol.md's catalogue rows should be:\n" << expected;
+}
+
+// The page numbers its rules R1 .. Rn, each once, and `reloki conform`
+// checks every one of them.
+TEST(ProtocolPage, EveryNumberedRequirementAppearsOnceAndTheConformanceSuiteChecksIt)
+{
+    const std::string page = protocolPage();
+    const std::regex bold("\\*\\*R([0-9]+)\\*\\*");
+    std::map<int, int> times;
+    for (auto it = std::sregex_iterator(page.begin(), page.end(), bold); it != std::sregex_iterator(); ++it)
+        ++times[std::stoi((*it)[1].str())];
+    ASSERT_FALSE(times.empty());
+    std::vector<std::string> pageIds;
+    for (int id = 1; id <= times.rbegin()->first; ++id) {
+        EXPECT_EQ(times[id], 1) << "R" << id << " in docs/protocol.md";
+        pageIds.push_back("R" + std::to_string(id));
+    }
+    EXPECT_GE(pageIds.size(), 15u);
+    EXPECT_LE(pageIds.size(), 25u);
+    const std::span<const std::string_view> suiteIds = reloki::ConformanceSuite::requirementIds();
+    EXPECT_EQ(std::vector<std::string>(suiteIds.begin(), suiteIds.end()), pageIds);
 }

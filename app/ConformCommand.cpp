@@ -1,0 +1,78 @@
+#include "ConformCommand.h"
+
+#include "CliCommon.h"
+#include "Conformance.h"
+#include "SerialLink.h"
+
+#include <QCommandLineParser>
+#include <QJsonArray>
+#include <QJsonDocument>
+#include <QJsonObject>
+
+#include <cstdio>
+
+namespace reloki::cli {
+
+namespace {
+
+const QString kCommand = QStringLiteral("conform");
+
+} // namespace
+
+int runConformCommand(const QStringList &arguments)
+{
+    QCommandLineParser parser;
+    parser.setApplicationDescription(QStringLiteral(
+        "Check a board against the numbered requirements of docs/protocol.md: one line per requirement, "
+        "exit 0 when all pass, 1 when one fails."));
+    const QCommandLineOption portOption(QStringLiteral("port"), QStringLiteral("Serial port or path of the board."),
+                                        QStringLiteral("PORT"));
+    const QCommandLineOption durationOption(QStringLiteral("duration"),
+                                            QStringLiteral("Listen to the board's stream S seconds before the "
+                                                           "requests (default 10)."),
+                                            QStringLiteral("S"), QStringLiteral("10"));
+    const QCommandLineOption writesOption(
+        QStringLiteral("allow-writes"),
+        QStringLiteral("Also set parameters, save, reset and reboot the board; every parameter is put back."));
+    const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("End with the results as one JSON object."));
+    parser.addOptions({portOption, durationOption, writesOption, jsonOption});
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
+        return *code;
+    if (!parser.isSet(portOption) || parser.value(portOption).isEmpty())
+        return usageError(kCommand, QStringLiteral("--port PORT is required"));
+    ConformanceOptions options;
+    const std::optional<double> duration = parseFiniteNumber(parser.value(durationOption));
+    if (!duration || !(*duration > 0.0) || *duration > 3600.0)
+        return usageError(kCommand, QStringLiteral("--duration must be a number of seconds within 0..3600, got '%1'")
+                                        .arg(parser.value(durationOption)));
+    options.listenS = *duration;
+    options.allowWrites = parser.isSet(writesOption);
+
+    SerialLinkSettings settings;
+    settings.portName = parser.value(portOption);
+    SerialLink link(settings);
+    ConformanceSuite suite(link, options);
+    const Result<std::vector<RequirementResult>> results = suite.run();
+    if (!results)
+        return usageError(kCommand, QString::fromStdString(results.error()));
+
+    int passed = 0;
+    QJsonArray requirements;
+    for (const RequirementResult &result : *results) {
+        passed += result.ok;
+        std::printf("%s %s %s\n", result.id.c_str(), result.ok ? "pass" : "FAIL", result.seen.c_str());
+        requirements.append(QJsonObject{{QStringLiteral("id"), QString::fromStdString(result.id)},
+                                        {QStringLiteral("ok"), result.ok},
+                                        {QStringLiteral("seen"), QString::fromStdString(result.seen)}});
+    }
+    const int failed = static_cast<int>(results->size()) - passed;
+    if (parser.isSet(jsonOption)) {
+        // Written by hand: QJsonObject sorts its keys, the summary reads passed, failed, requirements.
+        std::printf("{\"passed\": %d, \"failed\": %d, \"requirements\": %s}\n", passed, failed,
+                    QJsonDocument(requirements).toJson(QJsonDocument::Compact).constData());
+    }
+    std::fflush(stdout);
+    return failed == 0 ? ExitOk : ExitDataError;
+}
+
+} // namespace reloki::cli
