@@ -20,6 +20,11 @@ reloki_cli_test(test_pty_e2e 120 reloki::device Qt6::Test)
 # `reloki config get|set|apply|diff` as a user runs them, against the sim.
 reloki_cli_test(test_config_cli 120 reloki::model)
 
+# `reloki conform` against the sim: the clean board passes every numbered
+# requirement of docs/protocol.md (read-only and with writes, its
+# parameters kept); each `--misbehave` fails its requirement alone.
+reloki_cli_test(test_conform_cli 180 reloki::model)
+
 # `reloki config apply` over a link losing 10 % of the frames both ways:
 # every parameter verified or reported failed, none silently wrong.
 reloki_cli_test(test_config_under_loss 300 reloki::model)
