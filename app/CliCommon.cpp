@@ -69,6 +69,13 @@ void printError(const QString &command, const QString &message)
     std::fprintf(stderr, "%s\n", text.constData());
 }
 
+const QCommandLineOption &verboseOption()
+{
+    static const QCommandLineOption option(QStringLiteral("verbose"),
+                                           QStringLiteral("List every problem of a damaged recording, not only the first."));
+    return option;
+}
+
 int usageError(const QString &command, const QString &message)
 {
     printError(command, message);

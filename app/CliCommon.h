@@ -32,6 +32,10 @@ std::optional<int> parseCommandOptions(QCommandLineParser &parser, const QString
 /// is reported ("unexpected argument 'X'") and gives 2.
 std::optional<int> parseOptionsOnly(QCommandLineParser &parser, const QStringList &arguments, const QString &command);
 
+/// `--verbose`, for the commands that read recordings: a damaged file's
+/// every problem, not only the one-line error.
+const QCommandLineOption &verboseOption();
+
 /// printError, then the usage error's exit code: `return usageError(...)`.
 int usageError(const QString &command, const QString &message);
 

@@ -48,7 +48,7 @@ int runLearn(const QStringList &arguments)
         QStringLiteral("N"), QString::number(CorrectionTable::kDefaultMinReadings));
     const QCommandLineOption forceOption(QStringLiteral("force"),
                                          QStringLiteral("Replace TABLE.json when it exists (default: refuse)."));
-    parser.addOptions({outputOption, stepOption, minReadingsOption, forceOption});
+    parser.addOptions({outputOption, stepOption, minReadingsOption, forceOption, verboseOption()});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kLearn))
         return *code;
 

@@ -25,7 +25,7 @@ struct MapOptions {
                                              "Default exact."),
                               QStringLiteral("exact|paper|board"), QStringLiteral("exact")};
 
-    void addTo(QCommandLineParser &parser) const { parser.addOptions({csv, method}); }
+    void addTo(QCommandLineParser &parser) const { parser.addOptions({csv, method, verboseOption()}); }
 
     /// The source the options ask for and the CSV path, or the exit code
     /// once the problem is reported.
@@ -180,7 +180,7 @@ int runCovmapCompareCommand(const QStringList &arguments)
         return *code;
     std::vector<std::vector<CellFigures>> maps;
     for (const QString &file : files) {
-        Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(file, kCompare);
+        Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(file, kCompare, parser.isSet(verboseOption()));
         if (!reader)
             return ExitDataError;
         std::variant<CovarianceMap, int> map = mapOf(**reader, source, kCompare);

@@ -36,7 +36,7 @@ int exportMcap(const QCommandLineParser &parser, const QString &outputPath, bool
     const OutputRules rules = outputRules({*path}, OutputOverwrite::Replace);
     if (const std::optional<int> code = refuseOutput(kCommand, QStringLiteral("--mcap"), outputPath, rules))
         return *code;
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, kCommand);
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, kCommand, parser.isSet(verboseOption()));
     if (!reader)
         return ExitDataError;
     Result<McapExportCounts> counts =
@@ -67,15 +67,20 @@ std::optional<QString> recordingPath(const QCommandLineParser &parser, const QSt
     return files.first();
 }
 
-Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command)
+Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command, bool verbose)
 {
     Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
     // A read may touch only some pages; the whole file is checked first so
     // damage anywhere is one clear error, never a partial result.
-    std::optional<Error> problem = reader ? (*reader)->checkIntegrity() : Error{reader.error()};
+    std::vector<std::string> details;
+    std::optional<Error> problem = reader ? (*reader)->checkIntegrity(&details) : Error{reader.error()};
     if (!problem)
         return reader;
-    printError(command, QString::fromStdString(problem->message));
+    const bool listed = verbose || details.size() < 2;
+    printError(command, QString::fromStdString(problem->message) + (listed ? QString() : QStringLiteral("; --verbose lists them")));
+    if (verbose)
+        for (const std::string &detail : details)
+            std::fprintf(stderr, "  %s\n", detail.c_str());
     return *problem;
 }
 
@@ -85,7 +90,7 @@ std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QC
     const std::optional<QString> path = recordingPath(parser, command);
     if (!path)
         return ExitUsageError;
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, command);
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, command, parser.isSet(verboseOption()));
     if (!reader)
         return ExitDataError;
     return std::move(reader).value();
@@ -136,7 +141,7 @@ int runExportCommand(const QStringList &arguments)
                                         QStringLiteral("Write the whole recording as MCAP to OUT.mcap (estimates, "
                                                        "measurements, health and board info per board)."),
                                         QStringLiteral("OUT.mcap"));
-    parser.addOptions({csvOption, whatOption, mcapOption});
+    parser.addOptions({csvOption, whatOption, mcapOption, verboseOption()});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
     if (parser.isSet(mcapOption))

@@ -28,11 +28,15 @@ std::optional<QString> recordingPath(const QCommandLineParser &parser, const QSt
 
 /// Opens the recording and checks the whole file; on a problem reports it
 /// (naming the file) and returns it.
-Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command);
+/// `verbose`: every problem of a damaged file follows, one a line (else
+/// only the one-line error, which says that --verbose lists them).
+Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command,
+                                                           bool verbose = false);
 
-/// recordingPath, then openIntactRecording: the reader, or the exit status
-/// once the problem is reported (2 for a wrong path, 1 for a file that is
-/// not a readable recording).
+/// recordingPath, then openIntactRecording (verbose when the parser, which
+/// must have verboseOption(), says so): the reader, or the exit status once
+/// the problem is reported (2 for a wrong path, 1 for a file that is not a
+/// readable recording).
 std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QCommandLineParser &parser,
                                                                         const QString &command);
 

@@ -177,7 +177,7 @@ int runInfoCommand(const QStringList &arguments)
     parser.setApplicationDescription(QStringLiteral("What a session recording holds."));
     parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
     const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("Print one JSON object."));
-    parser.addOption(jsonOption);
+    parser.addOptions({jsonOption, verboseOption()});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
     std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kCommand);

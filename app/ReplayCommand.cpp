@@ -29,6 +29,7 @@ struct ReplaySetup {
     ParameterValues overrides;
     std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
     QStringList inputs; ///< every file read (the output may be none of them)
+    bool verbose = false; ///< a damaged file's every problem
 };
 
 // Everything the options decide, or the exit code once the problem is reported.
@@ -57,7 +58,7 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     const QCommandLineOption csvOption(QStringLiteral("csv"),
                                        QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."),
                                        QStringLiteral("OUT.csv"));
-    parser.addOptions({speedOption, maxOption, configOption, methodOption, correctionOption, csvOption});
+    parser.addOptions({speedOption, maxOption, configOption, methodOption, correctionOption, csvOption, verboseOption()});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
 
@@ -100,6 +101,7 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
         return ExitUsageError;
     setup.recording = *path;
     setup.inputs = {*path, parser.value(configOption), parser.value(correctionOption)};
+    setup.verbose = parser.isSet(verboseOption());
     return setup;
 }
 
@@ -220,7 +222,7 @@ int runReplayCommand(const QStringList &arguments)
         return *code;
     const ReplaySetup &setup = std::get<ReplaySetup>(parsed);
 
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(setup.recording, kCommand);
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(setup.recording, kCommand, setup.verbose);
     if (!reader)
         return ExitDataError;
     Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::create(std::move(reader).value());

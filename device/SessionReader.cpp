@@ -674,20 +674,35 @@ Result<std::vector<SessionLinkGap>> SessionReader::linkGaps()
     return gaps;
 }
 
-std::optional<Error> SessionReader::checkIntegrity()
+std::optional<Error> SessionReader::checkIntegrity(std::vector<std::string> *details)
 {
+    // quick_check's rows may hold several problems each, one a line, under
+    // a "*** in database main ***" heading that says nothing to a user.
+    constexpr qsizetype kMaxProblems = 100;
     QStringList problems;
-    if (std::optional<Error> error = streamRows(QStringLiteral("PRAGMA quick_check"), {}, QStringLiteral("the whole file"),
-                                                [&](const QSqlQuery &query) {
-                                                    const QString line = query.value(0).toString();
-                                                    if (line != QLatin1String("ok"))
-                                                        problems.append(line);
-                                                    return problems.size() < 3;
+    if (std::optional<Error> error = streamRows(QStringLiteral("PRAGMA quick_check(%1)").arg(kMaxProblems), {},
+                                                QStringLiteral("the whole file"), [&](const QSqlQuery &query) {
+                                                    const QString row = query.value(0).toString();
+                                                    if (row == QLatin1String("ok"))
+                                                        return true;
+                                                    for (const QString &line : row.split(QLatin1Char('\n'), Qt::SkipEmptyParts))
+                                                        if (!line.startsWith(QLatin1String("*** ")))
+                                                            problems.append(line.trimmed());
+                                                    return problems.size() < kMaxProblems;
                                                 }))
         return error;
-    if (!problems.isEmpty())
-        return fileError("damaged: " + problems.join(QStringLiteral("; ")).toStdString());
-    return std::nullopt;
+    if (problems.isEmpty())
+        return std::nullopt;
+    if (details) {
+        details->clear();
+        for (const QString &problem : problems)
+            details->push_back(problem.toStdString());
+    }
+    const qsizetype more = problems.size() - 1;
+    const std::string andMore = more == 0 ? std::string()
+                                : " (and " + std::string(problems.size() >= kMaxProblems ? "at least " : "") +
+                                      std::to_string(more) + " more problem" + (more > 1 ? "s" : "") + ")";
+    return fileError("damaged: " + problems.first().toStdString() + andMore);
 }
 
 } // namespace reloki

@@ -217,7 +217,10 @@ public:
     Result<std::vector<SessionLinkGap>> linkGaps();
 
     /// SQLite's quick_check over the whole file: nullopt when it passes.
-    std::optional<Error> checkIntegrity();
+    /// The error is one line, the first problem found and how many more;
+    /// `details`, when given, receives every problem (at most 100), one a
+    /// line, for a user who asks for them.
+    std::optional<Error> checkIntegrity(std::vector<std::string> *details = nullptr);
 
 private:
     SessionReader(QString path, QString connectionName, QSqlDatabase db);

@@ -351,6 +351,40 @@ TEST(SessionCli, TruncatedDamagedEmptyRandomAndForeignFilesAreRefusedByEveryComm
     }
 }
 
+// Damage on many pages makes SQLite report a hundred problems: the error is
+// still one line, naming the first and how many more, and --verbose lists
+// them all.
+TEST(SessionCli, ADamagedFilesManyProblemsAreOneLineAndVerboseListsThem)
+{
+    QTemporaryDir dir;
+    const QString good = dir.filePath(QStringLiteral("good.db"));
+    SessionFixtureOptions options;
+    options.durationS = 8.0;
+    ASSERT_EQ(writeSessionFixture(good, options), "");
+    QByteArray bytes = fileBytes(good);
+    for (qsizetype page = 3; page + 1 < bytes.size() / 4096; page += 3)
+        bytes = withNoise(bytes, page * 4096 + 50, 200, static_cast<std::uint32_t>(page));
+    const QString damaged = dir.filePath(QStringLiteral("damaged.db"));
+    ASSERT_TRUE(writeBytes(damaged, bytes));
+    const QString out = dir.filePath(QStringLiteral("out.csv"));
+    for (const QStringList &command : {QStringList{QStringLiteral("info"), damaged},
+                                       QStringList{QStringLiteral("export"), damaged, QStringLiteral("--csv"), out},
+                                       QStringList{QStringLiteral("replay"), damaged, QStringLiteral("--max"), QStringLiteral("--csv"), out}}) {
+        const CliRun brief = runReloki(command, kTimeoutMs);
+        const std::string what = command.join(QLatin1Char(' ')).toStdString() + "\n" + describe(brief);
+        EXPECT_EQ(brief.exitCode, 1) << what;
+        EXPECT_EQ(brief.err.count(QLatin1Char('\n')), 1) << "one line: " << what;
+        EXPECT_TRUE(brief.err.contains(QStringLiteral("damaged: "))) << what;
+        EXPECT_TRUE(brief.err.contains(QStringLiteral(" more problems)"))) << what;
+        EXPECT_TRUE(brief.err.contains(QStringLiteral("--verbose lists them"))) << what;
+
+        const CliRun verbose = runReloki(command + QStringList{QStringLiteral("--verbose")}, kTimeoutMs);
+        EXPECT_EQ(verbose.exitCode, 1) << describe(verbose);
+        EXPECT_GT(verbose.err.count(QLatin1Char('\n')), 10) << "every problem: " << describe(verbose);
+        EXPECT_FALSE(QFile::exists(out));
+    }
+}
+
 TEST(SessionCli, UsageErrorsExitTwoAndSayWhatIsWrong)
 {
     SessionFixtureOptions options;
