@@ -290,14 +290,22 @@ bool ConformanceSuite::waitUntil(const std::function<bool()> &done, int timeoutM
     return true;
 }
 
-std::optional<proto::Ack> ConformanceSuite::ackFor(std::uint16_t seq, std::size_t from) const
+template <typename T>
+std::optional<std::size_t> ConformanceSuite::findSince(std::size_t from, const std::function<bool(const T &)> &visit) const
 {
     for (std::size_t i = from; i < m_observed.size(); ++i) {
-        const auto *ack = m_observed[i].decoded ? messageOf<proto::Ack>(m_observed[i].frame) : nullptr;
-        if (ack && ack->requestSeq == seq)
-            return *ack;
+        const T *message = m_observed[i].decoded ? messageOf<T>(m_observed[i].frame) : nullptr;
+        if (message && visit(*message))
+            return i;
     }
     return std::nullopt;
+}
+
+std::optional<proto::Ack> ConformanceSuite::ackFor(std::uint16_t seq, std::size_t from) const
+{
+    const std::optional<std::size_t> at =
+        findSince<proto::Ack>(from, [seq](const proto::Ack &ack) { return ack.requestSeq == seq; });
+    return at ? std::optional(*messageOf<proto::Ack>(m_observed[*at].frame)) : std::nullopt;
 }
 
 std::optional<proto::Ack> ConformanceSuite::awaitAck(std::uint16_t seq, std::size_t from)
@@ -311,16 +319,12 @@ std::optional<proto::ParamWireValue> ConformanceSuite::getParameter(const std::s
     const std::size_t from = m_observed.size();
     send(proto::ParamGet{name});
     std::optional<proto::ParamWireValue> value;
-    waitUntil(
-        [&] {
-            for (std::size_t i = from; i < m_observed.size() && !value; ++i) {
-                const auto *answer = m_observed[i].decoded ? messageOf<proto::ParamValue>(m_observed[i].frame) : nullptr;
-                if (answer && answer->name == name)
-                    value = answer->value;
-            }
-            return value.has_value();
-        },
-        m_options.answerTimeoutMs);
+    const auto answers = [&](const proto::ParamValue &answer) {
+        if (answer.name == name)
+            value = answer.value;
+        return value.has_value();
+    };
+    waitUntil([&] { return findSince<proto::ParamValue>(from, answers).has_value(); }, m_options.answerTimeoutMs);
     return value;
 }
 
@@ -329,9 +333,7 @@ void ConformanceSuite::listen()
     const std::size_t from = m_observed.size();
     send(proto::BoardInfoRequest{});
     waitUntil([] { return false; }, static_cast<int>(m_options.listenS * 1000.0));
-    const bool answered = std::any_of(m_observed.begin() + static_cast<std::ptrdiff_t>(from), m_observed.end(),
-                                      [](const Observed &o) { return o.decoded && messageOf<proto::BoardInfo>(o.frame); });
-    if (!answered)
+    if (!findSince<proto::BoardInfo>(from, [](const proto::BoardInfo &) { return true; }))
         violate("R10", "no board_info answered board_info_request");
 }
 
@@ -344,12 +346,11 @@ void ConformanceSuite::checkBoardInfoAndParameters()
     int count = -1;
     waitUntil(
         [&] {
-            for (std::size_t i = from; i < m_observed.size(); ++i) {
-                if (const auto *value = m_observed[i].decoded ? messageOf<proto::ParamValue>(m_observed[i].frame) : nullptr) {
-                    listed[value->index] = *value;
-                    count = value->count;
-                }
-            }
+            findSince<proto::ParamValue>(from, [&](const proto::ParamValue &value) {
+                listed[value.index] = value;
+                count = value.count;
+                return false;
+            });
             return count >= 0 && listed.size() >= static_cast<std::size_t>(count);
         },
         m_options.answerTimeoutMs);
@@ -382,10 +383,10 @@ void ConformanceSuite::checkBoardInfoAndParameters()
     std::map<std::string, proto::ParamValue> answered;
     waitUntil(
         [&] {
-            for (std::size_t i = getsFrom; i < m_observed.size(); ++i) {
-                if (const auto *value = m_observed[i].decoded ? messageOf<proto::ParamValue>(m_observed[i].frame) : nullptr)
-                    answered[value->name] = *value;
-            }
+            findSince<proto::ParamValue>(getsFrom, [&](const proto::ParamValue &value) {
+                answered[value.name] = value;
+                return false;
+            });
             return answered.size() >= m_initialParameters.size();
         },
         m_options.answerTimeoutMs);
@@ -451,14 +452,12 @@ void ConformanceSuite::checkCirLimit()
         pass("R22", "65 taps refused with ack 7; 63 taps: " + ackText(accepted));
         return;
     }
-    const proto::CirReply *reply = nullptr;
-    waitUntil(
-        [&] {
-            for (std::size_t i = largestFrom; i < m_observed.size() && !reply; ++i)
-                reply = m_observed[i].decoded ? messageOf<proto::CirReply>(m_observed[i].frame) : nullptr;
-            return reply != nullptr;
-        },
-        m_options.answerTimeoutMs);
+    std::optional<proto::CirReply> reply;
+    const auto replies = [&](const proto::CirReply &r) {
+        reply = r;
+        return true;
+    };
+    waitUntil([&] { return findSince<proto::CirReply>(largestFrom, replies).has_value(); }, m_options.answerTimeoutMs);
     if (!reply) {
         pass("R22", "65 taps refused with ack 7; 63 taps acknowledged, no RPP brought the reply");
         return;
@@ -481,16 +480,8 @@ void ConformanceSuite::checkSetInRange(const std::string &name, const proto::Par
     std::optional<std::size_t> echoAt;
     waitUntil(
         [&] {
-            for (std::size_t i = from; i < m_observed.size(); ++i) {
-                if (!m_observed[i].decoded)
-                    continue;
-                const auto *ack = messageOf<proto::Ack>(m_observed[i].frame);
-                if (ack && ack->requestSeq == seq && !ackAt)
-                    ackAt = i;
-                const auto *echo = messageOf<proto::ParamValue>(m_observed[i].frame);
-                if (echo && echo->name == name && !echoAt)
-                    echoAt = i;
-            }
+            ackAt = findSince<proto::Ack>(from, [seq](const proto::Ack &ack) { return ack.requestSeq == seq; });
+            echoAt = findSince<proto::ParamValue>(from, [&](const proto::ParamValue &echo) { return echo.name == name; });
             return ackAt && echoAt;
         },
         m_options.answerTimeoutMs);

@@ -71,6 +71,10 @@ private:
     std::uint16_t send(const proto::Message &message);
     void sendRaw(std::uint8_t type, std::span<const std::uint8_t> payload);
     bool waitUntil(const std::function<bool()> &done, int timeoutMs);
+    /// Calls `visit` with every T the board sent from m_observed[from] on,
+    /// until it returns true; the index of that message.
+    template <typename T>
+    std::optional<std::size_t> findSince(std::size_t from, const std::function<bool(const T &)> &visit) const;
     /// The acks answering the request sent with `seq`.
     std::optional<proto::Ack> ackFor(std::uint16_t seq, std::size_t from) const;
     /// Waits for the ack of the request sent as `seq` (frames from `from` on).
