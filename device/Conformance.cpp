@@ -113,7 +113,7 @@ void ConformanceSuite::pass(std::string_view id, std::string seen)
     verdict.seen = std::move(seen);
 }
 
-void ConformanceSuite::onBytes(const QByteArray &bytes, qint64 hostTimeUs)
+void ConformanceSuite::onBytes(const QByteArray &bytes)
 {
     // A frame whose CRC checks only with the initial value 0 (a common
     // firmware slip) gets its CRC rewritten before decoding: the slip then
@@ -152,8 +152,8 @@ void ConformanceSuite::onBytes(const QByteArray &bytes, qint64 hostTimeUs)
     const std::vector<std::uint8_t> ready(m_held.begin(), m_held.begin() + static_cast<std::ptrdiff_t>(pos));
     m_held.erase(m_held.begin(), m_held.begin() + static_cast<std::ptrdiff_t>(pos));
     m_decoder.feed(
-        ready, [&](proto::DecodedFrame &&frame) { observe({std::move(frame), true, hostTimeUs}); },
-        [&](const proto::DecodedFrame &frame, bool) { observe({frame, false, hostTimeUs}); });
+        ready, [&](proto::DecodedFrame &&frame) { observe({std::move(frame), true}); },
+        [&](const proto::DecodedFrame &frame, bool) { observe({frame, false}); });
 }
 
 void ConformanceSuite::observe(Observed observed)

@@ -56,7 +56,6 @@ private:
     struct Observed {
         proto::DecodedFrame frame;
         bool decoded = true;
-        qint64 hostTimeUs = 0;
     };
     /// A requirement's verdict so far: ok until a violation is noted.
     struct Verdict {
@@ -65,7 +64,7 @@ private:
         std::string seen;
     };
 
-    void onBytes(const QByteArray &bytes, qint64 hostTimeUs);
+    void onBytes(const QByteArray &bytes);
     void observe(Observed observed);
     void checkMessageFields(const proto::Message &message);
     std::uint16_t send(const proto::Message &message);
