@@ -1,6 +1,7 @@
 #include "Recorder.h"
 
 #include "HostClock.h"
+#include "OutputFile.h"
 #include "RecorderFileLock.h"
 #include "RecorderWorker.h"
 
@@ -13,8 +14,6 @@
 
 #include <chrono>
 #include <future>
-
-#include <sys/stat.h>
 
 Q_LOGGING_CATEGORY(lcRecorder, "reloki.device.recorder", QtWarningMsg)
 
@@ -30,20 +29,8 @@ const std::array<QString, 3> kCompanionSuffixes{QStringLiteral("-wal"), QStringL
 // nullopt for a regular file, or when nothing is there.
 std::optional<QString> specialFileKind(const QString &path)
 {
-    struct stat status {};
-    if (::stat(QFile::encodeName(path).constData(), &status) != 0 || S_ISREG(status.st_mode))
-        return std::nullopt;
-    if (S_ISDIR(status.st_mode))
-        return QStringLiteral("a folder");
-    if (S_ISCHR(status.st_mode))
-        return QStringLiteral("a character device");
-    if (S_ISBLK(status.st_mode))
-        return QStringLiteral("a block device");
-    if (S_ISFIFO(status.st_mode))
-        return QStringLiteral("a FIFO (named pipe)");
-    if (S_ISSOCK(status.st_mode))
-        return QStringLiteral("a socket");
-    return QStringLiteral("a special file");
+    const std::optional<std::string> kind = nonRegularFileKind(QFile::encodeName(path).toStdString());
+    return kind ? std::optional(QString::fromStdString(*kind)) : std::nullopt;
 }
 
 std::optional<QString> removeFile(const QString &path)

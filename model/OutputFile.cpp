@@ -37,14 +37,14 @@ const char *kindOf(mode_t mode)
     if (S_ISDIR(mode))
         return "a folder";
     if (S_ISBLK(mode))
-        return "a block device (a disk): it is never written over";
+        return "a block device";
     if (S_ISSOCK(mode))
         return "a socket";
     if (S_ISCHR(mode))
         return "a character device";
     if (S_ISFIFO(mode))
-        return "a FIFO";
-    return "not a regular file";
+        return "a FIFO (named pipe)";
+    return "a special file";
 }
 
 bool writesInto(mode_t mode)
@@ -106,6 +106,14 @@ int createTemporary(const std::string &folder, const std::string &name, std::str
 }
 
 } // namespace
+
+std::optional<std::string> nonRegularFileKind(const std::string &path)
+{
+    struct stat st{};
+    if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode))
+        return std::nullopt;
+    return kindOf(st.st_mode);
+}
 
 std::optional<std::string> inputSameAs(const std::string &path, const std::vector<std::string> &inputs)
 {

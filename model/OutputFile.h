@@ -37,6 +37,11 @@ struct OutputRules {
 /// A reason for errno in a user's words ("the disk is full").
 std::string describeWriteErrno(int error);
 
+/// What `path` names when it is there but is not a regular file ("a
+/// folder", "a character device", "a block device", "a FIFO (named pipe)",
+/// "a socket"), following symlinks; nullopt for a regular file or nothing.
+std::optional<std::string> nonRegularFileKind(const std::string &path);
+
 /// The input `path` is (same device and inode), if it is one of `inputs`.
 std::optional<std::string> inputSameAs(const std::string &path, const std::vector<std::string> &inputs);
 
