@@ -1,6 +1,7 @@
 #include "ReplayLink.h"
 
 #include "Frame.h"
+#include "SessionSchema.h"
 
 #include <QFileInfo>
 
@@ -82,6 +83,13 @@ Result<std::unique_ptr<ReplayClock>> ReplayClock::create(std::unique_ptr<Session
     for (const SessionBoard &board : clock->m_boards)
         knownSlots.insert(board.slot);
     for (const SessionFrame &frame : *stateFrames) {
+        // Each slot becomes a board session: the bound on boards holds for
+        // the slots the boards table missed too.
+        if (frame.slot < 0 || frame.slot >= session::kMaxBoards)
+            return Error{clock->path().toStdString() + ": frame " + std::to_string(frame.id) + " is of slot " +
+                         std::to_string(frame.slot) + "; a recording holds at most " +
+                         std::to_string(session::kMaxBoards) + " boards (slots 0 to " +
+                         std::to_string(session::kMaxBoards - 1) + ")"};
         // A damaged frame is left to the decoder to count when it plays;
         // it is never restored (a fresh CRC would hide the damage).
         auto parsed = parseRecordedFrame(frame.bytes);

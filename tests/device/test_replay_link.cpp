@@ -503,6 +503,24 @@ TEST(ReplayLink, AFileWhoseLastFrameTimeComesBeforeItsFirstIsRefused)
     EXPECT_EQ(clock.error(), range.error());
 }
 
+// A slot the boards table does not list would still become a board session
+// of its own: 20,000 of them cost hundreds of megabytes. The recording's
+// bound on boards holds for them too.
+TEST(ReplayLink, AFrameOfASlotBeyondTheBoardBoundIsRefused)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("many-slots.db"));
+    SessionFixtureOptions options;
+    options.durationS = 2.0;
+    ASSERT_EQ(writeSessionFixture(path, options), "");
+    ASSERT_EQ(execOnFile(path, {QStringLiteral("UPDATE frames SET slot = 20000 WHERE id = (SELECT MIN(id) FROM frames "
+                                               "WHERE type = 1)")}),
+              "");
+    const Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::open(path);
+    ASSERT_FALSE(clock);
+    EXPECT_NE(clock.error().find("is of slot 20000; a recording holds at most 64 boards"), std::string::npos) << clock.error();
+}
+
 TEST(ReplayLink, HostTimesAtTheEndsOfTheirRangeNeitherOverflowTheDurationNorThePacing)
 {
     SessionFixtureOptions options;
