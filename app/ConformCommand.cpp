@@ -47,14 +47,19 @@ int runConformCommand(const QStringList &arguments)
                                         .arg(parser.value(durationOption)));
     options.listenS = *duration;
     options.allowWrites = parser.isSet(writesOption);
+    options.stopRequested = &installStopSignalHandlers();
 
     SerialLinkSettings settings;
     settings.portName = parser.value(portOption);
     SerialLink link(settings);
     ConformanceSuite suite(link, options);
     const Result<std::vector<RequirementResult>> results = suite.run();
-    if (!results)
-        return usageError(kCommand, QString::fromStdString(results.error()));
+    if (!results) {
+        // Stopped by SIGINT or SIGTERM: a run cut short is no verdict (1);
+        // a port that could not be used is a usage error (2).
+        printError(kCommand, QString::fromStdString(results.error()));
+        return options.stopRequested->load() ? ExitDataError : ExitUsageError;
+    }
 
     int passed = 0;
     QJsonArray requirements;

@@ -276,12 +276,17 @@ void ConformanceSuite::sendRaw(std::uint8_t type, std::span<const std::uint8_t> 
     m_link.write(QByteArray(reinterpret_cast<const char *>(frame.data()), static_cast<qsizetype>(frame.size())));
 }
 
+bool ConformanceSuite::stopping() const
+{
+    return !m_restoring && m_options.stopRequested && m_options.stopRequested->load();
+}
+
 bool ConformanceSuite::waitUntil(const std::function<bool()> &done, int timeoutMs)
 {
     QElapsedTimer clock;
     clock.start();
     while (!done()) {
-        if (clock.elapsed() >= timeoutMs || m_linkFailed)
+        if (clock.elapsed() >= timeoutMs || m_linkFailed || stopping())
             return false;
         QEventLoop loop;
         QTimer::singleShot(5, &loop, &QEventLoop::quit);
@@ -582,6 +587,8 @@ void ConformanceSuite::checkCommandsAndReboot()
 
 void ConformanceSuite::restoreParameters()
 {
+    // Even after a stop: the board is left as it was found.
+    m_restoring = true;
     std::size_t restored = 0;
     for (const proto::ParamValue &initial : m_initialParameters) {
         const ParameterSpec *spec = ParameterSchema::board().find(initial.name);
@@ -598,6 +605,7 @@ void ConformanceSuite::restoreParameters()
         const std::size_t from = m_observed.size();
         awaitAck(send(proto::ParamSave{}), from);
     }
+    m_restoring = false;
 }
 
 void ConformanceSuite::checkWrites()
@@ -609,9 +617,11 @@ void ConformanceSuite::checkWrites()
             violate(id, "the board lists no " + std::string(kWriteProbe) + " to set");
     } else {
         checkSetInRange(probe->name, probe->value);
-        checkSetRefusals(probe->name, probe->value);
+        if (!stopping())
+            checkSetRefusals(probe->name, probe->value);
     }
-    checkCommandsAndReboot();
+    if (!stopping())
+        checkCommandsAndReboot();
     restoreParameters();
 }
 
@@ -626,15 +636,23 @@ Result<std::vector<RequirementResult>> ConformanceSuite::run()
     if (!opened)
         return Error{m_linkError.isEmpty() ? std::string("the port did not open within 5 s") : m_linkError.toStdString()};
 
+    // A stop skips what is left; writes made are put back (checkWrites).
     listen();
-    checkBoardInfoAndParameters();
-    checkUnreadableRequests();
-    checkCirLimit();
-    if (m_options.allowWrites)
+    if (!stopping())
+        checkBoardInfoAndParameters();
+    if (!stopping())
+        checkUnreadableRequests();
+    if (!stopping())
+        checkCirLimit();
+    const bool wrote = m_options.allowWrites && !stopping();
+    if (wrote)
         checkWrites();
     m_link.close();
     if (m_linkFailed)
         return Error{"the port went away: " + m_linkError.toStdString()};
+    if (m_options.stopRequested && m_options.stopRequested->load())
+        return Error{std::string("stopped before every check was made") +
+                     (wrote ? ": the parameters it wrote were put back" : ": nothing was written")};
     return results();
 }
 

@@ -8,6 +8,7 @@
 #include <QElapsedTimer>
 #include <QObject>
 
+#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <map>
@@ -23,6 +24,9 @@ struct ConformanceOptions {
     double listenS = 10.0;    ///< how long the stream is watched before the requests
     bool allowWrites = false; ///< also set, save, reset and reboot (everything is restored at the end)
     int answerTimeoutMs = 2000;
+    /// Set (from a signal handler): the checks end at once, and whatever
+    /// was written is still put back before run() returns.
+    const std::atomic<bool> *stopRequested = nullptr;
 };
 
 /// The outcome of one numbered requirement of docs/protocol.md.
@@ -104,6 +108,9 @@ private:
     QElapsedTimer m_clock;
     std::uint16_t m_txSeq = 0;
     bool m_linkFailed = false;
+    bool m_restoring = false; ///< putting parameters back: a stop waits for it
+    /// A stop was asked for and nothing is being put back.
+    bool stopping() const;
     QString m_linkError;
 
     // The stream's history, for the sequence, time and rate rules.

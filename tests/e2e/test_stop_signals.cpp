@@ -181,6 +181,23 @@ TEST_P(StopSignals, MonitorPrintsItsSummary)
     EXPECT_TRUE(run.out.contains(QStringLiteral("summary: "))) << describe(run);
 }
 
+TEST_P(StopSignals, ConformStopsWithNoVerdict)
+{
+    SimProcess sim({});
+    ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
+    QProcess process;
+    startReloki(process, {QStringLiteral("conform"), QStringLiteral("--port"), sim.path(), QStringLiteral("--duration"),
+                          QStringLiteral("60")});
+    // Well into its listening, when a user gives up waiting.
+    QThread::msleep(1500);
+    qint64 tookMs = 0;
+    const CliRun run = stopWith(process, GetParam(), &tookMs);
+    EXPECT_GE(tookMs, 0) << signalName(GetParam()) << " did not stop it within " << kStopWithinMs << " ms";
+    EXPECT_EQ(run.exitCode, 1) << describe(run);
+    EXPECT_TRUE(run.err.contains(QStringLiteral("stopped before every check was made: nothing was written"))) << describe(run);
+    EXPECT_FALSE(run.out.contains(QStringLiteral(" pass "))) << "no verdict: " << describe(run);
+}
+
 TEST_P(StopSignals, SweepClosesTheFileCleanly)
 {
     const QString path = m_dir.filePath(QStringLiteral("sweep.db"));
