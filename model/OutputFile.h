@@ -79,9 +79,8 @@ public:
     bool isStream() const;
     bool toStdout() const;
 
-    struct State;
-
 private:
+    struct State;
     explicit OutputFile(std::unique_ptr<State> state);
     std::unique_ptr<State> m_state;
 };
