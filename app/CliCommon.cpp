@@ -147,7 +147,7 @@ OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bo
         rules.inputs.push_back(input.toStdString());
         // An output named like a recording's log would corrupt the recording.
         for (const char *companion : {"-wal", "-shm", "-journal"})
-            rules.inputs.push_back(input.toStdString() + companion);
+            rules.companions.emplace_back(input.toStdString() + companion, input.toStdString());
     }
     rules.replaceExisting = overwrite == OutputOverwrite::Replace;
     rules.dashIsStdout = dashIsStdout;
@@ -161,7 +161,7 @@ std::optional<int> refuseOutput(const QString &command, const QString &option, c
     if (!refusal)
         return std::nullopt;
     printError(command, option + QStringLiteral(": ") + QString::fromStdString(refusal->message));
-    return inputSameAs(path.toStdString(), rules.inputs) ? ExitDataError : ExitUsageError;
+    return inputAt(path.toStdString(), rules) ? ExitDataError : ExitUsageError;
 }
 
 } // namespace reloki::cli

@@ -79,8 +79,8 @@ Result<std::shared_ptr<const reloki::CorrectionTable>> loadCorrectionOption(cons
 /// correction learn).
 enum class OutputOverwrite { Replace, OnlyWithForce };
 
-/// The rules of an output of a command that reads `inputs` (a recording's
-/// SQLite companions count as inputs too); "-" is stdout when `dashIsStdout`.
+/// The rules of an output of a command that reads `inputs` (whose SQLite
+/// companion names are refused too); "-" is stdout when `dashIsStdout`.
 reloki::OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bool dashIsStdout = false);
 
 /// Nullopt when `path` may be written under `rules`; else the refusal is

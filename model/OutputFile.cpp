@@ -63,6 +63,16 @@ std::optional<std::string> inputMatching(const struct stat &target, const std::v
     return std::nullopt;
 }
 
+// `path` with its folder resolved (symlinks, "..", "."), so that two
+// spellings of one name compare equal whether or not the file exists.
+std::string absoluteName(const std::string &path)
+{
+    char folder[PATH_MAX];
+    if (!::realpath(folderOf(path).c_str(), folder))
+        return path;
+    return std::string(folder) + "/" + nameOf(path);
+}
+
 Error sameAsInput(const std::string &path, const std::string &input)
 {
     if (path == input)
@@ -115,12 +125,17 @@ std::optional<std::string> nonRegularFileKind(const std::string &path)
     return kindOf(st.st_mode);
 }
 
-std::optional<std::string> inputSameAs(const std::string &path, const std::vector<std::string> &inputs)
+std::optional<std::string> inputAt(const std::string &path, const OutputRules &rules)
 {
     struct stat st{};
-    if (path.empty() || ::stat(path.c_str(), &st) != 0)
-        return std::nullopt;
-    return inputMatching(st, inputs);
+    if (!path.empty() && ::stat(path.c_str(), &st) == 0)
+        if (std::optional<std::string> input = inputMatching(st, rules.inputs))
+            return input;
+    const std::string where = absoluteName(path);
+    for (const auto &[name, input] : rules.companions)
+        if (absoluteName(name) == where)
+            return input;
+    return std::nullopt;
 }
 
 std::string describeWriteErrno(int error)
@@ -232,6 +247,11 @@ std::optional<Error> checkOutputPath(const std::string &path, const OutputRules 
                 return Error{"standard output is the input " + *input + ": nothing was written"};
         return std::nullopt;
     }
+    const std::string where = absoluteName(path);
+    for (const auto &[name, input] : rules.companions)
+        if (absoluteName(name) == where)
+            return Error{path + " is where SQLite keeps the journal of the input " + input +
+                         ": choose another output file; nothing was written"};
     struct stat st{};
     if (::stat(path.c_str(), &st) == 0) {
         if (const std::optional<std::string> input = inputMatching(st, rules.inputs))

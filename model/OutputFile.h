@@ -17,6 +17,7 @@
 #include <ostream>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace reloki {
@@ -26,6 +27,10 @@ struct OutputRules {
     /// The files the command reads: the output may be none of them (same
     /// device and inode, so symlinks and hard links are seen through).
     std::vector<std::string> inputs;
+    /// Names the output may not take even where no file is there yet, each
+    /// with the input it belongs to: a recording's "-wal", "-shm" and
+    /// "-journal", which SQLite would read as part of it.
+    std::vector<std::pair<std::string, std::string>> companions;
     /// False: an existing regular file is refused with `existsHint` (the
     /// commands that replace only with --force).
     bool replaceExisting = true;
@@ -42,8 +47,10 @@ std::string describeWriteErrno(int error);
 /// "a socket"), following symlinks; nullopt for a regular file or nothing.
 std::optional<std::string> nonRegularFileKind(const std::string &path);
 
-/// The input `path` is (same device and inode), if it is one of `inputs`.
-std::optional<std::string> inputSameAs(const std::string &path, const std::vector<std::string> &inputs);
+/// The input that writing `path` would destroy, if any: one of
+/// `rules.inputs` (same device and inode), or the input one of
+/// `rules.companions` belongs to (same folder and name).
+std::optional<std::string> inputAt(const std::string &path, const OutputRules &rules);
 
 /// The refusal for writing `path` under `rules`, or nullopt when it may be
 /// written: for outputs another writer creates (SQLite recordings), which

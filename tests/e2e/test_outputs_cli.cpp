@@ -114,6 +114,7 @@ TEST(OutputsCli, AnOutputThatIsAnInputIsRefusedAndTheInputKept)
         {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), in.recording},
         {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), hardLink},
         {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), symlink},
+        {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), in.recording + QStringLiteral("-wal")},
         {QStringLiteral("export"), in.recording, QStringLiteral("--mcap"), in.recording},
         {QStringLiteral("export"), in.recording, QStringLiteral("--mcap"), hardLink},
         {QStringLiteral("replay"), in.recording, QStringLiteral("--max"), QStringLiteral("--csv"), in.recording},
@@ -135,6 +136,8 @@ TEST(OutputsCli, AnOutputThatIsAnInputIsRefusedAndTheInputKept)
         EXPECT_EQ(digest(in.recording), recording) << what(arguments, run);
         EXPECT_EQ(digest(in.sweep), sweep) << what(arguments, run);
         EXPECT_EQ(digest(in.csv), csv) << what(arguments, run);
+        // The fixture's log is empty or absent (readers may make an empty one); never a CSV.
+        EXPECT_EQ(QFileInfo(in.recording + QStringLiteral("-wal")).size(), 0) << what(arguments, run);
     }
     // The recording still opens.
     const CliRun info = runReloki({QStringLiteral("info"), in.recording}, kTimeoutMs);

@@ -153,10 +153,29 @@ TEST(OutputFile, AnInputIsRefusedThroughItsPathASymlinkAndAHardLink)
         ASSERT_FALSE(file) << out;
         EXPECT_TRUE(contains(file.error(), out)) << file.error();
         EXPECT_TRUE(contains(file.error(), "input")) << file.error();
-        EXPECT_EQ(inputSameAs(out, rules.inputs), input);
+        EXPECT_EQ(inputAt(out, rules), input);
         EXPECT_EQ(contents(input), "precious");
     }
-    EXPECT_FALSE(inputSameAs(dir.file("other.csv"), rules.inputs));
+    EXPECT_FALSE(inputAt(dir.file("other.csv"), rules));
+}
+
+// A recording closed cleanly has no -wal beside it: a CSV written there
+// would be taken for its log by the next writer that opens it.
+TEST(OutputFile, AnInputsCompanionNameIsRefusedWhereNoFileIsThereYet)
+{
+    TempDir dir;
+    const std::string input = dir.file("session.db");
+    writeText(input, "precious");
+    OutputRules rules;
+    rules.inputs = {input};
+    rules.companions = {{input + "-wal", input}, {input + "-journal", input}};
+    for (const std::string &out : {input + "-wal", dir.path() + "/./session.db-journal"}) {
+        Result<OutputFile> file = OutputFile::open(out, rules);
+        ASSERT_FALSE(file) << out;
+        EXPECT_TRUE(contains(file.error(), "journal of the input " + input)) << file.error();
+        EXPECT_EQ(inputAt(out, rules), input);
+    }
+    EXPECT_EQ(dir.entries(), std::vector<std::string>{"session.db"});
 }
 
 TEST(OutputFile, ACharacterDeviceIsWrittenIntoNeverReplaced)
