@@ -164,4 +164,17 @@ std::optional<int> refuseOutput(const QString &command, const QString &option, c
     return inputAt(path.toStdString(), rules) ? ExitDataError : ExitUsageError;
 }
 
+std::variant<OutputFile, int> openOutput(const QString &command, const QString &option, const QString &path,
+                                         const OutputRules &rules)
+{
+    if (const std::optional<int> code = refuseOutput(command, option, path, rules))
+        return *code;
+    Result<OutputFile> file = OutputFile::open(path.toStdString(), rules);
+    if (!file) {
+        printError(command, option + QStringLiteral(": ") + QString::fromStdString(file.error()));
+        return ExitUsageError;
+    }
+    return std::move(file).value();
+}
+
 } // namespace reloki::cli

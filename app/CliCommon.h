@@ -12,6 +12,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <variant>
 
 namespace reloki::cli {
 
@@ -88,5 +89,10 @@ reloki::OutputRules outputRules(const QStringList &inputs, OutputOverwrite overw
 /// output is one of the inputs (data would be lost), else 2.
 std::optional<int> refuseOutput(const QString &command, const QString &option, const QString &path,
                                 const reloki::OutputRules &rules);
+
+/// refuseOutput, then the OutputFile itself; else the exit status once the
+/// problem is reported.
+std::variant<reloki::OutputFile, int> openOutput(const QString &command, const QString &option, const QString &path,
+                                                 const reloki::OutputRules &rules);
 
 } // namespace reloki::cli

@@ -186,15 +186,11 @@ int runEstimateCommand(const QStringList &arguments)
     // Checked before a row is read: the input is left untouched.
     std::optional<OutputFile> outputFile;
     if (!setup->output.isEmpty()) {
-        const OutputRules rules = outputRules(setup->inputs, OutputOverwrite::Replace, true);
-        if (const std::optional<int> code = refuseOutput(kCommand, QStringLiteral("--output"), setup->output, rules))
+        std::variant<OutputFile, int> opened = openOutput(kCommand, QStringLiteral("--output"), setup->output,
+                                                          outputRules(setup->inputs, OutputOverwrite::Replace, true));
+        if (const int *code = std::get_if<int>(&opened))
             return *code;
-        Result<OutputFile> opened = OutputFile::open(setup->output.toStdString(), rules);
-        if (!opened) {
-            printError(kCommand, QStringLiteral("--output: ") + QString::fromStdString(opened.error()));
-            return ExitUsageError;
-        }
-        outputFile.emplace(std::move(opened).value());
+        outputFile.emplace(std::move(std::get<OutputFile>(opened)));
     }
     std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
     std::ostream &output = outputFile ? outputFile->stream() : std::cout;

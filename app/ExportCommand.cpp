@@ -39,8 +39,7 @@ int exportMcap(const QCommandLineParser &parser, const QString &outputPath, bool
     Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, kCommand, parser.isSet(verboseOption()));
     if (!reader)
         return ExitDataError;
-    Result<McapExportCounts> counts =
-        exportSessionToMcap(**reader, outputPath.toStdString(), rules);
+    Result<McapExportCounts> counts = exportSessionToMcap(**reader, outputPath.toStdString(), rules);
     if (!counts) {
         printError(kCommand, QString::fromStdString(counts.error()) + QStringLiteral("; nothing was written"));
         return ExitDataError;
@@ -100,15 +99,10 @@ std::optional<int> CsvOutput::open(const QString &command, const QString &option
                                    const QStringList &inputs)
 {
     m_path = path;
-    const OutputRules rules = outputRules(inputs, OutputOverwrite::Replace, true);
-    if (const std::optional<int> code = refuseOutput(command, option, path, rules))
-        return code;
-    Result<OutputFile> file = OutputFile::open(path.toStdString(), rules);
-    if (!file) {
-        printError(command, option + QStringLiteral(": ") + QString::fromStdString(file.error()));
-        return ExitUsageError;
-    }
-    m_file.emplace(std::move(file).value());
+    std::variant<OutputFile, int> file = openOutput(command, option, path, outputRules(inputs, OutputOverwrite::Replace, true));
+    if (const int *code = std::get_if<int>(&file))
+        return *code;
+    m_file.emplace(std::move(std::get<OutputFile>(file)));
     return std::nullopt;
 }
 
