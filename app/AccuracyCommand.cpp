@@ -49,8 +49,8 @@ void printTable(const std::vector<MethodAccuracy> &figures)
     std::printf("\n");
     for (const MethodAccuracy &method : figures) {
         std::printf("%-8s %10s %9s %9s %11s", std::string(accuracyMethodName(method.method)).c_str(),
-                    figure(method.medianDeg, 3).c_str(), figure(method.p90Deg, 3).c_str(), figure(method.p99Deg, 3).c_str(),
-                    figure(method.noBearingRate, 4).c_str());
+                    figure(method.medianDeg, 3).c_str(), figure(method.p90Deg, 3).c_str(),
+                    figure(method.p99Deg, 3).c_str(), figure(method.noBearingRate, 4).c_str());
         if (ratios)
             std::printf(" %12s %9s %9s", ratio(method.medianDeg, paper->medianDeg).c_str(),
                         ratio(method.p90Deg, paper->p90Deg).c_str(), ratio(method.p99Deg, paper->p99Deg).c_str());
@@ -59,8 +59,8 @@ void printTable(const std::vector<MethodAccuracy> &figures)
     // The bound is the same for every method: the figures of an efficient
     // unbiased estimator on these readings.
     const MethodAccuracy &any = figures.front();
-    std::printf("%-8s %10s %9s %9s %11s", "crlb", figure(any.crlbMedianDeg, 3).c_str(), figure(any.crlbP90Deg, 3).c_str(),
-                figure(any.crlbP99Deg, 3).c_str(), "-");
+    std::printf("%-8s %10s %9s %9s %11s", "crlb", figure(any.crlbMedianDeg, 3).c_str(),
+                figure(any.crlbP90Deg, 3).c_str(), figure(any.crlbP99Deg, 3).c_str(), "-");
     if (ratios)
         std::printf(" %12s %9s %9s", ratio(any.crlbMedianDeg, paper->medianDeg).c_str(),
                     ratio(any.crlbP90Deg, paper->p90Deg).c_str(), ratio(any.crlbP99Deg, paper->p99Deg).c_str());
@@ -81,9 +81,9 @@ int runAccuracyCommand(const QStringList &arguments)
     const QCommandLineOption methodOption(QStringLiteral("method"),
                                           QStringLiteral("paper, exact, ml or all side by side (default all)."),
                                           QStringLiteral("paper|exact|ml|all"), QStringLiteral("all"));
-    const QCommandLineOption noiseOption(QStringLiteral("noise-deg"),
-                                         QStringLiteral("Per-antenna phase noise, standard deviation in deg (default 4)."),
-                                         QStringLiteral("S"), QStringLiteral("4"));
+    const QCommandLineOption noiseOption(
+        QStringLiteral("noise-deg"), QStringLiteral("Per-antenna phase noise, standard deviation in deg (default 4)."),
+        QStringLiteral("S"), QStringLiteral("4"));
     const QCommandLineOption countOption(QStringLiteral("n"), QStringLiteral("Number of directions (default 10000)."),
                                          QStringLiteral("N"), QStringLiteral("10000"));
     const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Random seed (default 1)."),

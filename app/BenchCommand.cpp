@@ -46,7 +46,7 @@ constexpr qint64 kSessionStartUs = 1'750'000'000'000'000;
 /// How much work each path gets: --quick keeps the whole run well inside
 /// half a minute on a release build, the full run inside five minutes.
 struct Workload {
-    double sessionS = 0.0;   ///< the simulated three-board session (paper scenario)
+    double sessionS = 0.0; ///< the simulated three-board session (paper scenario)
     int exactEstimates = 0;
     int mlEstimates = 0;
     double minPipelineS = 0.0; ///< the pipeline replays the session until this much time has passed
@@ -351,8 +351,8 @@ Result<std::vector<Figure>> replayFigures(const Workload &work, const QString &p
         Stopwatch one;
         replay.clock->seek(when(rng));
         replay.clock->stepRpp();
-        PipelineReplay::waitFor([&] { return replay.samples > before || replay.clock->positionUs() >= replay.clock->endUs(); },
-                                kWaitMs);
+        PipelineReplay::waitFor(
+            [&] { return replay.samples > before || replay.clock->positionUs() >= replay.clock->endUs(); }, kWaitMs);
         seeksMs.push_back(one.wallS() * 1000.0);
     }
     Figure seek{QStringLiteral("seek anywhere, then step one RPP"), QStringLiteral("seek_ms")};
@@ -361,8 +361,9 @@ Result<std::vector<Figure>> replayFigures(const Workload &work, const QString &p
     seek.unit = QStringLiteral("ms (median)");
     seek.budget = 100.0;
     seek.higherIsBetter = false;
-    seek.how = QStringLiteral("%1 random seeks, the slowest %2 ms").arg(work.seeks).arg(
-        *std::max_element(seeksMs.begin(), seeksMs.end()), 0, 'f', 1);
+    seek.how = QStringLiteral("%1 random seeks, the slowest %2 ms")
+                   .arg(work.seeks)
+                   .arg(*std::max_element(seeksMs.begin(), seeksMs.end()), 0, 'f', 1);
     return std::vector<Figure>{speedup, seek};
 }
 
@@ -391,7 +392,8 @@ Figure covmapFigure(const Workload &work)
     figure.unit = QStringLiteral("s");
     figure.budget = 0.5;
     figure.higherIsBetter = false;
-    figure.how = QStringLiteral("%1 readings in %2 cells").arg(readings.size()).arg(figures / std::size_t(work.covmapRuns));
+    figure.how =
+        QStringLiteral("%1 readings in %2 cells").arg(readings.size()).arg(figures / std::size_t(work.covmapRuns));
     return figure;
 }
 
@@ -421,8 +423,10 @@ Figure decimationFigure(const Workload &work)
     figure.value = figure.cpuS * 1000.0 / work.decimationFrames;
     figure.unit = QStringLiteral("ms");
     figure.higherIsBetter = false;
-    figure.how = QStringLiteral("6 series of %1 points into %2 columns, %3 frames").arg(kPoints).arg(kColumns).arg(
-        work.decimationFrames);
+    figure.how = QStringLiteral("6 series of %1 points into %2 columns, %3 frames")
+                     .arg(kPoints)
+                     .arg(kColumns)
+                     .arg(work.decimationFrames);
     if (runs == 0) // also keeps the work from being optimised away
         figure.how += QStringLiteral(": nothing drawn");
     return figure;
@@ -472,8 +476,10 @@ int runBenchCommand(const QStringList &arguments)
     figures.push_back(pipelineFigure(work, session));
     const Figure &pipeline = figures.back();
     // What the line could carry, in RPP reports: the budget's headroom.
-    const double rppFrameBytes = static_cast<double>(session.bytes) / static_cast<double>(std::max<std::uint64_t>(1, session.frames));
-    Figure headroom{QStringLiteral("pipeline over a 921600-baud line's frames"), QStringLiteral("headroom_vs_line_rate")};
+    const double rppFrameBytes =
+        static_cast<double>(session.bytes) / static_cast<double>(std::max<std::uint64_t>(1, session.frames));
+    Figure headroom{QStringLiteral("pipeline over a 921600-baud line's frames"),
+                    QStringLiteral("headroom_vs_line_rate")};
     headroom.value = pipeline.value / (kLineBytesPerS / rppFrameBytes);
     headroom.unit = QStringLiteral("x");
     headroom.how = QStringLiteral("the line carries %1 frames/s of the session's mean %2 bytes")
@@ -483,7 +489,8 @@ int runBenchCommand(const QStringList &arguments)
 
     QTemporaryDir folder;
     if (!folder.isValid()) {
-        printError(kCommand, QStringLiteral("cannot make a temporary folder for the recording: %1").arg(folder.errorString()));
+        printError(kCommand,
+                   QStringLiteral("cannot make a temporary folder for the recording: %1").arg(folder.errorString()));
         return ExitDataError;
     }
     const QString path = parser.isSet(keepOption) ? keptPath : folder.filePath(QStringLiteral("bench-session.db"));
@@ -513,8 +520,9 @@ int runBenchCommand(const QStringList &arguments)
                 quick ? " --quick" : "", work.sessionS, session.boardNames.size(),
                 static_cast<unsigned long long>(session.frames), static_cast<unsigned long long>(session.rppReports),
                 simulationS, sanitized ? "; a sanitizer build: figures far below a release build's" : "");
-    std::printf("figures per CPU second (one core) for decoding, the estimates, the pipeline, the map and the decimation; "
-                "wall clock for recording, replay and seek\n");
+    std::printf(
+        "figures per CPU second (one core) for decoding, the estimates, the pipeline, the map and the decimation; "
+        "wall clock for recording, replay and seek\n");
     std::printf("%-46s %14s %-12s %10s %-7s %8s %8s  %s\n", "path", "figure", "unit", "budget", "verdict", "wall_s",
                 "cpu_s", "how");
     for (const Figure &figure : figures)

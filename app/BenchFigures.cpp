@@ -48,15 +48,9 @@ double statusMb(const QByteArray &name)
 
 } // namespace
 
-double peakResidentMb()
-{
-    return statusMb(QByteArrayLiteral("VmHWM:"));
-}
+double peakResidentMb() { return statusMb(QByteArrayLiteral("VmHWM:")); }
 
-double residentMb()
-{
-    return statusMb(QByteArrayLiteral("VmRSS:"));
-}
+double residentMb() { return statusMb(QByteArrayLiteral("VmRSS:")); }
 
 QJsonValue jsonNumber(double value)
 {

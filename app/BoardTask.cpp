@@ -15,10 +15,7 @@ namespace {
 /// Long enough for a board to answer the handshake after the port opens.
 constexpr int kConnectTimeoutMs = 5000;
 
-QString text(const std::string &s)
-{
-    return QString::fromStdString(s);
-}
+QString text(const std::string &s) { return QString::fromStdString(s); }
 
 } // namespace
 
@@ -29,11 +26,13 @@ BoardTask::BoardTask(const QString &port, QString command)
     connect(&m_session, &BoardSession::stateChanged, this, &BoardTask::onState);
     connect(&m_session, &BoardSession::errorOccurred, this,
             [this](const QString &message) { printError(m_command, message); });
-    connect(&m_session, &BoardSession::warning, this, [this](const QString &message) { printWarning(m_command, message); });
+    connect(&m_session, &BoardSession::warning, this,
+            [this](const QString &message) { printWarning(m_command, message); });
     connect(&m_client, &ParameterClient::setFinished, this, &BoardTask::onSetFinished);
     m_connectTimer.setSingleShot(true);
     connect(&m_connectTimer, &QTimer::timeout, this, [this] {
-        printError(m_command, QStringLiteral("no board answered on %1 within %2 s").arg(m_port).arg(kConnectTimeoutMs / 1000));
+        printError(m_command,
+                   QStringLiteral("no board answered on %1 within %2 s").arg(m_port).arg(kConnectTimeoutMs / 1000));
         finish(ExitDataError);
     });
 }
@@ -58,7 +57,8 @@ void BoardTask::finish(int exitCode)
     exitEventLoop(exitCode);
 }
 
-void BoardTask::writeAll(std::vector<ParameterWrite> writes, std::function<void(const std::vector<std::string> &failed)> done)
+void BoardTask::writeAll(std::vector<ParameterWrite> writes,
+                         std::function<void(const std::vector<std::string> &failed)> done)
 {
     m_writes = std::move(writes);
     m_written = 0;
@@ -135,10 +135,7 @@ void BoardTask::onSetFinished(const QString &name, bool ok, const QString &reaso
         m_writesDone(m_failed);
 }
 
-void printLine(const QString &line)
-{
-    std::printf("%s\n", line.toLocal8Bit().constData());
-}
+void printLine(const QString &line) { std::printf("%s\n", line.toLocal8Bit().constData()); }
 
 void printWarning(const QString &command, const QString &message)
 {
@@ -147,7 +144,10 @@ void printWarning(const QString &command, const QString &message)
 
 QString firmwareText(const proto::BoardInfo &info)
 {
-    return QStringLiteral("%1.%2.%3").arg(info.firmwareVersion[0]).arg(info.firmwareVersion[1]).arg(info.firmwareVersion[2]);
+    return QStringLiteral("%1.%2.%3")
+        .arg(info.firmwareVersion[0])
+        .arg(info.firmwareVersion[1])
+        .arg(info.firmwareVersion[2]);
 }
 
 ParameterValues boardValues(const ParameterClient &client)

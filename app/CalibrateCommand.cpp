@@ -34,15 +34,9 @@ struct CalibrateOptions {
     double timeoutS = kDefaultTimeoutS;
 };
 
-QString degrees(double radians)
-{
-    return QString::number(radToDeg(radians), 'f', 2);
-}
+QString degrees(double radians) { return QString::number(radToDeg(radians), 'f', 2); }
 
-QString centimetres(double metres)
-{
-    return QString::number(metres * 100.0, 'f', 2);
-}
+QString centimetres(double metres) { return QString::number(metres * 100.0, 'f', 2); }
 
 QString signedCentimetres(double metres)
 {
@@ -78,8 +72,9 @@ std::optional<Eigen::Vector3d> parseDirection(const QString &text)
     const std::optional<double> azimuth = parseFiniteNumber(parts[0]);
     const std::optional<double> elevation = parseFiniteNumber(parts[1]);
     if (!azimuth || !elevation || *elevation < -90.0 || *elevation > 90.0) {
-        printError(kCommand, QStringLiteral("--direction takes AZ_DEG,EL_DEG with the elevation within -90..90, got '%1'")
-                                 .arg(text));
+        printError(
+            kCommand,
+            QStringLiteral("--direction takes AZ_DEG,EL_DEG with the elevation within -90..90, got '%1'").arg(text));
         return std::nullopt;
     }
     return directionFromAzEl(degToRad(*azimuth), degToRad(*elevation));
@@ -94,12 +89,12 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
         "the board's sweep cell markers, or a fixed pose given with --direction and/or --distance. Prints the biases "
         "and the bearing error before and after on the same readings; --write writes them, verified by read-back."));
     const QCommandLineOption port = portOption();
-    const QCommandLineOption readings(QStringLiteral("readings"),
-                                      QStringLiteral("Readings to use after the warm-up (default %1).").arg(kDefaultReadings),
-                                      QStringLiteral("N"));
-    const QCommandLineOption warmUp(QStringLiteral("warm-up"),
-                                    QStringLiteral("First usable readings to discard (default %1).").arg(kDefaultWarmUp),
-                                    QStringLiteral("N"));
+    const QCommandLineOption readings(
+        QStringLiteral("readings"),
+        QStringLiteral("Readings to use after the warm-up (default %1).").arg(kDefaultReadings), QStringLiteral("N"));
+    const QCommandLineOption warmUp(
+        QStringLiteral("warm-up"), QStringLiteral("First usable readings to discard (default %1).").arg(kDefaultWarmUp),
+        QStringLiteral("N"));
     const QCommandLineOption direction(QStringLiteral("direction"),
                                        QStringLiteral("Fixed pose: the neighbour's azimuth and elevation in the board "
                                                       "frame, degrees (for a board that sends no cell markers)."),
@@ -108,11 +103,12 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
                                       QStringLiteral("Fixed pose: the true distance to the neighbour in metres; "
                                                      "calibrates the range offset."),
                                       QStringLiteral("M"));
-    const QCommandLineOption neighbour(QStringLiteral("neighbour"),
-                                       QStringLiteral("Use only this neighbour's RPPs (needed when several are heard)."),
-                                       QStringLiteral("ID"));
-    const QCommandLineOption write(QStringLiteral("write"),
-                                   QStringLiteral("Write the calibrated values to the board, each verified by read-back."));
+    const QCommandLineOption neighbour(
+        QStringLiteral("neighbour"), QStringLiteral("Use only this neighbour's RPPs (needed when several are heard)."),
+        QStringLiteral("ID"));
+    const QCommandLineOption write(
+        QStringLiteral("write"),
+        QStringLiteral("Write the calibrated values to the board, each verified by read-back."));
     const QCommandLineOption save(QStringLiteral("save"),
                                   QStringLiteral("With --write: save the parameters to flash once all are verified."));
     const QCommandLineOption timeout(
@@ -165,7 +161,9 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
     if (parser.isSet(timeout)) {
         const std::optional<double> seconds = parseFiniteNumber(parser.value(timeout));
         if (!seconds || *seconds <= 0.0 || *seconds > 86400.0) {
-            printError(kCommand, QStringLiteral("--timeout must be seconds within 0..86400, got '%1'").arg(parser.value(timeout)));
+            printError(
+                kCommand,
+                QStringLiteral("--timeout must be seconds within 0..86400, got '%1'").arg(parser.value(timeout)));
             return ExitUsageError;
         }
         options.timeoutS = *seconds;
@@ -207,7 +205,8 @@ private:
         for (const auto &[name, value] : m_values)
             m_estimator.setParameter(name, value);
         if (!m_estimator.lastError().empty()) {
-            fail(QStringLiteral("the board's array cannot give bearings: ") + QString::fromStdString(m_estimator.lastError()));
+            fail(QStringLiteral("the board's array cannot give bearings: ") +
+                 QString::fromStdString(m_estimator.lastError()));
             return;
         }
         if (m_collector.calibratesBiases() && parameterOrDefault(m_values, "report.raw_iq") == ParameterValue{false}) {
@@ -225,7 +224,8 @@ private:
             QStringList parts;
             if (pose.direction) {
                 const AzEl azEl = azElFromDirection(*pose.direction);
-                parts.append(QStringLiteral("az %1 deg, el %2 deg").arg(degrees(azEl.azimuth), degrees(azEl.elevation)));
+                parts.append(
+                    QStringLiteral("az %1 deg, el %2 deg").arg(degrees(azEl.azimuth), degrees(azEl.elevation)));
             }
             if (pose.distanceM)
                 parts.append(QStringLiteral("%1 m").arg(*pose.distanceM));
@@ -250,8 +250,9 @@ private:
             return;
         if (const auto *marker = std::get_if<proto::CellMarker>(&frame.frame.message)) {
             if (!m_collector.cellMarker(marker->panRad, marker->tiltRad, marker->trueRangeM))
-                fail(QStringLiteral("the board is sweeping (it sends cell markers), which contradicts the fixed pose of "
-                                    "--direction/--distance: leave them out to calibrate from the sweep"));
+                fail(
+                    QStringLiteral("the board is sweeping (it sends cell markers), which contradicts the fixed pose of "
+                                   "--direction/--distance: leave them out to calibrate from the sweep"));
             return;
         }
         const auto *report = std::get_if<proto::RppReport>(&frame.frame.message);
@@ -329,8 +330,9 @@ private:
             printLine(QStringLiteral("range offset: now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, "
                                      "p90 |error| %5 cm -> %6 cm")
                           .arg(centimetres(result.rangeOffsetNowM), centimetres(range->offsetM),
-                               signedCentimetres(range->medianErrorBeforeM), signedCentimetres(range->medianErrorAfterM),
-                               centimetres(range->p90AbsErrorBeforeM), centimetres(range->p90AbsErrorAfterM)));
+                               signedCentimetres(range->medianErrorBeforeM),
+                               signedCentimetres(range->medianErrorAfterM), centimetres(range->p90AbsErrorBeforeM),
+                               centimetres(range->p90AbsErrorAfterM)));
         }
         const ParameterSchema &schema = ParameterSchema::board();
         std::vector<ParameterWrite> writes;

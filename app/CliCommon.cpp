@@ -16,10 +16,7 @@ namespace {
 std::atomic<bool> g_stopRequested{false};
 static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
 
-extern "C" void requestStop(int)
-{
-    g_stopRequested.store(true);
-}
+extern "C" void requestStop(int) { g_stopRequested.store(true); }
 
 } // namespace
 
@@ -48,7 +45,7 @@ std::optional<double> parseFiniteNumber(const QString &text)
 
 const std::atomic<bool> &installStopSignalHandlers()
 {
-    struct sigaction action{};
+    struct sigaction action {};
     action.sa_handler = requestStop;
     sigemptyset(&action.sa_mask);
     sigaction(SIGINT, &action, nullptr);
@@ -71,8 +68,8 @@ void printError(const QString &command, const QString &message)
 
 const QCommandLineOption &verboseOption()
 {
-    static const QCommandLineOption option(QStringLiteral("verbose"),
-                                           QStringLiteral("List every problem of a damaged recording, not only the first."));
+    static const QCommandLineOption option(
+        QStringLiteral("verbose"), QStringLiteral("List every problem of a damaged recording, not only the first."));
     return option;
 }
 
@@ -87,7 +84,8 @@ std::optional<int> parseOptionsOnly(QCommandLineParser &parser, const QStringLis
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return code;
     if (!parser.positionalArguments().isEmpty())
-        return usageError(command, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
+        return usageError(command,
+                          QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
     return std::nullopt;
 }
 
@@ -122,7 +120,8 @@ Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, c
         if (!config)
             return Error{"--config: " + config.error()};
         for (const std::string &warning : config->warnings)
-            overrides.warnings.append(QStringLiteral("--config %1: warning: %2").arg(configPath, QString::fromStdString(warning)));
+            overrides.warnings.append(
+                QStringLiteral("--config %1: warning: %2").arg(configPath, QString::fromStdString(warning)));
         overrides.values = config->parameters;
     }
     if (!method.isEmpty()) {

@@ -28,7 +28,8 @@ void printError(const QString &command, const QString &message);
 
 /// Adds --help and parses a subcommand's options: nullopt to go on, else
 /// the exit code (help printed: 0; a parse error reported: 2).
-std::optional<int> parseCommandOptions(QCommandLineParser &parser, const QStringList &arguments, const QString &command);
+std::optional<int> parseCommandOptions(QCommandLineParser &parser, const QStringList &arguments,
+                                       const QString &command);
 /// parseCommandOptions for a command that takes options only: an argument
 /// is reported ("unexpected argument 'X'") and gives 2.
 std::optional<int> parseOptionsOnly(QCommandLineParser &parser, const QStringList &arguments, const QString &command);
@@ -67,7 +68,7 @@ QString commandHelp(const QCommandLineParser &parser, const QString &command);
 struct ReestimationOverrides {
     reloki::ParameterValues values;
     std::shared_ptr<const reloki::CorrectionTable> correction; ///< nullptr: none
-    QStringList warnings; ///< the config file's load warnings
+    QStringList warnings;                                      ///< the config file's load warnings
 };
 Result<ReestimationOverrides> reestimationOverrides(const QString &configPath, const QString &method,
                                                     const QString &correctionPath = QString());

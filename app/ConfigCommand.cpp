@@ -30,10 +30,7 @@ const char kConfigUsage[] =
     "\n"
     "Run 'reloki config <subcommand> --help' for its options.\n";
 
-QString text(const std::string &s)
-{
-    return QString::fromStdString(s);
-}
+QString text(const std::string &s) { return QString::fromStdString(s); }
 
 /// "(limits 90 deg to 180 deg)" in the display unit; empty for booleans and
 /// enums, whose messages already list what is allowed.
@@ -79,8 +76,9 @@ QStringList withPositionalsLast(const QStringList &arguments, const QList<QComma
 
 QCommandLineOption saveOption()
 {
-    return QCommandLineOption(QStringLiteral("save"),
-                              QStringLiteral("After every value is verified, save the parameters to the board's flash."));
+    return QCommandLineOption(
+        QStringLiteral("save"),
+        QStringLiteral("After every value is verified, save the parameters to the board's flash."));
 }
 
 /// The cross-field checks (model/ConfigChecks) on the board's values with
@@ -106,7 +104,8 @@ bool checkRequest(const ParameterValues &board, const std::vector<ParameterWrite
             refused = true;
         } else {
             printWarning(command, QStringLiteral("the board's configuration already has a problem this request does "
-                                                 "not touch: ") + text(issue.message));
+                                                 "not touch: ") +
+                                      text(issue.message));
         }
     }
     for (const ConfigIssue &issue : result.warnings) {
@@ -132,10 +131,7 @@ std::optional<ConfigFile> loadFile(const QString &path, const QString &command)
     return std::move(file).value();
 }
 
-QString orAbsent(const std::string &value)
-{
-    return value.empty() ? QStringLiteral("(absent)") : text(value);
-}
+QString orAbsent(const std::string &value) { return value.empty() ? QStringLiteral("(absent)") : text(value); }
 
 /// Prints the entries that differ and the counts. Against a board, a
 /// parameter the file leaves out is only counted; between files it is
@@ -148,7 +144,8 @@ void printDiff(const ConfigDiff &diff, bool againstBoard)
         case ConfigDiffState::Unchanged:
             break;
         case ConfigDiffState::Changed:
-            printLine(QStringLiteral("changed    %1: %2 -> %3").arg(name, orAbsent(e.currentText), orAbsent(e.targetText)));
+            printLine(
+                QStringLiteral("changed    %1: %2 -> %3").arg(name, orAbsent(e.currentText), orAbsent(e.targetText)));
             break;
         case ConfigDiffState::ReadOnly:
             printLine(QStringLiteral("read-only  %1: %2 -> %3 (read-only: not written)")
@@ -222,7 +219,8 @@ int runGet(const QStringList &arguments)
         for (const auto &[name, value] : values) {
             if (const ParameterSpec *spec = schema.find(name)) {
                 if (const auto refused = ParameterSchema::validateValue(*spec, value))
-                    printWarning(command, QStringLiteral("the board's value does not fit the schema: ") + text(refused->message));
+                    printWarning(command, QStringLiteral("the board's value does not fit the schema: ") +
+                                              text(refused->message));
             }
         }
         const auto &info = task.session().boardInfo();
@@ -263,7 +261,8 @@ int runSet(const QStringList &arguments)
     parser.addOptions({port, save});
     parser.addPositionalArgument(QStringLiteral("NAME VALUE"), QStringLiteral("Parameter and value; repeat for more."),
                                  QStringLiteral("NAME VALUE [NAME VALUE]..."));
-    if (const std::optional<int> code = parseCommandOptions(parser, withPositionalsLast(arguments, {port, save}), command))
+    if (const std::optional<int> code =
+            parseCommandOptions(parser, withPositionalsLast(arguments, {port, save}), command))
         return *code;
     const std::optional<QString> portName = requiredPort(parser, port, command);
     if (!portName)
@@ -354,7 +353,8 @@ int runApply(const QStringList &arguments)
         QStringLiteral("Compare a config file with the board, print the differences and write the changed writable "
                        "parameters, each verified by read-back."));
     const QCommandLineOption port = portOption();
-    const QCommandLineOption dryRunOption(QStringLiteral("dry-run"), QStringLiteral("Print the differences; write nothing."));
+    const QCommandLineOption dryRunOption(QStringLiteral("dry-run"),
+                                          QStringLiteral("Print the differences; write nothing."));
     const QCommandLineOption save = saveOption();
     parser.addOptions({port, dryRunOption, save});
     parser.addPositionalArgument(QStringLiteral("FILE.json"), QStringLiteral("The config file to apply."));
@@ -364,7 +364,9 @@ int runApply(const QStringList &arguments)
     if (!portName)
         return ExitUsageError;
     if (parser.positionalArguments().size() != 1) {
-        printError(command, QStringLiteral("expected one FILE.json, got %1 argument(s)").arg(parser.positionalArguments().size()));
+        printError(
+            command,
+            QStringLiteral("expected one FILE.json, got %1 argument(s)").arg(parser.positionalArguments().size()));
         return ExitUsageError;
     }
     const QString path = parser.positionalArguments().first();
@@ -388,15 +390,19 @@ int runApply(const QStringList &arguments)
         const ParameterValues values = boardValues(task.client());
         if (const auto &info = task.session().boardInfo()) {
             if (file->boardId && *file->boardId != info->boardId)
-                printWarning(command, QStringLiteral("%1 is for board %2; this is board %3").arg(path).arg(*file->boardId).arg(info->boardId));
+                printWarning(command, QStringLiteral("%1 is for board %2; this is board %3")
+                                          .arg(path)
+                                          .arg(*file->boardId)
+                                          .arg(info->boardId));
             if (!file->firmware.empty() && text(file->firmware) != firmwareText(*info))
                 printWarning(command, QStringLiteral("%1 is from firmware %2; the board runs %3")
                                           .arg(path, text(file->firmware), firmwareText(*info)));
         }
-        if (const auto version = values.find("board.schema_version"); version != values.end() &&
-                                                                        version->second != ParameterValue{file->schemaVersion})
-            printWarning(command, QStringLiteral("the board reports another parameter schema version than the file's %1")
-                                      .arg(file->schemaVersion));
+        if (const auto version = values.find("board.schema_version");
+            version != values.end() && version->second != ParameterValue{file->schemaVersion})
+            printWarning(command,
+                         QStringLiteral("the board reports another parameter schema version than the file's %1")
+                             .arg(file->schemaVersion));
 
         const ConfigDiff diff = diffConfig(values, *file);
         printDiff(diff, true);
@@ -450,7 +456,8 @@ int runDiff(const QStringList &arguments)
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
     if (parser.positionalArguments().size() != 2) {
-        printError(command, QStringLiteral("expected FILE_A.json FILE_B.json, got %1 argument(s)").arg(parser.positionalArguments().size()));
+        printError(command, QStringLiteral("expected FILE_A.json FILE_B.json, got %1 argument(s)")
+                                .arg(parser.positionalArguments().size()));
         return ExitUsageError;
     }
     const std::optional<ConfigFile> a = loadFile(parser.positionalArguments().at(0), command);

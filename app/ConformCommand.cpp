@@ -22,9 +22,9 @@ const QString kCommand = QStringLiteral("conform");
 int runConformCommand(const QStringList &arguments)
 {
     QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Check a board against the numbered requirements of docs/protocol.md: one line per requirement, "
-        "exit 0 when all pass, 1 when one fails."));
+    parser.setApplicationDescription(
+        QStringLiteral("Check a board against the numbered requirements of docs/protocol.md: one line per requirement, "
+                       "exit 0 when all pass, 1 when one fails."));
     const QCommandLineOption portOption(QStringLiteral("port"), QStringLiteral("Serial port or path of the board."),
                                         QStringLiteral("PORT"));
     const QCommandLineOption durationOption(QStringLiteral("duration"),
@@ -34,7 +34,8 @@ int runConformCommand(const QStringList &arguments)
     const QCommandLineOption writesOption(
         QStringLiteral("allow-writes"),
         QStringLiteral("Also set parameters, save, reset and reboot the board; every parameter is put back."));
-    const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("End with the results as one JSON object."));
+    const QCommandLineOption jsonOption(QStringLiteral("json"),
+                                        QStringLiteral("End with the results as one JSON object."));
     parser.addOptions({portOption, durationOption, writesOption, jsonOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;

@@ -139,7 +139,8 @@ void ConnectionsPanel::setPorts(const QList<SerialPortDescription> &ports)
 
 void ConnectionsPanel::refresh(const StationSnapshot &snapshot)
 {
-    const int selectedSlot = m_boards->currentItem() ? m_boards->currentItem()->data(BoardSlot, Qt::UserRole).toInt() : -1;
+    const int selectedSlot =
+        m_boards->currentItem() ? m_boards->currentItem()->data(BoardSlot, Qt::UserRole).toInt() : -1;
     // Rows are kept and rewritten, so a selection and scroll survive.
     while (m_boards->topLevelItemCount() > int(snapshot.boards.size()))
         delete m_boards->takeTopLevelItem(m_boards->topLevelItemCount() - 1);

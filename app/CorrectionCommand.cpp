@@ -18,14 +18,13 @@ namespace {
 const QString kCommand = QStringLiteral("correction");
 const QString kLearn = QStringLiteral("correction learn");
 
-const char kCorrectionUsage[] =
-    "usage: reloki correction <subcommand> [options]\n"
-    "\n"
-    "subcommands:\n"
-    "  learn  SWEEP.db --output TABLE.json [--step DEG] [--min-readings N] [--force]\n"
-    "         the direction-dependent correction table of a recorded sweep\n"
-    "\n"
-    "Run 'reloki correction <subcommand> --help' for its options.\n";
+const char kCorrectionUsage[] = "usage: reloki correction <subcommand> [options]\n"
+                                "\n"
+                                "subcommands:\n"
+                                "  learn  SWEEP.db --output TABLE.json [--step DEG] [--min-readings N] [--force]\n"
+                                "         the direction-dependent correction table of a recorded sweep\n"
+                                "\n"
+                                "Run 'reloki correction <subcommand> --help' for its options.\n";
 
 int runLearn(const QStringList &arguments)
 {
@@ -38,9 +37,9 @@ int runLearn(const QStringList &arguments)
     parser.addPositionalArgument(QStringLiteral("SWEEP.db"), QStringLiteral("A session recording of a sweep."));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("The table to write (required)."),
                                           QStringLiteral("TABLE.json"));
-    const QCommandLineOption stepOption(QStringLiteral("step"),
-                                        QStringLiteral("Grid step in deg, dividing 180 (default: the sweep's tilt step)."),
-                                        QStringLiteral("DEG"));
+    const QCommandLineOption stepOption(
+        QStringLiteral("step"), QStringLiteral("Grid step in deg, dividing 180 (default: the sweep's tilt step)."),
+        QStringLiteral("DEG"));
     const QCommandLineOption minReadingsOption(
         QStringLiteral("min-readings"),
         QStringLiteral("Cells with fewer readings are not used; their neighbours are (default %1).")
@@ -55,8 +54,9 @@ int runLearn(const QStringList &arguments)
     if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
         return usageError(kLearn, QStringLiteral("--output TABLE.json is required"));
     const QString output = parser.value(outputOption);
-    const OutputRules outputRulesOfTable = outputRules(
-        parser.positionalArguments(), parser.isSet(forceOption) ? OutputOverwrite::Replace : OutputOverwrite::OnlyWithForce);
+    const OutputRules outputRulesOfTable =
+        outputRules(parser.positionalArguments(),
+                    parser.isSet(forceOption) ? OutputOverwrite::Replace : OutputOverwrite::OnlyWithForce);
     if (const std::optional<int> code = refuseOutput(kLearn, QStringLiteral("--output"), output, outputRulesOfTable))
         return *code;
     std::optional<double> step;
@@ -65,13 +65,13 @@ int runLearn(const QStringList &arguments)
         if (!step || !(*step > 0.0))
             return usageError(kLearn,
                               QStringLiteral("--step must be a positive number of degrees dividing 180, got '%1'")
-                             .arg(parser.value(stepOption)));
+                                  .arg(parser.value(stepOption)));
     }
     bool minOk = false;
     const int minReadings = parser.value(minReadingsOption).trimmed().toInt(&minOk);
     if (!minOk || minReadings < 1)
-        return usageError(kLearn,
-                          QStringLiteral("--min-readings must be a whole number >= 1, got '%1'").arg(parser.value(minReadingsOption)));
+        return usageError(kLearn, QStringLiteral("--min-readings must be a whole number >= 1, got '%1'")
+                                      .arg(parser.value(minReadingsOption)));
     if (step) {
         // The same check the table makes, before the whole sweep is read.
         if (const Result<CorrectionTable> probe = CorrectionTable::empty({}, *step, minReadings); !probe)

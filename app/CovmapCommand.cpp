@@ -140,10 +140,11 @@ int runCovmapCommand(const QStringList &arguments)
     if (const int code = writeCsv(kCovmap, output, kCovarianceMapHeader, lines); code != ExitOk)
         return code;
     std::fprintf(csvPath == QLatin1String("-") ? stderr : stdout,
-                 "covariance map of %zu cells: %d readings with a position, %d without (method %s%s)%s%s\n", figures.size(),
-                 withBearing, noBearing, parser.value(options.method).trimmed().toLocal8Bit().constData(),
-                 correction ? ", corrected" : "",
-                 csvPath == QLatin1String("-") ? "" : " to ", csvPath == QLatin1String("-") ? "" : csvPath.toLocal8Bit().constData());
+                 "covariance map of %zu cells: %d readings with a position, %d without (method %s%s)%s%s\n",
+                 figures.size(), withBearing, noBearing,
+                 parser.value(options.method).trimmed().toLocal8Bit().constData(), correction ? ", corrected" : "",
+                 csvPath == QLatin1String("-") ? "" : " to ",
+                 csvPath == QLatin1String("-") ? "" : csvPath.toLocal8Bit().constData());
     return ExitOk;
 }
 
@@ -155,7 +156,8 @@ int runCovmapCompareCommand(const QStringList &arguments)
         "D = E_A - E_B; green (A better) when D < -10 deg, red (B better) when D > 10 deg, yellow otherwise; none "
         "where either sweep has no reading with a position. Writes every cell with its class and prints the counts."));
     parser.addPositionalArgument(QStringLiteral("A.db"), QStringLiteral("The first sweep (A, e.g. the RTA)."));
-    parser.addPositionalArgument(QStringLiteral("B.db"), QStringLiteral("The second sweep (B, e.g. the orthogonal array)."));
+    parser.addPositionalArgument(QStringLiteral("B.db"),
+                                 QStringLiteral("The second sweep (B, e.g. the orthogonal array)."));
     const MapOptions options;
     options.addTo(parser);
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCompare))
@@ -180,7 +182,8 @@ int runCovmapCompareCommand(const QStringList &arguments)
         return *code;
     std::vector<std::vector<CellFigures>> maps;
     for (const QString &file : files) {
-        Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(file, kCompare, parser.isSet(verboseOption()));
+        Result<std::unique_ptr<SessionReader>> reader =
+            openIntactRecording(file, kCompare, parser.isSet(verboseOption()));
         if (!reader)
             return ExitDataError;
         std::variant<CovarianceMap, int> map = mapOf(**reader, source, kCompare);

@@ -21,8 +21,8 @@ const QString kCommand = QStringLiteral("estimate");
 
 // Everything the options decide, or the first problem found.
 struct EstimateSetup {
-    std::optional<BearingEstimator> linear; ///< --method exact or paper
-    std::optional<MlBearingEstimator> ml;   ///< --method ml
+    std::optional<BearingEstimator> linear;            ///< --method exact or paper
+    std::optional<MlBearingEstimator> ml;              ///< --method ml
     std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
     QString input;
     QString output;
@@ -54,21 +54,24 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     const QCommandLineOption arrayOption(QStringLiteral("array"),
                                          QStringLiteral("rta, orthogonal or an array file FILE.json (default rta)."),
                                          QStringLiteral("rta|orthogonal|FILE.json"), QStringLiteral("rta"));
-    const QCommandLineOption channelOption(QStringLiteral("channel"), QStringLiteral("Radio channel, 5 or 9 (default 5)."),
-                                           QStringLiteral("5|9"), QStringLiteral("5"));
-    const QCommandLineOption spacingOption(QStringLiteral("spacing"),
-                                           QStringLiteral("Edge as a fraction of lambda/2 for rta and orthogonal (default 0.95)."),
-                                           QStringLiteral("S"), QStringLiteral("0.95"));
-    const QCommandLineOption methodOption(
-        QStringLiteral("method"),
-        QStringLiteral("exact or paper (incidence model of the linear solve) or ml (maximum likelihood over the sphere; default exact)."),
-        QStringLiteral("exact|paper|ml"), QStringLiteral("exact"));
-    const QCommandLineOption noiseOption(QStringLiteral("noise-deg"),
-                                         QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."),
-                                         QStringLiteral("S"), QStringLiteral("4"));
-    const QCommandLineOption thresholdOption(QStringLiteral("threshold-deg"),
-                                             QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."),
-                                             QStringLiteral("T"), QStringLiteral("165"));
+    const QCommandLineOption channelOption(QStringLiteral("channel"),
+                                           QStringLiteral("Radio channel, 5 or 9 (default 5)."), QStringLiteral("5|9"),
+                                           QStringLiteral("5"));
+    const QCommandLineOption spacingOption(
+        QStringLiteral("spacing"),
+        QStringLiteral("Edge as a fraction of lambda/2 for rta and orthogonal (default 0.95)."), QStringLiteral("S"),
+        QStringLiteral("0.95"));
+    const QCommandLineOption methodOption(QStringLiteral("method"),
+                                          QStringLiteral("exact or paper (incidence model of the linear solve) or ml "
+                                                         "(maximum likelihood over the sphere; default exact)."),
+                                          QStringLiteral("exact|paper|ml"), QStringLiteral("exact"));
+    const QCommandLineOption noiseOption(
+        QStringLiteral("noise-deg"),
+        QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."), QStringLiteral("S"),
+        QStringLiteral("4"));
+    const QCommandLineOption thresholdOption(
+        QStringLiteral("threshold-deg"), QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."),
+        QStringLiteral("T"), QStringLiteral("165"));
     const QCommandLineOption biasOption(QStringLiteral("bias-deg"),
                                         QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
                                         QStringLiteral("b1,b2,b3,b4,b5,b6"), QStringLiteral("0,0,0,0,0,0"));
@@ -81,8 +84,8 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
                                          QStringLiteral("FILE"));
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Output CSV (default stdout)."),
                                           QStringLiteral("FILE"));
-    parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, noiseOption, thresholdOption, biasOption,
-                       correctionOption, inputOption, outputOption});
+    parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, noiseOption, thresholdOption,
+                       biasOption, correctionOption, inputOption, outputOption});
     const QCommandLineOption helpOption = parser.addHelpOption();
 
     if (!parser.parse(arguments))
@@ -130,8 +133,9 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
 
     const QStringList biases = parser.value(biasOption).split(QLatin1Char(','));
     if (biases.size() != static_cast<qsizetype>(kPairCount))
-        return Error{"--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); got " +
-                     std::to_string(biases.size())};
+        return Error{
+            "--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); got " +
+            std::to_string(biases.size())};
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const std::optional<double> bias = parseFiniteNumber(biases[static_cast<qsizetype>(pair)]);
         if (!bias)
@@ -196,20 +200,22 @@ int runEstimateCommand(const QStringList &arguments)
     std::ostream &output = outputFile ? outputFile->stream() : std::cout;
 
     // The method's estimator, wrapped in the correction when one is given.
-    const PhaseEstimator base = setup->ml ? PhaseEstimator([&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) {
-                                                return ml.estimate(phases);
-                                            })
-                                          : PhaseEstimator([&linear = *setup->linear](const std::array<double, kAntennaCount> &phases) {
-                                                return linear.estimate(phases);
-                                            });
-    const std::array<double, kPairCount> &biases = setup->ml ? setup->ml->config().biasRad : setup->linear->config().biasRad;
+    const PhaseEstimator base =
+        setup->ml ? PhaseEstimator([&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) {
+            return ml.estimate(phases);
+        })
+                  : PhaseEstimator([&linear = *setup->linear](const std::array<double, kAntennaCount> &phases) {
+                        return linear.estimate(phases);
+                    });
+    const std::array<double, kPairCount> &biases =
+        setup->ml ? setup->ml->config().biasRad : setup->linear->config().biasRad;
     const EstimateRunSummary summary =
         setup->correction
-            ? runEstimateCsv(input, output, std::cerr,
-                             RowEstimator([&](const std::array<double, kAntennaCount> &phases,
-                                              std::optional<double> gap) {
-                                 return estimateWithCorrection(*setup->correction, base, biases, phases, gap);
-                             }))
+            ? runEstimateCsv(
+                  input, output, std::cerr,
+                  RowEstimator([&](const std::array<double, kAntennaCount> &phases, std::optional<double> gap) {
+                      return estimateWithCorrection(*setup->correction, base, biases, phases, gap);
+                  }))
             : runEstimateCsv(input, output, std::cerr, base);
     output.flush();
     if (!output) {

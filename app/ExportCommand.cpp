@@ -55,8 +55,9 @@ std::optional<QString> recordingPath(const QCommandLineParser &parser, const QSt
 {
     const QStringList files = parser.positionalArguments();
     if (files.size() != 1) {
-        printError(command, files.isEmpty() ? QStringLiteral("a recording FILE.db is required")
-                                            : QStringLiteral("one recording at a time; unexpected argument '%1'").arg(files.at(1)));
+        printError(command, files.isEmpty()
+                                ? QStringLiteral("a recording FILE.db is required")
+                                : QStringLiteral("one recording at a time; unexpected argument '%1'").arg(files.at(1)));
         return std::nullopt;
     }
     if (const std::optional<Error> problem = SessionReader::checkPath(files.first())) {
@@ -76,7 +77,8 @@ Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, 
     if (!problem)
         return reader;
     const bool listed = verbose || details.size() < 2;
-    printError(command, QString::fromStdString(problem->message) + (listed ? QString() : QStringLiteral("; --verbose lists them")));
+    printError(command, QString::fromStdString(problem->message) +
+                            (listed ? QString() : QStringLiteral("; --verbose lists them")));
     if (verbose)
         for (const std::string &detail : details)
             std::fprintf(stderr, "  %s\n", detail.c_str());
@@ -99,7 +101,8 @@ std::optional<int> CsvOutput::open(const QString &command, const QString &option
                                    const QStringList &inputs)
 {
     m_path = path;
-    std::variant<OutputFile, int> file = openOutput(command, option, path, outputRules(inputs, OutputOverwrite::Replace, true));
+    std::variant<OutputFile, int> file =
+        openOutput(command, option, path, outputRules(inputs, OutputOverwrite::Replace, true));
     if (const int *code = std::get_if<int>(&file))
         return *code;
     m_file.emplace(std::move(std::get<OutputFile>(file)));
@@ -126,11 +129,13 @@ int runExportCommand(const QStringList &arguments)
     parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
     const QCommandLineOption csvOption(QStringLiteral("csv"), QStringLiteral("Write CSV to OUT.csv ('-' for stdout)."),
                                        QStringLiteral("OUT.csv"));
-    const QCommandLineOption whatOption(QStringLiteral("what"),
-                                        QStringLiteral("estimates (one row per estimate, board and station), measurements "
-                                                       "(one row per RPP report) or sweep (every estimate of every sweep reading with its cell's truth); "
-                                                       "default estimates."),
-                                        QStringLiteral("estimates|measurements|sweep"), QStringLiteral("estimates"));
+    const QCommandLineOption whatOption(
+        QStringLiteral("what"),
+        QStringLiteral(
+            "estimates (one row per estimate, board and station), measurements "
+            "(one row per RPP report) or sweep (every estimate of every sweep reading with its cell's truth); "
+            "default estimates."),
+        QStringLiteral("estimates|measurements|sweep"), QStringLiteral("estimates"));
     const QCommandLineOption mcapOption(QStringLiteral("mcap"),
                                         QStringLiteral("Write the whole recording as MCAP to OUT.mcap (estimates, "
                                                        "measurements, health and board info per board)."),
@@ -159,7 +164,8 @@ int runExportCommand(const QStringList &arguments)
         return *code;
     SessionReader &reader = *std::get<std::unique_ptr<SessionReader>>(opened);
     CsvOutput output;
-    if (const std::optional<int> code = output.open(kCommand, QStringLiteral("--csv"), parser.value(csvOption), {reader.path()}))
+    if (const std::optional<int> code =
+            output.open(kCommand, QStringLiteral("--csv"), parser.value(csvOption), {reader.path()}))
         return *code;
 
     qint64 rows = 0;
@@ -178,7 +184,8 @@ int runExportCommand(const QStringList &arguments)
     case ExportKind::Measurements:
         rowName = "RPP measurements";
         output.writeLine(measurementExportHeader());
-        error = reader.forEachMeasurement([&](const SessionMeasurement &row) { return write(formatMeasurementCsv(row)); });
+        error =
+            reader.forEachMeasurement([&](const SessionMeasurement &row) { return write(formatMeasurementCsv(row)); });
         break;
     case ExportKind::Sweep: {
         rowName = "sweep reading estimates";
@@ -201,7 +208,8 @@ int runExportCommand(const QStringList &arguments)
         return ExitDataError;
     }
     if (!output.toStdout())
-        std::printf("exported %lld %s to %s\n", static_cast<long long>(rows), rowName, output.path().toLocal8Bit().constData());
+        std::printf("exported %lld %s to %s\n", static_cast<long long>(rows), rowName,
+                    output.path().toLocal8Bit().constData());
     return ExitOk;
 }
 

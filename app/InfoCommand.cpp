@@ -35,20 +35,14 @@ QString countsText(const std::map<std::string, qint64> &counts)
     return parts.join(QStringLiteral(", "));
 }
 
-QJsonValue textOrNull(const QString &text)
-{
-    return text.isEmpty() ? QJsonValue() : QJsonValue(text);
-}
+QJsonValue textOrNull(const QString &text) { return text.isEmpty() ? QJsonValue() : QJsonValue(text); }
 
 QString utcText(qint64 hostUs)
 {
     return QDateTime::fromMSecsSinceEpoch(hostUs / 1000, Qt::UTC).toString(Qt::ISODateWithMs);
 }
 
-QJsonValue timeOrNull(const std::optional<qint64> &hostUs)
-{
-    return hostUs ? QJsonValue(*hostUs) : QJsonValue();
-}
+QJsonValue timeOrNull(const std::optional<qint64> &hostUs) { return hostUs ? QJsonValue(*hostUs) : QJsonValue(); }
 
 QJsonArray linkGapsJson(const std::vector<SessionLinkGap> &gaps)
 {
@@ -78,7 +72,8 @@ QString linkGapsText(const std::vector<SessionLinkGap> &gaps)
             part += QStringLiteral("back at %1, lost before the recording started").arg(utcText(*gap.backUs));
         parts.append(part);
     }
-    return parts.isEmpty() ? QStringLiteral("0") : QStringLiteral("%1 (%2)").arg(gaps.size()).arg(parts.join(QStringLiteral("; ")));
+    return parts.isEmpty() ? QStringLiteral("0")
+                           : QStringLiteral("%1 (%2)").arg(gaps.size()).arg(parts.join(QStringLiteral("; ")));
 }
 
 QJsonObject summaryJson(const QString &path, const SessionSummary &summary, const std::vector<SessionLinkGap> &gaps)
@@ -89,10 +84,10 @@ QJsonObject summaryJson(const QString &path, const SessionSummary &summary, cons
         const QJsonValue id = board.boardId ? QJsonValue(*board.boardId) : QJsonValue();
         boardIds.append(id);
         slotList.append(QJsonObject{{QStringLiteral("slot"), board.slot},
-                                 {QStringLiteral("board_id"), id},
-                                 {QStringLiteral("usb_serial"), textOrNull(board.usbSerial)},
-                                 {QStringLiteral("link"), board.link},
-                                 {QStringLiteral("first_host_us"), board.firstHostUs}});
+                                    {QStringLiteral("board_id"), id},
+                                    {QStringLiteral("usb_serial"), textOrNull(board.usbSerial)},
+                                    {QStringLiteral("link"), board.link},
+                                    {QStringLiteral("first_host_us"), board.firstHostUs}});
     }
     return QJsonObject{
         {QStringLiteral("file"), path},
@@ -135,7 +130,8 @@ void printSummary(const QString &path, const SessionSummary &summary, const std:
     if (!summary.createdUtc.isEmpty())
         row("created", summary.createdUtc);
     if (summary.complete())
-        row("closed", summary.closedUtc + (summary.stopReason.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(summary.stopReason)));
+        row("closed", summary.closedUtc +
+                          (summary.stopReason.isEmpty() ? QString() : QStringLiteral(" (%1)").arg(summary.stopReason)));
     else
         row("closed", QStringLiteral("not closed cleanly (killed, or stopped by an error%1): it holds everything "
                                      "up to its last committed batch")
@@ -146,7 +142,9 @@ void printSummary(const QString &path, const SessionSummary &summary, const std:
                                        : QStringLiteral("0 s (no frames)"));
     QStringList boards;
     for (const SessionBoard &board : summary.boards) {
-        QString text = QStringLiteral("slot %1: board %2").arg(board.slot).arg(board.boardId ? QString::number(*board.boardId) : QStringLiteral("unknown"));
+        QString text = QStringLiteral("slot %1: board %2")
+                           .arg(board.slot)
+                           .arg(board.boardId ? QString::number(*board.boardId) : QStringLiteral("unknown"));
         QStringList details;
         if (!board.usbSerial.isEmpty())
             details.append(board.usbSerial);
@@ -156,16 +154,20 @@ void printSummary(const QString &path, const SessionSummary &summary, const std:
             text += QStringLiteral(" (%1)").arg(details.join(QStringLiteral(", ")));
         boards.append(text);
     }
-    row("boards", QStringLiteral("%1%2").arg(summary.boards.size()).arg(boards.isEmpty() ? QString() : QStringLiteral(": ") + boards.join(QStringLiteral("; "))));
+    row("boards", QStringLiteral("%1%2")
+                      .arg(summary.boards.size())
+                      .arg(boards.isEmpty() ? QString() : QStringLiteral(": ") + boards.join(QStringLiteral("; "))));
     const auto counted = [&](const char *name, qint64 total, const std::map<std::string, qint64> &counts) {
-        row(name, counts.empty() ? QString::number(total) : QStringLiteral("%1 (%2)").arg(total).arg(countsText(counts)));
+        row(name,
+            counts.empty() ? QString::number(total) : QStringLiteral("%1 (%2)").arg(total).arg(countsText(counts)));
     };
     counted("frames", summary.frames, summary.framesByType);
     counted("estimates", summary.estimates, summary.estimatesBySource);
     row("measurements", QStringLiteral("%1 antenna rows").arg(summary.measurements));
     counted("markers", summary.markers, summary.markersByKind);
     row("link gaps", linkGapsText(gaps));
-    row("snapshots", QStringLiteral("%1 board info, %2 parameter").arg(summary.boardInfoSnapshots).arg(summary.parameterSnapshots));
+    row("snapshots",
+        QStringLiteral("%1 board info, %2 parameter").arg(summary.boardInfoSnapshots).arg(summary.parameterSnapshots));
     std::printf("%s\n", lines.join(QLatin1Char('\n')).toLocal8Bit().constData());
 }
 
@@ -195,8 +197,9 @@ int runInfoCommand(const QStringList &arguments)
         return ExitDataError;
     }
     if (parser.isSet(jsonOption))
-        std::printf("%s\n",
-                    QJsonDocument(summaryJson(reader.path(), *summary, *gaps)).toJson(QJsonDocument::Compact).constData());
+        std::printf(
+            "%s\n",
+            QJsonDocument(summaryJson(reader.path(), *summary, *gaps)).toJson(QJsonDocument::Compact).constData());
     else
         printSummary(reader.path(), *summary, *gaps);
     return ExitOk;

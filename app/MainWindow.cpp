@@ -75,10 +75,7 @@ constexpr int kPortsRefreshMs = 2000;
 constexpr int kStatusErrorMs = 10000;
 constexpr int kStatusMessageMs = 5000;
 
-QString layoutFileFilter()
-{
-    return MainWindow::tr("Station layouts (*.ini);;All files (*)");
-}
+QString layoutFileFilter() { return MainWindow::tr("Station layouts (*.ini);;All files (*)"); }
 
 QString boardTitle(const BoardView &board)
 {
@@ -101,7 +98,7 @@ std::optional<ArrayGeometry> arrayFromInfo(const proto::BoardInfo &info, QString
                        1000.0;
     const ArrayKind kind = info.arrayKind == proto::ArrayKindCode::Rta          ? ArrayKind::Rta
                            : info.arrayKind == proto::ArrayKindCode::Orthogonal ? ArrayKind::Orthogonal
-                                                                               : ArrayKind::Custom;
+                                                                                : ArrayKind::Custom;
     auto array = ArrayGeometry::fromPositions(positions, *carrier, kind);
     if (!array) {
         *error = QString::fromStdString(array.error());
@@ -117,7 +114,8 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
     : QMainWindow(parent), m_options(options), m_state(state), m_pipeline(pipeline), m_selection(this)
 {
     setObjectName(QStringLiteral("stationMainWindow"));
-    setWindowTitle(m_options.replaying()   ? tr("ReLoki Station — replay of %1").arg(QFileInfo(m_options.replayFile).fileName())
+    setWindowTitle(m_options.replaying()
+                       ? tr("ReLoki Station — replay of %1").arg(QFileInfo(m_options.replayFile).fileName())
                    : m_options.simulated() ? tr("ReLoki Station — simulated boards (paper scenario)")
                                            : tr("ReLoki Station — %1").arg(m_options.ports.join(QStringLiteral(", "))));
     setDockOptions(QMainWindow::AnimatedDocks | QMainWindow::AllowNestedDocks | QMainWindow::AllowTabbedDocks);
@@ -137,9 +135,8 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
         placeholder->setObjectName(QStringLiteral("scenePlaceholder"));
         placeholder->setAlignment(Qt::AlignCenter);
         placeholder->setWordWrap(true);
-        placeholder->setText(placeholderReason.isEmpty()
-                                 ? tr("3D view not available on this platform")
-                                 : tr("3D view not available: %1").arg(placeholderReason));
+        placeholder->setText(placeholderReason.isEmpty() ? tr("3D view not available on this platform")
+                                                         : tr("3D view not available: %1").arg(placeholderReason));
         placeholder->setAutoFillBackground(true);
         QPalette palette = placeholder->palette();
         palette.setColor(QPalette::Window, SceneView::backgroundTopColor());
@@ -204,7 +201,7 @@ QDockWidget *MainWindow::addDock(QWidget *widget, const QString &title, const QS
     return dock;
 }
 
-template<typename T>
+template <typename T>
 void MainWindow::addView(T *view, const QString &key)
 {
     m_views.push_back(View{key, [view](const StationSnapshot &snapshot) { view->refresh(snapshot); },
@@ -216,8 +213,8 @@ void MainWindow::createDocks()
 {
     // Left: where the data comes from and how healthy it is.
     m_connections = new ConnectionsPanel(this);
-    m_connectionsDock = addDock(m_connections, tr("Connections"), QStringLiteral("connectionsDock"),
-                                Qt::LeftDockWidgetArea);
+    m_connectionsDock =
+        addDock(m_connections, tr("Connections"), QStringLiteral("connectionsDock"), Qt::LeftDockWidgetArea);
     addView(m_connections, QStringLiteral("connections"));
     auto *health = new BoardHealthView(this);
     m_healthDock = addDock(health, tr("Board health"), QStringLiteral("boardHealthDock"), Qt::LeftDockWidgetArea);
@@ -268,8 +265,8 @@ void MainWindow::createConfigEditor()
     // Bottom, behind Range and rate: the board configuration editor. Right,
     // behind Masked rows: what its unwritten edits would do to those rows.
     m_configEditor = new ConfigEditor(m_selection, this);
-    m_configDock = addDock(m_configEditor, tr("Board configuration"), QStringLiteral("boardConfigDock"),
-                           Qt::BottomDockWidgetArea);
+    m_configDock =
+        addDock(m_configEditor, tr("Board configuration"), QStringLiteral("boardConfigDock"), Qt::BottomDockWidgetArea);
     addView(m_configEditor, QStringLiteral("configEditor"));
     tabifyDockWidget(m_rangeRateDock, m_configDock);
     m_rangeRateDock->raise();
@@ -336,7 +333,8 @@ void MainWindow::createCalibration()
     menuBar()->insertMenu(helpMenu ? helpMenu->menuAction() : nullptr, toolsMenu);
     QAction *calibrate = toolsMenu->addAction(tr("&Calibrate…"), this, &MainWindow::showCalibrationWizard);
     calibrate->setObjectName(QStringLiteral("calibrateAction"));
-    calibrate->setStatusTip(tr("Calibrate a board's per-pair biases and range offset from readings at known directions"));
+    calibrate->setStatusTip(
+        tr("Calibrate a board's per-pair biases and range offset from readings at known directions"));
 
     m_covarianceMaps = new CovarianceMapView(this);
     m_covarianceMaps->setWindowFlag(Qt::Window);
@@ -344,9 +342,10 @@ void MainWindow::createCalibration()
     m_covarianceMaps->resize(1180, 640);
     m_covarianceMaps->hide();
     // Its settings live in the layout like every view's; it shows no live data.
-    m_views.push_back(View{QStringLiteral("covarianceMaps"), [](const StationSnapshot &) {},
-                           [maps = m_covarianceMaps] { return maps->saveSettings(); },
-                           [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
+    m_views.push_back(
+        View{QStringLiteral("covarianceMaps"), [](const StationSnapshot &) {},
+             [maps = m_covarianceMaps] { return maps->saveSettings(); },
+             [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
     // The map on a sphere around the board, while the map window asks for it.
     connect(m_covarianceMaps, &CovarianceMapView::sphereChanged, this, [this] {
         if (!m_sceneView)
@@ -495,8 +494,7 @@ void MainWindow::createMenus()
     });
     openConfig->setObjectName(QStringLiteral("openBoardConfigAction"));
     openConfig->setStatusTip(tr("Open a board config file in the configuration editor (with a board: as a diff)"));
-    QAction *saveConfig =
-        fileMenu->addAction(tr("Save board &config…"), m_configEditor, &ConfigEditor::promptSaveFile);
+    QAction *saveConfig = fileMenu->addAction(tr("Save board &config…"), m_configEditor, &ConfigEditor::promptSaveFile);
     saveConfig->setObjectName(QStringLiteral("saveBoardConfigAction"));
     saveConfig->setStatusTip(tr("Save the configuration editor's values to a board config file"));
     fileMenu->addSeparator();
@@ -539,8 +537,8 @@ void MainWindow::createMenus()
     m_filteredTracks = viewMenu->addAction(tr("F&iltered tracks"));
     m_filteredTracks->setObjectName(QStringLiteral("filteredTracksAction"));
     m_filteredTracks->setCheckable(true);
-    m_filteredTracks->setStatusTip(
-        tr("Draw each neighbour at its Kalman-filtered position, with the trail along the track (off: the raw estimates)"));
+    m_filteredTracks->setStatusTip(tr("Draw each neighbour at its Kalman-filtered position, with the trail along the "
+                                      "track (off: the raw estimates)"));
     m_ellipsoids = viewMenu->addAction(tr("Uncertainty &ellipsoids"));
     m_ellipsoids->setObjectName(QStringLiteral("ellipsoidsAction"));
     m_ellipsoids->setCheckable(true);
@@ -596,9 +594,8 @@ void MainWindow::createEstimatorMenu(QMenu *viewMenu)
         action->setData(static_cast<int>(method));
         m_estimators->addAction(action);
     }
-    connect(m_estimators, &QActionGroup::triggered, this, [this](QAction *action) {
-        setStationMethod(static_cast<StationMethod>(action->data().toInt()));
-    });
+    connect(m_estimators, &QActionGroup::triggered, this,
+            [this](QAction *action) { setStationMethod(static_cast<StationMethod>(action->data().toInt())); });
     menu->addSeparator();
     QAction *open = menu->addAction(tr("&Correction table…"), this, [this] {
         const QString path = QFileDialog::getOpenFileName(this, tr("Open a correction table"), QString(),
@@ -648,12 +645,12 @@ void MainWindow::openCorrectionTable(const QString &path)
             const std::optional<CorrectionBoard> board = table->board();
             m_pipeline.addCorrection(std::make_shared<const CorrectionTable>(std::move(table).value()));
             m_noCorrection->setEnabled(true);
-            statusBar()->showMessage(board ? tr("Correcting board %1's estimates with %2 (the log says which boards it fits)")
-                                                 .arg(board->id)
-                                                 .arg(path)
-                                           : tr("Correcting the estimates with %1 (the log says which boards it fits)")
-                                                 .arg(path),
-                                     kStatusMessageMs);
+            statusBar()->showMessage(
+                board ? tr("Correcting board %1's estimates with %2 (the log says which boards it fits)")
+                            .arg(board->id)
+                            .arg(path)
+                      : tr("Correcting the estimates with %1 (the log says which boards it fits)").arg(path),
+                kStatusMessageMs);
             emit correctionTableApplied(path);
         });
 }
@@ -703,15 +700,9 @@ TrackDisplay MainWindow::trackDisplay() const
     return {filtered, filtered && m_ellipsoids->isChecked()};
 }
 
-double MainWindow::trailSeconds() const
-{
-    return m_trailSeconds->value();
-}
+double MainWindow::trailSeconds() const { return m_trailSeconds->value(); }
 
-void MainWindow::setTrailSeconds(double seconds)
-{
-    m_trailSeconds->setValue(seconds);
-}
+void MainWindow::setTrailSeconds(double seconds) { m_trailSeconds->setValue(seconds); }
 
 void MainWindow::setSourceDescription(const QString &description)
 {
@@ -744,9 +735,8 @@ void MainWindow::refreshViews()
     updateFrameBoards();
     updateFrameArray();
     if (m_sceneView)
-        m_sceneView->setNeighbours(
-            SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(), trailSeconds(),
-                                     trackDisplay()));
+        m_sceneView->setNeighbours(SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(),
+                                                            trailSeconds(), trackDisplay()));
     reportErrors();
     updateStatus();
     m_refreshing = false;
@@ -799,8 +789,8 @@ void MainWindow::updateFrameBoards()
         } else {
             int shown = 0;
             for (const NeighbourView &n : m_snapshot.neighbours)
-                shown += n.slot == slot && double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 <
-                                               SceneNeighbours::kVanishAfterS;
+                shown += n.slot == slot &&
+                         double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kVanishAfterS;
             m_sceneView->setCaption(tr("Frame of %1 (%2) — %n neighbour(s)", nullptr, shown)
                                         .arg(boardTitle(*board).toLower(), boardStateName(board->state)));
         }
@@ -866,11 +856,11 @@ void MainWindow::updateStatus()
                            : m_options.replaying() ? tr("Replay of %1").arg(m_options.replayFile)
                            : m_options.simulated() ? tr("Simulated boards (paper scenario)")
                                                    : tr("Ports %1").arg(m_options.ports.join(QStringLiteral(", ")));
-    const QString text = tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr,
-                            int(m_snapshot.boards.size()))
-                             .arg(source)
-                             .arg(connected)
-                             .arg(live);
+    const QString text =
+        tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr, int(m_snapshot.boards.size()))
+            .arg(source)
+            .arg(connected)
+            .arg(live);
     if (m_connectionStatus->text() != text)
         m_connectionStatus->setText(text);
 
@@ -899,10 +889,7 @@ void MainWindow::connectPort(const SerialPortDescription &port)
     statusBar()->showMessage(tr("Connecting to %1…").arg(settings.portName), 3000);
 }
 
-QString MainWindow::connectionStatusText() const
-{
-    return m_connectionStatus->text();
-}
+QString MainWindow::connectionStatusText() const { return m_connectionStatus->text(); }
 
 void MainWindow::saveLayout(QSettings &settings) const
 {
@@ -1074,10 +1061,7 @@ QImage MainWindow::grabWindowImage()
     return grab().toImage();
 }
 
-QImage MainWindow::grabSceneImage()
-{
-    return m_sceneView ? m_sceneView->grabFramebuffer() : QImage();
-}
+QImage MainWindow::grabSceneImage() { return m_sceneView ? m_sceneView->grabFramebuffer() : QImage(); }
 
 std::vector<MainWindow::ExportableView> MainWindow::exportableViews()
 {

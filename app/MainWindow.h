@@ -68,8 +68,8 @@ public:
 
     /// `placeholderReason` is shown in the 3D area with the Placeholder
     /// backend and ignored otherwise.
-    MainWindow(const StationOptions &options, const StationState &state, PipelineHost &pipeline,
-               SceneBackend backend, const QString &placeholderReason = {}, QWidget *parent = nullptr);
+    MainWindow(const StationOptions &options, const StationState &state, PipelineHost &pipeline, SceneBackend backend,
+               const QString &placeholderReason = {}, QWidget *parent = nullptr);
     ~MainWindow() override;
 
     /// Shows `array` in the 3D view and the pairs panel; `source` says where
@@ -171,7 +171,7 @@ private:
     };
 
     QDockWidget *addDock(QWidget *widget, const QString &title, const QString &objectName, Qt::DockWidgetArea area);
-    template<typename T>
+    template <typename T>
     void addView(T *view, const QString &key);
     void createDocks();
     void createConfigEditor();

@@ -58,7 +58,8 @@ public:
         connect(&m_secondTimer, &QTimer::timeout, this, [this] { printSecond(); });
         m_pollTimer.setInterval(50);
         connect(&m_pollTimer, &QTimer::timeout, this, [this] {
-            if (m_stopRequested.load() || (m_durationS > 0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_durationS))
+            if (m_stopRequested.load() ||
+                (m_durationS > 0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_durationS))
                 finish();
         });
     }
@@ -161,7 +162,8 @@ private:
         if (m_json) {
             std::printf("%s\n", QJsonDocument(summary).toJson(QJsonDocument::Compact).constData());
         } else {
-            std::printf("summary: %s board %s: %lld frames, %lld crc errors, %lld resyncs, %lld missing, %lld reboots, %d reconnects\n",
+            std::printf("summary: %s board %s: %lld frames, %lld crc errors, %lld resyncs, %lld missing, %lld reboots, "
+                        "%d reconnects\n",
                         m_session.linkDescription().toLocal8Bit().constData(),
                         info ? QByteArray::number(info->boardId).constData() : "unknown",
                         static_cast<long long>(c.frames), static_cast<long long>(c.crcErrors),
@@ -201,7 +203,8 @@ int runMonitorCommand(const QStringList &arguments)
     const QCommandLineOption durationOption(QStringLiteral("duration"),
                                             QStringLiteral("Stop after S seconds (default: until interrupted)."),
                                             QStringLiteral("S"));
-    const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("Print the summary as one JSON object."));
+    const QCommandLineOption jsonOption(QStringLiteral("json"),
+                                        QStringLiteral("Print the summary as one JSON object."));
     parser.addOptions({portOption, durationOption, jsonOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;

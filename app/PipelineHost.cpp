@@ -29,10 +29,7 @@ PipelineHost::PipelineHost(StationState &state, QObject *parent)
     m_thread->start();
 }
 
-PipelineHost::~PipelineHost()
-{
-    shutdown();
-}
+PipelineHost::~PipelineHost() { shutdown(); }
 
 void PipelineHost::addLink(std::function<std::unique_ptr<Link>()> makeLink)
 {
@@ -74,8 +71,8 @@ void PipelineHost::setWhatIf(int slot, const std::optional<EstimationSettings> &
     if (m_shutDown)
         return;
     Pipeline *pipeline = m_pipeline;
-    QMetaObject::invokeMethod(pipeline,
-                              [pipeline, slot, settings, generation] { pipeline->setWhatIf(slot, settings, generation); });
+    QMetaObject::invokeMethod(
+        pipeline, [pipeline, slot, settings, generation] { pipeline->setWhatIf(slot, settings, generation); });
 }
 
 void PipelineHost::setStationMethod(StationMethod method)
@@ -124,13 +121,15 @@ ParameterClient *PipelineHost::parameterClient(Pipeline *pipeline, int slot)
     // The client's values are read here, in its thread; only copies go to
     // the GUI thread.
     connect(client, &ParameterClient::readProgress, client, [this, slot](int received, int total) {
-        QMetaObject::invokeMethod(this, [this, slot, received, total] { emit parameterReadProgress(slot, received, total); });
+        QMetaObject::invokeMethod(this,
+                                  [this, slot, received, total] { emit parameterReadProgress(slot, received, total); });
     });
     connect(client, &ParameterClient::readAllFinished, client, [this, slot, client](bool ok, const QString &error) {
         ParameterValues values;
         for (const auto &[name, value] : client->values())
             values[name] = value;
-        QMetaObject::invokeMethod(this, [this, slot, ok, error, values] { emit parametersRead(slot, ok, error, values); });
+        QMetaObject::invokeMethod(this,
+                                  [this, slot, ok, error, values] { emit parametersRead(slot, ok, error, values); });
     });
     connect(client, &ParameterClient::setFinished, client,
             [this, slot, client](const QString &name, bool ok, const QString &reason) {
@@ -158,20 +157,17 @@ void PipelineHost::withParameterClient(int slot, std::function<void(ParameterCli
         return;
     }
     Pipeline *pipeline = m_pipeline;
-    QMetaObject::invokeMethod(pipeline, [this, pipeline, slot, operation = std::move(operation),
-                                         noBoard = std::move(noBoard)] {
-        if (ParameterClient *client = parameterClient(pipeline, slot))
-            operation(*client);
-        else
-            QMetaObject::invokeMethod(this, noBoard);
-    });
+    QMetaObject::invokeMethod(pipeline,
+                              [this, pipeline, slot, operation = std::move(operation), noBoard = std::move(noBoard)] {
+                                  if (ParameterClient *client = parameterClient(pipeline, slot))
+                                      operation(*client);
+                                  else
+                                      QMetaObject::invokeMethod(this, noBoard);
+                              });
 }
 
 namespace {
-QString noBoardIn(int slot)
-{
-    return PipelineHost::tr("no board in slot %1").arg(slot);
-}
+QString noBoardIn(int slot) { return PipelineHost::tr("no board in slot %1").arg(slot); }
 } // namespace
 
 void PipelineHost::readParameters(int slot)
@@ -185,7 +181,9 @@ void PipelineHost::writeParameter(int slot, const std::string &name, const Param
 {
     withParameterClient(
         slot, [name, value](ParameterClient &client) { client.set(name, value); },
-        [this, slot, name] { emit parameterWritten(slot, QString::fromStdString(name), false, noBoardIn(slot), std::nullopt); });
+        [this, slot, name] {
+            emit parameterWritten(slot, QString::fromStdString(name), false, noBoardIn(slot), std::nullopt);
+        });
 }
 
 void PipelineHost::saveParameters(int slot)
@@ -297,7 +295,8 @@ void PipelineHost::startRecording(const QString &folder, const RecorderOptions &
     });
 }
 
-std::optional<QString> PipelineHost::beginRecording(Pipeline *pipeline, const QString &path, const RecorderOptions &options)
+std::optional<QString> PipelineHost::beginRecording(Pipeline *pipeline, const QString &path,
+                                                    const RecorderOptions &options)
 {
     auto *recorder = new Recorder(pipeline);
     if (const std::optional<QString> problem = recorder->start(path, options)) {
@@ -310,13 +309,13 @@ std::optional<QString> PipelineHost::beginRecording(Pipeline *pipeline, const QS
     // the object are left to end.
     connect(recorder, &Recorder::failed, pipeline,
             [this, pipeline](const QString &message) { finishRecording(pipeline, QString(), message); });
-    connect(recorder, &Recorder::statsChanged, pipeline, [this](const RecorderStats &stats) {
-        emitInGuiThread([this, stats] { emit recordingStats(stats); });
-    });
+    connect(recorder, &Recorder::statsChanged, pipeline,
+            [this](const RecorderStats &stats) { emitInGuiThread([this, stats] { emit recordingStats(stats); }); });
     m_recorder = recorder;
     pipeline->setRecorder(recorder);
-    m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Info,
-                                   (options.append ? tr("recording to %1 (continued)") : tr("recording to %1")).arg(path)});
+    m_state.addLog(
+        StationLogEntry{hostTimeUs(), -1, proto::Severity::Info,
+                        (options.append ? tr("recording to %1 (continued)") : tr("recording to %1")).arg(path)});
     emitInGuiThread([this, path] { emit recordingStarted(path); });
     return std::nullopt;
 }
@@ -501,10 +500,10 @@ void PipelineHost::openReplay(const QString &path)
         connect(clock, &ReplayClock::positionChanged, pipeline, [this](qint64 positionUs) {
             emitInGuiThread([this, positionUs] { emit replayPositionChanged(positionUs); });
         });
-        connect(clock, &ReplayClock::playingChanged, pipeline, [this](bool playing) {
-            emitInGuiThread([this, playing] { emit replayPlayingChanged(playing); });
-        });
-        connect(clock, &ReplayClock::finished, pipeline, [this] { emitInGuiThread([this] { emit replayFinished(); }); });
+        connect(clock, &ReplayClock::playingChanged, pipeline,
+                [this](bool playing) { emitInGuiThread([this, playing] { emit replayPlayingChanged(playing); }); });
+        connect(clock, &ReplayClock::finished, pipeline,
+                [this] { emitInGuiThread([this] { emit replayFinished(); }); });
         connect(clock, &ReplayClock::errorOccurred, pipeline, [this](const QString &message) {
             m_state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, message});
             emitInGuiThread([this, message] { emit replayFailed(message); });
@@ -612,9 +611,6 @@ bool PipelineHost::shutdown(int timeoutMs)
     return false;
 }
 
-bool PipelineHost::isRunning() const
-{
-    return m_thread && m_thread->isRunning();
-}
+bool PipelineHost::isRunning() const { return m_thread && m_thread->isRunning(); }
 
 } // namespace reloki

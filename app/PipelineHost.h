@@ -115,7 +115,10 @@ public:
     void setReplayOverrides(const reloki::ParameterValues &overrides) { m_replayOverrides = overrides; }
     /// And a direction-dependent correction around those estimates
     /// (reloki-station --replay --correction); set before openReplay.
-    void setReplayCorrection(std::shared_ptr<const reloki::CorrectionTable> table) { m_replayCorrection = std::move(table); }
+    void setReplayCorrection(std::shared_ptr<const reloki::CorrectionTable> table)
+    {
+        m_replayCorrection = std::move(table);
+    }
     /// The window's Estimator selector: every board, now and later.
     void setStationMethod(reloki::StationMethod method);
     /// A correction table opened: it corrects the boards it fits
@@ -176,8 +179,7 @@ signals:
 private:
     /// Runs `operation` on the slot's ParameterClient in the pipeline
     /// thread, or `noBoard` (in the GUI thread) when there is no such board.
-    void withParameterClient(int slot, std::function<void(ParameterClient &)> operation,
-                             std::function<void()> noBoard);
+    void withParameterClient(int slot, std::function<void(ParameterClient &)> operation, std::function<void()> noBoard);
     /// Pipeline thread only: the slot's client, made and wired on first use.
     ParameterClient *parameterClient(Pipeline *pipeline, int slot);
     /// Pipeline thread only: ends the recording tap and closes the file.

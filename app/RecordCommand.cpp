@@ -40,17 +40,17 @@ std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &se
     parser.setApplicationDescription(QStringLiteral(
         "Record every frame, measurement and estimate of the boards to one session file (docs/file-formats.md), "
         "until --duration or SIGINT/SIGTERM. Prints a summary line at the end."));
-    const QCommandLineOption portOption(QStringLiteral("port"),
-                                        QStringLiteral("Serial port of a board (repeat the option for several boards)."),
-                                        QStringLiteral("PORT"));
+    const QCommandLineOption portOption(
+        QStringLiteral("port"), QStringLiteral("Serial port of a board (repeat the option for several boards)."),
+        QStringLiteral("PORT"));
     const QCommandLineOption simulateOption(
         QStringLiteral("simulate"),
         QStringLiteral("Record the in-process simulated boards of the scenario (every board, the receiver first)."));
     const QCommandLineOption durationOption(QStringLiteral("duration"),
                                             QStringLiteral("Stop after S seconds (default: until SIGINT/SIGTERM)."),
                                             QStringLiteral("S"));
-    const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("The session file to create (required)."),
-                                          QStringLiteral("FILE.db"));
+    const QCommandLineOption outputOption(
+        QStringLiteral("output"), QStringLiteral("The session file to create (required)."), QStringLiteral("FILE.db"));
     const QCommandLineOption forceOption(QStringLiteral("force"),
                                          QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
     parser.addOptions({portOption, simulateOption, durationOption, outputOption, forceOption});
@@ -72,7 +72,8 @@ std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &se
     settings.output = parser.value(outputOption);
     settings.force = parser.isSet(forceOption);
     if (parser.isSet(durationOption)) {
-        if (const std::optional<std::string> problem = readNumberOption(parser, durationOption, true, settings.durationS))
+        if (const std::optional<std::string> problem =
+                readNumberOption(parser, durationOption, true, settings.durationS))
             return usageError(kCommand, QString::fromStdString(*problem));
     }
 
@@ -108,7 +109,8 @@ public:
         connect(&m_pollTimer, &QTimer::timeout, this, [this] {
             if (m_stopRequested.load())
                 finish(QStringLiteral("user"));
-            else if (m_settings.durationS > 0.0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_settings.durationS)
+            else if (m_settings.durationS > 0.0 &&
+                     static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_settings.durationS)
                 finish(QStringLiteral("duration"));
         });
     }
@@ -157,7 +159,8 @@ private:
     {
         const int slot = m_pipeline.addBoard(std::move(link));
         BoardSession &session = m_pipeline.session(slot);
-        connect(&session, &BoardSession::errorOccurred, this, [](const QString &message) { printError(kCommand, message); });
+        connect(&session, &BoardSession::errorOccurred, this,
+                [](const QString &message) { printError(kCommand, message); });
         connect(&session, &BoardSession::warning, this, [](const QString &message) { printError(kCommand, message); });
     }
 
@@ -172,11 +175,11 @@ private:
         const bool closed = !reason.isEmpty() && m_recorder.stop(reason);
         m_pipeline.closeAll();
         const RecorderStats stats = m_recorder.stats();
-        std::printf("%s %llu frames, %llu estimates from %d board%s in %.1f s to %s%s\n",
-                    closed ? "recorded" : "kept", static_cast<unsigned long long>(stats.framesWritten),
+        std::printf("%s %llu frames, %llu estimates from %d board%s in %.1f s to %s%s\n", closed ? "recorded" : "kept",
+                    static_cast<unsigned long long>(stats.framesWritten),
                     static_cast<unsigned long long>(stats.estimatesWritten), m_pipeline.boardCount(),
-                    m_pipeline.boardCount() == 1 ? "" : "s", stats.durationS, m_settings.output.toLocal8Bit().constData(),
-                    closed ? "" : " (not closed cleanly)");
+                    m_pipeline.boardCount() == 1 ? "" : "s", stats.durationS,
+                    m_settings.output.toLocal8Bit().constData(), closed ? "" : " (not closed cleanly)");
         std::fflush(stdout);
         if (closed && stats.framesWritten == 0)
             printError(kCommand, QStringLiteral("no frames were recorded: no board answered"));

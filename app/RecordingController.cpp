@@ -39,17 +39,15 @@ QString durationText(double seconds)
 
 } // namespace
 
-QString RecordingController::folderSettingsKey()
-{
-    return QStringLiteral("recording/folder");
-}
+QString RecordingController::folderSettingsKey() { return QStringLiteral("recording/folder"); }
 
 QString RecordingController::defaultFolder()
 {
     const QString documents = QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation);
     if (!documents.isEmpty())
         return QDir(documents).filePath(QStringLiteral("ReLoki"));
-    return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation)).filePath(QStringLiteral("recordings"));
+    return QDir(QStandardPaths::writableLocation(QStandardPaths::AppDataLocation))
+        .filePath(QStringLiteral("recordings"));
 }
 
 RecordingController::RecordingController(PipelineHost &pipeline, QMainWindow &window, QMenu &menu)
@@ -78,8 +76,8 @@ RecordingController::RecordingController(PipelineHost &pipeline, QMainWindow &wi
 
     m_notePrompt = [this]() -> std::optional<QString> {
         bool ok = false;
-        const QString note = QInputDialog::getText(&m_window, tr("Add marker"), tr("Note:"), QLineEdit::Normal,
-                                                   QString(), &ok);
+        const QString note =
+            QInputDialog::getText(&m_window, tr("Add marker"), tr("Note:"), QLineEdit::Normal, QString(), &ok);
         if (!ok)
             return std::nullopt;
         return note;
@@ -133,8 +131,7 @@ void RecordingController::addMarker()
     if (!note || !m_recording)
         return;
     m_pipeline.addRecordingMarker(*note);
-    m_window.statusBar()->showMessage(
-        note->isEmpty() ? tr("Marker added") : tr("Marker added: %1").arg(*note), 3000);
+    m_window.statusBar()->showMessage(note->isEmpty() ? tr("Marker added") : tr("Marker added: %1").arg(*note), 3000);
 }
 
 void RecordingController::onStarted(const QString &path)
@@ -167,11 +164,11 @@ void RecordingController::onStopped(const QString &path, const RecorderStats &st
     m_indicator->setVisible(false);
     updateActions();
     if (error.isEmpty()) {
-        m_window.statusBar()->showMessage(tr("Recorded %1 frames (%2, %3) to %4")
-                                              .arg(m_stats.framesWritten)
-                                              .arg(sizeText(m_stats.bytesOnDisk), durationText(m_stats.durationS),
-                                                   m_path),
-                                          kStatusMessageMs);
+        m_window.statusBar()->showMessage(
+            tr("Recorded %1 frames (%2, %3) to %4")
+                .arg(m_stats.framesWritten)
+                .arg(sizeText(m_stats.bytesOnDisk), durationText(m_stats.durationS), m_path),
+            kStatusMessageMs);
     } else {
         m_window.statusBar()->showMessage(tr("Recording stopped: %1").arg(error), kStatusMessageMs);
     }
@@ -190,7 +187,7 @@ void RecordingController::updateActions()
     const bool available = m_unavailable.isEmpty();
     m_recordAction->setEnabled(available && !m_pending);
     m_recordAction->setText(m_recording ? tr("Stop &recording") : tr("&Record"));
-    m_recordAction->setToolTip(!available  ? m_unavailable
+    m_recordAction->setToolTip(!available    ? m_unavailable
                                : m_recording ? tr("Stop the recording and close its file (Ctrl+R)")
                                              : tr("Record the boards to a new file in %1 (Ctrl+R)").arg(folder()));
     m_markerAction->setEnabled(m_recording);
@@ -201,9 +198,9 @@ void RecordingController::updateIndicator()
 {
     // The recorder's figures arrive with each batch; the duration is its
     // own, so the indicator shows what is on disk.
-    m_indicator->setText(tr("● REC %1  %2  %3")
-                             .arg(QFileInfo(m_path).fileName(), durationText(m_stats.durationS),
-                                  sizeText(m_stats.bytesOnDisk)));
+    m_indicator->setText(
+        tr("● REC %1  %2  %3")
+            .arg(QFileInfo(m_path).fileName(), durationText(m_stats.durationS), sizeText(m_stats.bytesOnDisk)));
     m_indicator->setStyleSheet(QStringLiteral("color: #d03030; font-weight: bold;"));
     m_indicator->setToolTip(tr("Recording to %1: %2 frames, %3 estimates, %4 markers")
                                 .arg(m_path)

@@ -28,8 +28,8 @@ struct ReplaySetup {
     /// Parameters that win over the recorded boards' own (--config, --method).
     ParameterValues overrides;
     std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
-    QStringList inputs; ///< every file read (the output may be none of them)
-    bool verbose = false; ///< a damaged file's every problem
+    QStringList inputs;                                ///< every file read (the output may be none of them)
+    bool verbose = false;                              ///< a damaged file's every problem
 };
 
 // Everything the options decide, or the exit code once the problem is reported.
@@ -43,13 +43,14 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
                                          QStringLiteral("Replay at X times real time, 0.1 to 10 (default 1)."),
                                          QStringLiteral("X"));
     const QCommandLineOption maxOption(QStringLiteral("max"), QStringLiteral("Replay as fast as possible."));
-    const QCommandLineOption configOption(QStringLiteral("config"),
-                                          QStringLiteral("Re-estimate with this board config file's parameters "
-                                                         "(threshold, biases, array, method) instead of the recorded ones."),
-                                          QStringLiteral("FILE.json"));
-    const QCommandLineOption methodOption(QStringLiteral("method"),
-                                          QStringLiteral("Re-estimate with this incidence model (pdoa.incidence_model)."),
-                                          QStringLiteral("exact|paper"));
+    const QCommandLineOption configOption(
+        QStringLiteral("config"),
+        QStringLiteral("Re-estimate with this board config file's parameters "
+                       "(threshold, biases, array, method) instead of the recorded ones."),
+        QStringLiteral("FILE.json"));
+    const QCommandLineOption methodOption(
+        QStringLiteral("method"), QStringLiteral("Re-estimate with this incidence model (pdoa.incidence_model)."),
+        QStringLiteral("exact|paper"));
     const QCommandLineOption correctionOption(
         QStringLiteral("correction"),
         QStringLiteral("Correct every station estimate with this direction-dependent correction table "
@@ -58,7 +59,8 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     const QCommandLineOption csvOption(QStringLiteral("csv"),
                                        QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."),
                                        QStringLiteral("OUT.csv"));
-    parser.addOptions({speedOption, maxOption, configOption, methodOption, correctionOption, csvOption, verboseOption()});
+    parser.addOptions(
+        {speedOption, maxOption, configOption, methodOption, correctionOption, csvOption, verboseOption()});
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
 
@@ -70,7 +72,9 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     if (parser.isSet(speedOption)) {
         const std::optional<double> speed = parseFiniteNumber(parser.value(speedOption));
         if (!speed || *speed < ReplayClock::kMinSpeed || *speed > ReplayClock::kMaxSpeed) {
-            printError(kCommand, QStringLiteral("--speed must be a number from 0.1 to 10, got '%1'").arg(parser.value(speedOption)));
+            printError(
+                kCommand,
+                QStringLiteral("--speed must be a number from 0.1 to 10, got '%1'").arg(parser.value(speedOption)));
             return ExitUsageError;
         }
         setup.speed = *speed;
@@ -181,12 +185,16 @@ private:
         }
         if (code == ExitOk) {
             // In doubles: a damaged file's times may lie at the ends of their range.
-            const double recordedS = (static_cast<double>(m_clock->positionUs()) - static_cast<double>(m_clock->startUs())) / 1e6;
+            const double recordedS =
+                (static_cast<double>(m_clock->positionUs()) - static_cast<double>(m_clock->startUs())) / 1e6;
             const double wallS = static_cast<double>(m_wall.nsecsElapsed()) / 1e9;
             const QString stopped = m_stopRequested.load()
-                                        ? QStringLiteral("stopped at %1 of %2 s; ").arg(recordedS, 0, 'f', 1).arg(static_cast<double>(m_clock->durationUs()) / 1e6, 0, 'f', 1)
+                                        ? QStringLiteral("stopped at %1 of %2 s; ")
+                                              .arg(recordedS, 0, 'f', 1)
+                                              .arg(static_cast<double>(m_clock->durationUs()) / 1e6, 0, 'f', 1)
                                         : QString();
-            const QString line = QStringLiteral("%1replayed %2 frames of %3 boards (%4 s of recording in %5 s, %6x real time): %7 station estimates")
+            const QString line = QStringLiteral("%1replayed %2 frames of %3 boards (%4 s of recording in %5 s, %6x "
+                                                "real time): %7 station estimates")
                                      .arg(stopped)
                                      .arg(m_clock->framesDelivered())
                                      .arg(m_clock->boards().size())
@@ -196,7 +204,8 @@ private:
                                      .arg(m_estimates);
             // Stdout carries the CSV when it goes there; the summary then goes to stderr.
             std::fprintf(m_output.toStdout() ? stderr : stdout, "%s%s\n", line.toLocal8Bit().constData(),
-                         m_output.toStdout() ? "" : (QStringLiteral(" to ") + m_output.path()).toLocal8Bit().constData());
+                         m_output.toStdout() ? ""
+                                             : (QStringLiteral(" to ") + m_output.path()).toLocal8Bit().constData());
         }
         exitEventLoop(code);
     }

@@ -22,10 +22,7 @@ namespace {
 constexpr int kStatusMessageMs = 15000;
 constexpr int kNormalSpeedIndex = 3;
 
-QString secondsText(qint64 us)
-{
-    return QString::number(double(us) / 1e6, 'f', 1);
-}
+QString secondsText(qint64 us) { return QString::number(double(us) / 1e6, 'f', 1); }
 
 } // namespace
 

@@ -55,12 +55,14 @@ QString ReplayMemoryReport::table() const
     row(QStringLiteral("resident at the start (MB)"), bench::figure(rssOpenMb, 1), QString());
     row(QStringLiteral("resident, histories full (MB)"), bench::figure(rssFilledMb, 1),
         QStringLiteral("at %1 s of the session").arg(bench::figure(filledAtS, 0)));
-    row(QStringLiteral("resident at the end of pass 1 (MB)"), bench::figure(rssPassEndMb.empty() ? bench::nan() : rssPassEndMb.front(), 1), QString());
+    row(QStringLiteral("resident at the end of pass 1 (MB)"),
+        bench::figure(rssPassEndMb.empty() ? bench::nan() : rssPassEndMb.front(), 1), QString());
     row(QStringLiteral("growth, histories full -> end of pass 1 (%)"), bench::figure(growthPercent(), 1),
         QStringLiteral("< %1").arg(kBudgetGrowthPercent, 0, 'f', 0));
     if (passes > 1) {
         row(QStringLiteral("resident at the end of pass %1 (MB)").arg(passes), bench::figure(rssEndMb, 1), QString());
-        row(QStringLiteral("growth, end of pass 1 -> pass %1 (%)").arg(passes), bench::figure(laterPassesGrowthPercent(), 1), QString());
+        row(QStringLiteral("growth, end of pass 1 -> pass %1 (%)").arg(passes),
+            bench::figure(laterPassesGrowthPercent(), 1), QString());
     }
     row(QStringLiteral("peak memory (MB, VmHWM)"), bench::figure(peakRssMb, 1), QString());
     return text;
@@ -151,10 +153,7 @@ void ReplayMemoryBench::onPassEnded()
     finish();
 }
 
-void ReplayMemoryBench::sample()
-{
-    m_samples.push_back({m_replay.positionUs(), bench::residentMb()});
-}
+void ReplayMemoryBench::sample() { m_samples.push_back({m_replay.positionUs(), bench::residentMb()}); }
 
 void ReplayMemoryBench::finish()
 {

@@ -21,18 +21,18 @@ struct ReplayMemoryReport {
     static constexpr double kBudgetGrowthPercent = 10.0;
 
     QString path;
-    bool scene3d = false;     ///< the OpenGL 3D view (not the placeholder)
-    double sessionS = 0.0;    ///< the recording's span
-    double replayWallS = 0.0; ///< from each pass's start to its last frame, summed
-    double filledAtS = 0.0;   ///< session time of the first sample with every history full
-    int refreshes = 0;        ///< view refreshes during the replay
-    double rssOpenMb = 0.0;   ///< resident memory when the replay starts
-    double rssFilledMb = 0.0; ///< ... once the histories are full
-    double rssEndMb = 0.0;    ///< ... at the end of the last pass
-    double peakRssMb = 0.0;   ///< VmHWM
-    int passes = 1;           ///< times the recording is replayed, end to end
+    bool scene3d = false;             ///< the OpenGL 3D view (not the placeholder)
+    double sessionS = 0.0;            ///< the recording's span
+    double replayWallS = 0.0;         ///< from each pass's start to its last frame, summed
+    double filledAtS = 0.0;           ///< session time of the first sample with every history full
+    int refreshes = 0;                ///< view refreshes during the replay
+    double rssOpenMb = 0.0;           ///< resident memory when the replay starts
+    double rssFilledMb = 0.0;         ///< ... once the histories are full
+    double rssEndMb = 0.0;            ///< ... at the end of the last pass
+    double peakRssMb = 0.0;           ///< VmHWM
+    int passes = 1;                   ///< times the recording is replayed, end to end
     std::vector<double> rssPassEndMb; ///< resident memory at the end of each pass
-    bool finished = false;    ///< every pass reached the recording's end
+    bool finished = false;            ///< every pass reached the recording's end
 
     /// Session seconds replayed per wall second, over every pass.
     double speedup() const { return replayWallS > 0.0 ? passes * sessionS / replayWallS : 0.0; }
@@ -55,8 +55,8 @@ struct ReplayMemoryReport {
 class ReplayMemoryBench : public QObject {
     Q_OBJECT
 public:
-    ReplayMemoryBench(MainWindow &window, ReplayController &replay, const StationState &state, int passes,
-                      bool scene3d, QObject *parent = nullptr);
+    ReplayMemoryBench(MainWindow &window, ReplayController &replay, const StationState &state, int passes, bool scene3d,
+                      QObject *parent = nullptr);
 
     void start();
     const ReplayMemoryReport &report() const { return m_report; }

@@ -43,11 +43,12 @@ SceneCoverage sceneCoverageOf(const CovarianceHeatmap &heatmap)
                 coverage.cells.push_back(CoverageCell{pan, tilt, width, height, *colour});
         }
     }
-    coverage.caption = heatmap.isComparison()
-                           ? CovarianceHeatmap::tr("Sphere: sweep A against B at %1 m (green: A better)").arg(*range, 0, 'f', 1)
-                           : CovarianceHeatmap::tr("Sphere: %1 at %2 m")
-                                 .arg(CovarianceHeatmap::metricName(heatmap.metric()).toLower())
-                                 .arg(*range, 0, 'f', 1);
+    coverage.caption =
+        heatmap.isComparison()
+            ? CovarianceHeatmap::tr("Sphere: sweep A against B at %1 m (green: A better)").arg(*range, 0, 'f', 1)
+            : CovarianceHeatmap::tr("Sphere: %1 at %2 m")
+                  .arg(CovarianceHeatmap::metricName(heatmap.metric()).toLower())
+                  .arg(*range, 0, 'f', 1);
     return coverage;
 }
 

@@ -11,15 +11,9 @@ namespace reloki {
 
 namespace {
 
-double toDeg(double rad)
-{
-    return rad * 180.0 / std::numbers::pi;
-}
+double toDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
-bool finite(const Eigen::Vector3d &v)
-{
-    return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z());
-}
+bool finite(const Eigen::Vector3d &v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
 } // namespace
 

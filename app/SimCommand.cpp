@@ -23,15 +23,17 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
     parser.setApplicationDescription(QStringLiteral(
         "Serve one simulated ReLoki board on a pseudo-terminal. Prints 'PTY <path>' first. Times are simulated "
         "seconds (wall seconds times --speed)."));
-    const QCommandLineOption ptyOption(QStringLiteral("pty"), QStringLiteral("Serve the board on a pseudo-terminal (required)."));
+    const QCommandLineOption ptyOption(QStringLiteral("pty"),
+                                       QStringLiteral("Serve the board on a pseudo-terminal (required)."));
     const QCommandLineOption boardOption(QStringLiteral("board"),
                                          QStringLiteral("Board to serve (default: the static receiver, N in the paper "
                                                         "scenario, 1 on the sweep rig)."),
                                          QStringLiteral("ID"));
-    const QCommandLineOption durationOption(QStringLiteral("duration"),
-                                            QStringLiteral("Stop after S simulated seconds (default: until SIGINT/SIGTERM)."),
-                                            QStringLiteral("S"));
-    const QCommandLineOption speedOption(QStringLiteral("speed"), QStringLiteral("Simulated seconds per second (default 1)."),
+    const QCommandLineOption durationOption(
+        QStringLiteral("duration"), QStringLiteral("Stop after S simulated seconds (default: until SIGINT/SIGTERM)."),
+        QStringLiteral("S"));
+    const QCommandLineOption speedOption(QStringLiteral("speed"),
+                                         QStringLiteral("Simulated seconds per second (default 1)."),
                                          QStringLiteral("X"), QStringLiteral("1"));
     const QCommandLineOption linkOption(QStringLiteral("link"),
                                         QStringLiteral("Keep a symlink at PATH to the current pseudo-terminal."),
@@ -65,13 +67,14 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
         bool ok = false;
         const int board = parser.value(boardOption).trimmed().toInt(&ok);
         if (!ok || board < 1 || board > scenario.boardCount())
-            return Error{"--board must be within 1.." + std::to_string(scenario.boardCount()) + " for this scenario, got '" +
-                         parser.value(boardOption).toStdString() + "'"};
+            return Error{"--board must be within 1.." + std::to_string(scenario.boardCount()) +
+                         " for this scenario, got '" + parser.value(boardOption).toStdString() + "'"};
         settings.boardId = static_cast<std::uint16_t>(board);
     }
 
     if (parser.isSet(durationOption)) {
-        if (const std::optional<std::string> problem = readNumberOption(parser, durationOption, true, settings.durationS))
+        if (const std::optional<std::string> problem =
+                readNumberOption(parser, durationOption, true, settings.durationS))
             return Error{*problem};
     }
     if (const std::optional<std::string> problem = readNumberOption(parser, speedOption, true, settings.speed))
@@ -129,19 +132,21 @@ int runSimCommand(const QStringList &arguments)
     for (const std::uint64_t n : board.framesSent())
         frames += n;
     const sim::PtySimStats &stats = pty.stats();
-    printError(kCommand,
-               QStringLiteral("served board %1 for %2 s: %3 frames (%4 RPP reports), %5 bytes written, %6 bytes dropped "
-                              "(host not reading), %7 bytes discarded unread, %8 host bytes read (%9 host frames dropped), %10 unplugs")
-                   .arg(board.boardId())
-                   .arg(static_cast<double>(board.simTimeUs()) / 1e6, 0, 'f', 1)
-                   .arg(frames)
-                   .arg(board.framesSent()[static_cast<std::uint8_t>(proto::MessageType::RppReport)])
-                   .arg(stats.bytesWritten)
-                   .arg(stats.bytesDropped)
-                   .arg(stats.bytesDiscardedUnread)
-                   .arg(stats.hostBytesRead)
-                   .arg(pty.faults().counters().hostFramesDropped)
-                   .arg(stats.unplugs));
+    printError(
+        kCommand,
+        QStringLiteral(
+            "served board %1 for %2 s: %3 frames (%4 RPP reports), %5 bytes written, %6 bytes dropped "
+            "(host not reading), %7 bytes discarded unread, %8 host bytes read (%9 host frames dropped), %10 unplugs")
+            .arg(board.boardId())
+            .arg(static_cast<double>(board.simTimeUs()) / 1e6, 0, 'f', 1)
+            .arg(frames)
+            .arg(board.framesSent()[static_cast<std::uint8_t>(proto::MessageType::RppReport)])
+            .arg(stats.bytesWritten)
+            .arg(stats.bytesDropped)
+            .arg(stats.bytesDiscardedUnread)
+            .arg(stats.hostBytesRead)
+            .arg(pty.faults().counters().hostFramesDropped)
+            .arg(stats.unplugs));
     return ExitOk;
 }
 

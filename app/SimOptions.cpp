@@ -51,7 +51,8 @@ std::optional<std::string> readNumberOption(const QCommandLineParser &parser, co
 SimOptions::SimOptions()
     : m_scenario(QStringLiteral("scenario"), QStringLiteral("paper-3agents (default) or sweep."),
                  QStringLiteral("paper-3agents|sweep"), QStringLiteral("paper-3agents")),
-      m_agents(QStringLiteral("agents"), QStringLiteral("Boards in the paper scenario, the static receiver included (default 3)."),
+      m_agents(QStringLiteral("agents"),
+               QStringLiteral("Boards in the paper scenario, the static receiver included (default 3)."),
                QStringLiteral("N"), QStringLiteral("3")),
       m_array(QStringLiteral("array"), QStringLiteral("The boards' antenna array (default rta)."),
               QStringLiteral("rta|orthogonal"), QStringLiteral("rta")),
@@ -61,48 +62,51 @@ SimOptions::SimOptions()
                   QStringLiteral("Seed of the boards themselves: their distortion field and cable delays (default: the "
                                  "--seed). Runs with another --seed and the same --board-seed are the same boards."),
                   QStringLiteral("N")),
-      m_readings(QStringLiteral("readings"), QStringLiteral("Sweep: readings per cell (default 50)."), QStringLiteral("N")),
+      m_readings(QStringLiteral("readings"), QStringLiteral("Sweep: readings per cell (default 50)."),
+                 QStringLiteral("N")),
       m_pan(QStringLiteral("pan"), QStringLiteral("Sweep: pan grid in deg (default -180:180:15)."),
             QStringLiteral("MIN:MAX:STEP")),
       m_tilt(QStringLiteral("tilt"), QStringLiteral("Sweep: tilt grid in deg (default -90:90:15)."),
              QStringLiteral("MIN:MAX:STEP")),
       m_range(QStringLiteral("range"), QStringLiteral("Sweep: range grid in m (default 1.5:7.5:1)."),
               QStringLiteral("MIN:MAX:STEP")),
-      m_rigBoard(QStringLiteral("rig-board"),
-                 QStringLiteral("Sweep: the rig carries board N's hardware (distortion field, cable and antenna delays) "
-                                "as the paper scenario with the same --board-seed has it; the rig still answers as "
-                                "board 1 (default: its own)."),
-                 QStringLiteral("N")),
-      m_garbageRate(QStringLiteral("garbage-rate"), QStringLiteral("Share of the bytes sent that are random garbage bursts."),
-                    QStringLiteral("R"), QStringLiteral("0")),
+      m_rigBoard(
+          QStringLiteral("rig-board"),
+          QStringLiteral("Sweep: the rig carries board N's hardware (distortion field, cable and antenna delays) "
+                         "as the paper scenario with the same --board-seed has it; the rig still answers as "
+                         "board 1 (default: its own)."),
+          QStringLiteral("N")),
+      m_garbageRate(QStringLiteral("garbage-rate"),
+                    QStringLiteral("Share of the bytes sent that are random garbage bursts."), QStringLiteral("R"),
+                    QStringLiteral("0")),
       m_bitflipRate(QStringLiteral("bitflip-rate"), QStringLiteral("Probability that any one bit sent is flipped."),
                     QStringLiteral("R"), QStringLiteral("0")),
       m_dropRate(QStringLiteral("drop-rate"), QStringLiteral("Share of frames never sent."), QStringLiteral("R"),
                  QStringLiteral("0")),
-      m_hostDropRate(QStringLiteral("host-drop-rate"), QStringLiteral("Share of the host's frames the board never receives."),
-                     QStringLiteral("R"), QStringLiteral("0")),
-      m_rebootEvery(QStringLiteral("reboot-every"), QStringLiteral("Watchdog reset every S seconds."), QStringLiteral("S")),
-      m_unplugEvery(QStringLiteral("unplug-every"), QStringLiteral("Unplug the port every S seconds (with --unplug-for)."),
+      m_hostDropRate(QStringLiteral("host-drop-rate"),
+                     QStringLiteral("Share of the host's frames the board never receives."), QStringLiteral("R"),
+                     QStringLiteral("0")),
+      m_rebootEvery(QStringLiteral("reboot-every"), QStringLiteral("Watchdog reset every S seconds."),
                     QStringLiteral("S")),
-      m_unplugFor(QStringLiteral("unplug-for"), QStringLiteral("Keep it unplugged S seconds; it comes back as a new tty."),
-                  QStringLiteral("S")),
+      m_unplugEvery(QStringLiteral("unplug-every"),
+                    QStringLiteral("Unplug the port every S seconds (with --unplug-for)."), QStringLiteral("S")),
+      m_unplugFor(QStringLiteral("unplug-for"),
+                  QStringLiteral("Keep it unplugged S seconds; it comes back as a new tty."), QStringLiteral("S")),
       m_stallAfter(QStringLiteral("stall-after"), QStringLiteral("Stop reading host writes after S seconds."),
                    QStringLiteral("S")),
-      m_stallFor(QStringLiteral("stall-for"), QStringLiteral("Resume reading after S seconds of stall (default: never)."),
-                 QStringLiteral("S")),
-      m_misbehave(QStringLiteral("misbehave"),
-                  QStringLiteral("Break a rule of docs/protocol.md on purpose (repeatable): %1.")
-                      .arg(misbehaviourNames()),
-                  QStringLiteral("NAME"))
-{
-}
+      m_stallFor(QStringLiteral("stall-for"),
+                 QStringLiteral("Resume reading after S seconds of stall (default: never)."), QStringLiteral("S")),
+      m_misbehave(
+          QStringLiteral("misbehave"),
+          QStringLiteral("Break a rule of docs/protocol.md on purpose (repeatable): %1.").arg(misbehaviourNames()),
+          QStringLiteral("NAME"))
+{}
 
 std::array<const QCommandLineOption *, 19> SimOptions::all() const
 {
-    return {&m_scenario,    &m_agents,      &m_array,       &m_seed,       &m_boardSeed, &m_garbageRate,
-            &m_bitflipRate, &m_dropRate,    &m_hostDropRate, &m_rebootEvery, &m_unplugEvery, &m_unplugFor,
-            &m_stallAfter,  &m_stallFor,    &m_readings,    &m_pan,        &m_tilt,      &m_range,
-            &m_rigBoard};
+    return {&m_scenario, &m_agents,       &m_array,       &m_seed,        &m_boardSeed, &m_garbageRate, &m_bitflipRate,
+            &m_dropRate, &m_hostDropRate, &m_rebootEvery, &m_unplugEvery, &m_unplugFor, &m_stallAfter,  &m_stallFor,
+            &m_readings, &m_pan,          &m_tilt,        &m_range,       &m_rigBoard};
 }
 
 void SimOptions::addTo(QCommandLineParser &parser) const
@@ -131,12 +135,14 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
 
     if (parser.isSet(m_agents)) {
         if (scenario.kind != sim::ScenarioKind::PaperAgents)
-            return Error{std::string("--agents applies to the paper-3agents scenario only (a sweep has one rig and one source)")};
+            return Error{std::string(
+                "--agents applies to the paper-3agents scenario only (a sweep has one rig and one source)")};
         bool ok = false;
         const int agents = parser.value(m_agents).trimmed().toInt(&ok);
         if (!ok || agents < 2 || agents > sim::ScenarioConfig::kMaxAgents)
-            return Error{"--agents must be a whole number within 2.." + std::to_string(sim::ScenarioConfig::kMaxAgents) +
-                         ", got '" + parser.value(m_agents).toStdString() + "'"};
+            return Error{"--agents must be a whole number within 2.." +
+                         std::to_string(sim::ScenarioConfig::kMaxAgents) + ", got '" +
+                         parser.value(m_agents).toStdString() + "'"};
         scenario.agents = agents;
     }
 
@@ -156,7 +162,8 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
         bool boardSeedOk = false;
         scenario.boardSeed = parser.value(m_boardSeed).trimmed().toULongLong(&boardSeedOk);
         if (!boardSeedOk)
-            return Error{"--board-seed must be a whole number >= 0, got '" + parser.value(m_boardSeed).toStdString() + "'"};
+            return Error{"--board-seed must be a whole number >= 0, got '" + parser.value(m_boardSeed).toStdString() +
+                         "'"};
     }
 
     const bool sweep = scenario.kind == sim::ScenarioKind::Sweep;
@@ -180,13 +187,14 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
                          parser.value(m_rigBoard).toStdString() + "'"};
         scenario.rigHardwareOf = static_cast<std::uint16_t>(board);
     }
-    auto grid = [&](const QCommandLineOption &option, double &lo, double &hi, double &step) -> std::optional<std::string> {
+    auto grid = [&](const QCommandLineOption &option, double &lo, double &hi,
+                    double &step) -> std::optional<std::string> {
         if (!parser.isSet(option))
             return std::nullopt;
         const std::optional<Range3> range = parseRange(parser.value(option));
         if (!range || !(range->step > 0.0) || range->hi < range->lo)
-            return "--" + option.names().first().toStdString() + " takes MIN:MAX:STEP with MIN <= MAX and STEP > 0, got '" +
-                   parser.value(option).toStdString() + "'";
+            return "--" + option.names().first().toStdString() +
+                   " takes MIN:MAX:STEP with MIN <= MAX and STEP > 0, got '" + parser.value(option).toStdString() + "'";
         lo = range->lo;
         hi = range->hi;
         step = range->step;
@@ -216,15 +224,14 @@ Result<sim::FaultConfig> SimOptions::faults(const QCommandLineParser &parser) co
         bool positive;
     };
     sim::FaultConfig faults;
-    for (const NumberOption &n : {NumberOption{&m_garbageRate, &faults.garbageRate, false},
-                                  NumberOption{&m_bitflipRate, &faults.bitflipRate, false},
-                                  NumberOption{&m_dropRate, &faults.dropRate, false},
-                                  NumberOption{&m_hostDropRate, &faults.hostDropRate, false},
-                                  NumberOption{&m_rebootEvery, &faults.rebootEveryS, true},
-                                  NumberOption{&m_unplugEvery, &faults.unplugEveryS, true},
-                                  NumberOption{&m_unplugFor, &faults.unplugForS, true},
-                                  NumberOption{&m_stallAfter, &faults.stallAfterS, true},
-                                  NumberOption{&m_stallFor, &faults.stallForS, true}}) {
+    for (const NumberOption &n :
+         {NumberOption{&m_garbageRate, &faults.garbageRate, false},
+          NumberOption{&m_bitflipRate, &faults.bitflipRate, false}, NumberOption{&m_dropRate, &faults.dropRate, false},
+          NumberOption{&m_hostDropRate, &faults.hostDropRate, false},
+          NumberOption{&m_rebootEvery, &faults.rebootEveryS, true},
+          NumberOption{&m_unplugEvery, &faults.unplugEveryS, true},
+          NumberOption{&m_unplugFor, &faults.unplugForS, true}, NumberOption{&m_stallAfter, &faults.stallAfterS, true},
+          NumberOption{&m_stallFor, &faults.stallForS, true}}) {
         if (!parser.isSet(*n.option))
             continue;
         if (const std::optional<std::string> problem = readNumberOption(parser, *n.option, n.positive, *n.target))
@@ -235,10 +242,7 @@ Result<sim::FaultConfig> SimOptions::faults(const QCommandLineParser &parser) co
     return faults;
 }
 
-void SimOptions::addMisbehaviourOptionTo(QCommandLineParser &parser) const
-{
-    parser.addOption(m_misbehave);
-}
+void SimOptions::addMisbehaviourOptionTo(QCommandLineParser &parser) const { parser.addOption(m_misbehave); }
 
 Result<std::vector<sim::Misbehaviour>> SimOptions::misbehaviours(const QCommandLineParser &parser) const
 {

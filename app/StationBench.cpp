@@ -35,13 +35,14 @@ double msBetween(qint64 fromUs, qint64 toUs) { return static_cast<double>(toUs -
 
 QString StationBenchReport::table() const
 {
-    QString text = QStringLiteral("reloki-station --bench: %1 neighbours x %2 RPP/s on %3 board(s), %4 s trails, 3D view "
-                                  "%5\n")
-                       .arg(load.neighbours)
-                       .arg(load.rateHz)
-                       .arg(load.boards)
-                       .arg(load.trailS)
-                       .arg(scene3d ? QStringLiteral("on") : QStringLiteral("off (placeholder)"));
+    QString text =
+        QStringLiteral("reloki-station --bench: %1 neighbours x %2 RPP/s on %3 board(s), %4 s trails, 3D view "
+                       "%5\n")
+            .arg(load.neighbours)
+            .arg(load.rateHz)
+            .arg(load.boards)
+            .arg(load.trailS)
+            .arg(scene3d ? QStringLiteral("on") : QStringLiteral("off (placeholder)"));
     text += QStringLiteral("measured %1 s after a %2 s warm-up; %3 of %4 neighbours on screen\n")
                 .arg(measuredS, 0, 'f', 1)
                 .arg(warmUpS, 0, 'f', 1)
@@ -61,7 +62,8 @@ QString StationBenchReport::table() const
     line(QStringLiteral("refreshes / repaints / ticks due"),
          QStringLiteral("%1/%2/%3").arg(refreshes).arg(repaints).arg(refreshTicksDue));
     line(QStringLiteral("frames coalesced"), QString::number(framesCoalesced));
-    line(QStringLiteral("samples shown (per s)"), QStringLiteral("%1 (%2)").arg(samplesShown).arg(sampleRateHz, 0, 'f', 0));
+    line(QStringLiteral("samples shown (per s)"),
+         QStringLiteral("%1 (%2)").arg(samplesShown).arg(sampleRateHz, 0, 'f', 0));
     line(QStringLiteral("link lateness start -> end (ms)"),
          QStringLiteral("%1 -> %2").arg(figure(latenessStartMs, 2), figure(latenessEndMs, 2)));
     line(QStringLiteral("backlog growth (frames)"), figure(backlogGrowth, 1), QStringLiteral("none"));
@@ -144,28 +146,23 @@ StationBench::StationBench(MainWindow &window, const StationState &state, const 
     connect(&m_drainLimit, &QTimer::timeout, this, &StationBench::finish);
 }
 
-StationBench::~StationBench()
-{
-    m_window.removeEventFilter(this);
-}
+StationBench::~StationBench() { m_window.removeEventFilter(this); }
 
 void StationBench::start()
 {
     const StationOptions::Bench &load = m_report.load;
     m_window.setTrailSeconds(load.trailS);
-    m_window.setSourceDescription(MainWindow::tr("bench: %1 neighbours at %2 RPP/s on %n board(s)", nullptr, load.boards)
-                                      .arg(load.neighbours)
-                                      .arg(load.rateHz));
+    m_window.setSourceDescription(
+        MainWindow::tr("bench: %1 neighbours at %2 RPP/s on %n board(s)", nullptr, load.boards)
+            .arg(load.neighbours)
+            .arg(load.rateHz));
     connect(&m_window, &MainWindow::refreshed, this, &StationBench::onRefreshed);
     m_window.installEventFilter(this);
     m_startHostUs = hostTimeUs();
     m_warmUpLimit.start();
 }
 
-int StationBench::neighboursOnScreen() const
-{
-    return static_cast<int>(m_window.lastSnapshot().neighbours.size());
-}
+int StationBench::neighboursOnScreen() const { return static_cast<int>(m_window.lastSnapshot().neighbours.size()); }
 
 std::uint64_t StationBench::retainedSamples() const
 {
@@ -218,7 +215,8 @@ void StationBench::beginMeasuring()
     // trails are full only once the whole settling time has passed.
     if (const qint64 leftUs = static_cast<qint64>(settleMs()) * 1000 - (hostTimeUs() - m_settleStartHostUs);
         m_phase == Phase::Settling && leftUs > 0) {
-        QTimer::singleShot(static_cast<int>((leftUs + 999) / 1000), Qt::PreciseTimer, this, &StationBench::beginMeasuring);
+        QTimer::singleShot(static_cast<int>((leftUs + 999) / 1000), Qt::PreciseTimer, this,
+                           &StationBench::beginMeasuring);
         return;
     }
     m_warmUpLimit.stop();
@@ -316,9 +314,8 @@ void StationBench::computeFrames()
         frameMs.push_back(refreshMs.back() + repaintMs.back());
     }
     m_report.refreshes = measuredRefreshes;
-    m_report.repaints = static_cast<int>(std::count_if(m_repaints.begin(), m_repaints.end(), [this](const Repaint &p) {
-        return p.startHostUs < m_measureEndHostUs;
-    }));
+    m_report.repaints = static_cast<int>(std::count_if(
+        m_repaints.begin(), m_repaints.end(), [this](const Repaint &p) { return p.startHostUs < m_measureEndHostUs; }));
     m_report.refreshTicksDue =
         static_cast<int>((m_measureEndHostUs - m_measureStartHostUs) / (MainWindow::kRefreshIntervalMs * 1000));
     m_report.framesCoalesced = std::max(0, m_report.refreshTicksDue - m_report.refreshes) + withoutRepaint;

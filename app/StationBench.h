@@ -24,10 +24,11 @@ class StationState;
 /// took it in.
 struct StationBenchReport {
     StationOptions::Bench load;
-    bool scene3d = false;     ///< the OpenGL 3D view (not the placeholder)
-    double warmUpS = 0.0;     ///< start to the measurement: every neighbour on screen, then the trails' time to fill (at least a second)
+    bool scene3d = false; ///< the OpenGL 3D view (not the placeholder)
+    double warmUpS =
+        0.0; ///< start to the measurement: every neighbour on screen, then the trails' time to fill (at least a second)
     double measuredS = 0.0;
-    int neighboursSeen = 0;   ///< of load.neighbours * load.boards
+    int neighboursSeen = 0; ///< of load.neighbours * load.boards
     std::uint64_t samplesShown = 0;
     double sampleRateHz = 0.0; ///< samples reaching the station per second, all neighbours together
     int refreshes = 0;
@@ -55,9 +56,9 @@ struct StationBenchReport {
     std::uint64_t retainedSamplesStart = 0; ///< in the StationState, bounded by its retention
     std::uint64_t retainedSamplesEnd = 0;
     std::uint64_t linkFramesLost = 0; ///< sequence gaps and bad frames on the links
-    double cpuShare = 0.0;    ///< process CPU time over wall time (2.0: both cores busy)
-    double guiCpuShare = 0.0; ///< the GUI thread's CPU time over wall time
-    double peakRssMb = 0.0;   ///< VmHWM
+    double cpuShare = 0.0;            ///< process CPU time over wall time (2.0: both cores busy)
+    double guiCpuShare = 0.0;         ///< the GUI thread's CPU time over wall time
+    double peakRssMb = 0.0;           ///< VmHWM
     /// CPU time per frame (process and GUI thread): what a frame costs,
     /// whatever else the machine runs.
     double cpuMsPerFrame = 0.0;

@@ -8,7 +8,6 @@
 #include <QCoreApplication>
 #include <QFileInfo>
 
-
 namespace reloki {
 
 namespace {
@@ -17,10 +16,7 @@ namespace {
 // value in milliseconds is caught.
 constexpr double kMaxQuitAfterS = 24.0 * 3600.0;
 
-QString tr(const char *text)
-{
-    return QCoreApplication::translate("reloki::StationOptions", text);
-}
+QString tr(const char *text) { return QCoreApplication::translate("reloki::StationOptions", text); }
 
 // A whole number within lo..hi, or nullopt.
 std::optional<int> wholeNumberWithin(const QString &text, int lo, int hi)
@@ -53,9 +49,8 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption versionOption = parser.addVersionOption();
     const QCommandLineOption simulateOption(QStringLiteral("simulate"),
                                             tr("Run on the simulated board set (the default without --port)."));
-    const QCommandLineOption portOption(QStringLiteral("port"),
-                                        tr("Serial port of a board; repeat for several boards."),
-                                        QStringLiteral("PORT"));
+    const QCommandLineOption portOption(
+        QStringLiteral("port"), tr("Serial port of a board; repeat for several boards."), QStringLiteral("PORT"));
     const QCommandLineOption replayOption(
         QStringLiteral("replay"),
         tr("Replay the session recording FILE.db (reloki record, or Record in the window) through the pipeline "
@@ -95,12 +90,11 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
            "latency, coalesced frames, backlog growth, CPU and peak memory after --duration seconds, then exits. "
            "With --replay: replays the recording as fast as possible into the live views and reports resident "
            "memory over it, then exits."));
-    const QCommandLineOption neighboursOption(
-        QStringLiteral("neighbours"),
-        tr("With --bench: agents every board hears (1..%1, default %2).")
-            .arg(sim::BenchLoad::kMaxAgents)
-            .arg(benchDefaults.neighbours),
-        QStringLiteral("N"));
+    const QCommandLineOption neighboursOption(QStringLiteral("neighbours"),
+                                              tr("With --bench: agents every board hears (1..%1, default %2).")
+                                                  .arg(sim::BenchLoad::kMaxAgents)
+                                                  .arg(benchDefaults.neighbours),
+                                              QStringLiteral("N"));
     const QCommandLineOption rateOption(QStringLiteral("rate"),
                                         tr("With --bench: RPPs per second from each agent (up to %1, default %2).")
                                             .arg(sim::BenchLoad::kMaxRateHz)
@@ -133,8 +127,9 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
             .arg(StationOptions::ReplayBench::kMaxPasses),
         QStringLiteral("N"));
     parser.addOption(passesOption);
-    parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, correctionOption, layoutOption, screenshotOption, quitAfterOption, benchOption,
-                       neighboursOption, rateOption, boardsOption, durationOption, trailOption, jsonOption});
+    parser.addOptions({simulateOption, portOption, replayOption, configOption, methodOption, correctionOption,
+                       layoutOption, screenshotOption, quitAfterOption, benchOption, neighboursOption, rateOption,
+                       boardsOption, durationOption, trailOption, jsonOption});
 
     Parsed result;
     const auto fail = [&result](const QString &message) {
@@ -296,9 +291,8 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
         const QString text = parser.value(durationOption);
         const std::optional<double> value = positiveAtMost(text, kMaxQuitAfterS);
         if (!value)
-            return fail(tr("--duration expects seconds above 0 and at most %1, got \"%2\"")
-                            .arg(kMaxQuitAfterS)
-                            .arg(text));
+            return fail(
+                tr("--duration expects seconds above 0 and at most %1, got \"%2\"").arg(kMaxQuitAfterS).arg(text));
         bench.durationS = *value;
     }
     if (parser.isSet(trailOption)) {

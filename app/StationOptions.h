@@ -30,7 +30,7 @@ struct StationOptions {
         double durationS = 20.0; ///< measured seconds, after the warm-up
         /// The 3D view's trails; measuring starts once they are this long.
         double trailS = 60.0;
-        bool json = false;       ///< one JSON object on the last line
+        bool json = false; ///< one JSON object on the last line
     };
 
     bool simulate = false;

@@ -52,23 +52,27 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
-        "Run the simulator's pan/tilt sweep (a receiver on a rig, one source) as fast as the computer allows and record "
+        "Run the simulator's pan/tilt sweep (a receiver on a rig, one source) as fast as the computer allows and "
+        "record "
         "it to a session file: every frame, the measurements, the board's and the station's estimates and a sweep_cell "
         "marker per cell. Progress on stderr, a summary line at the end."));
     const QCommandLineOption simulateOption(QStringLiteral("simulate"),
                                             QStringLiteral("Sweep the in-process simulated boards (required)."));
-    const QCommandLineOption arrayOption(QStringLiteral("array"), QStringLiteral("The boards' antenna array (default rta)."),
+    const QCommandLineOption arrayOption(QStringLiteral("array"),
+                                         QStringLiteral("The boards' antenna array (default rta)."),
                                          QStringLiteral("rta|orthogonal"), QStringLiteral("rta"));
     const QCommandLineOption readingsOption(QStringLiteral("readings"),
                                             QStringLiteral("Readings per cell (default 50)."), QStringLiteral("N"),
                                             QStringLiteral("50"));
     const QCommandLineOption gridOption(
         QStringLiteral("grid"),
-        QStringLiteral("paper (pan -180..180 and tilt -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps; default), "
-                       "coarse (45 deg steps, ranges 1.5 and 2.5 m) or between (the paper grid moved half a step: "
-                       "pan -172.5..172.5, tilt -82.5..82.5)."),
+        QStringLiteral(
+            "paper (pan -180..180 and tilt -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps; default), "
+            "coarse (45 deg steps, ranges 1.5 and 2.5 m) or between (the paper grid moved half a step: "
+            "pan -172.5..172.5, tilt -82.5..82.5)."),
         QStringLiteral("paper|coarse|between"), QStringLiteral("paper"));
-    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."),
+    const QCommandLineOption seedOption(QStringLiteral("seed"),
+                                        QStringLiteral("Seed of the whole simulation (default 1)."),
                                         QStringLiteral("N"), QStringLiteral("1"));
     const QCommandLineOption boardSeedOption(
         QStringLiteral("board-seed"),
@@ -82,19 +86,18 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
                        "seed S), so that the sweep learns that board's correction. The rig still answers as board 1 "
                        "(default: the rig's own hardware)."),
         QStringLiteral("N"));
-    const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("The session file to create (required)."),
-                                          QStringLiteral("FILE.db"));
+    const QCommandLineOption outputOption(
+        QStringLiteral("output"), QStringLiteral("The session file to create (required)."), QStringLiteral("FILE.db"));
     const QCommandLineOption forceOption(QStringLiteral("force"),
                                          QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
-    parser.addOptions(
-        {simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption, rigBoardOption, outputOption,
-         forceOption});
+    parser.addOptions({simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption,
+                       rigBoardOption, outputOption, forceOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
 
     if (!parser.isSet(simulateOption))
-        return usageError(kCommand,
-                          QStringLiteral("--simulate is required (a sweep on a real rig runs from the station window)"));
+        return usageError(
+            kCommand, QStringLiteral("--simulate is required (a sweep on a real rig runs from the station window)"));
     if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
         return usageError(kCommand, QStringLiteral("--output FILE.db is required"));
     settings.output = parser.value(outputOption);
@@ -111,8 +114,7 @@ std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &set
     QCommandLineParser simParser;
     const SimOptions simOptions;
     simOptions.addTo(simParser);
-    QStringList simArguments{QStringLiteral("reloki"),
-                             QStringLiteral("--scenario=sweep"),
+    QStringList simArguments{QStringLiteral("reloki"), QStringLiteral("--scenario=sweep"),
                              QStringLiteral("--array=") + parser.value(arrayOption),
                              QStringLiteral("--seed=") + parser.value(seedOption),
                              QStringLiteral("--readings=") + parser.value(readingsOption)};
@@ -143,8 +145,7 @@ class SteppedSimLink : public Link {
 public:
     SteppedSimLink(const sim::ScenarioConfig &scenario, std::uint16_t boardId, qint64 hostStartUs)
         : m_board(scenario, boardId), m_hostStartUs(hostStartUs), m_seed(scenario.seed)
-    {
-    }
+    {}
 
     void open() override
     {
@@ -165,8 +166,8 @@ public:
     {
         if (!m_open)
             return false;
-        m_board.receiveHostBytes(
-            std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())));
+        m_board.receiveHostBytes(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
+                                           static_cast<std::size_t>(bytes.size())));
         return true;
     }
     QString description() const override
@@ -180,8 +181,9 @@ public:
         m_bytes.clear();
         m_board.advanceTo(simTimeUs, m_bytes);
         if (m_open && !m_bytes.empty())
-            emit bytesReceived(QByteArray(reinterpret_cast<const char *>(m_bytes.data()), static_cast<qsizetype>(m_bytes.size())),
-                               m_hostStartUs + static_cast<qint64>(simTimeUs));
+            emit bytesReceived(
+                QByteArray(reinterpret_cast<const char *>(m_bytes.data()), static_cast<qsizetype>(m_bytes.size())),
+                m_hostStartUs + static_cast<qint64>(simTimeUs));
     }
     const sim::SimulatedBoard &board() const { return m_board; }
 
@@ -224,18 +226,23 @@ public:
         const std::uint16_t receiver = m_settings.scenario.listenerBoard();
         for (int id = receiver, added = 0; added < m_settings.scenario.boardCount();
              ++added, id = id % m_settings.scenario.boardCount() + 1) {
-            auto link = std::make_unique<SteppedSimLink>(m_settings.scenario, static_cast<std::uint16_t>(id), hostStartUs);
+            auto link =
+                std::make_unique<SteppedSimLink>(m_settings.scenario, static_cast<std::uint16_t>(id), hostStartUs);
             m_links.push_back(link.get());
             const int slot = m_pipeline.addBoard(std::move(link));
             BoardSession &session = m_pipeline.session(slot);
-            connect(&session, &BoardSession::errorOccurred, this, [](const QString &message) { printError(kCommand, message); });
-            connect(&session, &BoardSession::warning, this, [](const QString &message) { printError(kCommand, message); });
-            connect(&session, &BoardSession::frameReceived, this, [this, slot](const BoardFrame &frame) { countFrame(slot, frame); });
+            connect(&session, &BoardSession::errorOccurred, this,
+                    [](const QString &message) { printError(kCommand, message); });
+            connect(&session, &BoardSession::warning, this,
+                    [](const QString &message) { printError(kCommand, message); });
+            connect(&session, &BoardSession::frameReceived, this,
+                    [this, slot](const BoardFrame &frame) { countFrame(slot, frame); });
         }
         std::fprintf(stderr, "sweep: %zu cells x %d readings (%s grid, %s array, seed %llu) to %s\n", m_cellCount,
                      m_settings.scenario.sweep.readingsPerCell, m_settings.gridName.toLocal8Bit().constData(),
                      m_settings.scenario.array == ArrayKind::Orthogonal ? "orthogonal" : "rta",
-                     static_cast<unsigned long long>(m_settings.scenario.seed), m_settings.output.toLocal8Bit().constData());
+                     static_cast<unsigned long long>(m_settings.scenario.seed),
+                     m_settings.output.toLocal8Bit().constData());
         m_wall.start();
         m_stepTimer.start();
         return true;
@@ -296,11 +303,12 @@ private:
         const double elapsedS = static_cast<double>(m_wall.elapsed()) / 1000.0;
         QString left = QStringLiteral("?");
         if (done > 0)
-            left = QStringLiteral("%1 s").arg(elapsedS / static_cast<double>(done) * static_cast<double>(m_cellCount - done), 0, 'f', 0);
-        std::fprintf(stderr, "sweep: %zu/%zu cells, %llu readings (%llu without a bearing), %.0f s simulated, %s left\n",
-                     done, m_cellCount, static_cast<unsigned long long>(m_readings),
-                     static_cast<unsigned long long>(m_noBearing), static_cast<double>(m_simTimeUs) / 1e6,
-                     last ? "0 s" : left.toLocal8Bit().constData());
+            left = QStringLiteral("%1 s").arg(
+                elapsedS / static_cast<double>(done) * static_cast<double>(m_cellCount - done), 0, 'f', 0);
+        std::fprintf(
+            stderr, "sweep: %zu/%zu cells, %llu readings (%llu without a bearing), %.0f s simulated, %s left\n", done,
+            m_cellCount, static_cast<unsigned long long>(m_readings), static_cast<unsigned long long>(m_noBearing),
+            static_cast<double>(m_simTimeUs) / 1e6, last ? "0 s" : left.toLocal8Bit().constData());
         std::fflush(stderr);
     }
 
@@ -318,7 +326,8 @@ private:
         const bool complete = closed && m_finishedAtUs.has_value();
         std::printf("%s %zu cells, %llu readings (%llu without the board's bearing), %llu frames, %.0f s simulated in "
                     "%.1f s, to %s%s\n",
-                    complete ? "swept" : "stopped after", complete ? m_cellCount : (m_cellsStarted > 0 ? m_cellsStarted - 1 : 0),
+                    complete ? "swept" : "stopped after",
+                    complete ? m_cellCount : (m_cellsStarted > 0 ? m_cellsStarted - 1 : 0),
                     static_cast<unsigned long long>(m_readings), static_cast<unsigned long long>(m_noBearing),
                     static_cast<unsigned long long>(stats.framesWritten), static_cast<double>(m_simTimeUs) / 1e6,
                     static_cast<double>(m_wall.elapsed()) / 1000.0, m_settings.output.toLocal8Bit().constData(),

@@ -68,14 +68,15 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
         "With --json, one JSON object on the last line."));
     const QCommandLineOption simulateOption(QStringLiteral("simulate"),
                                             QStringLiteral("Track the in-process simulated boards (required)."));
-    const QCommandLineOption seedOption(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."),
+    const QCommandLineOption seedOption(QStringLiteral("seed"),
+                                        QStringLiteral("Seed of the whole simulation (default 1)."),
                                         QStringLiteral("N"), QStringLiteral("1"));
     const QCommandLineOption durationOption(QStringLiteral("duration"),
                                             QStringLiteral("Simulated seconds (default 60: three laps of the circle)."),
                                             QStringLiteral("S"), QStringLiteral("60"));
-    const QCommandLineOption rangeSigmaOption(
-        QStringLiteral("range-sigma"), QStringLiteral("Range noise the tracker assumes, metres (default 0.1)."),
-        QStringLiteral("M"), QString::number(kDefaultRangeSigmaM));
+    const QCommandLineOption rangeSigmaOption(QStringLiteral("range-sigma"),
+                                              QStringLiteral("Range noise the tracker assumes, metres (default 0.1)."),
+                                              QStringLiteral("M"), QString::number(kDefaultRangeSigmaM));
     const QCommandLineOption bearingSigmaOption(
         QStringLiteral("bearing-sigma-deg"),
         QStringLiteral("Bearing error the tracker assumes beyond the estimator's own covariance (all of it when the "
@@ -127,8 +128,9 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
     const QString method = parser.value(methodOption).trimmed();
     const std::optional<StationMethod> stationMethod = stationMethodFromName(method.toStdString());
     if (!stationMethod)
-        return usageError(kCommand,
-                          QStringLiteral("--method must be board-setting, exact, paper, ml or board, got '%1'").arg(method));
+        return usageError(
+            kCommand,
+            QStringLiteral("--method must be board-setting, exact, paper, ml or board, got '%1'").arg(method));
     settings.method = *stationMethod;
     if (parser.isSet(correctionOption)) {
         if (settings.method == StationMethod::Board)
@@ -150,15 +152,18 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
             return usageError(kCommand, QString::fromStdString(*problem));
     }
     if (settings.durationS > kMaxDurationS)
-        return usageError(kCommand,
-                          QStringLiteral("--duration must be at most %1 s, got '%2'").arg(kMaxDurationS).arg(parser.value(durationOption)));
+        return usageError(kCommand, QStringLiteral("--duration must be at most %1 s, got '%2'")
+                                        .arg(kMaxDurationS)
+                                        .arg(parser.value(durationOption)));
     if (settings.bearingSigmaRad >= 90.0)
-        return usageError(kCommand,
-                          QStringLiteral("--bearing-sigma-deg must be below 90, got '%1'").arg(parser.value(bearingSigmaOption)));
+        return usageError(
+            kCommand,
+            QStringLiteral("--bearing-sigma-deg must be below 90, got '%1'").arg(parser.value(bearingSigmaOption)));
     settings.bearingSigmaRad = degToRad(settings.bearingSigmaRad);
     if (settings.lowpassAlpha > 1.0)
-        return usageError(kCommand,
-                          QStringLiteral("--lowpass-alpha must be within (0, 1], got '%1'").arg(parser.value(lowpassOption)));
+        return usageError(
+            kCommand,
+            QStringLiteral("--lowpass-alpha must be within (0, 1], got '%1'").arg(parser.value(lowpassOption)));
     if (const std::optional<std::string> problem = settings.tracker.problem())
         return usageError(kCommand, QString::fromStdString(*problem));
 
@@ -210,7 +215,8 @@ struct ErrorFigures {
 class TrackRun {
 public:
     explicit TrackRun(const TrackSettings &settings)
-        : m_settings(settings), m_receiverId(settings.scenario.listenerBoard()), m_receiver(settings.scenario, m_receiverId),
+        : m_settings(settings), m_receiverId(settings.scenario.listenerBoard()),
+          m_receiver(settings.scenario, m_receiverId),
           m_tracks(settings.tracker, settings.rangeSigmaM, settings.bearingSigmaRad)
     {
         m_estimator.setMethod(settings.method);
@@ -246,8 +252,8 @@ public:
     /// The neighbour's true position from the receiver at `timeUs`.
     Eigen::Vector3d truth(std::uint16_t neighbour, std::int64_t timeUs) const
     {
-        const sim::RelativeGeometry g =
-            m_receiver.world().relativeAt(m_receiverId, neighbour, static_cast<std::uint64_t>(std::max<std::int64_t>(timeUs, 0)));
+        const sim::RelativeGeometry g = m_receiver.world().relativeAt(
+            m_receiverId, neighbour, static_cast<std::uint64_t>(std::max<std::int64_t>(timeUs, 0)));
         return g.rangeM * g.direction;
     }
 
@@ -264,7 +270,8 @@ public:
     /// The shift tau >= 0 that minimises the RMS between `which` and
     /// truth(t - tau): a 1 ms grid over 0..1 s, then a golden-section
     /// search around the best grid point down to 1 us.
-    double lagUs(std::uint16_t neighbour, const std::vector<TrackPoint> &points, Eigen::Vector3d TrackPoint::*which) const
+    double lagUs(std::uint16_t neighbour, const std::vector<TrackPoint> &points,
+                 Eigen::Vector3d TrackPoint::*which) const
     {
         std::int64_t best = 0;
         double bestRms = std::numeric_limits<double>::infinity();
@@ -340,11 +347,13 @@ private:
             return; // counted by the tracker
         const Eigen::Vector3d &u = sample.station.direction;
         // The board forgets its filtered bearing of a neighbour lost for 3 s.
-        if (n.lowpass.hasDirection() && timeUs - n.lastBearingUs >= static_cast<std::int64_t>(sim::SimulatedBoard::kNeighbourLostUs))
+        if (n.lowpass.hasDirection() &&
+            timeUs - n.lastBearingUs >= static_cast<std::int64_t>(sim::SimulatedBoard::kNeighbourLostUs))
             n.lowpass.reset();
         n.lastBearingUs = timeUs;
         const Eigen::Vector3d &lowpassDirection = n.lowpass.update(u, m_settings.lowpassAlpha);
-        n.points.push_back(TrackPoint{timeUs, sample.position, sample.track->position, sample.rangeM * lowpassDirection});
+        n.points.push_back(
+            TrackPoint{timeUs, sample.position, sample.track->position, sample.rangeM * lowpassDirection});
     }
 
     void send(const proto::Message &message)
@@ -433,7 +442,8 @@ int runTrackCommand(const QStringList &arguments)
         f.lowpassRmsM = run.rmsAgainstTruth(id, n.points, &TrackPoint::lowpass);
         f.lagUs = run.lagUs(id, n.points, &TrackPoint::filtered);
         f.rawLagUs = run.lagUs(id, n.points, &TrackPoint::raw);
-        f.periodUs = n.rpps > 1 ? static_cast<double>(n.lastRppUs - n.firstRppUs) / static_cast<double>(n.rpps - 1) : 0.0;
+        f.periodUs =
+            n.rpps > 1 ? static_cast<double>(n.lastRppUs - n.firstRppUs) / static_cast<double>(n.rpps - 1) : 0.0;
         const double squares = static_cast<double>(n.points.size());
         rawSum += f.rawRmsM * f.rawRmsM * squares;
         filteredSum += f.filteredRmsM * f.filteredRmsM * squares;

@@ -29,10 +29,7 @@ namespace {
 
 using namespace reloki;
 
-void printError(const QString &message)
-{
-    std::fprintf(stderr, "reloki-station: %s\n", qPrintable(message));
-}
+void printError(const QString &message) { std::fprintf(stderr, "reloki-station: %s\n", qPrintable(message)); }
 
 // Exit status of a --screenshot run: 0 saved, 1 not written, 3 saved but the
 // 3D view showed nothing (kept on disk so the failure can be looked at).
@@ -181,8 +178,8 @@ int main(int argc, char **argv)
     } else if (options.replaying()) {
         // The window's replay bar opens the recording's boards; a
         // re-estimation config is read here, before any window shows.
-        const Result<cli::ReestimationOverrides> overrides =
-            cli::reestimationOverrides(options.reestimateConfig, options.reestimateMethod, options.reestimateCorrection);
+        const Result<cli::ReestimationOverrides> overrides = cli::reestimationOverrides(
+            options.reestimateConfig, options.reestimateMethod, options.reestimateCorrection);
         if (!overrides) {
             printError(QString::fromStdString(overrides.error()));
             return 2;
@@ -295,6 +292,7 @@ int main(int argc, char **argv)
     if (!pipeline.shutdown())
         printError(QStringLiteral("the pipeline did not stop within %1 ms").arg(PipelineHost::kShutdownTimeoutMs));
     if (qEnvironmentVariableIsSet("RELOKI_REPORT_SHUTDOWN"))
-        std::fprintf(stderr, "reloki-station: shutdown took %lld ms\n", static_cast<long long>(shutdownClock.elapsed()));
+        std::fprintf(stderr, "reloki-station: shutdown took %lld ms\n",
+                     static_cast<long long>(shutdownClock.elapsed()));
     return status;
 }

@@ -50,7 +50,10 @@ void decode(benchmark::State &state, std::size_t chunk)
         FrameDecoder decoder;
         for (std::size_t pos = 0; pos < stream.size(); pos += chunk)
             decoder.feed(std::span(stream).subspan(pos, std::min(chunk, stream.size() - pos)),
-                         [&](DecodedFrame &&frame) { benchmark::DoNotOptimize(frame); ++decoded; });
+                         [&](DecodedFrame &&frame) {
+                             benchmark::DoNotOptimize(frame);
+                             ++decoded;
+                         });
     }
     state.SetItemsProcessed(static_cast<std::int64_t>(decoded));
     state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * stream.size()));

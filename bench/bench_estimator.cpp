@@ -44,8 +44,14 @@ void estimateMl(benchmark::State &state, ArrayGeometry geometry)
 
 const Carrier kChannel5 = *Carrier::forChannel(5);
 
-void BM_EstimateExactRta(benchmark::State &state) { estimate(state, *ArrayGeometry::rta(kChannel5), IncidenceModel::Exact); }
-void BM_EstimatePaperRta(benchmark::State &state) { estimate(state, *ArrayGeometry::rta(kChannel5), IncidenceModel::Paper); }
+void BM_EstimateExactRta(benchmark::State &state)
+{
+    estimate(state, *ArrayGeometry::rta(kChannel5), IncidenceModel::Exact);
+}
+void BM_EstimatePaperRta(benchmark::State &state)
+{
+    estimate(state, *ArrayGeometry::rta(kChannel5), IncidenceModel::Paper);
+}
 void BM_EstimateExactOrthogonal(benchmark::State &state)
 {
     estimate(state, *ArrayGeometry::orthogonal(kChannel5), IncidenceModel::Exact);

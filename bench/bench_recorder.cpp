@@ -49,10 +49,13 @@ std::vector<Input> rppStream(std::size_t frames)
         const std::uint64_t deviceUs = 46'000 * i;
         const qint64 hostUs = kStartUs + static_cast<qint64>(deviceUs);
         if (i % 20 == 19) {
-            inputs.push_back({{hostUs, decoded(proto::Health{static_cast<std::uint32_t>(i / 20), 1000, 1, 2, 3, 4, 50, 0}, i, deviceUs)},
-                              std::nullopt});
+            inputs.push_back(
+                {{hostUs,
+                  decoded(proto::Health{static_cast<std::uint32_t>(i / 20), 1000, 1, 2, 3, 4, 50, 0}, i, deviceUs)},
+                 std::nullopt});
         } else if (i % 97 == 0) {
-            inputs.push_back({{hostUs, decoded(proto::LogLine{proto::Severity::Info, "TWR retry from 2"}, i, deviceUs)}, std::nullopt});
+            inputs.push_back({{hostUs, decoded(proto::LogLine{proto::Severity::Info, "TWR retry from 2"}, i, deviceUs)},
+                              std::nullopt});
         } else {
             proto::RppReport r;
             r.sourceId = static_cast<std::uint16_t>(1 + rng() % 2);
@@ -95,7 +98,9 @@ double processCpuS()
 {
     rusage usage{};
     getrusage(RUSAGE_SELF, &usage);
-    auto seconds = [](const timeval &t) { return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) / 1e6; };
+    auto seconds = [](const timeval &t) {
+        return static_cast<double>(t.tv_sec) + static_cast<double>(t.tv_usec) / 1e6;
+    };
     return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
@@ -129,10 +134,7 @@ void record(benchmark::State &state, const std::vector<Input> &inputs)
     state.counters["bytes_per_frame"] = written ? static_cast<double>(bytes) / static_cast<double>(written) : 0.0;
 }
 
-void BM_RecordRppStream(benchmark::State &state)
-{
-    record(state, rppStream(static_cast<std::size_t>(state.range(0))));
-}
+void BM_RecordRppStream(benchmark::State &state) { record(state, rppStream(static_cast<std::size_t>(state.range(0)))); }
 
 void BM_RecordFramesOnly(benchmark::State &state)
 {

@@ -2,7 +2,8 @@
 // as fast as possible at 500x real time or more; a seek anywhere under
 // 100 ms), and the pipeline alone from bytes to tracked positions (budget:
 // at least 500k RPP/s): the same session's reads simulated in memory and
-// handed to a fresh Pipeline per iteration, as `reloki bench` measures it. The recording is the paper scenario's three boards simulated for
+// handed to a fresh Pipeline per iteration, as `reloki bench` measures it. The recording is the paper scenario's three
+// boards simulated for
 // --session-minutes (default 60) and written in the recorder's layout by
 // tests/support/SessionFixture.h, once per run.
 #include "Pipeline.h"

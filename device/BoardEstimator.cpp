@@ -9,24 +9,25 @@ namespace reloki {
 
 namespace {
 
-EstimationSettings defaultSettings()
-{
-    return *estimationSettingsFromParameters({});
-}
+EstimationSettings defaultSettings() { return *estimationSettingsFromParameters({}); }
 
 ArrayKind kindOf(proto::ArrayKindCode code)
 {
     switch (code) {
-    case proto::ArrayKindCode::Rta: return ArrayKind::Rta;
-    case proto::ArrayKindCode::Orthogonal: return ArrayKind::Orthogonal;
-    case proto::ArrayKindCode::Custom: break;
+    case proto::ArrayKindCode::Rta:
+        return ArrayKind::Rta;
+    case proto::ArrayKindCode::Orthogonal:
+        return ArrayKind::Orthogonal;
+    case proto::ArrayKindCode::Custom:
+        break;
     }
     return ArrayKind::Custom;
 }
 
 } // namespace
 
-BoardEstimator::BoardEstimator() : m_settings(defaultSettings()), m_estimator(m_settings.geometry, m_settings.estimator) {}
+BoardEstimator::BoardEstimator() : m_settings(defaultSettings()), m_estimator(m_settings.geometry, m_settings.estimator)
+{}
 
 void BoardEstimator::setBoardInfo(const proto::BoardInfo &info)
 {
@@ -92,8 +93,7 @@ void BoardEstimator::rebuild()
         for (const auto &[name, value] : m_overrides)
             values[name] = value;
         const Result<EstimationSettings> overridden = estimationSettingsFromParameters(values);
-        arrayOverridden = !board || !overridden ||
-                          board->geometry.positions() != overridden->geometry.positions() ||
+        arrayOverridden = !board || !overridden || board->geometry.positions() != overridden->geometry.positions() ||
                           board->geometry.carrier().frequencyHz != overridden->geometry.carrier().frequencyHz;
     }
     Result<EstimationSettings> settings = estimationSettingsFromParameters(values);
@@ -240,8 +240,8 @@ NeighbourSample BoardEstimator::estimate(const proto::RppReport &report, qint64 
         const proto::AntennaSample &a = report.antennas[n];
         // A board reporting no raw I/Q (report.raw_iq off) sends zeros: no
         // phase, so the station's estimate is bad_input rather than a guess.
-        sample.phaseRad[n] = (a.i == 0 && a.q == 0) ? std::numeric_limits<double>::quiet_NaN()
-                                                    : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
+        sample.phaseRad[n] =
+            (a.i == 0 && a.q == 0) ? std::numeric_limits<double>::quiet_NaN() : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
         sample.rxPowerDbm[n] = a.rxPowerDbm;
         sample.firstPathPowerDbm[n] = a.firstPathPowerDbm;
     }

@@ -17,13 +17,20 @@ constexpr int kTickMs = 100;
 QString boardStateName(BoardState state)
 {
     switch (state) {
-    case BoardState::Connecting: return QStringLiteral("connecting");
-    case BoardState::Handshaking: return QStringLiteral("handshaking");
-    case BoardState::Connected: return QStringLiteral("connected");
-    case BoardState::Stale: return QStringLiteral("stale");
-    case BoardState::Reconnecting: return QStringLiteral("reconnecting");
-    case BoardState::Incompatible: return QStringLiteral("incompatible");
-    case BoardState::Closed: break;
+    case BoardState::Connecting:
+        return QStringLiteral("connecting");
+    case BoardState::Handshaking:
+        return QStringLiteral("handshaking");
+    case BoardState::Connected:
+        return QStringLiteral("connected");
+    case BoardState::Stale:
+        return QStringLiteral("stale");
+    case BoardState::Reconnecting:
+        return QStringLiteral("reconnecting");
+    case BoardState::Incompatible:
+        return QStringLiteral("incompatible");
+    case BoardState::Closed:
+        break;
     }
     return QStringLiteral("closed");
 }
@@ -48,10 +55,7 @@ BoardSession::BoardSession(std::unique_ptr<Link> link, BoardSessionOptions optio
     m_hostClock.start();
 }
 
-BoardSession::~BoardSession()
-{
-    close();
-}
+BoardSession::~BoardSession() { close(); }
 
 void BoardSession::start()
 {
@@ -108,8 +112,9 @@ void BoardSession::onBytes(const QByteArray &bytes, qint64 hostTimeUs)
 {
     if (m_state == BoardState::Closed || m_state == BoardState::Incompatible)
         return;
-    m_decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
-                   [&](proto::DecodedFrame &&frame) { onFrame(std::move(frame), hostTimeUs); });
+    m_decoder.feed(
+        std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+        [&](proto::DecodedFrame &&frame) { onFrame(std::move(frame), hostTimeUs); });
 }
 
 void BoardSession::onFrame(proto::DecodedFrame &&frame, qint64 hostTimeUs)
@@ -137,7 +142,8 @@ void BoardSession::onBoardInfo(const proto::BoardInfo &info)
 {
     if (proto::protocolMajor(info.protocolVersion) != proto::protocolMajor(proto::kProtocolVersion)) {
         const QString message =
-            QStringLiteral("%1: board %2 speaks protocol %3, this station speaks %4; update the board's firmware or the station")
+            QStringLiteral(
+                "%1: board %2 speaks protocol %3, this station speaks %4; update the board's firmware or the station")
                 .arg(m_link->description())
                 .arg(info.boardId)
                 .arg(QString::fromStdString(proto::protocolVersionText(info.protocolVersion)),

@@ -23,9 +23,9 @@ class BoardEstimator;
 struct CalibrationProgress {
     int slot = 0;
     std::size_t kept = 0;
-    std::size_t readings = 0;      ///< to keep
-    std::size_t warmUpTarget = 0;  ///< to discard first
-    std::size_t cellsSeen = 0;     ///< sweep cell markers so far
+    std::size_t readings = 0;     ///< to keep
+    std::size_t warmUpTarget = 0; ///< to discard first
+    std::size_t cellsSeen = 0;    ///< sweep cell markers so far
     std::optional<std::uint16_t> neighbour;
     std::array<std::size_t, CalibrationCollector::kOutcomeCount> outcomes{}; ///< by CalibrationCollector::Outcome
     std::size_t count(CalibrationCollector::Outcome outcome) const { return outcomes[std::size_t(outcome)]; }

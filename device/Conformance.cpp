@@ -51,10 +51,7 @@ bool boardSends(std::uint8_t type)
     }
 }
 
-bool validUtf8(const std::string &text)
-{
-    return proto::wireUtf8(text) == text;
-}
+bool validUtf8(const std::string &text) { return proto::wireUtf8(text) == text; }
 
 std::string hexType(std::uint8_t type)
 {
@@ -63,17 +60,14 @@ std::string hexType(std::uint8_t type)
     return text;
 }
 
-std::string valueText(const proto::ParamWireValue &value)
-{
-    return parameterValueText(value).toStdString();
-}
+std::string valueText(const proto::ParamWireValue &value) { return parameterValueText(value).toStdString(); }
 
 std::string ackText(const std::optional<proto::Ack> &ack)
 {
     if (!ack)
         return "no ack";
-    std::string text = "ack " + std::to_string(static_cast<int>(ack->code)) + " (" +
-                       std::string(proto::ackCodeName(ack->code)) + ")";
+    std::string text =
+        "ack " + std::to_string(static_cast<int>(ack->code)) + " (" + std::string(proto::ackCodeName(ack->code)) + ")";
     return ack->detail.empty() ? text : text + " '" + ack->detail + "'";
 }
 
@@ -94,10 +88,7 @@ ConformanceSuite::ConformanceSuite(Link &link, ConformanceOptions options) : m_l
     });
 }
 
-std::span<const std::string_view> ConformanceSuite::requirementIds()
-{
-    return kRequirementIds;
-}
+std::span<const std::string_view> ConformanceSuite::requirementIds() { return kRequirementIds; }
 
 void ConformanceSuite::violate(std::string_view id, std::string what)
 {
@@ -152,8 +143,13 @@ void ConformanceSuite::onBytes(const QByteArray &bytes)
     const std::vector<std::uint8_t> ready(m_held.begin(), m_held.begin() + static_cast<std::ptrdiff_t>(pos));
     m_held.erase(m_held.begin(), m_held.begin() + static_cast<std::ptrdiff_t>(pos));
     m_decoder.feed(
-        ready, [&](proto::DecodedFrame &&frame) { observe({std::move(frame), true}); },
-        [&](const proto::DecodedFrame &frame, bool) { observe({frame, false}); });
+        ready,
+        [&](proto::DecodedFrame &&frame) {
+            observe({std::move(frame), true});
+        },
+        [&](const proto::DecodedFrame &frame, bool) {
+            observe({frame, false});
+        });
 }
 
 void ConformanceSuite::observe(Observed observed)
@@ -181,8 +177,8 @@ void ConformanceSuite::observe(Observed observed)
             else
                 pass("R5", "seq 0 and time_us " + std::to_string(frame.deviceTimeUs) + " after the reset");
             if (!observed.decoded || !messageOf<proto::BoardInfo>(frame))
-                violate("R7", "the first frame after a reset is " +
-                                  std::string(proto::messageTypeName(frame.type)) + ", not board_info");
+                violate("R7", "the first frame after a reset is " + std::string(proto::messageTypeName(frame.type)) +
+                                  ", not board_info");
             else
                 m_expectBootLog = true;
         } else {
@@ -208,8 +204,8 @@ void ConformanceSuite::observe(Observed observed)
     m_previous = observed;
 
     if (!boardSends(frame.type))
-        violate("R8", "a frame of type " + hexType(frame.type) + " (" + std::string(proto::messageTypeName(frame.type)) +
-                          "), which a board does not send");
+        violate("R8", "a frame of type " + hexType(frame.type) + " (" +
+                          std::string(proto::messageTypeName(frame.type)) + "), which a board does not send");
     else if (!observed.decoded)
         violate("R8", "a " + std::string(proto::messageTypeName(frame.type)) + " payload that does not decode");
     if (observed.decoded) {
@@ -296,7 +292,8 @@ bool ConformanceSuite::waitUntil(const std::function<bool()> &done, int timeoutM
 }
 
 template <typename T>
-std::optional<std::size_t> ConformanceSuite::findSince(std::size_t from, const std::function<bool(const T &)> &visit) const
+std::optional<std::size_t> ConformanceSuite::findSince(std::size_t from,
+                                                       const std::function<bool(const T &)> &visit) const
 {
     for (std::size_t i = from; i < m_observed.size(); ++i) {
         const T *message = m_observed[i].decoded ? messageOf<T>(m_observed[i].frame) : nullptr;
@@ -424,7 +421,8 @@ void ConformanceSuite::checkUnreadableRequests()
     const std::vector<Unreadable> requests{
         {"an unknown type 0x7e", 0x7E, {}},
         {"a truncated param_get", static_cast<std::uint8_t>(proto::MessageType::ParamGet), {40, 'p'}},
-        {"a health from the host", static_cast<std::uint8_t>(proto::MessageType::Health), std::vector<std::uint8_t>(30, 0)},
+        {"a health from the host", static_cast<std::uint8_t>(proto::MessageType::Health),
+         std::vector<std::uint8_t>(30, 0)},
     };
     std::vector<std::string> answered;
     for (const Unreadable &request : requests) {
@@ -486,7 +484,8 @@ void ConformanceSuite::checkSetInRange(const std::string &name, const proto::Par
     waitUntil(
         [&] {
             ackAt = findSince<proto::Ack>(from, [seq](const proto::Ack &ack) { return ack.requestSeq == seq; });
-            echoAt = findSince<proto::ParamValue>(from, [&](const proto::ParamValue &echo) { return echo.name == name; });
+            echoAt =
+                findSince<proto::ParamValue>(from, [&](const proto::ParamValue &echo) { return echo.name == name; });
             return ackAt && echoAt;
         },
         m_options.answerTimeoutMs);
@@ -539,10 +538,11 @@ void ConformanceSuite::checkSetRefusals(const std::string &name, const proto::Pa
     else
         pass("R20", "set " + name + " (f64) with an i32: ack 3");
 
-    const auto readOnly = std::find_if(m_initialParameters.begin(), m_initialParameters.end(), [](const proto::ParamValue &v) {
-        const ParameterSpec *s = ParameterSchema::board().find(v.name);
-        return s && s->readOnly;
-    });
+    const auto readOnly =
+        std::find_if(m_initialParameters.begin(), m_initialParameters.end(), [](const proto::ParamValue &v) {
+            const ParameterSpec *s = ParameterSchema::board().find(v.name);
+            return s && s->readOnly;
+        });
     if (readOnly == m_initialParameters.end()) {
         violate("R21", "the board lists no read-only parameter");
         return;
@@ -634,7 +634,8 @@ Result<std::vector<RequirementResult>> ConformanceSuite::run()
     waitUntil([&] { return opened; }, 5000);
     disconnect(onOpened);
     if (!opened)
-        return Error{m_linkError.isEmpty() ? std::string("the port did not open within 5 s") : m_linkError.toStdString()};
+        return Error{m_linkError.isEmpty() ? std::string("the port did not open within 5 s")
+                                           : m_linkError.toStdString()};
 
     // A stop skips what is left; writes made are put back (checkWrites).
     listen();

@@ -102,7 +102,7 @@ private:
     ConformanceOptions m_options;
     proto::FrameDecoder m_decoder;
     std::vector<std::uint8_t> m_held; ///< bytes waiting for the rest of a frame before the CRC probe
-    std::uint64_t m_wrongCrcInit = 0;  ///< frames whose CRC checks only with initial value 0
+    std::uint64_t m_wrongCrcInit = 0; ///< frames whose CRC checks only with initial value 0
     std::vector<Observed> m_observed;
     std::map<std::string, Verdict, std::less<>> m_verdicts;
     QElapsedTimer m_clock;

@@ -21,8 +21,7 @@ void encodeRawFrame(std::uint8_t type, std::span<const std::uint8_t> payload, st
     w.u32(crc32(std::span(out).subspan(start + 2)));
 }
 
-void encodeFrame(const Message &message, std::uint16_t seq, std::uint64_t deviceTimeUs,
-                 std::vector<std::uint8_t> &out)
+void encodeFrame(const Message &message, std::uint16_t seq, std::uint64_t deviceTimeUs, std::vector<std::uint8_t> &out)
 {
     const std::size_t start = out.size();
     ByteWriter w(out);

@@ -21,8 +21,7 @@ inline constexpr std::size_t kMaxFrameBytes = kHeaderBytes + kMaxPayloadBytes + 
 static_assert(7 + 4 * 4 * kMaxCirTaps <= kMaxPayloadBytes, "the largest cir_reply fits a frame");
 
 /// Appends one whole frame carrying `message`.
-void encodeFrame(const Message &message, std::uint16_t seq, std::uint64_t deviceTimeUs,
-                 std::vector<std::uint8_t> &out);
+void encodeFrame(const Message &message, std::uint16_t seq, std::uint64_t deviceTimeUs, std::vector<std::uint8_t> &out);
 std::vector<std::uint8_t> encodeFrame(const Message &message, std::uint16_t seq, std::uint64_t deviceTimeUs);
 
 /// Appends a frame with a raw type and payload (tests, and unknown types).

@@ -27,7 +27,7 @@ struct DecodedFrame {
 /// What one link's stream looked like (docs/protocol.md, "Counters").
 struct LinkCounters {
     std::uint64_t bytes = 0;
-    std::uint64_t frames = 0;         ///< valid frames of known types
+    std::uint64_t frames = 0; ///< valid frames of known types
     std::uint64_t crcErrors = 0;
     std::uint64_t resyncs = 0;        ///< times bytes were skipped to find the next frame
     std::uint64_t droppedBytes = 0;   ///< bytes skipped while resynchronising

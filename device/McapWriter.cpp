@@ -179,10 +179,10 @@ void McapWriter::flushChunk()
     out.u64(contentLength);
     out.u64(m_chunkStartNs);
     out.u64(m_chunkEndNs);
-    out.u64(m_chunkRecords.size());                 // uncompressed_size
-    out.u32(proto::crc32(m_chunkRecords));          // uncompressed_crc
+    out.u64(m_chunkRecords.size());        // uncompressed_size
+    out.u32(proto::crc32(m_chunkRecords)); // uncompressed_crc
     putString(out, kNoCompression);
-    out.u64(m_chunkRecords.size());                 // records, u64 length-prefixed
+    out.u64(m_chunkRecords.size()); // records, u64 length-prefixed
     writeToFile(head);
     writeToFile(m_chunkRecords);
     index.chunkLength = kRecordPrefixBytes + contentLength;

@@ -45,7 +45,7 @@ inline constexpr std::uint8_t kMagic[8] = {0x89, 'M', 'C', 'A', 'P', '0', '\r', 
 class McapWriter {
 public:
     struct Options {
-        std::string profile;          ///< Header.profile ("" for none)
+        std::string profile;            ///< Header.profile ("" for none)
         std::string library = "reloki"; ///< Header.library: who wrote the file
         /// A chunk is written once its records reach this many bytes.
         std::size_t chunkBytes = 1u << 20;

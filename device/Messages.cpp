@@ -172,38 +172,55 @@ std::string protocolVersionText(std::uint16_t version)
 std::string_view messageTypeName(std::uint8_t type)
 {
     switch (static_cast<MessageType>(type)) {
-    case MessageType::BoardInfo: return "board_info";
-    case MessageType::RppReport: return "rpp_report";
-    case MessageType::AppMessage: return "app_message";
-    case MessageType::Health: return "health";
-    case MessageType::LogLine: return "log_line";
-    case MessageType::BoardInfoRequest: return "board_info_request";
-    case MessageType::ParamListRequest: return "param_list_request";
-    case MessageType::ParamGet: return "param_get";
-    case MessageType::ParamSet: return "param_set";
-    case MessageType::ParamValue: return "param_value";
-    case MessageType::ParamSave: return "param_save";
-    case MessageType::ParamReset: return "param_reset";
-    case MessageType::Reboot: return "reboot";
-    case MessageType::Ack: return "ack";
-    case MessageType::CirRequest: return "cir_request";
-    case MessageType::CirReply: return "cir_reply";
-    case MessageType::CellMarker: return "cell_marker";
+    case MessageType::BoardInfo:
+        return "board_info";
+    case MessageType::RppReport:
+        return "rpp_report";
+    case MessageType::AppMessage:
+        return "app_message";
+    case MessageType::Health:
+        return "health";
+    case MessageType::LogLine:
+        return "log_line";
+    case MessageType::BoardInfoRequest:
+        return "board_info_request";
+    case MessageType::ParamListRequest:
+        return "param_list_request";
+    case MessageType::ParamGet:
+        return "param_get";
+    case MessageType::ParamSet:
+        return "param_set";
+    case MessageType::ParamValue:
+        return "param_value";
+    case MessageType::ParamSave:
+        return "param_save";
+    case MessageType::ParamReset:
+        return "param_reset";
+    case MessageType::Reboot:
+        return "reboot";
+    case MessageType::Ack:
+        return "ack";
+    case MessageType::CirRequest:
+        return "cir_request";
+    case MessageType::CirReply:
+        return "cir_reply";
+    case MessageType::CellMarker:
+        return "cell_marker";
     }
     return "unknown";
 }
 
-bool isKnownMessageType(std::uint8_t type)
-{
-    return messageTypeName(type) != "unknown";
-}
+bool isKnownMessageType(std::uint8_t type) { return messageTypeName(type) != "unknown"; }
 
 std::string_view arrayKindName(ArrayKindCode kind)
 {
     switch (kind) {
-    case ArrayKindCode::Rta: return "rta";
-    case ArrayKindCode::Orthogonal: return "orthogonal";
-    case ArrayKindCode::Custom: break;
+    case ArrayKindCode::Rta:
+        return "rta";
+    case ArrayKindCode::Orthogonal:
+        return "orthogonal";
+    case ArrayKindCode::Custom:
+        break;
     }
     return "custom";
 }
@@ -211,14 +228,22 @@ std::string_view arrayKindName(ArrayKindCode kind)
 std::string_view ackCodeName(AckCode code)
 {
     switch (code) {
-    case AckCode::Ok: return "ok";
-    case AckCode::UnknownParameter: return "unknown parameter";
-    case AckCode::OutOfRange: return "out of range";
-    case AckCode::WrongType: return "wrong type";
-    case AckCode::ReadOnly: return "read-only";
-    case AckCode::FlashError: return "flash error";
-    case AckCode::Busy: return "busy";
-    case AckCode::BadRequest: return "bad request";
+    case AckCode::Ok:
+        return "ok";
+    case AckCode::UnknownParameter:
+        return "unknown parameter";
+    case AckCode::OutOfRange:
+        return "out of range";
+    case AckCode::WrongType:
+        return "wrong type";
+    case AckCode::ReadOnly:
+        return "read-only";
+    case AckCode::FlashError:
+        return "flash error";
+    case AckCode::Busy:
+        return "busy";
+    case AckCode::BadRequest:
+        return "bad request";
     }
     return "unknown error";
 }
@@ -226,12 +251,12 @@ std::string_view ackCodeName(AckCode code)
 MessageType messageType(const Message &message)
 {
     static constexpr MessageType kTypes[] = {
-        MessageType::BoardInfo, MessageType::RppReport,        MessageType::AppMessage,
-        MessageType::Health,    MessageType::LogLine,          MessageType::BoardInfoRequest,
-        MessageType::ParamListRequest, MessageType::ParamGet,  MessageType::ParamSet,
-        MessageType::ParamValue, MessageType::ParamSave,       MessageType::ParamReset,
-        MessageType::Reboot,    MessageType::Ack,              MessageType::CirRequest,
-        MessageType::CirReply,  MessageType::CellMarker,
+        MessageType::BoardInfo,        MessageType::RppReport,  MessageType::AppMessage,
+        MessageType::Health,           MessageType::LogLine,    MessageType::BoardInfoRequest,
+        MessageType::ParamListRequest, MessageType::ParamGet,   MessageType::ParamSet,
+        MessageType::ParamValue,       MessageType::ParamSave,  MessageType::ParamReset,
+        MessageType::Reboot,           MessageType::Ack,        MessageType::CirRequest,
+        MessageType::CirReply,         MessageType::CellMarker,
     };
     static_assert(std::size(kTypes) == std::variant_size_v<Message>);
     return kTypes[message.index()];
@@ -424,8 +449,8 @@ std::string valueText(const ParamWireValue &value)
 struct Describer {
     std::string operator()(const BoardInfo &m) const
     {
-        return "board_info id=" + std::to_string(m.boardId) + " serial=" + m.usbSerial + " firmware=" +
-               std::to_string(m.firmwareVersion[0]) + "." + std::to_string(m.firmwareVersion[1]) + "." +
+        return "board_info id=" + std::to_string(m.boardId) + " serial=" + m.usbSerial +
+               " firmware=" + std::to_string(m.firmwareVersion[0]) + "." + std::to_string(m.firmwareVersion[1]) + "." +
                std::to_string(m.firmwareVersion[2]) + " protocol=" + protocolVersionText(m.protocolVersion) +
                " array=" + std::to_string(static_cast<int>(m.arrayKind)) + " channel=" + std::to_string(m.channel);
     }
@@ -435,8 +460,9 @@ struct Describer {
                            " range=" + number(m.rangeM) + " m twr=" + (m.twrOk ? "ok" : "failed") + " iq=";
         for (const AntennaSample &a : m.antennas)
             text += "(" + std::to_string(a.i) + "," + std::to_string(a.q) + ")";
-        text += " board_status=" + std::to_string(static_cast<int>(m.boardStatus)) + " board_mask=" +
-                std::to_string(m.boardMask) + " az=" + number(m.boardAzimuthRad) + " el=" + number(m.boardElevationRad);
+        text += " board_status=" + std::to_string(static_cast<int>(m.boardStatus)) +
+                " board_mask=" + std::to_string(m.boardMask) + " az=" + number(m.boardAzimuthRad) +
+                " el=" + number(m.boardElevationRad);
         return text;
     }
     std::string operator()(const AppMessage &m) const
@@ -447,9 +473,10 @@ struct Describer {
     std::string operator()(const Health &m) const
     {
         return "health uptime=" + std::to_string(m.uptimeS) + " s attempts=" + std::to_string(m.rppAttempts) +
-               " fail init/data/ranging/bearing=" + std::to_string(m.failuresInit) + "/" + std::to_string(m.failuresData) +
-               "/" + std::to_string(m.failuresRanging) + "/" + std::to_string(m.failuresBearing) +
-               " backoffs=" + std::to_string(m.csmaBackoffs) + " queue=" + std::to_string(m.queueDepth);
+               " fail init/data/ranging/bearing=" + std::to_string(m.failuresInit) + "/" +
+               std::to_string(m.failuresData) + "/" + std::to_string(m.failuresRanging) + "/" +
+               std::to_string(m.failuresBearing) + " backoffs=" + std::to_string(m.csmaBackoffs) +
+               " queue=" + std::to_string(m.queueDepth);
     }
     std::string operator()(const LogLine &m) const
     {
@@ -483,16 +510,13 @@ struct Describer {
     }
     std::string operator()(const CellMarker &m) const
     {
-        return "cell_marker cell=" + std::to_string(m.cellIndex) + " range=" + number(m.trueRangeM) + " m pan=" +
-               number(m.panRad) + " tilt=" + number(m.tiltRad) + " readings=" + std::to_string(m.readings);
+        return "cell_marker cell=" + std::to_string(m.cellIndex) + " range=" + number(m.trueRangeM) +
+               " m pan=" + number(m.panRad) + " tilt=" + number(m.tiltRad) + " readings=" + std::to_string(m.readings);
     }
 };
 
 } // namespace
 
-std::string describeMessage(const Message &message)
-{
-    return std::visit(Describer{}, message);
-}
+std::string describeMessage(const Message &message) { return std::visit(Describer{}, message); }
 
 } // namespace reloki::proto

@@ -62,9 +62,9 @@ struct BoardInfo {
 
 /// What one module measured at the first path.
 struct AntennaSample {
-    std::int16_t i = 0;            ///< CIR real part at the first path
-    std::int16_t q = 0;            ///< CIR imaginary part at the first path
-    float sfdAngleRad = 0.0f;      ///< the module's SFD angle correction beta
+    std::int16_t i = 0;               ///< CIR real part at the first path
+    std::int16_t q = 0;               ///< CIR imaginary part at the first path
+    float sfdAngleRad = 0.0f;         ///< the module's SFD angle correction beta
     std::uint16_t firstPathIndex = 0; ///< DW1000 FP_INDEX, 10.6 fixed point
     float firstPathPowerDbm = 0.0f;
     float rxPowerDbm = 0.0f;
@@ -214,9 +214,9 @@ struct CellMarker {
     bool operator==(const CellMarker &) const = default;
 };
 
-using Message = std::variant<BoardInfo, RppReport, AppMessage, Health, LogLine, BoardInfoRequest, ParamListRequest,
-                             ParamGet, ParamSet, ParamValue, ParamSave, ParamReset, Reboot, Ack, CirRequest, CirReply,
-                             CellMarker>;
+using Message =
+    std::variant<BoardInfo, RppReport, AppMessage, Health, LogLine, BoardInfoRequest, ParamListRequest, ParamGet,
+                 ParamSet, ParamValue, ParamSave, ParamReset, Reboot, Ack, CirRequest, CirReply, CellMarker>;
 
 MessageType messageType(const Message &message);
 

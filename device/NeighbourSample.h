@@ -19,16 +19,16 @@ namespace reloki {
 struct NeighbourSample {
     qint64 hostTimeUs = 0;
     std::uint64_t deviceTimeUs = 0;
-    int slot = 0;                 ///< which connected board (station-side index)
-    std::uint16_t boardId = 0;    ///< the receiving board, when known
+    int slot = 0;              ///< which connected board (station-side index)
+    std::uint16_t boardId = 0; ///< the receiving board, when known
     std::uint16_t neighbourId = 0;
     std::uint16_t rppSeq = 0;
     bool twrOk = false;
     double rangeM = 0.0;
-    std::array<double, 4> phaseRad{};    ///< atan2(Q, I) - SFD angle, per antenna
+    std::array<double, 4> phaseRad{}; ///< atan2(Q, I) - SFD angle, per antenna
     std::array<float, 4> rxPowerDbm{};
     std::array<float, 4> firstPathPowerDbm{};
-    BearingEstimate station;             ///< the station's recomputation
+    BearingEstimate station;                            ///< the station's recomputation
     Eigen::Vector3d position = Eigen::Vector3d::Zero(); ///< range * u; zero without a bearing
     proto::BoardBearingStatus boardStatus = proto::BoardBearingStatus::NoMeasurement;
     std::uint8_t boardMask = 0;

@@ -4,8 +4,7 @@ namespace reloki {
 
 NeighbourTracks::NeighbourTracks(const TrackerConfig &config, double rangeSigmaM, double bearingSigmaRad)
     : m_config(config), m_rangeSigmaM(rangeSigmaM), m_bearingSigmaRad(bearingSigmaRad)
-{
-}
+{}
 
 void NeighbourTracks::apply(NeighbourSample &sample)
 {
@@ -30,9 +29,6 @@ void NeighbourTracks::apply(NeighbourSample &sample)
         sample.track = update.state;
 }
 
-void NeighbourTracks::reset()
-{
-    m_trackers.clear();
-}
+void NeighbourTracks::reset() { m_trackers.clear(); }
 
 } // namespace reloki

@@ -120,17 +120,19 @@ void ParameterClient::onTimeout()
     const int attempts = m_options.retries + 1;
     switch (m_current->kind) {
     case Kind::ReadAll:
-        finishCurrent(false, m_readTotal < 0 ? QStringLiteral("no parameters from the board after %1 requests").arg(attempts)
-                                             : QStringLiteral("received %1 of %2 parameters after %3 requests")
-                                                   .arg(m_readIndexes.size())
-                                                   .arg(m_readTotal)
-                                                   .arg(m_current->requests));
+        finishCurrent(false, m_readTotal < 0
+                                 ? QStringLiteral("no parameters from the board after %1 requests").arg(attempts)
+                                 : QStringLiteral("received %1 of %2 parameters after %3 requests")
+                                       .arg(m_readIndexes.size())
+                                       .arg(m_readTotal)
+                                       .arg(m_current->requests));
         break;
     case Kind::Set:
         finishCurrent(false, QStringLiteral("no answer from the board after %1 attempts").arg(attempts));
         break;
     case Kind::Verify:
-        finishCurrent(false, QStringLiteral("written, but the read-back got no answer after %1 attempts").arg(attempts));
+        finishCurrent(false,
+                      QStringLiteral("written, but the read-back got no answer after %1 attempts").arg(attempts));
         break;
     case Kind::Command:
         finishCurrent(false, QStringLiteral("no answer from the board after %1 attempts").arg(attempts));
@@ -207,8 +209,9 @@ void ParameterClient::finishCurrent(bool ok, const QString &reason)
         emit setFinished(QString::fromStdString(op.name), ok, reason);
         break;
     case Kind::Command:
-        emit commandFinished(QString::fromUtf8(proto::messageTypeName(static_cast<std::uint8_t>(proto::messageType(op.request))).data()),
-                             ok, reason);
+        emit commandFinished(
+            QString::fromUtf8(proto::messageTypeName(static_cast<std::uint8_t>(proto::messageType(op.request))).data()),
+            ok, reason);
         break;
     }
     startNext();

@@ -17,10 +17,7 @@ Pipeline::Pipeline(StationState &state, QObject *parent) : QObject(parent), m_st
     qRegisterMetaType<NeighbourSample>();
 }
 
-Pipeline::~Pipeline()
-{
-    closeAll();
-}
+Pipeline::~Pipeline() { closeAll(); }
 
 int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
 {
@@ -32,7 +29,8 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     board->estimator.setMethod(m_method);
     board->estimator.setCorrection(correctionFor({}));
     BoardSession *session = board->session.get();
-    connect(session, &BoardSession::frameReceived, this, [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
+    connect(session, &BoardSession::frameReceived, this,
+            [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
     connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState state) {
         followLink(slot, state);
         publishBoard(slot);
@@ -237,7 +235,8 @@ void Pipeline::logCorrection(int slot)
     const std::optional<std::string> &problem = estimator.correctionProblem();
     if (problem)
         log(slot, proto::Severity::Warning,
-            QStringLiteral("the correction table is not applied to this board: %1").arg(QString::fromStdString(*problem)));
+            QStringLiteral("the correction table is not applied to this board: %1")
+                .arg(QString::fromStdString(*problem)));
     else
         log(slot, proto::Severity::Info, QStringLiteral("the correction table corrects this board's estimates"));
 }

@@ -23,7 +23,8 @@ namespace {
 
 // SQLite's companions of a database file: an orphaned write-ahead log next
 // to a new file would be replayed into it.
-const std::array<QString, 3> kCompanionSuffixes{QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")};
+const std::array<QString, 3> kCompanionSuffixes{QStringLiteral("-wal"), QStringLiteral("-shm"),
+                                                QStringLiteral("-journal")};
 
 // What a path that is not a regular file names ("a character device");
 // nullopt for a regular file, or when nothing is there.
@@ -50,10 +51,7 @@ Recorder::Recorder(QObject *parent) : QObject(parent), m_inbox(std::make_shared<
     qRegisterMetaType<RecorderStats>();
 }
 
-Recorder::~Recorder()
-{
-    shutdownThread(QStringLiteral("user"));
-}
+Recorder::~Recorder() { shutdownThread(QStringLiteral("user")); }
 
 std::optional<QString> Recorder::start(const QString &path, const RecorderOptions &options)
 {
@@ -144,7 +142,9 @@ std::optional<QString> Recorder::start(const QString &path, const RecorderOption
     } else {
         m_slotOffset = options.append ? worker->slotOffset() : 0;
         const std::lock_guard lock(m_inbox->itemsMutex);
-        m_inbox->wakeWorker = [worker] { QMetaObject::invokeMethod(worker, &RecorderWorker::flush, Qt::QueuedConnection); };
+        m_inbox->wakeWorker = [worker] {
+            QMetaObject::invokeMethod(worker, &RecorderWorker::flush, Qt::QueuedConnection);
+        };
     }
     return problem;
 }
@@ -207,15 +207,9 @@ void Recorder::onWorkerFailed(const QString &message)
     emit failed(message);
 }
 
-bool Recorder::isRecording() const
-{
-    return m_inbox->snapshot().recording;
-}
+bool Recorder::isRecording() const { return m_inbox->snapshot().recording; }
 
-RecorderStats Recorder::stats() const
-{
-    return m_inbox->snapshot();
-}
+RecorderStats Recorder::stats() const { return m_inbox->snapshot(); }
 
 void Recorder::recordBoard(int slot, const QString &link, const std::optional<proto::BoardInfo> &info)
 {
@@ -253,7 +247,8 @@ void Recorder::addSweepPlan(int slot, const QString &planJson, qint64 hostUs)
     queueMarker(session::kMarkerSweepPlan, hostUs, slot, planJson);
 }
 
-void Recorder::addRigCell(int slot, std::uint32_t cellIndex, double trueRangeM, double panDeg, double tiltDeg, qint64 hostUs)
+void Recorder::addRigCell(int slot, std::uint32_t cellIndex, double trueRangeM, double panDeg, double tiltDeg,
+                          qint64 hostUs)
 {
     RecorderMarkerItem item{hostUs, fileSlot(slot), QString(), session::kMarkerRigCell};
     item.cellIndex = cellIndex;

@@ -52,8 +52,8 @@ struct RecorderStats {
     quint64 framesWritten = 0;
     quint64 estimatesWritten = 0; ///< rows of both sources
     quint64 markersWritten = 0;
-    qint64 bytesOnDisk = 0;       ///< the file and its write-ahead log
-    double durationS = 0.0;       ///< since start, up to now or the stop
+    qint64 bytesOnDisk = 0; ///< the file and its write-ahead log
+    double durationS = 0.0; ///< since start, up to now or the stop
 };
 
 /// Records one session to one SQLite file (device/SessionSchema.h, docs/

@@ -58,13 +58,19 @@ QString describeSqlError(const QString &nativeCode, const QString &text)
     if (!ok)
         code = sqliteCodeFromText(text);
     switch (code) {
-    case kSqliteFull: return QStringLiteral("the disk is full (%1)").arg(text);
-    case kSqliteIoError: return QStringLiteral("a disk write failed; the disk may be full or gone (%1)").arg(text);
-    case kSqliteReadOnly: return QStringLiteral("the file became read-only (%1)").arg(text);
-    case kSqliteCantOpen: return QStringLiteral("the file can no longer be opened (%1)").arg(text);
+    case kSqliteFull:
+        return QStringLiteral("the disk is full (%1)").arg(text);
+    case kSqliteIoError:
+        return QStringLiteral("a disk write failed; the disk may be full or gone (%1)").arg(text);
+    case kSqliteReadOnly:
+        return QStringLiteral("the file became read-only (%1)").arg(text);
+    case kSqliteCantOpen:
+        return QStringLiteral("the file can no longer be opened (%1)").arg(text);
     case kSqliteCorrupt:
-    case kSqliteNotADatabase: return QStringLiteral("the file was damaged by someone else (%1)").arg(text);
-    default: break;
+    case kSqliteNotADatabase:
+        return QStringLiteral("the file was damaged by someone else (%1)").arg(text);
+    default:
+        break;
     }
     return text;
 }
@@ -95,17 +101,24 @@ sqlite3 *sqliteHandle(const QSqlDatabase &db)
 const char *boardStatusWord(proto::BoardBearingStatus status)
 {
     switch (status) {
-    case proto::BoardBearingStatus::Ok: return "ok";
-    case proto::BoardBearingStatus::TooFewRows: return "too_few_rows";
-    case proto::BoardBearingStatus::RankDeficient: return "rank_deficient";
-    case proto::BoardBearingStatus::NoMeasurement: break;
+    case proto::BoardBearingStatus::Ok:
+        return "ok";
+    case proto::BoardBearingStatus::TooFewRows:
+        return "too_few_rows";
+    case proto::BoardBearingStatus::RankDeficient:
+        return "rank_deficient";
+    case proto::BoardBearingStatus::NoMeasurement:
+        break;
     }
     return "no_measurement";
 }
 
 QString firmwareText(const proto::BoardInfo &info)
 {
-    return QStringLiteral("%1.%2.%3").arg(info.firmwareVersion[0]).arg(info.firmwareVersion[1]).arg(info.firmwareVersion[2]);
+    return QStringLiteral("%1.%2.%3")
+        .arg(info.firmwareVersion[0])
+        .arg(info.firmwareVersion[1])
+        .arg(info.firmwareVersion[2]);
 }
 
 QString boardInfoJson(const proto::BoardInfo &info)
@@ -146,16 +159,12 @@ constexpr int kRowsPerStatement = 32;
 RecordedStationEstimate::RecordedStationEstimate(const NeighbourSample &sample)
     : boardId(sample.boardId), phaseRad(sample.phaseRad), status(sample.station.status), mask(sample.station.mask),
       azEl(sample.station.azEl), position(sample.position), hasPosition(sample.hasBearing())
-{
-}
+{}
 
-RowBatch::~RowBatch()
-{
-    reset();
-}
+RowBatch::~RowBatch() { reset(); }
 
-bool RowBatch::prepare(sqlite3 *db, const char *table, const std::vector<std::string> &columns,
-                       int rowsPerStatement, QString &error)
+bool RowBatch::prepare(sqlite3 *db, const char *table, const std::vector<std::string> &columns, int rowsPerStatement,
+                       QString &error)
 {
     reset();
     m_db = db;
@@ -223,9 +232,15 @@ bool RowBatch::write(sqlite3_stmt *statement, std::size_t firstValue, std::size_
         const SqlValue &value = m_values[firstValue + i];
         const int column = static_cast<int>(i) + 1;
         switch (value.kind) {
-        case SqlValue::Kind::Null: status = sqlite3_bind_null(statement, column); break;
-        case SqlValue::Kind::Integer: status = sqlite3_bind_int64(statement, column, value.i64); break;
-        case SqlValue::Kind::Real: status = sqlite3_bind_double(statement, column, value.f64); break;
+        case SqlValue::Kind::Null:
+            status = sqlite3_bind_null(statement, column);
+            break;
+        case SqlValue::Kind::Integer:
+            status = sqlite3_bind_int64(statement, column, value.i64);
+            break;
+        case SqlValue::Kind::Real:
+            status = sqlite3_bind_double(statement, column, value.f64);
+            break;
         case SqlValue::Kind::StaticText:
             status = sqlite3_bind_text(statement, column, value.data, static_cast<int>(value.size), SQLITE_STATIC);
             break;
@@ -298,10 +313,7 @@ RecorderWorker::RecorderWorker(std::shared_ptr<RecorderInbox> inbox, QObject *pa
     connect(&m_batchTimer, &QTimer::timeout, this, &RecorderWorker::flush);
 }
 
-RecorderWorker::~RecorderWorker()
-{
-    closeDatabase();
-}
+RecorderWorker::~RecorderWorker() { closeDatabase(); }
 
 bool RecorderWorker::run(QSqlQuery &query)
 {
@@ -323,7 +335,8 @@ bool RecorderWorker::prepare(QSqlQuery &query, const QString &sql)
 std::optional<QString> RecorderWorker::continueFile()
 {
     QSqlQuery query(m_db);
-    if (!query.exec(QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(session::kMetaSchemaVersion))))
+    if (!query.exec(
+            QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(session::kMetaSchemaVersion))))
         return QStringLiteral("it is not a session recording (%1)").arg(describeSqlError(query.lastError()));
     if (!query.next())
         return QStringLiteral("it is not a session recording (no schema_version)");
@@ -350,7 +363,7 @@ std::optional<QString> RecorderWorker::continueFile()
 }
 
 std::optional<QString> RecorderWorker::open(const QString &path, const RecorderOptions &options,
-                                           const RecorderFileLock *fileLock)
+                                            const RecorderFileLock *fileLock)
 {
     m_path = path;
     m_options = options;
@@ -376,12 +389,12 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
         return problem(describeSqlError(pragma.lastError()));
     const QString journalMode = pragma.value(0).toString();
     if (journalMode.compare(QLatin1String("wal"), Qt::CaseInsensitive) != 0)
-        return problem(QStringLiteral("the file system does not allow a write-ahead log (journal mode %1)").arg(journalMode));
+        return problem(
+            QStringLiteral("the file system does not allow a write-ahead log (journal mode %1)").arg(journalMode));
     pragma.finish();
     if (!pragma.exec(QStringLiteral("PRAGMA synchronous=NORMAL")))
         return problem(describeSqlError(pragma.lastError()));
-    if (options.maxPageCount > 0 &&
-        !pragma.exec(QStringLiteral("PRAGMA max_page_count=%1").arg(options.maxPageCount)))
+    if (options.maxPageCount > 0 && !pragma.exec(QStringLiteral("PRAGMA max_page_count=%1").arg(options.maxPageCount)))
         return problem(describeSqlError(pragma.lastError()));
     pragma.finish();
 
@@ -405,32 +418,36 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
     const QString application =
         !options.application.isEmpty() ? options.application
         : QCoreApplication::instance()
-            ? (QCoreApplication::applicationName() + QLatin1Char(' ') + QCoreApplication::applicationVersion()).trimmed()
+            ? (QCoreApplication::applicationName() + QLatin1Char(' ') + QCoreApplication::applicationVersion())
+                  .trimmed()
             : QString();
     sqlite3 *handle = sqliteHandle(m_db);
     const bool prepared =
         prepare(m_insertMeta, QStringLiteral("INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)")) &&
-        m_frames.prepare(handle, "frames", {"id", "host_us", "device_us", "slot", "type", "seq", "bytes"}, kRowsPerStatement,
-                         m_lastSqlError) &&
-        m_measurements.prepare(handle, "rpp_measurements", rppMeasurementColumns(), kRowsPerStatement, m_lastSqlError) &&
+        m_frames.prepare(handle, "frames", {"id", "host_us", "device_us", "slot", "type", "seq", "bytes"},
+                         kRowsPerStatement, m_lastSqlError) &&
+        m_measurements.prepare(handle, "rpp_measurements", rppMeasurementColumns(), kRowsPerStatement,
+                               m_lastSqlError) &&
         m_estimates.prepare(handle, "estimates",
-                            {"frame_id", "source", "host_us", "device_us", "slot", "board_id", "neighbour_id", "range_m",
-                             "x_m", "y_m", "z_m", "az_deg", "el_deg", "mask", "status"},
+                            {"frame_id", "source", "host_us", "device_us", "slot", "board_id", "neighbour_id",
+                             "range_m", "x_m", "y_m", "z_m", "az_deg", "el_deg", "mask", "status"},
                             kRowsPerStatement, m_lastSqlError) &&
-        prepare(m_insertBoard, QStringLiteral("INSERT OR IGNORE INTO boards (slot, board_id, usb_serial, link, first_host_us) "
-                                              "VALUES (?, ?, ?, ?, ?)")) &&
+        prepare(m_insertBoard,
+                QStringLiteral("INSERT OR IGNORE INTO boards (slot, board_id, usb_serial, link, first_host_us) "
+                               "VALUES (?, ?, ?, ?, ?)")) &&
         prepare(m_updateBoard, QStringLiteral("UPDATE boards SET board_id = ?, usb_serial = ? WHERE slot = ?")) &&
         prepare(m_insertBoardInfo, QStringLiteral("INSERT INTO board_info (host_us, slot, json) VALUES (?, ?, ?)")) &&
         prepare(m_insertParameters, QStringLiteral("INSERT INTO parameters (host_us, slot, json) VALUES (?, ?, ?)")) &&
-        prepare(m_insertMarker, QStringLiteral("INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, "
-                                               "pan_deg, tilt_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"));
+        prepare(m_insertMarker,
+                QStringLiteral("INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, "
+                               "pan_deg, tilt_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"));
     const QString now = QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs);
-    const bool metaWritten =
-        options.append ? writeMeta(session::kMetaResumedUtc, now)
-                       : writeMeta(session::kMetaSchemaVersion, QString::number(session::kSchemaVersion)) &&
-                             writeMeta(session::kMetaApplication,
-                                       application.isEmpty() ? QStringLiteral("reloki") : application) &&
-                             writeMeta(session::kMetaCreatedUtc, now);
+    const bool metaWritten = options.append
+                                 ? writeMeta(session::kMetaResumedUtc, now)
+                                 : writeMeta(session::kMetaSchemaVersion, QString::number(session::kSchemaVersion)) &&
+                                       writeMeta(session::kMetaApplication,
+                                                 application.isEmpty() ? QStringLiteral("reloki") : application) &&
+                                       writeMeta(session::kMetaCreatedUtc, now);
     if (!prepared || !metaWritten) {
         m_db.rollback();
         return problem(m_lastSqlError);
@@ -706,33 +723,39 @@ bool RecorderWorker::writeMeasurements(std::int64_t frameId, const proto::RppRep
         const proto::AntennaSample &a = rpp.antennas[n];
         const bool hasPhase = a.i != 0 || a.q != 0;
         const double phase = station ? station->phaseRad[n] : phaseOfArrival(a.i, a.q, a.sfdAngleRad);
-        const std::array<SqlValue, kAntennaColumns> columns{
-            SqlValue::integer(a.i), SqlValue::integer(a.q), SqlValue::real(static_cast<double>(a.sfdAngleRad)),
-            SqlValue::nullableReal(hasPhase, phase), SqlValue::integer(a.firstPathIndex),
-            SqlValue::real(static_cast<double>(a.firstPathPowerDbm)), SqlValue::real(static_cast<double>(a.rxPowerDbm))};
+        const std::array<SqlValue, kAntennaColumns> columns{SqlValue::integer(a.i),
+                                                            SqlValue::integer(a.q),
+                                                            SqlValue::real(static_cast<double>(a.sfdAngleRad)),
+                                                            SqlValue::nullableReal(hasPhase, phase),
+                                                            SqlValue::integer(a.firstPathIndex),
+                                                            SqlValue::real(static_cast<double>(a.firstPathPowerDbm)),
+                                                            SqlValue::real(static_cast<double>(a.rxPowerDbm))};
         std::copy(columns.begin(), columns.end(), row.begin() + 1 + static_cast<std::ptrdiff_t>(n * kAntennaColumns));
     }
     return m_measurements.add(row, m_lastSqlError);
 }
 
-bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
-                                    const RecordedStationEstimate *station, BatchCounts &counts)
+bool RecorderWorker::writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame,
+                                    const proto::RppReport &rpp, const RecordedStationEstimate *station,
+                                    BatchCounts &counts)
 {
     const SlotState &state = m_slots[slot];
-    const std::uint16_t boardId = station && station->boardId != 0 ? station->boardId : state.info ? state.info->boardId : 0;
+    const std::uint16_t boardId = station && station->boardId != 0 ? station->boardId
+                                  : state.info                     ? state.info->boardId
+                                                                   : 0;
     const double range = static_cast<double>(rpp.rangeM);
     auto add = [&](std::string_view source, bool hasBearing, bool hasPosition, double azimuthRad, double elevationRad,
                    const Eigen::Vector3d &position, std::uint8_t mask, std::string_view status) {
-        if (!m_estimates.add({SqlValue::integer(frameId), SqlValue::staticText(source), SqlValue::integer(frame.hostTimeUs),
-                              SqlValue::integer(static_cast<std::int64_t>(frame.frame.deviceTimeUs)), SqlValue::integer(slot),
-                              SqlValue::integer(boardId), SqlValue::integer(rpp.sourceId),
-                              SqlValue::nullableReal(rpp.twrOk, range), SqlValue::nullableReal(hasPosition, position.x()),
-                              SqlValue::nullableReal(hasPosition, position.y()),
-                              SqlValue::nullableReal(hasPosition, position.z()),
-                              SqlValue::nullableReal(hasBearing, radToDeg(azimuthRad)),
-                              SqlValue::nullableReal(hasBearing, radToDeg(elevationRad)), SqlValue::integer(mask),
-                              SqlValue::staticText(status)},
-                             m_lastSqlError))
+        if (!m_estimates.add(
+                {SqlValue::integer(frameId), SqlValue::staticText(source), SqlValue::integer(frame.hostTimeUs),
+                 SqlValue::integer(static_cast<std::int64_t>(frame.frame.deviceTimeUs)), SqlValue::integer(slot),
+                 SqlValue::integer(boardId), SqlValue::integer(rpp.sourceId), SqlValue::nullableReal(rpp.twrOk, range),
+                 SqlValue::nullableReal(hasPosition, position.x()), SqlValue::nullableReal(hasPosition, position.y()),
+                 SqlValue::nullableReal(hasPosition, position.z()),
+                 SqlValue::nullableReal(hasBearing, radToDeg(azimuthRad)),
+                 SqlValue::nullableReal(hasBearing, radToDeg(elevationRad)), SqlValue::integer(mask),
+                 SqlValue::staticText(status)},
+                m_lastSqlError))
             return false;
         ++counts.estimates;
         return true;
@@ -809,7 +832,8 @@ void RecorderWorker::fail(const QString &cause)
         // Best effort: the reason helps whoever opens the file later. It
         // does not make the file complete (no closed_utc), and when the
         // disk is full it fails like the batch did.
-        if (m_db.transaction() && !(writeMeta(session::kMetaStopReason, QStringLiteral("error: ") + cause) && m_db.commit()))
+        if (m_db.transaction() &&
+            !(writeMeta(session::kMetaStopReason, QStringLiteral("error: ") + cause) && m_db.commit()))
             m_db.rollback();
     }
     closeDatabase();
@@ -830,8 +854,8 @@ void RecorderWorker::releaseStatements()
 {
     for (RowBatch *rows : {&m_frames, &m_measurements, &m_estimates})
         rows->reset();
-    for (QSqlQuery *query : {&m_insertBoard, &m_updateBoard, &m_insertBoardInfo, &m_insertParameters, &m_insertMarker,
-                             &m_insertMeta})
+    for (QSqlQuery *query :
+         {&m_insertBoard, &m_updateBoard, &m_insertBoardInfo, &m_insertParameters, &m_insertMarker, &m_insertMeta})
         *query = QSqlQuery();
 }
 

@@ -139,7 +139,10 @@ public:
                  QString &error);
     /// Queues one row (one value per column); writes when a statement is full.
     bool add(std::span<const SqlValue> row, QString &error);
-    bool add(std::initializer_list<SqlValue> row, QString &error) { return add(std::span(row.begin(), row.end()), error); }
+    bool add(std::initializer_list<SqlValue> row, QString &error)
+    {
+        return add(std::span(row.begin(), row.end()), error);
+    }
     /// Writes the rows still queued.
     bool flush(QString &error);
     /// Forgets the queued rows (a failed batch).

@@ -24,7 +24,8 @@ constexpr auto kRppReport = static_cast<std::uint8_t>(proto::MessageType::RppRep
 // bytes do not hold one valid frame.
 std::optional<std::pair<proto::DecodedFrame, std::vector<std::uint8_t>>> parseRecordedFrame(const QByteArray &bytes)
 {
-    const std::span data(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size()));
+    const std::span data(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
+                         static_cast<std::size_t>(bytes.size()));
     std::optional<proto::DecodedFrame> decoded;
     proto::FrameDecoder decoder;
     decoder.feed(data, [&](proto::DecodedFrame &&frame) {
@@ -179,10 +180,7 @@ const SessionFrame *ReplayClock::peek()
     return &m_buffer.front();
 }
 
-bool ReplayClock::atEnd()
-{
-    return peek() == nullptr;
-}
+bool ReplayClock::atEnd() { return peek() == nullptr; }
 
 const SessionFrame *ReplayClock::nextBufferedFrame(int slot) const
 {
@@ -386,10 +384,7 @@ void ReplayClock::setAsFastAsPossible(bool enabled)
         m_timer.setInterval(enabled ? 0 : kPacedTickMs);
 }
 
-void ReplayClock::setLoop(bool enabled)
-{
-    m_loop = enabled;
-}
+void ReplayClock::setLoop(bool enabled) { m_loop = enabled; }
 
 void ReplayClock::reanchor()
 {
@@ -423,8 +418,7 @@ void ReplayClock::fail(const QString &message)
 
 ReplayLink::ReplayLink(ReplayClock &clock, int slot, QString description)
     : m_clock(&clock), m_slot(slot), m_description(std::move(description))
-{
-}
+{}
 
 ReplayLink::~ReplayLink()
 {
@@ -432,10 +426,7 @@ ReplayLink::~ReplayLink()
         m_clock->unregisterLink(this);
 }
 
-QString ReplayLink::description() const
-{
-    return m_description;
-}
+QString ReplayLink::description() const { return m_description; }
 
 void ReplayLink::open()
 {
@@ -492,8 +483,9 @@ bool ReplayLink::write(const QByteArray &bytes)
     if (!m_open)
         return false;
     std::vector<proto::DecodedFrame> requests;
-    m_hostDecoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
-                       [&](proto::DecodedFrame &&frame) { requests.push_back(std::move(frame)); });
+    m_hostDecoder.feed(
+        std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+        [&](proto::DecodedFrame &&frame) { requests.push_back(std::move(frame)); });
     for (const proto::DecodedFrame &request : requests)
         answer(request);
     // Replies go out from the event loop, never from inside the session's
@@ -532,7 +524,8 @@ void ReplayLink::answer(const proto::DecodedFrame &request)
         if (found != state.end())
             m_replies.push_back({(*found)->type, (*found)->payload});
         else
-            queueAck(request, AckCode::UnknownParameter, "the recording holds no value of " + get->name + " up to here");
+            queueAck(request, AckCode::UnknownParameter,
+                     "the recording holds no value of " + get->name + " up to here");
     } else if (std::holds_alternative<proto::ParamSet>(request.message) ||
                std::holds_alternative<proto::ParamSave>(request.message) ||
                std::holds_alternative<proto::ParamReset>(request.message) ||
@@ -596,7 +589,8 @@ void ReplayLink::inject(std::uint8_t type, std::span<const std::uint8_t> payload
 {
     std::vector<std::uint8_t> frame;
     proto::encodeRawFrame(type, payload, m_sequence->first, m_sequence->second, frame);
-    emit bytesReceived(QByteArray(reinterpret_cast<const char *>(frame.data()), static_cast<qsizetype>(frame.size())), hostUs);
+    emit bytesReceived(QByteArray(reinterpret_cast<const char *>(frame.data()), static_cast<qsizetype>(frame.size())),
+                       hostUs);
 }
 
 void ReplayLink::deliverRecorded(std::span<const SessionFrame> frames)

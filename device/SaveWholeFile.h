@@ -12,8 +12,8 @@ namespace reloki {
 /// cause ("the disk is full").
 inline QString saveWholeFile(const QString &path, const QByteArray &bytes, const OutputRules &rules = {})
 {
-    const std::optional<Error> error =
-        writeWholeFile(path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())), rules);
+    const std::optional<Error> error = writeWholeFile(
+        path.toStdString(), std::string_view(bytes.constData(), static_cast<std::size_t>(bytes.size())), rules);
     return error ? QString::fromStdString(error->message) : QString();
 }
 

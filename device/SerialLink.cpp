@@ -50,14 +50,11 @@ void SerialLink::open()
     m_backlog = 0;
     m_backlogReported = false;
     const SerialLinkSettings settings = m_settings;
-    QMetaObject::invokeMethod(m_worker, [worker = m_worker, settings] { worker->openPort(settings); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker, [worker = m_worker, settings] { worker->openPort(settings); }, Qt::QueuedConnection);
 }
 
-void SerialLink::close()
-{
-    QMetaObject::invokeMethod(m_worker, &SerialWorker::closePort, Qt::QueuedConnection);
-}
+void SerialLink::close() { QMetaObject::invokeMethod(m_worker, &SerialWorker::closePort, Qt::QueuedConnection); }
 
 bool SerialLink::write(const QByteArray &bytes)
 {
@@ -65,26 +62,20 @@ bool SerialLink::write(const QByteArray &bytes)
         if (!m_backlogReported) {
             m_backlogReported = true;
             emit warning(QStringLiteral("%1: write backlog full (%2 bytes): the board is not reading")
-                                   .arg(m_settings.portName)
-                                   .arg(m_backlog.load()));
+                             .arg(m_settings.portName)
+                             .arg(m_backlog.load()));
         }
         return false;
     }
     m_backlog += bytes.size();
-    QMetaObject::invokeMethod(m_worker, [worker = m_worker, bytes] { worker->writeBytes(bytes); },
-                              Qt::QueuedConnection);
+    QMetaObject::invokeMethod(
+        m_worker, [worker = m_worker, bytes] { worker->writeBytes(bytes); }, Qt::QueuedConnection);
     return true;
 }
 
-QString SerialLink::description() const
-{
-    return m_settings.portName;
-}
+QString SerialLink::description() const { return m_settings.portName; }
 
-void SerialLink::rememberUsbSerial(const QString &usbSerial)
-{
-    m_settings.usbSerial = usbSerial;
-}
+void SerialLink::rememberUsbSerial(const QString &usbSerial) { m_settings.usbSerial = usbSerial; }
 
 void SerialLink::onBytesWritten(qint64 bytes)
 {
@@ -93,9 +84,6 @@ void SerialLink::onBytesWritten(qint64 bytes)
         m_backlog = 0;
 }
 
-void SerialLink::onWorkerFailed(const QString &message)
-{
-    emit errorOccurred(message);
-}
+void SerialLink::onWorkerFailed(const QString &message) { emit errorOccurred(message); }
 
 } // namespace reloki

@@ -14,8 +14,8 @@ class SerialWorker;
 
 /// Settings fixed at connect time.
 struct SerialLinkSettings {
-    QString portName;          ///< "ttyACM0" or a path such as "/dev/ttyACM0" or a symlink
-    QString usbSerial;         ///< when known: find the board by it if portName is gone
+    QString portName;  ///< "ttyACM0" or a path such as "/dev/ttyACM0" or a symlink
+    QString usbSerial; ///< when known: find the board by it if portName is gone
     qint32 baudRate = 921600;
     qint64 maxWriteBacklog = 64 * 1024; ///< bytes queued for the board before writes are refused
 };

@@ -10,9 +10,7 @@ QString SerialPortDescription::vidPid() const
 {
     if (!hasUsbIds)
         return {};
-    return QStringLiteral("%1:%2")
-        .arg(vendorId, 4, 16, QLatin1Char('0'))
-        .arg(productId, 4, 16, QLatin1Char('0'));
+    return QStringLiteral("%1:%2").arg(vendorId, 4, 16, QLatin1Char('0')).arg(productId, 4, 16, QLatin1Char('0'));
 }
 
 QList<SerialPortDescription> availableSerialPorts()

@@ -7,9 +7,9 @@ namespace reloki {
 
 /// One serial port as the connection picker shows it.
 struct SerialPortDescription {
-    QString portName;     ///< e.g. ttyACM0
-    QString systemPath;   ///< e.g. /dev/ttyACM0
-    QString description;  ///< the USB product string, when the system knows it
+    QString portName;    ///< e.g. ttyACM0
+    QString systemPath;  ///< e.g. /dev/ttyACM0
+    QString description; ///< the USB product string, when the system knows it
     QString manufacturer;
     QString serialNumber; ///< the USB serial number: how a board is recognised after a replug
     quint16 vendorId = 0;

@@ -10,7 +10,7 @@ namespace {
 
 /// QSerialPort's lock folders on Linux, in its order: the first that is
 /// readable and writable is the one used.
-constexpr const char *kLockFolders[] = {"/var/lock", "/etc/locks", "/var/spool/locks", "/var/spool/uucp",
+constexpr const char *kLockFolders[] = {"/var/lock", "/etc/locks", "/var/spool/locks",  "/var/spool/uucp",
                                         "/tmp",      "/var/tmp",   "/var/lock/lockdev", "/run/lock"};
 
 QString lockFolder()

@@ -14,10 +14,10 @@ namespace reloki {
 /// killed whose process id a live process of that name now has: then
 /// nobody can open the port until the file is removed.
 struct SerialPortLock {
-    QString lockFile;      ///< e.g. /var/lock/LCK..ttyACM0
-    qint64 pid = 0;        ///< as the file names it; 0 when unreadable
-    QString program;       ///< as the file names it
-    bool running = false;  ///< a process with that id runs now
+    QString lockFile;       ///< e.g. /var/lock/LCK..ttyACM0
+    qint64 pid = 0;         ///< as the file names it; 0 when unreadable
+    QString program;        ///< as the file names it
+    bool running = false;   ///< a process with that id runs now
     bool holdsPort = false; ///< that process has the port open
 
     /// One sentence for the user: who holds the port, or which file to

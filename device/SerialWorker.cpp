@@ -32,10 +32,7 @@ QString resolvePort(const SerialLinkSettings &settings)
 
 } // namespace
 
-SerialWorker::~SerialWorker()
-{
-    closePort();
-}
+SerialWorker::~SerialWorker() { closePort(); }
 
 void SerialWorker::openPort(const SerialLinkSettings &settings)
 {

@@ -35,7 +35,7 @@ private:
     QString errorText() const;
 
     QSerialPort *m_port = nullptr;
-    QString m_portPath; ///< as the user named it, for messages
+    QString m_portPath;   ///< as the user named it, for messages
     QString m_systemPath; ///< the device it resolved to when opened
     bool m_failedThisCycle = false;
 };

@@ -162,19 +162,22 @@ Json floatValue(float value)
 
 Json estimateJson(const SessionEstimate &row)
 {
-    return Json{{"host_time_us", row.hostUs},      {"device_time_us", row.deviceUs},
-                {"board_id", row.boardId},         {"neighbour_id", row.neighbourId},
-                {"source", row.source},            {"range_m", numberOrNull(row.rangeM)},
-                {"x_m", numberOrNull(row.xM)},     {"y_m", numberOrNull(row.yM)},
-                {"z_m", numberOrNull(row.zM)},     {"az_deg", numberOrNull(row.azDeg)},
-                {"el_deg", numberOrNull(row.elDeg)}, {"mask", row.mask},
+    return Json{{"host_time_us", row.hostUs},
+                {"device_time_us", row.deviceUs},
+                {"board_id", row.boardId},
+                {"neighbour_id", row.neighbourId},
+                {"source", row.source},
+                {"range_m", numberOrNull(row.rangeM)},
+                {"x_m", numberOrNull(row.xM)},
+                {"y_m", numberOrNull(row.yM)},
+                {"z_m", numberOrNull(row.zM)},
+                {"az_deg", numberOrNull(row.azDeg)},
+                {"el_deg", numberOrNull(row.elDeg)},
+                {"mask", row.mask},
                 {"status", row.status}};
 }
 
-Json optionalInt(const std::optional<int> &value)
-{
-    return value ? Json(*value) : Json(nullptr);
-}
+Json optionalInt(const std::optional<int> &value) { return value ? Json(*value) : Json(nullptr); }
 
 Json measurementJson(const SessionMeasurement &row)
 {
@@ -190,12 +193,9 @@ Json measurementJson(const SessionMeasurement &row)
                                 {"first_path_power_dbm", numberOrNull(a.firstPathPowerDbm)},
                                 {"rx_power_dbm", numberOrNull(a.rxPowerDbm)}});
     }
-    return Json{{"host_time_us", row.hostUs},
-                {"device_time_us", row.deviceUs},
-                {"board_id", optionalInt(row.boardId)},
-                {"neighbour_id", optionalInt(row.neighbourId)},
-                {"range_m", numberOrNull(row.rangeM)},
-                {"antennas", std::move(antennas)}};
+    return Json{{"host_time_us", row.hostUs},           {"device_time_us", row.deviceUs},
+                {"board_id", optionalInt(row.boardId)}, {"neighbour_id", optionalInt(row.neighbourId)},
+                {"range_m", numberOrNull(row.rangeM)},  {"antennas", std::move(antennas)}};
 }
 
 Json healthJson(const SessionFrame &frame, std::optional<int> boardId, const proto::Health &health)
@@ -222,8 +222,8 @@ Json boardInfoJson(const SessionFrame &frame, const proto::BoardInfo &info)
                 {"device_time_us", frame.deviceUs},
                 {"board_id", info.boardId},
                 {"usb_serial", info.usbSerial},
-                {"firmware", std::to_string(info.firmwareVersion[0]) + "." + std::to_string(info.firmwareVersion[1]) + "." +
-                                 std::to_string(info.firmwareVersion[2])},
+                {"firmware", std::to_string(info.firmwareVersion[0]) + "." + std::to_string(info.firmwareVersion[1]) +
+                                 "." + std::to_string(info.firmwareVersion[2])},
                 {"protocol_version", proto::protocolVersionText(info.protocolVersion)},
                 {"array_kind", std::string(proto::arrayKindName(info.arrayKind))},
                 {"antenna_positions_mm", std::move(positions)},
@@ -269,10 +269,7 @@ private:
     McapExportCounts m_counts;
 };
 
-std::string boardTopic(int boardId)
-{
-    return "/board/" + std::to_string(boardId);
-}
+std::string boardTopic(int boardId) { return "/board/" + std::to_string(boardId); }
 
 } // namespace
 
@@ -323,8 +320,9 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
         }))
         return fail(error->message);
 
-    Result<std::vector<SessionFrame>> frames = reader.framesOfTypes(
-        {static_cast<std::uint8_t>(proto::MessageType::Health), static_cast<std::uint8_t>(proto::MessageType::BoardInfo)});
+    Result<std::vector<SessionFrame>> frames =
+        reader.framesOfTypes({static_cast<std::uint8_t>(proto::MessageType::Health),
+                              static_cast<std::uint8_t>(proto::MessageType::BoardInfo)});
     if (!frames)
         return fail(frames.error());
     proto::FrameDecoder decoder;
@@ -339,7 +337,8 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
             continue;
         if (const auto *health = std::get_if<proto::Health>(&*message)) {
             const std::optional<int> boardId = boardOfSlot(frame.slot);
-            channels.write(Kind::Health, topicOfSlot(frame.slot, boardId), frame.hostUs, healthJson(frame, boardId, *health));
+            channels.write(Kind::Health, topicOfSlot(frame.slot, boardId), frame.hostUs,
+                           healthJson(frame, boardId, *health));
         } else if (const auto *info = std::get_if<proto::BoardInfo>(&*message)) {
             channels.write(Kind::Info, boardTopic(info->boardId), frame.hostUs, boardInfoJson(frame, *info));
         }

@@ -37,10 +37,7 @@ std::optional<int> optionalInt(const QVariant &value)
     return value.toInt();
 }
 
-std::string text(const QVariant &value)
-{
-    return value.toString().toStdString();
-}
+std::string text(const QVariant &value) { return value.toString().toStdString(); }
 
 std::uint32_t bigEndian32(const QByteArray &bytes, qsizetype at)
 {
@@ -174,8 +171,7 @@ SessionEstimate boardEstimateOf(const NeighbourSample &sample, int boardId)
 
 SessionReader::SessionReader(QString path, QString connectionName, QSqlDatabase db)
     : m_path(std::move(path)), m_connectionName(std::move(connectionName)), m_db(std::move(db))
-{
-}
+{}
 
 SessionReader::~SessionReader()
 {
@@ -219,8 +215,8 @@ Result<std::unique_ptr<SessionReader>> SessionReader::open(const QString &path)
     // The header's page count is valid when its "version valid for" matches
     // the change counter. A write-ahead log beside the file may hold pages
     // a checkpoint had not yet copied, so only judge a file without one.
-    const std::uint32_t pageSizeField = static_cast<std::uint32_t>(static_cast<std::uint8_t>(header[16])) << 8 |
-                                        static_cast<std::uint8_t>(header[17]);
+    const std::uint32_t pageSizeField =
+        static_cast<std::uint32_t>(static_cast<std::uint8_t>(header[16])) << 8 | static_cast<std::uint8_t>(header[17]);
     const qint64 pageSize = pageSizeField == 1 ? 65536 : pageSizeField;
     const qint64 pageCount = bigEndian32(header, 28);
     const bool pageCountValid = bigEndian32(header, 24) == bigEndian32(header, 92);
@@ -257,7 +253,8 @@ std::optional<std::string> SessionReader::lockedBy(const QSqlError &error) const
     constexpr int kSqliteBusy = 5;
     constexpr int kSqliteLocked = 6;
     const int code = error.nativeErrorCode().toInt() & 0xff;
-    if (code != kSqliteBusy && code != kSqliteLocked && !error.databaseText().contains(QLatin1String("database is locked")))
+    if (code != kSqliteBusy && code != kSqliteLocked &&
+        !error.databaseText().contains(QLatin1String("database is locked")))
         return std::nullopt;
     return "the file is locked by " +
            fileLockHolder(m_path, "POSIX").value_or(QStringLiteral("another program")).toStdString() + " (" +
@@ -336,10 +333,10 @@ std::optional<Error> SessionReader::validate()
                                           : " (it has " + found.join(QStringLiteral(", ")).toStdString() + ")"));
     }
     if (!missingColumns.isEmpty())
-        return fileError("not a schema-" + std::to_string(m_schemaVersion == 0 ? session::kSchemaVersion : m_schemaVersion) +
-                         " session recording: it lacks the column" +
-                         std::string(missingColumns.size() > 1 ? "s " : " ") +
-                         missingColumns.join(QStringLiteral(", ")).toStdString());
+        return fileError(
+            "not a schema-" + std::to_string(m_schemaVersion == 0 ? session::kSchemaVersion : m_schemaVersion) +
+            " session recording: it lacks the column" + std::string(missingColumns.size() > 1 ? "s " : " ") +
+            missingColumns.join(QStringLiteral(", ")).toStdString());
     if (m_schemaVersion == 0)
         return fileError("its meta table has no schema_version: not a finished session recording header");
 
@@ -410,8 +407,8 @@ Result<SessionSummary> SessionReader::summary()
 {
     SessionSummary summary;
     summary.schemaVersion = m_schemaVersion;
-    if (std::optional<Error> error = streamRows(QStringLiteral("SELECT key, value FROM meta"), {}, QStringLiteral("meta"),
-                                                [&](const QSqlQuery &query) {
+    if (std::optional<Error> error = streamRows(QStringLiteral("SELECT key, value FROM meta"), {},
+                                                QStringLiteral("meta"), [&](const QSqlQuery &query) {
                                                     const QString key = query.value(0).toString();
                                                     const QString value = query.value(1).toString();
                                                     if (key == QLatin1String(session::kMetaApplication))
@@ -440,18 +437,23 @@ Result<SessionSummary> SessionReader::summary()
             const qint64 rows = query.value(1).toLongLong();
             total += rows;
             if (byKey)
-                (*byKey)[key == QLatin1String("type") ? typeName(query.value(0).toInt()) : text(query.value(0))] += rows;
+                (*byKey)[key == QLatin1String("type") ? typeName(query.value(0).toInt()) : text(query.value(0))] +=
+                    rows;
             return true;
         });
     };
     const QString none;
     for (auto [table, key, byKey, total] :
          {std::tuple{QStringLiteral("frames"), QStringLiteral("type"), &summary.framesByType, &summary.frames},
-          std::tuple{QStringLiteral("estimates"), QStringLiteral("source"), &summary.estimatesBySource, &summary.estimates},
+          std::tuple{QStringLiteral("estimates"), QStringLiteral("source"), &summary.estimatesBySource,
+                     &summary.estimates},
           std::tuple{QStringLiteral("markers"), QStringLiteral("kind"), &summary.markersByKind, &summary.markers},
-          std::tuple{QStringLiteral("measurements"), none, static_cast<std::map<std::string, qint64> *>(nullptr), &summary.measurements},
-          std::tuple{QStringLiteral("board_info"), none, static_cast<std::map<std::string, qint64> *>(nullptr), &summary.boardInfoSnapshots},
-          std::tuple{QStringLiteral("parameters"), none, static_cast<std::map<std::string, qint64> *>(nullptr), &summary.parameterSnapshots}})
+          std::tuple{QStringLiteral("measurements"), none, static_cast<std::map<std::string, qint64> *>(nullptr),
+                     &summary.measurements},
+          std::tuple{QStringLiteral("board_info"), none, static_cast<std::map<std::string, qint64> *>(nullptr),
+                     &summary.boardInfoSnapshots},
+          std::tuple{QStringLiteral("parameters"), none, static_cast<std::map<std::string, qint64> *>(nullptr),
+                     &summary.parameterSnapshots}})
         if (std::optional<Error> error = count(table, key, byKey, *total))
             return *error;
 
@@ -475,8 +477,9 @@ Result<std::vector<SessionFrame>> SessionReader::readFrames(FramePosition after,
     if (!query) {
         query.emplace(m_db);
         query->setForwardOnly(true);
-        const QString select = QStringLiteral("SELECT %1 FROM frames WHERE (host_us, id) > (?, ?)%2 ORDER BY host_us, id LIMIT ?")
-                                   .arg(kFrameColumns, slot ? QStringLiteral(" AND slot = ?") : QString());
+        const QString select =
+            QStringLiteral("SELECT %1 FROM frames WHERE (host_us, id) > (?, ?)%2 ORDER BY host_us, id LIMIT ?")
+                .arg(kFrameColumns, slot ? QStringLiteral(" AND slot = ?") : QString());
         if (!query->prepare(select)) {
             const Error error = queryError(QStringLiteral("frames"), *query);
             query.reset();
@@ -519,13 +522,13 @@ Result<std::vector<SessionFrame>> SessionReader::framesOfTypes(const std::vector
     for (const std::uint8_t type : types)
         codes.append(QString::number(type));
     std::vector<SessionFrame> frames;
-    if (std::optional<Error> error = streamRows(
-            QStringLiteral("SELECT %1 FROM frames WHERE type IN (%2) ORDER BY host_us, id")
-                .arg(kFrameColumns, codes.join(QLatin1Char(','))),
-            {}, QStringLiteral("frames"), [&](const QSqlQuery &query) {
-                frames.push_back(frameOf(query));
-                return true;
-            }))
+    if (std::optional<Error> error =
+            streamRows(QStringLiteral("SELECT %1 FROM frames WHERE type IN (%2) ORDER BY host_us, id")
+                           .arg(kFrameColumns, codes.join(QLatin1Char(','))),
+                       {}, QStringLiteral("frames"), [&](const QSqlQuery &query) {
+                           frames.push_back(frameOf(query));
+                           return true;
+                       }))
         return *error;
     return frames;
 }
@@ -535,11 +538,12 @@ std::optional<Error> SessionReader::forEachEstimate(const std::function<bool(con
 {
     // Driven by the frames' time index: rows come in the order a replay
     // delivers their frames, with no sort of the whole table.
-    const QString sql = QStringLiteral("SELECT e.frame_id, e.source, e.host_us, e.device_us, e.slot, e.board_id,"
-                                       " e.neighbour_id, e.range_m, e.x_m, e.y_m, e.z_m, e.az_deg, e.el_deg, e.mask, e.status"
-                                       " FROM frames f JOIN estimates e ON e.frame_id = f.id%1"
-                                       " ORDER BY f.host_us, f.id, e.source")
-                            .arg(source ? QStringLiteral(" AND e.source = ?") : QString());
+    const QString sql =
+        QStringLiteral("SELECT e.frame_id, e.source, e.host_us, e.device_us, e.slot, e.board_id,"
+                       " e.neighbour_id, e.range_m, e.x_m, e.y_m, e.z_m, e.az_deg, e.el_deg, e.mask, e.status"
+                       " FROM frames f JOIN estimates e ON e.frame_id = f.id%1"
+                       " ORDER BY f.host_us, f.id, e.source")
+            .arg(source ? QStringLiteral(" AND e.source = ?") : QString());
     QVariantList values;
     if (source)
         values.append(QString::fromStdString(*source));
@@ -586,34 +590,33 @@ std::optional<Error> SessionReader::forEachMeasurement(const std::function<bool(
                  rowPerAntenna ? QStringLiteral(", m.antenna") : QString());
     std::optional<SessionMeasurement> current;
     bool stopped = false;
-    const std::optional<Error> error = streamRows(
-        sql, {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
-            const qint64 frameId = query.value(0).toLongLong();
-            if (current && current->frameId != frameId) {
-                stopped = !visit(*current);
-                current.reset();
-                if (stopped)
-                    return false;
-            }
-            if (!current) {
-                current.emplace();
-                current->frameId = frameId;
-                current->hostUs = query.value(1).toLongLong();
-                current->deviceUs = query.value(2).toLongLong();
-                current->slot = query.value(3).toInt();
-                current->boardId = optionalInt(query.value(4));
-                current->neighbourId = optionalInt(query.value(5));
-                current->rangeM = optionalReal(query.value(6));
-            }
-            for (int n = 0; n < (rowPerAntenna ? 1 : 4); ++n) {
-                const int at = kFirstAntennaColumn + n * kAntennaColumns;
-                current->antennas.push_back({query.value(at).toInt(), query.value(at + 1).toInt(),
-                                             optionalReal(query.value(at + 2)), optionalReal(query.value(at + 3)),
-                                             query.value(at + 4).toInt(), optionalReal(query.value(at + 5)),
-                                             optionalReal(query.value(at + 6))});
-            }
-            return true;
-        });
+    const std::optional<Error> error = streamRows(sql, {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
+        const qint64 frameId = query.value(0).toLongLong();
+        if (current && current->frameId != frameId) {
+            stopped = !visit(*current);
+            current.reset();
+            if (stopped)
+                return false;
+        }
+        if (!current) {
+            current.emplace();
+            current->frameId = frameId;
+            current->hostUs = query.value(1).toLongLong();
+            current->deviceUs = query.value(2).toLongLong();
+            current->slot = query.value(3).toInt();
+            current->boardId = optionalInt(query.value(4));
+            current->neighbourId = optionalInt(query.value(5));
+            current->rangeM = optionalReal(query.value(6));
+        }
+        for (int n = 0; n < (rowPerAntenna ? 1 : 4); ++n) {
+            const int at = kFirstAntennaColumn + n * kAntennaColumns;
+            current->antennas.push_back({query.value(at).toInt(), query.value(at + 1).toInt(),
+                                         optionalReal(query.value(at + 2)), optionalReal(query.value(at + 3)),
+                                         query.value(at + 4).toInt(), optionalReal(query.value(at + 5)),
+                                         optionalReal(query.value(at + 6))});
+        }
+        return true;
+    });
     if (error)
         return error;
     if (current && !stopped)
@@ -685,7 +688,8 @@ std::optional<Error> SessionReader::checkIntegrity(std::vector<std::string> *det
                                                     const QString row = query.value(0).toString();
                                                     if (row == QLatin1String("ok"))
                                                         return true;
-                                                    for (const QString &line : row.split(QLatin1Char('\n'), Qt::SkipEmptyParts))
+                                                    for (const QString &line :
+                                                         row.split(QLatin1Char('\n'), Qt::SkipEmptyParts))
                                                         if (!line.startsWith(QLatin1String("*** ")))
                                                             problems.append(line.trimmed());
                                                     return problems.size() < kMaxProblems;
@@ -700,8 +704,8 @@ std::optional<Error> SessionReader::checkIntegrity(std::vector<std::string> *det
     }
     const qsizetype more = problems.size() - 1;
     const std::string andMore = more == 0 ? std::string()
-                                : " (and " + std::string(problems.size() >= kMaxProblems ? "at least " : "") +
-                                      std::to_string(more) + " more problem" + (more > 1 ? "s" : "") + ")";
+                                          : " (and " + std::string(problems.size() >= kMaxProblems ? "at least " : "") +
+                                                std::to_string(more) + " more problem" + (more > 1 ? "s" : "") + ")";
     return fileError("damaged: " + problems.first().toStdString() + andMore);
 }
 

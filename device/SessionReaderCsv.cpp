@@ -4,7 +4,6 @@
 #include "BearingEstimator.h"
 #include "EstimateCsv.h"
 
-
 namespace reloki {
 
 namespace {

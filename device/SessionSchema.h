@@ -24,12 +24,12 @@ inline constexpr int kMaxBoards = 64;
 
 /// meta.key values.
 inline constexpr const char *kMetaSchemaVersion = "schema_version";
-inline constexpr const char *kMetaApplication = "application";   ///< "reloki-station 0.1.0"
-inline constexpr const char *kMetaCreatedUtc = "created_utc";    ///< ISO 8601
+inline constexpr const char *kMetaApplication = "application"; ///< "reloki-station 0.1.0"
+inline constexpr const char *kMetaCreatedUtc = "created_utc";  ///< ISO 8601
 /// Set only by a clean close: a file without it was not finished (killed,
 /// disk full) and holds everything up to its last committed batch.
 inline constexpr const char *kMetaClosedUtc = "closed_utc";
-inline constexpr const char *kMetaStopReason = "stop_reason";    ///< "user", "duration", "error: ..."
+inline constexpr const char *kMetaStopReason = "stop_reason"; ///< "user", "duration", "error: ..."
 
 /// markers.kind values. A kind is an addition an older reader can ignore
 /// (it lists markers by kind), so a new one keeps the schema version.
@@ -137,13 +137,13 @@ inline constexpr const char *kCreateFramesByTime = "CREATE INDEX frames_by_time 
 
 /// What the recorder creates, in order.
 inline constexpr std::array<const char *, 10> kCreateStatements{
-    kCreateMeta,      kCreateBoards,     kCreateFrames,  kCreateRppMeasurements, kCreateMeasurementsView,
-    kCreateEstimates, kCreateBoardInfo, kCreateParameters, kCreateMarkers,       kCreateFramesByTime,
+    kCreateMeta,      kCreateBoards,    kCreateFrames,     kCreateRppMeasurements, kCreateMeasurementsView,
+    kCreateEstimates, kCreateBoardInfo, kCreateParameters, kCreateMarkers,         kCreateFramesByTime,
 };
 
 /// What a version-1 file holds, for reading one (and for tests writing one).
 inline constexpr std::array<const char *, 9> kCreateStatementsV1{
-    kCreateMeta,        kCreateBoards,     kCreateFrames,  kCreateMeasurementsV1, kCreateEstimatesV1,
+    kCreateMeta,      kCreateBoards,     kCreateFrames,  kCreateMeasurementsV1, kCreateEstimatesV1,
     kCreateBoardInfo, kCreateParameters, kCreateMarkers, kCreateFramesByTime,
 };
 

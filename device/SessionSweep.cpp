@@ -19,10 +19,7 @@ namespace {
 
 constexpr auto kCellMarkerType = static_cast<std::uint8_t>(proto::MessageType::CellMarker);
 
-double roundTo(double value, double step)
-{
-    return std::round(value / step) * step;
-}
+double roundTo(double value, double step) { return std::round(value / step) * step; }
 
 // The message of a recorded frame (its bytes run sync to CRC), or nullopt
 // when they hold none this station reads.
@@ -31,9 +28,9 @@ std::optional<proto::Message> recordedMessage(const SessionFrame &frame)
     if (static_cast<std::size_t>(frame.bytes.size()) < proto::kHeaderBytes + proto::kCrcBytes)
         return std::nullopt;
     const auto *data = reinterpret_cast<const std::uint8_t *>(frame.bytes.constData());
-    return proto::decodePayload(
-        frame.type, std::span(data + proto::kHeaderBytes,
-                              static_cast<std::size_t>(frame.bytes.size()) - proto::kHeaderBytes - proto::kCrcBytes));
+    return proto::decodePayload(frame.type,
+                                std::span(data + proto::kHeaderBytes, static_cast<std::size_t>(frame.bytes.size()) -
+                                                                          proto::kHeaderBytes - proto::kCrcBytes));
 }
 
 void appendField(std::string &line, const std::optional<double> &value)
@@ -342,8 +339,8 @@ Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optiona
                           *other + ")"};
             return false;
         }
-        readings.push_back({reading.sample.phaseRad, reading.cell->truth.position().normalized(),
-                            reading.sample.firstPathGapDb()});
+        readings.push_back(
+            {reading.sample.phaseRad, reading.cell->truth.position().normalized(), reading.sample.firstPathGapDb()});
         return true;
     });
     if (error)
@@ -363,8 +360,8 @@ Result<CorrectionTable> learnCorrectionTable(SessionReader &reader, std::optiona
             continue;
         const CorrectionBoard named{b.boardId.value_or(0), b.usbSerial.toStdString()};
         if (board && board->usbSerial != named.usbSerial)
-            return Error{reader.path().toStdString() + " holds readings of two boards (USB serials " + board->usbSerial +
-                         " and " + named.usbSerial + "): a table corrects one board's distortion"};
+            return Error{reader.path().toStdString() + " holds readings of two boards (USB serials " +
+                         board->usbSerial + " and " + named.usbSerial + "): a table corrects one board's distortion"};
         board = named;
     }
     Result<CorrectionTable> learned = CorrectionTable::learn(*geometry, readings, *stepDeg, minReadings);
@@ -391,15 +388,16 @@ Result<CovarianceMap> readCovarianceMap(SessionReader &reader, SweepEstimateSour
     ParameterValues overrides;
     if (source != SweepEstimateSource::Board)
         overrides["pdoa.incidence_model"] = std::int32_t{source == SweepEstimateSource::Paper ? 1 : 0};
-    const std::optional<Error> error = forEachSweepSample(reader, *cells, overrides, correction, [&](const SweepSample &reading) {
-        const SessionEstimate row =
-            source == SweepEstimateSource::Board ? boardEstimateOf(reading.sample) : stationEstimateOf(reading.sample);
-        std::optional<Eigen::Vector3d> position;
-        if (row.xM && row.yM && row.zM)
-            position = Eigen::Vector3d(*row.xM, *row.yM, *row.zM);
-        map.addReading(reading.cell->truth, position);
-        return true;
-    });
+    const std::optional<Error> error =
+        forEachSweepSample(reader, *cells, overrides, correction, [&](const SweepSample &reading) {
+            const SessionEstimate row = source == SweepEstimateSource::Board ? boardEstimateOf(reading.sample)
+                                                                             : stationEstimateOf(reading.sample);
+            std::optional<Eigen::Vector3d> position;
+            if (row.xM && row.yM && row.zM)
+                position = Eigen::Vector3d(*row.xM, *row.yM, *row.zM);
+            map.addReading(reading.cell->truth, position);
+            return true;
+        });
     if (error)
         return *error;
     return map;

@@ -110,7 +110,8 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
         // snapshot to the next and the trail does not shimmer.
         std::optional<qint64> lastSpan;
         const qint64 spacing = std::max<qint64>(1, m_limits.trailSpacingUs);
-        for (auto it = track.samples.rbegin(); it != track.samples.rend() && it->hostTimeUs >= std::min(rateFrom, trailFrom); ++it) {
+        for (auto it = track.samples.rbegin();
+             it != track.samples.rend() && it->hostTimeUs >= std::min(rateFrom, trailFrom); ++it) {
             if (it->hostTimeUs >= rateFrom)
                 ++inWindow;
             if (it->hostTimeUs < trailFrom || !it->hasBearing())
@@ -120,12 +121,14 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
                 continue;
             lastSpan = span;
             view.trail.push_back({it->hostTimeUs, it->position,
-                                  it->track ? it->track->position : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())});
+                                  it->track ? it->track->position
+                                            : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())});
         }
         std::reverse(view.trail.begin(), view.trail.end());
         // A neighbour seen for less than the window is rated over its own span.
         const qint64 span = std::min(m_limits.rateWindowUs, nowUs - track.samples.front().hostTimeUs);
-        view.rateHz = span > 0 && inWindow > 1 ? static_cast<double>(inWindow - 1) / (static_cast<double>(span) / 1e6) : 0.0;
+        view.rateHz =
+            span > 0 && inWindow > 1 ? static_cast<double>(inWindow - 1) / (static_cast<double>(span) / 1e6) : 0.0;
         snapshot.neighbours.push_back(std::move(view));
     }
     snapshot.logs.assign(m_logs.begin(), m_logs.end());

@@ -44,7 +44,7 @@ struct NeighbourView {
     int slot = 0;
     std::uint16_t neighbourId = 0;
     NeighbourSample latest;
-    double rateHz = 0.0;           ///< over the last few seconds
+    double rateHz = 0.0; ///< over the last few seconds
     qint64 lastSeenHostUs = 0;
     std::uint64_t totalSamples = 0;
     struct TrailPoint {
@@ -65,8 +65,8 @@ struct MessageTypeStats {
     qint64 lastHostUs = 0;
     std::uint16_t lastSeq = 0;
     qint64 describedHostUs = 0; ///< when lastValue and lastHex were made
-    QString lastValue; ///< the last decoded message, as text
-    QString lastHex;   ///< the last frame's bytes, as sent (re-encoded from the decoded message)
+    QString lastValue;          ///< the last decoded message, as text
+    QString lastHex;            ///< the last frame's bytes, as sent (re-encoded from the decoded message)
 };
 
 struct StationSnapshot {

@@ -126,8 +126,7 @@ void SweepRun::onFrame(const BoardFrame &frame)
     }
     // The board's marker is the boundary in the file; its visit needs no
     // marker of the station's.
-    if (marker->cellIndex >= m_options.grid.cellCount() ||
-        sweepCellTruth(*marker) != [&] {
+    if (marker->cellIndex >= m_options.grid.cellCount() || sweepCellTruth(*marker) != [&] {
             const SweepCell cell = m_options.grid.cell(marker->cellIndex);
             return sweepCellTruth(cell.rangeM, radToDeg(cell.panRad), radToDeg(cell.tiltRad));
         }()) {

@@ -21,8 +21,8 @@ class Recorder;
 
 /// What the sweep wizard starts (PipelineHost::startSweep).
 struct SweepRunOptions {
-    int slot = 0;        ///< the board on the rig
-    SweepGrid grid;      ///< ignored when resuming: the file's plan holds
+    int slot = 0;   ///< the board on the rig
+    SweepGrid grid; ///< ignored when resuming: the file's plan holds
     /// Follow the board's own cell markers (a motorised or the simulated
     /// rig) instead of the user saying which cell the rig is set to.
     bool followBoard = false;

@@ -76,17 +76,15 @@ MethodAccuracy measure(AccuracyMethod method, const Estimator &estimator, const 
     figures.medianDeg = percentile(errorsDeg, 0.5);
     figures.p90Deg = percentile(errorsDeg, 0.9);
     figures.p99Deg = percentile(errorsDeg, 0.99);
-    figures.noBearingRate = static_cast<double>(readings.size() - errorsDeg.size()) / static_cast<double>(readings.size());
+    figures.noBearingRate =
+        static_cast<double>(readings.size() - errorsDeg.size()) / static_cast<double>(readings.size());
     figures.crlbMedianDeg = bound.medianDeg;
     figures.crlbP90Deg = bound.p90Deg;
     figures.crlbP99Deg = bound.p99Deg;
     return figures;
 }
 
-nlohmann::json number(double value)
-{
-    return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
-}
+nlohmann::json number(double value) { return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr); }
 
 } // namespace
 

@@ -15,7 +15,7 @@ constexpr double radToDeg(double rad) { return rad * (180.0 / kPi); }
 inline double wrapAngle(double rad)
 {
     if (rad > -kPi && rad <= kPi)
-        return rad; // the common case, and remainder() is slow
+        return rad;                                  // the common case, and remainder() is slow
     double wrapped = std::remainder(rad, 2.0 * kPi); // [-pi, pi]
     if (wrapped <= -kPi)
         wrapped += 2.0 * kPi;

@@ -18,7 +18,12 @@ struct AntennaPair {
 /// The six pairs in the paper's order: (2,1), (3,2), (1,3), (4,1), (4,2),
 /// (4,3) in the one-based numbering users see.
 inline constexpr std::array<AntennaPair, kPairCount> kAntennaPairs{{
-    {1, 0}, {2, 1}, {0, 2}, {3, 0}, {3, 1}, {3, 2},
+    {1, 0},
+    {2, 1},
+    {0, 2},
+    {3, 0},
+    {3, 1},
+    {3, 2},
 }};
 
 /// "(2,1)" etc.: the one-based label of pair `index` (0..5).

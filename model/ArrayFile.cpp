@@ -39,8 +39,8 @@ Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text)
     ArrayGeometry::Positions positions;
     for (std::size_t antenna = 0; antenna < kAntennaCount; ++antenna) {
         const nlohmann::json &point = list[antenna];
-        const std::string where = "\"positions_m\"[" + std::to_string(antenna) + "] (antenna " +
-                                  std::to_string(antenna + 1) + ")";
+        const std::string where =
+            "\"positions_m\"[" + std::to_string(antenna) + "] (antenna " + std::to_string(antenna + 1) + ")";
         if (!point.is_array() || point.size() != 3)
             return Error{where + " must be [x, y, z]"};
         for (std::size_t axis = 0; axis < 3; ++axis) {

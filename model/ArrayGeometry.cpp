@@ -81,8 +81,7 @@ Result<ArrayGeometry> ArrayGeometry::orthogonal(const Carrier &carrier, double s
     return fromPositions(orthogonalPositions(*edge), carrier, ArrayKind::Orthogonal);
 }
 
-Result<ArrayGeometry> ArrayGeometry::fromPositions(const Positions &positions, const Carrier &carrier,
-                                                   ArrayKind kind)
+Result<ArrayGeometry> ArrayGeometry::fromPositions(const Positions &positions, const Carrier &carrier, ArrayKind kind)
 {
     for (std::size_t i = 0; i < kAntennaCount; ++i) {
         if (!positions[i].allFinite())
@@ -91,8 +90,8 @@ Result<ArrayGeometry> ArrayGeometry::fromPositions(const Positions &positions, c
     for (std::size_t i = 0; i < kAntennaCount; ++i) {
         for (std::size_t j = i + 1; j < kAntennaCount; ++j) {
             if ((positions[i] - positions[j]).norm() < kCoincideM)
-                return Error{"antennas " + std::to_string(i + 1) + " and " + std::to_string(j + 1) +
-                             " coincide at " + formatPosition(positions[i]) + " m"};
+                return Error{"antennas " + std::to_string(i + 1) + " and " + std::to_string(j + 1) + " coincide at " +
+                             formatPosition(positions[i]) + " m"};
         }
     }
 
@@ -119,9 +118,6 @@ Result<ArrayGeometry> ArrayGeometry::fromPositions(const Positions &positions, c
     return geometry;
 }
 
-int numericalRank(const ArrayGeometry::PairMatrix &rows)
-{
-    return analyseNormalMatrix(rows.transpose() * rows).rank;
-}
+int numericalRank(const ArrayGeometry::PairMatrix &rows) { return analyseNormalMatrix(rows.transpose() * rows).rank; }
 
 } // namespace reloki

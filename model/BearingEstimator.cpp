@@ -5,10 +5,7 @@
 
 namespace reloki {
 
-std::string_view incidenceModelName(IncidenceModel model)
-{
-    return model == IncidenceModel::Paper ? "paper" : "exact";
-}
+std::string_view incidenceModelName(IncidenceModel model) { return model == IncidenceModel::Paper ? "paper" : "exact"; }
 
 std::string_view bearingStatusName(BearingStatus status)
 {
@@ -39,8 +36,7 @@ std::string BearingEstimate::maskString() const
 
 BearingEstimator::BearingEstimator(const ArrayGeometry &geometry, const EstimatorConfig &config)
     : m_geometry(geometry), m_config(config)
-{
-}
+{}
 
 BearingEstimate BearingEstimator::estimate(const std::array<double, kAntennaCount> &phi) const
 {
@@ -72,8 +68,7 @@ BearingEstimate BearingEstimator::estimate(const std::array<double, kAntennaCoun
         if (m_config.incidence == IncidenceModel::Exact) {
             row.sinIncidence = std::clamp(row.phaseDifferenceRad / (k * lengths(index)), -1.0, 1.0);
         } else {
-            row.sinIncidence =
-                std::sin(std::asin(std::clamp(row.phaseDifferenceRad / kPi, -1.0, 1.0)) / kPaperSpacing);
+            row.sinIncidence = std::sin(std::asin(std::clamp(row.phaseDifferenceRad / kPi, -1.0, 1.0)) / kPaperSpacing);
         }
 
         if (m_geometry.isAmbiguous(pair)) {
@@ -113,8 +108,7 @@ BearingEstimate BearingEstimator::estimate(const std::array<double, kAntennaCoun
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const auto index = static_cast<Eigen::Index>(pair);
         PairRow &row = result.rows[pair];
-        row.residual = row.state == RowState::Used ? residuals(index)
-                                                   : row.sinIncidence - rows.row(index).dot(v);
+        row.residual = row.state == RowState::Used ? residuals(index) : row.sinIncidence - rows.row(index).dot(v);
     }
 
     result.status = BearingStatus::Ok;
@@ -123,10 +117,7 @@ BearingEstimate BearingEstimator::estimate(const std::array<double, kAntennaCoun
     return result;
 }
 
-double phaseOfArrival(double i, double q, double sfdAngleRad)
-{
-    return std::atan2(q, i) - sfdAngleRad;
-}
+double phaseOfArrival(double i, double q, double sfdAngleRad) { return std::atan2(q, i) - sfdAngleRad; }
 
 Eigen::Vector3d relativePosition(double rangeM, const BearingEstimate &estimate)
 {

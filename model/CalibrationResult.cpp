@@ -54,7 +54,8 @@ std::vector<std::pair<std::string, ParameterValue>> calibrationWrites(const Cali
     std::vector<std::pair<std::string, ParameterValue>> writes;
     if (result.biases) {
         for (std::size_t pair = 0; pair < kPairCount; ++pair)
-            writes.emplace_back(biasParameterName(pair), roundToDecimals(radToDeg(result.biases->calibratedRad[pair]), 2));
+            writes.emplace_back(biasParameterName(pair),
+                                roundToDecimals(radToDeg(result.biases->calibratedRad[pair]), 2));
     }
     if (result.range)
         writes.emplace_back("twr.range_offset_m", roundToDecimals(result.range->offsetM, 4));

@@ -27,9 +27,9 @@ struct BiasCalibrationResult {
 /// command line prints and the station's wizard shows.
 struct CalibrationResult {
     std::uint16_t neighbour = 0;
-    bool fromSweep = false;             ///< poses from cell markers (else a fixed pose)
-    std::size_t readings = 0;           ///< kept
-    std::size_t cellsUsed = 0;          ///< sweep cells that gave a kept reading
+    bool fromSweep = false;    ///< poses from cell markers (else a fixed pose)
+    std::size_t readings = 0;  ///< kept
+    std::size_t cellsUsed = 0; ///< sweep cells that gave a kept reading
     std::size_t warmUpDiscarded = 0;
     std::size_t withoutMeasurement = 0; ///< skipped: a phase or the range missing
     std::optional<BiasCalibrationResult> biases;

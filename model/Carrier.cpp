@@ -4,10 +4,7 @@
 
 namespace reloki {
 
-double Carrier::wavenumber() const
-{
-    return 2.0 * kPi / wavelength();
-}
+double Carrier::wavenumber() const { return 2.0 * kPi / wavelength(); }
 
 std::optional<Carrier> Carrier::forChannel(int channel)
 {

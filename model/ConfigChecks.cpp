@@ -51,7 +51,8 @@ private:
     // refused value is reported once, not again as a cross-field finding.
     bool allValid(const std::vector<std::string> &names) const
     {
-        return std::none_of(names.begin(), names.end(), [this](const std::string &n) { return m_invalid.count(n) > 0; });
+        return std::none_of(names.begin(), names.end(),
+                            [this](const std::string &n) { return m_invalid.count(n) > 0; });
     }
 
     std::optional<double> number(std::string_view name) const
@@ -124,8 +125,7 @@ private:
 
     static std::string pointText(const Eigen::Vector3d &metres)
     {
-        return "(" + millimetres(metres.x()) + ", " + millimetres(metres.y()) + ", " + millimetres(metres.z()) +
-               ") mm";
+        return "(" + millimetres(metres.x()) + ", " + millimetres(metres.y()) + ", " + millimetres(metres.z()) + ") mm";
     }
 
     static std::string pairList(const std::vector<std::size_t> &pairs, const ArrayGeometry &geometry)
@@ -172,8 +172,8 @@ private:
                 const std::string a = std::to_string(i + 1);
                 const std::string b = std::to_string(j + 1);
                 add(severity, std::move(involved),
-                    "array.a" + a + "_*_mm and array.a" + b + "_*_mm: antennas A" + a + " and A" + b +
-                        " coincide at " + pointText(positions[i]) + "; the four antennas must be distinct" + context);
+                    "array.a" + a + "_*_mm and array.a" + b + "_*_mm: antennas A" + a + " and A" + b + " coincide at " +
+                        pointText(positions[i]) + "; the four antennas must be distinct" + context);
             }
         }
         if (!distinct)
@@ -208,8 +208,8 @@ private:
                 involved.push_back(std::move(name));
         } else {
             customGeometry(*carrier, false, *kind);
-            Result<ArrayGeometry> derived = *kind == "rta" ? ArrayGeometry::rta(*carrier, *spacing)
-                                                           : ArrayGeometry::orthogonal(*carrier, *spacing);
+            Result<ArrayGeometry> derived =
+                *kind == "rta" ? ArrayGeometry::rta(*carrier, *spacing) : ArrayGeometry::orthogonal(*carrier, *spacing);
             if (derived)
                 geometry = std::move(derived).value();
             involved.push_back("array.spacing_factor");
@@ -238,9 +238,9 @@ private:
                     (ambiguous.size() == 1 ? "it" : "them") + " (array.kind " + *kind + ")");
         }
         if (numericalRank(usableRows) < 3) {
-            const std::string which = usable.empty() ? std::string("no pair is")
-                                                     : "only " + pairList(usable, *geometry) +
-                                                           (usable.size() == 1 ? " is" : " are");
+            const std::string which =
+                usable.empty() ? std::string("no pair is")
+                               : "only " + pairList(usable, *geometry) + (usable.size() == 1 ? " is" : " are");
             add(ConfigIssueSeverity::Error, std::move(involved),
                 which + " shorter than " + halfWavelength +
                     ", and the unambiguous pairs must span 3D: the board could never compute a bearing (array.kind " +
@@ -305,9 +305,6 @@ bool ConfigIssue::involves(std::string_view name) const
     return std::find(parameters.begin(), parameters.end(), name) != parameters.end();
 }
 
-ConfigCheckResult checkConfig(const ParameterValues &values)
-{
-    return Checker(values).run();
-}
+ConfigCheckResult checkConfig(const ParameterValues &values) { return Checker(values).run(); }
 
 } // namespace reloki

@@ -17,13 +17,10 @@ namespace reloki {
 
 namespace {
 
-constexpr std::string_view kTopLevelKeys[] = {"array", "array_kind", "board_id", "firmware", "parameters",
-                                              "schema_version"};
+constexpr std::string_view kTopLevelKeys[] = {"array",    "array_kind", "board_id",
+                                              "firmware", "parameters", "schema_version"};
 
-std::string jsonString(const std::string &text)
-{
-    return nlohmann::json(text).dump();
-}
+std::string jsonString(const std::string &text) { return nlohmann::json(text).dump(); }
 
 // A wire value as JSON, by its own type (for values the schema cannot name).
 std::string wireJson(const ParameterValue &value)
@@ -113,7 +110,8 @@ Result<ParameterValue> fileValue(const ParameterSpec &spec, const nlohmann::json
         break;
     }
     if (!json.is_number())
-        return Error{spec.name + ": wrong type: takes a number in " + (spec.unit.empty() ? "no unit" : spec.unit) + got};
+        return Error{spec.name + ": wrong type: takes a number in " + (spec.unit.empty() ? "no unit" : spec.unit) +
+                     got};
     return ParameterValue{json.get<double>()};
 }
 
@@ -178,8 +176,9 @@ void count(ConfigDiff &diff, ConfigDiffState state)
 
 // The one comparison behind both diffs. `currentIsBoard`: a schema
 // parameter the current side lacks is one the board does not know.
-ConfigDiff diffSides(const ParameterValues &current, const std::map<std::string, std::string, std::less<>> &currentUnknown,
-                     const ConfigFile &target, bool currentIsBoard)
+ConfigDiff diffSides(const ParameterValues &current,
+                     const std::map<std::string, std::string, std::less<>> &currentUnknown, const ConfigFile &target,
+                     bool currentIsBoard)
 {
     const ParameterSchema &schema = ParameterSchema::board();
     std::set<std::string, std::less<>> names;
@@ -303,8 +302,8 @@ Result<ConfigFile> parseConfigJson(std::string_view text)
     if (!version->is_number_integer())
         return Error{"\"schema_version\" must be an integer, got " + version->dump()};
     if (version->get<std::int64_t>() != ParameterSchema::kVersion)
-        return Error{"the file is for parameter schema version " + version->dump() +
-                     "; this station reads version " + std::to_string(ParameterSchema::kVersion)};
+        return Error{"the file is for parameter schema version " + version->dump() + "; this station reads version " +
+                     std::to_string(ParameterSchema::kVersion)};
 
     for (const auto &[key, value] : document.items()) {
         bool known = false;
@@ -435,10 +434,7 @@ bool ConfigDiff::anyDifference() const
     return false;
 }
 
-ConfigDiff diffConfig(const ParameterValues &board, const ConfigFile &file)
-{
-    return diffSides(board, {}, file, true);
-}
+ConfigDiff diffConfig(const ParameterValues &board, const ConfigFile &file) { return diffSides(board, {}, file, true); }
 
 ConfigDiff diffConfigFiles(const ConfigFile &a, const ConfigFile &b)
 {

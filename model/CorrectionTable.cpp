@@ -145,8 +145,9 @@ Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, d
     return table;
 }
 
-Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry, std::span<const CalibrationReading> readings,
-                                               double stepDeg, int minReadings)
+Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry,
+                                               std::span<const CalibrationReading> readings, double stepDeg,
+                                               int minReadings)
 {
     Result<CorrectionTable> made = empty(CorrectionTarget::of(geometry), stepDeg, minReadings);
     if (!made)
@@ -167,8 +168,8 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry, st
             continue;
         const Eigen::Vector3d u = reading.trueDirection.normalized();
         const AzEl azEl = azElFromDirection(u);
-        const int row = std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / stepDeg)), 0,
-                                   table.m_rows - 1);
+        const int row =
+            std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / stepDeg)), 0, table.m_rows - 1);
         const int column = static_cast<int>(std::lround((radToDeg(azEl.azimuth) + 180.0) / stepDeg)) % table.m_columns;
         const auto at = static_cast<std::size_t>(table.index(row, column));
         for (std::size_t pair = 0; pair < kPairCount; ++pair) {
@@ -201,9 +202,9 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry, st
             if (gapCounts[at] > 0) {
                 const double n = gapCounts[at];
                 cell.gapMeanDb = gapSums[at] / n;
-                cell.gapSdDb = n > 1 ? std::sqrt(std::max(gapSquares[at] - n * cell.gapMeanDb * cell.gapMeanDb, 0.0) /
-                                                 (n - 1.0))
-                                     : 0.0;
+                cell.gapSdDb =
+                    n > 1 ? std::sqrt(std::max(gapSquares[at] - n * cell.gapMeanDb * cell.gapMeanDb, 0.0) / (n - 1.0))
+                          : 0.0;
             }
             table.setCell(row, column, cell);
         }
@@ -573,11 +574,10 @@ Result<int> integerAt(const nlohmann::json &object, const char *key, const std::
     const auto it = object.find(key);
     if (it == object.end())
         return Error{where + "missing \"" + key + "\""};
-    const bool inRange = !it->is_number_integer() ? false
-                         : it->is_number_unsigned()
-                             ? it->get<std::uint64_t>() <= static_cast<std::uint64_t>(hi) &&
-                                   static_cast<std::int64_t>(it->get<std::uint64_t>()) >= lo
-                             : it->get<std::int64_t>() >= lo && it->get<std::int64_t>() <= hi;
+    const bool inRange = !it->is_number_integer()   ? false
+                         : it->is_number_unsigned() ? it->get<std::uint64_t>() <= static_cast<std::uint64_t>(hi) &&
+                                                          static_cast<std::int64_t>(it->get<std::uint64_t>()) >= lo
+                                                    : it->get<std::int64_t>() >= lo && it->get<std::int64_t>() <= hi;
     if (!inRange)
         return Error{where + "\"" + key + "\" must be an integer " + std::to_string(lo) + ".." + std::to_string(hi) +
                      ", got " + it->dump()};

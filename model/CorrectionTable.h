@@ -248,6 +248,7 @@ inline constexpr std::size_t kMaxCorrectionFileBytes = std::size_t{32} << 20;
 Result<CorrectionTable> loadCorrectionFile(const std::string &path);
 /// Writes as an OutputFile under `rules` (a temporary file renamed into
 /// place); nullopt on success.
-std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path, const OutputRules &rules = {});
+std::optional<Error> saveCorrectionFile(const CorrectionTable &table, const std::string &path,
+                                        const OutputRules &rules = {});
 
 } // namespace reloki

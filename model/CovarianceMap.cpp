@@ -97,15 +97,9 @@ CellFigures computeCellFigures(const SweepCellTruth &cell, std::span<const Eigen
     return figures;
 }
 
-CovarianceMap::Readings &CovarianceMap::cellReadings(const SweepCellTruth &cell)
-{
-    return m_cells[cell];
-}
+CovarianceMap::Readings &CovarianceMap::cellReadings(const SweepCellTruth &cell) { return m_cells[cell]; }
 
-void CovarianceMap::addCell(const SweepCellTruth &cell)
-{
-    cellReadings(cell);
-}
+void CovarianceMap::addCell(const SweepCellTruth &cell) { cellReadings(cell); }
 
 void CovarianceMap::addReading(const SweepCellTruth &cell, const std::optional<Eigen::Vector3d> &position)
 {
@@ -162,7 +156,7 @@ MapComparison compareMaps(std::span<const CellFigures> a, std::span<const CellFi
         if (cell.errorADeg && cell.errorBDeg) {
             const double d = *cell.errorADeg - *cell.errorBDeg;
             cell.differenceDeg = d;
-            cell.cellClass = d < -kComparableWithinDeg ? CellClass::Green
+            cell.cellClass = d < -kComparableWithinDeg  ? CellClass::Green
                              : d > kComparableWithinDeg ? CellClass::Red
                                                         : CellClass::Yellow;
         }

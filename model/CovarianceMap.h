@@ -105,8 +105,8 @@ struct CellComparison {
     SweepCellTruth cell;
     std::optional<CellFigures> a;
     std::optional<CellFigures> b;
-    std::optional<double> errorADeg; ///< E_A
-    std::optional<double> errorBDeg; ///< E_B
+    std::optional<double> errorADeg;     ///< E_A
+    std::optional<double> errorBDeg;     ///< E_B
     std::optional<double> differenceDeg; ///< D = E_A - E_B
     CellClass cellClass = CellClass::None;
 };

@@ -31,8 +31,8 @@ std::size_t splitFields(std::string_view line, std::string_view *fields, std::si
     std::size_t start = 0;
     while (count < capacity) {
         const std::size_t comma = line.find(',', start);
-        fields[count++] = trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos
-                                                                                   : comma - start));
+        fields[count++] =
+            trim(line.substr(start, comma == std::string_view::npos ? std::string_view::npos : comma - start));
         if (comma == std::string_view::npos)
             return count;
         start = comma + 1;
@@ -44,7 +44,7 @@ constexpr std::size_t kMaxColumns = 64;
 
 const std::array<std::string_view, kAntennaCount> kPhiNames{"phi1_deg", "phi2_deg", "phi3_deg", "phi4_deg"};
 const std::array<std::string_view, kAntennaCount> kRxPowerNames{"a1_rx_power_dbm", "a2_rx_power_dbm", "a3_rx_power_dbm",
-                                                                 "a4_rx_power_dbm"};
+                                                                "a4_rx_power_dbm"};
 const std::array<std::string_view, kAntennaCount> kFirstPathPowerNames{
     "a1_first_path_power_dbm", "a2_first_path_power_dbm", "a3_first_path_power_dbm", "a4_first_path_power_dbm"};
 
@@ -188,16 +188,14 @@ std::string formatEstimateRow(double rangeM, const BearingEstimate &estimate)
     return line;
 }
 
-std::string formatBadInputRow()
-{
-    return ",,,,,,,,,bad_input";
-}
+std::string formatBadInputRow() { return ",,,,,,,,,bad_input"; }
 
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const BearingEstimator &estimator)
 {
-    return runEstimateCsv(input, output, diagnostics,
-                          [&estimator](const std::array<double, kAntennaCount> &phases) { return estimator.estimate(phases); });
+    return runEstimateCsv(input, output, diagnostics, [&estimator](const std::array<double, kAntennaCount> &phases) {
+        return estimator.estimate(phases);
+    });
 }
 
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
@@ -219,7 +217,8 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
 
     while (true) {
         input.getline(buffer.data(), static_cast<std::streamsize>(buffer.size()));
-        const bool tooLong = input.fail() && !input.eof() && input.gcount() == static_cast<std::streamsize>(buffer.size() - 1);
+        const bool tooLong =
+            input.fail() && !input.eof() && input.gcount() == static_cast<std::streamsize>(buffer.size() - 1);
         if (input.fail() && !tooLong && input.gcount() == 0)
             break; // end of input
         ++lineNumber;
@@ -235,8 +234,8 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
         if (!haveHeader) {
             if (trim(line).empty() && !tooLong)
                 continue;
-            Result<EstimateColumns> header = tooLong ? Result<EstimateColumns>{Error{"the header line is too long"}}
-                                                     : parseEstimateHeader(line);
+            Result<EstimateColumns> header =
+                tooLong ? Result<EstimateColumns>{Error{"the header line is too long"}} : parseEstimateHeader(line);
             if (!header) {
                 diagnostics << "line " << lineNumber << ": " << header.error() << '\n';
                 summary.headerError = true;

@@ -43,8 +43,9 @@ std::optional<ParameterValue> parameterOrDefault(const ParameterValues &values, 
 Result<EstimationSettings> estimationSettingsFromParameters(const ParameterValues &values)
 {
     const std::optional<std::int32_t> channelIndex = indexOf(values, "radio.channel");
-    const std::optional<Carrier> carrier =
-        channelIndex == 0 ? Carrier::forChannel(5) : channelIndex == 1 ? Carrier::forChannel(9) : std::nullopt;
+    const std::optional<Carrier> carrier = channelIndex == 0   ? Carrier::forChannel(5)
+                                           : channelIndex == 1 ? Carrier::forChannel(9)
+                                                               : std::nullopt;
     if (!carrier)
         return Error{"radio.channel must be 5 or 9 (index 0 or 1)"};
 

@@ -64,7 +64,8 @@ FibonacciGrid buildFibonacciGrid()
         nearest.fill({-2.0, static_cast<std::uint16_t>(i)});
         const auto centre = static_cast<std::ptrdiff_t>(i);
         const std::ptrdiff_t first = std::max<std::ptrdiff_t>(0, centre - window);
-        const std::ptrdiff_t last = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(kGridSize) - 1, centre + window);
+        const std::ptrdiff_t last =
+            std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(kGridSize) - 1, centre + window);
         for (std::ptrdiff_t j = first; j <= last; ++j) {
             if (j == centre)
                 continue;

@@ -30,10 +30,7 @@ bool usableCovariance(const Eigen::Matrix3d &c)
 }
 
 // P(chi-square, 3 dof <= x) = erf(sqrt(x/2)) - sqrt(2x/pi) exp(-x/2).
-double chiSquare3Cdf(double x)
-{
-    return std::erf(std::sqrt(x / 2.0)) - std::sqrt(2.0 * x / kPi) * std::exp(-x / 2.0);
-}
+double chiSquare3Cdf(double x) { return std::erf(std::sqrt(x / 2.0)) - std::sqrt(2.0 * x / kPi) * std::exp(-x / 2.0); }
 
 } // namespace
 
@@ -94,11 +91,16 @@ std::optional<std::string> TrackerConfig::problem() const
 std::string_view trackOutcomeName(TrackOutcome outcome)
 {
     switch (outcome) {
-    case TrackOutcome::Started: return "started";
-    case TrackOutcome::Updated: return "updated";
-    case TrackOutcome::Gated: return "gated";
-    case TrackOutcome::Restarted: return "restarted";
-    case TrackOutcome::Rejected: return "rejected";
+    case TrackOutcome::Started:
+        return "started";
+    case TrackOutcome::Updated:
+        return "updated";
+    case TrackOutcome::Gated:
+        return "gated";
+    case TrackOutcome::Restarted:
+        return "restarted";
+    case TrackOutcome::Rejected:
+        return "rejected";
     }
     return "unknown";
 }
@@ -106,18 +108,21 @@ std::string_view trackOutcomeName(TrackOutcome outcome)
 std::string_view trackRejectName(TrackReject reason)
 {
     switch (reason) {
-    case TrackReject::None: return "none";
-    case TrackReject::NonFiniteMeasurement: return "the measured position is not finite";
-    case TrackReject::BadCovariance: return "the measurement covariance is not finite, symmetric and positive definite";
-    case TrackReject::TimeWentBack: return "the measurement is older than the track";
+    case TrackReject::None:
+        return "none";
+    case TrackReject::NonFiniteMeasurement:
+        return "the measured position is not finite";
+    case TrackReject::BadCovariance:
+        return "the measurement covariance is not finite, symmetric and positive definite";
+    case TrackReject::TimeWentBack:
+        return "the measurement is older than the track";
     }
     return "unknown";
 }
 
 NeighbourTracker::NeighbourTracker(const TrackerConfig &config)
     : m_config(config), m_gate(chiSquare3Quantile(config.gateProbability))
-{
-}
+{}
 
 void NeighbourTracker::reset()
 {
@@ -151,8 +156,8 @@ void NeighbourTracker::predictInPlace(double dtS, StateVector &x, StateCovarianc
     const double q = m_config.accelerationPsd;
     const Eigen::Matrix3d identity = Eigen::Matrix3d::Identity();
     const Eigen::Matrix3d newCross = pcross + dtS * pvel + (q * dtS * dtS / 2.0) * identity;
-    p.topLeftCorner<3, 3>() = ppos + dtS * (pcross + pcross.transpose()) + dtS * dtS * pvel +
-                              (q * dtS * dtS * dtS / 3.0) * identity;
+    p.topLeftCorner<3, 3>() =
+        ppos + dtS * (pcross + pcross.transpose()) + dtS * dtS * pvel + (q * dtS * dtS * dtS / 3.0) * identity;
     p.topRightCorner<3, 3>() = newCross;
     p.bottomLeftCorner<3, 3>() = newCross.transpose();
     p.bottomRightCorner<3, 3>() = pvel + (q * dtS) * identity;

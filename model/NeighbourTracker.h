@@ -73,11 +73,11 @@ struct TrackerConfig {
 
 /// What one measurement did to the track.
 enum class TrackOutcome : std::uint8_t {
-    Started,     ///< the first measurement, or the first after a long gap
-    Updated,     ///< predicted and corrected
-    Gated,       ///< predicted; the measurement was an outlier and not used
-    Restarted,   ///< gated by a tentative track, or a run of gated ones: the track starts afresh at this one
-    Rejected,    ///< bad input: nothing changed (see TrackUpdate::reason)
+    Started,   ///< the first measurement, or the first after a long gap
+    Updated,   ///< predicted and corrected
+    Gated,     ///< predicted; the measurement was an outlier and not used
+    Restarted, ///< gated by a tentative track, or a run of gated ones: the track starts afresh at this one
+    Rejected,  ///< bad input: nothing changed (see TrackUpdate::reason)
 };
 std::string_view trackOutcomeName(TrackOutcome outcome);
 
@@ -111,11 +111,11 @@ struct TrackUpdate {
 };
 
 struct TrackCounters {
-    std::uint64_t updates = 0;  ///< measurements used (Updated)
-    std::uint64_t gated = 0;    ///< measurements gated out
-    std::uint64_t restarts = 0; ///< restarts of a tentative track or after a run of gated measurements
+    std::uint64_t updates = 0;   ///< measurements used (Updated)
+    std::uint64_t gated = 0;     ///< measurements gated out
+    std::uint64_t restarts = 0;  ///< restarts of a tentative track or after a run of gated measurements
     std::uint64_t gapStarts = 0; ///< starts after a gap longer than maxGapS
-    std::uint64_t rejected = 0; ///< bad input
+    std::uint64_t rejected = 0;  ///< bad input
 };
 
 /// One neighbour's track: a constant-velocity Kalman filter in 3D (state:

@@ -19,8 +19,8 @@ NormalEquations analyseNormalMatrix(const Eigen::Matrix3d &n)
 
     // Eigenvalues of N are squared singular values of A.
     const double tol2 = kRankTolerance * kRankTolerance;
-    const double trace = n.trace();           // ~ l3
-    const double minorSum = adj.trace();      // ~ l2 * l3
+    const double trace = n.trace();      // ~ l3
+    const double minorSum = adj.trace(); // ~ l2 * l3
     if (!(trace > 0.0))
         result.rank = 0;
     else if (!(minorSum > tol2 * trace * trace))

@@ -47,17 +47,15 @@ const char *kindOf(mode_t mode)
     return "a special file";
 }
 
-bool writesInto(mode_t mode)
-{
-    return S_ISCHR(mode) || S_ISFIFO(mode);
-}
+bool writesInto(mode_t mode) { return S_ISCHR(mode) || S_ISFIFO(mode); }
 
 // The input `target` is, if any: same device and inode.
 std::optional<std::string> inputMatching(const struct stat &target, const std::vector<std::string> &inputs)
 {
     for (const std::string &input : inputs) {
-        struct stat in{};
-        if (!input.empty() && ::stat(input.c_str(), &in) == 0 && in.st_dev == target.st_dev && in.st_ino == target.st_ino)
+        struct stat in {};
+        if (!input.empty() && ::stat(input.c_str(), &in) == 0 && in.st_dev == target.st_dev &&
+            in.st_ino == target.st_ino)
             return input;
     }
     return std::nullopt;
@@ -77,7 +75,8 @@ Error sameAsInput(const std::string &path, const std::string &input)
 {
     if (path == input)
         return Error{path + " is the command's input: choose another output file; nothing was written"};
-    return Error{path + " is the same file as the input " + input + ": choose another output file; nothing was written"};
+    return Error{path + " is the same file as the input " + input +
+                 ": choose another output file; nothing was written"};
 }
 
 bool writeAll(int fd, const char *data, std::size_t size, int &error)
@@ -119,7 +118,7 @@ int createTemporary(const std::string &folder, const std::string &name, std::str
 
 std::optional<std::string> nonRegularFileKind(const std::string &path)
 {
-    struct stat st{};
+    struct stat st {};
     if (::stat(path.c_str(), &st) != 0 || S_ISREG(st.st_mode))
         return std::nullopt;
     return kindOf(st.st_mode);
@@ -127,7 +126,7 @@ std::optional<std::string> nonRegularFileKind(const std::string &path)
 
 std::optional<std::string> inputAt(const std::string &path, const OutputRules &rules)
 {
-    struct stat st{};
+    struct stat st {};
     if (!path.empty() && ::stat(path.c_str(), &st) == 0)
         if (std::optional<std::string> input = inputMatching(st, rules.inputs))
             return input;
@@ -166,15 +165,15 @@ std::string describeWriteErrno(int error)
 }
 
 struct OutputFile::State : std::streambuf {
-    std::string path;        ///< as given
-    std::string target;      ///< the file put in place (symlinks resolved)
-    std::string temporary;   ///< empty: writing into `fd` directly
+    std::string path;      ///< as given
+    std::string target;    ///< the file put in place (symlinks resolved)
+    std::string temporary; ///< empty: writing into `fd` directly
     int fd = -1;
     bool ownsFd = false;
     bool toStdout = false;
-    bool direct = false;     ///< standard output, a device or a FIFO
-    bool isNew = true;       ///< no file was there before
-    int error = 0;           ///< the first write error's errno
+    bool direct = false; ///< standard output, a device or a FIFO
+    bool isNew = true;   ///< no file was there before
+    int error = 0;       ///< the first write error's errno
     std::string buffer;
     std::ostream out{this};
 
@@ -241,7 +240,7 @@ std::optional<Error> checkOutputPath(const std::string &path, const OutputRules 
     if (path.empty())
         return Error{"no output file name was given"};
     if (path == "-" && rules.dashIsStdout) {
-        struct stat out{};
+        struct stat out {};
         if (::fstat(STDOUT_FILENO, &out) == 0 && S_ISREG(out.st_mode))
             if (const std::optional<std::string> input = inputMatching(out, rules.inputs))
                 return Error{"standard output is the input " + *input + ": nothing was written"};
@@ -252,7 +251,7 @@ std::optional<Error> checkOutputPath(const std::string &path, const OutputRules 
         if (absoluteName(name) == where)
             return Error{path + " is where SQLite keeps the journal of the input " + input +
                          ": choose another output file; nothing was written"};
-    struct stat st{};
+    struct stat st {};
     if (::stat(path.c_str(), &st) == 0) {
         if (const std::optional<std::string> input = inputMatching(st, rules.inputs))
             return sameAsInput(path, *input);
@@ -266,11 +265,11 @@ std::optional<Error> checkOutputPath(const std::string &path, const OutputRules 
     }
     if (errno != ENOENT)
         return Error{"cannot write " + path + ": " + describeWriteErrno(errno)};
-    struct stat link{};
+    struct stat link {};
     if (::lstat(path.c_str(), &link) == 0)
         return Error{path + " is a symbolic link to a file that does not exist: nothing was written"};
     const std::string folder = folderOf(path);
-    struct stat dir{};
+    struct stat dir {};
     if (::stat(folder.c_str(), &dir) != 0 || !S_ISDIR(dir.st_mode))
         return Error{"cannot create " + path + ": the folder " + folder + " does not exist"};
     return std::nullopt;
@@ -289,7 +288,7 @@ Result<OutputFile> OutputFile::open(const std::string &path, const OutputRules &
         state->direct = true;
         return OutputFile(std::move(state));
     }
-    struct stat st{};
+    struct stat st {};
     const bool exists = ::stat(path.c_str(), &st) == 0;
     if (exists && writesInto(st.st_mode)) {
         // No O_TRUNC, no O_CREAT: what the user named is written into.
@@ -325,15 +324,9 @@ OutputFile::OutputFile(OutputFile &&other) noexcept = default;
 OutputFile &OutputFile::operator=(OutputFile &&other) noexcept = default;
 OutputFile::~OutputFile() = default;
 
-void OutputFile::write(std::string_view bytes)
-{
-    m_state->append(bytes.data(), bytes.size());
-}
+void OutputFile::write(std::string_view bytes) { m_state->append(bytes.data(), bytes.size()); }
 
-std::ostream &OutputFile::stream()
-{
-    return m_state->out;
-}
+std::ostream &OutputFile::stream() { return m_state->out; }
 
 std::optional<Error> OutputFile::commit()
 {
@@ -372,20 +365,11 @@ std::optional<Error> OutputFile::commit()
     return std::nullopt;
 }
 
-const std::string &OutputFile::path() const
-{
-    return m_state->path;
-}
+const std::string &OutputFile::path() const { return m_state->path; }
 
-bool OutputFile::isStream() const
-{
-    return m_state->direct;
-}
+bool OutputFile::isStream() const { return m_state->direct; }
 
-bool OutputFile::toStdout() const
-{
-    return m_state->toStdout;
-}
+bool OutputFile::toStdout() const { return m_state->toStdout; }
 
 std::optional<Error> writeWholeFile(const std::string &path, std::string_view bytes, const OutputRules &rules)
 {

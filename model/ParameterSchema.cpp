@@ -177,8 +177,8 @@ std::vector<ParameterSpec> buildBoardSchema()
              "Board id: reported in board info and used as the source id of this board's RPPs.")
         .rebootRequired = true;
     {
-        ParameterSpec &version = b.addInt("board.schema_version", ParameterSchema::kVersion,
-                                          ParameterSchema::kVersion, ParameterSchema::kVersion, "",
+        ParameterSpec &version = b.addInt("board.schema_version", ParameterSchema::kVersion, ParameterSchema::kVersion,
+                                          ParameterSchema::kVersion, "",
                                           "Version of this parameter schema; a station refuses files of another.");
         version.readOnly = true;
     }
@@ -290,10 +290,7 @@ std::size_t ParameterSpec::wireIndex() const
     return 0;
 }
 
-std::string biasParameterName(std::size_t pair)
-{
-    return std::string("pdoa.bias_") + kPairSuffix[pair] + "_deg";
-}
+std::string biasParameterName(std::size_t pair) { return std::string("pdoa.bias_") + kPairSuffix[pair] + "_deg"; }
 
 std::string antennaPositionParameterName(std::size_t antenna, std::size_t axis)
 {
@@ -346,26 +343,24 @@ std::optional<ParameterError> ParameterSchema::validateValue(const ParameterSpec
     case ParameterType::Enum: {
         const std::int32_t index = std::get<std::int32_t>(value);
         if (index < 0 || static_cast<std::size_t>(index) >= spec.enumValues.size())
-            return ParameterError{ParameterErrorKind::OutOfRange,
-                                  spec.name + " must be one of " + enumChoices(spec) + ", got " +
-                                      std::to_string(index)};
+            return ParameterError{ParameterErrorKind::OutOfRange, spec.name + " must be one of " + enumChoices(spec) +
+                                                                      ", got " + std::to_string(index)};
         return std::nullopt;
     }
     case ParameterType::Int: {
         const std::int32_t v = std::get<std::int32_t>(value);
         if (v < spec.minimum || v > spec.maximum)
-            return ParameterError{ParameterErrorKind::OutOfRange,
-                                  spec.name + " must be within " + limitsText(spec) + ", got " +
-                                      withUnit(std::to_string(v), spec.unit)};
+            return ParameterError{ParameterErrorKind::OutOfRange, spec.name + " must be within " + limitsText(spec) +
+                                                                      ", got " +
+                                                                      withUnit(std::to_string(v), spec.unit)};
         return std::nullopt;
     }
     case ParameterType::Real: {
         const double v = std::get<double>(value);
         // Written as a negated range test so that NaN is refused too.
         if (!std::isfinite(v) || !(v >= spec.minimum && v <= spec.maximum))
-            return ParameterError{ParameterErrorKind::OutOfRange,
-                                  spec.name + " must be within " + limitsText(spec) + ", got " +
-                                      withUnit(formatNumber(v), spec.unit)};
+            return ParameterError{ParameterErrorKind::OutOfRange, spec.name + " must be within " + limitsText(spec) +
+                                                                      ", got " + withUnit(formatNumber(v), spec.unit)};
         return std::nullopt;
     }
     }

@@ -34,14 +34,14 @@ struct ParameterError {
 /// Everything known about one board parameter: enough for an editor to
 /// show, validate and explain it without knowing the parameter.
 struct ParameterSpec {
-    std::string name;        ///< dotted, e.g. "pdoa.threshold_deg"
+    std::string name; ///< dotted, e.g. "pdoa.threshold_deg"
     ParameterType type = ParameterType::Real;
-    std::string unit;        ///< unit of the stored value ("" when unitless)
-    std::string displayUnit; ///< unit an editor shows
-    double displayScale = 1.0; ///< displayed = stored * displayScale
-    double minimum = 0.0;    ///< Int and Real; Enum: 0
-    double maximum = 0.0;    ///< Int and Real; Enum: count - 1
-    double step = 1.0;       ///< editor increment (Int values must be whole)
+    std::string unit;                    ///< unit of the stored value ("" when unitless)
+    std::string displayUnit;             ///< unit an editor shows
+    double displayScale = 1.0;           ///< displayed = stored * displayScale
+    double minimum = 0.0;                ///< Int and Real; Enum: 0
+    double maximum = 0.0;                ///< Int and Real; Enum: count - 1
+    double step = 1.0;                   ///< editor increment (Int values must be whole)
     std::vector<std::string> enumValues; ///< Enum only, index = wire value
     ParameterValue defaultValue = 0.0;
     std::string description;

@@ -36,10 +36,7 @@ std::vector<double> SweepGrid::pansDeg() const { return steps(panMinDeg, panMaxD
 std::vector<double> SweepGrid::tiltsDeg() const { return steps(tiltMinDeg, tiltMaxDeg, tiltStepDeg); }
 std::vector<double> SweepGrid::rangesM() const { return steps(rangeMinM, rangeMaxM, rangeStepM); }
 
-std::size_t SweepGrid::cellCount() const
-{
-    return pansDeg().size() * tiltsDeg().size() * rangesM().size();
-}
+std::size_t SweepGrid::cellCount() const { return pansDeg().size() * tiltsDeg().size() * rangesM().size(); }
 
 SweepCell SweepGrid::cell(std::size_t index) const
 {
@@ -75,8 +72,8 @@ std::optional<std::string> SweepGrid::problem() const
         return std::string("readings per cell must be within 1..65535");
     if (!(settleS >= 0.0) || settleS > 60.0)
         return std::string("settle time must be within 0..60 s");
-    const double cells = ((panMaxDeg - panMinDeg) / panStepDeg + 1.0) * ((tiltMaxDeg - tiltMinDeg) / tiltStepDeg + 1.0) *
-                         ((rangeMaxM - rangeMinM) / rangeStepM + 1.0);
+    const double cells = ((panMaxDeg - panMinDeg) / panStepDeg + 1.0) *
+                         ((tiltMaxDeg - tiltMinDeg) / tiltStepDeg + 1.0) * ((rangeMaxM - rangeMinM) / rangeStepM + 1.0);
     if (cells > static_cast<double>(kMaxCells))
         return "the grid has more than " + std::to_string(kMaxCells) + " cells";
     return std::nullopt;
@@ -190,10 +187,9 @@ Result<SweepGrid> SweepGrid::fromJson(std::string_view text)
         step = (*it)[2].get<double>();
         return std::nullopt;
     };
-    for (const std::optional<Error> &problem :
-         {axis("pan_deg", grid.panMinDeg, grid.panMaxDeg, grid.panStepDeg),
-          axis("tilt_deg", grid.tiltMinDeg, grid.tiltMaxDeg, grid.tiltStepDeg),
-          axis("range_m", grid.rangeMinM, grid.rangeMaxM, grid.rangeStepM)}) {
+    for (const std::optional<Error> &problem : {axis("pan_deg", grid.panMinDeg, grid.panMaxDeg, grid.panStepDeg),
+                                                axis("tilt_deg", grid.tiltMinDeg, grid.tiltMaxDeg, grid.tiltStepDeg),
+                                                axis("range_m", grid.rangeMinM, grid.rangeMaxM, grid.rangeStepM)}) {
         if (problem)
             return *problem;
     }

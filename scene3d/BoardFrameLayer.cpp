@@ -39,7 +39,8 @@ vtkSmartPointer<vtkPolyData> gridLines()
 {
     auto points = vtkSmartPointer<vtkPoints>::New();
     auto lines = vtkSmartPointer<vtkCellArray>::New();
-    const int steps = static_cast<int>(std::lround(2.0 * BoardFrameLayer::kGridHalfExtentM / BoardFrameLayer::kGridStepM));
+    const int steps =
+        static_cast<int>(std::lround(2.0 * BoardFrameLayer::kGridHalfExtentM / BoardFrameLayer::kGridStepM));
     const double h = BoardFrameLayer::kGridHalfExtentM;
     for (int i = 0; i <= steps; ++i) {
         const double c = -h + i * BoardFrameLayer::kGridStepM;
@@ -83,13 +84,13 @@ vtkSmartPointer<vtkPolyData> ringLines()
 
 void setAxisColour(vtkAxesActor *axes, int axis, double r, double g, double b)
 {
-    vtkProperty *shaft = axis == 0 ? axes->GetXAxisShaftProperty()
+    vtkProperty *shaft = axis == 0   ? axes->GetXAxisShaftProperty()
                          : axis == 1 ? axes->GetYAxisShaftProperty()
                                      : axes->GetZAxisShaftProperty();
-    vtkProperty *tip = axis == 0 ? axes->GetXAxisTipProperty()
+    vtkProperty *tip = axis == 0   ? axes->GetXAxisTipProperty()
                        : axis == 1 ? axes->GetYAxisTipProperty()
                                    : axes->GetZAxisTipProperty();
-    vtkCaptionActor2D *caption = axis == 0 ? axes->GetXAxisCaptionActor2D()
+    vtkCaptionActor2D *caption = axis == 0   ? axes->GetXAxisCaptionActor2D()
                                  : axis == 1 ? axes->GetYAxisCaptionActor2D()
                                              : axes->GetZAxisCaptionActor2D();
     shaft->SetColor(r, g, b);
@@ -126,10 +127,10 @@ BoardFrameLayer::BoardFrameLayer()
         const double r = ring * kRingStepM;
         // Just outside the ring, so the label never sits on the line.
         const double at = r + 0.12;
-        m_ringLabels.push_back(makeWorldLabel(std::to_string(ring) + " m",
-                                              {at * std::cos(kRingLabelAzimuthRad), at * std::sin(kRingLabelAzimuthRad),
-                                               kRingLiftM},
-                                              {0.62, 0.80, 0.90}));
+        m_ringLabels.push_back(
+            makeWorldLabel(std::to_string(ring) + " m",
+                           {at * std::cos(kRingLabelAzimuthRad), at * std::sin(kRingLabelAzimuthRad), kRingLiftM},
+                           {0.62, 0.80, 0.90}));
     }
 
     m_axes->SetTotalLength(kAxisLengthM, kAxisLengthM, kAxisLengthM);

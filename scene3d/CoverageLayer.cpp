@@ -24,10 +24,7 @@ constexpr int kCaptionFontPx = 13;
 // Each cell is a grid of flat quads, so a 15 deg patch follows the sphere.
 constexpr int kSegments = 4;
 
-double radians(double degrees)
-{
-    return degrees * std::numbers::pi / 180.0;
-}
+double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 } // namespace
 

@@ -44,10 +44,7 @@ double opacityOf(const NeighbourMarker &marker)
     return 1.0 - (1.0 - kStaleMinOpacity) * std::clamp(marker.staleFactor, 0.0, 1.0);
 }
 
-unsigned char toByte(double v)
-{
-    return static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0));
-}
+unsigned char toByte(double v) { return static_cast<unsigned char>(std::lround(std::clamp(v, 0.0, 1.0) * 255.0)); }
 
 } // namespace
 
@@ -283,8 +280,8 @@ std::vector<NeighbourLayer::Label> NeighbourLayer::labels() const
     labels.reserve(m_markers.size());
     for (const NeighbourMarker &marker : m_markers) {
         Label label;
-        label.at = marker.position +
-                   Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
+        label.at =
+            marker.position + Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);
         label.text = "#" + std::to_string(marker.neighbourId);
         // Lightened, so the id reads against the dark ground whatever the colour.
         label.rgb[0] = 0.55 + 0.45 * marker.colour.redF();

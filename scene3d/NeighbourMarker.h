@@ -17,7 +17,7 @@ struct NeighbourMarker {
         double ageS = 0.0; ///< seconds before the snapshot
     };
 
-    int slot = 0;                  ///< the receiving board
+    int slot = 0; ///< the receiving board
     std::uint16_t neighbourId = 0;
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     QColor colour;
@@ -29,12 +29,12 @@ struct NeighbourMarker {
     std::optional<Eigen::Matrix3d> covariance;
 
     // What hovering shows.
-    bool hasBearing = true;  ///< false: drawn at its last known position
+    bool hasBearing = true; ///< false: drawn at its last known position
     double rangeM = 0.0;
     double azimuthDeg = 0.0;
     double elevationDeg = 0.0;
     double rateHz = 0.0;
-    double ageS = 0.0;       ///< since the last sample
+    double ageS = 0.0; ///< since the last sample
 };
 
 } // namespace reloki

@@ -82,24 +82,20 @@ std::string hoverTextFor(const NeighbourMarker &marker)
 {
     char buffer[256];
     if (marker.hasBearing)
-        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0\n%.1f Hz, last sample %.1f s ago",
+        std::snprintf(buffer, sizeof buffer,
+                      "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0\n%.1f Hz, last sample %.1f s ago",
                       unsigned(marker.neighbourId), marker.rangeM, marker.azimuthDeg, marker.elevationDeg,
                       marker.rateHz, marker.ageS);
     else
-        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  no bearing (last position shown)\n%.1f Hz, last sample %.1f s ago",
+        std::snprintf(buffer, sizeof buffer,
+                      "#%u  range %.2f m  no bearing (last position shown)\n%.1f Hz, last sample %.1f s ago",
                       unsigned(marker.neighbourId), marker.rangeM, marker.rateHz, marker.ageS);
     return buffer;
 }
 
-QColor toColor(const double (&rgb)[3])
-{
-    return QColor::fromRgbF(float(rgb[0]), float(rgb[1]), float(rgb[2]));
-}
+QColor toColor(const double (&rgb)[3]) { return QColor::fromRgbF(float(rgb[0]), float(rgb[1]), float(rgb[2])); }
 
-double degToRad(double deg)
-{
-    return deg * std::numbers::pi / 180.0;
-}
+double degToRad(double deg) { return deg * std::numbers::pi / 180.0; }
 
 } // namespace
 
@@ -203,20 +199,14 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     interactor->AddObserver(vtkCommand::RenderEvent, this, &Private::onRenderRequested);
 }
 
-void SceneView::Private::onMakeCurrent(vtkObject *, unsigned long, void *)
-{
-    view->makeCurrent();
-}
+void SceneView::Private::onMakeCurrent(vtkObject *, unsigned long, void *) { view->makeCurrent(); }
 
 void SceneView::Private::onIsCurrent(vtkObject *, unsigned long, void *callData)
 {
     *static_cast<bool *>(callData) = context && QOpenGLContext::currentContext() == context.get();
 }
 
-void SceneView::Private::onRenderRequested(vtkObject *, unsigned long, void *)
-{
-    view->redraw();
-}
+void SceneView::Private::onRenderRequested(vtkObject *, unsigned long, void *) { view->redraw(); }
 
 void SceneView::Private::applyCamera(const CameraState &state)
 {
@@ -323,10 +313,7 @@ void SceneView::setCoverage(const std::vector<CoverageCell> &cells, double radiu
     redraw();
 }
 
-std::size_t SceneView::coverageCellCount() const
-{
-    return m_d->coverage.cellCount();
-}
+std::size_t SceneView::coverageCellCount() const { return m_d->coverage.cellCount(); }
 
 void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
 {
@@ -352,8 +339,7 @@ void SceneView::setCaption(const QString &text)
 
 std::optional<QPointF> SceneView::neighbourPosition(int slot, int neighbourId) const
 {
-    const NeighbourMarker *marker =
-        m_d->neighbours.marker({slot, static_cast<std::uint16_t>(neighbourId)});
+    const NeighbourMarker *marker = m_d->neighbours.marker({slot, static_cast<std::uint16_t>(neighbourId)});
     if (!marker)
         return std::nullopt;
     return toWidgetPosition(marker->position);
@@ -415,20 +401,11 @@ void SceneView::updateHover()
     redraw();
 }
 
-double SceneView::arrayDisplayScale() const
-{
-    return m_d->array.displayScale();
-}
+double SceneView::arrayDisplayScale() const { return m_d->array.displayScale(); }
 
-int SceneView::multiSamples() const
-{
-    return m_d->window->GetMultiSamples();
-}
+int SceneView::multiSamples() const { return m_d->window->GetMultiSamples(); }
 
-QString SceneView::rendererName() const
-{
-    return m_d->rendererName;
-}
+QString SceneView::rendererName() const { return m_d->rendererName; }
 
 void SceneView::resetView()
 {
@@ -496,15 +473,9 @@ bool SceneView::setCameraState(const CameraState &state)
     return true;
 }
 
-QColor SceneView::backgroundBottomColor()
-{
-    return toColor(kBackgroundBottom);
-}
+QColor SceneView::backgroundBottomColor() { return toColor(kBackgroundBottom); }
 
-QColor SceneView::backgroundTopColor()
-{
-    return toColor(kBackgroundTop);
-}
+QColor SceneView::backgroundTopColor() { return toColor(kBackgroundTop); }
 
 bool SceneView::ensureGraphics()
 {
@@ -682,10 +653,9 @@ namespace {
 void setEventInformation(vtkGenericRenderWindowInteractor *interactor, const QPointF &position,
                          Qt::KeyboardModifiers modifiers, double dpr, int repeat = 0)
 {
-    interactor->SetEventInformationFlipY(static_cast<int>(std::lround(position.x() * dpr)),
-                                         static_cast<int>(std::lround(position.y() * dpr)),
-                                         modifiers.testFlag(Qt::ControlModifier) ? 1 : 0,
-                                         modifiers.testFlag(Qt::ShiftModifier) ? 1 : 0, 0, repeat);
+    interactor->SetEventInformationFlipY(
+        static_cast<int>(std::lround(position.x() * dpr)), static_cast<int>(std::lround(position.y() * dpr)),
+        modifiers.testFlag(Qt::ControlModifier) ? 1 : 0, modifiers.testFlag(Qt::ShiftModifier) ? 1 : 0, 0, repeat);
     interactor->SetAltKey(modifiers.testFlag(Qt::AltModifier) ? 1 : 0);
 }
 

@@ -46,10 +46,7 @@ int ArrayPairsModel::rowCount(const QModelIndex &parent) const
     return static_cast<int>(kPairCount);
 }
 
-int ArrayPairsModel::columnCount(const QModelIndex &parent) const
-{
-    return parent.isValid() ? 0 : ColumnCount;
-}
+int ArrayPairsModel::columnCount(const QModelIndex &parent) const { return parent.isValid() ? 0 : ColumnCount; }
 
 QVariant ArrayPairsModel::data(const QModelIndex &index, int role) const
 {

@@ -11,30 +11,54 @@ namespace {
 QString metricName(int metric)
 {
     switch (metric) {
-    case BoardHealthView::StateMetric: return BoardHealthView::tr("State");
-    case BoardHealthView::LinkMetric: return BoardHealthView::tr("Link");
-    case BoardHealthView::BoardIdMetric: return BoardHealthView::tr("Board id");
-    case BoardHealthView::SerialMetric: return BoardHealthView::tr("USB serial");
-    case BoardHealthView::FirmwareMetric: return BoardHealthView::tr("Firmware");
-    case BoardHealthView::UptimeMetric: return BoardHealthView::tr("Uptime (s)");
-    case BoardHealthView::RppAttemptsMetric: return BoardHealthView::tr("RPP attempts");
-    case BoardHealthView::FailuresInitMetric: return BoardHealthView::tr("Failures: init");
-    case BoardHealthView::FailuresDataMetric: return BoardHealthView::tr("Failures: data");
-    case BoardHealthView::FailuresRangingMetric: return BoardHealthView::tr("Failures: ranging");
-    case BoardHealthView::FailuresBearingMetric: return BoardHealthView::tr("Failures: bearing");
-    case BoardHealthView::CsmaBackoffsMetric: return BoardHealthView::tr("CSMA backoffs");
-    case BoardHealthView::QueueDepthMetric: return BoardHealthView::tr("Queue depth");
-    case BoardHealthView::BytesPerSecondMetric: return BoardHealthView::tr("Bytes/s");
-    case BoardHealthView::FramesPerSecondMetric: return BoardHealthView::tr("Frames/s");
-    case BoardHealthView::CrcErrorsMetric: return BoardHealthView::tr("CRC failures");
-    case BoardHealthView::ResyncsMetric: return BoardHealthView::tr("Resyncs");
-    case BoardHealthView::SeqGapsMetric: return BoardHealthView::tr("Sequence gaps");
-    case BoardHealthView::UnknownTypesMetric: return BoardHealthView::tr("Unknown types");
-    case BoardHealthView::MalformedMetric: return BoardHealthView::tr("Malformed");
-    case BoardHealthView::RebootsMetric: return BoardHealthView::tr("Reboots");
-    case BoardHealthView::ReconnectsMetric: return BoardHealthView::tr("Reconnects");
-    case BoardHealthView::LastErrorMetric: return BoardHealthView::tr("Last error");
-    default: break;
+    case BoardHealthView::StateMetric:
+        return BoardHealthView::tr("State");
+    case BoardHealthView::LinkMetric:
+        return BoardHealthView::tr("Link");
+    case BoardHealthView::BoardIdMetric:
+        return BoardHealthView::tr("Board id");
+    case BoardHealthView::SerialMetric:
+        return BoardHealthView::tr("USB serial");
+    case BoardHealthView::FirmwareMetric:
+        return BoardHealthView::tr("Firmware");
+    case BoardHealthView::UptimeMetric:
+        return BoardHealthView::tr("Uptime (s)");
+    case BoardHealthView::RppAttemptsMetric:
+        return BoardHealthView::tr("RPP attempts");
+    case BoardHealthView::FailuresInitMetric:
+        return BoardHealthView::tr("Failures: init");
+    case BoardHealthView::FailuresDataMetric:
+        return BoardHealthView::tr("Failures: data");
+    case BoardHealthView::FailuresRangingMetric:
+        return BoardHealthView::tr("Failures: ranging");
+    case BoardHealthView::FailuresBearingMetric:
+        return BoardHealthView::tr("Failures: bearing");
+    case BoardHealthView::CsmaBackoffsMetric:
+        return BoardHealthView::tr("CSMA backoffs");
+    case BoardHealthView::QueueDepthMetric:
+        return BoardHealthView::tr("Queue depth");
+    case BoardHealthView::BytesPerSecondMetric:
+        return BoardHealthView::tr("Bytes/s");
+    case BoardHealthView::FramesPerSecondMetric:
+        return BoardHealthView::tr("Frames/s");
+    case BoardHealthView::CrcErrorsMetric:
+        return BoardHealthView::tr("CRC failures");
+    case BoardHealthView::ResyncsMetric:
+        return BoardHealthView::tr("Resyncs");
+    case BoardHealthView::SeqGapsMetric:
+        return BoardHealthView::tr("Sequence gaps");
+    case BoardHealthView::UnknownTypesMetric:
+        return BoardHealthView::tr("Unknown types");
+    case BoardHealthView::MalformedMetric:
+        return BoardHealthView::tr("Malformed");
+    case BoardHealthView::RebootsMetric:
+        return BoardHealthView::tr("Reboots");
+    case BoardHealthView::ReconnectsMetric:
+        return BoardHealthView::tr("Reconnects");
+    case BoardHealthView::LastErrorMetric:
+        return BoardHealthView::tr("Last error");
+    default:
+        break;
     }
     return {};
 }
@@ -42,13 +66,18 @@ QString metricName(int metric)
 QColor stateColour(BoardState state)
 {
     switch (state) {
-    case BoardState::Connected: return QColor(30, 130, 50);
+    case BoardState::Connected:
+        return QColor(30, 130, 50);
     case BoardState::Connecting:
     case BoardState::Handshaking:
-    case BoardState::Reconnecting: return QColor(170, 120, 0);
-    case BoardState::Stale: return QColor(200, 90, 0);
-    case BoardState::Incompatible: return QColor(180, 0, 0);
-    case BoardState::Closed: break;
+    case BoardState::Reconnecting:
+        return QColor(170, 120, 0);
+    case BoardState::Stale:
+        return QColor(200, 90, 0);
+    case BoardState::Incompatible:
+        return QColor(180, 0, 0);
+    case BoardState::Closed:
+        break;
     }
     return QColor(120, 120, 120);
 }
@@ -65,8 +94,10 @@ bool isTrouble(int metric)
     case BoardHealthView::FailuresInitMetric:
     case BoardHealthView::FailuresDataMetric:
     case BoardHealthView::FailuresRangingMetric:
-    case BoardHealthView::FailuresBearingMetric: return true;
-    default: break;
+    case BoardHealthView::FailuresBearingMetric:
+        return true;
+    default:
+        break;
     }
     return false;
 }
@@ -82,7 +113,8 @@ BoardHealthView::BoardHealthView(QWidget *parent) : QWidget(parent), m_table(new
     m_table->setEditTriggers(QAbstractItemView::NoEditTriggers);
     m_table->setSelectionMode(QAbstractItemView::NoSelection);
     m_table->verticalHeader()->setDefaultSectionSize(m_table->fontMetrics().height() + 4);
-    m_table->horizontalHeader()->setDefaultSectionSize(m_table->fontMetrics().horizontalAdvance(QStringLiteral("simulated board 3__")));
+    m_table->horizontalHeader()->setDefaultSectionSize(
+        m_table->fontMetrics().horizontalAdvance(QStringLiteral("simulated board 3__")));
     m_table->horizontalHeader()->setStretchLastSection(true);
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -134,19 +166,22 @@ void BoardHealthView::refresh(const StationSnapshot &snapshot)
             if (item->text() != text)
                 item->setText(text);
             if (isTrouble(metric))
-                item->setForeground(text != QLatin1String("0") && text != QLatin1String("\u2014") ? QBrush(QColor(200, 90, 0))
-                                                                                                  : QBrush());
+                item->setForeground(text != QLatin1String("0") && text != QLatin1String("\u2014")
+                                        ? QBrush(QColor(200, 90, 0))
+                                        : QBrush());
         };
         const QString none = QStringLiteral("\u2014");
         const auto count = [](std::uint64_t n) { return QString::number(n); };
 
         m_table->horizontalHeaderItem(column)->setText(
-            board.info ? tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot) : tr("Slot %1").arg(board.slot));
+            board.info ? tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot)
+                       : tr("Slot %1").arg(board.slot));
         set(StateMetric, boardStateName(board.state));
         m_table->item(StateMetric, column)->setForeground(stateColour(board.state));
         set(LinkMetric, board.link);
         set(BoardIdMetric, board.info ? QString::number(board.info->boardId) : none);
-        set(SerialMetric, board.info && !board.info->usbSerial.empty() ? QString::fromStdString(board.info->usbSerial) : none);
+        set(SerialMetric,
+            board.info && !board.info->usbSerial.empty() ? QString::fromStdString(board.info->usbSerial) : none);
         set(FirmwareMetric, board.info ? QStringLiteral("%1.%2.%3")
                                              .arg(board.info->firmwareVersion[0])
                                              .arg(board.info->firmwareVersion[1])

@@ -32,10 +32,7 @@ namespace {
 
 using StepPage = WizardStepPage;
 
-QString degreesText(double radians)
-{
-    return QString::number(radToDeg(radians), 'f', 2);
-}
+QString degreesText(double radians) { return QString::number(radToDeg(radians), 'f', 2); }
 
 QString errorText(const BearingErrorSummary &summary)
 {
@@ -45,10 +42,7 @@ QString errorText(const BearingErrorSummary &summary)
         .arg(summary.withoutBearing);
 }
 
-QString centimetresText(double metres)
-{
-    return QString::number(metres * 100.0, 'f', 2);
-}
+QString centimetresText(double metres) { return QString::number(metres * 100.0, 'f', 2); }
 
 /// "25.17 deg", "-3.01 cm": as the configuration editor shows it.
 QString valueText(const std::string &name, const ParameterValue &value)
@@ -121,9 +115,10 @@ QWizardPage *CalibrationWizard::createSetupPage()
     m_distance->setDecimals(3);
     m_distance->setValue(2.0);
     m_distance->setSuffix(tr(" m"));
-    m_poseConfirmed = new QCheckBox(tr("The neighbour is at this azimuth and elevation in the board's frame (x forward, "
-                                       "y left, z up), and stays there"),
-                                    page);
+    m_poseConfirmed =
+        new QCheckBox(tr("The neighbour is at this azimuth and elevation in the board's frame (x forward, "
+                         "y left, z up), and stays there"),
+                      page);
     m_poseConfirmed->setObjectName(QStringLiteral("calibrationPoseConfirmed"));
 
     m_readings = new QSpinBox(page);
@@ -322,10 +317,7 @@ void CalibrationWizard::selectBoard(int slot, std::optional<std::uint16_t> neigh
     }
 }
 
-std::optional<int> CalibrationWizard::selectedSlot() const
-{
-    return wizardBoardSlot(*m_board);
-}
+std::optional<int> CalibrationWizard::selectedSlot() const { return wizardBoardSlot(*m_board); }
 
 bool CalibrationWizard::setupComplete() const
 {
@@ -451,15 +443,9 @@ void CalibrationWizard::onFailed(int slot, const QString &reason)
     completeChanged();
 }
 
-void CalibrationWizard::setCaptureStatus(const QString &text)
-{
-    m_captureStatus->setText(text);
-}
+void CalibrationWizard::setCaptureStatus(const QString &text) { m_captureStatus->setText(text); }
 
-QString CalibrationWizard::captureStatusText() const
-{
-    return m_captureStatus->text();
-}
+QString CalibrationWizard::captureStatusText() const { return m_captureStatus->text(); }
 
 void CalibrationWizard::completeChanged()
 {
@@ -499,12 +485,13 @@ void CalibrationWizard::showResult()
         m_errorAfter->clear();
     }
     if (result.range) {
-        m_range->setText(tr("now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, p90 |error| %5 cm -> %6 cm")
-                             .arg(centimetresText(result.rangeOffsetNowM), centimetresText(result.range->offsetM),
-                                  centimetresText(result.range->medianErrorBeforeM),
-                                  centimetresText(result.range->medianErrorAfterM),
-                                  centimetresText(result.range->p90AbsErrorBeforeM),
-                                  centimetresText(result.range->p90AbsErrorAfterM)));
+        m_range->setText(
+            tr("now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, p90 |error| %5 cm -> %6 cm")
+                .arg(centimetresText(result.rangeOffsetNowM), centimetresText(result.range->offsetM),
+                     centimetresText(result.range->medianErrorBeforeM),
+                     centimetresText(result.range->medianErrorAfterM),
+                     centimetresText(result.range->p90AbsErrorBeforeM),
+                     centimetresText(result.range->p90AbsErrorAfterM)));
     } else {
         m_range->setText(tr("no distance was given: not calibrated"));
     }
@@ -533,7 +520,8 @@ void CalibrationWizard::writeBiases()
     m_save->setEnabled(false);
     m_saveStatus->clear();
     for (const auto &[name, value] : m_writes) {
-        auto *item = new QListWidgetItem(tr("%1 = %2: writing…").arg(QString::fromStdString(name), valueText(name, value)));
+        auto *item =
+            new QListWidgetItem(tr("%1 = %2: writing…").arg(QString::fromStdString(name), valueText(name, value)));
         item->setData(Qt::UserRole, QString::fromStdString(name));
         m_writeOutcomes->addItem(item);
         emit writeRequested(m_captureSlot, name, value);
@@ -622,14 +610,8 @@ void CalibrationWizard::updateWriteStatus()
     m_write->setEnabled(writesFinished() && !failed.isEmpty());
 }
 
-QString CalibrationWizard::writeStatusText() const
-{
-    return m_writeStatus->text();
-}
+QString CalibrationWizard::writeStatusText() const { return m_writeStatus->text(); }
 
-QString CalibrationWizard::saveStatusText() const
-{
-    return m_saveStatus->text();
-}
+QString CalibrationWizard::saveStatusText() const { return m_saveStatus->text(); }
 
 } // namespace reloki

@@ -19,11 +19,16 @@ const QColor kRefusedText(120, 120, 120);
 QString stateText(const ConfigDiffEntry &entry)
 {
     switch (entry.state) {
-    case ConfigDiffState::Unchanged: return ConfigDiffDialog::tr("unchanged");
-    case ConfigDiffState::Changed: return ConfigDiffDialog::tr("changed");
-    case ConfigDiffState::ReadOnly: return ConfigDiffDialog::tr("read-only: not written");
-    case ConfigDiffState::Unknown: return ConfigDiffDialog::tr("unknown to the board: not written");
-    case ConfigDiffState::Missing: break;
+    case ConfigDiffState::Unchanged:
+        return ConfigDiffDialog::tr("unchanged");
+    case ConfigDiffState::Changed:
+        return ConfigDiffDialog::tr("changed");
+    case ConfigDiffState::ReadOnly:
+        return ConfigDiffDialog::tr("read-only: not written");
+    case ConfigDiffState::Unknown:
+        return ConfigDiffDialog::tr("unknown to the board: not written");
+    case ConfigDiffState::Missing:
+        break;
     }
     return ConfigDiffDialog::tr("not in the file: left as it is");
 }
@@ -175,10 +180,7 @@ QString ConfigDiffDialog::countsText() const
         .arg(m_diff.missing);
 }
 
-QString ConfigDiffDialog::warningsText() const
-{
-    return m_warnings->text();
-}
+QString ConfigDiffDialog::warningsText() const { return m_warnings->text(); }
 
 void ConfigDiffDialog::updateApplyButton()
 {

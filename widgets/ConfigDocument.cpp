@@ -11,10 +11,7 @@ namespace {
 // parameter must not turn board 3 into board 1.
 constexpr std::string_view kNodeIdName = "board.node_id";
 
-QString text(const std::string &s)
-{
-    return QString::fromStdString(s);
-}
+QString text(const std::string &s) { return QString::fromStdString(s); }
 
 ParameterValues schemaDefaults()
 {
@@ -193,10 +190,7 @@ QStringList ConfigDocument::pendingNames() const
     return names;
 }
 
-Result<EstimationSettings> ConfigDocument::editedSettings() const
-{
-    return estimationSettingsFromParameters(values());
-}
+Result<EstimationSettings> ConfigDocument::editedSettings() const { return estimationSettingsFromParameters(values()); }
 
 // ---- edits -----------------------------------------------------------------
 
@@ -251,8 +245,9 @@ bool ConfigDocument::setValues(const std::vector<std::pair<std::string, Paramete
     QString label = description;
     if (label.isEmpty()) {
         const ParameterSpec &spec = *schema().find(changes.front().name);
-        label = changes.size() == 1 ? tr("Set %1 to %2").arg(text(spec.name), parameterDisplayText(spec, changes.front().after))
-                                    : tr("Set %n parameter(s)", nullptr, int(changes.size()));
+        label = changes.size() == 1
+                    ? tr("Set %1 to %2").arg(text(spec.name), parameterDisplayText(spec, changes.front().after))
+                    : tr("Set %n parameter(s)", nullptr, int(changes.size()));
     }
     m_undo.push(new ConfigEditCommand(*this, std::move(changes), label));
     return true;
@@ -326,10 +321,7 @@ void ConfigDocument::readAll()
     emit readAllRequested(*m_slot);
 }
 
-bool ConfigDocument::writePending(QString *error)
-{
-    return write(pendingNames(), error);
-}
+bool ConfigDocument::writePending(QString *error) { return write(pendingNames(), error); }
 
 bool ConfigDocument::write(const QStringList &names, QString *error)
 {
@@ -437,7 +429,8 @@ void ConfigDocument::boardWriteFinished(int slot, const QString &name, bool ok, 
         m_edits.erase(edit);
     if (ok) {
         m_flashDirty = true;
-        if (const ParameterSpec *spec = schema().find(key); spec && spec->rebootRequired && !m_rebootAdvice.contains(name))
+        if (const ParameterSpec *spec = schema().find(key);
+            spec && spec->rebootRequired && !m_rebootAdvice.contains(name))
             m_rebootAdvice.append(name);
     } else if (m_edits.count(key)) {
         m_failures[key] = reason;
@@ -464,8 +457,9 @@ void ConfigDocument::boardCommandFinished(int slot, const QString &request, bool
     if (!ok)
         emit message(tr("%1 failed: %2").arg(save ? tr("Save to flash") : reboot ? tr("Reboot") : request, reason));
     else
-        emit message(save ? tr("Saved to the board's flash") : reboot ? tr("The board is rebooting; reading its parameters again")
-                                                                     : tr("%1 done").arg(request));
+        emit message(save     ? tr("Saved to the board's flash")
+                     : reboot ? tr("The board is rebooting; reading its parameters again")
+                              : tr("%1 done").arg(request));
     // After a reboot the board runs on its flash: what it holds may differ.
     if (reboot && ok)
         readAll();
@@ -473,10 +467,7 @@ void ConfigDocument::boardCommandFinished(int slot, const QString &request, bool
 
 // ---- files -------------------------------------------------------------------
 
-ConfigFile ConfigDocument::toFile() const
-{
-    return makeConfigFile(values(), m_identity.boardId, m_identity.firmware);
-}
+ConfigFile ConfigDocument::toFile() const { return makeConfigFile(values(), m_identity.boardId, m_identity.firmware); }
 
 void ConfigDocument::markSaved(const ConfigFile &saved, const QString &path)
 {
@@ -492,8 +483,10 @@ void ConfigDocument::markSaved(const ConfigFile &saved, const QString &path)
         emit message(tr("Saved to %1").arg(path));
         return;
     }
-    emit message(hasPendingWrites() ? tr("Saved to %1, with %n edit(s) not yet written to the board", nullptr, pendingCount()).arg(path)
-                                    : tr("Saved to %1").arg(path));
+    emit message(
+        hasPendingWrites()
+            ? tr("Saved to %1, with %n edit(s) not yet written to the board", nullptr, pendingCount()).arg(path)
+            : tr("Saved to %1").arg(path));
 }
 
 void ConfigDocument::openFileOffline(const ConfigFile &file, const QString &path)
@@ -515,10 +508,7 @@ void ConfigDocument::openFileOffline(const ConfigFile &file, const QString &path
     emit message(tr("Opened %1 (%n parameter(s))", nullptr, int(file.parameters.size())).arg(path));
 }
 
-ConfigDiff ConfigDocument::diffAgainstBoard(const ConfigFile &file) const
-{
-    return diffConfig(m_baseline, file);
-}
+ConfigDiff ConfigDocument::diffAgainstBoard(const ConfigFile &file) const { return diffConfig(m_baseline, file); }
 
 QStringList ConfigDocument::fileWarnings(const ConfigFile &file) const
 {
@@ -527,7 +517,8 @@ QStringList ConfigDocument::fileWarnings(const ConfigFile &file) const
         if (!file.boardId)
             warnings.append(tr("The file names no board (it was written offline)."));
         else if (*file.boardId != *m_identity.boardId)
-            warnings.append(tr("The file is from board %1; this is board %2.").arg(*file.boardId).arg(*m_identity.boardId));
+            warnings.append(
+                tr("The file is from board %1; this is board %2.").arg(*file.boardId).arg(*m_identity.boardId));
     }
     if (!file.firmware.empty() && !m_identity.firmware.empty() && file.firmware != m_identity.firmware)
         warnings.append(tr("The file was written by firmware %1; this board runs %2.")

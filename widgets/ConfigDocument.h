@@ -159,8 +159,7 @@ public:
     QStringList fileWarnings(const ConfigFile &file) const;
     /// The file's values for `names` as one undo step, then written when a
     /// board is connected. Rows the diff does not mark Changed are skipped.
-    bool applyFileRows(const ConfigDiff &diff, const QStringList &names, const QString &path,
-                       QString *error = nullptr);
+    bool applyFileRows(const ConfigDiff &diff, const QStringList &names, const QString &path, QString *error = nullptr);
     /// The file last opened or saved ("" when none).
     const QString &filePath() const { return m_filePath; }
 

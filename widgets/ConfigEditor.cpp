@@ -31,10 +31,7 @@ namespace {
 
 const QString kBannerStyle = QStringLiteral("QFrame#%1 { background: %2; border: 1px solid %3; border-radius: 3px; }");
 
-QString configFileFilter()
-{
-    return ConfigEditor::tr("Board configs (*.json);;All files (*)");
-}
+QString configFileFilter() { return ConfigEditor::tr("Board configs (*.json);;All files (*)"); }
 
 QString boardName(const BoardView &board)
 {
@@ -80,9 +77,11 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
       m_filter(new ConfigFilterModel(this)), m_board(new QComboBox(this)), m_search(new QLineEdit(this)),
       m_modifiedOnly(new QCheckBox(tr("Modified from default"), this)), m_progress(new QProgressBar(this)),
       m_pending(new QLabel(this)),
-      m_rebootPrompt(makeBanner(QStringLiteral("configRebootPrompt"), QStringLiteral("#e4efff"), QStringLiteral("#7aa0d8"), this)),
+      m_rebootPrompt(
+          makeBanner(QStringLiteral("configRebootPrompt"), QStringLiteral("#e4efff"), QStringLiteral("#7aa0d8"), this)),
       m_rebootText(new QLabel(m_rebootPrompt)),
-      m_warning(makeBanner(QStringLiteral("configWarning"), QStringLiteral("#ffe6cc"), QStringLiteral("#d08030"), this)),
+      m_warning(
+          makeBanner(QStringLiteral("configWarning"), QStringLiteral("#ffe6cc"), QStringLiteral("#d08030"), this)),
       m_warningText(new QLabel(m_warning)), m_tabs(new QTabWidget(this)), m_tree(new QTreeView(this)),
       m_details(new QLabel(this)), m_status(new QLabel(this)), m_geometry(new GeometryEditor(m_document, this))
 {
@@ -122,8 +121,10 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     m_tree->expandAll();
     m_tree->resizeColumnToContents(ConfigTreeModel::NameColumn);
     m_tree->setColumnWidth(ConfigTreeModel::NameColumn, m_tree->columnWidth(ConfigTreeModel::NameColumn) + 12);
-    m_tree->setColumnWidth(ConfigTreeModel::ValueColumn, m_tree->fontMetrics().horizontalAdvance(QStringLiteral("0000000000000 mm")));
-    m_tree->setColumnWidth(ConfigTreeModel::DefaultColumn, m_tree->fontMetrics().horizontalAdvance(QStringLiteral("00000000000 mm")));
+    m_tree->setColumnWidth(ConfigTreeModel::ValueColumn,
+                           m_tree->fontMetrics().horizontalAdvance(QStringLiteral("0000000000000 mm")));
+    m_tree->setColumnWidth(ConfigTreeModel::DefaultColumn,
+                           m_tree->fontMetrics().horizontalAdvance(QStringLiteral("00000000000 mm")));
 
     m_details->setWordWrap(true);
     m_details->setTextFormat(Qt::RichText);
@@ -272,10 +273,7 @@ ConfigEditor::~ConfigEditor()
     delete m_model;
 }
 
-ConfigDiffDialog *ConfigEditor::diffDialog() const
-{
-    return m_diffDialog;
-}
+ConfigDiffDialog *ConfigEditor::diffDialog() const { return m_diffDialog; }
 
 void ConfigEditor::createActions()
 {
@@ -290,7 +288,8 @@ void ConfigEditor::createActions()
                    tr("Write the pending edits, each verified by reading it back"));
     m_saveFlash = make(tr("Save to flash"), QStringLiteral("configSaveFlashAction"),
                        tr("Make the board keep its current values across a reboot"));
-    m_reboot = make(tr("Reboot"), QStringLiteral("configRebootAction"), tr("Reboot the board (it runs on its flash then)"));
+    m_reboot =
+        make(tr("Reboot"), QStringLiteral("configRebootAction"), tr("Reboot the board (it runs on its flash then)"));
     m_undo = make(tr("Undo"), QStringLiteral("configUndoAction"), tr("Undo the last edit"));
     m_redo = make(tr("Redo"), QStringLiteral("configRedoAction"), tr("Redo the edit undone"));
     m_reset = make(tr("Reset"), QStringLiteral("configResetAction"), tr("Reset the selected parameter to its default"));
@@ -320,10 +319,12 @@ void ConfigEditor::createActions()
     connect(m_saveFile, &QAction::triggered, this, &ConfigEditor::promptSaveFile);
     connect(&stack, &QUndoStack::canUndoChanged, m_undo, &QAction::setEnabled);
     connect(&stack, &QUndoStack::canRedoChanged, m_redo, &QAction::setEnabled);
-    connect(&stack, &QUndoStack::undoTextChanged, m_undo,
-            [this](const QString &text) { m_undo->setToolTip(text.isEmpty() ? tr("Undo") : tr("Undo: %1").arg(text)); });
-    connect(&stack, &QUndoStack::redoTextChanged, m_redo,
-            [this](const QString &text) { m_redo->setToolTip(text.isEmpty() ? tr("Redo") : tr("Redo: %1").arg(text)); });
+    connect(&stack, &QUndoStack::undoTextChanged, m_undo, [this](const QString &text) {
+        m_undo->setToolTip(text.isEmpty() ? tr("Undo") : tr("Undo: %1").arg(text));
+    });
+    connect(&stack, &QUndoStack::redoTextChanged, m_redo, [this](const QString &text) {
+        m_redo->setToolTip(text.isEmpty() ? tr("Redo") : tr("Redo: %1").arg(text));
+    });
     m_undo->setEnabled(false);
     m_redo->setEnabled(false);
 }
@@ -466,7 +467,8 @@ void ConfigEditor::updateDetails()
     }
     const QModelIndex index = m_model->indexOf(name, ConfigTreeModel::ValueColumn);
     QString html = index.data(Qt::ToolTipRole).toString();
-    html += QStringLiteral("<br>") + tr("Value: %1").arg(parameterDisplayText(*spec, m_document.value(spec->name)).toHtmlEscaped());
+    html += QStringLiteral("<br>") +
+            tr("Value: %1").arg(parameterDisplayText(*spec, m_document.value(spec->name)).toHtmlEscaped());
     if (const std::optional<ParameterValue> base = m_document.baselineValue(spec->name);
         base && m_document.state(spec->name) != ParameterSyncState::Synced)
         html += QStringLiteral("<br>") + tr("On the board: %1").arg(parameterDisplayText(*spec, *base).toHtmlEscaped());
@@ -569,8 +571,8 @@ bool ConfigEditor::confirmDiscardPending(const QString &action)
 {
     if (!m_document.hasPendingWrites())
         return true;
-    const QString where = m_document.isOnline() ? tr("not written to %1").arg(editedBoardName(m_document))
-                                                : tr("not saved to a file");
+    const QString where =
+        m_document.isOnline() ? tr("not written to %1").arg(editedBoardName(m_document)) : tr("not saved to a file");
     QMessageBox box(QMessageBox::Warning, tr("Unwritten parameter changes"),
                     tr("%n parameter change(s) %1. %2 anyway and lose them?", nullptr, m_document.pendingCount())
                         .arg(where, action),
@@ -599,8 +601,8 @@ void ConfigEditor::promptOpenFile()
 
 void ConfigEditor::promptSaveFile()
 {
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save board config"), m_document.filePath(),
-                                                      configFileFilter());
+    const QString path =
+        QFileDialog::getSaveFileName(this, tr("Save board config"), m_document.filePath(), configFileFilter());
     if (!path.isEmpty())
         saveFile(path);
 }
@@ -636,7 +638,8 @@ bool ConfigEditor::openLoadedFile(const Result<ConfigFile> &file, const QString 
     }
     if (m_document.isOnline()) {
         if (!m_document.hasBoardValues()) {
-            showWarning(tr("Read the board's parameters before opening a file for it: the file is compared with them."));
+            showWarning(
+                tr("Read the board's parameters before opening a file for it: the file is compared with them."));
             return false;
         }
         openDiff(*file, path);
@@ -691,29 +694,14 @@ void ConfigEditor::restoreSettings(const QVariantMap &settings)
         m_tabs->setCurrentIndex(tab);
 }
 
-QString ConfigEditor::statusText() const
-{
-    return m_status->text();
-}
+QString ConfigEditor::statusText() const { return m_status->text(); }
 
-QString ConfigEditor::pendingText() const
-{
-    return m_pending->text();
-}
+QString ConfigEditor::pendingText() const { return m_pending->text(); }
 
-QString ConfigEditor::warningText() const
-{
-    return m_warningText->text();
-}
+QString ConfigEditor::warningText() const { return m_warningText->text(); }
 
-bool ConfigEditor::isRebootPromptShown() const
-{
-    return !m_rebootPrompt->isHidden();
-}
+bool ConfigEditor::isRebootPromptShown() const { return !m_rebootPrompt->isHidden(); }
 
-bool ConfigEditor::isWarningShown() const
-{
-    return !m_warning->isHidden();
-}
+bool ConfigEditor::isWarningShown() const { return !m_warning->isHidden(); }
 
 } // namespace reloki

@@ -47,7 +47,8 @@ bool ConfigFilterModel::filterAcceptsRow(int sourceRow, const QModelIndex &sourc
     if (m_modifiedOnly && !row.data(ConfigTreeModel::ModifiedRole).toBool())
         return false;
     const QString search = m_search.trimmed();
-    return search.isEmpty() || row.data(ConfigTreeModel::SearchTextRole).toString().contains(search, Qt::CaseInsensitive);
+    return search.isEmpty() ||
+           row.data(ConfigTreeModel::SearchTextRole).toString().contains(search, Qt::CaseInsensitive);
 }
 
 } // namespace reloki

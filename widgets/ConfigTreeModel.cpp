@@ -120,10 +120,7 @@ int ConfigTreeModel::rowCount(const QModelIndex &parent) const
     return int(m_groups[std::size_t(parent.row())].specs.size());
 }
 
-int ConfigTreeModel::columnCount(const QModelIndex &) const
-{
-    return ColumnCount;
-}
+int ConfigTreeModel::columnCount(const QModelIndex &) const { return ColumnCount; }
 
 QVariant ConfigTreeModel::data(const QModelIndex &index, int role) const
 {
@@ -245,11 +242,16 @@ QVariant ConfigTreeModel::headerData(int section, Qt::Orientation orientation, i
     if (orientation != Qt::Horizontal || role != Qt::DisplayRole)
         return {};
     switch (section) {
-    case NameColumn: return tr("Parameter");
-    case ValueColumn: return tr("Value");
-    case DefaultColumn: return tr("Default");
-    case StateColumn: return tr("State");
-    default: return {};
+    case NameColumn:
+        return tr("Parameter");
+    case ValueColumn:
+        return tr("Value");
+    case DefaultColumn:
+        return tr("Default");
+    case StateColumn:
+        return tr("State");
+    default:
+        return {};
     }
 }
 

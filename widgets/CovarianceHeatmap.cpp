@@ -13,7 +13,7 @@ namespace reloki {
 namespace {
 
 constexpr int kMargin = 8;
-constexpr int kAxisLeft = 44;  // elevation labels
+constexpr int kAxisLeft = 44;   // elevation labels
 constexpr int kAxisBottom = 30; // azimuth labels and the axis name
 constexpr int kTitleHeight = 18;
 constexpr int kBarWidth = 16;
@@ -22,8 +22,8 @@ constexpr int kLegendHeight = 22;
 constexpr double kSameValue = 1e-6; // pan/tilt values closer than this are one column/row
 
 // A perceptually even scale that reads in grey too (viridis stops).
-constexpr std::array<std::array<int, 3>, 5> kScaleStops{{
-    {68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
+constexpr std::array<std::array<int, 3>, 5> kScaleStops{
+    {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {253, 231, 37}}};
 
 const QColor kGreen(46, 160, 67);
 const QColor kYellow(230, 190, 40);
@@ -74,10 +74,7 @@ int indexOf(const std::vector<double> &values, double value)
     return static_cast<int>(it - values.begin());
 }
 
-QString number(double value, int decimals = 1)
-{
-    return QString::number(value, 'f', decimals);
-}
+QString number(double value, int decimals = 1) { return QString::number(value, 'f', decimals); }
 
 QString cellText(const SweepCellTruth &cell)
 {
@@ -344,8 +341,8 @@ void CovarianceHeatmap::layoutPanels()
     const int panelWidth = area.width() / columns;
     const int panelHeight = area.height() / rows;
     for (int n = 0; n < count; ++n) {
-        const QRect box(area.left() + (n % columns) * panelWidth, area.top() + (n / columns) * panelHeight,
-                        panelWidth, panelHeight);
+        const QRect box(area.left() + (n % columns) * panelWidth, area.top() + (n / columns) * panelHeight, panelWidth,
+                        panelHeight);
         Panel panel;
         panel.rangeM = shown[std::size_t(n)];
         panel.title = QRect(box.left() + kAxisLeft, box.top(), box.width() - kAxisLeft, kTitleHeight);
@@ -405,7 +402,8 @@ std::optional<CovarianceHeatmap::Hit> CovarianceHeatmap::hitAt(const QPoint &poi
             continue;
         const double w = double(panel.plot.width()) / double(m_pans.size());
         const double h = double(panel.plot.height()) / double(m_tilts.size());
-        const auto column = std::size_t(std::clamp(int((point.x() - panel.plot.left()) / w), 0, int(m_pans.size()) - 1));
+        const auto column =
+            std::size_t(std::clamp(int((point.x() - panel.plot.left()) / w), 0, int(m_pans.size()) - 1));
         const auto row =
             std::size_t(std::clamp(int((panel.plot.bottom() + 1 - point.y()) / h), 0, int(m_tilts.size()) - 1));
         return hitOf(SweepCellTruth{panel.rangeM, m_pans[column], m_tilts[row]});
@@ -471,8 +469,9 @@ QString CovarianceHeatmap::describeAt(const QPoint &point) const
     const std::optional<double> value = metricValue(figures);
     const QString unit = metricUnit(m_metric);
     if (value)
-        lines << tr("%1: %2%3").arg(metricName(m_metric), number(*value, m_metric == Metric::Readings ? 0 : 2),
-                                     unit.isEmpty() ? QString() : QStringLiteral(" ") + unit);
+        lines << tr("%1: %2%3")
+                     .arg(metricName(m_metric), number(*value, m_metric == Metric::Readings ? 0 : 2),
+                          unit.isEmpty() ? QString() : QStringLiteral(" ") + unit);
     else
         lines << tr("%1: none").arg(metricName(m_metric));
     lines << countText(figures);
@@ -529,10 +528,11 @@ void CovarianceHeatmap::drawPanel(QPainter &painter, const Panel &panel) const
     QFont font = painter.font();
     font.setPointSizeF(font.pointSizeF() * (small ? 0.8 : 0.9));
     painter.setFont(font);
-    painter.drawText(panel.title, Qt::AlignLeft | Qt::AlignVCenter,
-                     small ? tr("%1 m").arg(number(panel.rangeM, 1))
-                           : tr("Range %1 m: %2").arg(number(panel.rangeM, 1),
-                                                      m_comparison ? tr("comparison A against B") : metricName(m_metric)));
+    painter.drawText(
+        panel.title, Qt::AlignLeft | Qt::AlignVCenter,
+        small ? tr("%1 m").arg(number(panel.rangeM, 1))
+              : tr("Range %1 m: %2")
+                    .arg(number(panel.rangeM, 1), m_comparison ? tr("comparison A against B") : metricName(m_metric)));
     // Azimuth labels under the columns, elevation beside the rows.
     const double panStep = small ? 90.0 : 45.0;
     const double tiltStep = small ? 45.0 : 30.0;
@@ -540,8 +540,8 @@ void CovarianceHeatmap::drawPanel(QPainter &painter, const Panel &panel) const
         if (!isTick(m_pans, c, panStep))
             continue;
         const QRect cell = rectIn(panel, m_pans[c], m_tilts.front());
-        painter.drawText(QRect(cell.center().x() - 30, panel.plot.bottom() + 2, 60, 14), Qt::AlignHCenter | Qt::AlignTop,
-                         number(m_pans[c], 0));
+        painter.drawText(QRect(cell.center().x() - 30, panel.plot.bottom() + 2, 60, 14),
+                         Qt::AlignHCenter | Qt::AlignTop, number(m_pans[c], 0));
     }
     for (std::size_t r = 0; r < m_tilts.size(); ++r) {
         if (!isTick(m_tilts, r, tiltStep))

@@ -21,14 +21,14 @@ class CovarianceHeatmap : public QWidget {
     Q_OBJECT
 public:
     enum class Metric {
-        GreatCircleError, ///< mean great-circle error (deg)
-        AzimuthError,     ///< mean signed azimuth error (deg)
-        ElevationError,   ///< mean signed elevation error (deg)
-        AzimuthAbsError,  ///< mean |azimuth error| (deg)
-        ElevationAbsError,///< mean |elevation error| (deg)
-        Log10DetCov,      ///< the paper's figure of merit, log10 det(Cov_e + Cov_s)
-        NoBearingRate,    ///< readings without a position / readings
-        Readings,         ///< readings in the cell
+        GreatCircleError,  ///< mean great-circle error (deg)
+        AzimuthError,      ///< mean signed azimuth error (deg)
+        ElevationError,    ///< mean signed elevation error (deg)
+        AzimuthAbsError,   ///< mean |azimuth error| (deg)
+        ElevationAbsError, ///< mean |elevation error| (deg)
+        Log10DetCov,       ///< the paper's figure of merit, log10 det(Cov_e + Cov_s)
+        NoBearingRate,     ///< readings without a position / readings
+        Readings,          ///< readings in the cell
     };
     enum class Scale {
         Auto,  ///< from the smallest to the largest value of the map

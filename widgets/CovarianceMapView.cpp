@@ -29,20 +29,11 @@ struct Loaded {
     QString error;
 };
 
-QString recordingFilter()
-{
-    return CovarianceMapView::tr("Sweep recordings (*.db);;All files (*)");
-}
+QString recordingFilter() { return CovarianceMapView::tr("Sweep recordings (*.db);;All files (*)"); }
 
-QString lastFolder()
-{
-    return QSettings().value(kFolderKey).toString();
-}
+QString lastFolder() { return QSettings().value(kFolderKey).toString(); }
 
-void rememberFolder(const QString &path)
-{
-    QSettings().setValue(kFolderKey, QFileInfo(path).absolutePath());
-}
+void rememberFolder(const QString &path) { QSettings().setValue(kFolderKey, QFileInfo(path).absolutePath()); }
 
 } // namespace
 
@@ -83,9 +74,8 @@ CovarianceMapView::CovarianceMapView(QWidget *parent)
           CovarianceHeatmap::Metric::ElevationAbsError, CovarianceHeatmap::Metric::Log10DetCov,
           CovarianceHeatmap::Metric::NoBearingRate, CovarianceHeatmap::Metric::Readings})
         m_metric->addItem(CovarianceHeatmap::metricName(metric), int(metric));
-    connect(m_metric, &QComboBox::currentIndexChanged, this, [this](int index) {
-        m_heatmap->setMetric(CovarianceHeatmap::Metric(m_metric->itemData(index).toInt()));
-    });
+    connect(m_metric, &QComboBox::currentIndexChanged, this,
+            [this](int index) { m_heatmap->setMetric(CovarianceHeatmap::Metric(m_metric->itemData(index).toInt())); });
 
     m_scale->setObjectName(QStringLiteral("covarianceMapScale"));
     m_scale->addItem(tr("Auto"), int(CovarianceHeatmap::Scale::Auto));
@@ -115,8 +105,8 @@ CovarianceMapView::CovarianceMapView(QWidget *parent)
             [this] { ViewExport::promptSavePng(this, QStringLiteral("covariance-map"), m_heatmap->grab().toImage()); });
     m_exportCsv->setObjectName(QStringLiteral("covarianceMapExportCsv"));
     connect(m_exportCsv, &QPushButton::clicked, this, [this] {
-        const QString path = QFileDialog::getSaveFileName(this, tr("Export the map as CSV"), lastFolder(),
-                                                          tr("CSV files (*.csv)"));
+        const QString path =
+            QFileDialog::getSaveFileName(this, tr("Export the map as CSV"), lastFolder(), tr("CSV files (*.csv)"));
         if (!path.isEmpty()) {
             rememberFolder(path);
             exportCsv(path);
@@ -194,7 +184,8 @@ void CovarianceMapView::openComparison(const QString &pathA, const QString &path
 
 void CovarianceMapView::promptOpenSweep()
 {
-    const QString path = QFileDialog::getOpenFileName(this, tr("Open a sweep recording"), lastFolder(), recordingFilter());
+    const QString path =
+        QFileDialog::getOpenFileName(this, tr("Open a sweep recording"), lastFolder(), recordingFilter());
     if (path.isEmpty())
         return;
     rememberFolder(path);
@@ -203,13 +194,13 @@ void CovarianceMapView::promptOpenSweep()
 
 void CovarianceMapView::promptCompare()
 {
-    const QString a = QFileDialog::getOpenFileName(this, tr("Sweep A (green where it is better)"), lastFolder(),
-                                                   recordingFilter());
+    const QString a =
+        QFileDialog::getOpenFileName(this, tr("Sweep A (green where it is better)"), lastFolder(), recordingFilter());
     if (a.isEmpty())
         return;
     rememberFolder(a);
-    const QString b = QFileDialog::getOpenFileName(this, tr("Sweep B (red where it is better)"), lastFolder(),
-                                                   recordingFilter());
+    const QString b =
+        QFileDialog::getOpenFileName(this, tr("Sweep B (red where it is better)"), lastFolder(), recordingFilter());
     if (b.isEmpty())
         return;
     openComparison(a, b);
@@ -224,10 +215,7 @@ void CovarianceMapView::setSource(SweepEstimateSource source)
     reload();
 }
 
-SweepEstimateSource CovarianceMapView::source() const
-{
-    return SweepEstimateSource(m_source->currentData().toInt());
-}
+SweepEstimateSource CovarianceMapView::source() const { return SweepEstimateSource(m_source->currentData().toInt()); }
 
 void CovarianceMapView::reload()
 {
@@ -308,30 +296,15 @@ void CovarianceMapView::syncRanges()
     m_range->setEnabled(m_range->count() > 0);
 }
 
-void CovarianceMapView::updateFixedLimits()
-{
-    m_heatmap->setFixedLimits(m_fixedLow->value(), m_fixedHigh->value());
-}
+void CovarianceMapView::updateFixedLimits() { m_heatmap->setFixedLimits(m_fixedLow->value(), m_fixedHigh->value()); }
 
-bool CovarianceMapView::isSphereShown() const
-{
-    return m_sphere->isChecked();
-}
+bool CovarianceMapView::isSphereShown() const { return m_sphere->isChecked(); }
 
-void CovarianceMapView::setSphereShown(bool shown)
-{
-    m_sphere->setChecked(shown);
-}
+void CovarianceMapView::setSphereShown(bool shown) { m_sphere->setChecked(shown); }
 
-void CovarianceMapView::setStatus(const QString &text)
-{
-    m_status->setText(text);
-}
+void CovarianceMapView::setStatus(const QString &text) { m_status->setText(text); }
 
-QString CovarianceMapView::statusText() const
-{
-    return m_status->text();
-}
+QString CovarianceMapView::statusText() const { return m_status->text(); }
 
 std::string CovarianceMapView::csvOf(const CovarianceHeatmap &heatmap)
 {
@@ -352,8 +325,7 @@ void CovarianceMapView::exportCsv(const QString &path)
 {
     QByteArray text = QByteArray::fromStdString(csvOf(*m_heatmap));
     runInBackground(
-        this,
-        [path, text = std::move(text)] { return saveWholeFile(path, text); },
+        this, [path, text = std::move(text)] { return saveWholeFile(path, text); },
         [this, path](const QString &error) {
             if (!error.isEmpty()) {
                 setStatus(tr("CSV not saved: %1").arg(error));

@@ -15,10 +15,7 @@ ElidedLabel::ElidedLabel(QWidget *parent) : QLabel(parent)
     setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Preferred);
 }
 
-bool ElidedLabel::isElided() const
-{
-    return fontMetrics().horizontalAdvance(text()) > contentsRect().width();
-}
+bool ElidedLabel::isElided() const { return fontMetrics().horizontalAdvance(text()) > contentsRect().width(); }
 
 QString ElidedLabel::shownText() const
 {
@@ -30,8 +27,8 @@ QSize ElidedLabel::minimumSizeHint() const
     // A few characters and the ellipsis: the controls beside it come first.
     const QSize full = QLabel::minimumSizeHint();
     const QMargins margins = contentsMargins();
-    return {std::min(full.width(), fontMetrics().horizontalAdvance(QStringLiteral("Abcd\u2026")) + margins.left() +
-                                       margins.right()),
+    return {std::min(full.width(),
+                     fontMetrics().horizontalAdvance(QStringLiteral("Abcd\u2026")) + margins.left() + margins.right()),
             full.height()};
 }
 
@@ -52,8 +49,8 @@ bool ElidedLabel::event(QEvent *event)
 void ElidedLabel::paintEvent(QPaintEvent *)
 {
     QPainter painter(this);
-    style()->drawItemText(&painter, contentsRect(), QStyle::visualAlignment(layoutDirection(), alignment()),
-                          palette(), isEnabled(), shownText(), foregroundRole());
+    style()->drawItemText(&painter, contentsRect(), QStyle::visualAlignment(layoutDirection(), alignment()), palette(),
+                          isEnabled(), shownText(), foregroundRole());
 }
 
 } // namespace reloki

@@ -96,11 +96,13 @@ GeometryEditor::GeometryEditor(ConfigDocument &document, QWidget *parent)
     form->addRow(tr("Carrier"), m_channel);
     auto *grid = new QGridLayout;
     for (int axis = 0; axis < 3; ++axis)
-        grid->addWidget(new QLabel(tr("%1 (mm)").arg(QLatin1Char(kAxisNames[axis])), this), 0, axis + 1, Qt::AlignCenter);
+        grid->addWidget(new QLabel(tr("%1 (mm)").arg(QLatin1Char(kAxisNames[axis])), this), 0, axis + 1,
+                        Qt::AlignCenter);
     for (int antenna = 0; antenna < int(kAntennaCount); ++antenna) {
         grid->addWidget(new QLabel(tr("A%1").arg(antenna + 1), this), antenna + 1, 0);
         for (int axis = 0; axis < 3; ++axis) {
-            const ParameterSpec &spec = *schema.find(antennaPositionParameterName(std::size_t(antenna), std::size_t(axis)));
+            const ParameterSpec &spec =
+                *schema.find(antennaPositionParameterName(std::size_t(antenna), std::size_t(axis)));
             auto *box = new QDoubleSpinBox(this);
             box->setObjectName(QStringLiteral("geometryA%1_%2").arg(antenna + 1).arg(QLatin1Char(kAxisNames[axis])));
             box->setRange(spec.minimum, spec.maximum);
@@ -110,7 +112,8 @@ GeometryEditor::GeometryEditor(ConfigDocument &document, QWidget *parent)
             box->setToolTip(QString::fromStdString(spec.name));
             m_positions[std::size_t(antenna * 3 + axis)] = box;
             grid->addWidget(box, antenna + 1, axis + 1);
-            connect(box, &QDoubleSpinBox::editingFinished, this, [this, antenna, axis] { commitPosition(antenna, axis); });
+            connect(box, &QDoubleSpinBox::editingFinished, this,
+                    [this, antenna, axis] { commitPosition(antenna, axis); });
         }
     }
     auto *arrayLayout = new QVBoxLayout(arrayBox);
@@ -206,20 +209,11 @@ void GeometryEditor::setPreviewWidget(QWidget *preview)
     refresh();
 }
 
-QString GeometryEditor::rankText() const
-{
-    return m_rank->text();
-}
+QString GeometryEditor::rankText() const { return m_rank->text(); }
 
-QString GeometryEditor::ambiguousText() const
-{
-    return m_ambiguous->text();
-}
+QString GeometryEditor::ambiguousText() const { return m_ambiguous->text(); }
 
-QString GeometryEditor::issuesText() const
-{
-    return m_issues->text();
-}
+QString GeometryEditor::issuesText() const { return m_issues->text(); }
 
 void GeometryEditor::refresh()
 {
@@ -255,7 +249,8 @@ void GeometryEditor::refresh()
     for (std::size_t antenna = 0; antenna < kAntennaCount; ++antenna) {
         for (std::size_t axis = 0; axis < 3; ++axis) {
             const double parameterMm = numberOf(values.at(antennaPositionParameterName(antenna, axis)));
-            const double mm = !custom && m_array ? m_array->positions()[antenna](Eigen::Index(axis)) * 1000.0 : parameterMm;
+            const double mm =
+                !custom && m_array ? m_array->positions()[antenna](Eigen::Index(axis)) * 1000.0 : parameterMm;
             shownMm[antenna](Eigen::Index(axis)) = mm;
             QDoubleSpinBox *box = m_positions[antenna * 3 + axis];
             const QSignalBlocker block(box);
@@ -293,7 +288,8 @@ void GeometryEditor::refresh()
     if (!errors.isEmpty())
         m_rank->setText(colouredLine(tr("\u2717 %1").arg(errors.join(QStringLiteral("; "))), kErrorText));
     else if (m_array)
-        m_rank->setText(colouredLine(tr("\u2713 Rank %1: the baselines span 3D").arg(numericalRank(m_array->rows())), kOkText));
+        m_rank->setText(
+            colouredLine(tr("\u2713 Rank %1: the baselines span 3D").arg(numericalRank(m_array->rows())), kOkText));
     else
         m_rank->setText(colouredLine(tr("\u2717 %1").arg(QString::fromStdString(settings.error())), kErrorText));
 
@@ -304,11 +300,13 @@ void GeometryEditor::refresh()
                 ambiguousPairs.append(QString::fromStdString(pairLabel(pair)));
         }
         const QString halfWave = QString::number(m_array->carrier().wavelength() * 500.0, 'f', 2);
-        m_ambiguous->setText(ambiguousPairs.isEmpty()
-                                 ? colouredLine(tr("No ambiguous pair: every baseline is within \u03bb/2 = %1 mm").arg(halfWave), kOkText)
-                                 : colouredLine(tr("Ambiguous pairs (longer than \u03bb/2 = %1 mm, never used): %2")
-                                                    .arg(halfWave, ambiguousPairs.join(QStringLiteral(", "))),
-                                                kWarningText));
+        m_ambiguous->setText(
+            ambiguousPairs.isEmpty()
+                ? colouredLine(tr("No ambiguous pair: every baseline is within \u03bb/2 = %1 mm").arg(halfWave),
+                               kOkText)
+                : colouredLine(tr("Ambiguous pairs (longer than \u03bb/2 = %1 mm, never used): %2")
+                                   .arg(halfWave, ambiguousPairs.join(QStringLiteral(", "))),
+                               kWarningText));
     } else {
         m_ambiguous->setText(colouredLine(tr("Ambiguous pairs: no array to judge"), kWarningText));
     }
@@ -353,7 +351,8 @@ void GeometryEditor::makeCustom()
 {
     if (!m_array)
         return;
-    std::vector<std::pair<std::string, ParameterValue>> values{{kKindName.toStdString(), ParameterValue{std::int32_t(2)}}};
+    std::vector<std::pair<std::string, ParameterValue>> values{
+        {kKindName.toStdString(), ParameterValue{std::int32_t(2)}}};
     for (std::size_t antenna = 0; antenna < kAntennaCount; ++antenna) {
         for (std::size_t axis = 0; axis < 3; ++axis)
             values.emplace_back(antennaPositionParameterName(antenna, axis),

@@ -17,10 +17,14 @@ namespace {
 QString severityName(proto::Severity severity)
 {
     switch (severity) {
-    case proto::Severity::Debug: return LogPanel::tr("debug");
-    case proto::Severity::Info: return LogPanel::tr("info");
-    case proto::Severity::Warning: return LogPanel::tr("warning");
-    case proto::Severity::Error: break;
+    case proto::Severity::Debug:
+        return LogPanel::tr("debug");
+    case proto::Severity::Info:
+        return LogPanel::tr("info");
+    case proto::Severity::Warning:
+        return LogPanel::tr("warning");
+    case proto::Severity::Error:
+        break;
     }
     return LogPanel::tr("error");
 }
@@ -28,10 +32,14 @@ QString severityName(proto::Severity severity)
 QColor severityColour(proto::Severity severity)
 {
     switch (severity) {
-    case proto::Severity::Debug: return QColor(120, 120, 120);
-    case proto::Severity::Info: return QColor(30, 30, 30);
-    case proto::Severity::Warning: return QColor(190, 110, 0);
-    case proto::Severity::Error: break;
+    case proto::Severity::Debug:
+        return QColor(120, 120, 120);
+    case proto::Severity::Info:
+        return QColor(30, 30, 30);
+    case proto::Severity::Warning:
+        return QColor(190, 110, 0);
+    case proto::Severity::Error:
+        break;
     }
     return QColor(190, 0, 0);
 }
@@ -58,8 +66,8 @@ LogPanel::LogPanel(QWidget *parent)
     mono.setFamily(QStringLiteral("monospace"));
     mono.setStyleHint(QFont::TypeWriter);
     m_text->setFont(mono);
-    for (const proto::Severity s : {proto::Severity::Debug, proto::Severity::Info, proto::Severity::Warning,
-                                    proto::Severity::Error})
+    for (const proto::Severity s :
+         {proto::Severity::Debug, proto::Severity::Info, proto::Severity::Warning, proto::Severity::Error})
         m_severity->addItem(severityName(s), static_cast<int>(s));
     m_severity->setCurrentIndex(static_cast<int>(m_minimum));
     m_severity->setToolTip(tr("Show this severity and above"));
@@ -90,7 +98,8 @@ bool LogPanel::passes(const StationLogEntry &entry) const
 
 QString LogPanel::lineHtml(const StationLogEntry &entry) const
 {
-    const QString time = QDateTime::fromMSecsSinceEpoch(entry.hostTimeUs / 1000).toString(QStringLiteral("HH:mm:ss.zzz"));
+    const QString time =
+        QDateTime::fromMSecsSinceEpoch(entry.hostTimeUs / 1000).toString(QStringLiteral("HH:mm:ss.zzz"));
     const QString source = entry.slot < 0 ? tr("station") : tr("board %1").arg(entry.slot);
     return QStringLiteral("<span style='color:%1'>%2 [%3] %4: %5</span>")
         .arg(severityColour(entry.severity).name(), time, source.toHtmlEscaped(), severityName(entry.severity),

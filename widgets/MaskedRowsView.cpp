@@ -42,10 +42,14 @@ QString maskText(std::uint8_t mask)
 QString boardStatusText(proto::BoardBearingStatus status)
 {
     switch (status) {
-    case proto::BoardBearingStatus::Ok: return MaskedRowsView::tr("ok");
-    case proto::BoardBearingStatus::TooFewRows: return MaskedRowsView::tr("too few rows");
-    case proto::BoardBearingStatus::RankDeficient: return MaskedRowsView::tr("rank deficient");
-    case proto::BoardBearingStatus::NoMeasurement: break;
+    case proto::BoardBearingStatus::Ok:
+        return MaskedRowsView::tr("ok");
+    case proto::BoardBearingStatus::TooFewRows:
+        return MaskedRowsView::tr("too few rows");
+    case proto::BoardBearingStatus::RankDeficient:
+        return MaskedRowsView::tr("rank deficient");
+    case proto::BoardBearingStatus::NoMeasurement:
+        break;
     }
     return MaskedRowsView::tr("no measurement");
 }
@@ -53,19 +57,21 @@ QString boardStatusText(proto::BoardBearingStatus status)
 QString stationStatusText(BearingStatus status)
 {
     switch (status) {
-    case BearingStatus::Ok: return MaskedRowsView::tr("ok");
-    case BearingStatus::TooFewRows: return MaskedRowsView::tr("too few rows");
-    case BearingStatus::RankDeficient: return MaskedRowsView::tr("rank deficient");
-    case BearingStatus::Ambiguous: return MaskedRowsView::tr("ambiguous");
-    case BearingStatus::BadInput: break;
+    case BearingStatus::Ok:
+        return MaskedRowsView::tr("ok");
+    case BearingStatus::TooFewRows:
+        return MaskedRowsView::tr("too few rows");
+    case BearingStatus::RankDeficient:
+        return MaskedRowsView::tr("rank deficient");
+    case BearingStatus::Ambiguous:
+        return MaskedRowsView::tr("ambiguous");
+    case BearingStatus::BadInput:
+        break;
     }
     return MaskedRowsView::tr("no raw I/Q (bad_input)");
 }
 
-QString agreeText()
-{
-    return MaskedRowsView::tr("\u2713 board and station agree");
-}
+QString agreeText() { return MaskedRowsView::tr("\u2713 board and station agree"); }
 
 QString disagreeText(const QStringList &what)
 {
@@ -117,8 +123,8 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
     m_boardBearing->setObjectName(QStringLiteral("maskedRowsBoardBearing"));
     m_stationBearing->setObjectName(QStringLiteral("maskedRowsStationBearing"));
 
-    m_table->setHorizontalHeaderLabels({tr("Pair"), tr("Baseline (mm)"), tr("\u0394\u03c6 (deg)"), tr("Incidence (deg)"),
-                                        tr("Row"), tr("Residual")});
+    m_table->setHorizontalHeaderLabels(
+        {tr("Pair"), tr("Baseline (mm)"), tr("\u0394\u03c6 (deg)"), tr("Incidence (deg)"), tr("Row"), tr("Residual")});
     m_table->horizontalHeaderItem(PhaseColumn)->setToolTip(tr("Phase difference wrap(\u03a6n - \u03a6o + bias)"));
     m_table->horizontalHeaderItem(IncidenceColumn)->setToolTip(tr("asin of the row's sin(incidence)"));
     m_table->horizontalHeaderItem(ResidualColumn)->setToolTip(tr("sin(incidence) - a\u00b7v after the solve"));
@@ -133,7 +139,8 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
         m_table->item(row, PairColumn)->setText(QString::fromStdString(pairLabel(std::size_t(row))));
     }
     m_table->resizeColumnsToContents();
-    m_table->setColumnWidth(StateColumn, m_table->fontMetrics().horizontalAdvance(QStringLiteral("masked (ambiguous pair)00")));
+    m_table->setColumnWidth(StateColumn,
+                            m_table->fontMetrics().horizontalAdvance(QStringLiteral("masked (ambiguous pair)00")));
 
     m_badge->setAlignment(Qt::AlignCenter);
     m_badge->setMargin(4);
@@ -227,11 +234,12 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
 {
     const BearingEstimate &station = sample.station;
     const bool haveRows = station.status != BearingStatus::BadInput;
-    m_title->setText(tr("Neighbour %1 \u00b7 board %2 \u00b7 RPP %3%4")
-                         .arg(sample.neighbourId)
-                         .arg(sample.boardId)
-                         .arg(sample.rppSeq)
-                         .arg(sample.twrOk ? tr(" \u00b7 %1 m").arg(number(sample.rangeM, 2)) : tr(" \u00b7 TWR failed")));
+    m_title->setText(
+        tr("Neighbour %1 \u00b7 board %2 \u00b7 RPP %3%4")
+            .arg(sample.neighbourId)
+            .arg(sample.boardId)
+            .arg(sample.rppSeq)
+            .arg(sample.twrOk ? tr(" \u00b7 %1 m").arg(number(sample.rangeM, 2)) : tr(" \u00b7 TWR failed")));
 
     // Baselines from the board's own antenna positions, as it reported them.
     const std::optional<proto::BoardInfo> info = board ? board->info : std::nullopt;
@@ -274,8 +282,8 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
     m_stationMask->setText(maskText(station.mask));
     m_boardBearing->setText(
         bearingText(boardOk, sample.boardAzimuthRad, sample.boardElevationRad, boardStatusText(sample.boardStatus)));
-    m_stationBearing->setText(
-        bearingText(station.hasBearing(), station.azEl.azimuth, station.azEl.elevation, stationStatusText(station.status)));
+    m_stationBearing->setText(bearingText(station.hasBearing(), station.azEl.azimuth, station.azEl.elevation,
+                                          stationStatusText(station.status)));
     setMarked(m_boardMask, maskDiffers);
     setMarked(m_stationMask, maskDiffers);
     setMarked(m_boardBearing, statusDiffers);
@@ -296,10 +304,7 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
     }
 }
 
-QVariantMap MaskedRowsView::saveSettings() const
-{
-    return headerSettings(m_table->horizontalHeader());
-}
+QVariantMap MaskedRowsView::saveSettings() const { return headerSettings(m_table->horizontalHeader()); }
 
 void MaskedRowsView::restoreSettings(const QVariantMap &settings)
 {

@@ -94,10 +94,7 @@ QString MessageInspector::value(int slot, std::uint8_t type, Column column) cons
     return item ? item->text() : QString();
 }
 
-QVariantMap MessageInspector::saveSettings() const
-{
-    return headerSettings(m_table->horizontalHeader());
-}
+QVariantMap MessageInspector::saveSettings() const { return headerSettings(m_table->horizontalHeader()); }
 
 void MessageInspector::restoreSettings(const QVariantMap &settings)
 {

@@ -6,7 +6,7 @@
 namespace reloki {
 
 std::vector<MinMaxDecimator::Run> MinMaxDecimator::decimate(std::span<const Point> points, double xMin, double xMax,
-                                                             int columns)
+                                                            int columns)
 {
     std::vector<Run> runs;
     if (points.empty() || columns <= 0 || !(xMax > xMin) || !std::isfinite(xMin) || !std::isfinite(xMax))
@@ -53,7 +53,8 @@ std::vector<MinMaxDecimator::Run> MinMaxDecimator::decimate(std::span<const Poin
             endRun();
             continue;
         }
-        const long pointColumn = std::min(static_cast<long>((point.x - xMin) / columnWidth), static_cast<long>(columns - 1));
+        const long pointColumn =
+            std::min(static_cast<long>((point.x - xMin) / columnWidth), static_cast<long>(columns - 1));
         if (haveColumn && pointColumn != column)
             flushColumn();
         if (!haveColumn) {
@@ -72,7 +73,7 @@ std::vector<MinMaxDecimator::Run> MinMaxDecimator::decimate(std::span<const Poin
 }
 
 std::vector<MinMaxDecimator::Run> MinMaxDecimator::decimateWrapped(std::span<const Point> points, double xMin,
-                                                                    double xMax, int columns, double period)
+                                                                   double xMax, int columns, double period)
 {
     if (!(period > 0.0) || !std::isfinite(period))
         return decimate(points, xMin, xMax, columns);

@@ -9,7 +9,7 @@ namespace reloki {
 
 /// A neighbour as one connected board sees it.
 struct NeighbourKey {
-    int slot = 0;                  ///< the receiving board (StationState slot)
+    int slot = 0; ///< the receiving board (StationState slot)
     std::uint16_t neighbourId = 0;
     bool operator==(const NeighbourKey &) const = default;
 };

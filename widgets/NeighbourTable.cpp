@@ -11,8 +11,7 @@
 namespace reloki {
 
 NeighbourTable::NeighbourTable(NeighbourSelection &selection, QWidget *parent)
-    : QWidget(parent), m_selection(selection), m_model(new NeighbourTableModel(this)),
-      m_view(new QTableView(this))
+    : QWidget(parent), m_selection(selection), m_model(new NeighbourTableModel(this)), m_view(new QTableView(this))
 {
     setObjectName(QStringLiteral("neighbourTable"));
     m_model->setObjectName(QStringLiteral("neighbourTableModel"));
@@ -79,10 +78,7 @@ void NeighbourTable::followSelection()
     m_syncing = false;
 }
 
-QVariantMap NeighbourTable::saveSettings() const
-{
-    return headerSettings(m_view->horizontalHeader());
-}
+QVariantMap NeighbourTable::saveSettings() const { return headerSettings(m_view->horizontalHeader()); }
 
 void NeighbourTable::restoreSettings(const QVariantMap &settings)
 {

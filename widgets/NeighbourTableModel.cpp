@@ -103,10 +103,7 @@ int NeighbourTableModel::rowCount(const QModelIndex &parent) const
     return parent.isValid() ? 0 : static_cast<int>(m_rows.size());
 }
 
-int NeighbourTableModel::columnCount(const QModelIndex &parent) const
-{
-    return parent.isValid() ? 0 : ColumnCount;
-}
+int NeighbourTableModel::columnCount(const QModelIndex &parent) const { return parent.isValid() ? 0 : ColumnCount; }
 
 QVariant NeighbourTableModel::rawValue(const Row &row, int column) const
 {
@@ -193,31 +190,50 @@ QVariant NeighbourTableModel::headerData(int section, Qt::Orientation orientatio
         return {};
     if (role == Qt::DisplayRole) {
         switch (section) {
-        case IdColumn: return tr("Id");
-        case BoardColumn: return tr("Board");
-        case RangeColumn: return tr("Range (m)");
-        case AzimuthColumn: return tr("Az (deg)");
-        case ElevationColumn: return tr("El (deg)");
-        case XColumn: return tr("x (m)");
-        case YColumn: return tr("y (m)");
-        case ZColumn: return tr("z (m)");
-        case RateColumn: return tr("Rate (Hz)");
-        case LastSeenColumn: return tr("Last seen (s)");
-        case StatusColumn: return tr("Status");
-        default: break;
+        case IdColumn:
+            return tr("Id");
+        case BoardColumn:
+            return tr("Board");
+        case RangeColumn:
+            return tr("Range (m)");
+        case AzimuthColumn:
+            return tr("Az (deg)");
+        case ElevationColumn:
+            return tr("El (deg)");
+        case XColumn:
+            return tr("x (m)");
+        case YColumn:
+            return tr("y (m)");
+        case ZColumn:
+            return tr("z (m)");
+        case RateColumn:
+            return tr("Rate (Hz)");
+        case LastSeenColumn:
+            return tr("Last seen (s)");
+        case StatusColumn:
+            return tr("Status");
+        default:
+            break;
         }
     } else if (role == Qt::ToolTipRole) {
         switch (section) {
-        case BoardColumn: return tr("The receiving board's id");
+        case BoardColumn:
+            return tr("The receiving board's id");
         case AzimuthColumn:
-        case ElevationColumn: return tr("The station's recomputed bearing, board frame");
+        case ElevationColumn:
+            return tr("The station's recomputed bearing, board frame");
         case XColumn:
         case YColumn:
-        case ZColumn: return tr("Range times the bearing's unit vector, board frame (x forward, y left, z up)");
-        case RateColumn: return tr("RPPs per second over the last few seconds");
-        case LastSeenColumn: return tr("Seconds since the last RPP");
-        case StatusColumn: return tr("Why there is no bearing, or \"stale\" after 2 s without an RPP");
-        default: break;
+        case ZColumn:
+            return tr("Range times the bearing's unit vector, board frame (x forward, y left, z up)");
+        case RateColumn:
+            return tr("RPPs per second over the last few seconds");
+        case LastSeenColumn:
+            return tr("Seconds since the last RPP");
+        case StatusColumn:
+            return tr("Why there is no bearing, or \"stale\" after 2 s without an RPP");
+        default:
+            break;
         }
     }
     return {};

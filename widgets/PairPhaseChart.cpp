@@ -40,8 +40,12 @@ QColor PairPhaseChart::pairColour(std::size_t pair)
 {
     // Distinct under common colour-vision deficiencies (Tableau 10).
     static const std::array<QColor, kPairCount> colours{{
-        QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44),
-        QColor(214, 39, 40), QColor(148, 103, 189), QColor(140, 86, 75),
+        QColor(31, 119, 180),
+        QColor(255, 127, 14),
+        QColor(44, 160, 44),
+        QColor(214, 39, 40),
+        QColor(148, 103, 189),
+        QColor(140, 86, 75),
     }};
     return colours[pair % kPairCount];
 }
@@ -49,9 +53,9 @@ QColor PairPhaseChart::pairColour(std::size_t pair)
 PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
     : QWidget(parent), m_state(state), m_selection(selection),
       m_window(new RollingWindow(QStringLiteral("pairPhase"), kDefaultWindowS, tr("Drop the buffered samples"), this)),
-      m_thresholdDeg(radToDeg(kDefaultThresholdRad)), m_useOpenGl(TimeChartView::openGlSeriesPay()), m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)),
-      m_phaseAxis(new QValueAxis(m_chart)), m_thresholdUpper(new QLineSeries(m_chart)),
-      m_thresholdLower(new QLineSeries(m_chart))
+      m_thresholdDeg(radToDeg(kDefaultThresholdRad)), m_useOpenGl(TimeChartView::openGlSeriesPay()),
+      m_chart(new QChart), m_timeAxis(new QValueAxis(m_chart)), m_phaseAxis(new QValueAxis(m_chart)),
+      m_thresholdUpper(new QLineSeries(m_chart)), m_thresholdLower(new QLineSeries(m_chart))
 {
     setObjectName(QStringLiteral("pairPhaseChart"));
     m_pairVisible.fill(true);
@@ -189,8 +193,9 @@ void PairPhaseChart::pull()
             const double value = sample.station.rows[pair].phaseDifferenceRad;
             entry.phaseDeg[pair] = haveRows && std::isfinite(value) ? radToDeg(value) : kNaN;
         }
-        entry.breakBefore = !m_buffer.empty() && TimeChartView::startsGap(sample.newSegment, sample.hostTimeUs, sample.rppSeq,
-                                                                        m_buffer.back().hostTimeUs, m_buffer.back().rppSeq);
+        entry.breakBefore =
+            !m_buffer.empty() && TimeChartView::startsGap(sample.newSegment, sample.hostTimeUs, sample.rppSeq,
+                                                          m_buffer.back().hostTimeUs, m_buffer.back().rppSeq);
         if (m_buffer.empty() && !m_window->hasOrigin())
             m_window->noteOrigin(sample.hostTimeUs);
         m_buffer.push_back(entry);
@@ -284,7 +289,8 @@ void PairPhaseChart::updateCursorText()
     const qint64 targetUs = m_window->toHostUs(*time);
     auto it = std::lower_bound(m_buffer.begin(), m_buffer.end(), targetUs,
                                [](const Entry &e, qint64 t) { return e.hostTimeUs < t; });
-    if (it == m_buffer.end() || (it != m_buffer.begin() && targetUs - std::prev(it)->hostTimeUs < it->hostTimeUs - targetUs))
+    if (it == m_buffer.end() ||
+        (it != m_buffer.begin() && targetUs - std::prev(it)->hostTimeUs < it->hostTimeUs - targetUs))
         it = it == m_buffer.begin() ? it : std::prev(it);
     QString html = QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 cellpadding=1>"
                                   "<tr><td colspan=2><b>t = %1 s</b></td></tr>")
@@ -308,35 +314,17 @@ void PairPhaseChart::setThresholdDeg(double degrees)
     updateThresholdLines();
 }
 
-void PairPhaseChart::setWindowSeconds(double seconds)
-{
-    m_window->setSeconds(seconds);
-}
+void PairPhaseChart::setWindowSeconds(double seconds) { m_window->setSeconds(seconds); }
 
-double PairPhaseChart::windowSeconds() const
-{
-    return m_window->seconds();
-}
+double PairPhaseChart::windowSeconds() const { return m_window->seconds(); }
 
-void PairPhaseChart::setFrozen(bool frozen)
-{
-    m_window->setFrozen(frozen);
-}
+void PairPhaseChart::setFrozen(bool frozen) { m_window->setFrozen(frozen); }
 
-bool PairPhaseChart::isFrozen() const
-{
-    return m_window->isFrozen();
-}
+bool PairPhaseChart::isFrozen() const { return m_window->isFrozen(); }
 
-void PairPhaseChart::jumpToLive()
-{
-    m_window->jumpToLive();
-}
+void PairPhaseChart::jumpToLive() { m_window->jumpToLive(); }
 
-bool PairPhaseChart::isLive() const
-{
-    return m_window->isLive();
-}
+bool PairPhaseChart::isLive() const { return m_window->isLive(); }
 
 void PairPhaseChart::clear()
 {
@@ -356,10 +344,7 @@ void PairPhaseChart::setPairVisible(std::size_t pair, bool visible)
     redraw();
 }
 
-bool PairPhaseChart::isPairVisible(std::size_t pair) const
-{
-    return pair < kPairCount && m_pairVisible[pair];
-}
+bool PairPhaseChart::isPairVisible(std::size_t pair) const { return pair < kPairCount && m_pairVisible[pair]; }
 
 QVariantMap PairPhaseChart::saveSettings() const
 {
@@ -390,10 +375,7 @@ int PairPhaseChart::drawnRunCount(std::size_t pair) const
     return pair < kPairCount ? m_traces[pair]->drawnRunCount() : 0;
 }
 
-std::pair<double, double> PairPhaseChart::timeRange() const
-{
-    return {m_timeAxis->min(), m_timeAxis->max()};
-}
+std::pair<double, double> PairPhaseChart::timeRange() const { return {m_timeAxis->min(), m_timeAxis->max()}; }
 
 QImage PairPhaseChart::exportPicture()
 {

@@ -59,7 +59,8 @@ auto nearest(const Points &points, qint64 targetUs)
 {
     auto it = std::lower_bound(points.begin(), points.end(), targetUs,
                                [](const auto &p, qint64 t) { return p.hostTimeUs < t; });
-    if (it == points.end() || (it != points.begin() && targetUs - std::prev(it)->hostTimeUs < it->hostTimeUs - targetUs))
+    if (it == points.end() ||
+        (it != points.begin() && targetUs - std::prev(it)->hostTimeUs < it->hostTimeUs - targetUs))
         it = it == points.begin() ? it : std::prev(it);
     return it;
 }
@@ -85,20 +86,27 @@ QColor RangeRateChart::neighbourColour(std::uint16_t neighbourId)
 {
     // Tableau 10, distinct under common colour-vision deficiencies.
     static const std::array<QColor, 10> colours{{
-        QColor(31, 119, 180), QColor(255, 127, 14), QColor(44, 160, 44), QColor(214, 39, 40),
-        QColor(148, 103, 189), QColor(140, 86, 75), QColor(227, 119, 194), QColor(127, 127, 127),
-        QColor(188, 189, 34), QColor(23, 190, 207),
+        QColor(31, 119, 180),
+        QColor(255, 127, 14),
+        QColor(44, 160, 44),
+        QColor(214, 39, 40),
+        QColor(148, 103, 189),
+        QColor(140, 86, 75),
+        QColor(227, 119, 194),
+        QColor(127, 127, 127),
+        QColor(188, 189, 34),
+        QColor(23, 190, 207),
     }};
     return colours[neighbourId % colours.size()];
 }
 
 RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
     : QWidget(parent), m_state(state), m_selection(selection), m_colours(&RangeRateChart::neighbourColour),
-      m_window(new RollingWindow(QStringLiteral("rangeRate"), kDefaultWindowS,
-                                 tr("Drop the buffered ranges and rates"), this)),
+      m_window(new RollingWindow(QStringLiteral("rangeRate"), kDefaultWindowS, tr("Drop the buffered ranges and rates"),
+                                 this)),
       m_useOpenGl(TimeChartView::openGlSeriesPay()), m_rangeChart(new QChart),
-      m_rangeTimeAxis(new QValueAxis(m_rangeChart)), m_rangeAxis(new QValueAxis(m_rangeChart)),
-      m_rateChart(new QChart), m_rateTimeAxis(new QValueAxis(m_rateChart)), m_rateAxis(new QValueAxis(m_rateChart))
+      m_rangeTimeAxis(new QValueAxis(m_rangeChart)), m_rangeAxis(new QValueAxis(m_rangeChart)), m_rateChart(new QChart),
+      m_rateTimeAxis(new QValueAxis(m_rateChart)), m_rateAxis(new QValueAxis(m_rateChart))
 {
     setObjectName(QStringLiteral("rangeRateChart"));
 
@@ -314,8 +322,9 @@ void RangeRateChart::pullRanges()
         m_state.samples(m_key->slot, m_key->neighbourId, m_window->lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
         const double range = sample.twrOk && std::isfinite(sample.rangeM) ? sample.rangeM : kNaN;
-        const bool breakBefore = !m_ranges.empty() && TimeChartView::startsGap(sample.newSegment, sample.hostTimeUs, sample.rppSeq,
-                                                                             m_ranges.back().hostTimeUs, m_ranges.back().rppSeq);
+        const bool breakBefore =
+            !m_ranges.empty() && TimeChartView::startsGap(sample.newSegment, sample.hostTimeUs, sample.rppSeq,
+                                                          m_ranges.back().hostTimeUs, m_ranges.back().rppSeq);
         m_window->noteOrigin(sample.hostTimeUs);
         m_ranges.push_back({sample.hostTimeUs, range, breakBefore, sample.rppSeq});
         m_window->noteSample(sample.hostTimeUs);
@@ -334,7 +343,8 @@ RangeRateChart::RateTrace &RangeRateChart::rateTrace(const NeighbourKey &key)
     const auto hidden = m_hidden.find(at);
     trace.visible = hidden == m_hidden.end() || !hidden->second;
     const QColor colour = m_colours(key.neighbourId);
-    trace.series = makeTrace(m_rateChart, m_rateAxis, colour, QStringLiteral("rate%1_%2").arg(key.slot).arg(key.neighbourId));
+    trace.series =
+        makeTrace(m_rateChart, m_rateAxis, colour, QStringLiteral("rate%1_%2").arg(key.slot).arg(key.neighbourId));
     trace.series->setVisible(trace.visible);
     auto *box = new QCheckBox(this);
     box->setObjectName(QStringLiteral("rateLegend%1_%2").arg(key.slot).arg(key.neighbourId));
@@ -526,10 +536,11 @@ void RangeRateChart::updateRangeCursor()
     const qint64 targetUs = m_window->toHostUs(*time);
     const auto it = nearest(m_ranges, targetUs);
     const QString value = std::isfinite(it->value) ? metres(it->value) : tr("TWR failed");
-    m_rangeView->setCursorText(QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 "
-                                              "cellpadding=1><tr><td><b>t = %1 s</b></td></tr><tr><td>%2</td></tr></table>")
-                                   .arg(m_window->toSeconds(it->hostTimeUs), 0, 'f', 2)
-                                   .arg(value.toHtmlEscaped()));
+    m_rangeView->setCursorText(
+        QStringLiteral("<table style='background-color:rgba(255,255,255,220)' cellspacing=0 "
+                       "cellpadding=1><tr><td><b>t = %1 s</b></td></tr><tr><td>%2</td></tr></table>")
+            .arg(m_window->toSeconds(it->hostTimeUs), 0, 'f', 2)
+            .arg(value.toHtmlEscaped()));
 }
 
 void RangeRateChart::updateRateCursor()
@@ -562,35 +573,17 @@ void RangeRateChart::updateLimitControls()
     m_maxSpin->setEnabled(m_rangeFixed);
 }
 
-void RangeRateChart::setWindowSeconds(double seconds)
-{
-    m_window->setSeconds(seconds);
-}
+void RangeRateChart::setWindowSeconds(double seconds) { m_window->setSeconds(seconds); }
 
-double RangeRateChart::windowSeconds() const
-{
-    return m_window->seconds();
-}
+double RangeRateChart::windowSeconds() const { return m_window->seconds(); }
 
-void RangeRateChart::setFrozen(bool frozen)
-{
-    m_window->setFrozen(frozen);
-}
+void RangeRateChart::setFrozen(bool frozen) { m_window->setFrozen(frozen); }
 
-bool RangeRateChart::isFrozen() const
-{
-    return m_window->isFrozen();
-}
+bool RangeRateChart::isFrozen() const { return m_window->isFrozen(); }
 
-void RangeRateChart::jumpToLive()
-{
-    m_window->jumpToLive();
-}
+void RangeRateChart::jumpToLive() { m_window->jumpToLive(); }
 
-bool RangeRateChart::isLive() const
-{
-    return m_window->isLive();
-}
+bool RangeRateChart::isLive() const { return m_window->isLive(); }
 
 void RangeRateChart::clear()
 {
@@ -623,15 +616,9 @@ void RangeRateChart::setRangeLimits(double minM, double maxM)
     updateRangeAxis();
 }
 
-std::pair<double, double> RangeRateChart::rangeAxisRange() const
-{
-    return {m_rangeAxis->min(), m_rangeAxis->max()};
-}
+std::pair<double, double> RangeRateChart::rangeAxisRange() const { return {m_rangeAxis->min(), m_rangeAxis->max()}; }
 
-std::pair<double, double> RangeRateChart::rateAxisRange() const
-{
-    return {m_rateAxis->min(), m_rateAxis->max()};
-}
+std::pair<double, double> RangeRateChart::rateAxisRange() const { return {m_rateAxis->min(), m_rateAxis->max()}; }
 
 void RangeRateChart::setNeighbourVisible(const NeighbourKey &key, bool visible)
 {
@@ -715,15 +702,9 @@ std::vector<NeighbourKey> RangeRateChart::rateNeighbours() const
     return keys;
 }
 
-QList<QPointF> RangeRateChart::drawnRangePoints() const
-{
-    return m_rangeTrace->drawnPoints();
-}
+QList<QPointF> RangeRateChart::drawnRangePoints() const { return m_rangeTrace->drawnPoints(); }
 
-int RangeRateChart::drawnRangeRunCount() const
-{
-    return m_rangeTrace->drawnRunCount();
-}
+int RangeRateChart::drawnRangeRunCount() const { return m_rangeTrace->drawnRunCount(); }
 
 QList<QPointF> RangeRateChart::drawnRatePoints(const NeighbourKey &key) const
 {
@@ -737,10 +718,7 @@ int RangeRateChart::drawnRateRunCount(const NeighbourKey &key) const
     return it == m_rates.end() ? 0 : it->second.series->drawnRunCount();
 }
 
-std::pair<double, double> RangeRateChart::timeRange() const
-{
-    return {m_rangeTimeAxis->min(), m_rangeTimeAxis->max()};
-}
+std::pair<double, double> RangeRateChart::timeRange() const { return {m_rangeTimeAxis->min(), m_rangeTimeAxis->max()}; }
 
 QImage RangeRateChart::ratePicture()
 {

@@ -14,8 +14,8 @@
 namespace reloki {
 
 RollingWindow::RollingWindow(const QString &namePrefix, double seconds, const QString &clearTip, QWidget *parent)
-    : QObject(parent), m_seconds(std::clamp(seconds, kMinSeconds, TimeChartView::kMaxWindowSeconds)),
-      m_parent(parent), m_spin(new QDoubleSpinBox(parent)), m_freezeButton(new QToolButton(parent)),
+    : QObject(parent), m_seconds(std::clamp(seconds, kMinSeconds, TimeChartView::kMaxWindowSeconds)), m_parent(parent),
+      m_spin(new QDoubleSpinBox(parent)), m_freezeButton(new QToolButton(parent)),
       m_liveButton(new QToolButton(parent)), m_clearButton(new QToolButton(parent))
 {
     m_spin->setObjectName(namePrefix + QStringLiteral("Window"));
@@ -73,15 +73,9 @@ qint64 RollingWindow::toHostUs(double seconds) const
     return m_originUs + static_cast<qint64>(std::llround(seconds * 1e6));
 }
 
-qint64 RollingWindow::drawnUntilUs() const
-{
-    return m_frozen ? m_frozenAtUs : std::max(m_nowUs, m_lastSampleUs);
-}
+qint64 RollingWindow::drawnUntilUs() const { return m_frozen ? m_frozenAtUs : std::max(m_nowUs, m_lastSampleUs); }
 
-qint64 RollingWindow::shownUntilUs() const
-{
-    return m_frozen ? m_frozenAtUs : std::numeric_limits<qint64>::max();
-}
+qint64 RollingWindow::shownUntilUs() const { return m_frozen ? m_frozenAtUs : std::numeric_limits<qint64>::max(); }
 
 std::pair<double, double> RollingWindow::liveRange() const
 {

@@ -128,10 +128,9 @@ QWizardPage *SweepWizard::createSetupPage()
     axes->addWidget(new QLabel(tr("to"), page), 0, 2);
     axes->addWidget(new QLabel(tr("step"), page), 0, 3);
     int row = 1;
-    for (auto [name, lo, hi, step] :
-         {std::tuple{tr("Pan (azimuth)"), m_panMin, m_panMax, m_panStep},
-          std::tuple{tr("Tilt (elevation)"), m_tiltMin, m_tiltMax, m_tiltStep},
-          std::tuple{tr("Range"), m_rangeMin, m_rangeMax, m_rangeStep}}) {
+    for (auto [name, lo, hi, step] : {std::tuple{tr("Pan (azimuth)"), m_panMin, m_panMax, m_panStep},
+                                      std::tuple{tr("Tilt (elevation)"), m_tiltMin, m_tiltMax, m_tiltStep},
+                                      std::tuple{tr("Range"), m_rangeMin, m_rangeMax, m_rangeStep}}) {
         axes->addWidget(new QLabel(name, page), row, 0);
         axes->addWidget(lo, row, 1);
         axes->addWidget(hi, row, 2);
@@ -188,9 +187,10 @@ QWizardPage *SweepWizard::createSetupPage()
     connect(m_resume, &QRadioButton::toggled, page, [this] { updateSetup(); });
     connect(m_browse, &QPushButton::clicked, page, [this] {
         const QString filter = tr("Session recordings (*.db);;All files (*)");
-        const QString path = m_resume->isChecked()
-                                 ? QFileDialog::getOpenFileName(this, tr("Resume the sweep in"), m_file->text(), filter)
-                                 : QFileDialog::getSaveFileName(this, tr("Record the sweep to"), m_file->text(), filter);
+        const QString path =
+            m_resume->isChecked()
+                ? QFileDialog::getOpenFileName(this, tr("Resume the sweep in"), m_file->text(), filter)
+                : QFileDialog::getSaveFileName(this, tr("Record the sweep to"), m_file->text(), filter);
         if (!path.isEmpty())
             m_file->setText(path);
     });
@@ -307,15 +307,9 @@ void SweepWizard::refresh(const StationSnapshot &snapshot)
         updateSetup();
 }
 
-void SweepWizard::selectBoard(int slot)
-{
-    selectWizardBoard(*m_board, slot);
-}
+void SweepWizard::selectBoard(int slot) { selectWizardBoard(*m_board, slot); }
 
-std::optional<int> SweepWizard::selectedSlot() const
-{
-    return wizardBoardSlot(*m_board);
-}
+std::optional<int> SweepWizard::selectedSlot() const { return wizardBoardSlot(*m_board); }
 
 SweepGrid SweepWizard::editedGrid() const
 {
@@ -374,10 +368,7 @@ void SweepWizard::syncPreset()
     }
 }
 
-void SweepWizard::setFilePath(const QString &path)
-{
-    m_file->setText(path);
-}
+void SweepWizard::setFilePath(const QString &path) { m_file->setText(path); }
 
 QString SweepWizard::setupProblem() const
 {
@@ -393,22 +384,18 @@ QString SweepWizard::setupProblem() const
     return QString();
 }
 
-bool SweepWizard::setupComplete() const
-{
-    return setupProblem().isEmpty();
-}
+bool SweepWizard::setupComplete() const { return setupProblem().isEmpty(); }
 
 void SweepWizard::updateSetup()
 {
     if (!m_setupProblem)
         return;
     const bool resume = m_resume->isChecked();
-    for (QWidget *widget : {static_cast<QWidget *>(m_preset), static_cast<QWidget *>(m_panMin),
-                            static_cast<QWidget *>(m_panMax), static_cast<QWidget *>(m_panStep),
-                            static_cast<QWidget *>(m_tiltMin), static_cast<QWidget *>(m_tiltMax),
-                            static_cast<QWidget *>(m_tiltStep), static_cast<QWidget *>(m_rangeMin),
-                            static_cast<QWidget *>(m_rangeMax), static_cast<QWidget *>(m_rangeStep),
-                            static_cast<QWidget *>(m_readings)})
+    for (QWidget *widget :
+         {static_cast<QWidget *>(m_preset), static_cast<QWidget *>(m_panMin), static_cast<QWidget *>(m_panMax),
+          static_cast<QWidget *>(m_panStep), static_cast<QWidget *>(m_tiltMin), static_cast<QWidget *>(m_tiltMax),
+          static_cast<QWidget *>(m_tiltStep), static_cast<QWidget *>(m_rangeMin), static_cast<QWidget *>(m_rangeMax),
+          static_cast<QWidget *>(m_rangeStep), static_cast<QWidget *>(m_readings)})
         widget->setEnabled(!resume);
     if (resume) {
         m_cells->setText(tr("The file's own grid and readings per cell"));
@@ -495,16 +482,13 @@ void SweepWizard::onFailed(const QString &reason)
 
 void SweepWizard::onStopped(const QString &path)
 {
-    if (m_run == Run::Stopped && !path.isEmpty() && m_progress && m_progress->completeCells() < m_progress->grid.cellCount())
-        m_status->setText(tr("Stopped: %1 keeps the %2 cells done; resume it to go on.")
-                              .arg(path)
-                              .arg(m_progress->completeCells()));
+    if (m_run == Run::Stopped && !path.isEmpty() && m_progress &&
+        m_progress->completeCells() < m_progress->grid.cellCount())
+        m_status->setText(
+            tr("Stopped: %1 keeps the %2 cells done; resume it to go on.").arg(path).arg(m_progress->completeCells()));
 }
 
-QString SweepWizard::statusText() const
-{
-    return m_status->text();
-}
+QString SweepWizard::statusText() const { return m_status->text(); }
 
 QString SweepWizard::cellText(std::uint32_t cell) const
 {
@@ -587,7 +571,8 @@ void SweepWizard::showProgress()
     const bool manual = !progress.followBoard;
     if (progress.capturing) {
         m_cellText->setText(cellText(*progress.capturing));
-        m_cellProgress->setValue(static_cast<int>(std::min<std::size_t>(progress.readingsOf(*progress.capturing), perCell)));
+        m_cellProgress->setValue(
+            static_cast<int>(std::min<std::size_t>(progress.readingsOf(*progress.capturing), perCell)));
         m_instruction->setText(manual ? tr("Capturing: keep the rig still.")
                                       : tr("Capturing the board's cell; it moves on by itself."));
     } else if (done == cells) {
@@ -601,7 +586,8 @@ void SweepWizard::showProgress()
     } else if (manual) {
         const std::optional<std::uint32_t> next = cellToCapture();
         m_cellText->setText(next ? tr("Next: %1").arg(cellText(*next)) : QString());
-        m_cellProgress->setValue(next ? static_cast<int>(std::min<std::size_t>(progress.readingsOf(*next), perCell)) : 0);
+        m_cellProgress->setValue(next ? static_cast<int>(std::min<std::size_t>(progress.readingsOf(*next), perCell))
+                                      : 0);
         m_instruction->setText(next && progress.isComplete(*next)
                                    ? tr("This cell is done already: Capture redoes it (its earlier readings no longer "
                                         "count).")

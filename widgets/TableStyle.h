@@ -21,17 +21,17 @@ inline const QColor kRowMaskedColour(200, 110, 0);
 inline QString rowStateText(RowState state)
 {
     switch (state) {
-    case RowState::Used: return QCoreApplication::translate("RowState", "used");
-    case RowState::MaskedThreshold: return QCoreApplication::translate("RowState", "masked (threshold)");
-    case RowState::MaskedAmbiguous: break;
+    case RowState::Used:
+        return QCoreApplication::translate("RowState", "used");
+    case RowState::MaskedThreshold:
+        return QCoreApplication::translate("RowState", "masked (threshold)");
+    case RowState::MaskedAmbiguous:
+        break;
     }
     return QCoreApplication::translate("RowState", "masked (ambiguous pair)");
 }
 
-inline QColor rowStateColour(RowState state)
-{
-    return state == RowState::Used ? kRowUsedColour : kRowMaskedColour;
-}
+inline QColor rowStateColour(RowState state) { return state == RowState::Used ? kRowUsedColour : kRowMaskedColour; }
 
 /// A read-only table of the six pair rows: no editing, selection or
 /// focus, rows one line high, the last column filling the width.

@@ -86,10 +86,7 @@ void TimeChartView::zoomOut()
     emit userZoomed();
 }
 
-QImage TimeChartView::exportPicture()
-{
-    return m_exportPicture ? m_exportPicture() : grab().toImage();
-}
+QImage TimeChartView::exportPicture() { return m_exportPicture ? m_exportPicture() : grab().toImage(); }
 
 QMenu *TimeChartView::createContextMenu(QWidget *parent)
 {

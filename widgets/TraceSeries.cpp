@@ -7,11 +7,10 @@
 
 namespace reloki {
 
-TraceSeries::TraceSeries(QChart *chart, QValueAxis *xAxis, QValueAxis *yAxis, const QColor &colour,
-                         const QString &name, bool useOpenGl)
+TraceSeries::TraceSeries(QChart *chart, QValueAxis *xAxis, QValueAxis *yAxis, const QColor &colour, const QString &name,
+                         bool useOpenGl)
     : m_chart(chart), m_xAxis(xAxis), m_yAxis(yAxis), m_colour(colour), m_name(name), m_useOpenGl(useOpenGl)
-{
-}
+{}
 
 TraceSeries::~TraceSeries()
 {

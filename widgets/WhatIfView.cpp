@@ -27,7 +27,8 @@ QString bearingOf(const BearingEstimate &estimate)
 {
     if (!estimate.hasBearing())
         return WhatIfView::tr("none (%1)").arg(QString::fromUtf8(bearingStatusName(estimate.status).data()));
-    return WhatIfView::tr("az %1\u00b0  el %2\u00b0").arg(degrees(estimate.azEl.azimuth), degrees(estimate.azEl.elevation));
+    return WhatIfView::tr("az %1\u00b0  el %2\u00b0")
+        .arg(degrees(estimate.azEl.azimuth), degrees(estimate.azEl.elevation));
 }
 
 } // namespace
@@ -141,7 +142,8 @@ void WhatIfView::refresh(const StationSnapshot &snapshot)
         return;
     }
     if (!key || key->slot != *slot) {
-        showNothing(tr("Select a neighbour of the edited board (slot %1) to preview the edits on its latest RPP").arg(*slot));
+        showNothing(
+            tr("Select a neighbour of the edited board (slot %1) to preview the edits on its latest RPP").arg(*slot));
         return;
     }
     for (const NeighbourView &view : snapshot.neighbours) {
@@ -183,10 +185,11 @@ void WhatIfView::recompute()
     const NeighbourSample &sample = *m_sample;
     m_live = sample.station;
     m_edited.reset();
-    m_title->setText(tr("Neighbour %1 \u00b7 board %2 \u00b7 RPP %3: the station's rows now and with the unwritten edits")
-                         .arg(sample.neighbourId)
-                         .arg(sample.boardId)
-                         .arg(sample.rppSeq));
+    m_title->setText(
+        tr("Neighbour %1 \u00b7 board %2 \u00b7 RPP %3: the station's rows now and with the unwritten edits")
+            .arg(sample.neighbourId)
+            .arg(sample.boardId)
+            .arg(sample.rppSeq));
     QString problem;
     if (sample.station.status == BearingStatus::BadInput) {
         problem = tr("This RPP carries no raw I/Q: there is nothing to estimate again.");
@@ -243,21 +246,16 @@ void WhatIfView::recompute()
         } else {
             moved = tr("there is no bearing either way");
         }
-        m_summary->setText(tr("With the %n unwritten edit(s): %1 row(s) change, %2.", nullptr, m_document.pendingCount())
-                               .arg(changedRows)
-                               .arg(moved));
+        m_summary->setText(
+            tr("With the %n unwritten edit(s): %1 row(s) change, %2.", nullptr, m_document.pendingCount())
+                .arg(changedRows)
+                .arg(moved));
     }
 }
 
-QString WhatIfView::summaryText() const
-{
-    return m_summary->text();
-}
+QString WhatIfView::summaryText() const { return m_summary->text(); }
 
-QVariantMap WhatIfView::saveSettings() const
-{
-    return headerSettings(m_table->horizontalHeader());
-}
+QVariantMap WhatIfView::saveSettings() const { return headerSettings(m_table->horizontalHeader()); }
 
 void WhatIfView::restoreSettings(const QVariantMap &settings)
 {

@@ -74,7 +74,7 @@ private:
     std::optional<BearingEstimate> m_edited;
     bool m_dirty = true;
     quint64 m_generation = 0;
-    std::optional<int> m_previewSlot;    ///< the slot asked for last
+    std::optional<int> m_previewSlot;           ///< the slot asked for last
     std::optional<std::string> m_settingsError; ///< why the edits make no estimator
 };
 

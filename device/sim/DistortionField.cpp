@@ -23,7 +23,7 @@ double smoothstep(double edge0, double edge1, double x)
 // and direction-dependent parts of size `amplitude * variation`, with
 // random signs. `antennas` picks which antennas the region disturbs.
 std::array<std::array<double, 6>, kAntennaCount> shape(Rng &rng, double amplitude, double variation,
-                                                        const std::array<double, kAntennaCount> &antennas)
+                                                       const std::array<double, kAntennaCount> &antennas)
 {
     std::array<std::array<double, 6>, kAntennaCount> c{};
     for (std::size_t n = 0; n < kAntennaCount; ++n) {
@@ -113,8 +113,8 @@ DistortionField::DistortionField(std::uint64_t seed, std::uint16_t boardId)
     // -30 and +60 at elevation -15..-45 (up to 45 deg of error).
     for (const double azimuthDeg : {-30.0, 60.0}) {
         Region lobe;
-        lobe.name = "A4 ground plane (azimuth " + std::to_string(static_cast<int>(azimuthDeg)) +
-                    " deg, elevation -30 deg)";
+        lobe.name =
+            "A4 ground plane (azimuth " + std::to_string(static_cast<int>(azimuthDeg)) + " deg, elevation -30 deg)";
         // Full within 10 deg of the centre, nothing beyond 28 deg: the
         // elevation band -15..-45 is covered and the horizon is clean.
         lobe.shape = Region::Shape::Patch;

@@ -55,7 +55,7 @@ public:
         double edge0 = 0.0;
         double edge1 = 0.0;
         Eigen::Vector3d centre = Eigen::Vector3d::UnitX(); ///< patches and lobes
-        double kappa = 1.0; ///< lobes: weight exp(kappa (c.u - 1))
+        double kappa = 1.0;                                ///< lobes: weight exp(kappa (c.u - 1))
         /// Largest turn of the apparent direction (radians), at full weight.
         double warpRad = 0.0;
         /// The turn is about normalize(warpAxis x u), by an angle that

@@ -17,8 +17,8 @@ std::uint64_t toUs(double s) { return static_cast<std::uint64_t>(std::llround(s 
 
 bool FaultConfig::any() const
 {
-    return garbageRate > 0 || bitflipRate > 0 || dropRate > 0 || hostDropRate > 0 || rebootEveryS > 0 || stallAfterS > 0 ||
-           unplugEveryS > 0;
+    return garbageRate > 0 || bitflipRate > 0 || dropRate > 0 || hostDropRate > 0 || rebootEveryS > 0 ||
+           stallAfterS > 0 || unplugEveryS > 0;
 }
 
 std::optional<std::string> FaultConfig::problem() const
@@ -41,9 +41,10 @@ std::optional<std::string> FaultConfig::problem() const
             return std::string(name) + " must be a number of seconds >= 0, got " + std::to_string(v);
         return std::nullopt;
     };
-    for (const auto &[value, name] : {std::pair{rebootEveryS, "--reboot-every"}, std::pair{stallAfterS, "--stall-after"},
-                                      std::pair{stallForS, "--stall-for"}, std::pair{unplugEveryS, "--unplug-every"},
-                                      std::pair{unplugForS, "--unplug-for"}}) {
+    for (const auto &[value, name] :
+         {std::pair{rebootEveryS, "--reboot-every"}, std::pair{stallAfterS, "--stall-after"},
+          std::pair{stallForS, "--stall-for"}, std::pair{unplugEveryS, "--unplug-every"},
+          std::pair{unplugForS, "--unplug-for"}}) {
         if (auto p = time(value, name))
             return p;
     }
@@ -158,8 +159,7 @@ void FaultInjector::processHost(std::span<const std::uint8_t> bytes, std::vector
     std::size_t pos = 0;
     while (pos < pending.size()) {
         const std::size_t available = pending.size() - pos;
-        const bool syncSoFar =
-            pending[pos] == proto::kSync0 && (available < 2 || pending[pos + 1] == proto::kSync1);
+        const bool syncSoFar = pending[pos] == proto::kSync0 && (available < 2 || pending[pos + 1] == proto::kSync1);
         if (!syncSoFar) {
             out.push_back(pending[pos++]);
             continue;

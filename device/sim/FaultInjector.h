@@ -13,9 +13,9 @@ namespace reloki::sim {
 /// Which faults to inject, and how often. Rates are shares in [0, 1);
 /// times are simulation seconds, 0 meaning never.
 struct FaultConfig {
-    double garbageRate = 0.0; ///< share of the bytes sent that are random garbage, in bursts between frames
-    double bitflipRate = 0.0; ///< probability that any one bit sent is flipped
-    double dropRate = 0.0;    ///< share of frames never sent
+    double garbageRate = 0.0;  ///< share of the bytes sent that are random garbage, in bursts between frames
+    double bitflipRate = 0.0;  ///< probability that any one bit sent is flipped
+    double dropRate = 0.0;     ///< share of frames never sent
     double hostDropRate = 0.0; ///< share of the host's frames the board never receives
     double rebootEveryS = 0.0; ///< a watchdog reset every N s
     double stallAfterS = 0.0;  ///< from then on host writes are not read...

@@ -16,10 +16,7 @@ namespace reloki::sim {
 
 namespace {
 
-std::string errnoText(const char *what)
-{
-    return std::string(what) + ": " + std::strerror(errno);
-}
+std::string errnoText(const char *what) { return std::string(what) + ": " + std::strerror(errno); }
 
 // The terminal's line discipline holds at most 4095 bytes; this close to
 // full, nobody has been reading for a while.
@@ -131,7 +128,7 @@ std::optional<std::string> PtySim::pointLink()
     if (m_settings.linkPath.empty())
         return std::nullopt;
     const std::string &link = m_settings.linkPath;
-    struct stat info{};
+    struct stat info {};
     if (::lstat(link.c_str(), &info) == 0 && !S_ISLNK(info.st_mode))
         return "--link: " + link + " exists and is not a symlink";
     // Point a fresh link at the new tty and rename it over the old one, so

@@ -35,7 +35,7 @@ struct PtySimSettings {
 
 struct PtySimStats {
     std::uint64_t bytesWritten = 0;
-    std::uint64_t bytesDropped = 0;  ///< did not fit: the host was not reading
+    std::uint64_t bytesDropped = 0; ///< did not fit: the host was not reading
     std::uint64_t chunksDropped = 0;
     std::uint64_t bytesDiscardedUnread = 0; ///< written, but nobody read them before the queue filled
     std::uint64_t hostBytesRead = 0;

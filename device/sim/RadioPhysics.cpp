@@ -87,7 +87,8 @@ double RadioPhysics::receptionProbability(double rangeM, const SwarmSettings &sw
 {
     // More link margin moves the whole window out (same path-loss exponent).
     const double reach = std::pow(10.0, linkGainDb(swarm) / (10.0 * kPathLossExponent));
-    const double loss = kBaseLoss + (1.0 - kBaseLoss) * smoothstep(kReceptionFullM * reach, kReceptionNoneM * reach, rangeM);
+    const double loss =
+        kBaseLoss + (1.0 - kBaseLoss) * smoothstep(kReceptionFullM * reach, kReceptionNoneM * reach, rangeM);
     return 1.0 - loss;
 }
 
@@ -103,8 +104,7 @@ double RadioPhysics::meanRxPowerDbm(double rangeM)
     return kRxAt1m5Dbm - 10.0 * kPathLossExponent * std::log10(std::max(rangeM, 0.05) / 1.5);
 }
 
-RppMeasurement RadioPhysics::measure(const RelativeGeometry &geometry, const ReceiverSettings &settings,
-                                     Rng &rng) const
+RppMeasurement RadioPhysics::measure(const RelativeGeometry &geometry, const ReceiverSettings &settings, Rng &rng) const
 {
     RppMeasurement m;
     m.trueRangeM = geometry.rangeM;
@@ -127,8 +127,8 @@ RppMeasurement RadioPhysics::measure(const RelativeGeometry &geometry, const Rec
     const DirectionalEffect effect = m_distortion.at(u, m_positions, k);
     const std::array<double, kAntennaCount> offsets = antennaPhaseOffsetsRad(settings.carrier);
     const double theta = rng.uniform(-kPi, kPi); // the shared clock's phase this frame
-    const double rxCommon = meanRxPowerDbm(geometry.rangeM) + antennaGainDb(u) - effect.lossDb +
-                            rng.normal(0.0, kShadowingDb);
+    const double rxCommon =
+        meanRxPowerDbm(geometry.rangeM) + antennaGainDb(u) - effect.lossDb + rng.normal(0.0, kShadowingDb);
     // The accumulator window puts the first path near tap 745-749.
     const double firstPathCommon = rng.uniform(745.0, 749.0);
     const double gainDb = linkGainDb(settings.swarm);
@@ -140,13 +140,14 @@ RppMeasurement RadioPhysics::measure(const RelativeGeometry &geometry, const Rec
         a.firstPathPowerDbm =
             std::clamp(a.rxPowerDbm - kFirstPathBelowRxDb - effect.multipathDb + rng.normal(0.0, 0.4), -120.0, -55.0);
         // The preamble's processing gain lowers the phase noise for the same power.
-        const double thermal = std::min(
-            kMaxThermalNoiseRad,
-            kPhaseNoiseRefRad * std::pow(10.0, (kPhaseNoiseRefDbm - a.rxPowerDbm - gainDb) / 20.0));
+        const double thermal =
+            std::min(kMaxThermalNoiseRad,
+                     kPhaseNoiseRefRad * std::pow(10.0, (kPhaseNoiseRefDbm - a.rxPowerDbm - gainDb) / 20.0));
         const double sigma = std::hypot(thermal, effect.extraNoiseRad);
         a.phaseRad = k * m_positions[n].dot(u) + theta + offsets[n] + effect.phaseRad[n] + rng.normal(0.0, sigma);
         a.sfdRad = rng.uniform(-kPi, kPi);
-        a.amplitude = std::clamp(kAmplitudeAt81Dbm * std::pow(10.0, (a.firstPathPowerDbm + 81.0) / 20.0), 150.0, 30000.0);
+        a.amplitude =
+            std::clamp(kAmplitudeAt81Dbm * std::pow(10.0, (a.firstPathPowerDbm + 81.0) / 20.0), 150.0, 30000.0);
         a.firstPathTap = firstPathCommon + rng.normal(0.0, 0.1);
     }
     if (m.outcome == RppOutcome::FailedBearing)

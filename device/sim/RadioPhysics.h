@@ -27,9 +27,9 @@ enum class RppOutcome : std::uint8_t { Ok, FailedInit, FailedData, FailedRanging
 
 /// One module's view of the bearing frame.
 struct AntennaMeasurement {
-    double phaseRad = 0.0;  ///< Phi_n = k p_n.u + theta + offset + distortion + noise (no SFD, unwrapped)
-    double sfdRad = 0.0;    ///< this frame's SFD angle of the module; the CIR phase is phase + sfd
-    double amplitude = 0.0; ///< CIR magnitude at the first path (accumulator units)
+    double phaseRad = 0.0;     ///< Phi_n = k p_n.u + theta + offset + distortion + noise (no SFD, unwrapped)
+    double sfdRad = 0.0;       ///< this frame's SFD angle of the module; the CIR phase is phase + sfd
+    double amplitude = 0.0;    ///< CIR magnitude at the first path (accumulator units)
     double firstPathTap = 0.0; ///< first-path position in the accumulator, in taps
     double firstPathPowerDbm = 0.0;
     double rxPowerDbm = 0.0;

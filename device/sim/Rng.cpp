@@ -48,15 +48,9 @@ std::uint64_t Rng::next()
     return result;
 }
 
-double Rng::uniform()
-{
-    return static_cast<double>(next() >> 11) * 0x1.0p-53;
-}
+double Rng::uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
 
-double Rng::uniform(double lo, double hi)
-{
-    return lo + (hi - lo) * uniform();
-}
+double Rng::uniform(double lo, double hi) { return lo + (hi - lo) * uniform(); }
 
 std::int64_t Rng::integer(std::int64_t lo, std::int64_t hi)
 {

@@ -24,10 +24,7 @@ constexpr double kPaperDataPerPacketUs = 6000.0;
 constexpr double kPaperRangingUs = 20000.0;
 constexpr double kPaperBearingUs = 12000.0;
 
-double symbolUs(const SwarmSettings &s)
-{
-    return s.prfMhz == 16 ? 0.99359 : 1.01763;
-}
+double symbolUs(const SwarmSettings &s) { return s.prfMhz == 16 ? 0.99359 : 1.01763; }
 
 struct PhaseAirtime {
     double init, dataPerPacket, ranging, bearing;

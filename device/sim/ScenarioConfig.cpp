@@ -53,10 +53,7 @@ int ScenarioConfig::boardCount() const
     return agents;
 }
 
-std::uint16_t ScenarioConfig::defaultBoard() const
-{
-    return listenerBoard();
-}
+std::uint16_t ScenarioConfig::defaultBoard() const { return listenerBoard(); }
 
 std::uint16_t ScenarioConfig::listenerBoard() const
 {

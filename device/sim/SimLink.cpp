@@ -42,8 +42,8 @@ std::uint64_t SimLink::simTimeUs() const
 {
     if (!m_clock.isValid())
         return 0;
-    return static_cast<std::uint64_t>(std::llround(static_cast<double>(m_clock.nsecsElapsed()) / 1000.0 *
-                                                   m_settings.speed));
+    return static_cast<std::uint64_t>(
+        std::llround(static_cast<double>(m_clock.nsecsElapsed()) / 1000.0 * m_settings.speed));
 }
 
 QString SimLink::description() const
@@ -119,9 +119,9 @@ bool SimLink::write(const QByteArray &bytes)
 void SimLink::deliverToBoard(const QByteArray &bytes)
 {
     std::vector<std::uint8_t> delivered;
-    m_faults.processHost(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
-                                   static_cast<std::size_t>(bytes.size())),
-                         delivered);
+    m_faults.processHost(
+        std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+        delivered);
     m_board->receiveHostBytes(delivered);
 }
 

@@ -91,10 +91,7 @@ SimWorld::SimWorld(const ScenarioConfig &config)
     }
 }
 
-void SimWorld::setSwarmSettings(const SwarmSettings &settings)
-{
-    m_settings = settings;
-}
+void SimWorld::setSwarmSettings(const SwarmSettings &settings) { m_settings = settings; }
 
 void SimWorld::setSilent(std::uint16_t boardId, bool silent)
 {
@@ -123,10 +120,7 @@ void SimWorld::restartSweep()
     m_next.reset(); // an RPP of the cell the rig left is not one of the first cell
 }
 
-bool SimWorld::sweepFinished() const
-{
-    return m_config.kind == ScenarioKind::Sweep && m_cell >= m_cellCount;
-}
+bool SimWorld::sweepFinished() const { return m_config.kind == ScenarioKind::Sweep && m_cell >= m_cellCount; }
 
 const RppEvent *SimWorld::peek(std::uint64_t untilUs)
 {
@@ -136,10 +130,7 @@ const RppEvent *SimWorld::peek(std::uint64_t untilUs)
     return nullptr;
 }
 
-void SimWorld::pop()
-{
-    m_next.reset();
-}
+void SimWorld::pop() { m_next.reset(); }
 
 std::optional<AppPayload> SimWorld::takeAppPayload(std::uint16_t sender, std::uint64_t startUs)
 {
@@ -158,8 +149,8 @@ std::optional<AppPayload> SimWorld::takeAppPayload(std::uint16_t sender, std::ui
         const Pose pose = poseAt(sender, startUs);
         char text[128];
         const int n = std::snprintf(text, sizeof text, "agent %u t=%.2f s pos=(%.2f, %.2f, %.2f) m yaw=%.0f deg",
-                                    sender, seconds(startUs), pose.position.x(), pose.position.y(),
-                                    pose.position.z(), radToDeg(pose.yawRad));
+                                    sender, seconds(startUs), pose.position.x(), pose.position.y(), pose.position.z(),
+                                    radToDeg(pose.yawRad));
         app.data.assign(text, text + std::clamp(n, 0, static_cast<int>(sizeof text) - 1));
     }
     return app;

@@ -16,8 +16,7 @@ namespace reloki::sim {
 
 namespace {
 
-static_assert(std::is_same_v<ParameterValue, proto::ParamWireValue>,
-              "the schema's values must be the wire's values");
+static_assert(std::is_same_v<ParameterValue, proto::ParamWireValue>, "the schema's values must be the wire's values");
 
 constexpr double kPulseWidthTaps = 0.7; // the DW1000 pulse, about 2 ns wide at 1 ns taps
 
@@ -46,10 +45,7 @@ constexpr std::array<Misbehaviour, kMisbehaviours.size()> kMisbehaviourOrder = [
     return order;
 }();
 
-std::int16_t toInt16(double v)
-{
-    return static_cast<std::int16_t>(std::clamp(std::lround(v), -32768l, 32767l));
-}
+std::int16_t toInt16(double v) { return static_cast<std::int16_t>(std::clamp(std::lround(v), -32768l, 32767l)); }
 
 const char *resetCauseText(ResetCause cause)
 {
@@ -110,10 +106,7 @@ const char *phaseName(std::size_t phase)
 
 } // namespace
 
-std::span<const Misbehaviour> allMisbehaviours()
-{
-    return kMisbehaviourOrder;
-}
+std::span<const Misbehaviour> allMisbehaviours() { return kMisbehaviourOrder; }
 
 std::string_view misbehaviourName(Misbehaviour misbehaviour)
 {
@@ -253,7 +246,8 @@ void SimulatedBoard::finishBoot()
 
     send(boardInfo());
     char text[160];
-    std::snprintf(text, sizeof text, "booted (reset cause: %s): simulated ReLoki board %u, firmware %u.%u.%u, channel %d",
+    std::snprintf(text, sizeof text,
+                  "booted (reset cause: %s): simulated ReLoki board %u, firmware %u.%u.%u, channel %d",
                   resetCauseText(m_resetCause), m_config.nodeId, kFirmwareVersion[0], kFirmwareVersion[1],
                   kFirmwareVersion[2], m_config.swarm.channel);
     log(proto::Severity::Info, text);
@@ -532,8 +526,9 @@ void SimulatedBoard::receiveHostBytes(std::span<const std::uint8_t> bytes)
             char type[8];
             std::snprintf(type, sizeof type, "0x%02x", frame.type);
             ack(frame, proto::AckCode::BadRequest,
-                unknownType ? std::string("unknown message type ") + type
-                            : "malformed " + std::string(proto::messageTypeName(frame.type)) + " payload (" + type + ")");
+                unknownType
+                    ? std::string("unknown message type ") + type
+                    : "malformed " + std::string(proto::messageTypeName(frame.type)) + " payload (" + type + ")");
         });
     // The reset also resets the decoder, which must not happen inside feed().
     if (m_rebootRequested) {

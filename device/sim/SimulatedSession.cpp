@@ -39,8 +39,9 @@ SimulatedSession simulateSession(const ScenarioConfig &scenario, double duration
             if (bytes.empty())
                 continue;
             session.bytes += bytes.size();
-            session.reads.push_back({static_cast<int>(slot), startHostUs + static_cast<qint64>(t) + readOffsetsUs[slot],
-                                     QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size()))});
+            session.reads.push_back(
+                {static_cast<int>(slot), startHostUs + static_cast<qint64>(t) + readOffsetsUs[slot],
+                 QByteArray(reinterpret_cast<const char *>(bytes.data()), static_cast<qsizetype>(bytes.size()))});
         }
     }
     std::stable_sort(session.reads.begin(), session.reads.end(),
@@ -65,15 +66,9 @@ SimulatedSessionPipeline::SimulatedSessionPipeline(const SimulatedSession &sessi
     QObject::connect(&pipeline, &Pipeline::sampleAdded, [this](const NeighbourSample &) { ++samples; });
 }
 
-SimulatedSessionPipeline::~SimulatedSessionPipeline()
-{
-    pipeline.closeAll();
-}
+SimulatedSessionPipeline::~SimulatedSessionPipeline() { pipeline.closeAll(); }
 
-void SimulatedSessionPipeline::feed(const SimulatedSession &session)
-{
-    feed(session, 0, session.reads.size());
-}
+void SimulatedSessionPipeline::feed(const SimulatedSession &session) { feed(session, 0, session.reads.size()); }
 
 void SimulatedSessionPipeline::feed(const SimulatedSession &session, std::size_t first, std::size_t last)
 {

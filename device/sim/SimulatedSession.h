@@ -24,7 +24,7 @@ struct SimulatedRead {
 /// have read them: the input of the station's paths measured without
 /// waiting for real time (`reloki bench`).
 struct SimulatedSession {
-    std::vector<QString> boardNames; ///< per slot, "simulated board N"
+    std::vector<QString> boardNames;  ///< per slot, "simulated board N"
     std::vector<SimulatedRead> reads; ///< in host time order
     std::uint64_t frames = 0;
     std::uint64_t rppReports = 0;

@@ -9,16 +9,16 @@
 #include "reloki_parser.h"
 
 /* The board's drivers (not part of the library). */
-size_t uart_read(uint8_t *bytes, size_t capacity);      /* what the receive ring holds, never blocks */
-void uart_write(const uint8_t *bytes, size_t count);    /* queues a whole frame */
-uint64_t clock_us(void);                                /* monotonic, 0 at reset */
-int dw1000_next_rpp(reloki_rpp_report *report);         /* 1 when an RPP completed */
+size_t uart_read(uint8_t *bytes, size_t capacity);          /* what the receive ring holds, never blocks */
+void uart_write(const uint8_t *bytes, size_t count);        /* queues a whole frame */
+uint64_t clock_us(void);                                    /* monotonic, 0 at reset */
+int dw1000_next_rpp(reloki_rpp_report *report);             /* 1 when an RPP completed */
 int flash_save(const reloki_value *values, uint16_t count); /* 0 on success */
 void board_reset(void);
 
 static reloki_parser parser;
 static uint8_t tx_frame[RELOKI_MAX_FRAME_BYTES];
-static uint16_t tx_seq; /* 0 at every boot */
+static uint16_t tx_seq;       /* 0 at every boot */
 static reloki_value live[64]; /* the live values: at least reloki_param_count (40) */
 
 static reloki_frame_out next_frame(void)

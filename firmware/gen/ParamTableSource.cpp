@@ -42,10 +42,7 @@ std::string cDouble(double value)
     return out;
 }
 
-std::string int32Value(double value)
-{
-    return "I32(" + std::to_string(static_cast<std::int32_t>(value)) + ")";
-}
+std::string int32Value(double value) { return "I32(" + std::to_string(static_cast<std::int32_t>(value)) + ")"; }
 
 std::string limit(const ParameterSpec &spec, double value)
 {
@@ -122,9 +119,9 @@ std::string parameterTableSource(const ParameterSchema &schema)
         const bool isEnum = spec.type == ParameterType::Enum;
         out += "    {" + cString(spec.name) + ", " + typeConstant(spec.type) + ", " + cString(spec.unit) + ", " +
                limit(spec, spec.minimum) + ", " + limit(spec, spec.maximum) + ", " + limit(spec, spec.step) + ", " +
-               (isEnum ? enumArrayName(spec.name) : std::string("0")) + ", " +
-               std::to_string(spec.enumValues.size()) + ", " + wireValue(spec.defaultValue) + ", " +
-               (spec.readOnly ? "1" : "0") + ", " + (spec.rebootRequired ? "1" : "0") + "},\n";
+               (isEnum ? enumArrayName(spec.name) : std::string("0")) + ", " + std::to_string(spec.enumValues.size()) +
+               ", " + wireValue(spec.defaultValue) + ", " + (spec.readOnly ? "1" : "0") + ", " +
+               (spec.rebootRequired ? "1" : "0") + "},\n";
     }
     out += "};\n\n"
            "const uint16_t reloki_param_count = " +

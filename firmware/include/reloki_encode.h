@@ -31,7 +31,7 @@ enum reloki_array_kind { RELOKI_ARRAY_RTA = 0, RELOKI_ARRAY_ORTHOGONAL = 1, RELO
 typedef struct reloki_board_info {
     uint16_t board_id;
     reloki_text usb_serial;
-    uint8_t firmware[3]; /* major, minor, patch */
+    uint8_t firmware[3];       /* major, minor, patch */
     uint16_t protocol_version; /* RELOKI_PROTOCOL_VERSION */
     uint8_t array_kind;        /* enum reloki_array_kind */
     float antenna_mm[4][3];    /* A1..A4 (x, y, z) in the board frame */
@@ -112,8 +112,8 @@ typedef struct reloki_cir_tap {
 typedef struct reloki_cir_reply {
     uint16_t source_id;
     uint16_t rpp_seq;
-    uint16_t first_tap; /* accumulator index of the first tap sent */
-    uint8_t count;      /* taps per antenna, 1..RELOKI_MAX_CIR_TAPS */
+    uint16_t first_tap;            /* accumulator index of the first tap sent */
+    uint8_t count;                 /* taps per antenna, 1..RELOKI_MAX_CIR_TAPS */
     const reloki_cir_tap *taps[4]; /* `count` taps of antenna 1..4 each */
 } reloki_cir_reply;
 

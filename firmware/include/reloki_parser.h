@@ -42,7 +42,7 @@ typedef struct reloki_request {
 /* What the host's stream looked like (docs/protocol.md, "Counters"). */
 typedef struct reloki_parser_counters {
     uint32_t bytes;
-    uint32_t requests;         /* valid requests delivered */
+    uint32_t requests; /* valid requests delivered */
     uint32_t crc_errors;
     uint32_t resyncs;          /* times bytes were skipped to find the next frame */
     uint32_t dropped_bytes;    /* bytes skipped while resynchronising */

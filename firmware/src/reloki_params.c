@@ -22,10 +22,7 @@ static uint64_t order_key(uint64_t bits)
     return (bits & F64_SIGN) ? ~bits : (bits | F64_SIGN);
 }
 
-static int is_finite(uint64_t bits)
-{
-    return (bits & F64_EXPONENT) != F64_EXPONENT;
-}
+static int is_finite(uint64_t bits) { return (bits & F64_EXPONENT) != F64_EXPONENT; }
 
 static uint8_t wire_tag(const reloki_param_spec *spec)
 {

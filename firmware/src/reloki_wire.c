@@ -13,24 +13,42 @@ reloki_text reloki_text_of(const char *nul_terminated)
 const char *reloki_message_type_name(uint8_t type)
 {
     switch (type) {
-    case RELOKI_MSG_BOARD_INFO: return "board_info";
-    case RELOKI_MSG_RPP_REPORT: return "rpp_report";
-    case RELOKI_MSG_APP_MESSAGE: return "app_message";
-    case RELOKI_MSG_HEALTH: return "health";
-    case RELOKI_MSG_LOG_LINE: return "log_line";
-    case RELOKI_MSG_BOARD_INFO_REQUEST: return "board_info_request";
-    case RELOKI_MSG_PARAM_LIST_REQUEST: return "param_list_request";
-    case RELOKI_MSG_PARAM_GET: return "param_get";
-    case RELOKI_MSG_PARAM_SET: return "param_set";
-    case RELOKI_MSG_PARAM_VALUE: return "param_value";
-    case RELOKI_MSG_PARAM_SAVE: return "param_save";
-    case RELOKI_MSG_PARAM_RESET: return "param_reset";
-    case RELOKI_MSG_REBOOT: return "reboot";
-    case RELOKI_MSG_ACK: return "ack";
-    case RELOKI_MSG_CIR_REQUEST: return "cir_request";
-    case RELOKI_MSG_CIR_REPLY: return "cir_reply";
-    case RELOKI_MSG_CELL_MARKER: return "cell_marker";
-    default: return "unknown";
+    case RELOKI_MSG_BOARD_INFO:
+        return "board_info";
+    case RELOKI_MSG_RPP_REPORT:
+        return "rpp_report";
+    case RELOKI_MSG_APP_MESSAGE:
+        return "app_message";
+    case RELOKI_MSG_HEALTH:
+        return "health";
+    case RELOKI_MSG_LOG_LINE:
+        return "log_line";
+    case RELOKI_MSG_BOARD_INFO_REQUEST:
+        return "board_info_request";
+    case RELOKI_MSG_PARAM_LIST_REQUEST:
+        return "param_list_request";
+    case RELOKI_MSG_PARAM_GET:
+        return "param_get";
+    case RELOKI_MSG_PARAM_SET:
+        return "param_set";
+    case RELOKI_MSG_PARAM_VALUE:
+        return "param_value";
+    case RELOKI_MSG_PARAM_SAVE:
+        return "param_save";
+    case RELOKI_MSG_PARAM_RESET:
+        return "param_reset";
+    case RELOKI_MSG_REBOOT:
+        return "reboot";
+    case RELOKI_MSG_ACK:
+        return "ack";
+    case RELOKI_MSG_CIR_REQUEST:
+        return "cir_request";
+    case RELOKI_MSG_CIR_REPLY:
+        return "cir_reply";
+    case RELOKI_MSG_CELL_MARKER:
+        return "cell_marker";
+    default:
+        return "unknown";
     }
 }
 

@@ -151,10 +151,11 @@ TEST(EstimateCli, AgreesWithTheReferenceAcrossOptions)
     const double l5 = reference::wavelength(5);
     const double l9 = reference::wavelength(9);
     std::vector<Case> cases;
-    cases.push_back({{QStringLiteral("--array"), QStringLiteral("orthogonal")}, config(reference::orthogonal(0.95 * l5 / 2))});
+    cases.push_back(
+        {{QStringLiteral("--array"), QStringLiteral("orthogonal")}, config(reference::orthogonal(0.95 * l5 / 2))});
     cases.push_back({{QStringLiteral("--channel"), QStringLiteral("9")}, config(reference::rta(0.95 * l9 / 2), 9)});
-    cases.push_back({{QStringLiteral("--array"), QStringLiteral("orthogonal"), QStringLiteral("--channel"), QStringLiteral("9"),
-                      QStringLiteral("--spacing"), QStringLiteral("0.7")},
+    cases.push_back({{QStringLiteral("--array"), QStringLiteral("orthogonal"), QStringLiteral("--channel"),
+                      QStringLiteral("9"), QStringLiteral("--spacing"), QStringLiteral("0.7")},
                      config(reference::orthogonal(0.7 * l9 / 2), 9)});
     cases.push_back({{QStringLiteral("--spacing"), QStringLiteral("0.5")}, config(reference::rta(0.5 * l5 / 2))});
     {
@@ -163,21 +164,24 @@ TEST(EstimateCli, AgreesWithTheReferenceAcrossOptions)
         cases.push_back(paper);
     }
     {
-        Case threshold{{QStringLiteral("--threshold-deg"), QStringLiteral("120")}, config(reference::rta(0.95 * l5 / 2))};
+        Case threshold{{QStringLiteral("--threshold-deg"), QStringLiteral("120")},
+                       config(reference::rta(0.95 * l5 / 2))};
         threshold.config.thresholdDeg = 120;
         cases.push_back(threshold);
     }
     {
-        Case biased{{QStringLiteral("--bias-deg"), QStringLiteral("10,-20,30.5,-40,5,0"), QStringLiteral("--threshold-deg"),
-                     QStringLiteral("180"), QStringLiteral("--method"), QStringLiteral("paper")},
+        Case biased{{QStringLiteral("--bias-deg"), QStringLiteral("10,-20,30.5,-40,5,0"),
+                     QStringLiteral("--threshold-deg"), QStringLiteral("180"), QStringLiteral("--method"),
+                     QStringLiteral("paper")},
                     config(reference::rta(0.95 * l5 / 2))};
         biased.config.biasDeg = {10, -20, 30.5, -40, 5, 0};
         biased.config.thresholdDeg = 180;
         biased.config.paper = true;
         cases.push_back(biased);
     }
-    cases.push_back({{QStringLiteral("--array"), dataFile("array_custom.json")},
-                     config({{{0.011, 0.0, -0.002}, {-0.004, 0.009, 0.0}, {-0.006, -0.008, 0.001}, {0.001, 0.0, 0.012}}})});
+    cases.push_back(
+        {{QStringLiteral("--array"), dataFile("array_custom.json")},
+         config({{{0.011, 0.0, -0.002}, {-0.004, 0.009, 0.0}, {-0.006, -0.008, 0.001}, {0.001, 0.0, 0.012}}})});
     std::uint64_t seed = 100;
     for (const Case &c : cases) {
         SCOPED_TRACE(c.arguments.join(QLatin1Char(' ')).toStdString());
@@ -206,20 +210,20 @@ TEST(EstimateCli, TakesTheArrayOfABoardConfigFile)
 
 TEST(EstimateCli, AByteOrderMarkBeforeTheHeaderIsAccepted)
 {
-    const CliRun run = runReloki({QStringLiteral("estimate")}, "\xEF\xBB\xBF" + std::string(kInputHeader) + "2,10,20,30,40\n");
+    const CliRun run =
+        runReloki({QStringLiteral("estimate")}, "\xEF\xBB\xBF" + std::string(kInputHeader) + "2,10,20,30,40\n");
     EXPECT_EQ(run.exitCode, 0) << run.err;
     EXPECT_EQ(splitLines(run.out).size(), 2u) << run.out;
 }
 
 TEST(EstimateCli, BadRowsAreReportedAndTheRestEstimated)
 {
-    const std::string input = std::string(kInputHeader) +
-                              "1,10,20,30,40\n"
-                              "1,10,20\n"
-                              "2,ten,20,30,40\n"
-                              "3,nan,20,30,40\n"
-                              "4,10,20,30,-inf\n"
-                              "5,10,20,30,40\n";
+    const std::string input = std::string(kInputHeader) + "1,10,20,30,40\n"
+                                                          "1,10,20\n"
+                                                          "2,ten,20,30,40\n"
+                                                          "3,nan,20,30,40\n"
+                                                          "4,10,20,30,-inf\n"
+                                                          "5,10,20,30,40\n";
     const CliRun run = runReloki({QStringLiteral("estimate")}, input);
     EXPECT_EQ(run.exitCode, 1);
     const auto lines = splitLines(run.out);
@@ -244,7 +248,8 @@ TEST(EstimateCli, InvalidOptionsExitTwoNamingTheProblem)
         {{QStringLiteral("--spacing"), QStringLiteral("0")}, "--spacing must be a positive number"},
         {{QStringLiteral("--spacing"), QStringLiteral("abc")}, "--spacing"},
         {{QStringLiteral("--method"), QStringLiteral("ml2")}, "--method must be exact, paper or ml"},
-        {{QStringLiteral("--method"), QStringLiteral("ml"), QStringLiteral("--noise-deg"), QStringLiteral("0")}, "--noise-deg"},
+        {{QStringLiteral("--method"), QStringLiteral("ml"), QStringLiteral("--noise-deg"), QStringLiteral("0")},
+         "--noise-deg"},
         {{QStringLiteral("--noise-deg"), QStringLiteral("x")}, "--noise-deg"},
         {{QStringLiteral("--threshold-deg"), QStringLiteral("200")}, "--threshold-deg"},
         {{QStringLiteral("--threshold-deg"), QStringLiteral("nan")}, "--threshold-deg"},
@@ -261,7 +266,8 @@ TEST(EstimateCli, InvalidOptionsExitTwoNamingTheProblem)
         {{QStringLiteral("--output"), QStringLiteral("/nonexistent/dir/out.csv")}, "--output: cannot create"},
     };
     for (const Bad &bad : cases) {
-        const CliRun run = runReloki(QStringList{QStringLiteral("estimate")} + bad.arguments, std::string(kInputHeader) + "1,0,0,0,0\n");
+        const CliRun run = runReloki(QStringList{QStringLiteral("estimate")} + bad.arguments,
+                                     std::string(kInputHeader) + "1,0,0,0,0\n");
         EXPECT_EQ(run.exitCode, 2) << bad.arguments.join(QLatin1Char(' ')).toStdString();
         EXPECT_NE(run.err.find(bad.message), std::string::npos)
             << bad.arguments.join(QLatin1Char(' ')).toStdString() << " -> " << run.err;
@@ -279,7 +285,8 @@ TEST(EstimateCli, ReadsAndWritesFiles)
         std::ofstream file(in.toStdString());
         file << kInputHeader << "2,10,20,30,40\n";
     }
-    const CliRun run = runReloki({QStringLiteral("estimate"), QStringLiteral("--input"), in, QStringLiteral("--output"), out});
+    const CliRun run =
+        runReloki({QStringLiteral("estimate"), QStringLiteral("--input"), in, QStringLiteral("--output"), out});
     EXPECT_EQ(run.exitCode, 0) << run.err;
     EXPECT_TRUE(run.out.empty());
     std::ifstream result(out.toStdString());
@@ -307,7 +314,8 @@ TEST(EstimateCli, MlMethodFindsNoiseFreeDirectionsWithEveryPairUsed)
     config.positions = reference::orthogonal(0.95 * reference::wavelength(5) / 2);
     const double k = 2 * reference::kPi / reference::wavelength(5);
     const std::vector<Eigen::Vector3d> directions{Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0, 0.1, 0.99).normalized(),
-                                                  Eigen::Vector3d(-0.3, 0.9, 0.2).normalized(), Eigen::Vector3d(0, 0, -1)};
+                                                  Eigen::Vector3d(-0.3, 0.9, 0.2).normalized(),
+                                                  Eigen::Vector3d(0, 0, -1)};
     std::ostringstream input;
     input.precision(17);
     input << kInputHeader;
@@ -344,10 +352,10 @@ TEST(EstimateCli, MlMethodSaysAmbiguousWhereTwoDirectionsGiveTheSamePhases)
     std::ostringstream input;
     input.precision(17);
     input << kInputHeader << "1,180," << 360.0 * std::sqrt(0.75) << ",0,0\n";
-    const CliRun run = runReloki({QStringLiteral("estimate"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
-                                  QStringLiteral("--spacing"), QStringLiteral("2"), QStringLiteral("--method"),
-                                  QStringLiteral("ml")},
-                                 input.str());
+    const CliRun run =
+        runReloki({QStringLiteral("estimate"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
+                   QStringLiteral("--spacing"), QStringLiteral("2"), QStringLiteral("--method"), QStringLiteral("ml")},
+                  input.str());
     ASSERT_EQ(run.exitCode, 0) << run.err;
     const std::vector<std::string> lines = splitLines(run.out);
     ASSERT_EQ(lines.size(), 2u);
@@ -357,8 +365,8 @@ TEST(EstimateCli, MlMethodSaysAmbiguousWhereTwoDirectionsGiveTheSamePhases)
 TEST(AccuracyCli, JsonOnTheLastLineHoldsEveryMethodsFigures)
 {
     const CliRun run = runReloki({QStringLiteral("accuracy"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
-                                  QStringLiteral("--n"), QStringLiteral("300"), QStringLiteral("--seed"), QStringLiteral("4"),
-                                  QStringLiteral("--json")});
+                                  QStringLiteral("--n"), QStringLiteral("300"), QStringLiteral("--seed"),
+                                  QStringLiteral("4"), QStringLiteral("--json")});
     ASSERT_EQ(run.exitCode, 0) << run.err;
     const std::vector<std::string> lines = splitLines(run.out);
     ASSERT_GE(lines.size(), 2u);
@@ -369,14 +377,15 @@ TEST(AccuracyCli, JsonOnTheLastLineHoldsEveryMethodsFigures)
         for (const char *key : {"median_deg", "p90_deg", "p99_deg", "no_bearing_rate", "crlb_median_deg"})
             EXPECT_TRUE(figures.value(QLatin1String(key)).isDouble()) << method << " " << key << "\n" << lines.back();
     }
-    EXPECT_EQ(json.object().value(QStringLiteral("ml")).toObject().value(QStringLiteral("no_bearing_rate")).toDouble(), 0.0);
+    EXPECT_EQ(json.object().value(QStringLiteral("ml")).toObject().value(QStringLiteral("no_bearing_rate")).toDouble(),
+              0.0);
     // The table names every method and the bound.
     for (const char *row : {"paper ", "exact ", "ml ", "crlb "})
         EXPECT_NE(run.out.find(row), std::string::npos) << run.out;
     // Same seed, same figures.
     const CliRun again = runReloki({QStringLiteral("accuracy"), QStringLiteral("--array"), QStringLiteral("orthogonal"),
-                                    QStringLiteral("--n"), QStringLiteral("300"), QStringLiteral("--seed"), QStringLiteral("4"),
-                                    QStringLiteral("--json")});
+                                    QStringLiteral("--n"), QStringLiteral("300"), QStringLiteral("--seed"),
+                                    QStringLiteral("4"), QStringLiteral("--json")});
     EXPECT_EQ(again.out, run.out);
 }
 

@@ -44,7 +44,8 @@ public:
     void deliver(const proto::Message &message, std::uint16_t seq, std::uint64_t timeUs)
     {
         const auto frame = proto::encodeFrame(message, seq, timeUs);
-        emit bytesReceived(QByteArray(reinterpret_cast<const char *>(frame.data()), static_cast<qsizetype>(frame.size())), 42);
+        emit bytesReceived(
+            QByteArray(reinterpret_cast<const char *>(frame.data()), static_cast<qsizetype>(frame.size())), 42);
     }
     void unplug()
     {

@@ -34,7 +34,8 @@ std::vector<proto::Message> hostMessages(const FakeLink &link)
     std::vector<proto::Message> messages;
     proto::FrameDecoder decoder;
     for (const QByteArray &bytes : link.written)
-        decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+        decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
+                               static_cast<std::size_t>(bytes.size())),
                      [&](proto::DecodedFrame &&f) { messages.push_back(f.message); });
     return messages;
 }
@@ -135,7 +136,7 @@ TEST(BoardSession, ReconnectsWithBackoffAndReportsOncePerCycle)
     f.link->unplug();
     EXPECT_EQ(f.session->state(), BoardState::Reconnecting);
     ASSERT_TRUE(reloki::test::waitFor([&] { return f.session->state() == BoardState::Handshaking; }, 2000));
-    EXPECT_EQ(f.link->opens, 6); // first open, 4 failures, the success
+    EXPECT_EQ(f.link->opens, 6);  // first open, 4 failures, the success
     EXPECT_EQ(errors.count(), 1); // the unplug; the failed reopens are the same cycle
     EXPECT_EQ(f.session->reconnects(), 1);
     f.link->deliver(boardInfo(), 0, 50); // the board after the replug

@@ -63,7 +63,8 @@ struct Fixture {
     /// A sweep cell at (pan, tilt) and `readings` RPPs from `source` there.
     void cell(double panDeg, double tiltDeg, int readings, std::uint16_t source = 2)
     {
-        send(proto::CellMarker{cellIndex++, 2.0f, float(degToRad(panDeg)), float(degToRad(tiltDeg)), std::uint16_t(readings)});
+        send(proto::CellMarker{cellIndex++, 2.0f, float(degToRad(panDeg)), float(degToRad(tiltDeg)),
+                               std::uint16_t(readings)});
         for (int n = 0; n < readings; ++n)
             send(rppFrom(geometry(), source, directionFromAzEl(degToRad(panDeg), degToRad(tiltDeg)), 2.1));
     }

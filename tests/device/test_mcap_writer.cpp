@@ -239,7 +239,8 @@ TEST(McapWriter, FooterSummaryOffsetsAndChunkIndexesAreConsistent)
     const std::uint32_t summaryCrc = footerReader.u32();
     ASSERT_GT(summaryStart, 0u);
     ASSERT_GT(summaryOffsetStart, summaryStart);
-    EXPECT_EQ(summaryCrc, proto::crc32(std::span<const std::uint8_t>(file).subspan(summaryStart, footerOffset + 9 + 16 - summaryStart)));
+    EXPECT_EQ(summaryCrc, proto::crc32(std::span<const std::uint8_t>(file).subspan(summaryStart, footerOffset + 9 + 16 -
+                                                                                                     summaryStart)));
 
     // The record just before the summary is DataEnd.
     EXPECT_EQ(recordAt(file, summaryStart - 13).opcode, Opcode::DataEnd);

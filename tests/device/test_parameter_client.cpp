@@ -29,7 +29,9 @@ class FakeBoard : public QObject {
 public:
     FakeBoard(FakeLink &link, double lossRate = 0.0) : m_link(link), m_loss(lossRate)
     {
-        values = {{"pdoa.threshold_deg", 165.0}, {"radio.channel", std::int32_t{5}}, {"report.raw_iq", true},
+        values = {{"pdoa.threshold_deg", 165.0},
+                  {"radio.channel", std::int32_t{5}},
+                  {"report.raw_iq", true},
                   {"node.id", std::int32_t{3}}};
         connect(&m_timer, &QTimer::timeout, this, [this] { poll(); });
         m_timer.start(5);
@@ -44,7 +46,8 @@ private:
     {
         while (m_consumed < m_link.written.size()) {
             const QByteArray bytes = m_link.written[m_consumed++];
-            m_decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+            m_decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
+                                     static_cast<std::size_t>(bytes.size())),
                            [&](proto::DecodedFrame &&f) { answer(f); });
         }
     }
@@ -87,7 +90,8 @@ private:
                 reply(proto::Ack{type, f.seq, proto::AckCode::Ok, ""});
                 reply(proto::ParamValue{0, static_cast<std::uint16_t>(values.size()), it->first, it->second});
             }
-        } else if (std::holds_alternative<proto::ParamSave>(f.message) || std::holds_alternative<proto::ParamReset>(f.message) ||
+        } else if (std::holds_alternative<proto::ParamSave>(f.message) ||
+                   std::holds_alternative<proto::ParamReset>(f.message) ||
                    std::holds_alternative<proto::Reboot>(f.message)) {
             reply(proto::Ack{type, f.seq, proto::AckCode::Ok, ""});
         }
@@ -202,7 +206,8 @@ TEST(ParameterClient, NacksAreFailuresWithTheBoardsReason)
     f.client->set("no.such", std::int32_t{1});
     f.client->set("radio.channel", true);
     ASSERT_TRUE(reloki::test::waitFor([&] { return done.count() == 4; }, 3000));
-    const QStringList reasons{QStringLiteral("out of range: 90..180 deg"), QStringLiteral("read-only: node.id is read-only"),
+    const QStringList reasons{QStringLiteral("out of range: 90..180 deg"),
+                              QStringLiteral("read-only: node.id is read-only"),
                               QStringLiteral("unknown parameter: no.such"), QStringLiteral("wrong type")};
     for (int i = 0; i < 4; ++i) {
         EXPECT_FALSE(done.at(i).at(1).toBool());
@@ -218,7 +223,8 @@ TEST(ParameterClient, AReadBackThatDisagreesIsAFailure)
     f.client->set("pdoa.threshold_deg", 150.0);
     ASSERT_TRUE(done.wait(3000));
     EXPECT_FALSE(done.at(0).at(1).toBool());
-    EXPECT_TRUE(done.at(0).at(2).toString().contains(QStringLiteral("holds 123"))) << done.at(0).at(2).toString().toStdString();
+    EXPECT_TRUE(done.at(0).at(2).toString().contains(QStringLiteral("holds 123")))
+        << done.at(0).at(2).toString().toStdString();
 }
 
 TEST(ParameterClient, ASilentBoardTimesOutAfterTheRetries)

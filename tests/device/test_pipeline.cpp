@@ -31,7 +31,8 @@ proto::BoardInfo rtaBoard()
     const auto positions = ArrayGeometry::rtaPositions(0.95 * Carrier::forChannel(5)->wavelength() / 2.0);
     for (std::size_t n = 0; n < 4; ++n)
         for (std::size_t axis = 0; axis < 3; ++axis)
-            info.antennaPositionsMm[n][axis] = static_cast<float>(positions[n](static_cast<Eigen::Index>(axis)) * 1000.0);
+            info.antennaPositionsMm[n][axis] =
+                static_cast<float>(positions[n](static_cast<Eigen::Index>(axis)) * 1000.0);
     return info;
 }
 
@@ -101,7 +102,8 @@ TEST(Pipeline, RecomputesEachRppFromItsRawPhases)
     const MessageTypeStats &rppStats = snapshot.messages[1];
     EXPECT_EQ(rppStats.type, static_cast<std::uint8_t>(proto::MessageType::RppReport));
     EXPECT_EQ(rppStats.count, 1u);
-    EXPECT_TRUE(rppStats.lastValue.startsWith(QStringLiteral("rpp_report source=1"))) << rppStats.lastValue.toStdString();
+    EXPECT_TRUE(rppStats.lastValue.startsWith(QStringLiteral("rpp_report source=1")))
+        << rppStats.lastValue.toStdString();
     EXPECT_TRUE(rppStats.lastHex.startsWith(QStringLiteral("a5 5a"))) << rppStats.lastHex.toStdString();
 }
 
@@ -119,13 +121,14 @@ TEST(Pipeline, FollowsTheBoardsThresholdAndFlagsDisagreement)
     latest = f.state.snapshot(0, 0).neighbours.at(0).latest;
     EXPECT_EQ(latest.station.maskString()[2], '0');
     EXPECT_NEAR(f.state.snapshot(0, 0).boards.at(0).thresholdDeg, 120.0, 1e-9); // what the phase chart draws
-    EXPECT_TRUE(latest.boardDisagrees()); // the fake board still says 0x3F
+    EXPECT_TRUE(latest.boardDisagrees());                                       // the fake board still says 0x3F
 }
 
 TEST(Pipeline, NoRawIqMeansNoStationBearing)
 {
     Fixture f;
-    proto::RppReport report = rppFrom(f.pipeline.estimator(f.slot).settings().geometry, 1, Eigen::Vector3d::UnitX(), 1.0);
+    proto::RppReport report =
+        rppFrom(f.pipeline.estimator(f.slot).settings().geometry, 1, Eigen::Vector3d::UnitX(), 1.0);
     for (auto &a : report.antennas)
         a.i = a.q = 0;
     f.send(report);
@@ -381,7 +384,8 @@ TEST(Pipeline, ACorrectionTableForAnotherArrayIsNotAppliedAndTheLogSaysWhy)
     const StationLogEntry &entry = snapshot.logs.back();
     EXPECT_EQ(entry.slot, f.slot);
     EXPECT_EQ(entry.severity, proto::Severity::Warning);
-    EXPECT_TRUE(entry.text.startsWith(QStringLiteral("the correction table is not applied to this board: "))) << entry.text.toStdString();
+    EXPECT_TRUE(entry.text.startsWith(QStringLiteral("the correction table is not applied to this board: ")))
+        << entry.text.toStdString();
 
     // Estimates go on uncorrected.
     QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);

@@ -29,7 +29,8 @@ std::vector<Message> sampleMessages()
     info.usbSerial = "RLK-000123";
     info.firmwareVersion = {1, 4, 2};
     info.arrayKind = ArrayKindCode::Rta;
-    info.antennaPositionsMm = {{{12.67f, 0.0f, -4.48f}, {-6.33f, 10.97f, -4.48f}, {-6.33f, -10.97f, -4.48f}, {0.0f, 0.0f, 13.43f}}};
+    info.antennaPositionsMm = {
+        {{12.67f, 0.0f, -4.48f}, {-6.33f, 10.97f, -4.48f}, {-6.33f, -10.97f, -4.48f}, {0.0f, 0.0f, 13.43f}}};
     info.channel = 5;
 
     RppReport rpp;
@@ -38,8 +39,12 @@ std::vector<Message> sampleMessages()
     rpp.twrOk = true;
     rpp.rangeM = 2.345f;
     for (int n = 0; n < 4; ++n)
-        rpp.antennas[static_cast<std::size_t>(n)] = {static_cast<std::int16_t>(1200 + n), static_cast<std::int16_t>(-800 - n), 0.25f * static_cast<float>(n),
-                                                     static_cast<std::uint16_t>(47000 + n), -81.5f, -79.25f};
+        rpp.antennas[static_cast<std::size_t>(n)] = {static_cast<std::int16_t>(1200 + n),
+                                                     static_cast<std::int16_t>(-800 - n),
+                                                     0.25f * static_cast<float>(n),
+                                                     static_cast<std::uint16_t>(47000 + n),
+                                                     -81.5f,
+                                                     -79.25f};
     rpp.boardStatus = BoardBearingStatus::Ok;
     rpp.boardMask = 0x3F;
     rpp.boardAzimuthRad = 0.5f;
@@ -49,7 +54,8 @@ std::vector<Message> sampleMessages()
     Health health{3600, 72000, 12, 30, 44, 5, 800, 3};
     LogLine log{Severity::Warning, "TWR timeout from 2"};
     ParamValue value{7, 42, "pdoa.threshold_deg", 165.0};
-    Ack ack{static_cast<std::uint8_t>(MessageType::ParamSet), 99, AckCode::OutOfRange, "pdoa.threshold_deg: 200 outside 90..180"};
+    Ack ack{static_cast<std::uint8_t>(MessageType::ParamSet), 99, AckCode::OutOfRange,
+            "pdoa.threshold_deg: 200 outside 90..180"};
     CirReply cir;
     cir.sourceId = 2;
     cir.rppSeq = 8;
@@ -141,8 +147,8 @@ TEST(Protocol, HeaderIsLittleEndianAsDocumented)
     const auto frame = encodeFrame(ParamGet{"ab"}, 0x1234, 0x1122334455667788ull);
     ASSERT_EQ(frame.size(), kHeaderBytes + 3 + kCrcBytes);
     const std::vector<std::uint8_t> header(frame.begin(), frame.begin() + kHeaderBytes);
-    EXPECT_EQ(header, (std::vector<std::uint8_t>{0xA5, 0x5A, 0x03, 0x00, 0x11, 0x00, 0x34, 0x12, 0x88, 0x77, 0x66,
-                                                 0x55, 0x44, 0x33, 0x22, 0x11}));
+    EXPECT_EQ(header, (std::vector<std::uint8_t>{0xA5, 0x5A, 0x03, 0x00, 0x11, 0x00, 0x34, 0x12, 0x88, 0x77, 0x66, 0x55,
+                                                 0x44, 0x33, 0x22, 0x11}));
     EXPECT_EQ(frame[16], 2);
     EXPECT_EQ(frame[17], 'a');
 }
@@ -231,8 +237,8 @@ TEST(FrameDecoder, OversizeHeadersAndUnknownTypesAreCountedAndSkipped)
     bytes[2] = 0xFF; // length 32767 > max
     bytes[3] = 0x7F;
     const std::vector<std::uint8_t> payload{1, 2, 3};
-    encodeRawFrame(0xEE, payload, 0, 10, bytes);        // unknown type
-    encodeRawFrame(0x02, payload, 1, 20, bytes);        // RPP report too short: malformed
+    encodeRawFrame(0xEE, payload, 0, 10, bytes); // unknown type
+    encodeRawFrame(0x02, payload, 1, 20, bytes); // RPP report too short: malformed
     encodeFrame(LogLine{Severity::Info, "hello"}, 2, 30, bytes);
     FrameDecoder decoder;
     const auto frames = decodeAll(decoder, bytes, bytes.size());
@@ -251,8 +257,8 @@ TEST(FrameDecoder, CountsSequenceGapsAndReboots)
     const LogLine line{Severity::Info, "x"};
     encodeFrame(line, 10, 100, bytes);
     encodeFrame(line, 11, 200, bytes);
-    encodeFrame(line, 15, 300, bytes);   // 3 missing
-    encodeFrame(line, 0, 50, bytes);     // reboot: time and sequence back
+    encodeFrame(line, 15, 300, bytes); // 3 missing
+    encodeFrame(line, 0, 50, bytes);   // reboot: time and sequence back
     encodeFrame(line, 1, 60, bytes);
     encodeFrame(line, 2, 40, bytes);     // reboot: time back
     encodeFrame(line, 65535, 70, bytes); // sequence back (diff > 32768): reboot
@@ -275,8 +281,8 @@ TEST(FrameDecoder, MalformedPayloadBoundsAreRefused)
     // A CIR reply announcing more taps than it carries, an app message
     // longer than its payload, bad enum values.
     const std::vector<std::vector<std::uint8_t>> payloads{
-        {2, 0, 8, 0, 0xE4, 0x02, 60},             // cir_reply: 60 taps announced, none present
-        {2, 0, 17, 0, 1, 0xFF, 0x0F},             // app_message: 4095 bytes announced
+        {2, 0, 8, 0, 0xE4, 0x02, 60}, // cir_reply: 60 taps announced, none present
+        {2, 0, 17, 0, 1, 0xFF, 0x0F}, // app_message: 4095 bytes announced
     };
     std::vector<std::uint8_t> bytes;
     encodeRawFrame(static_cast<std::uint8_t>(MessageType::CirReply), payloads[0], 0, 1, bytes);
@@ -365,8 +371,9 @@ std::size_t sizeOfType(std::string type)
         return sizeOfType(type.substr(0, comma)) + sizeOfType(type.substr(comma + 2));
     if (const std::size_t times = type.find(" × "); times != std::string::npos)
         return std::stoul(type.substr(0, times)) * sizeOfType(type.substr(times + 4));
-    static const std::map<std::string, std::size_t> sizes{{"u8", 1}, {"u16", 2}, {"u32", 4}, {"i16", 2}, {"i32", 4},
-                                                          {"f32", 4}, {"f64", 8}, {"str", 1}, {"length bytes", 0}};
+    static const std::map<std::string, std::size_t> sizes{{"u8", 1},  {"u16", 2}, {"u32", 4},
+                                                          {"i16", 2}, {"i32", 4}, {"f32", 4},
+                                                          {"f64", 8}, {"str", 1}, {"length bytes", 0}};
     if (const auto known = sizes.find(type); known != sizes.end())
         return known->second;
     if (type.ends_with(" bytes"))
@@ -466,7 +473,8 @@ TEST(ProtocolPage, TheExamplesAgreeWithTheSchemaAndWithEachOther)
     EXPECT_EQ(value.name, set.name);
     EXPECT_EQ(value.value, set.value) << "the stored value";
     const auto parameters = schema.parameters();
-    const auto at = std::find_if(parameters.begin(), parameters.end(), [&](const reloki::ParameterSpec &p) { return p.name == set.name; });
+    const auto at = std::find_if(parameters.begin(), parameters.end(),
+                                 [&](const reloki::ParameterSpec &p) { return p.name == set.name; });
     EXPECT_EQ(value.index, at - parameters.begin());
     EXPECT_EQ(value.count, parameters.size());
 
@@ -524,10 +532,10 @@ std::string catalogueRow(std::size_t index, const reloki::ParameterSpec &spec)
     std::string notes = (flags.empty() ? "" : flags + "; ") + spec.description;
     for (std::size_t at = notes.find('|'); at != std::string::npos; at = notes.find('|', at + 2))
         notes.insert(at, "\\");
-    return "| " + std::to_string(index) + " | `" + spec.name + "` | " + wire + " | " + (spec.unit.empty() ? "-" : spec.unit) +
-           " | " + limits + " | " +
-           (spec.type == ParameterType::Int || spec.type == ParameterType::Real ? formatNumber(spec.step) : "-") + " | " +
-           valueText(spec.defaultValue) + " | " + notes + " |";
+    return "| " + std::to_string(index) + " | `" + spec.name + "` | " + wire + " | " +
+           (spec.unit.empty() ? "-" : spec.unit) + " | " + limits + " | " +
+           (spec.type == ParameterType::Int || spec.type == ParameterType::Real ? formatNumber(spec.step) : "-") +
+           " | " + valueText(spec.defaultValue) + " | " + notes + " |";
 }
 
 } // namespace
@@ -548,7 +556,8 @@ TEST(ProtocolPage, TheParameterCatalogueIsTheSchema)
     ASSERT_NE(header, std::string::npos);
     const std::size_t first = page.find('\n', header) + 1;
     const std::size_t end = page.find("\n\n", first);
-    EXPECT_EQ(page.substr(first, end - first + 1), expected) << "docs/protocol.md's catalogue rows should be:\n" << expected;
+    EXPECT_EQ(page.substr(first, end - first + 1), expected) << "docs/protocol.md's catalogue rows should be:\n"
+                                                             << expected;
 }
 
 // The page numbers its rules R1 .. Rn, each once, and `reloki conform`

@@ -37,10 +37,10 @@
 #include <sys/stat.h>
 
 using namespace reloki;
+using reloki::test::bytesOf;
 using reloki::test::FakeLink;
 using reloki::test::RecordedFile;
 using reloki::test::VirtualBoard;
-using reloki::test::bytesOf;
 using reloki::test::waitFor;
 
 namespace {
@@ -54,8 +54,9 @@ std::vector<proto::DecodedFrame> decodeAll(const QByteArray &bytes)
 {
     proto::FrameDecoder decoder;
     std::vector<proto::DecodedFrame> frames;
-    decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
-                 [&](proto::DecodedFrame &&frame) { frames.push_back(std::move(frame)); });
+    decoder.feed(
+        std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+        [&](proto::DecodedFrame &&frame) { frames.push_back(std::move(frame)); });
     return frames;
 }
 
@@ -110,7 +111,8 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
     // decodes to its row's type, sequence number and device time.
     QByteArray recorded;
     qint64 rppFrames = 0;
-    for (QSqlQuery q = file.query(QStringLiteral("SELECT bytes, type, seq, device_us, slot, host_us FROM frames ORDER BY id"));
+    for (QSqlQuery q =
+             file.query(QStringLiteral("SELECT bytes, type, seq, device_us, slot, host_us FROM frames ORDER BY id"));
          q.next();) {
         const QByteArray bytes = q.value(0).toByteArray();
         const std::vector<proto::DecodedFrame> decoded = decodeAll(bytes);
@@ -131,7 +133,9 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
     EXPECT_EQ(file.count(QStringLiteral("rpp_measurements")), rppFrames);
     EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'board'")), rppFrames);
     EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'station'")), rppFrames);
-    EXPECT_EQ(file.count(QStringLiteral("estimates e LEFT JOIN frames f ON f.id = e.frame_id WHERE f.type != 2 OR f.id IS NULL")), 0);
+    EXPECT_EQ(file.count(QStringLiteral(
+                  "estimates e LEFT JOIN frames f ON f.id = e.frame_id WHERE f.type != 2 OR f.id IS NULL")),
+              0);
 
     // The station's rows are the pipeline's samples.
     std::vector<NeighbourSample> live;
@@ -139,8 +143,9 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
         live.push_back(args.at(0).value<NeighbourSample>());
     std::size_t index = 0;
     int withBearing = 0;
-    for (QSqlQuery q = file.query(QStringLiteral("SELECT board_id, neighbour_id, range_m, az_deg, el_deg, x_m, mask, status, "
-                                                 "host_us FROM estimates WHERE source = 'station' ORDER BY frame_id"));
+    for (QSqlQuery q =
+             file.query(QStringLiteral("SELECT board_id, neighbour_id, range_m, az_deg, el_deg, x_m, mask, status, "
+                                       "host_us FROM estimates WHERE source = 'station' ORDER BY frame_id"));
          q.next(); ++index) {
         ASSERT_LT(index, live.size());
         const NeighbourSample &s = live[index];
@@ -167,7 +172,8 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
     EXPECT_EQ(file.count(QStringLiteral("estimates WHERE source = 'board' AND status = 'ok' AND az_deg IS NULL")), 0);
 
     // Measurements carry the raw I/Q and the phase the station used.
-    for (QSqlQuery q = file.query(QStringLiteral("SELECT i, q, sfd_angle_rad, phase_rad FROM measurements LIMIT 40")); q.next();) {
+    for (QSqlQuery q = file.query(QStringLiteral("SELECT i, q, sfd_angle_rad, phase_rad FROM measurements LIMIT 40"));
+         q.next();) {
         if (q.value(0).toInt() == 0 && q.value(1).toInt() == 0)
             continue;
         const double expected = phaseOfArrival(q.value(0).toDouble(), q.value(1).toDouble(), q.value(2).toDouble());
@@ -180,7 +186,8 @@ TEST(Recorder, KeepsEveryByteAndDecodedRowOfASimulatedBoard)
     EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards")).toInt(), scenario.defaultBoard());
     EXPECT_EQ(file.value(QStringLiteral("SELECT link FROM boards")).toString(), QStringLiteral("fake"));
     ASSERT_EQ(file.count(QStringLiteral("board_info")), 1);
-    const QJsonObject info = QJsonDocument::fromJson(file.value(QStringLiteral("SELECT json FROM board_info")).toByteArray()).object();
+    const QJsonObject info =
+        QJsonDocument::fromJson(file.value(QStringLiteral("SELECT json FROM board_info")).toByteArray()).object();
     EXPECT_EQ(info.value(QStringLiteral("board_id")).toInt(), scenario.defaultBoard());
     EXPECT_EQ(info.value(QStringLiteral("array_kind")).toString(), QStringLiteral("rta"));
     ASSERT_EQ(file.count(QStringLiteral("parameters")), 1);
@@ -226,10 +233,12 @@ TEST(Recorder, SweepCellsBecomeMarkers)
     ASSERT_TRUE(f.recorder.stop());
 
     RecordedFile file(f.file());
-    const qint64 cells = file.count(QStringLiteral("frames WHERE type = %1").arg(static_cast<int>(proto::MessageType::CellMarker)));
+    const qint64 cells =
+        file.count(QStringLiteral("frames WHERE type = %1").arg(static_cast<int>(proto::MessageType::CellMarker)));
     ASSERT_GT(cells, 2);
     EXPECT_EQ(file.count(QStringLiteral("markers WHERE kind = 'sweep_cell'")), cells);
-    QSqlQuery q = file.query(QStringLiteral("SELECT cell_index, true_range_m, pan_deg, tilt_deg, note FROM markers ORDER BY id"));
+    QSqlQuery q =
+        file.query(QStringLiteral("SELECT cell_index, true_range_m, pan_deg, tilt_deg, note FROM markers ORDER BY id"));
     ASSERT_TRUE(q.next());
     const sim::SweepCell first = scenario.sweep.cell(0);
     EXPECT_EQ(q.value(0).toInt(), 0);
@@ -281,11 +290,14 @@ TEST(Recorder, AnUnpluggedPortLeavesAGapBracketedByLinkLostAndLinkBack)
         ASSERT_LT(lostUs, backUs);
         EXPECT_EQ(file.count(QStringLiteral("frames WHERE host_us > %1 AND host_us < %2").arg(lostUs).arg(backUs)), 0)
             << "no frame inside a gap";
-        EXPECT_GT(file.count(QStringLiteral("frames WHERE host_us >= %1 AND host_us <= %2").arg(previousBackUs).arg(lostUs)), 10)
+        EXPECT_GT(
+            file.count(QStringLiteral("frames WHERE host_us >= %1 AND host_us <= %2").arg(previousBackUs).arg(lostUs)),
+            10)
             << "frames before the gap";
         previousBackUs = backUs;
     }
-    EXPECT_GT(file.count(QStringLiteral("frames WHERE host_us >= %1").arg(previousBackUs)), 10) << "frames after the last gap";
+    EXPECT_GT(file.count(QStringLiteral("frames WHERE host_us >= %1").arg(previousBackUs)), 10)
+        << "frames after the last gap";
 }
 
 TEST(Recorder, APortThatFailsToOpenAtTheStartLeavesNoGap)
@@ -341,11 +353,12 @@ TEST(Recorder, RecordsEveryBoardOfTheInProcessSimulator)
     EXPECT_EQ(file.count(QStringLiteral("board_info")), settings.scenario.boardCount());
     EXPECT_EQ(file.count(QStringLiteral("parameters")), settings.scenario.boardCount());
     for (int slot = 0; slot < f.pipeline.boardCount(); ++slot) {
-        EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards WHERE slot = %1").arg(slot)).toInt(), slot + 1);
+        EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards WHERE slot = %1").arg(slot)).toInt(),
+                  slot + 1);
         const std::vector<proto::DecodedFrame> &sent = delivered[slot];
         std::size_t index = 0;
-        for (QSqlQuery q = file.query(QStringLiteral("SELECT bytes FROM frames WHERE slot = %1 ORDER BY id").arg(slot)); q.next();
-             ++index) {
+        for (QSqlQuery q = file.query(QStringLiteral("SELECT bytes FROM frames WHERE slot = %1 ORDER BY id").arg(slot));
+             q.next(); ++index) {
             ASSERT_LT(index, sent.size());
             const std::vector<proto::DecodedFrame> decoded = decodeAll(q.value(0).toByteArray());
             ASSERT_EQ(decoded.size(), 1u);
@@ -416,7 +429,8 @@ TEST(Recorder, ARemovedFileStopsTheRecording)
     ASSERT_TRUE(QFile::remove(f.file()));
     board.runFor(2.0);
     ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
-    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("removed"))) << failed.at(0).at(0).toString().toStdString();
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("removed")))
+        << failed.at(0).at(0).toString().toStdString();
     EXPECT_FALSE(f.recorder.isRecording());
 }
 
@@ -435,7 +449,8 @@ TEST(Recorder, AFolderThatVanishesStopsTheRecordingAndTheLiveStateGoesOn)
     ASSERT_TRUE(QDir(folder).removeRecursively());
     board.runFor(2.0);
     ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
-    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("vanished"))) << failed.at(0).at(0).toString().toStdString();
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("vanished")))
+        << failed.at(0).at(0).toString().toStdString();
     EXPECT_FALSE(f.recorder.isRecording());
     // The pipeline keeps estimating for the live views.
     QSignalSpy samples(&f.pipeline, &Pipeline::sampleAdded);
@@ -548,7 +563,8 @@ TEST(Recorder, AFileReplacedUnderTheRecorderStopsTheRecordingAndTheNewFileIsLeft
     }
     board.runFor(2.0);
     ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
-    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("replaced"))) << failed.at(0).at(0).toString().toStdString();
+    EXPECT_TRUE(failed.at(0).at(0).toString().contains(QStringLiteral("replaced")))
+        << failed.at(0).at(0).toString().toStdString();
     EXPECT_FALSE(f.recorder.isRecording());
     QFile other(f.file());
     ASSERT_TRUE(other.open(QIODevice::ReadOnly));
@@ -671,7 +687,8 @@ TEST(Recorder, ATargetThatIsNotARegularFileIsRefusedAndLeftAlone)
         options.overwrite = overwrite;
         const std::optional<QString> device = f.recorder.start(QStringLiteral("/dev/null"), options);
         ASSERT_TRUE(device);
-        EXPECT_TRUE(device->contains(QStringLiteral("/dev/null is a character device, not a file: a recording must be a regular file")))
+        EXPECT_TRUE(device->contains(
+            QStringLiteral("/dev/null is a character device, not a file: a recording must be a regular file")))
             << device->toStdString();
         const std::optional<QString> pipe = f.recorder.start(fifo, options);
         ASSERT_TRUE(pipe);
@@ -718,12 +735,14 @@ TEST(Recorder, ABoardBeyondTheLimitStopsTheRecordingWithAClearError)
     QSignalSpy failed(&f.recorder, &Recorder::failed);
     for (int slot = 0; slot < session::kMaxBoards; ++slot)
         f.recorder.recordBoard(slot, QStringLiteral("fake"), std::nullopt);
-    ASSERT_TRUE(waitFor([&] { return RecordedFile(f.file()).count(QStringLiteral("boards")) == session::kMaxBoards; }, 5'000));
+    ASSERT_TRUE(
+        waitFor([&] { return RecordedFile(f.file()).count(QStringLiteral("boards")) == session::kMaxBoards; }, 5'000));
     EXPECT_TRUE(failed.isEmpty());
     f.recorder.recordBoard(session::kMaxBoards, QStringLiteral("fake"), std::nullopt);
     ASSERT_TRUE(waitFor([&] { return !failed.isEmpty(); }, 5'000));
     const QString message = failed.at(0).at(0).toString();
-    EXPECT_TRUE(message.contains(QStringLiteral("at most %1 boards").arg(session::kMaxBoards))) << message.toStdString();
+    EXPECT_TRUE(message.contains(QStringLiteral("at most %1 boards").arg(session::kMaxBoards)))
+        << message.toStdString();
     EXPECT_EQ(RecordedFile(f.file()).count(QStringLiteral("boards")), session::kMaxBoards);
 }
 
@@ -734,7 +753,8 @@ TEST(SessionFileName, NamesTheBoardsAndTheLocalTimeAndNeverAnExistingFile)
     const QString name = sessionFileName(folder.path(), {3, 1, 2, 3}, when);
     EXPECT_EQ(QFileInfo(name).fileName(), QStringLiteral("reloki-1-2-3-20260307-140509.db"));
     EXPECT_EQ(QFileInfo(name).absolutePath(), QFileInfo(folder.path()).absoluteFilePath());
-    EXPECT_EQ(QFileInfo(sessionFileName(folder.path(), {}, when)).fileName(), QStringLiteral("reloki-20260307-140509.db"));
+    EXPECT_EQ(QFileInfo(sessionFileName(folder.path(), {}, when)).fileName(),
+              QStringLiteral("reloki-20260307-140509.db"));
 
     QFile taken(name);
     ASSERT_TRUE(taken.open(QIODevice::WriteOnly));

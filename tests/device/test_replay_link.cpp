@@ -402,7 +402,8 @@ TEST(ReplayLink, AnswersParameterReadsFromTheRecordingAndRefusesWrites)
     client.set("pdoa.threshold_deg", 150.0);
     ASSERT_TRUE(waitFor([&] { return set.count() > 0; }, kTimeoutMs));
     EXPECT_FALSE(set.last().at(1).toBool());
-    EXPECT_TRUE(set.last().at(2).toString().contains(QStringLiteral("cannot be changed"))) << set.last().at(2).toString().toStdString();
+    EXPECT_TRUE(set.last().at(2).toString().contains(QStringLiteral("cannot be changed")))
+        << set.last().at(2).toString().toStdString();
 
     QSignalSpy read(&client, &ParameterClient::readAllFinished);
     client.readAll();
@@ -429,7 +430,8 @@ TEST(ReplayLink, ADamagedFileEndsTheReplayWithAnErrorAndNeverACrash)
     const QByteArray bytes = fileBytes(good);
     // Noise on the pages a replay reads (the frames and their time index),
     // at six places spread over them.
-    const std::vector<qsizetype> pages = pageOffsetsOf(good, {QStringLiteral("frames"), QStringLiteral("frames_by_time")});
+    const std::vector<qsizetype> pages =
+        pageOffsetsOf(good, {QStringLiteral("frames"), QStringLiteral("frames_by_time")});
     ASSERT_GE(pages.size(), 12u);
     int errors = 0;
     for (int variant = 0; variant < 6; ++variant) {
@@ -451,7 +453,8 @@ TEST(ReplayLink, ADamagedFileEndsTheReplayWithAnErrorAndNeverACrash)
         ASSERT_TRUE(waitFor([&] { return failed.count() + finished.count() > 0; }, kTimeoutMs));
         if (failed.count() > 0) {
             ++errors;
-            EXPECT_TRUE(failed.last().at(0).toString().startsWith(path)) << failed.last().at(0).toString().toStdString();
+            EXPECT_TRUE(failed.last().at(0).toString().startsWith(path))
+                << failed.last().at(0).toString().toStdString();
             EXPECT_FALSE(replay.clock->isPlaying());
         }
     }
@@ -465,8 +468,8 @@ TEST(ReplayLink, AFileWhoseTimeIndexIsDamagedEndsWithAnErrorNotAnEndlessReplay)
     // earlier frames again, forever (found by fuzz_replay_pacing).
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("damaged-index.db"));
-    ASSERT_TRUE(QFile::copy(QStringLiteral(RELOKI_DOCS_DIR "/../tests/fuzz/corpus/session_reader/regression_host_time_overflow.db"),
-                            path));
+    ASSERT_TRUE(QFile::copy(
+        QStringLiteral(RELOKI_DOCS_DIR "/../tests/fuzz/corpus/session_reader/regression_host_time_overflow.db"), path));
     Replay replay(path);
     ASSERT_TRUE(replay.clock);
     QSignalSpy failed(replay.clock.get(), &ReplayClock::errorOccurred);
@@ -490,8 +493,9 @@ TEST(ReplayLink, AFileWhoseLastFrameTimeComesBeforeItsFirstIsRefused)
     // seek clamped to it (std::clamp with lo > hi).
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("reversed.db"));
-    ASSERT_TRUE(QFile::copy(QStringLiteral(RELOKI_DOCS_DIR "/../tests/fuzz/corpus/session_reader/regression_time_range_reversed.db"),
-                            path));
+    ASSERT_TRUE(QFile::copy(
+        QStringLiteral(RELOKI_DOCS_DIR "/../tests/fuzz/corpus/session_reader/regression_time_range_reversed.db"),
+        path));
     Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
     ASSERT_TRUE(reader) << reader.error();
     const auto range = (*reader)->frameTimeRange();
@@ -518,7 +522,8 @@ TEST(ReplayLink, AFrameOfASlotBeyondTheBoardBoundIsRefused)
               "");
     const Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::open(path);
     ASSERT_FALSE(clock);
-    EXPECT_NE(clock.error().find("is of slot 20000; a recording holds at most 64 boards"), std::string::npos) << clock.error();
+    EXPECT_NE(clock.error().find("is of slot 20000; a recording holds at most 64 boards"), std::string::npos)
+        << clock.error();
 }
 
 TEST(ReplayLink, HostTimesAtTheEndsOfTheirRangeNeitherOverflowTheDurationNorThePacing)
@@ -531,8 +536,10 @@ TEST(ReplayLink, HostTimesAtTheEndsOfTheirRangeNeitherOverflowTheDurationNorTheP
         db.setDatabaseName(recording->path);
         ASSERT_TRUE(db.open());
         QSqlQuery query(db);
-        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = -9221574811752483624 WHERE id = (SELECT MIN(id) FROM frames)")));
-        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = 9223372036854775807 WHERE id = (SELECT MAX(id) FROM frames)")));
+        ASSERT_TRUE(query.exec(QStringLiteral(
+            "UPDATE frames SET host_us = -9221574811752483624 WHERE id = (SELECT MIN(id) FROM frames)")));
+        ASSERT_TRUE(query.exec(
+            QStringLiteral("UPDATE frames SET host_us = 9223372036854775807 WHERE id = (SELECT MAX(id) FROM frames)")));
     }
     QSqlDatabase::removeDatabase(QStringLiteral("ends"));
     Replay replay(recording->path);
@@ -562,11 +569,13 @@ TEST(ReplayLink, ParameterOverridesReestimateAndTheBoardsOwnValuesChangeNothing)
         Replay replay(recording->path);
         EXPECT_TRUE(replay.clock);
         for (int slot = 0; slot < replay.pipeline.boardCount(); ++slot)
-            EXPECT_TRUE(replay.pipeline.setParameterOverrides(slot, overrides)) << replay.pipeline.estimator(slot).lastError();
+            EXPECT_TRUE(replay.pipeline.setParameterOverrides(slot, overrides))
+                << replay.pipeline.estimator(slot).lastError();
         EXPECT_TRUE(replay.runToEnd());
         return replay.rows;
     };
-    ParameterValues same{{"pdoa.threshold_deg", 165.0}, {"array.kind", std::int32_t{0}}, {"array.spacing_factor", 0.95}};
+    ParameterValues same{
+        {"pdoa.threshold_deg", 165.0}, {"array.kind", std::int32_t{0}}, {"array.spacing_factor", 0.95}};
     expectSameRows(replayWith(same), recorded);
 
     // Another threshold changes masks only; another spacing moves bearings.

@@ -138,8 +138,10 @@ TEST(SessionReader, HostTimesAtTheEndsOfTheirRangeGiveADurationNotAnOverflow)
         db.setDatabaseName(recording->path);
         ASSERT_TRUE(db.open());
         QSqlQuery query(db);
-        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = -9221574811752483624 WHERE id = (SELECT MIN(id) FROM frames)")));
-        ASSERT_TRUE(query.exec(QStringLiteral("UPDATE frames SET host_us = 9223372036854775807 WHERE id = (SELECT MAX(id) FROM frames)")));
+        ASSERT_TRUE(query.exec(QStringLiteral(
+            "UPDATE frames SET host_us = -9221574811752483624 WHERE id = (SELECT MIN(id) FROM frames)")));
+        ASSERT_TRUE(query.exec(
+            QStringLiteral("UPDATE frames SET host_us = 9223372036854775807 WHERE id = (SELECT MAX(id) FROM frames)")));
     }
     QSqlDatabase::removeDatabase(QStringLiteral("damage"));
     auto reader = openOrFail(recording->path);
@@ -161,13 +163,15 @@ TEST(SessionReader, LinkMarkersPairIntoGapsPerBoardWithEitherEndMissing)
         db.setDatabaseName(recording->path);
         ASSERT_TRUE(db.open());
         QSqlQuery query(db);
-        ASSERT_TRUE(query.prepare(QStringLiteral("INSERT INTO markers (host_us, slot, kind, note) VALUES (?, ?, ?, 'port')")));
+        ASSERT_TRUE(
+            query.prepare(QStringLiteral("INSERT INTO markers (host_us, slot, kind, note) VALUES (?, ?, ?, 'port')")));
         // slot 0: back (lost before the recording), then lost and back;
         // slot 1: lost twice, then back; slot 2: lost until the end; a
         // link marker without a slot is not a board's gap.
         const std::vector<std::tuple<qint64, QVariant, const char *>> rows{
-            {100, 0, session::kMarkerLinkBack}, {200, 0, session::kMarkerLinkLost}, {300, 1, session::kMarkerLinkLost},
-            {400, 0, session::kMarkerLinkBack}, {450, 1, session::kMarkerLinkLost}, {500, 1, session::kMarkerLinkBack},
+            {100, 0, session::kMarkerLinkBack}, {200, 0, session::kMarkerLinkLost},
+            {300, 1, session::kMarkerLinkLost}, {400, 0, session::kMarkerLinkBack},
+            {450, 1, session::kMarkerLinkLost}, {500, 1, session::kMarkerLinkBack},
             {600, 2, session::kMarkerLinkLost}, {700, QVariant(QMetaType::fromType<int>()), session::kMarkerLinkLost},
         };
         for (const auto &[offsetUs, slot, kind] : rows) {
@@ -183,7 +187,7 @@ TEST(SessionReader, LinkMarkersPairIntoGapsPerBoardWithEitherEndMissing)
     const Result<std::vector<SessionLinkGap>> gaps = reader->linkGaps();
     ASSERT_TRUE(gaps) << gaps.error();
     const std::vector<std::tuple<int, std::optional<qint64>, std::optional<qint64>>> expected{
-        {0, std::nullopt, t0 + 100}, {0, t0 + 200, t0 + 400}, {1, t0 + 300, std::nullopt},
+        {0, std::nullopt, t0 + 100}, {0, t0 + 200, t0 + 400},     {1, t0 + 300, std::nullopt},
         {1, t0 + 450, t0 + 500},     {2, t0 + 600, std::nullopt},
     };
     ASSERT_EQ(gaps->size(), expected.size());
@@ -292,7 +296,8 @@ TEST(SessionReader, ASeekLandsOnTheFirstFrameAtOrAfterTheTime)
     const qint64 last = frames.back().hostUs;
     for (const qint64 t : {first - 1000, first, first + 1, first + 2'345'678, frames[frames.size() / 2].hostUs,
                            frames[frames.size() / 2].hostUs + 1, last, last + 1}) {
-        const auto expected = std::find_if(frames.begin(), frames.end(), [&](const SessionFrame &f) { return f.hostUs >= t; });
+        const auto expected =
+            std::find_if(frames.begin(), frames.end(), [&](const SessionFrame &f) { return f.hostUs >= t; });
         Result<std::vector<SessionFrame>> found = reader->readFrames(FramePosition::before(t), 1);
         ASSERT_TRUE(found) << found.error();
         if (expected == frames.end()) {
@@ -455,7 +460,8 @@ TEST(SessionReaderCsv, FormatsTimesExactlyAndNumbersShortest)
     row.mask = 0b101101;
     row.status = "ok";
     row.source = "station";
-    EXPECT_EQ(formatEstimateCsv(row), "1750000000.00001,1234,3,1,2.5,0.3333333333333333,0,-1.5,0.1,-45,101101,ok,station");
+    EXPECT_EQ(formatEstimateCsv(row),
+              "1750000000.00001,1234,3,1,2.5,0.3333333333333333,0,-1.5,0.1,-45,101101,ok,station");
     row.xM = row.yM = row.zM = row.azDeg = row.elDeg = std::nullopt;
     row.rangeM = std::nullopt;
     row.status = "too_few_rows";
@@ -507,15 +513,29 @@ TEST(SessionReader, RefusesEveryFileThatIsNotAReadableRecordingNamingTheFileAndT
         {"missing", [](const QString &, const QString &) {}, "no such file"},
         {"folder", [](const QString &path, const QString &) { QDir().mkpath(path); }, "is a folder"},
         {"empty", [](const QString &path, const QString &) { writeBytes(path, {}); }, "empty"},
-        {"random-small", [](const QString &path, const QString &) { writeBytes(path, randomBytes(37, 1)); }, "not an SQLite database"},
-        {"random-large", [](const QString &path, const QString &) { writeBytes(path, randomBytes(300'000, 2)); }, "not an SQLite database"},
-        {"text", [](const QString &path, const QString &) { writeBytes(path, QByteArrayLiteral("host_time_s,board_id\n1,2\n")); }, "not an SQLite database"},
-        {"header-only", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(16)); }, "truncated"},
-        {"truncated-header", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(60)); }, "truncated"},
-        {"truncated-half", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(goodBytes.size() / 2)); }, "truncated"},
-        {"truncated-one-page", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(4096)); }, "truncated"},
-        {"truncated-last-byte", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(goodBytes.size() - 1)); }, "truncated"},
-        {"foreign", [](const QString &path, const QString &) { writeForeignDatabase(path); }, "not a ReLoki session recording: it lacks the tables"},
+        {"random-small", [](const QString &path, const QString &) { writeBytes(path, randomBytes(37, 1)); },
+         "not an SQLite database"},
+        {"random-large", [](const QString &path, const QString &) { writeBytes(path, randomBytes(300'000, 2)); },
+         "not an SQLite database"},
+        {"text",
+         [](const QString &path, const QString &) {
+             writeBytes(path, QByteArrayLiteral("host_time_s,board_id\n1,2\n"));
+         },
+         "not an SQLite database"},
+        {"header-only", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(16)); },
+         "truncated"},
+        {"truncated-header", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(60)); },
+         "truncated"},
+        {"truncated-half",
+         [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(goodBytes.size() / 2)); },
+         "truncated"},
+        {"truncated-one-page", [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(4096)); },
+         "truncated"},
+        {"truncated-last-byte",
+         [&](const QString &path, const QString &) { writeBytes(path, goodBytes.left(goodBytes.size() - 1)); },
+         "truncated"},
+        {"foreign", [](const QString &path, const QString &) { writeForeignDatabase(path); },
+         "not a ReLoki session recording: it lacks the tables"},
         {"no-tables",
          [](const QString &path, const QString &) { execOnFile(path, {QStringLiteral("PRAGMA user_version = 7")}); },
          "it has no tables"},
@@ -532,12 +552,9 @@ TEST(SessionReader, RefusesEveryFileThatIsNotAReadableRecordingNamingTheFileAndT
          "session schema version 3; this station reads versions 1 to 2"},
         {"version-not-a-number", edited("UPDATE meta SET value = 'one' WHERE key = 'schema_version'"),
          "schema_version 'one' is not a number"},
-        {"no-version", edited("DELETE FROM meta WHERE key = 'schema_version'"),
-         "no schema_version"},
-        {"table-dropped", edited("DROP TABLE markers"),
-         "lacks the table markers"},
-        {"column-missing", edited("ALTER TABLE markers DROP COLUMN note"),
-         "lacks the column markers.note"},
+        {"no-version", edited("DELETE FROM meta WHERE key = 'schema_version'"), "no schema_version"},
+        {"table-dropped", edited("DROP TABLE markers"), "lacks the table markers"},
+        {"column-missing", edited("ALTER TABLE markers DROP COLUMN note"), "lacks the column markers.note"},
     };
     for (const BadFile &bad : cases) {
         const QString path = dir.filePath(QString::fromLatin1(bad.name) + QStringLiteral(".db"));
@@ -587,7 +604,8 @@ TEST(SessionReader, DamageInsideTheFileIsAnErrorAndNeverACrash)
                 break;
             after = frames->back().position();
         }
-        const bool estimatesFailed = (*reader)->forEachEstimate([](const SessionEstimate &) { return true; }).has_value();
+        const bool estimatesFailed =
+            (*reader)->forEachEstimate([](const SessionEstimate &) { return true; }).has_value();
         if (summaryFailed || integrityFailed || readFailed || estimatesFailed)
             ++reported;
     }
@@ -611,7 +629,8 @@ TEST(SessionReader, ReadsARecordingWhileItIsStillBeingWritten)
         QSqlQuery query(writer);
         ASSERT_TRUE(query.exec(QStringLiteral("PRAGMA journal_mode=WAL")));
         ASSERT_TRUE(writer.transaction());
-        ASSERT_TRUE(query.exec(QStringLiteral("INSERT INTO markers (host_us, kind, note) VALUES (1, 'user', 'pending')")));
+        ASSERT_TRUE(
+            query.exec(QStringLiteral("INSERT INTO markers (host_us, kind, note) VALUES (1, 'user', 'pending')")));
 
         auto reader = openOrFail(path);
         ASSERT_TRUE(reader);
@@ -632,17 +651,22 @@ TEST(SessionReader, AFileWithMoreBoardsThanARecordingHoldsIsRefusedNamingBoth)
     options.durationS = 2.0;
     auto recording = record(options);
     // 20,000 boards rows would make a replay build a board session each.
-    ASSERT_EQ(execOnFile(recording->path, {QStringLiteral("WITH RECURSIVE n(slot) AS (SELECT 3 UNION ALL SELECT slot + 1 FROM n"
-                                                           " WHERE slot < 19999) INSERT INTO boards (slot, link, first_host_us)"
-                                                           " SELECT slot, 'forged', 0 FROM n")}),
+    ASSERT_EQ(execOnFile(recording->path,
+                         {QStringLiteral("WITH RECURSIVE n(slot) AS (SELECT 3 UNION ALL SELECT slot + 1 FROM n"
+                                         " WHERE slot < 19999) INSERT INTO boards (slot, link, first_host_us)"
+                                         " SELECT slot, 'forged', 0 FROM n")}),
               "");
     Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(recording->path);
     ASSERT_FALSE(reader);
-    EXPECT_NE(reader.error().find(recording->path.toStdString() + ": it has 20000 boards"), std::string::npos) << reader.error();
-    EXPECT_NE(reader.error().find("at most " + std::to_string(session::kMaxBoards)), std::string::npos) << reader.error();
+    EXPECT_NE(reader.error().find(recording->path.toStdString() + ": it has 20000 boards"), std::string::npos)
+        << reader.error();
+    EXPECT_NE(reader.error().find("at most " + std::to_string(session::kMaxBoards)), std::string::npos)
+        << reader.error();
 
     // As many as the limit is a recording like any other.
-    ASSERT_EQ(execOnFile(recording->path, {QStringLiteral("DELETE FROM boards WHERE slot >= %1").arg(session::kMaxBoards)}), "");
+    ASSERT_EQ(
+        execOnFile(recording->path, {QStringLiteral("DELETE FROM boards WHERE slot >= %1").arg(session::kMaxBoards)}),
+        "");
     EXPECT_TRUE(openOrFail(recording->path));
 }
 
@@ -669,7 +693,8 @@ TEST(SessionReader, AFileLockedByAnotherProcessIsSaidToBeLockedByItNotDamaged)
     sqlite.closeWriteChannel();
     sqlite.waitForFinished(5'000);
     ASSERT_FALSE(summary);
-    EXPECT_NE(summary.error().find(recording->path.toStdString() + ": cannot read"), std::string::npos) << summary.error();
+    EXPECT_NE(summary.error().find(recording->path.toStdString() + ": cannot read"), std::string::npos)
+        << summary.error();
     EXPECT_NE(summary.error().find(holder), std::string::npos) << summary.error();
     EXPECT_EQ(summary.error().find("damaged"), std::string::npos) << summary.error();
 }

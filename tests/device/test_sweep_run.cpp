@@ -52,8 +52,7 @@ SweepGrid twoCells()
 /// One recording of a board (the paper scenario's static receiver, which
 /// hears the agents' RPPs) with a manual-rig sweep run on it.
 struct ManualSweep {
-    explicit ManualSweep(const QString &path, bool resume = false,
-                         std::map<std::uint32_t, std::size_t> recorded = {})
+    explicit ManualSweep(const QString &path, bool resume = false, std::map<std::uint32_t, std::size_t> recorded = {})
         : board(pipeline, sim::ScenarioConfig{}, sim::ScenarioConfig{}.defaultBoard(), VirtualBoard::HostTimes::Clock)
     {
         RecorderOptions options;

@@ -38,13 +38,16 @@ TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
     ASSERT_TRUE(QFileInfo::exists(kept));
     const CliRun info = runReloki({QStringLiteral("info"), kept});
     EXPECT_EQ(info.exitCode, 0) << describe(info);
-    EXPECT_TRUE(info.out.contains(QStringLiteral("session recording, schema %1, complete").arg(reloki::session::kSchemaVersion))) << info.out.toStdString();
+    EXPECT_TRUE(info.out.contains(
+        QStringLiteral("session recording, schema %1, complete").arg(reloki::session::kSchemaVersion)))
+        << info.out.toStdString();
     EXPECT_TRUE(info.out.contains(QStringLiteral("rpp_report"))) << info.out.toStdString();
     ASSERT_GE(run.out.trimmed().count(QLatin1Char('\n')), 2) << describe(run);
     const QJsonObject figures = lastLineJson(run.out);
     ASSERT_FALSE(figures.isEmpty()) << describe(run);
-    for (const char *key : {"decode_frames_per_s", "estimate_exact_ns", "estimate_ml_us", "pipeline_rpp_per_s",
-                            "record_frames_per_s", "replay_speedup", "seek_ms", "covmap_paper_s", "headroom_vs_line_rate"}) {
+    for (const char *key :
+         {"decode_frames_per_s", "estimate_exact_ns", "estimate_ml_us", "pipeline_rpp_per_s", "record_frames_per_s",
+          "replay_speedup", "seek_ms", "covmap_paper_s", "headroom_vs_line_rate"}) {
         const QJsonValue value = figures.value(QLatin1String(key));
         ASSERT_TRUE(value.isDouble()) << key << "\n" << describe(run);
         EXPECT_TRUE(std::isfinite(value.toDouble()) && value.toDouble() > 0.0) << key << " = " << value.toDouble();
@@ -56,9 +59,9 @@ TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
     EXPECT_GT(lineFrames, 500.0);
     EXPECT_LT(lineFrames, 1500.0); // 92,160 bytes/s over frames of some 60 to 180 bytes
     // The table names every path beside its budget.
-    for (const char *row : {"frame decoding", "exact bearing estimate", "maximum-likelihood estimate", "pipeline, bytes",
-                            "recording", "replay as fast as possible", "seek anywhere", "covariance map",
-                            "chart decimation"})
+    for (const char *row :
+         {"frame decoding", "exact bearing estimate", "maximum-likelihood estimate", "pipeline, bytes", "recording",
+          "replay as fast as possible", "seek anywhere", "covariance map", "chart decimation"})
         EXPECT_TRUE(run.out.contains(QLatin1String(row))) << row << "\n" << run.out.toStdString();
     EXPECT_TRUE(run.out.contains(QStringLiteral(">= 1e+06"))) << run.out.toStdString();
 }
@@ -81,7 +84,8 @@ TEST(BenchCli, BadOptionsExitTwoNamingTheProblem)
         ASSERT_TRUE(file.open(QIODevice::WriteOnly));
         file.write("not to be replaced");
     }
-    const CliRun run = runReloki({QStringLiteral("bench"), QStringLiteral("--quick"), QStringLiteral("--keep-session"), existing});
+    const CliRun run =
+        runReloki({QStringLiteral("bench"), QStringLiteral("--quick"), QStringLiteral("--keep-session"), existing});
     EXPECT_EQ(run.exitCode, 2) << describe(run);
     EXPECT_TRUE(run.err.contains(existing)) << run.err.toStdString();
     QFile file(existing);

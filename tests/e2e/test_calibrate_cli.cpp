@@ -37,16 +37,17 @@ constexpr int kCalibrateTimeoutMs = 150000;
 /// out of sweep.
 SimProcess startSweep(int seed)
 {
-    return SimProcess({QStringLiteral("--scenario"), QStringLiteral("sweep"), QStringLiteral("--seed"), QString::number(seed),
-                       QStringLiteral("--pan"), QStringLiteral("-180:165:15"), QStringLiteral("--tilt"),
-                       QStringLiteral("0:30:10"), QStringLiteral("--range"), QStringLiteral("1.5:3:0.5"),
-                       QStringLiteral("--readings"), QStringLiteral("5"), QStringLiteral("--speed"), QStringLiteral("3"),
-                       QStringLiteral("--duration"), QStringLiteral("3000")});
+    return SimProcess(
+        {QStringLiteral("--scenario"), QStringLiteral("sweep"), QStringLiteral("--seed"), QString::number(seed),
+         QStringLiteral("--pan"), QStringLiteral("-180:165:15"), QStringLiteral("--tilt"), QStringLiteral("0:30:10"),
+         QStringLiteral("--range"), QStringLiteral("1.5:3:0.5"), QStringLiteral("--readings"), QStringLiteral("5"),
+         QStringLiteral("--speed"), QStringLiteral("3"), QStringLiteral("--duration"), QStringLiteral("3000")});
 }
 
 CliRun calibrate(const QString &port, const QStringList &extra)
 {
-    return runReloki(QStringList{QStringLiteral("calibrate"), QStringLiteral("--port"), port} + extra, kCalibrateTimeoutMs);
+    return runReloki(QStringList{QStringLiteral("calibrate"), QStringLiteral("--port"), port} + extra,
+                     kCalibrateTimeoutMs);
 }
 
 struct BiasRow {
@@ -61,7 +62,8 @@ std::optional<std::array<BiasRow, kPairCount>> biasTable(const CliRun &run)
 {
     std::array<BiasRow, kPairCount> rows{};
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        const QRegularExpression pattern(QStringLiteral("^") + QRegularExpression::escape(QString::fromStdString(pairLabel(pair))) +
+        const QRegularExpression pattern(QStringLiteral("^") +
+                                             QRegularExpression::escape(QString::fromStdString(pairLabel(pair))) +
                                              QStringLiteral(R"(\s+(-?\d+\.\d+)\s+(-?\d+\.\d+)\s+(-?\d+\.\d+)$)"),
                                          QRegularExpression::MultilineOption);
         const QRegularExpressionMatch match = pattern.match(run.out);
@@ -76,7 +78,8 @@ std::optional<std::array<BiasRow, kPairCount>> biasTable(const CliRun &run)
 /// The median of "bearing error before|after ...: median X deg".
 double medianError(const CliRun &run, const QString &which)
 {
-    const QRegularExpression pattern(QStringLiteral("bearing error ") + which + QStringLiteral(R"([^:]*:\s+median (\d+\.\d+) deg)"));
+    const QRegularExpression pattern(QStringLiteral("bearing error ") + which +
+                                     QStringLiteral(R"([^:]*:\s+median (\d+\.\d+) deg)"));
     const QRegularExpressionMatch match = pattern.match(run.out);
     EXPECT_TRUE(match.hasMatch()) << which.toStdString() << "\n" << describe(run);
     return match.hasMatch() ? match.captured(1).toDouble() : -1.0;
@@ -85,13 +88,14 @@ double medianError(const CliRun &run, const QString &which)
 /// "range offset: now X cm, calibrated Y cm; median range error E cm ..."
 std::optional<std::array<double, 3>> rangeLine(const CliRun &run)
 {
-    const QRegularExpression pattern(
-        QStringLiteral(R"(range offset: now (-?\d+\.\d+) cm, calibrated (-?\d+\.\d+) cm; median range error ([-+]\d+\.\d+) cm)"));
+    const QRegularExpression pattern(QStringLiteral(
+        R"(range offset: now (-?\d+\.\d+) cm, calibrated (-?\d+\.\d+) cm; median range error ([-+]\d+\.\d+) cm)"));
     const QRegularExpressionMatch match = pattern.match(run.out);
     EXPECT_TRUE(match.hasMatch()) << describe(run);
     if (!match.hasMatch())
         return std::nullopt;
-    return std::array<double, 3>{match.captured(1).toDouble(), match.captured(2).toDouble(), match.captured(3).toDouble()};
+    return std::array<double, 3>{match.captured(1).toDouble(), match.captured(2).toDouble(),
+                                 match.captured(3).toDouble()};
 }
 
 } // namespace
@@ -102,8 +106,8 @@ TEST(CalibrateCli, ASweepRecoversTheInjectedOffsetsAndWriteAndSaveMakeThemStick)
     SimProcess sim = startSweep(kSeed);
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
 
-    const CliRun first = calibrate(sim.path(), {QStringLiteral("--readings"), QStringLiteral("300"), QStringLiteral("--write"),
-                                                QStringLiteral("--save")});
+    const CliRun first = calibrate(sim.path(), {QStringLiteral("--readings"), QStringLiteral("300"),
+                                                QStringLiteral("--write"), QStringLiteral("--save")});
     ASSERT_EQ(first.exitCode, 0) << describe(first);
     EXPECT_TRUE(first.out.contains(QStringLiteral("poses from the board's sweep cell markers"))) << describe(first);
     EXPECT_TRUE(first.out.contains(QStringLiteral("300 readings from neighbour 2 over"))) << describe(first);
@@ -119,7 +123,8 @@ TEST(CalibrateCli, ASweepRecoversTheInjectedOffsetsAndWriteAndSaveMakeThemStick)
         const double expectedDeg = radToDeg(wrapAngle(-injected[pair]));
         EXPECT_NEAR(radToDeg(wrapAngle(degToRad((*table)[pair].calibratedDeg - expectedDeg))), 0.0, 1.0)
             << pairLabel(pair) << ": found " << (*table)[pair].calibratedDeg << " deg, injected offset "
-            << radToDeg(injected[pair]) << " deg\n" << describe(first);
+            << radToDeg(injected[pair]) << " deg\n"
+            << describe(first);
         EXPECT_EQ((*table)[pair].nowDeg, 0.0);
     }
     const double beforeDeg = medianError(first, QStringLiteral("before"));
@@ -136,13 +141,15 @@ TEST(CalibrateCli, ASweepRecoversTheInjectedOffsetsAndWriteAndSaveMakeThemStick)
 
     for (const char *name : {"pdoa.bias_21_deg", "pdoa.bias_32_deg", "pdoa.bias_13_deg", "pdoa.bias_41_deg",
                              "pdoa.bias_42_deg", "pdoa.bias_43_deg", "twr.range_offset_m"})
-        EXPECT_TRUE(first.out.contains(QString::fromLatin1(name) + QStringLiteral(" = "))) << name << "\n" << describe(first);
+        EXPECT_TRUE(first.out.contains(QString::fromLatin1(name) + QStringLiteral(" = "))) << name << "\n"
+                                                                                           << describe(first);
     EXPECT_TRUE(first.out.contains(QStringLiteral("verified 7 of 7\nsaved to flash"))) << describe(first);
 
     // The board holds what was written.
     const ConfigFile written = getConfig(sim.path());
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        EXPECT_NEAR(realValue(written, biasParameterName(pair)), (*table)[pair].calibratedDeg, 0.006) << pairLabel(pair);
+        EXPECT_NEAR(realValue(written, biasParameterName(pair)), (*table)[pair].calibratedDeg, 0.006)
+            << pairLabel(pair);
     EXPECT_NEAR(realValue(written, "twr.range_offset_m") * 100.0, (*range)[1], 0.006);
 
     // A second calibration on later cells finds the board calibrated: the
@@ -168,7 +175,8 @@ TEST(CalibrateCli, AFixedPoseAgainstASweepingBoardIsRefused)
 {
     SimProcess sim = startSweep(6);
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
-    const CliRun run = calibrate(sim.path(), {QStringLiteral("--direction"), QStringLiteral("30,10"), QStringLiteral("--write")});
+    const CliRun run =
+        calibrate(sim.path(), {QStringLiteral("--direction"), QStringLiteral("30,10"), QStringLiteral("--write")});
     EXPECT_EQ(run.exitCode, 1) << describe(run);
     EXPECT_TRUE(run.err.contains(QStringLiteral("the board is sweeping (it sends cell markers)"))) << describe(run);
     EXPECT_FALSE(run.out.contains(QStringLiteral("verified"))) << describe(run);
@@ -178,7 +186,8 @@ TEST(CalibrateCli, AFixedPoseAgainstASweepingBoardIsRefused)
 TEST(CalibrateCli, WithoutCellMarkersOrAFixedPoseItGivesUpNamingTheOptions)
 {
     // The paper scenario: moving agents, no sweep.
-    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("7"), QStringLiteral("--duration"), QStringLiteral("120")});
+    SimProcess sim(
+        {QStringLiteral("--seed"), QStringLiteral("7"), QStringLiteral("--duration"), QStringLiteral("120")});
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
     const CliRun run = calibrate(sim.path(), {QStringLiteral("--timeout"), QStringLiteral("2")});
     EXPECT_EQ(run.exitCode, 1) << describe(run);
@@ -190,7 +199,8 @@ TEST(CalibrateCli, WithoutCellMarkersOrAFixedPoseItGivesUpNamingTheOptions)
 TEST(CalibrateCli, AFixedPoseNeedsTheNeighbourWhenSeveralAreHeard)
 {
     // Board 3 of the paper scenario hears boards 1 and 2.
-    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("8"), QStringLiteral("--duration"), QStringLiteral("120")});
+    SimProcess sim(
+        {QStringLiteral("--seed"), QStringLiteral("8"), QStringLiteral("--duration"), QStringLiteral("120")});
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
     const CliRun several = calibrate(sim.path(), {QStringLiteral("--direction"), QStringLiteral("0,0")});
     EXPECT_EQ(several.exitCode, 1) << describe(several);
@@ -198,10 +208,11 @@ TEST(CalibrateCli, AFixedPoseNeedsTheNeighbourWhenSeveralAreHeard)
 
     // Told which one, the fixed-pose path runs to the end (the agent moves,
     // so these biases mean nothing and are not written).
-    const CliRun one = calibrate(sim.path(), {QStringLiteral("--direction"), QStringLiteral("0,0"), QStringLiteral("--distance"),
-                                              QStringLiteral("2.5"), QStringLiteral("--neighbour"), QStringLiteral("1"),
-                                              QStringLiteral("--readings"), QStringLiteral("20"), QStringLiteral("--warm-up"),
-                                              QStringLiteral("2")});
+    const CliRun one =
+        calibrate(sim.path(), {QStringLiteral("--direction"), QStringLiteral("0,0"), QStringLiteral("--distance"),
+                               QStringLiteral("2.5"), QStringLiteral("--neighbour"), QStringLiteral("1"),
+                               QStringLiteral("--readings"), QStringLiteral("20"), QStringLiteral("--warm-up"),
+                               QStringLiteral("2")});
     ASSERT_EQ(one.exitCode, 0) << describe(one);
     EXPECT_TRUE(one.out.contains(QStringLiteral("fixed pose az 0.00 deg, el 0.00 deg, 2.5 m"))) << describe(one);
     EXPECT_TRUE(one.out.contains(QStringLiteral("20 readings from neighbour 1 (2 warm-up discarded"))) << describe(one);
@@ -219,15 +230,23 @@ TEST(CalibrateCli, BadOptionsExitTwoBeforeConnecting)
     const QString port = QStringLiteral("/nonexistent/tty");
     for (const Case &c : {
              Case{{}, QStringLiteral("--port PORT is required")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--readings"), QStringLiteral("0")}, QStringLiteral("--readings")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--warm-up"), QStringLiteral("-1")}, QStringLiteral("--warm-up")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--direction"), QStringLiteral("10")}, QStringLiteral("AZ_DEG,EL_DEG")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--direction"), QStringLiteral("10,95")}, QStringLiteral("-90..90")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--distance"), QStringLiteral("-1")}, QStringLiteral("--distance")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--neighbour"), QStringLiteral("x")}, QStringLiteral("--neighbour")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("--timeout"), QStringLiteral("0")}, QStringLiteral("--timeout")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--readings"), QStringLiteral("0")},
+                  QStringLiteral("--readings")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--warm-up"), QStringLiteral("-1")},
+                  QStringLiteral("--warm-up")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--direction"), QStringLiteral("10")},
+                  QStringLiteral("AZ_DEG,EL_DEG")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--direction"), QStringLiteral("10,95")},
+                  QStringLiteral("-90..90")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--distance"), QStringLiteral("-1")},
+                  QStringLiteral("--distance")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--neighbour"), QStringLiteral("x")},
+                  QStringLiteral("--neighbour")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("--timeout"), QStringLiteral("0")},
+                  QStringLiteral("--timeout")},
              Case{{QStringLiteral("--port"), port, QStringLiteral("--save")}, QStringLiteral("--write")},
-             Case{{QStringLiteral("--port"), port, QStringLiteral("extra")}, QStringLiteral("unexpected argument 'extra'")},
+             Case{{QStringLiteral("--port"), port, QStringLiteral("extra")},
+                  QStringLiteral("unexpected argument 'extra'")},
              Case{{QStringLiteral("--port"), port, QStringLiteral("--bogus")}, QStringLiteral("bogus")},
          }) {
         const CliRun run = runReloki(QStringList{QStringLiteral("calibrate")} + c.arguments);

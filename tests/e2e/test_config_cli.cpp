@@ -27,7 +27,8 @@ QCoreApplication app(argc, argv);
 
 SimProcess startSim(int seed)
 {
-    return SimProcess({QStringLiteral("--seed"), QString::number(seed), QStringLiteral("--duration"), QStringLiteral("120")});
+    return SimProcess(
+        {QStringLiteral("--seed"), QString::number(seed), QStringLiteral("--duration"), QStringLiteral("120")});
 }
 
 } // namespace
@@ -39,7 +40,7 @@ TEST(ConfigCli, GetWritesAValidFile)
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("board.json"));
     const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("get"), QStringLiteral("--port"), sim.path(),
-                            QStringLiteral("--output"), path});
+                                  QStringLiteral("--output"), path});
     ASSERT_EQ(run.exitCode, 0) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("of board 3"))) << describe(run);
 
@@ -62,8 +63,8 @@ TEST(ConfigCli, SetVerifiesEachValueAndAFollowingGetShowsIt)
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
     // Display units: 150 deg, 5 cm.
     const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
-                            QStringLiteral("pdoa.threshold_deg"), QStringLiteral("150"), QStringLiteral("twr.range_offset_m"),
-                            QStringLiteral("5")});
+                                  QStringLiteral("pdoa.threshold_deg"), QStringLiteral("150"),
+                                  QStringLiteral("twr.range_offset_m"), QStringLiteral("5")});
     ASSERT_EQ(run.exitCode, 0) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("pdoa.threshold_deg = 150 deg: verified"))) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("twr.range_offset_m = 5 cm: verified"))) << describe(run);
@@ -80,9 +81,10 @@ TEST(ConfigCli, SetTakesNegativeValues)
 {
     SimProcess sim = startSim(17);
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
-    const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
-                                  QStringLiteral("pdoa.bias_21_deg"), QStringLiteral("-55"), QStringLiteral("twr.range_offset_m"),
-                                  QStringLiteral("-2.5"), QStringLiteral("--save")});
+    const CliRun run =
+        runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
+                   QStringLiteral("pdoa.bias_21_deg"), QStringLiteral("-55"), QStringLiteral("twr.range_offset_m"),
+                   QStringLiteral("-2.5"), QStringLiteral("--save")});
     ASSERT_EQ(run.exitCode, 0) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("pdoa.bias_21_deg = -55 deg: verified"))) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("twr.range_offset_m = -2.5 cm: verified"))) << describe(run);
@@ -103,30 +105,39 @@ TEST(ConfigCli, AnInvalidSetExitsTwoNamesTheProblemAndWritesNothing)
     };
     const QString threshold = QStringLiteral("pdoa.threshold_deg");
     for (const Case &c : {
-             Case{{threshold, QStringLiteral("200")}, {threshold, QStringLiteral("90..180 deg"), QStringLiteral("200")}},
-             Case{{QStringLiteral("pdoa.no_such"), QStringLiteral("1")}, {QStringLiteral("unknown parameter 'pdoa.no_such'")}},
-             Case{{threshold, QStringLiteral("steep")}, {threshold, QStringLiteral("steep"), QStringLiteral("90 deg to 180 deg")}},
-             Case{{QStringLiteral("pdoa.sfd_correction"), QStringLiteral("7")}, {QStringLiteral("pdoa.sfd_correction"), QStringLiteral("'7'")}},
-             Case{{QStringLiteral("twr.range_offset_m"), QStringLiteral("500")},
-                  {QStringLiteral("twr.range_offset_m"), QStringLiteral("-200 cm to 200 cm"), QStringLiteral("500 cm")}},
+             Case{{threshold, QStringLiteral("200")},
+                  {threshold, QStringLiteral("90..180 deg"), QStringLiteral("200")}},
+             Case{{QStringLiteral("pdoa.no_such"), QStringLiteral("1")},
+                  {QStringLiteral("unknown parameter 'pdoa.no_such'")}},
+             Case{{threshold, QStringLiteral("steep")},
+                  {threshold, QStringLiteral("steep"), QStringLiteral("90 deg to 180 deg")}},
+             Case{{QStringLiteral("pdoa.sfd_correction"), QStringLiteral("7")},
+                  {QStringLiteral("pdoa.sfd_correction"), QStringLiteral("'7'")}},
+             Case{
+                 {QStringLiteral("twr.range_offset_m"), QStringLiteral("500")},
+                 {QStringLiteral("twr.range_offset_m"), QStringLiteral("-200 cm to 200 cm"), QStringLiteral("500 cm")}},
              Case{{QStringLiteral("board.schema_version"), QStringLiteral("1")}, {QStringLiteral("read-only")}},
              Case{{threshold, QStringLiteral("60")}, {threshold, QStringLiteral("90..180 deg"), QStringLiteral("60")}},
              // Cross-field: valid values one by one, a custom array in one plane together.
-             Case{{QStringLiteral("array.kind"), QStringLiteral("custom"), QStringLiteral("array.a1_z_mm"), QStringLiteral("0"),
-                   QStringLiteral("array.a2_z_mm"), QStringLiteral("0"), QStringLiteral("array.a3_z_mm"), QStringLiteral("0"),
-                   QStringLiteral("array.a4_z_mm"), QStringLiteral("0")},
-                  {QStringLiteral("array.a1_x_mm .. array.a4_z_mm"), QStringLiteral("do not span 3D"), QStringLiteral("one plane")}},
-             Case{{QStringLiteral("array.kind"), QStringLiteral("custom"), QStringLiteral("array.a1_x_mm"), QStringLiteral("10"),
-                   QStringLiteral("array.a1_y_mm"), QStringLiteral("0"), QStringLiteral("array.a1_z_mm"), QStringLiteral("0"),
-                   QStringLiteral("array.a2_x_mm"), QStringLiteral("10"), QStringLiteral("array.a2_y_mm"), QStringLiteral("0"),
+             Case{{QStringLiteral("array.kind"), QStringLiteral("custom"), QStringLiteral("array.a1_z_mm"),
+                   QStringLiteral("0"), QStringLiteral("array.a2_z_mm"), QStringLiteral("0"),
+                   QStringLiteral("array.a3_z_mm"), QStringLiteral("0"), QStringLiteral("array.a4_z_mm"),
+                   QStringLiteral("0")},
+                  {QStringLiteral("array.a1_x_mm .. array.a4_z_mm"), QStringLiteral("do not span 3D"),
+                   QStringLiteral("one plane")}},
+             Case{{QStringLiteral("array.kind"), QStringLiteral("custom"), QStringLiteral("array.a1_x_mm"),
+                   QStringLiteral("10"), QStringLiteral("array.a1_y_mm"), QStringLiteral("0"),
+                   QStringLiteral("array.a1_z_mm"), QStringLiteral("0"), QStringLiteral("array.a2_x_mm"),
+                   QStringLiteral("10"), QStringLiteral("array.a2_y_mm"), QStringLiteral("0"),
                    QStringLiteral("array.a2_z_mm"), QStringLiteral("0")},
                   {QStringLiteral("antennas A1 and A2 coincide at (10.00, 0.00, 0.00) mm")}},
              // A valid value beside an invalid one is not written either.
              Case{{threshold, QStringLiteral("120"), QStringLiteral("rpp.packet_size_bytes"), QStringLiteral("121")},
                   {QStringLiteral("rpp.packet_size_bytes"), QStringLiteral("16..120 bytes"), QStringLiteral("121")}},
          }) {
-        const CliRun run = runReloki(QStringList{QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path()} +
-                               c.pairs);
+        const CliRun run = runReloki(
+            QStringList{QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path()} +
+            c.pairs);
         EXPECT_EQ(run.exitCode, 2) << describe(run);
         for (const QString &mention : c.mentions)
             EXPECT_TRUE(run.err.contains(mention)) << mention.toStdString() << "\n" << describe(run);
@@ -169,7 +180,8 @@ TEST(ConfigCli, DiffExitCodes)
 
     const CliRun differ = runReloki({config, diff, pathA, pathB});
     EXPECT_EQ(differ.exitCode, 1) << describe(differ);
-    EXPECT_TRUE(differ.out.contains(QStringLiteral("changed    pdoa.threshold_deg: 165 deg -> 150 deg"))) << describe(differ);
+    EXPECT_TRUE(differ.out.contains(QStringLiteral("changed    pdoa.threshold_deg: 165 deg -> 150 deg")))
+        << describe(differ);
     EXPECT_FALSE(differ.out.contains(QStringLiteral("rpp.timeout_ms"))) << describe(differ);
     EXPECT_TRUE(differ.out.contains(QStringLiteral("1 changed, 1 unchanged"))) << describe(differ);
 
@@ -194,7 +206,8 @@ TEST(ConfigCli, ApplyDryRunWritesNothingAndApplyWritesAndReports)
     wanted.boardId = 7; // another board: a warning, not a refusal
     const QString path = dir.filePath(QStringLiteral("wanted.json"));
     ASSERT_FALSE(saveConfigFile(wanted, path.toStdString()));
-    const QStringList apply{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(), path};
+    const QStringList apply{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(),
+                            path};
 
     const CliRun dry = runReloki(apply + QStringList{QStringLiteral("--dry-run")});
     ASSERT_EQ(dry.exitCode, 0) << describe(dry);
@@ -231,8 +244,9 @@ TEST(ConfigCli, AnAmbiguousArrayIsWrittenWithAWarningNamingThePairs)
     const CliRun run = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
                                   QStringLiteral("array.kind"), QStringLiteral("orthogonal")});
     ASSERT_EQ(run.exitCode, 0) << describe(run);
-    EXPECT_TRUE(run.err.contains(QStringLiteral("warning: pairs (2,1) (31.03 mm), (3,2) (31.03 mm) and (1,3) (31.03 mm) "
-                                                "are longer than lambda/2 = 23.10 mm on channel 5")))
+    EXPECT_TRUE(
+        run.err.contains(QStringLiteral("warning: pairs (2,1) (31.03 mm), (3,2) (31.03 mm) and (1,3) (31.03 mm) "
+                                        "are longer than lambda/2 = 23.10 mm on channel 5")))
         << describe(run);
     EXPECT_FALSE(run.err.contains(QStringLiteral("(4,1)"))) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("array.kind = orthogonal: verified"))) << describe(run);
@@ -244,10 +258,12 @@ TEST(ConfigCli, SaveStoresTheVerifiedValuesInFlash)
 {
     SimProcess sim = startSim(16);
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
-    const CliRun set = runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
-                                  QStringLiteral("--save"), QStringLiteral("pdoa.threshold_deg"), QStringLiteral("150")});
+    const CliRun set =
+        runReloki({QStringLiteral("config"), QStringLiteral("set"), QStringLiteral("--port"), sim.path(),
+                   QStringLiteral("--save"), QStringLiteral("pdoa.threshold_deg"), QStringLiteral("150")});
     ASSERT_EQ(set.exitCode, 0) << describe(set);
-    EXPECT_TRUE(set.out.contains(QStringLiteral("pdoa.threshold_deg = 150 deg: verified\nverified 1 of 1\nsaved to flash")))
+    EXPECT_TRUE(
+        set.out.contains(QStringLiteral("pdoa.threshold_deg = 150 deg: verified\nverified 1 of 1\nsaved to flash")))
         << describe(set);
 
     // apply saves after its writes too.
@@ -256,7 +272,8 @@ TEST(ConfigCli, SaveStoresTheVerifiedValuesInFlash)
     wanted.parameters["rpp.timeout_ms"] = std::int32_t{80};
     const QString path = dir.filePath(QStringLiteral("wanted.json"));
     ASSERT_FALSE(saveConfigFile(wanted, path.toStdString()));
-    const QStringList apply{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(), path};
+    const QStringList apply{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(),
+                            path};
     const CliRun applied = runReloki(apply + QStringList{QStringLiteral("--save")});
     ASSERT_EQ(applied.exitCode, 0) << describe(applied);
     EXPECT_TRUE(applied.out.contains(QStringLiteral("applied 1 of 1\nsaved to flash"))) << describe(applied);
@@ -283,9 +300,9 @@ TEST(ConfigCli, ApplyRefusesAFileWhoseGeometryDoesNotSpan3DAndWritesNothing)
     const QString path = dir.filePath(QStringLiteral("flat.json"));
     ASSERT_FALSE(saveConfigFile(flat, path.toStdString()));
     for (const QStringList &extra : {QStringList{}, QStringList{QStringLiteral("--dry-run")}}) {
-        const CliRun run = runReloki(QStringList{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"),
-                                                 sim.path(), path} +
-                                     extra);
+        const CliRun run = runReloki(
+            QStringList{QStringLiteral("config"), QStringLiteral("apply"), QStringLiteral("--port"), sim.path(), path} +
+            extra);
         EXPECT_EQ(run.exitCode, 2) << describe(run);
         EXPECT_TRUE(run.out.contains(QStringLiteral("changed    array.kind: rta -> custom"))) << describe(run);
         EXPECT_TRUE(run.err.contains(QStringLiteral("do not span 3D"))) << describe(run);

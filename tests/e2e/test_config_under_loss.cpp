@@ -40,12 +40,20 @@ constexpr int kReadAttempts = 6;
 const std::map<std::string, ParameterValue> &changes()
 {
     static const std::map<std::string, ParameterValue> values{
-        {"pdoa.threshold_deg", 150.0},        {"pdoa.bias_21_deg", 1.5},          {"pdoa.bias_32_deg", -2.25},
-        {"pdoa.bias_13_deg", 3.0},            {"pdoa.bias_41_deg", -4.5},         {"pdoa.bias_42_deg", 5.75},
-        {"pdoa.bias_43_deg", -6.0},           {"twr.antenna_delay", std::int32_t{16400}},
-        {"twr.range_offset_m", 0.05},         {"rpp.packet_size_bytes", std::int32_t{100}},
-        {"board.health_interval_ms", std::int32_t{2000}}, {"csma.backoff_min_ms", std::int32_t{3}},
-        {"csma.backoff_max_ms", std::int32_t{15}},        {"filter.lowpass_alpha", 0.5},
+        {"pdoa.threshold_deg", 150.0},
+        {"pdoa.bias_21_deg", 1.5},
+        {"pdoa.bias_32_deg", -2.25},
+        {"pdoa.bias_13_deg", 3.0},
+        {"pdoa.bias_41_deg", -4.5},
+        {"pdoa.bias_42_deg", 5.75},
+        {"pdoa.bias_43_deg", -6.0},
+        {"twr.antenna_delay", std::int32_t{16400}},
+        {"twr.range_offset_m", 0.05},
+        {"rpp.packet_size_bytes", std::int32_t{100}},
+        {"board.health_interval_ms", std::int32_t{2000}},
+        {"csma.backoff_min_ms", std::int32_t{3}},
+        {"csma.backoff_max_ms", std::int32_t{15}},
+        {"filter.lowpass_alpha", 0.5},
         {"report.cir_snapshots", false},
     };
     return values;
@@ -97,7 +105,7 @@ Outcome outcomeOf(const QString &report, const std::string &name)
     for (const QString &line : report.split(QLatin1Char('\n'))) {
         if (!line.startsWith(prefix))
             continue;
-        const Outcome here = line.contains(QStringLiteral(": verified")) ? Outcome::Verified
+        const Outcome here = line.contains(QStringLiteral(": verified"))   ? Outcome::Verified
                              : line.contains(QStringLiteral(": FAILED: ")) ? Outcome::Failed
                                                                            : Outcome::Absent;
         if (here == Outcome::Absent)
@@ -126,13 +134,14 @@ class ConfigUnderLoss : public testing::TestWithParam<LossCase> {};
 TEST_P(ConfigUnderLoss, EveryParameterEndsVerifiedOrReportedFailedAndNoneSilentlyWrong)
 {
     const auto [seed, loss] = GetParam();
-    SimProcess sim({QStringLiteral("--seed"), QString::number(seed), QStringLiteral("--drop-rate"), QString::number(loss),
-                    QStringLiteral("--host-drop-rate"), QString::number(loss), QStringLiteral("--duration"),
-                    QStringLiteral("900")});
+    SimProcess sim({QStringLiteral("--seed"), QString::number(seed), QStringLiteral("--drop-rate"),
+                    QString::number(loss), QStringLiteral("--host-drop-rate"), QString::number(loss),
+                    QStringLiteral("--duration"), QStringLiteral("900")});
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
     QTemporaryDir dir;
     int failedReads = 0;
-    const std::optional<ConfigFile> before = readBoard(sim.path(), dir.filePath(QStringLiteral("before.json")), failedReads);
+    const std::optional<ConfigFile> before =
+        readBoard(sim.path(), dir.filePath(QStringLiteral("before.json")), failedReads);
     ASSERT_TRUE(before) << "no complete read of the board in " << kReadAttempts << " attempts";
 
     ConfigFile target = *before;
@@ -178,7 +187,8 @@ TEST_P(ConfigUnderLoss, EveryParameterEndsVerifiedOrReportedFailedAndNoneSilentl
         EXPECT_TRUE(run.out.contains(QStringLiteral("not applied: ")) && run.out.contains(QString::fromStdString(name)))
             << describe(run);
 
-    const std::optional<ConfigFile> after = readBoard(sim.path(), dir.filePath(QStringLiteral("after.json")), failedReads);
+    const std::optional<ConfigFile> after =
+        readBoard(sim.path(), dir.filePath(QStringLiteral("after.json")), failedReads);
     ASSERT_TRUE(after) << "no complete read of the board in " << kReadAttempts << " attempts";
     for (const std::string &name : verified) {
         EXPECT_TRUE(sameValue(after->parameters.at(name), changes().at(name)))

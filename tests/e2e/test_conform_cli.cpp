@@ -34,8 +34,8 @@ constexpr int kRequirements = 22;
 
 QStringList conformArguments(const QString &port, bool allowWrites)
 {
-    QStringList arguments{QStringLiteral("conform"), QStringLiteral("--port"), port, QStringLiteral("--duration"),
-                          QStringLiteral("3"), QStringLiteral("--json")};
+    QStringList arguments{QStringLiteral("conform"),    QStringLiteral("--port"), port,
+                          QStringLiteral("--duration"), QStringLiteral("3"),      QStringLiteral("--json")};
     if (allowWrites)
         arguments.append(QStringLiteral("--allow-writes"));
     return arguments;
@@ -106,9 +106,9 @@ TEST(ConformCli, EachMisbehaviourFailsTheRequirementItBreaksAndNoOther)
         bool needsWrites;
     };
     const std::vector<Case> cases{
-        {"wrong-crc-init", "R3", false},     {"seq-not-reset", "R5", true},      {"time-back", "R6", false},
-        {"oversize-frame", "R2", false},     {"echo-before-ack", "R16", true},   {"accept-out-of-range", "R19", true},
-        {"no-echo", "R15", true},            {"silent-on-malformed", "R17", false}, {"invalid-utf8", "R9", false},
+        {"wrong-crc-init", "R3", false},   {"seq-not-reset", "R5", true},         {"time-back", "R6", false},
+        {"oversize-frame", "R2", false},   {"echo-before-ack", "R16", true},      {"accept-out-of-range", "R19", true},
+        {"no-echo", "R15", true},          {"silent-on-malformed", "R17", false}, {"invalid-utf8", "R9", false},
         {"health-interval", "R12", false},
     };
     // All at once: each pair has a pseudo-terminal of its own.
@@ -129,8 +129,8 @@ TEST(ConformCli, EachMisbehaviourFailsTheRequirementItBreaksAndNoOther)
         const QString err = QString::fromUtf8(conform.readAllStandardError());
         EXPECT_EQ(conform.exitCode(), 1) << cases[i].misbehaviour << "\n" << out.toStdString() << err.toStdString();
         const QJsonObject summary = lastLineJson(out);
-        EXPECT_EQ(failedIds(summary), std::set<std::string>{cases[i].breaks})
-            << cases[i].misbehaviour << "\n" << out.toStdString() << err.toStdString();
+        EXPECT_EQ(failedIds(summary), std::set<std::string>{cases[i].breaks}) << cases[i].misbehaviour << "\n"
+                                                                              << out.toStdString() << err.toStdString();
         EXPECT_EQ(summary.value(QStringLiteral("failed")).toInt(), 1) << cases[i].misbehaviour;
         EXPECT_TRUE(out.contains(QString::fromLatin1(cases[i].breaks) + QStringLiteral(" FAIL ")))
             << cases[i].misbehaviour;
@@ -144,8 +144,9 @@ TEST(ConformCli, UsageErrorsAndAPortThatCannotBeOpenedExitTwo)
                          QStringLiteral("--duration"), QStringLiteral("soon")})
                   .exitCode,
               2);
-    const CliRun missing = runReloki(
-        {QStringLiteral("conform"), QStringLiteral("--port"), QStringLiteral("/nonexistent/ttyRELOKI"), QStringLiteral("--duration"), QStringLiteral("1")});
+    const CliRun missing =
+        runReloki({QStringLiteral("conform"), QStringLiteral("--port"), QStringLiteral("/nonexistent/ttyRELOKI"),
+                   QStringLiteral("--duration"), QStringLiteral("1")});
     EXPECT_EQ(missing.exitCode, 2) << describe(missing);
     EXPECT_TRUE(missing.err.contains(QStringLiteral("reloki conform:"))) << describe(missing);
 }

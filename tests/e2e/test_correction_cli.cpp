@@ -58,9 +58,9 @@ const Fixture &fixture()
     static const bool made = [] {
         f.learningRun = sweep(QStringLiteral("1"), f.learning);
         f.evaluationRun = sweep(QStringLiteral("2"), f.evaluation);
-        f.learnRun = runReloki({QStringLiteral("correction"), QStringLiteral("learn"), f.learning,
-                                QStringLiteral("--output"), f.table},
-                               kTimeoutMs);
+        f.learnRun = runReloki(
+            {QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"), f.table},
+            kTimeoutMs);
         return true;
     }();
     (void)made;
@@ -131,11 +131,12 @@ TEST(CorrectionCli, TheTableOfOneSweepCorrectsAnotherOfTheSameBoard)
     ASSERT_EQ(f.learnRun.exitCode, 0) << describe(f.learnRun);
     const QString plain = f.file("plain.csv");
     const QString corrected = f.file("corrected.csv");
-    const CliRun plainRun = runReloki({QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), plain}, kTimeoutMs);
+    const CliRun plainRun =
+        runReloki({QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), plain}, kTimeoutMs);
     ASSERT_EQ(plainRun.exitCode, 0) << describe(plainRun);
-    const CliRun correctedRun = runReloki(
-        {QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), corrected, QStringLiteral("--correction"), f.table},
-        kTimeoutMs);
+    const CliRun correctedRun = runReloki({QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), corrected,
+                                           QStringLiteral("--correction"), f.table},
+                                          kTimeoutMs);
     ASSERT_EQ(correctedRun.exitCode, 0) << describe(correctedRun);
     EXPECT_TRUE(correctedRun.out.contains(QStringLiteral("corrected"))) << describe(correctedRun);
     const double before = meanGcError(plain);
@@ -147,16 +148,17 @@ TEST(CorrectionCli, ReplayAndEstimateApplyTheTable)
 {
     const Fixture &f = fixture();
     ASSERT_EQ(f.learnRun.exitCode, 0) << describe(f.learnRun);
-    const CliRun replay = runReloki({QStringLiteral("replay"), f.evaluation, QStringLiteral("--max"),
-                                     QStringLiteral("--correction"), f.table, QStringLiteral("--csv"), f.file("replay.csv")},
-                                    kTimeoutMs);
+    const CliRun replay =
+        runReloki({QStringLiteral("replay"), f.evaluation, QStringLiteral("--max"), QStringLiteral("--correction"),
+                   f.table, QStringLiteral("--csv"), f.file("replay.csv")},
+                  kTimeoutMs);
     EXPECT_EQ(replay.exitCode, 0) << describe(replay);
     EXPECT_TRUE(replay.out.contains(QStringLiteral("station estimates"))) << describe(replay);
 
     const QString input = f.file("phases.csv");
     ASSERT_TRUE(writeBytes(input, "range_m,phi1_deg,phi2_deg,phi3_deg,phi4_deg\n3,10,20,30,40\n"));
-    const CliRun estimate = runReloki({QStringLiteral("estimate"), QStringLiteral("--correction"), f.table,
-                                       QStringLiteral("--input"), input});
+    const CliRun estimate = runReloki(
+        {QStringLiteral("estimate"), QStringLiteral("--correction"), f.table, QStringLiteral("--input"), input});
     EXPECT_EQ(estimate.exitCode, 0) << describe(estimate);
     EXPECT_TRUE(estimate.out.contains(QStringLiteral(",ok"))) << describe(estimate);
 }
@@ -192,15 +194,16 @@ TEST(CorrectionCli, TrackAppliesATableLearnedForItsReceiver)
     ASSERT_EQ(f.learnRun.exitCode, 0) << describe(f.learnRun);
     const QString rigSweep = f.file("rig.db");
     const QString rigTable = f.file("rig-table.json");
-    const CliRun swept =
-        runReloki({QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
-                   QStringLiteral("coarse"), QStringLiteral("--readings"), QStringLiteral("10"),
-                   QStringLiteral("--board-seed"), QStringLiteral("1"), QStringLiteral("--rig-board"),
-                   QStringLiteral("3"), QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--output"), rigSweep},
-                  kTimeoutMs);
+    const CliRun swept = runReloki({QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
+                                    QStringLiteral("coarse"), QStringLiteral("--readings"), QStringLiteral("10"),
+                                    QStringLiteral("--board-seed"), QStringLiteral("1"), QStringLiteral("--rig-board"),
+                                    QStringLiteral("3"), QStringLiteral("--seed"), QStringLiteral("2"),
+                                    QStringLiteral("--output"), rigSweep},
+                                   kTimeoutMs);
     ASSERT_EQ(swept.exitCode, 0) << describe(swept);
     const CliRun learned = runReloki(
-        {QStringLiteral("correction"), QStringLiteral("learn"), rigSweep, QStringLiteral("--output"), rigTable}, kTimeoutMs);
+        {QStringLiteral("correction"), QStringLiteral("learn"), rigSweep, QStringLiteral("--output"), rigTable},
+        kTimeoutMs);
     ASSERT_EQ(learned.exitCode, 0) << describe(learned);
 
     auto track = [&](const QStringList &extra) {
@@ -226,7 +229,8 @@ TEST(CorrectionCli, TrackAppliesATableLearnedForItsReceiver)
               plainJson.value(QStringLiteral("raw_rms_m")).toDouble());
 
     // ML, whose own bearing covariance the tracker takes, corrected too.
-    const CliRun ml = track({QStringLiteral("--method"), QStringLiteral("ml"), QStringLiteral("--correction"), rigTable});
+    const CliRun ml =
+        track({QStringLiteral("--method"), QStringLiteral("ml"), QStringLiteral("--correction"), rigTable});
     ASSERT_EQ(ml.exitCode, 0) << describe(ml);
     EXPECT_EQ(lastLineJson(ml.out).value(QStringLiteral("method")).toString(), QStringLiteral("ml"));
 
@@ -249,8 +253,9 @@ TEST(CorrectionCli, TrackAppliesATableLearnedForItsReceiver)
                                     kTimeoutMs);
     EXPECT_EQ(covmap.exitCode, 1) << describe(covmap);
     // The rig answered as board 1, with the serial of the hardware it carried.
-    EXPECT_TRUE(covmap.err.contains(QStringLiteral("the table was learned on board 1 (USB serial RLKSIM-0003-00000001), "
-                                                   "this is board 1 (USB serial RLKSIM-0001-00000005)")))
+    EXPECT_TRUE(
+        covmap.err.contains(QStringLiteral("the table was learned on board 1 (USB serial RLKSIM-0003-00000001), "
+                                           "this is board 1 (USB serial RLKSIM-0001-00000005)")))
         << describe(covmap);
 }
 
@@ -270,51 +275,69 @@ TEST(CorrectionCli, BadOptionsAndFilesAreRefusedWithTheirReason)
     const QList<Case> cases{
         {{QStringLiteral("correction")}, 2, QStringLiteral("a subcommand is required")},
         {{QStringLiteral("correction"), QStringLiteral("unlearn")}, 2, QStringLiteral("unknown subcommand 'unlearn'")},
-        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning}, 2, QStringLiteral("--output TABLE.json is required")},
-        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"), f.table}, 2,
+        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning},
+         2,
+         QStringLiteral("--output TABLE.json is required")},
+        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"), f.table},
+         2,
          QStringLiteral("exists (--force replaces it)")},
-        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"), f.file("t.json"),
-          QStringLiteral("--step"), QStringLiteral("7")},
-         2, QStringLiteral("must divide 180")},
-        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"), f.file("t.json"),
-          QStringLiteral("--min-readings"), QStringLiteral("0")},
-         2, QStringLiteral("--min-readings must be a whole number >= 1")},
+        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"),
+          f.file("t.json"), QStringLiteral("--step"), QStringLiteral("7")},
+         2,
+         QStringLiteral("must divide 180")},
+        {{QStringLiteral("correction"), QStringLiteral("learn"), f.learning, QStringLiteral("--output"),
+          f.file("t.json"), QStringLiteral("--min-readings"), QStringLiteral("0")},
+         2,
+         QStringLiteral("--min-readings must be a whole number >= 1")},
         {{QStringLiteral("correction"), QStringLiteral("learn"), f.file("nowhere.db"), QStringLiteral("--output"),
           f.file("t.json")},
-         2, QStringLiteral("nowhere.db")},
-        {{QStringLiteral("correction"), QStringLiteral("learn"), foreign, QStringLiteral("--output"), f.file("t.json")}, 1,
+         2,
+         QStringLiteral("nowhere.db")},
+        {{QStringLiteral("correction"), QStringLiteral("learn"), foreign, QStringLiteral("--output"), f.file("t.json")},
+         1,
          QStringLiteral("not a ReLoki session recording")},
-        {{QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), f.file("z.csv"), QStringLiteral("--correction"),
-          broken},
-         2, QStringLiteral("--correction: ") + broken + QStringLiteral(": truncated JSON")},
-        {{QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), f.file("z.csv"), QStringLiteral("--correction"),
-          f.file("missing.json")},
-         2, QStringLiteral("cannot open")},
+        {{QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), f.file("z.csv"),
+          QStringLiteral("--correction"), broken},
+         2,
+         QStringLiteral("--correction: ") + broken + QStringLiteral(": truncated JSON")},
+        {{QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), f.file("z.csv"),
+          QStringLiteral("--correction"), f.file("missing.json")},
+         2,
+         QStringLiteral("cannot open")},
         {{QStringLiteral("covmap"), f.evaluation, QStringLiteral("--csv"), f.file("z.csv"), QStringLiteral("--method"),
           QStringLiteral("board"), QStringLiteral("--correction"), f.table},
-         2, QStringLiteral("not to the board's own")},
+         2,
+         QStringLiteral("not to the board's own")},
         {{QStringLiteral("replay"), f.evaluation, QStringLiteral("--max"), QStringLiteral("--csv"), f.file("z.csv"),
           QStringLiteral("--correction"), broken},
-         2, QStringLiteral("--correction: ")},
+         2,
+         QStringLiteral("--correction: ")},
         {{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--board-seed"), QStringLiteral("-3"),
           QStringLiteral("--output"), f.file("s.db")},
-         2, QStringLiteral("--board-seed must be a whole number")},
+         2,
+         QStringLiteral("--board-seed must be a whole number")},
         {{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--rig-board"), QStringLiteral("0"),
           QStringLiteral("--output"), f.file("s.db")},
-         2, QStringLiteral("--rig-board must be a whole number within 1..16, got '0'")},
+         2,
+         QStringLiteral("--rig-board must be a whole number within 1..16, got '0'")},
         {{QStringLiteral("sim"), QStringLiteral("--pty"), QStringLiteral("--rig-board"), QStringLiteral("3")},
-         2, QStringLiteral("--rig-board applies to the sweep scenario only")},
+         2,
+         QStringLiteral("--rig-board applies to the sweep scenario only")},
         {{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--method"), QStringLiteral("best")},
-         2, QStringLiteral("--method must be board-setting, exact, paper, ml or board, got 'best'")},
+         2,
+         QStringLiteral("--method must be board-setting, exact, paper, ml or board, got 'best'")},
         {{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--correction"), broken},
-         2, QStringLiteral("--correction: ") + broken},
+         2,
+         QStringLiteral("--correction: ") + broken},
         {{QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--method"), QStringLiteral("board"),
           QStringLiteral("--correction"), f.table},
-         2, QStringLiteral("--correction applies to the station's estimates")},
+         2,
+         QStringLiteral("--correction applies to the station's estimates")},
     };
     for (const Case &c : cases) {
         const CliRun run = runReloki(c.arguments, kTimeoutMs);
-        EXPECT_EQ(run.exitCode, c.exitCode) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
+        EXPECT_EQ(run.exitCode, c.exitCode) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n"
+                                            << describe(run);
         EXPECT_TRUE(run.err.contains(c.message)) << c.message.toStdString() << "\n" << describe(run);
     }
     EXPECT_FALSE(QFile::exists(f.file("z.csv"))) << "a refused covmap writes nothing";

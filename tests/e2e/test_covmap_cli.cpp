@@ -74,11 +74,12 @@ const Sweeps &coarseSweeps()
     return sweeps;
 }
 
-QStringList covmapLines(const QString &recording, const QString &output, const QString &method = QStringLiteral("exact"))
+QStringList covmapLines(const QString &recording, const QString &output,
+                        const QString &method = QStringLiteral("exact"))
 {
-    const CliRun run = runReloki({QStringLiteral("covmap"), recording, QStringLiteral("--csv"), output,
-                                  QStringLiteral("--method"), method},
-                                 kTimeoutMs);
+    const CliRun run = runReloki(
+        {QStringLiteral("covmap"), recording, QStringLiteral("--csv"), output, QStringLiteral("--method"), method},
+        kTimeoutMs);
     EXPECT_EQ(run.exitCode, 0) << describe(run);
     return readLines(output);
 }
@@ -108,9 +109,9 @@ std::vector<MapRow> parseMap(const QStringList &lines)
         EXPECT_EQ(f.size(), 12) << lines[i].toStdString();
         if (f.size() != 12)
             continue;
-        rows.push_back({f[0].toDouble(), f[1].toDouble(), f[2].toDouble(), f[3].toInt(), f[4].toInt(), optionalNumber(f[5]),
-                        optionalNumber(f[6]), optionalNumber(f[7]), optionalNumber(f[8]), optionalNumber(f[9]),
-                        optionalNumber(f[10]), optionalNumber(f[11])});
+        rows.push_back({f[0].toDouble(), f[1].toDouble(), f[2].toDouble(), f[3].toInt(), f[4].toInt(),
+                        optionalNumber(f[5]), optionalNumber(f[6]), optionalNumber(f[7]), optionalNumber(f[8]),
+                        optionalNumber(f[9]), optionalNumber(f[10]), optionalNumber(f[11])});
     }
     return rows;
 }
@@ -132,12 +133,14 @@ TEST(CovmapCli, SweepsBothArraysAsFastAsPossibleIntoSessionFiles)
         ASSERT_EQ(info.exitCode, 0) << describe(info);
         const QJsonObject json = QJsonDocument::fromJson(info.out.toUtf8()).object();
         EXPECT_TRUE(json.value(QStringLiteral("complete")).toBool());
-        EXPECT_EQ(json.value(QStringLiteral("markers_by_kind")).toObject().value(QStringLiteral("sweep_cell")).toInteger(),
-                  kCoarseCells);
+        EXPECT_EQ(
+            json.value(QStringLiteral("markers_by_kind")).toObject().value(QStringLiteral("sweep_cell")).toInteger(),
+            kCoarseCells);
         // Frames, measurements, the board's and the station's estimates.
         const QJsonObject bySource = json.value(QStringLiteral("estimates_by_source")).toObject();
         EXPECT_GE(bySource.value(QStringLiteral("station")).toInteger(), kCoarseCells * 6);
-        EXPECT_EQ(bySource.value(QStringLiteral("board")).toInteger(), bySource.value(QStringLiteral("station")).toInteger());
+        EXPECT_EQ(bySource.value(QStringLiteral("board")).toInteger(),
+                  bySource.value(QStringLiteral("station")).toInteger());
     }
     // The sweep refuses to replace a file unless told to.
     const CliRun again = sweep(QStringLiteral("rta"), QStringLiteral("coarse"), 1, sweeps.rta);
@@ -180,8 +183,8 @@ TEST(CovmapCli, CompareClassifiesEveryCellAndTheCountsAddUp)
 {
     const Sweeps &sweeps = coarseSweeps();
     const QString output = sweeps.file("compare.csv");
-    const CliRun run = runReloki({QStringLiteral("covmap-compare"), sweeps.rta, sweeps.orthogonal, QStringLiteral("--csv"), output},
-                                 kTimeoutMs);
+    const CliRun run = runReloki(
+        {QStringLiteral("covmap-compare"), sweeps.rta, sweeps.orthogonal, QStringLiteral("--csv"), output}, kTimeoutMs);
     ASSERT_EQ(run.exitCode, 0) << describe(run);
     const QRegularExpressionMatch counts =
         QRegularExpression(QStringLiteral("^(\\d+) cells: green (\\d+) \\(A better\\), yellow (\\d+) \\(comparable\\), "
@@ -208,8 +211,8 @@ TEST(CovmapCli, CompareClassifiesEveryCellAndTheCountsAddUp)
     EXPECT_EQ(byClass[QStringLiteral("none")], none);
 
     // A sweep against itself: every comparable cell is yellow.
-    const CliRun self = runReloki({QStringLiteral("covmap-compare"), sweeps.rta, sweeps.rta, QStringLiteral("--csv"), output},
-                                  kTimeoutMs);
+    const CliRun self = runReloki(
+        {QStringLiteral("covmap-compare"), sweeps.rta, sweeps.rta, QStringLiteral("--csv"), output}, kTimeoutMs);
     ASSERT_EQ(self.exitCode, 0) << describe(self);
     EXPECT_TRUE(self.out.contains(QStringLiteral("green 0 (A better)"))) << describe(self);
     EXPECT_TRUE(self.out.contains(QStringLiteral("red 0 (B better)"))) << describe(self);
@@ -231,9 +234,9 @@ TEST(CovmapCli, TheMapRecomputedFromTheExportedReadingsIsTheSame)
         EXPECT_GE(at, 0) << name;
         return at;
     };
-    const qsizetype range = column("true_range_m"), pan = column("pan_deg"), tilt = column("tilt_deg"), x = column("x_m"),
-                    y = column("y_m"), z = column("z_m"), status = column("status"), source = column("source"),
-                    trueX = column("true_x_m");
+    const qsizetype range = column("true_range_m"), pan = column("pan_deg"), tilt = column("tilt_deg"),
+                    x = column("x_m"), y = column("y_m"), z = column("z_m"), status = column("status"),
+                    source = column("source"), trueX = column("true_x_m");
 
     // Elsewhere, from the CSV alone: one map from the station's estimates,
     // one from the board's.
@@ -260,13 +263,15 @@ TEST(CovmapCli, TheMapRecomputedFromTheExportedReadingsIsTheSame)
 
     for (const auto &[estimates, method] : {std::pair{QStringLiteral("station"), QStringLiteral("exact")},
                                             std::pair{QStringLiteral("board"), QStringLiteral("board")}}) {
-        QStringList recomputed{QString::fromLatin1(kCovarianceMapHeader.data(), static_cast<qsizetype>(kCovarianceMapHeader.size()))};
+        QStringList recomputed{
+            QString::fromLatin1(kCovarianceMapHeader.data(), static_cast<qsizetype>(kCovarianceMapHeader.size()))};
         for (const CellFigures &cell : maps[estimates].figures())
             recomputed.append(QString::fromStdString(formatCellFiguresCsv(cell)));
         const QStringList fromCommand = covmapLines(sweeps.orthogonal, sweeps.file("map.csv"), method);
         ASSERT_EQ(recomputed.size(), fromCommand.size()) << estimates.toStdString();
         for (qsizetype i = 0; i < recomputed.size(); ++i)
-            ASSERT_EQ(recomputed[i].toStdString(), fromCommand[i].toStdString()) << estimates.toStdString() << " line " << i + 1;
+            ASSERT_EQ(recomputed[i].toStdString(), fromCommand[i].toStdString())
+                << estimates.toStdString() << " line " << i + 1;
     }
 }
 
@@ -302,8 +307,8 @@ TEST(CovmapCli, FilesThatAreNotSweepsAreRefusedClearly)
     // covmap-compare refuses them the same way, naming the file.
     for (const char *file : {"paper.db", "random.db"}) {
         const QString path = dir.filePath(QString::fromLatin1(file));
-        const CliRun compare = runReloki({QStringLiteral("covmap-compare"), coarseSweeps().rta, path, QStringLiteral("--csv"), csv},
-                                         kTimeoutMs);
+        const CliRun compare = runReloki(
+            {QStringLiteral("covmap-compare"), coarseSweeps().rta, path, QStringLiteral("--csv"), csv}, kTimeoutMs);
         EXPECT_EQ(compare.exitCode, 1) << file << "\n" << describe(compare);
         EXPECT_TRUE(compare.err.contains(QString::fromLatin1(file))) << describe(compare);
         EXPECT_FALSE(QFile::exists(csv)) << file;
@@ -311,19 +316,21 @@ TEST(CovmapCli, FilesThatAreNotSweepsAreRefusedClearly)
     // Usage errors.
     const QString rta = coarseSweeps().rta;
     for (const QStringList &arguments :
-         {QStringList{QStringLiteral("covmap"), rta}, QStringList{QStringLiteral("covmap"), rta, QStringLiteral("--csv"), csv,
-                                                                 QStringLiteral("--method"), QStringLiteral("fast")},
+         {QStringList{QStringLiteral("covmap"), rta},
+          QStringList{QStringLiteral("covmap"), rta, QStringLiteral("--csv"), csv, QStringLiteral("--method"),
+                      QStringLiteral("fast")},
           QStringList{QStringLiteral("covmap-compare"), rta, QStringLiteral("--csv"), csv},
           QStringList{QStringLiteral("sweep"), QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))},
-          QStringList{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"), QStringLiteral("fine"),
-                      QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))},
-          QStringList{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--array"), QStringLiteral("custom"),
-                      QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))},
-          QStringList{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--seed"), QStringLiteral("-4"),
-                      QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))}}) {
+          QStringList{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
+                      QStringLiteral("fine"), QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))},
+          QStringList{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--array"),
+                      QStringLiteral("custom"), QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))},
+          QStringList{QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--seed"),
+                      QStringLiteral("-4"), QStringLiteral("--output"), dir.filePath(QStringLiteral("s.db"))}}) {
         const CliRun run = runReloki(arguments, kTimeoutMs);
         EXPECT_EQ(run.exitCode, 2) << arguments.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
-        EXPECT_TRUE(run.err.startsWith(QStringLiteral("reloki ") + arguments.first() + QStringLiteral(": "))) << describe(run);
+        EXPECT_TRUE(run.err.startsWith(QStringLiteral("reloki ") + arguments.first() + QStringLiteral(": ")))
+            << describe(run);
         EXPECT_FALSE(QFile::exists(dir.filePath(QStringLiteral("s.db"))));
     }
 }

@@ -81,9 +81,10 @@ protected:
     {
         ASSERT_TRUE(m_dir.isValid());
         m_db = m_dir.filePath(QStringLiteral("session.db"));
-        const CliRun record = runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
-                                         QStringLiteral("3"), QStringLiteral("--output"), m_db},
-                                        90000);
+        const CliRun record =
+            runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
+                       QStringLiteral("3"), QStringLiteral("--output"), m_db},
+                      90000);
         ASSERT_EQ(record.exitCode, 0) << describe(record);
     }
 
@@ -111,11 +112,14 @@ TEST_F(ExportMcap, TheReferenceReaderFindsEveryRecordedRowOnItsTopic)
     ASSERT_FALSE(report.isEmpty());
     const QJsonObject topics = report.value(QStringLiteral("topics")).toObject();
 
-    EXPECT_EQ(countOfTopics(topics, QStringLiteral("/estimates")), summary.value(QStringLiteral("estimates")).toInteger());
+    EXPECT_EQ(countOfTopics(topics, QStringLiteral("/estimates")),
+              summary.value(QStringLiteral("estimates")).toInteger());
     EXPECT_EQ(countOfTopics(topics, QStringLiteral("/measurements")),
               framesByType.value(QStringLiteral("rpp_report")).toInteger());
-    EXPECT_EQ(countOfTopics(topics, QStringLiteral("/health")), framesByType.value(QStringLiteral("health")).toInteger());
-    EXPECT_EQ(countOfTopics(topics, QStringLiteral("/info")), framesByType.value(QStringLiteral("board_info")).toInteger());
+    EXPECT_EQ(countOfTopics(topics, QStringLiteral("/health")),
+              framesByType.value(QStringLiteral("health")).toInteger());
+    EXPECT_EQ(countOfTopics(topics, QStringLiteral("/info")),
+              framesByType.value(QStringLiteral("board_info")).toInteger());
     EXPECT_GT(framesByType.value(QStringLiteral("health")).toInteger(), 0) << info.out.toStdString();
 
     const qint64 messages = report.value(QStringLiteral("messages")).toInteger();
@@ -185,10 +189,11 @@ TEST_F(ExportMcap, FirstMessagesCarryTheRecordingsValues)
         return false;
     }));
     ASSERT_TRUE(firstMeasurement.boardId);
-    const QJsonObject measurement = topics.value(QStringLiteral("/board/%1/measurements").arg(*firstMeasurement.boardId))
-                                        .toObject()
-                                        .value(QStringLiteral("first"))
-                                        .toObject();
+    const QJsonObject measurement =
+        topics.value(QStringLiteral("/board/%1/measurements").arg(*firstMeasurement.boardId))
+            .toObject()
+            .value(QStringLiteral("first"))
+            .toObject();
     EXPECT_EQ(measurement.value(QStringLiteral("host_time_us")).toInteger(), firstMeasurement.hostUs);
     const QJsonArray antennas = measurement.value(QStringLiteral("antennas")).toArray();
     ASSERT_EQ(antennas.size(), static_cast<qsizetype>(firstMeasurement.antennas.size()));

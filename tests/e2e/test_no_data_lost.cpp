@@ -186,11 +186,13 @@ TEST(NoDataLost, KillNineOfARecordingAtRandomMomentsLosesNoCommittedBatch)
 TEST(NoDataLost, KillNineDuringConfigGetNeverLeavesATruncatedFile)
 {
     std::mt19937 random = seededRandom("KillNineDuringConfigGet");
-    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("5"), QStringLiteral("--duration"), QStringLiteral("300")});
+    SimProcess sim(
+        {QStringLiteral("--seed"), QStringLiteral("5"), QStringLiteral("--duration"), QStringLiteral("300")});
     ASSERT_FALSE(sim.path().isEmpty()) << sim.firstLine().toStdString();
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("board.json"));
-    const QStringList get{QStringLiteral("config"), QStringLiteral("get"), QStringLiteral("--port"), sim.path(),
+    const QStringList get{QStringLiteral("config"),   QStringLiteral("get"),
+                          QStringLiteral("--port"),   sim.path(),
                           QStringLiteral("--output"), path};
 
     // One whole run: the file the board gives, and how long a get takes.

@@ -43,7 +43,7 @@ QByteArray digest(const QString &path)
 
 bool isCharacterDevice(const QString &path)
 {
-    struct stat st{};
+    struct stat st {};
     return ::lstat(path.toLocal8Bit().constData(), &st) == 0 && S_ISCHR(st.st_mode);
 }
 
@@ -83,12 +83,14 @@ std::vector<QStringList> commandsWriting(const QString &out)
     const Inputs &in = inputs();
     return {
         {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), out},
-        {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), out, QStringLiteral("--what"), QStringLiteral("measurements")},
+        {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), out, QStringLiteral("--what"),
+         QStringLiteral("measurements")},
         {QStringLiteral("export"), in.recording, QStringLiteral("--mcap"), out},
         {QStringLiteral("replay"), in.recording, QStringLiteral("--max"), QStringLiteral("--csv"), out},
         {QStringLiteral("covmap"), in.sweep, QStringLiteral("--csv"), out},
         {QStringLiteral("covmap-compare"), in.sweep, in.sweep, QStringLiteral("--csv"), out},
-        {QStringLiteral("correction"), QStringLiteral("learn"), in.sweep, QStringLiteral("--output"), out, QStringLiteral("--force")},
+        {QStringLiteral("correction"), QStringLiteral("learn"), in.sweep, QStringLiteral("--output"), out,
+         QStringLiteral("--force")},
         {QStringLiteral("estimate"), QStringLiteral("--input"), in.csv, QStringLiteral("--output"), out},
     };
 }
@@ -122,7 +124,8 @@ TEST(OutputsCli, AnOutputThatIsAnInputIsRefusedAndTheInputKept)
         {QStringLiteral("covmap"), in.sweep, QStringLiteral("--csv"), in.sweep},
         {QStringLiteral("covmap"), in.sweep, QStringLiteral("--csv"), sweepLink},
         {QStringLiteral("covmap-compare"), in.recording, in.sweep, QStringLiteral("--csv"), in.sweep},
-        {QStringLiteral("correction"), QStringLiteral("learn"), in.sweep, QStringLiteral("--output"), in.sweep, QStringLiteral("--force")},
+        {QStringLiteral("correction"), QStringLiteral("learn"), in.sweep, QStringLiteral("--output"), in.sweep,
+         QStringLiteral("--force")},
         {QStringLiteral("estimate"), QStringLiteral("--input"), in.csv, QStringLiteral("--output"), in.csv},
     };
     const QByteArray recording = digest(in.recording);
@@ -164,8 +167,8 @@ TEST(OutputsCli, ADeviceNodeIsWrittenIntoAndStaysADevice)
     QFile::remove(made);
 
     // /dev/stdout as every Unix tool takes it.
-    const CliRun toStdout =
-        runReloki({QStringLiteral("export"), in.recording, QStringLiteral("--csv"), QStringLiteral("/dev/stdout")}, kTimeoutMs);
+    const CliRun toStdout = runReloki(
+        {QStringLiteral("export"), in.recording, QStringLiteral("--csv"), QStringLiteral("/dev/stdout")}, kTimeoutMs);
     EXPECT_EQ(toStdout.exitCode, 0) << describe(toStdout);
     EXPECT_TRUE(toStdout.out.startsWith(QStringLiteral("host_time_s,"))) << describe(toStdout);
 }

@@ -44,8 +44,9 @@ MonitorRun runMonitor(const QString &port, double seconds)
     QProcess monitor;
     QElapsedTimer clock;
     clock.start();
-    monitor.start(QStringLiteral(RELOKI_CLI), {QStringLiteral("monitor"), QStringLiteral("--port"), port, QStringLiteral("--duration"),
-                                               QString::number(seconds), QStringLiteral("--json")});
+    monitor.start(QStringLiteral(RELOKI_CLI),
+                  {QStringLiteral("monitor"), QStringLiteral("--port"), port, QStringLiteral("--duration"),
+                   QString::number(seconds), QStringLiteral("--json")});
     EXPECT_TRUE(monitor.waitForFinished(static_cast<int>(seconds * 1000) + 15000));
     MonitorRun run;
     run.wallMs = clock.elapsed();
@@ -89,11 +90,14 @@ TEST(PtyEndToEnd, PaperScenarioRatesThroughTheRealSerialPath)
 
 TEST(PtyEndToEnd, GarbageAndBitFlipsAreCountedAndFramesKeepFlowing)
 {
-    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--garbage-rate"), QStringLiteral("0.05"),
-                   QStringLiteral("--bitflip-rate"), QStringLiteral("1e-4"), QStringLiteral("--duration"), QStringLiteral("30")});
+    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("2"), QStringLiteral("--garbage-rate"),
+                    QStringLiteral("0.05"), QStringLiteral("--bitflip-rate"), QStringLiteral("1e-4"),
+                    QStringLiteral("--duration"), QStringLiteral("30")});
     const MonitorRun run = runMonitor(sim.path(), 6.0);
     ASSERT_EQ(run.exitCode, 0) << run.err.toStdString();
-    EXPECT_GT(run.summary.value(QStringLiteral("crc_errors")).toInt() + run.summary.value(QStringLiteral("resyncs")).toInt(), 0);
+    EXPECT_GT(run.summary.value(QStringLiteral("crc_errors")).toInt() +
+                  run.summary.value(QStringLiteral("resyncs")).toInt(),
+              0);
     EXPECT_GT(run.summary.value(QStringLiteral("resyncs")).toInt(), 0);
     EXPECT_GT(run.summary.value(QStringLiteral("frames")).toInt(), 60);
 }
@@ -103,8 +107,9 @@ TEST(PtyEndToEnd, UnplugAndReplugUnderANewTtyReconnectsWithinTwoSeconds)
     QTemporaryDir dir;
     ASSERT_TRUE(dir.isValid());
     const QString link = dir.filePath(QStringLiteral("board3"));
-    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("3"), QStringLiteral("--link"), link, QStringLiteral("--unplug-every"),
-                   QStringLiteral("4"), QStringLiteral("--unplug-for"), QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("40")});
+    SimProcess sim({QStringLiteral("--seed"), QStringLiteral("3"), QStringLiteral("--link"), link,
+                    QStringLiteral("--unplug-every"), QStringLiteral("4"), QStringLiteral("--unplug-for"),
+                    QStringLiteral("1"), QStringLiteral("--duration"), QStringLiteral("40")});
     ASSERT_EQ(sim.path(), link) << sim.firstLine().toStdString();
     const QString firstTarget = QFileInfo(link).symLinkTarget();
 
@@ -228,13 +233,14 @@ TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
     // Count the pairs the board masks before and after lowering its threshold.
     int masked = 0;
     int reports = 0;
-    QMetaObject::Connection counting = QObject::connect(&session, &BoardSession::frameReceived, [&](const BoardFrame &frame) {
-        if (const auto *rpp = std::get_if<proto::RppReport>(&frame.frame.message)) {
-            ++reports;
-            for (int pair = 0; pair < 6; ++pair)
-                masked += (rpp->boardMask >> pair) & 1 ? 0 : 1;
-        }
-    });
+    QMetaObject::Connection counting =
+        QObject::connect(&session, &BoardSession::frameReceived, [&](const BoardFrame &frame) {
+            if (const auto *rpp = std::get_if<proto::RppReport>(&frame.frame.message)) {
+                ++reports;
+                for (int pair = 0; pair < 6; ++pair)
+                    masked += (rpp->boardMask >> pair) & 1 ? 0 : 1;
+            }
+        });
     ASSERT_TRUE(reloki::test::waitFor([&] { return reports >= 40; }, 8000));
     const double maskedBefore = static_cast<double>(masked) / reports;
 
@@ -252,7 +258,8 @@ TEST(PtyEndToEnd, ParametersReadSetVerifyAndChangeTheBoardsMasks)
     client.set("pdoa.threshold_deg", 200.0);
     ASSERT_TRUE(set.wait(5000));
     EXPECT_FALSE(set.at(1).at(1).toBool());
-    EXPECT_TRUE(set.at(1).at(2).toString().contains(QStringLiteral("out of range"))) << set.at(1).at(2).toString().toStdString();
+    EXPECT_TRUE(set.at(1).at(2).toString().contains(QStringLiteral("out of range")))
+        << set.at(1).at(2).toString().toStdString();
     QObject::disconnect(counting);
     session.close();
 }

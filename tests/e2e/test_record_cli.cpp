@@ -73,8 +73,8 @@ CliRun record(const QStringList &arguments)
 /// `reloki record --simulate --duration S [MORE] --output PATH` to the end.
 CliRun recordSimulated(const QString &path, int seconds, const QStringList &more = {})
 {
-    return record(QStringList{QStringLiteral("--simulate"), QStringLiteral("--duration"), QString::number(seconds)} + more +
-                  QStringList{QStringLiteral("--output"), path});
+    return record(QStringList{QStringLiteral("--simulate"), QStringLiteral("--duration"), QString::number(seconds)} +
+                  more + QStringList{QStringLiteral("--output"), path});
 }
 
 /// Frames committed so far in a file another process is writing (WAL lets
@@ -114,7 +114,8 @@ TEST(RecordCli, RecordsTheSimulatedBoardsForADurationAndClosesTheFile)
     EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
     EXPECT_EQ(file.meta(session::kMetaStopReason), QStringLiteral("duration"));
     EXPECT_EQ(file.count(QStringLiteral("boards")), 3);
-    EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards WHERE slot = 0")).toInt(), 3); // the receiver first
+    EXPECT_EQ(file.value(QStringLiteral("SELECT board_id FROM boards WHERE slot = 0")).toInt(),
+              3); // the receiver first
     EXPECT_EQ(file.count(QStringLiteral("board_info")), 3);
     EXPECT_GT(file.count(QStringLiteral("frames WHERE type = 2")), 10);
     EXPECT_EQ(file.undecodableFrames(), 0);
@@ -180,11 +181,13 @@ TEST(RecordCli, AFullDiskStopsWithOneClearErrorAndAFileThatOpens)
         const rlimit limit{160 * 1024, 160 * 1024};
         setrlimit(RLIMIT_FSIZE, &limit);
     });
-    start(process, {QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("120"), QStringLiteral("--output"), path});
+    start(process, {QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("120"),
+                    QStringLiteral("--output"), path});
     const CliRun run = finish(process, 100'000);
     ASSERT_EQ(run.exitCode, 1) << describe(run);
     EXPECT_TRUE(run.err.contains(QStringLiteral("recording to %1 stopped").arg(path))) << describe(run);
-    EXPECT_TRUE(run.err.contains(QStringLiteral("disk is full")) || run.err.contains(QStringLiteral("disk write failed")))
+    EXPECT_TRUE(run.err.contains(QStringLiteral("disk is full")) ||
+                run.err.contains(QStringLiteral("disk write failed")))
         << describe(run);
     EXPECT_EQ(run.err.count(QStringLiteral("stopped")), 1) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("not closed cleanly"))) << describe(run);
@@ -253,7 +256,8 @@ TEST(RecordCli, ASecondRecordingOfAFileBeingRecordedIsRefusedEvenWithForceAndThe
     const QString path = dir.filePath(QStringLiteral("session.db"));
     QProcess first;
     ASSERT_TRUE(startSimulatedUntilTheFirstBatch(first, path));
-    const QString holder = QStringLiteral("%1 is being recorded by process %2 (reloki)").arg(path).arg(first.processId());
+    const QString holder =
+        QStringLiteral("%1 is being recorded by process %2 (reloki)").arg(path).arg(first.processId());
 
     for (const QStringList &more : {QStringList{}, QStringList{QStringLiteral("--force")}}) {
         const CliRun second = recordSimulated(path, 1, more);
@@ -277,7 +281,8 @@ TEST(RecordCli, ASecondRecordingOfAFileBeingRecordedIsRefusedEvenWithForceAndThe
     EXPECT_EQ(file.integrity(), QStringLiteral("ok"));
     EXPECT_TRUE(file.hasMeta(session::kMetaClosedUtc));
     EXPECT_GE(file.count(QStringLiteral("frames")), seen);
-    EXPECT_TRUE(run.out.contains(QStringLiteral("recorded %1 frames").arg(file.count(QStringLiteral("frames"))))) << describe(run);
+    EXPECT_TRUE(run.out.contains(QStringLiteral("recorded %1 frames").arg(file.count(QStringLiteral("frames")))))
+        << describe(run);
 }
 
 TEST(RecordCli, ARecordingWhoseFileIsReplacedOrRemovedStopsWithExitOne)
@@ -296,7 +301,8 @@ TEST(RecordCli, ARecordingWhoseFileIsReplacedOrRemovedStopsWithExitOne)
         const CliRun run = finish(process, 10'000);
         EXPECT_EQ(run.exitCode, 1) << describe(run);
         EXPECT_TRUE(run.err.contains(QStringLiteral("recording to %1 stopped").arg(path))) << describe(run);
-        EXPECT_TRUE(run.err.contains(replaced ? QStringLiteral("replaced") : QStringLiteral("removed"))) << describe(run);
+        EXPECT_TRUE(run.err.contains(replaced ? QStringLiteral("replaced") : QStringLiteral("removed")))
+            << describe(run);
         if (replaced) {
             QFile other(path);
             ASSERT_TRUE(other.open(QIODevice::ReadOnly));
@@ -331,13 +337,15 @@ TEST(RecordCli, ADeviceOrAFifoIsRefusedAsTheOutputAndLeftAlone)
         struct stat before {};
         ASSERT_EQ(::stat(QFile::encodeName(special).constData(), &before), 0);
         for (const QString &command : {QStringLiteral("record"), QStringLiteral("sweep")}) {
-            const CliRun run = runReloki({command, QStringLiteral("--simulate"), QStringLiteral("--output"), special,
-                                          QStringLiteral("--force")},
-                                         60'000);
+            const CliRun run = runReloki(
+                {command, QStringLiteral("--simulate"), QStringLiteral("--output"), special, QStringLiteral("--force")},
+                60'000);
             EXPECT_EQ(run.exitCode, 1) << describe(run);
-            EXPECT_TRUE(run.err.contains(QStringLiteral("not a file: a recording must be a regular file"))) << describe(run);
+            EXPECT_TRUE(run.err.contains(QStringLiteral("not a file: a recording must be a regular file")))
+                << describe(run);
             struct stat after {};
-            ASSERT_EQ(::stat(QFile::encodeName(special).constData(), &after), 0) << special.toStdString() << " was removed";
+            ASSERT_EQ(::stat(QFile::encodeName(special).constData(), &after), 0)
+                << special.toStdString() << " was removed";
             EXPECT_EQ(after.st_ino, before.st_ino);
             EXPECT_EQ(after.st_mode, before.st_mode);
         }
@@ -362,7 +370,8 @@ TEST(RecordCli, ACompleteRecordingOpensOnReadOnlyMedia)
     ASSERT_EQ(recorded.exitCode, 0) << describe(recorded);
     EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-wal")));
     EXPECT_FALSE(QFileInfo::exists(path + QStringLiteral("-shm")));
-    ASSERT_EQ(QProcess::execute(QStringLiteral("mount"), {QStringLiteral("-o"), QStringLiteral("remount,ro"), card}), 0);
+    ASSERT_EQ(QProcess::execute(QStringLiteral("mount"), {QStringLiteral("-o"), QStringLiteral("remount,ro"), card}),
+              0);
 
     const CliRun info = runReloki({QStringLiteral("info"), path});
     EXPECT_EQ(info.exitCode, 0) << describe(info);
@@ -399,8 +408,9 @@ TEST(RecordCli, ACompleteRecordingOpensForAReaderWhoMayNotWriteItsFolder)
             GTEST_SKIP() << "no runuser to read as another user";
         program = QStringList{runuser, QStringLiteral("-u"), QStringLiteral("nobody"), QStringLiteral("--")} + program;
     }
-    for (const QStringList &command : {QStringList{QStringLiteral("info"), path},
-                                       QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), QStringLiteral("-")}}) {
+    for (const QStringList &command :
+         {QStringList{QStringLiteral("info"), path},
+          QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), QStringLiteral("-")}}) {
         QProcess reader;
         reader.start(program.first(), program.mid(1) + command);
         CliRun run = finish(reader, 60'000);
@@ -441,7 +451,8 @@ TEST(RecordCli, ARecordingGoesOnAcrossUnplugsWithEachGapMarked)
         qint64 backUs = 0;
     };
     std::vector<Gap> gaps;
-    for (QSqlQuery q = file.query(QStringLiteral("SELECT kind, host_us, slot, note FROM markers ORDER BY host_us, id")); q.next();) {
+    for (QSqlQuery q = file.query(QStringLiteral("SELECT kind, host_us, slot, note FROM markers ORDER BY host_us, id"));
+         q.next();) {
         EXPECT_EQ(q.value(2).toInt(), 0);
         EXPECT_EQ(q.value(3).toString(), link);
         if (q.value(0).toString() == QLatin1String(session::kMarkerLinkLost)) {
@@ -460,7 +471,8 @@ TEST(RecordCli, ARecordingGoesOnAcrossUnplugsWithEachGapMarked)
         // The port was away for 1 s (how soon after it the station was back
         // is PtyEndToEnd.UnplugAndReplugUnderANewTtyReconnectsWithinTwoSeconds).
         EXPECT_GT(gap.backUs - gap.lostUs, 500'000);
-        EXPECT_EQ(file.count(QStringLiteral("frames WHERE host_us > %1 AND host_us < %2").arg(gap.lostUs).arg(gap.backUs)), 0)
+        EXPECT_EQ(
+            file.count(QStringLiteral("frames WHERE host_us > %1 AND host_us < %2").arg(gap.lostUs).arg(gap.backUs)), 0)
             << "no frame inside a gap";
         EXPECT_GT(file.count(QStringLiteral("frames WHERE type = 2 AND host_us >= %1 AND host_us <= %2")
                                  .arg(previousBackUs)
@@ -475,7 +487,8 @@ TEST(RecordCli, ARecordingGoesOnAcrossUnplugsWithEachGapMarked)
     // reloki info shows the same gaps.
     const CliRun info = runReloki({QStringLiteral("info"), QStringLiteral("--json"), path});
     ASSERT_EQ(info.exitCode, 0) << describe(info);
-    const QJsonArray listed = QJsonDocument::fromJson(info.out.toUtf8()).object().value(QStringLiteral("link_gaps")).toArray();
+    const QJsonArray listed =
+        QJsonDocument::fromJson(info.out.toUtf8()).object().value(QStringLiteral("link_gaps")).toArray();
     ASSERT_EQ(listed.size(), 2) << info.out.toStdString();
     for (qsizetype n = 0; n < listed.size(); ++n) {
         const QJsonObject gap = listed.at(n).toObject();
@@ -498,14 +511,17 @@ TEST(RecordCli, UsageErrorsExitTwoAndCreateNothing)
     const std::vector<Case> cases{
         {{QStringLiteral("--simulate")}, QStringLiteral("--output FILE.db is required")},
         {{QStringLiteral("--output"), path}, QStringLiteral("either --port")},
-        {{QStringLiteral("--simulate"), QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0"), QStringLiteral("--output"), path},
+        {{QStringLiteral("--simulate"), QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0"),
+          QStringLiteral("--output"), path},
          QStringLiteral("either --port")},
         {{QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0"), QStringLiteral("--seed"), QStringLiteral("2"),
           QStringLiteral("--output"), path},
          QStringLiteral("--seed applies to --simulate only")},
-        {{QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("0"), QStringLiteral("--output"), path},
+        {{QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("0"), QStringLiteral("--output"),
+          path},
          QStringLiteral("--duration must be a positive number")},
-        {{QStringLiteral("--simulate"), QStringLiteral("--agents"), QStringLiteral("40"), QStringLiteral("--output"), path},
+        {{QStringLiteral("--simulate"), QStringLiteral("--agents"), QStringLiteral("40"), QStringLiteral("--output"),
+          path},
          QStringLiteral("--agents must be")},
         {{QStringLiteral("--simulate"), QStringLiteral("--output"), path, QStringLiteral("extra")},
          QStringLiteral("unexpected argument 'extra'")},
@@ -515,7 +531,8 @@ TEST(RecordCli, UsageErrorsExitTwoAndCreateNothing)
     for (const Case &c : cases) {
         const CliRun run = record(c.arguments);
         EXPECT_EQ(run.exitCode, 2) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
-        EXPECT_TRUE(run.err.contains(c.message)) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n" << describe(run);
+        EXPECT_TRUE(run.err.contains(c.message)) << c.arguments.join(QLatin1Char(' ')).toStdString() << "\n"
+                                                 << describe(run);
         EXPECT_FALSE(QFileInfo::exists(path));
     }
 }

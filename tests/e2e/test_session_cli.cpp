@@ -83,20 +83,21 @@ std::unique_ptr<Session> recordFixture(SessionFixtureOptions options = {})
 // `reloki replay FILE --max --csv OUT [extra]` and its lines.
 QStringList replayLines(const QString &recording, const QString &output, const QStringList &extra = {})
 {
-    const CliRun run = runReloki(QStringList{QStringLiteral("replay"), recording, QStringLiteral("--max"),
-                                             QStringLiteral("--csv"), output} +
-                                     extra,
-                                 kTimeoutMs);
+    const CliRun run = runReloki(
+        QStringList{QStringLiteral("replay"), recording, QStringLiteral("--max"), QStringLiteral("--csv"), output} +
+            extra,
+        kTimeoutMs);
     EXPECT_EQ(run.exitCode, 0) << describe(run);
     EXPECT_TRUE(run.out.contains(QStringLiteral("station estimates to "))) << describe(run);
     return readLines(output);
 }
 
-QStringList exportLines(const QString &recording, const QString &output, const QString &what = QStringLiteral("estimates"))
+QStringList exportLines(const QString &recording, const QString &output,
+                        const QString &what = QStringLiteral("estimates"))
 {
-    const CliRun run = runReloki({QStringLiteral("export"), recording, QStringLiteral("--csv"), output,
-                                  QStringLiteral("--what"), what},
-                                 kTimeoutMs);
+    const CliRun run = runReloki(
+        {QStringLiteral("export"), recording, QStringLiteral("--csv"), output, QStringLiteral("--what"), what},
+        kTimeoutMs);
     EXPECT_EQ(run.exitCode, 0) << describe(run);
     return readLines(output);
 }
@@ -112,7 +113,9 @@ TEST(SessionCli, InfoSummarisesARecordingForPeopleAndAsOneJsonObject)
 
     const CliRun text = runReloki({QStringLiteral("info"), session->path}, kTimeoutMs);
     ASSERT_EQ(text.exitCode, 0) << describe(text);
-    EXPECT_TRUE(text.out.contains(QStringLiteral("session recording, schema %1, complete").arg(session::kSchemaVersion))) << describe(text);
+    EXPECT_TRUE(
+        text.out.contains(QStringLiteral("session recording, schema %1, complete").arg(session::kSchemaVersion)))
+        << describe(text);
     EXPECT_TRUE(text.out.contains(QStringLiteral("slot 2: board 3"))) << describe(text);
     EXPECT_TRUE(text.out.contains(QStringLiteral("rpp_report %1").arg(session->counts.framesByType.at("rpp_report"))))
         << describe(text);
@@ -160,8 +163,9 @@ TEST(SessionCli, ExportedCsvReadsBackWithItsExactColumnsAndTheCountsInfoGives)
         EXPECT_EQ(fields[10].size(), 6);
         EXPECT_TRUE(fields[0].toDouble() > 1.7e9);
     }
-    EXPECT_EQ(withSource(estimates, QStringLiteral("station")).size() - 1,
-              info.value(QStringLiteral("estimates_by_source")).toObject().value(QStringLiteral("station")).toInteger());
+    EXPECT_EQ(
+        withSource(estimates, QStringLiteral("station")).size() - 1,
+        info.value(QStringLiteral("estimates_by_source")).toObject().value(QStringLiteral("station")).toInteger());
 
     // One row per RPP report; the phases are what `reloki estimate` reads.
     const QStringList measurements = exportLines(session->path, session->file("m.csv"), QStringLiteral("measurements"));
@@ -176,7 +180,8 @@ TEST(SessionCli, ExportedCsvReadsBackWithItsExactColumnsAndTheCountsInfoGives)
     EXPECT_EQ(readLines(session->file("reestimated.csv")).size(), measurements.size());
 
     // To stdout.
-    const CliRun toStdout = runReloki({QStringLiteral("export"), session->path, QStringLiteral("--csv"), QStringLiteral("-")}, kTimeoutMs);
+    const CliRun toStdout =
+        runReloki({QStringLiteral("export"), session->path, QStringLiteral("--csv"), QStringLiteral("-")}, kTimeoutMs);
     ASSERT_EQ(toStdout.exitCode, 0) << describe(toStdout);
     EXPECT_EQ(toStdout.out, QString::fromUtf8(fileBytes(session->file("estimates.csv"))));
 }
@@ -199,9 +204,14 @@ TEST(SessionCli, ExportsTheSweepReadingsWithTheirCells)
         cells.insert(fields[2]);
     }
     EXPECT_EQ(cells.size(), session->counts.markers);
-    EXPECT_EQ(infoJson(session->path).value(QStringLiteral("markers_by_kind")).toObject().value(QStringLiteral("sweep_cell")).toInteger(),
+    EXPECT_EQ(infoJson(session->path)
+                  .value(QStringLiteral("markers_by_kind"))
+                  .toObject()
+                  .value(QStringLiteral("sweep_cell"))
+                  .toInteger(),
               session->counts.markers);
-    EXPECT_TRUE(rows[1].contains(QStringLiteral(",1,0,1.5,-180,-90,2,"))) << rows[1].toStdString(); // board 1, cell 0, source 2
+    EXPECT_TRUE(rows[1].contains(QStringLiteral(",1,0,1.5,-180,-90,2,")))
+        << rows[1].toStdString(); // board 1, cell 0, source 2
 }
 
 TEST(SessionCli, AReplayGivesTheRecordedStationEstimatesToTheLastDigit)
@@ -211,13 +221,14 @@ TEST(SessionCli, AReplayGivesTheRecordedStationEstimatesToTheLastDigit)
     options.thresholdChangeS = 7.0;
     options.thresholdDeg = 115.0;
     const auto session = recordFixture(options);
-    const QStringList recorded = withSource(exportLines(session->path, session->file("estimates.csv")), QStringLiteral("station"));
+    const QStringList recorded =
+        withSource(exportLines(session->path, session->file("estimates.csv")), QStringLiteral("station"));
     ASSERT_GT(recorded.size(), 300);
     expectSameLines(replayLines(session->path, session->file("replay.csv")), recorded);
 
     // In (accelerated) real time too.
-    const CliRun paced = runReloki({QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("10"),
-                                    QStringLiteral("--csv"), session->file("paced.csv")},
+    const CliRun paced = runReloki({QStringLiteral("replay"), session->path, QStringLiteral("--speed"),
+                                    QStringLiteral("10"), QStringLiteral("--csv"), session->file("paced.csv")},
                                    kTimeoutMs);
     ASSERT_EQ(paced.exitCode, 0) << describe(paced);
     expectSameLines(readLines(session->file("paced.csv")), recorded);
@@ -229,9 +240,10 @@ TEST(SessionCli, AFileTheRecorderWroteReplaysToItsOwnStationEstimates)
     // replay that file: the station's re-estimates equal the live ones.
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("live.db"));
-    const CliRun record = runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
-                                     QStringLiteral("60"), QStringLiteral("--output"), path},
-                                    kTimeoutMs);
+    const CliRun record =
+        runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
+                   QStringLiteral("60"), QStringLiteral("--output"), path},
+                  kTimeoutMs);
     ASSERT_EQ(record.exitCode, 0) << describe(record);
     const QJsonObject info = infoJson(path);
     EXPECT_TRUE(info.value(QStringLiteral("complete")).toBool());
@@ -248,19 +260,22 @@ TEST(SessionCli, AReplayReestimatesWithAnotherConfigOrMethod)
     SessionFixtureOptions options;
     options.durationS = 10.0;
     const auto session = recordFixture(options);
-    const QStringList recorded = withSource(exportLines(session->path, session->file("estimates.csv")), QStringLiteral("station"));
+    const QStringList recorded =
+        withSource(exportLines(session->path, session->file("estimates.csv")), QStringLiteral("station"));
 
     // The board's own parameters, as the recording keeps them.
     QString snapshot;
     {
         RecordedFile file(session->path);
         ASSERT_TRUE(file.opened());
-        snapshot = file.value(QStringLiteral("SELECT json FROM parameters WHERE slot = 2 ORDER BY id DESC LIMIT 1")).toString();
+        snapshot = file.value(QStringLiteral("SELECT json FROM parameters WHERE slot = 2 ORDER BY id DESC LIMIT 1"))
+                       .toString();
     }
     ASSERT_FALSE(snapshot.isEmpty());
     const QString same = session->file("same.json");
     ASSERT_TRUE(writeBytes(same, snapshot.toUtf8()));
-    expectSameLines(replayLines(session->path, session->file("same.csv"), {QStringLiteral("--config"), same}), recorded);
+    expectSameLines(replayLines(session->path, session->file("same.csv"), {QStringLiteral("--config"), same}),
+                    recorded);
 
     // A lower threshold masks more pairs; the rows stay the same RPPs.
     Result<ConfigFile> lower = parseConfigJson(snapshot.toStdString());
@@ -268,7 +283,8 @@ TEST(SessionCli, AReplayReestimatesWithAnotherConfigOrMethod)
     lower.value().parameters["pdoa.threshold_deg"] = 95.0;
     const QString lowerPath = session->file("lower.json");
     ASSERT_FALSE(saveConfigFile(*lower, lowerPath.toStdString()));
-    const QStringList reestimated = replayLines(session->path, session->file("lower.csv"), {QStringLiteral("--config"), lowerPath});
+    const QStringList reestimated =
+        replayLines(session->path, session->file("lower.csv"), {QStringLiteral("--config"), lowerPath});
     ASSERT_EQ(reestimated.size(), recorded.size());
     int moreMasked = 0;
     for (qsizetype i = 1; i < recorded.size(); ++i) {
@@ -281,7 +297,8 @@ TEST(SessionCli, AReplayReestimatesWithAnotherConfigOrMethod)
     EXPECT_GT(moreMasked, (recorded.size() - 1) / 10);
 
     // The paper's incidence model moves the bearings.
-    const QStringList paper = replayLines(session->path, session->file("paper.csv"), {QStringLiteral("--method"), QStringLiteral("paper")});
+    const QStringList paper =
+        replayLines(session->path, session->file("paper.csv"), {QStringLiteral("--method"), QStringLiteral("paper")});
     ASSERT_EQ(paper.size(), recorded.size());
     int moved = 0;
     for (qsizetype i = 1; i < recorded.size(); ++i)
@@ -290,11 +307,13 @@ TEST(SessionCli, AReplayReestimatesWithAnotherConfigOrMethod)
 
     // A config that is not one, or names no file, is a usage error.
     const QString broken = session->file("broken.json");
-    ASSERT_TRUE(writeBytes(broken, QByteArrayLiteral("{\"schema_version\": 1, \"parameters\": {\"pdoa.threshold_deg\": 500}}")));
+    ASSERT_TRUE(writeBytes(
+        broken, QByteArrayLiteral("{\"schema_version\": 1, \"parameters\": {\"pdoa.threshold_deg\": 500}}")));
     for (const QString &config : {broken, session->file("missing.json")}) {
-        const CliRun run = runReloki({QStringLiteral("replay"), session->path, QStringLiteral("--max"), QStringLiteral("--config"),
-                                      config, QStringLiteral("--csv"), session->file("never.csv")},
-                                     kTimeoutMs);
+        const CliRun run =
+            runReloki({QStringLiteral("replay"), session->path, QStringLiteral("--max"), QStringLiteral("--config"),
+                       config, QStringLiteral("--csv"), session->file("never.csv")},
+                      kTimeoutMs);
         EXPECT_EQ(run.exitCode, 2) << describe(run);
         EXPECT_TRUE(run.err.contains(config)) << describe(run);
         EXPECT_FALSE(QFile::exists(session->file("never.csv")));
@@ -334,16 +353,19 @@ TEST(SessionCli, TruncatedDamagedEmptyRandomAndForeignFilesAreRefusedByEveryComm
         const QString path = dir.filePath(file.name);
         const QString out = dir.filePath(QStringLiteral("out.csv"));
         for (const QStringList &command :
-             {QStringList{QStringLiteral("info"), path}, QStringList{QStringLiteral("info"), path, QStringLiteral("--json")},
+             {QStringList{QStringLiteral("info"), path},
+              QStringList{QStringLiteral("info"), path, QStringLiteral("--json")},
               QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), out},
-              QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), out, QStringLiteral("--what"), QStringLiteral("measurements")},
+              QStringList{QStringLiteral("export"), path, QStringLiteral("--csv"), out, QStringLiteral("--what"),
+                          QStringLiteral("measurements")},
               QStringList{QStringLiteral("export"), path, QStringLiteral("--mcap"), out},
               QStringList{QStringLiteral("replay"), path, QStringLiteral("--max"), QStringLiteral("--csv"), out}}) {
             const CliRun run = runReloki(command, kTimeoutMs);
             const std::string what = command.join(QLatin1Char(' ')).toStdString() + "\n" + describe(run);
             ASSERT_NE(run.exitCode, -1) << "crashed: " << what;
             EXPECT_EQ(run.exitCode, file.exitCode) << what;
-            EXPECT_TRUE(run.err.startsWith(QStringLiteral("reloki ") + command.first() + QStringLiteral(": ") + path + QStringLiteral(": ")))
+            EXPECT_TRUE(run.err.startsWith(QStringLiteral("reloki ") + command.first() + QStringLiteral(": ") + path +
+                                           QStringLiteral(": ")))
                 << what;
             EXPECT_EQ(run.err.count(QLatin1Char('\n')), 1) << "one clear line: " << what;
             EXPECT_FALSE(QFile::exists(out)) << "no half output: " << what;
@@ -367,9 +389,10 @@ TEST(SessionCli, ADamagedFilesManyProblemsAreOneLineAndVerboseListsThem)
     const QString damaged = dir.filePath(QStringLiteral("damaged.db"));
     ASSERT_TRUE(writeBytes(damaged, bytes));
     const QString out = dir.filePath(QStringLiteral("out.csv"));
-    for (const QStringList &command : {QStringList{QStringLiteral("info"), damaged},
-                                       QStringList{QStringLiteral("export"), damaged, QStringLiteral("--csv"), out},
-                                       QStringList{QStringLiteral("replay"), damaged, QStringLiteral("--max"), QStringLiteral("--csv"), out}}) {
+    for (const QStringList &command :
+         {QStringList{QStringLiteral("info"), damaged},
+          QStringList{QStringLiteral("export"), damaged, QStringLiteral("--csv"), out},
+          QStringList{QStringLiteral("replay"), damaged, QStringLiteral("--max"), QStringLiteral("--csv"), out}}) {
         const CliRun brief = runReloki(command, kTimeoutMs);
         const std::string what = command.join(QLatin1Char(' ')).toStdString() + "\n" + describe(brief);
         EXPECT_EQ(brief.exitCode, 1) << what;
@@ -396,20 +419,23 @@ TEST(SessionCli, UsageErrorsExitTwoAndSayWhatIsWrong)
         {{QStringLiteral("info"), session->path, session->path}, QStringLiteral("one recording at a time")},
         {{QStringLiteral("info"), session->path, QStringLiteral("--bogus")}, QStringLiteral("bogus")},
         {{QStringLiteral("export"), session->path}, QStringLiteral("--csv OUT.csv is required")},
-        {{QStringLiteral("export"), session->path, QStringLiteral("--csv"), out, QStringLiteral("--what"), QStringLiteral("everything")},
+        {{QStringLiteral("export"), session->path, QStringLiteral("--csv"), out, QStringLiteral("--what"),
+          QStringLiteral("everything")},
          QStringLiteral("--what must be estimates, measurements or sweep, got 'everything'")},
         {{QStringLiteral("export"), session->path, QStringLiteral("--csv"), session->file("no/such/folder/out.csv")},
          QStringLiteral("--csv: cannot create")},
         {{QStringLiteral("replay"), session->path}, QStringLiteral("--csv OUT.csv is required")},
-        {{QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("20"), QStringLiteral("--csv"), out},
+        {{QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("20"),
+          QStringLiteral("--csv"), out},
          QStringLiteral("--speed must be a number from 0.1 to 10, got '20'")},
-        {{QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("fast"), QStringLiteral("--csv"), out},
+        {{QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("fast"),
+          QStringLiteral("--csv"), out},
          QStringLiteral("--speed must be a number from 0.1 to 10, got 'fast'")},
-        {{QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("2"), QStringLiteral("--max"),
-          QStringLiteral("--csv"), out},
+        {{QStringLiteral("replay"), session->path, QStringLiteral("--speed"), QStringLiteral("2"),
+          QStringLiteral("--max"), QStringLiteral("--csv"), out},
          QStringLiteral("--speed and --max exclude each other")},
-        {{QStringLiteral("replay"), session->path, QStringLiteral("--max"), QStringLiteral("--method"), QStringLiteral("guess"),
-          QStringLiteral("--csv"), out},
+        {{QStringLiteral("replay"), session->path, QStringLiteral("--max"), QStringLiteral("--method"),
+          QStringLiteral("guess"), QStringLiteral("--csv"), out},
          QStringLiteral("--method must be exact or paper, got 'guess'")},
     };
     for (const auto &[arguments, message] : cases) {
@@ -423,6 +449,7 @@ TEST(SessionCli, UsageErrorsExitTwoAndSayWhatIsWrong)
     for (const char *command : {"info", "export", "replay"}) {
         const CliRun help = runReloki({QString::fromLatin1(command), QStringLiteral("--help")}, kTimeoutMs);
         EXPECT_EQ(help.exitCode, 0) << describe(help);
-        EXPECT_TRUE(help.out.startsWith(QStringLiteral("Usage: reloki ") + QString::fromLatin1(command))) << describe(help);
+        EXPECT_TRUE(help.out.startsWith(QStringLiteral("Usage: reloki ") + QString::fromLatin1(command)))
+            << describe(help);
     }
 }

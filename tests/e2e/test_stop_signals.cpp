@@ -95,10 +95,7 @@ bool waitForOutput(QProcess &process, const QString &part, int timeoutMs, QStrin
         timeoutMs);
 }
 
-std::string signalName(int signal)
-{
-    return signal == SIGINT ? "SIGINT" : "SIGTERM";
-}
+std::string signalName(int signal) { return signal == SIGINT ? "SIGINT" : "SIGTERM"; }
 
 /// A recording of the simulated boards, 6 s (about 500 frames), made once.
 class StopSignals : public ::testing::TestWithParam<int> {
@@ -107,9 +104,10 @@ protected:
     {
         s_dir = std::make_unique<QTemporaryDir>();
         s_recording = s_dir->filePath(QStringLiteral("recording.db"));
-        const CliRun run = runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
-                                      QStringLiteral("6"), QStringLiteral("--output"), s_recording},
-                                     60'000);
+        const CliRun run =
+            runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
+                       QStringLiteral("6"), QStringLiteral("--output"), s_recording},
+                      60'000);
         ASSERT_EQ(run.exitCode, 0) << describe(run);
     }
     static void TearDownTestSuite() { s_dir.reset(); }
@@ -194,7 +192,8 @@ TEST_P(StopSignals, ConformStopsWithNoVerdict)
     const CliRun run = stopWith(process, GetParam(), &tookMs);
     EXPECT_GE(tookMs, 0) << signalName(GetParam()) << " did not stop it within " << kStopWithinMs << " ms";
     EXPECT_EQ(run.exitCode, 1) << describe(run);
-    EXPECT_TRUE(run.err.contains(QStringLiteral("stopped before every check was made: nothing was written"))) << describe(run);
+    EXPECT_TRUE(run.err.contains(QStringLiteral("stopped before every check was made: nothing was written")))
+        << describe(run);
     EXPECT_FALSE(run.out.contains(QStringLiteral(" pass "))) << "no verdict: " << describe(run);
 }
 
@@ -245,7 +244,8 @@ TEST_F(StopSignals, AReplayWhoseFileFailsAsItStartsEndsWithTheError)
         db.setDatabaseName(damaged);
         ASSERT_TRUE(db.open());
         QSqlQuery update(db);
-        ASSERT_TRUE(update.exec(QStringLiteral("UPDATE frames SET host_us = (SELECT host_us FROM frames WHERE id = 249) + 0.5 WHERE id = 250")));
+        ASSERT_TRUE(update.exec(QStringLiteral(
+            "UPDATE frames SET host_us = (SELECT host_us FROM frames WHERE id = 249) + 0.5 WHERE id = 250")));
         ASSERT_EQ(update.numRowsAffected(), 1);
         db.close();
     }
@@ -266,7 +266,8 @@ TEST_F(StopSignals, AReplayWhoseFileFailsAsItStartsEndsWithTheError)
         ASSERT_TRUE(ended) << pace.toStdString() << ": still running after 10 s\n" << describe(run);
         EXPECT_LT(clock.elapsed(), 5000) << pace.toStdString();
         EXPECT_EQ(run.exitCode, 1) << pace.toStdString() << "\n" << describe(run);
-        EXPECT_TRUE(run.err.contains(QStringLiteral("frame 250 has a host time that is not an integer"))) << describe(run);
+        EXPECT_TRUE(run.err.contains(QStringLiteral("frame 250 has a host time that is not an integer")))
+            << describe(run);
         EXPECT_EQ(run.err.count(QLatin1Char('\n')), 1) << describe(run);
         EXPECT_FALSE(QFileInfo::exists(m_dir.filePath(QStringLiteral("damaged.csv")))) << describe(run);
     }

@@ -23,7 +23,6 @@ QCoreApplication app(argc, argv);
 
 constexpr int kTimeoutMs = 170'000;
 
-
 } // namespace
 
 TEST(TrackCli, ShortRunMeetsTheTargetAndEndsWithJson)
@@ -69,10 +68,12 @@ TEST(TrackCli, BadOptionsExitWithUsageError)
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--duration"), QStringLiteral("nan")},
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--seed"), QStringLiteral("x")},
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--range-sigma"), QStringLiteral("-1")},
-        {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--bearing-sigma-deg"), QStringLiteral("95")},
+        {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--bearing-sigma-deg"),
+         QStringLiteral("95")},
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--process-noise"), QStringLiteral("0")},
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--lowpass-alpha"), QStringLiteral("2")},
-        {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--calibration"), QStringLiteral("maybe")},
+        {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--calibration"),
+         QStringLiteral("maybe")},
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("--no-such-option")},
         {QStringLiteral("track"), QStringLiteral("--simulate"), QStringLiteral("extra")},
     };

@@ -56,8 +56,9 @@ public:
     /// then a byte that is not well-formed UTF-8.
     std::string text(std::size_t maxBytes = 400)
     {
-        static const char *const kPieces[] = {"a", "Z", "0", " ", ".", "\xC3\xA9", "\xCE\xBB", "\xE2\x82\xAC",
-                                              "\xE6\x97\xA5", "\xF0\x9F\x93\xA1", "\x00", "\x7F"};
+        static const char *const kPieces[] = {
+            "a",    "Z",   "0", " ", ".", "\xC3\xA9", "\xCE\xBB", "\xE2\x82\xAC", "\xE6\x97\xA5", "\xF0\x9F\x93\xA1",
+            "\x00", "\x7F"};
         static const char kInvalid[] = {'\x80', '\xBF', '\xC0', '\xC1', '\xE0', '\xED', '\xF4', '\xF5', '\xFF'};
         const std::size_t target = static_cast<std::size_t>(below(static_cast<int>(maxBytes) + 1));
         std::string out;

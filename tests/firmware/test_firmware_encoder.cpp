@@ -120,7 +120,8 @@ TEST(FirmwareEncoder, BoardInfoMatchesTheStationForRandomFields)
         c.array_kind = static_cast<std::uint8_t>(m.arrayKind);
         for (int a = 0; a < 4; ++a)
             for (int axis = 0; axis < 3; ++axis)
-                c.antenna_mm[a][axis] = m.antennaPositionsMm[static_cast<std::size_t>(a)][static_cast<std::size_t>(axis)];
+                c.antenna_mm[a][axis] =
+                    m.antennaPositionsMm[static_cast<std::size_t>(a)][static_cast<std::size_t>(axis)];
         c.channel = m.channel;
         checkAgainstStation(reloki_encode_board_info, c, m, rnd.integer<std::uint16_t>(), rnd.u64());
     }
@@ -185,7 +186,8 @@ TEST(FirmwareEncoder, NanAndInfinityCrossBitForBit)
     for (int round = 0; round < kRounds; ++round) {
         RppReport m = randomRpp(rnd);
         const std::uint32_t special[] = {0x7FC00000u, 0x7F800001u, 0xFFFFFFFFu, 0x7F800000u, 0xFF800000u, 0x80000000u};
-        std::uint32_t bits = special[rnd.below(6)] ^ (rnd.chance(2) ? 0u : static_cast<std::uint32_t>(rnd.below(0x3FFFFF)));
+        std::uint32_t bits =
+            special[rnd.below(6)] ^ (rnd.chance(2) ? 0u : static_cast<std::uint32_t>(rnd.below(0x3FFFFF)));
         if ((bits & 0x7F800000u) != 0x7F800000u)
             bits = special[0];
         std::memcpy(&m.rangeM, &bits, 4);
@@ -305,7 +307,10 @@ TEST(FirmwareEncoder, CirReplyMatchesTheStationUpTo63Taps)
                 taps[a].push_back({t.i, t.q});
             }
         }
-        const reloki_cir_reply c{m.sourceId, m.rppSeq, m.firstTapIndex, static_cast<std::uint8_t>(count),
+        const reloki_cir_reply c{m.sourceId,
+                                 m.rppSeq,
+                                 m.firstTapIndex,
+                                 static_cast<std::uint8_t>(count),
                                  {taps[0].data(), taps[1].data(), taps[2].data(), taps[3].data()}};
         checkAgainstStation(reloki_encode_cir_reply, c, m, rnd.integer<std::uint16_t>(), rnd.u64());
     }
@@ -373,10 +378,12 @@ TEST(FirmwareEncoder, CutsAStringOnACharacterBoundaryWithin255Bytes)
     ASSERT_EQ(reloki_encode_log_line(&out, &log), 16u + 2u + 254u + 4u);
     EXPECT_EQ(buffer[17], 254);
 
-    const std::string invalid = "a\xFF" "b";
+    const std::string invalid = "a\xFF"
+                                "b";
     const reloki_log_line bad{RELOKI_LOG_INFO, textOf(invalid)};
     ASSERT_EQ(reloki_encode_log_line(&out, &bad), 16u + 2u + 5u + 4u);
-    EXPECT_EQ(std::string(reinterpret_cast<const char *>(buffer + 18), 5), "a\xEF\xBF\xBD" "b");
+    EXPECT_EQ(std::string(reinterpret_cast<const char *>(buffer + 18), 5), "a\xEF\xBF\xBD"
+                                                                           "b");
 }
 
 TEST(FirmwareEncoder, MatchesTheCrcCheckValue)

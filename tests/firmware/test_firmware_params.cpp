@@ -131,9 +131,17 @@ TEST(FirmwareParams, ValidationGivesTheStationsAckCodes)
     for (std::size_t n = 0; n < schema.size(); ++n) {
         const ParameterSpec &spec = schema.at(n);
         SCOPED_TRACE(spec.name);
-        std::vector<ParameterValue> values{true, false, std::int32_t{0}, std::int32_t{-1},
+        std::vector<ParameterValue> values{true,
+                                           false,
+                                           std::int32_t{0},
+                                           std::int32_t{-1},
                                            std::numeric_limits<std::int32_t>::min(),
-                                           std::numeric_limits<std::int32_t>::max(), 0.0, -0.0, inf, -inf, nan};
+                                           std::numeric_limits<std::int32_t>::max(),
+                                           0.0,
+                                           -0.0,
+                                           inf,
+                                           -inf,
+                                           nan};
         for (const double edge : {spec.minimum, spec.maximum}) {
             values.push_back(edge);
             values.push_back(std::nextafter(edge, inf));

@@ -167,8 +167,8 @@ Stream randomStream(RandomValues &rnd, int items)
                 s.expect(RELOKI_REQUEST_BOARD_TYPE, 0x04, seq, timeUs);
                 ++s.boardTypes;
             } else {
-                encodeRawFrame(0x7E, std::vector<std::uint8_t>(static_cast<std::size_t>(rnd.below(40)), 1), seq,
-                               timeUs, s.bytes);
+                encodeRawFrame(0x7E, std::vector<std::uint8_t>(static_cast<std::size_t>(rnd.below(40)), 1), seq, timeUs,
+                               s.bytes);
                 s.expect(RELOKI_REQUEST_UNKNOWN_TYPE, 0x7E, seq, timeUs);
                 ++s.unknownTypes;
             }
@@ -306,7 +306,8 @@ TEST(FirmwareParser, PollApiDeliversTheSameAsTheCallback)
         reloki_request request;
         while (pos < stream.bytes.size()) {
             // As a main loop draining a receive ring: push what fits, poll until dry.
-            const std::size_t offered = std::min(stream.bytes.size() - pos, static_cast<std::size_t>(1 + rnd.below(4096)));
+            const std::size_t offered =
+                std::min(stream.bytes.size() - pos, static_cast<std::size_t>(1 + rnd.below(4096)));
             const std::size_t taken = reloki_parser_push(parser.get(), stream.bytes.data() + pos, offered);
             ASSERT_GT(taken, 0u);
             pos += taken;

@@ -37,7 +37,8 @@ inline void initializeSessionFile(int *argc, char ***argv)
 inline void writeSessionFile(const std::uint8_t *data, std::size_t size)
 {
     const QString &path = sessionFilePath();
-    for (const QString &suffix : {QString(), QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")})
+    for (const QString &suffix :
+         {QString(), QStringLiteral("-wal"), QStringLiteral("-shm"), QStringLiteral("-journal")})
         QFile::remove(path + suffix);
     QFile file(path);
     if (!file.open(QIODevice::WriteOnly) ||

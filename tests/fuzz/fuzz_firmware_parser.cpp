@@ -150,7 +150,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     std::vector<StationFrame> stationFrames;
     station.feed(
         std::span(data, size),
-        [&](DecodedFrame &&frame) { stationFrames.push_back({frame.type, frame.seq, false, std::move(frame.message)}); },
+        [&](DecodedFrame &&frame) {
+            stationFrames.push_back({frame.type, frame.seq, false, std::move(frame.message)});
+        },
         [&](const DecodedFrame &frame, bool unknownType) {
             stationFrames.push_back({frame.type, frame.seq, unknownType, std::nullopt});
         });
@@ -176,8 +178,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
         int acks = 0;
         reader.feed(std::span(answer, bytes), [&](DecodedFrame &&frame) {
             const auto *ack = std::get_if<Ack>(&frame.message);
-            require(ack && ack->requestType == r.type && ack->requestSeq == r.seq &&
-                    ack->code == AckCode::BadRequest && !ack->detail.empty());
+            require(ack && ack->requestType == r.type && ack->requestSeq == r.seq && ack->code == AckCode::BadRequest &&
+                    !ack->detail.empty());
             ++acks;
         });
         require(acks == 1);

@@ -84,7 +84,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size
     std::size_t pos = 0;
     while (pos < size) {
         const std::size_t chunk = std::min<std::size_t>(size - pos, 1u + data[pos] % 64u);
-        chunked.feed(bytes.subspan(pos, chunk), [&](DecodedFrame &&frame) { collect(chunkedFrames, std::move(frame)); });
+        chunked.feed(bytes.subspan(pos, chunk),
+                     [&](DecodedFrame &&frame) { collect(chunkedFrames, std::move(frame)); });
         require(chunked.bufferedBytes() < kMaxFrameBytes);
         pos += chunk;
     }

@@ -48,7 +48,8 @@ void require(bool condition, int line = __builtin_LINE())
 QString g_path;
 
 /// Runs the event loop for `ms` of wall time or until `done`.
-void runFor(int ms, const std::function<bool()> &done = [] { return false; })
+void runFor(
+    int ms, const std::function<bool()> &done = [] { return false; })
 {
     QElapsedTimer wall;
     wall.start();

@@ -32,10 +32,7 @@ void require(bool condition)
 
 QString g_path;
 
-void requireNamesFile(const std::string &error)
-{
-    require(error.find(g_path.toStdString()) != std::string::npos);
-}
+void requireNamesFile(const std::string &error) { require(error.find(g_path.toStdString()) != std::string::npos); }
 
 void readAll(reloki::SessionReader &reader)
 {

@@ -34,7 +34,8 @@ inline proto::BoardInfo rtaBoardInfo(std::uint16_t boardId = 3)
     const auto positions = rtaGeometry().positions();
     for (std::size_t n = 0; n < 4; ++n)
         for (std::size_t axis = 0; axis < 3; ++axis)
-            info.antennaPositionsMm[n][axis] = static_cast<float>(positions[n](static_cast<Eigen::Index>(axis)) * 1000.0);
+            info.antennaPositionsMm[n][axis] =
+                static_cast<float>(positions[n](static_cast<Eigen::Index>(axis)) * 1000.0);
     return info;
 }
 

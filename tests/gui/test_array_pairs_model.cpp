@@ -125,7 +125,8 @@ void TestArrayPairsModel::showsRowVectorsAndBaselines()
     // (2,1): A2 - A1 = (-d, d, 0).
     QCOMPARE(display(model, 0, ArrayPairsModel::RowXColumn), QStringLiteral("-0.707"));
     QCOMPARE(display(model, 0, ArrayPairsModel::RowYColumn), QStringLiteral("0.707"));
-    const double raw = model.data(model.index(0, ArrayPairsModel::BaselineColumn), ArrayPairsModel::RawValueRole).toDouble();
+    const double raw =
+        model.data(model.index(0, ArrayPairsModel::BaselineColumn), ArrayPairsModel::RawValueRole).toDouble();
     QVERIFY(std::abs(raw - d * std::sqrt(2.0)) < 1e-12);
 }
 

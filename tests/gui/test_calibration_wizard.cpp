@@ -84,10 +84,7 @@ std::array<double, kPairCount> expectedBiasesDeg(std::uint64_t seed)
     return expected;
 }
 
-double angleDifferenceDeg(double aDeg, double bDeg)
-{
-    return radToDeg(wrapAngle(degToRad(aDeg - bDeg)));
-}
+double angleDifferenceDeg(double aDeg, double bDeg) { return radToDeg(wrapAngle(degToRad(aDeg - bDeg))); }
 
 /// The window on the sweep rig, with its own state and pipeline, as
 /// station_main composes them.
@@ -134,17 +131,20 @@ struct Station {
         QCOMPARE(wizard->currentId(), int(CalibrationWizard::CapturePage));
         QCOMPARE(wizard->captureState(), CalibrationWizard::Capture::Running);
     }
-    int progressValue() const { return wizard->findChild<QProgressBar *>(QStringLiteral("calibrationProgress"))->value(); }
+    int progressValue() const
+    {
+        return wizard->findChild<QProgressBar *>(QStringLiteral("calibrationProgress"))->value();
+    }
     /// The board's values as a fresh read all returns them.
     std::optional<ParameterValues> readBoard()
     {
         std::optional<ParameterValues> read;
-        const QMetaObject::Connection connection = QObject::connect(
-            &pipeline, &PipelineHost::parametersRead, window.get(),
-            [&read](int slot, bool ok, const QString &, const ParameterValues &values) {
-                if (slot == 0 && ok)
-                    read = values;
-            });
+        const QMetaObject::Connection connection =
+            QObject::connect(&pipeline, &PipelineHost::parametersRead, window.get(),
+                             [&read](int slot, bool ok, const QString &, const ParameterValues &values) {
+                                 if (slot == 0 && ok)
+                                     read = values;
+                             });
         pipeline.readParameters(0);
         if (!QTest::qWaitFor([&read] { return read.has_value(); }, kBoardTimeoutMs))
             qWarning("the board did not answer a read all");
@@ -174,7 +174,8 @@ bool captureUnderway(Station &station, int kept)
 double realValue(const ParameterValues &values, const std::string &name)
 {
     const auto found = values.find(name);
-    return found != values.end() && std::holds_alternative<double>(found->second) ? std::get<double>(found->second) : NAN;
+    return found != values.end() && std::holds_alternative<double>(found->second) ? std::get<double>(found->second)
+                                                                                  : NAN;
 }
 
 } // namespace
@@ -203,7 +204,8 @@ void TestCalibrationWizard::aSweepRecoversTheInjectedOffsetsWritesThemAndASecond
     QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
     QCOMPARE(wizard.findChild<QSpinBox *>(QStringLiteral("calibrationReadings"))->value(),
              CalibrationWizard::kDefaultReadings);
-    QCOMPARE(wizard.findChild<QSpinBox *>(QStringLiteral("calibrationWarmUp"))->value(), CalibrationWizard::kDefaultWarmUp);
+    QCOMPARE(wizard.findChild<QSpinBox *>(QStringLiteral("calibrationWarmUp"))->value(),
+             CalibrationWizard::kDefaultWarmUp);
     station.startSweepCalibration();
     if (QTest::currentTestFailed())
         return;
@@ -231,11 +233,16 @@ void TestCalibrationWizard::aSweepRecoversTheInjectedOffsetsWritesThemAndASecond
                                 .arg(foundDeg)
                                 .arg(expected[pair])));
         QCOMPARE(result.biases->nowRad[pair], 0.0);
-        QCOMPARE(table->item(int(pair), CalibrationWizard::CalibratedColumn)->text(), QString::number(foundDeg, 'f', 2));
+        QCOMPARE(table->item(int(pair), CalibrationWizard::CalibratedColumn)->text(),
+                 QString::number(foundDeg, 'f', 2));
     }
     QVERIFY2(result.biases->after.medianDeg < 0.5 * result.biases->before.medianDeg,
-             qPrintable(QStringLiteral("median %1 -> %2 deg").arg(result.biases->before.medianDeg).arg(result.biases->after.medianDeg)));
-    QVERIFY(wizard.findChild<QLabel *>(QStringLiteral("calibrationErrorBefore"))->text().startsWith(QStringLiteral("median ")));
+             qPrintable(QStringLiteral("median %1 -> %2 deg")
+                            .arg(result.biases->before.medianDeg)
+                            .arg(result.biases->after.medianDeg)));
+    QVERIFY(wizard.findChild<QLabel *>(QStringLiteral("calibrationErrorBefore"))
+                ->text()
+                .startsWith(QStringLiteral("median ")));
 
     // Write: each value verified by read-back, the outcome per parameter.
     auto *write = wizard.findChild<QPushButton *>(QStringLiteral("calibrationWrite"));
@@ -259,8 +266,8 @@ void TestCalibrationWizard::aSweepRecoversTheInjectedOffsetsWritesThemAndASecond
     ConfigDocument &document = station.window->configEditor()->document();
     for (const auto &[name, value] : wizard.writes()) {
         QCOMPARE(realValue(*board, name), std::get<double>(value));
-        QTRY_VERIFY_WITH_TIMEOUT(document.baselineValue(name) && std::get<double>(*document.baselineValue(name)) ==
-                                                                      std::get<double>(value),
+        QTRY_VERIFY_WITH_TIMEOUT(document.baselineValue(name) &&
+                                     std::get<double>(*document.baselineValue(name)) == std::get<double>(value),
                                  kBoardTimeoutMs);
     }
 
@@ -279,9 +286,9 @@ void TestCalibrationWizard::aSweepRecoversTheInjectedOffsetsWritesThemAndASecond
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         QCOMPARE(radToDeg(again.biases->nowRad[pair]), std::get<double>(written[pair].second));
         const double changeDeg = radToDeg(wrapAngle(again.biases->calibratedRad[pair] - again.biases->nowRad[pair]));
-        QVERIFY2(std::abs(changeDeg) < 1.0, qPrintable(QStringLiteral("%1: change %2 deg")
-                                                           .arg(QString::fromStdString(pairLabel(pair)))
-                                                           .arg(changeDeg)));
+        QVERIFY2(std::abs(changeDeg) < 1.0,
+                 qPrintable(
+                     QStringLiteral("%1: change %2 deg").arg(QString::fromStdString(pairLabel(pair))).arg(changeDeg)));
     }
     QVERIFY(again.biases->before.medianDeg < 0.5 * result.biases->before.medianDeg);
 }

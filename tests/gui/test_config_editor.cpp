@@ -46,10 +46,7 @@ QStringList strings(std::initializer_list<const char *> items)
     return list;
 }
 
-double real(const ParameterValue &value)
-{
-    return std::get<double>(value);
-}
+double real(const ParameterValue &value) { return std::get<double>(value); }
 
 /// An editor attached to board 3 in slot 0, with its values read.
 struct OnlineEditor {
@@ -146,13 +143,17 @@ void TestConfigEditor::showsValueAndDefaultInDisplayUnits()
 {
     OnlineEditor online;
     QCOMPARE(valueText(online.editor, QString::fromLatin1(kThreshold)), QStringLiteral("165 deg"));
-    QCOMPARE(online.editor.model()->indexOf(QString::fromLatin1(kThreshold), ConfigTreeModel::DefaultColumn).data().toString(),
+    QCOMPARE(online.editor.model()
+                 ->indexOf(QString::fromLatin1(kThreshold), ConfigTreeModel::DefaultColumn)
+                 .data()
+                 .toString(),
              QStringLiteral("165 deg"));
     QCOMPARE(valueText(online.editor, QStringLiteral("twr.range_offset_m")), QStringLiteral("0 cm"));
     QCOMPARE(valueText(online.editor, QStringLiteral("radio.channel")), QStringLiteral("5"));
     QCOMPARE(valueText(online.editor, QStringLiteral("report.raw_iq")), QStringLiteral("true"));
     // The board's id differs from the schema default, so it shows modified.
-    const QModelIndex nodeId = online.editor.model()->indexOf(QStringLiteral("board.node_id"), ConfigTreeModel::ValueColumn);
+    const QModelIndex nodeId =
+        online.editor.model()->indexOf(QStringLiteral("board.node_id"), ConfigTreeModel::ValueColumn);
     QCOMPARE(nodeId.data().toString(), QStringLiteral("3"));
     QVERIFY(nodeId.data(ConfigTreeModel::ModifiedRole).toBool());
     QVERIFY(stateText(online.editor, QStringLiteral("board.node_id")).contains(QStringLiteral("needs reboot")));
@@ -322,7 +323,8 @@ void TestConfigEditor::failedWriteKeepsTheEditWithTheBoardsReason()
     QCOMPARE(document.state(kThreshold), ParameterSyncState::Failed);
     QCOMPARE(real(document.value(kThreshold)), 150.0);
     QCOMPARE(document.pendingCount(), 1);
-    QCOMPARE(stateText(online.editor, QString::fromLatin1(kThreshold)), QStringLiteral("failed: flash error: sector 3"));
+    QCOMPARE(stateText(online.editor, QString::fromLatin1(kThreshold)),
+             QStringLiteral("failed: flash error: sector 3"));
     QVERIFY(online.editor.statusText().contains(QStringLiteral("flash error: sector 3")));
     // Writing again retries it.
     QVERIFY(document.writePending());
@@ -382,13 +384,12 @@ void TestConfigEditor::rebootRequiredWriteShowsTheRebootPrompt()
 
 void TestConfigEditor::resetOneAndAllAskFirst()
 {
-    OnlineEditor online(
-        [] {
-            ParameterValues values = boardDefaults();
-            values[kThreshold] = 150.0;
-            values["csma.backoff_max_ms"] = std::int32_t{40};
-            return values;
-        }());
+    OnlineEditor online([] {
+        ParameterValues values = boardDefaults();
+        values[kThreshold] = 150.0;
+        values["csma.backoff_max_ms"] = std::int32_t{40};
+        return values;
+    }());
     ConfigEditor &editor = online.editor;
     ConfigDocument &document = online.document;
     editor.selectParameter(QString::fromLatin1(kThreshold));
@@ -515,7 +516,8 @@ void TestConfigEditor::fileWithABoardOpensADiffThatWritesOnlyCheckedRows()
     QCOMPARE(online.document.pendingCount(), 0);
     ConfigDiffDialog *diff = online.editor.diffDialog();
     QVERIFY(diff && diff->isVisible());
-    QVERIFY2(diff->countsText().startsWith(QStringLiteral("3 changed \u00b7 1 unchanged \u00b7 1 unknown \u00b7 0 read-only")),
+    QVERIFY2(diff->countsText().startsWith(
+                 QStringLiteral("3 changed \u00b7 1 unchanged \u00b7 1 unknown \u00b7 0 read-only")),
              qPrintable(diff->countsText()));
     QVERIFY(diff->warningsText().contains(QStringLiteral("parameter(s) not in the schema")));
     QCOMPARE(diff->checkedNames(), strings({"filter.lowpass_alpha", "pdoa.bias_21_deg", "pdoa.threshold_deg"}));
@@ -568,9 +570,11 @@ void TestConfigEditor::geometryEditorShowsRankCheckAndAmbiguousPairs()
 
     // An orthogonal array at lambda/2: the pairs between A1..A3 are longer.
     QSignalSpy previews(&geometry, &GeometryEditor::previewArrayChanged);
-    QVERIFY(document.setValues({{"array.kind", std::int32_t{1}}, {"array.spacing_factor", 1.0}}, QStringLiteral("ortho")));
+    QVERIFY(
+        document.setValues({{"array.kind", std::int32_t{1}}, {"array.spacing_factor", 1.0}}, QStringLiteral("ortho")));
     QVERIFY(previews.count() >= 1);
-    QVERIFY2(geometry.ambiguousText().contains(QStringLiteral("(2,1), (3,2), (1,3)")), qPrintable(geometry.ambiguousText()));
+    QVERIFY2(geometry.ambiguousText().contains(QStringLiteral("(2,1), (3,2), (1,3)")),
+             qPrintable(geometry.ambiguousText()));
     QVERIFY(geometry.issuesText().contains(QStringLiteral("ambiguous")));
     QCOMPARE(geometry.pairsTable()->item(0, GeometryEditor::AmbiguousColumn)->text(), QStringLiteral("yes"));
     QCOMPARE(geometry.pairsTable()->item(3, GeometryEditor::AmbiguousColumn)->text(), QStringLiteral("no"));
@@ -696,7 +700,8 @@ void TestConfigEditor::whatIfShowsALoweredThresholdMaskingRows()
     // Until a sample estimated with this version of the edits comes, the
     // view says it waits rather than showing an old preview.
     QVERIFY(!whatIf.editedEstimate());
-    QVERIFY2(whatIf.summaryText().contains(QStringLiteral("Waiting for the next RPP")), qPrintable(whatIf.summaryText()));
+    QVERIFY2(whatIf.summaryText().contains(QStringLiteral("Waiting for the next RPP")),
+             qPrintable(whatIf.summaryText()));
     nextSample();
     QVERIFY(whatIf.editedEstimate());
     QVERIFY(whatIf.editedEstimate()->mask != whatIf.liveEstimate()->mask);

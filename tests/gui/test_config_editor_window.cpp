@@ -65,8 +65,9 @@ private:
     {
         while (m_consumed < m_link.written.size()) {
             const QByteArray bytes = m_link.written[m_consumed++];
-            m_decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), std::size_t(bytes.size())),
-                           [this](proto::DecodedFrame &&frame) { answer(frame); });
+            m_decoder.feed(
+                std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), std::size_t(bytes.size())),
+                [this](proto::DecodedFrame &&frame) { answer(frame); });
         }
     }
     void reply(const proto::Message &message) { m_link.deliver(message, m_seq++, m_timeUs += 1000); }
@@ -248,7 +249,8 @@ void TestConfigEditorWindow::setSaveRebootAndResetABoardOnAPseudoTerminal()
 {
     // The simulated board behind a real pseudo-terminal (`reloki sim
     // --pty`), reached through the station's serial link as a board on USB.
-    test::SimProcess sim({QStringLiteral("--seed"), QStringLiteral("21"), QStringLiteral("--duration"), QStringLiteral("240")});
+    test::SimProcess sim(
+        {QStringLiteral("--seed"), QStringLiteral("21"), QStringLiteral("--duration"), QStringLiteral("240")});
     QVERIFY2(!sim.path().isEmpty(), qPrintable(sim.firstLine()));
     Station station([&sim](PipelineHost &pipeline) {
         SerialLinkSettings settings;
@@ -363,7 +365,8 @@ void TestConfigEditorWindow::fileDiffWritesOnlyTheCheckedRowsToTheBoard()
     QCOMPARE(test::openFileAndWait(*station.editor, path), test::FileOutcome::Done);
     ConfigDiffDialog *diff = station.editor->diffDialog();
     QVERIFY(diff);
-    QVERIFY2(diff->countsText().startsWith(QStringLiteral("3 changed \u00b7 1 unchanged")), qPrintable(diff->countsText()));
+    QVERIFY2(diff->countsText().startsWith(QStringLiteral("3 changed \u00b7 1 unchanged")),
+             qPrintable(diff->countsText()));
     QVERIFY(diff->setChecked(QStringLiteral("pdoa.bias_21_deg"), false));
     diff->findChild<QPushButton *>(QStringLiteral("diffApplyButton"))->click();
 

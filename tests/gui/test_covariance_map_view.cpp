@@ -85,10 +85,12 @@ void TestCovarianceMapView::initTestCase()
     QVERIFY(m_dir.isValid());
     m_rta = m_dir.filePath(QStringLiteral("rta.db"));
     m_orthogonal = m_dir.filePath(QStringLiteral("orthogonal.db"));
-    for (const auto &[array, path] : {std::pair{QStringLiteral("rta"), m_rta}, {QStringLiteral("orthogonal"), m_orthogonal}}) {
-        const QString error = runReloki({QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
-                                         QStringLiteral("coarse"), QStringLiteral("--readings"), QStringLiteral("6"),
-                                         QStringLiteral("--array"), array, QStringLiteral("--output"), path});
+    for (const auto &[array, path] :
+         {std::pair{QStringLiteral("rta"), m_rta}, {QStringLiteral("orthogonal"), m_orthogonal}}) {
+        const QString error =
+            runReloki({QStringLiteral("sweep"), QStringLiteral("--simulate"), QStringLiteral("--grid"),
+                       QStringLiteral("coarse"), QStringLiteral("--readings"), QStringLiteral("6"),
+                       QStringLiteral("--array"), array, QStringLiteral("--output"), path});
         QVERIFY2(error.isEmpty(), qPrintable(error));
     }
 }
@@ -109,7 +111,8 @@ void TestCovarianceMapView::mapsASweepAsTheCommandLineDoes()
     QVERIFY(sameFigures(view.heatmap()->figures(), *expected));
     QCOMPARE(int(view.heatmap()->figures().size()), 90); // coarse grid: 9 x 5 x 2
     QCOMPARE(view.heatmap()->ranges(), (std::vector<double>{1.5, 2.5}));
-    QVERIFY2(view.statusText().contains(QStringLiteral("rta.db")) && view.statusText().contains(QStringLiteral("90 cell(s)")),
+    QVERIFY2(view.statusText().contains(QStringLiteral("rta.db")) &&
+                 view.statusText().contains(QStringLiteral("90 cell(s)")),
              qPrintable(view.statusText()));
 
     // The picture shows what cellColour says: a cell is filled with its colour.
@@ -143,8 +146,8 @@ void TestCovarianceMapView::hoverNamesTheCellItsValueAndCount()
 {
     CovarianceHeatmap heatmap;
     heatmap.resize(800, 400);
-    heatmap.setMap({cellWith(1.5, -45, 0, 50, 12.25), cellWith(1.5, 0, 0, 50, 3.5), cellWith(1.5, 45, 0, 0, std::nullopt),
-                    cellWith(1.5, 0, 45, 50, std::nullopt)});
+    heatmap.setMap({cellWith(1.5, -45, 0, 50, 12.25), cellWith(1.5, 0, 0, 50, 3.5),
+                    cellWith(1.5, 45, 0, 0, std::nullopt), cellWith(1.5, 0, 45, 50, std::nullopt)});
     const std::optional<QRect> rect = heatmap.cellRect(SweepCellTruth{1.5, -45, 0});
     QVERIFY(rect);
     const QString text = heatmap.describeAt(rect->center());
@@ -153,7 +156,8 @@ void TestCovarianceMapView::hoverNamesTheCellItsValueAndCount()
     QVERIFY2(text.contains(QStringLiteral("50 reading(s)")), qPrintable(text));
 
     const QString empty = heatmap.describeAt(heatmap.cellRect(SweepCellTruth{1.5, 45, 0})->center());
-    QVERIFY2(empty.contains(QStringLiteral("Great-circle error: none")) && empty.contains(QStringLiteral("0 reading(s)")),
+    QVERIFY2(empty.contains(QStringLiteral("Great-circle error: none")) &&
+                 empty.contains(QStringLiteral("0 reading(s)")),
              qPrintable(empty));
     QVERIFY(heatmap.describeAt(QPoint(1, 1)).isEmpty());
     // A cell the sweep never visited is no cell.

@@ -72,14 +72,12 @@ private:
     std::unique_ptr<PipelineHost> m_pipeline = std::make_unique<PipelineHost>(m_state);
 };
 
-void TestMainWindow::init()
-{
-    QVERIFY(m_dir.isValid());
-}
+void TestMainWindow::init() { QVERIFY(m_dir.isValid()); }
 
 void TestMainWindow::constructsWithPlaceholder()
 {
-    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder, QStringLiteral("test platform"));
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder,
+                      QStringLiteral("test platform"));
     window.show();
     QVERIFY(QTest::qWaitForWindowExposed(&window));
 
@@ -137,7 +135,8 @@ void TestMainWindow::aSourceDescriptionNamesItInTheTitleAndTheStatusBar()
     window.refreshViews();
     QCOMPARE(window.windowTitle(), QStringLiteral("ReLoki Station — bench: 16 neighbours at 50 RPP/s on 1 board"));
     const QString status = window.connectionStatusText();
-    QVERIFY2(status.startsWith(QStringLiteral("Bench: 16 neighbours at 50 RPP/s on 1 board — 0 of 0")), qPrintable(status));
+    QVERIFY2(status.startsWith(QStringLiteral("Bench: 16 neighbours at 50 RPP/s on 1 board — 0 of 0")),
+             qPrintable(status));
     QVERIFY2(!status.contains(QStringLiteral("paper scenario")), qPrintable(status));
 }
 
@@ -165,7 +164,8 @@ void TestMainWindow::layoutRoundTripsTheDock()
     QFETCH(Qt::DockWidgetArea, area);
     QFETCH(bool, hidden);
     QFETCH(bool, floating);
-    const QString path = m_dir.filePath(QStringLiteral("layout-%1.ini").arg(QString::fromLatin1(QTest::currentDataTag())));
+    const QString path =
+        m_dir.filePath(QStringLiteral("layout-%1.ini").arg(QString::fromLatin1(QTest::currentDataTag())));
 
     {
         MainWindow source(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);

@@ -25,10 +25,7 @@ struct Fixture {
     {
         return view.findChild<QTableWidget *>(QStringLiteral("maskedRowsTable"))->item(row, column)->text();
     }
-    QString label(const char *name) const
-    {
-        return view.findChild<QLabel *>(QString::fromLatin1(name))->text();
-    }
+    QString label(const char *name) const { return view.findChild<QLabel *>(QString::fromLatin1(name))->text(); }
     void show(const NeighbourSample &sample)
     {
         state.addSample(sample);
@@ -76,7 +73,8 @@ void TestMaskedRowsView::showsSixRowsWhenBoardAndStationAgree()
         QCOMPARE(f.cell(row, MaskedRowsView::BaselineColumn), QString::number(edgeMm, 'f', 1));
         QCOMPARE(f.cell(row, MaskedRowsView::PhaseColumn), QString::number(radToDeg(r.phaseDifferenceRad), 'f', 1));
         QCOMPARE(f.cell(row, MaskedRowsView::IncidenceColumn),
-                 QString::number(radToDeg(std::asin(r.sinIncidence)), 'f', 1).replace(QStringLiteral("-0.0"), QStringLiteral("0.0")));
+                 QString::number(radToDeg(std::asin(r.sinIncidence)), 'f', 1)
+                     .replace(QStringLiteral("-0.0"), QStringLiteral("0.0")));
         QCOMPARE(f.cell(row, MaskedRowsView::StateColumn), QStringLiteral("used"));
         QVERIFY(!f.cell(row, MaskedRowsView::ResidualColumn).isEmpty());
     }
@@ -113,7 +111,8 @@ void TestMaskedRowsView::highlightsABoardThatDisagrees()
     QVERIFY(f.label("maskedRowsBadge").contains(QStringLiteral("DISAGREE: mask")));
     QVERIFY(f.cell(2, MaskedRowsView::StateColumn).contains(QStringLiteral("\u2260 board: used")));
     auto *table = f.view.findChild<QTableWidget *>(QStringLiteral("maskedRowsTable"));
-    QVERIFY(table->item(2, MaskedRowsView::StateColumn)->background() != table->item(0, MaskedRowsView::StateColumn)->background());
+    QVERIFY(table->item(2, MaskedRowsView::StateColumn)->background() !=
+            table->item(0, MaskedRowsView::StateColumn)->background());
     QVERIFY(!f.view.findChild<QLabel *>(QStringLiteral("maskedRowsBoardMask"))->styleSheet().isEmpty());
 
     // The board found no bearing where the station did.
@@ -191,7 +190,8 @@ void TestMaskedRowsView::keepsItsLayoutWhileTheBearingChanges()
     // Bearings of every width: the table beside them stays where it is.
     std::vector<std::pair<NeighbourSample, bool>> samples;
     qint64 now = kStartUs;
-    for (const auto &[az, el] : {std::pair{1.0, 1.0}, {-179.9, -89.9}, {45.5, 3.2}, {-120.4, 60.0}, {7.0, -7.0}, {-1.0, 1.0}})
+    for (const auto &[az, el] :
+         {std::pair{1.0, 1.0}, {-179.9, -89.9}, {45.5, 3.2}, {-120.4, 60.0}, {7.0, -7.0}, {-1.0, 1.0}})
         samples.emplace_back(sampleAt(0, 1, now += 20'000, az, el, 2.0), false);
     checkTheTableStaysPut(samples);
 }

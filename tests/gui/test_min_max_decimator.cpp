@@ -33,10 +33,7 @@ int totalPoints(const std::vector<MinMaxDecimator::Run> &runs)
 }
 
 /// An angle in degrees brought into [-180, 180).
-double wrapDeg(double degrees)
-{
-    return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0);
-}
+double wrapDeg(double degrees) { return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0); }
 
 /// The largest |dy| between neighbouring points of one run.
 double largestStep(const std::vector<MinMaxDecimator::Run> &runs)

@@ -104,7 +104,8 @@ void TestNeighbourTable::showsRangeBearingPositionAndRate()
     QCOMPARE(display(model, 0, NeighbourTableModel::RangeColumn), QStringLiteral("2.50"));
     QCOMPARE(display(model, 0, NeighbourTableModel::AzimuthColumn), QStringLiteral("40.0"));
     QCOMPARE(display(model, 0, NeighbourTableModel::ElevationColumn), QStringLiteral("15.0"));
-    const double x = model.data(model.index(0, NeighbourTableModel::XColumn), NeighbourTableModel::RawValueRole).toDouble();
+    const double x =
+        model.data(model.index(0, NeighbourTableModel::XColumn), NeighbourTableModel::RawValueRole).toDouble();
     QVERIFY(std::abs(x - 2.5 * std::cos(degToRad(15.0)) * std::cos(degToRad(40.0))) < 1e-3);
     QCOMPARE(display(model, 0, NeighbourTableModel::RateColumn), QStringLiteral("50.0"));
     QCOMPARE(display(model, 0, NeighbourTableModel::LastSeenColumn), QStringLiteral("0.0"));
@@ -127,7 +128,8 @@ void TestNeighbourTable::explainsMissingBearings()
     state.addSample(nan);
     model.refresh(state.snapshot(kStartUs, 0));
     QCOMPARE(model.rowCount(), 4);
-    QCOMPARE(display(model, 0, NeighbourTableModel::StatusColumn), QStringLiteral("no bearing: no raw I/Q (bad_input)"));
+    QCOMPARE(display(model, 0, NeighbourTableModel::StatusColumn),
+             QStringLiteral("no bearing: no raw I/Q (bad_input)"));
     QCOMPARE(display(model, 0, NeighbourTableModel::AzimuthColumn), QStringLiteral("\u2014"));
     QCOMPARE(display(model, 0, NeighbourTableModel::XColumn), QStringLiteral("\u2014"));
     QCOMPARE(display(model, 0, NeighbourTableModel::RangeColumn), QStringLiteral("2.00"));

@@ -50,15 +50,9 @@ struct Fixture {
     qint64 now = kStartUs;
 };
 
-double lastX(const QList<QPointF> &points)
-{
-    return points.isEmpty() ? -1e9 : points.last().x();
-}
+double lastX(const QList<QPointF> &points) { return points.isEmpty() ? -1e9 : points.last().x(); }
 
-double wrapDeg(double degrees)
-{
-    return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0);
-}
+double wrapDeg(double degrees) { return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0); }
 
 /// The lines the chart holds for `pair`, one per drawn run.
 std::vector<QList<QPointF>> drawnLines(PairPhaseChart &chart, std::size_t pair)
@@ -102,7 +96,8 @@ void TestPairPhaseChart::showsNothingWithoutSelection()
     f.stream(50);
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         QVERIFY(f.chart.drawnPoints(pair).isEmpty());
-    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("pairPhaseTitle"))->text().contains(QStringLiteral("No neighbour")));
+    QVERIFY(
+        f.chart.findChild<QLabel *>(QStringLiteral("pairPhaseTitle"))->text().contains(QStringLiteral("No neighbour")));
 }
 
 void TestPairPhaseChart::drawsSixTracesDecimatedPerColumn()
@@ -289,7 +284,8 @@ void TestPairPhaseChart::noRawIqIsAGap()
         for (const QPointF &p : f.chart.drawnPoints(pair))
             QVERIFY(std::isfinite(p.y()));
     }
-    QVERIFY(f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend0"))->text().contains(QStringLiteral("\u00b0")));
+    QVERIFY(
+        f.chart.findChild<QCheckBox *>(QStringLiteral("pairPhaseLegend0"))->text().contains(QStringLiteral("\u00b0")));
 }
 
 void TestPairPhaseChart::aWrapBreaksTheLineInsteadOfCrossingThePlot()
@@ -321,9 +317,8 @@ void TestPairPhaseChart::aWrapBreaksTheLineInsteadOfCrossingThePlot()
     for (const QList<QPointF> &line : lines) {
         for (int i = 1; i < line.size(); ++i) {
             const double step = std::abs(line[i].y() - line[i - 1].y());
-            QVERIFY2(step <= 180.0, qPrintable(QStringLiteral("a segment spans %1 deg at t = %2 s")
-                                                   .arg(step)
-                                                   .arg(line[i].x())));
+            QVERIFY2(step <= 180.0,
+                     qPrintable(QStringLiteral("a segment spans %1 deg at t = %2 s").arg(step).arg(line[i].x())));
             leavesAtTheTop = leavesAtTheTop || (line[i - 1].y() < 180.0) != (line[i].y() < 180.0);
             entersAtTheBottom = entersAtTheBottom || (line[i - 1].y() < -180.0) != (line[i].y() < -180.0);
         }

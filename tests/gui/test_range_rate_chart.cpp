@@ -68,10 +68,7 @@ struct Fixture {
     int step = 0;
 };
 
-double lastX(const QList<QPointF> &points)
-{
-    return points.isEmpty() ? -1e9 : points.last().x();
-}
+double lastX(const QList<QPointF> &points) { return points.isEmpty() ? -1e9 : points.last().x(); }
 
 } // namespace
 
@@ -100,7 +97,8 @@ void TestRangeRateChart::showsNoRangeWithoutSelection()
     Fixture f;
     f.stream(2.0);
     QVERIFY(f.chart.drawnRangePoints().isEmpty());
-    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("rangeRateTitle"))->text().contains(QStringLiteral("No neighbour")));
+    QVERIFY(
+        f.chart.findChild<QLabel *>(QStringLiteral("rangeRateTitle"))->text().contains(QStringLiteral("No neighbour")));
     // The rates need no selection.
     QCOMPARE(f.chart.rateNeighbours().size(), std::size_t(2));
 }
@@ -129,7 +127,9 @@ void TestRangeRateChart::rangeFollowsTheSelectedNeighbour()
     QVERIFY(!points.isEmpty());
     for (const QPointF &p : points)
         QVERIFY(p.y() >= 4.8 - 1e-9 && p.y() <= 5.2 + 1e-9);
-    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("rangeRateTitle"))->text().startsWith(QStringLiteral("Neighbour 2")));
+    QVERIFY(f.chart.findChild<QLabel *>(QStringLiteral("rangeRateTitle"))
+                ->text()
+                .startsWith(QStringLiteral("Neighbour 2")));
 }
 
 void TestRangeRateChart::twrFailuresAndRebootsAreGaps()
@@ -272,7 +272,8 @@ void TestRangeRateChart::manyNeighboursWrapTheLegendInsteadOfWideningTheChart()
     const auto *first = f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_1"));
     const auto *last = f.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_16"));
     QVERIFY(first && last);
-    QVERIFY2(last->y() >= first->y() + oneRowHeight, qPrintable(QStringLiteral("%1 %2").arg(first->y()).arg(last->y())));
+    QVERIFY2(last->y() >= first->y() + oneRowHeight,
+             qPrintable(QStringLiteral("%1 %2").arg(first->y()).arg(last->y())));
     // Every entry stays inside the chart, in key order.
     int previousX = -1;
     int previousY = -1;
@@ -342,9 +343,11 @@ void TestRangeRateChart::cursorShowsRangeAndRates()
     f.chart.rangeView()->setCursorTime(t);
     f.chart.rateView()->setCursorTime(t);
     f.refresh();
-    QVERIFY2(f.chart.rangeView()->cursorText().contains(QStringLiteral(" m")), qPrintable(f.chart.rangeView()->cursorText()));
+    QVERIFY2(f.chart.rangeView()->cursorText().contains(QStringLiteral(" m")),
+             qPrintable(f.chart.rangeView()->cursorText()));
     const QString rates = f.chart.rateView()->cursorText();
-    QVERIFY2(rates.contains(QStringLiteral("N1")) && rates.contains(QStringLiteral("N2")) && rates.contains(QStringLiteral("Hz")),
+    QVERIFY2(rates.contains(QStringLiteral("N1")) && rates.contains(QStringLiteral("N2")) &&
+                 rates.contains(QStringLiteral("Hz")),
              qPrintable(rates));
     f.chart.rangeView()->setCursorTime(std::nullopt);
     QVERIFY(f.chart.rangeView()->cursorText().isEmpty());
@@ -436,8 +439,8 @@ void TestRangeRateChart::aNarrowDockElidesTheTitleNotTheControls()
     QVERIFY(title->isElided());
     QVERIFY2(title->shownText().endsWith(QChar(0x2026)), qPrintable(title->shownText()));
     QVERIFY(title->text().startsWith(QStringLiteral("Neighbour 1"))); // the whole title stays, for the tooltip
-    for (const QString &name : {QStringLiteral("rangeRateClear"), QStringLiteral("rangeRateFreeze"),
-                                QStringLiteral("rangeFixedLimits")}) {
+    for (const QString &name :
+         {QStringLiteral("rangeRateClear"), QStringLiteral("rangeRateFreeze"), QStringLiteral("rangeFixedLimits")}) {
         const auto *button = f.chart.findChild<QToolButton *>(name);
         QVERIFY2(button->width() >= button->sizeHint().width(), qPrintable(name));
     }

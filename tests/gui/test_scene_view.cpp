@@ -134,10 +134,7 @@ void TestSceneView::initTestCase()
     QVERIFY(view());
 }
 
-void TestSceneView::cleanupTestCase()
-{
-    m_window.reset();
-}
+void TestSceneView::cleanupTestCase() { m_window.reset(); }
 
 void TestSceneView::rendersMoreThanTheBackground()
 {
@@ -367,7 +364,8 @@ void TestSceneView::coverageSphereShowsTheMapAroundTheBoard()
     QCOMPARE(view()->coverageCellCount(), std::size_t(40));
     const QImage withSphere = view()->grabFramebuffer();
     keep(withSphere, QStringLiteral("coverage-sphere"));
-    QVERIFY2(differenceShare(before, withSphere) > 0.05, qPrintable(QString::number(differenceShare(before, withSphere))));
+    QVERIFY2(differenceShare(before, withSphere) > 0.05,
+             qPrintable(QString::number(differenceShare(before, withSphere))));
     // Seen from above, the far inside shows the cells in the heatmap's own
     // colours (unlit): the bottom (lowest error) and the 45 deg band.
     const QImage rgb = withSphere.convertToFormat(QImage::Format_RGB32);

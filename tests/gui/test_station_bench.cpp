@@ -52,8 +52,8 @@ void TestStationBench::reportsEveryFigureAsJson()
 {
     QProcess process;
     process.start(QStringLiteral(RELOKI_STATION_EXE),
-                  {QStringLiteral("--bench"), QStringLiteral("--duration"), QStringLiteral("3"), QStringLiteral("--trail"),
-                   QStringLiteral("4"), QStringLiteral("--json")});
+                  {QStringLiteral("--bench"), QStringLiteral("--duration"), QStringLiteral("3"),
+                   QStringLiteral("--trail"), QStringLiteral("4"), QStringLiteral("--json")});
     QVERIFY(process.waitForStarted());
     // Warm-up (at most 30 s) and 4 s for the trails to fill, 3 s measured, the last repaint, shutdown; a
     // loaded machine under the sanitizers takes a while for each.
@@ -104,9 +104,9 @@ void TestStationBench::replayReportsMemoryOverEveryPass()
     QVERIFY(!path.isEmpty());
 
     QProcess process;
-    process.start(QStringLiteral(RELOKI_STATION_EXE), {QStringLiteral("--bench"), QStringLiteral("--replay"), path,
-                                                       QStringLiteral("--passes"), QStringLiteral("2"),
-                                                       QStringLiteral("--json")});
+    process.start(QStringLiteral(RELOKI_STATION_EXE),
+                  {QStringLiteral("--bench"), QStringLiteral("--replay"), path, QStringLiteral("--passes"),
+                   QStringLiteral("2"), QStringLiteral("--json")});
     QVERIFY(process.waitForStarted());
     QVERIFY2(process.waitForFinished(240000), "reloki-station --bench --replay did not finish");
     const QString err = QString::fromUtf8(process.readAllStandardError());
@@ -122,9 +122,9 @@ void TestStationBench::replayReportsMemoryOverEveryPass()
     QVERIFY(figures.value(QStringLiteral("scene3d")).toBool());
     QCOMPARE(figures.value(QStringLiteral("path")).toString(), path);
     QCOMPARE(figures.value(QStringLiteral("passes")).toInt(), 2);
-    for (const char *key : {"session_s", "replay_wall_s", "replay_speedup", "rss_start_mb", "rss_filled_mb",
-                            "rss_end_mb", "rss_growth_percent", "later_passes_growth_percent", "peak_rss_mb",
-                            "filled_at_s"}) {
+    for (const char *key :
+         {"session_s", "replay_wall_s", "replay_speedup", "rss_start_mb", "rss_filled_mb", "rss_end_mb",
+          "rss_growth_percent", "later_passes_growth_percent", "peak_rss_mb", "filled_at_s"}) {
         QVERIFY2(figures.value(QLatin1String(key)).isDouble(), key); // a number, not null
         QVERIFY2(std::isfinite(figures.value(QLatin1String(key)).toDouble()), key);
     }
@@ -151,12 +151,15 @@ void TestStationBench::replayBenchRefusesTheSimulatedLoadsOptions()
         QStringList arguments;
         const char *message;
     } cases[] = {
-        {{QStringLiteral("--bench"), QStringLiteral("--replay"), path, QStringLiteral("--neighbours"), QStringLiteral("4")},
+        {{QStringLiteral("--bench"), QStringLiteral("--replay"), path, QStringLiteral("--neighbours"),
+          QStringLiteral("4")},
          "--neighbours sets the simulated load"},
         {{QStringLiteral("--bench"), QStringLiteral("--replay"), path, QStringLiteral("--passes"), QStringLiteral("0")},
          "--passes expects a whole number within 1..100"},
-        {{QStringLiteral("--replay"), path, QStringLiteral("--passes"), QStringLiteral("2")}, "--passes is a --bench option"},
-        {{QStringLiteral("--bench"), QStringLiteral("--passes"), QStringLiteral("2")}, "--passes replays a recording again"},
+        {{QStringLiteral("--replay"), path, QStringLiteral("--passes"), QStringLiteral("2")},
+         "--passes is a --bench option"},
+        {{QStringLiteral("--bench"), QStringLiteral("--passes"), QStringLiteral("2")},
+         "--passes replays a recording again"},
     };
     for (const auto &c : cases) {
         QProcess process;

@@ -30,7 +30,8 @@ struct Run {
     QString err;
 };
 
-Run station(const QStringList &arguments, const QProcessEnvironment &environment = QProcessEnvironment::systemEnvironment())
+Run station(const QStringList &arguments,
+            const QProcessEnvironment &environment = QProcessEnvironment::systemEnvironment())
 {
     QProcess process;
     process.setProcessEnvironment(environment);
@@ -168,7 +169,8 @@ void TestStationCli::savesAPlaceholderScreenshot()
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
     const QString file = dir.filePath(QStringLiteral("shot.png"));
-    const Run run = station({QStringLiteral("--screenshot"), file, QStringLiteral("--quit-after"), QStringLiteral("0.5")});
+    const Run run =
+        station({QStringLiteral("--screenshot"), file, QStringLiteral("--quit-after"), QStringLiteral("0.5")});
     QVERIFY2(run.exitCode == 0, qPrintable(run.err));
     const QImage image(file);
     QVERIFY(!image.isNull());
@@ -264,7 +266,8 @@ void TestStationCli::clampsAWindowGeometryBeyondTheScreen()
     // The window the station opens by default fits the screen (or is held
     // at its minimum size, which may be beyond the offscreen 800 x 600).
     const QString defaultShot = dir.filePath(QStringLiteral("default.png"));
-    const Run defaultRun = station({QStringLiteral("--screenshot"), defaultShot, QStringLiteral("--quit-after"), QStringLiteral("1")});
+    const Run defaultRun =
+        station({QStringLiteral("--screenshot"), defaultShot, QStringLiteral("--quit-after"), QStringLiteral("1")});
     QVERIFY2(defaultRun.exitCode == 0, qPrintable(defaultRun.err));
     const QSize defaultSize = QImage(defaultShot).size();
     QVERIFY(!defaultSize.isEmpty());

@@ -28,11 +28,11 @@ void addBadBenchArgumentRows()
                                             << QStringLiteral("--duration is a --bench option");
     QTest::newRow("zero neighbours") << QStringList{bench, QStringLiteral("--neighbours"), QStringLiteral("0")}
                                      << QStringLiteral("--neighbours");
-    QTest::newRow("too many neighbours")
-        << QStringList{bench, QStringLiteral("--neighbours"), QString::number(sim::BenchLoad::kMaxAgents + 1)}
-        << QStringLiteral("--neighbours");
-    QTest::newRow("fractional neighbours") << QStringList{bench, QStringLiteral("--neighbours"), QStringLiteral("2.5")}
-                                           << QStringLiteral("2.5");
+    QTest::newRow("too many neighbours") << QStringList{bench, QStringLiteral("--neighbours"),
+                                                        QString::number(sim::BenchLoad::kMaxAgents + 1)}
+                                         << QStringLiteral("--neighbours");
+    QTest::newRow("fractional neighbours")
+        << QStringList{bench, QStringLiteral("--neighbours"), QStringLiteral("2.5")} << QStringLiteral("2.5");
     QTest::newRow("rate text") << QStringList{bench, QStringLiteral("--rate"), QStringLiteral("fast")}
                                << QStringLiteral("fast");
     QTest::newRow("rate zero") << QStringList{bench, QStringLiteral("--rate"), QStringLiteral("0")}
@@ -43,9 +43,9 @@ void addBadBenchArgumentRows()
                                    << QStringLiteral("--rate");
     QTest::newRow("zero boards") << QStringList{bench, QStringLiteral("--boards"), QStringLiteral("0")}
                                  << QStringLiteral("--boards");
-    QTest::newRow("too many boards")
-        << QStringList{bench, QStringLiteral("--boards"), QString::number(sim::BenchLoad::kMaxListeners + 1)}
-        << QStringLiteral("--boards");
+    QTest::newRow("too many boards") << QStringList{bench, QStringLiteral("--boards"),
+                                                    QString::number(sim::BenchLoad::kMaxListeners + 1)}
+                                     << QStringLiteral("--boards");
     QTest::newRow("negative duration") << QStringList{bench, QStringLiteral("--duration"), QStringLiteral("-3")}
                                        << QStringLiteral("--duration");
     QTest::newRow("nan duration") << QStringList{bench, QStringLiteral("--duration"), QStringLiteral("nan")}
@@ -60,8 +60,8 @@ void addBadBenchArgumentRows()
                                 << QStringLiteral("long");
     QTest::newRow("bench with a port") << QStringList{bench, QStringLiteral("--port"), QStringLiteral("/dev/ttyACM0")}
                                        << QStringLiteral("--port");
-    QTest::newRow("bench with quit-after") << QStringList{bench, QStringLiteral("--quit-after"), QStringLiteral("3")}
-                                           << QStringLiteral("--quit-after");
+    QTest::newRow("bench with quit-after")
+        << QStringList{bench, QStringLiteral("--quit-after"), QStringLiteral("3")} << QStringLiteral("--quit-after");
     QTest::newRow("bench with a screenshot")
         << QStringList{bench, QStringLiteral("--screenshot"), QStringLiteral("/tmp/x.png")}
         << QStringLiteral("--screenshot");
@@ -134,8 +134,8 @@ void TestStationOptions::screenshotDefaultsItsDelay()
     QVERIFY(parsed.options.quitAfterSeconds);
     QCOMPARE(*parsed.options.quitAfterSeconds, StationOptions::kDefaultScreenshotDelayS);
 
-    const auto timed = parse({QStringLiteral("--screenshot"), QStringLiteral("/tmp/x.png"), QStringLiteral("--quit-after"),
-                              QStringLiteral("0.5")});
+    const auto timed = parse({QStringLiteral("--screenshot"), QStringLiteral("/tmp/x.png"),
+                              QStringLiteral("--quit-after"), QStringLiteral("0.5")});
     QCOMPARE(*timed.options.quitAfterSeconds, 0.5);
 }
 
@@ -221,10 +221,10 @@ void TestStationOptions::benchDefaultsToTheBudgetCase()
 
 void TestStationOptions::benchTakesItsLoad()
 {
-    const auto parsed = parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"), QStringLiteral("4"),
-                               QStringLiteral("--rate"), QStringLiteral("12.5"), QStringLiteral("--boards"),
-                               QStringLiteral("3"), QStringLiteral("--duration"), QStringLiteral("2.5"),
-                               QStringLiteral("--trail"), QStringLiteral("5"), QStringLiteral("--json")});
+    const auto parsed =
+        parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"), QStringLiteral("4"), QStringLiteral("--rate"),
+               QStringLiteral("12.5"), QStringLiteral("--boards"), QStringLiteral("3"), QStringLiteral("--duration"),
+               QStringLiteral("2.5"), QStringLiteral("--trail"), QStringLiteral("5"), QStringLiteral("--json")});
     QCOMPARE(parsed.action, StationOptions::Action::Run);
     QVERIFY(parsed.options.bench);
     QCOMPARE(parsed.options.bench->neighbours, 4);
@@ -237,10 +237,10 @@ void TestStationOptions::benchTakesItsLoad()
 
 void TestStationOptions::benchAcceptsItsLimits()
 {
-    const auto parsed = parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"),
-                               QString::number(sim::BenchLoad::kMaxAgents), QStringLiteral("--rate"),
-                               QString::number(sim::BenchLoad::kMaxRateHz), QStringLiteral("--boards"),
-                               QString::number(sim::BenchLoad::kMaxListeners)});
+    const auto parsed =
+        parse({QStringLiteral("--bench"), QStringLiteral("--neighbours"), QString::number(sim::BenchLoad::kMaxAgents),
+               QStringLiteral("--rate"), QString::number(sim::BenchLoad::kMaxRateHz), QStringLiteral("--boards"),
+               QString::number(sim::BenchLoad::kMaxListeners)});
     QCOMPARE(parsed.action, StationOptions::Action::Run);
     QCOMPARE(parsed.options.bench->neighbours, sim::BenchLoad::kMaxAgents);
     QCOMPARE(parsed.options.bench->rateHz, sim::BenchLoad::kMaxRateHz);
@@ -284,7 +284,8 @@ void TestStationOptions::benchWithReplayMeasuresTheReplay()
                                    QStringList{QStringLiteral("--passes"), QStringLiteral("101")},
                                    QStringList{QStringLiteral("--passes"), QStringLiteral("two")},
                                    QStringList{QStringLiteral("--quit-after"), QStringLiteral("5")}}) {
-        const auto parsed = parse(QStringList{QStringLiteral("--bench"), QStringLiteral("--replay"), file.fileName()} + bad);
+        const auto parsed =
+            parse(QStringList{QStringLiteral("--bench"), QStringLiteral("--replay"), file.fileName()} + bad);
         QCOMPARE(parsed.action, StationOptions::Action::Fail);
         QVERIFY2(parsed.text.contains(bad.constFirst()) || parsed.text.contains(QLatin1String("--quit-after")),
                  qPrintable(parsed.text));
@@ -335,7 +336,8 @@ void TestStationOptions::replayTakesAReestimationConfigAndMethod()
     const auto live = parse({QStringLiteral("--config"), QStringLiteral("other.json")});
     QCOMPARE(live.action, StationOptions::Action::Fail);
     QVERIFY2(live.text.contains(QStringLiteral("need --replay")), qPrintable(live.text));
-    const auto method = parse({QStringLiteral("--replay"), file.fileName(), QStringLiteral("--method"), QStringLiteral("fast")});
+    const auto method =
+        parse({QStringLiteral("--replay"), file.fileName(), QStringLiteral("--method"), QStringLiteral("fast")});
     QCOMPARE(method.action, StationOptions::Action::Fail);
     QVERIFY2(method.text.contains(QStringLiteral("exact or paper, got 'fast'")), qPrintable(method.text));
 }

@@ -150,7 +150,8 @@ void TestStationRecording::recordsThroughTheWindowWithAMarker()
     recording.recordAction()->trigger();
     QTRY_VERIFY_WITH_TIMEOUT(recording.isRecording(), kStartTimeoutMs);
     QVERIFY2(recording.path().startsWith(folder + QLatin1Char('/')), qPrintable(recording.path()));
-    QVERIFY2(QFileInfo(recording.path()).fileName().startsWith(QStringLiteral("reloki-")), qPrintable(recording.path()));
+    QVERIFY2(QFileInfo(recording.path()).fileName().startsWith(QStringLiteral("reloki-")),
+             qPrintable(recording.path()));
     QVERIFY(recording.indicator()->isVisible());
     QVERIFY(recording.markerAction()->isEnabled());
 
@@ -223,7 +224,8 @@ void TestStationRecording::aFullDiskStopsTheRecordingAndTheLiveViewGoesOn()
     // The log panel has it too (from the state the views read).
     bool logged = false;
     for (const StationLogEntry &entry : window.lastSnapshot().logs)
-        logged = logged || (entry.severity == proto::Severity::Error && entry.text.contains(QStringLiteral("recording")));
+        logged =
+            logged || (entry.severity == proto::Severity::Error && entry.text.contains(QStringLiteral("recording")));
     QVERIFY(logged);
 
     // The live view goes on, and what was written still opens.
@@ -333,9 +335,10 @@ void TestStationRecording::replayPausesSeeksAndStepsOneRpp()
     const qint64 target = replay.startUs() + qint64(targetMs) * 1000;
     QSignalSpy seeked(&replay, &ReplayController::positionChanged);
     replay.slider()->setValue(targetMs);
-    QTRY_VERIFY_WITH_TIMEOUT(std::any_of(seeked.begin(), seeked.end(),
-                                         [target](const QList<QVariant> &args) { return args.at(0).toLongLong() == target; }),
-                             10000);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        std::any_of(seeked.begin(), seeked.end(),
+                    [target](const QList<QVariant> &args) { return args.at(0).toLongLong() == target; }),
+        10000);
     QCOMPARE(replay.positionUs(), target);
     QVERIFY(!replay.isPlaying());
 

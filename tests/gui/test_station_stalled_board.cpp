@@ -156,7 +156,8 @@ void TestStationStalledBoard::aStalledBoardLeavesTheWindowResponsiveReportsOnceA
     ConfigDocument &document = editor->document();
     // Read before the stall: the editor has the board's values.
     QTRY_VERIFY_WITH_TIMEOUT(document.hasBoardValues(), kBoardTimeoutMs);
-    qInfo("the editor read the board %lld ms after the simulator started", static_cast<long long>(sinceSimStart.elapsed()));
+    qInfo("the editor read the board %lld ms after the simulator started",
+          static_cast<long long>(sinceSimStart.elapsed()));
     QVERIFY2(sinceSimStart.elapsed() < kStallAfterS * 1000, "the board stalled before the editor read it");
 
     // The loop before the stall, to compare with.

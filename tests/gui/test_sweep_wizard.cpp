@@ -124,8 +124,9 @@ struct Station {
         QVERIFY(wizard->isVisible());
         QCOMPARE(wizard->currentId(), int(SweepWizard::SetupPage));
         wizard->selectBoard(0);
-        wizard->findChild<QRadioButton *>(followBoard ? QStringLiteral("sweepBoardMarkers")
-                                                      : QStringLiteral("sweepManualRig"))
+        wizard
+            ->findChild<QRadioButton *>(followBoard ? QStringLiteral("sweepBoardMarkers")
+                                                    : QStringLiteral("sweepManualRig"))
             ->setChecked(true);
         wizard->findChild<QRadioButton *>(resume ? QStringLiteral("sweepResume") : QStringLiteral("sweepNewFile"))
             ->setChecked(true);
@@ -384,8 +385,8 @@ void TestSweepWizard::thePapersGridFromTheWizardShowsThePapersFindingsOnBothArra
         static_cast<SweepGrid &>(settings.scenario.sweep) = paper;
         settings.scenario.array = array;
         settings.speed = 100.0;
-        const QString path = folder.filePath(array == ArrayKind::Rta ? QStringLiteral("rta.db")
-                                                                     : QStringLiteral("orthogonal.db"));
+        const QString path =
+            folder.filePath(array == ArrayKind::Rta ? QStringLiteral("rta.db") : QStringLiteral("orthogonal.db"));
         Station station(settings);
         SweepWizard &wizard = *station.wizard;
         QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
@@ -399,12 +400,15 @@ void TestSweepWizard::thePapersGridFromTheWizardShowsThePapersFindingsOnBothArra
         while (!wizard.button(QWizard::NextButton)->isEnabled() && clock.elapsed() < kSweepTimeoutMs) {
             QTest::qWait(5000);
             qInfo("%s: %zu of %zu cells after %lld s", array == ArrayKind::Rta ? "rta" : "orthogonal",
-                  wizard.progress() ? wizard.progress()->completeCells() : 0, paper.cellCount(), clock.elapsed() / 1000);
+                  wizard.progress() ? wizard.progress()->completeCells() : 0, paper.cellCount(),
+                  clock.elapsed() / 1000);
         }
         // -1: no cell is missing (or there is no progress to ask).
-        const std::optional<std::uint32_t> missing = wizard.progress() ? wizard.progress()->nextIncomplete() : std::nullopt;
+        const std::optional<std::uint32_t> missing =
+            wizard.progress() ? wizard.progress()->nextIncomplete() : std::nullopt;
         const int missingCell = missing.has_value() ? static_cast<int>(missing.value()) : -1;
-        const int missingReadings = missingCell >= 0 ? int(wizard.progress()->readingsOf(std::uint32_t(missingCell))) : -1;
+        const int missingReadings =
+            missingCell >= 0 ? int(wizard.progress()->readingsOf(std::uint32_t(missingCell))) : -1;
         QVERIFY2(wizard.button(QWizard::NextButton)->isEnabled(),
                  qPrintable(wizard.statusText() +
                             QStringLiteral("; cell %1 has %2 readings").arg(missingCell).arg(missingReadings)));
@@ -419,7 +423,8 @@ void TestSweepWizard::thePapersGridFromTheWizardShowsThePapersFindingsOnBothArra
         QCOMPARE(map->cellCount(), paper.cellCount());
         for (const CellFigures &cell : map->figures()) {
             QVERIFY(cell.readings >= paper.readingsPerCell);
-            maps[array].push_back({cell.cell.panDeg, cell.cell.tiltDeg, cell.azAbsErrDeg, cell.elAbsErrDeg, cell.gcErrDeg});
+            maps[array].push_back(
+                {cell.cell.panDeg, cell.cell.tiltDeg, cell.azAbsErrDeg, cell.elAbsErrDeg, cell.gcErrDeg});
         }
     }
     // The RTA ahead of the orthogonal array at high elevations depends on

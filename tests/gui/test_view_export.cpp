@@ -50,10 +50,7 @@ private:
     QTemporaryDir m_dir;
 };
 
-void TestViewExport::initTestCase()
-{
-    QVERIFY(m_dir.isValid());
-}
+void TestViewExport::initTestCase() { QVERIFY(m_dir.isValid()); }
 
 void TestViewExport::savePngWritesADecodablePicture()
 {

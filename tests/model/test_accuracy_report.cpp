@@ -21,7 +21,8 @@ struct Figures {
 
 // The three methods side by side on the same readings, as `reloki
 // accuracy` runs them; a modest N keeps the test quick.
-Figures sideBySide(const ArrayGeometry &geometry, double noiseDeg, std::size_t directions = 3000, std::uint64_t seed = 1)
+Figures sideBySide(const ArrayGeometry &geometry, double noiseDeg, std::size_t directions = 3000,
+                   std::uint64_t seed = 1)
 {
     AccuracyRequest request;
     request.phaseNoiseRad = degToRad(noiseDeg);
@@ -117,7 +118,8 @@ TEST(AccuracyReport, NoBearingAtAllGivesNullFigures)
     request.directions = 1;
     request.seed = 3;
     ArrayGeometry::Positions far = ArrayGeometry::orthogonalPositions(0.2); // every pair ambiguous
-    const Result<std::vector<MethodAccuracy>> figures = computeAccuracy(*ArrayGeometry::fromPositions(far, kChannel5), request);
+    const Result<std::vector<MethodAccuracy>> figures =
+        computeAccuracy(*ArrayGeometry::fromPositions(far, kChannel5), request);
     ASSERT_TRUE(figures);
     EXPECT_EQ(figures->at(0).noBearingRate, 1.0);
     EXPECT_TRUE(std::isnan(figures->at(0).medianDeg));

@@ -9,8 +9,8 @@ using namespace reloki;
 
 TEST(ArrayFile, ReadsFourPositions)
 {
-    const auto positions = parsePositionsJson(
-        R"({"positions_m": [[0.01,0,0],[0,0.01,0],[0,0,0.01],[0,0,0]], "name": "bench array"})");
+    const auto positions =
+        parsePositionsJson(R"({"positions_m": [[0.01,0,0],[0,0.01,0],[0,0,0.01],[0,0,0]], "name": "bench array"})");
     ASSERT_TRUE(positions) << positions.error();
     EXPECT_EQ((*positions)[0], Eigen::Vector3d(0.01, 0, 0));
     EXPECT_EQ((*positions)[3], Eigen::Vector3d::Zero());
@@ -30,7 +30,8 @@ TEST(ArrayFile, ProblemsAreNamed)
              Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1,0]]})", "list of 4 positions"},
              Case{R"({"positions_m": "four"})", "list of 4 positions"},
              Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1],[0,0,1]]})", "[2] (antenna 3) must be [x, y, z]"},
-             Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1,0],[0,"z",1]]})", "antenna 4) holds a value that is not a number"},
+             Case{R"({"positions_m": [[0,0,0],[1,0,0],[0,1,0],[0,"z",1]]})",
+                  "antenna 4) holds a value that is not a number"},
          }) {
         const auto positions = parsePositionsJson(c.text);
         ASSERT_FALSE(positions) << c.text;

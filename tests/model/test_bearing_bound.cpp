@@ -34,8 +34,8 @@ TEST(BearingBound, OrthogonalArrayAlongXMatchesTheHandComputedBound)
     EXPECT_LT((bound.tangentCovariance - expected).norm(), 1e-12 * expected.norm());
     EXPECT_LT((bound.covariance - expected).norm(), 1e-12 * expected.norm()); // cos(el) = 1
     // Principal variances 2 and 1 (times sigma^2 / k2d2).
-    EXPECT_NEAR(bound.medianErrorRad, medianRadialError(Eigen::Vector2d(2.0, 1.0).asDiagonal() * (sigma * sigma / (kd * kd))),
-                1e-12);
+    EXPECT_NEAR(bound.medianErrorRad,
+                medianRadialError(Eigen::Vector2d(2.0, 1.0).asDiagonal() * (sigma * sigma / (kd * kd))), 1e-12);
 }
 
 TEST(BearingBound, AzimuthVarianceGrowsAsOneOverCosSquaredElevation)

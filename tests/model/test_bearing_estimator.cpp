@@ -80,10 +80,7 @@ void expectNoiseFreeRoundTrip(const ArrayGeometry &geometry, bool everyDirection
 
 } // namespace
 
-TEST(BearingEstimator, NoiseFreeRoundTripRta)
-{
-    expectNoiseFreeRoundTrip(*ArrayGeometry::rta(channel(5)), true);
-}
+TEST(BearingEstimator, NoiseFreeRoundTripRta) { expectNoiseFreeRoundTrip(*ArrayGeometry::rta(channel(5)), true); }
 
 TEST(BearingEstimator, NoiseFreeRoundTripOrthogonal)
 {

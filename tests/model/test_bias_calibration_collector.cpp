@@ -122,8 +122,9 @@ TEST(CalibrationCollector, ASweepWaitsForTheFirstCellThenDiscardsTheWarmUp)
     EXPECT_EQ(collector.reading(2, kPhases, 3.7), CalibrationCollector::Outcome::Complete);
 
     ASSERT_EQ(collector.directionReadings().size(), 3u);
-    EXPECT_LT((collector.directionReadings()[0].trueDirection - directionFromAzEl(degToRad(30.0), degToRad(10.0))).norm(),
-              1e-12);
+    EXPECT_LT(
+        (collector.directionReadings()[0].trueDirection - directionFromAzEl(degToRad(30.0), degToRad(10.0))).norm(),
+        1e-12);
     EXPECT_LT((collector.directionReadings()[2].trueDirection - Eigen::Vector3d(0, -1, 0)).norm(), 1e-12);
     EXPECT_EQ(collector.directionReadings()[1].phaseOfArrivalRad, kPhases);
     ASSERT_EQ(collector.rangeReadings().size(), 3u);

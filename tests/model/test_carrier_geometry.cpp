@@ -81,8 +81,7 @@ TEST(ArrayGeometry, OrthogonalBasePairsAreAmbiguous)
 TEST(ArrayGeometry, AmbiguityFollowsTheCarrier)
 {
     // Channel 5 positions are too far apart for channel 9's shorter wavelength.
-    const Result<ArrayGeometry> onChannel9 =
-        ArrayGeometry::fromPositions(rtaPositionsCh5(), *Carrier::forChannel(9));
+    const Result<ArrayGeometry> onChannel9 = ArrayGeometry::fromPositions(rtaPositionsCh5(), *Carrier::forChannel(9));
     ASSERT_TRUE(onChannel9);
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         EXPECT_TRUE(onChannel9->isAmbiguous(pair));
@@ -141,8 +140,8 @@ TEST(ArrayGeometry, RefusesPlanarAndCollinearArrays)
 
 TEST(ArrayGeometry, RefusesABadSpacingFactor)
 {
-    for (double spacing : {0.0, -0.95, std::numeric_limits<double>::quiet_NaN(),
-                           std::numeric_limits<double>::infinity()}) {
+    for (double spacing :
+         {0.0, -0.95, std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity()}) {
         const Result<ArrayGeometry> rta = ArrayGeometry::rta(channel5(), spacing);
         ASSERT_FALSE(rta);
         EXPECT_NE(rta.error().find("spacing"), std::string::npos);

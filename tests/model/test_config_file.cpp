@@ -180,8 +180,9 @@ TEST(ConfigFile, MalformedAndTruncatedJsonNameThePosition)
 
 TEST(ConfigFile, AnotherSchemaVersionIsRefused)
 {
-    EXPECT_NE(errorOf(R"({"schema_version": 2, "parameters": {}})").find("schema version 2; this station reads version 1"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"schema_version": 2, "parameters": {}})").find("schema version 2; this station reads version 1"),
+        std::string::npos);
     EXPECT_NE(errorOf(R"({"parameters": {}})").find("missing \"schema_version\""), std::string::npos);
     EXPECT_NE(errorOf(R"({"schema_version": "1", "parameters": {}})").find("must be an integer"), std::string::npos);
 }
@@ -193,9 +194,11 @@ TEST(ConfigFile, WrongTypesAreNamed)
         const char *reason;
     };
     for (const Case &c : {
-             Case{R"("pdoa.threshold_deg": "165")", "pdoa.threshold_deg: wrong type: takes a number in deg, got a string"},
+             Case{R"("pdoa.threshold_deg": "165")",
+                  "pdoa.threshold_deg: wrong type: takes a number in deg, got a string"},
              Case{R"("pdoa.threshold_deg": true)", "pdoa.threshold_deg: wrong type"},
-             Case{R"("pdoa.sfd_correction": 1)", "pdoa.sfd_correction: wrong type: takes true or false, got an integer"},
+             Case{R"("pdoa.sfd_correction": 1)",
+                  "pdoa.sfd_correction: wrong type: takes true or false, got an integer"},
              Case{R"("rpp.timeout_ms": 50.5)", "rpp.timeout_ms: wrong type: takes an integer, got a real number"},
              Case{R"("radio.channel": 1)", R"(radio.channel: wrong type: takes one of "5", "9", got an integer)"},
              Case{R"("board.node_id": null)", "board.node_id: wrong type"},
@@ -213,9 +216,12 @@ TEST(ConfigFile, OutOfRangeNamesTheParameterLimitsAndValue)
         const char *reason;
     };
     for (const Case &c : {
-             Case{R"("pdoa.threshold_deg": 200)", "pdoa.threshold_deg: out of range: must be within 90..180 deg, got 200 deg"},
-             Case{R"("rpp.packet_size_bytes": 121)", "rpp.packet_size_bytes: out of range: must be within 16..120 bytes, got 121"},
-             Case{R"("board.node_id": 4294967296)", "board.node_id: out of range: must be within 1..65534, got 4294967296"},
+             Case{R"("pdoa.threshold_deg": 200)",
+                  "pdoa.threshold_deg: out of range: must be within 90..180 deg, got 200 deg"},
+             Case{R"("rpp.packet_size_bytes": 121)",
+                  "rpp.packet_size_bytes: out of range: must be within 16..120 bytes, got 121"},
+             Case{R"("board.node_id": 4294967296)",
+                  "board.node_id: out of range: must be within 1..65534, got 4294967296"},
              Case{R"("radio.channel": "7")", R"(radio.channel: out of range: must be one of "5", "9", got "7")"},
          }) {
         const std::string error = errorOf(minimal(c.parameters));
@@ -234,9 +240,11 @@ TEST(ConfigFile, BadMetadataAndArrayAreReported)
     EXPECT_NE(errorOf(R"({"schema_version": 1, "firmware": 120, "parameters": {}})").find("\"firmware\""),
               std::string::npos);
     EXPECT_NE(errorOf(R"({"schema_version": 1})").find("missing \"parameters\""), std::string::npos);
-    EXPECT_NE(errorOf(R"({"schema_version": 1, "parameters": [], "array": {}})").find("\"parameters\" must be an object"),
-              std::string::npos);
-    const std::string array = errorOf(R"({"schema_version": 1, "parameters": {}, "array": {"positions_m": [[0,0,0]]}})");
+    EXPECT_NE(
+        errorOf(R"({"schema_version": 1, "parameters": [], "array": {}})").find("\"parameters\" must be an object"),
+        std::string::npos);
+    const std::string array =
+        errorOf(R"({"schema_version": 1, "parameters": {}, "array": {"positions_m": [[0,0,0]]}})");
     EXPECT_NE(array.find("\"array\": \"positions_m\" must be a list of 4"), std::string::npos) << array;
 
     const Result<ConfigFile> odd = parseConfigJson(
@@ -307,8 +315,10 @@ TEST(ConfigFile, DiffAgainstTheBoardCountsEachState)
 
 TEST(ConfigFile, DiffOfTwoFilesGoesBothWays)
 {
-    const Result<ConfigFile> a = parseConfigJson(minimal(R"("pdoa.threshold_deg": 150, "rpp.timeout_ms": 50, "x.old": 1)"));
-    const Result<ConfigFile> b = parseConfigJson(minimal(R"("pdoa.threshold_deg": 150, "csma.backoff_min_ms": 3, "x.old": 2)"));
+    const Result<ConfigFile> a =
+        parseConfigJson(minimal(R"("pdoa.threshold_deg": 150, "rpp.timeout_ms": 50, "x.old": 1)"));
+    const Result<ConfigFile> b =
+        parseConfigJson(minimal(R"("pdoa.threshold_deg": 150, "csma.backoff_min_ms": 3, "x.old": 2)"));
     ASSERT_TRUE(a && b);
     const ConfigDiff diff = diffConfigFiles(*a, *b);
     EXPECT_EQ(diff.unchanged, 1u);

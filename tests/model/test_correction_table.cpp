@@ -34,8 +34,8 @@ std::array<double, kAntennaCount> measuredPhases(const ArrayGeometry &geometry, 
     const std::array<double, kAntennaCount> d = distortion(u);
     std::array<double, kAntennaCount> phases{};
     for (std::size_t n = 0; n < kAntennaCount; ++n)
-        phases[n] = wrapAngle(geometry.carrier().wavenumber() * geometry.positions()[n].dot(u) + d[n] + theta +
-                              noise(rng));
+        phases[n] =
+            wrapAngle(geometry.carrier().wavenumber() * geometry.positions()[n].dot(u) + d[n] + theta + noise(rng));
     return phases;
 }
 
@@ -127,7 +127,8 @@ TEST(CorrectionTable, LearnedErrorsMatchTheInjectedPairErrors)
 {
     const ArrayGeometry geometry = rta();
     std::mt19937 rng(3);
-    const Result<CorrectionTable> table = CorrectionTable::learn(geometry, gridReadings(geometry, 1, rng, 0.0), 15.0, 1);
+    const Result<CorrectionTable> table =
+        CorrectionTable::learn(geometry, gridReadings(geometry, 1, rng, 0.0), 15.0, 1);
     ASSERT_TRUE(table) << table.error();
     const Eigen::Vector3d u = directionFromAzEl(degToRad(30.0), degToRad(-15.0));
     const std::array<double, kAntennaCount> d = distortion(u);
@@ -391,9 +392,9 @@ TEST(CorrectionTableFile, ReadsAVersion1TableWithoutSpreadsOrGaps)
 {
     // Version 1 held per cell only n and error_deg.
     std::string text = formatCorrectionJson(tableWith({{6, 12, 10.0}}));
-    for (const std::string &from : {std::string("\"format_version\": 3"),
-                                    std::string(", \"spread_deg\": [10, 10, 10, 10, 10, 10]"),
-                                    std::string(", \"first_path_gap_db\": {\"n\": 10, \"mean\": 2, \"sd\": 0.3}")}) {
+    for (const std::string &from :
+         {std::string("\"format_version\": 3"), std::string(", \"spread_deg\": [10, 10, 10, 10, 10, 10]"),
+          std::string(", \"first_path_gap_db\": {\"n\": 10, \"mean\": 2, \"sd\": 0.3}")}) {
         const std::size_t at = text.find(from);
         ASSERT_NE(at, std::string::npos) << from << " in " << text;
         text.replace(at, from.size(), from.front() == '"' ? "\"format_version\": 1" : "");
@@ -448,7 +449,8 @@ TEST(CorrectionTableFile, BadFilesSayWhatIsWrong)
         {replaced("\"format_version\": 3", "\"format_version\": 4"), "format version 4"},
         {replaced("\"format_version\": 3", "\"format_version\": 0"), "format version 0"},
         {replaced("\"board\": {\"id\": 3,", "\"board\": {\"id\": -3,"), "board: \"id\" must be an integer"},
-        {replaced("\"usb_serial\": \"RLKSIM-0003-00000001\"", "\"usb_serial\": 3"), "board: \"usb_serial\" must be a string"},
+        {replaced("\"usb_serial\": \"RLKSIM-0003-00000001\"", "\"usb_serial\": 3"),
+         "board: \"usb_serial\" must be a string"},
         {replaced("\"usb_serial\": \"RLKSIM-0003-00000001\"", "\"usb_serial\": \"" + std::string(200, 'X') + "\""),
          "at most 128 characters"},
         {replaced("\"board\": {\"id\": 3, \"usb_serial\": \"RLKSIM-0003-00000001\"}", "\"board\": 3"),

@@ -162,7 +162,7 @@ TEST(CovarianceMap, CellWithOnlyNoBearingReadingsHasCountsOnly)
     const SweepCellTruth cell{7.5, -90.0, 90.0};
     map.addReading(cell, std::nullopt);
     map.addReading(cell, std::nullopt);
-    map.addReading(cell, Eigen::Vector3d::Zero());                                   // no direction
+    map.addReading(cell, Eigen::Vector3d::Zero());                                         // no direction
     map.addReading(cell, Eigen::Vector3d(std::numeric_limits<double>::quiet_NaN(), 0, 0)); // not a position
     const CellFigures f = onlyCell(map);
     EXPECT_EQ(f.readings, 4);
@@ -234,21 +234,21 @@ TEST(CovarianceMap, ComparisonFollowsThePapersTenDegreeRule)
     const SweepCellTruth c1{1.5, 0.0, 0.0}, c2{1.5, 15.0, 0.0}, c3{1.5, 30.0, 0.0}, c4{1.5, 45.0, 0.0},
         c5{1.5, 60.0, 0.0}, c6{1.5, 75.0, 0.0}, c7{1.5, 90.0, 0.0};
     const std::vector<CellFigures> a{
-        figuresWith(c1, 2.0, -3.0),   // E_A = 5
-        figuresWith(c2, -25.0, 5.0),  // E_A = 30
-        figuresWith(c3, 12.0, 0.0),   // E_A = 12
-        figuresWith(c4, 0.0, -1.0),   // E_A = 1
-        figuresWith(c5, 1.0, 1.0),    // only in A
-        figuresWith(c6, 1.0, 1.0),    // B has no bearing there
-        figuresWith(c7, -10.0, 0.0),  // E_A = 10
+        figuresWith(c1, 2.0, -3.0),  // E_A = 5
+        figuresWith(c2, -25.0, 5.0), // E_A = 30
+        figuresWith(c3, 12.0, 0.0),  // E_A = 12
+        figuresWith(c4, 0.0, -1.0),  // E_A = 1
+        figuresWith(c5, 1.0, 1.0),   // only in A
+        figuresWith(c6, 1.0, 1.0),   // B has no bearing there
+        figuresWith(c7, -10.0, 0.0), // E_A = 10
     };
     const std::vector<CellFigures> b{
-        figuresWith(c1, 20.0, 0.0),   // E_B = 20: D = -15, A better
-        figuresWith(c2, 4.0, -1.0),   // E_B = 5: D = 25, B better
-        figuresWith(c3, 1.0, -1.0),   // E_B = 2: D = 10, comparable (not above 10)
-        figuresWith(c4, -5.0, 6.0),   // E_B = 11: D = -10, comparable
+        figuresWith(c1, 20.0, 0.0), // E_B = 20: D = -15, A better
+        figuresWith(c2, 4.0, -1.0), // E_B = 5: D = 25, B better
+        figuresWith(c3, 1.0, -1.0), // E_B = 2: D = 10, comparable (not above 10)
+        figuresWith(c4, -5.0, 6.0), // E_B = 11: D = -10, comparable
         figuresWith(c6, std::nullopt, std::nullopt),
-        figuresWith(c7, 0.0, 19.9),   // E_B = 19.9: D = -9.9, comparable
+        figuresWith(c7, 0.0, 19.9), // E_B = 19.9: D = -9.9, comparable
     };
     const MapComparison comparison = compareMaps(a, b);
     ASSERT_EQ(comparison.cells.size(), 7u);

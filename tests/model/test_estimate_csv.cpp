@@ -151,12 +151,12 @@ TEST(EstimateCsv, OutputRowsFollowTheInputOrderWithStatuses)
     std::ostringstream input;
     input.precision(17);
     input << kHeader;
-    input << "3," << radToDeg(phi[0]) << ',' << radToDeg(phi[1]) << ',' << radToDeg(phi[2]) << ','
-          << radToDeg(phi[3]) << "\n";
+    input << "3," << radToDeg(phi[0]) << ',' << radToDeg(phi[1]) << ',' << radToDeg(phi[2]) << ',' << radToDeg(phi[3])
+          << "\n";
     input << "1,abc,0,0,0\n";
-    input << "\n";                // blank lines are not rows
+    input << "\n";                 // blank lines are not rows
     input << "2,0,0.1,-0.1,170\n"; // rows 4..6 masked: rank deficient
-    input << "2,0,0,0";           // last line, no newline, too few fields
+    input << "2,0,0,0";            // last line, no newline, too few fields
 
     const RunOutput result = run(input.str());
     const auto out = lines(result.out);
@@ -196,7 +196,10 @@ TEST(EstimateCsv, AByteOrderMarkBeforeTheHeaderIsSkipped)
     EXPECT_EQ(lines(result.out).size(), 2u);
     EXPECT_TRUE(result.err.empty()) << result.err;
     // Only the input's first bytes: one further on is part of a field.
-    EXPECT_EQ(run(kHeader + "\xEF\xBB\xBF" "1,10,20,30,40\n").summary.exitCode(), 1);
+    EXPECT_EQ(run(kHeader + "\xEF\xBB\xBF"
+                            "1,10,20,30,40\n")
+                  .summary.exitCode(),
+              1);
 }
 
 TEST(EstimateCsv, MissingOrWrongHeaderExitsTwo)

@@ -20,12 +20,9 @@ TEST(EstimationSettings, DefaultsAreThePapersRtaOnChannel5)
 
 TEST(EstimationSettings, ParametersShapeTheEstimator)
 {
-    ParameterValues values{{"radio.channel", std::int32_t{1}},
-                           {"array.kind", std::int32_t{1}},
-                           {"array.spacing_factor", 0.8},
-                           {"pdoa.threshold_deg", 150.0},
-                           {"pdoa.incidence_model", std::int32_t{1}},
-                           {biasParameterName(3), 12.5}};
+    ParameterValues values{
+        {"radio.channel", std::int32_t{1}}, {"array.kind", std::int32_t{1}},           {"array.spacing_factor", 0.8},
+        {"pdoa.threshold_deg", 150.0},      {"pdoa.incidence_model", std::int32_t{1}}, {biasParameterName(3), 12.5}};
     const Result<EstimationSettings> settings = estimationSettingsFromParameters(values);
     ASSERT_TRUE(settings) << settings.error();
     EXPECT_EQ(settings->geometry.kind(), ArrayKind::Orthogonal);

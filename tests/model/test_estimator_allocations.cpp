@@ -20,7 +20,8 @@ void expectEstimatesAllocateNothing(const Estimator &estimator, const ArrayGeome
 {
     std::array<std::array<double, 4>, 64> inputs;
     for (std::size_t i = 0; i < inputs.size(); ++i)
-        inputs[i] = idealPhasesOfArrival(geometry, directionFromAzEl(0.1 * static_cast<double>(i), 0.05 * static_cast<double>(i) - 1.5), 0.3);
+        inputs[i] = idealPhasesOfArrival(
+            geometry, directionFromAzEl(0.1 * static_cast<double>(i), 0.05 * static_cast<double>(i) - 1.5), 0.3);
     int withBearing = 0;
     const long before = reloki::test::allocationCount();
     for (const auto &phases : inputs) {

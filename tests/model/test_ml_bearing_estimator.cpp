@@ -21,10 +21,8 @@ Carrier channel(int number) { return *Carrier::forChannel(number); }
 // An irregular array, none of the built-in shapes: baselines of 10 to 30 mm.
 ArrayGeometry irregularArray()
 {
-    const ArrayGeometry::Positions positions{{{0.011, 0.002, -0.004},
-                                              {-0.006, 0.013, 0.001},
-                                              {-0.007, -0.010, 0.003},
-                                              {0.001, -0.001, 0.015}}};
+    const ArrayGeometry::Positions positions{
+        {{0.011, 0.002, -0.004}, {-0.006, 0.013, 0.001}, {-0.007, -0.010, 0.003}, {0.001, -0.001, 0.015}}};
     return *ArrayGeometry::fromPositions(positions, channel(5));
 }
 
@@ -81,7 +79,8 @@ TEST(MlBearingEstimator, AzimuthAndElevationFollowTheDirection)
 {
     const ArrayGeometry geometry = *ArrayGeometry::rta(channel(5));
     const MlBearingEstimator estimator(geometry, EstimatorConfig{});
-    const BearingEstimate estimate = estimator.estimate(idealPhasesOfArrival(geometry, directionFromAzEl(degToRad(-150.0), degToRad(50.0))));
+    const BearingEstimate estimate =
+        estimator.estimate(idealPhasesOfArrival(geometry, directionFromAzEl(degToRad(-150.0), degToRad(50.0))));
     ASSERT_TRUE(estimate.hasBearing());
     EXPECT_NEAR(radToDeg(estimate.azEl.azimuth), -150.0, 0.01);
     EXPECT_NEAR(radToDeg(estimate.azEl.elevation), 50.0, 0.01);
@@ -134,7 +133,8 @@ TEST(MlBearingEstimator, TwoDirectionsWithTheSamePhasesAreAmbiguous)
         EXPECT_FALSE(estimate.hasBearing());
         EXPECT_NEAR(estimate.confidence, 0.5, 0.01);
         // The peak it holds is one of the two, not a point between them.
-        const double toOne = std::min(greatCircleAngle(estimate.direction, u), greatCircleAngle(estimate.direction, mirror));
+        const double toOne =
+            std::min(greatCircleAngle(estimate.direction, u), greatCircleAngle(estimate.direction, mirror));
         EXPECT_LT(radToDeg(toOne), 0.01);
     }
     // With noise the measured likelihoods of the two peaks part by chance;

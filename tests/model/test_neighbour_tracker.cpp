@@ -41,7 +41,8 @@ public:
     {
         const double range = truth.norm();
         const Eigen::Vector3d u = truth / range;
-        const Eigen::Matrix3d covariance = positionCovariance(range, kRangeSigmaM, u, Eigen::Matrix2d::Zero(), kBearingSigmaRad);
+        const Eigen::Matrix3d covariance =
+            positionCovariance(range, kRangeSigmaM, u, Eigen::Matrix2d::Zero(), kBearingSigmaRad);
         // Draw from N(0, covariance) through its Cholesky factor.
         const Eigen::Matrix3d l = covariance.llt().matrixL();
         const Eigen::Vector3d z(m_normal(m_rng), m_normal(m_rng), m_normal(m_rng));
@@ -333,7 +334,8 @@ TEST(NeighbourTracker, ShortGapGrowsTheCovarianceLongGapStartsAfresh)
     const double gapS = 2.0;
     const std::int64_t after = last + static_cast<std::int64_t>(gapS * 1e6);
     const TrackState predicted = *tracker.predict(after);
-    EXPECT_GT(predicted.positionCovariance.trace(), trace0 + 3.0 * tracker.config().accelerationPsd * gapS * gapS * gapS / 3.0);
+    EXPECT_GT(predicted.positionCovariance.trace(),
+              trace0 + 3.0 * tracker.config().accelerationPsd * gapS * gapS * gapS / 3.0);
     EXPECT_GT(tracker.predict(last + 500'000)->positionCovariance.trace(), trace0);
     EXPECT_LT(tracker.predict(last + 500'000)->positionCovariance.trace(), predicted.positionCovariance.trace());
     Measurement m = sensor.measure(truth);
@@ -384,7 +386,8 @@ TEST(NeighbourTracker, BadInputIsRejectedWithAReasonAndChangesNothing)
         {"NaN coordinate", 1'200'000, Eigen::Vector3d(1.0, nan, 0.0), good, TrackReject::NonFiniteMeasurement},
         {"infinite coordinate", 1'200'000, Eigen::Vector3d(inf, 2.0, 0.0), good, TrackReject::NonFiniteMeasurement},
         {"NaN covariance", 1'200'000, Eigen::Vector3d(1.0, 2.0, 0.0), withNan, TrackReject::BadCovariance},
-        {"zero covariance", 1'200'000, Eigen::Vector3d(1.0, 2.0, 0.0), Eigen::Matrix3d::Zero(), TrackReject::BadCovariance},
+        {"zero covariance", 1'200'000, Eigen::Vector3d(1.0, 2.0, 0.0), Eigen::Matrix3d::Zero(),
+         TrackReject::BadCovariance},
         {"asymmetric covariance", 1'200'000, Eigen::Vector3d(1.0, 2.0, 0.0), asymmetric, TrackReject::BadCovariance},
         {"indefinite covariance", 1'200'000, Eigen::Vector3d(1.0, 2.0, 0.0), indefinite, TrackReject::BadCovariance},
         {"time went back", 1'050'000, Eigen::Vector3d(1.0, 2.0, 0.0), good, TrackReject::TimeWentBack},

@@ -77,26 +77,34 @@ TEST(SweepGrid, ABadPlanNamesWhatIsWrong)
     };
     EXPECT_NE(errorOf("").find("sweep plan"), std::string::npos);
     EXPECT_NE(errorOf("[1, 2]").find("not a JSON object"), std::string::npos);
-    EXPECT_NE(errorOf(R"({"tilt_deg": [-90, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})").find("\"pan_deg\""),
-              std::string::npos);
-    EXPECT_NE(errorOf(R"({"pan_deg": [0, 10], "tilt_deg": [-90, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})")
-                  .find("[min, max, step]"),
-              std::string::npos);
-    EXPECT_NE(errorOf(R"({"pan_deg": [0, 10, 5], "tilt_deg": [-90, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 1.5})")
-                  .find("readings_per_cell"),
-              std::string::npos);
-    EXPECT_NE(errorOf(R"({"pan_deg": [0, 10, 5], "tilt_deg": [-100, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})")
-                  .find("tilt"),
-              std::string::npos);
-    EXPECT_NE(errorOf(R"({"pan_deg": [0, 10, -5], "tilt_deg": [0, 0, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})")
-                  .find("pan"),
-              std::string::npos);
-    EXPECT_NE(errorOf(R"({"pan_deg": [0, 10, 5], "tilt_deg": [0, 0, 15], "range_m": [1, 2, 1], "readings_per_cell": 0})")
-                  .find("readings per cell"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"tilt_deg": [-90, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})").find("\"pan_deg\""),
+        std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"pan_deg": [0, 10], "tilt_deg": [-90, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})")
+            .find("[min, max, step]"),
+        std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"pan_deg": [0, 10, 5], "tilt_deg": [-90, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 1.5})")
+            .find("readings_per_cell"),
+        std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"pan_deg": [0, 10, 5], "tilt_deg": [-100, 90, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})")
+            .find("tilt"),
+        std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"pan_deg": [0, 10, -5], "tilt_deg": [0, 0, 15], "range_m": [1, 2, 1], "readings_per_cell": 5})")
+            .find("pan"),
+        std::string::npos);
+    EXPECT_NE(
+        errorOf(R"({"pan_deg": [0, 10, 5], "tilt_deg": [0, 0, 15], "range_m": [1, 2, 1], "readings_per_cell": 0})")
+            .find("readings per cell"),
+        std::string::npos);
     // A typo's grid of a billion cells is refused, not enumerated.
-    EXPECT_NE(errorOf(R"({"pan_deg": [-180, 180, 0.0001], "tilt_deg": [-90, 90, 0.001], "range_m": [1, 2, 1], "readings_per_cell": 5})")
-                  .find("more than"),
-              std::string::npos);
+    EXPECT_NE(
+        errorOf(
+            R"({"pan_deg": [-180, 180, 0.0001], "tilt_deg": [-90, 90, 0.001], "range_m": [1, 2, 1], "readings_per_cell": 5})")
+            .find("more than"),
+        std::string::npos);
     EXPECT_NE(errorOf(std::string(100, '[').c_str()).find("sweep plan"), std::string::npos);
 }

@@ -52,10 +52,7 @@ Injected inject(const FaultConfig &config, std::uint64_t seed = 1)
     return result;
 }
 
-std::size_t frameCount(const std::vector<std::uint8_t> &bytes)
-{
-    return decodeAll(bytes).size();
-}
+std::size_t frameCount(const std::vector<std::uint8_t> &bytes) { return decodeAll(bytes).size(); }
 
 } // namespace
 
@@ -100,7 +97,8 @@ TEST(FaultInjector, BitFlipsHappenAtTheRequestedRatePerBit)
         // Count the flipped bits directly against the clean stream.
         std::uint64_t differing = 0;
         for (std::size_t i = 0; i < out.bytes.size(); ++i)
-            differing += static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(out.bytes[i] ^ cleanStream()[i])));
+            differing +=
+                static_cast<std::uint64_t>(std::popcount(static_cast<unsigned>(out.bytes[i] ^ cleanStream()[i])));
         EXPECT_EQ(differing, out.counters.bitsFlipped);
 
         proto::FrameDecoder decoder;

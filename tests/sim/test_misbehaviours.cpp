@@ -64,7 +64,8 @@ TEST(Misbehaviours, WrongCrcInitFramesCheckOnlyWithInitialValueZero)
     // The first frame (board_info) checks with the seed that makes the initial value 0.
     const std::size_t length = bytes[2] | bytes[3] << 8;
     const std::size_t end = proto::kHeaderBytes + length;
-    const std::uint32_t sent = bytes[end] | bytes[end + 1] << 8 | bytes[end + 2] << 16 | static_cast<std::uint32_t>(bytes[end + 3]) << 24;
+    const std::uint32_t sent =
+        bytes[end] | bytes[end + 1] << 8 | bytes[end + 2] << 16 | static_cast<std::uint32_t>(bytes[end + 3]) << 24;
     EXPECT_EQ(proto::crc32(std::span(bytes).subspan(2, end - 2), 0xFFFFFFFFu), sent);
 }
 

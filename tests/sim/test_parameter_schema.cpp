@@ -14,10 +14,7 @@ using namespace reloki;
 
 namespace {
 
-const ParameterSchema &schema()
-{
-    return ParameterSchema::board();
-}
+const ParameterSchema &schema() { return ParameterSchema::board(); }
 
 std::string messageFor(std::string_view name, const ParameterValue &value)
 {
@@ -61,16 +58,17 @@ TEST(ParameterSchema, HoldsTheBoardsParameters)
         const char *name;
         ParameterType type;
     };
-    for (const Expected &e : {Expected{"board.node_id", ParameterType::Int}, {"radio.channel", ParameterType::Enum},
-                              {"radio.prf_mhz", ParameterType::Enum}, {"radio.data_rate", ParameterType::Enum},
-                              {"radio.preamble_length", ParameterType::Enum}, {"array.kind", ParameterType::Enum},
-                              {"array.spacing_factor", ParameterType::Real}, {"array.tx_antenna", ParameterType::Enum},
-                              {"pdoa.threshold_deg", ParameterType::Real}, {"pdoa.incidence_model", ParameterType::Enum},
-                              {"pdoa.sfd_correction", ParameterType::Bool}, {"twr.antenna_delay", ParameterType::Int},
-                              {"twr.range_offset_m", ParameterType::Real}, {"rpp.packet_size_bytes", ParameterType::Int},
-                              {"rpp.timeout_ms", ParameterType::Int}, {"csma.backoff_min_ms", ParameterType::Int},
-                              {"csma.backoff_max_ms", ParameterType::Int}, {"report.raw_iq", ParameterType::Bool},
-                              {"report.cir_snapshots", ParameterType::Bool}, {"filter.lowpass_alpha", ParameterType::Real}}) {
+    for (const Expected &e :
+         {Expected{"board.node_id", ParameterType::Int},  {"radio.channel", ParameterType::Enum},
+          {"radio.prf_mhz", ParameterType::Enum},         {"radio.data_rate", ParameterType::Enum},
+          {"radio.preamble_length", ParameterType::Enum}, {"array.kind", ParameterType::Enum},
+          {"array.spacing_factor", ParameterType::Real},  {"array.tx_antenna", ParameterType::Enum},
+          {"pdoa.threshold_deg", ParameterType::Real},    {"pdoa.incidence_model", ParameterType::Enum},
+          {"pdoa.sfd_correction", ParameterType::Bool},   {"twr.antenna_delay", ParameterType::Int},
+          {"twr.range_offset_m", ParameterType::Real},    {"rpp.packet_size_bytes", ParameterType::Int},
+          {"rpp.timeout_ms", ParameterType::Int},         {"csma.backoff_min_ms", ParameterType::Int},
+          {"csma.backoff_max_ms", ParameterType::Int},    {"report.raw_iq", ParameterType::Bool},
+          {"report.cir_snapshots", ParameterType::Bool},  {"filter.lowpass_alpha", ParameterType::Real}}) {
         const ParameterSpec *spec = schema().find(e.name);
         ASSERT_NE(spec, nullptr) << e.name;
         EXPECT_EQ(spec->type, e.type) << e.name;
@@ -199,7 +197,8 @@ TEST(ParameterSchema, FormattedValuesParseBackToTheSameValue)
     for (const ParameterSpec &spec : schema().parameters()) {
         if (spec.displayScale != 1.0)
             continue; // six significant digits are not a round trip
-        const Result<ParameterValue> parsed = ParameterSchema::parseValue(spec, ParameterSchema::formatValue(spec, spec.defaultValue));
+        const Result<ParameterValue> parsed =
+            ParameterSchema::parseValue(spec, ParameterSchema::formatValue(spec, spec.defaultValue));
         ASSERT_TRUE(parsed) << spec.name << ": " << parsed.error();
         EXPECT_EQ(*parsed, spec.defaultValue) << spec.name;
     }

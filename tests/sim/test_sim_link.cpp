@@ -171,7 +171,7 @@ TEST(SimLink, AStalledBoardHoldsHostWritesAndRefusesWhenTheBacklogIsFull)
     EXPECT_LT(accepted, 20);
     QTest::qWait(100);
     EXPECT_EQ(countOf<proto::ParamValue>(receiver), 0); // not read while stalled
-    EXPECT_GT(countOf<proto::RppReport>(receiver), 0);   // but the board keeps sending
+    EXPECT_GT(countOf<proto::RppReport>(receiver), 0);  // but the board keeps sending
 
     // When the stall ends the held requests are answered.
     ASSERT_TRUE(reloki::test::waitFor([&] { return countOf<proto::ParamValue>(receiver) == accepted; }, 3000));

@@ -197,15 +197,15 @@ TEST(SimPhysics, CleanCellsEstimateWellAndThePaperErrorRegionsAreWorse)
     const auto cells = cellErrors(board, readings);
     ASSERT_EQ(cells.size(), 25u * 13u);
 
-    const double clean = meanOf(cells, [](int tilt, int pan) {
-        return std::abs(tilt) <= 45 && !nearGroundPlaneLobe(tilt, pan);
-    });
+    const double clean =
+        meanOf(cells, [](int tilt, int pan) { return std::abs(tilt) <= 45 && !nearGroundPlaneLobe(tilt, pan); });
     const double below = meanOf(cells, [](int tilt, int) { return tilt <= -60; });
     const double zenith = meanOf(cells, [](int tilt, int) { return tilt == 90; });
-    const double groundPlane = meanOf(cells, [](int tilt, int pan) { return tilt == -30 && (pan == -30 || pan == 60); });
+    const double groundPlane =
+        meanOf(cells, [](int tilt, int pan) { return tilt == -30 && (pan == -30 || pan == 60); });
     EXPECT_LT(clean, 6.0);
-    EXPECT_GT(below, 80.0);   // the paper: more than 100 deg
-    EXPECT_GT(zenith, 25.0);  // the paper: up to 80 deg
+    EXPECT_GT(below, 80.0);  // the paper: more than 100 deg
+    EXPECT_GT(zenith, 25.0); // the paper: up to 80 deg
     EXPECT_LT(zenith, 100.0);
     EXPECT_GT(groundPlane, 3.0 * clean); // the paper: up to 45 deg
     EXPECT_LT(groundPlane, 60.0);
@@ -247,7 +247,8 @@ TEST(SimPhysics, TheSfdAngleMustBeRemovedToRecoverThePhase)
         const Eigen::Vector3d u = directionFromAzEl(r.cell.panRad, r.cell.tiltRad);
         const double ideal = carrier.wavenumber() * (p[1] - p[0]).dot(u) + offset;
         const auto &a = r.report.antennas;
-        const double corrected = phaseOfArrival(a[1].i, a[1].q, a[1].sfdAngleRad) - phaseOfArrival(a[0].i, a[0].q, a[0].sfdAngleRad);
+        const double corrected =
+            phaseOfArrival(a[1].i, a[1].q, a[1].sfdAngleRad) - phaseOfArrival(a[0].i, a[0].q, a[0].sfdAngleRad);
         const double raw = std::atan2(a[1].q, a[1].i) - std::atan2(a[0].q, a[0].i);
         with += std::polar(1.0, corrected - ideal);
         without += std::polar(1.0, raw - ideal);
@@ -321,7 +322,7 @@ TEST(SimPhysics, RangingHasAboutTenCentimetresOfNoiseASmallBiasAndRareOutliers)
     for (double e : errors)
         var += (e - mean) * (e - mean);
     const double sigma = std::sqrt(var / static_cast<double>(errors.size() - 1));
-    EXPECT_GT(mean, 0.0);  // the ranging module's antenna delay is a little off
+    EXPECT_GT(mean, 0.0); // the ranging module's antenna delay is a little off
     EXPECT_LT(mean, 0.08);
     EXPECT_NEAR(sigma, 0.11, 0.03);
     EXPECT_GT(outliers, 5);

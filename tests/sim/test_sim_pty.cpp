@@ -106,7 +106,8 @@ TEST(SimPty, TheLinkFollowsEveryReplugToANewTty)
     ASSERT_TRUE(dir.isValid());
     const QString link = dir.filePath(QStringLiteral("board3"));
     SimProcess sim({QStringLiteral("--link"), link, QStringLiteral("--unplug-every"), QStringLiteral("1"),
-                    QStringLiteral("--unplug-for"), QStringLiteral("0.4"), QStringLiteral("--duration"), QStringLiteral("2.8")});
+                    QStringLiteral("--unplug-for"), QStringLiteral("0.4"), QStringLiteral("--duration"),
+                    QStringLiteral("2.8")});
     ASSERT_EQ(sim.firstLine(), QStringLiteral("PTY ") + link);
     const QString first = QFileInfo(link).symLinkTarget();
     ASSERT_TRUE(first.startsWith(QStringLiteral("/dev/"))) << first.toStdString();
@@ -146,7 +147,8 @@ TEST(SimPty, AHostThatNeverReadsDoesNotBlockTheSimulator)
     EXPECT_LT(clock.elapsed(), 5000); // 20 s simulated at 10x
     EXPECT_EQ(sim.process().exitCode(), 0);
     const QString err = QString::fromUtf8(sim.process().readAllStandardError());
-    const QRegularExpressionMatch discarded = QRegularExpression(QStringLiteral("(\\d+) bytes discarded unread")).match(err);
+    const QRegularExpressionMatch discarded =
+        QRegularExpression(QStringLiteral("(\\d+) bytes discarded unread")).match(err);
     ASSERT_TRUE(discarded.hasMatch()) << err.toStdString();
     EXPECT_GT(discarded.captured(1).toLongLong(), 0) << err.toStdString();
 }
@@ -180,7 +182,8 @@ TEST(SimPty, InvalidOptionsExitWithTwoAndNameTheOption)
     };
     for (const Case &c : cases) {
         QProcess process;
-        process.start(QStringLiteral(RELOKI_CLI), QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + c.arguments);
+        process.start(QStringLiteral(RELOKI_CLI),
+                      QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + c.arguments);
         ASSERT_TRUE(process.waitForFinished(10000)) << c.arguments.join(QLatin1Char(' ')).toStdString();
         const QString err = QString::fromUtf8(process.readAllStandardError());
         EXPECT_EQ(process.exitCode(), 2) << c.arguments.join(QLatin1Char(' ')).toStdString();

@@ -235,7 +235,8 @@ TEST(SimulatedBoard, TheArrayGeometryParametersShapeTheBearing)
     const auto flat = bench.runFor(5 * kSecond);
     bool warned = false;
     for (const proto::LogLine &line : messagesOf<proto::LogLine>(bench.history()))
-        warned |= line.severity == proto::Severity::Warning && line.text.find("array geometry invalid") != std::string::npos;
+        warned |=
+            line.severity == proto::Severity::Warning && line.text.find("array geometry invalid") != std::string::npos;
     EXPECT_TRUE(warned);
     for (const proto::RppReport &r : messagesOf<proto::RppReport>(flat)) {
         if (r.twrOk) {
@@ -300,16 +301,16 @@ TEST(SimulatedBoard, ParameterListGetAndErrors)
         proto::AckCode code;
         std::string detail;
     };
-    for (const Case &c : {Case{proto::ParamGet{"nope"}, proto::AckCode::UnknownParameter, "unknown parameter 'nope'"},
-                          Case{proto::ParamSet{"nope", 1.0}, proto::AckCode::UnknownParameter, "unknown parameter 'nope'"},
-                          Case{proto::ParamSet{"pdoa.threshold_deg", 181.0}, proto::AckCode::OutOfRange,
-                               "pdoa.threshold_deg must be within 90..180 deg, got 181 deg"},
-                          Case{proto::ParamSet{"pdoa.threshold_deg", true}, proto::AckCode::WrongType,
-                               "pdoa.threshold_deg takes a real number, got bool true"},
-                          Case{proto::ParamSet{"board.schema_version", std::int32_t{2}}, proto::AckCode::ReadOnly,
-                               "board.schema_version is read-only"},
-                          Case{proto::RppReport{}, proto::AckCode::BadRequest,
-                               "the board does not accept rpp_report from the host"}}) {
+    for (const Case &c :
+         {Case{proto::ParamGet{"nope"}, proto::AckCode::UnknownParameter, "unknown parameter 'nope'"},
+          Case{proto::ParamSet{"nope", 1.0}, proto::AckCode::UnknownParameter, "unknown parameter 'nope'"},
+          Case{proto::ParamSet{"pdoa.threshold_deg", 181.0}, proto::AckCode::OutOfRange,
+               "pdoa.threshold_deg must be within 90..180 deg, got 181 deg"},
+          Case{proto::ParamSet{"pdoa.threshold_deg", true}, proto::AckCode::WrongType,
+               "pdoa.threshold_deg takes a real number, got bool true"},
+          Case{proto::ParamSet{"board.schema_version", std::int32_t{2}}, proto::AckCode::ReadOnly,
+               "board.schema_version is read-only"},
+          Case{proto::RppReport{}, proto::AckCode::BadRequest, "the board does not accept rpp_report from the host"}}) {
         const auto answer = bench.ask(c.request);
         const auto ack = ackOf(answer);
         ASSERT_TRUE(ack);
@@ -367,8 +368,8 @@ TEST(SimulatedBoard, ChannelNineTakesEffectAfterSaveAndRebootAndChangesTheWavele
     EXPECT_EQ(infos.front().channel, 9);
     // The rta positions follow the spacing factor on the new wavelength.
     const double ratio = Carrier::forChannel(9)->wavelength() / Carrier::forChannel(5)->wavelength();
-    EXPECT_NEAR(infos.front().antennaPositionsMm[3][2],
-                3.0 / 4.0 * 0.95 * 46.196 / 2.0 * std::sqrt(2.0 / 3.0) * ratio, 0.01);
+    EXPECT_NEAR(infos.front().antennaPositionsMm[3][2], 3.0 / 4.0 * 0.95 * 46.196 / 2.0 * std::sqrt(2.0 / 3.0) * ratio,
+                0.01);
     // The swarm moved with it: the neighbours are still heard.
     EXPECT_GT(messagesOf<proto::RppReport>(after).size(), 30u);
     EXPECT_EQ(bench.board().config().receiver.carrier.channel, 9);

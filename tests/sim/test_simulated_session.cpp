@@ -78,7 +78,8 @@ TEST(SimulatedSession, TheFramesCountedAreTheFramesThatDecode)
     for (const auto &[slot, types] : decoded.typesBySlot) {
         ASSERT_FALSE(types.empty());
         EXPECT_EQ(types.front(), proto::MessageType::BoardInfo) << "slot " << slot;
-        EXPECT_NE(std::find(types.begin(), types.end(), proto::MessageType::ParamValue), types.end()) << "slot " << slot;
+        EXPECT_NE(std::find(types.begin(), types.end(), proto::MessageType::ParamValue), types.end())
+            << "slot " << slot;
     }
 }
 

@@ -61,8 +61,7 @@ inline std::map<double, TiltRowMeans> tiltRowMeans(const std::vector<FindingCell
 /// orthogonal array at +60..+90, which holds for some seeds and not all.
 /// Prints the rows, so a run shows what it measured.
 inline std::vector<std::string> papersFindingsMissed(const std::vector<FindingCell> &rtaCells,
-                                                     const std::vector<FindingCell> &orthogonalCells,
-                                                     bool rtaAheadHigh)
+                                                     const std::vector<FindingCell> &orthogonalCells, bool rtaAheadHigh)
 {
     const std::map<double, TiltRowMeans> rta = tiltRowMeans(rtaCells);
     const std::map<double, TiltRowMeans> orthogonal = tiltRowMeans(orthogonalCells);
@@ -77,7 +76,8 @@ inline std::vector<std::string> papersFindingsMissed(const std::vector<FindingCe
         const auto other = orthogonal.find(tilt);
         std::printf("tilt %+5.0f: rta |az| %6.1f |el| %6.1f gc %6.1f   orthogonal |az| %6.1f |el| %6.1f gc %6.1f\n",
                     tilt, means.az, means.el, means.gc, other != orthogonal.end() ? other->second.az : NAN,
-                    other != orthogonal.end() ? other->second.el : NAN, other != orthogonal.end() ? other->second.gc : NAN);
+                    other != orthogonal.end() ? other->second.el : NAN,
+                    other != orthogonal.end() ? other->second.gc : NAN);
     }
     for (const double tilt : {-45.0, -30.0, -15.0, 0.0, 15.0, 30.0, 45.0}) {
         if (const TiltRowMeans *means = row(rta, tilt); means && (means->az > 15.0 || means->el > 15.0))

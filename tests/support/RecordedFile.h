@@ -19,7 +19,8 @@ namespace reloki::test {
 
 class RecordedFile {
 public:
-    explicit RecordedFile(const QString &path) : m_name(QStringLiteral("recorded-file-%1").arg(s_connections.fetch_add(1)))
+    explicit RecordedFile(const QString &path)
+        : m_name(QStringLiteral("recorded-file-%1").arg(s_connections.fetch_add(1)))
     {
         QSqlDatabase db = QSqlDatabase::addDatabase(QStringLiteral("QSQLITE"), m_name);
         db.setDatabaseName(path);
@@ -38,12 +39,18 @@ public:
         return q.next() ? q.value(0) : QVariant();
     }
     /// COUNT(*) FROM `what` ("frames WHERE type = 2").
-    qint64 count(const QString &what) const { return value(QStringLiteral("SELECT COUNT(*) FROM ") + what).toLongLong(); }
+    qint64 count(const QString &what) const
+    {
+        return value(QStringLiteral("SELECT COUNT(*) FROM ") + what).toLongLong();
+    }
     QString meta(const char *key) const
     {
         return value(QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(key))).toString();
     }
-    bool hasMeta(const char *key) const { return count(QStringLiteral("meta WHERE key = '%1'").arg(QLatin1String(key))) == 1; }
+    bool hasMeta(const char *key) const
+    {
+        return count(QStringLiteral("meta WHERE key = '%1'").arg(QLatin1String(key))) == 1;
+    }
     QString integrity() const { return value(QStringLiteral("PRAGMA integrity_check")).toString(); }
     QSqlQuery query(const QString &sql) const
     {
@@ -61,7 +68,8 @@ public:
             proto::FrameDecoder decoder;
             int frames = 0;
             int type = -1;
-            decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()), static_cast<std::size_t>(bytes.size())),
+            decoder.feed(std::span(reinterpret_cast<const std::uint8_t *>(bytes.constData()),
+                                   static_cast<std::size_t>(bytes.size())),
                          [&](proto::DecodedFrame &&frame) {
                              ++frames;
                              type = frame.type;

@@ -139,10 +139,10 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
         QSqlQuery query(db);
         query.exec(QStringLiteral("PRAGMA journal_mode=WAL"));
         const bool version1 = options.schemaVersion == 1;
-        for (const char *statement : version1 ? std::vector<const char *>(session::kCreateStatementsV1.begin(),
-                                                                           session::kCreateStatementsV1.end())
-                                              : std::vector<const char *>(session::kCreateStatements.begin(),
-                                                                          session::kCreateStatements.end()))
+        for (const char *statement :
+             version1
+                 ? std::vector<const char *>(session::kCreateStatementsV1.begin(), session::kCreateStatementsV1.end())
+                 : std::vector<const char *>(session::kCreateStatements.begin(), session::kCreateStatements.end()))
             if (!query.exec(QString::fromLatin1(statement)))
                 return query.lastError().text().toStdString();
         db.transaction();
@@ -153,28 +153,37 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
             return q;
         };
         QSqlQuery insertMeta = prepared("INSERT INTO meta (key, value) VALUES (?, ?)");
-        QSqlQuery insertBoard =
-            prepared("INSERT INTO boards (slot, board_id, usb_serial, link, first_host_us) VALUES (?, NULL, NULL, ?, ?)");
+        QSqlQuery insertBoard = prepared(
+            "INSERT INTO boards (slot, board_id, usb_serial, link, first_host_us) VALUES (?, NULL, NULL, ?, ?)");
         QSqlQuery updateBoard = prepared("UPDATE boards SET board_id = ?, usb_serial = ? WHERE slot = ?");
-        QSqlQuery insertFrame =
-            prepared("INSERT INTO frames (id, host_us, device_us, slot, type, seq, bytes) VALUES (?, ?, ?, ?, ?, ?, ?)");
+        QSqlQuery insertFrame = prepared(
+            "INSERT INTO frames (id, host_us, device_us, slot, type, seq, bytes) VALUES (?, ?, ?, ?, ?, ?, ?)");
         QSqlQuery insertMeasurement = prepared(
-            version1 ? "INSERT INTO measurements (frame_id, antenna, i, q, sfd_angle_rad, phase_rad, first_path_index,"
-                       " first_path_power_dbm, rx_power_dbm) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"
-                     : "INSERT INTO rpp_measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?,"
-                       " ?, ?, ?, ?, ?, ?, ?, ?)");
-        QSqlQuery insertEstimate = prepared(
-            "INSERT INTO estimates (frame_id, source, host_us, device_us, slot, board_id, neighbour_id, range_m, x_m, y_m,"
-            " z_m, az_deg, el_deg, mask, status) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+            version1
+                ? "INSERT INTO measurements (frame_id, antenna, i, q, sfd_angle_rad, phase_rad, first_path_index,"
+                  " first_path_power_dbm, rx_power_dbm) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)"
+                : "INSERT INTO rpp_measurements VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?,"
+                  " ?, ?, ?, ?, ?, ?, ?, ?)");
+        QSqlQuery insertEstimate =
+            prepared("INSERT INTO estimates (frame_id, source, host_us, device_us, slot, board_id, neighbour_id, "
+                     "range_m, x_m, y_m,"
+                     " z_m, az_deg, el_deg, mask, status) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
         QSqlQuery insertBoardInfo = prepared("INSERT INTO board_info (host_us, slot, json) VALUES (?, ?, ?)");
         QSqlQuery insertParameters = prepared("INSERT INTO parameters (host_us, slot, json) VALUES (?, ?, ?)");
-        QSqlQuery insertMarker = prepared(
-            "INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, pan_deg, tilt_deg)"
-            " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+        QSqlQuery insertMarker =
+            prepared("INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, pan_deg, tilt_deg)"
+                     " VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
 
-        bool ok = detail::exec(insertMeta, {QString::fromLatin1(session::kMetaSchemaVersion), QString::number(options.schemaVersion)}, error) &&
-                  detail::exec(insertMeta, {QString::fromLatin1(session::kMetaApplication), QStringLiteral("reloki test fixture")}, error) &&
-                  detail::exec(insertMeta, {QString::fromLatin1(session::kMetaCreatedUtc), QStringLiteral("2025-06-15T14:13:20Z")}, error);
+        bool ok =
+            detail::exec(insertMeta,
+                         {QString::fromLatin1(session::kMetaSchemaVersion), QString::number(options.schemaVersion)},
+                         error) &&
+            detail::exec(insertMeta,
+                         {QString::fromLatin1(session::kMetaApplication), QStringLiteral("reloki test fixture")},
+                         error) &&
+            detail::exec(insertMeta,
+                         {QString::fromLatin1(session::kMetaCreatedUtc), QStringLiteral("2025-06-15T14:13:20Z")},
+                         error);
 
         std::vector<std::uint16_t> ids = options.boards;
         if (ids.empty())
@@ -187,7 +196,10 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
             b->board = std::make_unique<sim::SimulatedBoard>(options.scenario, ids[slot]);
             // Each port is read at its own moment, so host times interleave.
             b->hostOffsetUs = static_cast<qint64>((slot * 1777) % options.readIntervalUs);
-            ok = detail::exec(insertBoard, {b->slot, QStringLiteral("simulated board %1").arg(ids[slot]), options.startHostUs + b->hostOffsetUs}, error);
+            ok = detail::exec(
+                insertBoard,
+                {b->slot, QStringLiteral("simulated board %1").arg(ids[slot]), options.startHostUs + b->hostOffsetUs},
+                error);
             boards.push_back(std::move(b));
         }
 
@@ -200,7 +212,8 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
         for (std::uint64_t t = options.readIntervalUs; t <= durationUs && ok; t += options.readIntervalUs) {
             const double seconds = static_cast<double>(t) / 1e6;
             const bool readParameters = !parametersRead && seconds >= options.parameterReadS;
-            const bool changeThreshold = !thresholdChanged && options.thresholdChangeS >= 0 && seconds >= options.thresholdChangeS;
+            const bool changeThreshold =
+                !thresholdChanged && options.thresholdChangeS >= 0 && seconds >= options.thresholdChangeS;
             parametersRead = parametersRead || readParameters;
             thresholdChanged = thresholdChanged || changeThreshold;
             for (auto &b : boards) {
@@ -227,27 +240,40 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
                         tally.firstHostUs = hostUs;
                     tally.firstHostUs = std::min(tally.firstHostUs, hostUs);
                     tally.lastHostUs = std::max(tally.lastHostUs, hostUs);
-                    ok = detail::exec(insertFrame,
-                                      {frameId, hostUs, static_cast<qint64>(decoded->deviceTimeUs), b->slot,
-                                       static_cast<int>(decoded->type), static_cast<int>(decoded->seq),
-                                       QByteArray(reinterpret_cast<const char *>(raw.data()), static_cast<qsizetype>(raw.size()))},
-                                      error);
+                    ok = detail::exec(
+                        insertFrame,
+                        {frameId, hostUs, static_cast<qint64>(decoded->deviceTimeUs), b->slot,
+                         static_cast<int>(decoded->type), static_cast<int>(decoded->seq),
+                         QByteArray(reinterpret_cast<const char *>(raw.data()), static_cast<qsizetype>(raw.size()))},
+                        error);
                     if (const auto *info = std::get_if<proto::BoardInfo>(&decoded->message)) {
                         b->info = *info;
                         b->estimator.setBoardInfo(*info);
                         ok = ok &&
-                             detail::exec(updateBoard, {static_cast<int>(info->boardId), QString::fromStdString(info->usbSerial), b->slot}, error) &&
+                             detail::exec(
+                                 updateBoard,
+                                 {static_cast<int>(info->boardId), QString::fromStdString(info->usbSerial), b->slot},
+                                 error) &&
                              detail::exec(insertBoardInfo,
-                                          {hostUs, b->slot, QStringLiteral("{\"board_id\":%1,\"usb_serial\":\"%2\"}").arg(info->boardId).arg(QString::fromStdString(info->usbSerial))},
+                                          {hostUs, b->slot,
+                                           QStringLiteral("{\"board_id\":%1,\"usb_serial\":\"%2\"}")
+                                               .arg(info->boardId)
+                                               .arg(QString::fromStdString(info->usbSerial))},
                                           error);
                     } else if (const auto *value = std::get_if<proto::ParamValue>(&decoded->message)) {
                         b->estimator.setParameter(value->name, value->value);
-                        const bool changed = b->parameters.count(value->name) && b->parameters[value->name] != value->value;
+                        const bool changed =
+                            b->parameters.count(value->name) && b->parameters[value->name] != value->value;
                         b->parameters[value->name] = value->value;
                         b->parameterCount = std::max(b->parameterCount, value->count);
-                        if (changed || (b->parameters.size() == b->parameterCount && value->index + 1 == value->count)) {
-                            const ConfigFile file = makeConfigFile(b->parameters, b->info ? std::optional<std::int32_t>(b->info->boardId) : std::nullopt, "0.4.0");
-                            ok = ok && detail::exec(insertParameters, {hostUs, b->slot, QString::fromStdString(formatConfigJson(file))}, error);
+                        if (changed ||
+                            (b->parameters.size() == b->parameterCount && value->index + 1 == value->count)) {
+                            const ConfigFile file = makeConfigFile(
+                                b->parameters, b->info ? std::optional<std::int32_t>(b->info->boardId) : std::nullopt,
+                                "0.4.0");
+                            ok = ok &&
+                                 detail::exec(insertParameters,
+                                              {hostUs, b->slot, QString::fromStdString(formatConfigJson(file))}, error);
                         }
                     } else if (const auto *rpp = std::get_if<proto::RppReport>(&decoded->message)) {
                         NeighbourSample sample = b->estimator.estimate(*rpp, hostUs, decoded->deviceTimeUs);
@@ -255,11 +281,15 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
                         std::vector<QVariant> antennaRows{frameId};
                         for (std::size_t n = 0; n < rpp->antennas.size() && ok; ++n) {
                             const proto::AntennaSample &a = rpp->antennas[n];
-                            const std::vector<QVariant> values{
-                                static_cast<int>(a.i), static_cast<int>(a.q), static_cast<double>(a.sfdAngleRad),
-                                detail::nullable(std::isfinite(sample.phaseRad[n]) ? std::optional(sample.phaseRad[n]) : std::nullopt),
-                                static_cast<int>(a.firstPathIndex), static_cast<double>(a.firstPathPowerDbm),
-                                static_cast<double>(a.rxPowerDbm)};
+                            const std::vector<QVariant> values{static_cast<int>(a.i),
+                                                               static_cast<int>(a.q),
+                                                               static_cast<double>(a.sfdAngleRad),
+                                                               detail::nullable(std::isfinite(sample.phaseRad[n])
+                                                                                    ? std::optional(sample.phaseRad[n])
+                                                                                    : std::nullopt),
+                                                               static_cast<int>(a.firstPathIndex),
+                                                               static_cast<double>(a.firstPathPowerDbm),
+                                                               static_cast<double>(a.rxPowerDbm)};
                             if (version1) {
                                 std::vector<QVariant> row{frameId, static_cast<int>(n)};
                                 row.insert(row.end(), values.begin(), values.end());
@@ -272,43 +302,53 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
                         if (!version1)
                             ok = ok && detail::exec(insertMeasurement, antennaRows, error);
                         const int boardId = b->info ? b->info->boardId : 0;
-                        for (const SessionEstimate &row : {boardEstimateOf(sample, boardId), stationEstimateOf(sample, boardId)}) {
+                        for (const SessionEstimate &row :
+                             {boardEstimateOf(sample, boardId), stationEstimateOf(sample, boardId)}) {
                             ok = ok && detail::exec(insertEstimate,
-                                                    {frameId, QString::fromStdString(row.source), row.hostUs, row.deviceUs, row.slot,
-                                                     row.boardId, row.neighbourId, detail::nullable(row.rangeM), detail::nullable(row.xM),
-                                                     detail::nullable(row.yM), detail::nullable(row.zM), detail::nullable(row.azDeg),
-                                                     detail::nullable(row.elDeg), row.mask, QString::fromStdString(row.status)},
+                                                    {frameId, QString::fromStdString(row.source), row.hostUs,
+                                                     row.deviceUs, row.slot, row.boardId, row.neighbourId,
+                                                     detail::nullable(row.rangeM), detail::nullable(row.xM),
+                                                     detail::nullable(row.yM), detail::nullable(row.zM),
+                                                     detail::nullable(row.azDeg), detail::nullable(row.elDeg), row.mask,
+                                                     QString::fromStdString(row.status)},
                                                     error);
                             ++tally.estimates;
                         }
                     } else if (const auto *cell = std::get_if<proto::CellMarker>(&decoded->message)) {
-                        ok = ok && detail::exec(insertMarker,
-                                                {hostUs, b->slot, QStringLiteral("sweep_cell"), QVariant(QMetaType::fromType<QString>()),
-                                                 static_cast<qint64>(cell->cellIndex), static_cast<double>(cell->trueRangeM),
-                                                 radToDeg(static_cast<double>(cell->panRad)), radToDeg(static_cast<double>(cell->tiltRad))},
-                                                error);
+                        ok = ok &&
+                             detail::exec(insertMarker,
+                                          {hostUs, b->slot, QStringLiteral("sweep_cell"),
+                                           QVariant(QMetaType::fromType<QString>()),
+                                           static_cast<qint64>(cell->cellIndex), static_cast<double>(cell->trueRangeM),
+                                           radToDeg(static_cast<double>(cell->panRad)),
+                                           radToDeg(static_cast<double>(cell->tiltRad))},
+                                          error);
                         ++tally.markers;
                     }
                 }
             }
             while (ok && nextMarker < options.userMarkers.size() && options.userMarkers[nextMarker].first <= seconds) {
                 ok = detail::exec(insertMarker,
-                                  {options.startHostUs + static_cast<qint64>(t), QVariant(QMetaType::fromType<int>()), QStringLiteral("user"),
-                                   QString::fromStdString(options.userMarkers[nextMarker].second), QVariant(QMetaType::fromType<qint64>()),
-                                   QVariant(QMetaType::fromType<double>()), QVariant(QMetaType::fromType<double>()),
-                                   QVariant(QMetaType::fromType<double>())},
+                                  {options.startHostUs + static_cast<qint64>(t), QVariant(QMetaType::fromType<int>()),
+                                   QStringLiteral("user"),
+                                   QString::fromStdString(options.userMarkers[nextMarker].second),
+                                   QVariant(QMetaType::fromType<qint64>()), QVariant(QMetaType::fromType<double>()),
+                                   QVariant(QMetaType::fromType<double>()), QVariant(QMetaType::fromType<double>())},
                                   error);
                 ++tally.markers;
                 ++nextMarker;
             }
         }
         if (ok && options.closed)
-            ok = detail::exec(insertMeta, {QString::fromLatin1(session::kMetaClosedUtc), QStringLiteral("2025-06-15T14:20:00Z")}, error) &&
-                 detail::exec(insertMeta, {QString::fromLatin1(session::kMetaStopReason), QStringLiteral("user")}, error);
+            ok = detail::exec(insertMeta,
+                              {QString::fromLatin1(session::kMetaClosedUtc), QStringLiteral("2025-06-15T14:20:00Z")},
+                              error) &&
+                 detail::exec(insertMeta, {QString::fromLatin1(session::kMetaStopReason), QStringLiteral("user")},
+                              error);
         if (ok && !db.commit())
             error = db.lastError().text().toStdString();
-        for (QSqlQuery *q : {&query, &insertMeta, &insertBoard, &updateBoard, &insertFrame, &insertMeasurement, &insertEstimate,
-                             &insertBoardInfo, &insertParameters, &insertMarker})
+        for (QSqlQuery *q : {&query, &insertMeta, &insertBoard, &updateBoard, &insertFrame, &insertMeasurement,
+                             &insertEstimate, &insertBoardInfo, &insertParameters, &insertMarker})
             *q = QSqlQuery();
         db.close();
     }

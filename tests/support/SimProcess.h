@@ -15,7 +15,8 @@ class SimProcess {
 public:
     explicit SimProcess(const QStringList &arguments)
     {
-        m_process.start(QStringLiteral(RELOKI_CLI), QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + arguments);
+        m_process.start(QStringLiteral(RELOKI_CLI),
+                        QStringList{QStringLiteral("sim"), QStringLiteral("--pty")} + arguments);
         if (!m_process.waitForStarted(5000))
             return;
         m_firstLine = readLine(10000);
