@@ -13,7 +13,8 @@ add_library(reloki_model STATIC
   Carrier.h Carrier.cpp
   ConfigChecks.h ConfigChecks.cpp
   ConfigFile.h ConfigFile.cpp
-  CorrectionTable.h CorrectionTable.cpp
+  CorrectionTable.h CorrectionTable.cpp CorrectionLearning.cpp CorrectionTableFile.cpp
+  CorrectionStatistics.h
   Direction.h Direction.cpp
   JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp

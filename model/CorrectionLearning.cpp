@@ -1,0 +1,282 @@
+// Learning a correction table from readings of known direction, the
+// likelihood of a reading under it, and the corrected estimate.
+
+#include "CorrectionTable.h"
+
+#include "Angles.h"
+#include "CorrectionStatistics.h"
+#include "Direction.h"
+
+#include <algorithm>
+#include <cmath>
+#include <complex>
+
+namespace reloki {
+
+double correction::concentrationOfSpread(double spreadRad)
+{
+    const double r = std::exp(-0.5 * spreadRad * spreadRad);
+    if (r < 0.53)
+        return 2.0 * r + r * r * r + 5.0 * std::pow(r, 5) / 6.0;
+    if (r < 0.85)
+        return -0.4 + 1.39 * r + 0.43 / (1.0 - r);
+    return 1.0 / (r * r * r - 4.0 * r * r + 3.0 * r);
+}
+
+double correction::logVonMisesNormaliser(double kappa)
+{
+    if (kappa > 30.0) // I0's asymptotic form, well within 1e-4 here
+        return std::log(2.0 * kPi) - 0.5 * std::log(2.0 * kPi * kappa) + std::log1p(1.0 / (8.0 * kappa));
+    double term = 1.0;
+    double sum = 1.0;
+    const double quarter = 0.25 * kappa * kappa;
+    for (int k = 1; k < 80 && term > 1e-17 * sum; ++k) {
+        term *= quarter / (static_cast<double>(k) * k);
+        sum += term;
+    }
+    return std::log(2.0 * kPi * sum) - kappa;
+}
+
+using correction::concentrationOfSpread;
+using correction::kMinSpreadRad;
+using correction::logVonMisesNormaliser;
+
+namespace {
+
+/// Below this a gap's standard deviation is taken as this: a DW1000's
+/// power estimates are not better than about half a dB.
+constexpr double kMinGapSdDb = 0.5;
+
+double gapTerm(double gapDb, double meanDb, double sdDb)
+{
+    const double sd = std::max(sdDb, kMinGapSdDb);
+    const double z = (gapDb - meanDb) / sd;
+    return 0.5 * z * z + std::log(sd);
+}
+
+} // namespace
+
+Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry,
+                                               std::span<const CalibrationReading> readings, double stepDeg,
+                                               int minReadings)
+{
+    Result<CorrectionTable> made = empty(CorrectionTarget::of(geometry), stepDeg, minReadings);
+    if (!made)
+        return made;
+    CorrectionTable &table = made.value();
+    const double k = geometry.carrier().wavenumber();
+    const ArrayGeometry::PairMatrix &baselines = geometry.baselines();
+    std::vector<std::array<std::complex<double>, kPairCount>> sums(table.m_cells.size());
+    std::vector<int> counts(table.m_cells.size(), 0);
+    std::vector<double> gapSums(table.m_cells.size(), 0.0);
+    std::vector<double> gapSquares(table.m_cells.size(), 0.0);
+    std::vector<int> gapCounts(table.m_cells.size(), 0);
+    for (const CalibrationReading &reading : readings) {
+        bool finite = reading.trueDirection.allFinite() && reading.trueDirection.norm() > 0.0;
+        for (const double phase : reading.phaseOfArrivalRad)
+            finite = finite && std::isfinite(phase);
+        if (!finite)
+            continue;
+        const Eigen::Vector3d u = reading.trueDirection.normalized();
+        const AzEl azEl = azElFromDirection(u);
+        const int row =
+            std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / stepDeg)), 0, table.m_rows - 1);
+        const int column = static_cast<int>(std::lround((radToDeg(azEl.azimuth) + 180.0) / stepDeg)) % table.m_columns;
+        const auto at = static_cast<std::size_t>(table.index(row, column));
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            const AntennaPair &ids = kAntennaPairs[pair];
+            const double raw = reading.phaseOfArrivalRad[ids.n] - reading.phaseOfArrivalRad[ids.o];
+            const double ideal = k * baselines.row(static_cast<Eigen::Index>(pair)).dot(u);
+            sums[at][pair] += std::polar(1.0, raw - ideal);
+        }
+        ++counts[at];
+        if (reading.firstPathGapDb && std::isfinite(*reading.firstPathGapDb)) {
+            gapSums[at] += *reading.firstPathGapDb;
+            gapSquares[at] += *reading.firstPathGapDb * *reading.firstPathGapDb;
+            ++gapCounts[at];
+        }
+    }
+    for (int row = 0; row < table.m_rows; ++row) {
+        for (int column = 0; column < (table.isPole(row) ? 1 : table.m_columns); ++column) {
+            const auto at = static_cast<std::size_t>(table.index(row, column));
+            CorrectionCell cell;
+            cell.readings = counts[at];
+            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                if (counts[at] == 0)
+                    continue;
+                cell.errorRad[pair] = wrapAngle(std::arg(sums[at][pair]));
+                // The circular standard deviation sqrt(-2 ln R) of the errors.
+                const double resultant = std::clamp(std::abs(sums[at][pair]) / counts[at], 1e-3, 1.0);
+                cell.spreadRad[pair] = std::max(std::sqrt(-2.0 * std::log(resultant)), kMinSpreadRad);
+            }
+            cell.gapReadings = gapCounts[at];
+            if (gapCounts[at] > 0) {
+                const double n = gapCounts[at];
+                cell.gapMeanDb = gapSums[at] / n;
+                cell.gapSdDb =
+                    n > 1 ? std::sqrt(std::max(gapSquares[at] - n * cell.gapMeanDb * cell.gapMeanDb, 0.0) / (n - 1.0))
+                          : 0.0;
+            }
+            table.setCell(row, column, cell);
+        }
+    }
+    return made;
+}
+
+std::array<double, kPairCount> CorrectionTable::rawDifferences(const std::array<double, kAntennaCount> &phases) const
+{
+    std::array<double, kPairCount> raw{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        raw[pair] = phases[kAntennaPairs[pair].n] - phases[kAntennaPairs[pair].o];
+    return raw;
+}
+
+double CorrectionTable::nodeNegativeLogLikelihood(std::size_t at,
+                                                  const std::array<std::complex<double>, kPairCount> &measured,
+                                                  std::optional<double> gapDb) const
+{
+    double phase = m_logNormaliser[at];
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        phase += m_concentration[at][pair] * (1.0 - (measured[pair] * std::conj(m_predicted[at][pair])).real());
+    const CorrectionCell &node = m_cells[at];
+    const bool gap = gapDb && node.gapReadings >= m_minReadings;
+    return 0.5 * phase + (gap ? gapTerm(*gapDb, node.gapMeanDb, node.gapSdDb) : 0.0);
+}
+
+double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
+                                              std::optional<double> gapDb, const Eigen::Vector3d &unit) const
+{
+    return negativeLogLikelihood(phases, gapDb, unit, describeAt(unit));
+}
+
+double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
+                                              std::optional<double> gapDb, const Eigen::Vector3d &unit,
+                                              const Description &here) const
+{
+    const std::array<double, kPairCount> raw = rawDifferences(phases);
+    double phase = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const double kappa = concentrationOfSpread(here.spreadRad[pair]);
+        const double residual = raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - here.errorRad[pair];
+        phase += kappa * (1.0 - std::cos(residual)) + logVonMisesNormaliser(kappa);
+    }
+    const bool gap = gapDb && std::isfinite(*gapDb) && here.hasGap;
+    return 0.5 * phase + (gap ? gapTerm(*gapDb, here.gapMeanDb, here.gapSdDb) : 0.0);
+}
+
+std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases,
+                                                                 std::optional<double> gapDb) const
+{
+    const std::array<double, kPairCount> raw = rawDifferences(phases);
+    std::array<std::complex<double>, kPairCount> measured{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        measured[pair] = std::polar(1.0, raw[pair]);
+    if (gapDb && !std::isfinite(*gapDb))
+        gapDb.reset();
+    std::optional<Eigen::Vector3d> best;
+    double bestCost = 0.0;
+    for (int row = 0; row < m_rows; ++row) {
+        for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column) {
+            const auto at = static_cast<std::size_t>(index(row, column));
+            if (m_cells[at].readings < m_minReadings)
+                continue;
+            const double cost = nodeNegativeLogLikelihood(at, measured, gapDb);
+            if (!best || cost < bestCost) {
+                bestCost = cost;
+                best = nodeDirection(row, column);
+            }
+        }
+    }
+    return best;
+}
+
+std::optional<double> firstPathGapDb(const std::array<double, kAntennaCount> &rxPowerDbm,
+                                     const std::array<double, kAntennaCount> &firstPathPowerDbm)
+{
+    double sum = 0.0;
+    int count = 0;
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        if (!std::isfinite(rxPowerDbm[n]) || !std::isfinite(firstPathPowerDbm[n]))
+            continue;
+        sum += rxPowerDbm[n] - firstPathPowerDbm[n];
+        ++count;
+    }
+    if (count == 0)
+        return std::nullopt;
+    return sum / count;
+}
+
+std::array<double, kAntennaCount> antennaTermsFromPairs(const std::array<double, kPairCount> &pairRad)
+{
+    // A spanning tree first (antenna 1 as the reference: pairs (2,1),
+    // (1,3), (4,1)), so the wrapped residuals of the other pairs are small;
+    // then one least-squares step on all six. On the complete graph of four
+    // antennas the least-squares update with sum zero is D^T r / 4.
+    std::array<double, kAntennaCount> terms{0.0, pairRad[0], -pairRad[2], pairRad[3]};
+    std::array<double, kAntennaCount> update{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const AntennaPair &ids = kAntennaPairs[pair];
+        const double residual = wrapAngle(pairRad[pair] - (terms[ids.n] - terms[ids.o]));
+        update[ids.n] += residual / 4.0;
+        update[ids.o] -= residual / 4.0;
+    }
+    double mean = 0.0;
+    for (std::size_t n = 0; n < kAntennaCount; ++n) {
+        terms[n] += update[n];
+        mean += terms[n] / kAntennaCount;
+    }
+    for (double &term : terms)
+        term -= mean;
+    return terms;
+}
+
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseEstimator &estimate,
+                                       const std::array<double, kPairCount> &estimatorBiasRad,
+                                       const std::array<double, kAntennaCount> &phases, std::optional<double> gapDb)
+{
+    const BearingEstimate uncorrected = estimate(phases);
+    if (uncorrected.status == BearingStatus::BadInput)
+        return uncorrected;
+    // Every round's estimate is a candidate: where the table is steep (a
+    // strong distortion), a later round can move away from a good one.
+    std::optional<BearingEstimate> best;
+    double bestCost = 0.0;
+    auto refine = [&](const Eigen::Vector3d &start) {
+        // One look-up per direction: what corrects the next round also
+        // scores this round's estimate.
+        CorrectionTable::Description here = table.describeAt(start);
+        for (int round = 0; round < kCorrectionIterations; ++round) {
+            std::array<double, kPairCount> removed{};
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                removed[pair] = wrapAngle(here.errorRad[pair] + estimatorBiasRad[pair]);
+            const std::array<double, kAntennaCount> terms = antennaTermsFromPairs(removed);
+            std::array<double, kAntennaCount> corrected = phases;
+            for (std::size_t n = 0; n < kAntennaCount; ++n)
+                corrected[n] -= terms[n];
+            BearingEstimate next = estimate(corrected);
+            if (!next.hasBearing())
+                return;
+            here = table.describeAt(next.direction);
+            const double cost = table.negativeLogLikelihood(phases, gapDb, next.direction, here);
+            if (!best || cost < bestCost) {
+                best = std::move(next);
+                bestCost = cost;
+            }
+        }
+    };
+    if (uncorrected.hasBearing())
+        refine(uncorrected.direction);
+    if (const std::optional<Eigen::Vector3d> node = table.bestMatchingNode(phases, gapDb))
+        refine(*node);
+    return best ? *best : uncorrected;
+}
+
+BearingEstimate estimateWithCorrection(const CorrectionTable &table, const BearingEstimator &estimator,
+                                       const std::array<double, kAntennaCount> &phases, std::optional<double> gapDb)
+{
+    return estimateWithCorrection(
+        table, [&estimator](const std::array<double, kAntennaCount> &p) { return estimator.estimate(p); },
+        estimator.config().biasRad, phases, gapDb);
+}
+
+} // namespace reloki

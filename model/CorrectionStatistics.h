@@ -1,0 +1,24 @@
+#pragma once
+
+// The circular statistics a correction table's cells and its likelihood
+// share (model/CorrectionTable.h): how a cell's spread becomes a von Mises
+// concentration, and that density's normaliser.
+
+#include "Angles.h"
+
+namespace reloki::correction {
+
+/// Spreads below this are taken as this: a cell of a few identical
+/// readings would otherwise claim a precision no reading has.
+inline constexpr double kMinSpreadRad = degToRad(1.0);
+
+/// The von Mises concentration whose mean resultant length is that of a
+/// wrapped normal of this circular standard deviation (Best and Fisher's
+/// approximation of the inverse of I1/I0).
+double concentrationOfSpread(double spreadRad);
+
+/// log(2 pi I0(kappa)) - kappa: what the von Mises density's normaliser
+/// adds to kappa (1 - cos r) in its negative log.
+double logVonMisesNormaliser(double kappa);
+
+} // namespace reloki::correction
