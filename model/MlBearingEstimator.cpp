@@ -175,6 +175,139 @@ double logLikelihood(double score, double sigma)
     return std::sqrt(std::max(0.0, 4.0 + 2.0 * score)) / (sigma * sigma);
 }
 
+// Coarse search: cos(dPhi - t) = cos dPhi cos t + sin dPhi sin t, a few
+// multiply-adds per grid direction. `cosines` and `sines` are the grid's
+// steering terms, pair-major.
+void scoreGrid(const std::vector<float> &cosines, const std::vector<float> &sines,
+               const std::array<float, kPairCount> &measuredCos, const std::array<float, kPairCount> &measuredSin,
+               std::array<float, kGridSize> &scores)
+{
+    scores.fill(0.0f);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const float *pairCosines = cosines.data() + pair * kGridSize;
+        const float *pairSines = sines.data() + pair * kGridSize;
+        const float c = measuredCos[pair];
+        const float s = measuredSin[pair];
+        for (std::size_t g = 0; g < kGridSize; ++g)
+            scores[g] += c * pairCosines[g] + s * pairSines[g];
+    }
+}
+
+// The grid's local maxima near the best, best first; returns how many.
+std::size_t gridPeaks(const std::array<float, kGridSize> &scores, std::array<std::size_t, kMaxCandidates> &candidates)
+{
+    const FibonacciGrid &grid = fibonacciGrid();
+    const float bestScore = *std::max_element(scores.begin(), scores.end());
+    std::array<float, kMaxCandidates> candidateScores{};
+    std::size_t candidateCount = 0;
+    const float floor = bestScore - static_cast<float>(kCandidateMarginJ);
+    for (std::size_t g = 0; g < kGridSize; ++g) {
+        const float score = scores[g];
+        if (score < floor)
+            continue;
+        if (candidateCount == kMaxCandidates && score <= candidateScores[kMaxCandidates - 1])
+            continue;
+        bool isPeak = true;
+        for (const std::uint16_t neighbour : grid.neighbours[g]) {
+            if (scores[neighbour] > score) {
+                isPeak = false;
+                break;
+            }
+        }
+        if (!isPeak)
+            continue;
+        std::size_t slot = std::min(candidateCount, kMaxCandidates - 1);
+        while (slot > 0 && candidateScores[slot - 1] < score) {
+            candidateScores[slot] = candidateScores[slot - 1];
+            candidates[slot] = candidates[slot - 1];
+            --slot;
+        }
+        candidateScores[slot] = score;
+        candidates[slot] = g;
+        candidateCount = std::min(candidateCount + 1, kMaxCandidates);
+    }
+    return candidateCount;
+}
+
+// Refines each grid peak, then keeps the distinct peaks, most likely
+// first; returns how many.
+std::size_t distinctPeaks(const std::array<std::size_t, kMaxCandidates> &candidates, std::size_t candidateCount,
+                          const std::array<double, kPairCount> &phaseDifference,
+                          const std::array<Eigen::Vector3d, kPairCount> &wavevectors,
+                          std::array<Peak, kMaxCandidates> &peaks)
+{
+    const FibonacciGrid &grid = fibonacciGrid();
+    for (std::size_t i = 0; i < candidateCount; ++i)
+        peaks[i] = refinePeak(grid.directions[candidates[i]], phaseDifference, wavevectors);
+    // An insertion sort of at most kMaxCandidates peaks (std::sort over part
+    // of a fixed array trips GCC's -Warray-bounds in a release build).
+    for (std::size_t i = 1; i < candidateCount; ++i)
+        for (std::size_t j = i; j > 0 && peaks[j - 1].fit.score < peaks[j].fit.score; --j)
+            std::swap(peaks[j - 1], peaks[j]);
+    std::size_t distinctCount = 0;
+    for (std::size_t i = 0; i < candidateCount; ++i) {
+        bool distinct = true;
+        for (std::size_t j = 0; j < distinctCount && distinct; ++j)
+            distinct = greatCircleAngle(peaks[i].direction, peaks[j].direction) > kDistinctPeakRad;
+        if (distinct)
+            peaks[distinctCount++] = peaks[i];
+    }
+    return distinctCount;
+}
+
+// What the rivals of the best peak (peaks[0]) say: the odds they hold
+// together, and whether one is an alias the array cannot tell apart.
+struct Rivals {
+    double odds = 0.0;
+    bool ambiguous = false;
+};
+
+Rivals weighRivals(const std::array<Peak, kMaxCandidates> &peaks, std::size_t distinctCount, double sigma,
+                   const std::array<Eigen::Vector3d, kPairCount> &wavevectors)
+{
+    const Peak &best = peaks[0];
+    const double bestLogLikelihood = logLikelihood(best.fit.score, sigma);
+    Rivals rivals;
+    std::array<double, kPairCount> bestPattern{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        bestPattern[pair] = wrapAngle(wavevectors[pair].dot(best.direction));
+    for (std::size_t i = 1; i < distinctCount; ++i) {
+        const double margin = bestLogLikelihood - logLikelihood(peaks[i].fit.score, sigma);
+        rivals.odds += std::exp(-margin);
+        if (margin > kAliasSearchMargin)
+            continue; // so much less likely that it cannot be an alias seen through noise
+        // Whether the array itself can tell the two apart: how well a
+        // direction near the rival explains the phases the best direction
+        // gives without noise. The measured ratio cannot decide it: noise
+        // alone moves two aliases' likelihoods apart by about a unit of
+        // log-likelihood either way (it goes into the confidence).
+        const Peak alias = refinePeak(peaks[i].direction, bestPattern, wavevectors);
+        if (greatCircleAngle(alias.direction, best.direction) <= kDistinctPeakRad)
+            continue; // no alias there: the climb led back to the best
+        const double separation =
+            logLikelihood(static_cast<double>(kPairCount), sigma) - logLikelihood(alias.fit.score, sigma);
+        rivals.ambiguous = rivals.ambiguous || separation < std::log(kAmbiguityLikelihoodRatio);
+    }
+    return rivals;
+}
+
+// The negative log-likelihood -|S| / sigma^2, |S| = sqrt(4 + 2 J), has
+// the Hessian -H_J / (|S| sigma^2) at a peak; its inverse is the
+// covariance in the (azimuth, elevation) tangent basis, and azimuth
+// moves 1 / cos(el) times faster than the tangent there. Zero where the
+// peak is not one.
+Matrix2 azElCovariance(const Peak &best, double sigma, double elevationRad)
+{
+    const Matrix2 curvature = -best.fit.hessian;
+    const double magnitude = std::sqrt(std::max(0.0, 4.0 + 2.0 * best.fit.score));
+    if (!(curvature(0, 0) > 0.0 && curvature.determinant() > 0.0 && magnitude > 0.0))
+        return Matrix2::Zero();
+    const Matrix2 tangentCovariance = sigma * sigma * magnitude * curvature.inverse();
+    const double cosEl = std::max(std::cos(elevationRad), 1e-9);
+    const Eigen::DiagonalMatrix<double, 2> toAzEl(1.0 / cosEl, 1.0);
+    return toAzEl * tangentCovariance * toAzEl;
+}
+
 } // namespace
 
 struct MlBearingEstimator::Steering {
@@ -239,116 +372,27 @@ BearingEstimate MlBearingEstimator::estimate(const std::array<double, kAntennaCo
     }
     result.mask = static_cast<std::uint8_t>((1u << kPairCount) - 1u);
 
-    // Coarse search: cos(dPhi - t) = cos dPhi cos t + sin dPhi sin t, a few
-    // multiply-adds per grid direction.
     std::array<float, kGridSize> scores;
-    scores.fill(0.0f);
-    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        const float *cosines = m_steering->cosines.data() + pair * kGridSize;
-        const float *sines = m_steering->sines.data() + pair * kGridSize;
-        const float c = measuredCos[pair];
-        const float s = measuredSin[pair];
-        for (std::size_t g = 0; g < kGridSize; ++g)
-            scores[g] += c * cosines[g] + s * sines[g];
-    }
-    const float bestScore = *std::max_element(scores.begin(), scores.end());
-
-    // The grid's local maxima near the best, best first.
-    const FibonacciGrid &grid = fibonacciGrid();
+    scoreGrid(m_steering->cosines, m_steering->sines, measuredCos, measuredSin, scores);
     std::array<std::size_t, kMaxCandidates> candidates{};
-    std::array<float, kMaxCandidates> candidateScores{};
-    std::size_t candidateCount = 0;
-    const float floor = bestScore - static_cast<float>(kCandidateMarginJ);
-    for (std::size_t g = 0; g < kGridSize; ++g) {
-        const float score = scores[g];
-        if (score < floor)
-            continue;
-        if (candidateCount == kMaxCandidates && score <= candidateScores[kMaxCandidates - 1])
-            continue;
-        bool isPeak = true;
-        for (const std::uint16_t neighbour : grid.neighbours[g]) {
-            if (scores[neighbour] > score) {
-                isPeak = false;
-                break;
-            }
-        }
-        if (!isPeak)
-            continue;
-        std::size_t slot = std::min(candidateCount, kMaxCandidates - 1);
-        while (slot > 0 && candidateScores[slot - 1] < score) {
-            candidateScores[slot] = candidateScores[slot - 1];
-            candidates[slot] = candidates[slot - 1];
-            --slot;
-        }
-        candidateScores[slot] = score;
-        candidates[slot] = g;
-        candidateCount = std::min(candidateCount + 1, kMaxCandidates);
-    }
-
-    // Refine each, then keep the distinct peaks, most likely first.
+    const std::size_t candidateCount = gridPeaks(scores, candidates);
     std::array<Peak, kMaxCandidates> peaks;
-    for (std::size_t i = 0; i < candidateCount; ++i)
-        peaks[i] = refinePeak(grid.directions[candidates[i]], phaseDifference, m_pairWavevectors);
-    // An insertion sort of at most kMaxCandidates peaks (std::sort over part
-    // of a fixed array trips GCC's -Warray-bounds in a release build).
-    for (std::size_t i = 1; i < candidateCount; ++i)
-        for (std::size_t j = i; j > 0 && peaks[j - 1].fit.score < peaks[j].fit.score; --j)
-            std::swap(peaks[j - 1], peaks[j]);
-    std::size_t distinctCount = 0;
-    for (std::size_t i = 0; i < candidateCount; ++i) {
-        bool distinct = true;
-        for (std::size_t j = 0; j < distinctCount && distinct; ++j)
-            distinct = greatCircleAngle(peaks[i].direction, peaks[j].direction) > kDistinctPeakRad;
-        if (distinct)
-            peaks[distinctCount++] = peaks[i];
-    }
+    const std::size_t distinctCount =
+        distinctPeaks(candidates, candidateCount, phaseDifference, m_pairWavevectors, peaks);
 
     const Peak &best = peaks[0];
     const double sigma = m_options.phaseNoiseRad;
-    const double bestLogLikelihood = logLikelihood(best.fit.score, sigma);
-    double rivalOdds = 0.0;
-    bool ambiguous = false;
-    std::array<double, kPairCount> bestPattern{};
-    for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        bestPattern[pair] = wrapAngle(m_pairWavevectors[pair].dot(best.direction));
-    for (std::size_t i = 1; i < distinctCount; ++i) {
-        const double margin = bestLogLikelihood - logLikelihood(peaks[i].fit.score, sigma);
-        rivalOdds += std::exp(-margin);
-        if (margin > kAliasSearchMargin)
-            continue; // so much less likely that it cannot be an alias seen through noise
-        // Whether the array itself can tell the two apart: how well a
-        // direction near the rival explains the phases the best direction
-        // gives without noise. The measured ratio cannot decide it: noise
-        // alone moves two aliases' likelihoods apart by about a unit of
-        // log-likelihood either way (it goes into the confidence).
-        const Peak alias = refinePeak(peaks[i].direction, bestPattern, m_pairWavevectors);
-        if (greatCircleAngle(alias.direction, best.direction) <= kDistinctPeakRad)
-            continue; // no alias there: the climb led back to the best
-        const double separation =
-            logLikelihood(static_cast<double>(kPairCount), sigma) - logLikelihood(alias.fit.score, sigma);
-        ambiguous = ambiguous || separation < std::log(kAmbiguityLikelihoodRatio);
-    }
+    const Rivals rivals = weighRivals(peaks, distinctCount, sigma, m_pairWavevectors);
 
     result.direction = best.direction;
     result.azEl = azElFromDirection(best.direction);
-    result.confidence = 1.0 / (1.0 + rivalOdds);
+    result.confidence = 1.0 / (1.0 + rivals.odds);
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         result.rows[pair].residual = wrapAngle(phaseDifference[pair] - m_pairWavevectors[pair].dot(best.direction));
 
-    // The negative log-likelihood -|S| / sigma^2, |S| = sqrt(4 + 2 J), has
-    // the Hessian -H_J / (|S| sigma^2) at a peak; its inverse is the
-    // covariance in the (azimuth, elevation) tangent basis, and azimuth
-    // moves 1 / cos(el) times faster than the tangent there.
-    const Matrix2 curvature = -best.fit.hessian;
-    const double magnitude = std::sqrt(std::max(0.0, 4.0 + 2.0 * best.fit.score));
-    if (curvature(0, 0) > 0.0 && curvature.determinant() > 0.0 && magnitude > 0.0) {
-        const Matrix2 tangentCovariance = sigma * sigma * magnitude * curvature.inverse();
-        const double cosEl = std::max(std::cos(result.azEl.elevation), 1e-9);
-        const Eigen::DiagonalMatrix<double, 2> toAzEl(1.0 / cosEl, 1.0);
-        result.covariance = toAzEl * tangentCovariance * toAzEl;
-    }
+    result.covariance = azElCovariance(best, sigma, result.azEl.elevation);
 
-    result.status = ambiguous ? BearingStatus::Ambiguous : BearingStatus::Ok;
+    result.status = rivals.ambiguous ? BearingStatus::Ambiguous : BearingStatus::Ok;
     return result;
 }
 
