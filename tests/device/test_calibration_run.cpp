@@ -7,6 +7,7 @@
 #include "Direction.h"
 #include "FakeLink.h"
 #include "MeasurementModel.h"
+#include "ParameterSchema.h"
 #include "Pipeline.h"
 #include "StationSamples.h"
 #include "StationState.h"
@@ -177,4 +178,148 @@ TEST(CalibrationRun, RawIqOffOrALostPortEndIt)
     EXPECT_TRUE(reason.endsWith(QStringLiteral("nothing was written"))) << reason.toStdString();
     f.link->unplug();
     EXPECT_EQ(failed.count(), 1);
+}
+
+namespace {
+
+CalibrationRemedies commandLineRemedies()
+{
+    return CalibrationRemedies{QStringLiteral("give --raw-iq"), QStringLiteral(" of --direction: leave it out"),
+                               QStringLiteral("give --neighbour"), QStringLiteral("give --direction")};
+}
+
+std::unique_ptr<FakeLink> heldLink(FakeLink *&link)
+{
+    auto owned = std::make_unique<FakeLink>();
+    link = owned.get();
+    return owned;
+}
+
+/// A run on a board session of its own, as `reloki calibrate` has it: no
+/// pipeline; the run estimates the board's RPPs itself.
+struct OwnSession {
+    explicit OwnSession(CalibrationCollectorOptions options, const proto::BoardInfo &info = test::rtaBoardInfo(1))
+        : session(heldLink(link))
+    {
+        session.start();
+        link->deliver(info, seq++, time += 1000);
+        run = std::make_unique<CalibrationRun>(session, options, commandLineRemedies());
+    }
+    void send(const proto::Message &m) { link->deliver(m, seq++, time += 50000); }
+    void cell(double panDeg, double tiltDeg, int readings, std::uint16_t source = 2)
+    {
+        send(proto::CellMarker{cellIndex++, 2.0f, float(degToRad(panDeg)), float(degToRad(tiltDeg)),
+                               std::uint16_t(readings)});
+        for (int n = 0; n < readings; ++n)
+            send(rppFrom(run->estimator().settings().geometry, source,
+                         directionFromAzEl(degToRad(panDeg), degToRad(tiltDeg)), 2.1));
+    }
+    FakeLink *link = nullptr;
+    BoardSession session;
+    std::uint16_t seq = 0;
+    std::uint64_t time = 0;
+    std::uint32_t cellIndex = 0;
+    std::unique_ptr<CalibrationRun> run;
+};
+
+} // namespace
+
+TEST(CalibrationRunOnItsOwnSession, EstimatesTheBoardsRppsWithTheParametersAsRead)
+{
+    OwnSession s(sweepOptions(40, 4));
+    QSignalSpy finished(s.run.get(), &CalibrationRun::finished);
+    QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+    // The biases as read are the "now" of the result and the estimator's.
+    s.run->start({{biasParameterName(0), 1.5}});
+    ASSERT_TRUE(s.run->isRunning()) << failed.value(0).value(0).toString().toStdString();
+    EXPECT_EQ(s.run->estimator().settings().geometry.kind(), ArrayKind::Rta);
+    for (double pan = -180.0; pan < 180.0 && finished.isEmpty(); pan += 30.0)
+        s.cell(pan, 20.0, 5);
+    ASSERT_EQ(finished.count(), 1);
+    EXPECT_TRUE(failed.isEmpty());
+    const auto result = finished.at(0).at(0).value<CalibrationResult>();
+    EXPECT_TRUE(result.fromSweep);
+    EXPECT_EQ(result.readings, 40u);
+    ASSERT_TRUE(result.biases);
+    EXPECT_NEAR(radToDeg(result.biases->nowRad[0]), 1.5, 1e-9);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const AntennaPair p = kAntennaPairs[pair];
+        const double expected = wrapAngle(-(kOffsetsRad[p.n] - kOffsetsRad[p.o]));
+        EXPECT_NEAR(radToDeg(wrapAngle(result.biases->calibratedRad[pair] - expected)), 0.0, 0.05) << pairLabel(pair);
+    }
+}
+
+TEST(CalibrationRunOnItsOwnSession, ItsFailuresEndWithTheRemediesItWasGiven)
+{
+    {
+        OwnSession s(sweepOptions(20, 0));
+        QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+        s.run->start({{"report.raw_iq", false}});
+        ASSERT_EQ(failed.count(), 1);
+        EXPECT_EQ(
+            failed.at(0).at(0).toString(),
+            QStringLiteral("report.raw_iq is off, so the board sends no phases to calibrate from; give --raw-iq"));
+    }
+    {
+        CalibrationCollectorOptions options = sweepOptions(10, 0);
+        options.fixedPose = CalibrationPose{directionFromAzEl(0.0, 0.0), std::nullopt};
+        OwnSession s(options);
+        QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+        s.run->start({});
+        s.cell(0.0, 0.0, 1);
+        ASSERT_EQ(failed.count(), 1);
+        EXPECT_EQ(failed.at(0).at(0).toString(),
+                  QStringLiteral("the board is sweeping (it sends cell markers), which contradicts the fixed pose of "
+                                 "--direction: leave it out"));
+    }
+    OwnSession s(sweepOptions(20, 0));
+    QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+    s.run->start({});
+    s.cell(0.0, 10.0, 2, 2);
+    s.cell(30.0, 10.0, 2, 5);
+    ASSERT_EQ(failed.count(), 1);
+    EXPECT_EQ(failed.at(0).at(0).toString(), QStringLiteral("RPPs come from neighbours 2 and 5: give --neighbour"));
+}
+
+TEST(CalibrationRunOnItsOwnSession, AnArrayWithoutBearingsIsSaidBeforeTheMissingPhases)
+{
+    proto::BoardInfo info = test::rtaBoardInfo(1);
+    info.channel = 3;
+    OwnSession s(sweepOptions(20, 0), info);
+    QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+    s.run->start({{"report.raw_iq", false}});
+    ASSERT_EQ(failed.count(), 1);
+    EXPECT_TRUE(failed.at(0).at(0).toString().startsWith(QStringLiteral("the board's array cannot give bearings: ")))
+        << failed.at(0).at(0).toString().toStdString();
+    EXPECT_FALSE(s.run->isRunning());
+}
+
+TEST(CalibrationRunOnItsOwnSession, TheTimeoutCountsWhatCameAndNamesTheMissingCellMarkers)
+{
+    OwnSession s(sweepOptions(200, 2));
+    QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+    s.run->setTimeout(0.05);
+    s.run->start({});
+    // RPPs, but never a cell marker: nothing has a pose.
+    for (int n = 0; n < 3; ++n)
+        s.send(rppFrom(s.run->estimator().settings().geometry, 2, directionFromAzEl(0.0, 0.0), 2.0));
+    ASSERT_TRUE(failed.wait(2000));
+    ASSERT_EQ(failed.count(), 1);
+    EXPECT_EQ(failed.at(0).at(0).toString(),
+              QStringLiteral("only 0 of 200 readings after 0.05 s (0 warm-up, 0 without a measurement, 0 from other "
+                             "neighbours, 3 before the first cell marker); the board sent no sweep cell markers: give "
+                             "--direction"));
+}
+
+TEST(CalibrationRunOnItsOwnSession, ALostPortIsTheSessionsToReconnect)
+{
+    OwnSession s(sweepOptions(20, 0));
+    QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
+    QSignalSpy finished(s.run.get(), &CalibrationRun::finished);
+    s.run->start({});
+    s.cell(0.0, 10.0, 5);
+    s.link->unplug();
+    EXPECT_TRUE(failed.isEmpty());
+    EXPECT_TRUE(s.run->isRunning());
+    EXPECT_EQ(s.run->progress().kept, 5u);
 }
