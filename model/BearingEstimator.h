@@ -90,8 +90,8 @@ class BearingEstimator {
 public:
     BearingEstimator(const ArrayGeometry &geometry, const EstimatorConfig &config);
 
-    /// From the phase of arrival per antenna (radians, SFD already removed).
-    BearingEstimate estimate(const std::array<double, kAntennaCount> &phaseOfArrivalRad) const;
+    /// From phi, the phase of arrival per antenna (radians, SFD already removed).
+    BearingEstimate estimate(const std::array<double, kAntennaCount> &phi) const;
 
     const ArrayGeometry &geometry() const { return m_geometry; }
     const EstimatorConfig &config() const { return m_config; }

@@ -51,8 +51,7 @@ private:
     // refused value is reported once, not again as a cross-field finding.
     bool allValid(const std::vector<std::string> &names) const
     {
-        return std::none_of(names.begin(), names.end(),
-                            [this](const std::string &n) { return m_invalid.count(n) > 0; });
+        return std::none_of(names.begin(), names.end(), [this](const std::string &n) { return m_invalid.contains(n); });
     }
 
     std::optional<double> number(std::string_view name) const

@@ -200,8 +200,8 @@ ConfigDiff diffSides(const ParameterValues &current,
         entry.targetText = sideText(spec, target.parameters, target.unknownParameters, name);
         const auto currentValue = current.find(name);
         const auto targetValue = target.parameters.find(name);
-        const bool inCurrent = currentValue != current.end() || currentUnknown.count(name) > 0;
-        const bool inTarget = targetValue != target.parameters.end() || target.unknownParameters.count(name) > 0;
+        const bool inCurrent = currentValue != current.end() || currentUnknown.contains(name);
+        const bool inTarget = targetValue != target.parameters.end() || target.unknownParameters.contains(name);
         if (!inTarget) {
             entry.state = ConfigDiffState::Missing;
         } else if (!spec || (currentIsBoard && currentValue == current.end())) {

@@ -78,7 +78,8 @@ Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, d
     table.m_minReadings = minReadings;
     table.m_rows = static_cast<int>(std::lround(180.0 / stepDeg)) + 1;
     table.m_columns = static_cast<int>(std::lround(360.0 / stepDeg));
-    table.m_cells.assign(static_cast<std::size_t>(table.m_rows * table.m_columns), CorrectionCell{});
+    table.m_cells.assign(static_cast<std::size_t>(table.m_rows) * static_cast<std::size_t>(table.m_columns),
+                         CorrectionCell{});
     table.m_predicted.assign(table.m_cells.size(), {});
     table.m_concentration.assign(table.m_cells.size(), {});
     table.m_logNormaliser.assign(table.m_cells.size(), 0.0);

@@ -174,7 +174,7 @@ MapComparison compareMaps(std::span<const CellFigures> a, std::span<const CellFi
             ++comparison.none;
             break;
         }
-        comparison.cells.push_back(std::move(cell));
+        comparison.cells.push_back(cell);
     }
     return comparison;
 }

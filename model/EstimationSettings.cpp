@@ -90,7 +90,7 @@ Result<EstimationSettings> estimationSettingsFromParameters(const ParameterValue
     if (model != 0 && model != 1)
         return Error{"pdoa.incidence_model must be exact or paper"};
     estimator.incidence = *model == 0 ? IncidenceModel::Exact : IncidenceModel::Paper;
-    return EstimationSettings{std::move(*geometry), estimator};
+    return EstimationSettings{std::move(geometry).value(), estimator};
 }
 
 } // namespace reloki

@@ -54,8 +54,8 @@ class MlBearingEstimator {
 public:
     MlBearingEstimator(const ArrayGeometry &geometry, const EstimatorConfig &config, const MlOptions &options = {});
 
-    /// From the phase of arrival per antenna (radians, SFD already removed).
-    BearingEstimate estimate(const std::array<double, kAntennaCount> &phaseOfArrivalRad) const;
+    /// From phi, the phase of arrival per antenna (radians, SFD already removed).
+    BearingEstimate estimate(const std::array<double, kAntennaCount> &phi) const;
 
     const ArrayGeometry &geometry() const { return m_geometry; }
     const EstimatorConfig &config() const { return m_config; }

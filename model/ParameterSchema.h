@@ -82,7 +82,7 @@ public:
     static std::string formatValue(const ParameterSpec &spec, const ParameterValue &value);
     /// Parses what a user typed in the display unit: numbers, true/false,
     /// on/off, 1/0, enum names or indices. Does not check the limits.
-    static Result<ParameterValue> parseValue(const ParameterSpec &spec, std::string_view text);
+    static Result<ParameterValue> parseValue(const ParameterSpec &spec, std::string_view input);
 
     /// The defaults in schema order.
     std::vector<ParameterValue> defaultValues() const;
