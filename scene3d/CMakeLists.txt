@@ -1,8 +1,12 @@
 # scene3d: the only place VTK appears. SceneView.h and CameraState.h are the
-# public, VTK-free headers (with NeighbourMarker.h and CoverageCell.h); the *Layer files are internal and include VTK.
+# public, VTK-free headers (with NeighbourMarker.h and CoverageCell.h); the *Layer files,
+# OffscreenGlTarget and VtkInputBridge are internal (VtkInputBridge and the layers include VTK).
 add_library(reloki_scene3d STATIC
   CameraState.h CameraState.cpp
+  ImageStats.h ImageStats.cpp
   SceneView.h SceneView.cpp
+  OffscreenGlTarget.h OffscreenGlTarget.cpp
+  VtkInputBridge.h VtkInputBridge.cpp
   NeighbourMarker.h
   NeighbourLayer.h NeighbourLayer.cpp
   BoardFrameLayer.h BoardFrameLayer.cpp

@@ -5,32 +5,23 @@
 #include "CoverageLayer.h"
 #include "BoardFrameLayer.h"
 #include "NeighbourLayer.h"
-#include "SoftwareRenderer.h"
+#include "OffscreenGlTarget.h"
+#include "VtkInputBridge.h"
 
 #include <QColor>
 #include <QContextMenuEvent>
-#include <QCoreApplication>
-#include <QGuiApplication>
 #include <QLoggingCategory>
 #include <QMenu>
 #include <QMouseEvent>
-#include <QOffscreenSurface>
-#include <QOpenGLContext>
-#include <QOpenGLFramebufferObject>
-#include <QOpenGLFunctions>
 #include <QPaintEvent>
 #include <QFontMetricsF>
 #include <QPainter>
-#include <QSurfaceFormat>
 #include <QTimer>
 #include <QWheelEvent>
 
-#include <vtkCallbackCommand.h>
 #include <vtkCamera.h>
 #include <vtkCommand.h>
 #include <vtkGenericOpenGLRenderWindow.h>
-#include <vtkGenericRenderWindowInteractor.h>
-#include <vtkInteractorStyleTrackballCamera.h>
 #include <vtkNew.h>
 #include <vtkOpenGLState.h>
 #include <vtkRenderer.h>
@@ -62,21 +53,10 @@ constexpr double kEdgeOnHalfWidthM = 5.0;
 // Picking is a ray cast per marker; a few times a second is plenty for a
 // hover and keeps a fast mouse from costing a pick per event.
 constexpr int kHoverPickIntervalMs = 60;
-// A press and release closer than this is a click, not an orbit.
-constexpr int kClickSlopPx = 4;
 constexpr int kCaptionFontPx = 15;
 constexpr int kHoverFontPx = 13;
 // Smooth lines and sphere edges on a GPU; none on a software rasteriser.
 constexpr int kMultiSamples = 4;
-
-/// Whether `context` draws on the CPU, by the renderer string it reports.
-bool isSoftwareRenderer(QOpenGLContext *context)
-{
-    if (!context || !context->functions())
-        return false;
-    const auto *renderer = reinterpret_cast<const char *>(context->functions()->glGetString(GL_RENDERER));
-    return renderer && isSoftwareRendererName(renderer);
-}
 
 std::string hoverTextFor(const NeighbourMarker &marker)
 {
@@ -105,7 +85,6 @@ struct SceneView::Private {
     // VTK asks through these events for the view's context.
     void onMakeCurrent(vtkObject *, unsigned long, void *);
     void onIsCurrent(vtkObject *, unsigned long, void *callData);
-    void onRenderRequested(vtkObject *, unsigned long, void *);
 
     void applyCamera(const CameraState &state);
     double aspect() const;
@@ -113,15 +92,11 @@ struct SceneView::Private {
     SceneView *view;
     // Declared first so they go last, after every VTK object that may
     // still hold GL resources.
-    std::unique_ptr<QOpenGLContext> context;
-    std::unique_ptr<QOffscreenSurface> surface;
-    std::unique_ptr<QOpenGLFramebufferObject> framebuffer;
+    OffscreenGlTarget gl;
     QImage frameImage;
-    QString rendererName;
     vtkNew<vtkGenericOpenGLRenderWindow> window;
     vtkNew<vtkRenderer> renderer;
-    vtkNew<vtkGenericRenderWindowInteractor> interactor;
-    vtkNew<vtkInteractorStyleTrackballCamera> style;
+    VtkInputBridge input;
     BoardFrameLayer frame;
     ArrayLayer array;
     CoverageLayer coverage;
@@ -130,8 +105,6 @@ struct SceneView::Private {
     vtkNew<vtkTextActor> hover;
     std::optional<NeighbourLayer::Key> hovered;
     QPointF hoverPosition;
-    QPointF pressPosition;
-    QPointF rightPressPosition;
     QTimer hoverTimer;
     bool glReady = false;
     // Set when no context could be made: the view paints its background.
@@ -191,22 +164,15 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     window->AddObserver(vtkCommand::WindowMakeCurrentEvent, this, &Private::onMakeCurrent);
     window->AddObserver(vtkCommand::WindowIsCurrentEvent, this, &Private::onIsCurrent);
 
-    interactor->SetRenderWindow(window);
-    interactor->SetInteractorStyle(style);
-    // Styles ask the interactor to render after every camera move; only
-    // renderFrame renders, so such requests become a scheduled update.
-    interactor->EnableRenderOff();
-    interactor->AddObserver(vtkCommand::RenderEvent, this, &Private::onRenderRequested);
+    input.attach(window, [this] { view->redraw(); });
 }
 
 void SceneView::Private::onMakeCurrent(vtkObject *, unsigned long, void *) { view->makeCurrent(); }
 
 void SceneView::Private::onIsCurrent(vtkObject *, unsigned long, void *callData)
 {
-    *static_cast<bool *>(callData) = context && QOpenGLContext::currentContext() == context.get();
+    *static_cast<bool *>(callData) = gl.isCurrent();
 }
-
-void SceneView::Private::onRenderRequested(vtkObject *, unsigned long, void *) { view->redraw(); }
 
 void SceneView::Private::applyCamera(const CameraState &state)
 {
@@ -226,57 +192,9 @@ double SceneView::Private::aspect() const
     return w > 0 && h > 0 ? double(w) / double(h) : 1.5;
 }
 
-void SceneView::prepareApplication()
-{
-    if (QCoreApplication::instance())
-        qCWarning(lcScene3d) << "SceneView::prepareApplication() called after QApplication was created";
-    QSurfaceFormat format;
-    format.setRenderableType(QSurfaceFormat::OpenGL);
-    format.setVersion(3, 2);
-    format.setProfile(QSurfaceFormat::CoreProfile);
-    format.setRedBufferSize(8);
-    format.setGreenBufferSize(8);
-    format.setBlueBufferSize(8);
-    format.setAlphaBufferSize(8);
-    format.setDepthBufferSize(24);
-    format.setStencilBufferSize(0);
-    // VTK multisamples its own framebuffers; the view's needs none.
-    format.setSamples(0);
-    QSurfaceFormat::setDefaultFormat(format);
-    // Qt Charts' OpenGL series on a GPU live in widgets that are re-parented
-    // with their docks; shared contexts keep them working.
-    QCoreApplication::setAttribute(Qt::AA_ShareOpenGLContexts);
-}
+void SceneView::prepareApplication() { OffscreenGlTarget::prepareApplication(); }
 
-bool SceneView::isSupported(QString *reason)
-{
-    const QString platform = QGuiApplication::platformName();
-    if (platform == QLatin1String("offscreen") || platform == QLatin1String("minimal")) {
-        if (reason)
-            *reason = QStringLiteral("the \"%1\" platform cannot host an OpenGL view").arg(platform);
-        return false;
-    }
-    QOffscreenSurface surface;
-    surface.setFormat(QSurfaceFormat::defaultFormat());
-    surface.create();
-    QOpenGLContext context;
-    context.setFormat(QSurfaceFormat::defaultFormat());
-    if (!context.create() || !surface.isValid() || !context.makeCurrent(&surface)) {
-        if (reason)
-            *reason = QStringLiteral("no OpenGL context could be created");
-        return false;
-    }
-    const QSurfaceFormat actual = context.format();
-    context.doneCurrent();
-    if (actual.version() < qMakePair(3, 2)) {
-        if (reason)
-            *reason = QStringLiteral("OpenGL %1.%2 is too old; the 3D view needs 3.2")
-                          .arg(actual.majorVersion())
-                          .arg(actual.minorVersion());
-        return false;
-    }
-    return true;
-}
+bool SceneView::isSupported(QString *reason) { return OffscreenGlTarget::isSupported(reason); }
 
 SceneView::SceneView(QWidget *parent) : QWidget(parent), m_d(std::make_unique<Private>(this))
 {
@@ -295,7 +213,7 @@ SceneView::~SceneView()
     // its surface go last (Private declares them first).
     releaseGraphics();
     m_d->window->RemoveAllObservers();
-    m_d->interactor->RemoveAllObservers();
+    m_d->input.removeObservers();
     m_d.reset();
 }
 
@@ -405,7 +323,7 @@ double SceneView::arrayDisplayScale() const { return m_d->array.displayScale(); 
 
 int SceneView::multiSamples() const { return m_d->window->GetMultiSamples(); }
 
-QString SceneView::rendererName() const { return m_d->rendererName; }
+QString SceneView::rendererName() const { return m_d->gl.rendererName(); }
 
 void SceneView::resetView()
 {
@@ -483,20 +401,11 @@ bool SceneView::ensureGraphics()
         return makeCurrent();
     if (m_d->glFailed)
         return false;
-    m_d->context = std::make_unique<QOpenGLContext>();
-    m_d->context->setFormat(QSurfaceFormat::defaultFormat());
-    m_d->surface = std::make_unique<QOffscreenSurface>();
-    m_d->surface->setFormat(QSurfaceFormat::defaultFormat());
-    m_d->surface->create();
-    if (!m_d->context->create() || !m_d->surface->isValid() || !makeCurrent()) {
+    if (!m_d->gl.create()) {
         qCWarning(lcScene3d) << "the 3D view could not create its OpenGL context; it shows its background only";
         m_d->glFailed = true;
-        m_d->surface.reset();
-        m_d->context.reset();
         return false;
     }
-    if (const auto *name = reinterpret_cast<const char *>(m_d->context->functions()->glGetString(GL_RENDERER)))
-        m_d->rendererName = QString::fromLatin1(name);
 
     vtkGenericOpenGLRenderWindow *window = m_d->window;
     window->SetOwnContext(false);
@@ -508,24 +417,17 @@ bool SceneView::ensureGraphics()
     // with no GPU driver) pays for every sample in CPU time: 4x samples
     // cost about a third of a busy window's frame there, so it draws
     // without them.
-    if (isSoftwareRenderer(m_d->context.get()))
+    if (m_d->gl.isSoftwareRenderer())
         window->SetMultiSamples(0);
     syncSize();
     window->OpenGLInitContext();
     window->SetReadyForRendering(true);
-    m_d->interactor->Initialize();
+    m_d->input.initialize();
     m_d->glReady = true;
     return true;
 }
 
-bool SceneView::makeCurrent()
-{
-    if (!m_d->context || !m_d->surface)
-        return false;
-    if (QOpenGLContext::currentContext() == m_d->context.get())
-        return true;
-    return m_d->context->makeCurrent(m_d->surface.get());
-}
+bool SceneView::makeCurrent() { return m_d->gl.makeCurrent(); }
 
 void SceneView::redraw()
 {
@@ -548,9 +450,7 @@ void SceneView::renderFrame()
     syncSize();
     const int *size = m_d->window->GetSize();
     const QSize pixels(size[0], size[1]);
-    if (!m_d->framebuffer || m_d->framebuffer->size() != pixels)
-        m_d->framebuffer = std::make_unique<QOpenGLFramebufferObject>(pixels, QOpenGLFramebufferObject::Depth);
-    m_d->framebuffer->bind();
+    m_d->gl.bindFramebuffer(pixels);
     m_d->renderer->ResetCameraClippingRange();
     // VTK caches GL state and Qt changes it behind VTK's back (not least
     // the bound framebuffer, which VTK blits into), so re-read it, and put
@@ -560,10 +460,7 @@ void SceneView::renderFrame()
     state->Push();
     m_d->window->Render();
     state->Pop();
-    // Read back in Qt's row order (GL counts rows from the bottom).
-    m_d->frameImage = m_d->framebuffer->toImage(true);
-    m_d->frameImage.setDevicePixelRatio(devicePixelRatioF());
-    m_d->framebuffer->release();
+    m_d->frameImage = m_d->gl.readFrame(devicePixelRatioF());
     m_d->frameDirty = false;
 }
 
@@ -623,7 +520,7 @@ void SceneView::syncSize()
     int *current = m_d->window->GetSize();
     if (current[0] != w || current[1] != h) {
         m_d->window->SetSize(w, h);
-        m_d->interactor->UpdateSize(w, h);
+        m_d->input.updateSize(w, h);
     }
     if (dpr != m_d->pixelScale) {
         m_d->pixelScale = dpr;
@@ -643,44 +540,14 @@ void SceneView::releaseGraphics()
     makeCurrent();
     m_d->window->Finalize();
     m_d->window->SetReadyForRendering(false);
-    m_d->framebuffer.reset();
+    m_d->gl.releaseFramebuffer();
     m_d->glReady = false;
-    m_d->context->doneCurrent();
+    m_d->gl.doneCurrent();
 }
-
-namespace {
-
-void setEventInformation(vtkGenericRenderWindowInteractor *interactor, const QPointF &position,
-                         Qt::KeyboardModifiers modifiers, double dpr, int repeat = 0)
-{
-    interactor->SetEventInformationFlipY(
-        static_cast<int>(std::lround(position.x() * dpr)), static_cast<int>(std::lround(position.y() * dpr)),
-        modifiers.testFlag(Qt::ControlModifier) ? 1 : 0, modifiers.testFlag(Qt::ShiftModifier) ? 1 : 0, 0, repeat);
-    interactor->SetAltKey(modifiers.testFlag(Qt::AltModifier) ? 1 : 0);
-}
-
-} // namespace
 
 void SceneView::mousePressEvent(QMouseEvent *event)
 {
-    vtkGenericRenderWindowInteractor *interactor = m_d->interactor;
-    setEventInformation(interactor, event->position(), event->modifiers(), devicePixelRatioF(),
-                        event->type() == QEvent::MouseButtonDblClick ? 1 : 0);
-    if (event->button() == Qt::LeftButton)
-        m_d->pressPosition = event->position();
-    if (event->button() == Qt::RightButton)
-        m_d->rightPressPosition = event->position();
-    switch (event->button()) {
-    case Qt::LeftButton:
-        interactor->LeftButtonPressEvent();
-        break;
-    case Qt::MiddleButton:
-        interactor->MiddleButtonPressEvent();
-        break;
-    case Qt::RightButton:
-        interactor->RightButtonPressEvent();
-        break;
-    default:
+    if (!m_d->input.press(*event, devicePixelRatioF())) {
         QWidget::mousePressEvent(event);
         return;
     }
@@ -689,42 +556,29 @@ void SceneView::mousePressEvent(QMouseEvent *event)
 
 void SceneView::mouseReleaseEvent(QMouseEvent *event)
 {
-    vtkGenericRenderWindowInteractor *interactor = m_d->interactor;
-    setEventInformation(interactor, event->position(), event->modifiers(), devicePixelRatioF());
-    switch (event->button()) {
-    case Qt::LeftButton: {
-        interactor->LeftButtonReleaseEvent();
-        const QPointF moved = event->position() - m_d->pressPosition;
-        if (std::abs(moved.x()) <= kClickSlopPx && std::abs(moved.y()) <= kClickSlopPx) {
-            syncSize();
-            const QPoint at = toDevicePixels(event->position());
-            if (const auto hit = m_d->neighbours.pick(at.x(), at.y()))
-                emit neighbourClicked(hit->first, hit->second);
-        }
-        break;
-    }
-    case Qt::MiddleButton:
-        interactor->MiddleButtonReleaseEvent();
-        break;
-    case Qt::RightButton: {
-        interactor->RightButtonReleaseEvent();
-        // Right drag zooms; a right click without one is the context menu.
-        const QPointF moved = event->position() - m_d->rightPressPosition;
-        if (std::abs(moved.x()) <= kClickSlopPx && std::abs(moved.y()) <= kClickSlopPx)
-            showContextMenu(event->globalPosition().toPoint());
-        break;
-    }
-    default:
+    switch (m_d->input.release(*event, devicePixelRatioF())) {
+    case VtkInputBridge::Release::Unhandled:
         QWidget::mouseReleaseEvent(event);
         return;
+    case VtkInputBridge::Release::Drag:
+        break;
+    case VtkInputBridge::Release::LeftClick: {
+        syncSize();
+        const QPoint at = toDevicePixels(event->position());
+        if (const auto hit = m_d->neighbours.pick(at.x(), at.y()))
+            emit neighbourClicked(hit->first, hit->second);
+        break;
+    }
+    case VtkInputBridge::Release::RightClick:
+        showContextMenu(event->globalPosition().toPoint());
+        break;
     }
     event->accept();
 }
 
 void SceneView::mouseMoveEvent(QMouseEvent *event)
 {
-    setEventInformation(m_d->interactor, event->position(), event->modifiers(), devicePixelRatioF());
-    m_d->interactor->MouseMoveEvent();
+    m_d->input.move(*event, devicePixelRatioF());
     m_d->hoverPosition = event->position();
     // Started, not restarted: a moving mouse still gets a pick every interval.
     if (!m_d->hoverTimer.isActive())
@@ -734,18 +588,13 @@ void SceneView::mouseMoveEvent(QMouseEvent *event)
 
 void SceneView::wheelEvent(QWheelEvent *event)
 {
-    setEventInformation(m_d->interactor, event->position(), event->modifiers(), devicePixelRatioF());
-    const int delta = event->angleDelta().y();
-    if (delta > 0)
-        m_d->interactor->MouseWheelForwardEvent();
-    else if (delta < 0)
-        m_d->interactor->MouseWheelBackwardEvent();
+    m_d->input.wheel(*event, devicePixelRatioF());
     event->accept();
 }
 
 void SceneView::enterEvent(QEnterEvent *event)
 {
-    m_d->interactor->EnterEvent();
+    m_d->input.enter();
     QWidget::enterEvent(event);
 }
 
@@ -770,7 +619,7 @@ void SceneView::showContextMenu(const QPoint &globalPosition)
 
 void SceneView::leaveEvent(QEvent *event)
 {
-    m_d->interactor->LeaveEvent();
+    m_d->input.leave();
     m_d->hoverTimer.stop();
     if (m_d->hovered) {
         m_d->hovered.reset();
