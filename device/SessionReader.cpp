@@ -170,7 +170,7 @@ SessionEstimate boardEstimateOf(const NeighbourSample &sample, int boardId)
 }
 
 SessionReader::SessionReader(QString path, QString connectionName, QSqlDatabase db)
-    : m_path(std::move(path)), m_connectionName(std::move(connectionName)), m_db(std::move(db))
+    : m_path(std::move(path)), m_connectionName(std::move(connectionName)), m_db(db)
 {}
 
 SessionReader::~SessionReader()
@@ -288,7 +288,7 @@ std::optional<Error> SessionReader::validate()
         return queryError(QStringLiteral("its table list"), query);
 
     // The version first: a newer schema may have other tables.
-    if (present.count(QStringLiteral("meta"))) {
+    if (present.contains(QStringLiteral("meta"))) {
         QSqlQuery version(m_db);
         version.prepare(QStringLiteral("SELECT value FROM meta WHERE key = ?"));
         version.addBindValue(QString::fromLatin1(session::kMetaSchemaVersion));
@@ -311,7 +311,7 @@ std::optional<Error> SessionReader::validate()
     QStringList missingTables;
     QStringList missingColumns;
     for (const ExpectedTable &table : expectedTables(m_schemaVersion)) {
-        if (!present.count(table.name)) {
+        if (!present.contains(table.name)) {
             missingTables.append(table.name);
             continue;
         }
@@ -590,7 +590,7 @@ std::optional<Error> SessionReader::forEachMeasurement(const std::function<bool(
                  rowPerAntenna ? QStringLiteral(", m.antenna") : QString());
     std::optional<SessionMeasurement> current;
     bool stopped = false;
-    const std::optional<Error> error = streamRows(sql, {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
+    std::optional<Error> error = streamRows(sql, {}, QStringLiteral("measurements"), [&](const QSqlQuery &query) {
         const qint64 frameId = query.value(0).toLongLong();
         if (current && current->frameId != frameId) {
             stopped = !visit(*current);

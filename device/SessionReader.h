@@ -71,6 +71,7 @@ struct FramePosition {
     /// Before every frame at or after `hostUs`.
     static FramePosition before(qint64 hostUs) { return {hostUs, -1}; }
     bool operator==(const FramePosition &) const = default;
+    // NOLINTNEXTLINE(modernize-use-nullptr): clang-tidy 14 misreads a defaulted <=>
     auto operator<=>(const FramePosition &) const = default;
 };
 

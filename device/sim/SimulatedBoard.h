@@ -113,7 +113,7 @@ private:
         BearingLowpass lowpass;
     };
 
-    void run(std::uint64_t simTimeUs);
+    void run(std::uint64_t untilUs);
     void startBoot(std::uint64_t simTimeUs, ResetCause cause);
     void finishBoot();
     void applyConfig();
