@@ -160,6 +160,169 @@ std::optional<Message> finish(const ByteReader &r, T &&message)
     return Message{std::forward<T>(message)};
 }
 
+// One decoder per message type with a body; each is nullopt for a payload
+// that is not one of its kind (short, long, or a value out of range).
+
+std::optional<Message> decodeBoardInfo(ByteReader &r)
+{
+    BoardInfo m;
+    m.boardId = r.u16();
+    m.usbSerial = r.shortString();
+    for (std::uint8_t &v : m.firmwareVersion)
+        v = r.u8();
+    m.protocolVersion = r.u16();
+    const std::uint8_t kind = r.u8();
+    if (kind > static_cast<std::uint8_t>(ArrayKindCode::Custom))
+        return std::nullopt;
+    m.arrayKind = static_cast<ArrayKindCode>(kind);
+    for (auto &p : m.antennaPositionsMm)
+        for (float &c : p)
+            c = r.f32();
+    m.channel = r.u8();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeRppReport(ByteReader &r)
+{
+    RppReport m;
+    m.sourceId = r.u16();
+    m.rppSeq = r.u16();
+    m.twrOk = r.u8() != 0;
+    m.rangeM = r.f32();
+    for (AntennaSample &a : m.antennas) {
+        a.i = r.i16();
+        a.q = r.i16();
+        a.sfdAngleRad = r.f32();
+        a.firstPathIndex = r.u16();
+        a.firstPathPowerDbm = r.f32();
+        a.rxPowerDbm = r.f32();
+    }
+    const std::uint8_t status = r.u8();
+    if (status > static_cast<std::uint8_t>(BoardBearingStatus::NoMeasurement))
+        return std::nullopt;
+    m.boardStatus = static_cast<BoardBearingStatus>(status);
+    m.boardMask = r.u8();
+    m.boardAzimuthRad = r.f32();
+    m.boardElevationRad = r.f32();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeAppMessage(ByteReader &r)
+{
+    AppMessage m;
+    m.sourceId = r.u16();
+    m.messageId = r.u16();
+    m.packetCount = r.u8();
+    const std::size_t length = r.u16();
+    if (r.failed() || length > kMaxAppData || length > r.remaining())
+        return std::nullopt;
+    m.data.resize(length);
+    for (std::uint8_t &b : m.data)
+        b = r.u8();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeHealth(ByteReader &r)
+{
+    Health m;
+    for (std::uint32_t *v : {&m.uptimeS, &m.rppAttempts, &m.failuresInit, &m.failuresData, &m.failuresRanging,
+                             &m.failuresBearing, &m.csmaBackoffs})
+        *v = r.u32();
+    m.queueDepth = r.u16();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeLogLine(ByteReader &r)
+{
+    LogLine m;
+    const std::uint8_t severity = r.u8();
+    if (severity > static_cast<std::uint8_t>(Severity::Error))
+        return std::nullopt;
+    m.severity = static_cast<Severity>(severity);
+    m.text = r.shortString();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeParamGet(ByteReader &r)
+{
+    ParamGet m;
+    m.name = r.shortString();
+    return finish(r, std::move(m));
+}
+
+// The name and value that param_set and param_value both end with.
+template <typename T>
+std::optional<Message> finishNamedValue(ByteReader &r, T &&message)
+{
+    message.name = r.shortString();
+    const auto value = readValue(r);
+    if (!value)
+        return std::nullopt;
+    message.value = *value;
+    return finish(r, std::forward<T>(message));
+}
+
+std::optional<Message> decodeParamSet(ByteReader &r) { return finishNamedValue(r, ParamSet{}); }
+
+std::optional<Message> decodeParamValue(ByteReader &r)
+{
+    ParamValue m;
+    m.index = r.u16();
+    m.count = r.u16();
+    return finishNamedValue(r, std::move(m));
+}
+
+std::optional<Message> decodeAck(ByteReader &r)
+{
+    Ack m;
+    m.requestType = r.u8();
+    m.requestSeq = r.u16();
+    const std::uint8_t code = r.u8();
+    if (code > static_cast<std::uint8_t>(AckCode::BadRequest))
+        return std::nullopt;
+    m.code = static_cast<AckCode>(code);
+    m.detail = r.shortString();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeCirRequest(ByteReader &r)
+{
+    CirRequest m;
+    m.tapsBefore = r.u8();
+    m.tapsAfter = r.u8();
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeCirReply(ByteReader &r)
+{
+    CirReply m;
+    m.sourceId = r.u16();
+    m.rppSeq = r.u16();
+    m.firstTapIndex = r.u16();
+    const std::size_t count = r.u8();
+    if (r.failed() || count > kMaxCirTaps || r.remaining() < count * 4 * 4)
+        return std::nullopt;
+    for (auto &antenna : m.taps) {
+        antenna.resize(count);
+        for (CirTap &tap : antenna) {
+            tap.i = r.i16();
+            tap.q = r.i16();
+        }
+    }
+    return finish(r, std::move(m));
+}
+
+std::optional<Message> decodeCellMarker(ByteReader &r)
+{
+    CellMarker m;
+    m.cellIndex = r.u32();
+    m.trueRangeM = r.f32();
+    m.panRad = r.f32();
+    m.tiltRad = r.f32();
+    m.readings = r.u16();
+    return finish(r, std::move(m));
+}
+
 } // namespace
 
 std::string protocolVersionText(std::uint16_t version)
@@ -272,154 +435,40 @@ std::optional<Message> decodePayload(std::uint8_t type, std::span<const std::uin
 {
     ByteReader r(payload);
     switch (static_cast<MessageType>(type)) {
-    case MessageType::BoardInfo: {
-        BoardInfo m;
-        m.boardId = r.u16();
-        m.usbSerial = r.shortString();
-        for (std::uint8_t &v : m.firmwareVersion)
-            v = r.u8();
-        m.protocolVersion = r.u16();
-        const std::uint8_t kind = r.u8();
-        if (kind > static_cast<std::uint8_t>(ArrayKindCode::Custom))
-            return std::nullopt;
-        m.arrayKind = static_cast<ArrayKindCode>(kind);
-        for (auto &p : m.antennaPositionsMm)
-            for (float &c : p)
-                c = r.f32();
-        m.channel = r.u8();
-        return finish(r, std::move(m));
-    }
-    case MessageType::RppReport: {
-        RppReport m;
-        m.sourceId = r.u16();
-        m.rppSeq = r.u16();
-        m.twrOk = r.u8() != 0;
-        m.rangeM = r.f32();
-        for (AntennaSample &a : m.antennas) {
-            a.i = r.i16();
-            a.q = r.i16();
-            a.sfdAngleRad = r.f32();
-            a.firstPathIndex = r.u16();
-            a.firstPathPowerDbm = r.f32();
-            a.rxPowerDbm = r.f32();
-        }
-        const std::uint8_t status = r.u8();
-        if (status > static_cast<std::uint8_t>(BoardBearingStatus::NoMeasurement))
-            return std::nullopt;
-        m.boardStatus = static_cast<BoardBearingStatus>(status);
-        m.boardMask = r.u8();
-        m.boardAzimuthRad = r.f32();
-        m.boardElevationRad = r.f32();
-        return finish(r, std::move(m));
-    }
-    case MessageType::AppMessage: {
-        AppMessage m;
-        m.sourceId = r.u16();
-        m.messageId = r.u16();
-        m.packetCount = r.u8();
-        const std::size_t length = r.u16();
-        if (r.failed() || length > kMaxAppData || length > r.remaining())
-            return std::nullopt;
-        m.data.resize(length);
-        for (std::uint8_t &b : m.data)
-            b = r.u8();
-        return finish(r, std::move(m));
-    }
-    case MessageType::Health: {
-        Health m;
-        for (std::uint32_t *v : {&m.uptimeS, &m.rppAttempts, &m.failuresInit, &m.failuresData, &m.failuresRanging,
-                                 &m.failuresBearing, &m.csmaBackoffs})
-            *v = r.u32();
-        m.queueDepth = r.u16();
-        return finish(r, std::move(m));
-    }
-    case MessageType::LogLine: {
-        LogLine m;
-        const std::uint8_t severity = r.u8();
-        if (severity > static_cast<std::uint8_t>(Severity::Error))
-            return std::nullopt;
-        m.severity = static_cast<Severity>(severity);
-        m.text = r.shortString();
-        return finish(r, std::move(m));
-    }
+    case MessageType::BoardInfo:
+        return decodeBoardInfo(r);
+    case MessageType::RppReport:
+        return decodeRppReport(r);
+    case MessageType::AppMessage:
+        return decodeAppMessage(r);
+    case MessageType::Health:
+        return decodeHealth(r);
+    case MessageType::LogLine:
+        return decodeLogLine(r);
     case MessageType::BoardInfoRequest:
         return Message{BoardInfoRequest{}};
     case MessageType::ParamListRequest:
         return Message{ParamListRequest{}};
-    case MessageType::ParamGet: {
-        ParamGet m;
-        m.name = r.shortString();
-        return finish(r, std::move(m));
-    }
-    case MessageType::ParamSet: {
-        ParamSet m;
-        m.name = r.shortString();
-        const auto value = readValue(r);
-        if (!value)
-            return std::nullopt;
-        m.value = *value;
-        return finish(r, std::move(m));
-    }
-    case MessageType::ParamValue: {
-        ParamValue m;
-        m.index = r.u16();
-        m.count = r.u16();
-        m.name = r.shortString();
-        const auto value = readValue(r);
-        if (!value)
-            return std::nullopt;
-        m.value = *value;
-        return finish(r, std::move(m));
-    }
+    case MessageType::ParamGet:
+        return decodeParamGet(r);
+    case MessageType::ParamSet:
+        return decodeParamSet(r);
+    case MessageType::ParamValue:
+        return decodeParamValue(r);
     case MessageType::ParamSave:
         return Message{ParamSave{}};
     case MessageType::ParamReset:
         return Message{ParamReset{}};
     case MessageType::Reboot:
         return Message{Reboot{}};
-    case MessageType::Ack: {
-        Ack m;
-        m.requestType = r.u8();
-        m.requestSeq = r.u16();
-        const std::uint8_t code = r.u8();
-        if (code > static_cast<std::uint8_t>(AckCode::BadRequest))
-            return std::nullopt;
-        m.code = static_cast<AckCode>(code);
-        m.detail = r.shortString();
-        return finish(r, std::move(m));
-    }
-    case MessageType::CirRequest: {
-        CirRequest m;
-        m.tapsBefore = r.u8();
-        m.tapsAfter = r.u8();
-        return finish(r, std::move(m));
-    }
-    case MessageType::CirReply: {
-        CirReply m;
-        m.sourceId = r.u16();
-        m.rppSeq = r.u16();
-        m.firstTapIndex = r.u16();
-        const std::size_t count = r.u8();
-        if (r.failed() || count > kMaxCirTaps || r.remaining() < count * 4 * 4)
-            return std::nullopt;
-        for (auto &antenna : m.taps) {
-            antenna.resize(count);
-            for (CirTap &tap : antenna) {
-                tap.i = r.i16();
-                tap.q = r.i16();
-            }
-        }
-        return finish(r, std::move(m));
-    }
-    case MessageType::CellMarker: {
-        CellMarker m;
-        m.cellIndex = r.u32();
-        m.trueRangeM = r.f32();
-        m.panRad = r.f32();
-        m.tiltRad = r.f32();
-        m.readings = r.u16();
-        return finish(r, std::move(m));
-    }
+    case MessageType::Ack:
+        return decodeAck(r);
+    case MessageType::CirRequest:
+        return decodeCirRequest(r);
+    case MessageType::CirReply:
+        return decodeCirReply(r);
+    case MessageType::CellMarker:
+        return decodeCellMarker(r);
     }
     return std::nullopt;
 }
