@@ -15,6 +15,9 @@ add_library(reloki_widgets STATIC
   Background.h
   ViewExport.h ViewExport.cpp
   PairPhaseChart.h PairPhaseChart.cpp
+  TimePlot.h TimePlot.cpp
+  RangePlot.h RangePlot.cpp
+  RatePlot.h RatePlot.cpp
   RangeRateChart.h RangeRateChart.cpp
   MaskedRowsView.h MaskedRowsView.cpp
   BoardHealthView.h BoardHealthView.cpp

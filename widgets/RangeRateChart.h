@@ -1,29 +1,20 @@
 #pragma once
 
 #include "NeighbourSelection.h"
+#include "RatePlot.h"
 #include "StationState.h"
-#include "TraceSeries.h"
 
 #include <QVariantMap>
 #include <QWidget>
 
-#include <deque>
 #include <functional>
-#include <map>
 #include <memory>
 #include <optional>
-
-class QChart;
-class QCheckBox;
-class QDoubleSpinBox;
-class QLabel;
-class QToolButton;
-class QValueAxis;
 
 namespace reloki {
 
 class ElidedLabel;
-class FlowLayout;
+class RangePlot;
 class RollingWindow;
 class TimeChartView;
 
@@ -35,11 +26,13 @@ class TimeChartView;
 /// live values. Rolling window, freeze (buffers keep filling), horizontal
 /// zoom (either plot, both follow) and a value cursor, jump to live, clear;
 /// every trace is min/max decimated per pixel column. Each plot's "Save as
-/// PNG…" saves it (the rate plot with its legend).
+/// PNG…" saves it (the rate plot with its legend). The two plots are a
+/// RangePlot and a RatePlot; the chart lays them out, shares the window,
+/// the time axis and the cursor between them and follows the selection.
 class RangeRateChart : public QWidget {
     Q_OBJECT
 public:
-    using NeighbourColours = std::function<QColor(std::uint16_t neighbourId)>;
+    using NeighbourColours = RatePlot::NeighbourColours;
 
     /// objectNames: "rangeRateChart"; controls "rangeRateTitle",
     /// "rangeRateWindow" (spin box, s), "rangeRateFreeze" (checkable),
@@ -65,7 +58,7 @@ public:
 
     /// Fixed range limits instead of autoscaling (m; min < max).
     void setRangeFixed(bool fixed);
-    bool isRangeFixed() const { return m_rangeFixed; }
+    bool isRangeFixed() const;
     void setRangeLimits(double minM, double maxM);
     /// The range axis [min, max] as drawn (m).
     std::pair<double, double> rangeAxisRange() const;
@@ -85,7 +78,7 @@ public:
     QVariantMap saveSettings() const;
     void restoreSettings(const QVariantMap &settings);
 
-    std::size_t bufferedRangeCount() const { return m_ranges.size(); }
+    std::size_t bufferedRangeCount() const;
     std::size_t bufferedRateCount(const NeighbourKey &key) const;
     /// The neighbours with a rate trace, in legend order.
     std::vector<NeighbourKey> rateNeighbours() const;
@@ -96,75 +89,28 @@ public:
     int drawnRateRunCount(const NeighbourKey &key) const;
     /// The time axis range [min, max] in seconds (both plots share it).
     std::pair<double, double> timeRange() const;
-    TimeChartView *rangeView() const { return m_rangeView; }
-    TimeChartView *rateView() const { return m_rateView; }
+    TimeChartView *rangeView() const;
+    TimeChartView *rateView() const;
     /// The rate plot with its legend below it, as "Save as PNG…" saves it.
     QImage ratePicture();
 
 private:
-    struct Point {
-        qint64 hostTimeUs;
-        double value; ///< NaN: a gap (TWR failed)
-        bool breakBefore;
-        std::uint16_t rppSeq = 0; ///< the RPP's, for range points
-    };
-    struct RateTrace {
-        std::deque<Point> points;
-        std::unique_ptr<TraceSeries> series;
-        QCheckBox *legend = nullptr;
-        double latestHz = 0.0;
-        bool visible = true;
-    };
-    using KeyOrder = std::pair<int, std::uint16_t>;
-    static KeyOrder order(const NeighbourKey &key) { return {key.slot, key.neighbourId}; }
-
     void onSelectionChanged();
-    void pullRanges();
-    void sampleRates(const StationSnapshot &snapshot);
-    RateTrace &rateTrace(const NeighbourKey &key);
     void redraw();
     void followUserZoom(TimeChartView *from);
     void applyTimeRange(double min, double max);
-    void updateRangeAxis();
-    void updateRateAxis();
-    void updateLegends();
-    void updateRangeCursor();
-    void updateRateCursor();
-    void updateLimitControls();
+    void updateCursors();
     void rebuildSeries();
-    QString rateLabel(const KeyOrder &at) const;
     QColor rangeColour() const;
-    std::unique_ptr<TraceSeries> makeTrace(QChart *chart, QValueAxis *yAxis, const QColor &colour,
-                                           const QString &name) const;
 
-    const StationState &m_state;
     NeighbourSelection &m_selection;
     std::optional<NeighbourKey> m_key;
-    std::deque<Point> m_ranges;
-    std::map<KeyOrder, RateTrace> m_rates;
-    std::map<KeyOrder, bool> m_hidden; ///< restored before the neighbour appears
     NeighbourColours m_colours;
     RollingWindow *m_window;
-    double m_rangeMinM = 0.0;
-    double m_rangeMaxM = 10.0;
-    bool m_rangeFixed = false;
+    std::unique_ptr<RangePlot> m_range;
+    std::unique_ptr<RatePlot> m_rate;
     bool m_useOpenGl;
-
-    QChart *m_rangeChart;
-    QValueAxis *m_rangeTimeAxis;
-    QValueAxis *m_rangeAxis;
-    std::unique_ptr<TraceSeries> m_rangeTrace;
-    QChart *m_rateChart;
-    QValueAxis *m_rateTimeAxis;
-    QValueAxis *m_rateAxis;
-    TimeChartView *m_rangeView;
-    TimeChartView *m_rateView;
     ElidedLabel *m_title;
-    QLabel *m_rangeValue;
-    QToolButton *m_fixedButton;
-    QDoubleSpinBox *m_minSpin;
-    QDoubleSpinBox *m_maxSpin;
-    FlowLayout *m_rateLegend; ///< wraps: one entry per neighbour
 };
 
 } // namespace reloki
