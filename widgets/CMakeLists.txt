@@ -14,6 +14,7 @@ add_library(reloki_widgets STATIC
   FlowLayout.h FlowLayout.cpp
   Background.h
   ViewExport.h ViewExport.cpp
+  WindowLayout.h WindowLayout.cpp
   PairPhaseChart.h PairPhaseChart.cpp
   TimePlot.h TimePlot.cpp
   RangePlot.h RangePlot.cpp

@@ -90,6 +90,8 @@ reloki_gui_test(test_board_health_view LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_log_panel LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
+reloki_gui_test(test_window_layout LABEL gui TIMEOUT 60
+  LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 target_include_directories(test_station_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
