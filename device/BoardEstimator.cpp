@@ -1,5 +1,6 @@
 #include "BoardEstimator.h"
 
+#include "BoardInfo.h"
 #include "Direction.h"
 
 #include <cmath>
@@ -10,19 +11,6 @@ namespace reloki {
 namespace {
 
 EstimationSettings defaultSettings() { return *estimationSettingsFromParameters({}); }
-
-ArrayKind kindOf(proto::ArrayKindCode code)
-{
-    switch (code) {
-    case proto::ArrayKindCode::Rta:
-        return ArrayKind::Rta;
-    case proto::ArrayKindCode::Orthogonal:
-        return ArrayKind::Orthogonal;
-    case proto::ArrayKindCode::Custom:
-        break;
-    }
-    return ArrayKind::Custom;
-}
 
 } // namespace
 
@@ -83,8 +71,14 @@ void BoardEstimator::checkCorrection()
 void BoardEstimator::rebuild()
 {
     ParameterValues values = m_parameters;
-    if (m_info) // board_info is what the board is running now
-        values["radio.channel"] = std::int32_t{m_info->channel == 9 ? 1 : 0};
+    if (m_info) { // board_info is what the board is running now
+        const Result<std::int32_t> channel = radioChannelIndex(*m_info);
+        if (!channel) {
+            m_lastError = "board_info: " + channel.error();
+            return;
+        }
+        values["radio.channel"] = *channel;
+    }
     // With overrides, the board's array still rules unless they change the
     // array its parameters describe.
     bool arrayOverridden = false;
@@ -104,12 +98,8 @@ void BoardEstimator::rebuild()
     if (m_info && !arrayOverridden) {
         // The array the board reports is the one it uses, whatever the
         // parameters would derive.
-        ArrayGeometry::Positions positions;
-        for (std::size_t n = 0; n < kAntennaCount; ++n)
-            for (std::size_t axis = 0; axis < 3; ++axis)
-                positions[n](static_cast<Eigen::Index>(axis)) = m_info->antennaPositionsMm[n][axis] / 1000.0;
-        Result<ArrayGeometry> geometry =
-            ArrayGeometry::fromPositions(positions, settings->geometry.carrier(), kindOf(m_info->arrayKind));
+        Result<ArrayGeometry> geometry = ArrayGeometry::fromPositions(
+            boardPositions(*m_info), settings->geometry.carrier(), arrayKindOf(m_info->arrayKind));
         if (!geometry) {
             m_lastError = "board_info array: " + geometry.error();
             return;

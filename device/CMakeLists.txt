@@ -4,6 +4,7 @@
 find_package(SQLite3 REQUIRED)
 add_library(reloki_device STATIC
   BoardEstimator.h BoardEstimator.cpp
+  BoardInfo.h BoardInfo.cpp
   BoardSession.h BoardSession.cpp
   CalibrationRun.h CalibrationRun.cpp
   Conformance.h Conformance.cpp

@@ -1,5 +1,6 @@
 #include "Messages.h"
 
+#include "BoardInfo.h"
 #include "ByteIo.h"
 
 #include <cstdio>
@@ -499,8 +500,7 @@ struct Describer {
     std::string operator()(const BoardInfo &m) const
     {
         return "board_info id=" + std::to_string(m.boardId) + " serial=" + m.usbSerial +
-               " firmware=" + std::to_string(m.firmwareVersion[0]) + "." + std::to_string(m.firmwareVersion[1]) + "." +
-               std::to_string(m.firmwareVersion[2]) + " protocol=" + protocolVersionText(m.protocolVersion) +
+               " firmware=" + firmwareText(m) + " protocol=" + protocolVersionText(m.protocolVersion) +
                " array=" + std::to_string(static_cast<int>(m.arrayKind)) + " channel=" + std::to_string(m.channel);
     }
     std::string operator()(const RppReport &m) const

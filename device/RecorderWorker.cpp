@@ -1,6 +1,7 @@
 #include "RecorderWorker.h"
 
 #include "Angles.h"
+#include "BoardInfo.h"
 #include "ConfigFile.h"
 #include "Direction.h"
 #include "Frame.h"
@@ -11,9 +12,6 @@
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QFileInfo>
-#include <QJsonArray>
-#include <QJsonDocument>
-#include <QJsonObject>
 #include <QSqlDriver>
 #include <QSqlError>
 #include <QVariant>
@@ -111,31 +109,6 @@ const char *boardStatusWord(proto::BoardBearingStatus status)
         break;
     }
     return "no_measurement";
-}
-
-QString firmwareText(const proto::BoardInfo &info)
-{
-    return QStringLiteral("%1.%2.%3")
-        .arg(info.firmwareVersion[0])
-        .arg(info.firmwareVersion[1])
-        .arg(info.firmwareVersion[2]);
-}
-
-QString boardInfoJson(const proto::BoardInfo &info)
-{
-    QJsonArray positions;
-    for (const auto &antenna : info.antennaPositionsMm)
-        positions.append(QJsonArray{antenna[0], antenna[1], antenna[2]});
-    const QJsonObject object{
-        {QStringLiteral("board_id"), info.boardId},
-        {QStringLiteral("usb_serial"), QString::fromStdString(info.usbSerial)},
-        {QStringLiteral("firmware"), firmwareText(info)},
-        {QStringLiteral("protocol_version"), QString::fromStdString(proto::protocolVersionText(info.protocolVersion))},
-        {QStringLiteral("array_kind"), QString::fromLatin1(proto::arrayKindName(info.arrayKind))},
-        {QStringLiteral("antenna_positions_mm"), positions},
-        {QStringLiteral("channel"), info.channel},
-    };
-    return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
 }
 
 constexpr std::size_t kAntennaColumns = session::kAntennaColumns.size();
@@ -656,7 +629,7 @@ bool RecorderWorker::writeBoardInfo(int slot, qint64 hostUs, const proto::BoardI
     m_updateBoard.bindValue(2, slot);
     m_insertBoardInfo.bindValue(0, hostUs);
     m_insertBoardInfo.bindValue(1, slot);
-    m_insertBoardInfo.bindValue(2, boardInfoJson(info));
+    m_insertBoardInfo.bindValue(2, QString::fromStdString(boardInfoRecordingJson(info)));
     return run(m_updateBoard) && run(m_insertBoardInfo);
 }
 
@@ -786,7 +759,7 @@ bool RecorderWorker::writeParameterSnapshots()
             values[name] = value;
         const ConfigFile file =
             makeConfigFile(values, state.info ? std::optional<std::int32_t>(state.info->boardId) : std::nullopt,
-                           state.info ? firmwareText(*state.info).toStdString() : std::string());
+                           state.info ? firmwareText(*state.info) : std::string());
         m_insertParameters.bindValue(0, state.parametersHostUs);
         m_insertParameters.bindValue(1, slot);
         m_insertParameters.bindValue(2, QString::fromStdString(formatConfigJson(file)));

@@ -1,17 +1,16 @@
 #include "SessionMcapExport.h"
 
+#include "BoardInfo.h"
 #include "FrameDecoder.h"
 #include "McapWriter.h"
 #include "Messages.h"
 
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
 #include <optional>
-#include <system_error>
 #include <utility>
 
 namespace reloki {
@@ -145,21 +144,6 @@ Json degreesOrNull(const std::optional<double> &radians)
     return radians ? numberOrNull(*radians * 180.0 / std::numbers::pi) : Json(nullptr);
 }
 
-/// A float from the wire as the shortest decimal that reads back as it
-/// (0.1f as 0.1, not 0.10000000149011612).
-Json floatValue(float value)
-{
-    if (!std::isfinite(value))
-        return nullptr;
-    char text[32];
-    const auto [end, error] = std::to_chars(text, text + sizeof text, value);
-    if (error != std::errc())
-        return static_cast<double>(value);
-    double widened = 0.0;
-    std::from_chars(text, end, widened);
-    return widened;
-}
-
 Json estimateJson(const SessionEstimate &row)
 {
     return Json{{"host_time_us", row.hostUs},
@@ -213,23 +197,6 @@ Json healthJson(const SessionFrame &frame, std::optional<int> boardId, const pro
                 {"queue_depth", health.queueDepth}};
 }
 
-Json boardInfoJson(const SessionFrame &frame, const proto::BoardInfo &info)
-{
-    Json positions = Json::array();
-    for (const auto &antenna : info.antennaPositionsMm)
-        positions.push_back(Json::array({floatValue(antenna[0]), floatValue(antenna[1]), floatValue(antenna[2])}));
-    return Json{{"host_time_us", frame.hostUs},
-                {"device_time_us", frame.deviceUs},
-                {"board_id", info.boardId},
-                {"usb_serial", info.usbSerial},
-                {"firmware", std::to_string(info.firmwareVersion[0]) + "." + std::to_string(info.firmwareVersion[1]) +
-                                 "." + std::to_string(info.firmwareVersion[2])},
-                {"protocol_version", proto::protocolVersionText(info.protocolVersion)},
-                {"array_kind", std::string(proto::arrayKindName(info.arrayKind))},
-                {"antenna_positions_mm", std::move(positions)},
-                {"channel", info.channel}};
-}
-
 /// The channels of one export, made as boards appear.
 class ChannelSet {
 public:
@@ -242,6 +209,11 @@ public:
     /// "/board/3/estimates"; a board whose id never came as "/slot/1/health".
     void write(Kind kind, const std::string &boardPart, qint64 hostUs, const Json &payload)
     {
+        write(kind, boardPart, hostUs, payload.dump());
+    }
+
+    void write(Kind kind, const std::string &boardPart, qint64 hostUs, const std::string &payload)
+    {
         const auto index = static_cast<std::size_t>(kind);
         const std::string topic = boardPart + "/" + kinds[index].topicSuffix;
         auto found = m_channels.find(topic);
@@ -251,7 +223,7 @@ public:
         }
         Channel &channel = found->second;
         const std::uint64_t timeNs = hostUs > 0 ? static_cast<std::uint64_t>(hostUs) * 1000u : 0u;
-        m_writer.writeMessage(channel.id, channel.sequence++, timeNs, timeNs, payload.dump());
+        m_writer.writeMessage(channel.id, channel.sequence++, timeNs, timeNs, payload);
         ++m_counts.messagesByTopic[topic];
         ++m_counts.messages;
     }
@@ -340,7 +312,8 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
             channels.write(Kind::Health, topicOfSlot(frame.slot, boardId), frame.hostUs,
                            healthJson(frame, boardId, *health));
         } else if (const auto *info = std::get_if<proto::BoardInfo>(&*message)) {
-            channels.write(Kind::Info, boardTopic(info->boardId), frame.hostUs, boardInfoJson(frame, *info));
+            channels.write(Kind::Info, boardTopic(info->boardId), frame.hostUs,
+                           boardInfoMessageJson(*info, frame.hostUs, frame.deviceUs));
         }
     }
 

@@ -11,6 +11,7 @@ function(reloki_device_test name)
 endfunction()
 
 reloki_device_test(test_protocol test_protocol.cpp)
+reloki_device_test(test_board_info test_board_info.cpp)
 reloki_device_test(test_board_session test_board_session.cpp FakeLink.h)
 target_link_libraries(test_board_session PRIVATE Qt6::Test)
 reloki_device_test(test_parameter_client test_parameter_client.cpp FakeLink.h)
