@@ -226,7 +226,7 @@ void NeighbourLayer::updateTrails()
     auto colours = vtkSmartPointer<vtkUnsignedCharArray>::New();
     colours->SetNumberOfComponents(3);
     points->Allocate(static_cast<vtkIdType>(total));
-    colours->Allocate(static_cast<vtkIdType>(3 * total));
+    colours->Allocate(3 * static_cast<vtkIdType>(total));
     auto lines = vtkSmartPointer<vtkCellArray>::New();
     for (const NeighbourMarker &marker : m_markers) {
         if (marker.trail.empty())
