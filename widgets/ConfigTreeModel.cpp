@@ -80,7 +80,7 @@ QModelIndex ConfigTreeModel::indexOf(const QString &name, int column) const
     if (!spec)
         return {};
     const auto [group, row] = m_position[*spec];
-    return createIndex(row, column, quintptr(*spec + 1));
+    return createIndex(row, column, quintptr(*spec) + 1);
 }
 
 const ParameterSpec *ConfigTreeModel::specAt(const QModelIndex &index) const
@@ -101,7 +101,7 @@ QModelIndex ConfigTreeModel::index(int row, int column, const QModelIndex &paren
     const Group &group = m_groups[std::size_t(parent.row())];
     if (row >= int(group.specs.size()))
         return {};
-    return createIndex(row, column, quintptr(group.specs[std::size_t(row)] + 1));
+    return createIndex(row, column, quintptr(group.specs[std::size_t(row)]) + 1);
 }
 
 QModelIndex ConfigTreeModel::parent(const QModelIndex &child) const

@@ -511,9 +511,9 @@ void CovarianceHeatmap::drawPanel(QPainter &painter, const Panel &panel) const
     painter.fillRect(panel.plot, palette().base());
     const QColor grid = palette().color(QPalette::Mid);
     const std::optional<std::pair<double, double>> limits = colourLimits();
-    for (std::size_t c = 0; c < m_pans.size(); ++c) {
-        for (std::size_t r = 0; r < m_tilts.size(); ++r) {
-            const std::optional<Hit> hit = hitOf(SweepCellTruth{panel.rangeM, m_pans[c], m_tilts[r]});
+    for (const double pan : m_pans) {
+        for (const double tilt : m_tilts) {
+            const std::optional<Hit> hit = hitOf(SweepCellTruth{panel.rangeM, pan, tilt});
             if (!hit)
                 continue;
             if (const std::optional<QColor> colour = colourOfHit(*hit, limits))

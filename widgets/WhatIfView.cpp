@@ -119,7 +119,7 @@ void WhatIfView::requestPreview()
     if (slot && m_document.hasPendingWrites() && m_document.hasBoardValues()) {
         Result<EstimationSettings> edited = m_document.editedSettings();
         if (edited)
-            settings = std::move(*edited);
+            settings = std::move(edited).value();
         else
             m_settingsError = edited.error();
     }
