@@ -15,6 +15,12 @@ option(RELOKI_BUILD_BENCH "Build the Google Benchmark suite" ON)
 # The fuzz build (preset `fuzz`, clang): the libFuzzer targets of tests/fuzz
 # and the libraries they link; no GUI, VTK, tests or benchmarks.
 option(RELOKI_FUZZ "Build only the libFuzzer targets (tests/fuzz) and what they link" OFF)
+# The ThreadSanitizer build (preset `tsan`, clang): the threaded tests only
+# (docs/testing.md). TSan cannot share a process with ASan.
+option(RELOKI_TSAN "Build with ThreadSanitizer" OFF)
+if(RELOKI_TSAN AND RELOKI_SANITIZE)
+  message(FATAL_ERROR "RELOKI_TSAN and RELOKI_SANITIZE exclude each other: ThreadSanitizer cannot run beside ASan")
+endif()
 
 include(GNUInstallDirs)
 include(cmake/RelokiTarget.cmake)
@@ -47,6 +53,7 @@ endif()
 add_subdirectory(model)
 add_subdirectory(device)
 add_subdirectory(firmware)
+add_subdirectory(services)
 add_subdirectory(scene3d)
 add_subdirectory(widgets)
 add_subdirectory(app)

@@ -18,6 +18,11 @@ function(reloki_target_defaults target)
       -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
     target_link_options(${target} PRIVATE -fsanitize=address,undefined)
   endif()
+  if(RELOKI_TSAN)
+    # -O1: ThreadSanitizer's checks make -O0 code too slow for the window's tests.
+    target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer -O1)
+    target_link_options(${target} PRIVATE -fsanitize=thread)
+  endif()
   if(RELOKI_FUZZ)
     # Coverage for libFuzzer in every library; only the fuzz targets
     # themselves link the fuzzer's main (-fsanitize=fuzzer).
