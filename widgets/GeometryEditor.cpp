@@ -122,27 +122,7 @@ GeometryEditor::GeometryEditor(ConfigDocument &document, QWidget *parent)
     arrayLayout->addWidget(m_makeCustom);
     arrayLayout->addStretch(1);
 
-    m_pairs->setHorizontalHeaderLabels({tr("Pair"), tr("Baseline (mm)"), tr("Ambiguous"), tr("Bias (deg)")});
-    m_pairs->verticalHeader()->hide();
-    m_pairs->horizontalHeader()->setStretchLastSection(true);
-    m_pairs->verticalHeader()->setDefaultSectionSize(m_pairs->fontMetrics().height() + 6);
-    for (int row = 0; row < int(kPairCount); ++row) {
-        for (int column = 0; column < PairColumnCount; ++column) {
-            auto *item = new QTableWidgetItem;
-            item->setFlags(column == BiasColumn ? Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsEditable
-                                                : Qt::ItemIsEnabled);
-            item->setTextAlignment(column == PairLabelColumn ? Qt::AlignLeft | Qt::AlignVCenter
-                                                             : Qt::AlignRight | Qt::AlignVCenter);
-            m_pairs->setItem(row, column, item);
-        }
-        m_pairs->item(row, PairLabelColumn)->setText(QString::fromStdString(pairLabel(std::size_t(row))));
-        m_pairs->item(row, BiasColumn)->setToolTip(QString::fromStdString(biasParameterName(std::size_t(row))));
-    }
-    m_pairs->resizeColumnsToContents();
-    connect(m_pairs, &QTableWidget::itemChanged, this, [this](QTableWidgetItem *item) {
-        if (!m_refreshing && item->column() == BiasColumn)
-            commitBias(item->row());
-    });
+    setUpPairsTable();
 
     for (QLabel *label : {m_rank, m_ambiguous, m_issues}) {
         label->setWordWrap(true);
@@ -192,6 +172,32 @@ GeometryEditor::GeometryEditor(ConfigDocument &document, QWidget *parent)
     });
     connect(&m_document, &ConfigDocument::valuesReset, this, &GeometryEditor::refresh);
     refresh();
+}
+
+void GeometryEditor::setUpPairsTable()
+{
+    // One row a pair: its label, baseline and ambiguity shown, its bias edited.
+    m_pairs->setHorizontalHeaderLabels({tr("Pair"), tr("Baseline (mm)"), tr("Ambiguous"), tr("Bias (deg)")});
+    m_pairs->verticalHeader()->hide();
+    m_pairs->horizontalHeader()->setStretchLastSection(true);
+    m_pairs->verticalHeader()->setDefaultSectionSize(m_pairs->fontMetrics().height() + 6);
+    for (int row = 0; row < int(kPairCount); ++row) {
+        for (int column = 0; column < PairColumnCount; ++column) {
+            auto *item = new QTableWidgetItem;
+            item->setFlags(column == BiasColumn ? Qt::ItemIsEnabled | Qt::ItemIsSelectable | Qt::ItemIsEditable
+                                                : Qt::ItemIsEnabled);
+            item->setTextAlignment(column == PairLabelColumn ? Qt::AlignLeft | Qt::AlignVCenter
+                                                             : Qt::AlignRight | Qt::AlignVCenter);
+            m_pairs->setItem(row, column, item);
+        }
+        m_pairs->item(row, PairLabelColumn)->setText(QString::fromStdString(pairLabel(std::size_t(row))));
+        m_pairs->item(row, BiasColumn)->setToolTip(QString::fromStdString(biasParameterName(std::size_t(row))));
+    }
+    m_pairs->resizeColumnsToContents();
+    connect(m_pairs, &QTableWidget::itemChanged, this, [this](QTableWidgetItem *item) {
+        if (!m_refreshing && item->column() == BiasColumn)
+            commitBias(item->row());
+    });
 }
 
 void GeometryEditor::setPreviewWidget(QWidget *preview)

@@ -57,6 +57,7 @@ signals:
     void previewArrayChanged(const reloki::ArrayGeometry &array);
 
 private:
+    void setUpPairsTable();
     void refresh();
     void commitPosition(int antenna, int axis);
     void commitBias(int row);

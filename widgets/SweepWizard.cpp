@@ -164,6 +164,15 @@ QWizardPage *SweepWizard::createSetupPage()
     layout->addStretch();
 
     setGrid(SweepGrid{});
+    connectSetupPage(page);
+    updateSetup();
+    return page;
+}
+
+void SweepWizard::connectSetupPage(QWizardPage *page)
+{
+    // The grid follows its preset, and the preset names the grid when the
+    // boxes happen to give one; every edit checks the setup again.
     connect(m_preset, &QComboBox::currentIndexChanged, page, [this] {
         if (std::optional<SweepGrid> preset = SweepGrid::named(m_preset->currentData().toString().toStdString())) {
             preset->readingsPerCell = m_readings->value(); // the presets say nothing of readings
@@ -194,8 +203,6 @@ QWizardPage *SweepWizard::createSetupPage()
         if (!path.isEmpty())
             m_file->setText(path);
     });
-    updateSetup();
-    return page;
 }
 
 QWizardPage *SweepWizard::createCapturePage()

@@ -90,6 +90,7 @@ signals:
 
 private:
     QWizardPage *createSetupPage();
+    void connectSetupPage(QWizardPage *page);
     QWizardPage *createCapturePage();
     QWizardPage *createDonePage();
     /// The setup page's grid as typed, usable or not.
