@@ -89,90 +89,54 @@ QIcon stationIcon()
     return icon;
 }
 
-} // namespace
-
-int main(int argc, char **argv)
+/// --help and --version, and a run sure to fail for want of a display:
+/// the exit status when the run ends here.
+std::optional<int> answerBeforeDisplay(int &argc, char **argv)
 {
-    QCoreApplication::setOrganizationName(QStringLiteral("ReLoki"));
-    QCoreApplication::setApplicationName(QStringLiteral("ReLoki Station"));
-    QCoreApplication::setApplicationVersion(QStringLiteral(RELOKI_VERSION));
-    // --help and --version are answered before any display is opened, so
-    // on a machine without one too. Every other run is parsed once
+    // They are answered before any display is opened, so on a machine
+    // without one too. Every other run is parsed once
     // QApplication has taken its own options (-platform, -style, ...),
     // unless there is no display to open: then a mistaken option, or the
     // missing display, is an error here rather than Qt's abort.
-    {
-        const QCoreApplication parsing(argc, argv);
-        const StationOptions::Parsed early = StationOptions::parse(QCoreApplication::arguments());
-        if (early.action == StationOptions::Action::ShowHelp || early.action == StationOptions::Action::ShowVersion) {
-            std::fputs(qPrintable(early.text + QLatin1Char('\n')), stdout);
-            return 0;
-        }
-        if (!displayExpected(QCoreApplication::arguments())) {
-            if (early.action == StationOptions::Action::Fail)
-                return refuseOptions(early.text);
-            printError(QStringLiteral("no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY is "
-                                      "set); on a machine without one run it under xvfb-run, as scripts/run does"));
-            return 1;
-        }
-    }
-    SceneView::prepareApplication();
-    QApplication app(argc, argv);
-    QGuiApplication::setDesktopFileName(QStringLiteral("reloki-station"));
-    QApplication::setWindowIcon(stationIcon());
-
-    const StationOptions::Parsed parsed = StationOptions::parse(QCoreApplication::arguments());
-    switch (parsed.action) {
-    case StationOptions::Action::ShowHelp:
-    case StationOptions::Action::ShowVersion:
-        std::fputs(qPrintable(parsed.text + QLatin1Char('\n')), stdout);
+    const QCoreApplication parsing(argc, argv);
+    const StationOptions::Parsed early = StationOptions::parse(QCoreApplication::arguments());
+    if (early.action == StationOptions::Action::ShowHelp || early.action == StationOptions::Action::ShowVersion) {
+        std::fputs(qPrintable(early.text + QLatin1Char('\n')), stdout);
         return 0;
-    case StationOptions::Action::Fail:
-        return refuseOptions(parsed.text);
-    case StationOptions::Action::Run:
-        break;
     }
-    const StationOptions &options = parsed.options;
-    // A screenshot or bench run is a scripted one: it starts from the
-    // defaults (or --layout) so that what it shows does not depend on the
-    // last session, and it leaves the remembered session alone.
-    const bool scripted = !options.screenshotFile.isEmpty() || options.bench || options.replayBench;
+    if (!displayExpected(QCoreApplication::arguments())) {
+        if (early.action == StationOptions::Action::Fail)
+            return refuseOptions(early.text);
+        printError(QStringLiteral("no display to open the window on (neither DISPLAY nor WAYLAND_DISPLAY is "
+                                  "set); on a machine without one run it under xvfb-run, as scripts/run does"));
+        return 1;
+    }
+    return std::nullopt;
+}
 
+void pollStopSignals(QTimer &stopPoll, bool scripted)
+{
     // SIGINT and SIGTERM end the window as Quit does, without asking (a
     // recording is closed cleanly on the way out). Polled from the event
     // loop, started before any work, so a signal that comes while the
     // window is being built is honoured as soon as exec() turns. A
     // scripted run it cuts short has saved or measured nothing: status 1.
     const std::atomic<bool> &stopRequested = cli::installStopSignalHandlers();
-    QTimer stopPoll;
     stopPoll.setInterval(100);
-    QObject::connect(&stopPoll, &QTimer::timeout, &app, [&stopRequested, &stopPoll, scripted] {
+    QObject::connect(&stopPoll, &QTimer::timeout, QCoreApplication::instance(), [&stopRequested, &stopPoll, scripted] {
         if (!stopRequested.load())
             return;
         stopPoll.stop();
         QCoreApplication::exit(scripted ? 1 : 0);
     });
     stopPoll.start();
+}
 
-    // A recording that cannot be replayed is refused before any window
-    // shows (the file is opened again, by the pipeline thread, to play it).
-    if (options.replaying()) {
-        if (const auto reader = SessionReader::open(options.replayFile); !reader) {
-            printError(QString::fromStdString(reader.error()));
-            return 1;
-        }
-    }
-
-    QString placeholderReason;
-    const SceneBackend backend =
-        SceneView::isSupported(&placeholderReason) ? SceneBackend::OpenGl : SceneBackend::Placeholder;
-    if (backend == SceneBackend::Placeholder)
-        printError(QStringLiteral("3D view disabled: %1").arg(placeholderReason));
-
-    // The composition: one state, written by the pipeline in its thread and
-    // read by the window through snapshots.
-    StationState state;
-    PipelineHost pipeline(state);
+/// The boards the pipeline runs: the bench load, a replay's
+/// re-estimation, the simulated set or the serial ports. The exit status
+/// when the options cannot be used.
+std::optional<int> addBoards(PipelineHost &pipeline, const StationOptions &options)
+{
     if (options.bench) {
         StationBench::addBoards(pipeline, *options.bench);
     } else if (options.replaying()) {
@@ -210,8 +174,13 @@ int main(int argc, char **argv)
         }
     }
 
-    MainWindow window(options, state, pipeline, backend, placeholderReason);
+    return std::nullopt;
+}
 
+/// The quit timer, the array shown until a board reports its own, and the
+/// layout; the exit status when one of them fails.
+std::optional<int> prepareWindow(MainWindow &window, const StationOptions &options, bool scripted)
+{
     // Timed from here, before a layout is applied, so that whatever the
     // layout holds the run still ends on time.
     if (options.quitAfterSeconds) {
@@ -248,6 +217,15 @@ int main(int argc, char **argv)
             printError(QStringLiteral("ignoring the remembered layout: %1").arg(error));
     }
 
+    return std::nullopt;
+}
+
+/// Shows the window and runs it, with the bench asked for, to its exit
+/// status; the remembered session is saved after an unscripted run, and
+/// the pipeline stopped while the benches still watch it.
+int runWindow(MainWindow &window, PipelineHost &pipeline, const StationState &state, const StationOptions &options,
+              SceneBackend backend, bool scripted)
+{
     window.show();
 
     std::unique_ptr<StationBench> bench;
@@ -295,4 +273,67 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "reloki-station: shutdown took %lld ms\n",
                      static_cast<long long>(shutdownClock.elapsed()));
     return status;
+}
+
+} // namespace
+
+int main(int argc, char **argv)
+{
+    QCoreApplication::setOrganizationName(QStringLiteral("ReLoki"));
+    QCoreApplication::setApplicationName(QStringLiteral("ReLoki Station"));
+    QCoreApplication::setApplicationVersion(QStringLiteral(RELOKI_VERSION));
+    if (const std::optional<int> status = answerBeforeDisplay(argc, argv))
+        return *status;
+    SceneView::prepareApplication();
+    QApplication app(argc, argv);
+    QGuiApplication::setDesktopFileName(QStringLiteral("reloki-station"));
+    QApplication::setWindowIcon(stationIcon());
+
+    const StationOptions::Parsed parsed = StationOptions::parse(QCoreApplication::arguments());
+    switch (parsed.action) {
+    case StationOptions::Action::ShowHelp:
+    case StationOptions::Action::ShowVersion:
+        std::fputs(qPrintable(parsed.text + QLatin1Char('\n')), stdout);
+        return 0;
+    case StationOptions::Action::Fail:
+        return refuseOptions(parsed.text);
+    case StationOptions::Action::Run:
+        break;
+    }
+    const StationOptions &options = parsed.options;
+    // A screenshot or bench run is a scripted one: it starts from the
+    // defaults (or --layout) so that what it shows does not depend on the
+    // last session, and it leaves the remembered session alone.
+    const bool scripted = !options.screenshotFile.isEmpty() || options.bench || options.replayBench;
+
+    QTimer stopPoll;
+    pollStopSignals(stopPoll, scripted);
+
+    // A recording that cannot be replayed is refused before any window
+    // shows (the file is opened again, by the pipeline thread, to play it).
+    if (options.replaying()) {
+        if (const auto reader = SessionReader::open(options.replayFile); !reader) {
+            printError(QString::fromStdString(reader.error()));
+            return 1;
+        }
+    }
+
+    QString placeholderReason;
+    const SceneBackend backend =
+        SceneView::isSupported(&placeholderReason) ? SceneBackend::OpenGl : SceneBackend::Placeholder;
+    if (backend == SceneBackend::Placeholder)
+        printError(QStringLiteral("3D view disabled: %1").arg(placeholderReason));
+
+    // The composition: one state, written by the pipeline in its thread and
+    // read by the window through snapshots.
+    StationState state;
+    PipelineHost pipeline(state);
+    if (const std::optional<int> status = addBoards(pipeline, options))
+        return *status;
+
+    MainWindow window(options, state, pipeline, backend, placeholderReason);
+
+    if (const std::optional<int> status = prepareWindow(window, options, scripted))
+        return *status;
+    return runWindow(window, pipeline, state, options, backend, scripted);
 }
