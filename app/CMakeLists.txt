@@ -34,6 +34,7 @@ target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 # the same MainWindow the program shows.
 add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
+  MainWindowLayout.cpp
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
   ReplayMemoryBench.h ReplayMemoryBench.cpp

@@ -1,6 +1,5 @@
 #include "MainWindow.h"
 
-#include "ArrayFile.h"
 #include "ArrayGeometry.h"
 #include "ArrayPairsTable.h"
 #include "BoardHealthView.h"
@@ -23,7 +22,6 @@
 #include "RangeRateChart.h"
 #include "RecordingController.h"
 #include "ReplayController.h"
-#include "SaveWholeFile.h"
 #include "SceneCoverage.h"
 #include "SceneNeighbours.h"
 #include "SceneView.h"
@@ -38,7 +36,6 @@
 #include <QCoreApplication>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
-#include <QFile>
 #include <QFileDialog>
 #include <QFileInfo>
 #include <QKeySequence>
@@ -47,10 +44,8 @@
 #include <QMessageBox>
 #include <QPixmap>
 #include <QProcess>
-#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
-#include <QTemporaryDir>
 #include <QToolBar>
 
 #include <algorithm>
@@ -60,22 +55,10 @@ namespace reloki {
 
 namespace {
 
-const QString kFormatKey = QStringLiteral("layout/format");
-const QString kGeometryKey = QStringLiteral("window/geometry");
-const QString kStateKey = QStringLiteral("window/state");
-const QString kCameraKey = QStringLiteral("scene/camera");
-const QString kTrailKey = QStringLiteral("scene/trailSeconds");
-const QString kFilteredTracksKey = QStringLiteral("scene/filteredTracks");
-const QString kEstimatorKey = QStringLiteral("estimate/method");
-const QString kEllipsoidsKey = QStringLiteral("scene/ellipsoids");
-const QString kViewsGroup = QStringLiteral("views/");
-
 // Port enumeration is cheap but not free; boards are not plugged in faster.
 constexpr int kPortsRefreshMs = 2000;
 constexpr int kStatusErrorMs = 10000;
 constexpr int kStatusMessageMs = 5000;
-
-QString layoutFileFilter() { return MainWindow::tr("Station layouts (*.ini);;All files (*)"); }
 
 QString boardTitle(const BoardView &board)
 {
@@ -204,9 +187,9 @@ QDockWidget *MainWindow::addDock(QWidget *widget, const QString &title, const QS
 template <typename T>
 void MainWindow::addView(T *view, const QString &key)
 {
-    m_views.push_back(View{key, [view](const StationSnapshot &snapshot) { view->refresh(snapshot); },
-                           [view] { return view->saveSettings(); },
-                           [view](const QVariantMap &settings) { view->restoreSettings(settings); }});
+    m_views.push_back(View{key, [view](const StationSnapshot &snapshot) { view->refresh(snapshot); }});
+    m_layout.addView({key, [view] { return view->saveSettings(); },
+                      [view](const QVariantMap &settings) { view->restoreSettings(settings); }});
 }
 
 void MainWindow::createDocks()
@@ -342,10 +325,8 @@ void MainWindow::createCalibration()
     m_covarianceMaps->resize(1180, 640);
     m_covarianceMaps->hide();
     // Its settings live in the layout like every view's; it shows no live data.
-    m_views.push_back(
-        View{QStringLiteral("covarianceMaps"), [](const StationSnapshot &) {},
-             [maps = m_covarianceMaps] { return maps->saveSettings(); },
-             [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
+    m_layout.addView({QStringLiteral("covarianceMaps"), [maps = m_covarianceMaps] { return maps->saveSettings(); },
+                      [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
     // The map on a sphere around the board, while the map window asks for it.
     connect(m_covarianceMaps, &CovarianceMapView::sphereChanged, this, [this] {
         if (!m_sceneView)
@@ -891,170 +872,6 @@ void MainWindow::connectPort(const SerialPortDescription &port)
 
 QString MainWindow::connectionStatusText() const { return m_connectionStatus->text(); }
 
-void MainWindow::saveLayout(QSettings &settings) const
-{
-    settings.setValue(kFormatKey, kLayoutFormat);
-    settings.setValue(kGeometryKey, saveGeometry());
-    settings.setValue(kStateKey, saveState(kStateVersion));
-    if (m_sceneView)
-        settings.setValue(kCameraKey, m_sceneView->cameraState().toByteArray());
-    else if (!m_keptCamera.isEmpty())
-        settings.setValue(kCameraKey, m_keptCamera);
-    else
-        settings.remove(kCameraKey);
-    settings.setValue(kTrailKey, trailSeconds());
-    settings.setValue(kEstimatorKey, QString::fromLatin1(stationMethodName(stationMethod()).data()));
-    settings.setValue(kFilteredTracksKey, m_filteredTracks->isChecked());
-    settings.setValue(kEllipsoidsKey, m_ellipsoids->isChecked());
-    for (const View &view : m_views)
-        settings.setValue(kViewsGroup + view.key, view.save());
-}
-
-bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
-{
-    const auto fail = [error](const QString &message) {
-        if (error)
-            *error = message;
-        return false;
-    };
-    if (settings.status() != QSettings::NoError)
-        return fail(tr("the layout could not be read"));
-    if (!settings.contains(kFormatKey))
-        return fail(tr("it holds no station layout"));
-    bool ok = false;
-    const int format = settings.value(kFormatKey).toInt(&ok);
-    if (!ok || format != kLayoutFormat)
-        return fail(tr("its layout format %1 is not the supported %2")
-                        .arg(settings.value(kFormatKey).toString())
-                        .arg(kLayoutFormat));
-
-    const QByteArray geometry = settings.value(kGeometryKey).toByteArray();
-    const QByteArray state = settings.value(kStateKey).toByteArray();
-    const QByteArray cameraBytes = settings.value(kCameraKey).toByteArray();
-    std::optional<CameraState> camera;
-    if (!cameraBytes.isEmpty()) {
-        camera = CameraState::fromByteArray(cameraBytes);
-        if (!camera)
-            return fail(tr("its camera entry is not valid"));
-    }
-    std::optional<double> trail;
-    if (settings.contains(kTrailKey)) {
-        const double value = settings.value(kTrailKey).toDouble(&ok);
-        if (!ok || !std::isfinite(value) || value < 0.0)
-            return fail(tr("its trail length is not valid"));
-        trail = value;
-    }
-
-    // Both Qt calls check their blob before changing anything; only a good
-    // panel state followed by bad geometry needs rolling back.
-    const QByteArray previousState = saveState(kStateVersion);
-    if (!state.isEmpty() && !restoreState(state, kStateVersion))
-        return fail(tr("its panel layout is not valid for this version"));
-    if (!geometry.isEmpty() && !restoreGeometryWithinScreen(geometry)) {
-        restoreState(previousState, kStateVersion);
-        return fail(tr("its window geometry is not valid"));
-    }
-    if (camera) {
-        if (m_sceneView)
-            m_sceneView->setCameraState(*camera);
-        else
-            m_keptCamera = cameraBytes;
-    }
-    if (trail)
-        setTrailSeconds(*trail);
-    if (const std::optional<StationMethod> method =
-            stationMethodFromName(settings.value(kEstimatorKey).toString().toStdString()))
-        setStationMethod(*method);
-    if (settings.contains(kFilteredTracksKey))
-        m_filteredTracks->setChecked(settings.value(kFilteredTracksKey).toBool());
-    if (settings.contains(kEllipsoidsKey))
-        m_ellipsoids->setChecked(settings.value(kEllipsoidsKey).toBool());
-    // Views check their own settings and keep their defaults for what they
-    // do not understand.
-    for (const View &view : m_views) {
-        const QVariant value = settings.value(kViewsGroup + view.key);
-        if (value.isValid())
-            view.restore(value.toMap());
-    }
-    return true;
-}
-
-bool MainWindow::restoreGeometryWithinScreen(const QByteArray &geometry)
-{
-    // Qt restores a window of any size, and this one at 2^31 x 2^31 took
-    // every byte of memory before it showed; so the blob is tried on a bare
-    // hidden widget first and a geometry beyond the screen clamped to it.
-    QWidget probe;
-    if (!probe.restoreGeometry(geometry))
-        return false;
-    const QRect available = screen() ? screen()->availableGeometry() : QRect();
-    if (available.isEmpty() || (available.contains(probe.geometry()) && available.contains(probe.normalGeometry())))
-        return restoreGeometry(geometry);
-    const QRect asked = probe.normalGeometry().isValid() ? probe.normalGeometry() : probe.geometry();
-    const QSize size = asked.size().boundedTo(available.size());
-    const QPoint topLeft(std::clamp(asked.x(), available.left(), available.right() - size.width() + 1),
-                         std::clamp(asked.y(), available.top(), available.bottom() - size.height() + 1));
-    setWindowState(probe.windowState() & ~(Qt::WindowMinimized | Qt::WindowActive));
-    setGeometry(QRect(topLeft, size));
-    return true;
-}
-
-bool MainWindow::saveLayoutFile(const QString &path, QString *error) const
-{
-    // QSettings writes its INI text to a scratch file; the layout file
-    // itself is written whole or not at all, never over a device.
-    const auto fail = [&](const QString &cause) {
-        if (error)
-            *error = tr("Cannot write layout file %1: %2").arg(path, cause);
-        return false;
-    };
-    const QTemporaryDir scratch;
-    if (!scratch.isValid())
-        return fail(scratch.errorString());
-    const QString scratchPath = scratch.filePath(QStringLiteral("layout.ini"));
-    {
-        QSettings settings(scratchPath, QSettings::IniFormat);
-        saveLayout(settings);
-        settings.sync();
-        if (settings.status() != QSettings::NoError)
-            return fail(tr("the layout could not be formatted"));
-    }
-    QFile formatted(scratchPath);
-    if (!formatted.open(QIODevice::ReadOnly))
-        return fail(formatted.errorString());
-    if (const QString cause = saveWholeFile(path, formatted.readAll()); !cause.isEmpty())
-        return fail(cause);
-    return true;
-}
-
-bool MainWindow::loadLayoutFile(const QString &path, QString *error)
-{
-    const QFileInfo file(path);
-    if (!file.exists()) {
-        if (error)
-            *error = tr("Layout file %1 does not exist").arg(path);
-        return false;
-    }
-    // The bound the config files have, checked before QSettings reads it
-    // whole (a layout is a few kilobytes).
-    if (file.size() > static_cast<qint64>(kMaxConfigFileBytes)) {
-        if (error)
-            *error = tr("Layout file %1 is %2 bytes, larger than the %3 bytes a layout may have")
-                         .arg(path)
-                         .arg(file.size())
-                         .arg(kMaxConfigFileBytes);
-        return false;
-    }
-    const QSettings settings(path, QSettings::IniFormat);
-    QString reason;
-    if (!restoreLayout(settings, &reason)) {
-        if (error)
-            *error = tr("Cannot use layout file %1: %2").arg(path, reason);
-        return false;
-    }
-    return true;
-}
-
 QImage MainWindow::grabWindowImage()
 {
     // The 3D view paints its frame like any widget, so it is in the grab.
@@ -1077,30 +894,6 @@ std::vector<MainWindow::ExportableView> MainWindow::exportableViews()
         addChart(tr("RPP rate"), rangeRate->rateView());
     }
     return views;
-}
-
-void MainWindow::promptSaveLayout()
-{
-    const QString path = QFileDialog::getSaveFileName(this, tr("Save layout"), QString(), layoutFileFilter());
-    if (path.isEmpty())
-        return;
-    QString error;
-    if (saveLayoutFile(path, &error))
-        statusBar()->showMessage(tr("Layout saved to %1").arg(path), 5000);
-    else
-        QMessageBox::warning(this, tr("Save layout"), error);
-}
-
-void MainWindow::promptLoadLayout()
-{
-    const QString path = QFileDialog::getOpenFileName(this, tr("Load layout"), QString(), layoutFileFilter());
-    if (path.isEmpty())
-        return;
-    QString error;
-    if (loadLayoutFile(path, &error))
-        statusBar()->showMessage(tr("Layout loaded from %1").arg(path), 5000);
-    else
-        QMessageBox::warning(this, tr("Load layout"), error);
 }
 
 void MainWindow::showAbout()

@@ -6,6 +6,7 @@
 #include "SerialPortCatalog.h"
 #include "StationOptions.h"
 #include "StationState.h"
+#include "WindowLayout.h"
 
 #include <QByteArray>
 #include <QElapsedTimer>
@@ -162,12 +163,10 @@ signals:
 
 private:
     /// A view in a dock, refreshed from every snapshot, its settings saved
-    /// under "views/<key>".
+    /// in the layout under "views/<key>".
     struct View {
         QString key;
         std::function<void(const StationSnapshot &)> refresh;
-        std::function<QVariantMap()> save;
-        std::function<void(const QVariantMap &)> restore;
     };
 
     QDockWidget *addDock(QWidget *widget, const QString &title, const QString &objectName, Qt::DockWidgetArea area);
@@ -189,9 +188,6 @@ private:
     void connectPort(const SerialPortDescription &port);
     void promptSaveLayout();
     void promptLoadLayout();
-    /// restoreGeometry, with a window larger than the available screen
-    /// geometry (or beyond it) clamped to it; false for a blob Qt refuses.
-    bool restoreGeometryWithinScreen(const QByteArray &geometry);
     void showAbout();
 
     StationOptions m_options;
@@ -200,6 +196,7 @@ private:
     NeighbourSelection m_selection;
     StationSnapshot m_snapshot;
     std::vector<View> m_views;
+    WindowLayout m_layout{*this, kLayoutFormat, kStateVersion};
     QTimer m_refreshTimer;
     QTimer m_portsTimer;
 
