@@ -35,6 +35,7 @@ target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
   MainWindowLayout.cpp
+  MainWindowTools.cpp
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
   ReplayMemoryBench.h ReplayMemoryBench.cpp

@@ -178,7 +178,7 @@ private:
     void createMenus();
     void createEstimatorMenu(QMenu *viewMenu);
     void createRecordingAndReplay();
-    void createCalibration();
+    void createToolsMenu();
     void arrangeDefaultLayout();
     void selectFirstNeighbour();
     void updateFrameBoards();

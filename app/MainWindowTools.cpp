@@ -1,0 +1,129 @@
+// The Tools menu of the station window: calibration, the pan/tilt sweep
+// and the covariance maps, each a window of its own whose work is done in
+// the pipeline thread.
+
+#include "MainWindow.h"
+
+#include "CalibrationWizard.h"
+#include "ConfigDocument.h"
+#include "ConfigEditor.h"
+#include "CovarianceMapView.h"
+#include "PipelineHost.h"
+#include "SceneCoverage.h"
+#include "SceneView.h"
+#include "SweepWizard.h"
+
+#include <QAction>
+#include <QMenu>
+#include <QMenuBar>
+
+namespace reloki {
+
+void MainWindow::createToolsMenu()
+{
+    m_calibration = new CalibrationWizard(this);
+    m_calibration->setModal(false);
+    // Like the editor, the wizard never talks to a board: the pipeline
+    // thread captures and computes, the host brings the outcomes back.
+    connect(m_calibration, &CalibrationWizard::startRequested, &m_pipeline, &PipelineHost::startCalibration);
+    connect(m_calibration, &CalibrationWizard::cancelRequested, &m_pipeline, &PipelineHost::cancelCalibration);
+    connect(m_calibration, &CalibrationWizard::writeRequested, &m_pipeline, &PipelineHost::writeParameter);
+    connect(m_calibration, &CalibrationWizard::saveRequested, &m_pipeline, &PipelineHost::saveParameters);
+    connect(&m_pipeline, &PipelineHost::calibrationProgress, m_calibration, &CalibrationWizard::onProgress);
+    connect(&m_pipeline, &PipelineHost::calibrationFinished, m_calibration, &CalibrationWizard::onFinished);
+    connect(&m_pipeline, &PipelineHost::calibrationFailed, m_calibration, &CalibrationWizard::onFailed);
+    connect(&m_pipeline, &PipelineHost::parameterWritten, m_calibration, &CalibrationWizard::onParameterWritten);
+    connect(&m_pipeline, &PipelineHost::parameterCommandFinished, m_calibration, &CalibrationWizard::onCommandFinished);
+    // The editor shows the board's values: after the wizard's writes it
+    // reads them again.
+    connect(m_calibration, &CalibrationWizard::boardValuesChanged, this, [this](int slot) {
+        ConfigDocument &document = m_configEditor->document();
+        if (document.boardSlot() == slot && document.isConnected())
+            document.readAll();
+    });
+
+    QMenu *toolsMenu = new QMenu(tr("&Tools"), this);
+    toolsMenu->setObjectName(QStringLiteral("toolsMenu"));
+    QMenu *helpMenu = findChild<QMenu *>(QStringLiteral("helpMenu"));
+    menuBar()->insertMenu(helpMenu ? helpMenu->menuAction() : nullptr, toolsMenu);
+    QAction *calibrate = toolsMenu->addAction(tr("&Calibrate…"), this, &MainWindow::showCalibrationWizard);
+    calibrate->setObjectName(QStringLiteral("calibrateAction"));
+    calibrate->setStatusTip(
+        tr("Calibrate a board's per-pair biases and range offset from readings at known directions"));
+
+    m_covarianceMaps = new CovarianceMapView(this);
+    m_covarianceMaps->setWindowFlag(Qt::Window);
+    m_covarianceMaps->setWindowTitle(tr("Covariance maps - ReLoki Station"));
+    m_covarianceMaps->resize(1180, 640);
+    m_covarianceMaps->hide();
+    // Its settings live in the layout like every view's; it shows no live data.
+    m_layout.addView({QStringLiteral("covarianceMaps"), [maps = m_covarianceMaps] { return maps->saveSettings(); },
+                      [maps = m_covarianceMaps](const QVariantMap &settings) { maps->restoreSettings(settings); }});
+    // The map on a sphere around the board, while the map window asks for it.
+    connect(m_covarianceMaps, &CovarianceMapView::sphereChanged, this, [this] {
+        if (!m_sceneView)
+            return;
+        if (!m_covarianceMaps->isSphereShown()) {
+            m_sceneView->setCoverage({}, 1.0, {});
+            return;
+        }
+        const SceneCoverage coverage = sceneCoverageOf(*m_covarianceMaps->heatmap());
+        m_sceneView->setCoverage(coverage.cells, coverage.radiusM, coverage.caption);
+    });
+    QAction *maps = toolsMenu->addAction(tr("Covariance &maps…"), this, &MainWindow::showCovarianceMaps);
+    maps->setObjectName(QStringLiteral("covarianceMapsAction"));
+    maps->setStatusTip(tr("Heatmaps of recorded pan/tilt sweeps, and two sweeps compared cell by cell"));
+
+    m_sweep = new SweepWizard(this);
+    m_sweep->setModal(false);
+    // The sweep runs in the pipeline thread, in its own recording.
+    connect(m_sweep, &SweepWizard::startRequested, &m_pipeline, &PipelineHost::startSweep);
+    connect(m_sweep, &SweepWizard::captureRequested, &m_pipeline, &PipelineHost::captureSweepCell);
+    connect(m_sweep, &SweepWizard::pauseRequested, &m_pipeline, &PipelineHost::pauseSweep);
+    connect(m_sweep, &SweepWizard::stopRequested, &m_pipeline, &PipelineHost::stopSweep);
+    connect(m_sweep, &SweepWizard::rebootRequested, &m_pipeline, &PipelineHost::rebootBoard);
+    connect(&m_pipeline, &PipelineHost::sweepProgress, m_sweep, &SweepWizard::onProgress);
+    connect(&m_pipeline, &PipelineHost::sweepFailed, m_sweep, &SweepWizard::onFailed);
+    connect(&m_pipeline, &PipelineHost::sweepStopped, m_sweep, &SweepWizard::onStopped);
+    connect(m_sweep, &SweepWizard::openMapRequested, this, [this](const QString &path) {
+        showCovarianceMaps();
+        m_covarianceMaps->openSweep(path);
+    });
+    QAction *sweep = toolsMenu->addAction(tr("&Sweep…"), this, &MainWindow::showSweepWizard);
+    sweep->setObjectName(QStringLiteral("sweepAction"));
+    sweep->setStatusTip(tr("Record a pan/tilt sweep cell by cell for a covariance map, or resume one"));
+}
+
+namespace {
+
+/// Raises a wizard already open; otherwise starts it afresh on the latest
+/// snapshot, on the selected neighbour's board.
+template <typename Wizard>
+void showWizard(Wizard &wizard, const StationSnapshot &snapshot, const NeighbourSelection &selection)
+{
+    if (wizard.isVisible()) {
+        wizard.raise();
+        wizard.activateWindow();
+        return;
+    }
+    wizard.restart();
+    wizard.refresh(snapshot);
+    if (const std::optional<NeighbourKey> selected = selection.selected())
+        wizard.selectBoard(selected->slot);
+    wizard.show();
+}
+
+} // namespace
+
+void MainWindow::showSweepWizard() { showWizard(*m_sweep, m_snapshot, m_selection); }
+
+void MainWindow::showCovarianceMaps()
+{
+    m_covarianceMaps->show();
+    m_covarianceMaps->raise();
+    m_covarianceMaps->activateWindow();
+}
+
+void MainWindow::showCalibrationWizard() { showWizard(*m_calibration, m_snapshot, m_selection); }
+
+} // namespace reloki
