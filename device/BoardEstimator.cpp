@@ -104,7 +104,7 @@ void BoardEstimator::rebuild()
             m_lastError = "board_info array: " + geometry.error();
             return;
         }
-        settings.value().geometry = std::move(*geometry);
+        settings.value().geometry = std::move(geometry).value();
     }
     m_lastError.clear();
     m_settings = std::move(settings).value();
