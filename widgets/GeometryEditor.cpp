@@ -110,7 +110,7 @@ GeometryEditor::GeometryEditor(ConfigDocument &document, QWidget *parent)
             box->setDecimals(kPositionDecimals);
             box->setKeyboardTracking(false);
             box->setToolTip(QString::fromStdString(spec.name));
-            m_positions[std::size_t(antenna * 3 + axis)] = box;
+            m_positions[std::size_t(antenna) * 3 + std::size_t(axis)] = box;
             grid->addWidget(box, antenna + 1, axis + 1);
             connect(box, &QDoubleSpinBox::editingFinished, this,
                     [this, antenna, axis] { commitPosition(antenna, axis); });

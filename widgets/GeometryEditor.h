@@ -44,7 +44,10 @@ public:
     void setPreviewWidget(QWidget *preview);
     QWidget *previewWidget() const { return m_preview; }
 
-    QDoubleSpinBox *positionBox(int antenna, int axis) const { return m_positions[std::size_t(antenna * 3 + axis)]; }
+    QDoubleSpinBox *positionBox(int antenna, int axis) const
+    {
+        return m_positions[std::size_t(antenna) * 3 + std::size_t(axis)];
+    }
     QTableWidget *pairsTable() const { return m_pairs; }
     QString rankText() const;
     QString ambiguousText() const;
