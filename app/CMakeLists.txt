@@ -45,10 +45,8 @@ add_library(reloki_station_ui STATIC
   PipelineHost.h PipelineHost.cpp
   RecordingController.h RecordingController.cpp
   ReplayController.h ReplayController.cpp
-  ConnectionsPanel.h ConnectionsPanel.cpp
   SceneNeighbours.h SceneNeighbours.cpp
   SceneCoverage.h SceneCoverage.cpp
-  StationColours.h StationColours.cpp
 )
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -38,6 +38,8 @@ add_library(reloki_widgets STATIC
   SweepWizard.h SweepWizard.cpp
   CovarianceHeatmap.h CovarianceHeatmap.cpp
   CovarianceMapView.h CovarianceMapView.cpp
+  StationColours.h StationColours.cpp
+  ConnectionsPanel.h ConnectionsPanel.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
