@@ -1,14 +1,23 @@
 # app: the two programs. Composition roots and option parsing only.
 
 # ---- reloki: the command-line tool --------------------------------------
+# What both programs share: exit codes, option and stop-signal helpers,
+# and the benchmarks' statistics and printing. Built once, linked by both.
+add_library(reloki_cli_support STATIC
+  CliCommon.h CliCommon.cpp
+  BenchFigures.h BenchFigures.cpp
+)
+add_library(reloki::cli_support ALIAS reloki_cli_support)
+target_include_directories(reloki_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(reloki_cli_support PUBLIC reloki::model Qt6::Core)
+reloki_qt_defaults(reloki_cli_support)
+
 add_executable(reloki
   reloki_main.cpp
   AccuracyCommand.h AccuracyCommand.cpp
   BenchCommand.h BenchCommand.cpp
-  BenchFigures.h BenchFigures.cpp
   BoardTask.h BoardTask.cpp
   CalibrateCommand.h CalibrateCommand.cpp
-  CliCommon.h CliCommon.cpp
   ConfigCommand.h ConfigCommand.cpp
   ConformCommand.h ConformCommand.cpp
   CorrectionCommand.h CorrectionCommand.cpp
@@ -24,8 +33,8 @@ add_executable(reloki
   SweepCommand.h SweepCommand.cpp
   TrackCommand.h TrackCommand.cpp
 )
-# widgets: the chart decimation `reloki bench` measures (no window is made).
-target_link_libraries(reloki PRIVATE reloki::model reloki::device reloki::sim reloki::widgets Qt6::Core)
+# chart_data: the chart decimation `reloki bench` measures; no Widgets or Charts.
+target_link_libraries(reloki PRIVATE reloki::cli_support reloki::chart_data reloki::model reloki::device reloki::sim Qt6::Core)
 reloki_qt_defaults(reloki)
 target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 
@@ -39,8 +48,6 @@ add_library(reloki_station_ui STATIC
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
   ReplayMemoryBench.h ReplayMemoryBench.cpp
-  BenchFigures.h BenchFigures.cpp
-  CliCommon.h CliCommon.cpp
   ImageStats.h ImageStats.cpp
   PipelineHost.h PipelineHost.cpp
   RecordingController.h RecordingController.cpp
@@ -51,7 +58,7 @@ add_library(reloki_station_ui STATIC
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
-  reloki::model reloki::device reloki::sim reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+  reloki::cli_support reloki::model reloki::device reloki::sim reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
 
 add_executable(reloki-station

@@ -1,9 +1,12 @@
 # widgets: Qt Widgets and Qt Charts views and editors; no VTK headers.
+# The data side of the charts (Qt Core only), so `reloki bench` measures the
+# decimation without linking Widgets or Charts.
+add_subdirectory(chartdata)
+
 add_library(reloki_widgets STATIC
   ArrayPairsModel.h ArrayPairsModel.cpp
   ArrayPairsTable.h ArrayPairsTable.cpp
   NeighbourSelection.h NeighbourSelection.cpp
-  MinMaxDecimator.h MinMaxDecimator.cpp
   NeighbourTableModel.h NeighbourTableModel.cpp
   NeighbourTable.h NeighbourTable.cpp
   TimeChartView.h TimeChartView.cpp
@@ -43,5 +46,5 @@ add_library(reloki_widgets STATIC
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(reloki_widgets PUBLIC reloki::model reloki::device Qt6::Widgets Qt6::Charts)
+target_link_libraries(reloki_widgets PUBLIC reloki::chart_data reloki::model reloki::device Qt6::Widgets Qt6::Charts)
 reloki_qt_defaults(reloki_widgets)

@@ -77,7 +77,7 @@ set_tests_properties(test_station_bench PROPERTIES LABELS "gl;bench")
 reloki_gui_test(test_neighbour_table LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_min_max_decimator LABEL unit TIMEOUT 30
-  LIBS reloki::widgets Qt6::Core)
+  LIBS reloki::chart_data Qt6::Core)
 reloki_gui_test(test_pair_phase_chart LABEL gui TIMEOUT 120
   LIBS reloki::widgets Qt6::Widgets Qt6::Charts)
 reloki_gui_test(test_range_rate_chart LABEL gui TIMEOUT 120
