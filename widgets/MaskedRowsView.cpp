@@ -22,15 +22,6 @@ namespace {
 const QColor kDisagreeBackground(255, 205, 205);
 const QColor kDisagreeText(170, 0, 0);
 
-QString number(double value, int decimals)
-{
-    if (!std::isfinite(value))
-        return QStringLiteral("\u2014");
-    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals))
-        value = 0.0;
-    return QString::number(value, 'f', decimals);
-}
-
 QString maskText(std::uint8_t mask)
 {
     QString text;
@@ -82,7 +73,8 @@ QString bearingText(bool ok, double azRad, double elRad, const QString &status)
 {
     if (!ok)
         return MaskedRowsView::tr("none (%1)").arg(status);
-    return MaskedRowsView::tr("az %1\u00b0  el %2\u00b0").arg(number(radToDeg(azRad), 1), number(radToDeg(elRad), 1));
+    return MaskedRowsView::tr("az %1\u00b0  el %2\u00b0")
+        .arg(numberText(radToDeg(azRad), 1), numberText(radToDeg(elRad), 1));
 }
 
 // Keeps room in `label` for the widest of `texts`, drawn plain or in bold
@@ -239,7 +231,7 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
             .arg(sample.neighbourId)
             .arg(sample.boardId)
             .arg(sample.rppSeq)
-            .arg(sample.twrOk ? tr(" \u00b7 %1 m").arg(number(sample.rangeM, 2)) : tr(" \u00b7 TWR failed")));
+            .arg(sample.twrOk ? tr(" \u00b7 %1 m").arg(numberText(sample.rangeM, 2)) : tr(" \u00b7 TWR failed")));
 
     // Baselines from the board's own antenna positions, as it reported them.
     const std::optional<proto::BoardInfo> info = board ? board->info : std::nullopt;
@@ -252,12 +244,12 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
             const auto &po = info->antennaPositionsMm[kAntennaPairs[pair].o];
             baselineMm = std::hypot(double(pn[0]) - po[0], double(pn[1]) - po[1], double(pn[2]) - po[2]);
         }
-        m_table->item(row, BaselineColumn)->setText(number(baselineMm, 1));
+        m_table->item(row, BaselineColumn)->setText(numberText(baselineMm, 1));
         const double nan = std::numeric_limits<double>::quiet_NaN();
-        m_table->item(row, PhaseColumn)->setText(number(haveRows ? radToDeg(r.phaseDifferenceRad) : nan, 1));
+        m_table->item(row, PhaseColumn)->setText(numberText(haveRows ? radToDeg(r.phaseDifferenceRad) : nan, 1));
         m_table->item(row, IncidenceColumn)
-            ->setText(number(haveRows ? radToDeg(std::asin(std::clamp(r.sinIncidence, -1.0, 1.0))) : nan, 1));
-        m_table->item(row, ResidualColumn)->setText(number(haveRows && station.hasBearing() ? r.residual : nan, 4));
+            ->setText(numberText(haveRows ? radToDeg(std::asin(std::clamp(r.sinIncidence, -1.0, 1.0))) : nan, 1));
+        m_table->item(row, ResidualColumn)->setText(numberText(haveRows && station.hasBearing() ? r.residual : nan, 4));
 
         QString state = haveRows ? rowStateText(r.state) : tr("no data");
         const QColor colour = haveRows ? rowStateColour(r.state) : kRowMaskedColour;

@@ -1,6 +1,7 @@
 #include "NeighbourTableModel.h"
 
 #include "Angles.h"
+#include "TableStyle.h"
 
 #include <QBrush>
 #include <QColor>
@@ -20,16 +21,6 @@ const QColor kNoBearingColour(200, 110, 0);
 bool keyLess(const NeighbourKey &a, const NeighbourKey &b)
 {
     return a.slot != b.slot ? a.slot < b.slot : a.neighbourId < b.neighbourId;
-}
-
-QString number(double value, int decimals)
-{
-    // A dash, not "nan": the value is missing, and users should see that.
-    if (!std::isfinite(value))
-        return QStringLiteral("\u2014");
-    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals))
-        value = 0.0;
-    return QString::number(value, 'f', decimals);
 }
 
 } // namespace
@@ -152,12 +143,12 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
         case XColumn:
         case YColumn:
         case ZColumn:
-            return number(raw.toDouble(), 2);
+            return numberText(raw.toDouble(), 2);
         case AzimuthColumn:
         case ElevationColumn:
         case RateColumn:
         case LastSeenColumn:
-            return number(raw.toDouble(), 1);
+            return numberText(raw.toDouble(), 1);
         default:
             return raw;
         }

@@ -1,8 +1,8 @@
 #pragma once
 
-// What the station's tables share: how a pair row's state reads and is
-// coloured (masked rows, what-if), and how a table's column layout is kept
-// in the view settings.
+// What the station's tables share: how a number reads in a cell, how a pair
+// row's state reads and is coloured (masked rows, what-if), and how a
+// table's column layout is kept in the view settings.
 
 #include "BearingEstimator.h"
 
@@ -13,7 +13,21 @@
 #include <QTableWidget>
 #include <QVariantMap>
 
+#include <cmath>
+
 namespace reloki {
+
+/// A number as tables and their panels show it: `decimals` fixed decimals,
+/// a dash, not "nan", for a missing value (users should see that it is
+/// missing), and never "-0.0".
+inline QString numberText(double value, int decimals)
+{
+    if (!std::isfinite(value))
+        return QStringLiteral("\u2014");
+    if (std::abs(value) < 0.5 * std::pow(10.0, -decimals))
+        value = 0.0;
+    return QString::number(value, 'f', decimals);
+}
 
 inline const QColor kRowUsedColour(30, 130, 50);
 inline const QColor kRowMaskedColour(200, 110, 0);
