@@ -1,17 +1,15 @@
 #include "SceneNeighbours.h"
 
+#include "Angles.h"
 #include "Direction.h"
 #include "StationColours.h"
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace reloki {
 
 namespace {
-
-double toDeg(double rad) { return rad * 180.0 / std::numbers::pi; }
 
 bool finite(const Eigen::Vector3d &v) { return std::isfinite(v.x()) && std::isfinite(v.y()) && std::isfinite(v.z()); }
 
@@ -52,16 +50,16 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
             marker.hasBearing = view.latest.hasBearing();
             if (track->position.norm() > 0.0) {
                 const AzEl azEl = azElFromDirection(track->position.normalized());
-                marker.azimuthDeg = toDeg(azEl.azimuth);
-                marker.elevationDeg = toDeg(azEl.elevation);
+                marker.azimuthDeg = radToDeg(azEl.azimuth);
+                marker.elevationDeg = radToDeg(azEl.elevation);
             }
             marker.rangeM = track->position.norm();
             if (display.ellipsoids && track->positionCovariance.allFinite())
                 marker.covariance = track->positionCovariance;
         } else if (view.latest.hasBearing() && finite(view.latest.position)) {
             marker.position = view.latest.position;
-            marker.azimuthDeg = toDeg(view.latest.station.azEl.azimuth);
-            marker.elevationDeg = toDeg(view.latest.station.azEl.elevation);
+            marker.azimuthDeg = radToDeg(view.latest.station.azEl.azimuth);
+            marker.elevationDeg = radToDeg(view.latest.station.azEl.elevation);
         } else {
             const auto last = std::find_if(view.trail.rbegin(), view.trail.rend(),
                                            [](const NeighbourView::TrailPoint &p) { return finite(p.position); });

@@ -1,5 +1,6 @@
 #include "SessionMcapExport.h"
 
+#include "Angles.h"
 #include "BoardInfo.h"
 #include "FrameDecoder.h"
 #include "McapWriter.h"
@@ -9,7 +10,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 #include <optional>
 #include <utility>
 
@@ -141,7 +141,7 @@ Json numberOrNull(const std::optional<double> &value)
 
 Json degreesOrNull(const std::optional<double> &radians)
 {
-    return radians ? numberOrNull(*radians * 180.0 / std::numbers::pi) : Json(nullptr);
+    return radians ? numberOrNull(radToDeg(*radians)) : Json(nullptr);
 }
 
 Json estimateJson(const SessionEstimate &row)

@@ -1,5 +1,6 @@
 #include "BoardFrameLayer.h"
 
+#include "Angles.h"
 #include "SceneText.h"
 
 #include <vtkActor.h>
@@ -27,7 +28,7 @@ constexpr int kRingSegments = 192;
 constexpr double kRingLiftM = 0.003;
 // Ring labels on the front-right diagonal: in view from the default camera
 // and clear of the axes.
-constexpr double kRingLabelAzimuthRad = -35.0 * std::numbers::pi / 180.0;
+constexpr double kRingLabelAzimuthRad = degToRad(-35.0);
 
 constexpr int kRingLabelFontPx = 13;
 constexpr int kAxisLabelFontPx = 17;

@@ -1,5 +1,7 @@
 #include "CoverageLayer.h"
 
+#include "Angles.h"
+
 #include <vtkActor.h>
 #include <vtkCellArray.h>
 #include <vtkCellData.h>
@@ -14,7 +16,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 namespace reloki {
 
@@ -23,8 +24,6 @@ namespace {
 constexpr int kCaptionFontPx = 13;
 // Each cell is a grid of flat quads, so a 15 deg patch follows the sphere.
 constexpr int kSegments = 4;
-
-double radians(double degrees) { return degrees * std::numbers::pi / 180.0; }
 
 } // namespace
 
@@ -69,8 +68,8 @@ void CoverageLayer::setCells(const std::vector<CoverageCell> &cells, double radi
     colours->SetName("cell colour");
     const double radius = std::isfinite(radiusM) && radiusM > 0.0 ? radiusM : 1.0;
     const auto pointAt = [&](double azDeg, double elDeg) {
-        const double az = radians(azDeg);
-        const double el = radians(std::clamp(elDeg, -90.0, 90.0));
+        const double az = degToRad(azDeg);
+        const double el = degToRad(std::clamp(elDeg, -90.0, 90.0));
         const double xyz[3]{radius * std::cos(el) * std::cos(az), radius * std::cos(el) * std::sin(az),
                             radius * std::sin(el)};
         return points->InsertNextPoint(xyz);

@@ -1,5 +1,6 @@
 #include "SceneView.h"
 
+#include "Angles.h"
 #include "ArrayGeometry.h"
 #include "ArrayLayer.h"
 #include "CoverageLayer.h"
@@ -30,7 +31,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 
 Q_LOGGING_CATEGORY(lcScene3d, "reloki.scene3d")
 
@@ -74,8 +74,6 @@ std::string hoverTextFor(const NeighbourMarker &marker)
 }
 
 QColor toColor(const double (&rgb)[3]) { return QColor::fromRgbF(float(rgb[0]), float(rgb[1]), float(rgb[2])); }
-
-double degToRad(double deg) { return deg * std::numbers::pi / 180.0; }
 
 } // namespace
 
