@@ -142,14 +142,6 @@ void printWarning(const QString &command, const QString &message)
     printError(command, QStringLiteral("warning: ") + message);
 }
 
-QString firmwareText(const proto::BoardInfo &info)
-{
-    return QStringLiteral("%1.%2.%3")
-        .arg(info.firmwareVersion[0])
-        .arg(info.firmwareVersion[1])
-        .arg(info.firmwareVersion[2]);
-}
-
 ParameterValues boardValues(const ParameterClient &client)
 {
     ParameterValues values;

@@ -74,8 +74,6 @@ private:
 void printLine(const QString &line);
 /// "reloki <command>: warning: <message>" on stderr.
 void printWarning(const QString &command, const QString &message);
-/// "1.2.0".
-QString firmwareText(const proto::BoardInfo &info);
 /// What the client last read from the board, by name.
 ParameterValues boardValues(const ParameterClient &client);
 

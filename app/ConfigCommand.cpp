@@ -1,5 +1,6 @@
 #include "ConfigCommand.h"
 
+#include "BoardInfo.h"
 #include "BoardTask.h"
 #include "CliCommon.h"
 #include "ConfigChecks.h"
@@ -225,7 +226,7 @@ int runGet(const QStringList &arguments)
         }
         const auto &info = task.session().boardInfo();
         const ConfigFile file = makeConfigFile(values, info ? std::optional<std::int32_t>(info->boardId) : std::nullopt,
-                                               info ? firmwareText(*info).toStdString() : std::string());
+                                               info ? firmwareText(*info) : std::string());
         if (output.isEmpty()) {
             const std::string json = formatConfigJson(file);
             std::fwrite(json.data(), 1, json.size(), stdout);
@@ -394,9 +395,9 @@ int runApply(const QStringList &arguments)
                                           .arg(path)
                                           .arg(*file->boardId)
                                           .arg(info->boardId));
-            if (!file->firmware.empty() && text(file->firmware) != firmwareText(*info))
+            if (!file->firmware.empty() && file->firmware != firmwareText(*info))
                 printWarning(command, QStringLiteral("%1 is from firmware %2; the board runs %3")
-                                          .arg(path, text(file->firmware), firmwareText(*info)));
+                                          .arg(path, text(file->firmware), text(firmwareText(*info))));
         }
         if (const auto version = values.find("board.schema_version");
             version != values.end() && version->second != ParameterValue{file->schemaVersion})

@@ -3,10 +3,10 @@
 #include "ArrayGeometry.h"
 #include "ArrayPairsTable.h"
 #include "BoardHealthView.h"
+#include "BoardInfo.h"
 #include "CalibrationWizard.h"
 #include "CameraState.h"
 #include "Background.h"
-#include "Carrier.h"
 #include "ConfigEditor.h"
 #include "ConnectionsPanel.h"
 #include "SweepWizard.h"
@@ -63,29 +63,6 @@ QString boardTitle(const BoardView &board)
     if (board.info)
         return MainWindow::tr("Board %1").arg(board.info->boardId);
     return MainWindow::tr("Slot %1").arg(board.slot);
-}
-
-std::optional<ArrayGeometry> arrayFromInfo(const proto::BoardInfo &info, QString *error)
-{
-    const auto carrier = Carrier::forChannel(info.channel);
-    if (!carrier) {
-        *error = MainWindow::tr("channel %1 is not a UWB channel the station knows").arg(info.channel);
-        return std::nullopt;
-    }
-    ArrayGeometry::Positions positions;
-    for (std::size_t i = 0; i < positions.size(); ++i)
-        positions[i] = Eigen::Vector3d(info.antennaPositionsMm[i][0], info.antennaPositionsMm[i][1],
-                                       info.antennaPositionsMm[i][2]) /
-                       1000.0;
-    const ArrayKind kind = info.arrayKind == proto::ArrayKindCode::Rta          ? ArrayKind::Rta
-                           : info.arrayKind == proto::ArrayKindCode::Orthogonal ? ArrayKind::Orthogonal
-                                                                                : ArrayKind::Custom;
-    auto array = ArrayGeometry::fromPositions(positions, *carrier, kind);
-    if (!array) {
-        *error = QString::fromStdString(array.error());
-        return std::nullopt;
-    }
-    return *array;
 }
 
 } // namespace
@@ -676,12 +653,12 @@ void MainWindow::updateFrameArray()
             return;
         m_shownInfoSlot = slot;
         m_shownInfo = board.info;
-        QString error;
-        if (const auto array = arrayFromInfo(*board.info, &error)) {
+        if (const Result<ArrayGeometry> array = boardArray(*board.info)) {
             setBoardArray(*array, tr("reported by %1").arg(boardTitle(board).toLower()));
         } else {
-            statusBar()->showMessage(
-                tr("%1 reports an array the station cannot draw: %2").arg(boardTitle(board), error), kStatusErrorMs);
+            statusBar()->showMessage(tr("%1 reports an array the station cannot draw: %2")
+                                         .arg(boardTitle(board), QString::fromStdString(array.error())),
+                                     kStatusErrorMs);
         }
         return;
     }

@@ -1,5 +1,7 @@
 #include "BoardHealthView.h"
 
+#include "BoardInfo.h"
+
 #include <QHeaderView>
 #include <QTableWidget>
 #include <QVBoxLayout>
@@ -182,11 +184,7 @@ void BoardHealthView::refresh(const StationSnapshot &snapshot)
         set(BoardIdMetric, board.info ? QString::number(board.info->boardId) : none);
         set(SerialMetric,
             board.info && !board.info->usbSerial.empty() ? QString::fromStdString(board.info->usbSerial) : none);
-        set(FirmwareMetric, board.info ? QStringLiteral("%1.%2.%3")
-                                             .arg(board.info->firmwareVersion[0])
-                                             .arg(board.info->firmwareVersion[1])
-                                             .arg(board.info->firmwareVersion[2])
-                                       : none);
+        set(FirmwareMetric, board.info ? QString::fromStdString(firmwareText(*board.info)) : none);
         const std::optional<proto::Health> &h = board.health;
         set(UptimeMetric, h ? count(h->uptimeS) : none);
         set(RppAttemptsMetric, h ? count(h->rppAttempts) : none);

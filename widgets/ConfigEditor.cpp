@@ -1,6 +1,7 @@
 #include "ConfigEditor.h"
 
 #include "Background.h"
+#include "BoardInfo.h"
 #include "ConfigDiffDialog.h"
 #include "ConfigFilterModel.h"
 #include "ConfigTreeModel.h"
@@ -54,9 +55,7 @@ ConfigBoardIdentity identityOf(const BoardView &board)
     ConfigBoardIdentity identity;
     if (board.info) {
         identity.boardId = board.info->boardId;
-        identity.firmware = std::to_string(board.info->firmwareVersion[0]) + '.' +
-                            std::to_string(board.info->firmwareVersion[1]) + '.' +
-                            std::to_string(board.info->firmwareVersion[2]);
+        identity.firmware = firmwareText(*board.info);
     }
     return identity;
 }

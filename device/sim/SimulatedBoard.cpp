@@ -1,6 +1,7 @@
 #include "SimulatedBoard.h"
 
 #include "Angles.h"
+#include "BoardInfo.h"
 #include "ByteIo.h"
 #include "Crc32.h"
 #include "Direction.h"
@@ -146,9 +147,7 @@ proto::BoardInfo SimulatedBoard::boardInfo() const
     info.usbSerial = serial;
     info.firmwareVersion = kFirmwareVersion;
     info.protocolVersion = proto::kProtocolVersion;
-    info.arrayKind = m_config.arrayKind == ArrayKind::Rta          ? proto::ArrayKindCode::Rta
-                     : m_config.arrayKind == ArrayKind::Orthogonal ? proto::ArrayKindCode::Orthogonal
-                                                                   : proto::ArrayKindCode::Custom;
+    info.arrayKind = arrayKindCodeOf(m_config.arrayKind);
     for (std::size_t n = 0; n < kAntennaCount; ++n)
         for (std::size_t axis = 0; axis < 3; ++axis)
             info.antennaPositionsMm[n][axis] =
