@@ -2,6 +2,7 @@
 
 #include <QLoggingCategory>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 
@@ -40,6 +41,8 @@ SimLink::~SimLink() = default;
 
 std::uint64_t SimLink::simTimeUs() const
 {
+    if (m_settings.steppedFromHostUs)
+        return m_steppedUs;
     if (!m_clock.isValid())
         return 0;
     return static_cast<std::uint64_t>(
@@ -82,7 +85,8 @@ void SimLink::finishOpen()
     m_open = true;
     m_backlogReported = false;
     m_stallBacklog.clear();
-    m_timer.start();
+    if (!m_settings.steppedFromHostUs)
+        m_timer.start();
     emit opened();
 }
 
@@ -164,7 +168,16 @@ void SimLink::tick()
         return;
     }
     if (!bytes.isEmpty())
-        emit bytesReceived(bytes, hostTimeUs());
+        emit bytesReceived(bytes, m_settings.steppedFromHostUs
+                                      ? *m_settings.steppedFromHostUs + static_cast<qint64>(simTimeUs())
+                                      : hostTimeUs());
+}
+
+void SimLink::advanceTo(std::uint64_t simTimeUs)
+{
+    Q_ASSERT(m_settings.steppedFromHostUs);
+    m_steppedUs = std::max(m_steppedUs, simTimeUs);
+    tick();
 }
 
 } // namespace reloki::sim

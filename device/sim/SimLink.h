@@ -12,6 +12,7 @@
 
 #include <cstdint>
 #include <memory>
+#include <optional>
 
 namespace reloki::sim {
 
@@ -28,6 +29,11 @@ struct SimLinkSettings {
     int tickMs = 5;
     /// Host bytes held while the board is stalled before write() refuses.
     qsizetype writeBacklogBytes = 64 * 1024;
+    /// Set: the link's owner steps the simulation (SimLink::advanceTo) as
+    /// fast as it likes instead of the wall clock driving it, and the bytes
+    /// carry this host time plus the simulation time, as if the board had
+    /// run in real time from then (a recording made faster than real time).
+    std::optional<qint64> steppedFromHostUs;
 };
 
 /// The simulated board in-process, behind the Link interface: a QTimer
@@ -37,7 +43,8 @@ struct SimLinkSettings {
 /// plugged in then). Unplug faults close the link with errorOccurred();
 /// open() fails until the port is back, then the board boots again. The
 /// board keeps running while the link is closed, as a powered board does;
-/// what it sends then is lost.
+/// what it sends then is lost. A stepped link (steppedFromHostUs) has no
+/// timer: the board runs only when advanceTo() says so.
 class SimLink : public Link {
     Q_OBJECT
 public:
@@ -52,8 +59,12 @@ public:
     bool isOpen() const { return m_open; }
     const SimulatedBoard &board() const { return *m_board; }
     const FaultInjector &faults() const { return m_faults; }
-    /// Simulation time now (microseconds since the first open(); 0 before).
+    /// Simulation time now (microseconds since the first open(); 0 before;
+    /// a stepped link: the time advanceTo() last reached).
     std::uint64_t simTimeUs() const;
+    /// A stepped link: runs the board to `simTimeUs` and hands on what it
+    /// sent, as a tick of the timer does in real time.
+    void advanceTo(std::uint64_t simTimeUs);
 
 private:
     void finishOpen();
@@ -69,6 +80,7 @@ private:
     FaultInjector m_faults;
     QTimer m_timer;
     QElapsedTimer m_clock;
+    std::uint64_t m_steppedUs = 0;
     QByteArray m_stallBacklog;
     std::vector<std::uint8_t> m_boardBytes;
     std::vector<std::uint8_t> m_wireBytes;

@@ -1,5 +1,5 @@
 // SimLink: the simulator in-process behind the Link interface, driven by
-// a QTimer in real time.
+// a QTimer in real time, or stepped by its owner.
 #include "SimTestSupport.h"
 
 #include "SimLink.h"
@@ -175,4 +175,34 @@ TEST(SimLink, AStalledBoardHoldsHostWritesAndRefusesWhenTheBacklogIsFull)
 
     // When the stall ends the held requests are answered.
     ASSERT_TRUE(reloki::test::waitFor([&] { return countOf<proto::ParamValue>(receiver) == accepted; }, 3000));
+}
+
+TEST(SimLink, ASteppedLinkRunsOnlyWhenAdvancedAndStampsItsStartPlusTheSimulationTime)
+{
+    SimLinkSettings settings;
+    settings.steppedFromHostUs = 1'700'000'000'000'000;
+    SimLink link(settings);
+    Receiver receiver(link);
+    QSignalSpy opened(&link, &Link::opened);
+    link.open();
+    ASSERT_TRUE(reloki::test::waitFor([&] { return opened.count() == 1; }, 2000));
+    QTest::qWait(100);
+    EXPECT_TRUE(receiver.frames().empty()); // no timer: the wall clock moves nothing
+    EXPECT_EQ(link.simTimeUs(), 0u);
+
+    link.advanceTo(3'000'000);
+    EXPECT_EQ(link.simTimeUs(), 3'000'000u);
+    EXPECT_EQ(receiver.lastHostTimeUs(), *settings.steppedFromHostUs + 3'000'000);
+    // Exactly what the board itself sends in those three seconds.
+    SimulatedBoard board(settings.scenario, settings.scenario.defaultBoard());
+    std::vector<std::uint8_t> expected;
+    board.advanceTo(3'000'000, expected);
+    proto::FrameDecoder decoder;
+    std::size_t expectedFrames = 0;
+    decoder.feed(expected, [&](proto::DecodedFrame &&) { ++expectedFrames; });
+    EXPECT_GT(countOf<proto::RppReport>(receiver), 20);
+    EXPECT_EQ(receiver.frames().size(), expectedFrames);
+
+    link.advanceTo(1'000'000); // time does not run backwards
+    EXPECT_EQ(link.simTimeUs(), 3'000'000u);
 }
