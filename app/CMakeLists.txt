@@ -48,7 +48,6 @@ add_library(reloki_station_ui STATIC
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
   ReplayMemoryBench.h ReplayMemoryBench.cpp
-  ImageStats.h ImageStats.cpp
   PipelineHost.h PipelineHost.cpp
   RecordingController.h RecordingController.cpp
   ReplayController.h ReplayController.cpp

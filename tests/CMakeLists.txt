@@ -1,6 +1,7 @@
 # Tests: GoogleTest for model/ and the command line, Qt Test for widgets/,
 # scene3d/ and the station window. Labels: unit, gui, gl.
 include(GoogleTest)
+add_subdirectory(support)
 add_subdirectory(model)
 add_subdirectory(cli)
 add_subdirectory(device)

@@ -3,7 +3,6 @@
 #include "FrameDecoder.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -13,11 +12,6 @@ using namespace reloki;
 using reloki::test::FakeLink;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_board_session";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 proto::BoardInfo boardInfo(std::uint16_t version = proto::kProtocolVersion)
 {

@@ -12,7 +12,6 @@
 #include "StationSamples.h"
 #include "StationState.h"
 
-#include <QCoreApplication>
 #include <QSignalSpy>
 
 #include <gtest/gtest.h>
@@ -24,11 +23,6 @@ using namespace reloki;
 using reloki::test::FakeLink;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_calibration_run";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 // Cable offsets per antenna (rad): what calibration must undo.
 constexpr std::array<double, kAntennaCount> kOffsetsRad{0.20, -0.15, 0.05, -0.30};

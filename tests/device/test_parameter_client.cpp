@@ -4,7 +4,6 @@
 #include "ParameterClient.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QSignalSpy>
 #include <QTest>
 
@@ -17,11 +16,6 @@ using namespace reloki;
 using reloki::test::FakeLink;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_parameter_client";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 /// A board behind the fake link: a parameter table with limits, answering
 /// host frames, optionally losing a share of its answers.

@@ -6,7 +6,6 @@
 #include "Pipeline.h"
 #include "StationState.h"
 
-#include <QCoreApplication>
 #include <QSignalSpy>
 
 #include <gtest/gtest.h>
@@ -17,11 +16,6 @@ using namespace reloki;
 using reloki::test::FakeLink;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_pipeline";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 proto::BoardInfo rtaBoard()
 {

@@ -45,11 +45,6 @@ using reloki::test::waitFor;
 
 namespace {
 
-int argc = 1;
-char arg0[] = "test_recorder";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
-
 std::vector<proto::DecodedFrame> decodeAll(const QByteArray &bytes)
 {
     proto::FrameDecoder decoder;

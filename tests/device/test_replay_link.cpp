@@ -25,11 +25,6 @@ using namespace reloki::test;
 
 namespace {
 
-int argc = 1;
-char arg0[] = "test_replay_link";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
-
 constexpr int kTimeoutMs = 120'000;
 
 struct Recording {

@@ -10,7 +10,6 @@
 #include "SessionReaderCsv.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QProcess>
@@ -31,11 +30,6 @@ using namespace reloki;
 using namespace reloki::test;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_session_reader";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 struct Recording {
     QTemporaryDir dir;

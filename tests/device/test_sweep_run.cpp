@@ -13,7 +13,6 @@
 #include "SweepRun.h"
 #include "VirtualBoard.h"
 
-#include <QCoreApplication>
 #include <QFile>
 #include <QTemporaryDir>
 
@@ -26,11 +25,6 @@ using reloki::test::RecordedFile;
 using reloki::test::VirtualBoard;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_sweep_run";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kReadings = 5;
 

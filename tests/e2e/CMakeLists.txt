@@ -1,10 +1,10 @@
 # End-to-end tests: the real `reloki` binary (RELOKI_CLI) run as a user runs
 # it, one executable per command or fault. `timeout` is each test case's,
-# in seconds; the rest are what the test links beside Qt Core and GoogleTest.
+# in seconds; the rest are what the test links beside Qt Core and the tests'
+# main (tests/support).
 function(reloki_cli_test name timeout)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE ${ARGN} Qt6::Core GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_link_libraries(${name} PRIVATE ${ARGN} Qt6::Core reloki::test_main)
   target_compile_definitions(${name} PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
   reloki_qt_defaults(${name})
   add_dependencies(${name} reloki)

@@ -9,7 +9,6 @@
 #include "RelokiRun.h"
 #include "SimProcess.h"
 
-#include <QCoreApplication>
 #include <QRegularExpression>
 
 #include <gtest/gtest.h>
@@ -21,11 +20,6 @@ using namespace reloki;
 using namespace reloki::test;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_calibrate_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kCalibrateTimeoutMs = 150000;
 

@@ -4,7 +4,6 @@
 #include "RelokiRun.h"
 #include "SimProcess.h"
 
-#include <QCoreApplication>
 #include <QFile>
 #include <QTemporaryDir>
 
@@ -19,11 +18,6 @@ using reloki::test::runReloki;
 using reloki::test::SimProcess;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_config_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 SimProcess startSim(int seed)
 {

@@ -7,7 +7,6 @@
 #include "RelokiRun.h"
 #include "SimProcess.h"
 
-#include <QCoreApplication>
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
@@ -25,11 +24,6 @@ using reloki::test::runReloki;
 using reloki::test::SimProcess;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_config_under_loss";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 /// Reads at most this often: a read of every parameter over the lossy
 /// link may itself fail, which is reported, so it is asked again.

@@ -6,7 +6,6 @@
 #include "RelokiRun.h"
 #include "SimProcess.h"
 
-#include <QCoreApplication>
 #include <QJsonArray>
 #include <QProcess>
 
@@ -24,11 +23,6 @@ using reloki::test::runReloki;
 using reloki::test::SimProcess;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_conform_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kRequirements = 22;
 

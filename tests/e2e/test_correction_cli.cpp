@@ -9,7 +9,6 @@
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 
-#include <QCoreApplication>
 #include <QFile>
 #include <QJsonObject>
 #include <QTemporaryDir>
@@ -22,11 +21,6 @@ using namespace reloki;
 using namespace reloki::test;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_correction_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kTimeoutMs = 280'000;
 

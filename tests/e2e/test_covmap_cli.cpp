@@ -8,7 +8,6 @@
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 
-#include <QCoreApplication>
 #include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -24,11 +23,6 @@ using namespace reloki;
 using namespace reloki::test;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_covmap_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kTimeoutMs = 280'000;
 constexpr int kCoarseCells = 9 * 5 * 2; // pan -180..180 and tilt -90..90 in 45 deg steps, ranges 1.5 and 2.5 m

@@ -6,7 +6,6 @@
 #include "RelokiRun.h"
 #include "SessionReader.h"
 
-#include <QCoreApplication>
 #include <QDir>
 #include <QFileInfo>
 #include <QJsonArray>
@@ -23,11 +22,6 @@ using reloki::test::describe;
 using reloki::test::runReloki;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_export_mcap";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 const QString kMcapDir = QStringLiteral(RELOKI_MCAP_DIR);
 

@@ -14,7 +14,6 @@
 #include "SimProcess.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
@@ -37,11 +36,6 @@ using reloki::test::SimProcess;
 using reloki::test::waitFor;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_no_data_lost";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 std::mt19937 seededRandom(const char *test)
 {

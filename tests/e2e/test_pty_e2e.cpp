@@ -26,11 +26,6 @@ using reloki::test::SimProcess;
 
 namespace {
 
-int argc = 1;
-char arg0[] = "test_pty_e2e";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
-
 struct MonitorRun {
     int exitCode = -1;
     QJsonObject summary;

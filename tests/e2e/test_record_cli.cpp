@@ -9,7 +9,6 @@
 #include "SimProcess.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QFileInfo>
@@ -36,11 +35,6 @@ using reloki::test::waitFor;
 namespace session = reloki::session;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_record_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 /// What a `reloki record` started with start() did, once it ends.
 CliRun finish(QProcess &process, int timeoutMs)

@@ -7,7 +7,6 @@
 #include "SessionReaderCsv.h"
 #include "SessionSweep.h"
 
-#include <QCoreApplication>
 #include <QDir>
 #include <QFile>
 #include <QJsonArray>
@@ -22,11 +21,6 @@ using namespace reloki;
 using namespace reloki::test;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_session_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kTimeoutMs = 240'000;
 

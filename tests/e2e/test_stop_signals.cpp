@@ -10,7 +10,6 @@
 #include "SimProcess.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
@@ -34,11 +33,6 @@ using reloki::test::waitFor;
 namespace session = reloki::session;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_stop_signals";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 /// How long a command may take from the signal to its exit.
 constexpr int kStopWithinMs = 2000;

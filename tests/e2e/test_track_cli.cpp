@@ -5,7 +5,6 @@
 #include "LastLineJson.h"
 #include "RelokiRun.h"
 
-#include <QCoreApplication>
 #include <QJsonArray>
 #include <QJsonDocument>
 #include <QJsonObject>
@@ -15,11 +14,6 @@
 using namespace reloki::test;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_track_cli";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kTimeoutMs = 170'000;
 

@@ -33,7 +33,7 @@ endif()
 function(reloki_gui_test name)
   cmake_parse_arguments(arg "" "LABEL;TIMEOUT" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE Qt6::Test ${arg_LIBS})
+  target_link_libraries(${name} PRIVATE Qt6::Test reloki::test_support ${arg_LIBS})
   reloki_qt_defaults(${name})
   target_compile_definitions(${name} PRIVATE
     RELOKI_STATION_EXE="$<TARGET_FILE:reloki-station>"
@@ -61,7 +61,6 @@ reloki_gui_test(test_station_cli LABEL gui TIMEOUT 180
 add_dependencies(test_station_cli reloki-station)
 reloki_gui_test(test_scene_view LABEL gl TIMEOUT 180
   LIBS reloki::station_ui reloki::scene3d Qt6::Widgets Qt6::OpenGLWidgets)
-target_include_directories(test_scene_view PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
   LIBS reloki::station_ui Qt6::Gui)
 add_dependencies(test_station_screenshot reloki-station)
@@ -70,7 +69,6 @@ add_dependencies(test_station_screenshot reloki-station)
 reloki_gui_test(test_station_bench LABEL gl TIMEOUT 600
   LIBS reloki::device reloki::sim Qt6::Sql Qt6::Core)
 add_dependencies(test_station_bench reloki-station)
-target_include_directories(test_station_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 set_tests_properties(test_station_bench PROPERTIES LABELS "gl;bench")
 
 # Data views of the station window (widgets/), offscreen.
@@ -94,7 +92,6 @@ reloki_gui_test(test_window_layout LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
-target_include_directories(test_station_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 
@@ -104,8 +101,7 @@ reloki_gui_test(test_config_editor LABEL gui TIMEOUT 120
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_config_editor_window LABEL gl TIMEOUT 300
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
-target_sources(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device/FakeLink.h)
-target_include_directories(test_config_editor_window PRIVATE ${PROJECT_SOURCE_DIR}/tests/device ${PROJECT_SOURCE_DIR}/tests/support)
+target_link_libraries(test_config_editor_window PRIVATE reloki::fake_link)
 # A board behind a real pseudo-terminal: `reloki sim --pty`.
 target_compile_definitions(test_config_editor_window PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 add_dependencies(test_config_editor_window reloki)
@@ -113,7 +109,6 @@ add_dependencies(test_config_editor_window reloki)
 # The window on a board behind `reloki sim --pty` that stops reading (gl).
 reloki_gui_test(test_station_stalled_board LABEL gl TIMEOUT 180
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device Qt6::Widgets Qt6::OpenGLWidgets)
-target_include_directories(test_station_stalled_board PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)
 target_compile_definitions(test_station_stalled_board PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 add_dependencies(test_station_stalled_board reloki)
 
@@ -132,4 +127,3 @@ add_dependencies(test_covariance_map_view reloki)
 # manual rig redone, closed and resumed from its session file (gl).
 reloki_gui_test(test_sweep_wizard LABEL gl TIMEOUT 900
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
-target_include_directories(test_sweep_wizard PRIVATE ${PROJECT_SOURCE_DIR}/tests/support)

@@ -1,8 +1,8 @@
-# Unit tests of the headless core (GoogleTest), one executable per unit.
+# Unit tests of the headless core (GoogleTest), one executable per unit; no
+# Qt, so GoogleTest's own main.
 function(reloki_model_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE reloki::model GTest::gtest_main)
-  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_link_libraries(${name} PRIVATE reloki::model reloki::test_support GTest::gtest_main)
   reloki_target_defaults(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST

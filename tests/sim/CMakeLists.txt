@@ -1,8 +1,8 @@
 # Tests of the simulated board (device/sim) and the parameter schema.
 function(reloki_sim_test name)
   add_executable(${name} ${name}.cpp)
-  target_link_libraries(${name} PRIVATE reloki::sim GTest::gtest_main ${ARGN})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_SOURCE_DIR}/tests/support)
+  target_link_libraries(${name} PRIVATE reloki::sim reloki::test_main ${ARGN})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   reloki_qt_defaults(${name})
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST

@@ -5,7 +5,6 @@
 #include "SimLink.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QDateTime>
 #include <QSignalSpy>
 #include <QTest>
@@ -17,11 +16,6 @@ using namespace reloki::sim;
 using namespace reloki::sim::testing;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_sim_link";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 /// Collects and decodes what a link delivers.
 class Receiver {

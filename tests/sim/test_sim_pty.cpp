@@ -2,7 +2,6 @@
 // pseudo-terminal with plain POSIX calls.
 #include "SimTestSupport.h"
 
-#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QFileInfo>
 #include <QProcess>
@@ -23,11 +22,6 @@ using namespace reloki::sim::testing;
 using reloki::test::SimProcess;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_sim_pty";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 /// Opens a pty slave like a minimal serial client: raw, non-blocking.
 int openRaw(const QString &path)
