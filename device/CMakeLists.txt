@@ -23,6 +23,10 @@ add_library(reloki_device STATIC
   Recorder.h Recorder.cpp
   RecorderFileLock.h RecorderFileLock.cpp
   RecorderWorker.h RecorderWorker.cpp
+  RecorderInbox.h RecorderInbox.cpp
+  RecorderSchema.h RecorderSchema.cpp
+  RowBatch.h RowBatch.cpp
+  SqliteErrors.h SqliteErrors.cpp
   ReplayLink.h ReplayLink.cpp
   SaveWholeFile.h
   SerialLink.h SerialLink.cpp

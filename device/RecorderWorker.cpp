@@ -7,93 +7,19 @@
 #include "Frame.h"
 #include "HostClock.h"
 #include "RecorderFileLock.h"
+#include "RecorderSchema.h"
 #include "SessionSchema.h"
+#include "SqliteErrors.h"
 
 #include <QCoreApplication>
 #include <QDateTime>
 #include <QFileInfo>
-#include <QSqlDriver>
 #include <QSqlError>
 #include <QVariant>
-
-#include <sqlite3.h>
 
 namespace reloki {
 
 namespace {
-
-// SQLite's primary result codes (the low byte of an extended code).
-constexpr int kSqliteReadOnly = 8;
-constexpr int kSqliteIoError = 10;
-constexpr int kSqliteCorrupt = 11;
-constexpr int kSqliteFull = 13;
-constexpr int kSqliteCantOpen = 14;
-constexpr int kSqliteNotADatabase = 26;
-
-// SQLite's own words for its result codes (sqlite3_errstr), for errors Qt
-// reports without the code (a failed commit).
-int sqliteCodeFromText(const QString &text)
-{
-    struct Known {
-        const char *words;
-        int code;
-    };
-    for (const Known &known : {Known{"database or disk is full", kSqliteFull}, Known{"disk I/O error", kSqliteIoError},
-                               Known{"attempt to write a readonly database", kSqliteReadOnly},
-                               Known{"unable to open database file", kSqliteCantOpen},
-                               Known{"database disk image is malformed", kSqliteCorrupt},
-                               Known{"file is not a database", kSqliteNotADatabase}}) {
-        if (text.contains(QLatin1String(known.words)))
-            return known.code;
-    }
-    return 0;
-}
-
-QString describeSqlError(const QString &nativeCode, const QString &text)
-{
-    bool ok = false;
-    int code = nativeCode.toInt(&ok) & 0xff;
-    if (!ok)
-        code = sqliteCodeFromText(text);
-    switch (code) {
-    case kSqliteFull:
-        return QStringLiteral("the disk is full (%1)").arg(text);
-    case kSqliteIoError:
-        return QStringLiteral("a disk write failed; the disk may be full or gone (%1)").arg(text);
-    case kSqliteReadOnly:
-        return QStringLiteral("the file became read-only (%1)").arg(text);
-    case kSqliteCantOpen:
-        return QStringLiteral("the file can no longer be opened (%1)").arg(text);
-    case kSqliteCorrupt:
-    case kSqliteNotADatabase:
-        return QStringLiteral("the file was damaged by someone else (%1)").arg(text);
-    default:
-        break;
-    }
-    return text;
-}
-
-QString describeSqlError(const QSqlError &error)
-{
-    const QString text = error.databaseText().isEmpty() ? error.text() : error.databaseText();
-    return describeSqlError(error.nativeErrorCode(), text);
-}
-
-// The last error of a connection written through SQLite's own API.
-QString describeSqliteError(sqlite3 *db)
-{
-    return describeSqlError(QString::number(sqlite3_extended_errcode(db)), QString::fromUtf8(sqlite3_errmsg(db)));
-}
-
-// The QSQLITE driver's connection, for the statements written through
-// SQLite's own API (Qt's documented way to reach it: QSqlDriver::handle).
-sqlite3 *sqliteHandle(const QSqlDatabase &db)
-{
-    const QVariant handle = db.driver() ? db.driver()->handle() : QVariant();
-    if (!handle.isValid() || qstrcmp(handle.typeName(), "sqlite3*") != 0)
-        return nullptr;
-    return *static_cast<sqlite3 *const *>(handle.constData());
-}
 
 // The board's own status, in the station estimator's words where they meet.
 const char *boardStatusWord(proto::BoardBearingStatus status)
@@ -113,171 +39,10 @@ const char *boardStatusWord(proto::BoardBearingStatus status)
 
 constexpr std::size_t kAntennaColumns = session::kAntennaColumns.size();
 
-// rpp_measurements' columns: frame_id, then a<n>_i ... a<n>_rx_power_dbm
-// for each antenna.
-std::vector<std::string> rppMeasurementColumns()
-{
-    std::vector<std::string> columns{"frame_id"};
-    for (int n = 0; n < 4; ++n)
-        for (const char *name : session::kAntennaColumns)
-            columns.push_back("a" + std::to_string(n) + "_" + name);
-    return columns;
-}
-
 // Rows per multi-row INSERT: far below SQLite's limit on bound values.
 constexpr int kRowsPerStatement = 32;
 
 } // namespace
-
-RecordedStationEstimate::RecordedStationEstimate(const NeighbourSample &sample)
-    : boardId(sample.boardId), phaseRad(sample.phaseRad), status(sample.station.status), mask(sample.station.mask),
-      azEl(sample.station.azEl), position(sample.position), hasPosition(sample.hasBearing())
-{}
-
-RowBatch::~RowBatch() { reset(); }
-
-bool RowBatch::prepare(sqlite3 *db, const char *table, const std::vector<std::string> &columns, int rowsPerStatement,
-                       QString &error)
-{
-    reset();
-    m_db = db;
-    if (!m_db) {
-        error = QStringLiteral("the SQLite driver gave no connection handle");
-        return false;
-    }
-    m_columns = columns.size();
-    m_rowsPerStatement = static_cast<std::size_t>(std::max(1, rowsPerStatement));
-    m_values.reserve(m_columns * m_rowsPerStatement);
-    std::string head = std::string("INSERT INTO ") + table + " (";
-    std::string row = "(";
-    for (const std::string &column : columns) {
-        const bool first = row.size() == 1;
-        head += std::string(first ? "" : ", ") + column;
-        row += first ? "?" : ", ?";
-    }
-    head += ") VALUES ";
-    row += ')';
-    std::string rows = row;
-    for (std::size_t i = 1; i < m_rowsPerStatement; ++i)
-        rows += ", " + row;
-    for (auto [statement, sql] : {std::pair{&m_full, head + rows}, std::pair{&m_single, head + row}}) {
-        if (sqlite3_prepare_v3(m_db, sql.c_str(), static_cast<int>(sql.size()), SQLITE_PREPARE_PERSISTENT, statement,
-                               nullptr) != SQLITE_OK) {
-            error = describeSqliteError(m_db);
-            reset();
-            return false;
-        }
-    }
-    return true;
-}
-
-bool RowBatch::add(std::span<const SqlValue> row, QString &error)
-{
-    for (SqlValue value : row) {
-        if (value.kind == SqlValue::Kind::Bytes) {
-            // The caller's buffer is reused for the next row; keep a copy.
-            value.i64 = static_cast<std::int64_t>(m_bytes.size());
-            m_bytes.insert(m_bytes.end(), value.data, value.data + value.size);
-            value.data = nullptr;
-        }
-        m_values.push_back(value);
-    }
-    if (m_values.size() < m_columns * m_rowsPerStatement)
-        return true;
-    const bool written = write(m_full, 0, m_values.size(), error);
-    discard();
-    return written;
-}
-
-bool RowBatch::flush(QString &error)
-{
-    bool written = true;
-    for (std::size_t first = 0; written && first < m_values.size(); first += m_columns)
-        written = write(m_single, first, m_columns, error);
-    discard();
-    return written;
-}
-
-bool RowBatch::write(sqlite3_stmt *statement, std::size_t firstValue, std::size_t values, QString &error)
-{
-    int status = SQLITE_OK;
-    for (std::size_t i = 0; i < values && status == SQLITE_OK; ++i) {
-        const SqlValue &value = m_values[firstValue + i];
-        const int column = static_cast<int>(i) + 1;
-        switch (value.kind) {
-        case SqlValue::Kind::Null:
-            status = sqlite3_bind_null(statement, column);
-            break;
-        case SqlValue::Kind::Integer:
-            status = sqlite3_bind_int64(statement, column, value.i64);
-            break;
-        case SqlValue::Kind::Real:
-            status = sqlite3_bind_double(statement, column, value.f64);
-            break;
-        case SqlValue::Kind::StaticText:
-            status = sqlite3_bind_text(statement, column, value.data, static_cast<int>(value.size), SQLITE_STATIC);
-            break;
-        case SqlValue::Kind::Bytes:
-            // m_bytes does not change until the statement has run.
-            status = sqlite3_bind_blob(statement, column, m_bytes.data() + value.i64, static_cast<int>(value.size),
-                                       SQLITE_STATIC);
-            break;
-        }
-    }
-    if (status == SQLITE_OK)
-        status = sqlite3_step(statement);
-    // The message belongs to the failed call; reset would keep only the code.
-    if (status != SQLITE_DONE)
-        error = describeSqliteError(m_db);
-    sqlite3_reset(statement);
-    return status == SQLITE_DONE;
-}
-
-void RowBatch::discard()
-{
-    m_values.clear();
-    m_bytes.clear();
-}
-
-void RowBatch::reset()
-{
-    discard();
-    // Finalized before the connection closes, which refuses while any
-    // statement is live.
-    for (sqlite3_stmt **statement : {&m_full, &m_single}) {
-        sqlite3_finalize(*statement);
-        *statement = nullptr;
-    }
-    m_db = nullptr;
-}
-
-void RecorderInbox::push(RecorderItem item)
-{
-    if (!accepting.load(std::memory_order_relaxed))
-        return;
-    const std::lock_guard lock(itemsMutex);
-    if (!accepting.load(std::memory_order_relaxed))
-        return;
-    if (items.size() >= Recorder::kMaxQueuedItems) {
-        overflowed = true;
-        accepting.store(false);
-        return;
-    }
-    items.push_back(std::move(item));
-    if (items.size() == Recorder::kWakeItems && wakeWorker)
-        wakeWorker();
-}
-
-RecorderStats RecorderInbox::snapshot() const
-{
-    const std::lock_guard lock(statsMutex);
-    RecorderStats copy = stats;
-    if (startedUs != 0) {
-        const qint64 end = copy.recording || stoppedUs == 0 ? hostTimeUs() : stoppedUs;
-        copy.durationS = static_cast<double>(end - startedUs) / 1e6;
-    }
-    return copy;
-}
 
 RecorderWorker::RecorderWorker(std::shared_ptr<RecorderInbox> inbox, QObject *parent)
     : QObject(parent), m_inbox(std::move(inbox)), m_batchTimer(this)
@@ -305,36 +70,6 @@ bool RecorderWorker::prepare(QSqlQuery &query, const QString &sql)
     return false;
 }
 
-std::optional<QString> RecorderWorker::continueFile()
-{
-    QSqlQuery query(m_db);
-    if (!query.exec(
-            QStringLiteral("SELECT value FROM meta WHERE key = '%1'").arg(QLatin1String(session::kMetaSchemaVersion))))
-        return QStringLiteral("it is not a session recording (%1)").arg(describeSqlError(query.lastError()));
-    if (!query.next())
-        return QStringLiteral("it is not a session recording (no schema_version)");
-    const QString version = query.value(0).toString();
-    if (version != QString::number(session::kSchemaVersion))
-        return QStringLiteral("it has schema version %1 and this station writes version %2")
-            .arg(version)
-            .arg(session::kSchemaVersion);
-    query.finish();
-    if (!query.exec(QStringLiteral("SELECT (SELECT COALESCE(MAX(id), 0) FROM frames), "
-                                   "MAX((SELECT COALESCE(MAX(slot), -1) FROM boards), "
-                                   "(SELECT COALESCE(MAX(slot), -1) FROM frames), "
-                                   "(SELECT COALESCE(MAX(slot), -1) FROM markers))")) ||
-        !query.next())
-        return describeSqlError(query.lastError());
-    m_nextFrameId = query.value(0).toLongLong() + 1;
-    m_slotOffset = query.value(1).toInt() + 1;
-    query.finish();
-    // Recording again: complete only once this run closes it.
-    if (!query.exec(QStringLiteral("DELETE FROM meta WHERE key IN ('%1', '%2')")
-                        .arg(QLatin1String(session::kMetaClosedUtc), QLatin1String(session::kMetaStopReason))))
-        return describeSqlError(query.lastError());
-    return std::nullopt;
-}
-
 std::optional<QString> RecorderWorker::open(const QString &path, const RecorderOptions &options,
                                             const RecorderFileLock *fileLock)
 {
@@ -353,40 +88,16 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
     if (!m_db.open())
         return problem(describeSqlError(m_db.lastError()));
 
-    QSqlQuery pragma(m_db);
-    // WAL: a commit appends to the log and never rewrites committed pages,
-    // so a crash mid-batch loses only that batch. NORMAL syncs at
-    // checkpoints, not at every commit: a killed process loses nothing
-    // committed, a power cut at most the batches since the last checkpoint.
-    if (!pragma.exec(QStringLiteral("PRAGMA journal_mode=WAL")) || !pragma.next())
-        return problem(describeSqlError(pragma.lastError()));
-    const QString journalMode = pragma.value(0).toString();
-    if (journalMode.compare(QLatin1String("wal"), Qt::CaseInsensitive) != 0)
-        return problem(
-            QStringLiteral("the file system does not allow a write-ahead log (journal mode %1)").arg(journalMode));
-    pragma.finish();
-    if (!pragma.exec(QStringLiteral("PRAGMA synchronous=NORMAL")))
-        return problem(describeSqlError(pragma.lastError()));
-    if (options.maxPageCount > 0 && !pragma.exec(QStringLiteral("PRAGMA max_page_count=%1").arg(options.maxPageCount)))
-        return problem(describeSqlError(pragma.lastError()));
-    pragma.finish();
+    if (const std::optional<QString> cause = startWriteAheadLog(m_db, options.maxPageCount))
+        return problem(*cause);
 
     if (!m_db.transaction())
         return problem(describeSqlError(m_db.lastError()));
-    if (options.append) {
-        if (const std::optional<QString> cause = continueFile()) {
-            m_db.rollback();
-            return problem(*cause);
-        }
-    } else {
-        for (const char *statement : session::kCreateStatements) {
-            QSqlQuery create(m_db);
-            if (!create.exec(QString::fromLatin1(statement))) {
-                const QString cause = describeSqlError(create.lastError());
-                m_db.rollback();
-                return problem(cause);
-            }
-        }
+    const std::optional<QString> schemaProblem =
+        options.append ? continueSchema(m_db, m_nextFrameId, m_slotOffset) : createSchema(m_db);
+    if (schemaProblem) {
+        m_db.rollback();
+        return problem(*schemaProblem);
     }
     const QString application =
         !options.application.isEmpty() ? options.application

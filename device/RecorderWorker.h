@@ -1,9 +1,12 @@
 #pragma once
 
 // The Recorder's writing side, on the recorder thread. Only Recorder.cpp
-// and the worker itself include this header.
+// and the worker itself include this header (and the recorder's own
+// RecorderInbox.h, RowBatch.h, RecorderSchema.h and SqliteErrors.h).
 
 #include "Recorder.h"
+#include "RecorderInbox.h"
+#include "RowBatch.h"
 #include "SessionSchema.h"
 
 #include <QElapsedTimer>
@@ -13,154 +16,16 @@
 #include <QString>
 #include <QTimer>
 
-#include <array>
-#include <atomic>
 #include <cstdint>
-#include <functional>
 #include <map>
-#include <mutex>
+#include <memory>
 #include <optional>
-#include <span>
 #include <string>
-#include <string_view>
-#include <initializer_list>
-#include <variant>
 #include <vector>
-
-struct sqlite3;
-struct sqlite3_stmt;
 
 Q_DECLARE_LOGGING_CATEGORY(lcRecorder)
 
 namespace reloki {
-
-struct RecorderBoardItem {
-    int slot = 0;
-    qint64 hostUs = 0;
-    QString link;
-    std::optional<proto::BoardInfo> info;
-};
-
-/// What a recording keeps of the station's sample of one RPP (a fraction
-/// of a NeighbourSample, so the queue stays small).
-struct RecordedStationEstimate {
-    std::uint16_t boardId = 0;
-    std::array<double, 4> phaseRad{};
-    BearingStatus status = BearingStatus::TooFewRows;
-    std::uint8_t mask = 0;
-    AzEl azEl;
-    Eigen::Vector3d position = Eigen::Vector3d::Zero();
-    bool hasPosition = false; ///< a bearing and a range
-
-    explicit RecordedStationEstimate(const NeighbourSample &sample);
-};
-
-struct RecorderFrameItem {
-    int slot = 0;
-    BoardFrame frame;
-    std::optional<RecordedStationEstimate> station;
-};
-
-struct RecorderMarkerItem {
-    qint64 hostUs = 0;
-    std::optional<int> slot;
-    QString note;
-    const char *kind = session::kMarkerUser;
-    /// The cell fields (rig_cell, sweep_cell_end); NULL when unset.
-    std::optional<std::uint32_t> cellIndex = std::nullopt;
-    std::optional<double> trueRangeM = std::nullopt;
-    std::optional<double> panDeg = std::nullopt;
-    std::optional<double> tiltDeg = std::nullopt;
-};
-
-using RecorderItem = std::variant<RecorderBoardItem, RecorderFrameItem, RecorderMarkerItem>;
-
-/// What the producers (any thread) and the worker share.
-struct RecorderInbox {
-    /// False until the file is open, and again once stopped or failed: then
-    /// the producers' calls return at once.
-    std::atomic<bool> accepting{false};
-
-    std::mutex itemsMutex;
-    std::vector<RecorderItem> items; ///< in arrival order
-    bool overflowed = false;
-    /// Asks the worker for a batch before its timer does (set and cleared
-    /// under itemsMutex by the Recorder, so it never outlives the worker).
-    std::function<void()> wakeWorker; ///< at Recorder::kWakeItems waiting
-
-    mutable std::mutex statsMutex;
-    RecorderStats stats;
-    qint64 startedUs = 0;
-    qint64 stoppedUs = 0;
-
-    /// Queues one item unless stopped; past the bound, stops accepting and
-    /// flags the overflow for the worker to report.
-    void push(RecorderItem item);
-    RecorderStats snapshot() const;
-};
-
-/// One column's value in a RowBatch: NULL, an integer, a real, a text that
-/// outlives the batch (a literal) or bytes the batch copies.
-struct SqlValue {
-    enum class Kind : std::uint8_t { Null, Integer, Real, StaticText, Bytes };
-
-    static SqlValue null() { return {}; }
-    static SqlValue integer(std::int64_t value) { return {Kind::Integer, value, 0.0, nullptr, 0}; }
-    static SqlValue real(double value) { return {Kind::Real, 0, value, nullptr, 0}; }
-    /// NULL when `present` is false.
-    static SqlValue nullableReal(bool present, double value) { return present ? real(value) : null(); }
-    static SqlValue staticText(std::string_view text) { return {Kind::StaticText, 0, 0.0, text.data(), text.size()}; }
-    static SqlValue bytes(const std::uint8_t *data, std::size_t size)
-    {
-        return {Kind::Bytes, 0, 0.0, reinterpret_cast<const char *>(data), size};
-    }
-
-    Kind kind = Kind::Null;
-    std::int64_t i64 = 0; ///< the integer; for queued bytes, their offset in the batch's copy
-    double f64 = 0.0;
-    const char *data = nullptr;
-    std::size_t size = 0;
-};
-
-/// Rows of one table inserted `rowsPerStatement` at a time through SQLite's
-/// own API on the Qt connection's handle: the hot path of a recording,
-/// where Qt's QVariant binding cost more than SQLite's writing. SQLite's
-/// cost per statement is paid once per `rowsPerStatement` rows.
-class RowBatch {
-public:
-    RowBatch() = default;
-    RowBatch(const RowBatch &) = delete;
-    RowBatch &operator=(const RowBatch &) = delete;
-    ~RowBatch();
-
-    /// Prepares the statements on `db` (the connection's sqlite3 handle);
-    /// false with the reason in `error`.
-    bool prepare(sqlite3 *db, const char *table, const std::vector<std::string> &columns, int rowsPerStatement,
-                 QString &error);
-    /// Queues one row (one value per column); writes when a statement is full.
-    bool add(std::span<const SqlValue> row, QString &error);
-    bool add(std::initializer_list<SqlValue> row, QString &error)
-    {
-        return add(std::span(row.begin(), row.end()), error);
-    }
-    /// Writes the rows still queued.
-    bool flush(QString &error);
-    /// Forgets the queued rows (a failed batch).
-    void discard();
-    /// Forgets the queued rows and the statements.
-    void reset();
-
-private:
-    bool write(sqlite3_stmt *statement, std::size_t firstValue, std::size_t values, QString &error);
-
-    sqlite3 *m_db = nullptr;
-    sqlite3_stmt *m_full = nullptr;   ///< rowsPerStatement rows
-    sqlite3_stmt *m_single = nullptr; ///< one row, for what is left at the end of a batch
-    std::size_t m_columns = 0;
-    std::size_t m_rowsPerStatement = 1;
-    std::vector<SqlValue> m_values;
-    std::vector<char> m_bytes; ///< the queued rows' bytes values
-};
 
 class RecorderWorker : public QObject {
     Q_OBJECT
