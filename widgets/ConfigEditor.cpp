@@ -97,6 +97,19 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     m_details->setObjectName(QStringLiteral("configDetails"));
     m_status->setObjectName(QStringLiteral("configStatus"));
 
+    configureWidgets();
+    createActions();
+    layOut();
+    connectControls();
+    connectDocument();
+
+    updateActions();
+    updatePendingIndicator();
+    updateDetails();
+}
+
+void ConfigEditor::configureWidgets()
+{
     m_board->setToolTip(tr("The board whose parameters are edited, or a file offline"));
     m_board->setSizeAdjustPolicy(QComboBox::AdjustToContents);
     m_board->addItem(tr("Offline (no board)"), -1);
@@ -130,9 +143,10 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     m_details->setAlignment(Qt::AlignTop | Qt::AlignLeft);
     m_details->setMargin(4);
     m_details->setMinimumWidth(180);
+}
 
-    createActions();
-
+void ConfigEditor::layOut()
+{
     auto *toolbar = new QToolBar(this);
     toolbar->setObjectName(QStringLiteral("configToolBar"));
     toolbar->setToolButtonStyle(Qt::ToolButtonTextOnly);
@@ -156,6 +170,29 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     filterRow->addWidget(m_progress);
     filterRow->addWidget(m_pending);
 
+    createBanners();
+
+    auto *splitter = new QSplitter(Qt::Horizontal, this);
+    splitter->addWidget(m_tree);
+    splitter->addWidget(m_details);
+    splitter->setStretchFactor(0, 3);
+    splitter->setStretchFactor(1, 1);
+    m_tabs->addTab(splitter, tr("Parameters"));
+    m_tabs->addTab(m_geometry, tr("Geometry and biases"));
+
+    auto *layout = new QVBoxLayout(this);
+    layout->setContentsMargins(2, 2, 2, 2);
+    layout->setSpacing(2);
+    layout->addWidget(toolbar);
+    layout->addLayout(filterRow);
+    layout->addWidget(m_rebootPrompt);
+    layout->addWidget(m_warning);
+    layout->addWidget(m_tabs, 1);
+    layout->addWidget(m_status);
+}
+
+void ConfigEditor::createBanners()
+{
     auto *rebootNow = new QPushButton(tr("Save to flash and reboot"), m_rebootPrompt);
     rebootNow->setObjectName(QStringLiteral("configRebootNow"));
     auto *rebootLater = new QPushButton(tr("Later"), m_rebootPrompt);
@@ -183,25 +220,10 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     warningLayout->addWidget(m_warningText, 1);
     warningLayout->addWidget(dismiss);
     connect(dismiss, &QPushButton::clicked, m_warning, &QWidget::hide);
+}
 
-    auto *splitter = new QSplitter(Qt::Horizontal, this);
-    splitter->addWidget(m_tree);
-    splitter->addWidget(m_details);
-    splitter->setStretchFactor(0, 3);
-    splitter->setStretchFactor(1, 1);
-    m_tabs->addTab(splitter, tr("Parameters"));
-    m_tabs->addTab(m_geometry, tr("Geometry and biases"));
-
-    auto *layout = new QVBoxLayout(this);
-    layout->setContentsMargins(2, 2, 2, 2);
-    layout->setSpacing(2);
-    layout->addWidget(toolbar);
-    layout->addLayout(filterRow);
-    layout->addWidget(m_rebootPrompt);
-    layout->addWidget(m_warning);
-    layout->addWidget(m_tabs, 1);
-    layout->addWidget(m_status);
-
+void ConfigEditor::connectControls()
+{
     connect(m_search, &QLineEdit::textChanged, this, [this](const QString &text) {
         m_filter->setSearchText(text);
         m_tree->expandAll();
@@ -218,7 +240,10 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
         selectBoard(slot < 0 ? std::nullopt : std::optional<int>(slot));
     });
     connect(m_tree->selectionModel(), &QItemSelectionModel::currentChanged, this, &ConfigEditor::updateDetails);
+}
 
+void ConfigEditor::connectDocument()
+{
     connect(&m_document, &ConfigDocument::message, m_status, &QLabel::setText);
     connect(&m_document, &ConfigDocument::parameterChanged, this, [this](const QString &name) {
         if (name == selectedParameter())
@@ -254,10 +279,6 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
         updatePendingIndicator();
     });
     connect(&m_document, &ConfigDocument::rebootAdvised, this, &ConfigEditor::showRebootPrompt);
-
-    updateActions();
-    updatePendingIndicator();
-    updateDetails();
 }
 
 ConfigEditor::~ConfigEditor()

@@ -112,7 +112,13 @@ signals:
 private:
     /// openFile's second half, on the GUI thread with the file read.
     bool openLoadedFile(const Result<ConfigFile> &file, const QString &path);
+    // The constructor's parts, in order.
+    void configureWidgets();
     void createActions();
+    void layOut();
+    void createBanners();
+    void connectControls();
+    void connectDocument();
     void updateBoardPicker(const StationSnapshot &snapshot);
     void followEditedBoard(const StationSnapshot &snapshot);
     void updateActions();
