@@ -48,16 +48,13 @@ add_library(reloki_station_ui STATIC
   StationOptions.h StationOptions.cpp
   StationBench.h StationBench.cpp
   ReplayMemoryBench.h ReplayMemoryBench.cpp
-  PipelineHost.h PipelineHost.cpp
-  RecordingController.h RecordingController.cpp
-  ReplayController.h ReplayController.cpp
   SceneNeighbours.h SceneNeighbours.cpp
   SceneCoverage.h SceneCoverage.cpp
 )
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
-  reloki::cli_support reloki::model reloki::device reloki::sim reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+  reloki::cli_support reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
 
 add_executable(reloki-station

@@ -17,6 +17,8 @@
 #include "MessageInspector.h"
 #include "NeighbourTable.h"
 #include "PairPhaseChart.h"
+#include "EstimationService.h"
+#include "ParameterService.h"
 #include "PipelineHost.h"
 #include "RangeRateChart.h"
 #include "RecordingController.h"
@@ -233,19 +235,11 @@ void MainWindow::createConfigEditor()
     addView(whatIf, QStringLiteral("whatIf"));
     tabifyDockWidget(m_pairsDock, m_whatIfDock);
     m_maskedDock->raise();
-    connect(whatIf, &WhatIfView::previewRequested, &m_pipeline, &PipelineHost::setWhatIf);
+    connect(whatIf, &WhatIfView::previewRequested, &m_pipeline.estimation(), &EstimationService::setWhatIf);
 
-    // The editor never talks to a board: its requests go to the pipeline
-    // thread through the host, and the outcomes come back queued.
-    ConfigDocument &document = m_configEditor->document();
-    connect(&document, &ConfigDocument::readAllRequested, &m_pipeline, &PipelineHost::readParameters);
-    connect(&document, &ConfigDocument::writeRequested, &m_pipeline, &PipelineHost::writeParameter);
-    connect(&document, &ConfigDocument::saveRequested, &m_pipeline, &PipelineHost::saveParameters);
-    connect(&document, &ConfigDocument::rebootRequested, &m_pipeline, &PipelineHost::rebootBoard);
-    connect(&m_pipeline, &PipelineHost::parameterReadProgress, &document, &ConfigDocument::boardReadProgress);
-    connect(&m_pipeline, &PipelineHost::parametersRead, &document, &ConfigDocument::boardReadFinished);
-    connect(&m_pipeline, &PipelineHost::parameterWritten, &document, &ConfigDocument::boardWriteFinished);
-    connect(&m_pipeline, &PipelineHost::parameterCommandFinished, &document, &ConfigDocument::boardCommandFinished);
+    // The editor never talks to a board: its requests go to the board's
+    // parameter model, and only their outcomes come back to it.
+    m_configEditor->document().observe(m_pipeline.parameters());
 
     if (m_sceneView) {
         // A small 3D view of the array being edited, looking at it from
@@ -453,7 +447,7 @@ void MainWindow::createEstimatorMenu(QMenu *viewMenu)
     open->setStatusTip(tr("Correct the station's estimates of the board a direction-dependent table was learned on "
                           "(reloki correction learn); one table per board"));
     m_noCorrection = menu->addAction(tr("&No correction"), this, [this] {
-        m_pipeline.clearCorrections();
+        m_pipeline.estimation().clearCorrections();
         m_noCorrection->setEnabled(false);
         statusBar()->showMessage(tr("Estimates without a correction table"), kStatusMessageMs);
     });
@@ -466,7 +460,7 @@ void MainWindow::setStationMethod(StationMethod method)
     for (QAction *action : m_estimators->actions())
         if (static_cast<StationMethod>(action->data().toInt()) == method)
             action->setChecked(true);
-    m_pipeline.setStationMethod(method);
+    m_pipeline.estimation().setStationMethod(method);
 }
 
 StationMethod MainWindow::stationMethod() const
@@ -489,7 +483,7 @@ void MainWindow::openCorrectionTable(const QString &path)
                 return;
             }
             const std::optional<CorrectionBoard> board = table->board();
-            m_pipeline.addCorrection(std::make_shared<const CorrectionTable>(std::move(table).value()));
+            m_pipeline.estimation().addCorrection(std::make_shared<const CorrectionTable>(std::move(table).value()));
             m_noCorrection->setEnabled(true);
             statusBar()->showMessage(
                 board ? tr("Correcting board %1's estimates with %2 (the log says which boards it fits)")
@@ -507,7 +501,7 @@ void MainWindow::createRecordingAndReplay()
     recordingMenu->setObjectName(QStringLiteral("recordingMenu"));
     QMenu *helpMenu = findChild<QMenu *>(QStringLiteral("helpMenu"));
     menuBar()->insertMenu(helpMenu ? helpMenu->menuAction() : nullptr, recordingMenu);
-    m_recording = new RecordingController(m_pipeline, *this, *recordingMenu);
+    m_recording = new RecordingController(m_pipeline.recording(), *this, *recordingMenu);
 
     // A recording opens in a window of its own, beside the live one.
     auto *openRecording = new QAction(tr("Open &recording…"), this);
@@ -527,7 +521,7 @@ void MainWindow::createRecordingAndReplay()
     fileMenu->insertSeparator(first);
 
     if (m_options.replaying()) {
-        m_replay = new ReplayController(m_pipeline, *this, m_options.replayFile);
+        m_replay = new ReplayController(m_pipeline.replay(), *this, m_options.replayFile);
         m_recording->setUnavailable(tr("A replay is not recorded again"));
     }
 }

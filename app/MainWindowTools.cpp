@@ -4,13 +4,14 @@
 
 #include "MainWindow.h"
 
+#include "CalibrationService.h"
 #include "CalibrationWizard.h"
-#include "ConfigDocument.h"
-#include "ConfigEditor.h"
 #include "CovarianceMapView.h"
+#include "ParameterService.h"
 #include "PipelineHost.h"
 #include "SceneCoverage.h"
 #include "SceneView.h"
+#include "SweepService.h"
 #include "SweepWizard.h"
 
 #include <QAction>
@@ -25,22 +26,15 @@ void MainWindow::createToolsMenu()
     m_calibration->setModal(false);
     // Like the editor, the wizard never talks to a board: the pipeline
     // thread captures and computes, the host brings the outcomes back.
-    connect(m_calibration, &CalibrationWizard::startRequested, &m_pipeline, &PipelineHost::startCalibration);
-    connect(m_calibration, &CalibrationWizard::cancelRequested, &m_pipeline, &PipelineHost::cancelCalibration);
-    connect(m_calibration, &CalibrationWizard::writeRequested, &m_pipeline, &PipelineHost::writeParameter);
-    connect(m_calibration, &CalibrationWizard::saveRequested, &m_pipeline, &PipelineHost::saveParameters);
-    connect(&m_pipeline, &PipelineHost::calibrationProgress, m_calibration, &CalibrationWizard::onProgress);
-    connect(&m_pipeline, &PipelineHost::calibrationFinished, m_calibration, &CalibrationWizard::onFinished);
-    connect(&m_pipeline, &PipelineHost::calibrationFailed, m_calibration, &CalibrationWizard::onFailed);
-    connect(&m_pipeline, &PipelineHost::parameterWritten, m_calibration, &CalibrationWizard::onParameterWritten);
-    connect(&m_pipeline, &PipelineHost::parameterCommandFinished, m_calibration, &CalibrationWizard::onCommandFinished);
-    // The editor shows the board's values: after the wizard's writes it
-    // reads them again.
-    connect(m_calibration, &CalibrationWizard::boardValuesChanged, this, [this](int slot) {
-        ConfigDocument &document = m_configEditor->document();
-        if (document.boardSlot() == slot && document.isConnected())
-            document.readAll();
-    });
+    // The editor observes the same parameter model, so it shows what the
+    // wizard writes.
+    CalibrationService &calibration = m_pipeline.calibration();
+    connect(m_calibration, &CalibrationWizard::startRequested, &calibration, &CalibrationService::start);
+    connect(m_calibration, &CalibrationWizard::cancelRequested, &calibration, &CalibrationService::cancel);
+    connect(&calibration, &CalibrationService::progressed, m_calibration, &CalibrationWizard::onProgress);
+    connect(&calibration, &CalibrationService::finished, m_calibration, &CalibrationWizard::onFinished);
+    connect(&calibration, &CalibrationService::failed, m_calibration, &CalibrationWizard::onFailed);
+    m_calibration->observe(m_pipeline.parameters());
 
     QMenu *toolsMenu = new QMenu(tr("&Tools"), this);
     toolsMenu->setObjectName(QStringLiteral("toolsMenu"));
@@ -77,14 +71,16 @@ void MainWindow::createToolsMenu()
     m_sweep = new SweepWizard(this);
     m_sweep->setModal(false);
     // The sweep runs in the pipeline thread, in its own recording.
-    connect(m_sweep, &SweepWizard::startRequested, &m_pipeline, &PipelineHost::startSweep);
-    connect(m_sweep, &SweepWizard::captureRequested, &m_pipeline, &PipelineHost::captureSweepCell);
-    connect(m_sweep, &SweepWizard::pauseRequested, &m_pipeline, &PipelineHost::pauseSweep);
-    connect(m_sweep, &SweepWizard::stopRequested, &m_pipeline, &PipelineHost::stopSweep);
-    connect(m_sweep, &SweepWizard::rebootRequested, &m_pipeline, &PipelineHost::rebootBoard);
-    connect(&m_pipeline, &PipelineHost::sweepProgress, m_sweep, &SweepWizard::onProgress);
-    connect(&m_pipeline, &PipelineHost::sweepFailed, m_sweep, &SweepWizard::onFailed);
-    connect(&m_pipeline, &PipelineHost::sweepStopped, m_sweep, &SweepWizard::onStopped);
+    SweepService &sweepService = m_pipeline.sweep();
+    connect(m_sweep, &SweepWizard::startRequested, &sweepService, &SweepService::start);
+    connect(m_sweep, &SweepWizard::captureRequested, &sweepService, &SweepService::captureCell);
+    connect(m_sweep, &SweepWizard::pauseRequested, &sweepService, &SweepService::pause);
+    connect(m_sweep, &SweepWizard::stopRequested, &sweepService, &SweepService::stop);
+    connect(m_sweep, &SweepWizard::rebootRequested, this,
+            [this](int slot) { m_pipeline.parameters().board(slot).reboot(this, {}); });
+    connect(&sweepService, &SweepService::progressed, m_sweep, &SweepWizard::onProgress);
+    connect(&sweepService, &SweepService::failed, m_sweep, &SweepWizard::onFailed);
+    connect(&sweepService, &SweepService::stopped, m_sweep, &SweepWizard::onStopped);
     connect(m_sweep, &SweepWizard::openMapRequested, this, [this](const QString &path) {
         showCovarianceMaps();
         m_covarianceMaps->openSweep(path);

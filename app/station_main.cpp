@@ -7,6 +7,7 @@
 #include "MainWindow.h"
 #include "ViewExport.h"
 #include "PipelineHost.h"
+#include "ReplayService.h"
 #include "ReplayMemoryBench.h"
 #include "SceneView.h"
 #include "SessionReader.h"
@@ -150,8 +151,8 @@ std::optional<int> addBoards(PipelineHost &pipeline, const StationOptions &optio
         }
         for (const QString &warning : overrides->warnings)
             printError(warning);
-        pipeline.setReplayOverrides(overrides->values);
-        pipeline.setReplayCorrection(overrides->correction);
+        pipeline.replay().setOverrides(overrides->values);
+        pipeline.replay().setCorrection(overrides->correction);
     } else if (options.simulated()) {
         // Every board of the paper scenario, each reporting what it hears.
         // The static receiver goes first: slot 0 is the frame the 3D view

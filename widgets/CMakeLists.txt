@@ -41,10 +41,12 @@ add_library(reloki_widgets STATIC
   SweepWizard.h SweepWizard.cpp
   CovarianceHeatmap.h CovarianceHeatmap.cpp
   CovarianceMapView.h CovarianceMapView.cpp
+  RecordingController.h RecordingController.cpp
+  ReplayController.h ReplayController.cpp
   StationColours.h StationColours.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(reloki_widgets PUBLIC reloki::chart_data reloki::model reloki::device Qt6::Widgets Qt6::Charts)
+target_link_libraries(reloki_widgets PUBLIC reloki::chart_data reloki::model reloki::device reloki::services Qt6::Widgets Qt6::Charts)
 reloki_qt_defaults(reloki_widgets)

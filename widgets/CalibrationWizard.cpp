@@ -5,6 +5,7 @@
 #include "Angles.h"
 #include "ConfigDocument.h"
 #include "Direction.h"
+#include "ParameterService.h"
 
 #include <QButtonGroup>
 #include <QCheckBox>
@@ -554,8 +555,22 @@ void CalibrationWizard::onParameterWritten(int slot, const QString &name, bool o
         }
     }
     updateWriteStatus();
-    if (writesFinished())
-        emit boardValuesChanged(m_captureSlot);
+}
+
+void CalibrationWizard::observe(ParameterService &parameters)
+{
+    connect(this, &CalibrationWizard::writeRequested, this,
+            [this, &parameters](int slot, const std::string &name, const ParameterValue &value) {
+                parameters.board(slot).write(name, value, this, [this, slot](const ParameterReply &reply) {
+                    onParameterWritten(slot, QString::fromStdString(reply.name), reply.ok, reply.reason,
+                                       reply.boardValue);
+                });
+            });
+    connect(this, &CalibrationWizard::saveRequested, this, [this, &parameters](int slot) {
+        parameters.board(slot).save(this, [this, slot](const ParameterReply &reply) {
+            onCommandFinished(slot, reply.command, reply.ok, reply.reason);
+        });
+    });
 }
 
 void CalibrationWizard::onCommandFinished(int slot, const QString &request, bool ok, const QString &reason)

@@ -25,6 +25,8 @@ class QTableWidget;
 
 namespace reloki {
 
+class ParameterService;
+
 /// Per-pair bias (and range offset) calibration of one board, step by
 /// step: the board and neighbour and the known direction (the board's
 /// sweep cell markers, or a fixed pose the user enters and confirms), the
@@ -40,7 +42,8 @@ namespace reloki {
 ///
 /// Like the configuration editor it never talks to a board: it emits
 /// requests (startRequested, writeRequested, ...) that the window routes
-/// to the pipeline, and the outcomes come back through the on*() methods.
+/// to the pipeline (observe() the parameter ones), and the outcomes come
+/// back through the on*() methods.
 class CalibrationWizard : public QWizard {
     Q_OBJECT
 public:
@@ -68,7 +71,12 @@ public:
     void selectBoard(int slot, std::optional<std::uint16_t> neighbour = std::nullopt);
     std::optional<int> selectedSlot() const;
 
-    // Outcomes, from the pipeline (PipelineHost's signals).
+    /// Sends the wizard's writes and save to the board's model in
+    /// `parameters` and takes back the answers to them alone.
+    void observe(ParameterService &parameters);
+
+    // Outcomes, from the pipeline (CalibrationService's signals and the
+    // board's ParameterModel).
     void onProgress(const reloki::CalibrationProgress &progress);
     void onFinished(int slot, const reloki::CalibrationResult &result);
     void onFailed(int slot, const QString &reason);
@@ -99,8 +107,6 @@ signals:
     void cancelRequested();
     void writeRequested(int slot, const std::string &name, const reloki::ParameterValue &value);
     void saveRequested(int slot);
-    /// Writes for `slot` finished: the board's values changed.
-    void boardValuesChanged(int slot);
 
 protected:
     void reject() override;

@@ -2,6 +2,7 @@
 
 #include "ConfigEditCommand.h"
 #include "ParameterClient.h"
+#include "ParameterService.h"
 
 namespace reloki {
 
@@ -463,6 +464,57 @@ void ConfigDocument::boardCommandFinished(int slot, const QString &request, bool
     // After a reboot the board runs on its flash: what it holds may differ.
     if (reboot && ok)
         readAll();
+}
+
+void ConfigDocument::boardValuesChanged(int slot, const ParameterValues &changed)
+{
+    if (slot != m_slot)
+        return;
+    std::vector<std::string> names;
+    for (const auto &[name, value] : changed) {
+        const auto known = m_baseline.find(name);
+        if (known != m_baseline.end() && known->second == value)
+            continue; // this document's own answer brought it already
+        m_baseline[name] = value;
+        names.push_back(name);
+    }
+    if (names.empty())
+        return;
+    dropEditsMatchingBaseline();
+    for (const std::string &name : names)
+        emit parameterChanged(text(name));
+    emitPendingCount();
+}
+
+void ConfigDocument::observe(ParameterService &parameters)
+{
+    connect(this, &ConfigDocument::readAllRequested, this, [this, &parameters](int slot) {
+        parameters.board(slot).readAll(
+            this,
+            [this, slot](const ParameterReply &reply) {
+                boardReadFinished(slot, reply.ok, reply.reason, reply.values);
+            },
+            [this, slot](int received, int total) { boardReadProgress(slot, received, total); });
+    });
+    connect(this, &ConfigDocument::writeRequested, this,
+            [this, &parameters](int slot, const std::string &name, const ParameterValue &value) {
+                parameters.board(slot).write(name, value, this, [this, slot](const ParameterReply &reply) {
+                    boardWriteFinished(slot, text(reply.name), reply.ok, reply.reason, reply.boardValue);
+                });
+            });
+    const auto command = [this, &parameters](int slot, ParameterRequest request) {
+        const auto answered = [this, slot](const ParameterReply &reply) {
+            boardCommandFinished(slot, reply.command, reply.ok, reply.reason);
+        };
+        if (request == ParameterRequest::Save)
+            parameters.board(slot).save(this, answered);
+        else
+            parameters.board(slot).reboot(this, answered);
+    };
+    connect(this, &ConfigDocument::saveRequested, this, [command](int slot) { command(slot, ParameterRequest::Save); });
+    connect(this, &ConfigDocument::rebootRequested, this,
+            [command](int slot) { command(slot, ParameterRequest::Reboot); });
+    connect(&parameters, &ParameterService::valuesChanged, this, &ConfigDocument::boardValuesChanged);
 }
 
 // ---- files -------------------------------------------------------------------

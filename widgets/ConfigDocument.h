@@ -22,6 +22,8 @@
 
 namespace reloki {
 
+class ParameterService;
+
 /// Where one parameter stands between the editor and the board.
 enum class ParameterSyncState : std::uint8_t {
     Synced,  ///< the value shown is the board's (offline: the file's)
@@ -52,9 +54,9 @@ struct ConfigChange {
 /// through its signals; every edit is a QUndoCommand.
 ///
 /// It never talks to a board itself: it emits requests (readAllRequested,
-/// writeRequested, ...) that the window routes to the pipeline thread, and
-/// the outcomes come back through the board*() methods, so a test can wire
-/// it to a ParameterClient directly.
+/// writeRequested, ...) and takes the outcomes through the board*()
+/// methods. observe() routes both through the board's ParameterModel (the
+/// window's way); a test can wire it to a ParameterClient directly.
 class ConfigDocument : public QObject {
     Q_OBJECT
 public:
@@ -133,12 +135,21 @@ public:
     void saveToFlash();
     void rebootBoard();
 
-    // Outcomes, from the pipeline (PipelineHost's signals) or a test's client.
+    /// Sends this document's requests to the board's model in `parameters`
+    /// and takes back the answers to them alone; what the board holds after
+    /// another's requests (the calibration wizard's writes) becomes the
+    /// baseline through boardValuesChanged().
+    void observe(ParameterService &parameters);
+
+    // Outcomes, from the board's ParameterModel or a test's client.
     void boardReadProgress(int slot, int received, int total);
     void boardReadFinished(int slot, bool ok, const QString &error, const reloki::ParameterValues &values);
     void boardWriteFinished(int slot, const QString &name, bool ok, const QString &reason,
                             const std::optional<reloki::ParameterValue> &boardValue);
     void boardCommandFinished(int slot, const QString &request, bool ok, const QString &reason);
+    /// The board in `slot` reported `changed` (whoever asked): the baseline
+    /// follows, the edits stay.
+    void boardValuesChanged(int slot, const reloki::ParameterValues &changed);
 
     // ---- files -------------------------------------------------------------
     /// The values shown as a config file, with this board's id and firmware.

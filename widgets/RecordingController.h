@@ -16,12 +16,12 @@ class QMenu;
 
 namespace reloki {
 
-class PipelineHost;
+class RecordingService;
 
 /// Recording from the window: Record/Stop (Ctrl+R), Add marker… (Ctrl+M)
 /// and Recording folder…, and a status-bar indicator with the file, its
 /// size and duration (about once a second). The recorder lives in the
-/// pipeline thread; this only asks the PipelineHost and shows its answers.
+/// pipeline thread; this only asks the RecordingService and shows its answers.
 /// A write error is shown in the status bar (the log panel has it too),
 /// never in a modal dialog, and the live views go on.
 class RecordingController : public QObject {
@@ -35,7 +35,7 @@ public:
 
     /// Adds the actions to `menu` and the window's main toolbar area, and
     /// the indicator to its status bar.
-    RecordingController(PipelineHost &pipeline, QMainWindow &window, QMenu &menu);
+    RecordingController(RecordingService &recording, QMainWindow &window, QMenu &menu);
 
     QAction *recordAction() const { return m_recordAction; }
     QAction *markerAction() const { return m_markerAction; }
@@ -76,7 +76,7 @@ private:
     void updateActions();
     void updateIndicator();
 
-    PipelineHost &m_pipeline;
+    RecordingService &m_service;
     QMainWindow &m_window;
     QAction *m_recordAction = nullptr;
     QAction *m_markerAction = nullptr;

@@ -1,6 +1,6 @@
 #include "RecordingController.h"
 
-#include "PipelineHost.h"
+#include "RecordingService.h"
 
 #include <QAction>
 #include <QDir>
@@ -50,8 +50,8 @@ QString RecordingController::defaultFolder()
         .filePath(QStringLiteral("recordings"));
 }
 
-RecordingController::RecordingController(PipelineHost &pipeline, QMainWindow &window, QMenu &menu)
-    : QObject(&window), m_pipeline(pipeline), m_window(window)
+RecordingController::RecordingController(RecordingService &recording, QMainWindow &window, QMenu &menu)
+    : QObject(&window), m_service(recording), m_window(window)
 {
     m_recordAction = menu.addAction(tr("&Record"), this, &RecordingController::toggleRecording);
     m_recordAction->setObjectName(QStringLiteral("recordAction"));
@@ -83,9 +83,9 @@ RecordingController::RecordingController(PipelineHost &pipeline, QMainWindow &wi
         return note;
     };
 
-    connect(&pipeline, &PipelineHost::recordingStarted, this, &RecordingController::onStarted);
-    connect(&pipeline, &PipelineHost::recordingStopped, this, &RecordingController::onStopped);
-    connect(&pipeline, &PipelineHost::recordingStats, this, [this](const RecorderStats &stats) { m_stats = stats; });
+    connect(&recording, &RecordingService::started, this, &RecordingController::onStarted);
+    connect(&recording, &RecordingService::stopped, this, &RecordingController::onStopped);
+    connect(&recording, &RecordingService::statsChanged, this, [this](const RecorderStats &stats) { m_stats = stats; });
     m_indicatorTimer.setInterval(kIndicatorIntervalMs);
     connect(&m_indicatorTimer, &QTimer::timeout, this, &RecordingController::updateIndicator);
     updateActions();
@@ -115,10 +115,10 @@ void RecordingController::toggleRecording()
         return;
     m_pending = true;
     if (m_recording) {
-        m_pipeline.stopRecording();
+        m_service.stop();
     } else {
         m_window.statusBar()->showMessage(tr("Starting a recording in %1…").arg(folder()), 3000);
-        m_pipeline.startRecording(folder(), m_recorderOptions);
+        m_service.start(folder(), m_recorderOptions);
     }
     updateActions();
 }
@@ -130,7 +130,7 @@ void RecordingController::addMarker()
     const std::optional<QString> note = m_notePrompt();
     if (!note || !m_recording)
         return;
-    m_pipeline.addRecordingMarker(*note);
+    m_service.addMarker(*note);
     m_window.statusBar()->showMessage(note->isEmpty() ? tr("Marker added") : tr("Marker added: %1").arg(*note), 3000);
 }
 

@@ -12,13 +12,13 @@ class QToolBar;
 
 namespace reloki {
 
-class PipelineHost;
+class ReplayService;
 
 /// The replay bar of a window running on a recording: play/pause (Space),
 /// a time slider to seek, step one RPP (Right), back a second (Left),
 /// seek ±10 s (Shift+Left/Right), loop, and a speed of 0.1x..10x or max
 /// (plus/minus). It opens the recording in the pipeline thread through the
-/// PipelineHost and starts playing it once open; the clock and its links
+/// ReplayService and starts playing it once open; the clock and its links
 /// stay there, every control is a queued call.
 class ReplayController : public QObject {
     Q_OBJECT
@@ -29,7 +29,7 @@ public:
     static constexpr qint64 kJumpUs = 10'000'000;
 
     /// Adds the bar to `window`'s toolbar area and opens `path`.
-    ReplayController(PipelineHost &pipeline, QMainWindow &window, const QString &path);
+    ReplayController(ReplayService &replay, QMainWindow &window, const QString &path);
 
     QToolBar *bar() const { return m_bar; }
     QAction *playAction() const { return m_playAction; }
@@ -67,7 +67,7 @@ private:
     void updatePlayAction();
     QAction *addShortcut(const QString &objectName, const QKeySequence &keys);
 
-    PipelineHost &m_pipeline;
+    ReplayService &m_service;
     QMainWindow &m_window;
     QString m_path;
     QToolBar *m_bar = nullptr;

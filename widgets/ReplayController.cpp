@@ -1,6 +1,6 @@
 #include "ReplayController.h"
 
-#include "PipelineHost.h"
+#include "ReplayService.h"
 
 #include <QAction>
 #include <QComboBox>
@@ -26,8 +26,8 @@ QString secondsText(qint64 us) { return QString::number(double(us) / 1e6, 'f', 1
 
 } // namespace
 
-ReplayController::ReplayController(PipelineHost &pipeline, QMainWindow &window, const QString &path)
-    : QObject(&window), m_pipeline(pipeline), m_window(window), m_path(path)
+ReplayController::ReplayController(ReplayService &replay, QMainWindow &window, const QString &path)
+    : QObject(&window), m_service(replay), m_window(window), m_path(path)
 {
     m_bar = new QToolBar(tr("Replay"), &window);
     m_bar->setObjectName(QStringLiteral("replayBar"));
@@ -62,7 +62,7 @@ ReplayController::ReplayController(PipelineHost &pipeline, QMainWindow &window, 
     m_loopAction->setObjectName(QStringLiteral("replayLoopAction"));
     m_loopAction->setCheckable(true);
     m_loopAction->setToolTip(tr("Start again from the beginning at the end"));
-    connect(m_loopAction, &QAction::toggled, &m_pipeline, &PipelineHost::setReplayLoop);
+    connect(m_loopAction, &QAction::toggled, &m_service, &ReplayService::setLoop);
 
     m_bar->addWidget(new QLabel(tr(" Speed "), m_bar));
     m_speed = new QComboBox(m_bar);
@@ -92,22 +92,22 @@ ReplayController::ReplayController(PipelineHost &pipeline, QMainWindow &window, 
     m_slider->setEnabled(false);
     m_position->setText(tr("opening…"));
 
-    connect(&pipeline, &PipelineHost::replayOpened, this, &ReplayController::onOpened);
-    connect(&pipeline, &PipelineHost::replayPositionChanged, this, &ReplayController::onPosition);
-    connect(&pipeline, &PipelineHost::replayPlayingChanged, this, [this](bool playing) {
+    connect(&replay, &ReplayService::opened, this, &ReplayController::onOpened);
+    connect(&replay, &ReplayService::positionChanged, this, &ReplayController::onPosition);
+    connect(&replay, &ReplayService::playingChanged, this, [this](bool playing) {
         m_playing = playing;
         updatePlayAction();
     });
-    connect(&pipeline, &PipelineHost::replayFinished, this, [this] {
+    connect(&replay, &ReplayService::finished, this, [this] {
         m_window.statusBar()->showMessage(tr("Replay finished: the end of %1").arg(m_path), kStatusMessageMs);
         emit finished();
     });
-    connect(&pipeline, &PipelineHost::replayFailed, this, [this](const QString &message) {
+    connect(&replay, &ReplayService::failed, this, [this](const QString &message) {
         m_lastError = message;
         m_window.statusBar()->showMessage(tr("Replay: %1").arg(message), kStatusMessageMs);
         emit failed(message);
     });
-    pipeline.openReplay(path);
+    replay.open(path);
 }
 
 QAction *ReplayController::addShortcut(const QString &objectName, const QKeySequence &keys)
@@ -137,7 +137,7 @@ void ReplayController::onOpened(const QString &path, qint64 startUs, qint64 endU
     onPosition(startUs);
     m_window.statusBar()->showMessage(tr("Replaying %1 (%2 s)").arg(path, secondsText(endUs - startUs)), 5000);
     emit opened();
-    m_pipeline.playReplay();
+    m_service.play();
 }
 
 void ReplayController::onPosition(qint64 positionUs)
@@ -157,21 +157,21 @@ void ReplayController::togglePlaying()
     if (!m_open)
         return;
     if (m_playing)
-        m_pipeline.pauseReplay();
+        m_service.pause();
     else
-        m_pipeline.playReplay();
+        m_service.play();
 }
 
 void ReplayController::seek(qint64 hostUs)
 {
     if (m_open)
-        m_pipeline.seekReplay(std::clamp(hostUs, m_startUs, m_endUs));
+        m_service.seek(std::clamp(hostUs, m_startUs, m_endUs));
 }
 
 void ReplayController::step()
 {
     if (m_open)
-        m_pipeline.stepReplay();
+        m_service.step();
 }
 
 void ReplayController::changeSpeed(int delta)
@@ -183,9 +183,9 @@ void ReplayController::applySpeed(int index)
 {
     const double speed = m_speed->itemData(index).toDouble();
     if (speed > 0.0)
-        m_pipeline.setReplaySpeed(speed);
+        m_service.setSpeed(speed);
     else
-        m_pipeline.setReplayAsFastAsPossible(true);
+        m_service.setAsFastAsPossible(true);
 }
 
 void ReplayController::updatePlayAction()

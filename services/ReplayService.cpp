@@ -1,0 +1,114 @@
+#include "ReplayService.h"
+
+#include "HostClock.h"
+#include "Pipeline.h"
+#include "PipelineHost.h"
+#include "ReplayLink.h"
+#include "StationState.h"
+
+#include <utility>
+
+namespace reloki {
+
+ReplayService::ReplayService(PipelineHost &host, QObject *parent) : QObject(parent), m_host(host) {}
+
+void ReplayService::open(const QString &path)
+{
+    m_host.inPipeline([this, path, overrides = m_overrides, correction = m_correction](Pipeline &pipeline) {
+        openInPipeline(pipeline, path, overrides, correction);
+    });
+}
+
+void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, const ParameterValues &overrides,
+                                   const std::shared_ptr<const CorrectionTable> &correction)
+{
+    if (m_clock)
+        return;
+    StationState &state = m_host.state();
+    Result<std::unique_ptr<ReplayClock>> clockOpened = ReplayClock::open(path);
+    if (!clockOpened) {
+        const QString message = QString::fromStdString(clockOpened.error());
+        state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, message});
+        PipelineHost::toGui(this, [this, message] { emit failed(message); });
+        return;
+    }
+    // The clock dies with the pipeline, after the links it drives.
+    ReplayClock *clock = std::move(clockOpened).value().release();
+    clock->setParent(&pipeline);
+    m_clock = clock;
+    connect(clock, &ReplayClock::positionChanged, &pipeline, [this](qint64 positionUs) {
+        PipelineHost::toGui(this, [this, positionUs] { emit positionChanged(positionUs); });
+    });
+    connect(clock, &ReplayClock::playingChanged, &pipeline,
+            [this](bool playing) { PipelineHost::toGui(this, [this, playing] { emit playingChanged(playing); }); });
+    connect(clock, &ReplayClock::finished, &pipeline,
+            [this] { PipelineHost::toGui(this, [this] { emit finished(); }); });
+    connect(clock, &ReplayClock::errorOccurred, &pipeline, [this, &state](const QString &message) {
+        state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, message});
+        PipelineHost::toGui(this, [this, message] { emit failed(message); });
+    });
+    const qint64 startUs = clock->startUs();
+    const qint64 endUs = clock->endUs();
+    const QString file = clock->path();
+    PipelineHost::toGui(this, [this, file, startUs, endUs] { emit opened(file, startUs, endUs); });
+    for (const SessionBoard &board : clock->boards()) {
+        std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
+        const QString description = link->description();
+        const int slot = pipeline.addBoard(std::move(link));
+        if (!overrides.empty() && !pipeline.setParameterOverrides(slot, overrides)) {
+            const QString message = QStringLiteral("replay: the station cannot re-estimate board slot %1 with the "
+                                                   "given parameters: %2")
+                                        .arg(slot)
+                                        .arg(QString::fromStdString(pipeline.estimator(slot).lastError()));
+            state.addLog(StationLogEntry{hostTimeUs(), slot, proto::Severity::Error, message});
+        }
+        pipeline.setCorrection(slot, correction);
+        PipelineHost::toGui(&m_host, [host = &m_host, slot, description] { emit host->boardAdded(slot, description); });
+    }
+    PipelineHost::toGui(this, [this, startUs] { emit positionChanged(startUs); });
+}
+
+void ReplayService::withClock(std::function<void(ReplayClock &)> control)
+{
+    m_host.inPipeline([this, control = std::move(control)](Pipeline &) {
+        if (m_clock)
+            control(*m_clock);
+    });
+}
+
+void ReplayService::play()
+{
+    withClock([](ReplayClock &clock) { clock.play(); });
+}
+
+void ReplayService::pause()
+{
+    withClock([](ReplayClock &clock) { clock.pause(); });
+}
+
+void ReplayService::seek(qint64 hostUs)
+{
+    withClock([hostUs](ReplayClock &clock) { clock.seek(hostUs); });
+}
+
+void ReplayService::step()
+{
+    withClock([](ReplayClock &clock) { clock.stepRpp(); });
+}
+
+void ReplayService::setSpeed(double factor)
+{
+    withClock([factor](ReplayClock &clock) { clock.setSpeed(factor); });
+}
+
+void ReplayService::setAsFastAsPossible(bool enabled)
+{
+    withClock([enabled](ReplayClock &clock) { clock.setAsFastAsPossible(enabled); });
+}
+
+void ReplayService::setLoop(bool enabled)
+{
+    withClock([enabled](ReplayClock &clock) { clock.setLoop(enabled); });
+}
+
+} // namespace reloki
