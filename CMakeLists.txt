@@ -56,6 +56,7 @@ add_subdirectory(firmware)
 add_subdirectory(services)
 add_subdirectory(scene3d)
 add_subdirectory(widgets)
+add_subdirectory(bench/measure)
 add_subdirectory(app)
 add_subdirectory(resources)
 

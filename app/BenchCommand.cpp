@@ -1,436 +1,22 @@
 #include "BenchCommand.h"
 
-#include "Angles.h"
-#include "ArrayGeometry.h"
-#include "BearingEstimator.h"
 #include "BenchFigures.h"
 #include "CliCommon.h"
-#include "CovarianceMap.h"
-#include "FrameDecoder.h"
-#include "Link.h"
-#include "MinMaxDecimator.h"
-#include "MlBearingEstimator.h"
-#include "Pipeline.h"
-#include "Recorder.h"
-#include "ReplayLink.h"
-#include "ScenarioConfig.h"
-#include "SimulatedReadings.h"
-#include "SimulatedSession.h"
-#include "StationState.h"
+#include "HotPathBench.h"
 
 #include <QCommandLineParser>
-#include <QCoreApplication>
-#include <QElapsedTimer>
 #include <QFileInfo>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTemporaryDir>
 
-#include <algorithm>
-#include <cmath>
 #include <cstdio>
-#include <functional>
-#include <random>
-#include <span>
 
 namespace reloki::cli {
 
 namespace {
 
 const QString kCommand = QStringLiteral("bench");
-
-/// 921600 baud, 8N1: ten bits on the wire per byte.
-constexpr double kLineBytesPerS = 921600.0 / 10.0;
-constexpr qint64 kSessionStartUs = 1'750'000'000'000'000;
-
-/// How much work each path gets: --quick keeps the whole run well inside
-/// half a minute on a release build, the full run inside five minutes.
-struct Workload {
-    double sessionS = 0.0; ///< the simulated three-board session (paper scenario)
-    int exactEstimates = 0;
-    int mlEstimates = 0;
-    double minPipelineS = 0.0; ///< the pipeline replays the session until this much time has passed
-    int seeks = 0;
-    int covmapRuns = 0;
-    int decimationFrames = 0;
-};
-
-Workload workloadFor(bool quick)
-{
-    if (quick)
-        return {300.0, 200'000, 2'000, 0.3, 20, 1, 50};
-    return {3600.0, 2'000'000, 20'000, 2.0, 200, 5, 500};
-}
-
-/// Wall clock and the process's CPU time (every thread) over one run.
-class Stopwatch {
-public:
-    Stopwatch() { restart(); }
-    void restart()
-    {
-        m_wall = bench::clockSeconds(CLOCK_MONOTONIC);
-        m_cpu = bench::clockSeconds(CLOCK_PROCESS_CPUTIME_ID);
-    }
-    double wallS() const { return bench::clockSeconds(CLOCK_MONOTONIC) - m_wall; }
-    double cpuS() const { return bench::clockSeconds(CLOCK_PROCESS_CPUTIME_ID) - m_cpu; }
-
-private:
-    double m_wall = 0.0;
-    double m_cpu = 0.0;
-};
-
-/// One row of the table. `key` is its name in the JSON; budgets are the
-/// performance issue's (NaN: none).
-struct Figure {
-    Figure() = default;
-    Figure(QString pathName, QString jsonKey) : path(std::move(pathName)), key(std::move(jsonKey)) {}
-
-    QString path;
-    QString key;
-    double value = bench::nan();
-    QString unit;
-    double budget = bench::nan();
-    bool higherIsBetter = true;
-    double wallS = bench::nan();
-    double cpuS = bench::nan();
-    QString how;
-
-    /// The wall-clock and CPU seconds `watch` has run.
-    void stopAt(const Stopwatch &watch)
-    {
-        wallS = watch.wallS();
-        cpuS = watch.cpuS();
-    }
-    QString verdict() const
-    {
-        if (!std::isfinite(budget) || !std::isfinite(value))
-            return QStringLiteral("-");
-        const bool met = higherIsBetter ? value >= budget : value <= budget;
-        return met ? QStringLiteral("met") : QStringLiteral("MISSED");
-    }
-    QString budgetText() const
-    {
-        if (!std::isfinite(budget))
-            return QStringLiteral("-");
-        return (higherIsBetter ? QStringLiteral(">= ") : QStringLiteral("< ")) + compact(budget);
-    }
-    static QString compact(double value)
-    {
-        if (!std::isfinite(value))
-            return QStringLiteral("-");
-        if (std::abs(value) >= 1e6)
-            return QString::number(value, 'g', 4);
-        return QString::number(value, 'f', std::abs(value) >= 100.0 ? 0 : (std::abs(value) >= 1.0 ? 2 : 4));
-    }
-};
-
-void progress(const char *what)
-{
-    std::fprintf(stderr, "reloki bench: %s...\n", what);
-    std::fflush(stderr);
-}
-
-Figure decodeFigure(const sim::SimulatedSession &session)
-{
-    progress("frame decoding");
-    // Each board's stream whole, read in 4 KiB chunks as a busy port returns them.
-    std::vector<QByteArray> streams(session.boardNames.size());
-    for (const sim::SimulatedRead &read : session.reads)
-        streams[static_cast<std::size_t>(read.slot)] += read.bytes;
-    std::uint64_t frames = 0;
-    Stopwatch watch;
-    int passes = 0;
-    do {
-        for (const QByteArray &stream : streams) {
-            proto::FrameDecoder decoder;
-            const auto bytes = std::span(reinterpret_cast<const std::uint8_t *>(stream.constData()),
-                                         static_cast<std::size_t>(stream.size()));
-            for (std::size_t pos = 0; pos < bytes.size(); pos += 4096)
-                decoder.feed(bytes.subspan(pos, std::min<std::size_t>(4096, bytes.size() - pos)),
-                             [&frames](proto::DecodedFrame &&) { ++frames; });
-        }
-        ++passes;
-    } while (watch.wallS() < 0.2 || passes < 3);
-    Figure figure{QStringLiteral("frame decoding, 4 KiB reads"), QStringLiteral("decode_frames_per_s")};
-    figure.stopAt(watch);
-    figure.value = static_cast<double>(frames) / figure.cpuS;
-    figure.unit = QStringLiteral("frames/s");
-    figure.budget = 1e6;
-    figure.how = QStringLiteral("%1 passes over the session's %2 frames").arg(passes).arg(session.frames);
-    return figure;
-}
-
-template <typename Estimator>
-Figure estimateFigure(const Estimator &estimator, const std::vector<PhaseReading> &readings, int count, double scale)
-{
-    Stopwatch watch;
-    std::size_t withBearing = 0;
-    for (int i = 0; i < count; ++i)
-        withBearing += estimator.estimate(readings[static_cast<std::size_t>(i) % readings.size()].phases).hasBearing();
-    Figure figure;
-    figure.stopAt(watch);
-    figure.value = figure.cpuS / count * scale;
-    figure.higherIsBetter = false;
-    figure.how = QStringLiteral("%1 estimates of 4096 RTA readings (4 deg noise), %2 % with a bearing")
-                     .arg(count)
-                     .arg(100.0 * static_cast<double>(withBearing) / count, 0, 'f', 1);
-    return figure;
-}
-
-std::vector<Figure> estimateFigures(const Workload &work)
-{
-    progress("bearing estimates");
-    const ArrayGeometry geometry = *ArrayGeometry::rta(*Carrier::forChannel(5));
-    PortableRandom random(42);
-    const std::vector<PhaseReading> readings = simulatePhaseReadings(geometry, 4096, degToRad(4.0), random);
-    EstimatorConfig config;
-    config.incidence = IncidenceModel::Exact;
-    Figure exact = estimateFigure(BearingEstimator(geometry, config), readings, work.exactEstimates, 1e9);
-    exact.path = QStringLiteral("one exact bearing estimate");
-    exact.key = QStringLiteral("estimate_exact_ns");
-    exact.unit = QStringLiteral("ns");
-    exact.budget = 300.0;
-    Figure ml = estimateFigure(MlBearingEstimator(geometry, EstimatorConfig{}), readings, work.mlEstimates, 1e6);
-    ml.path = QStringLiteral("one maximum-likelihood estimate");
-    ml.key = QStringLiteral("estimate_ml_us");
-    ml.unit = QStringLiteral("us");
-    ml.budget = 50.0;
-    return {exact, ml};
-}
-
-Figure pipelineFigure(const Workload &work, const sim::SimulatedSession &session)
-{
-    progress("pipeline");
-    // A running station: the first reads, until every neighbour's history
-    // has filled its retention (120 s; the station then reuses what it
-    // frees), go in untimed.
-    constexpr qint64 kWarmUpUs = 150'000'000;
-    const qint64 warmEndUs = session.reads.empty() ? 0 : session.reads.front().hostUs + kWarmUpUs;
-    const auto warm = static_cast<std::size_t>(
-        std::find_if(session.reads.begin(), session.reads.end(),
-                     [warmEndUs](const sim::SimulatedRead &read) { return read.hostUs >= warmEndUs; }) -
-        session.reads.begin());
-    std::uint64_t samples = 0;
-    double wallS = 0.0;
-    double cpuS = 0.0;
-    int passes = 0;
-    do {
-        // A fresh station each pass: the boards' clocks start again.
-        sim::SimulatedSessionPipeline run(session);
-        run.feed(session, 0, warm);
-        const std::uint64_t before = run.samples;
-        Stopwatch watch;
-        run.feed(session, warm, session.reads.size());
-        wallS += watch.wallS();
-        cpuS += watch.cpuS();
-        samples += run.samples - before;
-        ++passes;
-    } while (wallS < work.minPipelineS || passes < 2);
-    Figure figure{QStringLiteral("pipeline, bytes to tracked positions"), QStringLiteral("pipeline_rpp_per_s")};
-    figure.wallS = wallS;
-    figure.cpuS = cpuS;
-    figure.value = static_cast<double>(samples) / figure.cpuS;
-    figure.unit = QStringLiteral("RPP/s");
-    figure.budget = 500e3;
-    figure.how = QStringLiteral("%1 passes after a %2 s warm-up: decode, board session, station estimate, track, "
-                                "station state")
-                     .arg(passes)
-                     .arg(kWarmUpUs / 1'000'000);
-    return figure;
-}
-
-/// Records the session through the pipeline into `path`; the figure, or
-/// the error.
-Result<Figure> recordFigure(const sim::SimulatedSession &session, const QString &path)
-{
-    progress("recording");
-    Recorder recorder;
-    Stopwatch watch;
-    if (const std::optional<QString> problem = recorder.start(path))
-        return Error{problem->toStdString()};
-    {
-        sim::SimulatedSessionPipeline run(session);
-        run.pipeline.setRecorder(&recorder);
-        run.feed(session);
-        run.pipeline.setRecorder(nullptr);
-    }
-    // Everything queued is written before stop() returns; a slow disk or a
-    // sanitizer build may take a while.
-    if (!recorder.stop(QStringLiteral("user"), 10 * 60 * 1000))
-        return Error{"the recording did not close cleanly"};
-    Figure figure{QStringLiteral("recording, through the pipeline to a file"), QStringLiteral("record_frames_per_s")};
-    figure.stopAt(watch);
-    const RecorderStats stats = recorder.stats();
-    figure.value = static_cast<double>(stats.framesWritten) / figure.wallS;
-    figure.unit = QStringLiteral("frames/s");
-    figure.budget = 100e3;
-    figure.how = QStringLiteral("%1 frames, %2 MB on disk, timed to the file closed")
-                     .arg(stats.framesWritten)
-                     .arg(static_cast<double>(stats.bytesOnDisk) / 1e6, 0, 'f', 1);
-    return figure;
-}
-
-/// A recorded session replayed through the live pipeline.
-struct PipelineReplay {
-    explicit PipelineReplay(std::unique_ptr<ReplayClock> opened) : clock(std::move(opened))
-    {
-        for (const SessionBoard &board : clock->boards()) {
-            std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
-            links.push_back(link.get());
-            pipeline.addBoard(std::move(link));
-        }
-        QObject::connect(&pipeline, &Pipeline::sampleAdded, [this](const NeighbourSample &) { ++samples; });
-    }
-    ~PipelineReplay() { pipeline.closeAll(); }
-    /// Turns the event loop until `done` or `timeoutMs` passed.
-    static bool waitFor(const std::function<bool()> &done, int timeoutMs)
-    {
-        QElapsedTimer timer;
-        timer.start();
-        while (!done() && timer.elapsed() < timeoutMs)
-            QCoreApplication::processEvents(QEventLoop::AllEvents, 10);
-        return done();
-    }
-    bool linksOpen() const
-    {
-        return std::all_of(links.begin(), links.end(), [](const ReplayLink *link) { return link->isOpen(); });
-    }
-
-    std::unique_ptr<ReplayClock> clock;
-    std::vector<ReplayLink *> links;
-    StationState state;
-    Pipeline pipeline{state};
-    std::uint64_t samples = 0;
-};
-
-constexpr int kWaitMs = 10 * 60 * 1000;
-
-Result<std::vector<Figure>> replayFigures(const Workload &work, const QString &path)
-{
-    progress("replay");
-    Result<std::unique_ptr<ReplayClock>> opened = ReplayClock::open(path);
-    if (!opened)
-        return Error{opened.error()};
-    Stopwatch watch;
-    Figure speedup{QStringLiteral("replay as fast as possible"), QStringLiteral("replay_speedup")};
-    {
-        PipelineReplay replay(std::move(opened).value());
-        bool finished = false;
-        QObject::connect(replay.clock.get(), &ReplayClock::finished, [&finished] { finished = true; });
-        if (!PipelineReplay::waitFor([&replay] { return replay.linksOpen(); }, kWaitMs))
-            return Error{"the replayed boards did not open"};
-        replay.clock->setAsFastAsPossible(true);
-        replay.clock->play();
-        if (!PipelineReplay::waitFor([&finished] { return finished; }, kWaitMs))
-            return Error{"the replay did not finish"};
-        speedup.stopAt(watch);
-        speedup.value = static_cast<double>(replay.clock->durationUs()) / 1e6 / speedup.wallS;
-        speedup.how = QStringLiteral("%1 s recorded, %2 frames, %3 estimates, opening the file included")
-                          .arg(static_cast<double>(replay.clock->durationUs()) / 1e6, 0, 'f', 0)
-                          .arg(replay.clock->framesDelivered())
-                          .arg(replay.samples);
-    }
-    speedup.unit = QStringLiteral("x real time");
-    speedup.budget = 500.0;
-
-    progress("seek");
-    opened = ReplayClock::open(path);
-    if (!opened)
-        return Error{opened.error()};
-    PipelineReplay replay(std::move(opened).value());
-    if (!PipelineReplay::waitFor([&replay] { return replay.linksOpen(); }, kWaitMs))
-        return Error{"the replayed boards did not open"};
-    std::mt19937_64 rng(11);
-    std::uniform_int_distribution<qint64> when(replay.clock->startUs(), replay.clock->endUs());
-    std::vector<double> seeksMs;
-    Stopwatch all;
-    for (int i = 0; i < work.seeks; ++i) {
-        // A seek and the step to the next RPP report: the frames read from
-        // the new position, each board's state restored, the report estimated.
-        const std::uint64_t before = replay.samples;
-        Stopwatch one;
-        replay.clock->seek(when(rng));
-        replay.clock->stepRpp();
-        PipelineReplay::waitFor(
-            [&] { return replay.samples > before || replay.clock->positionUs() >= replay.clock->endUs(); }, kWaitMs);
-        seeksMs.push_back(one.wallS() * 1000.0);
-    }
-    Figure seek{QStringLiteral("seek anywhere, then step one RPP"), QStringLiteral("seek_ms")};
-    seek.value = bench::percentile(seeksMs, 0.5);
-    seek.stopAt(all);
-    seek.unit = QStringLiteral("ms (median)");
-    seek.budget = 100.0;
-    seek.higherIsBetter = false;
-    seek.how = QStringLiteral("%1 random seeks, the slowest %2 ms")
-                   .arg(work.seeks)
-                   .arg(*std::max_element(seeksMs.begin(), seeksMs.end()), 0, 'f', 1);
-    return std::vector<Figure>{speedup, seek};
-}
-
-Figure covmapFigure(const Workload &work)
-{
-    progress("covariance map");
-    const sim::SweepGrid grid; // the paper's
-    std::vector<SweepCellTruth> cells;
-    for (std::size_t i = 0; i < grid.cellCount(); ++i) {
-        const sim::SweepCell cell = grid.cell(i);
-        cells.push_back({cell.rangeM, radToDeg(cell.panRad), radToDeg(cell.tiltRad)});
-    }
-    PortableRandom random(7);
-    const std::vector<SweepReading> readings = simulateSweepReadings(cells, grid.readingsPerCell, 5.0, 0.05, random);
-    Stopwatch watch;
-    std::size_t figures = 0;
-    for (int run = 0; run < work.covmapRuns; ++run) {
-        CovarianceMap map;
-        for (const SweepReading &reading : readings)
-            map.addReading(reading.cell, reading.position);
-        figures += map.figures().size();
-    }
-    Figure figure{QStringLiteral("covariance map of the paper's sweep"), QStringLiteral("covmap_paper_s")};
-    figure.stopAt(watch);
-    figure.value = figure.cpuS / work.covmapRuns;
-    figure.unit = QStringLiteral("s");
-    figure.budget = 0.5;
-    figure.higherIsBetter = false;
-    figure.how =
-        QStringLiteral("%1 readings in %2 cells").arg(readings.size()).arg(figures / std::size_t(work.covmapRuns));
-    return figure;
-}
-
-Figure decimationFigure(const Workload &work)
-{
-    progress("chart decimation");
-    // Six pair phases of one neighbour over a 60 s window at 333 Hz
-    // (20,000 points each), wrapping at +-180, drawn into 1000 columns.
-    constexpr int kPoints = 20'000;
-    constexpr int kColumns = 1000;
-    std::vector<std::vector<MinMaxDecimator::Point>> series(6);
-    std::mt19937_64 rng(3);
-    std::normal_distribution<double> noise(0.0, 8.0);
-    for (std::size_t pair = 0; pair < series.size(); ++pair)
-        for (int i = 0; i < kPoints; ++i) {
-            const double t = 60.0 * i / kPoints;
-            const double phase = std::remainder(40.0 * static_cast<double>(pair) + 90.0 * t + noise(rng), 360.0);
-            series[pair].push_back({t, phase, false});
-        }
-    Stopwatch watch;
-    std::size_t runs = 0;
-    for (int frame = 0; frame < work.decimationFrames; ++frame)
-        for (const auto &points : series)
-            runs += MinMaxDecimator::decimateWrapped(points, 0.0, 60.0, kColumns, 360.0).size();
-    Figure figure{QStringLiteral("chart decimation, one frame of the phase chart"), QStringLiteral("decimate_ms")};
-    figure.stopAt(watch);
-    figure.value = figure.cpuS * 1000.0 / work.decimationFrames;
-    figure.unit = QStringLiteral("ms");
-    figure.higherIsBetter = false;
-    figure.how = QStringLiteral("6 series of %1 points into %2 columns, %3 frames")
-                     .arg(kPoints)
-                     .arg(kColumns)
-                     .arg(work.decimationFrames);
-    if (runs == 0) // also keeps the work from being optimised away
-        figure.how += QStringLiteral(": nothing drawn");
-    return figure;
-}
 
 } // namespace
 
@@ -461,31 +47,8 @@ int runBenchCommand(const QStringList &arguments)
                                  : QStringLiteral("%1 exists: --keep-session makes a new file").arg(keptPath));
         return ExitUsageError;
     }
-    const Workload work = workloadFor(quick);
-    Stopwatch total;
-
-    progress(quick ? "simulating a five-minute three-board session" : "simulating a one-hour three-board session");
-    Stopwatch simulation;
-    const sim::SimulatedSession session = sim::simulateSession(sim::ScenarioConfig{}, work.sessionS, kSessionStartUs);
-    const double simulationS = simulation.wallS();
-
-    std::vector<Figure> figures;
-    figures.push_back(decodeFigure(session));
-    for (Figure &figure : estimateFigures(work))
-        figures.push_back(figure);
-    figures.push_back(pipelineFigure(work, session));
-    const Figure &pipeline = figures.back();
-    // What the line could carry, in RPP reports: the budget's headroom.
-    const double rppFrameBytes =
-        static_cast<double>(session.bytes) / static_cast<double>(std::max<std::uint64_t>(1, session.frames));
-    Figure headroom{QStringLiteral("pipeline over a 921600-baud line's frames"),
-                    QStringLiteral("headroom_vs_line_rate")};
-    headroom.value = pipeline.value / (kLineBytesPerS / rppFrameBytes);
-    headroom.unit = QStringLiteral("x");
-    headroom.how = QStringLiteral("the line carries %1 frames/s of the session's mean %2 bytes")
-                       .arg(kLineBytesPerS / rppFrameBytes, 0, 'f', 0)
-                       .arg(rppFrameBytes, 0, 'f', 1);
-    figures.push_back(headroom);
+    const bench::HotPathWorkload work = quick ? bench::HotPathWorkload::quick() : bench::HotPathWorkload::full();
+    const double startS = bench::clockSeconds(CLOCK_MONOTONIC);
 
     QTemporaryDir folder;
     if (!folder.isValid()) {
@@ -494,21 +57,15 @@ int runBenchCommand(const QStringList &arguments)
         return ExitDataError;
     }
     const QString path = parser.isSet(keepOption) ? keptPath : folder.filePath(QStringLiteral("bench-session.db"));
-    Result<Figure> record = recordFigure(session, path);
-    if (!record) {
-        printError(kCommand, QStringLiteral("recording: %1").arg(QString::fromStdString(record.error())));
+    const Result<bench::HotPathRun> run = bench::measureHotPaths(work, path, [](const char *stage) {
+        std::fprintf(stderr, "reloki bench: %s...\n", stage);
+        std::fflush(stderr);
+    });
+    if (!run) {
+        printError(kCommand, QString::fromStdString(run.error()));
         return ExitDataError;
     }
-    figures.push_back(*record);
-    Result<std::vector<Figure>> replay = replayFigures(work, path);
-    if (!replay) {
-        printError(kCommand, QStringLiteral("replay: %1").arg(QString::fromStdString(replay.error())));
-        return ExitDataError;
-    }
-    for (const Figure &figure : *replay)
-        figures.push_back(figure);
-    figures.push_back(covmapFigure(work));
-    figures.push_back(decimationFigure(work));
+    const std::vector<bench::HotPathFigure> &figures = run->figures;
 
 #if defined(__SANITIZE_ADDRESS__)
     const bool sanitized = true;
@@ -517,31 +74,33 @@ int runBenchCommand(const QStringList &arguments)
 #endif
     std::printf("reloki bench%s: a %.0f s simulated paper-scenario session (%zu boards, %llu frames, %llu RPP reports; "
                 "simulated in %.1f s)%s\n",
-                quick ? " --quick" : "", work.sessionS, session.boardNames.size(),
-                static_cast<unsigned long long>(session.frames), static_cast<unsigned long long>(session.rppReports),
-                simulationS, sanitized ? "; a sanitizer build: figures far below a release build's" : "");
+                quick ? " --quick" : "", work.sessionS, run->boards, static_cast<unsigned long long>(run->frames),
+                static_cast<unsigned long long>(run->rppReports), run->simulationS,
+                sanitized ? "; a sanitizer build: figures far below a release build's" : "");
     std::printf(
         "figures per CPU second (one core) for decoding, the estimates, the pipeline, the map and the decimation; "
         "wall clock for recording, replay and seek\n");
     std::printf("%-46s %14s %-12s %10s %-7s %8s %8s  %s\n", "path", "figure", "unit", "budget", "verdict", "wall_s",
                 "cpu_s", "how");
-    for (const Figure &figure : figures)
+    for (const bench::HotPathFigure &figure : figures)
         std::printf("%-46s %14s %-12s %10s %-7s %8s %8s  %s\n", qPrintable(figure.path),
-                    qPrintable(Figure::compact(figure.value)), qPrintable(figure.unit), qPrintable(figure.budgetText()),
-                    qPrintable(figure.verdict()), qPrintable(bench::figure(figure.wallS, 2)),
-                    qPrintable(bench::figure(figure.cpuS, 2)), qPrintable(figure.how));
+                    qPrintable(bench::HotPathFigure::compact(figure.value)), qPrintable(figure.unit),
+                    qPrintable(figure.budgetText()), qPrintable(figure.verdict()),
+                    qPrintable(bench::figure(figure.wallS, 2)), qPrintable(bench::figure(figure.cpuS, 2)),
+                    qPrintable(figure.how));
     const double peakMb = bench::peakResidentMb();
-    std::printf("peak memory %s MB; whole run %.1f s\n", qPrintable(bench::figure(peakMb, 0)), total.wallS());
+    std::printf("peak memory %s MB; whole run %.1f s\n", qPrintable(bench::figure(peakMb, 0)),
+                bench::clockSeconds(CLOCK_MONOTONIC) - startS);
     if (parser.isSet(jsonOption)) {
         QJsonObject object;
-        for (const Figure &figure : figures)
+        for (const bench::HotPathFigure &figure : figures)
             object.insert(figure.key, bench::jsonNumber(figure.value));
         object.insert(QStringLiteral("quick"), quick);
         object.insert(QStringLiteral("sanitizers"), sanitized);
         object.insert(QStringLiteral("session_s"), work.sessionS);
-        object.insert(QStringLiteral("session_frames"), static_cast<double>(session.frames));
+        object.insert(QStringLiteral("session_frames"), static_cast<double>(run->frames));
         object.insert(QStringLiteral("peak_rss_mb"), bench::jsonNumber(peakMb));
-        object.insert(QStringLiteral("total_s"), bench::jsonNumber(total.wallS()));
+        object.insert(QStringLiteral("total_s"), bench::jsonNumber(bench::clockSeconds(CLOCK_MONOTONIC) - startS));
         std::printf("%s\n", QJsonDocument(object).toJson(QJsonDocument::Compact).constData());
     }
     std::fflush(stdout);

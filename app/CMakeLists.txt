@@ -1,11 +1,10 @@
 # app: the two programs. Composition roots and option parsing only.
 
 # ---- reloki: the command-line tool --------------------------------------
-# What both programs share: exit codes, option and stop-signal helpers,
-# and the benchmarks' statistics and printing. Built once, linked by both.
+# What both programs share: exit codes, option and stop-signal helpers.
+# Built once, linked by both.
 add_library(reloki_cli_support STATIC
   CliCommon.h CliCommon.cpp
-  BenchFigures.h BenchFigures.cpp
 )
 add_library(reloki::cli_support ALIAS reloki_cli_support)
 target_include_directories(reloki_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -34,7 +33,7 @@ add_executable(reloki
   TrackCommand.h TrackCommand.cpp
 )
 # chart_data: the chart decimation `reloki bench` measures; no Widgets or Charts.
-target_link_libraries(reloki PRIVATE reloki::cli_support reloki::chart_data reloki::model reloki::device reloki::sim Qt6::Core)
+target_link_libraries(reloki PRIVATE reloki::cli_support reloki::measure reloki::chart_data reloki::model reloki::device reloki::sim Qt6::Core)
 reloki_qt_defaults(reloki)
 target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 
@@ -54,7 +53,7 @@ add_library(reloki_station_ui STATIC
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
-  reloki::cli_support reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+  reloki::cli_support reloki::measure reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
 
 add_executable(reloki-station
