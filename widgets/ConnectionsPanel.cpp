@@ -1,5 +1,6 @@
 #include "ConnectionsPanel.h"
 
+#include "BoardInfo.h"
 #include "StationColours.h"
 
 #include <QHBoxLayout>
@@ -165,11 +166,8 @@ void ConnectionsPanel::refresh(const StationSnapshot &snapshot)
         if (board.info) {
             const proto::BoardInfo &info = *board.info;
             set(BoardId, QString::number(info.boardId));
-            set(BoardFirmware, tr("%1.%2.%3 (protocol %4)")
-                                   .arg(info.firmwareVersion[0])
-                                   .arg(info.firmwareVersion[1])
-                                   .arg(info.firmwareVersion[2])
-                                   .arg(info.protocolVersion));
+            set(BoardFirmware,
+                tr("%1 (protocol %2)").arg(QString::fromStdString(firmwareText(info))).arg(info.protocolVersion));
             set(BoardSerial, QString::fromStdString(info.usbSerial));
             set(BoardArray, arrayText(info));
         } else {
