@@ -6,11 +6,11 @@
 #include "BoardTask.h"
 #include "CalibrationCollector.h"
 #include "CalibrationResult.h"
+#include "CalibrationRun.h"
 #include "CliCommon.h"
 #include "Direction.h"
 
 #include <QCommandLineParser>
-#include <QTimer>
 
 #include <cmath>
 #include <cstdio>
@@ -171,24 +171,87 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
     return options;
 }
 
-/// One calibration run on a connected board: read its parameters, collect
-/// the readings, compute, print, and write when asked.
+/// What `reloki calibrate` tells the user to do, in terms of its options.
+CalibrationRemedies commandRemedies(const QString &port)
+{
+    return CalibrationRemedies{
+        QStringLiteral("turn it on with 'reloki config set --port %1 report.raw_iq true'").arg(port),
+        QStringLiteral(" of --direction/--distance: leave them out to calibrate from the sweep"),
+        QStringLiteral("say which one is at the known pose with --neighbour ID"),
+        QStringLiteral("for a neighbour at a fixed pose give --direction AZ_DEG,EL_DEG (and --distance M)"),
+    };
+}
+
+QString posesText(const std::optional<CalibrationPose> &fixedPose)
+{
+    if (!fixedPose)
+        return QStringLiteral("poses from the board's sweep cell markers");
+    QStringList parts;
+    if (fixedPose->direction) {
+        const AzEl azEl = azElFromDirection(*fixedPose->direction);
+        parts.append(QStringLiteral("az %1 deg, el %2 deg").arg(degrees(azEl.azimuth), degrees(azEl.elevation)));
+    }
+    if (fixedPose->distanceM)
+        parts.append(QStringLiteral("%1 m").arg(*fixedPose->distanceM));
+    return QStringLiteral("fixed pose ") + parts.join(QStringLiteral(", "));
+}
+
+void printResult(const CalibrationResult &result)
+{
+    QString from = QStringLiteral("%1 readings from neighbour %2").arg(result.readings).arg(result.neighbour);
+    if (result.fromSweep)
+        from += QStringLiteral(" over %1 sweep cells").arg(result.cellsUsed);
+    printLine(from + QStringLiteral(" (%1 warm-up discarded, %2 without a measurement skipped)")
+                         .arg(result.warmUpDiscarded)
+                         .arg(result.withoutMeasurement));
+
+    if (const std::optional<BiasCalibrationResult> &biases = result.biases) {
+        printLine(QStringLiteral("pair   bias now   calibrated   change (deg)"));
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            const double now = biases->nowRad[pair];
+            const double found = biases->calibratedRad[pair];
+            printLine(QStringLiteral("%1  %2  %3  %4")
+                          .arg(QString::fromStdString(pairLabel(pair)), -5)
+                          .arg(degrees(now), 9)
+                          .arg(degrees(found), 11)
+                          .arg(degrees(wrapAngle(found - now)), 8));
+        }
+        const auto summary = [](const BearingErrorSummary &s) {
+            return QStringLiteral("median %1 deg, p90 %2 deg, %3 without a bearing")
+                .arg(QString::number(s.medianDeg, 'f', 2), QString::number(s.p90Deg, 'f', 2))
+                .arg(s.withoutBearing);
+        };
+        printLine(QStringLiteral("bearing error before (biases now): ") + summary(biases->before));
+        printLine(QStringLiteral("bearing error after (calibrated):  ") + summary(biases->after));
+    }
+    if (const std::optional<RangeOffsetCalibration> &range = result.range) {
+        printLine(QStringLiteral("range offset: now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, "
+                                 "p90 |error| %5 cm -> %6 cm")
+                      .arg(centimetres(result.rangeOffsetNowM), centimetres(range->offsetM),
+                           signedCentimetres(range->medianErrorBeforeM), signedCentimetres(range->medianErrorAfterM),
+                           centimetres(range->p90AbsErrorBeforeM), centimetres(range->p90AbsErrorAfterM)));
+    }
+    std::fflush(stdout);
+}
+
+/// One calibration on a connected board: read its parameters, run the
+/// capture (device/CalibrationRun), print, and write when asked.
 class Calibration : public QObject {
 public:
     Calibration(BoardTask &task, CalibrateOptions options)
-        : m_task(task), m_options(std::move(options)), m_collector(m_options.collector)
+        : m_task(task), m_options(std::move(options)),
+          m_run(m_task.session(), m_options.collector, commandRemedies(m_options.port))
     {
+        m_run.setTimeout(m_options.timeoutS);
         connect(&m_task.client(), &ParameterClient::readAllFinished, this, &Calibration::onParameters);
-        connect(&m_task.session(), &BoardSession::frameReceived, this, &Calibration::onFrame);
-        m_timeout.setSingleShot(true);
-        connect(&m_timeout, &QTimer::timeout, this, &Calibration::onTimeout);
+        connect(&m_run, &CalibrationRun::failed, this, &Calibration::fail);
+        connect(&m_run, &CalibrationRun::finished, this, &Calibration::onResult);
     }
 
 private:
     void fail(const QString &message)
     {
         printError(kCommand, message);
-        m_collecting = false;
         m_task.finish(ExitDataError);
     }
 
@@ -198,153 +261,35 @@ private:
             fail(error);
             return;
         }
-        m_values = boardValues(m_task.client());
+        m_run.start(boardValues(m_task.client()));
+        if (!m_run.isRunning())
+            return;
         const std::optional<proto::BoardInfo> &info = m_task.session().boardInfo();
-        if (info)
-            m_estimator.setBoardInfo(*info);
-        for (const auto &[name, value] : m_values)
-            m_estimator.setParameter(name, value);
-        if (!m_estimator.lastError().empty()) {
-            fail(QStringLiteral("the board's array cannot give bearings: ") +
-                 QString::fromStdString(m_estimator.lastError()));
-            return;
-        }
-        if (m_collector.calibratesBiases() && parameterOrDefault(m_values, "report.raw_iq") == ParameterValue{false}) {
-            fail(QStringLiteral("report.raw_iq is off, so the board sends no phases to calibrate from; turn it on with "
-                                "'reloki config set --port %1 report.raw_iq true'")
-                     .arg(m_options.port));
-            return;
-        }
-        const EstimationSettings &settings = m_estimator.settings();
-        QString poses;
-        if (!m_options.collector.fixedPose) {
-            poses = QStringLiteral("poses from the board's sweep cell markers");
-        } else {
-            const CalibrationPose &pose = *m_options.collector.fixedPose;
-            QStringList parts;
-            if (pose.direction) {
-                const AzEl azEl = azElFromDirection(*pose.direction);
-                parts.append(
-                    QStringLiteral("az %1 deg, el %2 deg").arg(degrees(azEl.azimuth), degrees(azEl.elevation)));
-            }
-            if (pose.distanceM)
-                parts.append(QStringLiteral("%1 m").arg(*pose.distanceM));
-            poses = QStringLiteral("fixed pose ") + parts.join(QStringLiteral(", "));
-        }
+        const EstimationSettings &settings = m_run.estimator().settings();
         printLine(QStringLiteral("board %1, channel %2, %3 array; %4")
                       .arg(info ? QString::number(info->boardId) : QStringLiteral("(unknown)"))
                       .arg(settings.geometry.carrier().channel)
-                      .arg(QString::fromUtf8(arrayKindName(settings.geometry.kind()).data()), poses));
+                      .arg(QString::fromUtf8(arrayKindName(settings.geometry.kind()).data()),
+                           posesText(m_options.collector.fixedPose)));
         printLine(QStringLiteral("collecting %1 readings after a warm-up of %2 (at most %3 s)")
                       .arg(m_options.collector.readings)
                       .arg(m_options.collector.warmUp)
                       .arg(m_options.timeoutS));
         std::fflush(stdout);
-        m_collecting = true;
-        m_timeout.start(static_cast<int>(m_options.timeoutS * 1000.0));
     }
 
-    void onFrame(const BoardFrame &frame)
+    void onResult(const CalibrationResult &result)
     {
-        if (!m_collecting)
-            return;
-        if (const auto *marker = std::get_if<proto::CellMarker>(&frame.frame.message)) {
-            if (!m_collector.cellMarker(marker->panRad, marker->tiltRad, marker->trueRangeM))
-                fail(
-                    QStringLiteral("the board is sweeping (it sends cell markers), which contradicts the fixed pose of "
-                                   "--direction/--distance: leave them out to calibrate from the sweep"));
-            return;
-        }
-        const auto *report = std::get_if<proto::RppReport>(&frame.frame.message);
-        if (!report)
-            return;
-        const NeighbourSample sample = m_estimator.estimate(*report, frame.hostTimeUs, frame.frame.deviceTimeUs);
-        const auto outcome = m_collector.reading(sample.neighbourId, sample.phaseRad,
-                                                 sample.twrOk ? std::optional<double>(sample.rangeM) : std::nullopt);
-        if (outcome == CalibrationCollector::Outcome::SecondNeighbour) {
-            fail(QStringLiteral("RPPs come from neighbours %1 and %2: say which one is at the known pose with "
-                                "--neighbour ID")
-                     .arg(*m_collector.neighbour())
-                     .arg(sample.neighbourId));
-            return;
-        }
-        if (m_collector.complete()) {
-            m_collecting = false;
-            m_timeout.stop();
-            printResults();
-        }
-    }
-
-    void onTimeout()
-    {
-        if (!m_collecting)
-            return;
-        QString message = QStringLiteral("only %1 of %2 readings after %3 s")
-                              .arg(m_collector.kept())
-                              .arg(m_options.collector.readings)
-                              .arg(m_options.timeoutS);
-        using Outcome = CalibrationCollector::Outcome;
-        message += QStringLiteral(" (%1 warm-up, %2 without a measurement, %3 from other neighbours")
-                       .arg(m_collector.count(Outcome::WarmUp))
-                       .arg(m_collector.count(Outcome::NoMeasurement))
-                       .arg(m_collector.count(Outcome::OtherNeighbour));
-        if (!m_options.collector.fixedPose)
-            message += QStringLiteral(", %1 before the first cell marker").arg(m_collector.count(Outcome::NoPose));
-        message += QStringLiteral(")");
-        if (!m_options.collector.fixedPose && m_collector.cellsSeen() == 0)
-            message += QStringLiteral("; the board sent no sweep cell markers: for a neighbour at a fixed pose give "
-                                      "--direction AZ_DEG,EL_DEG (and --distance M)");
-        fail(message);
-    }
-
-    void printResults()
-    {
-        const CalibrationResult result = computeCalibration(m_collector, m_estimator.settings(), m_values);
-        QString from = QStringLiteral("%1 readings from neighbour %2").arg(result.readings).arg(result.neighbour);
-        if (result.fromSweep)
-            from += QStringLiteral(" over %1 sweep cells").arg(result.cellsUsed);
-        printLine(from + QStringLiteral(" (%1 warm-up discarded, %2 without a measurement skipped)")
-                             .arg(result.warmUpDiscarded)
-                             .arg(result.withoutMeasurement));
-
-        if (const std::optional<BiasCalibrationResult> &biases = result.biases) {
-            printLine(QStringLiteral("pair   bias now   calibrated   change (deg)"));
-            for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-                const double now = biases->nowRad[pair];
-                const double found = biases->calibratedRad[pair];
-                printLine(QStringLiteral("%1  %2  %3  %4")
-                              .arg(QString::fromStdString(pairLabel(pair)), -5)
-                              .arg(degrees(now), 9)
-                              .arg(degrees(found), 11)
-                              .arg(degrees(wrapAngle(found - now)), 8));
-            }
-            const auto summary = [](const BearingErrorSummary &s) {
-                return QStringLiteral("median %1 deg, p90 %2 deg, %3 without a bearing")
-                    .arg(QString::number(s.medianDeg, 'f', 2), QString::number(s.p90Deg, 'f', 2))
-                    .arg(s.withoutBearing);
-            };
-            printLine(QStringLiteral("bearing error before (biases now): ") + summary(biases->before));
-            printLine(QStringLiteral("bearing error after (calibrated):  ") + summary(biases->after));
-        }
-        if (const std::optional<RangeOffsetCalibration> &range = result.range) {
-            printLine(QStringLiteral("range offset: now %1 cm, calibrated %2 cm; median range error %3 cm -> %4 cm, "
-                                     "p90 |error| %5 cm -> %6 cm")
-                          .arg(centimetres(result.rangeOffsetNowM), centimetres(range->offsetM),
-                               signedCentimetres(range->medianErrorBeforeM),
-                               signedCentimetres(range->medianErrorAfterM), centimetres(range->p90AbsErrorBeforeM),
-                               centimetres(range->p90AbsErrorAfterM)));
-        }
-        const ParameterSchema &schema = ParameterSchema::board();
-        std::vector<ParameterWrite> writes;
-        for (auto &[name, value] : calibrationWrites(result))
-            writes.push_back(ParameterWrite{schema.find(name), value});
-        std::fflush(stdout);
-
+        printResult(result);
         if (!m_options.write) {
             printLine(QStringLiteral("not written (--write writes them)"));
             m_task.finish(ExitOk);
             return;
         }
+        const ParameterSchema &schema = ParameterSchema::board();
+        std::vector<ParameterWrite> writes;
+        for (auto &[name, value] : calibrationWrites(result))
+            writes.push_back(ParameterWrite{schema.find(name), value});
         // All or nothing: a range offset beyond the schema's limits means
         // the setup, not the board, is off.
         for (const ParameterWrite &write : writes) {
@@ -363,11 +308,7 @@ private:
 
     BoardTask &m_task;
     CalibrateOptions m_options;
-    CalibrationCollector m_collector;
-    BoardEstimator m_estimator;
-    ParameterValues m_values;
-    QTimer m_timeout;
-    bool m_collecting = false;
+    CalibrationRun m_run;
 };
 
 } // namespace
