@@ -28,6 +28,7 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     board->view.link = board->session->linkDescription();
     board->estimator.setMethod(m_method);
     board->estimator.setCorrection(correctionFor({}));
+    board->tracks = m_tracking;
     BoardSession *session = board->session.get();
     connect(session, &BoardSession::frameReceived, this,
             [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
@@ -185,6 +186,13 @@ void Pipeline::publishBoard(int slot)
     board.view.reconnects = board.session->reconnects();
     board.view.thresholdDeg = radToDeg(board.estimator.settings().estimator.thresholdRad);
     m_state.updateBoard(board.view);
+}
+
+void Pipeline::setTracking(const TrackerConfig &config, double rangeSigmaM, double bearingSigmaRad)
+{
+    m_tracking = NeighbourTracks(config, rangeSigmaM, bearingSigmaRad);
+    for (auto &board : m_boards)
+        board->tracks = m_tracking;
 }
 
 void Pipeline::addCorrection(std::shared_ptr<const CorrectionTable> table)

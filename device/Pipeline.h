@@ -73,6 +73,13 @@ public:
     /// Every board estimates uncorrected from now on.
     void clearCorrections();
 
+    /// How every board's neighbours are tracked from now on, boards added
+    /// later included (NeighbourTracks: the filter and the noise it assumes);
+    /// the tracks so far start afresh.
+    void setTracking(const TrackerConfig &config, double rangeSigmaM, double bearingSigmaRad);
+    /// The filtered tracks of `slot`'s neighbours.
+    const NeighbourTracks &tracks(int slot) const { return m_boards.at(static_cast<std::size_t>(slot))->tracks; }
+
     /// The configuration editor's what-if preview for `slot`'s samples
     /// (BoardEstimator::setWhatIf); every other board's preview ends.
     void setWhatIf(int slot, const std::optional<EstimationSettings> &settings, std::uint64_t generation)
@@ -119,6 +126,7 @@ private:
     std::vector<std::unique_ptr<Board>> m_boards;
     QPointer<Recorder> m_recorder;
     StationMethod m_method = StationMethod::BoardSetting;
+    NeighbourTracks m_tracking;                                        ///< empty: what each board's tracks start as
     std::vector<std::shared_ptr<const CorrectionTable>> m_corrections; ///< opened, oldest first
 };
 

@@ -13,6 +13,7 @@ add_library(reloki_sim STATIC
   SimWorld.h SimWorld.cpp
   SimulatedBoard.h SimulatedBoard.cpp
   SimulatedSession.h SimulatedSession.cpp
+  TrackingEvaluation.h TrackingEvaluation.cpp
 )
 add_library(reloki::sim ALIAS reloki_sim)
 target_include_directories(reloki_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
