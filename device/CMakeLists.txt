@@ -22,17 +22,17 @@ add_library(reloki_device STATIC
   Pipeline.h Pipeline.cpp
   Recorder.h Recorder.cpp
   RecorderFileLock.h RecorderFileLock.cpp
-  RecorderWorker.h RecorderWorker.cpp
-  RecorderInbox.h RecorderInbox.cpp
-  RecorderSchema.h RecorderSchema.cpp
-  RowBatch.h RowBatch.cpp
-  SqliteErrors.h SqliteErrors.cpp
+  internal/RecorderWorker.h internal/RecorderWorker.cpp
+  internal/RecorderInbox.h internal/RecorderInbox.cpp
+  internal/RecorderSchema.h internal/RecorderSchema.cpp
+  internal/RowBatch.h internal/RowBatch.cpp
+  internal/SqliteErrors.h internal/SqliteErrors.cpp
   ReplayLink.h ReplayLink.cpp
   SaveWholeFile.h
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
   SerialPortLock.h SerialPortLock.cpp
-  SerialWorker.h SerialWorker.cpp
+  internal/SerialWorker.h internal/SerialWorker.cpp
   SessionFileName.h SessionFileName.cpp
   SessionMcapExport.h SessionMcapExport.cpp
   SessionReader.h SessionReader.cpp
@@ -43,7 +43,11 @@ add_library(reloki_device STATIC
   StationState.h StationState.cpp
 )
 add_library(reloki::device ALIAS reloki_device)
-target_include_directories(reloki_device PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# internal/: what only device/ includes: the serial port's worker thread,
+# and the recorder thread's worker with its parts.
+target_include_directories(reloki_device
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 target_link_libraries(reloki_device
   PUBLIC reloki::model Qt6::Core Qt6::SerialPort Qt6::Sql
   PRIVATE nlohmann_json::nlohmann_json SQLite::SQLite3)

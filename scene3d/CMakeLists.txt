@@ -1,22 +1,26 @@
-# scene3d: the only place VTK appears. SceneView.h and CameraState.h are the
-# public, VTK-free headers (with NeighbourMarker.h and CoverageCell.h); the *Layer files,
-# OffscreenGlTarget and VtkInputBridge are internal (VtkInputBridge and the layers include VTK).
+# scene3d: the only place VTK appears. Its folder holds the public, VTK-free
+# headers (SceneView.h, CameraState.h, NeighbourMarker.h, CoverageCell.h,
+# ImageStats.h); internal/ holds what only scene3d includes: the *Layer files,
+# SceneText, OffscreenGlTarget and VtkInputBridge (the layers and the bridge
+# include VTK). internal/ is a PRIVATE include directory.
 add_library(reloki_scene3d STATIC
   CameraState.h CameraState.cpp
   ImageStats.h ImageStats.cpp
   SceneView.h SceneView.cpp
-  OffscreenGlTarget.h OffscreenGlTarget.cpp
-  VtkInputBridge.h VtkInputBridge.cpp
+  internal/OffscreenGlTarget.h internal/OffscreenGlTarget.cpp
+  internal/VtkInputBridge.h internal/VtkInputBridge.cpp
   NeighbourMarker.h
-  NeighbourLayer.h NeighbourLayer.cpp
-  BoardFrameLayer.h BoardFrameLayer.cpp
-  ArrayLayer.h ArrayLayer.cpp
+  internal/NeighbourLayer.h internal/NeighbourLayer.cpp
+  internal/BoardFrameLayer.h internal/BoardFrameLayer.cpp
+  internal/ArrayLayer.h internal/ArrayLayer.cpp
   CoverageCell.h
-  CoverageLayer.h CoverageLayer.cpp
-  SceneText.h SceneText.cpp
+  internal/CoverageLayer.h internal/CoverageLayer.cpp
+  internal/SceneText.h internal/SceneText.cpp
 )
 add_library(reloki::scene3d ALIAS reloki_scene3d)
-target_include_directories(reloki_scene3d PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_include_directories(reloki_scene3d
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)
 target_link_libraries(reloki_scene3d
   PUBLIC reloki::model Qt6::Widgets Qt6::OpenGL
   PRIVATE
