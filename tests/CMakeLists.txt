@@ -2,6 +2,7 @@
 # scene3d/ and the station window. Labels: unit, gui, gl.
 include(GoogleTest)
 add_subdirectory(support)
+add_subdirectory(architecture)
 add_subdirectory(model)
 add_subdirectory(cli)
 add_subdirectory(device)
