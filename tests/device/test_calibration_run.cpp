@@ -81,6 +81,14 @@ CalibrationCollectorOptions sweepOptions(std::size_t readings, std::size_t warmU
     return options;
 }
 
+/// Ten readings of a neighbour straight ahead.
+CalibrationCollectorOptions fixedPoseOptions()
+{
+    CalibrationCollectorOptions options = sweepOptions(10, 0);
+    options.fixedPose = CalibrationPose{directionFromAzEl(0.0, 0.0), std::nullopt};
+    return options;
+}
+
 } // namespace
 
 TEST(CalibrationRun, ASweepGivesTheBiasesThatUndoTheOffsetsAndReportsProgress)
@@ -129,9 +137,7 @@ TEST(CalibrationRun, ASweepGivesTheBiasesThatUndoTheOffsetsAndReportsProgress)
 
 TEST(CalibrationRun, ASweepingBoardContradictsAFixedPose)
 {
-    CalibrationCollectorOptions options = sweepOptions(10, 0);
-    options.fixedPose = CalibrationPose{directionFromAzEl(0.0, 0.0), std::nullopt};
-    Fixture f(options);
+    Fixture f(fixedPoseOptions());
     QSignalSpy failed(f.run.get(), &CalibrationRun::failed);
     f.run->start({});
     f.cell(0.0, 0.0, 3);
@@ -255,9 +261,7 @@ TEST(CalibrationRunOnItsOwnSession, ItsFailuresEndWithTheRemediesItWasGiven)
             QStringLiteral("report.raw_iq is off, so the board sends no phases to calibrate from; give --raw-iq"));
     }
     {
-        CalibrationCollectorOptions options = sweepOptions(10, 0);
-        options.fixedPose = CalibrationPose{directionFromAzEl(0.0, 0.0), std::nullopt};
-        OwnSession s(options);
+        OwnSession s(fixedPoseOptions());
         QSignalSpy failed(s.run.get(), &CalibrationRun::failed);
         s.run->start({});
         s.cell(0.0, 0.0, 1);
