@@ -47,6 +47,20 @@ int BoardTask::exec(std::function<void()> onConnected)
     return QCoreApplication::exec();
 }
 
+int BoardTask::execWithValues(std::function<void(const ParameterValues &values)> onValues)
+{
+    connect(&m_client, &ParameterClient::readAllFinished, this,
+            [this, onValues = std::move(onValues)](bool ok, const QString &error) {
+                if (!ok) {
+                    printError(m_command, error);
+                    finish(ExitDataError);
+                    return;
+                }
+                onValues(boardValues(m_client));
+            });
+    return exec([this] { m_client.readAll(); });
+}
+
 void BoardTask::finish(int exitCode)
 {
     if (m_finished)

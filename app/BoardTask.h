@@ -34,6 +34,10 @@ public:
 
     /// Runs the event loop until finish(); `onConnected` starts the task.
     int exec(std::function<void()> onConnected);
+    /// exec() of a task that starts from the board's parameters: they are
+    /// read once connected; a failed read is reported and finishes with 1,
+    /// else `onValues` has what the board holds.
+    int execWithValues(std::function<void(const ParameterValues &values)> onValues);
     void finish(int exitCode);
 
     /// Writes each value in order (each verified by read-back), prints each

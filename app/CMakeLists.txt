@@ -17,6 +17,7 @@ add_executable(reloki
   BenchCommand.h BenchCommand.cpp
   BoardTask.h BoardTask.cpp
   CalibrateCommand.h CalibrateCommand.cpp
+  CliRecording.h CliRecording.cpp
   ConfigCommand.h ConfigCommand.cpp
   ConformCommand.h ConformCommand.cpp
   CorrectionCommand.h CorrectionCommand.cpp

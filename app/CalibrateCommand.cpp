@@ -80,8 +80,8 @@ std::optional<Eigen::Vector3d> parseDirection(const QString &text)
     return directionFromAzEl(degToRad(*azimuth), degToRad(*elevation));
 }
 
-/// The options, or the exit code when they are bad or --help was asked.
-std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
+/// Nullopt to go on; else the exit code, the problem already reported.
+std::optional<int> parseOptions(const QStringList &arguments, CalibrateOptions &options)
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
@@ -122,7 +122,6 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
     if (!portName)
         return ExitUsageError;
 
-    CalibrateOptions options;
     options.port = *portName;
     const std::optional<int> readingCount = boundedInt(parser, readings, kDefaultReadings, 1, 1000000);
     const std::optional<int> warmUpCount = boundedInt(parser, warmUp, kDefaultWarmUp, 0, 100000);
@@ -168,7 +167,7 @@ std::variant<CalibrateOptions, int> parseOptions(const QStringList &arguments)
         }
         options.timeoutS = *seconds;
     }
-    return options;
+    return std::nullopt;
 }
 
 /// What `reloki calibrate` tells the user to do, in terms of its options.
@@ -315,10 +314,9 @@ private:
 
 int runCalibrateCommand(const QStringList &arguments)
 {
-    std::variant<CalibrateOptions, int> parsed = parseOptions(arguments);
-    if (const int *code = std::get_if<int>(&parsed))
+    CalibrateOptions options;
+    if (const std::optional<int> code = parseOptions(arguments, options))
         return *code;
-    CalibrateOptions options = std::get<CalibrateOptions>(std::move(parsed));
     BoardTask task(options.port, kCommand);
     Calibration calibration(task, std::move(options));
     return task.exec([&task] { task.client().readAll(); });

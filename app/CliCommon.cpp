@@ -79,6 +79,11 @@ int usageError(const QString &command, const QString &message)
     return ExitUsageError;
 }
 
+int usageError(const QString &command, const std::string &message)
+{
+    return usageError(command, QString::fromStdString(message));
+}
+
 std::optional<int> parseOptionsOnly(QCommandLineParser &parser, const QStringList &arguments, const QString &command)
 {
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))

@@ -12,6 +12,7 @@
 #include <atomic>
 #include <memory>
 #include <optional>
+#include <string>
 #include <variant>
 
 namespace reloki::cli {
@@ -25,6 +26,17 @@ enum ExitCode : int {
 
 /// Prints "reloki <command>: <message>" on stderr.
 void printError(const QString &command, const QString &message);
+
+// How every command reads its options: its parser is
+//     std::optional<int> parseOptions(const QStringList &arguments, Settings &settings);
+// nullopt to go on with `settings` filled in, else the exit code, the
+// problem already reported or --help printed (as parseCommandOptions and
+// parseOptionsOnly below), so a command starts
+//     if (const std::optional<int> code = parseOptions(arguments, settings))
+//         return *code;
+// A reader of one option or of a group of them (SimOptions, readNumberOption,
+// reestimationOverrides) returns Result<T>, its error a message naming the
+// option, which the parser reports with usageError.
 
 /// Adds --help and parses a subcommand's options: nullopt to go on, else
 /// the exit code (help printed: 0; a parse error reported: 2).
@@ -40,6 +52,7 @@ const QCommandLineOption &verboseOption();
 
 /// printError, then the usage error's exit code: `return usageError(...)`.
 int usageError(const QString &command, const QString &message);
+int usageError(const QString &command, const std::string &message);
 
 /// A finite number, or nullopt for text that is not one (or NaN, inf).
 std::optional<double> parseFiniteNumber(const QString &text);

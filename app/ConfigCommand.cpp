@@ -187,12 +187,8 @@ int runGet(const QStringList &arguments)
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Write the file here."),
                                           QStringLiteral("FILE.json"));
     parser.addOptions({port, outputOption});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, command))
         return *code;
-    if (!parser.positionalArguments().isEmpty()) {
-        printError(command, QStringLiteral("unexpected argument '%1'").arg(parser.positionalArguments().first()));
-        return ExitUsageError;
-    }
     const std::optional<QString> portName = requiredPort(parser, port, command);
     if (!portName)
         return ExitUsageError;
@@ -209,13 +205,7 @@ int runGet(const QStringList &arguments)
     }
 
     BoardTask task(*portName, command);
-    QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
-        if (!ok) {
-            printError(command, error);
-            task.finish(ExitDataError);
-            return;
-        }
-        const ParameterValues values = boardValues(task.client());
+    return task.execWithValues([&](const ParameterValues &values) {
         const ParameterSchema &schema = ParameterSchema::board();
         for (const auto &[name, value] : values) {
             if (const ParameterSpec *spec = schema.find(name)) {
@@ -244,7 +234,6 @@ int runGet(const QStringList &arguments)
                       .arg(info ? QString::number(info->boardId) : QStringLiteral("(unknown)"), output));
         task.finish(ExitOk);
     });
-    return task.exec([&task] { task.client().readAll(); });
 }
 
 // ---- set -----------------------------------------------------------------
@@ -325,13 +314,8 @@ int runSet(const QStringList &arguments)
     const bool saveAfter = parser.isSet(save);
 
     BoardTask task(*portName, command);
-    QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
-        if (!ok) {
-            printError(command, error);
-            task.finish(ExitDataError);
-            return;
-        }
-        if (!checkRequest(boardValues(task.client()), writes, command)) {
+    return task.execWithValues([&](const ParameterValues &values) {
+        if (!checkRequest(values, writes, command)) {
             task.finish(ExitUsageError);
             return;
         }
@@ -341,7 +325,6 @@ int runSet(const QStringList &arguments)
             task.finishAfterWrites(failed, saveAfter);
         });
     });
-    return task.exec([&task] { task.client().readAll(); });
 }
 
 // ---- apply ---------------------------------------------------------------
@@ -382,13 +365,7 @@ int runApply(const QStringList &arguments)
     }
 
     BoardTask task(*portName, command);
-    QObject::connect(&task.client(), &ParameterClient::readAllFinished, &task, [&](bool ok, const QString &error) {
-        if (!ok) {
-            printError(command, error);
-            task.finish(ExitDataError);
-            return;
-        }
-        const ParameterValues values = boardValues(task.client());
+    return task.execWithValues([&](const ParameterValues &values) {
         if (const auto &info = task.session().boardInfo()) {
             if (file->boardId && *file->boardId != info->boardId)
                 printWarning(command, QStringLiteral("%1 is for board %2; this is board %3")
@@ -441,7 +418,6 @@ int runApply(const QStringList &arguments)
             task.finishAfterWrites(failed, saveAfter);
         });
     });
-    return task.exec([&task] { task.client().readAll(); });
 }
 
 // ---- diff ----------------------------------------------------------------

@@ -1,5 +1,6 @@
 #include "ConformCommand.h"
 
+#include "BoardTask.h"
 #include "CliCommon.h"
 #include "Conformance.h"
 #include "SerialLink.h"
@@ -25,8 +26,7 @@ int runConformCommand(const QStringList &arguments)
     parser.setApplicationDescription(
         QStringLiteral("Check a board against the numbered requirements of docs/protocol.md: one line per requirement, "
                        "exit 0 when all pass, 1 when one fails."));
-    const QCommandLineOption portOption(QStringLiteral("port"), QStringLiteral("Serial port or path of the board."),
-                                        QStringLiteral("PORT"));
+    const QCommandLineOption port = portOption();
     const QCommandLineOption durationOption(QStringLiteral("duration"),
                                             QStringLiteral("Listen to the board's stream S seconds before the "
                                                            "requests (default 10)."),
@@ -36,11 +36,12 @@ int runConformCommand(const QStringList &arguments)
         QStringLiteral("Also set parameters, save, reset and reboot the board; every parameter is put back."));
     const QCommandLineOption jsonOption(QStringLiteral("json"),
                                         QStringLiteral("End with the results as one JSON object."));
-    parser.addOptions({portOption, durationOption, writesOption, jsonOption});
+    parser.addOptions({port, durationOption, writesOption, jsonOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
         return *code;
-    if (!parser.isSet(portOption) || parser.value(portOption).isEmpty())
-        return usageError(kCommand, QStringLiteral("--port PORT is required"));
+    const std::optional<QString> portName = requiredPort(parser, port, kCommand);
+    if (!portName)
+        return ExitUsageError;
     ConformanceOptions options;
     const std::optional<double> duration = parseFiniteNumber(parser.value(durationOption));
     if (!duration || !(*duration > 0.0) || *duration > 3600.0)
@@ -51,7 +52,7 @@ int runConformCommand(const QStringList &arguments)
     options.stopRequested = &installStopSignalHandlers();
 
     SerialLinkSettings settings;
-    settings.portName = parser.value(portOption);
+    settings.portName = *portName;
     SerialLink link(settings);
     ConformanceSuite suite(link, options);
     const Result<std::vector<RequirementResult>> results = suite.run();

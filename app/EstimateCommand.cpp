@@ -47,7 +47,8 @@ Result<ArrayGeometry> buildGeometry(const QString &array, const Carrier &carrier
     return geometry;
 }
 
-Result<EstimateSetup> parseOptions(const QStringList &arguments)
+/// Nullopt to go on; else the exit code, the problem already reported.
+std::optional<int> parseOptions(const QStringList &arguments, EstimateSetup &setup)
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral("Bearing and position from per-antenna phases and a range."));
@@ -86,27 +87,20 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
                                           QStringLiteral("FILE"));
     parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, noiseOption, thresholdOption,
                        biasOption, correctionOption, inputOption, outputOption});
-    const QCommandLineOption helpOption = parser.addHelpOption();
-
-    if (!parser.parse(arguments))
-        return Error{parser.errorText().toStdString()};
-    if (parser.isSet(helpOption)) {
-        std::cout << commandHelp(parser, kCommand).toStdString();
-        return Error{}; // empty message: help was printed
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Error{"unexpected argument '" + parser.positionalArguments().first().toStdString() + "'"};
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
+        return *code;
 
     const QString channelText = parser.value(channelOption).trimmed();
     bool channelOk = false;
     const int channel = channelText.toInt(&channelOk);
     const std::optional<Carrier> carrier = channelOk ? Carrier::forChannel(channel) : std::nullopt;
     if (!carrier)
-        return Error{"--channel must be 5 or 9, got '" + channelText.toStdString() + "'"};
+        return usageError(kCommand, "--channel must be 5 or 9, got '" + channelText.toStdString() + "'");
 
     const std::optional<double> spacing = parseFiniteNumber(parser.value(spacingOption));
     if (!spacing || *spacing <= 0.0)
-        return Error{"--spacing must be a positive number, got '" + parser.value(spacingOption).toStdString() + "'"};
+        return usageError(kCommand, "--spacing must be a positive number, got '" +
+                                        parser.value(spacingOption).toStdString() + "'");
 
     EstimatorConfig config;
     const QString method = parser.value(methodOption).trimmed();
@@ -116,45 +110,47 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     else if (method == QLatin1String("paper"))
         config.incidence = IncidenceModel::Paper;
     else if (!maximumLikelihood)
-        return Error{"--method must be exact, paper or ml, got '" + method.toStdString() + "'"};
+        return usageError(kCommand, "--method must be exact, paper or ml, got '" + method.toStdString() + "'");
 
     const std::optional<double> noiseDeg = parseFiniteNumber(parser.value(noiseOption));
     if (!noiseDeg || *noiseDeg <= 0.0 || *noiseDeg > 180.0)
-        return Error{"--noise-deg must be a number within 0..180 and above 0, got '" +
-                     parser.value(noiseOption).toStdString() + "'"};
+        return usageError(kCommand, "--noise-deg must be a number within 0..180 and above 0, got '" +
+                                        parser.value(noiseOption).toStdString() + "'");
     MlOptions mlOptions;
     mlOptions.phaseNoiseRad = degToRad(*noiseDeg);
 
     const std::optional<double> threshold = parseFiniteNumber(parser.value(thresholdOption));
     if (!threshold || *threshold < 0.0 || *threshold > 180.0)
-        return Error{"--threshold-deg must be a number within 0..180, got '" +
-                     parser.value(thresholdOption).toStdString() + "'"};
+        return usageError(kCommand, "--threshold-deg must be a number within 0..180, got '" +
+                                        parser.value(thresholdOption).toStdString() + "'");
     config.thresholdRad = degToRad(*threshold);
 
     const QStringList biases = parser.value(biasOption).split(QLatin1Char(','));
     if (biases.size() != static_cast<qsizetype>(kPairCount))
-        return Error{
+        return usageError(
+            kCommand,
             "--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); got " +
-            std::to_string(biases.size())};
+                std::to_string(biases.size()));
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const std::optional<double> bias = parseFiniteNumber(biases[static_cast<qsizetype>(pair)]);
         if (!bias)
-            return Error{"--bias-deg value " + std::to_string(pair + 1) + " (pair " + pairLabel(pair) +
-                         ") is not a number: '" + biases[static_cast<qsizetype>(pair)].toStdString() + "'"};
+            return usageError(kCommand, "--bias-deg value " + std::to_string(pair + 1) + " (pair " + pairLabel(pair) +
+                                            ") is not a number: '" +
+                                            biases[static_cast<qsizetype>(pair)].toStdString() + "'");
         config.biasRad[pair] = degToRad(*bias);
     }
 
     const Result<ArrayGeometry> geometry = buildGeometry(parser.value(arrayOption), *carrier, *spacing);
     if (!geometry)
-        return Error{"--array: " + geometry.error()};
+        return usageError(kCommand, "--array: " + geometry.error());
 
-    EstimateSetup setup;
     if (parser.isSet(correctionOption)) {
         Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(parser.value(correctionOption));
         if (!table)
-            return Error{table.error()};
+            return usageError(kCommand, table.error());
         if (const std::optional<std::string> problem = (*table)->target().mismatch(*geometry))
-            return Error{"--correction " + parser.value(correctionOption).toStdString() + ": " + *problem};
+            return usageError(kCommand,
+                              "--correction " + parser.value(correctionOption).toStdString() + ": " + *problem);
         setup.correction = std::move(table).value();
     }
     if (maximumLikelihood)
@@ -164,57 +160,53 @@ Result<EstimateSetup> parseOptions(const QStringList &arguments)
     setup.input = parser.value(inputOption);
     setup.inputs = {setup.input, parser.value(arrayOption), parser.value(correctionOption)};
     setup.output = parser.value(outputOption);
-    return setup;
+    return std::nullopt;
 }
 
 } // namespace
 
 int runEstimateCommand(const QStringList &arguments)
 {
-    const Result<EstimateSetup> setup = parseOptions(arguments);
-    if (!setup) {
-        if (setup.error().empty())
-            return ExitOk; // --help
-        printError(kCommand, QString::fromStdString(setup.error()));
-        return ExitUsageError;
-    }
+    EstimateSetup setup;
+    if (const std::optional<int> code = parseOptions(arguments, setup))
+        return *code;
 
     std::ifstream inputFile;
-    if (!setup->input.isEmpty()) {
-        inputFile.open(setup->input.toStdString(), std::ios::binary);
+    if (!setup.input.isEmpty()) {
+        inputFile.open(setup.input.toStdString(), std::ios::binary);
         if (!inputFile) {
-            printError(kCommand, QStringLiteral("--input: cannot open ") + setup->input);
+            printError(kCommand, QStringLiteral("--input: cannot open ") + setup.input);
             return ExitUsageError;
         }
     }
     // Checked before a row is read: the input is left untouched.
     std::optional<OutputFile> outputFile;
-    if (!setup->output.isEmpty()) {
-        std::variant<OutputFile, int> opened = openOutput(kCommand, QStringLiteral("--output"), setup->output,
-                                                          outputRules(setup->inputs, OutputOverwrite::Replace, true));
+    if (!setup.output.isEmpty()) {
+        std::variant<OutputFile, int> opened = openOutput(kCommand, QStringLiteral("--output"), setup.output,
+                                                          outputRules(setup.inputs, OutputOverwrite::Replace, true));
         if (const int *code = std::get_if<int>(&opened))
             return *code;
         outputFile.emplace(std::move(std::get<OutputFile>(opened)));
     }
-    std::istream &input = setup->input.isEmpty() ? std::cin : inputFile;
+    std::istream &input = setup.input.isEmpty() ? std::cin : inputFile;
     std::ostream &output = outputFile ? outputFile->stream() : std::cout;
 
     // The method's estimator, wrapped in the correction when one is given.
     const PhaseEstimator base =
-        setup->ml ? PhaseEstimator([&ml = *setup->ml](const std::array<double, kAntennaCount> &phases) {
+        setup.ml ? PhaseEstimator([&ml = *setup.ml](const std::array<double, kAntennaCount> &phases) {
             return ml.estimate(phases);
         })
-                  : PhaseEstimator([&linear = *setup->linear](const std::array<double, kAntennaCount> &phases) {
-                        return linear.estimate(phases);
-                    });
+                 : PhaseEstimator([&linear = *setup.linear](const std::array<double, kAntennaCount> &phases) {
+                       return linear.estimate(phases);
+                   });
     const std::array<double, kPairCount> &biases =
-        setup->ml ? setup->ml->config().biasRad : setup->linear->config().biasRad;
+        setup.ml ? setup.ml->config().biasRad : setup.linear->config().biasRad;
     const EstimateRunSummary summary =
-        setup->correction
+        setup.correction
             ? runEstimateCsv(
                   input, output, std::cerr,
                   RowEstimator([&](const std::array<double, kAntennaCount> &phases, std::optional<double> gap) {
-                      return estimateWithCorrection(*setup->correction, base, biases, phases, gap);
+                      return estimateWithCorrection(*setup.correction, base, biases, phases, gap);
                   }))
             : runEstimateCsv(input, output, std::cerr, base);
     output.flush();

@@ -1,15 +1,13 @@
 #include "RecordCommand.h"
 
 #include "CliCommon.h"
-#include "Pipeline.h"
-#include "Recorder.h"
+#include "CliRecording.h"
+#include "PipelineRecording.h"
 #include "SerialLink.h"
 #include "SimLink.h"
 #include "SimOptions.h"
-#include "StationState.h"
 
 #include <QCommandLineParser>
-#include <QCoreApplication>
 #include <QElapsedTimer>
 #include <QTimer>
 
@@ -49,11 +47,8 @@ std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &se
     const QCommandLineOption durationOption(QStringLiteral("duration"),
                                             QStringLiteral("Stop after S seconds (default: until SIGINT/SIGTERM)."),
                                             QStringLiteral("S"));
-    const QCommandLineOption outputOption(
-        QStringLiteral("output"), QStringLiteral("The session file to create (required)."), QStringLiteral("FILE.db"));
-    const QCommandLineOption forceOption(QStringLiteral("force"),
-                                         QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
-    parser.addOptions({portOption, simulateOption, durationOption, outputOption, forceOption});
+    const RecordingFileOptions file;
+    parser.addOptions({portOption, simulateOption, durationOption, file.output, file.force});
     const SimOptions simOptions;
     simOptions.addTo(parser);
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
@@ -67,14 +62,13 @@ std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &se
         if (port.trimmed().isEmpty())
             return usageError(kCommand, QStringLiteral("--port needs a port name"));
     }
-    if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
-        return usageError(kCommand, QStringLiteral("--output FILE.db is required"));
-    settings.output = parser.value(outputOption);
-    settings.force = parser.isSet(forceOption);
+    if (const std::optional<int> code = file.read(parser, kCommand, settings.output, settings.force))
+        return *code;
     if (parser.isSet(durationOption)) {
-        if (const std::optional<std::string> problem =
-                readNumberOption(parser, durationOption, true, settings.durationS))
-            return usageError(kCommand, QString::fromStdString(*problem));
+        const Result<double> duration = readNumberOption(parser, durationOption, true);
+        if (!duration)
+            return usageError(kCommand, duration.error());
+        settings.durationS = *duration;
     }
 
     if (!simulate) {
@@ -84,10 +78,10 @@ std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &se
     }
     Result<sim::ScenarioConfig> scenario = simOptions.scenario(parser);
     if (!scenario)
-        return usageError(kCommand, QString::fromStdString(scenario.error()));
+        return usageError(kCommand, scenario.error());
     Result<sim::FaultConfig> faults = simOptions.faults(parser);
     if (!faults)
-        return usageError(kCommand, QString::fromStdString(faults.error()));
+        return usageError(kCommand, faults.error());
     settings.simulation = sim::SimLinkSettings{};
     settings.simulation->scenario = std::move(scenario).value();
     settings.simulation->faults = std::move(faults).value();
@@ -101,7 +95,9 @@ public:
     RecordRun(const RecordSettings &settings, const std::atomic<bool> &stopRequested)
         : m_settings(settings), m_stopRequested(stopRequested)
     {
-        connect(&m_recorder, &Recorder::failed, this, [this](const QString &message) {
+        connect(&m_recording, &PipelineRecording::boardProblem, this,
+                [](const QString &message) { printError(kCommand, message); });
+        connect(&m_recording, &PipelineRecording::failed, this, [this](const QString &message) {
             printError(kCommand, message);
             finish(QString());
         });
@@ -120,12 +116,10 @@ public:
     {
         RecorderOptions options;
         options.overwrite = m_settings.force;
-        if (const std::optional<QString> problem = m_recorder.start(m_settings.output, options)) {
-            const bool refusedToReplace = !m_settings.force && Recorder::canReplace(m_settings.output);
-            printError(kCommand, refusedToReplace ? *problem + QStringLiteral(" (--force replaces it)") : *problem);
+        if (const std::optional<RecordingRefusal> refusal = m_recording.start(m_settings.output, options)) {
+            printRefusal(kCommand, *refusal);
             return false;
         }
-        m_pipeline.setRecorder(&m_recorder);
         if (m_settings.simulation) {
             // Every board of the scenario, the static receiver first, as
             // the station shows them.
@@ -138,13 +132,13 @@ public:
             }
             for (const std::uint16_t id : ids) {
                 board.boardId = id;
-                addBoard(std::make_unique<sim::SimLink>(board));
+                m_recording.addBoard(std::make_unique<sim::SimLink>(board));
             }
         } else {
             for (const QString &port : m_settings.ports) {
                 SerialLinkSettings link;
                 link.portName = port;
-                addBoard(std::make_unique<SerialLink>(link));
+                m_recording.addBoard(std::make_unique<SerialLink>(link));
             }
         }
         m_clock.start();
@@ -155,15 +149,6 @@ public:
     int exitCode() const { return m_exitCode; }
 
 private:
-    void addBoard(std::unique_ptr<Link> link)
-    {
-        const int slot = m_pipeline.addBoard(std::move(link));
-        BoardSession &session = m_pipeline.session(slot);
-        connect(&session, &BoardSession::errorOccurred, this,
-                [](const QString &message) { printError(kCommand, message); });
-        connect(&session, &BoardSession::warning, this, [](const QString &message) { printError(kCommand, message); });
-    }
-
     /// `reason` empty: the recording failed (already reported).
     void finish(const QString &reason)
     {
@@ -171,15 +156,14 @@ private:
             return;
         m_finished = true;
         m_pollTimer.stop();
-        m_pipeline.setRecorder(nullptr);
-        const bool closed = !reason.isEmpty() && m_recorder.stop(reason);
-        m_pipeline.closeAll();
-        const RecorderStats stats = m_recorder.stats();
+        const bool closed = m_recording.finish(reason);
+        const RecorderStats stats = m_recording.stats();
+        const int boards = m_recording.pipeline().boardCount();
         std::printf("%s %llu frames, %llu estimates from %d board%s in %.1f s to %s%s\n", closed ? "recorded" : "kept",
                     static_cast<unsigned long long>(stats.framesWritten),
-                    static_cast<unsigned long long>(stats.estimatesWritten), m_pipeline.boardCount(),
-                    m_pipeline.boardCount() == 1 ? "" : "s", stats.durationS,
-                    m_settings.output.toLocal8Bit().constData(), closed ? "" : " (not closed cleanly)");
+                    static_cast<unsigned long long>(stats.estimatesWritten), boards, boards == 1 ? "" : "s",
+                    stats.durationS, m_settings.output.toLocal8Bit().constData(),
+                    closed ? "" : " (not closed cleanly)");
         std::fflush(stdout);
         if (closed && stats.framesWritten == 0)
             printError(kCommand, QStringLiteral("no frames were recorded: no board answered"));
@@ -189,9 +173,7 @@ private:
 
     const RecordSettings &m_settings;
     const std::atomic<bool> &m_stopRequested;
-    StationState m_state;
-    Pipeline m_pipeline{m_state};
-    Recorder m_recorder;
+    PipelineRecording m_recording;
     QTimer m_pollTimer;
     QElapsedTimer m_clock;
     int m_exitCode = ExitDataError;
@@ -206,10 +188,7 @@ int runRecordCommand(const QStringList &arguments)
     if (const std::optional<int> code = parseOptions(arguments, settings))
         return *code;
     RecordRun run(settings, installStopSignalHandlers());
-    if (!run.start())
-        return ExitDataError;
-    QCoreApplication::exec();
-    return run.exitCode();
+    return execRecording(run);
 }
 
 } // namespace reloki::cli

@@ -32,8 +32,8 @@ struct ReplaySetup {
     bool verbose = false;                              ///< a damaged file's every problem
 };
 
-// Everything the options decide, or the exit code once the problem is reported.
-std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
+/// Nullopt to go on; else the exit code, the problem already reported.
+std::optional<int> parseOptions(const QStringList &arguments, ReplaySetup &setup)
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(
@@ -64,7 +64,6 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
         return *code;
 
-    ReplaySetup setup;
     if (parser.isSet(speedOption) && parser.isSet(maxOption)) {
         printError(kCommand, QStringLiteral("--speed and --max exclude each other"));
         return ExitUsageError;
@@ -106,7 +105,7 @@ std::variant<ReplaySetup, int> parseOptions(const QStringList &arguments)
     setup.recording = *path;
     setup.inputs = {*path, parser.value(configOption), parser.value(correctionOption)};
     setup.verbose = parser.isSet(verboseOption());
-    return setup;
+    return std::nullopt;
 }
 
 // The recording's boards through one pipeline, each estimate to the CSV.
@@ -226,10 +225,9 @@ private:
 
 int runReplayCommand(const QStringList &arguments)
 {
-    std::variant<ReplaySetup, int> parsed = parseOptions(arguments);
-    if (const int *code = std::get_if<int>(&parsed))
+    ReplaySetup setup;
+    if (const std::optional<int> code = parseOptions(arguments, setup))
         return *code;
-    const ReplaySetup &setup = std::get<ReplaySetup>(parsed);
 
     Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(setup.recording, kCommand, setup.verbose);
     if (!reader)

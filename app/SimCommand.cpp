@@ -8,7 +8,6 @@
 
 #include <atomic>
 #include <cstdio>
-#include <iostream>
 #include <optional>
 
 namespace reloki::cli {
@@ -17,7 +16,8 @@ namespace {
 
 const QString kCommand = QStringLiteral("sim");
 
-Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
+/// Nullopt to go on; else the exit code, the problem already reported.
+std::optional<int> parseOptions(const QStringList &arguments, sim::PtySimSettings &settings)
 {
     QCommandLineParser parser;
     parser.setApplicationDescription(QStringLiteral(
@@ -42,23 +42,15 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
     const SimOptions simOptions;
     simOptions.addTo(parser);
     simOptions.addMisbehaviourOptionTo(parser);
-    const QCommandLineOption helpOption = parser.addHelpOption();
-
-    if (!parser.parse(arguments))
-        return Error{parser.errorText().toStdString()};
-    if (parser.isSet(helpOption)) {
-        std::cout << commandHelp(parser, kCommand).toStdString();
-        return Error{}; // empty message: help was printed
-    }
-    if (!parser.positionalArguments().isEmpty())
-        return Error{"unexpected argument '" + parser.positionalArguments().first().toStdString() + "'"};
+    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
+        return *code;
     if (!parser.isSet(ptyOption))
-        return Error{"--pty is required (the in-process simulator runs inside reloki-station)"};
+        return usageError(kCommand,
+                          QStringLiteral("--pty is required (the in-process simulator runs inside reloki-station)"));
 
-    sim::PtySimSettings settings;
     Result<sim::ScenarioConfig> parsedScenario = simOptions.scenario(parser);
     if (!parsedScenario)
-        return Error{parsedScenario.error()};
+        return usageError(kCommand, parsedScenario.error());
     settings.scenario = std::move(parsedScenario).value();
     const sim::ScenarioConfig &scenario = settings.scenario;
 
@@ -67,49 +59,49 @@ Result<sim::PtySimSettings> parseOptions(const QStringList &arguments)
         bool ok = false;
         const int board = parser.value(boardOption).trimmed().toInt(&ok);
         if (!ok || board < 1 || board > scenario.boardCount())
-            return Error{"--board must be within 1.." + std::to_string(scenario.boardCount()) +
-                         " for this scenario, got '" + parser.value(boardOption).toStdString() + "'"};
+            return usageError(kCommand, "--board must be within 1.." + std::to_string(scenario.boardCount()) +
+                                            " for this scenario, got '" + parser.value(boardOption).toStdString() +
+                                            "'");
         settings.boardId = static_cast<std::uint16_t>(board);
     }
 
     if (parser.isSet(durationOption)) {
-        if (const std::optional<std::string> problem =
-                readNumberOption(parser, durationOption, true, settings.durationS))
-            return Error{*problem};
+        const Result<double> duration = readNumberOption(parser, durationOption, true);
+        if (!duration)
+            return usageError(kCommand, duration.error());
+        settings.durationS = *duration;
     }
-    if (const std::optional<std::string> problem = readNumberOption(parser, speedOption, true, settings.speed))
-        return Error{*problem};
+    const Result<double> speed = readNumberOption(parser, speedOption, true);
+    if (!speed)
+        return usageError(kCommand, speed.error());
+    settings.speed = *speed;
     if (settings.speed > 1000.0)
-        return Error{"--speed must be at most 1000, got '" + parser.value(speedOption).toStdString() + "'"};
+        return usageError(kCommand,
+                          "--speed must be at most 1000, got '" + parser.value(speedOption).toStdString() + "'");
     Result<sim::FaultConfig> faults = simOptions.faults(parser);
     if (!faults)
-        return Error{faults.error()};
+        return usageError(kCommand, faults.error());
     settings.faults = std::move(faults).value();
     Result<std::vector<sim::Misbehaviour>> misbehaviours = simOptions.misbehaviours(parser);
     if (!misbehaviours)
-        return Error{misbehaviours.error()};
+        return usageError(kCommand, misbehaviours.error());
     settings.misbehaviours = std::move(misbehaviours).value();
 
     if (parser.isSet(linkOption)) {
         settings.linkPath = parser.value(linkOption).toStdString();
         if (settings.linkPath.empty())
-            return Error{std::string("--link needs a path")};
+            return usageError(kCommand, QStringLiteral("--link needs a path"));
     }
-    return settings;
+    return std::nullopt;
 }
 
 } // namespace
 
 int runSimCommand(const QStringList &arguments)
 {
-    Result<sim::PtySimSettings> parsed = parseOptions(arguments);
-    if (!parsed) {
-        if (parsed.error().empty())
-            return ExitOk; // --help
-        printError(kCommand, QString::fromStdString(parsed.error()));
-        return ExitUsageError;
-    }
-    sim::PtySimSettings settings = std::move(parsed).value();
+    sim::PtySimSettings settings;
+    if (const std::optional<int> code = parseOptions(arguments, settings))
+        return *code;
     settings.log = [](const std::string &line) { printError(kCommand, QString::fromStdString(line)); };
 
     const std::atomic<bool> &stopRequested = installStopSignalHandlers();

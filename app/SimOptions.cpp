@@ -37,15 +37,26 @@ QString misbehaviourNames()
 
 } // namespace
 
-std::optional<std::string> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option,
-                                            bool positive, double &target)
+Result<double> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option, bool positive)
 {
     const std::optional<double> value = parseFiniteNumber(parser.value(option));
     if (!value || (positive ? !(*value > 0.0) : *value < 0.0))
-        return "--" + option.names().first().toStdString() + " must be a " + (positive ? "positive" : "non-negative") +
-               " number, got '" + parser.value(option).toStdString() + "'";
-    target = *value;
-    return std::nullopt;
+        return Error{"--" + option.names().first().toStdString() + " must be a " +
+                     (positive ? "positive" : "non-negative") + " number, got '" + parser.value(option).toStdString() +
+                     "'"};
+    return *value;
+}
+
+QCommandLineOption SimOptions::seedOption()
+{
+    return QCommandLineOption(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."),
+                              QStringLiteral("N"), QStringLiteral("1"));
+}
+
+QCommandLineOption SimOptions::arrayOption()
+{
+    return QCommandLineOption(QStringLiteral("array"), QStringLiteral("The boards' antenna array (default rta)."),
+                              QStringLiteral("rta|orthogonal"), QStringLiteral("rta"));
 }
 
 SimOptions::SimOptions()
@@ -54,10 +65,7 @@ SimOptions::SimOptions()
       m_agents(QStringLiteral("agents"),
                QStringLiteral("Boards in the paper scenario, the static receiver included (default 3)."),
                QStringLiteral("N"), QStringLiteral("3")),
-      m_array(QStringLiteral("array"), QStringLiteral("The boards' antenna array (default rta)."),
-              QStringLiteral("rta|orthogonal"), QStringLiteral("rta")),
-      m_seed(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."), QStringLiteral("N"),
-             QStringLiteral("1")),
+      m_array(arrayOption()), m_seed(seedOption()),
       m_boardSeed(QStringLiteral("board-seed"),
                   QStringLiteral("Seed of the boards themselves: their distortion field and cable delays (default: the "
                                  "--seed). Runs with another --seed and the same --board-seed are the same boards."),
@@ -234,8 +242,10 @@ Result<sim::FaultConfig> SimOptions::faults(const QCommandLineParser &parser) co
           NumberOption{&m_stallFor, &faults.stallForS, true}}) {
         if (!parser.isSet(*n.option))
             continue;
-        if (const std::optional<std::string> problem = readNumberOption(parser, *n.option, n.positive, *n.target))
-            return Error{*problem};
+        const Result<double> value = readNumberOption(parser, *n.option, n.positive);
+        if (!value)
+            return Error{value.error()};
+        *n.target = *value;
     }
     if (const std::optional<std::string> problem = faults.problem())
         return Error{*problem};

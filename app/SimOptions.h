@@ -15,10 +15,9 @@
 
 namespace reloki::cli {
 
-/// Reads a finite number option into `target` (positive, or with
-/// `positive` false non-negative); else the error naming the option.
-std::optional<std::string> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option,
-                                            bool positive, double &target);
+/// A finite number option's value (positive, or with `positive` false
+/// non-negative); else the error naming the option.
+Result<double> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option, bool positive);
 
 /// The options that describe a simulated world and its faults, shared by
 /// every command that runs the simulator (`reloki sim --pty`, `reloki record
@@ -29,6 +28,11 @@ std::optional<std::string> readNumberOption(const QCommandLineParser &parser, co
 class SimOptions {
 public:
     SimOptions();
+
+    /// --seed and --array as these options describe them, for a command
+    /// that passes them on to the scenario (`reloki sweep`, `reloki track`).
+    static QCommandLineOption seedOption();
+    static QCommandLineOption arrayOption();
 
     void addTo(QCommandLineParser &parser) const;
     /// The name of the first of these options given ("--seed"), if any.

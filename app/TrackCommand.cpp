@@ -55,9 +55,7 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
         "With --json, one JSON object on the last line."));
     const QCommandLineOption simulateOption(QStringLiteral("simulate"),
                                             QStringLiteral("Track the in-process simulated boards (required)."));
-    const QCommandLineOption seedOption(QStringLiteral("seed"),
-                                        QStringLiteral("Seed of the whole simulation (default 1)."),
-                                        QStringLiteral("N"), QStringLiteral("1"));
+    const QCommandLineOption seedOption = SimOptions::seedOption();
     const QCommandLineOption durationOption(QStringLiteral("duration"),
                                             QStringLiteral("Simulated seconds (default 60: three laps of the circle)."),
                                             QStringLiteral("S"), QStringLiteral("60"));
@@ -135,8 +133,10 @@ std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &set
           std::pair{&bearingSigmaOption, &settings.bearingSigmaRad},
           std::pair{&processNoiseOption, &settings.tracker.accelerationPsd},
           std::pair{&lowpassOption, &settings.lowpassAlpha}}) {
-        if (const std::optional<std::string> problem = readNumberOption(parser, *option, true, *target))
-            return usageError(kCommand, QString::fromStdString(*problem));
+        const Result<double> value = readNumberOption(parser, *option, true);
+        if (!value)
+            return usageError(kCommand, value.error());
+        *target = *value;
     }
     if (settings.durationS > kMaxDurationS)
         return usageError(kCommand, QStringLiteral("--duration must be at most %1 s, got '%2'")

@@ -20,6 +20,7 @@ add_library(reloki_device STATIC
   NeighbourTracks.h NeighbourTracks.cpp
   ParameterClient.h ParameterClient.cpp
   Pipeline.h Pipeline.cpp
+  PipelineRecording.h PipelineRecording.cpp
   Recorder.h Recorder.cpp
   RecorderFileLock.h RecorderFileLock.cpp
   internal/RecorderWorker.h internal/RecorderWorker.cpp

@@ -1,5 +1,6 @@
 # device/sim: the simulated ReLoki board. The physics, the board and the
-# fault injector are plain C++; SimLink is the one QObject (a Link).
+# fault injector are plain C++; SimLink (a Link) and SimulatedSweepRecording are
+# the QObjects.
 add_library(reloki_sim STATIC
   BoardParameters.h BoardParameters.cpp
   DistortionField.h DistortionField.cpp
@@ -13,6 +14,7 @@ add_library(reloki_sim STATIC
   SimWorld.h SimWorld.cpp
   SimulatedBoard.h SimulatedBoard.cpp
   SimulatedSession.h SimulatedSession.cpp
+  SimulatedSweepRecording.h SimulatedSweepRecording.cpp
   TrackingEvaluation.h TrackingEvaluation.cpp
 )
 add_library(reloki::sim ALIAS reloki_sim)

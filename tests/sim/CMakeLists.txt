@@ -17,6 +17,7 @@ reloki_sim_test(test_bench_load)
 reloki_sim_test(test_simulated_session)
 reloki_sim_test(test_fault_injector)
 reloki_sim_test(test_sim_link Qt6::Test)
+reloki_sim_test(test_simulated_sweep_recording Qt6::Test)
 # `reloki track`'s evaluation: the receiver's tracks against the truth.
 reloki_sim_test(test_tracking_evaluation)
 
