@@ -271,7 +271,7 @@ int runSet(const QStringList &arguments)
     QStringList problems;
     for (qsizetype i = 0; i < pairs.size(); i += 2) {
         const std::string name = pairs[i].toStdString();
-        const QString typed = pairs[i + 1];
+        const QString &typed = pairs[i + 1];
         const ParameterSpec *spec = schema.find(name);
         if (!spec) {
             problems.append(QStringLiteral("unknown parameter '%1'").arg(pairs[i]));

@@ -58,7 +58,7 @@ public:
     const ParameterValues &values() const { return m_values; }
     /// Asked and not answered yet, oldest first.
     std::vector<ParameterRequestId> pending() const;
-    bool isPending(ParameterRequestId id) const { return m_pending.count(id) != 0; }
+    bool isPending(ParameterRequestId id) const { return m_pending.contains(id); }
 
     /// Each request is answered once through `onReply`, in `requester`'s
     /// thread; nothing is delivered once `requester` is gone. A slot with

@@ -537,7 +537,7 @@ void CalibrationWizard::onParameterWritten(int slot, const QString &name, bool o
         return;
     const std::string key = name.toStdString();
     const auto write = std::find_if(m_writes.begin(), m_writes.end(), [&key](const auto &w) { return w.first == key; });
-    if (write == m_writes.end() || m_outcomeByName.count(key))
+    if (write == m_writes.end() || m_outcomeByName.contains(key))
         return; // not ours, or an echo after the outcome
     m_outcomeByName[key] = ok;
     for (int row = 0; row < m_writeOutcomes->count(); ++row) {

@@ -146,7 +146,7 @@ ParameterValues ConfigDocument::valuesWithEdits(const std::set<std::string, std:
     for (const auto &[name, value] : m_baseline)
         all[name] = value;
     for (const auto &[name, value] : m_edits) {
-        if (names.count(name))
+        if (names.contains(name))
             all[name] = value;
     }
     return all;
@@ -154,11 +154,11 @@ ParameterValues ConfigDocument::valuesWithEdits(const std::set<std::string, std:
 
 ParameterSyncState ConfigDocument::state(std::string_view name) const
 {
-    if (m_writing.count(name))
+    if (m_writing.contains(name))
         return ParameterSyncState::Writing;
-    if (m_failures.count(name))
+    if (m_failures.contains(name))
         return ParameterSyncState::Failed;
-    if (m_edits.count(name))
+    if (m_edits.contains(name))
         return ParameterSyncState::Pending;
     return ParameterSyncState::Synced;
 }
@@ -185,7 +185,7 @@ QStringList ConfigDocument::pendingNames() const
 {
     QStringList names;
     for (const ParameterSpec &spec : schema().parameters()) {
-        if (m_edits.count(spec.name))
+        if (m_edits.contains(spec.name))
             names.append(text(spec.name));
     }
     return names;
@@ -340,7 +340,7 @@ bool ConfigDocument::write(const QStringList &names, QString *error)
     std::set<std::string, std::less<>> toWrite;
     for (const QString &name : names) {
         const std::string key = name.toStdString();
-        if (m_edits.count(key) && !m_writing.count(key))
+        if (m_edits.contains(key) && !m_writing.contains(key))
             toWrite.insert(key);
     }
     if (toWrite.empty())
@@ -355,7 +355,7 @@ bool ConfigDocument::write(const QStringList &names, QString *error)
 
     // Schema order: the array kind before the positions it selects.
     for (const ParameterSpec &spec : schema().parameters()) {
-        if (!toWrite.count(spec.name))
+        if (!toWrite.contains(spec.name))
             continue;
         const ParameterValue value = m_edits.at(spec.name);
         m_writing[spec.name] = value;
@@ -433,7 +433,7 @@ void ConfigDocument::boardWriteFinished(int slot, const QString &name, bool ok, 
         if (const ParameterSpec *spec = schema().find(key);
             spec && spec->rebootRequired && !m_rebootAdvice.contains(name))
             m_rebootAdvice.append(name);
-    } else if (m_edits.count(key)) {
+    } else if (m_edits.contains(key)) {
         m_failures[key] = reason;
     }
     emit parameterChanged(name);

@@ -111,9 +111,9 @@ public:
     ConfigCheckResult checks() const { return checkConfig(values()); }
 
     // ---- edits: each one an undoable command -------------------------------
-    /// Parses `text` in the display unit and validates it against the
+    /// Parses `typed` in the display unit and validates it against the
     /// schema; when refused, validationMessage() says why and nothing changes.
-    bool setValueText(const std::string &name, const QString &text);
+    bool setValueText(const std::string &name, const QString &typed);
     bool setValue(const std::string &name, const ParameterValue &value);
     /// Several values as one undo step (all validated first: none or all).
     bool setValues(const std::vector<std::pair<std::string, ParameterValue>> &values, const QString &description);

@@ -137,7 +137,7 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
 
     switch (role) {
     case Qt::DisplayRole: {
-        const QVariant raw = rawValue(row, column);
+        QVariant raw = rawValue(row, column);
         switch (column) {
         case RangeColumn:
         case XColumn:
