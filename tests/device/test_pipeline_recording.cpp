@@ -17,15 +17,6 @@ using namespace reloki;
 using reloki::test::FakeLink;
 using reloki::test::VirtualBoard;
 
-namespace {
-
-int argc = 1;
-char arg0[] = "test_pipeline_recording";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
-
-} // namespace
-
 TEST(PipelineRecording, RecordsEveryFrameOfItsBoardsAndClosesTheFileOnce)
 {
     QTemporaryDir dir;

@@ -7,7 +7,6 @@
 #include "SimulatedSweepRecording.h"
 #include "WaitFor.h"
 
-#include <QCoreApplication>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 
@@ -17,11 +16,6 @@ using namespace reloki;
 using namespace reloki::sim;
 
 namespace {
-
-int argc = 1;
-char arg0[] = "test_simulated_sweep_recording";
-char *argv[] = {arg0, nullptr};
-QCoreApplication app(argc, argv);
 
 constexpr int kReadings = 4;
 
