@@ -82,7 +82,7 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry,
         const int row =
             std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / stepDeg)), 0, table.m_rows - 1);
         const int column = static_cast<int>(std::lround((radToDeg(azEl.azimuth) + 180.0) / stepDeg)) % table.m_columns;
-        const auto at = static_cast<std::size_t>(table.index(row, column));
+        const auto at = table.nodeIndex(row, column);
         for (std::size_t pair = 0; pair < kPairCount; ++pair) {
             const AntennaPair &ids = kAntennaPairs[pair];
             const double raw = reading.phaseOfArrivalRad[ids.n] - reading.phaseOfArrivalRad[ids.o];
@@ -98,7 +98,7 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry,
     }
     for (int row = 0; row < table.m_rows; ++row) {
         for (int column = 0; column < (table.isPole(row) ? 1 : table.m_columns); ++column) {
-            const auto at = static_cast<std::size_t>(table.index(row, column));
+            const auto at = table.nodeIndex(row, column);
             CorrectionCell cell;
             cell.readings = counts[at];
             for (std::size_t pair = 0; pair < kPairCount; ++pair) {
@@ -177,7 +177,7 @@ std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::arra
     double bestCost = 0.0;
     for (int row = 0; row < m_rows; ++row) {
         for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column) {
-            const auto at = static_cast<std::size_t>(index(row, column));
+            const auto at = nodeIndex(row, column);
             if (m_cells[at].readings < m_minReadings)
                 continue;
             const double cost = nodeNegativeLogLikelihood(at, measured, gapDb);
@@ -234,7 +234,7 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
                                        const std::array<double, kPairCount> &estimatorBiasRad,
                                        const std::array<double, kAntennaCount> &phases, std::optional<double> gapDb)
 {
-    const BearingEstimate uncorrected = estimate(phases);
+    BearingEstimate uncorrected = estimate(phases);
     if (uncorrected.status == BearingStatus::BadInput)
         return uncorrected;
     // Every round's estimate is a candidate: where the table is steep (a

@@ -97,20 +97,18 @@ double CorrectionTable::elevationDeg(int row) const { return -90.0 + row * m_ste
 
 double CorrectionTable::azimuthDeg(int column) const { return -180.0 + column * m_stepDeg; }
 
-int CorrectionTable::index(int row, int column) const
+std::size_t CorrectionTable::nodeIndex(int row, int column) const
 {
     // A pole is one direction: every azimuth of its row is column 0.
-    return row * m_columns + (isPole(row) ? 0 : column);
+    return static_cast<std::size_t>(row) * static_cast<std::size_t>(m_columns) +
+           static_cast<std::size_t>(isPole(row) ? 0 : column);
 }
 
-const CorrectionCell &CorrectionTable::cell(int row, int column) const
-{
-    return m_cells[static_cast<std::size_t>(index(row, column))];
-}
+const CorrectionCell &CorrectionTable::cell(int row, int column) const { return m_cells[nodeIndex(row, column)]; }
 
 void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
 {
-    const auto at = static_cast<std::size_t>(index(row, column));
+    const auto at = nodeIndex(row, column);
     m_cells[at] = cell;
     const Eigen::Vector3d u = nodeDirection(row, column);
     m_logNormaliser[at] = 0.0;
@@ -154,7 +152,7 @@ int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
     int count = 0;
     double weights = 0.0;
     auto add = [&](int row, int column, double weight) {
-        const auto at = static_cast<std::size_t>(index(row, column));
+        const auto at = nodeIndex(row, column);
         if (weight <= 0.0 || m_cells[at].readings < m_minReadings)
             return;
         weights += weight;

@@ -124,6 +124,9 @@ public:
     /// The cell at a node (at a pole every column is the same cell).
     const CorrectionCell &cell(int row, int column) const;
     void setCell(int row, int column, const CorrectionCell &cell);
+    /// Where a node's cell is in the row-major list of rows() * columns()
+    /// cells (at a pole every column is column 0's).
+    std::size_t nodeIndex(int row, int column) const;
     /// Readings in all cells.
     long long readingCount() const;
 
@@ -155,17 +158,16 @@ public:
     /// three independent differences) and of a Gaussian gap about the
     /// table's mean. Lower is likelier; a repeatable direction must match
     /// closely, a noisy one may match loosely but pays for its spread.
-    double negativeLogLikelihood(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
-                                 std::optional<double> firstPathGapDb, const Eigen::Vector3d &unit) const;
+    double negativeLogLikelihood(const std::array<double, kAntennaCount> &phases, std::optional<double> firstPathGapDb,
+                                 const Eigen::Vector3d &unit) const;
     /// The same with `here` = describeAt(unit) already at hand.
-    double negativeLogLikelihood(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
-                                 std::optional<double> firstPathGapDb, const Eigen::Vector3d &unit,
-                                 const Description &here) const;
+    double negativeLogLikelihood(const std::array<double, kAntennaCount> &phases, std::optional<double> firstPathGapDb,
+                                 const Eigen::Vector3d &unit, const Description &here) const;
     /// The direction of the used node that makes the reading likeliest
     /// (negativeLogLikelihood; nullopt for a table without a used node): a
     /// start that does not depend on the uncorrected estimate, which a
     /// strong distortion can put far from the truth.
-    std::optional<Eigen::Vector3d> bestMatchingNode(const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+    std::optional<Eigen::Vector3d> bestMatchingNode(const std::array<double, kAntennaCount> &phases,
                                                     std::optional<double> firstPathGapDb) const;
 
 private:
@@ -177,7 +179,6 @@ private:
                                      std::optional<double> firstPathGapDb) const;
 
     CorrectionTable() = default;
-    int index(int row, int column) const;
     Eigen::Vector3d nodeDirection(int row, int column) const;
     std::array<double, kPairCount> rawDifferences(const std::array<double, kAntennaCount> &phases) const;
 
@@ -226,11 +227,11 @@ inline constexpr int kCorrectionIterations = 3;
 /// corrected bearing from either start, the uncorrected estimate.
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseEstimator &estimate,
                                        const std::array<double, kPairCount> &estimatorBiasRad,
-                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                       const std::array<double, kAntennaCount> &phases,
                                        std::optional<double> firstPathGapDb = std::nullopt);
 /// The same around a BearingEstimator (its own biases).
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const BearingEstimator &estimator,
-                                       const std::array<double, kAntennaCount> &phaseOfArrivalRad,
+                                       const std::array<double, kAntennaCount> &phases,
                                        std::optional<double> firstPathGapDb = std::nullopt);
 
 /// The file (docs/file-formats.md, "Correction table"): JSON, format

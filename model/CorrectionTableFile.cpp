@@ -274,7 +274,7 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text)
     const auto cells = document.find("cells");
     if (cells == document.end() || !cells->is_array())
         return Error{"missing the \"cells\" list"};
-    std::vector<bool> seen(static_cast<std::size_t>(table.rows() * table.columns()), false);
+    std::vector<bool> seen(static_cast<std::size_t>(table.rows()) * static_cast<std::size_t>(table.columns()), false);
     for (std::size_t i = 0; i < cells->size(); ++i) {
         const nlohmann::json &entry = (*cells)[i];
         const std::string where = "cells[" + std::to_string(i) + "]: ";
@@ -293,7 +293,7 @@ Result<CorrectionTable> parseCorrectionJson(std::string_view text)
                          ") deg is not a node of the " + formatNumber(table.stepDeg()) + " deg grid"};
         const int row = static_cast<int>(std::lround(rowPosition));
         const int column = static_cast<int>(std::lround(columnPosition)) % table.columns();
-        const auto node = static_cast<std::size_t>(row * table.columns() + (table.isPole(row) ? 0 : column));
+        const std::size_t node = table.nodeIndex(row, column);
         if (seen[node])
             return Error{where + "(el " + formatNumber(*el) + ", az " + formatNumber(*az) + ") deg appears twice"};
         seen[node] = true;

@@ -47,7 +47,7 @@ std::optional<QString> RecordingService::beginInPipeline(Pipeline &pipeline, con
                                                          const RecorderOptions &options)
 {
     auto *recorder = new Recorder(&pipeline);
-    if (const std::optional<QString> problem = recorder->start(path, options)) {
+    if (std::optional<QString> problem = recorder->start(path, options)) {
         delete recorder;
         m_host.state().addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Error, *problem});
         PipelineHost::toGui(this, [this, path, error = *problem] { emit stopped(path, RecorderStats{}, error); });

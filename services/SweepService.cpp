@@ -30,10 +30,10 @@ SweepService::SweepService(PipelineHost &host, RecordingService &recording, QObj
     host.atShutdown([this](Pipeline &) { end(); });
 }
 
-void SweepService::start(const SweepRunOptions &requested)
+void SweepService::start(const SweepRunOptions &options)
 {
-    if (!m_host.inPipeline([this, requested](Pipeline &pipeline) { startInPipeline(pipeline, requested); }))
-        emit failed(noBoardIn(requested.slot));
+    if (!m_host.inPipeline([this, options](Pipeline &pipeline) { startInPipeline(pipeline, options); }))
+        emit failed(noBoardIn(options.slot));
 }
 
 void SweepService::startInPipeline(Pipeline &pipeline, const SweepRunOptions &requested)

@@ -173,6 +173,19 @@ TEST(CorrectionTable, ThePoleIsOneCellWhateverTheAzimuth)
     EXPECT_NEAR(errorDegAt(table, 0.0, 82.5), (30.0 + 22.0) / 2.0, 0.1);
 }
 
+TEST(CorrectionTable, NodeIndicesAreRowMajorWithEachPoleOneCell)
+{
+    // The finest grid (1 deg): 181 rows of 360 columns.
+    const CorrectionTable table = *CorrectionTable::empty(CorrectionTarget::of(rta()), 1.0);
+    ASSERT_EQ(table.rows(), 181);
+    ASSERT_EQ(table.columns(), 360);
+    EXPECT_EQ(table.nodeIndex(0, 0), 0U);
+    EXPECT_EQ(table.nodeIndex(0, 359), 0U);
+    EXPECT_EQ(table.nodeIndex(1, 0), 360U);
+    EXPECT_EQ(table.nodeIndex(90, 17), 90U * 360U + 17U);
+    EXPECT_EQ(table.nodeIndex(180, 123), 180U * 360U);
+}
+
 TEST(CorrectionTable, CellsWithTooFewReadingsFallBackToNeighboursThenZero)
 {
     CorrectionTable table = tableWith({{6, 12, 10.0}});
