@@ -57,6 +57,7 @@ add_subdirectory(services)
 add_subdirectory(scene3d)
 add_subdirectory(widgets)
 add_subdirectory(bench/measure)
+add_subdirectory(bench/window)
 add_subdirectory(app)
 add_subdirectory(resources)
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "BenchWindow.h"
 #include "BoardEstimator.h"
 #include "NeighbourSelection.h"
 #include "SceneNeighbours.h"
@@ -57,7 +58,7 @@ enum class SceneBackend {
 /// for connections through the PipelineHost and never touches a link.
 /// Layouts (geometry, dock state, camera, every view's settings) go to and
 /// come from QSettings, either the remembered session or a layout file.
-class MainWindow : public QMainWindow {
+class MainWindow : public QMainWindow, public BenchWindow {
     Q_OBJECT
 public:
     /// Version of the saveState() blob; bump when docks change incompatibly.
@@ -122,12 +123,20 @@ public:
     TrackDisplay trackDisplay() const;
     /// Trail length in the 3D view (a saved setting).
     double trailSeconds() const;
-    void setTrailSeconds(double seconds);
+    void setTrailSeconds(double seconds) override;
     /// What the window shows data from, in place of what the options say
     /// (the bench's load): the title bar says it, and the status bar.
-    void setSourceDescription(const QString &description);
+    void setSourceDescription(const QString &description) override;
     /// The snapshot the views were last refreshed from.
-    const StationSnapshot &lastSnapshot() const { return m_snapshot; }
+    const StationSnapshot &lastSnapshot() const override { return m_snapshot; }
+    QMetaObject::Connection connectRefreshed(QObject *receiver,
+                                             std::function<void(qint64, qint64)> onRefreshed) override
+    {
+        return connect(this, &MainWindow::refreshed, receiver, std::move(onRefreshed));
+    }
+    QWidget &benchWidget() override { return *this; }
+    int refreshIntervalMs() const override { return kRefreshIntervalMs; }
+    bool showsScene3d() const override { return m_sceneView != nullptr; }
     /// Refreshes every view from a new snapshot now (the timer does this
     /// 30 times a second).
     void refreshViews();

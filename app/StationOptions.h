@@ -1,5 +1,7 @@
 #pragma once
 
+#include "StationBenchLoad.h"
+
 #include <QString>
 #include <QStringList>
 
@@ -21,17 +23,8 @@ struct StationOptions {
     /// The longest trail the 3D view draws (seconds).
     static constexpr double kMaxTrailS = 120.0;
 
-    /// `--bench`: the window on simulated boards under a load far beyond
-    /// one radio channel, measured for `durationS` and reported.
-    struct Bench {
-        int neighbours = 16;     ///< agents every board hears
-        double rateHz = 50.0;    ///< RPPs per second from each of them
-        int boards = 1;          ///< boards the station is connected to
-        double durationS = 20.0; ///< measured seconds, after the warm-up
-        /// The 3D view's trails; measuring starts once they are this long.
-        double trailS = 60.0;
-        bool json = false; ///< one JSON object on the last line
-    };
+    /// `--bench`: the load the window is measured under.
+    using Bench = StationBenchLoad;
 
     bool simulate = false;
     QStringList ports;

@@ -70,6 +70,9 @@ reloki_gui_test(test_station_bench LABEL gl TIMEOUT 600
   LIBS reloki::device reloki::sim Qt6::Sql Qt6::Core)
 add_dependencies(test_station_bench reloki-station)
 set_tests_properties(test_station_bench PROPERTIES LABELS "gl;bench")
+# bench/window on a window of the test's own: the bench's set-up, timing and reports.
+reloki_gui_test(test_window_bench LABEL gui TIMEOUT 60
+  LIBS reloki::window_bench Qt6::Widgets)
 
 # Data views of the station window (widgets/), offscreen.
 reloki_gui_test(test_neighbour_table LABEL gui TIMEOUT 60

@@ -9,7 +9,7 @@
 
 namespace reloki {
 
-class MainWindow;
+class BenchWindow;
 class ReplayController;
 class StationState;
 
@@ -55,8 +55,8 @@ struct ReplayMemoryReport {
 class ReplayMemoryBench : public QObject {
     Q_OBJECT
 public:
-    ReplayMemoryBench(MainWindow &window, ReplayController &replay, const StationState &state, int passes, bool scene3d,
-                      QObject *parent = nullptr);
+    ReplayMemoryBench(BenchWindow &window, ReplayController &replay, const StationState &state, int passes,
+                      bool scene3d, QObject *parent = nullptr);
 
     void start();
     const ReplayMemoryReport &report() const { return m_report; }
@@ -75,7 +75,7 @@ private:
     void sample();
     void finish();
 
-    MainWindow &m_window;
+    BenchWindow &m_window;
     ReplayController &m_replay;
     const StationState &m_state;
     ReplayMemoryReport m_report;

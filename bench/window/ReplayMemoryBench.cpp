@@ -1,7 +1,7 @@
 #include "ReplayMemoryBench.h"
 
 #include "BenchFigures.h"
-#include "MainWindow.h"
+#include "BenchWindow.h"
 #include "ReplayController.h"
 #include "StationState.h"
 
@@ -93,7 +93,7 @@ QString ReplayMemoryReport::json() const
     return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
 }
 
-ReplayMemoryBench::ReplayMemoryBench(MainWindow &window, ReplayController &replay, const StationState &state,
+ReplayMemoryBench::ReplayMemoryBench(BenchWindow &window, ReplayController &replay, const StationState &state,
                                      int passes, bool scene3d, QObject *parent)
     : QObject(parent), m_window(window), m_replay(replay), m_state(state)
 {
@@ -114,7 +114,7 @@ void ReplayMemoryBench::start()
         QTimer::singleShot(kSettleMs, this, &ReplayMemoryBench::onPassEnded);
     });
     connect(&m_replay, &ReplayController::failed, this, [this] { finish(); });
-    connect(&m_window, &MainWindow::refreshed, this, [this] {
+    m_window.connectRefreshed(this, [this](qint64, qint64) {
         if (m_clock.isValid())
             ++m_report.refreshes;
     });

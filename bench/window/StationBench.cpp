@@ -1,16 +1,16 @@
 #include "StationBench.h"
 
 #include "BenchFigures.h"
+#include "BenchWindow.h"
 #include "HostClock.h"
-#include "MainWindow.h"
 #include "PipelineHost.h"
 #include "StationState.h"
 
 #include <QCoreApplication>
 #include <QEvent>
-#include <QFile>
 #include <QJsonDocument>
 #include <QJsonObject>
+#include <QWidget>
 
 #include <algorithm>
 #include <cmath>
@@ -108,7 +108,7 @@ QString StationBenchReport::json() const
     return QString::fromUtf8(QJsonDocument(object).toJson(QJsonDocument::Compact));
 }
 
-sim::ScenarioConfig StationBench::scenario(const StationOptions::Bench &load)
+sim::ScenarioConfig StationBench::scenario(const StationBenchLoad &load)
 {
     sim::ScenarioConfig config;
     config.kind = sim::ScenarioKind::BenchLoad;
@@ -118,7 +118,7 @@ sim::ScenarioConfig StationBench::scenario(const StationOptions::Bench &load)
     return config;
 }
 
-void StationBench::addBoards(PipelineHost &pipeline, const StationOptions::Bench &load)
+void StationBench::addBoards(PipelineHost &pipeline, const StationBenchLoad &load)
 {
     sim::SimLinkSettings settings;
     settings.scenario = scenario(load);
@@ -128,12 +128,12 @@ void StationBench::addBoards(PipelineHost &pipeline, const StationOptions::Bench
     }
 }
 
-StationBench::StationBench(MainWindow &window, const StationState &state, const StationOptions::Bench &load,
+StationBench::StationBench(BenchWindow &window, const StationState &state, const StationBenchLoad &load,
                            QObject *parent)
     : QObject(parent), m_window(window), m_state(state)
 {
     m_report.load = load;
-    m_report.scene3d = window.sceneView() != nullptr;
+    m_report.scene3d = window.showsScene3d();
     m_warmUpLimit.setSingleShot(true);
     m_warmUpLimit.setInterval(kMaxWarmUpMs);
     connect(&m_warmUpLimit, &QTimer::timeout, this, &StationBench::settle);
@@ -146,18 +146,18 @@ StationBench::StationBench(MainWindow &window, const StationState &state, const 
     connect(&m_drainLimit, &QTimer::timeout, this, &StationBench::finish);
 }
 
-StationBench::~StationBench() { m_window.removeEventFilter(this); }
+StationBench::~StationBench() { m_window.benchWidget().removeEventFilter(this); }
 
 void StationBench::start()
 {
-    const StationOptions::Bench &load = m_report.load;
+    const StationBenchLoad &load = m_report.load;
     m_window.setTrailSeconds(load.trailS);
-    m_window.setSourceDescription(
-        MainWindow::tr("bench: %1 neighbours at %2 RPP/s on %n board(s)", nullptr, load.boards)
-            .arg(load.neighbours)
-            .arg(load.rateHz));
-    connect(&m_window, &MainWindow::refreshed, this, &StationBench::onRefreshed);
-    m_window.installEventFilter(this);
+    m_window.setSourceDescription(tr("bench: %1 neighbours at %2 RPP/s on %n board(s)", nullptr, load.boards)
+                                      .arg(load.neighbours)
+                                      .arg(load.rateHz));
+    m_window.connectRefreshed(
+        this, [this](qint64 takenHostUs, qint64 newestSampleHostUs) { onRefreshed(takenHostUs, newestSampleHostUs); });
+    m_window.benchWidget().installEventFilter(this);
     m_startHostUs = hostTimeUs();
     m_warmUpLimit.start();
 }
@@ -185,7 +185,7 @@ void StationBench::onRefreshed(qint64 takenHostUs, qint64 newestSampleHostUs)
         m_refreshes.push_back({takenHostUs, hostTimeUs(), m_newestSampleHostUs});
         return;
     }
-    const StationOptions::Bench &load = m_report.load;
+    const StationBenchLoad &load = m_report.load;
     if (m_phase == Phase::WarmingUp && neighboursOnScreen() >= load.neighbours * load.boards)
         settle();
 }
@@ -223,7 +223,7 @@ void StationBench::beginMeasuring()
     m_report.retainedSamplesStart = retainedSamples();
     // Enough room for every refresh and repaint, so that storing one never
     // reallocates while the window is being timed.
-    const auto expected = static_cast<std::size_t>(m_report.load.durationS * 1000.0 / MainWindow::kRefreshIntervalMs);
+    const auto expected = static_cast<std::size_t>(m_report.load.durationS * 1000.0 / m_window.refreshIntervalMs());
     m_refreshes.reserve(2 * expected + 64);
     m_repaints.reserve(4 * expected + 64);
     m_measureStartHostUs = hostTimeUs();
@@ -247,7 +247,8 @@ void StationBench::endMeasuring()
 
 bool StationBench::eventFilter(QObject *watched, QEvent *event)
 {
-    if (!recording() || watched != &m_window || event->type() != QEvent::UpdateRequest || m_repaintDepth > 0)
+    if (!recording() || watched != &m_window.benchWidget() || event->type() != QEvent::UpdateRequest ||
+        m_repaintDepth > 0)
         return QObject::eventFilter(watched, event);
     // Delivered here so that it can be timed: in it the window paints every
     // dirty widget (the 3D view and the charts too) and flushes to screen.
@@ -317,7 +318,7 @@ void StationBench::computeFrames()
     m_report.repaints = static_cast<int>(std::count_if(
         m_repaints.begin(), m_repaints.end(), [this](const Repaint &p) { return p.startHostUs < m_measureEndHostUs; }));
     m_report.refreshTicksDue =
-        static_cast<int>((m_measureEndHostUs - m_measureStartHostUs) / (MainWindow::kRefreshIntervalMs * 1000));
+        static_cast<int>((m_measureEndHostUs - m_measureStartHostUs) / (m_window.refreshIntervalMs() * 1000));
     m_report.framesCoalesced = std::max(0, m_report.refreshTicksDue - m_report.refreshes) + withoutRepaint;
     m_report.frameTimeMedianMs = percentile(frameMs, 0.5);
     m_report.frameTimeP99Ms = percentile(frameMs, 0.99);
@@ -383,7 +384,7 @@ void StationBench::computeSamples()
         firstUs = std::min(firstUs, t.hostUs);
         lastUs = std::max(lastUs, t.hostUs);
     }
-    const qint64 edgeUs = std::min<qint64>(1'000'000, (lastUs - firstUs) / 3);
+    const qint64 edgeUs = timed.empty() ? 0 : std::min<qint64>(1'000'000, (lastUs - firstUs) / 3);
     std::vector<double> startLateness;
     std::vector<double> endLateness;
     for (const Timed &t : timed) {

@@ -1,7 +1,7 @@
 #pragma once
 
 #include "ScenarioConfig.h"
-#include "StationOptions.h"
+#include "StationBenchLoad.h"
 
 #include <QObject>
 #include <QString>
@@ -14,7 +14,7 @@ class QEvent;
 
 namespace reloki {
 
-class MainWindow;
+class BenchWindow;
 class PipelineHost;
 class StationState;
 
@@ -23,7 +23,7 @@ class StationState;
 /// off the link) to the end of the first repaint after the refresh that
 /// took it in.
 struct StationBenchReport {
-    StationOptions::Bench load;
+    StationBenchLoad load;
     bool scene3d = false; ///< the OpenGL 3D view (not the placeholder)
     double warmUpS =
         0.0; ///< start to the measurement: every neighbour on screen, then the trails' time to fill (at least a second)
@@ -73,8 +73,8 @@ struct StationBenchReport {
 };
 
 /// `reloki-station --bench`: runs the real window on the bench-load
-/// simulated boards and times it through one probe, MainWindow::refreshed,
-/// and an event filter around the window's repaints. While it measures it
+/// simulated boards and times it through one probe, the window's refresh
+/// (BenchWindow::connectRefreshed), and an event filter around its repaints. While it measures it
 /// only stores timestamps; the statistics are computed once at the end.
 class StationBench : public QObject {
     Q_OBJECT
@@ -92,12 +92,12 @@ public:
     static constexpr int kMaxDrainMs = 30000;
 
     /// The simulated world of a bench run.
-    static sim::ScenarioConfig scenario(const StationOptions::Bench &load);
+    static sim::ScenarioConfig scenario(const StationBenchLoad &load);
     /// Connects the pipeline to every listening board of the scenario, the
     /// first one in slot 0 (the frame the 3D view opens on).
-    static void addBoards(PipelineHost &pipeline, const StationOptions::Bench &load);
+    static void addBoards(PipelineHost &pipeline, const StationBenchLoad &load);
 
-    StationBench(MainWindow &window, const StationState &state, const StationOptions::Bench &load,
+    StationBench(BenchWindow &window, const StationState &state, const StationBenchLoad &load,
                  QObject *parent = nullptr);
     ~StationBench() override;
 
@@ -146,7 +146,7 @@ private:
     void computeSamples();
     static CpuTimes cpuTimes();
 
-    MainWindow &m_window;
+    BenchWindow &m_window;
     const StationState &m_state;
     StationBenchReport m_report;
     QTimer m_warmUpLimit;
