@@ -46,13 +46,11 @@ add_library(reloki_station_ui STATIC
   MainWindowLayout.cpp
   MainWindowTools.cpp
   StationOptions.h StationOptions.cpp
-  SceneNeighbours.h SceneNeighbours.cpp
-  SceneCoverage.h SceneCoverage.cpp
 )
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
-  reloki::cli_support reloki::window_bench reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+  reloki::cli_support reloki::window_bench reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::scene_content reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
 
 add_executable(reloki-station

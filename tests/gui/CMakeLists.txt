@@ -73,6 +73,9 @@ set_tests_properties(test_station_bench PROPERTIES LABELS "gl;bench")
 # bench/window on a window of the test's own: the bench's set-up, timing and reports.
 reloki_gui_test(test_window_bench LABEL gui TIMEOUT 60
   LIBS reloki::window_bench Qt6::Widgets)
+# scene3d/content: the markers and the coverage sphere the 3D view is given.
+reloki_gui_test(test_scene_content LABEL gui TIMEOUT 60
+  LIBS reloki::scene_content Qt6::Widgets)
 
 # Data views of the station window (widgets/), offscreen.
 reloki_gui_test(test_neighbour_table LABEL gui TIMEOUT 60

@@ -1,0 +1,173 @@
+// scene3d/content: what the 3D view draws, from a snapshot (the neighbour
+// markers) and from the covariance map shown (the coverage sphere).
+
+#include "CovarianceHeatmap.h"
+#include "SceneCoverage.h"
+#include "SceneNeighbours.h"
+#include "StationColours.h"
+
+#include <QTest>
+
+#include <cmath>
+#include <limits>
+
+using namespace reloki;
+
+namespace {
+
+constexpr qint64 kNowUs = 100'000'000;
+
+qint64 secondsAgo(double s) { return kNowUs - static_cast<qint64>(s * 1e6); }
+
+NeighbourView neighbour(int slot, std::uint16_t id, double silentS, const Eigen::Vector3d &position)
+{
+    NeighbourView view;
+    view.slot = slot;
+    view.neighbourId = id;
+    view.lastSeenHostUs = secondsAgo(silentS);
+    view.rateHz = 20.0;
+    view.latest.twrOk = true;
+    view.latest.station.status = BearingStatus::Ok;
+    view.latest.station.azEl = {0.0, 0.0};
+    view.latest.position = position;
+    view.latest.rangeM = position.norm();
+    view.trail.push_back({secondsAgo(silentS + 1.0), position * 0.5, Eigen::Vector3d::Constant(0.25)});
+    view.trail.push_back({secondsAgo(silentS), position, Eigen::Vector3d::Constant(0.5)});
+    return view;
+}
+
+StationSnapshot snapshotOf(std::vector<NeighbourView> neighbours)
+{
+    StationSnapshot snapshot;
+    snapshot.takenHostUs = kNowUs;
+    snapshot.neighbours = std::move(neighbours);
+    return snapshot;
+}
+
+CellFigures cellWith(double rangeM, double panDeg, double tiltDeg, std::optional<double> gcErr)
+{
+    CellFigures figures;
+    figures.cell = SweepCellTruth{rangeM, panDeg, tiltDeg};
+    figures.readings = 10;
+    figures.gcErrDeg = gcErr;
+    return figures;
+}
+
+} // namespace
+
+class TestSceneContent : public QObject {
+    Q_OBJECT
+private slots:
+    void markersAreTheFrameBoardsNeighboursWithTheirTrails();
+    void aSilentNeighbourFadesThenVanishes();
+    void withoutABearingTheMarkerStaysAtItsLastTrailPoint();
+    void filteredMarkersFollowTheTrack();
+    void coverageDrawsTheShownRangesCellsOnItsSphere();
+    void noMapNoCoverage();
+};
+
+void TestSceneContent::markersAreTheFrameBoardsNeighboursWithTheirTrails()
+{
+    const StationSnapshot snapshot =
+        snapshotOf({neighbour(0, 7, 0.0, {2.0, 0.0, 0.0}), neighbour(1, 8, 0.0, {0.0, 2.0, 0.0}),
+                    neighbour(0, 9, 0.0, {1, 1, 0})});
+    const std::vector<NeighbourMarker> markers = SceneNeighbours::markers(snapshot, 0, NeighbourKey{0, 9}, 30.0);
+    QCOMPARE(markers.size(), std::size_t{2});
+    QCOMPARE(markers[0].neighbourId, std::uint16_t{7});
+    QCOMPARE(markers[0].colour, StationColours::neighbour(7));
+    QVERIFY(!markers[0].selected);
+    QVERIFY(markers[1].selected);
+    QCOMPARE(markers[0].position, Eigen::Vector3d(2.0, 0.0, 0.0));
+    QCOMPARE(markers[0].trailSpanS, 30.0);
+    QCOMPARE(markers[0].staleFactor, 0.0);
+    QVERIFY(markers[0].hasBearing);
+    QCOMPARE(markers[0].rangeM, 2.0);
+    QCOMPARE(markers[0].trail.size(), std::size_t{2});
+    QCOMPARE(markers[0].trail[0].ageS, 1.0);
+    QCOMPARE(markers[0].trail[1].ageS, 0.0);
+    QVERIFY(!markers[0].covariance);
+}
+
+void TestSceneContent::aSilentNeighbourFadesThenVanishes()
+{
+    const double halfway = (SceneNeighbours::kStaleAfterS + SceneNeighbours::kVanishAfterS) / 2.0;
+    const StationSnapshot snapshot =
+        snapshotOf({neighbour(0, 1, SceneNeighbours::kStaleAfterS / 2.0, {1, 0, 0}),
+                    neighbour(0, 2, halfway, {1, 0, 0}), neighbour(0, 3, SceneNeighbours::kVanishAfterS, {1, 0, 0})});
+    const std::vector<NeighbourMarker> markers = SceneNeighbours::markers(snapshot, 0, std::nullopt, 10.0);
+    QCOMPARE(markers.size(), std::size_t{2});
+    QCOMPARE(markers[0].staleFactor, 0.0);
+    QCOMPARE(markers[1].staleFactor, 0.5);
+    QCOMPARE(markers[1].ageS, halfway);
+}
+
+void TestSceneContent::withoutABearingTheMarkerStaysAtItsLastTrailPoint()
+{
+    NeighbourView lost = neighbour(0, 4, 0.0, {3.0, 0.0, 0.0});
+    lost.latest.station.status = BearingStatus::TooFewRows;
+    lost.trail.back().position = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    NeighbourView never = neighbour(0, 5, 0.0, {3.0, 0.0, 0.0});
+    never.latest.twrOk = false;
+    never.trail.clear();
+    const std::vector<NeighbourMarker> markers =
+        SceneNeighbours::markers(snapshotOf({lost, never}), 0, std::nullopt, 10.0);
+    QCOMPARE(markers.size(), std::size_t{1});
+    QVERIFY(!markers[0].hasBearing);
+    QCOMPARE(markers[0].position, Eigen::Vector3d(1.5, 0.0, 0.0));
+    // The NaN point is left out of the trail.
+    QCOMPARE(markers[0].trail.size(), std::size_t{1});
+}
+
+void TestSceneContent::filteredMarkersFollowTheTrack()
+{
+    NeighbourView view = neighbour(0, 6, 0.0, {2.0, 0.0, 0.0});
+    TrackState track;
+    track.position = {0.0, 0.0, 4.0};
+    track.positionCovariance = Eigen::Matrix3d::Identity() * 0.01;
+    view.latest.track = track;
+    const StationSnapshot snapshot = snapshotOf({view});
+
+    const NeighbourMarker raw = SceneNeighbours::markers(snapshot, 0, std::nullopt, 10.0).at(0);
+    QCOMPARE(raw.position, Eigen::Vector3d(2.0, 0.0, 0.0));
+
+    const NeighbourMarker filtered =
+        SceneNeighbours::markers(snapshot, 0, std::nullopt, 10.0, TrackDisplay{true, true}).at(0);
+    QCOMPARE(filtered.position, Eigen::Vector3d(0.0, 0.0, 4.0));
+    QCOMPARE(filtered.rangeM, 4.0);
+    QVERIFY(std::abs(filtered.elevationDeg - 90.0) < 1e-9);
+    QVERIFY(filtered.covariance);
+    QCOMPARE(filtered.trail.at(0).position, Eigen::Vector3d::Constant(0.25));
+
+    const NeighbourMarker noEllipsoid =
+        SceneNeighbours::markers(snapshot, 0, std::nullopt, 10.0, TrackDisplay{true, false}).at(0);
+    QVERIFY(!noEllipsoid.covariance);
+}
+
+void TestSceneContent::coverageDrawsTheShownRangesCellsOnItsSphere()
+{
+    CovarianceHeatmap heatmap;
+    heatmap.setMap({cellWith(1.5, -180, 0, 4.0), cellWith(1.5, -90, 0, 2.0), cellWith(1.5, 0, 0, std::nullopt),
+                    cellWith(1.5, 180, 0, 4.0), cellWith(1.5, -180, 30, 1.0), cellWith(3.0, 0, 0, 1.0)});
+    const SceneCoverage coverage = sceneCoverageOf(heatmap);
+    QCOMPARE(coverage.radiusM, 1.5);
+    // The empty cell and pan 180 (the same directions as -180) are left out.
+    QCOMPARE(coverage.cells.size(), std::size_t{3});
+    for (const CoverageCell &cell : coverage.cells) {
+        QVERIFY(cell.azimuthDeg < 180.0);
+        QCOMPARE(cell.widthDeg, 90.0);
+        QCOMPARE(cell.heightDeg, 30.0);
+        QCOMPARE(cell.colour, *heatmap.cellColour(SweepCellTruth{1.5, cell.azimuthDeg, cell.elevationDeg}));
+    }
+    QVERIFY2(coverage.caption.contains(QStringLiteral("at 1.5 m")), qPrintable(coverage.caption));
+}
+
+void TestSceneContent::noMapNoCoverage()
+{
+    CovarianceHeatmap heatmap;
+    const SceneCoverage coverage = sceneCoverageOf(heatmap);
+    QVERIFY(coverage.cells.empty());
+    QVERIFY(coverage.caption.isEmpty());
+}
+
+QTEST_MAIN(TestSceneContent)
+#include "test_scene_content.moc"
