@@ -2,6 +2,7 @@
 
 #include "BenchFigures.h"
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "HotPathBench.h"
 
 #include <QCommandLineParser>
@@ -18,35 +19,48 @@ namespace {
 
 const QString kCommand = QStringLiteral("bench");
 
-} // namespace
+struct BenchSettings {
+    bool quick = false;
+    bool json = false;
+    std::optional<QString> keptPath; ///< --keep-session
+};
 
-int runBenchCommand(const QStringList &arguments)
+CommandOptions<BenchSettings> benchOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Measures the station's hot paths headless, on generated data of realistic shape: frame decoding, the "
-        "estimators, the pipeline from bytes to tracked positions, recording, replay of a three-board session "
-        "(one hour; --quick: five minutes) and seeking in it, the covariance map of the paper's sweep and chart "
-        "decimation. Prints a table with the budgets beside the figures."));
-    const QCommandLineOption quickOption(QStringLiteral("quick"), QStringLiteral("A short run (under 30 s) for CI."));
-    const QCommandLineOption jsonOption(QStringLiteral("json"),
-                                        QStringLiteral("Also print the figures as one JSON object on the last line."));
-    const QCommandLineOption keepOption(
-        QStringLiteral("keep-session"),
-        QStringLiteral("Keep the recording of the simulated session at FILE.db (refused when it exists), "
-                       "e.g. for reloki-station --bench --replay FILE.db."),
-        QStringLiteral("FILE.db"));
-    parser.addOptions({quickOption, jsonOption, keepOption});
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
-    const bool quick = parser.isSet(quickOption);
-    const QString keptPath = parser.value(keepOption);
-    if (parser.isSet(keepOption) && (keptPath.trimmed().isEmpty() || QFileInfo::exists(keptPath))) {
-        printError(kCommand, keptPath.trimmed().isEmpty()
-                                 ? QStringLiteral("--keep-session needs a file name")
-                                 : QStringLiteral("%1 exists: --keep-session makes a new file").arg(keptPath));
-        return ExitUsageError;
-    }
+    const QCommandLineOption quick = makeOption("quick", QStringLiteral("A short run (under 30 s) for CI."));
+    const QCommandLineOption json =
+        jsonOption(QStringLiteral("Also print the figures as one JSON object on the last line."));
+    const QCommandLineOption keep =
+        makeOption("keep-session",
+                   QStringLiteral("Keep the recording of the simulated session at FILE.db (refused when it exists), "
+                                  "e.g. for reloki-station --bench --replay FILE.db."),
+                   "FILE.db");
+    CommandOptions<BenchSettings> options(
+        kCommand,
+        QStringLiteral(
+            "Measures the station's hot paths headless, on generated data of realistic shape: frame decoding, the "
+            "estimators, the pipeline from bytes to tracked positions, recording, replay of a three-board session "
+            "(one hour; --quick: five minutes) and seeking in it, the covariance map of the paper's sweep and chart "
+            "decimation. Prints a table with the budgets beside the figures."));
+    options.add(quick, readFlag(quick, &BenchSettings::quick));
+    options.add(json, readFlag(json, &BenchSettings::json));
+    options.add(keep, [keep](const QCommandLineParser &parser, BenchSettings &settings) -> OptionCheck {
+        if (!parser.isSet(keep))
+            return std::nullopt;
+        const QString path = parser.value(keep);
+        if (path.trimmed().isEmpty())
+            return refuse(QStringLiteral("--keep-session needs a file name"));
+        if (QFileInfo::exists(path))
+            return refuse(QStringLiteral("%1 exists: --keep-session makes a new file").arg(path));
+        settings.keptPath = path;
+        return std::nullopt;
+    });
+    return options;
+}
+
+int runBench(const BenchSettings &settings)
+{
+    const bool quick = settings.quick;
     const bench::HotPathWorkload work = quick ? bench::HotPathWorkload::quick() : bench::HotPathWorkload::full();
     const double startS = bench::clockSeconds(CLOCK_MONOTONIC);
 
@@ -56,7 +70,7 @@ int runBenchCommand(const QStringList &arguments)
                    QStringLiteral("cannot make a temporary folder for the recording: %1").arg(folder.errorString()));
         return ExitDataError;
     }
-    const QString path = parser.isSet(keepOption) ? keptPath : folder.filePath(QStringLiteral("bench-session.db"));
+    const QString path = settings.keptPath.value_or(folder.filePath(QStringLiteral("bench-session.db")));
     const Result<bench::HotPathRun> run = bench::measureHotPaths(work, path, [](const char *stage) {
         std::fprintf(stderr, "reloki bench: %s...\n", stage);
         std::fflush(stderr);
@@ -91,7 +105,7 @@ int runBenchCommand(const QStringList &arguments)
     const double peakMb = bench::peakResidentMb();
     std::printf("peak memory %s MB; whole run %.1f s\n", qPrintable(bench::figure(peakMb, 0)),
                 bench::clockSeconds(CLOCK_MONOTONIC) - startS);
-    if (parser.isSet(jsonOption)) {
+    if (settings.json) {
         QJsonObject object;
         for (const bench::HotPathFigure &figure : figures)
             object.insert(figure.key, bench::jsonNumber(figure.value));
@@ -106,5 +120,9 @@ int runBenchCommand(const QStringList &arguments)
     std::fflush(stdout);
     return ExitOk;
 }
+
+} // namespace
+
+int runBenchCommand(const QStringList &arguments) { return benchOptions().run(arguments, runBench); }
 
 } // namespace reloki::cli

@@ -5,6 +5,7 @@
 # Built once, linked by both.
 add_library(reloki_cli_support STATIC
   CliCommon.h CliCommon.cpp
+  CommandOptions.h CommandOptions.cpp
 )
 add_library(reloki::cli_support ALIAS reloki_cli_support)
 target_include_directories(reloki_cli_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

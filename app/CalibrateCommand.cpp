@@ -8,6 +8,7 @@
 #include "CalibrationResult.h"
 #include "CalibrationRun.h"
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "Direction.h"
 
 #include <QCommandLineParser>
@@ -43,131 +44,125 @@ QString signedCentimetres(double metres)
     return (metres >= 0.0 ? QStringLiteral("+") : QString()) + centimetres(metres);
 }
 
-/// A whole number in [minimum, maximum] from an option, or why not.
-std::optional<int> boundedInt(const QCommandLineParser &parser, const QCommandLineOption &option, int fallback,
-                              int minimum, int maximum)
+/// A row's reader: a whole number in [minimum, maximum] (the option not
+/// given: left as it is) into `field(options)`.
+template <class Field>
+CommandOptions<CalibrateOptions>::Reader boundedInt(const QCommandLineOption &option, int minimum, int maximum,
+                                                    Field field)
 {
-    if (!parser.isSet(option))
-        return fallback;
-    bool ok = false;
-    const int value = parser.value(option).trimmed().toInt(&ok);
-    if (!ok || value < minimum || value > maximum) {
-        printError(kCommand, QStringLiteral("--%1 must be a whole number within %2..%3, got '%4'")
-                                 .arg(option.names().first())
-                                 .arg(minimum)
-                                 .arg(maximum)
-                                 .arg(parser.value(option)));
-        return std::nullopt;
-    }
-    return value;
+    return
+        [option, minimum, maximum, field](const QCommandLineParser &parser, CalibrateOptions &options) -> OptionCheck {
+            if (!parser.isSet(option))
+                return std::nullopt;
+            bool ok = false;
+            const int value = parser.value(option).trimmed().toInt(&ok);
+            if (!ok || value < minimum || value > maximum)
+                return refuse(QStringLiteral("--%1 must be a whole number within %2..%3, got '%4'")
+                                  .arg(option.names().first())
+                                  .arg(minimum)
+                                  .arg(maximum)
+                                  .arg(parser.value(option)));
+            field(options, value);
+            return std::nullopt;
+        };
 }
 
-std::optional<Eigen::Vector3d> parseDirection(const QString &text)
+OptionCheck readDirection(const QString &text, CalibrationPose &pose)
 {
     const QStringList parts = text.split(QLatin1Char(','));
-    if (parts.size() != 2) {
-        printError(kCommand, QStringLiteral("--direction takes AZ_DEG,EL_DEG, got '%1'").arg(text));
-        return std::nullopt;
-    }
+    if (parts.size() != 2)
+        return refuse(QStringLiteral("--direction takes AZ_DEG,EL_DEG, got '%1'").arg(text));
     const std::optional<double> azimuth = parseFiniteNumber(parts[0]);
     const std::optional<double> elevation = parseFiniteNumber(parts[1]);
-    if (!azimuth || !elevation || *elevation < -90.0 || *elevation > 90.0) {
-        printError(
-            kCommand,
+    if (!azimuth || !elevation || *elevation < -90.0 || *elevation > 90.0)
+        return refuse(
             QStringLiteral("--direction takes AZ_DEG,EL_DEG with the elevation within -90..90, got '%1'").arg(text));
-        return std::nullopt;
-    }
-    return directionFromAzEl(degToRad(*azimuth), degToRad(*elevation));
+    pose.direction = directionFromAzEl(degToRad(*azimuth), degToRad(*elevation));
+    return std::nullopt;
 }
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, CalibrateOptions &options)
+CommandOptions<CalibrateOptions> calibrateOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Calibrate the board's six per-pair phase biases (and its TWR range offset) from readings at known poses: "
-        "the board's sweep cell markers, or a fixed pose given with --direction and/or --distance. Prints the biases "
-        "and the bearing error before and after on the same readings; --write writes them, verified by read-back."));
-    const QCommandLineOption port = portOption();
-    const QCommandLineOption readings(
-        QStringLiteral("readings"),
-        QStringLiteral("Readings to use after the warm-up (default %1).").arg(kDefaultReadings), QStringLiteral("N"));
-    const QCommandLineOption warmUp(
-        QStringLiteral("warm-up"), QStringLiteral("First usable readings to discard (default %1).").arg(kDefaultWarmUp),
-        QStringLiteral("N"));
-    const QCommandLineOption direction(QStringLiteral("direction"),
-                                       QStringLiteral("Fixed pose: the neighbour's azimuth and elevation in the board "
-                                                      "frame, degrees (for a board that sends no cell markers)."),
-                                       QStringLiteral("AZ_DEG,EL_DEG"));
-    const QCommandLineOption distance(QStringLiteral("distance"),
-                                      QStringLiteral("Fixed pose: the true distance to the neighbour in metres; "
-                                                     "calibrates the range offset."),
-                                      QStringLiteral("M"));
-    const QCommandLineOption neighbour(
-        QStringLiteral("neighbour"), QStringLiteral("Use only this neighbour's RPPs (needed when several are heard)."),
-        QStringLiteral("ID"));
-    const QCommandLineOption write(
-        QStringLiteral("write"),
-        QStringLiteral("Write the calibrated values to the board, each verified by read-back."));
-    const QCommandLineOption save(QStringLiteral("save"),
-                                  QStringLiteral("With --write: save the parameters to flash once all are verified."));
-    const QCommandLineOption timeout(
-        QStringLiteral("timeout"),
+    const QCommandLineOption port = boardPortOption();
+    const QCommandLineOption readings = makeOption(
+        "readings", QStringLiteral("Readings to use after the warm-up (default %1).").arg(kDefaultReadings), "N");
+    const QCommandLineOption warmUp = makeOption(
+        "warm-up", QStringLiteral("First usable readings to discard (default %1).").arg(kDefaultWarmUp), "N");
+    const QCommandLineOption direction =
+        makeOption("direction",
+                   QStringLiteral("Fixed pose: the neighbour's azimuth and elevation in the board frame, degrees (for "
+                                  "a board that sends no cell markers)."),
+                   "AZ_DEG,EL_DEG");
+    const QCommandLineOption distance = makeOption(
+        "distance",
+        QStringLiteral("Fixed pose: the true distance to the neighbour in metres; calibrates the range offset."), "M");
+    const QCommandLineOption neighbour = makeOption(
+        "neighbour", QStringLiteral("Use only this neighbour's RPPs (needed when several are heard)."), "ID");
+    const QCommandLineOption write =
+        makeOption("write", QStringLiteral("Write the calibrated values to the board, each verified by read-back."));
+    const QCommandLineOption save =
+        makeOption("save", QStringLiteral("With --write: save the parameters to flash once all are verified."));
+    const QCommandLineOption timeout = makeOption(
+        "timeout",
         QStringLiteral("Give up when the readings are not in after S seconds (default %1).").arg(kDefaultTimeoutS),
-        QStringLiteral("S"));
-    parser.addOptions({port, readings, warmUp, direction, distance, neighbour, write, save, timeout});
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
-    const std::optional<QString> portName = requiredPort(parser, port, kCommand);
-    if (!portName)
-        return ExitUsageError;
+        "S");
 
-    options.port = *portName;
-    const std::optional<int> readingCount = boundedInt(parser, readings, kDefaultReadings, 1, 1000000);
-    const std::optional<int> warmUpCount = boundedInt(parser, warmUp, kDefaultWarmUp, 0, 100000);
-    const std::optional<int> neighbourId = boundedInt(parser, neighbour, 0, 1, 65534);
-    if (!readingCount || !warmUpCount || !neighbourId)
-        return ExitUsageError;
-    options.collector.readings = static_cast<std::size_t>(*readingCount);
-    options.collector.warmUp = static_cast<std::size_t>(*warmUpCount);
-    if (parser.isSet(neighbour))
-        options.collector.neighbour = static_cast<std::uint16_t>(*neighbourId);
-
-    if (parser.isSet(direction) || parser.isSet(distance)) {
-        CalibrationPose pose;
-        if (parser.isSet(direction)) {
-            pose.direction = parseDirection(parser.value(direction));
-            if (!pose.direction)
-                return ExitUsageError;
-        }
-        if (parser.isSet(distance)) {
-            pose.distanceM = parseFiniteNumber(parser.value(distance));
-            if (!pose.distanceM || *pose.distanceM <= 0.0 || *pose.distanceM > 1000.0) {
-                printError(kCommand, QStringLiteral("--distance must be a distance in metres within 0..1000, got '%1'")
-                                         .arg(parser.value(distance)));
-                return ExitUsageError;
-            }
-        }
-        options.collector.fixedPose = pose;
-    }
-
-    options.write = parser.isSet(write);
-    options.save = parser.isSet(save);
-    if (options.save && !options.write) {
-        printError(kCommand, QStringLiteral("--save saves what --write writes: give both"));
-        return ExitUsageError;
-    }
-    if (parser.isSet(timeout)) {
+    CommandOptions<CalibrateOptions> options(
+        kCommand,
+        QStringLiteral("Calibrate the board's six per-pair phase biases (and its TWR range offset) from readings at "
+                       "known poses: the board's sweep cell markers, or a fixed pose given with --direction and/or "
+                       "--distance. Prints the biases and the bearing error before and after on the same readings; "
+                       "--write writes them, verified by read-back."));
+    options.add(port, [port](const QCommandLineParser &parser, CalibrateOptions &settings) {
+        settings.port = parser.value(port);
+        return requirePort(parser, port);
+    });
+    options.add(readings, boundedInt(readings, 1, 1000000, [](CalibrateOptions &o, int n) {
+                    o.collector.readings = static_cast<std::size_t>(n);
+                }));
+    options.add(warmUp, boundedInt(warmUp, 0, 100000, [](CalibrateOptions &o, int n) {
+                    o.collector.warmUp = static_cast<std::size_t>(n);
+                }));
+    options.add({direction, distance},
+                [direction, distance](const QCommandLineParser &parser, CalibrateOptions &settings) -> OptionCheck {
+                    if (!parser.isSet(direction) && !parser.isSet(distance))
+                        return std::nullopt;
+                    CalibrationPose pose;
+                    if (parser.isSet(direction)) {
+                        if (OptionCheck refusal = readDirection(parser.value(direction), pose))
+                            return refusal;
+                    }
+                    if (parser.isSet(distance)) {
+                        pose.distanceM = parseFiniteNumber(parser.value(distance));
+                        if (!pose.distanceM || *pose.distanceM <= 0.0 || *pose.distanceM > 1000.0)
+                            return refuse(
+                                QStringLiteral("--distance must be a distance in metres within 0..1000, got '%1'")
+                                    .arg(parser.value(distance)));
+                    }
+                    settings.collector.fixedPose = pose;
+                    return std::nullopt;
+                });
+    options.add(neighbour, boundedInt(neighbour, 1, 65534, [](CalibrateOptions &o, int id) {
+                    o.collector.neighbour = static_cast<std::uint16_t>(id);
+                }));
+    options.add({write, save}, [write, save](const QCommandLineParser &parser, CalibrateOptions &settings) {
+        settings.write = parser.isSet(write);
+        settings.save = parser.isSet(save);
+        if (settings.save && !settings.write)
+            return refuse(QStringLiteral("--save saves what --write writes: give both"));
+        return OptionCheck();
+    });
+    options.add(timeout, [timeout](const QCommandLineParser &parser, CalibrateOptions &settings) -> OptionCheck {
+        if (!parser.isSet(timeout))
+            return std::nullopt;
         const std::optional<double> seconds = parseFiniteNumber(parser.value(timeout));
-        if (!seconds || *seconds <= 0.0 || *seconds > 86400.0) {
-            printError(
-                kCommand,
+        if (!seconds || *seconds <= 0.0 || *seconds > 86400.0)
+            return refuse(
                 QStringLiteral("--timeout must be seconds within 0..86400, got '%1'").arg(parser.value(timeout)));
-            return ExitUsageError;
-        }
-        options.timeoutS = *seconds;
-    }
-    return std::nullopt;
+        settings.timeoutS = *seconds;
+        return std::nullopt;
+    });
+    return options;
 }
 
 /// What `reloki calibrate` tells the user to do, in terms of its options.
@@ -314,12 +309,11 @@ private:
 
 int runCalibrateCommand(const QStringList &arguments)
 {
-    CalibrateOptions options;
-    if (const std::optional<int> code = parseOptions(arguments, options))
-        return *code;
-    BoardTask task(options.port, kCommand);
-    Calibration calibration(task, std::move(options));
-    return task.exec([&task] { task.client().readAll(); });
+    return calibrateOptions().run(arguments, [](CalibrateOptions &options) {
+        BoardTask task(options.port, kCommand);
+        Calibration calibration(task, std::move(options));
+        return task.exec([&task] { task.client().readAll(); });
+    });
 }
 
 } // namespace reloki::cli

@@ -27,16 +27,15 @@ enum ExitCode : int {
 /// Prints "reloki <command>: <message>" on stderr.
 void printError(const QString &command, const QString &message);
 
-// How every command reads its options: its parser is
-//     std::optional<int> parseOptions(const QStringList &arguments, Settings &settings);
-// nullopt to go on with `settings` filled in, else the exit code, the
-// problem already reported or --help printed (as parseCommandOptions and
-// parseOptionsOnly below), so a command starts
-//     if (const std::optional<int> code = parseOptions(arguments, settings))
-//         return *code;
-// A reader of one option or of a group of them (SimOptions, readNumberOption,
-// reestimationOverrides) returns Result<T>, its error a message naming the
-// option, which the parser reports with usageError.
+// How every command reads its options: one table (CommandOptions.h) declares
+// each option (names, value name, description, default) and how it is read
+// and checked into the command's settings, and opens the command's run:
+//     return commandOptions().run(arguments, runCommand);
+// runs runCommand(settings) once every row is read, else ends with the exit
+// code, the problem already reported or --help printed (parseOptionsOnly
+// below). A row's reader returns an OptionCheck, its refusal a message naming
+// the option; a reader of a group of options (SimOptions, readNumberOption,
+// reestimationOverrides) returns Result<T>, whose error a row refuses with.
 
 /// Adds --help and parses a subcommand's options: nullopt to go on, else
 /// the exit code (help printed: 0; a parse error reported: 2).

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "PipelineRecording.h"
 
 #include <QCommandLineOption>
@@ -12,18 +13,23 @@
 
 namespace reloki::cli {
 
-/// --output FILE.db (required) and --force of a command that records.
-struct RecordingFileOptions {
-    QCommandLineOption output{QStringLiteral("output"), QStringLiteral("The session file to create (required)."),
-                              QStringLiteral("FILE.db")};
-    QCommandLineOption force{QStringLiteral("force"),
-                             QStringLiteral("Replace FILE.db when it exists (default: refuse).")};
-
-    /// Reads the file and whether to replace it; nullopt to go on, else the
-    /// exit code (--output missing, reported).
-    std::optional<int> read(const QCommandLineParser &parser, const QString &command, QString &path,
-                            bool &replace) const;
-};
+/// Adds --output FILE.db (required) and --force, of a command that records,
+/// to its table: read into the settings' `output` and `force`.
+template <class Settings>
+void addRecordingFile(CommandOptions<Settings> &options)
+{
+    const QCommandLineOption output =
+        makeOption("output", QStringLiteral("The session file to create (required)."), "FILE.db");
+    const QCommandLineOption force =
+        makeOption("force", QStringLiteral("Replace FILE.db when it exists (default: refuse)."));
+    options.add({output, force}, [output, force](const QCommandLineParser &parser, Settings &settings) -> OptionCheck {
+        if (!parser.isSet(output) || parser.value(output).trimmed().isEmpty())
+            return refuse(QStringLiteral("--output FILE.db is required"));
+        settings.output = parser.value(output);
+        settings.force = parser.isSet(force);
+        return std::nullopt;
+    });
+}
 
 /// Why a recording could not start, on stderr as `record` and `sweep` say
 /// it: the problem, and where --force would replace the file, that it would.

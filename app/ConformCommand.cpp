@@ -1,7 +1,7 @@
 #include "ConformCommand.h"
 
-#include "BoardTask.h"
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "Conformance.h"
 #include "SerialLink.h"
 
@@ -18,42 +18,54 @@ namespace {
 
 const QString kCommand = QStringLiteral("conform");
 
-} // namespace
+struct ConformSettings {
+    QString port;
+    ConformanceOptions suite;
+    bool json = false;
+};
 
-int runConformCommand(const QStringList &arguments)
+CommandOptions<ConformSettings> conformOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(
+    const QCommandLineOption port = boardPortOption();
+    const QCommandLineOption duration = makeOption(
+        "duration", QStringLiteral("Listen to the board's stream S seconds before the requests (default 10)."), "S",
+        QStringLiteral("10"));
+    const QCommandLineOption writes = makeOption(
+        "allow-writes",
+        QStringLiteral("Also set parameters, save, reset and reboot the board; every parameter is put back."));
+    const QCommandLineOption json = jsonOption(QStringLiteral("End with the results as one JSON object."));
+    CommandOptions<ConformSettings> options(
+        kCommand,
         QStringLiteral("Check a board against the numbered requirements of docs/protocol.md: one line per requirement, "
                        "exit 0 when all pass, 1 when one fails."));
-    const QCommandLineOption port = portOption();
-    const QCommandLineOption durationOption(QStringLiteral("duration"),
-                                            QStringLiteral("Listen to the board's stream S seconds before the "
-                                                           "requests (default 10)."),
-                                            QStringLiteral("S"), QStringLiteral("10"));
-    const QCommandLineOption writesOption(
-        QStringLiteral("allow-writes"),
-        QStringLiteral("Also set parameters, save, reset and reboot the board; every parameter is put back."));
-    const QCommandLineOption jsonOption(QStringLiteral("json"),
-                                        QStringLiteral("End with the results as one JSON object."));
-    parser.addOptions({port, durationOption, writesOption, jsonOption});
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
-    const std::optional<QString> portName = requiredPort(parser, port, kCommand);
-    if (!portName)
-        return ExitUsageError;
-    ConformanceOptions options;
-    const std::optional<double> duration = parseFiniteNumber(parser.value(durationOption));
-    if (!duration || !(*duration > 0.0) || *duration > 3600.0)
-        return usageError(kCommand, QStringLiteral("--duration must be a number of seconds within 0..3600, got '%1'")
-                                        .arg(parser.value(durationOption)));
-    options.listenS = *duration;
-    options.allowWrites = parser.isSet(writesOption);
+    options.add(port, [port](const QCommandLineParser &parser, ConformSettings &settings) {
+        settings.port = parser.value(port);
+        return requirePort(parser, port);
+    });
+    options.add(duration, [duration](const QCommandLineParser &parser, ConformSettings &settings) -> OptionCheck {
+        const std::optional<double> seconds = parseFiniteNumber(parser.value(duration));
+        if (!seconds || !(*seconds > 0.0) || *seconds > 3600.0)
+            return refuse(QStringLiteral("--duration must be a number of seconds within 0..3600, got '%1'")
+                              .arg(parser.value(duration)));
+        settings.suite.listenS = *seconds;
+        return std::nullopt;
+    });
+    options.add(writes, [writes](const QCommandLineParser &parser, ConformSettings &settings) -> OptionCheck {
+        settings.suite.allowWrites = parser.isSet(writes);
+        return std::nullopt;
+    });
+    options.add(json, readFlag(json, &ConformSettings::json));
+    return options;
+}
+
+int runConformance(ConformSettings &settings)
+{
+    ConformanceOptions &options = settings.suite;
     options.stopRequested = &installStopSignalHandlers();
 
-    SerialLinkSettings settings;
-    settings.portName = *portName;
-    SerialLink link(settings);
+    SerialLinkSettings linkSettings;
+    linkSettings.portName = settings.port;
+    SerialLink link(linkSettings);
     ConformanceSuite suite(link, options);
     const Result<std::vector<RequirementResult>> results = suite.run();
     if (!results) {
@@ -73,7 +85,7 @@ int runConformCommand(const QStringList &arguments)
                                         {QStringLiteral("seen"), QString::fromStdString(result.seen)}});
     }
     const int failed = static_cast<int>(results->size()) - passed;
-    if (parser.isSet(jsonOption)) {
+    if (settings.json) {
         // Written by hand: QJsonObject sorts its keys, the summary reads passed, failed, requirements.
         std::printf("{\"passed\": %d, \"failed\": %d, \"requirements\": %s}\n", passed, failed,
                     QJsonDocument(requirements).toJson(QJsonDocument::Compact).constData());
@@ -81,5 +93,9 @@ int runConformCommand(const QStringList &arguments)
     std::fflush(stdout);
     return failed == 0 ? ExitOk : ExitDataError;
 }
+
+} // namespace
+
+int runConformCommand(const QStringList &arguments) { return conformOptions().run(arguments, runConformance); }
 
 } // namespace reloki::cli

@@ -25,67 +25,65 @@ const QString kCommand = QStringLiteral("record");
 
 struct RecordSettings {
     QStringList ports;
+    bool simulate = false;
     std::optional<sim::SimLinkSettings> simulation; ///< set with --simulate
     double durationS = 0.0;                         ///< 0: until SIGINT/SIGTERM
     QString output;
     bool force = false;
 };
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, RecordSettings &settings)
+CommandOptions<RecordSettings> recordOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Record every frame, measurement and estimate of the boards to one session file (docs/file-formats.md), "
-        "until --duration or SIGINT/SIGTERM. Prints a summary line at the end."));
-    const QCommandLineOption portOption(
-        QStringLiteral("port"), QStringLiteral("Serial port of a board (repeat the option for several boards)."),
-        QStringLiteral("PORT"));
-    const QCommandLineOption simulateOption(
-        QStringLiteral("simulate"),
+    const QCommandLineOption port =
+        makeOption("port", QStringLiteral("Serial port of a board (repeat the option for several boards)."), "PORT");
+    const QCommandLineOption simulate = simulateOption(
         QStringLiteral("Record the in-process simulated boards of the scenario (every board, the receiver first)."));
-    const QCommandLineOption durationOption(QStringLiteral("duration"),
-                                            QStringLiteral("Stop after S seconds (default: until SIGINT/SIGTERM)."),
-                                            QStringLiteral("S"));
-    const RecordingFileOptions file;
-    parser.addOptions({portOption, simulateOption, durationOption, file.output, file.force});
-    const SimOptions simOptions;
-    simOptions.addTo(parser);
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
+    const QCommandLineOption duration =
+        makeOption("duration", QStringLiteral("Stop after S seconds (default: until SIGINT/SIGTERM)."), "S");
 
-    settings.ports = parser.values(portOption);
-    const bool simulate = parser.isSet(simulateOption);
-    if (simulate == !settings.ports.isEmpty())
-        return usageError(kCommand, QStringLiteral("give either --port PORT (one or more) or --simulate"));
-    for (const QString &port : settings.ports) {
-        if (port.trimmed().isEmpty())
-            return usageError(kCommand, QStringLiteral("--port needs a port name"));
-    }
-    if (const std::optional<int> code = file.read(parser, kCommand, settings.output, settings.force))
-        return *code;
-    if (parser.isSet(durationOption)) {
-        const Result<double> duration = readNumberOption(parser, durationOption, true);
-        if (!duration)
-            return usageError(kCommand, duration.error());
-        settings.durationS = *duration;
-    }
-
-    if (!simulate) {
-        if (const std::optional<std::string> given = simOptions.firstGiven(parser))
-            return usageError(kCommand, QString::fromStdString(*given) + QStringLiteral(" applies to --simulate only"));
-        return std::nullopt;
-    }
-    Result<sim::ScenarioConfig> scenario = simOptions.scenario(parser);
-    if (!scenario)
-        return usageError(kCommand, scenario.error());
-    Result<sim::FaultConfig> faults = simOptions.faults(parser);
-    if (!faults)
-        return usageError(kCommand, faults.error());
-    settings.simulation = sim::SimLinkSettings{};
-    settings.simulation->scenario = std::move(scenario).value();
-    settings.simulation->faults = std::move(faults).value();
-    return std::nullopt;
+    CommandOptions<RecordSettings> options(
+        kCommand,
+        QStringLiteral("Record every frame, measurement and estimate of the boards to one session file "
+                       "(docs/file-formats.md), until --duration or SIGINT/SIGTERM. Prints a summary line at the "
+                       "end."));
+    options.add({port, simulate}, [port, simulate](const QCommandLineParser &parser, RecordSettings &settings) {
+        settings.ports = parser.values(port);
+        settings.simulate = parser.isSet(simulate);
+        if (settings.simulate == !settings.ports.isEmpty())
+            return refuse(QStringLiteral("give either --port PORT (one or more) or --simulate"));
+        for (const QString &name : settings.ports) {
+            if (name.trimmed().isEmpty())
+                return refuse(QStringLiteral("--port needs a port name"));
+        }
+        return OptionCheck();
+    });
+    options.add(duration, [duration](const QCommandLineParser &parser, RecordSettings &settings) -> OptionCheck {
+        if (!parser.isSet(duration))
+            return std::nullopt;
+        return readNumber<RecordSettings>(duration, true,
+                                          [](RecordSettings &s) -> double & { return s.durationS; })(parser, settings);
+    });
+    addRecordingFile(options);
+    addSimOptions(
+        options,
+        [](const SimOptions &simOptions, const QCommandLineParser &parser, RecordSettings &settings) -> OptionCheck {
+            if (!settings.simulate) {
+                if (const std::optional<std::string> given = simOptions.firstGiven(parser))
+                    return refuse(QString::fromStdString(*given) + QStringLiteral(" applies to --simulate only"));
+                return std::nullopt;
+            }
+            Result<sim::ScenarioConfig> scenario = simOptions.scenario(parser);
+            if (!scenario)
+                return refuse(scenario.error());
+            Result<sim::FaultConfig> faults = simOptions.faults(parser);
+            if (!faults)
+                return refuse(faults.error());
+            settings.simulation = sim::SimLinkSettings{};
+            settings.simulation->scenario = std::move(scenario).value();
+            settings.simulation->faults = std::move(faults).value();
+            return std::nullopt;
+        });
+    return options;
 }
 
 /// Runs the pipeline with the recording tap until the duration, a stop
@@ -184,11 +182,10 @@ private:
 
 int runRecordCommand(const QStringList &arguments)
 {
-    RecordSettings settings;
-    if (const std::optional<int> code = parseOptions(arguments, settings))
-        return *code;
-    RecordRun run(settings, installStopSignalHandlers());
-    return execRecording(run);
+    return recordOptions().run(arguments, [](const RecordSettings &settings) {
+        RecordRun run(settings, installStopSignalHandlers());
+        return execRecording(run);
+    });
 }
 
 } // namespace reloki::cli

@@ -1,6 +1,7 @@
 #include "SimCommand.h"
 
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "PtySim.h"
 #include "SimOptions.h"
 
@@ -16,92 +17,86 @@ namespace {
 
 const QString kCommand = QStringLiteral("sim");
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, sim::PtySimSettings &settings)
+CommandOptions<sim::PtySimSettings> simCommandOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Serve one simulated ReLoki board on a pseudo-terminal. Prints 'PTY <path>' first. Times are simulated "
-        "seconds (wall seconds times --speed)."));
-    const QCommandLineOption ptyOption(QStringLiteral("pty"),
-                                       QStringLiteral("Serve the board on a pseudo-terminal (required)."));
-    const QCommandLineOption boardOption(QStringLiteral("board"),
-                                         QStringLiteral("Board to serve (default: the static receiver, N in the paper "
-                                                        "scenario, 1 on the sweep rig)."),
-                                         QStringLiteral("ID"));
-    const QCommandLineOption durationOption(
-        QStringLiteral("duration"), QStringLiteral("Stop after S simulated seconds (default: until SIGINT/SIGTERM)."),
-        QStringLiteral("S"));
-    const QCommandLineOption speedOption(QStringLiteral("speed"),
-                                         QStringLiteral("Simulated seconds per second (default 1)."),
-                                         QStringLiteral("X"), QStringLiteral("1"));
-    const QCommandLineOption linkOption(QStringLiteral("link"),
-                                        QStringLiteral("Keep a symlink at PATH to the current pseudo-terminal."),
-                                        QStringLiteral("PATH"));
-    parser.addOptions({ptyOption, boardOption, durationOption, speedOption, linkOption});
-    const SimOptions simOptions;
-    simOptions.addTo(parser);
-    simOptions.addMisbehaviourOptionTo(parser);
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
-    if (!parser.isSet(ptyOption))
-        return usageError(kCommand,
-                          QStringLiteral("--pty is required (the in-process simulator runs inside reloki-station)"));
+    const QCommandLineOption pty =
+        makeOption("pty", QStringLiteral("Serve the board on a pseudo-terminal (required)."));
+    const QCommandLineOption board = makeOption(
+        "board",
+        QStringLiteral("Board to serve (default: the static receiver, N in the paper scenario, 1 on the sweep rig)."),
+        "ID");
+    const QCommandLineOption duration =
+        makeOption("duration", QStringLiteral("Stop after S simulated seconds (default: until SIGINT/SIGTERM)."), "S");
+    const QCommandLineOption speed =
+        makeOption("speed", QStringLiteral("Simulated seconds per second (default 1)."), "X", QStringLiteral("1"));
+    const QCommandLineOption link =
+        makeOption("link", QStringLiteral("Keep a symlink at PATH to the current pseudo-terminal."), "PATH");
 
-    Result<sim::ScenarioConfig> parsedScenario = simOptions.scenario(parser);
-    if (!parsedScenario)
-        return usageError(kCommand, parsedScenario.error());
-    settings.scenario = std::move(parsedScenario).value();
-    const sim::ScenarioConfig &scenario = settings.scenario;
-
-    settings.boardId = scenario.defaultBoard();
-    if (parser.isSet(boardOption)) {
+    CommandOptions<sim::PtySimSettings> options(
+        kCommand, QStringLiteral("Serve one simulated ReLoki board on a pseudo-terminal. Prints 'PTY <path>' first. "
+                                 "Times are simulated seconds (wall seconds times --speed)."));
+    options.add(pty, [pty](const QCommandLineParser &parser, sim::PtySimSettings &) -> OptionCheck {
+        if (!parser.isSet(pty))
+            return refuse(QStringLiteral("--pty is required (the in-process simulator runs inside reloki-station)"));
+        return std::nullopt;
+    });
+    // The board is checked against the scenario, read with the simulator's options below.
+    options.add({board, duration, speed, link});
+    addSimOptions(
+        options,
+        [](const SimOptions &simOptions, const QCommandLineParser &parser,
+           sim::PtySimSettings &settings) -> OptionCheck {
+            Result<sim::ScenarioConfig> scenario = simOptions.scenario(parser);
+            if (!scenario)
+                return refuse(scenario.error());
+            settings.scenario = std::move(scenario).value();
+            Result<sim::FaultConfig> faults = simOptions.faults(parser);
+            if (!faults)
+                return refuse(faults.error());
+            settings.faults = std::move(faults).value();
+            Result<std::vector<sim::Misbehaviour>> misbehaviours = simOptions.misbehaviours(parser);
+            if (!misbehaviours)
+                return refuse(misbehaviours.error());
+            settings.misbehaviours = std::move(misbehaviours).value();
+            return std::nullopt;
+        },
+        true);
+    options.check([board](const QCommandLineParser &parser, sim::PtySimSettings &settings) -> OptionCheck {
+        const sim::ScenarioConfig &scenario = settings.scenario;
+        settings.boardId = scenario.defaultBoard();
+        if (!parser.isSet(board))
+            return std::nullopt;
         bool ok = false;
-        const int board = parser.value(boardOption).trimmed().toInt(&ok);
-        if (!ok || board < 1 || board > scenario.boardCount())
-            return usageError(kCommand, "--board must be within 1.." + std::to_string(scenario.boardCount()) +
-                                            " for this scenario, got '" + parser.value(boardOption).toStdString() +
-                                            "'");
-        settings.boardId = static_cast<std::uint16_t>(board);
-    }
-
-    if (parser.isSet(durationOption)) {
-        const Result<double> duration = readNumberOption(parser, durationOption, true);
-        if (!duration)
-            return usageError(kCommand, duration.error());
-        settings.durationS = *duration;
-    }
-    const Result<double> speed = readNumberOption(parser, speedOption, true);
-    if (!speed)
-        return usageError(kCommand, speed.error());
-    settings.speed = *speed;
-    if (settings.speed > 1000.0)
-        return usageError(kCommand,
-                          "--speed must be at most 1000, got '" + parser.value(speedOption).toStdString() + "'");
-    Result<sim::FaultConfig> faults = simOptions.faults(parser);
-    if (!faults)
-        return usageError(kCommand, faults.error());
-    settings.faults = std::move(faults).value();
-    Result<std::vector<sim::Misbehaviour>> misbehaviours = simOptions.misbehaviours(parser);
-    if (!misbehaviours)
-        return usageError(kCommand, misbehaviours.error());
-    settings.misbehaviours = std::move(misbehaviours).value();
-
-    if (parser.isSet(linkOption)) {
-        settings.linkPath = parser.value(linkOption).toStdString();
-        if (settings.linkPath.empty())
-            return usageError(kCommand, QStringLiteral("--link needs a path"));
-    }
-    return std::nullopt;
+        const int id = parser.value(board).trimmed().toInt(&ok);
+        if (!ok || id < 1 || id > scenario.boardCount())
+            return refuse("--board must be within 1.." + std::to_string(scenario.boardCount()) +
+                          " for this scenario, got '" + parser.value(board).toStdString() + "'");
+        settings.boardId = static_cast<std::uint16_t>(id);
+        return std::nullopt;
+    });
+    options.check([duration](const QCommandLineParser &parser, sim::PtySimSettings &settings) -> OptionCheck {
+        if (!parser.isSet(duration))
+            return std::nullopt;
+        return readNumber<sim::PtySimSettings>(
+            duration, true, [](sim::PtySimSettings &s) -> double & { return s.durationS; })(parser, settings);
+    });
+    options.check(
+        readNumber<sim::PtySimSettings>(speed, true, [](sim::PtySimSettings &s) -> double & { return s.speed; }));
+    options.check([speed, link](const QCommandLineParser &parser, sim::PtySimSettings &settings) -> OptionCheck {
+        if (settings.speed > 1000.0)
+            return refuse("--speed must be at most 1000, got '" + parser.value(speed).toStdString() + "'");
+        if (parser.isSet(link)) {
+            settings.linkPath = parser.value(link).toStdString();
+            if (settings.linkPath.empty())
+                return refuse(QStringLiteral("--link needs a path"));
+        }
+        return std::nullopt;
+    });
+    return options;
 }
 
-} // namespace
-
-int runSimCommand(const QStringList &arguments)
+int servePty(sim::PtySimSettings &settings)
 {
-    sim::PtySimSettings settings;
-    if (const std::optional<int> code = parseOptions(arguments, settings))
-        return *code;
     settings.log = [](const std::string &line) { printError(kCommand, QString::fromStdString(line)); };
 
     const std::atomic<bool> &stopRequested = installStopSignalHandlers();
@@ -141,5 +136,9 @@ int runSimCommand(const QStringList &arguments)
             .arg(stats.unplugs));
     return ExitOk;
 }
+
+} // namespace
+
+int runSimCommand(const QStringList &arguments) { return simCommandOptions().run(arguments, servePty); }
 
 } // namespace reloki::cli

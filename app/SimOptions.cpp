@@ -37,16 +37,6 @@ QString misbehaviourNames()
 
 } // namespace
 
-Result<double> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option, bool positive)
-{
-    const std::optional<double> value = parseFiniteNumber(parser.value(option));
-    if (!value || (positive ? !(*value > 0.0) : *value < 0.0))
-        return Error{"--" + option.names().first().toStdString() + " must be a " +
-                     (positive ? "positive" : "non-negative") + " number, got '" + parser.value(option).toStdString() +
-                     "'"};
-    return *value;
-}
-
 QCommandLineOption SimOptions::seedOption()
 {
     return QCommandLineOption(QStringLiteral("seed"), QStringLiteral("Seed of the whole simulation (default 1)."),

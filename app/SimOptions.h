@@ -1,5 +1,6 @@
 #pragma once
 
+#include "CommandOptions.h"
 #include "FaultInjector.h"
 #include "Result.h"
 #include "ScenarioConfig.h"
@@ -9,15 +10,12 @@
 #include <QCommandLineParser>
 
 #include <array>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
 namespace reloki::cli {
-
-/// A finite number option's value (positive, or with `positive` false
-/// non-negative); else the error naming the option.
-Result<double> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option, bool positive);
 
 /// The options that describe a simulated world and its faults, shared by
 /// every command that runs the simulator (`reloki sim --pty`, `reloki record
@@ -73,5 +71,23 @@ private:
     QCommandLineOption m_stallFor;
     QCommandLineOption m_misbehave;
 };
+
+/// Adds the simulator's options (SimOptions::addTo; with `misbehaviour`,
+/// --misbehave too) to a command's table, read by `read(simOptions, parser,
+/// settings)`.
+template <class Settings, class Read>
+void addSimOptions(CommandOptions<Settings> &options, Read read, bool misbehaviour = false)
+{
+    const auto simOptions = std::make_shared<const SimOptions>();
+    options.addGroup(
+        [simOptions, misbehaviour](QCommandLineParser &parser) {
+            simOptions->addTo(parser);
+            if (misbehaviour)
+                simOptions->addMisbehaviourOptionTo(parser);
+        },
+        [simOptions, read](const QCommandLineParser &parser, Settings &settings) {
+            return read(*simOptions, parser, settings);
+        });
+}
 
 } // namespace reloki::cli

@@ -24,80 +24,78 @@ struct SweepSettings {
     bool force = false;
 };
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, SweepSettings &settings)
+CommandOptions<SweepSettings> sweepOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Run the simulator's pan/tilt sweep (a receiver on a rig, one source) as fast as the computer allows and "
-        "record "
-        "it to a session file: every frame, the measurements, the board's and the station's estimates and a sweep_cell "
-        "marker per cell. Progress on stderr, a summary line at the end."));
-    const QCommandLineOption simulateOption(QStringLiteral("simulate"),
-                                            QStringLiteral("Sweep the in-process simulated boards (required)."));
-    const QCommandLineOption arrayOption = SimOptions::arrayOption();
-    const QCommandLineOption readingsOption(QStringLiteral("readings"),
-                                            QStringLiteral("Readings per cell (default 50)."), QStringLiteral("N"),
-                                            QStringLiteral("50"));
-    const QCommandLineOption gridOption(
-        QStringLiteral("grid"),
-        QStringLiteral(
-            "paper (pan -180..180 and tilt -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps; default), "
-            "coarse (45 deg steps, ranges 1.5 and 2.5 m) or between (the paper grid moved half a step: "
-            "pan -172.5..172.5, tilt -82.5..82.5)."),
-        QStringLiteral("paper|coarse|between"), QStringLiteral("paper"));
-    const QCommandLineOption seedOption = SimOptions::seedOption();
-    const QCommandLineOption boardSeedOption(
-        QStringLiteral("board-seed"),
+    const QCommandLineOption simulate =
+        simulateOption(QStringLiteral("Sweep the in-process simulated boards (required)."));
+    const QCommandLineOption array = SimOptions::arrayOption();
+    const QCommandLineOption readings =
+        makeOption("readings", QStringLiteral("Readings per cell (default 50)."), "N", QStringLiteral("50"));
+    const QCommandLineOption grid = makeOption(
+        "grid",
+        QStringLiteral("paper (pan -180..180 and tilt -90..90 in 15 deg steps, range 1.5..7.5 m in 1 m steps; "
+                       "default), coarse (45 deg steps, ranges 1.5 and 2.5 m) or between (the paper grid moved half a "
+                       "step: pan -172.5..172.5, tilt -82.5..82.5)."),
+        "paper|coarse|between", QStringLiteral("paper"));
+    const QCommandLineOption seed = SimOptions::seedOption();
+    const QCommandLineOption boardSeed = makeOption(
+        "board-seed",
         QStringLiteral("Seed of the boards themselves, their distortion and cable delays (default: the --seed): "
                        "sweeps with another --seed and the same --board-seed sweep the same boards."),
-        QStringLiteral("N"));
-    const QCommandLineOption rigBoardOption(
-        QStringLiteral("rig-board"),
+        "N");
+    const QCommandLineOption rigBoard = makeOption(
+        "rig-board",
         QStringLiteral("Put board N's hardware on the rig (1 to 16): its distortion field and delays as the paper "
                        "scenario with the same board seed gives board N (`reloki track --simulate --seed S` runs board "
                        "seed S), so that the sweep learns that board's correction. The rig still answers as board 1 "
                        "(default: the rig's own hardware)."),
-        QStringLiteral("N"));
-    const RecordingFileOptions file;
-    parser.addOptions({simulateOption, arrayOption, readingsOption, gridOption, seedOption, boardSeedOption,
-                       rigBoardOption, file.output, file.force});
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
+        "N");
 
-    if (!parser.isSet(simulateOption))
-        return usageError(
-            kCommand, QStringLiteral("--simulate is required (a sweep on a real rig runs from the station window)"));
-    if (const std::optional<int> code = file.read(parser, kCommand, settings.output, settings.force))
-        return *code;
-
-    settings.gridName = parser.value(gridOption).trimmed();
-    const std::optional<SweepGrid> grid = SweepGrid::named(settings.gridName.toStdString());
-    if (!grid)
-        return usageError(kCommand,
-                          QStringLiteral("--grid must be paper, coarse or between, got '%1'").arg(settings.gridName));
-
+    CommandOptions<SweepSettings> options(
+        kCommand,
+        QStringLiteral("Run the simulator's pan/tilt sweep (a receiver on a rig, one source) as fast as the computer "
+                       "allows and record it to a session file: every frame, the measurements, the board's and the "
+                       "station's estimates and a sweep_cell marker per cell. Progress on stderr, a summary line at "
+                       "the end."));
+    options.add(simulate, [simulate](const QCommandLineParser &parser, SweepSettings &) -> OptionCheck {
+        if (!parser.isSet(simulate))
+            return refuse(
+                QStringLiteral("--simulate is required (a sweep on a real rig runs from the station window)"));
+        return std::nullopt;
+    });
+    options.add({array, readings});
+    options.add(grid, [grid](const QCommandLineParser &parser, SweepSettings &settings) -> OptionCheck {
+        settings.gridName = parser.value(grid).trimmed();
+        if (!SweepGrid::named(settings.gridName.toStdString()))
+            return refuse(QStringLiteral("--grid must be paper, coarse or between, got '%1'").arg(settings.gridName));
+        return std::nullopt;
+    });
     // The simulator's own option parser reads the scenario, so --array,
     // --seed, --board-seed, --rig-board and --readings mean (and are checked) exactly as for `reloki sim`.
-    QCommandLineParser simParser;
-    const SimOptions simOptions;
-    simOptions.addTo(simParser);
-    QStringList simArguments{QStringLiteral("reloki"), QStringLiteral("--scenario=sweep"),
-                             QStringLiteral("--array=") + parser.value(arrayOption),
-                             QStringLiteral("--seed=") + parser.value(seedOption),
-                             QStringLiteral("--readings=") + parser.value(readingsOption)};
-    if (parser.isSet(boardSeedOption))
-        simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeedOption));
-    if (parser.isSet(rigBoardOption))
-        simArguments.append(QStringLiteral("--rig-board=") + parser.value(rigBoardOption));
-    if (!simParser.parse(simArguments))
-        return usageError(kCommand, simParser.errorText());
-    Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);
-    if (!scenario)
-        return usageError(kCommand, QString::fromStdString(scenario.error()));
-    settings.scenario = std::move(scenario).value();
-    settings.scenario.sweep.takeCellsOf(*grid);
-    return std::nullopt;
+    options.add({seed, boardSeed, rigBoard},
+                [=](const QCommandLineParser &parser, SweepSettings &settings) -> OptionCheck {
+                    QCommandLineParser simParser;
+                    const SimOptions simOptions;
+                    simOptions.addTo(simParser);
+                    QStringList simArguments{QStringLiteral("reloki"), QStringLiteral("--scenario=sweep"),
+                                             QStringLiteral("--array=") + parser.value(array),
+                                             QStringLiteral("--seed=") + parser.value(seed),
+                                             QStringLiteral("--readings=") + parser.value(readings)};
+                    if (parser.isSet(boardSeed))
+                        simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeed));
+                    if (parser.isSet(rigBoard))
+                        simArguments.append(QStringLiteral("--rig-board=") + parser.value(rigBoard));
+                    if (!simParser.parse(simArguments))
+                        return refuse(simParser.errorText());
+                    Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);
+                    if (!scenario)
+                        return refuse(scenario.error());
+                    settings.scenario = std::move(scenario).value();
+                    settings.scenario.sweep.takeCellsOf(*SweepGrid::named(settings.gridName.toStdString()));
+                    return std::nullopt;
+                });
+    addRecordingFile(options);
+    return options;
 }
 
 /// The simulated sweep's progress on stderr and its summary on stdout.
@@ -176,11 +174,10 @@ private:
 
 int runSweepCommand(const QStringList &arguments)
 {
-    SweepSettings settings;
-    if (const std::optional<int> code = parseOptions(arguments, settings))
-        return *code;
-    SweepPrinter sweep(settings, installStopSignalHandlers());
-    return execRecording(sweep);
+    return sweepOptions().run(arguments, [](const SweepSettings &settings) {
+        SweepPrinter sweep(settings, installStopSignalHandlers());
+        return execRecording(sweep);
+    });
 }
 
 } // namespace reloki::cli

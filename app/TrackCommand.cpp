@@ -3,6 +3,7 @@
 #include "Angles.h"
 #include "BoardEstimator.h"
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "SimOptions.h"
 #include "TrackingEvaluation.h"
 
@@ -43,122 +44,146 @@ Result<sim::ScenarioConfig> paperScenario(const QString &seed)
     return simOptions.scenario(simParser);
 }
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, TrackSettings &settings)
+/// A positive number row of the table into what `field` names.
+template <class Field>
+CommandOptions<TrackSettings>::Reader positive(const QCommandLineOption &option, Field field)
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Run the paper scenario (a static receiver, one agent circling, one on a curved path) in the simulator as fast "
-        "as the computer allows, estimate every RPP the receiver gets with the station's estimator, track each "
-        "neighbour with the constant-velocity Kalman filter and compare with the simulator's truth: RMS position error "
-        "of the raw estimates, of the filtered track and of the board's low-pass filter, and the filtered track's lag. "
-        "With --json, one JSON object on the last line."));
-    const QCommandLineOption simulateOption(QStringLiteral("simulate"),
-                                            QStringLiteral("Track the in-process simulated boards (required)."));
-    const QCommandLineOption seedOption = SimOptions::seedOption();
-    const QCommandLineOption durationOption(QStringLiteral("duration"),
-                                            QStringLiteral("Simulated seconds (default 60: three laps of the circle)."),
-                                            QStringLiteral("S"), QStringLiteral("60"));
-    const QCommandLineOption rangeSigmaOption(QStringLiteral("range-sigma"),
-                                              QStringLiteral("Range noise the tracker assumes, metres (default 0.1)."),
-                                              QStringLiteral("M"), QString::number(kDefaultRangeSigmaM));
-    const QCommandLineOption bearingSigmaOption(
-        QStringLiteral("bearing-sigma-deg"),
+    return readNumber<TrackSettings>(option, true, field);
+}
+
+/// --correction TABLE.json, for the station's estimates only.
+OptionCheck readCorrection(const QCommandLineParser &parser, const QCommandLineOption &correction,
+                           TrackSettings &settings)
+{
+    if (!parser.isSet(correction))
+        return std::nullopt;
+    if (settings.method == StationMethod::Board)
+        return refuse(QStringLiteral("--correction applies to the station's estimates, not to --method board"));
+    settings.correctionPath = parser.value(correction);
+    Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(settings.correctionPath);
+    if (!table)
+        return refuse(table.error());
+    settings.correction = std::move(table).value();
+    return std::nullopt;
+}
+
+CommandOptions<TrackSettings> trackOptions()
+{
+    const QCommandLineOption simulate =
+        simulateOption(QStringLiteral("Track the in-process simulated boards (required)."));
+    const QCommandLineOption seed = SimOptions::seedOption();
+    const QCommandLineOption duration =
+        makeOption("duration", QStringLiteral("Simulated seconds (default 60: three laps of the circle)."), "S",
+                   QStringLiteral("60"));
+    const QCommandLineOption rangeSigma =
+        makeOption("range-sigma", QStringLiteral("Range noise the tracker assumes, metres (default 0.1)."), "M",
+                   QString::number(kDefaultRangeSigmaM));
+    const QCommandLineOption bearingSigma = makeOption(
+        "bearing-sigma-deg",
         QStringLiteral("Bearing error the tracker assumes beyond the estimator's own covariance (all of it when the "
                        "estimator gives none), degrees (default %1).")
             .arg(radToDeg(kDefaultBearingSigmaRad)),
-        QStringLiteral("D"), QString::number(radToDeg(kDefaultBearingSigmaRad)));
-    const QCommandLineOption processNoiseOption(
-        QStringLiteral("process-noise"),
-        QStringLiteral("Spectral density of the white acceleration, m^2/s^3 per axis (default %1).")
-            .arg(TrackerConfig{}.accelerationPsd),
-        QStringLiteral("Q"), QString::number(TrackerConfig{}.accelerationPsd));
-    const QCommandLineOption lowpassOption(
-        QStringLiteral("lowpass-alpha"),
-        QStringLiteral("Weight of a new bearing in the board's low-pass filter compared with (default %1).")
-            .arg(kDefaultLowpassAlpha),
-        QStringLiteral("A"), QString::number(kDefaultLowpassAlpha));
-    const QCommandLineOption calibrationOption(
-        QStringLiteral("calibration"),
-        QStringLiteral("exact (default): the receiver's per-pair biases cancel its cable offsets, as a calibration "
-                       "leaves them; none: the factory biases (zero)."),
-        QStringLiteral("exact|none"), QStringLiteral("exact"));
-    const QCommandLineOption methodOption(
-        QStringLiteral("method"),
-        QStringLiteral("The estimates tracked: board-setting (default: the station's linear solve with the board's "
-                       "incidence model), exact, paper, ml (maximum likelihood over the sphere) or board (the "
-                       "board's own)."),
-        QStringLiteral("board-setting|exact|paper|ml|board"), QStringLiteral("board-setting"));
-    const QCommandLineOption correctionOption(
-        QStringLiteral("correction"),
-        QStringLiteral("Correct every station estimate with this direction-dependent correction table (reloki "
-                       "correction learn; learned for the receiver, board 3, with `reloki sweep --rig-board 3`)."),
-        QStringLiteral("TABLE.json"));
-    const QCommandLineOption jsonOption(QStringLiteral("json"),
-                                        QStringLiteral("Also print the result as one JSON object on the last line."));
-    parser.addOptions({simulateOption, seedOption, durationOption, rangeSigmaOption, bearingSigmaOption,
-                       processNoiseOption, lowpassOption, calibrationOption, methodOption, correctionOption,
-                       jsonOption});
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
+        "D", QString::number(radToDeg(kDefaultBearingSigmaRad)));
+    const QCommandLineOption processNoise =
+        makeOption("process-noise",
+                   QStringLiteral("Spectral density of the white acceleration, m^2/s^3 per axis (default %1).")
+                       .arg(TrackerConfig{}.accelerationPsd),
+                   "Q", QString::number(TrackerConfig{}.accelerationPsd));
+    const QCommandLineOption lowpass =
+        makeOption("lowpass-alpha",
+                   QStringLiteral("Weight of a new bearing in the board's low-pass filter compared with (default %1).")
+                       .arg(kDefaultLowpassAlpha),
+                   "A", QString::number(kDefaultLowpassAlpha));
+    const QCommandLineOption calibration =
+        makeOption("calibration",
+                   QStringLiteral("exact (default): the receiver's per-pair biases cancel its cable offsets, as a "
+                                  "calibration leaves them; none: the factory biases (zero)."),
+                   "exact|none", QStringLiteral("exact"));
+    const QCommandLineOption method =
+        makeOption("method",
+                   QStringLiteral("The estimates tracked: board-setting (default: the station's linear solve with the "
+                                  "board's incidence model), exact, paper, ml (maximum likelihood over the sphere) or "
+                                  "board (the board's own)."),
+                   "board-setting|exact|paper|ml|board", QStringLiteral("board-setting"));
+    const QCommandLineOption correction =
+        makeOption("correction",
+                   QStringLiteral("Correct every station estimate with this direction-dependent correction table "
+                                  "(reloki correction learn; learned for the receiver, board 3, with `reloki sweep "
+                                  "--rig-board 3`)."),
+                   "TABLE.json");
+    const QCommandLineOption json =
+        jsonOption(QStringLiteral("Also print the result as one JSON object on the last line."));
 
-    if (!parser.isSet(simulateOption))
-        return usageError(kCommand,
-                          QStringLiteral("--simulate is required (the measurement needs the simulator's truth)"));
-    settings.json = parser.isSet(jsonOption);
-    const QString calibration = parser.value(calibrationOption).trimmed();
-    if (calibration != QLatin1String("exact") && calibration != QLatin1String("none"))
-        return usageError(kCommand, QStringLiteral("--calibration must be exact or none, got '%1'").arg(calibration));
-    settings.calibrated = calibration == QLatin1String("exact");
-    const QString method = parser.value(methodOption).trimmed();
-    const std::optional<StationMethod> stationMethod = stationMethodFromName(method.toStdString());
-    if (!stationMethod)
-        return usageError(
-            kCommand,
-            QStringLiteral("--method must be board-setting, exact, paper, ml or board, got '%1'").arg(method));
-    settings.method = *stationMethod;
-    if (parser.isSet(correctionOption)) {
-        if (settings.method == StationMethod::Board)
-            return usageError(kCommand, QStringLiteral("--correction applies to the station's estimates, not to "
-                                                       "--method board"));
-        settings.correctionPath = parser.value(correctionOption);
-        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(settings.correctionPath);
-        if (!table)
-            return usageError(kCommand, QString::fromStdString(table.error()));
-        settings.correction = std::move(table).value();
-    }
-
-    for (const auto &[option, target] :
-         {std::pair{&durationOption, &settings.durationS}, std::pair{&rangeSigmaOption, &settings.rangeSigmaM},
-          std::pair{&bearingSigmaOption, &settings.bearingSigmaRad},
-          std::pair{&processNoiseOption, &settings.tracker.accelerationPsd},
-          std::pair{&lowpassOption, &settings.lowpassAlpha}}) {
-        const Result<double> value = readNumberOption(parser, *option, true);
-        if (!value)
-            return usageError(kCommand, value.error());
-        *target = *value;
-    }
-    if (settings.durationS > kMaxDurationS)
-        return usageError(kCommand, QStringLiteral("--duration must be at most %1 s, got '%2'")
-                                        .arg(kMaxDurationS)
-                                        .arg(parser.value(durationOption)));
-    if (settings.bearingSigmaRad >= 90.0)
-        return usageError(
-            kCommand,
-            QStringLiteral("--bearing-sigma-deg must be below 90, got '%1'").arg(parser.value(bearingSigmaOption)));
-    settings.bearingSigmaRad = degToRad(settings.bearingSigmaRad);
-    if (settings.lowpassAlpha > 1.0)
-        return usageError(
-            kCommand,
-            QStringLiteral("--lowpass-alpha must be within (0, 1], got '%1'").arg(parser.value(lowpassOption)));
-    if (const std::optional<std::string> problem = settings.tracker.problem())
-        return usageError(kCommand, QString::fromStdString(*problem));
-
-    Result<sim::ScenarioConfig> scenario = paperScenario(parser.value(seedOption));
-    if (!scenario)
-        return usageError(kCommand, QString::fromStdString(scenario.error()));
-    settings.scenario = std::move(scenario).value();
-    return std::nullopt;
+    CommandOptions<TrackSettings> options(
+        kCommand,
+        QStringLiteral("Run the paper scenario (a static receiver, one agent circling, one on a curved path) in the "
+                       "simulator as fast as the computer allows, estimate every RPP the receiver gets with the "
+                       "station's estimator, track each neighbour with the constant-velocity Kalman filter and "
+                       "compare with the simulator's truth: RMS position error of the raw estimates, of the filtered "
+                       "track and of the board's low-pass filter, and the filtered track's lag. With --json, one JSON "
+                       "object on the last line."));
+    options.add(simulate, [simulate](const QCommandLineParser &parser, TrackSettings &) -> OptionCheck {
+        if (!parser.isSet(simulate))
+            return refuse(QStringLiteral("--simulate is required (the measurement needs the simulator's truth)"));
+        return std::nullopt;
+    });
+    options.add(seed, [seed](const QCommandLineParser &parser, TrackSettings &settings) -> OptionCheck {
+        Result<sim::ScenarioConfig> scenario = paperScenario(parser.value(seed));
+        if (!scenario)
+            return refuse(scenario.error());
+        settings.scenario = std::move(scenario).value();
+        return std::nullopt;
+    });
+    options.add(duration, positive(duration, [](TrackSettings &s) -> double & { return s.durationS; }));
+    options.check([duration](const QCommandLineParser &parser, const TrackSettings &settings) -> OptionCheck {
+        if (settings.durationS > kMaxDurationS)
+            return refuse(QStringLiteral("--duration must be at most %1 s, got '%2'")
+                              .arg(kMaxDurationS)
+                              .arg(parser.value(duration)));
+        return std::nullopt;
+    });
+    options.add(rangeSigma, positive(rangeSigma, [](TrackSettings &s) -> double & { return s.rangeSigmaM; }));
+    options.add(bearingSigma, [bearingSigma](const QCommandLineParser &parser, TrackSettings &settings) -> OptionCheck {
+        const Result<double> degrees = readNumberOption(parser, bearingSigma, true);
+        if (!degrees)
+            return refuse(degrees.error());
+        if (*degrees >= 90.0)
+            return refuse(
+                QStringLiteral("--bearing-sigma-deg must be below 90, got '%1'").arg(parser.value(bearingSigma)));
+        settings.bearingSigmaRad = degToRad(*degrees);
+        return std::nullopt;
+    });
+    options.add(processNoise,
+                positive(processNoise, [](TrackSettings &s) -> double & { return s.tracker.accelerationPsd; }));
+    options.add(lowpass, positive(lowpass, [](TrackSettings &s) -> double & { return s.lowpassAlpha; }));
+    options.check([lowpass](const QCommandLineParser &parser, const TrackSettings &settings) -> OptionCheck {
+        if (settings.lowpassAlpha > 1.0)
+            return refuse(QStringLiteral("--lowpass-alpha must be within (0, 1], got '%1'").arg(parser.value(lowpass)));
+        if (const std::optional<std::string> problem = settings.tracker.problem())
+            return refuse(*problem);
+        return std::nullopt;
+    });
+    options.add(calibration, [calibration](const QCommandLineParser &parser, TrackSettings &settings) -> OptionCheck {
+        const QString name = parser.value(calibration).trimmed();
+        if (name != QLatin1String("exact") && name != QLatin1String("none"))
+            return refuse(QStringLiteral("--calibration must be exact or none, got '%1'").arg(name));
+        settings.calibrated = name == QLatin1String("exact");
+        return std::nullopt;
+    });
+    options.add(method, [method](const QCommandLineParser &parser, TrackSettings &settings) -> OptionCheck {
+        const QString name = parser.value(method).trimmed();
+        const std::optional<StationMethod> stationMethod = stationMethodFromName(name.toStdString());
+        if (!stationMethod)
+            return refuse(
+                QStringLiteral("--method must be board-setting, exact, paper, ml or board, got '%1'").arg(name));
+        settings.method = *stationMethod;
+        return std::nullopt;
+    });
+    options.add(correction, [correction](const QCommandLineParser &parser, TrackSettings &settings) {
+        return readCorrection(parser, correction, settings);
+    });
+    options.add(json, readFlag(json, &TrackSettings::json));
+    return options;
 }
 
 QJsonObject figuresJson(const sim::TrackErrorFigures &f)
@@ -183,14 +208,8 @@ void printRow(const char *name, std::size_t points, const sim::TrackErrorFigures
                 f.lagUs / 1000.0, f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0, f.rawLagUs / 1000.0);
 }
 
-} // namespace
-
-int runTrackCommand(const QStringList &arguments)
+int runTracking(const TrackSettings &settings)
 {
-    TrackSettings settings;
-    if (const std::optional<int> code = parseOptions(arguments, settings))
-        return *code;
-
     sim::TrackingEvaluation evaluation(settings);
     if (const std::optional<double> stoppedAtS = evaluation.run(installStopSignalHandlers())) {
         printError(kCommand, QStringLiteral("stopped at %1 of %2 s simulated: nothing compared")
@@ -261,5 +280,9 @@ int runTrackCommand(const QStringList &arguments)
     std::fflush(stdout);
     return ExitOk;
 }
+
+} // namespace
+
+int runTrackCommand(const QStringList &arguments) { return trackOptions().run(arguments, runTracking); }
 
 } // namespace reloki::cli

@@ -10,3 +10,11 @@ add_dependencies(test_estimate_cli reloki)
 gtest_discover_tests(test_estimate_cli
   DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS unit TIMEOUT 180)
+
+# The option table every command declares its options in (app/CommandOptions.h).
+add_executable(test_command_options test_command_options.cpp)
+target_link_libraries(test_command_options PRIVATE reloki::cli_support reloki::test_main)
+reloki_qt_defaults(test_command_options)
+gtest_discover_tests(test_command_options
+  DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS unit TIMEOUT 60)

@@ -1,0 +1,38 @@
+#include "CommandOptions.h"
+
+namespace reloki::cli {
+
+QCommandLineOption makeOption(const char *name, const QString &description, const char *valueName,
+                              const QString &defaultValue)
+{
+    return QCommandLineOption(QString::fromLatin1(name), description,
+                              valueName ? QString::fromLatin1(valueName) : QString(), defaultValue);
+}
+
+QCommandLineOption boardPortOption()
+{
+    return makeOption("port", QStringLiteral("Serial port or path of the board."), "PORT");
+}
+
+QCommandLineOption jsonOption(const QString &description) { return makeOption("json", description); }
+
+QCommandLineOption simulateOption(const QString &description) { return makeOption("simulate", description); }
+
+Result<double> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option, bool positive)
+{
+    const std::optional<double> value = parseFiniteNumber(parser.value(option));
+    if (!value || (positive ? !(*value > 0.0) : *value < 0.0))
+        return Error{"--" + option.names().first().toStdString() + " must be a " +
+                     (positive ? "positive" : "non-negative") + " number, got '" + parser.value(option).toStdString() +
+                     "'"};
+    return *value;
+}
+
+OptionCheck requirePort(const QCommandLineParser &parser, const QCommandLineOption &port)
+{
+    if (!parser.isSet(port) || parser.value(port).isEmpty())
+        return refuse(QStringLiteral("--port PORT is required"));
+    return std::nullopt;
+}
+
+} // namespace reloki::cli
