@@ -1,15 +1,11 @@
 #pragma once
 
-#include "BoardSession.h"
-#include "EstimationSettings.h"
-#include "ParameterClient.h"
-#include "ParameterSchema.h"
+#include "BoardParameterSession.h"
 
 #include <QCommandLineOption>
 #include <QCommandLineParser>
 #include <QObject>
 #include <QString>
-#include <QTimer>
 
 #include <functional>
 #include <optional>
@@ -18,16 +14,10 @@
 
 namespace reloki::cli {
 
-/// One value to write, already parsed and validated.
-struct ParameterWrite {
-    const ParameterSpec *spec = nullptr;
-    ParameterValue value;
-};
-
-/// Connects to a board on a serial port, runs one task on its
-/// ParameterClient once the handshake is done, and exits the event loop
-/// with the task's exit code. What the board-facing commands (config,
-/// calibrate) share.
+/// A board command's run on its BoardParameterSession: connects to the
+/// board on a serial port, runs one task once the handshake is done,
+/// prints each outcome and exits the event loop with the task's exit
+/// code. What the board-facing commands (config, calibrate) share.
 class BoardTask : public QObject {
 public:
     BoardTask(const QString &port, QString command);
@@ -52,34 +42,22 @@ public:
     /// is skipped (and said so) when a value failed.
     void finishAfterWrites(const std::vector<std::string> &failed, bool save);
 
-    BoardSession &session() { return m_session; }
-    ParameterClient &client() { return m_client; }
+    BoardSession &session() { return m_board.session(); }
+    ParameterClient &client() { return m_board.client(); }
     const QString &command() const { return m_command; }
 
 private:
-    void onState(BoardState state);
-    void onSetFinished(const QString &name, bool ok, const QString &reason);
-
-    BoardSession m_session;
-    ParameterClient m_client;
+    BoardParameterSession m_board;
     QString m_command;
     QString m_port;
-    QTimer m_connectTimer;
     std::function<void()> m_onConnected;
-    bool m_started = false;
     bool m_finished = false;
-    std::vector<ParameterWrite> m_writes;
-    std::size_t m_written = 0;
-    std::vector<std::string> m_failed;
-    std::function<void(const std::vector<std::string> &)> m_writesDone;
 };
 
 /// Prints one line on stdout.
 void printLine(const QString &line);
 /// "reloki <command>: warning: <message>" on stderr.
 void printWarning(const QString &command, const QString &message);
-/// What the client last read from the board, by name.
-ParameterValues boardValues(const ParameterClient &client);
 
 /// --port PORT.
 QCommandLineOption portOption();

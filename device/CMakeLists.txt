@@ -19,6 +19,7 @@ add_library(reloki_device STATIC
   NeighbourSample.h NeighbourSample.cpp
   NeighbourTracks.h NeighbourTracks.cpp
   ParameterClient.h ParameterClient.cpp
+  BoardParameterSession.h BoardParameterSession.cpp
   Pipeline.h Pipeline.cpp
   PipelineRecording.h PipelineRecording.cpp
   Recorder.h Recorder.cpp
