@@ -3,6 +3,7 @@
 #include "ArrayFile.h"
 #include "BearingEstimator.h"
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "EstimateCsv.h"
 #include "MlBearingEstimator.h"
 
@@ -21,6 +22,14 @@ const QString kCommand = QStringLiteral("estimate");
 
 // Everything the options decide, or the first problem found.
 struct EstimateSetup {
+    // What the options read, before the estimator is made of them.
+    std::optional<Carrier> carrier;
+    double spacing = 0.0;
+    EstimatorConfig config;
+    bool maximumLikelihood = false;
+    MlOptions mlOptions;
+    std::optional<ArrayGeometry> geometry;
+
     std::optional<BearingEstimator> linear;            ///< --method exact or paper
     std::optional<MlBearingEstimator> ml;              ///< --method ml
     std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
@@ -47,130 +56,144 @@ Result<ArrayGeometry> buildGeometry(const QString &array, const Carrier &carrier
     return geometry;
 }
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, EstimateSetup &setup)
+OptionCheck readBiases(const QString &text, EstimatorConfig &config)
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral("Bearing and position from per-antenna phases and a range."));
-    const QCommandLineOption arrayOption(QStringLiteral("array"),
-                                         QStringLiteral("rta, orthogonal or an array file FILE.json (default rta)."),
-                                         QStringLiteral("rta|orthogonal|FILE.json"), QStringLiteral("rta"));
-    const QCommandLineOption channelOption(QStringLiteral("channel"),
-                                           QStringLiteral("Radio channel, 5 or 9 (default 5)."), QStringLiteral("5|9"),
-                                           QStringLiteral("5"));
-    const QCommandLineOption spacingOption(
-        QStringLiteral("spacing"),
-        QStringLiteral("Edge as a fraction of lambda/2 for rta and orthogonal (default 0.95)."), QStringLiteral("S"),
-        QStringLiteral("0.95"));
-    const QCommandLineOption methodOption(QStringLiteral("method"),
-                                          QStringLiteral("exact or paper (incidence model of the linear solve) or ml "
-                                                         "(maximum likelihood over the sphere; default exact)."),
-                                          QStringLiteral("exact|paper|ml"), QStringLiteral("exact"));
-    const QCommandLineOption noiseOption(
-        QStringLiteral("noise-deg"),
-        QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."), QStringLiteral("S"),
-        QStringLiteral("4"));
-    const QCommandLineOption thresholdOption(
-        QStringLiteral("threshold-deg"), QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."),
-        QStringLiteral("T"), QStringLiteral("165"));
-    const QCommandLineOption biasOption(QStringLiteral("bias-deg"),
-                                        QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
-                                        QStringLiteral("b1,b2,b3,b4,b5,b6"), QStringLiteral("0,0,0,0,0,0"));
-    const QCommandLineOption correctionOption(
-        QStringLiteral("correction"),
-        QStringLiteral("Correct every estimate with this direction-dependent correction table (reloki correction "
-                       "learn); it must be for this --array and --channel."),
-        QStringLiteral("TABLE.json"));
-    const QCommandLineOption inputOption(QStringLiteral("input"), QStringLiteral("Input CSV (default stdin)."),
-                                         QStringLiteral("FILE"));
-    const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Output CSV (default stdout)."),
-                                          QStringLiteral("FILE"));
-    parser.addOptions({arrayOption, channelOption, spacingOption, methodOption, noiseOption, thresholdOption,
-                       biasOption, correctionOption, inputOption, outputOption});
-    if (const std::optional<int> code = parseOptionsOnly(parser, arguments, kCommand))
-        return *code;
-
-    const QString channelText = parser.value(channelOption).trimmed();
-    bool channelOk = false;
-    const int channel = channelText.toInt(&channelOk);
-    const std::optional<Carrier> carrier = channelOk ? Carrier::forChannel(channel) : std::nullopt;
-    if (!carrier)
-        return usageError(kCommand, "--channel must be 5 or 9, got '" + channelText.toStdString() + "'");
-
-    const std::optional<double> spacing = parseFiniteNumber(parser.value(spacingOption));
-    if (!spacing || *spacing <= 0.0)
-        return usageError(kCommand, "--spacing must be a positive number, got '" +
-                                        parser.value(spacingOption).toStdString() + "'");
-
-    EstimatorConfig config;
-    const QString method = parser.value(methodOption).trimmed();
-    const bool maximumLikelihood = method == QLatin1String("ml");
-    if (method == QLatin1String("exact"))
-        config.incidence = IncidenceModel::Exact;
-    else if (method == QLatin1String("paper"))
-        config.incidence = IncidenceModel::Paper;
-    else if (!maximumLikelihood)
-        return usageError(kCommand, "--method must be exact, paper or ml, got '" + method.toStdString() + "'");
-
-    const std::optional<double> noiseDeg = parseFiniteNumber(parser.value(noiseOption));
-    if (!noiseDeg || *noiseDeg <= 0.0 || *noiseDeg > 180.0)
-        return usageError(kCommand, "--noise-deg must be a number within 0..180 and above 0, got '" +
-                                        parser.value(noiseOption).toStdString() + "'");
-    MlOptions mlOptions;
-    mlOptions.phaseNoiseRad = degToRad(*noiseDeg);
-
-    const std::optional<double> threshold = parseFiniteNumber(parser.value(thresholdOption));
-    if (!threshold || *threshold < 0.0 || *threshold > 180.0)
-        return usageError(kCommand, "--threshold-deg must be a number within 0..180, got '" +
-                                        parser.value(thresholdOption).toStdString() + "'");
-    config.thresholdRad = degToRad(*threshold);
-
-    const QStringList biases = parser.value(biasOption).split(QLatin1Char(','));
+    const QStringList biases = text.split(QLatin1Char(','));
     if (biases.size() != static_cast<qsizetype>(kPairCount))
-        return usageError(
-            kCommand,
-            "--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); got " +
-                std::to_string(biases.size()));
+        return refuse("--bias-deg takes 6 comma-separated numbers in pair order (2,1),(3,2),(1,3),(4,1),(4,2),(4,3); "
+                      "got " +
+                      std::to_string(biases.size()));
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const std::optional<double> bias = parseFiniteNumber(biases[static_cast<qsizetype>(pair)]);
         if (!bias)
-            return usageError(kCommand, "--bias-deg value " + std::to_string(pair + 1) + " (pair " + pairLabel(pair) +
-                                            ") is not a number: '" +
-                                            biases[static_cast<qsizetype>(pair)].toStdString() + "'");
+            return refuse("--bias-deg value " + std::to_string(pair + 1) + " (pair " + pairLabel(pair) +
+                          ") is not a number: '" + biases[static_cast<qsizetype>(pair)].toStdString() + "'");
         config.biasRad[pair] = degToRad(*bias);
     }
-
-    const Result<ArrayGeometry> geometry = buildGeometry(parser.value(arrayOption), *carrier, *spacing);
-    if (!geometry)
-        return usageError(kCommand, "--array: " + geometry.error());
-
-    if (parser.isSet(correctionOption)) {
-        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(parser.value(correctionOption));
-        if (!table)
-            return usageError(kCommand, table.error());
-        if (const std::optional<std::string> problem = (*table)->target().mismatch(*geometry))
-            return usageError(kCommand,
-                              "--correction " + parser.value(correctionOption).toStdString() + ": " + *problem);
-        setup.correction = std::move(table).value();
-    }
-    if (maximumLikelihood)
-        setup.ml.emplace(*geometry, config, mlOptions);
-    else
-        setup.linear.emplace(*geometry, config);
-    setup.input = parser.value(inputOption);
-    setup.inputs = {setup.input, parser.value(arrayOption), parser.value(correctionOption)};
-    setup.output = parser.value(outputOption);
     return std::nullopt;
 }
 
-} // namespace
-
-int runEstimateCommand(const QStringList &arguments)
+/// The rows that make the estimator: the array, its radio and the method.
+void addEstimatorOptions(CommandOptions<EstimateSetup> &options)
 {
-    EstimateSetup setup;
-    if (const std::optional<int> code = parseOptions(arguments, setup))
-        return *code;
+    const QCommandLineOption array =
+        makeOption("array", QStringLiteral("rta, orthogonal or an array file FILE.json (default rta)."),
+                   "rta|orthogonal|FILE.json", QStringLiteral("rta"));
+    options.add(array);
+    const QCommandLineOption channel =
+        makeOption("channel", QStringLiteral("Radio channel, 5 or 9 (default 5)."), "5|9", QStringLiteral("5"));
+    options.add(channel, [channel](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        const QString text = parser.value(channel).trimmed();
+        bool ok = false;
+        const int number = text.toInt(&ok);
+        setup.carrier = ok ? Carrier::forChannel(number) : std::nullopt;
+        if (!setup.carrier)
+            return refuse("--channel must be 5 or 9, got '" + text.toStdString() + "'");
+        return std::nullopt;
+    });
+    const QCommandLineOption spacing =
+        makeOption("spacing", QStringLiteral("Edge as a fraction of lambda/2 for rta and orthogonal (default 0.95)."),
+                   "S", QStringLiteral("0.95"));
+    options.add(spacing, [spacing](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        const std::optional<double> edge = parseFiniteNumber(parser.value(spacing));
+        if (!edge || *edge <= 0.0)
+            return refuse("--spacing must be a positive number, got '" + parser.value(spacing).toStdString() + "'");
+        setup.spacing = *edge;
+        return std::nullopt;
+    });
+    const QCommandLineOption method =
+        makeOption("method",
+                   QStringLiteral("exact or paper (incidence model of the linear solve) or ml (maximum likelihood "
+                                  "over the sphere; default exact)."),
+                   "exact|paper|ml", QStringLiteral("exact"));
+    options.add(method, [method](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        const QString name = parser.value(method).trimmed();
+        setup.maximumLikelihood = name == QLatin1String("ml");
+        if (name == QLatin1String("exact"))
+            setup.config.incidence = IncidenceModel::Exact;
+        else if (name == QLatin1String("paper"))
+            setup.config.incidence = IncidenceModel::Paper;
+        else if (!setup.maximumLikelihood)
+            return refuse("--method must be exact, paper or ml, got '" + name.toStdString() + "'");
+        return std::nullopt;
+    });
+    const QCommandLineOption noise =
+        makeOption("noise-deg", QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."),
+                   "S", QStringLiteral("4"));
+    options.add(noise, [noise](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        const std::optional<double> degrees = parseFiniteNumber(parser.value(noise));
+        if (!degrees || *degrees <= 0.0 || *degrees > 180.0)
+            return refuse("--noise-deg must be a number within 0..180 and above 0, got '" +
+                          parser.value(noise).toStdString() + "'");
+        setup.mlOptions.phaseNoiseRad = degToRad(*degrees);
+        return std::nullopt;
+    });
+    const QCommandLineOption threshold =
+        makeOption("threshold-deg", QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."), "T",
+                   QStringLiteral("165"));
+    options.add(threshold, [threshold](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        const std::optional<double> degrees = parseFiniteNumber(parser.value(threshold));
+        if (!degrees || *degrees < 0.0 || *degrees > 180.0)
+            return refuse("--threshold-deg must be a number within 0..180, got '" +
+                          parser.value(threshold).toStdString() + "'");
+        setup.config.thresholdRad = degToRad(*degrees);
+        return std::nullopt;
+    });
+    const QCommandLineOption bias =
+        makeOption("bias-deg", QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
+                   "b1,b2,b3,b4,b5,b6", QStringLiteral("0,0,0,0,0,0"));
+    options.add(bias, [bias](const QCommandLineParser &parser, EstimateSetup &setup) {
+        return readBiases(parser.value(bias), setup.config);
+    });
+    options.check([array](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        Result<ArrayGeometry> geometry = buildGeometry(parser.value(array), *setup.carrier, setup.spacing);
+        if (!geometry)
+            return refuse("--array: " + geometry.error());
+        setup.geometry = std::move(geometry).value();
+        setup.inputs.append(parser.value(array));
+        return std::nullopt;
+    });
+}
 
+CommandOptions<EstimateSetup> estimateOptions()
+{
+    CommandOptions<EstimateSetup> options(kCommand,
+                                          QStringLiteral("Bearing and position from per-antenna phases and a range."));
+    addEstimatorOptions(options);
+    const QCommandLineOption correction =
+        makeOption("correction",
+                   QStringLiteral("Correct every estimate with this direction-dependent correction table (reloki "
+                                  "correction learn); it must be for this --array and --channel."),
+                   "TABLE.json");
+    const QCommandLineOption input = makeOption("input", QStringLiteral("Input CSV (default stdin)."), "FILE");
+    const QCommandLineOption output = makeOption("output", QStringLiteral("Output CSV (default stdout)."), "FILE");
+    options.add(correction, [correction](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        setup.inputs.append(parser.value(correction));
+        if (!parser.isSet(correction))
+            return std::nullopt;
+        Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(parser.value(correction));
+        if (!table)
+            return refuse(table.error());
+        if (const std::optional<std::string> problem = (*table)->target().mismatch(*setup.geometry))
+            return refuse("--correction " + parser.value(correction).toStdString() + ": " + *problem);
+        setup.correction = std::move(table).value();
+        return std::nullopt;
+    });
+    options.add({input, output}, [input, output](const QCommandLineParser &parser, EstimateSetup &setup) {
+        if (setup.maximumLikelihood)
+            setup.ml.emplace(*setup.geometry, setup.config, setup.mlOptions);
+        else
+            setup.linear.emplace(*setup.geometry, setup.config);
+        setup.input = parser.value(input);
+        setup.inputs.prepend(setup.input);
+        setup.output = parser.value(output);
+        return OptionCheck();
+    });
+    return options;
+}
+
+int runEstimate(EstimateSetup &setup)
+{
     std::ifstream inputFile;
     if (!setup.input.isEmpty()) {
         inputFile.open(setup.input.toStdString(), std::ios::binary);
@@ -224,5 +247,9 @@ int runEstimateCommand(const QStringList &arguments)
         printError(kCommand, QStringLiteral("%1 of %2 rows were bad_input").arg(summary.badRows).arg(summary.rows));
     return summary.exitCode();
 }
+
+} // namespace
+
+int runEstimateCommand(const QStringList &arguments) { return estimateOptions().run(arguments, runEstimate); }
 
 } // namespace reloki::cli
