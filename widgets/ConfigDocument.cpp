@@ -77,6 +77,7 @@ void ConfigDocument::setBoard(std::optional<int> slot, const ConfigBoardIdentity
     m_reading = false;
     m_flashDirty = false;
     m_writing.clear();
+    m_fileWrite.reset();
     m_failures.clear();
     m_rebootAdvice.clear();
     if (!slot) {
@@ -440,6 +441,18 @@ void ConfigDocument::boardWriteFinished(int slot, const QString &name, bool ok, 
     emitPendingCount();
     emit writeFinished(name, ok, reason);
     emit message(ok ? tr("%1: written and verified").arg(name) : tr("%1: write failed: %2").arg(name, reason));
+    if (m_fileWrite && m_fileWrite->waiting.erase(key) > 0) {
+        if (!ok)
+            m_fileWrite->failed.append(name);
+        if (m_fileWrite->waiting.empty()) {
+            const FileWrite done = *std::exchange(m_fileWrite, std::nullopt);
+            QString summary =
+                tr("%1: %2 of %3 verified").arg(done.path).arg(done.total - done.failed.size()).arg(done.total);
+            if (!done.failed.isEmpty())
+                summary += tr("; failed: %1").arg(done.failed.join(QStringLiteral(", ")));
+            emit message(summary);
+        }
+    }
     if (m_writing.empty() && !m_rebootAdvice.isEmpty()) {
         const QStringList advice = std::exchange(m_rebootAdvice, {});
         emit rebootAdvised(advice);
@@ -608,7 +621,18 @@ bool ConfigDocument::applyFileRows(const ConfigDiff &diff, const QStringList &na
         return false;
     }
     m_filePath = path;
-    return isConnected() ? write(applied, error) : true;
+    if (!isConnected())
+        return true;
+    if (!write(applied, error))
+        return false;
+    FileWrite batch{path, {}, 0, {}};
+    for (const QString &name : applied) {
+        if (m_writing.contains(name.toStdString()))
+            batch.waiting.insert(name.toStdString());
+    }
+    batch.total = int(batch.waiting.size());
+    m_fileWrite = std::move(batch);
+    return true;
 }
 
 } // namespace reloki

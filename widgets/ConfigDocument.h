@@ -170,6 +170,8 @@ public:
     QStringList fileWarnings(const ConfigFile &file) const;
     /// The file's values for `names` as one undo step, then written when a
     /// board is connected. Rows the diff does not mark Changed are skipped.
+    /// Once the board has answered every row, message() says "PATH: N of M
+    /// verified" (naming the rows that failed).
     bool applyFileRows(const ConfigDiff &diff, const QStringList &names, const QString &path, QString *error = nullptr);
     /// The file last opened or saved ("" when none).
     const QString &filePath() const { return m_filePath; }
@@ -217,6 +219,14 @@ private:
     std::map<std::string, QString, std::less<>> m_validation;
     QStringList m_rebootAdvice;
     QString m_filePath;
+    /// The rows of a file being written: what is still unanswered.
+    struct FileWrite {
+        QString path;
+        std::set<std::string, std::less<>> waiting;
+        int total = 0;
+        QStringList failed;
+    };
+    std::optional<FileWrite> m_fileWrite;
     int m_lastPendingCount = 0;
     QUndoStack m_undo;
 };

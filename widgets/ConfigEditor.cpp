@@ -11,7 +11,10 @@
 #include <QAction>
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDate>
+#include <QDir>
 #include <QFileDialog>
+#include <QFileInfo>
 #include <QFrame>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -21,9 +24,11 @@
 #include <QProgressBar>
 #include <QPushButton>
 #include <QSplitter>
+#include <QStandardPaths>
 #include <QTabWidget>
 #include <QToolBar>
 #include <QTreeView>
+#include <QUndoStack>
 #include <QVBoxLayout>
 
 namespace reloki {
@@ -74,7 +79,8 @@ QFrame *makeBanner(const QString &objectName, const QString &background, const Q
 ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     : QWidget(parent), m_selection(selection), m_model(new ConfigTreeModel(m_document, this)),
       m_filter(new ConfigFilterModel(this)), m_board(new QComboBox(this)), m_search(new QLineEdit(this)),
-      m_modifiedOnly(new QCheckBox(tr("Modified from default"), this)), m_progress(new QProgressBar(this)),
+      m_modifiedOnly(new QCheckBox(tr("Modified from default"), this)),
+      m_pendingOnly(new QCheckBox(tr("Pending only"), this)), m_progress(new QProgressBar(this)),
       m_pending(new QLabel(this)),
       m_rebootPrompt(
           makeBanner(QStringLiteral("configRebootPrompt"), QStringLiteral("#e4efff"), QStringLiteral("#7aa0d8"), this)),
@@ -88,6 +94,7 @@ ConfigEditor::ConfigEditor(NeighbourSelection &selection, QWidget *parent)
     m_board->setObjectName(QStringLiteral("configBoard"));
     m_search->setObjectName(QStringLiteral("configSearch"));
     m_modifiedOnly->setObjectName(QStringLiteral("configModifiedOnly"));
+    m_pendingOnly->setObjectName(QStringLiteral("configPendingOnly"));
     m_progress->setObjectName(QStringLiteral("configReadProgress"));
     m_pending->setObjectName(QStringLiteral("configPending"));
     m_rebootText->setObjectName(QStringLiteral("configRebootText"));
@@ -116,6 +123,7 @@ void ConfigEditor::configureWidgets()
     m_search->setPlaceholderText(tr("Search names and descriptions"));
     m_search->setClearButtonEnabled(true);
     m_modifiedOnly->setToolTip(tr("Show only the parameters whose value differs from the schema default"));
+    m_pendingOnly->setToolTip(tr("Show only the edits not yet verified on the board (pending, writing, failed)"));
     m_progress->setMaximumWidth(160);
     m_progress->setTextVisible(true);
     m_progress->hide();
@@ -160,13 +168,21 @@ void ConfigEditor::layOut()
     toolbar->addAction(m_redo);
     toolbar->addAction(m_reset);
     toolbar->addAction(m_resetAll);
-    toolbar->addSeparator();
-    toolbar->addAction(m_openFile);
-    toolbar->addAction(m_saveFile);
+    // The files in a toolbar of their own beside it: a narrow dock folds the
+    // board's actions into the overflow menu, never Open and Save file.
+    auto *fileToolbar = new QToolBar(this);
+    fileToolbar->setObjectName(QStringLiteral("configFileToolBar"));
+    fileToolbar->setToolButtonStyle(Qt::ToolButtonTextOnly);
+    fileToolbar->addAction(m_openFile);
+    fileToolbar->addAction(m_saveFile);
+    auto *toolbarRow = new QHBoxLayout;
+    toolbarRow->addWidget(toolbar, 1);
+    toolbarRow->addWidget(fileToolbar);
 
     auto *filterRow = new QHBoxLayout;
     filterRow->addWidget(m_search, 1);
     filterRow->addWidget(m_modifiedOnly);
+    filterRow->addWidget(m_pendingOnly);
     filterRow->addWidget(m_progress);
     filterRow->addWidget(m_pending);
 
@@ -183,7 +199,7 @@ void ConfigEditor::layOut()
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
     layout->setSpacing(2);
-    layout->addWidget(toolbar);
+    layout->addLayout(toolbarRow);
     layout->addLayout(filterRow);
     layout->addWidget(m_rebootPrompt);
     layout->addWidget(m_warning);
@@ -198,6 +214,11 @@ void ConfigEditor::createBanners()
     auto *rebootLater = new QPushButton(tr("Later"), m_rebootPrompt);
     rebootLater->setObjectName(QStringLiteral("configRebootLater"));
     m_rebootText->setWordWrap(true);
+    // A long reason wraps inside the dock instead of widening the window.
+    for (QLabel *text : {m_rebootText, m_warningText}) {
+        text->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
+        text->setMinimumWidth(1);
+    }
     auto *rebootLayout = new QHBoxLayout(m_rebootPrompt);
     rebootLayout->setContentsMargins(6, 2, 6, 2);
     rebootLayout->addWidget(m_rebootText, 1);
@@ -220,6 +241,16 @@ void ConfigEditor::createBanners()
     warningLayout->addWidget(m_warningText, 1);
     warningLayout->addWidget(dismiss);
     connect(dismiss, &QPushButton::clicked, m_warning, &QWidget::hide);
+    const auto dropRefusal = [this] {
+        if (m_warningIsWriteRefusal)
+            m_warning->hide();
+        m_warningIsWriteRefusal = false;
+    };
+    connect(&m_document.undoStack(), &QUndoStack::indexChanged, this, dropRefusal);
+    connect(&m_document, &ConfigDocument::writeFinished, this, [dropRefusal](const QString &, bool ok) {
+        if (ok)
+            dropRefusal();
+    });
 }
 
 void ConfigEditor::connectControls()
@@ -228,9 +259,16 @@ void ConfigEditor::connectControls()
         m_filter->setSearchText(text);
         m_tree->expandAll();
     });
+    connect(m_search, &QLineEdit::textChanged, this, &ConfigEditor::updatePendingIndicator);
     connect(m_modifiedOnly, &QCheckBox::toggled, this, [this](bool on) {
         m_filter->setModifiedOnly(on);
         m_tree->expandAll();
+        updatePendingIndicator();
+    });
+    connect(m_pendingOnly, &QCheckBox::toggled, this, [this](bool on) {
+        m_filter->setPendingOnly(on);
+        m_tree->expandAll();
+        updatePendingIndicator();
     });
     // Rows that appear under the modified filter as edits are made.
     connect(m_filter, &QAbstractItemModel::rowsInserted, m_tree, &QTreeView::expandAll);
@@ -460,6 +498,12 @@ void ConfigEditor::updatePendingIndicator()
         style = pending > 0 ? QStringLiteral("background: #fff3c4;") : QString();
     } else if (pending > 0) {
         text = tr("\u25cf %n write(s) pending", nullptr, pending);
+        // The count is the document's: say when the filter hides some.
+        int hidden = 0;
+        for (const QString &name : m_document.pendingNames())
+            hidden += m_filter->mapFromSource(m_model->indexOf(name)).isValid() ? 0 : 1;
+        if (hidden > 0)
+            text += tr(" \u00b7 %n not shown", nullptr, hidden);
         style = QStringLiteral("background: #fff3c4; color: #805000; font-weight: bold;");
     } else if (!m_document.hasBoardValues()) {
         text = tr("Not read yet");
@@ -533,8 +577,10 @@ void ConfigEditor::selectParameter(const QString &name)
 void ConfigEditor::write()
 {
     QString error;
-    if (!m_document.writePending(&error))
+    if (!m_document.writePending(&error)) {
         showWarning(error);
+        m_warningIsWriteRefusal = true;
+    }
 }
 
 bool ConfigEditor::ask(const QString &objectName, const QString &title, const QString &text)
@@ -576,6 +622,8 @@ void ConfigEditor::rebootWithConfirmation()
 void ConfigEditor::showWarning(const QString &text)
 {
     m_warningText->setText(text);
+    m_warningText->setToolTip(text);
+    m_warningIsWriteRefusal = false;
     m_warning->show();
     m_status->setText(text);
 }
@@ -622,9 +670,20 @@ void ConfigEditor::promptOpenFile()
 void ConfigEditor::promptSaveFile()
 {
     const QString path =
-        QFileDialog::getSaveFileName(this, tr("Save board config"), m_document.filePath(), configFileFilter());
+        QFileDialog::getSaveFileName(this, tr("Save board config"), suggestedFileName(), configFileFilter());
     if (!path.isEmpty())
         saveFile(path);
+}
+
+QString ConfigEditor::suggestedFileName() const
+{
+    const QString last = m_document.filePath();
+    const QString board =
+        m_document.identity().boardId ? tr("board-%1").arg(*m_document.identity().boardId) : tr("board-config");
+    const QString name = tr("%1-%2.json").arg(board, QDate::currentDate().toString(Qt::ISODate));
+    const QString folder = last.isEmpty() ? QStandardPaths::writableLocation(QStandardPaths::DocumentsLocation)
+                                          : QFileInfo(last).absolutePath();
+    return QDir(folder).filePath(name);
 }
 
 void ConfigEditor::saveFile(const QString &path)

@@ -45,7 +45,7 @@ class ConfigEditor : public QWidget {
     Q_OBJECT
 public:
     /// objectNames: "configEditor", "configBoard" (board picker),
-    /// "configSearch", "configModifiedOnly", "configReadProgress",
+    /// "configSearch", "configModifiedOnly", "configPendingOnly", "configReadProgress",
     /// "configPending", "configTree", "configDetails", "configStatus",
     /// "configTabs", "configRebootPrompt" (with "configRebootNow",
     /// "configRebootLater"), "configWarning" ("configWarningText");
@@ -91,6 +91,9 @@ public:
     /// The same behind a file dialog (the toolbar and File menu entries).
     void promptOpenFile();
     void promptSaveFile();
+    /// What Save file offers: "board-ID-DATE.json" (the edited board's id,
+    /// today's date) in the folder of the file last used, else Documents.
+    QString suggestedFileName() const;
 
     /// Asks before pending writes are lost (closing the window,
     /// disconnecting the board): true when there are none or the user
@@ -140,6 +143,7 @@ private:
     QComboBox *m_board;
     QLineEdit *m_search;
     QCheckBox *m_modifiedOnly;
+    QCheckBox *m_pendingOnly;
     QProgressBar *m_progress;
     QLabel *m_pending;
     QFrame *m_rebootPrompt;
@@ -168,6 +172,9 @@ private:
     bool m_userPickedBoard = false;
     bool m_wasConnected = false;
     bool m_warnedDisconnect = false;
+    /// The banner says why a write was refused: it goes once the edits
+    /// change (undo, redo) or a write succeeds.
+    bool m_warningIsWriteRefusal = false;
 };
 
 } // namespace reloki

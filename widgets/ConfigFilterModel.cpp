@@ -1,5 +1,6 @@
 #include "ConfigFilterModel.h"
 
+#include "ConfigDocument.h"
 #include "ConfigTreeModel.h"
 
 namespace reloki {
@@ -28,6 +29,14 @@ void ConfigFilterModel::setModifiedOnly(bool modifiedOnly)
     invalidateRowsFilter();
 }
 
+void ConfigFilterModel::setPendingOnly(bool pendingOnly)
+{
+    if (pendingOnly == m_pendingOnly)
+        return;
+    m_pendingOnly = pendingOnly;
+    invalidateRowsFilter();
+}
+
 int ConfigFilterModel::shownParameterCount() const
 {
     int count = 0;
@@ -40,11 +49,14 @@ bool ConfigFilterModel::filterAcceptsRow(int sourceRow, const QModelIndex &sourc
 {
     const QModelIndex row = sourceModel()->index(sourceRow, 0, sourceParent);
     const bool isGroup = !sourceParent.isValid();
-    const bool filtering = m_modifiedOnly || !m_search.trimmed().isEmpty();
+    const bool filtering = m_modifiedOnly || m_pendingOnly || !m_search.trimmed().isEmpty();
     // Recursive filtering shows a group when one of its rows is accepted.
     if (isGroup)
         return !filtering;
     if (m_modifiedOnly && !row.data(ConfigTreeModel::ModifiedRole).toBool())
+        return false;
+    if (m_pendingOnly &&
+        row.data(ConfigTreeModel::SyncStateRole).toInt() == static_cast<int>(ParameterSyncState::Synced))
         return false;
     const QString search = m_search.trimmed();
     return search.isEmpty() ||

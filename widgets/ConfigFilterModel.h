@@ -5,7 +5,8 @@
 namespace reloki {
 
 /// Filters a ConfigTreeModel: a search (case-insensitive, over names,
-/// descriptions and units) and "modified from default only". A group is
+/// descriptions and units), "modified from default only" and "pending
+/// only" (edits not yet verified on the board). A group is
 /// shown while any of its parameters is.
 class ConfigFilterModel : public QSortFilterProxyModel {
     Q_OBJECT
@@ -16,6 +17,8 @@ public:
     const QString &searchText() const { return m_search; }
     void setModifiedOnly(bool modifiedOnly);
     bool modifiedOnly() const { return m_modifiedOnly; }
+    void setPendingOnly(bool pendingOnly);
+    bool pendingOnly() const { return m_pendingOnly; }
     /// The number of parameter rows shown.
     int shownParameterCount() const;
 
@@ -25,6 +28,7 @@ protected:
 private:
     QString m_search;
     bool m_modifiedOnly = false;
+    bool m_pendingOnly = false;
 };
 
 } // namespace reloki

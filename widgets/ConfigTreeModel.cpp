@@ -48,10 +48,12 @@ QString limitsText(const ParameterSpec &spec)
     case ParameterType::Real:
         break;
     }
-    return ConfigTreeModel::tr("%1 to %2, step %3")
+    // The limits are the whole rule: the board keeps any value within them
+    // (docs/protocol.md, the parameters); the schema's step is only the
+    // increment a spin box offers.
+    return ConfigTreeModel::tr("%1 to %2")
         .arg(parameterDisplayText(spec, ParameterValue{spec.minimum}),
-             parameterDisplayText(spec, ParameterValue{spec.maximum}),
-             QString::number(spec.step * spec.displayScale, 'g', 6));
+             parameterDisplayText(spec, ParameterValue{spec.maximum}));
 }
 
 } // namespace

@@ -328,8 +328,8 @@ void GeometryEditor::refresh()
     m_refreshing = false;
 
     if (m_array) {
-        const std::pair<ArrayGeometry::Positions, double> key{m_array->positions(), m_array->carrier().frequencyHz};
-        if (!m_previewed || m_previewed->first != key.first || m_previewed->second != key.second) {
+        const Previewed key{m_array->positions(), m_array->carrier().frequencyHz, m_array->kind()};
+        if (m_previewed != key) {
             m_previewed = key;
             emit previewArrayChanged(*m_array);
         }

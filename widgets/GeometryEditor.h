@@ -81,8 +81,15 @@ private:
     QLabel *m_previewPlaceholder;
     bool m_refreshing = false;
     std::optional<ArrayGeometry> m_array;
-    /// What the preview was last given, so that unrelated edits do not redraw it.
-    std::optional<std::pair<ArrayGeometry::Positions, double>> m_previewed;
+    /// What the preview was last given, so that unrelated edits do not redraw
+    /// it: the positions, the carrier and the kind its caption names.
+    struct Previewed {
+        ArrayGeometry::Positions positions;
+        double frequencyHz = 0.0;
+        ArrayKind kind = ArrayKind::Rta;
+        bool operator==(const Previewed &) const = default;
+    };
+    std::optional<Previewed> m_previewed;
 };
 
 } // namespace reloki

@@ -11,6 +11,8 @@
 #include "ConfigDiffDialog.h"
 #include "ConfigEditor.h"
 #include "ConfigEditorSupport.h"
+#include "ConfigFilterModel.h"
+#include "ConfigTreeModel.h"
 #include "ConnectionsPanel.h"
 #include "FakeLink.h"
 #include "FrameDecoder.h"
@@ -25,6 +27,13 @@
 #include "WhatIfView.h"
 
 #include <QAction>
+#include <QCheckBox>
+#include <QDate>
+#include <QDockWidget>
+#include <QFileInfo>
+#include <QLabel>
+#include <QToolBar>
+#include <QTreeView>
 #include <QFile>
 #include <QPushButton>
 #include <QSignalSpy>
@@ -201,6 +210,8 @@ private slots:
     void fileDiffWritesOnlyTheCheckedRowsToTheBoard();
     void closingOrDisconnectingWithPendingWritesAsksFirst();
     void geometryPreviewDrawsTheEditedArray();
+    void refusedGeometryWriteLeavesNoStaleBannerOnALaptopScreen();
+    void pendingFilterStepsAndFileSuggestion();
 
 private:
     QTemporaryDir m_dir;
@@ -437,6 +448,126 @@ void TestConfigEditorWindow::geometryPreviewDrawsTheEditedArray()
     QVERIFY(std::abs(std::abs(drawn.rows()(3, 0)) - 1.0) < 1e-9);
     document.undoStack().undo();
     QCOMPARE(previews.count(), 2);
+}
+
+void TestConfigEditorWindow::refusedGeometryWriteLeavesNoStaleBannerOnALaptopScreen()
+{
+    Station station([](PipelineHost &pipeline) { addSimulatedBoards(pipeline, {3}); });
+    MainWindow &window = *station.window;
+    ConfigDocument &document = station.document();
+    ConfigEditor &editor = *station.editor;
+    window.resize(1366, 768);
+    auto *dock = window.findChild<QDockWidget *>(QStringLiteral("boardConfigDock"));
+    QVERIFY(dock);
+    dock->raise();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    QTRY_VERIFY_WITH_TIMEOUT(document.hasBoardValues(), kBoardTimeoutMs);
+    QTest::qWait(200);
+    const QSize before = window.size();
+
+    // Open and Save file stay on screen in the editor's toolbars, not in
+    // an overflow menu.
+    for (const char *name : {"configOpenFileAction", "configSaveFileAction"}) {
+        QAction *action = editor.findChild<QAction *>(QString::fromLatin1(name));
+        QWidget *button = nullptr;
+        for (QToolBar *toolbar : editor.findChildren<QToolBar *>()) {
+            if (QWidget *shown = toolbar->widgetForAction(action);
+                shown && shown->isVisible() && toolbar->rect().contains(shown->geometry()))
+                button = shown;
+        }
+        QVERIFY2(button, name);
+    }
+
+    GeometryEditor *geometry = editor.geometryEditor();
+    std::optional<ArrayKind> previewKind;
+    connect(geometry, &GeometryEditor::previewArrayChanged, this,
+            [&previewKind](const ArrayGeometry &array) { previewKind = array.kind(); });
+    auto *makeCustom = geometry->findChild<QPushButton *>(QStringLiteral("geometryMakeCustom"));
+    QVERIFY(makeCustom);
+    editor.findChild<QTabWidget *>(QStringLiteral("configTabs"))->setCurrentIndex(1);
+    QTest::mouseClick(makeCustom, Qt::LeftButton);
+    QVERIFY(document.setValueText("array.a4_z_mm", QStringLiteral("30")));
+    QAction *write = editor.findChild<QAction *>(QStringLiteral("configWriteAction"));
+    write->trigger();
+    QVERIFY(editor.isWarningShown());
+    QVERIFY2(editor.warningText().startsWith(QStringLiteral("Not written")), qPrintable(editor.warningText()));
+    QTest::qWait(200);
+    QCOMPARE(window.size(), before);
+
+    // Undo takes the refused edit back, and the refusal with it.
+    QAction *undo = editor.findChild<QAction *>(QStringLiteral("configUndoAction"));
+    undo->trigger();
+    QVERIFY(!editor.isWarningShown());
+    undo->trigger();
+    QCOMPARE(document.pendingCount(), 0);
+    // The preview (and its caption) shows the array in force again.
+    QCOMPARE(previewKind, std::optional<ArrayKind>(ArrayKind::Rta));
+
+    // Refused again, then mended by a typed value: the write that succeeds
+    // clears the banner.
+    QTest::mouseClick(makeCustom, Qt::LeftButton);
+    QVERIFY(document.setValueText("array.a4_z_mm", QStringLiteral("30")));
+    write->trigger();
+    QVERIFY(editor.isWarningShown());
+    const ParameterSpec &a4z = *ParameterSchema::board().find("array.a4_z_mm");
+    QVERIFY(document.setValue("array.a4_z_mm", a4z.defaultValue));
+    write->trigger();
+    QTRY_COMPARE_WITH_TIMEOUT(document.pendingCount(), 0, kBoardTimeoutMs);
+    QVERIFY(!editor.isWarningShown());
+    QCOMPARE(window.size(), before);
+    if (const QString shot = qEnvironmentVariable("RELOKI_CONFIG_SCREENSHOT"); !shot.isEmpty())
+        QVERIFY(window.grab().save(shot));
+}
+
+void TestConfigEditorWindow::pendingFilterStepsAndFileSuggestion()
+{
+    Station station([](PipelineHost &pipeline) { addSimulatedBoards(pipeline, {3}); });
+    ConfigDocument &document = station.document();
+    ConfigEditor &editor = *station.editor;
+    QTRY_VERIFY_WITH_TIMEOUT(document.hasBoardValues(), kBoardTimeoutMs);
+
+    // Two pending writes, one of them back at its default: the modified
+    // filter hides it, the pending one shows both, and the indicator says
+    // what the filter hides.
+    QVERIFY(document.setValueText("pdoa.bias_21_deg", QStringLiteral("2")));
+    QVERIFY(document.setValueText(kThreshold, QStringLiteral("150")));
+    QVERIFY(document.write({QString::fromLatin1(kThreshold)}));
+    QTRY_COMPARE_WITH_TIMEOUT(document.state(kThreshold), ParameterSyncState::Synced, kBoardTimeoutMs);
+    QVERIFY(document.setValueText(kThreshold, QStringLiteral("165")));
+    QCOMPARE(document.pendingCount(), 2);
+    auto *pendingOnly = editor.findChild<QCheckBox *>(QStringLiteral("configPendingOnly"));
+    QVERIFY(pendingOnly);
+    QTest::mouseClick(pendingOnly, Qt::LeftButton);
+    QCOMPARE(editor.filterModel()->shownParameterCount(), 2);
+    QTest::mouseClick(pendingOnly, Qt::LeftButton);
+    editor.findChild<QCheckBox *>(QStringLiteral("configModifiedOnly"))->setChecked(true);
+    // The threshold is back at its default: the modified filter hides it.
+    QVERIFY(!editor.filterModel()->mapFromSource(editor.model()->indexOf(QString::fromLatin1(kThreshold))).isValid());
+    QVERIFY2(editor.pendingText().contains(QStringLiteral("1 not shown")), qPrintable(editor.pendingText()));
+    editor.findChild<QCheckBox *>(QStringLiteral("configModifiedOnly"))->setChecked(false);
+
+    // The limits shown are the ones a write is held to: no step the board
+    // does not keep.
+    editor.selectParameter(QString::fromLatin1(kThreshold));
+    const QString details = editor.findChild<QLabel *>(QStringLiteral("configDetails"))->text();
+    QVERIFY2(details.contains(QStringLiteral("90 deg to 180 deg")), qPrintable(details));
+    QVERIFY2(!details.contains(QStringLiteral("step")), qPrintable(details));
+
+    // Save board config suggests the board's id and today's date.
+    const QString suggested = QFileInfo(editor.suggestedFileName()).fileName();
+    QCOMPARE(suggested, QStringLiteral("board-3-%1.json").arg(QDate::currentDate().toString(Qt::ISODate)));
+
+    // A file's rows written: how many were verified, of how many.
+    const QString path = m_dir.filePath(QStringLiteral("board-3-summary.json"));
+    {
+        QFile file(path);
+        QVERIFY(file.open(QIODevice::WriteOnly));
+        file.write(R"({"board_id": 3, "parameters": {"filter.lowpass_alpha": 0.5, "pdoa.bias_32_deg": 1.5},
+                       "schema_version": 1})");
+    }
+    QCOMPARE(test::openFileAndWait(editor, path), test::FileOutcome::Done);
+    editor.diffDialog()->findChild<QPushButton *>(QStringLiteral("diffApplyButton"))->click();
+    QTRY_VERIFY_WITH_TIMEOUT(editor.statusText().contains(QStringLiteral("2 of 2 verified")), kBoardTimeoutMs);
 }
 
 QTEST_MAIN(TestConfigEditorWindow)
