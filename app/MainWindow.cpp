@@ -136,6 +136,7 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
         if (m_configEditor->confirmBoardDisconnect(slot))
             m_pipeline.closeBoard(slot);
     });
+    connect(m_connections, &ConnectionsPanel::moveRequested, &m_pipeline, &PipelineHost::moveBoard);
 
     m_refreshTimer.setInterval(kRefreshIntervalMs);
     connect(&m_refreshTimer, &QTimer::timeout, this, &MainWindow::refreshViews);

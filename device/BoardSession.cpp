@@ -75,6 +75,23 @@ void BoardSession::close()
     m_link->close();
 }
 
+bool BoardSession::movePort(const QString &port)
+{
+    if (!m_link->movePort(port))
+        return false;
+    m_errorReported = false;
+    if (m_state == BoardState::Closed || m_state == BoardState::Incompatible) {
+        start();
+        return true;
+    }
+    m_tick.start();
+    setState(BoardState::Reconnecting);
+    m_link->close();
+    m_backoffMs = m_options.reconnectInitialMs;
+    m_reconnectTimer.start(m_backoffMs);
+    return true;
+}
+
 std::optional<std::uint16_t> BoardSession::send(const proto::Message &message)
 {
     const std::uint16_t seq = m_txSeq;
@@ -103,6 +120,9 @@ void BoardSession::onOpened()
     m_backoffMs = m_options.reconnectInitialMs;
     m_decoder.resetStream();
     m_sinceValidFrame.start();
+    m_sinceOpened.start();
+    m_frameSinceOpened = false;
+    m_noFramesReported = false;
     setState(BoardState::Handshaking);
     send(proto::BoardInfoRequest{});
     m_sinceHandshakeRequest.start();
@@ -120,6 +140,7 @@ void BoardSession::onBytes(const QByteArray &bytes, qint64 hostTimeUs)
 void BoardSession::onFrame(proto::DecodedFrame &&frame, qint64 hostTimeUs)
 {
     m_sinceValidFrame.start();
+    m_frameSinceOpened = true;
     if (frame.newSegment) {
         qCInfo(lcBoard) << m_link->description() << "board rebooted";
         emit boardRebooted();
@@ -196,8 +217,26 @@ void BoardSession::reportOnce(const QString &message)
     emit errorOccurred(message);
 }
 
+void BoardSession::checkForFrames()
+{
+    if (m_frameSinceOpened || m_noFramesReported || !m_sinceOpened.isValid() ||
+        m_sinceOpened.elapsed() < m_options.noFramesWarnMs)
+        return;
+    m_noFramesReported = true;
+    const proto::LinkCounters &c = m_decoder.counters();
+    emit noFramesFromPort(QStringLiteral("%1: no frames from this port for %2 s: is a ReLoki board on it? (%3 "
+                                         "byte(s) received, %4 of them garbage, %5 bad frame(s))")
+                              .arg(m_link->description())
+                              .arg(m_sinceOpened.elapsed() / 1000)
+                              .arg(c.bytes)
+                              .arg(c.droppedBytes)
+                              .arg(c.crcErrors + c.malformed + c.oversizeFrames));
+}
+
 void BoardSession::onTick()
 {
+    if (m_state == BoardState::Handshaking || m_state == BoardState::Stale)
+        checkForFrames();
     switch (m_state) {
     case BoardState::Handshaking:
         if (m_sinceHandshakeRequest.elapsed() >= m_options.handshakeRetryMs) {

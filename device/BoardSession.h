@@ -38,6 +38,9 @@ struct BoardSessionOptions {
     int handshakeRetryMs = 1000;
     int reconnectInitialMs = 100;
     int reconnectMaxMs = 800; ///< keeps a replug reconnected within 2 s
+    /// An open port with no valid frame for this long: likely no ReLoki
+    /// board behind it (a console port, a terminal nobody writes to).
+    int noFramesWarnMs = 5000;
 };
 
 /// Everything about one board's connection: the decoder and its counters,
@@ -55,6 +58,9 @@ public:
     void start();
     /// Stops for good; returns within the link's shutdown bound.
     void close();
+    /// Reconnects on `port` from now on (a board back under another port
+    /// name), closed or not; false when the link has no port to move.
+    bool movePort(const QString &port);
 
     /// Sends a host message; returns the frame's sequence number (acks
     /// refer to it), or nullopt when the link refused it (backlog full).
@@ -74,6 +80,9 @@ signals:
     void boardRebooted();
     void errorOccurred(const QString &message);
     void warning(const QString &message);
+    /// The port is open but no valid frame came for noFramesWarnMs: what
+    /// arrived instead, in words; once per connect cycle.
+    void noFramesFromPort(const QString &message);
 
 private:
     void setState(BoardState state);
@@ -85,6 +94,7 @@ private:
     void onTick();
     void scheduleReconnect();
     void reportOnce(const QString &message);
+    void checkForFrames();
 
     std::unique_ptr<Link> m_link;
     BoardSessionOptions m_options;
@@ -96,6 +106,9 @@ private:
     QElapsedTimer m_sinceValidFrame;
     QElapsedTimer m_sinceHandshakeRequest;
     QElapsedTimer m_hostClock;
+    QElapsedTimer m_sinceOpened;
+    bool m_frameSinceOpened = false;
+    bool m_noFramesReported = false;
     int m_backoffMs = 0;
     int m_reconnects = 0;
     bool m_everConnected = false;

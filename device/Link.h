@@ -28,6 +28,13 @@ public:
     /// The board's USB serial number once known, so a reopen can find the
     /// board under another port name. Links without ports ignore it.
     virtual void rememberUsbSerial(const QString &usbSerial) { Q_UNUSED(usbSerial); }
+    /// Points the link at another port for its next open (the board came
+    /// back under another name); false for links without ports.
+    virtual bool movePort(const QString &port)
+    {
+        Q_UNUSED(port);
+        return false;
+    }
 
 signals:
     void opened();

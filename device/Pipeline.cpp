@@ -36,6 +36,7 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
         followLink(slot, state);
         publishBoard(slot);
     });
+    connect(session, &BoardSession::boardInfoReceived, this, [this, slot] { takeBackIntoItsSlot(slot); });
     connect(session, &BoardSession::boardRebooted, this, [this, slot] {
         m_state.startNewSegment(slot);
         log(slot, proto::Severity::Warning, QStringLiteral("board rebooted: a new segment starts"));
@@ -47,11 +48,54 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     });
     connect(session, &BoardSession::warning, this,
             [this, slot](const QString &message) { log(slot, proto::Severity::Warning, message); });
+    connect(session, &BoardSession::noFramesFromPort, this, [this, slot](const QString &message) {
+        m_boards[static_cast<std::size_t>(slot)]->view.lastError = message;
+        log(slot, proto::Severity::Warning, message);
+        publishBoard(slot);
+    });
     m_boards.push_back(std::move(board));
     publishBoard(slot);
     session->start();
     recordBoard(slot);
     return slot;
+}
+
+bool Pipeline::moveBoard(int slot, const QString &port)
+{
+    if (slot < 0 || slot >= boardCount() || !session(slot).movePort(port))
+        return false;
+    Board &board = *m_boards[static_cast<std::size_t>(slot)];
+    board.view.link = board.session->linkDescription();
+    board.view.lastError.clear();
+    log(slot, proto::Severity::Info, QStringLiteral("reconnecting on %1").arg(port));
+    publishBoard(slot);
+    return true;
+}
+
+void Pipeline::takeBackIntoItsSlot(int slot)
+{
+    const std::optional<proto::BoardInfo> &info = session(slot).boardInfo();
+    if (!info || info->usbSerial.empty())
+        return;
+    for (int home = 0; home < boardCount(); ++home) {
+        const BoardSession &other = session(home);
+        const BoardState state = other.state();
+        const bool away = state == BoardState::Reconnecting || state == BoardState::Stale ||
+                          state == BoardState::Connecting || state == BoardState::Handshaking;
+        if (home == slot || !away || !other.boardInfo() || other.boardInfo()->boardId != info->boardId ||
+            other.boardInfo()->usbSerial != info->usbSerial)
+            continue;
+        const QString port = session(slot).linkDescription();
+        session(slot).close();
+        m_boards[static_cast<std::size_t>(slot)]->view.handedToSlot = home;
+        publishBoard(slot);
+        log(home, proto::Severity::Info,
+            QStringLiteral("board %1 (USB serial %2) is back on %3: it takes its place again")
+                .arg(info->boardId)
+                .arg(QString::fromStdString(info->usbSerial), port));
+        moveBoard(home, port);
+        return;
+    }
 }
 
 void Pipeline::setRecorder(Recorder *recorder)

@@ -30,6 +30,9 @@ public:
     /// Takes a link, opens it and returns the board's slot.
     int addBoard(std::unique_ptr<Link> link, BoardSessionOptions options = {});
     void closeAll();
+    /// The board in `slot` reconnects on `port` from now on (false: its
+    /// link has no port).
+    bool moveBoard(int slot, const QString &port);
 
     /// The recording tap: while set, every board (now and added later) and
     /// every frame with its sample go to `recorder` by copy, and each board
@@ -109,6 +112,10 @@ private:
         std::optional<qint64> linkBackUs;
     };
     void onFrame(int slot, const BoardFrame &frame);
+    /// A board that answers on a new connection but has a slot of its own,
+    /// not live (same board id and USB serial: it came back under another
+    /// port name), goes back to that slot, and the new connection closes.
+    void takeBackIntoItsSlot(int slot);
     void publishBoard(int slot);
     /// Marks the recording where an open port goes away and where it opens again.
     void followLink(int slot, BoardState state);

@@ -77,6 +77,13 @@ QString SerialLink::description() const { return m_settings.portName; }
 
 void SerialLink::rememberUsbSerial(const QString &usbSerial) { m_settings.usbSerial = usbSerial; }
 
+bool SerialLink::movePort(const QString &port)
+{
+    m_settings.portName = port;
+    m_thread->setObjectName(QStringLiteral("serial ") + port);
+    return true;
+}
+
 void SerialLink::onBytesWritten(qint64 bytes)
 {
     m_backlog -= bytes;

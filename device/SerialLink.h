@@ -37,6 +37,7 @@ public:
     bool write(const QByteArray &bytes) override;
     QString description() const override;
     void rememberUsbSerial(const QString &usbSerial) override;
+    bool movePort(const QString &port) override;
 
     const SerialLinkSettings &settings() const { return m_settings; }
     qint64 writeBacklog() const { return m_backlog.load(); }

@@ -33,6 +33,9 @@ struct BoardView {
     proto::LinkCounters counters;
     int reconnects = 0;
     QString lastError;
+    /// This connection found a board that has a slot already (back under
+    /// another port name) and handed it to that slot: -1 when not.
+    int handedToSlot = -1;
     /// The PDoA threshold the station's recomputation uses for this board
     /// (the board's pdoa.threshold_deg once it has reported it).
     double thresholdDeg = 165.0;

@@ -80,6 +80,11 @@ void PipelineHost::closeBoard(int slot)
     });
 }
 
+void PipelineHost::moveBoard(int slot, const QString &port)
+{
+    inPipeline([slot, port](Pipeline &pipeline) { pipeline.moveBoard(slot, port); });
+}
+
 void PipelineHost::listPorts()
 {
     // Enumerating reads sysfs and udev: not for the GUI thread.

@@ -68,6 +68,8 @@ public:
     void addLink(std::function<std::unique_ptr<Link>()> makeLink);
     /// Closes the board in `slot` for good (its slot stays, state Closed).
     void closeBoard(int slot);
+    /// The board in `slot` reconnects on `port` from now on, closed or not.
+    void moveBoard(int slot, const QString &port);
     /// Lists the serial ports in the pipeline thread; portsListed() follows.
     void listPorts();
 

@@ -3,20 +3,26 @@
 #include "BoardInfo.h"
 #include "StationColours.h"
 
+#include <QCompleter>
+#include <QFileInfo>
+#include <QFileSystemModel>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QLineEdit>
 #include <QPainter>
 #include <QPixmap>
 #include <QPushButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
+#include <utility>
+
 namespace reloki {
 
 namespace {
 
-enum PortColumn { PortName, PortDescription, PortVidPid, PortSerial, PortManufacturer, PortColumnCount };
+enum PortColumn { PortName, PortDescription, PortVidPid, PortSerial, PortManufacturer, PortStable, PortColumnCount };
 enum BoardColumn {
     BoardSlot,
     BoardStateColumn,
@@ -66,7 +72,8 @@ QString arrayText(const proto::BoardInfo &info)
 ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     : QWidget(parent), m_ports(new QTreeWidget(this)), m_boards(new QTreeWidget(this)),
       m_connect(new QPushButton(tr("&Connect"), this)), m_refreshPorts(new QPushButton(tr("Refresh"), this)),
-      m_disconnect(new QPushButton(tr("&Disconnect"), this)), m_portsNote(new QLabel(this))
+      m_disconnect(new QPushButton(tr("&Disconnect"), this)), m_move(new QPushButton(tr("&Move to port"), this)),
+      m_path(new QLineEdit(this)), m_openPath(new QPushButton(tr("&Open"), this)), m_portsNote(new QLabel(this))
 {
     setObjectName(QStringLiteral("connectionsPanel"));
     m_ports->setObjectName(QStringLiteral("portList"));
@@ -74,11 +81,15 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     m_connect->setObjectName(QStringLiteral("connectButton"));
     m_refreshPorts->setObjectName(QStringLiteral("refreshPortsButton"));
     m_disconnect->setObjectName(QStringLiteral("disconnectButton"));
+    m_move->setObjectName(QStringLiteral("movePortButton"));
+    m_move->setToolTip(tr("Reconnect the selected board on the port typed above, e.g. after it came back under "
+                          "another name"));
     m_portsNote->setObjectName(QStringLiteral("portsNote"));
 
     m_ports->setRootIsDecorated(false);
     m_ports->setUniformRowHeights(true);
-    m_ports->setHeaderLabels({tr("Port"), tr("Description"), tr("VID:PID"), tr("Serial"), tr("Manufacturer")});
+    m_ports->setHeaderLabels(
+        {tr("Port"), tr("Description"), tr("VID:PID"), tr("Serial"), tr("Manufacturer"), tr("Stable name (by-id)")});
     m_ports->setToolTip(tr("Serial ports present now; boards are recognised by their USB serial number"));
     m_boards->setRootIsDecorated(false);
     m_boards->setUniformRowHeights(true);
@@ -94,6 +105,7 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     portButtons->addStretch(1);
     auto *boardButtons = new QHBoxLayout;
     boardButtons->addWidget(m_disconnect);
+    boardButtons->addWidget(m_move);
     boardButtons->addStretch(1);
 
     auto *layout = new QVBoxLayout(this);
@@ -103,6 +115,7 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     layout->addWidget(m_ports, 2);
     layout->addWidget(m_portsNote);
     layout->addLayout(portButtons);
+    layout->addLayout(createPathRow());
     auto *boardsTitle = new QLabel(tr("<b>Boards</b>"), this);
     layout->addWidget(boardsTitle);
     layout->addWidget(m_boards, 3);
@@ -111,10 +124,40 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     connect(m_connect, &QPushButton::clicked, this, &ConnectionsPanel::onConnectClicked);
     connect(m_refreshPorts, &QPushButton::clicked, this, &ConnectionsPanel::refreshPortsRequested);
     connect(m_disconnect, &QPushButton::clicked, this, &ConnectionsPanel::onDisconnectClicked);
+    connect(m_move, &QPushButton::clicked, this, &ConnectionsPanel::onMoveClicked);
     connect(m_ports, &QTreeWidget::itemSelectionChanged, this, &ConnectionsPanel::updateButtons);
+    // A click, not a selection: the list is rebuilt every 2 s and must not
+    // overwrite what the user types.
+    connect(m_ports, &QTreeWidget::itemClicked, this, &ConnectionsPanel::onPortSelected);
     connect(m_boards, &QTreeWidget::itemSelectionChanged, this, &ConnectionsPanel::updateButtons);
     connect(m_ports, &QTreeWidget::itemDoubleClicked, this, &ConnectionsPanel::onConnectClicked);
     setPorts({});
+}
+
+QLayout *ConnectionsPanel::createPathRow()
+{
+    m_path->setObjectName(QStringLiteral("portPathEdit"));
+    m_openPath->setObjectName(QStringLiteral("openPathButton"));
+    m_path->setPlaceholderText(tr("Any port: /dev/pts/3, /tmp/reloki3, /dev/serial/by-id/…"));
+    m_path->setToolTip(tr("A port the list does not show (a pseudo-terminal, a socat relay, a udev symlink): "
+                          "type its path, Tab completes"));
+    m_path->setClearButtonEnabled(true);
+    // Completes from the file system: /dev holds devices, which only the
+    // System filter lists.
+    auto *files = new QFileSystemModel(this);
+    files->setFilter(QDir::AllEntries | QDir::System | QDir::NoDotAndDotDot);
+    files->setRootPath(QStringLiteral("/"));
+    auto *completer = new QCompleter(files, this);
+    completer->setObjectName(QStringLiteral("portPathCompleter"));
+    m_path->setCompleter(completer);
+    m_openPath->setToolTip(tr("Add the typed port as a board"));
+    connect(m_path, &QLineEdit::textChanged, this, &ConnectionsPanel::updateButtons);
+    connect(m_path, &QLineEdit::returnPressed, this, &ConnectionsPanel::onOpenPathClicked);
+    connect(m_openPath, &QPushButton::clicked, this, &ConnectionsPanel::onOpenPathClicked);
+    auto *row = new QHBoxLayout;
+    row->addWidget(m_path, 1);
+    row->addWidget(m_openPath);
+    return row;
 }
 
 void ConnectionsPanel::setPorts(const QList<SerialPortDescription> &ports)
@@ -129,6 +172,8 @@ void ConnectionsPanel::setPorts(const QList<SerialPortDescription> &ports)
         item->setText(PortVidPid, port.vidPid());
         item->setText(PortSerial, port.serialNumber);
         item->setText(PortManufacturer, port.manufacturer);
+        item->setText(PortStable, QFileInfo(port.stablePath).fileName());
+        item->setToolTip(PortStable, port.stablePath);
         if (item->text(PortName) == selected)
             m_ports->setCurrentItem(item);
     }
@@ -142,11 +187,17 @@ void ConnectionsPanel::refresh(const StationSnapshot &snapshot)
 {
     const int selectedSlot =
         m_boards->currentItem() ? m_boards->currentItem()->data(BoardSlot, Qt::UserRole).toInt() : -1;
+    // A connection that handed its board back to the board's own slot is
+    // not a board of its own.
+    std::vector<const BoardView *> shown;
+    for (const BoardView &board : snapshot.boards)
+        if (board.handedToSlot < 0)
+            shown.push_back(&board);
     // Rows are kept and rewritten, so a selection and scroll survive.
-    while (m_boards->topLevelItemCount() > int(snapshot.boards.size()))
+    while (m_boards->topLevelItemCount() > int(shown.size()))
         delete m_boards->takeTopLevelItem(m_boards->topLevelItemCount() - 1);
-    for (std::size_t i = 0; i < snapshot.boards.size(); ++i) {
-        const BoardView &board = snapshot.boards[i];
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+        const BoardView &board = *shown[i];
         QTreeWidgetItem *item = m_boards->topLevelItem(int(i));
         if (!item)
             item = new QTreeWidgetItem(m_boards);
@@ -166,8 +217,9 @@ void ConnectionsPanel::refresh(const StationSnapshot &snapshot)
         if (board.info) {
             const proto::BoardInfo &info = *board.info;
             set(BoardId, QString::number(info.boardId));
-            set(BoardFirmware,
-                tr("%1 (protocol %2)").arg(QString::fromStdString(firmwareText(info))).arg(info.protocolVersion));
+            set(BoardFirmware, tr("%1 (protocol %2)")
+                                   .arg(QString::fromStdString(firmwareText(info)),
+                                        QString::fromStdString(proto::protocolVersionText(info.protocolVersion))));
             set(BoardSerial, QString::fromStdString(info.usbSerial));
             set(BoardArray, arrayText(info));
         } else {
@@ -228,6 +280,44 @@ void ConnectionsPanel::onConnectClicked()
         emit connectRequested(m_portList.at(row));
 }
 
+void ConnectionsPanel::onOpenPathClicked()
+{
+    const QString path = m_path->text().trimmed();
+    if (path.isEmpty())
+        return;
+    SerialPortDescription port;
+    port.portName = path;
+    port.systemPath = path;
+    // A listed port keeps its USB serial, so a replug finds it again.
+    for (const SerialPortDescription &listed : std::as_const(m_portList))
+        if (listed.systemPath == path || listed.stablePath == path)
+            port.serialNumber = listed.serialNumber;
+    emit connectRequested(port);
+}
+
+void ConnectionsPanel::onMoveClicked()
+{
+    const QTreeWidgetItem *item = m_boards->currentItem();
+    const QString path = m_path->text().trimmed();
+    if (item && !path.isEmpty())
+        emit moveRequested(item->data(BoardSlot, Qt::UserRole).toInt(), path);
+}
+
+void ConnectionsPanel::onPortSelected()
+{
+    // The selected port goes in the path field, so Move to port can use it;
+    // its by-id name where it has one, which survives a replug.
+    if (QTreeWidgetItem *item = m_ports->currentItem()) {
+        const int row = m_ports->indexOfTopLevelItem(item);
+        if (row >= 0 && row < m_portList.size()) {
+            const SerialPortDescription &port = m_portList.at(row);
+            m_path->setText(!port.stablePath.isEmpty() ? port.stablePath
+                                                       : (port.systemPath.isEmpty() ? port.portName : port.systemPath));
+        }
+    }
+    updateButtons();
+}
+
 void ConnectionsPanel::onDisconnectClicked()
 {
     const QTreeWidgetItem *item = m_boards->currentItem();
@@ -240,6 +330,9 @@ void ConnectionsPanel::updateButtons()
     m_connect->setEnabled(m_ports->currentItem() != nullptr);
     const QTreeWidgetItem *board = m_boards->currentItem();
     m_disconnect->setEnabled(board && board->text(BoardStateColumn) != boardStateName(BoardState::Closed));
+    const bool havePath = !m_path->text().trimmed().isEmpty();
+    m_openPath->setEnabled(havePath);
+    m_move->setEnabled(board && havePath);
 }
 
 } // namespace reloki

@@ -8,20 +8,25 @@
 #include <QWidget>
 
 class QLabel;
+class QLineEdit;
 class QPushButton;
 class QTreeWidget;
 
 namespace reloki {
 
 /// The Connections dock: the serial ports present (description, VID:PID,
-/// USB serial) with a connect button, and every board the station has,
-/// in its colour, with its connection state, board info and link counters.
-/// Owns no data: ports come from setPorts(), boards from refresh().
+/// USB serial, /dev/serial/by-id name) with a connect button, a path field
+/// (with completion) that opens any port, pseudo-terminals and symlinks
+/// included, or moves the selected board to it, and every board the
+/// station has, in its colour, with its connection state, board info and
+/// link counters. Owns no data: ports come from setPorts(), boards from
+/// refresh().
 class ConnectionsPanel : public QWidget {
     Q_OBJECT
 public:
     /// objectNames: "connectionsPanel", "portList", "connectButton",
-    /// "refreshPortsButton", "boardList", "disconnectButton".
+    /// "refreshPortsButton", "portPathEdit", "openPathButton", "boardList",
+    /// "disconnectButton", "movePortButton".
     explicit ConnectionsPanel(QWidget *parent = nullptr);
 
     void setPorts(const QList<SerialPortDescription> &ports);
@@ -37,18 +42,27 @@ public:
 signals:
     void connectRequested(const reloki::SerialPortDescription &port);
     void disconnectRequested(int slot);
+    /// The board in `slot` is to reconnect on `port` from now on.
+    void moveRequested(int slot, const QString &port);
     void refreshPortsRequested();
 
 private:
     void onConnectClicked();
+    void onOpenPathClicked();
     void onDisconnectClicked();
+    void onMoveClicked();
+    void onPortSelected();
     void updateButtons();
+    QLayout *createPathRow();
 
     QTreeWidget *m_ports;
     QTreeWidget *m_boards;
     QPushButton *m_connect;
     QPushButton *m_refreshPorts;
     QPushButton *m_disconnect;
+    QPushButton *m_move;
+    QLineEdit *m_path;
+    QPushButton *m_openPath;
     QLabel *m_portsNote;
     QList<SerialPortDescription> m_portList;
 };

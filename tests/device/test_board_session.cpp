@@ -117,6 +117,39 @@ TEST(BoardSession, GoesStaleWithoutFramesAndRecovers)
     EXPECT_EQ(f.session->state(), BoardState::Connected);
 }
 
+/// A session that calls a port without frames silent after 300 ms.
+Fixture quickToCallSilent()
+{
+    BoardSessionOptions options;
+    options.noFramesWarnMs = 300;
+    options.staleAfterMs = 10000;
+    return Fixture(options);
+}
+
+TEST(BoardSession, SaysOnceWhenAPortGivesNoFrames)
+{
+    Fixture f = quickToCallSilent();
+    QSignalSpy silent(f.session.get(), &BoardSession::noFramesFromPort);
+    f.session->start();
+    emit f.link->bytesReceived(QByteArray("login: "), 0);
+    QTest::qWait(800);
+    ASSERT_EQ(silent.count(), 1);
+    const QString message = silent.at(0).at(0).toString();
+    EXPECT_TRUE(message.contains(QStringLiteral("no frames from this port for"))) << message.toStdString();
+    EXPECT_TRUE(message.contains(QStringLiteral("is a ReLoki board on it?"))) << message.toStdString();
+    EXPECT_TRUE(message.contains(QStringLiteral("7 byte(s) received, 7 of them garbage"))) << message.toStdString();
+}
+
+TEST(BoardSession, ABoardThatAnswersIsNeverCalledSilent)
+{
+    Fixture f = quickToCallSilent();
+    QSignalSpy silent(f.session.get(), &BoardSession::noFramesFromPort);
+    f.session->start();
+    f.link->deliver(boardInfo(), 0, 100);
+    QTest::qWait(600);
+    EXPECT_EQ(silent.count(), 0);
+}
+
 TEST(BoardSession, ReconnectsWithBackoffAndReportsOncePerCycle)
 {
     BoardSessionOptions options;

@@ -118,6 +118,14 @@ reloki_gui_test(test_station_stalled_board LABEL gl TIMEOUT 180
 target_compile_definitions(test_station_stalled_board PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 add_dependencies(test_station_stalled_board reloki)
 
+# The Connections dock on real pseudo-terminals: `reloki sim --pty` boards
+# and a terminal with no board behind it.
+reloki_gui_test(test_station_connections LABEL gui TIMEOUT 240
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device Qt6::Widgets)
+target_compile_definitions(test_station_connections PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+add_dependencies(test_station_connections reloki)
+target_link_libraries(test_station_connections PRIVATE util)
+
 # The calibration wizard in the window against the simulated sweep rig (gl).
 reloki_gui_test(test_calibration_wizard LABEL gl TIMEOUT 600
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
