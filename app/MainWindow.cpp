@@ -174,8 +174,8 @@ void MainWindow::createDocks()
 {
     // Left: where the data comes from and how healthy it is.
     m_connections = new ConnectionsPanel(this);
-    m_connectionsDock =
-        addDock(m_connections, tr("Connections"), QStringLiteral("connectionsDock"), Qt::LeftDockWidgetArea);
+    m_connectionsDock = addDock(WindowLayout::scrollable(m_connections), tr("Connections"),
+                                QStringLiteral("connectionsDock"), Qt::LeftDockWidgetArea);
     addView(m_connections, QStringLiteral("connections"));
     auto *health = new BoardHealthView(this);
     m_healthDock = addDock(health, tr("Board health"), QStringLiteral("boardHealthDock"), Qt::LeftDockWidgetArea);
@@ -226,8 +226,8 @@ void MainWindow::createConfigEditor()
     // Bottom, behind Range and rate: the board configuration editor. Right,
     // behind Masked rows: what its unwritten edits would do to those rows.
     m_configEditor = new ConfigEditor(m_selection, this);
-    m_configDock =
-        addDock(m_configEditor, tr("Board configuration"), QStringLiteral("boardConfigDock"), Qt::BottomDockWidgetArea);
+    m_configDock = addDock(WindowLayout::scrollable(m_configEditor), tr("Board configuration"),
+                           QStringLiteral("boardConfigDock"), Qt::BottomDockWidgetArea);
     addView(m_configEditor, QStringLiteral("configEditor"));
     tabifyDockWidget(m_rangeRateDock, m_configDock);
     m_rangeRateDock->raise();
@@ -263,18 +263,6 @@ void MainWindow::closeEvent(QCloseEvent *event)
         event->accept();
     else
         event->ignore();
-}
-
-void MainWindow::arrangeDefaultLayout()
-{
-    // Sized for a 1600x1000 screen: panels either side of a 3D view that
-    // keeps the middle, the charts along the bottom at full width.
-    resize(1600, 1000);
-    resizeDocks({m_connectionsDock}, {340}, Qt::Horizontal);
-    resizeDocks({m_maskedDock}, {460}, Qt::Horizontal);
-    resizeDocks({m_connectionsDock, m_healthDock}, {270, 330}, Qt::Vertical);
-    resizeDocks({m_phasesDock}, {340}, Qt::Vertical);
-    resizeDocks({m_phasesDock, m_rangeRateDock}, {860, 740}, Qt::Horizontal);
 }
 
 void MainWindow::createSceneToolBar()
@@ -406,6 +394,7 @@ void MainWindow::createMenus()
         m_panelsMenu->addAction(dock->toggleViewAction());
     m_panelsMenu->addSeparator();
     m_panelsMenu->addAction(m_sceneToolBar->toggleViewAction());
+    createLayoutActions(viewMenu);
 
     QMenu *helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->setObjectName(QStringLiteral("helpMenu"));

@@ -189,6 +189,9 @@ private:
     void createRecordingAndReplay();
     void createToolsMenu();
     void arrangeDefaultLayout();
+    /// View > Reset layout.
+    void createLayoutActions(QMenu *viewMenu);
+    void resetLayout();
     void selectFirstNeighbour();
     void updateFrameBoards();
     void updateFrameArray();
@@ -257,6 +260,8 @@ private:
     // A camera read from a layout while there is no 3D view, kept so that
     // saving the layout again does not lose it.
     QByteArray m_keptCamera;
+    // The docks and toolbars as arrangeDefaultLayout left them, for Reset layout.
+    QByteArray m_defaultState;
 };
 
 } // namespace reloki

@@ -1,4 +1,5 @@
-// The station window's layout: the window and its views through
+// The station window's layout: its default arrangement (fitted to the
+// screen) and View > Reset layout, the window and its views through
 // WindowLayout, and the window's own entries (camera, trail, estimator,
 // track display) between them.
 
@@ -9,11 +10,14 @@
 
 #include <QAction>
 #include <QDoubleSpinBox>
+#include <QDockWidget>
 #include <QFileDialog>
+#include <QMenu>
 #include <QMessageBox>
 #include <QSettings>
 #include <QStatusBar>
 
+#include <algorithm>
 #include <cmath>
 
 namespace reloki {
@@ -28,7 +32,47 @@ const QString kEllipsoidsKey = QStringLiteral("scene/ellipsoids");
 
 QString layoutFileFilter() { return MainWindow::tr("Station layouts (*.ini);;All files (*)"); }
 
+// The screen the default arrangement is drawn for; a smaller one gets it scaled.
+constexpr int kDefaultWidth = 1600;
+constexpr int kDefaultHeight = 1000;
+
 } // namespace
+
+void MainWindow::arrangeDefaultLayout()
+{
+    // Panels either side of a 3D view that keeps the middle, the charts
+    // along the bottom at full width; on a smaller screen (a 1366x768
+    // laptop) the window fits the screen and the panels keep their shares.
+    WindowLayout::setGeometryWithinScreen(*this,
+                                          WindowLayout::centredOnScreen(*this, QSize(kDefaultWidth, kDefaultHeight)));
+    const double xScale = std::min(1.0, double(width()) / kDefaultWidth);
+    const double yScale = std::min(1.0, double(height()) / kDefaultHeight);
+    const auto across = [xScale](int pixels) { return int(std::lround(pixels * xScale)); };
+    const auto down = [yScale](int pixels) { return int(std::lround(pixels * yScale)); };
+    resizeDocks({m_connectionsDock}, {across(340)}, Qt::Horizontal);
+    resizeDocks({m_maskedDock}, {across(460)}, Qt::Horizontal);
+    resizeDocks({m_connectionsDock, m_healthDock}, {down(270), down(330)}, Qt::Vertical);
+    resizeDocks({m_phasesDock}, {down(340)}, Qt::Vertical);
+    resizeDocks({m_phasesDock, m_rangeRateDock}, {across(860), across(740)}, Qt::Horizontal);
+    if (m_defaultState.isEmpty())
+        m_defaultState = saveState(kStateVersion);
+}
+
+void MainWindow::createLayoutActions(QMenu *viewMenu)
+{
+    QAction *reset = viewMenu->addAction(tr("Reset &layout"), this, &MainWindow::resetLayout);
+    reset->setObjectName(QStringLiteral("resetLayoutAction"));
+    reset->setStatusTip(tr("Put every panel and toolbar back where it was at the first start, sized for this screen"));
+}
+
+void MainWindow::resetLayout()
+{
+    // Floated, closed and moved panels come back; the window fits the
+    // screen it is on now.
+    setWindowState(windowState() & ~(Qt::WindowMaximized | Qt::WindowFullScreen));
+    restoreState(m_defaultState, kStateVersion);
+    arrangeDefaultLayout();
+}
 
 void MainWindow::saveLayout(QSettings &settings) const
 {

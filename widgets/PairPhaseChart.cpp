@@ -2,6 +2,7 @@
 
 #include "Angles.h"
 #include "ElidedLabel.h"
+#include "FlowLayout.h"
 #include "MinMaxDecimator.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
@@ -90,7 +91,9 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
 
     m_view = new TimeChartView(m_chart, m_timeAxis, this);
     m_view->setObjectName(QStringLiteral("pairPhaseView"));
-    m_view->setMinimumSize(320, 200);
+    // Low enough that the chart, its controls and a legend wrapped on two
+    // rows fit the bottom of a 768-pixel screen.
+    m_view->setMinimumSize(320, 140);
     m_view->setExportName(QStringLiteral("pair-phases"));
     m_view->setExportPicture([this] { return exportPicture(); });
 
@@ -100,7 +103,9 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
     controls->addWidget(m_title, 1);
     m_window->addControls(controls);
 
-    auto *legend = new QHBoxLayout;
+    // The legend wraps in a narrow dock rather than widen it.
+    auto *legend = new FlowLayout;
+    legend->setContentsMargins(0, 0, 0, 0);
     m_legendRow = legend;
     QFont mono = font();
     mono.setFamily(QStringLiteral("monospace"));
@@ -118,7 +123,6 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
         legend->addWidget(box);
         m_legend[pair] = box;
     }
-    legend->addStretch(1);
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);

@@ -15,7 +15,7 @@
 
 class QChart;
 class QCheckBox;
-class QHBoxLayout;
+class QLayout;
 class QLineSeries;
 class QValueAxis;
 
@@ -115,7 +115,7 @@ private:
     std::array<std::unique_ptr<TraceSeries>, kPairCount> m_traces;
     TimeChartView *m_view;
     ElidedLabel *m_title;
-    QHBoxLayout *m_legendRow;
+    QLayout *m_legendRow;
     std::array<QCheckBox *, kPairCount> m_legend{};
 };
 

@@ -29,7 +29,8 @@ void TimePlot::createView(const QString &name, const QString &exportName, QWidge
 {
     m_view = new TimeChartView(m_chart, m_timeAxis, host);
     m_view->setObjectName(name);
-    m_view->setMinimumSize(320, 120);
+    // Range and rate share a dock: both fit the bottom of a 768-pixel screen.
+    m_view->setMinimumSize(320, 90);
     m_view->setExportName(exportName);
 }
 

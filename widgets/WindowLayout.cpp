@@ -7,6 +7,8 @@
 #include <QFileInfo>
 #include <QMainWindow>
 #include <QScreen>
+#include <QScrollArea>
+#include <QStyle>
 #include <QSettings>
 #include <QTemporaryDir>
 
@@ -20,6 +22,26 @@ const QString kFormatKey = QStringLiteral("layout/format");
 const QString kGeometryKey = QStringLiteral("window/geometry");
 const QString kStateKey = QStringLiteral("window/state");
 const QString kViewsGroup = QStringLiteral("views/");
+
+/// The frame around the window: its own once shown, else what a window
+/// manager's title bar and borders usually take (they are not known before
+/// the window is mapped).
+QMargins frameMargins(const QWidget &window)
+{
+    const QRect frame = window.frameGeometry();
+    const QRect client = window.geometry();
+    if (window.isVisible() && frame != client)
+        return {client.left() - frame.left(), client.top() - frame.top(), frame.right() - client.right(),
+                frame.bottom() - client.bottom()};
+    const int border = window.style()->pixelMetric(QStyle::PM_MdiSubWindowFrameWidth, nullptr, &window);
+    const int title = window.style()->pixelMetric(QStyle::PM_TitleBarHeight, nullptr, &window);
+    return {border, title + border, border, border};
+}
+
+QRect availableGeometry(const QWidget &window)
+{
+    return window.screen() ? window.screen()->availableGeometry() : QRect();
+}
 
 } // namespace
 
@@ -100,16 +122,42 @@ bool WindowLayout::restoreGeometryWithinScreen(QWidget &window, const QByteArray
     QWidget probe;
     if (!probe.restoreGeometry(geometry))
         return false;
-    const QRect available = window.screen() ? window.screen()->availableGeometry() : QRect();
-    if (available.isEmpty() || (available.contains(probe.geometry()) && available.contains(probe.normalGeometry())))
+    const QRect room = availableGeometry(window).marginsRemoved(frameMargins(window));
+    if (room.isEmpty() || (room.contains(probe.geometry()) && room.contains(probe.normalGeometry())))
         return window.restoreGeometry(geometry);
-    const QRect asked = probe.normalGeometry().isValid() ? probe.normalGeometry() : probe.geometry();
-    const QSize size = asked.size().boundedTo(available.size());
-    const QPoint topLeft(std::clamp(asked.x(), available.left(), available.right() - size.width() + 1),
-                         std::clamp(asked.y(), available.top(), available.bottom() - size.height() + 1));
     window.setWindowState(probe.windowState() & ~(Qt::WindowMinimized | Qt::WindowActive));
-    window.setGeometry(QRect(topLeft, size));
+    setGeometryWithinScreen(window, probe.normalGeometry().isValid() ? probe.normalGeometry() : probe.geometry());
     return true;
+}
+
+void WindowLayout::setGeometryWithinScreen(QWidget &window, const QRect &asked)
+{
+    const QRect room = availableGeometry(window).marginsRemoved(frameMargins(window));
+    if (room.isEmpty()) {
+        window.setGeometry(asked);
+        return;
+    }
+    const QSize size = asked.size().boundedTo(room.size());
+    const QPoint topLeft(std::clamp(asked.x(), room.left(), room.right() - size.width() + 1),
+                         std::clamp(asked.y(), room.top(), room.bottom() - size.height() + 1));
+    window.setGeometry(QRect(topLeft, size));
+}
+
+QRect WindowLayout::centredOnScreen(const QWidget &window, const QSize &size)
+{
+    QRect rect(QPoint(0, 0), size);
+    rect.moveCenter(availableGeometry(window).center());
+    return rect;
+}
+
+QWidget *WindowLayout::scrollable(QWidget *contents)
+{
+    auto *area = new QScrollArea;
+    area->setObjectName(contents->objectName() + QStringLiteral("Scroll"));
+    area->setWidget(contents);
+    area->setWidgetResizable(true);
+    area->setFrameShape(QFrame::NoFrame);
+    return area;
 }
 
 bool WindowLayout::saveFile(const QString &path, const std::function<void(QSettings &)> &save, QString *error)

@@ -9,6 +9,8 @@
 #include <vector>
 
 class QMainWindow;
+class QRect;
+class QSize;
 class QSettings;
 class QWidget;
 
@@ -57,8 +59,19 @@ public:
                          QString *error);
 
     /// restoreGeometry, with a window larger than the available screen
-    /// geometry (or beyond it) clamped to it; false for a blob Qt refuses.
+    /// geometry (or beyond it) clamped to it, frame included; false for a
+    /// blob Qt refuses.
     static bool restoreGeometryWithinScreen(QWidget &window, const QByteArray &geometry);
+    /// Gives the window the client rectangle `asked`, made smaller and moved
+    /// as needed for the window and its frame to fit the screen's available
+    /// geometry (a taskbar and panels left free).
+    static void setGeometryWithinScreen(QWidget &window, const QRect &asked);
+    /// A client rectangle of `size` centred on the window's screen.
+    static QRect centredOnScreen(const QWidget &window, const QSize &size);
+    /// `contents` in a scroll area for a dock: on a small screen the dock
+    /// keeps a small minimum and its contents scroll instead of forcing the
+    /// window beyond the screen.
+    static QWidget *scrollable(QWidget *contents);
 
 private:
     QMainWindow &m_window;

@@ -96,6 +96,12 @@ reloki_gui_test(test_log_panel LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
 reloki_gui_test(test_window_layout LABEL gui TIMEOUT 60
   LIBS reloki::widgets Qt6::Widgets)
+# The window on a 1366 x 768 laptop screen: Qt's offscreen platform told of
+# such a screen (the later QT_QPA_PLATFORM wins).
+reloki_gui_test(test_station_laptop_screen LABEL gui TIMEOUT 120
+  LIBS reloki::station_ui reloki::device reloki::sim Qt6::Widgets)
+set_property(TEST test_station_laptop_screen APPEND PROPERTY ENVIRONMENT
+  "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/laptop-1366x768.json")
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
