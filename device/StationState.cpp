@@ -78,6 +78,20 @@ void StationState::startNewSegment(int slot)
     ++m_version;
 }
 
+void StationState::rewind(qint64 hostUs)
+{
+    const std::lock_guard lock(m_mutex);
+    for (auto &[key, track] : m_tracks) {
+        auto &samples = track.samples;
+        samples.erase(std::lower_bound(samples.begin(), samples.end(), hostUs,
+                                       [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; }),
+                      samples.end());
+    }
+    ++m_rewinds;
+    m_rewoundToUs = hostUs;
+    ++m_version;
+}
+
 void StationState::trim(Track &track, qint64 nowUs)
 {
     while (!track.samples.empty() && (track.samples.size() > m_limits.maxSamplesPerNeighbour ||
@@ -91,6 +105,8 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
     StationSnapshot snapshot;
     snapshot.takenHostUs = nowUs;
     snapshot.version = m_version;
+    snapshot.rewinds = m_rewinds;
+    snapshot.rewoundToUs = m_rewoundToUs;
     snapshot.boards.reserve(m_boards.size());
     for (const auto &[slot, board] : m_boards)
         snapshot.boards.push_back(board);

@@ -75,6 +75,11 @@ struct MessageTypeStats {
 struct StationSnapshot {
     qint64 takenHostUs = 0;
     std::uint64_t version = 0; ///< grows with every change
+    /// How often the history was cut back (a replay went back in time), and
+    /// the host time it was last cut back to: a view that keeps its own
+    /// history drops what it holds from then on.
+    std::uint64_t rewinds = 0;
+    qint64 rewoundToUs = 0;
     std::vector<BoardView> boards;
     std::vector<NeighbourView> neighbours;
     std::vector<StationLogEntry> logs; ///< the most recent, oldest first
@@ -110,6 +115,9 @@ public:
     /// A board rebooted: its neighbours' history ends (no stale state across
     /// the reboot).
     void startNewSegment(int slot);
+    /// A replay went back to `hostUs`: every sample from then on is dropped,
+    /// so the history again ends where the replay is.
+    void rewind(qint64 hostUs);
     const Limits &limits() const { return m_limits; }
 
     /// Trails hold samples newer than `trailUs` before `nowUs`.
@@ -131,6 +139,8 @@ private:
     std::deque<StationLogEntry> m_logs;
     std::map<std::pair<int, std::uint8_t>, MessageTypeStats> m_messages;
     std::uint64_t m_version = 0;
+    std::uint64_t m_rewinds = 0;
+    qint64 m_rewoundToUs = 0;
 };
 
 } // namespace reloki

@@ -36,6 +36,14 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
     ReplayClock *clock = std::move(clockOpened).value().release();
     clock->setParent(&pipeline);
     m_clock = clock;
+    // The recording's time went back (a seek, a loop): the history the
+    // views read ends there again, before any frame from there is played.
+    connect(clock, &ReplayClock::positionChanged, &pipeline,
+            [&state, lastUs = clock->startUs()](qint64 positionUs) mutable {
+                if (positionUs < lastUs)
+                    state.rewind(positionUs);
+                lastUs = positionUs;
+            });
     connect(clock, &ReplayClock::positionChanged, &pipeline, [this](qint64 positionUs) {
         PipelineHost::toGui(this, [this, positionUs] { emit positionChanged(positionUs); });
     });

@@ -172,16 +172,21 @@ void PairPhaseChart::onSelectionChanged()
     if (selected == m_key && !m_title->text().isEmpty())
         return;
     m_key = selected;
-    m_buffer.clear();
-    m_window->restart(false);
     if (m_key) {
         m_title->setText(tr("Neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
     } else {
         m_title->setText(tr("No neighbour selected: pick one in the table or the 3D view"));
     }
     // The history the station still holds shows at once.
-    pull();
+    reload();
     redraw();
+}
+
+void PairPhaseChart::reload()
+{
+    m_buffer.clear();
+    m_window->restart(false);
+    pull();
 }
 
 void PairPhaseChart::pull()
@@ -212,7 +217,13 @@ void PairPhaseChart::pull()
 void PairPhaseChart::refresh(const StationSnapshot &snapshot)
 {
     m_window->setNow(snapshot.takenHostUs);
-    pull();
+    if (snapshot.rewinds != m_rewinds) {
+        // A replay went back: what was buffered from then on is gone.
+        m_rewinds = snapshot.rewinds;
+        reload();
+    } else {
+        pull();
+    }
     if (m_window->isFrozen())
         return;
     if (m_key && !m_window->hasOrigin())

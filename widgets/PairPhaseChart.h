@@ -90,6 +90,8 @@ private:
         std::uint16_t rppSeq;
     };
     void onSelectionChanged();
+    /// Drops the buffer and takes the history the station holds afresh.
+    void reload();
     void pull();
     void redraw();
     void applyTimeRange(double min, double max);
@@ -102,6 +104,7 @@ private:
     NeighbourSelection &m_selection;
     std::optional<NeighbourKey> m_key;
     std::deque<Entry> m_buffer;
+    std::uint64_t m_rewinds = 0; ///< the station's, when the buffer was last filled afresh
     RollingWindow *m_window;
     double m_thresholdDeg;
     bool m_useOpenGl;

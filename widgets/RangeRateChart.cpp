@@ -152,6 +152,14 @@ void RangeRateChart::onSelectionChanged()
 void RangeRateChart::refresh(const StationSnapshot &snapshot)
 {
     m_window->setNow(snapshot.takenHostUs);
+    if (snapshot.rewinds != m_rewinds) {
+        // A replay went back: ranges come afresh from the station, and the
+        // rates sampled from then on are dropped.
+        m_rewinds = snapshot.rewinds;
+        m_range->setNeighbour(m_key, rangeColour());
+        m_window->restart(true);
+        m_rate->dropFrom(snapshot.rewoundToUs);
+    }
     m_range->pullRanges();
     m_rate->sampleRates(snapshot);
     if (m_window->isFrozen())

@@ -106,6 +106,7 @@ private:
     NeighbourSelection &m_selection;
     std::optional<NeighbourKey> m_key;
     NeighbourColours m_colours;
+    std::uint64_t m_rewinds = 0; ///< the station's, when the buffers last followed it
     RollingWindow *m_window;
     std::unique_ptr<RangePlot> m_range;
     std::unique_ptr<RatePlot> m_rate;

@@ -227,6 +227,12 @@ void RatePlot::clear()
         trace.points.clear();
 }
 
+void RatePlot::dropFrom(qint64 hostUs)
+{
+    for (auto &[order, trace] : m_rates)
+        std::erase_if(trace.points, [hostUs](const auto &point) { return point.hostTimeUs >= hostUs; });
+}
+
 void RatePlot::setNeighbourVisible(const NeighbourKey &key, bool visible)
 {
     m_hidden[order(key)] = !visible;

@@ -45,6 +45,8 @@ public:
     void updateLegends();
     void updateCursor();
     void clear();
+    /// Drops every rate sampled at or after `hostUs` (a replay went back there).
+    void dropFrom(qint64 hostUs);
 
     void setNeighbourVisible(const NeighbourKey &key, bool visible);
     bool isNeighbourVisible(const NeighbourKey &key) const;

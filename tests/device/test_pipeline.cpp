@@ -388,3 +388,28 @@ TEST(Pipeline, ACorrectionTableForAnotherArrayIsNotAppliedAndTheLogSaysWhy)
     ASSERT_EQ(samples.count(), 1);
     EXPECT_LT(radToDeg(greatCircleAngle(samples.last().at(0).value<NeighbourSample>().station.direction, u)), 0.5);
 }
+
+TEST(StationState, ARewindDropsTheHistoryFromThenOnAndIsCounted)
+{
+    StationState state;
+    for (qint64 t = 1; t <= 10; ++t) {
+        NeighbourSample s;
+        s.neighbourId = 1;
+        s.hostTimeUs = t * 1'000'000;
+        state.addSample(s);
+    }
+    EXPECT_EQ(state.snapshot(10'000'000, 0).rewinds, 0U);
+    state.rewind(4'000'000);
+    const StationSnapshot snapshot = state.snapshot(4'000'000, 0);
+    EXPECT_EQ(snapshot.rewinds, 1U);
+    EXPECT_EQ(snapshot.rewoundToUs, 4'000'000);
+    ASSERT_EQ(snapshot.neighbours.size(), 1U);
+    EXPECT_EQ(snapshot.neighbours[0].latest.hostTimeUs, 3'000'000);
+    EXPECT_EQ(state.samples(0, 1, 0).size(), 3U);
+    // What the replay plays from there follows in order.
+    NeighbourSample next;
+    next.neighbourId = 1;
+    next.hostTimeUs = 4'500'000;
+    state.addSample(next);
+    EXPECT_EQ(state.samples(0, 1, 3'000'000).size(), 1U);
+}

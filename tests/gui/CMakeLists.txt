@@ -106,6 +106,9 @@ reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+# The replay window on a session fixture, driven by its keys.
+reloki_gui_test(test_station_replay LABEL gl TIMEOUT 240
+  LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Sql Qt6::Widgets Qt6::OpenGLWidgets)
 
 # The board configuration editor: on its own (offscreen), and in the window
 # with a simulated and a fake board through the pipeline (gl).
