@@ -158,14 +158,23 @@ OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bo
     return rules;
 }
 
-std::optional<int> refuseOutput(const QString &command, const QString &option, const QString &path,
-                                const OutputRules &rules)
+OptionCheck outputRefusal(const QString &option, const QString &path, const OutputRules &rules)
 {
     const std::optional<Error> refusal = checkOutputPath(path.toStdString(), rules);
     if (!refusal)
         return std::nullopt;
-    printError(command, option + QStringLiteral(": ") + QString::fromStdString(refusal->message));
-    return inputAt(path.toStdString(), rules) ? ExitDataError : ExitUsageError;
+    return OptionRefusal{option + QStringLiteral(": ") + QString::fromStdString(refusal->message),
+                         inputAt(path.toStdString(), rules) ? ExitDataError : ExitUsageError};
+}
+
+std::optional<int> refuseOutput(const QString &command, const QString &option, const QString &path,
+                                const OutputRules &rules)
+{
+    const OptionCheck refusal = outputRefusal(option, path, rules);
+    if (!refusal)
+        return std::nullopt;
+    printError(command, refusal->message);
+    return refusal->code;
 }
 
 std::variant<OutputFile, int> openOutput(const QString &command, const QString &option, const QString &path,

@@ -24,6 +24,14 @@ enum ExitCode : int {
     ExitUsageError = 2, ///< an invalid option, argument or file: nothing was done
 };
 
+/// Why an option's value is refused: the message (naming the option) and
+/// the exit status (a usage error unless the value names bad data).
+struct OptionRefusal {
+    QString message;
+    int code = ExitUsageError;
+};
+using OptionCheck = std::optional<OptionRefusal>;
+
 /// Prints "reloki <command>: <message>" on stderr.
 void printError(const QString &command, const QString &message);
 
@@ -97,9 +105,11 @@ enum class OutputOverwrite { Replace, OnlyWithForce };
 /// companion names are refused too); "-" is stdout when `dashIsStdout`.
 reloki::OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bool dashIsStdout = false);
 
-/// Nullopt when `path` may be written under `rules`; else the refusal is
-/// reported ("<option>: <why>") and the exit status returned: 1 when the
-/// output is one of the inputs (data would be lost), else 2.
+/// Nullopt when `path` may be written under `rules`; else the refusal
+/// ("<option>: <why>") with its exit status: 1 when the output is one of
+/// the inputs (data would be lost), else 2.
+OptionCheck outputRefusal(const QString &option, const QString &path, const reloki::OutputRules &rules);
+/// outputRefusal, reported: `return *code` when it is not nullopt.
 std::optional<int> refuseOutput(const QString &command, const QString &option, const QString &path,
                                 const reloki::OutputRules &rules);
 

@@ -16,14 +16,6 @@
 
 namespace reloki::cli {
 
-/// Why an option's value is refused: the message (naming the option) and
-/// the exit status (a usage error unless the value names bad data).
-struct OptionRefusal {
-    QString message;
-    int code = ExitUsageError;
-};
-using OptionCheck = std::optional<OptionRefusal>;
-
 /// An option as --help shows it: `name`, `description`, and for an option
 /// that takes a value its `valueName` and `defaultValue`.
 QCommandLineOption makeOption(const char *name, const QString &description, const char *valueName = nullptr,
@@ -77,10 +69,11 @@ public:
     }
     /// A check across options, run in its place among the rows.
     CommandOptions &check(Reader read) { return addGroup({}, std::move(read)); }
-    /// Whether positional arguments are refused ("unexpected argument 'X'").
-    CommandOptions &takeArguments()
+    /// A positional argument as --help shows it; a command with none
+    /// refuses every argument ("unexpected argument 'X'"). A check reads it.
+    CommandOptions &argument(const QString &name, const QString &description)
     {
-        m_optionsOnly = false;
+        m_arguments.emplace_back(name, description);
         return *this;
     }
 
@@ -91,13 +84,15 @@ public:
     {
         QCommandLineParser parser;
         parser.setApplicationDescription(m_description);
+        for (const auto &[name, description] : m_arguments)
+            parser.addPositionalArgument(name, description);
         for (const Row &row : m_rows) {
             parser.addOptions(row.options);
             if (row.addTo)
                 row.addTo(parser);
         }
-        if (const std::optional<int> code = m_optionsOnly ? parseOptionsOnly(parser, arguments, m_command)
-                                                          : parseCommandOptions(parser, arguments, m_command))
+        if (const std::optional<int> code = m_arguments.empty() ? parseOptionsOnly(parser, arguments, m_command)
+                                                                : parseCommandOptions(parser, arguments, m_command))
             return code;
         for (const Row &row : m_rows) {
             if (!row.read)
@@ -133,7 +128,7 @@ private:
     QString m_command;
     QString m_description;
     std::vector<Row> m_rows;
-    bool m_optionsOnly = true;
+    std::vector<std::pair<QString, QString>> m_arguments;
 };
 
 /// Readers of the common kinds of rows.

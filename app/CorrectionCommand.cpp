@@ -1,6 +1,7 @@
 #include "CorrectionCommand.h"
 
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "CorrectionTable.h"
 #include "EstimateCsv.h"
 #include "ExportCommand.h"
@@ -26,68 +27,87 @@ const char kCorrectionUsage[] = "usage: reloki correction <subcommand> [options]
                                 "\n"
                                 "Run 'reloki correction <subcommand> --help' for its options.\n";
 
-int runLearn(const QStringList &arguments)
+struct LearnSettings {
+    QString output;
+    OutputRules outputRules;
+    std::optional<double> step; ///< nullopt: the sweep's tilt step
+    int minReadings = CorrectionTable::kDefaultMinReadings;
+    QString recording;
+    bool verbose = false;
+};
+
+CommandOptions<LearnSettings> learnOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral(
-        "Learn the direction-dependent correction table of a recorded sweep: per cell of an azimuth/elevation grid "
-        "and per antenna pair, the circular mean of the raw phase difference's error against the ideal k b.u of the "
-        "cell's true direction, all ranges pooled (docs/correction.md). Apply it with --correction on estimate, "
-        "replay and covmap."));
-    parser.addPositionalArgument(QStringLiteral("SWEEP.db"), QStringLiteral("A session recording of a sweep."));
-    const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("The table to write (required)."),
-                                          QStringLiteral("TABLE.json"));
-    const QCommandLineOption stepOption(
-        QStringLiteral("step"), QStringLiteral("Grid step in deg, dividing 180 (default: the sweep's tilt step)."),
-        QStringLiteral("DEG"));
-    const QCommandLineOption minReadingsOption(
-        QStringLiteral("min-readings"),
-        QStringLiteral("Cells with fewer readings are not used; their neighbours are (default %1).")
-            .arg(CorrectionTable::kDefaultMinReadings),
-        QStringLiteral("N"), QString::number(CorrectionTable::kDefaultMinReadings));
-    const QCommandLineOption forceOption(QStringLiteral("force"),
-                                         QStringLiteral("Replace TABLE.json when it exists (default: refuse)."));
-    parser.addOptions({outputOption, stepOption, minReadingsOption, forceOption, verboseOption()});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kLearn))
-        return *code;
+    CommandOptions<LearnSettings> options(
+        kLearn,
+        QStringLiteral("Learn the direction-dependent correction table of a recorded sweep: per cell of an "
+                       "azimuth/elevation grid and per antenna pair, the circular mean of the raw phase difference's "
+                       "error against the ideal k b.u of the cell's true direction, all ranges pooled "
+                       "(docs/correction.md). Apply it with --correction on estimate, replay and covmap."));
+    options.argument(QStringLiteral("SWEEP.db"), QStringLiteral("A session recording of a sweep."));
+    const QCommandLineOption output =
+        makeOption("output", QStringLiteral("The table to write (required)."), "TABLE.json");
+    const QCommandLineOption step =
+        makeOption("step", QStringLiteral("Grid step in deg, dividing 180 (default: the sweep's tilt step)."), "DEG");
+    const QCommandLineOption minReadings =
+        makeOption("min-readings",
+                   QStringLiteral("Cells with fewer readings are not used; their neighbours are (default %1).")
+                       .arg(CorrectionTable::kDefaultMinReadings),
+                   "N", QString::number(CorrectionTable::kDefaultMinReadings));
+    const QCommandLineOption force =
+        makeOption("force", QStringLiteral("Replace TABLE.json when it exists (default: refuse)."));
+    options.add({output, step, minReadings, force});
+    options.add(verboseOption(), readFlag(verboseOption(), &LearnSettings::verbose));
+    options.check([output, force](const QCommandLineParser &parser, LearnSettings &settings) -> OptionCheck {
+        if (!parser.isSet(output) || parser.value(output).trimmed().isEmpty())
+            return refuse(QStringLiteral("--output TABLE.json is required"));
+        settings.output = parser.value(output);
+        settings.outputRules =
+            outputRules(parser.positionalArguments(),
+                        parser.isSet(force) ? OutputOverwrite::Replace : OutputOverwrite::OnlyWithForce);
+        return outputRefusal(QStringLiteral("--output"), settings.output, settings.outputRules);
+    });
+    options.check([step, minReadings](const QCommandLineParser &parser, LearnSettings &settings) -> OptionCheck {
+        if (parser.isSet(step)) {
+            settings.step = parseFiniteNumber(parser.value(step));
+            if (!settings.step || !(*settings.step > 0.0))
+                return refuse(QStringLiteral("--step must be a positive number of degrees dividing 180, got '%1'")
+                                  .arg(parser.value(step)));
+        }
+        bool ok = false;
+        settings.minReadings = parser.value(minReadings).trimmed().toInt(&ok);
+        if (!ok || settings.minReadings < 1)
+            return refuse(
+                QStringLiteral("--min-readings must be a whole number >= 1, got '%1'").arg(parser.value(minReadings)));
+        if (settings.step) {
+            // The same check the table makes, before the whole sweep is read.
+            if (const Result<CorrectionTable> probe = CorrectionTable::empty({}, *settings.step, settings.minReadings);
+                !probe)
+                return refuse(QStringLiteral("--step: ") + QString::fromStdString(probe.error()));
+        }
+        Result<QString> path = recordingArgument(parser);
+        if (!path)
+            return refuse(path.error());
+        settings.recording = std::move(path).value();
+        return std::nullopt;
+    });
+    return options;
+}
 
-    if (!parser.isSet(outputOption) || parser.value(outputOption).trimmed().isEmpty())
-        return usageError(kLearn, QStringLiteral("--output TABLE.json is required"));
-    const QString output = parser.value(outputOption);
-    const OutputRules outputRulesOfTable =
-        outputRules(parser.positionalArguments(),
-                    parser.isSet(forceOption) ? OutputOverwrite::Replace : OutputOverwrite::OnlyWithForce);
-    if (const std::optional<int> code = refuseOutput(kLearn, QStringLiteral("--output"), output, outputRulesOfTable))
-        return *code;
-    std::optional<double> step;
-    if (parser.isSet(stepOption)) {
-        step = parseFiniteNumber(parser.value(stepOption));
-        if (!step || !(*step > 0.0))
-            return usageError(kLearn,
-                              QStringLiteral("--step must be a positive number of degrees dividing 180, got '%1'")
-                                  .arg(parser.value(stepOption)));
-    }
-    bool minOk = false;
-    const int minReadings = parser.value(minReadingsOption).trimmed().toInt(&minOk);
-    if (!minOk || minReadings < 1)
-        return usageError(kLearn, QStringLiteral("--min-readings must be a whole number >= 1, got '%1'")
-                                      .arg(parser.value(minReadingsOption)));
-    if (step) {
-        // The same check the table makes, before the whole sweep is read.
-        if (const Result<CorrectionTable> probe = CorrectionTable::empty({}, *step, minReadings); !probe)
-            return usageError(kLearn, QStringLiteral("--step: ") + QString::fromStdString(probe.error()));
-    }
-
-    std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kLearn);
-    if (const int *code = std::get_if<int>(&opened))
-        return *code;
-    SessionReader &reader = *std::get<std::unique_ptr<SessionReader>>(opened);
-    const Result<CorrectionTable> table = learnCorrectionTable(reader, step, minReadings);
+int learn(const LearnSettings &settings)
+{
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(settings.recording, kLearn, settings.verbose);
+    if (!reader)
+        return ExitDataError;
+    const QString &output = settings.output;
+    const std::optional<double> step = settings.step;
+    const int minReadings = settings.minReadings;
+    const Result<CorrectionTable> table = learnCorrectionTable(**reader, step, minReadings);
     if (!table) {
         printError(kLearn, QString::fromStdString(table.error()));
         return ExitDataError;
     }
-    if (const std::optional<Error> problem = saveCorrectionFile(*table, output.toStdString(), outputRulesOfTable)) {
+    if (const std::optional<Error> problem = saveCorrectionFile(*table, output.toStdString(), settings.outputRules)) {
         printError(kLearn, QString::fromStdString(problem->message));
         return ExitDataError;
     }
@@ -118,7 +138,7 @@ int runCorrectionCommand(const QStringList &arguments)
 {
     const QString sub = arguments.size() > 1 ? arguments.at(1) : QString();
     if (sub == QLatin1String("learn"))
-        return runLearn(arguments.mid(1));
+        return learnOptions().run(arguments.mid(1), learn);
     if (sub == QLatin1String("--help") || sub == QLatin1String("-h") || sub == QLatin1String("help")) {
         std::fputs(kCorrectionUsage, stdout);
         return ExitOk;

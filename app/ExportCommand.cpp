@@ -51,20 +51,26 @@ int exportMcap(const QCommandLineParser &parser, const QString &outputPath, bool
 
 } // namespace
 
-std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command)
+Result<QString> recordingArgument(const QCommandLineParser &parser)
 {
     const QStringList files = parser.positionalArguments();
-    if (files.size() != 1) {
-        printError(command, files.isEmpty()
-                                ? QStringLiteral("a recording FILE.db is required")
-                                : QStringLiteral("one recording at a time; unexpected argument '%1'").arg(files.at(1)));
-        return std::nullopt;
-    }
-    if (const std::optional<Error> problem = SessionReader::checkPath(files.first())) {
-        printError(command, QString::fromStdString(problem->message));
-        return std::nullopt;
-    }
+    if (files.size() != 1)
+        return Error{files.isEmpty()
+                         ? std::string("a recording FILE.db is required")
+                         : "one recording at a time; unexpected argument '" + files.at(1).toStdString() + "'"};
+    if (std::optional<Error> problem = SessionReader::checkPath(files.first()))
+        return std::move(*problem);
     return files.first();
+}
+
+std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command)
+{
+    Result<QString> path = recordingArgument(parser);
+    if (!path) {
+        printError(command, QString::fromStdString(path.error()));
+        return std::nullopt;
+    }
+    return std::move(path).value();
 }
 
 Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command, bool verbose)

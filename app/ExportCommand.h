@@ -23,7 +23,9 @@ int runExportCommand(const QStringList &arguments);
 // What the session commands (info, export, replay) share.
 
 /// The command's one FILE.db argument, checked to name a readable file;
-/// nullopt once the problem is reported (a usage error, exit 2).
+/// else the problem (a usage error, exit 2).
+Result<QString> recordingArgument(const QCommandLineParser &parser);
+/// recordingArgument; nullopt once the problem is reported.
 std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command);
 
 /// Opens the recording and checks the whole file; on a problem reports it

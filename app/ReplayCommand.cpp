@@ -1,6 +1,7 @@
 #include "ReplayCommand.h"
 
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "ExportCommand.h"
 #include "Pipeline.h"
 #include "ReplayLink.h"
@@ -32,80 +33,70 @@ struct ReplaySetup {
     bool verbose = false;                              ///< a damaged file's every problem
 };
 
-/// Nullopt to go on; else the exit code, the problem already reported.
-std::optional<int> parseOptions(const QStringList &arguments, ReplaySetup &setup)
+CommandOptions<ReplaySetup> replayOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(
+    CommandOptions<ReplaySetup> options(
+        kCommand,
         QStringLiteral("Run a session recording through the station's pipeline and write its re-estimates as CSV."));
-    parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
-    const QCommandLineOption speedOption(QStringLiteral("speed"),
-                                         QStringLiteral("Replay at X times real time, 0.1 to 10 (default 1)."),
-                                         QStringLiteral("X"));
-    const QCommandLineOption maxOption(QStringLiteral("max"), QStringLiteral("Replay as fast as possible."));
-    const QCommandLineOption configOption(
-        QStringLiteral("config"),
-        QStringLiteral("Re-estimate with this board config file's parameters "
-                       "(threshold, biases, array, method) instead of the recorded ones."),
-        QStringLiteral("FILE.json"));
-    const QCommandLineOption methodOption(
-        QStringLiteral("method"), QStringLiteral("Re-estimate with this incidence model (pdoa.incidence_model)."),
-        QStringLiteral("exact|paper"));
-    const QCommandLineOption correctionOption(
-        QStringLiteral("correction"),
-        QStringLiteral("Correct every station estimate with this direction-dependent correction table "
-                       "(reloki correction learn)."),
-        QStringLiteral("TABLE.json"));
-    const QCommandLineOption csvOption(QStringLiteral("csv"),
-                                       QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."),
-                                       QStringLiteral("OUT.csv"));
-    parser.addOptions(
-        {speedOption, maxOption, configOption, methodOption, correctionOption, csvOption, verboseOption()});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
-        return *code;
-
-    if (parser.isSet(speedOption) && parser.isSet(maxOption)) {
-        printError(kCommand, QStringLiteral("--speed and --max exclude each other"));
-        return ExitUsageError;
-    }
-    if (parser.isSet(speedOption)) {
-        const std::optional<double> speed = parseFiniteNumber(parser.value(speedOption));
-        if (!speed || *speed < ReplayClock::kMinSpeed || *speed > ReplayClock::kMaxSpeed) {
-            printError(
-                kCommand,
-                QStringLiteral("--speed must be a number from 0.1 to 10, got '%1'").arg(parser.value(speedOption)));
-            return ExitUsageError;
+    options.argument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
+    const QCommandLineOption speed =
+        makeOption("speed", QStringLiteral("Replay at X times real time, 0.1 to 10 (default 1)."), "X");
+    const QCommandLineOption max = makeOption("max", QStringLiteral("Replay as fast as possible."));
+    options.add({speed, max}, [speed, max](const QCommandLineParser &parser, ReplaySetup &setup) -> OptionCheck {
+        if (parser.isSet(speed) && parser.isSet(max))
+            return refuse(QStringLiteral("--speed and --max exclude each other"));
+        if (parser.isSet(max))
+            return std::nullopt; // as fast as possible
+        if (!parser.isSet(speed)) {
+            setup.speed = 1.0;
+            return std::nullopt;
         }
-        setup.speed = *speed;
-    } else if (!parser.isSet(maxOption)) {
-        setup.speed = 1.0;
-    }
-    if (!parser.isSet(csvOption) || parser.value(csvOption).isEmpty()) {
-        printError(kCommand, QStringLiteral("--csv OUT.csv is required"));
-        return ExitUsageError;
-    }
-    setup.output = parser.value(csvOption);
-
-    const Result<ReestimationOverrides> overrides =
-        reestimationOverrides(parser.isSet(configOption) ? parser.value(configOption) : QString(),
-                              parser.isSet(methodOption) ? parser.value(methodOption) : QString(),
-                              parser.isSet(correctionOption) ? parser.value(correctionOption) : QString());
-    if (!overrides) {
-        printError(kCommand, QString::fromStdString(overrides.error()));
-        return ExitUsageError;
-    }
-    for (const QString &warning : overrides->warnings)
-        printError(kCommand, warning);
-    setup.overrides = overrides->values;
-    setup.correction = overrides->correction;
-
-    const std::optional<QString> path = recordingPath(parser, kCommand);
-    if (!path)
-        return ExitUsageError;
-    setup.recording = *path;
-    setup.inputs = {*path, parser.value(configOption), parser.value(correctionOption)};
-    setup.verbose = parser.isSet(verboseOption());
-    return std::nullopt;
+        setup.speed = parseFiniteNumber(parser.value(speed));
+        if (!setup.speed || *setup.speed < ReplayClock::kMinSpeed || *setup.speed > ReplayClock::kMaxSpeed)
+            return refuse(QStringLiteral("--speed must be a number from 0.1 to 10, got '%1'").arg(parser.value(speed)));
+        return std::nullopt;
+    });
+    const QCommandLineOption config =
+        makeOption("config",
+                   QStringLiteral("Re-estimate with this board config file's parameters (threshold, biases, array, "
+                                  "method) instead of the recorded ones."),
+                   "FILE.json");
+    const QCommandLineOption method = makeOption(
+        "method", QStringLiteral("Re-estimate with this incidence model (pdoa.incidence_model)."), "exact|paper");
+    const QCommandLineOption correction = makeOption(
+        "correction",
+        QStringLiteral("Correct every station estimate with this direction-dependent correction table (reloki "
+                       "correction learn)."),
+        "TABLE.json");
+    const QCommandLineOption csv =
+        makeOption("csv", QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."), "OUT.csv");
+    options.add({config, method, correction});
+    options.add(csv, [csv](const QCommandLineParser &parser, ReplaySetup &setup) -> OptionCheck {
+        if (!parser.isSet(csv) || parser.value(csv).isEmpty())
+            return refuse(QStringLiteral("--csv OUT.csv is required"));
+        setup.output = parser.value(csv);
+        return std::nullopt;
+    });
+    options.add(verboseOption(), readFlag(verboseOption(), &ReplaySetup::verbose));
+    options.check([config, method, correction](const QCommandLineParser &parser, ReplaySetup &setup) -> OptionCheck {
+        const Result<ReestimationOverrides> overrides =
+            reestimationOverrides(parser.isSet(config) ? parser.value(config) : QString(),
+                                  parser.isSet(method) ? parser.value(method) : QString(),
+                                  parser.isSet(correction) ? parser.value(correction) : QString());
+        if (!overrides)
+            return refuse(overrides.error());
+        for (const QString &warning : overrides->warnings)
+            printError(kCommand, warning);
+        setup.overrides = overrides->values;
+        setup.correction = overrides->correction;
+        Result<QString> path = recordingArgument(parser);
+        if (!path)
+            return refuse(path.error());
+        setup.recording = std::move(path).value();
+        setup.inputs = {setup.recording, parser.value(config), parser.value(correction)};
+        return std::nullopt;
+    });
+    return options;
 }
 
 // The recording's boards through one pipeline, each estimate to the CSV.
@@ -221,14 +212,8 @@ private:
     bool m_finished = false;
 };
 
-} // namespace
-
-int runReplayCommand(const QStringList &arguments)
+int runReplay(const ReplaySetup &setup)
 {
-    ReplaySetup setup;
-    if (const std::optional<int> code = parseOptions(arguments, setup))
-        return *code;
-
     Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(setup.recording, kCommand, setup.verbose);
     if (!reader)
         return ExitDataError;
@@ -247,5 +232,9 @@ int runReplayCommand(const QStringList &arguments)
     }
     return QCoreApplication::exec();
 }
+
+} // namespace
+
+int runReplayCommand(const QStringList &arguments) { return replayOptions().run(arguments, runReplay); }
 
 } // namespace reloki::cli

@@ -109,6 +109,28 @@ TEST(CommandOptions, RunsTheCommandWithItsSettingsOrEndsWithTheParsesCode)
     EXPECT_FALSE(ran);
 }
 
+TEST(CommandOptions, ACommandWithAnArgumentShowsItAndAChecksReadsIt)
+{
+    CommandOptions<Settings> options(QStringLiteral("demo"), QStringLiteral("A command for the test."));
+    options.argument(QStringLiteral("FILE.db"), QStringLiteral("The recording."));
+    options.check([](const QCommandLineParser &parser, Settings &settings) -> OptionCheck {
+        if (parser.positionalArguments().size() != 1)
+            return refuse(QStringLiteral("one FILE.db"));
+        settings.name = parser.positionalArguments().first();
+        return std::nullopt;
+    });
+    Settings settings;
+    EXPECT_EQ(options.parse({QStringLiteral("reloki"), QStringLiteral("a.db")}, settings), std::nullopt);
+    EXPECT_EQ(settings.name, QStringLiteral("a.db"));
+    testing::internal::CaptureStderr();
+    EXPECT_EQ(options.parse({QStringLiteral("reloki")}, settings), ExitUsageError);
+    EXPECT_EQ(testing::internal::GetCapturedStderr(), "reloki demo: one FILE.db\n");
+    testing::internal::CaptureStdout();
+    EXPECT_EQ(options.parse({QStringLiteral("reloki"), QStringLiteral("--help")}, settings), ExitOk);
+    const std::string help = testing::internal::GetCapturedStdout();
+    EXPECT_NE(help.find("Arguments:\n  FILE.db"), std::string::npos) << help;
+}
+
 TEST(CommandOptions, SharedOptionsAreDeclaredOnce)
 {
     const QCommandLineOption port = boardPortOption();
