@@ -52,7 +52,10 @@ struct RecorderStats {
     quint64 framesWritten = 0;
     quint64 estimatesWritten = 0; ///< rows of both sources
     quint64 markersWritten = 0;
-    qint64 bytesOnDisk = 0; ///< the file and its write-ahead log
+    /// The file's size as it is once closed: while recording, the database's
+    /// pages (those still in the write-ahead log included, not the log's
+    /// reused ones); after closing, the file.
+    qint64 bytesOnDisk = 0;
     double durationS = 0.0; ///< since start, up to now or the stop
 };
 

@@ -85,7 +85,12 @@ RecordingController::RecordingController(RecordingService &recording, QMainWindo
 
     connect(&recording, &RecordingService::started, this, &RecordingController::onStarted);
     connect(&recording, &RecordingService::stopped, this, &RecordingController::onStopped);
-    connect(&recording, &RecordingService::statsChanged, this, [this](const RecorderStats &stats) { m_stats = stats; });
+    // A last batch's figures can arrive after the file closed: the closed
+    // file's own size stays.
+    connect(&recording, &RecordingService::statsChanged, this, [this](const RecorderStats &stats) {
+        if (m_recording)
+            m_stats = stats;
+    });
     m_indicatorTimer.setInterval(kIndicatorIntervalMs);
     connect(&m_indicatorTimer, &QTimer::timeout, this, &RecordingController::updateIndicator);
     updateActions();

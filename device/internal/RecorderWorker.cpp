@@ -557,7 +557,16 @@ void RecorderWorker::closeDatabase()
 
 qint64 RecorderWorker::bytesOnDisk() const
 {
-    return QFileInfo(m_path).size() + QFileInfo(m_path + QStringLiteral("-wal")).size();
+    // The log keeps its pages after a checkpoint and is reused, so the file
+    // and the log together overstate the recording several times over.
+    if (m_db.isValid() && m_db.isOpen()) {
+        QSqlQuery pages(m_db);
+        QSqlQuery pageSize(m_db);
+        if (pages.exec(QStringLiteral("PRAGMA page_count")) && pages.next() &&
+            pageSize.exec(QStringLiteral("PRAGMA page_size")) && pageSize.next())
+            return pages.value(0).toLongLong() * pageSize.value(0).toLongLong();
+    }
+    return QFileInfo(m_path).size();
 }
 
 } // namespace reloki

@@ -341,6 +341,12 @@ TEST(Recorder, RecordsEveryBoardOfTheInProcessSimulator)
     ASSERT_TRUE(f.recorder.stop());
     EXPECT_FALSE(f.recorder.isRecording());
     f.pipeline.closeAll();
+    // The size is the file's own: while recording never more than it ends
+    // at (the write-ahead log's reused pages are not counted), once closed
+    // exactly it.
+    const qint64 closedBytes = QFileInfo(f.file()).size();
+    EXPECT_EQ(f.recorder.stats().bytesOnDisk, closedBytes);
+    EXPECT_LE(running.bytesOnDisk, closedBytes);
 
     RecordedFile file(f.file());
     EXPECT_EQ(file.integrity(), QStringLiteral("ok"));

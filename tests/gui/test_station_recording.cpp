@@ -30,7 +30,9 @@
 #include <QStatusBar>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QTimer>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <set>
@@ -147,6 +149,18 @@ void TestStationRecording::recordsThroughTheWindowWithAMarker()
     QVERIFY(!recording.markerAction()->isEnabled());
 
     QSignalSpy stopped(&recording, &RecordingController::stopped);
+    // The largest size the indicator shows while recording, in bytes.
+    double largestShownBytes = 0.0;
+    QTimer watchIndicator;
+    connect(&watchIndicator, &QTimer::timeout, this, [&recording, &largestShownBytes] {
+        const QRegularExpressionMatch shown =
+            QRegularExpression(QStringLiteral("(\\d+(?:\\.\\d)?) ([kM])B$")).match(recording.indicator()->text());
+        if (shown.hasMatch())
+            largestShownBytes =
+                std::max(largestShownBytes,
+                         shown.captured(1).toDouble() * (shown.captured(2) == QLatin1String("M") ? 1048576.0 : 1024.0));
+    });
+    watchIndicator.start(20);
     recording.recordAction()->trigger();
     QTRY_VERIFY_WITH_TIMEOUT(recording.isRecording(), kStartTimeoutMs);
     QVERIFY2(recording.path().startsWith(folder + QLatin1Char('/')), qPrintable(recording.path()));
@@ -173,6 +187,19 @@ void TestStationRecording::recordsThroughTheWindowWithAMarker()
     QVERIFY(!recording.isRecording());
     QVERIFY(!recording.indicator()->isVisible());
     m_recorded = recording.path();
+    watchIndicator.stop();
+    // What the indicator and the status bar say is the file's real size:
+    // never more than the closed file (a write-ahead log's reused pages are
+    // not the file), and once closed exactly it.
+    const qint64 fileBytes = QFileInfo(m_recorded).size();
+    QCOMPARE(recording.lastStats().bytesOnDisk, fileBytes);
+    QVERIFY2(largestShownBytes > 0.0 && largestShownBytes <= double(fileBytes) * 1.05 + 1024.0,
+             qPrintable(QStringLiteral("shown %1 bytes, the file has %2").arg(largestShownBytes).arg(fileBytes)));
+    const QString closedSize = fileBytes < 1048576
+                                   ? QStringLiteral("%1 kB").arg(double(fileBytes) / 1024.0, 0, 'f', 0)
+                                   : QStringLiteral("%1 MB").arg(double(fileBytes) / 1048576.0, 0, 'f', 1);
+    QVERIFY2(window.statusBar()->currentMessage().contains(closedSize),
+             qPrintable(window.statusBar()->currentMessage()));
 
     auto reader = SessionReader::open(m_recorded);
     QVERIFY2(reader, reader ? "" : reader.error().c_str());
