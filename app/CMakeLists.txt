@@ -44,6 +44,7 @@ target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 # the same MainWindow the program shows.
 add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
+  MainWindowHelp.cpp
   MainWindowLayout.cpp
   MainWindowTools.cpp
   StationOptions.h StationOptions.cpp
@@ -53,6 +54,10 @@ target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
   reloki::cli_support reloki::window_bench reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::scene_content reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
+# Help > Documentation reads docs/ where it is installed, else in the checkout.
+target_compile_definitions(reloki_station_ui PRIVATE
+  RELOKI_INSTALLED_DOCS="${CMAKE_INSTALL_DOCDIR}"
+  RELOKI_SOURCE_DOCS="${PROJECT_SOURCE_DIR}/docs")
 
 add_executable(reloki-station
   station_main.cpp
@@ -72,3 +77,4 @@ qt_add_resources(reloki-station station_icons
   FILES ${station_icons})
 
 install(TARGETS reloki reloki-station RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR})

@@ -359,6 +359,10 @@ void MainWindow::createMenus()
         for (QAction *action : {reset, top, front, side})
             action->setEnabled(false);
     }
+    reset->setToolTip(tr("Reset the 3D view to look at the frame board (Home)"));
+    top->setToolTip(tr("Look at the frame board from above (Ctrl+1)"));
+    front->setToolTip(tr("Look at the frame board from the front (Ctrl+2)"));
+    side->setToolTip(tr("Look at the frame board from the side (Ctrl+3)"));
     for (QAction *action : {reset, top, front, side})
         m_sceneToolBar->addAction(action);
     viewMenu->addSeparator();
@@ -375,6 +379,7 @@ void MainWindow::createMenus()
     m_ellipsoids->setStatusTip(tr("Draw the 95 % ellipsoid of each filtered position"));
     connect(m_filteredTracks, &QAction::toggled, m_ellipsoids, &QAction::setEnabled);
     for (QAction *action : {m_filteredTracks, m_ellipsoids}) {
+        action->setToolTip(action->statusTip());
         connect(action, &QAction::toggled, this, [this] { refreshViews(); });
         m_sceneToolBar->addAction(action);
     }
@@ -398,6 +403,7 @@ void MainWindow::createMenus()
 
     QMenu *helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->setObjectName(QStringLiteral("helpMenu"));
+    createHelpActions(helpMenu);
     QAction *about = helpMenu->addAction(tr("&About ReLoki Station"), this, &MainWindow::showAbout);
     about->setObjectName(QStringLiteral("aboutAction"));
     about->setMenuRole(QAction::AboutRole);

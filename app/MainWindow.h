@@ -201,6 +201,10 @@ private:
     void promptSaveLayout();
     void promptLoadLayout();
     void showAbout();
+    /// Help > Documentation and Help > Keyboard shortcuts.
+    void createHelpActions(QMenu *helpMenu);
+    void showDocumentation();
+    void showShortcuts();
 
     StationOptions m_options;
     const StationState &m_state;

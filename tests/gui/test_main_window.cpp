@@ -20,9 +20,14 @@
 #include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
+#include <QMenu>
 #include <QSettings>
 #include <QTemporaryDir>
+#include <QTableWidget>
 #include <QTest>
+#include <QTextBrowser>
+#include <QToolBar>
+#include <QWidgetAction>
 
 using namespace reloki;
 
@@ -64,6 +69,7 @@ private slots:
     void grabsTheWindow();
     void toolsOpensTheCovarianceMapsAndTheLayoutKeepsTheirSettings();
     void theEstimatorAndTrackChoicesAreInTheViewMenuAndTheLayout();
+    void helpOffersTheDocumentationAndTheShortcutsAndEveryToolbarButtonSaysWhatItDoes();
 
 private:
     QTemporaryDir m_dir;
@@ -340,6 +346,51 @@ void TestMainWindow::theEstimatorAndTrackChoicesAreInTheViewMenuAndTheLayout()
     QTRY_VERIFY_WITH_TIMEOUT(!QApplication::activeModalWidget(), 5000);
     QVERIFY2(failed.at(0).at(0).toString().contains(QStringLiteral("not-a-table.json")),
              qPrintable(failed.at(0).at(0).toString()));
+}
+
+void TestMainWindow::helpOffersTheDocumentationAndTheShortcutsAndEveryToolbarButtonSaysWhatItDoes()
+{
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto *help = window.findChild<QMenu *>(QStringLiteral("helpMenu"));
+    QVERIFY(help);
+    QStringList entries;
+    for (const QAction *action : help->actions())
+        entries << action->objectName();
+    for (const char *name : {"documentationAction", "shortcutsAction", "aboutAction"})
+        QVERIFY2(entries.contains(QLatin1String(name)), qPrintable(entries.join(QLatin1Char(' '))));
+
+    // The documentation is read from docs/, no network needed.
+    help->findChild<QAction *>(QStringLiteral("documentationAction"))->trigger();
+    auto *browser = window.findChild<QTextBrowser *>(QStringLiteral("documentationBrowser"));
+    QVERIFY(browser);
+    QVERIFY2(browser->toPlainText().contains(QStringLiteral("reloki-station: the station window")),
+             qPrintable(browser->toPlainText().left(200)));
+    browser->window()->close();
+
+    help->findChild<QAction *>(QStringLiteral("shortcutsAction"))->trigger();
+    auto *table = window.findChild<QTableWidget *>(QStringLiteral("shortcutsTable"));
+    QVERIFY(table);
+    QStringList shortcuts;
+    for (int row = 0; row < table->rowCount(); ++row)
+        shortcuts << table->item(row, 0)->text() + QStringLiteral(" = ") + table->item(row, 1)->text();
+    for (const char *expected :
+         {"Ctrl+Shift+S = Save layout…", "Ctrl+R = Record", "Home = Reset view", "Esc = Clear selection"})
+        QVERIFY2(shortcuts.contains(QString::fromUtf8(expected)), qPrintable(shortcuts.join(QStringLiteral(", "))));
+    table->window()->close();
+
+    // A tooltip that says more than the button's own text.
+    for (const QToolBar *bar : window.findChildren<QToolBar *>()) {
+        for (const QAction *action : bar->actions()) {
+            if (action->isSeparator() || qobject_cast<const QWidgetAction *>(action))
+                continue;
+            QString text = action->text();
+            text.remove(QLatin1Char('&'));
+            QVERIFY2(!action->toolTip().isEmpty() && action->toolTip() != text,
+                     qPrintable(bar->windowTitle() + QStringLiteral(": ") + text));
+        }
+    }
 }
 
 QTEST_MAIN(TestMainWindow)
