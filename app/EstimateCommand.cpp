@@ -73,6 +73,21 @@ OptionCheck readBiases(const QString &text, EstimatorConfig &config)
     return std::nullopt;
 }
 
+/// A row's reader: an angle in degrees within 0..180 (`aboveZero`: 0
+/// refused too), as radians into `field(setup)`.
+template <class Field>
+CommandOptions<EstimateSetup>::Reader halfTurnDegrees(const QCommandLineOption &option, bool aboveZero, Field field)
+{
+    return [option, aboveZero, field](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
+        const std::optional<double> degrees = parseFiniteNumber(parser.value(option));
+        if (!degrees || *degrees < 0.0 || (aboveZero && *degrees <= 0.0) || *degrees > 180.0)
+            return refuse("--" + option.names().first().toStdString() + " must be a number within 0..180" +
+                          (aboveZero ? " and above 0" : "") + ", got '" + parser.value(option).toStdString() + "'");
+        field(setup) = degToRad(*degrees);
+        return std::nullopt;
+    };
+}
+
 /// The rows that make the estimator: the array, its radio and the method.
 void addEstimatorOptions(CommandOptions<EstimateSetup> &options)
 {
@@ -120,25 +135,13 @@ void addEstimatorOptions(CommandOptions<EstimateSetup> &options)
     const QCommandLineOption noise =
         makeOption("noise-deg", QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."),
                    "S", QStringLiteral("4"));
-    options.add(noise, [noise](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
-        const std::optional<double> degrees = parseFiniteNumber(parser.value(noise));
-        if (!degrees || *degrees <= 0.0 || *degrees > 180.0)
-            return refuse("--noise-deg must be a number within 0..180 and above 0, got '" +
-                          parser.value(noise).toStdString() + "'");
-        setup.mlOptions.phaseNoiseRad = degToRad(*degrees);
-        return std::nullopt;
-    });
+    options.add(noise, halfTurnDegrees(noise, true,
+                                       [](EstimateSetup &setup) -> double & { return setup.mlOptions.phaseNoiseRad; }));
     const QCommandLineOption threshold =
         makeOption("threshold-deg", QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."), "T",
                    QStringLiteral("165"));
-    options.add(threshold, [threshold](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
-        const std::optional<double> degrees = parseFiniteNumber(parser.value(threshold));
-        if (!degrees || *degrees < 0.0 || *degrees > 180.0)
-            return refuse("--threshold-deg must be a number within 0..180, got '" +
-                          parser.value(threshold).toStdString() + "'");
-        setup.config.thresholdRad = degToRad(*degrees);
-        return std::nullopt;
-    });
+    options.add(threshold, halfTurnDegrees(threshold, false,
+                                           [](EstimateSetup &setup) -> double & { return setup.config.thresholdRad; }));
     const QCommandLineOption bias =
         makeOption("bias-deg", QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
                    "b1,b2,b3,b4,b5,b6", QStringLiteral("0,0,0,0,0,0"));
