@@ -18,6 +18,7 @@
 #include <QApplication>
 #include <QIcon>
 #include <QImage>
+#include <QMessageBox>
 #include <QSettings>
 #include <QElapsedTimer>
 #include <QTimer>
@@ -25,12 +26,26 @@
 #include <atomic>
 #include <cstdio>
 #include <memory>
+#include <unistd.h>
 
 namespace {
 
 using namespace reloki;
 
 void printError(const QString &message) { std::fprintf(stderr, "reloki-station: %s\n", qPrintable(message)); }
+
+// A refusal of what the window was asked to open. Printed; a station
+// started from a desktop launcher has no terminal to show it, so there it
+// also waits in a message box until the user has read it.
+void refuseInput(const QString &what, const QString &problem)
+{
+    printError(problem);
+    if (isatty(STDERR_FILENO))
+        return;
+    QMessageBox box(QMessageBox::Critical, QCoreApplication::applicationName(), what, QMessageBox::Close);
+    box.setInformativeText(problem);
+    box.exec();
+}
 
 // Exit status of a --screenshot run: 0 saved, 1 not written, 3 saved but the
 // 3D view showed nothing (kept on disk so the failure can be looked at).
@@ -312,9 +327,13 @@ int main(int argc, char **argv)
 
     // A recording that cannot be replayed is refused before any window
     // shows (the file is opened again, by the pipeline thread, to play it).
+    // The whole file is checked: damage mid-way would otherwise stop the
+    // replay there.
     if (options.replaying()) {
-        if (const auto reader = SessionReader::open(options.replayFile); !reader) {
-            printError(QString::fromStdString(reader.error()));
+        const auto reader = SessionReader::open(options.replayFile);
+        if (const std::optional<Error> problem = reader ? (*reader)->checkIntegrity() : Error{reader.error()}) {
+            refuseInput(QCoreApplication::translate("main", "The recording cannot be replayed."),
+                        QString::fromStdString(problem->message));
             return 1;
         }
     }

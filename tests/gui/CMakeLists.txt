@@ -59,6 +59,11 @@ reloki_gui_test(test_main_window LABEL gui TIMEOUT 60
 reloki_gui_test(test_station_cli LABEL gui TIMEOUT 180
   LIBS Qt6::Core Qt6::Gui)
 add_dependencies(test_station_cli reloki-station)
+# A recording it cannot replay: refused before any window, on the terminal
+# or, without one, in a message box.
+reloki_gui_test(test_station_bad_input LABEL gui TIMEOUT 180
+  LIBS reloki::device reloki::sim Qt6::Sql Qt6::Core)
+add_dependencies(test_station_bad_input reloki-station)
 reloki_gui_test(test_scene_view LABEL gl TIMEOUT 180
   LIBS reloki::station_ui reloki::scene3d Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_gui_test(test_station_screenshot LABEL gl TIMEOUT 120
