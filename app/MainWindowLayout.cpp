@@ -52,7 +52,8 @@ void MainWindow::arrangeDefaultLayout()
     resizeDocks({m_connectionsDock}, {across(340)}, Qt::Horizontal);
     resizeDocks({m_maskedDock}, {across(460)}, Qt::Horizontal);
     resizeDocks({m_connectionsDock, m_healthDock}, {down(270), down(330)}, Qt::Vertical);
-    resizeDocks({m_phasesDock}, {down(340)}, Qt::Vertical);
+    // The charts keep room for readable axes; the 3D view gives it up.
+    resizeDocks({m_phasesDock}, {std::max(down(340), 300)}, Qt::Vertical);
     resizeDocks({m_phasesDock, m_rangeRateDock}, {across(860), across(740)}, Qt::Horizontal);
     if (m_defaultState.isEmpty())
         m_defaultState = saveState(kStateVersion);
