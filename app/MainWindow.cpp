@@ -672,12 +672,14 @@ void MainWindow::reportErrors()
 void MainWindow::updateStatus()
 {
     int connected = 0;
+    int replaying = 0;
     std::uint64_t frames = 0;
     std::uint64_t bytes = 0;
     std::uint64_t errors = 0;
     std::uint64_t gaps = 0;
     for (const BoardView &board : m_snapshot.boards) {
         connected += board.state == BoardState::Connected;
+        replaying += board.state == BoardState::Replaying;
         frames += board.counters.frames;
         bytes += board.counters.bytes;
         errors += board.counters.crcErrors + board.counters.malformed;
@@ -692,11 +694,12 @@ void MainWindow::updateStatus()
                            : m_options.replaying() ? tr("Replay of %1").arg(m_options.replayFile)
                            : m_options.simulated() ? tr("Simulated boards (paper scenario)")
                                                    : tr("Ports %1").arg(m_options.ports.join(QStringLiteral(", ")));
-    const QString text =
-        tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr, int(m_snapshot.boards.size()))
-            .arg(source)
-            .arg(connected)
-            .arg(live);
+    const int boards = int(m_snapshot.boards.size());
+    const QString text = (m_replay ? tr("%1 — %2 of %n board(s) replaying, %3 live neighbour(s)", nullptr, boards)
+                                   : tr("%1 — %2 of %n board(s) connected, %3 live neighbour(s)", nullptr, boards))
+                             .arg(source)
+                             .arg(m_replay ? replaying : connected)
+                             .arg(live);
     if (m_connectionStatus->text() != text)
         m_connectionStatus->setText(text);
 

@@ -29,6 +29,8 @@ QString boardStateName(BoardState state)
         return QStringLiteral("reconnecting");
     case BoardState::Incompatible:
         return QStringLiteral("incompatible");
+    case BoardState::Replaying:
+        return QStringLiteral("replaying");
     case BoardState::Closed:
         break;
     }
@@ -189,7 +191,7 @@ void BoardSession::onBoardInfo(const proto::BoardInfo &info)
         m_link->rememberUsbSerial(QString::fromStdString(info.usbSerial));
     m_everConnected = true;
     m_errorReported = false; // a new connect cycle may report again
-    setState(BoardState::Connected);
+    setState(m_options.replay ? BoardState::Replaying : BoardState::Connected);
     emit boardInfoReceived(info);
 }
 
@@ -235,7 +237,7 @@ void BoardSession::checkForFrames()
 
 void BoardSession::onTick()
 {
-    if (m_state == BoardState::Handshaking || m_state == BoardState::Stale)
+    if ((m_state == BoardState::Handshaking || m_state == BoardState::Stale) && !m_options.replay)
         checkForFrames();
     switch (m_state) {
     case BoardState::Handshaking:
@@ -245,7 +247,7 @@ void BoardSession::onTick()
         }
         [[fallthrough]];
     case BoardState::Connected:
-        if (m_sinceValidFrame.isValid() && m_sinceValidFrame.elapsed() >= m_options.staleAfterMs)
+        if (!m_options.replay && m_sinceValidFrame.isValid() && m_sinceValidFrame.elapsed() >= m_options.staleAfterMs)
             setState(BoardState::Stale);
         break;
     case BoardState::Stale:
@@ -255,6 +257,7 @@ void BoardSession::onTick()
             m_sinceHandshakeRequest.start();
         }
         break;
+    case BoardState::Replaying:
     case BoardState::Connecting:
     case BoardState::Reconnecting:
     case BoardState::Incompatible:

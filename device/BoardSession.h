@@ -23,6 +23,9 @@ enum class BoardState {
     Reconnecting, ///< the port went away; retrying with backoff
     Incompatible, ///< the board speaks another protocol major version
     Closed,
+    /// A recording's board, its board_info known: it never goes stale (a
+    /// paused replay is not a silent board).
+    Replaying,
 };
 
 QString boardStateName(BoardState state);
@@ -41,6 +44,10 @@ struct BoardSessionOptions {
     /// An open port with no valid frame for this long: likely no ReLoki
     /// board behind it (a console port, a terminal nobody writes to).
     int noFramesWarnMs = 5000;
+    /// The link plays a recording (ReplayLink): the board is replaying
+    /// once its board_info is known, and a pause makes it neither stale nor
+    /// a port without frames.
+    bool replay = false;
 };
 
 /// Everything about one board's connection: the decoder and its counters,

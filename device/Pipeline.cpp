@@ -183,6 +183,7 @@ void Pipeline::followLink(int slot, BoardState state)
     Board &board = *m_boards[static_cast<std::size_t>(slot)];
     switch (state) {
     case BoardState::Handshaking:
+    case BoardState::Replaying:
     case BoardState::Connected:
     case BoardState::Stale:
         if (board.linkLost)

@@ -62,7 +62,9 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
     for (const SessionBoard &board : clock->boards()) {
         std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
         const QString description = link->description();
-        const int slot = pipeline.addBoard(std::move(link));
+        BoardSessionOptions options;
+        options.replay = true;
+        const int slot = pipeline.addBoard(std::move(link), options);
         if (!overrides.empty() && !pipeline.setParameterOverrides(slot, overrides)) {
             const QString message = QStringLiteral("replay: the station cannot re-estimate board slot %1 with the "
                                                    "given parameters: %2")

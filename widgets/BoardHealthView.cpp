@@ -70,6 +70,8 @@ QColor stateColour(BoardState state)
     switch (state) {
     case BoardState::Connected:
         return QColor(30, 130, 50);
+    case BoardState::Replaying:
+        return QColor(20, 100, 190);
     case BoardState::Connecting:
     case BoardState::Handshaking:
     case BoardState::Reconnecting:

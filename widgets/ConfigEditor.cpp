@@ -421,7 +421,7 @@ void ConfigEditor::followEditedBoard(const StationSnapshot &snapshot)
     if (!m_userPickedBoard && !m_document.isOnline()) {
         const BoardView *pick = nullptr;
         for (const BoardView &board : snapshot.boards) {
-            if (board.state != BoardState::Connected)
+            if (board.state != BoardState::Connected && board.state != BoardState::Replaying)
                 continue;
             if (!pick || board.slot == m_selection.frameSlot())
                 pick = &board;
@@ -439,7 +439,8 @@ void ConfigEditor::followEditedBoard(const StationSnapshot &snapshot)
     const BoardView &board = *found;
     if (board.info)
         m_document.setIdentity(identityOf(board));
-    const bool connected = board.state == BoardState::Connected;
+    // A replayed board answers reads from the recording (and refuses writes).
+    const bool connected = board.state == BoardState::Connected || board.state == BoardState::Replaying;
     m_document.setConnected(connected);
     if (m_wasConnected && !connected && m_document.hasPendingWrites() && !m_warnedDisconnect) {
         m_warnedDisconnect = true;

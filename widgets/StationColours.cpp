@@ -43,6 +43,8 @@ QColor StationColours::boardState(BoardState state)
     switch (state) {
     case BoardState::Connected:
         return QColor(0x43, 0xa0, 0x47);
+    case BoardState::Replaying:
+        return QColor(0x1e, 0x88, 0xe5);
     case BoardState::Connecting:
     case BoardState::Handshaking:
         return QColor(0xf9, 0xa8, 0x25);

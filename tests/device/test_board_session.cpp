@@ -126,6 +126,23 @@ Fixture quickToCallSilent()
     return Fixture(options);
 }
 
+TEST(BoardSession, AReplayedBoardIsReplayingAndAPauseNeverMakesItStale)
+{
+    BoardSessionOptions options;
+    options.staleAfterMs = 300;
+    options.noFramesWarnMs = 300;
+    options.replay = true;
+    Fixture f(options);
+    QSignalSpy silent(f.session.get(), &BoardSession::noFramesFromPort);
+    f.session->start();
+    f.link->deliver(boardInfo(), 0, 100);
+    ASSERT_EQ(f.session->state(), BoardState::Replaying);
+    EXPECT_EQ(boardStateName(f.session->state()), QStringLiteral("replaying"));
+    QTest::qWait(600);
+    EXPECT_EQ(f.session->state(), BoardState::Replaying);
+    EXPECT_EQ(silent.count(), 0);
+}
+
 TEST(BoardSession, SaysOnceWhenAPortGivesNoFrames)
 {
     Fixture f = quickToCallSilent();

@@ -4,6 +4,7 @@
 // position, as the tables do.
 
 #include "Angles.h"
+#include "BoardSession.h"
 #include "MainWindow.h"
 #include "PairPhaseChart.h"
 #include "PipelineHost.h"
@@ -79,6 +80,7 @@ class TestStationReplay : public QObject {
 private slots:
     void initTestCase();
     void chartsFollowASeekBackForwardAndAClear();
+    void aReplayedBoardKeepsTheRecordedIdentityWhilePausedAndAfterASeek();
 
 private:
     QTemporaryDir m_dir;
@@ -198,6 +200,40 @@ void TestStationReplay::chartsFollowASeekBackForwardAndAClear()
     station.press(Qt::Key_Space);
     QTRY_VERIFY_WITH_TIMEOUT(!replay.isPlaying(), kTimeoutMs);
     QVERIFY(showsThePosition("after a loop", false));
+}
+
+void TestStationReplay::aReplayedBoardKeepsTheRecordedIdentityWhilePausedAndAfterASeek()
+{
+    ReplayStation station(m_session);
+    MainWindow &window = *station.window;
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    window.activateWindow();
+    QVERIFY(QTest::qWaitForWindowActive(&window));
+    ReplayController &replay = station.replay();
+    QTRY_VERIFY_WITH_TIMEOUT(replay.isOpen() && replay.isPlaying(), kTimeoutMs);
+    // Board 3 as the recording holds it, replaying, while it plays, paused
+    // past the time a live board would look stale, and after a seek back.
+    const auto showsBoard3 = [&](const char *when) -> bool {
+        const std::vector<BoardView> &boards = window.lastSnapshot().boards;
+        const bool ok = boards.size() == 1 && boards[0].info && boards[0].info->boardId == 3 &&
+                        boardStateName(boards[0].state) == QStringLiteral("replaying") &&
+                        window.connectionStatusText().contains(QStringLiteral("1 board(s) replaying"));
+        if (!ok)
+            qWarning("%s: %s, board %s, status '%s'", when,
+                     boards.empty() ? "no board" : qPrintable(boardStateName(boards[0].state)),
+                     boards.empty() || !boards[0].info ? "-" : qPrintable(QString::number(boards[0].info->boardId)),
+                     qPrintable(window.connectionStatusText()));
+        return ok;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(showsBoard3("playing"), kTimeoutMs);
+    QTRY_VERIFY_WITH_TIMEOUT(replay.positionUs() - replay.startUs() > 12'000'000, kTimeoutMs);
+    station.press(Qt::Key_Space);
+    QTRY_VERIFY_WITH_TIMEOUT(!replay.isPlaying(), kTimeoutMs);
+    QTest::qWait(3500);
+    QVERIFY(showsBoard3("paused"));
+    station.press(Qt::Key_Left, Qt::ShiftModifier);
+    QTest::qWait(3500);
+    QVERIFY(showsBoard3("paused after a seek back"));
 }
 
 QTEST_MAIN(TestStationReplay)
