@@ -85,11 +85,7 @@ CommandOptions<LearnSettings> learnOptions()
                 !probe)
                 return refuse(QStringLiteral("--step: ") + QString::fromStdString(probe.error()));
         }
-        Result<QString> path = recordingArgument(parser);
-        if (!path)
-            return refuse(path.error());
-        settings.recording = std::move(path).value();
-        return std::nullopt;
+        return readRecordingArgument(parser, settings.recording);
     });
     return options;
 }

@@ -63,6 +63,15 @@ Result<QString> recordingArgument(const QCommandLineParser &parser)
     return files.first();
 }
 
+OptionCheck readRecordingArgument(const QCommandLineParser &parser, QString &recording)
+{
+    Result<QString> path = recordingArgument(parser);
+    if (!path)
+        return OptionRefusal{QString::fromStdString(path.error())};
+    recording = std::move(path).value();
+    return std::nullopt;
+}
+
 std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command)
 {
     Result<QString> path = recordingArgument(parser);

@@ -1,5 +1,6 @@
 #pragma once
 
+#include "CliCommon.h"
 #include "OutputFile.h"
 #include "SessionReader.h"
 
@@ -25,6 +26,8 @@ int runExportCommand(const QStringList &arguments);
 /// The command's one FILE.db argument, checked to name a readable file;
 /// else the problem (a usage error, exit 2).
 Result<QString> recordingArgument(const QCommandLineParser &parser);
+/// recordingArgument into `recording`, for a command's table; else the refusal.
+OptionCheck readRecordingArgument(const QCommandLineParser &parser, QString &recording);
 /// recordingArgument; nullopt once the problem is reported.
 std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command);
 

@@ -1,6 +1,7 @@
 #include "InfoCommand.h"
 
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "ExportCommand.h"
 #include "SessionReader.h"
 
@@ -171,21 +172,31 @@ void printSummary(const QString &path, const SessionSummary &summary, const std:
     std::printf("%s\n", lines.join(QLatin1Char('\n')).toLocal8Bit().constData());
 }
 
-} // namespace
+struct InfoSettings {
+    QString recording;
+    bool json = false;
+    bool verbose = false;
+};
 
-int runInfoCommand(const QStringList &arguments)
+CommandOptions<InfoSettings> infoOptions()
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral("What a session recording holds."));
-    parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
-    const QCommandLineOption jsonOption(QStringLiteral("json"), QStringLiteral("Print one JSON object."));
-    parser.addOptions({jsonOption, verboseOption()});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
-        return *code;
-    std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kCommand);
-    if (const int *code = std::get_if<int>(&opened))
-        return *code;
-    SessionReader &reader = *std::get<std::unique_ptr<SessionReader>>(opened);
+    CommandOptions<InfoSettings> options(kCommand, QStringLiteral("What a session recording holds."));
+    options.argument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
+    const QCommandLineOption json = jsonOption(QStringLiteral("Print one JSON object."));
+    options.add(json, readFlag(json, &InfoSettings::json));
+    options.add(verboseOption(), readFlag(verboseOption(), &InfoSettings::verbose));
+    options.check([](const QCommandLineParser &parser, InfoSettings &settings) -> OptionCheck {
+        return readRecordingArgument(parser, settings.recording);
+    });
+    return options;
+}
+
+int printInfo(const InfoSettings &settings)
+{
+    Result<std::unique_ptr<SessionReader>> opened = openIntactRecording(settings.recording, kCommand, settings.verbose);
+    if (!opened)
+        return ExitDataError;
+    SessionReader &reader = **opened;
     const Result<SessionSummary> summary = reader.summary();
     if (!summary) {
         printError(kCommand, QString::fromStdString(summary.error()));
@@ -196,7 +207,7 @@ int runInfoCommand(const QStringList &arguments)
         printError(kCommand, QString::fromStdString(gaps.error()));
         return ExitDataError;
     }
-    if (parser.isSet(jsonOption))
+    if (settings.json)
         std::printf(
             "%s\n",
             QJsonDocument(summaryJson(reader.path(), *summary, *gaps)).toJson(QJsonDocument::Compact).constData());
@@ -204,5 +215,9 @@ int runInfoCommand(const QStringList &arguments)
         printSummary(reader.path(), *summary, *gaps);
     return ExitOk;
 }
+
+} // namespace
+
+int runInfoCommand(const QStringList &arguments) { return infoOptions().run(arguments, printInfo); }
 
 } // namespace reloki::cli

@@ -89,10 +89,8 @@ CommandOptions<ReplaySetup> replayOptions()
             printError(kCommand, warning);
         setup.overrides = overrides->values;
         setup.correction = overrides->correction;
-        Result<QString> path = recordingArgument(parser);
-        if (!path)
-            return refuse(path.error());
-        setup.recording = std::move(path).value();
+        if (OptionCheck refusal = readRecordingArgument(parser, setup.recording))
+            return refusal;
         setup.inputs = {setup.recording, parser.value(config), parser.value(correction)};
         return std::nullopt;
     });
