@@ -19,6 +19,9 @@ namespace {
 constexpr qint64 kGapUs = TimeChartView::kSilenceGapUs;
 /// The rate is a 5 s average: four points a second show all it has.
 constexpr qint64 kRateIntervalUs = 250'000;
+/// A rate needs this much of a neighbour's reports behind it: two reports
+/// a few milliseconds apart at start-up would read as over 100 Hz.
+constexpr qint64 kMinRateSpanUs = 1'000'000;
 /// Ten minutes of rate per neighbour (a long freeze), then the oldest go.
 constexpr std::size_t kMaxRatePoints = 2400;
 /// A neighbour gone this long (the window's maximum) leaves the rate plot.
@@ -123,7 +126,18 @@ void RatePlot::sampleRates(const StationSnapshot &snapshot)
     for (const NeighbourView &view : snapshot.neighbours) {
         RateTrace &trace = rateTrace(NeighbourKey{view.slot, view.neighbourId});
         trace.latestHz = view.rateHz;
+        // Heard first, again after a silence, or a replay went back.
+        if (trace.heardUs < 0 || view.lastSeenHostUs - trace.heardUs > kGapUs || view.lastSeenHostUs < trace.heardUs)
+            trace.heardSinceUs = view.lastSeenHostUs;
+        trace.heardUs = view.lastSeenHostUs;
         if (!trace.points.empty() && now - trace.points.back().hostTimeUs < kRateIntervalUs)
+            continue;
+        // Rated only after a new report: a silent neighbour's average
+        // falling to zero is no rate, and its silence breaks the trace as
+        // it breaks the range.
+        if (!trace.points.empty() && view.lastSeenHostUs <= trace.points.back().hostTimeUs)
+            continue;
+        if (view.lastSeenHostUs - trace.heardSinceUs < kMinRateSpanUs)
             continue;
         const bool breakBefore = !trace.points.empty() && now - trace.points.back().hostTimeUs > kGapUs;
         m_window.noteOrigin(now);

@@ -70,6 +70,8 @@ private:
         std::unique_ptr<TraceSeries> series;
         QCheckBox *legend = nullptr;
         double latestHz = 0.0;
+        qint64 heardUs = -1;      ///< the neighbour's latest report
+        qint64 heardSinceUs = -1; ///< its first report after a silence
         bool visible = true;
     };
     using KeyOrder = std::pair<int, std::uint16_t>;

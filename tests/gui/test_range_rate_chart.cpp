@@ -90,6 +90,8 @@ private slots:
     void grabsARealisticPicture();
     void aNarrowDockElidesTheTitleNotTheControls();
     void theRateAxisHasThreeRoundTicks();
+    void anUnplugBreaksTheRateLikeTheRange();
+    void aStartBurstDoesNotScaleTheRateAxis();
 };
 
 void TestRangeRateChart::showsNoRangeWithoutSelection()
@@ -229,8 +231,9 @@ void TestRangeRateChart::ratesAppearPerNeighbour()
     const std::vector<NeighbourKey> keys = f.chart.rateNeighbours();
     QCOMPARE(keys.size(), std::size_t(2));
     QVERIFY(keys[0] == kFirst && keys[1] == kSecond);
-    // Sampled a few times a second, not at the refresh rate (25 Hz).
-    QVERIFY2(f.chart.bufferedRateCount(kFirst) >= 35 && f.chart.bufferedRateCount(kFirst) <= 41,
+    // Sampled a few times a second, not at the refresh rate (25 Hz), from
+    // the first second of reports on.
+    QVERIFY2(f.chart.bufferedRateCount(kFirst) >= 31 && f.chart.bufferedRateCount(kFirst) <= 37,
              qPrintable(QString::number(f.chart.bufferedRateCount(kFirst))));
     // After the 5 s averaging window fills, each neighbour at its own rate.
     const QList<QPointF> first = f.chart.drawnRatePoints(kFirst);
@@ -391,7 +394,7 @@ void TestRangeRateChart::settingsRoundTrip()
     QVERIFY(g.chart.findChild<QToolButton *>(QStringLiteral("rangeFixedLimits"))->isChecked());
     // Hidden before it appears: it comes up hidden.
     QVERIFY(!g.chart.isNeighbourVisible(kSecond));
-    g.stream(1.0);
+    g.stream(2.0); // a rate once a second of reports is in
     QVERIFY(!g.chart.findChild<QCheckBox *>(QStringLiteral("rateLegend0_2"))->isChecked());
     QVERIFY(g.chart.drawnRatePoints(kSecond).isEmpty());
     QVERIFY(!g.chart.drawnRatePoints(kFirst).isEmpty());
@@ -457,6 +460,52 @@ void TestRangeRateChart::theRateAxisHasThreeRoundTicks()
     QVERIFY(axis.second >= 50.0);
     // Three ticks: zero, a round middle and the top.
     QCOMPARE(std::fmod(axis.second / 2.0, 20.0), 0.0);
+}
+
+void TestRangeRateChart::anUnplugBreaksTheRateLikeTheRange()
+{
+    Fixture f;
+    f.stream(8.0);
+    QCOMPARE(f.chart.drawnRateRunCount(kFirst), 1);
+    // Five seconds of silence, the window refreshing on: no rate falling
+    // to zero, a break, and the rate again once the board is back.
+    const qint64 lostUs = f.now;
+    for (int i = 0; i < 125; ++i) {
+        f.now += 2 * kStepUs;
+        f.refresh();
+    }
+    f.stream(8.0);
+    QCOMPARE(f.chart.drawnRateRunCount(kFirst), 2);
+    const double lostS = static_cast<double>(lostUs - kStartUs) / 1e6;
+    for (const QPointF &point : f.chart.drawnRatePoints(kFirst))
+        QVERIFY2(
+            point.x() <= lostS + 0.3 || point.x() >= lostS + 5.0 || std::isnan(point.y()),
+            qPrintable(QStringLiteral("%1 Hz at %2 s, silent from %3 s").arg(point.y()).arg(point.x()).arg(lostS)));
+}
+
+void TestRangeRateChart::aStartBurstDoesNotScaleTheRateAxis()
+{
+    // A board's first two reports 7 ms apart (the start-up spike), then
+    // 10 Hz: the axis fits the steady rate, not a rate of two samples.
+    Fixture f;
+    f.state.addSample(sampleAt(0, 2, f.now, 0.0, 10.0, 5.0));
+    f.now += 7'000;
+    f.state.addSample(sampleAt(0, 2, f.now, 0.0, 10.0, 5.0));
+    f.refresh();
+    for (int i = 0; i < 60; ++i) {
+        for (int r = 0; r < 2; ++r) {
+            f.now += 50'000;
+            f.refresh();
+        }
+        f.state.addSample(sampleAt(0, 2, f.now, 0.0, 10.0, 5.0));
+    }
+    f.refresh();
+    const auto [low, high] = f.chart.rateAxisRange();
+    QCOMPARE(low, 0.0);
+    QVERIFY2(high <= 20.0, qPrintable(QString::number(high)));
+    for (const QPointF &point : f.chart.drawnRatePoints(kSecond))
+        QVERIFY2(!(point.y() > 15.0), qPrintable(QStringLiteral("%1 Hz at %2 s").arg(point.y()).arg(point.x())));
+    QVERIFY(!f.chart.drawnRatePoints(kSecond).isEmpty());
 }
 
 QTEST_MAIN(TestRangeRateChart)
