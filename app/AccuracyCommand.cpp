@@ -96,15 +96,12 @@ int runAccuracyCommand(const QStringList &arguments)
 
     const Carrier carrier = *Carrier::forChannel(5);
     const QString arrayName = parser.value(arrayOption).trimmed();
-    Result<ArrayGeometry> geometry = Error{};
-    if (arrayName == QLatin1String("rta"))
-        geometry = ArrayGeometry::rta(carrier);
-    else if (arrayName == QLatin1String("orthogonal"))
-        geometry = ArrayGeometry::orthogonal(carrier);
-    else {
+    const std::optional<ArrayKind> arrayKind = builtInArrayKind(arrayName.toStdString());
+    if (!arrayKind) {
         printError(kCommand, QStringLiteral("--array must be rta or orthogonal, got '%1'").arg(arrayName));
         return ExitUsageError;
     }
+    const Result<ArrayGeometry> geometry = ArrayGeometry::builtIn(*arrayKind, carrier);
 
     AccuracyRequest request;
     const QString methodName = parser.value(methodOption).trimmed();

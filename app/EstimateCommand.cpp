@@ -38,24 +38,6 @@ struct EstimateSetup {
     QStringList inputs; ///< every file read (the output may be none of them)
 };
 
-Result<ArrayGeometry> buildGeometry(const QString &array, const Carrier &carrier, double spacing)
-{
-    if (array == QLatin1String("rta"))
-        return ArrayGeometry::rta(carrier, spacing);
-    if (array == QLatin1String("orthogonal"))
-        return ArrayGeometry::orthogonal(carrier, spacing);
-    const Result<std::string> text = readTextFile(array.toStdString());
-    if (!text)
-        return Error{text.error()};
-    const Result<ArrayGeometry::Positions> positions = parsePositionsJson(*text);
-    if (!positions)
-        return Error{array.toStdString() + ": " + positions.error()};
-    Result<ArrayGeometry> geometry = ArrayGeometry::fromPositions(*positions, carrier);
-    if (!geometry)
-        return Error{array.toStdString() + ": " + geometry.error()};
-    return geometry;
-}
-
 OptionCheck readBiases(const QString &text, EstimatorConfig &config)
 {
     const QStringList biases = text.split(QLatin1Char(','));
@@ -149,7 +131,8 @@ void addEstimatorOptions(CommandOptions<EstimateSetup> &options)
         return readBiases(parser.value(bias), setup.config);
     });
     options.check([array](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
-        Result<ArrayGeometry> geometry = buildGeometry(parser.value(array), *setup.carrier, setup.spacing);
+        Result<ArrayGeometry> geometry =
+            arrayFromNameOrFile(parser.value(array).toStdString(), *setup.carrier, setup.spacing);
         if (!geometry)
             return refuse("--array: " + geometry.error());
         setup.geometry = std::move(geometry).value();

@@ -145,12 +145,10 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
     }
 
     const QString array = parser.value(m_array).trimmed();
-    if (array == QLatin1String("rta"))
-        scenario.array = ArrayKind::Rta;
-    else if (array == QLatin1String("orthogonal"))
-        scenario.array = ArrayKind::Orthogonal;
-    else
+    const std::optional<ArrayKind> arrayKind = builtInArrayKind(array.toStdString());
+    if (!arrayKind)
         return Error{"--array must be rta or orthogonal, got '" + array.toStdString() + "'"};
+    scenario.array = *arrayKind;
 
     bool seedOk = false;
     scenario.seed = parser.value(m_seed).trimmed().toULongLong(&seedOk);

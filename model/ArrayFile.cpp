@@ -52,6 +52,22 @@ Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text)
     return positions;
 }
 
+Result<ArrayGeometry> arrayFromNameOrFile(const std::string &nameOrPath, const Carrier &carrier, double spacingFactor)
+{
+    if (const std::optional<ArrayKind> kind = builtInArrayKind(nameOrPath))
+        return ArrayGeometry::builtIn(*kind, carrier, spacingFactor);
+    const Result<std::string> text = readTextFile(nameOrPath);
+    if (!text)
+        return Error{text.error()};
+    const Result<ArrayGeometry::Positions> positions = parsePositionsJson(*text);
+    if (!positions)
+        return Error{nameOrPath + ": " + positions.error()};
+    Result<ArrayGeometry> geometry = ArrayGeometry::fromPositions(*positions, carrier);
+    if (!geometry)
+        return Error{nameOrPath + ": " + geometry.error()};
+    return geometry;
+}
+
 Result<std::string> readTextFile(const std::string &path, std::size_t maxBytes)
 {
     std::ifstream file(path, std::ios::binary);

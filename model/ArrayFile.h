@@ -19,6 +19,11 @@ inline constexpr std::size_t kMaxConfigFileBytes = 1 << 20;
 /// was wrong and where.
 Result<ArrayGeometry::Positions> parsePositionsJson(std::string_view text);
 
+/// The array a command line names: "rta" or "orthogonal" built at
+/// `spacingFactor`, else the array file at `nameOrPath` (its positions
+/// as parsePositionsJson reads them). A file's errors start with its path.
+Result<ArrayGeometry> arrayFromNameOrFile(const std::string &nameOrPath, const Carrier &carrier, double spacingFactor);
+
 /// The whole of a small text file, refusing files over `maxBytes`.
 Result<std::string> readTextFile(const std::string &path, std::size_t maxBytes = kMaxConfigFileBytes);
 

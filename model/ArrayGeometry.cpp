@@ -41,6 +41,23 @@ std::string_view arrayKindName(ArrayKind kind)
     return "custom";
 }
 
+std::optional<ArrayKind> arrayKindFromName(std::string_view name)
+{
+    for (const ArrayKind kind : {ArrayKind::Rta, ArrayKind::Orthogonal, ArrayKind::Custom}) {
+        if (arrayKindName(kind) == name)
+            return kind;
+    }
+    return std::nullopt;
+}
+
+std::optional<ArrayKind> builtInArrayKind(std::string_view name)
+{
+    const std::optional<ArrayKind> kind = arrayKindFromName(name);
+    if (kind == ArrayKind::Custom)
+        return std::nullopt;
+    return kind;
+}
+
 ArrayGeometry::Positions ArrayGeometry::rtaPositions(double edgeM)
 {
     const double height = edgeM * std::sqrt(2.0 / 3.0);
@@ -79,6 +96,19 @@ Result<ArrayGeometry> ArrayGeometry::orthogonal(const Carrier &carrier, double s
     if (!edge)
         return Error{edge.error()};
     return fromPositions(orthogonalPositions(*edge), carrier, ArrayKind::Orthogonal);
+}
+
+Result<ArrayGeometry> ArrayGeometry::builtIn(ArrayKind kind, const Carrier &carrier, double spacingFactor)
+{
+    switch (kind) {
+    case ArrayKind::Rta:
+        return rta(carrier, spacingFactor);
+    case ArrayKind::Orthogonal:
+        return orthogonal(carrier, spacingFactor);
+    case ArrayKind::Custom:
+        break;
+    }
+    return Error{std::string("a custom array has no built-in positions")};
 }
 
 Result<ArrayGeometry> ArrayGeometry::fromPositions(const Positions &positions, const Carrier &carrier, ArrayKind kind)

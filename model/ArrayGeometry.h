@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <array>
+#include <optional>
 #include <string_view>
 
 namespace reloki {
@@ -15,6 +16,11 @@ namespace reloki {
 enum class ArrayKind { Rta, Orthogonal, Custom };
 
 std::string_view arrayKindName(ArrayKind kind);
+/// The kind arrayKindName() spells `name`, or nullopt.
+std::optional<ArrayKind> arrayKindFromName(std::string_view name);
+/// "rta" or "orthogonal": the kinds built from the carrier and a spacing
+/// alone (ArrayGeometry::builtIn); nullopt for any other word.
+std::optional<ArrayKind> builtInArrayKind(std::string_view name);
 
 /// The paper's spacing factor: edge d = s * lambda / 2 with s = 0.95.
 inline constexpr double kDefaultSpacingFactor = 0.95;
@@ -34,6 +40,10 @@ public:
     static Result<ArrayGeometry> orthogonal(const Carrier &carrier, double spacingFactor = kDefaultSpacingFactor);
     /// Any four positions (board frame, metres). Refuses non-finite or
     /// coinciding positions and baselines that do not span 3D, saying which.
+    /// rta() or orthogonal() by `kind`; Custom has no positions of its own
+    /// and is refused.
+    static Result<ArrayGeometry> builtIn(ArrayKind kind, const Carrier &carrier,
+                                         double spacingFactor = kDefaultSpacingFactor);
     static Result<ArrayGeometry> fromPositions(const Positions &positions, const Carrier &carrier,
                                                ArrayKind kind = ArrayKind::Custom);
 

@@ -24,15 +24,6 @@ constexpr std::string_view kFormatName = "reloki-correction-table";
 /// A board_info's USB serial is a short string; anything longer is no serial.
 constexpr std::size_t kMaxUsbSerialChars = 128;
 
-std::optional<ArrayKind> arrayKindFromName(std::string_view name)
-{
-    for (const ArrayKind kind : {ArrayKind::Rta, ArrayKind::Orthogonal, ArrayKind::Custom}) {
-        if (arrayKindName(kind) == name)
-            return kind;
-    }
-    return std::nullopt;
-}
-
 } // namespace
 
 std::string formatCorrectionJson(const CorrectionTable &table)

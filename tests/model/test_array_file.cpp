@@ -87,3 +87,49 @@ TEST(ArrayFile, ReadTextFileRefusesMissingAndOversizedFiles)
     EXPECT_TRUE(readTextFile(path, 4096));
     std::remove(path.c_str());
 }
+
+TEST(ArrayFile, ANameBuildsTheBuiltInArrayAtTheSpacing)
+{
+    const Carrier carrier = *Carrier::forChannel(5);
+    const auto rta = arrayFromNameOrFile("rta", carrier, 0.8);
+    ASSERT_TRUE(rta) << rta.error();
+    EXPECT_EQ(rta->kind(), ArrayKind::Rta);
+    EXPECT_EQ(rta->positions(), ArrayGeometry::rta(carrier, 0.8)->positions());
+    const auto orthogonal = arrayFromNameOrFile("orthogonal", carrier, 0.95);
+    ASSERT_TRUE(orthogonal) << orthogonal.error();
+    EXPECT_EQ(orthogonal->kind(), ArrayKind::Orthogonal);
+    EXPECT_FALSE(arrayFromNameOrFile("rta", carrier, 0.0));
+}
+
+TEST(ArrayFile, AnyOtherWordIsAnArrayFileWhoseErrorsNameIt)
+{
+    const Carrier carrier = *Carrier::forChannel(9);
+    const std::string path = testing::TempDir() + "reloki_named_array.json";
+    {
+        std::ofstream file(path);
+        file << R"({"positions_m": [[0.01,0,0],[0,0.01,0],[0,0,0.01],[0,0,0]]})";
+    }
+    const auto custom = arrayFromNameOrFile(path, carrier, 0.95);
+    ASSERT_TRUE(custom) << custom.error();
+    EXPECT_EQ(custom->kind(), ArrayKind::Custom);
+    EXPECT_EQ(custom->positions()[1], Eigen::Vector3d(0, 0.01, 0));
+    {
+        std::ofstream file(path);
+        file << R"({"positions_m": [[0,0,0],[0,0,0],[0,0,0],[0,0,0]]})";
+    }
+    const auto coincident = arrayFromNameOrFile(path, carrier, 0.95);
+    ASSERT_FALSE(coincident);
+    EXPECT_EQ(coincident.error().rfind(path + ": ", 0), 0U) << coincident.error();
+    std::remove(path.c_str());
+    EXPECT_FALSE(arrayFromNameOrFile("custom", carrier, 0.95));
+}
+
+TEST(ArrayFile, OnlyRtaAndOrthogonalAreBuiltIn)
+{
+    EXPECT_EQ(builtInArrayKind("rta"), ArrayKind::Rta);
+    EXPECT_EQ(builtInArrayKind("orthogonal"), ArrayKind::Orthogonal);
+    EXPECT_EQ(builtInArrayKind("custom"), std::nullopt);
+    EXPECT_EQ(builtInArrayKind("RTA"), std::nullopt);
+    EXPECT_EQ(arrayKindFromName("custom"), ArrayKind::Custom);
+    EXPECT_FALSE(ArrayGeometry::builtIn(ArrayKind::Custom, *Carrier::forChannel(5)));
+}
