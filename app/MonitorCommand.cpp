@@ -1,19 +1,17 @@
 #include "MonitorCommand.h"
 
-#include "BoardSession.h"
 #include "CliCommon.h"
+#include "LinkMonitor.h"
 #include "SerialLink.h"
 
 #include <QCommandLineParser>
 #include <QCoreApplication>
-#include <QElapsedTimer>
 #include <QJsonDocument>
 #include <QJsonObject>
 #include <QTimer>
 
 #include <atomic>
 #include <cstdio>
-#include <map>
 
 namespace reloki::cli {
 
@@ -21,115 +19,57 @@ namespace {
 
 const QString kCommand = QStringLiteral("monitor");
 
-struct NeighbourStats {
-    std::uint64_t rpp = 0;
-    std::uint64_t rangeCount = 0;
-    double rangeSum = 0.0;
-    std::uint64_t bearingOk = 0;
-    qint64 firstHostUs = 0;
-    qint64 lastHostUs = 0;
-
-    double rateHz() const
-    {
-        const double span = static_cast<double>(lastHostUs - firstHostUs) / 1e6;
-        return rpp >= 2 && span > 0.0 ? static_cast<double>(rpp - 1) / span : 0.0;
-    }
-};
-
-class Monitor : public QObject {
+// Prints what the link monitor counts: a line a second, then the summary.
+class MonitorPrinter : public QObject {
 public:
-    Monitor(const SerialLinkSettings &settings, double durationS, bool json, const std::atomic<bool> &stopRequested)
-        : m_session(std::make_unique<SerialLink>(settings)), m_durationS(durationS), m_json(json),
-          m_stopRequested(stopRequested)
+    MonitorPrinter(const SerialLinkSettings &settings, double durationS, bool json,
+                   const std::atomic<bool> &stopRequested)
+        : m_monitor(std::make_unique<SerialLink>(settings), durationS, stopRequested), m_json(json)
     {
-        connect(&m_session, &BoardSession::frameReceived, this, [this](const BoardFrame &frame) { onFrame(frame); });
-        connect(&m_session, &BoardSession::errorOccurred, this, [this](const QString &message) {
-            m_errors.append(message);
+        const BoardSession &session = m_monitor.session();
+        const auto printProblem = [](const QString &message) {
             std::fprintf(stderr, "reloki monitor: %s\n", message.toLocal8Bit().constData());
-        });
-        connect(&m_session, &BoardSession::warning, this, [](const QString &message) {
-            std::fprintf(stderr, "reloki monitor: %s\n", message.toLocal8Bit().constData());
-        });
-        connect(&m_session, &BoardSession::stateChanged, this, [this](BoardState state) {
-            if (state == BoardState::Incompatible)
-                finish();
-        });
-        m_secondTimer.setInterval(1000);
-        connect(&m_secondTimer, &QTimer::timeout, this, [this] { printSecond(); });
-        m_pollTimer.setInterval(50);
-        connect(&m_pollTimer, &QTimer::timeout, this, [this] {
-            if (m_stopRequested.load() ||
-                (m_durationS > 0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_durationS))
-                finish();
-        });
+        };
+        connect(&session, &BoardSession::errorOccurred, this, printProblem);
+        connect(&session, &BoardSession::warning, this, printProblem);
+        connect(&m_monitor, &LinkMonitor::second, this, [this](qint64 elapsedMs) { printSecond(elapsedMs); });
+        connect(&m_monitor, &LinkMonitor::finished, this, [this](BoardState finalState) { printSummary(finalState); });
     }
 
-    void start()
-    {
-        m_clock.start();
-        m_session.start();
-        m_secondTimer.start();
-        m_pollTimer.start();
-    }
-
-    int exitCode() const { return m_session.counters().frames > 0 ? ExitOk : ExitDataError; }
+    void start() { m_monitor.start(); }
 
 private:
-    void onFrame(const BoardFrame &frame)
+    void printSecond(qint64 elapsedMs)
     {
-        const auto *rpp = std::get_if<proto::RppReport>(&frame.frame.message);
-        if (!rpp)
-            return;
-        NeighbourStats &n = m_neighbours[rpp->sourceId];
-        if (n.rpp == 0)
-            n.firstHostUs = frame.hostTimeUs;
-        n.lastHostUs = frame.hostTimeUs;
-        ++n.rpp;
-        if (rpp->twrOk) {
-            n.rangeSum += rpp->rangeM;
-            ++n.rangeCount;
-        }
-        if (rpp->boardStatus == proto::BoardBearingStatus::Ok)
-            ++n.bearingOk;
-    }
-
-    void printSecond()
-    {
-        const proto::LinkCounters &c = m_session.counters();
+        const BoardSession &session = m_monitor.session();
+        const proto::LinkCounters &c = session.counters();
         QString line = QStringLiteral("t=%1s %2 frames=%3 (+%4) crc=%5 resyncs=%6 gaps=%7 reboots=%8 reconnects=%9")
-                           .arg((m_clock.elapsed() + 500) / 1000)
-                           .arg(boardStateName(m_session.state()))
+                           .arg((elapsedMs + 500) / 1000)
+                           .arg(boardStateName(session.state()))
                            .arg(c.frames)
                            .arg(c.frames - m_framesAtLastLine)
                            .arg(c.crcErrors)
                            .arg(c.resyncs)
                            .arg(c.seqGaps)
                            .arg(c.reboots)
-                           .arg(m_session.reconnects());
-        for (const auto &[id, n] : m_neighbours)
+                           .arg(session.reconnects());
+        for (const auto &[id, n] : m_monitor.neighbours())
             line += QStringLiteral(" | %1: %2 rpp %3 Hz").arg(id).arg(n.rpp).arg(n.rateHz(), 0, 'f', 1);
         m_framesAtLastLine = c.frames;
         std::printf("%s\n", line.toLocal8Bit().constData());
         std::fflush(stdout);
     }
 
-    void finish()
+    void printSummary(BoardState finalState)
     {
-        if (m_finished)
-            return;
-        m_finished = true;
-        m_secondTimer.stop();
-        m_pollTimer.stop();
-        const BoardState finalState = m_session.state();
-        m_session.close();
-        const proto::LinkCounters &c = m_session.counters();
+        const BoardSession &session = m_monitor.session();
+        const proto::LinkCounters &c = session.counters();
         QJsonObject neighbours;
-        for (const auto &[id, n] : m_neighbours) {
+        for (const auto &[id, n] : m_monitor.neighbours()) {
             neighbours.insert(QString::number(id),
                               QJsonObject{{QStringLiteral("rpp"), static_cast<qint64>(n.rpp)},
                                           {QStringLiteral("rate_hz"), n.rateHz()},
-                                          {QStringLiteral("mean_range_m"),
-                                           n.rangeCount ? n.rangeSum / static_cast<double>(n.rangeCount) : 0.0},
+                                          {QStringLiteral("mean_range_m"), n.meanRangeM()},
                                           {QStringLiteral("bearing_ok"), static_cast<qint64>(n.bearingOk)}});
         }
         QJsonObject byType;
@@ -138,11 +78,11 @@ private:
                 byType.insert(QString::fromUtf8(proto::messageTypeName(static_cast<std::uint8_t>(type)).data()),
                               static_cast<qint64>(c.framesByType[type]));
         }
-        const auto &info = m_session.boardInfo();
+        const auto &info = session.boardInfo();
         QJsonObject summary{
-            {QStringLiteral("port"), m_session.linkDescription()},
+            {QStringLiteral("port"), session.linkDescription()},
             {QStringLiteral("state"), boardStateName(finalState)},
-            {QStringLiteral("duration_s"), static_cast<double>(m_clock.elapsed()) / 1000.0},
+            {QStringLiteral("duration_s"), static_cast<double>(m_monitor.elapsedMs()) / 1000.0},
             {QStringLiteral("board_id"), info ? QJsonValue(info->boardId) : QJsonValue()},
             {QStringLiteral("usb_serial"), info ? QJsonValue(QString::fromStdString(info->usbSerial)) : QJsonValue()},
             {QStringLiteral("bytes"), static_cast<qint64>(c.bytes)},
@@ -156,7 +96,7 @@ private:
             {QStringLiteral("malformed"), static_cast<qint64>(c.malformed)},
             {QStringLiteral("seq_gaps"), static_cast<qint64>(c.seqGaps)},
             {QStringLiteral("reboots"), static_cast<qint64>(c.reboots)},
-            {QStringLiteral("reconnects"), m_session.reconnects()},
+            {QStringLiteral("reconnects"), session.reconnects()},
             {QStringLiteral("neighbours"), neighbours},
         };
         if (m_json) {
@@ -164,32 +104,23 @@ private:
         } else {
             std::printf("summary: %s board %s: %lld frames, %lld crc errors, %lld resyncs, %lld missing, %lld reboots, "
                         "%d reconnects\n",
-                        m_session.linkDescription().toLocal8Bit().constData(),
+                        session.linkDescription().toLocal8Bit().constData(),
                         info ? QByteArray::number(info->boardId).constData() : "unknown",
                         static_cast<long long>(c.frames), static_cast<long long>(c.crcErrors),
                         static_cast<long long>(c.resyncs), static_cast<long long>(c.seqGaps),
-                        static_cast<long long>(c.reboots), m_session.reconnects());
-            for (const auto &[id, n] : m_neighbours)
+                        static_cast<long long>(c.reboots), session.reconnects());
+            for (const auto &[id, n] : m_monitor.neighbours())
                 std::printf("  neighbour %u: %llu rpp, %.2f Hz, mean range %.3f m, %llu with bearing\n", id,
-                            static_cast<unsigned long long>(n.rpp), n.rateHz(),
-                            n.rangeCount ? n.rangeSum / static_cast<double>(n.rangeCount) : 0.0,
+                            static_cast<unsigned long long>(n.rpp), n.rateHz(), n.meanRangeM(),
                             static_cast<unsigned long long>(n.bearingOk));
         }
         std::fflush(stdout);
-        exitEventLoop(exitCode());
+        exitEventLoop(m_monitor.heardBoard() ? ExitOk : ExitDataError);
     }
 
-    BoardSession m_session;
-    double m_durationS;
+    LinkMonitor m_monitor;
     bool m_json;
-    const std::atomic<bool> &m_stopRequested;
-    QElapsedTimer m_clock;
-    QTimer m_secondTimer;
-    QTimer m_pollTimer;
-    std::map<std::uint16_t, NeighbourStats> m_neighbours;
-    QStringList m_errors;
     std::uint64_t m_framesAtLastLine = 0;
-    bool m_finished = false;
 };
 
 } // namespace
@@ -225,7 +156,7 @@ int runMonitorCommand(const QStringList &arguments)
 
     SerialLinkSettings settings;
     settings.portName = parser.value(portOption);
-    Monitor monitor(settings, duration, parser.isSet(jsonOption), installStopSignalHandlers());
+    MonitorPrinter monitor(settings, duration, parser.isSet(jsonOption), installStopSignalHandlers());
     QTimer::singleShot(0, &monitor, [&monitor] { monitor.start(); });
     return QCoreApplication::exec();
 }

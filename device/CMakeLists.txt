@@ -14,6 +14,7 @@ add_library(reloki_device STATIC
   FrameDecoder.h FrameDecoder.cpp
   HostClock.h
   Link.h
+  LinkMonitor.h LinkMonitor.cpp
   McapWriter.h McapWriter.cpp
   Messages.h Messages.cpp
   NeighbourSample.h NeighbourSample.cpp

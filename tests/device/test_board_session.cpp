@@ -9,18 +9,10 @@
 #include <gtest/gtest.h>
 
 using namespace reloki;
+using reloki::test::fakeBoardInfo;
 using reloki::test::FakeLink;
 
 namespace {
-
-proto::BoardInfo boardInfo(std::uint16_t version = proto::kProtocolVersion)
-{
-    proto::BoardInfo info;
-    info.boardId = 3;
-    info.usbSerial = "RLK-3";
-    info.protocolVersion = version;
-    return info;
-}
 
 // The host messages in what the fake link was given.
 std::vector<proto::Message> hostMessages(const FakeLink &link)
@@ -57,7 +49,7 @@ TEST(BoardSession, HandshakeAsksForBoardInfoAndConnects)
     ASSERT_EQ(sent.size(), 1u);
     EXPECT_TRUE(std::holds_alternative<proto::BoardInfoRequest>(sent[0]));
 
-    f.link->deliver(boardInfo(), 0, 100);
+    f.link->deliver(fakeBoardInfo(), 0, 100);
     EXPECT_EQ(f.session->state(), BoardState::Connected);
     EXPECT_EQ(infos.count(), 1);
     ASSERT_TRUE(f.session->boardInfo());
@@ -82,7 +74,7 @@ TEST(BoardSession, RefusesAnotherMajorVersionNamingBoth)
     Fixture f;
     QSignalSpy errors(f.session.get(), &BoardSession::errorOccurred);
     f.session->start();
-    f.link->deliver(boardInfo(0x0200), 0, 100);
+    f.link->deliver(fakeBoardInfo(0x0200), 0, 100);
     EXPECT_EQ(f.session->state(), BoardState::Incompatible);
     ASSERT_EQ(errors.count(), 1);
     const QString message = errors.at(0).at(0).toString();
@@ -99,7 +91,7 @@ TEST(BoardSession, AcceptsANewerMinorVersion)
 {
     Fixture f;
     f.session->start();
-    f.link->deliver(boardInfo(0x0107), 0, 100);
+    f.link->deliver(fakeBoardInfo(0x0107), 0, 100);
     EXPECT_EQ(f.session->state(), BoardState::Connected);
 }
 
@@ -109,7 +101,7 @@ TEST(BoardSession, GoesStaleWithoutFramesAndRecovers)
     options.staleAfterMs = 300;
     Fixture f(options);
     f.session->start();
-    f.link->deliver(boardInfo(), 0, 100);
+    f.link->deliver(fakeBoardInfo(), 0, 100);
     ASSERT_EQ(f.session->state(), BoardState::Connected);
     QTest::qWait(600);
     EXPECT_EQ(f.session->state(), BoardState::Stale);
@@ -135,7 +127,7 @@ TEST(BoardSession, AReplayedBoardIsReplayingAndAPauseNeverMakesItStale)
     Fixture f(options);
     QSignalSpy silent(f.session.get(), &BoardSession::noFramesFromPort);
     f.session->start();
-    f.link->deliver(boardInfo(), 0, 100);
+    f.link->deliver(fakeBoardInfo(), 0, 100);
     ASSERT_EQ(f.session->state(), BoardState::Replaying);
     EXPECT_EQ(boardStateName(f.session->state()), QStringLiteral("replaying"));
     QTest::qWait(600);
@@ -162,7 +154,7 @@ TEST(BoardSession, ABoardThatAnswersIsNeverCalledSilent)
     Fixture f = quickToCallSilent();
     QSignalSpy silent(f.session.get(), &BoardSession::noFramesFromPort);
     f.session->start();
-    f.link->deliver(boardInfo(), 0, 100);
+    f.link->deliver(fakeBoardInfo(), 0, 100);
     QTest::qWait(600);
     EXPECT_EQ(silent.count(), 0);
 }
@@ -175,7 +167,7 @@ TEST(BoardSession, ReconnectsWithBackoffAndReportsOncePerCycle)
     Fixture f(options);
     QSignalSpy errors(f.session.get(), &BoardSession::errorOccurred);
     f.session->start();
-    f.link->deliver(boardInfo(), 0, 100);
+    f.link->deliver(fakeBoardInfo(), 0, 100);
     f.link->failOpens = 4;
     f.link->unplug();
     EXPECT_EQ(f.session->state(), BoardState::Reconnecting);
@@ -183,7 +175,7 @@ TEST(BoardSession, ReconnectsWithBackoffAndReportsOncePerCycle)
     EXPECT_EQ(f.link->opens, 6);  // first open, 4 failures, the success
     EXPECT_EQ(errors.count(), 1); // the unplug; the failed reopens are the same cycle
     EXPECT_EQ(f.session->reconnects(), 1);
-    f.link->deliver(boardInfo(), 0, 50); // the board after the replug
+    f.link->deliver(fakeBoardInfo(), 0, 50); // the board after the replug
     EXPECT_EQ(f.session->state(), BoardState::Connected);
     f.link->unplug();
     EXPECT_EQ(errors.count(), 2); // a new cycle reports again
@@ -194,7 +186,7 @@ TEST(BoardSession, DetectsRebootsAndHandshakesAgain)
     Fixture f;
     QSignalSpy reboots(f.session.get(), &BoardSession::boardRebooted);
     f.session->start();
-    f.link->deliver(boardInfo(), 0, 100);
+    f.link->deliver(fakeBoardInfo(), 0, 100);
     f.link->deliver(proto::LogLine{}, 1, 200000);
     f.link->written.clear();
     f.link->deliver(proto::LogLine{}, 0, 1000); // time went back

@@ -62,4 +62,15 @@ public:
     QString rememberedSerial;
 };
 
+/// The board_info a board of this protocol version (board 3, "RLK-3")
+/// answers the handshake with.
+inline proto::BoardInfo fakeBoardInfo(std::uint16_t version = proto::kProtocolVersion)
+{
+    proto::BoardInfo info;
+    info.boardId = 3;
+    info.usbSerial = "RLK-3";
+    info.protocolVersion = version;
+    return info;
+}
+
 } // namespace reloki::test
