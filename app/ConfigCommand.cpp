@@ -82,40 +82,32 @@ QCommandLineOption saveOption()
         QStringLiteral("After every value is verified, save the parameters to the board's flash."));
 }
 
-/// The cross-field checks (model/ConfigChecks) on the board's values with
-/// the request merged in, before anything is written. An error that
-/// involves a requested parameter refuses the whole request (printed,
-/// false); a warning that involves one is printed and the request goes on.
-/// A problem the board already has and the request does not touch is only
-/// a warning: refusing would keep the user from fixing anything else.
+/// Prints checkConfigRequest's findings on the request before anything is
+/// written; false when it is refused.
 bool checkRequest(const ParameterValues &board, const std::vector<ParameterWrite> &writes, const QString &command)
 {
-    ParameterValues merged = board;
+    ParameterValues requested;
     for (const ParameterWrite &write : writes)
-        merged[write.spec->name] = write.value;
-    const ConfigCheckResult result = checkConfig(merged);
-    const auto touched = [&writes](const ConfigIssue &issue) {
-        return std::any_of(writes.begin(), writes.end(),
-                           [&issue](const ParameterWrite &write) { return issue.involves(write.spec->name); });
-    };
-    bool refused = false;
-    for (const ConfigIssue &issue : result.errors) {
-        if (touched(issue)) {
-            printError(command, text(issue.message));
-            refused = true;
-        } else {
+        requested[write.spec->name] = write.value;
+    const ConfigRequestCheck check = checkConfigRequest(board, requested);
+    for (const ConfigRequestIssue &found : check.issues) {
+        switch (found.finding) {
+        case ConfigRequestFinding::Refusing:
+            printError(command, text(found.issue.message));
+            break;
+        case ConfigRequestFinding::PreExisting:
             printWarning(command, QStringLiteral("the board's configuration already has a problem this request does "
                                                  "not touch: ") +
-                                      text(issue.message));
+                                      text(found.issue.message));
+            break;
+        case ConfigRequestFinding::Warning:
+            printWarning(command, text(found.issue.message));
+            break;
         }
     }
-    for (const ConfigIssue &issue : result.warnings) {
-        if (touched(issue))
-            printWarning(command, text(issue.message));
-    }
-    if (refused)
+    if (check.refused())
         printError(command, QStringLiteral("nothing was written"));
-    return !refused;
+    return !check.refused();
 }
 
 /// Loads a config file, printing its warnings; nullopt (reported) when bad.

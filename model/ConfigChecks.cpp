@@ -306,4 +306,33 @@ bool ConfigIssue::involves(std::string_view name) const
 
 ConfigCheckResult checkConfig(const ParameterValues &values) { return Checker(values).run(); }
 
+bool ConfigRequestCheck::refused() const
+{
+    return std::any_of(issues.begin(), issues.end(),
+                       [](const ConfigRequestIssue &issue) { return issue.finding == ConfigRequestFinding::Refusing; });
+}
+
+ConfigRequestCheck checkConfigRequest(const ParameterValues &board, const ParameterValues &requested)
+{
+    ParameterValues merged = board;
+    for (const auto &[name, value] : requested)
+        merged[name] = value;
+    ConfigCheckResult result = checkConfig(merged);
+    const auto touched = [&requested](const ConfigIssue &issue) {
+        return std::any_of(requested.begin(), requested.end(),
+                           [&issue](const auto &write) { return issue.involves(write.first); });
+    };
+    ConfigRequestCheck check;
+    for (ConfigIssue &issue : result.errors) {
+        const ConfigRequestFinding finding =
+            touched(issue) ? ConfigRequestFinding::Refusing : ConfigRequestFinding::PreExisting;
+        check.issues.push_back({finding, std::move(issue)});
+    }
+    for (ConfigIssue &issue : result.warnings) {
+        if (touched(issue))
+            check.issues.push_back({ConfigRequestFinding::Warning, std::move(issue)});
+    }
+    return check;
+}
+
 } // namespace reloki

@@ -49,4 +49,31 @@ struct ConfigCheckResult {
 /// them.
 ConfigCheckResult checkConfig(const ParameterValues &values);
 
+/// What a finding means for a request to write some parameters to a board.
+enum class ConfigRequestFinding : std::uint8_t {
+    Refusing,    ///< an error involving a requested parameter: write nothing
+    PreExisting, ///< an error the board has already and the request does not touch
+    Warning,     ///< a warning involving a requested parameter
+};
+
+struct ConfigRequestIssue {
+    ConfigRequestFinding finding = ConfigRequestFinding::Refusing;
+    ConfigIssue issue;
+};
+
+struct ConfigRequestCheck {
+    /// The errors in checkConfig's order, then the warnings that involve a
+    /// requested parameter; a warning the request does not touch is left
+    /// out (it is the board's, not this request's).
+    std::vector<ConfigRequestIssue> issues;
+
+    bool refused() const;
+};
+
+/// checkConfig of the board's values with `requested` written over them,
+/// each finding classified against the requested names: a request is
+/// refused only for an error it takes part in, so a board that already
+/// has a problem can still be repaired one parameter at a time.
+ConfigRequestCheck checkConfigRequest(const ParameterValues &board, const ParameterValues &requested);
+
 } // namespace reloki

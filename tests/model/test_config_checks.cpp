@@ -204,3 +204,41 @@ TEST(ConfigChecks, OtherWarnings)
     ASSERT_EQ(unknown.warnings.size(), 1u);
     EXPECT_TRUE(unknown.warnings[0].involves("vendor.extra"));
 }
+
+TEST(ConfigChecks, ARequestIsRefusedOnlyForAnErrorItTakesPartIn)
+{
+    const ParameterValues board{{"pdoa.threshold_deg", 150.0}};
+    const ConfigRequestCheck refused = checkConfigRequest(board, {{"pdoa.threshold_deg", 60.0}});
+    EXPECT_TRUE(refused.refused());
+    ASSERT_EQ(refused.issues.size(), 1u);
+    EXPECT_EQ(refused.issues[0].finding, ConfigRequestFinding::Refusing);
+    EXPECT_TRUE(refused.issues[0].issue.involves("pdoa.threshold_deg"));
+
+    const ConfigRequestCheck fixed =
+        checkConfigRequest({{"pdoa.threshold_deg", 60.0}}, {{"pdoa.threshold_deg", 120.0}});
+    EXPECT_FALSE(fixed.refused());
+    EXPECT_TRUE(fixed.issues.empty());
+}
+
+TEST(ConfigChecks, AProblemTheRequestDoesNotTouchIsPreExistingNotARefusal)
+{
+    const ParameterValues board{{"pdoa.threshold_deg", 60.0}, {"report.raw_iq", false}};
+    const ConfigRequestCheck check = checkConfigRequest(board, {{"pdoa.sfd_correction", false}});
+    EXPECT_FALSE(check.refused());
+    ASSERT_EQ(check.issues.size(), 2u);
+    EXPECT_EQ(check.issues[0].finding, ConfigRequestFinding::PreExisting);
+    EXPECT_TRUE(check.issues[0].issue.involves("pdoa.threshold_deg"));
+    // The request's own warning; the board's report.raw_iq warning is not the request's.
+    EXPECT_EQ(check.issues[1].finding, ConfigRequestFinding::Warning);
+    EXPECT_TRUE(check.issues[1].issue.involves("pdoa.sfd_correction"));
+}
+
+TEST(ConfigChecks, ARequestIsCheckedWithTheBoardsOtherValues)
+{
+    // The backoff warning needs both values: the board's maximum and the requested minimum.
+    const ConfigRequestCheck check =
+        checkConfigRequest({{"csma.backoff_max_ms", std::int32_t{10}}}, {{"csma.backoff_min_ms", std::int32_t{20}}});
+    EXPECT_FALSE(check.refused());
+    ASSERT_EQ(check.issues.size(), 1u);
+    EXPECT_EQ(check.issues[0].finding, ConfigRequestFinding::Warning);
+}
