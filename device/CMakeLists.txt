@@ -23,6 +23,7 @@ add_library(reloki_device STATIC
   BoardParameterSession.h BoardParameterSession.cpp
   Pipeline.h Pipeline.cpp
   PipelineRecording.h PipelineRecording.cpp
+  PipelineReplay.h PipelineReplay.cpp
   Recorder.h Recorder.cpp
   RecorderFileLock.h RecorderFileLock.cpp
   internal/RecorderWorker.h internal/RecorderWorker.cpp

@@ -1,0 +1,79 @@
+#include "PipelineReplay.h"
+
+namespace reloki {
+
+PipelineReplay::PipelineReplay(std::unique_ptr<ReplayClock> clock, const std::atomic<bool> &stopRequested,
+                               QObject *parent)
+    : QObject(parent), m_clock(std::move(clock)), m_stopRequested(stopRequested)
+{
+    connect(&m_pipeline, &Pipeline::sampleAdded, this, [this](const NeighbourSample &sample) { onSample(sample); });
+    connect(m_clock.get(), &ReplayClock::finished, this, [this] {
+        if (end())
+            emit finished();
+    });
+    connect(m_clock.get(), &ReplayClock::errorOccurred, this, [this](const QString &message) {
+        if (end())
+            emit failed(message);
+    });
+    // Polled: the stop request comes from a signal handler.
+    m_stopPoll.setInterval(100);
+    connect(&m_stopPoll, &QTimer::timeout, this, [this] {
+        if (m_stopRequested.load() && end())
+            emit finished();
+    });
+}
+
+std::optional<BoardRefusal> PipelineReplay::addBoards(const PipelineReplayOptions &options)
+{
+    for (const SessionBoard &board : m_clock->boards()) {
+        const int slot = m_pipeline.addBoard(m_clock->createLink(board.slot));
+        connect(&m_pipeline.session(slot), &BoardSession::errorOccurred, this, &PipelineReplay::boardProblem);
+        if (!options.overrides.empty() && !m_pipeline.setParameterOverrides(slot, options.overrides))
+            return BoardRefusal{slot, QString::fromStdString(m_pipeline.estimator(slot).lastError())};
+        m_pipeline.setCorrection(slot, options.correction);
+    }
+    if (options.speed)
+        m_clock->setSpeed(*options.speed);
+    else
+        m_clock->setAsFastAsPossible(true);
+    return std::nullopt;
+}
+
+void PipelineReplay::play()
+{
+    m_wall.start();
+    m_stopPoll.start();
+    m_clock->play();
+}
+
+double PipelineReplay::replayedS() const
+{
+    return (static_cast<double>(m_clock->positionUs()) - static_cast<double>(m_clock->startUs())) / 1e6;
+}
+
+void PipelineReplay::onSample(const NeighbourSample &sample)
+{
+    if (m_ended)
+        return;
+    if (const std::optional<std::string> &problem = m_pipeline.estimator(sample.slot).correctionProblem()) {
+        const QString text = QString::fromStdString(*problem);
+        if (end())
+            emit correctionDoesNotFit(sample.slot, text);
+        return;
+    }
+    const std::optional<proto::BoardInfo> &info = m_pipeline.session(sample.slot).boardInfo();
+    emit estimate(sample, info ? info->boardId : 0);
+}
+
+bool PipelineReplay::end()
+{
+    if (m_ended)
+        return false;
+    m_ended = true;
+    m_stopPoll.stop();
+    m_clock->pause();
+    m_pipeline.closeAll();
+    return true;
+}
+
+} // namespace reloki

@@ -1,0 +1,83 @@
+#pragma once
+
+#include "CorrectionTable.h"
+#include "EstimationSettings.h"
+#include "Pipeline.h"
+#include "ReplayLink.h"
+#include "StationState.h"
+
+#include <QElapsedTimer>
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+#include <atomic>
+#include <memory>
+#include <optional>
+
+namespace reloki {
+
+/// How a recording is re-estimated as it replays.
+struct PipelineReplayOptions {
+    std::optional<double> speed; ///< nullopt: as fast as possible
+    /// Parameters that win over the recorded boards' own.
+    ParameterValues overrides;
+    std::shared_ptr<const CorrectionTable> correction; ///< nullptr: none
+};
+
+/// A board whose estimator could not take what it was given.
+struct BoardRefusal {
+    int slot = 0;
+    QString problem;
+};
+
+/// A recording's boards through a pipeline of their own, with no window:
+/// what `reloki replay` runs. It delivers every station estimate with its
+/// board's id and ends once: at the end of the recording, on a stop
+/// request, when the file fails midway or when the correction does not fit
+/// a board. The owner writes the estimates and says what was replayed.
+class PipelineReplay : public QObject {
+    Q_OBJECT
+public:
+    PipelineReplay(std::unique_ptr<ReplayClock> clock, const std::atomic<bool> &stopRequested,
+                   QObject *parent = nullptr);
+
+    /// Adds the boards; else the board whose estimator refused the
+    /// overrides.
+    std::optional<BoardRefusal> addBoards(const PipelineReplayOptions &options);
+    /// Plays them (a file that fails as it starts fails at once).
+    void play();
+
+    const ReplayClock &clock() const { return *m_clock; }
+    /// Seconds of the recording replayed, in doubles: a damaged file's
+    /// times may lie at the ends of their range.
+    double replayedS() const;
+    /// Seconds of wall time since play().
+    double wallS() const { return static_cast<double>(m_wall.nsecsElapsed()) / 1e9; }
+
+signals:
+    void estimate(const reloki::NeighbourSample &sample, int boardId);
+    /// A board's error; the replay goes on.
+    void boardProblem(const QString &message);
+    /// Reading the file failed midway; the replay has ended.
+    void failed(const QString &message);
+    /// The correction does not fit board `slot`; the replay has ended.
+    void correctionDoesNotFit(int slot, const QString &problem);
+    /// The whole recording was replayed, or a stop was requested.
+    void finished();
+
+private:
+    void onSample(const NeighbourSample &sample);
+    /// Ends once; false when it had ended already.
+    bool end();
+
+    std::unique_ptr<ReplayClock> m_clock;
+    StationState m_state;
+    Pipeline m_pipeline{m_state};
+    const std::atomic<bool> &m_stopRequested;
+    QTimer m_stopPoll;
+    QElapsedTimer m_wall;
+    bool m_ended = false;
+};
+
+} // namespace reloki
