@@ -87,10 +87,8 @@ bool BoardSession::movePort(const QString &port)
         return true;
     }
     m_tick.start();
-    setState(BoardState::Reconnecting);
-    m_link->close();
     m_backoffMs = m_options.reconnectInitialMs;
-    m_reconnectTimer.start(m_backoffMs);
+    scheduleReconnect();
     return true;
 }
 
