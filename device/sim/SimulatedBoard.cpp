@@ -2,8 +2,6 @@
 
 #include "Angles.h"
 #include "BoardInfo.h"
-#include "ByteIo.h"
-#include "Crc32.h"
 #include "Direction.h"
 #include "Frame.h"
 
@@ -22,6 +20,13 @@ static_assert(std::is_same_v<ParameterValue, proto::ParamWireValue>, "the schema
 constexpr double kPulseWidthTaps = 0.7; // the DW1000 pulse, about 2 ns wide at 1 ns taps
 
 constexpr std::uint64_t kTimeBackUs = 500'000; // Misbehaviour::TimeBack's step back
+
+// Where a frame's header holds its payload length and its type.
+constexpr std::size_t kLengthOffset = 2;
+constexpr std::size_t kTypeOffset = 4;
+using proto::kCrcBytes;
+using proto::kHeaderBytes;
+using proto::kMaxPayloadBytes;
 
 struct MisbehaviourEntry {
     Misbehaviour misbehaviour;
@@ -156,14 +161,16 @@ proto::BoardInfo SimulatedBoard::boardInfo() const
     return info;
 }
 
-void SimulatedBoard::send(const proto::Message &message, std::uint64_t atUs)
+std::optional<std::size_t> SimulatedBoard::send(const proto::Message &message, std::uint64_t atUs)
 {
-    std::vector<std::uint8_t> payload;
-    proto::encodePayload(message, payload);
-    sendRaw(static_cast<std::uint8_t>(proto::messageType(message)), payload, atUs);
+    return sendFrame([&](std::uint16_t seq, std::uint64_t deviceTimeUs,
+                         std::vector<std::uint8_t> &out) { return BoardWire::encode(message, seq, deviceTimeUs, out); },
+                     atUs);
 }
 
-void SimulatedBoard::sendRaw(std::uint8_t type, std::span<const std::uint8_t> payload, std::uint64_t atUs)
+std::optional<std::size_t> SimulatedBoard::sendFrame(
+    const std::function<bool(std::uint16_t seq, std::uint64_t deviceTimeUs, std::vector<std::uint8_t> &out)> &encode,
+    std::uint64_t atUs)
 {
     if (m_timeBackAtUs && std::max(atUs, m_lastSentUs) >= *m_timeBackAtUs) {
         m_timeBackAtUs.reset();
@@ -175,16 +182,19 @@ void SimulatedBoard::sendRaw(std::uint8_t type, std::span<const std::uint8_t> pa
     const std::uint64_t at = std::max({atUs, m_lastSentUs, m_bootStartUs});
     m_lastSentUs = at;
     const std::size_t start = m_pending.size();
-    proto::encodeRawFrame(type, payload, m_seq++, at - m_bootStartUs, m_pending);
-    if (misbehaves(Misbehaviour::WrongCrcInit)) {
-        // crc32() inverts its seed: 0xFFFFFFFF gives the initial value 0.
-        const std::size_t crcAt = m_pending.size() - proto::kCrcBytes;
-        const std::uint32_t crc = proto::crc32(std::span(m_pending).subspan(start + 2, crcAt - start - 2), 0xFFFFFFFFu);
-        std::vector<std::uint8_t> crcBytes;
-        proto::ByteWriter(crcBytes).u32(crc);
-        std::copy(crcBytes.begin(), crcBytes.end(), m_pending.begin() + static_cast<std::ptrdiff_t>(crcAt));
-    }
-    ++m_framesSent[type];
+    if (!encode(m_seq, at - m_bootStartUs, m_pending))
+        return std::nullopt; // the encoder refused it: nothing sent, the seq is the next frame's
+    ++m_seq;
+    ++m_framesSent[m_pending[start + kTypeOffset]];
+    if (misbehaves(Misbehaviour::WrongCrcInit))
+        resealPending(start);
+    return start;
+}
+
+void SimulatedBoard::resealPending(std::size_t start)
+{
+    // The CRC continues from 0xFFFFFFFF, so it starts from the value 0.
+    BoardWire::reseal(std::span(m_pending).subspan(start), misbehaves(Misbehaviour::WrongCrcInit) ? 0xFFFFFFFFu : 0u);
 }
 
 std::uint64_t SimulatedBoard::healthIntervalUs() const
@@ -198,9 +208,9 @@ void SimulatedBoard::log(proto::Severity severity, std::string text)
     send(proto::LogLine{severity, std::move(text)});
 }
 
-void SimulatedBoard::ack(const proto::DecodedFrame &frame, proto::AckCode code, std::string detail)
+void SimulatedBoard::ack(const HostRequest &request, proto::AckCode code, std::string detail)
 {
-    send(proto::Ack{frame.type, frame.seq, code, std::move(detail)});
+    send(proto::Ack{request.type, request.seq, code, std::move(detail)});
 }
 
 void SimulatedBoard::applyConfig()
@@ -224,7 +234,7 @@ void SimulatedBoard::startBoot(std::uint64_t simTimeUs, ResetCause cause)
         m_seq = 0;
     ++m_bootCount;
     m_world.setSilent(m_id, true);
-    m_decoder.resetStream();
+    m_wire.reset();
 }
 
 void SimulatedBoard::finishBoot()
@@ -269,7 +279,7 @@ void SimulatedBoard::powerOff(std::uint64_t simTimeUs)
     m_state = State::Off;
     m_pending.clear(); // what had not left the board is gone with the power
     m_world.setSilent(m_id, true);
-    m_decoder.resetStream();
+    m_wire.reset();
 }
 
 void SimulatedBoard::powerOn(std::uint64_t simTimeUs)
@@ -331,20 +341,29 @@ void SimulatedBoard::sendHealth()
     m_health.queueDepth = m_scenario.transmits(m_id) ? 1 : 0;
     send(m_health);
     if (misbehaves(Misbehaviour::OversizeFrame)) {
-        // Zeros hold no sync bytes: a receiver resynchronises on the next frame.
-        const std::vector<std::uint8_t> payload(proto::kMaxPayloadBytes + 76, 0);
-        std::vector<std::uint8_t> frame;
-        proto::encodeRawFrame(static_cast<std::uint8_t>(proto::MessageType::AppMessage), payload, m_seq,
-                              m_lastSentUs - m_bootStartUs, frame);
-        m_pending.insert(m_pending.end(), frame.begin(), frame.end()); // its seq is used again: no gap besides it
+        // An empty app_message from the encoder (payload all zeros) grown
+        // past the limit. Zeros hold no sync bytes: a receiver
+        // resynchronises on the next frame. Its seq is used again: no gap
+        // besides it.
+        const std::size_t start = m_pending.size();
+        if (BoardWire::encode(proto::AppMessage{}, m_seq, m_lastSentUs - m_bootStartUs, m_pending)) {
+            const std::size_t payloadBytes = kMaxPayloadBytes + 76;
+            m_pending.resize(start + kHeaderBytes);
+            m_pending[start + kLengthOffset] = static_cast<std::uint8_t>(payloadBytes);
+            m_pending[start + kLengthOffset + 1] = static_cast<std::uint8_t>(payloadBytes >> 8);
+            m_pending.resize(start + kHeaderBytes + payloadBytes + kCrcBytes, 0);
+            BoardWire::reseal(std::span(m_pending).subspan(start));
+        }
     }
     if (misbehaves(Misbehaviour::InvalidUtf8)) {
-        // Latin-1 bytes sent as they are, past the encoder's UTF-8 repair.
+        // Latin-1 bytes put in place of the encoder's text, past its UTF-8 repair.
         const std::string text = "caf\xE9 \xFF\xFE temperature";
-        std::vector<std::uint8_t> payload{static_cast<std::uint8_t>(proto::Severity::Info),
-                                          static_cast<std::uint8_t>(text.size())};
-        payload.insert(payload.end(), text.begin(), text.end());
-        sendRaw(static_cast<std::uint8_t>(proto::MessageType::LogLine), payload, m_nowUs);
+        if (const std::optional<std::size_t> start =
+                send(proto::LogLine{proto::Severity::Info, std::string(text.size(), '?')})) {
+            std::copy(text.begin(), text.end(),
+                      m_pending.begin() + static_cast<std::ptrdiff_t>(*start + kHeaderBytes + 2));
+            resealPending(*start);
+        }
     }
 
     for (auto &[id, neighbour] : m_neighbours) {
@@ -512,34 +531,31 @@ void SimulatedBoard::receiveHostBytes(std::span<const std::uint8_t> bytes)
     // Requests after a Reboot in the same chunk reach a board that is
     // already resetting: they are lost, as on the real board.
     const auto listening = [this] { return m_state == State::Running && !m_rebootRequested; };
-    m_decoder.feed(
-        bytes,
-        [&](proto::DecodedFrame &&frame) {
-            if (listening())
-                handleHostFrame(frame);
-        },
-        [&](const proto::DecodedFrame &frame, bool unknownType) {
+    m_wire.receive(bytes, [&](const HostRequest &request) {
+        if (!listening())
+            return;
+        if (request.message) {
+            handleHostRequest(request);
+        } else if (!misbehaves(Misbehaviour::SilentOnMalformed)) {
             // Every request gets an answer, one it cannot read too.
-            if (!listening() || misbehaves(Misbehaviour::SilentOnMalformed))
-                return;
-            char type[8];
-            std::snprintf(type, sizeof type, "0x%02x", frame.type);
-            ack(frame, proto::AckCode::BadRequest,
-                unknownType
-                    ? std::string("unknown message type ") + type
-                    : "malformed " + std::string(proto::messageTypeName(frame.type)) + " payload (" + type + ")");
-        });
-    // The reset also resets the decoder, which must not happen inside feed().
+            sendFrame(
+                [&](std::uint16_t seq, std::uint64_t deviceTimeUs, std::vector<std::uint8_t> &out) {
+                    return BoardWire::encodeBadRequest(request, seq, deviceTimeUs, out);
+                },
+                m_nowUs);
+        }
+    });
+    // The reset also resets the parser, which must not happen inside receive().
     if (m_rebootRequested) {
         m_rebootRequested = false;
         startBoot(m_nowUs, ResetCause::HostRequest);
     }
 }
 
-void SimulatedBoard::handleHostFrame(const proto::DecodedFrame &frame)
+void SimulatedBoard::handleHostRequest(const HostRequest &frame)
 {
     using namespace proto;
-    const Message &message = frame.message;
+    const Message &message = *frame.message;
     if (misbehaves(Misbehaviour::TimeBack) && !m_timeBackAtUs && !m_timeWentBack)
         m_timeBackAtUs = m_nowUs + 1'000'000;
     // The answers follow docs/protocol.md: data requests are answered by
@@ -577,13 +593,10 @@ void SimulatedBoard::handleHostFrame(const proto::DecodedFrame &frame)
         m_rebootRequested = true;
     } else if (const auto *cir = std::get_if<CirRequest>(&message)) {
         answerCir(frame, *cir);
-    } else if (!misbehaves(Misbehaviour::SilentOnMalformed)) {
-        ack(frame, AckCode::BadRequest,
-            "the board does not accept " + std::string(messageTypeName(frame.type)) + " from the host");
     }
 }
 
-void SimulatedBoard::answerParamSet(const proto::DecodedFrame &frame, const proto::ParamSet &request)
+void SimulatedBoard::answerParamSet(const HostRequest &frame, const proto::ParamSet &request)
 {
     using namespace proto;
     if (const std::optional<ParameterError> error = m_params.set(request.name, request.value)) {
@@ -610,7 +623,7 @@ void SimulatedBoard::answerParamSet(const proto::DecodedFrame &frame, const prot
         log(Severity::Warning, "array geometry invalid, no bearing: " + m_config.geometryProblem);
 }
 
-void SimulatedBoard::answerCir(const proto::DecodedFrame &frame, const proto::CirRequest &request)
+void SimulatedBoard::answerCir(const HostRequest &frame, const proto::CirRequest &request)
 {
     using namespace proto;
     if (!m_config.cirSnapshots) {

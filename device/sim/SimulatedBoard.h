@@ -2,7 +2,7 @@
 
 #include "BearingLowpass.h"
 #include "BoardParameters.h"
-#include "FrameDecoder.h"
+#include "BoardWire.h"
 #include "Messages.h"
 #include "RadioPhysics.h"
 #include "ScenarioConfig.h"
@@ -12,6 +12,7 @@
 
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <set>
@@ -119,15 +120,23 @@ private:
     void applyConfig();
     void handleEvent(const RppEvent &event);
     void sendHealth();
-    void handleHostFrame(const proto::DecodedFrame &frame);
-    void answerParamSet(const proto::DecodedFrame &frame, const proto::ParamSet &request);
-    void answerCir(const proto::DecodedFrame &frame, const proto::CirRequest &request);
+    void handleHostRequest(const HostRequest &request);
+    void answerParamSet(const HostRequest &frame, const proto::ParamSet &request);
+    void answerCir(const HostRequest &frame, const proto::CirRequest &request);
     void sendCirReply(const RppEvent &event, const RppMeasurement &m, const proto::CirRequest &request);
-    void ack(const proto::DecodedFrame &frame, proto::AckCode code, std::string detail = {});
+    void ack(const HostRequest &request, proto::AckCode code, std::string detail = {});
     void log(proto::Severity severity, std::string text);
-    void send(const proto::Message &message, std::uint64_t atUs);
-    void send(const proto::Message &message) { send(message, m_nowUs); }
-    void sendRaw(std::uint8_t type, std::span<const std::uint8_t> payload, std::uint64_t atUs);
+    /// Sends `message` as the next frame, encoded by firmware/'s library
+    /// (BoardWire); where it starts in m_pending, nullopt when refused.
+    std::optional<std::size_t> send(const proto::Message &message, std::uint64_t atUs);
+    std::optional<std::size_t> send(const proto::Message &message) { return send(message, m_nowUs); }
+    /// Appends the frame `encode` makes with the next seq and device time.
+    std::optional<std::size_t> sendFrame(const std::function<bool(std::uint16_t seq, std::uint64_t deviceTimeUs,
+                                                                  std::vector<std::uint8_t> &out)> &encode,
+                                         std::uint64_t atUs);
+    /// Puts the CRC the board computes on the frame at m_pending[start]
+    /// after its bytes were changed.
+    void resealPending(std::size_t start);
     bool misbehaves(Misbehaviour misbehaviour) const { return m_misbehaviours.contains(misbehaviour); }
     std::uint64_t healthIntervalUs() const;
     proto::RppReport buildReport(const RppEvent &event, const RppMeasurement &m, bool withBearing);
@@ -149,7 +158,7 @@ private:
     std::uint32_t m_bootCount = 0;
     std::uint16_t m_seq = 0;
     std::vector<std::uint8_t> m_pending;
-    proto::FrameDecoder m_decoder;
+    BoardWire m_wire; ///< firmware/'s encoders and request parser
 
     proto::Health m_health;
     std::uint64_t m_backoffsAtBoot = 0;

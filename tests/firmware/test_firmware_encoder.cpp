@@ -2,6 +2,7 @@
 // station: every board-to-host message with random fields, encoded by the
 // C library, must be the very bytes proto::encodeFrame gives for the same
 // values, and decode through the station's FrameDecoder to those values.
+#include "FirmwareStructs.h"
 #include "FirmwareTestSupport.h"
 
 #include "ByteIo.h"
@@ -18,28 +19,13 @@
 
 using namespace reloki::proto;
 using reloki::firmware_test::RandomValues;
+using reloki::sim::firmwareStruct;
+using reloki::sim::firmwareText;
+using reloki::sim::firmwareValue;
 
 namespace {
 
 constexpr int kRounds = 300;
-
-reloki_text textOf(const std::string &s) { return reloki_text{s.data(), s.size()}; }
-
-reloki_value valueOf(const ParamWireValue &value)
-{
-    reloki_value v{};
-    if (const auto *i = std::get_if<std::int32_t>(&value)) {
-        v.tag = RELOKI_VALUE_I32;
-        v.as.i32 = *i;
-    } else if (const auto *d = std::get_if<double>(&value)) {
-        v.tag = RELOKI_VALUE_F64;
-        v.as.f64 = *d;
-    } else {
-        v.tag = RELOKI_VALUE_BOOL;
-        v.as.boolean = std::get<bool>(value) ? 1 : 0;
-    }
-    return v;
-}
 
 // What the station decodes from a message it encoded: its strings as the
 // wire carries them.
@@ -114,7 +100,7 @@ TEST(FirmwareEncoder, BoardInfoMatchesTheStationForRandomFields)
 
         reloki_board_info c{};
         c.board_id = m.boardId;
-        c.usb_serial = textOf(m.usbSerial);
+        c.usb_serial = firmwareText(m.usbSerial);
         std::memcpy(c.firmware, m.firmwareVersion.data(), 3);
         c.protocol_version = m.protocolVersion;
         c.array_kind = static_cast<std::uint8_t>(m.arrayKind);
@@ -151,24 +137,6 @@ RppReport randomRpp(RandomValues &rnd)
     return m;
 }
 
-reloki_rpp_report cRpp(const RppReport &m)
-{
-    reloki_rpp_report c{};
-    c.source_id = m.sourceId;
-    c.rpp_seq = m.rppSeq;
-    c.twr_ok = m.twrOk ? 1 : 0;
-    c.range_m = m.rangeM;
-    for (std::size_t n = 0; n < 4; ++n) {
-        const AntennaSample &a = m.antennas[n];
-        c.antennas[n] = {a.i, a.q, a.sfdAngleRad, a.firstPathIndex, a.firstPathPowerDbm, a.rxPowerDbm};
-    }
-    c.board_status = static_cast<std::uint8_t>(m.boardStatus);
-    c.board_mask = m.boardMask;
-    c.board_az_rad = m.boardAzimuthRad;
-    c.board_el_rad = m.boardElevationRad;
-    return c;
-}
-
 } // namespace
 
 TEST(FirmwareEncoder, RppReportMatchesTheStationForRandomFields)
@@ -176,7 +144,7 @@ TEST(FirmwareEncoder, RppReportMatchesTheStationForRandomFields)
     RandomValues rnd(2);
     for (int round = 0; round < kRounds; ++round) {
         const RppReport m = randomRpp(rnd);
-        checkAgainstStation(reloki_encode_rpp_report, cRpp(m), m, rnd.integer<std::uint16_t>(), rnd.u64());
+        checkAgainstStation(reloki_encode_rpp_report, firmwareStruct(m), m, rnd.integer<std::uint16_t>(), rnd.u64());
     }
 }
 
@@ -192,7 +160,7 @@ TEST(FirmwareEncoder, NanAndInfinityCrossBitForBit)
             bits = special[0];
         std::memcpy(&m.rangeM, &bits, 4);
         std::memcpy(&m.boardAzimuthRad, &bits, 4);
-        checkAgainstStation(reloki_encode_rpp_report, cRpp(m), m, 1, 2, false);
+        checkAgainstStation(reloki_encode_rpp_report, firmwareStruct(m), m, 1, 2, false);
 
         ParamValue p;
         p.name = "pdoa.threshold_deg";
@@ -203,8 +171,8 @@ TEST(FirmwareEncoder, NanAndInfinityCrossBitForBit)
         std::memcpy(&d, &bits64, 8);
         p.value = d;
         reloki_param_value c{};
-        c.name = textOf(p.name);
-        c.value = valueOf(p.value);
+        c.name = firmwareText(p.name);
+        c.value = firmwareValue(p.value);
         checkAgainstStation(reloki_encode_param_value, c, p, 1, 2, false);
     }
 }
@@ -247,7 +215,7 @@ TEST(FirmwareEncoder, LogLineCutsAndRepairsTextAsTheStationDoes)
         LogLine m;
         m.severity = static_cast<Severity>(rnd.below(4));
         m.text = rnd.text(600);
-        const reloki_log_line c{static_cast<std::uint8_t>(m.severity), textOf(m.text)};
+        const reloki_log_line c{static_cast<std::uint8_t>(m.severity), firmwareText(m.text)};
         checkAgainstStation(reloki_encode_log_line, c, m, rnd.integer<std::uint16_t>(), rnd.u64());
     }
 }
@@ -271,7 +239,7 @@ TEST(FirmwareEncoder, ParamValueMatchesTheStationForEveryValueKind)
             m.value = rnd.chance(2);
             break;
         }
-        const reloki_param_value c{m.index, m.count, textOf(m.name), valueOf(m.value)};
+        const reloki_param_value c{m.index, m.count, firmwareText(m.name), firmwareValue(m.value)};
         checkAgainstStation(reloki_encode_param_value, c, m, rnd.integer<std::uint16_t>(), rnd.u64());
     }
 }
@@ -285,7 +253,7 @@ TEST(FirmwareEncoder, AckMatchesTheStationForEveryCode)
         m.requestSeq = rnd.integer<std::uint16_t>();
         m.code = static_cast<AckCode>(rnd.below(8));
         m.detail = rnd.text();
-        const reloki_ack c{m.requestType, m.requestSeq, static_cast<std::uint8_t>(m.code), textOf(m.detail)};
+        const reloki_ack c{m.requestType, m.requestSeq, static_cast<std::uint8_t>(m.code), firmwareText(m.detail)};
         checkAgainstStation(reloki_encode_ack, c, m, rnd.integer<std::uint16_t>(), rnd.u64());
     }
 }
@@ -374,13 +342,13 @@ TEST(FirmwareEncoder, CutsAStringOnACharacterBoundaryWithin255Bytes)
         euros += "\xE2\x82\xAC";
     std::uint8_t buffer[RELOKI_MAX_FRAME_BYTES];
     const reloki_frame_out out{buffer, sizeof buffer, 0, 0};
-    const reloki_log_line log{RELOKI_LOG_INFO, textOf(euros)};
+    const reloki_log_line log{RELOKI_LOG_INFO, firmwareText(euros)};
     ASSERT_EQ(reloki_encode_log_line(&out, &log), 16u + 2u + 254u + 4u);
     EXPECT_EQ(buffer[17], 254);
 
     const std::string invalid = "a\xFF"
                                 "b";
-    const reloki_log_line bad{RELOKI_LOG_INFO, textOf(invalid)};
+    const reloki_log_line bad{RELOKI_LOG_INFO, firmwareText(invalid)};
     ASSERT_EQ(reloki_encode_log_line(&out, &bad), 16u + 2u + 5u + 4u);
     EXPECT_EQ(std::string(reinterpret_cast<const char *>(buffer + 18), 5), "a\xEF\xBF\xBD"
                                                                            "b");

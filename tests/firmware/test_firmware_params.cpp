@@ -2,6 +2,7 @@
 // against model/'s ParameterSchema: the committed table is exactly what the
 // generator prints from the schema now, and the board's checks give the
 // ack codes the station's validation maps to.
+#include "FirmwareStructs.h"
 #include "ParamTableSource.h"
 
 #include "ParameterSchema.h"
@@ -17,6 +18,8 @@
 #include <sstream>
 
 using namespace reloki;
+using reloki::sim::firmwareValue;
+using reloki::sim::stationValue;
 
 namespace {
 
@@ -35,31 +38,6 @@ std::uint8_t ackCodeOf(const std::optional<ParameterError> &error)
         break;
     }
     return RELOKI_ACK_READ_ONLY;
-}
-
-reloki_value cValue(const ParameterValue &value)
-{
-    reloki_value v{};
-    v.tag = static_cast<std::uint8_t>(value.index());
-    if (const auto *i = std::get_if<std::int32_t>(&value))
-        v.as.i32 = *i;
-    else if (const auto *d = std::get_if<double>(&value))
-        v.as.f64 = *d;
-    else
-        v.as.boolean = std::get<bool>(value) ? 1 : 0;
-    return v;
-}
-
-ParameterValue stationValue(const reloki_value &v)
-{
-    switch (v.tag) {
-    case RELOKI_VALUE_I32:
-        return v.as.i32;
-    case RELOKI_VALUE_F64:
-        return v.as.f64;
-    default:
-        return v.as.boolean != 0;
-    }
 }
 
 } // namespace
@@ -157,14 +135,14 @@ TEST(FirmwareParams, ValidationGivesTheStationsAckCodes)
             values.push_back(static_cast<std::int32_t>(std::floor(v)));
         }
         for (const ParameterValue &value : values) {
-            const reloki_value c = cValue(value);
+            const reloki_value c = firmwareValue(value);
             EXPECT_EQ(reloki_param_validate_set(static_cast<int>(n), &c), ackCodeOf(schema.validate(spec.name, value)))
                 << ParameterSchema::formatValue(spec, value) << " (wire index " << value.index() << ")";
             EXPECT_EQ(reloki_param_validate_value(&reloki_param_table[n], &c),
                       ackCodeOf(ParameterSchema::validateValue(spec, value)));
         }
     }
-    const reloki_value any = cValue(std::int32_t{1});
+    const reloki_value any = firmwareValue(std::int32_t{1});
     EXPECT_EQ(reloki_param_validate_set(-1, &any), RELOKI_ACK_UNKNOWN_PARAMETER);
     EXPECT_EQ(reloki_param_validate_set(reloki_param_count, &any), RELOKI_ACK_UNKNOWN_PARAMETER);
 }
