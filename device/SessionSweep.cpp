@@ -71,6 +71,30 @@ std::string emptyCellRow(const RecordedSweepCell &cell, const std::optional<int>
            cellColumns(cell) + std::string(10, ',') + truthColumns(cell);
 }
 
+// The recording's last sweep_plan marker (the sweep as last started or
+// resumed), nullopt in a recording without one.
+Result<std::optional<SessionMarker>> lastSweepPlan(SessionReader &reader)
+{
+    std::optional<SessionMarker> plan;
+    const std::optional<Error> error = reader.forEachMarker(
+        [&](const SessionMarker &marker) {
+            plan = marker;
+            return true;
+        },
+        std::string(session::kMarkerSweepPlan));
+    if (error)
+        return *error;
+    return plan;
+}
+
+Result<SweepPlan> sweepPlanOf(SessionReader &reader, const SessionMarker &marker)
+{
+    Result<SweepPlan> plan = SweepPlan::fromJson(marker.note);
+    if (!plan)
+        return Error{reader.path().toStdString() + ": " + plan.error()};
+    return plan;
+}
+
 } // namespace
 
 SweepCellTruth sweepCellTruth(double trueRangeM, double panDeg, double tiltDeg)
@@ -162,6 +186,21 @@ Result<SweepCellIndex> SweepCellIndex::read(SessionReader &reader)
         return Error{boards.error()};
     for (const SessionBoard &board : *boards)
         boardOfSlot[board.slot] = board.boardId;
+    Result<std::optional<SessionMarker>> planMarker = lastSweepPlan(reader);
+    if (!planMarker)
+        return Error{planMarker.error()};
+    if (*planMarker) {
+        Result<SweepPlan> plan = sweepPlanOf(reader, **planMarker);
+        if (!plan)
+            return Error{plan.error()};
+        index.m_source = plan->source;
+    }
+    if (index.m_source) {
+        for (const auto &[slot, boardId] : boardOfSlot) {
+            if (boardId && *boardId != index.m_source->boardId)
+                index.m_otherBoards.insert(slot);
+        }
+    }
     std::map<std::pair<std::int64_t, std::uint32_t>, std::size_t> lastVisit;
     for (std::size_t i = 0; i < index.m_cells.size(); ++i) {
         RecordedSweepCell &cell = index.m_cells[i];
@@ -176,8 +215,10 @@ Result<SweepCellIndex> SweepCellIndex::read(SessionReader &reader)
     return index;
 }
 
-std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame) const
+std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame, std::uint16_t neighbourId) const
 {
+    if (m_source && (neighbourId != m_source->neighbourId || m_otherBoards.contains(slot)))
+        return std::nullopt;
     const auto it = m_bySlot.find(slot);
     if (it == m_bySlot.end())
         return std::nullopt;
@@ -194,27 +235,22 @@ std::optional<std::size_t> SweepCellIndex::cellOf(int slot, FramePosition frame)
 
 Result<RecordedSweepProgress> readSweepProgress(SessionReader &reader)
 {
-    std::optional<SessionMarker> plan;
-    std::optional<Error> error = reader.forEachMarker(
-        [&](const SessionMarker &marker) {
-            plan = marker;
-            return true;
-        },
-        std::string(session::kMarkerSweepPlan));
-    if (error)
-        return *error;
-    if (!plan)
+    Result<std::optional<SessionMarker>> marker = lastSweepPlan(reader);
+    if (!marker)
+        return Error{marker.error()};
+    if (!*marker)
         return Error{reader.path().toStdString() +
                      " holds no sweep of the station's sweep wizard (no sweep_plan marker) to resume"};
-    Result<SweepGrid> grid = SweepGrid::fromJson(plan->note);
-    if (!grid)
-        return Error{reader.path().toStdString() + ": " + grid.error()};
-    if (!plan->slot)
+    Result<SweepPlan> plan = sweepPlanOf(reader, **marker);
+    if (!plan)
+        return Error{plan.error()};
+    if (!(*marker)->slot)
         return Error{reader.path().toStdString() + ": its sweep_plan marker names no board; the file is damaged"};
     RecordedSweepProgress progress;
-    progress.grid = *grid;
-    progress.slot = *plan->slot;
-    progress.boardId = plan->boardId;
+    progress.grid = plan->grid;
+    progress.source = plan->source;
+    progress.slot = *(*marker)->slot;
+    progress.boardId = (*marker)->boardId;
     Result<SweepCellIndex> index = SweepCellIndex::read(reader);
     if (!index)
         return Error{index.error()};
@@ -223,9 +259,10 @@ Result<RecordedSweepProgress> readSweepProgress(SessionReader &reader)
         if (!cell.superseded)
             progress.readingsByCell.try_emplace(cell.cellIndex, 0);
     }
-    error = reader.forEachEstimate(
+    const std::optional<Error> error = reader.forEachEstimate(
         [&](const SessionEstimate &row) {
-            const std::optional<std::size_t> cell = index->cellOf(row.slot, FramePosition{row.hostUs, row.frameId});
+            const std::optional<std::size_t> cell = index->cellOf(row.slot, FramePosition{row.hostUs, row.frameId},
+                                                                  static_cast<std::uint16_t>(row.neighbourId));
             if (cell)
                 ++progress.readingsByCell[index->cells()[*cell].cellIndex];
             return true;
@@ -271,7 +308,7 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
             } else if (const auto *value = std::get_if<proto::ParamValue>(&*message)) {
                 (*estimator)->setParameter(value->name, value->value);
             } else if (const auto *rpp = std::get_if<proto::RppReport>(&*message)) {
-                const std::optional<std::size_t> cell = cells.cellOf(frame.slot, frame.position());
+                const std::optional<std::size_t> cell = cells.cellOf(frame.slot, frame.position(), rpp->sourceId);
                 if (!cell)
                     continue;
                 if (const std::optional<std::string> &problem = (*estimator)->correctionProblem())
@@ -426,7 +463,8 @@ Result<qint64> exportSweepReadings(SessionReader &reader, const std::function<vo
     };
     qint64 rows = 0;
     const std::optional<Error> error = reader.forEachEstimate([&](const SessionEstimate &row) {
-        const std::optional<std::size_t> cell = index->cellOf(row.slot, FramePosition{row.hostUs, row.frameId});
+        const std::optional<std::size_t> cell = index->cellOf(row.slot, FramePosition{row.hostUs, row.frameId},
+                                                              static_cast<std::uint16_t>(row.neighbourId));
         if (!cell)
             return true;
         if (*cell >= next) {

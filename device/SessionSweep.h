@@ -18,6 +18,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -47,24 +48,30 @@ SweepCellTruth sweepCellTruth(double trueRangeM, double panDeg, double tiltDeg);
 SweepCellTruth sweepCellTruth(const proto::CellMarker &marker);
 
 /// The cell visits of a recording in recording order, and which cell a
-/// frame belongs to: its board's slot's last visit that started before it
+/// reading belongs to: its board's slot's last visit that started before it
 /// and was not ended (a sweep_cell_end marker) before it. A visit starts at
 /// a board's cell_marker frame, or after the host time of a rig_cell
 /// marker; a sweep_cell_end at host time E ends it before E. When a board
-/// visits a cell again, the last visit is the one that counts.
+/// visits a cell again, the last visit is the one that counts. Where the
+/// last sweep_plan marker names a source, only that board's readings of
+/// that neighbour are any cell's.
 class SweepCellIndex {
 public:
-    /// From the recording's cell_marker frames and its rig_cell and
-    /// sweep_cell_end markers (none: not a sweep). An error names the file
-    /// when it cannot be read.
+    /// From the recording's cell_marker frames, its rig_cell and
+    /// sweep_cell_end markers (none: not a sweep) and its last sweep_plan.
+    /// An error names the file when it cannot be read or the plan is damaged.
     static Result<SweepCellIndex> read(SessionReader &reader);
 
     /// Every visit, superseded ones included (their cells are still cells).
     const std::vector<RecordedSweepCell> &cells() const { return m_cells; }
-    /// Index into cells() of the visit the frame at `frame` of `slot` was
-    /// taken in; nullopt outside any visit (before the slot's first, after
-    /// an end, in a superseded visit, or a slot without any).
-    std::optional<std::size_t> cellOf(int slot, FramePosition frame) const;
+    /// Whose readings the cells hold (nullopt: every neighbour's of the
+    /// boards that visited them).
+    const std::optional<SweepSource> &source() const { return m_source; }
+    /// Index into cells() of the visit the reading of `neighbourId` at
+    /// `frame` of `slot` was taken in; nullopt outside any visit (before the
+    /// slot's first, after an end, in a superseded visit, or a slot without
+    /// any) and for a reading of another board or neighbour than the source.
+    std::optional<std::size_t> cellOf(int slot, FramePosition frame, std::uint16_t neighbourId) const;
 
 private:
     /// Where a visit starts (`cell` set) or ends (nullopt).
@@ -75,14 +82,18 @@ private:
     std::vector<RecordedSweepCell> m_cells;
     /// Per slot, its boundaries in position order.
     std::map<int, std::vector<Boundary>> m_bySlot;
+    std::optional<SweepSource> m_source;
+    /// Slots of boards other than the source's.
+    std::set<int> m_otherBoards;
 };
 
 /// A sweep the station's wizard recorded, read back to resume it: its grid
 /// (the last sweep_plan marker), the board on the rig, and how many
 /// readings each cell's last visit holds.
 struct RecordedSweepProgress : SweepTally {
-    int slot = 0;               ///< of the sweep_plan marker, in the file
-    std::optional<int> boardId; ///< that slot's board
+    int slot = 0;                      ///< of the sweep_plan marker, in the file
+    std::optional<int> boardId;        ///< that slot's board
+    std::optional<SweepSource> source; ///< the plan's (nullopt: every neighbour's readings)
 };
 /// Errors name the file: unreadable, no sweep_plan marker (not the
 /// wizard's sweep), a plan that does not parse.

@@ -23,7 +23,8 @@ void SweepRun::start()
 {
     if (m_ended || !m_recorder)
         return;
-    m_recorder->addSweepPlan(m_options.slot, QString::fromStdString(m_options.grid.toJson()), hostTimeUs());
+    const SweepPlan plan{m_options.grid, m_options.source};
+    m_recorder->addSweepPlan(m_options.slot, QString::fromStdString(plan.toJson()), hostTimeUs());
     m_progressTimer.start();
     report();
 }
@@ -33,6 +34,7 @@ SweepProgress SweepRun::progress() const
     SweepProgress progress;
     progress.slot = m_options.slot;
     progress.grid = m_options.grid;
+    progress.source = m_options.source;
     progress.followBoard = m_options.followBoard;
     progress.path = m_options.path;
     progress.capturing = m_capturing;
@@ -146,7 +148,8 @@ void SweepRun::onFrame(const BoardFrame &frame)
 
 void SweepRun::addSample(const NeighbourSample &sample)
 {
-    if (m_ended || sample.slot != m_options.slot)
+    if (m_ended || sample.slot != m_options.slot ||
+        (m_options.source && sample.neighbourId != m_options.source->neighbourId))
         return;
     if (!m_capturing) {
         if (m_closed && sample.hostTimeUs < m_closed->beforeUs && sample.hostTimeUs > m_visitAfterUs)

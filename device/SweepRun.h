@@ -23,6 +23,10 @@ class Recorder;
 struct SweepRunOptions {
     int slot = 0;   ///< the board on the rig
     SweepGrid grid; ///< ignored when resuming: the file's plan holds
+    /// Whose readings the cells take (the board on `slot` and the neighbour
+    /// on the rig); nullopt: every neighbour's, as a file resumed from a
+    /// plan without a source had. Ignored when resuming: the file's holds.
+    std::optional<SweepSource> source;
     /// Follow the board's own cell markers (a motorised or the simulated
     /// rig) instead of the user saying which cell the rig is set to.
     bool followBoard = false;
@@ -33,6 +37,8 @@ struct SweepRunOptions {
 /// How far a sweep is: a value type for the GUI thread.
 struct SweepProgress : SweepTally {
     int slot = 0;
+    /// Whose readings are counted and timed (nullopt: every neighbour's).
+    std::optional<SweepSource> source;
     bool followBoard = false;
     QString path;
     /// The cell being captured now (nullopt: waiting for the rig, paused).
@@ -44,7 +50,8 @@ struct SweepProgress : SweepTally {
 
 /// One pan/tilt sweep on a board of the pipeline (pipeline thread), living
 /// in the running recording: a sweep_plan marker at the start, then per
-/// cell a visit: the readings (RPP reports of the board) after a rig_cell
+/// cell a visit: the readings (RPP reports of the board from the source
+/// neighbour) after a rig_cell
 /// marker (a manual rig: captureCell) or after the board's own cell marker
 /// (followBoard), until the cell has its readings (a manual rig's visit
 /// then ends with a sweep_cell_end marker; the board's lasts until its next
@@ -70,7 +77,8 @@ public:
     /// board that moves its rig itself cannot be paused: stop the sweep
     /// (finish) and resume it later instead.
     void pause();
-    /// Feed: every sample the pipeline makes (other slots are ignored).
+    /// Feed: every sample the pipeline makes (other slots and neighbours
+    /// than the source's are ignored).
     void addSample(const NeighbourSample &sample);
     /// Ends the run with failed(reason) unless it has ended already.
     void fail(const QString &reason);

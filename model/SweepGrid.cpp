@@ -158,30 +158,36 @@ std::size_t SweepTally::readingsLeft() const
     return left;
 }
 
-std::string SweepGrid::toJson() const
+namespace {
+
+const std::string kPlan = "the sweep plan";
+
+nlohmann::json gridJson(const SweepGrid &grid)
 {
-    const nlohmann::json json{{"pan_deg", {panMinDeg, panMaxDeg, panStepDeg}},
-                              {"tilt_deg", {tiltMinDeg, tiltMaxDeg, tiltStepDeg}},
-                              {"range_m", {rangeMinM, rangeMaxM, rangeStepM}},
-                              {"readings_per_cell", readingsPerCell}};
-    return json.dump();
+    return nlohmann::json{{"pan_deg", {grid.panMinDeg, grid.panMaxDeg, grid.panStepDeg}},
+                          {"tilt_deg", {grid.tiltMinDeg, grid.tiltMaxDeg, grid.tiltStepDeg}},
+                          {"range_m", {grid.rangeMinM, grid.rangeMaxM, grid.rangeStepM}},
+                          {"readings_per_cell", grid.readingsPerCell}};
 }
 
-Result<SweepGrid> SweepGrid::fromJson(std::string_view text)
+Result<nlohmann::json> planObject(std::string_view text)
 {
-    const std::string where = "the sweep plan";
     Result<nlohmann::json> parsed = parseJsonDocument(text, "sweep plan");
     if (!parsed)
-        return Error{where + ": " + parsed.error()};
-    const nlohmann::json &json = *parsed;
-    if (!json.is_object())
-        return Error{where + " is not a JSON object"};
+        return Error{kPlan + ": " + parsed.error()};
+    if (!parsed->is_object())
+        return Error{kPlan + " is not a JSON object"};
+    return parsed;
+}
+
+Result<SweepGrid> gridOf(const nlohmann::json &json)
+{
     SweepGrid grid;
     auto axis = [&](const char *key, double &lo, double &hi, double &step) -> std::optional<Error> {
         const auto it = json.find(key);
         if (it == json.end() || !it->is_array() || it->size() != 3 || !(*it)[0].is_number() || !(*it)[1].is_number() ||
             !(*it)[2].is_number())
-            return Error{where + ": \"" + key + "\" must be [min, max, step]"};
+            return Error{kPlan + ": \"" + key + "\" must be [min, max, step]"};
         lo = (*it)[0].get<double>();
         hi = (*it)[1].get<double>();
         step = (*it)[2].get<double>();
@@ -195,12 +201,64 @@ Result<SweepGrid> SweepGrid::fromJson(std::string_view text)
     }
     const auto readings = json.find("readings_per_cell");
     if (readings == json.end() || !readings->is_number_integer())
-        return Error{where + ": \"readings_per_cell\" must be an integer"};
+        return Error{kPlan + ": \"readings_per_cell\" must be an integer"};
     const auto count = readings->get<long long>();
     grid.readingsPerCell = count < 0 || count > 1'000'000 ? -1 : static_cast<int>(count);
     if (const std::optional<std::string> problem = grid.problem())
-        return Error{where + ": " + *problem};
+        return Error{kPlan + ": " + *problem};
     return grid;
+}
+
+/// A board or neighbour id of the plan's source (0..65535).
+std::optional<std::uint16_t> idOf(const nlohmann::json &source, const char *key)
+{
+    const auto it = source.find(key);
+    if (it == source.end() || !it->is_number_integer())
+        return std::nullopt;
+    const auto id = it->get<long long>();
+    if (id < 0 || id > 0xFFFF)
+        return std::nullopt;
+    return static_cast<std::uint16_t>(id);
+}
+
+} // namespace
+
+std::string SweepGrid::toJson() const { return gridJson(*this).dump(); }
+
+Result<SweepGrid> SweepGrid::fromJson(std::string_view text)
+{
+    Result<nlohmann::json> json = planObject(text);
+    if (!json)
+        return Error{json.error()};
+    return gridOf(*json);
+}
+
+std::string SweepPlan::toJson() const
+{
+    nlohmann::json json = gridJson(grid);
+    if (source)
+        json["source"] = {{"board_id", source->boardId}, {"neighbour_id", source->neighbourId}};
+    return json.dump();
+}
+
+Result<SweepPlan> SweepPlan::fromJson(std::string_view text)
+{
+    Result<nlohmann::json> json = planObject(text);
+    if (!json)
+        return Error{json.error()};
+    Result<SweepGrid> grid = gridOf(*json);
+    if (!grid)
+        return Error{grid.error()};
+    SweepPlan plan;
+    plan.grid = *grid;
+    if (const auto it = json->find("source"); it != json->end()) {
+        const std::optional<std::uint16_t> board = it->is_object() ? idOf(*it, "board_id") : std::nullopt;
+        const std::optional<std::uint16_t> neighbour = it->is_object() ? idOf(*it, "neighbour_id") : std::nullopt;
+        if (!board || !neighbour)
+            return Error{kPlan + ": \"source\" must be {\"board_id\": 0..65535, \"neighbour_id\": 0..65535}"};
+        plan.source = SweepSource{*board, *neighbour};
+    }
+    return plan;
 }
 
 } // namespace reloki

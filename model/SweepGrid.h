@@ -77,6 +77,30 @@ struct SweepGrid {
     bool operator==(const SweepGrid &) const = default;
 };
 
+/// Whose readings a sweep's cells hold: one neighbour (the source on the
+/// rig) as one board (the board on the rig) hears it. Other neighbours'
+/// RPPs are recorded too, but are no cell's readings.
+struct SweepSource {
+    std::uint16_t boardId = 0;
+    std::uint16_t neighbourId = 0;
+    bool operator==(const SweepSource &) const = default;
+};
+
+/// What the session file's sweep_plan marker holds (docs/file-formats.md,
+/// "Sweeps"): the grid's keys, and "source": {"board_id": B,
+/// "neighbour_id": N}, which plans recorded before it was written lack
+/// (their cells hold every neighbour's readings).
+struct SweepPlan {
+    SweepGrid grid;
+    std::optional<SweepSource> source;
+
+    std::string toJson() const;
+    /// Errors as SweepGrid::fromJson's, or name a source that is not two ids.
+    static Result<SweepPlan> fromJson(std::string_view text);
+
+    bool operator==(const SweepPlan &) const = default;
+};
+
 /// How far a sweep over `grid` is: the readings of each cell's last visit
 /// (cells never visited are absent). The live sweep and one read back
 /// from its file count alike.

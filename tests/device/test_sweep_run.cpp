@@ -2,8 +2,10 @@
 // boards behind fake ports and real SQLite files. What the run counts live
 // is what the file says afterwards (SweepCellIndex, readSweepProgress,
 // readCovarianceMap): a redo replaces the first visit, a pause ends one, a
-// resumed file continues with new slots and the same board's cells, and
-// continuing a file that is not a session is refused with the reason.
+// resumed file continues with new slots and the same board's cells, a
+// cell holds only the readings of the plan's source (every neighbour's
+// where the plan names none), and continuing a file that is not a session
+// is refused with the reason.
 #include "Recorder.h"
 #include "RecordedFile.h"
 #include "SessionReader.h"
@@ -19,6 +21,9 @@
 #include <gtest/gtest.h>
 
 #include <functional>
+#include <limits>
+#include <map>
+#include <optional>
 
 using namespace reloki;
 using reloki::test::RecordedFile;
@@ -46,7 +51,8 @@ SweepGrid twoCells()
 /// One recording of a board (the paper scenario's static receiver, which
 /// hears the agents' RPPs) with a manual-rig sweep run on it.
 struct ManualSweep {
-    explicit ManualSweep(const QString &path, bool resume = false, std::map<std::uint32_t, std::size_t> recorded = {})
+    explicit ManualSweep(const QString &path, bool resume = false, std::map<std::uint32_t, std::size_t> recorded = {},
+                         std::optional<SweepSource> source = std::nullopt)
         : board(pipeline, sim::ScenarioConfig{}, sim::ScenarioConfig{}.defaultBoard(), VirtualBoard::HostTimes::Clock)
     {
         RecorderOptions options;
@@ -59,6 +65,7 @@ struct ManualSweep {
         sweep.grid = twoCells();
         sweep.path = path;
         sweep.resume = resume;
+        sweep.source = source;
         run = std::make_unique<SweepRun>(sweep, pipeline.session(board.slot()), recorder, std::move(recorded));
         QObject::connect(&pipeline, &Pipeline::sampleAdded, run.get(), &SweepRun::addSample);
         run->start();
@@ -90,6 +97,47 @@ struct ManualSweep {
 bool cellDone(const SweepProgress &progress, std::uint32_t cell)
 {
     return progress.isComplete(cell) && !progress.capturing;
+}
+
+/// A manual visit's readings in the file by neighbour, wherever they
+/// belong: the board's RPP reports after the rig_cell marker and before the
+/// sweep_cell_end, with the first and last host time of each neighbour's.
+struct VisitReadings {
+    std::map<int, std::size_t> count;
+    std::map<int, std::pair<qint64, qint64>> firstAndLastUs;
+    double readingsPerSecond(int neighbour) const
+    {
+        const auto [first, last] = firstAndLastUs.at(neighbour);
+        return double(count.at(neighbour) - 1) * 1e6 / double(last - first);
+    }
+};
+
+VisitReadings readingsOfTheVisit(SessionReader &reader)
+{
+    qint64 afterUs = 0;
+    qint64 beforeUs = std::numeric_limits<qint64>::max();
+    EXPECT_EQ(reader.forEachMarker([&](const SessionMarker &marker) {
+        if (marker.kind == session::kMarkerRigCell)
+            afterUs = marker.hostUs;
+        else if (marker.kind == session::kMarkerSweepCellEnd)
+            beforeUs = marker.hostUs;
+        return true;
+    }),
+              std::nullopt);
+    VisitReadings visit;
+    EXPECT_EQ(reader.forEachEstimate(
+                  [&](const SessionEstimate &row) {
+                      if (row.hostUs > afterUs && row.hostUs < beforeUs) {
+                          ++visit.count[row.neighbourId];
+                          auto [span, first] =
+                              visit.firstAndLastUs.try_emplace(row.neighbourId, row.hostUs, row.hostUs);
+                          span->second.second = row.hostUs;
+                      }
+                      return true;
+                  },
+                  std::string("board")),
+              std::nullopt);
+    return visit;
 }
 
 std::unique_ptr<SessionReader> openReader(const QString &path)
@@ -163,6 +211,91 @@ TEST(SweepRun, AManualRigsCellsHoldWhatWasCountedAndARedoReplacesTheFirstVisit)
         EXPECT_TRUE(first || cell.cell == sweepCellTruth(2.0, 45.0, 0.0));
         EXPECT_EQ(static_cast<std::size_t>(cell.readings), live.readingsOf(first ? 0 : 1));
     }
+}
+
+TEST(SweepRun, ACellHoldsOnlyTheSourcesReadingsCountedAndTimedLiveAsInTheFile)
+{
+    QTemporaryDir folder;
+    const QString path = folder.filePath(QStringLiteral("sweep.db"));
+    // The static receiver hears neighbours 1 and 2; neighbour 2 is on the rig.
+    const SweepSource source{sim::ScenarioConfig{}.defaultBoard(), 2};
+    ManualSweep sweep(path, false, {}, source);
+    sweep.run->captureCell(0);
+    ASSERT_TRUE(sweep.runUntil([](const SweepProgress &p) { return cellDone(p, 0); }));
+    const SweepProgress live = sweep.run->progress();
+    EXPECT_EQ(live.source, source);
+    EXPECT_EQ(live.readingsOf(0), std::size_t{kReadings});
+    sweep.stop();
+
+    // The plan names the source beside the grid's keys.
+    {
+        RecordedFile file(path);
+        const QString plan =
+            file.value(QStringLiteral("SELECT note FROM markers WHERE kind = 'sweep_plan'")).toString();
+        Result<SweepPlan> read = SweepPlan::fromJson(plan.toStdString());
+        ASSERT_TRUE(read) << read.error();
+        EXPECT_EQ(read->source, source);
+        EXPECT_EQ(read->grid, twoCells());
+        EXPECT_TRUE(plan.contains(QStringLiteral("\"neighbour_id\":2"))) << plan.toStdString();
+    }
+    const std::unique_ptr<SessionReader> reader = openReader(path);
+    ASSERT_TRUE(reader);
+    // The visit holds both neighbours' RPPs; the cell neighbour 2's alone,
+    // which the run counted and timed.
+    const VisitReadings visit = readingsOfTheVisit(*reader);
+    ASSERT_EQ(visit.count.size(), 2u);
+    EXPECT_GT(visit.count.at(1), 0u);
+    EXPECT_EQ(visit.count.at(2), live.readingsOf(0));
+    EXPECT_NEAR(live.readingsPerSecond, visit.readingsPerSecond(2), 1e-6 * visit.readingsPerSecond(2));
+    Result<SweepCellIndex> index = SweepCellIndex::read(*reader);
+    ASSERT_TRUE(index) << index.error();
+    EXPECT_EQ(index->source(), source);
+    Result<RecordedSweepProgress> recorded = readSweepProgress(*reader);
+    ASSERT_TRUE(recorded) << recorded.error();
+    EXPECT_EQ(recorded->source, source);
+    EXPECT_EQ(recorded->readingsByCell, live.readingsByCell);
+    std::size_t samples = 0;
+    EXPECT_EQ(forEachSweepSample(*reader, *index, {}, nullptr,
+                                 [&](const SweepSample &reading) {
+                                     EXPECT_EQ(reading.sample.neighbourId, 2);
+                                     ++samples;
+                                     return true;
+                                 }),
+              std::nullopt);
+    EXPECT_EQ(samples, live.readingsOf(0));
+    Result<CovarianceMap> map = readCovarianceMap(*reader, SweepEstimateSource::Board);
+    ASSERT_TRUE(map) << map.error();
+    std::size_t mapped = 0;
+    for (const CellFigures &cell : map->figures())
+        mapped += static_cast<std::size_t>(cell.readings);
+    EXPECT_EQ(mapped, live.readingsOf(0));
+}
+
+TEST(SweepRun, APlanWithoutASourceCountsEveryNeighboursReadingsAsBefore)
+{
+    QTemporaryDir folder;
+    const QString path = folder.filePath(QStringLiteral("sweep.db"));
+    ManualSweep sweep(path);
+    sweep.run->captureCell(0);
+    ASSERT_TRUE(sweep.runUntil([](const SweepProgress &p) { return cellDone(p, 0); }));
+    const SweepProgress live = sweep.run->progress();
+    EXPECT_FALSE(live.source);
+    sweep.stop();
+
+    const std::unique_ptr<SessionReader> reader = openReader(path);
+    ASSERT_TRUE(reader);
+    const VisitReadings visit = readingsOfTheVisit(*reader);
+    std::size_t all = 0;
+    for (const auto &[neighbour, readings] : visit.count)
+        all += readings;
+    EXPECT_EQ(all, live.readingsOf(0));
+    Result<SweepCellIndex> index = SweepCellIndex::read(*reader);
+    ASSERT_TRUE(index) << index.error();
+    EXPECT_FALSE(index->source());
+    Result<RecordedSweepProgress> recorded = readSweepProgress(*reader);
+    ASSERT_TRUE(recorded) << recorded.error();
+    EXPECT_FALSE(recorded->source);
+    EXPECT_EQ(recorded->readingsByCell, live.readingsByCell);
 }
 
 TEST(SweepRun, AResumedFileGoesOnFromItsCellsWithTheBoardInANewSlot)

@@ -68,6 +68,43 @@ TEST(SweepGrid, ItsJsonReadsBackAsTheSameGrid)
     EXPECT_EQ(SweepGrid::fromJson(SweepGrid{}.toJson()).value(), SweepGrid{});
 }
 
+TEST(SweepPlan, ItsSourceReadsBackAndAPlanWithoutOneHasNone)
+{
+    SweepPlan plan;
+    plan.grid.readingsPerCell = 7;
+    plan.source = SweepSource{3, 2};
+    const std::string json = plan.toJson();
+    const Result<SweepPlan> back = SweepPlan::fromJson(json);
+    ASSERT_TRUE(back) << back.error();
+    EXPECT_EQ(*back, plan);
+    EXPECT_NE(json.find(R"("source":{"board_id":3,"neighbour_id":2})"), std::string::npos) << json;
+    // The grid's keys are as they were: a reader of the grid alone reads it.
+    EXPECT_EQ(SweepGrid::fromJson(json).value(), plan.grid);
+    EXPECT_EQ((SweepPlan{plan.grid, std::nullopt}.toJson()), plan.grid.toJson());
+    // A plan recorded before sources were has none.
+    const Result<SweepPlan> old = SweepPlan::fromJson(plan.grid.toJson());
+    ASSERT_TRUE(old) << old.error();
+    EXPECT_EQ(old->grid, plan.grid);
+    EXPECT_FALSE(old->source);
+}
+
+TEST(SweepPlan, ASourceThatIsNotTwoIdsIsNamed)
+{
+    const std::string grid = SweepGrid{}.toJson();
+    for (const char *source :
+         {R"("source": 3)", R"("source": {"board_id": 3})", R"("source": {"neighbour_id": 2})",
+          R"("source": {"board_id": 3, "neighbour_id": 70000})", R"("source": {"board_id": -1, "neighbour_id": 2})",
+          R"("source": {"board_id": "3", "neighbour_id": 2})"}) {
+        const std::string text = grid.substr(0, grid.size() - 1) + ", " + source + "}";
+        const Result<SweepPlan> plan = SweepPlan::fromJson(text);
+        ASSERT_FALSE(plan) << text;
+        EXPECT_NE(plan.error().find("\"source\""), std::string::npos) << plan.error();
+    }
+    const Result<SweepPlan> broken = SweepPlan::fromJson("{");
+    ASSERT_FALSE(broken);
+    EXPECT_NE(broken.error().find("sweep plan"), std::string::npos) << broken.error();
+}
+
 TEST(SweepGrid, ABadPlanNamesWhatIsWrong)
 {
     const auto errorOf = [](const char *text) {
