@@ -78,6 +78,8 @@ public:
     const proto::LinkCounters &counters() const { return m_decoder.counters(); }
     int reconnects() const { return m_reconnects; }
     QString linkDescription() const { return m_link->description(); }
+    /// The port's link, for a check that shares it (BorrowedLink).
+    Link &link() const { return *m_link; }
 
 signals:
     void stateChanged(reloki::BoardState state);

@@ -6,6 +6,7 @@ add_library(reloki_device STATIC
   BoardEstimator.h BoardEstimator.cpp
   BoardInfo.h BoardInfo.cpp
   BoardSession.h BoardSession.cpp
+  BorrowedLink.h BorrowedLink.cpp
   CalibrationRun.h CalibrationRun.cpp
   Conformance.h Conformance.cpp
   ByteIo.h

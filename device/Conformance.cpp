@@ -20,7 +20,6 @@ namespace {
 constexpr std::array<std::string_view, 22> kRequirementIds{"R1",  "R2",  "R3",  "R4",  "R5",  "R6",  "R7",  "R8",
                                                            "R9",  "R10", "R11", "R12", "R13", "R14", "R15", "R16",
                                                            "R17", "R18", "R19", "R20", "R21", "R22"};
-constexpr std::string_view kNeedsWrites = "not checked: needs --allow-writes";
 
 // The parameter the write checks set: it changes nothing but the ranges the
 // board reports while the check runs, and it is put back.
@@ -89,6 +88,26 @@ ConformanceSuite::ConformanceSuite(Link &link, ConformanceOptions options) : m_l
 }
 
 std::span<const std::string_view> ConformanceSuite::requirementIds() { return kRequirementIds; }
+
+std::vector<ConformanceStage> ConformanceSuite::stages(bool allowWrites)
+{
+    std::vector<ConformanceStage> stages{
+        {"listening to the stream", {"R1", "R2", "R3", "R4", "R5", "R6", "R7", "R8", "R9", "R10", "R11", "R12"}},
+        {"board info, the parameter list and gets", {"R13", "R14"}},
+        {"requests the board cannot read", {"R17"}},
+        {"a CIR request too large for a frame", {"R22"}},
+    };
+    if (allowWrites)
+        stages.push_back({"sets, save, reset and reboot, then the parameters put back",
+                          {"R15", "R16", "R18", "R19", "R20", "R21", "R5", "R7"}});
+    return stages;
+}
+
+void ConformanceSuite::startStage(std::size_t stage)
+{
+    if (m_options.onStage)
+        m_options.onStage(stage);
+}
 
 void ConformanceSuite::violate(std::string_view id, std::string what)
 {
@@ -628,6 +647,7 @@ void ConformanceSuite::checkWrites()
 Result<std::vector<RequirementResult>> ConformanceSuite::run()
 {
     m_clock.start();
+    m_txSeq = m_options.firstRequestSeq;
     bool opened = false;
     const QMetaObject::Connection onOpened = connect(&m_link, &Link::opened, this, [&opened] { opened = true; });
     m_link.open();
@@ -638,16 +658,20 @@ Result<std::vector<RequirementResult>> ConformanceSuite::run()
                                            : m_linkError.toStdString()};
 
     // A stop skips what is left; writes made are put back (checkWrites).
+    startStage(0);
     listen();
-    if (!stopping())
-        checkBoardInfoAndParameters();
-    if (!stopping())
-        checkUnreadableRequests();
-    if (!stopping())
-        checkCirLimit();
+    const std::array<void (ConformanceSuite::*)(), 3> requestChecks{&ConformanceSuite::checkBoardInfoAndParameters,
+                                                                    &ConformanceSuite::checkUnreadableRequests,
+                                                                    &ConformanceSuite::checkCirLimit};
+    for (std::size_t n = 0; n < requestChecks.size() && !stopping(); ++n) {
+        startStage(n + 1);
+        (this->*requestChecks[n])();
+    }
     const bool wrote = m_options.allowWrites && !stopping();
-    if (wrote)
+    if (wrote) {
+        startStage(requestChecks.size() + 1);
         checkWrites();
+    }
     m_link.close();
     if (m_linkFailed)
         return Error{"the port went away: " + m_linkError.toStdString()};
@@ -683,8 +707,8 @@ std::vector<RequirementResult> ConformanceSuite::results()
     if (m_resetsSeen == 0 && m_options.allowWrites) {
         violate("R5", "no reset seen after the reboot");
     } else if (m_resetsSeen == 0) {
-        pass("R5", std::string(kNeedsWrites) + " (no reset seen)");
-        pass("R7", std::string(kNeedsWrites) + " (no reset seen)");
+        pass("R5", needsWrites() + " (no reset seen)");
+        pass("R7", needsWrites() + " (no reset seen)");
     }
     pass("R6", "time_us never went back without a reset");
     pass("R8", "every frame of a board type, decoded");
@@ -713,7 +737,7 @@ std::vector<RequirementResult> ConformanceSuite::results()
     }
     if (!m_options.allowWrites) {
         for (const std::string_view id : {"R15", "R16", "R18", "R19", "R20", "R21"})
-            pass(id, std::string(kNeedsWrites));
+            pass(id, needsWrites());
     }
 
     std::vector<RequirementResult> results;

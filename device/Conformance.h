@@ -27,6 +27,22 @@ struct ConformanceOptions {
     /// Set (from a signal handler): the checks end at once, and whatever
     /// was written is still put back before run() returns.
     const std::atomic<bool> *stopRequested = nullptr;
+    /// The seq of the suite's first request. Beside a live session on the
+    /// same port (the window's check) it starts far from the session's own
+    /// numbers, so that neither takes the other's acks.
+    std::uint16_t firstRequestSeq = 0;
+    /// What a person turns on to allow the write checks, as a report of
+    /// the checks left out names it.
+    std::string allowWritesName = "--allow-writes";
+    /// Called as each stage of stages() starts, with its index.
+    std::function<void(std::size_t stage)> onStage;
+};
+
+/// One step of the suite and the requirements it checks; stream rules are
+/// settled only when the run ends.
+struct ConformanceStage {
+    std::string what; ///< "listening to the stream", for a person
+    std::vector<std::string> requirements;
 };
 
 /// The outcome of one numbered requirement of docs/protocol.md.
@@ -49,6 +65,8 @@ public:
     /// Every requirement id the suite checks, in order ("R1".."R22"):
     /// the ids docs/protocol.md numbers.
     static std::span<const std::string_view> requirementIds();
+    /// The stages run() goes through, in order (the writes only when allowed).
+    static std::vector<ConformanceStage> stages(bool allowWrites);
 
     /// Opens the link and runs every check; the error when the link cannot
     /// be opened.
@@ -97,6 +115,8 @@ private:
 
     void violate(std::string_view id, std::string what);
     void pass(std::string_view id, std::string seen);
+    void startStage(std::size_t stage);
+    std::string needsWrites() const { return "not checked: needs " + m_options.allowWritesName; }
 
     Link &m_link;
     ConformanceOptions m_options;

@@ -10,6 +10,8 @@ function(reloki_device_test name)
 endfunction()
 
 reloki_device_test(test_protocol test_protocol.cpp)
+reloki_device_test(test_borrowed_link test_borrowed_link.cpp)
+target_link_libraries(test_borrowed_link PRIVATE Qt6::Test)
 reloki_device_test(test_board_info test_board_info.cpp)
 reloki_device_test(test_board_session test_board_session.cpp)
 target_link_libraries(test_board_session PRIVATE Qt6::Test)
