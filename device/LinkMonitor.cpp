@@ -14,7 +14,8 @@ double NeighbourLinkStats::meanRangeM() const { return rangeCount ? rangeSum / s
 
 LinkMonitor::LinkMonitor(std::unique_ptr<Link> link, double durationS, const std::atomic<bool> &stopRequested,
                          QObject *parent)
-    : QObject(parent), m_session(std::move(link)), m_durationS(durationS), m_stopRequested(stopRequested)
+    : QObject(parent), m_session(std::move(link)),
+      m_limit(stopRequested, durationS, [this](const QString &) { finish(); })
 {
     connect(&m_session, &BoardSession::frameReceived, this, [this](const BoardFrame &frame) { onFrame(frame); });
     connect(&m_session, &BoardSession::stateChanged, this, [this](BoardState state) {
@@ -22,22 +23,14 @@ LinkMonitor::LinkMonitor(std::unique_ptr<Link> link, double durationS, const std
             finish();
     });
     m_secondTimer.setInterval(1000);
-    connect(&m_secondTimer, &QTimer::timeout, this, [this] { emit second(m_clock.elapsed()); });
-    // Polled: the stop request comes from a signal handler.
-    m_pollTimer.setInterval(50);
-    connect(&m_pollTimer, &QTimer::timeout, this, [this] {
-        if (m_stopRequested.load() ||
-            (m_durationS > 0 && static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_durationS))
-            finish();
-    });
+    connect(&m_secondTimer, &QTimer::timeout, this, [this] { emit second(m_limit.elapsedMs()); });
 }
 
 void LinkMonitor::start()
 {
-    m_clock.start();
+    m_limit.start();
     m_session.start();
     m_secondTimer.start();
-    m_pollTimer.start();
 }
 
 void LinkMonitor::onFrame(const BoardFrame &frame)
@@ -64,7 +57,7 @@ void LinkMonitor::finish()
         return;
     m_finished = true;
     m_secondTimer.stop();
-    m_pollTimer.stop();
+    m_limit.stop();
     const BoardState finalState = m_session.state();
     m_session.close();
     emit finished(finalState);

@@ -1,8 +1,8 @@
 #pragma once
 
 #include "BoardSession.h"
+#include "RunLimit.h"
 
-#include <QElapsedTimer>
 #include <QObject>
 #include <QTimer>
 
@@ -46,7 +46,7 @@ public:
     const BoardSession &session() const { return m_session; }
     BoardSession &session() { return m_session; }
     const std::map<std::uint16_t, NeighbourLinkStats> &neighbours() const { return m_neighbours; }
-    qint64 elapsedMs() const { return m_clock.elapsed(); }
+    qint64 elapsedMs() const { return m_limit.elapsedMs(); }
     /// The board sent at least one frame.
     bool heardBoard() const { return m_session.counters().frames > 0; }
 
@@ -62,11 +62,8 @@ private:
     void finish();
 
     BoardSession m_session;
-    double m_durationS;
-    const std::atomic<bool> &m_stopRequested;
-    QElapsedTimer m_clock;
+    RunLimit m_limit;
     QTimer m_secondTimer;
-    QTimer m_pollTimer;
     std::map<std::uint16_t, NeighbourLinkStats> m_neighbours;
     bool m_finished = false;
 };

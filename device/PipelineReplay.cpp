@@ -4,7 +4,13 @@ namespace reloki {
 
 PipelineReplay::PipelineReplay(std::unique_ptr<ReplayClock> clock, const std::atomic<bool> &stopRequested,
                                QObject *parent)
-    : QObject(parent), m_clock(std::move(clock)), m_stopRequested(stopRequested)
+    : QObject(parent), m_clock(std::move(clock)), m_stopLimit(
+                                                      stopRequested, 0.0,
+                                                      [this](const QString &) {
+                                                          if (end())
+                                                              emit finished();
+                                                      },
+                                                      100)
 {
     connect(&m_pipeline, &Pipeline::sampleAdded, this, [this](const NeighbourSample &sample) { onSample(sample); });
     connect(m_clock.get(), &ReplayClock::finished, this, [this] {
@@ -14,12 +20,6 @@ PipelineReplay::PipelineReplay(std::unique_ptr<ReplayClock> clock, const std::at
     connect(m_clock.get(), &ReplayClock::errorOccurred, this, [this](const QString &message) {
         if (end())
             emit failed(message);
-    });
-    // Polled: the stop request comes from a signal handler.
-    m_stopPoll.setInterval(100);
-    connect(&m_stopPoll, &QTimer::timeout, this, [this] {
-        if (m_stopRequested.load() && end())
-            emit finished();
     });
 }
 
@@ -42,7 +42,7 @@ std::optional<BoardRefusal> PipelineReplay::addBoards(const PipelineReplayOption
 void PipelineReplay::play()
 {
     m_wall.start();
-    m_stopPoll.start();
+    m_stopLimit.start();
     m_clock->play();
 }
 
@@ -70,7 +70,7 @@ bool PipelineReplay::end()
     if (m_ended)
         return false;
     m_ended = true;
-    m_stopPoll.stop();
+    m_stopLimit.stop();
     m_clock->pause();
     m_pipeline.closeAll();
     return true;

@@ -4,12 +4,12 @@
 #include "EstimationSettings.h"
 #include "Pipeline.h"
 #include "ReplayLink.h"
+#include "RunLimit.h"
 #include "StationState.h"
 
 #include <QElapsedTimer>
 #include <QObject>
 #include <QString>
-#include <QTimer>
 
 #include <atomic>
 #include <memory>
@@ -74,8 +74,7 @@ private:
     std::unique_ptr<ReplayClock> m_clock;
     StationState m_state;
     Pipeline m_pipeline{m_state};
-    const std::atomic<bool> &m_stopRequested;
-    QTimer m_stopPoll;
+    RunLimit m_stopLimit; ///< a stop request only: the recording's end is the clock's
     QElapsedTimer m_wall;
     bool m_ended = false;
 };

@@ -1,5 +1,6 @@
 // LinkMonitor: `reloki monitor`'s watch of one board: each neighbour's RPP
-// reports counted, one end on a stop request or an incompatible board.
+// reports counted, one end on a stop request or an incompatible board;
+// and RunLimit, the end of a command-line run it and the others share.
 #include "FakeLink.h"
 #include "LinkMonitor.h"
 
@@ -7,6 +8,8 @@
 #include <QTest>
 
 #include <gtest/gtest.h>
+
+#include <atomic>
 
 using namespace reloki;
 using reloki::test::fakeBoardInfo;
@@ -86,4 +89,32 @@ TEST(NeighbourLinkStats, RateIsReportsASecondBetweenTheFirstAndTheLast)
     stats.firstHostUs = 1'000'000;
     stats.lastHostUs = 3'000'000;
     EXPECT_DOUBLE_EQ(stats.rateHz(), 5.0);
+}
+
+TEST(RunLimit, EndsOnceOnAStopRequestOrAfterItsDuration)
+{
+    std::atomic<bool> stopRequested{false};
+    QStringList ends;
+    RunLimit timed(stopRequested, 0.2, [&ends](const QString &reason) { ends.append(reason); });
+    timed.start();
+    EXPECT_TRUE(QTest::qWaitFor([&ends] { return !ends.isEmpty(); }, 5000));
+    EXPECT_GE(timed.elapsedMs(), 200);
+    QTest::qWait(200);
+    EXPECT_EQ(ends, QStringList{QStringLiteral("duration")}) << "once";
+
+    ends.clear();
+    RunLimit untimed(stopRequested, 0.0, [&ends](const QString &reason) { ends.append(reason); });
+    untimed.start();
+    QTest::qWait(200);
+    EXPECT_TRUE(ends.isEmpty()) << "no duration: until a stop is requested";
+    stopRequested = true;
+    EXPECT_TRUE(QTest::qWaitFor([&ends] { return !ends.isEmpty(); }, 5000));
+    EXPECT_EQ(ends, QStringList{QStringLiteral("user")});
+
+    ends.clear();
+    RunLimit stopped(stopRequested, 0.0, [&ends](const QString &reason) { ends.append(reason); });
+    stopped.start();
+    stopped.stop();
+    QTest::qWait(200);
+    EXPECT_TRUE(ends.isEmpty()) << "stopped before it ends";
 }
