@@ -122,7 +122,7 @@ void StationBench::addBoards(PipelineHost &pipeline, const StationBenchLoad &loa
 {
     sim::SimLinkSettings settings;
     settings.scenario = scenario(load);
-    for (const std::uint16_t id : settings.scenario.listenerBoards()) {
+    for (const std::uint16_t id : settings.scenario.stationBoards()) {
         settings.boardId = id;
         pipeline.addSimulatedBoard(settings);
     }

@@ -85,6 +85,19 @@ std::vector<std::uint16_t> ScenarioConfig::listenerBoards() const
     return ids;
 }
 
+std::vector<std::uint16_t> ScenarioConfig::stationBoards() const
+{
+    if (kind == ScenarioKind::BenchLoad)
+        return listenerBoards();
+    const std::uint16_t receiver = defaultBoard();
+    std::vector<std::uint16_t> ids{receiver};
+    for (int id = 1; id <= boardCount(); ++id) {
+        if (id != receiver)
+            ids.push_back(static_cast<std::uint16_t>(id));
+    }
+    return ids;
+}
+
 bool ScenarioConfig::transmits(std::uint16_t boardId) const
 {
     if (kind == ScenarioKind::BenchLoad)

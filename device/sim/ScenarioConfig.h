@@ -78,6 +78,11 @@ struct ScenarioConfig {
     std::uint16_t listenerBoard() const;
     /// Every board that only listens, lowest id first.
     std::vector<std::uint16_t> listenerBoards() const;
+    /// The boards a station runs of this scenario, the static receiver
+    /// first (slot 0 is the frame the 3D view opens on), then by id: every
+    /// board of the paper scenario and the sweep, each reporting what it
+    /// hears; bench-load's listeners only, as its agents only transmit.
+    std::vector<std::uint16_t> stationBoards() const;
     bool transmits(std::uint16_t boardId) const;
     std::optional<std::string> problem() const;
 

@@ -18,6 +18,16 @@ qint64 wallClockUs()
 
 } // namespace
 
+std::optional<double> SimulatedSweepProgress::secondsLeft() const
+{
+    if (cellsDone == cellCount)
+        return 0.0;
+    if (cellsDone == 0)
+        return std::nullopt;
+    const double elapsedS = static_cast<double>(wallMs) / 1000.0;
+    return elapsedS / static_cast<double>(cellsDone) * static_cast<double>(cellCount - cellsDone);
+}
+
 SimulatedSweepRecording::SimulatedSweepRecording(const ScenarioConfig &scenario, const std::atomic<bool> &stopRequested,
                                                  QObject *parent)
     : QObject(parent), m_scenario(scenario), m_stopRequested(stopRequested), m_cellCount(scenario.sweep.cellCount())
@@ -41,9 +51,8 @@ std::optional<RecordingRefusal> SimulatedSweepRecording::start(const QString &pa
     SimLinkSettings link;
     link.scenario = m_scenario;
     link.steppedFromHostUs = wallClockUs();
-    const int boards = m_scenario.boardCount();
-    for (int id = m_scenario.listenerBoard(), added = 0; added < boards; ++added, id = id % boards + 1) {
-        link.boardId = static_cast<std::uint16_t>(id);
+    for (const std::uint16_t id : m_scenario.stationBoards()) {
+        link.boardId = id;
         auto owned = std::make_unique<SimLink>(link);
         m_links.push_back(owned.get());
         const int slot = m_recording.addBoard(std::move(owned));

@@ -32,6 +32,10 @@ struct SimulatedSweepProgress {
     std::uint64_t withoutBearing = 0; ///< those without the board's own bearing
     std::uint64_t simTimeUs = 0;
     qint64 wallMs = 0;
+
+    /// Wall seconds left at the pace so far: 0 once every cell is done,
+    /// nullopt before the first.
+    std::optional<double> secondsLeft() const;
 };
 
 /// How a simulated sweep ended.

@@ -41,6 +41,13 @@ struct TrackErrorFigures {
     double lagUs = 0.0;    ///< of the filtered track
     double rawLagUs = 0.0; ///< of the raw estimates
     double periodUs = 0.0; ///< between the neighbour's RPPs
+
+    /// The filtered track's and the low-pass filter's RMS over the raw
+    /// estimates' (0 without raw error).
+    double ratio() const { return rawRmsM > 0.0 ? filteredRmsM / rawRmsM : 0.0; }
+    double lowpassRatio() const { return rawRmsM > 0.0 ? lowpassRmsM / rawRmsM : 0.0; }
+    /// The filtered track's lag in RPP periods (0 without a period).
+    double lagPeriods() const { return periodUs > 0.0 ? lagUs / periodUs : 0.0; }
 };
 
 struct NeighbourTrackFigures {

@@ -47,12 +47,24 @@ TEST(BenchLoad, NamesItsBoards)
     EXPECT_EQ(config.boardCount(), 19);
     EXPECT_EQ(config.defaultBoard(), 17);
     EXPECT_EQ(config.listenerBoards(), (std::vector<std::uint16_t>{17, 18, 19}));
+    // A station hears the load through the listeners alone.
+    EXPECT_EQ(config.stationBoards(), config.listenerBoards());
     EXPECT_TRUE(config.transmits(1));
     EXPECT_TRUE(config.transmits(16));
     EXPECT_FALSE(config.transmits(17));
     EXPECT_FALSE(config.transmits(20));
     // Only the names `reloki sim` serves parse.
     EXPECT_FALSE(scenarioFromName("bench-load"));
+}
+
+TEST(ScenarioBoards, AStationRunsEveryBoardOfThePaperScenarioAndTheSweepTheReceiverFirst)
+{
+    ScenarioConfig paper;
+    paper.agents = 4;
+    EXPECT_EQ(paper.stationBoards(), (std::vector<std::uint16_t>{4, 1, 2, 3}));
+    ScenarioConfig sweep;
+    sweep.kind = ScenarioKind::Sweep;
+    EXPECT_EQ(sweep.stationBoards(), (std::vector<std::uint16_t>{1, 2}));
 }
 
 TEST(BenchLoad, RejectsLoadsOutsideItsLimits)

@@ -82,3 +82,15 @@ TEST(SimulatedSweepRecording, AStopEndsTheSweepEarlyWithTheFileClosed)
     EXPECT_FALSE(outcome->complete);
     EXPECT_EQ(outcome->cellsDone, 0u);
 }
+
+TEST(SimulatedSweepProgress, TheTimeLeftIsAtThePaceSoFar)
+{
+    SimulatedSweepProgress progress;
+    progress.cellCount = 10;
+    progress.wallMs = 2000;
+    EXPECT_FALSE(progress.secondsLeft()) << "no pace before the first cell";
+    progress.cellsDone = 4;
+    EXPECT_DOUBLE_EQ(*progress.secondsLeft(), 3.0);
+    progress.cellsDone = 10;
+    EXPECT_DOUBLE_EQ(*progress.secondsLeft(), 0.0);
+}

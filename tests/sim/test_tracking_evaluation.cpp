@@ -85,3 +85,19 @@ TEST(TrackingEvaluation, AStopRequestEndsTheRunAtOnce)
     EXPECT_EQ(evaluation.run(stop), std::optional<double>(0.0));
     EXPECT_EQ(evaluation.result().points, 0u);
 }
+
+TEST(TrackErrorFigures, RatiosAreOverTheRawErrorAndTheLagIsInRppPeriods)
+{
+    TrackErrorFigures figures;
+    EXPECT_EQ(figures.ratio(), 0.0);
+    EXPECT_EQ(figures.lowpassRatio(), 0.0);
+    EXPECT_EQ(figures.lagPeriods(), 0.0);
+    figures.rawRmsM = 0.4;
+    figures.filteredRmsM = 0.1;
+    figures.lowpassRmsM = 0.2;
+    figures.lagUs = 30'000.0;
+    figures.periodUs = 60'000.0;
+    EXPECT_DOUBLE_EQ(figures.ratio(), 0.25);
+    EXPECT_DOUBLE_EQ(figures.lowpassRatio(), 0.5);
+    EXPECT_DOUBLE_EQ(figures.lagPeriods(), 0.5);
+}
