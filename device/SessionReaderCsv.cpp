@@ -3,6 +3,7 @@
 #include "Angles.h"
 #include "BearingEstimator.h"
 #include "EstimateCsv.h"
+#include "SessionSweep.h"
 
 namespace reloki {
 
@@ -112,6 +113,59 @@ std::string formatSweepCsv(const SessionMarker &marker)
     appendField(line, marker.panDeg);
     appendField(line, marker.tiltDeg);
     return line;
+}
+
+std::optional<SessionCsvExport> sessionCsvExportFromName(std::string_view name)
+{
+    if (name == "estimates")
+        return SessionCsvExport::Estimates;
+    if (name == "measurements")
+        return SessionCsvExport::Measurements;
+    if (name == "sweep")
+        return SessionCsvExport::SweepReadings;
+    return std::nullopt;
+}
+
+std::string_view sessionCsvRowsName(SessionCsvExport kind)
+{
+    switch (kind) {
+    case SessionCsvExport::Measurements:
+        return "RPP measurements";
+    case SessionCsvExport::SweepReadings:
+        return "sweep reading estimates";
+    case SessionCsvExport::Estimates:
+        break;
+    }
+    return "estimates";
+}
+
+Result<qint64> exportSessionCsv(SessionReader &reader, SessionCsvExport kind,
+                                const std::function<void(const std::string &)> &writeLine)
+{
+    qint64 rows = 0;
+    const auto write = [&](const std::string &line) {
+        writeLine(line);
+        ++rows;
+        return true;
+    };
+    std::optional<Error> error;
+    switch (kind) {
+    case SessionCsvExport::Estimates:
+        writeLine(std::string(kEstimateExportHeader));
+        error = reader.forEachEstimate([&](const SessionEstimate &row) { return write(formatEstimateCsv(row)); });
+        break;
+    case SessionCsvExport::Measurements:
+        writeLine(measurementExportHeader());
+        error =
+            reader.forEachMeasurement([&](const SessionMeasurement &row) { return write(formatMeasurementCsv(row)); });
+        break;
+    case SessionCsvExport::SweepReadings:
+        writeLine(std::string(kSweepReadingExportHeader));
+        return exportSweepReadings(reader, writeLine);
+    }
+    if (error)
+        return *error;
+    return rows;
 }
 
 } // namespace reloki

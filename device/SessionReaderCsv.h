@@ -7,6 +7,8 @@
 
 #include "SessionReader.h"
 
+#include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -31,5 +33,22 @@ std::string formatHostTimeS(qint64 hostUs);
 std::string formatEstimateCsv(const SessionEstimate &row);
 std::string formatMeasurementCsv(const SessionMeasurement &row);
 std::string formatSweepCsv(const SessionMarker &marker);
+
+/// The exports `reloki export --what` chooses among.
+enum class SessionCsvExport : std::uint8_t {
+    Estimates,     ///< "estimates": kEstimateExportHeader, every estimate (board and station)
+    Measurements,  ///< "measurements": measurementExportHeader(), every RPP report
+    SweepReadings, ///< "sweep": kSweepReadingExportHeader, every estimate of a sweep reading with its cell's truth
+};
+std::optional<SessionCsvExport> sessionCsvExportFromName(std::string_view name);
+/// What the rows are, for a summary: "estimates", "RPP measurements",
+/// "sweep reading estimates".
+std::string_view sessionCsvRowsName(SessionCsvExport kind);
+/// Hands the export's header, then each data line (no newlines) to
+/// `writeLine` in recording order; the number of rows of the recording
+/// written (the sweep's readings, not the empty row of a cell without
+/// one), or the error naming the file.
+Result<qint64> exportSessionCsv(SessionReader &reader, SessionCsvExport kind,
+                                const std::function<void(const std::string &)> &writeLine);
 
 } // namespace reloki

@@ -134,6 +134,19 @@ long long CorrectionTable::readingCount() const
     return total;
 }
 
+CorrectionTable::CellCounts CorrectionTable::cellCounts() const
+{
+    CellCounts counts;
+    for (int row = 0; row < m_rows; ++row) {
+        for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column) {
+            const int readings = cell(row, column).readings;
+            counts.withReadings += readings > 0 ? 1 : 0;
+            counts.used += readings >= m_minReadings ? 1 : 0;
+        }
+    }
+    return counts;
+}
+
 int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
                                std::array<std::pair<std::size_t, double>, 4> &corners) const
 {

@@ -129,6 +129,12 @@ public:
     std::size_t nodeIndex(int row, int column) const;
     /// Readings in all cells.
     long long readingCount() const;
+    /// Cells with at least one reading, and those with minReadings (used).
+    struct CellCounts {
+        int withReadings = 0;
+        int used = 0;
+    };
+    CellCounts cellCounts() const;
 
     /// The per-pair error at a direction: bilinear on the grid between the
     /// four surrounding nodes, as unit phasors (so it wraps), azimuth wrapping

@@ -111,6 +111,16 @@ void CovarianceMap::addReading(const SweepCellTruth &cell, const std::optional<E
         ++readings.noBearing;
 }
 
+MapReadingCounts countMapReadings(std::span<const CellFigures> cells)
+{
+    MapReadingCounts counts;
+    for (const CellFigures &cell : cells) {
+        counts.withPosition += cell.withPosition();
+        counts.noBearing += cell.noBearing;
+    }
+    return counts;
+}
+
 std::vector<CellFigures> CovarianceMap::figures() const
 {
     std::vector<CellFigures> result;

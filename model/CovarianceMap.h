@@ -63,6 +63,13 @@ struct CellFigures {
 /// the receiver's frame) and the count of readings without one.
 CellFigures computeCellFigures(const SweepCellTruth &cell, std::span<const Eigen::Vector3d> positions, int noBearing);
 
+/// The readings of a map's cells: those with a position and those without a bearing.
+struct MapReadingCounts {
+    int withPosition = 0;
+    int noBearing = 0;
+};
+MapReadingCounts countMapReadings(std::span<const CellFigures> cells);
+
 /// The readings of a sweep grouped per cell, and their figures. A cell the
 /// sweep visited without a single reading is added with addCell() and
 /// shows as empty (readings 0, every figure absent).

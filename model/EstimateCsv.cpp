@@ -199,6 +199,29 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
 }
 
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const ArrayGeometry &geometry, const EstimateMethod &method)
+{
+    std::optional<BearingEstimator> linear;
+    std::optional<MlBearingEstimator> ml;
+    PhaseEstimator base;
+    if (method.maximumLikelihood)
+        base = [&ml = ml.emplace(geometry, method.config, method.ml)](const std::array<double, kAntennaCount> &phases) {
+            return ml.estimate(phases);
+        };
+    else
+        base = [&linear = linear.emplace(geometry, method.config)](const std::array<double, kAntennaCount> &phases) {
+            return linear.estimate(phases);
+        };
+    if (!method.correction)
+        return runEstimateCsv(input, output, diagnostics, base);
+    return runEstimateCsv(input, output, diagnostics,
+                          RowEstimator([&](const std::array<double, kAntennaCount> &phases, std::optional<double> gap) {
+                              return estimateWithCorrection(*method.correction, base, method.config.biasRad, phases,
+                                                            gap);
+                          }));
+}
+
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const PhaseEstimator &estimate)
 {
     return runEstimateCsv(input, output, diagnostics,

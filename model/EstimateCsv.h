@@ -1,17 +1,21 @@
 #pragma once
 
 #include "BearingEstimator.h"
+#include "MlBearingEstimator.h"
 #include "Result.h"
 
 #include <array>
 #include <cstddef>
 #include <functional>
 #include <iosfwd>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
 
 namespace reloki {
+
+class CorrectionTable;
 
 /// The CSV contract of `reloki estimate` (docs/cli.md).
 inline constexpr std::string_view kEstimateInputHeader = "range_m,phi1_deg,phi2_deg,phi3_deg,phi4_deg";
@@ -77,5 +81,17 @@ EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std
                                   const PhaseEstimator &estimate);
 EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
                                   const BearingEstimator &estimator);
+
+/// How `reloki estimate` estimates each row on its array.
+struct EstimateMethod {
+    EstimatorConfig config;
+    bool maximumLikelihood = false;                    ///< else the linear solve with config.incidence
+    MlOptions ml;                                      ///< with maximumLikelihood
+    std::shared_ptr<const CorrectionTable> correction; ///< around the estimates; nullptr: none
+};
+/// runEstimateCsv with the method's estimator on `geometry`, wrapped in the
+/// correction (estimateWithCorrection) when the method has one.
+EstimateRunSummary runEstimateCsv(std::istream &input, std::ostream &output, std::ostream &diagnostics,
+                                  const ArrayGeometry &geometry, const EstimateMethod &method);
 
 } // namespace reloki

@@ -137,6 +137,13 @@ std::optional<std::string> inputAt(const std::string &path, const OutputRules &r
     return std::nullopt;
 }
 
+void OutputRules::addInput(const std::string &path)
+{
+    inputs.push_back(path);
+    for (const char *companion : {"-wal", "-shm", "-journal"})
+        companions.emplace_back(path + companion, path);
+}
+
 std::string describeWriteErrno(int error)
 {
     switch (error) {

@@ -37,6 +37,10 @@ struct OutputRules {
     std::string existsHint = "--force replaces it";
     /// "-" means standard output.
     bool dashIsStdout = false;
+
+    /// `path` among the inputs, and its companions: an output named like a
+    /// recording's log would corrupt the recording.
+    void addInput(const std::string &path);
 };
 
 /// A reason for errno in a user's words ("the disk is full").

@@ -8,6 +8,7 @@
 #include "SessionFixture.h"
 #include "SessionReader.h"
 #include "SessionReaderCsv.h"
+#include "SessionSweep.h"
 #include "WaitFor.h"
 
 #include <QDir>
@@ -394,6 +395,40 @@ TEST(SessionReader, SweepCellsAreMarkers)
     const std::string line = formatSweepCsv(cells[0]);
     EXPECT_EQ(std::count(line.begin(), line.end(), ','), 5);
     EXPECT_NE(line.find(",1,0,1.5,-180"), std::string::npos) << line; // board 1, cell 0, the paper's first cell
+}
+
+TEST(SessionReaderCsv, EachExportIsItsHeaderThenOneLinePerRowInRecordingOrder)
+{
+    SessionFixtureOptions options;
+    options.durationS = 4.0;
+    const auto recording = record(options);
+    auto reader = openOrFail(recording->path);
+    ASSERT_TRUE(reader);
+    const auto exported = [&](SessionCsvExport kind) {
+        std::vector<std::string> lines;
+        const Result<qint64> rows =
+            exportSessionCsv(*reader, kind, [&lines](const std::string &line) { lines.push_back(line); });
+        EXPECT_TRUE(rows) << rows.error();
+        EXPECT_EQ(rows ? *rows + 1 : 0, static_cast<qint64>(lines.size()));
+        return lines;
+    };
+
+    const std::vector<std::string> estimates = exported(SessionCsvExport::Estimates);
+    ASSERT_EQ(static_cast<qint64>(estimates.size()), recording->counts.estimates + 1);
+    EXPECT_EQ(estimates.front(), kEstimateExportHeader);
+    const std::vector<std::string> measurements = exported(SessionCsvExport::Measurements);
+    EXPECT_EQ(measurements.front(), measurementExportHeader());
+    // One RPP report, two estimates of it (the board's and the station's).
+    EXPECT_EQ(2 * (measurements.size() - 1), estimates.size() - 1);
+    // Not a sweep: the header and no reading.
+    const std::vector<std::string> sweep = exported(SessionCsvExport::SweepReadings);
+    EXPECT_EQ(sweep, std::vector<std::string>{std::string(kSweepReadingExportHeader)});
+
+    EXPECT_EQ(sessionCsvExportFromName("estimates"), SessionCsvExport::Estimates);
+    EXPECT_EQ(sessionCsvExportFromName("measurements"), SessionCsvExport::Measurements);
+    EXPECT_EQ(sessionCsvExportFromName("sweep"), SessionCsvExport::SweepReadings);
+    EXPECT_FALSE(sessionCsvExportFromName("frames"));
+    EXPECT_EQ(sessionCsvRowsName(SessionCsvExport::Measurements), "RPP measurements");
 }
 
 TEST(SessionReader, AVersionOneFileReadsLikeTheRecordersOwn)

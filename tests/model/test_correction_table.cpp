@@ -196,6 +196,9 @@ TEST(CorrectionTable, CellsWithTooFewReadingsFallBackToNeighboursThenZero)
     EXPECT_NEAR(errorDegAt(table, 7.5, 0.0), 10.0, 1e-9) << "the sparse cell is left out";
     EXPECT_NEAR(errorDegAt(table, 15.0, 0.0), 0.0, 1e-9) << "no used cell around: zero";
     EXPECT_NEAR(errorDegAt(table, 100.0, 40.0), 0.0, 1e-9);
+    // Both cells have readings; only the one with enough is used.
+    EXPECT_EQ(table.cellCounts().withReadings, 2);
+    EXPECT_EQ(table.cellCounts().used, 1);
 }
 
 TEST(CorrectionTable, AntennaTermsReproduceConsistentPairPhasesEvenWhenTheyWrap)

@@ -69,6 +69,14 @@ TEST(CovarianceMap, UnbiasedCellIsItsSampleCovarianceOnly)
     // The great-circle errors: 0, 6.009006, |(-5.710593, 2.848223)| on the
     // sphere = 6.379..., and 2.862405: mean 3.812695.
     EXPECT_NEAR(*f.gcErrDeg, 3.8126953, 1e-6);
+
+    CellFigures empty;
+    empty.readings = 3;
+    empty.noBearing = 3;
+    const std::vector<CellFigures> cells{f, empty};
+    const MapReadingCounts counts = countMapReadings(cells);
+    EXPECT_EQ(counts.withPosition, 4);
+    EXPECT_EQ(counts.noBearing, 3);
 }
 
 TEST(CovarianceMap, BiasedCellAddsTheSquaredMeanError)

@@ -1,5 +1,6 @@
 #include "Angles.h"
 #include "ArrayGeometry.h"
+#include "CorrectionTable.h"
 #include "EstimateCsv.h"
 #include "MeasurementModel.h"
 
@@ -52,6 +53,16 @@ std::vector<std::string> fields(const std::string &line)
 }
 
 const std::string kHeader = std::string{kEstimateInputHeader} + "\n";
+
+/// An input row of a range and phases of arrival, exactly (17 digits).
+std::string rowOf(double rangeM, const std::array<double, kAntennaCount> &phi)
+{
+    std::ostringstream row;
+    row.precision(17);
+    row << rangeM << ',' << radToDeg(phi[0]) << ',' << radToDeg(phi[1]) << ',' << radToDeg(phi[2]) << ','
+        << radToDeg(phi[3]) << "\n";
+    return row.str();
+}
 
 } // namespace
 
@@ -149,10 +160,7 @@ TEST(EstimateCsv, OutputRowsFollowTheInputOrderWithStatuses)
     const Eigen::Vector3d u = directionFromAzEl(degToRad(0.0), degToRad(20.0));
     const auto phi = idealPhasesOfArrival(geometry, u, 0.7);
     std::ostringstream input;
-    input.precision(17);
-    input << kHeader;
-    input << "3," << radToDeg(phi[0]) << ',' << radToDeg(phi[1]) << ',' << radToDeg(phi[2]) << ',' << radToDeg(phi[3])
-          << "\n";
+    input << kHeader << rowOf(3.0, phi);
     input << "1,abc,0,0,0\n";
     input << "\n";                 // blank lines are not rows
     input << "2,0,0.1,-0.1,170\n"; // rows 4..6 masked: rank deficient
@@ -221,4 +229,41 @@ TEST(EstimateCsv, OverlongLinesAreBadRowsNotAllocations)
     EXPECT_EQ(out[1], ",,,,,,,,,bad_input");
     EXPECT_NE(out[2].find(",ok"), std::string::npos);
     EXPECT_NE(result.err.find("line 2: bad_input: line longer than"), std::string::npos) << result.err;
+}
+
+TEST(EstimateCsv, TheMethodPicksTheLinearSolveOrMaximumLikelihoodAndTheCorrectionWrapsEither)
+{
+    const ArrayGeometry geometry = *ArrayGeometry::rta(*Carrier::forChannel(5));
+    const Eigen::Vector3d u = directionFromAzEl(degToRad(30.0), degToRad(10.0));
+    const auto phi = idealPhasesOfArrival(geometry, u, 0.3);
+    std::ostringstream text;
+    text << kHeader << rowOf(2.0, phi);
+    const auto estimateWith = [&](const EstimateMethod &method) {
+        std::istringstream in(text.str());
+        std::ostringstream out;
+        std::ostringstream err;
+        EXPECT_EQ(runEstimateCsv(in, out, err, geometry, method).exitCode(), 0) << err.str();
+        return lines(out.str());
+    };
+
+    EstimateMethod linear;
+    const auto linearOut = estimateWith(linear);
+    ASSERT_EQ(linearOut.size(), 2u);
+    // The linear solve is exactly what an estimator of the same settings gives.
+    EXPECT_EQ(linearOut, lines(run(text.str()).out));
+
+    EstimateMethod ml;
+    ml.maximumLikelihood = true;
+    const auto mlOut = estimateWith(ml);
+    ASSERT_EQ(mlOut.size(), 2u);
+    const auto mlFields = fields(mlOut[1]);
+    EXPECT_NEAR(std::stod(mlFields[6]), 30.0, 0.5);
+    EXPECT_NEAR(std::stod(mlFields[7]), 10.0, 0.5);
+    EXPECT_EQ(mlFields[9], "ok");
+
+    // A table with no cell learned corrects nothing: the estimate as it was.
+    EstimateMethod corrected = linear;
+    corrected.correction =
+        std::make_shared<const CorrectionTable>(*CorrectionTable::empty(CorrectionTarget::of(geometry)));
+    EXPECT_EQ(estimateWith(corrected), linearOut);
 }

@@ -172,6 +172,17 @@ TEST(OutputFile, AnInputsCompanionNameIsRefusedWhereNoFileIsThereYet)
     EXPECT_EQ(dir.entries(), std::vector<std::string>{"session.db"});
 }
 
+TEST(OutputFile, AnInputAddedBringsItsSqliteCompanions)
+{
+    OutputRules rules;
+    rules.addInput("/data/session.db");
+    EXPECT_EQ(rules.inputs, std::vector<std::string>{"/data/session.db"});
+    const std::vector<std::pair<std::string, std::string>> companions{{"/data/session.db-wal", "/data/session.db"},
+                                                                      {"/data/session.db-shm", "/data/session.db"},
+                                                                      {"/data/session.db-journal", "/data/session.db"}};
+    EXPECT_EQ(rules.companions, companions);
+}
+
 TEST(OutputFile, ACharacterDeviceIsWrittenIntoNeverReplaced)
 {
     // /dev/null itself, and a node made like it where the test may.
