@@ -28,6 +28,7 @@ add_library(reloki_model STATIC
   TrackComparison.h TrackComparison.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp
+  NiceNumbers.h
   OutputFile.h OutputFile.cpp
   ParameterSchema.h ParameterSchema.cpp
   Result.h

@@ -1,6 +1,7 @@
 #include "ArrayLayer.h"
 
 #include "ArrayGeometry.h"
+#include "NiceNumbers.h"
 #include "SceneText.h"
 
 #include <vtkActor.h>
@@ -82,10 +83,7 @@ double ArrayLayer::displayScaleFor(const ArrayGeometry &array)
     const double raw = kTargetExtentM / extent;
     if (raw <= 1.0)
         return 1.0;
-    const double decade = std::pow(10.0, std::floor(std::log10(raw)));
-    const double mantissa = raw / decade;
-    const double nice = mantissa >= 5.0 ? 5.0 : mantissa >= 2.0 ? 2.0 : 1.0;
-    return nice * decade;
+    return niceNumberAtMost(raw);
 }
 
 ArrayLayer::ArrayLayer()

@@ -21,6 +21,8 @@ reloki_model_test(test_estimator_allocations)
 reloki_model_test(test_estimation_settings)
 reloki_model_test(test_config_file)
 reloki_model_test(test_sweep_grid)
+# The round numbers of scales: chart ticks, the 3D view's enlargement.
+reloki_model_test(test_nice_numbers)
 # Tracks against the truth: RMS and the lag search (reloki track).
 reloki_model_test(test_track_comparison)
 reloki_model_test(test_config_checks)
