@@ -3,6 +3,7 @@
 #include <QChart>
 #include <QLineSeries>
 #include <QPen>
+#include <QScatterSeries>
 #include <QValueAxis>
 
 namespace reloki {
@@ -18,6 +19,10 @@ TraceSeries::~TraceSeries()
         m_chart->removeSeries(series);
         delete series;
     }
+    if (m_dots) {
+        m_chart->removeSeries(m_dots);
+        delete m_dots;
+    }
 }
 
 QPen TraceSeries::pen() const
@@ -32,6 +37,8 @@ void TraceSeries::setColour(const QColor &colour)
     m_colour = colour;
     for (QLineSeries *series : m_series)
         series->setPen(pen());
+    if (m_dots)
+        m_dots->setColor(colour);
 }
 
 QLineSeries *TraceSeries::seriesAt(int index)
@@ -51,23 +58,46 @@ QLineSeries *TraceSeries::seriesAt(int index)
     return m_series[static_cast<std::size_t>(index)];
 }
 
+QScatterSeries *TraceSeries::dots()
+{
+    if (!m_dots) {
+        m_dots = new QScatterSeries(m_chart);
+        m_dots->setObjectName(m_name + QStringLiteral("Dots"));
+        m_dots->setName(m_name);
+        m_dots->setMarkerShape(QScatterSeries::MarkerShapeCircle);
+        m_dots->setMarkerSize(kDotSizePx);
+        m_dots->setColor(m_colour);
+        m_dots->setPen(Qt::NoPen);
+        m_dots->setUseOpenGL(m_useOpenGl);
+        m_dots->setVisible(m_visible);
+        m_chart->addSeries(m_dots);
+        m_dots->attachAxis(m_xAxis);
+        m_dots->attachAxis(m_yAxis);
+    }
+    return m_dots;
+}
+
 void TraceSeries::setRuns(const std::vector<MinMaxDecimator::Run> &runs)
 {
-    const int count = std::min(static_cast<int>(runs.size()), kMaxSeries);
-    for (int i = 0; i < count; ++i) {
-        QList<QPointF> points = runs[static_cast<std::size_t>(i)];
-        if (i == kMaxSeries - 1) {
-            for (std::size_t rest = static_cast<std::size_t>(count); rest < runs.size(); ++rest)
-                points.append(runs[rest]);
+    m_drawn.clear();
+    QList<QPointF> dotPoints;
+    int lines = 0;
+    for (const MinMaxDecimator::Run &run : runs) {
+        // A lone sample draws no line; a run beyond the pool must not join
+        // another: both are dots.
+        if (run.size() >= 2 && lines < kMaxSeries) {
+            seriesAt(lines)->replace(run);
+            m_drawn.push_back({false, lines++, static_cast<int>(run.size())});
+        } else {
+            m_drawn.push_back({true, static_cast<int>(dotPoints.size()), static_cast<int>(run.size())});
+            dotPoints.append(run);
         }
-        QLineSeries *series = seriesAt(i);
-        // A lone point draws no line: show it as a marker instead.
-        series->setPointsVisible(points.size() == 1);
-        series->replace(points);
     }
-    for (int i = count; i < m_runsInUse; ++i)
+    for (int i = lines; i < m_linesInUse; ++i)
         m_series[static_cast<std::size_t>(i)]->clear();
-    m_runsInUse = count;
+    m_linesInUse = lines;
+    if (m_dots || !dotPoints.isEmpty())
+        dots()->replace(dotPoints);
 }
 
 void TraceSeries::setVisible(bool visible)
@@ -75,13 +105,18 @@ void TraceSeries::setVisible(bool visible)
     m_visible = visible;
     for (QLineSeries *series : m_series)
         series->setVisible(visible);
+    if (m_dots)
+        m_dots->setVisible(visible);
 }
 
 QList<QPointF> TraceSeries::drawnPoints() const
 {
+    // In the runs' order, whether drawn as lines or as dots.
+    const QList<QPointF> dotPoints = m_dots ? m_dots->points() : QList<QPointF>();
     QList<QPointF> points;
-    for (int i = 0; i < m_runsInUse; ++i)
-        points.append(m_series[static_cast<std::size_t>(i)]->points());
+    for (const DrawnRun &run : m_drawn)
+        points.append(run.asDots ? dotPoints.mid(run.first, run.count)
+                                 : m_series[static_cast<std::size_t>(run.first)]->points());
     return points;
 }
 

@@ -11,6 +11,7 @@
 
 class QChart;
 class QLineSeries;
+class QScatterSeries;
 class QPen;
 class QValueAxis;
 
@@ -18,8 +19,11 @@ namespace reloki {
 
 /// One logical trace of a live chart drawn as several QLineSeries, one per
 /// unbroken run, because a QLineSeries joins every point it holds: a gap
-/// (reboot, silence, NaN) must stay a gap. The series are pooled, so a
-/// refresh replaces points and never recreates series.
+/// (reboot, silence, NaN) must stay a gap. A lone sample between two gaps
+/// (frequent when a few percent of the RPPs are lost) is a dot, so sparse
+/// data stays readable, and so are the runs beyond the pool of lines: never
+/// a line across a gap. The series are pooled, so a refresh replaces
+/// points and never recreates series.
 class TraceSeries {
 public:
     TraceSeries(QChart *chart, QValueAxis *xAxis, QValueAxis *yAxis, const QColor &colour, const QString &name,
@@ -39,14 +43,25 @@ public:
 
     /// What is drawn, run after run (tests).
     QList<QPointF> drawnPoints() const;
-    int drawnRunCount() const { return m_runsInUse; }
+    int drawnRunCount() const { return static_cast<int>(m_drawn.size()); }
+
+    /// The diameter of a lone sample's dot, in pixels.
+    static constexpr double kDotSizePx = 5.0;
 
 private:
     /// More runs than this in view are rare (a neighbour flapping in and out
-    /// of NaN); the rest share the last series rather than vanish.
+    /// of NaN); the rest are drawn as dots.
     static constexpr int kMaxSeries = 48;
 
+    /// Where a run went: a line of the pool, or dots from `first` on.
+    struct DrawnRun {
+        bool asDots;
+        int first; ///< the line's index, or the first dot's
+        int count;
+    };
+
     QLineSeries *seriesAt(int index);
+    QScatterSeries *dots();
     QPen pen() const;
 
     QChart *m_chart;
@@ -56,8 +71,10 @@ private:
     QString m_name;
     bool m_useOpenGl;
     bool m_visible = true;
-    int m_runsInUse = 0;
+    int m_linesInUse = 0;
+    std::vector<DrawnRun> m_drawn;
     std::vector<QLineSeries *> m_series; ///< owned by the chart
+    QScatterSeries *m_dots = nullptr;    ///< owned by the chart, made on first use
 };
 
 } // namespace reloki

@@ -12,10 +12,12 @@
 #include <QLabel>
 #include <QLineSeries>
 #include <QMenu>
+#include <QScatterSeries>
 #include <QTest>
 #include <QToolButton>
 #include <QWheelEvent>
 
+#include <algorithm>
 #include <memory>
 
 using namespace reloki;
@@ -81,6 +83,7 @@ private slots:
     void wheelZoomLeavesLiveUntilJumpToLive();
     void aRebootIsAGap();
     void missedRppsAreAGapNotALine();
+    void sparseDataShowsEverySampleAndNoLineAcrossALoss();
     void noRawIqIsAGap();
     void aWrapBreaksTheLineInsteadOfCrossingThePlot();
     void drawsTheThresholdAtPlusAndMinus();
@@ -269,6 +272,81 @@ void TestPairPhaseChart::missedRppsAreAGapNotALine()
     seq = static_cast<std::uint16_t>(seq - 500);
     send(50);
     QCOMPARE(f.chart.drawnRunCount(0), 2);
+}
+
+void TestPairPhaseChart::sparseDataShowsEverySampleAndNoLineAcrossALoss()
+{
+    // 10 % of the RPPs lost, over a 30 s window: in every 20 RPPs, one lost
+    // after 16, one after the next, so each block leaves a lone sample
+    // between two losses; 75 blocks make more lines than a trace pools.
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    auto *window = f.chart.findChild<QDoubleSpinBox *>(QStringLiteral("pairPhaseWindow"));
+    QVERIFY(window);
+    window->selectAll();
+    QTest::keyClicks(window, QStringLiteral("30"));
+    QTest::keyClick(window, Qt::Key_Enter);
+    QCOMPARE(f.chart.windowSeconds(), 30.0);
+    std::vector<qint64> lostUs;
+    std::vector<qint64> loneUs;
+    std::uint16_t seq = 0;
+    for (int block = 0; block < 75; ++block) {
+        for (int i = 0; i < 20; ++i, ++seq) {
+            f.now += kStepUs;
+            if (i == 16 || i == 18) {
+                lostUs.push_back(f.now);
+                continue;
+            }
+            if (i == 17)
+                loneUs.push_back(f.now);
+            NeighbourSample sample = sampleAt(0, 1, f.now, 30.0, 10.0, 2.0);
+            sample.rppSeq = seq;
+            f.state.addSample(sample);
+        }
+    }
+    f.chart.refresh(f.state.snapshot(f.now, 0));
+    const QChart *qchart = f.chart.chartView()->chart();
+    const double xMin = f.chart.timeRange().first;
+    const double xMax = f.chart.timeRange().second;
+    const auto seconds = [&](qint64 hostUs) { return xMax - static_cast<double>(f.now - hostUs) / 1e6; };
+
+    // The gap rule holds for every line drawn: none joins samples across a
+    // lost RPP.
+    for (const QList<QPointF> &line : drawnLines(f.chart, 0)) {
+        for (qsizetype i = 1; i < line.size(); ++i) {
+            for (const qint64 lost : lostUs) {
+                const double t = seconds(lost);
+                QVERIFY2(!(line[i - 1].x() < t && t < line[i].x()),
+                         qPrintable(QStringLiteral("a line from %1 s to %2 s crosses the RPP lost at %3 s")
+                                        .arg(line[i - 1].x())
+                                        .arg(line[i].x())
+                                        .arg(t)));
+            }
+        }
+    }
+    // Every lone sample in view is drawn as a dot a user can see: a marker
+    // of its pair's colour, at least 4 px across.
+    std::vector<QPointF> dots;
+    for (QAbstractSeries *series : qchart->series()) {
+        auto *scatter = qobject_cast<QScatterSeries *>(series);
+        if (scatter && scatter->objectName().startsWith(QStringLiteral("pairPhase0")) && scatter->isVisible()) {
+            QVERIFY(scatter->markerSize() >= 4.0);
+            QCOMPARE(scatter->color().rgb(), PairPhaseChart::pairColour(0).rgb());
+            const QList<QPointF> points = scatter->points();
+            dots.insert(dots.end(), points.begin(), points.end());
+        }
+    }
+    int inView = 0;
+    for (const qint64 lone : loneUs) {
+        const double t = seconds(lone);
+        if (t < xMin)
+            continue;
+        ++inView;
+        const bool drawn =
+            std::any_of(dots.begin(), dots.end(), [t](const QPointF &p) { return std::abs(p.x() - t) < 1e-3; });
+        QVERIFY2(drawn, qPrintable(QStringLiteral("the lone sample at %1 s is no dot").arg(t)));
+    }
+    QVERIFY(inView > 40);
 }
 
 void TestPairPhaseChart::noRawIqIsAGap()
