@@ -13,7 +13,7 @@ namespace reloki {
 namespace {
 
 constexpr int kMargin = 8;
-constexpr int kAxisLeft = 44;   // elevation labels
+constexpr int kAxisLeft = 62;   // the elevation axis's name and labels
 constexpr int kAxisBottom = 30; // azimuth labels and the axis name
 constexpr int kTitleHeight = 18;
 constexpr int kBarWidth = 16;
@@ -554,6 +554,21 @@ void CovarianceHeatmap::drawPanel(QPainter &painter, const Panel &panel) const
         painter.drawText(QRect(panel.plot.left(), panel.plot.bottom() + 15, panel.plot.width(), 14), Qt::AlignHCenter,
                          tr("azimuth (pan), deg"));
     }
+    if (!small || &panel == &m_panels.front())
+        drawElevationName(painter, panel);
+    painter.restore();
+}
+
+void CovarianceHeatmap::drawElevationName(QPainter &painter, const Panel &panel) const
+{
+    const int height = painter.fontMetrics().height();
+    QString name = tr("elevation (tilt), deg");
+    if (painter.fontMetrics().horizontalAdvance(name) > panel.plot.height())
+        name = tr("tilt, deg");
+    painter.save();
+    painter.translate(panel.plot.left() - kAxisLeft + 2 + height, panel.plot.center().y());
+    painter.rotate(-90.0);
+    painter.drawText(QRect(-panel.plot.height() / 2, -height, panel.plot.height(), height), Qt::AlignCenter, name);
     painter.restore();
 }
 

@@ -119,6 +119,8 @@ private:
     std::optional<QColor> colourOfHit(const Hit &hit, const std::optional<std::pair<double, double>> &limits) const;
     void drawPanel(QPainter &painter, const Panel &panel) const;
     void drawColourBar(QPainter &painter) const;
+    /// The elevation axis's name, upright along the left of `panel`.
+    void drawElevationName(QPainter &painter, const Panel &panel) const;
     void drawComparisonLegend(QPainter &painter) const;
 
     std::vector<CellFigures> m_figures;

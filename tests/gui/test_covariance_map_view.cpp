@@ -7,6 +7,7 @@
 #include "CovarianceMapView.h"
 
 #include <QFile>
+#include <QFontMetrics>
 #include <QImage>
 #include <QProcess>
 #include <QSignalSpy>
@@ -70,6 +71,7 @@ private slots:
     void hoverNamesTheCellItsValueAndCount();
     void emptyCellsStayEmptyAndScalesChangeTheColours();
     void everyRangeSideBySide();
+    void bothAxesAreNamed();
     void comparesTwoArraysInThePapersColours();
     void csvExportIsWhatTheCommandLineWrites();
     void aFileThatIsNoSweepIsAClearErrorAndTheMapStays();
@@ -229,6 +231,32 @@ void TestCovarianceMapView::everyRangeSideBySide()
     heatmap.setMap({cellWith(2.5, 0, 0, 5, 1.0), cellWith(4.5, 0, 0, 5, 1.0)});
     QCOMPARE(heatmap.rangeIndex(), 0);
     QCOMPARE(heatmap.ranges()[std::size_t(heatmap.rangeIndex())], 2.5);
+}
+
+void TestCovarianceMapView::bothAxesAreNamed()
+{
+    // Left of the elevation tick labels (at most "-90") the axis's name
+    // stands, as the azimuth's stands under its labels.
+    CovarianceHeatmap heatmap;
+    heatmap.resize(900, 500);
+    std::vector<CellFigures> cells;
+    for (double pan = -90.0; pan <= 90.0; pan += 45.0)
+        for (double tilt = -60.0; tilt <= 60.0; tilt += 30.0)
+            cells.push_back(cellWith(1.5, pan, tilt, 5, 1.0 + pan / 90.0));
+    heatmap.setMap(cells);
+    const QImage image = heatmap.grab().toImage();
+    QRect plot;
+    for (const CellFigures &figures : cells)
+        plot = plot.united(*heatmap.cellRect(figures.cell));
+    const int tickLabels = QFontMetrics(heatmap.font()).horizontalAdvance(QStringLiteral("-90")) + 8;
+    const QRect name(0, plot.top(), plot.left() - tickLabels, plot.height());
+    QVERIFY2(name.width() >= 8, qPrintable(QStringLiteral("%1 px left of the labels").arg(name.width())));
+    const int background = qGray(image.pixel(1, plot.center().y()));
+    int ink = 0;
+    for (int y = name.top(); y <= name.bottom(); ++y)
+        for (int x = name.left(); x <= name.right(); ++x)
+            ink += std::abs(qGray(image.pixel(x, y)) - background) > 80;
+    QVERIFY2(ink > 40, qPrintable(QStringLiteral("%1 pixel(s) of text left of the elevation labels").arg(ink)));
 }
 
 void TestCovarianceMapView::comparesTwoArraysInThePapersColours()
