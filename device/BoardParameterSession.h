@@ -4,6 +4,7 @@
 #include "EstimationSettings.h"
 #include "ParameterClient.h"
 #include "ParameterSchema.h"
+#include "ParameterWrites.h"
 
 #include <QObject>
 #include <QString>
@@ -17,12 +18,6 @@
 namespace reloki {
 
 class Link;
-
-/// One value to write, already parsed and validated.
-struct ParameterWrite {
-    const ParameterSpec *spec = nullptr;
-    ParameterValue value;
-};
 
 /// One board and its ParameterClient on the caller's thread, for a program
 /// that talks to a single board directly, with no pipeline (the `reloki`

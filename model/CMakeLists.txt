@@ -31,6 +31,7 @@ add_library(reloki_model STATIC
   NiceNumbers.h
   OutputFile.h OutputFile.cpp
   ParameterSchema.h ParameterSchema.cpp
+  ParameterWrites.h ParameterWrites.cpp
   Result.h
   SoftwareRenderer.h
 )

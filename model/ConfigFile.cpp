@@ -441,4 +441,52 @@ ConfigDiff diffConfigFiles(const ConfigFile &a, const ConfigFile &b)
     return diffSides(a.parameters, a.unknownParameters, b, false);
 }
 
+std::vector<std::string> schemaMisfits(const ParameterValues &values)
+{
+    std::vector<std::string> misfits;
+    for (const auto &[name, value] : values) {
+        if (const ParameterSpec *spec = ParameterSchema::board().find(name)) {
+            if (const std::optional<ParameterError> refused = ParameterSchema::validateValue(*spec, value))
+                misfits.push_back(refused->message);
+        }
+    }
+    return misfits;
+}
+
+std::vector<std::string> configFileMismatches(const ConfigFile &file, const std::string &name,
+                                              std::optional<std::int32_t> boardId,
+                                              const std::optional<std::string> &firmware,
+                                              const ParameterValues &boardValues)
+{
+    std::vector<std::string> found;
+    if (boardId && file.boardId && *file.boardId != *boardId)
+        found.push_back(name + " is for board " + std::to_string(*file.boardId) + "; this is board " +
+                        std::to_string(*boardId));
+    if (firmware && !file.firmware.empty() && file.firmware != *firmware)
+        found.push_back(name + " is from firmware " + file.firmware + "; the board runs " + *firmware);
+    if (const auto version = boardValues.find("board.schema_version");
+        version != boardValues.end() && version->second != ParameterValue{file.schemaVersion})
+        found.push_back("the board reports another parameter schema version than the file's " +
+                        std::to_string(file.schemaVersion));
+    return found;
+}
+
+std::vector<std::string> configFilesMismatches(const ConfigFile &a, const ConfigFile &b)
+{
+    const auto boardText = [](const std::optional<std::int32_t> &id) {
+        return id ? std::to_string(*id) : std::string("none");
+    };
+    const auto firmwareText = [](const std::string &firmware) {
+        return firmware.empty() ? std::string("(absent)") : firmware;
+    };
+    std::vector<std::string> found;
+    if (a.boardId != b.boardId)
+        found.push_back("the files are for different boards (" + boardText(a.boardId) + " and " + boardText(b.boardId) +
+                        ")");
+    if (a.firmware != b.firmware)
+        found.push_back("the files are from different firmware (" + firmwareText(a.firmware) + " and " +
+                        firmwareText(b.firmware) + ")");
+    return found;
+}
+
 } // namespace reloki

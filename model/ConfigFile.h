@@ -41,6 +41,10 @@ struct ConfigFile {
 /// derived from the values (omitted when they do not make a valid array).
 /// Values of names the schema does not know go to unknownParameters.
 ConfigFile makeConfigFile(const ParameterValues &values, std::optional<std::int32_t> boardId, std::string firmware);
+/// Why each of a board's values that its schema parameter's type or limits
+/// refuse does not fit, in name order (names the schema does not know
+/// are makeConfigFile's unknownParameters).
+std::vector<std::string> schemaMisfits(const ParameterValues &values);
 
 /// The file's JSON text: keys sorted, one parameter per line, reals as the
 /// shortest text that reads back as the same double, enums by name.
@@ -102,5 +106,16 @@ ConfigDiff diffConfig(const ParameterValues &board, const ConfigFile &file);
 /// File A against file B, both ways (a parameter only in A is Missing,
 /// only in B is Changed or Unknown).
 ConfigDiff diffConfigFiles(const ConfigFile &a, const ConfigFile &b);
+
+/// What says that a file was made on another board than the one it goes
+/// to, one sentence each naming the file as `name`: another board id or
+/// firmware than the board's (nullopt: the board did not say), another
+/// parameter schema version than the board's board.schema_version.
+std::vector<std::string> configFileMismatches(const ConfigFile &file, const std::string &name,
+                                              std::optional<std::int32_t> boardId,
+                                              const std::optional<std::string> &firmware,
+                                              const ParameterValues &boardValues);
+/// Two files of different boards or firmware, one sentence each.
+std::vector<std::string> configFilesMismatches(const ConfigFile &a, const ConfigFile &b);
 
 } // namespace reloki

@@ -6,6 +6,7 @@
 #include "ConfigDocument.h"
 #include "Direction.h"
 #include "ParameterService.h"
+#include "ParameterWrites.h"
 
 #include <QButtonGroup>
 #include <QCheckBox>
@@ -504,15 +505,10 @@ void CalibrationWizard::writeBiases()
 {
     if (!m_result || m_captureSlot < 0)
         return;
-    const ParameterSchema &schema = ParameterSchema::board();
     const std::vector<std::pair<std::string, ParameterValue>> writes = calibrationWrites(*m_result);
-    // All or nothing: a value beyond the schema's limits means the setup,
-    // not the board, is off.
-    for (const auto &[name, value] : writes) {
-        if (const std::optional<ParameterError> refused = schema.validate(name, value)) {
-            m_writeStatus->setText(tr("Not written: %1").arg(QString::fromStdString(refused->message)));
-            return;
-        }
+    if (const Result<std::vector<ParameterWrite>> checked = checkedParameterWrites(writes); !checked) {
+        m_writeStatus->setText(tr("Not written: %1").arg(QString::fromStdString(checked.error())));
+        return;
     }
     m_writes = writes;
     m_outcomeByName.clear();

@@ -26,6 +26,8 @@ reloki_model_test(test_nice_numbers)
 # Tracks against the truth: RMS and the lag search (reloki track).
 reloki_model_test(test_track_comparison)
 reloki_model_test(test_config_checks)
+# Typed and computed values checked before a board is written.
+reloki_model_test(test_parameter_writes)
 reloki_model_test(test_covariance_map)
 reloki_model_test(test_neighbour_tracker)
 reloki_model_test(test_ml_bearing_estimator)

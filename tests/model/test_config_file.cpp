@@ -336,6 +336,40 @@ TEST(ConfigFile, DiffOfTwoFilesGoesBothWays)
     EXPECT_EQ(diffConfigFiles(*a, *a).unchanged, 2u);
 }
 
+TEST(ConfigFile, ABoardsValuesThatTheSchemaRefusesAreNamed)
+{
+    ParameterValues values = defaults();
+    EXPECT_TRUE(schemaMisfits(values).empty());
+    values["pdoa.threshold_deg"] = 10.0;
+    values["x.future"] = 1.0; // not the schema's: no misfit
+    const std::vector<std::string> misfits = schemaMisfits(values);
+    ASSERT_EQ(misfits.size(), 1U);
+    EXPECT_NE(misfits[0].find("pdoa.threshold_deg"), std::string::npos) << misfits[0];
+}
+
+TEST(ConfigFile, AFileOfAnotherBoardFirmwareOrSchemaIsToldApart)
+{
+    ConfigFile file;
+    file.boardId = 3;
+    file.firmware = "1.2.0";
+    ParameterValues board{{"board.schema_version", std::int32_t{ParameterSchema::kVersion}}};
+    EXPECT_TRUE(configFileMismatches(file, "a.json", 3, std::string("1.2.0"), board).empty());
+    // A board that did not say, or a file written offline, is no mismatch.
+    EXPECT_TRUE(configFileMismatches(file, "a.json", std::nullopt, std::nullopt, {}).empty());
+
+    board["board.schema_version"] = std::int32_t{ParameterSchema::kVersion + 1};
+    EXPECT_EQ(configFileMismatches(file, "a.json", 4, std::string("1.3.0"), board),
+              (std::vector<std::string>{"a.json is for board 3; this is board 4",
+                                        "a.json is from firmware 1.2.0; the board runs 1.3.0",
+                                        "the board reports another parameter schema version than the file's 1"}));
+
+    ConfigFile other;
+    EXPECT_TRUE(configFilesMismatches(file, file).empty());
+    EXPECT_EQ(configFilesMismatches(file, other),
+              (std::vector<std::string>{"the files are for different boards (3 and none)",
+                                        "the files are from different firmware (1.2.0 and (absent))"}));
+}
+
 TEST(ConfigFile, NegativeZeroWritesAsZeroSoASavedFileLoadsToTheSameText)
 {
     // Found by fuzz_config_file: "-0" in the array section was written as
