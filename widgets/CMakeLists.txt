@@ -11,6 +11,7 @@ add_library(reloki_widgets STATIC
   NeighbourTable.h NeighbourTable.cpp
   TimeChartView.h TimeChartView.cpp
   TraceSeries.h TraceSeries.cpp
+  ReadableAxis.h ReadableAxis.cpp
   TableStyle.h
   RollingWindow.h RollingWindow.cpp
   ElidedLabel.h ElidedLabel.cpp

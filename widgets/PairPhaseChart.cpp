@@ -4,6 +4,7 @@
 #include "ElidedLabel.h"
 #include "FlowLayout.h"
 #include "MinMaxDecimator.h"
+#include "ReadableAxis.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
 
@@ -66,16 +67,12 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
     m_chart->layout()->setContentsMargins(0, 0, 0, 0);
     m_chart->setBackgroundRoundness(0);
     m_timeAxis->setObjectName(QStringLiteral("pairPhaseTimeAxis"));
-    m_timeAxis->setTitleText(tr("time (s)"));
-    m_timeAxis->setLabelFormat(QStringLiteral("%.1f"));
-    m_timeAxis->setTickCount(6);
     m_phaseAxis->setObjectName(QStringLiteral("pairPhaseAxis"));
-    m_phaseAxis->setTitleText(tr("phase difference (deg)"));
     m_phaseAxis->setRange(-180.0, 180.0);
-    m_phaseAxis->setTickCount(9);
-    m_phaseAxis->setLabelFormat(QStringLiteral("%.0f"));
     m_chart->addAxis(m_timeAxis, Qt::AlignBottom);
     m_chart->addAxis(m_phaseAxis, Qt::AlignLeft);
+    new ReadableAxis(m_chart, m_timeAxis, tr("s"));
+    new ReadableAxis(m_chart, m_phaseAxis, QStringLiteral("\u00b0"), ReadableAxis::Steps::Degrees);
     for (QLineSeries *line : {m_thresholdUpper, m_thresholdLower}) {
         QPen pen(QColor(120, 120, 120));
         pen.setStyle(Qt::DashLine);

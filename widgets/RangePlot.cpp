@@ -1,5 +1,7 @@
 #include "RangePlot.h"
 
+#include "NiceNumbers.h"
+#include "ReadableAxis.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
 
@@ -20,8 +22,6 @@ namespace {
 /// The range buffer outlives the state's retention while frozen, not forever.
 constexpr std::size_t kMaxRanges = 120'000;
 constexpr double kMinRangeSpanM = 0.5;
-constexpr double kTickSpacingPx = 26.0;
-constexpr int kMaxRangeTicks = 6;
 constexpr double kRangeLimitM = 10'000.0;
 
 QString metres(double value)
@@ -35,19 +35,12 @@ RangePlot::RangePlot(const StationState &state, RollingWindow &window, QWidget *
     : TimePlot(window, QStringLiteral("rangeTimeAxis")), m_state(state)
 {
     m_axis->setObjectName(QStringLiteral("rangeAxis"));
-    m_axis->setTitleText(tr("range (m)"));
-    m_axis->setLabelFormat(QStringLiteral("%.2f"));
-    m_axis->setTickCount(6);
     m_chart->addAxis(m_timeAxis, Qt::AlignBottom);
     m_chart->addAxis(m_axis, Qt::AlignLeft);
     m_axis->setRange(m_minM, m_maxM);
+    new ReadableAxis(m_chart, m_axis, tr("m"));
 
     createView(QStringLiteral("rangeView"), QStringLiteral("range"), host);
-    // As many range ticks as the plot's height leaves room for: Qt Charts
-    // elides labels that would touch to "...".
-    connect(m_chart, &QChart::plotAreaChanged, this, [this](const QRectF &plot) {
-        m_axis->setTickCount(std::clamp(static_cast<int>(plot.height() / kTickSpacingPx) + 1, 2, kMaxRangeTicks));
-    });
 }
 
 RangePlot::~RangePlot() = default;
@@ -152,7 +145,12 @@ void RangePlot::updateAxis()
         return; // nothing in view: keep the last scale rather than jump
     const double centre = (low + high) / 2.0;
     const double span = std::max((high - low) * 1.1, kMinRangeSpanM);
-    m_axis->setRange(centre - span / 2.0, centre + span / 2.0);
+    // Out to round numbers, so that the axis moves in steps rather than
+    // with every sample, and never below zero: a range is a distance.
+    const double grid = niceNumberAtLeast(span / 10.0);
+    const double bottom = std::max(0.0, std::floor((centre - span / 2.0) / grid) * grid);
+    const double top = std::ceil((centre + span / 2.0) / grid) * grid;
+    m_axis->setRange(bottom, std::max(top, bottom + kMinRangeSpanM));
 }
 
 void RangePlot::updateValue()

@@ -1,6 +1,7 @@
 #include "RatePlot.h"
 
 #include "FlowLayout.h"
+#include "ReadableAxis.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
 
@@ -37,16 +38,11 @@ QString hertz(double value)
 RatePlot::RatePlot(RollingWindow &window, NeighbourColours colours, QWidget *host)
     : TimePlot(window, QStringLiteral("rateTimeAxis")), m_host(host), m_colours(std::move(colours))
 {
-    m_timeAxis->setTitleText(tr("time (s)"));
     m_axis->setObjectName(QStringLiteral("rateAxis"));
-    // A short title and three ticks: the plot is short, and Qt Charts
-    // elides what does not fit to "...".
-    m_axis->setTitleText(tr("rate (Hz)"));
-    m_axis->setLabelFormat(QStringLiteral("%.0f"));
-    m_axis->setTickCount(3);
     m_chart->addAxis(m_timeAxis, Qt::AlignBottom);
     m_chart->addAxis(m_axis, Qt::AlignLeft);
     m_axis->setRange(0.0, 10.0);
+    new ReadableAxis(m_chart, m_axis, tr("Hz"));
 
     createView(QStringLiteral("rateView"), QStringLiteral("rpp-rate"), host);
 }
@@ -57,7 +53,11 @@ QLayout *RatePlot::createLegend()
 {
     m_legend = new FlowLayout;
     m_legend->setContentsMargins(0, 0, 0, 0);
-    m_legend->addWidget(new QLabel(tr("Rates:"), m_host));
+    auto *heading = new QLabel(tr("Rates:"), m_host);
+    heading->setObjectName(QStringLiteral("rateLegendHeading"));
+    heading->setToolTip(tr("Each neighbour's RPP rate over the last 5 s, in its colour; untick one to hide its "
+                           "trace"));
+    m_legend->addWidget(heading);
     return m_legend;
 }
 

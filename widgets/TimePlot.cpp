@@ -1,5 +1,6 @@
 #include "TimePlot.h"
 
+#include "ReadableAxis.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
 
@@ -19,14 +20,13 @@ TimePlot::TimePlot(RollingWindow &window, const QString &timeAxisName)
     m_chart->layout()->setContentsMargins(0, 0, 0, 0);
     m_chart->setBackgroundRoundness(0);
     m_timeAxis->setObjectName(timeAxisName);
-    m_timeAxis->setLabelFormat(QStringLiteral("%.1f"));
-    m_timeAxis->setTickCount(7);
 }
 
 TimePlot::~TimePlot() = default;
 
 void TimePlot::createView(const QString &name, const QString &exportName, QWidget *host)
 {
+    new ReadableAxis(m_chart, m_timeAxis, tr("s"));
     m_view = new TimeChartView(m_chart, m_timeAxis, host);
     m_view->setObjectName(name);
     // Range and rate share a dock: both fit the bottom of a 768-pixel screen.

@@ -79,6 +79,7 @@ private slots:
     void rangeFollowsTheSelectedNeighbour();
     void twrFailuresAndRebootsAreGaps();
     void autoscalesUnlessFixed();
+    void theRangeAxisStartsAtZeroNearTheBoard();
     void freezeStopsRedrawsWhileDataBuffers();
     void ratesAppearPerNeighbour();
     void rateLegendTogglesAndShowsValues();
@@ -194,6 +195,26 @@ void TestRangeRateChart::autoscalesUnlessFixed()
     fixed->click();
     f.stream(0.5);
     QVERIFY(f.chart.rangeAxisRange().second < 4.0);
+}
+
+void TestRangeRateChart::theRangeAxisStartsAtZeroNearTheBoard()
+{
+    // A neighbour passing within centimetres of the board: a range is never
+    // negative, and neither is its axis.
+    Fixture f;
+    const NeighbourKey close{0, 7};
+    f.selection.select(close);
+    for (int i = 0; i < 200; ++i) {
+        f.now += kStepUs;
+        f.state.addSample(sampleAt(0, 7, f.now, 10.0, 5.0, 0.05 + 0.002 * i));
+        if (i % 2 == 0)
+            f.refresh();
+    }
+    f.refresh();
+    QVERIFY(!f.chart.drawnRangePoints().isEmpty());
+    const auto [low, high] = f.chart.rangeAxisRange();
+    QCOMPARE(low, 0.0);
+    QVERIFY2(high >= 0.45 && high <= 1.0, qPrintable(QString::number(high)));
 }
 
 void TestRangeRateChart::freezeStopsRedrawsWhileDataBuffers()

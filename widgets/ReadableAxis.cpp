@@ -1,0 +1,94 @@
+#include "ReadableAxis.h"
+
+#include "NiceNumbers.h"
+
+#include <QChart>
+#include <QFontMetricsF>
+#include <QValueAxis>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+namespace reloki {
+
+namespace {
+
+/// Qt Charts gives each label its share of the axis less this on each side.
+constexpr double kLabelPaddingPx = 4.0;
+/// Space between two labels, so that they read as two.
+constexpr double kLabelGapPx = 6.0;
+/// Angle steps past 10 degrees: the ones a protractor has.
+constexpr std::array<double, 6> kDegreeSteps{15.0, 30.0, 45.0, 90.0, 180.0, 360.0};
+
+} // namespace
+
+ReadableAxis::ReadableAxis(QChart *chart, QValueAxis *axis, const QString &unit, Steps steps)
+    : QObject(chart), m_chart(chart), m_axis(axis), m_unit(unit), m_steps(steps)
+{
+    m_axis->setTickType(QValueAxis::TicksDynamic);
+    m_axis->setTickAnchor(0.0);
+    m_axis->setTitleVisible(false); // the unit is on every label
+    connect(m_axis, &QValueAxis::rangeChanged, this, &ReadableAxis::update);
+    connect(m_axis, &QValueAxis::labelsFontChanged, this, &ReadableAxis::update);
+    connect(m_chart, &QChart::plotAreaChanged, this, &ReadableAxis::update);
+    update();
+}
+
+double ReadableAxis::stepFor(double span, int labels, Steps steps)
+{
+    const double raw = span / std::max(1, labels - 1);
+    if (steps == Steps::Degrees && raw > 10.0) {
+        const auto it = std::find_if(kDegreeSteps.begin(), kDegreeSteps.end(), [raw](double s) { return s >= raw; });
+        if (it != kDegreeSteps.end())
+            return *it;
+    }
+    return niceNumberAtLeast(raw);
+}
+
+QString ReadableAxis::formatFor(double step) const
+{
+    const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+    QString format = QStringLiteral("%.%1f").arg(decimals);
+    if (!m_unit.isEmpty())
+        format += (m_steps == Steps::Degrees ? QString() : QStringLiteral(" ")) + m_unit;
+    return format;
+}
+
+double ReadableAxis::labelRoom(const QString &format) const
+{
+    const QFontMetricsF metrics(m_axis->labelsFont());
+    if (m_axis->orientation() == Qt::Vertical)
+        return metrics.height() + 2.0 * kLabelPaddingPx + kLabelGapPx;
+    double widest = 0.0;
+    for (const double value :
+         {m_axis->min(), m_axis->max(), -std::max(std::abs(m_axis->min()), std::abs(m_axis->max()))})
+        widest = std::max(widest, metrics.horizontalAdvance(QString::asprintf(qPrintable(format), value)));
+    return widest + 2.0 * kLabelPaddingPx + kLabelGapPx;
+}
+
+void ReadableAxis::update()
+{
+    if (m_updating)
+        return;
+    const double span = m_axis->max() - m_axis->min();
+    const QRectF plot = m_chart->plotArea();
+    const double length = m_axis->orientation() == Qt::Vertical ? plot.height() : plot.width();
+    if (!(span > 0.0) || !std::isfinite(span) || !(length > 0.0))
+        return;
+    m_updating = true;
+    // A label's width depends on the decimals, which depend on the step.
+    QString format = m_axis->labelFormat();
+    double step = m_step;
+    for (int pass = 0; pass < 2; ++pass) {
+        const int labels = static_cast<int>(length / labelRoom(format));
+        step = stepFor(span, labels, m_steps);
+        format = formatFor(step);
+    }
+    m_step = step;
+    m_axis->setTickInterval(step);
+    m_axis->setLabelFormat(format);
+    m_updating = false;
+}
+
+} // namespace reloki
