@@ -1,4 +1,4 @@
-#include "AccuracyCommand.h"
+#include "Commands.h"
 
 #include "AccuracyReport.h"
 #include "Angles.h"

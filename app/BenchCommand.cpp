@@ -1,4 +1,4 @@
-#include "BenchCommand.h"
+#include "Commands.h"
 
 #include "BenchFigures.h"
 #include "CliCommon.h"

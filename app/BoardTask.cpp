@@ -110,20 +110,4 @@ void printWarning(const QString &command, const QString &message)
     printError(command, QStringLiteral("warning: ") + message);
 }
 
-QCommandLineOption portOption()
-{
-    return QCommandLineOption(QStringLiteral("port"), QStringLiteral("Serial port or path of the board."),
-                              QStringLiteral("PORT"));
-}
-
-std::optional<QString> requiredPort(const QCommandLineParser &parser, const QCommandLineOption &portOption,
-                                    const QString &command)
-{
-    if (!parser.isSet(portOption) || parser.value(portOption).isEmpty()) {
-        printError(command, QStringLiteral("--port PORT is required"));
-        return std::nullopt;
-    }
-    return parser.value(portOption);
-}
-
 } // namespace reloki::cli

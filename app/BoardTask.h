@@ -2,13 +2,10 @@
 
 #include "BoardParameterSession.h"
 
-#include <QCommandLineOption>
-#include <QCommandLineParser>
 #include <QObject>
 #include <QString>
 
 #include <functional>
-#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,11 +55,5 @@ private:
 void printLine(const QString &line);
 /// "reloki <command>: warning: <message>" on stderr.
 void printWarning(const QString &command, const QString &message);
-
-/// --port PORT.
-QCommandLineOption portOption();
-/// The --port value; nullopt (reported) when it is missing.
-std::optional<QString> requiredPort(const QCommandLineParser &parser, const QCommandLineOption &portOption,
-                                    const QString &command);
 
 } // namespace reloki::cli

@@ -14,25 +14,26 @@ reloki_qt_defaults(reloki_cli_support)
 
 add_executable(reloki
   reloki_main.cpp
-  AccuracyCommand.h AccuracyCommand.cpp
-  BenchCommand.h BenchCommand.cpp
+  Commands.h
+  AccuracyCommand.cpp
+  BenchCommand.cpp
   BoardTask.h BoardTask.cpp
-  CalibrateCommand.h CalibrateCommand.cpp
+  CalibrateCommand.cpp
   CliRecording.h CliRecording.cpp
-  ConfigCommand.h ConfigCommand.cpp
-  ConformCommand.h ConformCommand.cpp
-  CorrectionCommand.h CorrectionCommand.cpp
-  CovmapCommand.h CovmapCommand.cpp
-  EstimateCommand.h EstimateCommand.cpp
+  ConfigCommand.cpp
+  ConformCommand.cpp
+  CorrectionCommand.cpp
+  CovmapCommand.cpp
+  EstimateCommand.cpp
   ExportCommand.h ExportCommand.cpp
-  InfoCommand.h InfoCommand.cpp
-  MonitorCommand.h MonitorCommand.cpp
-  RecordCommand.h RecordCommand.cpp
-  ReplayCommand.h ReplayCommand.cpp
-  SimCommand.h SimCommand.cpp
+  InfoCommand.cpp
+  MonitorCommand.cpp
+  RecordCommand.cpp
+  ReplayCommand.cpp
+  SimCommand.cpp
   SimOptions.h SimOptions.cpp
-  SweepCommand.h SweepCommand.cpp
-  TrackCommand.h TrackCommand.cpp
+  SweepCommand.cpp
+  TrackCommand.cpp
 )
 # chart_data: the chart decimation `reloki bench` measures; no Widgets or Charts.
 target_link_libraries(reloki PRIVATE reloki::cli_support reloki::measure reloki::chart_data reloki::model reloki::device reloki::sim Qt6::Core)

@@ -1,4 +1,4 @@
-#include "CalibrateCommand.h"
+#include "Commands.h"
 
 #include "Angles.h"
 #include "BiasCalibration.h"
@@ -10,6 +10,7 @@
 #include "CliCommon.h"
 #include "CommandOptions.h"
 #include "Direction.h"
+#include "ParameterWrites.h"
 
 #include <QCommandLineParser>
 
@@ -237,25 +238,14 @@ public:
           m_run(m_task.session(), m_options.collector, commandRemedies(m_options.port))
     {
         m_run.setTimeout(m_options.timeoutS);
-        connect(&m_task.client(), &ParameterClient::readAllFinished, this, &Calibration::onParameters);
         connect(&m_run, &CalibrationRun::failed, this, &Calibration::fail);
         connect(&m_run, &CalibrationRun::finished, this, &Calibration::onResult);
     }
 
-private:
-    void fail(const QString &message)
+    /// Starts the capture with the board's parameters as read.
+    void start(const ParameterValues &values)
     {
-        printError(kCommand, message);
-        m_task.finish(ExitDataError);
-    }
-
-    void onParameters(bool ok, const QString &error)
-    {
-        if (!ok) {
-            fail(error);
-            return;
-        }
-        m_run.start(boardValues(m_task.client()));
+        m_run.start(values);
         if (!m_run.isRunning())
             return;
         const std::optional<proto::BoardInfo> &info = m_task.session().boardInfo();
@@ -272,6 +262,13 @@ private:
         std::fflush(stdout);
     }
 
+private:
+    void fail(const QString &message)
+    {
+        printError(kCommand, message);
+        m_task.finish(ExitDataError);
+    }
+
     void onResult(const CalibrationResult &result)
     {
         printResult(result);
@@ -280,21 +277,14 @@ private:
             m_task.finish(ExitOk);
             return;
         }
-        const ParameterSchema &schema = ParameterSchema::board();
-        std::vector<ParameterWrite> writes;
-        for (auto &[name, value] : calibrationWrites(result))
-            writes.push_back(ParameterWrite{schema.find(name), value});
-        // All or nothing: a range offset beyond the schema's limits means
-        // the setup, not the board, is off.
-        for (const ParameterWrite &write : writes) {
-            if (const std::optional<ParameterError> refused = schema.validate(write.spec->name, write.value)) {
-                fail(QString::fromStdString(refused->message) + QStringLiteral("; nothing was written"));
-                return;
-            }
+        Result<std::vector<ParameterWrite>> writes = checkedParameterWrites(calibrationWrites(result));
+        if (!writes) {
+            fail(QString::fromStdString(writes.error()) + QStringLiteral("; nothing was written"));
+            return;
         }
-        const std::size_t total = writes.size();
+        const std::size_t total = writes->size();
         const bool save = m_options.save;
-        m_task.writeAll(std::move(writes), [this, total, save](const std::vector<std::string> &failed) {
+        m_task.writeAll(std::move(writes).value(), [this, total, save](const std::vector<std::string> &failed) {
             printLine(QStringLiteral("verified %1 of %2").arg(total - failed.size()).arg(total));
             m_task.finishAfterWrites(failed, save);
         });
@@ -312,7 +302,7 @@ int runCalibrateCommand(const QStringList &arguments)
     return calibrateOptions().run(arguments, [](CalibrateOptions &options) {
         BoardTask task(options.port, kCommand);
         Calibration calibration(task, std::move(options));
-        return task.exec([&task] { task.client().readAll(); });
+        return task.execWithValues([&calibration](const ParameterValues &values) { calibration.start(values); });
     });
 }
 

@@ -146,12 +146,8 @@ OutputRules outputRules(const QStringList &inputs, OutputOverwrite overwrite, bo
 {
     OutputRules rules;
     for (const QString &input : inputs) {
-        if (input.isEmpty())
-            continue; // an optional input not given
-        rules.inputs.push_back(input.toStdString());
-        // An output named like a recording's log would corrupt the recording.
-        for (const char *companion : {"-wal", "-shm", "-journal"})
-            rules.companions.emplace_back(input.toStdString() + companion, input.toStdString());
+        if (!input.isEmpty()) // empty: an optional input not given
+            rules.addInput(input.toStdString());
     }
     rules.replaceExisting = overwrite == OutputOverwrite::Replace;
     rules.dashIsStdout = dashIsStdout;

@@ -35,4 +35,20 @@ OptionCheck requirePort(const QCommandLineParser &parser, const QCommandLineOpti
     return std::nullopt;
 }
 
+OptionCheck readCorrectionTable(const QCommandLineParser &parser, const QCommandLineOption &correction,
+                                bool boardEstimates, const QString &boardRefusal, QString &path,
+                                std::shared_ptr<const CorrectionTable> &table)
+{
+    if (!parser.isSet(correction))
+        return std::nullopt;
+    if (boardEstimates)
+        return refuse(boardRefusal);
+    path = parser.value(correction);
+    Result<std::shared_ptr<const CorrectionTable>> loaded = loadCorrectionOption(path);
+    if (!loaded)
+        return refuse(loaded.error());
+    table = std::move(loaded).value();
+    return std::nullopt;
+}
+
 } // namespace reloki::cli

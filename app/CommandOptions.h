@@ -9,6 +9,7 @@
 #include <QStringList>
 
 #include <functional>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
@@ -35,6 +36,13 @@ Result<double> readNumberOption(const QCommandLineParser &parser, const QCommand
 
 /// The problem of a missing --port (as boardPortOption describes it).
 OptionCheck requirePort(const QCommandLineParser &parser, const QCommandLineOption &port);
+
+/// --correction TABLE.json, when given, into `path` and `table`; for the
+/// station's estimates only, so refused with `boardRefusal` when
+/// `boardEstimates` (the command reads the board's own).
+OptionCheck readCorrectionTable(const QCommandLineParser &parser, const QCommandLineOption &correction,
+                                bool boardEstimates, const QString &boardRefusal, QString &path,
+                                std::shared_ptr<const CorrectionTable> &table);
 
 /// The options of one command, declared in one table: each row an option as
 /// --help lists it and how its value goes into the command's `Settings`

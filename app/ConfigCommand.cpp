@@ -1,18 +1,19 @@
-#include "ConfigCommand.h"
+#include "Commands.h"
 
 #include "BoardInfo.h"
 #include "BoardTask.h"
 #include "CliCommon.h"
+#include "CommandOptions.h"
 #include "ConfigChecks.h"
 #include "ConfigFile.h"
 #include "ParameterClient.h"
 #include "ParameterSchema.h"
+#include "ParameterWrites.h"
 
 #include <QCommandLineParser>
 
 #include <algorithm>
 #include <cstdio>
-#include <set>
 #include <string>
 #include <vector>
 
@@ -32,17 +33,6 @@ const char kConfigUsage[] =
     "Run 'reloki config <subcommand> --help' for its options.\n";
 
 QString text(const std::string &s) { return QString::fromStdString(s); }
-
-/// "(limits 90 deg to 180 deg)" in the display unit; empty for booleans and
-/// enums, whose messages already list what is allowed.
-QString displayLimits(const ParameterSpec &spec)
-{
-    if (spec.type == ParameterType::Bool || spec.type == ParameterType::Enum)
-        return {};
-    return QStringLiteral(" (limits %1 to %2)")
-        .arg(text(ParameterSchema::formatValue(spec, ParameterValue{spec.minimum})),
-             text(ParameterSchema::formatValue(spec, ParameterValue{spec.maximum})));
-}
 
 /// The arguments of `config set` with its NAME VALUE pairs behind a "--",
 /// so that a negative value ("-55") is taken as a value, not as the options
@@ -175,15 +165,15 @@ int runGet(const QStringList &arguments)
     QCommandLineParser parser;
     parser.setApplicationDescription(
         QStringLiteral("Read every parameter of the board into a config file (stdout without --output)."));
-    const QCommandLineOption port = portOption();
+    const QCommandLineOption port = boardPortOption();
     const QCommandLineOption outputOption(QStringLiteral("output"), QStringLiteral("Write the file here."),
                                           QStringLiteral("FILE.json"));
     parser.addOptions({port, outputOption});
     if (const std::optional<int> code = parseOptionsOnly(parser, arguments, command))
         return *code;
-    const std::optional<QString> portName = requiredPort(parser, port, command);
-    if (!portName)
-        return ExitUsageError;
+    if (const OptionCheck refusal = requirePort(parser, port))
+        return usageError(command, refusal->message);
+    const QString portName = parser.value(port);
     // "-" is stdout, as without --output.
     const QString output = parser.value(outputOption) == QLatin1String("-") ? QString() : parser.value(outputOption);
     if (parser.isSet(outputOption) && parser.value(outputOption).isEmpty()) {
@@ -196,16 +186,10 @@ int runGet(const QStringList &arguments)
             return *code;
     }
 
-    BoardTask task(*portName, command);
+    BoardTask task(portName, command);
     return task.execWithValues([&](const ParameterValues &values) {
-        const ParameterSchema &schema = ParameterSchema::board();
-        for (const auto &[name, value] : values) {
-            if (const ParameterSpec *spec = schema.find(name)) {
-                if (const auto refused = ParameterSchema::validateValue(*spec, value))
-                    printWarning(command, QStringLiteral("the board's value does not fit the schema: ") +
-                                              text(refused->message));
-            }
-        }
+        for (const std::string &misfit : schemaMisfits(values))
+            printWarning(command, QStringLiteral("the board's value does not fit the schema: ") + text(misfit));
         const auto &info = task.session().boardInfo();
         const ConfigFile file = makeConfigFile(values, info ? std::optional<std::int32_t>(info->boardId) : std::nullopt,
                                                info ? firmwareText(*info) : std::string());
@@ -238,7 +222,7 @@ int runSet(const QStringList &arguments)
         QStringLiteral("Write parameters, given in display units (deg, mm, ns, cm), each verified by read-back. "
                        "Every value is checked against the schema, then the board's configuration with the values "
                        "merged in is checked as a whole: nothing is written unless all pass."));
-    const QCommandLineOption port = portOption();
+    const QCommandLineOption port = boardPortOption();
     const QCommandLineOption save = saveOption();
     parser.addOptions({port, save});
     parser.addPositionalArgument(QStringLiteral("NAME VALUE"), QStringLiteral("Parameter and value; repeat for more."),
@@ -246,66 +230,30 @@ int runSet(const QStringList &arguments)
     if (const std::optional<int> code =
             parseCommandOptions(parser, withPositionalsLast(arguments, {port, save}), command))
         return *code;
-    const std::optional<QString> portName = requiredPort(parser, port, command);
-    if (!portName)
-        return ExitUsageError;
+    if (const OptionCheck refusal = requirePort(parser, port))
+        return usageError(command, refusal->message);
+    const QString portName = parser.value(port);
     const QStringList pairs = parser.positionalArguments();
     if (pairs.isEmpty() || pairs.size() % 2 != 0) {
         printError(command, QStringLiteral("expected NAME VALUE pairs, got %1 argument(s)").arg(pairs.size()));
         return ExitUsageError;
     }
 
-    // Everything is checked before anything is written: a half-applied
-    // request is worse than a refused one.
-    const ParameterSchema &schema = ParameterSchema::board();
-    std::vector<ParameterWrite> writes;
-    std::set<std::string> seen;
-    QStringList problems;
-    for (qsizetype i = 0; i < pairs.size(); i += 2) {
-        const std::string name = pairs[i].toStdString();
-        const QString &typed = pairs[i + 1];
-        const ParameterSpec *spec = schema.find(name);
-        if (!spec) {
-            problems.append(QStringLiteral("unknown parameter '%1'").arg(pairs[i]));
-            continue;
-        }
-        if (!seen.insert(name).second) {
-            problems.append(QStringLiteral("%1 is given more than once").arg(pairs[i]));
-            continue;
-        }
-        if (spec->readOnly) {
-            problems.append(QStringLiteral("%1 is read-only").arg(pairs[i]));
-            continue;
-        }
-        Result<ParameterValue> value = ParameterSchema::parseValue(*spec, typed.toStdString());
-        if (!value) {
-            problems.append(text(value.error()) + displayLimits(*spec));
-            continue;
-        }
-        if (const std::optional<ParameterError> refused = schema.validate(name, *value)) {
-            QString message = text(refused->message);
-            // The schema names the limits in the stored unit; say them in
-            // the unit the user typed too when the two differ.
-            if (spec->displayScale != 1.0)
-                message += QStringLiteral(" (limits %1 to %2, got %3)")
-                               .arg(text(ParameterSchema::formatValue(*spec, ParameterValue{spec->minimum})),
-                                    text(ParameterSchema::formatValue(*spec, ParameterValue{spec->maximum})),
-                                    text(ParameterSchema::formatValue(*spec, *value)));
-            problems.append(message);
-            continue;
-        }
-        writes.push_back(ParameterWrite{spec, *value});
-    }
-    if (!problems.isEmpty()) {
-        for (const QString &problem : problems)
-            printError(command, problem);
+    std::vector<std::pair<std::string, std::string>> typed;
+    for (qsizetype i = 0; i < pairs.size(); i += 2)
+        typed.emplace_back(pairs[i].toStdString(), pairs[i + 1].toStdString());
+    const TypedParameterWrites request = parseParameterWrites(typed);
+    if (!request.problems.empty()) {
+        for (const std::string &problem : request.problems)
+            printError(command, text(problem));
         printError(command, QStringLiteral("nothing was written"));
         return ExitUsageError;
     }
+    const std::vector<ParameterWrite> &writes = request.writes;
 
     const bool saveAfter = parser.isSet(save);
 
-    BoardTask task(*portName, command);
+    BoardTask task(portName, command);
     return task.execWithValues([&](const ParameterValues &values) {
         if (!checkRequest(values, writes, command)) {
             task.finish(ExitUsageError);
@@ -328,7 +276,7 @@ int runApply(const QStringList &arguments)
     parser.setApplicationDescription(
         QStringLiteral("Compare a config file with the board, print the differences and write the changed writable "
                        "parameters, each verified by read-back."));
-    const QCommandLineOption port = portOption();
+    const QCommandLineOption port = boardPortOption();
     const QCommandLineOption dryRunOption(QStringLiteral("dry-run"),
                                           QStringLiteral("Print the differences; write nothing."));
     const QCommandLineOption save = saveOption();
@@ -336,9 +284,9 @@ int runApply(const QStringList &arguments)
     parser.addPositionalArgument(QStringLiteral("FILE.json"), QStringLiteral("The config file to apply."));
     if (const std::optional<int> code = parseCommandOptions(parser, arguments, command))
         return *code;
-    const std::optional<QString> portName = requiredPort(parser, port, command);
-    if (!portName)
-        return ExitUsageError;
+    if (const OptionCheck refusal = requirePort(parser, port))
+        return usageError(command, refusal->message);
+    const QString portName = parser.value(port);
     if (parser.positionalArguments().size() != 1) {
         printError(
             command,
@@ -356,31 +304,17 @@ int runApply(const QStringList &arguments)
         return ExitUsageError;
     }
 
-    BoardTask task(*portName, command);
+    BoardTask task(portName, command);
     return task.execWithValues([&](const ParameterValues &values) {
-        if (const auto &info = task.session().boardInfo()) {
-            if (file->boardId && *file->boardId != info->boardId)
-                printWarning(command, QStringLiteral("%1 is for board %2; this is board %3")
-                                          .arg(path)
-                                          .arg(*file->boardId)
-                                          .arg(info->boardId));
-            if (!file->firmware.empty() && file->firmware != firmwareText(*info))
-                printWarning(command, QStringLiteral("%1 is from firmware %2; the board runs %3")
-                                          .arg(path, text(file->firmware), text(firmwareText(*info))));
-        }
-        if (const auto version = values.find("board.schema_version");
-            version != values.end() && version->second != ParameterValue{file->schemaVersion})
-            printWarning(command,
-                         QStringLiteral("the board reports another parameter schema version than the file's %1")
-                             .arg(file->schemaVersion));
+        const auto &info = task.session().boardInfo();
+        for (const std::string &mismatch :
+             configFileMismatches(*file, path.toStdString(), info ? std::optional(info->boardId) : std::nullopt,
+                                  info ? std::optional(firmwareText(*info)) : std::nullopt, values))
+            printWarning(command, text(mismatch));
 
         const ConfigDiff diff = diffConfig(values, *file);
         printDiff(diff, true);
-        std::vector<ParameterWrite> writes;
-        for (const ConfigDiffEntry &entry : diff.entries) {
-            if (entry.state == ConfigDiffState::Changed && entry.target)
-                writes.push_back(ParameterWrite{ParameterSchema::board().find(entry.name), *entry.target});
-        }
+        std::vector<ParameterWrite> writes = changedParameterWrites(diff);
         if (!checkRequest(values, writes, command)) {
             task.finish(ExitUsageError);
             return;
@@ -433,13 +367,8 @@ int runDiff(const QStringList &arguments)
     const std::optional<ConfigFile> b = loadFile(parser.positionalArguments().at(1), command);
     if (!a || !b)
         return ExitUsageError;
-    if (a->boardId != b->boardId)
-        printWarning(command, QStringLiteral("the files are for different boards (%1 and %2)")
-                                  .arg(a->boardId ? QString::number(*a->boardId) : QStringLiteral("none"),
-                                       b->boardId ? QString::number(*b->boardId) : QStringLiteral("none")));
-    if (a->firmware != b->firmware)
-        printWarning(command, QStringLiteral("the files are from different firmware (%1 and %2)")
-                                  .arg(orAbsent(a->firmware), orAbsent(b->firmware)));
+    for (const std::string &mismatch : configFilesMismatches(*a, *b))
+        printWarning(command, text(mismatch));
     const ConfigDiff diff = diffConfigFiles(*a, *b);
     printDiff(diff, false);
     return diff.anyDifference() ? ExitDataError : ExitOk;

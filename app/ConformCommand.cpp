@@ -1,4 +1,4 @@
-#include "ConformCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "CommandOptions.h"

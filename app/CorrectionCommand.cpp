@@ -1,4 +1,4 @@
-#include "CorrectionCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "CommandOptions.h"
@@ -107,24 +107,16 @@ int learn(const LearnSettings &settings)
         printError(kLearn, QString::fromStdString(problem->message));
         return ExitDataError;
     }
-    int withReadings = 0;
-    int used = 0;
-    for (int row = 0; row < table->rows(); ++row) {
-        for (int column = 0; column < (table->isPole(row) ? 1 : table->columns()); ++column) {
-            const int readings = table->cell(row, column).readings;
-            withReadings += readings > 0 ? 1 : 0;
-            used += readings >= table->minReadings() ? 1 : 0;
-        }
-    }
+    const CorrectionTable::CellCounts cells = table->cellCounts();
     const CorrectionTarget &target = table->target();
     const std::string board = table->board() ? " of board " + std::to_string(table->board()->id) + " (USB serial " +
                                                    table->board()->usbSerial + ")"
                                              : std::string();
     std::printf("learned %lld readings into %d cells (%d with at least %d readings, used) on a %s deg grid, for the %s "
                 "array on channel %d%s, to %s\n",
-                table->readingCount(), withReadings, used, table->minReadings(), formatNumber(table->stepDeg()).c_str(),
-                std::string(arrayKindName(target.kind)).c_str(), target.channel, board.c_str(),
-                output.toLocal8Bit().constData());
+                table->readingCount(), cells.withReadings, cells.used, table->minReadings(),
+                formatNumber(table->stepDeg()).c_str(), std::string(arrayKindName(target.kind)).c_str(), target.channel,
+                board.c_str(), output.toLocal8Bit().constData());
     return ExitOk;
 }
 

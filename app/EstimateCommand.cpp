@@ -1,11 +1,9 @@
-#include "EstimateCommand.h"
+#include "Commands.h"
 
 #include "ArrayFile.h"
-#include "BearingEstimator.h"
 #include "CliCommon.h"
 #include "CommandOptions.h"
 #include "EstimateCsv.h"
-#include "MlBearingEstimator.h"
 
 #include <QCommandLineParser>
 
@@ -25,14 +23,9 @@ struct EstimateSetup {
     // What the options read, before the estimator is made of them.
     std::optional<Carrier> carrier;
     double spacing = 0.0;
-    EstimatorConfig config;
-    bool maximumLikelihood = false;
-    MlOptions mlOptions;
     std::optional<ArrayGeometry> geometry;
 
-    std::optional<BearingEstimator> linear;            ///< --method exact or paper
-    std::optional<MlBearingEstimator> ml;              ///< --method ml
-    std::shared_ptr<const CorrectionTable> correction; ///< --correction; nullptr: none
+    EstimateMethod method; ///< --method, its settings, --correction
     QString input;
     QString output;
     QStringList inputs; ///< every file read (the output may be none of them)
@@ -105,12 +98,12 @@ void addEstimatorOptions(CommandOptions<EstimateSetup> &options)
                    "exact|paper|ml", QStringLiteral("exact"));
     options.add(method, [method](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
         const QString name = parser.value(method).trimmed();
-        setup.maximumLikelihood = name == QLatin1String("ml");
+        setup.method.maximumLikelihood = name == QLatin1String("ml");
         if (name == QLatin1String("exact"))
-            setup.config.incidence = IncidenceModel::Exact;
+            setup.method.config.incidence = IncidenceModel::Exact;
         else if (name == QLatin1String("paper"))
-            setup.config.incidence = IncidenceModel::Paper;
-        else if (!setup.maximumLikelihood)
+            setup.method.config.incidence = IncidenceModel::Paper;
+        else if (!setup.method.maximumLikelihood)
             return refuse("--method must be exact, paper or ml, got '" + name.toStdString() + "'");
         return std::nullopt;
     });
@@ -118,17 +111,18 @@ void addEstimatorOptions(CommandOptions<EstimateSetup> &options)
         makeOption("noise-deg", QStringLiteral("With ml: the per-antenna phase noise it assumes, deg (default 4)."),
                    "S", QStringLiteral("4"));
     options.add(noise, halfTurnDegrees(noise, true,
-                                       [](EstimateSetup &setup) -> double & { return setup.mlOptions.phaseNoiseRad; }));
+                                       [](EstimateSetup &setup) -> double & { return setup.method.ml.phaseNoiseRad; }));
     const QCommandLineOption threshold =
         makeOption("threshold-deg", QStringLiteral("Mask rows with |phase difference| above T deg (default 165)."), "T",
                    QStringLiteral("165"));
-    options.add(threshold, halfTurnDegrees(threshold, false,
-                                           [](EstimateSetup &setup) -> double & { return setup.config.thresholdRad; }));
+    options.add(threshold, halfTurnDegrees(threshold, false, [](EstimateSetup &setup) -> double & {
+                    return setup.method.config.thresholdRad;
+                }));
     const QCommandLineOption bias =
         makeOption("bias-deg", QStringLiteral("Six per-pair biases in deg, pair order (default zeros)."),
                    "b1,b2,b3,b4,b5,b6", QStringLiteral("0,0,0,0,0,0"));
     options.add(bias, [bias](const QCommandLineParser &parser, EstimateSetup &setup) {
-        return readBiases(parser.value(bias), setup.config);
+        return readBiases(parser.value(bias), setup.method.config);
     });
     options.check([array](const QCommandLineParser &parser, EstimateSetup &setup) -> OptionCheck {
         Result<ArrayGeometry> geometry =
@@ -162,14 +156,10 @@ CommandOptions<EstimateSetup> estimateOptions()
             return refuse(table.error());
         if (const std::optional<std::string> problem = (*table)->target().mismatch(*setup.geometry))
             return refuse("--correction " + parser.value(correction).toStdString() + ": " + *problem);
-        setup.correction = std::move(table).value();
+        setup.method.correction = std::move(table).value();
         return std::nullopt;
     });
     options.add({input, output}, [input, output](const QCommandLineParser &parser, EstimateSetup &setup) {
-        if (setup.maximumLikelihood)
-            setup.ml.emplace(*setup.geometry, setup.config, setup.mlOptions);
-        else
-            setup.linear.emplace(*setup.geometry, setup.config);
         setup.input = parser.value(input);
         setup.inputs.prepend(setup.input);
         setup.output = parser.value(output);
@@ -200,24 +190,7 @@ int runEstimate(EstimateSetup &setup)
     std::istream &input = setup.input.isEmpty() ? std::cin : inputFile;
     std::ostream &output = outputFile ? outputFile->stream() : std::cout;
 
-    // The method's estimator, wrapped in the correction when one is given.
-    const PhaseEstimator base =
-        setup.ml ? PhaseEstimator([&ml = *setup.ml](const std::array<double, kAntennaCount> &phases) {
-            return ml.estimate(phases);
-        })
-                 : PhaseEstimator([&linear = *setup.linear](const std::array<double, kAntennaCount> &phases) {
-                       return linear.estimate(phases);
-                   });
-    const std::array<double, kPairCount> &biases =
-        setup.ml ? setup.ml->config().biasRad : setup.linear->config().biasRad;
-    const EstimateRunSummary summary =
-        setup.correction
-            ? runEstimateCsv(
-                  input, output, std::cerr,
-                  RowEstimator([&](const std::array<double, kAntennaCount> &phases, std::optional<double> gap) {
-                      return estimateWithCorrection(*setup.correction, base, biases, phases, gap);
-                  }))
-            : runEstimateCsv(input, output, std::cerr, base);
+    const EstimateRunSummary summary = runEstimateCsv(input, output, std::cerr, *setup.geometry, setup.method);
     output.flush();
     if (!output) {
         printError(kCommand, QStringLiteral("writing the output failed"));

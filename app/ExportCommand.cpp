@@ -1,15 +1,15 @@
 #include "ExportCommand.h"
 
 #include "CliCommon.h"
+#include "Commands.h"
+#include "CommandOptions.h"
 #include "SessionMcapExport.h"
 #include "SessionReader.h"
 #include "SessionReaderCsv.h"
-#include "SessionSweep.h"
 
 #include <QCommandLineParser>
 
 #include <cstdio>
-#include <functional>
 
 namespace reloki::cli {
 
@@ -17,69 +17,113 @@ namespace {
 
 const QString kCommand = QStringLiteral("export");
 
-enum class ExportKind { Estimates, Measurements, Sweep };
+struct ExportSettings {
+    QString recording;
+    QString csv;
+    QString mcap; ///< set: the MCAP export, else the CSV
+    SessionCsvExport kind = SessionCsvExport::Estimates;
+    bool verbose = false;
+};
+
+CommandOptions<ExportSettings> exportOptions()
+{
+    CommandOptions<ExportSettings> options(kCommand, QStringLiteral("Export a session recording's rows as CSV."));
+    options.argument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
+    const QCommandLineOption csv =
+        makeOption("csv", QStringLiteral("Write CSV to OUT.csv ('-' for stdout)."), "OUT.csv");
+    const QCommandLineOption what =
+        makeOption("what",
+                   QStringLiteral("estimates (one row per estimate, board and station), measurements "
+                                  "(one row per RPP report) or sweep (every estimate of every sweep reading with its "
+                                  "cell's truth); default estimates."),
+                   "estimates|measurements|sweep", QStringLiteral("estimates"));
+    const QCommandLineOption mcap =
+        makeOption("mcap",
+                   QStringLiteral("Write the whole recording as MCAP to OUT.mcap (estimates, measurements, health "
+                                  "and board info per board)."),
+                   "OUT.mcap");
+    options.add({csv, what, mcap});
+    options.add(verboseOption(), readFlag(verboseOption(), &ExportSettings::verbose));
+    options.check([csv, what, mcap](const QCommandLineParser &parser, ExportSettings &settings) -> OptionCheck {
+        if (parser.isSet(mcap)) {
+            settings.mcap = parser.value(mcap);
+            if (parser.isSet(csv))
+                return refuse(QStringLiteral("--csv and --mcap: one export at a time"));
+            if (settings.mcap.isEmpty() || settings.mcap == QLatin1String("-"))
+                return refuse(QStringLiteral("--mcap needs an output file name (MCAP is not written to stdout)"));
+            return readRecordingArgument(parser, settings.recording);
+        }
+        settings.csv = parser.value(csv);
+        if (settings.csv.isEmpty())
+            return refuse(QStringLiteral("--csv OUT.csv is required"));
+        const QString name = parser.value(what).trimmed();
+        const std::optional<SessionCsvExport> chosen = sessionCsvExportFromName(name.toStdString());
+        if (!chosen)
+            return refuse(QStringLiteral("--what must be estimates, measurements or sweep, got '%1'").arg(name));
+        settings.kind = *chosen;
+        return readRecordingArgument(parser, settings.recording);
+    });
+    return options;
+}
 
 // `export FILE.db --mcap OUT.mcap`: every topic of the recording in one file.
-int exportMcap(const QCommandLineParser &parser, const QString &outputPath, bool csvToo)
+int exportMcap(const ExportSettings &settings)
 {
-    if (csvToo) {
-        printError(kCommand, QStringLiteral("--csv and --mcap: one export at a time"));
-        return ExitUsageError;
-    }
-    if (outputPath.isEmpty() || outputPath == QLatin1String("-")) {
-        printError(kCommand, QStringLiteral("--mcap needs an output file name (MCAP is not written to stdout)"));
-        return ExitUsageError;
-    }
-    const std::optional<QString> path = recordingPath(parser, kCommand);
-    if (!path)
-        return ExitUsageError;
-    const OutputRules rules = outputRules({*path}, OutputOverwrite::Replace);
-    if (const std::optional<int> code = refuseOutput(kCommand, QStringLiteral("--mcap"), outputPath, rules))
+    const OutputRules rules = outputRules({settings.recording}, OutputOverwrite::Replace);
+    if (const std::optional<int> code = refuseOutput(kCommand, QStringLiteral("--mcap"), settings.mcap, rules))
         return *code;
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, kCommand, parser.isSet(verboseOption()));
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(settings.recording, kCommand, settings.verbose);
     if (!reader)
         return ExitDataError;
-    Result<McapExportCounts> counts = exportSessionToMcap(**reader, outputPath.toStdString(), rules);
+    Result<McapExportCounts> counts = exportSessionToMcap(**reader, settings.mcap.toStdString(), rules);
     if (!counts) {
         printError(kCommand, QString::fromStdString(counts.error()) + QStringLiteral("; nothing was written"));
         return ExitDataError;
     }
     std::printf("exported %llu messages on %zu topics to %s\n", static_cast<unsigned long long>(counts->messages),
-                counts->messagesByTopic.size(), outputPath.toLocal8Bit().constData());
+                counts->messagesByTopic.size(), settings.mcap.toLocal8Bit().constData());
+    return ExitOk;
+}
+
+int exportCsv(const ExportSettings &settings)
+{
+    Result<std::unique_ptr<SessionReader>> opened = openIntactRecording(settings.recording, kCommand, settings.verbose);
+    if (!opened)
+        return ExitDataError;
+    SessionReader &reader = **opened;
+    CsvOutput output;
+    if (const std::optional<int> code = output.open(kCommand, QStringLiteral("--csv"), settings.csv, {reader.path()}))
+        return *code;
+    const Result<qint64> rows =
+        exportSessionCsv(reader, settings.kind, [&output](const std::string &line) { output.writeLine(line); });
+    if (!rows) {
+        printError(kCommand, QString::fromStdString(rows.error()) +
+                                 (output.toStdout() ? QString() : QStringLiteral("; nothing was written")));
+        return ExitDataError;
+    }
+    if (const std::optional<QString> problem = output.commit()) {
+        printError(kCommand, *problem);
+        return ExitDataError;
+    }
+    if (!output.toStdout())
+        std::printf("exported %lld %s to %s\n", static_cast<long long>(*rows), sessionCsvRowsName(settings.kind).data(),
+                    output.path().toLocal8Bit().constData());
     return ExitOk;
 }
 
 } // namespace
 
-Result<QString> recordingArgument(const QCommandLineParser &parser)
+OptionCheck readRecordingArgument(const QCommandLineParser &parser, QString &recording)
 {
     const QStringList files = parser.positionalArguments();
     if (files.size() != 1)
-        return Error{files.isEmpty()
-                         ? std::string("a recording FILE.db is required")
-                         : "one recording at a time; unexpected argument '" + files.at(1).toStdString() + "'"};
-    if (std::optional<Error> problem = SessionReader::checkPath(files.first()))
-        return std::move(*problem);
-    return files.first();
-}
-
-OptionCheck readRecordingArgument(const QCommandLineParser &parser, QString &recording)
-{
-    Result<QString> path = recordingArgument(parser);
-    if (!path)
-        return OptionRefusal{QString::fromStdString(path.error())};
-    recording = std::move(path).value();
+        return refuse(files.isEmpty()
+                          ? QStringLiteral("a recording FILE.db is required")
+                          : QStringLiteral("one recording at a time; unexpected argument '%1'").arg(files.at(1)));
+    if (const std::optional<Error> problem = SessionReader::checkPath(files.first()))
+        return refuse(problem->message);
+    recording = files.first();
     return std::nullopt;
-}
-
-std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command)
-{
-    Result<QString> path = recordingArgument(parser);
-    if (!path) {
-        printError(command, QString::fromStdString(path.error()));
-        return std::nullopt;
-    }
-    return std::move(path).value();
 }
 
 Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command, bool verbose)
@@ -98,18 +142,6 @@ Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, 
         for (const std::string &detail : details)
             std::fprintf(stderr, "  %s\n", detail.c_str());
     return *problem;
-}
-
-std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QCommandLineParser &parser,
-                                                                        const QString &command)
-{
-    const std::optional<QString> path = recordingPath(parser, command);
-    if (!path)
-        return ExitUsageError;
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(*path, command, parser.isSet(verboseOption()));
-    if (!reader)
-        return ExitDataError;
-    return std::move(reader).value();
 }
 
 std::optional<int> CsvOutput::open(const QString &command, const QString &option, const QString &path,
@@ -139,93 +171,9 @@ std::optional<QString> CsvOutput::commit()
 
 int runExportCommand(const QStringList &arguments)
 {
-    QCommandLineParser parser;
-    parser.setApplicationDescription(QStringLiteral("Export a session recording's rows as CSV."));
-    parser.addPositionalArgument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
-    const QCommandLineOption csvOption(QStringLiteral("csv"), QStringLiteral("Write CSV to OUT.csv ('-' for stdout)."),
-                                       QStringLiteral("OUT.csv"));
-    const QCommandLineOption whatOption(
-        QStringLiteral("what"),
-        QStringLiteral(
-            "estimates (one row per estimate, board and station), measurements "
-            "(one row per RPP report) or sweep (every estimate of every sweep reading with its cell's truth); "
-            "default estimates."),
-        QStringLiteral("estimates|measurements|sweep"), QStringLiteral("estimates"));
-    const QCommandLineOption mcapOption(QStringLiteral("mcap"),
-                                        QStringLiteral("Write the whole recording as MCAP to OUT.mcap (estimates, "
-                                                       "measurements, health and board info per board)."),
-                                        QStringLiteral("OUT.mcap"));
-    parser.addOptions({csvOption, whatOption, mcapOption, verboseOption()});
-    if (const std::optional<int> code = parseCommandOptions(parser, arguments, kCommand))
-        return *code;
-    if (parser.isSet(mcapOption))
-        return exportMcap(parser, parser.value(mcapOption), parser.isSet(csvOption));
-    if (!parser.isSet(csvOption) || parser.value(csvOption).isEmpty()) {
-        printError(kCommand, QStringLiteral("--csv OUT.csv is required"));
-        return ExitUsageError;
-    }
-    const QString what = parser.value(whatOption).trimmed();
-    ExportKind kind = ExportKind::Estimates;
-    if (what == QLatin1String("measurements"))
-        kind = ExportKind::Measurements;
-    else if (what == QLatin1String("sweep"))
-        kind = ExportKind::Sweep;
-    else if (what != QLatin1String("estimates")) {
-        printError(kCommand, QStringLiteral("--what must be estimates, measurements or sweep, got '%1'").arg(what));
-        return ExitUsageError;
-    }
-    std::variant<std::unique_ptr<SessionReader>, int> opened = openRecordingArgument(parser, kCommand);
-    if (const int *code = std::get_if<int>(&opened))
-        return *code;
-    SessionReader &reader = *std::get<std::unique_ptr<SessionReader>>(opened);
-    CsvOutput output;
-    if (const std::optional<int> code =
-            output.open(kCommand, QStringLiteral("--csv"), parser.value(csvOption), {reader.path()}))
-        return *code;
-
-    qint64 rows = 0;
-    const auto write = [&](const std::string &line) {
-        output.writeLine(line);
-        ++rows;
-        return true;
-    };
-    std::optional<Error> error;
-    const char *rowName = "estimates";
-    switch (kind) {
-    case ExportKind::Estimates:
-        output.writeLine(kEstimateExportHeader);
-        error = reader.forEachEstimate([&](const SessionEstimate &row) { return write(formatEstimateCsv(row)); });
-        break;
-    case ExportKind::Measurements:
-        rowName = "RPP measurements";
-        output.writeLine(measurementExportHeader());
-        error =
-            reader.forEachMeasurement([&](const SessionMeasurement &row) { return write(formatMeasurementCsv(row)); });
-        break;
-    case ExportKind::Sweep: {
-        rowName = "sweep reading estimates";
-        output.writeLine(kSweepReadingExportHeader);
-        Result<qint64> readings = exportSweepReadings(reader, [&](const std::string &line) { output.writeLine(line); });
-        if (readings)
-            rows = *readings;
-        else
-            error = Error{readings.error()};
-        break;
-    }
-    }
-    if (error) {
-        printError(kCommand, QString::fromStdString(error->message) +
-                                 (output.toStdout() ? QString() : QStringLiteral("; nothing was written")));
-        return ExitDataError;
-    }
-    if (const std::optional<QString> problem = output.commit()) {
-        printError(kCommand, *problem);
-        return ExitDataError;
-    }
-    if (!output.toStdout())
-        std::printf("exported %lld %s to %s\n", static_cast<long long>(rows), rowName,
-                    output.path().toLocal8Bit().constData());
-    return ExitOk;
+    return exportOptions().run(arguments, [](const ExportSettings &settings) {
+        return settings.mcap.isEmpty() ? exportCsv(settings) : exportMcap(settings);
+    });
 }
 
 } // namespace reloki::cli

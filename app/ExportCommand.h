@@ -16,20 +16,12 @@ class QCommandLineParser;
 
 namespace reloki::cli {
 
-/// `reloki export FILE.db --csv OUT.csv [--what estimates|measurements|sweep]`:
-/// a recording's rows as CSV (docs/cli.md, docs/file-formats.md).
-/// `arguments` starts with the command name.
-int runExportCommand(const QStringList &arguments);
+// What the session commands (info, export, replay, covmap, correction) share.
 
-// What the session commands (info, export, replay) share.
-
-/// The command's one FILE.db argument, checked to name a readable file;
-/// else the problem (a usage error, exit 2).
-Result<QString> recordingArgument(const QCommandLineParser &parser);
-/// recordingArgument into `recording`, for a command's table; else the refusal.
+/// The command's one FILE.db argument, checked to name a readable file,
+/// into `recording`, for a command's table; else the refusal (a usage
+/// error, exit 2).
 OptionCheck readRecordingArgument(const QCommandLineParser &parser, QString &recording);
-/// recordingArgument; nullopt once the problem is reported.
-std::optional<QString> recordingPath(const QCommandLineParser &parser, const QString &command);
 
 /// Opens the recording and checks the whole file; on a problem reports it
 /// (naming the file) and returns it.
@@ -37,13 +29,6 @@ std::optional<QString> recordingPath(const QCommandLineParser &parser, const QSt
 /// only the one-line error, which says that --verbose lists them).
 Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command,
                                                            bool verbose = false);
-
-/// recordingPath, then openIntactRecording (verbose when the parser, which
-/// must have verboseOption(), says so): the reader, or the exit status once
-/// the problem is reported (2 for a wrong path, 1 for a file that is not a
-/// readable recording).
-std::variant<std::unique_ptr<SessionReader>, int> openRecordingArgument(const QCommandLineParser &parser,
-                                                                        const QString &command);
 
 /// A CSV output, an OutputFile (written whole or not at all; "-" is
 /// stdout) that is none of `inputs`.

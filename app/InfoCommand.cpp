@@ -1,4 +1,4 @@
-#include "InfoCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "CommandOptions.h"

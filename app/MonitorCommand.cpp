@@ -1,4 +1,4 @@
-#include "MonitorCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "LinkMonitor.h"

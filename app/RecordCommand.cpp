@@ -1,21 +1,19 @@
-#include "RecordCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "CliRecording.h"
 #include "PipelineRecording.h"
+#include "RunLimit.h"
 #include "SerialLink.h"
 #include "SimLink.h"
 #include "SimOptions.h"
 
 #include <QCommandLineParser>
-#include <QElapsedTimer>
-#include <QTimer>
 
 #include <atomic>
 #include <cstdio>
 #include <memory>
 #include <optional>
-#include <vector>
 
 namespace reloki::cli {
 
@@ -91,21 +89,14 @@ CommandOptions<RecordSettings> recordOptions()
 class RecordRun : public QObject {
 public:
     RecordRun(const RecordSettings &settings, const std::atomic<bool> &stopRequested)
-        : m_settings(settings), m_stopRequested(stopRequested)
+        : m_settings(settings),
+          m_limit(stopRequested, settings.durationS, [this](const QString &reason) { finish(reason); })
     {
         connect(&m_recording, &PipelineRecording::boardProblem, this,
                 [](const QString &message) { printError(kCommand, message); });
         connect(&m_recording, &PipelineRecording::failed, this, [this](const QString &message) {
             printError(kCommand, message);
             finish(QString());
-        });
-        m_pollTimer.setInterval(50);
-        connect(&m_pollTimer, &QTimer::timeout, this, [this] {
-            if (m_stopRequested.load())
-                finish(QStringLiteral("user"));
-            else if (m_settings.durationS > 0.0 &&
-                     static_cast<double>(m_clock.elapsed()) / 1000.0 >= m_settings.durationS)
-                finish(QStringLiteral("duration"));
         });
     }
 
@@ -119,16 +110,9 @@ public:
             return false;
         }
         if (m_settings.simulation) {
-            // Every board of the scenario, the static receiver first, as
-            // the station shows them.
+            // The boards of the scenario as the station shows them.
             sim::SimLinkSettings board = *m_settings.simulation;
-            const std::uint16_t receiver = board.scenario.defaultBoard();
-            std::vector<std::uint16_t> ids{receiver};
-            for (int id = 1; id <= board.scenario.boardCount(); ++id) {
-                if (id != receiver)
-                    ids.push_back(static_cast<std::uint16_t>(id));
-            }
-            for (const std::uint16_t id : ids) {
+            for (const std::uint16_t id : board.scenario.stationBoards()) {
                 board.boardId = id;
                 m_recording.addBoard(std::make_unique<sim::SimLink>(board));
             }
@@ -139,8 +123,7 @@ public:
                 m_recording.addBoard(std::make_unique<SerialLink>(link));
             }
         }
-        m_clock.start();
-        m_pollTimer.start();
+        m_limit.start();
         return true;
     }
 
@@ -153,7 +136,7 @@ private:
         if (m_finished)
             return;
         m_finished = true;
-        m_pollTimer.stop();
+        m_limit.stop();
         const bool closed = m_recording.finish(reason);
         const RecorderStats stats = m_recording.stats();
         const int boards = m_recording.pipeline().boardCount();
@@ -170,10 +153,8 @@ private:
     }
 
     const RecordSettings &m_settings;
-    const std::atomic<bool> &m_stopRequested;
     PipelineRecording m_recording;
-    QTimer m_pollTimer;
-    QElapsedTimer m_clock;
+    RunLimit m_limit;
     int m_exitCode = ExitDataError;
     bool m_finished = false;
 };

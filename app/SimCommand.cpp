@@ -1,4 +1,4 @@
-#include "SimCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "CommandOptions.h"
@@ -8,6 +8,7 @@
 #include <QCommandLineParser>
 
 #include <atomic>
+#include <numeric>
 #include <cstdio>
 #include <optional>
 
@@ -115,9 +116,8 @@ int servePty(sim::PtySimSettings &settings)
     pty.run(stopRequested, announce);
 
     const sim::SimulatedBoard &board = pty.board();
-    std::uint64_t frames = 0;
-    for (const std::uint64_t n : board.framesSent())
-        frames += n;
+    const std::uint64_t frames =
+        std::accumulate(board.framesSent().begin(), board.framesSent().end(), std::uint64_t{0});
     const sim::PtySimStats &stats = pty.stats();
     printError(
         kCommand,

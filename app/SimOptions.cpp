@@ -212,6 +212,16 @@ Result<sim::ScenarioConfig> SimOptions::scenario(const QCommandLineParser &parse
     return scenario;
 }
 
+Result<sim::ScenarioConfig> SimOptions::scenarioOf(const QStringList &options)
+{
+    QCommandLineParser parser;
+    const SimOptions simOptions;
+    simOptions.addTo(parser);
+    if (!parser.parse(QStringList{QStringLiteral("reloki")} + options))
+        return Error{parser.errorText().toStdString()};
+    return simOptions.scenario(parser);
+}
+
 Result<sim::FaultConfig> SimOptions::faults(const QCommandLineParser &parser) const
 {
     struct NumberOption {

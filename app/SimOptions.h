@@ -37,6 +37,9 @@ public:
     std::optional<std::string> firstGiven(const QCommandLineParser &parser) const;
     /// The scenario the options describe; the error names the option.
     Result<sim::ScenarioConfig> scenario(const QCommandLineParser &parser) const;
+    /// The scenario these options ("--scenario=sweep", ...) describe, read
+    /// as `reloki sim` reads them, for a command that passes its own on.
+    static Result<sim::ScenarioConfig> scenarioOf(const QStringList &options);
     /// The faults the options ask for; the error names the option.
     Result<sim::FaultConfig> faults(const QCommandLineParser &parser) const;
 

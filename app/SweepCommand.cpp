@@ -1,4 +1,4 @@
-#include "SweepCommand.h"
+#include "Commands.h"
 
 #include "CliCommon.h"
 #include "CliRecording.h"
@@ -74,10 +74,7 @@ CommandOptions<SweepSettings> sweepOptions()
     // --seed, --board-seed, --rig-board and --readings mean (and are checked) exactly as for `reloki sim`.
     options.add({seed, boardSeed, rigBoard},
                 [=](const QCommandLineParser &parser, SweepSettings &settings) -> OptionCheck {
-                    QCommandLineParser simParser;
-                    const SimOptions simOptions;
-                    simOptions.addTo(simParser);
-                    QStringList simArguments{QStringLiteral("reloki"), QStringLiteral("--scenario=sweep"),
+                    QStringList simArguments{QStringLiteral("--scenario=sweep"),
                                              QStringLiteral("--array=") + parser.value(array),
                                              QStringLiteral("--seed=") + parser.value(seed),
                                              QStringLiteral("--readings=") + parser.value(readings)};
@@ -85,9 +82,7 @@ CommandOptions<SweepSettings> sweepOptions()
                         simArguments.append(QStringLiteral("--board-seed=") + parser.value(boardSeed));
                     if (parser.isSet(rigBoard))
                         simArguments.append(QStringLiteral("--rig-board=") + parser.value(rigBoard));
-                    if (!simParser.parse(simArguments))
-                        return refuse(simParser.errorText());
-                    Result<sim::ScenarioConfig> scenario = simOptions.scenario(simParser);
+                    Result<sim::ScenarioConfig> scenario = SimOptions::scenarioOf(simArguments);
                     if (!scenario)
                         return refuse(scenario.error());
                     settings.scenario = std::move(scenario).value();
@@ -135,18 +130,13 @@ public:
 private:
     static void printProgress(const sim::SimulatedSweepProgress &progress)
     {
-        const bool last = progress.cellsDone == progress.cellCount;
-        const double elapsedS = static_cast<double>(progress.wallMs) / 1000.0;
-        QString left = QStringLiteral("?");
-        if (progress.cellsDone > 0)
-            left = QStringLiteral("%1 s").arg(elapsedS / static_cast<double>(progress.cellsDone) *
-                                                  static_cast<double>(progress.cellCount - progress.cellsDone),
-                                              0, 'f', 0);
+        const std::optional<double> leftS = progress.secondsLeft();
+        const QString left = leftS ? QStringLiteral("%1 s").arg(*leftS, 0, 'f', 0) : QStringLiteral("?");
         std::fprintf(stderr,
                      "sweep: %zu/%zu cells, %llu readings (%llu without a bearing), %.0f s simulated, %s left\n",
                      progress.cellsDone, progress.cellCount, static_cast<unsigned long long>(progress.readings),
                      static_cast<unsigned long long>(progress.withoutBearing),
-                     static_cast<double>(progress.simTimeUs) / 1e6, last ? "0 s" : left.toLocal8Bit().constData());
+                     static_cast<double>(progress.simTimeUs) / 1e6, left.toLocal8Bit().constData());
         std::fflush(stderr);
     }
 

@@ -1,4 +1,4 @@
-#include "TrackCommand.h"
+#include "Commands.h"
 
 #include "Angles.h"
 #include "BoardEstimator.h"
@@ -26,45 +26,20 @@ constexpr double kMaxDurationS = 86'400.0;
 /// The board's low-pass weight the comparison uses by default.
 constexpr double kDefaultLowpassAlpha = sim::kDefaultLowpassAlpha;
 
+/// --correction with --method board.
+const QString kBoardCorrection =
+    QStringLiteral("--correction applies to the station's estimates, not to --method board");
+
 struct TrackSettings : sim::TrackingEvaluationSettings {
     QString correctionPath; ///< --correction
     bool json = false;
 };
-
-/// The paper scenario with `seed`, read by the simulator's own option
-/// parser, so --seed means (and is checked) exactly as for `reloki sim`.
-Result<sim::ScenarioConfig> paperScenario(const QString &seed)
-{
-    QCommandLineParser simParser;
-    const SimOptions simOptions;
-    simOptions.addTo(simParser);
-    if (!simParser.parse(
-            {QStringLiteral("reloki"), QStringLiteral("--scenario=paper-3agents"), QStringLiteral("--seed=") + seed}))
-        return Error{simParser.errorText().toStdString()};
-    return simOptions.scenario(simParser);
-}
 
 /// A positive number row of the table into what `field` names.
 template <class Field>
 CommandOptions<TrackSettings>::Reader positive(const QCommandLineOption &option, Field field)
 {
     return readNumber<TrackSettings>(option, true, field);
-}
-
-/// --correction TABLE.json, for the station's estimates only.
-OptionCheck readCorrection(const QCommandLineParser &parser, const QCommandLineOption &correction,
-                           TrackSettings &settings)
-{
-    if (!parser.isSet(correction))
-        return std::nullopt;
-    if (settings.method == StationMethod::Board)
-        return refuse(QStringLiteral("--correction applies to the station's estimates, not to --method board"));
-    settings.correctionPath = parser.value(correction);
-    Result<std::shared_ptr<const CorrectionTable>> table = loadCorrectionOption(settings.correctionPath);
-    if (!table)
-        return refuse(table.error());
-    settings.correction = std::move(table).value();
-    return std::nullopt;
 }
 
 CommandOptions<TrackSettings> trackOptions()
@@ -128,7 +103,9 @@ CommandOptions<TrackSettings> trackOptions()
         return std::nullopt;
     });
     options.add(seed, [seed](const QCommandLineParser &parser, TrackSettings &settings) -> OptionCheck {
-        Result<sim::ScenarioConfig> scenario = paperScenario(parser.value(seed));
+        // Read by the simulator's own options: --seed means (and is checked) exactly as for `reloki sim`.
+        Result<sim::ScenarioConfig> scenario = SimOptions::scenarioOf(
+            {QStringLiteral("--scenario=paper-3agents"), QStringLiteral("--seed=") + parser.value(seed)});
         if (!scenario)
             return refuse(scenario.error());
         settings.scenario = std::move(scenario).value();
@@ -180,7 +157,8 @@ CommandOptions<TrackSettings> trackOptions()
         return std::nullopt;
     });
     options.add(correction, [correction](const QCommandLineParser &parser, TrackSettings &settings) {
-        return readCorrection(parser, correction, settings);
+        return readCorrectionTable(parser, correction, settings.method == StationMethod::Board, kBoardCorrection,
+                                   settings.correctionPath, settings.correction);
     });
     options.add(json, readFlag(json, &TrackSettings::json));
     return options;
@@ -192,20 +170,20 @@ QJsonObject figuresJson(const sim::TrackErrorFigures &f)
         {QStringLiteral("raw_rms_m"), f.rawRmsM},
         {QStringLiteral("filtered_rms_m"), f.filteredRmsM},
         {QStringLiteral("lowpass_rms_m"), f.lowpassRmsM},
-        {QStringLiteral("ratio"), f.rawRmsM > 0.0 ? f.filteredRmsM / f.rawRmsM : 0.0},
-        {QStringLiteral("lowpass_ratio"), f.rawRmsM > 0.0 ? f.lowpassRmsM / f.rawRmsM : 0.0},
+        {QStringLiteral("ratio"), f.ratio()},
+        {QStringLiteral("lowpass_ratio"), f.lowpassRatio()},
         {QStringLiteral("lag_ms"), f.lagUs / 1000.0},
         {QStringLiteral("raw_lag_ms"), f.rawLagUs / 1000.0},
         {QStringLiteral("rpp_period_ms"), f.periodUs / 1000.0},
-        {QStringLiteral("lag_periods"), f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0},
+        {QStringLiteral("lag_periods"), f.lagPeriods()},
     };
 }
 
 void printRow(const char *name, std::size_t points, const sim::TrackErrorFigures &f)
 {
     std::printf("%-10s %7zu %10.1f %10.3f %14.3f %13.3f %6.2f %8.1f %11.2f %11.1f\n", name, points, f.periodUs / 1000.0,
-                f.rawRmsM, f.filteredRmsM, f.lowpassRmsM, f.rawRmsM > 0.0 ? f.filteredRmsM / f.rawRmsM : 0.0,
-                f.lagUs / 1000.0, f.periodUs > 0.0 ? f.lagUs / f.periodUs : 0.0, f.rawLagUs / 1000.0);
+                f.rawRmsM, f.filteredRmsM, f.lowpassRmsM, f.ratio(), f.lagUs / 1000.0, f.lagPeriods(),
+                f.rawLagUs / 1000.0);
 }
 
 int runTracking(const TrackSettings &settings)

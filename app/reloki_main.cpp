@@ -1,27 +1,13 @@
 // reloki: the command-line tool. Dispatches to one subcommand.
-#include "AccuracyCommand.h"
-#include "BenchCommand.h"
-#include "CalibrateCommand.h"
 #include "CliCommon.h"
-#include "ConfigCommand.h"
-#include "ConformCommand.h"
-#include "CorrectionCommand.h"
-#include "CovmapCommand.h"
-#include "EstimateCommand.h"
-#include "ExportCommand.h"
-#include "InfoCommand.h"
-#include "MonitorCommand.h"
-#include "RecordCommand.h"
-#include "ReplayCommand.h"
-#include "SimCommand.h"
-#include "SweepCommand.h"
-#include "TrackCommand.h"
+#include "Commands.h"
 
 #include <QCoreApplication>
 #include <QStringList>
 
 #include <cstdio>
 #include <iostream>
+#include <utility>
 
 namespace {
 
@@ -49,6 +35,27 @@ const char kUsage[] =
     "\n"
     "Run 'reloki <command> --help' for the options of one command.\n";
 
+/// Each command's entry point, `arguments` starting with its name.
+const std::pair<const char *, int (*)(const QStringList &)> kCommands[] = {
+    {"accuracy", reloki::cli::runAccuracyCommand},
+    {"bench", reloki::cli::runBenchCommand},
+    {"calibrate", reloki::cli::runCalibrateCommand},
+    {"config", reloki::cli::runConfigCommand},
+    {"conform", reloki::cli::runConformCommand},
+    {"correction", reloki::cli::runCorrectionCommand},
+    {"covmap", reloki::cli::runCovmapCommand},
+    {"covmap-compare", reloki::cli::runCovmapCompareCommand},
+    {"estimate", reloki::cli::runEstimateCommand},
+    {"export", reloki::cli::runExportCommand},
+    {"info", reloki::cli::runInfoCommand},
+    {"monitor", reloki::cli::runMonitorCommand},
+    {"record", reloki::cli::runRecordCommand},
+    {"replay", reloki::cli::runReplayCommand},
+    {"sim", reloki::cli::runSimCommand},
+    {"sweep", reloki::cli::runSweepCommand},
+    {"track", reloki::cli::runTrackCommand},
+};
+
 } // namespace
 
 int main(int argc, char **argv)
@@ -73,41 +80,10 @@ int main(int argc, char **argv)
         std::printf("reloki %s\n", RELOKI_VERSION);
         return reloki::cli::ExitOk;
     }
-    if (command == QLatin1String("accuracy"))
-        return reloki::cli::runAccuracyCommand(arguments);
-    if (command == QLatin1String("bench"))
-        return reloki::cli::runBenchCommand(arguments);
-    if (command == QLatin1String("calibrate"))
-        return reloki::cli::runCalibrateCommand(arguments);
-    if (command == QLatin1String("config"))
-        return reloki::cli::runConfigCommand(arguments);
-    if (command == QLatin1String("conform"))
-        return reloki::cli::runConformCommand(arguments);
-    if (command == QLatin1String("correction"))
-        return reloki::cli::runCorrectionCommand(arguments);
-    if (command == QLatin1String("covmap"))
-        return reloki::cli::runCovmapCommand(arguments);
-    if (command == QLatin1String("covmap-compare"))
-        return reloki::cli::runCovmapCompareCommand(arguments);
-    if (command == QLatin1String("estimate"))
-        return reloki::cli::runEstimateCommand(arguments);
-    if (command == QLatin1String("export"))
-        return reloki::cli::runExportCommand(arguments);
-    if (command == QLatin1String("info"))
-        return reloki::cli::runInfoCommand(arguments);
-    if (command == QLatin1String("monitor"))
-        return reloki::cli::runMonitorCommand(arguments);
-    if (command == QLatin1String("record"))
-        return reloki::cli::runRecordCommand(arguments);
-    if (command == QLatin1String("replay"))
-        return reloki::cli::runReplayCommand(arguments);
-    if (command == QLatin1String("sim"))
-        return reloki::cli::runSimCommand(arguments);
-    if (command == QLatin1String("sweep"))
-        return reloki::cli::runSweepCommand(arguments);
-    if (command == QLatin1String("track"))
-        return reloki::cli::runTrackCommand(arguments);
-
+    for (const auto &[name, run] : kCommands) {
+        if (command == QLatin1String(name))
+            return run(arguments);
+    }
     std::fprintf(stderr, "reloki: unknown command '%s'\n\n%s", command.toLocal8Bit().constData(), kUsage);
     return reloki::cli::ExitUsageError;
 }

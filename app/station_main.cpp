@@ -9,6 +9,7 @@
 #include "PipelineHost.h"
 #include "ReplayService.h"
 #include "ReplayMemoryBench.h"
+#include "RunLimit.h"
 #include "SceneView.h"
 #include "SessionReader.h"
 #include "StationBench.h"
@@ -23,7 +24,6 @@
 #include <QElapsedTimer>
 #include <QTimer>
 
-#include <atomic>
 #include <cstdio>
 #include <memory>
 #include <unistd.h>
@@ -130,24 +130,6 @@ std::optional<int> answerBeforeDisplay(int &argc, char **argv)
     return std::nullopt;
 }
 
-void pollStopSignals(QTimer &stopPoll, bool scripted)
-{
-    // SIGINT and SIGTERM end the window as Quit does, without asking (a
-    // recording is closed cleanly on the way out). Polled from the event
-    // loop, started before any work, so a signal that comes while the
-    // window is being built is honoured as soon as exec() turns. A
-    // scripted run it cuts short has saved or measured nothing: status 1.
-    const std::atomic<bool> &stopRequested = cli::installStopSignalHandlers();
-    stopPoll.setInterval(100);
-    QObject::connect(&stopPoll, &QTimer::timeout, QCoreApplication::instance(), [&stopRequested, &stopPoll, scripted] {
-        if (!stopRequested.load())
-            return;
-        stopPoll.stop();
-        QCoreApplication::exit(scripted ? 1 : 0);
-    });
-    stopPoll.start();
-}
-
 /// The boards the pipeline runs: the bench load, a replay's
 /// re-estimation, the simulated set or the serial ports. The exit status
 /// when the options cannot be used.
@@ -169,17 +151,10 @@ std::optional<int> addBoards(PipelineHost &pipeline, const StationOptions &optio
         pipeline.replay().setOverrides(overrides->values);
         pipeline.replay().setCorrection(overrides->correction);
     } else if (options.simulated()) {
-        // Every board of the paper scenario, each reporting what it hears.
-        // The static receiver goes first: slot 0 is the frame the 3D view
-        // opens on.
+        // Every board of the paper scenario, the static receiver first.
         sim::SimLinkSettings settings;
-        const std::uint16_t receiver = settings.scenario.defaultBoard();
-        settings.boardId = receiver;
-        pipeline.addSimulatedBoard(settings);
-        for (int id = 1; id <= settings.scenario.boardCount(); ++id) {
-            if (id == receiver)
-                continue;
-            settings.boardId = static_cast<std::uint16_t>(id);
+        for (const std::uint16_t id : settings.scenario.stationBoards()) {
+            settings.boardId = id;
             pipeline.addSimulatedBoard(settings);
         }
     } else {
@@ -322,8 +297,15 @@ int main(int argc, char **argv)
     // last session, and it leaves the remembered session alone.
     const bool scripted = !options.screenshotFile.isEmpty() || options.bench || options.replayBench;
 
-    QTimer stopPoll;
-    pollStopSignals(stopPoll, scripted);
+    // SIGINT and SIGTERM end the window as Quit does, without asking (a
+    // recording is closed cleanly on the way out). Polled from the event
+    // loop, started before any work, so a signal that comes while the
+    // window is being built is honoured as soon as exec() turns. A
+    // scripted run it cuts short has saved or measured nothing: status 1.
+    RunLimit stopSignals(
+        cli::installStopSignalHandlers(), 0.0,
+        [scripted](const QString &) { QCoreApplication::exit(scripted ? 1 : 0); }, 100);
+    stopSignals.start();
 
     // A recording that cannot be replayed is refused before any window
     // shows (the file is opened again, by the pipeline thread, to play it).
