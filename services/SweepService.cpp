@@ -66,9 +66,15 @@ void SweepService::startInPipeline(Pipeline &pipeline, const SweepRunOptions &re
                               .arg(*earlier->boardId)
                               .arg(info ? QString::number(info->boardId) : tr("not yet known")));
         options.grid = earlier->grid;
+        options.source = earlier->source;
         recorded = earlier->readingsByCell;
     } else if (const std::optional<std::string> problem = options.grid.problem()) {
         return refuse(tr("the sweep's grid: %1").arg(QString::fromStdString(*problem)));
+    } else if (const std::optional<proto::BoardInfo> &info = session.boardInfo();
+               options.source && (!info || info->boardId != options.source->boardId)) {
+        return refuse(tr("board %1 was chosen, but its connection now holds %2: choose the board again")
+                          .arg(options.source->boardId)
+                          .arg(info ? tr("board %1").arg(info->boardId) : tr("a board not yet known")));
     }
     RecorderOptions recorderOptions;
     recorderOptions.append = options.resume;

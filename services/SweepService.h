@@ -22,10 +22,11 @@ class SweepService : public QObject {
 public:
     SweepService(PipelineHost &host, RecordingService &recording, QObject *parent = nullptr);
 
-    /// Starts a recording to options.path (new, or continued when resuming)
-    /// and a SweepRun on options.slot in it. progressed() follows a few
-    /// times a second; failed() when it cannot start (a recording runs
-    /// already, the file cannot be continued, another board's sweep) or
+    /// Starts a recording to options.path (new, or continued when resuming:
+    /// the file's grid and source) and a SweepRun on options.slot in it.
+    /// progressed() follows a few times a second; failed() when it cannot
+    /// start (a recording runs already, the file cannot be continued,
+    /// another board's sweep, the source's board no longer on the slot) or
     /// ends on its own (the recording stopped, the board sweeps another grid).
     void start(const reloki::SweepRunOptions &options);
     /// SweepRun::captureCell and pause of the running sweep.

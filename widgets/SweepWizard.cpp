@@ -20,6 +20,7 @@
 #include <QSpinBox>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -75,6 +76,11 @@ QWizardPage *SweepWizard::createSetupPage()
 
     m_board = new QComboBox(page);
     m_board->setObjectName(QStringLiteral("sweepBoard"));
+    m_source = new QComboBox(page);
+    m_source->setObjectName(QStringLiteral("sweepSource"));
+    m_source->setPlaceholderText(tr("no neighbour heard yet"));
+    m_source->setToolTip(tr("The neighbour on the rig: its readings alone are counted, timed and mapped; other "
+                            "neighbours' RPPs are recorded, but are no cell's readings"));
     m_manualRig = new QRadioButton(tr("I set the rig by hand, cell by cell"), page);
     m_manualRig->setObjectName(QStringLiteral("sweepManualRig"));
     m_boardMarkers = new QRadioButton(tr("The board's cell markers (a motorised or the simulated rig)"), page);
@@ -139,6 +145,7 @@ QWizardPage *SweepWizard::createSetupPage()
     }
     auto *form = new QFormLayout;
     form->addRow(tr("Board on the rig"), m_board);
+    form->addRow(tr("Source (the neighbour it hears)"), m_source);
     auto *gridForm = new QFormLayout;
     gridForm->addRow(tr("Grid"), m_preset);
     auto *readingsForm = new QFormLayout;
@@ -192,7 +199,11 @@ void SweepWizard::connectSetupPage(QWizardPage *page)
         updateSetup();
     });
     connect(m_file, &QLineEdit::textChanged, page, [this] { updateSetup(); });
-    connect(m_board, &QComboBox::currentIndexChanged, page, [this] { updateSetup(); });
+    connect(m_board, &QComboBox::currentIndexChanged, page, [this] {
+        updateSources();
+        updateSetup();
+    });
+    connect(m_source, &QComboBox::currentIndexChanged, page, [this] { updateSetup(); });
     connect(m_resume, &QRadioButton::toggled, page, [this] { updateSetup(); });
     connect(m_browse, &QPushButton::clicked, page, [this] {
         const QString filter = tr("Session recordings (*.db);;All files (*)");
@@ -243,6 +254,7 @@ QWizardPage *SweepWizard::createCapturePage()
     m_reboot->setObjectName(QStringLiteral("sweepRebootBoard"));
     m_reboot->setToolTip(tr("A rig that homes when its board boots (the simulated rig does) starts its sweep again "
                             "from the first cell"));
+    m_sourceText = wizardLabel(QStringLiteral("sweepSourceText"), page, true);
     m_status = wizardLabel(QStringLiteral("sweepStatus"), page, true);
     connect(m_capture, &QPushButton::clicked, this, &SweepWizard::capture);
     connect(m_redoPrevious, &QPushButton::clicked, this, &SweepWizard::redoPrevious);
@@ -270,6 +282,7 @@ QWizardPage *SweepWizard::createCapturePage()
     layout->addWidget(m_cellProgress);
     layout->addWidget(m_overallProgress);
     layout->addWidget(m_timeLeft);
+    layout->addWidget(m_sourceText);
     layout->addLayout(buttons);
     layout->addWidget(m_status);
     layout->addStretch();
@@ -300,23 +313,84 @@ QWizardPage *SweepWizard::createDonePage()
     page->onEnter = [this] {
         stopSweep();
         if (m_progress)
-            m_summary->setText(tr("%1 cells of %2 readings each, recorded to %3.")
+            m_summary->setText(tr("%1 cells of %2 readings each of %3, recorded to %4.")
                                    .arg(QLocale().toString(qulonglong(m_progress->grid.cellCount())))
                                    .arg(m_progress->grid.readingsPerCell)
-                                   .arg(m_path));
+                                   .arg(sourceText(m_progress->source), m_path));
     };
     return page;
 }
 
 void SweepWizard::refresh(const StationSnapshot &snapshot)
 {
-    if (refreshWizardBoards(*m_board, snapshot, m_boardsKey))
+    m_heard.clear();
+    for (const NeighbourView &neighbour : snapshot.neighbours)
+        m_heard.emplace_back(neighbour.slot, neighbour.neighbourId);
+    std::sort(m_heard.begin(), m_heard.end());
+    m_boardIds.clear();
+    for (const BoardView &board : snapshot.boards) {
+        if (board.info)
+            m_boardIds[board.slot] = board.info->boardId;
+    }
+    const bool boards = refreshWizardBoards(*m_board, snapshot, m_boardsKey);
+    const QString sources = m_sourcesKey;
+    updateSources();
+    if (boards || sources != m_sourcesKey)
         updateSetup();
 }
 
-void SweepWizard::selectBoard(int slot) { selectWizardBoard(*m_board, slot); }
+void SweepWizard::updateSources()
+{
+    const std::optional<int> slot = selectedSlot();
+    const auto board = slot ? m_boardIds.find(*slot) : m_boardIds.end();
+    QString key = QString::number(slot.value_or(-1)) + QLatin1Char('/') +
+                  (board != m_boardIds.end() ? QString::number(board->second) : QString());
+    std::vector<std::uint16_t> ids;
+    for (const auto &[heardBy, id] : m_heard) {
+        if (slot && heardBy == *slot) {
+            ids.push_back(id);
+            key += QLatin1Char(',') + QString::number(id);
+        }
+    }
+    if (key == m_sourcesKey)
+        return;
+    m_sourcesKey = key;
+    const QVariant current = m_source->currentData();
+    const QSignalBlocker blocker(m_source);
+    m_source->clear();
+    for (const std::uint16_t id : ids)
+        m_source->addItem(board != m_boardIds.end()
+                              ? tr("Neighbour %1, as board %2 hears it").arg(id).arg(board->second)
+                              : tr("Neighbour %1").arg(id),
+                          int(id));
+    const int index = m_source->findData(current);
+    m_source->setCurrentIndex(index >= 0 ? index : (ids.empty() ? -1 : 0));
+}
+
+void SweepWizard::selectBoard(int slot, std::optional<std::uint16_t> neighbour)
+{
+    selectWizardBoard(*m_board, slot);
+    updateSources();
+    if (neighbour) {
+        if (const int index = m_source->findData(int(*neighbour)); index >= 0)
+            m_source->setCurrentIndex(index);
+    }
+    updateSetup();
+}
 
 std::optional<int> SweepWizard::selectedSlot() const { return wizardBoardSlot(*m_board); }
+
+std::optional<SweepSource> SweepWizard::selectedSource() const
+{
+    const std::optional<int> slot = selectedSlot();
+    const QVariant neighbour = m_source->currentData();
+    if (!slot || !neighbour.isValid())
+        return std::nullopt;
+    const auto board = m_boardIds.find(*slot);
+    if (board == m_boardIds.end())
+        return std::nullopt;
+    return SweepSource{board->second, static_cast<std::uint16_t>(neighbour.toInt())};
+}
 
 SweepGrid SweepWizard::editedGrid() const
 {
@@ -379,12 +453,18 @@ void SweepWizard::setFilePath(const QString &path) { m_file->setText(path); }
 
 QString SweepWizard::setupProblem() const
 {
-    if (!selectedSlot())
+    const std::optional<int> slot = selectedSlot();
+    if (!slot)
         return tr("No board is connected.");
     if (m_file->text().trimmed().isEmpty())
         return tr("Choose the session file the sweep lives in.");
     if (m_resume->isChecked())
-        return QString(); // the file's own grid holds
+        return QString(); // the file's own grid and source hold
+    if (!m_boardIds.contains(*slot))
+        return tr("The board has not said its board id yet.");
+    if (!selectedSource())
+        return tr("Board %1 hears no neighbour yet: the source on the rig must be heard before the sweep starts.")
+            .arg(m_boardIds.at(*slot));
     const SweepGrid edited = editedGrid();
     if (const std::optional<std::string> problem = edited.problem())
         return tr("The grid: %1.").arg(QString::fromStdString(*problem));
@@ -402,7 +482,7 @@ void SweepWizard::updateSetup()
          {static_cast<QWidget *>(m_preset), static_cast<QWidget *>(m_panMin), static_cast<QWidget *>(m_panMax),
           static_cast<QWidget *>(m_panStep), static_cast<QWidget *>(m_tiltMin), static_cast<QWidget *>(m_tiltMax),
           static_cast<QWidget *>(m_tiltStep), static_cast<QWidget *>(m_rangeMin), static_cast<QWidget *>(m_rangeMax),
-          static_cast<QWidget *>(m_rangeStep), static_cast<QWidget *>(m_readings)})
+          static_cast<QWidget *>(m_rangeStep), static_cast<QWidget *>(m_readings), static_cast<QWidget *>(m_source)})
         widget->setEnabled(!resume);
     if (resume) {
         m_cells->setText(tr("The file's own grid and readings per cell"));
@@ -434,7 +514,8 @@ void SweepWizard::startSweep()
     options.resume = m_resume->isChecked();
     if (!options.resume) {
         const std::optional<SweepGrid> edited = grid();
-        if (!edited)
+        options.source = selectedSource();
+        if (!edited || !options.source)
             return;
         options.grid = *edited;
     }
@@ -442,6 +523,7 @@ void SweepWizard::startSweep()
     m_progress.reset();
     m_lastCaptured.reset();
     m_cellChosen = false;
+    m_sourceText->clear();
     m_run = Run::Starting;
     m_status->setText(options.resume ? tr("Opening %1…").arg(m_path) : tr("Creating %1…").arg(m_path));
     showProgress();
@@ -507,6 +589,13 @@ QString SweepWizard::cellText(std::uint32_t cell) const
              QString::number(radToDeg(where.tiltRad), 'f', 1));
 }
 
+QString SweepWizard::sourceText(const std::optional<SweepSource> &source) const
+{
+    if (!source)
+        return tr("every neighbour its board hears");
+    return tr("neighbour %1 as board %2 hears it").arg(source->neighbourId).arg(source->boardId);
+}
+
 std::optional<std::uint32_t> SweepWizard::cellToCapture() const
 {
     if (!m_progress || m_progress->followBoard)
@@ -561,6 +650,13 @@ void SweepWizard::showProgress()
         return;
     }
     const SweepProgress &progress = *m_progress;
+    m_sourceText->setText(
+        progress.source
+            ? tr("Counting and timing the readings of %1 only: other neighbours' RPPs are recorded, but are no "
+                 "cell's readings.")
+                  .arg(sourceText(progress.source))
+            : tr("Counting the readings of every neighbour its board hears: this file's sweep was started before "
+                 "the station recorded a sweep's source."));
     const std::size_t cells = progress.grid.cellCount();
     const int perCell = progress.grid.readingsPerCell;
     const std::size_t done = progress.completeCells();

@@ -5,7 +5,11 @@
 
 #include <QWizard>
 
+#include <cstdint>
+#include <map>
 #include <optional>
+#include <utility>
+#include <vector>
 
 class QComboBox;
 class QDoubleSpinBox;
@@ -19,7 +23,8 @@ class QSpinBox;
 namespace reloki {
 
 /// A pan/tilt sweep of one board, the covariance map's experiment, step by
-/// step: the board, how the rig is set (by hand, cell by cell, or by the
+/// step: the board and the source (the neighbour on the rig, whose readings
+/// alone the cells take), how the rig is set (by hand, cell by cell, or by the
 /// board itself, whose cell markers it follows), the grid (the paper's by
 /// default, editable) and the session file the sweep lives in (a new one,
 /// or one to resume); then cell by cell the next cell, the capture of its
@@ -37,7 +42,7 @@ public:
     enum PageId { SetupPage, CapturePage, DonePage };
     enum class Run { Idle, Starting, Running, Stopped, Failed };
 
-    /// objectNames: "sweepWizard"; setup: "sweepBoard", "sweepManualRig",
+    /// objectNames: "sweepWizard"; setup: "sweepBoard", "sweepSource", "sweepManualRig",
     /// "sweepBoardMarkers", "sweepGridPreset", "sweepPanMin", "sweepPanMax",
     /// "sweepPanStep", "sweepTiltMin", "sweepTiltMax", "sweepTiltStep",
     /// "sweepRangeMin", "sweepRangeMax", "sweepRangeStep", "sweepReadings",
@@ -45,13 +50,18 @@ public:
     /// "sweepSetupProblem"; capture: "sweepCellText", "sweepInstruction",
     /// "sweepCellProgress", "sweepOverallProgress", "sweepTimeLeft",
     /// "sweepCellChoice", "sweepCapture", "sweepRedoPrevious", "sweepPause",
-    /// "sweepRebootBoard", "sweepStatus"; done: "sweepSummary", "sweepOpenMap".
+    /// "sweepRebootBoard", "sweepSourceText", "sweepStatus"; done:
+    /// "sweepSummary", "sweepOpenMap".
     explicit SweepWizard(QWidget *parent = nullptr);
 
-    /// Follows the boards of the snapshot (the picker).
+    /// Follows the boards of the snapshot and the neighbours they hear (the pickers).
     void refresh(const StationSnapshot &snapshot);
-    void selectBoard(int slot);
+    /// Picks the board, and the neighbour as its source when it hears it
+    /// (nullopt: the source stays, or the first the board hears).
+    void selectBoard(int slot, std::optional<std::uint16_t> neighbour = std::nullopt);
     std::optional<int> selectedSlot() const;
+    /// The board and neighbour picked (nullopt: no board id or no neighbour heard yet).
+    std::optional<SweepSource> selectedSource() const;
     /// The grid the setup page describes (nullopt: the page has a problem).
     std::optional<SweepGrid> grid() const;
     void setGrid(const SweepGrid &grid);
@@ -100,13 +110,19 @@ private:
     bool setupComplete() const;
     QString setupProblem() const;
     void updateSetup();
+    /// The source picker lists the neighbours the chosen board hears.
+    void updateSources();
     void startSweep();
     void stopSweep();
     void showProgress();
     QString cellText(std::uint32_t cell) const;
+    /// "neighbour 2 as board 3 hears it", or every neighbour's (a file's
+    /// sweep recorded before its source was).
+    QString sourceText(const std::optional<SweepSource> &source) const;
 
     // Setup.
     QComboBox *m_board = nullptr;
+    QComboBox *m_source = nullptr;
     QRadioButton *m_manualRig = nullptr;
     QRadioButton *m_boardMarkers = nullptr;
     QComboBox *m_preset = nullptr;
@@ -131,6 +147,7 @@ private:
     QPushButton *m_redoPrevious = nullptr;
     QPushButton *m_pause = nullptr;
     QPushButton *m_reboot = nullptr;
+    QLabel *m_sourceText = nullptr;
     QLabel *m_status = nullptr;
     // Done.
     QLabel *m_summary = nullptr;
@@ -144,6 +161,11 @@ private:
     bool m_cellChosen = false;
     QString m_path;
     QString m_boardsKey;
+    /// (slot, neighbour id) of every neighbour in the last snapshot, and
+    /// each slot's board id where known.
+    std::vector<std::pair<int, std::uint16_t>> m_heard;
+    std::map<int, std::uint16_t> m_boardIds;
+    QString m_sourcesKey;
 };
 
 } // namespace reloki

@@ -17,6 +17,7 @@
 #include "PipelineHost.h"
 #include "SceneView.h"
 #include "SessionReader.h"
+#include "SessionSchema.h"
 #include "SessionSweep.h"
 #include "SimLink.h"
 #include "StationState.h"
@@ -32,10 +33,14 @@
 #include <QPushButton>
 #include <QRadioButton>
 #include <QSignalSpy>
+#include <QStringList>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QWidget>
 
+#include <cmath>
+#include <limits>
+#include <map>
 #include <memory>
 
 using namespace reloki;
@@ -133,8 +138,10 @@ struct Station {
         if (!resume)
             wizard->setGrid(grid);
         wizard->setFilePath(path);
-        QVERIFY2(wizard->button(QWizard::NextButton)->isEnabled(),
-                 qPrintable(wizard->findChild<QLabel *>(QStringLiteral("sweepSetupProblem"))->text()));
+        // Next once the board hears the source.
+        QTRY_VERIFY2_WITH_TIMEOUT(wizard->button(QWizard::NextButton)->isEnabled(),
+                                  qPrintable(wizard->findChild<QLabel *>(QStringLiteral("sweepSetupProblem"))->text()),
+                                  kBoardTimeoutMs);
         if (const QByteArray shot = qgetenv("RELOKI_SWEEP_SETUP_SCREENSHOT"); !shot.isEmpty() && !resume)
             QVERIFY(wizard->grab().save(QString::fromLocal8Bit(shot)));
         wizard->next();
@@ -166,6 +173,62 @@ bool complete(const SweepWizard &wizard, std::uint32_t cell)
     return wizard.progress() && wizard.progress()->isComplete(cell) && !wizard.progress()->capturing;
 }
 
+/// One cell at 2 m for a manual rig, its readings a few seconds of one
+/// neighbour's RPPs.
+SweepGrid oneCell()
+{
+    SweepGrid grid = manualGrid();
+    grid.panMaxDeg = 0.0;
+    grid.readingsPerCell = 20;
+    return grid;
+}
+
+/// What a manual sweep's one visit holds in the file, by neighbour: the
+/// board's RPP reports after its rig_cell marker and before its
+/// sweep_cell_end, and the rate of each neighbour's over the visit.
+struct VisitReadings {
+    std::map<int, int> count;
+    std::map<int, std::pair<qint64, qint64>> firstAndLastUs;
+
+    double readingsPerSecond(int neighbour) const
+    {
+        const auto [first, last] = firstAndLastUs.at(neighbour);
+        return last > first ? (count.at(neighbour) - 1) * 1e6 / double(last - first) : 0.0;
+    }
+    QString text() const
+    {
+        QStringList parts;
+        for (const auto &[neighbour, readings] : count)
+            parts.append(QStringLiteral("%1 of neighbour %2").arg(readings).arg(neighbour));
+        return parts.join(QStringLiteral(", "));
+    }
+};
+
+VisitReadings readingsOfTheVisit(SessionReader &reader)
+{
+    qint64 afterUs = 0;
+    qint64 beforeUs = std::numeric_limits<qint64>::max();
+    reader.forEachMarker([&](const SessionMarker &marker) {
+        if (marker.kind == session::kMarkerRigCell)
+            afterUs = marker.hostUs;
+        else if (marker.kind == session::kMarkerSweepCellEnd)
+            beforeUs = marker.hostUs;
+        return true;
+    });
+    VisitReadings visit;
+    reader.forEachEstimate(
+        [&](const SessionEstimate &row) {
+            if (row.hostUs <= afterUs || row.hostUs >= beforeUs)
+                return true;
+            ++visit.count[row.neighbourId];
+            auto [span, first] = visit.firstAndLastUs.try_emplace(row.neighbourId, row.hostUs, row.hostUs);
+            span->second.second = row.hostUs;
+            return true;
+        },
+        std::string("board"));
+    return visit;
+}
+
 std::unique_ptr<SessionReader> openReader(const QString &path)
 {
     Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
@@ -185,6 +248,7 @@ private slots:
     void followingTheSimulatedRigRecordsEveryCellOfTheSweep();
     void aManualRigSweepIsRedoneClosedAndResumedFromItsFile();
     void aNewSweepIntoAnExistingFileIsRefused();
+    void aSweepCountsAndTimesOnlyTheReadingsOfTheSourceChosen();
     void theGridPresetsFillTheGridAndAnEditedOneIsCustom();
     void thePapersGridFromTheWizardShowsThePapersFindingsOnBothArrays();
 };
@@ -337,6 +401,93 @@ void TestSweepWizard::aNewSweepIntoAnExistingFileIsRefused()
     QFile taken(path);
     QVERIFY(taken.open(QIODevice::ReadOnly));
     QCOMPARE(taken.readAll(), QByteArray("mine\n"));
+}
+
+void TestSweepWizard::aSweepCountsAndTimesOnlyTheReadingsOfTheSourceChosen()
+{
+    // Board 3 hears neighbours 1 and 2, about 10 RPPs a second each.
+    QTemporaryDir folder;
+    Station station(staticReceiver());
+    SweepWizard &wizard = *station.wizard;
+    QTRY_VERIFY_WITH_TIMEOUT(station.boardConnected(), kBoardTimeoutMs);
+    const auto heard = [&](std::uint16_t id) {
+        for (const NeighbourView &neighbour : station.window->lastSnapshot().neighbours) {
+            if (neighbour.slot == 0 && neighbour.neighbourId == id)
+                return true;
+        }
+        return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(heard(1) && heard(2), kBoardTimeoutMs);
+
+    // The first sweep takes the source the wizard offers; the second the
+    // one picked in the wizard's source picker.
+    for (const bool picked : {false, true}) {
+        const QString path = folder.filePath(picked ? QStringLiteral("picked.db") : QStringLiteral("offered.db"));
+        std::optional<int> chosen;
+        if (picked) {
+            station.window->findChild<QAction *>(QStringLiteral("sweepAction"))->trigger();
+            auto *source = wizard.findChild<QComboBox *>(QStringLiteral("sweepSource"));
+            QVERIFY2(source, "the sweep wizard has no source picker");
+            const int neighbour2 = source->findData(2);
+            QVERIFY2(neighbour2 >= 0, "the source picker does not list neighbour 2");
+            QVERIFY2(source->itemText(neighbour2).contains(QStringLiteral("neighbour 2"), Qt::CaseInsensitive),
+                     qPrintable(source->itemText(neighbour2)));
+            QVERIFY(source->findData(1) >= 0);
+            source->setFocus();
+            QTest::keyClick(source, Qt::Key_Home);
+            while (source->currentIndex() != neighbour2 && source->currentIndex() + 1 < source->count())
+                QTest::keyClick(source, Qt::Key_Down);
+            QCOMPARE(source->currentData().toInt(), 2);
+            chosen = 2;
+        }
+        station.start(path, false, false, oneCell());
+        if (QTest::currentTestFailed())
+            return;
+        QTRY_COMPARE_WITH_TIMEOUT(wizard.run(), SweepWizard::Run::Running, kBoardTimeoutMs);
+        station.button("sweepCapture")->click();
+        QTRY_VERIFY2_WITH_TIMEOUT(complete(wizard, 0), qPrintable(wizard.statusText()), kSweepTimeoutMs);
+        const SweepProgress live = *wizard.progress();
+        // The capture page says whose readings it counts.
+        if (auto *says = wizard.findChild<QLabel *>(QStringLiteral("sweepSourceText")); says && chosen) {
+            QVERIFY2(says->text().contains(QStringLiteral("neighbour 2"), Qt::CaseInsensitive) &&
+                         says->text().contains(QStringLiteral("board 3"), Qt::CaseInsensitive),
+                     qPrintable(says->text()));
+        } else if (chosen) {
+            QFAIL("the capture page does not say whose readings it counts");
+        }
+        QSignalSpy stopped(&station.pipeline, &PipelineHost::sweepStopped);
+        wizard.reject();
+        QTRY_COMPARE_WITH_TIMEOUT(stopped.count(), 1, kBoardTimeoutMs);
+
+        const std::unique_ptr<SessionReader> reader = openReader(path);
+        QVERIFY(reader);
+        const VisitReadings visit = readingsOfTheVisit(*reader);
+        QVERIFY2(visit.count.size() == 2, qPrintable(QStringLiteral("the visit holds %1").arg(visit.text())));
+        // The cell's readings are one neighbour's: the wizard counted
+        // exactly those, and timed them.
+        const QString counted = QStringLiteral("the wizard counted %1 readings at %2/s; the visit holds %3")
+                                    .arg(live.readingsOf(0))
+                                    .arg(live.readingsPerSecond)
+                                    .arg(visit.text());
+        if (!chosen) {
+            for (const auto &[neighbour, readings] : visit.count) {
+                if (std::size_t(readings) == live.readingsOf(0))
+                    chosen = neighbour;
+            }
+        }
+        QVERIFY2(chosen && std::size_t(visit.count.at(*chosen)) == live.readingsOf(0), qPrintable(counted));
+        QVERIFY2(std::abs(live.readingsPerSecond - visit.readingsPerSecond(*chosen)) <
+                     0.05 * visit.readingsPerSecond(*chosen),
+                 qPrintable(counted));
+        // The file's readers take the same readings: resuming, and the map.
+        Result<RecordedSweepProgress> recorded = readSweepProgress(*reader);
+        QVERIFY2(recorded, recorded ? "" : recorded.error().c_str());
+        QCOMPARE(recorded->readingsByCell, live.readingsByCell);
+        Result<CovarianceMap> map = readCovarianceMap(*reader, SweepEstimateSource::Board);
+        QVERIFY2(map, map ? "" : map.error().c_str());
+        QCOMPARE(map->figures().size(), std::size_t{1});
+        QCOMPARE(std::size_t(map->figures().front().readings), live.readingsOf(0));
+    }
 }
 
 void TestSweepWizard::theGridPresetsFillTheGridAndAnEditedOneIsCustom()
