@@ -30,6 +30,11 @@ enum class BoardState {
 
 QString boardStateName(BoardState state);
 
+/// Whether what a board reports is current: it is connected or replaying.
+/// In any other state (stale, reconnecting, closed, ...) the station holds
+/// only what the board reported before, which the views show as such.
+inline bool boardIsLive(BoardState state) { return state == BoardState::Connected || state == BoardState::Replaying; }
+
 /// One valid frame from a board, with the host time its bytes were read.
 struct BoardFrame {
     qint64 hostTimeUs = 0;

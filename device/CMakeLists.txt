@@ -22,6 +22,7 @@ add_library(reloki_device STATIC
   NeighbourTracks.h NeighbourTracks.cpp
   ParameterClient.h ParameterClient.cpp
   BoardParameterSession.h BoardParameterSession.cpp
+  BoardPresence.h BoardPresence.cpp
   Pipeline.h Pipeline.cpp
   PipelineRecording.h PipelineRecording.cpp
   PipelineReplay.h PipelineReplay.cpp
@@ -33,6 +34,7 @@ add_library(reloki_device STATIC
   internal/RowBatch.h internal/RowBatch.cpp
   internal/SqliteErrors.h internal/SqliteErrors.cpp
   ReplayLink.h ReplayLink.cpp
+  ReplayMarkers.h ReplayMarkers.cpp
   SaveWholeFile.h
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
@@ -44,6 +46,7 @@ add_library(reloki_device STATIC
   SessionReaderCsv.h SessionReaderCsv.cpp
   SessionSweep.h SessionSweep.cpp
   SweepRun.h SweepRun.cpp
+  TimeText.h TimeText.cpp
   SessionSchema.h
   StationState.h StationState.cpp
 )

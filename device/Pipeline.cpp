@@ -34,6 +34,7 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
             [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
     connect(session, &BoardSession::stateChanged, this, [this, slot](BoardState state) {
         followLink(slot, state);
+        sayPresence(slot, state);
         publishBoard(slot);
     });
     connect(session, &BoardSession::boardInfoReceived, this, [this, slot] { takeBackIntoItsSlot(slot); });
@@ -41,8 +42,13 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
         m_state.startNewSegment(slot);
         log(slot, proto::Severity::Warning, QStringLiteral("board rebooted: a new segment starts"));
     });
-    connect(session, &BoardSession::errorOccurred, this, [this, slot](const QString &message) {
-        m_boards[static_cast<std::size_t>(slot)]->view.lastError = message;
+    connect(session, &BoardSession::errorOccurred, this, [this, slot, session](const QString &message) {
+        Board &lost = *m_boards[static_cast<std::size_t>(slot)];
+        // The error that ends a live board's connection is the detail of
+        // the plain words that say so, as the state changes.
+        if (lost.presence.takeError(session->state(), message))
+            return;
+        lost.view.lastError = message;
         log(slot, proto::Severity::Error, message);
         publishBoard(slot);
     });
@@ -127,6 +133,7 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
     const proto::DecodedFrame &frame = boardFrame.frame;
     if (board.linkBackUs)
         markLinkBack(slot, boardFrame.hostTimeUs);
+    board.view.lastFrameHostUs = boardFrame.hostTimeUs;
     m_state.countMessage(slot, boardFrame.hostTimeUs, frame);
     if (const auto *rpp = std::get_if<proto::RppReport>(&frame.message)) {
         NeighbourSample sample = board.estimator.estimate(*rpp, boardFrame.hostTimeUs, frame.deviceTimeUs);
@@ -220,6 +227,21 @@ void Pipeline::markLinkBack(int slot, qint64 hostUs)
     if (m_recorder && board.linkBackUs)
         m_recorder->markLinkBack(slot, board.session->linkDescription(), std::min(*board.linkBackUs, hostUs));
     board.linkBackUs.reset();
+}
+
+void Pipeline::sayPresence(int slot, BoardState state)
+{
+    Board &board = *m_boards[static_cast<std::size_t>(slot)];
+    const std::optional<proto::BoardInfo> &info = board.session->boardInfo();
+    const QString name =
+        info ? QStringLiteral("board %1").arg(info->boardId) : QStringLiteral("the board on %1").arg(board.view.link);
+    const std::optional<BoardPresence::Line> line =
+        board.presence.follow(state, name, hostTimeUs(), board.view.lastFrameHostUs);
+    if (!line)
+        return;
+    if (line->severity >= proto::Severity::Warning)
+        board.view.lastError = line->text;
+    log(slot, line->severity, line->text);
 }
 
 void Pipeline::publishBoard(int slot)

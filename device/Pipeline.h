@@ -1,6 +1,7 @@
 #pragma once
 
 #include "BoardEstimator.h"
+#include "BoardPresence.h"
 #include "NeighbourTracks.h"
 #include "BoardSession.h"
 #include "Link.h"
@@ -110,6 +111,8 @@ private:
         /// When the lost port opened again, until the recording is told
         /// (markLinkBack at the first frame after it, see followLink).
         std::optional<qint64> linkBackUs;
+        /// Says when the board goes away and comes back.
+        BoardPresence presence;
     };
     void onFrame(int slot, const BoardFrame &frame);
     /// A board that answers on a new connection but has a slot of its own,
@@ -121,6 +124,8 @@ private:
     void followLink(int slot, BoardState state);
     /// Tells the recording of a pending link_back, at `hostUs` at the latest.
     void markLinkBack(int slot, qint64 hostUs);
+    /// Logs, in plain words, a board going away or coming back.
+    void sayPresence(int slot, BoardState state);
     void log(int slot, proto::Severity severity, const QString &text);
     void recordBoard(int slot);
     void logCorrection(int slot);

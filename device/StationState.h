@@ -33,6 +33,8 @@ struct BoardView {
     proto::LinkCounters counters;
     int reconnects = 0;
     QString lastError;
+    /// The host time of the board's last valid frame (0: none yet).
+    qint64 lastFrameHostUs = 0;
     /// This connection found a board that has a slot already (back under
     /// another port name) and handed it to that slot: -1 when not.
     int handedToSlot = -1;
@@ -84,6 +86,15 @@ struct StationSnapshot {
     std::vector<NeighbourView> neighbours;
     std::vector<StationLogEntry> logs; ///< the most recent, oldest first
     std::vector<MessageTypeStats> messages;
+
+    /// The board in `slot`, or nullptr.
+    const BoardView *board(int slot) const
+    {
+        for (const BoardView &view : boards)
+            if (view.slot == slot)
+                return &view;
+        return nullptr;
+    }
 };
 
 /// The one owner of live station data: the pipeline writes, the views read
