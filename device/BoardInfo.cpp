@@ -8,6 +8,9 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdio>
+#include <limits>
+#include <optional>
 #include <system_error>
 
 namespace reloki {
@@ -155,6 +158,76 @@ std::string boardInfoRecordingJson(const proto::BoardInfo &info)
     Json object = Json::object();
     appendBoardInfo(object, info, exactValue);
     return QJsonDocument(qtValue(object).toObject()).toJson(QJsonDocument::Compact).toStdString();
+}
+
+Result<proto::BoardInfo> boardInfoFromRecordingJson(const std::string &json)
+{
+    const Json object = Json::parse(json, nullptr, false);
+    if (!object.is_object())
+        return Error{"a board_info row is not a JSON object"};
+    const auto wrong = [](const char *key, const char *what) {
+        return Error{std::string("a board_info row's ") + key + " is not " + what};
+    };
+    const auto integer = [&](const char *key, std::int64_t max) -> std::optional<std::int64_t> {
+        const auto found = object.find(key);
+        if (found == object.end() || !found->is_number_integer() || found->get<std::int64_t>() < 0 ||
+            found->get<std::int64_t>() > max)
+            return std::nullopt;
+        return found->get<std::int64_t>();
+    };
+    const auto text = [&](const char *key) -> std::optional<std::string> {
+        const auto found = object.find(key);
+        if (found == object.end() || !found->is_string())
+            return std::nullopt;
+        return found->get<std::string>();
+    };
+    proto::BoardInfo info;
+    const std::optional<std::int64_t> boardId = integer("board_id", 65535);
+    if (!boardId)
+        return wrong("board_id", "an id of 0..65535");
+    info.boardId = static_cast<std::uint16_t>(*boardId);
+    const std::optional<std::int64_t> channel = integer("channel", 255);
+    if (!channel)
+        return wrong("channel", "a channel number");
+    info.channel = static_cast<std::uint8_t>(*channel);
+    const std::optional<std::string> serial = text("usb_serial");
+    if (!serial)
+        return wrong("usb_serial", "a string");
+    info.usbSerial = *serial;
+    const std::optional<std::string> firmware = text("firmware");
+    unsigned major = 0, minor = 0, patch = 0;
+    char rest = 0;
+    if (!firmware || std::sscanf(firmware->c_str(), "%u.%u.%u%c", &major, &minor, &patch, &rest) != 3 || major > 255 ||
+        minor > 255 || patch > 255)
+        return wrong("firmware", "major.minor.patch");
+    info.firmwareVersion = {static_cast<std::uint8_t>(major), static_cast<std::uint8_t>(minor),
+                            static_cast<std::uint8_t>(patch)};
+    const std::optional<std::string> protocol = text("protocol_version");
+    if (!protocol || std::sscanf(protocol->c_str(), "%u.%u%c", &major, &minor, &rest) != 2 || major > 255 ||
+        minor > 255)
+        return wrong("protocol_version", "major.minor");
+    info.protocolVersion = static_cast<std::uint16_t>(major << 8 | minor);
+    const std::optional<std::string> kindName = text("array_kind");
+    const std::optional<ArrayKind> kind = kindName ? arrayKindFromName(*kindName) : std::nullopt;
+    if (!kind)
+        return wrong("array_kind", "rta, orthogonal or custom");
+    info.arrayKind = arrayKindCodeOf(*kind);
+    const auto positions = object.find("antenna_positions_mm");
+    if (positions == object.end() || !positions->is_array() || positions->size() != info.antennaPositionsMm.size())
+        return wrong("antenna_positions_mm", "four [x, y, z]");
+    for (std::size_t n = 0; n < info.antennaPositionsMm.size(); ++n) {
+        const Json &antenna = (*positions)[n];
+        if (!antenna.is_array() || antenna.size() != 3)
+            return wrong("antenna_positions_mm", "four [x, y, z]");
+        for (std::size_t axis = 0; axis < 3; ++axis) {
+            const Json &value = antenna[axis];
+            if (!value.is_number() && !value.is_null())
+                return wrong("antenna_positions_mm", "four [x, y, z]");
+            info.antennaPositionsMm[n][axis] =
+                value.is_null() ? std::numeric_limits<float>::quiet_NaN() : static_cast<float>(value.get<double>());
+        }
+    }
+    return info;
 }
 
 std::string boardInfoMessageJson(const proto::BoardInfo &info, std::int64_t hostUs, std::int64_t deviceUs)

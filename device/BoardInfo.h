@@ -35,6 +35,9 @@ Result<ArrayGeometry> boardArray(const proto::BoardInfo &info);
 /// A recording's board_info row (docs/file-formats.md): compact JSON, keys
 /// in order, the positions as the exact values of the board's floats.
 std::string boardInfoRecordingJson(const proto::BoardInfo &info);
+/// The board_info a recording's row holds (the JSON above read back; a
+/// null position is NaN): an error naming the first key missing or wrong.
+Result<proto::BoardInfo> boardInfoFromRecordingJson(const std::string &json);
 /// An MCAP export's reloki.BoardInfo message: the times, then the fields in
 /// the schema's order, the positions as the shortest decimals that read
 /// back as the board's floats.

@@ -73,6 +73,9 @@ Result<std::unique_ptr<ReplayClock>> ReplayClock::create(std::unique_ptr<Session
     Result<std::vector<SessionFrame>> stateFrames = reader->framesOfTypes({kBoardInfo, kParamValue});
     if (!stateFrames)
         return Error{stateFrames.error()};
+    Result<std::vector<SessionBoardInfo>> boardInfoRows = reader->boardInfos();
+    if (!boardInfoRows)
+        return Error{boardInfoRows.error()};
 
     std::unique_ptr<ReplayClock> clock(new ReplayClock(std::move(reader)));
     clock->m_boards = std::move(boards).value();
@@ -83,14 +86,26 @@ Result<std::unique_ptr<ReplayClock>> ReplayClock::create(std::unique_ptr<Session
     std::set<int> knownSlots;
     for (const SessionBoard &board : clock->m_boards)
         knownSlots.insert(board.slot);
+    // Each slot becomes a board session: the bound on boards holds for the
+    // slots the boards table missed too.
+    const auto beyondBound = [&](int slot, const std::string &what) -> std::optional<Error> {
+        if (slot >= 0 && slot < session::kMaxBoards)
+            return std::nullopt;
+        return Error{clock->path().toStdString() + ": " + what + " is of slot " + std::to_string(slot) +
+                     "; a recording holds at most " + std::to_string(session::kMaxBoards) + " boards (slots 0 to " +
+                     std::to_string(session::kMaxBoards - 1) + ")"};
+    };
+    const auto addState = [&](int slot, StateFrame state) {
+        if (knownSlots.insert(slot).second) // a board the boards table missed
+            clock->m_boards.push_back({slot, std::nullopt, {}, {}, state.position.hostUs});
+        clock->m_stateFrames[slot].push_back(std::move(state));
+    };
+    std::set<std::pair<int, qint64>> boardInfoFrames; // (slot, host time)
     for (const SessionFrame &frame : *stateFrames) {
-        // Each slot becomes a board session: the bound on boards holds for
-        // the slots the boards table missed too.
-        if (frame.slot < 0 || frame.slot >= session::kMaxBoards)
-            return Error{clock->path().toStdString() + ": frame " + std::to_string(frame.id) + " is of slot " +
-                         std::to_string(frame.slot) + "; a recording holds at most " +
-                         std::to_string(session::kMaxBoards) + " boards (slots 0 to " +
-                         std::to_string(session::kMaxBoards - 1) + ")"};
+        if (std::optional<Error> error = beyondBound(frame.slot, "frame " + std::to_string(frame.id)))
+            return *error;
+        if (frame.type == kBoardInfo)
+            boardInfoFrames.insert({frame.slot, frame.hostUs});
         // A damaged frame is left to the decoder to count when it plays;
         // it is never restored (a fresh CRC would hide the damage).
         auto parsed = parseRecordedFrame(frame.bytes);
@@ -99,10 +114,24 @@ Result<std::unique_ptr<ReplayClock>> ReplayClock::create(std::unique_ptr<Session
         StateFrame state{frame.position(), frame.type, std::move(parsed->second), {}};
         if (const auto *value = std::get_if<proto::ParamValue>(&parsed->first.message))
             state.parameter = value->name;
-        clock->m_stateFrames[frame.slot].push_back(std::move(state));
-        if (knownSlots.insert(frame.slot).second) // a board the boards table missed
-            clock->m_boards.push_back({frame.slot, std::nullopt, {}, {}, frame.hostUs});
+        addState(frame.slot, std::move(state));
     }
+    // A board that gave its board_info before the recording started has
+    // it only in its row: the row answers its handshake as the frame would
+    // (from the row's time on, before any frame of that time). The row of
+    // a recorded frame (the same slot and host time) adds nothing to the
+    // frame; a damaged row, like a damaged frame, is never restored; a row
+    // of no board recorded makes none.
+    for (const SessionBoardInfo &row : *boardInfoRows) {
+        if (!row.info || !knownSlots.count(row.slot) || boardInfoFrames.count({row.slot, row.hostUs}))
+            continue;
+        StateFrame state{FramePosition::before(row.hostUs), kBoardInfo, {}, {}};
+        proto::encodePayload(*row.info, state.payload);
+        addState(row.slot, std::move(state));
+    }
+    for (auto &[slot, frames] : clock->m_stateFrames)
+        std::stable_sort(frames.begin(), frames.end(),
+                         [](const StateFrame &a, const StateFrame &b) { return a.position < b.position; });
     std::sort(clock->m_boards.begin(), clock->m_boards.end(),
               [](const SessionBoard &a, const SessionBoard &b) { return a.slot < b.slot; });
     clock->m_positionUs = clock->m_startUs;
@@ -290,6 +319,8 @@ void ReplayClock::finishOrLoop()
     if (m_failed)
         return;
     if (m_loop && m_endUs > m_startUs) {
+        m_positionUs = m_endUs;
+        emitPosition(true); // played to the end before it starts again
         seek(m_startUs);
         return;
     }
@@ -348,6 +379,7 @@ void ReplayClock::seek(qint64 hostUs)
         links.push_back(link);
     for (ReplayLink *link : links)
         link->restart();
+    emit sought(target);
     emitPosition(true);
 }
 

@@ -102,6 +102,9 @@ signals:
     /// seek, step, pause and the end.
     void positionChanged(qint64 positionUs);
     void playingChanged(bool playing);
+    /// A seek (or a loop) moved the position to `positionUs`; the frames
+    /// between were not played. Comes before its positionChanged.
+    void sought(qint64 positionUs);
     /// The last frame was delivered (not emitted while looping).
     void finished();
     /// Reading the file failed midway (damaged or truncated); the replay

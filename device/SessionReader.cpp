@@ -1,6 +1,7 @@
 #include "SessionReader.h"
 
 #include "Angles.h"
+#include "BoardInfo.h"
 #include "Direction.h"
 #include "Messages.h"
 #include "RecorderFileLock.h"
@@ -649,6 +650,22 @@ std::optional<Error> SessionReader::forEachMarker(const std::function<bool(const
                           marker.tiltDeg = optionalReal(query.value(9));
                           return visit(marker);
                       });
+}
+
+Result<std::vector<SessionBoardInfo>> SessionReader::boardInfos()
+{
+    std::vector<SessionBoardInfo> rows;
+    std::optional<Error> error =
+        streamRows(QStringLiteral("SELECT host_us, slot, json FROM board_info ORDER BY host_us, id"), {},
+                   QStringLiteral("board_info"), [&](const QSqlQuery &query) {
+                       Result<proto::BoardInfo> info = boardInfoFromRecordingJson(text(query.value(2)));
+                       rows.push_back({query.value(0).toLongLong(), query.value(1).toInt(),
+                                       info ? std::optional(*info) : std::nullopt});
+                       return true;
+                   });
+    if (error)
+        return *error;
+    return rows;
 }
 
 Result<std::vector<SessionLinkGap>> SessionReader::linkGaps()

@@ -150,6 +150,15 @@ struct SessionMarker {
     std::optional<double> trueRangeM, panDeg, tiltDeg;
 };
 
+/// A board_info row: a board's info as the recorder knew it, also when the
+/// board sent it before the recording started (then no frame holds it).
+struct SessionBoardInfo {
+    qint64 hostUs = 0;
+    int slot = 0;
+    /// Nullopt: the row's JSON is no board_info (boardInfoFromRecordingJson).
+    std::optional<proto::BoardInfo> info;
+};
+
 /// A gap in one board's frames: its port went away (a link_lost marker)
 /// and opened again (link_back). An end is missing when the recording
 /// started or stopped inside the gap.
@@ -212,6 +221,9 @@ public:
     std::optional<Error> forEachMeasurement(const std::function<bool(const SessionMeasurement &)> &visit);
     std::optional<Error> forEachMarker(const std::function<bool(const SessionMarker &)> &visit,
                                        std::optional<std::string> kind = {});
+
+    /// Every board_info row, in host-time order.
+    Result<std::vector<SessionBoardInfo>> boardInfos();
 
     /// The link_lost / link_back markers paired per slot, in host-time
     /// order of their first end.

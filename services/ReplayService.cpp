@@ -4,8 +4,11 @@
 #include "Pipeline.h"
 #include "PipelineHost.h"
 #include "ReplayLink.h"
+#include "ReplayMarkers.h"
 #include "StationState.h"
 
+#include <algorithm>
+#include <memory>
 #include <utility>
 
 namespace reloki {
@@ -59,6 +62,7 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
     const qint64 endUs = clock->endUs();
     const QString file = clock->path();
     PipelineHost::toGui(this, [this, file, startUs, endUs] { emit opened(file, startUs, endUs); });
+    followMarkers(pipeline, *clock);
     for (const SessionBoard &board : clock->boards()) {
         std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
         const QString description = link->description();
@@ -76,6 +80,42 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
         PipelineHost::toGui(&m_host, [host = &m_host, slot, description] { emit host->boardAdded(slot, description); });
     }
     PipelineHost::toGui(this, [this, startUs] { emit positionChanged(startUs); });
+}
+
+void ReplayService::followMarkers(Pipeline &pipeline, ReplayClock &clock)
+{
+    StationState &state = m_host.state();
+    std::vector<SessionMarker> markers;
+    if (std::optional<Error> error = clock.reader().forEachMarker([&](const SessionMarker &marker) {
+            markers.push_back(marker);
+            return true;
+        })) {
+        state.addLog(StationLogEntry{
+            hostTimeUs(), -1, proto::Severity::Warning,
+            QStringLiteral("replay: the markers cannot be read: %1").arg(QString::fromStdString(error->message))});
+        return;
+    }
+    if (markers.empty())
+        return;
+    const qint64 startUs = clock.startUs();
+    state.addLog(StationLogEntry{hostTimeUs(), -1, proto::Severity::Info,
+                                 QStringLiteral("The recording holds %1 %2 (%3): they are on the replay bar's "
+                                                "timeline (click one to go there), and the log names each as the "
+                                                "replay passes it")
+                                     .arg(markers.size())
+                                     .arg(markers.size() == 1 ? QStringLiteral("marker") : QStringLiteral("markers"))
+                                     .arg(markerKindCounts(markers))});
+    PipelineHost::toGui(this, [this, markers] { emit markersRead(markers); });
+    // From the first marker: those before the first frame pass at the start.
+    auto cursor = std::make_shared<MarkerCursor>(std::move(markers));
+    connect(&clock, &ReplayClock::sought, &pipeline, [cursor](qint64 positionUs) { cursor->jumpTo(positionUs); });
+    connect(&clock, &ReplayClock::positionChanged, &pipeline, [cursor, &state, startUs](qint64 positionUs) {
+        for (const SessionMarker *marker : cursor->advanceTo(positionUs))
+            state.addLog(StationLogEntry{
+                marker->hostUs, -1, proto::Severity::Info,
+                QStringLiteral("Marker at %1 s: %2")
+                    .arg(recordingSecondsText(std::max<qint64>(0, marker->hostUs - startUs)), markerTitle(*marker))});
+    });
 }
 
 void ReplayService::withClock(std::function<void(ReplayClock &)> control)

@@ -2,6 +2,7 @@
 
 #include "CorrectionTable.h"
 #include "EstimationSettings.h"
+#include "SessionReader.h"
 
 #include <QObject>
 #include <QString>
@@ -45,6 +46,9 @@ public:
 signals:
     /// Host times of the recording's first and last frame.
     void opened(const QString &path, qint64 startUs, qint64 endUs);
+    /// The recording's markers in host-time order (after opened()). Each
+    /// is also logged as the replay passes it.
+    void markersRead(const std::vector<reloki::SessionMarker> &markers);
     /// The file could not be replayed (missing, foreign, damaged midway).
     void failed(const QString &message);
     void positionChanged(qint64 positionUs);
@@ -55,6 +59,9 @@ private:
     /// Pipeline thread: the clock made, wired and its boards added.
     void openInPipeline(Pipeline &pipeline, const QString &path, const ParameterValues &overrides,
                         const std::shared_ptr<const CorrectionTable> &correction);
+    /// Pipeline thread: reads the markers, hands them to the GUI thread
+    /// and logs each as the clock passes it.
+    void followMarkers(Pipeline &pipeline, ReplayClock &clock);
     /// Runs `control` on the clock in the pipeline thread (none open: nothing).
     void withClock(std::function<void(ReplayClock &)> control);
 

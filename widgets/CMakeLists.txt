@@ -44,6 +44,7 @@ add_library(reloki_widgets STATIC
   CovarianceMapView.h CovarianceMapView.cpp
   RecordingController.h RecordingController.cpp
   ReplayController.h ReplayController.cpp
+  ReplayTimeline.h ReplayTimeline.cpp
   StationColours.h StationColours.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp
 )

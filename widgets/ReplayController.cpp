@@ -1,6 +1,9 @@
 #include "ReplayController.h"
 
+#include "ReplayMarkers.h"
 #include "ReplayService.h"
+#include "ReplayTimeline.h"
+#include "SessionSchema.h"
 
 #include <QAction>
 #include <QComboBox>
@@ -22,7 +25,20 @@ namespace {
 constexpr int kStatusMessageMs = 15000;
 constexpr int kNormalSpeedIndex = 3;
 
-QString secondsText(qint64 us) { return QString::number(double(us) / 1e6, 'f', 1); }
+/// A marker's tick: notes amber, a sweep's blue, a link lost red and back green.
+QColor markerColour(const std::string &kind)
+{
+    if (kind == session::kMarkerUser)
+        return QColor(0xf0, 0xa0, 0x00);
+    if (kind == session::kMarkerLinkLost)
+        return QColor(0xd0, 0x30, 0x30);
+    if (kind == session::kMarkerLinkBack)
+        return QColor(0x30, 0xa0, 0x40);
+    if (kind == session::kMarkerSweepCell || kind == session::kMarkerRigCell || kind == session::kMarkerSweepCellEnd ||
+        kind == session::kMarkerSweepPlan)
+        return QColor(0x30, 0x80, 0xe0);
+    return QColor(0x90, 0x90, 0x90);
+}
 
 } // namespace
 
@@ -42,7 +58,7 @@ ReplayController::ReplayController(ReplayService &replay, QMainWindow &window, c
     m_stepAction->setShortcut(QKeySequence(Qt::Key_Right));
     m_stepAction->setToolTip(tr("Pause and deliver up to the next RPP (Right)"));
 
-    m_slider = new QSlider(Qt::Horizontal, m_bar);
+    m_slider = new ReplayTimeline(m_bar);
     m_slider->setObjectName(QStringLiteral("replaySlider"));
     m_slider->setMinimumWidth(420);
     m_slider->setRange(0, 0);
@@ -52,6 +68,10 @@ ReplayController::ReplayController(ReplayService &replay, QMainWindow &window, c
     connect(m_slider, &QSlider::valueChanged, this, [this](int ms) {
         if (!m_movingSlider)
             seek(m_startUs + qint64(ms) * 1000);
+    });
+    connect(m_slider, &ReplayTimeline::markerClicked, this, [this](int index) {
+        if (index >= 0 && static_cast<std::size_t>(index) < m_markers.size())
+            seek(m_markers[static_cast<std::size_t>(index)].hostUs);
     });
     m_position = new QLabel(m_bar);
     m_position->setObjectName(QStringLiteral("replayPositionLabel"));
@@ -94,6 +114,7 @@ ReplayController::ReplayController(ReplayService &replay, QMainWindow &window, c
 
     connect(&replay, &ReplayService::opened, this, &ReplayController::onOpened);
     connect(&replay, &ReplayService::positionChanged, this, &ReplayController::onPosition);
+    connect(&replay, &ReplayService::markersRead, this, &ReplayController::onMarkers);
     connect(&replay, &ReplayService::playingChanged, this, [this](bool playing) {
         m_playing = playing;
         updatePlayAction();
@@ -135,9 +156,25 @@ void ReplayController::onOpened(const QString &path, qint64 startUs, qint64 endU
         action->setEnabled(true);
     m_slider->setEnabled(true);
     onPosition(startUs);
-    m_window.statusBar()->showMessage(tr("Replaying %1 (%2 s)").arg(path, secondsText(endUs - startUs)), 5000);
+    m_window.statusBar()->showMessage(tr("Replaying %1 (%2 s)").arg(path, recordingSecondsText(endUs - startUs)), 5000);
     emit opened();
     m_service.play();
+}
+
+QSlider *ReplayController::slider() const { return m_slider; }
+
+void ReplayController::onMarkers(const std::vector<SessionMarker> &markers)
+{
+    m_markers = markers;
+    std::vector<ReplayTimeline::Marker> ticks;
+    ticks.reserve(markers.size());
+    for (const SessionMarker &marker : markers) {
+        const qint64 intoUs = std::clamp<qint64>(marker.hostUs - m_startUs, 0, m_endUs - m_startUs);
+        ticks.push_back({static_cast<int>(intoUs / 1000),
+                         tr("%1 — %2 s").arg(markerTitle(marker), recordingSecondsText(intoUs)),
+                         markerColour(marker.kind)});
+    }
+    m_slider->setMarkers(std::move(ticks));
 }
 
 void ReplayController::onPosition(qint64 positionUs)
@@ -148,7 +185,8 @@ void ReplayController::onPosition(qint64 positionUs)
         m_slider->setValue(static_cast<int>((positionUs - m_startUs) / 1000));
         m_movingSlider = false;
     }
-    m_position->setText(tr("%1 / %2 s").arg(secondsText(positionUs - m_startUs), secondsText(m_endUs - m_startUs)));
+    m_position->setText(
+        tr("%1 / %2 s").arg(recordingSecondsText(positionUs - m_startUs), recordingSecondsText(m_endUs - m_startUs)));
     emit positionChanged(positionUs);
 }
 

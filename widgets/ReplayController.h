@@ -1,7 +1,11 @@
 #pragma once
 
+#include "SessionReader.h"
+
 #include <QObject>
 #include <QString>
+
+#include <vector>
 
 class QAction;
 class QComboBox;
@@ -13,13 +17,15 @@ class QToolBar;
 namespace reloki {
 
 class ReplayService;
+class ReplayTimeline;
 
 /// The replay bar of a window running on a recording: play/pause (Space),
 /// a time slider to seek, step one RPP (Right), back a second (Left),
 /// seek ±10 s (Shift+Left/Right), loop, and a speed of 0.1x..10x or max
-/// (plus/minus). It opens the recording in the pipeline thread through the
-/// ReplayService and starts playing it once open; the clock and its links
-/// stay there, every control is a queued call.
+/// (plus/minus). The recording's markers are ticks on the slider (hover:
+/// name and time; click: seek there). It opens the recording in the
+/// pipeline thread through the ReplayService and starts playing it once
+/// open; the clock and its links stay there, every control is a queued call.
 class ReplayController : public QObject {
     Q_OBJECT
 public:
@@ -35,7 +41,10 @@ public:
     QAction *playAction() const { return m_playAction; }
     QAction *stepAction() const { return m_stepAction; }
     QAction *loopAction() const { return m_loopAction; }
-    QSlider *slider() const { return m_slider; }
+    QSlider *slider() const;
+    ReplayTimeline *timeline() const { return m_slider; }
+    /// The recording's markers, in host-time order (empty until read).
+    const std::vector<SessionMarker> &markers() const { return m_markers; }
     QComboBox *speedCombo() const { return m_speed; }
 
     QString path() const { return m_path; }
@@ -63,6 +72,7 @@ signals:
 private:
     void onOpened(const QString &path, qint64 startUs, qint64 endUs);
     void onPosition(qint64 positionUs);
+    void onMarkers(const std::vector<SessionMarker> &markers);
     void applySpeed(int index);
     void updatePlayAction();
     QAction *addShortcut(const QString &objectName, const QKeySequence &keys);
@@ -74,7 +84,8 @@ private:
     QAction *m_playAction = nullptr;
     QAction *m_stepAction = nullptr;
     QAction *m_loopAction = nullptr;
-    QSlider *m_slider = nullptr;
+    ReplayTimeline *m_slider = nullptr;
+    std::vector<SessionMarker> m_markers;
     QComboBox *m_speed = nullptr;
     QLabel *m_position = nullptr;
     QString m_lastError;

@@ -110,3 +110,46 @@ TEST(BoardInfo, TheMcapMessageKeepsItsBytes)
               R"("antenna_positions_mm":[[12.67,0.0,-4.48],[-6.33,10.97,-4.48],[25.0,-0.0,0.1],[1e+17,null,13.43]],)"
               R"("channel":9})");
 }
+
+// A recording's row reads back as the board_info it was written from.
+TEST(BoardInfo, TheRecordingJsonReadsBack)
+{
+    proto::BoardInfo info = sampleInfo();
+    info.protocolVersion = 0x0102;
+    info.arrayKind = proto::ArrayKindCode::Custom;
+    Result<proto::BoardInfo> read = boardInfoFromRecordingJson(boardInfoRecordingJson(info));
+    ASSERT_TRUE(read) << read.error();
+    EXPECT_EQ(*read, info);
+
+    info.antennaPositionsMm[3][1] = NAN; // written as null
+    read = boardInfoFromRecordingJson(boardInfoRecordingJson(info));
+    ASSERT_TRUE(read) << read.error();
+    EXPECT_TRUE(std::isnan(read->antennaPositionsMm[3][1]));
+    EXPECT_EQ(read->antennaPositionsMm[3][2], info.antennaPositionsMm[3][2]);
+}
+
+TEST(BoardInfo, ARowThatIsNoBoardInfoIsAnErrorNamingTheKey)
+{
+    const std::string good = boardInfoRecordingJson(sampleInfo());
+    const auto without = [&](const std::string &from, const std::string &to) {
+        std::string json = good;
+        json.replace(json.find(from), from.size(), to);
+        return json;
+    };
+    EXPECT_FALSE(boardInfoFromRecordingJson("not json"));
+    EXPECT_FALSE(boardInfoFromRecordingJson("[1,2]"));
+    const std::vector<std::pair<std::string, std::string>> cases{
+        {without("\"board_id\":3", "\"board_id\":70000"), "board_id"},
+        {without("\"channel\":9", "\"channel\":\"9\""), "channel"},
+        {without("\"firmware\":\"1.4.2\"", "\"firmware\":\"1.4\""), "firmware"},
+        {without("\"protocol_version\":\"1.0\"", "\"protocol_version\":\"one\""), "protocol_version"},
+        {without("\"array_kind\":\"rta\"", "\"array_kind\":\"ring\""), "array_kind"},
+        {without("[12.670000076293945,0,-4.480000019073486],", ""), "antenna_positions_mm"},
+        {without("\"usb_serial\":", "\"serial\":"), "usb_serial"},
+    };
+    for (const auto &[json, key] : cases) {
+        const Result<proto::BoardInfo> read = boardInfoFromRecordingJson(json);
+        ASSERT_FALSE(read) << json;
+        EXPECT_NE(read.error().find(key), std::string::npos) << read.error();
+    }
+}

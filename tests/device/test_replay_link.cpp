@@ -18,6 +18,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <iterator>
 #include <limits>
 
 using namespace reloki;
@@ -272,6 +274,67 @@ TEST(ReplayLink, ASeekLandsOnTheFirstFrameAtTheTimeAndRestoresTheBoardsSettingsT
     EXPECT_EQ(replay.clock->positionUs(), start);
     replay.clock->seek(replay.clock->endUs() + 5'000'000);
     EXPECT_EQ(replay.clock->positionUs(), replay.clock->endUs());
+}
+
+// A recording started after the boards' handshake holds their board_info
+// only in its rows: each board still handshakes as itself, at the start
+// and after a seek, and the station estimates what was recorded.
+TEST(ReplayLink, ABoardInfoOnlyInItsRowAnswersTheHandshake)
+{
+    SessionFixtureOptions options;
+    options.durationS = 6.0;
+    options.boardInfoFrames = false;
+    const auto recording = record(options);
+    ASSERT_EQ(recording->counts.framesByType.count("board_info"), 0u);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    ASSERT_EQ(replay.links.size(), 3u);
+    const auto everyBoardIsItself = [&] {
+        for (int slot = 0; slot < 3; ++slot) {
+            const BoardSession &session = replay.pipeline.session(slot);
+            if (session.state() != BoardState::Connected || !session.boardInfo() ||
+                session.boardInfo()->boardId != slot + 1 || session.boardInfo()->usbSerial.empty())
+                return false;
+        }
+        return true;
+    };
+    replay.clock->stepRpp();
+    ASSERT_TRUE(waitFor(everyBoardIsItself, kTimeoutMs));
+    replay.clock->seek(replay.clock->startUs() + 3'000'000);
+    replay.rows.clear();
+    ASSERT_TRUE(replay.runToEnd());
+    EXPECT_TRUE(everyBoardIsItself());
+    expectSameRows(replay.rows, recordedStationRows(recording->path, replay.clock->startUs() + 3'000'000));
+}
+
+// Markers are passed as the replay plays through them: a seek passes none
+// on its way, and a loop plays to the end first.
+TEST(ReplayLink, ASeekAndALoopSaySoBeforeTheirPosition)
+{
+    const auto recording = record(2.0);
+    Replay replay(recording->path);
+    ASSERT_TRUE(replay.clock);
+    std::vector<std::pair<char, qint64>> events;
+    QObject::connect(replay.clock.get(), &ReplayClock::sought, [&](qint64 us) { events.emplace_back('s', us); });
+    QObject::connect(replay.clock.get(), &ReplayClock::positionChanged,
+                     [&](qint64 us) { events.emplace_back('p', us); });
+    const qint64 target = replay.clock->startUs() + 1'000'000;
+    replay.clock->seek(target);
+    ASSERT_EQ(events.size(), 2u);
+    EXPECT_EQ(events[0], std::pair('s', target));
+    EXPECT_EQ(events[1], std::pair('p', target));
+
+    events.clear();
+    replay.clock->setLoop(true);
+    replay.clock->setAsFastAsPossible(true);
+    replay.clock->play();
+    ASSERT_TRUE(
+        waitFor([&] { return std::count(events.begin(), events.end(), std::pair('s', replay.clock->startUs())) > 0; },
+                kTimeoutMs));
+    replay.clock->pause();
+    const auto loop = std::find(events.begin(), events.end(), std::pair('s', replay.clock->startUs()));
+    ASSERT_NE(loop, events.begin());
+    EXPECT_EQ(*std::prev(loop), std::pair('p', replay.clock->endUs()));
 }
 
 TEST(ReplayLink, AStepDeliversOneRppReportAtATime)

@@ -1,26 +1,37 @@
-// The replay window driven by its keys on a real X server (label gl): after
-// a seek back (Shift+Left), forward (Shift+Right) and a Clear, the phase and
-// range charts and the rate legend show the recording at the replay
-// position, as the tables do.
+// The replay window driven by its keys and mouse on a real X server (label
+// gl): after a seek back (Shift+Left), forward (Shift+Right) and a Clear,
+// the phase and range charts and the rate legend show the recording at the
+// replay position, as the tables do; the recording's markers are drawn on
+// the replay bar's timeline, tell their name when hovered, seek there when
+// clicked and are listed in the log; a board whose board_info the
+// recording holds only in its table is still that board.
 
 #include "Angles.h"
 #include "BoardSession.h"
 #include "MainWindow.h"
+#include "LogPanel.h"
 #include "PairPhaseChart.h"
 #include "PipelineHost.h"
 #include "RangeRateChart.h"
 #include "ReplayController.h"
 #include "SceneView.h"
 #include "SessionFixture.h"
+#include "SessionReader.h"
 #include "StationState.h"
 
 #include <QAbstractButton>
 #include <QAction>
 #include <QApplication>
 #include <QComboBox>
+#include <QHelpEvent>
+#include <QImage>
 #include <QLabel>
+#include <QSlider>
+#include <QStyle>
+#include <QStyleOptionSlider>
 #include <QTemporaryDir>
 #include <QTest>
+#include <QToolTip>
 
 #include <cmath>
 #include <memory>
@@ -73,6 +84,46 @@ const NeighbourView *selectedView(MainWindow &window)
 
 double seconds(qint64 us) { return double(us) / 1e6; }
 
+/// Where a plain slider would put its handle's centre for `value`.
+int handleCentreX(const QSlider &slider, int value)
+{
+    QStyleOptionSlider option;
+    option.initFrom(&slider);
+    option.orientation = slider.orientation();
+    option.minimum = slider.minimum();
+    option.maximum = slider.maximum();
+    option.sliderPosition = value;
+    option.sliderValue = value;
+    option.subControls = QStyle::SC_All;
+    return slider.style()->subControlRect(QStyle::CC_Slider, &option, QStyle::SC_SliderHandle, &slider).center().x();
+}
+
+/// A column within `radius` of `x` drawn unlike the groove 24 px to its
+/// left (where nothing is drawn over it), or -1.
+int drawnColumnNear(QSlider &slider, int x, int radius = 6)
+{
+    const QImage image = slider.grab().toImage();
+    const int reference = x - 24;
+    for (int column = x - radius; column <= x + radius; ++column)
+        for (int y = 0; y < image.height(); ++y)
+            if (column >= 0 && column < image.width() && reference >= 0 &&
+                image.pixel(column, y) != image.pixel(reference, y))
+                return column;
+    return -1;
+}
+
+bool logHas(MainWindow &window, const QString &text)
+{
+    const auto *log = window.findChild<LogPanel *>(QStringLiteral("logPanel"));
+    return log && log->shownLines().join(QLatin1Char('\n')).contains(text);
+}
+
+QString logText(MainWindow &window)
+{
+    const auto *log = window.findChild<LogPanel *>(QStringLiteral("logPanel"));
+    return log ? log->shownLines().join(QLatin1Char('\n')) : QStringLiteral("no log panel");
+}
+
 } // namespace
 
 class TestStationReplay : public QObject {
@@ -81,6 +132,8 @@ private slots:
     void initTestCase();
     void chartsFollowASeekBackForwardAndAClear();
     void aReplayedBoardKeepsTheRecordedIdentityWhilePausedAndAfterASeek();
+    void markersAreOnTheTimelineNamedWhenHoveredSoughtWhenClickedAndLogged();
+    void aBoardInfoOnlyInItsTableStillNamesTheBoard();
 
 private:
     QTemporaryDir m_dir;
@@ -234,6 +287,116 @@ void TestStationReplay::aReplayedBoardKeepsTheRecordedIdentityWhilePausedAndAfte
     station.press(Qt::Key_Left, Qt::ShiftModifier);
     QTest::qWait(3500);
     QVERIFY(showsBoard3("paused after a seek back"));
+}
+
+void TestStationReplay::markersAreOnTheTimelineNamedWhenHoveredSoughtWhenClickedAndLogged()
+{
+    // The two user markers as the file holds them.
+    std::vector<SessionMarker> markers;
+    {
+        auto reader = SessionReader::open(m_session);
+        QVERIFY(reader);
+        QVERIFY(!(*reader)->forEachMarker([&](const SessionMarker &marker) {
+            markers.push_back(marker);
+            return true;
+        }));
+    }
+    QCOMPARE(markers.size(), std::size_t(2));
+
+    ReplayStation station(m_session);
+    MainWindow &window = *station.window;
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    ReplayController &replay = station.replay();
+    QTRY_VERIFY_WITH_TIMEOUT(replay.isOpen() && replay.isPlaying(), kTimeoutMs);
+    // On opening, the log says what the recording holds.
+    QTRY_VERIFY2_WITH_TIMEOUT(logHas(window, QStringLiteral("2 markers")), qPrintable(logText(window)), kTimeoutMs);
+
+    // Played past the first: the log names it as the replay passes it.
+    replay.speedCombo()->setCurrentIndex(replay.speedCombo()->findText(QStringLiteral("5x")));
+    QTRY_VERIFY_WITH_TIMEOUT(replay.positionUs() > markers[0].hostUs + 500'000, kTimeoutMs);
+    QTRY_VERIFY2_WITH_TIMEOUT(logHas(window, QStringLiteral("board turned")), qPrintable(logText(window)), 5000);
+    QVERIFY2(!logHas(window, QStringLiteral("walked away")), "a marker not yet passed is not logged as passed");
+    replay.togglePlaying();
+    QTRY_VERIFY_WITH_TIMEOUT(!replay.isPlaying(), kTimeoutMs);
+    replay.seek(replay.startUs() + 2'000'000); // the handle well left of both markers
+    QTRY_VERIFY_WITH_TIMEOUT(replay.positionUs() == replay.startUs() + 2'000'000, kTimeoutMs);
+    QTest::qWait(200);
+
+    // Each marker is drawn where the slider puts its time.
+    QSlider &slider = *replay.slider();
+    std::vector<int> drawnAt;
+    for (const SessionMarker &marker : markers) {
+        const int value = static_cast<int>((marker.hostUs - replay.startUs()) / 1000);
+        const int x = drawnColumnNear(slider, handleCentreX(slider, value));
+        QVERIFY2(x >= 0, qPrintable(QStringLiteral("nothing drawn on the timeline at the marker '%1'")
+                                        .arg(QString::fromStdString(marker.note))));
+        drawnAt.push_back(x);
+    }
+    const int y = slider.height() / 2;
+
+    // Hovering one tells its name and time.
+    QHelpEvent hover(QEvent::ToolTip, QPoint(drawnAt[1], y), slider.mapToGlobal(QPoint(drawnAt[1], y)));
+    QApplication::sendEvent(&slider, &hover);
+    QTRY_VERIFY2_WITH_TIMEOUT(QToolTip::text().contains(QStringLiteral("walked away")), qPrintable(QToolTip::text()),
+                              2000);
+    const QString time = QString::number(seconds(markers[1].hostUs - replay.startUs()), 'f', 1);
+    QVERIFY2(QToolTip::text().contains(time + QStringLiteral(" s")), qPrintable(QToolTip::text()));
+    QToolTip::hideText();
+
+    // Clicking one seeks there, and the log names it.
+    QTest::mouseClick(&slider, Qt::LeftButton, Qt::NoModifier, QPoint(drawnAt[1], y));
+    QTRY_VERIFY2_WITH_TIMEOUT(std::abs(replay.positionUs() - markers[1].hostUs) < 100'000,
+                              qPrintable(QStringLiteral("at %1 s, the marker at %2 s")
+                                             .arg(seconds(replay.positionUs() - replay.startUs()))
+                                             .arg(seconds(markers[1].hostUs - replay.startUs()))),
+                              kTimeoutMs);
+    QVERIFY(!replay.isPlaying());
+    QTRY_VERIFY2_WITH_TIMEOUT(logHas(window, QStringLiteral("walked away")), qPrintable(logText(window)), 5000);
+    QTest::mouseClick(&slider, Qt::LeftButton, Qt::NoModifier, QPoint(drawnAt[0], y));
+    QTRY_VERIFY_WITH_TIMEOUT(std::abs(replay.positionUs() - markers[0].hostUs) < 100'000, kTimeoutMs);
+}
+
+void TestStationReplay::aBoardInfoOnlyInItsTableStillNamesTheBoard()
+{
+    // A recording started after the board's handshake: its board_info is
+    // a row of the file, never a frame.
+    const QString path = m_dir.filePath(QStringLiteral("started-late.db"));
+    test::SessionFixtureOptions fixture;
+    fixture.durationS = 10.0;
+    fixture.boards = {3};
+    fixture.boardInfoFrames = false;
+    test::SessionFixtureCounts counts;
+    const std::string error = test::writeSessionFixture(path, fixture, &counts);
+    QVERIFY2(error.empty(), error.c_str());
+    QCOMPARE(counts.framesByType.count("board_info"), std::size_t(0));
+
+    ReplayStation station(path);
+    MainWindow &window = *station.window;
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    ReplayController &replay = station.replay();
+    QTRY_VERIFY_WITH_TIMEOUT(replay.isOpen(), kTimeoutMs);
+    const auto showsBoard3 = [&]() -> bool {
+        const std::vector<BoardView> &boards = window.lastSnapshot().boards;
+        if (boards.size() != 1 || !boards[0].info) {
+            qWarning("%s", boards.empty() ? "no board" : qPrintable(boardStateName(boards[0].state)));
+            return false;
+        }
+        const proto::BoardInfo &info = *boards[0].info;
+        return info.boardId == 3 && info.arrayKind == proto::ArrayKindCode::Rta &&
+               info.antennaPositionsMm != decltype(info.antennaPositionsMm){} &&
+               boardStateName(boards[0].state) == QStringLiteral("replaying") &&
+               window.connectionStatusText().contains(QStringLiteral("1 board(s) replaying"));
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(showsBoard3(), kTimeoutMs);
+    // Paused past the time a live board would look stale, and after a seek.
+    QTRY_VERIFY_WITH_TIMEOUT(replay.positionUs() - replay.startUs() > 2'000'000, kTimeoutMs);
+    replay.togglePlaying();
+    QTRY_VERIFY_WITH_TIMEOUT(!replay.isPlaying(), kTimeoutMs);
+    QTest::qWait(3500);
+    QVERIFY(showsBoard3());
+    replay.seek(replay.startUs() + 1'000'000);
+    QTest::qWait(3500);
+    QVERIFY(showsBoard3());
 }
 
 QTEST_MAIN(TestStationReplay)

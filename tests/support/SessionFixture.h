@@ -11,6 +11,7 @@
 
 #include "Angles.h"
 #include "BoardEstimator.h"
+#include "BoardInfo.h"
 #include "ConfigFile.h"
 #include "Frame.h"
 #include "FrameDecoder.h"
@@ -59,6 +60,10 @@ struct SessionFixtureOptions {
     double thresholdDeg = 120.0;
     /// User markers: (seconds into the session, note).
     std::vector<std::pair<double, std::string>> userMarkers;
+    /// The board_info frames are recorded; false: only their board_info
+    /// rows, at the start, as when a recording starts after the boards'
+    /// handshake.
+    bool boardInfoFrames = true;
     /// The layout written: the recorder's, or 1 (a file an older station
     /// wrote, one measurements row per antenna).
     int schemaVersion = session::kSchemaVersion;
@@ -233,6 +238,21 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
                     b->decoder.feed(raw, [&](proto::DecodedFrame &&frame) { decoded = std::move(frame); });
                     if (!decoded)
                         continue;
+                    const auto *info = std::get_if<proto::BoardInfo>(&decoded->message);
+                    if (info) {
+                        b->info = *info;
+                        b->estimator.setBoardInfo(*info);
+                        ok = detail::exec(
+                                 updateBoard,
+                                 {static_cast<int>(info->boardId), QString::fromStdString(info->usbSerial), b->slot},
+                                 error) &&
+                             detail::exec(insertBoardInfo,
+                                          {options.boardInfoFrames ? hostUs : options.startHostUs, b->slot,
+                                           QString::fromStdString(boardInfoRecordingJson(*info))},
+                                          error);
+                        if (!options.boardInfoFrames)
+                            continue;
+                    }
                     ++frameId;
                     ++tally.frames;
                     ++tally.framesByType[std::string(proto::messageTypeName(decoded->type))];
@@ -246,21 +266,7 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
                          static_cast<int>(decoded->type), static_cast<int>(decoded->seq),
                          QByteArray(reinterpret_cast<const char *>(raw.data()), static_cast<qsizetype>(raw.size()))},
                         error);
-                    if (const auto *info = std::get_if<proto::BoardInfo>(&decoded->message)) {
-                        b->info = *info;
-                        b->estimator.setBoardInfo(*info);
-                        ok = ok &&
-                             detail::exec(
-                                 updateBoard,
-                                 {static_cast<int>(info->boardId), QString::fromStdString(info->usbSerial), b->slot},
-                                 error) &&
-                             detail::exec(insertBoardInfo,
-                                          {hostUs, b->slot,
-                                           QStringLiteral("{\"board_id\":%1,\"usb_serial\":\"%2\"}")
-                                               .arg(info->boardId)
-                                               .arg(QString::fromStdString(info->usbSerial))},
-                                          error);
-                    } else if (const auto *value = std::get_if<proto::ParamValue>(&decoded->message)) {
+                    if (const auto *value = std::get_if<proto::ParamValue>(&decoded->message)) {
                         b->estimator.setParameter(value->name, value->value);
                         const bool changed =
                             b->parameters.count(value->name) && b->parameters[value->name] != value->value;
