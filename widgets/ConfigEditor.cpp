@@ -1,5 +1,6 @@
 #include "ConfigEditor.h"
 
+#include "AwayText.h"
 #include "Background.h"
 #include "BoardInfo.h"
 #include "ConfigDiffDialog.h"
@@ -421,7 +422,7 @@ void ConfigEditor::followEditedBoard(const StationSnapshot &snapshot)
     if (!m_userPickedBoard && !m_document.isOnline()) {
         const BoardView *pick = nullptr;
         for (const BoardView &board : snapshot.boards) {
-            if (board.state != BoardState::Connected && board.state != BoardState::Replaying)
+            if (!boardIsLive(board.state))
                 continue;
             if (!pick || board.slot == m_selection.frameSlot())
                 pick = &board;
@@ -440,8 +441,15 @@ void ConfigEditor::followEditedBoard(const StationSnapshot &snapshot)
     if (board.info)
         m_document.setIdentity(identityOf(board));
     // A replayed board answers reads from the recording (and refuses writes).
-    const bool connected = board.state == BoardState::Connected || board.state == BoardState::Replaying;
+    const bool connected = boardIsLive(board.state);
     m_document.setConnected(connected);
+    // Values read from a board that is away are its last known, not synced.
+    const QString away = connected || !board.info
+                             ? QString()
+                             : tr("%1 \u00b7 values as last read, %2")
+                                   .arg(awayText(board), lastSeenText(board.lastFrameHostUs, snapshot.takenHostUs));
+    if (away != std::exchange(m_awayText, away))
+        updatePendingIndicator();
     if (m_wasConnected && !connected && m_document.hasPendingWrites() && !m_warnedDisconnect) {
         m_warnedDisconnect = true;
         showWarning(tr("%1 is %2 with %n write(s) pending: they are kept, and written when you press Write "
@@ -506,6 +514,9 @@ void ConfigEditor::updatePendingIndicator()
         if (hidden > 0)
             text += tr(" \u00b7 %n not shown", nullptr, hidden);
         style = QStringLiteral("background: #fff3c4; color: #805000; font-weight: bold;");
+    } else if (!m_awayText.isEmpty()) {
+        text = m_awayText;
+        style = QStringLiteral("color: #606060;");
     } else if (!m_document.hasBoardValues()) {
         text = tr("Not read yet");
     } else {

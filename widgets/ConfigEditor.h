@@ -172,6 +172,8 @@ private:
     bool m_userPickedBoard = false;
     bool m_wasConnected = false;
     bool m_warnedDisconnect = false;
+    /// The edited board is away: what the indicator says instead of "Synced".
+    QString m_awayText;
     /// The banner says why a write was refused: it goes once the edits
     /// change (undo, redo) or a write succeeds.
     bool m_warningIsWriteRefusal = false;

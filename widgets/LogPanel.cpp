@@ -89,6 +89,26 @@ LogPanel::LogPanel(QWidget *parent)
         setMinimumSeverity(static_cast<proto::Severity>(m_severity->itemData(index).toInt()));
     });
     connect(m_searchEdit, &QLineEdit::textChanged, this, &LogPanel::setSearchText);
+
+    // Following is the user's choice, made by scrolling: kept apart from the
+    // scroll bar, whose range a hidden tab does not update until it shows.
+    QScrollBar *bar = m_text->verticalScrollBar();
+    connect(bar, &QScrollBar::valueChanged, this, [this, bar](int value) {
+        if (!m_scrollingToEnd)
+            m_following = value >= bar->maximum() - 2;
+    });
+    connect(bar, &QScrollBar::rangeChanged, this, [this] {
+        if (m_following)
+            scrollToEnd();
+    });
+}
+
+void LogPanel::scrollToEnd()
+{
+    QScrollBar *bar = m_text->verticalScrollBar();
+    m_scrollingToEnd = true;
+    bar->setValue(bar->maximum());
+    m_scrollingToEnd = false;
 }
 
 bool LogPanel::passes(const StationLogEntry &entry) const
@@ -128,7 +148,7 @@ void LogPanel::refresh(const StationSnapshot &snapshot)
         return;
 
     QScrollBar *bar = m_text->verticalScrollBar();
-    const bool following = bar->value() >= bar->maximum() - 2;
+    const bool following = m_following;
     const int keep = bar->value();
     for (std::size_t i = first; i < logs.size(); ++i) {
         m_entries.push_back(logs[i]);
@@ -137,8 +157,9 @@ void LogPanel::refresh(const StationSnapshot &snapshot)
     }
     while (m_entries.size() > kMaxEntries)
         m_entries.pop_front();
+    m_following = following;
     if (following)
-        bar->setValue(bar->maximum());
+        scrollToEnd();
     else
         bar->setValue(keep); // the user is reading further up
 }
@@ -150,7 +171,8 @@ void LogPanel::rebuild()
         if (passes(entry))
             m_text->appendHtml(lineHtml(entry));
     }
-    m_text->verticalScrollBar()->setValue(m_text->verticalScrollBar()->maximum());
+    m_following = true;
+    scrollToEnd();
 }
 
 void LogPanel::setMinimumSeverity(proto::Severity severity)

@@ -41,10 +41,15 @@ private:
     bool passes(const StationLogEntry &entry) const;
     QString lineHtml(const StationLogEntry &entry) const;
     void rebuild();
+    void scrollToEnd();
 
     std::deque<StationLogEntry> m_entries;
     proto::Severity m_minimum = proto::Severity::Info;
     QString m_search;
+    /// The newest line stays in view: true until the user scrolls up, and
+    /// again once they scroll back to the end.
+    bool m_following = true;
+    bool m_scrollingToEnd = false;
     QPlainTextEdit *m_text;
     QComboBox *m_severity;
     QLineEdit *m_searchEdit;

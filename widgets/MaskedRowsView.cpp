@@ -1,6 +1,7 @@
 #include "MaskedRowsView.h"
 
 #include "Angles.h"
+#include "AwayText.h"
 #include "TableStyle.h"
 
 #include <QFontMetrics>
@@ -189,16 +190,20 @@ void MaskedRowsView::refresh(const StationSnapshot &snapshot)
     for (const NeighbourView &view : snapshot.neighbours) {
         if (view.slot != key->slot || view.neighbourId != key->neighbourId)
             continue;
-        // Only a new RPP changes anything: no relayout 30 times a second.
-        if (m_shown && m_shown->first == view.latest.hostTimeUs && m_shown->second == *key)
+        // A board that is not live: its last sample, greyed, and how old.
+        const BoardView *away = boardAway(snapshot, key->slot);
+        const QString awayNow =
+            away ? tr("%1 \u00b7 %2").arg(awayText(*away), lastSeenText(view.lastSeenHostUs, snapshot.takenHostUs))
+                 : QString();
+        // Only a new RPP (or the age of a board away) changes anything: no
+        // relayout 30 times a second.
+        if (m_shown && m_shown->first == view.latest.hostTimeUs && m_shown->second == *key && awayNow == m_shownAway)
             return;
-        const BoardView *board = nullptr;
-        for (const BoardView &b : snapshot.boards) {
-            if (b.slot == key->slot)
-                board = &b;
-        }
-        showSample(view.latest, board);
+        showSample(view.latest, snapshot.board(key->slot));
+        if (!awayNow.isEmpty())
+            showAway(awayNow);
         m_shown = std::pair(view.latest.hostTimeUs, *key);
+        m_shownAway = awayNow;
         return;
     }
 }
@@ -258,11 +263,15 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
         const bool differs = stationUses != boardUses;
         if (differs)
             state += boardUses ? tr("  \u2260 board: used") : tr("  \u2260 board: masked");
+        for (int column = PairColumn; column < ColumnCount; ++column) {
+            QTableWidgetItem *item = m_table->item(row, column);
+            item->setBackground(differs ? QBrush(kDisagreeBackground) : QBrush());
+            item->setData(Qt::ForegroundRole, QVariant());
+            item->setToolTip(QString());
+        }
         QTableWidgetItem *stateItem = m_table->item(row, StateColumn);
         stateItem->setText(state);
         stateItem->setForeground(differs ? kDisagreeText : colour);
-        for (int column = PairColumn; column < ColumnCount; ++column)
-            m_table->item(row, column)->setBackground(differs ? QBrush(kDisagreeBackground) : QBrush());
         stateItem->setToolTip(differs ? tr("The board and the station disagree on this row") : QString());
     }
 
@@ -294,6 +303,22 @@ void MaskedRowsView::showSample(const NeighbourSample &sample, const BoardView *
         m_badge->setText(agreeText());
         m_badge->setStyleSheet(QStringLiteral("QLabel { background: #d8f0d8; color: #1e6e32; }"));
     }
+}
+
+void MaskedRowsView::showAway(const QString &why)
+{
+    for (int row = 0; row < int(kPairCount); ++row) {
+        for (int column = PairColumn; column < ColumnCount; ++column) {
+            QTableWidgetItem *item = m_table->item(row, column);
+            item->setForeground(kStaleColour);
+            item->setBackground(QBrush());
+            item->setToolTip(tr("The board is not connected: the last values it reported"));
+        }
+    }
+    for (QLabel *label : {m_boardMask, m_stationMask, m_boardBearing, m_stationBearing})
+        label->setStyleSheet(QStringLiteral("QLabel { color: %1; }").arg(kStaleColour.name()));
+    m_badge->setText(why);
+    m_badge->setStyleSheet(QStringLiteral("QLabel { background: #e4e4e4; color: #505050; }"));
 }
 
 QVariantMap MaskedRowsView::saveSettings() const { return headerSettings(m_table->horizontalHeader()); }

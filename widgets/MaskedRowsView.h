@@ -17,7 +17,8 @@ namespace reloki {
 /// latest RPP: its six pair rows (pair, baseline, phase difference,
 /// incidence angle, used or masked and why, residual) and, beside them, the
 /// board's own mask and bearing against the station's recomputation, with
-/// disagreements highlighted by colour and a text badge.
+/// disagreements highlighted by colour and a text badge. While the board
+/// is not live, all of it is greyed and the badge says so and how old it is.
 class MaskedRowsView : public QWidget {
     Q_OBJECT
 public:
@@ -40,6 +41,8 @@ public:
 private:
     void showNothing(const QString &why);
     void showSample(const NeighbourSample &sample, const BoardView *board);
+    /// Greys what showSample showed, its board not live, and says why.
+    void showAway(const QString &why);
 
     NeighbourSelection &m_selection;
     QTableWidget *m_table;
@@ -51,6 +54,7 @@ private:
     QLabel *m_stationBearing;
     bool m_disagrees = false;
     std::optional<std::pair<qint64, NeighbourKey>> m_shown; ///< the sample on screen
+    QString m_shownAway;                                    ///< why its board is not live, or empty
 };
 
 } // namespace reloki

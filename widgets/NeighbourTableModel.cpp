@@ -1,6 +1,7 @@
 #include "NeighbourTableModel.h"
 
 #include "Angles.h"
+#include "AwayText.h"
 #include "TableStyle.h"
 
 #include <QBrush>
@@ -15,7 +16,6 @@ namespace reloki {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-const QColor kStaleColour(130, 130, 130);
 const QColor kNoBearingColour(200, 110, 0);
 
 bool keyLess(const NeighbourKey &a, const NeighbourKey &b)
@@ -56,7 +56,7 @@ void NeighbourTableModel::refresh(const StationSnapshot &snapshot)
         const NeighbourKey key{view.slot, view.neighbourId};
         const auto at = std::lower_bound(m_rows.begin(), m_rows.end(), key,
                                          [](const Row &row, const NeighbourKey &k) { return keyLess(row.key, k); });
-        const Row fresh{key, view.latest, view.rateHz, view.lastSeenHostUs};
+        const Row fresh{key, view.latest, view.rateHz, view.lastSeenHostUs, {}};
         if (at != m_rows.end() && at->key == key) {
             *at = fresh;
             continue;
@@ -67,7 +67,12 @@ void NeighbourTableModel::refresh(const StationSnapshot &snapshot)
         endInsertRows();
     }
     // Neighbours missing from the snapshot (their board rebooted) keep their
-    // row: "last seen" grows and they turn stale, as in the 3D view.
+    // row: "last seen" grows and they turn stale, as in the 3D view. A board
+    // that is not live has every row greyed at once, saying why.
+    for (Row &row : m_rows) {
+        const BoardView *away = boardAway(snapshot, row.key.slot);
+        row.away = away ? awayText(*away) : QString();
+    }
     // Every value ("last seen" at least) moves with time: one signal for all.
     if (existing > 0 && !m_rows.empty())
         emit dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
@@ -120,6 +125,8 @@ QVariant NeighbourTableModel::rawValue(const Row &row, int column) const
     case LastSeenColumn:
         return static_cast<double>(m_nowUs - row.lastSeenHostUs) / 1e6;
     case StatusColumn:
+        if (!row.away.isEmpty())
+            return tr("%1 \u00b7 %2").arg(row.away, lastSeenText(row.lastSeenHostUs, m_nowUs));
         return statusText(s, row.lastSeenHostUs, m_nowUs);
     default:
         break;
@@ -133,7 +140,7 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
         return {};
     const Row &row = m_rows[static_cast<std::size_t>(index.row())];
     const int column = index.column();
-    const bool stale = m_nowUs - row.lastSeenHostUs > kStaleAfterUs;
+    const bool stale = m_nowUs - row.lastSeenHostUs > kStaleAfterUs || !row.away.isEmpty();
 
     switch (role) {
     case Qt::DisplayRole: {
@@ -165,6 +172,8 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
             return QBrush(kNoBearingColour);
         break;
     case Qt::ToolTipRole:
+        if (!row.away.isEmpty())
+            return tr("The board is not connected: the last values it reported, not live ones.");
         if (column == StatusColumn && row.latest.boardDisagrees())
             return tr("The board's own mask or bearing differs from the station's recomputation "
                       "(see the masked rows view).");

@@ -14,9 +14,10 @@ namespace reloki {
 /// One row per neighbour and receiving board (NeighbourKey), in (slot, id)
 /// order: the latest range, bearing and position, the RPP rate, how long
 /// ago it was last heard and its status ("ok", "no bearing: ..." or
-/// "stale"). refresh() inserts new rows and updates the others with one
-/// dataChanged; rows are never reset, so selections and scroll positions
-/// survive the 30 Hz refresh.
+/// "stale"; greyed with "board 3 away (reconnecting) · last seen 12 s ago"
+/// while the receiving board is not live). refresh() inserts new rows and
+/// updates the others with one dataChanged; rows are never reset, so
+/// selections and scroll positions survive the 30 Hz refresh.
 class NeighbourTableModel : public QAbstractTableModel {
     Q_OBJECT
 public:
@@ -64,6 +65,8 @@ private:
         NeighbourSample latest;
         double rateHz = 0.0;
         qint64 lastSeenHostUs = 0;
+        /// Why the receiving board is not live ("board 3 away (reconnecting)"), or empty.
+        QString away;
     };
     QVariant rawValue(const Row &row, int column) const;
 

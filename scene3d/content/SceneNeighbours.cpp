@@ -1,6 +1,7 @@
 #include "SceneNeighbours.h"
 
 #include "Angles.h"
+#include "AwayText.h"
 #include "Direction.h"
 #include "StationColours.h"
 
@@ -21,6 +22,7 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
 {
     std::vector<NeighbourMarker> markers;
     const qint64 now = snapshot.takenHostUs;
+    const bool boardAway = reloki::boardAway(snapshot, frameSlot) != nullptr;
     for (const NeighbourView &view : snapshot.neighbours) {
         if (view.slot != frameSlot)
             continue;
@@ -30,7 +32,8 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
         NeighbourMarker marker;
         marker.slot = view.slot;
         marker.neighbourId = view.neighbourId;
-        marker.colour = StationColours::neighbour(view.neighbourId);
+        // What a board that is not live reported is its last known, greyed.
+        marker.colour = boardAway ? kStaleColour : StationColours::neighbour(view.neighbourId);
         marker.trailSpanS = trailS;
         marker.staleFactor = std::clamp((ageS - kStaleAfterS) / (kVanishAfterS - kStaleAfterS), 0.0, 1.0);
         marker.selected = selected && selected->slot == view.slot && selected->neighbourId == view.neighbourId;

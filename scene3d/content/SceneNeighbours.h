@@ -28,7 +28,8 @@ struct SceneNeighbours {
     /// Markers for the neighbours of `frameSlot`: at the latest position
     /// with a bearing (or the last trail point, marked, when the latest
     /// sample has none; not drawn when there is neither), trails with ages
-    /// relative to the snapshot, stale factor, selection. Filtered: at the
+    /// relative to the snapshot, stale factor, selection; greyed while
+    /// `frameSlot`'s board is not live. Filtered: at the
     /// track's position once it has one, the trail along the track.
     static std::vector<NeighbourMarker> markers(const StationSnapshot &snapshot, int frameSlot,
                                                 const std::optional<NeighbourKey> &selected, double trailS,

@@ -34,6 +34,7 @@ private slots:
     void showsRangeBearingPositionAndRate();
     void explainsMissingBearings();
     void marksSilentNeighboursStale();
+    void greysEveryRowOfABoardAwayAndSaysSinceWhen();
     void keepsRowsOrderedBySlotAndId();
     void selectingARowSelectsTheNeighbour();
     void selectionFromElsewhereSelectsTheRow();
@@ -155,6 +156,36 @@ void TestNeighbourTable::marksSilentNeighboursStale()
     model.refresh(state.snapshot(kStartUs + 3'000'000, 0));
     QCOMPARE(model.rowCount(), 1);
     QCOMPARE(display(model, 0, NeighbourTableModel::StatusColumn), QStringLiteral("stale"));
+}
+
+void TestNeighbourTable::greysEveryRowOfABoardAwayAndSaysSinceWhen()
+{
+    StationState state;
+    NeighbourTableModel model;
+    BoardView board;
+    board.slot = 0;
+    board.state = BoardState::Connected;
+    board.info = proto::BoardInfo{};
+    board.info->boardId = 3;
+    state.updateBoard(board);
+    state.addSample(sampleAt(0, 1, kStartUs, 30.0, 10.0, 2.5));
+    model.refresh(state.snapshot(kStartUs + 500'000, 0));
+    QCOMPARE(display(model, 0, NeighbourTableModel::StatusColumn), QStringLiteral("ok"));
+    QVERIFY(!model.data(model.index(0, NeighbourTableModel::RangeColumn), Qt::ForegroundRole).isValid());
+
+    // Within the neighbour's own 2 s: the board's state alone greys it.
+    board.state = BoardState::Reconnecting;
+    state.updateBoard(board);
+    model.refresh(state.snapshot(kStartUs + 1'000'000, 0));
+    QCOMPARE(display(model, 0, NeighbourTableModel::StatusColumn),
+             QStringLiteral("board 3 away (reconnecting) \u00b7 last seen 1 s ago"));
+    for (int column = 0; column < NeighbourTableModel::ColumnCount; ++column)
+        QVERIFY(model.data(model.index(0, column), Qt::ForegroundRole).isValid());
+
+    board.state = BoardState::Connected;
+    state.updateBoard(board);
+    model.refresh(state.snapshot(kStartUs + 1'000'000, 0));
+    QCOMPARE(display(model, 0, NeighbourTableModel::StatusColumn), QStringLiteral("ok"));
 }
 
 void TestNeighbourTable::keepsRowsOrderedBySlotAndId()

@@ -60,6 +60,7 @@ class TestSceneContent : public QObject {
 private slots:
     void markersAreTheFrameBoardsNeighboursWithTheirTrails();
     void aSilentNeighbourFadesThenVanishes();
+    void aBoardAwayHasItsMarkersGreyed();
     void withoutABearingTheMarkerStaysAtItsLastTrailPoint();
     void filteredMarkersFollowTheTrack();
     void coverageDrawsTheShownRangesCellsOnItsSphere();
@@ -99,6 +100,23 @@ void TestSceneContent::aSilentNeighbourFadesThenVanishes()
     QCOMPARE(markers[0].staleFactor, 0.0);
     QCOMPARE(markers[1].staleFactor, 0.5);
     QCOMPARE(markers[1].ageS, halfway);
+}
+
+void TestSceneContent::aBoardAwayHasItsMarkersGreyed()
+{
+    StationSnapshot snapshot = snapshotOf({neighbour(0, 7, 0.5, {2.0, 0.0, 0.0}), neighbour(1, 8, 0.5, {0, 2, 0})});
+    snapshot.boards.resize(2);
+    snapshot.boards[0].slot = 0;
+    snapshot.boards[0].state = BoardState::Reconnecting;
+    snapshot.boards[1].slot = 1;
+    snapshot.boards[1].state = BoardState::Connected;
+    const std::vector<NeighbourMarker> away = SceneNeighbours::markers(snapshot, 0, std::nullopt, 10.0);
+    QCOMPARE(away.size(), std::size_t{1});
+    QCOMPARE(away[0].colour.saturation(), 0);
+    QCOMPARE(away[0].position, Eigen::Vector3d(2.0, 0.0, 0.0));
+    const std::vector<NeighbourMarker> live = SceneNeighbours::markers(snapshot, 1, std::nullopt, 10.0);
+    QCOMPARE(live.size(), std::size_t{1});
+    QCOMPARE(live[0].colour, StationColours::neighbour(8));
 }
 
 void TestSceneContent::withoutABearingTheMarkerStaysAtItsLastTrailPoint()

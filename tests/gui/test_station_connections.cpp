@@ -1,17 +1,28 @@
 // The Connections dock of the station window on real ports: pseudo-terminals
 // from `reloki sim --pty` (a ReLoki board) and from openpty() here (a port
-// with no board behind it), driven through the dock's own widgets.
+// with no board behind it), driven through the dock's own widgets; and what
+// the window says and shows while a board is away.
 
 #include "ConnectionsPanel.h"
 #include "LogPanel.h"
 #include "MainWindow.h"
+#include "MaskedRowsView.h"
+#include "NeighbourTableModel.h"
 #include "PipelineHost.h"
 #include "SimProcess.h"
 #include "StationState.h"
 
 #include <QCompleter>
+#include <QDateTime>
+#include <QLabel>
 #include <QLineEdit>
+#include <QPlainTextEdit>
 #include <QPushButton>
+#include <QRegularExpression>
+#include <QScrollBar>
+#include <QTabBar>
+#include <QTableView>
+#include <QTableWidget>
 #include <QTest>
 #include <QTreeWidget>
 
@@ -105,6 +116,8 @@ private slots:
     void aPortWithNoBoardSaysSoWithWhatItSent();
     void opensATypedPathAndTakesBackABoardUnderANewName();
     void movesABoardToAnotherPort();
+    void theLogFollowsNewLinesUnlessScrolledUp();
+    void aBoardAwayIsSaidInPlainWordsAndItsDataGreyed();
 };
 
 void TestStationConnections::aPortWithNoBoardSaysSoWithWhatItSent()
@@ -144,6 +157,17 @@ void typePath(ConnectionsPanel &panel, const QString &path)
     edit->clear();
     QTest::keyClicks(edit, path);
     QCOMPARE(edit->text(), path);
+}
+
+/// Adds the simulated board's port to the station and waits until it is connected.
+void connectBoard(Station &station, test::SimProcess &board)
+{
+    QVERIFY2(!board.path().isEmpty(), qPrintable(board.firstLine()));
+    SerialLinkSettings settings;
+    settings.portName = board.path();
+    station.pipeline->addSerialBoard(settings);
+    QTRY_COMPARE_WITH_TIMEOUT(station.boardCell(0, QStringLiteral("State")), QStringLiteral("connected"),
+                              kBoardTimeoutMs);
 }
 
 void clickButton(ConnectionsPanel &panel, const char *name)
@@ -204,12 +228,9 @@ void TestStationConnections::movesABoardToAnotherPort()
 {
     Station station;
     auto first = std::make_unique<test::SimProcess>(simArguments());
-    QVERIFY2(!first->path().isEmpty(), qPrintable(first->firstLine()));
-    SerialLinkSettings settings;
-    settings.portName = first->path();
-    station.pipeline->addSerialBoard(settings);
-    QTRY_COMPARE_WITH_TIMEOUT(station.boardCell(0, QStringLiteral("State")), QStringLiteral("connected"),
-                              kBoardTimeoutMs);
+    connectBoard(station, *first);
+    if (QTest::currentTestFailed())
+        return;
     test::SimProcess second(simArguments());
     QVERIFY2(!second.path().isEmpty(), qPrintable(second.firstLine()));
     first.reset();
@@ -225,6 +246,164 @@ void TestStationConnections::movesABoardToAnotherPort()
     QTRY_COMPARE_WITH_TIMEOUT(station.boardCell(0, QStringLiteral("State")), QStringLiteral("connected"),
                               kBoardTimeoutMs);
     QCOMPARE(station.boards().topLevelItemCount(), 1);
+}
+
+namespace {
+
+/// Clicks the tab of a tabbed dock, as a user raises it.
+void raiseDockTab(QWidget &window, const QString &title)
+{
+    for (QTabBar *bar : window.findChildren<QTabBar *>()) {
+        for (int tab = 0; tab < bar->count(); ++tab) {
+            if (bar->tabText(tab) == title) {
+                QTest::mouseClick(bar, Qt::LeftButton, {}, bar->tabRect(tab).center());
+                return;
+            }
+        }
+    }
+    QFAIL(qPrintable(QStringLiteral("no dock tab %1").arg(title)));
+}
+
+void addLogLines(StationState &state, const QString &what, int count)
+{
+    for (int line = 0; line < count; ++line)
+        state.addLog({QDateTime::currentMSecsSinceEpoch() * 1000, -1, proto::Severity::Info,
+                      QStringLiteral("%1 %2").arg(what).arg(line)});
+}
+
+bool isGrey(const QVariant &foreground)
+{
+    const QColor colour = foreground.value<QBrush>().color();
+    return foreground.isValid() && colour.red() == colour.green() && colour.green() == colour.blue() &&
+           colour.red() > 60;
+}
+
+/// The first line of `lines` that `pattern` matches, or an empty string.
+QString lineMatching(const QStringList &lines, const QRegularExpression &pattern)
+{
+    for (const QString &line : lines)
+        if (pattern.match(line).hasMatch())
+            return line;
+    return {};
+}
+
+} // namespace
+
+void TestStationConnections::theLogFollowsNewLinesUnlessScrolledUp()
+{
+    Station station;
+    // A long log, written while its tab is behind Board health: raised, it
+    // shows the newest lines, and it follows new ones...
+    addLogLines(station.state, QStringLiteral("earlier line"), 300);
+    QTest::qWait(200);
+    raiseDockTab(*station.window, QStringLiteral("Log"));
+    auto *logText = station.window->findChild<QPlainTextEdit *>(QStringLiteral("logText"));
+    QVERIFY(logText);
+    QScrollBar *logBar = logText->verticalScrollBar();
+    QTRY_VERIFY_WITH_TIMEOUT(logBar->maximum() > 0 && logBar->value() == logBar->maximum(), 2000);
+    addLogLines(station.state, QStringLiteral("later line"), 50);
+    QTRY_VERIFY_WITH_TIMEOUT(station.logHas(QStringLiteral("later line 49")), 2000);
+    QTRY_COMPARE_WITH_TIMEOUT(logBar->value(), logBar->maximum(), 2000);
+    // ...unless the user has scrolled up to read.
+    QTest::keyClick(logBar, Qt::Key_Home);
+    QCOMPARE(logBar->value(), 0);
+    addLogLines(station.state, QStringLiteral("read later"), 20);
+    QTRY_VERIFY_WITH_TIMEOUT(station.logHas(QStringLiteral("read later 19")), 2000);
+    QCOMPARE(logBar->value(), 0);
+    QTest::keyClick(logBar, Qt::Key_End);
+    addLogLines(station.state, QStringLiteral("after reading"), 20);
+    QTRY_VERIFY_WITH_TIMEOUT(station.logHas(QStringLiteral("after reading 19")), 2000);
+    QTRY_COMPARE_WITH_TIMEOUT(logBar->value(), logBar->maximum(), 2000);
+}
+
+void TestStationConnections::aBoardAwayIsSaidInPlainWordsAndItsDataGreyed()
+{
+    Station station;
+    auto first = std::make_unique<test::SimProcess>(simArguments());
+    connectBoard(station, *first);
+    if (QTest::currentTestFailed())
+        return;
+
+    raiseDockTab(*station.window, QStringLiteral("Log"));
+    auto *logText = station.window->findChild<QPlainTextEdit *>(QStringLiteral("logText"));
+    QVERIFY(logText);
+    QScrollBar *logBar = logText->verticalScrollBar();
+
+    // The board's neighbours, one selected, and its parameters read.
+    auto *model = station.window->findChild<NeighbourTableModel *>(QStringLiteral("neighbourTableModel"));
+    QVERIFY(model);
+    QTRY_VERIFY_WITH_TIMEOUT(model->rowCount() > 0, kBoardTimeoutMs);
+    auto *tableView = station.window->findChild<QTableView *>(QStringLiteral("neighbourTableView"));
+    QVERIFY(tableView);
+    QTest::mouseClick(tableView->viewport(), Qt::LeftButton, {},
+                      tableView->visualRect(model->index(0, NeighbourTableModel::IdColumn)).center());
+    auto *badge = station.window->findChild<QLabel *>(QStringLiteral("maskedRowsBadge"));
+    QVERIFY(badge);
+    QTRY_VERIFY_WITH_TIMEOUT(badge->text().contains(QStringLiteral("agree")) ||
+                                 badge->text().contains(QStringLiteral("DISAGREE")),
+                             kBoardTimeoutMs);
+    auto *configState = station.window->findChild<QLabel *>(QStringLiteral("configPending"));
+    QVERIFY(configState);
+    QTRY_VERIFY2_WITH_TIMEOUT(configState->text().contains(QStringLiteral("Synced")), qPrintable(configState->text()),
+                              kBoardTimeoutMs);
+    const auto statusOfFirstRow = [model] {
+        return model->index(0, NeighbourTableModel::StatusColumn).data().toString();
+    };
+
+    // Unplugged (its pseudo-terminal goes; the one it comes back on is
+    // made first, so that it cannot take the old one's number).
+    test::SimProcess second(simArguments());
+    QVERIFY2(!second.path().isEmpty(), qPrintable(second.firstLine()));
+    first.reset();
+    QTRY_COMPARE_WITH_TIMEOUT(station.boardCell(0, QStringLiteral("State")), QStringLiteral("reconnecting"), 10000);
+
+    // Plain words, the time, and the system's own text as the detail.
+    const QRegularExpression lost(QStringLiteral("board 3 lost at \\d\\d:\\d\\d:\\d\\d: .*\\(detail: (.+)\\)$"));
+    QTRY_VERIFY2_WITH_TIMEOUT(!lineMatching(station.logLines(), lost).isEmpty(),
+                              qPrintable(station.logLines().mid(station.logLines().size() - 8).join(QLatin1Char('\n'))),
+                              2000);
+    const QString lostLine = lineMatching(station.logLines(), lost);
+    const QString detail = lost.match(lostLine).captured(1);
+    for (const QString &line : station.logLines())
+        QVERIFY2(line == lostLine || !line.contains(detail), qPrintable(line));
+    QVERIFY2(station.boardCell(0, QStringLiteral("Last error")).startsWith(QStringLiteral("board 3 lost at")),
+             qPrintable(station.boardCell(0, QStringLiteral("Last error"))));
+    // The newest line is in view.
+    QTRY_COMPARE_WITH_TIMEOUT(logBar->value(), logBar->maximum(), 2000);
+
+    // Everything the board reported is greyed and says how old it is, at once.
+    QTRY_VERIFY2_WITH_TIMEOUT(statusOfFirstRow().contains(QStringLiteral("board 3 away")),
+                              qPrintable(statusOfFirstRow()), 1000);
+    QVERIFY2(statusOfFirstRow().contains(QRegularExpression(QStringLiteral("last seen \\d+ s ago"))),
+             qPrintable(statusOfFirstRow()));
+    for (int column = 0; column < NeighbourTableModel::ColumnCount; ++column)
+        QVERIFY2(isGrey(model->index(0, column).data(Qt::ForegroundRole)), qPrintable(QString::number(column)));
+    QTRY_VERIFY2_WITH_TIMEOUT(badge->text().contains(QStringLiteral("board 3 away")), qPrintable(badge->text()), 1000);
+    QVERIFY(!badge->text().contains(QStringLiteral("agree")));
+    QVERIFY2(badge->text().contains(QRegularExpression(QStringLiteral("last seen \\d+ s ago"))),
+             qPrintable(badge->text()));
+    auto *maskedTable = station.window->findChild<QTableWidget *>(QStringLiteral("maskedRowsTable"));
+    QVERIFY(maskedTable);
+    for (int row = 0; row < maskedTable->rowCount(); ++row)
+        QVERIFY2(isGrey(maskedTable->item(row, MaskedRowsView::StateColumn)->data(Qt::ForegroundRole)),
+                 qPrintable(maskedTable->item(row, MaskedRowsView::StateColumn)->text()));
+    QTRY_VERIFY2_WITH_TIMEOUT(configState->text().contains(QStringLiteral("board 3 away")),
+                              qPrintable(configState->text()), 1000);
+    QVERIFY(!configState->text().contains(QStringLiteral("Synced")));
+
+    // Back (on its new port): said with how long it was away, and live again.
+    typePath(station.panel(), second.path());
+    clickButton(station.panel(), "openPathButton");
+    const QRegularExpression back(QStringLiteral("board 3 back at \\d\\d:\\d\\d:\\d\\d after \\d+ s"));
+    QTRY_VERIFY2_WITH_TIMEOUT(!lineMatching(station.logLines(), back).isEmpty(),
+                              qPrintable(station.logLines().mid(station.logLines().size() - 8).join(QLatin1Char('\n'))),
+                              kBoardTimeoutMs);
+    QTRY_VERIFY2_WITH_TIMEOUT(!statusOfFirstRow().contains(QStringLiteral("away")), qPrintable(statusOfFirstRow()),
+                              kBoardTimeoutMs);
+    QTRY_VERIFY2_WITH_TIMEOUT(!badge->text().contains(QStringLiteral("away")), qPrintable(badge->text()),
+                              kBoardTimeoutMs);
+    QTRY_VERIFY2_WITH_TIMEOUT(!configState->text().contains(QStringLiteral("away")), qPrintable(configState->text()),
+                              kBoardTimeoutMs);
 }
 
 QTEST_MAIN(TestStationConnections)
