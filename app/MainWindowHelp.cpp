@@ -5,20 +5,14 @@
 
 #include "MainWindow.h"
 
+#include "HelpDialogs.h"
+
 #include <QAction>
 #include <QCoreApplication>
-#include <QDialog>
-#include <QDialogButtonBox>
 #include <QDir>
 #include <QFileInfo>
-#include <QHeaderView>
 #include <QMenu>
 #include <QMessageBox>
-#include <QTableWidget>
-#include <QTextBrowser>
-#include <QVBoxLayout>
-
-#include <map>
 
 namespace reloki {
 
@@ -38,19 +32,6 @@ QString documentationFolder()
         if (QFileInfo::exists(QDir(folder).filePath(kFirstPage)))
             return QDir(folder).canonicalPath();
     return {};
-}
-
-QDialog *helpDialog(QWidget *parent, const QString &title, const QString &objectName)
-{
-    auto *dialog = new QDialog(parent);
-    dialog->setObjectName(objectName);
-    dialog->setWindowTitle(title);
-    dialog->setAttribute(Qt::WA_DeleteOnClose);
-    auto *layout = new QVBoxLayout(dialog);
-    auto *buttons = new QDialogButtonBox(QDialogButtonBox::Close, dialog);
-    QObject::connect(buttons, &QDialogButtonBox::rejected, dialog, &QDialog::reject);
-    layout->addWidget(buttons);
-    return dialog;
 }
 
 } // namespace
@@ -76,46 +57,9 @@ void MainWindow::showDocumentation()
                                     "in the ReLoki Station sources."));
         return;
     }
-    QDialog *dialog = helpDialog(this, tr("ReLoki Station documentation"), QStringLiteral("documentationDialog"));
-    auto *browser = new QTextBrowser(dialog);
-    browser->setObjectName(QStringLiteral("documentationBrowser"));
-    browser->setOpenExternalLinks(true);
-    // Links between the pages and their pictures are relative to docs/.
-    browser->setSearchPaths({folder});
-    browser->setSource(QUrl::fromLocalFile(QDir(folder).filePath(kFirstPage)), QTextDocument::MarkdownResource);
-    static_cast<QVBoxLayout *>(dialog->layout())->insertWidget(0, browser, 1);
-    dialog->resize(QSize(900, 700).boundedTo(size()));
-    dialog->show();
+    showDocumentationDialog(this, folder, kFirstPage);
 }
 
-void MainWindow::showShortcuts()
-{
-    // Every action of the window with a shortcut, menus and bars alike.
-    std::map<QString, QString> rows;
-    for (const QAction *action : findChildren<QAction *>()) {
-        if (action->shortcut().isEmpty())
-            continue;
-        QString name = action->text();
-        name.remove(QLatin1Char('&'));
-        rows[action->shortcut().toString(QKeySequence::NativeText)] = name;
-    }
-    QDialog *dialog = helpDialog(this, tr("Keyboard shortcuts"), QStringLiteral("shortcutsDialog"));
-    auto *table = new QTableWidget(int(rows.size()), 2, dialog);
-    table->setObjectName(QStringLiteral("shortcutsTable"));
-    table->setHorizontalHeaderLabels({tr("Shortcut"), tr("Action")});
-    table->verticalHeader()->hide();
-    table->setEditTriggers(QAbstractItemView::NoEditTriggers);
-    int row = 0;
-    for (const auto &[keys, name] : rows) {
-        table->setItem(row, 0, new QTableWidgetItem(keys));
-        table->setItem(row, 1, new QTableWidgetItem(name));
-        ++row;
-    }
-    table->resizeColumnsToContents();
-    table->horizontalHeader()->setStretchLastSection(true);
-    static_cast<QVBoxLayout *>(dialog->layout())->insertWidget(0, table, 1);
-    dialog->resize(480, 520);
-    dialog->show();
-}
+void MainWindow::showShortcuts() { showShortcutsDialog(this); }
 
 } // namespace reloki

@@ -13,6 +13,7 @@
 #include "SceneView.h"
 #include "SweepService.h"
 #include "SweepWizard.h"
+#include "WizardParts.h"
 
 #include <QAction>
 #include <QMenu>
@@ -90,28 +91,7 @@ void MainWindow::createToolsMenu()
     sweep->setStatusTip(tr("Record a pan/tilt sweep cell by cell for a covariance map, or resume one"));
 }
 
-namespace {
-
-/// Raises a wizard already open; otherwise starts it afresh on the latest
-/// snapshot, on the selected neighbour's board.
-template <typename Wizard>
-void showWizard(Wizard &wizard, const StationSnapshot &snapshot, const NeighbourSelection &selection)
-{
-    if (wizard.isVisible()) {
-        wizard.raise();
-        wizard.activateWindow();
-        return;
-    }
-    wizard.restart();
-    wizard.refresh(snapshot);
-    if (const std::optional<NeighbourKey> selected = selection.selected())
-        wizard.selectBoard(selected->slot);
-    wizard.show();
-}
-
-} // namespace
-
-void MainWindow::showSweepWizard() { showWizard(*m_sweep, m_snapshot, m_selection); }
+void MainWindow::showSweepWizard() { openWizard(*m_sweep, m_snapshot, m_selection); }
 
 void MainWindow::showCovarianceMaps()
 {
@@ -120,6 +100,6 @@ void MainWindow::showCovarianceMaps()
     m_covarianceMaps->activateWindow();
 }
 
-void MainWindow::showCalibrationWizard() { showWizard(*m_calibration, m_snapshot, m_selection); }
+void MainWindow::showCalibrationWizard() { openWizard(*m_calibration, m_snapshot, m_selection); }
 
 } // namespace reloki

@@ -16,6 +16,7 @@ add_library(reloki_widgets STATIC
   TableStyle.h
   RollingWindow.h RollingWindow.cpp
   ElidedLabel.h ElidedLabel.cpp
+  HelpDialogs.h HelpDialogs.cpp
   FlowLayout.h FlowLayout.cpp
   Background.h
   ViewExport.h ViewExport.cpp

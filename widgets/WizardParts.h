@@ -3,6 +3,7 @@
 // What the station's wizards (calibration, sweep) share: a step whose Next
 // waits on a condition, their board picker, their named labels.
 
+#include "NeighbourSelection.h"
 #include "StationState.h"
 
 #include <QString>
@@ -53,6 +54,23 @@ bool refreshWizardBoards(QComboBox &picker, const StationSnapshot &snapshot, QSt
 std::optional<int> wizardBoardSlot(const QComboBox &picker);
 /// Chooses `slot` in such a picker, when it is listed.
 void selectWizardBoard(QComboBox &picker, int slot);
+
+/// Raises a wizard already open; otherwise starts it afresh on `snapshot`,
+/// on the selected neighbour's board, and shows it.
+template <typename Wizard>
+void openWizard(Wizard &wizard, const StationSnapshot &snapshot, const NeighbourSelection &selection)
+{
+    if (wizard.isVisible()) {
+        wizard.raise();
+        wizard.activateWindow();
+        return;
+    }
+    wizard.restart();
+    wizard.refresh(snapshot);
+    if (const std::optional<NeighbourKey> selected = selection.selected())
+        wizard.selectBoard(selected->slot);
+    wizard.show();
+}
 
 /// A label tests and scripts find by `objectName`.
 QLabel *wizardLabel(const QString &objectName, QWidget *parent, bool wrap = false);
