@@ -69,7 +69,7 @@ QWizardPage *SweepWizard::createSetupPage()
 {
     auto *page = new WizardStepPage([this] { return setupComplete(); });
     page->setObjectName(QStringLiteral("sweepSetupPage"));
-    page->setTitle(tr("Board, rig, grid and session file"));
+    page->setTitle(tr("Board, source, rig, grid and session file"));
     page->setSubTitle(tr("The board on the pan/tilt rig records readings of one source cell by cell; the covariance "
                          "map of each cell comes from them. The sweep lives in its session file, so it can be paused, "
                          "resumed after a restart and recomputed later."));
@@ -120,7 +120,8 @@ QWizardPage *SweepWizard::createSetupPage()
     m_browse->setObjectName(QStringLiteral("sweepBrowse"));
     m_newFile = new QRadioButton(tr("Start a new sweep in a new file"), page);
     m_newFile->setObjectName(QStringLiteral("sweepNewFile"));
-    m_resume = new QRadioButton(tr("Resume the sweep in this file (its own grid and the cells it holds)"), page);
+    m_resume =
+        new QRadioButton(tr("Resume the sweep in this file (its own grid, source and the cells it holds)"), page);
     m_resume->setObjectName(QStringLiteral("sweepResume"));
     auto *fileGroup = new QButtonGroup(page);
     fileGroup->addButton(m_newFile);
