@@ -4,6 +4,7 @@
 
 #include "MainWindow.h"
 
+#include "BoardConformanceDialog.h"
 #include "CalibrationService.h"
 #include "CalibrationWizard.h"
 #include "CovarianceMapView.h"
@@ -89,6 +90,18 @@ void MainWindow::createToolsMenu()
     QAction *sweep = toolsMenu->addAction(tr("&Sweep…"), this, &MainWindow::showSweepWizard);
     sweep->setObjectName(QStringLiteral("sweepAction"));
     sweep->setStatusTip(tr("Record a pan/tilt sweep cell by cell for a covariance map, or resume one"));
+
+    auto *conformance = new BoardConformanceDialog(m_pipeline.conformance(), this);
+    m_views.push_back(View{QStringLiteral("boardConformance"), [conformance](const StationSnapshot &snapshot) {
+                               if (conformance->isVisible())
+                                   conformance->refresh(snapshot);
+                           }});
+    QAction *check = toolsMenu->addAction(tr("&Board conformance…"), this, [this, conformance] {
+        const std::optional<NeighbourKey> selected = m_selection.selected();
+        conformance->showFor(m_snapshot, selected ? std::optional(selected->slot) : std::nullopt);
+    });
+    check->setObjectName(QStringLiteral("boardConformanceAction"));
+    check->setStatusTip(tr("Check a board against the numbered requirements of docs/protocol.md"));
 }
 
 void MainWindow::showSweepWizard() { openWizard(*m_sweep, m_snapshot, m_selection); }

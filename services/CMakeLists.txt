@@ -1,10 +1,11 @@
 # services: what the window drives, one service per activity (parameters,
-# calibration, recording, sweep, replay, estimation) over a small host of
+# calibration, recording, sweep, replay, estimation, conformance) over a small host of
 # the pipeline thread. Qt Core only; never a widget or a dialog.
 add_library(reloki_services STATIC
   PipelineHost.h PipelineHost.cpp
   ParameterService.h ParameterService.cpp
   CalibrationService.h CalibrationService.cpp
+  ConformanceService.h ConformanceService.cpp
   RecordingService.h RecordingService.cpp
   SweepService.h SweepService.cpp
   ReplayService.h ReplayService.cpp

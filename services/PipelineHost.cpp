@@ -1,6 +1,7 @@
 #include "PipelineHost.h"
 
 #include "CalibrationService.h"
+#include "ConformanceService.h"
 #include "EstimationService.h"
 #include "ParameterService.h"
 #include "Pipeline.h"
@@ -27,6 +28,7 @@ PipelineHost::PipelineHost(StationState &state, QObject *parent)
     m_thread->start();
     m_parameters = new ParameterService(*this, this);
     m_calibration = new CalibrationService(*this, *m_parameters, this);
+    m_conformance = new ConformanceService(*this, this);
     m_recording = new RecordingService(*this, this);
     m_sweep = new SweepService(*this, *m_recording, this);
     m_replay = new ReplayService(*this, this);

@@ -18,6 +18,7 @@ class QThread;
 namespace reloki {
 
 class CalibrationService;
+class ConformanceService;
 class EstimationService;
 class ParameterService;
 class Pipeline;
@@ -33,7 +34,7 @@ class SweepService;
 /// reads it through snapshots.
 ///
 /// It hosts the boards; each activity (parameters, calibration, recording,
-/// sweep, replay, estimation) is a service of its own that queues its work
+/// sweep, replay, estimation, conformance) is a service of its own that queues its work
 /// through the host. The host makes them, so a window and a test reach the
 /// same ones.
 class PipelineHost : public QObject {
@@ -75,6 +76,7 @@ public:
 
     ParameterService &parameters() const { return *m_parameters; }
     CalibrationService &calibration() const { return *m_calibration; }
+    ConformanceService &conformance() const { return *m_conformance; }
     RecordingService &recording() const { return *m_recording; }
     SweepService &sweep() const { return *m_sweep; }
     ReplayService &replay() const { return *m_replay; }
@@ -112,6 +114,7 @@ private:
     // Children of the host, made in its constructor.
     ParameterService *m_parameters = nullptr;
     CalibrationService *m_calibration = nullptr;
+    ConformanceService *m_conformance = nullptr;
     RecordingService *m_recording = nullptr;
     SweepService *m_sweep = nullptr;
     ReplayService *m_replay = nullptr;

@@ -28,6 +28,7 @@ add_library(reloki_widgets STATIC
   RangeRateChart.h RangeRateChart.cpp
   MaskedRowsView.h MaskedRowsView.cpp
   BoardHealthView.h BoardHealthView.cpp
+  BoardConformanceDialog.h BoardConformanceDialog.cpp
   LogPanel.h LogPanel.cpp
   MessageInspector.h MessageInspector.cpp
   ConfigDocument.h ConfigDocument.cpp

@@ -140,6 +140,12 @@ target_compile_definitions(test_station_connections PRIVATE RELOKI_CLI="$<TARGET
 add_dependencies(test_station_connections reloki)
 target_link_libraries(test_station_connections PRIVATE util)
 
+# Tools > Board conformance… on boards served by `reloki sim --pty`.
+reloki_gui_test(test_board_conformance LABEL gui TIMEOUT 300
+  LIBS reloki::station_ui reloki::widgets reloki::services reloki::device Qt6::Widgets)
+target_compile_definitions(test_board_conformance PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
+add_dependencies(test_board_conformance reloki)
+
 # The calibration wizard in the window against the simulated sweep rig (gl).
 reloki_gui_test(test_calibration_wizard LABEL gl TIMEOUT 600
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
