@@ -4,11 +4,13 @@
 
 #include <QChart>
 #include <QFontMetricsF>
+#include <QLocale>
 #include <QValueAxis>
 
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <iterator>
 
 namespace reloki {
 
@@ -21,6 +23,21 @@ constexpr double kLabelGapPx = 6.0;
 /// Angle steps past 10 degrees: the ones a protractor has.
 constexpr std::array<double, 6> kDegreeSteps{15.0, 30.0, 45.0, 90.0, 180.0, 360.0};
 
+double ticksWithin(double min, double max, double step)
+{
+    return std::floor(max / step + 1e-9) - std::ceil(min / step - 1e-9) + 1.0;
+}
+
+/// The round step below `step`.
+double smallerStep(double step, ReadableAxis::Steps steps)
+{
+    if (steps == ReadableAxis::Steps::Degrees && step > 10.0) {
+        const auto it = std::find(kDegreeSteps.begin(), kDegreeSteps.end(), step);
+        return it == kDegreeSteps.begin() || it == kDegreeSteps.end() ? 10.0 : *std::prev(it);
+    }
+    return niceNumberAtMost(step * (1.0 - 1e-6));
+}
+
 } // namespace
 
 ReadableAxis::ReadableAxis(QChart *chart, QValueAxis *axis, const QString &unit, Steps steps)
@@ -29,6 +46,11 @@ ReadableAxis::ReadableAxis(QChart *chart, QValueAxis *axis, const QString &unit,
     m_axis->setTickType(QValueAxis::TicksDynamic);
     m_axis->setTickAnchor(0.0);
     m_axis->setTitleVisible(false); // the unit is on every label
+    // Qt Charts formats labels through Latin-1 unless it localises them:
+    // localised in the C locale, the numbers read as printf writes them
+    // and a unit such as the degree sign stays as written.
+    m_chart->setLocalizeNumbers(true);
+    m_chart->setLocale(QLocale::c());
     connect(m_axis, &QValueAxis::rangeChanged, this, &ReadableAxis::update);
     connect(m_axis, &QValueAxis::labelsFontChanged, this, &ReadableAxis::update);
     connect(m_chart, &QChart::plotAreaChanged, this, &ReadableAxis::update);
@@ -83,6 +105,10 @@ void ReadableAxis::update()
     for (int pass = 0; pass < 2; ++pass) {
         const int labels = static_cast<int>(length / labelRoom(format));
         step = stepFor(span, labels, m_steps);
+        // Two ticks at least, or the labels give no scale: a step too long
+        // for the range leaves one.
+        while (ticksWithin(m_axis->min(), m_axis->max(), step) < 2 && step > span * 1e-3)
+            step = smallerStep(step, m_steps);
         format = formatFor(step);
     }
     m_step = step;
