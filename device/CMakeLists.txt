@@ -35,6 +35,7 @@ add_library(reloki_device STATIC
   internal/SqliteErrors.h internal/SqliteErrors.cpp
   ReplayLink.h ReplayLink.cpp
   ReplayMarkers.h ReplayMarkers.cpp
+  RunLimit.h
   SaveWholeFile.h
   SerialLink.h SerialLink.cpp
   SerialPortCatalog.h SerialPortCatalog.cpp
