@@ -4,6 +4,7 @@
 #include "ArrayPairsTable.h"
 #include "BoardHealthView.h"
 #include "BoardInfo.h"
+#include "BoardNames.h"
 #include "CalibrationWizard.h"
 #include "CameraState.h"
 #include "Background.h"
@@ -59,13 +60,6 @@ namespace {
 constexpr int kPortsRefreshMs = 2000;
 constexpr int kStatusErrorMs = 10000;
 constexpr int kStatusMessageMs = 5000;
-
-QString boardTitle(const BoardView &board)
-{
-    if (board.info)
-        return MainWindow::tr("Board %1").arg(board.info->boardId);
-    return MainWindow::tr("Slot %1").arg(board.slot);
-}
 
 } // namespace
 
@@ -244,13 +238,15 @@ void MainWindow::createConfigEditor()
 
     if (m_sceneView) {
         // A small 3D view of the array being edited, looking at it from
-        // above and in front so that all four antennas and six pairs show.
+        // above and in front so that all four antennas and six pairs show,
+        // fitted to it.
         auto *preview = new SceneView;
         preview->setObjectName(QStringLiteral("geometryPreview"));
         CameraState camera;
         camera.position = {1.7, -1.2, 1.3};
         camera.viewUp = {0.0, 0.0, 1.0};
         preview->setCameraState(camera);
+        preview->setFitsArray(true);
         GeometryEditor *geometry = m_configEditor->geometryEditor();
         connect(geometry, &GeometryEditor::previewArrayChanged, preview, &SceneView::setArray);
         geometry->setPreviewWidget(preview);
@@ -269,6 +265,14 @@ void MainWindow::createSceneToolBar()
 {
     m_sceneToolBar = addToolBar(tr("3D view"));
     m_sceneToolBar->setObjectName(QStringLiteral("sceneToolBar"));
+    // Offered while the selected neighbour is another board's, which the
+    // frame shown cannot draw; first, so the toolbar's overflow never hides it.
+    m_frameSwitch = m_sceneToolBar->addAction(QString(), this, [this] {
+        if (m_selection.selected())
+            m_selection.setFrameSlot(m_selection.selected()->slot);
+    });
+    m_frameSwitch->setObjectName(QStringLiteral("frameSwitchAction"));
+    m_frameSwitch->setVisible(false);
     m_sceneToolBar->addWidget(new QLabel(tr(" Frame of "), m_sceneToolBar));
     m_frameBoard = new QComboBox(m_sceneToolBar);
     m_frameBoard->setObjectName(QStringLiteral("frameBoardCombo"));
@@ -610,11 +614,22 @@ void MainWindow::updateFrameBoards()
         m_frameBoardsKey = key;
         m_frameBoard->clear();
         for (const BoardView &board : m_snapshot.boards)
-            m_frameBoard->addItem(tr("%1 — %2").arg(boardTitle(board), board.link), board.slot);
+            m_frameBoard->addItem(board.info ? tr("%1 — %2").arg(boardTitle(board), board.link) : boardTitle(board),
+                                  board.slot);
     }
     const int index = m_frameBoard->findData(m_selection.frameSlot());
     if (index != m_frameBoard->currentIndex())
         m_frameBoard->setCurrentIndex(index);
+    const std::optional<NeighbourKey> &selected = m_selection.selected();
+    const bool elsewhere = selected && selected->slot != m_selection.frameSlot();
+    if (elsewhere) {
+        const QString hearing = boardName(m_snapshot, selected->slot);
+        m_frameSwitch->setText(tr("Show %1's frame").arg(hearing));
+        m_frameSwitch->setToolTip(tr("Neighbour %1 is heard by %2, not by %3: show the 3D view in %2's frame")
+                                      .arg(selected->neighbourId)
+                                      .arg(hearing, boardName(m_snapshot, m_selection.frameSlot())));
+    }
+    m_frameSwitch->setVisible(elsewhere);
 
     if (m_sceneView) {
         const int slot = m_selection.frameSlot();
@@ -628,7 +643,7 @@ void MainWindow::updateFrameBoards()
                 shown += n.slot == slot &&
                          double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kVanishAfterS;
             m_sceneView->setCaption(tr("Frame of %1 (%2) — %n neighbour(s)", nullptr, shown)
-                                        .arg(boardTitle(*board).toLower(), boardStateName(board->state)));
+                                        .arg(boardName(*board), boardStateName(board->state)));
         }
     }
 }
@@ -644,7 +659,7 @@ void MainWindow::updateFrameArray()
         m_shownInfoSlot = slot;
         m_shownInfo = board.info;
         if (const Result<ArrayGeometry> array = boardArray(*board.info)) {
-            setBoardArray(*array, tr("reported by %1").arg(boardTitle(board).toLower()));
+            setBoardArray(*array, tr("reported by %1").arg(boardName(board)));
         } else {
             statusBar()->showMessage(tr("%1 reports an array the station cannot draw: %2")
                                          .arg(boardTitle(board), QString::fromStdString(array.error())),

@@ -240,6 +240,7 @@ private:
     std::vector<QDockWidget *> m_docks;
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;
+    QAction *m_frameSwitch = nullptr;
     QDoubleSpinBox *m_trailSeconds = nullptr;
     QLabel *m_connectionStatus = nullptr;
     QLabel *m_counters = nullptr;

@@ -5,6 +5,7 @@
 #include "ArrayLayer.h"
 #include "CoverageLayer.h"
 #include "BoardFrameLayer.h"
+#include "CaptionLayout.h"
 #include "NeighbourLayer.h"
 #include "OffscreenGlTarget.h"
 #include "VtkInputBridge.h"
@@ -101,6 +102,8 @@ struct SceneView::Private {
     NeighbourLayer neighbours;
     vtkNew<vtkTextActor> caption;
     vtkNew<vtkTextActor> hover;
+    CaptionLayout captions;
+    bool fitsArray = false;
     std::optional<NeighbourLayer::Key> hovered;
     QPointF hoverPosition;
     QTimer hoverTimer;
@@ -124,17 +127,18 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     neighbours.addTo(renderer);
 
     caption->SetTextScaleModeToNone();
-    caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    // Right, below the frame convention caption, which long views share.
-    caption->SetPosition(0.988, 0.93);
     caption->GetTextProperty()->SetColor(0.93, 0.94, 0.96);
-    caption->GetTextProperty()->SetJustificationToRight();
-    caption->GetTextProperty()->SetVerticalJustificationToTop();
     caption->GetTextProperty()->BoldOn();
     caption->GetTextProperty()->SetFontSize(kCaptionFontPx);
     caption->SetVisibility(false);
     caption->PickableOff();
     renderer->AddActor2D(caption);
+    // Top right, beside or below the frame convention; the array's caption
+    // bottom left with the coverage's above it.
+    captions.add(frame.caption(), CaptionLayout::Corner::TopLeft);
+    captions.add(caption, CaptionLayout::Corner::TopRight);
+    captions.add(array.caption(), CaptionLayout::Corner::BottomLeft);
+    captions.add(coverage.caption(), CaptionLayout::Corner::BottomLeft);
 
     hover->SetTextScaleModeToNone();
     hover->GetPositionCoordinate()->SetCoordinateSystemToDisplay();
@@ -218,8 +222,35 @@ SceneView::~SceneView()
 void SceneView::setArray(const ArrayGeometry &array)
 {
     m_d->array.setArray(array);
+    if (m_d->fitsArray)
+        fitArray();
     m_d->renderer->ResetCameraClippingRange();
     redraw();
+}
+
+void SceneView::fitArray()
+{
+    const double radius = m_d->array.drawnRadius();
+    if (!(radius > 0.0))
+        return;
+    CameraState state = cameraState();
+    const Eigen::Vector3d centre(m_d->array.drawnCentre().data());
+    Eigen::Vector3d back = Eigen::Vector3d(state.position.data()) - Eigen::Vector3d(state.focalPoint.data());
+    back = back.norm() > 0.0 ? back.normalized() : Eigen::Vector3d(0.6, -0.5, 0.6).normalized();
+    const double halfVertical = degToRad(state.viewAngleDeg / 2.0);
+    const double halfHorizontal = std::atan(std::tan(halfVertical) * m_d->aspect());
+    const double distance = radius / std::sin(std::min(halfVertical, halfHorizontal));
+    const Eigen::Vector3d position = centre + back * distance;
+    state.focalPoint = {centre.x(), centre.y(), centre.z()};
+    state.position = {position.x(), position.y(), position.z()};
+    setCameraState(state);
+}
+
+void SceneView::setFitsArray(bool fits)
+{
+    m_d->fitsArray = fits;
+    if (fits)
+        fitArray();
 }
 
 void SceneView::setCoverage(const std::vector<CoverageCell> &cells, double radiusM, const QString &caption)
@@ -251,6 +282,36 @@ void SceneView::setCaption(const QString &text)
     m_d->caption->SetInput(text.toStdString().c_str());
     m_d->caption->SetVisibility(!text.isEmpty());
     redraw();
+}
+
+std::vector<QRect> SceneView::captionRects() const
+{
+    std::vector<QRect> rects;
+    const double dpr = devicePixelRatioF();
+    const double height = m_d->window->GetSize()[1];
+    for (vtkTextActor *caption :
+         {m_d->frame.caption(), m_d->caption.Get(), m_d->array.caption(), m_d->coverage.caption()}) {
+        const char *input = caption->GetInput();
+        if (!caption->GetVisibility() || !input || !*input)
+            continue;
+        // VTK's box is the text's size about its anchor; where the anchor is
+        // and how the text hangs from it come from the caption's layout.
+        double box[4]; // xmin, xmax, ymin, ymax in device pixels
+        caption->GetBoundingBox(m_d->renderer, box);
+        const double width = box[1] - box[0];
+        const double tall = box[3] - box[2];
+        const double *at = caption->GetPosition(); // display pixels from the bottom left
+        vtkTextProperty *text = caption->GetTextProperty();
+        const double left = text->GetJustification() == VTK_TEXT_RIGHT      ? at[0] - width
+                            : text->GetJustification() == VTK_TEXT_CENTERED ? at[0] - width / 2.0
+                                                                            : at[0];
+        const double bottom = text->GetVerticalJustification() == VTK_TEXT_TOP        ? at[1] - tall
+                              : text->GetVerticalJustification() == VTK_TEXT_CENTERED ? at[1] - tall / 2.0
+                                                                                      : at[1];
+        rects.push_back(QRectF(QPointF(left / dpr, (height - bottom - tall) / dpr), QSizeF(width / dpr, tall / dpr))
+                            .toAlignedRect());
+    }
+    return rects;
 }
 
 std::optional<QPointF> SceneView::neighbourPosition(int slot, int neighbourId) const
@@ -437,6 +498,8 @@ void SceneView::resizeEvent(QResizeEvent *event)
 {
     // Picking and neighbourPosition() work in the new size at once.
     syncSize();
+    if (m_d->fitsArray)
+        fitArray();
     m_d->frameDirty = true;
     QWidget::resizeEvent(event);
 }
@@ -450,6 +513,7 @@ void SceneView::renderFrame()
     const QSize pixels(size[0], size[1]);
     m_d->gl.bindFramebuffer(pixels);
     m_d->renderer->ResetCameraClippingRange();
+    m_d->captions.apply(pixels.width(), pixels.height(), m_d->window->GetDPI(), devicePixelRatioF());
     // VTK caches GL state and Qt changes it behind VTK's back (not least
     // the bound framebuffer, which VTK blits into), so re-read it, and put
     // back whatever was there once VTK is done.

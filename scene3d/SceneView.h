@@ -72,6 +72,11 @@ public:
     void setArray(const ArrayGeometry &array);
     /// The enlargement the current array is drawn with (1 before setArray).
     double arrayDisplayScale() const;
+    /// Moves the camera along its line of sight so the drawn array fills
+    /// the view with a margin (a preview of the array alone).
+    void fitArray();
+    /// Fits every array set, and again when the view is resized.
+    void setFitsArray(bool fits);
 
     /// Replaces the drawn neighbours (the frame board's, in its frame).
     void setNeighbours(const std::vector<NeighbourMarker> &markers);
@@ -85,6 +90,9 @@ public:
     /// Where neighbour (slot, id) is drawn, in widget coordinates; nullopt
     /// when it is not drawn or behind the camera.
     std::optional<QPointF> neighbourPosition(int slot, int neighbourId) const;
+    /// Where the captions shown (the frame convention, setCaption's, the
+    /// array's, the coverage's) are drawn, in widget coordinates.
+    std::vector<QRect> captionRects() const;
     /// Whether neighbour (slot, id) is drawn highlighted as the selection.
     bool isNeighbourHighlighted(int slot, int neighbourId) const;
     /// The hover text shown now, empty when no neighbour is under the cursor.

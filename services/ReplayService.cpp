@@ -70,9 +70,8 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
         options.replay = true;
         const int slot = pipeline.addBoard(std::move(link), options);
         if (!overrides.empty() && !pipeline.setParameterOverrides(slot, overrides)) {
-            const QString message = QStringLiteral("replay: the station cannot re-estimate board slot %1 with the "
-                                                   "given parameters: %2")
-                                        .arg(slot)
+            const QString message = QStringLiteral("replay: the station cannot re-estimate this board with the "
+                                                   "given parameters: %1")
                                         .arg(QString::fromStdString(pipeline.estimator(slot).lastError()));
             state.addLog(StationLogEntry{hostTimeUs(), slot, proto::Severity::Error, message});
         }

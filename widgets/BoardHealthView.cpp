@@ -1,6 +1,7 @@
 #include "BoardHealthView.h"
 
 #include "BoardInfo.h"
+#include "BoardNames.h"
 
 #include <QHeaderView>
 #include <QTableWidget>
@@ -130,14 +131,14 @@ int BoardHealthView::columnOf(int slot)
     const auto found = m_columns.find(slot);
     if (found != m_columns.end())
         return found->second;
-    // Columns in slot order, so board 0 stays on the left.
+    // Columns in the order the boards came, so the first stays on the left.
     m_columns[slot] = -1;
     int column = 0;
     for (auto &[s, c] : m_columns)
         c = column++;
     const int at = m_columns[slot];
     m_table->insertColumn(at);
-    m_table->setHorizontalHeaderItem(at, new QTableWidgetItem(tr("Slot %1").arg(slot)));
+    m_table->setHorizontalHeaderItem(at, new QTableWidgetItem); // named by refresh()
     for (int metric = 0; metric < MetricCount; ++metric) {
         auto *item = new QTableWidgetItem;
         item->setTextAlignment(Qt::AlignRight | Qt::AlignVCenter);
@@ -177,9 +178,12 @@ void BoardHealthView::refresh(const StationSnapshot &snapshot)
         const QString none = QStringLiteral("\u2014");
         const auto count = [](std::uint64_t n) { return QString::number(n); };
 
-        m_table->horizontalHeaderItem(column)->setText(
-            board.info ? tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot)
-                       : tr("Slot %1").arg(board.slot));
+        // Narrow: the port names a board that has not said its id yet.
+        if (QTableWidgetItem *header = m_table->horizontalHeaderItem(column);
+            header->text() != (board.info ? boardTitle(board) : board.link)) {
+            header->setText(board.info ? boardTitle(board) : board.link);
+            header->setToolTip(boardTitle(board));
+        }
         set(StateMetric, boardStateName(board.state));
         m_table->item(StateMetric, column)->setForeground(stateColour(board.state));
         set(LinkMetric, board.link);

@@ -49,6 +49,7 @@ add_library(reloki_widgets STATIC
   ReplayController.h ReplayController.cpp
   ReplayTimeline.h ReplayTimeline.cpp
   StationColours.h StationColours.cpp
+  BoardNames.h BoardNames.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)

@@ -3,6 +3,7 @@
 #include "AwayText.h"
 #include "Background.h"
 #include "BoardInfo.h"
+#include "BoardNames.h"
 #include "ConfigDiffDialog.h"
 #include "ConfigFilterModel.h"
 #include "ConfigTreeModel.h"
@@ -40,20 +41,13 @@ const QString kBannerStyle = QStringLiteral("QFrame#%1 { background: %2; border:
 
 QString configFileFilter() { return ConfigEditor::tr("Board configs (*.json);;All files (*)"); }
 
-QString boardName(const BoardView &board)
-{
-    if (board.info)
-        return ConfigEditor::tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot);
-    return ConfigEditor::tr("Slot %1").arg(board.slot);
-}
-
 QString editedBoardName(const ConfigDocument &document)
 {
     if (!document.boardSlot())
         return ConfigEditor::tr("the file");
     if (document.identity().boardId)
         return ConfigEditor::tr("board %1").arg(*document.identity().boardId);
-    return ConfigEditor::tr("the board in slot %1").arg(*document.boardSlot());
+    return ConfigEditor::tr("the board (not yet identified)");
 }
 
 ConfigBoardIdentity identityOf(const BoardView &board)
@@ -401,13 +395,13 @@ void ConfigEditor::updateBoardPicker(const StationSnapshot &snapshot)
     // Rebuilt only when the boards change, so an open popup survives.
     QString key;
     for (const BoardView &board : snapshot.boards)
-        key += boardName(board) + QLatin1Char(';');
+        key += boardTitle(board) + QLatin1Char(';');
     if (key != m_boardsKey) {
         m_boardsKey = key;
         while (m_board->count() > 1)
             m_board->removeItem(1);
         for (const BoardView &board : snapshot.boards)
-            m_board->addItem(boardName(board), board.slot);
+            m_board->addItem(boardTitle(board), board.slot);
     }
     const int index = m_board->findData(m_document.boardSlot().value_or(-1));
     if (index >= 0 && index != m_board->currentIndex())

@@ -93,7 +93,7 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     m_ports->setToolTip(tr("Serial ports present now; boards are recognised by their USB serial number"));
     m_boards->setRootIsDecorated(false);
     m_boards->setUniformRowHeights(true);
-    m_boards->setHeaderLabels({tr("Slot"), tr("State"), tr("Board"), tr("Link"), tr("Firmware"), tr("USB serial"),
+    m_boards->setHeaderLabels({QString(), tr("State"), tr("Board"), tr("Link"), tr("Firmware"), tr("USB serial"),
                                tr("Array"), tr("Frames"), tr("Errors"), tr("Reconnects"), tr("Last error")});
     m_boards->header()->setStretchLastSection(true);
     m_portsNote->setWordWrap(true);
@@ -209,7 +209,6 @@ void ConnectionsPanel::refresh(const StationSnapshot &snapshot)
             item->setData(BoardSlot, Qt::UserRole, board.slot);
             item->setIcon(BoardSlot, swatch(StationColours::board(board.slot)));
         }
-        set(BoardSlot, QString::number(board.slot));
         set(BoardStateColumn, boardStateName(board.state));
         item->setForeground(BoardStateColumn, StationColours::boardState(board.state));
         set(BoardLink, board.link);

@@ -1,5 +1,7 @@
 #include "LogPanel.h"
 
+#include "BoardNames.h"
+
 #include <QComboBox>
 #include <QDateTime>
 #include <QHBoxLayout>
@@ -120,7 +122,10 @@ QString LogPanel::lineHtml(const StationLogEntry &entry) const
 {
     const QString time =
         QDateTime::fromMSecsSinceEpoch(entry.hostTimeUs / 1000).toString(QStringLiteral("HH:mm:ss.zzz"));
-    const QString source = entry.slot < 0 ? tr("station") : tr("board %1").arg(entry.slot);
+    const auto named = m_sources.find(entry.slot);
+    const QString source = entry.slot < 0             ? tr("station")
+                           : named != m_sources.end() ? named->second
+                                                      : tr("board not yet identified");
     return QStringLiteral("<span style='color:%1'>%2 [%3] %4: %5</span>")
         .arg(severityColour(entry.severity).name(), time, source.toHtmlEscaped(), severityName(entry.severity),
              entry.text.toHtmlEscaped());
@@ -128,6 +133,8 @@ QString LogPanel::lineHtml(const StationLogEntry &entry) const
 
 void LogPanel::refresh(const StationSnapshot &snapshot)
 {
+    for (const BoardView &board : snapshot.boards)
+        m_sources[board.slot] = boardShortName(board);
     // The snapshot holds the most recent entries; the new ones follow the
     // last one this panel has.
     const auto &logs = snapshot.logs;

@@ -6,6 +6,7 @@
 #include <QWidget>
 
 #include <deque>
+#include <map>
 
 class QComboBox;
 class QLineEdit;
@@ -44,6 +45,8 @@ private:
     void scrollToEnd();
 
     std::deque<StationLogEntry> m_entries;
+    /// Each board as the log names it now (boardShortName()), by slot.
+    std::map<int, QString> m_sources;
     proto::Severity m_minimum = proto::Severity::Info;
     QString m_search;
     /// The newest line stays in view: true until the user scrolls up, and

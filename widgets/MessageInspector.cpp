@@ -56,8 +56,11 @@ void MessageInspector::refresh(const StationSnapshot &snapshot)
             rate.valid = true;
         }
         const std::string_view name = proto::messageTypeName(stats.type);
+        const BoardView *board = nullptr;
+        for (const BoardView &view : snapshot.boards)
+            board = view.slot == stats.slot ? &view : board;
         const QString texts[ColumnCount] = {
-            QString::number(stats.slot),
+            board && board->info ? QString::number(board->info->boardId) : tr("?"),
             QStringLiteral("%1 (0x%2)")
                 .arg(QString::fromLatin1(name.data(), static_cast<qsizetype>(name.size())))
                 .arg(stats.type, 2, 16, QLatin1Char('0')),

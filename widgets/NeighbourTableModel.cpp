@@ -1,6 +1,7 @@
 #include "NeighbourTableModel.h"
 
 #include "Angles.h"
+#include "StationColours.h"
 #include "AwayText.h"
 #include "TableStyle.h"
 
@@ -109,7 +110,7 @@ QVariant NeighbourTableModel::rawValue(const Row &row, int column) const
     case IdColumn:
         return QString::number(row.key.neighbourId);
     case BoardColumn:
-        return s.boardId != 0 ? QString::number(s.boardId) : tr("slot %1").arg(row.key.slot);
+        return s.boardId != 0 ? QString::number(s.boardId) : tr("not yet identified");
     case RangeColumn:
         return s.twrOk ? s.rangeM : kNaN;
     case AzimuthColumn:
@@ -162,6 +163,10 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
     }
     case RawValueRole:
         return rawValue(row, column);
+    case Qt::DecorationRole:
+        if (column == IdColumn)
+            return StationColours::neighbour(row.key);
+        break;
     case Qt::TextAlignmentRole:
         return column == StatusColumn ? QVariant(Qt::AlignLeft | Qt::AlignVCenter)
                                       : QVariant(Qt::AlignRight | Qt::AlignVCenter);

@@ -1,6 +1,7 @@
 #include "PairPhaseChart.h"
 
 #include "Angles.h"
+#include "BoardNames.h"
 #include "ElidedLabel.h"
 #include "FlowLayout.h"
 #include "MinMaxDecimator.h"
@@ -170,7 +171,8 @@ void PairPhaseChart::onSelectionChanged()
         return;
     m_key = selected;
     if (m_key) {
-        m_title->setText(tr("Neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
+        // Which board hears it comes with the next refresh.
+        m_title->setText(tr("Neighbour %1").arg(m_key->neighbourId));
     } else {
         m_title->setText(tr("No neighbour selected: pick one in the table or the 3D view"));
     }
@@ -214,6 +216,10 @@ void PairPhaseChart::pull()
 void PairPhaseChart::refresh(const StationSnapshot &snapshot)
 {
     m_window->setNow(snapshot.takenHostUs);
+    if (m_key) {
+        if (const QString title = neighbourTitle(*m_key, snapshot); title != m_title->text())
+            m_title->setText(title);
+    }
     if (snapshot.rewinds != m_rewinds) {
         // A replay went back: what was buffered from then on is gone.
         m_rewinds = snapshot.rewinds;

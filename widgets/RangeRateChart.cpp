@@ -1,8 +1,10 @@
 #include "RangeRateChart.h"
 
+#include "BoardNames.h"
 #include "ElidedLabel.h"
 #include "RangePlot.h"
 #include "RollingWindow.h"
+#include "StationColours.h"
 #include "TimeChartView.h"
 
 #include <QHBoxLayout>
@@ -22,30 +24,12 @@ constexpr double kDefaultWindowS = 30.0;
 
 } // namespace
 
-QColor RangeRateChart::neighbourColour(std::uint16_t neighbourId)
-{
-    // Tableau 10, distinct under common colour-vision deficiencies.
-    static const std::array<QColor, 10> colours{{
-        QColor(31, 119, 180),
-        QColor(255, 127, 14),
-        QColor(44, 160, 44),
-        QColor(214, 39, 40),
-        QColor(148, 103, 189),
-        QColor(140, 86, 75),
-        QColor(227, 119, 194),
-        QColor(127, 127, 127),
-        QColor(188, 189, 34),
-        QColor(23, 190, 207),
-    }};
-    return colours[neighbourId % colours.size()];
-}
-
 RangeRateChart::RangeRateChart(const StationState &state, NeighbourSelection &selection, QWidget *parent)
-    : QWidget(parent), m_selection(selection), m_colours(&RangeRateChart::neighbourColour),
+    : QWidget(parent), m_selection(selection),
       m_window(new RollingWindow(QStringLiteral("rangeRate"), kDefaultWindowS, tr("Drop the buffered ranges and rates"),
                                  this)),
-      m_range(std::make_unique<RangePlot>(state, *m_window, this)),
-      m_rate(std::make_unique<RatePlot>(*m_window, m_colours, this)), m_useOpenGl(TimeChartView::openGlSeriesPay())
+      m_range(std::make_unique<RangePlot>(state, *m_window, this)), m_rate(std::make_unique<RatePlot>(*m_window, this)),
+      m_useOpenGl(TimeChartView::openGlSeriesPay())
 {
     setObjectName(QStringLiteral("rangeRateChart"));
     m_rate->view()->setExportPicture([this] { return ratePicture(); });
@@ -117,18 +101,12 @@ void RangeRateChart::setUseOpenGl(bool useOpenGl)
     redraw();
 }
 
-void RangeRateChart::setNeighbourColours(NeighbourColours colours)
-{
-    m_colours = colours ? std::move(colours) : NeighbourColours(&RangeRateChart::neighbourColour);
-    m_range->rebuildTrace(rangeColour());
-    m_rate->setColours(m_colours);
-    redraw();
-}
+std::optional<QColor> RangeRateChart::neighbourColour(const NeighbourKey &key) const { return m_rate->colourOf(key); }
 
 QColor RangeRateChart::rangeColour() const
 {
     // The selected neighbour's colour, as in its rate trace and the other views.
-    return m_key ? m_colours(m_key->neighbourId) : QColor(31, 119, 180);
+    return m_key ? StationColours::neighbour(*m_key) : QColor(31, 119, 180);
 }
 
 void RangeRateChart::onSelectionChanged()
@@ -140,7 +118,8 @@ void RangeRateChart::onSelectionChanged()
     m_range->setNeighbour(m_key, rangeColour());
     m_window->restart(true); // both plots count from the oldest data either holds
     if (m_key) {
-        m_title->setText(tr("Neighbour %1 \u00b7 slot %2").arg(m_key->neighbourId).arg(m_key->slot));
+        // Which board hears it comes with the next refresh.
+        m_title->setText(tr("Neighbour %1").arg(m_key->neighbourId));
     } else {
         m_title->setText(tr("No neighbour selected: pick one in the table or the 3D view"));
     }
@@ -162,6 +141,10 @@ void RangeRateChart::refresh(const StationSnapshot &snapshot)
     }
     m_range->pullRanges();
     m_rate->sampleRates(snapshot);
+    if (m_key) {
+        if (const QString title = neighbourTitle(*m_key, snapshot); title != m_title->text())
+            m_title->setText(title);
+    }
     if (m_window->isFrozen())
         return;
     if (m_key)

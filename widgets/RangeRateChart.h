@@ -32,8 +32,6 @@ class TimeChartView;
 class RangeRateChart : public QWidget {
     Q_OBJECT
 public:
-    using NeighbourColours = RatePlot::NeighbourColours;
-
     /// objectNames: "rangeRateChart"; controls "rangeRateTitle",
     /// "rangeRateWindow" (spin box, s), "rangeRateFreeze" (checkable),
     /// "rangeRateLive", "rangeRateClear", "rangeFixedLimits" (checkable),
@@ -66,10 +64,8 @@ public:
 
     void setNeighbourVisible(const NeighbourKey &key, bool visible);
     bool isNeighbourVisible(const NeighbourKey &key) const;
-    /// The colour of each neighbour's rate trace (default: neighbourColour),
-    /// so the window can give a neighbour the same colour in every view.
-    void setNeighbourColours(NeighbourColours colours);
-    static QColor neighbourColour(std::uint16_t neighbourId);
+    /// The colour of `key`'s rate trace (its colour in every view).
+    std::optional<QColor> neighbourColour(const NeighbourKey &key) const;
 
     /// Draws with OpenGL series (default: when TimeChartView::openGlSeriesPay()).
     void setUseOpenGl(bool useOpenGl);
@@ -105,7 +101,6 @@ private:
 
     NeighbourSelection &m_selection;
     std::optional<NeighbourKey> m_key;
-    NeighbourColours m_colours;
     std::uint64_t m_rewinds = 0; ///< the station's, when the buffers last followed it
     RollingWindow *m_window;
     std::unique_ptr<RangePlot> m_range;

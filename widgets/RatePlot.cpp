@@ -1,8 +1,10 @@
 #include "RatePlot.h"
 
+#include "BoardNames.h"
 #include "FlowLayout.h"
 #include "ReadableAxis.h"
 #include "RollingWindow.h"
+#include "StationColours.h"
 #include "TimeChartView.h"
 
 #include <QChart>
@@ -35,8 +37,8 @@ QString hertz(double value)
 
 } // namespace
 
-RatePlot::RatePlot(RollingWindow &window, NeighbourColours colours, QWidget *host)
-    : TimePlot(window, QStringLiteral("rateTimeAxis")), m_host(host), m_colours(std::move(colours))
+RatePlot::RatePlot(RollingWindow &window, QWidget *host)
+    : TimePlot(window, QStringLiteral("rateTimeAxis")), m_host(host)
 {
     m_axis->setObjectName(QStringLiteral("rateAxis"));
     m_chart->addAxis(m_timeAxis, Qt::AlignBottom);
@@ -63,23 +65,11 @@ QLayout *RatePlot::createLegend()
 
 QRect RatePlot::legendGeometry() const { return m_legend->geometry(); }
 
-void RatePlot::setColours(NeighbourColours colours)
-{
-    m_colours = std::move(colours);
-    rebuildTraces();
-    for (auto &[order, trace] : m_rates) {
-        QPalette palette = trace.legend->palette();
-        palette.setColor(QPalette::WindowText, m_colours(order.second));
-        trace.legend->setPalette(palette);
-    }
-}
-
 void RatePlot::rebuildTraces()
 {
     for (auto &[order, trace] : m_rates) {
         trace.series.reset();
-        trace.series =
-            makeTrace(m_colours(order.second), QStringLiteral("rate%1_%2").arg(order.first).arg(order.second));
+        trace.series = makeTrace(trace.colour, QStringLiteral("rate%1_%2").arg(order.first).arg(order.second));
         trace.series->setVisible(trace.visible);
     }
 }
@@ -88,7 +78,8 @@ QString RatePlot::rateLabel(const KeyOrder &at) const
 {
     // The board only matters when several boards see neighbours.
     const bool oneSlot = m_rates.empty() || m_rates.begin()->first.first == std::prev(m_rates.end())->first.first;
-    return oneSlot ? QStringLiteral("N%1").arg(at.second) : QStringLiteral("N%1@%2").arg(at.second).arg(at.first);
+    return oneSlot ? QStringLiteral("N%1").arg(at.second)
+                   : QStringLiteral("N%1 (%2)").arg(at.second).arg(m_rates.at(at).board);
 }
 
 RatePlot::RateTrace &RatePlot::rateTrace(const NeighbourKey &key)
@@ -100,14 +91,14 @@ RatePlot::RateTrace &RatePlot::rateTrace(const NeighbourKey &key)
     RateTrace &trace = m_rates[at];
     const auto hidden = m_hidden.find(at);
     trace.visible = hidden == m_hidden.end() || !hidden->second;
-    const QColor colour = m_colours(key.neighbourId);
+    const QColor colour = StationColours::neighbour(key);
+    trace.colour = colour;
     trace.series = makeTrace(colour, QStringLiteral("rate%1_%2").arg(key.slot).arg(key.neighbourId));
     trace.series->setVisible(trace.visible);
     auto *box = new QCheckBox(m_host);
     box->setObjectName(QStringLiteral("rateLegend%1_%2").arg(key.slot).arg(key.neighbourId));
     box->setChecked(trace.visible);
     box->setFont(monospaceFont(m_host->font()));
-    box->setToolTip(tr("Show or hide the rate of neighbour %1 (slot %2)").arg(key.neighbourId).arg(key.slot));
     QPalette palette = box->palette();
     palette.setColor(QPalette::WindowText, colour);
     box->setPalette(palette);
@@ -125,6 +116,11 @@ void RatePlot::sampleRates(const StationSnapshot &snapshot)
     const qint64 now = snapshot.takenHostUs;
     for (const NeighbourView &view : snapshot.neighbours) {
         RateTrace &trace = rateTrace(NeighbourKey{view.slot, view.neighbourId});
+        if (const QString board = boardName(snapshot, view.slot); board != trace.board) {
+            trace.board = board;
+            trace.legend->setToolTip(
+                tr("Show or hide the rate of neighbour %1 as %2 hears it").arg(view.neighbourId).arg(board));
+        }
         trace.latestHz = view.rateHz;
         // Heard first, again after a silence, or a replay went back.
         if (trace.heardUs < 0 || view.lastSeenHostUs - trace.heardUs > kGapUs || view.lastSeenHostUs < trace.heardUs)
@@ -229,7 +225,7 @@ void RatePlot::updateCursor()
         // Only a point near the cursor: a neighbour absent then has no rate.
         const double rate = std::llabs(it->hostTimeUs - targetUs) <= kGapUs ? it->value : kNaN;
         html += QStringLiteral("<tr><td style='color:%1'>%2</td><td align=right>%3</td></tr>")
-                    .arg(m_colours(order.second).name(), rateLabel(order), hertz(rate).trimmed());
+                    .arg(trace.colour.name(), rateLabel(order), hertz(rate).trimmed());
     }
     html += QStringLiteral("</table>");
     m_view->setCursorText(html);
@@ -296,6 +292,12 @@ std::vector<NeighbourKey> RatePlot::neighbours() const
     for (const auto &[at, trace] : m_rates)
         keys.push_back(NeighbourKey{at.first, at.second});
     return keys;
+}
+
+std::optional<QColor> RatePlot::colourOf(const NeighbourKey &key) const
+{
+    const auto it = m_rates.find(order(key));
+    return it == m_rates.end() ? std::nullopt : std::optional<QColor>(it->second.colour);
 }
 
 QList<QPointF> RatePlot::drawnPoints(const NeighbourKey &key) const

@@ -11,6 +11,7 @@
 
 #include <functional>
 #include <map>
+#include <optional>
 
 class QCheckBox;
 class QLayout;
@@ -25,9 +26,7 @@ class FlowLayout;
 class RatePlot : public TimePlot {
     Q_OBJECT
 public:
-    using NeighbourColours = std::function<QColor(std::uint16_t neighbourId)>;
-
-    RatePlot(RollingWindow &window, NeighbourColours colours, QWidget *host);
+    RatePlot(RollingWindow &window, QWidget *host);
     ~RatePlot() override;
 
     /// The legend (a label, then a checkbox per neighbour in key order),
@@ -36,7 +35,6 @@ public:
     QRect legendGeometry() const;
 
     void sampleRates(const StationSnapshot &snapshot);
-    void setColours(NeighbourColours colours);
     void rebuildTraces();
     /// Emptied before the time axis moves, so no point is laid out twice.
     void clearDrawn();
@@ -57,6 +55,9 @@ public:
 
     std::size_t bufferedCount(const NeighbourKey &key) const;
     std::vector<NeighbourKey> neighbours() const;
+    /// The colour of `key`'s trace, the neighbour's in every view; nullopt
+    /// before it has a trace.
+    std::optional<QColor> colourOf(const NeighbourKey &key) const;
     QList<QPointF> drawnPoints(const NeighbourKey &key) const;
     int drawnRunCount(const NeighbourKey &key) const;
 
@@ -69,6 +70,8 @@ private:
         std::deque<Point> points;
         std::unique_ptr<TraceSeries> series;
         QCheckBox *legend = nullptr;
+        QColor colour;
+        QString board; ///< boardName() of the board hearing it
         double latestHz = 0.0;
         qint64 heardUs = -1;      ///< the neighbour's latest report
         qint64 heardSinceUs = -1; ///< its first report after a silence
@@ -81,7 +84,6 @@ private:
     QString rateLabel(const KeyOrder &at) const;
 
     QWidget *m_host;
-    NeighbourColours m_colours;
     std::map<KeyOrder, RateTrace> m_rates;
     std::map<KeyOrder, bool> m_hidden; ///< restored before the neighbour appears
     FlowLayout *m_legend = nullptr;    ///< wraps: one entry per neighbour

@@ -1,6 +1,7 @@
 #include "StationColours.h"
 
 #include <array>
+#include <map>
 
 namespace reloki {
 
@@ -27,9 +28,17 @@ constexpr std::array<QRgb, 6> kBoardPalette{
 
 } // namespace
 
-QColor StationColours::neighbour(std::uint16_t neighbourId)
+QColor StationColours::neighbour(const NeighbourKey &key)
 {
-    return QColor::fromRgb(kNeighbourPalette[neighbourId % kNeighbourPalette.size()]);
+    static std::map<std::pair<int, std::uint16_t>, std::size_t> given;
+    const std::size_t index = given.try_emplace({key.slot, key.neighbourId}, given.size()).first->second;
+    if (index < kNeighbourPalette.size())
+        return QColor::fromRgb(kNeighbourPalette[index]);
+    // Beyond the palette (a bench load of 16 neighbours and more): the
+    // golden angle spreads the hues, two brightnesses double them.
+    const std::size_t beyond = index - kNeighbourPalette.size();
+    const int hue = static_cast<int>((17 + beyond * 137) % 360);
+    return QColor::fromHsv(hue, 150, beyond % 2 == 0 ? 245 : 200);
 }
 
 QColor StationColours::board(int slot)

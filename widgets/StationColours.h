@@ -1,6 +1,7 @@
 #pragma once
 
 #include "BoardSession.h"
+#include "NeighbourSelection.h"
 
 #include <QColor>
 
@@ -8,10 +9,15 @@
 
 namespace reloki {
 
-/// The colours the window gives boards and neighbours, stable for a given
-/// slot or id so a neighbour keeps its colour across views and sessions.
+/// The colours the window gives boards and neighbours: the one palette of
+/// every view, so a neighbour has the same colour in the 3D view, the charts
+/// and the tables.
 struct StationColours {
-    static QColor neighbour(std::uint16_t neighbourId);
+    /// The colour of a neighbour (the board that hears it and its id): the
+    /// next free one the first time any view asks, the same ever after, so
+    /// no two neighbours share one (ten palette colours, then hues apart
+    /// from them) and none changes when another appears. GUI thread only.
+    static QColor neighbour(const NeighbourKey &key);
     static QColor board(int slot);
     /// Green connected, amber connecting or stale, red reconnecting or
     /// incompatible, grey closed.

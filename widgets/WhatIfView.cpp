@@ -1,5 +1,6 @@
 #include "WhatIfView.h"
 
+#include "BoardNames.h"
 #include "ConfigDocument.h"
 #include "TableStyle.h"
 
@@ -142,8 +143,8 @@ void WhatIfView::refresh(const StationSnapshot &snapshot)
         return;
     }
     if (!key || key->slot != *slot) {
-        showNothing(
-            tr("Select a neighbour of the edited board (slot %1) to preview the edits on its latest RPP").arg(*slot));
+        showNothing(tr("Select a neighbour of the edited board (%1) to preview the edits on its latest RPP")
+                        .arg(boardName(snapshot, *slot)));
         return;
     }
     for (const NeighbourView &view : snapshot.neighbours) {

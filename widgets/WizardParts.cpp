@@ -1,5 +1,7 @@
 #include "WizardParts.h"
 
+#include "BoardNames.h"
+
 #include <QComboBox>
 #include <QLabel>
 #include <QSignalBlocker>
@@ -11,9 +13,10 @@ namespace {
 
 QString boardText(const BoardView &board)
 {
-    if (board.info)
-        return QWizardPage::tr("Board %1 (slot %2)").arg(board.info->boardId).arg(board.slot);
-    return QWizardPage::tr("Slot %1").arg(board.slot);
+    if (board.info && !board.info->usbSerial.empty())
+        return QWizardPage::tr("%1 (USB serial %2)")
+            .arg(boardTitle(board), QString::fromStdString(board.info->usbSerial));
+    return boardTitle(board);
 }
 
 } // namespace

@@ -33,7 +33,7 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
         marker.slot = view.slot;
         marker.neighbourId = view.neighbourId;
         // What a board that is not live reported is its last known, greyed.
-        marker.colour = boardAway ? kStaleColour : StationColours::neighbour(view.neighbourId);
+        marker.colour = boardAway ? kStaleColour : StationColours::neighbour(NeighbourKey{view.slot, view.neighbourId});
         marker.trailSpanS = trailS;
         marker.staleFactor = std::clamp((ageS - kStaleAfterS) / (kVanishAfterS - kStaleAfterS), 0.0, 1.0);
         marker.selected = selected && selected->slot == view.slot && selected->neighbourId == view.neighbourId;

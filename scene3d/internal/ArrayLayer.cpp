@@ -89,8 +89,6 @@ double ArrayLayer::displayScaleFor(const ArrayGeometry &array)
 ArrayLayer::ArrayLayer()
 {
     m_caption->SetTextScaleModeToNone();
-    m_caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    m_caption->SetPosition(0.012, 0.015);
     m_caption->GetTextProperty()->SetColor(0.85, 0.87, 0.90);
     m_caption->GetTextProperty()->SetFontSize(kCaptionFontPx);
     m_caption->SetVisibility(false);
@@ -134,6 +132,11 @@ void ArrayLayer::setArray(const ArrayGeometry &array)
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d &p : array.positions())
         centroid += p / double(kAntennaCount);
+    m_centre = {centroid.x() * m_scale, centroid.y() * m_scale, centroid.z() * m_scale};
+    m_radius = 0.0;
+    for (const Eigen::Vector3d &p : array.positions())
+        m_radius = std::max(m_radius, (p - centroid).norm() * m_scale);
+    m_radius += 3.5 * sphereRadius; // the labels sit 2.6 radii out
 
     for (std::size_t i = 0; i < kAntennaCount; ++i) {
         const Eigen::Vector3d p = array.positions()[i] * m_scale;

@@ -5,6 +5,7 @@
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
+#include <array>
 #include <vector>
 
 class vtkProp;
@@ -39,8 +40,13 @@ public:
     void addTo(vtkRenderer *renderer);
     void setArray(const ArrayGeometry &array);
     double displayScale() const { return m_scale; }
+    /// The sphere holding the drawn array with its antennas' labels (m).
+    const std::array<double, 3> &drawnCentre() const { return m_centre; }
+    double drawnRadius() const { return m_radius; }
     /// Text sizes are given for 96 dpi; scale them by the device pixel ratio.
     void setPixelScale(double scale);
+    /// The array's caption (kind, baselines, enlargement), which SceneView lays out.
+    vtkTextActor *caption() const { return m_caption.Get(); }
 
 private:
     void clear();
@@ -50,6 +56,8 @@ private:
     std::vector<vtkSmartPointer<vtkTextActor>> m_labels;
     vtkNew<vtkTextActor> m_caption;
     double m_scale = 1.0;
+    std::array<double, 3> m_centre{0.0, 0.0, 0.0};
+    double m_radius = 0.0;
     double m_pixelScale = 1.0;
 };
 

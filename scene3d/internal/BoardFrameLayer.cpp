@@ -153,11 +153,7 @@ BoardFrameLayer::BoardFrameLayer()
     m_caption->SetInput("Board frame: x forward (red), y left (green), z up (blue); "
                         "grid 1 m, rings 1-8 m");
     m_caption->SetTextScaleModeToNone();
-    m_caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    m_caption->SetPosition(0.012, 0.965);
-    vtkTextProperty *caption = m_caption->GetTextProperty();
-    caption->SetColor(0.85, 0.87, 0.90);
-    caption->SetVerticalJustificationToTop();
+    m_caption->GetTextProperty()->SetColor(0.85, 0.87, 0.90);
 
     setPixelScale(1.0);
 }

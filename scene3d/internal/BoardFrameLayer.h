@@ -36,6 +36,8 @@ public:
     /// Text sizes and line widths are given for 96 dpi; scale them by the
     /// device pixel ratio.
     void setPixelScale(double scale);
+    /// The frame convention's caption, which SceneView lays out.
+    vtkTextActor *caption() const { return m_caption.Get(); }
 
 private:
     vtkNew<vtkActor> m_grid;

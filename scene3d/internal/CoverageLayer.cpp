@@ -43,8 +43,6 @@ CoverageLayer::CoverageLayer()
     m_actor->SetVisibility(false);
 
     m_caption->SetTextScaleModeToNone();
-    m_caption->GetPositionCoordinate()->SetCoordinateSystemToNormalizedViewport();
-    m_caption->SetPosition(0.012, 0.055); // above the array's caption
     m_caption->GetTextProperty()->SetColor(0.85, 0.87, 0.90);
     m_caption->GetTextProperty()->SetFontSize(kCaptionFontPx);
     m_caption->SetVisibility(false);

@@ -36,6 +36,8 @@ public:
     bool isShown() const { return m_shown; }
     std::size_t cellCount() const { return m_cellCount; }
     void setPixelScale(double scale);
+    /// What the sphere shows, which SceneView lays out.
+    vtkTextActor *caption() const { return m_caption.Get(); }
 
 private:
     vtkNew<vtkPolyData> m_poly;

@@ -55,15 +55,25 @@ void TestLogPanel::showsNewEntriesOnce()
 {
     StationState state;
     LogPanel panel;
+    // Named by its port until it says its board id, then by the id.
+    BoardView board;
+    board.link = QStringLiteral("/dev/ttyACM0");
+    state.updateBoard(board);
+    state.addLog(entry(kStartUs - 1, proto::Severity::Info, QStringLiteral("opened")));
+    panel.refresh(state.snapshot(kStartUs, 0));
+    board.info = proto::BoardInfo{};
+    board.info->boardId = 3;
+    state.updateBoard(board);
     state.addLog(entry(kStartUs, proto::Severity::Info, QStringLiteral("connected")));
     panel.refresh(state.snapshot(kStartUs, 0));
     panel.refresh(state.snapshot(kStartUs, 0));
     state.addLog(entry(kStartUs + 1, proto::Severity::Error, QStringLiteral("<crc> & more"), -1));
     panel.refresh(state.snapshot(kStartUs, 0));
     const QStringList lines = panel.shownLines();
-    QCOMPARE(lines.size(), 2);
-    QVERIFY(lines[0].contains(QStringLiteral("[board 0] info: connected")));
-    QVERIFY(lines[1].contains(QStringLiteral("[station] error: <crc> & more")));
+    QCOMPARE(lines.size(), 3);
+    QVERIFY(lines[0].contains(QStringLiteral("[/dev/ttyACM0] info: opened")));
+    QVERIFY(lines[1].contains(QStringLiteral("[board 3] info: connected")));
+    QVERIFY(lines[2].contains(QStringLiteral("[station] error: <crc> & more")));
 }
 
 void TestLogPanel::filtersBySeverityAndText()

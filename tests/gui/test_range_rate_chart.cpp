@@ -265,7 +265,8 @@ void TestRangeRateChart::ratesAppearPerNeighbour()
     const auto [low, high] = f.chart.rateAxisRange();
     QCOMPARE(low, 0.0);
     QVERIFY(high >= 50.0 && high <= 80.0);
-    QVERIFY(RangeRateChart::neighbourColour(1) != RangeRateChart::neighbourColour(2));
+    const std::optional<QColor> firstColour = f.chart.neighbourColour(kFirst);
+    QVERIFY(firstColour && f.chart.neighbourColour(kSecond) && *firstColour != *f.chart.neighbourColour(kSecond));
     // A neighbour joining later gets its trace and legend entry.
     for (int i = 0; i < 20; ++i) {
         f.state.addSample(sampleAt(0, 7, f.now += kStepUs, 30.0, 0.0, 8.0));

@@ -75,7 +75,7 @@ void TestSceneContent::markersAreTheFrameBoardsNeighboursWithTheirTrails()
     const std::vector<NeighbourMarker> markers = SceneNeighbours::markers(snapshot, 0, NeighbourKey{0, 9}, 30.0);
     QCOMPARE(markers.size(), std::size_t{2});
     QCOMPARE(markers[0].neighbourId, std::uint16_t{7});
-    QCOMPARE(markers[0].colour, StationColours::neighbour(7));
+    QCOMPARE(markers[0].colour, StationColours::neighbour(NeighbourKey{0, 7}));
     QVERIFY(!markers[0].selected);
     QVERIFY(markers[1].selected);
     QCOMPARE(markers[0].position, Eigen::Vector3d(2.0, 0.0, 0.0));
@@ -116,7 +116,7 @@ void TestSceneContent::aBoardAwayHasItsMarkersGreyed()
     QCOMPARE(away[0].position, Eigen::Vector3d(2.0, 0.0, 0.0));
     const std::vector<NeighbourMarker> live = SceneNeighbours::markers(snapshot, 1, std::nullopt, 10.0);
     QCOMPARE(live.size(), std::size_t{1});
-    QCOMPARE(live[0].colour, StationColours::neighbour(8));
+    QCOMPARE(live[0].colour, StationColours::neighbour(NeighbourKey{1, 8}));
 }
 
 void TestSceneContent::withoutABearingTheMarkerStaysAtItsLastTrailPoint()
