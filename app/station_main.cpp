@@ -1,7 +1,5 @@
 // reloki-station: the composition root of the GUI.
 
-#include "ArrayGeometry.h"
-#include "Carrier.h"
 #include "CliCommon.h"
 #include "ImageStats.h"
 #include "MainWindow.h"
@@ -34,13 +32,16 @@ using namespace reloki;
 
 void printError(const QString &message) { std::fprintf(stderr, "reloki-station: %s\n", qPrintable(message)); }
 
-// A refusal of what the window was asked to open. Printed; a station
-// started from a desktop launcher has no terminal to show it, so there it
-// also waits in a message box until the user has read it.
-void refuseInput(const QString &what, const QString &problem)
+// A refusal of what the window was asked to open or of the command line.
+// Printed; a station started from a desktop launcher has no terminal to
+// show it, so there it also waits in a message box until the user has read
+// it (once there is an application to show one).
+void refuseInput(const QString &what, const QString &problem, const char *hint = nullptr)
 {
     printError(problem);
-    if (isatty(STDERR_FILENO))
+    if (hint)
+        std::fputs(hint, stderr);
+    if (isatty(STDERR_FILENO) || !qobject_cast<QApplication *>(QCoreApplication::instance()))
         return;
     QMessageBox box(QMessageBox::Critical, QCoreApplication::applicationName(), what, QMessageBox::Close);
     box.setInformativeText(problem);
@@ -92,8 +93,8 @@ bool displayExpected(const QStringList &arguments)
 // A mistaken command line: its reason and where to look, exit status 2.
 int refuseOptions(const QString &reason)
 {
-    printError(reason);
-    std::fputs("Try 'reloki-station --help'.\n", stderr);
+    refuseInput(QCoreApplication::translate("main", "The command line cannot be used."), reason,
+                "Try 'reloki-station --help'.\n");
     return 2;
 }
 
@@ -143,7 +144,8 @@ std::optional<int> addBoards(PipelineHost &pipeline, const StationOptions &optio
         const Result<cli::ReestimationOverrides> overrides = cli::reestimationOverrides(
             options.reestimateConfig, options.reestimateMethod, options.reestimateCorrection);
         if (!overrides) {
-            printError(QString::fromStdString(overrides.error()));
+            refuseInput(QCoreApplication::translate("main", "The re-estimation options cannot be used."),
+                        QString::fromStdString(overrides.error()));
             return 2;
         }
         for (const QString &warning : overrides->warnings)
@@ -168,8 +170,7 @@ std::optional<int> addBoards(PipelineHost &pipeline, const StationOptions &optio
     return std::nullopt;
 }
 
-/// The quit timer, the array shown until a board reports its own, and the
-/// layout; the exit status when one of them fails.
+/// The quit timer and the layout; the exit status when one of them fails.
 std::optional<int> prepareWindow(MainWindow &window, const StationOptions &options, bool scripted)
 {
     // Timed from here, before a layout is applied, so that whatever the
@@ -182,23 +183,15 @@ std::optional<int> prepareWindow(MainWindow &window, const StationOptions &optio
         });
     }
 
-    // Until a board reports its own array the station shows the paper's RTA
-    // on channel 5, which is also the array of the simulated boards.
-    const auto array = ArrayGeometry::rta(*Carrier::forChannel(5));
-    if (!array) {
-        printError(QStringLiteral("the default array is invalid: %1").arg(QString::fromStdString(array.error())));
-        return 1;
-    }
-    window.setBoardArray(*array, options.simulated()
-                                     ? MainWindow::tr("the simulated boards' array")
-                                     : MainWindow::tr("default array, shown until a board reports its own"));
+    // No array is drawn until a board (or the recording) reports its own:
+    // one the station made up would read as the board's.
 
     // A screenshot or bench run (scripted, above) starts from the defaults
     // (or --layout) and leaves the remembered session alone.
     if (!options.layoutFile.isEmpty()) {
         QString error;
         if (!window.loadLayoutFile(options.layoutFile, &error)) {
-            printError(error);
+            refuseInput(QCoreApplication::translate("main", "The layout cannot be used."), error);
             return 2;
         }
     } else if (!scripted) {
@@ -287,7 +280,6 @@ int main(int argc, char **argv)
         std::fputs(qPrintable(parsed.text + QLatin1Char('\n')), stdout);
         return 0;
     case StationOptions::Action::Fail:
-        return refuseOptions(parsed.text);
     case StationOptions::Action::Run:
         break;
     }
@@ -306,6 +298,9 @@ int main(int argc, char **argv)
         cli::installStopSignalHandlers(), 0.0,
         [scripted](const QString &) { QCoreApplication::exit(scripted ? 1 : 0); }, 100);
     stopSignals.start();
+    // Refused once a stop signal can close the refusal's message box.
+    if (parsed.action == StationOptions::Action::Fail)
+        return refuseOptions(parsed.text);
 
     // A recording that cannot be replayed is refused before any window
     // shows (the file is opened again, by the pipeline thread, to play it).

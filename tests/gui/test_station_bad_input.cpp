@@ -2,7 +2,8 @@
 // refused before any window opens, whether the damage is at the start or
 // mid-way, with exit status 1; on the terminal when one shows the
 // station's errors, else in a message box as well (a station started from a
-// desktop launcher has no terminal).
+// desktop launcher has no terminal). A mistaken command line, a
+// re-estimation config or a layout it cannot use are shown the same way.
 
 #include "SessionFixture.h"
 
@@ -53,6 +54,7 @@ private slots:
     void initTestCase();
     void refusesABadRecordingBeforeAnyWindow_data();
     void refusesABadRecordingBeforeAnyWindow();
+    void withoutATerminalTheRefusalWaitsInAMessageBox_data();
     void withoutATerminalTheRefusalWaitsInAMessageBox();
 
 private:
@@ -74,6 +76,8 @@ void TestStationBadInput::initTestCase()
                        withNoise(bytes, bytes.size() / 2 - (bytes.size() / 2) % 4096, 3 * 4096, 9)));
     QVERIFY(writeBytes(m_dir.filePath(QStringLiteral("random.db")), randomBytes(20'000, 3)));
     QVERIFY(writeBytes(m_dir.filePath(QStringLiteral("text.csv")), QByteArrayLiteral("host_time_s,board_id\n")));
+    QVERIFY(writeBytes(m_dir.filePath(QStringLiteral("config.json")), QByteArrayLiteral("{\"parameters\": 3")));
+    QVERIFY(writeBytes(m_dir.filePath(QStringLiteral("layout.ini")), QByteArrayLiteral("[layout]\nformat=999\n")));
 }
 
 void TestStationBadInput::refusesABadRecordingBeforeAnyWindow_data()
@@ -103,28 +107,50 @@ void TestStationBadInput::refusesABadRecordingBeforeAnyWindow()
     QVERIFY2(run.output.contains(messagePart), qPrintable(run.output));
 }
 
+void TestStationBadInput::withoutATerminalTheRefusalWaitsInAMessageBox_data()
+{
+    // What is refused: a recording, the command line, a re-estimation
+    // config and a layout; what stderr says of it; the exit status.
+    QTest::addColumn<QStringList>("arguments");
+    QTest::addColumn<QString>("printed");
+    QTest::addColumn<int>("status");
+    const QString good = m_dir.filePath(QStringLiteral("good.db"));
+    QTest::newRow("damaged recording") << QStringList{QStringLiteral("--replay"),
+                                                      m_dir.filePath(QStringLiteral("damaged.db"))}
+                                       << QStringLiteral("the whole file") << 1;
+    QTest::newRow("bad option") << QStringList{QStringLiteral("--no-such-option")}
+                                << QStringLiteral("Try 'reloki-station --help'") << 2;
+    QTest::newRow("bad config") << QStringList{QStringLiteral("--replay"), good, QStringLiteral("--config"),
+                                               m_dir.filePath(QStringLiteral("config.json"))}
+                                << QStringLiteral("config.json") << 2;
+    QTest::newRow("bad layout") << QStringList{QStringLiteral("--simulate"), QStringLiteral("--layout"),
+                                               m_dir.filePath(QStringLiteral("layout.ini"))}
+                                << QStringLiteral("999") << 2;
+}
+
 void TestStationBadInput::withoutATerminalTheRefusalWaitsInAMessageBox()
 {
     // Its output goes to a pipe, as from a desktop launcher: the refusal
-    // is printed and waits in a message box. A window would have quit
-    // after the second --quit-after gives it.
-    const QString path = m_dir.filePath(QStringLiteral("damaged.db"));
+    // is printed and waits in a message box, which a stop signal closes
+    // with the refusal's status (a window would end with 0).
+    QFETCH(QStringList, arguments);
+    QFETCH(QString, printed);
+    QFETCH(int, status);
     QProcess process;
-    process.start(QStringLiteral(RELOKI_STATION_EXE),
-                  {QStringLiteral("--replay"), path, QStringLiteral("--quit-after"), QStringLiteral("1")});
+    process.start(QStringLiteral(RELOKI_STATION_EXE), arguments);
     QVERIFY(process.waitForStarted());
-    QString printed;
-    QTRY_VERIFY_WITH_TIMEOUT(
-        (printed += QString::fromUtf8(process.readAllStandardError())).contains(QStringLiteral("the whole file")) ||
-            process.state() == QProcess::NotRunning,
-        20000);
+    QString output;
+    QTRY_VERIFY_WITH_TIMEOUT((output += QString::fromUtf8(process.readAllStandardError())).contains(printed) ||
+                                 process.state() == QProcess::NotRunning,
+                             20000);
+    QVERIFY2(output.contains(printed), qPrintable(output));
     QTest::qWait(4000);
-    QCOMPARE(process.state(), QProcess::Running);
+    QVERIFY2(process.state() == QProcess::Running, "no message box waited");
     // Closed by a stop signal as by its button: the refusal's status.
     ::kill(static_cast<pid_t>(process.processId()), SIGTERM);
     QVERIFY(process.waitForFinished(20000));
     QCOMPARE(process.exitStatus(), QProcess::NormalExit);
-    QCOMPARE(process.exitCode(), 1);
+    QCOMPARE(process.exitCode(), status);
 }
 
 QTEST_GUILESS_MAIN(TestStationBadInput)

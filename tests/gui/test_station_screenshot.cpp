@@ -1,5 +1,6 @@
 // `reloki-station --screenshot FILE --quit-after 2` on a real X server
-// (label gl): the program exits 0 and leaves a PNG that is not one colour.
+// (label gl): the program exits 0 and leaves a PNG that is not one colour;
+// and it draws no antenna array before a board has reported one.
 
 #include "ImageStats.h"
 
@@ -13,7 +14,43 @@ class TestStationScreenshot : public QObject {
     Q_OBJECT
 private slots:
     void savesARenderedWindow();
+    void drawsNoArrayNoBoardReported();
 };
+
+namespace {
+
+/// The window's picture after `seconds`, from `reloki-station ARGUMENTS
+/// --screenshot FILE --quit-after SECONDS`; null when none was saved.
+QImage stationPicture(const QString &file, const QStringList &arguments, int seconds)
+{
+    QProcess process;
+    process.start(QStringLiteral(RELOKI_STATION_EXE),
+                  arguments + QStringList{QStringLiteral("--screenshot"), file, QStringLiteral("--quit-after"),
+                                          QString::number(seconds)});
+    if (!process.waitForFinished(90000)) {
+        process.kill();
+        process.waitForFinished();
+        return {};
+    }
+    return QImage(file);
+}
+
+/// The pixels in the antennas' gold (ArrayLayer's kAntennaColour, lit),
+/// told from the orange and amber of the legends and states by its hue.
+int antennaPixels(const QImage &image)
+{
+    int count = 0;
+    for (int y = 0; y < image.height(); ++y) {
+        for (int x = 0; x < image.width(); ++x) {
+            const QColor colour = image.pixelColor(x, y);
+            count += colour.red() > 170 && colour.green() > colour.red() * 72 / 100 &&
+                     colour.green() < colour.red() * 90 / 100 && colour.blue() < 110;
+        }
+    }
+    return count;
+}
+
+} // namespace
 
 void TestStationScreenshot::savesARenderedWindow()
 {
@@ -43,6 +80,23 @@ void TestStationScreenshot::savesARenderedWindow()
     const QString keepDir = qEnvironmentVariable("RELOKI_TEST_IMAGES");
     if (!keepDir.isEmpty())
         image.save(QDir(keepDir).filePath(QStringLiteral("station.png")));
+}
+
+void TestStationScreenshot::drawsNoArrayNoBoardReported()
+{
+    // A port with no board behind it reports no array: the 3D view shows
+    // none (the simulated boards report theirs, which the view draws).
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QImage simulated = stationPicture(dir.filePath(QStringLiteral("simulated.png")), {}, 3);
+    QVERIFY(!simulated.isNull());
+    QVERIFY2(antennaPixels(simulated) > 800, qPrintable(QString::number(antennaPixels(simulated))));
+    const QImage noBoard = stationPicture(dir.filePath(QStringLiteral("no-board.png")),
+                                          {QStringLiteral("--port"), QStringLiteral("/dev/nonexistent")}, 3);
+    QVERIFY(!noBoard.isNull());
+    // The amber of a reconnecting board's state and counters gives a few
+    // hundred such pixels; the four antennas and their labels a thousand.
+    QVERIFY2(antennaPixels(noBoard) < 500, qPrintable(QString::number(antennaPixels(noBoard))));
 }
 
 QTEST_GUILESS_MAIN(TestStationScreenshot)
