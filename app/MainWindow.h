@@ -189,6 +189,8 @@ private:
     void createRecordingAndReplay();
     void createToolsMenu();
     void arrangeDefaultLayout();
+    /// Connections above Board health, or tabbed with it on a short screen.
+    void arrangeLeftColumn(int chartsHeight);
     /// View > Reset layout.
     void createLayoutActions(QMenu *viewMenu);
     void resetLayout();

@@ -6,6 +6,9 @@
 #include "MainWindow.h"
 
 #include "CameraState.h"
+#include "ConnectionsPanel.h"
+#include "MaskedRowsView.h"
+#include "NeighbourTable.h"
 #include "SceneView.h"
 
 #include <QAction>
@@ -13,9 +16,12 @@
 #include <QDockWidget>
 #include <QFileDialog>
 #include <QMenu>
+#include <QMenuBar>
 #include <QMessageBox>
+#include <QScreen>
 #include <QSettings>
 #include <QStatusBar>
+#include <QToolBar>
 
 #include <algorithm>
 #include <cmath>
@@ -35,28 +41,67 @@ QString layoutFileFilter() { return MainWindow::tr("Station layouts (*.ini);;All
 // The screen the default arrangement is drawn for; a smaller one gets it scaled.
 constexpr int kDefaultWidth = 1600;
 constexpr int kDefaultHeight = 1000;
+// The least height Board health is given below Connections; with less room
+// the two share the column as tabs.
+constexpr int kHealthMinimumHeight = 160;
 
 } // namespace
 
 void MainWindow::arrangeDefaultLayout()
 {
     // Panels either side of a 3D view that keeps the middle, the charts
-    // along the bottom at full width; on a smaller screen (a 1366x768
-    // laptop) the window fits the screen and the panels keep their shares.
-    WindowLayout::setGeometryWithinScreen(*this,
-                                          WindowLayout::centredOnScreen(*this, QSize(kDefaultWidth, kDefaultHeight)));
+    // along the bottom at full width. The window takes the screen's
+    // available room, frame included, as a maximised one would (a 1366x768
+    // laptop's, a 1920x1080 desktop's), and stays a window the user sizes.
+    WindowLayout::setGeometryWithinScreen(
+        *this, WindowLayout::centredOnScreen(*this, screen() ? screen()->availableGeometry().size()
+                                                             : QSize(kDefaultWidth, kDefaultHeight)));
     const double xScale = std::min(1.0, double(width()) / kDefaultWidth);
     const double yScale = std::min(1.0, double(height()) / kDefaultHeight);
     const auto across = [xScale](int pixels) { return int(std::lround(pixels * xScale)); };
     const auto down = [yScale](int pixels) { return int(std::lround(pixels * yScale)); };
-    resizeDocks({m_connectionsDock}, {across(340)}, Qt::Horizontal);
-    resizeDocks({m_maskedDock}, {across(460)}, Qt::Horizontal);
-    resizeDocks({m_connectionsDock, m_healthDock}, {down(270), down(330)}, Qt::Vertical);
+    // The right panels are as wide as the columns users read first; the 3D
+    // view gives up what they need.
+    int right = across(460);
+    if (const auto *table = findChild<NeighbourTable *>(QStringLiteral("neighbourTable")))
+        right = std::max(right, table->keyColumnsWidth());
+    if (const auto *masked = findChild<MaskedRowsView *>(QStringLiteral("maskedRowsView")))
+        right = std::max(right, masked->keyColumnsWidth());
+    resizeDocks({m_connectionsDock}, {across(320)}, Qt::Horizontal);
+    resizeDocks({m_maskedDock}, {right}, Qt::Horizontal);
     // The charts keep room for readable axes; the 3D view gives it up.
-    resizeDocks({m_phasesDock}, {std::max(down(340), 300)}, Qt::Vertical);
+    const int charts = std::max(down(340), 300);
+    resizeDocks({m_phasesDock}, {charts}, Qt::Vertical);
     resizeDocks({m_phasesDock, m_rangeRateDock}, {across(860), across(740)}, Qt::Horizontal);
+    arrangeLeftColumn(charts);
     if (m_defaultState.isEmpty())
         m_defaultState = saveState(kStateVersion);
+}
+
+void MainWindow::arrangeLeftColumn(int chartsHeight)
+{
+    // Connections above Board health when the column holds the whole panel
+    // (ports, path field, boards and their buttons) and a useful health
+    // table; on a smaller screen they share the column as tabs, so that
+    // neither needs scrolling to reach what it holds.
+    const int titleHeight = 2 * fontMetrics().height();
+    const int column = height() - menuBar()->sizeHint().height() - m_sceneToolBar->sizeHint().height() -
+                       statusBar()->sizeHint().height() - chartsHeight - titleHeight;
+    const int connections = m_connections->minimumSizeHint().height() + titleHeight;
+    const bool stacked = column >= connections + kHealthMinimumHeight + titleHeight;
+    if (stacked)
+        splitDockWidget(m_connectionsDock, m_healthDock, Qt::Vertical);
+    else
+        tabifyDockWidget(m_connectionsDock, m_healthDock);
+    tabifyDockWidget(m_healthDock, m_logDock);
+    if (auto *inspector = findChild<QDockWidget *>(QStringLiteral("messageInspectorDock")))
+        tabifyDockWidget(m_logDock, inspector);
+    if (stacked) {
+        resizeDocks({m_connectionsDock, m_healthDock}, {connections, column - connections}, Qt::Vertical);
+        m_healthDock->raise();
+    } else {
+        m_connectionsDock->raise();
+    }
 }
 
 void MainWindow::createLayoutActions(QMenu *viewMenu)

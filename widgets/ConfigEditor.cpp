@@ -9,6 +9,7 @@
 #include "ConfigTreeModel.h"
 #include "ConfigValueDelegate.h"
 #include "GeometryEditor.h"
+#include "TableStyle.h"
 
 #include <QAction>
 #include <QCheckBox>
@@ -137,9 +138,16 @@ void ConfigEditor::configureWidgets()
     m_tree->resizeColumnToContents(ConfigTreeModel::NameColumn);
     m_tree->setColumnWidth(ConfigTreeModel::NameColumn, m_tree->columnWidth(ConfigTreeModel::NameColumn) + 12);
     m_tree->setColumnWidth(ConfigTreeModel::ValueColumn,
-                           m_tree->fontMetrics().horizontalAdvance(QStringLiteral("0000000000000 mm")));
+                           m_tree->fontMetrics().horizontalAdvance(QStringLiteral("000000000 mm")));
     m_tree->setColumnWidth(ConfigTreeModel::DefaultColumn,
                            m_tree->fontMetrics().horizontalAdvance(QStringLiteral("00000000000 mm")));
+    // Whether the board holds the value is read with it: the state comes
+    // next, wide enough for the usual ones, the default after it.
+    m_tree->header()->moveSection(m_tree->header()->visualIndex(ConfigTreeModel::StateColumn),
+                                  m_tree->header()->visualIndex(ConfigTreeModel::DefaultColumn));
+    m_tree->setColumnWidth(ConfigTreeModel::StateColumn,
+                           columnWidthFor(*m_tree, {QStringLiteral("pending \u00b7 needs reboot"),
+                                                    QStringLiteral("writing\u2026 \u00b7 needs reboot")}));
 
     m_details->setWordWrap(true);
     m_details->setTextFormat(Qt::RichText);

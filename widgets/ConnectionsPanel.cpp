@@ -13,9 +13,11 @@
 #include <QPainter>
 #include <QPixmap>
 #include <QPushButton>
+#include <QStyle>
 #include <QTreeWidget>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <utility>
 
 namespace reloki {
@@ -99,27 +101,32 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     m_portsNote->setWordWrap(true);
     m_portsNote->setForegroundRole(QPalette::PlaceholderText);
 
-    auto *portButtons = new QHBoxLayout;
-    portButtons->addWidget(m_connect);
-    portButtons->addWidget(m_refreshPorts);
-    portButtons->addStretch(1);
-    auto *boardButtons = new QHBoxLayout;
-    boardButtons->addWidget(m_disconnect);
-    boardButtons->addWidget(m_move);
-    boardButtons->addStretch(1);
+    // Each list's buttons beside its title, so that the whole panel (ports,
+    // path field, boards) fits a laptop's dock without scrolling; the board
+    // list shows three boards, header included.
+    auto *portsRow = new QHBoxLayout;
+    portsRow->addWidget(new QLabel(tr("<b>Serial ports</b>"), this));
+    portsRow->addStretch(1);
+    portsRow->addWidget(m_connect);
+    portsRow->addWidget(m_refreshPorts);
+    auto *boardsRow = new QHBoxLayout;
+    boardsRow->addWidget(new QLabel(tr("<b>Boards</b>"), this));
+    boardsRow->addStretch(1);
+    boardsRow->addWidget(m_disconnect);
+    boardsRow->addWidget(m_move);
+    const int rowHeight = std::max(fontMetrics().height(), 12) + 4;
+    m_ports->setMinimumHeight(m_ports->header()->sizeHint().height() + 2 * rowHeight + 2 * m_ports->frameWidth());
+    m_boards->setMinimumHeight(m_boards->header()->sizeHint().height() + 3 * rowHeight + 2 * m_boards->frameWidth() +
+                               style()->pixelMetric(QStyle::PM_ScrollBarExtent));
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(4, 4, 4, 4);
-    auto *portsTitle = new QLabel(tr("<b>Serial ports</b>"), this);
-    layout->addWidget(portsTitle);
+    layout->addLayout(portsRow);
     layout->addWidget(m_ports, 2);
     layout->addWidget(m_portsNote);
-    layout->addLayout(portButtons);
     layout->addLayout(createPathRow());
-    auto *boardsTitle = new QLabel(tr("<b>Boards</b>"), this);
-    layout->addWidget(boardsTitle);
+    layout->addLayout(boardsRow);
     layout->addWidget(m_boards, 3);
-    layout->addLayout(boardButtons);
 
     connect(m_connect, &QPushButton::clicked, this, &ConnectionsPanel::onConnectClicked);
     connect(m_refreshPorts, &QPushButton::clicked, this, &ConnectionsPanel::refreshPortsRequested);

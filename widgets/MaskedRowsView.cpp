@@ -5,7 +5,7 @@
 #include "TableStyle.h"
 
 #include <QFontMetrics>
-#include <QFormLayout>
+#include <QGridLayout>
 #include <QGroupBox>
 #include <QHBoxLayout>
 #include <QHeaderView>
@@ -15,6 +15,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 namespace reloki {
 
@@ -131,9 +132,25 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
         }
         m_table->item(row, PairColumn)->setText(QString::fromStdString(pairLabel(std::size_t(row))));
     }
-    m_table->resizeColumnsToContents();
-    m_table->setColumnWidth(StateColumn,
-                            m_table->fontMetrics().horizontalAdvance(QStringLiteral("masked (ambiguous pair)00")));
+    // What users read first comes first, each column as wide as its header
+    // and its values: the pair, whether it was used, its phase difference
+    // and residual; the geometry behind them follows.
+    QHeaderView *header = m_table->horizontalHeader();
+    const std::pair<int, QStringList> columns[] = {
+        {PairColumn, {QStringLiteral("(4,3)")}},
+        {StateColumn,
+         {rowStateText(RowState::Used), rowStateText(RowState::MaskedThreshold),
+          rowStateText(RowState::MaskedAmbiguous), tr("no data")}},
+        {PhaseColumn, {QStringLiteral("-180.0")}},
+        {ResidualColumn, {QStringLiteral("-0.0000")}},
+        {IncidenceColumn, {QStringLiteral("-90.0")}},
+        {BaselineColumn, {QStringLiteral("000.0")}}};
+    int visual = 0;
+    for (const auto &[column, values] : columns) {
+        header->moveSection(header->visualIndex(column), visual++);
+        m_table->setColumnWidth(
+            column, columnWidthFor(*m_table, values + QStringList{m_table->horizontalHeaderItem(column)->text()}));
+    }
 
     m_badge->setAlignment(Qt::AlignCenter);
     m_badge->setMargin(4);
@@ -155,20 +172,26 @@ MaskedRowsView::MaskedRowsView(NeighbourSelection &selection, QWidget *parent)
     reserveWidth(m_badge, {agreeText()});
     m_badge->setWordWrap(true);
 
-    auto *compare = new QGroupBox(tr("Board vs station"), this);
-    compare->setObjectName(QStringLiteral("maskedRowsCompare"));
-    auto *form = new QFormLayout(compare);
-    form->addRow(m_badge);
-    form->addRow(tr("Board mask"), m_boardMask);
-    form->addRow(tr("Station mask"), m_stationMask);
-    form->addRow(tr("Board bearing"), m_boardBearing);
-    form->addRow(tr("Station bearing"), m_stationBearing);
+    // Each side's mask above its bearing: narrow enough to leave the
+    // table's first columns their room in a laptop's dock.
+    m_compare = new QGroupBox(tr("Board vs station"), this);
+    m_compare->setObjectName(QStringLiteral("maskedRowsCompare"));
+    auto *grid = new QGridLayout(m_compare);
+    grid->setVerticalSpacing(2);
+    grid->addWidget(m_badge, 0, 0, 1, 2);
+    grid->addWidget(new QLabel(tr("Board"), m_compare), 1, 0);
+    grid->addWidget(m_boardMask, 1, 1);
+    grid->addWidget(m_boardBearing, 2, 1);
+    grid->addWidget(new QLabel(tr("Station"), m_compare), 3, 0);
+    grid->addWidget(m_stationMask, 3, 1);
+    grid->addWidget(m_stationBearing, 4, 1);
+    grid->setRowStretch(5, 1);
     m_boardMask->setToolTip(tr("The pairs the board used, in pair order (2,1) (3,2) (1,3) (4,1) (4,2) (4,3)"));
     m_stationMask->setToolTip(tr("The pairs the station's recomputation used, in pair order"));
 
     auto *body = new QHBoxLayout;
     body->addWidget(m_table, 3);
-    body->addWidget(compare, 1);
+    body->addWidget(m_compare, 1);
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(2, 2, 2, 2);
     layout->addWidget(m_title);
@@ -319,6 +342,14 @@ void MaskedRowsView::showAway(const QString &why)
         label->setStyleSheet(QStringLiteral("QLabel { color: %1; }").arg(kStaleColour.name()));
     m_badge->setText(why);
     m_badge->setStyleSheet(QStringLiteral("QLabel { background: #e4e4e4; color: #505050; }"));
+}
+
+int MaskedRowsView::keyColumnsWidth() const
+{
+    int width = 2 * m_table->frameWidth() + m_compare->sizeHint().width() + 2 * 2 + 8;
+    for (int column : {PairColumn, StateColumn, PhaseColumn, ResidualColumn})
+        width += m_table->columnWidth(column);
+    return width;
 }
 
 QVariantMap MaskedRowsView::saveSettings() const { return headerSettings(m_table->horizontalHeader()); }

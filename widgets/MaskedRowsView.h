@@ -35,6 +35,10 @@ public:
     QVariantMap saveSettings() const;
     void restoreSettings(const QVariantMap &settings);
 
+    /// The width that shows the pair, row state, phase and residual
+    /// columns and the board-against-station panel without a scroll.
+    int keyColumnsWidth() const;
+
     /// Whether the latest sample shown has the board disagreeing.
     bool showsDisagreement() const { return m_disagrees; }
 
@@ -52,6 +56,7 @@ private:
     QLabel *m_stationMask;
     QLabel *m_boardBearing;
     QLabel *m_stationBearing;
+    QWidget *m_compare = nullptr;
     bool m_disagrees = false;
     std::optional<std::pair<qint64, NeighbourKey>> m_shown; ///< the sample on screen
     QString m_shownAway;                                    ///< why its board is not live, or empty

@@ -5,8 +5,11 @@
 
 #include <QHeaderView>
 #include <QItemSelectionModel>
+#include <QStyle>
 #include <QTableView>
 #include <QVBoxLayout>
+
+#include <utility>
 
 namespace reloki {
 
@@ -25,11 +28,26 @@ NeighbourTable::NeighbourTable(NeighbourSelection &selection, QWidget *parent)
     m_view->horizontalHeader()->setStretchLastSection(true);
     m_view->horizontalHeader()->setSectionsMovable(true);
     m_view->horizontalHeader()->setHighlightSections(false);
-    // Wide enough for the header and the values, so the status stays in view.
-    for (int column = 0; column < NeighbourTableModel::StatusColumn; ++column) {
-        const QString header = m_model->headerData(column, Qt::Horizontal).toString();
-        m_view->setColumnWidth(column, m_view->fontMetrics().horizontalAdvance(header + QStringLiteral("00")));
-    }
+    // What users read first comes first, each column as wide as its header
+    // and its values: the range and bearing, the rate and how live the
+    // neighbour is; the position they give follows.
+    QHeaderView *header = m_view->horizontalHeader();
+    for (int column : {NeighbourTableModel::XColumn, NeighbourTableModel::YColumn, NeighbourTableModel::ZColumn})
+        header->moveSection(header->visualIndex(column), NeighbourTableModel::ColumnCount - 1);
+    const std::pair<int, QString> widestValues[] = {{NeighbourTableModel::IdColumn, QStringLiteral("000")},
+                                                    {NeighbourTableModel::BoardColumn, QStringLiteral("000")},
+                                                    {NeighbourTableModel::RangeColumn, QStringLiteral("00.00")},
+                                                    {NeighbourTableModel::AzimuthColumn, QStringLiteral("-000.0")},
+                                                    {NeighbourTableModel::ElevationColumn, QStringLiteral("-00.0")},
+                                                    {NeighbourTableModel::RateColumn, QStringLiteral("00.0")},
+                                                    {NeighbourTableModel::LastSeenColumn, QStringLiteral("000.0")},
+                                                    {NeighbourTableModel::StatusColumn, QStringLiteral("stale")},
+                                                    {NeighbourTableModel::XColumn, QStringLiteral("-00.00")},
+                                                    {NeighbourTableModel::YColumn, QStringLiteral("-00.00")},
+                                                    {NeighbourTableModel::ZColumn, QStringLiteral("-00.00")}};
+    for (const auto &[column, value] : widestValues)
+        m_view->setColumnWidth(
+            column, columnWidthFor(*m_view, {m_model->headerData(column, Qt::Horizontal).toString(), value}));
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -44,9 +62,31 @@ void NeighbourTable::refresh(const StationSnapshot &snapshot)
 {
     const int before = m_model->rowCount();
     m_model->refresh(snapshot);
+    fitStatusColumn();
     // A neighbour selected elsewhere before its row existed gets it now.
     if (m_model->rowCount() != before)
         followSelection();
+}
+
+void NeighbourTable::fitStatusColumn()
+{
+    // Grows for a longer status ("no bearing: too few rows"), never shrinks:
+    // a column that followed every refresh would make the table jump.
+    QStringList texts{m_model->headerData(NeighbourTableModel::StatusColumn, Qt::Horizontal).toString()};
+    for (int row = 0; row < m_model->rowCount(); ++row)
+        texts << m_model->index(row, NeighbourTableModel::StatusColumn).data().toString();
+    const int needed = columnWidthFor(*m_view, texts);
+    if (needed > m_view->columnWidth(NeighbourTableModel::StatusColumn))
+        m_view->setColumnWidth(NeighbourTableModel::StatusColumn, needed);
+}
+
+int NeighbourTable::keyColumnsWidth() const
+{
+    int width = 2 * m_view->frameWidth() + m_view->style()->pixelMetric(QStyle::PM_ScrollBarExtent, nullptr, m_view);
+    for (int column = 0; column <= NeighbourTableModel::StatusColumn; ++column)
+        if (column < NeighbourTableModel::XColumn || column > NeighbourTableModel::ZColumn)
+            width += m_view->columnWidth(column);
+    return width;
 }
 
 void NeighbourTable::onViewSelectionChanged()

@@ -26,12 +26,17 @@ public:
     QVariantMap saveSettings() const;
     void restoreSettings(const QVariantMap &settings);
 
+    /// The width that shows every column users read first (all but the
+    /// position) without a horizontal scroll.
+    int keyColumnsWidth() const;
+
     NeighbourTableModel *model() const { return m_model; }
     QTableView *view() const { return m_view; }
 
 private:
     void onViewSelectionChanged();
     void followSelection();
+    void fitStatusColumn();
 
     NeighbourSelection &m_selection;
     NeighbourTableModel *m_model;

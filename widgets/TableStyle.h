@@ -10,9 +10,11 @@
 #include <QCoreApplication>
 #include <QHeaderView>
 #include <QString>
+#include <QStyle>
 #include <QTableWidget>
 #include <QVariantMap>
 
+#include <algorithm>
 #include <cmath>
 
 namespace reloki {
@@ -42,7 +44,7 @@ inline QString rowStateText(RowState state)
     case RowState::MaskedAmbiguous:
         break;
     }
-    return QCoreApplication::translate("RowState", "masked (ambiguous pair)");
+    return QCoreApplication::translate("RowState", "masked (ambiguous)");
 }
 
 inline QColor rowStateColour(RowState state) { return state == RowState::Used ? kRowUsedColour : kRowMaskedColour; }
@@ -57,6 +59,22 @@ inline void setUpPairRowsTable(QTableWidget *table)
     table->setFocusPolicy(Qt::NoFocus);
     table->horizontalHeader()->setStretchLastSection(true);
     table->verticalHeader()->setDefaultSectionSize(table->fontMetrics().height() + 6);
+}
+
+/// The width a column of `view` needs for the widest line of `texts` (its
+/// header and the longest values it shows): the text and the room the
+/// style keeps around a cell's or a header's text.
+inline int columnWidthFor(const QAbstractItemView &view, const QStringList &texts)
+{
+    const QFontMetrics metrics(view.font());
+    int widest = 0;
+    for (const QString &text : texts)
+        for (const QString &line : text.split(QLatin1Char('\n')))
+            widest = std::max(widest, metrics.horizontalAdvance(line));
+    const QStyle *style = view.style();
+    const int cellMargin = style->pixelMetric(QStyle::PM_FocusFrameHMargin, nullptr, &view) + 1;
+    const int headerMargin = style->pixelMetric(QStyle::PM_HeaderMargin, nullptr, &view);
+    return widest + 2 * std::max(cellMargin, headerMargin) + 2;
 }
 
 /// A table's column widths and order, as its view settings hold them.

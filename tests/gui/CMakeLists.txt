@@ -107,6 +107,17 @@ reloki_gui_test(test_station_laptop_screen LABEL gui TIMEOUT 120
   LIBS reloki::station_ui reloki::device reloki::sim Qt6::Widgets)
 set_property(TEST test_station_laptop_screen APPEND PROPERTY ENVIRONMENT
   "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/laptop-1366x768.json")
+# How the window uses a laptop's, a 1600 x 1000 and a 1920 x 1080 screen:
+# one executable, a test per screen.
+reloki_gui_test(test_station_screen_use LABEL gui TIMEOUT 120
+  LIBS reloki::station_ui reloki::widgets reloki::device reloki::sim Qt6::Widgets)
+set_property(TEST test_station_screen_use APPEND PROPERTY ENVIRONMENT
+  "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/laptop-1366x768.json")
+foreach(screen 1600x1000 1920x1080)
+  add_test(NAME test_station_screen_use_${screen} COMMAND test_station_screen_use)
+  set_tests_properties(test_station_screen_use_${screen} PROPERTIES LABELS gui TIMEOUT 120
+    ENVIRONMENT "QT_QPA_PLATFORM=offscreen;${gui_test_env};QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/desktop-${screen}.json")
+endforeach()
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
