@@ -13,6 +13,7 @@
 #include "SweepWizard.h"
 #include "GeometryEditor.h"
 #include "HostClock.h"
+#include "LinkCounters.h"
 #include "LogPanel.h"
 #include "MaskedRowsView.h"
 #include "MessageInspector.h"
@@ -105,9 +106,10 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
 
     m_connectionStatus = new QLabel(this);
     m_connectionStatus->setObjectName(QStringLiteral("connectionStatus"));
+    m_connectionStatus->setToolTip(tr("Where the data comes from, how many of the boards are connected (or replaying) "
+                                      "and how many neighbours were heard in the last 2 s"));
     statusBar()->addWidget(m_connectionStatus, 1);
-    m_counters = new QLabel(this);
-    m_counters->setObjectName(QStringLiteral("linkCounters"));
+    m_counters = new LinkCounters(this);
     statusBar()->addPermanentWidget(m_counters);
 
     createMenus();
@@ -139,7 +141,6 @@ MainWindow::MainWindow(const StationOptions &options, const StationState &state,
     connect(&m_portsTimer, &QTimer::timeout, &m_pipeline, &PipelineHost::listPorts);
     m_portsTimer.start();
     m_pipeline.listPorts();
-    m_rateClock.start();
     updateStatus();
 }
 
@@ -718,20 +719,7 @@ void MainWindow::updateStatus()
     if (m_connectionStatus->text() != text)
         m_connectionStatus->setText(text);
 
-    const qint64 elapsedMs = m_rateClock.elapsed();
-    if (elapsedMs >= 1000) {
-        m_framesPerS = double(frames - std::min(frames, m_rateFrames)) * 1000.0 / double(elapsedMs);
-        m_bytesPerS = double(bytes - std::min(bytes, m_rateBytes)) * 1000.0 / double(elapsedMs);
-        m_rateFrames = frames;
-        m_rateBytes = bytes;
-        m_rateClock.restart();
-    }
-    m_counters->setText(tr("%1 frames/s  %2 kB/s  %3 frames  %4 bad  %5 gaps")
-                            .arg(m_framesPerS, 0, 'f', 0)
-                            .arg(m_bytesPerS / 1000.0, 0, 'f', 1)
-                            .arg(frames)
-                            .arg(errors)
-                            .arg(gaps));
+    m_counters->setTotals(frames, bytes, errors, gaps);
 }
 
 void MainWindow::connectPort(const SerialPortDescription &port)

@@ -37,6 +37,7 @@ class ArrayPairsTable;
 class CalibrationWizard;
 class SweepWizard;
 class CovarianceMapView;
+class LinkCounters;
 class ConfigEditor;
 class ConnectionsPanel;
 class PairPhaseChart;
@@ -245,7 +246,7 @@ private:
     QAction *m_frameSwitch = nullptr;
     QDoubleSpinBox *m_trailSeconds = nullptr;
     QLabel *m_connectionStatus = nullptr;
-    QLabel *m_counters = nullptr;
+    LinkCounters *m_counters = nullptr;
     QMenu *m_panelsMenu = nullptr;
     RecordingController *m_recording = nullptr;
     ReplayController *m_replay = nullptr;
@@ -258,12 +259,6 @@ private:
     std::map<int, QString> m_reportedErrors;
     bool m_refreshing = false;
     bool m_autoSelected = false;
-    // Totals at the last rate update, for frames/s in the status bar.
-    QElapsedTimer m_rateClock;
-    std::uint64_t m_rateFrames = 0;
-    std::uint64_t m_rateBytes = 0;
-    double m_framesPerS = 0.0;
-    double m_bytesPerS = 0.0;
     // A camera read from a layout while there is no 3D view, kept so that
     // saving the layout again does not lose it.
     QByteArray m_keptCamera;

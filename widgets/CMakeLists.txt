@@ -51,6 +51,7 @@ add_library(reloki_widgets STATIC
   StationColours.h StationColours.cpp
   BoardNames.h BoardNames.cpp
   ConnectionsPanel.h ConnectionsPanel.cpp
+  LinkCounters.h LinkCounters.cpp
 )
 add_library(reloki::widgets ALIAS reloki_widgets)
 target_include_directories(reloki_widgets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

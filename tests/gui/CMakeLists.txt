@@ -107,6 +107,11 @@ reloki_gui_test(test_station_laptop_screen LABEL gui TIMEOUT 120
   LIBS reloki::station_ui reloki::device reloki::sim Qt6::Widgets)
 set_property(TEST test_station_laptop_screen APPEND PROPERTY ENVIRONMENT
   "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/laptop-1366x768.json")
+# Chart axes, status counters and legends read on the same laptop screen.
+reloki_gui_test(test_station_readability LABEL gui TIMEOUT 120
+  LIBS reloki::station_ui reloki::device reloki::sim Qt6::Widgets Qt6::Charts)
+set_property(TEST test_station_readability APPEND PROPERTY ENVIRONMENT
+  "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/laptop-1366x768.json")
 # How the window uses a laptop's, a 1600 x 1000 and a 1920 x 1080 screen:
 # one executable, a test per screen.
 reloki_gui_test(test_station_screen_use LABEL gui TIMEOUT 120

@@ -5,10 +5,7 @@
 // tab raised (the board configuration too, which must not grow the
 // window); and View > Reset layout brings back the default arrangement.
 
-#include "MainWindow.h"
-#include "PipelineHost.h"
-#include "SimLink.h"
-#include "StationState.h"
+#include "PaperStation.h"
 
 #include <QAction>
 #include <QDockWidget>
@@ -27,27 +24,7 @@ using namespace reloki;
 
 namespace {
 
-/// A window with its own state and pipeline on the paper's simulated boards.
-struct Station {
-    StationState state;
-    PipelineHost pipeline{state};
-    std::unique_ptr<MainWindow> window;
-
-    Station()
-    {
-        sim::SimLinkSettings settings;
-        for (std::uint16_t id : {3, 1, 2}) {
-            settings.boardId = id;
-            pipeline.addSimulatedBoard(settings);
-        }
-        window = std::make_unique<MainWindow>(StationOptions{}, state, pipeline, SceneBackend::Placeholder);
-    }
-    ~Station()
-    {
-        window.reset();
-        pipeline.shutdown();
-    }
-};
+using Station = test::PaperStation;
 
 QString rectText(const QRect &rect)
 {
