@@ -125,6 +125,9 @@ foreach(screen 1600x1000 1920x1080)
 endforeach()
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
+# Boards named by their board id in every view, a colour per neighbour.
+reloki_gui_test(test_station_board_identity LABEL gl TIMEOUT 480
+  LIBS reloki::station_ui reloki::scene3d reloki::scene_content reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_gui_test(test_station_recording LABEL gl TIMEOUT 300
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 # The replay window on a session fixture, driven by its keys.

@@ -89,6 +89,14 @@ struct Station {
         return keys.join(QStringLiteral(", "));
     }
     bool hearsAll() const { return missing().isEmpty(); }
+    /// Picks `key`'s row in the Neighbours table with the mouse.
+    void clickInTable(const NeighbourKey &key) const
+    {
+        QTableView *view = table().view();
+        const QModelIndex index = view->model()->index(table().model()->rowOf(key), NeighbourTableModel::IdColumn);
+        view->scrollTo(index);
+        QTest::mouseClick(view->viewport(), Qt::LeftButton, {}, view->visualRect(index).center());
+    }
     QColor chipColour(const NeighbourKey &key) const
     {
         const QModelIndex index = table().model()->index(table().model()->rowOf(key), NeighbourTableModel::IdColumn);
@@ -150,11 +158,7 @@ void TestStationBoardIdentity::everyViewNamesTheBoardIdAndEveryNeighbourHasItsOw
         QVERIFY2(!namesASlot(line.section(QLatin1Char(']'), 0, 0)), qPrintable(line));
 
     // Board 2's view of neighbour 1, picked in the table with the mouse.
-    QTableView *view = station.table().view();
-    const int row = station.table().model()->rowOf(kBoard2Hears1);
-    view->scrollTo(view->model()->index(row, 0));
-    QTest::mouseClick(view->viewport(), Qt::LeftButton, {},
-                      view->visualRect(view->model()->index(row, NeighbourTableModel::IdColumn)).center());
+    station.clickInTable(kBoard2Hears1);
     QVERIFY(window.selection().selected() == kBoard2Hears1);
 
     // Chart headers.
@@ -240,11 +244,7 @@ void TestStationBoardIdentity::selectingANeighbourOfAnotherBoardOffersItsFrame()
     window.refreshViews();
     QVERIFY(!offer->isVisible());
 
-    QTableView *view = station.table().view();
-    const int row = station.table().model()->rowOf(kBoard2Hears1);
-    view->scrollTo(view->model()->index(row, 0));
-    QTest::mouseClick(view->viewport(), Qt::LeftButton, {},
-                      view->visualRect(view->model()->index(row, NeighbourTableModel::IdColumn)).center());
+    station.clickInTable(kBoard2Hears1);
     QVERIFY(window.selection().selected() == kBoard2Hears1);
     QTRY_VERIFY_WITH_TIMEOUT(offer->isVisible(), 5000);
     QVERIFY2(offer->text().contains(QStringLiteral("board 2")), qPrintable(offer->text()));
