@@ -273,6 +273,9 @@ void MainWindow::createSceneToolBar()
             m_selection.setFrameSlot(m_selection.selected()->slot);
     });
     m_frameSwitch->setObjectName(QStringLiteral("frameSwitchAction"));
+    m_frameSwitch->setText(tr("Show the hearing board's frame"));
+    m_frameSwitch->setToolTip(
+        tr("The selected neighbour is heard by another board: show the 3D view in that board's frame"));
     m_frameSwitch->setVisible(false);
     m_sceneToolBar->addWidget(new QLabel(tr(" Frame of "), m_sceneToolBar));
     m_frameBoard = new QComboBox(m_sceneToolBar);
