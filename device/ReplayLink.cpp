@@ -142,13 +142,14 @@ Result<std::unique_ptr<ReplayClock>> ReplayClock::create(std::unique_ptr<Session
 
 std::unique_ptr<ReplayLink> ReplayClock::createLink(int slot)
 {
-    QString board;
+    // Users know a board by its id; a recording that never got one still
+    // tells its boards apart by their order in the file.
+    QString board = QStringLiteral("board %1 of the file, not identified").arg(slot + 1);
     for (const SessionBoard &b : m_boards)
         if (b.slot == slot && b.boardId)
-            board = QStringLiteral("board %1, ").arg(*b.boardId);
+            board = QStringLiteral("board %1").arg(*b.boardId);
     std::unique_ptr<ReplayLink> link(new ReplayLink(
-        *this, slot,
-        QStringLiteral("replay of %1 (%2slot %3)").arg(QFileInfo(m_reader->path()).fileName(), board).arg(slot)));
+        *this, slot, QStringLiteral("replay of %1 (%2)").arg(QFileInfo(m_reader->path()).fileName(), board)));
     m_links[slot] = link.get();
     return link;
 }
