@@ -16,6 +16,11 @@ QCommandLineOption boardPortOption()
 
 QCommandLineOption jsonOption(const QString &description) { return makeOption("json", description); }
 
+QCommandLineOption csvOption(const QString &what)
+{
+    return makeOption("csv", QStringLiteral("Write %1 to OUT.csv ('-' for stdout).").arg(what), "OUT.csv");
+}
+
 QCommandLineOption simulateOption(const QString &description) { return makeOption("simulate", description); }
 
 Result<double> readNumberOption(const QCommandLineParser &parser, const QCommandLineOption &option, bool positive)

@@ -27,6 +27,8 @@ QCommandLineOption makeOption(const char *name, const QString &description, cons
 QCommandLineOption boardPortOption();
 /// --json, with what the command prints as JSON and where.
 QCommandLineOption jsonOption(const QString &description);
+/// --csv OUT.csv, writing `what` (or to stdout with '-').
+QCommandLineOption csvOption(const QString &what);
 /// --simulate, for a command that runs on the in-process simulated boards.
 QCommandLineOption simulateOption(const QString &description);
 

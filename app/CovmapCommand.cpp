@@ -30,8 +30,7 @@ struct MapSettings {
 CommandOptions<MapSettings> mapOptions(const QString &command, const QString &description)
 {
     CommandOptions<MapSettings> options(command, description);
-    const QCommandLineOption csv =
-        makeOption("csv", QStringLiteral("Write the CSV to OUT.csv ('-' for stdout)."), "OUT.csv");
+    const QCommandLineOption csv = csvOption(QStringLiteral("the CSV"));
     const QCommandLineOption method =
         makeOption("method",
                    QStringLiteral("exact or paper: re-estimate every reading from its recorded measurements with the "

@@ -29,8 +29,7 @@ CommandOptions<ExportSettings> exportOptions()
 {
     CommandOptions<ExportSettings> options(kCommand, QStringLiteral("Export a session recording's rows as CSV."));
     options.argument(QStringLiteral("FILE.db"), QStringLiteral("The session recording."));
-    const QCommandLineOption csv =
-        makeOption("csv", QStringLiteral("Write CSV to OUT.csv ('-' for stdout)."), "OUT.csv");
+    const QCommandLineOption csv = csvOption(QStringLiteral("CSV"));
     const QCommandLineOption what =
         makeOption("what",
                    QStringLiteral("estimates (one row per estimate, board and station), measurements "

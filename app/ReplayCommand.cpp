@@ -63,8 +63,7 @@ CommandOptions<ReplaySetup> replayOptions()
         QStringLiteral("Correct every station estimate with this direction-dependent correction table (reloki "
                        "correction learn)."),
         "TABLE.json");
-    const QCommandLineOption csv =
-        makeOption("csv", QStringLiteral("Write the station's re-estimates to OUT.csv ('-' for stdout)."), "OUT.csv");
+    const QCommandLineOption csv = csvOption(QStringLiteral("the station's re-estimates"));
     options.add({config, method, correction});
     options.add(csv, [csv](const QCommandLineParser &parser, ReplaySetup &setup) -> OptionCheck {
         if (!parser.isSet(csv) || parser.value(csv).isEmpty())
