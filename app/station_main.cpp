@@ -33,15 +33,20 @@ using namespace reloki;
 void printError(const QString &message) { std::fprintf(stderr, "reloki-station: %s\n", qPrintable(message)); }
 
 // A refusal of what the window was asked to open or of the command line.
-// Printed; a station started from a desktop launcher has no terminal to
-// show it, so there it also waits in a message box until the user has read
-// it (once there is an application to show one).
-void refuseInput(const QString &what, const QString &problem, const char *hint = nullptr)
+// Printed; a recording opened from a desktop launcher or a file manager has
+// no terminal to show it, so there it also waits in a message box until the
+// user has read it (once there is an application to show one). A command
+// line, config or layout mistake is printed only: scripts and tests that run
+// the station read it there and must not be held by a box.
+enum class Refusal { Printed, PrintedAndShown };
+void refuseInput(const QString &what, const QString &problem, const char *hint = nullptr,
+                 Refusal refusal = Refusal::Printed)
 {
     printError(problem);
     if (hint)
         std::fputs(hint, stderr);
-    if (isatty(STDERR_FILENO) || !qobject_cast<QApplication *>(QCoreApplication::instance()))
+    if (refusal == Refusal::Printed || isatty(STDERR_FILENO) ||
+        !qobject_cast<QApplication *>(QCoreApplication::instance()))
         return;
     QMessageBox box(QMessageBox::Critical, QCoreApplication::applicationName(), what, QMessageBox::Close);
     box.setInformativeText(problem);
@@ -310,7 +315,7 @@ int main(int argc, char **argv)
         const auto reader = SessionReader::open(options.replayFile);
         if (const std::optional<Error> problem = reader ? (*reader)->checkIntegrity() : Error{reader.error()}) {
             refuseInput(QCoreApplication::translate("main", "The recording cannot be replayed."),
-                        QString::fromStdString(problem->message));
+                        QString::fromStdString(problem->message), nullptr, Refusal::PrintedAndShown);
             return 1;
         }
     }

@@ -109,23 +109,14 @@ void TestStationBadInput::refusesABadRecordingBeforeAnyWindow()
 
 void TestStationBadInput::withoutATerminalTheRefusalWaitsInAMessageBox_data()
 {
-    // What is refused: a recording, the command line, a re-estimation
-    // config and a layout; what stderr says of it; the exit status.
+    // What is refused: a recording; what stderr says of it; the exit status.
+    // (A command line, config or layout mistake is printed only.)
     QTest::addColumn<QStringList>("arguments");
     QTest::addColumn<QString>("printed");
     QTest::addColumn<int>("status");
-    const QString good = m_dir.filePath(QStringLiteral("good.db"));
     QTest::newRow("damaged recording") << QStringList{QStringLiteral("--replay"),
                                                       m_dir.filePath(QStringLiteral("damaged.db"))}
                                        << QStringLiteral("the whole file") << 1;
-    QTest::newRow("bad option") << QStringList{QStringLiteral("--no-such-option")}
-                                << QStringLiteral("Try 'reloki-station --help'") << 2;
-    QTest::newRow("bad config") << QStringList{QStringLiteral("--replay"), good, QStringLiteral("--config"),
-                                               m_dir.filePath(QStringLiteral("config.json"))}
-                                << QStringLiteral("config.json") << 2;
-    QTest::newRow("bad layout") << QStringList{QStringLiteral("--simulate"), QStringLiteral("--layout"),
-                                               m_dir.filePath(QStringLiteral("layout.ini"))}
-                                << QStringLiteral("999") << 2;
 }
 
 void TestStationBadInput::withoutATerminalTheRefusalWaitsInAMessageBox()
