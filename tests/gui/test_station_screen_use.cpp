@@ -12,9 +12,7 @@
 #include "MainWindow.h"
 #include "MaskedRowsView.h"
 #include "NeighbourTableModel.h"
-#include "PipelineHost.h"
-#include "SimLink.h"
-#include "StationState.h"
+#include "PaperStation.h"
 
 #include <QAbstractItemModel>
 #include <QDockWidget>
@@ -37,27 +35,7 @@ using namespace reloki;
 
 namespace {
 
-/// A window with its own state and pipeline on the paper's simulated boards.
-struct Station {
-    StationState state;
-    PipelineHost pipeline{state};
-    std::unique_ptr<MainWindow> window;
-
-    Station()
-    {
-        sim::SimLinkSettings settings;
-        for (std::uint16_t id : {3, 1, 2}) {
-            settings.boardId = id;
-            pipeline.addSimulatedBoard(settings);
-        }
-        window = std::make_unique<MainWindow>(StationOptions{}, state, pipeline, SceneBackend::Placeholder);
-    }
-    ~Station()
-    {
-        window.reset();
-        pipeline.shutdown();
-    }
-};
+using Station = test::PaperStation;
 
 QString sizeText(const QSize &size) { return QStringLiteral("%1x%2").arg(size.width()).arg(size.height()); }
 
