@@ -1,0 +1,88 @@
+#pragma once
+
+// What the station sends to Foxglove (docs/file-formats.md, "Foxglove
+// channels"): JSON-encoded channels with JSON schemas, per board
+//   /board/<id>/estimates     reloki.Estimate, as the MCAP export has them
+//   /board/<id>/measurements  reloki.Measurement, likewise
+//   /board/<id>/health        reloki.Health, likewise
+//   /board/<id>/info          reloki.BoardInfo, likewise
+//   /board/<id>/phases        reloki.PairPhases: the station's per-pair phase differences and mask
+//   /board/<id>/scene         foxglove.SceneUpdate: the neighbours in the board's frame
+//   /board/<id>/log           foxglove.Log: the board's log lines
+// and, for every board,
+//   /transforms               foxglove.FrameTransforms: each board's frame
+// A board whose id has not come yet is "/slot/<n>" until it does.
+// It is fed what the pipeline's recording tap sees (each frame of a board,
+// with the station's sample of an RPP report) and hands back the channels
+// to advertise and the messages to send.
+
+#include "BoardSession.h"
+#include "NeighbourSample.h"
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace reloki {
+
+/// One channel as a Foxglove client is told of it.
+struct FoxgloveChannel {
+    std::string topic;
+    std::string encoding = "json";
+    std::string schemaName;
+    std::string schemaEncoding = "jsonschema";
+    std::string schema; ///< the JSON schema's text
+};
+
+/// One message on a channel.
+struct FoxgloveMessage {
+    std::string topic;
+    std::uint64_t logTimeNs = 0; ///< the host time, nanoseconds since the Unix epoch
+    std::string payload;         ///< JSON
+};
+
+/// What one frame adds: channels seen for the first time (advertise them
+/// before sending the messages) and the messages, in order.
+struct FoxgloveBatch {
+    std::vector<FoxgloveChannel> newChannels;
+    std::vector<FoxgloveMessage> messages;
+};
+
+/// The channel catalogue of one station. Not thread-safe: one thread owns
+/// it and makes every call (the pipeline thread, where the recording tap
+/// runs, or the thread a replay runs in); hand its batches to other threads
+/// by value.
+class FoxgloveChannels {
+public:
+    /// How many trail points a neighbour's scene entity keeps.
+    static constexpr std::size_t kTrailPoints = 100;
+
+    FoxgloveChannels();
+    ~FoxgloveChannels();
+    FoxgloveChannels(const FoxgloveChannels &) = delete;
+    FoxgloveChannels &operator=(const FoxgloveChannels &) = delete;
+
+    /// Every channel advertised so far, in the order they came (what a
+    /// client that connects later is told of).
+    const std::vector<FoxgloveChannel> &channels() const { return m_channels; }
+
+    /// A frame of the board in `slot`; `sample` is the station's sample of
+    /// an RPP report (nullptr for other frames, or when there is none).
+    FoxgloveBatch addFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample = nullptr);
+
+private:
+    struct Board;
+    Board &board(int slot);
+    void send(FoxgloveBatch &batch, const std::string &topic, const char *schemaName, std::uint64_t logTimeNs,
+              std::string payload);
+
+    std::vector<FoxgloveChannel> m_channels;
+    std::map<std::string, std::size_t> m_channelByTopic;
+    std::map<int, std::unique_ptr<Board>> m_boards;
+};
+
+} // namespace reloki
