@@ -25,6 +25,7 @@ add_library(reloki_model STATIC
   AccuracyReport.h AccuracyReport.cpp
   SimulatedReadings.h SimulatedReadings.cpp
   SweepGrid.h SweepGrid.cpp
+  SwarmPose.h SwarmPose.cpp
   TrackComparison.h TrackComparison.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp

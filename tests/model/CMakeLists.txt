@@ -35,3 +35,5 @@ reloki_model_test(test_bearing_bound)
 reloki_model_test(test_accuracy_report)
 target_link_libraries(test_accuracy_report PRIVATE nlohmann_json::nlohmann_json)
 reloki_model_test(test_correction_table)
+# Swarm poses: the yaw-pitch-roll convention and the status names.
+reloki_model_test(test_swarm_pose)
