@@ -2,6 +2,7 @@
 
 #include "Angles.h"
 #include "Direction.h"
+#include "SwarmPose.h"
 
 #include <algorithm>
 #include <cmath>
@@ -64,6 +65,48 @@ Eigen::Vector3d extraAgentPath(int k, double t)
 }
 
 } // namespace
+
+Eigen::Matrix3d Pose::rotation() const { return orientation().toRotationMatrix(); }
+
+Eigen::Quaterniond Pose::orientation() const
+{
+    return quaternionFromYawPitchRoll({radToDeg(yawRad), radToDeg(pitchRad), radToDeg(rollRad)});
+}
+
+Eigen::Vector3d Pose::toBoardFrame(const Eigen::Vector3d &world) const
+{
+    // Rz(-yaw) first, then Ry(-pitch), then Rx(-roll); a zero angle's step
+    // is skipped rather than multiplied by one.
+    const double cy = std::cos(yawRad);
+    const double sy = std::sin(yawRad);
+    Eigen::Vector3d v(cy * world.x() + sy * world.y(), -sy * world.x() + cy * world.y(), world.z());
+    if (pitchRad != 0.0) {
+        const double cp = std::cos(pitchRad);
+        const double sp = std::sin(pitchRad);
+        v = Eigen::Vector3d(cp * v.x() - sp * v.z(), v.y(), sp * v.x() + cp * v.z());
+    }
+    if (rollRad != 0.0) {
+        const double cr = std::cos(rollRad);
+        const double sr = std::sin(rollRad);
+        v = Eigen::Vector3d(v.x(), cr * v.y() + sr * v.z(), -sr * v.y() + cr * v.z());
+    }
+    return v;
+}
+
+Pose sweepRigPose(const SweepCell &cell)
+{
+    // The pan stage turns about the world z, the tilt stage about the
+    // panned y: the source on the world x axis is seen at
+    // (cos p cos y, -sin y, sin p cos y), which (cos el cos az, cos el sin az,
+    // sin el) fixes with the yaw's cosine not negative.
+    const double cosEl = std::cos(cell.tiltRad);
+    const double sinEl = std::sin(cell.tiltRad);
+    const double forward = cosEl * std::cos(cell.panRad);
+    Pose pose;
+    pose.yawRad = std::atan2(-cosEl * std::sin(cell.panRad), std::hypot(forward, sinEl));
+    pose.pitchRad = std::atan2(sinEl, forward);
+    return pose;
+}
 
 SimWorld::SimWorld(const ScenarioConfig &config)
     : m_config(config), m_rng(Rng::mix({config.seed, 0x574F524C44ull /* "WORLD" */}))
@@ -261,8 +304,19 @@ void SimWorld::scheduleNext(std::uint64_t untilUs)
 Pose SimWorld::poseAt(std::uint16_t boardId, std::uint64_t timeUs) const
 {
     const double t = seconds(timeUs);
-    if (m_config.kind == ScenarioKind::Sweep || boardId == m_config.listenerBoard())
-        return Pose{}; // the rig and the static receiver sit at the origin
+    if (m_config.kind == ScenarioKind::Sweep) {
+        // The rig at the origin, turned to the cell; the source on its world x axis.
+        if (m_cellCount == 0)
+            return Pose{};
+        const SweepCell cell = m_config.sweep.cell(std::min(m_cell, m_cellCount - 1));
+        if (boardId == m_config.listenerBoard())
+            return sweepRigPose(cell);
+        Pose source;
+        source.position = Eigen::Vector3d(cell.rangeM, 0.0, 0.0);
+        return source;
+    }
+    if (boardId == m_config.listenerBoard())
+        return Pose{}; // the static receiver sits at the origin
     if (!m_config.transmits(boardId)) {
         // Further bench-load listeners: static, on a 1 m circle around the first.
         const int k = boardId - m_config.listenerBoard();
@@ -296,14 +350,29 @@ RelativeGeometry SimWorld::relativeAt(std::uint16_t receiverId, std::uint16_t se
     RelativeGeometry geometry;
     const Pose receiver = poseAt(receiverId, timeUs);
     const Pose sender = poseAt(senderId, timeUs);
-    const Eigen::Vector3d world = sender.position - receiver.position;
-    const double c = std::cos(receiver.yawRad);
-    const double s = std::sin(receiver.yawRad);
-    const Eigen::Vector3d local(c * world.x() + s * world.y(), -s * world.x() + c * world.y(), world.z());
+    const Eigen::Vector3d local = receiver.toBoardFrame(sender.position - receiver.position);
     geometry.rangeM = local.norm();
     if (geometry.rangeM > 1e-3)
         geometry.direction = local / geometry.rangeM;
     return geometry;
+}
+
+std::map<std::uint16_t, Pose> SimWorld::posesAt(std::uint64_t timeUs) const
+{
+    std::map<std::uint16_t, Pose> poses;
+    for (int b = 1; b <= m_config.boardCount(); ++b)
+        poses.emplace(static_cast<std::uint16_t>(b), poseAt(static_cast<std::uint16_t>(b), timeUs));
+    return poses;
+}
+
+RelativePose SimWorld::poseInFrameOf(std::uint16_t referenceId, std::uint16_t boardId, std::uint64_t timeUs) const
+{
+    const Pose reference = poseAt(referenceId, timeUs);
+    const Pose board = poseAt(boardId, timeUs);
+    RelativePose relative;
+    relative.position = reference.toBoardFrame(board.position - reference.position);
+    relative.orientation = (reference.orientation().conjugate() * board.orientation()).normalized();
+    return relative;
 }
 
 } // namespace reloki::sim

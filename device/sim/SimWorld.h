@@ -5,19 +5,44 @@
 #include "ScenarioConfig.h"
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <vector>
 
 namespace reloki::sim {
 
-/// Where a board is and which way it faces (yaw about z; the board frame
-/// is x forward, y left, z up, and the world frame the same at yaw 0).
+/// Where a board is and how it is turned: yaw about z, then pitch about
+/// the turned y, then roll about the turned x (the board frame is x
+/// forward, y left, z up, and the world frame the same at zero angles).
 struct Pose {
     Eigen::Vector3d position = Eigen::Vector3d::Zero();
     double yawRad = 0.0;
+    double pitchRad = 0.0;
+    double rollRad = 0.0;
+
+    /// Board frame to world: Rz(yaw) Ry(pitch) Rx(roll).
+    Eigen::Matrix3d rotation() const;
+    Eigen::Quaterniond orientation() const;
+    /// A world-frame vector in the board's frame (the transposed rotation);
+    /// a board turned about z alone takes the same arithmetic it always
+    /// did, so its readings stay what they were.
+    Eigen::Vector3d toBoardFrame(const Eigen::Vector3d &world) const;
 };
+
+/// Board B as board A sees it: B's origin in A's board frame, and the
+/// rotation from B's board frame to A's.
+struct RelativePose {
+    Eigen::Vector3d position = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+};
+
+/// The sweep rig's pose for a cell: at the origin, panned (yaw) and tilted
+/// (pitch) so that a source on its world x axis sits at (pan, tilt) in the
+/// board's frame.
+Pose sweepRigPose(const SweepCell &cell);
 
 /// Application data an agent sends inside an RPP's data packets.
 struct AppPayload {
@@ -68,7 +93,14 @@ public:
     /// Consumes the event peek() returned.
     void pop();
 
+    /// Where `boardId` is and how it is turned at `timeUs` (world frame).
+    /// The sweep's boards are where the rig's current cell puts them.
     Pose poseAt(std::uint16_t boardId, std::uint64_t timeUs) const;
+    /// Every board's pose at `timeUs`, by board id: the ground truth a
+    /// swarm's estimated poses are compared with.
+    std::map<std::uint16_t, Pose> posesAt(std::uint64_t timeUs) const;
+    /// `boardId`'s pose in `referenceId`'s board frame at `timeUs`.
+    RelativePose poseInFrameOf(std::uint16_t referenceId, std::uint16_t boardId, std::uint64_t timeUs) const;
     RelativeGeometry relative(std::uint16_t receiverId, const RppEvent &event) const;
     /// Where `senderId` is from `receiverId` at `timeUs` (receiver's board
     /// frame), off the sweep rig: the truth a receiver's estimates are

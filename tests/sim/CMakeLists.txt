@@ -11,6 +11,7 @@ endfunction()
 
 reloki_sim_test(test_parameter_schema)
 reloki_sim_test(test_sim_physics)
+reloki_sim_test(test_sim_poses)
 reloki_sim_test(test_simulated_board)
 reloki_sim_test(test_misbehaviours)
 reloki_sim_test(test_board_wire)
