@@ -11,6 +11,7 @@ add_library(reloki_device STATIC
   Conformance.h Conformance.cpp
   ByteIo.h
   Crc32.h Crc32.cpp
+  FoxgloveChannels.h FoxgloveChannels.cpp
   Frame.h Frame.cpp
   FrameDecoder.h FrameDecoder.cpp
   HostClock.h
@@ -50,6 +51,8 @@ add_library(reloki_device STATIC
   TimeText.h TimeText.cpp
   SessionSchema.h
   StationState.h StationState.cpp
+  SwarmFeed.h SwarmFeed.cpp
+  StationTopics.h StationTopics.cpp
 )
 add_library(reloki::device ALIAS reloki_device)
 # internal/: what only device/ includes: the serial port's worker thread,

@@ -10,21 +10,25 @@
 //   /board/<id>/scene         foxglove.SceneUpdate: the neighbours in the board's frame
 //   /board/<id>/log           foxglove.Log: the board's log lines
 // and, for every board,
-//   /transforms               foxglove.FrameTransforms: each board's frame
+//   /transforms               foxglove.FrameTransforms: each board's frame in the
+//                             station frame (or its swarm pose)
 // A board whose id has not come yet is "/slot/<n>" until it does.
 // It is fed what the pipeline's recording tap sees (each frame of a board,
 // with the station's sample of an RPP report) and hands back the channels
 // to advertise and the messages to send.
 
 #include "BoardSession.h"
+#include "FoxgloveSchemas.h"
 #include "NeighbourSample.h"
+#include "SessionReader.h"
+
+#include <Eigen/Core>
 
 #include <cstdint>
-#include <deque>
 #include <map>
-#include <memory>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace reloki {
@@ -61,28 +65,43 @@ public:
     /// How many trail points a neighbour's scene entity keeps.
     static constexpr std::size_t kTrailPoints = 100;
 
-    FoxgloveChannels();
-    ~FoxgloveChannels();
-    FoxgloveChannels(const FoxgloveChannels &) = delete;
-    FoxgloveChannels &operator=(const FoxgloveChannels &) = delete;
-
     /// Every channel advertised so far, in the order they came (what a
     /// client that connects later is told of).
     const std::vector<FoxgloveChannel> &channels() const { return m_channels; }
+    /// The channel of `topic`, or nullptr before it came.
+    const FoxgloveChannel *channel(const std::string &topic) const;
 
     /// A frame of the board in `slot`; `sample` is the station's sample of
     /// an RPP report (nullptr for other frames, or when there is none).
     FoxgloveBatch addFrame(int slot, const BoardFrame &frame, const NeighbourSample *sample = nullptr);
 
+    /// The scene of a station estimate (its neighbour moved; nothing without
+    /// a position) and, at most once a second per board, the board's frame
+    /// on /transforms. `bearingCovariance` is the estimator's (az, el) one,
+    /// zero when it gives none. addFrame calls it for every RPP; the MCAP
+    /// export, for every station estimate of a recording.
+    FoxgloveBatch addStationEstimate(const SessionEstimate &row,
+                                     const Eigen::Matrix2d &bearingCovariance = Eigen::Matrix2d::Zero());
+
+    /// Where a board's frame is from now on (a swarm pose: its parent the
+    /// reference board's frame); until then it is the station frame.
+    void setBoardFrame(int boardId, const foxglove::FrameTransform &transform);
+
 private:
-    struct Board;
-    Board &board(int slot);
-    void send(FoxgloveBatch &batch, const std::string &topic, const char *schemaName, std::uint64_t logTimeNs,
-              std::string payload);
+    struct Board {
+        std::optional<int> boardId;
+    };
+    std::string topicOf(int slot, std::optional<int> boardId, const char *suffix) const;
+    void send(FoxgloveBatch &batch, const std::string &topic, std::string_view schemaName, std::string_view schema,
+              std::uint64_t logTimeNs, std::string payload);
+    void sendTransforms(FoxgloveBatch &batch, int boardId, qint64 hostUs);
 
     std::vector<FoxgloveChannel> m_channels;
     std::map<std::string, std::size_t> m_channelByTopic;
-    std::map<int, std::unique_ptr<Board>> m_boards;
+    std::map<int, Board> m_boards;
+    std::map<int, foxglove::NeighbourTrails> m_trailsByBoard;
+    std::map<int, foxglove::FrameTransform> m_frameByBoard;
+    std::map<int, qint64> m_lastTransformsUsByBoard;
 };
 
 } // namespace reloki

@@ -6,6 +6,9 @@
 //   /board/<id>/measurements  one message per RPP report, per antenna values
 //   /board/<id>/health        the board's health frames, decoded
 //   /board/<id>/info          the board's board_info frames, decoded
+//   /board/<id>/scene         foxglove.SceneUpdate: the neighbours of the station's estimates
+// and /transforms (foxglove.FrameTransforms: each board's frame), the
+// channels Foxglove's 3D panel draws (FoxgloveChannels.h).
 // log_time and publish_time are the host time in nanoseconds; the device
 // time is in every payload. `reloki export --mcap` writes it.
 
