@@ -18,6 +18,7 @@ add_library(reloki_model STATIC
   Direction.h Direction.cpp
   JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp
+  FoxgloveSchemas.h FoxgloveSchemas.cpp
   MeasurementModel.h MeasurementModel.cpp
   NeighbourTracker.h NeighbourTracker.cpp
   MlBearingEstimator.h MlBearingEstimator.cpp
