@@ -19,6 +19,7 @@ add_library(reloki_model STATIC
   JsonDepth.h
   EstimateCsv.h EstimateCsv.cpp
   FoxgloveSchemas.h FoxgloveSchemas.cpp
+  FoxgloveClientMessage.h FoxgloveClientMessage.cpp
   MeasurementModel.h MeasurementModel.cpp
   NeighbourTracker.h NeighbourTracker.cpp
   MlBearingEstimator.h MlBearingEstimator.cpp

@@ -47,6 +47,7 @@ reloki_fuzz_target(config_file LIBS reloki::model)
 reloki_fuzz_target(session_reader QT LIBS reloki::device Qt6::Core Qt6::Sql)
 reloki_fuzz_target(estimate_csv LIBS reloki::model)
 reloki_fuzz_target(correction_table LIBS reloki::model)
+reloki_fuzz_target(foxglove_client_message LIBS reloki::model)
 reloki_fuzz_target(firmware_parser QT LIBS reloki::firmware reloki::device)
 # Seeds: the session_reader ones (it replays the same files).
 reloki_fuzz_target(replay_pacing QT CORPUS session_reader LIBS reloki::device Qt6::Core Qt6::Sql)
