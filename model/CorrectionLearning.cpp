@@ -131,15 +131,17 @@ std::array<double, kPairCount> CorrectionTable::rawDifferences(const std::array<
     return raw;
 }
 
-double CorrectionTable::nodeNegativeLogLikelihood(std::size_t at,
-                                                  const std::array<std::complex<double>, kPairCount> &measured,
+double CorrectionTable::nodeNegativeLogLikelihood(const NodeTerms &node,
+                                                  const std::array<double, kPairCount> &measuredRe,
+                                                  const std::array<double, kPairCount> &measuredIm,
                                                   std::optional<double> gapDb) const
 {
-    double phase = m_logNormaliser[at];
+    // The real part of measured * conj(predicted), written out.
+    double phase = node.logNormaliser;
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        phase += m_concentration[at][pair] * (1.0 - (measured[pair] * std::conj(m_predicted[at][pair])).real());
-    const CorrectionCell &node = m_cells[at];
-    const bool gap = gapDb && node.gapReadings >= m_minReadings;
+        phase += node.concentration[pair] *
+                 (1.0 - (measuredRe[pair] * node.predictedRe[pair] + measuredIm[pair] * node.predictedIm[pair]));
+    const bool gap = gapDb && node.hasGap;
     return 0.5 * phase + (gap ? gapTerm(*gapDb, node.gapMeanDb, node.gapSdDb) : 0.0);
 }
 
@@ -168,26 +170,32 @@ std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::arra
                                                                  std::optional<double> gapDb) const
 {
     const std::array<double, kPairCount> raw = rawDifferences(phases);
-    std::array<std::complex<double>, kPairCount> measured{};
-    for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        measured[pair] = std::polar(1.0, raw[pair]);
+    std::array<double, kPairCount> measuredRe{};
+    std::array<double, kPairCount> measuredIm{};
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        measuredRe[pair] = std::cos(raw[pair]);
+        measuredIm[pair] = std::sin(raw[pair]);
+    }
     if (gapDb && !std::isfinite(*gapDb))
         gapDb.reset();
-    std::optional<Eigen::Vector3d> best;
+    // Row-major over the nodes, as they are stored: a pole row's columns
+    // after the first hold no cell and are never used.
+    std::optional<std::size_t> best;
     double bestCost = 0.0;
-    for (int row = 0; row < m_rows; ++row) {
-        for (int column = 0; column < (isPole(row) ? 1 : m_columns); ++column) {
-            const auto at = nodeIndex(row, column);
-            if (m_cells[at].readings < m_minReadings)
-                continue;
-            const double cost = nodeNegativeLogLikelihood(at, measured, gapDb);
-            if (!best || cost < bestCost) {
-                bestCost = cost;
-                best = nodeDirection(row, column);
-            }
+    for (std::size_t at = 0; at < m_nodeTerms.size(); ++at) {
+        const NodeTerms &node = m_nodeTerms[at];
+        if (!node.used)
+            continue;
+        const double cost = nodeNegativeLogLikelihood(node, measuredRe, measuredIm, gapDb);
+        if (!best || cost < bestCost) {
+            bestCost = cost;
+            best = at;
         }
     }
-    return best;
+    if (!best)
+        return std::nullopt;
+    const auto columns = static_cast<std::size_t>(m_columns);
+    return nodeDirection(static_cast<int>(*best / columns), static_cast<int>(*best % columns));
 }
 
 std::optional<double> firstPathGapDb(const std::array<double, kAntennaCount> &rxPowerDbm,

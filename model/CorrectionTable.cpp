@@ -80,9 +80,8 @@ Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, d
     table.m_columns = static_cast<int>(std::lround(360.0 / stepDeg));
     table.m_cells.assign(static_cast<std::size_t>(table.m_rows) * static_cast<std::size_t>(table.m_columns),
                          CorrectionCell{});
-    table.m_predicted.assign(table.m_cells.size(), {});
-    table.m_concentration.assign(table.m_cells.size(), {});
-    table.m_logNormaliser.assign(table.m_cells.size(), 0.0);
+    table.m_nodeTerms.assign(table.m_cells.size(), NodeTerms{});
+    table.m_errorPhasor.assign(table.m_cells.size(), {});
     table.m_wavenumber = 2.0 * kPi * target.frequencyHz / Carrier::kSpeedOfLight;
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         table.m_baselines[pair] = target.positionsM[kAntennaPairs[pair].n] - target.positionsM[kAntennaPairs[pair].o];
@@ -111,11 +110,20 @@ void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
     const auto at = nodeIndex(row, column);
     m_cells[at] = cell;
     const Eigen::Vector3d u = nodeDirection(row, column);
-    m_logNormaliser[at] = 0.0;
+    NodeTerms &terms = m_nodeTerms[at];
+    terms.used = cell.readings >= m_minReadings;
+    terms.hasGap = cell.gapReadings >= m_minReadings;
+    terms.gapMeanDb = cell.gapMeanDb;
+    terms.gapSdDb = cell.gapSdDb;
+    terms.logNormaliser = 0.0;
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        m_predicted[at][pair] = std::polar(1.0, m_wavenumber * m_baselines[pair].dot(u) + cell.errorRad[pair]);
-        m_concentration[at][pair] = concentrationOfSpread(std::max(cell.spreadRad[pair], kMinSpreadRad));
-        m_logNormaliser[at] += logVonMisesNormaliser(m_concentration[at][pair]);
+        const std::complex<double> predicted =
+            std::polar(1.0, m_wavenumber * m_baselines[pair].dot(u) + cell.errorRad[pair]);
+        terms.predictedRe[pair] = predicted.real();
+        terms.predictedIm[pair] = predicted.imag();
+        terms.concentration[pair] = concentrationOfSpread(std::max(cell.spreadRad[pair], kMinSpreadRad));
+        terms.logNormaliser += logVonMisesNormaliser(terms.concentration[pair]);
+        m_errorPhasor[at][pair] = std::polar(1.0, cell.errorRad[pair]);
     }
 }
 
@@ -166,7 +174,7 @@ int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
     double weights = 0.0;
     auto add = [&](int row, int column, double weight) {
         const auto at = nodeIndex(row, column);
-        if (weight <= 0.0 || m_cells[at].readings < m_minReadings)
+        if (weight <= 0.0 || !m_nodeTerms[at].used)
             return;
         weights += weight;
         corners[static_cast<std::size_t>(count++)] = {at, weight};
@@ -197,7 +205,7 @@ CorrectionTable::Description CorrectionTable::describeAt(const Eigen::Vector3d &
         const auto [at, weight] = corners[static_cast<std::size_t>(i)];
         const CorrectionCell &node = m_cells[at];
         for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-            sum[pair] += std::polar(weight, node.errorRad[pair]);
+            sum[pair] += weight * m_errorPhasor[at][pair]; // std::polar(weight, error), bit for bit
             here.spreadRad[pair] += weight * node.spreadRad[pair];
         }
         if (node.gapReadings >= m_minReadings) {

@@ -181,7 +181,22 @@ private:
     /// (bilinear weights; nodes below minReadings dropped, the rest
     /// renormalised). Returns how many were used.
     int cornersAt(const Eigen::Vector3d &unit, std::array<std::pair<std::size_t, double>, 4> &corners) const;
-    double nodeNegativeLogLikelihood(std::size_t at, const std::array<std::complex<double>, kPairCount> &measured,
+    /// What a reading's likelihood at a node needs, kept together so the
+    /// search of every node (bestMatchingNode) reads one short record each.
+    struct NodeTerms {
+        bool used = false; ///< the cell has minReadings readings
+        bool hasGap = false;
+        double gapMeanDb = 0.0;
+        double gapSdDb = 0.0;
+        double logNormaliser = 0.0; ///< the pairs' von Mises normalising terms, summed
+        /// k b_no . u + error_no, as a unit phasor (what a reading there is
+        /// expected to measure), per pair.
+        std::array<double, kPairCount> predictedRe{};
+        std::array<double, kPairCount> predictedIm{};
+        std::array<double, kPairCount> concentration{}; ///< of the cell's spread, per pair
+    };
+    double nodeNegativeLogLikelihood(const NodeTerms &node, const std::array<double, kPairCount> &measuredRe,
+                                     const std::array<double, kPairCount> &measuredIm,
                                      std::optional<double> firstPathGapDb) const;
 
     CorrectionTable() = default;
@@ -195,13 +210,10 @@ private:
     int m_rows = 0;
     int m_columns = 0;
     std::vector<CorrectionCell> m_cells; ///< row-major; a pole's cell is its column 0
-    /// k b_no . u + error_no at each node, as unit phasors (what a reading
-    /// there is expected to measure).
-    std::vector<std::array<std::complex<double>, kPairCount>> m_predicted;
-    /// Per node and pair the von Mises concentration of its spread, and per
-    /// node the sum of the pairs' normalising terms.
-    std::vector<std::array<double, kPairCount>> m_concentration;
-    std::vector<double> m_logNormaliser;
+    std::vector<NodeTerms> m_nodeTerms;  ///< beside m_cells
+    /// Each node's error per pair as a unit phasor: the interpolation
+    /// weighs these, so a look-up takes no sine or cosine.
+    std::vector<std::array<std::complex<double>, kPairCount>> m_errorPhasor;
     double m_wavenumber = 0.0;
     std::array<Eigen::Vector3d, kPairCount> m_baselines{};
 };
