@@ -190,8 +190,9 @@ private:
     void createRecordingAndReplay();
     void createToolsMenu();
     void arrangeDefaultLayout();
-    /// Connections above Board health, or tabbed with it on a short screen.
-    void arrangeLeftColumn(int chartsHeight);
+    /// Connections above Board health (true), or tabbed with it on a short
+    /// screen, the log and the message inspector then behind the phases.
+    bool arrangeLeftColumn(int chartsHeight);
     /// View > Reset layout.
     void createLayoutActions(QMenu *viewMenu);
     void resetLayout();

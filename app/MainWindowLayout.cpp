@@ -5,10 +5,13 @@
 
 #include "MainWindow.h"
 
+#include "BoardHealthView.h"
 #include "CameraState.h"
 #include "ConnectionsPanel.h"
 #include "MaskedRowsView.h"
 #include "NeighbourTable.h"
+#include "PairPhaseChart.h"
+#include "RangeRateChart.h"
 #include "SceneView.h"
 
 #include <QAction>
@@ -44,6 +47,11 @@ constexpr int kDefaultHeight = 1000;
 // The least height Board health is given below Connections; with less room
 // the two share the column as tabs.
 constexpr int kHealthMinimumHeight = 160;
+// Board health side by side for this many boards where the left column is
+// a panel of its own (the paper's three).
+constexpr int kHealthBoardsInView = 3;
+// A dock's frame around its widget.
+constexpr int kDockFrame = 8;
 
 } // namespace
 
@@ -67,33 +75,51 @@ void MainWindow::arrangeDefaultLayout()
         right = std::max(right, table->keyColumnsWidth());
     if (const auto *masked = findChild<MaskedRowsView *>(QStringLiteral("maskedRowsView")))
         right = std::max(right, masked->keyColumnsWidth());
-    resizeDocks({m_connectionsDock}, {across(320)}, Qt::Horizontal);
     resizeDocks({m_maskedDock}, {right}, Qt::Horizontal);
     // The charts keep room for readable axes; the 3D view gives it up.
     const int charts = std::max(down(340), 300);
     resizeDocks({m_phasesDock}, {charts}, Qt::Vertical);
-    resizeDocks({m_phasesDock, m_rangeRateDock}, {across(860), across(740)}, Qt::Horizontal);
-    arrangeLeftColumn(charts);
+    // Range and rate as wide as its header, the phases the rest.
+    int rangeRate = across(740);
+    if (const auto *chart = qobject_cast<const RangeRateChart *>(m_rangeRateDock->widget()))
+        rangeRate = std::max(rangeRate, chart->headerWidth() + kDockFrame);
+    const int phases = std::max(width() - rangeRate, m_phases->headerWidth() + kDockFrame);
+    resizeDocks({m_phasesDock, m_rangeRateDock}, {phases, rangeRate}, Qt::Horizontal);
+    const bool stacked = arrangeLeftColumn(charts);
+    // A left column of its own shows Board health's boards and every
+    // column of the port list, up to a third of the window.
+    int left = across(320);
+    if (stacked) {
+        if (const auto *health = qobject_cast<const BoardHealthView *>(m_healthDock->widget()))
+            left = std::max(left, health->widthFor(kHealthBoardsInView) + kDockFrame);
+        left = std::min(std::max(left, m_connections->portColumnsWidth() + 2 * kDockFrame), width() / 3);
+    }
+    resizeDocks({m_connectionsDock}, {left}, Qt::Horizontal);
     if (m_defaultState.isEmpty())
         m_defaultState = saveState(kStateVersion);
 }
 
-void MainWindow::arrangeLeftColumn(int chartsHeight)
+bool MainWindow::arrangeLeftColumn(int chartsHeight)
 {
     // Connections above Board health when the column holds the whole panel
     // (ports, path field, boards and their buttons) and a useful health
-    // table; on a smaller screen they share the column as tabs, so that
-    // neither needs scrolling to reach what it holds.
+    // table, the log and the message inspector as tabs behind the health.
+    // On a smaller screen Connections and Board health share the column as
+    // tabs, so that neither needs scrolling to reach what it holds, and the
+    // log and the inspector go behind the phase chart, where their lines
+    // have the width of the bottom and every tab its whole title.
     const int titleHeight = 2 * fontMetrics().height();
     const int column = height() - menuBar()->sizeHint().height() - m_sceneToolBar->sizeHint().height() -
                        statusBar()->sizeHint().height() - chartsHeight - titleHeight;
     const int connections = m_connections->minimumSizeHint().height() + titleHeight;
     const bool stacked = column >= connections + kHealthMinimumHeight + titleHeight;
-    if (stacked)
+    if (stacked) {
         splitDockWidget(m_connectionsDock, m_healthDock, Qt::Vertical);
-    else
+        tabifyDockWidget(m_healthDock, m_logDock);
+    } else {
         tabifyDockWidget(m_connectionsDock, m_healthDock);
-    tabifyDockWidget(m_healthDock, m_logDock);
+        tabifyDockWidget(m_phasesDock, m_logDock);
+    }
     if (auto *inspector = findChild<QDockWidget *>(QStringLiteral("messageInspectorDock")))
         tabifyDockWidget(m_logDock, inspector);
     if (stacked) {
@@ -101,7 +127,9 @@ void MainWindow::arrangeLeftColumn(int chartsHeight)
         m_healthDock->raise();
     } else {
         m_connectionsDock->raise();
+        m_phasesDock->raise();
     }
+    return stacked;
 }
 
 void MainWindow::createLayoutActions(QMenu *viewMenu)

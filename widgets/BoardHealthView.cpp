@@ -4,6 +4,7 @@
 #include "BoardNames.h"
 
 #include <QHeaderView>
+#include <QStyle>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -212,6 +213,12 @@ void BoardHealthView::refresh(const StationSnapshot &snapshot)
         set(LastErrorMetric, board.lastError.isEmpty() ? none : board.lastError);
         m_table->item(LastErrorMetric, column)->setToolTip(board.lastError);
     }
+}
+
+int BoardHealthView::widthFor(int boards) const
+{
+    return m_table->verticalHeader()->sizeHint().width() + boards * m_table->horizontalHeader()->defaultSectionSize() +
+           2 * m_table->frameWidth() + m_table->style()->pixelMetric(QStyle::PM_ScrollBarExtent, nullptr, m_table);
 }
 
 QString BoardHealthView::value(int slot, Metric metric) const

@@ -57,6 +57,9 @@ public:
 
     /// The text shown for `metric` of the board in `slot` (empty if none).
     QString value(int slot, Metric metric) const;
+    /// The width that shows `boards` boards' columns side by side, with
+    /// the figures' names and a vertical scroll bar.
+    int widthFor(int boards) const;
 
 private:
     struct RateState {

@@ -40,4 +40,15 @@ QString neighbourTitle(const NeighbourKey &key, const StationSnapshot &snapshot)
     return tr("Neighbour %1 \u00b7 %2").arg(key.neighbourId).arg(boardName(snapshot, key.slot));
 }
 
+QString typicalNeighbourTitle()
+{
+    constexpr std::uint16_t kTypicalId = 88;
+    StationSnapshot snapshot;
+    BoardView board;
+    board.info = proto::BoardInfo{};
+    board.info->boardId = kTypicalId;
+    snapshot.boards.push_back(board);
+    return neighbourTitle(NeighbourKey{board.slot, kTypicalId}, snapshot);
+}
+
 } // namespace reloki

@@ -19,5 +19,8 @@ QString boardShortName(const BoardView &board);
 QString boardName(const StationSnapshot &snapshot, int slot);
 /// "Neighbour 1 \u00b7 board 3": a neighbour as the views title it.
 QString neighbourTitle(const NeighbourKey &key, const StationSnapshot &snapshot);
+/// A neighbour's title as wide as a usual one (two-digit ids): what a
+/// view's header is sized for.
+QString typicalNeighbourTitle();
 
 } // namespace reloki

@@ -93,6 +93,7 @@ ConnectionsPanel::ConnectionsPanel(QWidget *parent)
     m_ports->setHeaderLabels(
         {tr("Port"), tr("Description"), tr("VID:PID"), tr("Serial"), tr("Manufacturer"), tr("Stable name (by-id)")});
     m_ports->setToolTip(tr("Serial ports present now; boards are recognised by their USB serial number"));
+    sizePortColumns();
     m_boards->setRootIsDecorated(false);
     m_boards->setUniformRowHeights(true);
     m_boards->setHeaderLabels({QString(), tr("State"), tr("Board"), tr("Link"), tr("Firmware"), tr("USB serial"),
@@ -167,6 +168,36 @@ QLayout *ConnectionsPanel::createPathRow()
     return row;
 }
 
+void ConnectionsPanel::sizePortColumns()
+{
+    // Each column as wide as its title or a usual entry, the by-id name
+    // taking what is left: the whole list side by side where the dock has
+    // the room, the long names elided with their whole text a hover away.
+    QHeaderView *header = m_ports->header();
+    const QFontMetrics metrics = m_ports->fontMetrics();
+    const int margins = 2 * (style()->pixelMetric(QStyle::PM_FocusFrameHMargin, nullptr, m_ports) + 1) +
+                        2 * style()->pixelMetric(QStyle::PM_HeaderMargin, nullptr, header);
+    const std::pair<PortColumn, QString> usual[] = {{PortName, QStringLiteral("/dev/ttyACM10")},
+                                                    {PortVidPid, QStringLiteral("ffff:ffff")}};
+    for (int column = 0; column < PortColumnCount; ++column) {
+        int width = header->sectionSizeHint(column);
+        for (const auto &[usualColumn, text] : usual)
+            if (usualColumn == column)
+                width = std::max(width, metrics.horizontalAdvance(text) + margins);
+        header->resizeSection(column, width);
+    }
+    header->setStretchLastSection(true);
+}
+
+int ConnectionsPanel::portColumnsWidth() const
+{
+    const QHeaderView *header = m_ports->header();
+    int width = 2 * m_ports->frameWidth();
+    for (int column = 0; column < PortColumnCount - 1; ++column)
+        width += header->sectionSize(column);
+    return width + header->sectionSizeHint(PortColumnCount - 1);
+}
+
 void ConnectionsPanel::setPorts(const QList<SerialPortDescription> &ports)
 {
     const QString selected = m_ports->currentItem() ? m_ports->currentItem()->text(PortName) : QString();
@@ -176,6 +207,7 @@ void ConnectionsPanel::setPorts(const QList<SerialPortDescription> &ports)
         auto *item = new QTreeWidgetItem(m_ports);
         item->setText(PortName, port.systemPath.isEmpty() ? port.portName : port.systemPath);
         item->setText(PortDescription, port.description);
+        item->setToolTip(PortDescription, port.description);
         item->setText(PortVidPid, port.vidPid());
         item->setText(PortSerial, port.serialNumber);
         item->setText(PortManufacturer, port.manufacturer);

@@ -36,6 +36,9 @@ public:
     /// when the panel does not list it.
     QString boardStateText(int slot) const;
 
+    /// The width that shows every column of the port list side by side.
+    int portColumnsWidth() const;
+
     QVariantMap saveSettings() const;
     void restoreSettings(const QVariantMap &settings);
 
@@ -54,6 +57,7 @@ private:
     void onPortSelected();
     void updateButtons();
     QLayout *createPathRow();
+    void sizePortColumns();
 
     QTreeWidget *m_ports;
     QTreeWidget *m_boards;

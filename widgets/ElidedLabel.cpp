@@ -1,6 +1,7 @@
 #include "ElidedLabel.h"
 
 #include <QHelpEvent>
+#include <QLayout>
 #include <QPainter>
 #include <QStyle>
 #include <QToolTip>
@@ -30,6 +31,14 @@ QSize ElidedLabel::minimumSizeHint() const
     return {std::min(full.width(),
                      fontMetrics().horizontalAdvance(QStringLiteral("Abcd\u2026")) + margins.left() + margins.right()),
             full.height()};
+}
+
+int ElidedLabel::hostWidthShowing(const QWidget &host, const QString &text) const
+{
+    const QMargins margins = contentsMargins();
+    const int needs = fontMetrics().horizontalAdvance(text) + margins.left() + margins.right();
+    const int hostHint = host.layout() ? host.layout()->sizeHint().width() : host.sizeHint().width();
+    return hostHint - sizeHint().width() + needs;
 }
 
 bool ElidedLabel::event(QEvent *event)

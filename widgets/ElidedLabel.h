@@ -19,6 +19,10 @@ public:
 
     QSize minimumSizeHint() const override;
 
+    /// The width `host`, whose layout holds this label, needs to show
+    /// `text` here whole beside what else the layout holds.
+    int hostWidthShowing(const QWidget &host, const QString &text) const;
+
 protected:
     bool event(QEvent *event) override;
     void paintEvent(QPaintEvent *event) override;

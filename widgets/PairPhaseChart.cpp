@@ -395,6 +395,8 @@ int PairPhaseChart::drawnRunCount(std::size_t pair) const
 
 std::pair<double, double> PairPhaseChart::timeRange() const { return {m_timeAxis->min(), m_timeAxis->max()}; }
 
+int PairPhaseChart::headerWidth() const { return m_title->hostWidthShowing(*this, typicalNeighbourTitle()); }
+
 QImage PairPhaseChart::exportPicture()
 {
     // The pair colours mean nothing without the legend.

@@ -79,6 +79,9 @@ public:
     TimeChartView *chartView() const { return m_view; }
     /// The plot with its legend below it, as "Save as PNG…" saves it.
     QImage exportPicture();
+    /// The width that shows the header (a neighbour's title and the
+    /// controls) whole.
+    int headerWidth() const;
 
     static QColor pairColour(std::size_t pair);
 

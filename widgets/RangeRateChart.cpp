@@ -292,6 +292,8 @@ std::pair<double, double> RangeRateChart::timeRange() const { return m_range->ti
 
 TimeChartView *RangeRateChart::rangeView() const { return m_range->view(); }
 
+int RangeRateChart::headerWidth() const { return m_title->hostWidthShowing(*this, typicalNeighbourTitle()); }
+
 TimeChartView *RangeRateChart::rateView() const { return m_rate->view(); }
 
 QImage RangeRateChart::ratePicture()

@@ -89,6 +89,9 @@ public:
     TimeChartView *rateView() const;
     /// The rate plot with its legend below it, as "Save as PNG…" saves it.
     QImage ratePicture();
+    /// The width that shows the header (a neighbour's title, the latest
+    /// range and the controls) whole.
+    int headerWidth() const;
 
 private:
     void onSelectionChanged();

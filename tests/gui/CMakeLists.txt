@@ -123,6 +123,15 @@ foreach(screen 1600x1000 1920x1080)
   set_tests_properties(test_station_screen_use_${screen} PROPERTIES LABELS gui TIMEOUT 120
     ENVIRONMENT "QT_QPA_PLATFORM=offscreen;${gui_test_env};QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/desktop-${screen}.json")
 endforeach()
+# Nothing users read first elided or cut on a laptop's and a 1920 x 1080
+# screen: one executable, a test per screen.
+reloki_gui_test(test_station_nothing_clipped LABEL gui TIMEOUT 120
+  LIBS reloki::station_ui reloki::widgets reloki::device reloki::sim Qt6::Widgets)
+set_property(TEST test_station_nothing_clipped APPEND PROPERTY ENVIRONMENT
+  "QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/laptop-1366x768.json")
+add_test(NAME test_station_nothing_clipped_1920x1080 COMMAND test_station_nothing_clipped)
+set_tests_properties(test_station_nothing_clipped_1920x1080 PROPERTIES LABELS gui TIMEOUT 120
+  ENVIRONMENT "QT_QPA_PLATFORM=offscreen;${gui_test_env};QT_QPA_PLATFORM=offscreen:configfile=${CMAKE_CURRENT_SOURCE_DIR}/screens/desktop-1920x1080.json")
 reloki_gui_test(test_station_window LABEL gl TIMEOUT 240
   LIBS reloki::station_ui reloki::scene3d reloki::widgets reloki::device reloki::sim Qt6::Widgets Qt6::OpenGLWidgets)
 # Boards named by their board id in every view, a colour per neighbour.
