@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <vector>
 
 namespace reloki {
@@ -35,6 +36,9 @@ struct NeighbourMarker {
     double elevationDeg = 0.0;
     double rateHz = 0.0;
     double ageS = 0.0; ///< since the last sample
+    /// Set when the receiving board is not live: what hovering says instead
+    /// of a rate and age, e.g. "board 3 away (reconnecting), last seen 12 s ago".
+    std::string away;
 };
 
 } // namespace reloki

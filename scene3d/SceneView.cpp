@@ -63,15 +63,17 @@ std::string hoverTextFor(const NeighbourMarker &marker)
 {
     char buffer[256];
     if (marker.hasBearing)
-        std::snprintf(buffer, sizeof buffer,
-                      "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0\n%.1f Hz, last sample %.1f s ago",
-                      unsigned(marker.neighbourId), marker.rangeM, marker.azimuthDeg, marker.elevationDeg,
-                      marker.rateHz, marker.ageS);
+        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0",
+                      unsigned(marker.neighbourId), marker.rangeM, marker.azimuthDeg, marker.elevationDeg);
     else
-        std::snprintf(buffer, sizeof buffer,
-                      "#%u  range %.2f m  no bearing (last position shown)\n%.1f Hz, last sample %.1f s ago",
-                      unsigned(marker.neighbourId), marker.rangeM, marker.rateHz, marker.ageS);
-    return buffer;
+        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  no bearing (last position shown)",
+                      unsigned(marker.neighbourId), marker.rangeM);
+    std::string text = buffer;
+    // A board that is away heard nothing since: say so, not a live rate.
+    if (!marker.away.empty())
+        return text + "\n" + marker.away;
+    std::snprintf(buffer, sizeof buffer, "\n%.1f Hz, last sample %.1f s ago", marker.rateHz, marker.ageS);
+    return text + buffer;
 }
 
 QColor toColor(const double (&rgb)[3]) { return QColor::fromRgbF(float(rgb[0]), float(rgb[1]), float(rgb[2])); }

@@ -22,7 +22,7 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
 {
     std::vector<NeighbourMarker> markers;
     const qint64 now = snapshot.takenHostUs;
-    const bool boardAway = reloki::boardAway(snapshot, frameSlot) != nullptr;
+    const BoardView *away = boardAway(snapshot, frameSlot);
     for (const NeighbourView &view : snapshot.neighbours) {
         if (view.slot != frameSlot)
             continue;
@@ -33,7 +33,10 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
         marker.slot = view.slot;
         marker.neighbourId = view.neighbourId;
         // What a board that is not live reported is its last known, greyed.
-        marker.colour = boardAway ? kStaleColour : StationColours::neighbour(NeighbourKey{view.slot, view.neighbourId});
+        marker.colour = away ? kStaleColour : StationColours::neighbour(NeighbourKey{view.slot, view.neighbourId});
+        if (away)
+            marker.away =
+                QStringLiteral("%1, %2").arg(awayText(*away), lastSeenText(view.lastSeenHostUs, now)).toStdString();
         marker.trailSpanS = trailS;
         marker.staleFactor = std::clamp((ageS - kStaleAfterS) / (kVanishAfterS - kStaleAfterS), 0.0, 1.0);
         marker.selected = selected && selected->slot == view.slot && selected->neighbourId == view.neighbourId;

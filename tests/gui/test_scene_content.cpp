@@ -108,14 +108,19 @@ void TestSceneContent::aBoardAwayHasItsMarkersGreyed()
     snapshot.boards.resize(2);
     snapshot.boards[0].slot = 0;
     snapshot.boards[0].state = BoardState::Reconnecting;
+    snapshot.boards[0].info = proto::BoardInfo{};
+    snapshot.boards[0].info->boardId = 3;
     snapshot.boards[1].slot = 1;
     snapshot.boards[1].state = BoardState::Connected;
     const std::vector<NeighbourMarker> away = SceneNeighbours::markers(snapshot, 0, std::nullopt, 10.0);
     QCOMPARE(away.size(), std::size_t{1});
     QCOMPARE(away[0].colour.saturation(), 0);
     QCOMPARE(away[0].position, Eigen::Vector3d(2.0, 0.0, 0.0));
+    // Its hover says the board is away, as the tables do, not a live age.
+    QCOMPARE(QString::fromStdString(away[0].away), QStringLiteral("board 3 away (reconnecting), last seen 1 s ago"));
     const std::vector<NeighbourMarker> live = SceneNeighbours::markers(snapshot, 1, std::nullopt, 10.0);
     QCOMPARE(live.size(), std::size_t{1});
+    QVERIFY(live[0].away.empty());
     QCOMPARE(live[0].colour, StationColours::neighbour(NeighbourKey{1, 8}));
 }
 

@@ -318,6 +318,8 @@ void TestSceneView::hoverFindsSolidAndHollowMarkers()
     hollow.neighbourId = 2;
     hollow.position = Eigen::Vector3d(-0.5, -1.6, -0.3);
     hollow.hasBearing = false;
+    // Heard by a board that is away: its hover says so instead of a rate.
+    hollow.away = "board 3 away (reconnecting), last seen 4 s ago";
     // A view of its own: the window's would redraw its (empty) snapshot.
     SceneView scene;
     scene.setArray(rta());
@@ -337,6 +339,9 @@ void TestSceneView::hoverFindsSolidAndHollowMarkers()
         QVERIFY2(hovered, qPrintable(QStringLiteral("hover text after 10 s: '%1'").arg(scene.hoverText())));
     }
     QVERIFY2(scene.hoverText().contains(QStringLiteral("no bearing")), qPrintable(scene.hoverText()));
+    QVERIFY2(scene.hoverText().endsWith(QStringLiteral("\nboard 3 away (reconnecting), last seen 4 s ago")),
+             qPrintable(scene.hoverText()));
+    QVERIFY2(!scene.hoverText().contains(QStringLiteral("last sample")), qPrintable(scene.hoverText()));
 }
 
 void TestSceneView::coverageSphereShowsTheMapAroundTheBoard()
