@@ -25,6 +25,7 @@
 #include "RangeRateChart.h"
 #include "RecordingController.h"
 #include "ReplayController.h"
+#include "AwayText.h"
 #include "SceneNeighbours.h"
 #include "SceneView.h"
 #include "TimeChartView.h"
@@ -704,9 +705,11 @@ void MainWindow::updateStatus()
         errors += board.counters.crcErrors + board.counters.malformed;
         gaps += board.counters.seqGaps;
     }
+    // A board that is away hears no one, however recent its last sample.
     int live = 0;
     for (const NeighbourView &n : m_snapshot.neighbours)
-        live += double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kStaleAfterS;
+        live += !boardAway(m_snapshot, n.slot) &&
+                double(m_snapshot.takenHostUs - n.lastSeenHostUs) / 1e6 < SceneNeighbours::kStaleAfterS;
 
     const QString source = !m_sourceDescription.isEmpty()
                                ? m_sourceDescription.left(1).toUpper() + m_sourceDescription.mid(1)

@@ -1,5 +1,6 @@
 #include "WhatIfView.h"
 
+#include "AwayText.h"
 #include "BoardNames.h"
 #include "ConfigDocument.h"
 #include "TableStyle.h"
@@ -154,6 +155,15 @@ void WhatIfView::refresh(const StationSnapshot &snapshot)
             m_sample = view.latest;
             m_dirty = true;
         }
+        // A board that is not live: its last RPP, greyed as in every view.
+        const BoardView *away = boardAway(snapshot, key->slot);
+        const QString awayNow =
+            away ? tr("%1, %2").arg(awayText(*away), lastSeenText(view.lastSeenHostUs, snapshot.takenHostUs))
+                 : QString();
+        if (awayNow != m_away) {
+            m_away = awayNow;
+            m_dirty = true;
+        }
         if (m_dirty)
             recompute();
         return;
@@ -223,9 +233,17 @@ void WhatIfView::recompute()
         } else {
             m_table->item(row, PhaseEditedColumn)->setText(QStringLiteral("\u2014"));
             m_table->item(row, RowEditedColumn)->setText(QStringLiteral("\u2014"));
+            m_table->item(row, RowEditedColumn)->setForeground(QBrush());
         }
-        for (int column = 0; column < ColumnCount; ++column)
-            m_table->item(row, column)->setBackground(changed ? QBrush(kChangedBackground) : QBrush());
+        for (int column = 0; column < ColumnCount; ++column) {
+            QTableWidgetItem *item = m_table->item(row, column);
+            item->setBackground(changed && m_away.isEmpty() ? QBrush(kChangedBackground) : QBrush());
+            if (!m_away.isEmpty())
+                item->setForeground(kStaleColour);
+            else if (column != RowNowColumn && column != RowEditedColumn)
+                item->setForeground(QBrush());
+            item->setToolTip(m_away.isEmpty() ? QString() : tr("The board is not connected: its last RPP"));
+        }
     }
 
     m_maskNow->setText(QString::fromStdString(m_live->maskString()));
@@ -233,7 +251,9 @@ void WhatIfView::recompute()
     m_maskEdited->setText(m_edited ? QString::fromStdString(m_edited->maskString()) : QStringLiteral("\u2014"));
     m_bearingEdited->setText(m_edited ? bearingOf(*m_edited) : QStringLiteral("\u2014"));
 
-    if (!problem.isEmpty()) {
+    if (!m_away.isEmpty()) {
+        m_summary->setText(tr("%1: the last RPP it reported.").arg(m_away.left(1).toUpper() + m_away.mid(1)));
+    } else if (!problem.isEmpty()) {
         m_summary->setText(problem);
     } else if (!m_document.hasPendingWrites()) {
         m_summary->setText(tr("No unwritten edits: the preview is the live estimate."));

@@ -73,6 +73,8 @@ private:
     std::optional<BearingEstimate> m_live;
     std::optional<BearingEstimate> m_edited;
     bool m_dirty = true;
+    /// Set while the edited board is away: "board 3 away (...), last seen 12 s ago".
+    QString m_away;
     quint64 m_generation = 0;
     std::optional<int> m_previewSlot;           ///< the slot asked for last
     std::optional<std::string> m_settingsError; ///< why the edits make no estimator

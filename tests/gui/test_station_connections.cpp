@@ -390,6 +390,20 @@ void TestStationConnections::aBoardAwayIsSaidInPlainWordsAndItsDataGreyed()
     QTRY_VERIFY2_WITH_TIMEOUT(configState->text().contains(QStringLiteral("board 3 away")),
                               qPrintable(configState->text()), 1000);
     QVERIFY(!configState->text().contains(QStringLiteral("Synced")));
+    // The what-if of the edited board greyed the same way, and the status
+    // bar counts none of its neighbours as live.
+    auto *whatIf = station.window->findChild<QTableWidget *>(QStringLiteral("whatIfTable"));
+    auto *whatIfSummary = station.window->findChild<QLabel *>(QStringLiteral("whatIfSummary"));
+    QVERIFY(whatIf && whatIfSummary);
+    QTRY_VERIFY2_WITH_TIMEOUT(whatIfSummary->text().contains(QStringLiteral("Board 3 away")),
+                              qPrintable(whatIfSummary->text()), 1000);
+    for (int row = 0; row < whatIf->rowCount(); ++row)
+        for (int column = 0; column < whatIf->columnCount(); ++column)
+            QVERIFY2(isGrey(whatIf->item(row, column)->data(Qt::ForegroundRole)),
+                     qPrintable(QStringLiteral("%1, %2").arg(row).arg(column)));
+    auto *status = station.window->findChild<QLabel *>(QStringLiteral("connectionStatus"));
+    QVERIFY(status);
+    QVERIFY2(status->text().endsWith(QStringLiteral(" 0 live neighbour(s)")), qPrintable(status->text()));
 
     // Back (on its new port): said with how long it was away, and live again.
     typePath(station.panel(), second.path());
