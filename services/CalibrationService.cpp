@@ -19,7 +19,7 @@ void CalibrationService::start(int slot, const CalibrationCollectorOptions &opti
     const bool queued = m_host.inPipeline([this, slot, options](Pipeline &pipeline) {
         end();
         if (slot < 0 || slot >= pipeline.boardCount()) {
-            PipelineHost::toGui(this, [this, slot] { emit failed(slot, noBoardIn(slot)); });
+            PipelineHost::toGui(this, [this, slot] { emit failed(slot, noBoardIn(m_host.state(), slot)); });
             return;
         }
         auto *run = new CalibrationRun(slot, pipeline.session(slot), pipeline.estimator(slot), options, &pipeline);
@@ -53,7 +53,7 @@ void CalibrationService::start(int slot, const CalibrationCollectorOptions &opti
             });
     });
     if (!queued)
-        emit failed(slot, noBoardIn(slot));
+        emit failed(slot, noBoardIn(m_host.state(), slot));
 }
 
 void CalibrationService::cancel()

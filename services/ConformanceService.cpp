@@ -39,7 +39,7 @@ void ConformanceService::start(int slot, double listenS, bool allowWrites)
     const bool queued =
         m_host.inPipeline([this, slot, options, stop](Pipeline &pipeline) { launch(pipeline, slot, options, stop); });
     if (!queued) {
-        emit failed(slot, noBoardIn(slot));
+        emit failed(slot, noBoardIn(m_host.state(), slot));
         return;
     }
     m_running = true;
@@ -59,7 +59,7 @@ void ConformanceService::launch(Pipeline &pipeline, int slot, const ConformanceO
         PipelineHost::toGui(this, [this, slot, reason] { deliver(slot, Error{reason.toStdString()}); });
     };
     if (slot < 0 || slot >= pipeline.boardCount())
-        return refuse(noBoardIn(slot));
+        return refuse(noBoardIn(m_host.state(), slot));
     BoardSession &session = pipeline.session(slot);
     if (session.state() != BoardState::Connected && session.state() != BoardState::Stale)
         return refuse(tr("the board is %1, not connected").arg(boardStateName(session.state())));

@@ -3,6 +3,7 @@
 #include "ParameterClient.h"
 #include "Pipeline.h"
 #include "PipelineHost.h"
+#include "StationState.h"
 
 #include <utility>
 
@@ -17,7 +18,17 @@ QString commandName(ParameterRequest request)
 
 } // namespace
 
-QString noBoardIn(int slot) { return ParameterService::tr("no board in slot %1").arg(slot); }
+QString noBoardIn(const StationState &state, int slot)
+{
+    // Users know a board by its id, never by the slot the station keeps it in.
+    const StationSnapshot snapshot = state.snapshot(0, 0);
+    const BoardView *board = snapshot.board(slot);
+    if (!board)
+        return ParameterService::tr("no such board is connected");
+    if (board->info)
+        return ParameterService::tr("board %1 is not connected").arg(board->info->boardId);
+    return ParameterService::tr("the board on %1 is not connected").arg(board->link);
+}
 
 // ---- ParameterModel (GUI thread) ------------------------------------------
 
@@ -126,7 +137,7 @@ ParameterReply ParameterService::failure(int slot, ParameterRequestId id, Parame
     reply.id = id;
     reply.request = request;
     reply.name = name;
-    reply.reason = noBoardIn(slot);
+    reply.reason = noBoardIn(m_host.state(), slot);
     if (request == ParameterRequest::Save || request == ParameterRequest::Reboot)
         reply.command = commandName(request);
     return reply;

@@ -17,6 +17,8 @@
 
 namespace reloki {
 
+class StationState;
+
 class ParameterClient;
 class ParameterService;
 class Pipeline;
@@ -148,7 +150,9 @@ private:
     std::map<int, Client> m_clients;                  ///< pipeline thread
 };
 
-/// "no board in slot N", as every service refuses a slot without a board.
-QString noBoardIn(int slot);
+/// Why a request to the board in `slot` was refused, as every service says
+/// it: "board 3 is not connected", "the board on /dev/ttyACM0 is not
+/// connected" before it said its id, "no such board is connected".
+QString noBoardIn(const StationState &state, int slot);
 
 } // namespace reloki

@@ -33,7 +33,7 @@ SweepService::SweepService(PipelineHost &host, RecordingService &recording, QObj
 void SweepService::start(const SweepRunOptions &options)
 {
     if (!m_host.inPipeline([this, options](Pipeline &pipeline) { startInPipeline(pipeline, options); }))
-        emit failed(noBoardIn(options.slot));
+        emit failed(noBoardIn(m_host.state(), options.slot));
 }
 
 void SweepService::startInPipeline(Pipeline &pipeline, const SweepRunOptions &requested)
@@ -47,7 +47,7 @@ void SweepService::startInPipeline(Pipeline &pipeline, const SweepRunOptions &re
         return refuse(tr("a recording is running (%1): stop it first, the sweep records its own session file")
                           .arg(recorder->path()));
     if (requested.slot < 0 || requested.slot >= pipeline.boardCount())
-        return refuse(noBoardIn(requested.slot));
+        return refuse(noBoardIn(m_host.state(), requested.slot));
     BoardSession &session = pipeline.session(requested.slot);
     SweepRunOptions options = requested;
     std::map<std::uint32_t, std::size_t> recorded;

@@ -160,7 +160,7 @@ TEST(CalibrationService, ASlotWithoutABoardFails)
     station.host.calibration().start(4, CalibrationCollectorOptions{});
     ASSERT_TRUE(waitFor([&] { return failed.count() == 1; }, kBoardTimeoutMs));
     EXPECT_EQ(failed.at(0).at(0).toInt(), 4);
-    EXPECT_EQ(failed.at(0).at(1).toString(), QStringLiteral("no board in slot 4"));
+    EXPECT_EQ(failed.at(0).at(1).toString(), QStringLiteral("no such board is connected"));
 }
 
 TEST(CalibrationService, CancelledEndsWithoutAWord)

@@ -132,7 +132,7 @@ TEST(ParameterService, ASlotWithoutABoardAnswersWithAFailure)
     ASSERT_TRUE(waitFor([&] { return view.replies.size() == 2; }, kBoardTimeoutMs));
     EXPECT_EQ(view.replies[0].id, save);
     EXPECT_FALSE(view.replies[0].ok);
-    EXPECT_EQ(view.replies[0].reason, QStringLiteral("no board in slot 7"));
+    EXPECT_EQ(view.replies[0].reason, QStringLiteral("no such board is connected"));
     EXPECT_EQ(view.replies[0].command, QStringLiteral("param_save"));
     EXPECT_EQ(view.replies[1].id, reboot);
     EXPECT_EQ(view.replies[1].command, QStringLiteral("reboot"));
