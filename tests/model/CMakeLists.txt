@@ -14,7 +14,6 @@ reloki_model_test(test_bearing_estimator)
 reloki_model_test(test_bias_calibration)
 reloki_model_test(test_bias_calibration_collector)
 reloki_model_test(test_estimate_csv)
-reloki_model_test(test_foxglove_client_message)
 reloki_model_test(test_array_file)
 # Outputs that never destroy data: inputs, devices, FIFOs, a full disk.
 reloki_model_test(test_output_file)
@@ -36,5 +35,8 @@ reloki_model_test(test_bearing_bound)
 reloki_model_test(test_accuracy_report)
 target_link_libraries(test_accuracy_report PRIVATE nlohmann_json::nlohmann_json)
 reloki_model_test(test_correction_table)
+# Foxglove's well-known messages: field names, the uncertainty ellipsoid, the schemas advertised.
+reloki_model_test(test_foxglove_schemas)
+target_link_libraries(test_foxglove_schemas PRIVATE nlohmann_json::nlohmann_json)
 # Swarm poses: the yaw-pitch-roll convention and the status names.
 reloki_model_test(test_swarm_pose)
