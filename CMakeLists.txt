@@ -22,6 +22,11 @@ if(RELOKI_TSAN AND RELOKI_SANITIZE)
   message(FATAL_ERROR "RELOKI_TSAN and RELOKI_SANITIZE exclude each other: ThreadSanitizer cannot run beside ASan")
 endif()
 
+# The documentation goes where Debian keeps a package's (the package is
+# named after the station: cmake/Packaging.cmake).
+if(NOT CMAKE_INSTALL_DOCDIR)
+  set(CMAKE_INSTALL_DOCDIR "share/doc/reloki-station")
+endif()
 include(GNUInstallDirs)
 include(cmake/RelokiTarget.cmake)
 
@@ -37,7 +42,7 @@ if(RELOKI_FUZZ)
   return()
 endif()
 
-find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts SerialPort Sql Test)
+find_package(Qt6 6.4 REQUIRED COMPONENTS Core Gui Widgets OpenGL OpenGLWidgets Charts SerialPort Sql Test WebSockets)
 # No Qt module of VTK: Debian builds VTK's GUISupportQt for Qt 5 only, so
 # scene3d/ hosts VTK in a Qt 6 QOpenGLWidget itself.
 find_package(VTK 9.1 REQUIRED COMPONENTS
@@ -54,6 +59,7 @@ add_subdirectory(model)
 add_subdirectory(device)
 add_subdirectory(firmware)
 add_subdirectory(services)
+add_subdirectory(bridge)
 add_subdirectory(scene3d)
 add_subdirectory(widgets)
 add_subdirectory(scene3d/content)
@@ -68,3 +74,4 @@ endif()
 if(RELOKI_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+include(cmake/Packaging.cmake)
