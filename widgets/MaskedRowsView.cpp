@@ -10,6 +10,7 @@
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QLabel>
+#include <QStyle>
 #include <QTableWidget>
 #include <QVBoxLayout>
 
@@ -346,7 +347,10 @@ void MaskedRowsView::showAway(const QString &why)
 
 int MaskedRowsView::keyColumnsWidth() const
 {
-    int width = 2 * m_table->frameWidth() + m_compare->sizeHint().width() + 2 * 2 + 8;
+    // With room for a vertical scroll bar: a replay's bar leaves the rows
+    // less height, and the residual must not go under it.
+    int width = 2 * m_table->frameWidth() + m_compare->sizeHint().width() + 2 * 2 + 8 +
+                m_table->style()->pixelMetric(QStyle::PM_ScrollBarExtent, nullptr, m_table);
     for (int column : {PairColumn, StateColumn, PhaseColumn, ResidualColumn})
         width += m_table->columnWidth(column);
     return width;
