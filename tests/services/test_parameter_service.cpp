@@ -4,6 +4,7 @@
 
 #include "ParameterService.h"
 #include "StationFixture.h"
+#include "StationState.h"
 
 #include <QSignalSpy>
 
@@ -120,6 +121,21 @@ TEST(ParameterService, AnswersNoOneOnceTheRequesterIsGone)
     ASSERT_TRUE(waitFor([&] { return !model.isPending(id); }, kBoardTimeoutMs));
     EXPECT_FALSE(answered);
     EXPECT_FALSE(model.values().empty());
+}
+
+TEST(ParameterService, ARefusalNamesTheBoardByItsIdOrItsPort)
+{
+    StationState state;
+    BoardView board;
+    board.slot = 2;
+    board.link = QStringLiteral("/dev/ttyACM0");
+    state.updateBoard(board);
+    EXPECT_EQ(noBoardIn(state, 2), QStringLiteral("the board on /dev/ttyACM0 is not connected"));
+    board.info = proto::BoardInfo{};
+    board.info->boardId = 3;
+    state.updateBoard(board);
+    EXPECT_EQ(noBoardIn(state, 2), QStringLiteral("board 3 is not connected"));
+    EXPECT_EQ(noBoardIn(state, 5), QStringLiteral("no such board is connected"));
 }
 
 TEST(ParameterService, ASlotWithoutABoardAnswersWithAFailure)
