@@ -23,8 +23,8 @@ namespace {
 
 const fs::path kSourceDir = RELOKI_SOURCE_DIR;
 // The product's top folders; sub-folders belong to the longest row naming them.
-const std::vector<std::string> kProductFolders = {"model", "device",        "services",     "scene3d", "widgets",
-                                                  "app",   "bench/measure", "bench/window", "firmware"};
+const std::vector<std::string> kProductFolders = {"model",   "device", "services",      "bridge",       "scene3d",
+                                                  "widgets", "app",    "bench/measure", "bench/window", "firmware"};
 constexpr int kMaxLines = 800;
 
 /// One row of the doc's layer table.
