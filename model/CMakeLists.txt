@@ -28,6 +28,8 @@ add_library(reloki_model STATIC
   SimulatedReadings.h SimulatedReadings.cpp
   SweepGrid.h SweepGrid.cpp
   SwarmPose.h SwarmPose.cpp
+  SwarmEstimator.h SwarmEstimator.cpp
+  SwarmCsv.h SwarmCsv.cpp
   TrackComparison.h TrackComparison.cpp
   EstimationSettings.h EstimationSettings.cpp
   NormalEquations.h NormalEquations.cpp

@@ -40,3 +40,5 @@ reloki_model_test(test_foxglove_schemas)
 target_link_libraries(test_foxglove_schemas PRIVATE nlohmann_json::nlohmann_json)
 # Swarm poses: the yaw-pitch-roll convention and the status names.
 reloki_model_test(test_swarm_pose)
+# Relative poses of a swarm: exact recovery, observability, outliers, joining and leaving.
+reloki_model_test(test_swarm_estimator)

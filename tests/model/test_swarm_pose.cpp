@@ -1,4 +1,7 @@
+#include "SwarmCsv.h"
 #include "SwarmPose.h"
+
+#include <algorithm>
 
 #include <gtest/gtest.h>
 
@@ -60,4 +63,27 @@ TEST(SwarmPose, StatusNamesRoundTrip)
     for (SwarmStatus status : {SwarmStatus::Ok, SwarmStatus::Unplaced, SwarmStatus::Underdetermined})
         EXPECT_EQ(swarmStatusFromName(swarmStatusName(status)), status);
     EXPECT_FALSE(swarmStatusFromName("placed").has_value());
+}
+
+TEST(SwarmCsv, ARowHoldsThePoseInTheHeadersOrder)
+{
+    SwarmPose pose;
+    pose.hostTimeS = 12.5;
+    pose.boardId = 2;
+    pose.referenceBoardId = 3;
+    pose.positionM = {1.0, -2.0, 0.5};
+    pose.sigmaPositionM = 0.25;
+    pose.status = SwarmStatus::Ok;
+    EXPECT_EQ(formatSwarmRow(pose), "12.5,2,1,-2,0.5,0,0,0,0.25,ok");
+    EXPECT_EQ(formatSwarmTruth(pose.positionM, pose.orientation), "1,-2,0.5,0,0,0");
+}
+
+TEST(SwarmCsv, AnUnplacedBoardsPoseCellsAreEmpty)
+{
+    SwarmPose pose;
+    pose.hostTimeS = 1.0;
+    pose.boardId = 4;
+    pose.status = SwarmStatus::Unplaced;
+    EXPECT_EQ(formatSwarmRow(pose), "1,4,,,,,,,,unplaced");
+    EXPECT_EQ(std::count(kSwarmCsvHeader.begin(), kSwarmCsvHeader.end(), ','), 9);
 }
