@@ -26,6 +26,7 @@
 #include <QLabel>
 #include <QMenu>
 #include <QOpenGLWidget>
+#include <QRegularExpression>
 #include <QSettings>
 #include <QTableView>
 #include <QTemporaryDir>
@@ -215,7 +216,12 @@ void TestStationWindow::clickingAMarkerSelectsItAndHoverShowsItsNumbers()
                                      .arg(scene->width())
                                      .arg(scene->height())));
     QVERIFY2(scene->hoverText().contains(QStringLiteral("range")), qPrintable(scene->hoverText()));
-    QVERIFY2(scene->hoverText().contains(QStringLiteral("Hz")), qPrintable(scene->hoverText()));
+    // The data was stopped by closing the boards: the hover says the board
+    // is away and when it was last heard, not a live rate.
+    QVERIFY2(scene->hoverText().contains(
+                 QRegularExpression(QStringLiteral("\nboard 3 away \\(closed\\), last seen \\d+ s ago$"))),
+             qPrintable(scene->hoverText()));
+    QVERIFY2(!scene->hoverText().contains(QStringLiteral("Hz")), qPrintable(scene->hoverText()));
 
     window.selection().select(NeighbourKey{0, 2});
     QTest::mouseClick(scene, Qt::LeftButton, Qt::NoModifier, point);
