@@ -10,7 +10,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 using namespace reloki;
 using reloki::test::FakeLink;
@@ -412,4 +415,53 @@ TEST(StationState, ARewindDropsTheHistoryFromThenOnAndIsCounted)
     next.hostTimeUs = 4'500'000;
     state.addSample(next);
     EXPECT_EQ(state.samples(0, 1, 3'000'000).size(), 1U);
+}
+
+TEST(StationState, WhatIsRetainedStopsGrowingOnceTheWindowIsFullAndAReplayedPassHoldsNoMore)
+{
+    // Three neighbours at 20 RPP/s (what one radio channel carries) for six
+    // minutes, twice over as a looped replay plays it: the history holds the
+    // retention window's samples, no more, however long the station runs.
+    StationState state;
+    const qint64 retentionUs = state.limits().retentionUs;
+    constexpr qint64 kPeriodUs = 50'000;
+    constexpr qint64 kSessionUs = 360'000'000;
+    constexpr std::uint16_t kNeighbours = 3;
+    auto retained = [&] {
+        std::size_t count = 0;
+        for (std::uint16_t id = 1; id <= kNeighbours; ++id)
+            count += state.samples(0, id, std::numeric_limits<qint64>::min()).size();
+        return count;
+    };
+    const std::size_t window = static_cast<std::size_t>(retentionUs / kPeriodUs) + 1; // both ends kept
+    std::vector<std::size_t> passEnds;
+    for (int pass = 0; pass < 2; ++pass) {
+        if (pass > 0)
+            state.rewind(0); // the replay plays from the start again
+        std::size_t largest = 0;
+        for (qint64 t = 0; t < kSessionUs; t += kPeriodUs) {
+            for (std::uint16_t id = 1; id <= kNeighbours; ++id) {
+                NeighbourSample s;
+                s.neighbourId = id;
+                s.hostTimeUs = t;
+                s.twrOk = true;
+                s.station.status = BearingStatus::Ok;
+                state.addSample(s);
+            }
+            if (t % 30'000'000 == 0) {
+                largest = std::max(largest, retained());
+                if (t >= retentionUs) {
+                    EXPECT_EQ(retained(), kNeighbours * window) << "at " << t / 1'000'000 << " s of pass " << pass;
+                }
+            }
+        }
+        EXPECT_EQ(largest, kNeighbours * window);
+        passEnds.push_back(retained());
+        // A 60 s trail holds one point per 50 ms span of it, no more.
+        const StationSnapshot snapshot = state.snapshot(kSessionUs, 60'000'000);
+        ASSERT_EQ(snapshot.neighbours.size(), std::size_t{kNeighbours});
+        for (const NeighbourView &view : snapshot.neighbours)
+            EXPECT_LE(view.trail.size(), std::size_t{60'000'000 / kPeriodUs + 1});
+    }
+    EXPECT_EQ(passEnds[1], passEnds[0]);
 }
