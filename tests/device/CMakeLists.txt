@@ -13,6 +13,8 @@ reloki_device_test(test_protocol test_protocol.cpp)
 reloki_device_test(test_borrowed_link test_borrowed_link.cpp)
 target_link_libraries(test_borrowed_link PRIVATE Qt6::Test)
 reloki_device_test(test_board_info test_board_info.cpp)
+# What the station sends to Foxglove: channels, messages, the shipped layout, docs/file-formats.md.
+reloki_device_test(test_foxglove_channels test_foxglove_channels.cpp)
 reloki_device_test(test_board_session test_board_session.cpp)
 reloki_device_test(test_board_presence test_board_presence.cpp)
 target_link_libraries(test_board_session PRIVATE Qt6::Test)

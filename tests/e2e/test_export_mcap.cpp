@@ -2,7 +2,9 @@
 // binary records the simulated boards, exports MCAP, and @mcap/core (Node,
 // tests/mcap/read_mcap.mjs, installed by scripts/bootstrap) reads the file
 // back indexed and streamed with CRCs; its counts must equal `reloki info
-// --json` and its first messages the recording's rows.
+// --json` and its first messages the recording's rows. The Foxglove
+// channels' messages are checked against @foxglove/schemas' JSON schemas
+// (tests/mcap/foxglove_schemas.mjs, with ajv).
 #include "RelokiRun.h"
 #include "SessionReader.h"
 
@@ -16,6 +18,8 @@
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
+
+#include <map>
 
 using reloki::test::CliRun;
 using reloki::test::describe;
@@ -43,10 +47,13 @@ QJsonObject readWithReferenceReader(const QString &mcapPath)
                          "nodejs and npm and then @mcap/core into tests/mcap";
         return {};
     }
-    if (!QFileInfo::exists(kMcapDir + QStringLiteral("/node_modules/@mcap/core/package.json"))) {
-        ADD_FAILURE() << "@mcap/core is not installed in " << kMcapDir.toStdString()
-                      << "/node_modules: run scripts/bootstrap (npm ci --prefix tests/mcap)";
-        return {};
+    for (const char *package : {"@mcap/core", "@foxglove/schemas", "ajv"}) {
+        if (!QFileInfo::exists(kMcapDir +
+                               QStringLiteral("/node_modules/%1/package.json").arg(QLatin1String(package)))) {
+            ADD_FAILURE() << package << " is not installed in " << kMcapDir.toStdString()
+                          << "/node_modules: run scripts/bootstrap (npm ci --prefix tests/mcap)";
+            return {};
+        }
     }
     QProcess process;
     process.setWorkingDirectory(kMcapDir);
@@ -214,6 +221,60 @@ TEST_F(ExportMcap, FirstMessagesCarryTheRecordingsValues)
             EXPECT_EQ(first.value(QStringLiteral("antenna_positions_mm")).toArray().size(), 4);
         }
     }
+}
+
+TEST_F(ExportMcap, TheNeighboursReachFoxglovesThreeDPanelInTheWellKnownSchemas)
+{
+    const QString mcap = m_dir.filePath(QStringLiteral("session.mcap"));
+    const CliRun exported = runReloki({QStringLiteral("export"), m_db, QStringLiteral("--mcap"), mcap}, 120000);
+    ASSERT_EQ(exported.exitCode, 0) << describe(exported);
+    const QJsonObject topics = readWithReferenceReader(mcap).value(QStringLiteral("topics")).toObject();
+    ASSERT_FALSE(topics.isEmpty());
+
+    // One scene message per station estimate with a position, per board.
+    auto reader = reloki::SessionReader::open(m_db);
+    ASSERT_TRUE(reader) << reader.error();
+    std::map<int, qint64> positionsByBoard;
+    ASSERT_FALSE((*reader)->forEachEstimate([&](const reloki::SessionEstimate &row) {
+        if (row.source == "station" && row.xM && row.rangeM)
+            ++positionsByBoard[row.boardId];
+        return true;
+    }));
+    ASSERT_FALSE(positionsByBoard.empty());
+    qint64 wellKnownMessages = 0;
+    for (const auto &[boardId, positions] : positionsByBoard) {
+        const QString topic = QStringLiteral("/board/%1/scene").arg(boardId);
+        const QJsonObject scene = topics.value(topic).toObject();
+        ASSERT_FALSE(scene.isEmpty()) << topic.toStdString() << " missing";
+        EXPECT_EQ(scene.value(QStringLiteral("schema_name")).toString(), QStringLiteral("foxglove.SceneUpdate"));
+        EXPECT_EQ(scene.value(QStringLiteral("count")).toInteger(), positions) << topic.toStdString();
+        const QJsonObject entity = scene.value(QStringLiteral("first"))
+                                       .toObject()
+                                       .value(QStringLiteral("entities"))
+                                       .toArray()
+                                       .at(0)
+                                       .toObject();
+        EXPECT_EQ(entity.value(QStringLiteral("frame_id")).toString(), QStringLiteral("board_%1").arg(boardId));
+        EXPECT_TRUE(entity.value(QStringLiteral("id")).toString().startsWith(QStringLiteral("neighbour_")));
+    }
+    const QJsonObject transforms = topics.value(QStringLiteral("/transforms")).toObject();
+    EXPECT_EQ(transforms.value(QStringLiteral("schema_name")).toString(), QStringLiteral("foxglove.FrameTransforms"));
+    EXPECT_GE(transforms.value(QStringLiteral("count")).toInteger(), static_cast<qint64>(positionsByBoard.size()));
+
+    // Every message of every well-known channel is valid under the schema
+    // @foxglove/schemas publishes and under the one the file holds.
+    for (auto it = topics.begin(); it != topics.end(); ++it) {
+        const QJsonObject topic = it.value().toObject();
+        if (!topic.value(QStringLiteral("schema_name")).toString().startsWith(QStringLiteral("foxglove.")))
+            continue;
+        ASSERT_TRUE(topic.contains(QStringLiteral("invalid"))) << it.key().toStdString() << " was not checked";
+        EXPECT_EQ(topic.value(QStringLiteral("invalid")).toInteger(), 0)
+            << it.key().toStdString() << ": " << topic.value(QStringLiteral("first_error")).toString().toStdString();
+        EXPECT_EQ(topic.value(QStringLiteral("message_encoding")).toString(), QStringLiteral("json"));
+        EXPECT_EQ(topic.value(QStringLiteral("schema_encoding")).toString(), QStringLiteral("jsonschema"));
+        wellKnownMessages += topic.value(QStringLiteral("count")).toInteger();
+    }
+    EXPECT_GT(wellKnownMessages, 0);
 }
 
 TEST_F(ExportMcap, BadOutputsAreUsageErrorsAndLeaveNoFile)

@@ -2,9 +2,13 @@
 // (summary, chunk indexes, message indexes: what Foxglove Studio does) and
 // streamed from the first byte with every CRC checked. Prints one JSON
 // object: per topic its schema, encodings, message count and first message.
+// A topic of one of Foxglove's well-known schemas has every message checked
+// against the schema @foxglove/schemas publishes and the one the file holds
+// (foxglove_schemas.mjs): how many failed and the first error.
 // Usage: node read_mcap.mjs FILE.mcap
 import { open, readFile } from "node:fs/promises";
 import { McapIndexedReader, McapStreamReader } from "@mcap/core";
+import { isWellKnown, validateAgainstAdvertised, validateMessage } from "./foxglove_schemas.mjs";
 
 const path = process.argv[2];
 if (!path) {
@@ -34,15 +38,28 @@ for (const channel of reader.channelsById.values()) {
     count: 0,
     first: null,
   };
+  if (schema && isWellKnown(schema.name)) {
+    topics[channel.topic].schema_text = decoder.decode(schema.data);
+    topics[channel.topic].invalid = 0;
+    topics[channel.topic].first_error = null;
+  }
 }
 let indexed = 0;
 let lastLogTime = -1n;
 let inOrder = true;
 for await (const message of reader.readMessages()) {
   const topic = topics[reader.channelsById.get(message.channelId).topic];
+  const parsed = JSON.parse(decoder.decode(message.data));
   if (topic.count === 0) {
-    topic.first = JSON.parse(decoder.decode(message.data));
+    topic.first = parsed;
     topic.first_log_time_ns = message.logTime.toString();
+  }
+  if (topic.schema_text !== undefined) {
+    const error = validateMessage(topic.schema_name, parsed) ?? validateAgainstAdvertised(topic.schema_text, parsed);
+    if (error) {
+      topic.invalid += 1;
+      topic.first_error ??= error;
+    }
   }
   topic.count += 1;
   if (message.logTime < lastLogTime) inOrder = false;
@@ -50,6 +67,7 @@ for await (const message of reader.readMessages()) {
   indexed += 1;
 }
 await handle.close();
+for (const topic of Object.values(topics)) delete topic.schema_text;
 
 // Streamed: every record from the start, CRCs validated.
 const stream = new McapStreamReader({ validateCrcs: true });
