@@ -33,9 +33,10 @@ CommandOptions<ExportSettings> exportOptions()
     const QCommandLineOption what =
         makeOption("what",
                    QStringLiteral("estimates (one row per estimate, board and station), measurements "
-                                  "(one row per RPP report) or sweep (every estimate of every sweep reading with its "
-                                  "cell's truth); default estimates."),
-                   "estimates|measurements|sweep", QStringLiteral("estimates"));
+                                  "(one row per RPP report), sweep (every estimate of every sweep reading with its "
+                                  "cell's truth) or swarm (every board's recorded pose in the swarm frame); default "
+                                  "estimates."),
+                   "estimates|measurements|sweep|swarm", QStringLiteral("estimates"));
     const QCommandLineOption mcap =
         makeOption("mcap",
                    QStringLiteral("Write the whole recording as MCAP to OUT.mcap (estimates, measurements, health "
@@ -58,7 +59,7 @@ CommandOptions<ExportSettings> exportOptions()
         const QString name = parser.value(what).trimmed();
         const std::optional<SessionCsvExport> chosen = sessionCsvExportFromName(name.toStdString());
         if (!chosen)
-            return refuse(QStringLiteral("--what must be estimates, measurements or sweep, got '%1'").arg(name));
+            return refuse(QStringLiteral("--what must be estimates, measurements, sweep or swarm, got '%1'").arg(name));
         settings.kind = *chosen;
         return readRecordingArgument(parser, settings.recording);
     });

@@ -265,6 +265,15 @@ void Recorder::endSweepCell(int slot, std::uint32_t cellIndex, qint64 hostUs)
     queueMarker(std::move(item));
 }
 
+void Recorder::recordSwarmPoses(const std::vector<SwarmPose> &poses)
+{
+    for (const SwarmPose &pose : poses) {
+        if (!m_inbox->accepting.load(std::memory_order_relaxed))
+            return;
+        m_inbox->push(RecorderSwarmPoseItem{pose});
+    }
+}
+
 void Recorder::queueMarker(const char *kind, qint64 hostUs, std::optional<int> slot, const QString &note)
 {
     queueMarker(RecorderMarkerItem{hostUs, slot ? std::optional<int>(fileSlot(*slot)) : std::nullopt, note, kind});

@@ -3,6 +3,7 @@
 #include "BoardSession.h"
 #include "Messages.h"
 #include "NeighbourSample.h"
+#include "SwarmPose.h"
 
 #include <QMetaType>
 #include <QObject>
@@ -10,6 +11,7 @@
 
 #include <memory>
 #include <optional>
+#include <vector>
 
 class QThread;
 
@@ -127,6 +129,9 @@ public:
     void addSweepPlan(int slot, const QString &planJson, qint64 hostUs);
     void addRigCell(int slot, std::uint32_t cellIndex, double trueRangeM, double panDeg, double tiltDeg, qint64 hostUs);
     void endSweepCell(int slot, std::uint32_t cellIndex, qint64 hostUs);
+    /// Swarm poses of one update (every board placed in the reference
+    /// board's frame, or why not): swarm_poses rows at each pose's host time.
+    void recordSwarmPoses(const std::vector<SwarmPose> &poses);
     /// The pipeline's slot `slot` is this slot in the file (appending: after
     /// the slots the file had).
     int fileSlot(int slot) const { return slot + m_slotOffset; }

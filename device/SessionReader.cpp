@@ -14,6 +14,7 @@
 #include <QVariant>
 
 #include <atomic>
+#include <cmath>
 #include <tuple>
 #include <set>
 
@@ -86,9 +87,11 @@ const std::vector<ExpectedTable> &expectedTables(int schemaVersion)
 {
     static const std::vector<ExpectedTable> version1 =
         tablesCreatedBy(session::kCreateStatementsV1, QStringLiteral("reloki.session-schema-1"));
+    static const std::vector<ExpectedTable> version2 =
+        tablesCreatedBy(session::kCreateStatementsV2, QStringLiteral("reloki.session-schema-2"));
     static const std::vector<ExpectedTable> current =
         tablesCreatedBy(session::kCreateStatements, QStringLiteral("reloki.session-schema"));
-    return schemaVersion == 1 ? version1 : current;
+    return schemaVersion == 1 ? version1 : schemaVersion == 2 ? version2 : current;
 }
 
 std::string typeName(int type)
@@ -650,6 +653,40 @@ std::optional<Error> SessionReader::forEachMarker(const std::function<bool(const
                           marker.tiltDeg = optionalReal(query.value(9));
                           return visit(marker);
                       });
+}
+
+std::optional<Error> SessionReader::forEachSwarmPose(const std::function<bool(const SessionSwarmPose &)> &visit)
+{
+    if (m_schemaVersion < 3)
+        return std::nullopt; // swarm poses came with version 3
+    std::optional<Error> badRow;
+    const auto real = [](const QVariant &value) { return optionalReal(value).value_or(std::nan("")); };
+    std::optional<Error> error = streamRows(
+        QStringLiteral("SELECT id, host_us, reference_board_id, board_id, x_m, y_m, z_m, qw, qx, qy, qz, sigma_pos_m,"
+                       " status FROM swarm_poses ORDER BY host_us, id"),
+        {}, QStringLiteral("swarm_poses"), [&](const QSqlQuery &query) {
+            SessionSwarmPose row;
+            row.id = query.value(0).toLongLong();
+            row.hostUs = query.value(1).toLongLong();
+            SwarmPose &pose = row.pose;
+            pose.hostTimeS = static_cast<double>(row.hostUs) / 1e6;
+            pose.referenceBoardId = static_cast<std::uint16_t>(query.value(2).toInt());
+            pose.boardId = static_cast<std::uint16_t>(query.value(3).toInt());
+            pose.positionM = Eigen::Vector3d(real(query.value(4)), real(query.value(5)), real(query.value(6)));
+            pose.orientation = Eigen::Quaterniond(real(query.value(7)), real(query.value(8)), real(query.value(9)),
+                                                  real(query.value(10)));
+            pose.sigmaPositionM = real(query.value(11));
+            const std::string status = text(query.value(12));
+            const std::optional<SwarmStatus> known = swarmStatusFromName(status);
+            if (!known) {
+                badRow = fileError("swarm_poses row " + std::to_string(row.id) + " has an unknown status '" +
+                                   status.substr(0, 40) + "'");
+                return false;
+            }
+            pose.status = *known;
+            return visit(row);
+        });
+    return error ? error : badRow;
 }
 
 Result<std::vector<SessionBoardInfo>> SessionReader::boardInfos()

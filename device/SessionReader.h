@@ -6,6 +6,7 @@
 
 #include "NeighbourSample.h"
 #include "Result.h"
+#include "SwarmPose.h"
 
 #include <QSqlDatabase>
 #include <QSqlQuery>
@@ -150,6 +151,14 @@ struct SessionMarker {
     std::optional<double> trueRangeM, panDeg, tiltDeg;
 };
 
+/// A swarm_poses row: one board's pose in a reference board's frame at one
+/// update (the pose's host time is hostUs in seconds).
+struct SessionSwarmPose {
+    qint64 id = 0;
+    qint64 hostUs = 0;
+    SwarmPose pose;
+};
+
 /// A board_info row: a board's info as the recorder knew it, also when the
 /// board sent it before the recording started (then no frame holds it).
 struct SessionBoardInfo {
@@ -221,6 +230,9 @@ public:
     std::optional<Error> forEachMeasurement(const std::function<bool(const SessionMeasurement &)> &visit);
     std::optional<Error> forEachMarker(const std::function<bool(const SessionMarker &)> &visit,
                                        std::optional<std::string> kind = {});
+    /// Every swarm pose in host-time order; none in a file older than
+    /// version 3. A row whose status is no known word is an error.
+    std::optional<Error> forEachSwarmPose(const std::function<bool(const SessionSwarmPose &)> &visit);
 
     /// Every board_info row, in host-time order.
     Result<std::vector<SessionBoardInfo>> boardInfos();

@@ -5,6 +5,8 @@
 #include "EstimateCsv.h"
 #include "SessionSweep.h"
 
+#include <cmath>
+
 namespace reloki {
 
 namespace {
@@ -38,6 +40,13 @@ std::optional<double> degrees(const std::optional<double> &radians)
     if (!radians)
         return std::nullopt;
     return radToDeg(*radians);
+}
+
+std::optional<double> finite(double value)
+{
+    if (!std::isfinite(value))
+        return std::nullopt;
+    return value;
 }
 
 } // namespace
@@ -115,6 +124,23 @@ std::string formatSweepCsv(const SessionMarker &marker)
     return line;
 }
 
+std::string formatSwarmPoseCsv(const SessionSwarmPose &row)
+{
+    const SwarmPose &pose = row.pose;
+    std::string line = formatHostTimeS(row.hostUs);
+    appendField(line, std::optional<int>(pose.boardId));
+    for (int axis = 0; axis < 3; ++axis)
+        appendField(line, finite(pose.positionM[axis]));
+    const bool oriented = pose.orientation.coeffs().allFinite() && pose.orientation.norm() > 0.0;
+    const YawPitchRoll angles = oriented ? yawPitchRollFromQuaternion(pose.orientation) : YawPitchRoll{};
+    for (double degrees : {angles.yawDeg, angles.pitchDeg, angles.rollDeg})
+        appendField(line, oriented ? std::optional<double>(degrees) : std::nullopt);
+    appendField(line, finite(pose.sigmaPositionM));
+    line += ',';
+    line += swarmStatusName(pose.status);
+    return line;
+}
+
 std::optional<SessionCsvExport> sessionCsvExportFromName(std::string_view name)
 {
     if (name == "estimates")
@@ -123,6 +149,8 @@ std::optional<SessionCsvExport> sessionCsvExportFromName(std::string_view name)
         return SessionCsvExport::Measurements;
     if (name == "sweep")
         return SessionCsvExport::SweepReadings;
+    if (name == "swarm")
+        return SessionCsvExport::SwarmPoses;
     return std::nullopt;
 }
 
@@ -133,6 +161,8 @@ std::string_view sessionCsvRowsName(SessionCsvExport kind)
         return "RPP measurements";
     case SessionCsvExport::SweepReadings:
         return "sweep reading estimates";
+    case SessionCsvExport::SwarmPoses:
+        return "swarm poses";
     case SessionCsvExport::Estimates:
         break;
     }
@@ -162,6 +192,10 @@ Result<qint64> exportSessionCsv(SessionReader &reader, SessionCsvExport kind,
     case SessionCsvExport::SweepReadings:
         writeLine(std::string(kSweepReadingExportHeader));
         return exportSweepReadings(reader, writeLine);
+    case SessionCsvExport::SwarmPoses:
+        writeLine(std::string(kSwarmExportHeader));
+        error = reader.forEachSwarmPose([&](const SessionSwarmPose &row) { return write(formatSwarmPoseCsv(row)); });
+        break;
     }
     if (error)
         return *error;

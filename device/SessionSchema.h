@@ -13,8 +13,8 @@ namespace reloki::session {
 /// Bumped on any change an older reader could misread; readers refuse
 /// versions they do not know, naming both. Version 2 (rpp_measurements, one
 /// row per RPP report) replaced version 1's measurements table (one row per
-/// antenna); readers read both.
-inline constexpr int kSchemaVersion = 2;
+/// antenna); version 3 added swarm_poses. Readers read all three.
+inline constexpr int kSchemaVersion = 3;
 
 /// A recording holds at most this many boards, slots 0 to kMaxBoards - 1:
 /// the recorder refuses a board beyond them and readers refuse a file with
@@ -134,11 +134,27 @@ inline constexpr const char *kCreateMarkers =
     "CREATE TABLE markers (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL, slot INTEGER,"
     " kind TEXT NOT NULL, note TEXT, cell_index INTEGER, true_range_m REAL, pan_deg REAL, tilt_deg REAL)";
 inline constexpr const char *kCreateFramesByTime = "CREATE INDEX frames_by_time ON frames (host_us)";
+// Swarm poses (version 3): one row per board per pose update, in the frame
+// of reference_board_id. The orientation is the unit quaternion from the
+// board's frame to the reference board's (v_reference = q v_board); the
+// reals are NULL where the estimator had no value (an unplaced board's
+// sigma); status is "ok", "unplaced" or "underdetermined" (model/SwarmPose.h).
+inline constexpr const char *kCreateSwarmPoses =
+    "CREATE TABLE swarm_poses (id INTEGER PRIMARY KEY NOT NULL, host_us INTEGER NOT NULL,"
+    " reference_board_id INTEGER NOT NULL, board_id INTEGER NOT NULL, x_m REAL, y_m REAL, z_m REAL,"
+    " qw REAL, qx REAL, qy REAL, qz REAL, sigma_pos_m REAL, status TEXT NOT NULL)";
 
-/// What the recorder creates, in order.
-inline constexpr std::array<const char *, 10> kCreateStatements{
+/// What a version-2 file holds, for reading one (and for tests writing one).
+inline constexpr std::array<const char *, 10> kCreateStatementsV2{
     kCreateMeta,      kCreateBoards,    kCreateFrames,     kCreateRppMeasurements, kCreateMeasurementsView,
     kCreateEstimates, kCreateBoardInfo, kCreateParameters, kCreateMarkers,         kCreateFramesByTime,
+};
+
+/// What the recorder creates, in order: version 2's, then swarm_poses.
+inline constexpr std::array<const char *, 11> kCreateStatements{
+    kCreateMeta,       kCreateBoards,    kCreateFrames,     kCreateRppMeasurements, kCreateMeasurementsView,
+    kCreateEstimates,  kCreateBoardInfo, kCreateParameters, kCreateMarkers,         kCreateFramesByTime,
+    kCreateSwarmPoses,
 };
 
 /// What a version-1 file holds, for reading one (and for tests writing one).

@@ -5,6 +5,7 @@
 
 #include "Recorder.h"
 #include "SessionSchema.h"
+#include "SwarmPose.h"
 
 #include <QString>
 
@@ -58,7 +59,12 @@ struct RecorderMarkerItem {
     std::optional<double> tiltDeg = std::nullopt;
 };
 
-using RecorderItem = std::variant<RecorderBoardItem, RecorderFrameItem, RecorderMarkerItem>;
+/// One board's pose in the swarm frame (a swarm_poses row).
+struct RecorderSwarmPoseItem {
+    SwarmPose pose;
+};
+
+using RecorderItem = std::variant<RecorderBoardItem, RecorderFrameItem, RecorderMarkerItem, RecorderSwarmPoseItem>;
 
 /// What the producers (any thread) and the worker share.
 struct RecorderInbox {

@@ -49,11 +49,19 @@ std::optional<QString> continueSchema(QSqlDatabase &db, std::int64_t &nextFrameI
     if (!query.next())
         return QStringLiteral("it is not a session recording (no schema_version)");
     const QString version = query.value(0).toString();
-    if (version != QString::number(session::kSchemaVersion))
+    query.finish();
+    if (version == QLatin1String("2")) {
+        // Version 3 only adds swarm_poses: a version-2 file continues as one.
+        if (!query.exec(QString::fromLatin1(session::kCreateSwarmPoses)) ||
+            !query.exec(QStringLiteral("UPDATE meta SET value = '%1' WHERE key = '%2'")
+                            .arg(session::kSchemaVersion)
+                            .arg(QLatin1String(session::kMetaSchemaVersion))))
+            return describeSqlError(query.lastError());
+    } else if (version != QString::number(session::kSchemaVersion)) {
         return QStringLiteral("it has schema version %1 and this station writes version %2")
             .arg(version)
             .arg(session::kSchemaVersion);
-    query.finish();
+    }
     if (!query.exec(QStringLiteral("SELECT (SELECT COALESCE(MAX(id), 0) FROM frames), "
                                    "MAX((SELECT COALESCE(MAX(slot), -1) FROM boards), "
                                    "(SELECT COALESCE(MAX(slot), -1) FROM frames), "

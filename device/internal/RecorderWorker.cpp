@@ -17,6 +17,9 @@
 #include <QSqlError>
 #include <QVariant>
 
+#include <array>
+#include <cmath>
+
 namespace reloki {
 
 namespace {
@@ -124,7 +127,10 @@ std::optional<QString> RecorderWorker::open(const QString &path, const RecorderO
         prepare(m_insertParameters, QStringLiteral("INSERT INTO parameters (host_us, slot, json) VALUES (?, ?, ?)")) &&
         prepare(m_insertMarker,
                 QStringLiteral("INSERT INTO markers (host_us, slot, kind, note, cell_index, true_range_m, "
-                               "pan_deg, tilt_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?)"));
+                               "pan_deg, tilt_deg) VALUES (?, ?, ?, ?, ?, ?, ?, ?)")) &&
+        prepare(m_insertSwarmPose,
+                QStringLiteral("INSERT INTO swarm_poses (host_us, reference_board_id, board_id, x_m, y_m, z_m, qw, qx,"
+                               " qy, qz, sigma_pos_m, status) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)"));
     const QString now = QDateTime::currentDateTimeUtc().toString(Qt::ISODateWithMs);
     const bool metaWritten = options.append
                                  ? writeMeta(session::kMetaResumedUtc, now)
@@ -498,6 +504,26 @@ bool RecorderWorker::writeItem(const RecorderMarkerItem &item, BatchCounts &coun
     return true;
 }
 
+bool RecorderWorker::writeItem(const RecorderSwarmPoseItem &item, BatchCounts &)
+{
+    const SwarmPose &pose = item.pose;
+    // A value the estimator did not have (NaN) is NULL, as SQLite stores it.
+    const auto real = [](double value) {
+        return std::isfinite(value) ? QVariant(value) : QVariant(QMetaType::fromType<double>());
+    };
+    m_insertSwarmPose.bindValue(0, static_cast<qint64>(std::llround(pose.hostTimeS * 1e6)));
+    m_insertSwarmPose.bindValue(1, static_cast<int>(pose.referenceBoardId));
+    m_insertSwarmPose.bindValue(2, static_cast<int>(pose.boardId));
+    const std::array<double, 8> reals{pose.positionM.x(),   pose.positionM.y(),   pose.positionM.z(),
+                                      pose.orientation.w(), pose.orientation.x(), pose.orientation.y(),
+                                      pose.orientation.z(), pose.sigmaPositionM};
+    int column = 3;
+    for (double value : reals)
+        m_insertSwarmPose.bindValue(column++, real(value));
+    m_insertSwarmPose.bindValue(column, QString::fromLatin1(swarmStatusName(pose.status)));
+    return run(m_insertSwarmPose);
+}
+
 bool RecorderWorker::writeMeta(const char *key, const QString &value)
 {
     m_insertMeta.bindValue(0, QString::fromLatin1(key));
@@ -538,8 +564,8 @@ void RecorderWorker::releaseStatements()
 {
     for (RowBatch *rows : {&m_frames, &m_measurements, &m_estimates})
         rows->reset();
-    for (QSqlQuery *query :
-         {&m_insertBoard, &m_updateBoard, &m_insertBoardInfo, &m_insertParameters, &m_insertMarker, &m_insertMeta})
+    for (QSqlQuery *query : {&m_insertBoard, &m_updateBoard, &m_insertBoardInfo, &m_insertParameters, &m_insertMarker,
+                             &m_insertSwarmPose, &m_insertMeta})
         *query = QSqlQuery();
 }
 

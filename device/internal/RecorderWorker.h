@@ -71,6 +71,7 @@ private:
     bool writeItem(const RecorderBoardItem &item, BatchCounts &counts);
     bool writeItem(const RecorderFrameItem &item, BatchCounts &counts);
     bool writeItem(const RecorderMarkerItem &item, BatchCounts &counts);
+    bool writeItem(const RecorderSwarmPoseItem &item, BatchCounts &counts);
     bool writeMeasurements(std::int64_t frameId, const proto::RppReport &rpp, const RecordedStationEstimate *station);
     bool writeEstimates(std::int64_t frameId, int slot, const BoardFrame &frame, const proto::RppReport &rpp,
                         const RecordedStationEstimate *station, BatchCounts &counts);
@@ -120,6 +121,7 @@ private:
     QSqlQuery m_insertBoardInfo;
     QSqlQuery m_insertParameters;
     QSqlQuery m_insertMarker;
+    QSqlQuery m_insertSwarmPose;
     QSqlQuery m_insertMeta;
 
     std::map<int, SlotState> m_slots;

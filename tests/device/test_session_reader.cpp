@@ -568,17 +568,17 @@ TEST(SessionReader, RefusesEveryFileThatIsNotAReadableRecordingNamingTheFileAndT
         {"no-tables",
          [](const QString &path, const QString &) { execOnFile(path, {QStringLiteral("PRAGMA user_version = 7")}); },
          "it has no tables"},
-        {"newer-schema", edited("UPDATE meta SET value = '3' WHERE key = 'schema_version'"),
-         "session schema version 3; this station reads versions 1 to 2"},
-        // A version-1 reading of a version-2 file: its measurements is a view.
+        {"newer-schema", edited("UPDATE meta SET value = '4' WHERE key = 'schema_version'"),
+         "session schema version 4; this station reads versions 1 to 3"},
+        // A version-1 reading of a newer file: its measurements is a view.
         {"older-version-newer-tables", edited("UPDATE meta SET value = '1' WHERE key = 'schema_version'"),
          "lacks the table measurements"},
         {"newer-schema-other-tables",
          [&](const QString &path, const QString &) {
              execOnFile(path, {QStringLiteral("CREATE TABLE meta (key TEXT PRIMARY KEY, value TEXT)"),
-                               QStringLiteral("INSERT INTO meta VALUES ('schema_version', '3')")});
+                               QStringLiteral("INSERT INTO meta VALUES ('schema_version', '4')")});
          },
-         "session schema version 3; this station reads versions 1 to 2"},
+         "session schema version 4; this station reads versions 1 to 3"},
         {"version-not-a-number", edited("UPDATE meta SET value = 'one' WHERE key = 'schema_version'"),
          "schema_version 'one' is not a number"},
         {"no-version", edited("DELETE FROM meta WHERE key = 'schema_version'"), "no schema_version"},

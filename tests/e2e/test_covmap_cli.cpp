@@ -27,17 +27,6 @@ namespace {
 constexpr int kTimeoutMs = 280'000;
 constexpr int kCoarseCells = 9 * 5 * 2; // pan -180..180 and tilt -90..90 in 45 deg steps, ranges 1.5 and 2.5 m
 
-QStringList readLines(const QString &path)
-{
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
-        return {};
-    QStringList lines = QString::fromUtf8(file.readAll()).split(QLatin1Char('\n'));
-    if (!lines.isEmpty() && lines.last().isEmpty())
-        lines.removeLast();
-    return lines;
-}
-
 /// A temporary folder with coarse sweeps of both arrays, made once.
 struct Sweeps {
     QTemporaryDir dir;

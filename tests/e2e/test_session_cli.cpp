@@ -24,17 +24,6 @@ namespace {
 
 constexpr int kTimeoutMs = 240'000;
 
-QStringList readLines(const QString &path)
-{
-    QFile file(path);
-    if (!file.open(QIODevice::ReadOnly))
-        return {};
-    QStringList lines = QString::fromUtf8(file.readAll()).split(QLatin1Char('\n'));
-    if (!lines.isEmpty() && lines.last().isEmpty())
-        lines.removeLast();
-    return lines;
-}
-
 QStringList withSource(const QStringList &lines, const QString &source)
 {
     QStringList kept{lines.value(0)};
@@ -415,7 +404,7 @@ TEST(SessionCli, UsageErrorsExitTwoAndSayWhatIsWrong)
         {{QStringLiteral("export"), session->path}, QStringLiteral("--csv OUT.csv is required")},
         {{QStringLiteral("export"), session->path, QStringLiteral("--csv"), out, QStringLiteral("--what"),
           QStringLiteral("everything")},
-         QStringLiteral("--what must be estimates, measurements or sweep, got 'everything'")},
+         QStringLiteral("--what must be estimates, measurements, sweep or swarm, got 'everything'")},
         {{QStringLiteral("export"), session->path, QStringLiteral("--csv"), session->file("no/such/folder/out.csv")},
          QStringLiteral("--csv: cannot create")},
         {{QStringLiteral("replay"), session->path}, QStringLiteral("--csv OUT.csv is required")},

@@ -5,6 +5,7 @@
 
 #include "ConfigFile.h"
 
+#include <QFile>
 #include <QProcess>
 #include <QString>
 #include <QStringList>
@@ -20,6 +21,19 @@ struct CliRun {
     QString out;
     QString err;
 };
+
+/// The lines of a text file the command wrote, without the last line's
+/// newline; none when it cannot be read.
+inline QStringList readLines(const QString &path)
+{
+    QFile file(path);
+    if (!file.open(QIODevice::ReadOnly))
+        return {};
+    QStringList lines = QString::fromUtf8(file.readAll()).split(QLatin1Char('\n'));
+    if (!lines.isEmpty() && lines.last().isEmpty())
+        lines.removeLast();
+    return lines;
+}
 
 /// `reloki ARGS` to the end (at most `timeoutMs`).
 inline CliRun runReloki(const QStringList &arguments, int timeoutMs = 30000)

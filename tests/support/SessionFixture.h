@@ -65,7 +65,7 @@ struct SessionFixtureOptions {
     /// handshake.
     bool boardInfoFrames = true;
     /// The layout written: the recorder's, or 1 (a file an older station
-    /// wrote, one measurements row per antenna).
+    /// wrote, one measurements row per antenna) or 2 (no swarm_poses).
     int schemaVersion = session::kSchemaVersion;
 };
 
@@ -144,10 +144,10 @@ inline std::string writeSessionFixture(const QString &path, const SessionFixture
         QSqlQuery query(db);
         query.exec(QStringLiteral("PRAGMA journal_mode=WAL"));
         const bool version1 = options.schemaVersion == 1;
-        for (const char *statement :
-             version1
-                 ? std::vector<const char *>(session::kCreateStatementsV1.begin(), session::kCreateStatementsV1.end())
-                 : std::vector<const char *>(session::kCreateStatements.begin(), session::kCreateStatements.end()))
+        const auto statements = [](const auto &list) { return std::vector<const char *>(list.begin(), list.end()); };
+        for (const char *statement : version1                     ? statements(session::kCreateStatementsV1)
+                                     : options.schemaVersion == 2 ? statements(session::kCreateStatementsV2)
+                                                                  : statements(session::kCreateStatements))
             if (!query.exec(QString::fromLatin1(statement)))
                 return query.lastError().text().toStdString();
         db.transaction();
