@@ -10,6 +10,7 @@ add_library(reloki_widgets STATIC
   NeighbourSelection.h NeighbourSelection.cpp
   NeighbourTableModel.h NeighbourTableModel.cpp
   NeighbourTable.h NeighbourTable.cpp
+  ColourChipDelegate.h ColourChipDelegate.cpp
   TimeChartView.h TimeChartView.cpp
   TraceSeries.h TraceSeries.cpp
   ReadableAxis.h ReadableAxis.cpp

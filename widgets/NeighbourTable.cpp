@@ -1,5 +1,6 @@
 #include "NeighbourTable.h"
 
+#include "ColourChipDelegate.h"
 #include "NeighbourTableModel.h"
 #include "TableStyle.h"
 
@@ -20,6 +21,7 @@ NeighbourTable::NeighbourTable(NeighbourSelection &selection, QWidget *parent)
     m_model->setObjectName(QStringLiteral("neighbourTableModel"));
     m_view->setObjectName(QStringLiteral("neighbourTableView"));
     m_view->setModel(m_model);
+    m_view->setItemDelegate(new ColourChipDelegate(m_view));
     m_view->setSelectionBehavior(QAbstractItemView::SelectRows);
     m_view->setSelectionMode(QAbstractItemView::SingleSelection);
     m_view->setAlternatingRowColors(true);

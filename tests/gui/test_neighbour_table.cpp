@@ -1,12 +1,14 @@
 // NeighbourTableModel and NeighbourTable: rows per neighbour from live
 // station snapshots, statuses, and the shared selection both ways.
 
+#include "ColourChipDelegate.h"
 #include "NeighbourTable.h"
 #include "NeighbourTableModel.h"
 #include "StationSamples.h"
 
 #include <QAbstractItemModelTester>
 #include <QHeaderView>
+#include <QImage>
 #include <QItemSelectionModel>
 #include <QSignalSpy>
 #include <QTableView>
@@ -39,6 +41,7 @@ private slots:
     void selectingARowSelectsTheNeighbour();
     void selectionFromElsewhereSelectsTheRow();
     void restoresHeaderSettings();
+    void drawsEachColourChipFromOneIconPaintAfterPaint();
 };
 
 void TestNeighbourTable::passesModelTesterWithLiveState()
@@ -262,6 +265,36 @@ void TestNeighbourTable::restoresHeaderSettings()
     QCOMPARE(other.view()->columnWidth(NeighbourTableModel::RangeColumn), 137);
     other.restoreSettings({}); // nothing saved: nothing changes, no crash
     QCOMPARE(other.view()->columnWidth(NeighbourTableModel::RangeColumn), 137);
+}
+
+void TestNeighbourTable::drawsEachColourChipFromOneIconPaintAfterPaint()
+{
+    // A new pixmap per paint would take a new entry of Qt's pixmap cache at
+    // every refresh: the chip is the same icon each time.
+    struct ExposedDelegate : ColourChipDelegate {
+        using ColourChipDelegate::initStyleOption;
+    };
+    NeighbourSelection selection;
+    NeighbourTable table(selection);
+    QVERIFY(qobject_cast<ColourChipDelegate *>(table.view()->itemDelegate()));
+    StationState state;
+    state.addSample(sampleAt(0, 1, kStartUs, 30.0, 10.0, 2.5));
+    table.refresh(state.snapshot(kStartUs, 0));
+    const QModelIndex chip = table.view()->model()->index(0, NeighbourTableModel::IdColumn);
+    const QColor colour = chip.data(Qt::DecorationRole).value<QColor>();
+    QVERIFY(colour.isValid());
+    ExposedDelegate delegate;
+    qint64 firstKey = 0;
+    for (int paint = 0; paint < 3; ++paint) {
+        QStyleOptionViewItem option;
+        option.decorationSize = QSize(16, 16);
+        delegate.initStyleOption(&option, chip);
+        QVERIFY(!option.icon.isNull());
+        if (paint == 0)
+            firstKey = option.icon.cacheKey();
+        QCOMPARE(option.icon.cacheKey(), firstKey);
+        QCOMPARE(option.icon.pixmap(QSize(16, 16)).toImage().pixelColor(8, 8), colour);
+    }
 }
 
 QTEST_MAIN(TestNeighbourTable)
