@@ -4,8 +4,7 @@
 #include "BearingEstimator.h"
 #include "EstimateCsv.h"
 #include "SessionSweep.h"
-
-#include <cmath>
+#include "SwarmCsv.h"
 
 namespace reloki {
 
@@ -40,13 +39,6 @@ std::optional<double> degrees(const std::optional<double> &radians)
     if (!radians)
         return std::nullopt;
     return radToDeg(*radians);
-}
-
-std::optional<double> finite(double value)
-{
-    if (!std::isfinite(value))
-        return std::nullopt;
-    return value;
 }
 
 } // namespace
@@ -124,23 +116,6 @@ std::string formatSweepCsv(const SessionMarker &marker)
     return line;
 }
 
-std::string formatSwarmPoseCsv(const SessionSwarmPose &row)
-{
-    const SwarmPose &pose = row.pose;
-    std::string line = formatHostTimeS(row.hostUs);
-    appendField(line, std::optional<int>(pose.boardId));
-    for (int axis = 0; axis < 3; ++axis)
-        appendField(line, finite(pose.positionM[axis]));
-    const bool oriented = pose.orientation.coeffs().allFinite() && pose.orientation.norm() > 0.0;
-    const YawPitchRoll angles = oriented ? yawPitchRollFromQuaternion(pose.orientation) : YawPitchRoll{};
-    for (double degrees : {angles.yawDeg, angles.pitchDeg, angles.rollDeg})
-        appendField(line, oriented ? std::optional<double>(degrees) : std::nullopt);
-    appendField(line, finite(pose.sigmaPositionM));
-    line += ',';
-    line += swarmStatusName(pose.status);
-    return line;
-}
-
 std::optional<SessionCsvExport> sessionCsvExportFromName(std::string_view name)
 {
     if (name == "estimates")
@@ -193,8 +168,8 @@ Result<qint64> exportSessionCsv(SessionReader &reader, SessionCsvExport kind,
         writeLine(std::string(kSweepReadingExportHeader));
         return exportSweepReadings(reader, writeLine);
     case SessionCsvExport::SwarmPoses:
-        writeLine(std::string(kSwarmExportHeader));
-        error = reader.forEachSwarmPose([&](const SessionSwarmPose &row) { return write(formatSwarmPoseCsv(row)); });
+        writeLine(std::string(kSwarmCsvHeader));
+        error = reader.forEachSwarmPose([&](const SessionSwarmPose &row) { return write(formatSwarmRow(row.pose)); });
         break;
     }
     if (error)

@@ -19,10 +19,6 @@ inline constexpr std::string_view kEstimateExportHeader =
     "host_time_s,device_time_us,board_id,neighbour_id,range_m,x_m,y_m,z_m,az_deg,el_deg,mask,status,source";
 /// One row per sweep cell marker.
 inline constexpr std::string_view kSweepExportHeader = "host_time_s,board_id,cell_index,true_range_m,pan_deg,tilt_deg";
-/// One row per board per swarm pose update, in the reference board's frame
-/// (yaw about z, then pitch about y, then roll about x).
-inline constexpr std::string_view kSwarmExportHeader =
-    "host_time_s,board_id,x_m,y_m,z_m,yaw_deg,pitch_deg,roll_deg,sigma_pos_m,status";
 /// One row per RPP report: the range, then per antenna n = 1..4 its I, Q,
 /// SFD angle, phase of arrival (phiN_deg, the column `reloki estimate`
 /// reads), first-path index and power and RX power.
@@ -37,15 +33,13 @@ std::string formatHostTimeS(qint64 hostUs);
 std::string formatEstimateCsv(const SessionEstimate &row);
 std::string formatMeasurementCsv(const SessionMeasurement &row);
 std::string formatSweepCsv(const SessionMarker &marker);
-/// An unplaced board's missing position, angles and sigma are empty fields.
-std::string formatSwarmPoseCsv(const SessionSwarmPose &row);
 
 /// The exports `reloki export --what` chooses among.
 enum class SessionCsvExport : std::uint8_t {
     Estimates,     ///< "estimates": kEstimateExportHeader, every estimate (board and station)
     Measurements,  ///< "measurements": measurementExportHeader(), every RPP report
     SweepReadings, ///< "sweep": kSweepReadingExportHeader, every estimate of a sweep reading with its cell's truth
-    SwarmPoses,    ///< "swarm": kSwarmExportHeader, every recorded swarm pose (none before schema version 3)
+    SwarmPoses,    ///< "swarm": the swarm CSV's columns (model/SwarmCsv.h), every recorded swarm pose
 };
 std::optional<SessionCsvExport> sessionCsvExportFromName(std::string_view name);
 /// What the rows are, for a summary: "estimates", "RPP measurements",

@@ -5,6 +5,7 @@
 #include "SessionFixture.h"
 #include "SessionReader.h"
 #include "SessionReaderCsv.h"
+#include "SwarmCsv.h"
 #include "SessionSchema.h"
 
 #include <QSqlDatabase>
@@ -164,7 +165,7 @@ TEST(SessionSwarmPoses, AVersionTwoFileReadsWithNoSwarmPoses)
         EXPECT_GT(summary->frames, 0);
     }
     EXPECT_TRUE(readPoses(path).empty());
-    EXPECT_EQ(exportedSwarm(path), std::vector<std::string>{std::string(kSwarmExportHeader)});
+    EXPECT_EQ(exportedSwarm(path), std::vector<std::string>{std::string(kSwarmCsvHeader)});
 }
 
 TEST(SessionSwarmPoses, AVersionTwoFileContinuedBecomesVersionThree)

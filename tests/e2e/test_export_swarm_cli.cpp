@@ -5,6 +5,7 @@
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 #include "SessionReaderCsv.h"
+#include "SwarmCsv.h"
 
 #include <QFile>
 #include <QTemporaryDir>
@@ -95,8 +96,8 @@ TEST(ExportSwarmCli, ARecordingWithoutSwarmPosesGivesTheHeaderAlone)
         const CliRun run = exportSwarm(path, out);
         ASSERT_EQ(run.exitCode, 0) << "version " << version << "\n" << describe(run);
         EXPECT_TRUE(run.out.contains(QStringLiteral("exported 0 swarm poses to "))) << describe(run);
-        EXPECT_EQ(readLines(out), QStringList{QString::fromLatin1(kSwarmExportHeader.data(),
-                                                                  static_cast<qsizetype>(kSwarmExportHeader.size()))})
+        EXPECT_EQ(readLines(out), QStringList{QString::fromLatin1(kSwarmCsvHeader.data(),
+                                                                  static_cast<qsizetype>(kSwarmCsvHeader.size()))})
             << "version " << version;
     }
 }
