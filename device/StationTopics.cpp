@@ -132,7 +132,7 @@ constexpr const char *kPairPhasesSchema = R"json({
         "type": "object",
         "properties": {
           "pair": {"type": "string", "description": "(2,1) and so on"},
-          "phase_difference_deg": {"type": "number", "description": "wrap(Phi_n - Phi_o + bias)"},
+          "phase_difference_deg": {"type": ["number", "null"], "description": "wrap(Phi_n - Phi_o + bias), degrees; null when not finite"},
           "state": {"type": "string", "enum": ["used", "masked_threshold", "masked_ambiguous"]}
         },
         "required": ["pair", "phase_difference_deg", "state"]
