@@ -32,6 +32,7 @@ add_executable(reloki
   ReplayCommand.cpp
   SimCommand.cpp
   SimOptions.h SimOptions.cpp
+  SwarmCommand.cpp
   SweepCommand.cpp
   TrackCommand.cpp
 )

@@ -71,6 +71,13 @@ int runReplayCommand(const QStringList &arguments);
 /// (docs/simulator.md).
 int runSimCommand(const QStringList &arguments);
 
+/// `reloki swarm --simulate [--seed N] [--duration S] [--agents N]
+/// [--reference BOARD] [--upright] [--csv OUT.csv] [--json]` or `reloki
+/// swarm FILE.db [...]`: every board's pose in the frame of a reference
+/// board from all boards' estimates of each other, against the simulator's
+/// truth when simulated (docs/swarm.md).
+int runSwarmCommand(const QStringList &arguments);
+
 /// `reloki sweep --simulate [--array rta|orthogonal] [--readings N]
 /// [--grid paper|coarse|between] [--seed N] --output FILE.db [--force]`: the
 /// simulator's pan/tilt sweep run as fast as the computer allows and

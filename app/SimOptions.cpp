@@ -43,6 +43,13 @@ QCommandLineOption SimOptions::seedOption()
                               QStringLiteral("N"), QStringLiteral("1"));
 }
 
+QCommandLineOption SimOptions::agentsOption()
+{
+    return QCommandLineOption(QStringLiteral("agents"),
+                              QStringLiteral("Boards in the paper scenario, the static receiver included (default 3)."),
+                              QStringLiteral("N"), QStringLiteral("3"));
+}
+
 QCommandLineOption SimOptions::arrayOption()
 {
     return QCommandLineOption(QStringLiteral("array"), QStringLiteral("The boards' antenna array (default rta)."),
@@ -52,10 +59,7 @@ QCommandLineOption SimOptions::arrayOption()
 SimOptions::SimOptions()
     : m_scenario(QStringLiteral("scenario"), QStringLiteral("paper-3agents (default) or sweep."),
                  QStringLiteral("paper-3agents|sweep"), QStringLiteral("paper-3agents")),
-      m_agents(QStringLiteral("agents"),
-               QStringLiteral("Boards in the paper scenario, the static receiver included (default 3)."),
-               QStringLiteral("N"), QStringLiteral("3")),
-      m_array(arrayOption()), m_seed(seedOption()),
+      m_agents(agentsOption()), m_array(arrayOption()), m_seed(seedOption()),
       m_boardSeed(QStringLiteral("board-seed"),
                   QStringLiteral("Seed of the boards themselves: their distortion field and cable delays (default: the "
                                  "--seed). Runs with another --seed and the same --board-seed are the same boards."),

@@ -27,9 +27,10 @@ class SimOptions {
 public:
     SimOptions();
 
-    /// --seed and --array as these options describe them, for a command
+    /// --seed, --agents and --array as these options describe them, for a command
     /// that passes them on to the scenario (`reloki sweep`, `reloki track`).
     static QCommandLineOption seedOption();
+    static QCommandLineOption agentsOption();
     static QCommandLineOption arrayOption();
 
     void addTo(QCommandLineParser &parser) const;

@@ -30,6 +30,7 @@ const char kUsage[] =
     "  record     record boards (or the simulated ones) to a session file\n"
     "  replay     run a session recording through the station's pipeline; its re-estimates as CSV\n"
     "  sim        serve a simulated board on a pseudo-terminal (sim --pty)\n"
+    "  swarm      place every board in one board's frame from their estimates of each other (simulated or recorded)\n"
     "  sweep      run the simulator's pan/tilt sweep as fast as possible into a session file\n"
     "  track      track the simulated paper scenario's neighbours and measure the filter against the truth\n"
     "\n"
@@ -52,6 +53,7 @@ const std::pair<const char *, int (*)(const QStringList &)> kCommands[] = {
     {"record", reloki::cli::runRecordCommand},
     {"replay", reloki::cli::runReplayCommand},
     {"sim", reloki::cli::runSimCommand},
+    {"swarm", reloki::cli::runSwarmCommand},
     {"sweep", reloki::cli::runSweepCommand},
     {"track", reloki::cli::runTrackCommand},
 };

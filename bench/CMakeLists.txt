@@ -18,6 +18,11 @@ add_executable(bench_covmap bench_covmap.cpp)
 target_link_libraries(bench_covmap PRIVATE reloki::model benchmark::benchmark)
 reloki_target_defaults(bench_covmap)
 
+# The swarm estimator with 16 boards at 20 RPP/s each (docs/swarm.md).
+add_executable(bench_swarm bench_swarm.cpp)
+target_link_libraries(bench_swarm PRIVATE reloki::model benchmark::benchmark)
+reloki_target_defaults(bench_swarm)
+
 # A recorded session for the replay comes from the tests' session writer;
 # the pipeline alone runs on the simulator's session in memory.
 add_executable(bench_replay bench_replay.cpp)
@@ -36,4 +41,6 @@ if(RELOKI_BUILD_TESTS)
   set_tests_properties(bench_estimator_smoke bench_decoder_smoke PROPERTIES LABELS bench TIMEOUT 120)
   add_test(NAME bench_covmap_smoke COMMAND bench_covmap --benchmark_min_time=0.01)
   set_tests_properties(bench_covmap_smoke PROPERTIES LABELS bench TIMEOUT 120)
+  add_test(NAME bench_swarm_smoke COMMAND bench_swarm --benchmark_min_time=0.01)
+  set_tests_properties(bench_swarm_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()

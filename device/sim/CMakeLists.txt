@@ -18,6 +18,7 @@ add_library(reloki_sim STATIC
   SimulatedSession.h SimulatedSession.cpp
   SimulatedSweepRecording.h SimulatedSweepRecording.cpp
   TrackingEvaluation.h TrackingEvaluation.cpp
+  SwarmEvaluation.h SwarmEvaluation.cpp
 )
 add_library(reloki::sim ALIAS reloki_sim)
 target_include_directories(reloki_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

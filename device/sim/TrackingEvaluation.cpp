@@ -31,6 +31,15 @@ struct NeighbourRun {
 
 } // namespace
 
+std::vector<proto::Message> calibrationWrites(const SimulatedBoard &board)
+{
+    const std::array<double, kPairCount> offsets = board.physics().pairOffsetsRad(board.config().receiver.carrier);
+    std::vector<proto::Message> writes;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        writes.emplace_back(proto::ParamSet{biasParameterName(pair), radToDeg(-offsets[pair])});
+    return writes;
+}
+
 /// The receiver, the station's pipeline on its port, and what was tracked.
 struct TrackingEvaluation::Receiver {
     explicit Receiver(const TrackingEvaluationSettings &s)
@@ -54,12 +63,8 @@ struct TrackingEvaluation::Receiver {
         if (!std::holds_alternative<proto::BoardInfo>(frame.frame.message))
             return;
         if (settings.calibrated) {
-            // What `reloki calibrate --write` leaves on a board: the
-            // per-pair biases that cancel its cable offsets.
-            const std::array<double, kPairCount> offsets =
-                board.physics().pairOffsetsRad(board.config().receiver.carrier);
-            for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                send(proto::ParamSet{biasParameterName(pair), radToDeg(-offsets[pair])});
+            for (const proto::Message &write : calibrationWrites(board))
+                send(write);
         }
         send(proto::ParamListRequest{});
     }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include "BoardEstimator.h"
+#include "Messages.h"
 #include "NeighbourTracker.h"
 #include "ScenarioConfig.h"
 #include "TrackComparison.h"
@@ -14,8 +15,14 @@
 
 namespace reloki::sim {
 
+class SimulatedBoard;
+
 /// The board's low-pass weight the comparison uses by default.
 inline constexpr double kDefaultLowpassAlpha = 0.3;
+
+/// What `reloki calibrate --write` leaves on a simulated board: the
+/// per-pair biases that cancel its cable offsets, as parameter writes.
+std::vector<proto::Message> calibrationWrites(const SimulatedBoard &board);
 
 /// How the paper scenario's receiver is tracked and compared (`reloki track`).
 struct TrackingEvaluationSettings {

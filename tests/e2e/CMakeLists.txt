@@ -65,6 +65,9 @@ reloki_cli_test(test_no_data_lost 300 reloki::device reloki::model Qt6::Sql)
 # `reloki track --simulate`: the tracker against the simulator's truth.
 reloki_cli_test(test_track_cli 200 reloki::model)
 
+# `reloki swarm`: the simulated swarm against the truth, a recording, bad input.
+reloki_cli_test(test_swarm_cli 300 reloki::model)
+
 # `reloki bench --quick`: every path measured, the JSON keys, bad options.
 reloki_cli_test(test_bench_cli 1300 reloki::device reloki::model)
 
