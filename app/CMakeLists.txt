@@ -17,7 +17,9 @@ add_executable(reloki
   Commands.h
   AccuracyCommand.cpp
   BenchCommand.cpp
+  BoardSources.h BoardSources.cpp
   BoardTask.h BoardTask.cpp
+  BridgeCommand.cpp
   CalibrateCommand.cpp
   CliRecording.h CliRecording.cpp
   ConfigCommand.cpp
@@ -37,7 +39,7 @@ add_executable(reloki
   TrackCommand.cpp
 )
 # chart_data: the chart decimation `reloki bench` measures; no Widgets or Charts.
-target_link_libraries(reloki PRIVATE reloki::cli_support reloki::measure reloki::chart_data reloki::model reloki::device reloki::sim Qt6::Core)
+target_link_libraries(reloki PRIVATE reloki::cli_support reloki::measure reloki::chart_data reloki::model reloki::device reloki::sim reloki::bridge Qt6::Core)
 reloki_qt_defaults(reloki)
 target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 

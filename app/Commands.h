@@ -17,6 +17,11 @@ int runAccuracyCommand(const QStringList &arguments);
 /// headless, with the budgets of docs/performance.md beside the figures.
 int runBenchCommand(const QStringList &arguments);
 
+/// `reloki bridge (--port PORT... | --simulate [sim options]) --foxglove
+/// [ADDR:]PORT [--duration S]`: the boards served live to Foxglove over the
+/// Foxglove WebSocket protocol (docs/foxglove.md).
+int runBridgeCommand(const QStringList &arguments);
+
 /// `reloki calibrate --port PORT [--readings N] [--write [--save]] ...`:
 /// per-pair bias and range-offset calibration from readings at known
 /// poses (a sweep's cell markers, or a fixed pose).

@@ -1,12 +1,10 @@
 #include "Commands.h"
 
+#include "BoardSources.h"
 #include "CliCommon.h"
 #include "CliRecording.h"
 #include "PipelineRecording.h"
 #include "RunLimit.h"
-#include "SerialLink.h"
-#include "SimLink.h"
-#include "SimOptions.h"
 
 #include <QCommandLineParser>
 
@@ -22,20 +20,14 @@ namespace {
 const QString kCommand = QStringLiteral("record");
 
 struct RecordSettings {
-    QStringList ports;
-    bool simulate = false;
-    std::optional<sim::SimLinkSettings> simulation; ///< set with --simulate
-    double durationS = 0.0;                         ///< 0: until SIGINT/SIGTERM
+    BoardSources boards;
+    double durationS = 0.0; ///< 0: until SIGINT/SIGTERM
     QString output;
     bool force = false;
 };
 
 CommandOptions<RecordSettings> recordOptions()
 {
-    const QCommandLineOption port =
-        makeOption("port", QStringLiteral("Serial port of a board (repeat the option for several boards)."), "PORT");
-    const QCommandLineOption simulate = simulateOption(
-        QStringLiteral("Record the in-process simulated boards of the scenario (every board, the receiver first)."));
     const QCommandLineOption duration =
         makeOption("duration", QStringLiteral("Stop after S seconds (default: until SIGINT/SIGTERM)."), "S");
 
@@ -44,17 +36,8 @@ CommandOptions<RecordSettings> recordOptions()
         QStringLiteral("Record every frame, measurement and estimate of the boards to one session file "
                        "(docs/file-formats.md), until --duration or SIGINT/SIGTERM. Prints a summary line at the "
                        "end."));
-    options.add({port, simulate}, [port, simulate](const QCommandLineParser &parser, RecordSettings &settings) {
-        settings.ports = parser.values(port);
-        settings.simulate = parser.isSet(simulate);
-        if (settings.simulate == !settings.ports.isEmpty())
-            return refuse(QStringLiteral("give either --port PORT (one or more) or --simulate"));
-        for (const QString &name : settings.ports) {
-            if (name.trimmed().isEmpty())
-                return refuse(QStringLiteral("--port needs a port name"));
-        }
-        return OptionCheck();
-    });
+    addBoardChoice(options, QStringLiteral("Record the in-process simulated boards of the scenario (every board, the "
+                                           "receiver first)."));
     options.add(duration, [duration](const QCommandLineParser &parser, RecordSettings &settings) -> OptionCheck {
         if (!parser.isSet(duration))
             return std::nullopt;
@@ -62,25 +45,7 @@ CommandOptions<RecordSettings> recordOptions()
                                           [](RecordSettings &s) -> double & { return s.durationS; })(parser, settings);
     });
     addRecordingFile(options);
-    addSimOptions(
-        options,
-        [](const SimOptions &simOptions, const QCommandLineParser &parser, RecordSettings &settings) -> OptionCheck {
-            if (!settings.simulate) {
-                if (const std::optional<std::string> given = simOptions.firstGiven(parser))
-                    return refuse(QString::fromStdString(*given) + QStringLiteral(" applies to --simulate only"));
-                return std::nullopt;
-            }
-            Result<sim::ScenarioConfig> scenario = simOptions.scenario(parser);
-            if (!scenario)
-                return refuse(scenario.error());
-            Result<sim::FaultConfig> faults = simOptions.faults(parser);
-            if (!faults)
-                return refuse(faults.error());
-            settings.simulation = sim::SimLinkSettings{};
-            settings.simulation->scenario = std::move(scenario).value();
-            settings.simulation->faults = std::move(faults).value();
-            return std::nullopt;
-        });
+    addBoardSimulation(options);
     return options;
 }
 
@@ -109,20 +74,8 @@ public:
             printRefusal(kCommand, *refusal);
             return false;
         }
-        if (m_settings.simulation) {
-            // The boards of the scenario as the station shows them.
-            sim::SimLinkSettings board = *m_settings.simulation;
-            for (const std::uint16_t id : board.scenario.stationBoards()) {
-                board.boardId = id;
-                m_recording.addBoard(std::make_unique<sim::SimLink>(board));
-            }
-        } else {
-            for (const QString &port : m_settings.ports) {
-                SerialLinkSettings link;
-                link.portName = port;
-                m_recording.addBoard(std::make_unique<SerialLink>(link));
-            }
-        }
+        for (std::unique_ptr<Link> &link : boardLinks(m_settings.boards))
+            m_recording.addBoard(std::move(link));
         m_limit.start();
         return true;
     }

@@ -17,6 +17,7 @@ const char kUsage[] =
     "commands:\n"
     "  accuracy   the bearing estimators on simulated readings beside the Cramer-Rao bound\n"
     "  bench      the station's hot paths measured headless, beside their budgets\n"
+    "  bridge     serve the boards (or the simulated ones) live to Foxglove over WebSocket\n"
     "  calibrate  per-pair bias and range-offset calibration at known poses (sweep or fixed)\n"
     "  config     read, write, apply and compare a board's parameters (get, set, apply, diff)\n"
     "  conform    check a board against the numbered requirements of docs/protocol.md\n"
@@ -40,6 +41,7 @@ const char kUsage[] =
 const std::pair<const char *, int (*)(const QStringList &)> kCommands[] = {
     {"accuracy", reloki::cli::runAccuracyCommand},
     {"bench", reloki::cli::runBenchCommand},
+    {"bridge", reloki::cli::runBridgeCommand},
     {"calibrate", reloki::cli::runCalibrateCommand},
     {"config", reloki::cli::runConfigCommand},
     {"conform", reloki::cli::runConformCommand},

@@ -1,6 +1,7 @@
 # bridge: the station's data served live to Foxglove over the Foxglove
 # WebSocket protocol (docs/foxglove.md). Qt Core and Qt WebSockets; no widgets.
 add_library(reloki_bridge STATIC
+  FoxgloveAddress.h FoxgloveAddress.cpp
   FoxgloveServer.h FoxgloveServer.cpp
   FoxgloveFeed.h FoxgloveFeed.cpp
 )

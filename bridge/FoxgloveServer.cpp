@@ -132,6 +132,7 @@ void FoxgloveServer::removeChannel(const std::string &topic)
     const std::uint32_t id = found->second;
     m_channelByTopic.erase(found);
     m_channels.erase(id);
+    m_latestByChannel.erase(id);
     const QString text = jsonText({{QStringLiteral("op"), QStringLiteral("unadvertise")},
                                    {QStringLiteral("channelIds"), QJsonArray{qint64(id)}}});
     for (auto &[socket, client] : m_clients) {
@@ -149,22 +150,30 @@ void FoxgloveServer::publish(const FoxgloveMessage &message)
     const auto channel = m_channelByTopic.find(message.topic);
     if (channel == m_channelByTopic.end())
         return;
+    if (message.payload.size() <= FoxgloveServerLimits::kLatestMessageBytes)
+        m_latestByChannel[channel->second] = message;
+    else
+        m_latestByChannel.erase(channel->second);
     for (auto &[socket, client] : m_clients) {
         const auto subscription = client->subscriptionByChannel.find(channel->second);
-        if (subscription == client->subscriptionByChannel.end())
-            continue;
-        // The budget counts what the client has not read yet: past it, the
-        // message is dropped rather than queued.
-        const qint64 size = qint64(message.payload.size()) + 13;
-        if (socket->bytesToWrite() + size > FoxgloveServerLimits::kClientBacklogBytes) {
-            ++client->dropped;
-            ++client->droppedUntold;
-            ++m_dropped;
-            continue;
-        }
-        socket->sendBinaryMessage(messageData(subscription->second, message.logTimeNs, message.payload));
-        ++m_sent;
+        if (subscription != client->subscriptionByChannel.end())
+            sendTo(*client, subscription->second, message);
     }
+}
+
+void FoxgloveServer::sendTo(Client &client, std::uint32_t subscriptionId, const FoxgloveMessage &message)
+{
+    // The budget counts what the client has not read yet: past it, the
+    // message is dropped rather than queued.
+    const qint64 size = qint64(message.payload.size()) + 13;
+    if (client.socket->bytesToWrite() + size > FoxgloveServerLimits::kClientBacklogBytes) {
+        ++client.dropped;
+        ++client.droppedUntold;
+        ++m_dropped;
+        return;
+    }
+    client.socket->sendBinaryMessage(messageData(subscriptionId, message.logTimeNs, message.payload));
+    ++m_sent;
 }
 
 void FoxgloveServer::onNewConnection()
@@ -279,6 +288,8 @@ void FoxgloveServer::subscribe(Client &client, const FoxgloveClientMessage &mess
         else {
             client.channelBySubscription[wanted.id] = wanted.channelId;
             client.subscriptionByChannel[wanted.channelId] = wanted.id;
+            if (const auto latest = m_latestByChannel.find(wanted.channelId); latest != m_latestByChannel.end())
+                sendTo(client, wanted.id, latest->second);
         }
     }
     if (!problems.isEmpty())

@@ -32,6 +32,10 @@ struct FoxgloveServerLimits {
     /// Malformed, oversized or binary messages a client may send before its
     /// connection is closed.
     static constexpr int kBadMessagesBeforeClose = 3;
+    /// A channel's latest message up to this size is kept and sent to a
+    /// client when it subscribes, so a board's info or last log line reaches
+    /// a client that connects later; one message per channel at most.
+    static constexpr std::size_t kLatestMessageBytes = 256 * 1024;
 };
 
 /// Serves channels to Foxglove clients over the Foxglove WebSocket
@@ -83,6 +87,9 @@ private:
     void unsubscribe(Client &client, const FoxgloveClientMessage &message);
     void refuseBadMessage(Client &client, const QString &problem);
     void tellDrops(Client &client);
+    /// Sends `message` on `subscriptionId` unless the client's backlog is full
+    /// (then counts it dropped).
+    void sendTo(Client &client, std::uint32_t subscriptionId, const FoxgloveMessage &message);
     void dropClient(QWebSocket *socket);
 
     std::unique_ptr<QWebSocketServer> m_server;
@@ -90,6 +97,7 @@ private:
     QString m_error;
     std::map<std::string, std::uint32_t> m_channelByTopic;
     std::map<std::uint32_t, FoxgloveChannel> m_channels;
+    std::map<std::uint32_t, FoxgloveMessage> m_latestByChannel;
     std::uint32_t m_nextChannelId = 1;
     std::map<QWebSocket *, std::unique_ptr<Client>> m_clients;
     std::uint64_t m_dropped = 0;

@@ -81,3 +81,9 @@ reloki_cli_test(test_correction_cli 900 reloki::sim reloki::device reloki::model
 # monitor, sweep, track): each ends within 2 s, its files closed cleanly;
 # a replay whose file fails as it starts ends with its error.
 reloki_cli_test(test_stop_signals 300 reloki::device Qt6::Sql)
+
+# `reloki bridge --simulate` served to the reference Foxglove WebSocket
+# client (tests/mcap/foxglove_live.mjs): every channel, every well-known
+# message validated, a client leaving mid-stream.
+reloki_cli_test(test_bridge_cli 300 reloki::model Qt6::Network)
+target_compile_definitions(test_bridge_cli PRIVATE RELOKI_MCAP_DIR="${CMAKE_SOURCE_DIR}/tests/mcap")

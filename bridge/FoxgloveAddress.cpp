@@ -1,0 +1,44 @@
+#include "FoxgloveAddress.h"
+
+namespace reloki {
+
+QString FoxgloveAddress::text() const
+{
+    const QString host = address.protocol() == QAbstractSocket::IPv6Protocol
+                             ? QLatin1Char('[') + address.toString() + QLatin1Char(']')
+                             : address.toString();
+    return host + QLatin1Char(':') + QString::number(port);
+}
+
+QString FoxgloveAddress::exposureWarning() const
+{
+    if (address.isLoopback())
+        return {};
+    return QStringLiteral("serving on %1, which is not loopback: anyone on that network can read the stream")
+        .arg(address.toString());
+}
+
+Result<FoxgloveAddress> parseFoxgloveAddress(const QString &text)
+{
+    FoxgloveAddress parsed;
+    QString portText = text;
+    if (const qsizetype colon = text.lastIndexOf(QLatin1Char(':')); colon >= 0) {
+        QString host = text.left(colon);
+        portText = text.mid(colon + 1);
+        if (host.startsWith(QLatin1Char('[')) && host.endsWith(QLatin1Char(']')))
+            host = host.mid(1, host.size() - 2);
+        if (host == QLatin1String("localhost"))
+            parsed.address = QHostAddress(QHostAddress::LocalHost);
+        else if (host.isEmpty() || !parsed.address.setAddress(host))
+            return Error{"\"" + host.toStdString() +
+                         "\" is not an IP address (give ADDR:PORT with a numeric address, e.g. 0.0.0.0:8765)"};
+    }
+    bool number = false;
+    const uint port = portText.toUInt(&number);
+    if (!number || port == 0 || port > 65535)
+        return Error{"\"" + portText.toStdString() + "\" is not a port from 1 to 65535"};
+    parsed.port = static_cast<quint16>(port);
+    return parsed;
+}
+
+} // namespace reloki
