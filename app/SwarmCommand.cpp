@@ -245,6 +245,7 @@ private:
 
     void finish()
     {
+        write(m_feed.finish());
         if (m_feed.observations() == 0 || !m_feed.referenceSeen()) {
             printError(kCommand, m_feed.observations() == 0
                                      ? QStringLiteral("%1 holds no estimate with a range and a bearing: nothing to "

@@ -26,6 +26,7 @@ std::vector<SwarmPose> SwarmFeed::add(const NeighbourSample &sample)
     // Samples of every board come interleaved; an update covers those before it.
     if (m_nextUpdateS && timeS >= *m_nextUpdateS) {
         poses = m_estimator.solve(*m_nextUpdateS);
+        m_lastUnsolvedS.reset();
         while (*m_nextUpdateS <= timeS)
             *m_nextUpdateS += m_settings.updateIntervalS;
     }
@@ -34,11 +35,21 @@ std::vector<SwarmPose> SwarmFeed::add(const NeighbourSample &sample)
             swarmObservationOf(sample, m_settings.rangeSigmaM, m_settings.bearingSigmaRad);
         observation && m_estimator.add(*observation)) {
         ++m_observations;
+        m_lastUnsolvedS = timeS;
         m_referenceSeen = m_referenceSeen || observation->observerId == reference || observation->targetId == reference;
         if (!m_nextUpdateS)
             m_nextUpdateS = timeS + m_settings.updateIntervalS;
     }
     return poses;
+}
+
+std::vector<SwarmPose> SwarmFeed::finish()
+{
+    if (!m_lastUnsolvedS)
+        return {};
+    const double timeS = *m_lastUnsolvedS;
+    m_lastUnsolvedS.reset();
+    return m_estimator.solve(timeS);
 }
 
 } // namespace reloki

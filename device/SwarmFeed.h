@@ -35,6 +35,10 @@ public:
     /// Takes a sample; the poses of the update it completes, else none.
     std::vector<SwarmPose> add(const NeighbourSample &sample);
 
+    /// At the end of the estimates: the update of those after the last
+    /// update (at the last one's time), else none.
+    std::vector<SwarmPose> finish();
+
     const SwarmFeedSettings &settings() const { return m_settings; }
     const SwarmEstimator &estimator() const { return m_estimator; }
     std::size_t observations() const { return m_observations; }
@@ -45,6 +49,7 @@ private:
     SwarmFeedSettings m_settings;
     SwarmEstimator m_estimator;
     std::optional<double> m_nextUpdateS;
+    std::optional<double> m_lastUnsolvedS; ///< the newest estimate no update has covered
     std::size_t m_observations = 0;
     bool m_referenceSeen = false;
 };

@@ -125,6 +125,23 @@ TEST(SwarmCli, ARecordingIsPlacedInItsFirstBoardsFrame)
     EXPECT_TRUE(unknown.err.contains(QStringLiteral("--reference 9"))) << describe(unknown);
 }
 
+TEST(SwarmCli, ARecordingWithNoEstimatesIsADataError)
+{
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString db = dir.filePath(QStringLiteral("empty.db"));
+    // Over before any board has booted: a session with no board and no estimate.
+    runReloki({QStringLiteral("record"), QStringLiteral("--simulate"), QStringLiteral("--duration"),
+               QStringLiteral("0.05"), QStringLiteral("--output"), db},
+              60'000);
+    ASSERT_TRUE(QFile::exists(db));
+    const QString csv = dir.filePath(QStringLiteral("swarm.csv"));
+    const CliRun run = swarm({db, QStringLiteral("--csv"), csv});
+    EXPECT_EQ(run.exitCode, 1) << describe(run);
+    EXPECT_TRUE(run.err.contains(QStringLiteral("nothing to place"))) << describe(run);
+    EXPECT_FALSE(QFile::exists(csv));
+}
+
 TEST(SwarmCli, AnUnknownReferenceBoardIsRefused)
 {
     const CliRun run = swarm({QStringLiteral("--simulate"), QStringLiteral("--reference"), QStringLiteral("7")});
