@@ -22,15 +22,11 @@ std::uint64_t microseconds(double seconds)
     return static_cast<std::uint64_t>(std::llround(std::max(seconds, 0.0) * 1e6));
 }
 
-/// `boardId`'s pose in `referenceId`'s board frame at `timeUs`.
+/// `boardId`'s pose in `referenceId`'s board frame at `timeUs`, as the simulator has it.
 SwarmTruth truthInFrameOf(const SimWorld &world, std::uint16_t referenceId, std::uint16_t boardId, std::uint64_t timeUs)
 {
-    const Pose reference = world.poseAt(referenceId, timeUs);
-    const Pose board = world.poseAt(boardId, timeUs);
-    const Eigen::Quaterniond referenceRotation(Eigen::AngleAxisd(reference.yawRad, Eigen::Vector3d::UnitZ()));
-    const Eigen::Quaterniond boardRotation(Eigen::AngleAxisd(board.yawRad, Eigen::Vector3d::UnitZ()));
-    return {referenceRotation.inverse() * (board.position - reference.position),
-            referenceRotation.inverse() * boardRotation};
+    const RelativePose truth = world.poseInFrameOf(referenceId, boardId, timeUs);
+    return {truth.position, truth.orientation};
 }
 
 double quantile(std::vector<double> values, double fraction)
