@@ -14,6 +14,7 @@ reloki_model_test(test_bearing_estimator)
 reloki_model_test(test_bias_calibration)
 reloki_model_test(test_bias_calibration_collector)
 reloki_model_test(test_estimate_csv)
+reloki_model_test(test_foxglove_client_message)
 reloki_model_test(test_array_file)
 # Outputs that never destroy data: inputs, devices, FIFOs, a full disk.
 reloki_model_test(test_output_file)
