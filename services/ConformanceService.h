@@ -51,7 +51,7 @@ signals:
 
 private:
     /// Pipeline thread: the check's thread and link, made and started.
-    void launch(Pipeline &pipeline, int slot, const ConformanceOptions &options,
+    void launch(Pipeline &pipeline, int slot, const ConformanceOptions &requested,
                 std::shared_ptr<std::atomic<bool>> stop);
     /// Pipeline thread, at shutdown: ends a running check as if its port
     /// went away and waits for its thread (bounded).
