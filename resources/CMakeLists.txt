@@ -26,6 +26,10 @@ install(FILES packaging/70-reloki-boards.rules
   DESTINATION lib/udev/rules.d)
 install(FILES packaging/copyright
   DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# The Foxglove layout on the station's channels (docs/foxglove.md), for
+# Foxglove's Layouts > Import from file.
+install(FILES foxglove-layout.json
+  DESTINATION ${CMAKE_INSTALL_DATADIR}/reloki-station)
 
 # The man pages from the programs' own --help and --version, and the
 # changelog compressed as Debian wants it; built by scripts/package (not
