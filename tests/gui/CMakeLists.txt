@@ -167,6 +167,11 @@ reloki_gui_test(test_station_connections LABEL gui TIMEOUT 240
 target_compile_definitions(test_station_connections PRIVATE RELOKI_CLI="$<TARGET_FILE:reloki>")
 add_dependencies(test_station_connections reloki)
 target_link_libraries(test_station_connections PRIVATE util)
+# Alone: it closes a board's pseudo-terminal and watches its row go
+# "reconnecting" on the old path; a test beside it that opens a terminal
+# then may be given that path's number, and the row would reconnect to
+# that other test's board.
+set_tests_properties(test_station_connections PROPERTIES RUN_SERIAL TRUE)
 
 # Tools > Board conformance… on boards served by `reloki sim --pty`.
 reloki_gui_test(test_board_conformance LABEL gui TIMEOUT 300
