@@ -3,6 +3,7 @@
 #include "CliCommon.h"
 #include "Commands.h"
 #include "CommandOptions.h"
+#include "ReplayLink.h"
 #include "SessionMcapExport.h"
 #include "SessionReader.h"
 #include "SessionReaderCsv.h"
@@ -142,6 +143,19 @@ Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, 
         for (const std::string &detail : details)
             std::fprintf(stderr, "  %s\n", detail.c_str());
     return *problem;
+}
+
+std::unique_ptr<ReplayClock> openReplayClock(const QString &path, const QString &command, bool verbose)
+{
+    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(path, command, verbose);
+    if (!reader)
+        return nullptr;
+    Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::create(std::move(reader).value());
+    if (!clock) {
+        printError(command, QString::fromStdString(clock.error()));
+        return nullptr;
+    }
+    return std::move(clock).value();
 }
 
 std::optional<int> CsvOutput::open(const QString &command, const QString &option, const QString &path,

@@ -14,6 +14,10 @@
 
 class QCommandLineParser;
 
+namespace reloki {
+class ReplayClock;
+}
+
 namespace reloki::cli {
 
 // What the session commands (info, export, replay, covmap, correction) share.
@@ -29,6 +33,11 @@ OptionCheck readRecordingArgument(const QCommandLineParser &parser, QString &rec
 /// only the one-line error, which says that --verbose lists them).
 Result<std::unique_ptr<SessionReader>> openIntactRecording(const QString &path, const QString &command,
                                                            bool verbose = false);
+
+/// openIntactRecording, then the clock that replays it (the commands that
+/// run a recording through the pipeline); on a problem reports it and
+/// returns nullptr.
+std::unique_ptr<ReplayClock> openReplayClock(const QString &path, const QString &command, bool verbose = false);
 
 /// A CSV output, an OutputFile (written whole or not at all; "-" is
 /// stdout) that is none of `inputs`.

@@ -167,18 +167,13 @@ private:
 
 int runReplay(const ReplaySetup &setup)
 {
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(setup.recording, kCommand, setup.verbose);
-    if (!reader)
+    std::unique_ptr<ReplayClock> clock = openReplayClock(setup.recording, kCommand, setup.verbose);
+    if (!clock)
         return ExitDataError;
-    Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::create(std::move(reader).value());
-    if (!clock) {
-        printError(kCommand, QString::fromStdString(clock.error()));
-        return ExitDataError;
-    }
     CsvOutput output;
     if (const std::optional<int> code = output.open(kCommand, QStringLiteral("--csv"), setup.output, setup.inputs))
         return *code;
-    ReplayPrinter replay(std::move(clock).value(), output, installStopSignalHandlers());
+    ReplayPrinter replay(std::move(clock), output, installStopSignalHandlers());
     if (const std::optional<QString> problem = replay.start(setup)) {
         printError(kCommand, *problem);
         return ExitUsageError;

@@ -288,16 +288,11 @@ private:
 
 int runRecorded(const SwarmSettings &settings, CsvOutput &output)
 {
-    Result<std::unique_ptr<SessionReader>> reader = openIntactRecording(settings.recording, kCommand);
-    if (!reader)
+    std::unique_ptr<ReplayClock> clock = openReplayClock(settings.recording, kCommand);
+    if (!clock)
         return ExitDataError;
-    Result<std::unique_ptr<ReplayClock>> clock = ReplayClock::create(std::move(reader).value());
-    if (!clock) {
-        printError(kCommand, QString::fromStdString(clock.error()));
-        return ExitDataError;
-    }
     std::vector<std::uint16_t> ids;
-    for (const SessionBoard &board : (*clock)->boards()) {
+    for (const SessionBoard &board : clock->boards()) {
         if (board.boardId)
             ids.push_back(static_cast<std::uint16_t>(*board.boardId));
     }
@@ -313,7 +308,7 @@ int runRecorded(const SwarmSettings &settings, CsvOutput &output)
                                  .arg(settings.recording, boardList(ids)));
         return ExitUsageError;
     }
-    SwarmReplay replay(std::move(clock).value(), settings, reference, output, installStopSignalHandlers());
+    SwarmReplay replay(std::move(clock), settings, reference, output, installStopSignalHandlers());
     if (const std::optional<QString> problem = replay.start()) {
         printError(kCommand, *problem);
         return ExitDataError;
