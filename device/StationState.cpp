@@ -5,10 +5,22 @@
 #include <QByteArray>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <optional>
 
 namespace reloki {
+
+namespace {
+/// The span of fixed host time a trail keeps one point of: fixed, so a kept
+/// point stays kept from one snapshot to the next and the trail does not
+/// shimmer.
+qint64 trailSpanOf(qint64 hostTimeUs, qint64 spacingUs)
+{
+    const qint64 spacing = std::max<qint64>(1, spacingUs);
+    return hostTimeUs / spacing - (hostTimeUs % spacing < 0);
+}
+} // namespace
 
 StationState::StationState() : StationState(Limits{}) {}
 
@@ -87,9 +99,76 @@ void StationState::rewind(qint64 hostUs)
                                        [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; }),
                       samples.end());
     }
+    if (m_swarm) {
+        for (auto &[boardId, trail] : m_swarm->trails)
+            std::erase_if(trail, [hostUs](const SwarmTrailPoint &point) { return point.hostTimeUs >= hostUs; });
+        if (static_cast<double>(hostUs) / 1e6 <= m_swarm->latest.updatedHostS) {
+            m_swarm->latest.poses.clear();
+            m_swarm->latest.updatedHostS = 0.0;
+        }
+    }
     ++m_rewinds;
     m_rewoundToUs = hostUs;
     ++m_version;
+}
+
+void StationState::setSwarm(std::optional<std::uint16_t> referenceBoardId, bool upright)
+{
+    const std::lock_guard lock(m_mutex);
+    m_swarm.reset();
+    if (referenceBoardId) {
+        m_swarm.emplace();
+        m_swarm->latest.referenceBoardId = *referenceBoardId;
+        m_swarm->latest.upright = upright;
+    }
+    ++m_version;
+}
+
+void StationState::addSwarmUpdate(const std::vector<SwarmPose> &poses)
+{
+    const std::lock_guard lock(m_mutex);
+    if (!m_swarm || poses.empty())
+        return;
+    m_swarm->latest.poses = poses;
+    m_swarm->latest.updatedHostS = poses.front().hostTimeS;
+    addSwarmTrailPoints(*m_swarm, poses);
+    ++m_version;
+}
+
+void StationState::addSwarmTrailPoints(SwarmFrame &frame, const std::vector<SwarmPose> &poses)
+{
+    const auto hostUs = static_cast<qint64>(std::llround(poses.front().hostTimeS * 1e6));
+    for (const SwarmPose &pose : poses)
+        if (pose.status != SwarmStatus::Unplaced)
+            frame.trails[pose.boardId].push_back({hostUs, pose.positionM});
+    for (auto it = frame.trails.begin(); it != frame.trails.end();) {
+        auto &trail = it->second;
+        while (!trail.empty() && (trail.size() > m_limits.maxSamplesPerNeighbour ||
+                                  trail.front().hostTimeUs < hostUs - m_limits.retentionUs))
+            trail.pop_front();
+        it = trail.empty() ? frame.trails.erase(it) : std::next(it);
+    }
+}
+
+SwarmView StationState::swarmView(const SwarmFrame &frame, qint64 nowUs, qint64 trailUs) const
+{
+    SwarmView view = frame.latest;
+    for (const auto &[boardId, points] : frame.trails) {
+        SwarmTrail trail{boardId, {}};
+        std::optional<qint64> lastSpan;
+        for (auto it = points.rbegin(); it != points.rend() && it->hostTimeUs >= nowUs - trailUs; ++it) {
+            const qint64 span = trailSpanOf(it->hostTimeUs, m_limits.trailSpacingUs);
+            if (lastSpan == span)
+                continue;
+            lastSpan = span;
+            trail.positionsM.push_back(it->positionM);
+        }
+        if (trail.positionsM.empty())
+            continue;
+        std::reverse(trail.positionsM.begin(), trail.positionsM.end());
+        view.trails.push_back(std::move(trail));
+    }
+    return view;
 }
 
 void StationState::trim(Track &track, qint64 nowUs)
@@ -122,17 +201,14 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
         const qint64 rateFrom = nowUs - m_limits.rateWindowUs;
         const qint64 trailFrom = nowUs - trailUs;
         std::size_t inWindow = 0;
-        // Spans of fixed host time, so a kept sample stays kept from one
-        // snapshot to the next and the trail does not shimmer.
         std::optional<qint64> lastSpan;
-        const qint64 spacing = std::max<qint64>(1, m_limits.trailSpacingUs);
         for (auto it = track.samples.rbegin();
              it != track.samples.rend() && it->hostTimeUs >= std::min(rateFrom, trailFrom); ++it) {
             if (it->hostTimeUs >= rateFrom)
                 ++inWindow;
             if (it->hostTimeUs < trailFrom || !it->hasBearing())
                 continue;
-            const qint64 span = it->hostTimeUs / spacing - (it->hostTimeUs % spacing < 0);
+            const qint64 span = trailSpanOf(it->hostTimeUs, m_limits.trailSpacingUs);
             if (lastSpan == span)
                 continue;
             lastSpan = span;
@@ -151,6 +227,8 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
     snapshot.messages.reserve(m_messages.size());
     for (const auto &[key, stats] : m_messages)
         snapshot.messages.push_back(stats);
+    if (m_swarm)
+        snapshot.swarm = swarmView(*m_swarm, nowUs, trailUs);
     return snapshot;
 }
 

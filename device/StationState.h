@@ -4,6 +4,7 @@
 #include "FrameDecoder.h"
 #include "Messages.h"
 #include "NeighbourSample.h"
+#include "SwarmPose.h"
 
 #include <QString>
 
@@ -74,6 +75,27 @@ struct MessageTypeStats {
     QString lastHex;            ///< the last frame's bytes, as sent (re-encoded from the decoded message)
 };
 
+/// A board's path in the swarm frame.
+struct SwarmTrail {
+    std::uint16_t boardId = 0;
+    /// Oldest first, in the reference board's frame, bounded like the
+    /// neighbours' trails (by age and by spacing).
+    std::vector<Eigen::Vector3d> positionsM;
+};
+
+/// The swarm frame as the views show it: every board's pose in the frame
+/// of a reference board.
+struct SwarmView {
+    std::uint16_t referenceBoardId = 0;
+    bool upright = false;
+    double updatedHostS = 0.0; ///< host time of the newest update (0: none yet)
+    /// The newest update: one per board known (ok, underdetermined or
+    /// unplaced), the reference board included.
+    std::vector<SwarmPose> poses;
+    /// One per board that had a position (ok or underdetermined) within the trail's span.
+    std::vector<SwarmTrail> trails;
+};
+
 struct StationSnapshot {
     qint64 takenHostUs = 0;
     std::uint64_t version = 0; ///< grows with every change
@@ -86,6 +108,8 @@ struct StationSnapshot {
     std::vector<NeighbourView> neighbours;
     std::vector<StationLogEntry> logs; ///< the most recent, oldest first
     std::vector<MessageTypeStats> messages;
+    /// Set while the swarm frame is on.
+    std::optional<SwarmView> swarm;
 
     /// The board in `slot`, or nullptr.
     const BoardView *board(int slot) const
@@ -129,6 +153,13 @@ public:
     /// A replay went back to `hostUs`: every sample from then on is dropped,
     /// so the history again ends where the replay is.
     void rewind(qint64 hostUs);
+    /// The swarm frame on, in the frame of `referenceBoardId` (with every
+    /// board upright or not), or off (nullopt). Either way the poses and
+    /// trails so far are dropped.
+    void setSwarm(std::optional<std::uint16_t> referenceBoardId, bool upright = false);
+    /// One update's poses (SwarmFeed); ignored while the swarm frame is off
+    /// and when empty.
+    void addSwarmUpdate(const std::vector<SwarmPose> &poses);
     const Limits &limits() const { return m_limits; }
 
     /// Trails hold samples newer than `trailUs` before `nowUs`.
@@ -142,6 +173,16 @@ private:
         std::uint64_t total = 0;
     };
     void trim(Track &track, qint64 nowUs);
+    struct SwarmTrailPoint {
+        qint64 hostTimeUs;
+        Eigen::Vector3d positionM;
+    };
+    struct SwarmFrame {
+        SwarmView latest; ///< its trails empty: they are built per snapshot
+        std::map<std::uint16_t, std::deque<SwarmTrailPoint>> trails;
+    };
+    void addSwarmTrailPoints(SwarmFrame &frame, const std::vector<SwarmPose> &poses);
+    SwarmView swarmView(const SwarmFrame &frame, qint64 nowUs, qint64 trailUs) const;
 
     Limits m_limits;
     mutable std::mutex m_mutex;
@@ -152,6 +193,7 @@ private:
     std::uint64_t m_version = 0;
     std::uint64_t m_rewinds = 0;
     qint64 m_rewoundToUs = 0;
+    std::optional<SwarmFrame> m_swarm;
 };
 
 } // namespace reloki
