@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <QColor>
+#include <QtGlobal>
 
 #include <cstdint>
 #include <optional>
@@ -16,6 +17,10 @@ struct NeighbourMarker {
     struct TrailPoint {
         Eigen::Vector3d position = Eigen::Vector3d::Zero();
         double ageS = 0.0; ///< seconds before the snapshot
+        /// When it was measured (host us); 0 when unknown. Trails with
+        /// times are decimated incrementally: only points newer than the
+        /// last kept one are looked at.
+        qint64 hostTimeUs = 0;
     };
 
     int slot = 0; ///< the receiving board

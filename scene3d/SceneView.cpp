@@ -113,6 +113,7 @@ struct SceneView::Private {
     // Set when no context could be made: the view paints its background.
     bool glFailed = false;
     bool frameDirty = true;
+    std::uint64_t renders = 0;
     double pixelScale = 0.0;
 };
 
@@ -266,22 +267,30 @@ std::size_t SceneView::coverageCellCount() const { return m_d->coverage.cellCoun
 
 void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
 {
-    m_d->neighbours.setMarkers(markers);
+    bool changed = m_d->neighbours.setMarkers(markers);
     if (m_d->hovered && !m_d->neighbours.marker(*m_d->hovered))
         m_d->hovered.reset();
     // The numbers under the cursor follow the data, not only the mouse.
-    if (m_d->hovered) {
-        m_d->hover->SetInput(hoverTextFor(*m_d->neighbours.marker(*m_d->hovered)).c_str());
-        m_d->hover->SetVisibility(true);
-    } else {
-        m_d->hover->SetVisibility(false);
+    const std::string hover = m_d->hovered ? hoverTextFor(*m_d->neighbours.marker(*m_d->hovered)) : std::string();
+    const char *shown = m_d->hover->GetInput();
+    if (bool(m_d->hover->GetVisibility()) != m_d->hovered.has_value() ||
+        (m_d->hovered && hover != (shown ? shown : ""))) {
+        m_d->hover->SetInput(hover.c_str());
+        m_d->hover->SetVisibility(m_d->hovered.has_value());
+        changed = true;
     }
-    redraw();
+    // An unchanged scene is not rendered again: the last frame is painted.
+    if (changed)
+        redraw();
 }
 
 void SceneView::setCaption(const QString &text)
 {
-    m_d->caption->SetInput(text.toStdString().c_str());
+    const std::string caption = text.toStdString();
+    const char *shown = m_d->caption->GetInput();
+    if (caption == (shown ? shown : "") && bool(m_d->caption->GetVisibility()) == !text.isEmpty())
+        return;
+    m_d->caption->SetInput(caption.c_str());
     m_d->caption->SetVisibility(!text.isEmpty());
     redraw();
 }
@@ -383,6 +392,16 @@ void SceneView::updateHover()
 double SceneView::arrayDisplayScale() const { return m_d->array.displayScale(); }
 
 int SceneView::multiSamples() const { return m_d->window->GetMultiSamples(); }
+
+SceneView::DrawStats SceneView::drawStats() const
+{
+    DrawStats stats;
+    stats.renders = m_d->renders;
+    stats.trailPointsDrawn = m_d->neighbours.trailPointsDrawn();
+    stats.trailPointCapacity = m_d->neighbours.trailPointCapacity();
+    stats.frameBits = m_d->frameImage.constBits();
+    return stats;
+}
 
 QString SceneView::rendererName() const { return m_d->gl.rendererName(); }
 
@@ -514,6 +533,7 @@ void SceneView::renderFrame()
     const int *size = m_d->window->GetSize();
     const QSize pixels(size[0], size[1]);
     m_d->gl.bindFramebuffer(pixels);
+    m_d->neighbours.prepareFrame();
     m_d->renderer->ResetCameraClippingRange();
     m_d->captions.apply(pixels.width(), pixels.height(), m_d->window->GetDPI(), devicePixelRatioF());
     // VTK caches GL state and Qt changes it behind VTK's back (not least
@@ -524,8 +544,10 @@ void SceneView::renderFrame()
     state->Push();
     m_d->window->Render();
     state->Pop();
-    m_d->frameImage = m_d->gl.readFrame(devicePixelRatioF());
+    // Into the image the last frame was read into: no allocation per frame.
+    m_d->gl.readFrame(m_d->frameImage, devicePixelRatioF());
     m_d->frameDirty = false;
+    ++m_d->renders;
 }
 
 QImage SceneView::grabFramebuffer()

@@ -9,6 +9,7 @@
 #include <QString>
 #include <QWidget>
 
+#include <cstdint>
 #include <memory>
 #include <optional>
 #include <vector>
@@ -100,6 +101,14 @@ public:
     /// The samples per pixel the view draws with: 4, or none on a software
     /// rasteriser, where each sample costs CPU time.
     int multiSamples() const;
+    /// What the view did, for tests and benchmarks to count.
+    struct DrawStats {
+        std::uint64_t renders = 0;          ///< frames VTK rendered
+        std::size_t trailPointsDrawn = 0;   ///< after decimation to the pixels
+        std::size_t trailPointCapacity = 0; ///< what the trail arrays hold allocated
+        const void *frameBits = nullptr;    ///< the pixels the frames are read back into
+    };
+    DrawStats drawStats() const;
     /// The OpenGL renderer the view draws with (GL_RENDERER, e.g.
     /// "llvmpipe (LLVM 15.0.6, 256 bits)"); empty before the first frame or
     /// when no context could be made.

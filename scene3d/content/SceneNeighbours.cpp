@@ -79,7 +79,7 @@ std::vector<NeighbourMarker> SceneNeighbours::markers(const StationSnapshot &sna
             const Eigen::Vector3d &position = trailPosition(point);
             if (!finite(position))
                 continue;
-            marker.trail.push_back({position, std::max(0.0, double(now - point.hostTimeUs) / 1e6)});
+            marker.trail.push_back({position, std::max(0.0, double(now - point.hostTimeUs) / 1e6), point.hostTimeUs});
         }
         markers.push_back(std::move(marker));
     }

@@ -10,16 +10,20 @@
 #include <vtkSmartPointer.h>
 
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
 class vtkActor;
+class vtkCellArray;
 class vtkCellPicker;
+class vtkPoints;
 class vtkPolyData;
 class vtkRenderer;
 class vtkSphereSource;
+class vtkUnsignedCharArray;
 
 namespace reloki {
 
@@ -27,8 +31,14 @@ namespace reloki {
 /// its id beside it, a trail fading with age (a per-vertex colour ramp
 /// towards the background), stale neighbours translucent, the selected one
 /// inside a white halo, and, when the marker carries a covariance, its
-/// 95 % ellipsoid as a wireframe in the neighbour's colour. Actors are kept per neighbour and updated in place,
-/// so a 30 Hz refresh allocates only the trail points; all trails are one actor.
+/// 95 % ellipsoid as a wireframe in the neighbour's colour. Actors are kept per neighbour and updated in place;
+/// all trails are one actor, whose arrays are refilled in place.
+///
+/// A trail keeps only the points a pixel apart at the current camera (a
+/// point within a pixel of the previous kept one adds nothing to the line):
+/// a trail with times is decimated incrementally, so a refresh looks only at
+/// the points newer than its last kept one, and again from its start only
+/// when the camera or the view's size changed.
 ///
 /// The ids are not VTK text: a vtkTextActor that moves renders its text
 /// afresh every frame, and 16 moving labels cost about 10 ms a frame on a
@@ -56,8 +66,16 @@ public:
     NeighbourLayer &operator=(const NeighbourLayer &) = delete;
 
     void addTo(vtkRenderer *renderer);
-    void setMarkers(const std::vector<NeighbourMarker> &markers);
+    /// Whether anything drawn changed (what only hovering shows aside).
+    bool setMarkers(const std::vector<NeighbourMarker> &markers);
     void setPixelScale(double scale);
+    /// Before a frame: decimates the trails afresh when the camera or the
+    /// viewport changed since they were decimated.
+    void prepareFrame();
+    /// The trail points drawn (every trail's kept points and its end at the
+    /// marker), and how many the trail arrays can hold without growing.
+    std::size_t trailPointsDrawn() const;
+    std::size_t trailPointCapacity() const;
 
     /// The neighbour under display pixel (x, y) (VTK's origin, bottom left),
     /// found by a software ray cast against the marker spheres.
@@ -69,8 +87,22 @@ public:
 
 private:
     struct Entry;
+    /// What a pixel is at the camera: decimation is redone when it changes.
+    struct PixelView {
+        double camera[3]{0.0, 0.0, 0.0};
+        double viewAngleDeg = 0.0;
+        double parallelScale = 0.0;
+        bool parallel = false;
+        int heightPx = 0;
+        bool operator==(const PixelView &other) const;
+        /// The length of one pixel at `at` (metres).
+        double pixelAt(const Eigen::Vector3d &at) const;
+    };
+    PixelView currentPixelView() const;
+    std::unique_ptr<Entry> makeEntry();
     void updateEntry(Entry &entry, const NeighbourMarker &marker);
     void updateEllipsoid(Entry &entry, const NeighbourMarker &marker, const double (&rgb)[3]);
+    void decimateTrail(Entry &entry, const NeighbourMarker &marker, bool afresh);
     void updateTrails();
 
     vtkRenderer *m_renderer = nullptr;
@@ -80,6 +112,10 @@ private:
     vtkNew<vtkCellPicker> m_picker;
     vtkNew<vtkActor> m_trails;
     vtkNew<vtkPolyData> m_trailData;
+    vtkNew<vtkPoints> m_trailPoints;
+    vtkNew<vtkUnsignedCharArray> m_trailColours;
+    vtkNew<vtkCellArray> m_trailLines;
+    PixelView m_pixelView;
     std::map<Key, std::unique_ptr<Entry>> m_entries;
     std::vector<NeighbourMarker> m_markers;
     double m_pixelScale = 1.0;

@@ -11,6 +11,8 @@
 #include <QOpenGLFunctions>
 #include <QSurfaceFormat>
 
+#include <cstring>
+
 Q_DECLARE_LOGGING_CATEGORY(lcScene3d)
 
 namespace reloki {
@@ -123,13 +125,28 @@ void OffscreenGlTarget::bindFramebuffer(const QSize &pixels)
     m_framebuffer->bind();
 }
 
-QImage OffscreenGlTarget::readFrame(double devicePixelRatio)
+void OffscreenGlTarget::readFrame(QImage &frame, double devicePixelRatio)
 {
-    // Read back in Qt's row order (GL counts rows from the bottom).
-    QImage frame = m_framebuffer->toImage(true);
+    const QSize size = m_framebuffer->size();
+    // Opaque (the background is), so painting it is a copy, not a blend.
+    if (frame.size() != size || frame.format() != QImage::Format_RGB32)
+        frame = QImage(size, QImage::Format_RGB32);
     frame.setDevicePixelRatio(devicePixelRatio);
+    QOpenGLFunctions *gl = m_context->functions();
+    gl->glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    // BGRA as 32-bit words is RGB32's 0xAARRGGBB on any byte order.
+    gl->glReadPixels(0, 0, size.width(), size.height(), GL_BGRA, GL_UNSIGNED_INT_8_8_8_8_REV, frame.bits());
     m_framebuffer->release();
-    return frame;
+    // GL counts rows from the bottom: swapped in place into Qt's order.
+    const auto rowBytes = static_cast<std::size_t>(frame.bytesPerLine());
+    m_row.resize(rowBytes);
+    for (int top = 0, bottom = size.height() - 1; top < bottom; ++top, --bottom) {
+        uchar *upper = frame.scanLine(top);
+        uchar *lower = frame.scanLine(bottom);
+        std::memcpy(m_row.data(), upper, rowBytes);
+        std::memcpy(upper, lower, rowBytes);
+        std::memcpy(lower, m_row.data(), rowBytes);
+    }
 }
 
 void OffscreenGlTarget::releaseFramebuffer() { m_framebuffer.reset(); }

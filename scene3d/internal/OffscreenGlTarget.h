@@ -5,6 +5,7 @@
 #include <QString>
 
 #include <memory>
+#include <vector>
 
 class QOffscreenSurface;
 class QOpenGLContext;
@@ -43,9 +44,10 @@ public:
     /// Binds a framebuffer object of `pixels` (made anew when the size
     /// changed) for the frame about to be rendered.
     void bindFramebuffer(const QSize &pixels);
-    /// The frame rendered into the bound framebuffer, in Qt's row order;
+    /// Reads the frame rendered into the bound framebuffer into `frame`, in
+    /// Qt's row order (opaque RGB32, made anew only when the size changed);
     /// releases the framebuffer.
-    QImage readFrame(double devicePixelRatio);
+    void readFrame(QImage &frame, double devicePixelRatio);
     void releaseFramebuffer();
 
 private:
@@ -54,6 +56,7 @@ private:
     std::unique_ptr<QOffscreenSurface> m_surface;
     std::unique_ptr<QOpenGLFramebufferObject> m_framebuffer;
     QString m_rendererName;
+    std::vector<uchar> m_row; ///< one row, for turning the frame upright
 };
 
 } // namespace reloki

@@ -110,6 +110,8 @@ private slots:
     void aMarkerWithACovarianceShowsItsEllipsoid();
     void eachMarkerIsLabelledWithItsIdBesideIt();
     void eachNeighboursTrailIsDrawnAndTrailsStayApart();
+    void anUnchangedSceneIsRenderedOnce();
+    void trailsAreThinnedAndNothingIsAllocatedPerFrame();
 
 private:
     SceneView *view() const { return m_window->sceneView(); }
@@ -520,6 +522,101 @@ void TestSceneView::eachNeighboursTrailIsDrawnAndTrailsStayApart()
     QVERIFY2(drawnNear(middleOfFirst), "the first trail is not drawn");
     QVERIFY2(drawnNear(middleOfSecond), "the second trail is not drawn");
     QVERIFY2(!drawnNear(between), "the two trails are joined into one line");
+}
+
+namespace {
+
+// A neighbour circling at 3 m, its 60 s trail at 20 Hz up to `nowUs`.
+NeighbourMarker circling(std::uint16_t id, qint64 nowUs)
+{
+    const auto at = [](qint64 us) {
+        const double turn = double(us) / 1e6 * 0.4;
+        return Eigen::Vector3d(3.0 * std::cos(turn), 3.0 * std::sin(turn), 0.5);
+    };
+    NeighbourMarker marker;
+    marker.neighbourId = id;
+    marker.colour = QColor(90, 200, 120);
+    marker.trailSpanS = 60.0;
+    const qint64 stepUs = 50'000;
+    for (qint64 t = (nowUs - 60'000'000) / stepUs * stepUs + stepUs; t <= nowUs; t += stepUs)
+        marker.trail.push_back({at(t), double(nowUs - t) / 1e6, t});
+    marker.position = marker.trail.back().position;
+    return marker;
+}
+
+} // namespace
+
+void TestSceneView::anUnchangedSceneIsRenderedOnce()
+{
+    // The same snapshot again (markers, caption) leaves the frame as it is:
+    // the view paints the last one and VTK renders nothing.
+    view()->resetView();
+    const std::vector<NeighbourMarker> markers{circling(3, 100'000'000), circling(4, 100'500'000)};
+    const QString caption = QStringLiteral("Frame of board 7 (live) — 2 neighbours");
+    const std::uint64_t before = view()->drawStats().renders;
+    for (int i = 0; i < 20; ++i) {
+        view()->setNeighbours(markers);
+        view()->setCaption(caption);
+        view()->repaint();
+    }
+    const std::uint64_t renders = view()->drawStats().renders - before;
+    QVERIFY2(renders <= 1, qPrintable(QStringLiteral("%1 renders of one unchanged scene").arg(renders)));
+    view()->setNeighbours({});
+    view()->setCaption({});
+}
+
+void TestSceneView::trailsAreThinnedAndNothingIsAllocatedPerFrame()
+{
+    // A minute of trail at 20 Hz: the newest seconds whole, the older ones
+    // thinned; a neighbour that stays within a pixel draws a point or two.
+    // Frame after frame the trail arrays and the image the frame is read
+    // back into keep their storage.
+    view()->resetView();
+    NeighbourMarker still;
+    still.neighbourId = 9;
+    still.colour = QColor(200, 90, 90);
+    still.position = Eigen::Vector3d(2.0, 1.0, 0.2);
+    still.trailSpanS = 60.0;
+    const auto stillAt = [&](qint64 nowUs) {
+        NeighbourMarker marker = still;
+        for (qint64 t = nowUs - 59'950'000; t <= nowUs; t += 50'000)
+            marker.trail.push_back({still.position, double(nowUs - t) / 1e6, t});
+        return marker;
+    };
+    qint64 nowUs = 200'000'000;
+    view()->setNeighbours({stillAt(nowUs)});
+    view()->repaint();
+    const std::size_t stillDrawn = view()->drawStats().trailPointsDrawn;
+    QVERIFY2(stillDrawn <= 3,
+             qPrintable(QStringLiteral("%1 points for a neighbour that did not move").arg(stillDrawn)));
+
+    const NeighbourMarker moving = circling(5, nowUs);
+    view()->setNeighbours({moving});
+    view()->repaint();
+    const std::size_t drawn = view()->drawStats().trailPointsDrawn;
+    // Every point of the newest 10 s (200 at 20 Hz) and the marker's end.
+    QVERIFY2(drawn > 200 && drawn < moving.trail.size() * 6 / 10,
+             qPrintable(QStringLiteral("%1 of %2 trail points drawn").arg(drawn).arg(moving.trail.size())));
+
+    std::size_t capacity = 0;
+    const void *bits = nullptr;
+    const std::uint64_t rendersBefore = view()->drawStats().renders;
+    for (int frame = 0; frame < 30; ++frame) {
+        nowUs += 50'000;
+        view()->setNeighbours({circling(5, nowUs), stillAt(nowUs)});
+        view()->repaint();
+        const SceneView::DrawStats stats = view()->drawStats();
+        if (frame == 5) {
+            capacity = stats.trailPointCapacity;
+            bits = stats.frameBits;
+        } else if (frame > 5) {
+            QCOMPARE(stats.trailPointCapacity, capacity);
+            QCOMPARE(stats.frameBits, bits);
+        }
+    }
+    QVERIFY(bits);
+    QCOMPARE(view()->drawStats().renders - rendersBefore, std::uint64_t(30));
+    view()->setNeighbours({});
 }
 
 int main(int argc, char **argv)
