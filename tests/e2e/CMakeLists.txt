@@ -1,7 +1,9 @@
 # End-to-end tests: the real `reloki` binary (RELOKI_CLI) run as a user runs
 # it, one executable per command or fault. `timeout` is each test case's,
 # in seconds; the rest are what the test links beside Qt Core and the tests'
-# main (tests/support).
+# main (tests/support). The timeout is also the case's COST: a fresh clone's
+# CTest has no timings yet, and runs the tests allowed longest first, so that
+# none of them starts last and leaves the other slot idle.
 function(reloki_cli_test name timeout)
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE ${ARGN} Qt6::Core reloki::test_main)
@@ -10,7 +12,7 @@ function(reloki_cli_test name timeout)
   add_dependencies(${name} reloki)
   gtest_discover_tests(${name}
     DISCOVERY_MODE PRE_TEST
-    PROPERTIES LABELS unit TIMEOUT ${timeout})
+    PROPERTIES LABELS unit TIMEOUT ${timeout} COST ${timeout})
 endfunction()
 
 # Through a pseudo-terminal: `reloki sim --pty` serves a simulated board,

@@ -44,9 +44,11 @@ function(reloki_gui_test name)
   else()
     set(env QT_QPA_PLATFORM=offscreen ${gui_test_env})
   endif()
+  # The timeout as the COST, as tests/e2e's: the longest allowed start first.
   set_tests_properties(${name} PROPERTIES
     LABELS ${arg_LABEL}
     TIMEOUT ${arg_TIMEOUT}
+    COST ${arg_TIMEOUT}
     ENVIRONMENT "${env}")
 endfunction()
 
