@@ -23,6 +23,13 @@ function(reloki_target_defaults target)
     target_compile_options(${target} PRIVATE -fsanitize=thread -fno-omit-frame-pointer -O1)
     target_link_options(${target} PRIVATE -fsanitize=thread)
   endif()
+  if(RELOKI_LLD AND RELOKI_LLD_PROGRAM)
+    target_link_options(${target} PRIVATE -fuse-ld=lld)
+  endif()
+  if(RELOKI_DEBUG_LINE_TABLES)
+    # After the build type's -g, so it wins.
+    target_compile_options(${target} PRIVATE $<$<CONFIG:Debug>:-g1>)
+  endif()
   if(RELOKI_FUZZ)
     # Coverage for libFuzzer in every library; only the fuzz targets
     # themselves link the fuzzer's main (-fsanitize=fuzzer).
