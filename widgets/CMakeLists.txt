@@ -12,6 +12,7 @@ add_library(reloki_widgets STATIC
   NeighbourTable.h NeighbourTable.cpp
   ColourChipDelegate.h ColourChipDelegate.cpp
   TimeChartView.h TimeChartView.cpp
+  TraceItem.h TraceItem.cpp
   TraceSeries.h TraceSeries.cpp
   ReadableAxis.h ReadableAxis.cpp
   TableStyle.h

@@ -27,7 +27,8 @@ namespace reloki {
 namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-/// The buffer outlives the state's retention while frozen, but not forever.
+/// Beside the bound by age (the longest window): a backstop for a stream
+/// far faster than any board's.
 constexpr std::size_t kMaxBuffered = 120'000;
 constexpr double kDefaultWindowS = 10.0;
 constexpr double kFullTurnDeg = 360.0;
@@ -188,10 +189,10 @@ void PairPhaseChart::reload()
     pull();
 }
 
-void PairPhaseChart::pull()
+std::size_t PairPhaseChart::pull()
 {
     if (!m_key)
-        return;
+        return 0;
     const std::vector<NeighbourSample> fresh =
         m_state.samples(m_key->slot, m_key->neighbourId, m_window->lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
@@ -209,8 +210,22 @@ void PairPhaseChart::pull()
         m_buffer.push_back(entry);
         m_window->noteSample(sample.hostTimeUs);
     }
-    while (m_buffer.size() > kMaxBuffered)
+    dropUnshowable();
+    return fresh.size();
+}
+
+void PairPhaseChart::dropUnshowable()
+{
+    const qint64 oldestShownUs = m_window->drawnUntilUs() - m_window->maxWindowUs();
+    while (!m_buffer.empty() && (m_buffer.size() > kMaxBuffered || m_buffer.front().hostTimeUs < oldestShownUs))
         m_buffer.pop_front();
+}
+
+bool PairPhaseChart::liveAxisWouldMove() const
+{
+    if (!m_window->isLive())
+        return false;
+    return m_window->movesByAPixel(m_timeAxis->min(), m_timeAxis->max(), m_chart->plotArea().width());
 }
 
 void PairPhaseChart::refresh(const StationSnapshot &snapshot)
@@ -220,29 +235,32 @@ void PairPhaseChart::refresh(const StationSnapshot &snapshot)
         if (const QString title = neighbourTitle(*m_key, snapshot); title != m_title->text())
             m_title->setText(title);
     }
+    bool changed = true;
     if (snapshot.rewinds != m_rewinds) {
         // A replay went back: what was buffered from then on is gone.
         m_rewinds = snapshot.rewinds;
         reload();
     } else {
-        pull();
+        changed = pull() > 0;
     }
     if (m_window->isFrozen())
         return;
-    if (m_key && !m_window->hasOrigin())
+    if (m_key && !m_window->hasOrigin()) {
         m_window->noteOrigin(snapshot.takenHostUs);
-    redraw();
+        changed = true;
+    }
+    // No new sample and the axis would move by less than a pixel: what is
+    // drawn would look the same, so it is not drawn again.
+    if (changed || liveAxisWouldMove())
+        redraw();
+    else
+        updateCursorText();
 }
 
 void PairPhaseChart::redraw()
 {
     const qint64 untilUs = m_window->drawnUntilUs();
     if (m_window->isLive()) {
-        // Emptied first: moving the axis redoes every point's geometry in
-        // each series (in raster, a stroke of the whole path), and the new
-        // points replace them at once anyway.
-        for (auto &trace : m_traces)
-            trace->setRuns({});
         const auto [min, max] = m_window->liveRange();
         applyTimeRange(min, max);
     }

@@ -74,6 +74,8 @@ public:
     /// Unbroken stretches drawn for `pair`: gaps split them, and a stretch
     /// that wraps is drawn once per turn it reaches.
     int drawnRunCount(std::size_t pair) const;
+    /// The trace of `pair` (< kPairCount), as drawn.
+    const TraceSeries &trace(std::size_t pair) const { return *m_traces.at(pair); }
     /// The time axis range [min, max] in seconds.
     std::pair<double, double> timeRange() const;
     TimeChartView *chartView() const { return m_view; }
@@ -95,7 +97,13 @@ private:
     void onSelectionChanged();
     /// Drops the buffer and takes the history the station holds afresh.
     void reload();
-    void pull();
+    /// Buffers the samples newer than the last; returns how many came.
+    std::size_t pull();
+    /// Drops what no window can show: older than the longest window before
+    /// the newest time drawn (the freeze's when frozen).
+    void dropUnshowable();
+    /// Whether a live redraw would move the time axis by a pixel or more.
+    bool liveAxisWouldMove() const;
     void redraw();
     void applyTimeRange(double min, double max);
     void updateThresholdLines();

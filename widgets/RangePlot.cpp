@@ -19,7 +19,8 @@ namespace reloki {
 
 namespace {
 
-/// The range buffer outlives the state's retention while frozen, not forever.
+/// Beside the bound by age (the longest window): a backstop for a stream
+/// far faster than any board's.
 constexpr std::size_t kMaxRanges = 120'000;
 constexpr double kMinRangeSpanM = 0.5;
 constexpr double kRangeLimitM = 10'000.0;
@@ -96,10 +97,10 @@ void RangePlot::setNeighbour(const std::optional<NeighbourKey> &key, const QColo
         m_trace->setColour(colour);
 }
 
-void RangePlot::pullRanges()
+std::size_t RangePlot::pullRanges()
 {
     if (!m_key)
-        return;
+        return 0;
     const std::vector<NeighbourSample> fresh =
         m_state.samples(m_key->slot, m_key->neighbourId, m_window.lastSampleUs());
     for (const NeighbourSample &sample : fresh) {
@@ -111,8 +112,12 @@ void RangePlot::pullRanges()
         m_ranges.push_back({sample.hostTimeUs, range, breakBefore, sample.rppSeq});
         m_window.noteSample(sample.hostTimeUs);
     }
-    while (m_ranges.size() > kMaxRanges)
+    // What no window can show: older than the longest window before the
+    // newest time drawn (the freeze's when frozen).
+    const qint64 oldestShownUs = m_window.drawnUntilUs() - RollingWindow::maxWindowUs();
+    while (!m_ranges.empty() && (m_ranges.size() > kMaxRanges || m_ranges.front().hostTimeUs < oldestShownUs))
         m_ranges.pop_front();
+    return fresh.size();
 }
 
 void RangePlot::rebuildTrace(const QColor &colour)
@@ -120,8 +125,6 @@ void RangePlot::rebuildTrace(const QColor &colour)
     m_trace.reset(); // removes the old series first
     m_trace = makeTrace(colour, QStringLiteral("range"));
 }
-
-void RangePlot::clearDrawn() { m_trace->setRuns({}); }
 
 void RangePlot::draw(qint64 untilUs, double xMin, double xMax)
 {

@@ -31,11 +31,10 @@ public:
 
     /// Drops the ranges of the previous neighbour; `colour` is the new one's.
     void setNeighbour(const std::optional<NeighbourKey> &key, const QColor &colour);
-    /// Buffers the state's samples of the neighbour newer than the last.
-    void pullRanges();
+    /// Buffers the state's samples of the neighbour newer than the last;
+    /// returns how many came.
+    std::size_t pullRanges();
     void rebuildTrace(const QColor &colour);
-    /// Emptied before the time axis moves, so no point is laid out twice.
-    void clearDrawn();
     void draw(qint64 untilUs, double xMin, double xMax);
     void updateAxis();
     void updateValue();

@@ -14,6 +14,7 @@
 #include <QSplitter>
 #include <QVBoxLayout>
 
+#include <algorithm>
 #include <array>
 
 namespace reloki {
@@ -139,27 +140,36 @@ void RangeRateChart::refresh(const StationSnapshot &snapshot)
         m_window->restart(true);
         m_rate->dropFrom(snapshot.rewoundToUs);
     }
-    m_range->pullRanges();
-    m_rate->sampleRates(snapshot);
+    bool changed = m_range->pullRanges() > 0;
+    changed = m_rate->sampleRates(snapshot) || changed;
     if (m_key) {
         if (const QString title = neighbourTitle(*m_key, snapshot); title != m_title->text())
             m_title->setText(title);
     }
     if (m_window->isFrozen())
         return;
-    if (m_key)
+    if (m_key) {
+        const qint64 originUs = m_window->toHostUs(0.0);
         m_window->noteOrigin(snapshot.takenHostUs);
-    redraw();
+        changed = changed || m_window->toHostUs(0.0) != originUs;
+    }
+    // No new point and the axes would move by less than a pixel: the plots
+    // would look the same, so they are not drawn again (the legend's live
+    // rates and the cursor's text still follow).
+    const auto [min, max] = m_range->timeRange();
+    const double widthPx = std::min(m_range->plotWidth(), m_rate->plotWidth());
+    if (changed || (m_window->isLive() && m_window->movesByAPixel(min, max, widthPx))) {
+        redraw();
+    } else {
+        m_rate->updateLegends();
+        updateCursors();
+    }
 }
 
 void RangeRateChart::redraw()
 {
     const qint64 untilUs = m_window->drawnUntilUs();
     if (m_window->isLive()) {
-        // Emptied first, as the phase chart does: moving the axis would redo
-        // the geometry of points about to be replaced.
-        m_range->clearDrawn();
-        m_rate->clearDrawn();
         const auto [min, max] = m_window->liveRange();
         applyTimeRange(min, max);
     }

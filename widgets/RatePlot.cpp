@@ -25,7 +25,8 @@ constexpr qint64 kRateIntervalUs = 250'000;
 /// A rate needs this much of a neighbour's reports behind it: two reports
 /// a few milliseconds apart at start-up would read as over 100 Hz.
 constexpr qint64 kMinRateSpanUs = 1'000'000;
-/// Ten minutes of rate per neighbour (a long freeze), then the oldest go.
+/// Beside the bound by age (the longest window before the newest time
+/// drawn, the freeze's when frozen): ten minutes of rate per neighbour.
 constexpr std::size_t kMaxRatePoints = 2400;
 /// A neighbour gone this long (the window's maximum) leaves the rate plot.
 constexpr qint64 kRateForgetUs = static_cast<qint64>(TimeChartView::kMaxWindowSeconds * 1e6);
@@ -111,9 +112,11 @@ RatePlot::RateTrace &RatePlot::rateTrace(const NeighbourKey &key)
     return trace;
 }
 
-void RatePlot::sampleRates(const StationSnapshot &snapshot)
+bool RatePlot::sampleRates(const StationSnapshot &snapshot)
 {
     const qint64 now = snapshot.takenHostUs;
+    const std::size_t tracesBefore = m_rates.size();
+    bool added = false;
     for (const NeighbourView &view : snapshot.neighbours) {
         RateTrace &trace = rateTrace(NeighbourKey{view.slot, view.neighbourId});
         if (const QString board = boardName(snapshot, view.slot); board != trace.board) {
@@ -138,11 +141,14 @@ void RatePlot::sampleRates(const StationSnapshot &snapshot)
         const bool breakBefore = !trace.points.empty() && now - trace.points.back().hostTimeUs > kGapUs;
         m_window.noteOrigin(now);
         trace.points.push_back({now, std::isfinite(view.rateHz) ? view.rateHz : kNaN, breakBefore});
-        while (trace.points.size() > kMaxRatePoints)
+        added = true;
+        const qint64 oldestShownUs = m_window.drawnUntilUs() - RollingWindow::maxWindowUs();
+        while (!trace.points.empty() &&
+               (trace.points.size() > kMaxRatePoints || trace.points.front().hostTimeUs < oldestShownUs))
             trace.points.pop_front();
     }
     if (m_window.isFrozen())
-        return; // what is drawn must stay drawable
+        return added || m_rates.size() != tracesBefore; // what is drawn must stay drawable
     for (auto it = m_rates.begin(); it != m_rates.end();) {
         const bool gone = it->second.points.empty() || now - it->second.points.back().hostTimeUs > kRateForgetUs;
         const bool present = std::any_of(snapshot.neighbours.begin(), snapshot.neighbours.end(), [&](const auto &v) {
@@ -155,12 +161,7 @@ void RatePlot::sampleRates(const StationSnapshot &snapshot)
             ++it;
         }
     }
-}
-
-void RatePlot::clearDrawn()
-{
-    for (auto &[order, trace] : m_rates)
-        trace.series->setRuns({});
+    return added || m_rates.size() != tracesBefore;
 }
 
 void RatePlot::draw(qint64 untilUs, double xMin, double xMax)

@@ -34,10 +34,9 @@ public:
     QLayout *createLegend();
     QRect legendGeometry() const;
 
-    void sampleRates(const StationSnapshot &snapshot);
+    /// Returns whether a trace gained a point, came or went.
+    bool sampleRates(const StationSnapshot &snapshot);
     void rebuildTraces();
-    /// Emptied before the time axis moves, so no point is laid out twice.
-    void clearDrawn();
     void draw(qint64 untilUs, double xMin, double xMax);
     void updateAxis();
     void updateLegends();

@@ -83,6 +83,18 @@ std::pair<double, double> RollingWindow::liveRange() const
     return {end - m_seconds, end};
 }
 
+bool RollingWindow::movesByAPixel(double shownMin, double shownMax, double widthPx) const
+{
+    const double span = shownMax - shownMin;
+    if (!(span > 0.0) || widthPx < 1.0)
+        return true;
+    const auto [min, max] = liveRange();
+    const double pixel = span / widthPx;
+    return std::abs(max - shownMax) >= pixel || std::abs(min - shownMin) >= pixel;
+}
+
+qint64 RollingWindow::maxWindowUs() { return static_cast<qint64>(TimeChartView::kMaxWindowSeconds * 1e6); }
+
 void RollingWindow::setSeconds(double seconds)
 {
     if (!std::isfinite(seconds))

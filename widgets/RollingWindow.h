@@ -50,6 +50,11 @@ public:
     qint64 shownUntilUs() const;
     /// The live time range [end - window, end] in seconds, end at drawnUntilUs().
     std::pair<double, double> liveRange() const;
+    /// Whether liveRange() lies a pixel or more from [shownMin, shownMax]
+    /// drawn `widthPx` wide: less would look the same.
+    bool movesByAPixel(double shownMin, double shownMax, double widthPx) const;
+    /// What a chart keeps: the longest window's span, in us.
+    static qint64 maxWindowUs();
 
     double seconds() const { return m_seconds; }
     /// Clamped to [kMinSeconds, TimeChartView::kMaxWindowSeconds]; a new

@@ -50,6 +50,10 @@ void TimeChartView::setCursorTime(std::optional<double> time)
 
 void TimeChartView::setCursorText(const QString &html)
 {
+    // The same text again would lay out and repaint it all the same.
+    if (html == m_cursorHtml)
+        return;
+    m_cursorHtml = html;
     m_cursorText->setHtml(html);
     placeCursor();
 }

@@ -96,6 +96,7 @@ private:
     QGraphicsLineItem *m_cursorLine;
     QGraphicsTextItem *m_cursorText;
     std::optional<double> m_cursorTime;
+    QString m_cursorHtml;
     QString m_exportName = QStringLiteral("chart");
     std::function<QImage()> m_exportPicture;
 };

@@ -40,6 +40,8 @@ std::pair<double, double> TimePlot::timeRange() const { return {m_timeAxis->min(
 
 std::pair<double, double> TimePlot::axisRange() const { return {m_axis->min(), m_axis->max()}; }
 
+double TimePlot::plotWidth() const { return m_chart->plotArea().width(); }
+
 std::unique_ptr<TraceSeries> TimePlot::makeTrace(const QColor &colour, const QString &name) const
 {
     return std::make_unique<TraceSeries>(m_chart, m_timeAxis, m_axis, colour, name, m_useOpenGl);

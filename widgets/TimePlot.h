@@ -49,6 +49,8 @@ public:
     std::pair<double, double> timeRange() const;
     /// The value axis [min, max] as drawn.
     std::pair<double, double> axisRange() const;
+    /// The plot area's width in pixels.
+    double plotWidth() const;
     /// Takes effect when the traces are next rebuilt.
     void setUseOpenGl(bool useOpenGl) { m_useOpenGl = useOpenGl; }
 

@@ -1,5 +1,7 @@
 #include "TraceSeries.h"
 
+#include "TraceItem.h"
+
 #include <QChart>
 #include <QLineSeries>
 #include <QPen>
@@ -8,13 +10,26 @@
 
 namespace reloki {
 
+namespace {
+
+constexpr double kLineWidthPx = 1.5;
+
+} // namespace
+
 TraceSeries::TraceSeries(QChart *chart, QValueAxis *xAxis, QValueAxis *yAxis, const QColor &colour, const QString &name,
                          bool useOpenGl)
     : m_chart(chart), m_xAxis(xAxis), m_yAxis(yAxis), m_colour(colour), m_name(name), m_useOpenGl(useOpenGl)
-{}
+{
+    if (!m_useOpenGl) {
+        m_item = new TraceItem(chart, xAxis, yAxis);
+        m_item->setObjectName(name);
+        m_item->setStyle(colour, kLineWidthPx, kDotSizePx);
+    }
+}
 
 TraceSeries::~TraceSeries()
 {
+    delete m_item;
     for (QLineSeries *series : m_series) {
         m_chart->removeSeries(series);
         delete series;
@@ -28,13 +43,15 @@ TraceSeries::~TraceSeries()
 QPen TraceSeries::pen() const
 {
     QPen pen(m_colour);
-    pen.setWidthF(1.5);
+    pen.setWidthF(kLineWidthPx);
     return pen;
 }
 
 void TraceSeries::setColour(const QColor &colour)
 {
     m_colour = colour;
+    if (m_item)
+        m_item->setStyle(colour, kLineWidthPx, kDotSizePx);
     for (QLineSeries *series : m_series)
         series->setPen(pen());
     if (m_dots)
@@ -80,29 +97,42 @@ QScatterSeries *TraceSeries::dots()
 void TraceSeries::setRuns(const std::vector<MinMaxDecimator::Run> &runs)
 {
     m_drawn.clear();
-    QList<QPointF> dotPoints;
-    int lines = 0;
+    m_lines.clear();
+    m_dotPoints.clear();
     for (const MinMaxDecimator::Run &run : runs) {
         // A lone sample draws no line; a run beyond the pool must not join
         // another: both are dots.
-        if (run.size() >= 2 && lines < kMaxSeries) {
-            seriesAt(lines)->replace(run);
-            m_drawn.push_back({false, lines++, static_cast<int>(run.size())});
+        if (run.size() >= 2 && static_cast<int>(m_lines.size()) < kMaxSeries) {
+            m_drawn.push_back({false, static_cast<int>(m_lines.size()), static_cast<int>(run.size())});
+            m_lines.push_back(run);
         } else {
-            m_drawn.push_back({true, static_cast<int>(dotPoints.size()), static_cast<int>(run.size())});
-            dotPoints.append(run);
+            m_drawn.push_back({true, static_cast<int>(m_dotPoints.size()), static_cast<int>(run.size())});
+            m_dotPoints.append(run);
         }
     }
+    if (m_item)
+        m_item->setContent(m_lines, m_dotPoints);
+    else
+        showInSeries();
+}
+
+void TraceSeries::showInSeries()
+{
+    const int lines = static_cast<int>(m_lines.size());
+    for (int i = 0; i < lines; ++i)
+        seriesAt(i)->replace(m_lines[static_cast<std::size_t>(i)]);
     for (int i = lines; i < m_linesInUse; ++i)
         m_series[static_cast<std::size_t>(i)]->clear();
     m_linesInUse = lines;
-    if (m_dots || !dotPoints.isEmpty())
-        dots()->replace(dotPoints);
+    if (m_dots || !m_dotPoints.isEmpty())
+        dots()->replace(m_dotPoints);
 }
 
 void TraceSeries::setVisible(bool visible)
 {
     m_visible = visible;
+    if (m_item)
+        m_item->setVisible(visible);
     for (QLineSeries *series : m_series)
         series->setVisible(visible);
     if (m_dots)
@@ -112,11 +142,10 @@ void TraceSeries::setVisible(bool visible)
 QList<QPointF> TraceSeries::drawnPoints() const
 {
     // In the runs' order, whether drawn as lines or as dots.
-    const QList<QPointF> dotPoints = m_dots ? m_dots->points() : QList<QPointF>();
     QList<QPointF> points;
     for (const DrawnRun &run : m_drawn)
-        points.append(run.asDots ? dotPoints.mid(run.first, run.count)
-                                 : m_series[static_cast<std::size_t>(run.first)]->points());
+        points.append(run.asDots ? m_dotPoints.mid(run.first, run.count)
+                                 : m_lines[static_cast<std::size_t>(run.first)]);
     return points;
 }
 

@@ -1,8 +1,10 @@
 // PairPhaseChart: six decimated traces of the selected neighbour; freeze,
 // window, clear, zoom and live, gaps, wraps, threshold lines, cursor,
-// settings, the picture it exports.
+// settings, the picture it exports; no repaint while nothing moved by a
+// pixel, and a buffer bounded by the longest window.
 
 #include "PairPhaseChart.h"
+#include "PaintCounter.h"
 #include "StationSamples.h"
 #include "TimeChartView.h"
 
@@ -12,7 +14,6 @@
 #include <QLabel>
 #include <QLineSeries>
 #include <QMenu>
-#include <QScatterSeries>
 #include <QTest>
 #include <QToolButton>
 #include <QWheelEvent>
@@ -56,15 +57,13 @@ double lastX(const QList<QPointF> &points) { return points.isEmpty() ? -1e9 : po
 
 double wrapDeg(double degrees) { return degrees - 360.0 * std::floor((degrees + 180.0) / 360.0); }
 
-/// The lines the chart holds for `pair`, one per drawn run.
+/// The lines the chart draws for `pair`, one per drawn run.
 std::vector<QList<QPointF>> drawnLines(PairPhaseChart &chart, std::size_t pair)
 {
     std::vector<QList<QPointF>> lines;
-    const QString prefix = QStringLiteral("pairPhase%1Run").arg(pair);
-    for (QAbstractSeries *series : chart.chartView()->chart()->series()) {
-        auto *line = qobject_cast<QLineSeries *>(series);
-        if (line && line->objectName().startsWith(prefix) && line->count() > 0)
-            lines.push_back(line->points());
+    for (const QList<QPointF> &line : chart.trace(pair).drawnLines()) {
+        if (!line.isEmpty())
+            lines.push_back(line);
     }
     return lines;
 }
@@ -91,6 +90,8 @@ private slots:
     void legendTogglesSeriesAndShowsValues();
     void settingsRoundTrip();
     void exportsThePlotWithItsLegend();
+    void doesNotRepaintWhileNothingMovesByAPixel();
+    void buffersNoMoreThanTheLongestWindow();
 };
 
 void TestPairPhaseChart::showsNothingWithoutSelection()
@@ -305,7 +306,6 @@ void TestPairPhaseChart::sparseDataShowsEverySampleAndNoLineAcrossALoss()
         }
     }
     f.chart.refresh(f.state.snapshot(f.now, 0));
-    const QChart *qchart = f.chart.chartView()->chart();
     const double xMin = f.chart.timeRange().first;
     const double xMax = f.chart.timeRange().second;
     const auto seconds = [&](qint64 hostUs) { return xMax - static_cast<double>(f.now - hostUs) / 1e6; };
@@ -326,16 +326,11 @@ void TestPairPhaseChart::sparseDataShowsEverySampleAndNoLineAcrossALoss()
     }
     // Every lone sample in view is drawn as a dot a user can see: a marker
     // of its pair's colour, at least 4 px across.
-    std::vector<QPointF> dots;
-    for (QAbstractSeries *series : qchart->series()) {
-        auto *scatter = qobject_cast<QScatterSeries *>(series);
-        if (scatter && scatter->objectName().startsWith(QStringLiteral("pairPhase0")) && scatter->isVisible()) {
-            QVERIFY(scatter->markerSize() >= 4.0);
-            QCOMPARE(scatter->color().rgb(), PairPhaseChart::pairColour(0).rgb());
-            const QList<QPointF> points = scatter->points();
-            dots.insert(dots.end(), points.begin(), points.end());
-        }
-    }
+    const TraceSeries &trace = f.chart.trace(0);
+    QVERIFY(trace.isVisible());
+    QVERIFY(TraceSeries::kDotSizePx >= 4.0);
+    QCOMPARE(trace.colour().rgb(), PairPhaseChart::pairColour(0).rgb());
+    const std::vector<QPointF> dots(trace.drawnDots().begin(), trace.drawnDots().end());
     int inView = 0;
     for (const qint64 lone : loneUs) {
         const double t = seconds(lone);
@@ -500,6 +495,50 @@ void TestPairPhaseChart::exportsThePlotWithItsLegend()
     zoomOut->trigger();
     QVERIFY(!f.chart.isLive());
     QCOMPARE(f.chart.timeRange().second - f.chart.timeRange().first, 20.0);
+}
+
+void TestPairPhaseChart::doesNotRepaintWhileNothingMovesByAPixel()
+{
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(500);
+    QWidget *viewport = f.chart.chartView()->viewport();
+    const double pixelS = f.chart.windowSeconds() / f.chart.chartView()->chart()->plotArea().width();
+    const auto pixelUs = static_cast<qint64>(pixelS * 1e6);
+    QVERIFY(pixelUs > 4);
+    QTest::qWait(100); // the first picture painted
+    PaintCounter paints(*viewport);
+
+    // No new sample, the clock on by a quarter of a pixel: nothing to paint.
+    f.chart.refresh(f.state.snapshot(f.now + pixelUs / 4, 0));
+    QTest::qWait(100);
+    QCOMPARE(paints.count, 0);
+
+    // Two pixels on, the time axis moves: painted again.
+    f.chart.refresh(f.state.snapshot(f.now + 2 * pixelUs, 0));
+    QTRY_VERIFY(paints.count > 0);
+}
+
+void TestPairPhaseChart::buffersNoMoreThanTheLongestWindow()
+{
+    // 200 s at 50 Hz: the chart keeps the longest window's (120 s) worth,
+    // not the session's, and holds that count refresh after refresh.
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    const std::size_t window = static_cast<std::size_t>(TimeChartView::kMaxWindowSeconds * 1e6 / kStepUs);
+    std::vector<std::size_t> counts;
+    for (int second = 0; second < 200; ++second) {
+        f.stream(50);
+        counts.push_back(f.chart.bufferedSampleCount());
+    }
+    for (int second = 130; second < 200; ++second) {
+        QVERIFY2(counts[second] <= window + 1, qPrintable(QString::number(counts[second])));
+        QVERIFY(counts[second] + 1 >= window);
+    }
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        for (const QList<QPointF> &line : drawnLines(f.chart, pair))
+            QVERIFY(line.size() <= 2 * static_cast<int>(f.chart.chartView()->chart()->plotArea().width()));
+    }
 }
 
 QTEST_MAIN(TestPairPhaseChart)

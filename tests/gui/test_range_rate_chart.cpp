@@ -1,9 +1,12 @@
 // RangeRateChart: the range of the selected neighbour (gaps for TWR
 // failures and reboots, autoscale or fixed limits) and the rate of every
 // neighbour; freeze, shared zoom, cursor, legend, settings; a narrow dock
-// elides the title, not the controls, and the rate axis stays readable.
+// elides the title, not the controls, and the rate axis stays readable; no
+// repaint while nothing moved by a pixel, buffers bounded by the longest
+// window.
 
 #include "ElidedLabel.h"
+#include "PaintCounter.h"
 #include "RangeRateChart.h"
 #include "StationSamples.h"
 #include "TimeChartView.h"
@@ -93,6 +96,8 @@ private slots:
     void theRateAxisHasThreeRoundTicks();
     void anUnplugBreaksTheRateLikeTheRange();
     void aStartBurstDoesNotScaleTheRateAxis();
+    void doesNotRepaintWhileNothingMovesByAPixel();
+    void buffersNoMoreThanTheLongestWindow();
 };
 
 void TestRangeRateChart::showsNoRangeWithoutSelection()
@@ -528,6 +533,57 @@ void TestRangeRateChart::aStartBurstDoesNotScaleTheRateAxis()
     for (const QPointF &point : f.chart.drawnRatePoints(kSecond))
         QVERIFY2(!(point.y() > 15.0), qPrintable(QStringLiteral("%1 Hz at %2 s").arg(point.y()).arg(point.x())));
     QVERIFY(!f.chart.drawnRatePoints(kSecond).isEmpty());
+}
+
+void TestRangeRateChart::doesNotRepaintWhileNothingMovesByAPixel()
+{
+    Fixture f;
+    f.selection.select(kFirst);
+    f.stream(10.0);
+    const double widthPx = f.chart.rangeView()->chart()->plotArea().width();
+    const auto pixelUs = static_cast<qint64>(f.chart.windowSeconds() * 1e6 / widthPx);
+    QVERIFY(pixelUs > 4);
+    QTest::qWait(100); // the first pictures painted
+    PaintCounter rangePaints(*f.chart.rangeView());
+    PaintCounter ratePaints(*f.chart.rateView());
+
+    // No new sample, the clock on by a quarter of a pixel: nothing to paint.
+    f.now += pixelUs / 4;
+    f.refresh();
+    QTest::qWait(100);
+    QCOMPARE(rangePaints.count, 0);
+    QCOMPARE(ratePaints.count, 0);
+
+    // Two pixels on, the time axes move: both painted again.
+    f.now += 2 * pixelUs;
+    f.refresh();
+    QTRY_VERIFY(rangePaints.count > 0 && ratePaints.count > 0);
+}
+
+void TestRangeRateChart::buffersNoMoreThanTheLongestWindow()
+{
+    // 200 s refreshed every 260 ms: each buffer keeps the longest
+    // window's (120 s) worth, not the session's.
+    Fixture f;
+    f.selection.select(kFirst);
+    const auto windowS = TimeChartView::kMaxWindowSeconds;
+    for (int tick = 0; tick < 770; ++tick) {
+        for (int i = 0; i < 13; ++i) { // 260 ms: a rate point each refresh
+            f.now += kStepUs;
+            ++f.step;
+            f.state.addSample(f.next(1));
+            if (f.step % 5 == 0)
+                f.state.addSample(f.next(2));
+        }
+        f.refresh();
+        if (tick < 520)
+            continue;
+        const std::size_t ranges = f.chart.bufferedRangeCount();
+        const std::size_t rates = f.chart.bufferedRateCount(kSecond);
+        QVERIFY2(ranges <= static_cast<std::size_t>(windowS * 50) + 13, qPrintable(QString::number(ranges)));
+        QVERIFY2(rates <= static_cast<std::size_t>(windowS * 4) + 2, qPrintable(QString::number(rates)));
+        QVERIFY(ranges + 13 >= static_cast<std::size_t>(windowS * 50));
+    }
 }
 
 QTEST_MAIN(TestRangeRateChart)
