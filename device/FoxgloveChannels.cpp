@@ -134,6 +134,31 @@ FoxgloveBatch FoxgloveChannels::addStationEstimate(const SessionEstimate &row, c
     return batch;
 }
 
+FoxgloveBatch FoxgloveChannels::addSwarmPoses(qint64 hostUs, const std::vector<SwarmPose> &poses)
+{
+    FoxgloveBatch batch;
+    const std::uint64_t timeNs = nanoseconds(hostUs);
+    std::vector<foxglove::FrameTransform> transforms;
+    for (const SwarmPose &pose : poses) {
+        if (pose.status != SwarmStatus::Ok || pose.boardId == pose.referenceBoardId)
+            continue;
+        foxglove::FrameTransform transform;
+        transform.parentFrameId = foxglove::boardFrameId(pose.referenceBoardId);
+        transform.childFrameId = foxglove::boardFrameId(pose.boardId);
+        transform.translation = pose.positionM;
+        transform.rotation = pose.orientation;
+        transforms.push_back(std::move(transform));
+    }
+    if (!transforms.empty())
+        send(batch, "/swarm/transforms", foxglove::kFrameTransforms, foxglove::schemaText(foxglove::kFrameTransforms),
+             timeNs, foxglove::frameTransformsJson(timeNs, transforms));
+    const StationTopicInfo &info = stationTopicInfo(StationTopic::SwarmPoses);
+    for (const SwarmPose &pose : poses)
+        send(batch, std::string("/swarm/") + info.topicSuffix, info.schemaName, info.schema, timeNs,
+             swarmPoseMessageJson(pose));
+    return batch;
+}
+
 void FoxgloveChannels::setBoardFrame(int boardId, const foxglove::FrameTransform &transform)
 {
     m_frameByBoard[boardId] = transform;

@@ -12,6 +12,10 @@
 // and, for every board,
 //   /transforms               foxglove.FrameTransforms: each board's frame in the
 //                             station frame (or its swarm pose)
+// and, for the swarm,
+//   /swarm/transforms         foxglove.FrameTransforms: each placed board's frame in
+//                             the reference board's, one message per update
+//   /swarm/poses              reloki.SwarmPose: every board's pose of an update
 // A board whose id has not come yet is "/slot/<n>" until it does.
 // It is fed what the pipeline's recording tap sees (each frame of a board,
 // with the station's sample of an RPP report) and hands back the channels
@@ -82,6 +86,13 @@ public:
     /// export, for every station estimate of a recording.
     FoxgloveBatch addStationEstimate(const SessionEstimate &row,
                                      const Eigen::Matrix2d &bearingCovariance = Eigen::Matrix2d::Zero());
+
+    /// One update of the swarm's poses (every board's, in the reference
+    /// board's frame, at host time `hostUs`): on /swarm/transforms one
+    /// foxglove.FrameTransforms of each placed board's frame `board_<id>` in
+    /// the reference board's, and on /swarm/poses a reloki.SwarmPose per
+    /// board, placed or not.
+    FoxgloveBatch addSwarmPoses(qint64 hostUs, const std::vector<SwarmPose> &poses);
 
     /// Where a board's frame is from now on (a swarm pose: its parent the
     /// reference board's frame); until then it is the station frame.

@@ -164,6 +164,25 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
         }
     }
 
+    // The swarm's poses, one update per host time: its transforms for the 3D
+    // panel and its rows as the recording holds them.
+    std::vector<SwarmPose> update;
+    qint64 updateUs = 0;
+    const auto writeUpdate = [&] {
+        if (!update.empty())
+            channels.write(foxglove.addSwarmPoses(updateUs, update), foxglove);
+        update.clear();
+    };
+    if (std::optional<Error> error = reader.forEachSwarmPose([&](const SessionSwarmPose &row) {
+            if (row.hostUs != updateUs)
+                writeUpdate();
+            updateUs = row.hostUs;
+            update.push_back(row.pose);
+            return true;
+        }))
+        return fail(error->message);
+    writeUpdate();
+
     if (std::optional<Error> error = writer.close())
         return fail(error->message);
     McapExportCounts counts = channels.counts();

@@ -115,6 +115,27 @@ constexpr const char *kBoardInfoSchema = R"json({
   "required": ["host_time_us", "device_time_us", "board_id", "firmware", "antenna_positions_mm"]
 })json";
 
+constexpr const char *kSwarmPoseSchema = R"json({
+  "$schema": "https://json-schema.org/draft/2020-12/schema",
+  "title": "reloki.SwarmPose",
+  "description": "One board's pose in the reference board's frame at one swarm update: a swarm_poses row of the recording, the columns of the swarm CSV.",
+  "type": "object",
+  "properties": {
+    "host_time_s": {"type": "number", "description": "station clock, seconds since the Unix epoch"},
+    "board_id": {"type": "integer"},
+    "reference_board_id": {"type": "integer", "description": "the board whose frame the pose is in"},
+    "x_m": {"type": ["number", "null"], "description": "null when the board is not placed"},
+    "y_m": {"type": ["number", "null"]},
+    "z_m": {"type": ["number", "null"]},
+    "yaw_deg": {"type": ["number", "null"], "description": "about z, then pitch about y, then roll about x"},
+    "pitch_deg": {"type": ["number", "null"]},
+    "roll_deg": {"type": ["number", "null"]},
+    "sigma_pos_m": {"type": ["number", "null"], "description": "one standard deviation of the position"},
+    "status": {"type": "string", "enum": ["ok", "unplaced", "underdetermined"]}
+  },
+  "required": ["host_time_s", "board_id", "reference_board_id", "status"]
+})json";
+
 constexpr const char *kPairPhasesSchema = R"json({
   "$schema": "https://json-schema.org/draft/2020-12/schema",
   "title": "reloki.PairPhases",
@@ -145,7 +166,7 @@ constexpr const char *kPairPhasesSchema = R"json({
 constexpr StationTopicInfo kTopics[] = {
     {"estimates", "reloki.Estimate", kEstimateSchema},  {"measurements", "reloki.Measurement", kMeasurementSchema},
     {"health", "reloki.Health", kHealthSchema},         {"info", "reloki.BoardInfo", kBoardInfoSchema},
-    {"phases", "reloki.PairPhases", kPairPhasesSchema},
+    {"phases", "reloki.PairPhases", kPairPhasesSchema}, {"poses", "reloki.SwarmPose", kSwarmPoseSchema},
 };
 
 Json numberOrNull(const std::optional<double> &value)
@@ -254,6 +275,25 @@ std::string pairPhasesMessageJson(const NeighbourSample &sample)
     return Json{{"host_time_us", sample.hostTimeUs}, {"device_time_us", sample.deviceTimeUs},
                 {"board_id", sample.boardId},        {"neighbour_id", sample.neighbourId},
                 {"mask", sample.station.mask},       {"pairs", std::move(pairs)}}
+        .dump();
+}
+
+std::string swarmPoseMessageJson(const SwarmPose &pose)
+{
+    const bool placed = pose.status != SwarmStatus::Unplaced;
+    const auto placedOrNull = [placed](double value) { return placed ? numberOrNull(value) : Json(nullptr); };
+    const YawPitchRoll angles = yawPitchRollFromQuaternion(pose.orientation);
+    return Json{{"host_time_s", pose.hostTimeS},
+                {"board_id", pose.boardId},
+                {"reference_board_id", pose.referenceBoardId},
+                {"x_m", placedOrNull(pose.positionM.x())},
+                {"y_m", placedOrNull(pose.positionM.y())},
+                {"z_m", placedOrNull(pose.positionM.z())},
+                {"yaw_deg", placedOrNull(angles.yawDeg)},
+                {"pitch_deg", placedOrNull(angles.pitchDeg)},
+                {"roll_deg", placedOrNull(angles.rollDeg)},
+                {"sigma_pos_m", placedOrNull(pose.sigmaPositionM)},
+                {"status", std::string(swarmStatusName(pose.status))}}
         .dump();
 }
 

@@ -8,6 +8,7 @@
 #include "BoardSession.h"
 #include "NeighbourSample.h"
 #include "SessionReader.h"
+#include "SwarmPose.h"
 
 #include <cstdint>
 #include <optional>
@@ -15,7 +16,8 @@
 
 namespace reloki {
 
-enum class StationTopic { Estimates, Measurements, Health, Info, PairPhases };
+/// SwarmPoses is the swarm's, not a board's: its topic is "/swarm/poses".
+enum class StationTopic { Estimates, Measurements, Health, Info, PairPhases, SwarmPoses };
 
 struct StationTopicInfo {
     const char *topicSuffix; ///< "estimates": the topic is "/board/<id>/estimates"
@@ -37,6 +39,10 @@ std::string healthMessageJson(qint64 hostUs, qint64 deviceUs, std::optional<int>
 /// A reloki.PairPhases message: the station's per-pair phase differences
 /// and mask of one sample.
 std::string pairPhasesMessageJson(const NeighbourSample &sample);
+
+/// A reloki.SwarmPose message: one board's pose of a swarm update (an
+/// unplaced board's pose fields null).
+std::string swarmPoseMessageJson(const SwarmPose &pose);
 
 /// The measurements row of an RPP report as the recorder writes it: the
 /// station's phases when it has a sample of it, else atan2(Q, I) - SFD.

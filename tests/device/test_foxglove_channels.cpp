@@ -14,6 +14,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
 #include <set>
 #include <string>
@@ -227,6 +228,51 @@ TEST(FoxgloveChannels, TheBoardsFrameIsSentAtMostOnceASecondAndWhereItWasPlaced)
         parse(moved.messages[0].payload).value(QStringLiteral("transforms")).toArray().at(0).toObject();
     EXPECT_EQ(swarm.value(QStringLiteral("parent_frame_id")).toString(), QStringLiteral("board_2"));
     EXPECT_EQ(swarm.value(QStringLiteral("translation")).toObject().value(QStringLiteral("x")).toDouble(), 3.0);
+}
+
+TEST(FoxgloveChannels, ASwarmUpdateIsOneTransformsMessageOfThePlacedBoardsAndARowPerBoard)
+{
+    FoxgloveChannels catalogue;
+    const auto poseOf = [](std::uint16_t boardId, SwarmStatus status) {
+        SwarmPose pose;
+        pose.hostTimeS = 1'700'000'001.0;
+        pose.boardId = boardId;
+        pose.referenceBoardId = 3;
+        pose.positionM = Eigen::Vector3d(1.0 * boardId, 2.0, 0.0);
+        pose.orientation = quaternionFromYawPitchRoll({30.0, 0.0, 0.0});
+        pose.sigmaPositionM = 0.1;
+        pose.status = status;
+        return pose;
+    };
+    const FoxgloveBatch batch = catalogue.addSwarmPoses(
+        kStartUs, {poseOf(3, SwarmStatus::Ok), poseOf(1, SwarmStatus::Ok), poseOf(2, SwarmStatus::Unplaced)});
+    ASSERT_EQ(batch.newChannels.size(), 2u);
+    EXPECT_EQ(batch.newChannels[0].topic, "/swarm/transforms");
+    EXPECT_EQ(batch.newChannels[0].schemaName, "foxglove.FrameTransforms");
+    EXPECT_EQ(batch.newChannels[1].topic, "/swarm/poses");
+    EXPECT_EQ(batch.newChannels[1].schemaName, "reloki.SwarmPose");
+    ASSERT_EQ(batch.messages.size(), 4u);
+    const QJsonArray transforms = parse(batch.messages[0].payload).value(QStringLiteral("transforms")).toArray();
+    ASSERT_EQ(transforms.size(), 1); // the reference board and the unplaced one are not placed in it
+    const QJsonObject board1 = transforms.at(0).toObject();
+    EXPECT_EQ(board1.value(QStringLiteral("parent_frame_id")).toString(), QStringLiteral("board_3"));
+    EXPECT_EQ(board1.value(QStringLiteral("child_frame_id")).toString(), QStringLiteral("board_1"));
+    EXPECT_EQ(board1.value(QStringLiteral("translation")).toObject().value(QStringLiteral("x")).toDouble(), 1.0);
+    EXPECT_NEAR(board1.value(QStringLiteral("rotation")).toObject().value(QStringLiteral("z")).toDouble(),
+                std::sin(15.0 * M_PI / 180.0), 1e-12);
+    EXPECT_EQ(batch.messages[0].logTimeNs, static_cast<std::uint64_t>(kStartUs) * 1000u);
+    const QJsonObject unplaced = parse(batch.messages[3].payload);
+    EXPECT_EQ(unplaced.value(QStringLiteral("board_id")).toInt(), 2);
+    EXPECT_EQ(unplaced.value(QStringLiteral("status")).toString(), QStringLiteral("unplaced"));
+    EXPECT_TRUE(unplaced.value(QStringLiteral("x_m")).isNull());
+    const QJsonObject placed = parse(batch.messages[2].payload);
+    EXPECT_NEAR(placed.value(QStringLiteral("yaw_deg")).toDouble(), 30.0, 1e-9);
+    EXPECT_EQ(placed.value(QStringLiteral("sigma_pos_m")).toDouble(), 0.1);
+
+    // Nothing placed but the reference: the rows alone.
+    const FoxgloveBatch alone = catalogue.addSwarmPoses(kStartUs + 1, {poseOf(3, SwarmStatus::Ok)});
+    ASSERT_EQ(alone.messages.size(), 1u);
+    EXPECT_EQ(alone.messages[0].topic, "/swarm/poses");
 }
 
 TEST(FoxgloveChannels, TheShippedLayoutNamesOnlyAdvertisedTopicsAndTheBoardsFrame)

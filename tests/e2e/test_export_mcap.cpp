@@ -4,7 +4,9 @@
 // back indexed and streamed with CRCs; its counts must equal `reloki info
 // --json` and its first messages the recording's rows. The Foxglove
 // channels' messages are checked against @foxglove/schemas' JSON schemas
-// (tests/mcap/foxglove_schemas.mjs, with ajv).
+// (tests/mcap/foxglove_schemas.mjs, with ajv). A recording's swarm poses
+// come out as the swarm's transforms and rows.
+#include "Recorder.h"
 #include "RelokiRun.h"
 #include "SessionReader.h"
 
@@ -19,6 +21,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 
 using reloki::test::CliRun;
@@ -275,6 +278,75 @@ TEST_F(ExportMcap, TheNeighboursReachFoxglovesThreeDPanelInTheWellKnownSchemas)
         wellKnownMessages += topic.value(QStringLiteral("count")).toInteger();
     }
     EXPECT_GT(wellKnownMessages, 0);
+}
+
+TEST(ExportMcapSwarm, TheSwarmsPosesAreItsTransformsInTheReferenceBoardsFrameAndItsRows)
+{
+    QTemporaryDir dir;
+    ASSERT_TRUE(dir.isValid());
+    const QString db = dir.filePath(QStringLiteral("swarm.db"));
+    const auto pose = [](std::uint16_t boardId, double hostTimeS, reloki::SwarmStatus status) {
+        reloki::SwarmPose p;
+        p.hostTimeS = hostTimeS;
+        p.boardId = boardId;
+        p.referenceBoardId = 3;
+        p.status = status;
+        p.positionM = Eigen::Vector3d(2.5, 0.5 * boardId, 0.0);
+        p.orientation = reloki::quaternionFromYawPitchRoll({90.0, 0.0, 0.0});
+        p.sigmaPositionM = 0.25;
+        if (status == reloki::SwarmStatus::Unplaced) {
+            p.positionM = Eigen::Vector3d::Constant(std::nan(""));
+            p.orientation = Eigen::Quaterniond(std::nan(""), std::nan(""), std::nan(""), std::nan(""));
+            p.sigmaPositionM = std::nan("");
+        }
+        return p;
+    };
+    {
+        reloki::Recorder recorder;
+        ASSERT_EQ(recorder.start(db), std::nullopt);
+        using reloki::SwarmStatus;
+        recorder.recordSwarmPoses({pose(3, 1718000001.0, SwarmStatus::Ok), pose(1, 1718000001.0, SwarmStatus::Ok),
+                                   pose(2, 1718000001.0, SwarmStatus::Unplaced)});
+        recorder.recordSwarmPoses({pose(3, 1718000001.5, SwarmStatus::Ok), pose(1, 1718000001.5, SwarmStatus::Ok),
+                                   pose(2, 1718000001.5, SwarmStatus::Ok)});
+        ASSERT_TRUE(recorder.stop(QStringLiteral("duration")));
+    }
+    const QString mcap = dir.filePath(QStringLiteral("swarm.mcap"));
+    const CliRun exported = runReloki({QStringLiteral("export"), db, QStringLiteral("--mcap"), mcap}, 120000);
+    ASSERT_EQ(exported.exitCode, 0) << describe(exported);
+    const QJsonObject topics = readWithReferenceReader(mcap).value(QStringLiteral("topics")).toObject();
+
+    // One FrameTransforms per update, of the placed boards but the reference,
+    // valid under @foxglove/schemas.
+    const QJsonObject transforms = topics.value(QStringLiteral("/swarm/transforms")).toObject();
+    ASSERT_FALSE(transforms.isEmpty()) << QJsonDocument(topics).toJson().toStdString();
+    EXPECT_EQ(transforms.value(QStringLiteral("schema_name")).toString(), QStringLiteral("foxglove.FrameTransforms"));
+    EXPECT_EQ(transforms.value(QStringLiteral("count")).toInteger(), 2);
+    EXPECT_EQ(transforms.value(QStringLiteral("invalid")).toInteger(), 0)
+        << transforms.value(QStringLiteral("first_error")).toString().toStdString();
+    const QJsonArray first =
+        transforms.value(QStringLiteral("first")).toObject().value(QStringLiteral("transforms")).toArray();
+    ASSERT_EQ(first.size(), 1);
+    const QJsonObject board1 = first.at(0).toObject();
+    EXPECT_EQ(board1.value(QStringLiteral("parent_frame_id")).toString(), QStringLiteral("board_3"));
+    EXPECT_EQ(board1.value(QStringLiteral("child_frame_id")).toString(), QStringLiteral("board_1"));
+    const QJsonObject translation = board1.value(QStringLiteral("translation")).toObject();
+    EXPECT_DOUBLE_EQ(translation.value(QStringLiteral("x")).toDouble(), 2.5);
+    EXPECT_DOUBLE_EQ(translation.value(QStringLiteral("y")).toDouble(), 0.5);
+    const QJsonObject rotation = board1.value(QStringLiteral("rotation")).toObject();
+    EXPECT_NEAR(rotation.value(QStringLiteral("z")).toDouble(), std::sqrt(0.5), 1e-9);
+    EXPECT_NEAR(rotation.value(QStringLiteral("w")).toDouble(), std::sqrt(0.5), 1e-9);
+
+    // Every row, placed or not, in the station's own schema.
+    const QJsonObject poses = topics.value(QStringLiteral("/swarm/poses")).toObject();
+    EXPECT_EQ(poses.value(QStringLiteral("schema_name")).toString(), QStringLiteral("reloki.SwarmPose"));
+    EXPECT_EQ(poses.value(QStringLiteral("count")).toInteger(), 6);
+    const QJsonObject row = poses.value(QStringLiteral("first")).toObject();
+    EXPECT_EQ(row.value(QStringLiteral("reference_board_id")).toInt(), 3);
+    EXPECT_EQ(row.value(QStringLiteral("status")).toString(), QStringLiteral("ok"));
+    EXPECT_DOUBLE_EQ(row.value(QStringLiteral("host_time_s")).toDouble(), 1718000001.0);
+    for (const char *field : {"board_id", "x_m", "y_m", "z_m", "yaw_deg", "pitch_deg", "roll_deg", "sigma_pos_m"})
+        EXPECT_TRUE(row.contains(QLatin1String(field))) << field;
 }
 
 TEST_F(ExportMcap, BadOutputsAreUsageErrorsAndLeaveNoFile)
