@@ -16,6 +16,7 @@ reloki_qt_defaults(bench_recorder)
 
 add_executable(bench_covmap bench_covmap.cpp)
 target_link_libraries(bench_covmap PRIVATE reloki::model benchmark::benchmark)
+target_compile_definitions(bench_covmap PRIVATE RELOKI_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 reloki_target_defaults(bench_covmap)
 
 # The swarm estimator with 16 boards at 20 RPP/s each (docs/swarm.md).

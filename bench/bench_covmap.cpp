@@ -3,6 +3,9 @@
 // steps (25 x 13 x 7 = 2,275 cells), 50 readings per cell = 113,750
 // readings, a few without a bearing, grouped per cell and reduced to the
 // figures of pdoa-math.md, "Covariance map".
+#include "ArrayGeometry.h"
+#include "BearingEstimator.h"
+#include "CorrectionTable.h"
 #include "CovarianceMap.h"
 #include "SimulatedReadings.h"
 
@@ -58,6 +61,33 @@ void BM_PaperSweepComparison(benchmark::State &state)
     state.SetItemsProcessed(state.iterations() * static_cast<std::int64_t>(figures.size()));
 }
 BENCHMARK(BM_PaperSweepComparison)->Unit(benchmark::kMillisecond);
+
+// One corrected estimate (`reloki covmap --correction` makes one per
+// reading): the table of docs/correction.md (learned on the simulated RTA
+// board's paper sweep), readings from every direction with 4 deg of phase
+// noise. Their phases are not that board's, so the rounds settle where the
+// table is gentle and wander where it is steep, much as a sweep's do.
+void BM_CorrectedEstimate(benchmark::State &state)
+{
+    const Result<CorrectionTable> table = loadCorrectionFile(RELOKI_SOURCE_DIR "/docs/covmap/correction-table.json");
+    if (!table) {
+        state.SkipWithError(table.error().c_str());
+        return;
+    }
+    const ArrayGeometry geometry = *ArrayGeometry::rta(*Carrier::forChannel(5));
+    const BearingEstimator estimator(geometry, EstimatorConfig{});
+    PortableRandom random(3);
+    const std::vector<PhaseReading> readings = simulatePhaseReadings(geometry, 4096, degToRad(4.0), random);
+    std::size_t i = 0;
+    std::size_t withBearing = 0;
+    for (auto _ : state) {
+        const PhaseReading &reading = readings[i++ % readings.size()];
+        withBearing += estimateWithCorrection(*table, estimator, reading.phases, 2.0).hasBearing() ? 1 : 0;
+    }
+    benchmark::DoNotOptimize(withBearing);
+    state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_CorrectedEstimate)->Unit(benchmark::kMicrosecond);
 
 } // namespace
 

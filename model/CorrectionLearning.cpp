@@ -37,21 +37,21 @@ double correction::logVonMisesNormaliser(double kappa)
     return std::log(2.0 * kPi * sum) - kappa;
 }
 
+double correction::gapFloor(double sdDb) { return std::log(std::max(sdDb, kMinGapSdDb)); }
+
 using correction::concentrationOfSpread;
+using correction::gapFloor;
+using correction::kMinGapSdDb;
 using correction::kMinSpreadRad;
 using correction::logVonMisesNormaliser;
 
 namespace {
 
-/// Below this a gap's standard deviation is taken as this: a DW1000's
-/// power estimates are not better than about half a dB.
-constexpr double kMinGapSdDb = 0.5;
-
 double gapTerm(double gapDb, double meanDb, double sdDb)
 {
     const double sd = std::max(sdDb, kMinGapSdDb);
     const double z = (gapDb - meanDb) / sd;
-    return 0.5 * z * z + std::log(sd);
+    return 0.5 * z * z + gapFloor(sdDb);
 }
 
 } // namespace
@@ -78,11 +78,7 @@ Result<CorrectionTable> CorrectionTable::learn(const ArrayGeometry &geometry,
         if (!finite)
             continue;
         const Eigen::Vector3d u = reading.trueDirection.normalized();
-        const AzEl azEl = azElFromDirection(u);
-        const int row =
-            std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / stepDeg)), 0, table.m_rows - 1);
-        const int column = static_cast<int>(std::lround((radToDeg(azEl.azimuth) + 180.0) / stepDeg)) % table.m_columns;
-        const auto at = table.nodeIndex(row, column);
+        const auto at = table.nearestNode(u);
         for (std::size_t pair = 0; pair < kPairCount; ++pair) {
             const AntennaPair &ids = kAntennaPairs[pair];
             const double raw = reading.phaseOfArrivalRad[ids.n] - reading.phaseOfArrivalRad[ids.o];
@@ -141,8 +137,11 @@ double CorrectionTable::nodeNegativeLogLikelihood(const NodeTerms &node,
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
         phase += node.concentration[pair] *
                  (1.0 - (measuredRe[pair] * node.predictedRe[pair] + measuredIm[pair] * node.predictedIm[pair]));
-    const bool gap = gapDb && node.hasGap;
-    return 0.5 * phase + (gap ? gapTerm(*gapDb, node.gapMeanDb, node.gapSdDb) : 0.0);
+    if (!gapDb || !node.hasGap)
+        return 0.5 * phase;
+    // gapTerm, with the node's log of its deviation made once.
+    const double z = (*gapDb - node.gapMeanDb) / node.gapSdDb;
+    return 0.5 * phase + (0.5 * z * z + node.gapFloor);
 }
 
 double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
@@ -164,6 +163,15 @@ double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaC
     }
     const bool gap = gapDb && std::isfinite(*gapDb) && here.hasGap;
     return 0.5 * phase + (gap ? gapTerm(*gapDb, here.gapMeanDb, here.gapSdDb) : 0.0);
+}
+
+std::size_t CorrectionTable::nearestNode(const Eigen::Vector3d &unit) const
+{
+    const AzEl azEl = azElFromDirection(unit);
+    const int row =
+        std::clamp(static_cast<int>(std::lround((radToDeg(azEl.elevation) + 90.0) / m_stepDeg)), 0, m_rows - 1);
+    const int column = static_cast<int>(std::lround((radToDeg(azEl.azimuth) + 180.0) / m_stepDeg)) % m_columns;
+    return nodeIndex(row, column);
 }
 
 std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases,

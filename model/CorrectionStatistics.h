@@ -21,4 +21,13 @@ double concentrationOfSpread(double spreadRad);
 /// adds to kappa (1 - cos r) in its negative log.
 double logVonMisesNormaliser(double kappa);
 
+/// Below this a gap's standard deviation is taken as this: a DW1000's
+/// power estimates are not better than about half a dB.
+inline constexpr double kMinGapSdDb = 0.5;
+
+/// The least a gap of this standard deviation adds to a negative log
+/// likelihood (its log, the deviation at least kMinGapSdDb): what the gap's
+/// term is when the gap is the mean.
+double gapFloor(double sdDb);
+
 } // namespace reloki::correction

@@ -114,7 +114,8 @@ void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
     terms.used = cell.readings >= m_minReadings;
     terms.hasGap = cell.gapReadings >= m_minReadings;
     terms.gapMeanDb = cell.gapMeanDb;
-    terms.gapSdDb = cell.gapSdDb;
+    terms.gapSdDb = std::max(cell.gapSdDb, correction::kMinGapSdDb);
+    terms.gapFloor = correction::gapFloor(cell.gapSdDb);
     terms.logNormaliser = 0.0;
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const std::complex<double> predicted =

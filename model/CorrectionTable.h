@@ -187,7 +187,8 @@ private:
         bool used = false; ///< the cell has minReadings readings
         bool hasGap = false;
         double gapMeanDb = 0.0;
-        double gapSdDb = 0.0;
+        double gapSdDb = 0.0;       ///< at least correction::kMinGapSdDb
+        double gapFloor = 0.0;      ///< its log: the least the gap's term adds
         double logNormaliser = 0.0; ///< the pairs' von Mises normalising terms, summed
         /// k b_no . u + error_no, as a unit phasor (what a reading there is
         /// expected to measure), per pair.
@@ -198,6 +199,8 @@ private:
     double nodeNegativeLogLikelihood(const NodeTerms &node, const std::array<double, kPairCount> &measuredRe,
                                      const std::array<double, kPairCount> &measuredIm,
                                      std::optional<double> firstPathGapDb) const;
+    /// The node nearest a unit direction (rounded to the grid), whether used or not.
+    std::size_t nearestNode(const Eigen::Vector3d &unit) const;
 
     CorrectionTable() = default;
     Eigen::Vector3d nodeDirection(int row, int column) const;
