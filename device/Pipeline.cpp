@@ -15,6 +15,7 @@ constexpr qint64 kPublishIntervalUs = 20'000;
 Pipeline::Pipeline(StationState &state, QObject *parent) : QObject(parent), m_state(state)
 {
     qRegisterMetaType<NeighbourSample>();
+    qRegisterMetaType<std::vector<SwarmPose>>();
 }
 
 Pipeline::~Pipeline() { closeAll(); }
@@ -141,6 +142,9 @@ void Pipeline::onFrame(int slot, const BoardFrame &boardFrame)
         sample.newSegment = frame.newSegment;
         board.tracks.apply(sample);
         m_state.addSample(sample);
+        // The update a sample completes is of the samples before it.
+        if (m_swarm)
+            publishSwarm(m_swarm->add(sample));
         emit sampleAdded(sample);
         if (m_recorder)
             m_recorder->recordFrame(slot, boardFrame, &sample);
@@ -260,6 +264,46 @@ void Pipeline::setTracking(const TrackerConfig &config, double rangeSigmaM, doub
     m_tracking = NeighbourTracks(config, rangeSigmaM, bearingSigmaRad);
     for (auto &board : m_boards)
         board->tracks = m_tracking;
+}
+
+void Pipeline::setSwarm(const std::optional<SwarmFeedSettings> &settings)
+{
+    if (!settings) {
+        m_swarm.reset();
+        m_state.setSwarm(std::nullopt);
+        return;
+    }
+    const SwarmEstimatorConfig &wanted = settings->estimator;
+    if (m_swarm && m_swarm->settings().estimator.referenceBoardId == wanted.referenceBoardId &&
+        m_swarm->settings().estimator.upright == wanted.upright)
+        return;
+    m_swarm.emplace(*settings);
+    m_state.setSwarm(wanted.referenceBoardId, wanted.upright);
+}
+
+void Pipeline::restartSwarm()
+{
+    if (!m_swarm)
+        return;
+    const SwarmFeedSettings settings = m_swarm->settings();
+    m_swarm.emplace(settings);
+    m_state.setSwarm(settings.estimator.referenceBoardId, settings.estimator.upright);
+}
+
+void Pipeline::finishSwarm()
+{
+    if (m_swarm)
+        publishSwarm(m_swarm->finish());
+}
+
+void Pipeline::publishSwarm(const std::vector<SwarmPose> &poses)
+{
+    if (poses.empty())
+        return;
+    m_state.addSwarmUpdate(poses);
+    if (m_recorder)
+        m_recorder->recordSwarmPoses(poses);
+    emit swarmUpdated(poses);
 }
 
 void Pipeline::addCorrection(std::shared_ptr<const CorrectionTable> table)

@@ -6,6 +6,7 @@
 #include "BoardSession.h"
 #include "Link.h"
 #include "StationState.h"
+#include "SwarmFeed.h"
 
 #include <QObject>
 #include <QPointer>
@@ -84,6 +85,21 @@ public:
     /// The filtered tracks of `slot`'s neighbours.
     const NeighbourTracks &tracks(int slot) const { return m_boards.at(static_cast<std::size_t>(slot))->tracks; }
 
+    /// The swarm frame (nullopt: off, the default): every board's samples
+    /// from now on, in the order they come, go into one SwarmFeed, and each
+    /// update's poses into the StationState, to the recording tap and out
+    /// of swarmUpdated(). Another reference board or upright setting starts
+    /// a new feed; the same ones keep the feed there is.
+    void setSwarm(const std::optional<SwarmFeedSettings> &settings);
+    /// The swarm frame's feed, or nullptr while it is off.
+    const SwarmFeed *swarm() const { return m_swarm ? &*m_swarm : nullptr; }
+    /// The swarm starts afresh in the same frame, what it showed dropped: a
+    /// replay opened or went back in time.
+    void restartSwarm();
+    /// At the end of the estimates (a replay's end): the update of those
+    /// after the last one, handed on as every update is.
+    void finishSwarm();
+
     /// The configuration editor's what-if preview for `slot`'s samples
     /// (BoardEstimator::setWhatIf); every other board's preview ends.
     void setWhatIf(int slot, const std::optional<EstimationSettings> &settings, std::uint64_t generation)
@@ -96,6 +112,8 @@ signals:
     /// Emitted for every new sample (the recorder and tests listen; views
     /// poll the state instead).
     void sampleAdded(const reloki::NeighbourSample &sample);
+    /// Emitted for every swarm update: one pose per board known.
+    void swarmUpdated(const std::vector<reloki::SwarmPose> &poses);
 
 private:
     struct Board {
@@ -129,6 +147,7 @@ private:
     void log(int slot, proto::Severity severity, const QString &text);
     void recordBoard(int slot);
     void logCorrection(int slot);
+    void publishSwarm(const std::vector<SwarmPose> &poses);
     /// The table for a board of this USB serial (empty: unknown yet); when
     /// every table names another board, the newest, whose mismatch the
     /// board's estimator then reports.
@@ -140,8 +159,10 @@ private:
     StationMethod m_method = StationMethod::BoardSetting;
     NeighbourTracks m_tracking;                                        ///< empty: what each board's tracks start as
     std::vector<std::shared_ptr<const CorrectionTable>> m_corrections; ///< opened, oldest first
+    std::optional<SwarmFeed> m_swarm;
 };
 
 } // namespace reloki
 
 Q_DECLARE_METATYPE(reloki::NeighbourSample)
+Q_DECLARE_METATYPE(std::vector<reloki::SwarmPose>)

@@ -30,4 +30,9 @@ void EstimationService::setWhatIf(int slot, const std::optional<EstimationSettin
         [slot, settings, generation](Pipeline &pipeline) { pipeline.setWhatIf(slot, settings, generation); });
 }
 
+void EstimationService::setSwarm(const std::optional<SwarmFeedSettings> &settings)
+{
+    m_host.inPipeline([settings](Pipeline &pipeline) { pipeline.setSwarm(settings); });
+}
+
 } // namespace reloki

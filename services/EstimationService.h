@@ -3,6 +3,7 @@
 #include "BoardEstimator.h"
 #include "CorrectionTable.h"
 #include "EstimationSettings.h"
+#include "SwarmFeed.h"
 
 #include <QObject>
 
@@ -15,7 +16,7 @@ class PipelineHost;
 
 /// How the station estimates each RPP, chosen in the window and applied in
 /// the pipeline thread: the Estimator selector, the correction tables
-/// opened, and the configuration editor's what-if preview.
+/// opened, the configuration editor's what-if preview, and the swarm frame.
 class EstimationService : public QObject {
     Q_OBJECT
 public:
@@ -30,6 +31,11 @@ public:
     /// The what-if preview: `slot`'s later samples also carry their phases
     /// estimated with `settings`, tagged `generation` (nullopt ends it).
     void setWhatIf(int slot, const std::optional<reloki::EstimationSettings> &settings, quint64 generation);
+    /// The swarm frame: every board's estimates placed in a reference
+    /// board's frame in the pipeline thread, the poses in the snapshot's
+    /// `swarm` (and recorded while recording); nullopt turns it off
+    /// (Pipeline::setSwarm).
+    void setSwarm(const std::optional<reloki::SwarmFeedSettings> &settings);
 
 private:
     PipelineHost &m_host;

@@ -40,11 +40,14 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
     clock->setParent(&pipeline);
     m_clock = clock;
     // The recording's time went back (a seek, a loop): the history the
-    // views read ends there again, before any frame from there is played.
+    // views read ends there again, before any frame from there is played,
+    // and the swarm is solved afresh from there.
     connect(clock, &ReplayClock::positionChanged, &pipeline,
-            [&state, lastUs = clock->startUs()](qint64 positionUs) mutable {
-                if (positionUs < lastUs)
+            [&state, &pipeline, lastUs = clock->startUs()](qint64 positionUs) mutable {
+                if (positionUs < lastUs) {
                     state.rewind(positionUs);
+                    pipeline.restartSwarm();
+                }
                 lastUs = positionUs;
             });
     connect(clock, &ReplayClock::positionChanged, &pipeline, [this](qint64 positionUs) {
@@ -63,6 +66,8 @@ void ReplayService::openInPipeline(Pipeline &pipeline, const QString &path, cons
     const QString file = clock->path();
     PipelineHost::toGui(this, [this, file, startUs, endUs] { emit opened(file, startUs, endUs); });
     followMarkers(pipeline, *clock);
+    // The recording's host times are not the ones the swarm has had so far.
+    pipeline.restartSwarm();
     for (const SessionBoard &board : clock->boards()) {
         std::unique_ptr<ReplayLink> link = clock->createLink(board.slot);
         const QString description = link->description();

@@ -49,9 +49,9 @@ struct ReferenceEstimate {
 struct SwarmEvaluation::Run {
     explicit Run(const SwarmEvaluationSettings &s)
         : settings(s), ids(s.scenario.stationBoards()),
-          reference(s.referenceBoardId.value_or(s.scenario.listenerBoard())),
-          feed(SwarmFeedSettings{.estimator = {.referenceBoardId = reference, .upright = s.upright}})
+          reference(s.referenceBoardId.value_or(s.scenario.listenerBoard()))
     {
+        pipeline.setSwarm(SwarmFeedSettings{.estimator = {.referenceBoardId = reference, .upright = s.upright}});
         for (std::uint16_t id : ids) {
             boards.push_back(std::make_unique<SimulatedBoard>(settings.scenario, id));
             auto owned = std::make_unique<SimulatedSessionLink>(QStringLiteral("simulated board %1").arg(id));
@@ -61,6 +61,10 @@ struct SwarmEvaluation::Run {
             QObject::connect(&pipeline.session(slot), &BoardSession::frameReceived, &pipeline,
                              [this, slot](const BoardFrame &frame) { onFrame(slot, frame); });
         }
+        // The pipeline's swarm frame solves each update before it hands on
+        // the sample that completed it.
+        QObject::connect(&pipeline, &Pipeline::swarmUpdated, &pipeline,
+                         [this](const std::vector<SwarmPose> &poses) { compare(poses); });
         QObject::connect(&pipeline, &Pipeline::sampleAdded, &pipeline,
                          [this](const NeighbourSample &sample) { onSample(sample); });
     }
@@ -80,11 +84,8 @@ struct SwarmEvaluation::Run {
 
     void onSample(const NeighbourSample &sample)
     {
-        std::vector<SwarmPose> poses = feed.add(sample);
         if (sample.boardId == reference && sample.hasBearing())
             referenceEstimates[sample.neighbourId] = {static_cast<double>(sample.hostTimeUs) / 1e6, sample.position};
-        if (!poses.empty())
-            compare(poses);
     }
 
     void compare(const std::vector<SwarmPose> &poses)
@@ -102,7 +103,7 @@ struct SwarmEvaluation::Run {
                 orientationErrorsDeg.push_back(orientationErrorDeg(pose.orientation, row.truth.orientation));
             const auto single = referenceEstimates.find(pose.boardId);
             if (single == referenceEstimates.end() ||
-                single->second.hostTimeS < pose.hostTimeS - feed.settings().estimator.windowS)
+                single->second.hostTimeS < pose.hostTimeS - pipeline.swarm()->settings().estimator.windowS)
                 continue;
             const SwarmTruth then =
                 truthInFrameOf(world, reference, pose.boardId, microseconds(single->second.hostTimeS));
@@ -122,7 +123,6 @@ struct SwarmEvaluation::Run {
     Pipeline pipeline{state};
     std::vector<SimulatedSessionLink *> links;
     std::uint16_t hostSeq = 0;
-    SwarmFeed feed;
     std::map<std::uint16_t, ReferenceEstimate> referenceEstimates;
     std::function<void(const std::vector<SwarmRow> &)> onRows;
     std::size_t updates = 0;

@@ -57,9 +57,9 @@ struct SwarmFigures {
 };
 
 /// Runs every board of the scenario through the station's live pipeline
-/// (each on a port of its own) as fast as the computer allows, feeds every
-/// station estimate to the swarm estimator and compares its poses with the
-/// simulator's.
+/// (each on a port of its own) as fast as the computer allows, with the
+/// pipeline's swarm frame on (Pipeline::setSwarm), and compares its poses
+/// with the simulator's.
 class SwarmEvaluation {
 public:
     explicit SwarmEvaluation(const SwarmEvaluationSettings &settings);

@@ -2,6 +2,7 @@
 #include "Direction.h"
 #include "FakeLink.h"
 #include "HostClock.h"
+#include "LiveSwarm.h"
 #include "MeasurementModel.h"
 #include "Pipeline.h"
 #include "StationState.h"
@@ -464,4 +465,173 @@ TEST(StationState, WhatIsRetainedStopsGrowingOnceTheWindowIsFullAndAReplayedPass
             EXPECT_LE(view.trail.size(), std::size_t{60'000'000 / kPeriodUs + 1});
     }
     EXPECT_EQ(passEnds[1], passEnds[0]);
+}
+
+namespace {
+
+SwarmPose swarmPose(std::uint16_t boardId, double hostTimeS, SwarmStatus status, const Eigen::Vector3d &positionM)
+{
+    SwarmPose pose;
+    pose.hostTimeS = hostTimeS;
+    pose.boardId = boardId;
+    pose.referenceBoardId = 1;
+    pose.positionM = positionM;
+    pose.status = status;
+    return pose;
+}
+
+/// Updates every 0.2 s from `fromS` to `toS`: board 1 (the reference) at
+/// the origin, board 2 moving along x at 1 m/s, board 5 never placed.
+void addSwarmUpdates(StationState &state, double fromS, double toS)
+{
+    for (double t = fromS; t <= toS + 1e-9; t += 0.2)
+        state.addSwarmUpdate({swarmPose(1, t, SwarmStatus::Ok, Eigen::Vector3d::Zero()),
+                              swarmPose(2, t, SwarmStatus::Ok, Eigen::Vector3d(t, 1.0, 0.0)),
+                              swarmPose(5, t, SwarmStatus::Unplaced, Eigen::Vector3d::Constant(std::nan("")))});
+}
+
+} // namespace
+
+TEST(StationState, TheSwarmFrameHoldsTheNewestUpdateAndEachPlacedBoardsTrail)
+{
+    StationState::Limits limits;
+    limits.trailSpacingUs = 500'000;
+    StationState state(limits);
+    EXPECT_FALSE(state.snapshot(0, 0).swarm.has_value()); // off by default
+    state.addSwarmUpdate({swarmPose(1, 0.1, SwarmStatus::Ok, Eigen::Vector3d::Zero())});
+    EXPECT_FALSE(state.snapshot(0, 0).swarm.has_value()); // an update while off is ignored
+
+    state.setSwarm(std::uint16_t{1}, true);
+    const std::optional<SwarmView> empty = state.snapshot(0, 0).swarm;
+    ASSERT_TRUE(empty.has_value());
+    EXPECT_EQ(empty->referenceBoardId, 1);
+    EXPECT_TRUE(empty->upright);
+    EXPECT_EQ(empty->updatedHostS, 0.0);
+    EXPECT_TRUE(empty->poses.empty());
+    EXPECT_TRUE(empty->trails.empty());
+
+    const std::uint64_t before = state.snapshot(0, 0).version;
+    addSwarmUpdates(state, 0.2, 4.0);
+    const StationSnapshot snapshot = state.snapshot(4'000'000, 2'000'000);
+    EXPECT_GT(snapshot.version, before);
+    ASSERT_TRUE(snapshot.swarm.has_value());
+    const SwarmView &swarm = *snapshot.swarm;
+    EXPECT_NEAR(swarm.updatedHostS, 4.0, 1e-9);
+    ASSERT_EQ(swarm.poses.size(), 3u); // the newest update, the unplaced board included
+    EXPECT_EQ(swarm.poses[2].status, SwarmStatus::Unplaced);
+    // A trail per placed board, oldest first, over the last 2 s, one point
+    // per 0.5 s span (the newest of each).
+    ASSERT_EQ(swarm.trails.size(), 2u);
+    EXPECT_EQ(swarm.trails[0].boardId, 1);
+    const SwarmTrail &moving = swarm.trails[1];
+    EXPECT_EQ(moving.boardId, 2);
+    ASSERT_EQ(moving.positionsM.size(), 5u); // spans from 2.0 to 4.0 s
+    EXPECT_NEAR(moving.positionsM.front().x(), 2.4, 1e-9);
+    EXPECT_NEAR(moving.positionsM.back().x(), 4.0, 1e-9);
+    for (std::size_t i = 1; i < moving.positionsM.size(); ++i)
+        EXPECT_LT(moving.positionsM[i - 1].x(), moving.positionsM[i].x());
+
+    // Another frame drops what the last one showed; off drops it all.
+    state.setSwarm(std::uint16_t{2}, false);
+    EXPECT_TRUE(state.snapshot(4'000'000, 2'000'000).swarm->trails.empty());
+    EXPECT_EQ(state.snapshot(4'000'000, 2'000'000).swarm->referenceBoardId, 2);
+    state.setSwarm(std::nullopt);
+    EXPECT_FALSE(state.snapshot(4'000'000, 2'000'000).swarm.has_value());
+}
+
+TEST(StationState, SwarmTrailsAreBoundedByAgeAndARewindCutsThemBack)
+{
+    StationState::Limits limits;
+    limits.retentionUs = 1'000'000;
+    limits.trailSpacingUs = 1;
+    StationState state(limits);
+    state.setSwarm(std::uint16_t{1});
+    addSwarmUpdates(state, 0.2, 10.0);
+    // Kept for the retention alone, however long the trail asked for.
+    const SwarmView swarm = *state.snapshot(10'000'000, 60'000'000).swarm;
+    ASSERT_EQ(swarm.trails.size(), 2u);
+    EXPECT_EQ(swarm.trails[1].positionsM.size(), 6u); // 9.0 to 10.0 s
+    EXPECT_NEAR(swarm.trails[1].positionsM.front().x(), 9.0, 1e-9);
+
+    state.rewind(9'500'000);
+    const SwarmView rewound = *state.snapshot(9'500'000, 60'000'000).swarm;
+    EXPECT_TRUE(rewound.poses.empty()); // the newest update was after it
+    EXPECT_EQ(rewound.updatedHostS, 0.0);
+    ASSERT_EQ(rewound.trails.size(), 2u);
+    EXPECT_EQ(rewound.trails[1].positionsM.size(), 3u); // 9.0, 9.2, 9.4 s
+    addSwarmUpdates(state, 9.6, 9.6);
+    EXPECT_EQ(state.snapshot(9'600'000, 60'000'000).swarm->trails[1].positionsM.size(), 4u);
+}
+
+namespace {
+
+const SwarmPose *poseOf(const std::vector<SwarmPose> &poses, std::uint16_t boardId)
+{
+    const auto found =
+        std::find_if(poses.begin(), poses.end(), [boardId](const SwarmPose &pose) { return pose.boardId == boardId; });
+    return found == poses.end() ? nullptr : &*found;
+}
+
+} // namespace
+
+TEST(Pipeline, TheSwarmFrameIsOffUntilAskedAndAnotherFrameStartsAnew)
+{
+    StationState state;
+    Pipeline pipeline{state};
+    EXPECT_EQ(pipeline.swarm(), nullptr);
+    reloki::test::LiveBoards boards(pipeline, sim::ScenarioConfig{});
+    boards.runFor(1.0);
+    EXPECT_FALSE(state.snapshot(0, 0).swarm.has_value());
+
+    const SwarmFeedSettings upright{.estimator = {.referenceBoardId = 1, .upright = true}};
+    pipeline.setSwarm(upright);
+    boards.runFor(2.0);
+    ASSERT_NE(pipeline.swarm(), nullptr);
+    const std::size_t taken = pipeline.swarm()->observations();
+    EXPECT_GT(taken, 0u);
+    // The same frame keeps its feed; another starts a new one.
+    pipeline.setSwarm(upright);
+    EXPECT_EQ(pipeline.swarm()->observations(), taken);
+    pipeline.setSwarm(SwarmFeedSettings{.estimator = {.referenceBoardId = 1, .upright = false}});
+    EXPECT_EQ(pipeline.swarm()->observations(), 0u);
+    EXPECT_FALSE(state.snapshot(0, 0).swarm->upright);
+    pipeline.setSwarm(std::nullopt);
+    EXPECT_EQ(pipeline.swarm(), nullptr);
+    EXPECT_FALSE(state.snapshot(0, 0).swarm.has_value());
+}
+
+TEST(Pipeline, TheSwarmFramePlacesABoardThatJoinsAndForgetsOneThatLeaves)
+{
+    StationState state;
+    Pipeline pipeline{state};
+    pipeline.setSwarm(SwarmFeedSettings{.estimator = {.referenceBoardId = 1, .upright = true}});
+    reloki::test::LiveSwarm live(pipeline);
+    reloki::test::LiveBoards boards(pipeline, sim::ScenarioConfig{}); // boards 3 (the receiver), 1, 2
+    ASSERT_EQ(boards.size(), 3u);
+    // The receiver only listens: the swarm knows it by its own estimates
+    // alone, so while the station does not hear it, it is not there.
+    const std::vector<bool> withoutReceiver{false, true, true};
+
+    boards.runFor(4.0, withoutReceiver);
+    ASSERT_GT(live.updates, 0u);
+    const std::optional<SwarmView> before = state.snapshot(0, 0).swarm;
+    ASSERT_TRUE(before.has_value());
+    EXPECT_EQ(poseOf(before->poses, 3), nullptr);
+    ASSERT_NE(poseOf(before->poses, 2), nullptr);
+
+    boards.runFor(6.0); // the receiver joins
+    const SwarmView joined = *state.snapshot(0, 0).swarm;
+    const SwarmPose *receiver = poseOf(joined.poses, 3);
+    ASSERT_NE(receiver, nullptr);
+    EXPECT_EQ(receiver->status, SwarmStatus::Ok); // it sees boards 1 and 2, upright
+    EXPECT_NE(std::find_if(joined.trails.begin(), joined.trails.end(),
+                           [](const SwarmTrail &trail) { return trail.boardId == 3; }),
+              joined.trails.end());
+
+    // It leaves: after forgetAfterS of host time without it, it is gone.
+    boards.runFor(SwarmEstimatorConfig{}.forgetAfterS + 2.0, withoutReceiver);
+    const SwarmView left = *state.snapshot(0, 0).swarm;
+    EXPECT_EQ(poseOf(left.poses, 3), nullptr);
+    EXPECT_NE(poseOf(left.poses, 2), nullptr);
+    EXPECT_GT(left.updatedHostS, joined.updatedHostS);
 }

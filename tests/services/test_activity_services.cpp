@@ -1,8 +1,10 @@
 // The window's activities as services, without a window: a recording and
 // a sweep exclude each other, a resumed sweep belongs to the board whose
-// file it is, and calibration and replay refuse what they cannot do.
+// file it is, calibration and replay refuse what they cannot do, and the
+// swarm frame is computed in the pipeline thread and shown in the snapshot.
 
 #include "CalibrationService.h"
+#include "EstimationService.h"
 #include "RecordingService.h"
 #include "ReplayService.h"
 #include "StationFixture.h"
@@ -12,6 +14,8 @@
 #include <QTemporaryDir>
 
 #include <gtest/gtest.h>
+
+#include <algorithm>
 
 using namespace reloki;
 using namespace reloki::test;
@@ -178,6 +182,24 @@ TEST(CalibrationService, CancelledEndsWithoutAWord)
     ASSERT_TRUE(waitFor([&] { return read.count() == 1; }, kBoardTimeoutMs));
     EXPECT_EQ(finished.count(), 0);
     EXPECT_EQ(failed.count(), 0);
+}
+
+TEST(EstimationService, TheSwarmFrameIsSolvedInThePipelineThreadAndShownInTheSnapshot)
+{
+    ServicesStation station({3, 1, 2});
+    ASSERT_TRUE(station.waitConnected(3));
+    station.host.estimation().setSwarm(SwarmFeedSettings{.estimator = {.referenceBoardId = 1, .upright = true}});
+    // Every board of the paper scenario in board 1's frame, board 2 placed.
+    const auto placed = [&station] {
+        const std::optional<SwarmView> swarm = station.state.snapshot(hostTimeUs(), 10'000'000).swarm;
+        if (!swarm || swarm->referenceBoardId != 1 || !swarm->upright)
+            return false;
+        return std::any_of(swarm->poses.begin(), swarm->poses.end(),
+                           [](const SwarmPose &pose) { return pose.boardId == 2 && pose.status == SwarmStatus::Ok; });
+    };
+    ASSERT_TRUE(waitFor(placed, kBoardTimeoutMs));
+    station.host.estimation().setSwarm(std::nullopt);
+    ASSERT_TRUE(waitFor([&station] { return !station.state.snapshot(hostTimeUs(), 0).swarm; }, kBoardTimeoutMs));
 }
 
 TEST(ReplayService, AMissingRecordingFails)

@@ -60,6 +60,13 @@ public:
                                                            : kHostStartUs + static_cast<qint64>(m_board.simTimeUs()));
         }
     }
+    /// Runs the board for `seconds` unheard, as with its port unplugged:
+    /// what it sends is lost, what the host asked waits for it.
+    void runUnheard(double seconds)
+    {
+        std::vector<std::uint8_t> lost;
+        m_board.advanceTo(m_board.simTimeUs() + static_cast<std::uint64_t>(seconds * 1e6), lost);
+    }
     int slot() const { return m_slot; }
     const QByteArray &stream() const { return m_stream; }
     FakeLink &link() { return *m_link; }
