@@ -195,96 +195,39 @@ int runSimulated(const SwarmSettings &settings, CsvOutput &output)
     return ExitOk;
 }
 
-/// A recording's estimates through the swarm estimator, its poses to the CSV.
-class SwarmReplay : public QObject {
-public:
-    SwarmReplay(std::unique_ptr<ReplayClock> clock, const SwarmSettings &settings, std::uint16_t reference,
-                CsvOutput &output, const std::atomic<bool> &stopRequested)
-        : m_replay(std::move(clock), stopRequested), m_settings(settings), m_reference(reference), m_output(output),
-          m_feed(SwarmFeedSettings{.estimator = {.referenceBoardId = reference, .upright = settings.upright}})
-    {
-        connect(&m_replay, &PipelineReplay::estimate, this, [this](const NeighbourSample &sample, int boardId) {
-            NeighbourSample identified = sample;
-            identified.boardId = static_cast<std::uint16_t>(boardId);
-            write(m_feed.add(identified));
-        });
-        connect(&m_replay, &PipelineReplay::boardProblem, this,
-                [](const QString &message) { printError(kCommand, message); });
-        connect(&m_replay, &PipelineReplay::finished, this, [this] { finish(); });
-        connect(&m_replay, &PipelineReplay::failed, this, [](const QString &message) {
-            printError(kCommand, message);
-            exitEventLoop(ExitDataError);
-        });
+/// The end of a recording's replay: what was placed, or why nothing was.
+int finishRecorded(const SwarmSettings &settings, const SwarmFeed &feed, std::size_t updates, std::size_t boards,
+                   CsvOutput &output)
+{
+    const std::uint16_t reference = feed.settings().estimator.referenceBoardId;
+    if (feed.observations() == 0 || !feed.referenceSeen()) {
+        printError(kCommand, feed.observations() == 0
+                                 ? QStringLiteral("%1 holds no estimate with a range and a bearing: nothing to "
+                                                  "place, nothing written")
+                                       .arg(settings.recording)
+                                 : QStringLiteral("board %1 neither reported nor was seen by a board in %2: "
+                                                  "nothing placed in its frame, nothing written")
+                                       .arg(reference)
+                                       .arg(settings.recording));
+        return ExitDataError;
     }
-
-    /// Nullopt once playing, else why not.
-    std::optional<QString> start()
-    {
-        if (const std::optional<BoardRefusal> refusal = m_replay.addBoards({}))
-            return QStringLiteral("the station cannot estimate board slot %1: %2")
-                .arg(refusal->slot)
-                .arg(refusal->problem);
-        if (!m_settings.csv.isEmpty())
-            m_output.writeLine(kSwarmCsvHeader);
-        m_replay.play();
-        return std::nullopt;
+    if (const std::optional<QString> problem = settings.csv.isEmpty() ? std::nullopt : output.commit()) {
+        printError(kCommand, *problem);
+        return ExitDataError;
     }
-
-private:
-    void write(const std::vector<SwarmPose> &poses)
-    {
-        if (poses.empty())
-            return;
-        ++m_updates;
-        m_boards = std::max(m_boards, poses.size());
-        if (m_settings.csv.isEmpty())
-            return;
-        for (const SwarmPose &pose : poses)
-            m_output.writeLine(formatSwarmRow(pose));
-    }
-
-    void finish()
-    {
-        write(m_feed.finish());
-        if (m_feed.observations() == 0 || !m_feed.referenceSeen()) {
-            printError(kCommand, m_feed.observations() == 0
-                                     ? QStringLiteral("%1 holds no estimate with a range and a bearing: nothing to "
-                                                      "place, nothing written")
-                                           .arg(m_settings.recording)
-                                     : QStringLiteral("board %1 neither reported nor was seen by a board in %2: "
-                                                      "nothing placed in its frame, nothing written")
-                                           .arg(m_reference)
-                                           .arg(m_settings.recording));
-            exitEventLoop(ExitDataError);
-            return;
-        }
-        if (const std::optional<QString> problem = m_settings.csv.isEmpty() ? std::nullopt : m_output.commit()) {
-            printError(kCommand, *problem);
-            exitEventLoop(ExitDataError);
-            return;
-        }
-        printSummary(m_output, QStringLiteral("swarm: %1 estimates of %2 boards in board %3's frame%4: %5 updates")
-                                   .arg(m_feed.observations())
-                                   .arg(m_boards)
-                                   .arg(m_reference)
-                                   .arg(m_settings.upright ? QStringLiteral(" (upright)") : QString())
-                                   .arg(m_updates));
-        if (m_settings.json)
-            printJson({{QStringLiteral("boards"), static_cast<qint64>(m_boards)},
-                       {QStringLiteral("reference_board"), m_reference},
-                       {QStringLiteral("updates"), static_cast<qint64>(m_updates)}});
-        std::fflush(stdout);
-        exitEventLoop(ExitOk);
-    }
-
-    PipelineReplay m_replay;
-    const SwarmSettings &m_settings;
-    std::uint16_t m_reference;
-    CsvOutput &m_output;
-    SwarmFeed m_feed;
-    std::size_t m_updates = 0;
-    std::size_t m_boards = 0;
-};
+    printSummary(output, QStringLiteral("swarm: %1 estimates of %2 boards in board %3's frame%4: %5 updates")
+                             .arg(feed.observations())
+                             .arg(boards)
+                             .arg(reference)
+                             .arg(settings.upright ? QStringLiteral(" (upright)") : QString())
+                             .arg(updates));
+    if (settings.json)
+        printJson({{QStringLiteral("boards"), static_cast<qint64>(boards)},
+                   {QStringLiteral("reference_board"), reference},
+                   {QStringLiteral("updates"), static_cast<qint64>(updates)}});
+    std::fflush(stdout);
+    return ExitOk;
+}
 
 int runRecorded(const SwarmSettings &settings, CsvOutput &output)
 {
@@ -308,11 +251,36 @@ int runRecorded(const SwarmSettings &settings, CsvOutput &output)
                                  .arg(settings.recording, boardList(ids)));
         return ExitUsageError;
     }
-    SwarmReplay replay(std::move(clock), settings, reference, output, installStopSignalHandlers());
-    if (const std::optional<QString> problem = replay.start()) {
-        printError(kCommand, *problem);
+    // The recording's estimates through the pipeline's swarm frame, its poses to the CSV.
+    PipelineReplay replay(std::move(clock), installStopSignalHandlers());
+    std::size_t updates = 0;
+    std::size_t boards = 0;
+    QObject::connect(&replay, &PipelineReplay::swarmUpdated, [&](const std::vector<SwarmPose> &poses) {
+        ++updates;
+        boards = std::max(boards, poses.size());
+        if (!settings.csv.isEmpty())
+            for (const SwarmPose &pose : poses)
+                output.writeLine(formatSwarmRow(pose));
+    });
+    QObject::connect(&replay, &PipelineReplay::boardProblem,
+                     [](const QString &message) { printError(kCommand, message); });
+    QObject::connect(&replay, &PipelineReplay::finished,
+                     [&] { exitEventLoop(finishRecorded(settings, *replay.swarm(), updates, boards, output)); });
+    QObject::connect(&replay, &PipelineReplay::failed, [](const QString &message) {
+        printError(kCommand, message);
+        exitEventLoop(ExitDataError);
+    });
+    PipelineReplayOptions options;
+    options.swarm = SwarmFeedSettings{.estimator = {.referenceBoardId = reference, .upright = settings.upright}};
+    if (const std::optional<BoardRefusal> refusal = replay.addBoards(options)) {
+        printError(
+            kCommand,
+            QStringLiteral("the station cannot estimate board slot %1: %2").arg(refusal->slot).arg(refusal->problem));
         return ExitDataError;
     }
+    if (!settings.csv.isEmpty())
+        output.writeLine(kSwarmCsvHeader);
+    replay.play();
     return QCoreApplication::exec();
 }
 

@@ -5,18 +5,11 @@ namespace reloki {
 PipelineReplay::PipelineReplay(std::unique_ptr<ReplayClock> clock, const std::atomic<bool> &stopRequested,
                                QObject *parent)
     : QObject(parent), m_clock(std::move(clock)), m_stopLimit(
-                                                      stopRequested, 0.0,
-                                                      [this](const QString &) {
-                                                          if (end())
-                                                              emit finished();
-                                                      },
-                                                      100)
+                                                      stopRequested, 0.0, [this](const QString &) { finish(); }, 100)
 {
     connect(&m_pipeline, &Pipeline::sampleAdded, this, [this](const NeighbourSample &sample) { onSample(sample); });
-    connect(m_clock.get(), &ReplayClock::finished, this, [this] {
-        if (end())
-            emit finished();
-    });
+    connect(&m_pipeline, &Pipeline::swarmUpdated, this, &PipelineReplay::swarmUpdated);
+    connect(m_clock.get(), &ReplayClock::finished, this, [this] { finish(); });
     connect(m_clock.get(), &ReplayClock::errorOccurred, this, [this](const QString &message) {
         if (end())
             emit failed(message);
@@ -32,6 +25,7 @@ std::optional<BoardRefusal> PipelineReplay::addBoards(const PipelineReplayOption
             return BoardRefusal{slot, QString::fromStdString(m_pipeline.estimator(slot).lastError())};
         m_pipeline.setCorrection(slot, options.correction);
     }
+    m_pipeline.setSwarm(options.swarm);
     if (options.speed)
         m_clock->setSpeed(*options.speed);
     else
@@ -63,6 +57,14 @@ void PipelineReplay::onSample(const NeighbourSample &sample)
     }
     const std::optional<proto::BoardInfo> &info = m_pipeline.session(sample.slot).boardInfo();
     emit estimate(sample, info ? info->boardId : 0);
+}
+
+void PipelineReplay::finish()
+{
+    if (!end())
+        return;
+    m_pipeline.finishSwarm();
+    emit finished();
 }
 
 bool PipelineReplay::end()

@@ -23,6 +23,8 @@ struct PipelineReplayOptions {
     /// Parameters that win over the recorded boards' own.
     ParameterValues overrides;
     std::shared_ptr<const CorrectionTable> correction; ///< nullptr: none
+    /// The swarm frame recomputed as the recording plays (Pipeline::setSwarm).
+    std::optional<SwarmFeedSettings> swarm;
 };
 
 /// A board whose estimator could not take what it was given.
@@ -32,8 +34,10 @@ struct BoardRefusal {
 };
 
 /// A recording's boards through a pipeline of their own, with no window:
-/// what `reloki replay` runs. It delivers every station estimate with its
-/// board's id and ends once: at the end of the recording, on a stop
+/// what `reloki replay` and `reloki swarm FILE.db` run. It delivers every
+/// station estimate with its board's id, and every swarm update when asked
+/// (the last one, of the estimates after the last update, before
+/// finished()), and ends once: at the end of the recording, on a stop
 /// request, when the file fails midway or when the correction does not fit
 /// a board. The owner writes the estimates and says what was replayed.
 class PipelineReplay : public QObject {
@@ -49,6 +53,8 @@ public:
     void play();
 
     const ReplayClock &clock() const { return *m_clock; }
+    /// The swarm frame's feed (what it took in), or nullptr without one.
+    const SwarmFeed *swarm() const { return m_pipeline.swarm(); }
     /// Seconds of the recording replayed, in doubles: a damaged file's
     /// times may lie at the ends of their range.
     double replayedS() const;
@@ -57,6 +63,7 @@ public:
 
 signals:
     void estimate(const reloki::NeighbourSample &sample, int boardId);
+    void swarmUpdated(const std::vector<reloki::SwarmPose> &poses);
     /// A board's error; the replay goes on.
     void boardProblem(const QString &message);
     /// Reading the file failed midway; the replay has ended.
@@ -70,6 +77,8 @@ private:
     void onSample(const NeighbourSample &sample);
     /// Ends once; false when it had ended already.
     bool end();
+    /// Ends once, the swarm's last update first, and says it has finished.
+    void finish();
 
     std::unique_ptr<ReplayClock> m_clock;
     StationState m_state;

@@ -41,8 +41,9 @@ reloki_cli_test(test_calibrate_cli 300 reloki::sim reloki::model)
 # `reloki info|export|replay` on recordings, as a user runs them.
 reloki_cli_test(test_session_cli 300 reloki::device reloki::sim Qt6::Sql)
 
-# `reloki export --what swarm`: recorded swarm poses, and none in older files.
-reloki_cli_test(test_export_swarm_cli 180 reloki::device reloki::sim Qt6::Sql)
+# `reloki export --what swarm`: recorded swarm poses, and none in older files;
+# a live run's recording (LiveSwarm.h) replayed by `reloki swarm FILE.db`.
+reloki_cli_test(test_export_swarm_cli 180 reloki::device reloki::sim reloki::fake_link Qt6::Sql)
 
 # Outputs never destroy data: an input as the output (by name, hard link,
 # symlink), device nodes, folders, a tmpfs filled during the last write.

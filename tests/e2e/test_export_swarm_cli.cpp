@@ -1,6 +1,8 @@
 // `reloki export FILE.db --csv OUT.csv --what swarm` as a user runs it: the
 // recorded swarm poses, one row per board per update, and the header alone
-// for a recording without any (a version-2 file too).
+// for a recording without any (a version-2 file too); and a live run's
+// recording, whose poses `reloki swarm FILE.db` computes again.
+#include "LiveSwarm.h"
 #include "Recorder.h"
 #include "RelokiRun.h"
 #include "SessionFixture.h"
@@ -99,5 +101,45 @@ TEST(ExportSwarmCli, ARecordingWithoutSwarmPosesGivesTheHeaderAlone)
         EXPECT_EQ(readLines(out), QStringList{QString::fromLatin1(kSwarmCsvHeader.data(),
                                                                   static_cast<qsizetype>(kSwarmCsvHeader.size()))})
             << "version " << version;
+    }
+}
+
+TEST(ExportSwarmCli, ReplayingALiveRecordingGivesTheRecordedPosesAgain)
+{
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("live.db"));
+    ASSERT_FALSE(
+        recordLiveSwarm(path, 12.0, SwarmFeedSettings{.estimator = {.referenceBoardId = 1, .upright = true}}).empty());
+    const QString exported = dir.filePath(QStringLiteral("recorded.csv"));
+    const CliRun exportRun = exportSwarm(path, exported);
+    ASSERT_EQ(exportRun.exitCode, 0) << describe(exportRun);
+    const QString replayed = dir.filePath(QStringLiteral("replayed.csv"));
+    const CliRun swarmRun =
+        runReloki({QStringLiteral("swarm"), path, QStringLiteral("--reference"), QStringLiteral("1"),
+                   QStringLiteral("--upright"), QStringLiteral("--csv"), replayed},
+                  kTimeoutMs);
+    ASSERT_EQ(swarmRun.exitCode, 0) << describe(swarmRun);
+
+    const QStringList recordedLines = readLines(exported);
+    const QStringList replayedLines = readLines(replayed);
+    ASSERT_GT(recordedLines.size(), 120);
+    EXPECT_EQ(replayedLines.front(), recordedLines.front());
+    // Every recorded row again, then the update of the estimates after the
+    // live run's last one, solved as the recording ends.
+    ASSERT_GE(replayedLines.size(), recordedLines.size());
+    ASSERT_LE(replayedLines.size(), recordedLines.size() + 3);
+    for (qsizetype i = 1; i < recordedLines.size(); ++i) {
+        const QStringList want = recordedLines[i].split(QLatin1Char(','));
+        const QStringList got = replayedLines[i].split(QLatin1Char(','));
+        ASSERT_EQ(got.size(), 10) << replayedLines[i].toStdString();
+        ASSERT_EQ(want.size(), 10) << recordedLines[i].toStdString();
+        // The recording keeps host time in microseconds.
+        EXPECT_NEAR(got[0].toDouble(), want[0].toDouble(), 1e-6) << i;
+        EXPECT_EQ(got[1], want[1]) << i;
+        EXPECT_EQ(got[9], want[9]) << i;
+        for (int cell = 2; cell < 9; ++cell) {
+            EXPECT_EQ(got[cell].isEmpty(), want[cell].isEmpty()) << i << " " << cell;
+            EXPECT_NEAR(got[cell].toDouble(), want[cell].toDouble(), cell <= 4 ? 1e-9 : 1e-7) << i << " " << cell;
+        }
     }
 }
