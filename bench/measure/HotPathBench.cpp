@@ -28,9 +28,9 @@
 
 namespace reloki::bench {
 
-HotPathWorkload HotPathWorkload::quick() { return {300.0, 200'000, 2'000, 0.3, 20, 1, 50}; }
+HotPathWorkload HotPathWorkload::quick() { return {300.0, 200'000, 2'000, 0.3, 3.0, 1.0, 1, 20, 1, 50}; }
 
-HotPathWorkload HotPathWorkload::full() { return {3600.0, 2'000'000, 20'000, 2.0, 200, 5, 500}; }
+HotPathWorkload HotPathWorkload::full() { return {3600.0, 2'000'000, 20'000, 2.0, 185.0, 125.0, 2, 200, 5, 500}; }
 
 HotPathFigure::HotPathFigure() : value(nan()), budget(nan()), wallS(nan()), cpuS(nan()) {}
 
@@ -165,45 +165,88 @@ std::vector<HotPathFigure> estimateFigures(const HotPathWorkload &work, const Pr
     return {exact, ml};
 }
 
-HotPathFigure pipelineFigure(const HotPathWorkload &work, const sim::SimulatedSession &session,
-                             const Progress &progress)
-{
-    progress("pipeline");
-    // A running station: the first reads, until every neighbour's history
-    // has filled its retention (120 s; the station then reuses what it
-    // frees), go in untimed.
-    constexpr qint64 kWarmUpUs = 150'000'000;
-    const qint64 warmEndUs = session.reads.empty() ? 0 : session.reads.front().hostUs + kWarmUpUs;
-    const auto warm = static_cast<std::size_t>(
-        std::find_if(session.reads.begin(), session.reads.end(),
-                     [warmEndUs](const sim::SimulatedRead &read) { return read.hostUs >= warmEndUs; }) -
-        session.reads.begin());
+/// The pipeline's work on a session once every neighbour's history has
+/// filled its retention (the station then reuses what it frees): the reads
+/// before `warmUpUs` go in untimed, in a fresh station each pass (the
+/// boards' clocks start again), until `minS` of wall time and `minPasses`
+/// passes have passed.
+struct PipelineTiming {
     std::uint64_t samples = 0;
     double wallS = 0.0;
     double cpuS = 0.0;
     int passes = 0;
+};
+
+PipelineTiming timePipeline(const sim::SimulatedSession &session, qint64 warmUpUs, double minS, int minPasses)
+{
+    const qint64 warmEndUs = session.reads.empty() ? 0 : session.reads.front().hostUs + warmUpUs;
+    const auto warm = static_cast<std::size_t>(
+        std::find_if(session.reads.begin(), session.reads.end(),
+                     [warmEndUs](const sim::SimulatedRead &read) { return read.hostUs >= warmEndUs; }) -
+        session.reads.begin());
+    PipelineTiming timing;
     do {
-        // A fresh station each pass: the boards' clocks start again.
         sim::SimulatedSessionPipeline run(session);
         run.feed(session, 0, warm);
         const std::uint64_t before = run.samples;
         Stopwatch watch;
         run.feed(session, warm, session.reads.size());
-        wallS += watch.wallS();
-        cpuS += watch.cpuS();
-        samples += run.samples - before;
-        ++passes;
-    } while (wallS < work.minPipelineS || passes < 2);
+        timing.wallS += watch.wallS();
+        timing.cpuS += watch.cpuS();
+        timing.samples += run.samples - before;
+        ++timing.passes;
+    } while (timing.wallS < minS || timing.passes < minPasses);
+    return timing;
+}
+
+HotPathFigure pipelineFigure(const HotPathWorkload &work, const sim::SimulatedSession &session,
+                             const Progress &progress)
+{
+    progress("pipeline");
+    // The neighbours' retention is 120 s.
+    constexpr qint64 kWarmUpUs = 150'000'000;
+    const PipelineTiming timing = timePipeline(session, kWarmUpUs, work.minPipelineS, 2);
     HotPathFigure figure{QStringLiteral("pipeline, bytes to tracked positions"), QStringLiteral("pipeline_rpp_per_s")};
-    figure.wallS = wallS;
-    figure.cpuS = cpuS;
-    figure.value = static_cast<double>(samples) / figure.cpuS;
+    figure.wallS = timing.wallS;
+    figure.cpuS = timing.cpuS;
+    figure.value = static_cast<double>(timing.samples) / figure.cpuS;
     figure.unit = QStringLiteral("RPP/s");
     figure.budget = 500e3;
     figure.how = QStringLiteral("%1 passes after a %2 s warm-up: decode, board session, station estimate, track, "
                                 "station state")
-                     .arg(passes)
+                     .arg(timing.passes)
                      .arg(kWarmUpUs / 1'000'000);
+    return figure;
+}
+
+HotPathFigure busyBoardFigure(const HotPathWorkload &work, const Progress &progress)
+{
+    progress("pipeline, 32 neighbours");
+    constexpr int kNeighbours = 32;
+    constexpr double kRateHz = 50.0;
+    sim::ScenarioConfig scenario;
+    scenario.kind = sim::ScenarioKind::BenchLoad;
+    scenario.bench.agents = kNeighbours;
+    scenario.bench.rateHz = kRateHz;
+    const sim::SimulatedSession session = sim::simulateSession(scenario, work.busySessionS, kSessionStartUs);
+    const auto warmUpUs = static_cast<qint64>(work.busyWarmUpS * 1e6);
+    // A count of passes, not a time: each warm-up is most of the work.
+    const PipelineTiming timing = timePipeline(session, warmUpUs, 0.0, work.busyPasses);
+    // How many times over one core keeps up with what the board hears.
+    const double offered = kNeighbours * kRateHz;
+    HotPathFigure figure{QStringLiteral("pipeline, one board hearing 32 x 50 RPP/s"),
+                         QStringLiteral("pipeline_32_neighbours_ratio")};
+    figure.wallS = timing.wallS;
+    figure.cpuS = timing.cpuS;
+    figure.value = static_cast<double>(timing.samples) / figure.cpuS / offered;
+    figure.unit = QStringLiteral("x its rate");
+    figure.budget = 1.0;
+    figure.how = QStringLiteral("%1 RPP/s offered; %2 x %3 s timed after a %4 s warm-up, %5 RPP reports each")
+                     .arg(offered, 0, 'f', 0)
+                     .arg(timing.passes)
+                     .arg(work.busySessionS - work.busyWarmUpS, 0, 'f', 0)
+                     .arg(work.busyWarmUpS, 0, 'f', 0)
+                     .arg(timing.samples / static_cast<std::uint64_t>(std::max(1, timing.passes)));
     return figure;
 }
 
@@ -447,6 +490,7 @@ Result<HotPathRun> measureHotPaths(const HotPathWorkload &work, const QString &r
         figures.push_back(figure);
     figures.push_back(pipelineFigure(work, session, progress));
     figures.push_back(headroomFigure(figures.back(), session));
+    figures.push_back(busyBoardFigure(work, progress));
 
     Result<HotPathFigure> record = recordFigure(session, recordingPath, progress);
     if (!record)

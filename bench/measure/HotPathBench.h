@@ -18,6 +18,12 @@ struct HotPathWorkload {
     int exactEstimates = 0;
     int mlEstimates = 0;
     double minPipelineS = 0.0; ///< the pipeline replays the session until this much time has passed
+    /// The busy board: one listener hearing 32 neighbours at 50 RPP/s each
+    /// (the window bench's load, doubled), simulated for this long; the
+    /// first busyWarmUpS go in untimed, busyPasses times.
+    double busySessionS = 0.0;
+    double busyWarmUpS = 0.0;
+    int busyPasses = 0;
     int seeks = 0;
     int covmapRuns = 0;
     int decimationFrames = 0;

@@ -17,8 +17,17 @@ SimulatedSession simulateSession(const ScenarioConfig &scenario, double duration
     readIntervalUs = std::max<std::uint64_t>(1, readIntervalUs);
     std::vector<std::unique_ptr<SimulatedBoard>> boards;
     std::vector<qint64> readOffsetsUs;
-    for (int id = 1; id <= scenario.boardCount(); ++id) {
-        boards.push_back(std::make_unique<SimulatedBoard>(scenario, static_cast<std::uint16_t>(id)));
+    // Every board in id order, but in bench-load only its listeners: its
+    // agents transmit and report nothing a station reads.
+    std::vector<std::uint16_t> ids;
+    if (scenario.kind == ScenarioKind::BenchLoad) {
+        ids = scenario.listenerBoards();
+    } else {
+        for (int id = 1; id <= scenario.boardCount(); ++id)
+            ids.push_back(static_cast<std::uint16_t>(id));
+    }
+    for (const std::uint16_t id : ids) {
+        boards.push_back(std::make_unique<SimulatedBoard>(scenario, id));
         session.boardNames.push_back(QStringLiteral("simulated board %1").arg(id));
         readOffsetsUs.push_back(static_cast<qint64>((boards.size() * 1777) % readIntervalUs));
     }

@@ -32,7 +32,8 @@ struct SimulatedSession {
     qint64 durationUs = 0;
 };
 
-/// Runs every board of `scenario` for `durationS` seconds of its own clock,
+/// Runs every board of `scenario` (of bench-load, its listeners: its agents
+/// only transmit) for `durationS` seconds of its own clock,
 /// reading each port every `readIntervalUs` (each port at its own moment,
 /// so host times interleave), from `startHostUs`. The station asks every
 /// board for its parameter list half a second in, as a recording station

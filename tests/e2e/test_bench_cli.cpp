@@ -47,7 +47,7 @@ TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
     ASSERT_FALSE(figures.isEmpty()) << describe(run);
     for (const char *key :
          {"decode_frames_per_s", "estimate_exact_ns", "estimate_ml_us", "pipeline_rpp_per_s", "record_frames_per_s",
-          "replay_speedup", "seek_ms", "covmap_paper_s", "headroom_vs_line_rate"}) {
+          "replay_speedup", "seek_ms", "covmap_paper_s", "headroom_vs_line_rate", "pipeline_32_neighbours_ratio"}) {
         const QJsonValue value = figures.value(QLatin1String(key));
         ASSERT_TRUE(value.isDouble()) << key << "\n" << describe(run);
         EXPECT_TRUE(std::isfinite(value.toDouble()) && value.toDouble() > 0.0) << key << " = " << value.toDouble();
@@ -59,9 +59,9 @@ TEST(BenchCli, QuickRunMeasuresEveryPathAndEndsWithTheJson)
     EXPECT_GT(lineFrames, 500.0);
     EXPECT_LT(lineFrames, 1500.0); // 92,160 bytes/s over frames of some 60 to 180 bytes
     // The table names every path beside its budget.
-    for (const char *row :
-         {"frame decoding", "exact bearing estimate", "maximum-likelihood estimate", "pipeline, bytes", "recording",
-          "replay as fast as possible", "seek anywhere", "covariance map", "chart decimation"})
+    for (const char *row : {"frame decoding", "exact bearing estimate", "maximum-likelihood estimate",
+                            "pipeline, bytes", "pipeline, one board hearing 32 x 50 RPP/s", "recording",
+                            "replay as fast as possible", "seek anywhere", "covariance map", "chart decimation"})
         EXPECT_TRUE(run.out.contains(QLatin1String(row))) << row << "\n" << run.out.toStdString();
     EXPECT_TRUE(run.out.contains(QStringLiteral(">= 1e+06"))) << run.out.toStdString();
 }

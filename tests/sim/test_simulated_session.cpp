@@ -96,3 +96,19 @@ TEST(SimulatedSession, NothingForNoTimeAndTheSameSessionForTheSameSeed)
         EXPECT_EQ(first.reads[i].bytes, second.reads[i].bytes);
     }
 }
+
+TEST(SimulatedSession, BenchLoadRunsItsListenersAloneEachHearingEveryAgent)
+{
+    ScenarioConfig scenario;
+    scenario.kind = ScenarioKind::BenchLoad;
+    scenario.bench.agents = 4;
+    scenario.bench.rateHz = 50.0;
+    const SimulatedSession session = simulateSession(scenario, 2.0, kStartUs);
+    ASSERT_EQ(session.boardNames.size(), 1u);
+    EXPECT_EQ(session.boardNames[0].toStdString(), "simulated board 5");
+    const Decoded decoded = decode(session);
+    EXPECT_EQ(decoded.badFrames, 0u);
+    // Four agents at 50 RPP/s each over two seconds, give or take the jitter.
+    EXPECT_GT(session.rppReports, 300u);
+    EXPECT_LT(session.rppReports, 450u);
+}
