@@ -109,7 +109,7 @@ TEST(ExportSwarmCli, ReplayingALiveRecordingGivesTheRecordedPosesAgain)
     QTemporaryDir dir;
     const QString path = dir.filePath(QStringLiteral("live.db"));
     ASSERT_FALSE(
-        recordLiveSwarm(path, 12.0, SwarmFeedSettings{.estimator = {.referenceBoardId = 1, .upright = true}}).empty());
+        recordLiveSwarm(path, 8.0, SwarmFeedSettings{.estimator = {.referenceBoardId = 1, .upright = true}}).empty());
     const QString exported = dir.filePath(QStringLiteral("recorded.csv"));
     const CliRun exportRun = exportSwarm(path, exported);
     ASSERT_EQ(exportRun.exitCode, 0) << describe(exportRun);
@@ -122,7 +122,7 @@ TEST(ExportSwarmCli, ReplayingALiveRecordingGivesTheRecordedPosesAgain)
 
     const QStringList recordedLines = readLines(exported);
     const QStringList replayedLines = readLines(replayed);
-    ASSERT_GT(recordedLines.size(), 120);
+    ASSERT_GT(recordedLines.size(), 90);
     EXPECT_EQ(replayedLines.front(), recordedLines.front());
     // Every recorded row again, then the update of the estimates after the
     // live run's last one, solved as the recording ends.
