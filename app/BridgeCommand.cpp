@@ -3,8 +3,7 @@
 #include "BoardSources.h"
 #include "CliCommon.h"
 #include "FoxgloveAddress.h"
-#include "FoxgloveFeed.h"
-#include "FoxgloveServer.h"
+#include "FoxglovePipelineServer.h"
 #include "Pipeline.h"
 #include "RunLimit.h"
 #include "StationState.h"
@@ -71,18 +70,15 @@ class BridgeRun : public QObject {
 public:
     BridgeRun(const BridgeSettings &settings, const std::atomic<bool> &stopRequested)
         : m_settings(settings),
-          m_server(QStringLiteral("ReLoki Station %1").arg(QCoreApplication::applicationVersion())),
-          m_feed(m_pipeline, m_server),
+          m_foxglove(m_pipeline, QStringLiteral("ReLoki Station %1").arg(QCoreApplication::applicationVersion())),
           m_limit(stopRequested, settings.durationS, [this](const QString &) { finish(); })
     {}
 
     /// False when the address cannot be served (reported).
     bool start()
     {
-        if (!m_server.listen(m_settings.foxglove.address, m_settings.foxglove.port)) {
-            printError(
-                kCommand,
-                QStringLiteral("cannot serve on %1: %2").arg(m_settings.foxglove.text(), m_server.errorString()));
+        if (!m_foxglove.listen(m_settings.foxglove)) {
+            printError(kCommand, m_foxglove.errorString());
             return false;
         }
         if (const QString warning = m_settings.foxglove.exposureWarning(); !warning.isEmpty())
@@ -91,7 +87,6 @@ public:
             const int slot = m_pipeline.addBoard(std::move(link));
             QObject::connect(&m_pipeline.session(slot), &BoardSession::errorOccurred, this,
                              [](const QString &message) { printError(kCommand, message); });
-            m_feed.watchBoard(slot);
         }
         std::printf("serving Foxglove on ws://%s\n", m_settings.foxglove.text().toLocal8Bit().constData());
         std::fflush(stdout);
@@ -105,11 +100,11 @@ private:
     void finish()
     {
         m_limit.stop();
-        m_server.close();
+        m_foxglove.close();
         m_pipeline.closeAll();
         std::printf("served %llu messages, %llu dropped for slow clients\n",
-                    static_cast<unsigned long long>(m_server.sentMessages()),
-                    static_cast<unsigned long long>(m_server.droppedMessages()));
+                    static_cast<unsigned long long>(m_foxglove.server().sentMessages()),
+                    static_cast<unsigned long long>(m_foxglove.server().droppedMessages()));
         std::fflush(stdout);
         m_exitCode = ExitOk;
         exitEventLoop(m_exitCode);
@@ -118,8 +113,7 @@ private:
     const BridgeSettings &m_settings;
     StationState m_state;
     Pipeline m_pipeline{m_state};
-    FoxgloveServer m_server;
-    FoxgloveFeed m_feed;
+    FoxglovePipelineServer m_foxglove;
     RunLimit m_limit;
     int m_exitCode = ExitDataError;
 };

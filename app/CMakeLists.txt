@@ -48,6 +48,7 @@ target_compile_definitions(reloki PRIVATE RELOKI_VERSION="${PROJECT_VERSION}")
 # the same MainWindow the program shows.
 add_library(reloki_station_ui STATIC
   MainWindow.h MainWindow.cpp
+  MainWindowFoxglove.cpp
   MainWindowHelp.cpp
   MainWindowLayout.cpp
   MainWindowTools.cpp
@@ -56,7 +57,7 @@ add_library(reloki_station_ui STATIC
 add_library(reloki::station_ui ALIAS reloki_station_ui)
 target_include_directories(reloki_station_ui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(reloki_station_ui PUBLIC
-  reloki::cli_support reloki::window_bench reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::scene_content reloki::widgets Qt6::Widgets Qt6::OpenGLWidgets)
+  reloki::cli_support reloki::window_bench reloki::model reloki::device reloki::sim reloki::services reloki::scene3d reloki::scene_content reloki::widgets reloki::bridge Qt6::Widgets Qt6::OpenGLWidgets)
 reloki_qt_defaults(reloki_station_ui)
 # Help > Documentation reads docs/ where it is installed, else in the checkout.
 target_compile_definitions(reloki_station_ui PRIVATE

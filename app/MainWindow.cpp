@@ -409,6 +409,7 @@ void MainWindow::createMenus()
     m_panelsMenu->addSeparator();
     m_panelsMenu->addAction(m_sceneToolBar->toggleViewAction());
     createLayoutActions(viewMenu);
+    createFoxgloveServing(viewMenu);
 
     QMenu *helpMenu = menuBar()->addMenu(tr("&Help"));
     helpMenu->setObjectName(QStringLiteral("helpMenu"));

@@ -37,6 +37,8 @@ class ArrayPairsTable;
 class CalibrationWizard;
 class SweepWizard;
 class CovarianceMapView;
+class FoxgloveDialog;
+class FoxgloveServing;
 class LinkCounters;
 class ConfigEditor;
 class ConnectionsPanel;
@@ -109,6 +111,8 @@ public:
     /// (a window of its own, hidden until asked).
     CovarianceMapView *covarianceMapView() const { return m_covarianceMaps; }
     void showCovarianceMaps();
+    /// View > Serve to Foxglove…: the dialog (hidden until asked).
+    FoxgloveDialog *foxgloveDialog() const { return m_foxgloveDialog; }
     NeighbourSelection &selection() { return m_selection; }
     RecordingController *recordingController() const { return m_recording; }
     /// The replay bar's controller; nullptr unless the window runs on a recording.
@@ -189,6 +193,8 @@ private:
     void createEstimatorMenu(QMenu *viewMenu);
     void createRecordingAndReplay();
     void createToolsMenu();
+    /// View > Serve to Foxglove… (MainWindowFoxglove.cpp), started at once with --foxglove.
+    void createFoxgloveServing(QMenu *viewMenu);
     void arrangeDefaultLayout();
     /// Connections above Board health (true), or tabbed with it on a short
     /// screen, the log and the message inspector then behind the phases.
@@ -237,6 +243,8 @@ private:
     CalibrationWizard *m_calibration = nullptr;
     SweepWizard *m_sweep = nullptr;
     CovarianceMapView *m_covarianceMaps = nullptr;
+    FoxgloveServing *m_foxglove = nullptr;
+    FoxgloveDialog *m_foxgloveDialog = nullptr;
     QActionGroup *m_estimators = nullptr;
     QAction *m_noCorrection = nullptr;
     QAction *m_filteredTracks = nullptr;

@@ -65,6 +65,12 @@ struct StationOptionSet {
         tr("With --replay: the station corrects its estimates with this direction-dependent correction table "
            "(reloki correction learn)."),
         QStringLiteral("TABLE.json")};
+    const QCommandLineOption foxglove{
+        QStringLiteral("foxglove"),
+        tr("Serve the boards live to Foxglove (or Lichtblick) over the Foxglove WebSocket protocol on [ADDR:]PORT, "
+           "as View > Serve to Foxglove… does (127.0.0.1 unless an address is given: any other address lets anyone "
+           "on that network read the stream)."),
+        QStringLiteral("[ADDR:]PORT")};
     const QCommandLineOption layout{QStringLiteral("layout"),
                                     tr("Start with the window layout saved in FILE (File > Save layout) "
                                        "instead of the remembered one."),
@@ -168,10 +174,17 @@ std::optional<QString> readSources(const QCommandLineParser &parser, const Stati
     return std::nullopt;
 }
 
-/// The window's start and end: --layout, --quit-after and --screenshot.
+/// The window's start and end: --foxglove, --layout, --quit-after and
+/// --screenshot.
 std::optional<QString> readWindowOptions(const QCommandLineParser &parser, const StationOptionSet &set,
                                          StationOptions &options)
 {
+    if (parser.isSet(set.foxglove)) {
+        Result<FoxgloveAddress> address = parseFoxgloveAddress(parser.value(set.foxglove));
+        if (!address)
+            return QStringLiteral("--foxglove: ") + QString::fromStdString(address.error());
+        options.foxglove = std::move(address).value();
+    }
     if (parser.isSet(set.layout)) {
         options.layoutFile = parser.value(set.layout);
         const QFileInfo info(options.layoutFile);
@@ -310,9 +323,9 @@ StationOptions::Parsed StationOptions::parse(const QStringList &arguments)
     const QCommandLineOption versionOption = parser.addVersionOption();
     const StationOptionSet set;
     parser.addOption(set.passes);
-    parser.addOptions({set.simulate, set.port, set.replay, set.config, set.method, set.correction, set.layout,
-                       set.screenshot, set.quitAfter, set.bench, set.neighbours, set.rate, set.boards, set.duration,
-                       set.trail, set.json});
+    parser.addOptions({set.simulate, set.port, set.replay, set.config, set.method, set.correction, set.foxglove,
+                       set.layout, set.screenshot, set.quitAfter, set.bench, set.neighbours, set.rate, set.boards,
+                       set.duration, set.trail, set.json});
 
     Parsed result;
     const auto fail = [&result](const QString &message) {

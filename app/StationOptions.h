@@ -1,5 +1,6 @@
 #pragma once
 
+#include "FoxgloveAddress.h"
 #include "StationBenchLoad.h"
 
 #include <QString>
@@ -11,8 +12,8 @@ namespace reloki {
 
 /// The command line of reloki-station, parsed and checked:
 /// `reloki-station [--simulate | --port PORT... | --replay FILE.db
-///  [--config FILE.json] [--method exact|paper]] [--layout FILE]
-///  [--screenshot FILE] [--quit-after S]`, or
+///  [--config FILE.json] [--method exact|paper]] [--foxglove [ADDR:]PORT]
+///  [--layout FILE] [--screenshot FILE] [--quit-after S]`, or
 /// `reloki-station --bench [--neighbours N] [--rate HZ] [--boards B]
 ///  [--duration S] [--json]`, or `reloki-station --bench --replay FILE.db
 ///  [--json]`.
@@ -39,6 +40,9 @@ struct StationOptions {
     /// With --replay: a direction-dependent correction table (`--correction`)
     /// around the station's estimates (empty: none).
     QString reestimateCorrection;
+    /// `--foxglove`: the boards served live to Foxglove from the start
+    /// (View > Serve to Foxglove… otherwise).
+    std::optional<FoxgloveAddress> foxglove;
     QString layoutFile;
     QString screenshotFile;
     std::optional<double> quitAfterSeconds;

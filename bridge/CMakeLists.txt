@@ -4,6 +4,8 @@ add_library(reloki_bridge STATIC
   FoxgloveAddress.h FoxgloveAddress.cpp
   FoxgloveServer.h FoxgloveServer.cpp
   FoxgloveFeed.h FoxgloveFeed.cpp
+  FoxglovePipelineServer.h FoxglovePipelineServer.cpp
+  FoxgloveServing.h FoxgloveServing.cpp
 )
 add_library(reloki::bridge ALIAS reloki_bridge)
 target_include_directories(reloki_bridge PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

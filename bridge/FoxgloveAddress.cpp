@@ -18,6 +18,16 @@ QString FoxgloveAddress::exposureWarning() const
         .arg(address.toString());
 }
 
+Result<QHostAddress> parseFoxgloveHost(const QString &host)
+{
+    if (host.trimmed() == QLatin1String("localhost"))
+        return QHostAddress(QHostAddress::LocalHost);
+    QHostAddress address;
+    if (host.trimmed().isEmpty() || !address.setAddress(host.trimmed()))
+        return Error{"\"" + host.toStdString() + "\" is not an IP address"};
+    return address;
+}
+
 Result<FoxgloveAddress> parseFoxgloveAddress(const QString &text)
 {
     FoxgloveAddress parsed;
@@ -27,11 +37,10 @@ Result<FoxgloveAddress> parseFoxgloveAddress(const QString &text)
         portText = text.mid(colon + 1);
         if (host.startsWith(QLatin1Char('[')) && host.endsWith(QLatin1Char(']')))
             host = host.mid(1, host.size() - 2);
-        if (host == QLatin1String("localhost"))
-            parsed.address = QHostAddress(QHostAddress::LocalHost);
-        else if (host.isEmpty() || !parsed.address.setAddress(host))
-            return Error{"\"" + host.toStdString() +
-                         "\" is not an IP address (give ADDR:PORT with a numeric address, e.g. 0.0.0.0:8765)"};
+        Result<QHostAddress> address = parseFoxgloveHost(host);
+        if (!address)
+            return Error{address.error() + " (give ADDR:PORT with a numeric address, e.g. 0.0.0.0:8765)"};
+        parsed.address = *address;
     }
     bool number = false;
     const uint port = portText.toUInt(&number);

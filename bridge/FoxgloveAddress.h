@@ -19,6 +19,10 @@ struct FoxgloveAddress {
     QString exposureWarning() const;
 };
 
+/// Reads ADDR: an IPv4 or IPv6 address (unbracketed) or "localhost"; the
+/// error says what is wrong.
+Result<QHostAddress> parseFoxgloveHost(const QString &host);
+
 /// Reads "[ADDR:]PORT" (ADDR an IPv4 address, a bracketed IPv6 one or
 /// "localhost"; 127.0.0.1 when left out; PORT from 1 to 65535); the error
 /// says what is wrong.

@@ -64,6 +64,7 @@ int Pipeline::addBoard(std::unique_ptr<Link> link, BoardSessionOptions options)
     publishBoard(slot);
     session->start();
     recordBoard(slot);
+    emit boardAdded(slot);
     return slot;
 }
 

@@ -114,6 +114,10 @@ signals:
     void sampleAdded(const reloki::NeighbourSample &sample);
     /// Emitted for every swarm update: one pose per board known.
     void swarmUpdated(const std::vector<reloki::SwarmPose> &poses);
+    /// A board was given `slot` (addBoard), after the pipeline's own
+    /// connections to its session, so a watcher of its frames sees each
+    /// frame after the pipeline has estimated it.
+    void boardAdded(int slot);
 
 private:
     struct Board {

@@ -6,6 +6,7 @@ add_subdirectory(chartdata)
 add_library(reloki_widgets STATIC
   ArrayPairsModel.h ArrayPairsModel.cpp
   ArrayPairsTable.h ArrayPairsTable.cpp
+  FoxgloveDialog.h FoxgloveDialog.cpp
   AwayText.h AwayText.cpp
   NeighbourSelection.h NeighbourSelection.cpp
   NeighbourTableModel.h NeighbourTableModel.cpp

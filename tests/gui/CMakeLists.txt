@@ -59,8 +59,10 @@ reloki_gui_test(test_array_pairs_model LABEL gui TIMEOUT 60
 reloki_gui_test(test_main_window LABEL gui TIMEOUT 60
   LIBS reloki::station_ui Qt6::Widgets)
 reloki_gui_test(test_station_cli LABEL gui TIMEOUT 180
-  LIBS Qt6::Core Qt6::Gui)
+  LIBS Qt6::Core Qt6::Gui Qt6::Network)
 add_dependencies(test_station_cli reloki-station)
+# --foxglove: the reference Foxglove client of tests/mcap.
+target_compile_definitions(test_station_cli PRIVATE RELOKI_MCAP_DIR="${CMAKE_SOURCE_DIR}/tests/mcap")
 # A recording it cannot replay: refused before any window, on the terminal
 # or, without one, in a message box.
 reloki_gui_test(test_station_bad_input LABEL gui TIMEOUT 180

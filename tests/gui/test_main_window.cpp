@@ -7,6 +7,7 @@
 #include "CameraState.h"
 #include "Carrier.h"
 #include "CovarianceMapView.h"
+#include "FoxgloveDialog.h"
 #include "MainWindow.h"
 #include "PipelineHost.h"
 #include "StationState.h"
@@ -16,12 +17,18 @@
 #include <QApplication>
 #include <QTimer>
 #include <QMessageBox>
+#include <QNetworkRequest>
 #include <QSignalSpy>
 #include <QComboBox>
 #include <QDockWidget>
 #include <QLabel>
 #include <QMenu>
+#include <QPushButton>
 #include <QSettings>
+#include <QSpinBox>
+#include <QLineEdit>
+#include <QTcpServer>
+#include <QWebSocket>
 #include <QTemporaryDir>
 #include <QTableWidget>
 #include <QTest>
@@ -50,6 +57,15 @@ StationOptions withPorts(const QStringList &ports)
     return options;
 }
 
+/// A port free now (the station binds it next).
+quint16 freePort()
+{
+    QTcpServer probe;
+    if (!probe.listen(QHostAddress::LocalHost, 0))
+        qFatal("no free port");
+    return probe.serverPort();
+}
+
 } // namespace
 
 class TestMainWindow : public QObject {
@@ -70,6 +86,7 @@ private slots:
     void toolsOpensTheCovarianceMapsAndTheLayoutKeepsTheirSettings();
     void theEstimatorAndTrackChoicesAreInTheViewMenuAndTheLayout();
     void helpOffersTheDocumentationAndTheShortcutsAndEveryToolbarButtonSaysWhatItDoes();
+    void servesToFoxgloveFromTheViewMenuAndSaysWhenThePortIsTaken();
 
 private:
     QTemporaryDir m_dir;
@@ -391,6 +408,72 @@ void TestMainWindow::helpOffersTheDocumentationAndTheShortcutsAndEveryToolbarBut
                      qPrintable(bar->windowTitle() + QStringLiteral(": ") + text));
         }
     }
+}
+
+void TestMainWindow::servesToFoxgloveFromTheViewMenuAndSaysWhenThePortIsTaken()
+{
+    MainWindow window(StationOptions{}, m_state, *m_pipeline, SceneBackend::Placeholder);
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto *serve = window.findChild<QAction *>(QStringLiteral("serveFoxgloveAction"));
+    QVERIFY(serve && serve->isEnabled());
+    serve->trigger();
+    FoxgloveDialog *dialog = window.foxgloveDialog();
+    QVERIFY(dialog && dialog->isVisible());
+    auto *address = dialog->findChild<QLineEdit *>(QStringLiteral("foxgloveAddress"));
+    auto *port = dialog->findChild<QSpinBox *>(QStringLiteral("foxglovePort"));
+    auto *warning = dialog->findChild<QLabel *>(QStringLiteral("foxgloveWarning"));
+    auto *start = dialog->findChild<QPushButton *>(QStringLiteral("foxgloveStart"));
+    auto *stop = dialog->findChild<QPushButton *>(QStringLiteral("foxgloveStop"));
+    auto *state = dialog->findChild<QLabel *>(QStringLiteral("foxgloveState"));
+    auto *clients = dialog->findChild<QLabel *>(QStringLiteral("foxgloveClients"));
+    auto *status = window.findChild<QLabel *>(QStringLiteral("foxgloveStatus"));
+    QVERIFY(address && port && warning && start && stop && state && clients && status);
+    QCOMPARE(address->text(), QStringLiteral("127.0.0.1"));
+    QVERIFY(!warning->isVisible());
+    QVERIFY(start->isEnabled() && !stop->isEnabled());
+
+    // Another address than loopback is served only with the warning in view;
+    // one that is not an address cannot be started.
+    address->clear();
+    QTest::keyClicks(address, QStringLiteral("0.0.0.0"));
+    QVERIFY(warning->isVisible());
+    QVERIFY2(warning->text().contains(QStringLiteral("anyone on that network")), qPrintable(warning->text()));
+    address->clear();
+    QTest::keyClicks(address, QStringLiteral("my laptop"));
+    QVERIFY(warning->isVisible() && !start->isEnabled());
+    address->clear();
+    QTest::keyClicks(address, QStringLiteral("127.0.0.1"));
+    QVERIFY(!warning->isVisible() && start->isEnabled());
+
+    // A port in use: the error names it and nothing serves.
+    QTcpServer taken;
+    QVERIFY(taken.listen(QHostAddress::LocalHost, 0));
+    port->setValue(taken.serverPort());
+    QTest::mouseClick(start, Qt::LeftButton);
+    const QString takenPort = QStringLiteral("port %1").arg(taken.serverPort());
+    QTRY_VERIFY2_WITH_TIMEOUT(state->text().contains(takenPort), qPrintable(state->text()), 30000);
+    QVERIFY(start->isEnabled() && !stop->isEnabled() && !status->isVisible());
+
+    // A free port: served until Stop, the client counted in the dialog and the status bar.
+    const quint16 free = freePort();
+    port->setValue(free);
+    QTest::mouseClick(start, Qt::LeftButton);
+    const QString url = QStringLiteral("ws://127.0.0.1:%1").arg(free);
+    QTRY_COMPARE_WITH_TIMEOUT(status->text(), QStringLiteral("Serving Foxglove on %1 · 0 clients").arg(url), 30000);
+    QVERIFY(status->isVisible() && stop->isEnabled() && !start->isEnabled());
+    QWebSocket client;
+    QSignalSpy disconnected(&client, &QWebSocket::disconnected);
+    QNetworkRequest request{QUrl(url)};
+    request.setRawHeader("Sec-WebSocket-Protocol", "foxglove.websocket.v1");
+    client.open(request);
+    QTRY_COMPARE_WITH_TIMEOUT(status->text(), QStringLiteral("Serving Foxglove on %1 · 1 client").arg(url), 30000);
+    QCOMPARE(clients->text(), QStringLiteral("1"));
+    QTest::mouseClick(stop, Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!status->isVisible(), 30000);
+    QTRY_VERIFY_WITH_TIMEOUT(!disconnected.isEmpty(), 30000);
+    QVERIFY(start->isEnabled() && !stop->isEnabled());
+    QCOMPARE(state->text(), QStringLiteral("Not serving."));
 }
 
 QTEST_MAIN(TestMainWindow)

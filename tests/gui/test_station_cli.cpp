@@ -1,7 +1,7 @@
 // The reloki-station program from the outside (offscreen platform): exit
 // codes and messages for its options, a placeholder screenshot run, SIGINT
-// and SIGTERM, and layout files that are too large or ask for too large a
-// window.
+// and SIGTERM, layout files that are too large or ask for too large a
+// window, and its boards served to the reference Foxglove client.
 
 #include <QDataStream>
 #include <QDir>
@@ -10,11 +10,16 @@
 #include <QFileInfo>
 #include <QGuiApplication>
 #include <QImage>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QProcess>
 #include <QProcessEnvironment>
 #include <QRect>
 #include <QScreen>
 #include <QSettings>
+#include <QStandardPaths>
+#include <QTcpServer>
+#include <QTcpSocket>
 #include <QTemporaryDir>
 #include <QTest>
 
@@ -95,6 +100,7 @@ private slots:
     void refusesALayoutFileOverOneMebibyteBeforeReadingIt();
     void clampsAWindowGeometryBeyondTheScreen_data();
     void clampsAWindowGeometryBeyondTheScreen();
+    void servesEveryChannelToFoxglove();
 };
 
 void TestStationCli::invalidOptionsExitWithTwo_data()
@@ -294,5 +300,62 @@ void TestStationCli::clampsAWindowGeometryBeyondTheScreen()
 }
 
 // A QGuiApplication on the platform the station runs on, for its screen.
+void TestStationCli::servesEveryChannelToFoxglove()
+{
+    // The reference client (@foxglove/ws-protocol, tests/mcap/foxglove_live.mjs)
+    // subscribes to every channel the window's server advertises until the
+    // station quits and closes the connection.
+    const QString node = QStandardPaths::findExecutable(QStringLiteral("node"));
+    QVERIFY2(!node.isEmpty(), "node (Node.js) is not installed: run scripts/bootstrap");
+    const QString script = QStringLiteral(RELOKI_MCAP_DIR "/foxglove_live.mjs");
+    QVERIFY2(QFileInfo::exists(QStringLiteral(RELOKI_MCAP_DIR "/node_modules/@foxglove/ws-protocol/package.json")),
+             "@foxglove/ws-protocol is missing: run scripts/bootstrap (npm ci --prefix tests/mcap)");
+    quint16 port = 0;
+    {
+        QTcpServer probe;
+        QVERIFY(probe.listen(QHostAddress::LocalHost, 0));
+        port = probe.serverPort();
+    }
+    QProcess station;
+    station.start(QStringLiteral(RELOKI_STATION_EXE),
+                  {QStringLiteral("--simulate"), QStringLiteral("--foxglove"), QStringLiteral("127.0.0.1:%1").arg(port),
+                   QStringLiteral("--quit-after"), QStringLiteral("12")});
+    QVERIFY(station.waitForStarted(30000));
+    // Connects once the window's server listens (or the station has ended).
+    bool listening = false;
+    while (!listening && station.state() == QProcess::Running) {
+        QTcpSocket knock;
+        knock.connectToHost(QHostAddress::LocalHost, port);
+        listening = knock.waitForConnected(1000);
+        if (!listening)
+            QTest::qWait(100);
+    }
+    QVERIFY2(listening, qPrintable(QString::fromUtf8(station.readAllStandardError())));
+
+    QProcess client;
+    client.setProcessChannelMode(QProcess::ForwardedErrorChannel);
+    client.start(node, {script, QStringLiteral("ws://127.0.0.1:%1").arg(port)});
+    QVERIFY(client.waitForFinished(120000));
+    QVERIFY(station.waitForFinished(60000));
+    const QString err = QString::fromUtf8(station.readAllStandardError());
+    QVERIFY2(station.exitCode() == 0, qPrintable(err));
+    const QList<QByteArray> lines = client.readAllStandardOutput().trimmed().split('\n');
+    const QJsonObject seen = QJsonDocument::fromJson(lines.last()).object();
+    const QJsonObject topics = seen.value(QStringLiteral("topics")).toObject();
+    QVERIFY2(!topics.isEmpty(), lines.last().constData());
+    int wellKnown = 0;
+    for (auto it = topics.begin(); it != topics.end(); ++it) {
+        const QJsonObject topic = it.value().toObject();
+        QVERIFY2(topic.value(QStringLiteral("count")).toInteger() > 0,
+                 qPrintable(it.key() + QStringLiteral(" sent nothing")));
+        QVERIFY2(topic.value(QStringLiteral("invalid")).toInteger() == 0,
+                 qPrintable(it.key() + QStringLiteral(": ") + topic.value(QStringLiteral("first_error")).toString()));
+        wellKnown += topic.value(QStringLiteral("well_known")).toBool() ? 1 : 0;
+    }
+    QVERIFY(topics.contains(QStringLiteral("/transforms")));
+    QVERIFY(topics.contains(QStringLiteral("/board/1/scene")));
+    QVERIFY(wellKnown >= 3);
+}
+
 QTEST_MAIN(TestStationCli)
 #include "test_station_cli.moc"

@@ -90,6 +90,7 @@ private slots:
     void replayRejectsWhatItCannotPlay_data();
     void replayRejectsWhatItCannotPlay();
     void replayTakesAReestimationConfigAndMethod();
+    void foxgloveServesOnLoopbackUnlessAnAddressIsGiven();
 };
 
 void TestStationOptions::initTestCase()
@@ -155,6 +156,10 @@ void TestStationOptions::rejectsBadArguments_data()
     QTest::newRow("positional") << QStringList{QStringLiteral("stray")} << QStringLiteral("stray");
     QTest::newRow("port without value") << QStringList{QStringLiteral("--port")} << QStringLiteral("port");
     QTest::newRow("empty port") << QStringList{QStringLiteral("--port"), QString()} << QStringLiteral("--port");
+    QTest::newRow("foxglove port 0") << QStringList{QStringLiteral("--foxglove"), QStringLiteral("0")}
+                                     << QStringLiteral("--foxglove");
+    QTest::newRow("foxglove host name") << QStringList{QStringLiteral("--foxglove"), QStringLiteral("laptop:8765")}
+                                        << QStringLiteral("not an IP address");
     QTest::newRow("port twice") << QStringList{QStringLiteral("--port"), QStringLiteral("a"), QStringLiteral("--port"),
                                                QStringLiteral("a")}
                                 << QStringLiteral("twice");
@@ -340,6 +345,20 @@ void TestStationOptions::replayTakesAReestimationConfigAndMethod()
         parse({QStringLiteral("--replay"), file.fileName(), QStringLiteral("--method"), QStringLiteral("fast")});
     QCOMPARE(method.action, StationOptions::Action::Fail);
     QVERIFY2(method.text.contains(QStringLiteral("exact or paper, got 'fast'")), qPrintable(method.text));
+}
+
+void TestStationOptions::foxgloveServesOnLoopbackUnlessAnAddressIsGiven()
+{
+    QVERIFY(!parse({}).options.foxglove);
+    const auto loopback = parse({QStringLiteral("--simulate"), QStringLiteral("--foxglove"), QStringLiteral("8765")});
+    QCOMPARE(loopback.action, StationOptions::Action::Run);
+    QVERIFY(loopback.options.foxglove);
+    QCOMPARE(loopback.options.foxglove->text(), QStringLiteral("127.0.0.1:8765"));
+    QVERIFY(loopback.options.foxglove->exposureWarning().isEmpty());
+    const auto everywhere = parse({QStringLiteral("--foxglove"), QStringLiteral("0.0.0.0:9000")});
+    QCOMPARE(everywhere.action, StationOptions::Action::Run);
+    QCOMPARE(everywhere.options.foxglove->port, quint16(9000));
+    QVERIFY(everywhere.options.foxglove->exposureWarning().contains(QStringLiteral("anyone on that network")));
 }
 
 QTEST_GUILESS_MAIN(TestStationOptions)
