@@ -8,6 +8,7 @@ add_library(reloki_widgets STATIC
   ArrayPairsTable.h ArrayPairsTable.cpp
   FoxgloveDialog.h FoxgloveDialog.cpp
   AwayText.h AwayText.cpp
+  SwarmPlacement.h SwarmPlacement.cpp
   NeighbourSelection.h NeighbourSelection.cpp
   NeighbourTableModel.h NeighbourTableModel.cpp
   NeighbourTable.h NeighbourTable.cpp

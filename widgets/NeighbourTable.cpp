@@ -46,10 +46,15 @@ NeighbourTable::NeighbourTable(NeighbourSelection &selection, QWidget *parent)
                                                     {NeighbourTableModel::StatusColumn, QStringLiteral("stale")},
                                                     {NeighbourTableModel::XColumn, QStringLiteral("-00.00")},
                                                     {NeighbourTableModel::YColumn, QStringLiteral("-00.00")},
-                                                    {NeighbourTableModel::ZColumn, QStringLiteral("-00.00")}};
+                                                    {NeighbourTableModel::ZColumn, QStringLiteral("-00.00")},
+                                                    {NeighbourTableModel::SwarmXColumn, QStringLiteral("-00.00")},
+                                                    {NeighbourTableModel::SwarmYColumn, QStringLiteral("-00.00")},
+                                                    {NeighbourTableModel::SwarmZColumn, QStringLiteral("-00.00")}};
     for (const auto &[column, value] : widestValues)
         m_view->setColumnWidth(
             column, columnWidthFor(*m_view, {m_model->headerData(column, Qt::Horizontal).toString(), value}));
+
+    showSwarmColumns(false);
 
     auto *layout = new QVBoxLayout(this);
     layout->setContentsMargins(0, 0, 0, 0);
@@ -64,10 +69,20 @@ void NeighbourTable::refresh(const StationSnapshot &snapshot)
 {
     const int before = m_model->rowCount();
     m_model->refresh(snapshot);
+    showSwarmColumns(m_model->swarmShown());
     fitStatusColumn();
     // A neighbour selected elsewhere before its row existed gets it now.
     if (m_model->rowCount() != before)
         followSelection();
+}
+
+void NeighbourTable::showSwarmColumns(bool shown)
+{
+    // Only while the swarm frame is on: they would be blank otherwise.
+    for (int column :
+         {NeighbourTableModel::SwarmXColumn, NeighbourTableModel::SwarmYColumn, NeighbourTableModel::SwarmZColumn})
+        if (m_view->isColumnHidden(column) == shown)
+            m_view->setColumnHidden(column, !shown);
 }
 
 void NeighbourTable::fitStatusColumn()

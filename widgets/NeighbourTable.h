@@ -37,6 +37,7 @@ private:
     void onViewSelectionChanged();
     void followSelection();
     void fitStatusColumn();
+    void showSwarmColumns(bool shown);
 
     NeighbourSelection &m_selection;
     NeighbourTableModel *m_model;

@@ -3,6 +3,7 @@
 #include "Angles.h"
 #include "StationColours.h"
 #include "AwayText.h"
+#include "SwarmPlacement.h"
 #include "TableStyle.h"
 
 #include <QBrush>
@@ -57,7 +58,11 @@ void NeighbourTableModel::refresh(const StationSnapshot &snapshot)
         const NeighbourKey key{view.slot, view.neighbourId};
         const auto at = std::lower_bound(m_rows.begin(), m_rows.end(), key,
                                          [](const Row &row, const NeighbourKey &k) { return keyLess(row.key, k); });
-        const Row fresh{key, view.latest, view.rateHz, view.lastSeenHostUs, {}};
+        Row fresh;
+        fresh.key = key;
+        fresh.latest = view.latest;
+        fresh.rateHz = view.rateHz;
+        fresh.lastSeenHostUs = view.lastSeenHostUs;
         if (at != m_rows.end() && at->key == key) {
             *at = fresh;
             continue;
@@ -73,10 +78,34 @@ void NeighbourTableModel::refresh(const StationSnapshot &snapshot)
     for (Row &row : m_rows) {
         const BoardView *away = boardAway(snapshot, row.key.slot);
         row.away = away ? awayText(*away) : QString();
+        placeInSwarm(row, snapshot);
     }
+    m_swarmReference = snapshot.swarm ? std::optional(snapshot.swarm->referenceBoardId) : std::nullopt;
     // Every value ("last seen" at least) moves with time: one signal for all.
     if (existing > 0 && !m_rows.empty())
         emit dataChanged(index(0, 0), index(rowCount() - 1, ColumnCount - 1));
+}
+
+void NeighbourTableModel::placeInSwarm(Row &row, const StationSnapshot &snapshot) const
+{
+    row.swarmPosition = Eigen::Vector3d::Constant(kNaN);
+    row.unplaced.clear();
+    if (!snapshot.swarm)
+        return;
+    const BoardView *board = snapshot.board(row.key.slot);
+    const SwarmPose *pose = board && board->info ? swarmPoseOf(*snapshot.swarm, board->info->boardId) : nullptr;
+    if (!pose) {
+        row.unplaced = board && board->info
+                           ? tr("board %1 not placed: not seen by enough boards").arg(board->info->boardId)
+                           : tr("The receiving board has not said its id yet");
+        return;
+    }
+    if (pose->status != SwarmStatus::Ok) {
+        row.unplaced = swarmPlacementReason(*pose, *snapshot.swarm);
+        return;
+    }
+    if (row.latest.hasBearing())
+        row.swarmPosition = toSwarmFrame(*pose, row.latest.position);
 }
 
 std::optional<NeighbourKey> NeighbourTableModel::keyAt(int row) const
@@ -125,6 +154,10 @@ QVariant NeighbourTableModel::rawValue(const Row &row, int column) const
         return row.rateHz;
     case LastSeenColumn:
         return static_cast<double>(m_nowUs - row.lastSeenHostUs) / 1e6;
+    case SwarmXColumn:
+    case SwarmYColumn:
+    case SwarmZColumn:
+        return row.swarmPosition[column - SwarmXColumn];
     case StatusColumn:
         if (!row.away.isEmpty())
             return tr("%1 \u00b7 %2").arg(row.away, lastSeenText(row.lastSeenHostUs, m_nowUs));
@@ -151,6 +184,9 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
         case XColumn:
         case YColumn:
         case ZColumn:
+        case SwarmXColumn:
+        case SwarmYColumn:
+        case SwarmZColumn:
             return numberText(raw.toDouble(), 2);
         case AzimuthColumn:
         case ElevationColumn:
@@ -177,6 +213,8 @@ QVariant NeighbourTableModel::data(const QModelIndex &index, int role) const
             return QBrush(kNoBearingColour);
         break;
     case Qt::ToolTipRole:
+        if (column >= SwarmXColumn && column <= SwarmZColumn && !row.unplaced.isEmpty())
+            return row.unplaced;
         if (!row.away.isEmpty())
             return tr("The board is not connected: the last values it reported, not live ones.");
         if (column == StatusColumn && row.latest.boardDisagrees())
@@ -217,6 +255,12 @@ QVariant NeighbourTableModel::headerData(int section, Qt::Orientation orientatio
             return tr("Last seen (s)");
         case StatusColumn:
             return tr("Status");
+        case SwarmXColumn:
+            return tr("Swarm x (m)");
+        case SwarmYColumn:
+            return tr("Swarm y (m)");
+        case SwarmZColumn:
+            return tr("Swarm z (m)");
         default:
             break;
         }
@@ -237,6 +281,13 @@ QVariant NeighbourTableModel::headerData(int section, Qt::Orientation orientatio
             return tr("Seconds since the last RPP");
         case StatusColumn:
             return tr("Why there is no bearing, or \"stale\" after 2 s without an RPP");
+        case SwarmXColumn:
+        case SwarmYColumn:
+        case SwarmZColumn:
+            return m_swarmReference ? tr("The neighbour in the swarm frame: in board %1's frame (x forward, y left, "
+                                         "z up), through the receiving board's estimated pose")
+                                          .arg(*m_swarmReference)
+                                    : tr("The neighbour in the swarm frame");
         default:
             break;
         }

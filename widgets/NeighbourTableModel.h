@@ -6,6 +6,7 @@
 
 #include <QAbstractTableModel>
 
+#include <limits>
 #include <optional>
 #include <vector>
 
@@ -15,7 +16,8 @@ namespace reloki {
 /// order: the latest range, bearing and position, the RPP rate, how long
 /// ago it was last heard and its status ("ok", "no bearing: ..." or
 /// "stale"; greyed with "board 3 away (reconnecting) · last seen 12 s ago"
-/// while the receiving board is not live). refresh() inserts new rows and
+/// while the receiving board is not live), and while the swarm frame is on
+/// its position in the reference board's frame. refresh() inserts new rows and
 /// updates the others with one dataChanged; rows are never reset, so
 /// selections and scroll positions survive the 30 Hz refresh.
 class NeighbourTableModel : public QAbstractTableModel {
@@ -33,6 +35,11 @@ public:
         RateColumn,
         LastSeenColumn,
         StatusColumn,
+        /// The neighbour in the swarm frame's reference board's frame, while
+        /// the swarm frame is on (blank while the receiving board is not placed).
+        SwarmXColumn,
+        SwarmYColumn,
+        SwarmZColumn,
         ColumnCount
     };
 
@@ -46,6 +53,8 @@ public:
     explicit NeighbourTableModel(QObject *parent = nullptr);
 
     void refresh(const StationSnapshot &snapshot);
+    /// Whether the last snapshot had the swarm frame on (its columns are shown then).
+    bool swarmShown() const { return m_swarmReference.has_value(); }
 
     std::optional<NeighbourKey> keyAt(int row) const;
     /// The row of `key`, or -1.
@@ -67,11 +76,17 @@ private:
         qint64 lastSeenHostUs = 0;
         /// Why the receiving board is not live ("board 3 away (reconnecting)"), or empty.
         QString away;
+        /// The neighbour in the swarm frame (NaN: the swarm frame is off or
+        /// the receiving board not placed, `unplaced` then says why).
+        Eigen::Vector3d swarmPosition = Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+        QString unplaced;
     };
+    void placeInSwarm(Row &row, const StationSnapshot &snapshot) const;
     QVariant rawValue(const Row &row, int column) const;
 
     std::vector<Row> m_rows;
     qint64 m_nowUs = 0;
+    std::optional<std::uint16_t> m_swarmReference;
 };
 
 } // namespace reloki

@@ -42,7 +42,59 @@ private slots:
     void selectionFromElsewhereSelectsTheRow();
     void restoresHeaderSettings();
     void drawsEachColourChipFromOneIconPaintAfterPaint();
+    void swarmColumnsPlaceNeighboursInTheReferenceFrame();
 };
+
+void TestNeighbourTable::swarmColumnsPlaceNeighboursInTheReferenceFrame()
+{
+    StationState state;
+    NeighbourSelection selection;
+    NeighbourTable table(selection);
+    NeighbourTableModel &model = *table.model();
+    state.addSample(sampleAt(0, 7, kStartUs, 0.0, 0.0, 2.0));
+    NeighbourSample unplaced = sampleAt(1, 8, kStartUs, 0.0, 0.0, 2.0);
+    unplaced.boardId = 5;
+    state.addSample(unplaced);
+    StationSnapshot snapshot = state.snapshot(kStartUs, 0);
+    for (const auto &[slot, id] : {std::pair{0, 3}, std::pair{1, 5}}) {
+        BoardView board;
+        board.slot = slot;
+        board.state = BoardState::Connected;
+        board.info = proto::BoardInfo{};
+        board.info->boardId = static_cast<std::uint16_t>(id);
+        snapshot.boards.push_back(board);
+    }
+    table.refresh(snapshot);
+    // Off: the columns are hidden, their values missing (a dash, as every missing value).
+    QVERIFY(table.view()->isColumnHidden(NeighbourTableModel::SwarmXColumn));
+    QCOMPARE(display(model, 0, NeighbourTableModel::SwarmXColumn), QStringLiteral("\u2014"));
+
+    // Board 3 at (1, 2, 0) turned 90 deg left: #7, 2 m ahead of it, is at (1, 4, 0).
+    SwarmView swarm;
+    swarm.referenceBoardId = 9;
+    SwarmPose placed;
+    placed.boardId = 3;
+    placed.status = SwarmStatus::Ok;
+    placed.positionM = {1.0, 2.0, 0.0};
+    placed.orientation = quaternionFromYawPitchRoll({90.0, 0.0, 0.0});
+    SwarmPose notPlaced;
+    notPlaced.boardId = 5;
+    notPlaced.status = SwarmStatus::Unplaced;
+    swarm.poses = {placed, notPlaced};
+    snapshot.swarm = swarm;
+    table.refresh(snapshot);
+    QVERIFY(!table.view()->isColumnHidden(NeighbourTableModel::SwarmXColumn));
+    QCOMPARE(display(model, 0, NeighbourTableModel::SwarmXColumn), QStringLiteral("1.00"));
+    QCOMPARE(display(model, 0, NeighbourTableModel::SwarmYColumn), QStringLiteral("4.00"));
+    QCOMPARE(display(model, 0, NeighbourTableModel::SwarmZColumn), QStringLiteral("0.00"));
+    QVERIFY(model.headerData(NeighbourTableModel::SwarmXColumn, Qt::Horizontal, Qt::ToolTipRole)
+                .toString()
+                .contains(QStringLiteral("board 9's frame")));
+    // Board 5 is not placed: its neighbour's cells are missing and say why.
+    QCOMPARE(display(model, 1, NeighbourTableModel::SwarmXColumn), QStringLiteral("\u2014"));
+    QCOMPARE(model.data(model.index(1, NeighbourTableModel::SwarmXColumn), Qt::ToolTipRole).toString(),
+             QStringLiteral("board 5 not placed: not seen by enough boards"));
+}
 
 void TestNeighbourTable::passesModelTesterWithLiveState()
 {
