@@ -1,5 +1,5 @@
 # scene3d: the only place VTK appears. Its folder holds the public, VTK-free
-# headers (SceneView.h, CameraState.h, NeighbourMarker.h, CoverageCell.h,
+# headers (SceneView.h, CameraState.h, NeighbourMarker.h, SwarmBoardMarker.h, CoverageCell.h,
 # ImageStats.h); internal/ holds what only scene3d includes: the *Layer files,
 # SceneText, CaptionLayout, OffscreenGlTarget and VtkInputBridge (the layers and the bridge
 # include VTK). internal/ is a PRIVATE include directory.
@@ -10,6 +10,8 @@ add_library(reloki_scene3d STATIC
   internal/OffscreenGlTarget.h internal/OffscreenGlTarget.cpp
   internal/VtkInputBridge.h internal/VtkInputBridge.cpp
   NeighbourMarker.h
+  SwarmBoardMarker.h
+  internal/SwarmLayer.h internal/SwarmLayer.cpp
   internal/NeighbourLayer.h internal/NeighbourLayer.cpp
   internal/BoardFrameLayer.h internal/BoardFrameLayer.cpp
   internal/ArrayLayer.h internal/ArrayLayer.cpp

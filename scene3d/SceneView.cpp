@@ -8,6 +8,7 @@
 #include "CaptionLayout.h"
 #include "NeighbourLayer.h"
 #include "OffscreenGlTarget.h"
+#include "SwarmLayer.h"
 #include "VtkInputBridge.h"
 
 #include <QColor>
@@ -102,6 +103,8 @@ struct SceneView::Private {
     ArrayLayer array;
     CoverageLayer coverage;
     NeighbourLayer neighbours;
+    SwarmLayer swarm;
+    bool topDown = false;
     vtkNew<vtkTextActor> caption;
     vtkNew<vtkTextActor> hover;
     CaptionLayout captions;
@@ -128,6 +131,7 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
     array.addTo(renderer);
     coverage.addTo(renderer);
     neighbours.addTo(renderer);
+    swarm.addTo(renderer);
 
     caption->SetTextScaleModeToNone();
     caption->GetTextProperty()->SetColor(0.93, 0.94, 0.96);
@@ -182,6 +186,9 @@ void SceneView::Private::onIsCurrent(vtkObject *, unsigned long, void *callData)
 void SceneView::Private::applyCamera(const CameraState &state)
 {
     vtkCamera *camera = renderer->GetActiveCamera();
+    // A camera state is a perspective one: it ends the top-down map.
+    camera->ParallelProjectionOff();
+    topDown = false;
     camera->SetPosition(state.position.data());
     camera->SetFocalPoint(state.focalPoint.data());
     camera->SetViewUp(state.viewUp.data());
@@ -283,6 +290,56 @@ void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
     if (changed)
         redraw();
 }
+
+void SceneView::setSwarmBoards(const std::vector<SwarmBoardMarker> &boards)
+{
+    if (!m_d->swarm.setBoards(boards))
+        return;
+    // Every board, the reference one included, is drawn by the swarm layer.
+    m_d->array.setShown(boards.empty());
+    redraw();
+}
+
+const std::vector<SwarmBoardMarker> &SceneView::swarmBoards() const { return m_d->swarm.boards(); }
+
+std::optional<QPointF> SceneView::swarmBoardPosition(std::uint16_t boardId) const
+{
+    for (const SwarmBoardMarker &board : m_d->swarm.boards())
+        if (board.boardId == boardId)
+            return toWidgetPosition(board.position);
+    return std::nullopt;
+}
+
+void SceneView::setTopDownMap(bool on)
+{
+    m_d->topDown = on;
+    vtkCamera *camera = m_d->renderer->GetActiveCamera();
+    if (!on) {
+        camera->ParallelProjectionOff();
+        resetView();
+        return;
+    }
+    // Framed on the rings and every board, x (forward) up the screen, y to the left.
+    double minX = -kFramedRadiusM, maxX = kFramedRadiusM, minY = -kFramedRadiusM, maxY = kFramedRadiusM;
+    for (const SwarmBoardMarker &board : m_d->swarm.boards()) {
+        minX = std::min(minX, board.position.x() - 1.0);
+        maxX = std::max(maxX, board.position.x() + 1.0);
+        minY = std::min(minY, board.position.y() - 1.0);
+        maxY = std::max(maxY, board.position.y() + 1.0);
+    }
+    const double cx = (minX + maxX) / 2.0;
+    const double cy = (minY + maxY) / 2.0;
+    camera->ParallelProjectionOn();
+    camera->SetFocalPoint(cx, cy, 0.0);
+    camera->SetPosition(cx, cy, 100.0);
+    camera->SetViewUp(1.0, 0.0, 0.0);
+    // Half the view's height in metres: the height runs along x, the width along y.
+    camera->SetParallelScale(std::max((maxX - minX) / 2.0, (maxY - minY) / 2.0 / m_d->aspect()));
+    m_d->renderer->ResetCameraClippingRange();
+    redraw();
+}
+
+bool SceneView::isTopDownMap() const { return m_d->topDown; }
 
 void SceneView::setCaption(const QString &text)
 {
@@ -580,7 +637,10 @@ void SceneView::paintLabels(QPainter &painter) const
     painter.setRenderHint(QPainter::TextAntialiasing);
     QFont font = this->font();
     font.setBold(true);
-    for (const NeighbourLayer::Label &label : m_d->neighbours.labels()) {
+    std::vector<NeighbourLayer::Label> labels = m_d->swarm.labels();
+    for (NeighbourLayer::Label &label : m_d->neighbours.labels())
+        labels.push_back(std::move(label));
+    for (const NeighbourLayer::Label &label : labels) {
         const std::optional<QPointF> at = toWidgetPosition(label.at);
         if (!at)
             continue;
@@ -614,6 +674,7 @@ void SceneView::syncSize()
         m_d->array.setPixelScale(dpr);
         m_d->coverage.setPixelScale(dpr);
         m_d->neighbours.setPixelScale(dpr);
+        m_d->swarm.setPixelScale(dpr);
         m_d->caption->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kCaptionFontPx * dpr)));
         m_d->hover->GetTextProperty()->SetFontSize(static_cast<int>(std::lround(kHoverFontPx * dpr)));
     }

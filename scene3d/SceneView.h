@@ -3,6 +3,7 @@
 #include "CameraState.h"
 #include "CoverageCell.h"
 #include "NeighbourMarker.h"
+#include "SwarmBoardMarker.h"
 
 #include <QImage>
 #include <QList>
@@ -81,6 +82,19 @@ public:
 
     /// Replaces the drawn neighbours (the frame board's, in its frame).
     void setNeighbours(const std::vector<NeighbourMarker> &markers);
+    /// The swarm frame: every board drawn as its array at its pose, with its
+    /// label, uncertainty and trail; the frame board's own array (and its
+    /// caption) is hidden while any board is given. Empty: back to the one
+    /// board's frame.
+    void setSwarmBoards(const std::vector<SwarmBoardMarker> &boards);
+    const std::vector<SwarmBoardMarker> &swarmBoards() const;
+    /// Where board `boardId` of the swarm is drawn, in widget coordinates;
+    /// nullopt when it is not drawn or behind the camera.
+    std::optional<QPointF> swarmBoardPosition(std::uint16_t boardId) const;
+    /// The map: an orthographic camera looking down z, x up the screen,
+    /// framing the rings and every swarm board; off: the default view.
+    void setTopDownMap(bool on);
+    bool isTopDownMap() const;
     /// A covariance map on a translucent sphere of `radiusM` around the
     /// board, with a caption saying what it shows; no cells hide it.
     void setCoverage(const std::vector<CoverageCell> &cells, double radiusM, const QString &caption);

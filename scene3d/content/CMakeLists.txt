@@ -5,6 +5,7 @@
 add_library(reloki_scene_content STATIC
   SceneNeighbours.h SceneNeighbours.cpp
   SceneCoverage.h SceneCoverage.cpp
+  SceneSwarm.h SceneSwarm.cpp
 )
 add_library(reloki::scene_content ALIAS reloki_scene_content)
 target_include_directories(reloki_scene_content PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -6,6 +6,7 @@
 
 #include <vtkActor.h>
 #include <vtkCellArray.h>
+#include <vtkMatrix4x4.h>
 #include <vtkPoints.h>
 #include <vtkPolyData.h>
 #include <vtkPolyDataMapper.h>
@@ -191,13 +192,60 @@ void ArrayLayer::setArray(const ArrayGeometry &array)
     if (std::any_of(array.ambiguousPairs().begin(), array.ambiguousPairs().end(), [](bool b) { return b; }))
         caption += "\nDashed orange: ambiguous pair (longer than lambda/2, never used by the bearing solve)";
     m_caption->SetInput(caption.c_str());
-    m_caption->SetVisibility(true);
+    m_caption->SetVisibility(!m_posed);
 
     setPixelScale(m_pixelScale);
+    if (m_posed)
+        applyPose();
+    if (!m_shown)
+        setShown(false);
     if (m_renderer) {
         for (const auto &prop : m_props)
             m_renderer->AddViewProp(prop);
     }
+}
+
+void ArrayLayer::setPose(const Eigen::Isometry3d &pose, bool settled)
+{
+    m_posed = true;
+    for (int r = 0; r < 4; ++r)
+        for (int c = 0; c < 4; ++c)
+            m_pose->SetElement(r, c, pose.matrix()(r, c));
+    m_pose->Modified();
+    m_settled = settled;
+    m_caption->SetVisibility(false);
+    applyPose();
+}
+
+void ArrayLayer::applyPose()
+{
+    for (const auto &prop : m_props) {
+        if (auto *actor = vtkActor::SafeDownCast(prop)) {
+            actor->SetUserMatrix(m_pose);
+            if (m_settled)
+                actor->GetProperty()->SetRepresentationToSurface();
+            else
+                actor->GetProperty()->SetRepresentationToWireframe();
+        }
+    }
+    for (const auto &label : m_labels)
+        label->SetVisibility(false);
+}
+
+void ArrayLayer::setShown(bool shown)
+{
+    m_shown = shown;
+    for (const auto &prop : m_props)
+        prop->SetVisibility(shown);
+    m_caption->SetVisibility(shown && !m_posed && m_caption->GetInput() && *m_caption->GetInput());
+}
+
+void ArrayLayer::removeFrom(vtkRenderer *renderer)
+{
+    for (const auto &prop : m_props)
+        renderer->RemoveViewProp(prop);
+    renderer->RemoveActor2D(m_caption);
+    m_renderer = nullptr;
 }
 
 void ArrayLayer::setPixelScale(double scale)

@@ -2,12 +2,15 @@
 
 // Internal to scene3d (includes VTK): never include from outside scene3d/.
 
+#include <Eigen/Geometry>
+
 #include <vtkNew.h>
 #include <vtkSmartPointer.h>
 
 #include <array>
 #include <vector>
 
+class vtkMatrix4x4;
 class vtkProp;
 class vtkRenderer;
 class vtkTextActor;
@@ -48,8 +51,20 @@ public:
     /// The array's caption (kind, baselines, enlargement), which SceneView lays out.
     vtkTextActor *caption() const { return m_caption.Get(); }
 
+    /// Draws the array at `pose` (its board's frame into the view's) rather
+    /// than at the origin, as the swarm frame draws every board's; and
+    /// without the caption and antenna labels, which several arrays would
+    /// crowd. `settled` false for a pose not wholly fixed: drawn as
+    /// wireframe (opaque: translucency costs a software rasteriser dearly).
+    void setPose(const Eigen::Isometry3d &pose, bool settled);
+    /// Hides or shows the array and its caption.
+    void setShown(bool shown);
+    /// Removes every prop from the renderer (the board left the swarm).
+    void removeFrom(vtkRenderer *renderer);
+
 private:
     void clear();
+    void applyPose();
 
     vtkRenderer *m_renderer = nullptr;
     std::vector<vtkSmartPointer<vtkProp>> m_props;
@@ -59,6 +74,10 @@ private:
     std::array<double, 3> m_centre{0.0, 0.0, 0.0};
     double m_radius = 0.0;
     double m_pixelScale = 1.0;
+    bool m_posed = false;
+    vtkNew<vtkMatrix4x4> m_pose;
+    bool m_settled = true;
+    bool m_shown = true;
 };
 
 } // namespace reloki

@@ -4,6 +4,7 @@
 #include "CovarianceHeatmap.h"
 #include "SceneCoverage.h"
 #include "SceneNeighbours.h"
+#include "SceneSwarm.h"
 #include "StationColours.h"
 
 #include <QTest>
@@ -65,7 +66,89 @@ private slots:
     void filteredMarkersFollowTheTrack();
     void coverageDrawsTheShownRangesCellsOnItsSphere();
     void noMapNoCoverage();
+    void swarmBoardsAreDrawnAtTheirPosesWithTheirIds();
+    void swarmNeighboursAreCarriedIntoTheReferenceFrame();
+    void noSwarmFrameNoSwarmBoards();
 };
+
+namespace {
+
+SwarmPose swarmPose(std::uint16_t id, SwarmStatus status, const Eigen::Vector3d &position, double yawDeg)
+{
+    SwarmPose pose;
+    pose.boardId = id;
+    pose.referenceBoardId = 1;
+    pose.status = status;
+    pose.positionM = position;
+    pose.orientation = quaternionFromYawPitchRoll({yawDeg, 0.0, 0.0});
+    pose.sigmaPositionM = status == SwarmStatus::Unplaced ? std::numeric_limits<double>::quiet_NaN() : 0.1;
+    return pose;
+}
+
+/// Boards 1 (reference), 2 (placed, turned 90 deg), 3 (a rotation free) and 4 (not placed) in slots 0..3.
+StationSnapshot swarmSnapshot(std::vector<NeighbourView> neighbours)
+{
+    StationSnapshot snapshot = snapshotOf(std::move(neighbours));
+    SwarmView swarm;
+    swarm.referenceBoardId = 1;
+    swarm.poses = {swarmPose(1, SwarmStatus::Ok, Eigen::Vector3d::Zero(), 0.0),
+                   swarmPose(2, SwarmStatus::Ok, {3.0, 0.0, 0.0}, 90.0),
+                   swarmPose(3, SwarmStatus::Underdetermined, {0.0, 2.0, 0.0}, 0.0),
+                   swarmPose(4, SwarmStatus::Unplaced, Eigen::Vector3d::Constant(std::nan("")), 0.0)};
+    swarm.trails = {{2, {{2.0, 0.0, 0.0}, {2.5, 0.0, 0.0}}}};
+    snapshot.swarm = swarm;
+    for (int slot = 0; slot < 4; ++slot) {
+        BoardView board;
+        board.slot = slot;
+        board.state = BoardState::Connected;
+        board.info = proto::BoardInfo{};
+        board.info->boardId = static_cast<std::uint16_t>(slot + 1);
+        snapshot.boards.push_back(board);
+    }
+    return snapshot;
+}
+
+} // namespace
+
+void TestSceneContent::swarmBoardsAreDrawnAtTheirPosesWithTheirIds()
+{
+    const std::vector<SwarmBoardMarker> boards = SceneSwarm::boards(swarmSnapshot({}));
+    // The board not placed has no position to be drawn at.
+    QCOMPARE(boards.size(), std::size_t{3});
+    QCOMPARE(boards[0].boardId, std::uint16_t{1});
+    QCOMPARE(QString::fromStdString(boards[0].label), QStringLiteral("board 1"));
+    QCOMPARE(boards[1].position, Eigen::Vector3d(3.0, 0.0, 0.0));
+    QCOMPARE(boards[1].sigmaPositionM, 0.1);
+    QVERIFY(boards[1].settled);
+    QCOMPARE(boards[1].trail.size(), std::size_t{2});
+    QCOMPARE(boards[1].colour, StationColours::board(1));
+    QVERIFY(!boards[2].settled);
+    QVERIFY2(QString::fromStdString(boards[2].label).startsWith(QStringLiteral("board 3: rotation")),
+             boards[2].label.c_str());
+}
+
+void TestSceneContent::swarmNeighboursAreCarriedIntoTheReferenceFrame()
+{
+    // Board 2 (slot 1), at (3, 0, 0) turned 90 deg, hears #5 one metre ahead
+    // of it: in board 1's frame that is (3, 1, 0). Boards 3 (a rotation
+    // free) and 4 (not placed) have their neighbours wait.
+    const std::vector<NeighbourMarker> markers = SceneSwarm::neighbours(
+        swarmSnapshot({neighbour(1, 5, 0.0, {1.0, 0.0, 0.0}), neighbour(2, 7, 0.0, {1.0, 0.0, 0.0}),
+                       neighbour(3, 6, 0.0, {1.0, 0.0, 0.0})}),
+        std::nullopt, 10.0);
+    QCOMPARE(markers.size(), std::size_t{1});
+    QCOMPARE(markers[0].slot, 1);
+    QVERIFY((markers[0].position - Eigen::Vector3d(3.0, 1.0, 0.0)).norm() < 1e-12);
+    QVERIFY((markers[0].trail.front().position - Eigen::Vector3d(3.0, 0.5, 0.0)).norm() < 1e-12);
+}
+
+void TestSceneContent::noSwarmFrameNoSwarmBoards()
+{
+    StationSnapshot snapshot = swarmSnapshot({neighbour(0, 5, 0.0, {1.0, 0.0, 0.0})});
+    snapshot.swarm.reset();
+    QVERIFY(SceneSwarm::boards(snapshot).empty());
+    QVERIFY(SceneSwarm::neighbours(snapshot, std::nullopt, 10.0).empty());
+}
 
 void TestSceneContent::markersAreTheFrameBoardsNeighboursWithTheirTrails()
 {
