@@ -527,13 +527,13 @@ void TestPairPhaseChart::buffersNoMoreThanTheLongestWindow()
     f.selection.select(NeighbourKey{0, 1});
     const std::size_t window = static_cast<std::size_t>(TimeChartView::kMaxWindowSeconds * 1e6 / kStepUs);
     std::vector<std::size_t> counts;
-    for (int second = 0; second < 200; ++second) {
-        f.stream(50);
+    for (int refresh = 0; refresh < 100; ++refresh) {
+        f.stream(100); // 2 s
         counts.push_back(f.chart.bufferedSampleCount());
     }
-    for (int second = 130; second < 200; ++second) {
-        QVERIFY2(counts[second] <= window + 1, qPrintable(QString::number(counts[second])));
-        QVERIFY(counts[second] + 1 >= window);
+    for (std::size_t refresh = 65; refresh < counts.size(); ++refresh) {
+        QVERIFY2(counts[refresh] <= window + 1, qPrintable(QString::number(counts[refresh])));
+        QVERIFY(counts[refresh] + 1 >= window);
     }
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         for (const QList<QPointF> &line : drawnLines(f.chart, pair))

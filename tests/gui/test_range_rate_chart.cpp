@@ -562,13 +562,13 @@ void TestRangeRateChart::doesNotRepaintWhileNothingMovesByAPixel()
 
 void TestRangeRateChart::buffersNoMoreThanTheLongestWindow()
 {
-    // 200 s refreshed every 260 ms: each buffer keeps the longest
-    // window's (120 s) worth, not the session's.
+    // 200 s refreshed once a second (a rate point each): each buffer keeps
+    // the longest window's (120 s) worth, not the session's.
     Fixture f;
     f.selection.select(kFirst);
-    const auto windowS = TimeChartView::kMaxWindowSeconds;
-    for (int tick = 0; tick < 770; ++tick) {
-        for (int i = 0; i < 13; ++i) { // 260 ms: a rate point each refresh
+    const auto windowS = static_cast<std::size_t>(TimeChartView::kMaxWindowSeconds);
+    for (int second = 0; second < 200; ++second) {
+        for (int i = 0; i < 50; ++i) {
             f.now += kStepUs;
             ++f.step;
             f.state.addSample(f.next(1));
@@ -576,13 +576,13 @@ void TestRangeRateChart::buffersNoMoreThanTheLongestWindow()
                 f.state.addSample(f.next(2));
         }
         f.refresh();
-        if (tick < 520)
+        if (second < 130)
             continue;
         const std::size_t ranges = f.chart.bufferedRangeCount();
         const std::size_t rates = f.chart.bufferedRateCount(kSecond);
-        QVERIFY2(ranges <= static_cast<std::size_t>(windowS * 50) + 13, qPrintable(QString::number(ranges)));
-        QVERIFY2(rates <= static_cast<std::size_t>(windowS * 4) + 2, qPrintable(QString::number(rates)));
-        QVERIFY(ranges + 13 >= static_cast<std::size_t>(windowS * 50));
+        QVERIFY2(ranges <= windowS * 50 + 1, qPrintable(QString::number(ranges)));
+        QVERIFY(ranges + 1 >= windowS * 50);
+        QVERIFY2(rates <= windowS + 1, qPrintable(QString::number(rates)));
     }
 }
 
