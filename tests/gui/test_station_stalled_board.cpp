@@ -8,6 +8,7 @@
 #include "ConfigDocument.h"
 #include "ConfigEditor.h"
 #include "MainWindow.h"
+#include "PaintCounter.h"
 #include "PipelineHost.h"
 #include "SimProcess.h"
 #include "StationState.h"
@@ -25,6 +26,7 @@
 #include <memory>
 
 using namespace reloki;
+using reloki::test::PaintCounter;
 
 namespace {
 
@@ -33,27 +35,6 @@ constexpr double kStallAfterS = 15.0;
 /// The link's write bound, small so that a few requests reach it.
 constexpr qint64 kWriteBacklogBytes = 256;
 constexpr int kBoardTimeoutMs = 20000;
-
-/// Counts the paint events of one window's widgets.
-class PaintCounter : public QObject {
-public:
-    explicit PaintCounter(QWidget &window) : m_window(window) { qApp->installEventFilter(this); }
-    ~PaintCounter() override { qApp->removeEventFilter(this); }
-    int count = 0;
-
-protected:
-    bool eventFilter(QObject *object, QEvent *event) override
-    {
-        if (event->type() == QEvent::Paint) {
-            if (auto *widget = qobject_cast<QWidget *>(object); widget && widget->window() == &m_window)
-                ++count;
-        }
-        return false;
-    }
-
-private:
-    QWidget &m_window;
-};
 
 /// Ticks of a 20 ms timer: how often the event loop comes round.
 class LoopWatch {
