@@ -3,6 +3,8 @@
 #include "FoxgloveServer.h"
 #include "Pipeline.h"
 
+#include <cmath>
+
 namespace reloki {
 
 FoxgloveFeed::FoxgloveFeed(Pipeline &pipeline, FoxgloveServer &server, QObject *parent)
@@ -10,6 +12,15 @@ FoxgloveFeed::FoxgloveFeed(Pipeline &pipeline, FoxgloveServer &server, QObject *
 {
     connect(&m_pipeline, &Pipeline::sampleAdded, this,
             [this](const NeighbourSample &sample) { m_sampleBySlot[sample.slot] = sample; });
+    connect(&m_pipeline, &Pipeline::swarmUpdated, this, &FoxgloveFeed::onSwarm);
+}
+
+void FoxgloveFeed::onSwarm(const std::vector<SwarmPose> &poses)
+{
+    if (poses.empty())
+        return;
+    const auto hostUs = static_cast<qint64>(std::llround(poses.front().hostTimeS * 1e6));
+    publish(m_channels.addSwarmPoses(hostUs, poses));
 }
 
 void FoxgloveFeed::watchBoard(int slot)
@@ -26,7 +37,11 @@ void FoxgloveFeed::onFrame(int slot, const BoardFrame &frame)
         if (found != m_sampleBySlot.end() && found->second.hostTimeUs == frame.hostTimeUs)
             sample = &found->second;
     }
-    const FoxgloveBatch batch = m_channels.addFrame(slot, frame, sample);
+    publish(m_channels.addFrame(slot, frame, sample));
+}
+
+void FoxgloveFeed::publish(const FoxgloveBatch &batch)
+{
     for (const FoxgloveChannel &channel : batch.newChannels)
         m_server.addChannel(channel);
     for (const FoxgloveMessage &message : batch.messages)

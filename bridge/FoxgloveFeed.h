@@ -15,7 +15,8 @@ class Pipeline;
 /// What a pipeline's boards send, served live: each frame of a watched
 /// board (with the station's sample of an RPP report) goes through the
 /// channel catalogue (FoxgloveChannels), whose new channels the server
-/// advertises and whose messages it publishes. Lives in the pipeline's
+/// advertises and whose messages it publishes; so does each swarm update of
+/// the pipeline (Pipeline::setSwarm), on /swarm/transforms and /swarm/poses. Lives in the pipeline's
 /// thread, beside the server.
 class FoxgloveFeed : public QObject {
     Q_OBJECT
@@ -29,6 +30,9 @@ public:
 
 private:
     void onFrame(int slot, const BoardFrame &frame);
+    /// A swarm update of the pipeline: one /swarm/transforms message.
+    void onSwarm(const std::vector<SwarmPose> &poses);
+    void publish(const FoxgloveBatch &batch);
 
     Pipeline &m_pipeline;
     FoxgloveServer &m_server;

@@ -1,7 +1,12 @@
 // FoxgloveServer: the Foxglove WebSocket protocol as a client sees it, on
 // loopback, with Qt WebSockets clients in this process. Waits are for
-// events (generous deadlines), never for durations.
+// events (generous deadlines), never for durations. And the server of a
+// pipeline (FoxglovePipelineServer) with its swarm updates.
+#include "FoxglovePipelineServer.h"
 #include "FoxgloveServer.h"
+#include "Pipeline.h"
+#include "StationState.h"
+#include "SwarmPose.h"
 #include "WaitFor.h"
 
 #include <QJsonArray>
@@ -267,4 +272,42 @@ TEST_F(FoxgloveServerTest, AClientWithoutTheSubprotocolIsRefused)
     ASSERT_TRUE(waitFor([&] { return client.closed; }, kWaitMs));
     EXPECT_TRUE(client.withOp("serverInfo").empty());
     EXPECT_EQ(server.clientCount(), 0);
+}
+
+TEST(FoxglovePipelineServer, EachSwarmUpdateOfThePipelineIsOneSwarmTransformsMessage)
+{
+    StationState state;
+    Pipeline pipeline(state);
+    FoxglovePipelineServer served(pipeline, QStringLiteral("ReLoki Station test"));
+    FoxgloveAddress address;
+    ASSERT_TRUE(served.listen(address)) << served.errorString().toStdString();
+    TestClient client(served.server().port());
+    ASSERT_TRUE(waitFor([&] { return !client.withOp("serverInfo").empty(); }, kWaitMs));
+
+    SwarmPose reference;
+    reference.hostTimeS = 1'700'000'000.5;
+    reference.boardId = 3;
+    reference.referenceBoardId = 3;
+    reference.status = SwarmStatus::Ok;
+    SwarmPose placed = reference;
+    placed.boardId = 1;
+    placed.positionM = Eigen::Vector3d(2.0, 1.0, 0.0);
+    emit pipeline.swarmUpdated({reference, placed});
+    ASSERT_TRUE(waitFor([&] { return client.channelId("/swarm/transforms") >= 0; }, kWaitMs));
+    EXPECT_GE(client.channelId("/swarm/poses"), 0);
+    client.subscribe(4, client.channelId("/swarm/transforms"));
+    // The latest update comes on subscribing; the next one after it.
+    ASSERT_TRUE(waitFor([&] { return !client.binaries.empty(); }, kWaitMs));
+    reference.hostTimeS += 0.2;
+    placed.hostTimeS = reference.hostTimeS;
+    emit pipeline.swarmUpdated({reference, placed});
+    constexpr std::uint64_t kSecondNs = 1'700'000'000'700'000'000ull;
+    ASSERT_TRUE(waitFor([&] { return qFromLittleEndian<quint64>(client.binaries.back().constData() + 5) == kSecondNs; },
+                        kWaitMs));
+    const QByteArray data = client.binaries.back();
+    EXPECT_EQ(qFromLittleEndian<quint32>(data.constData() + 1), 4u);
+    const QJsonObject transform =
+        QJsonDocument::fromJson(data.mid(13)).object().value(QStringLiteral("transforms")).toArray().at(0).toObject();
+    EXPECT_EQ(transform.value(QStringLiteral("parent_frame_id")).toString(), QStringLiteral("board_3"));
+    EXPECT_EQ(transform.value(QStringLiteral("child_frame_id")).toString(), QStringLiteral("board_1"));
 }
