@@ -114,7 +114,7 @@ qint64 FoxgloveServer::backlogBytes() const
 
 void FoxgloveServer::addChannel(const FoxgloveChannel &channel)
 {
-    if (m_channelByTopic.count(channel.topic))
+    if (m_channelByTopic.contains(channel.topic))
         return;
     const std::uint32_t id = m_nextChannelId++;
     m_channelByTopic[channel.topic] = id;
@@ -276,11 +276,11 @@ void FoxgloveServer::subscribe(Client &client, const FoxgloveClientMessage &mess
 {
     QStringList problems;
     for (const FoxgloveSubscription &wanted : message.subscriptions) {
-        if (!m_channels.count(wanted.channelId))
+        if (!m_channels.contains(wanted.channelId))
             problems << QStringLiteral("no channel %1").arg(wanted.channelId);
-        else if (client.channelBySubscription.count(wanted.id))
+        else if (client.channelBySubscription.contains(wanted.id))
             problems << QStringLiteral("subscription id %1 is in use").arg(wanted.id);
-        else if (client.subscriptionByChannel.count(wanted.channelId))
+        else if (client.subscriptionByChannel.contains(wanted.channelId))
             problems << QStringLiteral("channel %1 is subscribed already").arg(wanted.channelId);
         else if (client.channelBySubscription.size() >= kMaxFoxgloveSubscriptionsPerClient)
             problems << QStringLiteral("a client may hold at most %1 subscriptions")

@@ -216,7 +216,7 @@ std::size_t PairPhaseChart::pull()
 
 void PairPhaseChart::dropUnshowable()
 {
-    const qint64 oldestShownUs = m_window->drawnUntilUs() - m_window->maxWindowUs();
+    const qint64 oldestShownUs = m_window->drawnUntilUs() - RollingWindow::maxWindowUs();
     while (!m_buffer.empty() && (m_buffer.size() > kMaxBuffered || m_buffer.front().hostTimeUs < oldestShownUs))
         m_buffer.pop_front();
 }
