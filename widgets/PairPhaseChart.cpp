@@ -210,15 +210,8 @@ std::size_t PairPhaseChart::pull()
         m_buffer.push_back(entry);
         m_window->noteSample(sample.hostTimeUs);
     }
-    dropUnshowable();
+    m_window->dropUnshowable(m_buffer, kMaxBuffered);
     return fresh.size();
-}
-
-void PairPhaseChart::dropUnshowable()
-{
-    const qint64 oldestShownUs = m_window->drawnUntilUs() - RollingWindow::maxWindowUs();
-    while (!m_buffer.empty() && (m_buffer.size() > kMaxBuffered || m_buffer.front().hostTimeUs < oldestShownUs))
-        m_buffer.pop_front();
 }
 
 bool PairPhaseChart::liveAxisWouldMove() const

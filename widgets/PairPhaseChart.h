@@ -99,9 +99,6 @@ private:
     void reload();
     /// Buffers the samples newer than the last; returns how many came.
     std::size_t pull();
-    /// Drops what no window can show: older than the longest window before
-    /// the newest time drawn (the freeze's when frozen).
-    void dropUnshowable();
     /// Whether a live redraw would move the time axis by a pixel or more.
     bool liveAxisWouldMove() const;
     void redraw();

@@ -112,11 +112,7 @@ std::size_t RangePlot::pullRanges()
         m_ranges.push_back({sample.hostTimeUs, range, breakBefore, sample.rppSeq});
         m_window.noteSample(sample.hostTimeUs);
     }
-    // What no window can show: older than the longest window before the
-    // newest time drawn (the freeze's when frozen).
-    const qint64 oldestShownUs = m_window.drawnUntilUs() - RollingWindow::maxWindowUs();
-    while (!m_ranges.empty() && (m_ranges.size() > kMaxRanges || m_ranges.front().hostTimeUs < oldestShownUs))
-        m_ranges.pop_front();
+    m_window.dropUnshowable(m_ranges, kMaxRanges);
     return fresh.size();
 }
 

@@ -142,10 +142,7 @@ bool RatePlot::sampleRates(const StationSnapshot &snapshot)
         m_window.noteOrigin(now);
         trace.points.push_back({now, std::isfinite(view.rateHz) ? view.rateHz : kNaN, breakBefore});
         added = true;
-        const qint64 oldestShownUs = m_window.drawnUntilUs() - RollingWindow::maxWindowUs();
-        while (!trace.points.empty() &&
-               (trace.points.size() > kMaxRatePoints || trace.points.front().hostTimeUs < oldestShownUs))
-            trace.points.pop_front();
+        m_window.dropUnshowable(trace.points, kMaxRatePoints);
     }
     if (m_window.isFrozen())
         return added || m_rates.size() != tracesBefore; // what is drawn must stay drawable

@@ -3,6 +3,7 @@
 #include <QObject>
 #include <QString>
 
+#include <cstddef>
 #include <utility>
 
 class QBoxLayout;
@@ -55,6 +56,17 @@ public:
     bool movesByAPixel(double shownMin, double shownMax, double widthPx) const;
     /// What a chart keeps: the longest window's span, in us.
     static qint64 maxWindowUs();
+    /// Drops from the front of a chart's buffer (oldest first, by
+    /// hostTimeUs) what no window can show, older than the longest window
+    /// before the newest time drawn (the freeze's when frozen), and past
+    /// `maxKept` entries the oldest.
+    template <typename Buffer>
+    void dropUnshowable(Buffer &buffer, std::size_t maxKept) const
+    {
+        const qint64 oldestShownUs = drawnUntilUs() - maxWindowUs();
+        while (!buffer.empty() && (buffer.size() > maxKept || buffer.front().hostTimeUs < oldestShownUs))
+            buffer.pop_front();
+    }
 
     double seconds() const { return m_seconds; }
     /// Clamped to [kMinSeconds, TimeChartView::kMaxWindowSeconds]; a new
