@@ -20,6 +20,16 @@ qint64 trailSpanOf(qint64 hostTimeUs, qint64 spacingUs)
     const qint64 spacing = std::max<qint64>(1, spacingUs);
     return hostTimeUs / spacing - (hostTimeUs % spacing < 0);
 }
+
+/// Keeps a history (oldest first) within the limits: at most
+/// maxSamplesPerNeighbour entries, none older than retentionUs before nowUs.
+template <typename History>
+void trimHistory(History &history, const StationState::Limits &limits, qint64 nowUs)
+{
+    while (!history.empty() &&
+           (history.size() > limits.maxSamplesPerNeighbour || history.front().hostTimeUs < nowUs - limits.retentionUs))
+        history.pop_front();
+}
 } // namespace
 
 StationState::StationState() : StationState(Limits{}) {}
@@ -142,11 +152,8 @@ void StationState::addSwarmTrailPoints(SwarmFrame &frame, const std::vector<Swar
         if (pose.status != SwarmStatus::Unplaced)
             frame.trails[pose.boardId].push_back({hostUs, pose.positionM});
     for (auto it = frame.trails.begin(); it != frame.trails.end();) {
-        auto &trail = it->second;
-        while (!trail.empty() && (trail.size() > m_limits.maxSamplesPerNeighbour ||
-                                  trail.front().hostTimeUs < hostUs - m_limits.retentionUs))
-            trail.pop_front();
-        it = trail.empty() ? frame.trails.erase(it) : std::next(it);
+        trimHistory(it->second, m_limits, hostUs);
+        it = it->second.empty() ? frame.trails.erase(it) : std::next(it);
     }
 }
 
@@ -171,12 +178,7 @@ SwarmView StationState::swarmView(const SwarmFrame &frame, qint64 nowUs, qint64 
     return view;
 }
 
-void StationState::trim(Track &track, qint64 nowUs)
-{
-    while (!track.samples.empty() && (track.samples.size() > m_limits.maxSamplesPerNeighbour ||
-                                      track.samples.front().hostTimeUs < nowUs - m_limits.retentionUs))
-        track.samples.pop_front();
-}
+void StationState::trim(Track &track, qint64 nowUs) { trimHistory(track.samples, m_limits, nowUs); }
 
 StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
 {
