@@ -51,6 +51,7 @@ add_library(reloki_station_ui STATIC
   MainWindowFoxglove.cpp
   MainWindowHelp.cpp
   MainWindowLayout.cpp
+  MainWindowSwarm.cpp
   MainWindowTools.cpp
   StationOptions.h StationOptions.cpp
 )

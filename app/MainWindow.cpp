@@ -285,10 +285,8 @@ void MainWindow::createSceneToolBar()
     m_frameBoard->setSizeAdjustPolicy(QComboBox::AdjustToContents);
     m_frameBoard->setMinimumContentsLength(18);
     m_sceneToolBar->addWidget(m_frameBoard);
-    connect(m_frameBoard, &QComboBox::activated, this, [this](int index) {
-        if (index >= 0)
-            m_selection.setFrameSlot(m_frameBoard->itemData(index).toInt());
-    });
+    connect(m_frameBoard, &QComboBox::activated, this, &MainWindow::chooseFrame);
+    createSwarmControls();
     m_sceneToolBar->addSeparator();
     m_sceneToolBar->addWidget(new QLabel(tr(" Trail "), m_sceneToolBar));
     m_trailSeconds = new QDoubleSpinBox(m_sceneToolBar);
@@ -580,9 +578,7 @@ void MainWindow::refreshViews()
         m_sweep->refresh(m_snapshot);
     updateFrameBoards();
     updateFrameArray();
-    if (m_sceneView)
-        m_sceneView->setNeighbours(SceneNeighbours::markers(m_snapshot, m_selection.frameSlot(), m_selection.selected(),
-                                                            trailSeconds(), trackDisplay()));
+    refreshScene();
     reportErrors();
     updateStatus();
     m_refreshing = false;
@@ -622,12 +618,14 @@ void MainWindow::updateFrameBoards()
         for (const BoardView &board : m_snapshot.boards)
             m_frameBoard->addItem(board.info ? tr("%1 — %2").arg(boardTitle(board), board.link) : boardTitle(board),
                                   board.slot);
+        addSwarmFrames();
     }
-    const int index = m_frameBoard->findData(m_selection.frameSlot());
+    const int index = frameIndex();
     if (index != m_frameBoard->currentIndex())
         m_frameBoard->setCurrentIndex(index);
     const std::optional<NeighbourKey> &selected = m_selection.selected();
-    const bool elsewhere = selected && selected->slot != m_selection.frameSlot();
+    // The swarm frame draws every board's neighbours: none is elsewhere.
+    const bool elsewhere = selected && selected->slot != m_selection.frameSlot() && !m_swarmReference;
     if (elsewhere) {
         const QString hearing = boardName(m_snapshot, selected->slot);
         m_frameSwitch->setText(tr("Show %1's frame").arg(hearing));
@@ -641,7 +639,9 @@ void MainWindow::updateFrameBoards()
         const int slot = m_selection.frameSlot();
         const auto board = std::find_if(m_snapshot.boards.begin(), m_snapshot.boards.end(),
                                         [slot](const BoardView &b) { return b.slot == slot; });
-        if (board == m_snapshot.boards.end()) {
+        if (m_swarmReference) {
+            m_sceneView->setCaption(swarmCaption());
+        } else if (board == m_snapshot.boards.end()) {
             m_sceneView->setCaption(tr("No board yet"));
         } else {
             int shown = 0;

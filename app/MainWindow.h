@@ -203,6 +203,24 @@ private:
     void createLayoutActions(QMenu *viewMenu);
     void resetLayout();
     void selectFirstNeighbour();
+    /// The swarm frame (MainWindowSwarm.cpp): Boards are upright and the
+    /// top-down map beside the frame selector, its "Swarm (in board N's
+    /// frame)" entries, and the 3D view drawn from the swarm's poses.
+    void createSwarmControls();
+    void addSwarmFrames();
+    /// The frame selector's entry of the frame shown, or -1.
+    int frameIndex() const;
+    void chooseFrame(int index);
+    /// Turns the pipeline's swarm frame on in `boardId`'s frame (with the
+    /// upright constraint as ticked), or off.
+    void setSwarmReference(std::optional<std::uint16_t> boardId);
+    /// The 3D view's boards and neighbours from the snapshot.
+    void refreshScene();
+    QString swarmCaption() const;
+    /// The swarm frame, Boards are upright and the map in a layout
+    /// ("scene/swarmReference", "scene/uprightBoards", "scene/topDownMap").
+    void saveSwarmSettings(QSettings &settings) const;
+    void restoreSwarmSettings(const QSettings &settings);
     void updateFrameBoards();
     void updateFrameArray();
     void updateStatus();
@@ -253,6 +271,9 @@ private:
     QToolBar *m_sceneToolBar = nullptr;
     QComboBox *m_frameBoard = nullptr;
     QAction *m_frameSwitch = nullptr;
+    std::optional<std::uint16_t> m_swarmReference; ///< set while the swarm frame is shown
+    QAction *m_uprightBoards = nullptr;
+    QAction *m_topDownMap = nullptr;
     QDoubleSpinBox *m_trailSeconds = nullptr;
     QLabel *m_connectionStatus = nullptr;
     LinkCounters *m_counters = nullptr;

@@ -161,6 +161,7 @@ void MainWindow::saveLayout(QSettings &settings) const
     settings.setValue(kEstimatorKey, QString::fromLatin1(stationMethodName(stationMethod()).data()));
     settings.setValue(kFilteredTracksKey, m_filteredTracks->isChecked());
     settings.setValue(kEllipsoidsKey, m_ellipsoids->isChecked());
+    saveSwarmSettings(settings);
     m_layout.saveViews(settings);
 }
 
@@ -207,6 +208,7 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
         m_filteredTracks->setChecked(settings.value(kFilteredTracksKey).toBool());
     if (settings.contains(kEllipsoidsKey))
         m_ellipsoids->setChecked(settings.value(kEllipsoidsKey).toBool());
+    restoreSwarmSettings(settings);
     m_layout.restoreViews(settings);
     return true;
 }

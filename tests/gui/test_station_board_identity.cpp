@@ -203,7 +203,9 @@ void TestStationBoardIdentity::everyViewNamesTheBoardIdAndEveryNeighbourHasItsOw
     QVERIFY(messageTable && messageTable->rowCount() > 0);
     QTRY_VERIFY_WITH_TIMEOUT(messageTable->item(0, 0)->text() == QStringLiteral("3"), 5000);
     auto *frames = window.findChild<QComboBox *>(QStringLiteral("frameBoardCombo"));
-    QVERIFY(frames && frames->count() == 2);
+    // Each board's own frame, then the swarm in each board's frame.
+    QVERIFY(frames && frames->count() == 4);
+    QCOMPARE(frames->itemText(3), QStringLiteral("Swarm (in board 2's frame)"));
     for (int i = 0; i < frames->count(); ++i)
         QVERIFY2(!namesASlot(frames->itemText(i)), qPrintable(frames->itemText(i)));
     QVERIFY2(!namesASlot(window.connectionStatusText()), qPrintable(window.connectionStatusText()));

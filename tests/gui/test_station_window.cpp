@@ -19,6 +19,7 @@
 #include "StationState.h"
 #include "ViewExport.h"
 
+#include <QComboBox>
 #include <QDockWidget>
 #include <QDoubleSpinBox>
 #include <QElapsedTimer>
@@ -34,6 +35,7 @@
 #include <QToolButton>
 #include <QWindow>
 
+#include <cmath>
 #include <memory>
 
 using namespace reloki;
@@ -49,6 +51,42 @@ void addPaperBoards(PipelineHost &pipeline, const sim::FaultConfig &faults = {})
         settings.boardId = id;
         pipeline.addSimulatedBoard(settings);
     }
+}
+
+/// Chooses the frame selector's entry whose text is `text`, as a user does.
+bool chooseFrame(MainWindow &window, const QString &text)
+{
+    auto *combo = window.findChild<QComboBox *>(QStringLiteral("frameBoardCombo"));
+    const int index = combo ? combo->findText(text) : -1;
+    if (index < 0)
+        return false;
+    combo->setCurrentIndex(index);
+    emit combo->activated(index);
+    return true;
+}
+
+const SwarmPose *poseOf(const StationSnapshot &snapshot, std::uint16_t boardId)
+{
+    if (!snapshot.swarm)
+        return nullptr;
+    for (const SwarmPose &pose : snapshot.swarm->poses)
+        if (pose.boardId == boardId)
+            return &pose;
+    return nullptr;
+}
+
+bool placed(const StationSnapshot &snapshot, std::uint16_t boardId)
+{
+    const SwarmPose *pose = poseOf(snapshot, boardId);
+    return pose && pose->status == SwarmStatus::Ok;
+}
+
+QString swarmBoardLabel(const SceneView &scene, std::uint16_t boardId)
+{
+    for (const SwarmBoardMarker &board : scene.swarmBoards())
+        if (board.boardId == boardId)
+            return QString::fromStdString(board.label);
+    return {};
 }
 
 int neighboursOf(const StationSnapshot &snapshot, int slot)
@@ -93,6 +131,8 @@ private slots:
     void freezingThePhaseChartHoldsItWhileSamplesArrive();
     void everyViewExportsAPng();
     void shutdownIsBounded();
+    void theSwarmFramePlacesEveryBoardAndMapsThemFromAbove();
+    void twoBoardsAloneLeaveARotationFreeUntilUpright();
 
 private:
     QTemporaryDir m_dir;
@@ -408,3 +448,106 @@ void TestStationWindow::shutdownIsBounded()
 
 QTEST_MAIN(TestStationWindow)
 #include "test_station_window.moc"
+
+void TestStationWindow::theSwarmFramePlacesEveryBoardAndMapsThemFromAbove()
+{
+    Station station;
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    // Board 3, the paper's receiver, only listens: the agents' rotations
+    // about the line between them are free unless the boards are upright,
+    // as the paper's robots on a floor are.
+    auto *upright = window.findChild<QAction *>(QStringLiteral("uprightBoardsAction"));
+    QVERIFY(upright);
+    upright->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(chooseFrame(window, QStringLiteral("Swarm (in board 3's frame)")), 15000);
+
+    // Board 3 sees both agents and they see each other: every one placed, drawn with its id.
+    QTRY_VERIFY_WITH_TIMEOUT(placed(window.lastSnapshot(), 1) && placed(window.lastSnapshot(), 2) &&
+                                 placed(window.lastSnapshot(), 3),
+                             15000);
+    QCOMPARE(window.lastSnapshot().swarm->referenceBoardId, std::uint16_t{3});
+    SceneView *scene = window.sceneView();
+    QTRY_COMPARE_WITH_TIMEOUT(scene->swarmBoards().size(), std::size_t{3}, 5000);
+    for (std::uint16_t id : {1, 2, 3})
+        QCOMPARE(swarmBoardLabel(*scene, id), QStringLiteral("board %1").arg(id));
+
+    // The neighbour table gains the neighbours' positions in board 3's frame.
+    auto *table = window.findChild<NeighbourTable *>(QStringLiteral("neighbourTable"));
+    QVERIFY(table);
+    QVERIFY(!table->view()->isColumnHidden(NeighbourTableModel::SwarmXColumn));
+    const auto swarmX = [&](const NeighbourKey &key) {
+        return table->model()
+            ->index(table->model()->rowOf(key), NeighbourTableModel::SwarmXColumn)
+            .data(NeighbourTableModel::RawValueRole)
+            .toDouble();
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(std::isfinite(swarmX(NeighbourKey{1, 2})), 5000);
+
+    // The map: from straight above, every board in the view.
+    auto *topDown = window.findChild<QAction *>(QStringLiteral("topDownMapAction"));
+    QVERIFY(topDown);
+    topDown->trigger();
+    QVERIFY(scene->isTopDownMap());
+    window.refreshViews();
+    for (std::uint16_t id : {1, 2, 3}) {
+        const std::optional<QPointF> at = scene->swarmBoardPosition(id);
+        QVERIFY(at);
+        QVERIFY2(scene->rect().contains(at->toPoint()), qPrintable(QStringLiteral("board %1").arg(id)));
+    }
+    QVERIFY(ImageStats::of(scene->grabFramebuffer()).looksRendered(0.02));
+    topDown->trigger();
+    QVERIFY(!scene->isTopDownMap());
+
+    // Back to one board's frame: the swarm is off and its columns go.
+    QVERIFY(chooseFrame(window, window.findChild<QComboBox *>(QStringLiteral("frameBoardCombo"))->itemText(0)));
+    QTRY_VERIFY_WITH_TIMEOUT(!window.lastSnapshot().swarm, 5000);
+    QVERIFY(scene->swarmBoards().empty());
+    QVERIFY(table->view()->isColumnHidden(NeighbourTableModel::SwarmXColumn));
+}
+
+void TestStationWindow::twoBoardsAloneLeaveARotationFreeUntilUpright()
+{
+    Station station(false);
+    sim::SimLinkSettings settings;
+    // The paper's two agents, each estimating the other; its receiver,
+    // which only listens, not connected.
+    for (std::uint16_t id : {1, 2}) {
+        settings.boardId = id;
+        station.pipeline.addSimulatedBoard(settings);
+    }
+    MainWindow &window = *station.window;
+    window.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&window));
+    auto *upright = window.findChild<QAction *>(QStringLiteral("uprightBoardsAction"));
+    QVERIFY(upright);
+    QVERIFY(!upright->isChecked());
+    QVERIFY(upright->toolTip().contains(QStringLiteral("constraint")));
+    QTRY_VERIFY_WITH_TIMEOUT(chooseFrame(window, QStringLiteral("Swarm (in board 1's frame)")), 15000);
+
+    // Board 2 is seen by board 1 alone: its rotation about that line is free.
+    const auto freeRotation = [&] {
+        const SwarmPose *pose = poseOf(window.lastSnapshot(), 2);
+        return pose && pose->status == SwarmStatus::Underdetermined;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(freeRotation(), 15000);
+    SceneView *scene = window.sceneView();
+    QTRY_COMPARE_WITH_TIMEOUT(swarmBoardLabel(*scene, 2),
+                              QStringLiteral("board 2: rotation about its line to board 1 free"), 5000);
+    auto *table = window.findChild<NeighbourTable *>(QStringLiteral("neighbourTable"));
+    QVERIFY(table);
+    // Board 2's own neighbour rows (slot 1) have no place in board 1's frame, and say why.
+    QTRY_VERIFY_WITH_TIMEOUT(table->model()->rowOf(NeighbourKey{1, 1}) >= 0, 5000);
+    const QModelIndex cell =
+        table->model()->index(table->model()->rowOf(NeighbourKey{1, 1}), NeighbourTableModel::SwarmXColumn);
+    QTRY_VERIFY_WITH_TIMEOUT(
+        cell.data().toString() == QStringLiteral("\u2014") &&
+            cell.data(Qt::ToolTipRole).toString().contains(QStringLiteral("rotation about its line to board 1 free")),
+        5000);
+
+    // Upright is a constraint the user states: then two boards suffice.
+    upright->trigger();
+    QTRY_VERIFY_WITH_TIMEOUT(placed(window.lastSnapshot(), 2) && window.lastSnapshot().swarm->upright, 15000);
+    QTRY_COMPARE_WITH_TIMEOUT(swarmBoardLabel(*scene, 2), QStringLiteral("board 2"), 5000);
+}
