@@ -140,13 +140,30 @@ FoxgloveBatch FoxgloveChannels::addSwarmPoses(qint64 hostUs, const std::vector<S
     const std::uint64_t timeNs = nanoseconds(hostUs);
     std::vector<foxglove::FrameTransform> transforms;
     for (const SwarmPose &pose : poses) {
+        // One parent per frame: a board's frame on /transforms is where the
+        // swarm put it last (a board not placed in this update keeps it),
+        // and the reference board stays in the station frame. A frame still
+        // under an earlier reference board goes back there too, so that no
+        // two frames are each other's parent.
+        const std::string reference = foxglove::boardFrameId(pose.referenceBoardId);
+        const auto earlier = m_frameByBoard.find(pose.boardId);
+        if (earlier != m_frameByBoard.end() &&
+            (pose.boardId == pose.referenceBoardId || earlier->second.parentFrameId != reference)) {
+            m_frameByBoard.erase(earlier);
+            m_lastTransformsUsByBoard.erase(pose.boardId);
+        }
         if (pose.status != SwarmStatus::Ok || pose.boardId == pose.referenceBoardId)
             continue;
         foxglove::FrameTransform transform;
-        transform.parentFrameId = foxglove::boardFrameId(pose.referenceBoardId);
+        transform.parentFrameId = reference;
         transform.childFrameId = foxglove::boardFrameId(pose.boardId);
         transform.translation = pose.positionM;
         transform.rotation = pose.orientation;
+        // Sent on /transforms at the board's usual rate, or at once when
+        // it comes under the reference board's frame.
+        if (!m_frameByBoard.contains(pose.boardId))
+            m_lastTransformsUsByBoard.erase(pose.boardId);
+        m_frameByBoard[pose.boardId] = transform;
         transforms.push_back(std::move(transform));
     }
     if (!transforms.empty())

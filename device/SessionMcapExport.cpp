@@ -8,6 +8,7 @@
 #include "StationTopics.h"
 
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <utility>
 
@@ -124,14 +125,37 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
             return true;
         }))
         return fail(error->message);
-    // The neighbours in Foxglove's 3D panel, from the station's estimates.
+    // The swarm's poses, one update per host time (a few rows a second:
+    // held whole), merged in time order with the scene below, so that each
+    // board's frame on /transforms is where the swarm had placed it by then
+    // (one parent per frame at every time).
+    std::vector<std::pair<qint64, std::vector<SwarmPose>>> swarmUpdates;
+    if (std::optional<Error> error = reader.forEachSwarmPose([&](const SessionSwarmPose &row) {
+            if (swarmUpdates.empty() || swarmUpdates.back().first != row.hostUs)
+                swarmUpdates.emplace_back(row.hostUs, std::vector<SwarmPose>{});
+            swarmUpdates.back().second.push_back(row.pose);
+            return true;
+        }))
+        return fail(error->message);
     FoxgloveChannels foxglove;
+    std::size_t nextSwarmUpdate = 0;
+    const auto writeSwarmUntil = [&](qint64 hostUs) {
+        for (; nextSwarmUpdate < swarmUpdates.size() && swarmUpdates[nextSwarmUpdate].first <= hostUs;
+             ++nextSwarmUpdate) {
+            const auto &[updateUs, poses] = swarmUpdates[nextSwarmUpdate];
+            channels.write(foxglove.addSwarmPoses(updateUs, poses), foxglove);
+        }
+    };
+    // The neighbours in Foxglove's 3D panel, from the station's estimates,
+    // and the swarm's transforms and rows.
     if (std::optional<Error> error = reader.forEachEstimate([&](const SessionEstimate &row) {
+            writeSwarmUntil(row.hostUs);
             if (row.source == "station")
                 channels.write(foxglove.addStationEstimate(row), foxglove);
             return true;
         }))
         return fail(error->message);
+    writeSwarmUntil(std::numeric_limits<qint64>::max());
     if (std::optional<Error> error = reader.forEachMeasurement([&](const SessionMeasurement &row) {
             channels.write(StationTopic::Measurements, topicOfSlot(row.slot, row.boardId), row.hostUs,
                            measurementMessageJson(row));
@@ -163,25 +187,6 @@ Result<McapExportCounts> exportSessionToMcap(SessionReader &reader, const std::s
                            boardInfoMessageJson(*info, frame.hostUs, frame.deviceUs));
         }
     }
-
-    // The swarm's poses, one update per host time: its transforms for the 3D
-    // panel and its rows as the recording holds them.
-    std::vector<SwarmPose> update;
-    qint64 updateUs = 0;
-    const auto writeUpdate = [&] {
-        if (!update.empty())
-            channels.write(foxglove.addSwarmPoses(updateUs, update), foxglove);
-        update.clear();
-    };
-    if (std::optional<Error> error = reader.forEachSwarmPose([&](const SessionSwarmPose &row) {
-            if (row.hostUs != updateUs)
-                writeUpdate();
-            updateUs = row.hostUs;
-            update.push_back(row.pose);
-            return true;
-        }))
-        return fail(error->message);
-    writeUpdate();
 
     if (std::optional<Error> error = writer.close())
         return fail(error->message);

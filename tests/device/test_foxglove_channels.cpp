@@ -275,6 +275,49 @@ TEST(FoxgloveChannels, ASwarmUpdateIsOneTransformsMessageOfThePlacedBoardsAndARo
     EXPECT_EQ(alone.messages[0].topic, "/swarm/poses");
 }
 
+TEST(FoxgloveChannels, ABoardPlacedByTheSwarmHasOneParentOnBothTransformsTopics)
+{
+    FoxgloveChannels catalogue;
+    const auto poseOf = [](std::uint16_t boardId, std::uint16_t referenceId) {
+        SwarmPose pose;
+        pose.boardId = boardId;
+        pose.referenceBoardId = referenceId;
+        pose.positionM = Eigen::Vector3d(2.0, 0.0, 0.0);
+        pose.status = SwarmStatus::Ok;
+        return pose;
+    };
+    const auto parentOn = [](const FoxgloveBatch &batch, const std::string &topic, const QString &child) {
+        for (const FoxgloveMessage &message : batch.messages) {
+            if (message.topic != topic)
+                continue;
+            for (const QJsonValue &transform : parse(message.payload).value(QStringLiteral("transforms")).toArray())
+                if (transform.toObject().value(QStringLiteral("child_frame_id")).toString() == child)
+                    return transform.toObject().value(QStringLiteral("parent_frame_id")).toString();
+        }
+        return QString();
+    };
+    SessionEstimate row = stationEstimateOf(sampleFrom(2, kStartUs), 1);
+    EXPECT_EQ(parentOn(catalogue.addStationEstimate(row), "/transforms", QStringLiteral("board_1")),
+              QStringLiteral("station"));
+
+    // Placed in board 3's frame: /transforms says so at once, as /swarm/transforms does.
+    const FoxgloveBatch update = catalogue.addSwarmPoses(kStartUs + 1000, {poseOf(3, 3), poseOf(1, 3)});
+    EXPECT_EQ(parentOn(update, "/swarm/transforms", QStringLiteral("board_1")), QStringLiteral("board_3"));
+    row.hostUs = kStartUs + 2000;
+    EXPECT_EQ(parentOn(catalogue.addStationEstimate(row), "/transforms", QStringLiteral("board_1")),
+              QStringLiteral("board_3"));
+    // Later updates move it at /transforms' own rate (at most once a second).
+    catalogue.addSwarmPoses(kStartUs + 3000, {poseOf(3, 3), poseOf(1, 3)});
+    row.hostUs = kStartUs + 4000;
+    EXPECT_EQ(parentOn(catalogue.addStationEstimate(row), "/transforms", QStringLiteral("board_1")), QString());
+
+    // Board 1 the reference now: it goes back to the station frame, board 3 under it, no loop.
+    catalogue.addSwarmPoses(kStartUs + 5000, {poseOf(1, 1), poseOf(3, 1)});
+    row.hostUs = kStartUs + 6000;
+    EXPECT_EQ(parentOn(catalogue.addStationEstimate(row), "/transforms", QStringLiteral("board_1")),
+              QStringLiteral("station"));
+}
+
 TEST(FoxgloveChannels, TheShippedLayoutNamesOnlyAdvertisedTopicsAndTheBoardsFrame)
 {
     QFile file(QStringLiteral(RELOKI_DOCS_DIR "/../resources/foxglove-layout.json"));
