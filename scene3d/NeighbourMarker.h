@@ -31,6 +31,9 @@ struct NeighbourMarker {
     double trailSpanS = 10.0;      ///< a trail point this old is fully faded
     double staleFactor = 0.0;      ///< 0 fresh .. 1 about to vanish
     bool selected = false;
+    /// False: no "#id" label unless selected, where something else already
+    /// names the neighbour (in the swarm frame, a placed board's own label).
+    bool labelled = true;
     /// The position's covariance (m^2): draws its 95 % ellipsoid around the marker.
     std::optional<Eigen::Matrix3d> covariance;
 

@@ -28,6 +28,10 @@ std::uint16_t lineBoardOf(const SwarmPose &pose, const SwarmView &swarm)
 
 QString freeRotationText(const SwarmPose &pose, const SwarmView &swarm)
 {
+    // Upright leaves a board its yaw alone, which its own estimate of any
+    // placed board fixes: free only while it has none in the window.
+    if (swarm.upright)
+        return tr("board %1: yaw free").arg(pose.boardId);
     const std::uint16_t line = lineBoardOf(pose, swarm);
     return line != 0 ? tr("board %1: rotation about its line to board %2 free").arg(pose.boardId).arg(line)
                      : tr("board %1: rotation about its line to the board that sees it free").arg(pose.boardId);
@@ -63,6 +67,8 @@ QString swarmPlacementReason(const SwarmPose &pose, const SwarmView &swarm)
     case SwarmStatus::Underdetermined:
         break;
     }
+    if (swarm.upright)
+        return freeRotationText(pose, swarm) + tr(" (it has heard no placed board lately)");
     return freeRotationText(pose, swarm) + tr(" (only one board sees it; tick \u201cBoards are upright\u201d if they "
                                               "stand on a floor)");
 }

@@ -63,6 +63,9 @@ std::vector<NeighbourMarker> SceneSwarm::neighbours(const StationSnapshot &snaps
             continue;
         const Eigen::Matrix3d rotation = pose->orientation.normalized().toRotationMatrix();
         for (NeighbourMarker &marker : SceneNeighbours::markers(snapshot, board.slot, selected, trailS, display)) {
+            // A neighbour that is a board of the swarm: that board's label names it.
+            const SwarmPose *neighbourPose = swarmPoseOf(*snapshot.swarm, marker.neighbourId);
+            marker.labelled = !neighbourPose || !hasSwarmPosition(*neighbourPose);
             marker.position = toSwarmFrame(*pose, marker.position);
             for (NeighbourMarker::TrailPoint &point : marker.trail)
                 point.position = toSwarmFrame(*pose, point.position);

@@ -436,6 +436,8 @@ std::vector<NeighbourLayer::Label> NeighbourLayer::labels() const
     std::vector<Label> labels;
     labels.reserve(m_markers.size());
     for (const NeighbourMarker &marker : m_markers) {
+        if (!marker.labelled && !marker.selected)
+            continue;
         Label label;
         label.at =
             marker.position + Eigen::Vector3d(0.0, 0.0, marker.selected ? kHaloRadiusM + 0.08 : 1.6 * kMarkerRadiusM);

@@ -5,6 +5,7 @@
 #include "NeighbourTable.h"
 #include "NeighbourTableModel.h"
 #include "StationSamples.h"
+#include "SwarmPlacement.h"
 
 #include <QAbstractItemModelTester>
 #include <QHeaderView>
@@ -43,6 +44,7 @@ private slots:
     void restoresHeaderSettings();
     void drawsEachColourChipFromOneIconPaintAfterPaint();
     void swarmColumnsPlaceNeighboursInTheReferenceFrame();
+    void aFreeRotationSaysWhatWouldFixIt();
 };
 
 void TestNeighbourTable::swarmColumnsPlaceNeighboursInTheReferenceFrame()
@@ -94,6 +96,29 @@ void TestNeighbourTable::swarmColumnsPlaceNeighboursInTheReferenceFrame()
     QCOMPARE(display(model, 1, NeighbourTableModel::SwarmXColumn), QStringLiteral("\u2014"));
     QCOMPARE(model.data(model.index(1, NeighbourTableModel::SwarmXColumn), Qt::ToolTipRole).toString(),
              QStringLiteral("board 5 not placed: not seen by enough boards"));
+}
+
+void TestNeighbourTable::aFreeRotationSaysWhatWouldFixIt()
+{
+    SwarmView swarm;
+    swarm.referenceBoardId = 1;
+    SwarmPose reference;
+    reference.boardId = 1;
+    reference.status = SwarmStatus::Ok;
+    SwarmPose free;
+    free.boardId = 2;
+    free.status = SwarmStatus::Underdetermined;
+    free.positionM = {2.0, 0.0, 0.0};
+    swarm.poses = {reference, free};
+    // Two boards: the free rotation is about the line between them, and upright would fix it.
+    QCOMPARE(swarmBoardLabel(free, swarm), QStringLiteral("board 2: rotation about its line to board 1 free"));
+    QVERIFY(swarmPlacementReason(free, swarm).contains(QStringLiteral("Boards are upright")));
+    QVERIFY(swarmPlacementReason(reference, swarm).isEmpty());
+    // Upright already: only the board's yaw can be free, and ticking upright is no advice.
+    swarm.upright = true;
+    QCOMPARE(swarmBoardLabel(free, swarm), QStringLiteral("board 2: yaw free"));
+    QVERIFY(!swarmPlacementReason(free, swarm).contains(QStringLiteral("upright")));
+    QVERIFY(swarmPlacementReason(free, swarm).contains(QStringLiteral("heard no placed board")));
 }
 
 void TestNeighbourTable::passesModelTesterWithLiveState()

@@ -9,6 +9,7 @@
 
 #include <QTest>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -134,12 +135,23 @@ void TestSceneContent::swarmNeighboursAreCarriedIntoTheReferenceFrame()
     // free) and 4 (not placed) have their neighbours wait.
     const std::vector<NeighbourMarker> markers = SceneSwarm::neighbours(
         swarmSnapshot({neighbour(1, 5, 0.0, {1.0, 0.0, 0.0}), neighbour(2, 7, 0.0, {1.0, 0.0, 0.0}),
-                       neighbour(3, 6, 0.0, {1.0, 0.0, 0.0})}),
+                       neighbour(3, 6, 0.0, {1.0, 0.0, 0.0}), neighbour(1, 1, 0.0, {0.0, 3.0, 0.0})}),
         std::nullopt, 10.0);
-    QCOMPARE(markers.size(), std::size_t{1});
-    QCOMPARE(markers[0].slot, 1);
-    QVERIFY((markers[0].position - Eigen::Vector3d(3.0, 1.0, 0.0)).norm() < 1e-12);
-    QVERIFY((markers[0].trail.front().position - Eigen::Vector3d(3.0, 0.5, 0.0)).norm() < 1e-12);
+    QCOMPARE(markers.size(), std::size_t{2});
+    const auto markerOf = [&](std::uint16_t id) {
+        return std::find_if(markers.begin(), markers.end(), [&](const auto &m) { return m.neighbourId == id; });
+    };
+    const auto five = markerOf(5);
+    QVERIFY(five != markers.end());
+    QCOMPARE(five->slot, 1);
+    QVERIFY((five->position - Eigen::Vector3d(3.0, 1.0, 0.0)).norm() < 1e-12);
+    QVERIFY((five->trail.front().position - Eigen::Vector3d(3.0, 0.5, 0.0)).norm() < 1e-12);
+    QVERIFY(five->labelled);
+    // Board 2's estimate of board 1, a placed board of the swarm: drawn, but
+    // board 1's own label names it.
+    const auto one = markerOf(1);
+    QVERIFY(one != markers.end());
+    QVERIFY(!one->labelled);
 }
 
 void TestSceneContent::noSwarmFrameNoSwarmBoards()
