@@ -497,14 +497,30 @@ void TestStationWindow::theSwarmFramePlacesEveryBoardAndMapsThemFromAbove()
         QVERIFY2(scene->rect().contains(at->toPoint()), qPrintable(QStringLiteral("board %1").arg(id)));
     }
     QVERIFY(ImageStats::of(scene->grabFramebuffer()).looksRendered(0.02));
+    // The layout keeps the swarm frame, the constraint and the map.
+    const QString layout = m_dir.filePath(QStringLiteral("swarm-layout.ini"));
+    QString error;
+    QVERIFY2(window.saveLayoutFile(layout, &error), qPrintable(error));
     topDown->trigger();
     QVERIFY(!scene->isTopDownMap());
 
     // Back to one board's frame: the swarm is off and its columns go.
-    QVERIFY(chooseFrame(window, window.findChild<QComboBox *>(QStringLiteral("frameBoardCombo"))->itemText(0)));
+    auto *frames = window.findChild<QComboBox *>(QStringLiteral("frameBoardCombo"));
+    QVERIFY(chooseFrame(window, frames->itemText(0)));
     QTRY_VERIFY_WITH_TIMEOUT(!window.lastSnapshot().swarm, 5000);
     QVERIFY(scene->swarmBoards().empty());
     QVERIFY(table->view()->isColumnHidden(NeighbourTableModel::SwarmXColumn));
+    upright->trigger();
+    QVERIFY(!upright->isChecked());
+
+    // Loading the layout brings all three back.
+    QVERIFY2(window.loadLayoutFile(layout, &error), qPrintable(error));
+    QVERIFY(upright->isChecked());
+    QVERIFY(scene->isTopDownMap());
+    QTRY_VERIFY_WITH_TIMEOUT(window.lastSnapshot().swarm && window.lastSnapshot().swarm->referenceBoardId == 3 &&
+                                 window.lastSnapshot().swarm->upright,
+                             15000);
+    QTRY_COMPARE_WITH_TIMEOUT(frames->currentText(), QStringLiteral("Swarm (in board 3's frame)"), 5000);
 }
 
 void TestStationWindow::twoBoardsAloneLeaveARotationFreeUntilUpright()
