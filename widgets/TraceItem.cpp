@@ -65,6 +65,8 @@ void TraceItem::paint(QPainter *painter, const QStyleOptionGraphicsItem *, QWidg
     painter->setClipRect(m_plot);
     QPen pen(m_colour);
     pen.setWidthF(m_lineWidthPx);
+    // In device pixels: a width of one stays on the fast path at any scale.
+    pen.setCosmetic(true);
     painter->setPen(pen);
     for (const QList<QPointF> &line : m_lines) {
         m_mapped.clear();

@@ -13,6 +13,11 @@ namespace reloki {
 namespace {
 
 constexpr double kLineWidthPx = 1.5;
+/// The traces drawn without OpenGL: a pen of one device pixel takes the
+/// raster engine's cosmetic stroker, a wider one its general stroker, which
+/// outlines every segment and join (about 30 times the time for the same
+/// polylines, antialiased: docs/performance.md).
+constexpr double kRasterLineWidthPx = 1.0;
 
 } // namespace
 
@@ -23,7 +28,7 @@ TraceSeries::TraceSeries(QChart *chart, QValueAxis *xAxis, QValueAxis *yAxis, co
     if (!m_useOpenGl) {
         m_item = new TraceItem(chart, xAxis, yAxis);
         m_item->setObjectName(name);
-        m_item->setStyle(colour, kLineWidthPx, kDotSizePx);
+        m_item->setStyle(colour, kRasterLineWidthPx, kDotSizePx);
     }
 }
 
@@ -51,7 +56,7 @@ void TraceSeries::setColour(const QColor &colour)
 {
     m_colour = colour;
     if (m_item)
-        m_item->setStyle(colour, kLineWidthPx, kDotSizePx);
+        m_item->setStyle(colour, kRasterLineWidthPx, kDotSizePx);
     for (QLineSeries *series : m_series)
         series->setPen(pen());
     if (m_dots)
