@@ -214,6 +214,8 @@ private:
     /// Turns the pipeline's swarm frame on in `boardId`'s frame (with the
     /// upright constraint as ticked), or off.
     void setSwarmReference(std::optional<std::uint16_t> boardId);
+    /// The snapshot's swarm while it is in the swarm frame shown, else nullptr.
+    const SwarmView *shownSwarm() const;
     /// The 3D view's boards and neighbours from the snapshot.
     void refreshScene();
     QString swarmCaption() const;

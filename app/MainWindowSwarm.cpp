@@ -107,13 +107,20 @@ void MainWindow::setSwarmReference(std::optional<std::uint16_t> boardId)
     m_pipeline.estimation().setSwarm(settings);
 }
 
+const SwarmView *MainWindow::shownSwarm() const
+{
+    // Nothing until the first update in this frame: an old frame's poses would mislead.
+    if (!m_swarmReference || !m_snapshot.swarm || m_snapshot.swarm->referenceBoardId != *m_swarmReference)
+        return nullptr;
+    return &*m_snapshot.swarm;
+}
+
 void MainWindow::refreshScene()
 {
     if (!m_sceneView)
         return;
     if (m_swarmReference) {
-        // Nothing until the first update in this frame: an old frame's poses would mislead.
-        const bool current = m_snapshot.swarm && m_snapshot.swarm->referenceBoardId == *m_swarmReference;
+        const bool current = shownSwarm() != nullptr;
         m_sceneView->setSwarmBoards(current ? SceneSwarm::boards(m_snapshot) : std::vector<SwarmBoardMarker>{});
         m_sceneView->setNeighbours(
             current ? SceneSwarm::neighbours(m_snapshot, m_selection.selected(), trailSeconds(), trackDisplay())
@@ -131,10 +138,10 @@ void MainWindow::refreshScene()
 QString MainWindow::swarmCaption() const
 {
     const std::uint16_t reference = *m_swarmReference;
-    const bool current = m_snapshot.swarm && m_snapshot.swarm->referenceBoardId == reference;
-    if (!current || m_snapshot.swarm->poses.empty())
+    const SwarmView *shown = shownSwarm();
+    if (!shown || shown->poses.empty())
         return tr("Swarm in board %1's frame — waiting for the boards' ranges and bearings").arg(reference);
-    const SwarmView &swarm = *m_snapshot.swarm;
+    const SwarmView &swarm = *shown;
     int placed = 0;
     QStringList reasons;
     for (const SwarmPose &pose : swarm.poses) {

@@ -159,11 +159,12 @@ FoxgloveBatch FoxgloveChannels::addSwarmPoses(qint64 hostUs, const std::vector<S
         transform.childFrameId = foxglove::boardFrameId(pose.boardId);
         transform.translation = pose.positionM;
         transform.rotation = pose.orientation;
-        // Sent on /transforms at the board's usual rate, or at once when
-        // it comes under the reference board's frame.
-        if (!m_frameByBoard.contains(pose.boardId))
-            m_lastTransformsUsByBoard.erase(pose.boardId);
-        m_frameByBoard[pose.boardId] = transform;
+        // Sent on /transforms at once when it comes under the reference
+        // board's frame, then at the board's usual rate.
+        if (m_frameByBoard.contains(pose.boardId))
+            m_frameByBoard[pose.boardId] = transform;
+        else
+            setBoardFrame(pose.boardId, transform);
         transforms.push_back(std::move(transform));
     }
     if (!transforms.empty())

@@ -67,10 +67,10 @@ QString swarmPlacementReason(const SwarmPose &pose, const SwarmView &swarm)
     case SwarmStatus::Underdetermined:
         break;
     }
-    if (swarm.upright)
-        return freeRotationText(pose, swarm) + tr(" (it has heard no placed board lately)");
-    return freeRotationText(pose, swarm) + tr(" (only one board sees it; tick \u201cBoards are upright\u201d if they "
-                                              "stand on a floor)");
+    const QString why = swarm.upright ? tr(" (it has heard no placed board lately)")
+                                      : tr(" (only one board sees it; tick \u201cBoards are upright\u201d if they "
+                                           "stand on a floor)");
+    return freeRotationText(pose, swarm) + why;
 }
 
 QString swarmBoardLabel(const SwarmPose &pose, const SwarmView &swarm)

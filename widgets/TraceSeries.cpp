@@ -12,6 +12,7 @@ namespace reloki {
 
 namespace {
 
+/// The OpenGL series' traces (on a GPU).
 constexpr double kLineWidthPx = 1.5;
 /// The traces drawn without OpenGL: a pen of one device pixel takes the
 /// raster engine's cosmetic stroker, a wider one its general stroker, which
