@@ -48,6 +48,7 @@ void StationState::addSample(const NeighbourSample &sample)
     const std::lock_guard lock(m_mutex);
     Track &track = m_tracks[{sample.slot, sample.neighbourId}];
     track.samples.push_back(sample);
+    addTrailPoint(track, sample);
     ++track.total;
     trim(track, sample.hostTimeUs);
     ++m_version;
@@ -94,8 +95,10 @@ void StationState::startNewSegment(int slot)
 {
     const std::lock_guard lock(m_mutex);
     for (auto &[key, track] : m_tracks) {
-        if (key.first == slot)
+        if (key.first == slot) {
             track.samples.clear();
+            track.trail.clear();
+        }
     }
     ++m_version;
 }
@@ -108,6 +111,10 @@ void StationState::rewind(qint64 hostUs)
         samples.erase(std::lower_bound(samples.begin(), samples.end(), hostUs,
                                        [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; }),
                       samples.end());
+        // Made again: the newest kept point of the last span may be gone.
+        track.trail.clear();
+        for (const NeighbourSample &sample : samples)
+            addTrailPoint(track, sample);
     }
     if (m_swarm) {
         for (auto &[boardId, trail] : m_swarm->trails)
@@ -178,7 +185,30 @@ SwarmView StationState::swarmView(const SwarmFrame &frame, qint64 nowUs, qint64 
     return view;
 }
 
-void StationState::trim(Track &track, qint64 nowUs) { trimHistory(track.samples, m_limits, nowUs); }
+void StationState::addTrailPoint(Track &track, const NeighbourSample &sample) const
+{
+    if (!sample.hasBearing())
+        return;
+    NeighbourView::TrailPoint point{sample.hostTimeUs, sample.position,
+                                    sample.track ? sample.track->position
+                                                 : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())};
+    // The newest of each span: a sample in the span of the last point
+    // takes its place.
+    if (!track.trail.empty() && trailSpanOf(track.trail.back().hostTimeUs, m_limits.trailSpacingUs) ==
+                                    trailSpanOf(sample.hostTimeUs, m_limits.trailSpacingUs))
+        track.trail.back() = point;
+    else
+        track.trail.push_back(point);
+}
+
+void StationState::trim(Track &track, qint64 nowUs)
+{
+    trimHistory(track.samples, m_limits, nowUs);
+    // The trail holds no point older than the samples it came from.
+    while (!track.trail.empty() &&
+           (track.samples.empty() || track.trail.front().hostTimeUs < track.samples.front().hostTimeUs))
+        track.trail.pop_front();
+}
 
 StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
 {
@@ -202,23 +232,15 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
         view.totalSamples = track.total;
         const qint64 rateFrom = nowUs - m_limits.rateWindowUs;
         const qint64 trailFrom = nowUs - trailUs;
-        std::size_t inWindow = 0;
-        std::optional<qint64> lastSpan;
-        for (auto it = track.samples.rbegin();
-             it != track.samples.rend() && it->hostTimeUs >= std::min(rateFrom, trailFrom); ++it) {
-            if (it->hostTimeUs >= rateFrom)
-                ++inWindow;
-            if (it->hostTimeUs < trailFrom || !it->hasBearing())
-                continue;
-            const qint64 span = trailSpanOf(it->hostTimeUs, m_limits.trailSpacingUs);
-            if (lastSpan == span)
-                continue;
-            lastSpan = span;
-            view.trail.push_back({it->hostTimeUs, it->position,
-                                  it->track ? it->track->position
-                                            : Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN())});
-        }
-        std::reverse(view.trail.begin(), view.trail.end());
+        const auto inWindow = static_cast<std::size_t>(
+            track.samples.end() -
+            std::lower_bound(track.samples.begin(), track.samples.end(), rateFrom,
+                             [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; }));
+        const auto trailStart =
+            std::find_if(track.trail.rbegin(), track.trail.rend(), [trailFrom](const NeighbourView::TrailPoint &p) {
+                return p.hostTimeUs < trailFrom;
+            }).base();
+        view.trail.assign(trailStart, track.trail.end());
         // A neighbour seen for less than the window is rated over its own span.
         const qint64 span = std::min(m_limits.rateWindowUs, nowUs - track.samples.front().hostTimeUs);
         view.rateHz =

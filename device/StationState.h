@@ -170,8 +170,13 @@ public:
 private:
     struct Track {
         std::deque<NeighbourSample> samples;
+        /// The trail as snapshots show it, kept as samples come: the newest
+        /// sample with a bearing of each trail span, in a few tens of bytes
+        /// each, so a snapshot copies it instead of walking the samples.
+        std::deque<NeighbourView::TrailPoint> trail;
         std::uint64_t total = 0;
     };
+    void addTrailPoint(Track &track, const NeighbourSample &sample) const;
     void trim(Track &track, qint64 nowUs);
     struct SwarmTrailPoint {
         qint64 hostTimeUs;

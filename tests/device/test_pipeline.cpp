@@ -13,6 +13,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <vector>
 
@@ -212,6 +213,60 @@ TEST(StationState, ATrailKeepsTheNewestSampleOfEachSpanAndEverySampleOfARealBoar
     ASSERT_EQ(later.neighbours[0].trail.size(), 21u);
     for (std::size_t i = 0; i < fast.trail.size(); ++i)
         EXPECT_EQ(later.neighbours[0].trail[i].hostTimeUs, fast.trail[i].hostTimeUs);
+}
+
+TEST(StationState, ATrailFollowsItsSamplesThroughTrimmingARewindAndAReboot)
+{
+    StationState::Limits limits;
+    limits.trailSpacingUs = 50'000;
+    limits.maxSamplesPerNeighbour = 100;
+    StationState state(limits);
+    auto add = [&](qint64 hostTimeUs, bool bearing) {
+        NeighbourSample s;
+        s.neighbourId = 1;
+        s.hostTimeUs = hostTimeUs;
+        s.twrOk = true;
+        s.station.status = bearing ? BearingStatus::Ok : BearingStatus::BadInput;
+        state.addSample(s);
+    };
+    auto trailTimes = [&](qint64 nowUs, qint64 trailUs) {
+        std::vector<qint64> times;
+        const StationSnapshot snapshot = state.snapshot(nowUs, trailUs);
+        for (const auto &point : snapshot.neighbours.at(0).trail)
+            times.push_back(point.hostTimeUs);
+        return times;
+    };
+    // 20 ms apart, every third without a bearing: 300 samples, of which
+    // the count bound keeps the last 100 (4.0 to 5.98 s).
+    for (int i = 0; i < 300; ++i)
+        add(i * 20'000, i % 3 != 2);
+    std::vector<qint64> expected;
+    for (int i = 200; i < 300; ++i) {
+        const qint64 t = i * 20'000;
+        if (i % 3 == 2)
+            continue;
+        if (!expected.empty() && expected.back() / 50'000 == t / 50'000)
+            expected.back() = t; // the newest with a bearing of its span
+        else
+            expected.push_back(t);
+    }
+    EXPECT_EQ(trailTimes(6'000'000, 60'000'000), expected);
+    // Only the trail's span is copied: the last second.
+    std::vector<qint64> lastSecond;
+    std::copy_if(expected.begin(), expected.end(), std::back_inserter(lastSecond),
+                 [](qint64 t) { return t >= 5'000'000; });
+    EXPECT_EQ(trailTimes(6'000'000, 1'000'000), lastSecond);
+    // A rewind cuts the trail where it cuts the samples, within a span
+    // too: 5.00 s is again the newest of its span (5.04 s is gone).
+    state.rewind(5'010'000);
+    std::vector<qint64> rewound;
+    std::copy_if(expected.begin(), expected.end(), std::back_inserter(rewound), [](qint64 t) { return t < 5'000'000; });
+    rewound.push_back(5'000'000);
+    EXPECT_EQ(trailTimes(5'010'000, 60'000'000), rewound);
+    // A reboot ends it; the next sample starts a new one.
+    state.startNewSegment(0);
+    add(7'000'000, true);
+    EXPECT_EQ(trailTimes(7'000'000, 60'000'000), std::vector<qint64>{7'000'000});
 }
 
 TEST(StationState, TheInspectorsLastMessageFollowsAFrequentStreamAtMostFiveTimesASecond)
