@@ -570,15 +570,19 @@ void MainWindow::refreshViews()
                 m_phases->setThresholdDeg(board.thresholdDeg);
         }
     }
+    // The 3D view first: its frame is rendered while the other views
+    // refresh (on a software rasteriser, on its own threads).
+    updateFrameBoards();
+    updateFrameArray();
+    refreshScene();
+    if (m_sceneView)
+        m_sceneView->renderAhead();
     for (const View &view : m_views)
         view.refresh(m_snapshot);
     if (m_calibration->isVisible())
         m_calibration->refresh(m_snapshot);
     if (m_sweep->isVisible())
         m_sweep->refresh(m_snapshot);
-    updateFrameBoards();
-    updateFrameArray();
-    refreshScene();
     reportErrors();
     updateStatus();
     m_refreshing = false;

@@ -60,23 +60,6 @@ constexpr int kHoverFontPx = 13;
 // Smooth lines and sphere edges on a GPU; none on a software rasteriser.
 constexpr int kMultiSamples = 4;
 
-std::string hoverTextFor(const NeighbourMarker &marker)
-{
-    char buffer[256];
-    if (marker.hasBearing)
-        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0",
-                      unsigned(marker.neighbourId), marker.rangeM, marker.azimuthDeg, marker.elevationDeg);
-    else
-        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  no bearing (last position shown)",
-                      unsigned(marker.neighbourId), marker.rangeM);
-    std::string text = buffer;
-    // A board that is away heard nothing since: say so, not a live rate.
-    if (!marker.away.empty())
-        return text + "\n" + marker.away;
-    std::snprintf(buffer, sizeof buffer, "\n%.1f Hz, last sample %.1f s ago", marker.rateHz, marker.ageS);
-    return text + buffer;
-}
-
 QColor toColor(const double (&rgb)[3]) { return QColor::fromRgbF(float(rgb[0]), float(rgb[1]), float(rgb[2])); }
 
 } // namespace
@@ -116,6 +99,8 @@ struct SceneView::Private {
     // Set when no context could be made: the view paints its background.
     bool glFailed = false;
     bool frameDirty = true;
+    /// Rendered (renderAhead) and not yet read back into frameImage.
+    bool frameSubmitted = false;
     std::uint64_t renders = 0;
     double pixelScale = 0.0;
 };
@@ -278,7 +263,8 @@ void SceneView::setNeighbours(const std::vector<NeighbourMarker> &markers)
     if (m_d->hovered && !m_d->neighbours.marker(*m_d->hovered))
         m_d->hovered.reset();
     // The numbers under the cursor follow the data, not only the mouse.
-    const std::string hover = m_d->hovered ? hoverTextFor(*m_d->neighbours.marker(*m_d->hovered)) : std::string();
+    const std::string hover =
+        m_d->hovered ? NeighbourLayer::hoverText(*m_d->neighbours.marker(*m_d->hovered)) : std::string();
     const char *shown = m_d->hover->GetInput();
     if (bool(m_d->hover->GetVisibility()) != m_d->hovered.has_value() ||
         (m_d->hovered && hover != (shown ? shown : ""))) {
@@ -413,7 +399,7 @@ QString SceneView::hoverText() const
 {
     if (!m_d->hovered || !m_d->neighbours.marker(*m_d->hovered))
         return {};
-    return QString::fromStdString(hoverTextFor(*m_d->neighbours.marker(*m_d->hovered)));
+    return QString::fromStdString(NeighbourLayer::hoverText(*m_d->neighbours.marker(*m_d->hovered)));
 }
 
 QPoint SceneView::toDevicePixels(const QPointF &position) const
@@ -434,7 +420,7 @@ void SceneView::updateHover()
         return;
     m_d->hovered = hit;
     if (hit) {
-        m_d->hover->SetInput(hoverTextFor(*m_d->neighbours.marker(*hit)).c_str());
+        m_d->hover->SetInput(NeighbourLayer::hoverText(*m_d->neighbours.marker(*hit)).c_str());
         const double dpr = devicePixelRatioF();
         // Beside the cursor, kept inside the view on the right.
         const double x = std::min(at.x() + 16.0 * dpr, std::max(0.0, width() * dpr - 330.0 * dpr));
@@ -582,10 +568,24 @@ void SceneView::resizeEvent(QResizeEvent *event)
     QWidget::resizeEvent(event);
 }
 
+void SceneView::renderAhead()
+{
+    // Only a changed frame that a paint will show.
+    if (!m_d->frameDirty || !isVisible() || visibleRegion().isEmpty())
+        return;
+    submitFrame();
+}
+
 void SceneView::renderFrame()
 {
+    if (submitFrame())
+        readBackFrame();
+}
+
+bool SceneView::submitFrame()
+{
     if (!ensureGraphics())
-        return;
+        return false;
     syncSize();
     const int *size = m_d->window->GetSize();
     const QSize pixels(size[0], size[1]);
@@ -601,16 +601,30 @@ void SceneView::renderFrame()
     state->Push();
     m_d->window->Render();
     state->Pop();
+    // The commands go to the rasteriser now, which draws while the caller
+    // goes on; reading the frame back waits for it.
+    m_d->gl.flush();
+    m_d->frameDirty = false;
+    m_d->frameSubmitted = true;
+    ++m_d->renders;
+    return true;
+}
+
+void SceneView::readBackFrame()
+{
+    if (!m_d->frameSubmitted || !makeCurrent())
+        return;
     // Into the image the last frame was read into: no allocation per frame.
     m_d->gl.readFrame(m_d->frameImage, devicePixelRatioF());
-    m_d->frameDirty = false;
-    ++m_d->renders;
+    m_d->frameSubmitted = false;
 }
 
 QImage SceneView::grabFramebuffer()
 {
     if (m_d->frameDirty)
         renderFrame();
+    else
+        readBackFrame();
     if (!m_d->glReady)
         return {};
     QImage composed = m_d->frameImage.copy();
@@ -623,6 +637,8 @@ void SceneView::paintEvent(QPaintEvent *event)
 {
     if (m_d->frameDirty)
         renderFrame();
+    else
+        readBackFrame();
     QPainter painter(this);
     if (m_d->frameImage.isNull()) {
         painter.fillRect(event->rect(), backgroundBottomColor());
@@ -688,6 +704,7 @@ void SceneView::releaseGraphics()
     m_d->window->Finalize();
     m_d->window->SetReadyForRendering(false);
     m_d->gl.releaseFramebuffer();
+    m_d->frameSubmitted = false;
     m_d->glReady = false;
     m_d->gl.doneCurrent();
 }

@@ -131,6 +131,11 @@ public:
     /// The frame as shown (rendered now if anything changed since the
     /// last one), in device pixels; a null image when OpenGL failed.
     QImage grabFramebuffer();
+    /// Renders a changed scene now instead of at the next paint, which then
+    /// only reads the frame back: a software rasteriser draws it on its own
+    /// threads while the caller refreshes the rest of the window. Does
+    /// nothing when nothing changed or the view is hidden.
+    void renderAhead();
 
     /// Back to the default perspective view of the whole ring set.
     void resetView();
@@ -174,6 +179,10 @@ private:
     /// Asks for a new frame: the next paint renders before it paints.
     void redraw();
     void renderFrame();
+    /// renderFrame's two halves: render into the framebuffer object, and
+    /// read the frame back into the image the view paints.
+    bool submitFrame();
+    void readBackFrame();
     void syncSize();
     void updateHover();
     QPoint toDevicePixels(const QPointF &position) const;

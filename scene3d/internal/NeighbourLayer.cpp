@@ -22,6 +22,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <string>
 
 namespace reloki {
@@ -116,6 +117,23 @@ NeighbourLayer::PixelView NeighbourLayer::currentPixelView() const
     view.parallelScale = camera->GetParallelScale();
     view.heightPx = m_renderer->GetSize()[1];
     return view;
+}
+
+std::string NeighbourLayer::hoverText(const NeighbourMarker &marker)
+{
+    char buffer[256];
+    if (marker.hasBearing)
+        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  az %.1f\u00b0  el %.1f\u00b0",
+                      unsigned(marker.neighbourId), marker.rangeM, marker.azimuthDeg, marker.elevationDeg);
+    else
+        std::snprintf(buffer, sizeof buffer, "#%u  range %.2f m  no bearing (last position shown)",
+                      unsigned(marker.neighbourId), marker.rangeM);
+    std::string text = buffer;
+    // A board that is away heard nothing since: say so, not a live rate.
+    if (!marker.away.empty())
+        return text + "\n" + marker.away;
+    std::snprintf(buffer, sizeof buffer, "\n%.1f Hz, last sample %.1f s ago", marker.rateHz, marker.ageS);
+    return text + buffer;
 }
 
 NeighbourLayer::NeighbourLayer()

@@ -60,6 +60,10 @@ public:
 
     static constexpr double kMarkerRadiusM = 0.13;
 
+    /// What hovering a marker shows: range and bearing, then its rate and
+    /// age, or why its board hears nothing.
+    static std::string hoverText(const NeighbourMarker &marker);
+
     NeighbourLayer();
     ~NeighbourLayer();
     NeighbourLayer(const NeighbourLayer &) = delete;

@@ -125,6 +125,8 @@ void OffscreenGlTarget::bindFramebuffer(const QSize &pixels)
     m_framebuffer->bind();
 }
 
+void OffscreenGlTarget::flush() { m_context->functions()->glFlush(); }
+
 void OffscreenGlTarget::readFrame(QImage &frame, double devicePixelRatio)
 {
     const QSize size = m_framebuffer->size();

@@ -44,6 +44,8 @@ public:
     /// Binds a framebuffer object of `pixels` (made anew when the size
     /// changed) for the frame about to be rendered.
     void bindFramebuffer(const QSize &pixels);
+    /// Hands the commands so far to the renderer without waiting for them.
+    void flush();
     /// Reads the frame rendered into the bound framebuffer into `frame`, in
     /// Qt's row order (opaque RGB32, made anew only when the size changed);
     /// releases the framebuffer.

@@ -111,6 +111,7 @@ private slots:
     void eachMarkerIsLabelledWithItsIdBesideIt();
     void eachNeighboursTrailIsDrawnAndTrailsStayApart();
     void anUnchangedSceneIsRenderedOnce();
+    void aFrameRenderedAheadIsPaintedWithoutRenderingAgain();
     void trailsAreThinnedAndNothingIsAllocatedPerFrame();
 
 private:
@@ -563,6 +564,37 @@ void TestSceneView::anUnchangedSceneIsRenderedOnce()
     QVERIFY2(renders <= 1, qPrintable(QStringLiteral("%1 renders of one unchanged scene").arg(renders)));
     view()->setNeighbours({});
     view()->setCaption({});
+}
+
+void TestSceneView::aFrameRenderedAheadIsPaintedWithoutRenderingAgain()
+{
+    // The window renders the 3D view's changed frame before it refreshes
+    // the other views; the paint after it reads that frame back and
+    // renders nothing, and shows what a frame rendered at the paint shows.
+    view()->resetView();
+    const std::vector<NeighbourMarker> markers{circling(3, 100'000'000), circling(4, 100'500'000)};
+    view()->setNeighbours(markers);
+    view()->repaint();
+    const QImage renderedAtThePaint = view()->grabFramebuffer();
+
+    view()->setNeighbours({});
+    view()->repaint();
+    view()->setNeighbours(markers);
+    const std::uint64_t before = view()->drawStats().renders;
+    view()->renderAhead();
+    QCOMPARE(view()->drawStats().renders, before + 1);
+    view()->renderAhead(); // nothing changed since
+    view()->repaint();
+    QCOMPARE(view()->drawStats().renders, before + 1);
+    QCOMPARE(view()->grabFramebuffer(), renderedAtThePaint);
+
+    // A hidden view renders nothing ahead: no paint would show it.
+    view()->hide();
+    view()->setNeighbours({});
+    view()->renderAhead();
+    QCOMPARE(view()->drawStats().renders, before + 1);
+    view()->show();
+    view()->repaint();
 }
 
 void TestSceneView::trailsAreThinnedAndNothingIsAllocatedPerFrame()
