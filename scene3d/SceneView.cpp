@@ -149,7 +149,7 @@ SceneView::Private::Private(SceneView *owner) : view(owner)
 
     // The view owns the context and the framebuffer object; VTK renders
     // into its own buffers and blits into whatever framebuffer is bound
-    // when it finishes a frame, which in renderFrame is the view's.
+    // when it finishes a frame, which in submitFrame is the view's.
     window->SetOwnContext(false);
     window->SetFrameBlitModeToBlitToCurrent();
     window->SetReadyForRendering(false);
@@ -576,10 +576,11 @@ void SceneView::renderAhead()
     submitFrame();
 }
 
-void SceneView::renderFrame()
+void SceneView::bringFrameUpToDate()
 {
-    if (submitFrame())
-        readBackFrame();
+    if (m_d->frameDirty && !submitFrame())
+        return;
+    readBackFrame();
 }
 
 bool SceneView::submitFrame()
@@ -621,10 +622,7 @@ void SceneView::readBackFrame()
 
 QImage SceneView::grabFramebuffer()
 {
-    if (m_d->frameDirty)
-        renderFrame();
-    else
-        readBackFrame();
+    bringFrameUpToDate();
     if (!m_d->glReady)
         return {};
     QImage composed = m_d->frameImage.copy();
@@ -635,10 +633,7 @@ QImage SceneView::grabFramebuffer()
 
 void SceneView::paintEvent(QPaintEvent *event)
 {
-    if (m_d->frameDirty)
-        renderFrame();
-    else
-        readBackFrame();
+    bringFrameUpToDate();
     QPainter painter(this);
     if (m_d->frameImage.isNull()) {
         painter.fillRect(event->rect(), backgroundBottomColor());

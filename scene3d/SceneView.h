@@ -178,10 +178,12 @@ private:
     void releaseGraphics();
     /// Asks for a new frame: the next paint renders before it paints.
     void redraw();
-    void renderFrame();
-    /// renderFrame's two halves: render into the framebuffer object, and
-    /// read the frame back into the image the view paints.
+    /// The image the view paints made current: a changed scene rendered and
+    /// read back, or a frame rendered ahead read back.
+    void bringFrameUpToDate();
+    /// Renders into the framebuffer object (false when OpenGL failed).
     bool submitFrame();
+    /// Reads a frame rendered and not yet read back into the painted image.
     void readBackFrame();
     void syncSize();
     void updateHover();
