@@ -21,6 +21,13 @@ qint64 trailSpanOf(qint64 hostTimeUs, qint64 spacingUs)
     return hostTimeUs / spacing - (hostTimeUs % spacing < 0);
 }
 
+/// The first of a history's samples (oldest first) at or after `hostUs`.
+std::deque<NeighbourSample>::const_iterator firstFrom(const std::deque<NeighbourSample> &samples, qint64 hostUs)
+{
+    return std::lower_bound(samples.begin(), samples.end(), hostUs,
+                            [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; });
+}
+
 /// Keeps a history (oldest first) within the limits: at most
 /// maxSamplesPerNeighbour entries, none older than retentionUs before nowUs.
 template <typename History>
@@ -108,9 +115,7 @@ void StationState::rewind(qint64 hostUs)
     const std::lock_guard lock(m_mutex);
     for (auto &[key, track] : m_tracks) {
         auto &samples = track.samples;
-        samples.erase(std::lower_bound(samples.begin(), samples.end(), hostUs,
-                                       [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; }),
-                      samples.end());
+        samples.erase(firstFrom(samples, hostUs), samples.end());
         // Made again: the newest kept point of the last span may be gone.
         track.trail.clear();
         for (const NeighbourSample &sample : samples)
@@ -232,10 +237,7 @@ StationSnapshot StationState::snapshot(qint64 nowUs, qint64 trailUs) const
         view.totalSamples = track.total;
         const qint64 rateFrom = nowUs - m_limits.rateWindowUs;
         const qint64 trailFrom = nowUs - trailUs;
-        const auto inWindow = static_cast<std::size_t>(
-            track.samples.end() -
-            std::lower_bound(track.samples.begin(), track.samples.end(), rateFrom,
-                             [](const NeighbourSample &s, qint64 t) { return s.hostTimeUs < t; }));
+        const auto inWindow = static_cast<std::size_t>(track.samples.end() - firstFrom(track.samples, rateFrom));
         const auto trailStart =
             std::find_if(track.trail.rbegin(), track.trail.rend(), [trailFrom](const NeighbourView::TrailPoint &p) {
                 return p.hostTimeUs < trailFrom;
