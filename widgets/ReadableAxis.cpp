@@ -113,7 +113,11 @@ void ReadableAxis::update()
     }
     m_step = step;
     m_axis->setTickInterval(step);
-    m_axis->setLabelFormat(format);
+    // Qt Charts lays the whole chart out again on every label format it is
+    // given, the same one included: on a time axis that moves every refresh,
+    // that was most of the chart's cost.
+    if (format != m_axis->labelFormat())
+        m_axis->setLabelFormat(format);
     m_updating = false;
 }
 

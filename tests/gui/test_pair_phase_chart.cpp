@@ -16,6 +16,7 @@
 #include <QMenu>
 #include <QTest>
 #include <QToolButton>
+#include <QValueAxis>
 #include <QWheelEvent>
 
 #include <algorithm>
@@ -91,6 +92,7 @@ private slots:
     void settingsRoundTrip();
     void exportsThePlotWithItsLegend();
     void doesNotRepaintWhileNothingMovesByAPixel();
+    void aMovingTimeAxisKeepsItsLabelFormat();
     void buffersNoMoreThanTheLongestWindow();
 };
 
@@ -517,6 +519,32 @@ void TestPairPhaseChart::doesNotRepaintWhileNothingMovesByAPixel()
     // Two pixels on, the time axis moves: painted again.
     f.chart.refresh(f.state.snapshot(f.now + 2 * pixelUs, 0));
     QTRY_VERIFY(paints.count > 0);
+}
+
+void TestPairPhaseChart::aMovingTimeAxisKeepsItsLabelFormat()
+{
+    // Qt Charts lays the whole chart out again whenever an axis is given a
+    // label format, an unchanged one too: a window moving with the clock
+    // must not hand its axes one each refresh.
+    Fixture f;
+    f.selection.select(NeighbourKey{0, 1});
+    f.stream(500);
+    QTest::qWait(50);
+    const QList<QAbstractAxis *> axes = f.chart.chartView()->chart()->axes();
+    QCOMPARE(axes.size(), 2);
+    int formatsGiven = 0;
+    for (QAbstractAxis *axis : axes) {
+        auto *valueAxis = qobject_cast<QValueAxis *>(axis);
+        QVERIFY(valueAxis);
+        connect(valueAxis, &QValueAxis::labelFormatChanged, this, [&formatsGiven] { ++formatsGiven; });
+    }
+    auto *timeAxis = qobject_cast<QValueAxis *>(f.chart.chartView()->chart()->axes(Qt::Horizontal).value(0));
+    QVERIFY(timeAxis);
+    const double minBefore = timeAxis->min();
+    for (int refresh = 0; refresh < 20; ++refresh)
+        f.stream(2);
+    QVERIFY(timeAxis->min() != minBefore);
+    QCOMPARE(formatsGiven, 0);
 }
 
 void TestPairPhaseChart::buffersNoMoreThanTheLongestWindow()
