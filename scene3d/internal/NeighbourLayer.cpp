@@ -139,14 +139,21 @@ std::string NeighbourLayer::hoverText(const NeighbourMarker &marker)
 NeighbourLayer::NeighbourLayer()
 {
     m_sphere->SetRadius(kMarkerRadiusM);
-    m_sphere->SetThetaResolution(24);
-    m_sphere->SetPhiResolution(16);
+    // A marker is a dozen pixels across: more facets than these only cost
+    // the rasteriser vertices.
+    m_sphere->SetThetaResolution(16);
+    m_sphere->SetPhiResolution(10);
     m_haloSphere->SetRadius(kHaloRadiusM);
     m_haloSphere->SetThetaResolution(18);
     m_haloSphere->SetPhiResolution(12);
     m_unitSphere->SetRadius(1.0);
     m_unitSphere->SetThetaResolution(20);
     m_unitSphere->SetPhiResolution(12);
+    // Made once: the markers' mappers are static (no pipeline update at
+    // every render and every bounds query).
+    m_sphere->Update();
+    m_haloSphere->Update();
+    m_unitSphere->Update();
     m_picker->PickFromListOn();
     m_picker->SetTolerance(0.004);
 
@@ -200,12 +207,14 @@ std::unique_ptr<NeighbourLayer::Entry> NeighbourLayer::makeEntry()
     auto entry = std::make_unique<Entry>();
     auto sphereMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     sphereMapper->SetInputConnection(m_sphere->GetOutputPort());
+    sphereMapper->StaticOn();
     entry->sphere->SetMapper(sphereMapper);
     entry->sphere->GetProperty()->SetSpecular(0.35);
     entry->sphere->GetProperty()->SetSpecularPower(25.0);
 
     auto haloMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     haloMapper->SetInputConnection(m_haloSphere->GetOutputPort());
+    haloMapper->StaticOn();
     entry->halo->SetMapper(haloMapper);
     entry->halo->GetProperty()->SetRepresentationToWireframe();
     entry->halo->GetProperty()->SetColor(1.0, 1.0, 1.0);
@@ -214,6 +223,7 @@ std::unique_ptr<NeighbourLayer::Entry> NeighbourLayer::makeEntry()
 
     auto ellipsoidMapper = vtkSmartPointer<vtkPolyDataMapper>::New();
     ellipsoidMapper->SetInputConnection(m_unitSphere->GetOutputPort());
+    ellipsoidMapper->StaticOn();
     entry->ellipsoid->SetMapper(ellipsoidMapper);
     entry->ellipsoid->SetUserMatrix(entry->ellipsoidMatrix);
     // Lines, not a translucent shell: the marker inside stays clear.
