@@ -208,9 +208,13 @@ void TestStationReplay::chartsFollowASeekBackForwardAndAClear()
 
     // Back 10 s (Shift+Left), play 2 s, pause: the charts are there too.
     const qint64 pausedAt = replay.positionUs();
+    const NeighbourKey key = *window.selection().selected();
+    const std::size_t ratesPaused = rangeRate->bufferedRateCount(key);
     station.press(Qt::Key_Left, Qt::ShiftModifier);
     QTRY_VERIFY_WITH_TIMEOUT(replay.positionUs() < pausedAt - 9'000'000, kTimeoutMs);
-    const NeighbourKey key = *window.selection().selected();
+    // The replay's position moves at once, the charts at the next refresh:
+    // counted once the rates of the last 10 s are gone.
+    QTRY_VERIFY_WITH_TIMEOUT(rangeRate->bufferedRateCount(key) < ratesPaused, kTimeoutMs);
     const std::size_t ratesBefore = rangeRate->bufferedRateCount(key);
     station.press(Qt::Key_Space);
     QTRY_VERIFY_WITH_TIMEOUT(replay.isPlaying(), kTimeoutMs);
