@@ -17,6 +17,7 @@ add_library(reloki_widgets STATIC
   TraceItem.h TraceItem.cpp
   TraceSeries.h TraceSeries.cpp
   ReadableAxis.h ReadableAxis.cpp
+  TimeAxisItem.h TimeAxisItem.cpp
   TableStyle.h
   RollingWindow.h RollingWindow.cpp
   ElidedLabel.h ElidedLabel.cpp

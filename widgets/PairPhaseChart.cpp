@@ -6,6 +6,7 @@
 #include "FlowLayout.h"
 #include "MinMaxDecimator.h"
 #include "ReadableAxis.h"
+#include "TimeAxisItem.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
 
@@ -73,7 +74,7 @@ PairPhaseChart::PairPhaseChart(const StationState &state, NeighbourSelection &se
     m_phaseAxis->setRange(-180.0, 180.0);
     m_chart->addAxis(m_timeAxis, Qt::AlignBottom);
     m_chart->addAxis(m_phaseAxis, Qt::AlignLeft);
-    new ReadableAxis(m_chart, m_timeAxis, tr("s"));
+    new TimeAxisItem(m_chart, m_timeAxis, tr("s"));
     new ReadableAxis(m_chart, m_phaseAxis, QStringLiteral("\u00b0"), ReadableAxis::Steps::Degrees);
     for (QLineSeries *line : {m_thresholdUpper, m_thresholdLower}) {
         QPen pen(QColor(120, 120, 120));

@@ -68,56 +68,59 @@ double ReadableAxis::stepFor(double span, int labels, Steps steps)
     return niceNumberAtLeast(raw);
 }
 
-QString ReadableAxis::formatFor(double step) const
+ReadableAxis::Scale ReadableAxis::scaleFor(double min, double max, double lengthPx, Qt::Orientation orientation,
+                                           const QFont &font, const QString &unit, Steps steps, const QString &previous)
 {
-    const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
-    QString format = QStringLiteral("%.%1f").arg(decimals);
-    if (!m_unit.isEmpty())
-        format += (m_steps == Steps::Degrees ? QString() : QStringLiteral(" ")) + m_unit;
-    return format;
-}
-
-double ReadableAxis::labelRoom(const QString &format) const
-{
-    const QFontMetricsF metrics(m_axis->labelsFont());
-    if (m_axis->orientation() == Qt::Vertical)
-        return metrics.height() + 2.0 * kLabelPaddingPx + kLabelGapPx;
-    double widest = 0.0;
-    for (const double value :
-         {m_axis->min(), m_axis->max(), -std::max(std::abs(m_axis->min()), std::abs(m_axis->max()))})
-        widest = std::max(widest, metrics.horizontalAdvance(QString::asprintf(qPrintable(format), value)));
-    return widest + 2.0 * kLabelPaddingPx + kLabelGapPx;
+    const double span = max - min;
+    if (!(span > 0.0) || !std::isfinite(span) || !(lengthPx > 0.0))
+        return {};
+    const QFontMetricsF metrics(font);
+    const auto labelRoom = [&](const QString &format) {
+        if (orientation == Qt::Vertical)
+            return metrics.height() + 2.0 * kLabelPaddingPx + kLabelGapPx;
+        double widest = 0.0;
+        for (const double value : {min, max, -std::max(std::abs(min), std::abs(max))})
+            widest = std::max(widest, metrics.horizontalAdvance(QString::asprintf(qPrintable(format), value)));
+        return widest + 2.0 * kLabelPaddingPx + kLabelGapPx;
+    };
+    const auto formatFor = [&](double step) {
+        const int decimals = std::max(0, static_cast<int>(-std::floor(std::log10(step) + 1e-9)));
+        QString format = QStringLiteral("%.%1f").arg(decimals);
+        if (!unit.isEmpty())
+            format += (steps == Steps::Degrees ? QString() : QStringLiteral(" ")) + unit;
+        return format;
+    };
+    Scale scale{0.0, previous.isEmpty() ? formatFor(1.0) : previous};
+    for (int pass = 0; pass < 2; ++pass) {
+        const int labels = static_cast<int>(lengthPx / labelRoom(scale.format));
+        scale.step = stepFor(span, labels, steps);
+        // Two ticks at least, or the labels give no scale: a step too long
+        // for the range leaves one.
+        while (ticksWithin(min, max, scale.step) < 2 && scale.step > span * 1e-3)
+            scale.step = smallerStep(scale.step, steps);
+        scale.format = formatFor(scale.step);
+    }
+    return scale;
 }
 
 void ReadableAxis::update()
 {
     if (m_updating)
         return;
-    const double span = m_axis->max() - m_axis->min();
     const QRectF plot = m_chart->plotArea();
-    const double length = m_axis->orientation() == Qt::Vertical ? plot.height() : plot.width();
-    if (!(span > 0.0) || !std::isfinite(span) || !(length > 0.0))
+    const Qt::Orientation orientation = m_axis->orientation();
+    const Scale scale =
+        scaleFor(m_axis->min(), m_axis->max(), orientation == Qt::Vertical ? plot.height() : plot.width(), orientation,
+                 m_axis->labelsFont(), m_unit, m_steps, m_axis->labelFormat());
+    if (!(scale.step > 0.0))
         return;
     m_updating = true;
-    // A label's width depends on the decimals, which depend on the step.
-    QString format = m_axis->labelFormat();
-    double step = m_step;
-    for (int pass = 0; pass < 2; ++pass) {
-        const int labels = static_cast<int>(length / labelRoom(format));
-        step = stepFor(span, labels, m_steps);
-        // Two ticks at least, or the labels give no scale: a step too long
-        // for the range leaves one.
-        while (ticksWithin(m_axis->min(), m_axis->max(), step) < 2 && step > span * 1e-3)
-            step = smallerStep(step, m_steps);
-        format = formatFor(step);
-    }
-    m_step = step;
-    m_axis->setTickInterval(step);
+    m_step = scale.step;
+    m_axis->setTickInterval(scale.step);
     // Qt Charts lays the whole chart out again on every label format it is
-    // given, the same one included: on a time axis that moves every refresh,
-    // that was most of the chart's cost.
-    if (format != m_axis->labelFormat())
-        m_axis->setLabelFormat(format);
+    // given, the same one included.
+    if (scale.format != m_axis->labelFormat())
+        m_axis->setLabelFormat(scale.format);
     m_updating = false;
 }
 

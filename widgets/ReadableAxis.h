@@ -4,6 +4,7 @@
 #include <QString>
 
 class QChart;
+class QFont;
 class QValueAxis;
 
 namespace reloki {
@@ -25,14 +26,23 @@ public:
 
     /// The round step of at most `labels` labels over `span`.
     static double stepFor(double span, int labels, Steps steps);
+
+    /// A step and the printf format of its labels (decimals and unit).
+    struct Scale {
+        double step = 0.0;
+        QString format;
+    };
+    /// The scale of an axis from `min` to `max` that is `lengthPx` long,
+    /// labelled in `font`; `previous` is the format in use (a label's width
+    /// depends on its decimals, which depend on the step). Empty when the
+    /// range or the length is empty.
+    static Scale scaleFor(double min, double max, double lengthPx, Qt::Orientation orientation, const QFont &font,
+                          const QString &unit, Steps steps, const QString &previous);
     /// The step in use now (0 before the plot has a size).
     double step() const { return m_step; }
 
 private:
     void update();
-    QString formatFor(double step) const;
-    /// The room one label needs along the axis, in pixels.
-    double labelRoom(const QString &format) const;
 
     QChart *m_chart;
     QValueAxis *m_axis;

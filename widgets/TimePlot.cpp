@@ -1,6 +1,6 @@
 #include "TimePlot.h"
 
-#include "ReadableAxis.h"
+#include "TimeAxisItem.h"
 #include "RollingWindow.h"
 #include "TimeChartView.h"
 
@@ -26,7 +26,7 @@ TimePlot::~TimePlot() = default;
 
 void TimePlot::createView(const QString &name, const QString &exportName, QWidget *host)
 {
-    new ReadableAxis(m_chart, m_timeAxis, tr("s"));
+    new TimeAxisItem(m_chart, m_timeAxis, tr("s"));
     m_view = new TimeChartView(m_chart, m_timeAxis, host);
     m_view->setObjectName(name);
     // Range and rate share a dock: both fit the bottom of a 768-pixel screen.

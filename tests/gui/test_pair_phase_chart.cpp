@@ -6,11 +6,13 @@
 #include "PairPhaseChart.h"
 #include "PaintCounter.h"
 #include "StationSamples.h"
+#include "TimeAxisItem.h"
 #include "TimeChartView.h"
 
 #include <QChart>
 #include <QCheckBox>
 #include <QDoubleSpinBox>
+#include <QFontMetricsF>
 #include <QLabel>
 #include <QLineSeries>
 #include <QMenu>
@@ -92,7 +94,7 @@ private slots:
     void settingsRoundTrip();
     void exportsThePlotWithItsLegend();
     void doesNotRepaintWhileNothingMovesByAPixel();
-    void aMovingTimeAxisKeepsItsLabelFormat();
+    void aMovingTimeAxisIsDrawnWithoutALayout();
     void buffersNoMoreThanTheLongestWindow();
 };
 
@@ -521,30 +523,66 @@ void TestPairPhaseChart::doesNotRepaintWhileNothingMovesByAPixel()
     QTRY_VERIFY(paints.count > 0);
 }
 
-void TestPairPhaseChart::aMovingTimeAxisKeepsItsLabelFormat()
+void TestPairPhaseChart::aMovingTimeAxisIsDrawnWithoutALayout()
 {
-    // Qt Charts lays the whole chart out again whenever an axis is given a
-    // label format, an unchanged one too: a window moving with the clock
-    // must not hand its axes one each refresh.
+    // Qt Charts lays every label of an axis out again at every range
+    // change, and lays the whole chart out again at every label format: the
+    // time axis, which moves with the clock, is drawn by the chart's own
+    // item instead, and the chart is not laid out as it moves.
     Fixture f;
     f.selection.select(NeighbourKey{0, 1});
     f.stream(500);
     QTest::qWait(50);
-    const QList<QAbstractAxis *> axes = f.chart.chartView()->chart()->axes();
-    QCOMPARE(axes.size(), 2);
-    int formatsGiven = 0;
-    for (QAbstractAxis *axis : axes) {
-        auto *valueAxis = qobject_cast<QValueAxis *>(axis);
-        QVERIFY(valueAxis);
-        connect(valueAxis, &QValueAxis::labelFormatChanged, this, [&formatsGiven] { ++formatsGiven; });
-    }
-    auto *timeAxis = qobject_cast<QValueAxis *>(f.chart.chartView()->chart()->axes(Qt::Horizontal).value(0));
+    QChart *qchart = f.chart.chartView()->chart();
+    auto *timeAxis = qobject_cast<QValueAxis *>(qchart->axes(Qt::Horizontal).value(0));
     QVERIFY(timeAxis);
+    QVERIFY(!timeAxis->isVisible());
+    TimeAxisItem *drawn = nullptr;
+    for (QGraphicsItem *item : qchart->childItems())
+        drawn = drawn ? drawn : dynamic_cast<TimeAxisItem *>(item);
+    QVERIFY(drawn);
+    int layouts = 0;
+    for (QAbstractAxis *axis : qchart->axes())
+        connect(qobject_cast<QValueAxis *>(axis), &QValueAxis::labelFormatChanged, this, [&layouts] { ++layouts; });
+    connect(qchart, &QChart::plotAreaChanged, this, [&layouts] { ++layouts; });
+
+    // Labels at whole steps within the range, in seconds, wide enough apart.
+    const auto checkLabels = [&] {
+        const QStringList labels = drawn->shownLabels();
+        QVERIFY2(labels.size() >= 3, qPrintable(labels.join(QLatin1Char(','))));
+        const double step = drawn->step();
+        QVERIFY(step > 0.0);
+        double previous = -1e300;
+        for (const QString &label : labels) {
+            QVERIFY2(label.endsWith(QStringLiteral(" s")), qPrintable(label));
+            bool ok = false;
+            const double value = label.chopped(2).toDouble(&ok);
+            QVERIFY(ok);
+            QVERIFY(value >= timeAxis->min() - 1e-9 && value <= timeAxis->max() + 1e-9);
+            QVERIFY(std::abs(value / step - std::round(value / step)) < 1e-6);
+            if (previous > -1e300)
+                QVERIFY(std::abs(value - previous - step) < 1e-6);
+            previous = value;
+        }
+        const QFontMetricsF metrics(timeAxis->labelsFont());
+        const double pixelsPerStep = qchart->plotArea().width() * step / (timeAxis->max() - timeAxis->min());
+        QVERIFY(pixelsPerStep > metrics.horizontalAdvance(labels.last()));
+    };
+    checkLabels();
+    const QString firstBefore = drawn->shownLabels().first();
     const double minBefore = timeAxis->min();
-    for (int refresh = 0; refresh < 20; ++refresh)
-        f.stream(2);
-    QVERIFY(timeAxis->min() != minBefore);
-    QCOMPARE(formatsGiven, 0);
+    for (int refresh = 0; refresh < 100; ++refresh)
+        f.stream(2); // 4 s in all
+    QVERIFY(timeAxis->min() > minBefore + 2.0 * drawn->step());
+    checkLabels();
+    QVERIFY(drawn->shownLabels().first() != firstBefore);
+    QCOMPARE(layouts, 0);
+
+    // A narrower plot gets a longer step, as few labels as fit.
+    const double wideStep = drawn->step();
+    f.chart.resize(360, 500);
+    QTRY_VERIFY(drawn->step() > wideStep);
+    checkLabels();
 }
 
 void TestPairPhaseChart::buffersNoMoreThanTheLongestWindow()

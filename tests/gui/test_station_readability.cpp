@@ -5,6 +5,7 @@
 // tooltip.
 
 #include "PaperStation.h"
+#include "TimeAxisItem.h"
 
 #include <QApplication>
 #include <QChart>
@@ -71,6 +72,17 @@ QString axisProblems(const QChartView &view)
         const double ticks = std::floor(axis->max() / step + 1e-9) - std::ceil(axis->min() / step - 1e-9) + 1.0;
         if (ticks < 2.0)
             problems << name + QStringLiteral(": %1 tick(s) on %2..%3").arg(ticks).arg(axis->min()).arg(axis->max());
+    }
+    // A time axis, drawn by the chart's own item, the same way.
+    for (QGraphicsItem *item : view.scene()->items()) {
+        const auto *timeAxis = dynamic_cast<TimeAxisItem *>(item);
+        if (!timeAxis || !timeAxis->isVisible())
+            continue;
+        const QString name = view.objectName() + QStringLiteral(" time axis");
+        if (!isRoundStep(timeAxis->step(), false))
+            problems << name + QStringLiteral(": ticks every %1").arg(timeAxis->step());
+        if (timeAxis->shownLabels().size() < 2)
+            problems << name + QStringLiteral(": labels %1").arg(timeAxis->shownLabels().join(QLatin1Char(',')));
     }
     // Qt Charts shortens what does not fit to "...".
     for (QGraphicsItem *item : view.scene()->items()) {
