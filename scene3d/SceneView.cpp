@@ -99,6 +99,9 @@ struct SceneView::Private {
     // Set when no context could be made: the view paints its background.
     bool glFailed = false;
     bool frameDirty = true;
+    /// captionRects() as of the last change of the captions: the ids keep
+    /// off them.
+    std::vector<QRect> captionBoxes;
     /// Rendered (renderAhead) and not yet read back into frameImage.
     bool frameSubmitted = false;
     std::uint64_t renders = 0;
@@ -593,7 +596,8 @@ bool SceneView::submitFrame()
     m_d->gl.bindFramebuffer(pixels);
     m_d->neighbours.prepareFrame();
     m_d->renderer->ResetCameraClippingRange();
-    m_d->captions.apply(pixels.width(), pixels.height(), m_d->window->GetDPI(), devicePixelRatioF());
+    const bool captionsMoved =
+        m_d->captions.apply(pixels.width(), pixels.height(), m_d->window->GetDPI(), devicePixelRatioF());
     // VTK caches GL state and Qt changes it behind VTK's back (not least
     // the bound framebuffer, which VTK blits into), so re-read it, and put
     // back whatever was there once VTK is done.
@@ -602,6 +606,8 @@ bool SceneView::submitFrame()
     state->Push();
     m_d->window->Render();
     state->Pop();
+    if (captionsMoved)
+        m_d->captionBoxes = captionRects();
     // The commands go to the rasteriser now, which draws while the caller
     // goes on; reading the frame back waits for it.
     m_d->gl.flush();
@@ -643,28 +649,74 @@ void SceneView::paintEvent(QPaintEvent *event)
     paintLabels(painter);
 }
 
-void SceneView::paintLabels(QPainter &painter) const
+struct SceneView::PlacedLabel {
+    QString text;
+    QFont font;
+    QPointF baseline;
+    QRectF rect;
+    QColor colour;
+    double opacity = 1.0;
+};
+
+std::vector<SceneView::PlacedLabel> SceneView::placedLabels() const
 {
-    painter.setRenderHint(QPainter::TextAntialiasing);
+    std::vector<PlacedLabel> placed;
     QFont font = this->font();
     font.setBold(true);
     std::vector<NeighbourLayer::Label> labels = m_d->swarm.labels();
     for (NeighbourLayer::Label &label : m_d->neighbours.labels())
         labels.push_back(std::move(label));
+    constexpr double kClearPx = 2.0;
     for (const NeighbourLayer::Label &label : labels) {
         const std::optional<QPointF> at = toWidgetPosition(label.at);
         if (!at)
             continue;
-        font.setPixelSize(std::max(1, static_cast<int>(std::lround(label.fontPx))));
-        painter.setFont(font);
-        const QFontMetricsF metrics(font);
-        const QPointF baseline(at->x(), at->y() + (metrics.ascent() - metrics.descent()) / 2.0);
-        const QString text = QString::fromStdString(label.text);
+        PlacedLabel entry;
+        entry.text = QString::fromStdString(label.text);
+        entry.font = font;
+        entry.font.setPixelSize(std::max(1, static_cast<int>(std::lround(label.fontPx))));
+        const QFontMetricsF metrics(entry.font);
+        entry.rect = QRectF(at->x(), at->y() - metrics.height() / 2.0, metrics.horizontalAdvance(entry.text) + 1.0,
+                            metrics.height() + 1.0);
+        // A caption stays readable: an id that would cover one goes just
+        // below it (above, for the bottom captions), beside its marker still.
+        for (std::size_t pass = 0; pass <= m_d->captionBoxes.size(); ++pass) {
+            const auto covered =
+                std::find_if(m_d->captionBoxes.begin(), m_d->captionBoxes.end(), [&](const QRect &box) {
+                    return QRectF(box).adjusted(-kClearPx, -kClearPx, kClearPx, kClearPx).intersects(entry.rect);
+                });
+            if (covered == m_d->captionBoxes.end())
+                break;
+            const bool top = covered->center().y() < height() / 2;
+            entry.rect.moveTop(top ? covered->bottom() + 1.0 + kClearPx
+                                   : covered->top() - kClearPx - entry.rect.height());
+        }
+        entry.baseline = QPointF(entry.rect.left(), entry.rect.top() + metrics.ascent());
+        entry.colour = QColor::fromRgbF(float(label.rgb[0]), float(label.rgb[1]), float(label.rgb[2]));
+        entry.opacity = label.opacity;
+        placed.push_back(std::move(entry));
+    }
+    return placed;
+}
+
+std::vector<QRectF> SceneView::labelRects() const
+{
+    std::vector<QRectF> rects;
+    for (const PlacedLabel &label : placedLabels())
+        rects.push_back(label.rect);
+    return rects;
+}
+
+void SceneView::paintLabels(QPainter &painter) const
+{
+    painter.setRenderHint(QPainter::TextAntialiasing);
+    for (const PlacedLabel &label : placedLabels()) {
+        painter.setFont(label.font);
         painter.setOpacity(label.opacity);
         painter.setPen(Qt::black);
-        painter.drawText(baseline + QPointF(1.0, 1.0), text);
-        painter.setPen(QColor::fromRgbF(float(label.rgb[0]), float(label.rgb[1]), float(label.rgb[2])));
-        painter.drawText(baseline, text);
+        painter.drawText(label.baseline + QPointF(1.0, 1.0), label.text);
+        painter.setPen(label.colour);
+        painter.drawText(label.baseline, label.text);
     }
     painter.setOpacity(1.0);
 }

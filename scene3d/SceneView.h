@@ -108,6 +108,10 @@ public:
     /// Where the captions shown (the frame convention, setCaption's, the
     /// array's, the coverage's) are drawn, in widget coordinates.
     std::vector<QRect> captionRects() const;
+    /// Where the ids of the neighbours (and of the swarm's boards) are
+    /// painted, in widget coordinates: beside their markers, moved off any
+    /// caption they would cover.
+    std::vector<QRectF> labelRects() const;
     /// Whether neighbour (slot, id) is drawn highlighted as the selection.
     bool isNeighbourHighlighted(int slot, int neighbourId) const;
     /// The hover text shown now, empty when no neighbour is under the cursor.
@@ -191,6 +195,8 @@ private:
     /// Where a point of the board frame is drawn, in widget coordinates;
     /// nullopt behind the camera.
     std::optional<QPointF> toWidgetPosition(const Eigen::Vector3d &world) const;
+    struct PlacedLabel;
+    std::vector<PlacedLabel> placedLabels() const;
     void paintLabels(QPainter &painter) const;
     void showContextMenu(const QPoint &globalPosition);
 

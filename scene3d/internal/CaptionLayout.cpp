@@ -85,27 +85,28 @@ void CaptionLayout::add(vtkTextActor *caption, Corner corner)
     m_entries.push_back(entry);
 }
 
-void CaptionLayout::fit(Entry &entry, int maxWidth, int dpi)
+bool CaptionLayout::fit(Entry &entry, int maxWidth, int dpi)
 {
     const char *input = entry.actor->GetInput();
     const std::string text = input ? input : "";
     vtkTextProperty *property = entry.actor->GetTextProperty();
-    const bool newText = text != entry.shown; // the layer gave a new text
+    const bool newText = text != entry.wrapped; // the layer gave a new text
     if (newText)
         entry.original = text;
     if (!newText && entry.wrappedFor == maxWidth && entry.fontSize == property->GetFontSize())
-        return;
-    entry.shown = wrap(property, entry.original, maxWidth, dpi);
+        return false;
+    entry.wrapped = wrap(property, entry.original, maxWidth, dpi);
     entry.wrappedFor = maxWidth;
     entry.fontSize = property->GetFontSize();
-    if (entry.shown != text)
-        entry.actor->SetInput(entry.shown.c_str());
-    const Size size = measure(property, entry.shown, dpi);
+    if (entry.wrapped != text)
+        entry.actor->SetInput(entry.wrapped.c_str());
+    const Size size = measure(property, entry.wrapped, dpi);
     entry.width = size.width;
     entry.height = size.height;
+    return true;
 }
 
-void CaptionLayout::apply(int width, int height, int dpi, double pixelScale)
+bool CaptionLayout::apply(int width, int height, int dpi, double pixelScale)
 {
     const double margin = std::round(kMarginPx * pixelScale);
     const double gap = std::round(kGapPx * pixelScale);
@@ -114,14 +115,25 @@ void CaptionLayout::apply(int width, int height, int dpi, double pixelScale)
     double topLeftWide = 0.0; // its widest caption
     double topRight = 0.0;
     double bottomLeft = 0.0;
+    bool changed = false;
+    const auto place = [&changed](vtkTextActor *actor, double x, double y) {
+        const double *at = actor->GetPosition();
+        if (at[0] != x || at[1] != y) {
+            actor->SetPosition(x, y);
+            changed = true;
+        }
+    };
     for (Entry &entry : m_entries) {
         const char *input = entry.actor->GetInput();
-        if (!entry.actor->GetVisibility() || !input || !*input)
+        const bool shown = entry.actor->GetVisibility() && input && *input;
+        changed = changed || shown != entry.shown;
+        entry.shown = shown;
+        if (!shown)
             continue;
-        fit(entry, maxWidth, dpi);
+        changed = fit(entry, maxWidth, dpi) || changed;
         switch (entry.corner) {
         case Corner::TopLeft:
-            entry.actor->SetPosition(margin, height - margin - topLeft);
+            place(entry.actor, margin, height - margin - topLeft);
             topLeft += entry.height + gap;
             topLeftWide = std::max(topLeftWide, double(entry.width));
             break;
@@ -129,15 +141,16 @@ void CaptionLayout::apply(int width, int height, int dpi, double pixelScale)
             // Beside the top left captions when both fit, else below them.
             if (topRight == 0.0 && topLeftWide > 0.0 && topLeftWide + entry.width + 3.0 * margin > width)
                 topRight = topLeft;
-            entry.actor->SetPosition(width - margin, height - margin - topRight);
+            place(entry.actor, width - margin, height - margin - topRight);
             topRight += entry.height + gap;
             break;
         case Corner::BottomLeft:
-            entry.actor->SetPosition(margin, margin + bottomLeft);
+            place(entry.actor, margin, margin + bottomLeft);
             bottomLeft += entry.height + gap;
             break;
         }
     }
+    return changed;
 }
 
 } // namespace reloki

@@ -22,21 +22,24 @@ public:
     void add(vtkTextActor *caption, Corner corner);
     /// Positions every visible caption for a view of `width` x `height`
     /// device pixels whose text renders at `dpi`; `pixelScale` is the
-    /// device pixel ratio (margins are 96 dpi pixels).
-    void apply(int width, int height, int dpi, double pixelScale);
+    /// device pixel ratio (margins are 96 dpi pixels). Whether any caption
+    /// moved, was wrapped anew, showed or hid since the last call.
+    bool apply(int width, int height, int dpi, double pixelScale);
 
 private:
     struct Entry {
         vtkTextActor *actor = nullptr;
         Corner corner = Corner::TopLeft;
         std::string original; ///< the layer's text
-        std::string shown;    ///< as wrapped
+        std::string wrapped;  ///< as shown
         int wrappedFor = -1;  ///< the width it was wrapped for
         int fontSize = 0;     ///< and the font size
         int width = 0;        ///< its size as shown, device pixels
         int height = 0;
+        bool shown = false; ///< at the last apply
     };
-    void fit(Entry &entry, int maxWidth, int dpi);
+    /// Whether the caption was wrapped anew.
+    bool fit(Entry &entry, int maxWidth, int dpi);
 
     std::vector<Entry> m_entries;
 };

@@ -21,6 +21,7 @@
 #include <QTest>
 #include <QWheelEvent>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <memory>
@@ -109,6 +110,7 @@ private slots:
     void coverageSphereShowsTheMapAroundTheBoard();
     void aMarkerWithACovarianceShowsItsEllipsoid();
     void eachMarkerIsLabelledWithItsIdBesideIt();
+    void anIdKeepsOffTheCaptions();
     void eachNeighboursTrailIsDrawnAndTrailsStayApart();
     void anUnchangedSceneIsRenderedOnce();
     void aFrameRenderedAheadIsPaintedWithoutRenderingAgain();
@@ -464,6 +466,60 @@ void TestSceneView::eachMarkerIsLabelledWithItsIdBesideIt()
                             .arg(differing.height())
                             .arg(centre.x())
                             .arg(centre.y())));
+}
+
+void TestSceneView::anIdKeepsOffTheCaptions()
+{
+    // A marker under the top right caption: its id goes just below the
+    // caption, beside the marker still, and the caption stays readable.
+    view()->setCaption(QStringLiteral("Frame of board 9 (connected) \u2014 3 neighbour(s)"));
+    view()->setTopDownMap(true); // a linear map from the board's plane to the view
+    NeighbourMarker marker;
+    marker.neighbourId = 5;
+    marker.colour = QColor(230, 120, 40);
+    const auto drawnAt = [&](const Eigen::Vector3d &position) {
+        marker.position = position;
+        marker.rangeM = position.norm();
+        view()->setNeighbours({marker});
+        view()->grabFramebuffer();
+        const auto at = view()->neighbourPosition(0, 5);
+        if (!at)
+            qFatal("marker at %f %f not drawn", position.x(), position.y());
+        return *at;
+    };
+    const QPointF origin = drawnAt(Eigen::Vector3d::Zero());
+    const QPointF alongX = drawnAt(Eigen::Vector3d::UnitX()) - origin;
+    const QPointF alongY = drawnAt(Eigen::Vector3d::UnitY()) - origin;
+    const std::vector<QRect> captions = view()->captionRects();
+    const auto caption = std::find_if(captions.begin(), captions.end(), [this](const QRect &box) {
+        return box.right() > view()->width() / 2 && box.top() < view()->height() / 2;
+    });
+    QVERIFY(caption != captions.end());
+
+    // Where the marker must be for its id to start inside the caption.
+    const QPointF target = QPointF(caption->left() + 6.0, caption->center().y()) - origin;
+    const double det = alongX.x() * alongY.y() - alongX.y() * alongY.x();
+    QVERIFY(std::abs(det) > 1e-6);
+    const double x = (target.x() * alongY.y() - target.y() * alongY.x()) / det;
+    const double y = (alongX.x() * target.y() - alongX.y() * target.x()) / det;
+    const QPointF at = drawnAt(Eigen::Vector3d(x, y, 0.0));
+    QVERIFY2(QRectF(*caption).contains(at), "the marker is not under the caption");
+    const QImage frame = view()->grabFramebuffer();
+    keep(frame, QStringLiteral("id-off-caption"));
+
+    const std::vector<QRectF> labels = view()->labelRects();
+    view()->setNeighbours({});
+    view()->setTopDownMap(false);
+    view()->setCaption(QString());
+    QCOMPARE(labels.size(), std::size_t(1));
+    for (const QRect &box : captions)
+        QVERIFY2(
+            !labels.front().intersects(QRectF(box)),
+            qPrintable(
+                QStringLiteral("the id at (%1, %2) covers a caption").arg(labels.front().x()).arg(labels.front().y())));
+    QVERIFY(labels.front().top() >= caption->bottom());
+    QVERIFY(labels.front().top() - at.y() < 40.0); // still beside its marker
+    QCOMPARE(labels.front().left(), at.x());
 }
 
 void TestSceneView::eachNeighboursTrailIsDrawnAndTrailsStayApart()
