@@ -222,6 +222,8 @@ private:
     /// The swarm frame, Boards are upright and the map in a layout
     /// ("scene/swarmReference", "scene/uprightBoards", "scene/topDownMap").
     void saveSwarmSettings(QSettings &settings) const;
+    /// Whether the swarm's layout entries can be restored; before any is.
+    static bool checkSwarmSettings(const QSettings &settings, QString *error);
     void restoreSwarmSettings(const QSettings &settings);
     void updateFrameBoards();
     void updateFrameArray();

@@ -190,6 +190,16 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
             return fail(tr("its trail length is not valid"));
         trail = value;
     }
+    for (const QString &key : {kFilteredTracksKey, kEllipsoidsKey}) {
+        if (!WindowLayout::isSwitchOrAbsent(settings, key))
+            return fail(tr("its %1 is \"%2\", not true or false").arg(key, settings.value(key).toString()));
+    }
+    if (settings.contains(kEstimatorKey) &&
+        !stationMethodFromName(settings.value(kEstimatorKey).toString().toStdString()))
+        return fail(tr("its %1 \"%2\" is not an estimator the station has (exact or paper)")
+                        .arg(kEstimatorKey, settings.value(kEstimatorKey).toString()));
+    if (!checkSwarmSettings(settings, error))
+        return false;
 
     if (!m_layout.restoreWindow(settings, error))
         return false;

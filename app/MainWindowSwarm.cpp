@@ -9,6 +9,7 @@
 #include "SceneSwarm.h"
 #include "SceneView.h"
 #include "SwarmPlacement.h"
+#include "WindowLayout.h"
 
 #include <QAction>
 #include <QComboBox>
@@ -166,6 +167,27 @@ void MainWindow::saveSwarmSettings(QSettings &settings) const
     settings.setValue(kSwarmReferenceKey, m_swarmReference ? int(*m_swarmReference) : 0);
     settings.setValue(kUprightBoardsKey, m_uprightBoards->isChecked());
     settings.setValue(kTopDownMapKey, m_topDownMap->isChecked());
+}
+
+bool MainWindow::checkSwarmSettings(const QSettings &settings, QString *error)
+{
+    const auto fail = [error](const QString &message) {
+        if (error)
+            *error = message;
+        return false;
+    };
+    for (const QString &key : {kUprightBoardsKey, kTopDownMapKey}) {
+        if (!WindowLayout::isSwitchOrAbsent(settings, key))
+            return fail(tr("its %1 is \"%2\", not true or false").arg(key, settings.value(key).toString()));
+    }
+    if (settings.contains(kSwarmReferenceKey)) {
+        bool ok = false;
+        const int reference = settings.value(kSwarmReferenceKey).toInt(&ok);
+        if (!ok || reference < 0 || reference > 0xffff)
+            return fail(tr("its %1 is \"%2\", not a board id (1 to 65535, or 0 for one board's frame)")
+                            .arg(kSwarmReferenceKey, settings.value(kSwarmReferenceKey).toString()));
+    }
+    return true;
 }
 
 void MainWindow::restoreSwarmSettings(const QSettings &settings)

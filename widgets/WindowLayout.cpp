@@ -84,6 +84,18 @@ bool WindowLayout::checkFormat(const QSettings &settings, QString *error) const
     return true;
 }
 
+bool WindowLayout::isSwitchOrAbsent(const QSettings &settings, const QString &key)
+{
+    if (!settings.contains(key))
+        return true;
+    const QVariant value = settings.value(key);
+    if (value.typeId() == QMetaType::Bool)
+        return true;
+    const QString text = value.toString().trimmed().toLower();
+    return text == QLatin1String("true") || text == QLatin1String("false") || text == QLatin1String("1") ||
+           text == QLatin1String("0");
+}
+
 bool WindowLayout::restoreWindow(const QSettings &settings, QString *error)
 {
     const auto fail = [error](const QString &message) {

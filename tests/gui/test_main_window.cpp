@@ -252,6 +252,19 @@ void TestMainWindow::rejectsBadLayoutFiles_data()
                                      << QStringLiteral("panel layout");
     QTest::newRow("bad camera") << QStringLiteral("[layout]\nformat=1\n[scene]\ncamera=@ByteArray(xyz)\n")
                                 << QStringLiteral("camera");
+    // A typo in a switch or an id is named, not read as on or as nothing.
+    QTest::newRow("bad switch") << QStringLiteral("[layout]\nformat=1\n[scene]\nuprightBoards=maybe\n")
+                                << QStringLiteral("scene/uprightBoards is \"maybe\", not true or false");
+    QTest::newRow("bad map switch") << QStringLiteral("[layout]\nformat=1\n[scene]\ntopDownMap=yes please\n")
+                                    << QStringLiteral("scene/topDownMap");
+    QTest::newRow("bad track switch") << QStringLiteral("[layout]\nformat=1\n[scene]\nfilteredTracks=2\n")
+                                      << QStringLiteral("scene/filteredTracks is \"2\"");
+    QTest::newRow("bad reference") << QStringLiteral("[layout]\nformat=1\n[scene]\nswarmReference=abc\n")
+                                   << QStringLiteral("scene/swarmReference is \"abc\", not a board id");
+    QTest::newRow("reference too large") << QStringLiteral("[layout]\nformat=1\n[scene]\nswarmReference=70000\n")
+                                         << QStringLiteral("not a board id");
+    QTest::newRow("unknown estimator") << QStringLiteral("[layout]\nformat=1\n[estimate]\nmethod=fastest\n")
+                                       << QStringLiteral("estimate/method \"fastest\" is not an estimator");
 }
 
 void TestMainWindow::rejectsBadLayoutFiles()
