@@ -1,7 +1,7 @@
 # scene3d: the only place VTK appears. Its folder holds the public, VTK-free
 # headers (SceneView.h, CameraState.h, NeighbourMarker.h, SwarmBoardMarker.h, CoverageCell.h,
 # ImageStats.h); internal/ holds what only scene3d includes: the *Layer files,
-# SceneText, CaptionLayout, OffscreenGlTarget and VtkInputBridge (the layers and the bridge
+# SceneText, CaptionLayout, IdLabels, OffscreenGlTarget and VtkInputBridge (the layers and the bridge
 # include VTK). internal/ is a PRIVATE include directory.
 add_library(reloki_scene3d STATIC
   CameraState.h CameraState.cpp
@@ -19,6 +19,7 @@ add_library(reloki_scene3d STATIC
   internal/CoverageLayer.h internal/CoverageLayer.cpp
   internal/SceneText.h internal/SceneText.cpp
   internal/CaptionLayout.h internal/CaptionLayout.cpp
+  internal/IdLabels.h internal/IdLabels.cpp
 )
 add_library(reloki::scene3d ALIAS reloki_scene3d)
 target_include_directories(reloki_scene3d

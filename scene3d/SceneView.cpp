@@ -6,6 +6,7 @@
 #include "CoverageLayer.h"
 #include "BoardFrameLayer.h"
 #include "CaptionLayout.h"
+#include "IdLabels.h"
 #include "NeighbourLayer.h"
 #include "OffscreenGlTarget.h"
 #include "SwarmLayer.h"
@@ -73,6 +74,8 @@ struct SceneView::Private {
 
     void applyCamera(const CameraState &state);
     double aspect() const;
+    /// The ids painted over the frame, where they go.
+    std::vector<IdLabel> placedIds() const;
 
     SceneView *view;
     // Declared first so they go last, after every VTK object that may
@@ -633,7 +636,7 @@ QImage SceneView::grabFramebuffer()
         return {};
     QImage composed = m_d->frameImage.copy();
     QPainter painter(&composed);
-    paintLabels(painter);
+    paintIdLabels(painter, m_d->placedIds());
     return composed;
 }
 
@@ -646,79 +649,25 @@ void SceneView::paintEvent(QPaintEvent *event)
         return;
     }
     painter.drawImage(QRectF(rect()), m_d->frameImage);
-    paintLabels(painter);
+    paintIdLabels(painter, m_d->placedIds());
 }
 
-struct SceneView::PlacedLabel {
-    QString text;
-    QFont font;
-    QPointF baseline;
-    QRectF rect;
-    QColor colour;
-    double opacity = 1.0;
-};
-
-std::vector<SceneView::PlacedLabel> SceneView::placedLabels() const
+std::vector<IdLabel> SceneView::Private::placedIds() const
 {
-    std::vector<PlacedLabel> placed;
-    QFont font = this->font();
-    font.setBold(true);
-    std::vector<NeighbourLayer::Label> labels = m_d->swarm.labels();
-    for (NeighbourLayer::Label &label : m_d->neighbours.labels())
+    std::vector<NeighbourLayer::Label> labels = swarm.labels();
+    for (NeighbourLayer::Label &label : neighbours.labels())
         labels.push_back(std::move(label));
-    constexpr double kClearPx = 2.0;
-    for (const NeighbourLayer::Label &label : labels) {
-        const std::optional<QPointF> at = toWidgetPosition(label.at);
-        if (!at)
-            continue;
-        PlacedLabel entry;
-        entry.text = QString::fromStdString(label.text);
-        entry.font = font;
-        entry.font.setPixelSize(std::max(1, static_cast<int>(std::lround(label.fontPx))));
-        const QFontMetricsF metrics(entry.font);
-        entry.rect = QRectF(at->x(), at->y() - metrics.height() / 2.0, metrics.horizontalAdvance(entry.text) + 1.0,
-                            metrics.height() + 1.0);
-        // A caption stays readable: an id that would cover one goes just
-        // below it (above, for the bottom captions), beside its marker still.
-        for (std::size_t pass = 0; pass <= m_d->captionBoxes.size(); ++pass) {
-            const auto covered =
-                std::find_if(m_d->captionBoxes.begin(), m_d->captionBoxes.end(), [&](const QRect &box) {
-                    return QRectF(box).adjusted(-kClearPx, -kClearPx, kClearPx, kClearPx).intersects(entry.rect);
-                });
-            if (covered == m_d->captionBoxes.end())
-                break;
-            const bool top = covered->center().y() < height() / 2;
-            entry.rect.moveTop(top ? covered->bottom() + 1.0 + kClearPx
-                                   : covered->top() - kClearPx - entry.rect.height());
-        }
-        entry.baseline = QPointF(entry.rect.left(), entry.rect.top() + metrics.ascent());
-        entry.colour = QColor::fromRgbF(float(label.rgb[0]), float(label.rgb[1]), float(label.rgb[2]));
-        entry.opacity = label.opacity;
-        placed.push_back(std::move(entry));
-    }
-    return placed;
+    return placeIdLabels(
+        labels, [this](const Eigen::Vector3d &at) { return view->toWidgetPosition(at); }, view->font(), captionBoxes,
+        view->height());
 }
 
 std::vector<QRectF> SceneView::labelRects() const
 {
     std::vector<QRectF> rects;
-    for (const PlacedLabel &label : placedLabels())
+    for (const IdLabel &label : m_d->placedIds())
         rects.push_back(label.rect);
     return rects;
-}
-
-void SceneView::paintLabels(QPainter &painter) const
-{
-    painter.setRenderHint(QPainter::TextAntialiasing);
-    for (const PlacedLabel &label : placedLabels()) {
-        painter.setFont(label.font);
-        painter.setOpacity(label.opacity);
-        painter.setPen(Qt::black);
-        painter.drawText(label.baseline + QPointF(1.0, 1.0), label.text);
-        painter.setPen(label.colour);
-        painter.drawText(label.baseline, label.text);
-    }
-    painter.setOpacity(1.0);
 }
 
 void SceneView::syncSize()

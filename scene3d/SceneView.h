@@ -195,9 +195,6 @@ private:
     /// Where a point of the board frame is drawn, in widget coordinates;
     /// nullopt behind the camera.
     std::optional<QPointF> toWidgetPosition(const Eigen::Vector3d &world) const;
-    struct PlacedLabel;
-    std::vector<PlacedLabel> placedLabels() const;
-    void paintLabels(QPainter &painter) const;
     void showContextMenu(const QPoint &globalPosition);
 
     std::unique_ptr<Private> m_d;
