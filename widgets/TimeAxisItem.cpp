@@ -30,7 +30,6 @@ TimeAxisItem::TimeAxisItem(QChart *chart, QValueAxis *axis, const QString &unit)
     // With the grid: under the series, the traces and the value cursor.
     setZValue(2);
     setAcceptedMouseButtons(Qt::NoButton);
-    m_axis->setTickType(QValueAxis::TicksDynamic);
     m_axis->setVisible(false);
     connect(m_axis, &QValueAxis::rangeChanged, this, &TimeAxisItem::rangeChanged);
     connect(m_axis, &QValueAxis::labelsFontChanged, this, &TimeAxisItem::fontChanged);
