@@ -191,8 +191,8 @@ bool MainWindow::restoreLayout(const QSettings &settings, QString *error)
         trail = value;
     }
     for (const QString &key : {kFilteredTracksKey, kEllipsoidsKey}) {
-        if (!WindowLayout::isSwitchOrAbsent(settings, key))
-            return fail(tr("its %1 is \"%2\", not true or false").arg(key, settings.value(key).toString()));
+        if (const QString problem = WindowLayout::switchProblem(settings, key); !problem.isEmpty())
+            return fail(problem);
     }
     if (settings.contains(kEstimatorKey) &&
         !stationMethodFromName(settings.value(kEstimatorKey).toString().toStdString()))

@@ -177,8 +177,8 @@ bool MainWindow::checkSwarmSettings(const QSettings &settings, QString *error)
         return false;
     };
     for (const QString &key : {kUprightBoardsKey, kTopDownMapKey}) {
-        if (!WindowLayout::isSwitchOrAbsent(settings, key))
-            return fail(tr("its %1 is \"%2\", not true or false").arg(key, settings.value(key).toString()));
+        if (const QString problem = WindowLayout::switchProblem(settings, key); !problem.isEmpty())
+            return fail(problem);
     }
     if (settings.contains(kSwarmReferenceKey)) {
         bool ok = false;

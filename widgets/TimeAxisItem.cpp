@@ -100,13 +100,13 @@ std::vector<TimeAxisItem::Tick> TimeAxisItem::ticks() const
     m_labels.erase(m_labels.upper_bound(last + 2), m_labels.end());
     const QByteArray format = m_scale.format.toUtf8();
     for (long long index = first; index <= last; ++index) {
+        const double value = static_cast<double>(index) * step;
         auto [it, added] = m_labels.try_emplace(index);
         if (added) {
-            it->second.setText(QString::asprintf(format.constData(), static_cast<double>(index) * step));
+            it->second.setText(QString::asprintf(format.constData(), value));
             it->second.setTextFormat(Qt::PlainText);
             it->second.prepare(QTransform(), m_axis->labelsFont());
         }
-        const double value = static_cast<double>(index) * step;
         ticks.push_back({m_plot.left() + (value - min) / span * m_plot.width(), &it->second});
     }
     return ticks;

@@ -84,16 +84,18 @@ bool WindowLayout::checkFormat(const QSettings &settings, QString *error) const
     return true;
 }
 
-bool WindowLayout::isSwitchOrAbsent(const QSettings &settings, const QString &key)
+QString WindowLayout::switchProblem(const QSettings &settings, const QString &key)
 {
     if (!settings.contains(key))
-        return true;
+        return {};
     const QVariant value = settings.value(key);
     if (value.typeId() == QMetaType::Bool)
-        return true;
+        return {};
     const QString text = value.toString().trimmed().toLower();
-    return text == QLatin1String("true") || text == QLatin1String("false") || text == QLatin1String("1") ||
-           text == QLatin1String("0");
+    if (text == QLatin1String("true") || text == QLatin1String("false") || text == QLatin1String("1") ||
+        text == QLatin1String("0"))
+        return {};
+    return tr("its %1 is \"%2\", not true or false").arg(key, value.toString());
 }
 
 bool WindowLayout::restoreWindow(const QSettings &settings, QString *error)

@@ -43,9 +43,10 @@ public:
 
     /// Whether `settings` could be read and hold a layout of this format.
     bool checkFormat(const QSettings &settings, QString *error) const;
-    /// Whether `key` is absent or a switch as a layout writes one (true or
-    /// false, 1 or 0): anything else is a mistake, not "on".
-    static bool isSwitchOrAbsent(const QSettings &settings, const QString &key);
+    /// Why `key` is not a switch as a layout writes one (true or false, 1
+    /// or 0): anything else is a mistake, not "on". Empty when it is one or
+    /// is absent.
+    static QString switchProblem(const QSettings &settings, const QString &key);
     /// The dock state, then the geometry (kept within the screen); on
     /// failure the window is as it was.
     bool restoreWindow(const QSettings &settings, QString *error);
