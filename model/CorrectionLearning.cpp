@@ -23,18 +23,59 @@ double correction::concentrationOfSpread(double spreadRad)
     return 1.0 / (r * r * r - 4.0 * r * r + 3.0 * r);
 }
 
-double correction::logVonMisesNormaliser(double kappa)
-{
-    if (kappa > 30.0) // I0's asymptotic form, well within 1e-4 here
-        return std::log(2.0 * kPi) - 0.5 * std::log(2.0 * kPi * kappa) + std::log1p(1.0 / (8.0 * kappa));
-    double term = 1.0;
-    double sum = 1.0;
-    const double quarter = 0.25 * kappa * kappa;
-    for (int k = 1; k < 80 && term > 1e-17 * sum; ++k) {
-        term *= quarter / (static_cast<double>(k) * k);
-        sum += term;
+namespace {
+
+// I0(kappa) = sum_k q^k / (k!)^2 with q = kappa^2 / 4; these are the
+// 1 / (k!)^2. 48 terms reach 1e-17 of the sum for kappa up to 30.
+constexpr std::size_t kI0SeriesTerms = 48;
+constexpr std::array<double, kI0SeriesTerms> kI0SeriesCoefficients = [] {
+    std::array<double, kI0SeriesTerms> coefficients{};
+    double factorial = 1.0;
+    for (std::size_t k = 0; k < kI0SeriesTerms; ++k) {
+        factorial *= k > 0 ? static_cast<double>(k) : 1.0;
+        coefficients[k] = 1.0 / (factorial * factorial);
     }
-    return std::log(2.0 * kPi * sum) - kappa;
+    return coefficients;
+}();
+
+// Above this I0's asymptotic form is well within 1e-4.
+constexpr double kI0SeriesLimit = 30.0;
+
+} // namespace
+
+double correction::summedLogVonMisesNormalisers(const std::array<double, kPairCount> &kappa)
+{
+    // Per pair, 2 pi I0(kappa) e^-kappa's value, or 2 pi I0(kappa) and its
+    // kappa taken off after the log: one log of the product, where the
+    // likelihood took one per pair.
+    std::array<double, kPairCount> quarter{};
+    double largestInSeries = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        const bool series = kappa[pair] <= kI0SeriesLimit;
+        quarter[pair] = series ? 0.25 * kappa[pair] * kappa[pair] : 0.0;
+        largestInSeries = std::max(largestInSeries, series ? kappa[pair] : 0.0);
+    }
+    // As many terms as the largest concentration needs (the series of a
+    // smaller one has converged by then): Horner's rule, the six pairs in
+    // step so that their chains run side by side.
+    const std::size_t terms = std::min(kI0SeriesTerms, 15 + static_cast<std::size_t>(1.1 * largestInSeries));
+    std::array<double, kPairCount> sum{};
+    sum.fill(kI0SeriesCoefficients[terms - 1]);
+    for (std::size_t k = terms - 1; k-- > 0;) {
+        for (std::size_t pair = 0; pair < kPairCount; ++pair)
+            sum[pair] = sum[pair] * quarter[pair] + kI0SeriesCoefficients[k];
+    }
+    double product = 1.0;
+    double kappaInSeries = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        if (kappa[pair] <= kI0SeriesLimit) {
+            product *= 2.0 * kPi * sum[pair];
+            kappaInSeries += kappa[pair];
+        } else {
+            product *= std::sqrt(2.0 * kPi / kappa[pair]) * (1.0 + 1.0 / (8.0 * kappa[pair]));
+        }
+    }
+    return std::log(product) - kappaInSeries;
 }
 
 double correction::gapFloor(double sdDb) { return std::log(std::max(sdDb, kMinGapSdDb)); }
@@ -43,7 +84,7 @@ using correction::concentrationOfSpread;
 using correction::gapFloor;
 using correction::kMinGapSdDb;
 using correction::kMinSpreadRad;
-using correction::logVonMisesNormaliser;
+using correction::summedLogVonMisesNormalisers;
 
 namespace {
 
@@ -127,23 +168,6 @@ std::array<double, kPairCount> CorrectionTable::rawDifferences(const std::array<
     return raw;
 }
 
-double CorrectionTable::nodeNegativeLogLikelihood(const NodeTerms &node,
-                                                  const std::array<double, kPairCount> &measuredRe,
-                                                  const std::array<double, kPairCount> &measuredIm,
-                                                  std::optional<double> gapDb) const
-{
-    // The real part of measured * conj(predicted), written out.
-    double phase = node.logNormaliser;
-    for (std::size_t pair = 0; pair < kPairCount; ++pair)
-        phase += node.concentration[pair] *
-                 (1.0 - (measuredRe[pair] * node.predictedRe[pair] + measuredIm[pair] * node.predictedIm[pair]));
-    if (!gapDb || !node.hasGap)
-        return 0.5 * phase;
-    // gapTerm, with the node's log of its deviation made once.
-    const double z = (*gapDb - node.gapMeanDb) / node.gapSdDb;
-    return 0.5 * phase + (0.5 * z * z + node.gapFloor);
-}
-
 double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaCount> &phases,
                                               std::optional<double> gapDb, const Eigen::Vector3d &unit) const
 {
@@ -155,12 +179,14 @@ double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaC
                                               const Description &here) const
 {
     const std::array<double, kPairCount> raw = rawDifferences(phases);
+    std::array<double, kPairCount> kappa{};
     double phase = 0.0;
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        const double kappa = concentrationOfSpread(here.spreadRad[pair]);
+        kappa[pair] = concentrationOfSpread(here.spreadRad[pair]);
         const double residual = raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - here.errorRad[pair];
-        phase += kappa * (1.0 - std::cos(residual)) + logVonMisesNormaliser(kappa);
+        phase += kappa[pair] * (1.0 - std::cos(residual));
     }
+    phase += summedLogVonMisesNormalisers(kappa);
     const bool gap = gapDb && std::isfinite(*gapDb) && here.hasGap;
     return 0.5 * phase + (gap ? gapTerm(*gapDb, here.gapMeanDb, here.gapSdDb) : 0.0);
 }
@@ -184,20 +210,44 @@ std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::arra
         measuredRe[pair] = std::cos(raw[pair]);
         measuredIm[pair] = std::sin(raw[pair]);
     }
-    if (gapDb && !std::isfinite(*gapDb))
-        gapDb.reset();
+    const bool gap = gapDb && std::isfinite(*gapDb);
+    const NodeTerms &nodes = m_nodeTerms;
     // Row-major over the nodes, as they are stored: a pole row's columns
-    // after the first hold no cell and are never used.
+    // after the first hold no cell and are never used. Each node's cost is
+    // computed in the order a single node's would be, so the block does
+    // not change the result.
+    constexpr std::size_t kBlock = 64;
+    std::array<double, kBlock> cost{};
     std::optional<std::size_t> best;
     double bestCost = 0.0;
-    for (std::size_t at = 0; at < m_nodeTerms.size(); ++at) {
-        const NodeTerms &node = m_nodeTerms[at];
-        if (!node.used)
-            continue;
-        const double cost = nodeNegativeLogLikelihood(node, measuredRe, measuredIm, gapDb);
-        if (!best || cost < bestCost) {
-            bestCost = cost;
-            best = at;
+    const std::size_t nodeCount = nodes.used.size();
+    for (std::size_t start = 0; start < nodeCount; start += kBlock) {
+        const std::size_t count = std::min(kBlock, nodeCount - start);
+        for (std::size_t i = 0; i < count; ++i) {
+            // The real part of measured * conj(predicted), written out.
+            double phase = nodes.logNormaliser[start + i];
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                phase += nodes.concentration[pair][start + i] *
+                         (1.0 - (measuredRe[pair] * nodes.predictedRe[pair][start + i] +
+                                 measuredIm[pair] * nodes.predictedIm[pair][start + i]));
+            cost[i] = phase;
+        }
+        if (gap) {
+            // gapTerm, with the node's log of its deviation made once; a
+            // node without a gap weighs it 0.
+            for (std::size_t i = 0; i < count; ++i) {
+                const double z = (*gapDb - nodes.gapMeanDb[start + i]) / nodes.gapSdDb[start + i];
+                cost[i] = 0.5 * cost[i] + nodes.gapWeight[start + i] * (0.5 * z * z + nodes.gapFloor[start + i]);
+            }
+        } else {
+            for (std::size_t i = 0; i < count; ++i)
+                cost[i] *= 0.5;
+        }
+        for (std::size_t i = 0; i < count; ++i) {
+            if (nodes.used[start + i] != 0 && (!best || cost[i] < bestCost)) {
+                bestCost = cost[i];
+                best = start + i;
+            }
         }
     }
     if (!best)

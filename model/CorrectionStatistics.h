@@ -5,6 +5,9 @@
 // concentration, and that density's normaliser.
 
 #include "Angles.h"
+#include "AntennaPairs.h"
+
+#include <array>
 
 namespace reloki::correction {
 
@@ -17,9 +20,11 @@ inline constexpr double kMinSpreadRad = degToRad(1.0);
 /// approximation of the inverse of I1/I0).
 double concentrationOfSpread(double spreadRad);
 
-/// log(2 pi I0(kappa)) - kappa: what the von Mises density's normaliser
-/// adds to kappa (1 - cos r) in its negative log.
-double logVonMisesNormaliser(double kappa);
+/// log(2 pi I0(kappa)) - kappa summed over the pairs: what the von Mises
+/// densities' normalisers add to kappa (1 - cos r) in a negative log.
+/// Summed in one go because the likelihood only needs the sum: the six
+/// series run side by side and one log is taken of their product.
+double summedLogVonMisesNormalisers(const std::array<double, kPairCount> &kappa);
 
 /// Below this a gap's standard deviation is taken as this: a DW1000's
 /// power estimates are not better than about half a dB.

@@ -18,7 +18,7 @@ namespace reloki {
 
 using correction::concentrationOfSpread;
 using correction::kMinSpreadRad;
-using correction::logVonMisesNormaliser;
+using correction::summedLogVonMisesNormalisers;
 
 namespace {
 
@@ -80,7 +80,7 @@ Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, d
     table.m_columns = static_cast<int>(std::lround(360.0 / stepDeg));
     table.m_cells.assign(static_cast<std::size_t>(table.m_rows) * static_cast<std::size_t>(table.m_columns),
                          CorrectionCell{});
-    table.m_nodeTerms.assign(table.m_cells.size(), NodeTerms{});
+    table.m_nodeTerms.resize(table.m_cells.size());
     table.m_errorPhasor.assign(table.m_cells.size(), {});
     table.m_wavenumber = 2.0 * kPi * target.frequencyHz / Carrier::kSpeedOfLight;
     for (std::size_t pair = 0; pair < kPairCount; ++pair)
@@ -110,21 +110,34 @@ void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
     const auto at = nodeIndex(row, column);
     m_cells[at] = cell;
     const Eigen::Vector3d u = nodeDirection(row, column);
-    NodeTerms &terms = m_nodeTerms[at];
-    terms.used = cell.readings >= m_minReadings;
-    terms.hasGap = cell.gapReadings >= m_minReadings;
-    terms.gapMeanDb = cell.gapMeanDb;
-    terms.gapSdDb = std::max(cell.gapSdDb, correction::kMinGapSdDb);
-    terms.gapFloor = correction::gapFloor(cell.gapSdDb);
-    terms.logNormaliser = 0.0;
+    NodeTerms &terms = m_nodeTerms;
+    terms.used[at] = cell.readings >= m_minReadings ? 1 : 0;
+    terms.gapWeight[at] = cell.gapReadings >= m_minReadings ? 1.0 : 0.0;
+    terms.gapMeanDb[at] = cell.gapMeanDb;
+    terms.gapSdDb[at] = std::max(cell.gapSdDb, correction::kMinGapSdDb);
+    terms.gapFloor[at] = correction::gapFloor(cell.gapSdDb);
+    std::array<double, kPairCount> concentration{};
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const std::complex<double> predicted =
             std::polar(1.0, m_wavenumber * m_baselines[pair].dot(u) + cell.errorRad[pair]);
-        terms.predictedRe[pair] = predicted.real();
-        terms.predictedIm[pair] = predicted.imag();
-        terms.concentration[pair] = concentrationOfSpread(std::max(cell.spreadRad[pair], kMinSpreadRad));
-        terms.logNormaliser += logVonMisesNormaliser(terms.concentration[pair]);
+        terms.predictedRe[pair][at] = predicted.real();
+        terms.predictedIm[pair][at] = predicted.imag();
+        concentration[pair] = concentrationOfSpread(std::max(cell.spreadRad[pair], kMinSpreadRad));
+        terms.concentration[pair][at] = concentration[pair];
         m_errorPhasor[at][pair] = std::polar(1.0, cell.errorRad[pair]);
+    }
+    terms.logNormaliser[at] = summedLogVonMisesNormalisers(concentration);
+}
+
+void CorrectionTable::NodeTerms::resize(std::size_t nodes)
+{
+    for (std::vector<double> *column : {&gapWeight, &gapMeanDb, &gapSdDb, &gapFloor, &logNormaliser})
+        column->assign(nodes, 0.0);
+    used.assign(nodes, 0);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+        predictedRe[pair].assign(nodes, 0.0);
+        predictedIm[pair].assign(nodes, 0.0);
+        concentration[pair].assign(nodes, 0.0);
     }
 }
 
@@ -175,7 +188,7 @@ int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
     double weights = 0.0;
     auto add = [&](int row, int column, double weight) {
         const auto at = nodeIndex(row, column);
-        if (weight <= 0.0 || !m_nodeTerms[at].used)
+        if (weight <= 0.0 || m_nodeTerms.used[at] == 0)
             return;
         weights += weight;
         corners[static_cast<std::size_t>(count++)] = {at, weight};

@@ -181,24 +181,24 @@ private:
     /// (bilinear weights; nodes below minReadings dropped, the rest
     /// renormalised). Returns how many were used.
     int cornersAt(const Eigen::Vector3d &unit, std::array<std::pair<std::size_t, double>, 4> &corners) const;
-    /// What a reading's likelihood at a node needs, kept together so the
-    /// search of every node (bestMatchingNode) reads one short record each.
+    /// What a reading's likelihood at each node needs, one array per term
+    /// over the nodes (indexed as m_cells): the search of every node
+    /// (bestMatchingNode) runs down them a block at a time, so that the
+    /// compiler takes several nodes per instruction.
     struct NodeTerms {
-        bool used = false; ///< the cell has minReadings readings
-        bool hasGap = false;
-        double gapMeanDb = 0.0;
-        double gapSdDb = 0.0;       ///< at least correction::kMinGapSdDb
-        double gapFloor = 0.0;      ///< its log: the least the gap's term adds
-        double logNormaliser = 0.0; ///< the pairs' von Mises normalising terms, summed
+        std::vector<unsigned char> used; ///< the cell has minReadings readings
+        std::vector<double> gapWeight;   ///< 1 where the cell has a gap, else 0
+        std::vector<double> gapMeanDb;
+        std::vector<double> gapSdDb;       ///< at least correction::kMinGapSdDb
+        std::vector<double> gapFloor;      ///< its log: the least the gap's term adds
+        std::vector<double> logNormaliser; ///< the pairs' von Mises normalising terms, summed
         /// k b_no . u + error_no, as a unit phasor (what a reading there is
         /// expected to measure), per pair.
-        std::array<double, kPairCount> predictedRe{};
-        std::array<double, kPairCount> predictedIm{};
-        std::array<double, kPairCount> concentration{}; ///< of the cell's spread, per pair
+        std::array<std::vector<double>, kPairCount> predictedRe;
+        std::array<std::vector<double>, kPairCount> predictedIm;
+        std::array<std::vector<double>, kPairCount> concentration; ///< of the cell's spread, per pair
+        void resize(std::size_t nodes);
     };
-    double nodeNegativeLogLikelihood(const NodeTerms &node, const std::array<double, kPairCount> &measuredRe,
-                                     const std::array<double, kPairCount> &measuredIm,
-                                     std::optional<double> firstPathGapDb) const;
     /// The node nearest a unit direction (rounded to the grid), whether used or not.
     std::size_t nearestNode(const Eigen::Vector3d &unit) const;
 
@@ -213,7 +213,7 @@ private:
     int m_rows = 0;
     int m_columns = 0;
     std::vector<CorrectionCell> m_cells; ///< row-major; a pole's cell is its column 0
-    std::vector<NodeTerms> m_nodeTerms;  ///< beside m_cells
+    NodeTerms m_nodeTerms;
     /// Each node's error per pair as a unit phasor: the interpolation
     /// weighs these, so a look-up takes no sine or cosine.
     std::vector<std::array<std::complex<double>, kPairCount>> m_errorPhasor;

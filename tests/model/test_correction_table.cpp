@@ -2,6 +2,7 @@
 #include "ArrayGeometry.h"
 #include "BearingEstimator.h"
 #include "Carrier.h"
+#include "CorrectionStatistics.h"
 #include "CorrectionTable.h"
 #include "Direction.h"
 
@@ -281,6 +282,83 @@ TEST(CorrectionTable, TheFirstPathGapTellsApartDirectionsWhosePhasesLookAlike)
     EXPECT_LT(radToDeg(greatCircleAngle(corrected(std::nullopt), above)), 1.0);
     EXPECT_LT(table.negativeLogLikelihood(phases, 8.0, below), table.negativeLogLikelihood(phases, 8.0, above));
     EXPECT_GT(table.negativeLogLikelihood(phases, 2.0, below), table.negativeLogLikelihood(phases, 2.0, above));
+}
+
+TEST(CorrectionTable, TheVonMisesNormalisersAreThoseOfI0)
+{
+    // log(2 pi I0(kappa)) - kappa per pair, summed: the series up to a
+    // concentration of 30, I0's asymptotic form (within 1e-4) above.
+    auto reference = [](double kappa) { return std::log(2.0 * kPi * std::cyl_bessel_i(0.0, kappa)) - kappa; };
+    const std::vector<std::array<double, kPairCount>> cases = {
+        {0.0, 1e-3, 0.5, 1.0, 2.0, 3.0},          {5.0, 8.0, 10.0, 12.5, 15.0, 18.0},
+        {20.0, 22.0, 25.0, 27.5, 29.0, 30.0},     {0.1, 30.0, 2.0, 29.9, 7.0, 0.0},
+        {30.5, 40.0, 100.0, 250.0, 500.0, 650.0}, {1.0, 650.0, 29.0, 31.0, 0.2, 200.0}};
+    for (const std::array<double, kPairCount> &kappa : cases) {
+        double expected = 0.0;
+        double tolerance = 0.0;
+        for (const double k : kappa) {
+            expected += reference(k);
+            tolerance += k <= 30.0 ? 1e-12 * std::max(1.0, std::abs(reference(k))) : 1e-4;
+        }
+        EXPECT_NEAR(correction::summedLogVonMisesNormalisers(kappa), expected, tolerance)
+            << "kappa " << kappa[0] << " " << kappa[1] << " " << kappa[2] << " " << kappa[3] << " " << kappa[4] << " "
+            << kappa[5];
+    }
+}
+
+TEST(CorrectionTable, TheBestMatchingNodeIsTheUsedNodeOfLeastCost)
+{
+    // Every used node's description against every other's: what the node
+    // search finds, a block of nodes at a time, is what scoring each node
+    // by itself finds. Some nodes unused; the gap in every node or none
+    // (a node's description near one without a gap would borrow its
+    // neighbour's).
+    const ArrayGeometry geometry = rta();
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> error(-1.0, 1.0);
+    std::uniform_real_distribution<double> spread(degToRad(1.0), degToRad(60.0));
+    std::uniform_real_distribution<double> gap(1.0, 9.0);
+    std::uniform_real_distribution<double> phase(-kPi, kPi);
+    for (const bool gaps : {true, false}) {
+        CorrectionTable table = *CorrectionTable::empty(CorrectionTarget::of(geometry));
+        std::vector<Eigen::Vector3d> usedDirections;
+        for (int row = 0; row < table.rows(); ++row) {
+            for (int column = 0; column < (table.isPole(row) ? 1 : table.columns()); ++column) {
+                CorrectionCell cell;
+                cell.readings = (row * table.columns() + column) % 7 == 3 ? 2 : 20;
+                cell.gapReadings = gaps ? 20 : 0;
+                for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+                    cell.errorRad[pair] = error(rng);
+                    cell.spreadRad[pair] = spread(rng);
+                }
+                cell.gapMeanDb = gap(rng);
+                cell.gapSdDb = 0.2 + 0.3 * error(rng) * error(rng);
+                table.setCell(row, column, cell);
+                if (cell.readings >= table.minReadings())
+                    usedDirections.push_back(
+                        directionFromAzEl(degToRad(table.isPole(row) ? 0.0 : table.azimuthDeg(column)),
+                                          degToRad(table.elevationDeg(row))));
+            }
+        }
+        ASSERT_GT(usedDirections.size(), 200u) << "more nodes than one block of the search";
+        for (int reading = 0; reading < 200; ++reading) {
+            const std::array<double, kAntennaCount> phases = {phase(rng), phase(rng), phase(rng), phase(rng)};
+            const std::optional<double> gapDb = reading % 3 == 0 ? std::nullopt : std::optional<double>(gap(rng));
+            const Eigen::Vector3d *cheapest = nullptr;
+            double cheapestCost = 0.0;
+            for (const Eigen::Vector3d &u : usedDirections) {
+                const double cost = table.negativeLogLikelihood(phases, gapDb, u);
+                if (!cheapest || cost < cheapestCost) {
+                    cheapest = &u;
+                    cheapestCost = cost;
+                }
+            }
+            const std::optional<Eigen::Vector3d> found = table.bestMatchingNode(phases, gapDb);
+            ASSERT_TRUE(found);
+            EXPECT_LT(radToDeg(greatCircleAngle(*found, *cheapest)), 1e-6)
+                << "reading " << reading << (gaps ? ", gaps" : ", no gaps");
+        }
+    }
 }
 
 TEST(CorrectionTable, TheFirstPathGapOfAReadingIsTheMeanOverItsAntennas)
