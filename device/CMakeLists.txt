@@ -34,6 +34,7 @@ add_library(reloki_device STATIC
   internal/RecorderSchema.h internal/RecorderSchema.cpp
   internal/RowBatch.h internal/RowBatch.cpp
   internal/SqliteErrors.h internal/SqliteErrors.cpp
+  internal/SweepEstimateBatch.h internal/SweepEstimateBatch.cpp
   ReplayLink.h ReplayLink.cpp
   ReplayMarkers.h ReplayMarkers.cpp
   RunLimit.h
@@ -56,7 +57,8 @@ add_library(reloki_device STATIC
 )
 add_library(reloki::device ALIAS reloki_device)
 # internal/: what only device/ includes: the serial port's worker thread,
-# and the recorder thread's worker with its parts.
+# the recorder thread's worker with its parts, and the pool a sweep's
+# estimates run on.
 target_include_directories(reloki_device
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/internal)

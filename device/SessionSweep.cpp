@@ -6,8 +6,12 @@
 #include "Frame.h"
 #include "SessionReaderCsv.h"
 #include "SessionSchema.h"
+#include "SweepEstimateBatch.h"
+
+#include <QScopeGuard>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -288,13 +292,64 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
             it->second.setCorrection(correction);
         return &it->second;
     };
+    // The reports of a chunk are estimated on every core while the next
+    // chunks are read and the ones before are visited: two chunks queued
+    // behind the one being filled, so the pool always has the next at
+    // hand. A board_info or parameter value waits for every estimate
+    // before it changes its board's estimator.
+    SweepTaskPool pool;
+    std::array<SweepEstimateBatch, 3> batches;
+    std::size_t oldest = 0;  // the first of the started batches
+    std::size_t started = 0; // batches started, not yet visited
+    auto filling = [&]() -> SweepEstimateBatch & { return batches[(oldest + started) % batches.size()]; };
+    // Waits for the oldest started batch and visits its samples.
+    auto visitOldest = [&] {
+        SweepEstimateBatch &batch = batches[oldest];
+        batch.finish();
+        oldest = (oldest + 1) % batches.size();
+        --started;
+        for (std::size_t i = 0; i < batch.reports().size(); ++i) {
+            const SweepEstimateBatch::Report &report = batch.reports()[i];
+            SweepSample reading;
+            reading.settings = &report.estimator->settings();
+            reading.cellPosition = report.cell;
+            reading.cell = &cells.cells()[report.cell];
+            reading.sample = batch.samples()[i];
+            if (!visit(reading))
+                return false;
+        }
+        batch.clear();
+        return true;
+    };
+    auto startFilling = [&] {
+        filling().start(pool);
+        ++started;
+        return started < batches.size() || visitOldest();
+    };
+    // Every report so far estimated and visited.
+    auto drain = [&] {
+        if (!filling().empty() && !startFilling())
+            return false;
+        while (started > 0) {
+            if (!visitOldest())
+                return false;
+        }
+        return true;
+    };
+    // Whatever ends the walk, no estimate is still running into a batch.
+    auto finishAll = qScopeGuard([&] {
+        for (SweepEstimateBatch &batch : batches)
+            batch.finish();
+    });
     FramePosition after = FramePosition::before(std::numeric_limits<qint64>::min());
+    Result<std::vector<SessionFrame>> chunk = reader.readFrames(after, 2048);
     for (;;) {
-        Result<std::vector<SessionFrame>> chunk = reader.readFrames(after, 2048);
         if (!chunk)
             return Error{chunk.error()};
-        if (chunk->empty())
+        if (chunk->empty()) {
+            drain();
             return std::nullopt;
+        }
         after = chunk->back().position();
         for (const SessionFrame &frame : *chunk) {
             const std::optional<proto::Message> message = recordedMessage(frame);
@@ -303,27 +358,32 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
             Result<BoardEstimator *> estimator = estimatorOf(frame.slot);
             if (!estimator)
                 return Error{estimator.error()};
-            if (const auto *info = std::get_if<proto::BoardInfo>(&*message)) {
-                (*estimator)->setBoardInfo(*info);
-            } else if (const auto *value = std::get_if<proto::ParamValue>(&*message)) {
-                (*estimator)->setParameter(value->name, value->value);
-            } else if (const auto *rpp = std::get_if<proto::RppReport>(&*message)) {
-                const std::optional<std::size_t> cell = cells.cellOf(frame.slot, frame.position(), rpp->sourceId);
-                if (!cell)
+            const auto *rpp = std::get_if<proto::RppReport>(&*message);
+            if (!rpp) {
+                const auto *info = std::get_if<proto::BoardInfo>(&*message);
+                const auto *value = std::get_if<proto::ParamValue>(&*message);
+                if (!info && !value)
                     continue;
-                if (const std::optional<std::string> &problem = (*estimator)->correctionProblem())
-                    return Error{"--correction does not fit board slot " + std::to_string(frame.slot) + " of " +
-                                 reader.path().toStdString() + ": " + *problem};
-                SweepSample reading;
-                reading.settings = &(*estimator)->settings();
-                reading.cellPosition = *cell;
-                reading.cell = &cells.cells()[*cell];
-                reading.sample = (*estimator)->estimate(*rpp, frame.hostUs, static_cast<std::uint64_t>(frame.deviceUs));
-                reading.sample.slot = frame.slot;
-                if (!visit(reading))
+                if (!drain())
                     return std::nullopt;
+                if (info)
+                    (*estimator)->setBoardInfo(*info);
+                else
+                    (*estimator)->setParameter(value->name, value->value);
+                continue;
             }
+            const std::optional<std::size_t> cell = cells.cellOf(frame.slot, frame.position(), rpp->sourceId);
+            if (!cell)
+                continue;
+            if (const std::optional<std::string> &problem = (*estimator)->correctionProblem())
+                return Error{"--correction does not fit board slot " + std::to_string(frame.slot) + " of " +
+                             reader.path().toStdString() + ": " + *problem};
+            filling().add(
+                {*estimator, *rpp, frame.hostUs, static_cast<std::uint64_t>(frame.deviceUs), frame.slot, *cell});
         }
+        if (!startFilling())
+            return std::nullopt;
+        chunk = reader.readFrames(after, 2048);
     }
 }
 

@@ -212,47 +212,52 @@ std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::arra
     }
     const bool gap = gapDb && std::isfinite(*gapDb);
     const NodeTerms &nodes = m_nodeTerms;
-    // Row-major over the nodes, as they are stored: a pole row's columns
-    // after the first hold no cell and are never used. Each node's cost is
+    // Row-major over the nodes, as they are stored. Each node's cost is
     // computed in the order a single node's would be, so the block does
     // not change the result.
     constexpr std::size_t kBlock = 64;
     std::array<double, kBlock> cost{};
     std::optional<std::size_t> best;
     double bestCost = 0.0;
-    const std::size_t nodeCount = nodes.used.size();
-    for (std::size_t start = 0; start < nodeCount; start += kBlock) {
-        const std::size_t count = std::min(kBlock, nodeCount - start);
-        for (std::size_t i = 0; i < count; ++i) {
-            // The real part of measured * conj(predicted), written out.
-            double phase = nodes.logNormaliser[start + i];
-            for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                phase += nodes.concentration[pair][start + i] *
-                         (1.0 - (measuredRe[pair] * nodes.predictedRe[pair][start + i] +
-                                 measuredIm[pair] * nodes.predictedIm[pair][start + i]));
-            cost[i] = phase;
-        }
-        if (gap) {
-            // gapTerm, with the node's log of its deviation made once; a
-            // node without a gap weighs it 0.
+    auto search = [&](std::size_t begin, std::size_t end) {
+        for (std::size_t start = begin; start < end; start += kBlock) {
+            const std::size_t count = std::min(kBlock, end - start);
             for (std::size_t i = 0; i < count; ++i) {
-                const double z = (*gapDb - nodes.gapMeanDb[start + i]) / nodes.gapSdDb[start + i];
-                cost[i] = 0.5 * cost[i] + nodes.gapWeight[start + i] * (0.5 * z * z + nodes.gapFloor[start + i]);
+                // The real part of measured * conj(predicted), written out.
+                double phase = nodes.logNormaliser[start + i];
+                for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                    phase += nodes.concentration[pair][start + i] *
+                             (1.0 - (measuredRe[pair] * nodes.predictedRe[pair][start + i] +
+                                     measuredIm[pair] * nodes.predictedIm[pair][start + i]));
+                cost[i] = phase;
             }
-        } else {
-            for (std::size_t i = 0; i < count; ++i)
-                cost[i] *= 0.5;
-        }
-        for (std::size_t i = 0; i < count; ++i) {
-            if (nodes.used[start + i] != 0 && (!best || cost[i] < bestCost)) {
-                bestCost = cost[i];
-                best = start + i;
+            if (gap) {
+                // gapTerm, with the node's log of its deviation made once; a
+                // node without a gap weighs it 0.
+                for (std::size_t i = 0; i < count; ++i) {
+                    const double z = (*gapDb - nodes.gapMeanDb[start + i]) / nodes.gapSdDb[start + i];
+                    cost[i] = 0.5 * cost[i] + nodes.gapWeight[start + i] * (0.5 * z * z + nodes.gapFloor[start + i]);
+                }
+            } else {
+                for (std::size_t i = 0; i < count; ++i)
+                    cost[i] *= 0.5;
+            }
+            for (std::size_t i = 0; i < count; ++i) {
+                if (nodes.used[start + i] != 0 && (!best || cost[i] < bestCost)) {
+                    bestCost = cost[i];
+                    best = start + i;
+                }
             }
         }
-    }
+    };
+    // A pole row's columns after the first hold no cell: the south pole's
+    // node, then every row from the first above it to the north pole's
+    // first column.
+    const auto columns = static_cast<std::size_t>(m_columns);
+    search(0, 1);
+    search(columns, (static_cast<std::size_t>(m_rows) - 1) * columns + 1);
     if (!best)
         return std::nullopt;
-    const auto columns = static_cast<std::size_t>(m_columns);
     return nodeDirection(static_cast<int>(*best / columns), static_cast<int>(*best % columns));
 }
 

@@ -6,6 +6,8 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
+#include <vector>
 
 using namespace reloki;
 
@@ -170,4 +172,32 @@ TEST(Angles, WrapIsHalfOpenAtMinusPi)
     EXPECT_NEAR(wrapAngle(-2.0 * kPi - 0.25), -0.25, 1e-12);
     EXPECT_DOUBLE_EQ(wrapAngle(0.0), 0.0);
     EXPECT_NEAR(radToDeg(degToRad(165.0)), 165.0, 1e-12);
+}
+
+TEST(Angles, WrapWithinATurnIsRemaindersResultBitForBit)
+{
+    // The short cut for angles a turn or so out of range gives what the
+    // remainder gives, to the last bit, at the edges and in between.
+    auto byRemainder = [](double rad) {
+        double wrapped = std::remainder(rad, 2.0 * kPi);
+        return wrapped <= -kPi ? wrapped + 2.0 * kPi : wrapped;
+    };
+    std::vector<double> angles = {kPi,
+                                  -kPi,
+                                  3.0 * kPi,
+                                  -3.0 * kPi,
+                                  9.0,
+                                  -9.0,
+                                  9.000001,
+                                  -9.000001,
+                                  std::nextafter(kPi, 10.0),
+                                  std::nextafter(-kPi, -10.0),
+                                  2.0 * kPi,
+                                  -2.0 * kPi};
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> any(-20.0, 20.0);
+    for (int i = 0; i < 100000; ++i)
+        angles.push_back(any(rng));
+    for (const double rad : angles)
+        EXPECT_EQ(wrapAngle(rad), byRemainder(rad)) << std::hexfloat << rad;
 }

@@ -2,6 +2,8 @@
 // computer allows into a session file (`reloki sweep --simulate`): every
 // cell swept, the rig board's readings counted, the file closed with the
 // frames of a sweep that ran in real time; a stop ends it early, closed.
+// SweepEstimates: such a file read back (forEachSweepSample), its
+// readings estimated on every core and handed on in recording order.
 #include "SessionReader.h"
 #include "SessionSweep.h"
 #include "SimulatedSweepRecording.h"
@@ -12,6 +14,9 @@
 
 #include <gtest/gtest.h>
 
+#include <map>
+#include <utility>
+
 using namespace reloki;
 using namespace reloki::sim;
 
@@ -20,11 +25,11 @@ namespace {
 constexpr int kReadings = 4;
 
 /// The sweep scenario on two cells at 2 m: pan 0 and 45 deg, tilt 0.
-ScenarioConfig twoCellSweep()
+ScenarioConfig twoCellSweep(int readingsPerCell = kReadings)
 {
     ScenarioConfig scenario;
     scenario.kind = ScenarioKind::Sweep;
-    scenario.sweep.readingsPerCell = kReadings;
+    scenario.sweep.readingsPerCell = readingsPerCell;
     // The coarse grid's 45 deg steps, on one range and one tilt.
     SweepGrid grid = *SweepGrid::named("coarse");
     grid.panMinDeg = 0.0;
@@ -33,6 +38,20 @@ ScenarioConfig twoCellSweep()
     grid.rangeMinM = grid.rangeMaxM = 2.0;
     scenario.sweep.takeCellsOf(grid);
     return scenario;
+}
+
+/// Records the two-cell sweep at `path`; false (and a failed check) when
+/// it did not finish complete.
+bool recordSweep(const QString &path, int readingsPerCell)
+{
+    const std::atomic<bool> stop{false};
+    SimulatedSweepRecording sweep(twoCellSweep(readingsPerCell), stop);
+    std::optional<SimulatedSweepOutcome> outcome;
+    QObject::connect(&sweep, &SimulatedSweepRecording::finished,
+                     [&](const SimulatedSweepOutcome &ended) { outcome = ended; });
+    EXPECT_FALSE(sweep.start(path, {}).has_value());
+    EXPECT_TRUE(reloki::test::waitFor([&] { return outcome.has_value(); }, 120'000));
+    return outcome && outcome->closed && outcome->complete;
 }
 
 } // namespace
@@ -93,4 +112,64 @@ TEST(SimulatedSweepProgress, TheTimeLeftIsAtThePaceSoFar)
     EXPECT_DOUBLE_EQ(*progress.secondsLeft(), 3.0);
     progress.cellsDone = 10;
     EXPECT_DOUBLE_EQ(*progress.secondsLeft(), 0.0);
+}
+
+TEST(SweepEstimates, EveryReadingComesInRecordingOrderAsTheLivePipelineEstimatedIt)
+{
+    // Enough readings for many batches of frames (2,048 a batch, three
+    // batches at a time on the pool): each reading's estimate is the one
+    // the live pipeline recorded for its RPP, and they come in the order
+    // the file holds them.
+    constexpr int kManyReadings = 3000;
+    QTemporaryDir dir;
+    const QString path = dir.filePath(QStringLiteral("sweep.db"));
+    ASSERT_TRUE(recordSweep(path, kManyReadings));
+    Result<std::unique_ptr<SessionReader>> reader = SessionReader::open(path);
+    ASSERT_TRUE(reader) << reader.error();
+    const Result<SweepCellIndex> cells = SweepCellIndex::read(**reader);
+    ASSERT_TRUE(cells) << cells.error();
+
+    // The station's recorded estimates, by host time and neighbour (one
+    // RPP of a neighbour per step).
+    std::map<std::pair<qint64, int>, SessionEstimate> recorded;
+    ASSERT_EQ((*reader)->forEachEstimate(
+                  [&](const SessionEstimate &row) {
+                      EXPECT_TRUE(recorded.try_emplace({row.hostUs, row.neighbourId}, row).second)
+                          << "two RPPs of neighbour " << row.neighbourId << " at " << row.hostUs;
+                      return true;
+                  },
+                  std::string("station")),
+              std::nullopt);
+
+    std::size_t visited = 0;
+    std::size_t withBearing = 0;
+    qint64 lastHostUs = std::numeric_limits<qint64>::min();
+    ASSERT_EQ(
+        forEachSweepSample(**reader, *cells, {}, nullptr,
+                           [&](const SweepSample &reading) {
+                               ++visited;
+                               EXPECT_GE(reading.sample.hostTimeUs, lastHostUs) << "reading " << visited;
+                               lastHostUs = reading.sample.hostTimeUs;
+                               const auto row = recorded.find({reading.sample.hostTimeUs, reading.sample.neighbourId});
+                               EXPECT_NE(row, recorded.end()) << "reading " << visited;
+                               if (row == recorded.end())
+                                   return true;
+                               const SessionEstimate estimate = stationEstimateOf(reading.sample);
+                               EXPECT_EQ(estimate.azDeg, row->second.azDeg) << "reading " << visited;
+                               EXPECT_EQ(estimate.elDeg, row->second.elDeg) << "reading " << visited;
+                               EXPECT_EQ(estimate.status, row->second.status) << "reading " << visited;
+                               withBearing += estimate.azDeg ? 1 : 0;
+                               return true;
+                           }),
+        std::nullopt);
+    EXPECT_GE(visited, 2u * kManyReadings);
+    EXPECT_GT(withBearing, visited / 2);
+
+    // A visit that stops: no reading after it, and the walk ends cleanly
+    // with estimates of later batches still on the pool.
+    std::size_t untilStop = 0;
+    EXPECT_EQ(
+        forEachSweepSample(**reader, *cells, {}, nullptr, [&](const SweepSample &) { return ++untilStop < 2500; }),
+        std::nullopt);
+    EXPECT_EQ(untilStop, 2500u);
 }
