@@ -105,18 +105,18 @@ public:
                 [](const QString &message) { printError(kCommand, message); });
         connect(&m_replay, &PipelineReplay::finished, this, [this] { finish(); });
         connect(&m_replay, &PipelineReplay::failed, this, [this](const QString &message) { fail(message); });
-        connect(&m_replay, &PipelineReplay::correctionDoesNotFit, this, [this](int slot, const QString &problem) {
-            fail(QStringLiteral("--correction does not fit board slot %1: %2").arg(slot).arg(problem));
-        });
+        connect(&m_replay, &PipelineReplay::correctionDoesNotFit, this,
+                [this](const QString &board, const QString &problem) {
+                    fail(QStringLiteral("--correction does not fit %1: %2").arg(board, problem));
+                });
     }
 
     /// Nullopt once playing, else why not.
     std::optional<QString> start(const ReplaySetup &setup)
     {
         if (const std::optional<BoardRefusal> refusal = m_replay.addBoards(setup.replay))
-            return QStringLiteral("--config: the station cannot re-estimate board slot %1 with it: %2")
-                .arg(refusal->slot)
-                .arg(refusal->problem);
+            return QStringLiteral("--config: the station cannot re-estimate %1 with it: %2")
+                .arg(refusal->board, refusal->problem);
         m_output.writeLine(kEstimateExportHeader);
         m_replay.play();
         return std::nullopt;

@@ -273,9 +273,8 @@ int runRecorded(const SwarmSettings &settings, CsvOutput &output)
     PipelineReplayOptions options;
     options.swarm = SwarmFeedSettings{.estimator = {.referenceBoardId = reference, .upright = settings.upright}};
     if (const std::optional<BoardRefusal> refusal = replay.addBoards(options)) {
-        printError(
-            kCommand,
-            QStringLiteral("the station cannot estimate board slot %1: %2").arg(refusal->slot).arg(refusal->problem));
+        printError(kCommand,
+                   QStringLiteral("the station cannot estimate %1: %2").arg(refusal->board, refusal->problem));
         return ExitDataError;
     }
     if (!settings.csv.isEmpty())

@@ -20,9 +20,11 @@ std::optional<BoardRefusal> PipelineReplay::addBoards(const PipelineReplayOption
 {
     for (const SessionBoard &board : m_clock->boards()) {
         const int slot = m_pipeline.addBoard(m_clock->createLink(board.slot));
+        m_recordedBoards[slot] = board;
         connect(&m_pipeline.session(slot), &BoardSession::errorOccurred, this, &PipelineReplay::boardProblem);
         if (!options.overrides.empty() && !m_pipeline.setParameterOverrides(slot, options.overrides))
-            return BoardRefusal{slot, QString::fromStdString(m_pipeline.estimator(slot).lastError())};
+            return BoardRefusal{slot, QString::fromStdString(recordedBoardName(board.boardId, board.slot)),
+                                QString::fromStdString(m_pipeline.estimator(slot).lastError())};
         m_pipeline.setCorrection(slot, options.correction);
     }
     m_pipeline.setSwarm(options.swarm);
@@ -51,8 +53,13 @@ void PipelineReplay::onSample(const NeighbourSample &sample)
         return;
     if (const std::optional<std::string> &problem = m_pipeline.estimator(sample.slot).correctionProblem()) {
         const QString text = QString::fromStdString(*problem);
-        if (end())
-            emit correctionDoesNotFit(sample.slot, text);
+        if (end()) {
+            // The id the board has sent by now, else the recording's.
+            const std::optional<proto::BoardInfo> &info = m_pipeline.session(sample.slot).boardInfo();
+            const SessionBoard &recorded = m_recordedBoards[sample.slot];
+            const std::optional<int> boardId = info ? std::optional<int>(info->boardId) : recorded.boardId;
+            emit correctionDoesNotFit(QString::fromStdString(recordedBoardName(boardId, recorded.slot)), text);
+        }
         return;
     }
     const std::optional<proto::BoardInfo> &info = m_pipeline.session(sample.slot).boardInfo();

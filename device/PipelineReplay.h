@@ -5,6 +5,7 @@
 #include "Pipeline.h"
 #include "ReplayLink.h"
 #include "RunLimit.h"
+#include "SessionReader.h"
 #include "StationState.h"
 
 #include <QElapsedTimer>
@@ -12,6 +13,7 @@
 #include <QString>
 
 #include <atomic>
+#include <map>
 #include <memory>
 #include <optional>
 
@@ -30,6 +32,7 @@ struct PipelineReplayOptions {
 /// A board whose estimator could not take what it was given.
 struct BoardRefusal {
     int slot = 0;
+    QString board; ///< its name for a message (recordedBoardName)
     QString problem;
 };
 
@@ -68,8 +71,9 @@ signals:
     void boardProblem(const QString &message);
     /// Reading the file failed midway; the replay has ended.
     void failed(const QString &message);
-    /// The correction does not fit board `slot`; the replay has ended.
-    void correctionDoesNotFit(int slot, const QString &problem);
+    /// The correction does not fit a board (`board` names it: "board 7");
+    /// the replay has ended.
+    void correctionDoesNotFit(const QString &board, const QString &problem);
     /// The whole recording was replayed, or a stop was requested.
     void finished();
 
@@ -81,6 +85,7 @@ private:
     void finish();
 
     std::unique_ptr<ReplayClock> m_clock;
+    std::map<int, SessionBoard> m_recordedBoards; ///< by the pipeline's slot
     StationState m_state;
     Pipeline m_pipeline{m_state};
     RunLimit m_stopLimit; ///< a stop request only: the recording's end is the clock's

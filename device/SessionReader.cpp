@@ -151,6 +151,13 @@ void setBearing(SessionEstimate &row, bool twrOk, double azimuthRad, double elev
 
 } // namespace
 
+std::string recordedBoardName(std::optional<int> boardId, int slot)
+{
+    if (boardId)
+        return "board " + std::to_string(*boardId);
+    return "the board in slot " + std::to_string(slot) + ", whose board_info was not recorded";
+}
+
 SessionEstimate stationEstimateOf(const NeighbourSample &sample, int boardId)
 {
     SessionEstimate row = estimateOf(sample, boardId, "station");

@@ -35,6 +35,11 @@ struct SessionBoard {
     qint64 firstHostUs = 0;
 };
 
+/// How a message names a recorded board: by its id ("board 7"), or where
+/// the recording never learned it, by its slot ("the board in slot 2, whose
+/// board_info was not recorded").
+std::string recordedBoardName(std::optional<int> boardId, int slot);
+
 /// What `reloki info` shows.
 struct SessionSummary {
     int schemaVersion = 0;

@@ -283,10 +283,19 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
                                         const std::function<bool(const SweepSample &)> &visit)
 {
     std::map<int, BoardEstimator> estimators;
+    // Only for a refusal: the board's id, as the recording's boards hold it.
+    auto boardName = [&reader](int slot) {
+        std::optional<int> boardId;
+        if (const Result<std::vector<SessionBoard>> boards = reader.boards()) {
+            for (const SessionBoard &board : *boards)
+                boardId = board.slot == slot ? board.boardId : boardId;
+        }
+        return recordedBoardName(boardId, slot);
+    };
     auto estimatorOf = [&](int slot) -> Result<BoardEstimator *> {
         auto [it, added] = estimators.try_emplace(slot);
         if (added && !overrides.empty() && !it->second.setParameterOverrides(overrides))
-            return Error{"the station cannot re-estimate board slot " + std::to_string(slot) +
+            return Error{"the station cannot re-estimate " + boardName(slot) +
                          " with these parameters: " + it->second.lastError()};
         if (added && correction)
             it->second.setCorrection(correction);
@@ -376,7 +385,7 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
             if (!cell)
                 continue;
             if (const std::optional<std::string> &problem = (*estimator)->correctionProblem())
-                return Error{"--correction does not fit board slot " + std::to_string(frame.slot) + " of " +
+                return Error{"--correction does not fit " + boardName(frame.slot) + " of " +
                              reader.path().toStdString() + ": " + *problem};
             filling().add(
                 {*estimator, *rpp, frame.hostUs, static_cast<std::uint64_t>(frame.deviceUs), frame.slot, *cell});

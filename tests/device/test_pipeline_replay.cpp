@@ -8,6 +8,7 @@
 #include "SessionFixture.h"
 #include "SessionReaderCsv.h"
 
+#include <QRegularExpression>
 #include <QSignalSpy>
 #include <QTemporaryDir>
 
@@ -106,6 +107,9 @@ TEST(PipelineReplay, RefusesOverridesABoardsEstimatorCannotTake)
     const std::optional<BoardRefusal> refusal = replay.addBoards(flat);
     ASSERT_TRUE(refusal.has_value());
     EXPECT_EQ(refusal->slot, 0);
+    // Named by its board id, the one a user knows.
+    EXPECT_TRUE(QRegularExpression(QStringLiteral("^board \\d+$")).match(refusal->board).hasMatch())
+        << refusal->board.toStdString();
     EXPECT_FALSE(refusal->problem.isEmpty());
 }
 

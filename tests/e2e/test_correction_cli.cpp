@@ -9,6 +9,7 @@
 #include "RelokiRun.h"
 #include "SessionFixture.h"
 
+#include <QRegularExpression>
 #include <QFile>
 #include <QJsonObject>
 #include <QTemporaryDir>
@@ -169,11 +170,15 @@ TEST(CorrectionCli, ATableForAnotherArrayIsRefused)
     EXPECT_TRUE(covmap.err.contains(QStringLiteral("learned for the orthogonal array on channel 5, the board has the "
                                                    "rta array on channel 5")))
         << describe(covmap);
+    // The board by its id, as a user knows it, not the recording's slot.
+    EXPECT_TRUE(covmap.err.contains(QRegularExpression(QStringLiteral("--correction does not fit board \\d+ of "))))
+        << describe(covmap);
     const CliRun replay = runReloki({QStringLiteral("replay"), f.evaluation, QStringLiteral("--max"),
                                      QStringLiteral("--correction"), wrong, QStringLiteral("--csv"), f.file("y.csv")},
                                     kTimeoutMs);
     EXPECT_EQ(replay.exitCode, 1) << describe(replay);
-    EXPECT_TRUE(replay.err.contains(QStringLiteral("does not fit"))) << describe(replay);
+    EXPECT_TRUE(replay.err.contains(QRegularExpression(QStringLiteral("--correction does not fit board \\d+: "))))
+        << describe(replay);
     const CliRun estimate = runReloki({QStringLiteral("estimate"), QStringLiteral("--correction"), f.table,
                                        QStringLiteral("--array"), QStringLiteral("orthogonal")});
     EXPECT_EQ(estimate.exitCode, 2) << describe(estimate);
