@@ -314,7 +314,7 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
     // Waits for the oldest started batch and visits its samples.
     auto visitOldest = [&] {
         SweepEstimateBatch &batch = batches[oldest];
-        batch.finish();
+        batch.finish(pool);
         oldest = (oldest + 1) % batches.size();
         --started;
         for (std::size_t i = 0; i < batch.reports().size(); ++i) {
@@ -348,7 +348,7 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
     // Whatever ends the walk, no estimate is still running into a batch.
     auto finishAll = qScopeGuard([&] {
         for (SweepEstimateBatch &batch : batches)
-            batch.finish();
+            batch.finish(pool);
     });
     FramePosition after = FramePosition::before(std::numeric_limits<qint64>::min());
     Result<std::vector<SessionFrame>> chunk = reader.readFrames(after, 2048);

@@ -14,7 +14,8 @@ constexpr std::size_t kReportsPerPart = 128;
 
 SweepTaskPool::SweepTaskPool()
 {
-    const unsigned threads = std::max(1u, std::thread::hardware_concurrency());
+    const unsigned cores = std::thread::hardware_concurrency();
+    const unsigned threads = cores > 1 ? cores - 1 : 1;
     for (unsigned i = 0; i < threads; ++i)
         m_threads.emplace_back([this] { work(); });
 }
@@ -37,6 +38,20 @@ void SweepTaskPool::run(std::function<void()> task)
         m_tasks.push_back(std::move(task));
     }
     m_wake.notify_one();
+}
+
+bool SweepTaskPool::runOne()
+{
+    std::function<void()> task;
+    {
+        const std::lock_guard lock(m_mutex);
+        if (m_tasks.empty())
+            return false;
+        task = std::move(m_tasks.front());
+        m_tasks.pop_front();
+    }
+    task();
+    return true;
 }
 
 void SweepTaskPool::work()
@@ -86,8 +101,18 @@ void SweepEstimateBatch::start(SweepTaskPool &pool)
     }
 }
 
-void SweepEstimateBatch::finish()
+void SweepEstimateBatch::finish(SweepTaskPool &pool)
 {
+    for (;;) {
+        {
+            const std::lock_guard lock(m_mutex);
+            if (m_partsLeft == 0)
+                return;
+        }
+        // Queued first is this batch's, or a later one's: either helps.
+        if (!pool.runOne())
+            break;
+    }
     std::unique_lock lock(m_mutex);
     m_partDone.wait(lock, [this] { return m_partsLeft == 0; });
 }

@@ -17,11 +17,13 @@
 
 namespace reloki {
 
-/// Threads that run tasks in the order they were queued. Plain std
-/// threads and locks, so that ThreadSanitizer sees every hand-off.
+/// Threads that run tasks in the order they were queued, and the thread
+/// that waits for them running them too (runOne). Plain std threads and
+/// locks, so that ThreadSanitizer sees every hand-off.
 class SweepTaskPool {
 public:
-    /// One thread per core.
+    /// One thread per core but the caller's, which reads the recording and
+    /// runs tasks while it would wait: no more threads than cores.
     SweepTaskPool();
     /// Runs what is queued, then joins the threads.
     ~SweepTaskPool();
@@ -29,6 +31,8 @@ public:
     SweepTaskPool &operator=(const SweepTaskPool &) = delete;
 
     void run(std::function<void()> task);
+    /// Runs the task queued first on the calling thread; false when none is.
+    bool runOne();
 
 private:
     void work();
@@ -65,8 +69,8 @@ public:
     bool empty() const { return m_reports.empty(); }
     /// Estimates every report added since the last clear(), on the pool.
     void start(SweepTaskPool &pool);
-    /// Waits for start()'s estimates.
-    void finish();
+    /// Waits for start()'s estimates, estimating queued parts meanwhile.
+    void finish(SweepTaskPool &pool);
     const std::vector<Report> &reports() const { return m_reports; }
     /// After finish(): [i] is the estimate of reports()[i], its slot set
     /// (the list may run on past reports() with earlier batches' samples).
