@@ -45,9 +45,9 @@ constexpr double kI0SeriesLimit = 30.0;
 
 double correction::summedLogVonMisesNormalisers(const std::array<double, kPairCount> &kappa)
 {
-    // Per pair, 2 pi I0(kappa) e^-kappa's value, or 2 pi I0(kappa) and its
-    // kappa taken off after the log: one log of the product, where the
-    // likelihood took one per pair.
+    // One log of a product, where the likelihood took one per pair: each
+    // pair puts in 2 pi I0(kappa) from the series (its kappa taken off
+    // after the log), or 2 pi I0(kappa) e^-kappa from the asymptotic form.
     std::array<double, kPairCount> quarter{};
     double largestInSeries = 0.0;
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
