@@ -248,12 +248,17 @@ void TestStationRecording::aFullDiskStopsTheRecordingAndTheLiveViewGoesOn()
     QVERIFY(recording.recordAction()->isEnabled());
     QVERIFY2(window.statusBar()->currentMessage().contains(QStringLiteral("Recording stopped")),
              qPrintable(window.statusBar()->currentMessage()));
-    // The log panel has it too (from the state the views read).
-    bool logged = false;
-    for (const StationLogEntry &entry : window.lastSnapshot().logs)
-        logged =
-            logged || (entry.severity == proto::Severity::Error && entry.text.contains(QStringLiteral("recording")));
-    QVERIFY(logged);
+    // The log panel has it too (from the state the views read), in the
+    // first snapshot taken after the stop: waited for, not looked for in
+    // the one at hand.
+    auto logged = [&window] {
+        for (const StationLogEntry &entry : window.lastSnapshot().logs) {
+            if (entry.severity == proto::Severity::Error && entry.text.contains(QStringLiteral("recording")))
+                return true;
+        }
+        return false;
+    };
+    QTRY_VERIFY_WITH_TIMEOUT(logged(), 10000);
 
     // The live view goes on, and what was written still opens.
     const qint64 before = window.lastSnapshot().takenHostUs;
