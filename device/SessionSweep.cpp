@@ -285,12 +285,13 @@ std::optional<Error> forEachSweepSample(SessionReader &reader, const SweepCellIn
     std::map<int, BoardEstimator> estimators;
     // Only for a refusal: the board's id, as the recording's boards hold it.
     auto boardName = [&reader](int slot) {
-        std::optional<int> boardId;
         if (const Result<std::vector<SessionBoard>> boards = reader.boards()) {
-            for (const SessionBoard &board : *boards)
-                boardId = board.slot == slot ? board.boardId : boardId;
+            for (const SessionBoard &board : *boards) {
+                if (board.slot == slot)
+                    return recordedBoardName(board.boardId, slot);
+            }
         }
-        return recordedBoardName(boardId, slot);
+        return recordedBoardName(std::nullopt, slot);
     };
     auto estimatorOf = [&](int slot) -> Result<BoardEstimator *> {
         auto [it, added] = estimators.try_emplace(slot);

@@ -40,6 +40,13 @@ void SweepTaskPool::run(std::function<void()> task)
     m_wake.notify_one();
 }
 
+std::function<void()> SweepTaskPool::takeFirst()
+{
+    std::function<void()> task = std::move(m_tasks.front());
+    m_tasks.pop_front();
+    return task;
+}
+
 bool SweepTaskPool::runOne()
 {
     std::function<void()> task;
@@ -47,8 +54,7 @@ bool SweepTaskPool::runOne()
         const std::lock_guard lock(m_mutex);
         if (m_tasks.empty())
             return false;
-        task = std::move(m_tasks.front());
-        m_tasks.pop_front();
+        task = takeFirst();
     }
     task();
     return true;
@@ -63,8 +69,7 @@ void SweepTaskPool::work()
             m_wake.wait(lock, [this] { return m_stopping || !m_tasks.empty(); });
             if (m_tasks.empty())
                 return; // stopping, and nothing left to run
-            task = std::move(m_tasks.front());
-            m_tasks.pop_front();
+            task = takeFirst();
         }
         task();
     }

@@ -36,6 +36,8 @@ public:
 
 private:
     void work();
+    /// The task queued first, taken off the queue; m_mutex held, queue not empty.
+    std::function<void()> takeFirst();
 
     std::mutex m_mutex;
     std::condition_variable m_wake;
