@@ -46,3 +46,7 @@ target_link_libraries(reloki_model
   PUBLIC Eigen3::Eigen
   PRIVATE nlohmann_json::nlohmann_json)
 reloki_target_defaults(reloki_model)
+# The hot numeric loops (the correction's look-ups, its node search) run
+# over six pairs or many nodes at once only if the compiler may evaluate a
+# choice's both sides and call sqrt without errno: neither changes a value.
+target_compile_options(reloki_model PRIVATE -fno-math-errno -fno-trapping-math)

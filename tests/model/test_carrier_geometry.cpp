@@ -4,9 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <random>
+#include <utility>
 #include <vector>
 
 using namespace reloki;
@@ -200,4 +204,80 @@ TEST(Angles, WrapWithinATurnIsRemaindersResultBitForBit)
         angles.push_back(any(rng));
     for (const double rad : angles)
         EXPECT_EQ(wrapAngle(rad), byRemainder(rad)) << std::hexfloat << rad;
+}
+
+namespace {
+
+// How many doubles lie between a and b (0 when equal; signed zeros equal).
+std::int64_t unitsInTheLastPlace(double a, double b)
+{
+    auto ordered = [](double value) {
+        std::int64_t bits = 0;
+        std::memcpy(&bits, &value, sizeof bits);
+        return bits < 0 ? std::numeric_limits<std::int64_t>::min() - bits : bits;
+    };
+    const std::int64_t x = ordered(a);
+    const std::int64_t y = ordered(b);
+    return x > y ? x - y : y - x;
+}
+
+} // namespace
+
+TEST(Angles, VectorisableAtan2IsWithinTwoUnitsInTheLastPlaceOfStdAtan2)
+{
+    // Every quadrant, both sides of the tan(pi/8) turn, tiny and huge
+    // ratios, and the signed zeros and axes, as one (y, x) at a time and
+    // as the six the correction takes at once.
+    std::vector<std::pair<double, double>> points = {{0.0, 0.0},
+                                                     {-0.0, 0.0},
+                                                     {0.0, -0.0},
+                                                     {-0.0, -0.0},
+                                                     {1.0, 0.0},
+                                                     {-1.0, 0.0},
+                                                     {0.0, 1.0},
+                                                     {0.0, -1.0},
+                                                     {1.0, 1.0},
+                                                     {-1.0, -1.0},
+                                                     {1e-300, 1.0},
+                                                     {1.0, 1e-300},
+                                                     {-1.0, 1.0},
+                                                     {1.0, -1.0},
+                                                     {3.0, -2.0},
+                                                     {-2.0, 3.0},
+                                                     {0.41421356237309504880, 1.0}};
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> unit(-1.0, 1.0);
+    std::uniform_real_distribution<double> exponent(-30.0, 30.0);
+    for (int i = 0; i < 200000; ++i)
+        points.emplace_back(unit(rng) * std::exp2(exponent(rng)),
+                            unit(rng) * std::exp2(i % 2 == 0 ? exponent(rng) : 0.0));
+    for (const auto &[y, x] : points)
+        EXPECT_LE(unitsInTheLastPlace(vectorisableAtan2(y, x), std::atan2(y, x)), 2) << std::hexfloat << y << " " << x;
+
+    const std::array<double, 6> ys = {0.5, -0.5, 2.0, -2.0, 0.0, 1e-9};
+    const std::array<double, 6> xs = {1.0, -1.0, -0.25, 0.25, -3.0, -1.0};
+    const std::array<double, 6> angles = vectorisableAtan2(ys, xs);
+    for (std::size_t i = 0; i < ys.size(); ++i)
+        EXPECT_LE(unitsInTheLastPlace(angles[i], std::atan2(ys[i], xs[i])), 2) << i;
+}
+
+TEST(Angles, VectorisableCosIsWithinOneEMinus15OfStdCos)
+{
+    std::vector<double> angles = {0.0, -0.0, kPi, -kPi, 0.5 * kPi, -0.5 * kPi, 2.0 * kPi, 1e-300, 1e5, -1e5};
+    std::mt19937 rng(13);
+    std::uniform_real_distribution<double> near(-20.0, 20.0);
+    std::uniform_real_distribution<double> far(-1e5, 1e5);
+    for (int i = 0; i < 200000; ++i)
+        angles.push_back(i % 10 == 0 ? far(rng) : near(rng));
+    for (const double rad : angles)
+        EXPECT_NEAR(vectorisableCos(rad), std::cos(rad), 1e-15) << std::hexfloat << rad;
+    // Beyond its range it still gives a cosine's value, never more.
+    for (const double rad : {1e300, -1e300, 1e20})
+        EXPECT_LE(std::abs(vectorisableCos(rad)), 1.0) << rad;
+    EXPECT_TRUE(std::isnan(vectorisableCos(std::numeric_limits<double>::quiet_NaN())));
+
+    const std::array<double, 6> some = {0.1, -1.2, 2.9, -3.4, 7.0, -12.5};
+    const std::array<double, 6> cosines = vectorisableCos(some);
+    for (std::size_t i = 0; i < some.size(); ++i)
+        EXPECT_NEAR(cosines[i], std::cos(some[i]), 1e-15) << i;
 }
