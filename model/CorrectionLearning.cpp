@@ -10,14 +10,17 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 namespace reloki {
 
 double correction::concentrationOfSpread(double spreadRad)
 {
     const double r = std::exp(-0.5 * spreadRad * spreadRad);
-    if (r < 0.53)
-        return 2.0 * r + r * r * r + 5.0 * std::pow(r, 5) / 6.0;
+    if (r < 0.53) {
+        const double cube = r * r * r;
+        return 2.0 * r + cube + 5.0 * cube * r * r / 6.0;
+    }
     if (r < 0.85)
         return -0.4 + 1.39 * r + 0.43 / (1.0 - r);
     return 1.0 / (r * r * r - 4.0 * r * r + 3.0 * r);
@@ -180,16 +183,33 @@ double CorrectionTable::negativeLogLikelihood(const std::array<double, kAntennaC
 {
     const std::array<double, kPairCount> raw = rawDifferences(phases);
     std::array<double, kPairCount> kappa{};
-    double phase = 0.0;
+    std::array<double, kPairCount> residual{};
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         kappa[pair] = concentrationOfSpread(here.spreadRad[pair]);
-        const double residual = raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - here.errorRad[pair];
-        phase += kappa[pair] * (1.0 - std::cos(residual));
+        residual[pair] = raw[pair] - m_wavenumber * m_baselines[pair].dot(unit) - here.errorRad[pair];
     }
+    const std::array<double, kPairCount> cosine = vectorisableCos(residual);
+    double phase = 0.0;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        phase += kappa[pair] * (1.0 - cosine[pair]);
     phase += summedLogVonMisesNormalisers(kappa);
     const bool gap = gapDb && std::isfinite(*gapDb) && here.hasGap;
     return 0.5 * phase + (gap ? gapTerm(*gapDb, here.gapMeanDb, here.gapSdDb) : 0.0);
 }
+
+// The node search is the largest part of a corrected estimate's
+// arithmetic. Where the processor has AVX2, a clone of it takes four nodes
+// per instruction where SSE2 takes two (the program picks the clone when
+// it loads). The "avx2" target leaves FMA out, so no multiply and add are
+// fused: each node's cost is the same to the bit in either clone. GCC on
+// x86-64 only, and not under a sanitizer (the clone is chosen before its
+// runtime starts); elsewhere the one function as it is.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) &&               \
+    !defined(__SANITIZE_THREAD__)
+#define RELOKI_NODE_SEARCH_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RELOKI_NODE_SEARCH_CLONES
+#endif
 
 std::size_t CorrectionTable::nearestNode(const Eigen::Vector3d &unit) const
 {
@@ -200,50 +220,50 @@ std::size_t CorrectionTable::nearestNode(const Eigen::Vector3d &unit) const
     return nodeIndex(row, column);
 }
 
-std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases,
-                                                                 std::optional<double> gapDb) const
+RELOKI_NODE_SEARCH_CLONES std::optional<CorrectionTable::Node>
+CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phases, std::optional<double> gapDb) const
 {
-    const std::array<double, kPairCount> raw = rawDifferences(phases);
+    // Each pair's measured phasor e^(i (phi_n - phi_o)) from the antennas'
+    // own: four sines and cosines where the pairs took six.
+    std::array<std::complex<double>, kAntennaCount> antenna{};
+    for (std::size_t n = 0; n < kAntennaCount; ++n)
+        antenna[n] = std::polar(1.0, phases[n]);
     std::array<double, kPairCount> measuredRe{};
     std::array<double, kPairCount> measuredIm{};
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        measuredRe[pair] = std::cos(raw[pair]);
-        measuredIm[pair] = std::sin(raw[pair]);
+        const std::complex<double> measured =
+            antenna[kAntennaPairs[pair].n] * std::conj(antenna[kAntennaPairs[pair].o]);
+        measuredRe[pair] = measured.real();
+        measuredIm[pair] = measured.imag();
     }
     const bool gap = gapDb && std::isfinite(*gapDb);
     const NodeTerms &nodes = m_nodeTerms;
-    // Row-major over the nodes, as they are stored. Each node's cost is
-    // computed in the order a single node's would be, so the block does
-    // not change the result.
+    // Row-major over the nodes, as they are stored. An unused node costs
+    // +inf, so it never beats the best so far (which starts at +inf).
     constexpr std::size_t kBlock = 64;
     std::array<double, kBlock> cost{};
     std::optional<std::size_t> best;
-    double bestCost = 0.0;
+    double bestCost = std::numeric_limits<double>::infinity();
     auto search = [&](std::size_t begin, std::size_t end) {
         for (std::size_t start = begin; start < end; start += kBlock) {
             const std::size_t count = std::min(kBlock, end - start);
             for (std::size_t i = 0; i < count; ++i) {
-                // The real part of measured * conj(predicted), written out.
-                double phase = nodes.logNormaliser[start + i];
+                double phase = nodes.constant[start + i];
                 for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                    phase += nodes.concentration[pair][start + i] *
-                             (1.0 - (measuredRe[pair] * nodes.predictedRe[pair][start + i] +
-                                     measuredIm[pair] * nodes.predictedIm[pair][start + i]));
+                    phase -= measuredRe[pair] * nodes.weightedRe[pair][start + i] +
+                             measuredIm[pair] * nodes.weightedIm[pair][start + i];
                 cost[i] = phase;
             }
             if (gap) {
                 // gapTerm, with the node's log of its deviation made once; a
                 // node without a gap weighs it 0.
                 for (std::size_t i = 0; i < count; ++i) {
-                    const double z = (*gapDb - nodes.gapMeanDb[start + i]) / nodes.gapSdDb[start + i];
-                    cost[i] = 0.5 * cost[i] + nodes.gapWeight[start + i] * (0.5 * z * z + nodes.gapFloor[start + i]);
+                    const double z = (*gapDb - nodes.gapMeanDb[start + i]) * nodes.gapInverseSd[start + i];
+                    cost[i] += nodes.gapWeight[start + i] * (0.5 * z * z + nodes.gapFloor[start + i]);
                 }
-            } else {
-                for (std::size_t i = 0; i < count; ++i)
-                    cost[i] *= 0.5;
             }
             for (std::size_t i = 0; i < count; ++i) {
-                if (nodes.used[start + i] != 0 && (!best || cost[i] < bestCost)) {
+                if (cost[i] < bestCost) {
                     bestCost = cost[i];
                     best = start + i;
                 }
@@ -258,7 +278,11 @@ std::optional<Eigen::Vector3d> CorrectionTable::bestMatchingNode(const std::arra
     search(columns, (static_cast<std::size_t>(m_rows) - 1) * columns + 1);
     if (!best)
         return std::nullopt;
-    return nodeDirection(static_cast<int>(*best / columns), static_cast<int>(*best % columns));
+    const int row = static_cast<int>(*best / columns);
+    const int column = static_cast<int>(*best % columns);
+    return Node{nodeDirection(row, column),
+                {degToRad(isPole(row) ? 0.0 : azimuthDeg(column)), degToRad(elevationDeg(row))},
+                m_cells[*best].errorRad};
 }
 
 std::optional<double> firstPathGapDb(const std::array<double, kAntennaCount> &rxPowerDbm,
@@ -312,14 +336,14 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
     // strong distortion), a later round can move away from a good one.
     std::optional<BearingEstimate> best;
     double bestCost = 0.0;
-    auto refine = [&](const Eigen::Vector3d &start) {
-        // One look-up per direction: what corrects the next round also
-        // scores this round's estimate.
-        CorrectionTable::Description here = table.describeAt(start);
+    // From the table's errors at a start: the start only corrects the
+    // first round; each round's look-up both scores its estimate and
+    // corrects the next round.
+    auto refine = [&](std::array<double, kPairCount> error) {
         for (int round = 0; round < kCorrectionIterations; ++round) {
             std::array<double, kPairCount> removed{};
             for (std::size_t pair = 0; pair < kPairCount; ++pair)
-                removed[pair] = wrapAngle(here.errorRad[pair] + estimatorBiasRad[pair]);
+                removed[pair] = wrapAngle(error[pair] + estimatorBiasRad[pair]);
             const std::array<double, kAntennaCount> terms = antennaTermsFromPairs(removed);
             std::array<double, kAntennaCount> corrected = phases;
             for (std::size_t n = 0; n < kAntennaCount; ++n)
@@ -327,7 +351,8 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
             BearingEstimate next = estimate(corrected);
             if (!next.hasBearing())
                 return;
-            here = table.describeAt(next.direction);
+            const CorrectionTable::Description here = table.describeAt(next.azEl);
+            error = here.errorRad;
             const double cost = table.negativeLogLikelihood(phases, gapDb, next.direction, here);
             if (!best || cost < bestCost) {
                 best = std::move(next);
@@ -336,9 +361,9 @@ BearingEstimate estimateWithCorrection(const CorrectionTable &table, const Phase
         }
     };
     if (uncorrected.hasBearing())
-        refine(uncorrected.direction);
-    if (const std::optional<Eigen::Vector3d> node = table.bestMatchingNode(phases, gapDb))
-        refine(*node);
+        refine(table.pairErrorAt(uncorrected.azEl));
+    if (const std::optional<CorrectionTable::Node> node = table.bestMatchingNode(phases, gapDb))
+        refine(node->errorRad);
     return best ? *best : uncorrected;
 }
 

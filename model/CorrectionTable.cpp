@@ -13,6 +13,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <limits>
 
 namespace reloki {
 
@@ -75,6 +76,7 @@ Result<CorrectionTable> CorrectionTable::empty(const CorrectionTarget &target, d
     CorrectionTable table;
     table.m_target = target;
     table.m_stepDeg = stepDeg;
+    table.m_inverseStepDeg = 1.0 / stepDeg;
     table.m_minReadings = minReadings;
     table.m_rows = static_cast<int>(std::lround(180.0 / stepDeg)) + 1;
     table.m_columns = static_cast<int>(std::lround(360.0 / stepDeg));
@@ -111,33 +113,35 @@ void CorrectionTable::setCell(int row, int column, const CorrectionCell &cell)
     m_cells[at] = cell;
     const Eigen::Vector3d u = nodeDirection(row, column);
     NodeTerms &terms = m_nodeTerms;
-    terms.used[at] = cell.readings >= m_minReadings ? 1 : 0;
+    const bool used = cell.readings >= m_minReadings;
+    terms.used[at] = used ? 1 : 0;
     terms.gapWeight[at] = cell.gapReadings >= m_minReadings ? 1.0 : 0.0;
     terms.gapMeanDb[at] = cell.gapMeanDb;
-    terms.gapSdDb[at] = std::max(cell.gapSdDb, correction::kMinGapSdDb);
+    terms.gapInverseSd[at] = 1.0 / std::max(cell.gapSdDb, correction::kMinGapSdDb);
     terms.gapFloor[at] = correction::gapFloor(cell.gapSdDb);
     std::array<double, kPairCount> concentration{};
+    double concentrations = 0.0;
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
         const std::complex<double> predicted =
             std::polar(1.0, m_wavenumber * m_baselines[pair].dot(u) + cell.errorRad[pair]);
-        terms.predictedRe[pair][at] = predicted.real();
-        terms.predictedIm[pair][at] = predicted.imag();
         concentration[pair] = concentrationOfSpread(std::max(cell.spreadRad[pair], kMinSpreadRad));
-        terms.concentration[pair][at] = concentration[pair];
+        concentrations += concentration[pair];
+        terms.weightedRe[pair][at] = 0.5 * concentration[pair] * predicted.real();
+        terms.weightedIm[pair][at] = 0.5 * concentration[pair] * predicted.imag();
         m_errorPhasor[at][pair] = std::polar(1.0, cell.errorRad[pair]);
     }
-    terms.logNormaliser[at] = summedLogVonMisesNormalisers(concentration);
+    terms.constant[at] = used ? 0.5 * (summedLogVonMisesNormalisers(concentration) + concentrations)
+                              : std::numeric_limits<double>::infinity();
 }
 
 void CorrectionTable::NodeTerms::resize(std::size_t nodes)
 {
-    for (std::vector<double> *column : {&gapWeight, &gapMeanDb, &gapSdDb, &gapFloor, &logNormaliser})
+    for (std::vector<double> *column : {&constant, &gapWeight, &gapMeanDb, &gapInverseSd, &gapFloor})
         column->assign(nodes, 0.0);
     used.assign(nodes, 0);
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        predictedRe[pair].assign(nodes, 0.0);
-        predictedIm[pair].assign(nodes, 0.0);
-        concentration[pair].assign(nodes, 0.0);
+        weightedRe[pair].assign(nodes, 0.0);
+        weightedIm[pair].assign(nodes, 0.0);
     }
 }
 
@@ -169,20 +173,22 @@ CorrectionTable::CellCounts CorrectionTable::cellCounts() const
     return counts;
 }
 
-int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
-                               std::array<std::pair<std::size_t, double>, 4> &corners) const
+int CorrectionTable::cornersAt(const AzEl &direction, Corners &corners) const
 {
-    if (m_cells.empty() || !unit.allFinite() || !(unit.norm() > 0.0))
+    if (m_cells.empty() || !std::isfinite(direction.azimuth) || !std::isfinite(direction.elevation))
         return 0;
-    const AzEl azEl = azElFromDirection(unit.normalized());
-    const double rowPosition = std::clamp((radToDeg(azEl.elevation) + 90.0) / m_stepDeg, 0.0, m_rows - 1.0);
+    const double rowPosition = std::clamp((radToDeg(direction.elevation) + 90.0) * m_inverseStepDeg, 0.0, m_rows - 1.0);
     const int row0 = std::min(static_cast<int>(std::floor(rowPosition)), m_rows - 2);
     const double rowFraction = rowPosition - row0;
-    const double columnPosition = (radToDeg(azEl.azimuth) + 180.0) / m_stepDeg;
+    const double columnPosition = (radToDeg(wrapAngle(direction.azimuth)) + 180.0) * m_inverseStepDeg;
     const double columnFloor = std::floor(columnPosition);
     const double columnFraction = columnPosition - columnFloor;
-    const int column0 = ((static_cast<int>(columnFloor) % m_columns) + m_columns) % m_columns;
-    const int column1 = (column0 + 1) % m_columns;
+    // The azimuth is in [-pi, pi], so at most a turn off the grid's columns
+    // (no integer division: two of them were a tenth of a look-up).
+    int column0 = static_cast<int>(columnFloor);
+    column0 += column0 < 0 ? m_columns : 0;
+    column0 -= column0 >= m_columns ? m_columns : 0;
+    const int column1 = column0 + 1 == m_columns ? 0 : column0 + 1;
 
     int count = 0;
     double weights = 0.0;
@@ -197,20 +203,64 @@ int CorrectionTable::cornersAt(const Eigen::Vector3d &unit,
     add(row0, column1, (1.0 - rowFraction) * columnFraction);
     add(row0 + 1, column0, rowFraction * (1.0 - columnFraction));
     add(row0 + 1, column1, rowFraction * columnFraction);
-    for (int i = 0; i < count; ++i)
-        corners[static_cast<std::size_t>(i)].second /= weights;
+    if (count > 0) {
+        const double inverse = 1.0 / weights; // one division, not four
+        for (int i = 0; i < count; ++i)
+            corners[static_cast<std::size_t>(i)].second *= inverse;
+    }
     return count;
 }
 
+CorrectionTable::WeightedErrors CorrectionTable::weightedErrors(const Corners &corners, int count) const
+{
+    // The sum's real and imaginary parts apart, and loops over the six
+    // pairs alone, so that each loop takes two pairs per instruction.
+    std::array<double, kPairCount> re{};
+    std::array<double, kPairCount> im{};
+    for (int i = 0; i < count; ++i) {
+        const auto [at, weight] = corners[static_cast<std::size_t>(i)];
+        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
+            re[pair] += weight * m_errorPhasor[at][pair].real(); // std::polar(weight, error), bit for bit
+            im[pair] += weight * m_errorPhasor[at][pair].imag();
+        }
+    }
+    WeightedErrors errors;
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        errors.length[pair] = std::sqrt(re[pair] * re[pair] + im[pair] * im[pair]);
+    const std::array<double, kPairCount> angle = vectorisableAtan2(im, re);
+    for (std::size_t pair = 0; pair < kPairCount; ++pair)
+        errors.errorRad[pair] = errors.length[pair] > 0.0 ? angle[pair] : 0.0;
+    return errors;
+}
+
+namespace {
+
+// What a direction given as a vector is as azimuth and elevation; NaN
+// (no corner) for one that is not a direction.
+AzEl azElOfVector(const Eigen::Vector3d &unit)
+{
+    if (!unit.allFinite() || !(unit.norm() > 0.0))
+        return {std::nan(""), std::nan("")};
+    return azElFromDirection(unit.normalized());
+}
+
+} // namespace
+
 CorrectionTable::Description CorrectionTable::describeAt(const Eigen::Vector3d &unit) const
+{
+    return describeAt(azElOfVector(unit));
+}
+
+CorrectionTable::Description CorrectionTable::describeAt(const AzEl &direction) const
 {
     Description here;
     here.spreadRad.fill(CorrectionCell::kDefaultSpreadRad);
-    std::array<std::pair<std::size_t, double>, 4> corners{};
-    const int count = cornersAt(unit, corners);
+    Corners corners{};
+    const int count = cornersAt(direction, corners);
     if (count == 0)
         return here;
-    std::array<std::complex<double>, kPairCount> sum{};
+    const WeightedErrors errors = weightedErrors(corners, count);
+    here.errorRad = errors.errorRad;
     here.spreadRad.fill(0.0);
     double gapWeights = 0.0;
     double gapMean = 0.0;
@@ -218,10 +268,8 @@ CorrectionTable::Description CorrectionTable::describeAt(const Eigen::Vector3d &
     for (int i = 0; i < count; ++i) {
         const auto [at, weight] = corners[static_cast<std::size_t>(i)];
         const CorrectionCell &node = m_cells[at];
-        for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-            sum[pair] += weight * m_errorPhasor[at][pair]; // std::polar(weight, error), bit for bit
+        for (std::size_t pair = 0; pair < kPairCount; ++pair)
             here.spreadRad[pair] += weight * node.spreadRad[pair];
-        }
         if (node.gapReadings >= m_minReadings) {
             gapWeights += weight;
             gapMean += weight * node.gapMeanDb;
@@ -231,24 +279,24 @@ CorrectionTable::Description CorrectionTable::describeAt(const Eigen::Vector3d &
     // Between nodes that disagree, the interpolated value is uncertain by
     // as much as they disagree: that adds to the spread.
     for (std::size_t pair = 0; pair < kPairCount; ++pair) {
-        here.errorRad[pair] = std::abs(sum[pair]) > 0.0 ? std::arg(sum[pair]) : 0.0;
-        const double resultant = std::clamp(std::abs(sum[pair]), 1e-3, 1.0);
+        const double resultant = std::clamp(errors.length[pair], 1e-3, 1.0);
         const double disagreement = -2.0 * std::log(resultant);
         const double spread = here.spreadRad[pair];
         here.spreadRad[pair] = std::max(std::sqrt(spread * spread + disagreement), kMinSpreadRad);
     }
     if (gapWeights > 0.0) {
         here.hasGap = true;
-        here.gapMeanDb = gapMean / gapWeights;
+        const double inverse = 1.0 / gapWeights;
+        here.gapMeanDb = gapMean * inverse;
         double disagreement = 0.0;
         for (int i = 0; i < count; ++i) {
             const auto [at, weight] = corners[static_cast<std::size_t>(i)];
             const CorrectionCell &node = m_cells[at];
             const double off = node.gapMeanDb - here.gapMeanDb;
             if (node.gapReadings >= m_minReadings)
-                disagreement += weight / gapWeights * off * off;
+                disagreement += weight * inverse * off * off;
         }
-        const double sd = gapSd / gapWeights;
+        const double sd = gapSd * inverse;
         here.gapSdDb = std::sqrt(sd * sd + disagreement);
     }
     return here;
@@ -256,7 +304,14 @@ CorrectionTable::Description CorrectionTable::describeAt(const Eigen::Vector3d &
 
 std::array<double, kPairCount> CorrectionTable::pairErrorAt(const Eigen::Vector3d &unit) const
 {
-    return describeAt(unit).errorRad;
+    return pairErrorAt(azElOfVector(unit));
+}
+
+std::array<double, kPairCount> CorrectionTable::pairErrorAt(const AzEl &direction) const
+{
+    Corners corners{};
+    const int count = cornersAt(direction, corners);
+    return count == 0 ? std::array<double, kPairCount>{} : weightedErrors(corners, count).errorRad;
 }
 
 } // namespace reloki

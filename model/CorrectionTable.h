@@ -10,6 +10,7 @@
 #include "ArrayGeometry.h"
 #include "BearingEstimator.h"
 #include "BiasCalibration.h"
+#include "Direction.h"
 #include "OutputFile.h"
 #include "Result.h"
 
@@ -142,6 +143,9 @@ public:
     /// minReadings readings drop out and the others are reweighted; with
     /// none of the four, zero.
     std::array<double, kPairCount> pairErrorAt(const Eigen::Vector3d &unit) const;
+    /// The same at a direction's azimuth and elevation (an estimate has
+    /// them at hand: they cost an atan2 and an asin to make again).
+    std::array<double, kPairCount> pairErrorAt(const AzEl &direction) const;
 
     /// What the table says at a direction, interpolated as pairErrorAt
     /// interpolates: the errors, their spreads (grown where the four nodes
@@ -155,6 +159,7 @@ public:
         double gapSdDb = 0.0;
     };
     Description describeAt(const Eigen::Vector3d &unit) const;
+    Description describeAt(const AzEl &direction) const;
 
     /// How unlikely measured phases (and their first-path gap, when both
     /// the reading and the table have one) are for a source in direction
@@ -169,34 +174,53 @@ public:
     /// The same with `here` = describeAt(unit) already at hand.
     double negativeLogLikelihood(const std::array<double, kAntennaCount> &phases, std::optional<double> firstPathGapDb,
                                  const Eigen::Vector3d &unit, const Description &here) const;
-    /// The direction of the used node that makes the reading likeliest
-    /// (negativeLogLikelihood; nullopt for a table without a used node): a
-    /// start that does not depend on the uncorrected estimate, which a
-    /// strong distortion can put far from the truth.
-    std::optional<Eigen::Vector3d> bestMatchingNode(const std::array<double, kAntennaCount> &phases,
-                                                    std::optional<double> firstPathGapDb) const;
+    /// A grid node: its direction, as a vector and as azimuth and
+    /// elevation, and its cell's errors (what describeAt gives there).
+    struct Node {
+        Eigen::Vector3d direction;
+        AzEl azEl;
+        std::array<double, kPairCount> errorRad{};
+    };
+    /// The used node that makes the reading likeliest (negativeLogLikelihood;
+    /// nullopt for a table without a used node, or phases that are not
+    /// finite): a start that does not depend on the uncorrected estimate,
+    /// which a strong distortion can put far from the truth.
+    std::optional<Node> bestMatchingNode(const std::array<double, kAntennaCount> &phases,
+                                         std::optional<double> firstPathGapDb) const;
 
 private:
     /// Node index and weight of the up to four nodes around a direction
     /// (bilinear weights; nodes below minReadings dropped, the rest
     /// renormalised). Returns how many were used.
-    int cornersAt(const Eigen::Vector3d &unit, std::array<std::pair<std::size_t, double>, 4> &corners) const;
+    using Corners = std::array<std::pair<std::size_t, double>, 4>;
+    int cornersAt(const AzEl &direction, Corners &corners) const;
+    /// The corners' errors, weighted as unit phasors: their sum per pair
+    /// (its length tells how far the corners agree) and its angle.
+    struct WeightedErrors {
+        std::array<double, kPairCount> errorRad{};
+        std::array<double, kPairCount> length{};
+    };
+    WeightedErrors weightedErrors(const Corners &corners, int count) const;
     /// What a reading's likelihood at each node needs, one array per term
     /// over the nodes (indexed as m_cells): the search of every node
     /// (bestMatchingNode) runs down them a block at a time, so that the
-    /// compiler takes several nodes per instruction.
+    /// compiler takes several nodes per instruction. The phase part of a
+    /// node's cost, half of sum kappa (1 - cos(raw - predicted)) plus the
+    /// normalisers, is `constant` less the weighted phasors' dot products
+    /// with the measured phasors: twelve products a node.
     struct NodeTerms {
         std::vector<unsigned char> used; ///< the cell has minReadings readings
-        std::vector<double> gapWeight;   ///< 1 where the cell has a gap, else 0
+        /// Half of the normalisers' sum and of the concentrations' sum; +inf
+        /// where the cell is not used, so that it never wins.
+        std::vector<double> constant;
+        std::vector<double> gapWeight; ///< 1 where the cell has a gap, else 0
         std::vector<double> gapMeanDb;
-        std::vector<double> gapSdDb;       ///< at least correction::kMinGapSdDb
-        std::vector<double> gapFloor;      ///< its log: the least the gap's term adds
-        std::vector<double> logNormaliser; ///< the pairs' von Mises normalising terms, summed
-        /// k b_no . u + error_no, as a unit phasor (what a reading there is
-        /// expected to measure), per pair.
-        std::array<std::vector<double>, kPairCount> predictedRe;
-        std::array<std::vector<double>, kPairCount> predictedIm;
-        std::array<std::vector<double>, kPairCount> concentration; ///< of the cell's spread, per pair
+        std::vector<double> gapInverseSd; ///< 1 / its deviation (at least correction::kMinGapSdDb)
+        std::vector<double> gapFloor;     ///< its log: the least the gap's term adds
+        /// Half the concentration times k b_no . u + error_no as a unit
+        /// phasor (what a reading there is expected to measure), per pair.
+        std::array<std::vector<double>, kPairCount> weightedRe;
+        std::array<std::vector<double>, kPairCount> weightedIm;
         void resize(std::size_t nodes);
     };
     /// The node nearest a unit direction (rounded to the grid), whether used or not.
@@ -209,6 +233,7 @@ private:
     CorrectionTarget m_target;
     std::optional<CorrectionBoard> m_board;
     double m_stepDeg = kDefaultStepDeg;
+    double m_inverseStepDeg = 1.0 / kDefaultStepDeg; ///< a look-up multiplies where it divided
     int m_minReadings = kDefaultMinReadings;
     int m_rows = 0;
     int m_columns = 0;
@@ -240,10 +265,11 @@ inline constexpr int kCorrectionIterations = 3;
 /// direction far from the truth, the uncorrected estimate looks up the
 /// wrong cell). From each, kCorrectionIterations rounds; of every round's
 /// estimate, the one whose direction makes the reading likeliest
-/// (negativeLogLikelihood) wins. `estimatorBiasRad` is the per-pair bias
-/// the estimator adds itself (zeros for one that adds none): the table
-/// holds the error of the raw difference, so that bias is taken back out
-/// with it. The correction goes in as per-antenna terms
+/// (negativeLogLikelihood) wins. The table is looked up at each
+/// estimate's azEl, which must be its direction's. `estimatorBiasRad` is
+/// the per-pair bias the estimator adds itself (zeros for one that adds
+/// none): the table holds the error of the raw difference, so that bias
+/// is taken back out with it. The correction goes in as per-antenna terms
 /// (antennaTermsFromPairs), so the estimator is called as it is. With no
 /// corrected bearing from either start, the uncorrected estimate.
 BearingEstimate estimateWithCorrection(const CorrectionTable &table, const PhaseEstimator &estimate,

@@ -5,6 +5,7 @@
 // and give a finite correction and likelihood wherever it is looked up.
 #include "AntennaPairs.h"
 #include "CorrectionTable.h"
+#include "Direction.h"
 
 #include <Eigen/Core>
 
@@ -39,8 +40,13 @@ void requireFiniteLookups(const reloki::CorrectionTable &table)
             require(std::isfinite(table.negativeLogLikelihood(phases, gapDb, direction.normalized())));
     }
     for (const std::optional<double> gapDb : {std::optional<double>(), std::optional<double>(4.5)}) {
-        if (const std::optional<Eigen::Vector3d> node = table.bestMatchingNode(phases, gapDb))
-            require(node->allFinite() && std::abs(node->norm() - 1.0) < 1e-9);
+        if (const std::optional<reloki::CorrectionTable::Node> node = table.bestMatchingNode(phases, gapDb)) {
+            require(node->direction.allFinite() && std::abs(node->direction.norm() - 1.0) < 1e-9);
+            require(std::abs(reloki::radToDeg(reloki::greatCircleAngle(
+                        node->direction, reloki::directionFromAzEl(node->azEl.azimuth, node->azEl.elevation)))) < 1e-9);
+            for (const double error : node->errorRad)
+                require(std::isfinite(error) && std::abs(error) <= 3.2);
+        }
     }
 }
 

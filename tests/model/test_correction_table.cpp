@@ -353,10 +353,18 @@ TEST(CorrectionTable, TheBestMatchingNodeIsTheUsedNodeOfLeastCost)
                     cheapestCost = cost;
                 }
             }
-            const std::optional<Eigen::Vector3d> found = table.bestMatchingNode(phases, gapDb);
+            const std::optional<CorrectionTable::Node> found = table.bestMatchingNode(phases, gapDb);
             ASSERT_TRUE(found);
-            EXPECT_LT(radToDeg(greatCircleAngle(*found, *cheapest)), 1e-6)
+            EXPECT_LT(radToDeg(greatCircleAngle(found->direction, *cheapest)), 1e-6)
                 << "reading " << reading << (gaps ? ", gaps" : ", no gaps");
+            // The node as the corrected estimate starts from it: its angles
+            // and the table's errors there.
+            EXPECT_LT(radToDeg(greatCircleAngle(found->direction,
+                                                directionFromAzEl(found->azEl.azimuth, found->azEl.elevation))),
+                      1e-9);
+            const std::array<double, kPairCount> there = table.pairErrorAt(found->direction);
+            for (std::size_t pair = 0; pair < kPairCount; ++pair)
+                EXPECT_NEAR(wrapAngle(found->errorRad[pair] - there[pair]), 0.0, 1e-9) << "pair " << pair;
         }
     }
 }
