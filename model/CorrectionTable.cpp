@@ -183,8 +183,8 @@ int CorrectionTable::cornersAt(const AzEl &direction, Corners &corners) const
     const double columnPosition = (radToDeg(wrapAngle(direction.azimuth)) + 180.0) * m_inverseStepDeg;
     const double columnFloor = std::floor(columnPosition);
     const double columnFraction = columnPosition - columnFloor;
-    // The azimuth is in [-pi, pi], so at most a turn off the grid's columns
-    // (no integer division: two of them were a tenth of a look-up).
+    // The wrapped azimuth puts the column in [0, columns], so a comparison
+    // does what an integer remainder did.
     int column0 = static_cast<int>(columnFloor);
     column0 += column0 < 0 ? m_columns : 0;
     column0 -= column0 >= m_columns ? m_columns : 0;
