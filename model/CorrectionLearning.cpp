@@ -280,9 +280,7 @@ CorrectionTable::bestMatchingNode(const std::array<double, kAntennaCount> &phase
         return std::nullopt;
     const int row = static_cast<int>(*best / columns);
     const int column = static_cast<int>(*best % columns);
-    return Node{nodeDirection(row, column),
-                {degToRad(isPole(row) ? 0.0 : azimuthDeg(column)), degToRad(elevationDeg(row))},
-                m_cells[*best].errorRad};
+    return Node{nodeDirection(row, column), nodeAzEl(row, column), m_cells[*best].errorRad};
 }
 
 std::optional<double> firstPathGapDb(const std::array<double, kAntennaCount> &rxPowerDbm,

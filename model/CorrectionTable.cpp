@@ -145,9 +145,15 @@ void CorrectionTable::NodeTerms::resize(std::size_t nodes)
     }
 }
 
+AzEl CorrectionTable::nodeAzEl(int row, int column) const
+{
+    return {degToRad(isPole(row) ? 0.0 : azimuthDeg(column)), degToRad(elevationDeg(row))};
+}
+
 Eigen::Vector3d CorrectionTable::nodeDirection(int row, int column) const
 {
-    return directionFromAzEl(degToRad(isPole(row) ? 0.0 : azimuthDeg(column)), degToRad(elevationDeg(row)));
+    const AzEl azEl = nodeAzEl(row, column);
+    return directionFromAzEl(azEl.azimuth, azEl.elevation);
 }
 
 long long CorrectionTable::readingCount() const

@@ -227,6 +227,8 @@ private:
     std::size_t nearestNode(const Eigen::Vector3d &unit) const;
 
     CorrectionTable() = default;
+    /// A node's azimuth and elevation (a pole's azimuth is 0), and its direction.
+    AzEl nodeAzEl(int row, int column) const;
     Eigen::Vector3d nodeDirection(int row, int column) const;
     std::array<double, kPairCount> rawDifferences(const std::array<double, kAntennaCount> &phases) const;
 
